@@ -1,0 +1,11 @@
+//! Learning by demonstration, numbers in and numbers out.
+//!
+//! A grab-and-place task is demonstrated a few times; each demonstration is a time series of the
+//! hand position, the gripper state and the positions of the task's frames (the object, the box).
+//! This crate aligns the demonstrations in time, completes them with the hand position relative to
+//! each frame, encodes the joint distribution as a Gaussian Mixture Model (k-means, then EM), picks
+//! the number of components by AIC, BIC or leave-one-demonstration-out error, and reproduces the
+//! task by Gaussian Mixture Regression and an optimal controller that trades the frames against
+//! each other by their variance.
+//!
+//! It knows nothing of robots, ROS or GUIs.
