@@ -9,3 +9,14 @@
 //! each other by their variance.
 //!
 //! It knows nothing of robots, ROS or GUIs.
+
+mod atomic_file;
+mod demonstration;
+mod demonstration_csv;
+
+pub use atomic_file::write_atomically;
+pub use demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS, TIME_COLUMN};
+pub use demonstration_csv::{
+    DemonstrationFileError, demonstration_to_csv, read_demonstration, read_demonstration_folder,
+    write_demonstration, write_demonstration_folder,
+};

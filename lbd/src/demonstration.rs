@@ -1,0 +1,344 @@
+//! One demonstration of the grab-and-place task, as a table of named columns sampled in time.
+
+use nalgebra::{DMatrix, Point3};
+
+/// Name of the time column (seconds), always the first column of a demonstration file.
+pub const TIME_COLUMN: &str = "time";
+
+/// Columns every demonstration has, after `time`, in file order.
+///
+/// The hand position (metres, Baxter's base frame), the gripper (0 open, 1 closed), the object's
+/// initial position `p_o` and the box position `p_f`; the last two are constant within a demo.
+pub const REQUIRED_COLUMNS: [&str; 10] = [
+    "right_x",
+    "right_y",
+    "right_z",
+    "right_grip",
+    "p_o_x",
+    "p_o_y",
+    "p_o_z",
+    "p_f_x",
+    "p_f_y",
+    "p_f_z",
+];
+
+/// Largest change (metres) a frame position may show within one demonstration.
+const FRAME_CONSTANT_TOLERANCE: f64 = 1e-6;
+
+/// A demonstration: samples in time of the hand, the gripper, the task frames, and any extra
+/// columns (a left arm, joint angles) kept by name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Demonstration {
+    name: String,
+    columns: Vec<String>,
+    time: Vec<f64>,
+    /// One row per sample, one column per entry of `columns`.
+    values: DMatrix<f64>,
+    layout: Layout,
+}
+
+/// Where the required columns sit in `values`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Layout {
+    hand: [usize; 3],
+    grip: usize,
+    object: [usize; 3],
+    goal: [usize; 3],
+}
+
+/// What is wrong with a demonstration's content, with the sample and column it was found at.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum DemonstrationError {
+    /// A required column is absent.
+    #[error("missing column `{0}`")]
+    MissingColumn(String),
+    /// A column name appears twice.
+    #[error("column `{0}` appears twice")]
+    DuplicateColumn(String),
+    /// The demonstration has no samples.
+    #[error("no samples")]
+    Empty,
+    /// A value is NaN or infinite.
+    #[error("sample {sample}, column `{column}`: value {value} is not finite")]
+    NotFinite {
+        /// Sample index (0-based).
+        sample: usize,
+        /// Column name.
+        column: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// Time does not strictly increase.
+    #[error("sample {sample}: time {time} s does not come after {previous} s")]
+    NonMonotonicTime {
+        /// Sample index (0-based).
+        sample: usize,
+        /// The previous time.
+        previous: f64,
+        /// This sample's time.
+        time: f64,
+    },
+    /// A task frame position changes within the demonstration.
+    #[error(
+        "sample {sample}, column `{column}`: {value} differs from the first sample's {first} (a frame is constant within a demo)"
+    )]
+    FrameNotConstant {
+        /// Sample index (0-based).
+        sample: usize,
+        /// Column name.
+        column: String,
+        /// The first sample's value.
+        first: f64,
+        /// This sample's value.
+        value: f64,
+    },
+    /// The values' shape does not match the columns and times.
+    #[error("{rows} x {cols} values for {samples} samples of {columns} columns")]
+    Shape {
+        /// Rows of the value matrix.
+        rows: usize,
+        /// Columns of the value matrix.
+        cols: usize,
+        /// Number of time stamps.
+        samples: usize,
+        /// Number of column names.
+        columns: usize,
+    },
+}
+
+/// Index of `name` in `columns`, or the error naming it.
+fn find(columns: &[String], name: &str) -> Result<usize, DemonstrationError> {
+    columns
+        .iter()
+        .position(|c| c == name)
+        .ok_or_else(|| DemonstrationError::MissingColumn(name.to_owned()))
+}
+
+impl Demonstration {
+    /// Builds a demonstration, checking every rule a recorded file must meet: the required columns,
+    /// finite values, strictly increasing time, constant frame positions.
+    ///
+    /// `values` has one row per entry of `time` and one column per entry of `columns` (which does
+    /// not include `time`).
+    pub fn new(
+        name: impl Into<String>,
+        columns: Vec<String>,
+        time: Vec<f64>,
+        values: DMatrix<f64>,
+    ) -> Result<Self, DemonstrationError> {
+        if values.nrows() != time.len() || values.ncols() != columns.len() {
+            return Err(DemonstrationError::Shape {
+                rows: values.nrows(),
+                cols: values.ncols(),
+                samples: time.len(),
+                columns: columns.len(),
+            });
+        }
+        for (i, c) in columns.iter().enumerate() {
+            if c == TIME_COLUMN || columns[..i].contains(c) {
+                return Err(DemonstrationError::DuplicateColumn(c.clone()));
+            }
+        }
+        let idx = |n: &str| find(&columns, n);
+        let layout = Layout {
+            hand: [idx("right_x")?, idx("right_y")?, idx("right_z")?],
+            grip: idx("right_grip")?,
+            object: [idx("p_o_x")?, idx("p_o_y")?, idx("p_o_z")?],
+            goal: [idx("p_f_x")?, idx("p_f_y")?, idx("p_f_z")?],
+        };
+        if time.is_empty() {
+            return Err(DemonstrationError::Empty);
+        }
+        let demo = Self {
+            name: name.into(),
+            columns,
+            time,
+            values,
+            layout,
+        };
+        demo.validate()?;
+        Ok(demo)
+    }
+
+    fn validate(&self) -> Result<(), DemonstrationError> {
+        for (sample, pair) in self.time.windows(2).enumerate() {
+            if !(pair[1] > pair[0]) {
+                return Err(DemonstrationError::NonMonotonicTime {
+                    sample: sample + 1,
+                    previous: pair[0],
+                    time: pair[1],
+                });
+            }
+        }
+        if let Some(sample) = self.time.iter().position(|t| !t.is_finite()) {
+            return Err(DemonstrationError::NotFinite {
+                sample,
+                column: TIME_COLUMN.to_owned(),
+                value: self.time[sample],
+            });
+        }
+        for (c, column) in self.columns.iter().enumerate() {
+            let values = self.values.column(c);
+            if let Some(sample) = values.iter().position(|v| !v.is_finite()) {
+                return Err(DemonstrationError::NotFinite {
+                    sample,
+                    column: column.clone(),
+                    value: values[sample],
+                });
+            }
+        }
+        for &c in self.layout.object.iter().chain(&self.layout.goal) {
+            let values = self.values.column(c);
+            let first = values[0];
+            if let Some(sample) = values
+                .iter()
+                .position(|v| (v - first).abs() > FRAME_CONSTANT_TOLERANCE)
+            {
+                return Err(DemonstrationError::FrameNotConstant {
+                    sample,
+                    column: self.columns[c].clone(),
+                    first,
+                    value: values[sample],
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The demonstration's name (its file stem when read from a folder).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Column names after `time`, in file order.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Sample times in seconds.
+    pub fn time(&self) -> &[f64] {
+        &self.time
+    }
+
+    /// All values: one row per sample, one column per entry of [`Self::columns`].
+    pub fn values(&self) -> &DMatrix<f64> {
+        &self.values
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    /// Always false: a demonstration has at least one sample.
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    /// The values of the column called `name`, if there is one.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let c = self.columns.iter().position(|n| n == name)?;
+        Some(self.values.column(c).iter().copied().collect())
+    }
+
+    fn point(&self, sample: usize, cols: [usize; 3]) -> Point3<f64> {
+        Point3::new(
+            self.values[(sample, cols[0])],
+            self.values[(sample, cols[1])],
+            self.values[(sample, cols[2])],
+        )
+    }
+
+    /// The hand position at `sample` in the base frame.
+    ///
+    /// # Panics
+    /// If `sample >= self.len()`.
+    pub fn hand_in_base(&self, sample: usize) -> Point3<f64> {
+        self.point(sample, self.layout.hand)
+    }
+
+    /// The gripper state at `sample`: 0 open, 1 closed.
+    ///
+    /// # Panics
+    /// If `sample >= self.len()`.
+    pub fn grip(&self, sample: usize) -> f64 {
+        self.values[(sample, self.layout.grip)]
+    }
+
+    /// The object's initial position `p_o` in the base frame.
+    pub fn object_in_base(&self) -> Point3<f64> {
+        self.point(0, self.layout.object)
+    }
+
+    /// The box position `p_f` in the base frame.
+    pub fn box_in_base(&self) -> Point3<f64> {
+        self.point(0, self.layout.goal)
+    }
+
+    /// The same demonstration with new samples: every column resampled, the name and columns kept.
+    pub fn with_samples(
+        &self,
+        time: Vec<f64>,
+        values: DMatrix<f64>,
+    ) -> Result<Self, DemonstrationError> {
+        Self::new(self.name.clone(), self.columns.clone(), time, values)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A demonstration with the required columns whose hand moves along x.
+    pub(crate) fn line_demo(name: &str, n: usize) -> Demonstration {
+        let columns: Vec<String> = REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect();
+        let time = (0..n).map(|i| i as f64 * 0.01).collect();
+        let values = DMatrix::from_fn(n, columns.len(), |r, c| match c {
+            0 => r as f64 * 0.001,
+            3 => f64::from(r >= n / 2),
+            4 => 0.6,
+            7 => 0.5,
+            _ => 0.0,
+        });
+        Demonstration::new(name, columns, time, values).unwrap()
+    }
+
+    #[test]
+    fn accessors_read_the_layout() {
+        let d = line_demo("a", 10);
+        assert_eq!(d.hand_in_base(3), Point3::new(0.003, 0.0, 0.0));
+        assert_eq!(d.grip(9), 1.0);
+        assert_eq!(d.object_in_base(), Point3::new(0.6, 0.0, 0.0));
+        assert_eq!(d.box_in_base(), Point3::new(0.5, 0.0, 0.0));
+    }
+
+    #[test]
+    fn rejects_what_a_recording_cannot_be() {
+        let d = line_demo("a", 5);
+        let mut time = d.time().to_vec();
+        time[3] = time[2];
+        assert!(matches!(
+            d.with_samples(time, d.values().clone()),
+            Err(DemonstrationError::NonMonotonicTime { sample: 3, .. })
+        ));
+        let mut values = d.values().clone();
+        values[(2, 1)] = f64::NAN;
+        assert!(matches!(
+            d.with_samples(d.time().to_vec(), values),
+            Err(DemonstrationError::NotFinite { sample: 2, .. })
+        ));
+        let mut values = d.values().clone();
+        values[(4, 5)] = 0.2;
+        assert!(matches!(
+            d.with_samples(d.time().to_vec(), values),
+            Err(DemonstrationError::FrameNotConstant { sample: 4, .. })
+        ));
+        let columns = d.columns()[1..].to_vec();
+        let values = d.values().columns(1, columns.len()).into_owned();
+        assert_eq!(
+            Demonstration::new("b", columns, d.time().to_vec(), values),
+            Err(DemonstrationError::MissingColumn("right_x".into()))
+        );
+    }
+}
