@@ -162,21 +162,21 @@ impl Demonstration {
     }
 
     fn validate(&self) -> Result<(), DemonstrationError> {
-        for (sample, pair) in self.time.windows(2).enumerate() {
-            if !(pair[1] > pair[0]) {
-                return Err(DemonstrationError::NonMonotonicTime {
-                    sample: sample + 1,
-                    previous: pair[0],
-                    time: pair[1],
-                });
-            }
-        }
         if let Some(sample) = self.time.iter().position(|t| !t.is_finite()) {
             return Err(DemonstrationError::NotFinite {
                 sample,
                 column: TIME_COLUMN.to_owned(),
                 value: self.time[sample],
             });
+        }
+        for (sample, pair) in self.time.windows(2).enumerate() {
+            if pair[1] <= pair[0] {
+                return Err(DemonstrationError::NonMonotonicTime {
+                    sample: sample + 1,
+                    previous: pair[0],
+                    time: pair[1],
+                });
+            }
         }
         for (c, column) in self.columns.iter().enumerate() {
             let values = self.values.column(c);
