@@ -10,10 +10,15 @@
 //!
 //! It knows nothing of robots, ROS or GUIs.
 
+mod align;
 mod atomic_file;
 mod demonstration;
 mod demonstration_csv;
 
+pub use align::{
+    Alignment, AlignmentError, AlignmentMethod, Band, GripperEvents, Series, align, dtw_cost,
+    dtw_path, median_length_reference,
+};
 pub use atomic_file::write_atomically;
 pub use demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS, TIME_COLUMN};
 pub use demonstration_csv::{

@@ -1,0 +1,289 @@
+//! Temporal alignment of demonstrations onto a reference, the two ways the thesis used:
+//! multivariate DTW, and segmentation at gripper events.
+
+mod dtw;
+mod events;
+
+pub use dtw::{Band, Series, dtw_cost, dtw_path};
+pub use events::GripperEvents;
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::demonstration::{Demonstration, DemonstrationError};
+
+/// How demonstrations are brought onto a common time axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "method")]
+pub enum AlignmentMethod {
+    /// Dynamic time warping against the reference on the hand position and gripper (each
+    /// standardised), then each reference sample takes the mean of the samples warped onto it.
+    Dtw {
+        /// Sakoe-Chiba band as a fraction of the longer series; `None` for no band.
+        band: Band,
+    },
+    /// Split at the gripper's close and open events; each segment is resampled to the reference's
+    /// segment length.
+    GripperEvents,
+}
+
+/// Demonstrations on one time axis, with what it cost to put them there.
+#[derive(Clone, Debug)]
+pub struct Alignment {
+    /// The aligned demonstrations, each as long as the reference, in input order.
+    pub demonstrations: Vec<Demonstration>,
+    /// Index of the reference demonstration.
+    pub reference: usize,
+    /// Per demonstration: the square root of the summed squared distance (of the standardised
+    /// hand position and gripper) along the alignment path; 0 for the reference.
+    pub costs: Vec<f64>,
+}
+
+/// Why a set of demonstrations could not be aligned.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum AlignmentError {
+    /// No demonstrations were given.
+    #[error("no demonstrations to align")]
+    Empty,
+    /// The chosen reference does not exist.
+    #[error("reference {reference} out of range for {count} demonstrations")]
+    NoSuchReference {
+        /// The requested index.
+        reference: usize,
+        /// How many demonstrations there are.
+        count: usize,
+    },
+    /// Event alignment needs a grasp and a release in every demonstration.
+    #[error("demonstration `{0}` has no close-then-open gripper events")]
+    NoGripperEvents(String),
+    /// An aligned demonstration broke a rule (cannot happen for valid input; reported, not hidden).
+    #[error("aligned demonstration `{name}`: {source}")]
+    Invalid {
+        /// The demonstration.
+        name: String,
+        /// The rule.
+        source: DemonstrationError,
+    },
+}
+
+/// The demonstration of median length: the default reference.
+pub fn median_length_reference(demos: &[Demonstration]) -> usize {
+    let mut order: Vec<usize> = (0..demos.len()).collect();
+    order.sort_by_key(|&i| (demos[i].len(), i));
+    order
+        .get(demos.len().saturating_sub(1) / 2)
+        .copied()
+        .unwrap_or(0)
+}
+
+/// Aligns every demonstration onto `demos[reference]` (the median-length one when `None`).
+pub fn align(
+    demos: &[Demonstration],
+    method: AlignmentMethod,
+    reference: Option<usize>,
+) -> Result<Alignment, AlignmentError> {
+    if demos.is_empty() {
+        return Err(AlignmentError::Empty);
+    }
+    let reference = reference.unwrap_or_else(|| median_length_reference(demos));
+    let Some(reference_demo) = demos.get(reference) else {
+        return Err(AlignmentError::NoSuchReference {
+            reference,
+            count: demos.len(),
+        });
+    };
+    let features = Features::standardised(demos);
+    let reference_features = features.of(reference_demo);
+    let plan = match method {
+        AlignmentMethod::Dtw { band } => Plan::Dtw(band),
+        AlignmentMethod::GripperEvents => {
+            Plan::Events(events_of(reference_demo)?.segment_lengths(reference_demo.len()))
+        }
+    };
+    let mut aligned = Vec::with_capacity(demos.len());
+    let mut costs = Vec::with_capacity(demos.len());
+    for (index, demo) in demos.iter().enumerate() {
+        if index == reference {
+            aligned.push(demo.clone());
+            costs.push(0.0);
+            continue;
+        }
+        let (values, path_cost) = match plan {
+            Plan::Dtw(band) => {
+                let (cost, path) = dtw_path(
+                    Series::new(&features.of(demo), Features::DIM),
+                    Series::new(&reference_features, Features::DIM),
+                    band,
+                );
+                let values = mean_onto_reference(demo.values(), &path, reference_demo.len());
+                (values, Some(cost))
+            }
+            Plan::Events(lengths) => (
+                events::resample_segments(demo, events_of(demo)?, lengths),
+                None,
+            ),
+        };
+        let demo = demo
+            .with_samples(reference_demo.time().to_vec(), values)
+            .map_err(|source| AlignmentError::Invalid {
+                name: demo.name().to_owned(),
+                source,
+            })?;
+        // Event alignment pairs samples one to one, so its path is the diagonal.
+        costs.push(
+            path_cost.unwrap_or_else(|| diagonal_cost(&features.of(&demo), &reference_features)),
+        );
+        aligned.push(demo);
+    }
+    Ok(Alignment {
+        demonstrations: aligned,
+        reference,
+        costs,
+    })
+}
+
+/// What [`align`] does to each demonstration.
+#[derive(Clone, Copy)]
+enum Plan {
+    Dtw(Band),
+    /// Resample to the reference's segment lengths.
+    Events([usize; 3]),
+}
+
+fn events_of(demo: &Demonstration) -> Result<GripperEvents, AlignmentError> {
+    GripperEvents::find(demo).ok_or_else(|| AlignmentError::NoGripperEvents(demo.name().to_owned()))
+}
+
+/// For each reference sample, the mean of the demonstration samples the path pairs with it.
+fn mean_onto_reference(
+    values: &DMatrix<f64>,
+    path: &[(usize, usize)],
+    reference_len: usize,
+) -> DMatrix<f64> {
+    let mut sums = DMatrix::zeros(reference_len, values.ncols());
+    let mut counts = vec![0usize; reference_len];
+    for &(i, j) in path {
+        let mut row = sums.row_mut(j);
+        row += values.row(i);
+        counts[j] += 1;
+    }
+    for (j, &count) in counts.iter().enumerate() {
+        // A path visits every reference sample at least once.
+        let mut row = sums.row_mut(j);
+        row /= count.max(1) as f64;
+    }
+    sums
+}
+
+/// The cost along the diagonal of two equally long feature series.
+fn diagonal_cost(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The features alignment compares: hand position and gripper, each divided by its spread over
+/// all demonstrations, so metres and the 0-1 gripper weigh alike.
+struct Features {
+    scale: [f64; Self::DIM],
+}
+
+impl Features {
+    const DIM: usize = 4;
+
+    fn standardised(demos: &[Demonstration]) -> Self {
+        let mut sum = [0.0; Self::DIM];
+        let mut sum_sq = [0.0; Self::DIM];
+        let mut n = 0.0;
+        for demo in demos {
+            for i in 0..demo.len() {
+                for (k, v) in Self::raw(demo, i).into_iter().enumerate() {
+                    sum[k] += v;
+                    sum_sq[k] += v * v;
+                }
+                n += 1.0;
+            }
+        }
+        let scale = std::array::from_fn(|k| {
+            let variance = (sum_sq[k] / n - (sum[k] / n).powi(2)).max(0.0);
+            let sd = variance.sqrt();
+            if sd > 1e-12 { 1.0 / sd } else { 1.0 }
+        });
+        Self { scale }
+    }
+
+    fn raw(demo: &Demonstration, i: usize) -> [f64; Self::DIM] {
+        let p = demo.hand_in_base(i);
+        [p.x, p.y, p.z, demo.grip(i)]
+    }
+
+    fn of(&self, demo: &Demonstration) -> Vec<f64> {
+        (0..demo.len())
+            .flat_map(|i| {
+                let raw = Self::raw(demo, i);
+                std::array::from_fn::<f64, { Self::DIM }, _>(|k| raw[k] * self.scale[k])
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::demonstration::REQUIRED_COLUMNS;
+
+    /// A grasp-like demo: x ramps while the gripper closes over the middle third.
+    fn demo(name: &str, n: usize) -> Demonstration {
+        let columns: Vec<String> = REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect();
+        let time = (0..n).map(|i| i as f64 * 0.01).collect();
+        let values = DMatrix::from_fn(n, columns.len(), |r, c| {
+            let s = r as f64 / (n - 1) as f64;
+            match c {
+                0 => (std::f64::consts::PI * s).sin(),
+                1 => s,
+                3 => f64::from((n / 3..2 * n / 3).contains(&r)),
+                _ => 0.0,
+            }
+        });
+        Demonstration::new(name, columns, time, values).unwrap()
+    }
+
+    #[test]
+    fn both_methods_bring_every_demo_to_the_reference_length() {
+        let demos = vec![demo("a", 90), demo("b", 120), demo("c", 150)];
+        for method in [
+            AlignmentMethod::Dtw { band: Some(0.2) },
+            AlignmentMethod::GripperEvents,
+        ] {
+            let alignment = align(&demos, method, None).unwrap();
+            assert_eq!(alignment.reference, 1, "median length");
+            assert_eq!(alignment.costs[1], 0.0);
+            for d in &alignment.demonstrations {
+                assert_eq!(d.len(), 120);
+                assert_eq!(d.time(), demos[1].time());
+                // The grasp lands where the reference's is, within a sample or two.
+                let events = GripperEvents::find(d).unwrap();
+                assert!(events.close.abs_diff(40) <= 2, "{method:?}: {events:?}");
+                assert!(events.open.abs_diff(80) <= 2, "{method:?}: {events:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn event_alignment_needs_events() {
+        let mut values = demo("a", 30).values().clone();
+        values.column_mut(3).fill(0.0);
+        let flat = demo("a", 30)
+            .with_samples(demo("a", 30).time().to_vec(), values)
+            .unwrap();
+        let err = align(
+            &[demo("b", 30), flat],
+            AlignmentMethod::GripperEvents,
+            Some(0),
+        );
+        assert!(matches!(err, Err(AlignmentError::NoGripperEvents(name)) if name == "a"));
+    }
+}
