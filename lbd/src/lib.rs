@@ -14,6 +14,7 @@ mod align;
 mod atomic_file;
 mod demonstration;
 mod demonstration_csv;
+mod synthetic;
 
 pub use align::{
     Alignment, AlignmentError, AlignmentMethod, Band, GripperEvents, Series, align, dtw_cost,
@@ -25,3 +26,4 @@ pub use demonstration_csv::{
     DemonstrationFileError, demonstration_to_csv, read_demonstration, read_demonstration_folder,
     write_demonstration, write_demonstration_folder,
 };
+pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};

@@ -1,0 +1,339 @@
+//! A seeded generator of grab-and-place demonstrations, for the `demo` command, tests and benches.
+//!
+//! Each demonstration moves the hand in minimum-jerk segments: from a start point to above the
+//! object, down onto it, a pause while the gripper closes, up, across to above the box, down, and a
+//! pause while the gripper opens. Demonstrations differ in speed, in a smooth sideways offset of
+//! the long transfers, in the positions of the object and the box, and in sensor noise.
+
+use nalgebra::{DMatrix, Point3, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use crate::demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS};
+
+/// An axis-aligned box of positions (metres, base frame) that samples are drawn from uniformly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Region {
+    /// Lowest corner.
+    pub min: Point3<f64>,
+    /// Highest corner.
+    pub max: Point3<f64>,
+}
+
+impl Region {
+    fn sample(&self, rng: &mut impl Rng) -> Point3<f64> {
+        Point3::from(Vector3::from_fn(|i, _| {
+            let (lo, hi) = (self.min[i], self.max[i]);
+            if hi > lo {
+                rng.random_range(lo..hi)
+            } else {
+                lo
+            }
+        }))
+    }
+}
+
+/// Where one demonstration starts and where its object and box are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskSetup {
+    /// The hand's start position.
+    pub start: Point3<f64>,
+    /// The object's initial position `p_o` (where the hand grasps).
+    pub object: Point3<f64>,
+    /// The box position `p_f` (where the hand releases).
+    pub goal: Point3<f64>,
+}
+
+/// How the synthetic set is made. Defaults give 8 demonstrations of about 14.5 s at 100 Hz
+/// (about 11.6k samples), reachable by Baxter's right arm over a table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SyntheticSettings {
+    /// Number of demonstrations. Default 8.
+    pub demonstrations: usize,
+    /// Seed of every random draw. Default 1.
+    pub seed: u64,
+    /// Sample rate in Hz. Default 100.
+    pub sample_rate_hz: f64,
+    /// Hand start positions. Default around (0.6, -0.3, 0.25) m, 3 cm each way.
+    pub start_region: Region,
+    /// Object positions. Default x 0.55-0.75, y -0.35 to -0.05, z -0.05 m.
+    pub object_region: Region,
+    /// Box positions. Default x 0.45-0.65, y -0.75 to -0.5, z 0 m.
+    pub goal_region: Region,
+    /// Height above the object and the box where descents start, metres. Default 0.12.
+    pub approach_height_m: f64,
+    /// Speed factors are drawn from this range; durations divide by them. Default 0.85-1.1.
+    pub speed_range: (f64, f64),
+    /// Standard deviation of the sideways bulge of the two long transfers, metres. Default 0.03.
+    pub path_offset_m: f64,
+    /// Standard deviation of the position noise per sample, metres. Default 0.001.
+    pub noise_m: f64,
+}
+
+impl Default for SyntheticSettings {
+    fn default() -> Self {
+        Self {
+            demonstrations: 8,
+            seed: 1,
+            sample_rate_hz: 100.0,
+            start_region: Region {
+                min: Point3::new(0.57, -0.33, 0.22),
+                max: Point3::new(0.63, -0.27, 0.28),
+            },
+            object_region: Region {
+                min: Point3::new(0.55, -0.35, -0.05),
+                max: Point3::new(0.75, -0.05, -0.05),
+            },
+            goal_region: Region {
+                min: Point3::new(0.45, -0.75, 0.0),
+                max: Point3::new(0.65, -0.5, 0.0),
+            },
+            approach_height_m: 0.12,
+            speed_range: (0.85, 1.1),
+            path_offset_m: 0.03,
+            noise_m: 0.001,
+        }
+    }
+}
+
+/// Settings the generator cannot work with.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum SyntheticError {
+    /// A setting is out of its range.
+    #[error("synthetic setting `{name}` = {value} is out of range")]
+    OutOfRange {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The generated samples broke a rule of demonstrations (a non-finite region corner).
+    #[error(transparent)]
+    Demonstration(#[from] DemonstrationError),
+}
+
+/// One minimum-jerk segment of the nominal motion.
+struct Segment {
+    to: Point3<f64>,
+    duration_s: f64,
+    grip: f64,
+    /// Whether the segment bulges sideways (the long transfers do).
+    bulges: bool,
+}
+
+/// Minimum-jerk progress at normalised time `s` in [0, 1].
+fn minimum_jerk(s: f64) -> f64 {
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+impl SyntheticSettings {
+    /// A setup drawn from the regions: a start, an object and a box position.
+    pub fn random_setup(&self, rng: &mut impl Rng) -> TaskSetup {
+        TaskSetup {
+            start: self.start_region.sample(rng),
+            object: self.object_region.sample(rng),
+            goal: self.goal_region.sample(rng),
+        }
+    }
+
+    /// The whole synthetic set, named `1`, `2`, ….
+    pub fn demonstrations(&self) -> Result<Vec<Demonstration>, SyntheticError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        (1..=self.demonstrations)
+            .map(|n| {
+                let setup = self.random_setup(&mut rng);
+                self.demonstration(&n.to_string(), &setup, &mut rng)
+            })
+            .collect()
+    }
+
+    fn check(&self) -> Result<(), SyntheticError> {
+        let (lo, hi) = self.speed_range;
+        let checks = [
+            (
+                "sample_rate_hz",
+                self.sample_rate_hz,
+                self.sample_rate_hz > 0.0,
+            ),
+            ("speed_range.0", lo, lo > 0.0),
+            ("speed_range.1", hi, hi >= lo),
+            (
+                "path_offset_m",
+                self.path_offset_m,
+                self.path_offset_m >= 0.0,
+            ),
+            ("noise_m", self.noise_m, self.noise_m >= 0.0),
+            (
+                "approach_height_m",
+                self.approach_height_m,
+                self.approach_height_m.is_finite(),
+            ),
+        ];
+        for (name, value, ok) in checks {
+            if !ok || !value.is_finite() {
+                return Err(SyntheticError::OutOfRange { name, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// One demonstration of `setup`, with speed, bulge and noise drawn from `rng`.
+    pub fn demonstration(
+        &self,
+        name: &str,
+        setup: &TaskSetup,
+        rng: &mut impl Rng,
+    ) -> Result<Demonstration, SyntheticError> {
+        self.check()?;
+        let up = Vector3::z() * self.approach_height_m;
+        let segments = [
+            Segment {
+                to: setup.object + up,
+                duration_s: 3.0,
+                grip: 0.0,
+                bulges: true,
+            },
+            Segment {
+                to: setup.object,
+                duration_s: 1.5,
+                grip: 0.0,
+                bulges: false,
+            },
+            Segment {
+                to: setup.object,
+                duration_s: 1.0,
+                grip: 1.0,
+                bulges: false,
+            },
+            Segment {
+                to: setup.object + up,
+                duration_s: 1.5,
+                grip: 1.0,
+                bulges: false,
+            },
+            Segment {
+                to: setup.goal + up,
+                duration_s: 3.5,
+                grip: 1.0,
+                bulges: true,
+            },
+            Segment {
+                to: setup.goal,
+                duration_s: 1.5,
+                grip: 1.0,
+                bulges: false,
+            },
+            Segment {
+                to: setup.goal,
+                duration_s: 1.0,
+                grip: 0.0,
+                bulges: false,
+            },
+        ];
+        let (lo, hi) = self.speed_range;
+        let speed = if hi > lo {
+            rng.random_range(lo..hi)
+        } else {
+            lo
+        };
+        // `check` keeps both spreads finite and non-negative, which is all `Normal` asks.
+        let offset =
+            Normal::new(0.0, self.path_offset_m).map_err(|_| SyntheticError::OutOfRange {
+                name: "path_offset_m",
+                value: self.path_offset_m,
+            })?;
+        let noise = Normal::new(0.0, self.noise_m).map_err(|_| SyntheticError::OutOfRange {
+            name: "noise_m",
+            value: self.noise_m,
+        })?;
+        let dt = 1.0 / self.sample_rate_hz;
+
+        let mut rows: Vec<[f64; 10]> = Vec::new();
+        let mut from = setup.start;
+        for segment in &segments {
+            let bulge = if segment.bulges {
+                Vector3::new(
+                    offset.sample(rng),
+                    offset.sample(rng),
+                    offset.sample(rng).abs(),
+                )
+            } else {
+                Vector3::zeros()
+            };
+            let samples = ((segment.duration_s / speed) / dt).round().max(1.0) as usize;
+            for k in 0..samples {
+                let s = k as f64 / samples as f64;
+                let p = from
+                    + (segment.to - from) * minimum_jerk(s)
+                    + bulge * (std::f64::consts::PI * s).sin();
+                let n = Vector3::from_fn(|_, _| noise.sample(rng));
+                let hand = p + n;
+                rows.push([
+                    hand.x,
+                    hand.y,
+                    hand.z,
+                    segment.grip,
+                    setup.object.x,
+                    setup.object.y,
+                    setup.object.z,
+                    setup.goal.x,
+                    setup.goal.y,
+                    setup.goal.z,
+                ]);
+            }
+            from = segment.to;
+        }
+        let time = (0..rows.len()).map(|i| i as f64 * dt).collect();
+        let values = DMatrix::from_fn(rows.len(), REQUIRED_COLUMNS.len(), |r, c| rows[r][c]);
+        let columns = REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect();
+        Ok(Demonstration::new(name, columns, time, values)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::align::GripperEvents;
+
+    #[test]
+    fn the_default_set_is_the_size_the_method_expects() {
+        let demos = SyntheticSettings::default().demonstrations().unwrap();
+        assert_eq!(demos.len(), 8);
+        let samples: usize = demos.iter().map(Demonstration::len).sum();
+        assert!((10_500..12_500).contains(&samples), "{samples} samples");
+        for d in &demos {
+            let events = GripperEvents::find(d).unwrap();
+            // The hand is on the object when the gripper closes and over the box when it opens.
+            assert!((d.hand_in_base(events.close) - d.object_in_base()).norm() < 0.01);
+            assert!((d.hand_in_base(events.open) - d.box_in_base()).norm() < 0.01);
+            assert!((d.hand_in_base(d.len() - 1) - d.box_in_base()).norm() < 0.01);
+        }
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_set() {
+        let settings = SyntheticSettings {
+            demonstrations: 2,
+            ..Default::default()
+        };
+        assert_eq!(settings.demonstrations(), settings.demonstrations());
+        let bad = SyntheticSettings {
+            noise_m: f64::NAN,
+            ..settings.clone()
+        };
+        assert!(matches!(
+            bad.demonstrations(),
+            Err(SyntheticError::OutOfRange {
+                name: "noise_m",
+                ..
+            })
+        ));
+        let other = SyntheticSettings {
+            seed: 2,
+            ..settings.clone()
+        };
+        assert_ne!(settings.demonstrations(), other.demonstrations());
+    }
+}
