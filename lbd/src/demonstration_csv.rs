@@ -178,23 +178,32 @@ fn parse_demonstration(name: &str, text: &str) -> Result<Demonstration, Failure>
     })
 }
 
-/// The demonstration as CSV text, `time` first, values in their shortest exact form.
-pub fn demonstration_to_csv(demo: &Demonstration) -> String {
-    let mut out = String::from(TIME_COLUMN);
-    for c in demo.columns() {
-        out.push(',');
-        out.push_str(c);
-    }
+/// CSV text of a header and rows of numbers, each in its shortest exact form.
+pub(crate) fn csv_text<'a, R>(header: impl IntoIterator<Item = &'a str>, rows: R) -> String
+where
+    R: IntoIterator,
+    R::Item: IntoIterator<Item = f64>,
+{
+    let mut out = header.into_iter().collect::<Vec<_>>().join(",");
     out.push('\n');
-    for (i, t) in demo.time().iter().enumerate() {
-        // Writing to a String cannot fail.
-        let _ = write!(out, "{t}");
-        for v in demo.values().row(i).iter() {
-            let _ = write!(out, ",{v}");
+    for row in rows {
+        for (k, v) in row.into_iter().enumerate() {
+            let sep = if k == 0 { "" } else { "," };
+            // Writing to a String cannot fail.
+            let _ = write!(out, "{sep}{v}");
         }
         out.push('\n');
     }
     out
+}
+
+/// The demonstration as CSV text, `time` first.
+pub fn demonstration_to_csv(demo: &Demonstration) -> String {
+    let header = std::iter::once(TIME_COLUMN).chain(demo.columns().iter().map(String::as_str));
+    let rows = demo.time().iter().enumerate().map(|(i, &t)| {
+        std::iter::once(t).chain(demo.values().row(i).iter().copied().collect::<Vec<_>>())
+    });
+    csv_text(header, rows)
 }
 
 /// Writes one demonstration atomically.

@@ -12,8 +12,11 @@
 
 mod align;
 mod atomic_file;
+mod controller;
+mod dataset;
 mod demonstration;
 mod demonstration_csv;
+mod gripper;
 mod synthetic;
 
 pub use align::{
@@ -21,9 +24,12 @@ pub use align::{
     dtw_path, median_length_reference,
 };
 pub use atomic_file::write_atomically;
+pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
+pub use dataset::{Dataset, DatasetLayout, TaskFrame};
 pub use demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS, TIME_COLUMN};
 pub use demonstration_csv::{
     DemonstrationFileError, demonstration_to_csv, read_demonstration, read_demonstration_folder,
     write_demonstration, write_demonstration_folder,
 };
+pub use gripper::{Grip, GripperHysteresis};
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
