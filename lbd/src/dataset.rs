@@ -161,19 +161,8 @@ mod tests {
         assert_eq!(data.demonstrations, vec![0..4, 4..8]);
         // Row 6 is sample 2 of `b`: hand at x = 0.002, object at x = 0.6, box at x = 0.5, closed.
         let row: Vec<f64> = data.samples.row(6).iter().copied().collect();
-        let expected = [
-            2.0,
-            0.002,
-            0.0,
-            0.0,
-            0.002 - 0.6,
-            0.0,
-            0.0,
-            0.002 - 0.5,
-            0.0,
-            0.0,
-            0.0,
-        ];
+        #[rustfmt::skip]
+        let expected = [2.0, 0.002, 0.0, 0.0, 0.002 - 0.6, 0.0, 0.0, 0.002 - 0.5, 0.0, 0.0, 1.0];
         assert_eq!(row, expected);
         assert_eq!(data.without(0).nrows(), 4);
         assert_eq!(
