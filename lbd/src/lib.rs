@@ -9,3 +9,11 @@
 //! each other by their variance.
 //!
 //! It knows nothing of robots, ROS or GUIs.
+
+mod em;
+mod gmm;
+mod kmeans;
+
+pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+pub use gmm::{Gmm, GmmError, n_parameters};
+pub use kmeans::{KMeans, KMeansError, KMeansSettings};

@@ -1,0 +1,681 @@
+//! Expectation-Maximisation for full-covariance Gaussian mixtures, following scikit-learn's
+//! `GaussianMixture` step for step (k-means initialisation, `reg_covar` on the diagonal, the
+//! change of the mean log-likelihood per sample against `tol`), so the two can be compared.
+//!
+//! Speed: one pass over the data per iteration does both steps. Each block of samples is lifted
+//! to the features `z = [1, x, vech(x xᵀ)]`, so the E-step's quadratic forms for all components
+//! are one product `Z Θ` and the M-step's sufficient statistics `Σ r z` are one product `Zᵀ R`.
+//! The data is centred first (EM is shift-equivariant and `reg_covar` shift-invariant), which
+//! keeps the uncentred moments well conditioned.
+
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::gmm::{Gmm, GmmError, precision_cholesky_of};
+use crate::kmeans::{KMeans, KMeansSettings, check_finite};
+
+/// Settings of [`fit_gmm`] and [`fit_gmm_from`]. Defaults are scikit-learn's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmSettings {
+    /// Added to every covariance's diagonal after each M-step, so no component collapses.
+    /// In squared data units. Default 1e-6.
+    pub reg_covar: f64,
+    /// Stop when the mean log-likelihood per sample changes by less than this between two
+    /// iterations (nats per sample). Default 1e-3.
+    pub tol: f64,
+    /// Most EM iterations per initialisation. Default 100.
+    pub max_iter: usize,
+    /// Number of k-means initialisations; the fit with the highest final log-likelihood is
+    /// kept. Ignored by [`fit_gmm_from`]. Default 1.
+    pub n_init: usize,
+    /// Seed from which each initialisation's k-means seed is drawn (ChaCha8). Default 0.
+    pub seed: u64,
+    /// k-means settings for the initialisation; its `seed` is replaced by one drawn from `seed`.
+    pub kmeans: KMeansSettings,
+}
+
+impl Default for EmSettings {
+    fn default() -> Self {
+        Self {
+            reg_covar: 1e-6,
+            tol: 1e-3,
+            max_iter: 100,
+            n_init: 1,
+            seed: 0,
+            kmeans: KMeansSettings::default(),
+        }
+    }
+}
+
+/// The outcome of EM.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmFit {
+    /// The fitted mixture (parameters after the last M-step).
+    pub model: Gmm,
+    /// Total log-likelihood `Σ_n ln p(x_n)` of `model` on the data.
+    pub log_likelihood: f64,
+    /// EM iterations run (scikit-learn's `n_iter_`).
+    pub iterations: usize,
+    /// Whether the change fell below `tol` before `max_iter`.
+    pub converged: bool,
+    /// Total log-likelihood of the parameters after 0, 1, ..., `iterations` M-steps (length
+    /// `iterations + 1`, the last equal to `log_likelihood`). scikit-learn's `lower_bound_` is
+    /// `history[iterations - 1] / N`: it is computed before the last M-step.
+    pub log_likelihood_history: Vec<f64>,
+}
+
+/// Fits a `k`-component mixture to the rows of `data` (N x M), initialised by k-means.
+pub fn fit_gmm(data: &DMatrix<f64>, k: usize, settings: &EmSettings) -> Result<EmFit, GmmError> {
+    check_settings(settings)?;
+    check_data(data, k)?;
+    let problem = Problem::new(data);
+    let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), k);
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut best: Option<EmFit> = None;
+    for _ in 0..settings.n_init {
+        let kmeans_settings = KMeansSettings {
+            seed: rng.random(),
+            ..settings.kmeans.clone()
+        };
+        let labels = KMeans::fit(&problem.x, k, &kmeans_settings)?;
+        let initial = ws.from_labels(&problem.x, labels.labels(), settings.reg_covar)?;
+        let fit = problem.run(initial, &mut ws, settings)?;
+        if best
+            .as_ref()
+            .is_none_or(|b| fit.log_likelihood > b.log_likelihood)
+        {
+            best = Some(fit);
+        }
+    }
+    best.ok_or(GmmError::Setting {
+        name: "n_init",
+        value: 0.0,
+        expected: "at least 1",
+    })
+}
+
+/// Runs EM on the rows of `data` from the given initial mixture (scikit-learn's `weights_init`,
+/// `means_init`, `precisions_init`; build it with [`Gmm::from_precisions`]). `n_init`, `seed`
+/// and `kmeans` are not used.
+pub fn fit_gmm_from(
+    data: &DMatrix<f64>,
+    initial: &Gmm,
+    settings: &EmSettings,
+) -> Result<EmFit, GmmError> {
+    check_settings(settings)?;
+    check_data(data, initial.n_components())?;
+    if data.ncols() != initial.dim() {
+        return Err(GmmError::Dimension {
+            found: data.ncols(),
+            expected: initial.dim(),
+        });
+    }
+    let problem = Problem::new(data);
+    let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), initial.n_components());
+    problem.run(problem.shifted(initial, -1.0), &mut ws, settings)
+}
+
+fn check_settings(s: &EmSettings) -> Result<(), GmmError> {
+    let bad = |name, value: f64, expected| {
+        Err(GmmError::Setting {
+            name,
+            value,
+            expected,
+        })
+    };
+    if !(s.reg_covar >= 0.0 && s.reg_covar.is_finite()) {
+        return bad("reg_covar", s.reg_covar, "finite and >= 0");
+    }
+    if !(s.tol >= 0.0 && s.tol.is_finite()) {
+        return bad("tol", s.tol, "finite and >= 0");
+    }
+    if s.n_init == 0 {
+        return bad("n_init", 0.0, "at least 1");
+    }
+    Ok(())
+}
+
+fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), GmmError> {
+    if k == 0 {
+        return Err(GmmError::NoComponents);
+    }
+    if data.ncols() == 0 {
+        return Err(GmmError::Dimension {
+            found: 0,
+            expected: 1,
+        });
+    }
+    if data.nrows() < k {
+        return Err(GmmError::TooFewSamples {
+            samples: data.nrows(),
+            components: k,
+        });
+    }
+    Ok(check_finite(data)?)
+}
+
+/// The data, centred, and the offset that was taken off.
+struct Problem {
+    x: DMatrix<f64>,
+    offset: DVector<f64>,
+}
+
+impl Problem {
+    fn new(data: &DMatrix<f64>) -> Self {
+        let offset = data.row_mean().transpose();
+        let mut x = data.clone();
+        for (mut col, o) in x.column_iter_mut().zip(offset.iter()) {
+            col.add_scalar_mut(-o);
+        }
+        Self { x, offset }
+    }
+
+    /// `gmm` with its means moved by `sign * offset`.
+    fn shifted(&self, gmm: &Gmm, sign: f64) -> Gmm {
+        let means = gmm
+            .means()
+            .iter()
+            .map(|mu| mu + &self.offset * sign)
+            .collect();
+        Gmm::assemble(
+            gmm.weights().clone(),
+            means,
+            gmm.covariances().to_vec(),
+            gmm.precision_cholesky().to_vec(),
+        )
+    }
+
+    /// scikit-learn's loop: E-step (log-likelihood of the current parameters), M-step, then the
+    /// convergence test on the change of the E-step's mean log-likelihood.
+    fn run(
+        &self,
+        initial: Gmm,
+        ws: &mut Workspace,
+        settings: &EmSettings,
+    ) -> Result<EmFit, GmmError> {
+        let n = self.x.nrows() as f64;
+        let mut model = initial;
+        let mut history = Vec::with_capacity(settings.max_iter.min(1000) + 1);
+        let mut previous_mean = f64::NEG_INFINITY;
+        let mut iterations = 0;
+        let mut converged = false;
+        while iterations < settings.max_iter {
+            iterations += 1;
+            let log_likelihood = ws.pass(&self.x, &model, true);
+            history.push(log_likelihood);
+            model = ws.m_step(settings.reg_covar, iterations, Normalise::BySum)?;
+            let mean = log_likelihood / n;
+            let change = mean - previous_mean;
+            previous_mean = mean;
+            if change.abs() < settings.tol {
+                converged = true;
+                break;
+            }
+        }
+        let log_likelihood = ws.pass(&self.x, &model, false);
+        history.push(log_likelihood);
+        Ok(EmFit {
+            model: self.shifted(&model, 1.0),
+            log_likelihood,
+            iterations,
+            converged,
+            log_likelihood_history: history,
+        })
+    }
+}
+
+/// Samples per block: the block's features (`BLOCK x P` with `P = 78` at M = 11) stay in L2.
+const BLOCK: usize = 256;
+
+/// How M-step weights are normalised: scikit-learn divides by `N` at the k-means start and by
+/// `Σ n_k` afterwards.
+#[derive(Clone, Copy)]
+enum Normalise {
+    BySamples(usize),
+    BySum,
+}
+
+/// Buffers reused by every pass.
+struct Workspace {
+    m: usize,
+    /// Block features, `BLOCK x P`, column-major: `[1, x_0..x_M, x_i x_j (i <= j)]`.
+    z: DMatrix<f64>,
+    /// Block log-probabilities, then responsibilities, `BLOCK x K`.
+    q: DMatrix<f64>,
+    /// Per component, the coefficients of `-2 ln(w_k N(x | μ_k, Σ_k))` on `z`, `P x K`.
+    theta: DMatrix<f64>,
+    /// Sufficient statistics `Σ_n r_nk z_n`, `P x K`.
+    stats: DMatrix<f64>,
+    row_max: Vec<f64>,
+    row_sum: Vec<f64>,
+}
+
+impl Workspace {
+    fn new(n: usize, m: usize, k: usize) -> Self {
+        let p = 1 + m + m * (m + 1) / 2;
+        let b = BLOCK.min(n);
+        Self {
+            m,
+            z: DMatrix::zeros(b, p),
+            q: DMatrix::zeros(b, k),
+            theta: DMatrix::zeros(p, k),
+            stats: DMatrix::zeros(p, k),
+            row_max: vec![0.0; b],
+            row_sum: vec![0.0; b],
+        }
+    }
+
+    /// Total log-likelihood of `model` on `x`; with `accumulate`, also the M-step statistics.
+    fn pass(&mut self, x: &DMatrix<f64>, model: &Gmm, accumulate: bool) -> f64 {
+        self.set_theta(model);
+        self.stats.fill(0.0);
+        let mut total = 0.0;
+        let mut start = 0;
+        while start < x.nrows() {
+            let b = self.z.nrows().min(x.nrows() - start);
+            self.load_block(x, start, b);
+            total += self.responsibilities(b);
+            if accumulate {
+                self.accumulate(b);
+            }
+            start += b;
+        }
+        total
+    }
+
+    /// The initial mixture from hard labels (scikit-learn's k-means start).
+    fn from_labels(
+        &mut self,
+        x: &DMatrix<f64>,
+        labels: &[usize],
+        reg_covar: f64,
+    ) -> Result<Gmm, GmmError> {
+        self.stats.fill(0.0);
+        let mut start = 0;
+        while start < x.nrows() {
+            let b = self.z.nrows().min(x.nrows() - start);
+            self.load_block(x, start, b);
+            self.q.fill(0.0);
+            for (r, &label) in labels[start..start + b].iter().enumerate() {
+                self.q[(r, label)] = 1.0;
+            }
+            self.accumulate(b);
+            start += b;
+        }
+        self.m_step(reg_covar, 0, Normalise::BySamples(x.nrows()))
+    }
+
+    fn load_block(&mut self, x: &DMatrix<f64>, start: usize, b: usize) {
+        let (n, m, rows) = (x.nrows(), self.m, self.z.nrows());
+        let xs = x.as_slice();
+        let col = |i: usize| &xs[i * n + start..i * n + start + b];
+        let z = self.z.as_mut_slice();
+        z[..b].fill(1.0);
+        for i in 0..m {
+            z[(1 + i) * rows..(1 + i) * rows + b].copy_from_slice(col(i));
+        }
+        let mut c = 1 + m;
+        for i in 0..m {
+            for j in i..m {
+                let out = &mut z[c * rows..c * rows + b];
+                for ((o, a), bj) in out.iter_mut().zip(col(i)).zip(col(j)) {
+                    *o = a * bj;
+                }
+                c += 1;
+            }
+        }
+    }
+
+    /// Responsibilities of the first `b` block rows into `q` by log-sum-exp; returns the sum of
+    /// their log-densities.
+    fn responsibilities(&mut self, b: usize) -> f64 {
+        let rows = self.q.nrows();
+        let k = self.q.ncols();
+        self.q
+            .rows_mut(0, b)
+            .gemm(-0.5, &self.z.rows(0, b), &self.theta, 0.0);
+        let q = self.q.as_mut_slice();
+        let (max, sum) = (&mut self.row_max[..b], &mut self.row_sum[..b]);
+        max.copy_from_slice(&q[..b]);
+        for c in 1..k {
+            for (mx, v) in max.iter_mut().zip(&q[c * rows..c * rows + b]) {
+                *mx = mx.max(*v);
+            }
+        }
+        sum.fill(0.0);
+        for c in 0..k {
+            for ((v, mx), s) in q[c * rows..c * rows + b]
+                .iter_mut()
+                .zip(max.iter())
+                .zip(sum.iter_mut())
+            {
+                *v = (*v - mx).exp();
+                *s += *v;
+            }
+        }
+        let mut total = 0.0;
+        for (s, mx) in sum.iter_mut().zip(max.iter()) {
+            total += mx + s.ln();
+            *s = 1.0 / *s;
+        }
+        for c in 0..k {
+            for (v, inv) in q[c * rows..c * rows + b].iter_mut().zip(sum.iter()) {
+                *v *= inv;
+            }
+        }
+        total
+    }
+
+    fn accumulate(&mut self, b: usize) {
+        self.stats
+            .gemm_tr(1.0, &self.z.rows(0, b), &self.q.rows(0, b), 1.0);
+    }
+
+    fn set_theta(&mut self, model: &Gmm) {
+        let m = self.m;
+        // `ln(w N) = log_norm - q/2`, so `-2 ln(w N) = q - 2 log_norm`.
+        let log_norms = model.log_norms();
+        for (k, (u, mu)) in model
+            .precision_cholesky()
+            .iter()
+            .zip(model.means())
+            .enumerate()
+        {
+            let precision = u * u.transpose();
+            let pm = &precision * mu;
+            let mut theta = self.theta.column_mut(k);
+            theta[0] = mu.dot(&pm) - 2.0 * log_norms[k];
+            for i in 0..m {
+                theta[1 + i] = -2.0 * pm[i];
+            }
+            let mut c = 1 + m;
+            for i in 0..m {
+                for j in i..m {
+                    theta[c] = if i == j { 1.0 } else { 2.0 } * precision[(i, j)];
+                    c += 1;
+                }
+            }
+        }
+    }
+
+    /// The mixture from the accumulated statistics, as scikit-learn's
+    /// `_estimate_gaussian_parameters`: `n_k = Σ r + 10 ε`, `μ = Σ r x / n_k`,
+    /// `Σ = Σ r (x - μ)(x - μ)ᵀ / n_k + reg_covar I`.
+    fn m_step(
+        &self,
+        reg_covar: f64,
+        iteration: usize,
+        normalise: Normalise,
+    ) -> Result<Gmm, GmmError> {
+        let (m, k) = (self.m, self.stats.ncols());
+        let mut counts = DVector::zeros(k);
+        let mut means = Vec::with_capacity(k);
+        let mut covariances = Vec::with_capacity(k);
+        let mut precision_cholesky = Vec::with_capacity(k);
+        for c in 0..k {
+            let s = self.stats.column(c);
+            let nk = s[0] + 10.0 * f64::EPSILON;
+            counts[c] = nk;
+            let mu = DVector::from_iterator(m, (0..m).map(|i| s[1 + i] / nk));
+            let mut cov = DMatrix::zeros(m, m);
+            let mut idx = 1 + m;
+            for i in 0..m {
+                for j in i..m {
+                    let v = s[idx] / nk - mu[i] * mu[j];
+                    cov[(i, j)] = v;
+                    cov[(j, i)] = v;
+                    idx += 1;
+                }
+            }
+            snap_rounding_noise(&mut cov, &s, nk);
+            for i in 0..m {
+                cov[(i, i)] += reg_covar;
+            }
+            let not_pd = GmmError::NotPositiveDefinite {
+                component: c,
+                iteration: Some(iteration),
+            };
+            precision_cholesky.push(precision_cholesky_of(&cov).ok_or(not_pd)?);
+            means.push(mu);
+            covariances.push(cov);
+        }
+        let total = match normalise {
+            Normalise::BySamples(n) => n as f64,
+            Normalise::BySum => counts.sum(),
+        };
+        Ok(Gmm::assemble(
+            counts / total,
+            means,
+            covariances,
+            precision_cholesky,
+        ))
+    }
+}
+
+/// Relative resolution of a variance computed as `E[x²] - E[x]²` from sums over many samples.
+const MOMENT_RESOLUTION: f64 = 1e3 * f64::EPSILON;
+
+/// A variance below the resolution of `E[x²] - E[x]²` is rounding noise of an exactly constant
+/// coordinate (a gripper state within one component, say): set it, and its covariances, to zero,
+/// so that without `reg_covar` it fails the Cholesky test as scikit-learn's centred sum does.
+fn snap_rounding_noise(cov: &mut DMatrix<f64>, stats: &nalgebra::DVectorView<f64>, nk: f64) {
+    let m = cov.nrows();
+    let mut idx = 1 + m;
+    for i in 0..m {
+        let second_moment = stats[idx] / nk;
+        if cov[(i, i)] <= MOMENT_RESOLUTION * second_moment {
+            cov.row_mut(i).fill(0.0);
+            cov.column_mut(i).fill(0.0);
+        }
+        idx += m - i;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{dmatrix, dvector};
+    use rand_distr::{Distribution, StandardNormal};
+
+    /// `n` samples from `gmm`, drawn with a seeded RNG.
+    pub(crate) fn sample(gmm: &Gmm, n: usize, seed: u64) -> DMatrix<f64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let m = gmm.dim();
+        let factors: Vec<_> = gmm
+            .covariances()
+            .iter()
+            .map(|c| c.clone().cholesky().unwrap().unpack())
+            .collect();
+        let mut data = DMatrix::zeros(n, m);
+        for r in 0..n {
+            let u: f64 = rng.random();
+            let mut acc = 0.0;
+            let k = gmm
+                .weights()
+                .iter()
+                .position(|w| {
+                    acc += w;
+                    u < acc
+                })
+                .unwrap_or(gmm.n_components() - 1);
+            let e = DVector::from_iterator(m, (0..m).map(|_| StandardNormal.sample(&mut rng)));
+            let x = &gmm.means()[k] + &factors[k] * e;
+            data.set_row(r, &x.transpose());
+        }
+        data
+    }
+
+    fn truth() -> Gmm {
+        Gmm::from_parts(
+            dvector![0.2, 0.5, 0.3],
+            vec![
+                dvector![0.0, 0.0, 5.0],
+                dvector![6.0, 1.0, 5.0],
+                dvector![0.0, 7.0, 4.0],
+            ],
+            vec![
+                dmatrix![1.0, 0.4, 0.0; 0.4, 0.8, 0.1; 0.0, 0.1, 0.3],
+                dmatrix![0.5, 0.0, 0.0; 0.0, 1.5, -0.6; 0.0, -0.6, 1.0],
+                dmatrix![2.0, -0.5, 0.3; -0.5, 0.6, 0.0; 0.3, 0.0, 0.4],
+            ],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn recovers_a_known_mixture() {
+        let truth = truth();
+        let data = sample(&truth, 6000, 3);
+        let fit = fit_gmm(
+            &data,
+            3,
+            &EmSettings {
+                tol: 1e-6,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(fit.converged);
+        for k in 0..3 {
+            // Match each true component to the fitted one with the nearest mean.
+            let j = (0..3)
+                .min_by(|&a, &b| {
+                    let da = (&fit.model.means()[a] - &truth.means()[k]).norm();
+                    let db = (&fit.model.means()[b] - &truth.means()[k]).norm();
+                    da.total_cmp(&db)
+                })
+                .unwrap();
+            // Sampling error with ~1000+ samples per component is a few hundredths.
+            assert!((fit.model.weights()[j] - truth.weights()[k]).abs() < 0.02);
+            assert!((&fit.model.means()[j] - &truth.means()[k]).amax() < 0.1);
+            assert!((&fit.model.covariances()[j] - &truth.covariances()[k]).amax() < 0.15);
+        }
+        let exact = fit.model.log_likelihood(&data).unwrap();
+        assert!((exact - fit.log_likelihood).abs() < 1e-8 * exact.abs());
+        assert_eq!(fit.log_likelihood_history.len(), fit.iterations + 1);
+        // The truth is no likelier than the maximum-likelihood fit.
+        assert!(truth.log_likelihood(&data).unwrap() <= fit.log_likelihood);
+    }
+
+    #[test]
+    fn log_likelihood_never_decreases() {
+        let data = sample(&truth(), 1500, 4);
+        for k in [2, 3, 5] {
+            let fit = fit_gmm(
+                &data,
+                k,
+                &EmSettings {
+                    tol: 0.0,
+                    max_iter: 60,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            assert_eq!(fit.iterations, 60);
+            assert!(!fit.converged);
+            for w in fit.log_likelihood_history.windows(2) {
+                // EM's ascent holds exactly; allow rounding only.
+                assert!(
+                    w[1] >= w[0] - 1e-9 * w[0].abs(),
+                    "k={k}: {} then {}",
+                    w[0],
+                    w[1]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn deterministic_and_n_init_keeps_the_best() {
+        let data = sample(&truth(), 600, 5);
+        let one = EmSettings {
+            seed: 11,
+            ..Default::default()
+        };
+        assert_eq!(
+            fit_gmm(&data, 3, &one).unwrap(),
+            fit_gmm(&data, 3, &one).unwrap()
+        );
+        let many = EmSettings {
+            n_init: 4,
+            ..one.clone()
+        };
+        let best = fit_gmm(&data, 3, &many).unwrap();
+        // The first of the four starts is the single start, so the best is at least as good.
+        assert!(best.log_likelihood >= fit_gmm(&data, 3, &one).unwrap().log_likelihood);
+    }
+
+    #[test]
+    fn shift_does_not_change_the_fit() {
+        let data = sample(&truth(), 800, 6);
+        let shifted = data.map(|v| v + 1000.0);
+        let settings = EmSettings::default();
+        let a = fit_gmm(&data, 3, &settings).unwrap();
+        let b = fit_gmm(&shifted, 3, &settings).unwrap();
+        assert_eq!(a.iterations, b.iterations);
+        assert!((a.log_likelihood - b.log_likelihood).abs() < 1e-8 * a.log_likelihood.abs());
+    }
+
+    #[test]
+    fn bad_input_errors() {
+        let data = dmatrix![0.0, 1.0; 1.0, 2.0];
+        let s = EmSettings::default();
+        assert!(matches!(
+            fit_gmm(&data, 3, &s),
+            Err(GmmError::TooFewSamples {
+                samples: 2,
+                components: 3
+            })
+        ));
+        assert!(matches!(fit_gmm(&data, 0, &s), Err(GmmError::NoComponents)));
+        let nan = dmatrix![0.0, 1.0; f64::NAN, 2.0; 3.0, 3.0];
+        assert!(matches!(fit_gmm(&nan, 1, &s), Err(GmmError::Data(_))));
+        let bad = EmSettings {
+            reg_covar: -1.0,
+            ..Default::default()
+        };
+        assert!(matches!(
+            fit_gmm(&data, 1, &bad),
+            Err(GmmError::Setting {
+                name: "reg_covar",
+                ..
+            })
+        ));
+        let bad = EmSettings {
+            n_init: 0,
+            ..Default::default()
+        };
+        assert!(matches!(
+            fit_gmm(&data, 1, &bad),
+            Err(GmmError::Setting { name: "n_init", .. })
+        ));
+        // Two identical points per component and no floor: the covariance collapses.
+        let collapsed = dmatrix![0.0, 0.0; 0.0, 0.0; 5.0, 5.0; 5.0, 5.0];
+        let no_floor = EmSettings {
+            reg_covar: 0.0,
+            ..Default::default()
+        };
+        assert!(matches!(
+            fit_gmm(&collapsed, 2, &no_floor),
+            Err(GmmError::NotPositiveDefinite {
+                iteration: Some(0),
+                ..
+            })
+        ));
+        assert!(fit_gmm(&collapsed, 2, &s).is_ok());
+        let g = truth();
+        assert!(matches!(
+            fit_gmm_from(&data, &g, &s),
+            Err(GmmError::TooFewSamples { .. })
+        ));
+        let wide = DMatrix::zeros(5, 2);
+        assert!(matches!(
+            fit_gmm_from(&wide, &g, &s),
+            Err(GmmError::Dimension {
+                found: 2,
+                expected: 3
+            })
+        ));
+    }
+}
