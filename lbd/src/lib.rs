@@ -16,7 +16,10 @@ mod controller;
 mod dataset;
 mod demonstration;
 mod demonstration_csv;
+mod em;
+mod gmm;
 mod gripper;
+mod kmeans;
 mod synthetic;
 
 pub use align::{
@@ -31,5 +34,8 @@ pub use demonstration_csv::{
     DemonstrationFileError, demonstration_to_csv, read_demonstration, read_demonstration_folder,
     write_demonstration, write_demonstration_folder,
 };
+pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gripper::{Grip, GripperHysteresis};
+pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
