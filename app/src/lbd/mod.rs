@@ -1,0 +1,47 @@
+//! `embody lbd …`: the learning-by-demonstration tools on files.
+
+mod align;
+
+use clap::{Args, Subcommand};
+
+/// Arguments of `embody lbd`.
+#[derive(Args)]
+pub struct LbdArgs {
+    /// Print one JSON object instead of text.
+    #[arg(long, global = true)]
+    json: bool,
+    #[command(subcommand)]
+    command: LbdCommand,
+}
+
+#[derive(Subcommand)]
+enum LbdCommand {
+    /// Align a folder of demonstrations in time and write them in the same CSV layout.
+    Align(align::AlignArgs),
+}
+
+/// Runs an `embody lbd` command.
+pub fn run(args: LbdArgs) -> anyhow::Result<()> {
+    let LbdArgs { json, command } = args;
+    let output = match command {
+        LbdCommand::Align(args) => align::run(args)?,
+    };
+    output.print(json)
+}
+
+/// What a command prints: text for people, or one JSON object.
+pub struct Output {
+    text: String,
+    json: serde_json::Value,
+}
+
+impl Output {
+    fn print(self, json: bool) -> anyhow::Result<()> {
+        if json {
+            println!("{}", serde_json::to_string(&self.json)?);
+        } else {
+            print!("{}", self.text);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs what Embody's build and tests need on Debian 12 (bookworm). Run as root (or with sudo).
+set -euo pipefail
+
+if ! command -v cargo >/dev/null 2>&1; then
+    echo "setup: cargo not found; install Rust 1.95 or newer (rustup) first" >&2
+    exit 1
+fi
+
+# Debian packages: the C toolchain for -sys crates.
+packages=(build-essential pkg-config)
+
+missing=()
+for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
