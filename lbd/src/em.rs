@@ -79,7 +79,7 @@ pub fn fit_gmm(data: &DMatrix<f64>, k: usize, settings: &EmSettings) -> Result<E
             ..settings.kmeans.clone()
         };
         let labels = KMeans::fit(&problem.x, k, &kmeans_settings)?;
-        let initial = ws.from_labels(&problem.x, labels.labels(), settings.reg_covar)?;
+        let initial = ws.initial_from_labels(&problem.x, labels.labels(), settings.reg_covar)?;
         let fit = problem.run(initial, &mut ws, settings)?;
         if best
             .as_ref()
@@ -285,7 +285,7 @@ impl Workspace {
     }
 
     /// The initial mixture from hard labels (scikit-learn's k-means start).
-    fn from_labels(
+    fn initial_from_labels(
         &mut self,
         x: &DMatrix<f64>,
         labels: &[usize],

@@ -10,10 +10,14 @@
 //!
 //! It knows nothing of robots, ROS or GUIs.
 
+mod criteria;
 mod em;
 mod gmm;
+mod gmr;
 mod kmeans;
 
+pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k};
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
 pub use gmm::{Gmm, GmmError, n_parameters};
+pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
