@@ -3,6 +3,9 @@
 //! The numbers come from `scripts/sklearn_em_reference.py` (committed with the data), so this test
 //! needs no Python.
 
+// Helpers outside `#[test]` fns read committed fixtures; a broken fixture should fail loudly.
+#![allow(clippy::unwrap_used)]
+
 use std::path::PathBuf;
 
 use embody_lbd::{EmSettings, Gmm, fit_gmm_from};
