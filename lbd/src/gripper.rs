@@ -1,7 +1,18 @@
-//! The gripper policy: a regression target in [0, 1] becomes open/closed with hysteresis, so the
-//! gripper never chatters where the target hovers around one half.
+//! The gripper policy, driven by where the hand is rather than by time.
+//!
+//! The target in [0, 1] comes from the hand's relations to the object and the box together with
+//! the gripper's current state; a hysteresis turns it into open/closed, so the gripper never
+//! chatters where the target hovers around one half.
+//!
+//! The thesis regressed the gripper dimension of the mixture on the relations. Tried here, that
+//! chattered or closed early: the approach and the lift run along the same line above the object,
+//! half open and half closed, and no weighting of the mixture's components by the state separated
+//! them reliably. So the policy learns where the demonstrations closed (relative to the object) and
+//! opened (relative to the box), and the state says which of the two to look for.
 
 use serde::{Deserialize, Serialize};
+
+use nalgebra::{Matrix3, Vector3};
 
 /// The gripper's state or command.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -63,6 +74,89 @@ impl GripperHysteresis {
     }
 }
 
+/// Where, relative to one task frame, the gripper changed state in the demonstrations.
+///
+/// The hand's position relative to the frame at each demonstration's event is summarised as a
+/// Gaussian, widened by a tolerance so that a reproduction that passes a few millimetres off the
+/// demonstrated spot still acts.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GripperEvent {
+    /// Mean hand position relative to the frame at the event, metres.
+    pub mean: Vector3<f64>,
+    /// Covariance of that position over the demonstrations, plus the tolerance squared.
+    pub covariance: Matrix3<f64>,
+}
+
+impl GripperEvent {
+    /// The event from the hand's positions relative to the frame at each demonstration's event,
+    /// widened by `tolerance_m` (one standard deviation, metres). `None` without positions.
+    pub fn from_relations(relations: &[Vector3<f64>], tolerance_m: f64) -> Option<Self> {
+        if relations.is_empty() {
+            return None;
+        }
+        let n = relations.len() as f64;
+        let mean = relations.iter().sum::<Vector3<f64>>() / n;
+        let spread = relations
+            .iter()
+            .map(|r| (r - mean) * (r - mean).transpose())
+            .sum::<Matrix3<f64>>()
+            / n;
+        Some(Self {
+            mean,
+            covariance: spread + Matrix3::identity() * tolerance_m * tolerance_m,
+        })
+    }
+
+    /// How much the hand at `relative` (to the frame) looks like the event: 1 at the mean,
+    /// `exp(-d²/2)` at Mahalanobis distance `d`; 0 for a covariance that is not positive definite.
+    pub fn likeness(&self, relative: &Vector3<f64>) -> f64 {
+        let Some(cholesky) = self.covariance.cholesky() else {
+            return 0.0;
+        };
+        let d = relative - self.mean;
+        (-0.5 * d.dot(&cholesky.solve(&d))).exp()
+    }
+}
+
+/// The gripper's target from the hand's relations to the task frames and the current state.
+///
+/// An open gripper is waiting to grasp: its target is how much the hand-to-object relation looks
+/// like the demonstrated grasps. A closed gripper is waiting to release: its target is one minus how
+/// much the hand-to-box relation looks like the demonstrated releases. Without the state, hovering
+/// over the object before and after the grasp would look the same.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GripperPolicy {
+    /// Where the gripper closed, relative to the object.
+    pub grasp: GripperEvent,
+    /// Where the gripper opened, relative to the box.
+    pub release: GripperEvent,
+}
+
+impl GripperPolicy {
+    /// The target in [0, 1] (1 closed) for the gripper `current`ly in that state, with the hand at
+    /// `to_object` from the object and `to_box` from the box.
+    pub fn target(&self, current: Grip, to_object: &Vector3<f64>, to_box: &Vector3<f64>) -> f64 {
+        match current {
+            Grip::Open => self.grasp.likeness(to_object),
+            Grip::Closed => 1.0 - self.release.likeness(to_box),
+        }
+    }
+
+    /// The target and the command that follows from it through `hysteresis`.
+    pub fn command(
+        &self,
+        hysteresis: &GripperHysteresis,
+        current: Grip,
+        to_object: &Vector3<f64>,
+        to_box: &Vector3<f64>,
+    ) -> (f64, Grip) {
+        let target = self.target(current, to_object, to_box);
+        (target, hysteresis.next(current, target))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -76,5 +170,47 @@ mod tests {
         assert_eq!(h.next(Grip::Closed, 0.39), Grip::Open);
         assert_eq!(h.next(Grip::Closed, f64::NAN), Grip::Closed);
         assert_eq!(Grip::from_value(Grip::Closed.as_value()), Grip::Closed);
+    }
+
+    fn policy() -> GripperPolicy {
+        let grasp = [
+            Vector3::new(0.0, 0.0, 0.001),
+            Vector3::new(0.0, 0.0, -0.001),
+        ];
+        let release = [
+            Vector3::new(0.002, 0.0, 0.0),
+            Vector3::new(-0.002, 0.0, 0.0),
+        ];
+        GripperPolicy {
+            grasp: GripperEvent::from_relations(&grasp, 0.01).unwrap(),
+            release: GripperEvent::from_relations(&release, 0.01).unwrap(),
+        }
+    }
+
+    #[test]
+    fn the_state_says_which_relation_matters() {
+        let p = policy();
+        let h = GripperHysteresis::default();
+        let on = Vector3::zeros();
+        let above = Vector3::new(0.0, 0.0, 0.1);
+        let far = Vector3::new(0.3, 0.2, 0.1);
+        // Open over the object: close only on it.
+        assert_eq!(p.command(&h, Grip::Open, &above, &far).1, Grip::Open);
+        assert_eq!(p.command(&h, Grip::Open, &on, &far).1, Grip::Closed);
+        // Closed and lifting over the object, the same place as the approach: stay closed.
+        assert_eq!(p.command(&h, Grip::Closed, &above, &far).1, Grip::Closed);
+        assert_eq!(p.command(&h, Grip::Closed, &on, &far).1, Grip::Closed);
+        // Closed at the box: open; open at the box, far from the object: stay open.
+        assert_eq!(p.command(&h, Grip::Closed, &far, &on).1, Grip::Open);
+        assert_eq!(p.command(&h, Grip::Open, &far, &on).1, Grip::Open);
+        assert!((p.target(Grip::Open, &on, &far) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_tolerance_sets_the_reach_of_an_event() {
+        let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
+        let one_sigma = event.likeness(&Vector3::new(0.01, 0.0, 0.0));
+        assert!((one_sigma - (-0.5_f64).exp()).abs() < 1e-12);
+        assert_eq!(GripperEvent::from_relations(&[], 0.01), None);
     }
 }

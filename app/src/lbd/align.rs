@@ -97,7 +97,12 @@ pub fn run(args: AlignArgs) -> anyhow::Result<Output> {
     );
     let mut rows = Vec::new();
     for (demo, cost) in demos.iter().zip(&aligned.costs) {
-        let _ = writeln!(text, "  {:>12}  {:>6} samples  cost {cost:.3}", demo.name(), demo.len());
+        let _ = writeln!(
+            text,
+            "  {:>12}  {:>6} samples  cost {cost:.3}",
+            demo.name(),
+            demo.len()
+        );
         rows.push(json!({"name": demo.name(), "samples": demo.len(), "cost": cost}));
     }
     Ok(Output {

@@ -1,0 +1,393 @@
+//! A trained task model and its file: versioned JSON, written atomically, checked when read.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::align::AlignmentMethod;
+use crate::atomic_file::write_atomically;
+use crate::criteria::{Criterion, SweepRow};
+use crate::dataset::DatasetLayout;
+use crate::gmm::{Gmm, GmmError};
+use crate::gripper::GripperPolicy;
+
+/// The `format` field of every model file.
+pub const MODEL_FORMAT: &str = "embody-lbd-model";
+/// The version this build writes and reads.
+pub const MODEL_VERSION: u32 = 1;
+
+/// Where a model came from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// Names of the demonstrations trained on, in order.
+    pub demonstrations: Vec<String>,
+    /// How they were aligned.
+    pub alignment: AlignmentMethod,
+    /// The reference demonstration's name.
+    pub reference: String,
+    /// Each demonstration's alignment cost.
+    pub alignment_costs: Vec<f64>,
+    /// EM's covariance floor.
+    pub reg_covar: f64,
+    /// EM's seed.
+    pub seed: u64,
+    /// The program that trained it (`embody-lbd 0.1.0`).
+    pub software: String,
+}
+
+/// How K was chosen, and the table it was chosen from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KSelection {
+    /// The chosen number of components.
+    pub k: usize,
+    /// The criterion that chose it; `None` when K was given.
+    pub criterion: Option<Criterion>,
+    /// One row per K tried.
+    pub table: Vec<SweepRow>,
+}
+
+/// A trained grab-and-place model: the mixture over the completed dataset's dimensions and all
+/// that reproduction needs to use it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// Which dimension is what.
+    pub layout: DatasetLayout,
+    /// The mixture over `layout.dimension()` dimensions.
+    pub gmm: Gmm,
+    /// Where the demonstrations grasped and released, for the gripper policy.
+    pub gripper: GripperPolicy,
+    /// The choice of K.
+    pub selection: KSelection,
+    /// Samples per aligned demonstration: the time input runs from 0 to this minus one.
+    pub aligned_length: usize,
+    /// Seconds between samples of the demonstrations (0.01 at 100 Hz).
+    pub sample_period_s: f64,
+    /// Where it came from.
+    pub provenance: Provenance,
+}
+
+/// The mixture as it is stored: plain arrays.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StoredGmm {
+    weights: Vec<f64>,
+    means: Vec<Vec<f64>>,
+    /// Row-major M x M matrices.
+    covariances: Vec<Vec<Vec<f64>>>,
+}
+
+/// The file's JSON object.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StoredModel {
+    format: String,
+    version: u32,
+    dimensions: Vec<String>,
+    layout: DatasetLayout,
+    aligned_length: usize,
+    sample_period_s: f64,
+    selection: KSelection,
+    gripper: GripperPolicy,
+    gmm: StoredGmm,
+    provenance: Provenance,
+}
+
+/// A model file that could not be written or read.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModelFileError {
+    /// The file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// The file is not valid JSON for a model.
+    #[error("{}:{line}:{column}: {message}", path.display())]
+    Malformed {
+        /// The file.
+        path: PathBuf,
+        /// Line of the error.
+        line: usize,
+        /// Column of the error.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file is JSON but not an Embody model, or of another version.
+    #[error("{}: {message}", path.display())]
+    NotAModel {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The stored mixture is not a valid one.
+    #[error("{}: stored mixture: {source}", path.display())]
+    Mixture {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        source: GmmError,
+    },
+}
+
+impl Model {
+    /// The model as its file's JSON text.
+    pub fn to_json(&self) -> String {
+        let gmm = &self.gmm;
+        let stored = StoredModel {
+            format: MODEL_FORMAT.into(),
+            version: MODEL_VERSION,
+            dimensions: self.layout.dimension_names(),
+            layout: self.layout.clone(),
+            aligned_length: self.aligned_length,
+            sample_period_s: self.sample_period_s,
+            selection: self.selection.clone(),
+            gripper: self.gripper,
+            gmm: StoredGmm {
+                weights: gmm.weights().iter().copied().collect(),
+                means: gmm
+                    .means()
+                    .iter()
+                    .map(|m| m.iter().copied().collect())
+                    .collect(),
+                covariances: gmm
+                    .covariances()
+                    .iter()
+                    .map(|c| c.row_iter().map(|r| r.iter().copied().collect()).collect())
+                    .collect(),
+            },
+            provenance: self.provenance.clone(),
+        };
+        // Plain numbers and strings always serialise.
+        serde_json::to_string_pretty(&stored).unwrap_or_default()
+    }
+
+    /// Writes the model atomically.
+    pub fn write(&self, path: &Path) -> Result<(), ModelFileError> {
+        write_atomically(path, self.to_json().as_bytes()).map_err(|source| ModelFileError::Io {
+            path: path.to_owned(),
+            source,
+        })
+    }
+
+    /// Reads and checks a model file.
+    pub fn read(path: &Path) -> Result<Self, ModelFileError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ModelFileError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_json(&text).map_err(|e| e.at(path))
+    }
+
+    /// Parses and checks a model's JSON text.
+    fn from_json(text: &str) -> Result<Self, Unplaced> {
+        // The format and version first, so a file of another kind says so instead of naming a
+        // missing field.
+        let header: serde_json::Value = serde_json::from_str(text).map_err(Unplaced::json)?;
+        let format = header.get("format").and_then(|f| f.as_str());
+        if format != Some(MODEL_FORMAT) {
+            return Err(Unplaced::NotAModel(format!(
+                "not an Embody model (format {:?}, expected {MODEL_FORMAT:?})",
+                format.unwrap_or("missing")
+            )));
+        }
+        let version = header.get("version").and_then(|v| v.as_u64());
+        if version != Some(u64::from(MODEL_VERSION)) {
+            return Err(Unplaced::NotAModel(format!(
+                "model version {version:?} is not the supported {MODEL_VERSION}"
+            )));
+        }
+        let stored: StoredModel = serde_json::from_str(text).map_err(Unplaced::json)?;
+        let m = stored.layout.dimension();
+        let inconsistent = |message: String| Err(Unplaced::NotAModel(message));
+        if stored.dimensions != stored.layout.dimension_names() {
+            return inconsistent(format!(
+                "dimensions {:?} do not match the layout",
+                stored.dimensions
+            ));
+        }
+        if stored.aligned_length < 2
+            || !(stored.sample_period_s.is_finite() && stored.sample_period_s > 0.0)
+        {
+            return inconsistent("aligned_length and sample_period_s must be positive".into());
+        }
+        let StoredGmm {
+            weights,
+            means,
+            covariances,
+        } = stored.gmm;
+        let k = weights.len();
+        if means.len() != k || covariances.len() != k {
+            return inconsistent(format!(
+                "{k} weights, {} means, {} covariances",
+                means.len(),
+                covariances.len()
+            ));
+        }
+        let mut mean_vectors = Vec::with_capacity(k);
+        let mut covariance_matrices = Vec::with_capacity(k);
+        for (c, (mean, cov)) in means.into_iter().zip(covariances).enumerate() {
+            if mean.len() != m || cov.len() != m || cov.iter().any(|r| r.len() != m) {
+                return inconsistent(format!("component {c} is not of dimension {m}"));
+            }
+            mean_vectors.push(DVector::from_vec(mean));
+            let flat: Vec<f64> = cov.into_iter().flatten().collect();
+            covariance_matrices.push(DMatrix::from_row_slice(m, m, &flat));
+        }
+        let gmm = Gmm::from_parts(
+            DVector::from_vec(weights),
+            mean_vectors,
+            covariance_matrices,
+        )
+        .map_err(Unplaced::Mixture)?;
+        if stored.selection.k != k {
+            return inconsistent(format!(
+                "selection says K = {} but the mixture has {k} components",
+                stored.selection.k
+            ));
+        }
+        Ok(Self {
+            layout: stored.layout,
+            gmm,
+            gripper: stored.gripper,
+            selection: stored.selection,
+            aligned_length: stored.aligned_length,
+            sample_period_s: stored.sample_period_s,
+            provenance: stored.provenance,
+        })
+    }
+}
+
+/// A model error before the file's path is attached.
+enum Unplaced {
+    Json {
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    NotAModel(String),
+    Mixture(GmmError),
+}
+
+impl Unplaced {
+    fn json(e: serde_json::Error) -> Self {
+        Self::Json {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        }
+    }
+
+    fn at(self, path: &Path) -> ModelFileError {
+        let path = path.to_owned();
+        match self {
+            Self::Json {
+                line,
+                column,
+                message,
+            } => ModelFileError::Malformed {
+                path,
+                line,
+                column,
+                message,
+            },
+            Self::NotAModel(message) => ModelFileError::NotAModel { path, message },
+            Self::Mixture(source) => ModelFileError::Mixture { path, source },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gripper::GripperEvent;
+    use nalgebra::Vector3;
+
+    fn small_model() -> Model {
+        let layout = DatasetLayout::grab_and_place();
+        let m = layout.dimension();
+        let gmm = Gmm::from_parts(
+            DVector::from_vec(vec![0.25, 0.75]),
+            vec![
+                DVector::from_element(m, 0.1),
+                DVector::from_fn(m, |i, _| i as f64),
+            ],
+            vec![DMatrix::identity(m, m) * 0.5, DMatrix::identity(m, m) * 2.0],
+        )
+        .unwrap();
+        let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
+        Model {
+            layout,
+            gmm,
+            gripper: GripperPolicy {
+                grasp: event,
+                release: event,
+            },
+            selection: KSelection {
+                k: 2,
+                criterion: Some(Criterion::Aic),
+                table: Vec::new(),
+            },
+            aligned_length: 100,
+            sample_period_s: 0.01,
+            provenance: Provenance {
+                demonstrations: vec!["1".into(), "2".into()],
+                alignment: AlignmentMethod::Dtw { band: Some(0.1) },
+                reference: "1".into(),
+                alignment_costs: vec![0.0, 1.5],
+                reg_covar: 1e-6,
+                seed: 3,
+                software: "test".into(),
+            },
+        }
+    }
+
+    #[test]
+    fn round_trips_through_its_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("model.json");
+        let model = small_model();
+        model.write(&path).unwrap();
+        assert_eq!(Model::read(&path).unwrap(), model);
+    }
+
+    fn error_of(text: &str) -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("m.json");
+        std::fs::write(&path, text).unwrap();
+        let e = Model::read(&path).unwrap_err().to_string();
+        e.strip_prefix(&path.display().to_string())
+            .unwrap()
+            .to_owned()
+    }
+
+    #[test]
+    fn wrong_or_corrupt_files_are_clear_errors() {
+        let good = small_model().to_json();
+        assert!(
+            error_of(&good[..good.len() / 2]).starts_with(":"),
+            "truncated"
+        );
+        assert!(error_of("{\"format\": \"something\"}").contains("not an Embody model"));
+        let v2 = good.replace("\"version\": 1", "\"version\": 2");
+        assert!(error_of(&v2).contains("version Some(2)"));
+        let negative = good.replacen("0.5", "-0.5", 1);
+        assert!(
+            error_of(&negative).contains("stored mixture"),
+            "{}",
+            error_of(&negative)
+        );
+        let k = good.replace("\"k\": 2", "\"k\": 3");
+        assert!(error_of(&k).contains("K = 3"));
+        let missing = good.replace("\"aligned_length\"", "\"aligned_len\"");
+        assert!(error_of(&missing).contains("aligned_len"));
+        assert!(Model::read(Path::new("/nonexistent/model.json")).is_err());
+    }
+}

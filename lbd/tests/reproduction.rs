@@ -1,0 +1,58 @@
+//! Reproduction on synthetic demonstrations, for object and box positions no demonstration had.
+
+use embody_lbd::{
+    AlignmentMethod, Grip, KChoice, ReproductionPolicy, ReproductionSettings, SyntheticSettings,
+    TrainingSettings, reproduce_ideal, train,
+};
+use rand::SeedableRng;
+
+/// The grasp is within 1 cm of the new object with the gripper closed, the reproduction ends
+/// within 1 cm of the new box with it open, and the gripper closes once and opens once.
+#[test]
+fn reproduction_grasps_the_new_object_and_releases_over_the_new_box() {
+    let synthetic = SyntheticSettings::default();
+    let demos = synthetic.demonstrations().unwrap();
+    let settings = TrainingSettings {
+        alignment: AlignmentMethod::Dtw { band: Some(0.1) },
+        k: KChoice::Fixed(10),
+        leave_one_out: false,
+        ..Default::default()
+    };
+    let model = train(&demos, &settings).unwrap().model;
+
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
+    for _ in 0..3 {
+        let setup = synthetic.random_setup(&mut rng);
+        let origins = [setup.object, setup.goal];
+        let mut policy =
+            ReproductionPolicy::new(&model, &origins, ReproductionSettings::default()).unwrap();
+        let steps = reproduce_ideal(&mut policy, setup.start, 1000).unwrap();
+        let last = steps.last().unwrap();
+        assert!(last.finished, "the reproduction ends");
+
+        let grips: Vec<Grip> = steps.iter().map(|s| s.grip).collect();
+        let changes: Vec<usize> = (1..grips.len())
+            .filter(|&i| grips[i] != grips[i - 1])
+            .collect();
+        assert_eq!(changes.len(), 2, "closes once, opens once: {grips:?}");
+        let (close, open) = (changes[0], changes[1]);
+        assert_eq!((grips[close], grips[open]), (Grip::Closed, Grip::Open));
+
+        // The close is commanded from the hand's position at the step before.
+        let at_close = (steps[close - 1].target.position - setup.object).norm();
+        assert!(at_close < 0.01, "closes {at_close} m from the object");
+        let closest_closed = steps[close..open]
+            .iter()
+            .map(|s| (s.target.position - setup.object).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            closest_closed < 0.01,
+            "grasp {closest_closed} m from the object"
+        );
+        let at_release = (steps[open - 1].target.position - setup.goal).norm();
+        assert!(at_release < 0.01, "opens {at_release} m from the box");
+        let at_end = (last.target.position - setup.goal).norm();
+        assert!(at_end < 0.01, "ends {at_end} m from the box");
+        assert_eq!(last.grip, Grip::Open);
+    }
+}
