@@ -25,6 +25,7 @@ mod gmr;
 mod gripper;
 mod kmeans;
 mod model;
+mod outcome;
 mod policy;
 mod synthetic;
 mod training;
@@ -48,6 +49,7 @@ pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy};
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
+pub use outcome::ReproductionOutcome;
 pub use policy::{
     ReproductionError, ReproductionPolicy, ReproductionSettings, ReproductionStep, TaskRegression,
     TimeScaling, reproduce_ideal,

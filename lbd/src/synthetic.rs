@@ -63,7 +63,7 @@ pub struct SyntheticSettings {
     pub goal_region: Region,
     /// Height above the object and the box where descents start, metres. Default 0.12.
     pub approach_height_m: f64,
-    /// Speed factors are drawn from this range; durations divide by them. Default 0.85-1.1.
+    /// Speed factors are drawn from this range; durations divide by them. Default 0.8-1.0.
     pub speed_range: (f64, f64),
     /// Standard deviation of the sideways bulge of the two long transfers, metres. Default 0.03.
     pub path_offset_m: f64,
@@ -90,7 +90,7 @@ impl Default for SyntheticSettings {
                 max: Point3::new(0.65, -0.5, 0.0),
             },
             approach_height_m: 0.12,
-            speed_range: (0.85, 1.1),
+            speed_range: (0.8, 1.0),
             path_offset_m: 0.03,
             noise_m: 0.001,
         }

@@ -41,7 +41,8 @@ pub struct TrainingSettings {
     /// Whether to fill the leave-one-demonstration-out column (always done for that criterion).
     pub leave_one_out: bool,
     /// How far (metres, one standard deviation) from the demonstrated grasp and release spots the
-    /// gripper still acts, beyond the demonstrations' own spread. Default 0.01.
+    /// gripper still acts, beyond the demonstrations' own spread. Default 0.007: the hand then
+    /// closes and releases within about 1 cm of the spot.
     pub gripper_tolerance_m: f64,
 }
 
@@ -56,7 +57,7 @@ impl Default for TrainingSettings {
             },
             em: EmSettings::default(),
             leave_one_out: true,
-            gripper_tolerance_m: 0.01,
+            gripper_tolerance_m: 0.007,
         }
     }
 }

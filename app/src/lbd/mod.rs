@@ -1,6 +1,10 @@
 //! `embody lbd …`: the learning-by-demonstration tools on files.
 
 mod align;
+mod args;
+mod demo;
+mod reproduce;
+mod train;
 
 use clap::{Args, Subcommand};
 
@@ -18,6 +22,12 @@ pub struct LbdArgs {
 enum LbdCommand {
     /// Align a folder of demonstrations in time and write them in the same CSV layout.
     Align(align::AlignArgs),
+    /// Train a model on a folder of demonstrations and write it as JSON.
+    Train(train::TrainArgs),
+    /// Reproduce a model for new object and box positions against an ideal follower.
+    Reproduce(reproduce::ReproduceArgs),
+    /// Generate synthetic demonstrations, train, and reproduce for new positions.
+    Demo(demo::DemoArgs),
 }
 
 /// Runs an `embody lbd` command.
@@ -25,6 +35,9 @@ pub fn run(args: LbdArgs) -> anyhow::Result<()> {
     let LbdArgs { json, command } = args;
     let output = match command {
         LbdCommand::Align(args) => align::run(args)?,
+        LbdCommand::Train(args) => train::run(args)?,
+        LbdCommand::Reproduce(args) => reproduce::run(args)?,
+        LbdCommand::Demo(args) => demo::run(args)?,
     };
     output.print(json)
 }

@@ -1,0 +1,115 @@
+//! Argument types shared by the `lbd` commands.
+
+use std::str::FromStr;
+
+use clap::Args;
+use embody_lbd::{Criterion, EmSettings, KChoice};
+use nalgebra::Point3;
+
+/// A position `X,Y,Z` in metres, Baxter's base frame.
+#[derive(Clone, Copy, Debug)]
+pub struct PositionArg(pub Point3<f64>);
+
+impl FromStr for PositionArg {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let values: Vec<f64> = s
+            .split(',')
+            .map(|v| v.trim().parse::<f64>().map_err(|e| format!("`{v}`: {e}")))
+            .collect::<Result<_, _>>()?;
+        match values[..] {
+            [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok(Self(Point3::new(x, y, z))),
+            _ => Err(format!("`{s}` is not three finite numbers X,Y,Z")),
+        }
+    }
+}
+
+/// `--k N` or `--k auto`.
+#[derive(Clone, Copy, Debug)]
+pub enum KArg {
+    /// A fixed K.
+    Fixed(usize),
+    /// Chosen by the criterion.
+    Auto,
+}
+
+impl FromStr for KArg {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "auto" => Ok(Self::Auto),
+            n => match n.parse::<usize>() {
+                Ok(k) if k > 0 => Ok(Self::Fixed(k)),
+                _ => Err(format!("`{s}` is neither `auto` nor a K of at least 1")),
+            },
+        }
+    }
+}
+
+/// `--criterion`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum CriterionArg {
+    /// Akaike information criterion.
+    Aic,
+    /// Bayesian information criterion.
+    Bic,
+    /// Leave-one-demonstration-out reproduction error.
+    Loo,
+}
+
+impl From<CriterionArg> for Criterion {
+    fn from(c: CriterionArg) -> Self {
+        match c {
+            CriterionArg::Aic => Criterion::Aic,
+            CriterionArg::Bic => Criterion::Bic,
+            CriterionArg::Loo => Criterion::LeaveOneOut,
+        }
+    }
+}
+
+/// How K is chosen and EM is run.
+#[derive(Args, Clone, Debug)]
+pub struct ModelOptions {
+    /// Number of components, or `auto` to choose by `--criterion`.
+    #[arg(long, default_value = "auto")]
+    pub k: KArg,
+    /// What chooses K with `--k auto`.
+    #[arg(long, value_enum, default_value_t = CriterionArg::Aic)]
+    pub criterion: CriterionArg,
+    /// Largest K tried with `--k auto`.
+    #[arg(long, default_value_t = 10)]
+    pub k_max: usize,
+    /// Skip the leave-one-demonstration-out column (it fits K x demos extra mixtures).
+    #[arg(long)]
+    pub no_loo: bool,
+    /// EM restarts from different k-means seeds; the best is kept.
+    #[arg(long, default_value_t = 1)]
+    pub n_init: usize,
+    /// Seed of k-means.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+impl ModelOptions {
+    /// The K choice.
+    pub fn k_choice(&self) -> KChoice {
+        match self.k {
+            KArg::Fixed(k) => KChoice::Fixed(k),
+            KArg::Auto => KChoice::Auto {
+                criterion: self.criterion.into(),
+                k_max: self.k_max,
+            },
+        }
+    }
+
+    /// EM's settings.
+    pub fn em(&self) -> EmSettings {
+        EmSettings {
+            n_init: self.n_init,
+            seed: self.seed,
+            ..EmSettings::default()
+        }
+    }
+}

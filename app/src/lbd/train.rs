@@ -1,0 +1,95 @@
+//! `embody lbd train`.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use embody_lbd::{SweepRow, Training, TrainingSettings, read_demonstration_folder, train};
+use serde_json::json;
+
+use super::Output;
+use super::align::AlignmentOptions;
+use super::args::ModelOptions;
+
+/// `embody lbd train DIR [--k N | --k auto --criterion aic|bic|loo] [--k-max 10] --out model.json`.
+#[derive(Args)]
+pub struct TrainArgs {
+    /// Folder of demonstration CSV files (raw: they are aligned first).
+    dir: PathBuf,
+    #[command(flatten)]
+    alignment: AlignmentOptions,
+    #[command(flatten)]
+    model: ModelOptions,
+    /// The model file to write.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Trains on `demos` with the command-line options.
+pub fn train_with(
+    demos: &[embody_lbd::Demonstration],
+    alignment: &AlignmentOptions,
+    model: &ModelOptions,
+) -> anyhow::Result<Training> {
+    let names: Vec<&str> = demos.iter().map(|d| d.name()).collect();
+    let settings = TrainingSettings {
+        alignment: alignment.method()?,
+        reference: alignment.reference_index(&names)?,
+        k: model.k_choice(),
+        em: model.em(),
+        leave_one_out: !model.no_loo,
+        ..TrainingSettings::default()
+    };
+    Ok(train(demos, &settings)?)
+}
+
+/// The K table as text.
+pub fn k_table_text(rows: &[SweepRow], chosen: usize) -> String {
+    let mut text = format!(
+        "{:>3} {:>14} {:>14} {:>14} {:>10} {:>9}\n",
+        "K", "loglik", "AIC", "BIC", "LOO [m]", "fit [ms]"
+    );
+    for r in rows {
+        let loo = r.loo.map_or("-".to_owned(), |l| format!("{l:.4}"));
+        let mark = if r.k == chosen { " <" } else { "" };
+        let _ = writeln!(
+            text,
+            "{:>3} {:>14.1} {:>14.1} {:>14.1} {:>10} {:>9.1}{mark}",
+            r.k, r.log_likelihood, r.aic, r.bic, loo, r.fit_ms
+        );
+    }
+    text
+}
+
+pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
+    let TrainArgs {
+        dir,
+        alignment,
+        model,
+        out,
+    } = args;
+    let demos = read_demonstration_folder(&dir)?;
+    let training = train_with(&demos, &alignment, &model)?;
+    training.model.write(&out)?;
+    let selection = &training.model.selection;
+    let criterion = selection.criterion;
+    let mut text = k_table_text(&selection.table, selection.k);
+    let _ = writeln!(
+        text,
+        "K = {} ({}), {} demonstrations of {} aligned samples; model written to {}",
+        selection.k,
+        criterion.map_or("given".to_owned(), |c| format!("{c:?}")),
+        demos.len(),
+        training.model.aligned_length,
+        out.display()
+    );
+    Ok(Output {
+        text,
+        json: json!({
+            "k": selection.k,
+            "criterion": criterion,
+            "table": selection.table,
+            "out": out,
+        }),
+    })
+}

@@ -1,0 +1,163 @@
+//! The `embody lbd` commands, run as a user runs them.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn embody(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_embody"))
+        .args(args)
+        .output()
+        .expect("the embody binary runs")
+}
+
+fn json_of(output: &Output) -> serde_json::Value {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).expect("one JSON object on stdout")
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn demo_then_align_train_reproduce_on_its_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("demo");
+    let demo = json_of(&embody(&[
+        "lbd",
+        "demo",
+        "--demos",
+        "4",
+        "--trials",
+        "1",
+        "--k",
+        "4",
+        "--no-loo",
+        "--json",
+        "--out",
+        path(&out),
+    ]));
+    assert_eq!(demo["k"], 4);
+    assert_eq!(demo["trials"].as_array().unwrap().len(), 1);
+
+    let aligned = dir.path().join("aligned");
+    let align = json_of(&embody(&[
+        "lbd",
+        "align",
+        path(&out.join("demos")),
+        "--method",
+        "events",
+        "--out",
+        path(&aligned),
+        "--json",
+    ]));
+    assert_eq!(align["demonstrations"].as_array().unwrap().len(), 4);
+    for name in ["1.csv", "2.csv", "3.csv", "4.csv"] {
+        assert!(aligned.join(name).is_file(), "{name} written");
+    }
+
+    let model = dir.path().join("model.json");
+    let train = json_of(&embody(&[
+        "lbd",
+        "train",
+        path(&out.join("demos")),
+        "--k",
+        "auto",
+        "--criterion",
+        "bic",
+        "--k-max",
+        "3",
+        "--no-loo",
+        "--out",
+        path(&model),
+        "--json",
+    ]));
+    assert_eq!(train["criterion"], "bic");
+    let table = train["table"].as_array().unwrap();
+    assert_eq!(table.len(), 3);
+    let best = table
+        .iter()
+        .min_by(|a, b| {
+            a["bic"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["bic"].as_f64().unwrap())
+        })
+        .unwrap();
+    assert_eq!(train["k"], best["k"]);
+    for key in ["k", "loglik", "aic", "bic", "loo", "fit_ms"] {
+        assert!(table[0].get(key).is_some(), "table rows have `{key}`");
+    }
+
+    let trajectory = dir.path().join("traj.csv");
+    let reproduce = json_of(&embody(&[
+        "lbd",
+        "reproduce",
+        path(&model),
+        "--p-o",
+        "0.65,-0.2,-0.05",
+        "--p-f",
+        "0.55,-0.6,0",
+        "--out",
+        path(&trajectory),
+        "--json",
+    ]));
+    assert!(reproduce["outcome"]["steps"].as_u64().unwrap() > 10);
+    let text = std::fs::read_to_string(&trajectory).unwrap();
+    assert!(text.starts_with("t,x,y,z,grip,"), "{}", &text[..40]);
+}
+
+#[test]
+fn bad_files_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    std::fs::create_dir(&demos).unwrap();
+    std::fs::write(
+        demos.join("1.csv"),
+        "time,right_x,right_y,right_z,right_grip,p_o_x,p_o_y,p_o_z,p_f_x,p_f_y,p_f_z\n0,1,2,x,0,4,5,6,7,8,9\n",
+    )
+    .unwrap();
+    let model = dir.path().join("model.json");
+    let output = embody(&["lbd", "train", path(&demos), "--out", path(&model)]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("1.csv:2:4: `right_z`: `x` is not a number"),
+        "{stderr}"
+    );
+    assert!(!model.exists(), "nothing written on failure");
+
+    std::fs::write(&model, "{\"format\": \"embody-lbd-model\", \"version\": 1").unwrap();
+    let output = embody(&[
+        "lbd",
+        "reproduce",
+        path(&model),
+        "--p-o",
+        "0,0,0",
+        "--p-f",
+        "0,0,0",
+        "--out",
+        path(&dir.path().join("t.csv")),
+    ]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("model.json:1:"), "{stderr}");
+
+    let output = embody(&[
+        "lbd",
+        "reproduce",
+        path(&model),
+        "--p-o",
+        "0,nan,0",
+        "--p-f",
+        "0,0,0",
+        "--out",
+        "t.csv",
+    ]);
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("three finite numbers"));
+}
