@@ -1,5 +1,7 @@
 //! The `embody lbd` commands, run as a user runs them.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Test helpers fail the test by panicking.
+
 use std::path::Path;
 use std::process::{Command, Output};
 
