@@ -1,0 +1,33 @@
+//! Baxter for Embody: its model, kinematics, inverse kinematics, safety limits, the teleop
+//! mapping and the simulated Baxter, all in-process and free of ROS.
+//!
+//! Entry points:
+//! - [`Baxter`]: the URDF model ([`RobotModel`], [`LinkVisual`]s, [`Baxter::link_poses`]) and the
+//!   arm chains ([`ArmChain`]: forward kinematics and Jacobians).
+//! - [`ArmIk`]: inverse kinematics for one arm.
+//! - [`TeleopMapping`] and [`Teleoperator`]: [`OperatorFrame`] in, [`RobotCommand`] out.
+//! - [`SafetyFilter`]: between every command source and the robot.
+//! - [`RobotLink`]: the port to a robot; [`SimLink`] serves the simulated Baxter ([`SimBaxter`]).
+//!
+//! Frames: Baxter's base is x forward, y left, z up; OpenXR's stage is x right, y up, -z forward
+//! ([`base_from_stage`] converts). Metres, radians, `f64` seconds.
+
+mod baxter;
+mod command;
+mod ik;
+mod model;
+mod state;
+mod types;
+
+pub use baxter::{
+    ArmChain, BAXTER_URDF, Baxter, DEFAULT_SPEED_RATIO, FINGER_TRAVEL_M, HEAD_CAMERA_LINK,
+    HEAD_PAN_JOINT, finger_joint,
+};
+pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCommand};
+pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
+pub use model::{
+    JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
+    PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
+};
+pub use state::{ArmState, GripperState, HeadState, RobotState};
+pub use types::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities, Pose, Side};

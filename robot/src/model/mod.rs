@@ -1,0 +1,16 @@
+//! Robot descriptions: URDF loading, the link tree, visuals and fast serial chains.
+
+mod chain;
+mod error;
+mod package_path;
+mod robot_model;
+mod urdf_load;
+mod visual;
+
+pub use chain::KinematicChain;
+pub(crate) use chain::Frame;
+pub use error::ModelError;
+pub use package_path::PackagePaths;
+pub use robot_model::{JointKind, JointLimits, Mimic, ModelJoint, ModelLink, RobotModel};
+pub use urdf_load::{load_urdf_file, load_urdf_text};
+pub use visual::{LinkVisual, VisualGeometry};
