@@ -14,6 +14,10 @@ use crate::{ARM_DOF, ArmChain, JointPositions, Pose};
 
 type Joints = SVector<f64, ARM_DOF>;
 
+/// An attempt that has not cut its error by 5% in this many iterations is abandoned.
+const STALL_ITERATIONS: usize = 8;
+const STALL_IMPROVEMENT: f64 = 0.95;
+
 /// Below this task error (metres) the null-space pull fades out.
 const NULL_SPACE_FADE_M: f64 = 0.01;
 
@@ -84,7 +88,7 @@ impl IkConfig {
         Self {
             restarts: 0,
             iterations_per_attempt: 100,
-            time_budget: Duration::from_micros(500),
+            time_budget: Duration::from_millis(2),
             ..Self::default()
         }
     }
@@ -183,14 +187,15 @@ impl ArmIk {
         let deadline = Instant::now() + self.config.time_budget;
         let goal = Goal::new(target);
         let rest = self.chain.clamp(rest.as_vector());
-        let mut best = self.attempt(&goal, self.chain.clamp(seed.as_vector()), &rest, deadline);
+        let seed = self.chain.clamp(seed.as_vector());
+        let mut best = self.attempt(&goal, seed, &rest, deadline, self.config.restarts > 0);
         let mut iterations = best.iterations;
-        for _ in 0..self.config.restarts {
+        for restart in 1..=self.config.restarts {
             if self.converged(&best) || Instant::now() >= deadline {
                 break;
             }
             let start = self.random_posture();
-            let next = self.attempt(&goal, start, &rest, deadline);
+            let next = self.attempt(&goal, start, &rest, deadline, restart < self.config.restarts);
             iterations += next.iterations;
             let weight = self.config.orientation_weight_m;
             if next.cost(weight) < best.cost(weight) {
@@ -224,7 +229,16 @@ impl ArmIk {
         Joints::from_fn(|i, _| self.rng.random_range(lower[i]..=upper[i]))
     }
 
-    fn attempt(&self, goal: &Goal, mut q: Joints, rest: &Joints, deadline: Instant) -> Attempt {
+    /// One damped least-squares descent from `q`; `may_give_up` abandons it when it stalls (only
+    /// worth it when a restart follows).
+    fn attempt(
+        &self,
+        goal: &Goal,
+        mut q: Joints,
+        rest: &Joints,
+        deadline: Instant,
+        may_give_up: bool,
+    ) -> Attempt {
         let config = &self.config;
         let weight = if goal.orientation.is_some() {
             config.orientation_weight_m
@@ -238,6 +252,8 @@ impl ArmIk {
             orientation_error: f64::INFINITY,
             iterations: 0,
         };
+        let mut best_cost = f64::INFINITY;
+        let mut last_improvement = 0;
         for iteration in 0..=config.iterations_per_attempt {
             let tip = self.chain.forward_frame_with_jacobian(&q, &mut jacobian);
             let (position_error, rotation_error) = goal.error(&tip);
@@ -247,8 +263,16 @@ impl ArmIk {
                 orientation_error: rotation_error.norm(),
                 iterations: iteration,
             };
+            // An attempt that stopped improving (a local minimum, or a limit in the way) is
+            // abandoned early so that a restart gets the time.
+            let cost = result.cost(weight);
+            if cost < STALL_IMPROVEMENT * best_cost {
+                best_cost = cost;
+                last_improvement = iteration;
+            }
             if self.converged(&result)
                 || iteration == config.iterations_per_attempt
+                || (may_give_up && iteration - last_improvement >= STALL_ITERATIONS)
                 || Instant::now() >= deadline
             {
                 break;
@@ -419,7 +443,7 @@ mod tests {
         let neutral = Baxter::neutral(Side::Left);
         for x in [0.5, 0.65, 0.8] {
             for y in [0.0, 0.2, 0.4] {
-                for z in [-0.15, 0.0, 0.15] {
+                for z in [-0.18, 0.0, 0.15] {
                     let pose = Pose::from_parts(
                         Vector3::new(x, y, z).into(),
                         gripper_pointing_down(0.0),

@@ -16,7 +16,9 @@ mod baxter;
 mod command;
 mod ik;
 mod model;
+mod safety;
 mod state;
+mod teleop;
 mod types;
 
 pub use baxter::{
@@ -29,5 +31,11 @@ pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
 };
+pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use state::{ArmState, GripperState, HeadState, RobotState};
+pub use teleop::{
+    ArmTarget, ArmTeleopStatus, ButtonEdges, Buttons, Hand, MappingMode, OperatorFrame, TeleopConfig,
+    TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, base_from_stage, gripper_in_hand,
+    head_yaw,
+};
 pub use types::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities, Pose, Side};

@@ -1,0 +1,15 @@
+//! Teleoperation: operator frames (head and hands in the OpenXR stage frame) in, robot commands
+//! out. Pure: no clock, no I/O; whoever produced the frames (OpenXR, the desktop mouse, a
+//! recorded trace) feeds them in.
+
+mod buttons;
+mod frames;
+mod mapping;
+mod operator;
+mod teleoperator;
+
+pub use buttons::{ButtonEdges, Buttons};
+pub use frames::{base_from_stage, gripper_in_hand, head_yaw};
+pub use mapping::{ArmTarget, MappingMode, TeleopConfig, TeleopMapping, TeleopTargets};
+pub use operator::{Hand, OperatorFrame};
+pub use teleoperator::{ArmTeleopStatus, TeleopOutput, Teleoperator};
