@@ -152,7 +152,9 @@ fn bench(c: &mut Criterion) {
             .ok()
             .map(|s| *s.joints.as_vector())
     });
-    let k_warm = measure(&chain, &cases, |case| k.solve(&case.warm_seed, &case.target));
+    let k_warm = measure(&chain, &cases, |case| {
+        k.solve(&case.warm_seed, &case.target)
+    });
     let k_cold = measure(&chain, &cases, |case| k.solve(&neutral, &case.target));
     print_table(&[
         ("embody warm", &ours_warm),

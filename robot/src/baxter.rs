@@ -59,11 +59,7 @@ impl Baxter {
                 .any(|(a, b)| a != b)
             {
                 return Err(ModelError::NotBaxter {
-                    what: format!(
-                        "{} arm joints are {:?}",
-                        side.name(),
-                        chain.joint_names()
-                    ),
+                    what: format!("{} arm joints are {:?}", side.name(), chain.joint_names()),
                 });
             }
             Ok(chain)
@@ -167,8 +163,14 @@ mod tests {
         assert_eq!(left.velocity_limits()[6], 4.0);
         assert_eq!(left.lower_limits()[3], -0.05);
         // Neutral endpoints sit in front of the robot, left arm on the left.
-        let l = baxter.neutral_endpoint_in_base(Side::Left).translation.vector;
-        let r = baxter.neutral_endpoint_in_base(Side::Right).translation.vector;
+        let l = baxter
+            .neutral_endpoint_in_base(Side::Left)
+            .translation
+            .vector;
+        let r = baxter
+            .neutral_endpoint_in_base(Side::Right)
+            .translation
+            .vector;
         assert!(l.x > 0.4 && r.x > 0.4, "{l} {r}");
         assert!(l.y > 0.1 && r.y < -0.1);
         assert!((l.y + r.y).abs() < 1e-9 && (l.z - r.z).abs() < 1e-9);
@@ -186,6 +188,9 @@ mod tests {
         let l = base.inverse() * finger("l_gripper_l_finger");
         let r = base.inverse() * finger("l_gripper_r_finger");
         let gap = l.translation.vector.y - r.translation.vector.y;
-        assert!((gap - (2.0 * FINGER_TRAVEL_M - 0.003)).abs() < 1e-12, "{gap}");
+        assert!(
+            (gap - (2.0 * FINGER_TRAVEL_M - 0.003)).abs() < 1e-12,
+            "{gap}"
+        );
     }
 }

@@ -195,7 +195,13 @@ impl ArmIk {
                 break;
             }
             let start = self.random_posture();
-            let next = self.attempt(&goal, start, &rest, deadline, restart < self.config.restarts);
+            let next = self.attempt(
+                &goal,
+                start,
+                &rest,
+                deadline,
+                restart < self.config.restarts,
+            );
             iterations += next.iterations;
             let weight = self.config.orientation_weight_m;
             if next.cost(weight) < best.cost(weight) {
@@ -444,10 +450,8 @@ mod tests {
         for x in [0.5, 0.65, 0.8] {
             for y in [0.0, 0.2, 0.4] {
                 for z in [-0.18, 0.0, 0.15] {
-                    let pose = Pose::from_parts(
-                        Vector3::new(x, y, z).into(),
-                        gripper_pointing_down(0.0),
-                    );
+                    let pose =
+                        Pose::from_parts(Vector3::new(x, y, z).into(), gripper_pointing_down(0.0));
                     let s = ik.solve(&IkTarget::Pose(pose), &neutral, &neutral);
                     assert!(s.is_ok(), "pointing down at {x} {y} {z}: {s:?}");
                     let p = IkTarget::Position(Point3::new(x, y, z));
@@ -476,9 +480,6 @@ mod tests {
             other => panic!("expected unreachable, got {other:?}"),
         }
         let nan = IkTarget::Position(Point3::new(f64::NAN, 0.0, 0.0));
-        assert_eq!(
-            ik.solve(&nan, &neutral, &neutral),
-            Err(IkError::NonFinite)
-        );
+        assert_eq!(ik.solve(&nan, &neutral, &neutral), Err(IkError::NonFinite));
     }
 }

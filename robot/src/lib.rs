@@ -15,8 +15,11 @@
 mod baxter;
 mod command;
 mod ik;
+mod link;
+mod links;
 mod model;
 mod safety;
+mod sim;
 mod state;
 mod teleop;
 mod types;
@@ -27,15 +30,21 @@ pub use baxter::{
 };
 pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCommand};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
+pub use link::{LinkError, RobotLink};
+pub use links::{RealTimeSim, SimLink};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
 };
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
+pub use sim::{
+    CLOSED_GAP_M, Container, ObjectSupport, SceneConfig, SceneObject, SceneState, ServoConfig,
+    SimBaxter, SimConfig, SimGripper, Table,
+};
 pub use state::{ArmState, GripperState, HeadState, RobotState};
 pub use teleop::{
-    ArmTarget, ArmTeleopStatus, ButtonEdges, Buttons, Hand, MappingMode, OperatorFrame, TeleopConfig,
-    TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, base_from_stage, gripper_in_hand,
-    head_yaw,
+    ArmTarget, ArmTeleopStatus, ButtonEdges, Buttons, Hand, MappingMode, OperatorFrame,
+    TeleopConfig, TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, base_from_stage,
+    gripper_in_hand, head_yaw,
 };
 pub use types::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities, Pose, Side};

@@ -26,11 +26,13 @@ impl Workspace {
 
     /// The nearest point inside the box, so a target outside slides along the boundary.
     pub fn clamp(&self, point: &Point3<f64>) -> Point3<f64> {
-        Point3::from(point.coords.zip_zip_map(
-            &self.min.coords,
-            &self.max.coords,
-            |v, lo, hi| v.clamp(lo, hi),
-        ))
+        Point3::from(
+            point
+                .coords
+                .zip_zip_map(&self.min.coords, &self.max.coords, |v, lo, hi| {
+                    v.clamp(lo, hi)
+                }),
+        )
     }
 }
 
@@ -179,12 +181,11 @@ impl SafetyFilter {
         }
         if let Some(head) = command.head {
             let (lo, hi) = self.head_limits;
-            safe.head = (head.pan.is_finite() && head.speed_ratio.is_finite()).then(|| {
-                HeadCommand {
+            safe.head =
+                (head.pan.is_finite() && head.speed_ratio.is_finite()).then(|| HeadCommand {
                     pan: head.pan.clamp(lo, hi),
                     speed_ratio: head.speed_ratio.clamp(0.0, 1.0),
-                }
-            });
+                });
             report.head_adjusted = safe.head != Some(head);
         }
         (safe, report)
@@ -241,7 +242,9 @@ impl SafetyFilter {
             return hold_last(self.last_good[slot]);
         }
         let clamped = chain.clamp(target.as_vector());
-        report.clamped_joints = (0..7).filter(|&i| clamped[i] != target.as_vector()[i]).count() as u8;
+        report.clamped_joints = (0..7)
+            .filter(|&i| clamped[i] != target.as_vector()[i])
+            .count() as u8;
 
         let from = self.last_good[slot].unwrap_or(state.arm(side).joints);
         let max_step = chain.velocity_limits() * (self.config.velocity_scale * cycle_secs);
@@ -347,7 +350,10 @@ mod tests {
         );
         let (_, report) = filter.filter(&left(neutral), &state, 0.0);
         assert!(report.left.outside_workspace, "neutral is below z = 0.1");
-        assert_eq!(filter.filter(&left(neutral), &state, 0.01).0.left.joints, JointCommand::Hold);
+        assert_eq!(
+            filter.filter(&left(neutral), &state, 0.01).0.left.joints,
+            JointCommand::Hold
+        );
     }
 
     #[test]

@@ -105,7 +105,10 @@ impl<const N: usize> KinematicChain<N> {
             0
         } else {
             let carrier = model.links()[base_link].parent_joint.ok_or_else(no_chain)?;
-            path.iter().position(|&j| j == carrier).ok_or_else(no_chain)? + 1
+            path.iter()
+                .position(|&j| j == carrier)
+                .ok_or_else(no_chain)?
+                + 1
         };
         let path = &path[start..];
 

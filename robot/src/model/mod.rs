@@ -7,8 +7,8 @@ mod robot_model;
 mod urdf_load;
 mod visual;
 
-pub use chain::KinematicChain;
 pub(crate) use chain::Frame;
+pub use chain::KinematicChain;
 pub use error::ModelError;
 pub use package_path::PackagePaths;
 pub use robot_model::{JointKind, JointLimits, Mimic, ModelJoint, ModelLink, RobotModel};

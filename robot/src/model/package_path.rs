@@ -72,9 +72,15 @@ mod tests {
         std::fs::write(&mesh, b"solid").unwrap();
 
         let under = PackagePaths::from_roots([dir.clone()]);
-        assert_eq!(under.resolve("package://my_pkg/meshes/a.stl", None), Some(mesh.clone()));
+        assert_eq!(
+            under.resolve("package://my_pkg/meshes/a.stl", None),
+            Some(mesh.clone())
+        );
         let itself = PackagePaths::from_roots([dir.join("my_pkg")]);
-        assert_eq!(itself.resolve("package://my_pkg/meshes/a.stl", None), Some(mesh.clone()));
+        assert_eq!(
+            itself.resolve("package://my_pkg/meshes/a.stl", None),
+            Some(mesh.clone())
+        );
         assert_eq!(under.resolve("package://my_pkg/meshes/b.stl", None), None);
         assert_eq!(under.resolve("package://other/meshes/a.stl", None), None);
         assert_eq!(

@@ -204,13 +204,12 @@ fn joint_from(
     };
     let mimic = match &joint.mimic {
         Some(m) => Some(Mimic {
-            leader: joint_by_name
-                .get(&m.joint)
-                .copied()
-                .ok_or_else(|| ModelError::UnknownMimic {
+            leader: joint_by_name.get(&m.joint).copied().ok_or_else(|| {
+                ModelError::UnknownMimic {
                     joint: joint.name.clone(),
                     mimicked: m.joint.clone(),
-                })?,
+                }
+            })?,
             multiplier: m.multiplier.unwrap_or(1.0),
             offset: m.offset.unwrap_or(0.0),
         }),

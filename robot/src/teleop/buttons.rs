@@ -79,7 +79,10 @@ mod tests {
         assert!(b.update(Some(&hand(0.7, 0.0))).grip_pressed);
         assert!(!b.update(Some(&hand(0.5, 0.0))).grip_pressed, "still held");
         b.update(Some(&hand(0.3, 0.0)));
-        assert!(b.update(Some(&hand(0.7, 0.0))).grip_pressed, "pressed again");
+        assert!(
+            b.update(Some(&hand(0.7, 0.0))).grip_pressed,
+            "pressed again"
+        );
         assert!(b.update(Some(&hand(0.0, 0.9))).trigger_pressed);
         assert!(b.update(None).trigger_released, "losing tracking releases");
     }

@@ -309,7 +309,10 @@ mod tests {
 
     #[test]
     fn relative_mode_engages_without_a_jump_absolute_jumps() {
-        for (mode, jumps) in [(MappingMode::Relative, false), (MappingMode::Absolute, true)] {
+        for (mode, jumps) in [
+            (MappingMode::Relative, false),
+            (MappingMode::Absolute, true),
+        ] {
             let (_, mut mapping, state) = setup(mode);
             let mut hand = hand_at(0.3, 0.9, -0.1);
             hand.grip = 1.0;
@@ -322,7 +325,8 @@ mod tests {
                 assert!(first.rotation.angle_to(&endpoint.rotation) < 1e-12);
                 hand.pose.translation.vector.y += 0.1;
                 let t = mapping.map(&frame(Some(hand), None), &state).arms[0];
-                let up = t.endpoint_in_base.unwrap().translation.vector - endpoint.translation.vector;
+                let up =
+                    t.endpoint_in_base.unwrap().translation.vector - endpoint.translation.vector;
                 assert!((up - Vector3::new(0.0, 0.0, 0.13)).norm() < 1e-12);
             }
         }
@@ -351,7 +355,10 @@ mod tests {
         step(&hand);
         hand.grip = 1.0;
         let t = step(&hand);
-        assert!(!t.streaming && t.endpoint_in_base.is_none(), "second press stops");
+        assert!(
+            !t.streaming && t.endpoint_in_base.is_none(),
+            "second press stops"
+        );
     }
 
     #[test]

@@ -1,0 +1,213 @@
+//! The simulator's world: a table in front of Baxter, box-shaped objects on it and an open
+//! container (the box things go into).
+
+use nalgebra::{Point3, Vector3};
+
+use crate::{Pose, Side};
+
+/// A table: a slab whose top surface is centred at `top_center_in_base`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Table {
+    /// Centre of the top surface, base frame.
+    pub top_center_in_base: Point3<f64>,
+    /// Length (x), width (y) and thickness (z), metres.
+    pub size: Vector3<f64>,
+}
+
+impl Table {
+    /// The slab's centre as a pose (axis-aligned), for drawing it as a box of [`Self::size`].
+    pub fn pose_in_base(&self) -> Pose {
+        Pose::translation(
+            self.top_center_in_base.x,
+            self.top_center_in_base.y,
+            self.top_center_in_base.z - self.size.z / 2.0,
+        )
+    }
+
+    /// Height of the top surface.
+    pub fn top_z(&self) -> f64 {
+        self.top_center_in_base.z
+    }
+
+    fn is_under(&self, x: f64, y: f64) -> bool {
+        (x - self.top_center_in_base.x).abs() <= self.size.x / 2.0
+            && (y - self.top_center_in_base.y).abs() <= self.size.y / 2.0
+    }
+}
+
+/// An open box standing on the table: a floor and four walls of thickness `wall_m`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Container {
+    /// Centre of its underside, base frame.
+    pub bottom_center_in_base: Point3<f64>,
+    /// Outer length (x), width (y) and height (z), metres.
+    pub outer_size: Vector3<f64>,
+    /// Thickness of floor and walls, metres.
+    pub wall_m: f64,
+}
+
+impl Container {
+    /// The five boxes it is made of (floor, then walls -x, +x, -y, +y): centre pose and size.
+    pub fn parts(&self) -> [(Pose, Vector3<f64>); 5] {
+        let c = self.bottom_center_in_base;
+        let s = self.outer_size;
+        let w = self.wall_m;
+        let at = |dx: f64, dy: f64, z: f64| Pose::translation(c.x + dx, c.y + dy, c.z + z);
+        [
+            (at(0.0, 0.0, w / 2.0), Vector3::new(s.x, s.y, w)),
+            (
+                at(-(s.x - w) / 2.0, 0.0, s.z / 2.0),
+                Vector3::new(w, s.y, s.z),
+            ),
+            (
+                at((s.x - w) / 2.0, 0.0, s.z / 2.0),
+                Vector3::new(w, s.y, s.z),
+            ),
+            (
+                at(0.0, -(s.y - w) / 2.0, s.z / 2.0),
+                Vector3::new(s.x, w, s.z),
+            ),
+            (
+                at(0.0, (s.y - w) / 2.0, s.z / 2.0),
+                Vector3::new(s.x, w, s.z),
+            ),
+        ]
+    }
+
+    /// Height of the inside floor.
+    pub fn floor_top_z(&self) -> f64 {
+        self.bottom_center_in_base.z + self.wall_m
+    }
+
+    /// Whether a point at (`x`, `y`) lies over the inside of the container.
+    pub fn is_inside_xy(&self, x: f64, y: f64) -> bool {
+        let c = self.bottom_center_in_base;
+        (x - c.x).abs() <= self.outer_size.x / 2.0 - self.wall_m
+            && (y - c.y).abs() <= self.outer_size.y / 2.0 - self.wall_m
+    }
+}
+
+/// What an object rests on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObjectSupport {
+    /// Lying on the table.
+    Table,
+    /// Lying inside the container.
+    Container,
+    /// Fell off the table onto the floor.
+    Floor,
+    /// Held by a gripper.
+    Held(Side),
+    /// In the air, falling.
+    Falling,
+}
+
+/// One box-shaped object.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneObject {
+    /// Its name, e.g. `"cube"`.
+    pub name: String,
+    /// Edge lengths, metres.
+    pub size: Vector3<f64>,
+    /// Its centre's pose, base frame.
+    pub pose_in_base: Pose,
+    /// What it rests on.
+    pub support: ObjectSupport,
+}
+
+/// The world as the simulator reports it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneState {
+    /// The table.
+    pub table: Table,
+    /// The container.
+    pub container: Container,
+    /// The objects.
+    pub objects: Vec<SceneObject>,
+    /// Height of the floor, base frame.
+    pub floor_z: f64,
+}
+
+impl SceneState {
+    /// The object called `name`.
+    pub fn object(&self, name: &str) -> Option<&SceneObject> {
+        self.objects.iter().find(|o| o.name == name)
+    }
+
+    /// Whether the object called `name` lies in the container (the grab-and-place task's goal).
+    pub fn is_in_container(&self, name: &str) -> bool {
+        self.object(name)
+            .is_some_and(|o| o.support == ObjectSupport::Container)
+    }
+
+    /// Where an object released above (`x`, `y`) comes to rest: the height of the surface and
+    /// what it is.
+    pub(crate) fn surface_below(&self, x: f64, y: f64) -> (f64, ObjectSupport) {
+        if self.container.is_inside_xy(x, y) {
+            (self.container.floor_top_z(), ObjectSupport::Container)
+        } else if self.table.is_under(x, y) {
+            (self.table.top_z(), ObjectSupport::Table)
+        } else {
+            (self.floor_z, ObjectSupport::Floor)
+        }
+    }
+}
+
+/// What the simulator starts with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneConfig {
+    /// The table.
+    pub table: Table,
+    /// The container, standing on the table.
+    pub container: Container,
+    /// Objects: name, edge lengths and the (x, y) where each stands on the table.
+    pub objects: Vec<(String, Vector3<f64>, [f64; 2])>,
+    /// Height of the floor, base frame (Baxter's base stands about 0.9 m up on its pedestal).
+    pub floor_z: f64,
+}
+
+impl Default for SceneConfig {
+    /// A table top at z = -0.2 m in front of Baxter, a 4 × 4 × 5 cm cube on the left, and a
+    /// 20 × 20 × 10 cm container in the middle, both in reach of the left arm.
+    fn default() -> Self {
+        Self {
+            table: Table {
+                top_center_in_base: Point3::new(0.75, 0.0, -0.2),
+                size: Vector3::new(0.7, 1.4, 0.04),
+            },
+            container: Container {
+                bottom_center_in_base: Point3::new(0.65, 0.0, -0.2),
+                outer_size: Vector3::new(0.2, 0.2, 0.1),
+                wall_m: 0.01,
+            },
+            objects: vec![(
+                "cube".to_owned(),
+                Vector3::new(0.04, 0.04, 0.05),
+                [0.6, 0.35],
+            )],
+            floor_z: -0.9,
+        }
+    }
+}
+
+impl SceneConfig {
+    /// The scene at rest: every object standing on the surface under it.
+    pub fn initial_state(&self) -> SceneState {
+        let mut state = SceneState {
+            table: self.table,
+            container: self.container,
+            objects: Vec::with_capacity(self.objects.len()),
+            floor_z: self.floor_z,
+        };
+        for (name, size, [x, y]) in &self.objects {
+            let (z, support) = state.surface_below(*x, *y);
+            state.objects.push(SceneObject {
+                name: name.clone(),
+                size: *size,
+                pose_in_base: Pose::translation(*x, *y, z + size.z / 2.0),
+                support,
+            });
+        }
+        state
+    }
+}

@@ -1,0 +1,493 @@
+//! The simulated Baxter: deterministic fixed-step stepping of arms, head, grippers and scene.
+
+use nalgebra::{SVector, UnitQuaternion, Vector1, Vector3};
+
+use super::gripper::SimGripper;
+use super::scene::{ObjectSupport, SceneConfig, SceneState};
+use super::servo::{ServoConfig, servo_step};
+use crate::{
+    ARM_DOF, ArmState, Baxter, GripperCommand, HeadState, JointCommand, JointPositions,
+    JointVelocities, LinkError, Pose, RobotCommand, RobotState, Side,
+};
+
+type Joints = SVector<f64, ARM_DOF>;
+
+/// Settings of [`SimBaxter`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Arm response. Default [`ServoConfig::ARM`].
+    pub arm: ServoConfig,
+    /// Head response; its speed ratio is replaced by each head command's. Default
+    /// [`ServoConfig::HEAD`].
+    pub head: ServoConfig,
+    /// Head pan speed at speed ratio 1, rad/s. The URDF gives none that is physical; default 2.0
+    /// (a simulator choice).
+    pub head_max_velocity: f64,
+    /// Without arm commands for this long the arm holds, seconds. Default 0.2 (as Baxter).
+    pub command_timeout_secs: f64,
+    /// An object's centre must lie this close to the point between the finger pads to be
+    /// grasped, metres. Default 0.02.
+    pub grasp_tolerance_m: f64,
+    /// Gravity for falling objects, m/s². Default 9.81.
+    pub gravity: f64,
+    /// The world. Default [`SceneConfig::default`].
+    pub scene: SceneConfig,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            arm: ServoConfig::ARM,
+            head: ServoConfig::HEAD,
+            head_max_velocity: 2.0,
+            command_timeout_secs: 0.2,
+            grasp_tolerance_m: 0.02,
+            gravity: 9.81,
+            scene: SceneConfig::default(),
+        }
+    }
+}
+
+/// The point between the finger pads, in the endpoint frame: the pads' centres lie 15 mm
+/// behind the fingertip frame (URDF collision geometry of the tips).
+const GRASP_POINT_IN_ENDPOINT: Vector3<f64> = Vector3::new(0.0, 0.0, -0.015);
+
+#[derive(Clone, Copy, Debug)]
+struct SimArm {
+    joints: Joints,
+    target: Joints,
+    velocities: Joints,
+    last_command_secs: f64,
+    gripper: SimGripper,
+}
+
+/// A Baxter in a table scene, advanced by [`SimBaxter::step`].
+#[derive(Clone, Debug)]
+pub struct SimBaxter {
+    baxter: Baxter,
+    config: SimConfig,
+    time_secs: f64,
+    arms: [SimArm; 2],
+    head_pan: f64,
+    head_target: f64,
+    head_speed_ratio: f64,
+    scene: SceneState,
+    /// Per object: downward speed while falling, and its pose in the holding endpoint.
+    fall_speed: Vec<f64>,
+    held_in_endpoint: Vec<Option<Pose>>,
+}
+
+impl SimBaxter {
+    /// Baxter in its neutral posture, grippers open and uncalibrated, at time 0.
+    pub fn new(baxter: Baxter, config: SimConfig) -> Self {
+        let arm = |side| {
+            let q = *Baxter::neutral(side).as_vector();
+            SimArm {
+                joints: q,
+                target: q,
+                velocities: Joints::zeros(),
+                last_command_secs: 0.0,
+                gripper: SimGripper::default(),
+            }
+        };
+        let scene = config.scene.initial_state();
+        let n = scene.objects.len();
+        Self {
+            baxter,
+            arms: [arm(Side::Left), arm(Side::Right)],
+            head_pan: 0.0,
+            head_target: 0.0,
+            head_speed_ratio: 1.0,
+            scene,
+            fall_speed: vec![0.0; n],
+            held_in_endpoint: vec![None; n],
+            config,
+            time_secs: 0.0,
+        }
+    }
+
+    /// The robot description it simulates.
+    pub fn baxter(&self) -> &Baxter {
+        &self.baxter
+    }
+
+    /// Simulated time, seconds since start.
+    pub fn time_secs(&self) -> f64 {
+        self.time_secs
+    }
+
+    /// Takes one command, as Baxter's controllers would; returns at once.
+    ///
+    /// A gripper `go` before calibration is refused with [`LinkError::GripperNotCalibrated`]
+    /// after the rest of the command has been applied.
+    pub fn apply(&mut self, command: &RobotCommand) -> Result<(), LinkError> {
+        let mut refused = None;
+        for side in Side::BOTH {
+            let part = command.arm(side);
+            let arm = &mut self.arms[side as usize];
+            arm.last_command_secs = self.time_secs;
+            arm.target = match part.joints {
+                JointCommand::Hold => arm.joints,
+                JointCommand::Position(q) if q.is_finite() => {
+                    self.baxter.arm(side).clamp(q.as_vector())
+                }
+                JointCommand::Position(_) => arm.joints,
+            };
+            if let Some(GripperCommand { position }) = part.gripper
+                && !arm.gripper.go(position)
+            {
+                refused = Some(side);
+            }
+        }
+        if let Some(head) = command.head
+            && head.pan.is_finite()
+            && head.speed_ratio.is_finite()
+        {
+            let (lo, hi) = self.baxter.head_pan_limits();
+            self.head_target = head.pan.clamp(lo, hi);
+            self.head_speed_ratio = head.speed_ratio.clamp(0.0, 1.0);
+        }
+        match refused {
+            Some(side) => Err(LinkError::GripperNotCalibrated { side }),
+            None => Ok(()),
+        }
+    }
+
+    /// Calibrates one gripper (at once in the simulator); it opens.
+    pub fn calibrate_gripper(&mut self, side: Side) {
+        self.arms[side as usize].gripper.calibrate();
+    }
+
+    /// Advances the simulation by `dt` seconds.
+    pub fn step(&mut self, dt: f64) {
+        if !(dt.is_finite() && dt > 0.0) {
+            return;
+        }
+        self.time_secs += dt;
+        for side in Side::BOTH {
+            let limits = *self.baxter.arm(side).velocity_limits();
+            let arm = &mut self.arms[side as usize];
+            // Baxter holds an arm that has had no command for 0.2 s.
+            if self.time_secs - arm.last_command_secs > self.config.command_timeout_secs {
+                arm.target = arm.joints;
+            }
+            let next = servo_step(&arm.joints, &arm.target, &limits, &self.config.arm, dt);
+            arm.velocities = (next - arm.joints) / dt;
+            arm.joints = next;
+            arm.gripper.step(dt);
+        }
+        let head = ServoConfig {
+            speed_ratio: self.head_speed_ratio,
+            ..self.config.head
+        };
+        self.head_pan = servo_step(
+            &Vector1::new(self.head_pan),
+            &Vector1::new(self.head_target),
+            &Vector1::new(self.config.head_max_velocity),
+            &head,
+            dt,
+        )[0];
+        self.step_grasps();
+        self.step_objects(dt);
+    }
+
+    fn endpoint(&self, side: Side) -> Pose {
+        self.baxter
+            .arm(side)
+            .forward(&self.arms[side as usize].joints)
+    }
+
+    /// Closing grippers catch an object between their pads; opening ones let go.
+    fn step_grasps(&mut self) {
+        for side in Side::BOTH {
+            let endpoint = self.endpoint(side);
+            let gripper = &mut self.arms[side as usize].gripper;
+            let holding = (0..self.scene.objects.len())
+                .find(|&i| self.scene.objects[i].support == ObjectSupport::Held(side));
+            match (gripper.is_closing(), holding) {
+                (false, Some(i)) => {
+                    let object = &mut self.scene.objects[i];
+                    let (_, _, yaw) = object.pose_in_base.rotation.euler_angles();
+                    object.pose_in_base.rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
+                    object.support = ObjectSupport::Falling;
+                    self.fall_speed[i] = 0.0;
+                    self.held_in_endpoint[i] = None;
+                }
+                (true, None) => {
+                    let gap = SimGripper::gap_at(gripper.position());
+                    let tolerance = self.config.grasp_tolerance_m;
+                    let candidate = self.scene.objects.iter().position(|o| {
+                        let local = endpoint.inverse() * o.pose_in_base;
+                        let offset = local.translation.vector - GRASP_POINT_IN_ENDPOINT;
+                        offset.norm() <= tolerance
+                            && width_across_fingers(&local, &o.size) <= gap + 1e-6
+                            && !matches!(o.support, ObjectSupport::Held(_))
+                    });
+                    if let Some(i) = candidate {
+                        let local = endpoint.inverse() * self.scene.objects[i].pose_in_base;
+                        let width = width_across_fingers(&local, &self.scene.objects[i].size);
+                        gripper.block_at(SimGripper::position_for_gap(width));
+                        if gripper.is_gripping() {
+                            self.scene.objects[i].support = ObjectSupport::Held(side);
+                            self.held_in_endpoint[i] = Some(local);
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Held objects follow their gripper; released ones fall to the surface below.
+    fn step_objects(&mut self, dt: f64) {
+        let endpoints = Side::BOTH.map(|s| self.endpoint(s));
+        for i in 0..self.scene.objects.len() {
+            let support = self.scene.objects[i].support;
+            match support {
+                ObjectSupport::Held(side) => {
+                    if let Some(local) = self.held_in_endpoint[i] {
+                        self.scene.objects[i].pose_in_base = endpoints[side as usize] * local;
+                    }
+                }
+                ObjectSupport::Falling => {
+                    let p = self.scene.objects[i].pose_in_base.translation.vector;
+                    let (surface, lands_on) = self.scene.surface_below(p.x, p.y);
+                    self.fall_speed[i] += self.config.gravity * dt;
+                    let object = &mut self.scene.objects[i];
+                    let rest_z = surface + object.size.z / 2.0;
+                    let z = p.z - self.fall_speed[i] * dt;
+                    if z <= rest_z {
+                        object.pose_in_base.translation.vector.z = rest_z;
+                        object.support = lands_on;
+                        self.fall_speed[i] = 0.0;
+                    } else {
+                        object.pose_in_base.translation.vector.z = z;
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The robot's state now.
+    pub fn state(&self) -> RobotState {
+        let arm = |side: Side| {
+            let a = &self.arms[side as usize];
+            ArmState {
+                joints: JointPositions::from_vector(a.joints),
+                velocities: JointVelocities::from_vector(a.velocities),
+                endpoint_in_base: self.endpoint(side),
+                gripper: a.gripper.state(),
+            }
+        };
+        RobotState {
+            stamp_secs: self.time_secs,
+            left: arm(Side::Left),
+            right: arm(Side::Right),
+            head: HeadState {
+                pan: self.head_pan,
+                is_turning: (self.head_target - self.head_pan).abs() > 1e-3,
+            },
+        }
+    }
+
+    /// The scene now.
+    pub fn scene(&self) -> &SceneState {
+        &self.scene
+    }
+}
+
+/// The extent of a box of `size`, posed `local` in the endpoint frame, along the endpoint's y
+/// axis (the direction the fingers close in).
+fn width_across_fingers(local: &Pose, size: &Vector3<f64>) -> f64 {
+    let y_in_object = local.rotation.inverse() * Vector3::y();
+    y_in_object.abs().dot(size)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ArmCommand, ArmIk, IkConfig, IkTarget, gripper_pointing_down};
+
+    fn sim() -> SimBaxter {
+        SimBaxter::new(Baxter::embedded().unwrap(), SimConfig::default())
+    }
+
+    fn run(sim: &mut SimBaxter, command: &RobotCommand, secs: f64) {
+        for _ in 0..(secs / 0.01).round() as usize {
+            let _ = sim.apply(command);
+            sim.step(0.01);
+        }
+    }
+
+    fn left_to(
+        sim: &SimBaxter,
+        x: f64,
+        y: f64,
+        z: f64,
+        gripper: Option<GripperCommand>,
+    ) -> RobotCommand {
+        let mut ik = ArmIk::new(
+            sim.baxter().arm(Side::Left).clone(),
+            IkConfig {
+                time_budget: std::time::Duration::from_secs(1),
+                ..IkConfig::default()
+            },
+        );
+        let seed = sim.state().left.joints;
+        let pose = Pose::from_parts(Vector3::new(x, y, z).into(), gripper_pointing_down(0.0));
+        let joints = ik
+            .solve(&IkTarget::Pose(pose), &seed, &seed)
+            .unwrap()
+            .joints;
+        RobotCommand {
+            left: ArmCommand {
+                joints: JointCommand::Position(joints),
+                gripper,
+            },
+            ..RobotCommand::HOLD
+        }
+    }
+
+    #[test]
+    fn gripper_go_is_refused_until_calibrated() {
+        let mut sim = sim();
+        let close = RobotCommand {
+            left: ArmCommand {
+                gripper: Some(GripperCommand::CLOSE),
+                ..ArmCommand::HOLD
+            },
+            ..RobotCommand::HOLD
+        };
+        assert_eq!(
+            sim.apply(&close),
+            Err(LinkError::GripperNotCalibrated { side: Side::Left })
+        );
+        sim.calibrate_gripper(Side::Left);
+        assert_eq!(sim.apply(&close), Ok(()));
+        sim.step(1.0);
+        assert_eq!(sim.state().left.gripper.position, 0.0);
+    }
+
+    #[test]
+    fn arm_lags_like_baxter_and_holds_without_commands() {
+        let mut sim = sim();
+        let mut target = Baxter::neutral(Side::Left).to_array();
+        target[5] += 0.05;
+        let cmd = RobotCommand {
+            left: ArmCommand {
+                joints: JointCommand::Position(JointPositions::from_array(target)),
+                gripper: None,
+            },
+            ..RobotCommand::HOLD
+        };
+        run(&mut sim, &cmd, 0.3);
+        let part = (sim.state().left.joints.to_array()[5] - 1.26) / 0.05;
+        assert!(part > 0.6 && part < 0.9, "{part} of the step after 0.3 s");
+        run(&mut sim, &cmd, 0.5);
+        let part = (sim.state().left.joints.to_array()[5] - 1.26) / 0.05;
+        assert!(part > 0.95, "{part} after 0.8 s");
+        // One command toward a far target, then silence: the arm stops after 0.2 s.
+        target[0] = 1.0;
+        let far = RobotCommand {
+            left: ArmCommand {
+                joints: JointCommand::Position(JointPositions::from_array(target)),
+                gripper: None,
+            },
+            ..RobotCommand::HOLD
+        };
+        sim.apply(&far).unwrap();
+        for _ in 0..50 {
+            sim.step(0.01);
+        }
+        let s0 = sim.state().left.joints.to_array()[0];
+        // 0.2 s at 0.3 × 1.5 rad/s at most.
+        assert!(s0 > 0.0 && s0 <= 0.2 * 0.45 + 1e-9, "{s0}");
+    }
+
+    #[test]
+    fn grasps_carries_and_drops_into_the_container_or_onto_the_table() {
+        let mut sim = sim();
+        sim.calibrate_gripper(Side::Left);
+        let cube = sim
+            .scene()
+            .object("cube")
+            .unwrap()
+            .pose_in_base
+            .translation
+            .vector;
+        let above = left_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
+        run(&mut sim, &above, 3.0);
+        let down = left_to(&sim, cube.x, cube.y, cube.z - 0.015, None);
+        run(&mut sim, &down, 2.0);
+        let grab = RobotCommand {
+            left: ArmCommand {
+                gripper: Some(GripperCommand::CLOSE),
+                ..down.left
+            },
+            ..down
+        };
+        run(&mut sim, &grab, 0.5);
+        assert_eq!(
+            sim.scene().object("cube").unwrap().support,
+            ObjectSupport::Held(Side::Left)
+        );
+        assert!(sim.state().left.gripper.gripping);
+        assert!(
+            sim.state().left.gripper.position > 40.0,
+            "stopped on the 4 cm cube"
+        );
+
+        // Lift, release over the table: it falls back onto the table.
+        let lift = left_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
+        run(&mut sim, &lift, 2.0);
+        let held_z = sim
+            .scene()
+            .object("cube")
+            .unwrap()
+            .pose_in_base
+            .translation
+            .z;
+        assert!(held_z > cube.z + 0.1);
+        let release = RobotCommand {
+            left: ArmCommand {
+                gripper: Some(GripperCommand::OPEN),
+                ..lift.left
+            },
+            ..lift
+        };
+        run(&mut sim, &release, 1.0);
+        let cube_now = sim.scene().object("cube").unwrap();
+        assert_eq!(cube_now.support, ObjectSupport::Table);
+        assert!((cube_now.pose_in_base.translation.z - cube.z).abs() < 1e-9);
+
+        // Grasp again, carry over the container, release: it lands inside.
+        let p = cube_now.pose_in_base.translation.vector;
+        let down = left_to(&sim, p.x, p.y, p.z - 0.015, Some(GripperCommand::OPEN));
+        run(&mut sim, &down, 2.0);
+        let grab = RobotCommand {
+            left: ArmCommand {
+                gripper: Some(GripperCommand::CLOSE),
+                ..down.left
+            },
+            ..down
+        };
+        run(&mut sim, &grab, 0.5);
+        let bin = sim.scene().container.bottom_center_in_base;
+        let over = left_to(&sim, bin.x, bin.y, bin.z + 0.25, None);
+        run(&mut sim, &over, 3.0);
+        let drop = RobotCommand {
+            left: ArmCommand {
+                gripper: Some(GripperCommand::OPEN),
+                ..over.left
+            },
+            ..over
+        };
+        run(&mut sim, &drop, 1.0);
+        assert!(
+            sim.scene().is_in_container("cube"),
+            "{:?}",
+            sim.scene().object("cube")
+        );
+    }
+}
