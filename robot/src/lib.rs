@@ -18,6 +18,8 @@ mod ik;
 mod link;
 mod links;
 mod model;
+#[cfg(feature = "ros")]
+pub mod ros;
 mod safety;
 mod sim;
 mod state;
