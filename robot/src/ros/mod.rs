@@ -1,3 +1,16 @@
-//! ROS 1 plumbing shared by the adapter, the sim node and the recorder.
+//! ROS 1 to Baxter: Embody's message types (generated from `assets/ros`), Baxter's names, the
+//! conversions, object detection input, node sessions that survive a master restart, and the
+//! simulated Baxter served as a ROS node. The adapter itself is [`crate::RosLink`].
 
+mod convert;
 pub mod msg;
+pub mod names;
+mod objects;
+mod receive;
+mod session;
+mod sim_node;
+
+pub use convert::{GripperRequest, MessageError};
+pub use objects::{CameraMount, DetectedObject};
+pub use session::{Connection, DEFAULT_MASTER_URI, RosConfig};
+pub use sim_node::{SIM_GRIPPER_ID, SimNode, SimNodeConfig};

@@ -1,0 +1,386 @@
+//! Conversions between Embody's robot types and Baxter's messages. Everything that comes from
+//! the wire is checked: unknown joint names are skipped, NaN and short arrays are refused.
+
+use nalgebra::{Quaternion, Translation3, UnitQuaternion};
+use roslibrust::codegen::integral_types::Time;
+
+use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
+use crate::{
+    ARM_DOF, GripperCommand, GripperState, HEAD_PAN_JOINT, HeadCommand, HeadState, JointPositions,
+    Pose, RobotState, Side,
+};
+
+/// Why a message could not be used.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MessageError {
+    /// A `JointCommand` in a mode other than `POSITION_MODE` (1).
+    #[error("joint command mode {mode} is not supported (only POSITION_MODE 1)")]
+    UnsupportedMode {
+        /// The mode received.
+        mode: i32,
+    },
+    /// `names` and the value array differ in length.
+    #[error("{names} joint names but {values} values")]
+    LengthMismatch {
+        /// Number of names.
+        names: usize,
+        /// Number of values.
+        values: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error("non-finite value for {what}")]
+    NonFinite {
+        /// Which field.
+        what: String,
+    },
+    /// An `EndEffectorCommand` this side does not handle.
+    #[error("end effector command {command:?} with args {args:?} not understood")]
+    UnknownGripperCommand {
+        /// The command string.
+        command: String,
+        /// Its JSON arguments.
+        args: String,
+    },
+}
+
+/// The wall clock as a ROS time (ROS stamps are wall time; Embody's own clock is monotonic).
+pub fn ros_now() -> Time {
+    let since_epoch = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap_or_default();
+    Time {
+        secs: i32::try_from(since_epoch.as_secs()).unwrap_or(i32::MAX),
+        nsecs: i32::try_from(since_epoch.subsec_nanos()).unwrap_or(0),
+    }
+}
+
+/// A header stamped now in `frame_id`.
+pub fn header(frame_id: &str) -> std_msgs::Header {
+    std_msgs::Header {
+        seq: 0,
+        stamp: ros_now(),
+        frame_id: frame_id.to_owned(),
+    }
+}
+
+/// A pose as `geometry_msgs/Pose`.
+pub fn pose_to_msg(pose: &Pose) -> geometry_msgs::Pose {
+    let t = pose.translation.vector;
+    let q = pose.rotation.quaternion();
+    geometry_msgs::Pose {
+        position: geometry_msgs::Point {
+            x: t.x,
+            y: t.y,
+            z: t.z,
+        },
+        orientation: geometry_msgs::Quaternion {
+            x: q.i,
+            y: q.j,
+            z: q.k,
+            w: q.w,
+        },
+    }
+}
+
+/// A `geometry_msgs/Pose` as a pose; `None` if it holds NaN or a zero quaternion.
+pub fn pose_from_msg(msg: &geometry_msgs::Pose) -> Option<Pose> {
+    let p = &msg.position;
+    let o = &msg.orientation;
+    let rotation = UnitQuaternion::try_new(Quaternion::new(o.w, o.x, o.y, o.z), 1e-9)?;
+    let values = [p.x, p.y, p.z, o.x, o.y, o.z, o.w];
+    values
+        .iter()
+        .all(|v| v.is_finite())
+        .then(|| Pose::from_parts(Translation3::new(p.x, p.y, p.z), rotation))
+}
+
+/// `/robot/joint_states` for `state`: head pan, then both arms in Baxter's order.
+pub fn joint_state_msg(state: &RobotState) -> sensor_msgs::JointState {
+    let mut msg = sensor_msgs::JointState {
+        header: header("base"),
+        ..Default::default()
+    };
+    msg.name.push(HEAD_PAN_JOINT.to_owned());
+    msg.position.push(state.head.pan);
+    msg.velocity.push(0.0);
+    msg.effort.push(0.0);
+    for side in Side::BOTH {
+        let arm = state.arm(side);
+        for (i, name) in side.joint_names().iter().enumerate() {
+            msg.name.push((*name).to_owned());
+            msg.position.push(arm.joints.to_array()[i]);
+            msg.velocity.push(arm.velocities.to_array()[i]);
+            msg.effort.push(0.0);
+        }
+    }
+    msg
+}
+
+/// Writes the joints named in `msg` into `state` (matched by name, as Baxter publishes the
+/// grippers' and head's joints in the same message); returns how many arm joints were set.
+pub fn apply_joint_state(
+    msg: &sensor_msgs::JointState,
+    state: &mut RobotState,
+) -> Result<usize, MessageError> {
+    if msg.position.len() != msg.name.len() {
+        return Err(MessageError::LengthMismatch {
+            names: msg.name.len(),
+            values: msg.position.len(),
+        });
+    }
+    let mut matched = 0;
+    for (i, name) in msg.name.iter().enumerate() {
+        let position = msg.position[i];
+        if !position.is_finite() {
+            return Err(MessageError::NonFinite { what: name.clone() });
+        }
+        let velocity = msg.velocity.get(i).copied().filter(|v| v.is_finite());
+        if name == HEAD_PAN_JOINT {
+            state.head.pan = position;
+        } else if let Some((side, index)) = Side::parse_joint_name(name) {
+            let arm = state.arm_mut(side);
+            let mut joints = arm.joints.to_array();
+            joints[index] = position;
+            arm.joints = JointPositions::from_array(joints);
+            let mut velocities = arm.velocities.to_array();
+            velocities[index] = velocity.unwrap_or(0.0);
+            arm.velocities = crate::JointVelocities::from_array(velocities);
+            matched += 1;
+        }
+    }
+    Ok(matched)
+}
+
+/// A `JointCommand` in position mode for one arm.
+pub fn joint_command_msg(side: Side, joints: &JointPositions) -> baxter_core_msgs::JointCommand {
+    baxter_core_msgs::JointCommand {
+        mode: baxter_core_msgs::JointCommand::POSITION_MODE,
+        command: joints.to_array().to_vec(),
+        names: side.joint_names().iter().map(|n| (*n).to_owned()).collect(),
+    }
+}
+
+/// The target of a position-mode `JointCommand` for `side`, joints matched by name; joints it
+/// leaves out keep their value in `current` (Baxter accepts partial commands too).
+pub fn joint_command_target(
+    side: Side,
+    msg: &baxter_core_msgs::JointCommand,
+    current: &JointPositions,
+) -> Result<JointPositions, MessageError> {
+    if msg.mode != baxter_core_msgs::JointCommand::POSITION_MODE {
+        return Err(MessageError::UnsupportedMode { mode: msg.mode });
+    }
+    if msg.command.len() != msg.names.len() {
+        return Err(MessageError::LengthMismatch {
+            names: msg.names.len(),
+            values: msg.command.len(),
+        });
+    }
+    let mut target = current.to_array();
+    for (name, value) in msg.names.iter().zip(&msg.command) {
+        if !value.is_finite() {
+            return Err(MessageError::NonFinite { what: name.clone() });
+        }
+        if let Some((s, index)) = Side::parse_joint_name(name)
+            && s == side
+            && index < ARM_DOF
+        {
+            target[index] = *value;
+        }
+    }
+    Ok(JointPositions::from_array(target))
+}
+
+/// Baxter's tristate flags: 0 false, 1 true, 2 unknown (read as false).
+fn tristate(flag: bool) -> u8 {
+    u8::from(flag)
+}
+
+/// An `EndEffectorState` for a gripper with hardware `id`.
+pub fn gripper_state_msg(id: u32, state: &GripperState) -> baxter_core_msgs::EndEffectorState {
+    baxter_core_msgs::EndEffectorState {
+        timestamp: ros_now(),
+        id,
+        enabled: 1,
+        calibrated: tristate(state.calibrated),
+        ready: tristate(state.ready),
+        moving: tristate(state.moving),
+        gripping: tristate(state.gripping),
+        position: state.position as f32,
+        force: 30.0,
+        ..Default::default()
+    }
+}
+
+/// The gripper state in an `EndEffectorState`.
+pub fn gripper_state_from_msg(msg: &baxter_core_msgs::EndEffectorState) -> GripperState {
+    let position = f64::from(msg.position);
+    GripperState {
+        calibrated: msg.calibrated == 1,
+        ready: msg.ready == 1,
+        moving: msg.moving == 1,
+        gripping: msg.gripping == 1,
+        position: if position.is_finite() {
+            position.clamp(0.0, 100.0)
+        } else {
+            0.0
+        },
+    }
+}
+
+/// What an `EndEffectorCommand` asks of a gripper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GripperRequest {
+    /// `calibrate`.
+    Calibrate,
+    /// `go` with `{"position": ..}`.
+    Go(GripperCommand),
+}
+
+/// `go` to `command.position` for the gripper with hardware `id`.
+pub fn gripper_go_msg(id: u32, command: GripperCommand) -> baxter_core_msgs::EndEffectorCommand {
+    baxter_core_msgs::EndEffectorCommand {
+        id,
+        command: baxter_core_msgs::EndEffectorCommand::CMD_GO.to_owned(),
+        args: serde_json::json!({ "position": command.position.clamp(0.0, 100.0) }).to_string(),
+        sender: "embody".to_owned(),
+        sequence: 0,
+    }
+}
+
+/// `calibrate` for the gripper with hardware `id`.
+pub fn gripper_calibrate_msg(id: u32) -> baxter_core_msgs::EndEffectorCommand {
+    baxter_core_msgs::EndEffectorCommand {
+        id,
+        command: baxter_core_msgs::EndEffectorCommand::CMD_CALIBRATE.to_owned(),
+        args: String::new(),
+        sender: "embody".to_owned(),
+        sequence: 0,
+    }
+}
+
+/// Reads an `EndEffectorCommand` (`calibrate`, or `go` with a JSON position).
+pub fn gripper_request(
+    msg: &baxter_core_msgs::EndEffectorCommand,
+) -> Result<GripperRequest, MessageError> {
+    let unknown = || MessageError::UnknownGripperCommand {
+        command: msg.command.clone(),
+        args: msg.args.clone(),
+    };
+    match msg.command.as_str() {
+        baxter_core_msgs::EndEffectorCommand::CMD_CALIBRATE => Ok(GripperRequest::Calibrate),
+        baxter_core_msgs::EndEffectorCommand::CMD_GO => {
+            let args: serde_json::Value = serde_json::from_str(&msg.args).map_err(|_| unknown())?;
+            let position = args
+                .get("position")
+                .and_then(serde_json::Value::as_f64)
+                .filter(|p| p.is_finite())
+                .ok_or_else(unknown)?;
+            Ok(GripperRequest::Go(GripperCommand {
+                position: position.clamp(0.0, 100.0),
+            }))
+        }
+        _ => Err(unknown()),
+    }
+}
+
+/// A `HeadPanCommand` with pan enabled.
+pub fn head_command_msg(command: &HeadCommand) -> baxter_core_msgs::HeadPanCommand {
+    baxter_core_msgs::HeadPanCommand {
+        target: command.pan as f32,
+        speed_ratio: command.speed_ratio.clamp(0.0, 1.0) as f32,
+        enable_pan_request: baxter_core_msgs::HeadPanCommand::REQUEST_PAN_ENABLE,
+    }
+}
+
+/// The head move in a `HeadPanCommand`; `None` if it is not finite.
+pub fn head_command_from_msg(msg: &baxter_core_msgs::HeadPanCommand) -> Option<HeadCommand> {
+    let pan = f64::from(msg.target);
+    let speed_ratio = f64::from(msg.speed_ratio);
+    (pan.is_finite() && speed_ratio.is_finite()).then_some(HeadCommand { pan, speed_ratio })
+}
+
+/// A `HeadState`.
+pub fn head_state_msg(state: &HeadState) -> baxter_core_msgs::HeadState {
+    baxter_core_msgs::HeadState {
+        pan: state.pan as f32,
+        isTurning: state.is_turning,
+        isNodding: false,
+        isPanEnabled: true,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Baxter;
+
+    #[test]
+    fn joint_state_round_trips_by_name() {
+        let baxter = Baxter::embedded().unwrap();
+        let mut state = RobotState::at_rest(&baxter, 0.0);
+        state.right.joints = JointPositions::from_array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
+        state.head.pan = 0.25;
+        let mut msg = joint_state_msg(&state);
+        // Baxter's order differs from ours, and it carries gripper joints too.
+        msg.name.reverse();
+        msg.position.reverse();
+        msg.velocity.reverse();
+        msg.name.push("l_gripper_l_finger_joint".into());
+        msg.position.push(0.01);
+        let mut read = RobotState::at_rest(&baxter, 0.0);
+        assert_eq!(apply_joint_state(&msg, &mut read), Ok(14));
+        assert_eq!(read.right.joints, state.right.joints);
+        assert_eq!(read.head.pan, 0.25);
+        msg.position[0] = f64::NAN;
+        assert!(apply_joint_state(&msg, &mut read).is_err());
+    }
+
+    #[test]
+    fn joint_command_is_matched_by_name_and_checked() {
+        let q = JointPositions::from_array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
+        let mut msg = joint_command_msg(Side::Left, &q);
+        let current = JointPositions::default();
+        assert_eq!(joint_command_target(Side::Left, &msg, &current), Ok(q));
+        msg.names.truncate(1);
+        msg.command.truncate(1);
+        let partial = joint_command_target(Side::Left, &msg, &current).unwrap();
+        assert_eq!(partial.to_array(), [0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        msg.mode = baxter_core_msgs::JointCommand::VELOCITY_MODE;
+        assert_eq!(
+            joint_command_target(Side::Left, &msg, &current),
+            Err(MessageError::UnsupportedMode { mode: 2 })
+        );
+    }
+
+    #[test]
+    fn gripper_go_round_trips_and_bad_args_are_refused() {
+        let msg = gripper_go_msg(65538, GripperCommand { position: 40.0 });
+        assert_eq!(
+            gripper_request(&msg),
+            Ok(GripperRequest::Go(GripperCommand { position: 40.0 }))
+        );
+        let mut bad = msg.clone();
+        bad.args = "{\"position\": \"wide\"}".into();
+        assert!(gripper_request(&bad).is_err());
+        assert_eq!(
+            gripper_request(&gripper_calibrate_msg(1)),
+            Ok(GripperRequest::Calibrate)
+        );
+    }
+
+    #[test]
+    fn pose_round_trips_and_nan_is_refused() {
+        let pose = Pose::from_parts(
+            Translation3::new(0.5, -0.2, 0.1),
+            UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+        );
+        let back = pose_from_msg(&pose_to_msg(&pose)).unwrap();
+        assert!((back.translation.vector - pose.translation.vector).norm() < 1e-12);
+        assert!(back.rotation.angle_to(&pose.rotation) < 1e-12);
+        let mut msg = pose_to_msg(&pose);
+        msg.position.x = f64::NAN;
+        assert_eq!(pose_from_msg(&msg), None);
+    }
+}

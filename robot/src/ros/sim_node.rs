@@ -1,0 +1,505 @@
+//! `embody sim` on ROS: the simulated Baxter served on a ROS 1 master with Baxter's topics,
+//! types and rates, so the ROS adapter drives it exactly as it drives the robot.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use parking_lot::Mutex;
+use roslibrust::ros1::{NodeHandle, Publisher};
+use roslibrust::{RosMessageType, ServiceError};
+use tokio::task::JoinSet;
+
+use super::convert::{self, GripperRequest};
+use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
+use super::names;
+use super::objects::{self, CameraMount};
+use super::receive::{for_each, subscribe};
+use super::session::{self, Connection, ConnectionSlot, RosConfig};
+use crate::{
+    ArmIk, Baxter, HeadCommand, IkConfig, IkTarget, JointCommand, JointPositions, LinkError,
+    ObjectSupport, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
+};
+
+/// The hardware id the simulated grippers report (commands must carry it, as on Baxter).
+pub const SIM_GRIPPER_ID: u32 = 65538;
+
+/// Settings of [`SimNode`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimNodeConfig {
+    /// Master and node name. Default: `ROS_MASTER_URI`, node `/embody_sim`.
+    pub ros: RosConfig,
+    /// The camera the simulated `find_object_2d` reports in. Default: the thesis's mount.
+    pub camera: CameraMount,
+    /// Period of `/robot/joint_states`, endpoint, head and gripper states. Default 10 ms
+    /// (Baxter's 100 Hz).
+    pub state_period: Duration,
+    /// Period of `/robot/state`, `/objectsStamped` and `/tf`. Default 100 ms.
+    pub slow_period: Duration,
+    /// Without a joint command for this long an arm holds. Default 0.2 s (as Baxter).
+    pub command_timeout: Duration,
+}
+
+impl Default for SimNodeConfig {
+    fn default() -> Self {
+        Self {
+            ros: RosConfig::from_env("/embody_sim"),
+            camera: CameraMount::thesis(),
+            state_period: Duration::from_millis(10),
+            slow_period: Duration::from_millis(100),
+            command_timeout: Duration::from_millis(200),
+        }
+    }
+}
+
+/// Commands received since the last tick.
+#[derive(Debug)]
+struct Inbox {
+    arms: [Option<(JointPositions, Instant)>; 2],
+    head: Option<HeadCommand>,
+    grippers: Vec<(Side, GripperRequest)>,
+    enabled: bool,
+}
+
+impl Inbox {
+    /// This tick's command: arms commanded within `timeout` move, others hold.
+    fn take_command(&mut self, timeout: Duration) -> (RobotCommand, Vec<Side>) {
+        let mut command = RobotCommand::HOLD;
+        let mut calibrate = Vec::new();
+        for side in Side::BOTH {
+            if let Some((target, at)) = self.arms[side as usize]
+                && at.elapsed() <= timeout
+                && self.enabled
+            {
+                command.arm_mut(side).joints = JointCommand::Position(target);
+            }
+        }
+        for (side, request) in self.grippers.drain(..) {
+            match request {
+                GripperRequest::Calibrate => calibrate.push(side),
+                GripperRequest::Go(go) => command.arm_mut(side).gripper = Some(go),
+            }
+        }
+        command.head = self.head.take();
+        (command, calibrate)
+    }
+}
+
+/// The simulated Baxter on a ROS master. Dropping it leaves the master and stops the sim.
+pub struct SimNode {
+    connection: ConnectionSlot,
+    runtime: Option<tokio::runtime::Runtime>,
+    _stepping: RealTimeSim,
+}
+
+impl SimNode {
+    /// Steps `link` in real time and serves it as `config` says, reconnecting to the master
+    /// whenever it goes and returns.
+    pub fn spawn(link: SimLink, config: SimNodeConfig) -> std::io::Result<Self> {
+        let stepping = link.spawn_real_time(config.state_period)?;
+        let runtime = session::runtime("embody-sim-ros")?;
+        let connection: ConnectionSlot = Arc::new(Mutex::new(Connection::Connecting));
+        let ros = config.ros.clone();
+        runtime.spawn(session::supervise(
+            ros,
+            Arc::clone(&connection),
+            move |node| serve(node, link.clone(), config.clone()),
+        ));
+        Ok(Self {
+            connection,
+            runtime: Some(runtime),
+            _stepping: stepping,
+        })
+    }
+
+    /// Whether the node is on the master.
+    pub fn connection(&self) -> Connection {
+        self.connection.lock().clone()
+    }
+}
+
+impl Drop for SimNode {
+    fn drop(&mut self) {
+        if let Some(runtime) = self.runtime.take() {
+            runtime.shutdown_timeout(Duration::from_secs(1));
+        }
+    }
+}
+
+async fn advertise<T: RosMessageType>(
+    node: &NodeHandle,
+    topic: &str,
+    latching: bool,
+) -> Result<Publisher<T>, String> {
+    node.advertise::<T>(topic, 10, latching)
+        .await
+        .map_err(|e| format!("advertising {topic}: {e}"))
+}
+
+async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Result<(), String> {
+    publisher
+        .publish(message)
+        .await
+        .map_err(|e| format!("publishing: {e}"))
+}
+
+/// One session on the master: advertise, subscribe, then tick until something fails.
+async fn serve(node: NodeHandle, link: SimLink, config: SimNodeConfig) -> Result<(), String> {
+    let inbox = Arc::new(Mutex::new(Inbox {
+        arms: [None, None],
+        head: None,
+        grippers: Vec::new(),
+        enabled: true,
+    }));
+    let mut tasks = JoinSet::new();
+    for side in Side::BOTH {
+        let topic = names::joint_command(side);
+        let sub = subscribe::<baxter_core_msgs::JointCommand>(&node, &topic).await?;
+        let (arm_inbox, arm_link) = (Arc::clone(&inbox), link.clone());
+        tasks.spawn(for_each(sub, topic.clone(), move |msg| {
+            let Some(state) = arm_link.latest_state() else {
+                return;
+            };
+            match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
+                Ok(target) => {
+                    arm_inbox.lock().arms[side as usize] = Some((target, Instant::now()));
+                }
+                Err(e) => tracing::warn!(%topic, "ignored a joint command: {e}"),
+            }
+        }));
+        let topic = names::gripper_command(side);
+        let sub = subscribe::<baxter_core_msgs::EndEffectorCommand>(&node, &topic).await?;
+        let gripper_inbox = Arc::clone(&inbox);
+        tasks.spawn(for_each(sub, topic.clone(), move |msg| {
+            if msg.id != SIM_GRIPPER_ID {
+                tracing::warn!(%topic, id = msg.id, "ignored a command for another end effector");
+                return;
+            }
+            match convert::gripper_request(&msg) {
+                Ok(request) => gripper_inbox.lock().grippers.push((side, request)),
+                Err(e) => tracing::warn!(%topic, "ignored: {e}"),
+            }
+        }));
+    }
+    let sub = subscribe::<baxter_core_msgs::HeadPanCommand>(&node, names::HEAD_PAN_COMMAND).await?;
+    let head_inbox = Arc::clone(&inbox);
+    tasks.spawn(for_each(
+        sub,
+        names::HEAD_PAN_COMMAND.to_owned(),
+        move |msg| {
+            head_inbox.lock().head = convert::head_command_from_msg(&msg);
+        },
+    ));
+    let sub = subscribe::<std_msgs::Bool>(&node, names::SET_SUPER_ENABLE).await?;
+    let enable_inbox = Arc::clone(&inbox);
+    tasks.spawn(for_each(
+        sub,
+        names::SET_SUPER_ENABLE.to_owned(),
+        move |msg| {
+            tracing::info!(enabled = msg.data, "set_super_enable");
+            enable_inbox.lock().enabled = msg.data;
+        },
+    ));
+    let mut services = Vec::new();
+    for side in Side::BOTH {
+        services.push(advertise_ik(&node, &link, side).await?);
+    }
+    let states = StatePublishers::advertise(&node).await?;
+    let slow = SlowPublishers::advertise(&node).await?;
+    tasks.spawn(state_loop(link.clone(), states, inbox, config.clone()));
+    tasks.spawn(slow_loop(link, slow, config));
+    let reason = tasks
+        .join_next()
+        .await
+        .map(|done| done.unwrap_or_else(|e| format!("a sim node task failed: {e}")))
+        .unwrap_or_default();
+    drop(services);
+    Err(reason)
+}
+
+struct StatePublishers {
+    joint_states: Publisher<sensor_msgs::JointState>,
+    endpoints: [Publisher<baxter_core_msgs::EndpointState>; 2],
+    grippers: [Publisher<baxter_core_msgs::EndEffectorState>; 2],
+    head: Publisher<baxter_core_msgs::HeadState>,
+}
+
+impl StatePublishers {
+    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+        Ok(Self {
+            joint_states: advertise(node, names::JOINT_STATES, false).await?,
+            endpoints: [
+                advertise(node, &names::endpoint_state(Side::Left), false).await?,
+                advertise(node, &names::endpoint_state(Side::Right), false).await?,
+            ],
+            grippers: [
+                advertise(node, &names::gripper_state(Side::Left), false).await?,
+                advertise(node, &names::gripper_state(Side::Right), false).await?,
+            ],
+            head: advertise(node, names::HEAD_STATE, false).await?,
+        })
+    }
+
+    async fn publish(&self, baxter: &Baxter, state: &RobotState) -> Result<(), String> {
+        publish(&self.joint_states, &convert::joint_state_msg(state)).await?;
+        for side in Side::BOTH {
+            let arm = state.arm(side);
+            publish(
+                &self.endpoints[side as usize],
+                &endpoint_msg(baxter, side, state),
+            )
+            .await?;
+            let gripper = convert::gripper_state_msg(SIM_GRIPPER_ID, &arm.gripper);
+            publish(&self.grippers[side as usize], &gripper).await?;
+        }
+        publish(&self.head, &convert::head_state_msg(&state.head)).await
+    }
+}
+
+/// The endpoint pose and its twist (Jacobian times joint velocities), base frame.
+fn endpoint_msg(
+    baxter: &Baxter,
+    side: Side,
+    state: &RobotState,
+) -> baxter_core_msgs::EndpointState {
+    let arm = state.arm(side);
+    let (_, jacobian) = baxter
+        .arm(side)
+        .forward_with_jacobian(arm.joints.as_vector());
+    let twist = jacobian * arm.velocities.as_vector();
+    let vector = |i: usize| geometry_msgs::Vector3 {
+        x: twist[i],
+        y: twist[i + 1],
+        z: twist[i + 2],
+    };
+    baxter_core_msgs::EndpointState {
+        header: convert::header("base"),
+        pose: convert::pose_to_msg(&arm.endpoint_in_base),
+        twist: geometry_msgs::Twist {
+            linear: vector(0),
+            angular: vector(3),
+        },
+        wrench: geometry_msgs::Wrench::default(),
+    }
+}
+
+/// 100 Hz: apply what arrived, publish the state.
+async fn state_loop(
+    link: SimLink,
+    publishers: StatePublishers,
+    inbox: Arc<Mutex<Inbox>>,
+    config: SimNodeConfig,
+) -> String {
+    let baxter = link.with_sim(|sim| sim.baxter().clone());
+    let mut interval = tokio::time::interval(config.state_period);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    loop {
+        interval.tick().await;
+        let (command, calibrate) = inbox.lock().take_command(config.command_timeout);
+        for side in calibrate {
+            if let Err(e) = link.calibrate_gripper(side) {
+                tracing::warn!("calibrate: {e}");
+            }
+        }
+        match link.send(&command) {
+            Ok(()) => {}
+            Err(e @ LinkError::GripperNotCalibrated { .. }) => tracing::warn!("{e}"),
+            Err(e) => return format!("the simulator refused a command: {e}"),
+        }
+        let Some(state) = link.latest_state() else {
+            continue;
+        };
+        if let Err(e) = publishers.publish(&baxter, &state).await {
+            return e;
+        }
+    }
+}
+
+struct SlowPublishers {
+    robot_state: Publisher<baxter_core_msgs::AssemblyState>,
+    objects: Publisher<super::msg::find_object_2d::ObjectsStamped>,
+    tf: Publisher<super::msg::tf2_msgs::TFMessage>,
+}
+
+impl SlowPublishers {
+    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+        Ok(Self {
+            robot_state: advertise(node, names::ROBOT_STATE, true).await?,
+            objects: advertise(node, names::OBJECTS_STAMPED, false).await?,
+            tf: advertise(node, names::TF, false).await?,
+        })
+    }
+}
+
+/// 10 Hz: the robot's enable state, and the objects lying on the table as `find_object_2d`
+/// would report them (ids from 1 in scene order).
+async fn slow_loop(link: SimLink, publishers: SlowPublishers, config: SimNodeConfig) -> String {
+    let mut interval = tokio::time::interval(config.slow_period);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    loop {
+        interval.tick().await;
+        let robot_state = baxter_core_msgs::AssemblyState {
+            ready: true,
+            enabled: true,
+            ..Default::default()
+        };
+        let Some(scene) = link.scene() else {
+            continue;
+        };
+        let visible: Vec<_> = scene
+            .objects
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.support == ObjectSupport::Table)
+            .map(|(i, o)| (u32::try_from(i + 1).unwrap_or(u32::MAX), o))
+            .collect();
+        let sizes: Vec<_> = visible
+            .iter()
+            .map(|(id, o)| (*id, (o.size.x * 1e3) as f32, (o.size.y * 1e3) as f32))
+            .collect();
+        let poses: Vec<_> = visible
+            .iter()
+            .map(|(id, o)| (*id, o.pose_in_base))
+            .collect();
+        let result = async {
+            publish(&publishers.robot_state, &robot_state).await?;
+            publish(
+                &publishers.tf,
+                &objects::objects_tf_msg(&poses, &config.camera),
+            )
+            .await?;
+            publish(
+                &publishers.objects,
+                &objects::objects_msg(&config.camera.frame_id, &sizes),
+            )
+            .await
+        };
+        if let Err(e) = result.await {
+            return e;
+        }
+    }
+}
+
+/// Baxter's IK service for one arm, answered by Embody's solver (seeded from the request's
+/// seed or the current joints).
+async fn advertise_ik(
+    node: &NodeHandle,
+    link: &SimLink,
+    side: Side,
+) -> Result<roslibrust::ros1::ServiceServer, String> {
+    let chain = link.with_sim(|sim| sim.baxter().arm(side).clone());
+    let ik = Mutex::new(ArmIk::new(chain, IkConfig::default()));
+    let link = link.clone();
+    let name = names::ik_service(side);
+    node.advertise_service::<baxter_core_msgs::SolvePositionIK, _>(&name, move |request| {
+        let current = link
+            .latest_state()
+            .ok_or_else(|| ServiceError::msg("the simulator has no state yet"))?;
+        Ok(solve_ik(&mut ik.lock(), side, &request, &current))
+    })
+    .await
+    .map_err(|e| format!("advertising {name}: {e}"))
+}
+
+fn solve_ik(
+    ik: &mut ArmIk,
+    side: Side,
+    request: &baxter_core_msgs::SolvePositionIKRequest,
+    current: &RobotState,
+) -> baxter_core_msgs::SolvePositionIKResponse {
+    let mut response = baxter_core_msgs::SolvePositionIKResponse::default();
+    let current_joints = current.arm(side).joints;
+    for (i, pose_stamped) in request.pose_stamp.iter().enumerate() {
+        let user_seed = request
+            .seed_angles
+            .get(i)
+            .filter(|s| !s.name.is_empty())
+            .and_then(|s| {
+                let mut seeded = *current;
+                convert::apply_joint_state(s, &mut seeded).ok()?;
+                Some(seeded.arm(side).joints)
+            });
+        let (seed, seed_type) = match user_seed {
+            Some(seed) => (seed, baxter_core_msgs::SolvePositionIKRequest::SEED_USER),
+            None => (
+                current_joints,
+                baxter_core_msgs::SolvePositionIKRequest::SEED_CURRENT,
+            ),
+        };
+        let in_base = matches!(pose_stamped.header.frame_id.as_str(), "base" | "/base" | "");
+        let solution = convert::pose_from_msg(&pose_stamped.pose)
+            .filter(|_| in_base)
+            .and_then(|pose| {
+                ik.solve(&IkTarget::Pose(pose), &seed, &Baxter::neutral(side))
+                    .ok()
+            });
+        match solution {
+            Some(solution) => {
+                response.joints.push(sensor_msgs::JointState {
+                    header: convert::header("base"),
+                    name: side.joint_names().iter().map(|n| (*n).to_owned()).collect(),
+                    position: solution.joints.to_array().to_vec(),
+                    ..Default::default()
+                });
+                response.isValid.push(true);
+                response.result_type.push(seed_type);
+            }
+            None => {
+                response.joints.push(sensor_msgs::JointState::default());
+                response.isValid.push(false);
+                response
+                    .result_type
+                    .push(baxter_core_msgs::SolvePositionIKResponse::RESULT_INVALID);
+            }
+        }
+    }
+    response
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ArmCommand, GripperCommand};
+
+    #[test]
+    fn ik_answers_a_reachable_pose_and_refuses_nan() {
+        let baxter = Baxter::embedded().unwrap();
+        let state = RobotState::at_rest(&baxter, 0.0);
+        let mut ik = ArmIk::new(baxter.arm(Side::Left).clone(), IkConfig::default());
+        let q = JointPositions::from_array([0.2, -0.4, 0.1, 1.0, 0.0, 0.9, 0.1]);
+        let target = baxter.endpoint_in_base(Side::Left, &q);
+        let mut request = baxter_core_msgs::SolvePositionIKRequest::default();
+        let mut pose = geometry_msgs::PoseStamped {
+            header: convert::header("base"),
+            pose: convert::pose_to_msg(&target),
+        };
+        request.pose_stamp.push(pose.clone());
+        pose.pose.position.x = f64::NAN;
+        request.pose_stamp.push(pose);
+        let response = solve_ik(&mut ik, Side::Left, &request, &state);
+        assert_eq!(response.isValid, vec![true, false]);
+        let solved = JointPositions::from_vector(nalgebra::SVector::from_iterator(
+            response.joints[0].position.iter().copied(),
+        ));
+        let reached = baxter.endpoint_in_base(Side::Left, &solved);
+        assert!((reached.translation.vector - target.translation.vector).norm() < 1e-3);
+        assert_eq!(response.joints[0].name[0], "left_s0");
+    }
+
+    #[test]
+    fn stale_arm_commands_hold() {
+        let q = JointPositions::from_array([0.1; 7]);
+        let mut inbox = Inbox {
+            arms: [Some((q, Instant::now())), None],
+            head: None,
+            grippers: vec![(Side::Right, GripperRequest::Go(GripperCommand::CLOSE))],
+            enabled: true,
+        };
+        let (command, calibrate) = inbox.take_command(Duration::from_millis(200));
+        assert_eq!(command.left.joints, JointCommand::Position(q));
+        assert_eq!(command.right.joints, JointCommand::Hold);
+        assert_eq!(command.right.gripper, Some(GripperCommand::CLOSE));
+        assert!(calibrate.is_empty());
+        let (command, _) = inbox.take_command(Duration::ZERO);
+        assert_eq!(command.left, ArmCommand::HOLD);
+    }
+}

@@ -1,0 +1,143 @@
+//! `embody sim`'s ROS node against a real roscore and real `rostopic`/`rospy` peers.
+
+#![cfg(feature = "ros")]
+
+mod util;
+
+use std::time::Duration;
+
+use embody_robot::ros::{Connection, RosConfig, SimNode, SimNodeConfig};
+use embody_robot::{Baxter, RobotLink, Side, SimBaxter, SimConfig, SimLink};
+
+fn sim_node(core: &util::Roscore) -> (SimLink, SimNode) {
+    let link = SimLink::new(SimBaxter::new(
+        Baxter::embedded().unwrap(),
+        SimConfig::default(),
+    ));
+    let config = SimNodeConfig {
+        ros: RosConfig::with_master(&core.uri(), "/embody_sim"),
+        ..SimNodeConfig::default()
+    };
+    let node = SimNode::spawn(link.clone(), config).unwrap();
+    let up = util::wait_for(Duration::from_secs(10), || {
+        (node.connection() == Connection::Connected).then_some(())
+    });
+    assert!(
+        up.is_some(),
+        "sim node did not connect: {:?}",
+        node.connection()
+    );
+    (link, node)
+}
+
+/// The `position` of `joint` in one `rostopic echo` of `/robot/joint_states` (names as a
+/// YAML block list, positions as a flow list).
+fn echoed_position(echo: &str, joint: &str) -> Option<f64> {
+    let names: Vec<&str> = echo
+        .lines()
+        .skip_while(|l| !l.starts_with("name:"))
+        .skip(1)
+        .map_while(|l| l.trim().strip_prefix("- "))
+        .collect();
+    let line = echo.lines().find(|l| l.starts_with("position:"))?;
+    let inner = line.split_once('[')?.1.rsplit_once(']')?.0;
+    let positions: Vec<&str> = inner.split(',').map(str::trim).collect();
+    let i = names.iter().position(|n| *n == joint)?;
+    positions.get(i)?.parse().ok()
+}
+
+#[test]
+fn rostopic_joint_command_moves_the_sim_and_joint_states_show_it() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let (link, _node) = sim_node(&core);
+    let target = 0.3;
+    let command = format!("{{mode: 1, command: [{target}], names: [left_s0]}}");
+    let _publisher = core.spawn_peer(
+        "rostopic",
+        &[
+            "pub",
+            "-r",
+            "50",
+            "/robot/limb/left/joint_command",
+            "baxter_core_msgs/JointCommand",
+            &command,
+        ],
+    );
+    let moved = util::wait_for(Duration::from_secs(20), || {
+        let s0 = link.latest_state()?.arm(Side::Left).joints.get(0)?;
+        ((s0 - target).abs() < 0.01).then_some(s0)
+    });
+    assert!(moved.is_some(), "left_s0 did not reach {target}");
+    let echo = core.run(
+        "rostopic",
+        &["echo", "-n", "1", "/robot/joint_states"],
+        Duration::from_secs(15),
+    );
+    let text = String::from_utf8_lossy(&echo.stdout);
+    let s0 = echoed_position(&text, "left_s0").unwrap_or_else(|| panic!("no left_s0 in {text}"));
+    assert!((s0 - target).abs() < 0.01, "joint_states says {s0}");
+    // The right arm was not commanded and stayed in neutral.
+    let right_s1 = echoed_position(&text, "right_s1").unwrap();
+    assert!((right_s1 - Baxter::neutral(Side::Right).get(1).unwrap()).abs() < 1e-6);
+}
+
+#[test]
+fn rospy_client_gets_a_valid_answer_from_the_ik_service() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let (link, _node) = sim_node(&core);
+    let baxter = Baxter::embedded().unwrap();
+    let neutral = link.latest_state().unwrap().left.endpoint_in_base;
+    let target = nalgebra::Translation3::new(0.05, -0.05, -0.05) * neutral;
+    let (p, q) = (target.translation.vector, target.rotation.quaternion());
+    let script = format!(
+        r#"
+import rospy
+from baxter_core_msgs.srv import SolvePositionIK, SolvePositionIKRequest
+from geometry_msgs.msg import PoseStamped, Pose, Point, Quaternion
+from std_msgs.msg import Header
+rospy.init_node('ik_client', anonymous=True)
+name = '/ExternalTools/left/PositionKinematicsNode/IKService'
+rospy.wait_for_service(name, 10)
+ik = rospy.ServiceProxy(name, SolvePositionIK)
+req = SolvePositionIKRequest()
+req.pose_stamp.append(PoseStamped(header=Header(frame_id='base'), pose=Pose(
+    position=Point({}, {}, {}), orientation=Quaternion({}, {}, {}, {}))))
+resp = ik(req)
+print('valid', resp.isValid[0], resp.result_type[0])
+print('names', ' '.join(resp.joints[0].name))
+print('joints', ' '.join(repr(v) for v in resp.joints[0].position))
+"#,
+        p.x, p.y, p.z, q.i, q.j, q.k, q.w
+    );
+    let out = core.run(
+        "/usr/bin/python3",
+        &["-c", &script],
+        Duration::from_secs(30),
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("valid True 2"),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let names = text.lines().find_map(|l| l.strip_prefix("names ")).unwrap();
+    assert_eq!(
+        names.split(' ').collect::<Vec<_>>(),
+        Side::Left.joint_names()
+    );
+    let joints: Vec<f64> = text
+        .lines()
+        .find_map(|l| l.strip_prefix("joints "))
+        .unwrap()
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let solved = embody_robot::JointPositions::from_array(joints.try_into().unwrap());
+    let reached = baxter.endpoint_in_base(Side::Left, &solved);
+    let error = (reached.translation.vector - target.translation.vector).norm();
+    assert!(error < 1e-3, "IK answer is {error} m off");
+}

@@ -1,0 +1,246 @@
+//! Real ROS 1 peers for the tests: a `roscore` on its own free port on 127.0.0.1 (killed with
+//! its children on drop), and `rostopic`/`rospy` processes that can use Baxter's message types
+//! (genpy generates them from Embody's own `.msg` files into the test's temporary directory).
+
+#![allow(dead_code)]
+
+use std::net::{TcpListener, TcpStream};
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// A `roscore` on 127.0.0.1, in its own process group so that rosmaster and rosout stop with it.
+pub struct Roscore {
+    child: Option<Child>,
+    port: u16,
+    home: tempfile::TempDir,
+}
+
+impl Roscore {
+    /// Starts `roscore` on a free port and waits until the master accepts connections; `None`
+    /// (with a message) when ROS is not installed.
+    pub fn start() -> Option<Self> {
+        if Command::new("roscore").arg("--help").output().is_err() {
+            eprintln!("SKIPPED: roscore is not installed (apt-get install ros-core)");
+            return None;
+        }
+        let port = free_port();
+        let home = tempfile::tempdir().expect("temp dir");
+        let mut core = Self {
+            child: None,
+            port,
+            home,
+        };
+        core.spawn();
+        generate_baxter_python_messages(&core.python_path());
+        Some(core)
+    }
+
+    /// `http://127.0.0.1:PORT`.
+    pub fn uri(&self) -> String {
+        format!("http://127.0.0.1:{}", self.port)
+    }
+
+    fn python_path(&self) -> PathBuf {
+        self.home.path().join("python")
+    }
+
+    fn spawn(&mut self) {
+        let log = std::fs::File::create(self.home.path().join("roscore.log")).expect("log file");
+        let err = log.try_clone().expect("log file");
+        let child = self
+            .command("roscore")
+            .args(["-p", &self.port.to_string()])
+            .stdout(log)
+            .stderr(err)
+            .process_group(0)
+            .spawn()
+            .expect("start roscore");
+        self.child = Some(child);
+        let deadline = Instant::now() + Duration::from_secs(20);
+        while TcpStream::connect(("127.0.0.1", self.port)).is_err() {
+            assert!(Instant::now() < deadline, "roscore did not come up");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Kills roscore, master and rosout.
+    pub fn kill(&mut self) {
+        let Some(mut child) = self.child.take() else {
+            return;
+        };
+        let group = format!("-{}", child.id());
+        let _ = kill().args(["-INT", "--", &group]).status();
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while Instant::now() < deadline {
+            if let Ok(Some(_)) = child.try_wait() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let _ = kill().args(["-KILL", "--", &group]).status();
+        let _ = child.wait();
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while TcpStream::connect(("127.0.0.1", self.port)).is_ok() && Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Kills and starts roscore again on the same port (a fresh master, no registrations).
+    pub fn restart(&mut self) {
+        self.kill();
+        self.spawn();
+    }
+
+    /// `program` set up to talk to this master from 127.0.0.1, with Baxter's Python messages.
+    pub fn command(&self, program: &str) -> Command {
+        let mut command = Command::new(program);
+        command
+            .env("ROS_MASTER_URI", self.uri())
+            .env("ROS_IP", "127.0.0.1")
+            .env_remove("ROS_HOSTNAME")
+            .env("ROS_HOME", self.home.path())
+            .env("ROS_LOG_DIR", self.home.path().join("log"))
+            .env("PYTHONPATH", self.python_path())
+            .stdin(Stdio::null());
+        command
+    }
+
+    /// Runs `program args` with a time limit; the output so far if it runs over.
+    pub fn run(&self, program: &str, args: &[&str], limit: Duration) -> Output {
+        let child = self
+            .command(program)
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .process_group(0)
+            .spawn()
+            .expect("start peer");
+        wait_with_limit(child, limit)
+    }
+
+    /// Starts `program args` in the background (killed by [`Peer`]'s drop).
+    pub fn spawn_peer(&self, program: &str, args: &[&str]) -> Peer {
+        let child = self
+            .command(program)
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .process_group(0)
+            .spawn()
+            .expect("start peer");
+        Peer(Some(child))
+    }
+}
+
+impl Drop for Roscore {
+    fn drop(&mut self) {
+        self.kill();
+    }
+}
+
+/// A background ROS process, killed with its group on drop.
+pub struct Peer(Option<Child>);
+
+impl Drop for Peer {
+    fn drop(&mut self) {
+        if let Some(mut child) = self.0.take() {
+            let _ = kill()
+                .args(["-KILL", "--", &format!("-{}", child.id())])
+                .status();
+            let _ = child.wait();
+        }
+    }
+}
+
+fn wait_with_limit(mut child: Child, limit: Duration) -> Output {
+    let deadline = Instant::now() + limit;
+    while Instant::now() < deadline {
+        if let Ok(Some(_)) = child.try_wait() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = kill()
+        .args(["-INT", "--", &format!("-{}", child.id())])
+        .status();
+    std::thread::sleep(Duration::from_millis(200));
+    let _ = kill()
+        .args(["-KILL", "--", &format!("-{}", child.id())])
+        .status();
+    child.wait_with_output().expect("peer output")
+}
+
+fn free_port() -> u16 {
+    TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free port")
+}
+
+/// Embody's `assets/ros` folder.
+pub fn message_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/ros")
+}
+
+/// Generates the `baxter_core_msgs` Python package from Embody's `.msg`/`.srv` files.
+fn generate_baxter_python_messages(python: &Path) {
+    let root = message_root();
+    let package = python.join("baxter_core_msgs");
+    let include: Vec<String> = [
+        "baxter_core_msgs",
+        "std_msgs",
+        "geometry_msgs",
+        "sensor_msgs",
+    ]
+    .iter()
+    .map(|p| format!("-I{p}:{}", root.join(p).join("msg").display()))
+    .collect();
+    for (kind, script) in [("msg", "genmsg_py.py"), ("srv", "gensrv_py.py")] {
+        let script = format!("/usr/lib/genpy/{script}");
+        let out = package.join(kind);
+        let files: Vec<PathBuf> = std::fs::read_dir(root.join("baxter_core_msgs").join(kind))
+            .expect("message folder")
+            .map(|e| e.expect("entry").path())
+            .collect();
+        let status = Command::new("/usr/bin/python3")
+            .arg(&script)
+            .args(["-p", "baxter_core_msgs", "-o"])
+            .arg(&out)
+            .args(&include)
+            .args(&files)
+            .status()
+            .expect("genpy (apt-get install python3-genpy)");
+        assert!(status.success(), "genpy failed");
+        let status = Command::new("/usr/bin/python3")
+            .arg(&script)
+            .args(["--initpy", "-p", "baxter_core_msgs", "-o"])
+            .arg(&out)
+            .status()
+            .expect("genpy");
+        assert!(status.success(), "genpy --initpy failed");
+    }
+    std::fs::write(package.join("__init__.py"), "").expect("write __init__.py");
+}
+
+/// Polls `f` every 20 ms until it returns `Some`, at most `limit`.
+pub fn wait_for<T>(limit: Duration, mut f: impl FnMut() -> Option<T>) -> Option<T> {
+    let deadline = Instant::now() + limit;
+    loop {
+        if let Some(v) = f() {
+            return Some(v);
+        }
+        if Instant::now() >= deadline {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// `kill`, quiet about processes that are already gone.
+fn kill() -> Command {
+    let mut command = Command::new("kill");
+    command.stderr(Stdio::null());
+    command
+}
