@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Installs what Embody's build and tests need on Debian 12 (bookworm). Run as root (or with sudo).
+# Installs what Embody's build and tests need on Debian 12 (bookworm); idempotent.
+# Runs apt as root, through sudo when started as another user.
 set -euo pipefail
+
+as_root=()
+[ "$(id -u)" -eq 0 ] || as_root=(sudo)
 
 if ! command -v cargo >/dev/null 2>&1; then
     echo "setup: cargo not found; install Rust 1.95 or newer (rustup) first" >&2
@@ -15,7 +19,7 @@ for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq
-    apt-get install -y -qq --no-install-recommends "${missing[@]}"
+    "${as_root[@]}" apt-get update -qq
+    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
+        apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi

@@ -82,10 +82,6 @@ impl Window {
     }
 }
 
-fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
-}
-
 /// Which neighbour a cell's best path came from.
 #[derive(Clone, Copy, PartialEq, Eq)]
 #[repr(u8)]
@@ -97,8 +93,10 @@ enum Step {
 }
 
 /// Fills one row of the accumulated-cost matrix from the previous row, recording each cell's step
-/// when `steps` is given.
-fn fill_row(
+/// when `steps` is given. `D` is the dimension when it is known at compile time (0 otherwise), so
+/// the common small dimensions get an unrolled distance.
+#[allow(clippy::too_many_arguments)]
+fn fill_row<const D: usize>(
     a_i: &[f64],
     b: Series<'_>,
     (lo, hi): (usize, usize),
@@ -107,32 +105,66 @@ fn fill_row(
     mut steps: Option<&mut [Step]>,
     first_row: bool,
 ) {
-    current.fill(f64::INFINITY);
+    let dim = if D == 0 { b.dim } else { D };
+    let distance = |j: usize| -> f64 {
+        let b_j = &b.data[j * dim..(j + 1) * dim];
+        let mut sum = 0.0;
+        for k in 0..dim {
+            let d = a_i[k] - b_j[k];
+            sum += d * d;
+        }
+        sum
+    };
+    // Cells outside this row's window stay unreachable for the next row.
+    current[..lo].fill(f64::INFINITY);
+    current[hi..].fill(f64::INFINITY);
     let mut left = f64::INFINITY;
     for j in lo..hi {
-        let d = squared_distance(a_i, b.sample(j));
-        let (best, step) = if first_row && j == 0 {
-            (0.0, Step::Outside)
+        let up = previous[j];
+        let diagonal = if j > 0 {
+            previous[j - 1]
         } else {
-            let diagonal = if j > 0 {
-                previous[j - 1]
-            } else {
-                f64::INFINITY
-            };
-            let up = previous[j];
-            if diagonal <= up && diagonal <= left {
-                (diagonal, Step::Diagonal)
-            } else if up <= left {
-                (up, Step::Up)
-            } else {
-                (left, Step::Left)
-            }
+            f64::INFINITY
         };
-        left = d + best;
+        let best = if first_row && j == 0 {
+            0.0
+        } else {
+            diagonal.min(up).min(left)
+        };
+        left = distance(j) + best;
         current[j] = left;
         if let Some(steps) = steps.as_deref_mut() {
-            steps[j] = step;
+            steps[j] = if first_row && j == 0 {
+                Step::Outside
+            } else if best == diagonal {
+                Step::Diagonal
+            } else if best == up {
+                Step::Up
+            } else {
+                Step::Left
+            };
         }
+    }
+}
+
+/// Fills row `i`, dispatching to an unrolled kernel for dimensions up to 4.
+fn fill_row_any(
+    a: Series<'_>,
+    i: usize,
+    b: Series<'_>,
+    window: (usize, usize),
+    previous: &[f64],
+    current: &mut [f64],
+    steps: Option<&mut [Step]>,
+) {
+    let a_i = a.sample(i);
+    let first = i == 0;
+    match a.dim {
+        1 => fill_row::<1>(a_i, b, window, previous, current, steps, first),
+        2 => fill_row::<2>(a_i, b, window, previous, current, steps, first),
+        3 => fill_row::<3>(a_i, b, window, previous, current, steps, first),
+        4 => fill_row::<4>(a_i, b, window, previous, current, steps, first),
+        _ => fill_row::<0>(a_i, b, window, previous, current, steps, first),
     }
 }
 
@@ -149,15 +181,7 @@ pub fn dtw_cost(a: Series<'_>, b: Series<'_>, band: Band) -> f64 {
     let mut previous = vec![f64::INFINITY; b.len()];
     let mut current = vec![f64::INFINITY; b.len()];
     for i in 0..a.len() {
-        fill_row(
-            a.sample(i),
-            b,
-            window.columns(i),
-            &previous,
-            &mut current,
-            None,
-            i == 0,
-        );
+        fill_row_any(a, i, b, window.columns(i), &previous, &mut current, None);
         std::mem::swap(&mut previous, &mut current);
     }
     previous[b.len() - 1].sqrt()
@@ -182,14 +206,14 @@ pub fn dtw_path(a: Series<'_>, b: Series<'_>, band: Band) -> (f64, Vec<(usize, u
     let mut current = vec![f64::INFINITY; m];
     for i in 0..n {
         let row = &mut steps[i * m..(i + 1) * m];
-        fill_row(
-            a.sample(i),
+        fill_row_any(
+            a,
+            i,
             b,
             window.columns(i),
             &previous,
             &mut current,
             Some(row),
-            i == 0,
         );
         std::mem::swap(&mut previous, &mut current);
     }
