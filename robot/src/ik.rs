@@ -18,6 +18,9 @@ type Joints = SVector<f64, ARM_DOF>;
 const STALL_ITERATIONS: usize = 8;
 const STALL_IMPROVEMENT: f64 = 0.95;
 
+/// An iteration that keeps more than this fraction of the previous error ends the pull.
+const PULL_STALL: f64 = 0.9;
+
 /// Below this task error (metres) the null-space pull fades out.
 const NULL_SPACE_FADE_M: f64 = 0.01;
 
@@ -260,6 +263,8 @@ impl ArmIk {
         };
         let mut best_cost = f64::INFINITY;
         let mut last_improvement = 0;
+        let mut previous_cost = f64::INFINITY;
+        let mut pull_enabled = true;
         for iteration in 0..=config.iterations_per_attempt {
             let tip = self.chain.forward_frame_with_jacobian(&q, &mut jacobian);
             let (position_error, rotation_error) = goal.error(&tip);
@@ -294,7 +299,17 @@ impl ArmIk {
             let damping = 0.5 * error.norm_squared() + config.damping_floor;
             // The pull fades out near the target: with damping it leaks into the task and would
             // hold the solution just short of the tolerance.
-            let fade = (error.norm() / NULL_SPACE_FADE_M).min(1.0);
+            // Near a singularity or a limit the leak can stall the descent: once an iteration
+            // gains little, the pull is dropped for the rest of the attempt.
+            if cost > PULL_STALL * previous_cost {
+                pull_enabled = false;
+            }
+            previous_cost = cost;
+            let fade = if pull_enabled {
+                (error.norm() / NULL_SPACE_FADE_M).min(1.0)
+            } else {
+                0.0
+            };
             let pull = (rest - q) * (config.null_space_gain * fade);
             let mut step = damped_step(&jacobian, &error, &pull, damping);
             // Joints pushed against a limit are taken out, so the others do the work.

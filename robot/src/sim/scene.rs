@@ -168,7 +168,7 @@ pub struct SceneConfig {
 
 impl Default for SceneConfig {
     /// A table top at z = -0.2 m in front of Baxter, a 4 × 4 × 5 cm cube on the left, and a
-    /// 20 × 20 × 10 cm container in the middle, both in reach of the left arm.
+    /// 20 × 20 × 10 cm container just left of centre, both in easy reach of the left arm.
     fn default() -> Self {
         Self {
             table: Table {
@@ -176,7 +176,7 @@ impl Default for SceneConfig {
                 size: Vector3::new(0.7, 1.4, 0.04),
             },
             container: Container {
-                bottom_center_in_base: Point3::new(0.65, 0.0, -0.2),
+                bottom_center_in_base: Point3::new(0.7, 0.12, -0.2),
                 outer_size: Vector3::new(0.2, 0.2, 0.1),
                 wall_m: 0.01,
             },

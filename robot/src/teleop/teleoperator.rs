@@ -55,6 +55,12 @@ impl Teleoperator {
         }
     }
 
+    /// Uses `config` for both arms' IK instead of [`IkConfig::teleop`].
+    pub fn with_ik_config(mut self, config: IkConfig) -> Self {
+        self.ik = self.ik.map(|ik| ArmIk::new(ik.chain().clone(), config));
+        self
+    }
+
     /// The mapping (its settings and calibration).
     pub fn mapping(&self) -> &TeleopMapping {
         &self.mapping
@@ -96,10 +102,13 @@ impl Teleoperator {
                     JointCommand::Position(solution.joints)
                 }
                 Err(IkError::Unreachable {
+                    closest,
                     position_error_m,
                     orientation_error_rad,
-                    ..
                 }) => {
+                    // Not commanded, but the next cycle starts from it, so a target just out of
+                    // one cycle's iterations is reached over the next few.
+                    self.last_solution[i] = Some(closest);
                     status[i].unreachable = Some((position_error_m, orientation_error_rad));
                     JointCommand::Hold
                 }

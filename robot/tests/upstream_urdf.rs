@@ -1,0 +1,91 @@
+//! Embody's Baxter description against the upstream one in `../shared/baxter`: the same
+//! endpoint, camera and fingertip poses at 1000 random configurations of both arms, the head and
+//! the grippers. Skips, saying so, when the upstream files are not on this machine.
+
+#![allow(clippy::unwrap_used)] // A test: a failed set-up step should fail it.
+
+use std::path::PathBuf;
+
+use embody_robot::{Baxter, JointPositions, PackagePaths, RobotState, Side, VisualGeometry};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn upstream_dir() -> Option<PathBuf> {
+    let shared = std::env::var_os("EMBODY_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"));
+    let dir = shared.join("baxter");
+    dir.join("baxter.urdf").is_file().then_some(dir)
+}
+
+#[test]
+fn embodys_urdf_matches_upstream_kinematics() {
+    let Some(dir) = upstream_dir() else {
+        eprintln!(
+            "SKIPPED: upstream Baxter URDF not found (../shared/baxter or $EMBODY_SHARED/baxter)"
+        );
+        return;
+    };
+    let packages = PackagePaths::from_roots([dir.clone()]);
+    let upstream = Baxter::from_urdf_file(&dir.join("baxter.urdf"), &packages).unwrap();
+    let ours = Baxter::embedded().unwrap();
+
+    let frames = [
+        "left_gripper",
+        "right_gripper",
+        "head_camera",
+        "l_gripper_l_finger_tip",
+        "r_gripper_r_finger_tip",
+    ];
+    let index = |b: &Baxter, name: &str| b.model().link_index(name).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(2024);
+    let (pan_lo, pan_hi) = ours.head_pan_limits();
+    let mut worst = (0.0_f64, 0.0_f64);
+    for _ in 0..1000 {
+        let mut state = RobotState::at_rest(&ours, 0.0);
+        for side in Side::BOTH {
+            let chain = ours.arm(side);
+            let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+            let q: [f64; 7] = std::array::from_fn(|i| rng.random_range(lo[i]..=hi[i]));
+            state.arm_mut(side).joints = JointPositions::from_array(q);
+            state.arm_mut(side).gripper.position = rng.random_range(0.0..=100.0);
+        }
+        state.head.pan = rng.random_range(pan_lo..=pan_hi);
+        let a = ours.link_poses(&state);
+        let b = upstream.link_poses(&state);
+        for name in frames {
+            let (pa, pb) = (a[index(&ours, name)], b[index(&upstream, name)]);
+            let dp = (pa.translation.vector - pb.translation.vector).norm();
+            let dr = pa.rotation.angle_to(&pb.rotation);
+            worst = (worst.0.max(dp), worst.1.max(dr));
+            assert!(dp < 1e-9 && dr < 1e-9, "{name}: {dp} m, {dr} rad");
+        }
+        // The chains used by IK agree with the tree too.
+        for side in Side::BOTH {
+            let tip = upstream.endpoint_in_base(side, &state.arm(side).joints);
+            let tree = b[index(&upstream, side.endpoint_link())];
+            assert!((tip.translation.vector - tree.translation.vector).norm() < 1e-9);
+        }
+    }
+    eprintln!(
+        "worst difference over 1000 configurations: {:.2e} m, {:.2e} rad",
+        worst.0, worst.1
+    );
+
+    // Upstream meshes resolve through package://; the two left out of ../shared fall back.
+    let visual = |link: &str| {
+        upstream
+            .model()
+            .visuals()
+            .iter()
+            .find(|v| v.link == link)
+            .unwrap()
+            .geometry
+            .clone()
+    };
+    match visual("left_upper_shoulder") {
+        VisualGeometry::Mesh { path, .. } => assert!(path.is_file()),
+        other => panic!("expected a resolved mesh, got {other:?}"),
+    }
+    assert!(!matches!(visual("torso"), VisualGeometry::Mesh { .. }));
+}
