@@ -140,6 +140,12 @@ impl Baxter {
     pub fn link_poses(&self, state: &RobotState) -> Vec<Pose> {
         self.model.link_poses(&self.joint_values(state))
     }
+
+    /// Every link's pose in the base frame for `state`, by link name (sorted): what a renderer
+    /// needs with [`RobotModel::visuals`].
+    pub fn link_poses_by_name(&self, state: &RobotState) -> std::collections::BTreeMap<&str, Pose> {
+        self.model.link_poses_by_name(&self.joint_values(state))
+    }
 }
 
 /// The finger joint that leads the gripper of `side` (the other finger mimics it).
@@ -183,7 +189,13 @@ mod tests {
         state.left.gripper.position = 100.0;
         let model = baxter.model();
         let poses = baxter.link_poses(&state);
-        let finger = |name: &str| poses[model.link_index(name).unwrap()];
+        let by_name = baxter.link_poses_by_name(&state);
+        assert_eq!(by_name.len(), model.links().len());
+        let finger = |name: &str| {
+            let pose = poses[model.link_index(name).unwrap()];
+            assert_eq!(by_name[name], pose);
+            pose
+        };
         let base = finger("left_gripper_base");
         let l = base.inverse() * finger("l_gripper_l_finger");
         let r = base.inverse() * finger("l_gripper_r_finger");
