@@ -134,22 +134,10 @@ fn from_urdf(
         .iter()
         .filter_map(|m| Some((m.name.as_str(), rgba_of(m.color.as_ref()?))))
         .collect();
-    let visuals = robot
-        .links
-        .iter()
-        .enumerate()
-        .flat_map(|(index, link)| {
-            link.visual
-                .iter()
-                .map(move |v| (index, link, v))
-                .collect::<Vec<_>>()
-        })
-        .map(|(index, link, visual)| LinkVisual {
-            link: link.name.clone(),
-            link_index: index,
-            visual_in_link: pose_from(&visual.origin),
-            geometry: geometry_of(link, &visual.geometry, packages, base_dir),
-            rgba: visual
+    let mut visuals = Vec::new();
+    for (index, link) in robot.links.iter().enumerate() {
+        for visual in &link.visual {
+            let rgba = visual
                 .material
                 .as_ref()
                 .and_then(|m| {
@@ -158,9 +146,16 @@ fn from_urdf(
                         .map(rgba_of)
                         .or_else(|| materials.get(m.name.as_str()).copied())
                 })
-                .unwrap_or(DEFAULT_RGBA),
-        })
-        .collect();
+                .unwrap_or(DEFAULT_RGBA);
+            visuals.push(LinkVisual {
+                link: link.name.clone(),
+                link_index: index,
+                visual_in_link: pose_from(&visual.origin),
+                geometry: geometry_of(link, &visual.geometry, packages, base_dir),
+                rgba,
+            });
+        }
+    }
 
     Ok(RobotModel {
         name: robot.name.clone(),
