@@ -5,6 +5,19 @@
 //! - [`RobotLink::send`] returns at once; it never waits for motion.
 //! - [`RobotLink::latest_state`] is the newest state received, with no backlog.
 //! - Errors say when the link is down; a caller keeps calling and the link recovers on its own.
+//!
+//! Over ROS 1 the types map onto Baxter's interface one to one:
+//! - [`crate::JointCommand::Position`] is `baxter_core_msgs/JointCommand` with `mode` =
+//!   `POSITION_MODE` (1) and `names` in Baxter's order, on `/robot/limb/<side>/joint_command`;
+//!   the speed ratio is `/robot/limb/<side>/set_speed_ratio` (default 0.3).
+//!   [`crate::JointCommand::Hold`] sends the measured positions (or nothing: Baxter holds after
+//!   0.2 s without commands).
+//! - [`crate::HeadCommand`] is `HeadPanCommand { target, speed_ratio, enable_pan_request: 1 }`.
+//! - [`crate::GripperCommand`] is `EndEffectorCommand { command: "go", args: {"position": p} }`;
+//!   [`RobotLink::calibrate_gripper`] is `command: "calibrate"`.
+//! - [`RobotState`] gathers `/robot/joint_states`, `/robot/limb/<side>/endpoint_state`,
+//!   `/robot/head/head_state` and `/robot/end_effector/<side>_gripper/state` (`calibrated`,
+//!   `position` 0..100, `moving`, `gripping`).
 
 use crate::{RobotCommand, RobotState, SceneState, Side};
 

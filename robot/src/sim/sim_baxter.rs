@@ -387,6 +387,18 @@ mod tests {
         run(&mut sim, &cmd, 0.5);
         let part = (sim.state().left.joints.to_array()[5] - 1.26) / 0.05;
         assert!(part > 0.95, "{part} after 0.8 s");
+        // The head reaches a small pan step in about 0.25 s.
+        let look = RobotCommand {
+            head: Some(crate::HeadCommand {
+                pan: 0.1,
+                speed_ratio: 1.0,
+            }),
+            ..cmd
+        };
+        run(&mut sim, &look, 0.2);
+        assert!(sim.state().head.pan < 0.095 && sim.state().head.is_turning);
+        run(&mut sim, &look, 0.06);
+        assert!(sim.state().head.pan >= 0.095, "{}", sim.state().head.pan);
         // One command toward a far target, then silence: the arm stops after 0.2 s.
         target[0] = 1.0;
         let far = RobotCommand {
