@@ -2,10 +2,57 @@
 //!
 //! A grab-and-place task is demonstrated a few times; each demonstration is a time series of the
 //! hand position, the gripper state and the positions of the task's frames (the object, the box).
-//! This crate aligns the demonstrations in time, completes them with the hand position relative to
-//! each frame, encodes the joint distribution as a Gaussian Mixture Model (k-means, then EM), picks
-//! the number of components by AIC, BIC or leave-one-demonstration-out error, and reproduces the
-//! task by Gaussian Mixture Regression and an optimal controller that trades the frames against
-//! each other by their variance.
+//! This crate aligns the demonstrations in time ([`align`]), completes them with the hand position
+//! relative to each frame ([`Dataset`]), encodes the joint distribution as a Gaussian Mixture Model
+//! (k-means, then EM: [`fit_gmm`]), picks the number of components by AIC, BIC or
+//! leave-one-demonstration-out error ([`train`]), and reproduces the task by Gaussian Mixture
+//! Regression ([`Gmr`]) and an optimal controller ([`fuse_frames`]) that trades the frames against
+//! each other by their variance, with the gripper driven by where the hand is
+//! ([`ReproductionPolicy`]).
 //!
 //! It knows nothing of robots, ROS or GUIs.
+
+mod align;
+mod atomic_file;
+mod controller;
+mod criteria;
+mod dataset;
+mod demonstration;
+mod demonstration_csv;
+mod em;
+mod gmm;
+mod gmr;
+mod gripper;
+mod kmeans;
+mod model;
+mod outcome;
+mod policy;
+mod synthetic;
+mod training;
+
+pub use align::{
+    Alignment, AlignmentError, AlignmentMethod, Band, GripperEvents, Series, align, dtw_cost,
+    dtw_path, median_length_reference,
+};
+pub use atomic_file::write_atomically;
+pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
+pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k};
+pub use dataset::{Dataset, DatasetLayout, TaskFrame};
+pub use demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS, TIME_COLUMN};
+pub use demonstration_csv::{
+    DemonstrationFileError, demonstration_to_csv, read_demonstration, read_demonstration_folder,
+    write_demonstration, write_demonstration_folder,
+};
+pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+pub use gmm::{Gmm, GmmError, n_parameters};
+pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
+pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy};
+pub use kmeans::{KMeans, KMeansError, KMeansSettings};
+pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
+pub use outcome::ReproductionOutcome;
+pub use policy::{
+    ReproductionError, ReproductionPolicy, ReproductionSettings, ReproductionStep, TaskRegression,
+    TimeScaling, reproduce_ideal,
+};
+pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
+pub use training::{KChoice, Training, TrainingError, TrainingSettings, reproduction_error, train};

@@ -1,0 +1,226 @@
+//! Training: demonstrations in, a model out — align, complete, fit a mixture per K, choose K.
+
+use nalgebra::Point3;
+
+use crate::align::{Alignment, AlignmentError, AlignmentMethod, GripperEvents, align};
+use crate::criteria::{Criterion, Sweep, sweep_k};
+use crate::dataset::{Dataset, DatasetLayout};
+use crate::demonstration::Demonstration;
+use crate::em::{EmSettings, fit_gmm};
+use crate::gmm::{Gmm, GmmError};
+use crate::gmr::GmrCovariance;
+use crate::gripper::{GripperEvent, GripperPolicy};
+use crate::model::{KSelection, Model, Provenance};
+use crate::policy::{ReproductionError, TaskRegression};
+
+/// How K is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum KChoice {
+    /// This K.
+    Fixed(usize),
+    /// The best of `1..=k_max` by `criterion`.
+    Auto {
+        /// What decides.
+        criterion: Criterion,
+        /// The largest K tried.
+        k_max: usize,
+    },
+}
+
+/// Settings of [`train`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrainingSettings {
+    /// How demonstrations are aligned. Default DTW with no band.
+    pub alignment: AlignmentMethod,
+    /// Index of the reference demonstration; `None` for the one of median length.
+    pub reference: Option<usize>,
+    /// How K is chosen. Default AIC over 1..=10, as the thesis chose.
+    pub k: KChoice,
+    /// EM's settings.
+    pub em: EmSettings,
+    /// Whether to fill the leave-one-demonstration-out column (always done for that criterion).
+    pub leave_one_out: bool,
+    /// How far (metres, one standard deviation) from the demonstrated grasp and release spots the
+    /// gripper still acts, beyond the demonstrations' own spread. Default 0.007: the hand then
+    /// closes and releases within about 1 cm of the spot.
+    pub gripper_tolerance_m: f64,
+}
+
+impl Default for TrainingSettings {
+    fn default() -> Self {
+        Self {
+            alignment: AlignmentMethod::Dtw { band: None },
+            reference: None,
+            k: KChoice::Auto {
+                criterion: Criterion::Aic,
+                k_max: 10,
+            },
+            em: EmSettings::default(),
+            leave_one_out: true,
+            gripper_tolerance_m: 0.007,
+        }
+    }
+}
+
+/// Why training failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrainingError {
+    /// The demonstrations could not be aligned.
+    #[error(transparent)]
+    Alignment(#[from] AlignmentError),
+    /// EM failed.
+    #[error("fitting the mixture: {0}")]
+    Mixture(#[from] GmmError),
+    /// Leave-one-out evaluation could not reproduce a held-out demonstration.
+    #[error("leave-one-out reproduction: {0}")]
+    Reproduction(#[from] ReproductionError),
+    /// No demonstrations were given.
+    #[error("no demonstrations to train on")]
+    NoDemonstrations,
+    /// K is out of range.
+    #[error("K must be at least 1 (got {0})")]
+    BadK(usize),
+    /// A demonstration never closes and then opens the gripper.
+    #[error("demonstration `{0}` has no grasp and release (the gripper never closes, then opens)")]
+    NoGripperEvents(String),
+    /// The gripper tolerance is not a positive length.
+    #[error("gripper tolerance {0} m is not a positive length")]
+    BadGripperTolerance(f64),
+    /// Leave-one-out needs at least two demonstrations.
+    #[error("leave-one-out needs at least two demonstrations, got {0}")]
+    TooFewForLeaveOneOut(usize),
+}
+
+/// A trained model and what training saw on the way.
+#[derive(Clone, Debug)]
+pub struct Training {
+    /// The model.
+    pub model: Model,
+    /// The alignment, with each demonstration's cost.
+    pub alignment: Alignment,
+    /// The completed dataset the mixture was fitted to.
+    pub dataset: Dataset,
+}
+
+/// Trains a model from raw demonstrations.
+pub fn train(
+    demos: &[Demonstration],
+    settings: &TrainingSettings,
+) -> Result<Training, TrainingError> {
+    let gripper = learn_gripper(demos, settings.gripper_tolerance_m)?;
+    let alignment = align(demos, settings.alignment, settings.reference)?;
+    let dataset = Dataset::complete(&alignment.demonstrations);
+    let (ks, criterion) = match settings.k {
+        KChoice::Fixed(k) => (k..=k, None),
+        KChoice::Auto { criterion, k_max } => (1..=k_max, Some(criterion)),
+    };
+    if *ks.start() == 0 || ks.is_empty() {
+        return Err(TrainingError::BadK(*ks.end()));
+    }
+    let mut sweep = sweep_k(&dataset.samples, ks, &settings.em)?;
+    if settings.leave_one_out || criterion == Some(Criterion::LeaveOneOut) {
+        fill_leave_one_out(
+            &mut sweep,
+            &dataset,
+            &alignment.demonstrations,
+            &settings.em,
+        )?;
+    }
+    let best = criterion
+        .and_then(|c| sweep.best(c))
+        .unwrap_or(sweep.rows.len() - 1);
+    let reference = &alignment.demonstrations[alignment.reference];
+    let time = reference.time();
+    let sample_period_s = (time[time.len() - 1] - time[0]) / (time.len().max(2) - 1) as f64;
+    let model = Model {
+        layout: dataset.layout.clone(),
+        gmm: sweep.fits[best].model.clone(),
+        gripper,
+        selection: KSelection {
+            k: sweep.rows[best].k,
+            criterion,
+            table: sweep.rows,
+        },
+        aligned_length: reference.len(),
+        sample_period_s,
+        provenance: Provenance {
+            demonstrations: demos.iter().map(|d| d.name().to_owned()).collect(),
+            alignment: settings.alignment,
+            reference: reference.name().to_owned(),
+            alignment_costs: alignment.costs.clone(),
+            reg_covar: settings.em.reg_covar,
+            seed: settings.em.seed,
+            software: concat!("embody-lbd ", env!("CARGO_PKG_VERSION")).to_owned(),
+        },
+    };
+    Ok(Training {
+        model,
+        alignment,
+        dataset,
+    })
+}
+
+/// Where each demonstration grasped (relative to its object) and released (relative to its box).
+fn learn_gripper(
+    demos: &[Demonstration],
+    tolerance_m: f64,
+) -> Result<GripperPolicy, TrainingError> {
+    if !(tolerance_m > 0.0 && tolerance_m.is_finite()) {
+        return Err(TrainingError::BadGripperTolerance(tolerance_m));
+    }
+    let mut grasps = Vec::with_capacity(demos.len());
+    let mut releases = Vec::with_capacity(demos.len());
+    for demo in demos {
+        let events = GripperEvents::find(demo)
+            .ok_or_else(|| TrainingError::NoGripperEvents(demo.name().to_owned()))?;
+        grasps.push(demo.hand_in_base(events.close) - demo.object_in_base());
+        releases.push(demo.hand_in_base(events.open) - demo.box_in_base());
+    }
+    let event = |relations: &[_]| {
+        GripperEvent::from_relations(relations, tolerance_m).ok_or(TrainingError::NoDemonstrations)
+    };
+    Ok(GripperPolicy {
+        grasp: event(&grasps)?,
+        release: event(&releases)?,
+    })
+}
+
+/// For every K of the sweep: the mean distance (metres) between a held-out demonstration's hand
+/// and the target reproduced for it from time by a model trained on the others, averaged over
+/// the demonstrations. Unlike AIC and BIC it does not treat correlated samples as independent.
+fn fill_leave_one_out(
+    sweep: &mut Sweep,
+    dataset: &Dataset,
+    aligned: &[Demonstration],
+    em: &EmSettings,
+) -> Result<(), TrainingError> {
+    if aligned.len() < 2 {
+        return Err(TrainingError::TooFewForLeaveOneOut(aligned.len()));
+    }
+    for row in &mut sweep.rows {
+        let mut total = 0.0;
+        for (held_out, demo) in aligned.iter().enumerate() {
+            let fit = fit_gmm(&dataset.without(held_out), row.k, em)?;
+            total += reproduction_error(&fit.model, &dataset.layout, demo)?;
+        }
+        row.loo = Some(total / aligned.len() as f64);
+    }
+    Ok(())
+}
+
+/// Mean distance between `demo`'s hand and the target reproduced from time for its frames.
+pub fn reproduction_error(
+    gmm: &Gmm,
+    layout: &DatasetLayout,
+    demo: &Demonstration,
+) -> Result<f64, ReproductionError> {
+    let origins: [Point3<f64>; 2] = [demo.object_in_base(), demo.box_in_base()];
+    let mut task = TaskRegression::new(gmm, layout, &origins, GmrCovariance::TotalCovariance)?;
+    let mut total = 0.0;
+    for i in 0..demo.len() {
+        let target = task.target_at(i as f64)?;
+        total += (target.position - demo.hand_in_base(i)).norm();
+    }
+    Ok(total / demo.len() as f64)
+}
