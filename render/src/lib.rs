@@ -1,0 +1,41 @@
+//! `embody-render`: Embody's wgpu renderers.
+//!
+//! Every renderer draws into whatever `wgpu::TextureView` it is given (an egui-wgpu callback's
+//! pass, an OpenXR swapchain image, an [`OffscreenTarget`]), so it does not care who owns the
+//! surface. Each is made once per target format and holds its pipelines; a frame only writes
+//! buffers and draws.
+//!
+//! - [`CameraPlaneRenderer`]: the robot's camera image in each eye's view ([`PlaneMode::Fill`] or
+//!   [`PlaneMode::TrueScale`]), undistorted in the shader ([`PlumbBob`]), mono or stereo, placed
+//!   at the head pan it was captured at. Frames are decoded off the render thread by a
+//!   [`FrameDecoder`].
+//! - [`SceneRenderer`]: meshes ([`TriangleMesh`]: STL and COLLADA files, boxes, cylinders,
+//!   spheres) with per-instance transforms and colours, Lambert shading, and line overlays.
+//! - [`SceneCamera`]: renders a scene from a camera pose and intrinsics to an image or JPEG, for
+//!   the simulated head camera.
+//!
+//! Conventions: views use the ROS optical frame (z forward, x right, y down); transforms are
+//! named `target_from_source`; metres and radians.
+
+mod camera_plane;
+mod decoder;
+mod error;
+mod frame;
+mod gpu;
+mod intrinsics;
+mod offscreen;
+mod projection;
+mod view;
+
+pub use camera_plane::{
+    CameraPlaneRenderer, CameraPlaneSettings, Eye, EyeView, PlaneCorner, PlaneMode, StereoLayout,
+    plane_corners,
+};
+pub use decoder::{DecoderStats, FrameDecoder, FrameSender};
+pub use error::RenderError;
+pub use frame::{DecodedFrame, EncodedFrame, FramePayload, RawEncoding, RawImage};
+pub use gpu::HeadlessGpu;
+pub use intrinsics::{CameraIntrinsics, PlumbBob};
+pub use offscreen::{OffscreenTarget, encode_jpeg};
+pub use projection::{Fov, FovTangents, Pinhole};
+pub use view::{OrbitCamera, ViewCamera, look_at};
