@@ -23,8 +23,10 @@ mod error;
 mod frame;
 mod gpu;
 mod intrinsics;
+mod mesh;
 mod offscreen;
 mod projection;
+mod scene;
 mod view;
 
 pub use camera_plane::{
@@ -36,6 +38,11 @@ pub use error::RenderError;
 pub use frame::{DecodedFrame, EncodedFrame, FramePayload, RawEncoding, RawImage};
 pub use gpu::HeadlessGpu;
 pub use intrinsics::{CameraIntrinsics, PlumbBob};
+pub use mesh::TriangleMesh;
 pub use offscreen::{OffscreenTarget, encode_jpeg};
 pub use projection::{Fov, FovTangents, Pinhole};
+pub use scene::{
+    Lighting, LineSegment, MeshHandle, MeshInstance, Scene, SceneCamera, SceneRenderer, SceneView,
+    axes, box_wireframe,
+};
 pub use view::{OrbitCamera, ViewCamera, look_at};
