@@ -13,20 +13,15 @@ use nalgebra::Vector2;
 use common::{crossings, srgb_to_linear};
 
 struct Rig {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
     renderer: CameraPlaneRenderer,
+    gpu: common::TestGpu,
 }
 
 impl Rig {
     fn new(test: &str) -> Option<Self> {
-        let (device, queue) = common::device(test)?;
-        let renderer = CameraPlaneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT, None);
-        Some(Self {
-            device,
-            queue,
-            renderer,
-        })
+        let gpu = common::device(test)?;
+        let renderer = CameraPlaneRenderer::new(&gpu.device, OffscreenTarget::COLOR_FORMAT, None);
+        Some(Self { renderer, gpu })
     }
 
     fn upload(&mut self, stream: Eye, image: RgbaImage, capture_pan_rad: f32) {
@@ -36,7 +31,7 @@ impl Rig {
             image,
         };
         self.renderer
-            .upload(&self.device, &self.queue, stream, &frame);
+            .upload(&self.gpu.device, &self.gpu.queue, stream, &frame);
     }
 
     /// One eye rendered over black into a `width` x `height` target.
@@ -47,12 +42,13 @@ impl Rig {
         settings: &CameraPlaneSettings,
         (width, height): (u32, u32),
     ) -> RgbaImage {
-        let target = OffscreenTarget::new(&self.device, "camera plane test", width, height);
+        let target = OffscreenTarget::new(&self.gpu.device, "camera plane test", width, height);
         assert!(
             self.renderer
-                .prepare(&self.queue, view, intrinsics, settings)
+                .prepare(&self.gpu.queue, view, intrinsics, settings)
         );
         let mut encoder = self
+            .gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("test"),
@@ -76,8 +72,8 @@ impl Rig {
             });
             self.renderer.paint(&mut pass, view.eye);
         }
-        self.queue.submit([encoder.finish()]);
-        target.read_rgba(&self.device, &self.queue).unwrap()
+        self.gpu.queue.submit([encoder.finish()]);
+        target.read_rgba(&self.gpu.device, &self.gpu.queue).unwrap()
     }
 }
 

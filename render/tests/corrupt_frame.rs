@@ -47,11 +47,12 @@ fn corrupt_jpeg_is_skipped_and_the_last_good_frame_stays() {
         .with_writer(move || writer.clone())
         .with_ansi(false)
         .init();
-    let Some((device, queue)) = common::device("corrupt_jpeg") else {
+    let Some(gpu) = common::device("corrupt_jpeg") else {
         return;
     };
-    let mut renderer = CameraPlaneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT, None);
-    let target = OffscreenTarget::new(&device, "corrupt jpeg test", 32, 24);
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut renderer = CameraPlaneRenderer::new(device, OffscreenTarget::COLOR_FORMAT, None);
+    let target = OffscreenTarget::new(device, "corrupt jpeg test", 32, 24);
     let cam = CameraIntrinsics::new(40.0, 40.0, 31.5, 19.5, 64, 40).unwrap();
     let view = EyeView {
         eye: Eye::Left,
@@ -62,9 +63,9 @@ fn corrupt_jpeg_is_skipped_and_the_last_good_frame_stays() {
 
     let draw_latest = |renderer: &mut CameraPlaneRenderer| {
         if let Some(frame) = decoder.take_latest() {
-            renderer.upload(&device, &queue, Eye::Left, &frame);
+            renderer.upload(device, queue, Eye::Left, &frame);
         }
-        assert!(renderer.prepare(&queue, &view, &cam, &CameraPlaneSettings::default()));
+        assert!(renderer.prepare(queue, &view, &cam, &CameraPlaneSettings::default()));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("test"),
         });
@@ -88,7 +89,7 @@ fn corrupt_jpeg_is_skipped_and_the_last_good_frame_stays() {
             renderer.paint(&mut pass, Eye::Left);
         }
         queue.submit([encoder.finish()]);
-        target.read_rgba(&device, &queue).unwrap()
+        target.read_rgba(device, queue).unwrap()
     };
 
     let good = encode_jpeg(&RgbaImage::from_pixel(64, 40, Rgba([200, 40, 40, 255])), 95).unwrap();
@@ -114,12 +115,13 @@ fn corrupt_jpeg_is_skipped_and_the_last_good_frame_stays() {
         .into_iter()
         .enumerate()
     {
+        // Counted before submitting: the decoder may finish before we look again.
+        let n = decoder.stats().failed + decoder.stats().decoded;
         decoder.submit(EncodedFrame {
             stamp_secs: 2.0 + i as f64,
             capture_pan_rad: 0.0,
             payload: FramePayload::Compressed(bytes),
         });
-        let n = decoder.stats().failed + decoder.stats().decoded;
         wait_until(&decoder, |s| s.failed + s.decoded > n);
     }
     let stats = decoder.stats();

@@ -34,13 +34,14 @@ fn camera_looking_along_x(position: Point3<f32>) -> Isometry3<f32> {
 
 #[test]
 fn a_box_lands_where_the_pinhole_puts_it() {
-    let Some((device, queue)) = common::device("projection") else {
+    let Some(gpu) = common::device("projection") else {
         return;
     };
-    let mut renderer = SceneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT);
-    let cube = renderer.add_mesh(&device, &TriangleMesh::cuboid([0.04; 3]));
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut renderer = SceneRenderer::new(device, OffscreenTarget::COLOR_FORMAT);
+    let cube = renderer.add_mesh(device, &TriangleMesh::cuboid([0.04; 3]));
     let intrinsics = CameraIntrinsics::baxter_head_camera();
-    let mut camera = SceneCamera::new(&device, &renderer, "head camera", intrinsics);
+    let mut camera = SceneCamera::new(device, &renderer, "head camera", intrinsics);
     let eye = Point3::new(0.1, 0.05, 0.6);
     let world_from_optical = camera_looking_along_x(eye);
     // The box sits to the camera's right (world -y) and below it (world -z).
@@ -54,7 +55,7 @@ fn a_box_lands_where_the_pinhole_puts_it() {
         ..Default::default()
     };
     let image = camera
-        .render_rgba(&device, &queue, &renderer, &world_from_optical, &scene)
+        .render_rgba(device, queue, &renderer, &world_from_optical, &scene)
         .unwrap();
     assert_eq!(image.dimensions(), (640, 400));
 
@@ -88,7 +89,7 @@ fn a_box_lands_where_the_pinhole_puts_it() {
     );
 
     let jpeg = camera
-        .render_jpeg(&device, &queue, &renderer, &world_from_optical, &scene, 90)
+        .render_jpeg(device, queue, &renderer, &world_from_optical, &scene, 90)
         .unwrap();
     let decoded = image::load_from_memory(&jpeg).unwrap();
     assert_eq!((decoded.width(), decoded.height()), (640, 400));
@@ -126,13 +127,14 @@ fn golden_tolerance(size: (u32, u32)) -> Tolerance {
 
 #[test]
 fn primitives_match_their_golden_image() {
-    let Some((device, queue)) = common::device("primitives") else {
+    let Some(gpu) = common::device("primitives") else {
         return;
     };
-    let mut renderer = SceneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT);
-    let table = renderer.add_mesh(&device, &TriangleMesh::cuboid([0.8, 1.2, 0.05]));
-    let cylinder = renderer.add_mesh(&device, &TriangleMesh::cylinder(0.08, 0.3, 24));
-    let sphere = renderer.add_mesh(&device, &TriangleMesh::sphere(0.1, 12));
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut renderer = SceneRenderer::new(device, OffscreenTarget::COLOR_FORMAT);
+    let table = renderer.add_mesh(device, &TriangleMesh::cuboid([0.8, 1.2, 0.05]));
+    let cylinder = renderer.add_mesh(device, &TriangleMesh::cylinder(0.08, 0.3, 24));
+    let sphere = renderer.add_mesh(device, &TriangleMesh::sphere(0.1, 12));
     let at = |x: f32, y: f32, z: f32| Matrix4::new_translation(&Vector3::new(x, y, z));
     let target = Isometry3::translation(0.1, 0.3, 0.35);
     let mut lines = axes(&target, 0.15).to_vec();
@@ -176,7 +178,7 @@ fn primitives_match_their_golden_image() {
         elevation_rad: 0.5,
     };
     let size = (160, 120);
-    let image = render_orbit(&device, &queue, &renderer, &orbit, &scene, size);
+    let image = render_orbit(device, queue, &renderer, &orbit, &scene, size);
     assert_snapshot("primitives", &image, golden_tolerance(size));
 }
 
@@ -209,10 +211,11 @@ fn baxter_meshes_match_their_golden_images() {
         eprintln!("SKIPPED baxter_meshes: ../shared/baxter not found (set EMBODY_SHARED)");
         return;
     };
-    let Some((device, queue)) = common::device("baxter_meshes") else {
+    let Some(gpu) = common::device("baxter_meshes") else {
         return;
     };
-    let mut renderer = SceneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT);
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut renderer = SceneRenderer::new(device, OffscreenTarget::COLOR_FORMAT);
     // The head's COLLADA and an elbow's STL: both loaders of mesh-loader.
     for (name, file) in [
         (
@@ -226,7 +229,7 @@ fn baxter_meshes_match_their_golden_images() {
     ] {
         let mesh = TriangleMesh::load(&baxter.join(file), [1.0; 3]).unwrap();
         let orbit = framing(&mesh);
-        let handle = renderer.add_mesh(&device, &mesh);
+        let handle = renderer.add_mesh(device, &mesh);
         let scene = Scene {
             instances: vec![MeshInstance {
                 mesh: handle,
@@ -236,7 +239,7 @@ fn baxter_meshes_match_their_golden_images() {
             ..Default::default()
         };
         let size = (128, 128);
-        let image = render_orbit(&device, &queue, &renderer, &orbit, &scene, size);
+        let image = render_orbit(device, queue, &renderer, &orbit, &scene, size);
         assert_snapshot(name, &image, golden_tolerance(size));
     }
 }

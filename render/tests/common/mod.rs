@@ -10,20 +10,40 @@ use image::RgbaImage;
 
 static ADAPTER: OnceLock<Result<HeadlessGpu, String>> = OnceLock::new();
 
+/// One test's device and queue. On the GL backend it also holds a lock, so GL tests run one at
+/// a time: llvmpipe through wgpu's GL backend sometimes drops the draws of one device while
+/// another device of the same adapter works on another thread (seen as empty images in about
+/// one run in four); Vulkan tests run in parallel. Fields drop in order, the lock last.
+pub struct TestGpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    _gl_lock: Option<parking_lot::MutexGuard<'static, ()>>,
+}
+
+static GL_LOCK: parking_lot::Mutex<()> = parking_lot::Mutex::new(());
+
 /// A device and queue for one test, on the adapter `WGPU_BACKEND` picks (shared by the binary's
 /// tests). Without an adapter: panics when `CI=true`, otherwise prints that the test skipped and
 /// returns `None`.
-pub fn device(test: &str) -> Option<(wgpu::Device, wgpu::Queue)> {
+pub fn device(test: &str) -> Option<TestGpu> {
     let gpu = ADAPTER.get_or_init(|| {
         let gpu = HeadlessGpu::from_env().map_err(|e| e.to_string())?;
         eprintln!("render tests on {}", gpu.adapter_summary());
         Ok(gpu)
     });
     match gpu {
-        Ok(gpu) => Some(
-            gpu.request_device(test)
-                .expect("device on the shared adapter"),
-        ),
+        Ok(gpu) => {
+            let gl_lock =
+                (gpu.adapter.get_info().backend == wgpu::Backend::Gl).then(|| GL_LOCK.lock());
+            let (device, queue) = gpu
+                .request_device(test)
+                .expect("device on the shared adapter");
+            Some(TestGpu {
+                device,
+                queue,
+                _gl_lock: gl_lock,
+            })
+        }
         Err(reason) if std::env::var("CI").is_ok_and(|v| v == "true") => {
             panic!(
                 "{test}: no GPU adapter under CI ({reason}); install mesa-vulkan-drivers / libegl-mesa0"
