@@ -188,7 +188,7 @@ impl TriangleMesh {
             name: self.name.clone(),
             reason,
         };
-        if self.indices.is_empty() || self.indices.len() % 3 != 0 {
+        if self.indices.is_empty() || !self.indices.len().is_multiple_of(3) {
             return Err(invalid(format!(
                 "{} indices is not a whole number of triangles (or none)",
                 self.indices.len()

@@ -1,6 +1,9 @@
 //! Camera plane render tests: placement in `fill` and `true-scale`, head-motion compensation,
 //! undistortion, stereo layouts. Run once per backend (`WGPU_BACKEND=vulkan` / `gl`).
 
+// Helpers outside `#[test]` fns unwrap too: in a test, a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use embody_render::{

@@ -1,6 +1,9 @@
 //! A corrupt JPEG between good ones is skipped with a logged error, and the plane keeps showing
 //! the last good frame. Its own binary: it installs a global log subscriber to read the log.
 
+// Helpers outside `#[test]` fns unwrap too: in a test, a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use std::sync::Arc;

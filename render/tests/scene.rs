@@ -1,6 +1,9 @@
 //! Scene render tests: the pinhole projection of the offscreen camera, and golden images of the
 //! primitives and of a real Baxter mesh.
 
+// Helpers outside `#[test]` fns unwrap too: in a test, a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use std::path::PathBuf;

@@ -1,5 +1,8 @@
 //! Every `.wgsl` file of the crate parses and validates with naga; no GPU needed.
 
+// Helpers outside `#[test]` fns unwrap too: in a test, a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::path::{Path, PathBuf};
 
 fn wgsl_files(dir: &Path, found: &mut Vec<PathBuf>) {
