@@ -45,7 +45,10 @@ impl OffscreenTarget {
         let color = texture(
             "colour",
             Self::COLOR_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            // Sampled too, so a panel can show it (egui-wgpu `register_native_texture`).
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
         );
         let depth = texture(
             "depth",
@@ -79,6 +82,11 @@ impl OffscreenTarget {
     /// Height in pixels.
     pub fn height(&self) -> u32 {
         self.height
+    }
+
+    /// The colour texture itself (to show it in a panel without reading it back).
+    pub fn color_texture(&self) -> &wgpu::Texture {
+        &self.color
     }
 
     /// The colour texture, to render into.

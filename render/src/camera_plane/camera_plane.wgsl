@@ -17,6 +17,8 @@ struct Plane {
     k1_k2_p1_p2: vec4<f32>,
     // k3, unused.
     k3: vec4<f32>,
+    // Texture u limits of this eye's image, half a texel inside its edges.
+    u_range: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> plane: Plane;
@@ -56,15 +58,11 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let pixel = plane.focal_principal.xy * d + plane.focal_principal.zw;
     // Pixel centres sit at integer coordinates; the image spans [-0.5, size - 0.5].
     let uv = (pixel + 0.5) / plane.size_and_u.xy;
-    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0))) {
-        // The lens saw nothing there.
-        return vec4<f32>(0.0, 0.0, 0.0, 1.0);
-    }
-    // Keep linear filtering inside this eye's half of a side-by-side texture.
-    let half_texel = 0.5 / f32(textureDimensions(frame).x);
-    let u_min = plane.size_and_u.z + half_texel;
-    let u_max = plane.size_and_u.z + plane.size_and_u.w - half_texel;
-    let u = clamp(plane.size_and_u.z + uv.x * plane.size_and_u.w, u_min, u_max);
-    let tex_uv = vec2<f32>(u, uv.y);
-    return textureSampleLevel(frame, frame_sampler, tex_uv, 0.0);
+    // Keep linear filtering inside this eye's part of the texture (one half when side by side).
+    let u = clamp(plane.size_and_u.z + uv.x * plane.size_and_u.w, plane.u_range.x, plane.u_range.y);
+    // Sample unconditionally, then blank what the lens did not see: no branch around the
+    // sample, which software rasterizers run much faster.
+    let color = textureSampleLevel(frame, frame_sampler, vec2<f32>(u, uv.y), 0.0);
+    let outside = any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0));
+    return select(color, vec4<f32>(0.0, 0.0, 0.0, 1.0), outside);
 }

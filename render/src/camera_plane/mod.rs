@@ -88,6 +88,7 @@ struct PlaneUniform {
     size_and_u: [f32; 4],
     k1_k2_p1_p2: [f32; 4],
     k3: [f32; 4],
+    u_range: [f32; 4],
 }
 
 struct StreamTexture {
@@ -370,6 +371,7 @@ impl CameraPlaneRenderer {
             .clip_from_view(NEAR_M, FAR_M);
         let cam = &intrinsics.pinhole;
         let lens = &intrinsics.distortion;
+        let half_texel = 0.5 / frame.texture.width() as f32;
         let uniform = PlaneUniform {
             clip_from_view: clip_from_view.into(),
             corners: corners.map(|c| [c.in_view.x, c.in_view.y, c.in_view.z, 1.0]),
@@ -378,6 +380,12 @@ impl CameraPlaneRenderer {
             size_and_u: [cam.width as f32, cam.height as f32, u_offset, u_scale],
             k1_k2_p1_p2: [lens.k1, lens.k2, lens.p1, lens.p2],
             k3: [lens.k3, 0.0, 0.0, 0.0],
+            u_range: [
+                u_offset + half_texel,
+                u_offset + u_scale - half_texel,
+                0.0,
+                0.0,
+            ],
         };
         queue.write_buffer(&slot.uniform, 0, bytemuck::bytes_of(&uniform));
         true
