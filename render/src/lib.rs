@@ -16,6 +16,40 @@
 //!
 //! Conventions: views use the ROS optical frame (z forward, x right, y down); transforms are
 //! named `target_from_source`; metres and radians.
+//!
+//! The simulated head camera, end to end:
+//!
+//! ```no_run
+//! use embody_render::*;
+//! use nalgebra::{Isometry3, Matrix4, Point3, Vector3};
+//!
+//! # fn main() -> Result<(), RenderError> {
+//! let gpu = HeadlessGpu::from_env()?; // WGPU_BACKEND=vulkan or gl
+//! let (device, queue) = gpu.request_device("sim")?;
+//! let mut renderer = SceneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT);
+//! let table = renderer.add_mesh(&device, &TriangleMesh::cuboid([0.8, 1.2, 0.05]));
+//! let mut head_camera =
+//!     SceneCamera::new(&device, &renderer, "head camera", CameraIntrinsics::baxter_head_camera());
+//! let scene = Scene {
+//!     instances: vec![MeshInstance {
+//!         mesh: table,
+//!         world_from_mesh: Matrix4::new_translation(&Vector3::new(0.8, 0.0, -0.2)),
+//!         color: [0.5, 0.35, 0.2, 1.0],
+//!     }],
+//!     ..Default::default()
+//! };
+//! // The camera's optical frame (z forward, x right, y down) in the world, e.g. from FK.
+//! let world_from_optical = look_at(
+//!     Point3::new(0.1, 0.0, 0.6),
+//!     Point3::new(0.8, 0.0, -0.2),
+//!     Vector3::z(),
+//! )
+//! .expect("not looking straight down");
+//! let jpeg = head_camera.render_jpeg(&device, &queue, &renderer, &world_from_optical, &scene, 85)?;
+//! # let _ = jpeg;
+//! # Ok(())
+//! # }
+//! ```
 
 mod camera_plane;
 mod decoder;
