@@ -163,10 +163,11 @@ fn decode_loop(shared: &Shared) {
         match frame.decode() {
             Ok(decoded) => {
                 *shared.decoded.lock() = Some(decoded);
-                shared.decoded_count.fetch_add(1, Ordering::Relaxed);
                 if let Some(waker) = &shared.waker {
                     waker();
                 }
+                // Counted last, so whoever sees the count also sees the frame and the wake.
+                shared.decoded_count.fetch_add(1, Ordering::Relaxed);
             }
             Err(error) => {
                 // The frame is lost; the plane keeps showing the last good one.
@@ -212,7 +213,12 @@ mod tests {
 
     #[test]
     fn newest_frame_wins_and_bad_frames_are_skipped() {
-        let decoder = FrameDecoder::spawn("test decoder").unwrap();
+        let wakes = Arc::new(AtomicU64::new(0));
+        let counter = Arc::clone(&wakes);
+        let decoder = FrameDecoder::spawn_with_waker("test decoder", move || {
+            counter.fetch_add(1, Ordering::Relaxed);
+        })
+        .unwrap();
         decoder.submit(png_frame(1.0, 10));
         wait_for(&decoder, |s| s.decoded == 1);
         let first = decoder.take_latest().unwrap();
@@ -238,5 +244,7 @@ mod tests {
         }
         wait_for(&decoder, |s| s.decoded + s.superseded == 51);
         assert_eq!(decoder.take_latest().unwrap().stamp_secs, 52.0);
+        // The waker ran once per decoded frame, never for the failed one.
+        assert_eq!(wakes.load(Ordering::Relaxed), decoder.stats().decoded);
     }
 }
