@@ -98,7 +98,11 @@ impl Gpu {
             fov: intrinsics.pinhole.fov(),
             head_yaw_rad: 0.0,
         };
-        renderer.prepare(queue, &view, intrinsics, &CameraPlaneSettings::default());
+        assert!(
+            renderer
+                .prepare(queue, &view, intrinsics, &CameraPlaneSettings::default())
+                .unwrap()
+        );
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("bench frame"),
         });

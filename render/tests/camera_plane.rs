@@ -49,6 +49,7 @@ impl Rig {
         assert!(
             self.renderer
                 .prepare(&self.gpu.queue, view, intrinsics, settings)
+                .unwrap()
         );
         let mut encoder = self
             .gpu
@@ -414,6 +415,29 @@ fn undistortion_straightens_lines() {
     assert!(
         offset < 0.35,
         "undistorted lines sit {offset} px from the pinhole's columns"
+    );
+}
+
+#[test]
+fn a_nan_field_of_view_is_an_error_and_draws_nothing() {
+    let Some(mut rig) = Rig::new("nan_fov") else {
+        return;
+    };
+    rig.upload(Eye::Left, corner_pattern(64, 40), 0.0);
+    let view = EyeView {
+        eye: Eye::Left,
+        fov: Fov::symmetric(f32::NAN, 1.0),
+        head_yaw_rad: 0.0,
+    };
+    let result = rig.renderer.prepare(
+        &rig.gpu.queue,
+        &view,
+        &camera_64x40(),
+        &CameraPlaneSettings::default(),
+    );
+    assert!(
+        matches!(result, Err(embody_render::RenderError::InvalidFov { .. })),
+        "{result:?}"
     );
 }
 

@@ -68,7 +68,11 @@ fn corrupt_jpeg_is_skipped_and_the_last_good_frame_stays() {
         if let Some(frame) = decoder.take_latest() {
             renderer.upload(device, queue, Eye::Left, &frame);
         }
-        assert!(renderer.prepare(queue, &view, &cam, &CameraPlaneSettings::default()));
+        assert!(
+            renderer
+                .prepare(queue, &view, &cam, &CameraPlaneSettings::default())
+                .unwrap()
+        );
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("test"),
         });

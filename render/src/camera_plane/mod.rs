@@ -5,7 +5,7 @@ mod placement;
 
 pub use placement::{PlaneCorner, PlaneMode, plane_corners};
 
-use crate::{CameraIntrinsics, DecodedFrame, Fov};
+use crate::{CameraIntrinsics, DecodedFrame, Fov, RenderError};
 
 /// One of the two eyes; also names the image stream an eye reads in [`StereoLayout::TwoStreams`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -328,23 +328,26 @@ impl CameraPlaneRenderer {
         self.streams[stream.index()].as_ref().map(|s| s.stamp_secs)
     }
 
-    /// Writes the eye's plane for this frame. Returns false (and [`Self::paint`] draws nothing
-    /// for that eye) until the eye's stream has a frame.
+    /// Writes the eye's plane for this frame. Returns `Ok(false)` (and [`Self::paint`] draws
+    /// nothing for that eye) until the eye's stream has a frame; fails, drawing nothing, on a
+    /// field of view or intrinsics that cannot be drawn (NaN, past ±90°, zero focal length).
     pub fn prepare(
         &mut self,
         queue: &wgpu::Queue,
         view: &EyeView,
         intrinsics: &CameraIntrinsics,
         settings: &CameraPlaneSettings,
-    ) -> bool {
+    ) -> Result<bool, RenderError> {
         let stream = match settings.layout {
             StereoLayout::Mono | StereoLayout::SideBySide => 0,
             StereoLayout::TwoStreams => view.eye.index(),
         };
         let slot = &mut self.eyes[view.eye.index()];
+        slot.stream = None;
+        let fov = view.fov.validated()?;
+        intrinsics.pinhole.validated()?;
         let Some(frame) = &self.streams[stream] else {
-            slot.stream = None;
-            return false;
+            return Ok(false);
         };
         slot.stream = Some(stream);
         let pan_offset_rad = if settings.head_motion_compensation {
@@ -354,7 +357,7 @@ impl CameraPlaneRenderer {
         };
         let corners = plane_corners(
             settings.mode,
-            &view.fov,
+            &fov,
             intrinsics,
             settings.distance_m,
             pan_offset_rad,
@@ -388,7 +391,7 @@ impl CameraPlaneRenderer {
             ],
         };
         queue.write_buffer(&slot.uniform, 0, bytemuck::bytes_of(&uniform));
-        true
+        Ok(true)
     }
 
     /// Draws the eye's plane as prepared.
