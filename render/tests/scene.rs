@@ -211,7 +211,7 @@ fn framing(mesh: &TriangleMesh) -> OrbitCamera {
 #[test]
 fn baxter_meshes_match_their_golden_images() {
     let Some(baxter) = shared_baxter() else {
-        eprintln!("SKIPPED baxter_meshes: ../shared/baxter not found (set EMBODY_SHARED)");
+        common::skipped("baxter_meshes: ../shared/baxter not found (set EMBODY_SHARED)");
         return;
     };
     let Some(gpu) = common::device("baxter_meshes") else {

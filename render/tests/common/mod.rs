@@ -28,7 +28,13 @@ static GL_LOCK: parking_lot::Mutex<()> = parking_lot::Mutex::new(());
 pub fn device(test: &str) -> Option<TestGpu> {
     let gpu = ADAPTER.get_or_init(|| {
         let gpu = HeadlessGpu::from_env().map_err(|e| e.to_string())?;
-        eprintln!("render tests on {}", gpu.adapter_summary());
+        use std::io::Write as _;
+        // Past the output capture: the CI log shows which adapter each binary ran on.
+        let _ = writeln!(
+            std::io::stderr().lock(),
+            "render tests on {}",
+            gpu.adapter_summary()
+        );
         Ok(gpu)
     });
     match gpu {
@@ -50,10 +56,16 @@ pub fn device(test: &str) -> Option<TestGpu> {
             )
         }
         Err(reason) => {
-            eprintln!("SKIPPED {test}: no GPU adapter ({reason})");
+            skipped(&format!("{test}: no GPU adapter ({reason})"));
             None
         }
     }
+}
+
+/// Says a test skipped, past the test harness's output capture so it shows in a passing run.
+pub fn skipped(why: &str) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr().lock(), "SKIPPED {why}");
 }
 
 /// The adapter's description, for messages.
