@@ -11,9 +11,11 @@ use image::RgbaImage;
 static ADAPTER: OnceLock<Result<HeadlessGpu, String>> = OnceLock::new();
 
 /// One test's device and queue. On the GL backend it also holds a lock, so GL tests run one at
-/// a time: llvmpipe through wgpu's GL backend sometimes drops the draws of one device while
-/// another device of the same adapter works on another thread (seen as empty images in about
-/// one run in four); Vulkan tests run in parallel. Fields drop in order, the lock last.
+/// a time: with wgpu 30 on llvmpipe/EGL, several *devices* of one adapter used from several
+/// threads at once sometimes lose their draws (9 blank images of 60 in a probe, 4 threads each
+/// with its own device), while one device shared by 4 threads gave 0 of 60, as did Vulkan
+/// either way. Embody's app has one device, so only these tests meet it. Fields drop in order,
+/// the lock last.
 pub struct TestGpu {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
