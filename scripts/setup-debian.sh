@@ -11,8 +11,12 @@ if ! command -v cargo >/dev/null 2>&1; then
     exit 1
 fi
 
-# Debian packages: the C toolchain for -sys crates.
-packages=(build-essential pkg-config)
+packages=(
+    # The C toolchain for -sys crates.
+    build-essential pkg-config
+    # Offscreen rendering on Mesa: Vulkan lavapipe, and llvmpipe through EGL surfaceless.
+    mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri
+)
 
 missing=()
 for p in "${packages[@]}"; do
