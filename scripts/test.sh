@@ -5,4 +5,7 @@ cd "$(dirname "$0")/.."
 
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
-cargo test --workspace --locked
+# Render tests draw offscreen on Mesa: the whole suite on Vulkan (lavapipe), then the renderer's own
+# tests again on GL (llvmpipe, EGL surfaceless).
+WGPU_BACKEND=vulkan cargo test --workspace --locked
+WGPU_BACKEND=gl cargo test -p embody-render --locked
