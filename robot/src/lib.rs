@@ -7,7 +7,9 @@
 //! - [`ArmIk`]: inverse kinematics for one arm.
 //! - [`TeleopMapping`] and [`Teleoperator`]: [`OperatorFrame`] in, [`RobotCommand`] out.
 //! - [`SafetyFilter`]: between every command source and the robot.
-//! - [`RobotLink`]: the port to a robot; [`SimLink`] serves the simulated Baxter ([`SimBaxter`]).
+//! - [`RobotLink`]: the port to a robot; [`SimLink`] serves the simulated Baxter ([`SimBaxter`]);
+//!   with feature `ros`, `RosLink` drives Baxter over ROS 1 and `ros::SimNode` serves the
+//!   simulator on a ROS master.
 //!
 //! Frames: Baxter's base is x forward, y left, z up; OpenXR's stage is x right, y up, -z forward
 //! ([`base_from_stage`] converts). Metres, radians, `f64` seconds.
@@ -34,6 +36,8 @@ pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCo
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
 pub use link::{LinkError, RobotLink};
 pub use links::{RealTimeSim, SimLink};
+#[cfg(feature = "ros")]
+pub use links::{RobotIkError, RosLink, RosLinkConfig};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,

@@ -2,12 +2,12 @@
 //! conversions, object detection input, node sessions that survive a master restart, and the
 //! simulated Baxter served as a ROS node. The adapter itself is [`crate::RosLink`].
 
-mod convert;
+pub(crate) mod convert;
 pub mod msg;
 pub mod names;
-mod objects;
-mod receive;
-mod session;
+pub(crate) mod objects;
+pub(crate) mod receive;
+pub(crate) mod session;
 mod sim_node;
 
 pub use convert::{GripperRequest, MessageError};

@@ -1,0 +1,246 @@
+//! The ROS adapter ([`RosLink`]) driving `embody sim`'s node through a real roscore, with real
+//! `rostopic` peers watching and misbehaving.
+
+#![cfg(feature = "ros")]
+
+mod util;
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use embody_robot::ros::{Connection, RosConfig, SimNode, SimNodeConfig};
+use embody_robot::{
+    ArmCommand, Baxter, JointCommand, JointPositions, RobotCommand, RobotLink, RosLink,
+    RosLinkConfig, Side, SimBaxter, SimConfig, SimLink,
+};
+
+struct Rig {
+    sim: SimLink,
+    _node: SimNode,
+    link: Arc<RosLink>,
+    core: util::Roscore,
+}
+
+fn rig() -> Option<Rig> {
+    let core = util::Roscore::start()?;
+    let sim = SimLink::new(SimBaxter::new(
+        Baxter::embedded().unwrap(),
+        SimConfig::default(),
+    ));
+    let node = SimNode::spawn(
+        sim.clone(),
+        SimNodeConfig {
+            ros: RosConfig::with_master(&core.uri(), "/embody_sim"),
+            ..SimNodeConfig::default()
+        },
+    )
+    .unwrap();
+    let link = Arc::new(
+        RosLink::connect(RosLinkConfig {
+            ros: RosConfig::with_master(&core.uri(), "/embody"),
+            ..RosLinkConfig::default()
+        })
+        .unwrap(),
+    );
+    let ready = util::wait_for(Duration::from_secs(15), || {
+        let state = link.latest_state()?;
+        (link.connection() == Connection::Connected && state.left.gripper.calibrated).then_some(())
+    });
+    assert!(
+        ready.is_some(),
+        "adapter not ready: {:?}",
+        link.connection()
+    );
+    Some(Rig {
+        sim,
+        _node: node,
+        link,
+        core,
+    })
+}
+
+fn left_to(q: JointPositions) -> RobotCommand {
+    RobotCommand {
+        left: ArmCommand {
+            joints: JointCommand::Position(q),
+            gripper: None,
+        },
+        ..RobotCommand::HOLD
+    }
+}
+
+/// Sends `command` every 20 ms on a thread until dropped, as a caller's control loop does.
+struct Sender {
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<usize>>,
+}
+
+impl Sender {
+    fn start(link: &Arc<RosLink>, command: RobotCommand) -> Self {
+        let stop = Arc::new(AtomicBool::new(false));
+        let (link, thread_stop) = (Arc::clone(link), Arc::clone(&stop));
+        let thread = std::thread::spawn(move || {
+            let mut refused = 0;
+            while !thread_stop.load(Ordering::Relaxed) {
+                if link.send(&command).is_err() {
+                    refused += 1;
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            refused
+        });
+        Self {
+            stop,
+            thread: Some(thread),
+        }
+    }
+
+    /// Stops; returns how many sends were refused.
+    fn stop(mut self) -> usize {
+        self.stop.store(true, Ordering::Relaxed);
+        self.thread.take().unwrap().join().unwrap()
+    }
+}
+
+impl Drop for Sender {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+}
+
+fn left_s0(sim: &SimLink) -> f64 {
+    sim.latest_state().unwrap().left.joints.get(0).unwrap()
+}
+
+fn target() -> JointPositions {
+    let mut q = Baxter::neutral(Side::Left).to_array();
+    q[0] = 0.5;
+    JointPositions::from_array(q)
+}
+
+#[test]
+fn rostopic_sees_commands_at_100_hz_while_streaming_and_none_when_not() {
+    let Some(rig) = rig() else { return };
+    let sender = Sender::start(&rig.link, left_to(target()));
+    let hz = rig.core.run(
+        "rostopic",
+        &["hz", "-w", "100", "/robot/limb/left/joint_command"],
+        Duration::from_secs(6),
+    );
+    let text = String::from_utf8_lossy(&hz.stdout);
+    let rate: f64 = text
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("average rate: "))
+        .last()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or_else(|| panic!("no rate in {text}"));
+    assert!((90.0..=110.0).contains(&rate), "{rate} Hz");
+    assert_eq!(sender.stop(), 0, "no send was refused");
+    rig.link.send(&RobotCommand::HOLD).unwrap();
+    assert!(!rig.link.is_streaming(Side::Right));
+    let quiet = util::wait_for(Duration::from_secs(1), || {
+        (!rig.link.is_streaming(Side::Left)).then_some(())
+    });
+    assert!(quiet.is_some());
+    let echo = rig.core.run(
+        "rostopic",
+        &["echo", "-n", "1", "/robot/limb/left/joint_command"],
+        Duration::from_secs(4),
+    );
+    let text = String::from_utf8_lossy(&echo.stdout);
+    assert!(!text.contains("mode:"), "a command after Hold: {text}");
+    // The arm followed the stream.
+    assert!(left_s0(&rig.sim) > 0.1, "{}", left_s0(&rig.sim));
+}
+
+#[test]
+fn wrong_md5sums_are_refused_and_nothing_crashes() {
+    let Some(rig) = rig() else { return };
+    // A peer publishes the wrong types on a command topic and on the state topic.
+    let _bad_command = rig.core.spawn_peer(
+        "rostopic",
+        &[
+            "pub",
+            "-r",
+            "50",
+            "/robot/limb/left/joint_command",
+            "std_msgs/Float64",
+            "data: 1.0",
+        ],
+    );
+    let _bad_state = rig.core.spawn_peer(
+        "rostopic",
+        &[
+            "pub",
+            "-r",
+            "50",
+            "/robot/joint_states",
+            "std_msgs/String",
+            "data: hello",
+        ],
+    );
+    // rostopic takes a moment to start and connect; let the refusals happen.
+    std::thread::sleep(Duration::from_secs(3));
+    assert_eq!(rig.link.connection(), Connection::Connected);
+    assert_eq!(rig._node.connection(), Connection::Connected);
+    let age = rig.link.joint_state_age().unwrap();
+    assert!(
+        age < Duration::from_millis(250),
+        "joint states still flow: {age:?}"
+    );
+    let sender = Sender::start(&rig.link, left_to(target()));
+    let moved = util::wait_for(Duration::from_secs(10), || {
+        (left_s0(&rig.sim) > 0.1).then_some(())
+    });
+    assert!(moved.is_some(), "the sim still follows the adapter");
+    assert_eq!(sender.stop(), 0);
+}
+
+#[test]
+fn roscore_restart_mid_run_holds_the_arms_then_reconnects() {
+    let Some(mut rig) = rig() else { return };
+    let sender = Sender::start(&rig.link, left_to(target()));
+    let moving = util::wait_for(Duration::from_secs(10), || {
+        (left_s0(&rig.sim) > 0.05).then_some(())
+    });
+    assert!(moving.is_some());
+
+    rig.core.kill();
+    let down = util::wait_for(Duration::from_secs(5), || {
+        matches!(rig.link.connection(), Connection::Down { .. }).then_some(())
+    });
+    assert!(down.is_some(), "{:?}", rig.link.connection());
+    assert!(!rig.link.is_streaming(Side::Left));
+    assert!(rig.link.send(&left_to(target())).is_err());
+    // Holding: after Baxter's 0.2 s the arm no longer moves.
+    std::thread::sleep(Duration::from_millis(400));
+    let held = left_s0(&rig.sim);
+    std::thread::sleep(Duration::from_millis(300));
+    assert!((left_s0(&rig.sim) - held).abs() < 1e-9, "the arm moved");
+    assert!(held < 0.45, "stopped short of the target ({held})");
+
+    let restarted = Instant::now();
+    rig.core.restart();
+    let back = util::wait_for(Duration::from_secs(20), || {
+        (rig.link.connection() == Connection::Connected
+            && rig._node.connection() == Connection::Connected
+            && rig.link.is_streaming(Side::Left))
+        .then_some(())
+    });
+    assert!(
+        back.is_some(),
+        "not reconnected: {:?}",
+        rig.link.connection()
+    );
+    let resumed = util::wait_for(Duration::from_secs(15), || {
+        (left_s0(&rig.sim) > held + 0.02).then_some(())
+    });
+    assert!(resumed.is_some(), "the arm did not resume");
+    eprintln!(
+        "reconnected and moving {:?} after the restart",
+        restarted.elapsed()
+    );
+    sender.stop();
+}
