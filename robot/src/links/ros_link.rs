@@ -83,7 +83,9 @@ struct Received {
     state: RobotState,
     joint_states_at: Option<Instant>,
     gripper_ids: [Option<u32>; 2],
-    calibrate_requested: [bool; 2],
+    /// When `calibrate` was last sent (a message published before the robot's subscriber
+    /// connected is lost, so it is repeated until the state says calibrated).
+    calibrate_requested_at: [Option<Instant>; 2],
     /// Ids in the latest `/objectsStamped`.
     object_ids: Vec<u32>,
     /// Each object's latest pose in the base frame, from `/tf`.
@@ -98,6 +100,9 @@ struct Outgoing {
     head: Option<HeadCommand>,
     grippers: Vec<(Side, GripperRequest)>,
 }
+
+/// How long a `calibrate` may take before it is sent again.
+const CALIBRATE_RETRY: Duration = Duration::from_secs(1);
 
 /// Grippers commands kept between two stream ticks at most (more is a caller bug; dropped).
 const MAX_PENDING_GRIPPER_COMMANDS: usize = 8;
@@ -140,7 +145,7 @@ impl RosLink {
                 state: RobotState::at_rest(&baxter, 0.0),
                 joint_states_at: None,
                 gripper_ids: [None, None],
-                calibrate_requested: [false, false],
+                calibrate_requested_at: [None, None],
                 object_ids: Vec::new(),
                 object_poses: BTreeMap::new(),
             }),
@@ -370,7 +375,7 @@ async fn run_session(node: NodeHandle, shared: Arc<Shared>) -> Result<(), String
     let publishers = CommandPublishers::advertise(&node).await?;
     {
         let mut received = shared.received.lock();
-        received.calibrate_requested = [false, false];
+        received.calibrate_requested_at = [None, None];
     }
     *shared.node.lock() = Some(node.clone());
     let _ended = SessionEnd(Arc::clone(&shared));
@@ -441,9 +446,10 @@ async fn subscribe_state(
             let mut received = s.received.lock();
             received.state.arm_mut(side).gripper = gripper;
             received.gripper_ids[side as usize] = Some(msg.id);
-            // Baxter refuses `go` until calibrated: calibrate once per connection.
-            if !gripper.calibrated && !received.calibrate_requested[side as usize] {
-                received.calibrate_requested[side as usize] = true;
+            // Baxter refuses `go` until calibrated: calibrate, once a second until it is.
+            let requested = &mut received.calibrate_requested_at[side as usize];
+            if !gripper.calibrated && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY) {
+                *requested = Some(Instant::now());
                 drop(received);
                 tracing::info!(?side, "calibrating the gripper");
                 push_gripper(&mut s.outgoing.lock(), side, GripperRequest::Calibrate);
