@@ -21,6 +21,8 @@ mod link;
 mod links;
 mod model;
 #[cfg(feature = "ros")]
+mod recorder;
+#[cfg(feature = "ros")]
 pub mod ros;
 mod safety;
 mod sim;
@@ -42,6 +44,8 @@ pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
 };
+#[cfg(feature = "ros")]
+pub use recorder::{RecordError, Recorder, RecorderConfig, Recording};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use sim::{
     CLOSED_GAP_M, Container, ObjectSupport, SceneConfig, SceneObject, SceneState, ServoConfig,
