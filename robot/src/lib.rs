@@ -39,7 +39,7 @@ pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_do
 pub use link::{LinkError, RobotLink};
 pub use links::{RealTimeSim, SimLink};
 #[cfg(feature = "ros")]
-pub use links::{RobotIkError, RosLink, RosLinkConfig};
+pub use links::{RobotIkError, RosLink, RosLinkConfig, SubtaskEvent};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,

@@ -1,7 +1,7 @@
 //! `embody lbd …`: the learning-by-demonstration tools on files.
 
 mod align;
-mod args;
+pub(crate) mod args;
 mod demo;
 mod reproduce;
 mod train;

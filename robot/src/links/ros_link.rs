@@ -16,7 +16,9 @@ use parking_lot::Mutex;
 use roslibrust::ros1::{NodeHandle, Publisher};
 use tokio::task::JoinSet;
 
-use crate::ros::msg::{baxter_core_msgs, find_object_2d, geometry_msgs, sensor_msgs, tf2_msgs};
+use crate::ros::msg::{
+    baxter_core_msgs, find_object_2d, geometry_msgs, sensor_msgs, std_msgs, tf2_msgs,
+};
 use crate::ros::{
     CameraMount, Connection, DetectedObject, GripperRequest, RosConfig, convert, names, objects,
 };
@@ -42,6 +44,9 @@ pub struct RosLinkConfig {
     pub camera: CameraMount,
     /// Longest wait for Baxter's IK service. Default 1 s.
     pub ik_timeout: Duration,
+    /// Calibrate grippers that report uncalibrated (Baxter refuses `go` until then). Default
+    /// true; the recorder turns it off, as it sends nothing.
+    pub calibrate_grippers: bool,
 }
 
 impl Default for RosLinkConfig {
@@ -53,6 +58,7 @@ impl Default for RosLinkConfig {
             send_timeout: Duration::from_millis(500),
             camera: CameraMount::thesis(),
             ik_timeout: Duration::from_secs(1),
+            calibrate_grippers: true,
         }
     }
 }
@@ -99,6 +105,16 @@ struct Outgoing {
     sent_at: Option<Instant>,
     head: Option<HeadCommand>,
     grippers: Vec<(Side, GripperRequest)>,
+    subtasks: Vec<SubtaskEvent>,
+}
+
+/// The thesis's sub-task protocol, so that "clear the table" runs object after object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SubtaskEvent {
+    /// The next object to move is here (base frame), published on `/initial_position`.
+    Start(nalgebra::Point3<f64>),
+    /// The current object is in the box, published on `/subtask_done`.
+    Done,
 }
 
 /// How long a `calibrate` may take before it is sent again.
@@ -200,6 +216,15 @@ impl RosLink {
                 })
             })
             .collect()
+    }
+
+    /// Publishes a sub-task event (queued; sent on the next stream tick).
+    pub fn announce_subtask(&self, event: SubtaskEvent) -> Result<(), LinkError> {
+        if let Some(error) = self.down() {
+            return Err(error);
+        }
+        self.shared.outgoing.lock().subtasks.push(event);
+        Ok(())
     }
 
     /// Solves IK with Baxter's own service (`--ik robot`, as the thesis did). Blocks for at
@@ -448,7 +473,10 @@ async fn subscribe_state(
             received.gripper_ids[side as usize] = Some(msg.id);
             // Baxter refuses `go` until calibrated: calibrate, once a second until it is.
             let requested = &mut received.calibrate_requested_at[side as usize];
-            if !gripper.calibrated && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY) {
+            if s.config.calibrate_grippers
+                && !gripper.calibrated
+                && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY)
+            {
                 *requested = Some(Instant::now());
                 drop(received);
                 tracing::info!(?side, "calibrating the gripper");
@@ -492,6 +520,8 @@ struct CommandPublishers {
     joints: [Publisher<baxter_core_msgs::JointCommand>; 2],
     grippers: [Publisher<baxter_core_msgs::EndEffectorCommand>; 2],
     head: Publisher<baxter_core_msgs::HeadPanCommand>,
+    initial_position: Publisher<geometry_msgs::Point>,
+    subtask_done: Publisher<std_msgs::Bool>,
 }
 
 impl CommandPublishers {
@@ -514,6 +544,8 @@ impl CommandPublishers {
                 advertise(node, &names::gripper_command(Side::Right)).await?,
             ],
             head: advertise(node, names::HEAD_PAN_COMMAND).await?,
+            initial_position: advertise(node, names::INITIAL_POSITION).await?,
+            subtask_done: advertise(node, names::SUBTASK_DONE).await?,
         })
     }
 }
@@ -534,7 +566,7 @@ async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> Stri
             )
         };
         let stale = age.is_none_or(|age| age > config.stale_after);
-        let (arms, head, grippers) = {
+        let (arms, head, grippers, subtasks) = {
             let mut outgoing = shared.outgoing.lock();
             let idle = outgoing
                 .sent_at
@@ -546,6 +578,7 @@ async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> Stri
                 outgoing.arms,
                 outgoing.head.take(),
                 std::mem::take(&mut outgoing.grippers),
+                std::mem::take(&mut outgoing.subtasks),
             )
         };
         if stale && !was_stale && age.is_some() {
@@ -569,6 +602,27 @@ async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> Stri
                 .await
         {
             return format!("publishing a head command: {e}");
+        }
+        for event in subtasks {
+            let sent = match event {
+                SubtaskEvent::Start(p) => {
+                    let point = geometry_msgs::Point {
+                        x: p.x,
+                        y: p.y,
+                        z: p.z,
+                    };
+                    publishers.initial_position.publish(&point).await
+                }
+                SubtaskEvent::Done => {
+                    publishers
+                        .subtask_done
+                        .publish(&std_msgs::Bool { data: true })
+                        .await
+                }
+            };
+            if let Err(e) = sent {
+                return format!("publishing a sub-task event: {e}");
+            }
         }
         for (side, request) in grippers {
             let Some(id) = ids[side as usize] else {

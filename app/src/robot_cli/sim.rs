@@ -1,0 +1,53 @@
+//! `embody sim`: the simulated Baxter served on a ROS master with Baxter's topics, types and
+//! rates, until Ctrl-C.
+
+use std::sync::atomic::Ordering;
+use std::time::Duration;
+
+use anyhow::Context as _;
+use clap::Args;
+use embody_robot::ros::{Connection, SimNode, SimNodeConfig};
+use embody_robot::{Baxter, SimBaxter, SimConfig, SimLink};
+
+use super::RobotTarget;
+
+/// `embody sim [--ros URI]`.
+#[derive(Args)]
+pub struct SimArgs {
+    /// The master to serve on (default `ROS_MASTER_URI`).
+    #[arg(long, value_name = "URI", default_value = "")]
+    ros: String,
+    /// The frame the simulated `find_object_2d` reports object poses in.
+    #[arg(long, default_value = "camera_rgb_optical_frame")]
+    camera_frame: String,
+}
+
+/// Serves the simulator until Ctrl-C.
+pub fn run(args: SimArgs) -> anyhow::Result<()> {
+    let SimArgs { ros, camera_frame } = args;
+    let stop = super::stop_on_ctrl_c()?;
+    let baxter = Baxter::embedded().context("Embody's Baxter description")?;
+    let link = SimLink::new(SimBaxter::new(baxter, SimConfig::default()));
+    let mut config = SimNodeConfig {
+        ros: RobotTarget::ros_config(&ros, "/embody_sim"),
+        ..SimNodeConfig::default()
+    };
+    config.camera.frame_id = camera_frame;
+    tracing::info!(master = %config.ros.master_uri, "serving the simulated Baxter");
+    let node = SimNode::spawn(link, config)?;
+    let mut shown = Connection::Connecting;
+    while !stop.load(Ordering::Relaxed) {
+        let now = node.connection();
+        if now != shown {
+            match &now {
+                Connection::Connected => tracing::info!("on the ROS master"),
+                Connection::Down { reason } => tracing::warn!("{reason}; retrying"),
+                Connection::Connecting | _ => {}
+            }
+            shown = now;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    tracing::info!("stopping");
+    Ok(())
+}
