@@ -244,3 +244,23 @@ fn roscore_restart_mid_run_holds_the_arms_then_reconnects() {
     );
     sender.stop();
 }
+
+#[test]
+fn the_adapter_solves_with_baxters_ik_service() {
+    let Some(rig) = rig() else { return };
+    let baxter = Baxter::embedded().unwrap();
+    let state = rig.link.latest_state().unwrap();
+    let target = nalgebra::Translation3::new(0.0, 0.05, -0.05) * state.right.endpoint_in_base;
+    let solution = rig
+        .link
+        .solve_ik_on_robot(Side::Right, &target, &state.right.joints)
+        .unwrap();
+    let reached = baxter.endpoint_in_base(Side::Right, &solution.joints);
+    assert!((reached.translation.vector - target.translation.vector).norm() < 1e-3);
+    let far = nalgebra::Translation3::new(3.0, 0.0, 0.0) * target;
+    assert_eq!(
+        rig.link
+            .solve_ik_on_robot(Side::Right, &far, &state.right.joints),
+        Err(embody_robot::RobotIkError::NoSolution)
+    );
+}

@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
-use roslibrust::ros1::{NodeHandle, Publisher};
+use roslibrust::ros1::{NodeHandle, Publisher, ServiceClient};
 use tokio::task::JoinSet;
 
 use crate::ros::msg::{
@@ -129,6 +129,11 @@ struct Shared {
     outgoing: Mutex<Outgoing>,
     streaming: [AtomicBool; 2],
     node: Mutex<Option<NodeHandle>>,
+    /// Baxter's IK service per arm, connected on first use (one TCP connection, persistent).
+    ik_clients: Mutex<[Option<Arc<ServiceClient<baxter_core_msgs::SolvePositionIK>>>; 2]>,
+    /// Wakes the stream task when a new command arrives, so it leaves at once rather than on
+    /// the next 100 Hz tick.
+    wake: tokio::sync::Notify,
     origin: Instant,
 }
 
@@ -168,6 +173,8 @@ impl RosLink {
             outgoing: Mutex::new(Outgoing::default()),
             streaming: [AtomicBool::new(false), AtomicBool::new(false)],
             node: Mutex::new(None),
+            ik_clients: Mutex::new([None, None]),
+            wake: tokio::sync::Notify::new(),
             origin: Instant::now(),
         });
         let session_shared = Arc::clone(&shared);
@@ -244,11 +251,20 @@ impl RosLink {
         let runtime = self.runtime.as_ref().ok_or(RobotIkError::NotConnected)?;
         let service = names::ik_service(side);
         let request = ik_request(side, target, seed);
+        let cached = self.shared.ik_clients.lock()[side as usize].clone();
         let call = async {
-            let client = node
-                .service_client::<baxter_core_msgs::SolvePositionIK>(&service)
-                .await
-                .map_err(|e| e.to_string())?;
+            let client = match cached {
+                Some(client) => client,
+                None => {
+                    let client = Arc::new(
+                        node.service_client::<baxter_core_msgs::SolvePositionIK>(&service)
+                            .await
+                            .map_err(|e| e.to_string())?,
+                    );
+                    self.shared.ik_clients.lock()[side as usize] = Some(Arc::clone(&client));
+                    client
+                }
+            };
             client.call(&request).await.map_err(|e| e.to_string())
         };
         let call_error = |reason: String| RobotIkError::Call {
@@ -258,7 +274,11 @@ impl RosLink {
         let response = runtime
             .block_on(async { tokio::time::timeout(self.shared.config.ik_timeout, call).await })
             .map_err(|_| call_error("timed out".to_owned()))?
-            .map_err(call_error)?;
+            .map_err(|e| {
+                // A failed call may mean the service moved: reconnect next time.
+                self.shared.ik_clients.lock()[side as usize] = None;
+                call_error(e)
+            })?;
         let valid = response.isValid.first().copied().unwrap_or(false);
         let joints = response.joints.first().filter(|_| valid);
         let Some(joints) = joints else {
@@ -354,6 +374,9 @@ impl RobotLink for RosLink {
         if let Some(head) = command.head {
             outgoing.head = Some(head);
         }
+        drop(received);
+        drop(outgoing);
+        self.shared.wake.notify_one();
         match not_calibrated {
             Some(side) => Err(LinkError::GripperNotCalibrated { side }),
             None => Ok(()),
@@ -420,6 +443,7 @@ impl Drop for SessionEnd {
     fn drop(&mut self) {
         let Self(shared) = self;
         *shared.node.lock() = None;
+        *shared.ik_clients.lock() = [None, None];
         shared.outgoing.lock().arms = [None, None];
         for streaming in &shared.streaming {
             streaming.store(false, Ordering::Relaxed);
@@ -550,14 +574,18 @@ impl CommandPublishers {
     }
 }
 
-/// 100 Hz: publish the streaming arms' targets, then head and gripper commands.
+/// Publish the streaming arms' targets, then head and gripper commands: at once when a
+/// command arrives, and every 10 ms after the last one while an arm streams.
 async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> String {
     let config = &shared.config;
     let mut interval = tokio::time::interval(config.stream_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut was_stale = false;
     loop {
-        interval.tick().await;
+        tokio::select! {
+            _ = interval.tick() => {}
+            _ = shared.wake.notified() => interval.reset(),
+        }
         let (age, ids) = {
             let received = shared.received.lock();
             (
