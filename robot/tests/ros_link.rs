@@ -2,6 +2,7 @@
 //! `rostopic` peers watching and misbehaving.
 
 #![cfg(feature = "ros")]
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
 mod util;
 
@@ -133,7 +134,7 @@ fn rostopic_sees_commands_at_100_hz_while_streaming_and_none_when_not() {
     let rate: f64 = text
         .lines()
         .filter_map(|l| l.trim().strip_prefix("average rate: "))
-        .last()
+        .next_back()
         .and_then(|r| r.parse().ok())
         .unwrap_or_else(|| panic!("no rate in {text}"));
     assert!((90.0..=110.0).contains(&rate), "{rate} Hz");

@@ -1,6 +1,7 @@
 //! `embody sim`'s ROS node against a real roscore and real `rostopic`/`rospy` peers.
 
 #![cfg(feature = "ros")]
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
 mod util;
 

@@ -3,6 +3,7 @@
 //! in real time. The cube must end up in the box.
 
 #![cfg(feature = "ros")]
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
 mod util;
 
@@ -50,7 +51,7 @@ impl Operator {
     }
 
     fn hold(&mut self, secs: f64) {
-        let until = Instant::now() + Duration::from_secs_f64(secs);
+        let until = Instant::now() + Duration::try_from_secs_f64(secs).unwrap();
         while Instant::now() < until {
             self.cycle();
         }

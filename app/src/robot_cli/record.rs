@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
+use anyhow::Context as _;
 use clap::Args;
 use embody_robot::{Recorder, RecorderConfig};
 
@@ -39,11 +40,13 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         rate,
         target,
     } = args;
-    anyhow::ensure!(rate > 0.0 && rate.is_finite(), "--rate must be positive");
     let stop = super::stop_on_ctrl_c()?;
     let robot = super::connect(&target, "/embody_record", false)?;
     let recorder = Recorder::create(&file, RecorderConfig::new(object.0, goal.0))?;
-    let period = Duration::from_secs_f64(1.0 / rate);
+    let period = Duration::try_from_secs_f64(1.0 / rate)
+        .ok()
+        .filter(|p| !p.is_zero())
+        .context("--rate must be a positive number")?;
     tracing::info!(file = %file.display(), "recording; Ctrl-C stops");
     let mut next = Instant::now();
     let mut last_stamp = None;

@@ -2,7 +2,7 @@
 //! its children on drop), and `rostopic`/`rospy` processes that can use Baxter's message types
 //! (genpy generates them from Embody's own `.msg` files into the test's temporary directory).
 
-#![allow(dead_code)]
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used)] // Test helpers: failing loudly is right.
 
 use std::net::{TcpListener, TcpStream};
 use std::os::unix::process::CommandExt;
