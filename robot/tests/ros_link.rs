@@ -115,9 +115,12 @@ fn left_s0(sim: &SimLink) -> f64 {
     sim.latest_state().unwrap().left.joints.get(0).unwrap()
 }
 
+/// s0 far from neutral: at Baxter's default speed ratio the arm needs over 3 s to get there.
+const TARGET_S0: f64 = 1.5;
+
 fn target() -> JointPositions {
     let mut q = Baxter::neutral(Side::Left).to_array();
-    q[0] = 0.5;
+    q[0] = TARGET_S0;
     JointPositions::from_array(q)
 }
 
@@ -220,7 +223,7 @@ fn roscore_restart_mid_run_holds_the_arms_then_reconnects() {
     let held = left_s0(&rig.sim);
     std::thread::sleep(Duration::from_millis(300));
     assert!((left_s0(&rig.sim) - held).abs() < 1e-9, "the arm moved");
-    assert!(held < 0.45, "stopped short of the target ({held})");
+    assert!(held < TARGET_S0 - 0.05, "stopped short of the target ({held})");
 
     let restarted = Instant::now();
     rig.core.restart();

@@ -65,14 +65,19 @@ impl Roscore {
         }
     }
 
-    /// Kills roscore, master and rosout.
+    /// Kills the master at once (SIGKILL, as a crash would), then stops roscore and rosout.
     pub fn kill(&mut self) {
         let Some(mut child) = self.child.take() else {
             return;
         };
+        // roslaunch starts rosmaster and rosout in process groups of their own.
+        if let Some(pid) = self.master_pid() {
+            let _ = kill().args(["-KILL", &pid.to_string()]).status();
+        }
+        // On SIGINT roslaunch stops its children (rosout) before it exits.
         let group = format!("-{}", child.id());
         let _ = kill().args(["-INT", "--", &group]).status();
-        let deadline = Instant::now() + Duration::from_secs(5);
+        let deadline = Instant::now() + Duration::from_secs(10);
         while Instant::now() < deadline {
             if let Ok(Some(_)) = child.try_wait() {
                 break;
@@ -85,6 +90,25 @@ impl Roscore {
         while TcpStream::connect(("127.0.0.1", self.port)).is_ok() && Instant::now() < deadline {
             std::thread::sleep(Duration::from_millis(50));
         }
+    }
+
+    /// The master's process id, from its XML-RPC `getPid`.
+    fn master_pid(&self) -> Option<u32> {
+        use std::io::{Read, Write};
+        let body = "<?xml version=\"1.0\"?><methodCall><methodName>getPid</methodName><params>\
+                    <param><value><string>/test</string></value></param></params></methodCall>";
+        let mut stream = TcpStream::connect(("127.0.0.1", self.port)).ok()?;
+        stream.set_read_timeout(Some(Duration::from_secs(2))).ok()?;
+        let request = format!(
+            "POST /RPC2 HTTP/1.0\r\nContent-Type: text/xml\r\nContent-Length: {}\r\n\r\n{body}",
+            body.len()
+        );
+        stream.write_all(request.as_bytes()).ok()?;
+        let mut response = String::new();
+        stream.read_to_string(&mut response).ok()?;
+        // The third value of the answer is the pid: <i4>1234</i4> or <int>1234</int>.
+        let value = response.rsplit_once("<i4>").or_else(|| response.rsplit_once("<int>"))?.1;
+        value.split('<').next()?.trim().parse().ok()
     }
 
     /// Kills and starts roscore again on the same port (a fresh master, no registrations).
