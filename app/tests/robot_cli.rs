@@ -1,0 +1,112 @@
+//! `embody sim` and `embody record` as processes: the recorder against the sim node over a real
+//! roscore, and against the in-process simulator; both stop on Ctrl-C (SIGINT).
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
+#[path = "../../robot/tests/util/mod.rs"]
+mod util;
+
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn embody() -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_embody"));
+    command.stdin(Stdio::null());
+    command
+}
+
+/// Sends SIGINT and waits (at most 10 s) for the process to exit on its own.
+fn interrupt(mut child: Child) -> std::process::Output {
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while Instant::now() < deadline {
+        if let Ok(Some(_)) = child.try_wait() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let _ = child.kill();
+    child.wait_with_output().unwrap()
+}
+
+/// The CSV's data rows, checked to hold numbers in the thesis's columns.
+fn csv_rows(csv: &Path) -> usize {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().starts_with("time,right_x,right_y,right_z,right_grip,p_o_x"));
+    lines
+        .map(|l| {
+            let values: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+            assert_eq!(values[5..8], [0.7, -0.2, 0.0], "p_o on every row");
+        })
+        .count()
+}
+
+fn record(file: &Path, target: &[&str], envs: &[(&str, String)]) -> Child {
+    embody()
+        .arg("record")
+        .arg(file)
+        .args(["--p-o", "0.7,-0.2,0", "--p-f", "0.6,0.3,0"])
+        .args(target)
+        .envs(envs.iter().map(|(k, v)| (*k, v.as_str())))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+#[test]
+fn record_over_ros_from_embody_sim_until_ctrl_c() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let envs = [
+        ("ROS_MASTER_URI", core.uri()),
+        ("ROS_IP", "127.0.0.1".to_owned()),
+    ];
+    let sim = embody()
+        .arg("sim")
+        .envs(envs.iter().map(|(k, v)| (*k, v.as_str())))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("demo.mcap");
+    // `--ros` without a value: the master from ROS_MASTER_URI, as ROS users expect.
+    let recorder = record(&file, &["--ros"], &envs);
+    let csv = file.with_extension("csv");
+    let recording = util::wait_for(Duration::from_secs(30), || {
+        (std::fs::read_to_string(&csv).ok()?.lines().count() > 150).then_some(())
+    });
+    let out = interrupt(recorder);
+    let sim_out = interrupt(sim);
+    assert!(
+        recording.is_some(),
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&sim_out.stderr)
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("samples"));
+    assert!(csv_rows(&csv) > 150);
+    assert!(std::fs::metadata(&file).unwrap().len() > 10_000);
+}
+
+#[test]
+fn record_from_the_in_process_sim() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sim.mcap");
+    let recorder = record(&file, &["--sim", "--rate", "50"], &[]);
+    let csv = file.with_extension("csv");
+    let recording = util::wait_for(Duration::from_secs(20), || {
+        (std::fs::read_to_string(&csv).ok()?.lines().count() > 40).then_some(())
+    });
+    let out = interrupt(recorder);
+    assert!(recording.is_some(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success());
+    assert!(csv_rows(&csv) > 40);
+}
