@@ -36,7 +36,12 @@ fn interrupt(mut child: Child) -> std::process::Output {
 fn csv_rows(csv: &Path) -> usize {
     let text = std::fs::read_to_string(csv).unwrap();
     let mut lines = text.lines();
-    assert!(lines.next().unwrap().starts_with("time,right_x,right_y,right_z,right_grip,p_o_x"));
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("time,right_x,right_y,right_z,right_grip,p_o_x")
+    );
     lines
         .map(|l| {
             let values: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
@@ -90,7 +95,11 @@ fn record_over_ros_from_embody_sim_until_ctrl_c() {
         String::from_utf8_lossy(&out.stderr),
         String::from_utf8_lossy(&sim_out.stderr)
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("samples"));
     assert!(csv_rows(&csv) > 150);
     assert!(std::fs::metadata(&file).unwrap().len() > 10_000);
@@ -106,7 +115,11 @@ fn record_from_the_in_process_sim() {
         (std::fs::read_to_string(&csv).ok()?.lines().count() > 40).then_some(())
     });
     let out = interrupt(recorder);
-    assert!(recording.is_some(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        recording.is_some(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(out.status.success());
     assert!(csv_rows(&csv) > 40);
 }

@@ -19,7 +19,7 @@ use embody_robot::{
 
 struct Rig {
     sim: SimLink,
-    _node: SimNode,
+    node: Option<SimNode>,
     link: Arc<RosLink>,
     core: util::Roscore,
 }
@@ -30,14 +30,7 @@ fn rig() -> Option<Rig> {
         Baxter::embedded().unwrap(),
         SimConfig::default(),
     ));
-    let node = SimNode::spawn(
-        sim.clone(),
-        SimNodeConfig {
-            ros: RosConfig::with_master(&core.uri(), "/embody_sim"),
-            ..SimNodeConfig::default()
-        },
-    )
-    .unwrap();
+    let node = sim_node(&sim, &core);
     let link = Arc::new(
         RosLink::connect(RosLinkConfig {
             ros: RosConfig::with_master(&core.uri(), "/embody"),
@@ -56,10 +49,21 @@ fn rig() -> Option<Rig> {
     );
     Some(Rig {
         sim,
-        _node: node,
+        node: Some(node),
         link,
         core,
     })
+}
+
+fn sim_node(sim: &SimLink, core: &util::Roscore) -> SimNode {
+    SimNode::spawn(
+        sim.clone(),
+        SimNodeConfig {
+            ros: RosConfig::with_master(&core.uri(), "/embody_sim"),
+            ..SimNodeConfig::default()
+        },
+    )
+    .unwrap()
 }
 
 fn left_to(q: JointPositions) -> RobotCommand {
@@ -188,7 +192,10 @@ fn wrong_md5sums_are_refused_and_nothing_crashes() {
     // rostopic takes a moment to start and connect; let the refusals happen.
     std::thread::sleep(Duration::from_secs(3));
     assert_eq!(rig.link.connection(), Connection::Connected);
-    assert_eq!(rig._node.connection(), Connection::Connected);
+    assert_eq!(
+        rig.node.as_ref().unwrap().connection(),
+        Connection::Connected
+    );
     let age = rig.link.joint_state_age().unwrap();
     assert!(
         age < Duration::from_millis(250),
@@ -223,13 +230,16 @@ fn roscore_restart_mid_run_holds_the_arms_then_reconnects() {
     let held = left_s0(&rig.sim);
     std::thread::sleep(Duration::from_millis(300));
     assert!((left_s0(&rig.sim) - held).abs() < 1e-9, "the arm moved");
-    assert!(held < TARGET_S0 - 0.05, "stopped short of the target ({held})");
+    assert!(
+        held < TARGET_S0 - 0.05,
+        "stopped short of the target ({held})"
+    );
 
     let restarted = Instant::now();
     rig.core.restart();
     let back = util::wait_for(Duration::from_secs(20), || {
         (rig.link.connection() == Connection::Connected
-            && rig._node.connection() == Connection::Connected
+            && rig.node.as_ref().unwrap().connection() == Connection::Connected
             && rig.link.is_streaming(Side::Left))
         .then_some(())
     });
@@ -267,4 +277,56 @@ fn the_adapter_solves_with_baxters_ik_service() {
             .solve_ik_on_robot(Side::Right, &far, &state.right.joints),
         Err(embody_robot::RobotIkError::NoSolution)
     );
+}
+
+#[test]
+fn robot_gone_mid_run_stops_streaming_on_the_stale_state_then_resumes() {
+    let Some(mut rig) = rig() else { return };
+    let sender = Sender::start(&rig.link, left_to(target()));
+    let streaming = util::wait_for(Duration::from_secs(5), || {
+        rig.link.is_streaming(Side::Left).then_some(())
+    });
+    assert!(streaming.is_some());
+    // The robot goes (its node leaves the master), the master stays.
+    rig.node = None;
+    let stopped = util::wait_for(Duration::from_secs(3), || {
+        (!rig.link.is_streaming(Side::Left)).then_some(())
+    });
+    assert!(stopped.is_some(), "still streaming without a robot");
+    assert!(rig.link.joint_state_age().unwrap() > Duration::from_millis(250));
+    assert!(matches!(
+        rig.link.send(&left_to(target())),
+        Err(embody_robot::LinkError::Down { .. })
+    ));
+    assert_eq!(
+        rig.link.connection(),
+        Connection::Connected,
+        "the master is still there"
+    );
+    // The robot returns: states flow again and the stream resumes by itself.
+    rig.node = Some(sim_node(&rig.sim, &rig.core));
+    let resumed = util::wait_for(Duration::from_secs(15), || {
+        rig.link.is_streaming(Side::Left).then_some(())
+    });
+    assert!(resumed.is_some(), "streaming did not resume");
+    sender.stop();
+}
+
+#[test]
+fn objects_from_find_object_2d_topics_land_in_the_base_frame() {
+    let Some(rig) = rig() else { return };
+    let cube = rig
+        .sim
+        .scene()
+        .unwrap()
+        .object("cube")
+        .unwrap()
+        .pose_in_base;
+    let seen = util::wait_for(Duration::from_secs(5), || {
+        rig.link.detected_objects().first().copied()
+    });
+    let seen = seen.expect("no detection from /objectsStamped and /tf");
+    assert_eq!(seen.id, 1);
+    let error = (seen.position_in_base.coords - cube.translation.vector).norm();
+    assert!(error < 1e-6, "{error} m off");
 }

@@ -107,7 +107,10 @@ impl Roscore {
         let mut response = String::new();
         stream.read_to_string(&mut response).ok()?;
         // The third value of the answer is the pid: <i4>1234</i4> or <int>1234</int>.
-        let value = response.rsplit_once("<i4>").or_else(|| response.rsplit_once("<int>"))?.1;
+        let value = response
+            .rsplit_once("<i4>")
+            .or_else(|| response.rsplit_once("<int>"))?
+            .1;
         value.split('<').next()?.trim().parse().ok()
     }
 
