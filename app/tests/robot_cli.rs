@@ -123,3 +123,95 @@ fn record_from_the_in_process_sim() {
     assert!(out.status.success());
     assert!(csv_rows(&csv) > 40);
 }
+
+/// Six straight-line grab-and-place demonstrations with the right arm, in reach, around
+/// `p_o` near (0.70, -0.40, -0.10) and `p_f` near (0.55, -0.70, 0.05).
+fn write_demos(dir: &Path) {
+    let start = [0.65, -0.84, 0.06];
+    for d in 0..6 {
+        let wobble = |k: usize| ((d * 7 + k * 3) % 11) as f64 / 11.0 * 0.1 - 0.05;
+        let p_o = [0.70 + wobble(0), -0.40 + wobble(1), -0.10];
+        let p_f = [0.55 + wobble(2), -0.70 + wobble(3), 0.05];
+        let above = [p_o[0], p_o[1], p_o[2] + 0.1];
+        let mut text =
+            "time,right_x,right_y,right_z,right_grip,p_o_x,p_o_y,p_o_z,p_f_x,p_f_y,p_f_z\n"
+                .to_owned();
+        let mut t = 0.0;
+        let segments = [
+            (start, above, 150, 0.0),
+            (above, p_o, 80, 0.0),
+            (p_o, p_o, 30, 1.0),
+            (p_o, above, 80, 1.0),
+            (above, p_f, 150, 1.0),
+            (p_f, p_f, 30, 0.0),
+        ];
+        for (a, b, n, grip) in segments {
+            for i in 0..n {
+                let s = i as f64 / (n - 1) as f64;
+                let s = s * s * (3.0 - 2.0 * s);
+                let p: Vec<f64> = (0..3).map(|k| a[k] + (b[k] - a[k]) * s).collect();
+                let row: Vec<String> = [t, p[0], p[1], p[2], grip]
+                    .iter()
+                    .chain(&p_o)
+                    .chain(&p_f)
+                    .map(|v| v.to_string())
+                    .collect();
+                text += &(row.join(",") + "\n");
+                t += 0.01;
+            }
+        }
+        std::fs::write(dir.join(format!("demo{d}.csv")), text).unwrap();
+    }
+}
+
+#[test]
+fn reproduce_in_the_in_process_sim_ends_at_the_box() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    std::fs::create_dir(&demos).unwrap();
+    write_demos(&demos);
+    let model = dir.path().join("model.json");
+    let train = embody()
+        .args(["lbd", "train"])
+        .arg(&demos)
+        .arg("--out")
+        .arg(&model)
+        .args(["--k", "10", "--no-loo"])
+        .output()
+        .unwrap();
+    assert!(
+        train.status.success(),
+        "{}",
+        String::from_utf8_lossy(&train.stderr)
+    );
+    let p_f = [0.55, -0.70, 0.05];
+    let out = embody()
+        .arg("reproduce")
+        .arg(&model)
+        .args([
+            "--p-o",
+            "0.72,-0.38,-0.1",
+            "--p-f",
+            "0.55,-0.7,0.05",
+            "--sim",
+        ])
+        .args(["--timeout", "60"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let hand = text
+        .lines()
+        .find_map(|l| l.strip_prefix("reproduction Finished, hand at "))
+        .unwrap_or_else(|| panic!("{text}"));
+    let hand: Vec<f64> = hand.split(',').map(|v| v.parse().unwrap()).collect();
+    let error: f64 = (0..3)
+        .map(|k| (hand[k] - p_f[k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(error < 0.05, "the hand ended {error} m from the box");
+}

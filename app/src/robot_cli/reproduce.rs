@@ -9,8 +9,9 @@ use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings};
 use embody_robot::{
-    ArmCommand, ArmIk, Baxter, GripperCommand, IkConfig, IkTarget, JointCommand, LinkError,
-    ObjectSupport, Pose, RobotCommand, RobotState, SafetyConfig, SafetyFilter, Side, SubtaskEvent,
+    ArmCommand, ArmIk, Baxter, GripperCommand, IkConfig, IkError, IkTarget, JointCommand,
+    LinkError, ObjectSupport, Pose, RobotCommand, RobotState, SafetyConfig, SafetyFilter, Side,
+    SubtaskEvent,
 };
 use nalgebra::Point3;
 
@@ -107,7 +108,17 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             .context("no object detected")?,
     };
     let ending = reproduce_once(&robot, &model, object, goal.0, &options, &stop)?;
-    println!("reproduction {ending:?}");
+    let hand = robot
+        .link
+        .latest_state()
+        .map(|s| s.right.endpoint_in_base.translation.vector);
+    match hand {
+        Some(p) => println!(
+            "reproduction {ending:?}, hand at {:.3},{:.3},{:.3}",
+            p.x, p.y, p.z
+        ),
+        None => println!("reproduction {ending:?}"),
+    }
     Ok(())
 }
 
@@ -125,7 +136,7 @@ pub fn clear_table(args: ClearTableArgs) -> anyhow::Result<()> {
     for done in 0..max_objects {
         let objects = detected_objects(&robot, &stop)?;
         let Some(&object) = objects.first() else {
-            println!("the table is clear after {done} objects");
+            println!("the table is clear after {done} sub-tasks");
             return Ok(());
         };
         tracing::info!(?object, left = objects.len(), "next object");
@@ -135,7 +146,7 @@ pub fn clear_table(args: ClearTableArgs) -> anyhow::Result<()> {
             ending => anyhow::bail!("stopped at object {}: {ending:?}", done + 1),
         }
     }
-    println!("moved {max_objects} objects (the most asked for)");
+    println!("{max_objects} sub-tasks done (the most asked for)");
     Ok(())
 }
 
@@ -225,24 +236,34 @@ fn reproduce_once(
         };
         let hand: Point3<f64> = state.right.endpoint_in_base.translation.vector.into();
         let step = policy.step(hand, grip_of(&state))?;
-        // The hand's orientation stays as it is: the model gives positions.
-        let target = Pose::from_parts(
-            step.target.position.coords.into(),
-            state.right.endpoint_in_base.rotation,
-        );
+        // The model gives positions: the orientation is left to the solver's pull toward the
+        // current posture (and to Baxter's service, the current orientation).
+        let target = step.target.position;
         let joints = match (options.ik, &robot.ros) {
-            (IkChoice::Robot, Some(ros)) => ros
-                .solve_ik_on_robot(Side::Right, &target, &state.right.joints)
-                .map(|s| s.joints)
-                .map_err(|e| e.to_string()),
-            _ => ik
-                .solve(
-                    &IkTarget::Pose(target),
-                    &state.right.joints,
-                    &state.right.joints,
-                )
-                .map(|s| s.joints)
-                .map_err(|e| e.to_string()),
+            (IkChoice::Robot, Some(ros)) => {
+                let pose =
+                    Pose::from_parts(target.coords.into(), state.right.endpoint_in_base.rotation);
+                ros.solve_ik_on_robot(Side::Right, &pose, &state.right.joints)
+                    .map(|s| s.joints)
+                    .map_err(|e| e.to_string())
+            }
+            _ => match ik.solve(
+                &IkTarget::Position(target),
+                &state.right.joints,
+                &state.right.joints,
+            ) {
+                Ok(solution) => Ok(solution.joints),
+                // Out of reach: the closest posture (within limits), as near as the arm gets.
+                Err(IkError::Unreachable {
+                    closest,
+                    position_error_m,
+                    ..
+                }) => {
+                    tracing::debug!("target {position_error_m:.3} m out of reach");
+                    Ok(closest)
+                }
+                Err(e) => Err(e.to_string()),
+            },
         };
         let joints = match joints {
             Ok(q) => JointCommand::Position(q),
