@@ -330,3 +330,49 @@ fn objects_from_find_object_2d_topics_land_in_the_base_frame() {
     let error = (seen.position_in_base.coords - cube.translation.vector).norm();
     assert!(error < 1e-6, "{error} m off");
 }
+
+#[test]
+fn camera_frames_and_intrinsics_arrive_from_a_rostopic_peer() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let link = RosLink::connect(RosLinkConfig {
+        ros: RosConfig::with_master(&core.uri(), "/embody"),
+        camera_topic: Some("/cameras/head_camera/image".to_owned()),
+        ..RosLinkConfig::default()
+    })
+    .unwrap();
+    let _image = core.spawn_peer(
+        "rostopic",
+        &[
+            "pub",
+            "-r",
+            "10",
+            "/cameras/head_camera/image/compressed",
+            "sensor_msgs/CompressedImage",
+            "{header: {frame_id: head_camera}, format: jpeg, data: [255, 216, 255, 224]}",
+        ],
+    );
+    let _info = core.spawn_peer(
+        "rostopic",
+        &[
+            "pub",
+            "-r",
+            "10",
+            "/cameras/head_camera/camera_info",
+            "sensor_msgs/CameraInfo",
+            "{width: 1280, height: 800, K: [406.0, 0.0, 640.0, 0.0, 406.0, 400.0, 0.0, 0.0, 1.0]}",
+        ],
+    );
+    let frame = util::wait_for(Duration::from_secs(15), || link.latest_camera_frame())
+        .expect("no camera frame");
+    assert_eq!(*frame.data, vec![255, 216, 255, 224]);
+    assert_eq!(frame.frame_id, "head_camera");
+    assert!(matches!(
+        frame.encoding,
+        embody_robot::ros::ImageEncoding::Compressed { ref format } if format == "jpeg"
+    ));
+    let info = util::wait_for(Duration::from_secs(15), || link.camera_intrinsics())
+        .expect("no camera_info");
+    assert_eq!((info.width, info.height, info.k[0]), (1280, 800, 406.0));
+}

@@ -23,7 +23,6 @@ pub use sim::{SimArgs, run as sim};
 
 /// Which robot a command talks to.
 #[derive(Args, Clone, Debug)]
-#[group(required = false, multiple = false)]
 pub struct RobotTarget {
     /// A Baxter over ROS 1 at this master (default `ROS_MASTER_URI`; the node's own address
     /// comes from `ROS_IP` or `ROS_HOSTNAME`).
@@ -32,6 +31,10 @@ pub struct RobotTarget {
     /// The simulated Baxter in this process.
     #[arg(long)]
     sim: bool,
+    /// The camera's image topic over ROS (`/cameras/head_camera/image` on Baxter,
+    /// `/camera/rgb/image_color` for an Xtion); `<topic>/compressed` is used too.
+    #[arg(long, value_name = "TOPIC")]
+    camera: Option<String>,
 }
 
 impl RobotTarget {
@@ -61,6 +64,10 @@ const FIRST_STATE_TIMEOUT: Duration = Duration::from_secs(30);
 /// first state; `commands` says whether the caller will command it (the grippers are then
 /// calibrated).
 pub fn connect(target: &RobotTarget, node_name: &str, commands: bool) -> anyhow::Result<Robot> {
+    anyhow::ensure!(
+        !(target.sim && target.ros.is_some()),
+        "--sim and --ros exclude each other"
+    );
     let robot = if target.sim {
         let baxter = Baxter::embedded().context("Embody's Baxter description")?;
         let link = SimLink::new(SimBaxter::new(baxter, SimConfig::default()));
@@ -78,6 +85,7 @@ pub fn connect(target: &RobotTarget, node_name: &str, commands: bool) -> anyhow:
         let config = RosLinkConfig {
             ros: RobotTarget::ros_config(&uri, node_name),
             calibrate_grippers: commands,
+            camera_topic: target.camera.clone(),
             ..RosLinkConfig::default()
         };
         tracing::info!(master = %config.ros.master_uri, "connecting to Baxter over ROS");

@@ -16,6 +16,7 @@ use parking_lot::Mutex;
 use roslibrust::ros1::{NodeHandle, Publisher, ServiceClient};
 use tokio::task::JoinSet;
 
+use crate::ros::camera::{self, CameraFrame, CameraIntrinsics};
 use crate::ros::msg::{
     baxter_core_msgs, find_object_2d, geometry_msgs, sensor_msgs, std_msgs, tf2_msgs,
 };
@@ -44,6 +45,9 @@ pub struct RosLinkConfig {
     pub camera: CameraMount,
     /// Longest wait for Baxter's IK service. Default 1 s.
     pub ik_timeout: Duration,
+    /// The camera's image topic (e.g. `/cameras/head_camera/image`); `None` subscribes to no
+    /// camera. Default `None`.
+    pub camera_topic: Option<String>,
     /// Calibrate grippers that report uncalibrated (Baxter refuses `go` until then). Default
     /// true; the recorder turns it off, as it sends nothing.
     pub calibrate_grippers: bool,
@@ -59,6 +63,7 @@ impl Default for RosLinkConfig {
             camera: CameraMount::thesis(),
             ik_timeout: Duration::from_secs(1),
             calibrate_grippers: true,
+            camera_topic: None,
         }
     }
 }
@@ -96,6 +101,8 @@ struct Received {
     object_ids: Vec<u32>,
     /// Each object's latest pose in the base frame, from `/tf`.
     object_poses: BTreeMap<u32, Pose>,
+    camera_frame: Option<CameraFrame>,
+    camera_intrinsics: Option<CameraIntrinsics>,
 }
 
 /// What the caller last asked for.
@@ -169,6 +176,8 @@ impl RosLink {
                 calibrate_requested_at: [None, None],
                 object_ids: Vec::new(),
                 object_poses: BTreeMap::new(),
+                camera_frame: None,
+                camera_intrinsics: None,
             }),
             outgoing: Mutex::new(Outgoing::default()),
             streaming: [AtomicBool::new(false), AtomicBool::new(false)],
@@ -207,6 +216,16 @@ impl RosLink {
             .lock()
             .joint_states_at
             .map(|at| at.elapsed())
+    }
+
+    /// The newest camera frame (compressed or raw), if a camera topic is set and one arrived.
+    pub fn latest_camera_frame(&self) -> Option<CameraFrame> {
+        self.shared.received.lock().camera_frame.clone()
+    }
+
+    /// The camera's intrinsics from its `camera_info`, once one arrived.
+    pub fn camera_intrinsics(&self) -> Option<CameraIntrinsics> {
+        self.shared.received.lock().camera_intrinsics.clone()
     }
 
     /// The objects in the latest `/objectsStamped` whose pose `/tf` gave, in the base frame.
@@ -535,6 +554,41 @@ async fn subscribe_state(
             if let Some(pose) = objects::object_in_base(&msg, id, &s.config.camera) {
                 received.object_poses.insert(id, pose);
             }
+        }
+    }));
+    if let Some(topic) = &shared.config.camera_topic {
+        subscribe_camera(node, shared, tasks, topic).await?;
+    }
+    Ok(())
+}
+
+async fn subscribe_camera(
+    node: &NodeHandle,
+    shared: &Arc<Shared>,
+    tasks: &mut JoinSet<String>,
+    topic: &str,
+) -> Result<(), String> {
+    let (raw, compressed, info) = camera::camera_topics(topic);
+    let sub = receive::subscribe::<sensor_msgs::CompressedImage>(node, &compressed).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(sub, compressed, move |msg| {
+        s.received.lock().camera_frame = Some(camera::frame_from_compressed(msg));
+    }));
+    let sub = receive::subscribe::<sensor_msgs::Image>(node, &raw).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(
+        sub,
+        raw.clone(),
+        move |msg| match camera::frame_from_raw(msg) {
+            Some(frame) => s.received.lock().camera_frame = Some(frame),
+            None => tracing::warn!(topic = %raw, "ignored an image shorter than step x height"),
+        },
+    ));
+    let sub = receive::subscribe::<sensor_msgs::CameraInfo>(node, &info).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(sub, info, move |msg| {
+        if let Some(intrinsics) = camera::intrinsics(&msg) {
+            s.received.lock().camera_intrinsics = Some(intrinsics);
         }
     }));
     Ok(())

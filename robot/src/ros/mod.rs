@@ -2,6 +2,7 @@
 //! conversions, object detection input, node sessions that survive a master restart, and the
 //! simulated Baxter served as a ROS node. The adapter itself is [`crate::RosLink`].
 
+pub(crate) mod camera;
 pub(crate) mod convert;
 pub mod msg;
 pub mod names;
@@ -10,6 +11,7 @@ pub(crate) mod receive;
 pub(crate) mod session;
 mod sim_node;
 
+pub use camera::{CameraFrame, CameraIntrinsics, ImageEncoding};
 pub use convert::{GripperRequest, MessageError};
 pub use objects::{CameraMount, DetectedObject};
 pub use session::{Connection, DEFAULT_MASTER_URI, RosConfig};
