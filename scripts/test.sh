@@ -2,6 +2,8 @@
 # Embody's checks: formatting, lints, and every test. Needs what scripts/setup-debian.sh installs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Mesa warns on every device without it.
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings

@@ -62,6 +62,7 @@ mod mesh;
 mod offscreen;
 mod projection;
 mod scene;
+pub mod testing;
 mod view;
 
 pub use camera_plane::{

@@ -211,7 +211,9 @@ fn framing(mesh: &TriangleMesh) -> OrbitCamera {
 #[test]
 fn baxter_meshes_match_their_golden_images() {
     let Some(baxter) = shared_baxter() else {
-        common::skipped("baxter_meshes: ../shared/baxter not found (set EMBODY_SHARED)");
+        embody_render::testing::skipped(
+            "baxter_meshes: ../shared/baxter not found (set EMBODY_SHARED)",
+        );
         return;
     };
     let Some(gpu) = common::device("baxter_meshes") else {
