@@ -17,7 +17,7 @@ use common::{crossings, srgb_to_linear};
 
 struct Rig {
     renderer: CameraPlaneRenderer,
-    gpu: common::TestGpu,
+    gpu: embody_render::testing::TestGpu,
 }
 
 impl Rig {

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use image::RgbaImage;
 
-pub use embody_render::testing::{TestGpu, Tolerance, device};
+pub use embody_render::testing::{Tolerance, device};
 
 /// Compares with `render/tests/snapshots/{name}.png` (see [`embody_render::testing::assert_snapshot`]).
 pub fn assert_snapshot(name: &str, image: &RgbaImage, tolerance: Tolerance) {
