@@ -1,0 +1,5 @@
+//! The workstation's wiring, shared by the `embody` binary and its tests: what connects the robot
+//! model and simulator to the renderer.
+
+pub mod robot_scene;
+pub mod theme;

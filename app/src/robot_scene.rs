@@ -1,0 +1,159 @@
+//! The robot and the simulator's world as a [`Scene`] for the renderer: Baxter's URDF visuals at
+//! the link poses of a state, the table, the box and the objects.
+
+use embody_render::{MeshHandle, MeshInstance, Scene, SceneRenderer, TriangleMesh};
+use embody_robot::{Baxter, Pose, RobotState, SceneState, VisualGeometry};
+use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
+
+use crate::theme;
+
+/// Segments around a cylinder and rings of a sphere: smooth enough at 640x400.
+const ROUND_SEGMENTS: u32 = 24;
+
+/// Where a scene is seen from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Viewpoint {
+    /// From outside the robot: everything is drawn.
+    Outside,
+    /// From Baxter's head camera, which sits inside the head: the head's links are not drawn.
+    HeadCamera,
+}
+
+/// The links around the head camera, hidden from its own view.
+const HEAD_LINKS: [&str; 3] = ["head", "screen", "display"];
+
+/// One drawable piece of a link: a mesh and where it sits on the link, scale included.
+struct LinkPart {
+    link_index: usize,
+    on_head: bool,
+    mesh: MeshHandle,
+    link_from_mesh: Matrix4<f32>,
+    color: [f32; 4],
+}
+
+/// Baxter's visuals uploaded to a [`SceneRenderer`], ready to be posed by a state.
+pub struct RobotScene {
+    parts: Vec<LinkPart>,
+    /// A 1 m cube, scaled per box (the table, the box's walls, objects).
+    unit_cube: MeshHandle,
+}
+
+fn to_matrix(pose: &Pose) -> Matrix4<f32> {
+    pose.cast::<f32>().to_homogeneous()
+}
+
+impl RobotScene {
+    /// Uploads every visual of `baxter`'s model. A mesh file that does not load is logged and drawn
+    /// as a small sphere, so a broken mesh never hides the rest of the robot.
+    pub fn new(device: &wgpu::Device, renderer: &mut SceneRenderer, baxter: &Baxter) -> Self {
+        let unit_cube = renderer.add_mesh(device, &TriangleMesh::cuboid([1.0, 1.0, 1.0]));
+        let mut parts = Vec::new();
+        for visual in baxter.model().visuals() {
+            let link_from_visual = to_matrix(&visual.visual_in_link);
+            let mut add = |mesh: &TriangleMesh, visual_from_mesh: Matrix4<f32>| {
+                parts.push(LinkPart {
+                    link_index: visual.link_index,
+                    on_head: HEAD_LINKS.contains(&visual.link.as_str()),
+                    mesh: renderer.add_mesh(device, mesh),
+                    link_from_mesh: link_from_visual * visual_from_mesh,
+                    color: visual.rgba,
+                });
+            };
+            match &visual.geometry {
+                VisualGeometry::Box { size } => {
+                    let s = size.cast::<f32>();
+                    add(&TriangleMesh::cuboid([s.x, s.y, s.z]), Matrix4::identity());
+                }
+                VisualGeometry::Cylinder { radius, length } => add(
+                    &TriangleMesh::cylinder(*radius as f32, *length as f32, ROUND_SEGMENTS),
+                    Matrix4::identity(),
+                ),
+                VisualGeometry::Capsule { radius, length } => {
+                    let (r, l) = (*radius as f32, *length as f32);
+                    add(
+                        &TriangleMesh::cylinder(r, l, ROUND_SEGMENTS),
+                        Matrix4::identity(),
+                    );
+                    let cap = TriangleMesh::sphere(r, ROUND_SEGMENTS / 2);
+                    for end in [-0.5, 0.5] {
+                        add(
+                            &cap,
+                            Matrix4::new_translation(&Vector3::new(0.0, 0.0, end * l)),
+                        );
+                    }
+                }
+                VisualGeometry::Sphere { radius } => add(
+                    &TriangleMesh::sphere(*radius as f32, ROUND_SEGMENTS / 2),
+                    Matrix4::identity(),
+                ),
+                VisualGeometry::Mesh { path, scale } => {
+                    let s = scale.cast::<f32>();
+                    match TriangleMesh::load(path, [s.x, s.y, s.z]) {
+                        Ok(mesh) => add(&mesh, Matrix4::identity()),
+                        Err(e) => {
+                            tracing::warn!("{}: {e}; drawn as a sphere", path.display());
+                            add(&TriangleMesh::sphere(0.03, 8), Matrix4::identity());
+                        }
+                    }
+                }
+            }
+        }
+        Self { parts, unit_cube }
+    }
+
+    /// The robot at `state`, and the world the simulator reports, if any, as seen from `viewpoint`.
+    pub fn scene(
+        &self,
+        baxter: &Baxter,
+        state: &RobotState,
+        world: Option<&SceneState>,
+        viewpoint: Viewpoint,
+    ) -> Scene {
+        let link_poses = baxter.link_poses(state);
+        let mut instances: Vec<MeshInstance> = self
+            .parts
+            .iter()
+            .filter(|part| !(part.on_head && viewpoint == Viewpoint::HeadCamera))
+            .filter_map(|part| {
+                let base_from_link = link_poses.get(part.link_index)?;
+                Some(MeshInstance {
+                    mesh: part.mesh,
+                    world_from_mesh: to_matrix(base_from_link) * part.link_from_mesh,
+                    color: part.color,
+                })
+            })
+            .collect();
+        if let Some(world) = world {
+            let mut cuboid = |pose: &Pose, size: &Vector3<f64>, color| {
+                instances.push(MeshInstance {
+                    mesh: self.unit_cube,
+                    world_from_mesh: to_matrix(pose)
+                        * Matrix4::new_nonuniform_scaling(&size.cast::<f32>()),
+                    color,
+                });
+            };
+            cuboid(&world.table.pose_in_base(), &world.table.size, theme::TABLE);
+            for (pose, size) in world.container.parts() {
+                cuboid(&pose, &size, theme::CONTAINER);
+            }
+            for object in &world.objects {
+                cuboid(&object.pose_in_base, &object.size, theme::OBJECT);
+            }
+        }
+        Scene {
+            instances,
+            ..Scene::default()
+        }
+    }
+}
+
+/// The head camera's optical frame (z forward, x right, y down) in Baxter's base frame at head
+/// pan `pan`. Baxter's `head_camera` link has x to the left and y up, looking along z, so the
+/// optical frame is it turned half a turn about z.
+pub fn head_camera_optical_in_base(baxter: &Baxter, pan: f64) -> Isometry3<f32> {
+    let camera_from_optical = Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+    );
+    (baxter.head_camera_in_base(pan) * camera_from_optical).cast::<f32>()
+}
