@@ -6,9 +6,13 @@
 use std::path::PathBuf;
 
 use embody::robot_scene::{RobotScene, Viewpoint, head_camera_optical_in_base};
-use embody_render::testing::{Tolerance, assert_snapshot, device};
+use embody_render::testing::{
+    TestGpu, Tolerance, assert_snapshot, device, shared_baxter_dir, skipped,
+};
 use embody_render::{CameraIntrinsics, OffscreenTarget, SceneCamera, SceneRenderer, look_at};
-use embody_robot::{Baxter, ObjectSupport, Pose, RobotState, SceneObject, SimBaxter, SimConfig};
+use embody_robot::{
+    Baxter, ObjectSupport, PackagePaths, Pose, RobotState, SceneObject, SimBaxter, SimConfig,
+};
 use nalgebra::{Point3, Vector3};
 
 fn snapshots() -> PathBuf {
@@ -31,18 +35,14 @@ fn the_head_camera_looks_forward_and_slightly_down() {
     assert!(panned.y > 0.4, "{panned}");
 }
 
-#[test]
-fn neutral_baxter_matches_its_golden_image() {
-    let Some(gpu) = device("neutral_baxter") else {
-        return;
-    };
-    let baxter = Baxter::embedded().unwrap();
+/// Renders Baxter at rest with the sim's world from a fixed three-quarter view, 160x120.
+fn render_neutral(gpu: &TestGpu, baxter: &Baxter) -> image::RgbaImage {
     let sim = SimBaxter::new(baxter.clone(), SimConfig::default());
     let mut renderer = SceneRenderer::new(&gpu.device, OffscreenTarget::COLOR_FORMAT);
-    let robot = RobotScene::new(&gpu.device, &mut renderer, &baxter);
+    let robot = RobotScene::new(&gpu.device, &mut renderer, baxter);
     let scene = robot.scene(
-        &baxter,
-        &RobotState::at_rest(&baxter, 0.0),
+        baxter,
+        &RobotState::at_rest(baxter, 0.0),
         Some(sim.scene()),
         Viewpoint::Outside,
     );
@@ -54,17 +54,42 @@ fn neutral_baxter_matches_its_golden_image() {
         Vector3::z(),
     )
     .unwrap();
-    let image = camera
+    camera
         .render_rgba(&gpu.device, &gpu.queue, &renderer, &eye, &scene)
-        .unwrap();
-    // Lavapipe and llvmpipe rasterise alike but for a few edge pixels (measured in the render
-    // crate's goldens: 19 of 19,200 on lines, 0 on meshes); allow 0.5 % of the pixels to differ
-    // by more than 8 levels.
-    let tolerance = Tolerance {
-        channel: 8,
-        max_differing_pixels: 160 * 120 / 200,
+        .unwrap()
+}
+
+/// Lavapipe and llvmpipe rasterise alike but for a few edge pixels (measured in the render crate's
+/// goldens: 19 of 19,200 on lines, 0 on meshes): at most 0.5 % of the pixels may differ by more
+/// than 8 levels.
+const GOLDEN: Tolerance = Tolerance {
+    channel: 8,
+    max_differing_pixels: 160 * 120 / 200,
+};
+
+#[test]
+fn neutral_baxter_matches_its_golden_image() {
+    let Some(gpu) = device("neutral_baxter") else {
+        return;
     };
-    assert_snapshot(&snapshots(), "baxter_neutral", &image, tolerance);
+    let image = render_neutral(&gpu, &Baxter::embedded().unwrap());
+    assert_snapshot(&snapshots(), "baxter_neutral", &image, GOLDEN);
+}
+
+#[test]
+fn neutral_baxter_with_the_upstream_meshes_matches_its_golden_image() {
+    let Some(upstream) = shared_baxter_dir() else {
+        skipped("upstream Baxter meshes not found (../shared/baxter or $EMBODY_SHARED/baxter)");
+        return;
+    };
+    let Some(gpu) = device("neutral_baxter_meshes") else {
+        return;
+    };
+    // `package://baxter_description/...` resolves under the folder that holds the package.
+    let packages = PackagePaths::from_roots([upstream.clone()]);
+    let baxter = Baxter::from_urdf_file(&upstream.join("baxter.urdf"), &packages).unwrap();
+    let image = render_neutral(&gpu, &baxter);
+    assert_snapshot(&snapshots(), "baxter_neutral_meshes", &image, GOLDEN);
 }
 
 #[test]

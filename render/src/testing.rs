@@ -3,7 +3,7 @@
 //!
 //! Without an adapter a test fails when `CI=true` and otherwise says it skipped.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use image::RgbaImage;
@@ -159,4 +159,15 @@ pub fn assert_snapshot(dir: &Path, name: &str, image: &RgbaImage, tolerance: Tol
         "{name}: {differing} pixels over tolerance (allowed {}), worst channel difference {worst}",
         tolerance.max_differing_pixels
     );
+}
+
+/// Baxter's upstream data (URDF, meshes), when the project's shared folder is beside the
+/// workspace (`../shared/baxter`) or named by `$EMBODY_SHARED`. Tests that need it say they
+/// skipped when it is not there.
+pub fn shared_baxter_dir() -> Option<PathBuf> {
+    let shared = std::env::var_os("EMBODY_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"));
+    let baxter = shared.join("baxter");
+    baxter.is_dir().then_some(baxter)
 }

@@ -6,8 +6,6 @@
 
 mod common;
 
-use std::path::PathBuf;
-
 use embody_render::{
     CameraIntrinsics, Lighting, MeshInstance, OffscreenTarget, OrbitCamera, Scene, SceneCamera,
     SceneRenderer, TriangleMesh, axes, box_wireframe,
@@ -185,15 +183,6 @@ fn primitives_match_their_golden_image() {
     assert_snapshot("primitives", &image, golden_tolerance(size));
 }
 
-/// `../shared/baxter` beside the workspace, or `$EMBODY_SHARED/baxter`.
-fn shared_baxter() -> Option<PathBuf> {
-    let shared = std::env::var_os("EMBODY_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"));
-    let baxter = shared.join("baxter");
-    baxter.is_dir().then_some(baxter)
-}
-
 /// Frames a mesh from its bounding box, whatever unit it came in.
 fn framing(mesh: &TriangleMesh) -> OrbitCamera {
     let (lo, hi) = mesh.positions.iter().fold(
@@ -210,7 +199,7 @@ fn framing(mesh: &TriangleMesh) -> OrbitCamera {
 
 #[test]
 fn baxter_meshes_match_their_golden_images() {
-    let Some(baxter) = shared_baxter() else {
+    let Some(baxter) = embody_render::testing::shared_baxter_dir() else {
         embody_render::testing::skipped(
             "baxter_meshes: ../shared/baxter not found (set EMBODY_SHARED)",
         );

@@ -72,7 +72,8 @@ fn embodys_urdf_matches_upstream_kinematics() {
         worst.0, worst.1
     );
 
-    // Upstream meshes resolve through package://; the two left out of ../shared fall back.
+    // Upstream meshes resolve through package://; the two left out of ../shared fall back to
+    // their collision meshes.
     let visual = |link: &str| {
         upstream
             .model()
@@ -87,5 +88,10 @@ fn embodys_urdf_matches_upstream_kinematics() {
         VisualGeometry::Mesh { path, .. } => assert!(path.is_file()),
         other => panic!("expected a resolved mesh, got {other:?}"),
     }
-    assert!(!matches!(visual("torso"), VisualGeometry::Mesh { .. }));
+    match visual("torso") {
+        VisualGeometry::Mesh { path, .. } => {
+            assert!(path.ends_with("torso/base_link_collision.DAE"))
+        }
+        other => panic!("expected the collision mesh, got {other:?}"),
+    }
 }

@@ -232,24 +232,36 @@ fn geometry_of(
     packages: &PackagePaths,
     base_dir: Option<&Path>,
 ) -> VisualGeometry {
-    match primitive(geometry) {
-        Some(shape) => shape,
-        None => {
-            let urdf_rs::Geometry::Mesh { filename, scale } = geometry else {
-                return FALLBACK_GEOMETRY;
-            };
-            if let Some(path) = packages.resolve(filename, base_dir) {
-                let scale = scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
-                return VisualGeometry::Mesh { path, scale };
-            }
-            // A missing mesh is no reason to refuse the robot: draw its collision shape instead.
-            tracing::warn!(link = %link.name, mesh = %filename, "mesh not found, drawing a primitive instead");
-            link.collision
-                .iter()
-                .find_map(|c| primitive(&c.geometry))
-                .unwrap_or(FALLBACK_GEOMETRY)
-        }
+    if let Some(shape) = drawable(geometry, packages, base_dir) {
+        return shape;
     }
+    // A missing mesh is no reason to refuse the robot: draw its collision shape instead (a
+    // primitive, or a collision mesh that is there), or a small sphere.
+    let filename = match geometry {
+        urdf_rs::Geometry::Mesh { filename, .. } => filename.as_str(),
+        _ => "",
+    };
+    tracing::warn!(link = %link.name, mesh = %filename, "mesh not found, drawing the collision shape instead");
+    link.collision
+        .iter()
+        .find_map(|c| drawable(&c.geometry, packages, base_dir))
+        .unwrap_or(FALLBACK_GEOMETRY)
+}
+
+/// The geometry as drawn: a primitive, or a mesh whose file resolves.
+fn drawable(
+    geometry: &urdf_rs::Geometry,
+    packages: &PackagePaths,
+    base_dir: Option<&Path>,
+) -> Option<VisualGeometry> {
+    primitive(geometry).or_else(|| {
+        let urdf_rs::Geometry::Mesh { filename, scale } = geometry else {
+            return None;
+        };
+        let path = packages.resolve(filename, base_dir)?;
+        let scale = scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
+        Some(VisualGeometry::Mesh { path, scale })
+    })
 }
 
 fn primitive(geometry: &urdf_rs::Geometry) -> Option<VisualGeometry> {
