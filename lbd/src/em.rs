@@ -8,7 +8,7 @@
 //! The data is centred first (EM is shift-equivariant and `reg_covar` shift-invariant), which
 //! keeps the uncentred moments well conditioned.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DMatrixView, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -239,6 +239,7 @@ enum Normalise {
 /// Buffers reused by every pass.
 struct Workspace {
     m: usize,
+    k: usize,
     /// Block features, `BLOCK x P`, column-major: `[1, x_0..x_M, x_i x_j (i <= j)]`.
     z: DMatrix<f64>,
     /// Block log-probabilities, then responsibilities, `BLOCK x K`.
@@ -251,16 +252,23 @@ struct Workspace {
     row_sum: Vec<f64>,
 }
 
+/// nalgebra hands a product to matrixmultiply only when every dimension exceeds 5; below that
+/// it loops over matrix-vector products, several times slower here. So `q`, `theta` and `stats`
+/// get at least this many columns, the ones past K kept at zero and never read.
+const MIN_GEMM_COLUMNS: usize = 6;
+
 impl Workspace {
     fn new(n: usize, m: usize, k: usize) -> Self {
         let p = 1 + m + m * (m + 1) / 2;
         let b = BLOCK.min(n);
+        let columns = k.max(MIN_GEMM_COLUMNS);
         Self {
             m,
+            k,
             z: DMatrix::zeros(b, p),
-            q: DMatrix::zeros(b, k),
-            theta: DMatrix::zeros(p, k),
-            stats: DMatrix::zeros(p, k),
+            q: DMatrix::zeros(b, columns),
+            theta: DMatrix::zeros(p, columns),
+            stats: DMatrix::zeros(p, columns),
             row_max: vec![0.0; b],
             row_sum: vec![0.0; b],
         }
@@ -331,7 +339,7 @@ impl Workspace {
     /// their log-densities.
     fn responsibilities(&mut self, b: usize) -> f64 {
         let rows = self.q.nrows();
-        let k = self.q.ncols();
+        let k = self.k;
         self.q
             .rows_mut(0, b)
             .gemm(-0.5, &self.z.rows(0, b), &self.theta, 0.0);
@@ -350,7 +358,7 @@ impl Workspace {
                 .zip(max.iter())
                 .zip(sum.iter_mut())
             {
-                *v = (*v - mx).exp();
+                *v = exp_or_zero(*v - mx);
                 *s += *v;
             }
         }
@@ -368,8 +376,18 @@ impl Workspace {
     }
 
     fn accumulate(&mut self, b: usize) {
-        self.stats
-            .gemm_tr(1.0, &self.z.rows(0, b), &self.q.rows(0, b), 1.0);
+        let (rows, p) = self.z.shape();
+        if b >= MIN_GEMM_COLUMNS && p >= MIN_GEMM_COLUMNS {
+            // `Zᵀ` as a strided view, so the product goes to matrixmultiply (`gemm_tr` would
+            // take dot products column by column, twice as slow here).
+            let z_t = DMatrixView::from_slice_with_strides(self.z.as_slice(), p, b, rows, 1);
+            self.stats.gemm(1.0, &z_t, &self.q.rows(0, b), 1.0);
+        } else {
+            // nalgebra's small-product path misreads such a row-strided view (its bounds check
+            // fires in debug builds), so small blocks take the plain route.
+            self.stats
+                .gemm_tr(1.0, &self.z.rows(0, b), &self.q.rows(0, b), 1.0);
+        }
     }
 
     fn set_theta(&mut self, model: &Gmm) {
@@ -408,7 +426,7 @@ impl Workspace {
         iteration: usize,
         normalise: Normalise,
     ) -> Result<Gmm, GmmError> {
-        let (m, k) = (self.m, self.stats.ncols());
+        let (m, k) = (self.m, self.k);
         let mut counts = DVector::zeros(k);
         let mut means = Vec::with_capacity(k);
         let mut covariances = Vec::with_capacity(k);
@@ -452,6 +470,16 @@ impl Workspace {
         ))
     }
 }
+
+/// `eˣ`, or zero below `e⁻⁵⁰⁰ ≈ 7e-218`: responsibilities that small change no sum, and glibc's
+/// `exp` takes a slow path below -512. The clamp keeps that path out even when the compiler
+/// evaluates `exp` before the select.
+fn exp_or_zero(x: f64) -> f64 {
+    let e = x.max(EXP_FLOOR).exp();
+    if x < EXP_FLOOR { 0.0 } else { e }
+}
+
+const EXP_FLOOR: f64 = -500.0;
 
 /// Relative resolution of a variance computed as `E[x²] - E[x]²` from sums over many samples.
 const MOMENT_RESOLUTION: f64 = 1e3 * f64::EPSILON;
