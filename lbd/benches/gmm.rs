@@ -58,7 +58,7 @@ fn benches(c: &mut Criterion) {
 
     let sweep = sweep_k(&data, 1..=10, &settings).unwrap();
     let total: usize = sweep.fits.iter().map(|f| f.iterations).sum();
-    println!("embody-bench: gmm_sweep_k1_10 iterations={total}");
+    println!("embody-bench: sweep/gmm_sweep_k1_10 iterations={total}");
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("gmm_sweep_k1_10", |b| {

@@ -9,6 +9,16 @@
 //! each other by their variance.
 //!
 //! It knows nothing of robots, ROS or GUIs.
+//!
+//! # Mixtures
+//! - [`fit_gmm`] fits a [`Gmm`] by EM from a k-means start ([`KMeans`]), with scikit-learn's
+//!   settings and update order ([`EmSettings`]); [`fit_gmm_from`] starts from given parameters.
+//! - [`sweep_k`] fits K = a..=b and tabulates [`aic`] and [`bic`]; [`Sweep::best`] picks K by a
+//!   [`Criterion`].
+//! - [`Gmr`] conditions a fitted mixture on some coordinates (time, say) and predicts the rest
+//!   with a covariance, without allocating per query.
+//!
+//! Data matrices are N x M: one row per sample, one column per dimension.
 
 mod criteria;
 mod em;

@@ -1,0 +1,342 @@
+#!/usr/bin/env python3
+"""Times embody-lbd against its reference implementations on the same data, in one run.
+
+    pip install scikit-learn numpy gmr
+    python3 scripts/bench_reference.py [--data completed.csv] [--quick]
+
+Timings are the best (minimum) per call over repeats on both sides: on a shared machine that is
+the run least disturbed by other load. The references are timed before and after the Rust
+benches (--rounds), keeping the best, so a burst of load during one half does not decide a ratio.
+
+The data is a CSV with a header row and N x 11 numbers ([t, x_s(3), x_o(3), x_f(3), x_g]), the
+completed dataset; without --data a seeded synthetic stand-in of the same shape is written to a
+temporary folder. Python runs single-threaded (OMP/OpenBLAS/MKL set to 1 thread before numpy is
+imported). Then `cargo bench -p embody-lbd` runs on the same file (EMBODY_BENCH_DATA), and the
+script reads criterion's target/criterion/<id>/new/estimates.json and prints one table.
+
+To add a comparison, write a function `(data, context) -> Timing` for the reference and append a
+`Comparison` to COMPARISONS naming the criterion id of the Rust side (and its bench target in
+BENCH_TARGETS if it is a new file).
+"""
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import argparse  # noqa: E402
+import dataclasses  # noqa: E402
+import json  # noqa: E402
+import pathlib  # noqa: E402
+import re  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+import warnings  # noqa: E402
+from typing import Callable, Optional  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+CRITERION = ROOT / "target" / "criterion"
+BENCH_TARGETS = ["gmm"]
+
+# The settings both sides use (scikit-learn's defaults; the Rust bench uses EmSettings::default()).
+K = 6
+TOL = 1e-3
+REG_COVAR = 1e-6
+MAX_ITER = 100
+FIXED_ITERATIONS = 20  # must match FIXED_ITERATIONS in lbd/benches/gmm.rs
+SWEEP = range(1, 11)
+
+
+@dataclasses.dataclass
+class Timing:
+    """Seconds per call (best over repeats), and EM iterations per call if it has any."""
+
+    seconds: float
+    iterations: Optional[int] = None
+    note: str = ""
+
+
+@dataclasses.dataclass
+class Comparison:
+    what: str
+    criterion_id: str
+    reference: str
+    measure: Callable[[np.ndarray, dict], Timing]
+
+
+def best_time(fn, repeat, number=1):
+    fn()  # warm-up (imports, caches)
+    runs = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            fn()
+        runs.append((time.perf_counter() - start) / number)
+    return min(runs)
+
+
+# ---------------------------------------------------------------- scikit-learn GaussianMixture
+
+
+def gaussian_mixture(k, **kwargs):
+    from sklearn.mixture import GaussianMixture
+
+    settings = dict(
+        n_components=k,
+        covariance_type="full",
+        tol=TOL,
+        reg_covar=REG_COVAR,
+        max_iter=MAX_ITER,
+        n_init=1,
+        init_params="kmeans",
+        random_state=0,
+    )
+    settings.update(kwargs)
+    return GaussianMixture(**settings)
+
+
+def quiet_fit(model, x):
+    from sklearn.exceptions import ConvergenceWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        return model.fit(x)
+
+
+def sklearn_fit(x, ctx):
+    model = quiet_fit(gaussian_mixture(K), x)
+    ctx["sklearn_model"] = model
+    seconds = best_time(lambda: quiet_fit(gaussian_mixture(K), x), ctx["repeat"])
+    return Timing(seconds, model.n_iter_, "k-means init + EM to tol")
+
+
+def sklearn_fixed_iterations(x, ctx):
+    # From fixed initial parameters, tol = 0 so exactly FIXED_ITERATIONS run. sklearn still builds
+    # responsibilities for its init; 'random_from_data' keeps that to one cheap estimate.
+    start = ctx["sklearn_model"]
+    model = gaussian_mixture(
+        K,
+        tol=0.0,
+        max_iter=FIXED_ITERATIONS,
+        init_params="random_from_data",
+        weights_init=start.weights_,
+        means_init=start.means_,
+        precisions_init=start.precisions_,
+    )
+    seconds = best_time(lambda: quiet_fit(model, x), ctx["repeat"])
+    return Timing(seconds, FIXED_ITERATIONS, "EM only, fixed start, tol=0")
+
+
+def sklearn_sweep(x, ctx):
+    iterations = []
+
+    def run():
+        iterations.clear()
+        for k in SWEEP:
+            iterations.append(quiet_fit(gaussian_mixture(k), x).n_iter_)
+
+    seconds = best_time(run, max(1, ctx["repeat"] // 3))
+    return Timing(seconds, sum(iterations), f"K={SWEEP.start}..{SWEEP.stop - 1}")
+
+
+# ---------------------------------------------------------------- GMR: numpy and the gmr package
+
+
+class NumpyGmr:
+    """GMR with everything model-dependent precomputed, vectorised over components."""
+
+    def __init__(self, weights, means, covariances, inputs, outputs):
+        i, o = np.asarray(inputs), np.asarray(outputs)
+        s_ii = covariances[:, i][:, :, i]
+        s_oi = covariances[:, o][:, :, i]
+        s_oo = covariances[:, o][:, :, o]
+        self.inv_ii = np.linalg.inv(s_ii)
+        self.gain = s_oi @ self.inv_ii
+        self.cond = s_oo - self.gain @ s_oi.transpose(0, 2, 1)
+        self.mu_i, self.mu_o = means[:, i], means[:, o]
+        self.log_norm = np.log(weights) - 0.5 * np.linalg.slogdet(s_ii)[1]
+
+    def predict(self, x):
+        d = x - self.mu_i
+        log_h = self.log_norm - 0.5 * np.einsum("ki,kij,kj->k", d, self.inv_ii, d)
+        h = np.exp(log_h - log_h.max())
+        h /= h.sum()
+        mu_k = self.mu_o + np.einsum("koi,ki->ko", self.gain, d)
+        mean = h @ mu_k
+        spread = mu_k - mean
+        cov = np.einsum("k,kij->ij", h, self.cond) + (spread.T * h) @ spread
+        return mean, cov
+
+
+def gmr_queries(x, ctx):
+    t_max = x[:, 0].max()
+    return np.linspace(0.0, t_max, 1000)
+
+
+def numpy_gmr(x, ctx):
+    m = ctx["sklearn_model"]
+    gmr = NumpyGmr(m.weights_, m.means_, m.covariances_, [0], list(range(1, x.shape[1])))
+    queries = gmr_queries(x, ctx)
+    it = iter(np.tile(queries, 1000))
+    seconds = best_time(lambda: gmr.predict(np.array([next(it)])), ctx["repeat"], number=500)
+    return Timing(seconds, note="precomputed, one query, mean + covariance")
+
+
+def gmr_package(x, ctx):
+    from gmr import GMM
+
+    m = ctx["sklearn_model"]
+    gmm = GMM(n_components=K, priors=m.weights_, means=m.means_, covariances=m.covariances_)
+    queries = gmr_queries(x, ctx)
+    it = iter(np.tile(queries, 100))
+
+    def query():
+        mvn = gmm.condition([0], np.array([next(it)])).to_mvn()
+        return mvn.mean, mvn.covariance
+
+    seconds = best_time(query, ctx["repeat"], number=20)
+    return Timing(seconds, note="condition(...).to_mvn()")
+
+
+COMPARISONS = [
+    Comparison("GMM fit, K=6", "gmm_fit_k6", "scikit-learn GaussianMixture", sklearn_fit),
+    Comparison(
+        f"EM, {FIXED_ITERATIONS} iterations, K=6",
+        "em_fixed_k6",
+        "scikit-learn GaussianMixture",
+        sklearn_fixed_iterations,
+    ),
+    Comparison("K sweep 1..10", "sweep/gmm_sweep_k1_10", "scikit-learn GaussianMixture", sklearn_sweep),
+    Comparison("GMR query + covariance, K=6", "gmr_query_k6", "numpy (precomputed)", numpy_gmr),
+    Comparison("GMR query + covariance, K=6", "gmr_query_k6", "gmr package", gmr_package),
+]
+
+
+# ---------------------------------------------------------------- data
+
+
+def synthetic(demos=8, samples=1450, seed=1):
+    """The stand-in of lbd/benches/common/mod.rs: grab at an object, release over a box."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    duration = samples / 100.0
+    for _ in range(demos):
+        start = np.array([0.6, 0.3, 0.3]) + rng.uniform(-0.02, 0.02, 3)
+        obj = np.array([0.7, 0.0, -0.1]) + rng.uniform(-0.1, 0.1, 3)
+        box = np.array([0.6, -0.4, -0.05]) + rng.uniform(-0.1, 0.1, 3)
+        up = np.array([0.0, 0.0, 0.15])
+        path = [(0.0, start), (0.25, obj + up), (0.4, obj), (0.55, obj + up),
+                (0.75, box + up), (0.85, box), (1.0, box + up)]
+        for i in range(samples):
+            s = i / (samples - 1)
+            seg = next((j for j in range(len(path) - 1) if s <= path[j + 1][0]), len(path) - 2)
+            (s0, p0), (s1, p1) = path[seg], path[seg + 1]
+            u = min(max((s - s0) / (s1 - s0), 0.0), 1.0)
+            blend = u**3 * (10 - 15 * u + 6 * u * u)
+            hand = p0 + (p1 - p0) * blend + rng.normal(0.0, 1e-3, 3)
+            grip = 1.0 if 0.4 <= s < 0.85 else 0.0
+            rows.append(np.concatenate([[s * duration], hand, hand - obj, hand - box, [grip]]))
+    return np.array(rows)
+
+
+def load_csv(path):
+    return np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+
+
+# ---------------------------------------------------------------- the Rust side
+
+
+def run_cargo_bench(data_path, bench_args):
+    env = dict(os.environ, EMBODY_BENCH_DATA=str(data_path))
+    facts = {}
+    for target in BENCH_TARGETS:
+        cmd = ["cargo", "bench", "-p", "embody-lbd", "--bench", target, "--", *bench_args]
+        print("$ EMBODY_BENCH_DATA=%s %s" % (data_path, " ".join(cmd)), file=sys.stderr, flush=True)
+        out = subprocess.run(cmd, cwd=ROOT, env=env, check=True, stdout=subprocess.PIPE, text=True).stdout
+        for line in out.splitlines():
+            match = re.match(r"embody-bench: (\S+) iterations=(\d+)", line)
+            if match:
+                facts[match.group(1)] = int(match.group(2))
+            if line.startswith("embody-bench:"):
+                print(line, file=sys.stderr)
+    return facts
+
+
+def criterion_seconds(criterion_id):
+    """Best time per iteration over criterion's samples (`sample.json` beside `estimates.json`)."""
+    sample = json.loads((CRITERION / criterion_id / "new" / "sample.json").read_text())
+    return min(t / n for t, n in zip(sample["times"], sample["iters"])) * 1e-9
+
+
+def fmt_time(seconds):
+    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
+        if seconds >= scale:
+            return f"{seconds / scale:.3g} {unit}"
+    return f"{seconds:.3g} s"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--data", type=pathlib.Path, help="completed dataset CSV (header + N x 11)")
+    parser.add_argument("--quick", action="store_true", help="fewer repeats on both sides")
+    parser.add_argument("--skip-rust", action="store_true", help="reuse target/criterion from an earlier run")
+    parser.add_argument("--rounds", type=int, default=2, help="times the references are timed (default 2)")
+    args = parser.parse_args()
+
+    tmp = tempfile.TemporaryDirectory()
+    if args.data is None:
+        data_path = pathlib.Path(tmp.name) / "synthetic_completed.csv"
+        header = "t,xs_x,xs_y,xs_z,xo_x,xo_y,xo_z,xf_x,xf_y,xf_z,grip"
+        np.savetxt(data_path, synthetic(), delimiter=",", fmt="%.17g", header=header, comments="")
+    else:
+        data_path = args.data.resolve()
+    x = load_csv(data_path)
+    print(f"data: {data_path} ({x.shape[0]} x {x.shape[1]}), Python single-threaded", file=sys.stderr)
+
+    ctx = {"repeat": 3 if args.quick else 5}
+
+    def time_references(references):
+        for i, c in enumerate(COMPARISONS):
+            print(f"timing {c.reference}: {c.what}", file=sys.stderr, flush=True)
+            t = c.measure(x, ctx)
+            if i >= len(references):
+                references.append(t)
+            elif t.seconds < references[i].seconds:
+                references[i] = t
+
+    references = []
+    time_references(references)
+    facts = {}
+    if not args.skip_rust:
+        bench_args = ["--warm-up-time", "1", "--measurement-time", "2" if args.quick else "3"]
+        facts = run_cargo_bench(data_path, bench_args)
+    for _ in range(args.rounds - 1):
+        time_references(references)
+
+    rows = []
+    for c, ref in zip(COMPARISONS, references):
+        ours = criterion_seconds(c.criterion_id)
+        our_iters = facts.get(c.criterion_id)
+        per_iter = ""
+        if ref.iterations and our_iters:
+            a, b = ours / our_iters, ref.seconds / ref.iterations
+            per_iter = f"{fmt_time(a)} vs {fmt_time(b)} ({b / a:.1f}x)"
+        iters = f"{our_iters if our_iters else '?'} / {ref.iterations}" if ref.iterations else ""
+        rows.append([c.what, c.reference, fmt_time(ours), fmt_time(ref.seconds), f"{ref.seconds / ours:.1f}x",
+                     iters, per_iter, ref.note])
+    head = ["what", "reference", "embody", "reference time", "speed-up", "iterations (ours / ref)",
+            "per iteration (ours vs ref)", "reference protocol"]
+    widths = [max(len(str(r[i])) for r in rows + [head]) for i in range(len(head))]
+    line = lambda r: "| " + " | ".join(str(v).ljust(w) for v, w in zip(r, widths)) + " |"  # noqa: E731
+    print(line(head))
+    print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    for r in rows:
+        print(line(r))
+
+
+if __name__ == "__main__":
+    main()
