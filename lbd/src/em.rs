@@ -12,7 +12,7 @@ use nalgebra::{DMatrix, DMatrixView, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::gmm::{Gmm, GmmError, precision_cholesky_of};
+use crate::gmm::{Gmm, GmmError, exp_or_zero, precision_cholesky_of};
 use crate::kmeans::{KMeans, KMeansSettings, check_finite};
 
 /// Settings of [`fit_gmm`] and [`fit_gmm_from`]. Defaults are scikit-learn's.
@@ -470,16 +470,6 @@ impl Workspace {
         ))
     }
 }
-
-/// `eˣ`, or zero below `e⁻⁵⁰⁰ ≈ 7e-218`: responsibilities that small change no sum, and glibc's
-/// `exp` takes a slow path below -512. The clamp keeps that path out even when the compiler
-/// evaluates `exp` before the select.
-fn exp_or_zero(x: f64) -> f64 {
-    let e = x.max(EXP_FLOOR).exp();
-    if x < EXP_FLOOR { 0.0 } else { e }
-}
-
-const EXP_FLOOR: f64 = -500.0;
 
 /// Relative resolution of a variance computed as `E[x²] - E[x]²` from sums over many samples.
 const MOMENT_RESOLUTION: f64 = 1e3 * f64::EPSILON;

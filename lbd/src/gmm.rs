@@ -331,6 +331,16 @@ impl LogSumExp {
     }
 }
 
+/// `eˣ`, or zero below `e⁻⁵⁰⁰ ≈ 7e-218`: weights that small change no sum, and glibc's
+/// `exp` takes a slow path below -512. The clamp keeps that path out even when the compiler
+/// evaluates `exp` before the select.
+pub(crate) fn exp_or_zero(x: f64) -> f64 {
+    let e = x.max(EXP_FLOOR).exp();
+    if x < EXP_FLOOR { 0.0 } else { e }
+}
+
+const EXP_FLOOR: f64 = -500.0;
+
 /// Upper-triangular `U = L⁻ᵀ` with `Σ = L Lᵀ`, so `Σ⁻¹ = U Uᵀ`; `None` unless `Σ` is symmetric
 /// positive definite.
 pub(crate) fn precision_cholesky_of(cov: &DMatrix<f64>) -> Option<DMatrix<f64>> {

@@ -8,7 +8,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::gmm::{Gmm, LogSumExp, precision_cholesky_of};
+use crate::gmm::{Gmm, exp_or_zero, precision_cholesky_of};
 
 /// Why a regression could not be built or queried.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -276,21 +276,23 @@ impl Gmr {
             projected,
             ..
         } = out;
-        let mut norm = LogSumExp::default();
+        let mut max = f64::NEG_INFINITY;
         for (c, u) in self.input_precision_cholesky.iter().enumerate() {
             centred.copy_from_slice(input);
             *centred -= self.input_means.column(c);
             projected.gemv_tr(1.0, u, centred, 0.0);
             let log_h = self.log_norms[c] - 0.5 * projected.norm_squared();
             responsibilities[c] = log_h;
-            norm.add(log_h);
+            max = max.max(log_h);
             // μ_k(x) = μ_o + A_k (x - μ_i).
             let mut mu = component_means.column_mut(c);
             mu.copy_from(&self.output_means.column(c));
             mu.gemv(1.0, &self.regression[c], centred, 1.0);
         }
-        let log_total = norm.value();
-        responsibilities.apply(|h| *h = (*h - log_total).exp());
+        // Log-sum-exp: the likeliest component has weight 1 before normalising.
+        responsibilities.apply(|h| *h = exp_or_zero(*h - max));
+        let total = responsibilities.sum();
+        *responsibilities /= total;
         mean.gemv(1.0, component_means, responsibilities, 0.0);
         Ok(())
     }
