@@ -150,7 +150,9 @@ impl Gmm {
                 return Err(not_pd);
             }
             let chol = precision.cholesky().ok_or(not_pd.clone())?;
-            covariances.push(chol.inverse());
+            let cov = chol.inverse();
+            // Exactly symmetric, so the parts pass `from_parts` again.
+            covariances.push((&cov + cov.transpose()) * 0.5);
             // Lower `L` with `P = L Lᵀ` serves as `U` as well: only `U Uᵀ = P` matters.
             precision_cholesky.push(chol.unpack());
         }
@@ -490,6 +492,12 @@ mod tests {
         for (a, b) in g.covariances().iter().zip(h.covariances()) {
             assert!((a - b).amax() < 1e-12);
         }
+        let again = Gmm::from_parts(
+            h.weights().clone(),
+            h.means().to_vec(),
+            h.covariances().to_vec(),
+        );
+        assert!(again.is_ok());
     }
 
     #[test]
