@@ -8,7 +8,9 @@
 //! The data is centred first (EM is shift-equivariant and `reg_covar` shift-invariant), which
 //! keeps the uncentred moments well conditioned.
 
-use nalgebra::{DMatrix, DMatrixView, DVector};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Par};
+use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -236,6 +238,13 @@ enum Normalise {
     BySum,
 }
 
+/// The first `b` rows of a block buffer, as a faer view. The two products of a pass go through
+/// faer: on these thin shapes (`256 x 78` by `78 x K`) its kernels ran about twice as fast as
+/// nalgebra's matrixmultiply path.
+fn block(m: &DMatrix<f64>, b: usize) -> faer::MatRef<'_, f64> {
+    faer::MatRef::from_column_major_slice_with_stride(m.as_slice(), b, m.ncols(), m.nrows())
+}
+
 /// Buffers reused by every pass.
 struct Workspace {
     m: usize,
@@ -252,23 +261,17 @@ struct Workspace {
     row_sum: Vec<f64>,
 }
 
-/// nalgebra hands a product to matrixmultiply only when every dimension exceeds 5; below that
-/// it loops over matrix-vector products, several times slower here. So `q`, `theta` and `stats`
-/// get at least this many columns, the ones past K kept at zero and never read.
-const MIN_GEMM_COLUMNS: usize = 6;
-
 impl Workspace {
     fn new(n: usize, m: usize, k: usize) -> Self {
         let p = 1 + m + m * (m + 1) / 2;
         let b = BLOCK.min(n);
-        let columns = k.max(MIN_GEMM_COLUMNS);
         Self {
             m,
             k,
             z: DMatrix::zeros(b, p),
-            q: DMatrix::zeros(b, columns),
-            theta: DMatrix::zeros(p, columns),
-            stats: DMatrix::zeros(p, columns),
+            q: DMatrix::zeros(b, k),
+            theta: DMatrix::zeros(p, k),
+            stats: DMatrix::zeros(p, k),
             row_max: vec![0.0; b],
             row_sum: vec![0.0; b],
         }
@@ -340,9 +343,20 @@ impl Workspace {
     fn responsibilities(&mut self, b: usize) -> f64 {
         let rows = self.q.nrows();
         let k = self.k;
-        self.q
-            .rows_mut(0, b)
-            .gemm(-0.5, &self.z.rows(0, b), &self.theta, 0.0);
+        let (p, _) = self.theta.shape();
+        matmul(
+            faer::MatMut::from_column_major_slice_with_stride_mut(
+                self.q.as_mut_slice(),
+                b,
+                k,
+                rows,
+            ),
+            Accum::Replace,
+            block(&self.z, b),
+            faer::MatRef::from_column_major_slice(self.theta.as_slice(), p, k),
+            -0.5,
+            Par::Seq,
+        );
         let q = self.q.as_mut_slice();
         let (max, sum) = (&mut self.row_max[..b], &mut self.row_sum[..b]);
         max.copy_from_slice(&q[..b]);
@@ -375,19 +389,17 @@ impl Workspace {
         total
     }
 
+    /// `stats += Zᵀ R` over the first `b` block rows.
     fn accumulate(&mut self, b: usize) {
-        let (rows, p) = self.z.shape();
-        if b >= MIN_GEMM_COLUMNS && p >= MIN_GEMM_COLUMNS {
-            // `Zᵀ` as a strided view, so the product goes to matrixmultiply (`gemm_tr` would
-            // take dot products column by column, twice as slow here).
-            let z_t = DMatrixView::from_slice_with_strides(self.z.as_slice(), p, b, rows, 1);
-            self.stats.gemm(1.0, &z_t, &self.q.rows(0, b), 1.0);
-        } else {
-            // nalgebra's small-product path misreads such a row-strided view (its bounds check
-            // fires in debug builds), so small blocks take the plain route.
-            self.stats
-                .gemm_tr(1.0, &self.z.rows(0, b), &self.q.rows(0, b), 1.0);
-        }
+        let (p, k) = self.stats.shape();
+        matmul(
+            faer::MatMut::from_column_major_slice_mut(self.stats.as_mut_slice(), p, k),
+            Accum::Add,
+            block(&self.z, b).transpose(),
+            block(&self.q, b),
+            1.0,
+            Par::Seq,
+        );
     }
 
     fn set_theta(&mut self, model: &Gmm) {
