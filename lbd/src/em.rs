@@ -257,6 +257,11 @@ struct Workspace {
     theta: DMatrix<f64>,
     /// Sufficient statistics `Σ_n r_nk z_n`, `P x K`.
     stats: DMatrix<f64>,
+    /// The block's components with any nonzero responsibility, their responsibilities packed
+    /// (`BLOCK x K`) and their statistics (`P x K`).
+    active: Vec<usize>,
+    packed_q: DMatrix<f64>,
+    packed_stats: DMatrix<f64>,
     row_max: Vec<f64>,
     row_sum: Vec<f64>,
 }
@@ -272,6 +277,9 @@ impl Workspace {
             q: DMatrix::zeros(b, k),
             theta: DMatrix::zeros(p, k),
             stats: DMatrix::zeros(p, k),
+            active: Vec::with_capacity(k),
+            packed_q: DMatrix::zeros(b, k),
+            packed_stats: DMatrix::zeros(p, k),
             row_max: vec![0.0; b],
             row_sum: vec![0.0; b],
         }
@@ -390,16 +398,51 @@ impl Workspace {
     }
 
     /// `stats += Zᵀ R` over the first `b` block rows.
+    ///
+    /// Components far from every sample of the block have responsibilities of exactly zero
+    /// there (often more than half of them, with components local in time and blocks of
+    /// consecutive samples); their columns are left out of the product, which changes no sum.
     fn accumulate(&mut self, b: usize) {
         let (p, k) = self.stats.shape();
+        let rows = self.q.nrows();
+        let q = self.q.as_slice();
+        self.active.clear();
+        self.active
+            .extend((0..k).filter(|c| q[c * rows..c * rows + b].iter().any(|r| *r != 0.0)));
+        let na = self.active.len();
+        if na == k {
+            matmul(
+                faer::MatMut::from_column_major_slice_mut(self.stats.as_mut_slice(), p, k),
+                Accum::Add,
+                block(&self.z, b).transpose(),
+                block(&self.q, b),
+                1.0,
+                Par::Seq,
+            );
+            return;
+        }
+        for (j, &c) in self.active.iter().enumerate() {
+            self.packed_q.as_mut_slice()[j * rows..j * rows + b]
+                .copy_from_slice(&q[c * rows..c * rows + b]);
+        }
+        let packed = &mut self.packed_stats.as_mut_slice()[..p * na];
         matmul(
-            faer::MatMut::from_column_major_slice_mut(self.stats.as_mut_slice(), p, k),
-            Accum::Add,
+            faer::MatMut::from_column_major_slice_mut(packed, p, na),
+            Accum::Replace,
             block(&self.z, b).transpose(),
-            block(&self.q, b),
+            faer::MatRef::from_column_major_slice_with_stride(
+                self.packed_q.as_slice(),
+                b,
+                na,
+                rows,
+            ),
             1.0,
             Par::Seq,
         );
+        for (j, &c) in self.active.iter().enumerate() {
+            let mut column = self.stats.column_mut(c);
+            column += self.packed_stats.column(j);
+        }
     }
 
     fn set_theta(&mut self, model: &Gmm) {
