@@ -3,6 +3,8 @@
 //! Used to initialise EM (as scikit-learn's `GaussianMixture(init_params="kmeans")` does), and
 //! usable alone. Data is one row per sample, one column per dimension.
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Par};
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -78,8 +80,13 @@ impl KMeans {
         settings: &KMeansSettings,
     ) -> Result<Self, KMeansError> {
         check_data(data, k)?;
-        // One contiguous column per sample: every distance below reads one sample at a time.
-        let samples = data.transpose();
+        // Centred (distances are shift-invariant; the expansion in `Assigner` is better
+        // conditioned near the origin), one contiguous column per sample.
+        let offset = data.row_mean().transpose();
+        let mut samples = data.transpose();
+        for mut s in samples.column_iter_mut() {
+            s -= &offset;
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
         let mut centers = seed_plus_plus(&samples, k, &mut rng);
         let tol = settings.tol * mean_variance(data);
@@ -87,7 +94,8 @@ impl KMeans {
         let n = samples.ncols();
         let mut labels = vec![0_usize; n];
         let mut distances = vec![0.0_f64; n];
-        assign(&samples, &centers, &mut labels, &mut distances);
+        let mut assigner = Assigner::new(&samples, k);
+        assigner.assign(&samples, &centers, &mut labels, &mut distances);
         let mut next = centers.clone();
         let mut iterations = 0;
         let mut converged = false;
@@ -96,16 +104,25 @@ impl KMeans {
             update_centers(&samples, &labels, &distances, &mut next);
             let shift: f64 = (&next - &centers).norm_squared();
             std::mem::swap(&mut centers, &mut next);
-            let changed = assign(&samples, &centers, &mut labels, &mut distances);
+            let changed = assigner.assign(&samples, &centers, &mut labels, &mut distances);
             if !changed || shift <= tol {
                 converged = true;
                 break;
             }
         }
+        // Exact distances for the reported inertia.
+        let inertia = samples
+            .column_iter()
+            .zip(&labels)
+            .map(|(s, &l)| squared_distance(s.as_slice(), centers.column(l).as_slice()))
+            .sum();
+        for mut c in centers.column_iter_mut() {
+            c += &offset;
+        }
         Ok(Self {
             centers: centers.transpose(),
             labels,
-            inertia: distances.iter().sum(),
+            inertia,
             iterations,
             converged,
         })
@@ -239,31 +256,64 @@ fn draw_proportional(weights: &[f64], total: f64, rng: &mut ChaCha8Rng) -> usize
     weights.iter().rposition(|w| *w > 0.0).unwrap_or(0)
 }
 
-/// Labels each sample with its nearest centre; returns whether any label changed.
-fn assign(
-    samples: &DMatrix<f64>,
-    centers: &DMatrix<f64>,
-    labels: &mut [usize],
-    distances: &mut [f64],
-) -> bool {
-    let mut changed = false;
-    for ((s, label), dist) in samples
-        .column_iter()
-        .zip(labels.iter_mut())
-        .zip(distances.iter_mut())
-    {
-        let mut best = (0, f64::INFINITY);
-        for (c, center) in centers.column_iter().enumerate() {
-            let d = squared_distance(s.as_slice(), center.as_slice());
-            if d < best.1 {
-                best = (c, d);
-            }
+/// Nearest-centre assignment by `|x - c|² = |x|² - 2 x·c + |c|²`, the `x·c` for all pairs
+/// from one product (as scikit-learn does).
+struct Assigner {
+    norms: Vec<f64>,
+    /// `Cᵀ X`, K x N.
+    gram: DMatrix<f64>,
+}
+
+impl Assigner {
+    fn new(samples: &DMatrix<f64>, k: usize) -> Self {
+        Self {
+            norms: samples.column_iter().map(|s| s.norm_squared()).collect(),
+            gram: DMatrix::zeros(k, samples.ncols()),
         }
-        changed |= *label != best.0;
-        *label = best.0;
-        *dist = best.1;
     }
-    changed
+
+    /// Labels each sample with its nearest centre; returns whether any label changed.
+    fn assign(
+        &mut self,
+        samples: &DMatrix<f64>,
+        centers: &DMatrix<f64>,
+        labels: &mut [usize],
+        distances: &mut [f64],
+    ) -> bool {
+        let (m, k) = centers.shape();
+        let n = samples.ncols();
+        matmul(
+            faer::MatMut::from_column_major_slice_mut(self.gram.as_mut_slice(), k, n),
+            Accum::Replace,
+            faer::MatRef::from_column_major_slice(centers.as_slice(), m, k).transpose(),
+            faer::MatRef::from_column_major_slice(samples.as_slice(), m, n),
+            1.0,
+            Par::Seq,
+        );
+        let center_norms: Vec<f64> = centers.column_iter().map(|c| c.norm_squared()).collect();
+        let mut changed = false;
+        for (((g, x_norm), label), dist) in self
+            .gram
+            .as_slice()
+            .chunks_exact(k)
+            .zip(&self.norms)
+            .zip(labels.iter_mut())
+            .zip(distances.iter_mut())
+        {
+            let (mut best, mut best_d) = (0, f64::INFINITY);
+            for (c, (dot, c_norm)) in g.iter().zip(&center_norms).enumerate() {
+                let d = c_norm - 2.0 * dot;
+                // Selects, not branches: which centre wins is data, not a pattern.
+                let closer = d < best_d;
+                best = if closer { c } else { best };
+                best_d = if closer { d } else { best_d };
+            }
+            changed |= *label != best;
+            *label = best;
+            *dist = (best_d + x_norm).max(0.0);
+        }
+        changed
+    }
 }
 
 /// Centres as the means of their samples. A cluster left empty takes the sample farthest from
@@ -274,12 +324,14 @@ fn update_centers(
     distances: &[f64],
     centers: &mut DMatrix<f64>,
 ) {
-    let k = centers.ncols();
+    let (m, k) = centers.shape();
     let mut counts = vec![0_usize; k];
     centers.fill(0.0);
-    for (s, &label) in samples.column_iter().zip(labels) {
-        let mut c = centers.column_mut(label);
-        c += s;
+    let sums = centers.as_mut_slice();
+    for (s, &label) in samples.as_slice().chunks_exact(m).zip(labels) {
+        for (acc, v) in sums[label * m..(label + 1) * m].iter_mut().zip(s) {
+            *acc += v;
+        }
         counts[label] += 1;
     }
     let mut taken: Vec<usize> = Vec::new();
