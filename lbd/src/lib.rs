@@ -22,6 +22,7 @@
 
 mod criteria;
 mod em;
+mod em_pass;
 mod gmm;
 mod gmr;
 mod kmeans;
