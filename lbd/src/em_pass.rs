@@ -329,3 +329,78 @@ fn snap_rounding_noise(cov: &mut DMatrix<f64>, stats: &nalgebra::DVectorView<f64
         idx += m - i;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{dmatrix, dvector};
+
+    /// Responsibilities straight from the densities, and `Σ r z` summed sample by sample.
+    fn expected_stats(x: &DMatrix<f64>, model: &Gmm) -> DMatrix<f64> {
+        let (m, k) = (x.ncols(), model.n_components());
+        let p = 1 + m + m * (m + 1) / 2;
+        let mut stats = DMatrix::zeros(p, k);
+        for row in x.row_iter() {
+            let sample: Vec<f64> = row.iter().copied().collect();
+            let total = model.log_density(&sample).unwrap();
+            let mut z = vec![1.0];
+            z.extend(&sample);
+            for i in 0..m {
+                for j in i..m {
+                    z.push(sample[i] * sample[j]);
+                }
+            }
+            for c in 0..k {
+                let one = Gmm::from_parts(
+                    dvector![1.0],
+                    vec![model.means()[c].clone()],
+                    vec![model.covariances()[c].clone()],
+                )
+                .unwrap();
+                let r = (model.weights()[c].ln() + one.log_density(&sample).unwrap() - total).exp();
+                for (s, zf) in stats.column_mut(c).iter_mut().zip(&z) {
+                    *s += r * zf;
+                }
+            }
+        }
+        stats
+    }
+
+    #[test]
+    fn pass_statistics_match_the_definition() {
+        // Three components, two of them 1e4 apart: blocks of the sorted far samples give the
+        // others responsibilities of exactly zero, so the packed product runs too.
+        let model = Gmm::from_parts(
+            dvector![0.3, 0.3, 0.4],
+            vec![dvector![0.0, 0.0], dvector![1.0, 0.5], dvector![1e4, 0.0]],
+            vec![
+                dmatrix![1.0, 0.2; 0.2, 0.5],
+                dmatrix![0.5, 0.0; 0.0, 0.8],
+                dmatrix![2.0, 0.1; 0.1, 1.0],
+            ],
+        )
+        .unwrap();
+        let n = 2 * BLOCK + 37;
+        let x = DMatrix::from_fn(n, 2, |r, c| {
+            let wiggle = ((r * 7 + c * 3) % 11) as f64 / 5.0 - 1.0;
+            if r < n / 2 {
+                wiggle
+            } else if c == 0 {
+                1e4 + wiggle
+            } else {
+                wiggle
+            }
+        });
+        let mut ws = Workspace::new(n, 2, 3);
+        let total = ws.pass(&x, &model, true);
+        let expected = expected_stats(&x, &model);
+        let scale = expected.amax();
+        assert!(
+            (&ws.stats - &expected).amax() < 1e-9 * scale,
+            "{}\nvs\n{expected}",
+            ws.stats
+        );
+        let exact = model.log_likelihood(&x).unwrap();
+        assert!((total - exact).abs() < 1e-9 * exact.abs());
+    }
+}
