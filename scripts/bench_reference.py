@@ -1,18 +1,15 @@
 #!/usr/bin/env python3
-"""Times embody-lbd against its reference implementations on the same data, in one run.
+"""Times embody-lbd against its reference implementations on the same files, in one run.
 
-    pip install scikit-learn numpy gmr
-    python3 scripts/bench_reference.py [--data completed.csv] [--quick]
+    pip install scikit-learn numpy gmr dtaidistance
+    python3 scripts/bench_reference.py [--demo DIR] [--quick]
 
-Timings are the best (minimum) per call over repeats on both sides: on a shared machine that is
-the run least disturbed by other load. The references are timed before and after the Rust
-benches (--rounds), keeping the best, so a burst of load during one half does not decide a ratio.
-
-The data is a CSV with a header row and N x 11 numbers ([t, x_s(3), x_o(3), x_f(3), x_g]), the
-completed dataset; without --data a seeded synthetic stand-in of the same shape is written to a
-temporary folder. Python runs single-threaded (OMP/OpenBLAS/MKL set to 1 thread before numpy is
-imported). Then `cargo bench -p embody-lbd` runs on the same file (EMBODY_BENCH_DATA), and the
-script reads criterion's target/criterion/<id>/new/estimates.json and prints one table.
+The files are what `embody lbd demo --out DIR` writes: `demos/*.csv` (raw demonstrations),
+`dataset.csv` (the completed dataset, header + N x 11) and `model.json`. Without --demo the script
+makes them (8 seeded synthetic demonstrations, K = 6) in a temporary folder. Python runs
+single-threaded (OMP/OpenBLAS/MKL set to 1 thread before numpy is imported). Then
+`cargo bench -p embody-lbd` runs on the same folder (EMBODY_BENCH_DEMO), and the script reads
+criterion's target/criterion/<id>/new/sample.json and prints one table.
 
 To add a comparison, write a function `(data, context) -> Timing` for the reference and append a
 `Comparison` to COMPARISONS naming the criterion id of the Rust side (and its bench target in
@@ -40,7 +37,7 @@ import numpy as np  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CRITERION = ROOT / "target" / "criterion"
-BENCH_TARGETS = ["gmm"]
+BENCH_TARGETS = ["gmm", "reproduction"]
 
 # The settings both sides use (scikit-learn's defaults; the Rust bench uses EmSettings::default()).
 K = 6
@@ -202,6 +199,90 @@ def gmr_package(x, ctx):
     return Timing(seconds, note="condition(...).to_mvn()")
 
 
+# ---------------------------------------------------------------- DTW: dtaidistance
+
+
+def dtw_features(ctx):
+    """Hand position and gripper of the first two demonstrations, as the Rust bench takes them."""
+    names = sorted((ctx["demo_dir"] / "demos").glob("*.csv"), key=lambda p: int(p.stem))[:2]
+    columns = ["right_x", "right_y", "right_z", "right_grip"]
+    return [np.ascontiguousarray(np.column_stack([load_demo(n)[c] for c in columns])) for n in names]
+
+
+def dtaidistance_cost(x, ctx):
+    from dtaidistance import dtw_ndim
+
+    a, b = dtw_features(ctx)
+    seconds = best_time(lambda: dtw_ndim.distance_fast(a, b), ctx["repeat"])
+    return Timing(seconds, note=f"dtw_ndim.distance_fast, {len(a)} x {len(b)}")
+
+
+def dtaidistance_path(x, ctx):
+    from dtaidistance import dtw, dtw_ndim
+
+    a, b = dtw_features(ctx)
+
+    def path():
+        _, paths = dtw_ndim.warping_paths_fast(a, b)
+        return dtw.best_path(paths)
+
+    seconds = best_time(path, ctx["repeat"])
+    return Timing(seconds, note="dtw_ndim.warping_paths_fast + dtw.best_path")
+
+
+# ---------------------------------------------------------------- one reproduction step: numpy
+
+
+class NumpyPolicy:
+    """Embody's reproduction step in numpy: GMR of every frame from time, the controller, the
+    gripper's likeness to the demonstrated grasp, as lbd/src/policy.rs does it."""
+
+    def __init__(self, model, origins):
+        gmm = model["gmm"]
+        weights, means, covs = (np.array(gmm[k]) for k in ("weights", "means", "covariances"))
+        layout = model["layout"]
+        self.frame_cols = [f["column"] for f in layout["frames"]]
+        outputs = [c + k for c in self.frame_cols for k in range(3)]
+        self.gmr = NumpyGmr(weights, means, covs, [layout["time"]], outputs)
+        self.origins = [np.zeros(3)] + [np.array(o) for o in origins]
+        grasp = model["gripper"]["grasp"]
+        self.grasp_mean = np.array(grasp["mean"])
+        self.grasp_precision = np.linalg.inv(np.array(grasp["covariance"]).reshape(3, 3))
+        self.pace = 1.0 / (10.0 * model["sample_period_s"])
+        self.end = model["aligned_length"] - 1
+        self.time = 0.0
+
+    def step(self, hand):
+        self.time = min(self.time + self.pace, self.end)
+        mean, cov = self.gmr.predict(np.array([self.time]))
+        precision_sum = np.zeros((3, 3))
+        weighted = np.zeros(3)
+        for f, origin in enumerate(self.origins):
+            w = np.linalg.inv(cov[3 * f:3 * f + 3, 3 * f:3 * f + 3])
+            precision_sum += w
+            weighted += w @ (mean[3 * f:3 * f + 3] + origin)
+        target = np.linalg.solve(precision_sum, weighted)
+        d = hand - self.origins[1] - self.grasp_mean
+        grip_target = np.exp(-0.5 * d @ self.grasp_precision @ d)
+        if self.time >= self.end:
+            self.time = 0.0
+        return target, grip_target
+
+
+def numpy_reproduction_step(x, ctx):
+    model = json.loads((ctx["demo_dir"] / "model.json").read_text())
+    # The Rust bench's object and box.
+    policy = NumpyPolicy(model, [[0.65, -0.2, -0.05], [0.55, -0.6, 0.0]])
+    hand = np.array([0.6, -0.3, 0.25])
+
+    def step():
+        nonlocal hand
+        hand, _ = policy.step(hand)
+
+    seconds = best_time(step, ctx["repeat"], number=500)
+    return Timing(seconds, note="GMR 1 -> 9 with covariance, 3-frame controller, gripper")
+
+
 COMPARISONS = [
     Comparison("GMM fit, K=6", "gmm_fit_k6", "scikit-learn GaussianMixture", sklearn_fit),
     Comparison(
@@ -213,34 +294,27 @@ COMPARISONS = [
     Comparison("K sweep 1..10", "sweep/gmm_sweep_k1_10", "scikit-learn GaussianMixture", sklearn_sweep),
     Comparison("GMR query + covariance, K=6", "gmr_query_k6", "numpy (precomputed)", numpy_gmr),
     Comparison("GMR query + covariance, K=6", "gmr_query_k6", "gmr package", gmr_package),
+    Comparison("DTW cost, 4-D", "dtw_cost", "dtaidistance (C)", dtaidistance_cost),
+    Comparison("DTW cost + path, 4-D", "dtw_path", "dtaidistance (C)", dtaidistance_path),
+    Comparison("reproduction step, K=6", "reproduction_step", "numpy", numpy_reproduction_step),
 ]
 
 
 # ---------------------------------------------------------------- data
 
 
-def synthetic(demos=8, samples=1450, seed=1):
-    """The stand-in of lbd/benches/common/mod.rs: grab at an object, release over a box."""
-    rng = np.random.default_rng(seed)
-    rows = []
-    duration = samples / 100.0
-    for _ in range(demos):
-        start = np.array([0.6, 0.3, 0.3]) + rng.uniform(-0.02, 0.02, 3)
-        obj = np.array([0.7, 0.0, -0.1]) + rng.uniform(-0.1, 0.1, 3)
-        box = np.array([0.6, -0.4, -0.05]) + rng.uniform(-0.1, 0.1, 3)
-        up = np.array([0.0, 0.0, 0.15])
-        path = [(0.0, start), (0.25, obj + up), (0.4, obj), (0.55, obj + up),
-                (0.75, box + up), (0.85, box), (1.0, box + up)]
-        for i in range(samples):
-            s = i / (samples - 1)
-            seg = next((j for j in range(len(path) - 1) if s <= path[j + 1][0]), len(path) - 2)
-            (s0, p0), (s1, p1) = path[seg], path[seg + 1]
-            u = min(max((s - s0) / (s1 - s0), 0.0), 1.0)
-            blend = u**3 * (10 - 15 * u + 6 * u * u)
-            hand = p0 + (p1 - p0) * blend + rng.normal(0.0, 1e-3, 3)
-            grip = 1.0 if 0.4 <= s < 0.85 else 0.0
-            rows.append(np.concatenate([[s * duration], hand, hand - obj, hand - box, [grip]]))
-    return np.array(rows)
+def load_demo(path):
+    """A demonstration CSV as {column: array}."""
+    table = np.genfromtxt(path, delimiter=",", names=True)
+    return {name: table[name] for name in table.dtype.names}
+
+
+def make_demo_folder(folder):
+    """`embody lbd demo --out folder`: the synthetic set, its dataset and a K = 6 model."""
+    cmd = ["cargo", "run", "--release", "-q", "-p", "embody", "--", "lbd", "demo", "--k", "6",
+           "--no-loo", "--trials", "1", "--out", str(folder)]
+    print("$ " + " ".join(cmd), file=sys.stderr, flush=True)
+    subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
 
 
 def load_csv(path):
@@ -250,12 +324,12 @@ def load_csv(path):
 # ---------------------------------------------------------------- the Rust side
 
 
-def run_cargo_bench(data_path, bench_args):
-    env = dict(os.environ, EMBODY_BENCH_DATA=str(data_path))
+def run_cargo_bench(demo_dir, bench_args):
+    env = dict(os.environ, EMBODY_BENCH_DEMO=str(demo_dir))
     facts = {}
     for target in BENCH_TARGETS:
         cmd = ["cargo", "bench", "-p", "embody-lbd", "--bench", target, "--", *bench_args]
-        print("$ EMBODY_BENCH_DATA=%s %s" % (data_path, " ".join(cmd)), file=sys.stderr, flush=True)
+        print("$ EMBODY_BENCH_DEMO=%s %s" % (demo_dir, " ".join(cmd)), file=sys.stderr, flush=True)
         out = subprocess.run(cmd, cwd=ROOT, env=env, check=True, stdout=subprocess.PIPE, text=True).stdout
         for line in out.splitlines():
             match = re.match(r"embody-bench: (\S+) iterations=(\d+)", line)
@@ -281,23 +355,22 @@ def fmt_time(seconds):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--data", type=pathlib.Path, help="completed dataset CSV (header + N x 11)")
+    parser.add_argument("--demo", type=pathlib.Path, help="a folder `embody lbd demo --out` wrote")
     parser.add_argument("--quick", action="store_true", help="fewer repeats on both sides")
     parser.add_argument("--skip-rust", action="store_true", help="reuse target/criterion from an earlier run")
     parser.add_argument("--rounds", type=int, default=2, help="times the references are timed (default 2)")
     args = parser.parse_args()
 
     tmp = tempfile.TemporaryDirectory()
-    if args.data is None:
-        data_path = pathlib.Path(tmp.name) / "synthetic_completed.csv"
-        header = "t,xs_x,xs_y,xs_z,xo_x,xo_y,xo_z,xf_x,xf_y,xf_z,grip"
-        np.savetxt(data_path, synthetic(), delimiter=",", fmt="%.17g", header=header, comments="")
+    if args.demo is None:
+        demo_dir = pathlib.Path(tmp.name) / "demo"
+        make_demo_folder(demo_dir)
     else:
-        data_path = args.data.resolve()
-    x = load_csv(data_path)
-    print(f"data: {data_path} ({x.shape[0]} x {x.shape[1]}), Python single-threaded", file=sys.stderr)
+        demo_dir = args.demo.resolve()
+    x = load_csv(demo_dir / "dataset.csv")
+    print(f"data: {demo_dir} ({x.shape[0]} x {x.shape[1]}), Python single-threaded", file=sys.stderr)
 
-    ctx = {"repeat": 3 if args.quick else 5}
+    ctx = {"repeat": 3 if args.quick else 5, "demo_dir": demo_dir}
 
     def time_references(references):
         for i, c in enumerate(COMPARISONS):
@@ -313,7 +386,7 @@ def main():
     facts = {}
     if not args.skip_rust:
         bench_args = ["--warm-up-time", "1", "--measurement-time", "2" if args.quick else "3"]
-        facts = run_cargo_bench(data_path, bench_args)
+        facts = run_cargo_bench(demo_dir, bench_args)
     for _ in range(args.rounds - 1):
         time_references(references)
 

@@ -1,7 +1,7 @@
 //! GMM fit, K sweep and GMR query timings, compared against scikit-learn and the `gmr` package
 //! by `scripts/bench_reference.py` on the same data.
 //!
-//! `EMBODY_BENCH_DATA=path/to/completed.csv cargo bench -p embody-lbd --bench gmm`
+//! `EMBODY_BENCH_DEMO=DIR cargo bench -p embody-lbd --bench gmm` (see `common`)
 //! Lines starting `embody-bench:` carry facts (iteration counts) the script reads.
 
 // A benchmark's setup may panic on a broken file: there is no one to report an error to.
@@ -18,7 +18,11 @@ use embody_lbd::{EmSettings, Gmr, GmrCovariance, fit_gmm, fit_gmm_from, sweep_k}
 const FIXED_ITERATIONS: usize = 20;
 
 fn benches(c: &mut Criterion) {
-    let (data, source) = common::dataset();
+    let common::BenchData {
+        dataset: data,
+        source,
+        ..
+    } = common::bench_data();
     println!(
         "embody-bench: data {source}, {} x {}",
         data.nrows(),

@@ -1,40 +1,15 @@
-//! DTW alignment and one reproduction step, on the files `embody lbd demo --out DIR` writes
-//! (`EMBODY_BENCH_DEMO=DIR`: `demos/1.csv`, `demos/2.csv`, `model.json`), or on the same synthetic
-//! set made here when it is unset. `scripts/bench_reference.py` runs the references on the same files.
+//! DTW alignment of the first two demonstrations, and one reproduction step of the model, compared
+//! against dtaidistance and numpy by `scripts/bench_reference.py` on the same files (see `common`).
 
-use std::path::PathBuf;
+#![allow(missing_docs)]
+
+mod common;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use embody_lbd::{
-    Demonstration, Grip, KChoice, Model, ReproductionPolicy, ReproductionSettings, Series,
-    SyntheticSettings, TrainingSettings, dtw_cost, dtw_path, read_demonstration, train,
+    Demonstration, Grip, ReproductionPolicy, ReproductionSettings, Series, dtw_cost, dtw_path,
 };
 use nalgebra::Point3;
-
-/// The two demonstrations DTW aligns, and the model the policy runs.
-fn inputs() -> (Demonstration, Demonstration, Model) {
-    if let Some(dir) = std::env::var_os("EMBODY_BENCH_DEMO").map(PathBuf::from) {
-        let read = |name: &str| {
-            read_demonstration(&dir.join("demos").join(name))
-                .unwrap_or_else(|e| panic!("EMBODY_BENCH_DEMO: {e}"))
-        };
-        let model = Model::read(&dir.join("model.json"))
-            .unwrap_or_else(|e| panic!("EMBODY_BENCH_DEMO: {e}"));
-        return (read("1.csv"), read("2.csv"), model);
-    }
-    let demos = SyntheticSettings::default()
-        .demonstrations()
-        .unwrap_or_else(|e| panic!("{e}"));
-    let settings = TrainingSettings {
-        k: KChoice::Fixed(6),
-        leave_one_out: false,
-        ..TrainingSettings::default()
-    };
-    let model = train(&demos, &settings)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .model;
-    (demos[0].clone(), demos[1].clone(), model)
-}
 
 /// Hand position and gripper, one sample after another: what dtaidistance's `dtw_ndim` gets.
 fn features(demo: &Demonstration) -> Vec<f64> {
@@ -47,8 +22,15 @@ fn features(demo: &Demonstration) -> Vec<f64> {
 }
 
 fn benches(c: &mut Criterion) {
-    let (a, b, model) = inputs();
-    let (fa, fb) = (features(&a), features(&b));
+    let common::BenchData {
+        demos,
+        model,
+        source,
+        ..
+    } = common::bench_data();
+    let (a, b) = (&demos[0], &demos[1]);
+    println!("embody-bench: data {source}");
+    let (fa, fb) = (features(a), features(b));
     let (sa, sb) = (Series::new(&fa, 4), Series::new(&fb, 4));
     eprintln!(
         "DTW of {} x {} samples, 4 dimensions; model K = {}",
