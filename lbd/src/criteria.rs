@@ -1,6 +1,7 @@
 //! Choosing the number of components: AIC, BIC and a sweep over K.
 
 use std::ops::RangeInclusive;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use nalgebra::DMatrix;
@@ -58,7 +59,8 @@ pub struct SweepRow {
     pub aic: f64,
     /// [`bic`] of the fit.
     pub bic: f64,
-    /// Wall time of the fit (all `n_init` starts), in milliseconds.
+    /// Wall time of the fit (all `n_init` starts), in milliseconds, measured while the sweep's
+    /// other fits ran on the other cores.
     pub fit_ms: f64,
     /// Leave-one-demonstration-out reproduction error (lower is better), filled in by the
     /// caller that knows the demonstrations; `None` from [`sweep_k`].
@@ -89,17 +91,48 @@ impl Sweep {
 }
 
 /// Fits a mixture for every K in `ks` with the same settings and tabulates the criteria.
+///
+/// The fits are independent, so they run on every core (largest K first); each is seeded by
+/// `settings` alone, so the table is the same on any number of cores. `fit_ms` is each fit's own
+/// wall time, measured while the others ran beside it.
 pub fn sweep_k(
     data: &DMatrix<f64>,
     ks: RangeInclusive<usize>,
     settings: &EmSettings,
 ) -> Result<Sweep, GmmError> {
-    let mut rows = Vec::new();
-    let mut fits = Vec::new();
-    for k in ks {
-        let start = Instant::now();
-        let fit = fit_gmm(data, k, settings)?;
-        let fit_ms = start.elapsed().as_secs_f64() * 1e3;
+    let ks: Vec<usize> = ks.collect();
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, ks.len().max(1));
+    // Largest K first: those fits take longest, so the threads run out of work together.
+    let next = AtomicUsize::new(0);
+    let fit_next = || {
+        let mut done = Vec::new();
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(&k) = ks.iter().rev().nth(i) else {
+                return done;
+            };
+            let start = Instant::now();
+            let fit = fit_gmm(data, k, settings);
+            done.push((k, fit, start.elapsed().as_secs_f64() * 1e3));
+        }
+    };
+    let mut fitted: Vec<_> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads).map(|_| scope.spawn(fit_next)).collect();
+        workers
+            .into_iter()
+            .flat_map(|w| {
+                w.join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
+            .collect()
+    });
+    fitted.sort_by_key(|(k, ..)| *k);
+    let mut rows = Vec::with_capacity(fitted.len());
+    let mut fits = Vec::with_capacity(fitted.len());
+    for (k, fit, fit_ms) in fitted {
+        let fit = fit?;
         let p = n_parameters(k, data.ncols());
         rows.push(SweepRow {
             k,
@@ -164,6 +197,10 @@ mod tests {
         }
         assert_eq!(sweep.best(Criterion::Bic), Some(2));
         assert_eq!(sweep.best(Criterion::LeaveOneOut), None);
+        // Fitted on several threads, each K is the fit it would be alone.
+        for (row, fit) in sweep.rows.iter().zip(&sweep.fits) {
+            assert_eq!(*fit, fit_gmm(&data, row.k, &EmSettings::default()).unwrap());
+        }
     }
 
     #[test]
