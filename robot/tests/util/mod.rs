@@ -19,9 +19,14 @@ pub struct Roscore {
 
 impl Roscore {
     /// Starts `roscore` on a free port and waits until the master accepts connections; `None`
-    /// (with a message) when ROS is not installed.
+    /// (with a message) when ROS is not installed, a failure under CI (`CI=true`), whose
+    /// `.ci/run` installs it.
     pub fn start() -> Option<Self> {
         if Command::new("roscore").arg("--help").output().is_err() {
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "roscore is not installed under CI (scripts/setup-debian.sh installs ros-core)"
+            );
             eprintln!("SKIPPED: roscore is not installed (apt-get install ros-core)");
             return None;
         }
