@@ -2,4 +2,5 @@
 //! model and simulator to the renderer.
 
 pub mod robot_scene;
+pub mod sim_camera;
 pub mod theme;

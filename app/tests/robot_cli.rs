@@ -73,7 +73,7 @@ fn record_over_ros_from_embody_sim_until_ctrl_c() {
         ("ROS_IP", "127.0.0.1".to_owned()),
     ];
     let sim = embody()
-        .arg("sim")
+        .args(["sim", "--camera-fps", "0"])
         .envs(envs.iter().map(|(k, v)| (*k, v.as_str())))
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -103,6 +103,53 @@ fn record_over_ros_from_embody_sim_until_ctrl_c() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("samples"));
     assert!(csv_rows(&csv) > 150);
     assert!(std::fs::metadata(&file).unwrap().len() > 10_000);
+}
+
+#[test]
+fn embody_sim_publishes_its_head_camera() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let sim = embody()
+        .args(["sim", "--camera-fps", "5"])
+        .env("ROS_MASTER_URI", core.uri())
+        .env("ROS_IP", "127.0.0.1")
+        .env(
+            "WGPU_BACKEND",
+            std::env::var("WGPU_BACKEND").unwrap_or("vulkan".into()),
+        )
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let limit = Duration::from_secs(30);
+    let info = core.run(
+        "rostopic",
+        &["echo", "-n", "1", "/cameras/head_camera/camera_info"],
+        limit,
+    );
+    let image = core.run(
+        "rostopic",
+        &[
+            "echo",
+            "-n",
+            "1",
+            "--noarr",
+            "/cameras/head_camera/image/compressed",
+        ],
+        limit,
+    );
+    let sim_out = interrupt(sim);
+    let log = String::from_utf8_lossy(&sim_out.stderr);
+    let info = String::from_utf8_lossy(&info.stdout);
+    assert!(
+        info.contains("width: 640") && info.contains("height: 400"),
+        "{info}\n{log}"
+    );
+    assert!(info.contains("frame_id: \"head_camera\""), "{info}");
+    assert!(info.contains("distortion_model: \"plumb_bob\""), "{info}");
+    let image = String::from_utf8_lossy(&image.stdout);
+    assert!(image.contains("format: \"jpeg\""), "{image}\n{log}");
 }
 
 #[test]

@@ -6,7 +6,8 @@ use std::time::Duration;
 
 use anyhow::Context as _;
 use clap::Args;
-use embody_robot::ros::{Connection, SimNode, SimNodeConfig};
+use embody::sim_camera::SimHeadCamera;
+use embody_robot::ros::{CameraFeed, Connection, SimNode, SimNodeConfig};
 use embody_robot::{Baxter, SimBaxter, SimConfig, SimLink};
 
 use super::RobotTarget;
@@ -20,19 +21,47 @@ pub struct SimArgs {
     /// The frame the simulated `find_object_2d` reports object poses in.
     #[arg(long, default_value = "camera_rgb_optical_frame")]
     camera_frame: String,
+    /// Head camera images per second, rendered offscreen (0: no camera).
+    #[arg(long, default_value_t = 25.0)]
+    camera_fps: f64,
+    /// The head camera's image topic (JPEG on `<topic>/compressed`, and `camera_info`).
+    #[arg(long, default_value = "/cameras/head_camera/image")]
+    camera_topic: String,
 }
 
 /// Serves the simulator until Ctrl-C.
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
-    let SimArgs { ros, camera_frame } = args;
+    let SimArgs {
+        ros,
+        camera_frame,
+        camera_fps,
+        camera_topic,
+    } = args;
     let stop = super::stop_on_ctrl_c()?;
     let baxter = Baxter::embedded().context("Embody's Baxter description")?;
-    let link = SimLink::new(SimBaxter::new(baxter, SimConfig::default()));
+    let link = SimLink::new(SimBaxter::new(baxter.clone(), SimConfig::default()));
     let mut config = SimNodeConfig {
         ros: RobotTarget::ros_config(&ros, "/embody_sim"),
         ..SimNodeConfig::default()
     };
     config.camera.frame_id = camera_frame;
+    // The head camera renders on the GPU when there is one; without it the sim runs blind.
+    let _camera = match Duration::try_from_secs_f64(1.0 / camera_fps) {
+        Ok(period) if camera_fps > 0.0 => {
+            let feed = CameraFeed::default();
+            match SimHeadCamera::spawn(link.clone(), baxter, feed.clone(), period) {
+                Ok(camera) => {
+                    config.head_camera = Some((camera_topic, feed));
+                    Some(camera)
+                }
+                Err(e) => {
+                    tracing::warn!("no simulated head camera: {e:#}");
+                    None
+                }
+            }
+        }
+        _ => None,
+    };
     tracing::info!(master = %config.ros.master_uri, "serving the simulated Baxter");
     let node = SimNode::spawn(link, config)?;
     let mut shown = Connection::Connecting;

@@ -5,6 +5,8 @@
 
 use std::sync::Arc;
 
+use parking_lot::Mutex;
+
 use super::msg::sensor_msgs;
 
 /// How a frame's bytes are encoded.
@@ -115,9 +117,107 @@ pub fn intrinsics(msg: &sensor_msgs::CameraInfo) -> Option<CameraIntrinsics> {
         })
 }
 
+/// A JPEG camera image with its intrinsics, as a publisher sends them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JpegImage {
+    /// The JPEG bytes.
+    pub jpeg: Arc<Vec<u8>>,
+    /// The frame the image is in (`head_camera`).
+    pub frame_id: String,
+    /// The camera's intrinsics, for `camera_info`.
+    pub intrinsics: CameraIntrinsics,
+}
+
+/// The newest image of a camera that is drawn outside the ROS node (the simulator's head camera,
+/// rendered on the GPU): the drawing thread replaces it, the node publishes whatever is newest.
+#[derive(Clone, Default)]
+pub struct CameraFeed(Arc<Mutex<Option<(u64, JpegImage)>>>);
+
+impl CameraFeed {
+    /// Replaces the newest image.
+    pub fn put(&self, image: JpegImage) {
+        let mut slot = self.0.lock();
+        let count = slot.as_ref().map_or(1, |(n, _)| n + 1);
+        *slot = Some((count, image));
+    }
+
+    /// The newest image if it is newer than the one numbered `seen`, with its number.
+    pub fn newer_than(&self, seen: u64) -> Option<(u64, JpegImage)> {
+        self.0.lock().as_ref().filter(|(n, _)| *n > seen).cloned()
+    }
+}
+
+impl std::fmt::Debug for CameraFeed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("CameraFeed")
+    }
+}
+
+impl PartialEq for CameraFeed {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// `image` as `CompressedImage` and `CameraInfo`, both stamped now.
+pub fn jpeg_messages(image: &JpegImage) -> (sensor_msgs::CompressedImage, sensor_msgs::CameraInfo) {
+    let header = super::convert::header(&image.frame_id);
+    let i = &image.intrinsics;
+    let k = i.k;
+    let info = sensor_msgs::CameraInfo {
+        header: header.clone(),
+        width: i.width,
+        height: i.height,
+        distortion_model: i.distortion_model.clone(),
+        D: i.d.clone(),
+        K: k,
+        R: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        // A monocular camera's projection is K with a zero fourth column.
+        P: [
+            k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0,
+        ],
+        ..Default::default()
+    };
+    let compressed = sensor_msgs::CompressedImage {
+        header,
+        format: "jpeg".to_owned(),
+        data: image.jpeg.as_ref().clone(),
+    };
+    (compressed, info)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_feed_hands_out_each_image_once() {
+        let feed = CameraFeed::default();
+        assert!(feed.newer_than(0).is_none());
+        let image = JpegImage {
+            jpeg: Arc::new(vec![0xFF, 0xD8]),
+            frame_id: "head_camera".into(),
+            intrinsics: CameraIntrinsics {
+                width: 4,
+                height: 2,
+                k: [2.0, 0.0, 1.5, 0.0, 2.0, 0.5, 0.0, 0.0, 1.0],
+                distortion_model: "plumb_bob".into(),
+                d: vec![0.0; 5],
+            },
+        };
+        feed.put(image.clone());
+        let (n, got) = feed.newer_than(0).unwrap();
+        assert_eq!(got, image);
+        assert!(feed.newer_than(n).is_none());
+        let (compressed, info) = jpeg_messages(&got);
+        assert_eq!(
+            (compressed.format.as_str(), compressed.data.len()),
+            ("jpeg", 2)
+        );
+        assert_eq!((info.width, info.P[2], info.P[3]), (4, 1.5, 0.0));
+        // Round trip through the reader side.
+        assert_eq!(intrinsics(&info).unwrap(), image.intrinsics);
+    }
 
     #[test]
     fn topics_follow_image_transport() {

@@ -11,7 +11,7 @@ pub(crate) mod receive;
 pub(crate) mod session;
 mod sim_node;
 
-pub use camera::{CameraFrame, CameraIntrinsics, ImageEncoding};
+pub use camera::{CameraFeed, CameraFrame, CameraIntrinsics, ImageEncoding, JpegImage};
 pub use convert::{GripperRequest, MessageError};
 pub use objects::{CameraMount, DetectedObject};
 pub use session::{Connection, DEFAULT_MASTER_URI, RosConfig};

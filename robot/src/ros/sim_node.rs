@@ -9,6 +9,7 @@ use roslibrust::ros1::{NodeHandle, Publisher};
 use roslibrust::{RosMessageType, ServiceError};
 use tokio::task::JoinSet;
 
+use super::camera::{self, CameraFeed};
 use super::convert::{self, GripperRequest};
 use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
 use super::names;
@@ -37,6 +38,9 @@ pub struct SimNodeConfig {
     pub slow_period: Duration,
     /// Without a joint command for this long an arm holds. Default 0.2 s (as Baxter).
     pub command_timeout: Duration,
+    /// The head camera's images, drawn outside the node, and the image topic to publish them on
+    /// (`<topic>/compressed` and the sibling `camera_info`). Default none.
+    pub head_camera: Option<(String, CameraFeed)>,
 }
 
 impl Default for SimNodeConfig {
@@ -47,6 +51,7 @@ impl Default for SimNodeConfig {
             state_period: Duration::from_millis(10),
             slow_period: Duration::from_millis(100),
             command_timeout: Duration::from_millis(200),
+            head_camera: None,
         }
     }
 }
@@ -206,6 +211,14 @@ async fn serve(node: NodeHandle, link: SimLink, config: SimNodeConfig) -> Result
     let states = StatePublishers::advertise(&node).await?;
     let slow = SlowPublishers::advertise(&node).await?;
     tasks.spawn(state_loop(link.clone(), states, inbox, config.clone()));
+    if let Some((topic, feed)) = &config.head_camera {
+        let (_, compressed, info) = camera::camera_topics(topic);
+        let publishers = (
+            advertise(&node, &compressed, false).await?,
+            advertise(&node, &info, false).await?,
+        );
+        tasks.spawn(camera_loop(feed.clone(), publishers, config.state_period));
+    }
     tasks.spawn(slow_loop(link, slow, config));
     let reason = tasks
         .join_next()
@@ -327,6 +340,34 @@ impl SlowPublishers {
             objects: advertise(node, names::OBJECTS_STAMPED, false).await?,
             tf: advertise(node, names::TF, false).await?,
         })
+    }
+}
+
+/// Publishes each new head camera image once, checking for one every `period`.
+async fn camera_loop(
+    feed: CameraFeed,
+    (images, infos): (
+        Publisher<sensor_msgs::CompressedImage>,
+        Publisher<sensor_msgs::CameraInfo>,
+    ),
+    period: Duration,
+) -> String {
+    let mut interval = tokio::time::interval(period);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut seen = 0;
+    loop {
+        interval.tick().await;
+        let Some((number, image)) = feed.newer_than(seen) else {
+            continue;
+        };
+        seen = number;
+        let (compressed, info) = camera::jpeg_messages(&image);
+        if let Err(e) = publish(&images, &compressed).await {
+            return e;
+        }
+        if let Err(e) = publish(&infos, &info).await {
+            return e;
+        }
     }
 }
 
