@@ -11,7 +11,7 @@ use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings};
 use embody_robot::{
     ArmCommand, ArmIk, Baxter, GripperCommand, IkConfig, IkError, IkTarget, JointCommand,
     LinkError, ObjectSupport, Pose, RobotCommand, RobotState, SafetyConfig, SafetyFilter, Side,
-    SubtaskEvent,
+    SubtaskEvent, gripper_pointing_down,
 };
 use nalgebra::Point3;
 
@@ -236,19 +236,16 @@ fn reproduce_once(
         };
         let hand: Point3<f64> = state.right.endpoint_in_base.translation.vector.into();
         let step = policy.step(hand, grip_of(&state))?;
-        // The model gives positions: the orientation is left to the solver's pull toward the
-        // current posture (and to Baxter's service, the current orientation).
+        // The model gives positions; the gripper points down, the grasping pose of teleoperation.
         let target = step.target.position;
+        let pose = Pose::from_parts(target.coords.into(), gripper_pointing_down(0.0));
         let joints = match (options.ik, &robot.ros) {
-            (IkChoice::Robot, Some(ros)) => {
-                let pose =
-                    Pose::from_parts(target.coords.into(), state.right.endpoint_in_base.rotation);
-                ros.solve_ik_on_robot(Side::Right, &pose, &state.right.joints)
-                    .map(|s| s.joints)
-                    .map_err(|e| e.to_string())
-            }
+            (IkChoice::Robot, Some(ros)) => ros
+                .solve_ik_on_robot(Side::Right, &pose, &state.right.joints)
+                .map(|s| s.joints)
+                .map_err(|e| e.to_string()),
             _ => match ik.solve(
-                &IkTarget::Position(target),
+                &IkTarget::Pose(pose),
                 &state.right.joints,
                 &state.right.joints,
             ) {
