@@ -4,13 +4,14 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use anyhow::Context as _;
 use embody_render::{CameraIntrinsics, HeadlessGpu, OffscreenTarget, SceneCamera, SceneRenderer};
 use embody_robot::ros::{self, CameraFeed, JpegImage};
 use embody_robot::{Baxter, RobotLink, SimLink};
 
+use crate::pacer::Pacer;
 use crate::robot_scene::{RobotScene, Viewpoint, head_camera_optical_in_base};
 
 /// JPEG quality of the published images (Baxter's image_transport default is 80).
@@ -61,9 +62,9 @@ impl SimHeadCamera {
         let thread = std::thread::Builder::new()
             .name("sim-head-camera".into())
             .spawn(move || {
-                let mut next = Instant::now();
+                let mut pacer = Pacer::new(period);
                 while !running.load(Ordering::Relaxed) {
-                    next += period;
+                    pacer.wait();
                     if let Some(state) = link.latest_state() {
                         let world = link.scene();
                         let scene =
@@ -85,10 +86,6 @@ impl SimHeadCamera {
                             Err(e) => tracing::warn!("sim head camera: {e}"),
                         }
                     }
-                    // A slow frame delays the next one rather than bunching them up.
-                    let now = Instant::now();
-                    next = next.max(now);
-                    std::thread::sleep(next - now);
                 }
             })
             .context("starting the camera thread")?;

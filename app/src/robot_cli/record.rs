@@ -4,10 +4,11 @@
 
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use anyhow::Context as _;
 use clap::Args;
+use embody::pacer::Pacer;
 use embody_robot::{Recorder, RecorderConfig};
 
 use super::RobotTarget;
@@ -48,17 +49,16 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         .filter(|p| !p.is_zero())
         .context("--rate must be a positive number")?;
     tracing::info!(file = %file.display(), "recording; Ctrl-C stops");
-    let mut next = Instant::now();
+    let mut pacer = Pacer::new(period);
     let mut last_stamp = None;
     while !stop.load(Ordering::Relaxed) {
+        pacer.wait();
         if let Some(state) = robot.link.latest_state()
             && last_stamp != Some(state.stamp_secs)
         {
             last_stamp = Some(state.stamp_secs);
             recorder.record(&state)?;
         }
-        next += period;
-        std::thread::sleep(next.saturating_duration_since(Instant::now()));
     }
     let recording = recorder.finish()?;
     println!(

@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
+use embody::pacer::Pacer;
 use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings};
 use embody_robot::{
     ArmCommand, ArmIk, Baxter, GripperCommand, IkConfig, IkError, IkTarget, JointCommand,
@@ -221,7 +222,7 @@ fn reproduce_once(
     let mut safety = SafetyFilter::new(&baxter, SafetyConfig::default());
     let period = Duration::try_from_secs_f64(1.0 / options.rate).context("--rate")?;
     let start = Instant::now();
-    let mut next = start;
+    let mut pacer = Pacer::new(period);
     let ending = loop {
         if stop.load(Ordering::Relaxed) {
             break Ending::Stopped;
@@ -229,8 +230,7 @@ fn reproduce_once(
         if start.elapsed().as_secs_f64() > options.timeout {
             break Ending::TimedOut;
         }
-        std::thread::sleep(next.saturating_duration_since(Instant::now()));
-        next += period;
+        pacer.wait();
         let Some(state) = robot.link.latest_state() else {
             continue;
         };
