@@ -103,29 +103,16 @@ impl Gpu {
                 .prepare(queue, &view, intrinsics, &CameraPlaneSettings::default())
                 .unwrap()
         );
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("bench frame"),
-        });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("bench pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target.color_view(),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            renderer.paint(&mut pass, Eye::Left);
-        }
-        queue.submit([encoder.finish()]);
+        target.draw(
+            device,
+            queue,
+            "bench frame",
+            wgpu::Color::BLACK,
+            false,
+            |pass| {
+                renderer.paint(pass, Eye::Left);
+            },
+        );
         device
             .poll(wgpu::PollType::Wait {
                 submission_index: None,

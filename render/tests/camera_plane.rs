@@ -51,32 +51,16 @@ impl Rig {
                 .prepare(&self.gpu.queue, view, intrinsics, settings)
                 .unwrap()
         );
-        let mut encoder = self
-            .gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("test"),
-            });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("camera plane test pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target.color_view(),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.renderer.paint(&mut pass, view.eye);
-        }
-        self.gpu.queue.submit([encoder.finish()]);
+        target.draw(
+            &self.gpu.device,
+            &self.gpu.queue,
+            "camera plane test",
+            wgpu::Color::BLACK,
+            false,
+            |pass| {
+                self.renderer.paint(pass, view.eye);
+            },
+        );
         target.read_rgba(&self.gpu.device, &self.gpu.queue).unwrap()
     }
 }

@@ -73,29 +73,16 @@ fn corrupt_jpeg_is_skipped_and_the_last_good_frame_stays() {
                 .prepare(queue, &view, &cam, &CameraPlaneSettings::default())
                 .unwrap()
         );
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("test"),
-        });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("corrupt jpeg test pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target.color_view(),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            renderer.paint(&mut pass, Eye::Left);
-        }
-        queue.submit([encoder.finish()]);
+        target.draw(
+            device,
+            queue,
+            "corrupt jpeg test",
+            wgpu::Color::BLACK,
+            false,
+            |pass| {
+                renderer.paint(pass, Eye::Left);
+            },
+        );
         target.read_rgba(device, queue).unwrap()
     };
 

@@ -57,36 +57,17 @@ impl SceneCamera {
     ) -> Result<RgbaImage, RenderError> {
         let camera = ViewCamera::new(*world_from_optical, self.intrinsics.pinhole);
         renderer.prepare(device, queue, &mut self.view, &camera, scene)?;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("scene camera frame"),
-        });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene camera pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: self.target.color_view(),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(self.background),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: self.target.depth_view(),
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            renderer.paint(&mut pass, &self.view);
-        }
-        queue.submit([encoder.finish()]);
+        let view = &self.view;
+        self.target.draw(
+            device,
+            queue,
+            "scene camera",
+            self.background,
+            true,
+            |pass| {
+                renderer.paint(pass, view);
+            },
+        );
         self.target.read_rgba(device, queue)
     }
 
