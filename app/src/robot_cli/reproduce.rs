@@ -218,7 +218,12 @@ fn reproduce_once(
     };
     let mut policy = ReproductionPolicy::new(model, &[object, goal], settings)?;
     let baxter = Baxter::embedded().context("Embody's Baxter description")?;
-    let mut ik = ArmIk::new(baxter.arm(Side::Right).clone(), IkConfig::default());
+    // One solve per 100 ms step: room for the restarts even when the machine is loaded.
+    let ik_config = IkConfig {
+        time_budget: Duration::from_millis(20),
+        ..IkConfig::default()
+    };
+    let mut ik = ArmIk::new(baxter.arm(Side::Right).clone(), ik_config);
     let mut safety = SafetyFilter::new(&baxter, SafetyConfig::default());
     let period = Duration::try_from_secs_f64(1.0 / options.rate).context("--rate")?;
     let start = Instant::now();

@@ -428,7 +428,13 @@ async fn advertise_ik(
     side: Side,
 ) -> Result<roslibrust::ros1::ServiceServer, String> {
     let chain = link.with_sim(|sim| sim.baxter().arm(side).clone());
-    let ik = Mutex::new(ArmIk::new(chain, IkConfig::default()));
+    // A service call is not a hot loop: let the solver use its restarts even on a loaded machine,
+    // where the default 5 ms budget can run out before a reachable pose is found.
+    let config = IkConfig {
+        time_budget: Duration::from_millis(100),
+        ..IkConfig::default()
+    };
+    let ik = Mutex::new(ArmIk::new(chain, config));
     let link = link.clone();
     let name = names::ik_service(side);
     node.advertise_service::<baxter_core_msgs::SolvePositionIK, _>(&name, move |request| {
