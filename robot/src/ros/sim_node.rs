@@ -511,7 +511,12 @@ mod tests {
     fn ik_answers_a_reachable_pose_and_refuses_nan() {
         let baxter = Baxter::embedded().unwrap();
         let state = RobotState::at_rest(&baxter, 0.0);
-        let mut ik = ArmIk::new(baxter.arm(Side::Left).clone(), IkConfig::default());
+        // A budget no loaded test machine runs out of: the answer, not the speed, is tested.
+        let config = IkConfig {
+            time_budget: Duration::from_secs(1),
+            ..IkConfig::default()
+        };
+        let mut ik = ArmIk::new(baxter.arm(Side::Left).clone(), config);
         let q = JointPositions::from_array([0.2, -0.4, 0.1, 1.0, 0.0, 0.9, 0.1]);
         let target = baxter.endpoint_in_base(Side::Left, &q);
         let mut request = baxter_core_msgs::SolvePositionIKRequest::default();
