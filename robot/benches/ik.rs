@@ -7,6 +7,8 @@
 //! Prints a table of success rate (1 mm and 0.01 rad, checked by forward kinematics) and
 //! per-solve times, then runs criterion on single solves cycling through the targets.
 
+mod common;
+
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -67,19 +69,7 @@ impl KSolver {
 
     fn solve(&self, seed: &JointPositions, target: &Pose) -> Option<SVector<f64, 7>> {
         self.arm.set_joint_positions_clamped(&seed.to_array());
-        let k_target = k::Isometry3::from_parts(
-            k::Translation3::new(
-                target.translation.x,
-                target.translation.y,
-                target.translation.z,
-            ),
-            k::UnitQuaternion::from_quaternion(k::nalgebra::Quaternion::new(
-                target.rotation.w,
-                target.rotation.i,
-                target.rotation.j,
-                target.rotation.k,
-            )),
-        );
+        let k_target = common::k_pose(target);
         self.solver.solve(&self.arm, &k_target).ok()?;
         Some(SVector::from_iterator(self.arm.joint_positions()))
     }

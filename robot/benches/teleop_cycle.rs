@@ -8,6 +8,8 @@
 
 #![allow(clippy::expect_used)] // Set-up of our own fixtures; a failure is a broken build.
 
+mod common;
+
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -148,19 +150,7 @@ fn bench(c: &mut Criterion) {
                 let target = rig.baxter.endpoint_in_base(side, &q);
                 let arm = &k_arms[side as usize];
                 arm.set_joint_positions_clamped(&state.arm(side).joints.to_array());
-                let target = k::Isometry3::from_parts(
-                    k::Translation3::new(
-                        target.translation.x,
-                        target.translation.y,
-                        target.translation.z,
-                    ),
-                    k::UnitQuaternion::from_quaternion(k::nalgebra::Quaternion::new(
-                        target.rotation.w,
-                        target.rotation.i,
-                        target.rotation.j,
-                        target.rotation.k,
-                    )),
-                );
+                let target = common::k_pose(&target);
                 let start = Instant::now();
                 if k_solver.solve(arm, &target).is_err() {
                     k_failures += 1;
