@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use embody::robot_scene::{RobotScene, Viewpoint, head_camera_optical_in_base};
 use embody_render::testing::{
-    TestGpu, Tolerance, assert_snapshot, device, shared_baxter_dir, skipped,
+    TestGpu, Tolerance, assert_snapshot, device, shared_baxter_dir,
 };
 use embody_render::{CameraIntrinsics, OffscreenTarget, SceneCamera, SceneRenderer, look_at};
 use embody_robot::{
@@ -78,8 +78,7 @@ fn neutral_baxter_matches_its_golden_image() {
 
 #[test]
 fn neutral_baxter_with_the_upstream_meshes_matches_its_golden_image() {
-    let Some(upstream) = shared_baxter_dir() else {
-        skipped("upstream Baxter meshes not found (../shared/baxter or $EMBODY_SHARED/baxter)");
+    let Some(upstream) = shared_baxter_dir("neutral_baxter_meshes") else {
         return;
     };
     let Some(gpu) = device("neutral_baxter_meshes") else {

@@ -54,7 +54,7 @@
 mod camera_plane;
 mod decoder;
 mod error;
-mod frame;
+mod camera_frame;
 mod gpu;
 mod gpu_errors;
 mod intrinsics;
@@ -62,6 +62,7 @@ mod mesh;
 mod offscreen;
 mod projection;
 mod scene;
+#[cfg(feature = "testing")]
 pub mod testing;
 mod view;
 
@@ -71,7 +72,7 @@ pub use camera_plane::{
 };
 pub use decoder::{DecoderStats, FrameDecoder, FrameSender};
 pub use error::RenderError;
-pub use frame::{DecodedFrame, EncodedFrame, FramePayload, RawEncoding, RawImage};
+pub use camera_frame::{DecodedFrame, EncodedFrame, FramePayload, RawEncoding, RawImage};
 pub use gpu::HeadlessGpu;
 pub use gpu_errors::GpuErrorTracker;
 pub use intrinsics::{CameraIntrinsics, PlumbBob};

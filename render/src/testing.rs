@@ -162,12 +162,18 @@ pub fn assert_snapshot(dir: &Path, name: &str, image: &RgbaImage, tolerance: Tol
 }
 
 /// Baxter's upstream data (URDF, meshes), when the project's shared folder is beside the
-/// workspace (`../shared/baxter`) or named by `$EMBODY_SHARED`. Tests that need it say they
-/// skipped when it is not there.
-pub fn shared_baxter_dir() -> Option<PathBuf> {
+/// workspace (`../shared/baxter`) or named by `$EMBODY_SHARED`. Without it a test fails when
+/// `CI=true` (CI always has the shared folder) and otherwise says it skipped and returns `None`.
+pub fn shared_baxter_dir(test: &str) -> Option<PathBuf> {
     let shared = std::env::var_os("EMBODY_SHARED")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"));
     let baxter = shared.join("baxter");
-    baxter.is_dir().then_some(baxter)
+    if baxter.is_dir() {
+        return Some(baxter);
+    }
+    let why = format!("{test}: {} not found (set EMBODY_SHARED)", baxter.display());
+    assert!(!std::env::var("CI").is_ok_and(|v| v == "true"), "{why} under CI");
+    skipped(&why);
+    None
 }

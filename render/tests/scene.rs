@@ -199,10 +199,7 @@ fn framing(mesh: &TriangleMesh) -> OrbitCamera {
 
 #[test]
 fn baxter_meshes_match_their_golden_images() {
-    let Some(baxter) = embody_render::testing::shared_baxter_dir() else {
-        embody_render::testing::skipped(
-            "baxter_meshes: ../shared/baxter not found (set EMBODY_SHARED)",
-        );
+    let Some(baxter) = embody_render::testing::shared_baxter_dir("baxter_meshes") else {
         return;
     };
     let Some(gpu) = common::device("baxter_meshes") else {

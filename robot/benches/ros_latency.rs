@@ -4,9 +4,10 @@
 //! `embody sim`'s node.
 //!
 //! Two paths in the same run:
-//! - Embody: mapping -> Embody's IK -> safety -> `RosLink::send` (published at once).
+//! - Embody: mapping -> the command loop (Embody's IK, safety, `RosLink::send`, published at
+//!   once).
 //! - Reference, the thesis's structure: mapping -> Baxter's IK service over ROS (answered by
-//!   the sim node with the same solver) -> safety -> `RosLink::send`.
+//!   the sim node with the same solver) -> the command loop (safety, `RosLink::send`).
 //!
 //! `cargo bench -p embody-robot --features ros --bench ros_latency [-- FRAMES]`
 
@@ -15,15 +16,15 @@
 #[path = "../tests/util/mod.rs"]
 mod util;
 
-use std::sync::mpsc;
+use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
 use embody_robot::ros::msg::baxter_core_msgs::JointCommand;
-use embody_robot::ros::{Connection, RosConfig, SimNode, SimNodeConfig};
+use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfig};
 use embody_robot::{
-    ArmCommand, Baxter, Hand, JointCommand as Joints, MappingMode, OperatorFrame, Pose,
-    RobotCommand, RobotLink, RosLink, RosLinkConfig, SafetyConfig, SafetyFilter, Side, SimBaxter,
-    SimConfig, SimLink, TeleopConfig, TeleopMapping, Teleoperator,
+    ArmGoal, Baxter, CommandLoop, CommandLoopConfig, Connection, Goal, Hand,
+    JointCommand as Joints, MappingMode, OperatorFrame, Pose, RobotIkService, RobotLink, Side,
+    SimBaxter, SimConfig, SimLink, TeleopConfig, TeleopMapping, Teleoperator,
 };
 
 /// Received joint commands with their arrival times.
@@ -103,6 +104,7 @@ fn main() {
     let sim = SimLink::new(SimBaxter::new(baxter.clone(), SimConfig::default()));
     let node = SimNode::spawn(
         sim,
+        None,
         SimNodeConfig {
             ros: RosConfig::with_master(&core.uri(), "/embody_sim"),
             ..SimNodeConfig::default()
@@ -128,13 +130,14 @@ fn main() {
         mode: MappingMode::Relative,
         ..TeleopConfig::for_baxter(&baxter)
     };
-    let safety_config = SafetyConfig::default();
+    let loop_config = CommandLoopConfig::default();
     let start = Instant::now();
+    let link = Arc::new(link);
 
     for reference in [false, true] {
-        let mut teleop = Teleoperator::new(&baxter, config, safety_config.workspace);
+        let mut teleop = Teleoperator::new(&baxter, config, loop_config.workspace);
         let mut mapping = TeleopMapping::new(&baxter, config);
-        let mut safety = SafetyFilter::new(&baxter, safety_config);
+        let mut command_loop = CommandLoop::new(link.clone(), &baxter, loop_config);
         // The reference takes tens of milliseconds a frame: a tenth of the frames.
         let frames = if reference {
             frames.div_ceil(10)
@@ -149,30 +152,27 @@ fn main() {
             let t = start.elapsed().as_secs_f64();
             let frame = frame(t, i);
             let t0 = Instant::now();
-            let command = if reference {
+            let goal = if reference {
                 let targets = mapping.map(&frame, &state);
-                let joints = targets.arms[Side::Right as usize]
+                let mut goal = Goal::hold(t);
+                if let Some(solution) = targets.arms[Side::Right as usize]
                     .endpoint_in_base
                     .and_then(|pose| {
                         link.solve_ik_on_robot(Side::Right, &pose, &state.right.joints)
                             .ok()
                     })
-                    .map_or(Joints::Hold, |s| Joints::Position(s.joints));
-                RobotCommand {
-                    right: ArmCommand {
-                        joints,
-                        gripper: None,
-                    },
-                    ..RobotCommand::HOLD
+                {
+                    *goal.arm_mut(Side::Right) = ArmGoal::Joints(solution.joints);
                 }
+                goal
             } else {
-                teleop.step(&frame, &state).command
+                teleop.step(&frame, &state).goal
             };
-            let (safe, _) = safety.filter(&command, &state, t);
-            let Joints::Position(q) = safe.right.joints else {
+            let report = command_loop.cycle(Some(&goal), t);
+            assert_eq!(report.link_error, None);
+            let Some(Joints::Position(q)) = report.sent.map(|c| c.right.joints) else {
                 continue;
             };
-            link.send(&safe).unwrap();
             match arrival(&rx, &q.to_array(), t0) {
                 Some(latency) if i >= warm_up => latencies.push(latency),
                 Some(_) => {}

@@ -1,4 +1,5 @@
-//! One teleop cycle for both arms (mapping, IK warm-started, safety filter) on a 20 s stream of
+//! One teleop cycle for both arms (mapping, then the command loop: IK warm-started, the safety
+//! filter, the send to the simulator's link) on a 20 s stream of
 //! operator frames at 100 Hz, both hands streaming and moving with the grippers pointing down,
 //! the simulated Baxter following.
 //!
@@ -11,13 +12,15 @@
 mod common;
 
 use std::hint::black_box;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use embody_robot::{
-    ArmIk, Baxter, Hand, IkConfig, IkTarget, JointCommand, JointPositions, MappingMode,
-    OperatorFrame, Pose, RobotCommand, RobotLink, RobotState, SafetyConfig, SafetyFilter, Side,
-    SimBaxter, SimConfig, SimLink, TeleopConfig, Teleoperator, gripper_pointing_down,
+    ArmIk, Baxter, CommandLoop, CommandLoopConfig, CycleReport, Hand, IkConfig, IkTarget,
+    JointCommand, JointPositions, MappingMode, OperatorFrame, Pose, Reach, RobotCommand,
+    RobotLink, RobotState, Side, SimBaxter, SimConfig, SimLink, TeleopConfig, Teleoperator,
+    gripper_pointing_down,
 };
 use k::InverseKinematicsSolver;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -54,7 +57,7 @@ fn frame(i: usize) -> OperatorFrame {
 struct Rig {
     link: SimLink,
     teleop: Teleoperator,
-    safety: SafetyFilter,
+    command_loop: CommandLoop,
     baxter: Baxter,
 }
 
@@ -66,7 +69,7 @@ fn rig() -> Rig {
         mode: MappingMode::Relative,
         ..TeleopConfig::for_baxter(&baxter)
     };
-    let safety_config = SafetyConfig::default();
+    let loop_config = CommandLoopConfig::default();
     let link = SimLink::new(SimBaxter::new(baxter.clone(), SimConfig::default()));
     let mut start = RobotCommand::HOLD;
     for side in Side::BOTH {
@@ -98,16 +101,16 @@ fn rig() -> Rig {
         link.step(DT);
     }
     Rig {
+        teleop: Teleoperator::new(&baxter, config, loop_config.workspace),
+        command_loop: CommandLoop::new(Arc::new(link.clone()), &baxter, loop_config),
         link,
-        teleop: Teleoperator::new(&baxter, config, safety_config.workspace),
-        safety: SafetyFilter::new(&baxter, safety_config),
         baxter,
     }
 }
 
-fn cycle(rig: &mut Rig, i: usize, state: &RobotState) -> RobotCommand {
+fn cycle(rig: &mut Rig, i: usize, state: &RobotState) -> CycleReport {
     let out = rig.teleop.step(&frame(i), state);
-    rig.safety.filter(&out.command, state, i as f64 * DT).0
+    rig.command_loop.cycle(Some(&out.goal), i as f64 * DT)
 }
 
 fn percentile(sorted: &[Duration], p: usize) -> f64 {
@@ -134,19 +137,19 @@ fn bench(c: &mut Criterion) {
     for i in 0..CYCLES {
         let state = rig.link.latest_state().expect("sim state");
         let start = Instant::now();
-        let out = rig.teleop.step(&frame(i), &state);
-        let (safe, _) = rig.safety.filter(&out.command, &state, i as f64 * DT);
+        let report = cycle(&mut rig, i, &state);
         ours.push(start.elapsed());
-        unreachable += out
-            .status
+        unreachable += report
+            .reach
             .iter()
-            .filter(|s| s.unreachable.is_some())
+            .filter(|r| matches!(r, Reach::Unreachable { .. }))
             .count();
+        let sent = report.sent.unwrap_or(RobotCommand::HOLD);
 
         // The reference: k solving the same IK targets from the same seeds.
         let mut k_time = Duration::ZERO;
         for side in Side::BOTH {
-            if let JointCommand::Position(q) = out.command.arm(side).joints {
+            if let JointCommand::Position(q) = sent.arm(side).joints {
                 let target = rig.baxter.endpoint_in_base(side, &q);
                 let arm = &k_arms[side as usize];
                 arm.set_joint_positions_clamped(&state.arm(side).joints.to_array());
@@ -159,7 +162,6 @@ fn bench(c: &mut Criterion) {
             }
         }
         theirs.push(k_time);
-        let _ = rig.link.send(&safe);
         rig.link.step(DT);
     }
     ours.sort();
@@ -167,7 +169,7 @@ fn bench(c: &mut Criterion) {
     println!("\n| both arms, per 100 Hz cycle | median | p99 | max |");
     println!("|---|---|---|---|");
     println!(
-        "| embody: mapping + IK + safety | {:.1} µs | {:.1} µs | {:.1} µs |",
+        "| embody: mapping + command loop (IK, safety, send) | {:.1} µs | {:.1} µs | {:.1} µs |",
         percentile(&ours, 50),
         percentile(&ours, 99),
         ours[ours.len() - 1].as_secs_f64() * 1e6

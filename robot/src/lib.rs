@@ -1,25 +1,30 @@
 //! Baxter for Embody: its model, kinematics, inverse kinematics, safety limits, the teleop
-//! mapping and the simulated Baxter, all in-process and free of ROS.
+//! mapping, the command loop and the simulated Baxter, all in-process. Everything outside
+//! `ros` is free of ROS; with feature `ros`, `ros::RosLink` drives Baxter over ROS 1,
+//! `ros::SimNode` serves the simulator on a ROS master and `Recorder` writes MCAP.
 //!
 //! Entry points:
 //! - [`Baxter`]: the URDF model ([`RobotModel`], [`LinkVisual`]s, [`Baxter::link_poses`]) and the
 //!   arm chains ([`ArmChain`]: forward kinematics and Jacobians).
 //! - [`ArmIk`]: inverse kinematics for one arm.
-//! - [`TeleopMapping`] and [`Teleoperator`]: [`OperatorFrame`] in, [`RobotCommand`] out.
-//! - [`SafetyFilter`]: between every command source and the robot.
-//! - [`RobotLink`]: the port to a robot; [`SimLink`] serves the simulated Baxter ([`SimBaxter`]);
-//!   with feature `ros`, `RosLink` drives Baxter over ROS 1 and `ros::SimNode` serves the
-//!   simulator on a ROS master.
+//! - [`TeleopMapping`] and [`Teleoperator`]: [`OperatorFrame`] in, a [`Goal`] out.
+//! - [`CommandLoop`]: the one loop from goals (teleoperation, reproduction) through IK and the
+//!   [`SafetyFilter`] to the robot, with one policy for targets out of reach.
+//! - The ports ([`Robot`]): [`RobotLink`] commands a robot; [`CameraSource`], [`ObjectDetector`],
+//!   [`SubtaskProtocol`], [`RobotIkService`] and [`StatusSource`] are what else it may offer.
+//!   [`SimLink`] serves the simulated Baxter ([`SimBaxter`]) behind them.
 //!
 //! Frames: Baxter's base is x forward, y left, z up; OpenXR's stage is x right, y up, -z forward
 //! ([`base_from_stage`] converts). Metres, radians, `f64` seconds.
 
 mod baxter;
 mod command;
+mod command_loop;
 mod ik;
-mod link;
-mod links;
+mod joints;
 mod model;
+mod pose;
+mod ports;
 #[cfg(feature = "ros")]
 mod recorder;
 #[cfg(feature = "ros")]
@@ -27,19 +32,23 @@ pub mod ros;
 mod safety;
 mod sim;
 mod state;
+mod side;
 mod teleop;
-mod types;
 
 pub use baxter::{
     ArmChain, BAXTER_URDF, Baxter, DEFAULT_SPEED_RATIO, FINGER_TRAVEL_M, HEAD_CAMERA_LINK,
     HEAD_PAN_JOINT, finger_joint,
 };
 pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCommand};
+pub use command_loop::{
+    ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, CycleTiming, Goal, Reach,
+};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
-pub use link::{LinkError, RobotLink};
-pub use links::{RealTimeSim, SimLink};
-#[cfg(feature = "ros")]
-pub use links::{RobotIkError, RosLink, RosLinkConfig, SubtaskEvent};
+pub use ports::{
+    CameraFrame, CameraInfo, CameraSource, Capability, Connection, DetectedObject, ImageEncoding,
+    LinkError, LinkStatus, MessageRate, ObjectDetector, RateMeter, Robot, RobotIkError,
+    RobotIkService, RobotLink, StatusSource, SubtaskEvent, SubtaskProtocol, Unavailable,
+};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
@@ -48,8 +57,8 @@ pub use model::{
 pub use recorder::{RecordError, Recorder, RecorderConfig, Recording};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use sim::{
-    CLOSED_GAP_M, Container, ObjectSupport, SceneConfig, SceneObject, SceneState, ServoConfig,
-    SimBaxter, SimConfig, SimGripper, Table,
+    CLOSED_GAP_M, Container, ObjectSupport, RealTimeSim, SceneConfig, SceneObject, SceneState,
+    ServoConfig, SimBaxter, SimConfig, SimGripper, SimLink, Table,
 };
 pub use state::{ArmState, GripperState, HeadState, RobotState};
 pub use teleop::{
@@ -57,4 +66,6 @@ pub use teleop::{
     TeleopConfig, TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, base_from_stage,
     gripper_in_hand, head_yaw,
 };
-pub use types::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities, Pose, Side};
+pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
+pub use pose::Pose;
+pub use side::Side;

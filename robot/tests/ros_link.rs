@@ -11,10 +11,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use embody_robot::ros::{Connection, RosConfig, SimNode, SimNodeConfig};
+use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfig};
 use embody_robot::{
-    ArmCommand, Baxter, JointCommand, JointPositions, RobotCommand, RobotLink, RosLink,
-    RosLinkConfig, Side, SimBaxter, SimConfig, SimLink,
+    ArmCommand, Baxter, CameraSource, Connection, ImageEncoding, JointCommand, JointPositions,
+    ObjectDetector, RobotCommand, RobotIkService, RobotLink, Side, SimBaxter, SimConfig, SimLink,
 };
 
 struct Rig {
@@ -58,6 +58,7 @@ fn rig() -> Option<Rig> {
 fn sim_node(sim: &SimLink, core: &util::Roscore) -> SimNode {
     SimNode::spawn(
         sim.clone(),
+        None,
         SimNodeConfig {
             ros: RosConfig::with_master(&core.uri(), "/embody_sim"),
             ..SimNodeConfig::default()
@@ -364,15 +365,18 @@ fn camera_frames_and_intrinsics_arrive_from_a_rostopic_peer() {
             "{width: 1280, height: 800, K: [406.0, 0.0, 640.0, 0.0, 406.0, 400.0, 0.0, 0.0, 1.0]}",
         ],
     );
-    let frame = util::wait_for(Duration::from_secs(15), || link.latest_camera_frame())
-        .expect("no camera frame");
+    let topic = "/cameras/head_camera/image";
+    assert_eq!(link.camera_names(), vec![topic.to_owned()]);
+    let frame = util::wait_for(Duration::from_secs(15), || {
+        link.latest_frame(topic).filter(|f| f.info.is_some())
+    })
+    .expect("no camera frame with its camera_info");
     assert_eq!(*frame.data, vec![255, 216, 255, 224]);
     assert_eq!(frame.frame_id, "head_camera");
     assert!(matches!(
         frame.encoding,
-        embody_robot::ros::ImageEncoding::Compressed { ref format } if format == "jpeg"
+        ImageEncoding::Compressed { ref format } if format == "jpeg"
     ));
-    let info = util::wait_for(Duration::from_secs(15), || link.camera_intrinsics())
-        .expect("no camera_info");
+    let info = frame.info.unwrap();
     assert_eq!((info.width, info.height, info.k[0]), (1280, 800, 406.0));
 }

@@ -7,8 +7,8 @@ mod util;
 
 use std::time::Duration;
 
-use embody_robot::ros::{Connection, RosConfig, SimNode, SimNodeConfig};
-use embody_robot::{Baxter, RobotLink, Side, SimBaxter, SimConfig, SimLink};
+use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig};
+use embody_robot::{Baxter, Connection, RobotLink, Side, SimBaxter, SimConfig, SimLink};
 
 fn sim_node(core: &util::Roscore) -> (SimLink, SimNode) {
     let link = SimLink::new(SimBaxter::new(
@@ -19,7 +19,7 @@ fn sim_node(core: &util::Roscore) -> (SimLink, SimNode) {
         ros: RosConfig::with_master(&core.uri(), "/embody_sim"),
         ..SimNodeConfig::default()
     };
-    let node = SimNode::spawn(link.clone(), config).unwrap();
+    let node = SimNode::spawn(link.clone(), None, config).unwrap();
     let up = util::wait_for(Duration::from_secs(10), || {
         (node.connection() == Connection::Connected).then_some(())
     });

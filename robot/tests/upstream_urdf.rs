@@ -1,6 +1,7 @@
 //! Embody's Baxter description against the upstream one in `../shared/baxter`: the same
 //! endpoint, camera and fingertip poses at 1000 random configurations of both arms, the head and
-//! the grippers. Skips, saying so, when the upstream files are not on this machine.
+//! the grippers. Without the upstream files it fails under CI (`CI=true`, which always has them)
+//! and elsewhere says that it skipped.
 
 #![allow(clippy::unwrap_used)] // A test: a failed set-up step should fail it.
 
@@ -15,15 +16,18 @@ fn upstream_dir() -> Option<PathBuf> {
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"));
     let dir = shared.join("baxter");
-    dir.join("baxter.urdf").is_file().then_some(dir)
+    if dir.join("baxter.urdf").is_file() {
+        return Some(dir);
+    }
+    let why = format!("{} not found (set EMBODY_SHARED)", dir.display());
+    assert!(std::env::var("CI").as_deref() != Ok("true"), "{why} under CI");
+    eprintln!("SKIPPED: {why}");
+    None
 }
 
 #[test]
 fn embodys_urdf_matches_upstream_kinematics() {
     let Some(dir) = upstream_dir() else {
-        eprintln!(
-            "SKIPPED: upstream Baxter URDF not found (../shared/baxter or $EMBODY_SHARED/baxter)"
-        );
         return;
     };
     let packages = PackagePaths::from_roots([dir.clone()]);

@@ -5,60 +5,8 @@
 
 use std::sync::Arc;
 
-use parking_lot::Mutex;
-
 use super::msg::sensor_msgs;
-
-/// How a frame's bytes are encoded.
-#[derive(Clone, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum ImageEncoding {
-    /// A compressed image as `CompressedImage.format` names it (`jpeg`, `png`, or e.g.
-    /// `rgb8; jpeg compressed bgr8`); decoding is the renderer's.
-    Compressed {
-        /// The `format` field.
-        format: String,
-    },
-    /// Raw pixels (`Image`).
-    Raw {
-        /// `rgb8`, `bgr8`, `mono8`, `bgra8`, ...
-        encoding: String,
-        /// Pixels.
-        width: u32,
-        /// Rows.
-        height: u32,
-        /// Bytes per row.
-        step: u32,
-    },
-}
-
-/// One camera frame as it came off the wire.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CameraFrame {
-    /// The image's header stamp, seconds since the Unix epoch (ROS wall time).
-    pub stamp_secs: f64,
-    /// The header's frame.
-    pub frame_id: String,
-    /// How `data` is encoded.
-    pub encoding: ImageEncoding,
-    /// The bytes, shared (a frame can be megabytes).
-    pub data: Arc<Vec<u8>>,
-}
-
-/// The pinhole intrinsics in a `CameraInfo`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CameraIntrinsics {
-    /// Image size the calibration is for.
-    pub width: u32,
-    /// Image height.
-    pub height: u32,
-    /// `K`, row-major 3x3.
-    pub k: [f64; 9],
-    /// Distortion model (`plumb_bob`, ...).
-    pub distortion_model: String,
-    /// Its coefficients.
-    pub d: Vec<f64>,
-}
+use crate::{CameraFrame, CameraInfo, ImageEncoding};
 
 /// Where the image, compressed image and camera info come from for image topic `topic`.
 pub fn camera_topics(topic: &str) -> (String, String, String) {
@@ -81,6 +29,8 @@ pub fn frame_from_compressed(msg: sensor_msgs::CompressedImage) -> CameraFrame {
         frame_id: msg.header.frame_id,
         encoding: ImageEncoding::Compressed { format: msg.format },
         data: Arc::new(msg.data),
+        info: None,
+        head_pan_at_capture: None,
     }
 }
 
@@ -100,15 +50,17 @@ pub fn frame_from_raw(msg: sensor_msgs::Image) -> Option<CameraFrame> {
             step: msg.step,
         },
         data: Arc::new(msg.data),
+        info: None,
+        head_pan_at_capture: None,
     })
 }
 
-/// The intrinsics in a `CameraInfo`; `None` if `K` is not finite.
-pub fn intrinsics(msg: &sensor_msgs::CameraInfo) -> Option<CameraIntrinsics> {
+/// The calibration in a `CameraInfo`; `None` if `K` is not finite.
+pub fn camera_info(msg: &sensor_msgs::CameraInfo) -> Option<CameraInfo> {
     msg.K
         .iter()
         .all(|v| v.is_finite())
-        .then(|| CameraIntrinsics {
+        .then(|| CameraInfo {
             width: msg.width,
             height: msg.height,
             k: msg.K,
@@ -117,52 +69,15 @@ pub fn intrinsics(msg: &sensor_msgs::CameraInfo) -> Option<CameraIntrinsics> {
         })
 }
 
-/// A JPEG camera image with its intrinsics, as a publisher sends them.
-#[derive(Clone, Debug, PartialEq)]
-pub struct JpegImage {
-    /// The JPEG bytes.
-    pub jpeg: Arc<Vec<u8>>,
-    /// The frame the image is in (`head_camera`).
-    pub frame_id: String,
-    /// The camera's intrinsics, for `camera_info`.
-    pub intrinsics: CameraIntrinsics,
-}
-
-/// The newest image of a camera that is drawn outside the ROS node (the simulator's head camera,
-/// rendered on the GPU): the drawing thread replaces it, the node publishes whatever is newest.
-#[derive(Clone, Default)]
-pub struct CameraFeed(Arc<Mutex<Option<(u64, JpegImage)>>>);
-
-impl CameraFeed {
-    /// Replaces the newest image.
-    pub fn put(&self, image: JpegImage) {
-        let mut slot = self.0.lock();
-        let count = slot.as_ref().map_or(1, |(n, _)| n + 1);
-        *slot = Some((count, image));
-    }
-
-    /// The newest image if it is newer than the one numbered `seen`, with its number.
-    pub fn newer_than(&self, seen: u64) -> Option<(u64, JpegImage)> {
-        self.0.lock().as_ref().filter(|(n, _)| *n > seen).cloned()
-    }
-}
-
-impl std::fmt::Debug for CameraFeed {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("CameraFeed")
-    }
-}
-
-impl PartialEq for CameraFeed {
-    fn eq(&self, other: &Self) -> bool {
-        Arc::ptr_eq(&self.0, &other.0)
-    }
-}
-
-/// `image` as `CompressedImage` and `CameraInfo`, both stamped now.
-pub fn jpeg_messages(image: &JpegImage) -> (sensor_msgs::CompressedImage, sensor_msgs::CameraInfo) {
-    let header = super::convert::header(&image.frame_id);
-    let i = &image.intrinsics;
+/// A compressed `frame` with its calibration as `CompressedImage` and `CameraInfo`, both stamped
+/// now; `None` for a raw frame or one without calibration.
+pub fn frame_messages(
+    frame: &CameraFrame,
+) -> Option<(sensor_msgs::CompressedImage, sensor_msgs::CameraInfo)> {
+    let (ImageEncoding::Compressed { format }, Some(i)) = (&frame.encoding, &frame.info) else {
+        return None;
+    };
+    let header = super::convert::header(&frame.frame_id);
     let k = i.k;
     let info = sensor_msgs::CameraInfo {
         header: header.clone(),
@@ -180,10 +95,10 @@ pub fn jpeg_messages(image: &JpegImage) -> (sensor_msgs::CompressedImage, sensor
     };
     let compressed = sensor_msgs::CompressedImage {
         header,
-        format: "jpeg".to_owned(),
-        data: image.jpeg.as_ref().clone(),
+        format: format.clone(),
+        data: frame.data.as_ref().clone(),
     };
-    (compressed, info)
+    Some((compressed, info))
 }
 
 #[cfg(test)]
@@ -191,32 +106,35 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_feed_hands_out_each_image_once() {
-        let feed = CameraFeed::default();
-        assert!(feed.newer_than(0).is_none());
-        let image = JpegImage {
-            jpeg: Arc::new(vec![0xFF, 0xD8]),
-            frame_id: "head_camera".into(),
-            intrinsics: CameraIntrinsics {
-                width: 4,
-                height: 2,
-                k: [2.0, 0.0, 1.5, 0.0, 2.0, 0.5, 0.0, 0.0, 1.0],
-                distortion_model: "plumb_bob".into(),
-                d: vec![0.0; 5],
-            },
+    fn a_jpeg_frame_round_trips_through_its_messages() {
+        let info = CameraInfo {
+            width: 4,
+            height: 2,
+            k: [2.0, 0.0, 1.5, 0.0, 2.0, 0.5, 0.0, 0.0, 1.0],
+            distortion_model: "plumb_bob".into(),
+            d: vec![0.0; 5],
         };
-        feed.put(image.clone());
-        let (n, got) = feed.newer_than(0).unwrap();
-        assert_eq!(got, image);
-        assert!(feed.newer_than(n).is_none());
-        let (compressed, info) = jpeg_messages(&got);
+        let frame = CameraFrame {
+            stamp_secs: 0.0,
+            frame_id: "head_camera".into(),
+            encoding: ImageEncoding::Compressed {
+                format: "jpeg".into(),
+            },
+            data: Arc::new(vec![0xFF, 0xD8]),
+            info: Some(info.clone()),
+            head_pan_at_capture: Some(0.0),
+        };
+        let (compressed, msg) = frame_messages(&frame).unwrap();
         assert_eq!(
             (compressed.format.as_str(), compressed.data.len()),
             ("jpeg", 2)
         );
-        assert_eq!((info.width, info.P[2], info.P[3]), (4, 1.5, 0.0));
-        // Round trip through the reader side.
-        assert_eq!(intrinsics(&info).unwrap(), image.intrinsics);
+        assert_eq!((msg.width, msg.P[2], msg.P[3]), (4, 1.5, 0.0));
+        assert_eq!(camera_info(&msg).unwrap(), info);
+        let back = frame_from_compressed(compressed);
+        assert_eq!((&back.data, &back.encoding), (&frame.data, &frame.encoding));
+        let uncalibrated = CameraFrame { info: None, ..frame };
+        assert!(frame_messages(&uncalibrated).is_none());
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! `/objectsStamped` and each object's pose in the camera frame on `/tf` (`object_<id>`); a fixed
 //! transform from `/base` to the camera frame puts them in Baxter's base frame.
 
-use nalgebra::{Point3, Quaternion, Translation3, UnitQuaternion};
+use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 
 use super::msg::{find_object_2d, geometry_msgs, tf2_msgs};
 use super::names;
@@ -33,15 +33,6 @@ impl Default for CameraMount {
     fn default() -> Self {
         Self::thesis()
     }
-}
-
-/// One object `find_object_2d` sees.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DetectedObject {
-    /// `find_object_2d`'s object id.
-    pub id: u32,
-    /// The object's position in Baxter's base frame, metres.
-    pub position_in_base: Point3<f64>,
 }
 
 /// Floats per object in `ObjectsStamped.objects.data`: id, width, height, 3x3 homography.

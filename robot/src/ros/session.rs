@@ -8,6 +8,8 @@ use std::time::Duration;
 use parking_lot::Mutex;
 use roslibrust::ros1::{MasterClient, NodeHandle, RosMasterError};
 
+use crate::Connection;
+
 /// The master ROS 1 nodes talk to when nobody says otherwise.
 pub const DEFAULT_MASTER_URI: &str = "http://localhost:11311";
 
@@ -40,21 +42,6 @@ impl RosConfig {
             node_name: node_name.to_owned(),
         }
     }
-}
-
-/// Whether a node is talking to its master.
-#[derive(Clone, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Connection {
-    /// Not connected yet.
-    Connecting,
-    /// Registered with the master; publishers and subscribers are up.
-    Connected,
-    /// Lost or never reached; it keeps retrying.
-    Down {
-        /// Why, for the user.
-        reason: String,
-    },
 }
 
 /// Shared view of a node's [`Connection`].
@@ -109,7 +96,7 @@ where
             },
         );
         match previous {
-            Connection::Connected => {
+            Connection::Connected | Connection::Stale { .. } => {
                 tracing::warn!(node = %config.node_name, "{reason}; holding, reconnecting");
             }
             Connection::Connecting => {

@@ -6,19 +6,20 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 use roslibrust::ros1::{NodeHandle, Publisher};
-use roslibrust::{RosMessageType, ServiceError};
+use roslibrust::RosMessageType;
 use tokio::task::JoinSet;
 
-use super::camera::{self, CameraFeed};
+use super::camera;
 use super::convert::{self, GripperRequest};
 use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
 use super::names;
 use super::objects::{self, CameraMount};
 use super::receive::{for_each, subscribe};
-use super::session::{self, Connection, ConnectionSlot, RosConfig};
+use super::session::{self, ConnectionSlot, RosConfig};
+use super::sim_ik_service;
 use crate::{
-    ArmIk, Baxter, HeadCommand, IkConfig, IkTarget, JointCommand, JointPositions, LinkError,
-    ObjectSupport, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
+    Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError, ObjectDetector,
+    RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
 };
 
 /// The hardware id the simulated grippers report (commands must carry it, as on Baxter).
@@ -38,9 +39,10 @@ pub struct SimNodeConfig {
     pub slow_period: Duration,
     /// Without a joint command for this long an arm holds. Default 0.2 s (as Baxter).
     pub command_timeout: Duration,
-    /// The head camera's images, drawn outside the node, and the image topic to publish them on
-    /// (`<topic>/compressed` and the sibling `camera_info`). Default none.
-    pub head_camera: Option<(String, CameraFeed)>,
+    /// The cameras to publish, as (camera name in the [`CameraSource`] given to
+    /// [`SimNode::spawn`], image topic): JPEG on `<topic>/compressed` with the sibling
+    /// `camera_info`. Default none.
+    pub camera_topics: Vec<(String, String)>,
 }
 
 impl Default for SimNodeConfig {
@@ -51,7 +53,7 @@ impl Default for SimNodeConfig {
             state_period: Duration::from_millis(10),
             slow_period: Duration::from_millis(100),
             command_timeout: Duration::from_millis(200),
-            head_camera: None,
+            camera_topics: Vec::new(),
         }
     }
 }
@@ -97,9 +99,13 @@ pub struct SimNode {
 }
 
 impl SimNode {
-    /// Steps `link` in real time and serves it as `config` says, reconnecting to the master
-    /// whenever it goes and returns.
-    pub fn spawn(link: SimLink, config: SimNodeConfig) -> std::io::Result<Self> {
+    /// Steps `link` in real time and serves it as `config` says, with the images of `cameras`
+    /// (drawn outside this crate), reconnecting to the master whenever it goes and returns.
+    pub fn spawn(
+        link: SimLink,
+        cameras: Option<Arc<dyn CameraSource>>,
+        config: SimNodeConfig,
+    ) -> std::io::Result<Self> {
         let stepping = link.spawn_real_time(config.state_period)?;
         let runtime = session::runtime("embody-sim-ros")?;
         let connection: ConnectionSlot = Arc::new(Mutex::new(Connection::Connecting));
@@ -107,7 +113,7 @@ impl SimNode {
         runtime.spawn(session::supervise(
             ros,
             Arc::clone(&connection),
-            move |node| serve(node, link.clone(), config.clone()),
+            move |node| serve(node, link.clone(), cameras.clone(), config.clone()),
         ));
         Ok(Self {
             connection,
@@ -148,7 +154,12 @@ async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Re
 }
 
 /// One session on the master: advertise, subscribe, then tick until something fails.
-async fn serve(node: NodeHandle, link: SimLink, config: SimNodeConfig) -> Result<(), String> {
+async fn serve(
+    node: NodeHandle,
+    link: SimLink,
+    cameras: Option<Arc<dyn CameraSource>>,
+    config: SimNodeConfig,
+) -> Result<(), String> {
     let inbox = Arc::new(Mutex::new(Inbox {
         arms: [None, None],
         head: None,
@@ -206,18 +217,26 @@ async fn serve(node: NodeHandle, link: SimLink, config: SimNodeConfig) -> Result
     ));
     let mut services = Vec::new();
     for side in Side::BOTH {
-        services.push(advertise_ik(&node, &link, side).await?);
+        services.push(sim_ik_service::advertise(&node, &link, side).await?);
     }
     let states = StatePublishers::advertise(&node).await?;
     let slow = SlowPublishers::advertise(&node).await?;
     tasks.spawn(state_loop(link.clone(), states, inbox, config.clone()));
-    if let Some((topic, feed)) = &config.head_camera {
+    for (name, topic) in config.camera_topics.iter().filter(|_| cameras.is_some()) {
+        let Some(cameras) = cameras.clone() else {
+            break;
+        };
         let (_, compressed, info) = camera::camera_topics(topic);
         let publishers = (
             advertise(&node, &compressed, false).await?,
             advertise(&node, &info, false).await?,
         );
-        tasks.spawn(camera_loop(feed.clone(), publishers, config.state_period));
+        tasks.spawn(camera_loop(
+            cameras,
+            name.clone(),
+            publishers,
+            config.state_period,
+        ));
     }
     tasks.spawn(slow_loop(link, slow, config));
     let reason = tasks
@@ -343,9 +362,10 @@ impl SlowPublishers {
     }
 }
 
-/// Publishes each new head camera image once, checking for one every `period`.
+/// Publishes each new image of camera `name` once, checking for one every `period`.
 async fn camera_loop(
-    feed: CameraFeed,
+    cameras: Arc<dyn CameraSource>,
+    name: String,
     (images, infos): (
         Publisher<sensor_msgs::CompressedImage>,
         Publisher<sensor_msgs::CameraInfo>,
@@ -354,14 +374,19 @@ async fn camera_loop(
 ) -> String {
     let mut interval = tokio::time::interval(period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
-    let mut seen = 0;
+    let mut seen = None;
     loop {
         interval.tick().await;
-        let Some((number, image)) = feed.newer_than(seen) else {
+        let Some(frame) = cameras
+            .latest_frame(&name)
+            .filter(|f| Some(f.stamp_secs) != seen)
+        else {
             continue;
         };
-        seen = number;
-        let (compressed, info) = camera::jpeg_messages(&image);
+        seen = Some(frame.stamp_secs);
+        let Some((compressed, info)) = camera::frame_messages(&frame) else {
+            continue;
+        };
         if let Err(e) = publish(&images, &compressed).await {
             return e;
         }
@@ -371,8 +396,8 @@ async fn camera_loop(
     }
 }
 
-/// 10 Hz: the robot's enable state, and the objects lying on the table as `find_object_2d`
-/// would report them (ids from 1 in scene order).
+/// 10 Hz: the robot's enable state, and the objects the simulator detects as `find_object_2d`
+/// would report them.
 async fn slow_loop(link: SimLink, publishers: SlowPublishers, config: SimNodeConfig) -> String {
     let mut interval = tokio::time::interval(config.slow_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
@@ -386,12 +411,13 @@ async fn slow_loop(link: SimLink, publishers: SlowPublishers, config: SimNodeCon
         let Some(scene) = link.scene() else {
             continue;
         };
-        let visible: Vec<_> = scene
-            .objects
-            .iter()
-            .enumerate()
-            .filter(|(_, o)| o.support == ObjectSupport::Table)
-            .map(|(i, o)| (u32::try_from(i + 1).unwrap_or(u32::MAX), o))
+        let visible: Vec<_> = link
+            .detected_objects()
+            .into_iter()
+            .filter_map(|d| {
+                let index = usize::try_from(d.id).ok()?.checked_sub(1)?;
+                Some((d.id, scene.objects.get(index)?))
+            })
             .collect();
         let sizes: Vec<_> = visible
             .iter()
@@ -420,122 +446,10 @@ async fn slow_loop(link: SimLink, publishers: SlowPublishers, config: SimNodeCon
     }
 }
 
-/// Baxter's IK service for one arm, answered by Embody's solver (seeded from the request's
-/// seed or the current joints).
-async fn advertise_ik(
-    node: &NodeHandle,
-    link: &SimLink,
-    side: Side,
-) -> Result<roslibrust::ros1::ServiceServer, String> {
-    let chain = link.with_sim(|sim| sim.baxter().arm(side).clone());
-    // A service call is not a hot loop: let the solver use its restarts even on a loaded machine,
-    // where the default 5 ms budget can run out before a reachable pose is found.
-    let config = IkConfig {
-        time_budget: Duration::from_millis(100),
-        ..IkConfig::default()
-    };
-    let ik = Mutex::new(ArmIk::new(chain, config));
-    let link = link.clone();
-    let name = names::ik_service(side);
-    node.advertise_service::<baxter_core_msgs::SolvePositionIK, _>(&name, move |request| {
-        let current = link
-            .latest_state()
-            .ok_or_else(|| ServiceError::msg("the simulator has no state yet"))?;
-        Ok(solve_ik(&mut ik.lock(), side, &request, &current))
-    })
-    .await
-    .map_err(|e| format!("advertising {name}: {e}"))
-}
-
-fn solve_ik(
-    ik: &mut ArmIk,
-    side: Side,
-    request: &baxter_core_msgs::SolvePositionIKRequest,
-    current: &RobotState,
-) -> baxter_core_msgs::SolvePositionIKResponse {
-    let mut response = baxter_core_msgs::SolvePositionIKResponse::default();
-    let current_joints = current.arm(side).joints;
-    for (i, pose_stamped) in request.pose_stamp.iter().enumerate() {
-        let user_seed = request
-            .seed_angles
-            .get(i)
-            .filter(|s| !s.name.is_empty())
-            .and_then(|s| {
-                let mut seeded = *current;
-                convert::apply_joint_state(s, &mut seeded).ok()?;
-                Some(seeded.arm(side).joints)
-            });
-        let (seed, seed_type) = match user_seed {
-            Some(seed) => (seed, baxter_core_msgs::SolvePositionIKRequest::SEED_USER),
-            None => (
-                current_joints,
-                baxter_core_msgs::SolvePositionIKRequest::SEED_CURRENT,
-            ),
-        };
-        let in_base = matches!(pose_stamped.header.frame_id.as_str(), "base" | "/base" | "");
-        let solution = convert::pose_from_msg(&pose_stamped.pose)
-            .filter(|_| in_base)
-            .and_then(|pose| {
-                ik.solve(&IkTarget::Pose(pose), &seed, &Baxter::neutral(side))
-                    .ok()
-            });
-        match solution {
-            Some(solution) => {
-                response.joints.push(sensor_msgs::JointState {
-                    header: convert::header("base"),
-                    name: side.joint_names().iter().map(|n| (*n).to_owned()).collect(),
-                    position: solution.joints.to_array().to_vec(),
-                    ..Default::default()
-                });
-                response.isValid.push(true);
-                response.result_type.push(seed_type);
-            }
-            None => {
-                response.joints.push(sensor_msgs::JointState::default());
-                response.isValid.push(false);
-                response
-                    .result_type
-                    .push(baxter_core_msgs::SolvePositionIKResponse::RESULT_INVALID);
-            }
-        }
-    }
-    response
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::{ArmCommand, GripperCommand};
-
-    #[test]
-    fn ik_answers_a_reachable_pose_and_refuses_nan() {
-        let baxter = Baxter::embedded().unwrap();
-        let state = RobotState::at_rest(&baxter, 0.0);
-        // A budget no loaded test machine runs out of: the answer, not the speed, is tested.
-        let config = IkConfig {
-            time_budget: Duration::from_secs(1),
-            ..IkConfig::default()
-        };
-        let mut ik = ArmIk::new(baxter.arm(Side::Left).clone(), config);
-        let q = JointPositions::from_array([0.2, -0.4, 0.1, 1.0, 0.0, 0.9, 0.1]);
-        let target = baxter.endpoint_in_base(Side::Left, &q);
-        let mut request = baxter_core_msgs::SolvePositionIKRequest::default();
-        let mut pose = geometry_msgs::PoseStamped {
-            header: convert::header("base"),
-            pose: convert::pose_to_msg(&target),
-        };
-        request.pose_stamp.push(pose.clone());
-        pose.pose.position.x = f64::NAN;
-        request.pose_stamp.push(pose);
-        let response = solve_ik(&mut ik, Side::Left, &request, &state);
-        assert_eq!(response.isValid, vec![true, false]);
-        let solved = JointPositions::from_vector(nalgebra::SVector::from_iterator(
-            response.joints[0].position.iter().copied(),
-        ));
-        let reached = baxter.endpoint_in_base(Side::Left, &solved);
-        assert!((reached.translation.vector - target.translation.vector).norm() < 1e-3);
-        assert_eq!(response.joints[0].name[0], "left_s0");
-    }
 
     #[test]
     fn stale_arm_commands_hold() {

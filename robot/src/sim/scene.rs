@@ -167,8 +167,9 @@ pub struct SceneConfig {
 }
 
 impl Default for SceneConfig {
-    /// A table top at z = -0.2 m in front of Baxter, a 4 × 4 × 5 cm cube on the left, and a
-    /// 20 × 20 × 10 cm container just left of centre, both in easy reach of the left arm.
+    /// The thesis's task for the right arm: a table top at z = -0.2 m in front of Baxter, a
+    /// 4 × 4 × 5 cm cube in front and to the right, and a 20 × 20 × 10 cm container further
+    /// right, both in easy reach of the right arm and where the demonstrations put them.
     fn default() -> Self {
         Self {
             table: Table {
@@ -176,14 +177,14 @@ impl Default for SceneConfig {
                 size: Vector3::new(0.7, 1.4, 0.04),
             },
             container: Container {
-                bottom_center_in_base: Point3::new(0.7, 0.12, -0.2),
+                bottom_center_in_base: Point3::new(0.55, -0.6, -0.2),
                 outer_size: Vector3::new(0.2, 0.2, 0.1),
                 wall_m: 0.01,
             },
             objects: vec![(
                 "cube".to_owned(),
                 Vector3::new(0.04, 0.04, 0.05),
-                [0.6, 0.35],
+                [0.65, -0.2],
             )],
             floor_z: -0.9,
         }

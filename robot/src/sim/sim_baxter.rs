@@ -320,7 +320,7 @@ mod tests {
         }
     }
 
-    fn left_to(
+    fn right_to(
         sim: &SimBaxter,
         x: f64,
         y: f64,
@@ -328,20 +328,20 @@ mod tests {
         gripper: Option<GripperCommand>,
     ) -> RobotCommand {
         let mut ik = ArmIk::new(
-            sim.baxter().arm(Side::Left).clone(),
+            sim.baxter().arm(Side::Right).clone(),
             IkConfig {
                 time_budget: std::time::Duration::from_secs(1),
                 ..IkConfig::default()
             },
         );
-        let seed = sim.state().left.joints;
+        let seed = sim.state().right.joints;
         let pose = Pose::from_parts(Vector3::new(x, y, z).into(), gripper_pointing_down(0.0));
         let joints = ik
             .solve(&IkTarget::Pose(pose), &seed, &seed)
             .unwrap()
             .joints;
         RobotCommand {
-            left: ArmCommand {
+            right: ArmCommand {
                 joints: JointCommand::Position(joints),
                 gripper,
             },
@@ -420,7 +420,7 @@ mod tests {
     #[test]
     fn grasps_carries_and_drops_into_the_container_or_onto_the_table() {
         let mut sim = sim();
-        sim.calibrate_gripper(Side::Left);
+        sim.calibrate_gripper(Side::Right);
         let cube = sim
             .scene()
             .object("cube")
@@ -428,30 +428,30 @@ mod tests {
             .pose_in_base
             .translation
             .vector;
-        let above = left_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
+        let above = right_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
         run(&mut sim, &above, 3.0);
-        let down = left_to(&sim, cube.x, cube.y, cube.z - 0.015, None);
+        let down = right_to(&sim, cube.x, cube.y, cube.z - 0.015, None);
         run(&mut sim, &down, 2.0);
         let grab = RobotCommand {
-            left: ArmCommand {
+            right: ArmCommand {
                 gripper: Some(GripperCommand::CLOSE),
-                ..down.left
+                ..down.right
             },
             ..down
         };
         run(&mut sim, &grab, 0.5);
         assert_eq!(
             sim.scene().object("cube").unwrap().support,
-            ObjectSupport::Held(Side::Left)
+            ObjectSupport::Held(Side::Right)
         );
-        assert!(sim.state().left.gripper.gripping);
+        assert!(sim.state().right.gripper.gripping);
         assert!(
-            sim.state().left.gripper.position > 40.0,
+            sim.state().right.gripper.position > 40.0,
             "stopped on the 4 cm cube"
         );
 
         // Lift, release over the table: it falls back onto the table.
-        let lift = left_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
+        let lift = right_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
         run(&mut sim, &lift, 2.0);
         let held_z = sim
             .scene()
@@ -462,9 +462,9 @@ mod tests {
             .z;
         assert!(held_z > cube.z + 0.1);
         let release = RobotCommand {
-            left: ArmCommand {
+            right: ArmCommand {
                 gripper: Some(GripperCommand::OPEN),
-                ..lift.left
+                ..lift.right
             },
             ..lift
         };
@@ -475,23 +475,23 @@ mod tests {
 
         // Grasp again, carry over the container, release: it lands inside.
         let p = cube_now.pose_in_base.translation.vector;
-        let down = left_to(&sim, p.x, p.y, p.z - 0.015, Some(GripperCommand::OPEN));
+        let down = right_to(&sim, p.x, p.y, p.z - 0.015, Some(GripperCommand::OPEN));
         run(&mut sim, &down, 2.0);
         let grab = RobotCommand {
-            left: ArmCommand {
+            right: ArmCommand {
                 gripper: Some(GripperCommand::CLOSE),
-                ..down.left
+                ..down.right
             },
             ..down
         };
         run(&mut sim, &grab, 0.5);
         let bin = sim.scene().container.bottom_center_in_base;
-        let over = left_to(&sim, bin.x, bin.y, bin.z + 0.25, None);
+        let over = right_to(&sim, bin.x, bin.y, bin.z + 0.25, None);
         run(&mut sim, &over, 3.0);
         let drop = RobotCommand {
-            left: ArmCommand {
+            right: ArmCommand {
                 gripper: Some(GripperCommand::OPEN),
-                ..over.left
+                ..over.right
             },
             ..over
         };

@@ -3,7 +3,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::buttons::Buttons;
-use super::frames::{base_from_stage, gripper_in_hand, head_yaw, wrap_angle};
+use super::coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw, wrap_angle};
 use super::operator::{Hand, OperatorFrame};
 use crate::{Baxter, GripperCommand, HeadCommand, Pose, RobotState, Side, gripper_pointing_down};
 

@@ -3,13 +3,13 @@
 //! recorded trace) feeds them in.
 
 mod buttons;
-mod frames;
+mod coordinate_frames;
 mod mapping;
 mod operator;
 mod teleoperator;
 
 pub use buttons::{ButtonEdges, Buttons};
-pub use frames::{base_from_stage, gripper_in_hand, head_yaw};
+pub use coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw};
 pub use mapping::{ArmTarget, MappingMode, TeleopConfig, TeleopMapping, TeleopTargets};
 pub use operator::{Hand, OperatorFrame};
 pub use teleoperator::{ArmTeleopStatus, TeleopOutput, Teleoperator};

@@ -1,5 +1,7 @@
-//! [`RobotLink`] served in-process by the simulated Baxter, stepped by the caller (tests,
-//! deterministic) or by a real-time thread (the app).
+//! The simulated Baxter in-process behind the robot ports: [`RobotLink`], detections of the objects
+//! on its table, the sub-task protocol (kept as a log), its IK service and its status. Stepped by
+//! the caller (tests, deterministic) or by a real-time thread (the app). Its cameras are drawn by
+//! the renderer, outside this crate.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -8,25 +10,56 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 
-use crate::{LinkError, RobotCommand, RobotLink, RobotState, SceneState, Side, SimBaxter};
+use super::ik_service::SimIkService;
+use crate::{
+    Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus, MessageRate,
+    ObjectDetector, ObjectSupport, Pose, RateMeter, Robot, RobotCommand, RobotIkError,
+    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StatusSource,
+    SubtaskEvent, SubtaskProtocol,
+};
 
-/// The simulator behind a [`RobotLink`]. Cheap to clone; clones share one simulation.
+/// What the status bar calls the in-process simulator.
+pub const SIM_ENDPOINT: &str = "sim";
+
+/// The simulator behind the robot ports. Cheap to clone; clones share one simulation.
 #[derive(Clone, Debug)]
 pub struct SimLink {
     sim: Arc<Mutex<SimBaxter>>,
+    ik: Arc<SimIkService>,
+    subtasks: Arc<Mutex<Vec<SubtaskEvent>>>,
+    steps: Arc<RateMeter>,
 }
 
 impl SimLink {
     /// Serves `sim`.
     pub fn new(sim: SimBaxter) -> Self {
         Self {
+            ik: Arc::new(SimIkService::new(sim.baxter())),
             sim: Arc::new(Mutex::new(sim)),
+            subtasks: Arc::default(),
+            steps: Arc::default(),
         }
+    }
+
+    /// The robot this simulator is, with every capability it has in this crate (add the cameras
+    /// the renderer draws with [`Robot::with_cameras`]).
+    pub fn into_robot(self) -> Robot {
+        let link = Arc::new(self);
+        Robot::new(link.clone(), link.clone())
+            .with_detector(link.clone())
+            .with_subtasks(link.clone())
+            .with_ik_service(link)
     }
 
     /// Advances the simulation by `dt` seconds (deterministic stepping for tests).
     pub fn step(&self, dt: f64) {
         self.sim.lock().step(dt);
+        self.steps.tick();
+    }
+
+    /// The sub-task events announced so far, oldest first.
+    pub fn subtask_log(&self) -> Vec<SubtaskEvent> {
+        self.subtasks.lock().clone()
     }
 
     /// Runs `f` on the simulation, e.g. to read its time or reset it.
@@ -38,7 +71,7 @@ impl SimLink {
     /// thread named `embody-sim`, until the returned handle is dropped.
     pub fn spawn_real_time(&self, period: Duration) -> std::io::Result<RealTimeSim> {
         let stop = Arc::new(AtomicBool::new(false));
-        let sim = Arc::clone(&self.sim);
+        let link = self.clone();
         let thread_stop = Arc::clone(&stop);
         let thread = std::thread::Builder::new()
             .name("embody-sim".to_owned())
@@ -47,7 +80,7 @@ impl SimLink {
                 let mut next = Instant::now() + period;
                 while !thread_stop.load(Ordering::Relaxed) {
                     std::thread::sleep(next.saturating_duration_since(Instant::now()));
-                    sim.lock().step(dt);
+                    link.step(dt);
                     next += period;
                     // After a long stall, resume from now instead of racing to catch up.
                     if next + period * 10 < Instant::now() {
@@ -78,6 +111,56 @@ impl RobotLink for SimLink {
 
     fn scene(&self) -> Option<SceneState> {
         Some(self.sim.lock().scene().clone())
+    }
+}
+
+impl ObjectDetector for SimLink {
+    /// The objects standing on the table, numbered from 1 in scene order.
+    fn detected_objects(&self) -> Vec<DetectedObject> {
+        self.sim
+            .lock()
+            .scene()
+            .objects
+            .iter()
+            .zip(1..)
+            .filter(|(o, _)| o.support == ObjectSupport::Table)
+            .map(|(o, id)| DetectedObject {
+                id,
+                position_in_base: o.pose_in_base.translation.vector.into(),
+            })
+            .collect()
+    }
+}
+
+impl SubtaskProtocol for SimLink {
+    fn announce_subtask(&self, event: SubtaskEvent) -> Result<(), LinkError> {
+        tracing::info!(?event, "sub-task");
+        self.subtasks.lock().push(event);
+        Ok(())
+    }
+}
+
+impl RobotIkService for SimLink {
+    fn solve_ik_on_robot(
+        &self,
+        side: Side,
+        target: &Pose,
+        seed: &JointPositions,
+    ) -> Result<IkSolution, RobotIkError> {
+        self.ik.solve(side, target, seed)
+    }
+}
+
+impl StatusSource for SimLink {
+    fn link_status(&self) -> LinkStatus {
+        LinkStatus {
+            endpoint: SIM_ENDPOINT.to_owned(),
+            connection: Connection::Connected,
+            rates: vec![MessageRate {
+                name: "state".to_owned(),
+                per_sec: self.steps.per_sec(),
+            }],
+        }
     }
 }
 

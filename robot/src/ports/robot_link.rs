@@ -1,5 +1,5 @@
-//! The port to a robot: one trait, implemented in-process by the simulator
-//! ([`crate::SimLink`]) and over ROS 1 by the ROS adapter.
+//! The port that commands a robot, implemented in-process by the simulator ([`crate::SimLink`])
+//! and over ROS 1 by the ROS adapter.
 //!
 //! The contract, so that it can be implemented over an asynchronous network link:
 //! - [`RobotLink::send`] returns at once; it never waits for motion.

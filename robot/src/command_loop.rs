@@ -1,0 +1,420 @@
+//! The one loop between every command source (teleoperation, reproduction, clearing the table,
+//! the tests and the benches) and the robot: goals in, through IK, the safety filter (its
+//! watchdog called every cycle) and one policy for targets out of reach, to the [`RobotLink`].
+//!
+//! The policy for a target out of reach is the same for every source: the arm holds at the last
+//! posture that reached its target, and the cycle's report says how far the target was.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use crate::{
+    ArmCommand, ArmIk, Baxter, GripperCommand, HeadCommand, IkConfig, IkError, IkTarget,
+    JointCommand, JointPositions, LinkError, RobotCommand, RobotLink, RobotState, SafetyConfig,
+    SafetyFilter, SafetyReport, Side, Workspace,
+};
+
+/// What one arm should do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ArmGoal {
+    /// Stay where it is (no streaming).
+    Hold,
+    /// Put the endpoint on this target (solved by IK, warm from the last solution).
+    Endpoint(IkTarget),
+    /// Go to these joint positions (already solved, e.g. by the robot's IK service).
+    Joints(JointPositions),
+}
+
+/// What a command source wants this cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Goal {
+    /// When the source produced it, seconds on the loop's clock. A goal older than
+    /// [`CommandLoopConfig::goal_timeout`] is not followed: the watchdog holds the arms.
+    pub stamp_secs: f64,
+    /// Per arm, left then right.
+    pub arms: [ArmGoal; 2],
+    /// Gripper moves, per arm (`None` leaves the gripper as it is).
+    pub grippers: [Option<GripperCommand>; 2],
+    /// A head move.
+    pub head: Option<HeadCommand>,
+}
+
+impl Goal {
+    /// Hold both arms, leave grippers and head.
+    pub fn hold(stamp_secs: f64) -> Self {
+        Self {
+            stamp_secs,
+            arms: [ArmGoal::Hold; 2],
+            grippers: [None; 2],
+            head: None,
+        }
+    }
+
+    /// One arm's goal, mutable.
+    pub fn arm_mut(&mut self, side: Side) -> &mut ArmGoal {
+        &mut self.arms[side as usize]
+    }
+}
+
+/// Settings of [`CommandLoop`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CommandLoopConfig {
+    /// Cycles per second: the safety filter's per-cycle motion follows from it. Default 100
+    /// (teleoperation; Baxter's command rate). Reproduction runs at its own rate, 10 Hz by
+    /// default, and moves as far per cycle as that rate allows.
+    pub rate_hz: f64,
+    /// IK for [`ArmGoal::Endpoint`]. Default [`IkConfig::teleop`].
+    pub ik: IkConfig,
+    /// The box the endpoints stay in. Default [`Workspace::default`].
+    pub workspace: Workspace,
+    /// A goal older than this holds the arms. Default: three cycles, at least 100 ms.
+    pub goal_timeout: Duration,
+    /// The closest posture IK found counts as reaching its target within this distance
+    /// (metres) and angle (radians). Default 1 cm and 0.1 rad: a hand that far off its target
+    /// still follows it, farther the arm holds.
+    pub reach_tolerance: (f64, f64),
+}
+
+impl CommandLoopConfig {
+    /// The defaults for a loop at `rate_hz`.
+    pub fn at_rate(rate_hz: f64) -> Self {
+        let period = 1.0 / rate_hz;
+        Self {
+            rate_hz,
+            ik: IkConfig::teleop(),
+            workspace: Workspace::default(),
+            goal_timeout: Duration::try_from_secs_f64(3.0 * period)
+                .unwrap_or(Duration::ZERO)
+                .max(Duration::from_millis(100)),
+            reach_tolerance: (0.01, 0.1),
+        }
+    }
+
+    fn safety(&self) -> SafetyConfig {
+        let period = 1.0 / self.rate_hz;
+        SafetyConfig {
+            workspace: self.workspace,
+            // A late cycle may catch up half a cycle, never more.
+            max_cycle_secs: 1.5 * period,
+            watchdog_timeout_secs: self.goal_timeout.as_secs_f64(),
+            ..SafetyConfig::default()
+        }
+    }
+}
+
+impl Default for CommandLoopConfig {
+    fn default() -> Self {
+        Self::at_rate(100.0)
+    }
+}
+
+/// How one arm's goal went this cycle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Reach {
+    /// No endpoint target (holding, or joints given).
+    #[default]
+    NoTarget,
+    /// Solved; the endpoint target is this far (metres, radians) from the commanded posture.
+    Reached {
+        /// Distance, metres.
+        position_error_m: f64,
+        /// Angle, radians.
+        orientation_error_rad: f64,
+    },
+    /// Out of reach: the arm holds at its last reachable posture. How far the closest posture
+    /// IK found is from the target.
+    Unreachable {
+        /// Distance, metres.
+        position_error_m: f64,
+        /// Angle, radians.
+        orientation_error_rad: f64,
+    },
+    /// The target was not a finite number: the arm holds.
+    NonFinite,
+}
+
+/// Where one cycle's time went, seconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CycleTiming {
+    /// Inverse kinematics, both arms.
+    pub ik_secs: f64,
+    /// The safety filter and sending to the link.
+    pub command_secs: f64,
+}
+
+/// What one cycle did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CycleReport {
+    /// The command sent, after the safety filter; `None` when there was no robot state yet.
+    pub sent: Option<RobotCommand>,
+    /// Per arm, left then right.
+    pub reach: [Reach; 2],
+    /// What the safety filter changed.
+    pub safety: SafetyReport,
+    /// The goal was stale (its source stalled) and the arms hold.
+    pub stale_goal: bool,
+    /// The link refused or could not deliver.
+    pub link_error: Option<LinkError>,
+    /// Where the time went.
+    pub timing: CycleTiming,
+}
+
+/// The command loop. Call [`Self::cycle`] at [`CommandLoopConfig::rate_hz`].
+pub struct CommandLoop {
+    link: Arc<dyn RobotLink>,
+    config: CommandLoopConfig,
+    safety: SafetyFilter,
+    ik: [ArmIk; 2],
+    /// The last solution per arm: the next solve's seed.
+    seed: [Option<JointPositions>; 2],
+    /// The last posture that reached its target: where an arm holds when the next is out of reach.
+    last_reachable: [Option<JointPositions>; 2],
+}
+
+impl std::fmt::Debug for CommandLoop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CommandLoop")
+            .field("config", &self.config)
+            .finish_non_exhaustive()
+    }
+}
+
+impl CommandLoop {
+    /// A loop that commands `link`, a robot with `baxter`'s model.
+    pub fn new(link: Arc<dyn RobotLink>, baxter: &Baxter, config: CommandLoopConfig) -> Self {
+        Self {
+            link,
+            safety: SafetyFilter::new(baxter, config.safety()),
+            ik: Side::BOTH.map(|side| ArmIk::new(baxter.arm(side).clone(), config.ik)),
+            config,
+            seed: [None; 2],
+            last_reachable: [None; 2],
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &CommandLoopConfig {
+        &self.config
+    }
+
+    /// The link commands go through.
+    pub fn link(&self) -> &Arc<dyn RobotLink> {
+        &self.link
+    }
+
+    /// One cycle at `now_secs` (the clock the goals are stamped on): `goal` through IK and the
+    /// safety filter to the link. `None`, or a goal older than the timeout, holds once the
+    /// watchdog fires.
+    pub fn cycle(&mut self, goal: Option<&Goal>, now_secs: f64) -> CycleReport {
+        let mut report = CycleReport {
+            sent: None,
+            reach: [Reach::NoTarget; 2],
+            safety: SafetyReport::default(),
+            stale_goal: false,
+            link_error: None,
+            timing: CycleTiming::default(),
+        };
+        let fresh = goal.filter(|g| now_secs - g.stamp_secs <= self.config.goal_timeout.as_secs_f64());
+        let Some(state) = self.link.latest_state() else {
+            return report;
+        };
+        let Some(goal) = fresh else {
+            report.stale_goal = goal.is_some();
+            self.forget();
+            if let Some(hold) = self.safety.watchdog(now_secs) {
+                report.safety.watchdog = true;
+                report.link_error = self.link.send(&hold).err();
+                report.sent = Some(hold);
+            }
+            return report;
+        };
+        let started = Instant::now();
+        let mut command = RobotCommand {
+            head: goal.head,
+            ..RobotCommand::HOLD
+        };
+        for side in Side::BOTH {
+            let (joints, reach) = self.resolve(side, &goal.arms[side as usize], &state);
+            report.reach[side as usize] = reach;
+            *command.arm_mut(side) = ArmCommand {
+                joints,
+                gripper: goal.grippers[side as usize],
+            };
+        }
+        let solved = Instant::now();
+        let (safe, safety) = self.safety.filter(&command, &state, now_secs);
+        report.safety = safety;
+        report.link_error = self.link.send(&safe).err();
+        report.sent = Some(safe);
+        report.timing = CycleTiming {
+            ik_secs: solved.duration_since(started).as_secs_f64(),
+            command_secs: solved.elapsed().as_secs_f64(),
+        };
+        report
+    }
+
+    /// Holds both arms now, whatever the goal was (stop, the end of a task).
+    pub fn hold(&mut self) -> Result<(), LinkError> {
+        self.forget();
+        self.link.send(&RobotCommand::HOLD)
+    }
+
+    fn forget(&mut self) {
+        self.seed = [None; 2];
+        self.last_reachable = [None; 2];
+    }
+
+    fn resolve(&mut self, side: Side, goal: &ArmGoal, state: &RobotState) -> (JointCommand, Reach) {
+        let i = side as usize;
+        let target = match goal {
+            ArmGoal::Hold => {
+                self.seed[i] = None;
+                self.last_reachable[i] = None;
+                return (JointCommand::Hold, Reach::NoTarget);
+            }
+            ArmGoal::Joints(q) => {
+                self.seed[i] = Some(*q);
+                self.last_reachable[i] = Some(*q);
+                return (JointCommand::Position(*q), Reach::NoTarget);
+            }
+            ArmGoal::Endpoint(target) => target,
+        };
+        let hold_last = self
+            .last_reachable[i]
+            .map_or(JointCommand::Hold, JointCommand::Position);
+        let seed = self.seed[i].unwrap_or(state.arm(side).joints);
+        let (posture, position_error_m, orientation_error_rad) =
+            match self.ik[i].solve(target, &seed, &seed) {
+                Ok(s) => (s.joints, s.position_error_m, s.orientation_error_rad),
+                Err(IkError::Unreachable {
+                    closest,
+                    position_error_m,
+                    orientation_error_rad,
+                }) => (closest, position_error_m, orientation_error_rad),
+                Err(IkError::NonFinite) => return (hold_last, Reach::NonFinite),
+            };
+        // The next solve starts here even when it is out of reach, so that a target just past
+        // one cycle's iterations is reached over the next few.
+        self.seed[i] = Some(posture);
+        let (position_tolerance, orientation_tolerance) = self.config.reach_tolerance;
+        if position_error_m <= position_tolerance && orientation_error_rad <= orientation_tolerance
+        {
+            self.last_reachable[i] = Some(posture);
+            let reach = Reach::Reached {
+                position_error_m,
+                orientation_error_rad,
+            };
+            (JointCommand::Position(posture), reach)
+        } else {
+            let reach = Reach::Unreachable {
+                position_error_m,
+                orientation_error_rad,
+            };
+            (hold_last, reach)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Pose, SimBaxter, SimConfig, SimLink, gripper_pointing_down};
+    use nalgebra::Point3;
+
+    fn setup(rate_hz: f64) -> (SimLink, CommandLoop, Baxter) {
+        let baxter = Baxter::embedded().unwrap();
+        let link = SimLink::new(SimBaxter::new(baxter.clone(), SimConfig::default()));
+        // The answer, not the speed, is tested: a budget a debug build never runs out of.
+        let config = CommandLoopConfig {
+            ik: IkConfig {
+                time_budget: Duration::from_secs(1),
+                ..IkConfig::default()
+            },
+            ..CommandLoopConfig::at_rate(rate_hz)
+        };
+        let command_loop = CommandLoop::new(Arc::new(link.clone()), &baxter, config);
+        (link, command_loop, baxter)
+    }
+
+    fn right_to(target: IkTarget, stamp_secs: f64) -> Goal {
+        let mut goal = Goal::hold(stamp_secs);
+        *goal.arm_mut(Side::Right) = ArmGoal::Endpoint(target);
+        goal
+    }
+
+    #[test]
+    fn an_unreachable_target_holds_at_the_last_reachable_posture() {
+        let (link, mut command_loop, _) = setup(100.0);
+        let state = link.latest_state().unwrap();
+        let here = state.right.endpoint_in_base;
+        let near = Pose::from_parts(
+            (here.translation.vector + nalgebra::Vector3::new(0.0, 0.0, 0.02)).into(),
+            here.rotation,
+        );
+        let report = command_loop.cycle(Some(&right_to(IkTarget::Pose(near), 0.0)), 0.0);
+        assert!(matches!(report.reach[1], Reach::Reached { .. }), "{report:?}");
+        let JointCommand::Position(reached) = report.sent.unwrap().right.joints else {
+            panic!("not commanded: {report:?}");
+        };
+        let far = IkTarget::Position(Point3::new(3.0, -3.0, 0.0));
+        let report = command_loop.cycle(Some(&right_to(far, 0.01)), 0.01);
+        let Reach::Unreachable {
+            position_error_m, ..
+        } = report.reach[1]
+        else {
+            panic!("{report:?}");
+        };
+        assert!(position_error_m > 2.0, "{position_error_m}");
+        // Held where the last reachable target put it (the safety filter limits the step from
+        // the measured posture toward it).
+        let JointCommand::Position(held) = report.sent.unwrap().right.joints else {
+            panic!("{report:?}");
+        };
+        assert!((held.as_vector() - reached.as_vector()).norm() < 0.05);
+        let nan = IkTarget::Position(Point3::new(f64::NAN, 0.0, 0.0));
+        let report = command_loop.cycle(Some(&right_to(nan, 0.02)), 0.02);
+        assert_eq!(report.reach[1], Reach::NonFinite);
+    }
+
+    #[test]
+    fn a_stale_goal_holds_the_arms_once() {
+        let (link, mut command_loop, _) = setup(100.0);
+        let target = Pose::from_parts(
+            Point3::new(0.6, -0.4, 0.1).coords.into(),
+            gripper_pointing_down(0.0),
+        );
+        let goal = right_to(IkTarget::Pose(target), 0.0);
+        let report = command_loop.cycle(Some(&goal), 0.0);
+        assert!(report.sent.is_some());
+        link.step(0.01);
+        // The same goal, 50 ms and then 150 ms later: followed, then past the 100 ms timeout.
+        assert!(!command_loop.cycle(Some(&goal), 0.05).stale_goal);
+        let report = command_loop.cycle(Some(&goal), 0.16);
+        assert!(report.stale_goal);
+        assert!(report.safety.watchdog);
+        assert_eq!(report.sent, Some(RobotCommand::HOLD));
+        let again = command_loop.cycle(Some(&goal), 0.17);
+        assert_eq!(again.sent, None, "held once, then quiet");
+    }
+
+    #[test]
+    fn a_slow_loop_moves_as_far_per_cycle_as_its_rate_allows() {
+        // At 10 Hz a cycle may move 100 ms of the velocity limit, ten times a 100 Hz cycle.
+        let step_at = |rate_hz: f64| {
+            let (link, mut command_loop, _) = setup(rate_hz);
+            let start = link.latest_state().unwrap().right.joints;
+            let far = JointPositions::from_vector(start.as_vector().add_scalar(1.0));
+            let mut goal = Goal::hold(0.0);
+            *goal.arm_mut(Side::Right) = ArmGoal::Joints(far);
+            command_loop.cycle(Some(&goal), 0.0);
+            let period = 1.0 / rate_hz;
+            let report = command_loop.cycle(Some(&Goal { stamp_secs: period, ..goal }), period);
+            let JointCommand::Position(q) = report.sent.unwrap().right.joints else {
+                panic!("{report:?}");
+            };
+            (q.as_vector() - start.as_vector()).abs().max()
+        };
+        let (fast, slow) = (step_at(100.0), step_at(10.0));
+        assert!(slow > 5.0 * fast, "10 Hz step {slow}, 100 Hz step {fast}");
+    }
+}

@@ -1,0 +1,134 @@
+//! One robot and what it offers, as a front end sees it: never a concrete adapter.
+
+use std::sync::Arc;
+
+use crate::{CameraSource, ObjectDetector, RobotIkService, RobotLink, StatusSource, SubtaskProtocol};
+
+/// A capability a robot may lack.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Capability {
+    /// Camera images.
+    Cameras,
+    /// Detected objects.
+    Detection,
+    /// The sub-task protocol.
+    Subtasks,
+    /// The robot's own IK service.
+    IkService,
+}
+
+impl Capability {
+    fn describe(self) -> &'static str {
+        match self {
+            Self::Cameras => "cameras",
+            Self::Detection => "object detection",
+            Self::Subtasks => "the sub-task protocol",
+            Self::IkService => "an IK service",
+        }
+    }
+}
+
+/// A capability the robot does not have.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{robot} offers no {}", .capability.describe())]
+pub struct Unavailable {
+    /// Which robot (`sim`, a master's URI).
+    pub robot: String,
+    /// What it lacks.
+    pub capability: Capability,
+}
+
+/// A robot: the link that commands it, and each capability it has.
+#[derive(Clone)]
+pub struct Robot {
+    link: Arc<dyn RobotLink>,
+    status: Arc<dyn StatusSource>,
+    cameras: Option<Arc<dyn CameraSource>>,
+    detector: Option<Arc<dyn ObjectDetector>>,
+    subtasks: Option<Arc<dyn SubtaskProtocol>>,
+    ik_service: Option<Arc<dyn RobotIkService>>,
+}
+
+impl std::fmt::Debug for Robot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Robot")
+            .field("endpoint", &self.status.link_status().endpoint)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Robot {
+    /// A robot that is commanded through `link` and reports its health through `status`, with no
+    /// other capability yet (add them with the `with_` calls).
+    pub fn new(link: Arc<dyn RobotLink>, status: Arc<dyn StatusSource>) -> Self {
+        Self {
+            link,
+            status,
+            cameras: None,
+            detector: None,
+            subtasks: None,
+            ik_service: None,
+        }
+    }
+
+    /// With cameras.
+    pub fn with_cameras(mut self, cameras: Arc<dyn CameraSource>) -> Self {
+        self.cameras = Some(cameras);
+        self
+    }
+
+    /// With an object detector.
+    pub fn with_detector(mut self, detector: Arc<dyn ObjectDetector>) -> Self {
+        self.detector = Some(detector);
+        self
+    }
+
+    /// With the sub-task protocol.
+    pub fn with_subtasks(mut self, subtasks: Arc<dyn SubtaskProtocol>) -> Self {
+        self.subtasks = Some(subtasks);
+        self
+    }
+
+    /// With the robot's own IK service.
+    pub fn with_ik_service(mut self, ik_service: Arc<dyn RobotIkService>) -> Self {
+        self.ik_service = Some(ik_service);
+        self
+    }
+
+    /// The link commands go through.
+    pub fn link(&self) -> &Arc<dyn RobotLink> {
+        &self.link
+    }
+
+    /// The connection's health.
+    pub fn status(&self) -> &Arc<dyn StatusSource> {
+        &self.status
+    }
+
+    /// The cameras.
+    pub fn cameras(&self) -> Result<&Arc<dyn CameraSource>, Unavailable> {
+        self.cameras.as_ref().ok_or_else(|| self.lacks(Capability::Cameras))
+    }
+
+    /// The object detector.
+    pub fn detector(&self) -> Result<&Arc<dyn ObjectDetector>, Unavailable> {
+        self.detector.as_ref().ok_or_else(|| self.lacks(Capability::Detection))
+    }
+
+    /// The sub-task protocol.
+    pub fn subtasks(&self) -> Result<&Arc<dyn SubtaskProtocol>, Unavailable> {
+        self.subtasks.as_ref().ok_or_else(|| self.lacks(Capability::Subtasks))
+    }
+
+    /// The robot's own IK service.
+    pub fn ik_service(&self) -> Result<&Arc<dyn RobotIkService>, Unavailable> {
+        self.ik_service.as_ref().ok_or_else(|| self.lacks(Capability::IkService))
+    }
+
+    fn lacks(&self, capability: Capability) -> Unavailable {
+        Unavailable {
+            robot: self.status.link_status().endpoint,
+            capability,
+        }
+    }
+}

@@ -1,0 +1,335 @@
+//! [`RobotLink`] over ROS 1: Baxter's real interface (robot software 1.2.0), the same code for
+//! the robot and for `embody sim`; with it, Baxter's cameras, `find_object_2d`'s detections, the
+//! sub-task protocol and Baxter's IK service.
+//!
+//! Threads: a small tokio runtime owns the node. Subscribers overwrite latest-value slots
+//! ([`receiving`]); [`RobotLink::send`] only writes the command slot and returns; a 100 Hz task
+//! publishes the `JointCommand`s while an arm streams ([`streaming`]). Streaming stops (Baxter
+//! then holds the arm within 0.2 s) on `Hold`, when `send` has not been called for
+//! [`RosLinkConfig::send_timeout`], when the joint state is older than
+//! [`RosLinkConfig::stale_after`], or when the master is gone.
+
+mod ik_client;
+mod receiving;
+mod streaming;
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use parking_lot::Mutex;
+use roslibrust::ros1::{NodeHandle, ServiceClient};
+
+use self::receiving::{Rates, Received};
+use self::streaming::{Outgoing, push_gripper, run_session};
+use crate::ros::msg::baxter_core_msgs;
+use crate::ros::objects::CameraMount;
+use crate::ros::{GripperRequest, RosConfig, names, session};
+use crate::{
+    Baxter, CameraFrame, CameraSource, Connection, DetectedObject, JointCommand, LinkError,
+    LinkStatus, MessageRate, ObjectDetector, Robot, RobotCommand, RobotLink, RobotState,
+    SceneState, Side, StatusSource, SubtaskEvent, SubtaskProtocol,
+};
+
+/// Settings of [`RosLink`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RosLinkConfig {
+    /// Master and node name. Default: `ROS_MASTER_URI`, node `/embody`.
+    pub ros: RosConfig,
+    /// Period of the `JointCommand` stream. Default 10 ms (100 Hz, as Baxter expects).
+    pub stream_period: Duration,
+    /// A joint state older than this stops streaming. Default 250 ms.
+    pub stale_after: Duration,
+    /// Without a [`RobotLink::send`] for this long streaming stops. Default 500 ms (callers
+    /// send at 10 Hz or more).
+    pub send_timeout: Duration,
+    /// The camera `find_object_2d` reports in. Default: the thesis's mount.
+    pub camera: CameraMount,
+    /// Longest wait for Baxter's IK service. Default 1 s.
+    pub ik_timeout: Duration,
+    /// The camera's image topic (e.g. `/cameras/head_camera/image`); `None` subscribes to no
+    /// camera. Default `None`.
+    pub camera_topic: Option<String>,
+    /// Calibrate grippers that report uncalibrated (Baxter refuses `go` until then). Default
+    /// true; the recorder turns it off, as it sends nothing.
+    pub calibrate_grippers: bool,
+}
+
+impl Default for RosLinkConfig {
+    fn default() -> Self {
+        Self {
+            ros: RosConfig::from_env("/embody"),
+            stream_period: Duration::from_millis(10),
+            stale_after: Duration::from_millis(250),
+            send_timeout: Duration::from_millis(500),
+            camera: CameraMount::thesis(),
+            ik_timeout: Duration::from_secs(1),
+            calibrate_grippers: true,
+            camera_topic: None,
+        }
+    }
+}
+
+struct Shared {
+    config: RosLinkConfig,
+    rates: Rates,
+    received: Mutex<Received>,
+    outgoing: Mutex<Outgoing>,
+    streaming: [AtomicBool; 2],
+    node: Mutex<Option<NodeHandle>>,
+    /// Baxter's IK service per arm, connected on first use (one TCP connection, persistent).
+    ik_clients: Mutex<[Option<Arc<ServiceClient<baxter_core_msgs::SolvePositionIK>>>; 2]>,
+    /// Wakes the stream task when a new command arrives, so it leaves at once rather than on
+    /// the next 100 Hz tick.
+    wake: tokio::sync::Notify,
+    origin: Instant,
+}
+
+/// Baxter over ROS 1. Dropping it stops streaming and leaves the master.
+pub struct RosLink {
+    shared: Arc<Shared>,
+    connection: Arc<Mutex<Connection>>,
+    runtime: Option<tokio::runtime::Runtime>,
+}
+
+impl std::fmt::Debug for RosLink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RosLink")
+            .field("connection", &*self.connection.lock())
+            .finish_non_exhaustive()
+    }
+}
+
+impl RosLink {
+    /// Starts connecting as `config` says and returns at once; the link retries with backoff
+    /// until the master answers ([`Self::connection`] tells).
+    pub fn connect(config: RosLinkConfig) -> std::io::Result<Self> {
+        let baxter = Baxter::embedded()
+            .map_err(|e| std::io::Error::other(format!("Embody's Baxter description: {e}")))?;
+        let runtime = session::runtime("embody-ros")?;
+        let connection = Arc::new(Mutex::new(Connection::Connecting));
+        let shared = Arc::new(Shared {
+            config: config.clone(),
+            rates: Rates::default(),
+            received: Mutex::new(Received::new(RobotState::at_rest(&baxter, 0.0))),
+            outgoing: Mutex::new(Outgoing::default()),
+            streaming: [AtomicBool::new(false), AtomicBool::new(false)],
+            node: Mutex::new(None),
+            ik_clients: Mutex::new([None, None]),
+            wake: tokio::sync::Notify::new(),
+            origin: Instant::now(),
+        });
+        let session_shared = Arc::clone(&shared);
+        runtime.spawn(session::supervise(
+            config.ros.clone(),
+            Arc::clone(&connection),
+            move |node| run_session(node, Arc::clone(&session_shared)),
+        ));
+        Ok(Self {
+            shared,
+            connection,
+            runtime: Some(runtime),
+        })
+    }
+
+    /// Whether the link is on the master.
+    pub fn connection(&self) -> Connection {
+        self.connection.lock().clone()
+    }
+
+    /// Whether `side`'s `JointCommand`s are being published now.
+    pub fn is_streaming(&self, side: Side) -> bool {
+        self.shared.streaming[side as usize].load(Ordering::Relaxed)
+    }
+
+    /// How old the newest joint state is; `None` before the first.
+    pub fn joint_state_age(&self) -> Option<Duration> {
+        self.shared
+            .received
+            .lock()
+            .joint_states_at
+            .map(|at| at.elapsed())
+    }
+
+    fn down(&self) -> Option<LinkError> {
+        match &*self.connection.lock() {
+            Connection::Connected | Connection::Stale { .. } => None,
+            Connection::Connecting => Some(LinkError::Down {
+                reason: format!("connecting to {}", self.shared.config.ros.master_uri),
+            }),
+            Connection::Down { reason } => Some(LinkError::Down {
+                reason: reason.clone(),
+            }),
+        }
+    }
+}
+
+impl Drop for RosLink {
+    fn drop(&mut self) {
+        if let Some(runtime) = self.runtime.take() {
+            runtime.shutdown_timeout(Duration::from_secs(1));
+        }
+    }
+}
+
+impl RobotLink for RosLink {
+    fn send(&self, command: &RobotCommand) -> Result<(), LinkError> {
+        let fresh = self
+            .joint_state_age()
+            .is_some_and(|age| age <= self.shared.config.stale_after);
+        let refused = self.down().or_else(|| {
+            (!fresh).then(|| LinkError::Down {
+                reason: match self.joint_state_age() {
+                    Some(age) => format!("the joint state is {:.2} s old", age.as_secs_f64()),
+                    None => "no joint state from the robot yet".to_owned(),
+                },
+            })
+        });
+        let mut outgoing = self.shared.outgoing.lock();
+        if let Some(error) = refused {
+            outgoing.arms = [None, None];
+            return Err(error);
+        }
+        outgoing.sent_at = Some(Instant::now());
+        let mut not_calibrated = None;
+        let received = self.shared.received.lock();
+        for side in Side::BOTH {
+            let part = command.arm(side);
+            outgoing.arms[side as usize] = match part.joints {
+                JointCommand::Position(q) if q.is_finite() => Some(q),
+                JointCommand::Position(_) | JointCommand::Hold => None,
+            };
+            if let Some(go) = part.gripper {
+                if received.state.arm(side).gripper.calibrated {
+                    push_gripper(&mut outgoing, side, GripperRequest::Go(go));
+                } else {
+                    not_calibrated = Some(side);
+                }
+            }
+        }
+        if let Some(head) = command.head {
+            outgoing.head = Some(head);
+        }
+        drop(received);
+        drop(outgoing);
+        self.shared.wake.notify_one();
+        match not_calibrated {
+            Some(side) => Err(LinkError::GripperNotCalibrated { side }),
+            None => Ok(()),
+        }
+    }
+
+    fn latest_state(&self) -> Option<RobotState> {
+        let received = self.shared.received.lock();
+        received.joint_states_at.map(|_| received.state)
+    }
+
+    fn calibrate_gripper(&self, side: Side) -> Result<(), LinkError> {
+        if let Some(error) = self.down() {
+            return Err(error);
+        }
+        push_gripper(
+            &mut self.shared.outgoing.lock(),
+            side,
+            GripperRequest::Calibrate,
+        );
+        Ok(())
+    }
+
+    fn scene(&self) -> Option<SceneState> {
+        None
+    }
+}
+
+impl CameraSource for RosLink {
+    fn camera_names(&self) -> Vec<String> {
+        self.shared.config.camera_topic.iter().cloned().collect()
+    }
+
+    fn latest_frame(&self, camera: &str) -> Option<CameraFrame> {
+        if self.shared.config.camera_topic.as_deref() != Some(camera) {
+            return None;
+        }
+        let received = self.shared.received.lock();
+        let mut frame = received.camera_frame.clone()?;
+        frame.info.clone_from(&received.camera_info);
+        Some(frame)
+    }
+}
+
+impl ObjectDetector for RosLink {
+    /// The objects in the latest `/objectsStamped` whose pose `/tf` gave, in the base frame.
+    fn detected_objects(&self) -> Vec<DetectedObject> {
+        let received = self.shared.received.lock();
+        received
+            .object_ids
+            .iter()
+            .filter_map(|id| {
+                let pose = received.object_poses.get(id)?;
+                Some(DetectedObject {
+                    id: *id,
+                    position_in_base: pose.translation.vector.into(),
+                })
+            })
+            .collect()
+    }
+}
+
+impl SubtaskProtocol for RosLink {
+    /// Queued; published on the next stream tick.
+    fn announce_subtask(&self, event: SubtaskEvent) -> Result<(), LinkError> {
+        if let Some(error) = self.down() {
+            return Err(error);
+        }
+        self.shared.outgoing.lock().subtasks.push(event);
+        Ok(())
+    }
+}
+
+impl StatusSource for RosLink {
+    fn link_status(&self) -> LinkStatus {
+        let connection = match self.connection() {
+            Connection::Connected => match self.joint_state_age() {
+                Some(age) if age <= self.shared.config.stale_after => Connection::Connected,
+                Some(age) => Connection::Stale {
+                    age_secs: age.as_secs_f64(),
+                },
+                None => Connection::Connecting,
+            },
+            other => other,
+        };
+        let rates = &self.shared.rates;
+        let mut rates = vec![
+            MessageRate {
+                name: names::JOINT_STATES.to_owned(),
+                per_sec: rates.joint_states.per_sec(),
+            },
+            MessageRate {
+                name: names::OBJECTS_STAMPED.to_owned(),
+                per_sec: rates.objects.per_sec(),
+            },
+        ];
+        if let Some(topic) = &self.shared.config.camera_topic {
+            rates.push(MessageRate {
+                name: topic.clone(),
+                per_sec: self.shared.rates.camera.per_sec(),
+            });
+        }
+        LinkStatus {
+            endpoint: self.shared.config.ros.master_uri.clone(),
+            connection,
+            rates,
+        }
+    }
+}
+
+impl RosLink {
+    /// The robot behind `link`, with every capability the ROS adapter has.
+    pub fn into_robot(link: Arc<Self>) -> Robot {
+        Robot::new(link.clone(), link.clone())
+            .with_cameras(link.clone())
+            .with_detector(link.clone())
+            .with_subtasks(link.clone())
+            .with_ik_service(link)
+    }
+}

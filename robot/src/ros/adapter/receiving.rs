@@ -1,0 +1,187 @@
+//! The receiving side: Baxter's state, detections and the camera into latest-value slots.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use roslibrust::ros1::NodeHandle;
+use tokio::task::JoinSet;
+
+use super::Shared;
+use super::streaming::push_gripper;
+use crate::ros::msg::{baxter_core_msgs, find_object_2d, sensor_msgs, tf2_msgs};
+use crate::ros::{GripperRequest, camera, convert, names, objects, receive};
+use crate::{CameraFrame, CameraInfo, Pose, RateMeter, RobotState, Side};
+
+/// How long a `calibrate` may take before it is sent again.
+const CALIBRATE_RETRY: Duration = Duration::from_secs(1);
+
+/// What the subscribers last received.
+#[derive(Debug)]
+pub(super) struct Received {
+    pub(super) state: RobotState,
+    pub(super) joint_states_at: Option<Instant>,
+    pub(super) gripper_ids: [Option<u32>; 2],
+    /// When `calibrate` was last sent (a message published before the robot's subscriber
+    /// connected is lost, so it is repeated until the state says calibrated).
+    pub(super) calibrate_requested_at: [Option<Instant>; 2],
+    /// Ids in the latest `/objectsStamped`.
+    pub(super) object_ids: Vec<u32>,
+    /// Each object's latest pose in the base frame, from `/tf`.
+    pub(super) object_poses: BTreeMap<u32, Pose>,
+    pub(super) camera_frame: Option<CameraFrame>,
+    pub(super) camera_info: Option<CameraInfo>,
+}
+
+impl Received {
+    pub(super) fn new(state: RobotState) -> Self {
+        Self {
+            state,
+            joint_states_at: None,
+            gripper_ids: [None, None],
+            calibrate_requested_at: [None, None],
+            object_ids: Vec::new(),
+            object_poses: BTreeMap::new(),
+            camera_frame: None,
+            camera_info: None,
+        }
+    }
+}
+
+/// Message rates of the streams a status bar shows.
+#[derive(Debug, Default)]
+pub(super) struct Rates {
+    pub(super) joint_states: RateMeter,
+    pub(super) camera: RateMeter,
+    pub(super) objects: RateMeter,
+}
+
+pub(super) async fn subscribe_state(
+    node: &NodeHandle,
+    shared: &Arc<Shared>,
+    tasks: &mut JoinSet<String>,
+) -> Result<(), String> {
+    let sub = receive::subscribe::<sensor_msgs::JointState>(node, names::JOINT_STATES).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(
+        sub,
+        names::JOINT_STATES.to_owned(),
+        move |msg| {
+            let mut received = s.received.lock();
+            let mut state = received.state;
+            match convert::apply_joint_state(&msg, &mut state) {
+                // Baxter also publishes messages with only the grippers' joints; those don't count
+                // as an arm state.
+                Ok(0) => {}
+                Ok(_) => {
+                    s.rates.joint_states.tick();
+                    let now = Instant::now();
+                    state.stamp_secs = now.duration_since(s.origin).as_secs_f64();
+                    received.state = state;
+                    received.joint_states_at = Some(now);
+                }
+                Err(e) => tracing::warn!("ignored a joint state: {e}"),
+            }
+        },
+    ));
+    for side in Side::BOTH {
+        let topic = names::endpoint_state(side);
+        let sub = receive::subscribe::<baxter_core_msgs::EndpointState>(node, &topic).await?;
+        let s = Arc::clone(shared);
+        tasks.spawn(receive::for_each(sub, topic, move |msg| {
+            if let Some(pose) = convert::pose_from_msg(&msg.pose) {
+                s.received.lock().state.arm_mut(side).endpoint_in_base = pose;
+            }
+        }));
+        let topic = names::gripper_state(side);
+        let sub = receive::subscribe::<baxter_core_msgs::EndEffectorState>(node, &topic).await?;
+        let s = Arc::clone(shared);
+        tasks.spawn(receive::for_each(sub, topic, move |msg| {
+            let gripper = convert::gripper_state_from_msg(&msg);
+            let mut received = s.received.lock();
+            received.state.arm_mut(side).gripper = gripper;
+            received.gripper_ids[side as usize] = Some(msg.id);
+            // Baxter refuses `go` until calibrated: calibrate, once a second until it is.
+            let requested = &mut received.calibrate_requested_at[side as usize];
+            if s.config.calibrate_grippers
+                && !gripper.calibrated
+                && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY)
+            {
+                *requested = Some(Instant::now());
+                drop(received);
+                tracing::info!(?side, "calibrating the gripper");
+                push_gripper(&mut s.outgoing.lock(), side, GripperRequest::Calibrate);
+            }
+        }));
+    }
+    let sub = receive::subscribe::<baxter_core_msgs::HeadState>(node, names::HEAD_STATE).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(
+        sub,
+        names::HEAD_STATE.to_owned(),
+        move |msg| {
+            s.received.lock().state.head.is_turning = msg.isTurning;
+        },
+    ));
+    let sub =
+        receive::subscribe::<find_object_2d::ObjectsStamped>(node, names::OBJECTS_STAMPED).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(
+        sub,
+        names::OBJECTS_STAMPED.to_owned(),
+        move |msg| {
+            s.rates.objects.tick();
+            s.received.lock().object_ids = objects::object_ids(&msg);
+        },
+    ));
+    let sub = receive::subscribe::<tf2_msgs::TFMessage>(node, names::TF).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(sub, names::TF.to_owned(), move |msg| {
+        let mut received = s.received.lock();
+        for id in received.object_ids.clone() {
+            if let Some(pose) = objects::object_in_base(&msg, id, &s.config.camera) {
+                received.object_poses.insert(id, pose);
+            }
+        }
+    }));
+    if let Some(topic) = &shared.config.camera_topic {
+        subscribe_camera(node, shared, tasks, topic).await?;
+    }
+    Ok(())
+}
+
+async fn subscribe_camera(
+    node: &NodeHandle,
+    shared: &Arc<Shared>,
+    tasks: &mut JoinSet<String>,
+    topic: &str,
+) -> Result<(), String> {
+    let (raw, compressed, info) = camera::camera_topics(topic);
+    let sub = receive::subscribe::<sensor_msgs::CompressedImage>(node, &compressed).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(sub, compressed, move |msg| {
+        s.rates.camera.tick();
+        s.received.lock().camera_frame = Some(camera::frame_from_compressed(msg));
+    }));
+    let sub = receive::subscribe::<sensor_msgs::Image>(node, &raw).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(
+        sub,
+        raw.clone(),
+        move |msg| match camera::frame_from_raw(msg) {
+            Some(frame) => {
+                s.rates.camera.tick();
+                s.received.lock().camera_frame = Some(frame);
+            }
+            None => tracing::warn!(topic = %raw, "ignored an image shorter than step x height"),
+        },
+    ));
+    let sub = receive::subscribe::<sensor_msgs::CameraInfo>(node, &info).await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(sub, info, move |msg| {
+        if let Some(info) = camera::camera_info(&msg) {
+            s.received.lock().camera_info = Some(info);
+        }
+    }));
+    Ok(())
+}

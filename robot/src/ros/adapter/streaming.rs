@@ -1,0 +1,205 @@
+//! The sending side: one session on the master, and the stream of `JointCommand`s at 100 Hz
+//! while an arm streams, with the head, gripper and sub-task messages between.
+
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+use roslibrust::ros1::{NodeHandle, Publisher};
+use tokio::task::JoinSet;
+
+use super::Shared;
+use super::receiving::subscribe_state;
+use crate::ros::msg::{baxter_core_msgs, geometry_msgs, std_msgs};
+use crate::ros::{GripperRequest, convert, names};
+use crate::{GripperCommand, HeadCommand, JointPositions, Side, SubtaskEvent};
+
+/// What the caller last asked for.
+#[derive(Debug, Default)]
+pub(super) struct Outgoing {
+    pub(super) arms: [Option<JointPositions>; 2],
+    pub(super) sent_at: Option<Instant>,
+    pub(super) head: Option<HeadCommand>,
+    pub(super) grippers: Vec<(Side, GripperRequest)>,
+    pub(super) subtasks: Vec<SubtaskEvent>,
+}
+
+/// Grippers commands kept between two stream ticks at most (more is a caller bug; dropped).
+const MAX_PENDING_GRIPPER_COMMANDS: usize = 8;
+
+pub(super) fn push_gripper(outgoing: &mut Outgoing, side: Side, request: GripperRequest) {
+    if outgoing.grippers.len() < MAX_PENDING_GRIPPER_COMMANDS {
+        outgoing.grippers.push((side, request));
+    } else {
+        tracing::warn!(
+            ?side,
+            "gripper commands arrive faster than 100 Hz; dropped one"
+        );
+    }
+}
+
+/// One session on the master: subscribe to Baxter's state, advertise its commands, stream.
+pub(super) async fn run_session(node: NodeHandle, shared: Arc<Shared>) -> Result<(), String> {
+    let mut tasks = JoinSet::new();
+    subscribe_state(&node, &shared, &mut tasks).await?;
+    let publishers = CommandPublishers::advertise(&node).await?;
+    {
+        let mut received = shared.received.lock();
+        received.calibrate_requested_at = [None, None];
+    }
+    *shared.node.lock() = Some(node.clone());
+    let _ended = SessionEnd(Arc::clone(&shared));
+    tasks.spawn(stream_loop(Arc::clone(&shared), publishers));
+    let reason = tasks
+        .join_next()
+        .await
+        .map(|done| done.unwrap_or_else(|e| format!("a ROS link task failed: {e}")))
+        .unwrap_or_default();
+    Err(reason)
+}
+
+/// However a session ends (it fails, or the master goes and it is dropped): nothing streams.
+struct SessionEnd(Arc<Shared>);
+
+impl Drop for SessionEnd {
+    fn drop(&mut self) {
+        let Self(shared) = self;
+        *shared.node.lock() = None;
+        *shared.ik_clients.lock() = [None, None];
+        shared.outgoing.lock().arms = [None, None];
+        for streaming in &shared.streaming {
+            streaming.store(false, Ordering::Relaxed);
+        }
+    }
+}
+
+
+struct CommandPublishers {
+    joints: [Publisher<baxter_core_msgs::JointCommand>; 2],
+    grippers: [Publisher<baxter_core_msgs::EndEffectorCommand>; 2],
+    head: Publisher<baxter_core_msgs::HeadPanCommand>,
+    initial_position: Publisher<geometry_msgs::Point>,
+    subtask_done: Publisher<std_msgs::Bool>,
+}
+
+impl CommandPublishers {
+    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+        async fn advertise<T: roslibrust::RosMessageType>(
+            node: &NodeHandle,
+            topic: &str,
+        ) -> Result<Publisher<T>, String> {
+            node.advertise::<T>(topic, 10, false)
+                .await
+                .map_err(|e| format!("advertising {topic}: {e}"))
+        }
+        Ok(Self {
+            joints: [
+                advertise(node, &names::joint_command(Side::Left)).await?,
+                advertise(node, &names::joint_command(Side::Right)).await?,
+            ],
+            grippers: [
+                advertise(node, &names::gripper_command(Side::Left)).await?,
+                advertise(node, &names::gripper_command(Side::Right)).await?,
+            ],
+            head: advertise(node, names::HEAD_PAN_COMMAND).await?,
+            initial_position: advertise(node, names::INITIAL_POSITION).await?,
+            subtask_done: advertise(node, names::SUBTASK_DONE).await?,
+        })
+    }
+}
+
+/// Publish the streaming arms' targets, then head and gripper commands: at once when a
+/// command arrives, and every 10 ms after the last one while an arm streams.
+async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> String {
+    let config = &shared.config;
+    let mut interval = tokio::time::interval(config.stream_period);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut was_stale = false;
+    loop {
+        tokio::select! {
+            _ = interval.tick() => {}
+            _ = shared.wake.notified() => interval.reset(),
+        }
+        let (age, ids) = {
+            let received = shared.received.lock();
+            (
+                received.joint_states_at.map(|at| at.elapsed()),
+                received.gripper_ids,
+            )
+        };
+        let stale = age.is_none_or(|age| age > config.stale_after);
+        let (arms, head, grippers, subtasks) = {
+            let mut outgoing = shared.outgoing.lock();
+            let idle = outgoing
+                .sent_at
+                .is_none_or(|at| at.elapsed() > config.send_timeout);
+            if stale || idle {
+                outgoing.arms = [None, None];
+            }
+            (
+                outgoing.arms,
+                outgoing.head.take(),
+                std::mem::take(&mut outgoing.grippers),
+                std::mem::take(&mut outgoing.subtasks),
+            )
+        };
+        if stale && !was_stale && age.is_some() {
+            tracing::warn!("the robot's joint state is stale; streaming stopped, the arms hold");
+        }
+        was_stale = stale;
+        for side in Side::BOTH {
+            let target = arms[side as usize];
+            shared.streaming[side as usize].store(target.is_some(), Ordering::Relaxed);
+            if let Some(q) = target {
+                let msg = convert::joint_command_msg(side, &q);
+                if let Err(e) = publishers.joints[side as usize].publish(&msg).await {
+                    return format!("publishing a joint command: {e}");
+                }
+            }
+        }
+        if let Some(head) = head
+            && let Err(e) = publishers
+                .head
+                .publish(&convert::head_command_msg(&head))
+                .await
+        {
+            return format!("publishing a head command: {e}");
+        }
+        for event in subtasks {
+            let sent = match event {
+                SubtaskEvent::Start(p) => {
+                    let point = geometry_msgs::Point {
+                        x: p.x,
+                        y: p.y,
+                        z: p.z,
+                    };
+                    publishers.initial_position.publish(&point).await
+                }
+                SubtaskEvent::Done => {
+                    publishers
+                        .subtask_done
+                        .publish(&std_msgs::Bool { data: true })
+                        .await
+                }
+            };
+            if let Err(e) = sent {
+                return format!("publishing a sub-task event: {e}");
+            }
+        }
+        for (side, request) in grippers {
+            let Some(id) = ids[side as usize] else {
+                tracing::warn!(?side, "no gripper state yet; dropped a gripper command");
+                continue;
+            };
+            let msg = match request {
+                GripperRequest::Calibrate => convert::gripper_calibrate_msg(id),
+                GripperRequest::Go(GripperCommand { position }) => {
+                    convert::gripper_go_msg(id, GripperCommand { position })
+                }
+            };
+            if let Err(e) = publishers.grippers[side as usize].publish(&msg).await {
+                return format!("publishing a gripper command: {e}");
+            }
+        }
+    }
+}
