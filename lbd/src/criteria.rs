@@ -100,6 +100,16 @@ pub fn sweep_k(
     ks: RangeInclusive<usize>,
     settings: &EmSettings,
 ) -> Result<Sweep, GmmError> {
+    sweep_k_reporting(data, ks, settings, &|_| {})
+}
+
+/// [`sweep_k`], calling `fitted(k)` as each fit ends (from the thread that ran it).
+pub fn sweep_k_reporting(
+    data: &DMatrix<f64>,
+    ks: RangeInclusive<usize>,
+    settings: &EmSettings,
+    fitted: &(dyn Fn(usize) + Sync),
+) -> Result<Sweep, GmmError> {
     let ks: Vec<usize> = ks.collect();
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
@@ -116,6 +126,7 @@ pub fn sweep_k(
             let start = Instant::now();
             let fit = fit_gmm(data, k, settings);
             done.push((k, fit, start.elapsed().as_secs_f64() * 1e3));
+            fitted(k);
         }
     };
     let mut fitted: Vec<_> = std::thread::scope(|scope| {

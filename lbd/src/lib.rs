@@ -47,7 +47,7 @@ pub use align::{
 };
 pub use atomic_file::write_atomically;
 pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
-pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k};
+pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_reporting};
 pub use dataset::{Dataset, DatasetLayout, TaskFrame};
 pub use demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS, TIME_COLUMN};
 pub use demonstration_csv::{
@@ -66,4 +66,7 @@ pub use policy::{
     TimeScaling, reproduce_ideal,
 };
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
-pub use training::{KChoice, Training, TrainingError, TrainingSettings, reproduction_error, train};
+pub use training::{
+    KChoice, Training, TrainingError, TrainingSettings, TrainingStep, reproduction_error, train,
+    train_reporting,
+};

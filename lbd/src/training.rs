@@ -1,9 +1,11 @@
 //! Training: demonstrations in, a model out — align, complete, fit a mixture per K, choose K.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use nalgebra::Point3;
 
 use crate::align::{Alignment, AlignmentError, AlignmentMethod, GripperEvents, align};
-use crate::criteria::{Criterion, Sweep, sweep_k};
+use crate::criteria::{Criterion, Sweep, sweep_k_reporting};
 use crate::dataset::{Dataset, DatasetLayout};
 use crate::demonstration::Demonstration;
 use crate::em::{EmSettings, fit_gmm};
@@ -103,11 +105,46 @@ pub struct Training {
     pub dataset: Dataset,
 }
 
+/// How far a training has come, for a progress bar.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrainingStep {
+    /// Aligning the demonstrations in time.
+    Aligning,
+    /// A mixture with `k` components is fitted; `done` of `total` are.
+    Fitted {
+        /// Its number of components.
+        k: usize,
+        /// Fits done so far.
+        done: usize,
+        /// Fits in the sweep.
+        total: usize,
+    },
+    /// Leave-one-demonstration-out for `k` is done; `done` of `total` values of K are.
+    LeftOut {
+        /// Its number of components.
+        k: usize,
+        /// Values of K done so far.
+        done: usize,
+        /// Values of K in the sweep.
+        total: usize,
+    },
+}
+
 /// Trains a model from raw demonstrations.
 pub fn train(
     demos: &[Demonstration],
     settings: &TrainingSettings,
 ) -> Result<Training, TrainingError> {
+    train_reporting(demos, settings, &|_| {})
+}
+
+/// [`train`], telling `progress` each step as it ends (from the thread that ran it).
+pub fn train_reporting(
+    demos: &[Demonstration],
+    settings: &TrainingSettings,
+    progress: &(dyn Fn(TrainingStep) + Sync),
+) -> Result<Training, TrainingError> {
+    progress(TrainingStep::Aligning);
     let gripper = learn_gripper(demos, settings.gripper_tolerance_m)?;
     let alignment = align(demos, settings.alignment, settings.reference)?;
     let dataset = Dataset::complete(&alignment.demonstrations);
@@ -118,13 +155,20 @@ pub fn train(
     if *ks.start() == 0 || ks.is_empty() {
         return Err(TrainingError::BadK(*ks.end()));
     }
-    let mut sweep = sweep_k(&dataset.samples, ks, &settings.em)?;
+    let total = ks.clone().count();
+    let done = AtomicUsize::new(0);
+    let fitted = |k| {
+        let done = done.fetch_add(1, Ordering::Relaxed) + 1;
+        progress(TrainingStep::Fitted { k, done, total });
+    };
+    let mut sweep = sweep_k_reporting(&dataset.samples, ks, &settings.em, &fitted)?;
     if settings.leave_one_out || criterion == Some(Criterion::LeaveOneOut) {
         fill_leave_one_out(
             &mut sweep,
             &dataset,
             &alignment.demonstrations,
             &settings.em,
+            progress,
         )?;
     }
     let best = criterion
@@ -194,17 +238,24 @@ fn fill_leave_one_out(
     dataset: &Dataset,
     aligned: &[Demonstration],
     em: &EmSettings,
+    progress: &(dyn Fn(TrainingStep) + Sync),
 ) -> Result<(), TrainingError> {
     if aligned.len() < 2 {
         return Err(TrainingError::TooFewForLeaveOneOut(aligned.len()));
     }
-    for row in &mut sweep.rows {
+    let ks = sweep.rows.len();
+    for (done, row) in sweep.rows.iter_mut().enumerate() {
         let mut total = 0.0;
         for (held_out, demo) in aligned.iter().enumerate() {
             let fit = fit_gmm(&dataset.without(held_out), row.k, em)?;
             total += reproduction_error(&fit.model, &dataset.layout, demo)?;
         }
         row.loo = Some(total / aligned.len() as f64);
+        progress(TrainingStep::LeftOut {
+            k: row.k,
+            done: done + 1,
+            total: ks,
+        });
     }
     Ok(())
 }
