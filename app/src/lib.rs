@@ -1,7 +1,9 @@
-//! The workstation's wiring, shared by the `embody` binary and its tests: what connects the robot
+//! Embody's workstation as a library, shared by the `embody` binary, its front ends and their
+//! tests: the [`workstation`] session every front end drives, and the wiring from the robot
 //! model and simulator to the renderer.
 
 pub mod pacer;
 pub mod robot_scene;
-pub mod sim_camera;
+pub mod sim_cameras;
 pub mod theme;
+pub mod workstation;

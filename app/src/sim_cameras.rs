@@ -1,31 +1,34 @@
-//! The simulated Baxter's head camera: its view rendered offscreen at a fixed rate on its own
-//! thread, JPEG-encoded, and handed to the ROS node through a [`CameraFeed`].
+//! The simulated Baxter's cameras: each view rendered offscreen at a fixed rate on its own
+//! thread, JPEG-encoded, and offered as a [`CameraSource`] (to the panel, the headset, the
+//! recorder, and `embody sim`'s ROS node).
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
-use std::time::Duration;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use anyhow::Context as _;
 use embody_render::{CameraIntrinsics, HeadlessGpu, OffscreenTarget, SceneCamera, SceneRenderer};
-use embody_robot::ros::{self, CameraFeed, JpegImage};
-use embody_robot::{Baxter, RobotLink, SimLink};
+use embody_robot::{
+    Baxter, CameraFrame, CameraInfo, CameraSource, ImageEncoding, RobotLink, SimLink,
+};
+use parking_lot::Mutex;
 
 use crate::pacer::Pacer;
 use crate::robot_scene::{RobotScene, Viewpoint, head_camera_optical_in_base};
 
-/// JPEG quality of the published images (Baxter's image_transport default is 80).
+/// JPEG quality of the images (Baxter's image_transport default is 80).
 const JPEG_QUALITY: u8 = 80;
 
-/// The frame the images are in.
-pub const HEAD_CAMERA_FRAME: &str = "head_camera";
+/// Baxter's head camera, by its frame name.
+pub const HEAD_CAMERA: &str = "head_camera";
 
-/// The camera's intrinsics as `camera_info` carries them.
-pub fn camera_info_of(intrinsics: &CameraIntrinsics) -> ros::CameraIntrinsics {
+/// The calibration `camera_info` carries for `intrinsics`.
+pub fn camera_info_of(intrinsics: &CameraIntrinsics) -> CameraInfo {
     let p = &intrinsics.pinhole;
     let d = &intrinsics.distortion;
     let k = [p.fx, 0.0, p.cx, 0.0, p.fy, p.cy, 0.0, 0.0, 1.0].map(f64::from);
-    ros::CameraIntrinsics {
+    CameraInfo {
         width: p.width,
         height: p.height,
         k,
@@ -34,73 +37,122 @@ pub fn camera_info_of(intrinsics: &CameraIntrinsics) -> ros::CameraIntrinsics {
     }
 }
 
-/// Renders the head camera of the simulator behind `link` every `period` until dropped.
-pub struct SimHeadCamera {
+/// The newest frame of each camera, written by the render thread.
+type Slots = Arc<Mutex<Vec<(&'static str, Option<CameraFrame>)>>>;
+
+/// Renders the simulator's cameras every `period` until dropped.
+pub struct SimCameras {
+    slots: Slots,
     stop: Arc<AtomicBool>,
     thread: Option<JoinHandle<()>>,
 }
 
-impl SimHeadCamera {
+impl SimCameras {
     /// Sets up the GPU (the adapter `WGPU_BACKEND` picks) and starts the thread; fails when there
-    /// is no adapter, so the caller can run without a camera.
-    pub fn spawn(
-        link: SimLink,
-        baxter: Baxter,
-        feed: CameraFeed,
-        period: Duration,
-    ) -> anyhow::Result<Self> {
+    /// is no adapter, so the caller can run without cameras.
+    pub fn spawn(link: SimLink, baxter: Baxter, period: Duration) -> anyhow::Result<Self> {
         let gpu = HeadlessGpu::from_env()?;
-        let (device, queue) = gpu.request_device("sim head camera")?;
+        let (device, queue) = gpu.request_device("sim cameras")?;
         let mut renderer = SceneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT);
         let robot = RobotScene::new(&device, &mut renderer, &baxter);
         let intrinsics = CameraIntrinsics::baxter_head_camera();
         let info = camera_info_of(&intrinsics);
         let mut camera = SceneCamera::new(&device, &renderer, "sim head camera", intrinsics);
-        tracing::info!(adapter = %gpu.adapter_summary(), "sim head camera");
+        tracing::info!(adapter = %gpu.adapter_summary(), "sim cameras");
+        let slots: Slots = Arc::new(Mutex::new(vec![(HEAD_CAMERA, None)]));
         let stop = Arc::new(AtomicBool::new(false));
         let running = Arc::clone(&stop);
+        let written = Arc::clone(&slots);
         let thread = std::thread::Builder::new()
-            .name("sim-head-camera".into())
+            .name("sim-cameras".into())
             .spawn(move || {
                 let mut pacer = Pacer::new(period);
                 while !running.load(Ordering::Relaxed) {
                     pacer.wait();
-                    if let Some(state) = link.latest_state() {
-                        let world = link.scene();
-                        let scene =
-                            robot.scene(&baxter, &state, world.as_ref(), Viewpoint::HeadCamera);
-                        let optical = head_camera_optical_in_base(&baxter, state.head.pan);
-                        match camera.render_jpeg(
-                            &device,
-                            &queue,
-                            &renderer,
-                            &optical,
-                            &scene,
-                            JPEG_QUALITY,
-                        ) {
-                            Ok(jpeg) => feed.put(JpegImage {
-                                jpeg: Arc::new(jpeg),
-                                frame_id: HEAD_CAMERA_FRAME.to_owned(),
-                                intrinsics: info.clone(),
-                            }),
-                            Err(e) => tracing::warn!("sim head camera: {e}"),
+                    let Some(state) = link.latest_state() else {
+                        continue;
+                    };
+                    let world = link.scene();
+                    let scene = robot.scene(&baxter, &state, world.as_ref(), Viewpoint::HeadCamera);
+                    let optical = head_camera_optical_in_base(&baxter, state.head.pan);
+                    match camera.render_jpeg(
+                        &device,
+                        &queue,
+                        &renderer,
+                        &optical,
+                        &scene,
+                        JPEG_QUALITY,
+                    ) {
+                        Ok(jpeg) => {
+                            let frame = CameraFrame {
+                                stamp_secs: wall_clock_secs(),
+                                frame_id: HEAD_CAMERA.to_owned(),
+                                encoding: ImageEncoding::Compressed {
+                                    format: "jpeg".to_owned(),
+                                },
+                                data: Arc::new(jpeg),
+                                info: Some(info.clone()),
+                                head_pan_at_capture: Some(state.head.pan),
+                            };
+                            written.lock()[0].1 = Some(frame);
                         }
+                        Err(e) => tracing::warn!("sim head camera: {e}"),
                     }
                 }
             })
             .context("starting the camera thread")?;
         Ok(Self {
+            slots,
             stop,
             thread: Some(thread),
         })
     }
 }
 
-impl Drop for SimHeadCamera {
+/// Seconds since the Unix epoch, as a ROS stamp.
+fn wall_clock_secs() -> f64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+impl CameraSource for SimCameras {
+    fn camera_names(&self) -> Vec<String> {
+        self.slots
+            .lock()
+            .iter()
+            .map(|(n, _)| (*n).to_owned())
+            .collect()
+    }
+
+    fn latest_frame(&self, camera: &str) -> Option<CameraFrame> {
+        let slots = self.slots.lock();
+        slots.iter().find(|(n, _)| *n == camera)?.1.clone()
+    }
+}
+
+impl Drop for SimCameras {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
-        if let Some(thread) = self.thread.take() {
-            let _ = thread.join();
+        if let Some(thread) = self.thread.take()
+            && thread.join().is_err()
+        {
+            tracing::error!("the sim camera thread panicked");
+        }
+    }
+}
+
+/// The simulator's cameras at `fps` frames per second, or `None` (with a warning) when `fps` is
+/// 0 or there is no GPU adapter: the simulator then runs blind.
+pub fn spawn_if_possible(link: &SimLink, baxter: &Baxter, fps: f64) -> Option<Arc<SimCameras>> {
+    let period = Duration::try_from_secs_f64(1.0 / fps)
+        .ok()
+        .filter(|_| fps > 0.0)?;
+    match SimCameras::spawn(link.clone(), baxter.clone(), period) {
+        Ok(cameras) => Some(Arc::new(cameras)),
+        Err(e) => {
+            tracing::warn!("no simulated cameras: {e:#}");
+            None
         }
     }
 }

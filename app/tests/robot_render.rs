@@ -6,9 +6,7 @@
 use std::path::PathBuf;
 
 use embody::robot_scene::{RobotScene, Viewpoint, head_camera_optical_in_base};
-use embody_render::testing::{
-    TestGpu, Tolerance, assert_snapshot, device, shared_baxter_dir,
-};
+use embody_render::testing::{TestGpu, Tolerance, assert_snapshot, device, shared_baxter_dir};
 use embody_render::{CameraIntrinsics, OffscreenTarget, SceneCamera, SceneRenderer, look_at};
 use embody_robot::{
     Baxter, ObjectSupport, PackagePaths, Pose, RobotState, SceneObject, SimBaxter, SimConfig,

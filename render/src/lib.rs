@@ -51,10 +51,10 @@
 //! # }
 //! ```
 
+mod camera_frame;
 mod camera_plane;
 mod decoder;
 mod error;
-mod camera_frame;
 mod gpu;
 mod gpu_errors;
 mod intrinsics;
@@ -66,13 +66,13 @@ mod scene;
 pub mod testing;
 mod view;
 
+pub use camera_frame::{DecodedFrame, EncodedFrame, FramePayload, RawEncoding, RawImage};
 pub use camera_plane::{
     CameraPlaneRenderer, CameraPlaneSettings, Eye, EyeView, PlaneCorner, PlaneMode, StereoLayout,
     plane_corners,
 };
 pub use decoder::{DecoderStats, FrameDecoder, FrameSender};
 pub use error::RenderError;
-pub use camera_frame::{DecodedFrame, EncodedFrame, FramePayload, RawEncoding, RawImage};
 pub use gpu::HeadlessGpu;
 pub use gpu_errors::GpuErrorTracker;
 pub use intrinsics::{CameraIntrinsics, PlumbBob};

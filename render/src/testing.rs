@@ -173,7 +173,10 @@ pub fn shared_baxter_dir(test: &str) -> Option<PathBuf> {
         return Some(baxter);
     }
     let why = format!("{test}: {} not found (set EMBODY_SHARED)", baxter.display());
-    assert!(!std::env::var("CI").is_ok_and(|v| v == "true"), "{why} under CI");
+    assert!(
+        !std::env::var("CI").is_ok_and(|v| v == "true"),
+        "{why} under CI"
+    );
     skipped(&why);
     None
 }

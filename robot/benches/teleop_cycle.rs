@@ -18,8 +18,8 @@ use std::time::{Duration, Instant};
 use criterion::{Criterion, criterion_group, criterion_main};
 use embody_robot::{
     ArmIk, Baxter, CommandLoop, CommandLoopConfig, CycleReport, Hand, IkConfig, IkTarget,
-    JointCommand, JointPositions, MappingMode, OperatorFrame, Pose, Reach, RobotCommand,
-    RobotLink, RobotState, Side, SimBaxter, SimConfig, SimLink, TeleopConfig, Teleoperator,
+    JointCommand, JointPositions, MappingMode, OperatorFrame, Pose, Reach, RobotCommand, RobotLink,
+    RobotState, Side, SimBaxter, SimConfig, SimLink, TeleopConfig, Teleoperator,
     gripper_pointing_down,
 };
 use k::InverseKinematicsSolver;

@@ -214,7 +214,8 @@ impl CommandLoop {
             link_error: None,
             timing: CycleTiming::default(),
         };
-        let fresh = goal.filter(|g| now_secs - g.stamp_secs <= self.config.goal_timeout.as_secs_f64());
+        let fresh =
+            goal.filter(|g| now_secs - g.stamp_secs <= self.config.goal_timeout.as_secs_f64());
         let Some(state) = self.link.latest_state() else {
             return report;
         };
@@ -279,9 +280,7 @@ impl CommandLoop {
             }
             ArmGoal::Endpoint(target) => target,
         };
-        let hold_last = self
-            .last_reachable[i]
-            .map_or(JointCommand::Hold, JointCommand::Position);
+        let hold_last = self.last_reachable[i].map_or(JointCommand::Hold, JointCommand::Position);
         let seed = self.seed[i].unwrap_or(state.arm(side).joints);
         let (posture, position_error_m, orientation_error_rad) =
             match self.ik[i].solve(target, &seed, &seed) {
@@ -352,7 +351,10 @@ mod tests {
             here.rotation,
         );
         let report = command_loop.cycle(Some(&right_to(IkTarget::Pose(near), 0.0)), 0.0);
-        assert!(matches!(report.reach[1], Reach::Reached { .. }), "{report:?}");
+        assert!(
+            matches!(report.reach[1], Reach::Reached { .. }),
+            "{report:?}"
+        );
         let JointCommand::Position(reached) = report.sent.unwrap().right.joints else {
             panic!("not commanded: {report:?}");
         };
@@ -408,7 +410,13 @@ mod tests {
             *goal.arm_mut(Side::Right) = ArmGoal::Joints(far);
             command_loop.cycle(Some(&goal), 0.0);
             let period = 1.0 / rate_hz;
-            let report = command_loop.cycle(Some(&Goal { stamp_secs: period, ..goal }), period);
+            let report = command_loop.cycle(
+                Some(&Goal {
+                    stamp_secs: period,
+                    ..goal
+                }),
+                period,
+            );
             let JointCommand::Position(q) = report.sent.unwrap().right.joints else {
                 panic!("{report:?}");
             };

@@ -23,16 +23,16 @@ mod command_loop;
 mod ik;
 mod joints;
 mod model;
-mod pose;
 mod ports;
+mod pose;
 #[cfg(feature = "ros")]
 mod recorder;
 #[cfg(feature = "ros")]
 pub mod ros;
 mod safety;
+mod side;
 mod sim;
 mod state;
-mod side;
 mod teleop;
 
 pub use baxter::{
@@ -44,18 +44,21 @@ pub use command_loop::{
     ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, CycleTiming, Goal, Reach,
 };
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
+pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
+pub use model::{
+    JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
+    PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
+};
 pub use ports::{
     CameraFrame, CameraInfo, CameraSource, Capability, Connection, DetectedObject, ImageEncoding,
     LinkError, LinkStatus, MessageRate, ObjectDetector, RateMeter, Robot, RobotIkError,
     RobotIkService, RobotLink, StatusSource, SubtaskEvent, SubtaskProtocol, Unavailable,
 };
-pub use model::{
-    JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
-    PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
-};
+pub use pose::Pose;
 #[cfg(feature = "ros")]
 pub use recorder::{RecordError, Recorder, RecorderConfig, Recording};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
+pub use side::Side;
 pub use sim::{
     CLOSED_GAP_M, Container, ObjectSupport, RealTimeSim, SceneConfig, SceneObject, SceneState,
     ServoConfig, SimBaxter, SimConfig, SimGripper, SimLink, Table,
@@ -66,6 +69,3 @@ pub use teleop::{
     TeleopConfig, TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, base_from_stage,
     gripper_in_hand, head_yaw,
 };
-pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
-pub use pose::Pose;
-pub use side::Side;

@@ -21,8 +21,12 @@ fn scripted_teleop_puts_the_cube_in_the_box() {
         sim: sim.clone(),
         t: 0.0,
     };
-    let mut operator =
-        ScriptedOperator::new(&baxter, Arc::new(sim.clone()), clock, Duration::from_secs(1));
+    let mut operator = ScriptedOperator::new(
+        &baxter,
+        Arc::new(sim.clone()),
+        clock,
+        Duration::from_secs(1),
+    );
     operator.grab_and_place(&sim);
     assert_eq!(
         operator.unreachable_cycles, 0,

@@ -20,7 +20,10 @@ fn upstream_dir() -> Option<PathBuf> {
         return Some(dir);
     }
     let why = format!("{} not found (set EMBODY_SHARED)", dir.display());
-    assert!(std::env::var("CI").as_deref() != Ok("true"), "{why} under CI");
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "{why} under CI"
+    );
     eprintln!("SKIPPED: {why}");
     None
 }

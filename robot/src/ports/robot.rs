@@ -2,7 +2,9 @@
 
 use std::sync::Arc;
 
-use crate::{CameraSource, ObjectDetector, RobotIkService, RobotLink, StatusSource, SubtaskProtocol};
+use crate::{
+    CameraSource, ObjectDetector, RobotIkService, RobotLink, StatusSource, SubtaskProtocol,
+};
 
 /// A capability a robot may lack.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -107,22 +109,30 @@ impl Robot {
 
     /// The cameras.
     pub fn cameras(&self) -> Result<&Arc<dyn CameraSource>, Unavailable> {
-        self.cameras.as_ref().ok_or_else(|| self.lacks(Capability::Cameras))
+        self.cameras
+            .as_ref()
+            .ok_or_else(|| self.lacks(Capability::Cameras))
     }
 
     /// The object detector.
     pub fn detector(&self) -> Result<&Arc<dyn ObjectDetector>, Unavailable> {
-        self.detector.as_ref().ok_or_else(|| self.lacks(Capability::Detection))
+        self.detector
+            .as_ref()
+            .ok_or_else(|| self.lacks(Capability::Detection))
     }
 
     /// The sub-task protocol.
     pub fn subtasks(&self) -> Result<&Arc<dyn SubtaskProtocol>, Unavailable> {
-        self.subtasks.as_ref().ok_or_else(|| self.lacks(Capability::Subtasks))
+        self.subtasks
+            .as_ref()
+            .ok_or_else(|| self.lacks(Capability::Subtasks))
     }
 
     /// The robot's own IK service.
     pub fn ik_service(&self) -> Result<&Arc<dyn RobotIkService>, Unavailable> {
-        self.ik_service.as_ref().ok_or_else(|| self.lacks(Capability::IkService))
+        self.ik_service
+            .as_ref()
+            .ok_or_else(|| self.lacks(Capability::IkService))
     }
 
     fn lacks(&self, capability: Capability) -> Unavailable {

@@ -57,16 +57,13 @@ pub fn frame_from_raw(msg: sensor_msgs::Image) -> Option<CameraFrame> {
 
 /// The calibration in a `CameraInfo`; `None` if `K` is not finite.
 pub fn camera_info(msg: &sensor_msgs::CameraInfo) -> Option<CameraInfo> {
-    msg.K
-        .iter()
-        .all(|v| v.is_finite())
-        .then(|| CameraInfo {
-            width: msg.width,
-            height: msg.height,
-            k: msg.K,
-            distortion_model: msg.distortion_model.clone(),
-            d: msg.D.clone(),
-        })
+    msg.K.iter().all(|v| v.is_finite()).then(|| CameraInfo {
+        width: msg.width,
+        height: msg.height,
+        k: msg.K,
+        distortion_model: msg.distortion_model.clone(),
+        d: msg.D.clone(),
+    })
 }
 
 /// A compressed `frame` with its calibration as `CompressedImage` and `CameraInfo`, both stamped
@@ -133,7 +130,10 @@ mod tests {
         assert_eq!(camera_info(&msg).unwrap(), info);
         let back = frame_from_compressed(compressed);
         assert_eq!((&back.data, &back.encoding), (&frame.data, &frame.encoding));
-        let uncalibrated = CameraFrame { info: None, ..frame };
+        let uncalibrated = CameraFrame {
+            info: None,
+            ..frame
+        };
         assert!(frame_messages(&uncalibrated).is_none());
     }
 

@@ -5,8 +5,8 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
-use roslibrust::ros1::{NodeHandle, Publisher};
 use roslibrust::RosMessageType;
+use roslibrust::ros1::{NodeHandle, Publisher};
 use tokio::task::JoinSet;
 
 use super::camera;
@@ -18,8 +18,8 @@ use super::receive::{for_each, subscribe};
 use super::session::{self, ConnectionSlot, RosConfig};
 use super::sim_ik_service;
 use crate::{
-    Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError, ObjectDetector,
-    RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
+    Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
+    ObjectDetector, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
 };
 
 /// The hardware id the simulated grippers report (commands must carry it, as on Baxter).

@@ -14,8 +14,8 @@ use super::ik_service::SimIkService;
 use crate::{
     Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus, MessageRate,
     ObjectDetector, ObjectSupport, Pose, RateMeter, Robot, RobotCommand, RobotIkError,
-    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StatusSource,
-    SubtaskEvent, SubtaskProtocol,
+    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StatusSource, SubtaskEvent,
+    SubtaskProtocol,
 };
 
 /// What the status bar calls the in-process simulator.

@@ -74,7 +74,12 @@ pub struct ScriptedOperator {
 impl ScriptedOperator {
     /// `ik_budget`: debug builds are far slower than the 2 ms teleop budget assumes, so tests
     /// give IK time and check the behaviour, not the speed (the bench does that).
-    pub fn new(baxter: &Baxter, link: Arc<dyn RobotLink>, clock: Clock, ik_budget: Duration) -> Self {
+    pub fn new(
+        baxter: &Baxter,
+        link: Arc<dyn RobotLink>,
+        clock: Clock,
+        ik_budget: Duration,
+    ) -> Self {
         let config = TeleopConfig {
             mode: MappingMode::Relative,
             ..TeleopConfig::for_baxter(baxter)
@@ -118,7 +123,10 @@ impl ScriptedOperator {
         let out = self.teleop.step(&frame, &state);
         let report = self.command_loop.cycle(Some(&out.goal), t);
         assert_eq!(report.link_error, None);
-        if matches!(report.reach[Side::Right as usize], Reach::Unreachable { .. }) {
+        if matches!(
+            report.reach[Side::Right as usize],
+            Reach::Unreachable { .. }
+        ) {
             self.unreachable_cycles += 1;
         }
         self.clock.advance();
@@ -151,10 +159,24 @@ impl ScriptedOperator {
         self.hold(0.2);
         self.hand.grip = 1.0; // start streaming (relative, so nothing jumps)
         self.cycle();
-        let endpoint = self.command_loop.link().latest_state().unwrap().right.endpoint_in_base;
-        self.engage = Some((self.hand.pose.translation.vector, endpoint.translation.vector));
+        let endpoint = self
+            .command_loop
+            .link()
+            .latest_state()
+            .unwrap()
+            .right
+            .endpoint_in_base;
+        self.engage = Some((
+            self.hand.pose.translation.vector,
+            endpoint.translation.vector,
+        ));
         let scene = sim.scene().unwrap();
-        let cube = scene.object("cube").unwrap().pose_in_base.translation.vector;
+        let cube = scene
+            .object("cube")
+            .unwrap()
+            .pose_in_base
+            .translation
+            .vector;
         let bin = scene.container.bottom_center_in_base.coords;
 
         self.move_endpoint_to(cube + Vector3::new(0.0, 0.0, 0.15), 3.0);

@@ -73,7 +73,6 @@ impl Drop for SessionEnd {
     }
 }
 
-
 struct CommandPublishers {
     joints: [Publisher<baxter_core_msgs::JointCommand>; 2],
     grippers: [Publisher<baxter_core_msgs::EndEffectorCommand>; 2],

@@ -4,13 +4,13 @@
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
+use std::sync::Arc;
+
 use anyhow::Context as _;
 use clap::Args;
-use embody::sim_camera::SimHeadCamera;
-use embody_robot::ros::{CameraFeed, Connection, SimNode, SimNodeConfig};
-use embody_robot::{Baxter, SimBaxter, SimConfig, SimLink};
-
-use super::RobotTarget;
+use embody::sim_cameras::{self, HEAD_CAMERA};
+use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig};
+use embody_robot::{Baxter, CameraSource, Connection, SimBaxter, SimConfig, SimLink};
 
 /// `embody sim [--ros URI]`.
 #[derive(Args)]
@@ -41,29 +41,23 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let baxter = Baxter::embedded().context("Embody's Baxter description")?;
     let link = SimLink::new(SimBaxter::new(baxter.clone(), SimConfig::default()));
     let mut config = SimNodeConfig {
-        ros: RobotTarget::ros_config(&ros, "/embody_sim"),
+        ros: if ros.is_empty() {
+            RosConfig::from_env("/embody_sim")
+        } else {
+            RosConfig::with_master(&ros, "/embody_sim")
+        },
+        camera_topics: vec![(HEAD_CAMERA.to_owned(), camera_topic)],
         ..SimNodeConfig::default()
     };
     config.camera.frame_id = camera_frame;
-    // The head camera renders on the GPU when there is one; without it the sim runs blind.
-    let _camera = match Duration::try_from_secs_f64(1.0 / camera_fps) {
-        Ok(period) if camera_fps > 0.0 => {
-            let feed = CameraFeed::default();
-            match SimHeadCamera::spawn(link.clone(), baxter, feed.clone(), period) {
-                Ok(camera) => {
-                    config.head_camera = Some((camera_topic, feed));
-                    Some(camera)
-                }
-                Err(e) => {
-                    tracing::warn!("no simulated head camera: {e:#}");
-                    None
-                }
-            }
-        }
-        _ => None,
-    };
+    // The cameras render on the GPU when there is one; without it the sim runs blind.
+    let cameras = sim_cameras::spawn_if_possible(&link, &baxter, camera_fps);
     tracing::info!(master = %config.ros.master_uri, "serving the simulated Baxter");
-    let node = SimNode::spawn(link, config)?;
+    let node = SimNode::spawn(
+        link,
+        cameras.clone().map(|c| c as Arc<dyn CameraSource>),
+        config,
+    )?;
     let mut shown = Connection::Connecting;
     while !stop.load(Ordering::Relaxed) {
         let now = node.connection();

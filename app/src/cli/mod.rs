@@ -1,0 +1,42 @@
+//! The command line: thin wrappers over the [`embody::workstation`] session (the robot commands)
+//! and the learning tools on files.
+
+mod learning;
+mod robot;
+
+use clap::{Parser, Subcommand};
+
+/// Embody: teach a Baxter by demonstration.
+#[derive(Parser)]
+#[command(version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Learning by demonstration: align, train, reproduce, and a synthetic end-to-end demo.
+    Lbd(learning::LbdArgs),
+    /// The simulated Baxter as a ROS node, with Baxter's topics, types and rates.
+    Sim(robot::SimArgs),
+    /// Record robot states (MCAP and the demonstration CSV) until Ctrl-C.
+    Record(robot::RecordArgs),
+    /// Reproduce a learned task on the robot; Ctrl-C stops and the arm holds.
+    Reproduce(robot::ReproduceArgs),
+    /// Put every detected object into the box, one sub-task after another.
+    ClearTable(robot::ClearTableArgs),
+}
+
+impl Cli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<()> {
+        match self.command {
+            Command::Lbd(args) => learning::run(args),
+            Command::Sim(args) => robot::sim(args),
+            Command::Record(args) => robot::record(args),
+            Command::Reproduce(args) => robot::reproduce(args),
+            Command::ClearTable(args) => robot::clear_table(args),
+        }
+    }
+}

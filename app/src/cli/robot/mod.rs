@@ -1,0 +1,120 @@
+//! The robot-side commands: `embody sim` (the simulated Baxter as a ROS node) and the thesis's
+//! tools `record`, `reproduce` and `clear-table`, each a session with a robot over ROS
+//! (`--ros URI`) or the in-process simulator (`--sim`).
+
+mod record;
+mod reproduce;
+mod sim;
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use clap::Args;
+use embody::workstation::{RobotChoice, RosChoice, Session, SessionEvent, SimChoice};
+
+pub use record::{RecordArgs, run as record};
+pub use reproduce::{ClearTableArgs, ReproduceArgs, clear_table, run as reproduce};
+pub use sim::{SimArgs, run as sim};
+
+/// Which robot a command talks to.
+#[derive(Args, Clone, Debug)]
+pub struct RobotTarget {
+    /// A Baxter over ROS 1 at this master (default `ROS_MASTER_URI`; the node's own address
+    /// comes from `ROS_IP` or `ROS_HOSTNAME`).
+    #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
+    ros: Option<String>,
+    /// The simulated Baxter in this process.
+    #[arg(long)]
+    sim: bool,
+    /// The camera's image topic over ROS (`/cameras/head_camera/image` on Baxter,
+    /// `/camera/rgb/image_color` for an Xtion); `<topic>/compressed` is used too.
+    #[arg(long, value_name = "TOPIC")]
+    camera: Option<String>,
+}
+
+/// Longest wait for the first robot state.
+const FIRST_STATE_TIMEOUT: Duration = Duration::from_secs(30);
+
+impl RobotTarget {
+    /// The robot these flags name (ROS when neither is given); `commands` says whether the
+    /// session will command it (the grippers are then calibrated).
+    fn choice(&self, node_name: &str, commands: bool) -> anyhow::Result<RobotChoice> {
+        anyhow::ensure!(
+            !(self.sim && self.ros.is_some()),
+            "--sim and --ros exclude each other"
+        );
+        Ok(if self.sim {
+            // The command line shows no camera: render none.
+            RobotChoice::Sim(SimChoice {
+                camera_fps: 0.0,
+                ..SimChoice::default()
+            })
+        } else {
+            RobotChoice::Ros(RosChoice {
+                master_uri: self.ros.clone().filter(|uri| !uri.is_empty()),
+                node_name: node_name.to_owned(),
+                camera_topic: self.camera.clone(),
+                commands,
+            })
+        })
+    }
+
+    /// A session with the robot, once its first state has arrived.
+    fn session(&self, node_name: &str, commands: bool) -> anyhow::Result<Session> {
+        let session = Session::start(&self.choice(node_name, commands)?)?;
+        session.wait_for_state(FIRST_STATE_TIMEOUT)?;
+        Ok(session)
+    }
+}
+
+/// Waits for the event `pick` selects, stopping the session's activity on Ctrl-C (the arm
+/// holds; the activity then ends and its event arrives).
+fn wait_for<T>(
+    session: &Session,
+    stop: &AtomicBool,
+    mut pick: impl FnMut(SessionEvent) -> Option<T>,
+) -> T {
+    let mut stopping = false;
+    loop {
+        if stop.load(Ordering::Relaxed) && !stopping {
+            stopping = true;
+            session.stop();
+        }
+        if let Some(found) = session
+            .next_event(Duration::from_millis(100))
+            .and_then(&mut pick)
+        {
+            return found;
+        }
+    }
+}
+
+/// A flag set by Ctrl-C (SIGINT or SIGTERM).
+pub fn stop_on_ctrl_c() -> anyhow::Result<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()?;
+    std::thread::Builder::new()
+        .name("embody-signals".to_owned())
+        .spawn(move || {
+            runtime.block_on(async {
+                let mut terminate =
+                    tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).ok();
+                let terminated = async {
+                    match terminate.as_mut() {
+                        Some(signal) => signal.recv().await,
+                        None => std::future::pending().await,
+                    }
+                };
+                tokio::select! {
+                    _ = tokio::signal::ctrl_c() => {}
+                    _ = terminated => {}
+                }
+            });
+            flag.store(true, Ordering::Relaxed);
+        })?;
+    Ok(stop)
+}

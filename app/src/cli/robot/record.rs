@@ -1,0 +1,66 @@
+//! `embody record FILE [--p-o X,Y,Z] [--p-f X,Y,Z] [--rate 100]`: robot states to MCAP and the
+//! demonstration CSV until Ctrl-C (the arms are not commanded, so Baxter's zero-gravity
+//! kinesthetic demonstrations count). The object and the box default to what the robot knows.
+
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::time::Duration;
+
+use clap::Args;
+use embody::workstation::{RecordRequest, SessionEvent};
+
+use super::RobotTarget;
+use crate::cli::learning::args::PositionArg;
+
+/// `embody record`.
+#[derive(Args)]
+pub struct RecordArgs {
+    /// The MCAP file to write (the CSV goes beside it).
+    file: PathBuf,
+    /// The object's initial position (default: the first object the robot detects).
+    #[arg(long = "p-o", allow_hyphen_values = true)]
+    object: Option<PositionArg>,
+    /// The box's position (default: where the robot knows it, in the simulator).
+    #[arg(long = "p-f", allow_hyphen_values = true)]
+    goal: Option<PositionArg>,
+    /// Samples per second.
+    #[arg(long, default_value_t = 100.0)]
+    rate: f64,
+    #[command(flatten)]
+    target: RobotTarget,
+}
+
+/// Records until Ctrl-C.
+pub fn run(args: RecordArgs) -> anyhow::Result<()> {
+    let RecordArgs {
+        file,
+        object,
+        goal,
+        rate,
+        target,
+    } = args;
+    let stop = super::stop_on_ctrl_c()?;
+    let session = target.session("/embody_record", false)?;
+    session.start_recording(&RecordRequest {
+        file,
+        object: object.map(|p| p.0),
+        goal: goal.map(|p| p.0),
+        rate_hz: rate,
+    })?;
+    tracing::info!("recording; Ctrl-C stops");
+    while !stop.load(Ordering::Relaxed) {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    session.stop_recording()?;
+    let recording = super::wait_for(&session, &stop, |event| match event {
+        SessionEvent::Recorded(result) => Some(result),
+        _ => None,
+    })?;
+    println!(
+        "{} samples: {} and {}",
+        recording.samples,
+        recording.mcap.display(),
+        recording.csv.display()
+    );
+    Ok(())
+}

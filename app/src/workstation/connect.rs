@@ -1,0 +1,116 @@
+//! Which robot a session drives, and setting it up: the in-process simulator (with its cameras
+//! when there is a GPU) or a Baxter over ROS 1.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig};
+use embody_robot::{
+    Baxter, RealTimeSim, Robot, RobotLink, SceneConfig, SimBaxter, SimConfig, SimLink,
+};
+
+use super::SessionError;
+use crate::sim_cameras::{self, SimCameras};
+
+/// The robot a session drives.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotChoice {
+    /// The simulated Baxter in this process.
+    Sim(SimChoice),
+    /// A Baxter (or `embody sim`) over ROS 1.
+    Ros(RosChoice),
+}
+
+/// The in-process simulator's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimChoice {
+    /// Its world.
+    pub scene: SceneConfig,
+    /// Camera frames per second, rendered offscreen (0: no cameras).
+    pub camera_fps: f64,
+}
+
+impl Default for SimChoice {
+    fn default() -> Self {
+        Self {
+            scene: SceneConfig::default(),
+            camera_fps: 25.0,
+        }
+    }
+}
+
+/// Where the ROS master is and what to take from it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RosChoice {
+    /// The master's URI; `None` takes `ROS_MASTER_URI`.
+    pub master_uri: Option<String>,
+    /// This node's name.
+    pub node_name: String,
+    /// The camera's image topic, if any.
+    pub camera_topic: Option<String>,
+    /// Whether the session commands the robot (then the grippers are calibrated).
+    pub commands: bool,
+}
+
+impl RosChoice {
+    /// The master and node this choice names.
+    pub fn ros_config(&self) -> RosConfig {
+        match &self.master_uri {
+            Some(uri) => RosConfig::with_master(uri, &self.node_name),
+            None => RosConfig::from_env(&self.node_name),
+        }
+    }
+}
+
+/// What keeps a connected robot running: the simulator's stepping thread and its cameras.
+pub(super) struct Connected {
+    pub(super) robot: Robot,
+    pub(super) _stepping: Option<RealTimeSim>,
+    pub(super) _cameras: Option<Arc<SimCameras>>,
+}
+
+/// Sets up the robot `choice` names; over ROS it returns at once and connects in the
+/// background.
+pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected, SessionError> {
+    match choice {
+        RobotChoice::Sim(SimChoice { scene, camera_fps }) => {
+            let config = SimConfig {
+                scene: scene.clone(),
+                ..SimConfig::default()
+            };
+            let link = SimLink::new(SimBaxter::new(baxter.clone(), config));
+            let stepping = link
+                .spawn_real_time(Duration::from_millis(10))
+                .map_err(|e| SessionError::Connect(format!("starting the simulator: {e}")))?;
+            for side in embody_robot::Side::BOTH {
+                link.calibrate_gripper(side)?;
+            }
+            let cameras = sim_cameras::spawn_if_possible(&link, baxter, *camera_fps);
+            let mut robot = link.into_robot();
+            if let Some(cameras) = &cameras {
+                robot = robot.with_cameras(cameras.clone());
+            }
+            Ok(Connected {
+                robot,
+                _stepping: Some(stepping),
+                _cameras: cameras,
+            })
+        }
+        RobotChoice::Ros(ros) => {
+            let config = RosLinkConfig {
+                ros: ros.ros_config(),
+                calibrate_grippers: ros.commands,
+                camera_topic: ros.camera_topic.clone(),
+                ..RosLinkConfig::default()
+            };
+            tracing::info!(master = %config.ros.master_uri, "connecting to Baxter over ROS");
+            let link = RosLink::connect(config)
+                .map_err(|e| SessionError::Connect(format!("starting the ROS node: {e}")))?;
+            Ok(Connected {
+                robot: RosLink::into_robot(Arc::new(link)),
+                _stepping: None,
+                _cameras: None,
+            })
+        }
+    }
+}

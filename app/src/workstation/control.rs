@@ -1,0 +1,161 @@
+//! The control thread: runs one activity at a time (teleoperation, a reproduction, clearing the
+//! table) through the command loop, and reports each one's result as an event.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender};
+use std::time::{Duration, Instant};
+
+use embody_robot::{
+    Baxter, CommandLoop, CommandLoopConfig, MappingMode, OperatorFrame, RateMeter, Robot,
+    TeleopConfig, Teleoperator,
+};
+use parking_lot::Mutex;
+
+use super::reproduction::{self, ClearTableRequest, ReproduceRequest};
+use super::status::{Activity, StatusBoard, TeleopStatus};
+use super::warn_once::WarnOnce;
+use super::{SessionError, SessionEvent};
+use crate::pacer::Pacer;
+
+/// What a session's threads share.
+pub(super) struct Ctx {
+    pub(super) robot: Robot,
+    pub(super) baxter: Baxter,
+    pub(super) board: StatusBoard,
+    /// Set by [`super::Session::stop`]; the running activity ends and the arms hold.
+    pub(super) stop: AtomicBool,
+    /// The newest operator frame and when it arrived on the session clock.
+    pub(super) operator: Mutex<Option<(OperatorFrame, f64)>>,
+    origin: Instant,
+}
+
+impl Ctx {
+    pub(super) fn new(robot: Robot, baxter: Baxter) -> Self {
+        Self {
+            robot,
+            baxter,
+            board: StatusBoard::default(),
+            stop: AtomicBool::new(false),
+            operator: Mutex::new(None),
+            origin: Instant::now(),
+        }
+    }
+
+    pub(super) fn stop_requested(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+
+    /// Seconds since the session started: the clock goals are stamped on.
+    pub(super) fn clock_secs(&self) -> f64 {
+        self.origin.elapsed().as_secs_f64()
+    }
+
+    pub(super) fn set_activity(&self, activity: Activity) {
+        *self.board.activity.lock() = activity;
+    }
+}
+
+/// What the control thread is asked to do.
+pub(super) enum ControlRequest {
+    Teleoperate,
+    Reproduce(ReproduceRequest),
+    ClearTable(ClearTableRequest),
+}
+
+/// Teleoperation's period: Baxter's command rate, 100 Hz.
+const TELEOP_PERIOD: Duration = Duration::from_millis(10);
+
+/// Runs requests one after another until the session drops its sender.
+pub(super) fn run(
+    ctx: Arc<Ctx>,
+    requests: Receiver<ControlRequest>,
+    events: Sender<SessionEvent>,
+    busy: Arc<AtomicBool>,
+) {
+    while let Ok(request) = requests.recv() {
+        let event = match request {
+            ControlRequest::Teleoperate => {
+                teleoperate(&ctx);
+                None
+            }
+            ControlRequest::Reproduce(request) => {
+                let result = reproduction::reproduce(&ctx, &request, &|progress| {
+                    ctx.set_activity(Activity::Reproducing(progress))
+                });
+                Some(SessionEvent::Reproduced(finish(&ctx, result)))
+            }
+            ControlRequest::ClearTable(request) => {
+                ctx.set_activity(Activity::ClearingTable {
+                    done: 0,
+                    current: None,
+                });
+                let result = reproduction::clear_table(&ctx, &request);
+                Some(SessionEvent::TableCleared(finish(&ctx, result)))
+            }
+        };
+        ctx.set_activity(Activity::Idle);
+        ctx.stop.store(false, Ordering::Relaxed);
+        busy.store(false, Ordering::Release);
+        if let Some(event) = event {
+            // The receiver goes with the session; nothing is left to tell then.
+            let _ = events.send(event);
+        }
+    }
+}
+
+/// An activity's result; an error is also the status's last error.
+fn finish<T>(ctx: &Ctx, result: Result<T, SessionError>) -> Result<T, SessionError> {
+    if let Err(e) = &result {
+        ctx.board.report(e.clone());
+        if let Err(e) = ctx.robot.link().send(&embody_robot::RobotCommand::HOLD) {
+            tracing::warn!("hold: {e}");
+        }
+    }
+    result
+}
+
+/// Operator frames through the teleop mapping and the command loop at 100 Hz, until stopped.
+fn teleoperate(ctx: &Ctx) {
+    let config = TeleopConfig {
+        mode: MappingMode::Relative,
+        ..TeleopConfig::for_baxter(&ctx.baxter)
+    };
+    let loop_config = CommandLoopConfig::at_rate(1.0 / TELEOP_PERIOD.as_secs_f64());
+    let mut teleop = Teleoperator::new(&ctx.baxter, config, loop_config.workspace);
+    let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
+    let rate = RateMeter::new();
+    let mut warnings = WarnOnce::default();
+    let mut pacer = Pacer::new(TELEOP_PERIOD);
+    ctx.set_activity(Activity::Teleoperating(TeleopStatus::default()));
+    while !ctx.stop_requested() {
+        pacer.wait();
+        let now = ctx.clock_secs();
+        let frame = *ctx.operator.lock();
+        let (Some((frame, arrived)), Some(state)) = (frame, ctx.robot.link().latest_state()) else {
+            // No operator yet, or no robot: the watchdog holds whatever was streaming.
+            command_loop.cycle(None, now);
+            continue;
+        };
+        let mut out = teleop.step(&frame, &state);
+        out.goal.stamp_secs = arrived;
+        let report = command_loop.cycle(Some(&out.goal), now);
+        if report.sent.is_some() {
+            rate.tick();
+        }
+        if let Some(e) = report.link_error {
+            warnings.warn(format!("{e}; the arms hold"));
+            *ctx.board.last_error.lock() = Some(e.into());
+        }
+        ctx.set_activity(Activity::Teleoperating(TeleopStatus {
+            arms: out.status,
+            reach: report.reach,
+            command_rate_hz: rate.per_sec(),
+            input_age_secs: now - arrived,
+        }));
+    }
+    warnings.summarize("teleoperation");
+    if let Err(e) = command_loop.hold() {
+        tracing::warn!("hold: {e}");
+    }
+}

@@ -1,0 +1,389 @@
+//! Reproducing a learned task on the robot through the command loop, and clearing the table
+//! object after object with the sub-task protocol.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings, TimeScaling};
+use embody_robot::{
+    ArmGoal, CommandLoop, CommandLoopConfig, Goal, GripperCommand, IkConfig, IkTarget,
+    ObjectSupport, Pose, Reach, RobotState, Side, SubtaskEvent, gripper_pointing_down,
+};
+use nalgebra::Point3;
+
+use super::SessionError;
+use super::control::Ctx;
+use super::status::{Activity, ReproductionProgress, StepTiming};
+use super::warn_once::WarnOnce;
+use crate::pacer::Pacer;
+
+/// Which inverse kinematics turns the hand targets into joints.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum IkChoice {
+    /// Embody's own solver, in this process.
+    #[default]
+    Embody,
+    /// The robot's IK service (Baxter's `IKService`, as the thesis did).
+    Robot,
+}
+
+/// A reproduction to run.
+#[derive(Clone, Debug)]
+pub struct ReproduceRequest {
+    /// The model.
+    pub model: Arc<Model>,
+    /// The object's position; `None` takes the first object the robot detects.
+    pub object: Option<Point3<f64>>,
+    /// The box's position; `None` takes the box the robot knows (the simulator's).
+    pub goal: Option<Point3<f64>>,
+    /// Policy steps per second. Default 10 (the thesis).
+    pub rate_hz: f64,
+    /// Adaptive time scaling (the time input advances only as fast as the hand converges).
+    /// Default on.
+    pub adaptive: bool,
+    /// Which IK. Default Embody's.
+    pub ik: IkChoice,
+    /// Longest run. Default 120 s.
+    pub timeout: Duration,
+}
+
+impl ReproduceRequest {
+    /// Defaults for `model`, object and box from the robot.
+    pub fn new(model: Arc<Model>) -> Self {
+        Self {
+            model,
+            object: None,
+            goal: None,
+            rate_hz: 10.0,
+            adaptive: true,
+            ik: IkChoice::Embody,
+            timeout: Duration::from_secs(120),
+        }
+    }
+}
+
+/// How a reproduction's sequence ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ending {
+    /// The policy reached the end of the demonstrations.
+    Finished,
+    /// Stopped by the operator.
+    Stopped,
+    /// Ran past the timeout.
+    TimedOut,
+}
+
+/// What happened to the task, where the robot can tell (the simulator knows its objects).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TaskOutcome {
+    /// The object was held by the gripper at some point.
+    pub grasped: bool,
+    /// The object ended in the box.
+    pub in_box: bool,
+}
+
+/// A finished reproduction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReproductionResult {
+    /// How the sequence ended.
+    pub ending: Ending,
+    /// The object and box positions used.
+    pub object: Point3<f64>,
+    /// The box.
+    pub goal: Point3<f64>,
+    /// Steps run.
+    pub steps: usize,
+    /// Where the hand ended, base frame.
+    pub hand: Option<Point3<f64>>,
+    /// The task's outcome, when the robot knows its objects; `None` over ROS.
+    pub task: Option<TaskOutcome>,
+    /// Per step: the hand target and the hand, base frame (for plots).
+    pub trace: Vec<(Point3<f64>, Point3<f64>)>,
+}
+
+impl ReproductionResult {
+    /// Whether the task succeeded: the sequence finished and, where the robot can tell, the
+    /// object was grasped and ended in the box.
+    pub fn succeeded(&self) -> bool {
+        self.ending == Ending::Finished && self.task.is_none_or(|t| t.grasped && t.in_box)
+    }
+}
+
+/// Clearing the table.
+#[derive(Clone, Debug)]
+pub struct ClearTableRequest {
+    /// How each object is reproduced (its `object` is ignored: each comes from detection).
+    pub reproduction: ReproduceRequest,
+    /// Most objects to move.
+    pub max_objects: usize,
+}
+
+/// A finished clearing of the table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClearTableResult {
+    /// Each object's reproduction, in order.
+    pub objects: Vec<ReproductionResult>,
+    /// The table was clear at the end (no object left to detect).
+    pub clear: bool,
+}
+
+/// How long to wait for the first detections.
+const DETECTION_WAIT: Duration = Duration::from_secs(2);
+
+/// The objects the robot detects, waiting up to 2 s for the first.
+pub(super) fn detected_objects(ctx: &Ctx) -> Result<Vec<Point3<f64>>, SessionError> {
+    let detector = ctx.robot.detector()?;
+    let deadline = Instant::now() + DETECTION_WAIT;
+    loop {
+        let objects: Vec<_> = detector
+            .detected_objects()
+            .iter()
+            .map(|o| o.position_in_base)
+            .collect();
+        if !objects.is_empty() || Instant::now() > deadline || ctx.stop_requested() {
+            return Ok(objects);
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// The box's position as the robot knows it (the simulator's container).
+pub(super) fn known_box(ctx: &Ctx) -> Option<Point3<f64>> {
+    ctx.robot
+        .link()
+        .scene()
+        .map(|scene| scene.container.bottom_center_in_base)
+}
+
+fn resolve_goal(ctx: &Ctx, request: &ReproduceRequest) -> Result<Point3<f64>, SessionError> {
+    request.goal.or_else(|| known_box(ctx)).ok_or_else(|| {
+        SessionError::Request(
+            "the robot does not know where the box is: give its position (--p-f)".to_owned(),
+        )
+    })
+}
+
+/// Runs `request` until it finishes, is stopped or times out. The arm holds at the end.
+pub(super) fn reproduce(
+    ctx: &Ctx,
+    request: &ReproduceRequest,
+    report: &dyn Fn(ReproductionProgress),
+) -> Result<ReproductionResult, SessionError> {
+    let object = match request.object {
+        Some(p) => p,
+        None => *detected_objects(ctx)?
+            .first()
+            .ok_or_else(|| SessionError::Request("no object detected".to_owned()))?,
+    };
+    let goal = resolve_goal(ctx, request)?;
+    let ik_service = match request.ik {
+        IkChoice::Embody => None,
+        IkChoice::Robot => Some(ctx.robot.ik_service()?.clone()),
+    };
+    let settings = ReproductionSettings {
+        rate_hz: request.rate_hz,
+        time_scaling: if request.adaptive {
+            ReproductionSettings::default().time_scaling
+        } else {
+            TimeScaling::Demonstrated
+        },
+        ..ReproductionSettings::default()
+    };
+    let mut policy = ReproductionPolicy::new(&request.model, &[object, goal], settings)
+        .map_err(|e| SessionError::Reproduction(e.to_string()))?;
+    let period = Duration::try_from_secs_f64(1.0 / request.rate_hz)
+        .ok()
+        .filter(|p| !p.is_zero())
+        .ok_or_else(|| SessionError::Request("the rate must be a positive number".to_owned()))?;
+    // One solve per step of a slow loop: room for the restarts even when the machine is loaded.
+    let loop_config = CommandLoopConfig {
+        ik: IkConfig {
+            time_budget: Duration::from_millis(20),
+            ..IkConfig::default()
+        },
+        ..CommandLoopConfig::at_rate(request.rate_hz)
+    };
+    let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
+    // The simulator's object this reproduction is for, so its outcome can be told.
+    let tracked = ctx
+        .robot
+        .link()
+        .scene()
+        .and_then(|scene| nearest_object(&scene, object).map(|o| o.name.clone()));
+    let length = request.model.aligned_length.max(1) as f64;
+    let start = Instant::now();
+    let mut pacer = Pacer::new(period);
+    let mut warnings = WarnOnce::default();
+    let mut grasped = false;
+    let mut trace = Vec::new();
+    let mut steps = 0;
+    let ending = loop {
+        if ctx.stop_requested() {
+            break Ending::Stopped;
+        }
+        if start.elapsed() > request.timeout {
+            break Ending::TimedOut;
+        }
+        pacer.wait();
+        let t0 = Instant::now();
+        let Some(state) = ctx.robot.link().latest_state() else {
+            warnings.warn("no robot state; waiting".to_owned());
+            continue;
+        };
+        let t1 = Instant::now();
+        let hand: Point3<f64> = state.right.endpoint_in_base.translation.vector.into();
+        let step = policy
+            .step(hand, grip_of(&state))
+            .map_err(|e| SessionError::Reproduction(e.to_string()))?;
+        let t2 = Instant::now();
+        // The model gives positions; the gripper points down, the grasping pose of teleoperation.
+        let pose = Pose::from_parts(
+            step.target.position.coords.into(),
+            gripper_pointing_down(0.0),
+        );
+        let arm = match &ik_service {
+            None => ArmGoal::Endpoint(IkTarget::Pose(pose)),
+            Some(service) => {
+                match service.solve_ik_on_robot(Side::Right, &pose, &state.right.joints) {
+                    Ok(solution) => ArmGoal::Joints(solution.joints),
+                    Err(e) => {
+                        warnings.warn(format!("the robot's IK: {e}; the arm holds"));
+                        ArmGoal::Hold
+                    }
+                }
+            }
+        };
+        let t3 = Instant::now();
+        let mut goal_now = Goal::hold(ctx.clock_secs());
+        *goal_now.arm_mut(Side::Right) = arm;
+        goal_now.grippers[Side::Right as usize] = Some(match step.grip {
+            Grip::Closed => GripperCommand::CLOSE,
+            Grip::Open => GripperCommand::OPEN,
+        });
+        let cycle = command_loop.cycle(Some(&goal_now), goal_now.stamp_secs);
+        let reach = cycle.reach[Side::Right as usize];
+        if let Reach::Unreachable {
+            position_error_m, ..
+        } = reach
+        {
+            warnings.warn(format!(
+                "a target {:.0} mm out of reach: the arm holds at its last reachable posture",
+                position_error_m * 1e3
+            ));
+        }
+        if let Some(e) = &cycle.link_error {
+            warnings.warn(format!("{e}; the arm holds"));
+        }
+        grasped |= tracked
+            .as_deref()
+            .is_some_and(|name| support_of(ctx, name) == Some(ObjectSupport::Held(Side::Right)));
+        steps += 1;
+        trace.push((step.target.position, hand));
+        report(ReproductionProgress {
+            step: steps,
+            fraction: step.time_input / length,
+            grip: step.grip,
+            hand,
+            target: step.target.position,
+            reach,
+            timing: StepTiming {
+                state_read_secs: t1.duration_since(t0).as_secs_f64(),
+                policy_secs: t2.duration_since(t1).as_secs_f64(),
+                ik_secs: t3.duration_since(t2).as_secs_f64() + cycle.timing.ik_secs,
+                command_secs: cycle.timing.command_secs,
+            },
+        });
+        if step.finished {
+            break Ending::Finished;
+        }
+    };
+    warnings.summarize("reproduction");
+    if let Err(e) = command_loop.hold() {
+        tracing::warn!("hold: {e}");
+    }
+    Ok(ReproductionResult {
+        ending,
+        object,
+        goal,
+        steps,
+        hand: ctx
+            .robot
+            .link()
+            .latest_state()
+            .map(|s| s.right.endpoint_in_base.translation.vector.into()),
+        task: tracked.map(|name| TaskOutcome {
+            grasped,
+            in_box: support_of(ctx, &name) == Some(ObjectSupport::Container),
+        }),
+        trace,
+    })
+}
+
+/// Every detected object into the box, one reproduction after another, announced through the
+/// sub-task protocol.
+pub(super) fn clear_table(
+    ctx: &Ctx,
+    request: &ClearTableRequest,
+) -> Result<ClearTableResult, SessionError> {
+    let subtasks = ctx.robot.subtasks()?.clone();
+    let goal = resolve_goal(ctx, &request.reproduction)?;
+    let mut objects = Vec::new();
+    while objects.len() < request.max_objects && !ctx.stop_requested() {
+        let Some(&object) = detected_objects(ctx)?.first() else {
+            return Ok(ClearTableResult {
+                objects,
+                clear: true,
+            });
+        };
+        tracing::info!(?object, "next object");
+        subtasks.announce_subtask(SubtaskEvent::Start(object))?;
+        let one = ReproduceRequest {
+            object: Some(object),
+            goal: Some(goal),
+            ..request.reproduction.clone()
+        };
+        let done = objects.len();
+        let result = reproduce(ctx, &one, &|progress| {
+            ctx.set_activity(Activity::ClearingTable {
+                done,
+                current: Some(progress),
+            })
+        })?;
+        let succeeded = result.succeeded();
+        objects.push(result);
+        if !succeeded {
+            break;
+        }
+        subtasks.announce_subtask(SubtaskEvent::Done)?;
+    }
+    Ok(ClearTableResult {
+        objects,
+        clear: detected_objects(ctx)?.is_empty(),
+    })
+}
+
+fn grip_of(state: &RobotState) -> Grip {
+    let gripper = state.right.gripper;
+    if gripper.gripping || gripper.position < 50.0 {
+        Grip::Closed
+    } else {
+        Grip::Open
+    }
+}
+
+fn support_of(ctx: &Ctx, name: &str) -> Option<ObjectSupport> {
+    Some(ctx.robot.link().scene()?.object(name)?.support)
+}
+
+/// The scene's object that started nearest `position` (the one the reproduction was for).
+fn nearest_object(
+    scene: &embody_robot::SceneState,
+    position: Point3<f64>,
+) -> Option<&embody_robot::SceneObject> {
+    scene.objects.iter().min_by(|a, b| {
+        let d = |o: &embody_robot::SceneObject| {
+            (Point3::from(o.pose_in_base.translation.vector) - position).norm()
+        };
+        d(a).total_cmp(&d(b))
+    })
+}

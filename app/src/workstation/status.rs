@@ -1,0 +1,138 @@
+//! What a session shows: one snapshot of everything, taken from latest-value slots.
+
+use std::path::PathBuf;
+
+use embody_lbd::{Grip, TrainingStep};
+use embody_robot::{ArmTeleopStatus, LinkStatus, Reach, RobotState};
+use nalgebra::Point3;
+use parking_lot::Mutex;
+
+use super::SessionError;
+
+/// Everything a front end draws, at one instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SessionStatus {
+    /// The connection's health.
+    pub link: LinkStatus,
+    /// The newest robot state.
+    pub state: Option<RobotState>,
+    /// What the robot is doing.
+    pub activity: Activity,
+    /// A training in progress.
+    pub training: Option<TrainingStep>,
+    /// A recording in progress.
+    pub recording: Option<RecordingStatus>,
+    /// The last error, until the next one.
+    pub last_error: Option<SessionError>,
+}
+
+/// What the command loop is doing.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Activity {
+    /// Nothing: the arms are not commanded.
+    #[default]
+    Idle,
+    /// Teleoperation from operator frames.
+    Teleoperating(TeleopStatus),
+    /// Reproducing a learned task.
+    Reproducing(ReproductionProgress),
+    /// Clearing the table: objects done so far, and the current reproduction.
+    ClearingTable {
+        /// Objects put in the box so far.
+        done: usize,
+        /// The object being moved now, and how far its reproduction is.
+        current: Option<ReproductionProgress>,
+    },
+}
+
+impl Activity {
+    /// A name for messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Idle => "nothing",
+            Self::Teleoperating(_) => "teleoperation",
+            Self::Reproducing(_) => "a reproduction",
+            Self::ClearingTable { .. } => "clearing the table",
+        }
+    }
+}
+
+/// Teleoperation, per arm (left then right).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TeleopStatus {
+    /// Streaming, fixed orientation, clamped to the workspace.
+    pub arms: [ArmTeleopStatus; 2],
+    /// Whether each arm's target was in reach.
+    pub reach: [Reach; 2],
+    /// Commands sent per second.
+    pub command_rate_hz: f64,
+    /// Age of the operator frame the last command came from, seconds.
+    pub input_age_secs: f64,
+}
+
+/// Where one reproduction step's time went, seconds (the thesis's timing figure).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepTiming {
+    /// Reading the robot's state.
+    pub state_read_secs: f64,
+    /// The policy: GMR, the controller's fusion of the frames, the gripper target.
+    pub policy_secs: f64,
+    /// Inverse kinematics (Embody's, or the robot's service).
+    pub ik_secs: f64,
+    /// The safety filter and the send.
+    pub command_secs: f64,
+}
+
+impl StepTiming {
+    /// The whole step.
+    pub fn total_secs(&self) -> f64 {
+        self.state_read_secs + self.policy_secs + self.ik_secs + self.command_secs
+    }
+}
+
+/// How far a reproduction is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReproductionProgress {
+    /// Steps run.
+    pub step: usize,
+    /// The time input, as a fraction of the demonstrations' length.
+    pub fraction: f64,
+    /// The gripper's phase: open while looking for the grasp, closed while carrying.
+    pub grip: Grip,
+    /// The hand, base frame.
+    pub hand: Point3<f64>,
+    /// The step's hand target, base frame.
+    pub target: Point3<f64>,
+    /// Whether the target was in reach.
+    pub reach: Reach,
+    /// The last step's timing.
+    pub timing: StepTiming,
+}
+
+/// A recording in progress.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordingStatus {
+    /// The MCAP file.
+    pub file: PathBuf,
+    /// Samples so far.
+    pub samples: u64,
+    /// Seconds recorded.
+    pub secs: f64,
+}
+
+/// The slots the session's threads write and front ends read.
+#[derive(Debug, Default)]
+pub(super) struct StatusBoard {
+    pub(super) activity: Mutex<Activity>,
+    pub(super) training: Mutex<Option<TrainingStep>>,
+    pub(super) recording: Mutex<Option<RecordingStatus>>,
+    pub(super) last_error: Mutex<Option<SessionError>>,
+}
+
+impl StatusBoard {
+    /// Records `error` as the last one and logs it.
+    pub(super) fn report(&self, error: SessionError) {
+        tracing::warn!("{error}");
+        *self.last_error.lock() = Some(error);
+    }
+}

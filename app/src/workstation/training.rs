@@ -1,0 +1,57 @@
+//! Training in the background, with its progress in the status.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::mpsc::Sender;
+
+use embody_lbd::{Demonstration, Training, TrainingSettings, train_reporting};
+
+use super::control::Ctx;
+use super::{SessionError, SessionEvent};
+
+/// A training to run.
+#[derive(Clone, Debug)]
+pub struct TrainRequest {
+    /// The raw demonstrations (they are aligned first).
+    pub demos: Vec<Demonstration>,
+    /// How to train.
+    pub settings: TrainingSettings,
+    /// Where to write the model, if anywhere.
+    pub out: Option<PathBuf>,
+}
+
+/// Trains on a thread of its own; the result arrives as [`SessionEvent::Trained`].
+pub(super) fn spawn(
+    ctx: &Arc<Ctx>,
+    request: TrainRequest,
+    events: Sender<SessionEvent>,
+) -> Result<(), SessionError> {
+    let ctx = Arc::clone(ctx);
+    std::thread::Builder::new()
+        .name("embody-training".to_owned())
+        .spawn(move || {
+            let result = run(&ctx, &request);
+            *ctx.board.training.lock() = None;
+            if let Err(e) = &result {
+                ctx.board.report(e.clone());
+            }
+            let _ = events.send(SessionEvent::Trained(result.map(Arc::new)));
+        })
+        .map_err(|e| SessionError::Training(format!("starting the thread: {e}")))?;
+    Ok(())
+}
+
+/// Trains `request` on this thread, reporting progress to the session's status.
+pub(super) fn run(ctx: &Ctx, request: &TrainRequest) -> Result<Training, SessionError> {
+    let training = train_reporting(&request.demos, &request.settings, &|step| {
+        *ctx.board.training.lock() = Some(step);
+    })
+    .map_err(|e| SessionError::Training(e.to_string()))?;
+    if let Some(out) = &request.out {
+        training
+            .model
+            .write(out)
+            .map_err(|e| SessionError::File(format!("writing the model {}: {e}", out.display())))?;
+    }
+    Ok(training)
+}
