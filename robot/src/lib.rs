@@ -56,7 +56,7 @@ pub use ports::{
 };
 pub use pose::Pose;
 #[cfg(feature = "ros")]
-pub use recorder::{RecordError, Recorder, RecorderConfig, Recording};
+pub use recorder::{RecordError, Recorder, RecorderConfig, Recording, SessionEntry};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use side::Side;
 pub use sim::{

@@ -1,6 +1,10 @@
 //! The recorder: robot states (joints, endpoints, grippers; not inputs, so kinesthetic
 //! demonstrations count) to MCAP with ROS 1 encoding (Foxglove and the ROS tools open it) and,
 //! beside it, the demonstration CSV the learning reads (`time,right_x,…,p_f_z`, then extras).
+//! A session records the rest of what happened beside them, each on its own channel
+//! ([`SessionEntry`]): the camera images as received, the operator's input, the commands sent,
+//! the detections and the sub-task events. Every message's log time is the recorder's one clock
+//! (when it was handed over), so the channels line up.
 //!
 //! Writing happens on the recorder's own thread, fed by a bounded queue; every
 //! [`RecorderConfig::chunk`] the MCAP chunk and the CSV are flushed, so a killed recorder loses
@@ -13,12 +17,19 @@ use std::sync::mpsc::{Receiver, SyncSender, TrySendError};
 use std::thread::JoinHandle;
 use std::time::{Duration, SystemTime};
 
+use std::collections::BTreeMap;
+use std::time::Instant;
+
 use nalgebra::Point3;
 use roslibrust::RosMessageType;
+use serde_json::json;
 
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
-use crate::ros::{convert, names};
-use crate::{RobotState, Side};
+use crate::ros::{camera, convert, names};
+use crate::{
+    CameraFrame, DetectedObject, JointCommand, OperatorFrame, Pose, RobotCommand, RobotState, Side,
+    SubtaskEvent,
+};
 
 /// Settings of a [`Recorder`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,12 +90,39 @@ pub struct Recording {
     pub samples: usize,
 }
 
+/// What a session records beside the robot states, each on its own channel.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SessionEntry {
+    /// A camera image as received, on `/embody/cameras/<camera>/compressed`
+    /// (`sensor_msgs/CompressedImage`; raw images are not recorded).
+    Camera {
+        /// The camera's name.
+        camera: String,
+        /// The image.
+        frame: CameraFrame,
+    },
+    /// The operator's input, on `/embody/operator` (JSON).
+    Operator(OperatorFrame),
+    /// A command as sent to the robot, after the safety filter, on `/embody/commands` (JSON).
+    Command(RobotCommand),
+    /// The objects detected, on `/embody/detections` (JSON).
+    Detections(Vec<DetectedObject>),
+    /// A sub-task event, on `/embody/subtasks` (JSON).
+    Subtask(SubtaskEvent),
+}
+
+/// One queued message, with when the recorder was handed it.
+enum Item {
+    State(RobotState),
+    Entry(SessionEntry),
+}
+
 /// Queue length between the caller and the writing thread (10 s at 100 Hz).
 const QUEUE: usize = 1000;
 
 /// Records robot states to `FILE.mcap` and `FILE.csv` on its own thread.
 pub struct Recorder {
-    sender: Option<SyncSender<RobotState>>,
+    sender: Option<SyncSender<(Instant, Item)>>,
     thread: Option<JoinHandle<Result<Recording, RecordError>>>,
 }
 
@@ -108,12 +146,21 @@ impl Recorder {
 
     /// Queues one state; blocks (with a warning) only if the disk is 10 s behind.
     pub fn record(&self, state: &RobotState) -> Result<(), RecordError> {
+        self.queue(Item::State(*state))
+    }
+
+    /// Queues one of the session's other messages, as [`Self::record`].
+    pub fn record_entry(&self, entry: SessionEntry) -> Result<(), RecordError> {
+        self.queue(Item::Entry(entry))
+    }
+
+    fn queue(&self, item: Item) -> Result<(), RecordError> {
         let sender = self.sender.as_ref().ok_or(RecordError::Stopped)?;
-        match sender.try_send(*state) {
+        match sender.try_send((Instant::now(), item)) {
             Ok(()) => Ok(()),
-            Err(TrySendError::Full(state)) => {
+            Err(TrySendError::Full(item)) => {
                 tracing::warn!("the recorder is behind; waiting for the disk");
-                sender.send(state).map_err(|_| RecordError::Stopped)
+                sender.send(item).map_err(|_| RecordError::Stopped)
             }
             Err(TrySendError::Disconnected(_)) => Err(RecordError::Stopped),
         }
@@ -188,6 +235,20 @@ struct Channels {
     joint_states: u16,
     endpoints: [u16; 2],
     grippers: [u16; 2],
+    compressed_image_schema: u16,
+    /// Per camera name, made when its first image arrives.
+    cameras: BTreeMap<String, u16>,
+    operator: u16,
+    commands: u16,
+    detections: u16,
+    subtasks: u16,
+}
+
+/// The JSON channels' schemas (JSON Schema, as Foxglove reads them).
+const POSE_SCHEMA: &str = r#"{"type":"object","properties":{"position":{"type":"array","items":{"type":"number"}},"orientation_xyzw":{"type":"array","items":{"type":"number"}}}}"#;
+
+fn json_schema(properties: &str) -> String {
+    format!(r#"{{"type":"object","properties":{{{properties}}}}}"#)
 }
 
 struct Writer {
@@ -255,6 +316,46 @@ impl Writer {
                 )
                 .map_err(mcap_error)?,
             ],
+            compressed_image_schema: {
+                let d = &sensor_msgs::CompressedImage::DESCRIPTION;
+                mcap.add_schema(d.ros_type_name, "ros1msg", d.definition.as_bytes())
+                    .map_err(mcap_error)?
+            },
+            cameras: BTreeMap::new(),
+            operator: json_channel(
+                &mut mcap,
+                "/embody/operator",
+                "embody/OperatorFrame",
+                &json_schema(&format!(
+                    r#""t":{{"type":"number"}},"head":{POSE_SCHEMA},"left":{{"type":["object","null"]}},"right":{{"type":["object","null"]}}"#
+                )),
+            )
+            .map_err(mcap_error)?,
+            commands: json_channel(
+                &mut mcap,
+                "/embody/commands",
+                "embody/RobotCommand",
+                &json_schema(
+                    r#""left":{"type":"object"},"right":{"type":"object"},"head":{"type":["object","null"]}"#,
+                ),
+            )
+            .map_err(mcap_error)?,
+            detections: json_channel(
+                &mut mcap,
+                "/embody/detections",
+                "embody/Detections",
+                &json_schema(r#""objects":{"type":"array","items":{"type":"object"}}"#),
+            )
+            .map_err(mcap_error)?,
+            subtasks: json_channel(
+                &mut mcap,
+                "/embody/subtasks",
+                "embody/SubtaskEvent",
+                &json_schema(
+                    r#""event":{"type":"string"},"position":{"type":["array","null"],"items":{"type":"number"}}"#,
+                ),
+            )
+            .map_err(mcap_error)?,
         };
         let mut csv = BufWriter::new(csv);
         writeln!(csv, "{}", csv_header()).map_err(io(&csv_path))?;
@@ -283,30 +384,33 @@ impl Writer {
         }
     }
 
-    fn run(&mut self, states: Receiver<RobotState>) -> Result<Recording, RecordError> {
+    fn run(&mut self, items: Receiver<(Instant, Item)>) -> Result<Recording, RecordError> {
         let start_wall = SystemTime::now()
             .duration_since(SystemTime::UNIX_EPOCH)
             .unwrap_or_default();
+        let start = Instant::now();
         let mut first_stamp = None;
         let mut samples = 0;
-        let mut last_flush = std::time::Instant::now();
+        let mut last_flush = Instant::now();
         loop {
-            let state = match states.recv_timeout(self.config.chunk) {
-                Ok(state) => Some(state),
+            let item = match items.recv_timeout(self.config.chunk) {
+                Ok(item) => Some(item),
                 Err(std::sync::mpsc::RecvTimeoutError::Timeout) => None,
                 Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
             };
-            if let Some(state) = state {
-                let t0 = *first_stamp.get_or_insert(state.stamp_secs);
-                let time = (state.stamp_secs - t0).max(0.0);
-                let log_time = start_wall + Duration::try_from_secs_f64(time).unwrap_or_default();
-                self.write_state(
-                    &state,
-                    u64::try_from(log_time.as_nanos()).unwrap_or(u64::MAX),
-                )?;
-                let row = csv_row(time, &state, &self.config);
-                writeln!(self.csv, "{row}").map_err(|e| self.csv_error(e))?;
-                samples += 1;
+            if let Some((handed_over, item)) = item {
+                let log_time = start_wall + handed_over.saturating_duration_since(start);
+                let log_time = u64::try_from(log_time.as_nanos()).unwrap_or(u64::MAX);
+                match item {
+                    Item::State(state) => {
+                        self.write_state(&state, log_time)?;
+                        let t0 = *first_stamp.get_or_insert(state.stamp_secs);
+                        let row = csv_row((state.stamp_secs - t0).max(0.0), &state, &self.config);
+                        writeln!(self.csv, "{row}").map_err(|e| self.csv_error(e))?;
+                        samples += 1;
+                    }
+                    Item::Entry(entry) => self.write_entry(&entry, log_time)?,
+                }
             }
             if last_flush.elapsed() >= self.config.chunk {
                 self.flush()?;
@@ -344,6 +448,56 @@ impl Writer {
         Ok(())
     }
 
+    fn write_entry(&mut self, entry: &SessionEntry, log_time: u64) -> Result<(), RecordError> {
+        let (channel, value) = match entry {
+            SessionEntry::Camera { camera, frame } => {
+                let Some(message) = camera::compressed_image_msg(frame) else {
+                    return Ok(());
+                };
+                let channel = match self.channels.cameras.get(camera) {
+                    Some(&channel) => channel,
+                    None => {
+                        let topic = format!("/embody/cameras/{camera}/compressed");
+                        let d = &sensor_msgs::CompressedImage::DESCRIPTION;
+                        let metadata = [("md5sum".to_owned(), d.md5sum.to_owned())].into();
+                        let channel = self
+                            .mcap
+                            .add_channel(
+                                self.channels.compressed_image_schema,
+                                &topic,
+                                "ros1",
+                                &metadata,
+                            )
+                            .map_err(|e| self.mcap_error(e))?;
+                        self.channels.cameras.insert(camera.clone(), channel);
+                        channel
+                    }
+                };
+                return self.write(channel, &message, log_time);
+            }
+            SessionEntry::Operator(frame) => (self.channels.operator, operator_json(frame)),
+            SessionEntry::Command(command) => (self.channels.commands, command_json(command)),
+            SessionEntry::Detections(objects) => (
+                self.channels.detections,
+                json!({"objects": objects.iter().map(|o| json!({
+                    "id": o.id,
+                    "position": o.position_in_base.coords.as_slice(),
+                })).collect::<Vec<_>>()}),
+            ),
+            SessionEntry::Subtask(event) => (
+                self.channels.subtasks,
+                match event {
+                    SubtaskEvent::Start(p) => {
+                        json!({"event": "start", "position": p.coords.as_slice()})
+                    }
+                    SubtaskEvent::Done => json!({"event": "done", "position": null}),
+                },
+            ),
+        };
+        let data = serde_json::to_vec(&value).map_err(|e| self.mcap_error(e))?;
+        self.write_bytes(channel, &data, log_time)
+    }
+
     fn write<T: RosMessageType>(
         &mut self,
         channel_id: u16,
@@ -353,6 +507,15 @@ impl Writer {
         // ROS 1 encoding as in a bag: the fields, without TCPROS's length prefix.
         let data =
             roslibrust_serde_rosmsg::to_vec_skip_length(message).map_err(|e| self.mcap_error(e))?;
+        self.write_bytes(channel_id, &data, log_time)
+    }
+
+    fn write_bytes(
+        &mut self,
+        channel_id: u16,
+        data: &[u8],
+        log_time: u64,
+    ) -> Result<(), RecordError> {
         self.sequence += 1;
         let header = mcap::records::MessageHeader {
             channel_id,
@@ -361,9 +524,65 @@ impl Writer {
             publish_time: log_time,
         };
         self.mcap
-            .write_to_known_channel(&header, &data)
+            .write_to_known_channel(&header, data)
             .map_err(|e| self.mcap_error(e))
     }
+}
+
+fn json_channel(
+    mcap: &mut mcap::Writer<BufWriter<File>>,
+    topic: &str,
+    schema_name: &str,
+    schema: &str,
+) -> Result<u16, mcap::McapError> {
+    let schema = mcap.add_schema(schema_name, "jsonschema", schema.as_bytes())?;
+    mcap.add_channel(schema, topic, "json", &BTreeMap::new())
+}
+
+fn pose_json(pose: &Pose) -> serde_json::Value {
+    let q = pose.rotation.coords;
+    json!({
+        "position": pose.translation.vector.as_slice(),
+        "orientation_xyzw": [q.x, q.y, q.z, q.w],
+    })
+}
+
+fn operator_json(frame: &OperatorFrame) -> serde_json::Value {
+    let hand = |side| {
+        frame.hand(side).map(|h| {
+            json!({
+                "pose": pose_json(&h.pose),
+                "grip": h.grip,
+                "trigger": h.trigger,
+                "touchpad": h.touchpad,
+                "menu": h.menu,
+            })
+        })
+    };
+    json!({
+        "t": frame.t,
+        "head": pose_json(&frame.head),
+        "left": hand(Side::Left),
+        "right": hand(Side::Right),
+    })
+}
+
+fn command_json(command: &RobotCommand) -> serde_json::Value {
+    let arm = |side| {
+        let part = command.arm(side);
+        json!({
+            "joints": match part.joints {
+                JointCommand::Hold => serde_json::Value::from("hold"),
+                JointCommand::Position(q) => json!(q.to_array()),
+            },
+            "gripper": part.gripper.map(|g| g.position),
+        })
+    };
+    json!({
+        "left": arm(Side::Left),
+        "right": arm(Side::Right),
+        "head": command.head.map(|h| json!({"pan": h.pan, "speed_ratio": h.speed_ratio})),
+    })
 }
 
 #[cfg(test)]
@@ -456,6 +675,90 @@ mod tests {
         );
         assert_eq!((rows[10][4], rows[40][4]), (0.0, 1.0), "open, then closed");
         assert_eq!(rows[0][5..11], [0.7, -0.2, 0.0, 0.6, 0.3, 0.0]);
+    }
+
+    #[test]
+    fn the_sessions_other_channels_are_recorded_beside_the_states() {
+        use crate::{CameraFrame, DetectedObject, ImageEncoding, OperatorFrame};
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("session.mcap");
+        let recorder = Recorder::create(
+            &path,
+            RecorderConfig::new(Point3::origin(), Point3::origin()),
+        )
+        .unwrap();
+        let frame = CameraFrame {
+            stamp_secs: 1.5,
+            frame_id: "head_camera".into(),
+            encoding: ImageEncoding::Compressed {
+                format: "jpeg".into(),
+            },
+            data: std::sync::Arc::new(vec![0xFF, 0xD8, 0xFF]),
+            info: None,
+            head_pan_at_capture: Some(0.1),
+        };
+        let operator = OperatorFrame {
+            t: 0.25,
+            head: Pose::identity(),
+            left: None,
+            right: None,
+        };
+        for state in states(3) {
+            recorder.record(&state).unwrap();
+        }
+        let entries = [
+            SessionEntry::Camera {
+                camera: "head_camera".into(),
+                frame,
+            },
+            SessionEntry::Operator(operator),
+            SessionEntry::Command(RobotCommand::HOLD),
+            SessionEntry::Detections(vec![DetectedObject {
+                id: 1,
+                position_in_base: Point3::new(0.65, -0.2, -0.175),
+            }]),
+            SessionEntry::Subtask(SubtaskEvent::Done),
+        ];
+        for entry in entries {
+            recorder.record_entry(entry).unwrap();
+        }
+        assert_eq!(recorder.finish().unwrap().samples, 3);
+        let bytes = std::fs::read(&path).unwrap();
+        let mut by_topic = BTreeMap::<String, Vec<Vec<u8>>>::new();
+        for message in mcap::MessageStream::new(&bytes).unwrap() {
+            let message = message.unwrap();
+            by_topic
+                .entry(message.channel.topic.clone())
+                .or_default()
+                .push(message.data.to_vec());
+        }
+        let image = &by_topic["/embody/cameras/head_camera/compressed"];
+        let image: sensor_msgs::CompressedImage = roslibrust_serde_rosmsg::from_slice_known_length(
+            &image[0],
+            u32::try_from(image[0].len()).unwrap(),
+        )
+        .unwrap();
+        assert_eq!((image.format.as_str(), image.data.len()), ("jpeg", 3));
+        assert_eq!(
+            (image.header.stamp.secs, image.header.stamp.nsecs),
+            (1, 500_000_000)
+        );
+        let json = |topic: &str| -> serde_json::Value {
+            serde_json::from_slice(&by_topic[topic][0]).unwrap()
+        };
+        assert_eq!(json("/embody/operator")["t"], 0.25);
+        assert_eq!(json("/embody/commands")["right"]["joints"], "hold");
+        assert_eq!(json("/embody/detections")["objects"][0]["id"], 1);
+        assert_eq!(json("/embody/subtasks")["event"], "done");
+        assert_eq!(by_topic[names::JOINT_STATES].len(), 3);
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let encodings: Vec<_> = summary
+            .schemas
+            .values()
+            .map(|s| (s.name.clone(), s.encoding.clone()))
+            .collect();
+        assert!(encodings.contains(&("embody/OperatorFrame".into(), "jsonschema".into())));
+        assert!(encodings.contains(&("sensor_msgs/CompressedImage".into(), "ros1msg".into())));
     }
 
     #[test]

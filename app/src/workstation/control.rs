@@ -7,8 +7,8 @@ use std::sync::mpsc::{Receiver, Sender};
 use std::time::{Duration, Instant};
 
 use embody_robot::{
-    Baxter, CommandLoop, CommandLoopConfig, MappingMode, OperatorFrame, RateMeter, Robot,
-    TeleopConfig, Teleoperator,
+    Baxter, CommandLoop, CommandLoopConfig, MappingMode, OperatorFrame, RateMeter, Recorder, Robot,
+    SessionEntry, TeleopConfig, Teleoperator,
 };
 use parking_lot::Mutex;
 
@@ -27,6 +27,8 @@ pub(super) struct Ctx {
     pub(super) stop: AtomicBool,
     /// The newest operator frame and when it arrived on the session clock.
     pub(super) operator: Mutex<Option<(OperatorFrame, f64)>>,
+    /// The recording in progress: every thread hands it what it saw or sent.
+    pub(super) recorder: Mutex<Option<Recorder>>,
     origin: Instant,
 }
 
@@ -38,6 +40,7 @@ impl Ctx {
             board: StatusBoard::default(),
             stop: AtomicBool::new(false),
             operator: Mutex::new(None),
+            recorder: Mutex::new(None),
             origin: Instant::now(),
         }
     }
@@ -53,6 +56,21 @@ impl Ctx {
 
     pub(super) fn set_activity(&self, activity: Activity) {
         *self.board.activity.lock() = activity;
+    }
+
+    /// Whether a recording is in progress.
+    pub(super) fn is_recording(&self) -> bool {
+        self.recorder.lock().is_some()
+    }
+
+    /// Hands `entry` to the recording in progress, if any.
+    pub(super) fn record(&self, entry: SessionEntry) {
+        if let Some(recorder) = self.recorder.lock().as_ref()
+            && let Err(e) = recorder.record_entry(entry)
+        {
+            self.board
+                .report(super::SessionError::Recording(e.to_string()));
+        }
     }
 }
 
@@ -128,6 +146,7 @@ fn teleoperate(ctx: &Ctx) {
     let mut warnings = WarnOnce::default();
     let mut pacer = Pacer::new(TELEOP_PERIOD);
     ctx.set_activity(Activity::Teleoperating(TeleopStatus::default()));
+    let mut last_arrival = None;
     while !ctx.stop_requested() {
         pacer.wait();
         let now = ctx.clock_secs();
@@ -140,8 +159,13 @@ fn teleoperate(ctx: &Ctx) {
         let mut out = teleop.step(&frame, &state);
         out.goal.stamp_secs = arrived;
         let report = command_loop.cycle(Some(&out.goal), now);
-        if report.sent.is_some() {
+        if last_arrival != Some(arrived) {
+            last_arrival = Some(arrived);
+            ctx.record(SessionEntry::Operator(frame));
+        }
+        if let Some(sent) = report.sent {
             rate.tick();
+            ctx.record(SessionEntry::Command(sent));
         }
         if let Some(e) = report.link_error {
             warnings.warn(format!("{e}; the arms hold"));

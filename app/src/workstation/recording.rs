@@ -1,5 +1,7 @@
-//! Recording a demonstration on its own thread: the robot's states at the recorder's rate to MCAP
-//! and the thesis's CSV beside it, while the operator teleoperates.
+//! Recording a session on its own thread: the robot's states at the recorder's rate to MCAP and
+//! the thesis's CSV beside it, while the operator teleoperates; beside them, each on its own
+//! channel, every new camera image, the detections (10 Hz), and what the control thread hands
+//! over (the operator's input, the commands sent, the sub-task events).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -8,7 +10,7 @@ use std::sync::mpsc::Sender;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use embody_robot::{Recorder, RecorderConfig};
+use embody_robot::{Recorder, RecorderConfig, SessionEntry};
 use nalgebra::Point3;
 
 use super::control::Ctx;
@@ -79,8 +81,14 @@ impl RecordingThread {
             .ok_or_else(|| {
                 SessionError::Request("the rate must be a positive number".to_owned())
             })?;
+        if ctx.is_recording() {
+            return Err(SessionError::Busy {
+                running: "a recording",
+            });
+        }
         let recorder = Recorder::create(&request.file, RecorderConfig::new(object, goal))
             .map_err(|e| SessionError::Recording(e.to_string()))?;
+        *ctx.recorder.lock() = Some(recorder);
         tracing::info!(file = %request.file.display(), "recording");
         let stop = Arc::new(AtomicBool::new(false));
         let thread = {
@@ -88,8 +96,13 @@ impl RecordingThread {
             std::thread::Builder::new()
                 .name("embody-recording".to_owned())
                 .spawn(move || {
-                    let result = sample(&ctx, &recorder, period, &stop, file).and_then(|()| {
+                    let sampled = sample(&ctx, period, &stop, file);
+                    let recorder = ctx.recorder.lock().take();
+                    let result = sampled.and_then(|()| {
                         recorder
+                            .ok_or_else(|| {
+                                SessionError::Recording("the recorder is gone".to_owned())
+                            })?
                             .finish()
                             .map_err(|e| SessionError::Recording(e.to_string()))
                     });
@@ -113,9 +126,11 @@ impl RecordingThread {
     }
 }
 
+/// How often the detections are recorded.
+const DETECTIONS_PERIOD: Duration = Duration::from_millis(100);
+
 fn sample(
     ctx: &Ctx,
-    recorder: &Recorder,
     period: Duration,
     stop: &AtomicBool,
     file: PathBuf,
@@ -124,8 +139,34 @@ fn sample(
     let mut first = None;
     let mut last_stamp = None;
     let mut samples = 0;
+    let cameras = ctx.robot.cameras().ok().cloned();
+    let names = cameras
+        .as_ref()
+        .map(|c| c.camera_names())
+        .unwrap_or_default();
+    let mut camera_stamps = vec![None; names.len()];
+    let mut detections_at = std::time::Instant::now();
     while !stop.load(Ordering::Relaxed) {
         pacer.wait();
+        if let Some(cameras) = &cameras {
+            for (name, seen) in names.iter().zip(&mut camera_stamps) {
+                if let Some(frame) = cameras.latest_frame(name)
+                    && *seen != Some(frame.stamp_secs)
+                {
+                    *seen = Some(frame.stamp_secs);
+                    ctx.record(SessionEntry::Camera {
+                        camera: name.clone(),
+                        frame,
+                    });
+                }
+            }
+        }
+        if detections_at.elapsed() >= DETECTIONS_PERIOD
+            && let Ok(detector) = ctx.robot.detector()
+        {
+            detections_at = std::time::Instant::now();
+            ctx.record(SessionEntry::Detections(detector.detected_objects()));
+        }
         let Some(state) = ctx.robot.link().latest_state() else {
             continue;
         };
@@ -133,9 +174,16 @@ fn sample(
             continue;
         }
         last_stamp = Some(state.stamp_secs);
-        recorder
-            .record(&state)
-            .map_err(|e| SessionError::Recording(e.to_string()))?;
+        let recorded = ctx
+            .recorder
+            .lock()
+            .as_ref()
+            .map(|recorder| recorder.record(&state));
+        match recorded {
+            Some(Ok(())) => {}
+            Some(Err(e)) => return Err(SessionError::Recording(e.to_string())),
+            None => return Err(SessionError::Recording("the recorder is gone".to_owned())),
+        }
         samples += 1;
         let start = *first.get_or_insert(state.stamp_secs);
         *ctx.board.recording.lock() = Some(RecordingStatus {

@@ -7,7 +7,8 @@ use std::time::{Duration, Instant};
 use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings, TimeScaling};
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, Goal, GripperCommand, IkConfig, IkTarget,
-    ObjectSupport, Pose, Reach, RobotState, Side, SubtaskEvent, gripper_pointing_down,
+    ObjectSupport, Pose, Reach, RobotState, SessionEntry, Side, SubtaskEvent,
+    gripper_pointing_down,
 };
 use nalgebra::Point3;
 
@@ -261,6 +262,9 @@ pub(super) fn reproduce(
             Grip::Open => GripperCommand::OPEN,
         });
         let cycle = command_loop.cycle(Some(&goal_now), goal_now.stamp_secs);
+        if let Some(sent) = cycle.sent {
+            ctx.record(SessionEntry::Command(sent));
+        }
         let reach = cycle.reach[Side::Right as usize];
         if let Reach::Unreachable {
             position_error_m, ..
@@ -337,6 +341,7 @@ pub(super) fn clear_table(
         };
         tracing::info!(?object, "next object");
         subtasks.announce_subtask(SubtaskEvent::Start(object))?;
+        ctx.record(SessionEntry::Subtask(SubtaskEvent::Start(object)));
         let one = ReproduceRequest {
             object: Some(object),
             goal: Some(goal),
@@ -355,6 +360,7 @@ pub(super) fn clear_table(
             break;
         }
         subtasks.announce_subtask(SubtaskEvent::Done)?;
+        ctx.record(SessionEntry::Subtask(SubtaskEvent::Done));
     }
     Ok(ClearTableResult {
         objects,

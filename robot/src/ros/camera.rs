@@ -66,6 +66,23 @@ pub fn camera_info(msg: &sensor_msgs::CameraInfo) -> Option<CameraInfo> {
     })
 }
 
+/// A compressed `frame` as a `CompressedImage` with its own stamp; `None` for a raw frame.
+pub fn compressed_image_msg(frame: &CameraFrame) -> Option<sensor_msgs::CompressedImage> {
+    let ImageEncoding::Compressed { format } = &frame.encoding else {
+        return None;
+    };
+    let mut header = super::convert::header(&frame.frame_id);
+    let secs = frame.stamp_secs.max(0.0);
+    // Saturating casts: a stamp past 2038 or before 1970 is clamped, not wrapped.
+    header.stamp.secs = secs.trunc() as i32;
+    header.stamp.nsecs = ((secs.fract() * 1e9) as i32).min(999_999_999);
+    Some(sensor_msgs::CompressedImage {
+        header,
+        format: format.clone(),
+        data: frame.data.as_ref().clone(),
+    })
+}
+
 /// A compressed `frame` with its calibration as `CompressedImage` and `CameraInfo`, both stamped
 /// now; `None` for a raw frame or one without calibration.
 pub fn frame_messages(
