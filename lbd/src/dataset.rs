@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, Point3};
 use serde::{Deserialize, Serialize};
 
 use crate::demonstration::Demonstration;
-use crate::demonstration_csv::csv_text;
+use crate::demonstration_csv::csv_table;
 
 /// A task frame: a place the hand's motion is expressed relative to.
 ///
@@ -51,7 +51,52 @@ impl DatasetLayout {
         1 + 3 * self.frames.len() + 1
     }
 
+    /// Checks that the time, the gripper and every frame's three columns each hold their own
+    /// dimensions among [`Self::dimension`]: what a layout read from a file must meet before use.
+    pub fn validate(&self) -> Result<(), LayoutError> {
+        let dimension = self.dimension();
+        let mut owner: Vec<Option<String>> = vec![None; dimension];
+        let fields = [
+            ("time".to_owned(), self.time, 1),
+            ("grip".to_owned(), self.grip, 1),
+        ]
+        .into_iter()
+        .chain(
+            self.frames
+                .iter()
+                .enumerate()
+                .map(|(f, frame)| (format!("frames[{f}].column"), frame.column, 3)),
+        );
+        for (field, index, width) in fields {
+            let Some(slots) = index
+                .checked_add(width)
+                .and_then(|end| owner.get_mut(index..end))
+            else {
+                return Err(LayoutError::OutOfRange {
+                    field,
+                    index,
+                    width,
+                    dimension,
+                });
+            };
+            for (k, slot) in slots.iter_mut().enumerate() {
+                if let Some(other) = slot {
+                    return Err(LayoutError::Overlap {
+                        field,
+                        index: index + k,
+                        other: other.clone(),
+                    });
+                }
+                *slot = Some(field.clone());
+            }
+        }
+        Ok(())
+    }
+
     /// A name for each dimension, in column order (`t`, `x_s_x`, …, `x_g`).
+    ///
+    /// # Panics
+    /// If the layout does not [`validate`](Self::validate).
     pub fn dimension_names(&self) -> Vec<String> {
         let mut names = vec![String::new(); self.dimension()];
         names[self.time] = "t".into();
@@ -80,6 +125,36 @@ impl DatasetLayout {
             })
             .collect()
     }
+}
+
+/// A layout whose indices do not fit its dimensions.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LayoutError {
+    /// A field's columns lie past the last dimension.
+    #[error(
+        "layout.{field} = {index}: {width} column(s) from there do not fit in {dimension} dimensions"
+    )]
+    OutOfRange {
+        /// The field (`grip`, `frames[1].column`).
+        field: String,
+        /// Its value.
+        index: usize,
+        /// Columns it takes (1, or 3 for a frame).
+        width: usize,
+        /// Dimensions of the layout.
+        dimension: usize,
+    },
+    /// Two fields claim the same dimension.
+    #[error("layout.{field} claims dimension {index}, which layout.{other} holds")]
+    Overlap {
+        /// The later field.
+        field: String,
+        /// The dimension.
+        index: usize,
+        /// The field that holds it.
+        other: String,
+    },
 }
 
 /// The completed dataset: one row per sample of every aligned demonstration.
@@ -144,7 +219,7 @@ impl Dataset {
             .samples
             .row_iter()
             .map(|r| r.iter().copied().collect::<Vec<_>>());
-        csv_text(names.iter().map(String::as_str), rows)
+        csv_table(names.iter().map(String::as_str), rows)
     }
 }
 
@@ -173,5 +248,61 @@ mod tests {
             ]
         );
         assert!(data.to_csv().starts_with("t,x_s_x,"));
+    }
+
+    #[test]
+    fn a_layout_must_fit_its_dimensions() {
+        let good = DatasetLayout::grab_and_place();
+        assert_eq!(good.validate(), Ok(()));
+        let mut grip = good.clone();
+        grip.grip = 11;
+        assert_eq!(
+            grip.validate().unwrap_err().to_string(),
+            "layout.grip = 11: 1 column(s) from there do not fit in 11 dimensions"
+        );
+        let mut frame = good.clone();
+        frame.frames[2].column = usize::MAX;
+        assert!(matches!(
+            frame.validate(),
+            Err(LayoutError::OutOfRange { ref field, .. }) if field == "frames[2].column"
+        ));
+        let mut time = good.clone();
+        time.time = 5;
+        assert_eq!(
+            time.validate().unwrap_err().to_string(),
+            "layout.frames[1].column claims dimension 5, which layout.time holds"
+        );
+    }
+
+    #[test]
+    fn its_csv_reads_back_with_quoted_names() {
+        let demos = [line_demo("a", 4)];
+        let mut data = Dataset::complete(&demos);
+        data.layout.frames.push(TaskFrame {
+            name: "left,\"hand\"".into(),
+            column: 10,
+        });
+        data.layout.grip = 13;
+        data.samples = data.samples.clone().insert_columns(10, 3, 0.5);
+        let text = data.to_csv();
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let header: Vec<String> = reader
+            .headers()
+            .unwrap()
+            .iter()
+            .map(str::to_owned)
+            .collect();
+        assert_eq!(header, data.layout.dimension_names());
+        assert_eq!(header[11], "x_left,\"hand\"_y");
+        let rows: Vec<Vec<f64>> = reader
+            .records()
+            .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+            .collect();
+        let expected: Vec<Vec<f64>> = data
+            .samples
+            .row_iter()
+            .map(|r| r.iter().copied().collect())
+            .collect();
+        assert_eq!(rows, expected);
     }
 }

@@ -22,8 +22,20 @@ pub const REQUIRED_COLUMNS: [&str; 10] = [
     "p_f_z",
 ];
 
+/// The task frames' columns among [`REQUIRED_COLUMNS`]: `p_o` and `p_f`.
+pub(crate) const FRAME_COLUMNS: [&str; 6] = ["p_o_x", "p_o_y", "p_o_z", "p_f_x", "p_f_y", "p_f_z"];
+
 /// Largest change (metres) a frame position may show within one demonstration.
 const FRAME_CONSTANT_TOLERANCE: f64 = 1e-6;
+
+/// The fewest samples a demonstration has: one open, one closed, one open again, the least that
+/// shows a grasp and a release (and a reference shorter than that leaves nothing to learn).
+pub const MIN_SAMPLES: usize = 3;
+
+/// Largest magnitude of a hand, gripper or frame value. A thousand kilometres is no arm's reach,
+/// and within it the alignment's standardised features (at most 1e6 / 1e-12) and their squared
+/// distances summed along any path stay finite, where a value of 1e200 would overflow them.
+pub const VALUE_LIMIT: f64 = 1e6;
 
 /// A demonstration: samples in time of the hand, the gripper, the task frames, and any extra
 /// columns (a left arm, joint angles) kept by name.
@@ -56,9 +68,27 @@ pub enum DemonstrationError {
     /// A column name appears twice.
     #[error("column `{0}` appears twice")]
     DuplicateColumn(String),
-    /// The demonstration has no samples.
-    #[error("no samples")]
-    Empty,
+    /// The demonstration has fewer than [`MIN_SAMPLES`] samples.
+    #[error(
+        "{samples} samples: a demonstration has at least {MIN_SAMPLES} (open, closed, open again)"
+    )]
+    TooShort {
+        /// Samples it has.
+        samples: usize,
+    },
+    /// A hand, gripper or frame value is beyond [`VALUE_LIMIT`].
+    #[error(
+        "sample {sample}, column `{column}`: {value:e} is beyond the limit of {VALUE_LIMIT:e} for a \
+         position (m) or gripper value"
+    )]
+    OutOfRange {
+        /// Sample index (0-based).
+        sample: usize,
+        /// Column name.
+        column: String,
+        /// The offending value.
+        value: f64,
+    },
     /// A value is NaN or infinite.
     #[error("sample {sample}, column `{column}`: value {value} is not finite")]
     NotFinite {
@@ -107,6 +137,19 @@ pub enum DemonstrationError {
     },
 }
 
+impl DemonstrationError {
+    /// The sample and column an error was found at, when it has one.
+    pub(crate) fn place(&self) -> Option<(usize, &str)> {
+        match self {
+            Self::NotFinite { sample, column, .. }
+            | Self::FrameNotConstant { sample, column, .. }
+            | Self::OutOfRange { sample, column, .. } => Some((*sample, column)),
+            Self::NonMonotonicTime { sample, .. } => Some((*sample, TIME_COLUMN)),
+            _ => None,
+        }
+    }
+}
+
 /// Index of `name` in `columns`, or the error naming it.
 fn find(columns: &[String], name: &str) -> Result<usize, DemonstrationError> {
     columns
@@ -117,7 +160,8 @@ fn find(columns: &[String], name: &str) -> Result<usize, DemonstrationError> {
 
 impl Demonstration {
     /// Builds a demonstration, checking every rule a recorded file must meet: the required columns,
-    /// finite values, strictly increasing time, constant frame positions.
+    /// at least [`MIN_SAMPLES`] samples, finite values, hand, gripper and frame values within
+    /// [`VALUE_LIMIT`], strictly increasing time, constant frame positions.
     ///
     /// `values` has one row per entry of `time` and one column per entry of `columns` (which does
     /// not include `time`).
@@ -147,8 +191,10 @@ impl Demonstration {
             object: [idx("p_o_x")?, idx("p_o_y")?, idx("p_o_z")?],
             goal: [idx("p_f_x")?, idx("p_f_y")?, idx("p_f_z")?],
         };
-        if time.is_empty() {
-            return Err(DemonstrationError::Empty);
+        if time.len() < MIN_SAMPLES {
+            return Err(DemonstrationError::TooShort {
+                samples: time.len(),
+            });
         }
         let demo = Self {
             name: name.into(),
@@ -188,7 +234,23 @@ impl Demonstration {
                 });
             }
         }
-        for &c in self.layout.object.iter().chain(&self.layout.goal) {
+        let Layout {
+            hand,
+            grip,
+            object,
+            goal,
+        } = self.layout;
+        for c in hand.into_iter().chain([grip]).chain(object).chain(goal) {
+            let values = self.values.column(c);
+            if let Some(sample) = values.iter().position(|v| v.abs() > VALUE_LIMIT) {
+                return Err(DemonstrationError::OutOfRange {
+                    sample,
+                    column: self.columns[c].clone(),
+                    value: values[sample],
+                });
+            }
+        }
+        for c in object.into_iter().chain(goal) {
             let values = self.values.column(c);
             let first = values[0];
             if let Some(sample) = values
@@ -231,7 +293,7 @@ impl Demonstration {
         self.time.len()
     }
 
-    /// Always false: a demonstration has at least one sample.
+    /// Always false: a demonstration has at least [`MIN_SAMPLES`] samples.
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
     }
@@ -334,6 +396,25 @@ pub(crate) mod tests {
             d.with_samples(d.time().to_vec(), values),
             Err(DemonstrationError::FrameNotConstant { sample: 4, .. })
         ));
+        let mut values = d.values().clone();
+        values[(1, 3)] = -1e7;
+        assert_eq!(
+            d.with_samples(d.time().to_vec(), values),
+            Err(DemonstrationError::OutOfRange {
+                sample: 1,
+                column: "right_grip".into(),
+                value: -1e7
+            })
+        );
+        // Extra columns and time are not positions: a Unix time stamp is a time.
+        let mut time = d.time().to_vec();
+        time.iter_mut().for_each(|t| *t += 1.7e9);
+        assert!(d.with_samples(time, d.values().clone()).is_ok());
+        let short = d.values().rows(0, 2).into_owned();
+        assert_eq!(
+            d.with_samples(d.time()[..2].to_vec(), short),
+            Err(DemonstrationError::TooShort { samples: 2 })
+        );
         let columns = d.columns()[1..].to_vec();
         let values = d.values().columns(1, columns.len()).into_owned();
         assert_eq!(

@@ -42,16 +42,19 @@ mod synthetic;
 mod training;
 
 pub use align::{
-    Alignment, AlignmentError, AlignmentMethod, Band, GripperEvents, Series, align, dtw_cost,
-    dtw_path, median_length_reference,
+    Alignment, AlignmentError, AlignmentMethod, AlignmentWarning, Band, DTW_MAX_PATH_CELLS,
+    GripperEvents, Series, align, dtw_cost, dtw_path, dtw_path_cells, median_length_reference,
 };
 pub use atomic_file::write_atomically;
 pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
 pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k};
-pub use dataset::{Dataset, DatasetLayout, TaskFrame};
-pub use demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS, TIME_COLUMN};
+pub use dataset::{Dataset, DatasetLayout, LayoutError, TaskFrame};
+pub use demonstration::{
+    Demonstration, DemonstrationError, MIN_SAMPLES, REQUIRED_COLUMNS, TIME_COLUMN, VALUE_LIMIT,
+};
 pub use demonstration_csv::{
-    DemonstrationFileError, demonstration_to_csv, read_demonstration, read_demonstration_folder,
+    DemonstrationFileError, DemonstrationFolder, ReadDemonstration, ReadSettings, ReadWarning,
+    csv_table, demonstration_to_csv, read_demonstration, read_demonstration_folder,
     write_demonstration, write_demonstration_folder,
 };
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};

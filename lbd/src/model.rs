@@ -198,15 +198,21 @@ impl Model {
                 format.unwrap_or("missing")
             )));
         }
-        let version = header.get("version").and_then(|v| v.as_u64());
-        if version != Some(u64::from(MODEL_VERSION)) {
+        let version = header.get("version");
+        if version.and_then(|v| v.as_u64()) != Some(u64::from(MODEL_VERSION)) {
+            // The JSON as written (`2`, `"1"`), not Rust's `Some(…)`.
+            let found = version.map_or("missing".to_owned(), |v| v.to_string());
             return Err(Unplaced::NotAModel(format!(
-                "model version {version:?} is not the supported {MODEL_VERSION}"
+                "model version {found} is not the supported {MODEL_VERSION}"
             )));
         }
         let stored: StoredModel = serde_json::from_str(text).map_err(Unplaced::json)?;
         let m = stored.layout.dimension();
         let inconsistent = |message: String| Err(Unplaced::NotAModel(message));
+        // Before anything indexes by it.
+        if let Err(e) = stored.layout.validate() {
+            return inconsistent(e.to_string());
+        }
         if stored.dimensions != stored.layout.dimension_names() {
             return inconsistent(format!(
                 "dimensions {:?} do not match the layout",
@@ -309,6 +315,7 @@ mod tests {
     use super::*;
     use crate::gripper::GripperEvent;
     use nalgebra::Vector3;
+    use rand::{Rng as _, SeedableRng as _};
 
     fn small_model() -> Model {
         let layout = DatasetLayout::grab_and_place();
@@ -377,7 +384,17 @@ mod tests {
         );
         assert!(error_of("{\"format\": \"something\"}").contains("not an Embody model"));
         let v2 = good.replace("\"version\": 1", "\"version\": 2");
-        assert!(error_of(&v2).contains("version Some(2)"));
+        assert_eq!(error_of(&v2), ": model version 2 is not the supported 1");
+        let text = good.replace("\"version\": 1", "\"version\": \"1\"");
+        assert_eq!(
+            error_of(&text),
+            ": model version \"1\" is not the supported 1"
+        );
+        let none = good.replace("\"version\": 1,", "");
+        assert_eq!(
+            error_of(&none),
+            ": model version missing is not the supported 1"
+        );
         let negative = good.replacen("0.5", "-0.5", 1);
         assert!(
             error_of(&negative).contains("stored mixture"),
@@ -389,5 +406,63 @@ mod tests {
         let missing = good.replace("\"aligned_length\"", "\"aligned_len\"");
         assert!(error_of(&missing).contains("aligned_len"));
         assert!(Model::read(Path::new("/nonexistent/model.json")).is_err());
+    }
+
+    #[test]
+    fn a_layout_index_outside_the_mixture_is_an_error_naming_the_field() {
+        // The fuzzer's cases (issue 15): each of these panicked in `dimension_names` on load.
+        let good = small_model().to_json();
+        let grip = good.replace("\"grip\": 10", "\"grip\": 11");
+        assert_eq!(
+            error_of(&grip),
+            ": layout.grip = 11: 1 column(s) from there do not fit in 11 dimensions"
+        );
+        let time = good.replace("\"time\": 0", "\"time\": 18446744073709551615");
+        assert!(error_of(&time).starts_with(": layout.time = 18446744073709551615: "));
+        let frame = good.replace("\"column\": 7", "\"column\": 9");
+        assert_eq!(
+            error_of(&frame),
+            ": layout.frames[2].column = 9: 3 column(s) from there do not fit in 11 dimensions"
+        );
+    }
+
+    #[test]
+    fn round_trips_bit_for_bit() {
+        // Values whose shortest decimal form serde_json once read back one ULP off (issue 15).
+        let mut model = small_model();
+        let m = model.layout.dimension();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        let mut covariances = Vec::new();
+        let mut means = Vec::new();
+        for _ in 0..2 {
+            let a = DMatrix::<f64>::from_fn(m, m, |_, _| rng.random::<f64>() - 0.5);
+            covariances.push(&a * a.transpose() + DMatrix::identity(m, m) * 1e-3);
+            means.push(DVector::from_fn(m, |_, _| rng.random::<f64>() * 1e3));
+        }
+        let weight: f64 = rng.random();
+        model.gmm = Gmm::from_parts(
+            DVector::from_vec(vec![weight, 1.0 - weight]),
+            means,
+            covariances,
+        )
+        .unwrap();
+        model.sample_period_s = 1.0 / 3.0;
+        model.provenance.alignment_costs = vec![0.0, 0.1 + 0.2];
+        let back = Model::from_json(&model.to_json()).map_err(|_| ()).unwrap();
+        let bits = |g: &Gmm| -> Vec<u64> {
+            let covariances = g.covariances().iter().flat_map(|c| c.iter().copied());
+            let means = g.means().iter().flat_map(|m| m.iter().copied());
+            g.weights()
+                .iter()
+                .copied()
+                .chain(means)
+                .chain(covariances)
+                .map(f64::to_bits)
+                .collect()
+        };
+        let (read, written) = (bits(&back.gmm), bits(&model.gmm));
+        let changed = read.iter().zip(&written).filter(|(a, b)| a != b).count();
+        assert_eq!(changed, 0, "{changed} of {} values changed", written.len());
+        assert_eq!(back, model);
     }
 }

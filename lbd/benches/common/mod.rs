@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use embody_lbd::{
-    Demonstration, KChoice, Model, SyntheticSettings, TrainingSettings, read_demonstration_folder,
-    train,
+    Demonstration, KChoice, Model, ReadSettings, SyntheticSettings, TrainingSettings,
+    read_demonstration_folder, train,
 };
 use nalgebra::DMatrix;
 
@@ -51,7 +51,9 @@ pub fn bench_data() -> BenchData {
 fn from_folder(dir: &Path) -> BenchData {
     let fail =
         |e: &dyn std::fmt::Display| -> ! { panic!("EMBODY_BENCH_DEMO={}: {e}", dir.display()) };
-    let demos = read_demonstration_folder(&dir.join("demos")).unwrap_or_else(|e| fail(&e));
+    let demos = read_demonstration_folder(&dir.join("demos"), &ReadSettings::default())
+        .unwrap_or_else(|e| fail(&e))
+        .demonstrations;
     let model = Model::read(&dir.join("model.json")).unwrap_or_else(|e| fail(&e));
     let dataset = read_dataset(&dir.join("dataset.csv")).unwrap_or_else(|e| fail(&e));
     BenchData {

@@ -3,6 +3,10 @@
 //! The local cost is the squared Euclidean distance between samples and the reported cost is the
 //! square root of the accumulated cost along the best path, as `dtaidistance` defines it, so the
 //! two can be compared number for number.
+//!
+//! The path search keeps one step per cell inside the band and never steps out of the matrix,
+//! whatever the costs are: where every way into a cell costs infinity (or NaN), it takes the way
+//! that is there (left, or up on the window's first column) rather than trusting a tie.
 
 /// A multivariate series: samples stored one after another, `dim` values each.
 #[derive(Clone, Copy, Debug)]
@@ -55,15 +59,30 @@ struct Window {
 impl Window {
     fn new(rows: usize, cols: usize, band: Band) -> Self {
         let half_width = band.map(|fraction| {
-            let longest = rows.max(cols) as f64;
-            // The diagonal's slope between consecutive rows; the band must cover it to stay connected.
-            let slope = (cols as f64 / rows as f64).ceil();
-            (fraction.max(0.0) * longest).ceil().max(slope) as usize
+            let longest = rows.max(cols);
+            // NaN and negative fractions are the narrowest band, infinite ones the whole matrix.
+            let width = (fraction.max(0.0) * longest as f64)
+                .ceil()
+                .min(longest as f64) as usize;
+            width.max(Self::narrowest(rows, cols))
         });
         Self {
             rows,
             cols,
             half_width,
+        }
+    }
+
+    /// The diagonal's slope between consecutive rows: a band must cover it to stay connected.
+    fn narrowest(rows: usize, cols: usize) -> usize {
+        cols.div_ceil(rows.max(1))
+    }
+
+    fn with_half_width(rows: usize, cols: usize, half_width: usize) -> Self {
+        Self {
+            rows,
+            cols,
+            half_width: Some(half_width),
         }
     }
 
@@ -80,6 +99,44 @@ impl Window {
             }
         }
     }
+
+    fn width(&self, i: usize) -> usize {
+        let (lo, hi) = self.columns(i);
+        hi - lo
+    }
+
+    /// Cells inside the window, over all rows.
+    fn cells(&self) -> usize {
+        match self.half_width {
+            None => self.rows.saturating_mul(self.cols),
+            Some(_) => (0..self.rows)
+                .map(|i| self.width(i))
+                .fold(0, usize::saturating_add),
+        }
+    }
+}
+
+/// Cells [`dtw_path`] keeps a step for (one byte each) for series of `rows` and `cols` samples.
+pub fn dtw_path_cells(rows: usize, cols: usize, band: Band) -> usize {
+    Window::new(rows, cols, band).cells()
+}
+
+/// The widest band for `rows` x `cols` samples whose path search keeps at most `max_cells` steps,
+/// or `None` when not even the narrowest band does.
+pub(crate) fn widest_band_within(rows: usize, cols: usize, max_cells: usize) -> Option<f64> {
+    let longest = rows.max(cols);
+    let fits = |w: usize| Window::with_half_width(rows, cols, w).cells() <= max_cells;
+    let (mut lo, mut hi) = (Window::narrowest(rows, cols), longest);
+    if longest == 0 || !fits(lo) {
+        return None;
+    }
+    // Cells grow with the width: the largest width that fits, by bisection.
+    while lo < hi {
+        let mid = lo + (hi - lo).div_ceil(2);
+        if fits(mid) { lo = mid } else { hi = mid - 1 }
+    }
+    // Half a sample under the width, so that `Window::new`'s rounding up lands on it exactly.
+    Some((lo as f64 - 0.5).max(0.0) / longest as f64)
 }
 
 /// Which neighbour a cell's best path came from.
@@ -89,22 +146,32 @@ enum Step {
     Diagonal,
     Up,
     Left,
-    Outside,
+    /// The first cell: the path begins here.
+    Start,
+}
+
+/// One row of the accumulated-cost matrix: its columns and, when the path is wanted, where its
+/// steps go (one per column of the window).
+struct Row<'s> {
+    window: (usize, usize),
+    steps: Option<&'s mut [Step]>,
 }
 
 /// Fills one row of the accumulated-cost matrix from the previous row, recording each cell's step
-/// when `steps` is given. `D` is the dimension when it is known at compile time (0 otherwise), so
+/// when the row has steps. `D` is the dimension when it is known at compile time (0 otherwise), so
 /// the common small dimensions get an unrolled distance.
-#[allow(clippy::too_many_arguments)]
 fn fill_row<const D: usize>(
     a_i: &[f64],
     b: Series<'_>,
-    (lo, hi): (usize, usize),
+    row: Row<'_>,
     previous: &[f64],
     current: &mut [f64],
-    mut steps: Option<&mut [Step]>,
     first_row: bool,
 ) {
+    let Row {
+        window: (lo, hi),
+        mut steps,
+    } = row;
     let dim = if D == 0 { b.dim } else { D };
     let distance = |j: usize| -> f64 {
         let b_j = &b.data[j * dim..(j + 1) * dim];
@@ -126,7 +193,8 @@ fn fill_row<const D: usize>(
         } else {
             f64::INFINITY
         };
-        let best = if first_row && j == 0 {
+        let start = first_row && j == 0;
+        let best = if start {
             0.0
         } else {
             diagonal.min(up).min(left)
@@ -134,8 +202,13 @@ fn fill_row<const D: usize>(
         left = distance(j) + best;
         current[j] = left;
         if let Some(steps) = steps.as_deref_mut() {
-            steps[j] = if first_row && j == 0 {
-                Step::Outside
+            steps[j - lo] = if start {
+                Step::Start
+            } else if !(best < f64::INFINITY) {
+                // No finite way in: a tie of infinities (or NaNs) says nothing, so take a step that
+                // exists. Left is inside the window past its first column; on the first column the
+                // cell above is inside the previous row's window, as the band covers the slope.
+                if j > lo { Step::Left } else { Step::Up }
             } else if best == diagonal {
                 Step::Diagonal
             } else if best == up {
@@ -152,19 +225,18 @@ fn fill_row_any(
     a: Series<'_>,
     i: usize,
     b: Series<'_>,
-    window: (usize, usize),
+    row: Row<'_>,
     previous: &[f64],
     current: &mut [f64],
-    steps: Option<&mut [Step]>,
 ) {
     let a_i = a.sample(i);
     let first = i == 0;
     match a.dim {
-        1 => fill_row::<1>(a_i, b, window, previous, current, steps, first),
-        2 => fill_row::<2>(a_i, b, window, previous, current, steps, first),
-        3 => fill_row::<3>(a_i, b, window, previous, current, steps, first),
-        4 => fill_row::<4>(a_i, b, window, previous, current, steps, first),
-        _ => fill_row::<0>(a_i, b, window, previous, current, steps, first),
+        1 => fill_row::<1>(a_i, b, row, previous, current, first),
+        2 => fill_row::<2>(a_i, b, row, previous, current, first),
+        3 => fill_row::<3>(a_i, b, row, previous, current, first),
+        4 => fill_row::<4>(a_i, b, row, previous, current, first),
+        _ => fill_row::<0>(a_i, b, row, previous, current, first),
     }
 }
 
@@ -181,7 +253,11 @@ pub fn dtw_cost(a: Series<'_>, b: Series<'_>, band: Band) -> f64 {
     let mut previous = vec![f64::INFINITY; b.len()];
     let mut current = vec![f64::INFINITY; b.len()];
     for i in 0..a.len() {
-        fill_row_any(a, i, b, window.columns(i), &previous, &mut current, None);
+        let row = Row {
+            window: window.columns(i),
+            steps: None,
+        };
+        fill_row_any(a, i, b, row, &previous, &mut current);
         std::mem::swap(&mut previous, &mut current);
     }
     previous[b.len() - 1].sqrt()
@@ -190,7 +266,7 @@ pub fn dtw_cost(a: Series<'_>, b: Series<'_>, band: Band) -> f64 {
 /// The DTW cost and the best warping path, as `(index in a, index in b)` pairs from `(0, 0)` to
 /// the last samples of both, each index non-decreasing.
 ///
-/// Memory is one byte per cell for the path and two rows of costs.
+/// Memory is one byte per cell inside the band ([`dtw_path_cells`]) and two rows of costs.
 ///
 /// # Panics
 /// If the series differ in dimension: a programmer error.
@@ -201,33 +277,39 @@ pub fn dtw_path(a: Series<'_>, b: Series<'_>, band: Band) -> (f64, Vec<(usize, u
     }
     let (n, m) = (a.len(), b.len());
     let window = Window::new(n, m, band);
-    let mut steps = vec![Step::Outside; n * m];
+    let mut steps = vec![Step::Start; window.cells()];
     let mut previous = vec![f64::INFINITY; m];
     let mut current = vec![f64::INFINITY; m];
+    let mut row_start = 0;
     for i in 0..n {
-        let row = &mut steps[i * m..(i + 1) * m];
-        fill_row_any(
-            a,
-            i,
-            b,
-            window.columns(i),
-            &previous,
-            &mut current,
-            Some(row),
-        );
+        let columns = window.columns(i);
+        let width = columns.1 - columns.0;
+        let row = Row {
+            window: columns,
+            steps: Some(&mut steps[row_start..row_start + width]),
+        };
+        fill_row_any(a, i, b, row, &previous, &mut current);
         std::mem::swap(&mut previous, &mut current);
+        row_start += width;
     }
     let cost = previous[m - 1].sqrt();
     let mut path = Vec::with_capacity(n + m);
     let (mut i, mut j) = (n - 1, m - 1);
+    row_start -= window.width(i);
+    // Every recorded step leads to a cell inside the window, so this walk stays in the matrix.
     loop {
         path.push((i, j));
-        match steps[i * m + j] {
+        let (lo, _) = window.columns(i);
+        match steps[row_start + j - lo] {
             Step::Diagonal => (i, j) = (i - 1, j - 1),
             Step::Up => i -= 1,
-            Step::Left => j -= 1,
-            Step::Outside => break,
+            Step::Left => {
+                j -= 1;
+                continue;
+            }
+            Step::Start => break,
         }
+        row_start -= window.width(i);
     }
     path.reverse();
     (cost, path)
@@ -285,6 +367,71 @@ mod tests {
         let (path_cost, path) = dtw_path(Series::new(&a, 2), Series::new(&b, 2), None);
         assert_eq!(path_cost, cost);
         assert_eq!(path.len(), 5);
+    }
+
+    /// Checks that `path` is a warping path of `n` x `m` samples inside `band`.
+    fn assert_warping_path(path: &[(usize, usize)], n: usize, m: usize, band: Band) {
+        assert_eq!(path.first(), Some(&(0, 0)));
+        assert_eq!(path.last(), Some(&(n - 1, m - 1)));
+        for pair in path.windows(2) {
+            let ((i0, j0), (i1, j1)) = (pair[0], pair[1]);
+            assert!(
+                matches!((i1 - i0, j1 - j0), (1, 1) | (1, 0) | (0, 1)),
+                "{pair:?}"
+            );
+        }
+        let window = Window::new(n, m, band);
+        for &(i, j) in path {
+            let (lo, hi) = window.columns(i);
+            assert!((lo..hi).contains(&j), "({i}, {j}) outside {lo}..{hi}");
+        }
+    }
+
+    #[test]
+    fn overflowed_costs_still_give_a_path_inside_the_matrix() {
+        // The fuzzer's minimized case (issue 15): a demo of 4 samples whose third holds 1e300,
+        // against a reference of 1 sample. From the third row on every cell costs infinity, and the
+        // tie once sent the first column diagonally to column `usize::MAX`.
+        let a = [0.0, 0.0, 1e300, 0.0];
+        let b = [0.0];
+        let (cost, path) = dtw_path(Series::new(&a, 1), Series::new(&b, 1), None);
+        assert_eq!(cost, f64::INFINITY);
+        assert_eq!(path, [(0, 0), (1, 0), (2, 0), (3, 0)]);
+        // The same overflow on both sides of a wider matrix, with and without a band.
+        let a = [1e200, -1e200, 1e200, 0.0, 1e200];
+        let b = [-1e200, 1e200, 0.0];
+        for band in [None, Some(0.0), Some(0.3)] {
+            let (_, path) = dtw_path(Series::new(&a, 1), Series::new(&b, 1), band);
+            assert_warping_path(&path, 5, 3, band);
+        }
+    }
+
+    #[test]
+    fn nan_costs_still_give_a_path_inside_the_matrix() {
+        let a = [f64::NAN, 0.0, f64::NAN, 1.0, f64::NAN, f64::NAN];
+        let b = [0.0, f64::NAN, 2.0, f64::NAN];
+        for band in [None, Some(0.0), Some(f64::NAN), Some(f64::INFINITY)] {
+            let (_, path) = dtw_path(Series::new(&a, 1), Series::new(&b, 1), band);
+            assert_warping_path(&path, 6, 4, band);
+            let (_, path) = dtw_path(Series::new(&b, 1), Series::new(&a, 1), band);
+            assert_warping_path(&path, 4, 6, band);
+        }
+    }
+
+    #[test]
+    fn a_band_bounds_the_path_memory() {
+        assert_eq!(dtw_path_cells(1000, 800, None), 800_000);
+        let banded = dtw_path_cells(1000, 800, Some(0.01));
+        // 10 samples either side of the diagonal, fewer where the band meets the matrix's edge.
+        assert!(banded <= 1000 * 21 && banded > 1000 * 15, "{banded}");
+        let max_cells = 50_000;
+        let band = widest_band_within(1000, 800, max_cells).unwrap();
+        assert!(dtw_path_cells(1000, 800, Some(band)) <= max_cells);
+        let wider = band + 1.0 / 1000.0;
+        assert!(dtw_path_cells(1000, 800, Some(wider)) > max_cells);
+        // 10 rows against 10,000 columns stay connected only with a band of 1,000 columns either
+        // side: about 20,000 cells.
+        assert_eq!(widest_band_within(10, 10_000, 1000), None);
     }
 
     #[test]

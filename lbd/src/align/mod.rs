@@ -4,8 +4,10 @@
 mod dtw;
 mod events;
 
-pub use dtw::{Band, Series, dtw_cost, dtw_path};
+pub use dtw::{Band, Series, dtw_cost, dtw_path, dtw_path_cells};
 pub use events::GripperEvents;
+
+use std::fmt;
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -37,6 +39,48 @@ pub struct Alignment {
     /// Per demonstration: the square root of the summed squared distance (of the standardised
     /// hand position and gripper) along the alignment path; 0 for the reference.
     pub costs: Vec<f64>,
+    /// What the alignment did that was not asked for, for the caller to report.
+    pub warnings: Vec<AlignmentWarning>,
+}
+
+/// Most steps DTW keeps for the path of one demonstration against the reference, one byte each
+/// (64 MiB): a full search up to about 8,000 x 8,000 samples (80 s each at 100 Hz). A longer pair
+/// is aligned within the widest band that fits, or refused when not even the narrowest band does.
+pub const DTW_MAX_PATH_CELLS: usize = 1 << 26;
+
+/// Something [`align`] did that was not asked for.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum AlignmentWarning {
+    /// A pair too large for a full DTW search ([`DTW_MAX_PATH_CELLS`]) was aligned within a band.
+    AutomaticBand {
+        /// The demonstration.
+        name: String,
+        /// Its samples.
+        samples: usize,
+        /// The reference's samples.
+        reference_samples: usize,
+        /// The band it was aligned in, as a fraction of the longer of the two.
+        band: f64,
+    },
+}
+
+impl fmt::Display for AlignmentWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::AutomaticBand {
+                name,
+                samples,
+                reference_samples,
+                band,
+            } => write!(
+                f,
+                "demonstration `{name}` ({samples} samples) against the reference \
+                 ({reference_samples} samples) is too long for a full DTW search: aligned within \
+                 a band of {band:.4}"
+            ),
+        }
+    }
 }
 
 /// Why a set of demonstrations could not be aligned.
@@ -57,6 +101,42 @@ pub enum AlignmentError {
     /// Event alignment needs a grasp and a release in every demonstration.
     #[error("demonstration `{0}` has no close-then-open gripper events")]
     NoGripperEvents(String),
+    /// DTW in the band asked for would keep more than [`DTW_MAX_PATH_CELLS`] steps.
+    #[error(
+        "demonstration `{name}` ({samples} samples) against the reference ({reference_samples} \
+         samples) in a band of {band} needs {cells} cells of DTW path, more than the {limit} \
+         allowed: give a narrower band"
+    )]
+    BandTooWide {
+        /// The demonstration.
+        name: String,
+        /// Its samples.
+        samples: usize,
+        /// The reference's samples.
+        reference_samples: usize,
+        /// The band asked for.
+        band: f64,
+        /// Cells it needs.
+        cells: usize,
+        /// Cells allowed.
+        limit: usize,
+    },
+    /// DTW would keep more than [`DTW_MAX_PATH_CELLS`] steps even in the narrowest band.
+    #[error(
+        "demonstration `{name}` ({samples} samples) is too long to align by DTW against a \
+         reference of {reference_samples} samples: even the narrowest band needs more than {limit} \
+         cells; align by gripper events, or record shorter demonstrations"
+    )]
+    TooLongForDtw {
+        /// The demonstration.
+        name: String,
+        /// Its samples.
+        samples: usize,
+        /// The reference's samples.
+        reference_samples: usize,
+        /// Cells allowed.
+        limit: usize,
+    },
     /// An aligned demonstration broke a rule (cannot happen for valid input; reported, not hidden).
     #[error("aligned demonstration `{name}`: {source}")]
     Invalid {
@@ -78,10 +158,24 @@ pub fn median_length_reference(demos: &[Demonstration]) -> usize {
 }
 
 /// Aligns every demonstration onto `demos[reference]` (the median-length one when `None`).
+///
+/// DTW keeps at most [`DTW_MAX_PATH_CELLS`] path steps per demonstration: with no band asked for,
+/// a longer pair is aligned in the widest band that fits (and a warning says so); with a band, or
+/// when not even the narrowest band fits, it is an error.
 pub fn align(
     demos: &[Demonstration],
     method: AlignmentMethod,
     reference: Option<usize>,
+) -> Result<Alignment, AlignmentError> {
+    align_within(demos, method, reference, DTW_MAX_PATH_CELLS)
+}
+
+/// [`align`] with DTW keeping at most `max_cells` path steps per demonstration.
+fn align_within(
+    demos: &[Demonstration],
+    method: AlignmentMethod,
+    reference: Option<usize>,
+    max_cells: usize,
 ) -> Result<Alignment, AlignmentError> {
     if demos.is_empty() {
         return Err(AlignmentError::Empty);
@@ -103,6 +197,7 @@ pub fn align(
     };
     let mut aligned = Vec::with_capacity(demos.len());
     let mut costs = Vec::with_capacity(demos.len());
+    let mut warnings = Vec::new();
     for (index, demo) in demos.iter().enumerate() {
         if index == reference {
             aligned.push(demo.clone());
@@ -111,6 +206,8 @@ pub fn align(
         }
         let (values, path_cost) = match plan {
             Plan::Dtw(band) => {
+                let (band, warning) = dtw_band(demo, reference_demo.len(), band, max_cells)?;
+                warnings.extend(warning);
                 let (cost, path) = dtw_path(
                     Series::new(&features.of(demo), Features::DIM),
                     Series::new(&reference_features, Features::DIM),
@@ -140,7 +237,50 @@ pub fn align(
         demonstrations: aligned,
         reference,
         costs,
+        warnings,
     })
+}
+
+/// The band to align `demo` against a reference of `reference_samples` in: the one asked for, or
+/// the widest within `max_cells` when none was asked for and the full search does not fit.
+fn dtw_band(
+    demo: &Demonstration,
+    reference_samples: usize,
+    band: Band,
+    max_cells: usize,
+) -> Result<(Band, Option<AlignmentWarning>), AlignmentError> {
+    let (name, samples) = (demo.name().to_owned(), demo.len());
+    let cells = dtw_path_cells(samples, reference_samples, band);
+    if cells <= max_cells {
+        return Ok((band, None));
+    }
+    if let Some(band) = band {
+        return Err(AlignmentError::BandTooWide {
+            name,
+            samples,
+            reference_samples,
+            band,
+            cells,
+            limit: max_cells,
+        });
+    }
+    match dtw::widest_band_within(samples, reference_samples, max_cells) {
+        Some(band) => Ok((
+            Some(band),
+            Some(AlignmentWarning::AutomaticBand {
+                name,
+                samples,
+                reference_samples,
+                band,
+            }),
+        )),
+        None => Err(AlignmentError::TooLongForDtw {
+            name,
+            samples,
+            reference_samples,
+            limit: max_cells,
+        }),
+    }
 }
 
 /// What [`align`] does to each demonstration.
