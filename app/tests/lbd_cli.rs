@@ -163,3 +163,81 @@ fn bad_files_are_clear_errors() {
     assert!(!output.status.success());
     assert!(String::from_utf8_lossy(&output.stderr).contains("three finite numbers"));
 }
+
+#[test]
+fn recorder_jitter_is_a_warning_and_a_failed_reproduction_an_exit_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("demo");
+    json_of(&embody(&[
+        "lbd",
+        "demo",
+        "--demos",
+        "3",
+        "--trials",
+        "0",
+        "--k",
+        "3",
+        "--no-loo",
+        "--json",
+        "--out",
+        path(&out),
+    ]));
+
+    // A recorder that stores the detected object at every sample: p_o_x off by 1 mm on line 3.
+    let demos = out.join("demos");
+    let file = demos.join("2.csv");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let mut fields: Vec<String> = lines[2].split(',').map(str::to_owned).collect();
+    let p_o_x: f64 = fields[5].parse().unwrap();
+    fields[5] = (p_o_x + 0.001).to_string();
+    lines[2] = fields.join(",");
+    std::fs::write(&file, lines.join("\n") + "\n").unwrap();
+    let aligned = dir.path().join("aligned");
+    let align = |extra: &[&str]| {
+        let mut args = vec!["lbd", "align", path(&demos), "--out", path(&aligned)];
+        args.extend_from_slice(extra);
+        embody(&args)
+    };
+    let output = align(&["--json"]);
+    json_of(&output);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("WARN"), "{stderr}");
+    assert!(
+        stderr.contains("2.csv: `p_o_x` strays up to 1.000 mm from its first sample"),
+        "{stderr}"
+    );
+    let output = align(&["--frame-tolerance", "0.0005"]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("2.csv:3:6: `p_o_x`: "), "{stderr}");
+
+    // A model whose gripper never closes: the grasp spot is ten metres from the object.
+    let model = out.join("model.json");
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    json["gripper"]["grasp"]["mean"] = serde_json::json!([10.0, 10.0, 10.0]);
+    std::fs::write(&model, json.to_string()).unwrap();
+    let trajectory = dir.path().join("traj.csv");
+    let output = embody(&[
+        "lbd",
+        "reproduce",
+        path(&model),
+        "--p-o",
+        "0.65,-0.2,-0.05",
+        "--p-f",
+        "0.55,-0.6,0",
+        "--out",
+        path(&trajectory),
+        "--json",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let printed: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(printed["outcome"]["success"], false);
+    assert_eq!(printed["outcome"]["grasp_error_m"], serde_json::Value::Null);
+    assert!(String::from_utf8_lossy(&output.stderr).contains("the reproduction FAILED"));
+    assert!(
+        trajectory.is_file(),
+        "the trajectory is written for a look at why"
+    );
+}

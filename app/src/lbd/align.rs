@@ -5,10 +5,11 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
-use embody_lbd::{AlignmentMethod, read_demonstration_folder, write_demonstration_folder};
+use embody_lbd::{AlignmentMethod, write_demonstration_folder};
 use serde_json::json;
 
 use super::Output;
+use super::args::ReadOptions;
 
 /// How to align (`--method`).
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -70,6 +71,8 @@ pub struct AlignArgs {
     /// Folder of demonstration CSV files.
     dir: PathBuf,
     #[command(flatten)]
+    read: ReadOptions,
+    #[command(flatten)]
     alignment: AlignmentOptions,
     /// Folder to write the aligned demonstrations to (same file names).
     #[arg(long)]
@@ -79,13 +82,17 @@ pub struct AlignArgs {
 pub fn run(args: AlignArgs) -> anyhow::Result<Output> {
     let AlignArgs {
         dir,
+        read,
         alignment,
         out,
     } = args;
-    let demos = read_demonstration_folder(&dir)?;
+    let demos = read.read_folder(&dir)?;
     let names: Vec<&str> = demos.iter().map(|d| d.name()).collect();
     let reference = alignment.reference_index(&names)?;
     let aligned = embody_lbd::align(&demos, alignment.method()?, reference)?;
+    for warning in &aligned.warnings {
+        tracing::warn!("{warning}");
+    }
     write_demonstration_folder(&out, &aligned.demonstrations)?;
 
     let reference_name = names[aligned.reference];
@@ -107,6 +114,7 @@ pub fn run(args: AlignArgs) -> anyhow::Result<Output> {
     }
     Ok(Output {
         text,
+        failure: None,
         json: json!({
             "reference": reference_name,
             "length": aligned.demonstrations[aligned.reference].len(),

@@ -1,10 +1,36 @@
 //! Argument types shared by the `lbd` commands.
 
+use std::path::Path;
 use std::str::FromStr;
 
 use clap::Args;
-use embody_lbd::{Criterion, EmSettings, KChoice};
+use embody_lbd::{
+    Criterion, Demonstration, EmSettings, KChoice, ReadSettings, read_demonstration_folder,
+};
 use nalgebra::Point3;
+
+/// How demonstration files are read, for the commands that read them.
+#[derive(Args, Clone, Debug)]
+pub struct ReadOptions {
+    /// How far (metres) a frame column (p_o, p_f) may stray from its first sample and still be
+    /// read as that first value, with a warning; further is an error.
+    #[arg(long, default_value_t = ReadSettings::default().frame_tolerance_m)]
+    pub frame_tolerance: f64,
+}
+
+impl ReadOptions {
+    /// Reads the demonstrations of `dir`, logging what the reader changed or skipped.
+    pub fn read_folder(&self, dir: &Path) -> anyhow::Result<Vec<Demonstration>> {
+        let settings = ReadSettings {
+            frame_tolerance_m: self.frame_tolerance,
+        };
+        let folder = read_demonstration_folder(dir, &settings)?;
+        for warning in &folder.warnings {
+            tracing::warn!("{warning}");
+        }
+        Ok(folder.demonstrations)
+    }
+}
 
 /// A position `X,Y,Z` in metres, Baxter's base frame.
 #[derive(Clone, Copy, Debug)]

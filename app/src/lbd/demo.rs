@@ -125,6 +125,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<Output> {
     }
     Ok(Output {
         text,
+        failure: None,
         json: json!({
             "k": selection.k,
             "criterion": selection.criterion,

@@ -46,6 +46,9 @@ pub fn run(args: LbdArgs) -> anyhow::Result<()> {
 pub struct Output {
     text: String,
     json: serde_json::Value,
+    /// Set when the command ran but its outcome failed: printed as the error, so the exit code
+    /// is not 0.
+    failure: Option<String>,
 }
 
 impl Output {
@@ -55,6 +58,9 @@ impl Output {
         } else {
             print!("{}", self.text);
         }
-        Ok(())
+        match self.failure {
+            Some(failure) => Err(anyhow::anyhow!(failure)),
+            None => Ok(()),
+        }
     }
 }

@@ -6,7 +6,7 @@ use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use embody_lbd::{
     Model, ReproductionOutcome, ReproductionPolicy, ReproductionSettings, ReproductionStep,
-    TaskRegression, TimeScaling, reproduce_ideal, write_atomically,
+    TaskRegression, TimeScaling, csv_table, reproduce_ideal, write_atomically,
 };
 use nalgebra::Point3;
 use serde_json::json;
@@ -139,24 +139,27 @@ impl Reproduction {
                 header.push(format!("{}_prediction_{axis}", frame.name));
             }
         }
-        let mut text = header.join(",");
-        text.push('\n');
-        for (i, (step, frames)) in self.steps.iter().zip(&self.frames).enumerate() {
-            let p = step.target.position;
-            let mut row = vec![
-                i as f64 / self.rate_hz,
-                p.x,
-                p.y,
-                p.z,
-                step.grip.as_value(),
-                step.time_input,
-                step.grip_target,
-            ];
-            row.extend(frames.iter().flat_map(|f| [f.x, f.y, f.z]));
-            let row: Vec<String> = row.iter().map(f64::to_string).collect();
-            text.push_str(&row.join(","));
-            text.push('\n');
-        }
+        // Frame names come from the model file: the csv crate quotes what needs it.
+        let rows = self
+            .steps
+            .iter()
+            .zip(&self.frames)
+            .enumerate()
+            .map(|(i, (step, frames))| {
+                let p = step.target.position;
+                let mut row = vec![
+                    i as f64 / self.rate_hz,
+                    p.x,
+                    p.y,
+                    p.z,
+                    step.grip.as_value(),
+                    step.time_input,
+                    step.grip_target,
+                ];
+                row.extend(frames.iter().flat_map(|f| [f.x, f.y, f.z]));
+                row
+            });
+        let text = csv_table(header.iter().map(String::as_str), rows);
         write_atomically(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))
     }
@@ -188,6 +191,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<Output> {
     Ok(Output {
         text,
         json: json!({"outcome": o, "out": out}),
+        failure: (!o.success).then(|| {
+            "the reproduction FAILED (the trajectory is written for a look at why)".to_owned()
+        }),
     })
 }
 

@@ -4,18 +4,20 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use embody_lbd::{SweepRow, Training, TrainingSettings, read_demonstration_folder, train};
+use embody_lbd::{SweepRow, Training, TrainingSettings, train};
 use serde_json::json;
 
 use super::Output;
 use super::align::AlignmentOptions;
-use super::args::ModelOptions;
+use super::args::{ModelOptions, ReadOptions};
 
 /// `embody lbd train DIR [--k N | --k auto --criterion aic|bic|loo] [--k-max 10] --out model.json`.
 #[derive(Args)]
 pub struct TrainArgs {
     /// Folder of demonstration CSV files (raw: they are aligned first).
     dir: PathBuf,
+    #[command(flatten)]
+    read: ReadOptions,
     #[command(flatten)]
     alignment: AlignmentOptions,
     #[command(flatten)]
@@ -40,7 +42,11 @@ pub fn train_with(
         leave_one_out: !model.no_loo,
         ..TrainingSettings::default()
     };
-    Ok(train(demos, &settings)?)
+    let training = train(demos, &settings)?;
+    for warning in &training.alignment.warnings {
+        tracing::warn!("{warning}");
+    }
+    Ok(training)
 }
 
 /// The K table as text.
@@ -64,11 +70,12 @@ pub fn k_table_text(rows: &[SweepRow], chosen: usize) -> String {
 pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
     let TrainArgs {
         dir,
+        read,
         alignment,
         model,
         out,
     } = args;
-    let demos = read_demonstration_folder(&dir)?;
+    let demos = read.read_folder(&dir)?;
     let training = train_with(&demos, &alignment, &model)?;
     training.model.write(&out)?;
     let selection = &training.model.selection;
@@ -85,6 +92,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
     );
     Ok(Output {
         text,
+        failure: None,
         json: json!({
             "k": selection.k,
             "criterion": criterion,

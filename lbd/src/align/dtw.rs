@@ -204,7 +204,7 @@ fn fill_row<const D: usize>(
         if let Some(steps) = steps.as_deref_mut() {
             steps[j - lo] = if start {
                 Step::Start
-            } else if !(best < f64::INFINITY) {
+            } else if !best.is_finite() {
                 // No finite way in: a tie of infinities (or NaNs) says nothing, so take a step that
                 // exists. Left is inside the window past its first column; on the first column the
                 // cell above is inside the previous row's window, as the band covers the slope.

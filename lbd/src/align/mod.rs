@@ -413,6 +413,67 @@ mod tests {
     }
 
     #[test]
+    fn a_pair_too_long_for_a_full_search_is_aligned_in_a_band_or_refused() {
+        let demos = vec![demo("a", 90), demo("b", 120), demo("c", 150)];
+        let full = AlignmentMethod::Dtw { band: None };
+        // 150 x 120 = 18,000 cells for the full search of `c`; 90 x 120 fits.
+        let alignment = align_within(&demos, full, None, 12_000).unwrap();
+        let [AlignmentWarning::AutomaticBand { name, band, .. }] = &alignment.warnings[..] else {
+            panic!("{:?}", alignment.warnings);
+        };
+        assert_eq!(name, "c");
+        assert!(dtw_path_cells(150, 120, Some(*band)) <= 12_000);
+        let events = GripperEvents::find(&alignment.demonstrations[2]).unwrap();
+        assert!(events.close.abs_diff(40) <= 2, "{events:?}");
+
+        let wide = AlignmentMethod::Dtw { band: Some(0.5) };
+        assert!(matches!(
+            align_within(&demos, wide, None, 12_000),
+            Err(AlignmentError::BandTooWide { ref name, .. }) if name == "c"
+        ));
+        // The narrowest band of 90 samples against 120 (two columns either side of the diagonal)
+        // keeps about 450 cells.
+        let e = align_within(&demos, full, None, 300).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "demonstration `a` (90 samples) is too long to align by DTW against a reference of \
+             120 samples: even the narrowest band needs more than 300 cells; align by gripper \
+             events, or record shorter demonstrations"
+        );
+    }
+
+    #[test]
+    fn values_at_the_limit_align_at_a_finite_cost() {
+        use crate::demonstration::VALUE_LIMIT;
+        // The widest spread the rules allow, and a demo that barely moves: the standardised
+        // features and their distances must stay finite (1e200 once overflowed them).
+        let mut values = demo("a", 30).values().clone();
+        for r in 0..30 {
+            values[(r, 1)] = if r % 2 == 0 {
+                VALUE_LIMIT
+            } else {
+                -VALUE_LIMIT
+            };
+        }
+        let wild = demo("a", 30)
+            .with_samples(demo("a", 30).time().to_vec(), values)
+            .unwrap();
+        let mut values = demo("b", 40).values().clone();
+        values.column_mut(0).fill(VALUE_LIMIT);
+        values.column_mut(1).fill(-VALUE_LIMIT);
+        let still = demo("b", 40)
+            .with_samples(demo("b", 40).time().to_vec(), values)
+            .unwrap();
+        for method in [
+            AlignmentMethod::Dtw { band: None },
+            AlignmentMethod::GripperEvents,
+        ] {
+            let alignment = align(&[wild.clone(), still.clone()], method, Some(1)).unwrap();
+            assert!(alignment.costs.iter().all(|c| c.is_finite()), "{method:?}");
+        }
+    }
+
+    #[test]
     fn event_alignment_needs_events() {
         let mut values = demo("a", 30).values().clone();
         values.column_mut(3).fill(0.0);
