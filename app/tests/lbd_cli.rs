@@ -96,7 +96,7 @@ fn demo_then_align_train_reproduce_on_its_files() {
     }
 
     let trajectory = dir.path().join("traj.csv");
-    let reproduce = json_of(&embody(&[
+    let output = embody(&[
         "lbd",
         "reproduce",
         path(&model),
@@ -107,7 +107,15 @@ fn demo_then_align_train_reproduce_on_its_files() {
         "--out",
         path(&trajectory),
         "--json",
-    ]));
+    ]);
+    let reproduce: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    // A model of four demonstrations with K <= 3 may miss the grasp: the exit code says which.
+    assert_eq!(
+        output.status.success(),
+        reproduce["outcome"]["success"] == true,
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     assert!(reproduce["outcome"]["steps"].as_u64().unwrap() > 10);
     let text = std::fs::read_to_string(&trajectory).unwrap();
     assert!(text.starts_with("t,x,y,z,grip,"), "{}", &text[..40]);

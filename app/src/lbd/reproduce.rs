@@ -140,25 +140,21 @@ impl Reproduction {
             }
         }
         // Frame names come from the model file: the csv crate quotes what needs it.
-        let rows = self
-            .steps
-            .iter()
-            .zip(&self.frames)
-            .enumerate()
-            .map(|(i, (step, frames))| {
-                let p = step.target.position;
-                let mut row = vec![
-                    i as f64 / self.rate_hz,
-                    p.x,
-                    p.y,
-                    p.z,
-                    step.grip.as_value(),
-                    step.time_input,
-                    step.grip_target,
-                ];
-                row.extend(frames.iter().flat_map(|f| [f.x, f.y, f.z]));
-                row
-            });
+        let mut rows = Vec::with_capacity(self.steps.len());
+        for (i, (step, frames)) in self.steps.iter().zip(&self.frames).enumerate() {
+            let p = step.target.position;
+            let mut row = vec![
+                i as f64 / self.rate_hz,
+                p.x,
+                p.y,
+                p.z,
+                step.grip.as_value(),
+                step.time_input,
+                step.grip_target,
+            ];
+            row.extend(frames.iter().flat_map(|f| [f.x, f.y, f.z]));
+            rows.push(row);
+        }
         let text = csv_table(header.iter().map(String::as_str), rows);
         write_atomically(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))
