@@ -13,10 +13,9 @@ use embody::workstation::{
     SimChoice, TaskOutcome, TrainRequest,
 };
 use embody_lbd::{
-    Demonstration, KChoice, Training, TrainingSettings, read_demonstration,
+    Demonstration, KChoice, ReadSettings, Training, TrainingSettings, read_demonstration,
     read_demonstration_folder,
 };
-use embody_robot::RobotLink;
 
 fn sim_session() -> Session {
     let session = Session::start(&RobotChoice::Sim(SimChoice {
@@ -129,7 +128,9 @@ fn a_recording_loads_back_as_a_demonstration_of_the_scene() {
     });
     assert!(recording.samples >= 50, "{recording:?}");
     assert_eq!(recording.mcap, file);
-    let demo = read_demonstration(&recording.csv).unwrap();
+    let demo = read_demonstration(&recording.csv, &ReadSettings::default())
+        .unwrap()
+        .demonstration;
     // p_o and p_f default to what the sim knows: its cube and its box.
     let scene = session.robot().link().scene().unwrap();
     let cube = scene
@@ -152,7 +153,13 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
     std::fs::create_dir(&demos).unwrap();
     write_demos(&demos);
     let model = dir.path().join("model.json");
-    let training = train(&session, read_demonstration_folder(&demos).unwrap(), &model);
+    let training = train(
+        &session,
+        read_demonstration_folder(&demos, &ReadSettings::default())
+            .unwrap()
+            .demonstrations,
+        &model,
+    );
     assert_eq!(training.model.selection.k, 8);
     assert_eq!(training.model.selection.table.len(), 1);
     assert!(model.is_file());
@@ -195,7 +202,9 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     write_demos(&demos);
     let training = train(
         &session,
-        read_demonstration_folder(&demos).unwrap(),
+        read_demonstration_folder(&demos, &ReadSettings::default())
+            .unwrap()
+            .demonstrations,
         &dir.path().join("model.json"),
     );
     session
