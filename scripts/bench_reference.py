@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
 """Times embody-lbd against its reference implementations on the same files, in one run.
 
-    pip install scikit-learn numpy gmr dtaidistance
+    pip install scikit-learn numpy gmr dtaidistance threadpoolctl
     python3 scripts/bench_reference.py [--demo DIR] [--quick]
 
 The files are what `embody lbd demo --out DIR` writes: `demos/*.csv` (raw demonstrations),
 `dataset.csv` (the completed dataset, header + N x 11) and `model.json`. Without --demo the script
 makes them (8 seeded synthetic demonstrations, K = 6) in a temporary folder. Python runs
-single-threaded (OMP/OpenBLAS/MKL set to 1 thread before numpy is imported). Then
+single-threaded (OMP/OpenBLAS/MKL set to 1 thread before numpy is imported) on the BLAS kernel
+its library picks for this CPU: OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE are unset for the
+reference side only (the Rust side gets the environment as it was). The script prints the CPU
+model and the BLAS library, version and kernel numpy runs (threadpoolctl). Then
 `cargo bench -p embody-lbd` runs on the same folder (EMBODY_BENCH_DEMO), and the script reads
 criterion's target/criterion/<id>/new/sample.json and prints one table.
 
@@ -18,8 +21,13 @@ BENCH_TARGETS if it is a new file).
 
 import os
 
+# The environment the Rust side runs in: as it was given.
+RUST_ENV = dict(os.environ)
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"
+# Overrides of OpenBLAS's own CPU detection would pin numpy to a slower kernel than this CPU has.
+for _var in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"):
+    os.environ.pop(_var, None)
 
 import argparse  # noqa: E402
 import dataclasses  # noqa: E402
@@ -314,7 +322,37 @@ def make_demo_folder(folder):
     cmd = ["cargo", "run", "--release", "-q", "-p", "embody", "--", "lbd", "demo", "--k", "6",
            "--no-loo", "--trials", "1", "--out", str(folder)]
     print("$ " + " ".join(cmd), file=sys.stderr, flush=True)
-    subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(cmd, cwd=ROOT, env=RUST_ENV, check=True, stdout=subprocess.DEVNULL)
+
+
+# ---------------------------------------------------------------- the machine
+
+
+def cpu_model():
+    """The CPU's model name as the kernel reports it (what `lscpu` prints)."""
+    try:
+        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    import platform
+
+    return platform.processor() or platform.machine()
+
+
+def blas_description():
+    """The BLAS numpy calls into: library, version, kernel and threads, from threadpoolctl."""
+    from threadpoolctl import threadpool_info
+
+    blas = [p for p in threadpool_info() if p.get("user_api") == "blas"]
+    if not blas:
+        return "no BLAS found by threadpoolctl"
+    return "; ".join(
+        f"{p.get('internal_api')} {p.get('version')}, kernel {p.get('architecture')}, "
+        f"{p.get('num_threads')} thread(s) ({p.get('filepath')})"
+        for p in blas
+    )
 
 
 def load_csv(path):
@@ -325,7 +363,7 @@ def load_csv(path):
 
 
 def run_cargo_bench(demo_dir, bench_args):
-    env = dict(os.environ, EMBODY_BENCH_DEMO=str(demo_dir))
+    env = dict(RUST_ENV, EMBODY_BENCH_DEMO=str(demo_dir))
     facts = {}
     for target in BENCH_TARGETS:
         cmd = ["cargo", "bench", "-p", "embody-lbd", "--bench", target, "--", *bench_args]
@@ -369,6 +407,10 @@ def main():
         demo_dir = args.demo.resolve()
     x = load_csv(demo_dir / "dataset.csv")
     print(f"data: {demo_dir} ({x.shape[0]} x {x.shape[1]}), Python single-threaded", file=sys.stderr)
+    import sklearn
+
+    print(f"cpu: {cpu_model()}, {os.cpu_count()} logical CPUs")
+    print(f"numpy {np.__version__}, scikit-learn {sklearn.__version__}, BLAS: {blas_description()}")
 
     ctx = {"repeat": 3 if args.quick else 5, "demo_dir": demo_dir}
 

@@ -1,8 +1,10 @@
-//! GMM fit, K sweep and GMR query timings, compared against scikit-learn and the `gmr` package
-//! by `scripts/bench_reference.py` on the same data.
+//! GMM fit, K sweep, training and GMR query timings, compared against scikit-learn and the `gmr`
+//! package by `scripts/bench_reference.py` on the same data.
 //!
 //! `EMBODY_BENCH_DEMO=DIR cargo bench -p embody-lbd --bench gmm` (see `common`)
-//! Lines starting `embody-bench:` carry facts (iteration counts) the script reads.
+//! Lines starting `embody-bench:` carry facts (iteration counts) the script reads, and the EM
+//! iteration's cost stage by stage: time, FLOP count, GFLOP/s, and the share of this core's
+//! fused multiply-add peak (measured here, at the SIMD width EM ran in).
 
 // A benchmark's setup may panic on a broken file: there is no one to report an error to.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
@@ -10,16 +12,135 @@
 mod common;
 
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use embody_lbd::{EmSettings, Gmr, GmrCovariance, fit_gmm, fit_gmm_from, sweep_k};
+use embody_lbd::{
+    Criterion as KCriterion, EmSettings, FoldStart, Gmm, Gmr, GmrCovariance, KMeans,
+    TrainingSettings, fit_gmm, fit_gmm_from, profile_em, sweep_k, sweep_k_on, train,
+};
+use nalgebra::DMatrix;
+use pulp::{Simd, WithSimd};
 
 /// Iterations of the fixed-length EM run that gives the per-iteration time.
 const FIXED_ITERATIONS: usize = 20;
 
+/// Fused multiply-adds in flight at once in the peak loop: enough independent chains to cover
+/// the FMA latency on two ports (4 cycles x 2 on Intel since Skylake).
+const CHAINS: usize = 10;
+
+/// This core's FMA throughput at the width pulp dispatches to: `CHAINS` independent chains of
+/// `a = a * b + c`, no memory traffic.
+struct FmaPeak {
+    rounds: usize,
+}
+
+impl WithSimd for FmaPeak {
+    type Output = (f64, usize);
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> (f64, usize) {
+        let b = simd.splat_f64s(black_box(0.999_999));
+        let c = simd.splat_f64s(black_box(1e-7));
+        let mut acc = [simd.splat_f64s(1.0); CHAINS];
+        let start = Instant::now();
+        for _ in 0..self.rounds {
+            for a in &mut acc {
+                *a = simd.mul_add_e_f64s(*a, b, c);
+            }
+        }
+        let seconds = start.elapsed().as_secs_f64();
+        black_box(acc);
+        let flops = (2 * CHAINS * S::F64_LANES * self.rounds) as f64;
+        (flops / seconds, S::F64_LANES)
+    }
+}
+
+/// Best of a few runs, in FLOP/s.
+fn fma_peak() -> (f64, usize) {
+    (0..5)
+        .map(|_| pulp::Arch::new().dispatch(FmaPeak { rounds: 2_000_000 }))
+        .fold(
+            (0.0, 1),
+            |best, run| if run.0 > best.0 { run } else { best },
+        )
+}
+
+/// The EM iteration's cost by stage, best of a few runs, as `embody-bench:` lines.
+fn report_stages(data: &DMatrix<f64>, start: &Gmm) {
+    let (peak, lanes) = fma_peak();
+    let runs: Vec<_> = (0..5)
+        .map(|_| profile_em(data, start, FIXED_ITERATIONS, 1e-6).unwrap())
+        .collect();
+    let iterations = FIXED_ITERATIONS as f64;
+    println!(
+        "embody-bench: em stages (N = {}, M = {}, K = {}), {} f64 lanes, FMA peak measured here {:.1} GFLOP/s",
+        data.nrows(),
+        data.ncols(),
+        start.n_components(),
+        runs[0].simd_lanes,
+        peak * 1e-9,
+    );
+    assert_eq!(
+        lanes, runs[0].simd_lanes,
+        "EM and the peak ran in one target"
+    );
+    let stage = |name: &str, time: fn(&embody_lbd::EmProfile) -> (Duration, f64), bound: &str| {
+        let (best, flops) = runs.iter().map(time).min_by(|a, b| a.0.cmp(&b.0)).unwrap();
+        let seconds = best.as_secs_f64() / iterations;
+        let flops = flops / iterations;
+        println!(
+            "embody-bench:   {name:<16} {:>7.3} ms/iteration {:>6.2} MFLOP {:>6.2} GFLOP/s {:>5.1}% of peak; {bound}",
+            seconds * 1e3,
+            flops * 1e-6,
+            flops / seconds * 1e-9,
+            100.0 * flops / seconds / peak,
+        );
+        (seconds, flops)
+    };
+    let parts = [
+        stage(
+            "features z",
+            |p| (p.stages.features, p.flops.features),
+            "stores: one z value written per product",
+        ),
+        stage(
+            "E-step Z Θ",
+            |p| (p.stages.forms, p.flops.forms),
+            "FMA ports: one z load per `group` FMAs, theta broadcast",
+        ),
+        stage(
+            "log-sum-exp",
+            |p| (p.stages.responsibilities, p.flops.responsibilities),
+            "polynomial exp, vectorised over samples",
+        ),
+        stage(
+            "M-step Zᵀ R",
+            |p| (p.stages.accumulate, p.flops.accumulate),
+            "FMA ports: two z loads and a group of r loads per 2 x group FMAs",
+        ),
+        stage(
+            "M-step update",
+            |p| (p.m_step, 0.0),
+            "K Cholesky factors of M x M",
+        ),
+    ];
+    let seconds: f64 = parts.iter().map(|p| p.0).sum();
+    let flops: f64 = parts.iter().map(|p| p.1).sum();
+    println!(
+        "embody-bench:   {:<16} {:>7.3} ms/iteration {:>6.2} MFLOP {:>6.2} GFLOP/s {:>5.1}% of peak",
+        "one iteration",
+        seconds * 1e3,
+        flops * 1e-6,
+        flops / seconds * 1e-9,
+        100.0 * flops / seconds / peak,
+    );
+}
+
 fn benches(c: &mut Criterion) {
     let common::BenchData {
         dataset: data,
+        demos,
         source,
         ..
     } = common::bench_data();
@@ -37,6 +158,10 @@ fn benches(c: &mut Criterion) {
     );
     c.bench_function("gmm_fit_k6", |b| {
         b.iter(|| fit_gmm(black_box(&data), 6, &settings).unwrap())
+    });
+    // k-means alone, as the fit starts (with the default seed, not the one the fit draws).
+    c.bench_function("kmeans_k6", |b| {
+        b.iter(|| KMeans::fit(black_box(&data), 6, &settings.kmeans).unwrap())
     });
 
     // EM alone, a fixed number of iterations from a fixed start: the per-iteration cost.
@@ -56,6 +181,7 @@ fn benches(c: &mut Criterion) {
         ..settings.clone()
     };
     println!("embody-bench: em_fixed_k6 iterations={FIXED_ITERATIONS}");
+    report_stages(&data, &start);
     c.bench_function("em_fixed_k6", |b| {
         b.iter(|| fit_gmm_from(black_box(&data), &start, &fixed).unwrap())
     });
@@ -63,10 +189,54 @@ fn benches(c: &mut Criterion) {
     let sweep = sweep_k(&data, 1..=10, &settings).unwrap();
     let total: usize = sweep.fits.iter().map(|f| f.iterations).sum();
     println!("embody-bench: sweep/gmm_sweep_k1_10 iterations={total}");
+    println!("embody-bench: sweep/gmm_sweep_k1_10_1_thread iterations={total}");
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("gmm_sweep_k1_10", |b| {
         b.iter(|| sweep_k(black_box(&data), 1..=10, &settings).unwrap())
+    });
+    group.bench_function("gmm_sweep_k1_10_1_thread", |b| {
+        b.iter(|| sweep_k_on(black_box(&data), 1..=10, &settings, 1).unwrap())
+    });
+    group.finish();
+
+    // Train with the defaults (what the panel's Train runs): alignment, the K sweep and the
+    // leave-one-out folds, on every core.
+    let defaults = TrainingSettings::default();
+    for fold_start in [FoldStart::KMeans, FoldStart::FullFit] {
+        let settings = TrainingSettings {
+            fold_start,
+            ..defaults.clone()
+        };
+        let selection = train(&demos, &settings).unwrap().model.selection;
+        let by = |criterion| {
+            let i = selection
+                .table
+                .iter()
+                .enumerate()
+                .filter_map(|(i, row)| KCriterion::value(criterion, row).map(|v| (i, v)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap()
+                .0;
+            selection.table[i].k
+        };
+        let loo: Vec<String> = selection
+            .table
+            .iter()
+            .map(|r| format!("{:.4}", r.loo.unwrap_or(f64::NAN)))
+            .collect();
+        println!(
+            "embody-bench: train fold_start={fold_start:?}: K by AIC {}, by BIC {}, by LOO {}; LOO [m] by K: {}",
+            by(KCriterion::Aic),
+            by(KCriterion::Bic),
+            by(KCriterion::LeaveOneOut),
+            loo.join(" ")
+        );
+    }
+    let mut group = c.benchmark_group("train");
+    group.sample_size(10);
+    group.bench_function("train_default", |b| {
+        b.iter(|| train(black_box(&demos), &defaults).unwrap())
     });
     group.finish();
 

@@ -1,7 +1,6 @@
 //! Choosing the number of components: AIC, BIC and a sweep over K.
 
 use std::ops::RangeInclusive;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use nalgebra::DMatrix;
@@ -90,45 +89,35 @@ impl Sweep {
     }
 }
 
-/// Fits a mixture for every K in `ks` with the same settings and tabulates the criteria.
-///
-/// The fits are independent, so they run on every core (largest K first); each is seeded by
-/// `settings` alone, so the table is the same on any number of cores. `fit_ms` is each fit's own
-/// wall time, measured while the others ran beside it.
+/// Fits a mixture for every K in `ks` with the same settings and tabulates the criteria, on
+/// every core ([`sweep_k_on`] with all of them).
 pub fn sweep_k(
     data: &DMatrix<f64>,
     ks: RangeInclusive<usize>,
     settings: &EmSettings,
 ) -> Result<Sweep, GmmError> {
-    let ks: Vec<usize> = ks.collect();
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .clamp(1, ks.len().max(1));
+    sweep_k_on(data, ks, settings, crate::parallel::cores())
+}
+
+/// [`sweep_k`] on at most `threads` threads (0 counts as 1).
+///
+/// The fits are independent, so they run side by side (largest K first); each is seeded by
+/// `settings` alone, so the table is the same on any number of threads. `fit_ms` is each fit's
+/// own wall time, measured while the others ran beside it.
+pub fn sweep_k_on(
+    data: &DMatrix<f64>,
+    ks: RangeInclusive<usize>,
+    settings: &EmSettings,
+    threads: usize,
+) -> Result<Sweep, GmmError> {
     // Largest K first: those fits take longest, so the threads run out of work together.
-    let next = AtomicUsize::new(0);
-    let fit_next = || {
-        let mut done = Vec::new();
-        loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            let Some(&k) = ks.iter().rev().nth(i) else {
-                return done;
-            };
-            let start = Instant::now();
-            let fit = fit_gmm(data, k, settings);
-            done.push((k, fit, start.elapsed().as_secs_f64() * 1e3));
-        }
-    };
-    let mut fitted: Vec<_> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads).map(|_| scope.spawn(fit_next)).collect();
-        workers
-            .into_iter()
-            .flat_map(|w| {
-                w.join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-            })
-            .collect()
+    let ks: Vec<usize> = ks.rev().collect();
+    let mut fitted = crate::parallel::map_jobs(&ks, threads, |&k| {
+        let start = Instant::now();
+        let fit = fit_gmm(data, k, settings);
+        (k, fit, start.elapsed().as_secs_f64() * 1e3)
     });
-    fitted.sort_by_key(|(k, ..)| *k);
+    fitted.reverse();
     let mut rows = Vec::with_capacity(fitted.len());
     let mut fits = Vec::with_capacity(fitted.len());
     for (k, fit, fit_ms) in fitted {
@@ -201,6 +190,8 @@ mod tests {
         for (row, fit) in sweep.rows.iter().zip(&sweep.fits) {
             assert_eq!(*fit, fit_gmm(&data, row.k, &EmSettings::default()).unwrap());
         }
+        let one = sweep_k_on(&data, 1..=5, &EmSettings::default(), 1).unwrap();
+        assert_eq!(one.fits, sweep.fits);
     }
 
     #[test]

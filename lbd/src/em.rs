@@ -134,7 +134,7 @@ fn check_settings(s: &EmSettings) -> Result<(), GmmError> {
     Ok(())
 }
 
-fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), GmmError> {
+pub(crate) fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), GmmError> {
     if k == 0 {
         return Err(GmmError::NoComponents);
     }
@@ -154,13 +154,13 @@ fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), GmmError> {
 }
 
 /// The data, centred, and the offset that was taken off.
-struct Problem {
-    x: DMatrix<f64>,
+pub(crate) struct Problem {
+    pub(crate) x: DMatrix<f64>,
     offset: DVector<f64>,
 }
 
 impl Problem {
-    fn new(data: &DMatrix<f64>) -> Self {
+    pub(crate) fn new(data: &DMatrix<f64>) -> Self {
         let offset = data.row_mean().transpose();
         let mut x = data.clone();
         for (mut col, o) in x.column_iter_mut().zip(offset.iter()) {
@@ -170,7 +170,7 @@ impl Problem {
     }
 
     /// `gmm` with its means moved by `sign * offset`.
-    fn shifted(&self, gmm: &Gmm, sign: f64) -> Gmm {
+    pub(crate) fn shifted(&self, gmm: &Gmm, sign: f64) -> Gmm {
         let means = gmm
             .means()
             .iter()

@@ -3,16 +3,20 @@
 //!
 //! Each block of samples is lifted to the features `z = [1, x, vech(x xᵀ)]`, so the E-step's
 //! quadratic forms for all components are one product `Z Θ` and the M-step's statistics
-//! `Σ r z` one product `Zᵀ R`. The caller centres the data first (EM is shift-equivariant and
-//! `reg_covar` shift-invariant), which keeps these uncentred moments well conditioned.
+//! `Σ r z` one product `Zᵀ R` (kernels in `em_kernels.rs`). The caller centres the data first
+//! (EM is shift-equivariant and `reg_covar` shift-invariant), which keeps these uncentred moments
+//! well conditioned.
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Par};
+use std::time::{Duration, Instant};
+
 use nalgebra::{DMatrix, DVector};
+use pulp::{Simd, WithSimd};
 
-use crate::gmm::{Gmm, GmmError, exp_or_zero, precision_cholesky_of};
+use crate::em_kernels::{self, MAX_LANES, TILE_VECTORS};
+use crate::gmm::{Gmm, GmmError, precision_cholesky_of};
 
-/// Samples per block: the block's features (`BLOCK x P` with `P = 78` at M = 11) stay in L2.
+/// Samples per block: the block's features (`BLOCK x P`, 160 kB at M = 11) stay in L2 between
+/// the E-step's product and the M-step's.
 const BLOCK: usize = 256;
 
 /// How M-step weights are normalised: scikit-learn divides by `N` at the k-means start and by
@@ -23,69 +27,98 @@ pub(crate) enum Normalise {
     BySum,
 }
 
-/// The first `b` rows of a block buffer, as a faer view. The two products of a pass go through
-/// faer: on these thin shapes (`256 x 78` by `78 x K`) its kernels ran about twice as fast as
-/// nalgebra's matrixmultiply path.
-fn block(m: &DMatrix<f64>, b: usize) -> faer::MatRef<'_, f64> {
-    faer::MatRef::from_column_major_slice_with_stride(m.as_slice(), b, m.ncols(), m.nrows())
-}
-
 /// Buffers reused by every pass.
 pub(crate) struct Workspace {
     m: usize,
     k: usize,
-    /// Block features, `BLOCK x P`, column-major: `[1, x_0..x_M, x_i x_j (i <= j)]`.
-    z: DMatrix<f64>,
-    /// Block log-probabilities, then responsibilities, `BLOCK x K`.
-    q: DMatrix<f64>,
-    /// Per component, the coefficients of `-2 ln(w_k N(x | μ_k, Σ_k))` on `z`, `P x K`.
-    theta: DMatrix<f64>,
+    /// Features per sample, `1 + M + M(M+1)/2`.
+    p: usize,
+    /// Samples per block buffer: [`BLOCK`] or fewer, a whole number of the widest tiles.
+    rows: usize,
+    /// Block features in whole tiles (`em_kernels`' layout), `rows x p`.
+    z: Vec<f64>,
+    /// Block log-densities, then responsibilities: `k` columns of `rows`.
+    q: Vec<f64>,
+    /// The coefficients of `ln(w_k N(x | μ_k, Σ_k))` on `z`, `p x k` row-major, packed by
+    /// component run (`em_kernels::pack_theta`).
+    theta: Vec<f64>,
+    packed_theta: Vec<f64>,
+    /// Per-lane partial sums of `Σ r z`, `p x k` vectors of [`MAX_LANES`] slots.
+    lanes: Vec<f64>,
     /// Sufficient statistics `Σ_n r_nk z_n`, `P x K`.
     stats: DMatrix<f64>,
-    /// The block's components with any nonzero responsibility, their responsibilities packed
-    /// (`BLOCK x K`) and their statistics (`P x K`).
+    /// The block's components with any nonzero responsibility.
     active: Vec<usize>,
-    packed_q: DMatrix<f64>,
-    packed_stats: DMatrix<f64>,
+    /// A run of their responsibilities, tile by tile (`em_kernels::accumulate`'s scratch).
+    packed_r: Vec<f64>,
     row_max: Vec<f64>,
     row_sum: Vec<f64>,
+    /// Samples times components that went through the M-step's product, padding included,
+    /// since the workspace was made (for FLOP counts).
+    pub(crate) accumulated: usize,
+    /// f64 lanes of the SIMD target the last pass ran in.
+    pub(crate) simd_lanes: usize,
+}
+
+/// Where a pass's responsibilities come from.
+#[derive(Clone, Copy)]
+enum Responsibilities<'a> {
+    /// The current model's posteriors (in `theta`); `accumulate` also gathers the statistics.
+    Posterior { accumulate: bool },
+    /// One-hot labels (the k-means start).
+    Labels(&'a [usize]),
 }
 
 impl Workspace {
     pub(crate) fn new(n: usize, m: usize, k: usize) -> Self {
         let p = 1 + m + m * (m + 1) / 2;
-        let b = BLOCK.min(n);
+        let tile = TILE_VECTORS * MAX_LANES;
+        let rows = BLOCK.min(n.div_ceil(tile) * tile);
         Self {
             m,
             k,
-            z: DMatrix::zeros(b, p),
-            q: DMatrix::zeros(b, k),
-            theta: DMatrix::zeros(p, k),
+            p,
+            rows,
+            z: vec![0.0; rows * p],
+            q: vec![0.0; rows * k],
+            theta: vec![0.0; p * k],
+            packed_theta: Vec::with_capacity(p * k),
+            lanes: vec![0.0; p * k * MAX_LANES],
             stats: DMatrix::zeros(p, k),
             active: Vec::with_capacity(k),
-            packed_q: DMatrix::zeros(b, k),
-            packed_stats: DMatrix::zeros(p, k),
-            row_max: vec![0.0; b],
-            row_sum: vec![0.0; b],
+            packed_r: vec![0.0; rows * em_kernels::MAX_GROUP],
+            row_max: vec![0.0; rows],
+            row_sum: vec![0.0; rows],
+            accumulated: 0,
+            simd_lanes: 1,
         }
     }
 
     /// Total log-likelihood of `model` on `x`; with `accumulate`, also the M-step statistics.
     pub(crate) fn pass(&mut self, x: &DMatrix<f64>, model: &Gmm, accumulate: bool) -> f64 {
         self.set_theta(model);
-        self.stats.fill(0.0);
-        let mut total = 0.0;
-        let mut start = 0;
-        while start < x.nrows() {
-            let b = self.z.nrows().min(x.nrows() - start);
-            self.load_block(x, start, b);
-            total += self.responsibilities(b);
-            if accumulate {
-                self.accumulate(b);
-            }
-            start += b;
-        }
-        total
+        pulp::Arch::new().dispatch(Pass {
+            ws: self,
+            x,
+            source: Responsibilities::Posterior { accumulate },
+            times: None,
+        })
+    }
+
+    /// [`Self::pass`] with the statistics, adding each stage's wall time to `times`.
+    pub(crate) fn timed_pass(
+        &mut self,
+        x: &DMatrix<f64>,
+        model: &Gmm,
+        times: &mut StageTimes,
+    ) -> f64 {
+        self.set_theta(model);
+        pulp::Arch::new().dispatch(Pass {
+            ws: self,
+            x,
+            source: Responsibilities::Posterior { accumulate: true },
+            times: Some(times),
+        })
     }
 
     /// The initial mixture from hard labels (scikit-learn's k-means start).
@@ -95,146 +128,106 @@ impl Workspace {
         labels: &[usize],
         reg_covar: f64,
     ) -> Result<Gmm, GmmError> {
-        self.stats.fill(0.0);
-        let mut start = 0;
-        while start < x.nrows() {
-            let b = self.z.nrows().min(x.nrows() - start);
-            self.load_block(x, start, b);
-            self.q.fill(0.0);
-            for (r, &label) in labels[start..start + b].iter().enumerate() {
-                self.q[(r, label)] = 1.0;
-            }
-            self.accumulate(b);
-            start += b;
-        }
+        pulp::Arch::new().dispatch(Pass {
+            ws: self,
+            x,
+            source: Responsibilities::Labels(labels),
+            times: None,
+        });
         self.m_step(reg_covar, 0, Normalise::BySamples(x.nrows()))
     }
 
-    fn load_block(&mut self, x: &DMatrix<f64>, start: usize, b: usize) {
-        let (n, m, rows) = (x.nrows(), self.m, self.z.nrows());
+    /// Writes samples `start..start + b` of `x` as features into whole tiles, zero past `b`;
+    /// returns the samples written, padding included.
+    #[inline(always)]
+    fn load_block<S: Simd>(&mut self, simd: S, x: &DMatrix<f64>, start: usize, b: usize) -> usize {
+        let (n, m, p) = (x.nrows(), self.m, self.p);
+        let tile = TILE_VECTORS * S::F64_LANES;
+        let (full, padded) = (b / tile, b.div_ceil(tile) * tile);
         let xs = x.as_slice();
-        let col = |i: usize| &xs[i * n + start..i * n + start + b];
-        let z = self.z.as_mut_slice();
-        z[..b].fill(1.0);
-        for i in 0..m {
-            z[(1 + i) * rows..(1 + i) * rows + b].copy_from_slice(col(i));
-        }
-        let mut c = 1 + m;
-        for i in 0..m {
-            for j in i..m {
-                let out = &mut z[c * rows..c * rows + b];
-                for ((o, a), bj) in out.iter_mut().zip(col(i)).zip(col(j)) {
-                    *o = a * bj;
+        let (z, _) = S::as_mut_simd_f64s(&mut self.z[..padded * p]);
+        let (z, _) = z.as_chunks_mut::<TILE_VECTORS>();
+        for (t, features) in z.chunks_exact_mut(p).take(full).enumerate() {
+            let first = start + t * tile;
+            features[0] = [simd.splat_f64s(1.0); TILE_VECTORS];
+            for i in 0..m {
+                let (column, _) = S::as_simd_f64s(&xs[i * n + first..i * n + first + tile]);
+                features[1 + i].copy_from_slice(column);
+            }
+            let mut f = 1 + m;
+            for i in 0..m {
+                let xi = features[1 + i];
+                for j in i..m {
+                    let xj = features[1 + j];
+                    // A loop, not `array::from_fn`: a closure would be compiled outside the
+                    // dispatched target and call each SIMD operation.
+                    let row = &mut features[f];
+                    for v in 0..TILE_VECTORS {
+                        row[v] = simd.mul_f64s(xi[v], xj[v]);
+                    }
+                    f += 1;
                 }
-                c += 1;
+            }
+        }
+        if full * tile < b {
+            self.load_partial_tile(x, start + full * tile, b - full * tile, full, tile);
+        }
+        padded
+    }
+
+    /// The last `len < tile` samples from `first` into tile `t`, padded with zeros.
+    fn load_partial_tile(
+        &mut self,
+        x: &DMatrix<f64>,
+        first: usize,
+        len: usize,
+        t: usize,
+        tile: usize,
+    ) {
+        let (n, m, p) = (x.nrows(), self.m, self.p);
+        let xs = x.as_slice();
+        let features = &mut self.z[t * tile * p..(t + 1) * tile * p];
+        features.fill(0.0);
+        for s in 0..len {
+            let value = |i: usize| xs[i * n + first + s];
+            features[s] = 1.0;
+            for i in 0..m {
+                features[(1 + i) * tile + s] = value(i);
+            }
+            let mut f = 1 + m;
+            for i in 0..m {
+                for j in i..m {
+                    features[f * tile + s] = value(i) * value(j);
+                    f += 1;
+                }
             }
         }
     }
 
-    /// Responsibilities of the first `b` block rows into `q` by log-sum-exp; returns the sum of
-    /// their log-densities.
-    fn responsibilities(&mut self, b: usize) -> f64 {
-        let rows = self.q.nrows();
-        let k = self.k;
-        let (p, _) = self.theta.shape();
-        matmul(
-            faer::MatMut::from_column_major_slice_with_stride_mut(
-                self.q.as_mut_slice(),
-                b,
-                k,
-                rows,
-            ),
-            Accum::Replace,
-            block(&self.z, b),
-            faer::MatRef::from_column_major_slice(self.theta.as_slice(), p, k),
-            -0.5,
-            Par::Seq,
-        );
-        let q = self.q.as_mut_slice();
-        let (max, sum) = (&mut self.row_max[..b], &mut self.row_sum[..b]);
-        max.copy_from_slice(&q[..b]);
-        for c in 1..k {
-            for (mx, v) in max.iter_mut().zip(&q[c * rows..c * rows + b]) {
-                *mx = mx.max(*v);
-            }
-        }
-        sum.fill(0.0);
-        for c in 0..k {
-            for ((v, mx), s) in q[c * rows..c * rows + b]
-                .iter_mut()
-                .zip(max.iter())
-                .zip(sum.iter_mut())
-            {
-                *v = exp_or_zero(*v - mx);
-                *s += *v;
-            }
-        }
-        let mut total = 0.0;
-        for (s, mx) in sum.iter_mut().zip(max.iter()) {
-            total += mx + s.ln();
-            *s = 1.0 / *s;
-        }
-        for c in 0..k {
-            for (v, inv) in q[c * rows..c * rows + b].iter_mut().zip(sum.iter()) {
-                *v *= inv;
-            }
-        }
-        total
-    }
-
-    /// `stats += Zᵀ R` over the first `b` block rows.
-    ///
-    /// Components far from every sample of the block have responsibilities of exactly zero
-    /// there (often more than half of them, with components local in time and blocks of
-    /// consecutive samples); their columns are left out of the product, which changes no sum.
-    fn accumulate(&mut self, b: usize) {
-        let (p, k) = self.stats.shape();
-        let rows = self.q.nrows();
-        let q = self.q.as_slice();
+    /// The components with a nonzero responsibility among the first `rows` of `q`'s columns.
+    fn find_active(&mut self, rows: usize) {
+        let column = self.rows;
+        let q = &self.q;
         self.active.clear();
-        self.active
-            .extend((0..k).filter(|c| q[c * rows..c * rows + b].iter().any(|r| *r != 0.0)));
-        let na = self.active.len();
-        if na == k {
-            matmul(
-                faer::MatMut::from_column_major_slice_mut(self.stats.as_mut_slice(), p, k),
-                Accum::Add,
-                block(&self.z, b).transpose(),
-                block(&self.q, b),
-                1.0,
-                Par::Seq,
-            );
-            return;
-        }
-        for (j, &c) in self.active.iter().enumerate() {
-            self.packed_q.as_mut_slice()[j * rows..j * rows + b]
-                .copy_from_slice(&q[c * rows..c * rows + b]);
-        }
-        let packed = &mut self.packed_stats.as_mut_slice()[..p * na];
-        matmul(
-            faer::MatMut::from_column_major_slice_mut(packed, p, na),
-            Accum::Replace,
-            block(&self.z, b).transpose(),
-            faer::MatRef::from_column_major_slice_with_stride(
-                self.packed_q.as_slice(),
-                b,
-                na,
-                rows,
-            ),
-            1.0,
-            Par::Seq,
+        self.active.extend(
+            (0..self.k).filter(|c| q[c * column..c * column + rows].iter().any(|r| *r != 0.0)),
         );
-        for (j, &c) in self.active.iter().enumerate() {
-            let mut column = self.stats.column_mut(c);
-            column += self.packed_stats.column(j);
+    }
+
+    /// `stats` from the per-lane sums of a pass.
+    fn reduce_lanes(&mut self, lanes: usize) {
+        let k = self.k;
+        for (i, slots) in self.lanes.chunks_exact(lanes).take(self.p * k).enumerate() {
+            self.stats[(i / k, i % k)] = slots.iter().sum();
         }
     }
 
+    /// `theta` and its packed form for `model`: `ln(w N(x)) = log_norm - q(x)/2` with the
+    /// quadratic form `q` expanded on `z`.
     fn set_theta(&mut self, model: &Gmm) {
-        let m = self.m;
-        // `ln(w N) = log_norm - q/2`, so `-2 ln(w N) = q - 2 log_norm`.
+        let (m, k) = (self.m, self.k);
         let log_norms = model.log_norms();
-        for (k, (u, mu)) in model
+        for (c, (u, mu)) in model
             .precision_cholesky()
             .iter()
             .zip(model.means())
@@ -242,19 +235,20 @@ impl Workspace {
         {
             let precision = u * u.transpose();
             let pm = &precision * mu;
-            let mut theta = self.theta.column_mut(k);
-            theta[0] = mu.dot(&pm) - 2.0 * log_norms[k];
+            let theta = &mut self.theta;
+            theta[c] = log_norms[c] - 0.5 * mu.dot(&pm);
             for i in 0..m {
-                theta[1 + i] = -2.0 * pm[i];
+                theta[(1 + i) * k + c] = pm[i];
             }
-            let mut c = 1 + m;
+            let mut f = 1 + m;
             for i in 0..m {
                 for j in i..m {
-                    theta[c] = if i == j { 1.0 } else { 2.0 } * precision[(i, j)];
-                    c += 1;
+                    theta[f * k + c] = if i == j { -0.5 } else { -1.0 } * precision[(i, j)];
+                    f += 1;
                 }
             }
         }
+        em_kernels::pack_theta(&self.theta, self.p, k, &mut self.packed_theta);
     }
 
     /// The mixture from the accumulated statistics, as scikit-learn's
@@ -308,6 +302,120 @@ impl Workspace {
             covariances,
             precision_cholesky,
         ))
+    }
+}
+
+/// Wall time of each stage of the passes it was given to, summed.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    /// Lifting the samples to the features `z`.
+    pub features: Duration,
+    /// The E-step's product `Z Θ`.
+    pub forms: Duration,
+    /// Log-sum-exp and normalisation into responsibilities.
+    pub responsibilities: Duration,
+    /// The M-step's product `Zᵀ R`.
+    pub accumulate: Duration,
+}
+
+/// Adds the time since `*mark` to `total` and moves the mark, when timing.
+#[inline(always)]
+fn lap(
+    timing: &mut Option<(&mut StageTimes, Instant)>,
+    stage: fn(&mut StageTimes) -> &mut Duration,
+) {
+    if let Some((times, mark)) = timing {
+        let now = Instant::now();
+        *stage(times) += now - *mark;
+        *mark = now;
+    }
+}
+
+/// One pass over the data in the best SIMD target the CPU has.
+struct Pass<'a> {
+    ws: &'a mut Workspace,
+    x: &'a DMatrix<f64>,
+    source: Responsibilities<'a>,
+    times: Option<&'a mut StageTimes>,
+}
+
+impl WithSimd for Pass<'_> {
+    type Output = f64;
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> f64 {
+        let Self {
+            ws,
+            x,
+            source,
+            times,
+        } = self;
+        let mut timing = times.map(|t| (t, Instant::now()));
+        let lanes = S::F64_LANES;
+        let (p, k, column) = (ws.p, ws.k, ws.rows);
+        let accumulate = match source {
+            Responsibilities::Posterior { accumulate } => accumulate,
+            Responsibilities::Labels(_) => true,
+        };
+        ws.lanes.fill(0.0);
+        ws.simd_lanes = lanes;
+        let mut total = 0.0;
+        let mut start = 0;
+        while start < x.nrows() {
+            let b = column.min(x.nrows() - start);
+            let padded = ws.load_block(simd, x, start, b);
+            lap(&mut timing, |t| &mut t.features);
+            let (z, _) = S::as_simd_f64s(&ws.z[..padded * p]);
+            match source {
+                Responsibilities::Posterior { .. } => {
+                    let (q, _) = S::as_mut_simd_f64s(&mut ws.q);
+                    em_kernels::quadratic_forms(simd, z, p, &ws.packed_theta, k, q, column / lanes);
+                    lap(&mut timing, |t| &mut t.forms);
+                    // pulp's SIMD targets (AVX2 with FMA, NEON) fuse multiply-adds; its scalar
+                    // fallback may lack FMA, where `mul_add` is a library call.
+                    let fused = lanes > 1;
+                    total += em_kernels::responsibilities(
+                        &mut ws.q,
+                        column,
+                        k,
+                        b,
+                        [&mut ws.row_max, &mut ws.row_sum],
+                        fused,
+                    );
+                }
+                Responsibilities::Labels(labels) => {
+                    ws.q.fill(0.0);
+                    for (r, &label) in labels[start..start + b].iter().enumerate() {
+                        ws.q[label * column + r] = 1.0;
+                    }
+                }
+            }
+            lap(&mut timing, |t| &mut t.responsibilities);
+            if accumulate {
+                ws.find_active(b);
+                let (z, _) = S::as_simd_f64s(&ws.z[..padded * p]);
+                let (r, _) = S::as_simd_f64s(&ws.q);
+                let (sums, _) = S::as_mut_simd_f64s(&mut ws.lanes[..p * k * lanes]);
+                let (scratch, _) = S::as_mut_simd_f64s(&mut ws.packed_r);
+                em_kernels::accumulate(
+                    simd,
+                    z,
+                    p,
+                    (r, column / lanes),
+                    &ws.active,
+                    k,
+                    sums,
+                    scratch,
+                );
+                ws.accumulated += ws.active.len() * padded;
+                lap(&mut timing, |t| &mut t.accumulate);
+            }
+            start += b;
+        }
+        if accumulate {
+            ws.reduce_lanes(lanes);
+        }
+        total
     }
 }
 

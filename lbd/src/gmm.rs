@@ -333,25 +333,6 @@ impl LogSumExp {
     }
 }
 
-/// `eˣ`, or zero below `e⁻⁵⁰⁰ ≈ 7e-218`: weights that small change no sum. Skipping them
-/// saves most `exp` calls of an EM pass (and glibc's `exp` is slow below -512).
-pub(crate) fn exp_or_zero(x: f64) -> f64 {
-    if x < EXP_FLOOR {
-        0.0
-    } else {
-        exp_not_hoisted(x)
-    }
-}
-
-/// `eˣ` behind a call the compiler cannot hoist above the branch in [`exp_or_zero`]; inlined,
-/// it evaluates `exp` for every entry and selects afterwards (measured: 14% more CPU per pass).
-#[inline(never)]
-fn exp_not_hoisted(x: f64) -> f64 {
-    x.exp()
-}
-
-const EXP_FLOOR: f64 = -500.0;
-
 /// Upper-triangular `U = L⁻ᵀ` with `Σ = L Lᵀ`, so `Σ⁻¹ = U Uᵀ`; `None` unless `Σ` is symmetric
 /// positive definite.
 pub(crate) fn precision_cholesky_of(cov: &DMatrix<f64>) -> Option<DMatrix<f64>> {

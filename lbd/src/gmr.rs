@@ -8,7 +8,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::gmm::{Gmm, exp_or_zero, precision_cholesky_of};
+use crate::em_kernels::exp_or_zero;
+use crate::gmm::{Gmm, precision_cholesky_of};
 
 /// Why a regression could not be built or queried.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -30,13 +30,16 @@ mod dataset;
 mod demonstration;
 mod demonstration_csv;
 mod em;
+mod em_kernels;
 mod em_pass;
+mod em_profile;
 mod gmm;
 mod gmr;
 mod gripper;
 mod kmeans;
 mod model;
 mod outcome;
+mod parallel;
 mod policy;
 mod synthetic;
 mod training;
@@ -47,7 +50,7 @@ pub use align::{
 };
 pub use atomic_file::write_atomically;
 pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
-pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k};
+pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_on};
 pub use dataset::{Dataset, DatasetLayout, TaskFrame};
 pub use demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS, TIME_COLUMN};
 pub use demonstration_csv::{
@@ -55,6 +58,11 @@ pub use demonstration_csv::{
     write_demonstration, write_demonstration_folder,
 };
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+// What the GMM benchmark reports per stage; not a stable API.
+#[doc(hidden)]
+pub use em_pass::StageTimes;
+#[doc(hidden)]
+pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy};
@@ -66,4 +74,6 @@ pub use policy::{
     TimeScaling, reproduce_ideal,
 };
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
-pub use training::{KChoice, Training, TrainingError, TrainingSettings, reproduction_error, train};
+pub use training::{
+    FoldStart, KChoice, Training, TrainingError, TrainingSettings, reproduction_error, train,
+};

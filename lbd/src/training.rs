@@ -6,11 +6,12 @@ use crate::align::{Alignment, AlignmentError, AlignmentMethod, GripperEvents, al
 use crate::criteria::{Criterion, Sweep, sweep_k};
 use crate::dataset::{Dataset, DatasetLayout};
 use crate::demonstration::Demonstration;
-use crate::em::{EmSettings, fit_gmm};
+use crate::em::{EmSettings, fit_gmm, fit_gmm_from};
 use crate::gmm::{Gmm, GmmError};
 use crate::gmr::GmrCovariance;
 use crate::gripper::{GripperEvent, GripperPolicy};
 use crate::model::{KSelection, Model, Provenance};
+use crate::parallel::{cores, map_jobs};
 use crate::policy::{ReproductionError, TaskRegression};
 
 /// How K is chosen.
@@ -27,6 +28,18 @@ pub enum KChoice {
     },
 }
 
+/// Where EM starts on each leave-one-out fold (the demonstrations without the held-out one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FoldStart {
+    /// A fresh k-means start on the fold's own data, as the full fit had: nothing the fold's
+    /// model holds has seen the held-out demonstration.
+    KMeans,
+    /// The full fit's parameters for that K: EM needs fewer iterations, but the start has seen
+    /// the held-out demonstration, and EM stopped by `tol` keeps some of that.
+    FullFit,
+}
+
 /// Settings of [`train`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrainingSettings {
@@ -40,6 +53,8 @@ pub struct TrainingSettings {
     pub em: EmSettings,
     /// Whether to fill the leave-one-demonstration-out column (always done for that criterion).
     pub leave_one_out: bool,
+    /// Where EM starts on each leave-one-out fold. Default [`FoldStart::KMeans`].
+    pub fold_start: FoldStart,
     /// How far (metres, one standard deviation) from the demonstrated grasp and release spots the
     /// gripper still acts, beyond the demonstrations' own spread. Default 0.007: the hand then
     /// closes and releases within about 1 cm of the spot.
@@ -57,6 +72,7 @@ impl Default for TrainingSettings {
             },
             em: EmSettings::default(),
             leave_one_out: true,
+            fold_start: FoldStart::KMeans,
             gripper_tolerance_m: 0.007,
         }
     }
@@ -125,6 +141,7 @@ pub fn train(
             &dataset,
             &alignment.demonstrations,
             &settings.em,
+            settings.fold_start,
         )?;
     }
     let best = criterion
@@ -189,21 +206,37 @@ fn learn_gripper(
 /// For every K of the sweep: the mean distance (metres) between a held-out demonstration's hand
 /// and the target reproduced for it from time by a model trained on the others, averaged over
 /// the demonstrations. Unlike AIC and BIC it does not treat correlated samples as independent.
+/// The folds are independent fits and run on every core, largest K first.
 fn fill_leave_one_out(
     sweep: &mut Sweep,
     dataset: &Dataset,
     aligned: &[Demonstration],
     em: &EmSettings,
+    start: FoldStart,
 ) -> Result<(), TrainingError> {
     if aligned.len() < 2 {
         return Err(TrainingError::TooFewForLeaveOneOut(aligned.len()));
     }
-    for row in &mut sweep.rows {
-        let mut total = 0.0;
-        for (held_out, demo) in aligned.iter().enumerate() {
-            let fit = fit_gmm(&dataset.without(held_out), row.k, em)?;
-            total += reproduction_error(&fit.model, &dataset.layout, demo)?;
-        }
+    let folds: Vec<_> = (0..aligned.len()).map(|d| dataset.without(d)).collect();
+    let jobs: Vec<(usize, usize)> = (0..sweep.rows.len())
+        .rev()
+        .flat_map(|row| (0..aligned.len()).map(move |held_out| (row, held_out)))
+        .collect();
+    let errors = map_jobs(&jobs, cores(), |&(row, held_out)| {
+        let data = &folds[held_out];
+        let fit = match start {
+            FoldStart::KMeans => fit_gmm(data, sweep.rows[row].k, em)?,
+            FoldStart::FullFit => fit_gmm_from(data, &sweep.fits[row].model, em)?,
+        };
+        let error = reproduction_error(&fit.model, &dataset.layout, &aligned[held_out])?;
+        Ok::<_, TrainingError>((row, error))
+    });
+    let mut totals = vec![0.0; sweep.rows.len()];
+    for result in errors {
+        let (row, error) = result?;
+        totals[row] += error;
+    }
+    for (row, total) in sweep.rows.iter_mut().zip(totals) {
         row.loo = Some(total / aligned.len() as f64);
     }
     Ok(())

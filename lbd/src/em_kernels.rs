@@ -1,0 +1,387 @@
+//! The SIMD kernels of one EM pass over a block of samples, generic over pulp's [`Simd`] so the
+//! same code runs as AVX2+FMA, NEON or scalar, picked at run time.
+//!
+//! A block's features `z = [1, x, vech(x xᵀ)]` are stored in tiles of [`TILE_VECTORS`] SIMD
+//! vectors of samples, feature by feature: `z[(tile · P + p) · TILE_VECTORS + v]`. Per-component
+//! columns (log-densities, then responsibilities) are stored component by component, each a
+//! contiguous run of the block's samples.
+//!
+//! - [`quadratic_forms`]: `Q = Z Θ`, register-blocked over a tile of samples and up to
+//!   [`MAX_GROUP`] components, one fused multiply-add per sample, feature and component.
+//! - [`responsibilities`]: log-sum-exp over components, loops the compiler vectorises in the
+//!   dispatched target (with a polynomial `exp`, no calls).
+//! - [`accumulate`]: `Σ r z` into per-lane partial sums, register-blocked over two features
+//!   and up to [`MAX_GROUP`] components; the lanes are summed once per pass.
+
+use pulp::Simd;
+
+/// SIMD vectors of samples per tile (the E-step's register block holds `TILE_VECTORS x group`).
+pub(crate) const TILE_VECTORS: usize = 2;
+
+/// Most components per register block: `2 x 6` accumulators plus the loaded operands fit the 16
+/// vector registers of AVX2 and NEON's 32.
+pub(crate) const MAX_GROUP: usize = 6;
+
+/// Widest f64 vector pulp dispatches to (AVX-512), for sizing buffers.
+pub(crate) const MAX_LANES: usize = 8;
+
+/// Splits `k` components into runs of at most [`MAX_GROUP`], as even as possible (7 as 4 + 3,
+/// not 6 + 1, so no run wastes most of its registers).
+pub(crate) fn groups(k: usize) -> impl Iterator<Item = (usize, usize)> {
+    let count = k.div_ceil(MAX_GROUP).max(1);
+    (0..count).map(move |g| {
+        let start = g * k / count;
+        (start, (g + 1) * k / count - start)
+    })
+}
+
+/// Per component of `Θ` (`P x K` coefficients of `ln(w_k N(x | μ_k, Σ_k))` on `z`), packed run by
+/// run of [`groups`]: for each run `(c0, g)`, `P` rows of `g` coefficients.
+pub(crate) fn pack_theta(theta: &[f64], p: usize, k: usize, packed: &mut Vec<f64>) {
+    packed.clear();
+    for (c0, g) in groups(k) {
+        for row in 0..p {
+            packed.extend_from_slice(&theta[row * k + c0..row * k + c0 + g]);
+        }
+    }
+}
+
+/// `out[c][sample] = Σ_p z[sample][p] · Θ[p][c]` for every component `c`: `out` holds `k`
+/// columns of `column` vectors; `z` holds whole tiles of `p` features.
+#[inline(always)]
+pub(crate) fn quadratic_forms<S: Simd>(
+    simd: S,
+    z: &[S::f64s],
+    p: usize,
+    packed_theta: &[f64],
+    k: usize,
+    out: &mut [S::f64s],
+    column: usize,
+) {
+    let (z, _) = z.as_chunks::<TILE_VECTORS>();
+    let mut offset = 0;
+    for (c0, g) in groups(k) {
+        let theta = &packed_theta[offset..offset + p * g];
+        offset += p * g;
+        let out = &mut out[c0 * column..(c0 + g) * column];
+        match g {
+            1 => forms_run::<S, 1>(simd, z, p, theta, out, column),
+            2 => forms_run::<S, 2>(simd, z, p, theta, out, column),
+            3 => forms_run::<S, 3>(simd, z, p, theta, out, column),
+            4 => forms_run::<S, 4>(simd, z, p, theta, out, column),
+            5 => forms_run::<S, 5>(simd, z, p, theta, out, column),
+            _ => forms_run::<S, MAX_GROUP>(simd, z, p, theta, out, column),
+        }
+    }
+}
+
+#[inline(always)]
+fn forms_run<S: Simd, const G: usize>(
+    simd: S,
+    z: &[[S::f64s; TILE_VECTORS]],
+    p: usize,
+    theta: &[f64],
+    out: &mut [S::f64s],
+    column: usize,
+) {
+    let (theta, _) = theta.as_chunks::<G>();
+    for (tile, features) in z.chunks_exact(p).enumerate() {
+        let mut acc = [[simd.splat_f64s(0.0); TILE_VECTORS]; G];
+        for (zv, th) in features.iter().zip(theta) {
+            for (acc, &t) in acc.iter_mut().zip(th) {
+                let t = simd.splat_f64s(t);
+                for (a, &zs) in acc.iter_mut().zip(zv) {
+                    *a = simd.mul_add_e_f64s(zs, t, *a);
+                }
+            }
+        }
+        for (c, acc) in acc.iter().enumerate() {
+            let at = c * column + tile * TILE_VECTORS;
+            out[at..at + TILE_VECTORS].copy_from_slice(acc);
+        }
+    }
+}
+
+/// `lanes[p · k + c] += Σ_samples z[sample][p] · r[c][sample]` for the components in `active`
+/// (per-lane partial sums: the caller adds a vector's lanes once per pass). `r` is `k` columns of
+/// the given length in vectors; `scratch` holds a run of [`MAX_GROUP`] of them, tile by tile.
+#[allow(clippy::too_many_arguments)] // One kernel's operands; a struct would only rename them.
+#[inline(always)]
+pub(crate) fn accumulate<S: Simd>(
+    simd: S,
+    z: &[S::f64s],
+    p: usize,
+    r: (&[S::f64s], usize),
+    active: &[usize],
+    k: usize,
+    lanes: &mut [S::f64s],
+    scratch: &mut [S::f64s],
+) {
+    let (z, _) = z.as_chunks::<TILE_VECTORS>();
+    for (start, g) in groups(active.len()) {
+        let run = &active[start..start + g];
+        let packed = pack_run(z.len() / p, r, run, scratch);
+        match g {
+            0 => {}
+            1 => accumulate_run::<S, 1>(simd, z, p, packed, run, k, lanes),
+            2 => accumulate_run::<S, 2>(simd, z, p, packed, run, k, lanes),
+            3 => accumulate_run::<S, 3>(simd, z, p, packed, run, k, lanes),
+            4 => accumulate_run::<S, 4>(simd, z, p, packed, run, k, lanes),
+            5 => accumulate_run::<S, 5>(simd, z, p, packed, run, k, lanes),
+            _ => accumulate_run::<S, MAX_GROUP>(simd, z, p, packed, run, k, lanes),
+        }
+    }
+}
+
+/// The responsibilities of `run`'s components over `tiles` tiles, tile by tile: for each tile,
+/// each component's [`TILE_VECTORS`] vectors.
+#[inline(always)]
+fn pack_run<'a, V: Copy>(
+    tiles: usize,
+    (r, column): (&[V], usize),
+    run: &[usize],
+    scratch: &'a mut [V],
+) -> &'a [[V; TILE_VECTORS]] {
+    let (packed, _) = scratch[..tiles * run.len() * TILE_VECTORS].as_chunks_mut::<TILE_VECTORS>();
+    for (g, &c) in run.iter().enumerate() {
+        let (source, _) =
+            r[c * column..c * column + tiles * TILE_VECTORS].as_chunks::<TILE_VECTORS>();
+        for (tile, vectors) in source.iter().enumerate() {
+            packed[tile * run.len() + g] = *vectors;
+        }
+    }
+    packed
+}
+
+#[inline(always)]
+fn accumulate_run<S: Simd, const G: usize>(
+    simd: S,
+    z: &[[S::f64s; TILE_VECTORS]],
+    p: usize,
+    r: &[[S::f64s; TILE_VECTORS]],
+    components: &[usize],
+    k: usize,
+    lanes: &mut [S::f64s],
+) {
+    let zero = simd.splat_f64s(0.0);
+    let mut feature = 0;
+    // Two features at a time: each loaded responsibility feeds two accumulators.
+    while feature + 2 <= p {
+        let mut acc = [[zero; G]; 2];
+        for (features, rt) in z.chunks_exact(p).zip(r.chunks_exact(G)) {
+            let (z0, z1) = (features[feature], features[feature + 1]);
+            for v in 0..TILE_VECTORS {
+                for g in 0..G {
+                    let rv = rt[g][v];
+                    acc[0][g] = simd.mul_add_e_f64s(z0[v], rv, acc[0][g]);
+                    acc[1][g] = simd.mul_add_e_f64s(z1[v], rv, acc[1][g]);
+                }
+            }
+        }
+        add_to_lanes(simd, &mut lanes[feature * k..], components, &acc[0]);
+        add_to_lanes(simd, &mut lanes[(feature + 1) * k..], components, &acc[1]);
+        feature += 2;
+    }
+    if feature < p {
+        let mut acc = [zero; G];
+        for (features, rt) in z.chunks_exact(p).zip(r.chunks_exact(G)) {
+            let z0 = features[feature];
+            for v in 0..TILE_VECTORS {
+                for g in 0..G {
+                    acc[g] = simd.mul_add_e_f64s(z0[v], rt[g][v], acc[g]);
+                }
+            }
+        }
+        add_to_lanes(simd, &mut lanes[feature * k..], components, &acc);
+    }
+}
+
+/// `row[c] += acc` for the run's components (a function, not a closure, so it is compiled in
+/// the dispatched target).
+#[inline(always)]
+fn add_to_lanes<S: Simd, const G: usize>(
+    simd: S,
+    row: &mut [S::f64s],
+    components: &[usize],
+    acc: &[S::f64s; G],
+) {
+    for (&c, &a) in components.iter().zip(acc) {
+        row[c] = simd.add_f64s(row[c], a);
+    }
+}
+
+/// Turns the first `b` samples of the `k` columns of log-weighted densities in `q` (each
+/// `column` long) into responsibilities, in place, and zeroes the rest of each column; returns
+/// `Σ ln Σ_c exp q`, the block's log-likelihood. `scratch` is the per-sample maximum and sum,
+/// `column` values each. `fused`: `exp` uses fused multiply-adds (only where they are
+/// instructions).
+#[inline(always)]
+pub(crate) fn responsibilities(
+    q: &mut [f64],
+    column: usize,
+    k: usize,
+    b: usize,
+    scratch: [&mut [f64]; 2],
+    fused: bool,
+) -> f64 {
+    if fused {
+        log_sum_exp(q, column, k, b, scratch, f64::mul_add)
+    } else {
+        log_sum_exp(q, column, k, b, scratch, |a, b, c| a * b + c)
+    }
+}
+
+#[inline(always)]
+fn log_sum_exp(
+    q: &mut [f64],
+    column: usize,
+    k: usize,
+    b: usize,
+    [max, sum]: [&mut [f64]; 2],
+    mul_add: impl Fn(f64, f64, f64) -> f64 + Copy,
+) -> f64 {
+    let (max, sum) = (&mut max[..b], &mut sum[..b]);
+    max.copy_from_slice(&q[..b]);
+    for c in 1..k {
+        for (m, v) in max.iter_mut().zip(&q[c * column..c * column + b]) {
+            *m = m.max(*v);
+        }
+    }
+    sum.fill(0.0);
+    for c in 0..k {
+        for ((v, m), s) in q[c * column..c * column + b]
+            .iter_mut()
+            .zip(max.iter())
+            .zip(sum.iter_mut())
+        {
+            *v = exp_or_zero_by(*v - m, mul_add);
+            *s += *v;
+        }
+    }
+    let log_likelihood = max.iter().sum::<f64>() + ln_of_product(sum);
+    for s in sum.iter_mut() {
+        *s = 1.0 / *s;
+    }
+    for c in 0..k {
+        let col = &mut q[c * column..(c + 1) * column];
+        for (v, inv) in col[..b].iter_mut().zip(sum.iter()) {
+            *v *= inv;
+        }
+        col[b..].fill(0.0);
+    }
+    log_likelihood
+}
+
+/// `Σ ln v` for values of at least 1 (each `v` is a sum with a term `e⁰`): the logarithm of
+/// running products, one `ln` per stretch that stays below `1e250` instead of one per value.
+fn ln_of_product(values: &[f64]) -> f64 {
+    let mut total = 0.0;
+    let mut product = 1.0;
+    for &v in values {
+        product *= v;
+        if product > 1e250 {
+            total += product.ln();
+            product = 1.0;
+        }
+    }
+    total + product.ln()
+}
+
+/// Below this argument [`exp_or_zero`] returns 0: `e⁻⁵⁰⁰ ≈ 7e-218` changes no sum of terms
+/// one of which is 1.
+const EXP_FLOOR: f64 = -500.0;
+
+/// `eˣ` to about 1 ulp for `x` in `[-500, 0]` (0 below), branch-free so a loop of it vectorises:
+/// `x = n ln 2 + r` (Cody and Waite's two-part `ln 2`, exact for these `n`), `eʳ` by its Taylor
+/// series to degree 13 (truncation below 1e-17 for `|r| <= ln 2 / 2`), `2ⁿ` built in the exponent
+/// bits.
+#[inline(always)]
+pub(crate) fn exp_or_zero(x: f64) -> f64 {
+    exp_or_zero_by(x, |a, b, c| a * b + c)
+}
+
+/// [`exp_or_zero`] with the given `a * b + c`, fused or not.
+#[inline(always)]
+fn exp_or_zero_by(x: f64, mul_add: impl Fn(f64, f64, f64) -> f64) -> f64 {
+    // 1.5 · 2⁵²: adding it rounds to an integer, kept in the low mantissa bits.
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    let clamped = x.max(EXP_FLOOR);
+    let shifted = mul_add(clamped, std::f64::consts::LOG2_E, ROUND);
+    let n = shifted - ROUND;
+    let r = mul_add(-n, LN2_LO, mul_add(-n, LN2_HI, clamped));
+    let mut poly = INVERSE_FACTORIALS[13];
+    for &c in INVERSE_FACTORIALS[..13].iter().rev() {
+        poly = mul_add(poly, r, c);
+    }
+    let exponent = shifted
+        .to_bits()
+        .wrapping_sub(ROUND.to_bits())
+        .wrapping_add(1023)
+        << 52;
+    let value = poly * f64::from_bits(exponent);
+    if x < EXP_FLOOR { 0.0 } else { value }
+}
+
+/// `1 / d!` for `d` in `0..=13`, the Taylor coefficients of `eʳ`.
+const INVERSE_FACTORIALS: [f64; 14] = {
+    let mut out = [1.0; 14];
+    let mut factorial = 1.0;
+    let mut d = 1;
+    while d < 14 {
+        factorial *= d as f64;
+        out[d] = 1.0 / factorial;
+        d += 1;
+    }
+    out
+};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp_matches_the_library_to_a_few_ulps() {
+        let mut worst = 0.0_f64;
+        for i in 0..=200_000 {
+            let x = -500.0 * i as f64 / 200_000.0;
+            let exact = x.exp();
+            worst = worst.max(((exp_or_zero(x) - exact) / exact).abs());
+        }
+        assert!(worst < 4.0 * f64::EPSILON, "worst relative error {worst:e}");
+        let fused = |x: f64| exp_or_zero_by(x, f64::mul_add);
+        for i in 0..=20_000 {
+            let x = -500.0 * i as f64 / 20_000.0;
+            assert!((fused(x) - x.exp()).abs() <= 4.0 * f64::EPSILON * x.exp());
+        }
+        assert_eq!(exp_or_zero(0.0), 1.0);
+        assert_eq!(exp_or_zero(-500.5), 0.0);
+        assert_eq!(exp_or_zero(f64::NEG_INFINITY), 0.0);
+    }
+
+    #[test]
+    fn groups_cover_every_component_evenly() {
+        for k in 0..=20 {
+            let runs: Vec<_> = groups(k).collect();
+            assert_eq!(runs.iter().map(|r| r.1).sum::<usize>(), k);
+            let mut next = 0;
+            for &(start, len) in &runs {
+                assert_eq!(start, next);
+                assert!(len <= MAX_GROUP);
+                next += len;
+            }
+            let (lo, hi) = runs
+                .iter()
+                .fold((usize::MAX, 0), |(lo, hi), r| (lo.min(r.1), hi.max(r.1)));
+            assert!(k == 0 || hi - lo <= 1, "k = {k}: {runs:?}");
+        }
+    }
+
+    #[test]
+    fn ln_of_product_is_the_sum_of_logs() {
+        let values: Vec<f64> = (0..5000).map(|i| 1.0 + (i % 97) as f64 / 7.0).collect();
+        let direct: f64 = values.iter().map(|v| v.ln()).sum();
+        assert!((ln_of_product(&values) - direct).abs() < 1e-12 * direct);
+    }
+}

@@ -1,0 +1,81 @@
+//! Where an EM iteration's time goes, stage by stage, with the floating-point work each stage
+//! does: what `benches/gmm.rs` prints as GFLOP/s. Not part of the stable API.
+
+use std::time::{Duration, Instant};
+
+use nalgebra::DMatrix;
+
+use crate::em::{Problem, check_data};
+use crate::em_pass::{Normalise, StageTimes, Workspace};
+use crate::gmm::{Gmm, GmmError};
+
+/// Floating-point operations an EM run did, by stage (a fused multiply-add counts as two).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageFlops {
+    /// `N · M(M+1)/2` products per pass.
+    pub features: f64,
+    /// `2 N P K` per pass.
+    pub forms: f64,
+    /// [`RESPONSIBILITY_FLOPS`] per sample and component, per pass.
+    pub responsibilities: f64,
+    /// `2 P` per sample and component that had any responsibility in its block.
+    pub accumulate: f64,
+}
+
+/// Operations per sample and component in the log-sum-exp: the maximum, the shift, the `exp`
+/// (4 for the reduction, 26 for the degree-13 polynomial, 1 for the scale), the sum, the
+/// normalisation.
+pub const RESPONSIBILITY_FLOPS: f64 = 35.0;
+
+/// An EM run's stages timed (see [`profile_em`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmProfile {
+    /// EM iterations run.
+    pub iterations: usize,
+    /// Time in each stage of the passes, over all iterations.
+    pub stages: StageTimes,
+    /// Time in the M-step's parameter updates (the Cholesky factors), over all iterations.
+    pub m_step: Duration,
+    /// Work done in each stage of the passes, over all iterations.
+    pub flops: StageFlops,
+    /// f64 lanes of the SIMD target the passes ran in (1: scalar).
+    pub simd_lanes: usize,
+}
+
+/// Runs `iterations` EM iterations on `data` from `initial` (no convergence test), timing each
+/// stage.
+pub fn profile_em(
+    data: &DMatrix<f64>,
+    initial: &Gmm,
+    iterations: usize,
+    reg_covar: f64,
+) -> Result<EmProfile, GmmError> {
+    check_data(data, initial.n_components())?;
+    let problem = Problem::new(data);
+    let (n, m, k) = (data.nrows(), data.ncols(), initial.n_components());
+    let mut ws = Workspace::new(n, m, k);
+    let mut model = problem.shifted(initial, -1.0);
+    let mut stages = StageTimes::default();
+    let mut m_step = Duration::ZERO;
+    for iteration in 1..=iterations {
+        ws.timed_pass(&problem.x, &model, &mut stages);
+        let start = Instant::now();
+        model = ws.m_step(reg_covar, iteration, Normalise::BySum)?;
+        m_step += start.elapsed();
+    }
+    let p = (1 + m + m * (m + 1) / 2) as f64;
+    let passes = iterations as f64;
+    let (n, m, k) = (n as f64, m as f64, k as f64);
+    Ok(EmProfile {
+        iterations,
+        stages,
+        m_step,
+        flops: StageFlops {
+            features: passes * n * m * (m + 1.0) / 2.0,
+            forms: passes * 2.0 * n * p * k,
+            responsibilities: passes * n * k * RESPONSIBILITY_FLOPS,
+            accumulate: 2.0 * p * ws.accumulated as f64,
+        },
+        simd_lanes: ws.simd_lanes,
+    })
+}
