@@ -305,8 +305,9 @@ pub(crate) fn exp_or_zero(x: f64) -> f64 {
 fn exp_or_zero_by(x: f64, mul_add: impl Fn(f64, f64, f64) -> f64) -> f64 {
     // 1.5 · 2⁵²: adding it rounds to an integer, kept in the low mantissa bits.
     const ROUND: f64 = 6_755_399_441_055_744.0;
-    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    // ln 2 split as in fdlibm: the high part's low 32 bits are zero, so `n · LN2_HI` is exact.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
     let clamped = x.max(EXP_FLOOR);
     let shifted = mul_add(clamped, std::f64::consts::LOG2_E, ROUND);
     let n = shifted - ROUND;

@@ -32,7 +32,7 @@ pub(crate) fn map_jobs<J: Sync, R: Send>(
     };
     let mut indexed: Vec<(usize, R)> = Vec::with_capacity(jobs.len());
     std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads).map(|_| scope.spawn(&work)).collect();
+        let workers: Vec<_> = (0..threads).map(|_| scope.spawn(work)).collect();
         for worker in workers {
             let done = worker
                 .join()
