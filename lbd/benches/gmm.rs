@@ -160,6 +160,12 @@ fn benches(c: &mut Criterion) {
         b.iter(|| fit_gmm(black_box(&data), 6, &settings).unwrap())
     });
     // k-means alone, as the fit starts (with the default seed, not the one the fit draws).
+    let kmeans = KMeans::fit(&data, 6, &settings.kmeans).unwrap();
+    println!(
+        "embody-bench: kmeans_k6 lloyd_iterations={} converged={}",
+        kmeans.iterations(),
+        kmeans.converged()
+    );
     c.bench_function("kmeans_k6", |b| {
         b.iter(|| KMeans::fit(black_box(&data), 6, &settings.kmeans).unwrap())
     });

@@ -2,10 +2,13 @@
 //!
 //! Used to initialise EM (as scikit-learn's `GaussianMixture(init_params="kmeans")` does), and
 //! usable alone. Data is one row per sample, one column per dimension.
+//!
+//! Speed: every loop runs over the samples of one dimension (a contiguous column), in chunks
+//! that stay in L1, so the compiler vectorises it in the SIMD target pulp dispatches to; the
+//! distances are exact `|x - c|²`, not the expansion through `x · c`.
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Par};
 use nalgebra::DMatrix;
+use pulp::{Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -80,42 +83,48 @@ impl KMeans {
         settings: &KMeansSettings,
     ) -> Result<Self, KMeansError> {
         check_data(data, k)?;
-        // Centred (distances are shift-invariant; the expansion in `Assigner` is better
-        // conditioned near the origin), one contiguous column per sample.
+        // Centred: distances are shift-invariant, and the sums of the centre update lose less.
         let offset = data.row_mean().transpose();
-        let mut samples = data.transpose();
-        for mut s in samples.column_iter_mut() {
-            s -= &offset;
+        let mut x = data.clone();
+        for (mut col, o) in x.column_iter_mut().zip(offset.iter()) {
+            col.add_scalar_mut(-o);
         }
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-        let mut centers = seed_plus_plus(&samples, k, &mut rng);
+        let mut centers = seed_plus_plus(&x, k, &mut rng);
         let tol = settings.tol * mean_variance(data);
 
-        let n = samples.ncols();
+        let n = x.nrows();
         let mut labels = vec![0_usize; n];
         let mut distances = vec![0.0_f64; n];
-        let mut assigner = Assigner::new(&samples, k);
-        assigner.assign(&samples, &centers, &mut labels, &mut distances);
+        let assign = |centers: &DMatrix<f64>, labels: &mut [usize], distances: &mut [f64]| {
+            pulp::Arch::new().dispatch(Assign {
+                x: &x,
+                centers,
+                labels,
+                distances,
+            })
+        };
+        assign(&centers, &mut labels, &mut distances);
         let mut next = centers.clone();
         let mut iterations = 0;
         let mut converged = false;
         while iterations < settings.max_iter {
             iterations += 1;
-            update_centers(&samples, &labels, &distances, &mut next);
+            pulp::Arch::new().dispatch(UpdateCenters {
+                x: &x,
+                labels: &labels,
+                distances: &distances,
+                centers: &mut next,
+            });
             let shift: f64 = (&next - &centers).norm_squared();
             std::mem::swap(&mut centers, &mut next);
-            let changed = assigner.assign(&samples, &centers, &mut labels, &mut distances);
+            let changed = assign(&centers, &mut labels, &mut distances);
             if !changed || shift <= tol {
                 converged = true;
                 break;
             }
         }
-        // Exact distances for the reported inertia.
-        let inertia = samples
-            .column_iter()
-            .zip(&labels)
-            .map(|(s, &l)| squared_distance(s.as_slice(), centers.column(l).as_slice()))
-            .sum();
+        let inertia = distances.iter().sum();
         for mut c in centers.column_iter_mut() {
             c += &offset;
         }
@@ -194,23 +203,67 @@ fn mean_variance(data: &DMatrix<f64>) -> f64 {
     total / data.ncols() as f64
 }
 
-fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
+/// Samples per chunk of the sample loops: a chunk's distances stay in L1.
+const CHUNK: usize = 512;
+
+/// SIMD vectors of samples per tile of [`squared_distances`]: four independent sums cover the
+/// latency of the fused multiply-add.
+const TILE_VECTORS: usize = 4;
+
+/// `out[n] = |x_n - point|²` for the rows `start..start + out.len()` of `x` (N x M), a tile of
+/// [`TILE_VECTORS`] SIMD vectors of samples at a time with the sums in registers across the
+/// dimensions.
+#[inline(always)]
+fn squared_distances<S: Simd>(
+    simd: S,
+    x: &DMatrix<f64>,
+    start: usize,
+    point: &[f64],
+    out: &mut [f64],
+) {
+    let n = x.nrows();
+    let xs = x.as_slice();
+    let tile = TILE_VECTORS * S::F64_LANES;
+    let full = out.len() / tile * tile;
+    let (tiles, _) = S::as_mut_simd_f64s(&mut out[..full]);
+    for (t, vectors) in tiles.chunks_exact_mut(TILE_VECTORS).enumerate() {
+        let first = start + t * tile;
+        let mut acc = [simd.splat_f64s(0.0); TILE_VECTORS];
+        for (i, &p) in point.iter().enumerate() {
+            let (column, _) = S::as_simd_f64s(&xs[i * n + first..i * n + first + tile]);
+            let p = simd.splat_f64s(p);
+            for (a, &v) in acc.iter_mut().zip(column) {
+                let d = simd.sub_f64s(v, p);
+                *a = simd.mul_add_e_f64s(d, d, *a);
+            }
+        }
+        vectors.copy_from_slice(&acc);
+    }
+    for (offset, d) in out.iter_mut().enumerate().skip(full) {
+        *d = point
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| (xs[i * n + start + offset] - p).powi(2))
+            .sum();
+    }
 }
 
 /// Greedy k-means++ (Arthur & Vassilvitskii, with scikit-learn's `2 + ln k` local trials): each
 /// new centre is the best of a few candidates drawn with probability proportional to the squared
-/// distance to the nearest centre so far. `samples` is M x N; the result is M x K.
-fn seed_plus_plus(samples: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMatrix<f64> {
-    let (m, n) = samples.shape();
+/// distance to the nearest centre so far. `x` is N x M; the result is M x K.
+fn seed_plus_plus(x: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMatrix<f64> {
+    let (n, m) = x.shape();
     let trials = 2 + (k as f64).ln().floor() as usize;
     let mut centers = DMatrix::zeros(m, k);
     let first = rng.random_range(0..n);
-    centers.set_column(0, &samples.column(first));
-    let mut closest: Vec<f64> = samples
-        .column_iter()
-        .map(|s| squared_distance(s.as_slice(), samples.column(first).as_slice()))
-        .collect();
+    centers.set_column(0, &x.row(first).transpose());
+    let mut closest = vec![0.0; n];
+    pulp::Arch::new().dispatch(NearestSoFar {
+        x,
+        candidate: first,
+        closest: None,
+        out: &mut closest,
+    });
     let mut candidate_dist = vec![0.0; n];
     let mut best_dist = vec![0.0; n];
     for c in 1..k {
@@ -218,13 +271,12 @@ fn seed_plus_plus(samples: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMa
         let mut best: Option<(usize, f64)> = None;
         for _ in 0..trials {
             let candidate = draw_proportional(&closest, potential, rng);
-            let cand = samples.column(candidate);
-            for (d, (s, old)) in candidate_dist
-                .iter_mut()
-                .zip(samples.column_iter().zip(&closest))
-            {
-                *d = old.min(squared_distance(s.as_slice(), cand.as_slice()));
-            }
+            pulp::Arch::new().dispatch(NearestSoFar {
+                x,
+                candidate,
+                closest: Some(&closest),
+                out: &mut candidate_dist,
+            });
             let pot: f64 = candidate_dist.iter().sum();
             if best.is_none_or(|(_, p)| pot < p) {
                 best = Some((candidate, pot));
@@ -232,11 +284,42 @@ fn seed_plus_plus(samples: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMa
             }
         }
         if let Some((index, _)) = best {
-            centers.set_column(c, &samples.column(index));
+            centers.set_column(c, &x.row(index).transpose());
             closest.copy_from_slice(&best_dist);
         }
     }
     centers
+}
+
+/// `out[n] = min(closest[n], |x_n - x_candidate|²)` (no minimum without `closest`).
+struct NearestSoFar<'a> {
+    x: &'a DMatrix<f64>,
+    candidate: usize,
+    closest: Option<&'a [f64]>,
+    out: &'a mut [f64],
+}
+
+impl WithSimd for NearestSoFar<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Self {
+            x,
+            candidate,
+            closest,
+            out,
+        } = self;
+        let point: Vec<f64> = x.row(candidate).iter().copied().collect();
+        for (start, chunk) in (0..).step_by(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            squared_distances(simd, x, start, &point, chunk);
+            if let Some(closest) = closest {
+                for (d, &c) in chunk.iter_mut().zip(&closest[start..]) {
+                    *d = d.min(c);
+                }
+            }
+        }
+    }
 }
 
 /// An index drawn with probability `weights[i] / total`; uniform when all weights are zero.
@@ -256,61 +339,47 @@ fn draw_proportional(weights: &[f64], total: f64, rng: &mut ChaCha8Rng) -> usize
     weights.iter().rposition(|w| *w > 0.0).unwrap_or(0)
 }
 
-/// Nearest-centre assignment by `|x - c|² = |x|² - 2 x·c + |c|²`, the `x·c` for all pairs
-/// from one product (as scikit-learn does).
-struct Assigner {
-    norms: Vec<f64>,
-    /// `Cᵀ X`, K x N.
-    gram: DMatrix<f64>,
+/// Labels each sample with its nearest centre (the first on ties) and records that squared
+/// distance; returns whether any label changed.
+struct Assign<'a> {
+    x: &'a DMatrix<f64>,
+    /// M x K.
+    centers: &'a DMatrix<f64>,
+    labels: &'a mut [usize],
+    distances: &'a mut [f64],
 }
 
-impl Assigner {
-    fn new(samples: &DMatrix<f64>, k: usize) -> Self {
-        Self {
-            norms: samples.column_iter().map(|s| s.norm_squared()).collect(),
-            gram: DMatrix::zeros(k, samples.ncols()),
-        }
-    }
+impl WithSimd for Assign<'_> {
+    type Output = bool;
 
-    /// Labels each sample with its nearest centre; returns whether any label changed.
-    fn assign(
-        &mut self,
-        samples: &DMatrix<f64>,
-        centers: &DMatrix<f64>,
-        labels: &mut [usize],
-        distances: &mut [f64],
-    ) -> bool {
-        let (m, k) = centers.shape();
-        let n = samples.ncols();
-        matmul(
-            faer::MatMut::from_column_major_slice_mut(self.gram.as_mut_slice(), k, n),
-            Accum::Replace,
-            faer::MatRef::from_column_major_slice(centers.as_slice(), m, k).transpose(),
-            faer::MatRef::from_column_major_slice(samples.as_slice(), m, n),
-            1.0,
-            Par::Seq,
-        );
-        let center_norms: Vec<f64> = centers.column_iter().map(|c| c.norm_squared()).collect();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> bool {
+        let Self {
+            x,
+            centers,
+            labels,
+            distances,
+        } = self;
+        let mut d = [0.0; CHUNK];
+        let mut best = [0_u32; CHUNK];
         let mut changed = false;
-        for (((g, x_norm), label), dist) in self
-            .gram
-            .as_slice()
-            .chunks_exact(k)
-            .zip(&self.norms)
-            .zip(labels.iter_mut())
-            .zip(distances.iter_mut())
-        {
-            let (mut best, mut best_d) = (0, f64::INFINITY);
-            for (c, (dot, c_norm)) in g.iter().zip(&center_norms).enumerate() {
-                let d = c_norm - 2.0 * dot;
-                // Selects, not branches: which centre wins is data, not a pattern.
-                let closer = d < best_d;
-                best = if closer { c } else { best };
-                best_d = if closer { d } else { best_d };
+        for (start, best_d) in (0..).step_by(CHUNK).zip(distances.chunks_mut(CHUNK)) {
+            let len = best_d.len();
+            best_d.fill(f64::INFINITY);
+            for (c, center) in centers.column_iter().enumerate() {
+                squared_distances(simd, x, start, center.as_slice(), &mut d[..len]);
+                let c = c as u32;
+                for ((b, l), &dc) in best_d.iter_mut().zip(&mut best[..len]).zip(&d[..len]) {
+                    // Selects, not branches: which centre wins is data, not a pattern.
+                    let closer = dc < *b;
+                    *l = if closer { c } else { *l };
+                    *b = if closer { dc } else { *b };
+                }
             }
-            changed |= *label != best;
-            *label = best;
-            *dist = (best_d + x_norm).max(0.0);
+            for (label, &b) in labels[start..start + len].iter_mut().zip(&best[..len]) {
+                changed |= *label != b as usize;
+                *label = b as usize;
+            }
         }
         changed
     }
@@ -318,46 +387,83 @@ impl Assigner {
 
 /// Centres as the means of their samples. A cluster left empty takes the sample farthest from
 /// its own centre (scikit-learn's rule), taken from a cluster that keeps at least one sample.
-fn update_centers(
-    samples: &DMatrix<f64>,
-    labels: &[usize],
-    distances: &[f64],
-    centers: &mut DMatrix<f64>,
-) {
-    let (m, k) = centers.shape();
-    let mut counts = vec![0_usize; k];
-    centers.fill(0.0);
-    let sums = centers.as_mut_slice();
-    for (s, &label) in samples.as_slice().chunks_exact(m).zip(labels) {
-        for (acc, v) in sums[label * m..(label + 1) * m].iter_mut().zip(s) {
-            *acc += v;
+struct UpdateCenters<'a> {
+    x: &'a DMatrix<f64>,
+    labels: &'a [usize],
+    distances: &'a [f64],
+    /// M x K.
+    centers: &'a mut DMatrix<f64>,
+}
+
+/// Lanes of the partial sums of the centre update (8: one AVX-512 vector, two AVX2 ones).
+const LANES: usize = 8;
+
+/// `Σ values` in [`LANES`] partial sums, so the loop vectorises.
+#[inline(always)]
+fn sum_in_lanes(values: &[f64]) -> f64 {
+    let (chunks, rest) = values.as_chunks::<LANES>();
+    let mut acc = [0.0; LANES];
+    for chunk in chunks {
+        for (a, v) in acc.iter_mut().zip(chunk) {
+            *a += v;
         }
-        counts[label] += 1;
     }
-    let mut taken: Vec<usize> = Vec::new();
-    for c in 0..k {
-        if counts[c] == 0 {
-            let farthest = distances
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| !taken.contains(i) && counts[labels[*i]] > 1)
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .map(|(i, _)| i);
-            if let Some(i) = farthest {
-                taken.push(i);
-                // Move the sample out of its old cluster into the empty one.
-                let old = labels[i];
-                let mut from = centers.column_mut(old);
-                from -= samples.column(i);
-                counts[old] -= 1;
-                centers.set_column(c, &samples.column(i));
-                counts[c] = 1;
+    acc.iter().sum::<f64>() + rest.iter().sum::<f64>()
+}
+
+impl WithSimd for UpdateCenters<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _: S) {
+        let Self {
+            x,
+            labels,
+            distances,
+            centers,
+        } = self;
+        let k = centers.ncols();
+        let n = labels.len();
+        let xs = x.as_slice();
+        let mut counts = vec![0_usize; k];
+        centers.fill(0.0);
+        // Run by run of equal labels (long ones: the samples are consecutive in time), each
+        // dimension's run a contiguous slice.
+        let mut start = 0;
+        while let Some(&c) = labels.get(start) {
+            let len = labels[start..].iter().take_while(|&&l| l == c).count();
+            for (i, sum) in centers.column_mut(c).iter_mut().enumerate() {
+                *sum += sum_in_lanes(&xs[i * n + start..i * n + start + len]);
+            }
+            counts[c] += len;
+            start += len;
+        }
+        let mut taken: Vec<usize> = Vec::new();
+        for c in 0..k {
+            if counts[c] == 0 {
+                let farthest = distances
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| !taken.contains(i) && counts[labels[*i]] > 1)
+                    .max_by(|a, b| a.1.total_cmp(b.1))
+                    .map(|(i, _)| i);
+                if let Some(i) = farthest {
+                    taken.push(i);
+                    // Move the sample out of its old cluster into the empty one.
+                    let old = labels[i];
+                    let sample = x.row(i).transpose();
+                    let mut from = centers.column_mut(old);
+                    from -= &sample;
+                    counts[old] -= 1;
+                    centers.set_column(c, &sample);
+                    counts[c] = 1;
+                }
             }
         }
-    }
-    for (mut center, &count) in centers.column_iter_mut().zip(&counts) {
-        if count > 0 {
-            center /= count as f64;
+        for (mut center, &count) in centers.column_iter_mut().zip(&counts) {
+            if count > 0 {
+                center /= count as f64;
+            }
         }
     }
 }
