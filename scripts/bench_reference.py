@@ -145,7 +145,13 @@ def sklearn_sweep(x, ctx):
             iterations.append(quiet_fit(gaussian_mixture(k), x).n_iter_)
 
     seconds = best_time(run, max(1, ctx["repeat"] // 3))
-    return Timing(seconds, sum(iterations), f"K={SWEEP.start}..{SWEEP.stop - 1}")
+    ctx["sweep"] = Timing(seconds, sum(iterations), f"K={SWEEP.start}..{SWEEP.stop - 1}, 1 thread")
+    return ctx["sweep"]
+
+
+def sklearn_sweep_again(x, ctx):
+    """The sweep just timed, against Embody's single-threaded sweep."""
+    return ctx["sweep"]
 
 
 # ---------------------------------------------------------------- GMR: numpy and the gmr package
@@ -299,7 +305,10 @@ COMPARISONS = [
         "scikit-learn GaussianMixture",
         sklearn_fixed_iterations,
     ),
-    Comparison("K sweep 1..10", "sweep/gmm_sweep_k1_10", "scikit-learn GaussianMixture", sklearn_sweep),
+    Comparison("K sweep 1..10, Embody on every core", "sweep/gmm_sweep_k1_10", "scikit-learn GaussianMixture",
+               sklearn_sweep),
+    Comparison("K sweep 1..10, both 1 thread", "sweep/gmm_sweep_k1_10_1_thread", "scikit-learn GaussianMixture",
+               sklearn_sweep_again),
     Comparison("GMR query + covariance, K=6", "gmr_query_k6", "numpy (precomputed)", numpy_gmr),
     Comparison("GMR query + covariance, K=6", "gmr_query_k6", "gmr package", gmr_package),
     Comparison("DTW cost, 4-D", "dtw_cost", "dtaidistance (C)", dtaidistance_cost),
@@ -339,6 +348,14 @@ def cpu_model():
     import platform
 
     return platform.processor() or platform.machine()
+
+
+def load_average():
+    """The 1, 5 and 15 minute load averages, where the OS has them."""
+    try:
+        return " ".join(f"{v:.2f}" for v in os.getloadavg())
+    except OSError:
+        return "unknown"
 
 
 def blas_description():
@@ -409,7 +426,7 @@ def main():
     print(f"data: {demo_dir} ({x.shape[0]} x {x.shape[1]}), Python single-threaded", file=sys.stderr)
     import sklearn
 
-    print(f"cpu: {cpu_model()}, {os.cpu_count()} logical CPUs")
+    print(f"cpu: {cpu_model()}, {os.cpu_count()} logical CPUs, load average {load_average()}")
     print(f"numpy {np.__version__}, scikit-learn {sklearn.__version__}, BLAS: {blas_description()}")
 
     ctx = {"repeat": 3 if args.quick else 5, "demo_dir": demo_dir}
@@ -451,6 +468,11 @@ def main():
     print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
     for r in rows:
         print(line(r))
+    print(f"\nload average at the end: {load_average()} (other work on the machine slows both sides)")
+    train = CRITERION / "train" / "train_default" / "new" / "sample.json"
+    if train.exists():
+        print(f"\nTrain with the defaults (align, K = 1..10, leave-one-out; every core): "
+              f"{fmt_time(criterion_seconds('train/train_default'))} (best of criterion's samples)")
 
 
 if __name__ == "__main__":
