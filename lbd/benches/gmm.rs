@@ -56,14 +56,25 @@ impl WithSimd for FmaPeak {
     }
 }
 
-/// Best of a few runs, in FLOP/s.
+/// Best of many short runs (on a shared machine some land in a quiet time slice), in FLOP/s.
 fn fma_peak() -> (f64, usize) {
-    (0..5)
-        .map(|_| pulp::Arch::new().dispatch(FmaPeak { rounds: 2_000_000 }))
+    (0..100)
+        .map(|_| pulp::Arch::new().dispatch(FmaPeak { rounds: 100_000 }))
         .fold(
             (0.0, 1),
             |best, run| if run.0 > best.0 { run } else { best },
         )
+}
+
+/// This process's CPU time (user + system, all threads) from `/proc/self/stat`, in seconds;
+/// `None` off Linux. Wall time on a loaded machine counts the waits; CPU time does not.
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the `(comm)`: utime and stime are the 12th and 13th, in clock ticks.
+    let fields: Vec<&str> = stat.rsplit(')').next()?.split_whitespace().collect();
+    let ticks = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    // USER_HZ is 100 on the Linux targets this runs on.
+    Some(ticks / 100.0)
 }
 
 /// The EM iteration's cost by stage, best of a few runs, as `embody-bench:` lines.
@@ -214,7 +225,10 @@ fn benches(c: &mut Criterion) {
             fold_start,
             ..defaults.clone()
         };
+        let (wall, cpu) = (Instant::now(), process_cpu_seconds());
         let selection = train(&demos, &settings).unwrap().model.selection;
+        let wall = wall.elapsed().as_secs_f64();
+        let cpu = cpu.zip(process_cpu_seconds()).map(|(a, b)| b - a);
         let by = |criterion| {
             let i = selection
                 .table
@@ -232,7 +246,8 @@ fn benches(c: &mut Criterion) {
             .map(|r| format!("{:.4}", r.loo.unwrap_or(f64::NAN)))
             .collect();
         println!(
-            "embody-bench: train fold_start={fold_start:?}: K by AIC {}, by BIC {}, by LOO {}; LOO [m] by K: {}",
+            "embody-bench: train fold_start={fold_start:?}: {wall:.2} s wall, {} CPU; K by AIC {}, by BIC {}, by LOO {}; LOO [m] by K: {}",
+            cpu.map_or("?".to_owned(), |c| format!("{c:.2} s")),
             by(KCriterion::Aic),
             by(KCriterion::Bic),
             by(KCriterion::LeaveOneOut),

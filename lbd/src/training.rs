@@ -35,8 +35,11 @@ pub enum FoldStart {
     /// A fresh k-means start on the fold's own data, as the full fit had: nothing the fold's
     /// model holds has seen the held-out demonstration.
     KMeans,
-    /// The full fit's parameters for that K: EM needs fewer iterations, but the start has seen
-    /// the held-out demonstration, and EM stopped by `tol` keeps some of that.
+    /// The full fit's parameters for that K: no k-means and fewer EM iterations (about 40%
+    /// less CPU for the default Train), but the start has seen the held-out demonstration, and
+    /// EM stopped by `tol` keeps some of that. On the synthetic sets (seeds 1 to 3) it moved the
+    /// error at K >= 7 by up to 0.007 m, and for seed 2 the K the error picks from 10 to 9, so
+    /// it is not the default.
     FullFit,
 }
 
