@@ -499,16 +499,37 @@ mod tests {
                 wiggle
             }
         });
+        let expected = expected_stats(&x, &model);
+        let exact = model.log_likelihood(&x).unwrap();
+        let check = |(total, stats): (f64, DMatrix<f64>), target: &str| {
+            let scale = expected.amax();
+            assert!(
+                (&stats - &expected).amax() < 1e-9 * scale,
+                "{target}: {stats}\nvs\n{expected}"
+            );
+            assert!((total - exact).abs() < 1e-9 * exact.abs(), "{target}");
+        };
         let mut ws = Workspace::new(n, 2, 3);
         let total = ws.pass(&x, &model, true);
-        let expected = expected_stats(&x, &model);
-        let scale = expected.amax();
-        assert!(
-            (&ws.stats - &expected).amax() < 1e-9 * scale,
-            "{}\nvs\n{expected}",
-            ws.stats
-        );
-        let exact = model.log_likelihood(&x).unwrap();
-        assert!((total - exact).abs() < 1e-9 * exact.abs());
+        check((total, ws.stats.clone()), "dispatched");
+        // Every lane width pulp can dispatch to, emulated, whatever this CPU has.
+        check(pass_in(pulp::Scalar::new(), &x, &model), "scalar");
+        check(pass_in(pulp::Scalar128b, &x, &model), "2 lanes");
+        check(pass_in(pulp::Scalar256b, &x, &model), "4 lanes");
+        check(pass_in(pulp::Scalar512b, &x, &model), "8 lanes");
+    }
+
+    /// A pass with its statistics in the given SIMD target.
+    fn pass_in<S: Simd>(simd: S, x: &DMatrix<f64>, model: &Gmm) -> (f64, DMatrix<f64>) {
+        let mut ws = Workspace::new(x.nrows(), x.ncols(), model.n_components());
+        ws.set_theta(model);
+        let total = Pass {
+            ws: &mut ws,
+            x,
+            source: Responsibilities::Posterior { accumulate: true },
+            times: None,
+        }
+        .with_simd(simd);
+        (total, ws.stats)
     }
 }

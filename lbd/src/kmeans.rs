@@ -518,6 +518,43 @@ mod tests {
     }
 
     #[test]
+    fn assignment_is_the_same_at_every_lane_width() {
+        // 3 x 50 samples: whole tiles at every width and a remainder at most.
+        let (data, _) = blobs(&[[0.0, 0.0], [3.0, 1.0], [1.0, 4.0]], 50, 1.0, 3);
+        let centers = DMatrix::from_column_slice(2, 3, &[0.1, 0.2, 2.9, 1.1, 0.8, 3.7]);
+        let run = |simd: &dyn Fn(Assign) -> bool| {
+            let mut labels = vec![usize::MAX; data.nrows()];
+            let mut distances = vec![0.0; data.nrows()];
+            let changed = simd(Assign {
+                x: &data,
+                centers: &centers,
+                labels: &mut labels,
+                distances: &mut distances,
+            });
+            (changed, labels, distances)
+        };
+        let expected = run(&|a| a.with_simd(pulp::Scalar::new()));
+        for (c, (&label, &d)) in expected.1.iter().zip(&expected.2).enumerate() {
+            let sample = data.row(c).transpose();
+            let exact = |k: usize| (&sample - centers.column(k)).norm_squared();
+            assert!((0..3).all(|k| exact(label) <= exact(k)));
+            assert!((d - exact(label)).abs() < 1e-12);
+        }
+        let widths: [&dyn Fn(Assign) -> bool; 3] = [
+            &|a| a.with_simd(pulp::Scalar256b),
+            &|a| a.with_simd(pulp::Scalar512b),
+            &|a| pulp::Arch::new().dispatch(a),
+        ];
+        for width in widths {
+            let got = run(width);
+            assert_eq!(got.1, expected.1);
+            for (a, b) in got.2.iter().zip(&expected.2) {
+                assert!((a - b).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
     fn same_seed_same_result() {
         let (data, _) = blobs(&[[0.0, 0.0], [3.0, 1.0], [1.0, 4.0]], 40, 1.0, 2);
         let settings = KMeansSettings {
