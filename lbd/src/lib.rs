@@ -30,13 +30,16 @@ mod dataset;
 mod demonstration;
 mod demonstration_csv;
 mod em;
+mod em_kernels;
 mod em_pass;
+mod em_profile;
 mod gmm;
 mod gmr;
 mod gripper;
 mod kmeans;
 mod model;
 mod outcome;
+mod parallel;
 mod policy;
 mod synthetic;
 mod training;
@@ -47,7 +50,7 @@ pub use align::{
 };
 pub use atomic_file::write_atomically;
 pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
-pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_reporting};
+pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_on, sweep_k_reporting};
 pub use dataset::{Dataset, DatasetLayout, LayoutError, TaskFrame};
 pub use demonstration::{
     Demonstration, DemonstrationError, MIN_SAMPLES, REQUIRED_COLUMNS, TIME_COLUMN, VALUE_LIMIT,
@@ -58,6 +61,11 @@ pub use demonstration_csv::{
     write_demonstration, write_demonstration_folder,
 };
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+// What the GMM benchmark reports per stage; not a stable API.
+#[doc(hidden)]
+pub use em_pass::StageTimes;
+#[doc(hidden)]
+pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy};
@@ -70,6 +78,6 @@ pub use policy::{
 };
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
 pub use training::{
-    KChoice, Training, TrainingError, TrainingSettings, TrainingStep, reproduction_error, train,
-    train_reporting,
+    FoldStart, KChoice, Training, TrainingError, TrainingSettings, TrainingStep,
+    reproduction_error, train, train_reporting,
 };

@@ -8,11 +8,12 @@ use crate::align::{Alignment, AlignmentError, AlignmentMethod, GripperEvents, al
 use crate::criteria::{Criterion, Sweep, sweep_k_reporting};
 use crate::dataset::{Dataset, DatasetLayout};
 use crate::demonstration::Demonstration;
-use crate::em::{EmSettings, fit_gmm};
+use crate::em::{EmSettings, fit_gmm, fit_gmm_from};
 use crate::gmm::{Gmm, GmmError};
 use crate::gmr::GmrCovariance;
 use crate::gripper::{GripperEvent, GripperPolicy};
 use crate::model::{KSelection, Model, Provenance};
+use crate::parallel::{cores, map_jobs};
 use crate::policy::{ReproductionError, TaskRegression};
 
 /// How K is chosen.
@@ -29,6 +30,21 @@ pub enum KChoice {
     },
 }
 
+/// Where EM starts on each leave-one-out fold (the demonstrations without the held-out one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FoldStart {
+    /// A fresh k-means start on the fold's own data, as the full fit had: nothing the fold's
+    /// model holds has seen the held-out demonstration.
+    KMeans,
+    /// The full fit's parameters for that K: no k-means and fewer EM iterations (about 40%
+    /// less CPU for the default Train), but the start has seen the held-out demonstration, and
+    /// EM stopped by `tol` keeps some of that. On the synthetic sets (seeds 1 to 3) it moved the
+    /// error at K >= 7 by up to 0.007 m, and for seed 2 the K the error picks from 10 to 9, so
+    /// it is not the default.
+    FullFit,
+}
+
 /// Settings of [`train`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrainingSettings {
@@ -42,6 +58,8 @@ pub struct TrainingSettings {
     pub em: EmSettings,
     /// Whether to fill the leave-one-demonstration-out column (always done for that criterion).
     pub leave_one_out: bool,
+    /// Where EM starts on each leave-one-out fold. Default [`FoldStart::KMeans`].
+    pub fold_start: FoldStart,
     /// How far (metres, one standard deviation) from the demonstrated grasp and release spots the
     /// gripper still acts, beyond the demonstrations' own spread. Default 0.007: the hand then
     /// closes and releases within about 1 cm of the spot.
@@ -59,6 +77,7 @@ impl Default for TrainingSettings {
             },
             em: EmSettings::default(),
             leave_one_out: true,
+            fold_start: FoldStart::KMeans,
             gripper_tolerance_m: 0.007,
         }
     }
@@ -168,6 +187,7 @@ pub fn train_reporting(
             &dataset,
             &alignment.demonstrations,
             &settings.em,
+            settings.fold_start,
             progress,
         )?;
     }
@@ -233,29 +253,50 @@ fn learn_gripper(
 /// For every K of the sweep: the mean distance (metres) between a held-out demonstration's hand
 /// and the target reproduced for it from time by a model trained on the others, averaged over
 /// the demonstrations. Unlike AIC and BIC it does not treat correlated samples as independent.
+/// The folds are independent fits and run on every core, largest K first.
 fn fill_leave_one_out(
     sweep: &mut Sweep,
     dataset: &Dataset,
     aligned: &[Demonstration],
     em: &EmSettings,
+    start: FoldStart,
     progress: &(dyn Fn(TrainingStep) + Sync),
 ) -> Result<(), TrainingError> {
     if aligned.len() < 2 {
         return Err(TrainingError::TooFewForLeaveOneOut(aligned.len()));
     }
+    let folds: Vec<_> = (0..aligned.len()).map(|d| dataset.without(d)).collect();
+    let jobs: Vec<(usize, usize)> = (0..sweep.rows.len())
+        .rev()
+        .flat_map(|row| (0..aligned.len()).map(move |held_out| (row, held_out)))
+        .collect();
+    // A K is done when its last fold is.
+    let folds_left: Vec<AtomicUsize> = (0..sweep.rows.len())
+        .map(|_| AtomicUsize::new(aligned.len()))
+        .collect();
+    let ks_done = AtomicUsize::new(0);
     let ks = sweep.rows.len();
-    for (done, row) in sweep.rows.iter_mut().enumerate() {
-        let mut total = 0.0;
-        for (held_out, demo) in aligned.iter().enumerate() {
-            let fit = fit_gmm(&dataset.without(held_out), row.k, em)?;
-            total += reproduction_error(&fit.model, &dataset.layout, demo)?;
+    let errors = map_jobs(&jobs, cores(), |&(row, held_out)| {
+        let data = &folds[held_out];
+        let k = sweep.rows[row].k;
+        let fit = match start {
+            FoldStart::KMeans => fit_gmm(data, k, em)?,
+            FoldStart::FullFit => fit_gmm_from(data, &sweep.fits[row].model, em)?,
+        };
+        let error = reproduction_error(&fit.model, &dataset.layout, &aligned[held_out])?;
+        if folds_left[row].fetch_sub(1, Ordering::AcqRel) == 1 {
+            let done = ks_done.fetch_add(1, Ordering::AcqRel) + 1;
+            progress(TrainingStep::LeftOut { k, done, total: ks });
         }
+        Ok::<_, TrainingError>((row, error))
+    });
+    let mut totals = vec![0.0; sweep.rows.len()];
+    for result in errors {
+        let (row, error) = result?;
+        totals[row] += error;
+    }
+    for (row, total) in sweep.rows.iter_mut().zip(totals) {
         row.loo = Some(total / aligned.len() as f64);
-        progress(TrainingStep::LeftOut {
-            k: row.k,
-            done: done + 1,
-            total: ks,
-        });
     }
     Ok(())
 }
