@@ -20,6 +20,8 @@ packages=(
     # Baxter's Python messages from Embody's own .msg files) and the standard Python messages.
     ros-core python3-rospy python3-rostopic python3-rosservice python3-genpy
     python3-std-msgs python3-sensor-msgs python3-geometry-msgs
+    # The OpenXR loader the headset crate loads at run time (the build needs no OpenXR library).
+    libopenxr-loader1
 )
 
 missing=()
@@ -30,4 +32,14 @@ if [ ${#missing[@]} -gt 0 ]; then
     "${as_root[@]}" apt-get update -qq
     "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
         apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Monado, the OpenXR runtime the XR tests open sessions on: built once from ../shared/monado
+# (cached; its script installs its own build packages). Without it the XR tests skip, or fail
+# under CI=true, saying why.
+monado="$(dirname "$0")/../../shared/monado/build.sh"
+if [ -f "$monado" ]; then
+    bash "$monado" >/dev/null || echo "setup: building Monado failed; the XR tests will say why" >&2
+else
+    echo "setup: $monado is missing; the XR tests will say they skipped" >&2
 fi

@@ -1,0 +1,256 @@
+//! The head-up status: a row of lights, head-locked below the centre of each eye's view, at the
+//! same angles in both eyes (so at infinity, like the camera plane). From the left: left arm
+//! streaming (green), left target unreachable (red), right arm streaming, right unreachable,
+//! recording (red), and a bar as long as the command-to-state lag (up to 0.5 s; green under
+//! 0.1 s, amber under 0.25 s, red beyond).
+
+use std::time::Duration;
+
+use embody_render::Fov;
+use embody_robot::ArmTeleopStatus;
+
+/// What the head-up status shows; the app fills it from the workstation's status.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HudStatus {
+    /// Each arm (left, right) is streaming targets.
+    pub streaming: [bool; 2],
+    /// Each arm's target is out of reach.
+    pub unreachable: [bool; 2],
+    /// A demonstration is being recorded.
+    pub recording: bool,
+    /// The time from a command to the robot state that shows it; `None` when unknown.
+    pub lag: Option<Duration>,
+}
+
+impl HudStatus {
+    /// From the teleoperator's per-arm status.
+    pub fn from_teleop(
+        arms: &[ArmTeleopStatus; 2],
+        recording: bool,
+        lag: Option<Duration>,
+    ) -> Self {
+        Self {
+            streaming: arms.map(|a| a.streaming),
+            unreachable: arms.map(|a| a.unreachable.is_some()),
+            recording,
+            lag,
+        }
+    }
+}
+
+const MAX_RECTS: usize = 8;
+/// Lag at which the bar is full.
+const FULL_LAG_SECS: f32 = 0.5;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct HudUniform {
+    rects: [[f32; 4]; MAX_RECTS],
+    colors: [[f32; 4]; MAX_RECTS],
+}
+
+/// One rectangle in NDC (x0, y0, x1, y1, y up) and its linear colour.
+pub(crate) type HudRect = ([f32; 4], [f32; 4]);
+
+const OFF: [f32; 4] = [0.08, 0.08, 0.08, 0.85];
+const GREEN: [f32; 4] = [0.05, 0.75, 0.1, 1.0];
+const AMBER: [f32; 4] = [0.9, 0.5, 0.0, 1.0];
+const RED: [f32; 4] = [0.85, 0.05, 0.05, 1.0];
+
+/// The rectangles for `status` in an eye of field of view `fov`. Placed by angle: a light is
+/// 0.04 (tangent) wide, the row sits 0.3 below the view's axis, starting 0.3 left of it.
+pub(crate) fn hud_rects(status: &HudStatus, fov: &Fov) -> Vec<HudRect> {
+    let (l, r) = (fov.angle_left.tan(), fov.angle_right.tan());
+    let (d, u) = (fov.angle_down.tan(), fov.angle_up.tan());
+    let ndc = |tx: f32, ty: f32| {
+        [
+            (2.0 * tx - (r + l)) / (r - l),
+            (2.0 * ty - (u + d)) / (u - d),
+        ]
+    };
+    let rect = |x0: f32, width: f32, color| {
+        let (y0, y1) = (-0.34, -0.30);
+        let [a, b] = ndc(x0, y0);
+        let [c, e] = ndc(x0 + width, y1);
+        ([a, b, c, e], color)
+    };
+    let light = |on: bool, color| if on { color } else { OFF };
+    let size = 0.04;
+    let step = 0.055;
+    let x = -0.3;
+    let mut rects = vec![
+        rect(x, size, light(status.streaming[0], GREEN)),
+        rect(x + step, size, light(status.unreachable[0], RED)),
+        rect(x + 2.0 * step, size, light(status.streaming[1], GREEN)),
+        rect(x + 3.0 * step, size, light(status.unreachable[1], RED)),
+        rect(x + 4.0 * step, size, light(status.recording, RED)),
+    ];
+    let bar_x = x + 5.0 * step;
+    let bar_width = 0.2;
+    rects.push(rect(bar_x, bar_width, OFF));
+    if let Some(lag) = status.lag {
+        let secs = lag.as_secs_f32();
+        let color = if secs < 0.1 {
+            GREEN
+        } else if secs < 0.25 {
+            AMBER
+        } else {
+            RED
+        };
+        let fill = (secs / FULL_LAG_SECS).clamp(0.02, 1.0) * bar_width;
+        rects.push(rect(bar_x, fill, color));
+    }
+    rects
+}
+
+/// Draws the status lights into an eye's pass; one per target format.
+pub(crate) struct HudRenderer {
+    pipeline: wgpu::RenderPipeline,
+    eyes: [(wgpu::Buffer, wgpu::BindGroup, u32); 2],
+}
+
+impl HudRenderer {
+    pub(crate) fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let shader = device.create_shader_module(wgpu::include_wgsl!("hud.wgsl"));
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("hud uniform layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(size_of::<HudUniform>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("hud pipeline layout"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("hud pipeline"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleStrip,
+                ..Default::default()
+            },
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let eye = |name: &str| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(&format!("hud {name} eye uniform")),
+                size: size_of::<HudUniform>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(&format!("hud {name} eye bind group")),
+                layout: &layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                }],
+            });
+            (buffer, group, 0)
+        };
+        Self {
+            pipeline,
+            eyes: [eye("left"), eye("right")],
+        }
+    }
+
+    /// Writes eye `index`'s lights for this frame.
+    pub(crate) fn prepare(&mut self, queue: &wgpu::Queue, index: usize, rects: &[HudRect]) {
+        let Some((buffer, _, count)) = self.eyes.get_mut(index) else {
+            return;
+        };
+        let mut uniform = HudUniform {
+            rects: [[0.0; 4]; MAX_RECTS],
+            colors: [[0.0; 4]; MAX_RECTS],
+        };
+        for (i, (rect, color)) in rects.iter().take(MAX_RECTS).enumerate() {
+            uniform.rects[i] = *rect;
+            uniform.colors[i] = *color;
+        }
+        *count = rects.len().min(MAX_RECTS) as u32;
+        queue.write_buffer(buffer, 0, bytemuck::bytes_of(&uniform));
+    }
+
+    /// Draws eye `index`'s lights as prepared.
+    pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, index: usize) {
+        let Some((_, group, count)) = self.eyes.get(index) else {
+            return;
+        };
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, group, &[]);
+        pass.draw(0..4, 0..*count);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lights_follow_the_status_and_sit_at_the_same_angles_in_asymmetric_eyes() {
+        let status = HudStatus {
+            streaming: [true, false],
+            unreachable: [false, true],
+            recording: true,
+            lag: Some(Duration::from_millis(300)),
+        };
+        let left_eye = Fov {
+            angle_left: -0.9,
+            angle_right: 0.7,
+            angle_up: 0.8,
+            angle_down: -0.8,
+        };
+        let rects = hud_rects(&status, &left_eye);
+        let colors: Vec<_> = rects.iter().map(|r| r.1).collect();
+        assert_eq!(colors, [GREEN, OFF, OFF, RED, RED, OFF, RED]);
+        // The lag bar: 0.3 of 0.5 s fills 60 % of it.
+        let width = |r: &HudRect| r.0[2] - r.0[0];
+        assert!((width(&rects[6]) / width(&rects[5]) - 0.6).abs() < 1e-5);
+        // A point at tangent x maps back to the same tangent from the NDC in either eye.
+        let right_eye = Fov {
+            angle_left: -0.7,
+            angle_right: 0.9,
+            ..left_eye
+        };
+        let tangent_x = |fov: &Fov, ndc_x: f32| {
+            let (l, r) = (fov.angle_left.tan(), fov.angle_right.tan());
+            (ndc_x * (r - l) + (r + l)) / 2.0
+        };
+        let other = hud_rects(&status, &right_eye);
+        for (a, b) in rects.iter().zip(&other) {
+            assert!((tangent_x(&left_eye, a.0[0]) - tangent_x(&right_eye, b.0[0])).abs() < 1e-5);
+        }
+        assert_eq!(
+            hud_rects(&HudStatus::default(), &left_eye).len(),
+            6,
+            "no lag, no fill"
+        );
+    }
+}

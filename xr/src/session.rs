@@ -1,0 +1,538 @@
+//! One OpenXR session on the shared Vulkan device: its lifecycle, and one frame at a time
+//! (wait, begin, locate, input, draw into the swapchains, end with a projection layer).
+
+use std::time::{Duration, Instant};
+
+use embody_render::{CameraPlaneRenderer, Eye, EyeView};
+use embody_robot::{OperatorFrame, Side, head_yaw};
+use image::RgbaImage;
+
+use crate::camera::CameraFeed;
+use crate::convert::{fov_from_xr, pose_from_xr, seconds_between};
+use crate::error::{XrError, runtime};
+use crate::hud::{HudRenderer, HudStatus, hud_rects};
+use crate::input::{Controls, HapticPulse};
+use crate::lifecycle::{Lifecycle, LifecycleStep, SessionState};
+use crate::runtime::{RuntimeInfo, XrRuntime, load_entry};
+use crate::swapchain::{EyeSwapchain, choose_format};
+use crate::vulkan::SharedVulkan;
+
+const VIEW_CONFIGURATION: openxr::ViewConfigurationType =
+    openxr::ViewConfigurationType::PRIMARY_STEREO;
+
+/// Settings of a session.
+#[derive(Clone, Debug)]
+pub struct SessionConfig {
+    /// The application name the runtime shows (default "embody").
+    pub app_name: String,
+    /// The process's monotonic clock origin: [`OperatorFrame::t`] counts seconds from it.
+    pub clock_origin: Instant,
+    /// Show the head-up status at start (default true); the operator toggles it.
+    pub hud_visible: bool,
+}
+
+impl Default for SessionConfig {
+    fn default() -> Self {
+        Self {
+            app_name: "embody".to_owned(),
+            clock_origin: Instant::now(),
+            hud_visible: true,
+        }
+    }
+}
+
+/// What one frame shows and does, filled from the app's latest values.
+#[derive(Clone, Debug, Default)]
+pub struct FrameInputs {
+    /// The camera feed; `None` draws black.
+    pub camera: Option<CameraFeed>,
+    /// The head-up status.
+    pub hud: HudStatus,
+    /// The head yaw that maps to head pan 0 (the teleop mapping's calibration), radians.
+    pub head_yaw_zero_rad: f64,
+    /// Vibrations to start this frame, left and right (only while FOCUSED).
+    pub haptics: [Option<HapticPulse>; 2],
+    /// Read both eyes' swapchain images back after drawing (tests; slow).
+    pub capture: bool,
+}
+
+/// What a frame did.
+#[derive(Clone, Debug)]
+pub struct FrameReport {
+    /// Head and hands at the predicted display time (only while FOCUSED and the head is tracked).
+    pub operator: Option<OperatorFrame>,
+    /// Both controllers' poses were located this frame.
+    pub controllers_located: bool,
+    /// The runtime asked for the frame to be drawn, and a projection layer was submitted.
+    pub rendered: bool,
+    /// CPU time of the frame outside `xrWaitFrame`: begin, locate, input, mapping, recording
+    /// and submitting the draw, end.
+    pub cpu_time: Duration,
+    /// The predicted display period.
+    pub display_period: Duration,
+    /// Both eyes' images as drawn, when asked for.
+    pub captured: Option<[RgbaImage; 2]>,
+}
+
+/// Why a session ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SessionEnd {
+    /// The runtime (or the app, through [`XrSession::request_exit`]) asked the app to leave XR.
+    Exiting,
+    /// The session is being lost (LOSS_PENDING): tear down and retry later.
+    LossPending,
+    /// The instance is being lost: tear down and retry later.
+    InstanceLossPending,
+}
+
+/// The result of one [`XrSession::step`].
+#[derive(Clone, Debug)]
+pub enum Step {
+    /// The session is not running (IDLE, or between end and exit): no frame was waited.
+    NotRunning,
+    /// A frame ran (boxed: a report is large next to the other variants).
+    Frame(Box<FrameReport>),
+    /// The session ended; drop it.
+    Ended(SessionEnd),
+}
+
+/// Converts OpenXR times to the process's monotonic seconds.
+struct XrClock {
+    origin: Instant,
+    convert: bool,
+}
+
+impl XrClock {
+    /// Seconds from the origin to `time`; without `XR_KHR_convert_timespec_time`, now plus one
+    /// display period (when a predicted frame is shown).
+    fn secs(&self, instance: &openxr::Instance, time: openxr::Time, period: Duration) -> f64 {
+        let now = self.origin.elapsed().as_secs_f64();
+        if self.convert
+            && let Ok(xr_now) = instance.now()
+        {
+            return now + seconds_between(xr_now, time);
+        }
+        now + period.as_secs_f64()
+    }
+}
+
+/// An OpenXR session drawing the camera plane into its swapchains.
+///
+/// Fields drop in order: GPU users, then the OpenXR objects (swapchains and spaces before the
+/// session), then the Vulkan device, then the OpenXR instance that made it.
+pub struct XrSession {
+    plane: CameraPlaneRenderer,
+    hud: HudRenderer,
+    eyes: [EyeSwapchain; 2],
+    hand_spaces: [openxr::Space; 2],
+    view_space: openxr::Space,
+    base_space: openxr::Space,
+    frame_stream: openxr::FrameStream<openxr::Vulkan>,
+    frame_waiter: openxr::FrameWaiter,
+    session: openxr::Session<openxr::Vulkan>,
+    controls: Controls,
+    gpu: SharedVulkan,
+    runtime: XrRuntime,
+    base_is_stage: bool,
+    blend_mode: openxr::EnvironmentBlendMode,
+    lifecycle: Lifecycle,
+    events: openxr::EventDataBuffer,
+    uploaded_stamps: [Option<f64>; 2],
+    clock: XrClock,
+    hud_visible: bool,
+    hud_toggle_held: bool,
+    frames: u64,
+}
+
+impl XrSession {
+    /// Loads the loader, creates an instance, the shared Vulkan device and a session with its
+    /// swapchains and actions. Fails with one cause when any of it is missing.
+    pub fn new(config: &SessionConfig) -> Result<Self, XrError> {
+        let entry = load_entry()?;
+        let xr = XrRuntime::open(&entry, &config.app_name)?;
+        let controls = Controls::new(&xr.instance)?;
+        let gpu = SharedVulkan::new(&xr)?;
+        // SAFETY: the binding holds the instance, physical device, device and queue family
+        // that the runtime itself created and chose for this system; the device outlives the
+        // session (field order), and its queue is only used from this session's thread.
+        let (session, frame_waiter, frame_stream) = unsafe {
+            xr.instance
+                .create_session::<openxr::Vulkan>(xr.system, &gpu.binding)
+        }
+        .map_err(runtime("xrCreateSession"))?;
+        let hand_spaces = controls.attach(&session)?;
+        let spaces = session
+            .enumerate_reference_spaces()
+            .map_err(runtime("xrEnumerateReferenceSpaces"))?;
+        let base_is_stage = spaces.contains(&openxr::ReferenceSpaceType::STAGE);
+        let base_kind = if base_is_stage {
+            openxr::ReferenceSpaceType::STAGE
+        } else {
+            openxr::ReferenceSpaceType::LOCAL
+        };
+        let reference = |kind| {
+            session
+                .create_reference_space(kind, openxr::Posef::IDENTITY)
+                .map_err(runtime("xrCreateReferenceSpace"))
+        };
+        let base_space = reference(base_kind)?;
+        let view_space = reference(openxr::ReferenceSpaceType::VIEW)?;
+        let instance = &xr.instance;
+        let blend_mode = instance
+            .enumerate_environment_blend_modes(xr.system, VIEW_CONFIGURATION)
+            .map_err(runtime("xrEnumerateEnvironmentBlendModes"))?
+            .first()
+            .copied()
+            .unwrap_or(openxr::EnvironmentBlendMode::OPAQUE);
+        let views = instance
+            .enumerate_view_configuration_views(xr.system, VIEW_CONFIGURATION)
+            .map_err(runtime("xrEnumerateViewConfigurationViews"))?;
+        let offered: Vec<i64> = session
+            .enumerate_swapchain_formats()
+            .map_err(runtime("xrEnumerateSwapchainFormats"))?
+            .into_iter()
+            .map(i64::from)
+            .collect();
+        let format = choose_format(&offered)?;
+        let eye = |index: usize, label: &str| {
+            let view = views.get(index).ok_or_else(|| XrError::Runtime {
+                call: "xrEnumerateViewConfigurationViews",
+                result: format!("{} views for a stereo configuration", views.len()),
+            })?;
+            EyeSwapchain::new(
+                &session,
+                &gpu.device,
+                label,
+                format,
+                view.recommended_image_rect_width,
+                view.recommended_image_rect_height,
+            )
+        };
+        let eyes = [eye(0, "xr left eye")?, eye(1, "xr right eye")?];
+        let plane = CameraPlaneRenderer::new(&gpu.device, format.1, None);
+        let hud = HudRenderer::new(&gpu.device, format.1);
+        let convert = xr.instance.exts().khr_convert_timespec_time.is_some();
+        tracing::info!(
+            runtime = %xr.info.name,
+            system = %xr.info.system_name,
+            adapter = %gpu.adapter_summary(),
+            stage = base_is_stage,
+            "OpenXR session created"
+        );
+        Ok(Self {
+            plane,
+            hud,
+            eyes,
+            hand_spaces,
+            view_space,
+            base_space,
+            frame_stream,
+            frame_waiter,
+            session,
+            controls,
+            gpu,
+            runtime: xr,
+            base_is_stage,
+            blend_mode,
+            lifecycle: Lifecycle::default(),
+            events: openxr::EventDataBuffer::new(),
+            uploaded_stamps: [None, None],
+            clock: XrClock {
+                origin: config.clock_origin,
+                convert,
+            },
+            hud_visible: config.hud_visible,
+            hud_toggle_held: false,
+            frames: 0,
+        })
+    }
+
+    /// The runtime and its headset.
+    pub fn runtime_info(&self) -> &RuntimeInfo {
+        &self.runtime.info
+    }
+
+    /// "name (driver, backend)" of the Vulkan adapter the runtime chose.
+    pub fn adapter_summary(&self) -> String {
+        self.gpu.adapter_summary()
+    }
+
+    /// The state the runtime last reported.
+    pub fn state(&self) -> SessionState {
+        self.lifecycle.state()
+    }
+
+    /// The furthest state on the way to FOCUSED this session reached.
+    pub fn furthest_state(&self) -> SessionState {
+        self.lifecycle.furthest()
+    }
+
+    /// Frames run (waited, begun and ended).
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Poses are in the STAGE space (else LOCAL: the runtime has no STAGE).
+    pub fn base_is_stage(&self) -> bool {
+        self.base_is_stage
+    }
+
+    /// Whether the head-up status is shown.
+    pub fn hud_visible(&self) -> bool {
+        self.hud_visible
+    }
+
+    /// Shows or hides the head-up status.
+    pub fn set_hud_visible(&mut self, visible: bool) {
+        self.hud_visible = visible;
+    }
+
+    /// Asks the runtime to end the session (it goes STOPPING, then EXITING). A session that is
+    /// not running has nothing to stop: `Ok(false)`.
+    pub fn request_exit(&self) -> Result<bool, XrError> {
+        if !self.lifecycle.running() {
+            return Ok(false);
+        }
+        match self.session.request_exit() {
+            Ok(()) => Ok(true),
+            Err(openxr::sys::Result::ERROR_SESSION_NOT_RUNNING) => Ok(false),
+            Err(e) => Err(runtime("xrRequestExitSession")(e)),
+        }
+    }
+
+    /// Handles the runtime's events, then runs one frame if the session is running (blocking
+    /// in `xrWaitFrame` until the runtime wants it).
+    pub fn step(&mut self, inputs: &FrameInputs) -> Result<Step, XrError> {
+        if let Some(end) = self.poll_events()? {
+            return Ok(Step::Ended(end));
+        }
+        if !self.lifecycle.running() {
+            return Ok(Step::NotRunning);
+        }
+        self.frame(inputs)
+            .map(|report| Step::Frame(Box::new(report)))
+    }
+
+    fn poll_events(&mut self) -> Result<Option<SessionEnd>, XrError> {
+        let instance = self.runtime.instance.clone();
+        while let Some(event) = instance
+            .poll_event(&mut self.events)
+            .map_err(runtime("xrPollEvent"))?
+        {
+            match event {
+                openxr::Event::SessionStateChanged(change) => {
+                    let Some(state) = SessionState::from_xr(change.state()) else {
+                        tracing::debug!(state = ?change.state(), "unknown session state");
+                        continue;
+                    };
+                    tracing::debug!(?state, "session state");
+                    match self.lifecycle.on_state(state) {
+                        LifecycleStep::Continue => {}
+                        LifecycleStep::Begin => {
+                            self.session
+                                .begin(VIEW_CONFIGURATION)
+                                .map_err(runtime("xrBeginSession"))?;
+                            self.lifecycle.began();
+                        }
+                        LifecycleStep::End => {
+                            self.session.end().map_err(runtime("xrEndSession"))?;
+                            self.lifecycle.ended();
+                        }
+                        LifecycleStep::TearDownAndRetry => {
+                            return Ok(Some(SessionEnd::LossPending));
+                        }
+                        LifecycleStep::Exit => return Ok(Some(SessionEnd::Exiting)),
+                    }
+                }
+                openxr::Event::InstanceLossPending(_) => {
+                    return Ok(Some(SessionEnd::InstanceLossPending));
+                }
+                openxr::Event::EventsLost(lost) => {
+                    tracing::warn!(lost = lost.lost_event_count(), "OpenXR events lost");
+                }
+                _ => {}
+            }
+        }
+        Ok(None)
+    }
+
+    fn frame(&mut self, inputs: &FrameInputs) -> Result<FrameReport, XrError> {
+        let state = self.frame_waiter.wait().map_err(runtime("xrWaitFrame"))?;
+        let started = Instant::now();
+        self.frame_stream.begin().map_err(runtime("xrBeginFrame"))?;
+        let time = state.predicted_display_time;
+        let period = Duration::from_nanos(state.predicted_display_period.as_nanos().max(0) as u64);
+        let (view_flags, views) = self
+            .session
+            .locate_views(VIEW_CONFIGURATION, time, &self.view_space)
+            .map_err(runtime("xrLocateViews"))?;
+        let head = self
+            .view_space
+            .locate(&self.base_space, time)
+            .map_err(runtime("xrLocateSpace"))?;
+        let tracked = openxr::SpaceLocationFlags::POSITION_VALID
+            | openxr::SpaceLocationFlags::ORIENTATION_VALID;
+        let head_in_base = head
+            .location_flags
+            .contains(tracked)
+            .then(|| pose_from_xr(&head.pose))
+            .flatten();
+        let mut operator = None;
+        let mut controllers_located = false;
+        if self.lifecycle.focused() {
+            let hands =
+                self.controls
+                    .read(&self.session, &self.hand_spaces, &self.base_space, time)?;
+            controllers_located = hands.iter().all(|h| h.hand.is_some());
+            let toggle = hands.iter().any(|h| h.toggle_hud);
+            if toggle && !self.hud_toggle_held {
+                self.hud_visible = !self.hud_visible;
+            }
+            self.hud_toggle_held = toggle;
+            for side in Side::BOTH {
+                if let Some(pulse) = &inputs.haptics[side as usize] {
+                    self.controls.pulse(&self.session, side, pulse)?;
+                }
+            }
+            operator = head_in_base.map(|head| OperatorFrame {
+                t: self.clock.secs(&self.runtime.instance, time, period),
+                head,
+                left: hands[0].hand,
+                right: hands[1].hand,
+            });
+        }
+        let views_valid = view_flags.contains(
+            openxr::ViewStateFlags::ORIENTATION_VALID | openxr::ViewStateFlags::POSITION_VALID,
+        ) && views.len() >= 2;
+        let mut captured = None;
+        let rendered = state.should_render && views_valid;
+        if rendered {
+            let yaw = head_in_base
+                .map(|h| wrap_angle(head_yaw(&h) - inputs.head_yaw_zero_rad) as f32)
+                .unwrap_or(0.0);
+            captured = self.draw_eyes(inputs, &views, yaw)?;
+            let projection_views = [0, 1].map(|i| {
+                openxr::CompositionLayerProjectionView::new()
+                    .pose(views[i].pose)
+                    .fov(views[i].fov)
+                    .sub_image(
+                        openxr::SwapchainSubImage::new()
+                            .swapchain(self.eyes[i].handle())
+                            .image_array_index(0)
+                            .image_rect(self.eyes[i].rect()),
+                    )
+            });
+            // Head-locked: the layer lives in VIEW space, so the compositor keeps it fixed to
+            // the head; head motion is compensated in the plane's placement instead.
+            let layer = openxr::CompositionLayerProjection::new()
+                .space(&self.view_space)
+                .views(&projection_views);
+            self.frame_stream
+                .end(time, self.blend_mode, &[&layer])
+                .map_err(runtime("xrEndFrame"))?;
+        } else {
+            self.frame_stream
+                .end(time, self.blend_mode, &[])
+                .map_err(runtime("xrEndFrame"))?;
+        }
+        self.frames += 1;
+        Ok(FrameReport {
+            operator,
+            controllers_located,
+            rendered,
+            cpu_time: started.elapsed(),
+            display_period: period,
+            captured,
+        })
+    }
+
+    /// Draws both eyes into their swapchain images: the camera plane, then the status.
+    fn draw_eyes(
+        &mut self,
+        inputs: &FrameInputs,
+        views: &[openxr::View],
+        head_yaw_rad: f32,
+    ) -> Result<Option<[RgbaImage; 2]>, XrError> {
+        let device = &self.gpu.device;
+        let queue = &self.gpu.queue;
+        if let Some(feed) = &inputs.camera {
+            for (i, stream) in [Eye::Left, Eye::Right].into_iter().enumerate() {
+                let Some(frame) = &feed.frames[i] else {
+                    continue;
+                };
+                if self.uploaded_stamps[i] != Some(frame.stamp_secs) {
+                    self.plane.upload(device, queue, stream, frame);
+                    self.uploaded_stamps[i] = Some(frame.stamp_secs);
+                }
+            }
+        }
+        let mut images: Vec<RgbaImage> = Vec::new();
+        for (i, eye) in [Eye::Left, Eye::Right].into_iter().enumerate() {
+            let fov = fov_from_xr(&views[i].fov);
+            let has_plane = match &inputs.camera {
+                Some(feed) => {
+                    let view = EyeView {
+                        eye,
+                        fov,
+                        head_yaw_rad,
+                    };
+                    match self
+                        .plane
+                        .prepare(queue, &view, &feed.intrinsics, &feed.plane)
+                    {
+                        Ok(drawn) => drawn,
+                        Err(e) => {
+                            tracing::debug!("camera plane not drawn: {e}");
+                            false
+                        }
+                    }
+                }
+                None => false,
+            };
+            if self.hud_visible {
+                self.hud.prepare(queue, i, &hud_rects(&inputs.hud, &fov));
+            }
+            let target = self.eyes[i].acquire()?;
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("xr eye"),
+            });
+            {
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("xr eye"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: target,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    ..Default::default()
+                });
+                if has_plane {
+                    self.plane.paint(&mut pass, eye);
+                }
+                if self.hud_visible {
+                    self.hud.paint(&mut pass, i);
+                }
+            }
+            queue.submit([encoder.finish()]);
+            if inputs.capture {
+                images.push(self.eyes[i].read_acquired(device, queue)?);
+            }
+            self.eyes[i].release()?;
+        }
+        Ok(<[RgbaImage; 2]>::try_from(images).ok())
+    }
+}
+
+/// `angle` wrapped into (-π, π].
+fn wrap_angle(angle: f64) -> f64 {
+    let wrapped = angle.rem_euclid(std::f64::consts::TAU);
+    if wrapped > std::f64::consts::PI {
+        wrapped - std::f64::consts::TAU
+    } else {
+        wrapped
+    }
+}
