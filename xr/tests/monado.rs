@@ -4,14 +4,14 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use embody_render::{CameraIntrinsics, CameraPlaneSettings, DecodedFrame, PlaneMode};
+use embody_render::{CameraIntrinsics, CameraPlaneSettings, DecodedFrame, PlaneMode, StereoLayout};
 use embody_robot::{
     Baxter, MappingMode, RobotState, Side, TeleopConfig, TeleopMapping, base_from_stage,
 };
 use embody_xr::testing::monado;
 use embody_xr::{
-    CameraFeed, FrameInputs, FrameReport, HeadsetConfig, SessionConfig, SessionEnd, SessionState,
-    Step, XrHeadset, XrSession,
+    CameraFeed, FrameInputs, FrameReport, HeadsetConfig, HudStatus, SessionConfig, SessionEnd,
+    SessionState, Step, XrHeadset, XrSession,
 };
 use image::{Rgba, RgbaImage};
 
@@ -177,6 +177,115 @@ fn vulkan_frames_end_with_a_projection_layer_whose_images_hold_the_camera_plane(
             );
         }
     }
+}
+
+#[test]
+fn a_stereo_feed_shows_one_stream_per_eye() {
+    let Some(_monado) = monado("stereo_per_eye") else {
+        return;
+    };
+    let mut session = XrSession::new(&SessionConfig {
+        hud_visible: false,
+        ..SessionConfig::default()
+    })
+    .unwrap_or_else(|e| panic!("session: {e}"));
+    let plain = |stamp_secs, color| {
+        Some(Arc::new(DecodedFrame {
+            stamp_secs,
+            capture_pan_rad: 0.0,
+            image: RgbaImage::from_pixel(32, 24, Rgba(color)),
+        }))
+    };
+    let inputs = FrameInputs {
+        camera: Some(CameraFeed {
+            frames: [plain(1.0, [255, 0, 0, 255]), plain(1.0, [0, 0, 255, 255])],
+            intrinsics: CameraIntrinsics::new(30.0, 30.0, 15.5, 11.5, 32, 24).unwrap(),
+            plane: CameraPlaneSettings {
+                layout: StereoLayout::TwoStreams,
+                head_motion_compensation: false,
+                ..CameraPlaneSettings::default()
+            },
+        }),
+        capture: true,
+        ..FrameInputs::default()
+    };
+    let report = step_until(&mut session, &inputs, |_, r| r.captured.is_some());
+    let [left, right] = report.captured.unwrap();
+    let centre = |image: &RgbaImage| image.get_pixel(image.width() / 2, image.height() / 2).0;
+    assert_eq!(
+        centre(&left),
+        [255, 0, 0, 255],
+        "the left stream in the left eye"
+    );
+    assert_eq!(
+        centre(&right),
+        [0, 0, 255, 255],
+        "the right stream in the right eye"
+    );
+}
+
+#[test]
+fn the_head_up_status_shows_when_visible_and_not_when_hidden() {
+    let Some(_monado) = monado("hud") else {
+        return;
+    };
+    let mut session = session();
+    let inputs = FrameInputs {
+        hud: HudStatus {
+            streaming: [true, true],
+            ..HudStatus::default()
+        },
+        capture: true,
+        ..FrameInputs::default()
+    };
+    // No camera: black, so the only green is the streaming lights.
+    let green = |image: &RgbaImage| {
+        image
+            .pixels()
+            .filter(|p| p.0[1] > 150 && p.0[0] < 100 && p.0[2] < 100)
+            .count()
+    };
+    assert!(session.hud_visible());
+    let shown = step_until(&mut session, &inputs, |_, r| r.captured.is_some());
+    let [left, right] = shown.captured.unwrap();
+    assert!(
+        green(&left) > 0 && green(&right) > 0,
+        "two green lights per eye"
+    );
+    // Below the centre, where the row sits.
+    let lowest = left
+        .enumerate_pixels()
+        .filter(|(_, _, p)| p.0[1] > 150 && p.0[0] < 100)
+        .map(|(_, y, _)| y)
+        .min();
+    assert!(lowest.is_some_and(|y| y > left.height() / 2), "{lowest:?}");
+    session.set_hud_visible(false);
+    let hidden = step_until(&mut session, &inputs, |_, r| r.captured.is_some());
+    let [left, _] = hidden.captured.unwrap();
+    assert_eq!(green(&left), 0);
+}
+
+#[test]
+fn the_doctor_reports_the_runtime_a_focused_session_its_frames_and_the_controllers() {
+    let Some(_monado) = monado("doctor") else {
+        return;
+    };
+    let report = embody_xr::doctor::probe(&embody_xr::doctor::DoctorOptions::default());
+    let x = &report.openxr;
+    assert!(x.error.is_none(), "{:?}", x.error);
+    assert!(
+        x.runtime.as_deref().is_some_and(|r| r.contains("Monado")),
+        "{x:?}"
+    );
+    assert_eq!(x.session_state, SessionState::Focused);
+    // 2 s at the null compositor's 20 Hz; a loaded machine may drop some.
+    assert!(x.frames >= 10, "{x:?}");
+    assert!(x.controllers_located);
+    let json = serde_json::to_value(&report).unwrap();
+    for key in ["runtime", "session_state", "frames", "controllers_located"] {
+        assert!(json["openxr"].get(key).is_some(), "openxr.{key} in {json}");
+    }
+    assert_eq!(json["openxr"]["session_state"], "FOCUSED");
 }
 
 #[test]
