@@ -25,6 +25,16 @@ enum Command {
     Reproduce(robot_cli::ReproduceArgs),
     /// Put every detected object into the box, one sub-task after another.
     ClearTable(robot_cli::ClearTableArgs),
+    /// What this machine offers: a display, the GPU, the OpenXR runtime and headset (a session
+    /// is run for two seconds), Baxter's meshes.
+    Doctor {
+        /// Print one JSON object instead of lines.
+        #[arg(long)]
+        json: bool,
+        /// Baxter's upstream description [default: $EMBODY_SHARED/baxter, else ../shared/baxter].
+        #[arg(long)]
+        baxter_dir: Option<std::path::PathBuf>,
+    },
 }
 
 fn main() -> anyhow::Result<()> {
@@ -42,5 +52,26 @@ fn main() -> anyhow::Result<()> {
         Command::Record(args) => robot_cli::record(args),
         Command::Reproduce(args) => robot_cli::reproduce(args),
         Command::ClearTable(args) => robot_cli::clear_table(args),
+        Command::Doctor { json, baxter_dir } => doctor(json, baxter_dir),
     }
+}
+
+fn doctor(json: bool, baxter_dir: Option<std::path::PathBuf>) -> anyhow::Result<()> {
+    let baxter_dir = baxter_dir.or_else(|| {
+        let shared = std::env::var_os("EMBODY_SHARED").map_or_else(
+            || std::path::PathBuf::from("../shared"),
+            std::path::PathBuf::from,
+        );
+        Some(shared.join("baxter")).filter(|d| d.is_dir())
+    });
+    let report = embody_xr::doctor::probe(&embody_xr::doctor::DoctorOptions {
+        baxter_dir,
+        ..Default::default()
+    });
+    if json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!("{}", report.to_text());
+    }
+    Ok(())
 }
