@@ -86,12 +86,16 @@ pub enum XrError {
 }
 
 impl XrError {
-    /// Whether a new instance and session may succeed later (the runtime or headset came back),
-    /// as opposed to a machine that cannot run a session at all.
+    /// Whether a new instance and session may succeed later (the runtime or the headset comes
+    /// back), as opposed to a machine that lacks what a session needs.
     pub fn is_transient(&self) -> bool {
         matches!(
             self,
-            Self::InstanceLost | Self::SessionLost | Self::NoHeadset { .. } | Self::Runtime { .. }
+            Self::InstanceLost
+                | Self::SessionLost
+                | Self::NoRuntime { .. }
+                | Self::NoHeadset { .. }
+                | Self::Runtime { .. }
         )
     }
 }

@@ -63,7 +63,8 @@ pub struct HeadsetStatus {
     pub controllers_located: bool,
     /// Why the last session ended or could not start, if it did.
     pub last_error: Option<String>,
-    /// The runtime asked the app to leave XR (or the app did): the loop has stopped.
+    /// The loop has stopped: the runtime (or the app) asked to leave XR, or a new session
+    /// cannot be made on this machine ([`Self::last_error`] says why).
     pub exited: bool,
 }
 
@@ -217,8 +218,15 @@ fn run(
                     let _ = ready.send(Err(e));
                     return;
                 }
-                tracing::warn!("XR session not restarted: {e}");
+                let transient = e.is_transient();
                 shared.status.lock().last_error = Some(e.to_string());
+                if !transient {
+                    // Retrying cannot help: the machine lacks what a session needs.
+                    tracing::error!("XR session cannot be restarted: {e}");
+                    shared.status.lock().exited = true;
+                    return;
+                }
+                tracing::warn!("XR session not restarted: {e}; retrying");
                 sleep_unless_stopped(shared, config.retry_interval);
                 continue;
             }

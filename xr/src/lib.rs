@@ -12,6 +12,43 @@
 //! A machine without a loader, runtime, headset or the Vulkan extension gets an [`XrError`]
 //! whose message names the cause in one line; the app goes on in desktop mode.
 //!
+//! What the operator sees: the camera plane, head-locked (a projection layer in VIEW space) and
+//! filling each eye's field of view, turned by the capture-time head pan minus the head's yaw
+//! now (so it does not swim while Baxter's head catches up); a mono feed goes to both eyes at
+//! infinity, a stereo feed one stream per eye. Over it, a row of status lights ([`HudStatus`]),
+//! toggled by the operator (A or X on Index and Touch controllers) or the app.
+//!
+//! The controllers: grip pose, grip, trigger, pad or thumbstick click, menu and a haptic output
+//! per hand, with suggested bindings for the Vive (the thesis's), Index, Touch and the KHR simple
+//! controller; poses at the predicted display time in STAGE (LOCAL without one).
+//!
+//! ```no_run
+//! use embody_robot::{Baxter, RobotState, TeleopConfig, Teleoperator, Workspace};
+//! use embody_xr::{HeadsetConfig, HudStatus, XrHeadset};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let headset = match XrHeadset::start(HeadsetConfig::default()) {
+//!     Ok(headset) => headset,
+//!     Err(e) => {
+//!         eprintln!("no headset, desktop mode: {e}");
+//!         return Ok(());
+//!     }
+//! };
+//! let baxter = Baxter::embedded()?;
+//! let mut teleop = Teleoperator::new(&baxter, TeleopConfig::for_baxter(&baxter), Workspace::default());
+//! let state = RobotState::at_rest(&baxter, 0.0);
+//! // In the app's 100 Hz command loop: the newest operator frame in, status and haptics out.
+//! if let Some(frame) = headset.latest_operator_frame() {
+//!     let out = teleop.step(&frame, &state);
+//!     headset.pulse_limited_targets(&out.status);
+//!     headset.set_status(HudStatus::from_teleop(&out.status, false, None));
+//!     headset.set_head_yaw_zero(teleop.mapping().config().head_yaw_zero);
+//! }
+//! // Camera frames go in with `headset.set_camera(feed)` as they are decoded.
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! [`OperatorFrame`]: embody_robot::OperatorFrame
 
 mod camera;
@@ -35,4 +72,6 @@ pub use hud::HudStatus;
 pub use input::HapticPulse;
 pub use lifecycle::SessionState;
 pub use runtime::RuntimeInfo;
-pub use session::{FrameInputs, FrameReport, SessionConfig, SessionEnd, Step, XrSession};
+pub use session::{
+    FrameInputs, FrameReport, FrameTimings, SessionConfig, SessionEnd, Step, XrSession,
+};

@@ -65,13 +65,35 @@ pub struct FrameReport {
     pub controllers_located: bool,
     /// The runtime asked for the frame to be drawn, and a projection layer was submitted.
     pub rendered: bool,
-    /// CPU time of the frame outside `xrWaitFrame`: begin, locate, input, mapping, recording
-    /// and submitting the draw, end.
-    pub cpu_time: Duration,
+    /// Where the frame's time outside `xrWaitFrame` went.
+    pub timings: FrameTimings,
     /// The predicted display period.
     pub display_period: Duration,
+    /// How far ahead of the moment the views were located the runtime predicted them (the
+    /// predicted display time minus then); `None` without `XR_KHR_convert_timespec_time`.
+    pub prediction_horizon: Option<Duration>,
     /// Both eyes' images as drawn, when asked for.
     pub captured: Option<[RgbaImage; 2]>,
+}
+
+/// Time spent in one frame outside `xrWaitFrame`, by part.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameTimings {
+    /// `xrBeginFrame`, locating the views and the head, syncing and reading the controllers.
+    pub locate_and_input: Duration,
+    /// Acquiring and waiting for the swapchain images: waiting for the compositor.
+    pub image_wait: Duration,
+    /// Uploading a new camera frame, recording and submitting both eyes' draws, releasing.
+    pub draw: Duration,
+    /// `xrEndFrame` with the projection layer.
+    pub end_frame: Duration,
+}
+
+impl FrameTimings {
+    /// All of it: the frame's time outside `xrWaitFrame`.
+    pub fn total(&self) -> Duration {
+        self.locate_and_input + self.image_wait + self.draw + self.end_frame
+    }
 }
 
 /// Why a session ended.
@@ -103,16 +125,21 @@ struct XrClock {
 }
 
 impl XrClock {
+    /// Seconds from now to `time`, when the runtime can say what time it is.
+    fn secs_until(&self, instance: &openxr::Instance, time: openxr::Time) -> Option<f64> {
+        if !self.convert {
+            return None;
+        }
+        instance.now().ok().map(|now| seconds_between(now, time))
+    }
+
     /// Seconds from the origin to `time`; without `XR_KHR_convert_timespec_time`, now plus one
     /// display period (when a predicted frame is shown).
     fn secs(&self, instance: &openxr::Instance, time: openxr::Time, period: Duration) -> f64 {
         let now = self.origin.elapsed().as_secs_f64();
-        if self.convert
-            && let Ok(xr_now) = instance.now()
-        {
-            return now + seconds_between(xr_now, time);
-        }
-        now + period.as_secs_f64()
+        now + self
+            .secs_until(instance, time)
+            .unwrap_or(period.as_secs_f64())
     }
 }
 
@@ -362,6 +389,10 @@ impl XrSession {
         self.frame_stream.begin().map_err(runtime("xrBeginFrame"))?;
         let time = state.predicted_display_time;
         let period = Duration::from_nanos(state.predicted_display_period.as_nanos().max(0) as u64);
+        let horizon = self
+            .clock
+            .secs_until(&self.runtime.instance, time)
+            .and_then(|s| Duration::try_from_secs_f64(s).ok());
         let (view_flags, views) = self
             .session
             .locate_views(VIEW_CONFIGURATION, time, &self.view_space)
@@ -404,13 +435,21 @@ impl XrSession {
         let views_valid = view_flags.contains(
             openxr::ViewStateFlags::ORIENTATION_VALID | openxr::ViewStateFlags::POSITION_VALID,
         ) && views.len() >= 2;
+        let mut timings = FrameTimings {
+            locate_and_input: started.elapsed(),
+            ..FrameTimings::default()
+        };
         let mut captured = None;
         let rendered = state.should_render && views_valid;
         if rendered {
             let yaw = head_in_base
                 .map(|h| wrap_angle(head_yaw(&h) - inputs.head_yaw_zero_rad) as f32)
                 .unwrap_or(0.0);
-            captured = self.draw_eyes(inputs, &views, yaw)?;
+            let drawing = Instant::now();
+            let image_wait;
+            (captured, image_wait) = self.draw_eyes(inputs, &views, yaw)?;
+            timings.image_wait = image_wait;
+            timings.draw = drawing.elapsed().saturating_sub(image_wait);
             let projection_views = [0, 1].map(|i| {
                 openxr::CompositionLayerProjectionView::new()
                     .pose(views[i].pose)
@@ -427,32 +466,39 @@ impl XrSession {
             let layer = openxr::CompositionLayerProjection::new()
                 .space(&self.view_space)
                 .views(&projection_views);
+            let ending = Instant::now();
             self.frame_stream
                 .end(time, self.blend_mode, &[&layer])
                 .map_err(runtime("xrEndFrame"))?;
+            timings.end_frame = ending.elapsed();
         } else {
+            let ending = Instant::now();
             self.frame_stream
                 .end(time, self.blend_mode, &[])
                 .map_err(runtime("xrEndFrame"))?;
+            timings.end_frame = ending.elapsed();
         }
         self.frames += 1;
         Ok(FrameReport {
             operator,
             controllers_located,
             rendered,
-            cpu_time: started.elapsed(),
+            timings,
             display_period: period,
+            prediction_horizon: horizon,
             captured,
         })
     }
 
-    /// Draws both eyes into their swapchain images: the camera plane, then the status.
+    /// Draws both eyes into their swapchain images: the camera plane, then the status. Returns
+    /// the images when asked for, and the time spent waiting for them.
     fn draw_eyes(
         &mut self,
         inputs: &FrameInputs,
         views: &[openxr::View],
         head_yaw_rad: f32,
-    ) -> Result<Option<[RgbaImage; 2]>, XrError> {
+    ) -> Result<(Option<[RgbaImage; 2]>, Duration), XrError> {
+        let mut image_wait = Duration::ZERO;
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
         if let Some(feed) = &inputs.camera {
@@ -466,64 +512,81 @@ impl XrSession {
                 }
             }
         }
-        let mut images: Vec<RgbaImage> = Vec::new();
+        let mut has_plane = [false; 2];
         for (i, eye) in [Eye::Left, Eye::Right].into_iter().enumerate() {
             let fov = fov_from_xr(&views[i].fov);
-            let has_plane = match &inputs.camera {
-                Some(feed) => {
-                    let view = EyeView {
-                        eye,
-                        fov,
-                        head_yaw_rad,
-                    };
-                    match self
-                        .plane
-                        .prepare(queue, &view, &feed.intrinsics, &feed.plane)
-                    {
-                        Ok(drawn) => drawn,
-                        Err(e) => {
-                            tracing::debug!("camera plane not drawn: {e}");
-                            false
-                        }
+            if let Some(feed) = &inputs.camera {
+                let view = EyeView {
+                    eye,
+                    fov,
+                    head_yaw_rad,
+                };
+                has_plane[i] = match self
+                    .plane
+                    .prepare(queue, &view, &feed.intrinsics, &feed.plane)
+                {
+                    Ok(drawn) => drawn,
+                    Err(e) => {
+                        tracing::debug!("camera plane not drawn: {e}");
+                        false
                     }
-                }
-                None => false,
-            };
+                };
+            }
             if self.hud_visible {
                 self.hud.prepare(queue, i, &hud_rects(&inputs.hud, &fov));
             }
-            let target = self.eyes[i].acquire()?;
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("xr eye"),
-            });
-            {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("xr eye"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: target,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    ..Default::default()
-                });
-                if has_plane {
-                    self.plane.paint(&mut pass, eye);
-                }
-                if self.hud_visible {
-                    self.hud.paint(&mut pass, i);
-                }
-            }
-            queue.submit([encoder.finish()]);
-            if inputs.capture {
-                images.push(self.eyes[i].read_acquired(device, queue)?);
-            }
-            self.eyes[i].release()?;
         }
-        Ok(<[RgbaImage; 2]>::try_from(images).ok())
+        // Both images first, then one submission for both eyes.
+        let waiting = Instant::now();
+        let [left, right] = &mut self.eyes;
+        let targets = [left.acquire()?, right.acquire()?];
+        image_wait += waiting.elapsed();
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("xr eyes"),
+        });
+        for (i, (eye, target)) in [Eye::Left, Eye::Right].into_iter().zip(targets).enumerate() {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("xr eye"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            });
+            if has_plane[i] {
+                self.plane.paint(&mut pass, eye);
+            }
+            if self.hud_visible {
+                self.hud.paint(&mut pass, i);
+            }
+        }
+        queue.submit([encoder.finish()]);
+        let mut images: Vec<RgbaImage> = Vec::new();
+        for eye in &mut self.eyes {
+            if inputs.capture {
+                images.push(eye.read_acquired(device, queue)?);
+            }
+            eye.release()?;
+        }
+        Ok((<[RgbaImage; 2]>::try_from(images).ok(), image_wait))
+    }
+}
+
+impl Drop for XrSession {
+    fn drop(&mut self) {
+        // The swapchains go first and take their images with them: no GPU work may still use
+        // them then.
+        if let Err(e) = self.gpu.device.poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        }) {
+            tracing::warn!("waiting for the GPU before closing the session: {e}");
+        }
     }
 }
 

@@ -1,4 +1,4 @@
-//! One Vulkan 1.2 device, made by the OpenXR runtime (`XR_KHR_vulkan_enable2`) and handed to
+//! One Vulkan 1.2 (or 1.3) device, made by the OpenXR runtime (`XR_KHR_vulkan_enable2`) and handed to
 //! wgpu through wgpu-hal's raw constructors, so `embody-render` draws into the runtime's
 //! swapchain images on the device the runtime composites from.
 
@@ -10,7 +10,11 @@ use crate::error::{XrError, runtime};
 use crate::runtime::XrRuntime;
 
 /// wgpu-hal 30 calls the timeline semaphore functions of Vulkan 1.2 core; 1.1 panics there.
-const VULKAN_API: u32 = vk::make_api_version(0, 1, 2, 0);
+const VULKAN_MIN: u32 = vk::API_VERSION_1_2;
+/// The newest Vulkan wgpu-hal 30 uses. It compiles shaders for the physical device's own
+/// version, so the instance asks for as much (up to this) to make that the device's version
+/// too: a 1.2 instance on a 1.3 device (lavapipe) gets SPIR-V 1.6, invalid under 1.2.
+const VULKAN_MAX: u32 = vk::API_VERSION_1_3;
 
 /// The shared device, and the raw handles the OpenXR session is created with.
 pub(crate) struct SharedVulkan {
@@ -38,16 +42,17 @@ impl SharedVulkan {
             .instance
             .graphics_requirements::<openxr::Vulkan>(xr.system)
             .map_err(runtime("xrGetVulkanGraphicsRequirements2KHR"))?;
-        let wanted = openxr::Version::new(1, 2, 0);
-        if requirements.min_api_version_supported > wanted {
+        if requirements.min_api_version_supported > openxr::Version::new(1, 3, 0) {
             return Err(XrError::Vulkan {
                 call: "xrGetVulkanGraphicsRequirements2KHR",
                 reason: format!(
-                    "the runtime needs Vulkan {} or newer, Embody uses 1.2",
+                    "the runtime needs Vulkan {} or newer, Embody uses 1.2 or 1.3",
                     requirements.min_api_version_supported
                 ),
             });
         }
+        let runtime_takes_1_3 =
+            requirements.max_api_version_supported >= openxr::Version::new(1, 3, 0);
         // SAFETY: loads the system's Vulkan loader (libvulkan.so.1), which provides the entry
         // points with the specification's signatures.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| XrError::Vulkan {
@@ -58,7 +63,7 @@ impl SharedVulkan {
         let version = unsafe { entry.try_enumerate_instance_version() }
             .map_err(vk_error("vkEnumerateInstanceVersion"))?
             .unwrap_or(vk::API_VERSION_1_0);
-        if version < VULKAN_API {
+        if version < VULKAN_MIN {
             return Err(XrError::Vulkan {
                 call: "vkEnumerateInstanceVersion",
                 reason: format!(
@@ -68,23 +73,28 @@ impl SharedVulkan {
                 ),
             });
         }
+        let api = if version >= VULKAN_MAX && runtime_takes_1_3 {
+            VULKAN_MAX
+        } else {
+            VULKAN_MIN
+        };
         let flags = wgpu::InstanceFlags::empty().with_env();
-        let extensions = wgpu_hal::vulkan::Instance::desired_extensions(&entry, VULKAN_API, flags)
+        let extensions = wgpu_hal::vulkan::Instance::desired_extensions(&entry, api, flags)
             .map_err(|e| XrError::Vulkan {
                 call: "vkEnumerateInstanceExtensionProperties",
                 reason: e.to_string(),
             })?;
-        let raw_instance = create_instance(xr, &entry, &extensions)?;
+        let raw_instance = create_instance(xr, &entry, api, &extensions)?;
         // SAFETY: `raw_instance` was just created from `entry`'s vkGetInstanceProcAddr.
         let ash_instance = unsafe { ash::Instance::load(entry.static_fn(), raw_instance) };
-        // SAFETY: the instance was created from `entry` with API 1.2, `extensions` (a superset of
+        // SAFETY: the instance was created from `entry` with `api`, `extensions` (a superset of
         // wgpu-hal's desired extensions, being them) and `flags`. Without a drop callback
         // wgpu-hal owns it and destroys it after the last wgpu object made from it.
         let hal_instance = unsafe {
             wgpu_hal::vulkan::Instance::from_raw(
                 entry.clone(),
                 ash_instance.clone(),
-                VULKAN_API,
+                api,
                 0,
                 None,
                 extensions,
@@ -205,12 +215,13 @@ fn c_names(names: &[&'static CStr]) -> Vec<*const c_char> {
 fn create_instance(
     xr: &XrRuntime,
     entry: &ash::Entry,
+    api: u32,
     extensions: &[&'static CStr],
 ) -> Result<vk::Instance, XrError> {
     let app = vk::ApplicationInfo::default()
         .application_name(c"embody")
         .engine_name(c"embody")
-        .api_version(VULKAN_API);
+        .api_version(api);
     let names = c_names(extensions);
     let info = vk::InstanceCreateInfo::default()
         .application_info(&app)
