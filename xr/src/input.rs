@@ -40,6 +40,7 @@ pub(crate) struct Controls {
     toggle_hud: openxr::Action<bool>,
     haptic: openxr::Action<openxr::Haptic>,
     hands: [openxr::Path; 2],
+    suggested: Vec<&'static str>,
 }
 
 /// One controller this frame, with the HUD toggle that the teleop mapping does not take.
@@ -112,7 +113,7 @@ impl Controls {
             .create_action_set("embody", "Embody teleoperation", 0)
             .map_err(runtime("xrCreateActionSet"))?;
         let create = "xrCreateAction";
-        let controls = Self {
+        let mut controls = Self {
             grip_pose: set
                 .create_action("grip_pose", "Hand pose", &hands)
                 .map_err(runtime(create))?,
@@ -136,14 +137,23 @@ impl Controls {
                 .map_err(runtime(create))?,
             set,
             hands,
+            suggested: Vec::new(),
         };
         for profile in &PROFILES {
-            controls.suggest(instance, profile)?;
+            if controls.suggest(instance, profile)? {
+                controls.suggested.push(profile.profile);
+            }
         }
         Ok(controls)
     }
 
-    fn suggest(&self, instance: &openxr::Instance, p: &ProfileBindings) -> Result<(), XrError> {
+    /// The interaction profiles whose bindings the runtime took.
+    pub(crate) fn suggested_profiles(&self) -> &[&'static str] {
+        &self.suggested
+    }
+
+    /// Suggests one profile's bindings; `Ok(false)` when the runtime does not know it.
+    fn suggest(&self, instance: &openxr::Instance, p: &ProfileBindings) -> Result<bool, XrError> {
         let path = |p: &str| {
             instance
                 .string_to_path(p)
@@ -172,14 +182,14 @@ impl Controls {
             }
         }
         match instance.suggest_interaction_profile_bindings(path(p.profile)?, &bindings) {
-            Ok(()) => Ok(()),
+            Ok(()) => Ok(true),
             // A runtime that does not know a profile (or a path of it) still serves the others.
             Err(
                 e @ (openxr::sys::Result::ERROR_PATH_UNSUPPORTED
                 | openxr::sys::Result::ERROR_PATH_INVALID),
             ) => {
                 tracing::warn!(profile = p.profile, "bindings not suggested: {e}");
-                Ok(())
+                Ok(false)
             }
             Err(e) => Err(runtime("xrSuggestInteractionProfileBindings")(e)),
         }

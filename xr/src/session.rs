@@ -299,6 +299,11 @@ impl XrSession {
         self.frames
     }
 
+    /// The interaction profiles whose suggested bindings the runtime took.
+    pub fn suggested_profiles(&self) -> &[&'static str] {
+        self.controls.suggested_profiles()
+    }
+
     /// Poses are in the STAGE space (else LOCAL: the runtime has no STAGE).
     pub fn base_is_stage(&self) -> bool {
         self.base_is_stage
