@@ -234,9 +234,9 @@ impl DoctorReport {
             lines.push(format!("{} OpenXR Vulkan adapter: {adapter}", mark(true)));
         }
         lines.push(format!(
-            "{} OpenXR session: reached {:?}, {} frames",
+            "{} OpenXR session: reached {}, {} frames",
             mark(x.session_state == SessionState::Focused),
-            x.session_state,
+            x.session_state.name(),
             x.frames
         ));
         lines.push(format!(

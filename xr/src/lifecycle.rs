@@ -42,6 +42,21 @@ impl SessionState {
         })
     }
 
+    /// The state's name as OpenXR spells it without its prefix: `FOCUSED`, `LOSS_PENDING`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Unknown => "UNKNOWN",
+            Self::Idle => "IDLE",
+            Self::Ready => "READY",
+            Self::Synchronized => "SYNCHRONIZED",
+            Self::Visible => "VISIBLE",
+            Self::Focused => "FOCUSED",
+            Self::Stopping => "STOPPING",
+            Self::LossPending => "LOSS_PENDING",
+            Self::Exiting => "EXITING",
+        }
+    }
+
     /// How far along the way to FOCUSED this state is (`None` for the ways out).
     fn progress(self) -> Option<u8> {
         match self {
@@ -191,5 +206,9 @@ mod tests {
         assert_eq!(S::Visible.furthest(S::Exiting), S::Visible);
         assert_eq!(S::Exiting.furthest(S::Idle), S::Idle);
         assert_eq!(S::Ready.furthest(S::Focused), S::Focused);
+        // The JSON and the text say the same.
+        for s in [S::Unknown, S::Focused, S::LossPending] {
+            assert_eq!(serde_json::to_value(s).unwrap(), s.name());
+        }
     }
 }

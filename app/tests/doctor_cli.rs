@@ -1,0 +1,35 @@
+//! `embody doctor --json` against Monado (see `embody_xr::testing`): one JSON object with the
+//! OpenXR keys, a session that reached FOCUSED, its frames, both controllers.
+
+use std::process::Command;
+
+#[test]
+fn doctor_json_reports_a_focused_monado_session() {
+    // Sets the runtime's environment, which the child inherits.
+    let Some(_monado) = embody_xr::testing::monado("doctor_cli") else {
+        return;
+    };
+    let output = Command::new(env!("CARGO_BIN_EXE_embody"))
+        .args(["doctor", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let openxr = &report["openxr"];
+    assert!(
+        openxr["runtime"]
+            .as_str()
+            .is_some_and(|r| r.contains("Monado")),
+        "{report}"
+    );
+    assert_eq!(openxr["session_state"], "FOCUSED", "{report}");
+    assert!(openxr["frames"].as_u64().is_some_and(|f| f > 0), "{report}");
+    assert_eq!(openxr["controllers_located"], true, "{report}");
+    for key in ["display", "wgpu_adapter", "baxter_meshes"] {
+        assert!(report[key]["ok"].is_boolean(), "{key} in {report}");
+    }
+}
