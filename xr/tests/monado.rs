@@ -58,9 +58,16 @@ fn a_vulkan_session_reaches_focused_and_maps_both_controllers_onto_baxter() {
         session.base_is_stage(),
         "Monado's simulated HMD has a STAGE space"
     );
+    let mut unfocused_frames = 0;
     let report = step_until(&mut session, &FrameInputs::default(), |s, r| {
+        if s.state() != SessionState::Focused {
+            unfocused_frames += 1;
+            assert!(r.operator.is_none(), "input read while {:?}", s.state());
+        }
         s.state() == SessionState::Focused && r.controllers_located && r.operator.is_some()
     });
+    // The first frame runs before the runtime says SYNCHRONIZED (it does so at its end).
+    assert!(unfocused_frames >= 1);
     let frame = report.operator.unwrap();
     let (left, right) = (frame.left.unwrap(), frame.right.unwrap());
     // The simulated controllers are held apart, left hand to the left (stage -x).
