@@ -61,6 +61,9 @@ pub struct FrameInputs {
 pub struct FrameReport {
     /// Head and hands at the predicted display time (only while FOCUSED and the head is tracked).
     pub operator: Option<OperatorFrame>,
+    /// The head's yaw this frame from the pan zero, radians, positive to the left: what the
+    /// camera plane was placed against (`None` when the head was not tracked).
+    pub head_yaw_rad: Option<f64>,
     /// Both controllers' poses were located this frame.
     pub controllers_located: bool,
     /// The runtime asked for the frame to be drawn, and a projection layer was submitted.
@@ -440,6 +443,8 @@ impl XrSession {
         let views_valid = view_flags.contains(
             openxr::ViewStateFlags::ORIENTATION_VALID | openxr::ViewStateFlags::POSITION_VALID,
         ) && views.len() >= 2;
+        let head_yaw_rad =
+            head_in_base.map(|h| wrap_angle(head_yaw(&h) - inputs.head_yaw_zero_rad));
         let mut timings = FrameTimings {
             locate_and_input: started.elapsed(),
             ..FrameTimings::default()
@@ -447,9 +452,7 @@ impl XrSession {
         let mut captured = None;
         let rendered = state.should_render && views_valid;
         if rendered {
-            let yaw = head_in_base
-                .map(|h| wrap_angle(head_yaw(&h) - inputs.head_yaw_zero_rad) as f32)
-                .unwrap_or(0.0);
+            let yaw = head_yaw_rad.unwrap_or(0.0) as f32;
             let drawing = Instant::now();
             let image_wait;
             (captured, image_wait) = self.draw_eyes(inputs, &views, yaw)?;
@@ -486,6 +489,7 @@ impl XrSession {
         self.frames += 1;
         Ok(FrameReport {
             operator,
+            head_yaw_rad,
             controllers_located,
             rendered,
             timings,

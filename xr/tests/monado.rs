@@ -187,6 +187,57 @@ fn vulkan_frames_end_with_a_projection_layer_whose_images_hold_the_camera_plane(
 }
 
 #[test]
+fn the_plane_sits_at_the_head_pan_it_was_captured_at() {
+    let Some(_monado) = monado("head_pan_of_capture") else {
+        return;
+    };
+    let mut session = XrSession::new(&SessionConfig {
+        hud_visible: false,
+        ..SessionConfig::default()
+    })
+    .unwrap_or_else(|e| panic!("session: {e}"));
+    let feed = |capture_pan_rad: f32| CameraFeed {
+        frames: [
+            Some(Arc::new(DecodedFrame {
+                stamp_secs: f64::from(capture_pan_rad),
+                capture_pan_rad,
+                image: RgbaImage::from_pixel(32, 24, Rgba([255, 255, 255, 255])),
+            })),
+            None,
+        ],
+        intrinsics: CameraIntrinsics::new(30.0, 30.0, 15.5, 11.5, 32, 24).unwrap(),
+        plane: CameraPlaneSettings::default(),
+    };
+    let mut inputs = FrameInputs::default();
+    let first = step_until(&mut session, &inputs, |_, r| r.head_yaw_rad.is_some());
+    let yaw = first.head_yaw_rad.unwrap() as f32;
+    // Captured with the head half a radian further left than it is now: the picture sits to
+    // the left, and the right of each eye's view shows what the camera did not see (black).
+    inputs.camera = Some(feed(yaw + 0.5));
+    inputs.capture = true;
+    let report = step_until(&mut session, &inputs, |_, r| r.captured.is_some());
+    let moved = (report.head_yaw_rad.unwrap() as f32 - yaw).abs();
+    assert!(
+        moved < 0.2,
+        "the simulated head turned {moved} rad in a frame"
+    );
+    for image in report.captured.unwrap().iter() {
+        let (w, h) = image.dimensions();
+        let row = h / 2;
+        assert_eq!(
+            image.get_pixel(2, row).0,
+            [255, 255, 255, 255],
+            "left: the picture"
+        );
+        assert_eq!(
+            image.get_pixel(w - 3, row).0,
+            [0, 0, 0, 255],
+            "right: uncovered"
+        );
+    }
+}
+
+#[test]
 fn a_stereo_feed_shows_one_stream_per_eye() {
     let Some(_monado) = monado("stereo_per_eye") else {
         return;
