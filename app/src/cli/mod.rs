@@ -1,6 +1,7 @@
 //! The command line: thin wrappers over the [`embody::workstation`] session (the robot commands)
 //! and the learning tools on files.
 
+mod doctor;
 mod learning;
 mod robot;
 
@@ -26,6 +27,9 @@ enum Command {
     Reproduce(robot::ReproduceArgs),
     /// Put every detected object into the box, one sub-task after another.
     ClearTable(robot::ClearTableArgs),
+    /// What this machine offers: a display, the GPU, the OpenXR runtime and headset (a session
+    /// is run for two seconds), Baxter's meshes.
+    Doctor(doctor::DoctorArgs),
 }
 
 impl Cli {
@@ -37,6 +41,7 @@ impl Cli {
             Command::Record(args) => robot::record(args),
             Command::Reproduce(args) => robot::reproduce(args),
             Command::ClearTable(args) => robot::clear_table(args),
+            Command::Doctor(args) => doctor::run(args),
         }
     }
 }

@@ -1,0 +1,36 @@
+//! `embody doctor [--json]`: what this machine offers, each item with its reason when missing.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+/// `embody doctor`.
+#[derive(Args)]
+pub struct DoctorArgs {
+    /// Print one JSON object instead of lines.
+    #[arg(long)]
+    json: bool,
+    /// Baxter's upstream description [default: $EMBODY_SHARED/baxter, else ../shared/baxter].
+    #[arg(long)]
+    baxter_dir: Option<PathBuf>,
+}
+
+/// Probes and prints.
+pub fn run(args: DoctorArgs) -> anyhow::Result<()> {
+    let DoctorArgs { json, baxter_dir } = args;
+    let baxter_dir = baxter_dir.or_else(|| {
+        let shared = std::env::var_os("EMBODY_SHARED")
+            .map_or_else(|| PathBuf::from("../shared"), PathBuf::from);
+        Some(shared.join("baxter")).filter(|d| d.is_dir())
+    });
+    let report = embody_xr::doctor::probe(&embody_xr::doctor::DoctorOptions {
+        baxter_dir,
+        ..Default::default()
+    });
+    if json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!("{}", report.to_text());
+    }
+    Ok(())
+}
