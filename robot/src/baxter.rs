@@ -19,6 +19,9 @@ pub const HEAD_PAN_JOINT: &str = "head_pan";
 /// Name of the head camera frame (optical frame: z along the view, x right, y down).
 pub const HEAD_CAMERA_LINK: &str = "head_camera";
 
+/// Name of the link the head pan joint turns (what a camera on top of the head rides on).
+pub const HEAD_LINK: &str = "head";
+
 /// Travel of one electric gripper finger from closed (0) to open (metres), from the URDF's
 /// finger joint limit.
 pub const FINGER_TRAVEL_M: f64 = 0.020833;
@@ -33,6 +36,7 @@ pub struct Baxter {
     left: ArmChain,
     right: ArmChain,
     head: KinematicChain<1>,
+    head_link: KinematicChain<1>,
 }
 
 impl Baxter {
@@ -72,11 +76,13 @@ impl Baxter {
                 what: format!("head camera hangs on {}", head.joint_names()[0]),
             });
         }
+        let head_link = KinematicChain::<1>::from_model(&model, "base", HEAD_LINK)?;
         Ok(Self {
             model,
             left,
             right,
             head,
+            head_link,
         })
     }
 
@@ -117,6 +123,11 @@ impl Baxter {
     /// The head camera frame in the base frame at head pan `pan` (radians).
     pub fn head_camera_in_base(&self, pan: f64) -> Pose {
         self.head.forward(&nalgebra::Vector1::new(pan))
+    }
+
+    /// The `head` link in the base frame at head pan `pan` (radians).
+    pub fn head_in_base(&self, pan: f64) -> Pose {
+        self.head_link.forward(&nalgebra::Vector1::new(pan))
     }
 
     /// One value per model joint for `state`: both arms, head pan and the gripper fingers.

@@ -37,7 +37,7 @@ mod teleop;
 
 pub use baxter::{
     ArmChain, BAXTER_URDF, Baxter, DEFAULT_SPEED_RATIO, FINGER_TRAVEL_M, HEAD_CAMERA_LINK,
-    HEAD_PAN_JOINT, finger_joint,
+    HEAD_LINK, HEAD_PAN_JOINT, finger_joint,
 };
 pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCommand};
 pub use command_loop::{
@@ -60,8 +60,9 @@ pub use recorder::{RecordError, Recorder, RecorderConfig, Recording};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use side::Side;
 pub use sim::{
-    CLOSED_GAP_M, Container, ObjectSupport, RealTimeSim, SceneConfig, SceneObject, SceneState,
-    ServoConfig, SimBaxter, SimConfig, SimGripper, SimLink, Table,
+    CLOSED_GAP_M, Container, HeadMountedCamera, ObjectColor, ObjectConfig, ObjectSupport,
+    RealTimeSim, SceneConfig, SceneFileError, SceneObject, SceneState, ServoConfig, SimBaxter,
+    SimConfig, SimGripper, SimLink, Table, XTION_CAMERA, XTION_FRAME, thesis_xtion_rotation,
 };
 pub use state::{ArmState, GripperState, HeadState, RobotState};
 pub use teleop::{

@@ -2,7 +2,7 @@
 //! `/objectsStamped` and each object's pose in the camera frame on `/tf` (`object_<id>`); a fixed
 //! transform from `/base` to the camera frame puts them in Baxter's base frame.
 
-use nalgebra::{Quaternion, Translation3, UnitQuaternion};
+use nalgebra::Translation3;
 
 use super::msg::{find_object_2d, geometry_msgs, tf2_msgs};
 use super::names;
@@ -20,11 +20,15 @@ pub struct CameraMount {
 impl CameraMount {
     /// The thesis's Xtion mount: translation (0.250, 0.08, 0.075) m, rotation quaternion
     /// (x 0, y 0.605297, z 0, w 0.796), in the frame `camera_rgb_optical_frame`.
+    /// The simulated Xtion renders from its own mount on the head (`HeadMountedCamera::xtion`),
+    /// turned by this rotation; detections go through this transform, as the thesis's did.
     pub fn thesis() -> Self {
-        let rotation = UnitQuaternion::from_quaternion(Quaternion::new(0.796, 0.0, 0.605297, 0.0));
         Self {
-            frame_id: "camera_rgb_optical_frame".to_owned(),
-            camera_in_base: Pose::from_parts(Translation3::new(0.250, 0.08, 0.075), rotation),
+            frame_id: crate::XTION_FRAME.to_owned(),
+            camera_in_base: Pose::from_parts(
+                Translation3::new(0.250, 0.08, 0.075),
+                crate::thesis_xtion_rotation(),
+            ),
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The simulated Baxter in-process behind the robot ports: [`RobotLink`], detections of the objects
-//! on its table, the sub-task protocol (kept as a log), its IK service and its status. Stepped by
-//! the caller (tests, deterministic) or by a real-time thread (the app). Its cameras are drawn by
-//! the renderer, outside this crate.
+//! on its table that its Xtion sees, the sub-task protocol (kept as a log), its IK service and its
+//! status. Stepped by the caller (tests, deterministic) or by a real-time thread (the app). Its
+//! cameras are drawn by the renderer, outside this crate, from the same mount.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 
+use super::cameras::HeadMountedCamera;
 use super::ik_service::SimIkService;
 use crate::{
     Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus, MessageRate,
@@ -28,6 +29,7 @@ pub struct SimLink {
     ik: Arc<SimIkService>,
     subtasks: Arc<Mutex<Vec<SubtaskEvent>>>,
     steps: Arc<RateMeter>,
+    detector_camera: Arc<HeadMountedCamera>,
 }
 
 impl SimLink {
@@ -38,6 +40,7 @@ impl SimLink {
             sim: Arc::new(Mutex::new(sim)),
             subtasks: Arc::default(),
             steps: Arc::default(),
+            detector_camera: Arc::new(HeadMountedCamera::xtion()),
         }
     }
 
@@ -115,11 +118,14 @@ impl RobotLink for SimLink {
 }
 
 impl ObjectDetector for SimLink {
-    /// The objects standing on the table, numbered from 1 in scene order.
+    /// The objects standing on the table whose centre the Xtion sees at the head's current pan
+    /// (it projects into the image; nothing hides an object), numbered from 1 in scene order.
     fn detected_objects(&self) -> Vec<DetectedObject> {
-        self.sim
-            .lock()
-            .scene()
+        let sim = self.sim.lock();
+        let optical_in_base = self
+            .detector_camera
+            .optical_in_base(sim.baxter(), sim.state().head.pan);
+        sim.scene()
             .objects
             .iter()
             .zip(1..)
@@ -127,6 +133,10 @@ impl ObjectDetector for SimLink {
             .map(|(o, id)| DetectedObject {
                 id,
                 position_in_base: o.pose_in_base.translation.vector.into(),
+            })
+            .filter(|d| {
+                self.detector_camera
+                    .sees(&optical_in_base, &d.position_in_base)
             })
             .collect()
     }
@@ -185,7 +195,8 @@ impl Drop for RealTimeSim {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Baxter, SimConfig};
+    use crate::{Baxter, HeadCommand, ObjectColor, ObjectConfig, SceneConfig, SimConfig};
+    use nalgebra::Vector3;
 
     #[test]
     fn real_time_runner_advances_and_stops() {
@@ -201,5 +212,41 @@ mod tests {
         std::thread::sleep(Duration::from_millis(50));
         assert_eq!(link.latest_state().unwrap().stamp_secs, t, "stopped");
         assert!(link.scene().unwrap().object("cube").is_some());
+    }
+
+    #[test]
+    fn only_what_the_xtion_sees_is_detected() {
+        let mut scene = SceneConfig::default();
+        // At the table's far end: beyond the top edge of the Xtion's image.
+        scene.objects.push(ObjectConfig {
+            name: "far".to_owned(),
+            size: Vector3::new(0.04, 0.04, 0.04),
+            position_xy: [1.0, -0.2],
+            color: ObjectColor::Yellow,
+        });
+        let config = SimConfig {
+            scene,
+            ..SimConfig::default()
+        };
+        let link = SimLink::new(SimBaxter::new(Baxter::embedded().unwrap(), config));
+        let ids = |link: &SimLink| -> Vec<u32> {
+            link.detected_objects().iter().map(|d| d.id).collect()
+        };
+        assert_eq!(ids(&link), vec![1], "the cube, not the far object");
+        let cube = link.detected_objects()[0].position_in_base;
+        assert_eq!(cube, link.scene().unwrap().objects[0].pose_in_base.translation.vector.into());
+        // Turn the head (and the Xtion on it) far left: the cube leaves the view.
+        let mut command = RobotCommand::HOLD;
+        command.head = Some(HeadCommand {
+            pan: 1.2,
+            speed_ratio: 1.0,
+        });
+        for _ in 0..300 {
+            link.send(&command).unwrap();
+            link.step(0.01);
+        }
+        let pan = link.latest_state().unwrap().head.pan;
+        assert!((pan - 1.2).abs() < 0.01, "head at {pan}");
+        assert!(ids(&link).is_empty(), "{:?}", link.detected_objects());
     }
 }

@@ -102,6 +102,23 @@ pub enum ObjectSupport {
     Falling,
 }
 
+/// An object's colour, one of a small palette of hues far from each other, from the table's and
+/// from the robot's (the renderer picks the shades).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectColor {
+    /// Green.
+    Green,
+    /// Yellow.
+    Yellow,
+    /// Purple.
+    Purple,
+    /// Cyan.
+    Cyan,
+    /// Orange.
+    Orange,
+}
+
 /// One box-shaped object.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneObject {
@@ -113,6 +130,8 @@ pub struct SceneObject {
     pub pose_in_base: Pose,
     /// What it rests on.
     pub support: ObjectSupport,
+    /// Its colour.
+    pub color: ObjectColor,
 }
 
 /// The world as the simulator reports it.
@@ -153,6 +172,19 @@ impl SceneState {
     }
 }
 
+/// An object as the simulator starts with it: standing on whatever is under it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectConfig {
+    /// Its name, unique in the scene.
+    pub name: String,
+    /// Edge lengths, metres.
+    pub size: Vector3<f64>,
+    /// Where its centre stands, base frame (x, y), metres.
+    pub position_xy: [f64; 2],
+    /// Its colour.
+    pub color: ObjectColor,
+}
+
 /// What the simulator starts with.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneConfig {
@@ -160,16 +192,17 @@ pub struct SceneConfig {
     pub table: Table,
     /// The container, standing on the table.
     pub container: Container,
-    /// Objects: name, edge lengths and the (x, y) where each stands on the table.
-    pub objects: Vec<(String, Vector3<f64>, [f64; 2])>,
+    /// The objects, in order (the simulated detector numbers them from 1 in this order).
+    pub objects: Vec<ObjectConfig>,
     /// Height of the floor, base frame (Baxter's base stands about 0.9 m up on its pedestal).
     pub floor_z: f64,
 }
 
 impl Default for SceneConfig {
     /// The thesis's task for the right arm: a table top at z = -0.2 m in front of Baxter, a
-    /// 4 × 4 × 5 cm cube in front and to the right, and a 20 × 20 × 10 cm container further
-    /// right, both in easy reach of the right arm and where the demonstrations put them.
+    /// green 4 × 4 × 5 cm cube in front and to the right, and a 20 × 20 × 10 cm container
+    /// further right, both in easy reach of the right arm and wholly in the Xtion's view at head
+    /// pan 0 (the container's far corner 28 px inside the image's right edge).
     fn default() -> Self {
         Self {
             table: Table {
@@ -177,15 +210,16 @@ impl Default for SceneConfig {
                 size: Vector3::new(0.7, 1.4, 0.04),
             },
             container: Container {
-                bottom_center_in_base: Point3::new(0.55, -0.6, -0.2),
+                bottom_center_in_base: Point3::new(0.55, -0.4, -0.2),
                 outer_size: Vector3::new(0.2, 0.2, 0.1),
                 wall_m: 0.01,
             },
-            objects: vec![(
-                "cube".to_owned(),
-                Vector3::new(0.04, 0.04, 0.05),
-                [0.65, -0.2],
-            )],
+            objects: vec![ObjectConfig {
+                name: "cube".to_owned(),
+                size: Vector3::new(0.04, 0.04, 0.05),
+                position_xy: [0.65, -0.2],
+                color: ObjectColor::Green,
+            }],
             floor_z: -0.9,
         }
     }
@@ -200,13 +234,15 @@ impl SceneConfig {
             objects: Vec::with_capacity(self.objects.len()),
             floor_z: self.floor_z,
         };
-        for (name, size, [x, y]) in &self.objects {
-            let (z, support) = state.surface_below(*x, *y);
+        for object in &self.objects {
+            let [x, y] = object.position_xy;
+            let (z, support) = state.surface_below(x, y);
             state.objects.push(SceneObject {
-                name: name.clone(),
-                size: *size,
-                pose_in_base: Pose::translation(*x, *y, z + size.z / 2.0),
+                name: object.name.clone(),
+                size: object.size,
+                pose_in_base: Pose::translation(x, y, z + object.size.z / 2.0),
                 support,
+                color: object.color,
             });
         }
         state
