@@ -5,5 +5,6 @@
 pub mod pacer;
 pub mod robot_scene;
 pub mod sim_cameras;
+mod sim_room;
 pub mod theme;
 pub mod workstation;

@@ -1,11 +1,16 @@
 //! The robot and the simulator's world as a [`Scene`] for the renderer: Baxter's URDF visuals at
-//! the link poses of a state, the table, the box and the objects.
+//! the link poses of a state with the Xtion on his head, the room, the table, the box and the
+//! objects.
 
 use embody_render::{MeshHandle, MeshInstance, Scene, SceneRenderer, TriangleMesh};
-use embody_robot::{Baxter, Pose, RobotState, SceneState, VisualGeometry};
+use embody_robot::{Baxter, HeadMountedCamera, Pose, RobotState, SceneState, VisualGeometry};
 use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
 
-use crate::theme;
+use crate::{sim_room, theme};
+
+/// The Xtion's body, in its optical frame's axes (x right, y down, z forward), metres: ASUS's
+/// 18 x 3.5 x 5 cm (width, depth, height), the lens at the middle of its front face.
+const XTION_BODY_M: [f64; 3] = [0.18, 0.05, 0.035];
 
 /// Segments around a cylinder and rings of a sphere: smooth enough at 640x400.
 const ROUND_SEGMENTS: u32 = 24;
@@ -17,6 +22,16 @@ pub enum Viewpoint {
     Outside,
     /// From Baxter's head camera, which sits inside the head: the head's links are not drawn.
     HeadCamera,
+}
+
+/// The Xtion's optical frame (z forward, x right, y down) in Baxter's base frame at head pan
+/// `pan`, for rendering its images.
+pub fn xtion_optical_in_base(
+    xtion: &HeadMountedCamera,
+    baxter: &Baxter,
+    pan: f64,
+) -> Isometry3<f32> {
+    xtion.optical_in_base(baxter, pan).cast::<f32>()
 }
 
 /// The links around the head camera, hidden from its own view.
@@ -34,8 +49,9 @@ struct LinkPart {
 /// Baxter's visuals uploaded to a [`SceneRenderer`], ready to be posed by a state.
 pub struct RobotScene {
     parts: Vec<LinkPart>,
-    /// A 1 m cube, scaled per box (the table, the box's walls, objects).
+    /// A 1 m cube, scaled per box (the table, the box's walls, objects, the room, the Xtion).
     unit_cube: MeshHandle,
+    xtion: HeadMountedCamera,
 }
 
 fn to_matrix(pose: &Pose) -> Matrix4<f32> {
@@ -98,10 +114,16 @@ impl RobotScene {
                 }
             }
         }
-        Self { parts, unit_cube }
+        Self {
+            parts,
+            unit_cube,
+            xtion: HeadMountedCamera::xtion(),
+        }
     }
 
-    /// The robot at `state`, and the world the simulator reports, if any, as seen from `viewpoint`.
+    /// The robot at `state` with the Xtion on its head, and the world the simulator reports, if
+    /// any, as seen from `viewpoint`. (The Xtion's own view needs nothing hidden: its body lies
+    /// behind its lens.)
     pub fn scene(
         &self,
         baxter: &Baxter,
@@ -123,21 +145,34 @@ impl RobotScene {
                 })
             })
             .collect();
+        let mut cuboid = |pose: &Pose, size: &Vector3<f64>, color| {
+            instances.push(MeshInstance {
+                mesh: self.unit_cube,
+                world_from_mesh: to_matrix(pose)
+                    * Matrix4::new_nonuniform_scaling(&size.cast::<f32>()),
+                color,
+            });
+        };
+        let body_in_optical = Pose::translation(0.0, 0.0, -XTION_BODY_M[2] / 2.0);
+        cuboid(
+            &(self.xtion.optical_in_base(baxter, state.head.pan) * body_in_optical),
+            &Vector3::from(XTION_BODY_M),
+            theme::XTION,
+        );
         if let Some(world) = world {
-            let mut cuboid = |pose: &Pose, size: &Vector3<f64>, color| {
-                instances.push(MeshInstance {
-                    mesh: self.unit_cube,
-                    world_from_mesh: to_matrix(pose)
-                        * Matrix4::new_nonuniform_scaling(&size.cast::<f32>()),
-                    color,
-                });
-            };
+            for room in sim_room::room_boxes(world.floor_z) {
+                cuboid(&room.pose_in_base, &room.size, room.color);
+            }
             cuboid(&world.table.pose_in_base(), &world.table.size, theme::TABLE);
             for (pose, size) in world.container.parts() {
                 cuboid(&pose, &size, theme::CONTAINER);
             }
             for object in &world.objects {
-                cuboid(&object.pose_in_base, &object.size, theme::OBJECT);
+                cuboid(
+                    &object.pose_in_base,
+                    &object.size,
+                    theme::object(object.color),
+                );
             }
         }
         Scene {

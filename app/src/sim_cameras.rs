@@ -1,5 +1,5 @@
-//! The simulated Baxter's cameras: each view rendered offscreen at a fixed rate on its own
-//! thread, JPEG-encoded, and offered as a [`CameraSource`] (to the panel, the headset, the
+//! The simulated Baxter's cameras, the thesis's Xtion and Baxter's head camera: both views
+//! rendered offscreen at a fixed rate on one thread, JPEG-encoded, and offered as a [`CameraSource`] (to the panel, the headset, the
 //! recorder, and `embody sim`'s ROS node).
 
 use std::sync::Arc;
@@ -8,14 +8,20 @@ use std::thread::JoinHandle;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use anyhow::Context as _;
-use embody_render::{CameraIntrinsics, HeadlessGpu, OffscreenTarget, SceneCamera, SceneRenderer};
-use embody_robot::{
-    Baxter, CameraFrame, CameraInfo, CameraSource, ImageEncoding, RobotLink, SimLink,
+use embody_render::{
+    CameraIntrinsics, HeadlessGpu, OffscreenTarget, RenderError, SceneCamera, SceneRenderer,
 };
+use embody_robot::{
+    Baxter, CameraFrame, CameraInfo, CameraSource, HeadMountedCamera, ImageEncoding, RobotLink,
+    RobotState, SimLink, XTION_CAMERA, XTION_FRAME,
+};
+use nalgebra::Isometry3;
 use parking_lot::Mutex;
 
 use crate::pacer::Pacer;
-use crate::robot_scene::{RobotScene, Viewpoint, head_camera_optical_in_base};
+use crate::robot_scene::{
+    RobotScene, Viewpoint, head_camera_optical_in_base, xtion_optical_in_base,
+};
 
 /// JPEG quality of the images (Baxter's image_transport default is 80).
 const JPEG_QUALITY: u8 = 80;
@@ -37,10 +43,27 @@ pub fn camera_info_of(intrinsics: &CameraIntrinsics) -> CameraInfo {
     }
 }
 
-/// The newest frame of each camera, written by the render thread.
+/// The renderer's intrinsics for a distortion-free `info` (the simulated cameras' own).
+pub fn pinhole_intrinsics_of(info: &CameraInfo) -> Result<CameraIntrinsics, RenderError> {
+    let k = info.k.map(|v| v as f32);
+    CameraIntrinsics::new(k[0], k[4], k[2], k[5], info.width, info.height)
+}
+
+/// One simulated camera: what it draws from where, and its offscreen target.
+struct SimCamera {
+    name: &'static str,
+    frame_id: &'static str,
+    viewpoint: Viewpoint,
+    optical_in_base: Box<dyn Fn(&RobotState) -> Isometry3<f32> + Send>,
+    camera: SceneCamera,
+    info: CameraInfo,
+}
+
+/// The newest frame of each camera, written by the render thread, in [`SimCameras`]' order.
 type Slots = Arc<Mutex<Vec<(&'static str, Option<CameraFrame>)>>>;
 
-/// Renders the simulator's cameras every `period` until dropped.
+/// Renders the simulator's cameras every `period` until dropped: the thesis's Xtion on the head
+/// ([`XTION_CAMERA`], 640x480, the default) and Baxter's head camera ([`HEAD_CAMERA`], 640x400).
 pub struct SimCameras {
     slots: Slots,
     stop: Arc<AtomicBool>,
@@ -55,11 +78,36 @@ impl SimCameras {
         let (device, queue) = gpu.request_device("sim cameras")?;
         let mut renderer = SceneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT);
         let robot = RobotScene::new(&device, &mut renderer, &baxter);
-        let intrinsics = CameraIntrinsics::baxter_head_camera();
-        let info = camera_info_of(&intrinsics);
-        let mut camera = SceneCamera::new(&device, &renderer, "sim head camera", intrinsics);
+        let xtion = HeadMountedCamera::xtion();
+        let xtion_intrinsics =
+            pinhole_intrinsics_of(&xtion.info).context("the Xtion's calibration")?;
+        let head_intrinsics = CameraIntrinsics::baxter_head_camera();
+        let mut cameras = vec![
+            SimCamera {
+                name: XTION_CAMERA,
+                frame_id: XTION_FRAME,
+                viewpoint: Viewpoint::Outside,
+                info: xtion.info.clone(),
+                camera: SceneCamera::new(&device, &renderer, "sim xtion", xtion_intrinsics),
+                optical_in_base: {
+                    let baxter = baxter.clone();
+                    Box::new(move |state| xtion_optical_in_base(&xtion, &baxter, state.head.pan))
+                },
+            },
+            SimCamera {
+                name: HEAD_CAMERA,
+                frame_id: HEAD_CAMERA,
+                viewpoint: Viewpoint::HeadCamera,
+                info: camera_info_of(&head_intrinsics),
+                camera: SceneCamera::new(&device, &renderer, "sim head camera", head_intrinsics),
+                optical_in_base: {
+                    let baxter = baxter.clone();
+                    Box::new(move |state| head_camera_optical_in_base(&baxter, state.head.pan))
+                },
+            },
+        ];
         tracing::info!(adapter = %gpu.adapter_summary(), "sim cameras");
-        let slots: Slots = Arc::new(Mutex::new(vec![(HEAD_CAMERA, None)]));
+        let slots: Slots = Arc::new(Mutex::new(cameras.iter().map(|c| (c.name, None)).collect()));
         let stop = Arc::new(AtomicBool::new(false));
         let running = Arc::clone(&stop);
         let written = Arc::clone(&slots);
@@ -73,30 +121,34 @@ impl SimCameras {
                         continue;
                     };
                     let world = link.scene();
-                    let scene = robot.scene(&baxter, &state, world.as_ref(), Viewpoint::HeadCamera);
-                    let optical = head_camera_optical_in_base(&baxter, state.head.pan);
-                    match camera.render_jpeg(
-                        &device,
-                        &queue,
-                        &renderer,
-                        &optical,
-                        &scene,
-                        JPEG_QUALITY,
-                    ) {
-                        Ok(jpeg) => {
-                            let frame = CameraFrame {
-                                stamp_secs: wall_clock_secs(),
-                                frame_id: HEAD_CAMERA.to_owned(),
-                                encoding: ImageEncoding::Compressed {
-                                    format: "jpeg".to_owned(),
-                                },
-                                data: Arc::new(jpeg),
-                                info: Some(info.clone()),
-                                head_pan_at_capture: Some(state.head.pan),
-                            };
-                            written.lock()[0].1 = Some(frame);
+                    for (slot, sim) in cameras.iter_mut().enumerate() {
+                        let scene = robot.scene(&baxter, &state, world.as_ref(), sim.viewpoint);
+                        let optical = (sim.optical_in_base)(&state);
+                        match sim.camera.render_jpeg(
+                            &device,
+                            &queue,
+                            &renderer,
+                            &optical,
+                            &scene,
+                            JPEG_QUALITY,
+                        ) {
+                            Ok(jpeg) => {
+                                let frame = CameraFrame {
+                                    stamp_secs: wall_clock_secs(),
+                                    frame_id: sim.frame_id.to_owned(),
+                                    encoding: ImageEncoding::Compressed {
+                                        format: "jpeg".to_owned(),
+                                    },
+                                    data: Arc::new(jpeg),
+                                    info: Some(sim.info.clone()),
+                                    head_pan_at_capture: Some(state.head.pan),
+                                };
+                                if let Some(written) = written.lock().get_mut(slot) {
+                                    written.1 = Some(frame);
+                                }
+                            }
+                            Err(e) => tracing::warn!("sim {}: {e}", sim.name),
                         }
-                        Err(e) => tracing::warn!("sim head camera: {e}"),
                     }
                 }
             })

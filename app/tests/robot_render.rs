@@ -1,17 +1,25 @@
 //! Baxter and the simulator's world, drawn offscreen on Mesa: the neutral pose against its golden
-//! image, and the simulated head camera against the pinhole projection of what it sees.
+//! image; the simulated Xtion and head camera against the pinhole projection of what they see;
+//! the head camera's view of the room; the detections against what the Xtion shows.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Test helpers fail the test by panicking.
 
 use std::path::PathBuf;
 
-use embody::robot_scene::{RobotScene, Viewpoint, head_camera_optical_in_base};
+use embody::robot_scene::{
+    RobotScene, Viewpoint, head_camera_optical_in_base, xtion_optical_in_base,
+};
+use embody::sim_cameras::pinhole_intrinsics_of;
+use embody::theme;
 use embody_render::testing::{TestGpu, Tolerance, assert_snapshot, device, shared_baxter_dir};
 use embody_render::{CameraIntrinsics, OffscreenTarget, SceneCamera, SceneRenderer, look_at};
 use embody_robot::{
-    Baxter, ObjectSupport, PackagePaths, Pose, RobotState, SceneObject, SimBaxter, SimConfig,
+    Baxter, HeadMountedCamera, ObjectColor, ObjectConfig, ObjectDetector, ObjectSupport,
+    PackagePaths, Pose, RobotState, SceneConfig, SceneObject, SceneState, SimBaxter, SimConfig,
+    SimLink,
 };
-use nalgebra::{Point3, Vector3};
+use image::RgbaImage;
+use nalgebra::{Point2, Point3, Vector3};
 
 fn snapshots() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
@@ -89,6 +97,291 @@ fn neutral_baxter_with_the_upstream_meshes_matches_its_golden_image() {
     assert_snapshot(&snapshots(), "baxter_neutral_meshes", &image, GOLDEN);
 }
 
+/// The linear value of an sRGB-encoded channel.
+fn srgb_to_linear(c: u8) -> f32 {
+    let c = f32::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Whether a pixel shows `color` in some shade. The renderer scales a colour by its shading and
+/// encodes it as sRGB, so a pixel of that colour is, linearised, a multiple of it: within 2
+/// degrees here (8-bit rounding moves a mid-grey shade by less than 1 degree); too dark a pixel
+/// (under 5 % linear) tells nothing.
+fn shows(pixel: [u8; 4], color: [f32; 4]) -> bool {
+    let p = Vector3::new(
+        srgb_to_linear(pixel[0]),
+        srgb_to_linear(pixel[1]),
+        srgb_to_linear(pixel[2]),
+    );
+    let c = Vector3::new(color[0], color[1], color[2]);
+    p.max() > 0.05 && p.angle(&c) < 2.0_f32.to_radians()
+}
+
+/// The pixels of one colour: how many, their centroid and bounding box (pixel centres at
+/// integers, as the pinhole's).
+#[derive(Debug)]
+struct Blob {
+    count: usize,
+    centroid: Point2<f64>,
+    min: Point2<f64>,
+    max: Point2<f64>,
+}
+
+fn blob(image: &RgbaImage, color: [f32; 4]) -> Option<Blob> {
+    let (mut count, mut sum) = (0, Vector3::<f64>::zeros());
+    let mut min = Point2::new(f64::MAX, f64::MAX);
+    let mut max = Point2::new(f64::MIN, f64::MIN);
+    for (x, y, px) in image.enumerate_pixels() {
+        if shows(px.0, color) {
+            let p = Point2::new(f64::from(x), f64::from(y));
+            count += 1;
+            sum += Vector3::new(p.x, p.y, 0.0);
+            min = min.inf(&p);
+            max = max.sup(&p);
+        }
+    }
+    (count > 0).then(|| Blob {
+        count,
+        centroid: Point2::new(sum.x / count as f64, sum.y / count as f64),
+        min,
+        max,
+    })
+}
+
+/// The eight corners of a box.
+fn corners(centre: Point3<f64>, size: Vector3<f64>) -> impl Iterator<Item = Point3<f64>> {
+    (0..8).map(move |i| {
+        let sign = |bit: usize| if i & bit == 0 { -0.5 } else { 0.5 };
+        centre + Vector3::new(sign(1) * size.x, sign(2) * size.y, sign(4) * size.z)
+    })
+}
+
+/// Renders `world` with Baxter at rest, head at `pan`, through the Xtion.
+fn render_xtion(gpu: &TestGpu, baxter: &Baxter, world: &SceneState, pan: f64) -> RgbaImage {
+    let xtion = HeadMountedCamera::xtion();
+    let mut renderer = SceneRenderer::new(&gpu.device, OffscreenTarget::COLOR_FORMAT);
+    let robot = RobotScene::new(&gpu.device, &mut renderer, baxter);
+    let mut state = RobotState::at_rest(baxter, 0.0);
+    state.head.pan = pan;
+    let scene = robot.scene(baxter, &state, Some(world), Viewpoint::Outside);
+    let intrinsics = pinhole_intrinsics_of(&xtion.info).unwrap();
+    let mut camera = SceneCamera::new(&gpu.device, &renderer, "xtion", intrinsics);
+    let optical = xtion_optical_in_base(&xtion, baxter, pan);
+    camera
+        .render_rgba(&gpu.device, &gpu.queue, &renderer, &optical, &scene)
+        .unwrap()
+}
+
+/// A box's silhouette is the hull of its corners' projections, so the pixels of its colour fill
+/// the corners' bounding box: each edge within `tolerance_px` of the projection's.
+fn assert_blob_matches_projection(
+    image: &RgbaImage,
+    name: &str,
+    color: [f32; 4],
+    centre: Point3<f64>,
+    size: Vector3<f64>,
+    tolerance_px: f64,
+) {
+    let baxter = Baxter::embedded().unwrap();
+    let xtion = HeadMountedCamera::xtion();
+    let optical = xtion.optical_in_base(&baxter, 0.0);
+    let projected: Vec<Point2<f64>> = corners(centre, size)
+        .map(|c| xtion.project(&optical, &c).unwrap())
+        .collect();
+    let centre_px = xtion.project(&optical, &centre).unwrap();
+    assert!(
+        xtion.is_in_image(&centre_px),
+        "{name}'s centre at {centre_px}"
+    );
+    let lo = projected
+        .iter()
+        .fold(Point2::new(f64::MAX, f64::MAX), |a, p| a.inf(p));
+    let hi = projected
+        .iter()
+        .fold(Point2::new(f64::MIN, f64::MIN), |a, p| a.sup(p));
+    let seen = blob(image, color).unwrap_or_else(|| panic!("{name} is not in the image"));
+    eprintln!(
+        "{name}: centre projects to {centre_px}; corners span {lo}..{hi}; {} pixels span {}..{}, centroid {}",
+        seen.count, seen.min, seen.max, seen.centroid
+    );
+    let error = (seen.min - lo).abs().sup(&(seen.max - hi).abs()).max();
+    assert!(
+        error <= tolerance_px,
+        "{name}: pixels span {}..{}, projection {lo}..{hi} ({error:.2} px off)",
+        seen.min,
+        seen.max
+    );
+    assert!(
+        (seen.min.x..=seen.max.x).contains(&centre_px.x)
+            && (seen.min.y..=seen.max.y).contains(&centre_px.y),
+        "{name}'s centre projects outside its pixels"
+    );
+}
+
+/// Each object and the box of `world`, with its colour, centre and size.
+fn boxes_of(world: &SceneState) -> Vec<(String, [f32; 4], Point3<f64>, Vector3<f64>)> {
+    let c = &world.container;
+    let container_centre = c.bottom_center_in_base + Vector3::new(0.0, 0.0, c.outer_size.z / 2.0);
+    world
+        .objects
+        .iter()
+        .map(|o| {
+            (
+                o.name.clone(),
+                theme::object(o.color),
+                o.pose_in_base.translation.vector.into(),
+                o.size,
+            )
+        })
+        .chain([(
+            "the box".to_owned(),
+            theme::CONTAINER,
+            container_centre,
+            c.outer_size,
+        )])
+        .collect()
+}
+
+/// The Xtion's golden image: 640x480, so a tolerance of 0.5 % of its pixels, as the others.
+const XTION_GOLDEN: Tolerance = Tolerance {
+    channel: 8,
+    max_differing_pixels: 640 * 480 / 200,
+};
+
+#[test]
+fn the_xtion_sees_each_object_and_the_box_where_projection_puts_them() {
+    let Some(gpu) = device("sim_xtion") else {
+        return;
+    };
+    let baxter = Baxter::embedded().unwrap();
+    let sample =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/scenes/clear-table.toml");
+    for (name, config) in [
+        ("default", SceneConfig::default()),
+        (
+            "clear-table.toml",
+            SceneConfig::from_toml_file(&sample).unwrap(),
+        ),
+    ] {
+        let world = config.initial_state();
+        let image = render_xtion(&gpu, &baxter, &world, 0.0);
+        if name == "default" {
+            assert_snapshot(&snapshots(), "sim_xtion", &image, XTION_GOLDEN);
+        }
+        // Rasterisation covers a pixel whose centre is inside: edges fall within a pixel of
+        // the projection's, and the brief's bound is 2.
+        for (object, color, centre, size) in boxes_of(&world) {
+            assert_blob_matches_projection(
+                &image,
+                &format!("{name}: {object}"),
+                color,
+                centre,
+                size,
+                2.0,
+            );
+        }
+    }
+}
+
+#[test]
+fn an_object_out_of_the_xtions_view_is_neither_shown_nor_detected() {
+    let Some(gpu) = device("sim_xtion_out_of_view") else {
+        return;
+    };
+    let baxter = Baxter::embedded().unwrap();
+    let mut scene = SceneConfig::default();
+    scene.objects.push(ObjectConfig {
+        name: "far left".to_owned(),
+        size: Vector3::new(0.05, 0.05, 0.05),
+        position_xy: [0.6, 0.65],
+        color: ObjectColor::Purple,
+    });
+    let config = SimConfig {
+        scene,
+        ..SimConfig::default()
+    };
+    let link = SimLink::new(SimBaxter::new(baxter.clone(), config));
+    let world = link.with_sim(|sim| sim.scene().clone());
+    let image = render_xtion(&gpu, &baxter, &world, 0.0);
+    assert!(
+        blob(&image, theme::object(ObjectColor::Green)).is_some(),
+        "the cube is seen"
+    );
+    assert!(
+        blob(&image, theme::object(ObjectColor::Purple)).is_none(),
+        "the object on the far left is not"
+    );
+    let ids: Vec<u32> = link.detected_objects().iter().map(|d| d.id).collect();
+    assert_eq!(ids, vec![1], "only the cube is detected");
+}
+
+/// The head camera's image at head pan `pan`, Baxter at rest in the default world.
+fn render_head_camera(gpu: &TestGpu, baxter: &Baxter, world: &SceneState, pan: f64) -> RgbaImage {
+    let mut renderer = SceneRenderer::new(&gpu.device, OffscreenTarget::COLOR_FORMAT);
+    let robot = RobotScene::new(&gpu.device, &mut renderer, baxter);
+    let mut state = RobotState::at_rest(baxter, 0.0);
+    state.head.pan = pan;
+    let scene = robot.scene(baxter, &state, Some(world), Viewpoint::HeadCamera);
+    let intrinsics = CameraIntrinsics::baxter_head_camera();
+    let mut camera = SceneCamera::new(&gpu.device, &renderer, "head camera", intrinsics);
+    let optical = head_camera_optical_in_base(baxter, pan);
+    camera
+        .render_rgba(&gpu.device, &gpu.queue, &renderer, &optical, &scene)
+        .unwrap()
+}
+
+/// Grey levels (Rec. 601 luma of the sRGB values), 0-255.
+fn grey_levels(image: &RgbaImage) -> Vec<f64> {
+    image
+        .pixels()
+        .map(|p| {
+            let [r, g, b, _] = p.0.map(f64::from);
+            0.299 * r + 0.587 * g + 0.114 * b
+        })
+        .collect()
+}
+
+fn standard_deviation(values: &[f64]) -> f64 {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+#[test]
+fn the_head_camera_sees_the_room_and_its_view_moves_when_the_head_pans() {
+    let Some(gpu) = device("sim_head_camera_room") else {
+        return;
+    };
+    let baxter = Baxter::embedded().unwrap();
+    let world = SceneConfig::default().initial_state();
+    let ahead = grey_levels(&render_head_camera(&gpu, &baxter, &world, 0.0));
+    let panned = grey_levels(&render_head_camera(&gpu, &baxter, &world, 0.4));
+    let spread = standard_deviation(&ahead);
+    let changed = ahead
+        .iter()
+        .zip(&panned)
+        .filter(|(a, b)| (*a - *b).abs() > 16.0)
+        .count() as f64
+        / ahead.len() as f64;
+    eprintln!(
+        "head camera: grey-level standard deviation {spread:.1} ahead, {:.1} panned; {:.0} % of pixels change by more than 16 levels",
+        standard_deviation(&panned),
+        changed * 100.0
+    );
+    assert!(spread > 8.0, "grey-level standard deviation {spread:.1}");
+    assert!(standard_deviation(&panned) > 8.0);
+    // A pan of 0.4 rad turns the view by half its width: most of the image changes.
+    assert!(
+        changed > 0.25,
+        "{:.0} % of the pixels changed",
+        changed * 100.0
+    );
+}
+
 #[test]
 fn the_sim_head_camera_sees_the_object_where_projection_puts_it() {
     let Some(gpu) = device("sim_head_camera") else {
@@ -96,63 +389,43 @@ fn the_sim_head_camera_sees_the_object_where_projection_puts_it() {
     };
     let baxter = Baxter::embedded().unwrap();
     let sim = SimBaxter::new(baxter.clone(), SimConfig::default());
-    // Baxter's head camera looks ahead, 10 degrees down: the default table is below its view (the
-    // thesis used a separate camera for the table), so put a box where the head sees it.
+    // Baxter's head camera looks ahead, 10 degrees down: the table is below its view (the
+    // thesis used the Xtion for the table), so put a box where the head sees it.
     let mut world = sim.scene().clone();
     let object = SceneObject {
         name: "box ahead".into(),
         size: Vector3::new(0.08, 0.08, 0.08),
         pose_in_base: Pose::translation(1.4, -0.2, 0.35),
         support: ObjectSupport::Table,
+        color: ObjectColor::Orange,
     };
     world.objects = vec![object.clone()];
-    let mut renderer = SceneRenderer::new(&gpu.device, OffscreenTarget::COLOR_FORMAT);
-    let robot = RobotScene::new(&gpu.device, &mut renderer, &baxter);
-    let scene = robot.scene(&baxter, &sim.state(), Some(&world), Viewpoint::HeadCamera);
-    let intrinsics = CameraIntrinsics::baxter_head_camera();
-    let pinhole = intrinsics.pinhole;
-    let mut camera = SceneCamera::new(&gpu.device, &renderer, "head camera", intrinsics);
-    let base_from_optical = head_camera_optical_in_base(&baxter, sim.state().head.pan);
-    let image = camera
-        .render_rgba(
-            &gpu.device,
-            &gpu.queue,
-            &renderer,
-            &base_from_optical,
-            &scene,
-        )
-        .unwrap();
+    let image = render_head_camera(&gpu, &baxter, &world, 0.0);
+    let pinhole = CameraIntrinsics::baxter_head_camera().pinhole;
+    let base_from_optical = head_camera_optical_in_base(&baxter, 0.0);
 
     // Where the pinhole model puts the object's centre.
     let centre = base_from_optical.inverse_transform_point(&Point3::from(
         object.pose_in_base.translation.vector.cast::<f32>(),
     ));
     assert!(centre.z > 0.0, "the object is in front of the camera");
-    let expected = (
-        pinhole.fx * centre.x / centre.z + pinhole.cx,
-        pinhole.fy * centre.y / centre.z + pinhole.cy,
+    let expected = Point2::new(
+        f64::from(pinhole.fx * centre.x / centre.z + pinhole.cx),
+        f64::from(pinhole.fy * centre.y / centre.z + pinhole.cy),
     );
-    // Where it is in the image: the centroid of the object's red.
-    let (mut sum_x, mut sum_y, mut count) = (0.0, 0.0, 0.0);
-    for (x, y, px) in image.enumerate_pixels() {
-        let [r, g, b, _] = px.0;
-        if r > 100 && r > g.saturating_add(40) && r > b.saturating_add(40) {
-            sum_x += x as f32 + 0.5;
-            sum_y += y as f32 + 0.5;
-            count += 1.0;
-        }
-    }
-    assert!(count > 20.0, "the object covers {count} pixels");
-    let seen = (sum_x / count, sum_y / count);
+    let seen = blob(&image, theme::object(object.color)).expect("the object is in the image");
+    assert!(seen.count > 20, "the object covers {} pixels", seen.count);
     // The centroid of a box's visible faces is not its centre's projection: its top face shows
-    // more than its front (1.2 px here on a 24 px box), so allow an eighth of its apparent size.
-    let apparent = object.size.x as f32 * pinhole.fx / centre.z;
-    let error = ((seen.0 - expected.0).powi(2) + (seen.1 - expected.1).powi(2)).sqrt();
+    // more than its front, so allow an eighth of its apparent size.
+    let apparent = object.size.x * f64::from(pinhole.fx / centre.z);
+    let error = (seen.centroid - expected).norm();
     eprintln!(
-        "object seen at {seen:?}, projected at {expected:?}: {error:.2} px of {apparent:.1} px"
+        "object seen at {}, projected at {expected}: {error:.2} px of {apparent:.1} px",
+        seen.centroid
     );
     assert!(
         error < apparent / 8.0,
-        "object seen at {seen:?}, projected at {expected:?} ({error:.1} px, apparent size {apparent:.1} px)"
+        "object seen at {}, projected at {expected} ({error:.1} px, apparent size {apparent:.1} px)",
+        seen.centroid
     );
 }

@@ -24,7 +24,8 @@ pub enum RobotChoice {
 /// The in-process simulator's settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimChoice {
-    /// Its world.
+    /// Its world (default the thesis's task for the right arm; `SceneConfig::from_toml_file`
+    /// reads another from a scene file).
     pub scene: SceneConfig,
     /// Camera frames per second, rendered offscreen (0: no cameras).
     pub camera_fps: f64,

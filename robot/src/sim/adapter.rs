@@ -217,11 +217,11 @@ mod tests {
     #[test]
     fn only_what_the_xtion_sees_is_detected() {
         let mut scene = SceneConfig::default();
-        // At the table's far end: beyond the top edge of the Xtion's image.
+        // On the table's far left: beyond the left edge of the Xtion's image.
         scene.objects.push(ObjectConfig {
-            name: "far".to_owned(),
+            name: "far left".to_owned(),
             size: Vector3::new(0.04, 0.04, 0.04),
-            position_xy: [1.0, -0.2],
+            position_xy: [0.6, 0.65],
             color: ObjectColor::Yellow,
         });
         let config = SimConfig {
@@ -229,12 +229,18 @@ mod tests {
             ..SimConfig::default()
         };
         let link = SimLink::new(SimBaxter::new(Baxter::embedded().unwrap(), config));
-        let ids = |link: &SimLink| -> Vec<u32> {
-            link.detected_objects().iter().map(|d| d.id).collect()
-        };
+        let ids =
+            |link: &SimLink| -> Vec<u32> { link.detected_objects().iter().map(|d| d.id).collect() };
         assert_eq!(ids(&link), vec![1], "the cube, not the far object");
         let cube = link.detected_objects()[0].position_in_base;
-        assert_eq!(cube, link.scene().unwrap().objects[0].pose_in_base.translation.vector.into());
+        assert_eq!(
+            cube,
+            link.scene().unwrap().objects[0]
+                .pose_in_base
+                .translation
+                .vector
+                .into()
+        );
         // Turn the head (and the Xtion on it) far left: the cube leaves the view.
         let mut command = RobotCommand::HOLD;
         command.head = Some(HeadCommand {

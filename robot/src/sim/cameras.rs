@@ -19,10 +19,11 @@ const XTION_IMAGE_PX: (u32, u32) = (640, 480);
 /// specification: 58° H, 45° V, 70° D).
 const XTION_FOV_DEG: (f64, f64) = (58.0, 45.0);
 
-/// Where the Xtion's lens sits on Baxter's `head` link, metres: at the front of the head's top,
-/// on the camera's own stand (the head's top is 0.11 m above the link in Embody's URDF; the
-/// Xtion's lens is about 4 cm above its base).
-const XTION_LENS_IN_HEAD_M: [f64; 3] = [0.06, 0.0, 0.15];
+/// Where the Xtion's lens sits on Baxter's `head` link, metres: on a bracket over the head's top
+/// (0.11 m above the link in Embody's URDF), reaching forward past the screen (whose front is
+/// about 0.16 m ahead of the link): looking 74.5 degrees down, a lens any further back sees
+/// the back of the screen.
+const XTION_LENS_IN_HEAD_M: [f64; 3] = [0.2, 0.0, 0.15];
 
 /// The rotation of the tf `base -> map` that the thesis published for `find_object_2d`
 /// (quaternion x 0, y 0.605297, z 0, w 0.796): 74.5 degrees about y, which pitches a camera's
@@ -63,7 +64,11 @@ impl HeadMountedCamera {
 
     /// Where a point lands on the image plane (pixel centres at integers, ROS's convention), or
     /// `None` when it is not in front of the camera; the pixel may be outside the image.
-    pub fn project(&self, optical_in_base: &Pose, point_in_base: &Point3<f64>) -> Option<Point2<f64>> {
+    pub fn project(
+        &self,
+        optical_in_base: &Pose,
+        point_in_base: &Point3<f64>,
+    ) -> Option<Point2<f64>> {
         let p = optical_in_base.inverse_transform_point(point_in_base);
         if p.z <= 0.0 {
             return None;
@@ -133,9 +138,15 @@ mod tests {
         let optical = xtion.optical_in_base(&baxter, 0.0);
         let forward = optical.rotation * Vector3::z();
         let pitch_down = (-forward.z).asin().to_degrees();
-        assert!((pitch_down - 74.5).abs() < 0.1, "pitched {pitch_down} degrees down");
+        assert!(
+            (pitch_down - 74.5).abs() < 0.1,
+            "pitched {pitch_down} degrees down"
+        );
         assert!(forward.x > 0.0 && forward.y.abs() < 1e-9, "{forward}");
-        assert!((optical.rotation * Vector3::x()).y < -0.99, "image right is the robot's right");
+        assert!(
+            (optical.rotation * Vector3::x()).y < -0.99,
+            "image right is the robot's right"
+        );
         // It rides on the head: panning left turns its view to the left.
         let panned = xtion.optical_in_base(&baxter, 0.5).rotation * Vector3::z();
         assert!(panned.y > 0.1, "{panned}");
@@ -145,7 +156,10 @@ mod tests {
     fn the_default_and_sample_scenes_are_in_the_xtions_view_at_head_pan_zero() {
         let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../assets/scenes/clear-table.toml");
-        for scene in [SceneConfig::default(), SceneConfig::from_toml_file(&sample).unwrap()] {
+        for scene in [
+            SceneConfig::default(),
+            SceneConfig::from_toml_file(&sample).unwrap(),
+        ] {
             assert_all_in_view(&scene.initial_state());
         }
     }
@@ -184,6 +198,9 @@ mod tests {
         let optical = xtion.optical_in_base(&baxter, 0.0);
         let behind = optical * Point3::new(0.0, 0.0, -1.0);
         assert!(!xtion.sees(&optical, &behind));
-        assert!(!xtion.sees(&optical, &Point3::new(0.65, 1.0, -0.2)), "far left");
+        assert!(
+            !xtion.sees(&optical, &Point3::new(0.65, 1.0, -0.2)),
+            "far left"
+        );
     }
 }

@@ -12,8 +12,8 @@ mod servo;
 mod sim_baxter;
 
 pub use adapter::{RealTimeSim, SimLink};
-pub use gripper::{CLOSED_GAP_M, SimGripper};
 pub use cameras::{HeadMountedCamera, XTION_CAMERA, XTION_FRAME, thesis_xtion_rotation};
+pub use gripper::{CLOSED_GAP_M, SimGripper};
 pub use scene::{
     Container, ObjectColor, ObjectConfig, ObjectSupport, SceneConfig, SceneObject, SceneState,
     Table,

@@ -218,7 +218,10 @@ impl SceneConfig {
             ));
         }
         if !(self.floor_z.is_finite() && self.floor_z < table.top_z() - table.size.z) {
-            return Err(format!("the floor at z = {} is not below the table", self.floor_z));
+            return Err(format!(
+                "the floor at z = {} is not below the table",
+                self.floor_z
+            ));
         }
         let mut names = BTreeSet::new();
         for object in &self.objects {
@@ -279,17 +282,29 @@ mod tests {
     fn bad_scenes_are_clear_errors() {
         let unknown = CLEAR_TABLE.replace("wall = 0.01", "wall = 0.01\nwalls = 2");
         let e = error_of(&unknown);
-        assert!(e.contains("unknown field `walls`") && e.contains("line"), "{e}");
-        let negative = CLEAR_TABLE.replacen("size = [0.04, 0.04, 0.05]", "size = [0.04, -0.04, 0.05]", 1);
+        assert!(
+            e.contains("unknown field `walls`") && e.contains("line"),
+            "{e}"
+        );
+        let negative =
+            CLEAR_TABLE.replacen("size = [0.04, 0.04, 0.05]", "size = [0.04, -0.04, 0.05]", 1);
         let e = error_of(&negative);
         assert!(e.contains("positive") && e.contains("line"), "{e}");
         let colour = CLEAR_TABLE.replacen("\"green\"", "\"mauve\"", 1);
         let e = error_of(&colour);
         assert!(e.contains("mauve") && e.contains("line"), "{e}");
         let off = CLEAR_TABLE.replacen("position = [0.65, -0.2]", "position = [1.65, -0.2]", 1);
-        assert!(error_of(&off).contains("not over the table"), "{}", error_of(&off));
+        assert!(
+            error_of(&off).contains("not over the table"),
+            "{}",
+            error_of(&off)
+        );
         let twice = CLEAR_TABLE.replace("\"sponge\"", "\"cube\"");
-        assert!(error_of(&twice).contains("two objects"), "{}", error_of(&twice));
+        assert!(
+            error_of(&twice).contains("two objects"),
+            "{}",
+            error_of(&twice)
+        );
     }
 
     #[test]

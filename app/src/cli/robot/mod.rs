@@ -6,12 +6,14 @@ mod record;
 mod reproduce;
 mod sim;
 
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use clap::Args;
 use embody::workstation::{RobotChoice, RosChoice, Session, SessionEvent, SimChoice};
+use embody_robot::SceneConfig;
 
 pub use record::{RecordArgs, run as record};
 pub use reproduce::{ClearTableArgs, ReproduceArgs, clear_table, run as reproduce};
@@ -31,6 +33,10 @@ pub struct RobotTarget {
     /// `/camera/rgb/image_color` for an Xtion); `<topic>/compressed` is used too.
     #[arg(long, value_name = "TOPIC")]
     camera: Option<String>,
+    /// The simulator's world (with `--sim`), from a TOML scene file (default: the thesis's task
+    /// for the right arm).
+    #[arg(long, value_name = "FILE")]
+    scene: Option<PathBuf>,
 }
 
 /// Longest wait for the first robot state.
@@ -44,11 +50,19 @@ impl RobotTarget {
             !(self.sim && self.ros.is_some()),
             "--sim and --ros exclude each other"
         );
+        anyhow::ensure!(
+            self.sim || self.scene.is_none(),
+            "--scene is for the simulator (--sim)"
+        );
         Ok(if self.sim {
+            let scene = match &self.scene {
+                Some(path) => SceneConfig::from_toml_file(path)?,
+                None => SceneConfig::default(),
+            };
             // The command line shows no camera: render none.
             RobotChoice::Sim(SimChoice {
+                scene,
                 camera_fps: 0.0,
-                ..SimChoice::default()
             })
         } else {
             RobotChoice::Ros(RosChoice {

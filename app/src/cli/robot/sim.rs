@@ -1,32 +1,42 @@
 //! `embody sim`: the simulated Baxter served on a ROS master with Baxter's topics, types and
-//! rates, until Ctrl-C.
+//! rates, with the thesis's Xtion and Baxter's head camera, until Ctrl-C.
 
+use std::path::PathBuf;
+use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
-
-use std::sync::Arc;
 
 use anyhow::Context as _;
 use clap::Args;
 use embody::sim_cameras::{self, HEAD_CAMERA};
 use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig};
-use embody_robot::{Baxter, CameraSource, Connection, SimBaxter, SimConfig, SimLink};
+use embody_robot::{
+    Baxter, CameraSource, Connection, SceneConfig, SimBaxter, SimConfig, SimLink, XTION_CAMERA,
+    XTION_FRAME,
+};
 
-/// `embody sim [--ros URI]`.
+/// `embody sim [--ros URI] [--scene FILE]`.
 #[derive(Args)]
 pub struct SimArgs {
     /// The master to serve on (default `ROS_MASTER_URI`).
     #[arg(long, value_name = "URI", default_value = "")]
     ros: String,
     /// The frame the simulated `find_object_2d` reports object poses in.
-    #[arg(long, default_value = "camera_rgb_optical_frame")]
+    #[arg(long, default_value = XTION_FRAME)]
     camera_frame: String,
-    /// Head camera images per second, rendered offscreen (0: no camera).
+    /// Images per second of each camera, rendered offscreen (0: no cameras).
     #[arg(long, default_value_t = 25.0)]
     camera_fps: f64,
     /// The head camera's image topic (JPEG on `<topic>/compressed`, and `camera_info`).
     #[arg(long, default_value = "/cameras/head_camera/image")]
     camera_topic: String,
+    /// The Xtion's image topic, the thesis's (JPEG on `<topic>/compressed`, and the sibling
+    /// `camera_info`).
+    #[arg(long, default_value = "/camera/rgb/image_color")]
+    xtion_topic: String,
+    /// The world, from a TOML scene file (default: the thesis's task for the right arm).
+    #[arg(long, value_name = "FILE")]
+    scene: Option<PathBuf>,
 }
 
 /// Serves the simulator until Ctrl-C.
@@ -36,17 +46,30 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         camera_frame,
         camera_fps,
         camera_topic,
+        xtion_topic,
+        scene,
     } = args;
+    let scene = match &scene {
+        Some(path) => SceneConfig::from_toml_file(path)?,
+        None => SceneConfig::default(),
+    };
     let stop = super::stop_on_ctrl_c()?;
     let baxter = Baxter::embedded().context("Embody's Baxter description")?;
-    let link = SimLink::new(SimBaxter::new(baxter.clone(), SimConfig::default()));
+    let config = SimConfig {
+        scene,
+        ..SimConfig::default()
+    };
+    let link = SimLink::new(SimBaxter::new(baxter.clone(), config));
     let mut config = SimNodeConfig {
         ros: if ros.is_empty() {
             RosConfig::from_env("/embody_sim")
         } else {
             RosConfig::with_master(&ros, "/embody_sim")
         },
-        camera_topics: vec![(HEAD_CAMERA.to_owned(), camera_topic)],
+        camera_topics: vec![
+            (XTION_CAMERA.to_owned(), xtion_topic),
+            (HEAD_CAMERA.to_owned(), camera_topic),
+        ],
         ..SimNodeConfig::default()
     };
     config.camera.frame_id = camera_frame;
