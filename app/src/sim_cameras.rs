@@ -49,12 +49,29 @@ pub fn pinhole_intrinsics_of(info: &CameraInfo) -> Result<CameraIntrinsics, Rend
     CameraIntrinsics::new(k[0], k[4], k[2], k[5], info.width, info.height)
 }
 
+/// Where a simulated camera sits.
+enum Mount {
+    /// On top of the head.
+    Xtion(HeadMountedCamera),
+    /// Baxter's own, in the head.
+    HeadCamera,
+}
+
+impl Mount {
+    fn optical_in_base(&self, baxter: &Baxter, state: &RobotState) -> Isometry3<f32> {
+        match self {
+            Self::Xtion(xtion) => xtion_optical_in_base(xtion, baxter, state.head.pan),
+            Self::HeadCamera => head_camera_optical_in_base(baxter, state.head.pan),
+        }
+    }
+}
+
 /// One simulated camera: what it draws from where, and its offscreen target.
 struct SimCamera {
     name: &'static str,
     frame_id: &'static str,
     viewpoint: Viewpoint,
-    optical_in_base: Box<dyn Fn(&RobotState) -> Isometry3<f32> + Send>,
+    mount: Mount,
     camera: SceneCamera,
     info: CameraInfo,
 }
@@ -82,17 +99,14 @@ impl SimCameras {
         let xtion_intrinsics =
             pinhole_intrinsics_of(&xtion.info).context("the Xtion's calibration")?;
         let head_intrinsics = CameraIntrinsics::baxter_head_camera();
-        let mut cameras = vec![
+        let mut cameras = [
             SimCamera {
                 name: XTION_CAMERA,
                 frame_id: XTION_FRAME,
                 viewpoint: Viewpoint::Outside,
                 info: xtion.info.clone(),
                 camera: SceneCamera::new(&device, &renderer, "sim xtion", xtion_intrinsics),
-                optical_in_base: {
-                    let baxter = baxter.clone();
-                    Box::new(move |state| xtion_optical_in_base(&xtion, &baxter, state.head.pan))
-                },
+                mount: Mount::Xtion(xtion),
             },
             SimCamera {
                 name: HEAD_CAMERA,
@@ -100,10 +114,7 @@ impl SimCameras {
                 viewpoint: Viewpoint::HeadCamera,
                 info: camera_info_of(&head_intrinsics),
                 camera: SceneCamera::new(&device, &renderer, "sim head camera", head_intrinsics),
-                optical_in_base: {
-                    let baxter = baxter.clone();
-                    Box::new(move |state| head_camera_optical_in_base(&baxter, state.head.pan))
-                },
+                mount: Mount::HeadCamera,
             },
         ];
         tracing::info!(adapter = %gpu.adapter_summary(), "sim cameras");
@@ -123,7 +134,7 @@ impl SimCameras {
                     let world = link.scene();
                     for (slot, sim) in cameras.iter_mut().enumerate() {
                         let scene = robot.scene(&baxter, &state, world.as_ref(), sim.viewpoint);
-                        let optical = (sim.optical_in_base)(&state);
+                        let optical = sim.mount.optical_in_base(&baxter, &state);
                         match sim.camera.render_jpeg(
                             &device,
                             &queue,

@@ -180,12 +180,18 @@ fn render_xtion(gpu: &TestGpu, baxter: &Baxter, world: &SceneState, pan: f64) ->
 /// the corners' bounding box: each edge within `tolerance_px` of the projection's.
 fn assert_blob_matches_projection(
     image: &RgbaImage,
-    name: &str,
-    color: [f32; 4],
-    centre: Point3<f64>,
-    size: Vector3<f64>,
+    scene: &str,
+    seen_box: &WorldBox,
     tolerance_px: f64,
 ) {
+    let WorldBox {
+        name,
+        color,
+        centre,
+        size,
+    } = seen_box;
+    let (centre, size) = (*centre, *size);
+    let name = format!("{scene}: {name}");
     let baxter = Baxter::embedded().unwrap();
     let xtion = HeadMountedCamera::xtion();
     let optical = xtion.optical_in_base(&baxter, 0.0);
@@ -203,7 +209,7 @@ fn assert_blob_matches_projection(
     let hi = projected
         .iter()
         .fold(Point2::new(f64::MIN, f64::MIN), |a, p| a.sup(p));
-    let seen = blob(image, color).unwrap_or_else(|| panic!("{name} is not in the image"));
+    let seen = blob(image, *color).unwrap_or_else(|| panic!("{name} is not in the image"));
     eprintln!(
         "{name}: centre projects to {centre_px}; corners span {lo}..{hi}; {} pixels span {}..{}, centroid {}",
         seen.count, seen.min, seen.max, seen.centroid
@@ -222,27 +228,33 @@ fn assert_blob_matches_projection(
     );
 }
 
-/// Each object and the box of `world`, with its colour, centre and size.
-fn boxes_of(world: &SceneState) -> Vec<(String, [f32; 4], Point3<f64>, Vector3<f64>)> {
+/// A box in the world as the test looks for it.
+struct WorldBox {
+    name: String,
+    color: [f32; 4],
+    centre: Point3<f64>,
+    size: Vector3<f64>,
+}
+
+/// Each object and the box of `world`.
+fn boxes_of(world: &SceneState) -> Vec<WorldBox> {
     let c = &world.container;
-    let container_centre = c.bottom_center_in_base + Vector3::new(0.0, 0.0, c.outer_size.z / 2.0);
+    let container = WorldBox {
+        name: "the box".to_owned(),
+        color: theme::CONTAINER,
+        centre: c.bottom_center_in_base + Vector3::new(0.0, 0.0, c.outer_size.z / 2.0),
+        size: c.outer_size,
+    };
     world
         .objects
         .iter()
-        .map(|o| {
-            (
-                o.name.clone(),
-                theme::object(o.color),
-                o.pose_in_base.translation.vector.into(),
-                o.size,
-            )
+        .map(|o| WorldBox {
+            name: o.name.clone(),
+            color: theme::object(o.color),
+            centre: o.pose_in_base.translation.vector.into(),
+            size: o.size,
         })
-        .chain([(
-            "the box".to_owned(),
-            theme::CONTAINER,
-            container_centre,
-            c.outer_size,
-        )])
+        .chain([container])
         .collect()
 }
 
@@ -274,15 +286,8 @@ fn the_xtion_sees_each_object_and_the_box_where_projection_puts_them() {
         }
         // Rasterisation covers a pixel whose centre is inside: edges fall within a pixel of
         // the projection's, and the brief's bound is 2.
-        for (object, color, centre, size) in boxes_of(&world) {
-            assert_blob_matches_projection(
-                &image,
-                &format!("{name}: {object}"),
-                color,
-                centre,
-                size,
-                2.0,
-            );
+        for seen_box in boxes_of(&world) {
+            assert_blob_matches_projection(&image, name, &seen_box, 2.0);
         }
     }
 }

@@ -241,7 +241,8 @@ mod tests {
                 .vector
                 .into()
         );
-        // Turn the head (and the Xtion on it) far left: the cube leaves the view.
+        // Turn the head (and the Xtion on it) far left: the cube leaves the view, the object on
+        // the left comes into it.
         let mut command = RobotCommand::HOLD;
         command.head = Some(HeadCommand {
             pan: 1.2,
@@ -253,6 +254,6 @@ mod tests {
         }
         let pan = link.latest_state().unwrap().head.pan;
         assert!((pan - 1.2).abs() < 0.01, "head at {pan}");
-        assert!(ids(&link).is_empty(), "{:?}", link.detected_objects());
+        assert_eq!(ids(&link), vec![2], "{:?}", link.detected_objects());
     }
 }
