@@ -106,7 +106,7 @@ fn record_over_ros_from_embody_sim_until_ctrl_c() {
 }
 
 #[test]
-fn embody_sim_publishes_its_head_camera() {
+fn embody_sim_publishes_the_xtion_and_the_head_camera() {
     let Some(core) = util::Roscore::start() else {
         return;
     };
@@ -139,8 +139,39 @@ fn embody_sim_publishes_its_head_camera() {
         ],
         limit,
     );
+    // The thesis's Xtion, on its topics.
+    let xtion_info = core.run(
+        "rostopic",
+        &["echo", "-n", "1", "/camera/rgb/camera_info"],
+        limit,
+    );
+    let xtion_image = core.run(
+        "rostopic",
+        &[
+            "echo",
+            "-n",
+            "1",
+            "--noarr",
+            "/camera/rgb/image_color/compressed",
+        ],
+        limit,
+    );
     let sim_out = interrupt(sim);
     let log = String::from_utf8_lossy(&sim_out.stderr);
+    let xtion_info = String::from_utf8_lossy(&xtion_info.stdout);
+    assert!(
+        xtion_info.contains("width: 640") && xtion_info.contains("height: 480"),
+        "{xtion_info}\n{log}"
+    );
+    assert!(
+        xtion_info.contains("frame_id: \"camera_rgb_optical_frame\""),
+        "{xtion_info}"
+    );
+    let xtion_image = String::from_utf8_lossy(&xtion_image.stdout);
+    assert!(
+        xtion_image.contains("format: \"jpeg\""),
+        "{xtion_image}\n{log}"
+    );
     let info = String::from_utf8_lossy(&info.stdout);
     assert!(
         info.contains("width: 640") && info.contains("height: 400"),
@@ -261,4 +292,25 @@ fn reproduce_in_the_in_process_sim_ends_at_the_box() {
         .sum::<f64>()
         .sqrt();
     assert!(error < 0.05, "the hand ended {error} m from the box");
+}
+
+#[test]
+fn a_bad_scene_file_is_refused_naming_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("scene.toml");
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/scenes/clear-table.toml");
+    let text = std::fs::read_to_string(sample).unwrap();
+    std::fs::write(&scene, text.replacen("\"green\"", "\"mauve\"", 1)).unwrap();
+    for command in [
+        &["sim", "--scene"][..],
+        &["record", "out.mcap", "--sim", "--scene"],
+    ] {
+        let out = embody().args(command).arg(&scene).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{command:?} accepted it");
+        assert!(
+            err.contains("scene.toml") && err.contains("line 18") && err.contains("mauve"),
+            "{command:?}: {err}"
+        );
+    }
 }
