@@ -20,9 +20,9 @@ const XTION_IMAGE_PX: (u32, u32) = (640, 480);
 const XTION_FOV_DEG: (f64, f64) = (58.0, 45.0);
 
 /// Where the Xtion's lens sits on Baxter's `head` link, metres: on a bracket over the head's top
-/// (0.11 m above the link in Embody's URDF), reaching forward past the screen (whose front is
-/// about 0.16 m ahead of the link): looking 74.5 degrees down, a lens any further back sees
-/// the back of the screen.
+/// (0.11 m above the link in Embody's URDF), reaching forward past the screen: looking 74.5
+/// degrees down from over the head's front edge (0.06 m), the Xtion saw only the back of the
+/// screen and the head.
 const XTION_LENS_IN_HEAD_M: [f64; 3] = [0.2, 0.0, 0.15];
 
 /// The rotation of the tf `base -> map` that the thesis published for `find_object_2d`
@@ -45,8 +45,8 @@ pub struct HeadMountedCamera {
 impl HeadMountedCamera {
     /// The thesis's Xtion: 640x480 with the Xtion's 58 x 45 degree field of view, on top of the
     /// head, turned as the thesis's tf turns its camera (74.5 degrees down, no roll or yaw), so
-    /// that at head pan 0 it sees the table in front of Baxter from the robot's edge to about
-    /// 0.9 m out. The tf's translation (0.250, 0.08, 0.075) m puts the camera inside Baxter's
+    /// that at head pan 0 it sees the default table from its near edge (0.4 m ahead of the base)
+    /// to 1.07 m out, and the floor below that edge. The tf's translation (0.250, 0.08, 0.075) m puts the camera inside Baxter's
     /// torso, so the lens sits on the head instead; the detections still use the thesis's tf.
     pub fn xtion() -> Self {
         let [x, y, z] = XTION_LENS_IN_HEAD_M;
@@ -202,5 +202,10 @@ mod tests {
             !xtion.sees(&optical, &Point3::new(0.65, 1.0, -0.2)),
             "far left"
         );
+        // The default table top, along the middle: seen from its near edge to 1.07 m out.
+        for (x, seen) in [(0.4, true), (1.06, true), (1.08, false)] {
+            let point = Point3::new(x, 0.0, -0.2);
+            assert_eq!(xtion.sees(&optical, &point), seen, "{point}");
+        }
     }
 }

@@ -202,7 +202,7 @@ impl Default for SceneConfig {
     /// The thesis's task for the right arm: a table top at z = -0.2 m in front of Baxter, a
     /// green 4 × 4 × 5 cm cube in front and to the right, and a 20 × 20 × 10 cm container
     /// further right, both in easy reach of the right arm and wholly in the Xtion's view at head
-    /// pan 0 (the container's far corner 28 px inside the image's right edge).
+    /// pan 0 (the container's right edge 17 px inside the image's).
     fn default() -> Self {
         Self {
             table: Table {
