@@ -1,6 +1,6 @@
 //! The robot and the simulator's world as a [`Scene`] for the renderer: Baxter's URDF visuals at
-//! the link poses of a state with the Xtion on his head, the room, the table, the box and the
-//! objects.
+//! the link poses of a state, and the simulator's world: the Xtion on his head, the room, the
+//! table, the box and the objects.
 
 use embody_render::{MeshHandle, MeshInstance, Scene, SceneRenderer, TriangleMesh};
 use embody_robot::{Baxter, HeadMountedCamera, Pose, RobotState, SceneState, VisualGeometry};
@@ -121,9 +121,9 @@ impl RobotScene {
         }
     }
 
-    /// The robot at `state` with the Xtion on its head, and the world the simulator reports, if
-    /// any, as seen from `viewpoint`. (The Xtion's own view needs nothing hidden: its body lies
-    /// behind its lens.)
+    /// The robot at `state`, and the world the simulator reports, if any, with the sim's Xtion on
+    /// the robot's head, as seen from `viewpoint`. (The Xtion's own view needs nothing hidden:
+    /// its body lies behind its lens.)
     pub fn scene(
         &self,
         baxter: &Baxter,
@@ -153,13 +153,14 @@ impl RobotScene {
                 color,
             });
         };
-        let body_in_optical = Pose::translation(0.0, 0.0, -XTION_BODY_M[2] / 2.0);
-        cuboid(
-            &(self.xtion.optical_in_base(baxter, state.head.pan) * body_in_optical),
-            &Vector3::from(XTION_BODY_M),
-            theme::XTION,
-        );
         if let Some(world) = world {
+            // The sim's Xtion (a real Baxter's camera mount is its own).
+            let body_in_optical = Pose::translation(0.0, 0.0, -XTION_BODY_M[2] / 2.0);
+            cuboid(
+                &(self.xtion.optical_in_base(baxter, state.head.pan) * body_in_optical),
+                &Vector3::from(XTION_BODY_M),
+                theme::XTION,
+            );
             for room in sim_room::room_boxes(world.floor_z) {
                 cuboid(&room.pose_in_base, &room.size, room.color);
             }
