@@ -54,7 +54,7 @@ fn write_demos(dir: &Path) {
     for d in 0..6 {
         let wobble = |k: usize| ((d * 7 + k * 3) % 11) as f64 / 11.0 * 0.06 - 0.03;
         let p_o = [0.65 + wobble(0), -0.20 + wobble(1), -0.175];
-        let p_f = [0.55 + wobble(2), -0.60 + wobble(3), -0.20];
+        let p_f = [0.55 + wobble(2), -0.40 + wobble(3), -0.20];
         let above_o = [p_o[0], p_o[1], p_o[2] + 0.15];
         let above_f = [p_f[0], p_f[1], p_f[2] + 0.2];
         let mut text =
