@@ -56,7 +56,10 @@ fn run(u: &mut Unstructured<'_>) -> Result<()> {
     assert_eq!(path.last(), Some(&(n - 1, m - 1)));
     for pair in path.windows(2) {
         let ((i0, j0), (i1, j1)) = (pair[0], pair[1]);
-        assert!(matches!((i1 - i0, j1 - j0), (1, 1) | (1, 0) | (0, 1)), "{pair:?}");
+        assert!(
+            matches!((i1 - i0, j1 - j0), (1, 1) | (1, 0) | (0, 1)),
+            "{pair:?}"
+        );
     }
     let banded = dtw_cost(sa, sb, band);
     assert!(
@@ -74,7 +77,11 @@ fn run(u: &mut Unstructured<'_>) -> Result<()> {
         AlignmentMethod::GripperEvents
     };
     if let Ok(alignment) = align(&demos, method, None) {
-        assert!(alignment.costs.iter().all(|c| c.is_finite()), "{:?}", alignment.costs);
+        assert!(
+            alignment.costs.iter().all(|c| c.is_finite()),
+            "{:?}",
+            alignment.costs
+        );
     }
     Ok(())
 }

@@ -46,6 +46,10 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(alignment) = align(&demos, method, reference) {
         let length = alignment.demonstrations[alignment.reference].len();
         assert!(alignment.demonstrations.iter().all(|d| d.len() == length));
-        assert!(alignment.costs.iter().all(|c| c.is_finite()), "{:?}", alignment.costs);
+        assert!(
+            alignment.costs.iter().all(|c| c.is_finite()),
+            "{:?}",
+            alignment.costs
+        );
     }
 });

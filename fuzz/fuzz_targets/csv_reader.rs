@@ -32,5 +32,8 @@ fuzz_target!(|data: &[u8]| {
     let again = read_demonstration(&path, &settings)
         .unwrap_or_else(|e| panic!("a written demonstration does not read back: {e}"));
     assert_eq!(again.demonstration, read.demonstration);
-    assert_eq!(again.warning, None, "a written demonstration's frames are constant");
+    assert_eq!(
+        again.warning, None,
+        "a written demonstration's frames are constant"
+    );
 });

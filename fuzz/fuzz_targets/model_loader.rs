@@ -6,7 +6,9 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use embody_lbd::{Model, ReproductionPolicy, ReproductionSettings, TaskRegression, reproduce_ideal};
+use embody_lbd::{
+    Model, ReproductionPolicy, ReproductionSettings, TaskRegression, reproduce_ideal,
+};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Point3;
 
@@ -36,7 +38,8 @@ fuzz_target!(|data: &[u8]| {
 
     let origins = [Point3::new(0.65, -0.2, -0.05), Point3::new(0.55, -0.6, 0.0)];
     let settings = ReproductionSettings::default();
-    let Ok(mut task) = TaskRegression::new(&model.gmm, &model.layout, &origins, settings.covariance)
+    let Ok(mut task) =
+        TaskRegression::new(&model.gmm, &model.layout, &origins, settings.covariance)
     else {
         return;
     };
