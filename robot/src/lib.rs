@@ -34,6 +34,7 @@ mod side;
 mod sim;
 mod state;
 mod teleop;
+mod warn_limit;
 
 pub use baxter::{
     ArmChain, BAXTER_URDF, Baxter, DEFAULT_SPEED_RATIO, FINGER_TRAVEL_M, HEAD_CAMERA_LINK,

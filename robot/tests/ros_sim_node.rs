@@ -142,3 +142,73 @@ print('joints', ' '.join(repr(v) for v in resp.joints[0].position))
     let error = (reached.translation.vector - target.translation.vector).norm();
     assert!(error < 1e-3, "IK answer is {error} m off");
 }
+
+/// A rospy subscriber that writes how many `/robot/joint_states` it has received to `path`.
+const COUNTING_SUBSCRIBER: &str = r#"
+import sys, rospy
+from sensor_msgs.msg import JointState
+rospy.init_node('counter', anonymous=True)
+count = [0]
+def received(_):
+    count[0] += 1
+    if count[0] % 10 == 0:
+        with open(sys.argv[1] + '.tmp', 'w') as f:
+            f.write(str(count[0]))
+        import os
+        os.replace(sys.argv[1] + '.tmp', sys.argv[1])
+rospy.Subscriber('/robot/joint_states', JointState, received)
+rospy.spin()
+"#;
+
+fn count_in(path: &std::path::Path) -> Option<u64> {
+    std::fs::read_to_string(path).ok()?.trim().parse().ok()
+}
+
+#[test]
+fn a_master_restart_keeps_established_connections_and_registers_everything_again() {
+    let Some(mut core) = util::Roscore::start() else {
+        return;
+    };
+    let (_link, node) = sim_node(&core);
+    let dir = tempfile::tempdir().unwrap();
+    let counted = dir.path().join("count");
+    let path = counted.to_str().unwrap();
+    let _counter = core.spawn_peer("/usr/bin/python3", &["-c", COUNTING_SUBSCRIBER, path]);
+    let before = util::wait_for(Duration::from_secs(20), || {
+        count_in(&counted).filter(|n| *n >= 50)
+    });
+    assert!(before.is_some(), "the rospy subscriber got nothing");
+
+    core.restart();
+    // rospy does not register again with a new master: only the kept connection feeds it.
+    let at_restart = count_in(&counted).unwrap();
+    let flowing = util::wait_for(Duration::from_secs(5), || {
+        count_in(&counted).filter(|n| *n >= at_restart + 200)
+    });
+    assert!(
+        flowing.is_some(),
+        "the connection from before the restart stopped at {:?}",
+        count_in(&counted)
+    );
+    let registered = util::wait_for(Duration::from_secs(10), || {
+        (node.connection() == Connection::Connected).then_some(())
+    });
+    assert!(registered.is_some(), "{:?}", node.connection());
+    // The new master knows the publishers and services again: a newcomer finds them.
+    let echo = core.run(
+        "rostopic",
+        &["echo", "-n", "1", "/robot/joint_states"],
+        Duration::from_secs(15),
+    );
+    let text = String::from_utf8_lossy(&echo.stdout);
+    assert!(
+        echoed_position(&text, "left_s0").is_some(),
+        "a new subscriber got no state: {text}"
+    );
+    let services = core.run("rosservice", &["list"], Duration::from_secs(15));
+    let services = String::from_utf8_lossy(&services.stdout);
+    assert!(
+        services.contains("/ExternalTools/left/PositionKinematicsNode/IKService"),
+        "{services}"
+    );
+}

@@ -1,12 +1,16 @@
 //! One ROS node's life: connect to the master (retrying with backoff), run a session of
-//! publishers and subscribers, notice when the master goes, and start over when it returns.
+//! publishers, subscribers and services, keep them through a master restart and register them
+//! again with the new master.
 
 use std::future::Future;
 use std::sync::Arc;
 use std::time::Duration;
 
 use parking_lot::Mutex;
-use roslibrust::ros1::{MasterClient, NodeHandle, RosMasterError};
+use roslibrust::ros1::{
+    MasterClient, NodeHandle, Publisher, RosMasterError, ServiceServer, Subscriber,
+};
+use roslibrust::{RosMessageType, RosServiceType, ServiceFn};
 
 use crate::Connection;
 
@@ -55,12 +59,198 @@ const MASTER_TIMEOUT: Duration = Duration::from_secs(1);
 const BACKOFF_MIN: Duration = Duration::from_millis(200);
 const BACKOFF_MAX: Duration = Duration::from_secs(3);
 
-/// Connects as `config` and runs `session` on each connection, forever: when the master stops
-/// answering or the session fails, the node is dropped and a new one registers once the master
-/// answers again (a restarted master knows nothing of the old registrations).
+/// What a node told the master, so that a restarted master can be told again.
+#[derive(Debug, Default)]
+struct Registrations {
+    /// (topic, type).
+    publishers: Vec<(String, String)>,
+    /// (topic, type).
+    subscribers: Vec<(String, String)>,
+    /// (service, `rosrpc://` address).
+    services: Vec<(String, String)>,
+}
+
+impl Registrations {
+    fn is_empty(&self) -> bool {
+        self.publishers.is_empty() && self.subscribers.is_empty() && self.services.is_empty()
+    }
+}
+
+/// A node on the master: roslibrust's handle, and a record of its publishers, subscribers and
+/// services. roslibrust 0.26 registers each once, when it is made, and never again; a restarted
+/// master knows nothing of them. [`supervise`] keeps the node (its XML-RPC server, its TCPROS
+/// servers and every established connection) and, as roscpp does, registers everything again
+/// with the master's XML-RPC API under the node's own address.
+pub(crate) struct RosNode {
+    handle: NodeHandle,
+    master: MasterClient,
+    client_uri: String,
+    name: String,
+    registered: Mutex<Registrations>,
+    http: reqwest::Client,
+}
+
+impl RosNode {
+    async fn new(handle: NodeHandle, config: &RosConfig) -> Result<Self, String> {
+        let client_uri = handle
+            .get_client_uri()
+            .await
+            .map_err(|e| format!("the node's own server is gone: {e}"))?;
+        let master = MasterClient::new(&config.master_uri, &client_uri, &config.node_name)
+            .await
+            .map_err(|e| format!("the ROS master stopped answering: {e}"))?;
+        Ok(Self {
+            handle,
+            master,
+            client_uri,
+            name: config.node_name.clone(),
+            registered: Mutex::new(Registrations::default()),
+            http: reqwest::Client::new(),
+        })
+    }
+
+    /// roslibrust's handle, for what needs no registration (service clients).
+    pub(crate) fn handle(&self) -> &NodeHandle {
+        &self.handle
+    }
+
+    /// Advertises `topic`, `queue` messages deep for each subscriber.
+    pub(crate) async fn advertise<T: RosMessageType>(
+        &self,
+        topic: &str,
+        queue: usize,
+        latching: bool,
+    ) -> Result<Publisher<T>, String> {
+        let publisher = self
+            .handle
+            .advertise::<T>(topic, queue, latching)
+            .await
+            .map_err(|e| format!("advertising {topic}: {e}"))?;
+        self.registered
+            .lock()
+            .publishers
+            .push((topic.to_owned(), T::DESCRIPTION.ros_type_name.to_owned()));
+        Ok(publisher)
+    }
+
+    /// Subscribes to `topic` with a queue of `queue` messages (the first subscription to a topic
+    /// sets it for all).
+    pub(crate) async fn subscribe<T: RosMessageType>(
+        &self,
+        topic: &str,
+        queue: usize,
+    ) -> Result<Subscriber<T>, String> {
+        let subscriber = self
+            .handle
+            .subscribe::<T>(topic, queue)
+            .await
+            .map_err(|e| format!("subscribing to {topic}: {e}"))?;
+        self.registered
+            .lock()
+            .subscribers
+            .push((topic.to_owned(), T::DESCRIPTION.ros_type_name.to_owned()));
+        Ok(subscriber)
+    }
+
+    /// Serves `service` with `server`.
+    pub(crate) async fn advertise_service<T, F>(
+        &self,
+        service: &str,
+        server: F,
+    ) -> Result<ServiceServer, String>
+    where
+        T: RosServiceType,
+        F: ServiceFn<T>,
+    {
+        let served = self
+            .handle
+            .advertise_service::<T, F>(service, server)
+            .await
+            .map_err(|e| format!("advertising {service}: {e}"))?;
+        // roslibrust keeps the server's port to itself; the master just learnt it.
+        let address = self
+            .master
+            .lookup_service(service)
+            .await
+            .map_err(|e| format!("looking up {service}: {e}"))?;
+        self.registered
+            .lock()
+            .services
+            .push((service.to_owned(), address));
+        Ok(served)
+    }
+
+    /// Registers every publisher, subscriber and service again; how many.
+    async fn register_again(&self) -> Result<usize, String> {
+        let (publishers, subscribers, services) = {
+            let registered = self.registered.lock();
+            (
+                registered.publishers.clone(),
+                registered.subscribers.clone(),
+                registered.services.clone(),
+            )
+        };
+        for (topic, kind) in &publishers {
+            self.master
+                .register_publisher(topic, kind)
+                .await
+                .map_err(|e| format!("registering the publisher of {topic}: {e}"))?;
+        }
+        for (topic, kind) in &subscribers {
+            let sources = self
+                .master
+                .register_subscriber(topic, kind)
+                .await
+                .map_err(|e| format!("registering the subscriber to {topic}: {e}"))?;
+            // The master tells subscribers of publishers that register later; of those already
+            // there, only this answer does. roslibrust connects to them on a `publisherUpdate`,
+            // so the node is sent one, as the master would (connections it has are kept).
+            self.publisher_update(topic, sources).await?;
+        }
+        for (service, address) in &services {
+            self.master
+                .register_service(service, address)
+                .await
+                .map_err(|e| format!("registering the service {service}: {e}"))?;
+        }
+        Ok(publishers.len() + subscribers.len() + services.len())
+    }
+
+    /// `publisherUpdate(caller, topic, publishers)` to this node's own XML-RPC server.
+    async fn publisher_update(&self, topic: &str, publishers: Vec<String>) -> Result<(), String> {
+        let fail = |e: &dyn std::fmt::Display| format!("updating the publishers of {topic}: {e}");
+        let request = serde_xmlrpc::request_to_string(
+            "publisherUpdate",
+            vec![
+                self.name.clone().into(),
+                topic.to_owned().into(),
+                serde_xmlrpc::Value::Array(publishers.into_iter().map(Into::into).collect()),
+            ],
+        )
+        .map_err(|e| fail(&e))?;
+        let response = self
+            .http
+            .post(&self.client_uri)
+            .body(request)
+            .send()
+            .await
+            .map_err(|e| fail(&e))?;
+        if response.status().is_success() {
+            Ok(())
+        } else {
+            Err(fail(&response.status()))
+        }
+    }
+}
+
+/// Connects as `config` and runs `session` on the node, forever. While the master is gone the
+/// node and all its connections stay (ROS peers need the master only to find each other) and
+/// the connection reads [`Connection::Down`]; a master that answers again without knowing the
+/// node (it was restarted) is told every registration again. Only a failed session drops the
+/// node; a new one registers once the master answers.
 pub(crate) async fn supervise<F, Fut>(config: RosConfig, connection: ConnectionSlot, mut session: F)
 where
-    F: FnMut(NodeHandle) -> Fut,
+    F: FnMut(Arc<RosNode>) -> Fut,
     Fut: Future<Output = Result<(), String>>,
 {
     let mut backoff = BACKOFF_MIN;
@@ -71,21 +261,26 @@ where
         )
         .await
         {
-            Ok(Ok(node)) => {
-                backoff = BACKOFF_MIN;
-                tracing::info!(master = %config.master_uri, node = %config.node_name, "connected to the ROS master");
-                *connection.lock() = Connection::Connected;
-                let reason = tokio::select! {
-                    result = session(node.clone()) => match result {
-                        Ok(()) => "the session ended".to_owned(),
-                        Err(e) => e,
-                    },
-                    reason = master_gone(&node, &config) => reason,
-                };
-                // Unregistering from a master that is gone can only time out; do it off this task.
-                tokio::task::spawn_blocking(move || drop(node));
-                reason
-            }
+            Ok(Ok(handle)) => match RosNode::new(handle, &config).await {
+                Ok(node) => {
+                    backoff = BACKOFF_MIN;
+                    tracing::info!(master = %config.master_uri, node = %config.node_name, "connected to the ROS master");
+                    *connection.lock() = Connection::Connected;
+                    let node = Arc::new(node);
+                    let reason = tokio::select! {
+                        result = session(Arc::clone(&node)) => match result {
+                            Ok(()) => "the session ended".to_owned(),
+                            Err(e) => e,
+                        },
+                        reason = keep_registered(&node, &config, &connection) => reason,
+                    };
+                    // Unregistering from a master that is gone can only time out; do it off
+                    // this task.
+                    tokio::task::spawn_blocking(move || drop(node));
+                    reason
+                }
+                Err(e) => e,
+            },
             Ok(Err(e)) => format!("ROS master at {} not reachable: {e}", config.master_uri),
             Err(_) => format!("ROS master at {} did not answer", config.master_uri),
         };
@@ -111,28 +306,55 @@ where
     }
 }
 
-/// Returns when the master stops answering, or answers without knowing this node (it was
-/// restarted), once the node has registered.
-async fn master_gone(node: &NodeHandle, config: &RosConfig) -> String {
-    let client = match node.get_client_uri().await {
-        Ok(uri) => MasterClient::new(&config.master_uri, uri, &config.node_name).await,
-        Err(e) => return format!("the node's own server is gone: {e}"),
-    };
-    let client = match client {
-        Ok(client) => client,
-        Err(e) => return format!("the ROS master stopped answering: {e}"),
-    };
-    let mut registered = false;
+/// Watches the master: [`Connection::Down`] while it does not answer, and every registration
+/// again when it answers without knowing the node. Returns only if the node's own XML-RPC
+/// server is gone.
+async fn keep_registered(
+    node: &RosNode,
+    config: &RosConfig,
+    connection: &ConnectionSlot,
+) -> String {
+    let mut answering = true;
     loop {
         tokio::time::sleep(MASTER_POLL).await;
-        match tokio::time::timeout(MASTER_TIMEOUT, client.lookup_node(&config.node_name)).await {
-            Ok(Ok(_)) => registered = true,
-            Ok(Err(RosMasterError::MasterError(_))) if !registered => {}
-            Ok(Err(RosMasterError::MasterError(e))) => {
-                return format!("the ROS master was restarted ({e})");
+        if !node.handle.is_ok() {
+            return "the node shut down".to_owned();
+        }
+        let answer =
+            tokio::time::timeout(MASTER_TIMEOUT, node.master.lookup_node(&node.name)).await;
+        let problem = match answer {
+            Ok(Ok(_)) => None,
+            // Not known: a fresh master (or the session has not registered anything yet).
+            Ok(Err(RosMasterError::MasterError(_))) if node.registered.lock().is_empty() => None,
+            Ok(Err(RosMasterError::MasterError(_))) => {
+                match tokio::time::timeout(MASTER_TIMEOUT * 5, node.register_again()).await {
+                    Ok(Ok(count)) => {
+                        tracing::info!(node = %config.node_name, count, "registered again with the restarted ROS master; connections kept");
+                        None
+                    }
+                    Ok(Err(e)) => Some(format!("registering again with the restarted master: {e}")),
+                    Err(_) => {
+                        Some("registering again with the restarted master timed out".to_owned())
+                    }
+                }
             }
-            Ok(Err(e)) => return format!("the ROS master stopped answering: {e}"),
-            Err(_) => return "the ROS master stopped answering (timeout)".to_owned(),
+            Ok(Err(e)) => Some(format!("the ROS master stopped answering: {e}")),
+            Err(_) => Some("the ROS master stopped answering (timeout)".to_owned()),
+        };
+        match problem {
+            None if !answering => {
+                tracing::info!(node = %config.node_name, "the ROS master answers again");
+                *connection.lock() = Connection::Connected;
+                answering = true;
+            }
+            None => {}
+            Some(reason) => {
+                if answering {
+                    tracing::warn!(node = %config.node_name, "{reason}; connections kept, registering again when it is back");
+                }
+                *connection.lock() = Connection::Down { reason };
+                answering = false;
+            }
         }
     }
 }

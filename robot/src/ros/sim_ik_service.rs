@@ -2,16 +2,17 @@
 //! the request's seed or the current joints), with Baxter's request and response conventions.
 
 use roslibrust::ServiceError;
-use roslibrust::ros1::{NodeHandle, ServiceServer};
+use roslibrust::ros1::ServiceServer;
 
 use super::convert;
 use super::msg::{baxter_core_msgs, sensor_msgs};
 use super::names;
+use super::session::RosNode;
 use crate::{RobotIkService, RobotLink, RobotState, Side, SimLink};
 
 /// Advertises `side`'s IK service for the simulator behind `link`.
 pub(crate) async fn advertise(
-    node: &NodeHandle,
+    node: &RosNode,
     link: &SimLink,
     side: Side,
 ) -> Result<ServiceServer, String> {
@@ -24,7 +25,6 @@ pub(crate) async fn advertise(
         Ok(solve(&link, side, &request, &current))
     })
     .await
-    .map_err(|e| format!("advertising {name}: {e}"))
 }
 
 fn solve(

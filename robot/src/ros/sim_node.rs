@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 use roslibrust::RosMessageType;
-use roslibrust::ros1::{NodeHandle, Publisher};
+use roslibrust::ros1::Publisher;
 use tokio::task::JoinSet;
 
 use super::camera;
@@ -14,8 +14,8 @@ use super::convert::{self, GripperRequest};
 use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
 use super::names;
 use super::objects::{self, CameraMount};
-use super::receive::{for_each, subscribe};
-use super::session::{self, ConnectionSlot, RosConfig};
+use super::receive::{Skipped, for_each, subscribe};
+use super::session::{self, ConnectionSlot, RosConfig, RosNode};
 use super::sim_ik_service;
 use crate::{
     Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
@@ -137,13 +137,11 @@ impl Drop for SimNode {
 }
 
 async fn advertise<T: RosMessageType>(
-    node: &NodeHandle,
+    node: &RosNode,
     topic: &str,
     latching: bool,
 ) -> Result<Publisher<T>, String> {
-    node.advertise::<T>(topic, 10, latching)
-        .await
-        .map_err(|e| format!("advertising {topic}: {e}"))
+    node.advertise::<T>(topic, 10, latching).await
 }
 
 async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Result<(), String> {
@@ -155,7 +153,7 @@ async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Re
 
 /// One session on the master: advertise, subscribe, then tick until something fails.
 async fn serve(
-    node: NodeHandle,
+    node: Arc<RosNode>,
     link: SimLink,
     cameras: Option<Arc<dyn CameraSource>>,
     config: SimNodeConfig,
@@ -171,21 +169,26 @@ async fn serve(
         let topic = names::joint_command(side);
         let sub = subscribe::<baxter_core_msgs::JointCommand>(&node, &topic).await?;
         let (arm_inbox, arm_link) = (Arc::clone(&inbox), link.clone());
-        tasks.spawn(for_each(sub, topic.clone(), move |msg| {
-            let Some(state) = arm_link.latest_state() else {
-                return;
-            };
-            match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
-                Ok(target) => {
-                    arm_inbox.lock().arms[side as usize] = Some((target, Instant::now()));
+        tasks.spawn(for_each(
+            sub,
+            topic.clone(),
+            Skipped::Expected,
+            move |msg| {
+                let Some(state) = arm_link.latest_state() else {
+                    return;
+                };
+                match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
+                    Ok(target) => {
+                        arm_inbox.lock().arms[side as usize] = Some((target, Instant::now()));
+                    }
+                    Err(e) => tracing::warn!(%topic, "ignored a joint command: {e}"),
                 }
-                Err(e) => tracing::warn!(%topic, "ignored a joint command: {e}"),
-            }
-        }));
+            },
+        ));
         let topic = names::gripper_command(side);
         let sub = subscribe::<baxter_core_msgs::EndEffectorCommand>(&node, &topic).await?;
         let gripper_inbox = Arc::clone(&inbox);
-        tasks.spawn(for_each(sub, topic.clone(), move |msg| {
+        tasks.spawn(for_each(sub, topic.clone(), Skipped::Expected, move |msg| {
             if msg.id != SIM_GRIPPER_ID {
                 tracing::warn!(%topic, id = msg.id, "ignored a command for another end effector");
                 return;
@@ -201,6 +204,7 @@ async fn serve(
     tasks.spawn(for_each(
         sub,
         names::HEAD_PAN_COMMAND.to_owned(),
+        Skipped::Expected,
         move |msg| {
             head_inbox.lock().head = convert::head_command_from_msg(&msg);
         },
@@ -210,6 +214,7 @@ async fn serve(
     tasks.spawn(for_each(
         sub,
         names::SET_SUPER_ENABLE.to_owned(),
+        Skipped::Expected,
         move |msg| {
             tracing::info!(enabled = msg.data, "set_super_enable");
             enable_inbox.lock().enabled = msg.data;
@@ -256,7 +261,7 @@ struct StatePublishers {
 }
 
 impl StatePublishers {
-    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+    async fn advertise(node: &RosNode) -> Result<Self, String> {
         Ok(Self {
             joint_states: advertise(node, names::JOINT_STATES, false).await?,
             endpoints: [
@@ -353,7 +358,7 @@ struct SlowPublishers {
 }
 
 impl SlowPublishers {
-    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+    async fn advertise(node: &RosNode) -> Result<Self, String> {
         Ok(Self {
             robot_state: advertise(node, names::ROBOT_STATE, true).await?,
             objects: advertise(node, names::OBJECTS_STAMPED, false).await?,

@@ -7,7 +7,8 @@
 //! publishes the `JointCommand`s while an arm streams ([`streaming`]). Streaming stops (Baxter
 //! then holds the arm within 0.2 s) on `Hold`, when `send` has not been called for
 //! [`RosLinkConfig::send_timeout`], when the joint state is older than
-//! [`RosLinkConfig::stale_after`], or when the master is gone.
+//! [`RosLinkConfig::stale_after`], or while the master is gone (the node and its connections
+//! stay, and are registered again when a master answers).
 
 mod ik_client;
 mod receiving;
@@ -19,6 +20,8 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 use roslibrust::ros1::{NodeHandle, ServiceClient};
+
+use crate::ros::session::ConnectionSlot;
 
 use self::receiving::{Rates, Received};
 use self::streaming::{Outgoing, push_gripper, run_session};
@@ -72,6 +75,8 @@ impl Default for RosLinkConfig {
 
 struct Shared {
     config: RosLinkConfig,
+    /// The session's view of the master (streaming holds while it is down).
+    connection: ConnectionSlot,
     rates: Rates,
     received: Mutex<Received>,
     outgoing: Mutex<Outgoing>,
@@ -88,7 +93,7 @@ struct Shared {
 /// Baxter over ROS 1. Dropping it stops streaming and leaves the master.
 pub struct RosLink {
     shared: Arc<Shared>,
-    connection: Arc<Mutex<Connection>>,
+    connection: ConnectionSlot,
     runtime: Option<tokio::runtime::Runtime>,
 }
 
@@ -110,6 +115,7 @@ impl RosLink {
         let connection = Arc::new(Mutex::new(Connection::Connecting));
         let shared = Arc::new(Shared {
             config: config.clone(),
+            connection: Arc::clone(&connection),
             rates: Rates::default(),
             received: Mutex::new(Received::new(RobotState::at_rest(&baxter, 0.0))),
             outgoing: Mutex::new(Outgoing::default()),

@@ -4,12 +4,13 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use roslibrust::ros1::NodeHandle;
 use tokio::task::JoinSet;
 
 use super::Shared;
 use super::streaming::push_gripper;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, sensor_msgs, tf2_msgs};
+use crate::ros::receive::Skipped;
+use crate::ros::session::RosNode;
 use crate::ros::{GripperRequest, camera, convert, names, objects, receive};
 use crate::{CameraFrame, CameraInfo, Pose, RateMeter, RobotState, Side};
 
@@ -57,7 +58,7 @@ pub(super) struct Rates {
 }
 
 pub(super) async fn subscribe_state(
-    node: &NodeHandle,
+    node: &RosNode,
     shared: &Arc<Shared>,
     tasks: &mut JoinSet<String>,
 ) -> Result<(), String> {
@@ -66,6 +67,7 @@ pub(super) async fn subscribe_state(
     tasks.spawn(receive::for_each(
         sub,
         names::JOINT_STATES.to_owned(),
+        Skipped::Expected,
         move |msg| {
             let mut received = s.received.lock();
             let mut state = received.state;
@@ -88,37 +90,48 @@ pub(super) async fn subscribe_state(
         let topic = names::endpoint_state(side);
         let sub = receive::subscribe::<baxter_core_msgs::EndpointState>(node, &topic).await?;
         let s = Arc::clone(shared);
-        tasks.spawn(receive::for_each(sub, topic, move |msg| {
-            if let Some(pose) = convert::pose_from_msg(&msg.pose) {
-                s.received.lock().state.arm_mut(side).endpoint_in_base = pose;
-            }
-        }));
+        tasks.spawn(receive::for_each(
+            sub,
+            topic,
+            Skipped::Expected,
+            move |msg| {
+                if let Some(pose) = convert::pose_from_msg(&msg.pose) {
+                    s.received.lock().state.arm_mut(side).endpoint_in_base = pose;
+                }
+            },
+        ));
         let topic = names::gripper_state(side);
         let sub = receive::subscribe::<baxter_core_msgs::EndEffectorState>(node, &topic).await?;
         let s = Arc::clone(shared);
-        tasks.spawn(receive::for_each(sub, topic, move |msg| {
-            let gripper = convert::gripper_state_from_msg(&msg);
-            let mut received = s.received.lock();
-            received.state.arm_mut(side).gripper = gripper;
-            received.gripper_ids[side as usize] = Some(msg.id);
-            // Baxter refuses `go` until calibrated: calibrate, once a second until it is.
-            let requested = &mut received.calibrate_requested_at[side as usize];
-            if s.config.calibrate_grippers
-                && !gripper.calibrated
-                && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY)
-            {
-                *requested = Some(Instant::now());
-                drop(received);
-                tracing::info!(?side, "calibrating the gripper");
-                push_gripper(&mut s.outgoing.lock(), side, GripperRequest::Calibrate);
-            }
-        }));
+        tasks.spawn(receive::for_each(
+            sub,
+            topic,
+            Skipped::Expected,
+            move |msg| {
+                let gripper = convert::gripper_state_from_msg(&msg);
+                let mut received = s.received.lock();
+                received.state.arm_mut(side).gripper = gripper;
+                received.gripper_ids[side as usize] = Some(msg.id);
+                // Baxter refuses `go` until calibrated: calibrate, once a second until it is.
+                let requested = &mut received.calibrate_requested_at[side as usize];
+                if s.config.calibrate_grippers
+                    && !gripper.calibrated
+                    && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY)
+                {
+                    *requested = Some(Instant::now());
+                    drop(received);
+                    tracing::info!(?side, "calibrating the gripper");
+                    push_gripper(&mut s.outgoing.lock(), side, GripperRequest::Calibrate);
+                }
+            },
+        ));
     }
     let sub = receive::subscribe::<baxter_core_msgs::HeadState>(node, names::HEAD_STATE).await?;
     let s = Arc::clone(shared);
     tasks.spawn(receive::for_each(
         sub,
         names::HEAD_STATE.to_owned(),
+        Skipped::Expected,
         move |msg| {
             s.received.lock().state.head.is_turning = msg.isTurning;
         },
@@ -129,6 +142,7 @@ pub(super) async fn subscribe_state(
     tasks.spawn(receive::for_each(
         sub,
         names::OBJECTS_STAMPED.to_owned(),
+        Skipped::Expected,
         move |msg| {
             s.rates.objects.tick();
             s.received.lock().object_ids = objects::object_ids(&msg);
@@ -136,14 +150,19 @@ pub(super) async fn subscribe_state(
     ));
     let sub = receive::subscribe::<tf2_msgs::TFMessage>(node, names::TF).await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(sub, names::TF.to_owned(), move |msg| {
-        let mut received = s.received.lock();
-        for id in received.object_ids.clone() {
-            if let Some(pose) = objects::object_in_base(&msg, id, &s.config.camera) {
-                received.object_poses.insert(id, pose);
+    tasks.spawn(receive::for_each(
+        sub,
+        names::TF.to_owned(),
+        Skipped::Expected,
+        move |msg| {
+            let mut received = s.received.lock();
+            for id in received.object_ids.clone() {
+                if let Some(pose) = objects::object_in_base(&msg, id, &s.config.camera) {
+                    received.object_poses.insert(id, pose);
+                }
             }
-        }
-    }));
+        },
+    ));
     if let Some(topic) = &shared.config.camera_topic {
         subscribe_camera(node, shared, tasks, topic).await?;
     }
@@ -151,7 +170,7 @@ pub(super) async fn subscribe_state(
 }
 
 async fn subscribe_camera(
-    node: &NodeHandle,
+    node: &RosNode,
     shared: &Arc<Shared>,
     tasks: &mut JoinSet<String>,
     topic: &str,
@@ -159,15 +178,21 @@ async fn subscribe_camera(
     let (raw, compressed, info) = camera::camera_topics(topic);
     let sub = receive::subscribe::<sensor_msgs::CompressedImage>(node, &compressed).await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(sub, compressed, move |msg| {
-        s.rates.camera.tick();
-        s.received.lock().camera_frame = Some(camera::frame_from_compressed(msg));
-    }));
+    tasks.spawn(receive::for_each(
+        sub,
+        compressed,
+        Skipped::Expected,
+        move |msg| {
+            s.rates.camera.tick();
+            s.received.lock().camera_frame = Some(camera::frame_from_compressed(msg));
+        },
+    ));
     let sub = receive::subscribe::<sensor_msgs::Image>(node, &raw).await?;
     let s = Arc::clone(shared);
     tasks.spawn(receive::for_each(
         sub,
         raw.clone(),
+        Skipped::Expected,
         move |msg| match camera::frame_from_raw(msg) {
             Some(frame) => {
                 s.rates.camera.tick();
@@ -178,10 +203,15 @@ async fn subscribe_camera(
     ));
     let sub = receive::subscribe::<sensor_msgs::CameraInfo>(node, &info).await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(sub, info, move |msg| {
-        if let Some(info) = camera::camera_info(&msg) {
-            s.received.lock().camera_info = Some(info);
-        }
-    }));
+    tasks.spawn(receive::for_each(
+        sub,
+        info,
+        Skipped::Expected,
+        move |msg| {
+            if let Some(info) = camera::camera_info(&msg) {
+                s.received.lock().camera_info = Some(info);
+            }
+        },
+    ));
     Ok(())
 }

@@ -5,14 +5,15 @@ use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
-use roslibrust::ros1::{NodeHandle, Publisher};
+use roslibrust::ros1::Publisher;
 use tokio::task::JoinSet;
 
 use super::Shared;
 use super::receiving::subscribe_state;
 use crate::ros::msg::{baxter_core_msgs, geometry_msgs, std_msgs};
+use crate::ros::session::RosNode;
 use crate::ros::{GripperRequest, convert, names};
-use crate::{GripperCommand, HeadCommand, JointPositions, Side, SubtaskEvent};
+use crate::{Connection, GripperCommand, HeadCommand, JointPositions, Side, SubtaskEvent};
 
 /// What the caller last asked for.
 #[derive(Debug, Default)]
@@ -39,7 +40,7 @@ pub(super) fn push_gripper(outgoing: &mut Outgoing, side: Side, request: Gripper
 }
 
 /// One session on the master: subscribe to Baxter's state, advertise its commands, stream.
-pub(super) async fn run_session(node: NodeHandle, shared: Arc<Shared>) -> Result<(), String> {
+pub(super) async fn run_session(node: Arc<RosNode>, shared: Arc<Shared>) -> Result<(), String> {
     let mut tasks = JoinSet::new();
     subscribe_state(&node, &shared, &mut tasks).await?;
     let publishers = CommandPublishers::advertise(&node).await?;
@@ -47,7 +48,7 @@ pub(super) async fn run_session(node: NodeHandle, shared: Arc<Shared>) -> Result
         let mut received = shared.received.lock();
         received.calibrate_requested_at = [None, None];
     }
-    *shared.node.lock() = Some(node.clone());
+    *shared.node.lock() = Some(node.handle().clone());
     let _ended = SessionEnd(Arc::clone(&shared));
     tasks.spawn(stream_loop(Arc::clone(&shared), publishers));
     let reason = tasks
@@ -82,14 +83,12 @@ struct CommandPublishers {
 }
 
 impl CommandPublishers {
-    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+    async fn advertise(node: &RosNode) -> Result<Self, String> {
         async fn advertise<T: roslibrust::RosMessageType>(
-            node: &NodeHandle,
+            node: &RosNode,
             topic: &str,
         ) -> Result<Publisher<T>, String> {
-            node.advertise::<T>(topic, 10, false)
-                .await
-                .map_err(|e| format!("advertising {topic}: {e}"))
+            node.advertise::<T>(topic, 10, false).await
         }
         Ok(Self {
             joints: [
@@ -126,7 +125,11 @@ async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> Stri
                 received.gripper_ids,
             )
         };
-        let stale = age.is_none_or(|age| age > config.stale_after);
+        let master_gone = !matches!(
+            *shared.connection.lock(),
+            Connection::Connected | Connection::Stale { .. }
+        );
+        let stale = master_gone || age.is_none_or(|age| age > config.stale_after);
         let (arms, head, grippers, subtasks) = {
             let mut outgoing = shared.outgoing.lock();
             let idle = outgoing
@@ -142,7 +145,7 @@ async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> Stri
                 std::mem::take(&mut outgoing.subtasks),
             )
         };
-        if stale && !was_stale && age.is_some() {
+        if stale && !was_stale && age.is_some() && !master_gone {
             tracing::warn!("the robot's joint state is stale; streaming stopped, the arms hold");
         }
         was_stale = stale;
