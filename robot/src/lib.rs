@@ -53,11 +53,12 @@ pub use model::{
 pub use ports::{
     CameraFrame, CameraInfo, CameraSource, Capability, Connection, DetectedObject, ImageEncoding,
     LinkError, LinkStatus, MessageRate, ObjectDetector, RateMeter, Robot, RobotIkError,
-    RobotIkService, RobotLink, StatusSource, SubtaskEvent, SubtaskProtocol, Unavailable,
+    RobotIkService, RobotLink, StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent,
+    SubtaskProtocol, Unavailable,
 };
 pub use pose::Pose;
 #[cfg(feature = "ros")]
-pub use recorder::{RecordError, Recorder, RecorderConfig, Recording};
+pub use recorder::{Gap, RecordError, Recorder, RecorderConfig, Recording};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use side::Side;
 pub use sim::{

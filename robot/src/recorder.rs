@@ -2,6 +2,12 @@
 //! demonstrations count) to MCAP with ROS 1 encoding (Foxglove and the ROS tools open it) and,
 //! beside it, the demonstration CSV the learning reads (`time,right_x,…,p_f_z`, then extras).
 //!
+//! The MCAP holds every state the robot sent, with its stamp and a counted `header.seq`; the
+//! CSV is resampled from those stamps to [`RecorderConfig::rate_hz`] (linear between the two
+//! states around each row; the grippers, which are open or closed, from the earlier one). A
+//! pause longer than [`RecorderConfig::max_gap`] is a gap: no rows inside it, an MCAP
+//! metadata record `gap` for it, and [`Recording::gaps`] says so.
+//!
 //! Writing happens on the recorder's own thread, fed by a bounded queue; every
 //! [`RecorderConfig::chunk`] the MCAP chunk and the CSV are flushed, so a killed recorder loses
 //! at most the last chunk (MCAP readers read a file without its summary up to the last chunk).
@@ -30,6 +36,11 @@ pub struct RecorderConfig {
     /// How often the files are flushed: at most this much is lost if the recorder is killed.
     /// Default 1 s.
     pub chunk: Duration,
+    /// CSV rows per second. Default 100.
+    pub rate_hz: f64,
+    /// The longest pause between two states that is interpolated over. Default 50 ms (five
+    /// rows at 100 Hz).
+    pub max_gap: Duration,
 }
 
 impl RecorderConfig {
@@ -39,6 +50,8 @@ impl RecorderConfig {
             object_in_base,
             box_in_base,
             chunk: Duration::from_secs(1),
+            rate_hz: 100.0,
+            max_gap: Duration::from_millis(50),
         }
     }
 }
@@ -75,8 +88,42 @@ pub struct Recording {
     pub mcap: PathBuf,
     /// The CSV beside it.
     pub csv: PathBuf,
-    /// Robot states written.
+    /// Robot states written to the MCAP.
     pub samples: usize,
+    /// CSV rows written.
+    pub rows: usize,
+    /// Pauses longer than [`RecorderConfig::max_gap`] (no CSV rows inside them).
+    pub gaps: Vec<Gap>,
+    /// States the robot sent that never reached the recorder (queues that overflowed).
+    pub dropped: u64,
+}
+
+/// A hole in a recording.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gap {
+    /// Seconds from the recording's start to the last state before the hole.
+    pub from_secs: f64,
+    /// Seconds from the recording's start to the first state after it.
+    pub to_secs: f64,
+}
+
+impl std::fmt::Display for Gap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "no robot state from {:.3} s to {:.3} s ({:.0} ms)",
+            self.from_secs,
+            self.to_secs,
+            (self.to_secs - self.from_secs) * 1e3
+        )
+    }
+}
+
+/// What the caller hands the writing thread.
+enum Item {
+    State(RobotState),
+    /// States lost upstream so far (a running total).
+    Dropped(u64),
 }
 
 /// Queue length between the caller and the writing thread (10 s at 100 Hz).
@@ -84,7 +131,7 @@ const QUEUE: usize = 1000;
 
 /// Records robot states to `FILE.mcap` and `FILE.csv` on its own thread.
 pub struct Recorder {
-    sender: Option<SyncSender<RobotState>>,
+    sender: Option<SyncSender<Item>>,
     thread: Option<JoinHandle<Result<Recording, RecordError>>>,
 }
 
@@ -109,14 +156,23 @@ impl Recorder {
     /// Queues one state; blocks (with a warning) only if the disk is 10 s behind.
     pub fn record(&self, state: &RobotState) -> Result<(), RecordError> {
         let sender = self.sender.as_ref().ok_or(RecordError::Stopped)?;
-        match sender.try_send(*state) {
+        match sender.try_send(Item::State(*state)) {
             Ok(()) => Ok(()),
-            Err(TrySendError::Full(state)) => {
+            Err(TrySendError::Full(item)) => {
                 tracing::warn!("the recorder is behind; waiting for the disk");
-                sender.send(state).map_err(|_| RecordError::Stopped)
+                sender.send(item).map_err(|_| RecordError::Stopped)
             }
             Err(TrySendError::Disconnected(_)) => Err(RecordError::Stopped),
         }
+    }
+
+    /// Says how many states were lost before they reached the recorder so far (a running
+    /// total, e.g. [`crate::StateReceiver::dropped`]).
+    pub fn dropped(&self, total: u64) -> Result<(), RecordError> {
+        let sender = self.sender.as_ref().ok_or(RecordError::Stopped)?;
+        sender
+            .send(Item::Dropped(total))
+            .map_err(|_| RecordError::Stopped)
     }
 
     /// Writes what is queued, closes both files and says what was recorded.
@@ -164,8 +220,12 @@ fn grip(state: &RobotState, side: Side) -> f64 {
     f64::from(u8::from(gripper.gripping || gripper.position < 50.0))
 }
 
-fn csv_row(time: f64, state: &RobotState, config: &RecorderConfig) -> String {
-    let mut values = vec![time];
+/// Columns of [`csv_values`] that are open or closed: never interpolated.
+const DISCRETE_COLUMNS: [usize; 2] = [3, 13];
+
+/// A CSV row's values after `time`.
+fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64> {
+    let mut values = Vec::with_capacity(29);
     let right = state.right.endpoint_in_base.translation.vector;
     values.extend([right.x, right.y, right.z, grip(state, Side::Right)]);
     values.extend(config.object_in_base.coords.iter());
@@ -180,8 +240,74 @@ fn csv_row(time: f64, state: &RobotState, config: &RecorderConfig) -> String {
     ]);
     values.extend(state.right.joints.to_array());
     values.extend(state.left.joints.to_array());
-    let row: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
+    values
+}
+
+fn csv_row(time: f64, values: &[f64]) -> String {
+    let mut row = vec![format!("{time}")];
+    row.extend(values.iter().map(|v| format!("{v}")));
     row.join(",")
+}
+
+/// Turns states at the robot's stamps into rows every `period` from the first stamp.
+struct Resampler {
+    period: f64,
+    max_gap: f64,
+    /// The previous state: its time from the start and its values.
+    previous: Option<(f64, Vec<f64>)>,
+    /// The next row's index.
+    next_row: u64,
+}
+
+impl Resampler {
+    /// The rows (time, values) that fall in `(previous, time]`, and the gap if there was one.
+    fn push(&mut self, time: f64, values: Vec<f64>) -> (Vec<(f64, Vec<f64>)>, Option<Gap>) {
+        let mut rows = Vec::new();
+        let mut gap = None;
+        let row_time = |k: u64| k as f64 * self.period;
+        match &self.previous {
+            None => {
+                rows.push((0.0, values.clone()));
+                self.next_row = 1;
+            }
+            Some((t0, _)) if time <= *t0 => return (rows, None),
+            Some((t0, _)) if time - t0 > self.max_gap => {
+                gap = Some(Gap {
+                    from_secs: *t0,
+                    to_secs: time,
+                });
+                // Rows resume at the first grid time at or after the new state, from it alone.
+                let k = (time / self.period - 1e-9).ceil().max(0.0) as u64;
+                self.next_row = k.max(self.next_row);
+                while row_time(self.next_row) <= time + 1e-9 {
+                    rows.push((row_time(self.next_row), values.clone()));
+                    self.next_row += 1;
+                }
+            }
+            Some((t0, before)) => {
+                while row_time(self.next_row) <= time + 1e-9 {
+                    let t = row_time(self.next_row);
+                    let f = ((t - t0) / (time - t0)).clamp(0.0, 1.0);
+                    let row = before
+                        .iter()
+                        .zip(&values)
+                        .enumerate()
+                        .map(|(i, (a, b))| {
+                            if DISCRETE_COLUMNS.contains(&i) {
+                                if f >= 1.0 { *b } else { *a }
+                            } else {
+                                a + (b - a) * f
+                            }
+                        })
+                        .collect();
+                    rows.push((t, row));
+                    self.next_row += 1;
+                }
+            }
+        }
+        self.previous = Some((time, values));
+        (rows, gap)
+    }
 }
 
 struct Channels {
@@ -198,6 +324,8 @@ struct Writer {
     channels: Channels,
     config: RecorderConfig,
     sequence: u32,
+    /// `header.seq` of the next joint state written.
+    joint_states_seq: u32,
 }
 
 impl Writer {
@@ -266,6 +394,7 @@ impl Writer {
             channels,
             config,
             sequence: 0,
+            joint_states_seq: 0,
         })
     }
 
@@ -283,16 +412,27 @@ impl Writer {
         }
     }
 
-    fn run(&mut self, states: Receiver<RobotState>) -> Result<Recording, RecordError> {
+    fn run(&mut self, items: Receiver<Item>) -> Result<Recording, RecordError> {
         let start_wall = SystemTime::now()
             .duration_since(SystemTime::UNIX_EPOCH)
             .unwrap_or_default();
         let mut first_stamp = None;
-        let mut samples = 0;
+        let (mut samples, mut rows, mut dropped) = (0, 0, 0);
+        let mut gaps = Vec::new();
+        let mut resampler = Resampler {
+            period: 1.0 / self.config.rate_hz,
+            max_gap: self.config.max_gap.as_secs_f64(),
+            previous: None,
+            next_row: 0,
+        };
         let mut last_flush = std::time::Instant::now();
         loop {
-            let state = match states.recv_timeout(self.config.chunk) {
-                Ok(state) => Some(state),
+            let state = match items.recv_timeout(self.config.chunk) {
+                Ok(Item::State(state)) => Some(state),
+                Ok(Item::Dropped(total)) => {
+                    dropped = total;
+                    None
+                }
                 Err(std::sync::mpsc::RecvTimeoutError::Timeout) => None,
                 Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
             };
@@ -304,22 +444,54 @@ impl Writer {
                     &state,
                     u64::try_from(log_time.as_nanos()).unwrap_or(u64::MAX),
                 )?;
-                let row = csv_row(time, &state, &self.config);
-                writeln!(self.csv, "{row}").map_err(|e| self.csv_error(e))?;
                 samples += 1;
+                let (new_rows, gap) = resampler.push(time, csv_values(&state, &self.config));
+                if let Some(gap) = gap {
+                    tracing::warn!("recording: {gap}; the CSV has no rows there");
+                    self.write_metadata("gap", gap_metadata(&gap))?;
+                    gaps.push(gap);
+                }
+                for (t, values) in &new_rows {
+                    writeln!(self.csv, "{}", csv_row(*t, values)).map_err(|e| self.csv_error(e))?;
+                }
+                rows += new_rows.len();
             }
             if last_flush.elapsed() >= self.config.chunk {
                 self.flush()?;
                 last_flush = std::time::Instant::now();
             }
         }
+        let summary = [
+            ("samples".to_owned(), samples.to_string()),
+            ("rows".to_owned(), rows.to_string()),
+            ("gaps".to_owned(), gaps.len().to_string()),
+            ("dropped".to_owned(), dropped.to_string()),
+        ];
+        self.write_metadata("recording", summary.into())?;
         self.mcap.finish().map_err(|e| self.mcap_error(e))?;
         self.csv.flush().map_err(|e| self.csv_error(e))?;
         Ok(Recording {
             mcap: self.mcap_path.clone(),
             csv: self.csv_path.clone(),
             samples,
+            rows,
+            gaps,
+            dropped,
         })
+    }
+
+    fn write_metadata(
+        &mut self,
+        name: &str,
+        metadata: std::collections::BTreeMap<String, String>,
+    ) -> Result<(), RecordError> {
+        let record = mcap::records::Metadata {
+            name: name.to_owned(),
+            metadata,
+        };
+        self.mcap
+            .write_metadata(&record)
+            .map_err(|e| self.mcap_error(e))
     }
 
     fn flush(&mut self) -> Result<(), RecordError> {
@@ -328,12 +500,18 @@ impl Writer {
     }
 
     fn write_state(&mut self, state: &RobotState, log_time: u64) -> Result<(), RecordError> {
-        let joint_states = convert::joint_state_msg(state);
+        let stamp = ros_time(log_time);
+        let mut joint_states = convert::joint_state_msg(state);
+        joint_states.header.seq = self.joint_states_seq;
+        joint_states.header.stamp = stamp.clone();
+        self.joint_states_seq = self.joint_states_seq.wrapping_add(1);
         self.write(self.channels.joint_states, &joint_states, log_time)?;
         for side in Side::BOTH {
             let arm = state.arm(side);
+            let mut header = convert::header("base");
+            header.stamp = stamp.clone();
             let endpoint = baxter_core_msgs::EndpointState {
-                header: convert::header("base"),
+                header,
                 pose: convert::pose_to_msg(&arm.endpoint_in_base),
                 ..Default::default()
             };
@@ -364,6 +542,22 @@ impl Writer {
             .write_to_known_channel(&header, &data)
             .map_err(|e| self.mcap_error(e))
     }
+}
+
+/// Nanoseconds since the epoch as a ROS time.
+fn ros_time(nanos: u64) -> roslibrust::codegen::integral_types::Time {
+    roslibrust::codegen::integral_types::Time {
+        secs: i32::try_from(nanos / 1_000_000_000).unwrap_or(i32::MAX),
+        nsecs: i32::try_from(nanos % 1_000_000_000).unwrap_or(0),
+    }
+}
+
+fn gap_metadata(gap: &Gap) -> std::collections::BTreeMap<String, String> {
+    [
+        ("from_secs".to_owned(), format!("{:.6}", gap.from_secs)),
+        ("to_secs".to_owned(), format!("{:.6}", gap.to_secs)),
+    ]
+    .into()
 }
 
 #[cfg(test)]
@@ -412,10 +606,13 @@ mod tests {
             recorder.record(&state).unwrap();
         }
         let recording = recorder.finish().unwrap();
-        assert_eq!(recording.samples, 50);
+        assert_eq!((recording.samples, recording.rows), (50, 50));
+        assert!(recording.gaps.is_empty());
         let bytes = std::fs::read(&path).unwrap();
         let joints = read_joint_states(&bytes);
         assert_eq!(joints.len(), 50);
+        let seqs: Vec<u32> = joints.iter().map(|j| j.header.seq).collect();
+        assert_eq!(seqs, (0..50).collect::<Vec<_>>(), "header.seq counts");
         let s0 = joints[20]
             .name
             .iter()
@@ -478,5 +675,59 @@ mod tests {
         let csv = std::fs::read_to_string(path.with_extension("csv")).unwrap();
         assert_eq!(csv.lines().count(), 31);
         drop(recorder);
+    }
+
+    #[test]
+    fn jittered_stamps_are_resampled_to_the_rate_and_a_pause_is_a_gap() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("jitter.mcap");
+        let config = RecorderConfig::new(Point3::origin(), Point3::origin());
+        let recorder = Recorder::create(&path, config).unwrap();
+        let baxter = Baxter::embedded().unwrap();
+        // Stamps 7 and 13 ms apart; s0 moves 1 rad per second; then nothing for 0.3 s.
+        let mut stamps: Vec<f64> = (0..40)
+            .map(|i| i as f64 * 0.01 + [0.0, 0.003][i % 2])
+            .collect();
+        stamps.extend((0..20).map(|i| 0.7 + i as f64 * 0.01));
+        for &t in &stamps {
+            let mut state = RobotState::at_rest(&baxter, 100.0 + t);
+            let mut q = Baxter::neutral(Side::Right).to_array();
+            q[0] = t;
+            state.right.joints = JointPositions::from_array(q);
+            recorder.record(&state).unwrap();
+        }
+        recorder.dropped(3).unwrap();
+        let recording = recorder.finish().unwrap();
+        assert_eq!(recording.samples, 60);
+        assert_eq!(recording.dropped, 3);
+        assert_eq!(recording.gaps.len(), 1, "{:?}", recording.gaps);
+        let gap = recording.gaps[0];
+        assert!((gap.from_secs - 0.393).abs() < 1e-9 && (gap.to_secs - 0.7).abs() < 1e-9);
+        let csv = std::fs::read_to_string(&recording.csv).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let s0 = header.iter().position(|c| *c == "right_s0").unwrap();
+        let rows: Vec<Vec<f64>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), recording.rows);
+        let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+        assert_eq!(times.len(), 40 + 20, "0.00..0.39, then 0.70..0.89");
+        for (row, t) in rows.iter().zip(&times) {
+            assert!(
+                (t * 100.0 - (t * 100.0).round()).abs() < 1e-6,
+                "on the grid: {t}"
+            );
+            assert!(
+                (row[s0] - t).abs() < 1e-9,
+                "interpolated at {t}: {}",
+                row[s0]
+            );
+        }
+        assert!((times[40] - 0.7).abs() < 1e-9, "rows resume after the gap");
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        assert_eq!(summary.metadata_indexes.len(), 2, "the gap and the summary");
     }
 }

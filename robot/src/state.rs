@@ -55,7 +55,8 @@ pub struct HeadState {
 /// backlog of states.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RobotState {
-    /// When it was measured, seconds on the process's monotonic clock (sim time for the sim).
+    /// When it was measured, seconds: sim time for the simulator; over ROS the joint state's
+    /// header stamp (ROS time, the robot's clock), or its arrival when the stamp is unset.
     pub stamp_secs: f64,
     /// The left arm.
     pub left: ArmState,

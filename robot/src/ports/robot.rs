@@ -3,7 +3,8 @@
 use std::sync::Arc;
 
 use crate::{
-    CameraSource, ObjectDetector, RobotIkService, RobotLink, StatusSource, SubtaskProtocol,
+    CameraSource, ObjectDetector, RobotIkService, RobotLink, StateStream, StatusSource,
+    SubtaskProtocol,
 };
 
 /// A capability a robot may lack.
@@ -17,6 +18,8 @@ pub enum Capability {
     Subtasks,
     /// The robot's own IK service.
     IkService,
+    /// Every state as it arrives.
+    StateStream,
 }
 
 impl Capability {
@@ -26,6 +29,7 @@ impl Capability {
             Self::Detection => "object detection",
             Self::Subtasks => "the sub-task protocol",
             Self::IkService => "an IK service",
+            Self::StateStream => "a stream of every state",
         }
     }
 }
@@ -49,6 +53,7 @@ pub struct Robot {
     detector: Option<Arc<dyn ObjectDetector>>,
     subtasks: Option<Arc<dyn SubtaskProtocol>>,
     ik_service: Option<Arc<dyn RobotIkService>>,
+    states: Option<Arc<dyn StateStream>>,
 }
 
 impl std::fmt::Debug for Robot {
@@ -70,6 +75,7 @@ impl Robot {
             detector: None,
             subtasks: None,
             ik_service: None,
+            states: None,
         }
     }
 
@@ -95,6 +101,19 @@ impl Robot {
     pub fn with_ik_service(mut self, ik_service: Arc<dyn RobotIkService>) -> Self {
         self.ik_service = Some(ik_service);
         self
+    }
+
+    /// With every state as it arrives.
+    pub fn with_state_stream(mut self, states: Arc<dyn StateStream>) -> Self {
+        self.states = Some(states);
+        self
+    }
+
+    /// Every state as it arrives.
+    pub fn state_stream(&self) -> Result<&Arc<dyn StateStream>, Unavailable> {
+        self.states
+            .as_ref()
+            .ok_or_else(|| self.lacks(Capability::StateStream))
     }
 
     /// The link commands go through.

@@ -55,6 +55,16 @@ pub fn ros_now() -> Time {
     }
 }
 
+/// A ROS time in seconds.
+pub fn secs(time: &Time) -> f64 {
+    f64::from(time.secs) + f64::from(time.nsecs) * 1e-9
+}
+
+/// The header's stamp in seconds, `None` when it is unset (zero).
+pub fn stamp_secs(header: &std_msgs::Header) -> Option<f64> {
+    (header.stamp.secs != 0 || header.stamp.nsecs != 0).then(|| secs(&header.stamp))
+}
+
 /// A header stamped now in `frame_id`.
 pub fn header(frame_id: &str) -> std_msgs::Header {
     std_msgs::Header {

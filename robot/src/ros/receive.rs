@@ -84,6 +84,9 @@ mod tests {
     #[test]
     fn a_lag_is_told_from_a_malformed_message() {
         assert_eq!(lagged(&Like::Lagged(13)), Some(13));
-        assert_eq!(lagged(&Like::DeserializeError("Lagged(1)".to_owned())), None);
+        assert_eq!(
+            lagged(&Like::DeserializeError("Lagged(1)".to_owned())),
+            None
+        );
     }
 }

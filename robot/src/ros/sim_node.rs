@@ -276,8 +276,12 @@ impl StatePublishers {
         })
     }
 
-    async fn publish(&self, baxter: &Baxter, state: &RobotState) -> Result<(), String> {
-        publish(&self.joint_states, &convert::joint_state_msg(state)).await?;
+    /// Publishes `state`; `seq` numbers the joint states (as roscpp and rospy number every
+    /// message of a publisher).
+    async fn publish(&self, baxter: &Baxter, state: &RobotState, seq: u32) -> Result<(), String> {
+        let mut joint_states = convert::joint_state_msg(state);
+        joint_states.header.seq = seq;
+        publish(&self.joint_states, &joint_states).await?;
         for side in Side::BOTH {
             let arm = state.arm(side);
             publish(
@@ -329,6 +333,7 @@ async fn state_loop(
     let baxter = link.with_sim(|sim| sim.baxter().clone());
     let mut interval = tokio::time::interval(config.state_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut seq: u32 = 0;
     loop {
         interval.tick().await;
         let (command, calibrate) = inbox.lock().take_command(config.command_timeout);
@@ -345,9 +350,10 @@ async fn state_loop(
         let Some(state) = link.latest_state() else {
             continue;
         };
-        if let Err(e) = publishers.publish(&baxter, &state).await {
+        if let Err(e) = publishers.publish(&baxter, &state, seq).await {
             return e;
         }
+        seq = seq.wrapping_add(1);
     }
 }
 

@@ -14,8 +14,8 @@ use super::ik_service::SimIkService;
 use crate::{
     Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus, MessageRate,
     ObjectDetector, ObjectSupport, Pose, RateMeter, Robot, RobotCommand, RobotIkError,
-    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StatusSource, SubtaskEvent,
-    SubtaskProtocol,
+    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StateFanout, StateReceiver,
+    StateStream, StatusSource, SubtaskEvent, SubtaskProtocol,
 };
 
 /// What the status bar calls the in-process simulator.
@@ -28,6 +28,7 @@ pub struct SimLink {
     ik: Arc<SimIkService>,
     subtasks: Arc<Mutex<Vec<SubtaskEvent>>>,
     steps: Arc<RateMeter>,
+    states: Arc<StateFanout>,
 }
 
 impl SimLink {
@@ -38,6 +39,7 @@ impl SimLink {
             sim: Arc::new(Mutex::new(sim)),
             subtasks: Arc::default(),
             steps: Arc::default(),
+            states: Arc::default(),
         }
     }
 
@@ -48,13 +50,19 @@ impl SimLink {
         Robot::new(link.clone(), link.clone())
             .with_detector(link.clone())
             .with_subtasks(link.clone())
-            .with_ik_service(link)
+            .with_ik_service(link.clone())
+            .with_state_stream(link)
     }
 
     /// Advances the simulation by `dt` seconds (deterministic stepping for tests).
     pub fn step(&self, dt: f64) {
-        self.sim.lock().step(dt);
+        let state = {
+            let mut sim = self.sim.lock();
+            sim.step(dt);
+            sim.state()
+        };
         self.steps.tick();
+        self.states.send(&state);
     }
 
     /// The sub-task events announced so far, oldest first.
@@ -111,6 +119,13 @@ impl RobotLink for SimLink {
 
     fn scene(&self) -> Option<SceneState> {
         Some(self.sim.lock().scene().clone())
+    }
+}
+
+impl StateStream for SimLink {
+    /// Every step's state, stamped with sim time.
+    fn stream_states(&self, capacity: usize) -> StateReceiver {
+        self.states.receiver(capacity)
     }
 }
 

@@ -15,7 +15,7 @@ mod receiving;
 mod streaming;
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
@@ -31,7 +31,8 @@ use crate::ros::{GripperRequest, RosConfig, names, session};
 use crate::{
     Baxter, CameraFrame, CameraSource, Connection, DetectedObject, JointCommand, LinkError,
     LinkStatus, MessageRate, ObjectDetector, Robot, RobotCommand, RobotLink, RobotState,
-    SceneState, Side, StatusSource, SubtaskEvent, SubtaskProtocol,
+    SceneState, Side, StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent,
+    SubtaskProtocol,
 };
 
 /// Settings of [`RosLink`].
@@ -79,6 +80,10 @@ struct Shared {
     connection: ConnectionSlot,
     rates: Rates,
     received: Mutex<Received>,
+    /// Every arm state, for recorders.
+    states: StateFanout,
+    /// `/robot/joint_states` messages the subscriber's queue lost.
+    joint_states_dropped: Arc<AtomicU64>,
     outgoing: Mutex<Outgoing>,
     streaming: [AtomicBool; 2],
     node: Mutex<Option<NodeHandle>>,
@@ -87,7 +92,6 @@ struct Shared {
     /// Wakes the stream task when a new command arrives, so it leaves at once rather than on
     /// the next 100 Hz tick.
     wake: tokio::sync::Notify,
-    origin: Instant,
 }
 
 /// Baxter over ROS 1. Dropping it stops streaming and leaves the master.
@@ -113,17 +117,19 @@ impl RosLink {
             .map_err(|e| std::io::Error::other(format!("Embody's Baxter description: {e}")))?;
         let runtime = session::runtime("embody-ros")?;
         let connection = Arc::new(Mutex::new(Connection::Connecting));
+        let joint_states_dropped = Arc::new(AtomicU64::new(0));
         let shared = Arc::new(Shared {
             config: config.clone(),
             connection: Arc::clone(&connection),
             rates: Rates::default(),
             received: Mutex::new(Received::new(RobotState::at_rest(&baxter, 0.0))),
+            states: StateFanout::with_upstream(Arc::clone(&joint_states_dropped)),
+            joint_states_dropped,
             outgoing: Mutex::new(Outgoing::default()),
             streaming: [AtomicBool::new(false), AtomicBool::new(false)],
             node: Mutex::new(None),
             ik_clients: Mutex::new([None, None]),
             wake: tokio::sync::Notify::new(),
-            origin: Instant::now(),
         });
         let session_shared = Arc::clone(&shared);
         runtime.spawn(session::supervise(
@@ -247,6 +253,14 @@ impl RobotLink for RosLink {
     }
 }
 
+impl StateStream for RosLink {
+    /// Every `/robot/joint_states` message with the arms' joints, stamped with its header time,
+    /// with the endpoints, grippers and head as last received.
+    fn stream_states(&self, capacity: usize) -> StateReceiver {
+        self.shared.states.receiver(capacity)
+    }
+}
+
 impl CameraSource for RosLink {
     fn camera_names(&self) -> Vec<String> {
         self.shared.config.camera_topic.iter().cloned().collect()
@@ -336,6 +350,7 @@ impl RosLink {
             .with_cameras(link.clone())
             .with_detector(link.clone())
             .with_subtasks(link.clone())
-            .with_ik_service(link)
+            .with_ik_service(link.clone())
+            .with_state_stream(link)
     }
 }

@@ -9,10 +9,13 @@ use tokio::task::JoinSet;
 use super::Shared;
 use super::streaming::push_gripper;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, sensor_msgs, tf2_msgs};
-use crate::ros::receive::Skipped;
+use crate::ros::receive::{self, Skipped};
 use crate::ros::session::RosNode;
-use crate::ros::{GripperRequest, camera, convert, names, objects, receive};
+use crate::ros::{GripperRequest, camera, convert, names, objects};
 use crate::{CameraFrame, CameraInfo, Pose, RateMeter, RobotState, Side};
+
+/// `/robot/joint_states` queue: 2 s at Baxter's 100 Hz, for a receiving task that stalls.
+const JOINT_STATE_QUEUE: usize = 200;
 
 /// How long a `calibrate` may take before it is sent again.
 const CALIBRATE_RETRY: Duration = Duration::from_secs(1);
@@ -62,12 +65,14 @@ pub(super) async fn subscribe_state(
     shared: &Arc<Shared>,
     tasks: &mut JoinSet<String>,
 ) -> Result<(), String> {
-    let sub = receive::subscribe::<sensor_msgs::JointState>(node, names::JOINT_STATES).await?;
+    let sub = node
+        .subscribe::<sensor_msgs::JointState>(names::JOINT_STATES, JOINT_STATE_QUEUE)
+        .await?;
     let s = Arc::clone(shared);
     tasks.spawn(receive::for_each(
         sub,
         names::JOINT_STATES.to_owned(),
-        Skipped::Expected,
+        Skipped::Counted(Arc::clone(&shared.joint_states_dropped)),
         move |msg| {
             let mut received = s.received.lock();
             let mut state = received.state;
@@ -78,9 +83,12 @@ pub(super) async fn subscribe_state(
                 Ok(_) => {
                     s.rates.joint_states.tick();
                     let now = Instant::now();
-                    state.stamp_secs = now.duration_since(s.origin).as_secs_f64();
+                    state.stamp_secs = convert::stamp_secs(&msg.header)
+                        .unwrap_or_else(|| convert::secs(&convert::ros_now()));
                     received.state = state;
                     received.joint_states_at = Some(now);
+                    drop(received);
+                    s.states.send(&state);
                 }
                 Err(e) => tracing::warn!("ignored a joint state: {e}"),
             }
