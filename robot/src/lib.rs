@@ -28,6 +28,8 @@ mod pose;
 #[cfg(feature = "ros")]
 mod recorder;
 #[cfg(feature = "ros")]
+mod recover;
+#[cfg(feature = "ros")]
 pub mod ros;
 mod safety;
 mod side;
@@ -59,6 +61,8 @@ pub use ports::{
 pub use pose::Pose;
 #[cfg(feature = "ros")]
 pub use recorder::{Gap, RecordError, Recorder, RecorderConfig, Recording};
+#[cfg(feature = "ros")]
+pub use recover::{Recovered, recover};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use side::Side;
 pub use sim::{

@@ -11,6 +11,8 @@
 //! Writing happens on the recorder's own thread, fed by a bounded queue; every
 //! [`RecorderConfig::chunk`] the MCAP chunk and the CSV are flushed, so a killed recorder loses
 //! at most the last chunk (MCAP readers read a file without its summary up to the last chunk).
+//! The CSV is written in whole lines only, once per chunk, so that a cut-off recording needs
+//! nothing but [`crate::recover`] (which finishes the MCAP) to be whole again.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -320,7 +322,9 @@ struct Writer {
     mcap_path: PathBuf,
     csv_path: PathBuf,
     mcap: mcap::Writer<BufWriter<File>>,
-    csv: BufWriter<File>,
+    csv: File,
+    /// Rows since the last flush (written whole, never a part of a line).
+    csv_pending: String,
     channels: Channels,
     config: RecorderConfig,
     sequence: u32,
@@ -384,14 +388,16 @@ impl Writer {
                 .map_err(mcap_error)?,
             ],
         };
-        let mut csv = BufWriter::new(csv);
-        writeln!(csv, "{}", csv_header()).map_err(io(&csv_path))?;
+        let mut csv = csv;
+        csv.write_all(format!("{}\n", csv_header()).as_bytes())
+            .map_err(io(&csv_path))?;
         Ok(Self {
             mcap_path: mcap_path.to_owned(),
             csv_path,
             mcap,
             csv,
             channels,
+            csv_pending: String::new(),
             config,
             sequence: 0,
             joint_states_seq: 0,
@@ -452,7 +458,8 @@ impl Writer {
                     gaps.push(gap);
                 }
                 for (t, values) in &new_rows {
-                    writeln!(self.csv, "{}", csv_row(*t, values)).map_err(|e| self.csv_error(e))?;
+                    self.csv_pending.push_str(&csv_row(*t, values));
+                    self.csv_pending.push('\n');
                 }
                 rows += new_rows.len();
             }
@@ -468,8 +475,8 @@ impl Writer {
             ("dropped".to_owned(), dropped.to_string()),
         ];
         self.write_metadata("recording", summary.into())?;
+        self.flush()?;
         self.mcap.finish().map_err(|e| self.mcap_error(e))?;
-        self.csv.flush().map_err(|e| self.csv_error(e))?;
         Ok(Recording {
             mcap: self.mcap_path.clone(),
             csv: self.csv_path.clone(),
@@ -496,7 +503,10 @@ impl Writer {
 
     fn flush(&mut self) -> Result<(), RecordError> {
         self.mcap.flush().map_err(|e| self.mcap_error(e))?;
-        self.csv.flush().map_err(|e| self.csv_error(e))
+        let rows = std::mem::take(&mut self.csv_pending);
+        self.csv
+            .write_all(rows.as_bytes())
+            .map_err(|e| self.csv_error(e))
     }
 
     fn write_state(&mut self, state: &RobotState, log_time: u64) -> Result<(), RecordError> {

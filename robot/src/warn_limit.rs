@@ -9,12 +9,12 @@ use std::time::{Duration, Instant};
 pub const WARN_INTERVAL: Duration = Duration::from_secs(5);
 
 /// Rate limits per cause (any key: a field name, a topic).
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct WarnLimiter {
     causes: HashMap<String, Cause>,
 }
 
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 struct Cause {
     warned_at: Instant,
     held_back: u64,

@@ -212,3 +212,56 @@ fn a_master_restart_keeps_established_connections_and_registers_everything_again
         "{services}"
     );
 }
+
+#[test]
+fn every_joint_state_reaches_the_state_stream_stamped_and_numbered_with_others_listening() {
+    use embody_robot::StateStream as _;
+    use embody_robot::ros::{RosLink, RosLinkConfig};
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let (_sim, _node) = sim_node(&core);
+    let _listeners: Vec<_> = (0..10)
+        .map(|_| core.spawn_peer("rostopic", &["hz", "/robot/joint_states"]))
+        .collect();
+    let link = RosLink::connect(RosLinkConfig {
+        ros: RosConfig::with_master(&core.uri(), "/embody_recorder"),
+        calibrate_grippers: false,
+        ..RosLinkConfig::default()
+    })
+    .unwrap();
+    let first = util::wait_for(Duration::from_secs(15), || link.latest_state());
+    assert!(first.is_some(), "no state: {:?}", link.connection());
+    let states = link.stream_states(200);
+    let mut stamps = Vec::new();
+    let until = std::time::Instant::now() + Duration::from_secs(2);
+    while std::time::Instant::now() < until {
+        if let Ok(state) = states.recv_timeout(Duration::from_millis(100)) {
+            stamps.push(state.stamp_secs);
+        }
+    }
+    assert_eq!(states.dropped(), 0);
+    assert!(stamps.len() > 150, "{} states in 2 s", stamps.len());
+    assert!(
+        stamps.windows(2).all(|w| w[1] > w[0]),
+        "each message once, in order"
+    );
+    // The header's stamp (ROS time), not the arrival on the receiver's clock.
+    let wall = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_secs_f64();
+    assert!((wall - stamps[stamps.len() - 1]).abs() < 5.0);
+    // And the sim numbers its joint states, as roscpp and rospy number every message.
+    let echo = core.run(
+        "rostopic",
+        &["echo", "-n", "2", "/robot/joint_states/header/seq"],
+        Duration::from_secs(15),
+    );
+    let seqs: Vec<u64> = String::from_utf8_lossy(&echo.stdout)
+        .lines()
+        .filter_map(|l| l.trim().parse().ok())
+        .collect();
+    assert_eq!(seqs.len(), 2, "{seqs:?}");
+    assert_eq!(seqs[1], seqs[0] + 1, "{seqs:?}");
+}

@@ -2,6 +2,7 @@
 //! and the learning tools on files.
 
 mod learning;
+mod recover;
 mod robot;
 
 use clap::{Parser, Subcommand};
@@ -26,6 +27,8 @@ enum Command {
     Reproduce(robot::ReproduceArgs),
     /// Put every detected object into the box, one sub-task after another.
     ClearTable(robot::ClearTableArgs),
+    /// Make a recording that was cut off whole again (its MCAP summary, index and footer).
+    Recover(recover::RecoverArgs),
 }
 
 impl Cli {
@@ -37,6 +40,7 @@ impl Cli {
             Command::Record(args) => robot::record(args),
             Command::Reproduce(args) => robot::reproduce(args),
             Command::ClearTable(args) => robot::clear_table(args),
+            Command::Recover(args) => recover::run(args),
         }
     }
 }

@@ -1,5 +1,6 @@
-//! Recording a demonstration on its own thread: the robot's states at the recorder's rate to MCAP
-//! and the thesis's CSV beside it, while the operator teleoperates.
+//! Recording a demonstration on its own thread: every state the robot sends to MCAP and the
+//! thesis's CSV beside it (resampled to the request's rate from the states' stamps), while the
+//! operator teleoperates.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -8,13 +9,12 @@ use std::sync::mpsc::Sender;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use embody_robot::{Recorder, RecorderConfig};
+use embody_robot::{Recorder, RecorderConfig, StateReceiver};
 use nalgebra::Point3;
 
 use super::control::Ctx;
 use super::status::RecordingStatus;
 use super::{SessionError, SessionEvent, reproduction};
-use crate::pacer::Pacer;
 
 /// A recording to make.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,13 +73,21 @@ impl RecordingThread {
                         .to_owned(),
                 )
             })?;
-        let period = Duration::try_from_secs_f64(1.0 / request.rate_hz)
-            .ok()
-            .filter(|p| !p.is_zero())
-            .ok_or_else(|| {
-                SessionError::Request("the rate must be a positive number".to_owned())
-            })?;
-        let recorder = Recorder::create(&request.file, RecorderConfig::new(object, goal))
+        if !(request.rate_hz.is_finite() && request.rate_hz > 0.0) {
+            return Err(SessionError::Request(
+                "the rate must be a positive number".to_owned(),
+            ));
+        }
+        let states = ctx
+            .robot
+            .state_stream()
+            .map_err(|e| SessionError::Recording(e.to_string()))?
+            .stream_states(STATE_QUEUE);
+        let config = RecorderConfig {
+            rate_hz: request.rate_hz,
+            ..RecorderConfig::new(object, goal)
+        };
+        let recorder = Recorder::create(&request.file, config)
             .map_err(|e| SessionError::Recording(e.to_string()))?;
         tracing::info!(file = %request.file.display(), "recording");
         let stop = Arc::new(AtomicBool::new(false));
@@ -88,7 +96,7 @@ impl RecordingThread {
             std::thread::Builder::new()
                 .name("embody-recording".to_owned())
                 .spawn(move || {
-                    let result = sample(&ctx, &recorder, period, &stop, file).and_then(|()| {
+                    let result = record(&ctx, &recorder, &states, &stop, file).and_then(|()| {
                         recorder
                             .finish()
                             .map_err(|e| SessionError::Recording(e.to_string()))
@@ -113,29 +121,29 @@ impl RecordingThread {
     }
 }
 
-fn sample(
+/// States the recorder's queue holds before it counts one dropped: 2 s at 100 Hz.
+const STATE_QUEUE: usize = 200;
+
+fn record(
     ctx: &Ctx,
     recorder: &Recorder,
-    period: Duration,
+    states: &StateReceiver,
     stop: &AtomicBool,
     file: PathBuf,
 ) -> Result<(), SessionError> {
-    let mut pacer = Pacer::new(period);
     let mut first = None;
-    let mut last_stamp = None;
     let mut samples = 0;
+    let mut dropped = 0;
+    let failed = |e: embody_robot::RecordError| SessionError::Recording(e.to_string());
     while !stop.load(Ordering::Relaxed) {
-        pacer.wait();
-        let Some(state) = ctx.robot.link().latest_state() else {
+        if states.dropped() != dropped {
+            dropped = states.dropped();
+            recorder.dropped(dropped).map_err(failed)?;
+        }
+        let Ok(state) = states.recv_timeout(Duration::from_millis(50)) else {
             continue;
         };
-        if last_stamp == Some(state.stamp_secs) {
-            continue;
-        }
-        last_stamp = Some(state.stamp_secs);
-        recorder
-            .record(&state)
-            .map_err(|e| SessionError::Recording(e.to_string()))?;
+        recorder.record(&state).map_err(failed)?;
         samples += 1;
         let start = *first.get_or_insert(state.stamp_secs);
         *ctx.board.recording.lock() = Some(RecordingStatus {
@@ -144,5 +152,5 @@ fn sample(
             secs: state.stamp_secs - start,
         });
     }
-    Ok(())
+    recorder.dropped(states.dropped()).map_err(failed)
 }

@@ -287,9 +287,8 @@ pub fn gripper_request(
                 .and_then(serde_json::Value::as_f64)
                 .filter(|p| p.is_finite())
                 .ok_or_else(unknown)?;
-            Ok(GripperRequest::Go(GripperCommand {
-                position: position.clamp(0.0, 100.0),
-            }))
+            // Out of range is the simulator's to clamp (and warn about).
+            Ok(GripperRequest::Go(GripperCommand { position }))
         }
         _ => Err(unknown()),
     }
@@ -304,11 +303,12 @@ pub fn head_command_msg(command: &HeadCommand) -> baxter_core_msgs::HeadPanComma
     }
 }
 
-/// The head move in a `HeadPanCommand`; `None` if it is not finite.
-pub fn head_command_from_msg(msg: &baxter_core_msgs::HeadPanCommand) -> Option<HeadCommand> {
-    let pan = f64::from(msg.target);
-    let speed_ratio = f64::from(msg.speed_ratio);
-    (pan.is_finite() && speed_ratio.is_finite()).then_some(HeadCommand { pan, speed_ratio })
+/// The head move in a `HeadPanCommand`, as sent (the receiver refuses or clamps what it must).
+pub fn head_command_from_msg(msg: &baxter_core_msgs::HeadPanCommand) -> HeadCommand {
+    HeadCommand {
+        pan: f64::from(msg.target),
+        speed_ratio: f64::from(msg.speed_ratio),
+    }
 }
 
 /// A `HeadState`.

@@ -17,6 +17,7 @@ use super::objects::{self, CameraMount};
 use super::receive::{Skipped, for_each, subscribe};
 use super::session::{self, ConnectionSlot, RosConfig, RosNode};
 use super::sim_ik_service;
+use crate::warn_limit::WarnLimiter;
 use crate::{
     Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
     ObjectDetector, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
@@ -169,6 +170,7 @@ async fn serve(
         let topic = names::joint_command(side);
         let sub = subscribe::<baxter_core_msgs::JointCommand>(&node, &topic).await?;
         let (arm_inbox, arm_link) = (Arc::clone(&inbox), link.clone());
+        let mut warnings = WarnLimiter::default();
         tasks.spawn(for_each(
             sub,
             topic.clone(),
@@ -177,25 +179,40 @@ async fn serve(
                 let Some(state) = arm_link.latest_state() else {
                     return;
                 };
+                for name in &msg.names {
+                    if !side.joint_names().contains(&name.as_str()) {
+                        warnings.warn(&format!("name {name}"), || {
+                            format!(
+                                "{topic}: ignored the joint name {name:?}, not one of this arm's"
+                            )
+                        });
+                    }
+                }
                 match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
                     Ok(target) => {
                         arm_inbox.lock().arms[side as usize] = Some((target, Instant::now()));
                     }
-                    Err(e) => tracing::warn!(%topic, "ignored a joint command: {e}"),
+                    Err(e) => warnings
+                        .warn(&format!("refused {:?}", std::mem::discriminant(&e)), || {
+                            format!("{topic}: refused a joint command: {e}")
+                        }),
                 }
             },
         ));
         let topic = names::gripper_command(side);
         let sub = subscribe::<baxter_core_msgs::EndEffectorCommand>(&node, &topic).await?;
         let gripper_inbox = Arc::clone(&inbox);
+        let mut warnings = WarnLimiter::default();
         tasks.spawn(for_each(sub, topic.clone(), Skipped::Expected, move |msg| {
             if msg.id != SIM_GRIPPER_ID {
-                tracing::warn!(%topic, id = msg.id, "ignored a command for another end effector");
+                warnings.warn("id", || {
+                    format!("{topic}: ignored a command for end effector id {}, not {SIM_GRIPPER_ID}", msg.id)
+                });
                 return;
             }
             match convert::gripper_request(&msg) {
                 Ok(request) => gripper_inbox.lock().grippers.push((side, request)),
-                Err(e) => tracing::warn!(%topic, "ignored: {e}"),
+                Err(e) => warnings.warn("command", || format!("{topic}: refused: {e}")),
             }
         }));
     }
@@ -206,7 +223,7 @@ async fn serve(
         names::HEAD_PAN_COMMAND.to_owned(),
         Skipped::Expected,
         move |msg| {
-            head_inbox.lock().head = convert::head_command_from_msg(&msg);
+            head_inbox.lock().head = Some(convert::head_command_from_msg(&msg));
         },
     ));
     let sub = subscribe::<std_msgs::Bool>(&node, names::SET_SUPER_ENABLE).await?;
@@ -334,17 +351,21 @@ async fn state_loop(
     let mut interval = tokio::time::interval(config.state_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut seq: u32 = 0;
+    let mut warnings = WarnLimiter::default();
     loop {
         interval.tick().await;
         let (command, calibrate) = inbox.lock().take_command(config.command_timeout);
         for side in calibrate {
             if let Err(e) = link.calibrate_gripper(side) {
-                tracing::warn!("calibrate: {e}");
+                warnings.warn("calibrate", || format!("calibrate: {e}"));
             }
         }
         match link.send(&command) {
             Ok(()) => {}
-            Err(e @ LinkError::GripperNotCalibrated { .. }) => tracing::warn!("{e}"),
+            Err(e @ LinkError::GripperNotCalibrated { .. }) => {
+                // Baxter refuses a `go` before calibration as well.
+                warnings.warn("not calibrated", || format!("gripper go refused: {e}"));
+            }
             Err(e) => return format!("the simulator refused a command: {e}"),
         }
         let Some(state) = link.latest_state() else {

@@ -1,5 +1,6 @@
 //! The simulated Baxter: deterministic fixed-step stepping of arms, head, grippers and scene.
 
+use crate::warn_limit::WarnLimiter;
 use nalgebra::{SVector, UnitQuaternion, Vector1, Vector3};
 
 use super::gripper::SimGripper;
@@ -75,6 +76,8 @@ pub struct SimBaxter {
     /// Per object: downward speed while falling, and its pose in the holding endpoint.
     fall_speed: Vec<f64>,
     held_in_endpoint: Vec<Option<Pose>>,
+    /// Warnings about commands it refused or clamped, per cause.
+    warnings: WarnLimiter,
 }
 
 impl SimBaxter {
@@ -101,6 +104,7 @@ impl SimBaxter {
             scene,
             fall_speed: vec![0.0; n],
             held_in_endpoint: vec![None; n],
+            warnings: WarnLimiter::default(),
             config,
             time_secs: 0.0,
         }
@@ -126,26 +130,83 @@ impl SimBaxter {
             let part = command.arm(side);
             let arm = &mut self.arms[side as usize];
             arm.last_command_secs = self.time_secs;
+            let names = side.joint_names();
             arm.target = match part.joints {
                 JointCommand::Hold => arm.joints,
                 JointCommand::Position(q) if q.is_finite() => {
-                    self.baxter.arm(side).clamp(q.as_vector())
+                    let clamped = self.baxter.arm(side).clamp(q.as_vector());
+                    for (i, (wanted, got)) in q.as_vector().iter().zip(clamped.iter()).enumerate() {
+                        if wanted != got {
+                            self.warnings.warn(names[i], || {
+                                format!("joint command {}: {wanted} rad is past the joint's limit; clamped to {got:.4} rad", names[i])
+                            });
+                        }
+                    }
+                    clamped
                 }
-                JointCommand::Position(_) => arm.joints,
+                JointCommand::Position(q) => {
+                    let bad = q
+                        .as_vector()
+                        .iter()
+                        .position(|v| !v.is_finite())
+                        .unwrap_or(0);
+                    self.warnings.warn(&format!("{}:finite", names[bad]), || {
+                        format!("joint command {}: {} is not a number; the command was refused, the arm holds", names[bad], q.as_vector()[bad])
+                    });
+                    arm.joints
+                }
             };
-            if let Some(GripperCommand { position }) = part.gripper
-                && !arm.gripper.go(position)
-            {
-                refused = Some(side);
+            if let Some(GripperCommand { position }) = part.gripper {
+                if !(0.0..=100.0).contains(&position) {
+                    let field = format!("{side:?} gripper go position");
+                    self.warnings.warn(&field, || {
+                        if position.is_nan() {
+                            format!("{field}: NaN; refused")
+                        } else {
+                            format!(
+                                "{field}: {position} is outside 0..100; clamped to {}",
+                                position.clamp(0.0, 100.0)
+                            )
+                        }
+                    });
+                }
+                if position.is_nan() {
+                    continue;
+                }
+                if !arm.gripper.go(position) {
+                    refused = Some(side);
+                }
             }
         }
-        if let Some(head) = command.head
-            && head.pan.is_finite()
-            && head.speed_ratio.is_finite()
-        {
+        if let Some(head) = command.head {
             let (lo, hi) = self.baxter.head_pan_limits();
-            self.head_target = head.pan.clamp(lo, hi);
-            self.head_speed_ratio = head.speed_ratio.clamp(0.0, 1.0);
+            if !head.pan.is_finite() || !head.speed_ratio.is_finite() {
+                self.warnings.warn("head:finite", || {
+                    format!(
+                        "head pan command: target {} with speed ratio {} is not a number; refused",
+                        head.pan, head.speed_ratio
+                    )
+                });
+            } else {
+                if !(lo..=hi).contains(&head.pan) {
+                    self.warnings.warn("head:target", || {
+                        format!(
+                            "head pan command: target {} rad is outside {lo:.3}..{hi:.3}; clamped",
+                            head.pan
+                        )
+                    });
+                }
+                if !(0.0..=1.0).contains(&head.speed_ratio) {
+                    self.warnings.warn("head:speed_ratio", || {
+                        format!(
+                            "head pan command: speed ratio {} is outside 0..1; clamped",
+                            head.speed_ratio
+                        )
+                    });
+                }
+                self.head_target = head.pan.clamp(lo, hi);
+                self.head_speed_ratio = head.speed_ratio.clamp(0.0, 1.0);
+            }
         }
         match refused {
             Some(side) => Err(LinkError::GripperNotCalibrated { side }),

@@ -57,10 +57,28 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         _ => None,
     })?;
     println!(
-        "{} samples: {} and {}",
+        "{} samples (every state the robot sent), {} CSV rows at {rate} Hz: {} and {}",
         recording.samples,
+        recording.rows,
         recording.mcap.display(),
         recording.csv.display()
     );
+    for gap in &recording.gaps {
+        println!("gap: {gap}");
+    }
+    // A demonstration with a hole must not be used unknowingly: say so, and fail.
+    let mut faults = Vec::new();
+    if !recording.gaps.is_empty() {
+        faults.push(format!(
+            "{} gap(s) in the robot's states",
+            recording.gaps.len()
+        ));
+    }
+    if recording.dropped > 0 {
+        faults.push(format!("{} robot states dropped", recording.dropped));
+    }
+    if !faults.is_empty() {
+        anyhow::bail!("the recording is incomplete: {}", faults.join(", "));
+    }
     Ok(())
 }
