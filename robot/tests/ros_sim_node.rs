@@ -224,6 +224,18 @@ fn every_joint_state_reaches_the_state_stream_stamped_and_numbered_with_others_l
     let _listeners: Vec<_> = (0..10)
         .map(|_| core.spawn_peer("rostopic", &["hz", "/robot/joint_states"]))
         .collect();
+    // Python takes a while to start on two cores: count from when all ten listen.
+    let listening = util::wait_for(Duration::from_secs(60), || {
+        let info = core.run(
+            "rostopic",
+            &["info", "/robot/joint_states"],
+            Duration::from_secs(10),
+        );
+        let text = String::from_utf8_lossy(&info.stdout).into_owned();
+        let subscribers = text.split("Subscribers:").nth(1)?.matches("/rostopic_").count();
+        (subscribers >= 10).then_some(())
+    });
+    assert!(listening.is_some(), "the listeners did not subscribe");
     let link = RosLink::connect(RosLinkConfig {
         ros: RosConfig::with_master(&core.uri(), "/embody_recorder"),
         calibrate_grippers: false,
