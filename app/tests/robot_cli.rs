@@ -105,6 +105,89 @@ fn record_over_ros_from_embody_sim_until_ctrl_c() {
     assert!(std::fs::metadata(&file).unwrap().len() > 10_000);
 }
 
+fn spawn_sim(envs: &[(&str, String)]) -> Child {
+    embody()
+        .args(["sim", "--camera-fps", "0"])
+        .envs(envs.iter().map(|(k, v)| (*k, v.as_str())))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+#[test]
+fn a_robot_gone_mid_recording_is_a_marked_gap_and_a_failed_recording() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let envs = [
+        ("ROS_MASTER_URI", core.uri()),
+        ("ROS_IP", "127.0.0.1".to_owned()),
+    ];
+    let mut sim = spawn_sim(&envs);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("holed.mcap");
+    let recorder = record(&file, &["--ros"], &envs);
+    let csv = file.with_extension("csv");
+    let rows = || Some(std::fs::read_to_string(&csv).ok()?.lines().count());
+    let started = util::wait_for(Duration::from_secs(30), || rows().filter(|n| *n > 150));
+    sim.kill().unwrap();
+    let _ = sim.wait();
+    std::thread::sleep(Duration::from_secs(1));
+    let sim = spawn_sim(&envs);
+    let resumed = util::wait_for(Duration::from_secs(30), || {
+        rows().filter(|n| *n > started.unwrap_or(0) + 200)
+    });
+    let out = interrupt(recorder);
+    let _ = interrupt(sim);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(started.is_some() && resumed.is_some(), "{stderr}");
+    assert!(!out.status.success(), "a recording with a hole fails");
+    assert!(stdout.contains("gap: no robot state from"), "{stdout}");
+    assert!(stderr.contains("the recording is incomplete"), "{stderr}");
+    let bytes = std::fs::read(&file).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    assert!(
+        summary.metadata_indexes.iter().any(|m| m.name == "gap"),
+        "the MCAP marks the gap"
+    );
+}
+
+/// `kill -9` mid-recording, then `embody recover`: a finished MCAP that seeking readers open.
+#[test]
+fn a_killed_recording_is_recovered_into_a_finished_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("killed.mcap");
+    let mut recorder = record(&file, &["--sim"], &[]);
+    let csv = file.with_extension("csv");
+    let recording = util::wait_for(Duration::from_secs(20), || {
+        (std::fs::read_to_string(&csv).ok()?.lines().count() > 150).then_some(())
+    });
+    recorder.kill().unwrap();
+    let _ = recorder.wait();
+    assert!(recording.is_some());
+    let bytes = std::fs::read(&file).unwrap();
+    assert!(
+        !matches!(mcap::Summary::read(&bytes), Ok(Some(_))),
+        "no footer yet"
+    );
+    let out = embody().arg("recover").arg(&file).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&file).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    assert!(summary.stats.unwrap().message_count > 500);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.ends_with('\n'), "whole CSV lines");
+    assert!(csv_rows(&csv) > 150);
+}
+
 #[test]
 fn embody_sim_publishes_its_head_camera() {
     let Some(core) = util::Roscore::start() else {

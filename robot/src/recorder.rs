@@ -94,6 +94,10 @@ pub struct Recording {
     pub samples: usize,
     /// CSV rows written.
     pub rows: usize,
+    /// Seconds from the first state's stamp to the last's.
+    pub duration_secs: f64,
+    /// The longest time between two consecutive states' stamps, seconds.
+    pub longest_pause_secs: f64,
     /// Pauses longer than [`RecorderConfig::max_gap`] (no CSV rows inside them).
     pub gaps: Vec<Gap>,
     /// States the robot sent that never reached the recorder (queues that overflowed).
@@ -425,6 +429,7 @@ impl Writer {
         let mut first_stamp = None;
         let (mut samples, mut rows, mut dropped) = (0, 0, 0);
         let mut gaps = Vec::new();
+        let (mut last_time, mut longest_pause) = (0.0_f64, 0.0_f64);
         let mut resampler = Resampler {
             period: 1.0 / self.config.rate_hz,
             max_gap: self.config.max_gap.as_secs_f64(),
@@ -450,6 +455,10 @@ impl Writer {
                     &state,
                     u64::try_from(log_time.as_nanos()).unwrap_or(u64::MAX),
                 )?;
+                if samples > 0 {
+                    longest_pause = longest_pause.max(time - last_time);
+                }
+                last_time = time;
                 samples += 1;
                 let (new_rows, gap) = resampler.push(time, csv_values(&state, &self.config));
                 if let Some(gap) = gap {
@@ -482,6 +491,8 @@ impl Writer {
             csv: self.csv_path.clone(),
             samples,
             rows,
+            duration_secs: last_time,
+            longest_pause_secs: longest_pause,
             gaps,
             dropped,
         })
@@ -710,6 +721,8 @@ mod tests {
         let recording = recorder.finish().unwrap();
         assert_eq!(recording.samples, 60);
         assert_eq!(recording.dropped, 3);
+        assert!((recording.duration_secs - 0.89).abs() < 1e-9);
+        assert!((recording.longest_pause_secs - 0.307).abs() < 1e-9);
         assert_eq!(recording.gaps.len(), 1, "{:?}", recording.gaps);
         let gap = recording.gaps[0];
         assert!((gap.from_secs - 0.393).abs() < 1e-9 && (gap.to_secs - 0.7).abs() < 1e-9);

@@ -232,7 +232,11 @@ fn every_joint_state_reaches_the_state_stream_stamped_and_numbered_with_others_l
             Duration::from_secs(10),
         );
         let text = String::from_utf8_lossy(&info.stdout).into_owned();
-        let subscribers = text.split("Subscribers:").nth(1)?.matches("/rostopic_").count();
+        let subscribers = text
+            .split("Subscribers:")
+            .nth(1)?
+            .matches("/rostopic_")
+            .count();
         (subscribers >= 10).then_some(())
     });
     assert!(listening.is_some(), "the listeners did not subscribe");

@@ -63,6 +63,17 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         recording.mcap.display(),
         recording.csv.display()
     );
+    let state_rate = if recording.duration_secs > 0.0 {
+        (recording.samples.saturating_sub(1)) as f64 / recording.duration_secs
+    } else {
+        0.0
+    };
+    println!(
+        "robot states over {:.1} s: {state_rate:.2} Hz, longest pause {:.1} ms, {} dropped",
+        recording.duration_secs,
+        recording.longest_pause_secs * 1e3,
+        recording.dropped
+    );
     for gap in &recording.gaps {
         println!("gap: {gap}");
     }

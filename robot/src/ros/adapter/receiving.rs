@@ -65,35 +65,6 @@ pub(super) async fn subscribe_state(
     shared: &Arc<Shared>,
     tasks: &mut JoinSet<String>,
 ) -> Result<(), String> {
-    let sub = node
-        .subscribe::<sensor_msgs::JointState>(names::JOINT_STATES, JOINT_STATE_QUEUE)
-        .await?;
-    let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(
-        sub,
-        names::JOINT_STATES.to_owned(),
-        Skipped::Counted(Arc::clone(&shared.joint_states_dropped)),
-        move |msg| {
-            let mut received = s.received.lock();
-            let mut state = received.state;
-            match convert::apply_joint_state(&msg, &mut state) {
-                // Baxter also publishes messages with only the grippers' joints; those don't count
-                // as an arm state.
-                Ok(0) => {}
-                Ok(_) => {
-                    s.rates.joint_states.tick();
-                    let now = Instant::now();
-                    state.stamp_secs = convert::stamp_secs(&msg.header)
-                        .unwrap_or_else(|| convert::secs(&convert::ros_now()));
-                    received.state = state;
-                    received.joint_states_at = Some(now);
-                    drop(received);
-                    s.states.send(&state);
-                }
-                Err(e) => tracing::warn!("ignored a joint state: {e}"),
-            }
-        },
-    ));
     for side in Side::BOTH {
         let topic = names::endpoint_state(side);
         let sub = receive::subscribe::<baxter_core_msgs::EndpointState>(node, &topic).await?;
@@ -174,6 +145,37 @@ pub(super) async fn subscribe_state(
     if let Some(topic) = &shared.config.camera_topic {
         subscribe_camera(node, shared, tasks, topic).await?;
     }
+    // Last: while roslibrust sets up connections, messages of those already set up stall
+    // (seen as gaps of up to 1 s on two cores), so the state flows once the rest is set up.
+    let sub = node
+        .subscribe::<sensor_msgs::JointState>(names::JOINT_STATES, JOINT_STATE_QUEUE)
+        .await?;
+    let s = Arc::clone(shared);
+    tasks.spawn(receive::for_each(
+        sub,
+        names::JOINT_STATES.to_owned(),
+        Skipped::Counted(Arc::clone(&shared.joint_states_dropped)),
+        move |msg| {
+            let mut received = s.received.lock();
+            let mut state = received.state;
+            match convert::apply_joint_state(&msg, &mut state) {
+                // Baxter also publishes messages with only the grippers' joints; those don't count
+                // as an arm state.
+                Ok(0) => {}
+                Ok(_) => {
+                    s.rates.joint_states.tick();
+                    let now = Instant::now();
+                    state.stamp_secs = convert::stamp_secs(&msg.header)
+                        .unwrap_or_else(|| convert::secs(&convert::ros_now()));
+                    received.state = state;
+                    received.joint_states_at = Some(now);
+                    drop(received);
+                    s.states.send(&state);
+                }
+                Err(e) => tracing::warn!("ignored a joint state: {e}"),
+            }
+        },
+    ));
     Ok(())
 }
 

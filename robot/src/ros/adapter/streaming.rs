@@ -42,8 +42,8 @@ pub(super) fn push_gripper(outgoing: &mut Outgoing, side: Side, request: Gripper
 /// One session on the master: subscribe to Baxter's state, advertise its commands, stream.
 pub(super) async fn run_session(node: Arc<RosNode>, shared: Arc<Shared>) -> Result<(), String> {
     let mut tasks = JoinSet::new();
-    subscribe_state(&node, &shared, &mut tasks).await?;
     let publishers = CommandPublishers::advertise(&node).await?;
+    subscribe_state(&node, &shared, &mut tasks).await?;
     {
         let mut received = shared.received.lock();
         received.calibrate_requested_at = [None, None];
