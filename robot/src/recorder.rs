@@ -125,7 +125,8 @@ impl std::fmt::Display for Gap {
     }
 }
 
-/// What the caller hands the writing thread.
+/// What the caller hands the writing thread (nearly always a state: not boxed).
+#[allow(clippy::large_enum_variant)]
 enum Item {
     State(RobotState),
     /// States lost upstream so far (a running total).
