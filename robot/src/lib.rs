@@ -28,12 +28,15 @@ mod pose;
 #[cfg(feature = "ros")]
 mod recorder;
 #[cfg(feature = "ros")]
+mod recover;
+#[cfg(feature = "ros")]
 pub mod ros;
 mod safety;
 mod side;
 mod sim;
 mod state;
 mod teleop;
+mod warn_limit;
 
 pub use baxter::{
     ArmChain, BAXTER_URDF, Baxter, DEFAULT_SPEED_RATIO, FINGER_TRAVEL_M, HEAD_CAMERA_LINK,
@@ -52,11 +55,14 @@ pub use model::{
 pub use ports::{
     CameraFrame, CameraInfo, CameraSource, Capability, Connection, DetectedObject, ImageEncoding,
     LinkError, LinkStatus, MessageRate, ObjectDetector, RateMeter, Robot, RobotIkError,
-    RobotIkService, RobotLink, StatusSource, SubtaskEvent, SubtaskProtocol, Unavailable,
+    RobotIkService, RobotLink, StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent,
+    SubtaskProtocol, Unavailable,
 };
 pub use pose::Pose;
 #[cfg(feature = "ros")]
-pub use recorder::{RecordError, Recorder, RecorderConfig, Recording, SessionEntry};
+pub use recorder::{Gap, RecordError, Recorder, RecorderConfig, Recording, SessionEntry};
+#[cfg(feature = "ros")]
+pub use recover::{Recovered, recover};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use side::Side;
 pub use sim::{

@@ -142,3 +142,142 @@ print('joints', ' '.join(repr(v) for v in resp.joints[0].position))
     let error = (reached.translation.vector - target.translation.vector).norm();
     assert!(error < 1e-3, "IK answer is {error} m off");
 }
+
+/// A rospy subscriber that writes how many `/robot/joint_states` it has received to `path`.
+const COUNTING_SUBSCRIBER: &str = r#"
+import sys, rospy
+from sensor_msgs.msg import JointState
+rospy.init_node('counter', anonymous=True)
+count = [0]
+def received(_):
+    count[0] += 1
+    if count[0] % 10 == 0:
+        with open(sys.argv[1] + '.tmp', 'w') as f:
+            f.write(str(count[0]))
+        import os
+        os.replace(sys.argv[1] + '.tmp', sys.argv[1])
+rospy.Subscriber('/robot/joint_states', JointState, received)
+rospy.spin()
+"#;
+
+fn count_in(path: &std::path::Path) -> Option<u64> {
+    std::fs::read_to_string(path).ok()?.trim().parse().ok()
+}
+
+#[test]
+fn a_master_restart_keeps_established_connections_and_registers_everything_again() {
+    let Some(mut core) = util::Roscore::start() else {
+        return;
+    };
+    let (_link, node) = sim_node(&core);
+    let dir = tempfile::tempdir().unwrap();
+    let counted = dir.path().join("count");
+    let path = counted.to_str().unwrap();
+    let _counter = core.spawn_peer("/usr/bin/python3", &["-c", COUNTING_SUBSCRIBER, path]);
+    let before = util::wait_for(Duration::from_secs(20), || {
+        count_in(&counted).filter(|n| *n >= 50)
+    });
+    assert!(before.is_some(), "the rospy subscriber got nothing");
+
+    core.restart();
+    // rospy does not register again with a new master: only the kept connection feeds it.
+    let at_restart = count_in(&counted).unwrap();
+    let flowing = util::wait_for(Duration::from_secs(5), || {
+        count_in(&counted).filter(|n| *n >= at_restart + 200)
+    });
+    assert!(
+        flowing.is_some(),
+        "the connection from before the restart stopped at {:?}",
+        count_in(&counted)
+    );
+    let registered = util::wait_for(Duration::from_secs(10), || {
+        (node.connection() == Connection::Connected).then_some(())
+    });
+    assert!(registered.is_some(), "{:?}", node.connection());
+    // The new master knows the publishers and services again: a newcomer finds them.
+    let echo = core.run(
+        "rostopic",
+        &["echo", "-n", "1", "/robot/joint_states"],
+        Duration::from_secs(15),
+    );
+    let text = String::from_utf8_lossy(&echo.stdout);
+    assert!(
+        echoed_position(&text, "left_s0").is_some(),
+        "a new subscriber got no state: {text}"
+    );
+    let services = core.run("rosservice", &["list"], Duration::from_secs(15));
+    let services = String::from_utf8_lossy(&services.stdout);
+    assert!(
+        services.contains("/ExternalTools/left/PositionKinematicsNode/IKService"),
+        "{services}"
+    );
+}
+
+#[test]
+fn every_joint_state_reaches_the_state_stream_stamped_and_numbered_with_others_listening() {
+    use embody_robot::StateStream as _;
+    use embody_robot::ros::{RosLink, RosLinkConfig};
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let (_sim, _node) = sim_node(&core);
+    let _listeners: Vec<_> = (0..10)
+        .map(|_| core.spawn_peer("rostopic", &["hz", "/robot/joint_states"]))
+        .collect();
+    // Python takes a while to start on two cores: count from when all ten listen.
+    let listening = util::wait_for(Duration::from_secs(60), || {
+        let info = core.run(
+            "rostopic",
+            &["info", "/robot/joint_states"],
+            Duration::from_secs(10),
+        );
+        let text = String::from_utf8_lossy(&info.stdout).into_owned();
+        let subscribers = text
+            .split("Subscribers:")
+            .nth(1)?
+            .matches("/rostopic_")
+            .count();
+        (subscribers >= 10).then_some(())
+    });
+    assert!(listening.is_some(), "the listeners did not subscribe");
+    let link = RosLink::connect(RosLinkConfig {
+        ros: RosConfig::with_master(&core.uri(), "/embody_recorder"),
+        calibrate_grippers: false,
+        ..RosLinkConfig::default()
+    })
+    .unwrap();
+    let first = util::wait_for(Duration::from_secs(15), || link.latest_state());
+    assert!(first.is_some(), "no state: {:?}", link.connection());
+    let states = link.stream_states(200);
+    let mut stamps = Vec::new();
+    let until = std::time::Instant::now() + Duration::from_secs(2);
+    while std::time::Instant::now() < until {
+        if let Ok(state) = states.recv_timeout(Duration::from_millis(100)) {
+            stamps.push(state.stamp_secs);
+        }
+    }
+    assert_eq!(states.dropped(), 0);
+    assert!(stamps.len() > 150, "{} states in 2 s", stamps.len());
+    assert!(
+        stamps.windows(2).all(|w| w[1] > w[0]),
+        "each message once, in order"
+    );
+    // The header's stamp (ROS time), not the arrival on the receiver's clock.
+    let wall = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_secs_f64();
+    assert!((wall - stamps[stamps.len() - 1]).abs() < 5.0);
+    // And the sim numbers its joint states, as roscpp and rospy number every message.
+    let echo = core.run(
+        "rostopic",
+        &["echo", "-n", "2", "/robot/joint_states/header/seq"],
+        Duration::from_secs(15),
+    );
+    let seqs: Vec<u64> = String::from_utf8_lossy(&echo.stdout)
+        .lines()
+        .filter_map(|l| l.trim().parse().ok())
+        .collect();
+    assert_eq!(seqs.len(), 2, "{seqs:?}");
+    assert_eq!(seqs[1], seqs[0] + 1, "{seqs:?}");
+}

@@ -3,6 +3,7 @@
 
 mod doctor;
 mod learning;
+mod recover;
 mod robot;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +31,8 @@ enum Command {
     /// What this machine offers: a display, the GPU, the OpenXR runtime and headset (a session
     /// is run for two seconds), Baxter's meshes.
     Doctor(doctor::DoctorArgs),
+    /// Make a recording that was cut off whole again (its MCAP summary, index and footer).
+    Recover(recover::RecoverArgs),
 }
 
 impl Cli {
@@ -42,6 +45,7 @@ impl Cli {
             Command::Reproduce(args) => robot::reproduce(args),
             Command::ClearTable(args) => robot::clear_table(args),
             Command::Doctor(args) => doctor::run(args),
+            Command::Recover(args) => recover::run(args),
         }
     }
 }

@@ -1,7 +1,8 @@
-//! Recording a session on its own thread: the robot's states at the recorder's rate to MCAP and
-//! the thesis's CSV beside it, while the operator teleoperates; beside them, each on its own
-//! channel, every new camera image, the detections (10 Hz), and what the control thread hands
-//! over (the operator's input, the commands sent, the sub-task events).
+//! Recording a session on its own thread: every state the robot sends to MCAP and the thesis's
+//! CSV beside it (resampled to the request's rate from the states' stamps), while the operator
+//! teleoperates; beside them, each on its own channel, every new camera image, the detections
+//! (10 Hz), and what the control thread hands over (the operator's input, the commands sent, the
+//! sub-task events).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -10,13 +11,12 @@ use std::sync::mpsc::Sender;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use embody_robot::{Recorder, RecorderConfig, SessionEntry};
+use embody_robot::{RecordError, Recorder, RecorderConfig, SessionEntry, StateReceiver};
 use nalgebra::Point3;
 
 use super::control::Ctx;
 use super::status::RecordingStatus;
 use super::{SessionError, SessionEvent, reproduction};
-use crate::pacer::Pacer;
 
 /// A recording to make.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,18 +75,26 @@ impl RecordingThread {
                         .to_owned(),
                 )
             })?;
-        let period = Duration::try_from_secs_f64(1.0 / request.rate_hz)
-            .ok()
-            .filter(|p| !p.is_zero())
-            .ok_or_else(|| {
-                SessionError::Request("the rate must be a positive number".to_owned())
-            })?;
+        if !(request.rate_hz.is_finite() && request.rate_hz > 0.0) {
+            return Err(SessionError::Request(
+                "the rate must be a positive number".to_owned(),
+            ));
+        }
         if ctx.is_recording() {
             return Err(SessionError::Busy {
                 running: "a recording",
             });
         }
-        let recorder = Recorder::create(&request.file, RecorderConfig::new(object, goal))
+        let states = ctx
+            .robot
+            .state_stream()
+            .map_err(|e| SessionError::Recording(e.to_string()))?
+            .stream_states(STATE_QUEUE);
+        let config = RecorderConfig {
+            rate_hz: request.rate_hz,
+            ..RecorderConfig::new(object, goal)
+        };
+        let recorder = Recorder::create(&request.file, config)
             .map_err(|e| SessionError::Recording(e.to_string()))?;
         *ctx.recorder.lock() = Some(recorder);
         tracing::info!(file = %request.file.display(), "recording");
@@ -96,9 +104,9 @@ impl RecordingThread {
             std::thread::Builder::new()
                 .name("embody-recording".to_owned())
                 .spawn(move || {
-                    let sampled = sample(&ctx, period, &stop, file);
+                    let recorded = record(&ctx, &states, &stop, file);
                     let recorder = ctx.recorder.lock().take();
-                    let result = sampled.and_then(|()| {
+                    let result = recorded.and_then(|()| {
                         recorder
                             .ok_or_else(|| {
                                 SessionError::Recording("the recorder is gone".to_owned())
@@ -129,16 +137,21 @@ impl RecordingThread {
 /// How often the detections are recorded.
 const DETECTIONS_PERIOD: Duration = Duration::from_millis(100);
 
-fn sample(
+/// States the recorder's queue holds before it counts one dropped: 2 s at 100 Hz.
+const STATE_QUEUE: usize = 200;
+
+/// How long to wait for a state before looking at the cameras and detections again.
+const POLL: Duration = Duration::from_millis(10);
+
+fn record(
     ctx: &Ctx,
-    period: Duration,
+    states: &StateReceiver,
     stop: &AtomicBool,
     file: PathBuf,
 ) -> Result<(), SessionError> {
-    let mut pacer = Pacer::new(period);
     let mut first = None;
-    let mut last_stamp = None;
     let mut samples = 0;
+    let mut dropped = 0;
     let cameras = ctx.robot.cameras().ok().cloned();
     let names = cameras
         .as_ref()
@@ -146,8 +159,12 @@ fn sample(
         .unwrap_or_default();
     let mut camera_stamps = vec![None; names.len()];
     let mut detections_at = std::time::Instant::now();
+    let with_recorder =
+        |f: &dyn Fn(&Recorder) -> Result<(), RecordError>| match ctx.recorder.lock().as_ref() {
+            Some(recorder) => f(recorder).map_err(|e| SessionError::Recording(e.to_string())),
+            None => Err(SessionError::Recording("the recorder is gone".to_owned())),
+        };
     while !stop.load(Ordering::Relaxed) {
-        pacer.wait();
         if let Some(cameras) = &cameras {
             for (name, seen) in names.iter().zip(&mut camera_stamps) {
                 if let Some(frame) = cameras.latest_frame(name)
@@ -167,23 +184,14 @@ fn sample(
             detections_at = std::time::Instant::now();
             ctx.record(SessionEntry::Detections(detector.detected_objects()));
         }
-        let Some(state) = ctx.robot.link().latest_state() else {
+        if states.dropped() != dropped {
+            dropped = states.dropped();
+            with_recorder(&|r| r.dropped(dropped))?;
+        }
+        let Ok(state) = states.recv_timeout(POLL) else {
             continue;
         };
-        if last_stamp == Some(state.stamp_secs) {
-            continue;
-        }
-        last_stamp = Some(state.stamp_secs);
-        let recorded = ctx
-            .recorder
-            .lock()
-            .as_ref()
-            .map(|recorder| recorder.record(&state));
-        match recorded {
-            Some(Ok(())) => {}
-            Some(Err(e)) => return Err(SessionError::Recording(e.to_string())),
-            None => return Err(SessionError::Recording("the recorder is gone".to_owned())),
-        }
+        with_recorder(&|r| r.record(&state))?;
         samples += 1;
         let start = *first.get_or_insert(state.stamp_secs);
         *ctx.board.recording.lock() = Some(RecordingStatus {
@@ -192,5 +200,5 @@ fn sample(
             secs: state.stamp_secs - start,
         });
     }
-    Ok(())
+    with_recorder(&|r| r.dropped(states.dropped()))
 }

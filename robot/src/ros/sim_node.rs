@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 use roslibrust::RosMessageType;
-use roslibrust::ros1::{NodeHandle, Publisher};
+use roslibrust::ros1::Publisher;
 use tokio::task::JoinSet;
 
 use super::camera;
@@ -14,9 +14,10 @@ use super::convert::{self, GripperRequest};
 use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
 use super::names;
 use super::objects::{self, CameraMount};
-use super::receive::{for_each, subscribe};
-use super::session::{self, ConnectionSlot, RosConfig};
+use super::receive::{Skipped, for_each, subscribe};
+use super::session::{self, ConnectionSlot, RosConfig, RosNode};
 use super::sim_ik_service;
+use crate::warn_limit::WarnLimiter;
 use crate::{
     Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
     ObjectDetector, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
@@ -137,13 +138,11 @@ impl Drop for SimNode {
 }
 
 async fn advertise<T: RosMessageType>(
-    node: &NodeHandle,
+    node: &RosNode,
     topic: &str,
     latching: bool,
 ) -> Result<Publisher<T>, String> {
-    node.advertise::<T>(topic, 10, latching)
-        .await
-        .map_err(|e| format!("advertising {topic}: {e}"))
+    node.advertise::<T>(topic, 10, latching).await
 }
 
 async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Result<(), String> {
@@ -155,7 +154,7 @@ async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Re
 
 /// One session on the master: advertise, subscribe, then tick until something fails.
 async fn serve(
-    node: NodeHandle,
+    node: Arc<RosNode>,
     link: SimLink,
     cameras: Option<Arc<dyn CameraSource>>,
     config: SimNodeConfig,
@@ -171,28 +170,49 @@ async fn serve(
         let topic = names::joint_command(side);
         let sub = subscribe::<baxter_core_msgs::JointCommand>(&node, &topic).await?;
         let (arm_inbox, arm_link) = (Arc::clone(&inbox), link.clone());
-        tasks.spawn(for_each(sub, topic.clone(), move |msg| {
-            let Some(state) = arm_link.latest_state() else {
-                return;
-            };
-            match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
-                Ok(target) => {
-                    arm_inbox.lock().arms[side as usize] = Some((target, Instant::now()));
+        let mut warnings = WarnLimiter::default();
+        tasks.spawn(for_each(
+            sub,
+            topic.clone(),
+            Skipped::Expected,
+            move |msg| {
+                let Some(state) = arm_link.latest_state() else {
+                    return;
+                };
+                for name in &msg.names {
+                    if !side.joint_names().contains(&name.as_str()) {
+                        warnings.warn(&format!("name {name}"), || {
+                            format!(
+                                "{topic}: ignored the joint name {name:?}, not one of this arm's"
+                            )
+                        });
+                    }
                 }
-                Err(e) => tracing::warn!(%topic, "ignored a joint command: {e}"),
-            }
-        }));
+                match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
+                    Ok(target) => {
+                        arm_inbox.lock().arms[side as usize] = Some((target, Instant::now()));
+                    }
+                    Err(e) => warnings
+                        .warn(&format!("refused {:?}", std::mem::discriminant(&e)), || {
+                            format!("{topic}: refused a joint command: {e}")
+                        }),
+                }
+            },
+        ));
         let topic = names::gripper_command(side);
         let sub = subscribe::<baxter_core_msgs::EndEffectorCommand>(&node, &topic).await?;
         let gripper_inbox = Arc::clone(&inbox);
-        tasks.spawn(for_each(sub, topic.clone(), move |msg| {
+        let mut warnings = WarnLimiter::default();
+        tasks.spawn(for_each(sub, topic.clone(), Skipped::Expected, move |msg| {
             if msg.id != SIM_GRIPPER_ID {
-                tracing::warn!(%topic, id = msg.id, "ignored a command for another end effector");
+                warnings.warn("id", || {
+                    format!("{topic}: ignored a command for end effector id {}, not {SIM_GRIPPER_ID}", msg.id)
+                });
                 return;
             }
             match convert::gripper_request(&msg) {
                 Ok(request) => gripper_inbox.lock().grippers.push((side, request)),
-                Err(e) => tracing::warn!(%topic, "ignored: {e}"),
+                Err(e) => warnings.warn("command", || format!("{topic}: refused: {e}")),
             }
         }));
     }
@@ -201,8 +221,9 @@ async fn serve(
     tasks.spawn(for_each(
         sub,
         names::HEAD_PAN_COMMAND.to_owned(),
+        Skipped::Expected,
         move |msg| {
-            head_inbox.lock().head = convert::head_command_from_msg(&msg);
+            head_inbox.lock().head = Some(convert::head_command_from_msg(&msg));
         },
     ));
     let sub = subscribe::<std_msgs::Bool>(&node, names::SET_SUPER_ENABLE).await?;
@@ -210,6 +231,7 @@ async fn serve(
     tasks.spawn(for_each(
         sub,
         names::SET_SUPER_ENABLE.to_owned(),
+        Skipped::Expected,
         move |msg| {
             tracing::info!(enabled = msg.data, "set_super_enable");
             enable_inbox.lock().enabled = msg.data;
@@ -256,7 +278,7 @@ struct StatePublishers {
 }
 
 impl StatePublishers {
-    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+    async fn advertise(node: &RosNode) -> Result<Self, String> {
         Ok(Self {
             joint_states: advertise(node, names::JOINT_STATES, false).await?,
             endpoints: [
@@ -271,8 +293,12 @@ impl StatePublishers {
         })
     }
 
-    async fn publish(&self, baxter: &Baxter, state: &RobotState) -> Result<(), String> {
-        publish(&self.joint_states, &convert::joint_state_msg(state)).await?;
+    /// Publishes `state`; `seq` numbers the joint states (as roscpp and rospy number every
+    /// message of a publisher).
+    async fn publish(&self, baxter: &Baxter, state: &RobotState, seq: u32) -> Result<(), String> {
+        let mut joint_states = convert::joint_state_msg(state);
+        joint_states.header.seq = seq;
+        publish(&self.joint_states, &joint_states).await?;
         for side in Side::BOTH {
             let arm = state.arm(side);
             publish(
@@ -324,25 +350,31 @@ async fn state_loop(
     let baxter = link.with_sim(|sim| sim.baxter().clone());
     let mut interval = tokio::time::interval(config.state_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut seq: u32 = 0;
+    let mut warnings = WarnLimiter::default();
     loop {
         interval.tick().await;
         let (command, calibrate) = inbox.lock().take_command(config.command_timeout);
         for side in calibrate {
             if let Err(e) = link.calibrate_gripper(side) {
-                tracing::warn!("calibrate: {e}");
+                warnings.warn("calibrate", || format!("calibrate: {e}"));
             }
         }
         match link.send(&command) {
             Ok(()) => {}
-            Err(e @ LinkError::GripperNotCalibrated { .. }) => tracing::warn!("{e}"),
+            Err(e @ LinkError::GripperNotCalibrated { .. }) => {
+                // Baxter refuses a `go` before calibration as well.
+                warnings.warn("not calibrated", || format!("gripper go refused: {e}"));
+            }
             Err(e) => return format!("the simulator refused a command: {e}"),
         }
         let Some(state) = link.latest_state() else {
             continue;
         };
-        if let Err(e) = publishers.publish(&baxter, &state).await {
+        if let Err(e) = publishers.publish(&baxter, &state, seq).await {
             return e;
         }
+        seq = seq.wrapping_add(1);
     }
 }
 
@@ -353,7 +385,7 @@ struct SlowPublishers {
 }
 
 impl SlowPublishers {
-    async fn advertise(node: &NodeHandle) -> Result<Self, String> {
+    async fn advertise(node: &RosNode) -> Result<Self, String> {
         Ok(Self {
             robot_state: advertise(node, names::ROBOT_STATE, true).await?,
             objects: advertise(node, names::OBJECTS_STAMPED, false).await?,

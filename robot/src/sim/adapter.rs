@@ -15,8 +15,8 @@ use super::ik_service::SimIkService;
 use crate::{
     Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus, MessageRate,
     ObjectDetector, ObjectSupport, Pose, RateMeter, Robot, RobotCommand, RobotIkError,
-    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StatusSource, SubtaskEvent,
-    SubtaskProtocol,
+    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StateFanout, StateReceiver,
+    StateStream, StatusSource, SubtaskEvent, SubtaskProtocol,
 };
 
 /// What the status bar calls the in-process simulator.
@@ -30,6 +30,7 @@ pub struct SimLink {
     subtasks: Arc<Mutex<Vec<SubtaskEvent>>>,
     steps: Arc<RateMeter>,
     detector_camera: Arc<HeadMountedCamera>,
+    states: Arc<StateFanout>,
 }
 
 impl SimLink {
@@ -41,6 +42,7 @@ impl SimLink {
             subtasks: Arc::default(),
             steps: Arc::default(),
             detector_camera: Arc::new(HeadMountedCamera::xtion()),
+            states: Arc::default(),
         }
     }
 
@@ -51,13 +53,19 @@ impl SimLink {
         Robot::new(link.clone(), link.clone())
             .with_detector(link.clone())
             .with_subtasks(link.clone())
-            .with_ik_service(link)
+            .with_ik_service(link.clone())
+            .with_state_stream(link)
     }
 
     /// Advances the simulation by `dt` seconds (deterministic stepping for tests).
     pub fn step(&self, dt: f64) {
-        self.sim.lock().step(dt);
+        let state = {
+            let mut sim = self.sim.lock();
+            sim.step(dt);
+            sim.state()
+        };
         self.steps.tick();
+        self.states.send(&state);
     }
 
     /// The sub-task events announced so far, oldest first.
@@ -114,6 +122,13 @@ impl RobotLink for SimLink {
 
     fn scene(&self) -> Option<SceneState> {
         Some(self.sim.lock().scene().clone())
+    }
+}
+
+impl StateStream for SimLink {
+    /// Every step's state, stamped with sim time.
+    fn stream_states(&self, capacity: usize) -> StateReceiver {
+        self.states.receiver(capacity)
     }
 }
 

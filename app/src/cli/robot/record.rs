@@ -57,10 +57,39 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         _ => None,
     })?;
     println!(
-        "{} samples: {} and {}",
+        "{} samples (every state the robot sent), {} CSV rows at {rate} Hz: {} and {}",
         recording.samples,
+        recording.rows,
         recording.mcap.display(),
         recording.csv.display()
     );
+    let state_rate = if recording.duration_secs > 0.0 {
+        (recording.samples.saturating_sub(1)) as f64 / recording.duration_secs
+    } else {
+        0.0
+    };
+    println!(
+        "robot states over {:.1} s: {state_rate:.2} Hz, longest pause {:.1} ms, {} dropped",
+        recording.duration_secs,
+        recording.longest_pause_secs * 1e3,
+        recording.dropped
+    );
+    for gap in &recording.gaps {
+        println!("gap: {gap}");
+    }
+    // A demonstration with a hole must not be used unknowingly: say so, and fail.
+    let mut faults = Vec::new();
+    if !recording.gaps.is_empty() {
+        faults.push(format!(
+            "{} gap(s) in the robot's states",
+            recording.gaps.len()
+        ));
+    }
+    if recording.dropped > 0 {
+        faults.push(format!("{} robot states dropped", recording.dropped));
+    }
+    if !faults.is_empty() {
+        anyhow::bail!("the recording is incomplete: {}", faults.join(", "));
+    }
     Ok(())
 }
