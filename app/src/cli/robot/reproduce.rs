@@ -85,7 +85,8 @@ pub struct ClearTableArgs {
     options: LoopOptions,
 }
 
-/// Runs `embody reproduce`.
+/// Runs `embody reproduce`; exits non-zero unless the task succeeded (the sequence finished and,
+/// where the robot can tell, the object was grasped and ended in the box).
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let ReproduceArgs {
         model,
@@ -105,6 +106,11 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         _ => None,
     })?;
     println!("{}", summary(&result));
+    anyhow::ensure!(
+        result.succeeded(),
+        "the task did not succeed: {}",
+        summary(&result)
+    );
     Ok(())
 }
 
