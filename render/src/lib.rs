@@ -77,7 +77,7 @@ pub use gpu::HeadlessGpu;
 pub use gpu_errors::GpuErrorTracker;
 pub use intrinsics::{CameraIntrinsics, PlumbBob};
 pub use mesh::TriangleMesh;
-pub use offscreen::{OffscreenTarget, encode_jpeg};
+pub use offscreen::{OffscreenTarget, encode_jpeg, map_for_reading};
 pub use projection::{Fov, FovTangents, Pinhole};
 pub use scene::{
     Lighting, LineSegment, MeshHandle, MeshInstance, Scene, SceneCamera, SceneRenderer, SceneView,

@@ -166,22 +166,8 @@ impl OffscreenTarget {
         );
         queue.submit([encoder.finish()]);
         let slice = self.readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            // The receiver waits below; if it is gone there is nobody to tell.
-            let _ = sender.send(result);
-        });
+        map_for_reading(device, &slice)?;
         let readback_error = |reason: String| RenderError::Readback { reason };
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .map_err(|e| readback_error(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| readback_error(e.to_string()))?
-            .map_err(|e| readback_error(e.to_string()))?;
         let row_bytes = (self.width * 4) as usize;
         let mut pixels = Vec::with_capacity(row_bytes * self.height as usize);
         {
@@ -210,4 +196,27 @@ pub fn encode_jpeg(image: &RgbaImage, quality: u8) -> Result<Vec<u8>, RenderErro
             reason: e.to_string(),
         })?;
     Ok(bytes)
+}
+
+/// Maps `slice` for reading and waits until it is mapped (after the submission that fills it).
+pub fn map_for_reading(
+    device: &wgpu::Device,
+    slice: &wgpu::BufferSlice<'_>,
+) -> Result<(), RenderError> {
+    let readback_error = |reason: String| RenderError::Readback { reason };
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        // The receiver waits below; if it is gone there is nobody to tell.
+        let _ = sender.send(result);
+    });
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })
+        .map_err(|e| readback_error(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| readback_error(e.to_string()))?
+        .map_err(|e| readback_error(e.to_string()))
 }

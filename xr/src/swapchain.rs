@@ -243,20 +243,7 @@ impl EyeSwapchain {
         }
         queue.submit([encoder.finish()]);
         let slice = buffer.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            // The receiver waits below; if it is gone there is nobody to tell.
-            let _ = sender.send(result);
-        });
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .map_err(|e| readback_error(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| readback_error(e.to_string()))?
+        embody_render::map_for_reading(device, &slice)
             .map_err(|e| readback_error(e.to_string()))?;
         let bgra = matches!(
             self.format,
