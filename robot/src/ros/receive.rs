@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use roslibrust::RosMessageType;
 use roslibrust::ros1::Subscriber;
+use tokio::task::JoinSet;
 
 use super::session::RosNode;
 use crate::warn_limit::WarnLimiter;
@@ -17,6 +18,24 @@ pub(crate) async fn subscribe<T: RosMessageType>(
     topic: &str,
 ) -> Result<Subscriber<T>, String> {
     node.subscribe::<T>(topic, 1).await
+}
+
+/// Subscribes to `topic` for its latest value (a queue of one, skips expected) and hands each
+/// message to `handle` on a task of `tasks`.
+pub(crate) async fn listen<T: RosMessageType>(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    topic: &str,
+    handle: impl FnMut(T) + Send + 'static,
+) -> Result<(), String> {
+    let subscriber = subscribe::<T>(node, topic).await?;
+    tasks.spawn(for_each(
+        subscriber,
+        topic.to_owned(),
+        Skipped::Expected,
+        handle,
+    ));
+    Ok(())
 }
 
 /// What a subscription's skipped messages mean.

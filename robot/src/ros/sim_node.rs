@@ -14,7 +14,7 @@ use super::convert::{self, GripperRequest};
 use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
 use super::names;
 use super::objects::{self, CameraMount};
-use super::receive::{Skipped, for_each, subscribe};
+use super::receive::{Skipped, for_each, listen, subscribe};
 use super::session::{self, ConnectionSlot, RosConfig, RosNode};
 use super::sim_ik_service;
 use crate::warn_limit::WarnLimiter;
@@ -216,27 +216,22 @@ async fn serve(
             }
         }));
     }
-    let sub = subscribe::<baxter_core_msgs::HeadPanCommand>(&node, names::HEAD_PAN_COMMAND).await?;
     let head_inbox = Arc::clone(&inbox);
-    tasks.spawn(for_each(
-        sub,
-        names::HEAD_PAN_COMMAND.to_owned(),
-        Skipped::Expected,
+    listen::<baxter_core_msgs::HeadPanCommand>(
+        &node,
+        &mut tasks,
+        names::HEAD_PAN_COMMAND,
         move |msg| {
             head_inbox.lock().head = Some(convert::head_command_from_msg(&msg));
         },
-    ));
-    let sub = subscribe::<std_msgs::Bool>(&node, names::SET_SUPER_ENABLE).await?;
+    )
+    .await?;
     let enable_inbox = Arc::clone(&inbox);
-    tasks.spawn(for_each(
-        sub,
-        names::SET_SUPER_ENABLE.to_owned(),
-        Skipped::Expected,
-        move |msg| {
-            tracing::info!(enabled = msg.data, "set_super_enable");
-            enable_inbox.lock().enabled = msg.data;
-        },
-    ));
+    listen::<std_msgs::Bool>(&node, &mut tasks, names::SET_SUPER_ENABLE, move |msg| {
+        tracing::info!(enabled = msg.data, "set_super_enable");
+        enable_inbox.lock().enabled = msg.data;
+    })
+    .await?;
     let mut services = Vec::new();
     for side in Side::BOTH {
         services.push(sim_ik_service::advertise(&node, &link, side).await?);

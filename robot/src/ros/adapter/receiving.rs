@@ -67,81 +67,60 @@ pub(super) async fn subscribe_state(
 ) -> Result<(), String> {
     for side in Side::BOTH {
         let topic = names::endpoint_state(side);
-        let sub = receive::subscribe::<baxter_core_msgs::EndpointState>(node, &topic).await?;
         let s = Arc::clone(shared);
-        tasks.spawn(receive::for_each(
-            sub,
-            topic,
-            Skipped::Expected,
-            move |msg| {
-                if let Some(pose) = convert::pose_from_msg(&msg.pose) {
-                    s.received.lock().state.arm_mut(side).endpoint_in_base = pose;
-                }
-            },
-        ));
+        receive::listen::<baxter_core_msgs::EndpointState>(node, tasks, &topic, move |msg| {
+            if let Some(pose) = convert::pose_from_msg(&msg.pose) {
+                s.received.lock().state.arm_mut(side).endpoint_in_base = pose;
+            }
+        })
+        .await?;
         let topic = names::gripper_state(side);
-        let sub = receive::subscribe::<baxter_core_msgs::EndEffectorState>(node, &topic).await?;
         let s = Arc::clone(shared);
-        tasks.spawn(receive::for_each(
-            sub,
-            topic,
-            Skipped::Expected,
-            move |msg| {
-                let gripper = convert::gripper_state_from_msg(&msg);
-                let mut received = s.received.lock();
-                received.state.arm_mut(side).gripper = gripper;
-                received.gripper_ids[side as usize] = Some(msg.id);
-                // Baxter refuses `go` until calibrated: calibrate, once a second until it is.
-                let requested = &mut received.calibrate_requested_at[side as usize];
-                if s.config.calibrate_grippers
-                    && !gripper.calibrated
-                    && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY)
-                {
-                    *requested = Some(Instant::now());
-                    drop(received);
-                    tracing::info!(?side, "calibrating the gripper");
-                    push_gripper(&mut s.outgoing.lock(), side, GripperRequest::Calibrate);
-                }
-            },
-        ));
+        receive::listen::<baxter_core_msgs::EndEffectorState>(node, tasks, &topic, move |msg| {
+            let gripper = convert::gripper_state_from_msg(&msg);
+            let mut received = s.received.lock();
+            received.state.arm_mut(side).gripper = gripper;
+            received.gripper_ids[side as usize] = Some(msg.id);
+            // Baxter refuses `go` until calibrated: calibrate, once a second until it is.
+            let requested = &mut received.calibrate_requested_at[side as usize];
+            if s.config.calibrate_grippers
+                && !gripper.calibrated
+                && requested.is_none_or(|at| at.elapsed() > CALIBRATE_RETRY)
+            {
+                *requested = Some(Instant::now());
+                drop(received);
+                tracing::info!(?side, "calibrating the gripper");
+                push_gripper(&mut s.outgoing.lock(), side, GripperRequest::Calibrate);
+            }
+        })
+        .await?;
     }
-    let sub = receive::subscribe::<baxter_core_msgs::HeadState>(node, names::HEAD_STATE).await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(
-        sub,
-        names::HEAD_STATE.to_owned(),
-        Skipped::Expected,
-        move |msg| {
-            s.received.lock().state.head.is_turning = msg.isTurning;
-        },
-    ));
-    let sub =
-        receive::subscribe::<find_object_2d::ObjectsStamped>(node, names::OBJECTS_STAMPED).await?;
+    receive::listen::<baxter_core_msgs::HeadState>(node, tasks, names::HEAD_STATE, move |msg| {
+        s.received.lock().state.head.is_turning = msg.isTurning;
+    })
+    .await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(
-        sub,
-        names::OBJECTS_STAMPED.to_owned(),
-        Skipped::Expected,
+    receive::listen::<find_object_2d::ObjectsStamped>(
+        node,
+        tasks,
+        names::OBJECTS_STAMPED,
         move |msg| {
             s.rates.objects.tick();
             s.received.lock().object_ids = objects::object_ids(&msg);
         },
-    ));
-    let sub = receive::subscribe::<tf2_msgs::TFMessage>(node, names::TF).await?;
+    )
+    .await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(
-        sub,
-        names::TF.to_owned(),
-        Skipped::Expected,
-        move |msg| {
-            let mut received = s.received.lock();
-            for id in received.object_ids.clone() {
-                if let Some(pose) = objects::object_in_base(&msg, id, &s.config.camera) {
-                    received.object_poses.insert(id, pose);
-                }
+    receive::listen::<tf2_msgs::TFMessage>(node, tasks, names::TF, move |msg| {
+        let mut received = s.received.lock();
+        for id in received.object_ids.clone() {
+            if let Some(pose) = objects::object_in_base(&msg, id, &s.config.camera) {
+                received.object_poses.insert(id, pose);
             }
-        },
-    ));
+        }
+    })
+    .await?;
     if let Some(topic) = &shared.config.camera_topic {
         subscribe_camera(node, shared, tasks, topic).await?;
     }
@@ -186,42 +165,29 @@ async fn subscribe_camera(
     topic: &str,
 ) -> Result<(), String> {
     let (raw, compressed, info) = camera::camera_topics(topic);
-    let sub = receive::subscribe::<sensor_msgs::CompressedImage>(node, &compressed).await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(
-        sub,
-        compressed,
-        Skipped::Expected,
-        move |msg| {
-            s.rates.camera.tick();
-            s.received.lock().camera_frame = Some(camera::frame_from_compressed(msg));
-        },
-    ));
-    let sub = receive::subscribe::<sensor_msgs::Image>(node, &raw).await?;
+    receive::listen::<sensor_msgs::CompressedImage>(node, tasks, &compressed, move |msg| {
+        s.rates.camera.tick();
+        s.received.lock().camera_frame = Some(camera::frame_from_compressed(msg));
+    })
+    .await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(
-        sub,
-        raw.clone(),
-        Skipped::Expected,
-        move |msg| match camera::frame_from_raw(msg) {
+    receive::listen::<sensor_msgs::Image>(node, tasks, &raw.clone(), move |msg| {
+        match camera::frame_from_raw(msg) {
             Some(frame) => {
                 s.rates.camera.tick();
                 s.received.lock().camera_frame = Some(frame);
             }
             None => tracing::warn!(topic = %raw, "ignored an image shorter than step x height"),
-        },
-    ));
-    let sub = receive::subscribe::<sensor_msgs::CameraInfo>(node, &info).await?;
+        }
+    })
+    .await?;
     let s = Arc::clone(shared);
-    tasks.spawn(receive::for_each(
-        sub,
-        info,
-        Skipped::Expected,
-        move |msg| {
-            if let Some(info) = camera::camera_info(&msg) {
-                s.received.lock().camera_info = Some(info);
-            }
-        },
-    ));
+    receive::listen::<sensor_msgs::CameraInfo>(node, tasks, &info, move |msg| {
+        if let Some(info) = camera::camera_info(&msg) {
+            s.received.lock().camera_info = Some(info);
+        }
+    })
+    .await?;
     Ok(())
 }
