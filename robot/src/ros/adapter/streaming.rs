@@ -106,18 +106,27 @@ impl CommandPublishers {
     }
 }
 
-/// Publish the streaming arms' targets, then head and gripper commands: at once when a
-/// command arrives, and every 10 ms after the last one while an arm streams.
+/// Publish the streaming arms' targets, then head and gripper commands, every 10 ms while an
+/// arm streams. A command that arrives publishes at once when the last publication is a period
+/// old, and otherwise waits for the next tick: the robot never sees more than one command per
+/// period (a caller at 50 Hz whose sends drift against the ticks would otherwise double some).
 async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> String {
     let config = &shared.config;
     let mut interval = tokio::time::interval(config.stream_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut was_stale = false;
+    let mut published_at: Option<Instant> = None;
     loop {
         tokio::select! {
             _ = interval.tick() => {}
-            _ = shared.wake.notified() => interval.reset(),
+            _ = shared.wake.notified() => {
+                if published_at.is_some_and(|at| at.elapsed() < config.stream_period) {
+                    continue;
+                }
+                interval.reset();
+            }
         }
+        published_at = Some(Instant::now());
         let (age, ids) = {
             let received = shared.received.lock();
             (
