@@ -4,14 +4,18 @@
 //!
 //! The policy for a target out of reach is the same for every source: the arm holds at the last
 //! posture that reached its target, and the cycle's report says how far the target was.
+//!
+//! A loop that watches the robot's continuity ([`CommandLoop::watch_continuity`]) holds the arms
+//! at the first [`Discontinuity`] and drives nothing until [`CommandLoop::resume`]: a goal planned
+//! from the robot's old state is not applied to a robot that restarted or jumped.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use crate::{
-    ArmCommand, ArmIk, Baxter, GripperCommand, HeadCommand, IkConfig, IkError, IkTarget,
-    JointCommand, JointPositions, LinkError, RobotCommand, RobotLink, RobotState, SafetyConfig,
-    SafetyFilter, SafetyReport, Side, Workspace,
+    ArmCommand, ArmIk, Baxter, ContinuityMonitor, Discontinuity, GripperCommand, HeadCommand,
+    IkConfig, IkError, IkTarget, JointCommand, JointPositions, LinkError, RobotCommand, RobotLink,
+    RobotState, SafetyConfig, SafetyFilter, SafetyReport, Side, StateReceiver, Workspace,
 };
 
 /// What one arm should do.
@@ -155,8 +159,52 @@ pub struct CycleReport {
     pub stale_goal: bool,
     /// The link refused or could not deliver.
     pub link_error: Option<LinkError>,
+    /// The robot's continuity broke (this cycle or before, until [`CommandLoop::resume`]): the
+    /// arms hold and the goal was not followed.
+    pub discontinuity: Option<Discontinuity>,
     /// Where the time went.
     pub timing: CycleTiming,
+}
+
+/// Every state the robot sends, checked for a discontinuity.
+struct ContinuityWatch {
+    states: StateReceiver,
+    monitor: ContinuityMonitor,
+    /// States the receiver had lost at the last check.
+    dropped: u64,
+    /// The discontinuity that holds the loop, until resumed.
+    broken: Option<Discontinuity>,
+}
+
+impl ContinuityWatch {
+    /// Checks the states that arrived since the last call, and the silence since the last one.
+    fn check(&mut self) -> Option<Discontinuity> {
+        if self.broken.is_none() {
+            self.broken = self.first_break();
+        }
+        self.broken.clone()
+    }
+
+    fn first_break(&mut self) -> Option<Discontinuity> {
+        while let Some(state) = self.states.try_recv() {
+            let now = Instant::now();
+            let dropped = self.states.dropped();
+            if dropped != self.dropped {
+                // A gap of this process's making (the queue overflowed while the loop stalled)
+                // says nothing about the robot: start again from this state.
+                tracing::warn!(
+                    lost = dropped - self.dropped,
+                    "the command loop fell behind the robot's states; continuity is checked from now"
+                );
+                self.dropped = dropped;
+                self.monitor.rebase(now);
+            }
+            if let Err(broken) = self.monitor.observe(&state, now) {
+                return Some(broken);
+            }
+        }
+        self.monitor.check_silence(Instant::now()).err()
+    }
 }
 
 /// The command loop. Call [`Self::cycle`] at [`CommandLoopConfig::rate_hz`].
@@ -169,6 +217,7 @@ pub struct CommandLoop {
     seed: [Option<JointPositions>; 2],
     /// The last posture that reached its target: where an arm holds when the next is out of reach.
     last_reachable: [Option<JointPositions>; 2],
+    continuity: Option<ContinuityWatch>,
 }
 
 impl std::fmt::Debug for CommandLoop {
@@ -189,7 +238,36 @@ impl CommandLoop {
             config,
             seed: [None; 2],
             last_reachable: [None; 2],
+            continuity: None,
         }
+    }
+
+    /// Checks every state from `states` with `monitor` from now on: at the first discontinuity
+    /// the loop holds the arms and follows no goal until [`Self::resume`].
+    pub fn watch_continuity(&mut self, states: StateReceiver, monitor: ContinuityMonitor) {
+        self.continuity = Some(ContinuityWatch {
+            dropped: states.dropped(),
+            states,
+            monitor,
+            broken: None,
+        });
+    }
+
+    /// The discontinuity that holds the loop, if one does.
+    pub fn discontinuity(&self) -> Option<&Discontinuity> {
+        self.continuity.as_ref()?.broken.as_ref()
+    }
+
+    /// Follows goals again after a discontinuity, with the robot's next state as the new
+    /// reference (what arrived meanwhile is discarded).
+    pub fn resume(&mut self) {
+        if let Some(watch) = &mut self.continuity {
+            while watch.states.try_recv().is_some() {}
+            watch.dropped = watch.states.dropped();
+            watch.monitor.rebase(Instant::now());
+            watch.broken = None;
+        }
+        self.forget();
     }
 
     /// The settings.
@@ -212,8 +290,21 @@ impl CommandLoop {
             safety: SafetyReport::default(),
             stale_goal: false,
             link_error: None,
+            discontinuity: None,
             timing: CycleTiming::default(),
         };
+        if let Some(watch) = &mut self.continuity {
+            let was_broken = watch.broken.is_some();
+            report.discontinuity = watch.check();
+            if report.discontinuity.is_some() {
+                if !was_broken {
+                    // Once: the arms hold where they are, and nothing is streamed after.
+                    report.link_error = self.hold().err();
+                    report.sent = Some(RobotCommand::HOLD);
+                }
+                return report;
+            }
+        }
         let fresh =
             goal.filter(|g| now_secs - g.stamp_secs <= self.config.goal_timeout.as_secs_f64());
         let Some(state) = self.link.latest_state() else {
@@ -317,7 +408,9 @@ impl CommandLoop {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Pose, SimBaxter, SimConfig, SimLink, gripper_pointing_down};
+    use crate::{
+        ContinuityLimits, Pose, SimBaxter, SimConfig, SimLink, StateStream, gripper_pointing_down,
+    };
     use nalgebra::Point3;
 
     fn setup(rate_hz: f64) -> (SimLink, CommandLoop, Baxter) {
@@ -397,6 +490,70 @@ mod tests {
         assert_eq!(report.sent, Some(RobotCommand::HOLD));
         let again = command_loop.cycle(Some(&goal), 0.17);
         assert_eq!(again.sent, None, "held once, then quiet");
+    }
+
+    #[test]
+    fn a_restarted_robot_holds_the_loop_until_resumed() {
+        let (link, mut command_loop, baxter) = setup(10.0);
+        link.calibrate_gripper(Side::Right).unwrap();
+        command_loop.watch_continuity(
+            link.stream_states(100),
+            ContinuityMonitor::new(&baxter, ContinuityLimits::default(), Instant::now()),
+        );
+        let far = JointPositions::from_vector(
+            link.latest_state()
+                .unwrap()
+                .right
+                .joints
+                .as_vector()
+                .add_scalar(0.8),
+        );
+        let mut goal = Goal::hold(0.0);
+        *goal.arm_mut(Side::Right) = ArmGoal::Joints(far);
+        let mut now = 0.0;
+        let mut cycle = |command_loop: &mut CommandLoop, goal: &Goal| {
+            for _ in 0..10 {
+                link.step(0.01);
+            }
+            now += 0.1;
+            command_loop.cycle(
+                Some(&Goal {
+                    stamp_secs: now,
+                    ..*goal
+                }),
+                now,
+            )
+        };
+        for _ in 0..10 {
+            let report = cycle(&mut command_loop, &goal);
+            assert_eq!(report.discontinuity, None);
+        }
+        let moved = link.latest_state().unwrap().right.joints;
+        // The robot restarts: neutral pose, grippers uncalibrated.
+        link.with_sim(|sim| *sim = SimBaxter::new(baxter.clone(), SimConfig::default()));
+        let report = cycle(&mut command_loop, &goal);
+        assert!(
+            matches!(report.discontinuity, Some(Discontinuity::JointJump { .. })),
+            "{report:?}"
+        );
+        assert_eq!(report.sent, Some(RobotCommand::HOLD));
+        let fresh = link.latest_state().unwrap().right.joints;
+        assert!((fresh.as_vector() - moved.as_vector()).abs().max() > 0.3);
+        // Held: the fresh arm is not driven toward the goal, cycle after cycle.
+        for _ in 0..5 {
+            let report = cycle(&mut command_loop, &goal);
+            assert!(report.discontinuity.is_some());
+            assert_eq!(report.sent, None);
+        }
+        let still = link.latest_state().unwrap().right.joints;
+        assert!((still.as_vector() - fresh.as_vector()).norm() < 1e-9);
+        command_loop.resume();
+        let report = cycle(&mut command_loop, &goal);
+        assert_eq!(report.discontinuity, None);
+        assert!(matches!(
+            report.sent.unwrap().right.joints,
+            JointCommand::Position(_)
+        ));
     }
 
     #[test]

@@ -9,7 +9,8 @@
 //! - [`ArmIk`]: inverse kinematics for one arm.
 //! - [`TeleopMapping`] and [`Teleoperator`]: [`OperatorFrame`] in, a [`Goal`] out.
 //! - [`CommandLoop`]: the one loop from goals (teleoperation, reproduction) through IK and the
-//!   [`SafetyFilter`] to the robot, with one policy for targets out of reach.
+//!   [`SafetyFilter`] to the robot, with one policy for targets out of reach; it holds at a
+//!   [`Discontinuity`] in the robot's states ([`ContinuityMonitor`]).
 //! - The ports ([`Robot`]): [`RobotLink`] commands a robot; [`CameraSource`], [`ObjectDetector`],
 //!   [`SubtaskProtocol`], [`RobotIkService`] and [`StatusSource`] are what else it may offer.
 //!   [`SimLink`] serves the simulated Baxter ([`SimBaxter`]) behind them.
@@ -20,6 +21,7 @@
 mod baxter;
 mod command;
 mod command_loop;
+mod continuity;
 mod ik;
 mod joints;
 mod model;
@@ -46,6 +48,7 @@ pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCo
 pub use command_loop::{
     ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, CycleTiming, Goal, Reach,
 };
+pub use continuity::{ContinuityLimits, ContinuityMonitor, Discontinuity};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
 pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
 pub use model::{

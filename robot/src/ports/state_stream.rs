@@ -33,6 +33,11 @@ impl StateReceiver {
         self.receiver.recv_timeout(timeout)
     }
 
+    /// The next state if one is waiting.
+    pub fn try_recv(&self) -> Option<RobotState> {
+        self.receiver.try_recv().ok()
+    }
+
     /// States lost since this receiver was made: its own queue was full, or (over ROS) the
     /// adapter's subscriber queue overflowed.
     pub fn dropped(&self) -> u64 {
