@@ -241,6 +241,25 @@ impl ReproductionPolicy {
         })
     }
 
+    /// Continues from `time_input` (a step index of the aligned demonstrations, clamped to
+    /// them) instead of the start: to resume a reproduction that was interrupted there. The
+    /// first step then targets the demonstrations at `time_input` from wherever the hand is.
+    pub fn start_at(&mut self, time_input: f64) -> Result<(), ReproductionError> {
+        if !time_input.is_finite() {
+            return Err(ReproductionError::NotFinite {
+                what: "the time input",
+            });
+        }
+        self.time_input = time_input.clamp(0.0, self.last_time_input);
+        self.last_target = None;
+        Ok(())
+    }
+
+    /// The time input the last step reached.
+    pub fn time_input(&self) -> f64 {
+        self.time_input
+    }
+
     /// The next command, given the hand's current position and the gripper's current state.
     pub fn step(
         &mut self,

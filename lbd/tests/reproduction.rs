@@ -6,10 +6,7 @@ use embody_lbd::{
 };
 use rand::SeedableRng;
 
-/// The grasp is within 1 cm of the new object with the gripper closed, the reproduction ends
-/// within 1 cm of the new box with it open, and the gripper closes once and opens once.
-#[test]
-fn reproduction_grasps_the_new_object_and_releases_over_the_new_box() {
+fn model() -> (SyntheticSettings, embody_lbd::Model) {
     let synthetic = SyntheticSettings::default();
     let demos = synthetic.demonstrations().unwrap();
     let settings = TrainingSettings {
@@ -18,7 +15,14 @@ fn reproduction_grasps_the_new_object_and_releases_over_the_new_box() {
         leave_one_out: false,
         ..Default::default()
     };
-    let model = train(&demos, &settings).unwrap().model;
+    (synthetic, train(&demos, &settings).unwrap().model)
+}
+
+/// The grasp is within 1 cm of the new object with the gripper closed, the reproduction ends
+/// within 1 cm of the new box with it open, and the gripper closes once and opens once.
+#[test]
+fn reproduction_grasps_the_new_object_and_releases_over_the_new_box() {
+    let (synthetic, model) = model();
 
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
     for _ in 0..3 {
@@ -55,4 +59,31 @@ fn reproduction_grasps_the_new_object_and_releases_over_the_new_box() {
         assert!(at_end < 0.01, "ends {at_end} m from the box");
         assert_eq!(last.grip, Grip::Open);
     }
+}
+
+/// A policy started where an interrupted one stopped targets what that one targeted there, and
+/// goes on to the end.
+#[test]
+fn a_reproduction_resumes_where_it_was_interrupted() {
+    let (synthetic, model) = model();
+    let setup = synthetic.random_setup(&mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+    let origins = [setup.object, setup.goal];
+    let settings = ReproductionSettings::default();
+    let mut whole = ReproductionPolicy::new(&model, &origins, settings).unwrap();
+    let steps = reproduce_ideal(&mut whole, setup.start, 1000).unwrap();
+    let middle = steps[steps.len() / 2];
+    assert!(middle.time_input > 0.0);
+    let mut resumed = ReproductionPolicy::new(&model, &origins, settings).unwrap();
+    resumed.start_at(middle.time_input).unwrap();
+    assert_eq!(resumed.time_input(), middle.time_input);
+    let rest = reproduce_ideal(&mut resumed, middle.target.position, 1000).unwrap();
+    assert_eq!(rest[0].target, middle.target);
+    assert!(rest.last().unwrap().finished);
+    assert!(
+        rest.len() < steps.len(),
+        "{} of {} steps",
+        rest.len(),
+        steps.len()
+    );
+    assert!(resumed.start_at(f64::NAN).is_err());
 }
