@@ -1,6 +1,6 @@
 //! What can go wrong in a session, as values a panel can show.
 
-use embody_robot::{LinkError, Unavailable};
+use embody_robot::{Discontinuity, LinkError, Unavailable};
 
 /// A session's error. Cheap to clone, so the status can hold the last one.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -47,6 +47,10 @@ pub enum SessionError {
     /// The reproduction could not start or step.
     #[error("reproduction: {0}")]
     Reproduction(String),
+    /// The robot's states broke off mid-activity (it was gone, its joints jumped, a gripper
+    /// lost its calibration); the arm holds until the operator resumes.
+    #[error("the robot's state broke off: {0}; the arm holds until you resume")]
+    Discontinuity(Discontinuity),
     /// The recorder failed.
     #[error("recording: {0}")]
     Recording(String),

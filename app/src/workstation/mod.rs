@@ -36,8 +36,8 @@ pub use connect::{RobotChoice, RosChoice, SimChoice};
 pub use error::SessionError;
 pub use recording::RecordRequest;
 pub use reproduction::{
-    ClearTableRequest, ClearTableResult, Ending, IkChoice, ReproduceRequest, ReproductionResult,
-    TaskOutcome,
+    ClearTableRequest, ClearTableResult, Ending, Evidence, IkChoice, ReproduceRequest,
+    ReproductionResult, TaskOutcome,
 };
 pub use status::{
     Activity, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming, TeleopStatus,

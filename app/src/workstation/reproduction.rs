@@ -6,9 +6,9 @@ use std::time::{Duration, Instant};
 
 use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings, TimeScaling};
 use embody_robot::{
-    ArmGoal, CommandLoop, CommandLoopConfig, Goal, GripperCommand, IkConfig, IkTarget,
-    ObjectSupport, Pose, Reach, RobotState, SessionEntry, Side, SubtaskEvent,
-    gripper_pointing_down,
+    ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
+    Goal, GripperCommand, IkConfig, IkTarget, ObjectSupport, Pose, Reach, RobotState, SessionEntry,
+    Side, SubtaskEvent, gripper_pointing_down,
 };
 use nalgebra::Point3;
 
@@ -46,6 +46,12 @@ pub struct ReproduceRequest {
     pub ik: IkChoice,
     /// Longest run. Default 120 s.
     pub timeout: Duration,
+    /// What counts as a discontinuity in the robot's states (it stops the reproduction).
+    /// Default [`ContinuityLimits::default`].
+    pub continuity: ContinuityLimits,
+    /// The time input (a step index of the aligned demonstrations) to start from. Default 0,
+    /// the start; [`Self::resuming`] continues an interrupted reproduction.
+    pub start_at: f64,
 }
 
 impl ReproduceRequest {
@@ -59,12 +65,33 @@ impl ReproduceRequest {
             adaptive: true,
             ik: IkChoice::Embody,
             timeout: Duration::from_secs(120),
+            continuity: ContinuityLimits::default(),
+            start_at: 0.0,
+        }
+    }
+
+    /// This request, continuing `interrupted` where it stopped: its object and box, from the
+    /// time input it had reached. The hand goes from wherever it is now to the demonstrations
+    /// at that point, so ask for it only once the robot is as the reproduction left it (or as
+    /// the operator wants it).
+    pub fn resuming(self, interrupted: &ReproductionResult) -> Self {
+        Self {
+            object: Some(interrupted.object),
+            goal: Some(interrupted.goal),
+            start_at: interrupted.time_input,
+            ..self
         }
     }
 }
 
 /// How a reproduction's sequence ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+///
+/// A discontinuity in the robot's states ends it as [`Ending::Interrupted`] with the arm
+/// holding; it continues only when asked, by a new request made with
+/// [`ReproduceRequest::resuming`]. An ending rather than a paused activity: while the operator
+/// looks at the robot (calibrates the gripper, puts the object back, teleoperates) the control
+/// thread is free, and a resume is an ordinary request that can be refused like any other.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Ending {
     /// The policy reached the end of the demonstrations.
     Finished,
@@ -72,15 +99,43 @@ pub enum Ending {
     Stopped,
     /// Ran past the timeout.
     TimedOut,
+    /// The robot's states broke off (it was gone, its joints jumped, its gripper lost its
+    /// calibration): the arm holds.
+    Interrupted(Discontinuity),
 }
 
-/// What happened to the task, where the robot can tell (the simulator knows its objects).
+impl std::fmt::Display for Ending {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Finished => f.write_str("finished"),
+            Self::Stopped => f.write_str("stopped by the operator"),
+            Self::TimedOut => f.write_str("timed out"),
+            Self::Interrupted(cause) => write!(f, "interrupted: {cause}; the arm holds"),
+        }
+    }
+}
+
+/// What the task's outcome was told from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evidence {
+    /// The simulator's objects: where the object is, whether a gripper holds it.
+    Scene,
+    /// The gripper's state (Baxter's `EndEffectorState.gripping`) and where the hand was when
+    /// it let go: all a robot without a scene tells.
+    Gripper,
+}
+
+/// What happened to the task.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TaskOutcome {
-    /// The object was held by the gripper at some point.
+    /// The object was held: the simulator had it in the hand, or the gripper reported
+    /// gripping.
     pub grasped: bool,
-    /// The object ended in the box.
+    /// The object ended in the box: the simulator's object lies in it, or the gripper let go
+    /// of what it gripped with the hand over the box.
     pub in_box: bool,
+    /// What told it.
+    pub evidence: Evidence,
 }
 
 /// A finished reproduction.
@@ -96,17 +151,39 @@ pub struct ReproductionResult {
     pub steps: usize,
     /// Where the hand ended, base frame.
     pub hand: Option<Point3<f64>>,
-    /// The task's outcome, when the robot knows its objects; `None` over ROS.
-    pub task: Option<TaskOutcome>,
+    /// What happened to the task.
+    pub task: TaskOutcome,
+    /// The time input reached (a step index of the aligned demonstrations): where
+    /// [`ReproduceRequest::resuming`] continues.
+    pub time_input: f64,
     /// Per step: the hand target and the hand, base frame (for plots).
     pub trace: Vec<(Point3<f64>, Point3<f64>)>,
 }
 
 impl ReproductionResult {
-    /// Whether the task succeeded: the sequence finished and, where the robot can tell, the
-    /// object was grasped and ended in the box.
+    /// Whether the task succeeded: the sequence finished, the object was grasped and it ended
+    /// in the box.
     pub fn succeeded(&self) -> bool {
-        self.ending == Ending::Finished && self.task.is_none_or(|t| t.grasped && t.in_box)
+        self.ending == Ending::Finished && self.task.grasped && self.task.in_box
+    }
+
+    /// Why it did not succeed, for the operator; `None` when it did.
+    pub fn failure(&self) -> Option<String> {
+        if self.ending != Ending::Finished {
+            return Some(format!("the reproduction {}", self.ending));
+        }
+        if !self.task.grasped {
+            return Some(match self.task.evidence {
+                Evidence::Scene => "the object was never grasped".to_owned(),
+                Evidence::Gripper => {
+                    "the gripper never reported gripping: the object was not grasped".to_owned()
+                }
+            });
+        }
+        (!self.task.in_box).then(|| match self.task.evidence {
+            Evidence::Scene => "the object did not end in the box".to_owned(),
+            Evidence::Gripper => "the gripper did not let go of the object over the box".to_owned(),
+        })
     }
 }
 
@@ -130,6 +207,13 @@ pub struct ClearTableResult {
 
 /// How long to wait for the first detections.
 const DETECTION_WAIT: Duration = Duration::from_secs(2);
+
+/// States the reproduction's continuity check can fall behind by: 5 s of Baxter's 100 Hz.
+const STATE_QUEUE: usize = 500;
+
+/// A release counts as over the box within this horizontal distance of the box's position:
+/// half the width of the simulator's box (20 cm).
+const RELEASE_RADIUS_M: f64 = 0.1;
 
 /// The objects the robot detects, waiting up to 2 s for the first.
 pub(super) fn detected_objects(ctx: &Ctx) -> Result<Vec<Point3<f64>>, SessionError> {
@@ -192,6 +276,9 @@ pub(super) fn reproduce(
     };
     let mut policy = ReproductionPolicy::new(&request.model, &[object, goal], settings)
         .map_err(|e| SessionError::Reproduction(e.to_string()))?;
+    policy
+        .start_at(request.start_at)
+        .map_err(|e| SessionError::Request(format!("the start: {e}")))?;
     let period = Duration::try_from_secs_f64(1.0 / request.rate_hz)
         .ok()
         .filter(|p| !p.is_zero())
@@ -205,6 +292,10 @@ pub(super) fn reproduce(
         ..CommandLoopConfig::at_rate(request.rate_hz)
     };
     let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
+    command_loop.watch_continuity(
+        ctx.robot.state_stream()?.stream_states(STATE_QUEUE),
+        ContinuityMonitor::new(&ctx.baxter, request.continuity, Instant::now()),
+    );
     // The simulator's object this reproduction is for, so its outcome can be told.
     let tracked = ctx
         .robot
@@ -215,7 +306,9 @@ pub(super) fn reproduce(
     let start = Instant::now();
     let mut pacer = Pacer::new(period);
     let mut warnings = WarnOnce::default();
-    let mut grasped = false;
+    let mut gripper = GripperEvidence::default();
+    let mut scene_grasped = false;
+    let mut time_input = policy.time_input();
     let mut trace = Vec::new();
     let mut steps = 0;
     let ending = loop {
@@ -265,6 +358,12 @@ pub(super) fn reproduce(
         if let Some(sent) = cycle.sent {
             ctx.record(SessionEntry::Command(sent));
         }
+        if let Some(cause) = cycle.discontinuity {
+            ctx.board.report(SessionError::Discontinuity(cause.clone()));
+            break Ending::Interrupted(cause);
+        }
+        time_input = step.time_input;
+        gripper.observe(&state, goal);
         let reach = cycle.reach[Side::Right as usize];
         if let Reach::Unreachable {
             position_error_m, ..
@@ -278,7 +377,7 @@ pub(super) fn reproduce(
         if let Some(e) = &cycle.link_error {
             warnings.warn(format!("{e}; the arm holds"));
         }
-        grasped |= tracked
+        scene_grasped |= tracked
             .as_deref()
             .is_some_and(|name| support_of(ctx, name) == Some(ObjectSupport::Held(Side::Right)));
         steps += 1;
@@ -305,6 +404,14 @@ pub(super) fn reproduce(
     if let Err(e) = command_loop.hold() {
         tracing::warn!("hold: {e}");
     }
+    let task = match tracked {
+        Some(name) => TaskOutcome {
+            grasped: scene_grasped,
+            in_box: support_of(ctx, &name) == Some(ObjectSupport::Container),
+            evidence: Evidence::Scene,
+        },
+        None => gripper.outcome(),
+    };
     Ok(ReproductionResult {
         ending,
         object,
@@ -315,12 +422,40 @@ pub(super) fn reproduce(
             .link()
             .latest_state()
             .map(|s| s.right.endpoint_in_base.translation.vector.into()),
-        task: tracked.map(|name| TaskOutcome {
-            grasped,
-            in_box: support_of(ctx, &name) == Some(ObjectSupport::Container),
-        }),
+        task,
+        time_input,
         trace,
     })
+}
+
+/// The task's outcome as the right gripper tells it: it gripped something, and let go of it
+/// with the hand over the box.
+#[derive(Debug, Default)]
+struct GripperEvidence {
+    gripping: bool,
+    grasped: bool,
+    released_over_box: bool,
+}
+
+impl GripperEvidence {
+    fn observe(&mut self, state: &RobotState, goal: Point3<f64>) {
+        let now = state.right.gripper.gripping;
+        if self.gripping && !now {
+            let hand = state.right.endpoint_in_base.translation.vector;
+            let off = (hand.xy() - goal.coords.xy()).norm();
+            self.released_over_box = off <= RELEASE_RADIUS_M;
+        }
+        self.grasped |= now;
+        self.gripping = now;
+    }
+
+    fn outcome(&self) -> TaskOutcome {
+        TaskOutcome {
+            grasped: self.grasped,
+            in_box: self.released_over_box && !self.gripping,
+            evidence: Evidence::Gripper,
+        }
+    }
 }
 
 /// Every detected object into the box, one reproduction after another, announced through the

@@ -8,7 +8,8 @@ use std::time::Duration;
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use embody::workstation::{
-    ClearTableRequest, IkChoice, ReproduceRequest, ReproductionResult, SessionEvent,
+    ClearTableRequest, Ending, Evidence, IkChoice, ReproduceRequest, ReproductionResult,
+    SessionEvent,
 };
 use embody_lbd::Model;
 
@@ -69,6 +70,9 @@ pub struct ReproduceArgs {
     /// Take the object's position from the robot's detection (the default without `--p-o`).
     #[arg(long, conflicts_with = "object")]
     detect: bool,
+    /// Continue an interrupted reproduction from this time input (as its message says).
+    #[arg(long, value_name = "T", default_value_t = 0.0)]
+    resume_at: f64,
     #[command(flatten)]
     options: LoopOptions,
 }
@@ -85,19 +89,21 @@ pub struct ClearTableArgs {
     options: LoopOptions,
 }
 
-/// Runs `embody reproduce`; exits non-zero unless the task succeeded (the sequence finished and,
-/// where the robot can tell, the object was grasped and ended in the box).
+/// Runs `embody reproduce`; exits non-zero unless the task succeeded (the sequence finished,
+/// the object was grasped and ended in the box), with the reason.
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let ReproduceArgs {
-        model,
+        model: model_path,
         object,
         detect: _,
+        resume_at,
         options,
     } = args;
     let stop = super::stop_on_ctrl_c()?;
     let request = ReproduceRequest {
         object: object.map(|p| p.0),
-        ..options.request(read_model(&model)?)?
+        start_at: resume_at,
+        ..options.request(read_model(&model_path)?)?
     };
     let session = options.target.session("/embody_reproduce", true)?;
     session.reproduce(request)?;
@@ -106,11 +112,24 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         _ => None,
     })?;
     println!("{}", summary(&result));
-    anyhow::ensure!(
-        result.succeeded(),
-        "the task did not succeed: {}",
-        summary(&result)
-    );
+    if let Some(failure) = result.failure() {
+        if matches!(result.ending, Ending::Interrupted(_)) {
+            let (o, f) = (result.object, result.goal);
+            eprintln!(
+                "to continue from where it stopped: embody reproduce {} --resume-at {:.1} \
+                 --p-o {:.3},{:.3},{:.3} --p-f {:.3},{:.3},{:.3} (and the robot options)",
+                model_path.display(),
+                result.time_input,
+                o.x,
+                o.y,
+                o.z,
+                f.x,
+                f.y,
+                f.z
+            );
+        }
+        anyhow::bail!("the task did not succeed: {failure}");
+    }
     Ok(())
 }
 
@@ -141,8 +160,14 @@ pub fn clear_table(args: ClearTableArgs) -> anyhow::Result<()> {
             result.objects.len()
         );
     } else {
+        let why = result
+            .objects
+            .iter()
+            .enumerate()
+            .find_map(|(i, o)| Some(format!(": object {}: {}", i + 1, o.failure()?)))
+            .unwrap_or_default();
         anyhow::bail!(
-            "the table is not clear after {} sub-tasks",
+            "the table is not clear after {} sub-tasks{why}",
             result.objects.len()
         );
     }
@@ -153,26 +178,29 @@ fn read_model(path: &Path) -> anyhow::Result<Model> {
     Model::read(path).with_context(|| format!("reading the model {}", path.display()))
 }
 
-/// `reproduction Finished, hand at x,y,z` and the task's outcome where the robot knows it.
+/// `reproduction finished, hand at x,y,z; object grasped, in the box (the simulator's scene)`.
 fn summary(result: &ReproductionResult) -> String {
-    let mut text = format!("reproduction {:?}", result.ending);
+    let mut text = format!("reproduction {}", result.ending);
     if let Some(p) = result.hand {
         text += &format!(", hand at {:.3},{:.3},{:.3}", p.x, p.y, p.z);
     }
-    if let Some(task) = result.task {
-        text += &format!(
-            "; object {}, {}",
-            if task.grasped {
-                "grasped"
-            } else {
-                "not grasped"
-            },
-            if task.in_box {
-                "in the box"
-            } else {
-                "not in the box"
-            }
-        );
-    }
+    let task = result.task;
+    text += &format!(
+        "; object {}, {} ({})",
+        if task.grasped {
+            "grasped"
+        } else {
+            "not grasped"
+        },
+        if task.in_box {
+            "in the box"
+        } else {
+            "not in the box"
+        },
+        match task.evidence {
+            Evidence::Scene => "the simulator's scene",
+            Evidence::Gripper => "the gripper's state",
+        }
+    );
     text
 }
