@@ -250,14 +250,14 @@ fn a_gripper_that_closes_on_nothing_fails_the_reproduction() {
     let (stdout, stderr) = text(&out);
     assert!(exited, "{stdout}\n{stderr}");
     assert!(
+        !out.status.success(),
+        "a run that grasped nothing succeeded: {stdout}"
+    );
+    assert!(
         stdout.contains("reproduction finished"),
         "{stdout}\n{stderr}"
     );
     assert!(stdout.contains("object not grasped"), "{stdout}");
-    assert!(
-        !out.status.success(),
-        "a run that grasped nothing succeeded"
-    );
     assert!(
         stderr.contains("the gripper never reported gripping"),
         "{stderr}"
