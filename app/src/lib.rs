@@ -2,6 +2,8 @@
 //! tests: the [`workstation`] session every front end drives, and the wiring from the robot
 //! model and simulator to the renderer.
 
+pub mod camera_feed;
+pub mod gui;
 pub mod pacer;
 pub mod robot_scene;
 pub mod sim_cameras;

@@ -8,9 +8,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use anyhow::Context as _;
-use embody_render::{
-    CameraIntrinsics, HeadlessGpu, OffscreenTarget, RenderError, SceneCamera, SceneRenderer,
-};
+use embody_render::{CameraIntrinsics, HeadlessGpu, OffscreenTarget, SceneCamera, SceneRenderer};
 use embody_robot::{
     Baxter, CameraFrame, CameraInfo, CameraSource, HeadMountedCamera, ImageEncoding, RobotLink,
     RobotState, SimLink, XTION_CAMERA, XTION_FRAME,
@@ -41,12 +39,6 @@ pub fn camera_info_of(intrinsics: &CameraIntrinsics) -> CameraInfo {
         distortion_model: "plumb_bob".to_owned(),
         d: [d.k1, d.k2, d.p1, d.p2, d.k3].map(f64::from).to_vec(),
     }
-}
-
-/// The renderer's intrinsics for a distortion-free `info` (the simulated cameras' own).
-pub fn pinhole_intrinsics_of(info: &CameraInfo) -> Result<CameraIntrinsics, RenderError> {
-    let k = info.k.map(|v| v as f32);
-    CameraIntrinsics::new(k[0], k[4], k[2], k[5], info.width, info.height)
 }
 
 /// Where a simulated camera sits.
@@ -97,7 +89,7 @@ impl SimCameras {
         let robot = RobotScene::new(&device, &mut renderer, &baxter);
         let xtion = HeadMountedCamera::xtion();
         let xtion_intrinsics =
-            pinhole_intrinsics_of(&xtion.info).context("the Xtion's calibration")?;
+            crate::camera_feed::intrinsics_of(&xtion.info).context("the Xtion's calibration")?;
         let head_intrinsics = CameraIntrinsics::baxter_head_camera();
         let mut cameras = [
             SimCamera {

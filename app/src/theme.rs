@@ -29,3 +29,15 @@ pub fn object(color: ObjectColor) -> [f32; 4] {
         ObjectColor::Orange => [0.9, 0.3, 0.02, 1.0],
     }
 }
+
+/// Behind the 3D view: the dark grey of egui's dark theme, so the view sits in the panel.
+pub const BACKGROUND: wgpu::Color = wgpu::Color {
+    r: 0.02,
+    g: 0.02,
+    b: 0.025,
+    a: 1.0,
+};
+/// The workspace box the teleop targets are clamped to.
+pub const WORKSPACE: [f32; 4] = [0.9, 0.9, 0.3, 1.0];
+/// A reproduction's hand targets.
+pub const TARGET_PATH: [f32; 4] = [1.0, 0.2, 0.8, 1.0];

@@ -6,10 +6,10 @@
 
 use std::path::PathBuf;
 
+use embody::camera_feed::intrinsics_of;
 use embody::robot_scene::{
     RobotScene, Viewpoint, head_camera_optical_in_base, xtion_optical_in_base,
 };
-use embody::sim_cameras::pinhole_intrinsics_of;
 use embody::theme;
 use embody_render::testing::{TestGpu, Tolerance, assert_snapshot, device, shared_baxter_dir};
 use embody_render::{CameraIntrinsics, OffscreenTarget, SceneCamera, SceneRenderer, look_at};
@@ -168,7 +168,7 @@ fn render_xtion(gpu: &TestGpu, baxter: &Baxter, world: &SceneState, pan: f64) ->
     let mut state = RobotState::at_rest(baxter, 0.0);
     state.head.pan = pan;
     let scene = robot.scene(baxter, &state, Some(world), Viewpoint::Outside);
-    let intrinsics = pinhole_intrinsics_of(&xtion.info).unwrap();
+    let intrinsics = intrinsics_of(&xtion.info).unwrap();
     let mut camera = SceneCamera::new(&gpu.device, &renderer, "xtion", intrinsics);
     let optical = xtion_optical_in_base(&xtion, baxter, pan);
     camera

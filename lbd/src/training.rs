@@ -122,6 +122,23 @@ pub struct Training {
     pub alignment: Alignment,
     /// The completed dataset the mixture was fitted to.
     pub dataset: Dataset,
+    /// Every K's mixture, one per row of the model's K table, so an operator can look at each
+    /// and pick another K than the criterion did ([`Self::model_with_k`]).
+    pub mixtures: Vec<Gmm>,
+}
+
+impl Training {
+    /// The model with `k` components instead of the chosen ones (the K table is kept, the
+    /// criterion dropped: the operator chose); `None` when the sweep did not fit that K.
+    pub fn model_with_k(&self, k: usize) -> Option<Model> {
+        let table = &self.model.selection.table;
+        let i = table.iter().position(|row| row.k == k)?;
+        let mut model = self.model.clone();
+        model.gmm = self.mixtures.get(i)?.clone();
+        model.selection.k = k;
+        model.selection.criterion = None;
+        Some(model)
+    }
 }
 
 /// How far a training has come, for a progress bar.
@@ -197,9 +214,10 @@ pub fn train_reporting(
     let reference = &alignment.demonstrations[alignment.reference];
     let time = reference.time();
     let sample_period_s = (time[time.len() - 1] - time[0]) / (time.len().max(2) - 1) as f64;
+    let mixtures: Vec<Gmm> = sweep.fits.into_iter().map(|fit| fit.model).collect();
     let model = Model {
         layout: dataset.layout.clone(),
-        gmm: sweep.fits[best].model.clone(),
+        gmm: mixtures[best].clone(),
         gripper,
         selection: KSelection {
             k: sweep.rows[best].k,
@@ -222,6 +240,7 @@ pub fn train_reporting(
         model,
         alignment,
         dataset,
+        mixtures,
     })
 }
 

@@ -5,15 +5,19 @@ mod doctor;
 mod learning;
 mod recover;
 mod robot;
+mod workstation;
 
 use clap::{Parser, Subcommand};
 
-/// Embody: teach a Baxter by demonstration.
+/// Embody: teach a Baxter by demonstration. With no command it opens the operator workstation on
+/// the built-in simulated Baxter (or a real one with `--ros`).
 #[derive(Parser)]
-#[command(version, about)]
+#[command(version, about, args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    #[command(flatten)]
+    workstation: workstation::WorkstationArgs,
 }
 
 #[derive(Subcommand)]
@@ -38,7 +42,10 @@ enum Command {
 impl Cli {
     /// Runs the command.
     pub fn run(self) -> anyhow::Result<()> {
-        match self.command {
+        let Some(command) = self.command else {
+            return workstation::run(&self.workstation);
+        };
+        match command {
             Command::Lbd(args) => learning::run(args),
             Command::Sim(args) => robot::sim(args),
             Command::Record(args) => robot::record(args),

@@ -7,8 +7,8 @@ use std::sync::mpsc::{Receiver, Sender};
 use std::time::{Duration, Instant};
 
 use embody_robot::{
-    Baxter, CommandLoop, CommandLoopConfig, MappingMode, OperatorFrame, RateMeter, Recorder, Robot,
-    SessionEntry, TeleopConfig, Teleoperator,
+    ArmGoal, Baxter, CommandLoop, CommandLoopConfig, IkTarget, MappingMode, OperatorFrame,
+    RateMeter, Recorder, Robot, SessionEntry, TeleopConfig, Teleoperator,
 };
 use parking_lot::Mutex;
 
@@ -174,6 +174,11 @@ fn teleoperate(ctx: &Ctx) {
         ctx.set_activity(Activity::Teleoperating(TeleopStatus {
             arms: out.status,
             reach: report.reach,
+            targets: out.goal.arms.map(|arm| match arm {
+                ArmGoal::Endpoint(IkTarget::Position(p)) => Some(p),
+                ArmGoal::Endpoint(IkTarget::Pose(pose)) => Some(pose.translation.vector.into()),
+                ArmGoal::Hold | ArmGoal::Joints(_) => None,
+            }),
             command_rate_hz: rate.per_sec(),
             input_age_secs: now - arrived,
         }));

@@ -64,6 +64,8 @@ pub struct TeleopStatus {
     pub arms: [ArmTeleopStatus; 2],
     /// Whether each arm's target was in reach.
     pub reach: [Reach; 2],
+    /// Each streaming arm's endpoint target, base frame.
+    pub targets: [Option<Point3<f64>>; 2],
     /// Commands sent per second.
     pub command_rate_hz: f64,
     /// Age of the operator frame the last command came from, seconds.

@@ -1,0 +1,48 @@
+//! `embody` with no command: the desktop workstation.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use embody::gui::{self, WorkstationOptions};
+use embody::workstation::{RobotChoice, RosChoice, SimChoice};
+use embody_robot::SceneConfig;
+
+/// The workstation's robot and camera.
+#[derive(Args, Clone, Debug)]
+pub struct WorkstationArgs {
+    /// Drive a Baxter over ROS 1 at this master (default `ROS_MASTER_URI`) instead of the
+    /// built-in simulated one.
+    #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
+    ros: Option<String>,
+    /// The camera to show first: a ROS image topic (`/cameras/head_camera/image`) or, on the
+    /// simulator, `xtion` or `head_camera`.
+    #[arg(long, value_name = "TOPIC")]
+    camera: Option<String>,
+    /// The simulator's world, from a TOML scene file (default: the thesis's task).
+    #[arg(long, value_name = "FILE", conflicts_with = "ros")]
+    scene: Option<PathBuf>,
+}
+
+/// Opens the workstation until its window closes.
+pub fn run(args: &WorkstationArgs) -> anyhow::Result<()> {
+    let robot = match &args.ros {
+        Some(uri) => RobotChoice::Ros(RosChoice {
+            master_uri: Some(uri.clone()).filter(|uri| !uri.is_empty()),
+            node_name: "/embody_workstation".to_owned(),
+            camera_topic: args.camera.clone(),
+            commands: true,
+        }),
+        None => RobotChoice::Sim(SimChoice {
+            scene: match &args.scene {
+                Some(path) => SceneConfig::from_toml_file(path)?,
+                None => SceneConfig::default(),
+            },
+            ..SimChoice::default()
+        }),
+    };
+    gui::run(&WorkstationOptions {
+        robot,
+        camera: args.camera.clone(),
+    })?;
+    Ok(())
+}

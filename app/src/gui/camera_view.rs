@@ -1,0 +1,159 @@
+//! The camera view: the robot's live feed drawn by the camera-plane renderer (undistorted with
+//! the camera's calibration), its frame rate and age. Frames are decoded off the UI thread.
+
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use egui_wgpu::RenderState;
+use embody_render::{
+    CameraIntrinsics, CameraPlaneRenderer, CameraPlaneSettings, Eye, EyeView, FrameDecoder,
+    OffscreenTarget, RenderError,
+};
+use embody_robot::{CameraSource, RateMeter};
+
+use super::gpu_view::GpuView;
+use crate::camera_feed;
+
+/// One camera's view.
+pub(super) struct CameraView {
+    gpu: GpuView,
+    plane: CameraPlaneRenderer,
+    decoder: FrameDecoder,
+    /// The stamp of the last frame handed to the decoder.
+    submitted: Option<f64>,
+    /// Whether a frame has reached the GPU.
+    uploaded: bool,
+    intrinsics: Option<CameraIntrinsics>,
+    rate: RateMeter,
+    error: Option<String>,
+}
+
+impl CameraView {
+    pub(super) fn new(render: &RenderState, repaint: egui::Context) -> Result<Self, RenderError> {
+        Ok(Self {
+            gpu: GpuView::new(render, "camera view"),
+            plane: CameraPlaneRenderer::new(&render.device, OffscreenTarget::COLOR_FORMAT, None),
+            decoder: FrameDecoder::spawn_with_waker("embody-camera-decoder", move || {
+                repaint.request_repaint();
+            })?,
+            submitted: None,
+            uploaded: false,
+            intrinsics: None,
+            rate: RateMeter::new(),
+            error: None,
+        })
+    }
+
+    /// Shows `camera` of `cameras`; `head_pan` places frames that do not carry their own.
+    pub(super) fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        render: &RenderState,
+        cameras: &dyn CameraSource,
+        camera: &str,
+        head_pan: f64,
+    ) {
+        let frame = cameras.latest_frame(camera);
+        let mut age_secs = None;
+        if let Some(frame) = &frame {
+            age_secs = SystemTime::now()
+                .duration_since(UNIX_EPOCH)
+                .ok()
+                .map(|now| now.as_secs_f64() - frame.stamp_secs);
+            if self.submitted != Some(frame.stamp_secs) {
+                self.submitted = Some(frame.stamp_secs);
+                self.rate.tick();
+                match camera_feed::encoded_frame(frame, head_pan) {
+                    Ok(encoded) => self.decoder.submit(encoded),
+                    Err(e) => self.error = Some(e.to_string()),
+                }
+                if let Some(info) = &frame.info {
+                    match camera_feed::intrinsics_of(info) {
+                        Ok(intrinsics) => self.intrinsics = Some(intrinsics),
+                        Err(e) => self.error = Some(format!("{camera}'s calibration: {e}")),
+                    }
+                }
+            }
+        }
+        if let Some(decoded) = self.decoder.take_latest() {
+            self.plane
+                .upload(&render.device, &render.queue, Eye::Left, &decoded);
+            self.uploaded = true;
+            if self.intrinsics.is_none() {
+                self.intrinsics = uncalibrated(decoded.image.dimensions()).ok();
+            }
+        }
+        ui.horizontal(|ui| {
+            ui.label(format!("{camera}: {:.1} fps", self.rate.per_sec()));
+            if let Some(age) = age_secs {
+                ui.label(format!("age {:.0} ms", age * 1000.0));
+            }
+            let failed = self.decoder.stats().failed;
+            if failed > 0 {
+                ui.colored_label(
+                    ui.visuals().warn_fg_color,
+                    format!("{failed} frames did not decode"),
+                );
+            }
+        });
+        if let Some(error) = &self.error {
+            ui.colored_label(ui.visuals().error_fg_color, error);
+        }
+        let (Some(intrinsics), true) = (self.intrinsics, self.uploaded) else {
+            ui.label(if frame.is_some() {
+                "decoding…"
+            } else {
+                "no frame yet"
+            });
+            return;
+        };
+        let available = ui.available_size();
+        let aspect = intrinsics.pinhole.width as f32 / intrinsics.pinhole.height.max(1) as f32;
+        let size = if available.x / available.y.max(1.0) > aspect {
+            egui::vec2(available.y * aspect, available.y)
+        } else {
+            egui::vec2(available.x, available.x / aspect)
+        };
+        let pixels = (size * ui.ctx().pixels_per_point()).round();
+        let target = self.gpu.target(render, [pixels.x as u32, pixels.y as u32]);
+        let view = EyeView {
+            eye: Eye::Left,
+            fov: intrinsics.pinhole.fov(),
+            head_yaw_rad: head_pan as f32,
+        };
+        let settings = CameraPlaneSettings {
+            // The view is the camera's own: nothing to compensate on a desk.
+            head_motion_compensation: false,
+            ..CameraPlaneSettings::default()
+        };
+        match self
+            .plane
+            .prepare(&render.queue, &view, &intrinsics, &settings)
+        {
+            Ok(_) => target.draw(
+                &render.device,
+                &render.queue,
+                "camera view",
+                wgpu::Color::BLACK,
+                false,
+                |pass| self.plane.paint(pass, Eye::Left),
+            ),
+            Err(e) => self.error = Some(format!("drawing {camera}: {e}")),
+        }
+        let response = ui.add(self.gpu.image(size));
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Camera view"));
+    }
+}
+
+/// A camera with no calibration yet: no distortion, and since the view's field of view is the
+/// camera's own, the focal length cancels out and the image fills the view as sent.
+fn uncalibrated((width, height): (u32, u32)) -> Result<CameraIntrinsics, RenderError> {
+    let f = width.max(1) as f32;
+    CameraIntrinsics::new(
+        f,
+        f,
+        (width as f32 - 1.0) / 2.0,
+        (height as f32 - 1.0) / 2.0,
+        width,
+        height,
+    )
+}

@@ -1,0 +1,419 @@
+//! Learning: Train in the background with its progress, the K table and the criteria against K
+//! with the choice marked, each K's GMM (components as 2σ ellipses over time) and GMR (mean and
+//! a ±2σ band), the operator's own K, and saving or loading the model.
+
+use std::sync::Arc;
+
+use embody_lbd::{Criterion, Gmm, Gmr, GmrCovariance, Model, Training, TrainingStep};
+
+use super::choices::KMode;
+use super::demos::{HandCurves, hand_curves};
+use super::{Workstation, show_notice};
+use crate::workstation::{SessionError, TrainRequest};
+
+/// Points along time in a GMR curve.
+const GMR_POINTS: usize = 200;
+/// Vertices of a component's ellipse.
+const ELLIPSE_POINTS: usize = 48;
+
+/// A finished training and what its plots need, computed once.
+pub(super) struct Learned {
+    pub(super) training: Arc<Training>,
+    /// The aligned demonstrations' hand paths.
+    pub(super) aligned_curves: Vec<HandCurves>,
+    /// The GMM and GMR plots of the K last shown.
+    shown: Option<(usize, MixturePlots)>,
+}
+
+/// One K's mixture drawn against time, per hand axis.
+struct MixturePlots {
+    /// Per axis: each component's 2σ ellipse in (t, axis).
+    ellipses: [Vec<Vec<[f64; 2]>>; 3],
+    /// Per axis: time, mean, mean - 2σ, mean + 2σ.
+    gmr: [GmrCurve; 3],
+}
+
+#[derive(Default)]
+struct GmrCurve {
+    t: Vec<f64>,
+    mean: Vec<[f64; 2]>,
+    low: Vec<f64>,
+    high: Vec<f64>,
+}
+
+impl Learned {
+    fn new(training: Arc<Training>) -> Self {
+        let period = training.model.sample_period_s;
+        let aligned_curves = training
+            .alignment
+            .demonstrations
+            .iter()
+            .map(|demo| hand_curves(demo, |i| i as f64 * period))
+            .collect();
+        Self {
+            training,
+            aligned_curves,
+            shown: None,
+        }
+    }
+
+    fn plots(&mut self, k: usize) -> Option<&MixturePlots> {
+        if self.shown.as_ref().is_none_or(|(shown, _)| *shown != k) {
+            let row = self
+                .training
+                .model
+                .selection
+                .table
+                .iter()
+                .position(|r| r.k == k)?;
+            let gmm = self.training.mixtures.get(row)?;
+            let plots = MixturePlots::new(gmm, &self.training.model)?;
+            self.shown = Some((k, plots));
+        }
+        self.shown.as_ref().map(|(_, plots)| plots)
+    }
+}
+
+impl MixturePlots {
+    fn new(gmm: &Gmm, model: &Model) -> Option<Self> {
+        let layout = &model.layout;
+        let hand = layout.frames.first()?.column;
+        let period = model.sample_period_s;
+        let ellipses = std::array::from_fn(|axis| {
+            let dim = hand + axis;
+            gmm.means()
+                .iter()
+                .zip(gmm.covariances())
+                .map(|(mean, cov)| {
+                    let centre = [mean[layout.time] * period, mean[dim]];
+                    let c = [
+                        cov[(layout.time, layout.time)] * period * period,
+                        cov[(layout.time, dim)] * period,
+                        cov[(dim, dim)],
+                    ];
+                    ellipse(centre, c)
+                })
+                .collect()
+        });
+        let outputs = [hand, hand + 1, hand + 2];
+        let gmr = Gmr::new(
+            gmm,
+            &[layout.time],
+            &outputs,
+            GmrCovariance::TotalCovariance,
+        )
+        .ok()?;
+        let mut prediction = gmr.prediction();
+        let mut curves: [GmrCurve; 3] = Default::default();
+        let last = model.aligned_length.saturating_sub(1) as f64;
+        for i in 0..GMR_POINTS {
+            let step = last * i as f64 / (GMR_POINTS - 1) as f64;
+            if gmr.predict(&[step], &mut prediction).is_err() {
+                continue;
+            }
+            for (axis, curve) in curves.iter_mut().enumerate() {
+                let mean = prediction.mean()[axis];
+                let sd = prediction.covariance()[(axis, axis)].max(0.0).sqrt();
+                curve.t.push(step * period);
+                curve.mean.push([step * period, mean]);
+                curve.low.push(mean - 2.0 * sd);
+                curve.high.push(mean + 2.0 * sd);
+            }
+        }
+        Some(Self {
+            ellipses,
+            gmr: curves,
+        })
+    }
+}
+
+/// The 2σ ellipse of a 2D Gaussian at `centre` with covariance `[xx, xy, yy]`.
+fn ellipse(centre: [f64; 2], [xx, xy, yy]: [f64; 3]) -> Vec<[f64; 2]> {
+    // Eigen-decomposition of the symmetric 2x2 covariance.
+    let mean = (xx + yy) / 2.0;
+    let spread = (((xx - yy) / 2.0).powi(2) + xy * xy).sqrt();
+    let (l1, l2) = ((mean + spread).max(0.0), (mean - spread).max(0.0));
+    let angle = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let (sin, cos) = angle.sin_cos();
+    (0..=ELLIPSE_POINTS)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / ELLIPSE_POINTS as f64;
+            let (u, v) = (2.0 * l1.sqrt() * a.cos(), 2.0 * l2.sqrt() * a.sin());
+            [centre[0] + u * cos - v * sin, centre[1] + u * sin + v * cos]
+        })
+        .collect()
+}
+
+fn criterion_name(criterion: Criterion) -> &'static str {
+    match criterion {
+        Criterion::Aic => "AIC",
+        Criterion::Bic => "BIC",
+        Criterion::LeaveOneOut => "leave-one-out",
+        _ => "another criterion",
+    }
+}
+
+impl Workstation {
+    pub(super) fn learning_section(&mut self, ui: &mut egui::Ui) {
+        let choices = &mut self.choices;
+        ui.horizontal(|ui| {
+            ui.label("K");
+            ui.selectable_value(&mut choices.k_mode, KMode::Auto, "by criterion");
+            ui.selectable_value(&mut choices.k_mode, KMode::Fixed, "fixed");
+            match choices.k_mode {
+                KMode::Auto => {
+                    egui::ComboBox::from_label("criterion")
+                        .selected_text(criterion_name(choices.criterion))
+                        .show_ui(ui, |ui| {
+                            for c in [Criterion::Aic, Criterion::Bic, Criterion::LeaveOneOut] {
+                                ui.selectable_value(&mut choices.criterion, c, criterion_name(c));
+                            }
+                        });
+                    ui.add(
+                        egui::DragValue::new(&mut choices.k_max)
+                            .range(1..=20)
+                            .prefix("1..="),
+                    );
+                }
+                KMode::Fixed => {
+                    ui.add(
+                        egui::DragValue::new(&mut choices.fixed_k)
+                            .range(1..=30)
+                            .prefix("K = "),
+                    );
+                }
+            }
+        });
+        ui.checkbox(&mut choices.leave_one_out, "leave-one-out column");
+        let training_running = self.status.training.is_some();
+        ui.horizontal(|ui| {
+            let demos = self.library.loaded();
+            let train = ui.add_enabled(
+                !training_running && !demos.is_empty(),
+                egui::Button::new(format!("Train on {} demonstrations", demos.len())),
+            );
+            if train.clicked() {
+                let request = TrainRequest {
+                    demos,
+                    settings: self.choices.training_settings(),
+                    out: None,
+                };
+                self.notices.learning = self
+                    .session
+                    .train(request)
+                    .err()
+                    .map(|e| Err(e.to_string()));
+            }
+        });
+        if let Some(step) = self.status.training {
+            let (fraction, text) = match step {
+                TrainingStep::Aligning => (0.0, "aligning".to_owned()),
+                TrainingStep::Fitted { k, done, total } => (
+                    done as f32 / total as f32 * 0.5,
+                    format!("fitted K = {k} ({done} of {total})"),
+                ),
+                TrainingStep::LeftOut { k, done, total } => (
+                    0.5 + done as f32 / total as f32 * 0.5,
+                    format!("leave-one-out K = {k} ({done} of {total})"),
+                ),
+            };
+            ui.add(egui::ProgressBar::new(fraction).text(text).animate(true));
+        }
+        show_notice(ui, &self.notices.learning);
+        self.k_table(ui);
+        ui.horizontal(|ui| {
+            let label = ui.label("Model file");
+            let mut file = self.choices.model_file.display().to_string();
+            if ui
+                .text_edit_singleline(&mut file)
+                .labelled_by(label.id)
+                .changed()
+            {
+                self.choices.model_file = file.into();
+            }
+        });
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(self.model.is_some(), egui::Button::new("Save model"))
+                .clicked()
+            {
+                self.notices.learning = self.model.as_ref().map(|model| {
+                    model
+                        .write(&self.choices.model_file)
+                        .map(|()| format!("saved {}", self.choices.model_file.display()))
+                        .map_err(|e| e.to_string())
+                });
+            }
+            if ui.button("Load model").clicked() {
+                self.notices.learning = Some(match Model::read(&self.choices.model_file) {
+                    Ok(model) => {
+                        let text = format!(
+                            "loaded {} (K = {})",
+                            self.choices.model_file.display(),
+                            model.selection.k
+                        );
+                        self.model = Some(Arc::new(model));
+                        Ok(text)
+                    }
+                    Err(e) => Err(e.to_string()),
+                });
+            }
+        });
+    }
+
+    fn k_table(&mut self, ui: &mut egui::Ui) {
+        let Some(learned) = &self.training else {
+            return;
+        };
+        let selection = &learned.training.model.selection;
+        let chosen = selection.k;
+        let mut clicked = None;
+        egui::Grid::new("k table").striped(true).show(ui, |ui| {
+            for heading in ["K", "params", "log-lik", "AIC", "BIC", "LOO mm", "fit ms"] {
+                ui.strong(heading);
+            }
+            ui.end_row();
+            for row in &selection.table {
+                let mark = if row.k == chosen { " ◀" } else { "" };
+                if ui
+                    .selectable_label(self.selected_k == Some(row.k), format!("{}{mark}", row.k))
+                    .clicked()
+                {
+                    clicked = Some(row.k);
+                }
+                ui.label(row.n_parameters.to_string());
+                ui.label(format!("{:.0}", row.log_likelihood));
+                ui.label(format!("{:.0}", row.aic));
+                ui.label(format!("{:.0}", row.bic));
+                ui.label(
+                    row.loo
+                        .map_or("-".to_owned(), |l| format!("{:.1}", l * 1000.0)),
+                );
+                ui.label(format!("{:.0}", row.fit_ms));
+                ui.end_row();
+            }
+        });
+        match selection.criterion {
+            Some(c) => ui.label(format!(
+                "◀ chosen by {}; click a K to look at it or use it",
+                criterion_name(c)
+            )),
+            None => ui.label("◀ the K asked for"),
+        };
+        if let Some(k) = clicked {
+            self.select_k(k);
+        }
+    }
+
+    /// Shows `k` in the plots and makes its model the one reproductions use.
+    fn select_k(&mut self, k: usize) {
+        let Some(learned) = &self.training else {
+            return;
+        };
+        let training = &learned.training;
+        let model = if k == training.model.selection.k {
+            Some(training.model.clone())
+        } else {
+            training.model_with_k(k)
+        };
+        if let Some(model) = model {
+            self.selected_k = Some(k);
+            self.model = Some(Arc::new(model));
+        }
+    }
+
+    pub(super) fn trained(&mut self, result: Result<Arc<Training>, SessionError>) {
+        match result {
+            Ok(training) => {
+                let k = training.model.selection.k;
+                self.notices.learning = Some(Ok(format!(
+                    "trained on {} demonstrations: K = {k}",
+                    training.alignment.demonstrations.len()
+                )));
+                self.training = Some(Learned::new(training));
+                self.select_k(k);
+            }
+            Err(e) => self.notices.learning = Some(Err(e.to_string())),
+        }
+    }
+
+    pub(super) fn learning_plots(&mut self, ui: &mut egui::Ui) {
+        let (Some(learned), Some(k)) = (&mut self.training, self.selected_k) else {
+            ui.label("Train to see the K sweep, the GMM and the GMR.");
+            return;
+        };
+        let selection = learned.training.model.selection.clone();
+        ui.columns(5, |columns| {
+            criteria_plot(&mut columns[0], &selection, k);
+            loo_plot(&mut columns[1], &selection, k);
+            let Some(plots) = learned.plots(k) else {
+                columns[2].label("This K's mixture cannot be regressed.");
+                return;
+            };
+            for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+                let ui = &mut columns[2 + axis];
+                ui.label(format!("K = {k}: GMM and GMR of hand {name}, m"));
+                let curve = &plots.gmr[axis];
+                egui_plot::Plot::new(format!("gmr {name}"))
+                    .x_axis_label("s")
+                    .show(ui, |plot| {
+                        for (c, ellipse) in plots.ellipses[axis].iter().enumerate() {
+                            plot.polygon(egui_plot::Polygon::new(
+                                format!("component {}", c + 1),
+                                ellipse.clone(),
+                            ));
+                        }
+                        plot.add(egui_plot::FilledArea::new(
+                            "±2σ",
+                            &curve.t,
+                            &curve.low,
+                            &curve.high,
+                        ));
+                        plot.line(egui_plot::Line::new("GMR mean", curve.mean.clone()).width(2.0));
+                    });
+            }
+        });
+    }
+}
+
+fn criteria_plot(ui: &mut egui::Ui, selection: &embody_lbd::KSelection, k: usize) {
+    ui.label("Criteria against K");
+    let series = |f: fn(&embody_lbd::SweepRow) -> f64| -> Vec<[f64; 2]> {
+        selection.table.iter().map(|r| [r.k as f64, f(r)]).collect()
+    };
+    egui_plot::Plot::new("criteria")
+        .legend(egui_plot::Legend::default())
+        .x_axis_label("K")
+        .show(ui, |plot| {
+            plot.line(egui_plot::Line::new("AIC", series(|r| r.aic)));
+            plot.line(egui_plot::Line::new("BIC", series(|r| r.bic)));
+            plot.line(egui_plot::Line::new(
+                "-2 log-lik",
+                series(|r| -2.0 * r.log_likelihood),
+            ));
+            plot.vline(egui_plot::VLine::new("chosen", selection.k as f64));
+            plot.vline(
+                egui_plot::VLine::new("shown", k as f64)
+                    .style(egui_plot::LineStyle::dashed_loose()),
+            );
+        });
+}
+
+fn loo_plot(ui: &mut egui::Ui, selection: &embody_lbd::KSelection, k: usize) {
+    ui.label("Leave-one-out error, mm");
+    let points: Vec<[f64; 2]> = selection
+        .table
+        .iter()
+        .filter_map(|r| Some([r.k as f64, r.loo? * 1000.0]))
+        .collect();
+    egui_plot::Plot::new("loo")
+        .x_axis_label("K")
+        .show(ui, |plot| {
+            plot.line(egui_plot::Line::new("leave-one-out", points));
+            plot.vline(egui_plot::VLine::new("chosen", selection.k as f64));
+            plot.vline(
+                egui_plot::VLine::new("shown", k as f64)
+                    .style(egui_plot::LineStyle::dashed_loose()),
+            );
+        });
+}

@@ -1,0 +1,368 @@
+//! The desktop workstation: one egui window over a [`Session`] — the camera, the 3D Baxter,
+//! teleoperation with a desktop operator, the demonstrations, learning and reproduction — with a
+//! status bar and a Stop that always works. The 3D views draw with `embody-render` on eframe's
+//! own wgpu device.
+
+mod camera_view;
+mod choices;
+mod demos;
+mod demos_panel;
+mod desktop_operator;
+mod gpu_view;
+mod history;
+mod learning_panel;
+mod reproduce_panel;
+mod robot_view;
+mod status_bar;
+mod teleop_panel;
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use embody_lbd::Model;
+use embody_robot::{CommandLoopConfig, SceneState, TeleopConfig, Workspace};
+
+use crate::workstation::{Activity, Session, SessionError, SessionEvent, SessionStatus};
+use camera_view::CameraView;
+use choices::{Choices, PlotTab};
+use demos::DemoLibrary;
+use desktop_operator::DesktopOperator;
+use robot_view::{Overlay, RobotView};
+
+pub use crate::workstation::RobotChoice;
+
+/// How the window repaints when nothing happens: the robot moves, so about 30 times a second.
+const REPAINT_EVERY: Duration = Duration::from_millis(33);
+
+/// How `embody` opens the workstation.
+#[derive(Clone, Debug)]
+pub struct WorkstationOptions {
+    /// The robot.
+    pub robot: RobotChoice,
+    /// The camera to show first (a ROS topic or a simulated camera's name), overriding the
+    /// stored choice.
+    pub camera: Option<String>,
+}
+
+/// Why the window could not open.
+#[derive(Debug, thiserror::Error)]
+pub enum LaunchError {
+    /// No display to open a window on.
+    #[error(
+        "no display (DISPLAY and WAYLAND_DISPLAY are unset): the workstation needs a window; `embody demo` runs the mission headless"
+    )]
+    NoDisplay,
+    /// The robot's session did not start.
+    #[error(transparent)]
+    Session(SessionError),
+    /// eframe or the GPU refused.
+    #[error("opening the workstation window: {0}; `embody demo` runs the mission headless")]
+    Window(String),
+}
+
+/// Opens the workstation and runs it until its window closes.
+pub fn run(options: &WorkstationOptions) -> Result<(), LaunchError> {
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
+    if !has_display {
+        return Err(LaunchError::NoDisplay);
+    }
+    let session = Session::start(&options.robot).map_err(LaunchError::Session)?;
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("Embody")
+            .with_inner_size([1440.0, 900.0]),
+        renderer: eframe::Renderer::Wgpu,
+        ..eframe::NativeOptions::default()
+    };
+    let camera = options.camera.clone();
+    eframe::run_native(
+        "Embody",
+        native,
+        Box::new(move |cc| Ok(Box::new(Workstation::new(cc, session, camera)))),
+    )
+    .map_err(|e| LaunchError::Window(e.to_string()))
+}
+
+/// The 3D views, when eframe runs on wgpu.
+struct Views {
+    render: egui_wgpu::RenderState,
+    robot: RobotView,
+    camera: Option<CameraView>,
+}
+
+/// A message for the operator, shown in the panel where it happened.
+#[derive(Clone, Debug, Default)]
+struct Notices {
+    demos: Option<Result<String, String>>,
+    learning: Option<Result<String, String>>,
+    reproduce: Option<Result<String, String>>,
+    teleop: Option<Result<String, String>>,
+}
+
+/// The workstation app.
+pub struct Workstation {
+    session: Session,
+    choices: Choices,
+    library: DemoLibrary,
+    /// The selected demonstration (for its plot and rename).
+    selected_demo: Option<usize>,
+    rename_to: String,
+    import_from: String,
+    training: Option<learning_panel::Learned>,
+    /// The K shown in the learning plots and used when saving or reproducing.
+    selected_k: Option<usize>,
+    /// The model reproductions use.
+    model: Option<Arc<Model>>,
+    operator: DesktopOperator,
+    workspace: Workspace,
+    teleop_plots: teleop_panel::TeleopPlots,
+    reproduction_plots: reproduce_panel::ReproductionPlots,
+    notices: Notices,
+    views: Option<Views>,
+    /// The status this frame.
+    status: SessionStatus,
+    world: Option<SceneState>,
+}
+
+impl Workstation {
+    /// The workstation over `session`, with the operator's stored choices (and `camera`, when
+    /// given, as the camera shown).
+    pub fn new(cc: &eframe::CreationContext<'_>, session: Session, camera: Option<String>) -> Self {
+        let mut choices: Choices = cc
+            .storage
+            .and_then(|s| eframe::get_value(s, Choices::STORAGE_KEY))
+            .unwrap_or_default();
+        if camera.is_some() {
+            choices.camera = camera;
+        }
+        Self::with_choices(cc, session, choices)
+    }
+
+    /// The workstation with `choices` rather than the stored ones (tests give their own folders).
+    pub fn with_demos_dir(
+        cc: &eframe::CreationContext<'_>,
+        session: Session,
+        demos_dir: std::path::PathBuf,
+        model_file: std::path::PathBuf,
+    ) -> Self {
+        let choices = Choices {
+            demos_dir,
+            model_file,
+            ..Choices::default()
+        };
+        Self::with_choices(cc, session, choices)
+    }
+
+    fn with_choices(cc: &eframe::CreationContext<'_>, session: Session, choices: Choices) -> Self {
+        let mut notices = Notices::default();
+        let library = DemoLibrary::open(&choices.demos_dir).unwrap_or_else(|e| {
+            notices.demos = Some(Err(e));
+            DemoLibrary::default()
+        });
+        let views = cc.wgpu_render_state.as_ref().map(|render| Views {
+            robot: RobotView::new(render, session.baxter()),
+            camera: session.robot().cameras().ok().and_then(|_| {
+                CameraView::new(render, cc.egui_ctx.clone())
+                    .inspect_err(|e| notices.teleop = Some(Err(format!("camera view: {e}"))))
+                    .ok()
+            }),
+            render: render.clone(),
+        });
+        let teleop = TeleopConfig::for_baxter(session.baxter());
+        let status = session.status();
+        Self {
+            choices,
+            library,
+            selected_demo: None,
+            rename_to: String::new(),
+            import_from: String::new(),
+            training: None,
+            selected_k: None,
+            model: None,
+            operator: DesktopOperator::new(teleop.scale),
+            workspace: CommandLoopConfig::at_rate(100.0).workspace,
+            teleop_plots: teleop_panel::TeleopPlots::default(),
+            reproduction_plots: reproduce_panel::ReproductionPlots::default(),
+            notices,
+            views,
+            status,
+            world: None,
+            session,
+        }
+    }
+
+    /// The session the panel drives.
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
+    /// Takes what the session finished since the last frame.
+    fn take_events(&mut self) {
+        while let Some(event) = self.session.next_event(Duration::ZERO) {
+            match event {
+                SessionEvent::Recorded(result) => self.recorded(result),
+                SessionEvent::Trained(result) => self.trained(result),
+                SessionEvent::Reproduced(result) => self.reproduced(result),
+                SessionEvent::TableCleared(result) => self.table_cleared(result),
+            }
+        }
+    }
+
+    fn teleoperating(&self) -> bool {
+        matches!(self.status.activity, Activity::Teleoperating(_))
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui) {
+        let plots_height = (ui.available_height() * 0.38).max(160.0);
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(plots_height)
+            .show(ui, |ui| self.plots(ui));
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.columns(2, |columns| {
+                self.robot_view(&mut columns[0]);
+                self.camera_view(&mut columns[1]);
+            });
+        });
+    }
+
+    fn robot_view(&mut self, ui: &mut egui::Ui) {
+        let Some(views) = &mut self.views else {
+            ui.label("The 3D view needs eframe's wgpu renderer.");
+            return;
+        };
+        let targets = match &self.status.activity {
+            Activity::Teleoperating(teleop) => teleop.targets,
+            _ => [None, None],
+        };
+        let overlay = Overlay {
+            targets,
+            path: self.reproduction_plots.path(),
+            workspace: self.choices.show_workspace.then_some(&self.workspace),
+        };
+        let moved = views.robot.show(
+            ui,
+            &views.render,
+            self.session.baxter(),
+            self.status.state.as_ref(),
+            self.world.as_ref(),
+            &overlay,
+        );
+        if let Some(moved) = moved {
+            self.operator.drag_target(moved);
+        }
+    }
+
+    fn camera_view(&mut self, ui: &mut egui::Ui) {
+        let (Some(views), Ok(cameras)) = (&mut self.views, self.session.robot().cameras()) else {
+            ui.label("No camera: the robot offers none (or there is no GPU to draw it).");
+            return;
+        };
+        let Some(view) = &mut views.camera else {
+            ui.label("The camera view could not start.");
+            return;
+        };
+        let names = cameras.camera_names();
+        let current = self
+            .choices
+            .camera
+            .clone()
+            .filter(|c| names.contains(c))
+            .or_else(|| names.first().cloned());
+        let Some(mut camera) = current else {
+            ui.label("The robot offers no camera.");
+            return;
+        };
+        egui::ComboBox::from_label("Camera")
+            .selected_text(&camera)
+            .show_ui(ui, |ui| {
+                for name in &names {
+                    ui.selectable_value(&mut camera, name.clone(), name);
+                }
+            });
+        self.choices.camera = Some(camera.clone());
+        let pan = self.status.state.as_ref().map_or(0.0, |s| s.head.pan);
+        view.show(ui, &views.render, cameras.as_ref(), &camera, pan);
+    }
+
+    fn plots(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for (tab, name) in [
+                (PlotTab::Teleop, "Teleop plots"),
+                (PlotTab::Demonstrations, "Demonstration plots"),
+                (PlotTab::Learning, "Learning plots"),
+                (PlotTab::Reproduction, "Reproduction plots"),
+            ] {
+                ui.selectable_value(&mut self.choices.plot_tab, tab, name);
+            }
+        });
+        ui.separator();
+        match self.choices.plot_tab {
+            PlotTab::Teleop => self.teleop_plots.show(ui),
+            PlotTab::Demonstrations => self.demo_plots(ui),
+            PlotTab::Learning => self.learning_plots(ui),
+            PlotTab::Reproduction => self.reproduction_plots.show(ui),
+        }
+    }
+
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            egui::CollapsingHeader::new("Teleoperation")
+                .default_open(true)
+                .show(ui, |ui| self.teleop_section(ui));
+            egui::CollapsingHeader::new("Demonstrations")
+                .default_open(true)
+                .show(ui, |ui| self.demos_section(ui));
+            egui::CollapsingHeader::new("Learning")
+                .default_open(true)
+                .show(ui, |ui| self.learning_section(ui));
+            egui::CollapsingHeader::new("Reproduction")
+                .default_open(true)
+                .show(ui, |ui| self.reproduce_section(ui));
+        });
+    }
+}
+
+/// A notice under the part of the panel it concerns: green for done, red for an error.
+fn show_notice(ui: &mut egui::Ui, notice: &Option<Result<String, String>>) {
+    match notice {
+        Some(Ok(text)) => {
+            ui.colored_label(egui::Color32::from_rgb(110, 200, 110), text);
+        }
+        Some(Err(text)) => {
+            ui.colored_label(ui.visuals().error_fg_color, text);
+        }
+        None => {}
+    }
+}
+
+impl eframe::App for Workstation {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.status = self.session.status();
+        self.world = self.session.robot().link().scene();
+        self.take_events();
+        if self.teleoperating() {
+            if !ui.ctx().egui_wants_keyboard_input() {
+                ui.input(|i| self.operator.read_keys(i));
+            }
+            self.session.operator_frame(self.operator.frame());
+        }
+        self.teleop_plots
+            .sample(&self.status, &self.operator.frame());
+        self.reproduction_plots.sample(&self.status);
+        egui::Panel::top("top").show(ui, |ui| self.top_bar(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(380.0)
+            .show(ui, |ui| self.side_panel(ui));
+        self.central(ui);
+        ui.ctx().request_repaint_after(REPAINT_EVERY);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, Choices::STORAGE_KEY, &self.choices);
+    }
+}

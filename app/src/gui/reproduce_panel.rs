@@ -1,0 +1,249 @@
+//! Reproduction: the object and box, the rate and adaptive time scaling, Reproduce and Clear the
+//! table, progress and the per-step timing, and live plots of target against hand.
+
+use std::time::Instant;
+
+use nalgebra::Point3;
+
+use super::demos_panel::point_row;
+use super::history::Series;
+use super::{Workstation, show_notice};
+use crate::workstation::{
+    Activity, ClearTableRequest, ClearTableResult, Ending, ReproduceRequest, ReproductionProgress,
+    ReproductionResult, SessionError, SessionStatus,
+};
+
+/// Seconds of history in the reproduction plots: a whole reproduction.
+const WINDOW_SECS: f64 = 180.0;
+/// Most hand targets kept for the 3D view's path.
+const MAX_PATH: usize = 2000;
+/// Most objects Clear the table moves.
+const MAX_OBJECTS: usize = 10;
+
+impl Workstation {
+    pub(super) fn reproduce_section(&mut self, ui: &mut egui::Ui) {
+        point_row(
+            ui,
+            "p_o (object)",
+            &mut self.choices.object,
+            self.world
+                .as_ref()
+                .and_then(|w| w.objects.first())
+                .map(|o| o.pose_in_base.translation.vector.into()),
+        );
+        point_row(
+            ui,
+            "p_f (box)",
+            &mut self.choices.goal,
+            self.world
+                .as_ref()
+                .map(|w| w.container.bottom_center_in_base),
+        );
+        ui.horizontal(|ui| {
+            ui.add(
+                egui::DragValue::new(&mut self.choices.rate_hz)
+                    .range(1.0..=100.0)
+                    .suffix(" Hz"),
+            );
+            ui.checkbox(&mut self.choices.adaptive, "adaptive time scaling");
+        });
+        let idle = matches!(self.status.activity, Activity::Idle);
+        ui.horizontal(|ui| {
+            let can = idle && self.model.is_some();
+            if ui
+                .add_enabled(can, egui::Button::new("Reproduce"))
+                .clicked()
+            {
+                let result = self
+                    .reproduce_request()
+                    .map(|request| self.session.reproduce(request));
+                self.notices.reproduce = match result {
+                    Some(Err(e)) => Some(Err(e.to_string())),
+                    _ => Some(Ok("reproducing".to_owned())),
+                };
+                self.reproduction_plots.clear();
+            }
+            if ui
+                .add_enabled(can, egui::Button::new("Clear the table"))
+                .clicked()
+            {
+                let result = self.reproduce_request().map(|reproduction| {
+                    self.session.clear_table(ClearTableRequest {
+                        reproduction,
+                        max_objects: MAX_OBJECTS,
+                    })
+                });
+                self.notices.reproduce = match result {
+                    Some(Err(e)) => Some(Err(e.to_string())),
+                    _ => Some(Ok("clearing the table".to_owned())),
+                };
+                self.reproduction_plots.clear();
+            }
+            if self.model.is_none() {
+                ui.label("train or load a model first");
+            }
+        });
+        let progress = match &self.status.activity {
+            Activity::Reproducing(progress) => Some(*progress),
+            Activity::ClearingTable { done, current } => {
+                ui.label(format!("{done} objects in the box so far"));
+                *current
+            }
+            _ => None,
+        };
+        if let Some(p) = progress {
+            ui.add(egui::ProgressBar::new(p.fraction as f32).text(format!(
+                "step {} · gripper {:?} · target {}",
+                p.step,
+                p.grip,
+                if matches!(p.reach, embody_robot::Reach::Unreachable { .. }) {
+                    "unreachable"
+                } else {
+                    "in reach"
+                }
+            )));
+            let t = &p.timing;
+            ui.label(format!(
+                "step {:.1} ms: state {:.1} · policy {:.1} · IK {:.1} · command {:.1}",
+                t.total_secs() * 1e3,
+                t.state_read_secs * 1e3,
+                t.policy_secs * 1e3,
+                t.ik_secs * 1e3,
+                t.command_secs * 1e3
+            ));
+        }
+        show_notice(ui, &self.notices.reproduce);
+    }
+
+    fn reproduce_request(&self) -> Option<ReproduceRequest> {
+        let model = self.model.clone()?;
+        Some(ReproduceRequest {
+            object: self.choices.object.resolve(),
+            goal: self.choices.goal.resolve(),
+            rate_hz: self.choices.rate_hz,
+            adaptive: self.choices.adaptive,
+            ..ReproduceRequest::new(model)
+        })
+    }
+
+    pub(super) fn reproduced(&mut self, result: Result<ReproductionResult, SessionError>) {
+        self.notices.reproduce = Some(match result {
+            Ok(result) => outcome_text(&result),
+            Err(e) => Err(e.to_string()),
+        });
+    }
+
+    pub(super) fn table_cleared(&mut self, result: Result<ClearTableResult, SessionError>) {
+        self.notices.reproduce = Some(match result {
+            Ok(result) if result.clear => Ok(format!(
+                "the table is clear: {} objects moved",
+                result.objects.len()
+            )),
+            Ok(result) => Err(format!(
+                "{} objects moved; the table is not clear",
+                result.objects.len()
+            )),
+            Err(e) => Err(e.to_string()),
+        });
+    }
+}
+
+/// What a reproduction did, for the operator: success only when the task is done.
+fn outcome_text(result: &ReproductionResult) -> Result<String, String> {
+    let ending = match result.ending {
+        Ending::Finished => "finished",
+        Ending::Stopped => "stopped: the arm holds",
+        Ending::TimedOut => "timed out: the arm holds",
+    };
+    let task = match result.task {
+        Some(task) if task.grasped && task.in_box => "the object is in the box",
+        Some(task) if task.grasped => "the object was grasped but is not in the box",
+        Some(_) => "the object was never grasped",
+        None => "the robot cannot tell where the object is",
+    };
+    let text = format!("{ending} after {} steps; {task}", result.steps);
+    if result.succeeded() {
+        Ok(text)
+    } else {
+        Err(text)
+    }
+}
+
+/// Target against hand during a reproduction.
+pub(super) struct ReproductionPlots {
+    start: Instant,
+    target: [Series; 3],
+    hand: [Series; 3],
+    step_ms: Series,
+    path: Vec<Point3<f64>>,
+    last_step: Option<usize>,
+}
+
+impl Default for ReproductionPlots {
+    fn default() -> Self {
+        Self {
+            start: Instant::now(),
+            target: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
+            hand: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
+            step_ms: Series::new(WINDOW_SECS),
+            path: Vec::new(),
+            last_step: None,
+        }
+    }
+}
+
+impl ReproductionPlots {
+    fn clear(&mut self) {
+        *self = Self::default();
+    }
+
+    /// The hand targets so far, for the 3D view.
+    pub(super) fn path(&self) -> &[Point3<f64>] {
+        &self.path
+    }
+
+    pub(super) fn sample(&mut self, status: &SessionStatus) {
+        let progress: Option<ReproductionProgress> = match &status.activity {
+            Activity::Reproducing(p) => Some(*p),
+            Activity::ClearingTable { current, .. } => *current,
+            _ => None,
+        };
+        let Some(p) = progress else { return };
+        if self.last_step == Some(p.step) {
+            return;
+        }
+        self.last_step = Some(p.step);
+        let t = self.start.elapsed().as_secs_f64();
+        for axis in 0..3 {
+            self.target[axis].push(t, p.target[axis]);
+            self.hand[axis].push(t, p.hand[axis]);
+        }
+        self.step_ms.push(t, p.timing.total_secs() * 1e3);
+        if self.path.len() < MAX_PATH {
+            self.path.push(p.target);
+        }
+    }
+
+    pub(super) fn show(&self, ui: &mut egui::Ui) {
+        ui.columns(4, |columns| {
+            for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+                let ui = &mut columns[axis];
+                ui.label(format!("Hand {name}, m"));
+                egui_plot::Plot::new(format!("reproduction {name}"))
+                    .legend(egui_plot::Legend::default())
+                    .x_axis_label("s")
+                    .show(ui, |plot| {
+                        plot.line(egui_plot::Line::new("target", self.target[axis].drawn()));
+                        plot.line(egui_plot::Line::new("hand", self.hand[axis].drawn()));
+                    });
+            }
+            let ui = &mut columns[3];
+            ui.label("Step time, ms");
+            egui_plot::Plot::new("reproduction timing")
+                .x_axis_label("s")
+                .show(ui, |plot| {
+                    plot.line(egui_plot::Line::new("step", self.step_ms.drawn()));
+                });
+        });
+    }
+}

@@ -1,0 +1,156 @@
+//! The 3D view: the URDF Baxter at the live joint state, the simulator's world, and the overlays
+//! (each arm's IK target, the workspace box, a reproduction's target path). A drag orbits, a
+//! right-drag pans, the wheel zooms; a drag with Ctrl held moves the desktop operator's hand.
+
+use egui_wgpu::RenderState;
+use embody_render::{
+    LineSegment, OffscreenTarget, OrbitCamera, SceneRenderer, SceneView, axes, box_wireframe,
+};
+use embody_robot::{Baxter, RobotState, SceneState, Workspace};
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use super::gpu_view::GpuView;
+use crate::robot_scene::{RobotScene, Viewpoint};
+
+/// The view's vertical field of view.
+const FOV_RAD: f32 = 0.8;
+/// Orbit radians per point dragged.
+const ORBIT_RAD_PER_POINT: f32 = 0.008;
+
+/// What is drawn over the robot.
+pub(super) struct Overlay<'a> {
+    /// Each arm's endpoint target (left, right).
+    pub(super) targets: [Option<Point3<f64>>; 2],
+    /// The reproduction's hand targets so far.
+    pub(super) path: &'a [Point3<f64>],
+    pub(super) workspace: Option<&'a Workspace>,
+}
+
+/// The 3D view's renderer and camera.
+pub(super) struct RobotView {
+    gpu: GpuView,
+    renderer: SceneRenderer,
+    robot: RobotScene,
+    view: SceneView,
+    pub(super) camera: OrbitCamera,
+}
+
+impl RobotView {
+    pub(super) fn new(render: &RenderState, baxter: &Baxter) -> Self {
+        let mut renderer = SceneRenderer::new(&render.device, OffscreenTarget::COLOR_FORMAT);
+        let robot = RobotScene::new(&render.device, &mut renderer, baxter);
+        let view = renderer.create_view(&render.device, "robot view");
+        Self {
+            gpu: GpuView::new(render, "robot view"),
+            renderer,
+            robot,
+            view,
+            camera: OrbitCamera::default(),
+        }
+    }
+
+    /// Draws the view into `ui`'s space; returns how far a Ctrl-drag moved, base frame metres.
+    pub(super) fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        render: &RenderState,
+        baxter: &Baxter,
+        state: Option<&RobotState>,
+        world: Option<&SceneState>,
+        overlay: &Overlay<'_>,
+    ) -> Option<Vector3<f64>> {
+        let size = ui.available_size().max(egui::vec2(64.0, 64.0));
+        let pixels = (size * ui.ctx().pixels_per_point()).round();
+        let [width, height] = [pixels.x as u32, pixels.y as u32];
+        let response = ui
+            .add(self.gpu.image(size).sense(egui::Sense::click_and_drag()))
+            .on_hover_text(
+                "Drag: orbit · right-drag: pan · wheel: zoom · Ctrl-drag: move the hand",
+            );
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Robot view"));
+        let moved = self.handle_input(ui, &response, size.y);
+        let camera = self.camera.view_camera(width, height, FOV_RAD);
+        if let Some(state) = state {
+            let mut scene = self.robot.scene(baxter, state, world, Viewpoint::Outside);
+            scene.lines = overlay_lines(overlay);
+            let target = self.gpu.target(render, [width, height]);
+            match self.renderer.prepare(
+                &render.device,
+                &render.queue,
+                &mut self.view,
+                &camera,
+                &scene,
+            ) {
+                Ok(()) => target.draw(
+                    &render.device,
+                    &render.queue,
+                    "robot view",
+                    crate::theme::BACKGROUND,
+                    true,
+                    |pass| self.renderer.paint(pass, &self.view),
+                ),
+                Err(e) => tracing::warn!("robot view: {e}"),
+            }
+        }
+        moved
+    }
+
+    fn handle_input(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        height_points: f32,
+    ) -> Option<Vector3<f64>> {
+        let delta = response.drag_delta();
+        // Metres per point at the orbit target's distance.
+        let metres_per_point = 2.0 * (FOV_RAD / 2.0).tan() * self.camera.distance_m / height_points;
+        let world_from_view = self.camera.world_from_view();
+        // The optical frame: x right, y down on the screen.
+        let on_screen = |d: egui::Vec2| {
+            world_from_view.rotation * Vector3::new(d.x, d.y, 0.0) * metres_per_point
+        };
+        let mut moved = None;
+        if response.dragged_by(egui::PointerButton::Primary) {
+            if ui.input(|i| i.modifiers.command) {
+                moved = Some(on_screen(delta).cast::<f64>());
+            } else {
+                self.camera.orbit(
+                    -delta.x * ORBIT_RAD_PER_POINT,
+                    delta.y * ORBIT_RAD_PER_POINT,
+                );
+            }
+        } else if response.dragged_by(egui::PointerButton::Secondary) {
+            self.camera.target -= on_screen(delta);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.camera.zoom((-scroll * 0.002).exp());
+            }
+        }
+        moved
+    }
+}
+
+fn overlay_lines(overlay: &Overlay<'_>) -> Vec<LineSegment> {
+    let mut lines = Vec::new();
+    for target in overlay.targets.iter().flatten() {
+        let at = Isometry3::translation(target.x as f32, target.y as f32, target.z as f32);
+        lines.extend(axes(&at, 0.08));
+    }
+    if let Some(workspace) = overlay.workspace {
+        let centre = nalgebra::center(&workspace.min, &workspace.max).cast::<f32>();
+        let size = (workspace.max - workspace.min).cast::<f32>();
+        lines.extend(box_wireframe(
+            &Isometry3::translation(centre.x, centre.y, centre.z),
+            [size.x, size.y, size.z],
+            crate::theme::WORKSPACE,
+        ));
+    }
+    lines.extend(overlay.path.windows(2).map(|pair| LineSegment {
+        start: pair[0].cast::<f32>(),
+        end: pair[1].cast::<f32>(),
+        color: crate::theme::TARGET_PATH,
+    }));
+    lines
+}

@@ -1,0 +1,306 @@
+//! The desktop workstation, driven through its widgets' AccessKit labels by `egui_kittest` and
+//! drawn by eframe's wgpu renderer on Mesa, on the in-process simulated Baxter: record and stop,
+//! train and the K table, reproduce into the box, Stop holds the arm, a corrupt demonstration
+//! listed with its error, the desktop operator's drag, and a snapshot of the whole window.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
+mod util;
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use embody::gui::Workstation;
+use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
+use embody_lbd::{ReadSettings, read_demonstration};
+use util::demos::write_demos;
+
+const WINDOW: Vec2 = Vec2::new(1440.0, 900.0);
+
+/// A workstation on the simulator over `dir`'s `demos/` and `model.json`; `None` (skipped, or a
+/// failure under CI) where there is no wgpu adapter.
+fn workstation(test: &str, dir: &Path, camera_fps: f64) -> Option<Harness<'static, Workstation>> {
+    // Says why it skips, and fails under CI=true, as the render tests do.
+    drop(embody_render::testing::device(test)?);
+    let session = Session::start(&RobotChoice::Sim(SimChoice {
+        camera_fps,
+        ..SimChoice::default()
+    }))
+    .unwrap();
+    session.wait_for_state(Duration::from_secs(5)).unwrap();
+    let (demos, model) = (dir.join("demos"), dir.join("model.json"));
+    let harness = Harness::builder()
+        .with_size(WINDOW)
+        .wgpu()
+        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, demos, model));
+    Some(harness)
+}
+
+/// Steps the real app in real time until `done`, or fails naming `what`.
+fn step_until(
+    harness: &mut Harness<'_, Workstation>,
+    limit: Duration,
+    what: &str,
+    mut done: impl FnMut(&Harness<'_, Workstation>) -> bool,
+) {
+    let deadline = Instant::now() + limit;
+    loop {
+        harness.step();
+        if done(harness) {
+            return;
+        }
+        assert!(Instant::now() < deadline, "{what} within {limit:?}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn shows(harness: &Harness<'_, Workstation>, text: &str) -> bool {
+    harness.query_by_label_contains(text).is_some()
+}
+
+/// Trains on the six test demonstrations with a fixed K and no leave-one-out (quick in a debug
+/// build), through the panel's own controls.
+fn train(harness: &mut Harness<'_, Workstation>) {
+    harness.get_by_label("fixed").click();
+    harness.get_by_label("leave-one-out column").click();
+    harness.step();
+    harness.get_by_label("Train on 6 demonstrations").click();
+    step_until(harness, Duration::from_secs(180), "training ends", |h| {
+        shows(h, "trained on 6 demonstrations")
+    });
+}
+
+#[test]
+fn record_then_stop_writes_a_demonstration_that_loads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(mut harness) = workstation("gui_record", dir.path(), 0.0) else {
+        return;
+    };
+    harness.step();
+    harness.get_by_label("Record").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(10),
+        "the recording runs",
+        |h| {
+            h.state()
+                .session()
+                .status()
+                .recording
+                .is_some_and(|r| r.secs > 1.0)
+        },
+    );
+    harness.get_by_label("Stop recording").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(20),
+        "the files are finished",
+        |h| shows(h, "recorded "),
+    );
+    assert!(
+        shows(&harness, "demo-001"),
+        "the new demonstration is listed"
+    );
+    let csv = dir.path().join("demos/demo-001.csv");
+    let demo = read_demonstration(&csv, &ReadSettings::default())
+        .unwrap()
+        .demonstration;
+    assert!(demo.len() > 50, "{} samples", demo.len());
+    assert!(dir.path().join("demos/demo-001.mcap").exists());
+}
+
+#[test]
+fn a_corrupt_demonstration_is_listed_with_its_error_and_the_others_still_train() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    std::fs::create_dir(&demos).unwrap();
+    write_demos(&demos);
+    std::fs::write(demos.join("demo-bad.csv"), "time,right_x\n0,oops\n").unwrap();
+    let Some(mut harness) = workstation("gui_corrupt", dir.path(), 0.0) else {
+        return;
+    };
+    harness.step();
+    assert!(
+        shows(&harness, "demo-bad.csv:"),
+        "the error names the file and line"
+    );
+    train(&mut harness);
+    assert!(shows(&harness, "K = 8"), "the K the operator asked for");
+}
+
+#[test]
+fn the_trained_model_reproduces_into_the_box_and_stop_holds_the_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("demos")).unwrap();
+    write_demos(&dir.path().join("demos"));
+    let Some(mut harness) = workstation("gui_reproduce", dir.path(), 0.0) else {
+        return;
+    };
+    harness.step();
+    train(&mut harness);
+    assert!(shows(&harness, "params"), "the K table");
+    harness.get_by_label("Learning plots").click();
+    harness.step();
+    assert!(shows(&harness, "Criteria against K"), "the criteria plot");
+
+    harness.get_by_label("Reproduce").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(120),
+        "the reproduction ends",
+        |h| shows(h, "after ") && matches!(h.state().session().status().activity, Activity::Idle),
+    );
+    assert!(
+        shows(&harness, "finished after") && shows(&harness, "the object is in the box"),
+        "{:?}",
+        harness.query_by_label_contains("after ")
+    );
+
+    // Again (the cube is in the box now; it does not matter) and Stop part way: the arm comes
+    // to rest.
+    harness.get_by_label("Reproduce").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(30),
+        "the reproduction runs",
+        |h| matches!(h.state().session().status().activity, Activity::Reproducing(p) if p.step >= 10),
+    );
+    harness.get_by_label("Stop").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(5),
+        "the reproduction stops",
+        |h| shows(h, "stopped: the arm holds"),
+    );
+    std::thread::sleep(Duration::from_millis(200));
+    let state = harness.state().session().status().state.unwrap();
+    let speed = state
+        .right
+        .velocities
+        .to_array()
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(
+        speed < 0.02,
+        "the right arm still moves at {speed} rad/s 0.2 s after Stop"
+    );
+}
+
+#[test]
+fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(mut harness) = workstation("gui_drag", dir.path(), 0.0) else {
+        return;
+    };
+    harness.step();
+    harness.get_by_label("Teleoperate").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(5),
+        "teleoperation starts",
+        |h| {
+            matches!(
+                h.state().session().status().activity,
+                Activity::Teleoperating(_)
+            )
+        },
+    );
+    // Grip: the right arm streams (the clutch engages where the hand is).
+    harness.key_down(egui::Key::G);
+    for _ in 0..5 {
+        harness.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.key_up(egui::Key::G);
+    let target = |h: &Harness<'_, Workstation>| match h.state().session().status().activity {
+        Activity::Teleoperating(t) => t.targets[1],
+        _ => None,
+    };
+    step_until(
+        &mut harness,
+        Duration::from_secs(5),
+        "the right arm streams",
+        |h| target(h).is_some(),
+    );
+    let before = target(&harness).unwrap();
+
+    // Ctrl-drag upwards across the 3D view.
+    let centre = harness.get_by_label("Robot view").rect().center();
+    let ctrl = Modifiers::COMMAND;
+    harness.event(Event::PointerMoved(centre));
+    harness.step();
+    harness.event_modifiers(
+        Event::PointerButton {
+            pos: centre,
+            button: PointerButton::Primary,
+            pressed: true,
+            modifiers: ctrl,
+        },
+        ctrl,
+    );
+    let mut at = centre;
+    for _ in 0..20 {
+        at = Pos2::new(at.x, at.y - 4.0);
+        harness.event_modifiers(Event::PointerMoved(at), ctrl);
+        harness.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.event_modifiers(
+        Event::PointerButton {
+            pos: at,
+            button: PointerButton::Primary,
+            pressed: false,
+            modifiers: ctrl,
+        },
+        ctrl,
+    );
+    harness.step();
+    let after = target(&harness).unwrap();
+    let moved = after - before;
+    assert!(
+        moved.z > 0.03 && moved.xy().norm() < moved.z,
+        "the target moved up: {moved}"
+    );
+    step_until(
+        &mut harness,
+        Duration::from_secs(5),
+        "the arm follows",
+        |h| {
+            let hand = h
+                .state()
+                .session()
+                .status()
+                .state
+                .unwrap()
+                .right
+                .endpoint_in_base;
+            (hand.translation.vector - after.coords).norm() < 0.01
+        },
+    );
+}
+
+#[test]
+fn the_workstation_window_matches_its_snapshot() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("demos")).unwrap();
+    write_demos(&dir.path().join("demos"));
+    let Some(mut harness) = workstation("gui_snapshot", dir.path(), 25.0) else {
+        return;
+    };
+    step_until(
+        &mut harness,
+        Duration::from_secs(20),
+        "the camera shows",
+        |h| h.query_by_label("Camera view").is_some(),
+    );
+    harness.get_by_label("Demonstration plots").click();
+    for _ in 0..3 {
+        harness.step();
+    }
+    // The live numbers (message rates, frame rate and age) differ from run to run.
+    let options = egui_kittest::SnapshotOptions::default().max_failed_pixels(4000);
+    harness.snapshot_options("workstation", &options);
+}
