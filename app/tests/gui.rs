@@ -58,7 +58,7 @@ fn step_until(
 }
 
 fn shows(harness: &Harness<'_, Workstation>, text: &str) -> bool {
-    harness.query_by_label_contains(text).is_some()
+    harness.query_all_by_label_contains(text).next().is_some()
 }
 
 /// Trains on the six test demonstrations with a fixed K and no leave-one-out (quick in a debug
@@ -146,21 +146,7 @@ fn the_trained_model_reproduces_into_the_box_and_stop_holds_the_arm() {
     harness.step();
     assert!(shows(&harness, "Criteria against K"), "the criteria plot");
 
-    harness.get_by_label("Reproduce").click();
-    step_until(
-        &mut harness,
-        Duration::from_secs(120),
-        "the reproduction ends",
-        |h| shows(h, "after ") && matches!(h.state().session().status().activity, Activity::Idle),
-    );
-    assert!(
-        shows(&harness, "finished after") && shows(&harness, "the object is in the box"),
-        "{:?}",
-        harness.query_by_label_contains("after ")
-    );
-
-    // Again (the cube is in the box now; it does not matter) and Stop part way: the arm comes
-    // to rest.
+    // Stop part way: the arm comes to rest.
     harness.get_by_label("Reproduce").click();
     step_until(
         &mut harness,
@@ -186,6 +172,20 @@ fn the_trained_model_reproduces_into_the_box_and_stop_holds_the_arm() {
     assert!(
         speed < 0.02,
         "the right arm still moves at {speed} rad/s 0.2 s after Stop"
+    );
+
+    // And a whole reproduction from there puts the cube in the box.
+    harness.get_by_label("Reproduce").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(120),
+        "the reproduction ends",
+        |h| shows(h, "after ") && matches!(h.state().session().status().activity, Activity::Idle),
+    );
+    assert!(
+        shows(&harness, "finished after") && shows(&harness, "the object is in the box"),
+        "{:?}",
+        harness.query_by_label_contains("after ")
     );
 }
 
@@ -227,7 +227,8 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
     );
     let before = target(&harness).unwrap();
 
-    // Ctrl-drag upwards across the 3D view.
+    // Ctrl-drag downwards across the 3D view (towards the table: Baxter's neutral hand is near
+    // the top of its reach).
     let centre = harness.get_by_label("Robot view").rect().center();
     let ctrl = Modifiers::COMMAND;
     harness.event(Event::PointerMoved(centre));
@@ -242,8 +243,8 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
         ctrl,
     );
     let mut at = centre;
-    for _ in 0..20 {
-        at = Pos2::new(at.x, at.y - 4.0);
+    for _ in 0..10 {
+        at = Pos2::new(at.x, at.y + 4.0);
         harness.event_modifiers(Event::PointerMoved(at), ctrl);
         harness.step();
         std::thread::sleep(Duration::from_millis(20));
@@ -261,25 +262,30 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
     let after = target(&harness).unwrap();
     let moved = after - before;
     assert!(
-        moved.z > 0.03 && moved.xy().norm() < moved.z,
-        "the target moved up: {moved}"
+        moved.z < -0.03 && moved.xy().norm() < -moved.z,
+        "the target moved down: {moved}"
     );
-    step_until(
-        &mut harness,
-        Duration::from_secs(5),
-        "the arm follows",
-        |h| {
-            let hand = h
-                .state()
-                .session()
-                .status()
-                .state
-                .unwrap()
-                .right
-                .endpoint_in_base;
-            (hand.translation.vector - after.coords).norm() < 0.01
-        },
-    );
+    let deadline = Instant::now() + Duration::from_secs(5);
+    loop {
+        harness.step();
+        let status = harness.state().session().status();
+        let hand = status
+            .state
+            .unwrap()
+            .right
+            .endpoint_in_base
+            .translation
+            .vector;
+        if (hand - after.coords).norm() < 0.01 {
+            break;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the arm follows: hand {hand}, target {after}, {:?}",
+            status.activity
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
 }
 
 #[test]

@@ -274,7 +274,7 @@ impl Workstation {
             }
             ui.end_row();
             for row in &selection.table {
-                let mark = if row.k == chosen { " ◀" } else { "" };
+                let mark = if row.k == chosen { " *" } else { "" };
                 if ui
                     .selectable_label(self.selected_k == Some(row.k), format!("{}{mark}", row.k))
                     .clicked()
@@ -295,10 +295,10 @@ impl Workstation {
         });
         match selection.criterion {
             Some(c) => ui.label(format!(
-                "◀ chosen by {}; click a K to look at it or use it",
+                "* chosen by {}; click a K to look at it or use it",
                 criterion_name(c)
             )),
-            None => ui.label("◀ the K asked for"),
+            None => ui.label("* the K asked for"),
         };
         if let Some(k) = clicked {
             self.select_k(k);

@@ -57,7 +57,7 @@ impl Workstation {
                     ui.colored_label(
                         ui.visuals().error_fg_color,
                         format!(
-                            "● recording {} ({} samples, {:.1} s)",
+                            "REC {} ({} samples, {:.1} s)",
                             recording.file.display(),
                             recording.samples,
                             recording.secs
