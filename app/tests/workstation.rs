@@ -10,6 +10,10 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+mod util;
+
+use util::demos::write_demos;
+
 use embody::workstation::{
     Activity, Ending, Evidence, RecordRequest, ReproduceRequest, RobotChoice, Session,
     SessionEvent, SimChoice, TaskOutcome, TrainRequest,
