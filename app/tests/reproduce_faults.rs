@@ -7,32 +7,45 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
 #[path = "../../robot/tests/util/mod.rs"]
+mod ros_peers;
 mod util;
-
-mod demos;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
+use embody_lbd::{KChoice, ReadSettings, TrainingSettings};
 use embody_robot::SceneConfig;
 
 /// One reproduction at a time: three simulators and reproducers on two loaded cores would be a
 /// test of the machine.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
+/// The model of the default scene's demonstrations at K = 8 (the session tests' choice),
+/// trained once for every test here.
 fn model() -> &'static Path {
     static MODEL: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
     let (_, path) = MODEL.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
-        let path = demos::trained_model(dir.path());
+        let demos = dir.path().join("demos");
+        std::fs::create_dir(&demos).unwrap();
+        util::demos::write_demos(&demos);
+        let read = embody_lbd::read_demonstration_folder(&demos, &ReadSettings::default()).unwrap();
+        let settings = TrainingSettings {
+            k: KChoice::Fixed(8),
+            leave_one_out: false,
+            ..TrainingSettings::default()
+        };
+        let training = embody_lbd::train(&read.demonstrations, &settings).unwrap();
+        let path = dir.path().join("model.json");
+        training.model.write(&path).unwrap();
         (dir, path)
     });
     path
 }
 
-fn embody(core: &util::Roscore) -> Command {
+fn embody(core: &ros_peers::Roscore) -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_embody"));
     command
         .env("ROS_MASTER_URI", core.uri())
@@ -53,7 +66,7 @@ impl Drop for Running {
     }
 }
 
-fn spawn_sim(core: &util::Roscore) -> Running {
+fn spawn_sim(core: &ros_peers::Roscore) -> Running {
     Running(
         embody(core)
             .args(["sim", "--camera-fps", "0"])
@@ -85,7 +98,7 @@ fn box_position() -> String {
     format!("{},{},{}", p.x, p.y, p.z)
 }
 
-fn reproduce(core: &util::Roscore, p_o: &str, extra: &[&str]) -> Child {
+fn reproduce(core: &ros_peers::Roscore, p_o: &str, extra: &[&str]) -> Child {
     embody(core)
         .arg("reproduce")
         .arg(model())
@@ -131,7 +144,7 @@ rospy.spin()
 "#;
 
 /// Whether the right arm moves more than `threshold_rad` within `limit`.
-fn right_arm_moves(core: &util::Roscore, threshold_rad: f64, limit: Duration) -> bool {
+fn right_arm_moves(core: &ros_peers::Roscore, threshold_rad: f64, limit: Duration) -> bool {
     let out = core.run(
         "/usr/bin/python3",
         &["-c", WAIT_FOR_MOTION, &threshold_rad.to_string()],
@@ -151,7 +164,7 @@ fn text(out: &Output) -> (String, String) {
 fn a_robot_restarted_mid_reproduction_stops_it_and_the_fresh_arm_is_driven_only_when_asked() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     model();
-    let Some(core) = util::Roscore::start() else {
+    let Some(core) = ros_peers::Roscore::start() else {
         return;
     };
     let sim = spawn_sim(&core);
@@ -200,7 +213,7 @@ fn a_robot_restarted_mid_reproduction_stops_it_and_the_fresh_arm_is_driven_only_
 fn a_joint_state_jump_stops_the_reproduction() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     model();
-    let Some(core) = util::Roscore::start() else {
+    let Some(core) = ros_peers::Roscore::start() else {
         return;
     };
     let sim = spawn_sim(&core);
@@ -239,7 +252,7 @@ fn a_joint_state_jump_stops_the_reproduction() {
 fn a_gripper_that_closes_on_nothing_fails_the_reproduction() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     model();
-    let Some(core) = util::Roscore::start() else {
+    let Some(core) = ros_peers::Roscore::start() else {
         return;
     };
     let sim = spawn_sim(&core);
@@ -268,7 +281,7 @@ fn a_gripper_that_closes_on_nothing_fails_the_reproduction() {
 fn a_fault_free_reproduction_grasps_the_cube_and_succeeds() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     model();
-    let Some(core) = util::Roscore::start() else {
+    let Some(core) = ros_peers::Roscore::start() else {
         return;
     };
     let sim = spawn_sim(&core);

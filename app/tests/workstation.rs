@@ -4,8 +4,6 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
-mod demos;
-
 use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -113,7 +111,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos");
     std::fs::create_dir(&demos).unwrap();
-    demos::write_demos(&demos);
+    write_demos(&demos);
     let model = dir.path().join("model.json");
     let training = train(
         &session,
@@ -162,7 +160,7 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos");
     std::fs::create_dir(&demos).unwrap();
-    demos::write_demos(&demos);
+    write_demos(&demos);
     let training = train(
         &session,
         read_demonstration_folder(&demos, &ReadSettings::default())

@@ -150,16 +150,16 @@ impl Workstation {
 
 /// What a reproduction did, for the operator: success only when the task is done.
 fn outcome_text(result: &ReproductionResult) -> Result<String, String> {
-    let ending = match result.ending {
-        Ending::Finished => "finished",
-        Ending::Stopped => "stopped: the arm holds",
-        Ending::TimedOut => "timed out: the arm holds",
+    let ending = match &result.ending {
+        Ending::Finished => "finished".to_owned(),
+        Ending::Stopped => "stopped: the arm holds".to_owned(),
+        Ending::TimedOut => "timed out: the arm holds".to_owned(),
+        Ending::Interrupted(cause) => format!("interrupted: {cause}; the arm holds"),
     };
     let task = match result.task {
-        Some(task) if task.grasped && task.in_box => "the object is in the box",
-        Some(task) if task.grasped => "the object was grasped but is not in the box",
-        Some(_) => "the object was never grasped",
-        None => "the robot cannot tell where the object is",
+        task if task.grasped && task.in_box => "the object is in the box",
+        task if task.grasped => "the object was grasped but is not in the box",
+        _ => "the object was never grasped",
     };
     let text = format!("{ending} after {} steps; {task}", result.steps);
     if result.succeeded() {
