@@ -55,6 +55,17 @@ pub fn ros_now() -> Time {
     }
 }
 
+/// `secs` seconds since the epoch as a ROS time.
+pub fn ros_time(secs: f64) -> Time {
+    let whole = secs.floor();
+    Time {
+        secs: i32::try_from(whole as i64).unwrap_or(i32::MAX),
+        nsecs: i32::try_from(((secs - whole) * 1e9) as i64)
+            .unwrap_or(0)
+            .min(999_999_999),
+    }
+}
+
 /// A ROS time in seconds.
 pub fn secs(time: &Time) -> f64 {
     f64::from(time.secs) + f64::from(time.nsecs) * 1e-9

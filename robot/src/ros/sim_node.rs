@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 use roslibrust::RosMessageType;
+use roslibrust::codegen::integral_types::Time;
 use roslibrust::ros1::Publisher;
 use tokio::task::JoinSet;
 
@@ -20,7 +21,7 @@ use super::sim_ik_service;
 use crate::warn_limit::WarnLimiter;
 use crate::{
     Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
-    ObjectDetector, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
+    ObjectDetector, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink, StateStream,
 };
 
 /// The hardware id the simulated grippers report (commands must carry it, as on Baxter).
@@ -143,6 +144,17 @@ async fn advertise<T: RosMessageType>(
     latching: bool,
 ) -> Result<Publisher<T>, String> {
     node.advertise::<T>(topic, 10, latching).await
+}
+
+/// States the state loop can fall behind the simulator by: 1 s at 100 Hz. A publisher's queue
+/// holds as many, so that catching up loses nothing on the way to each subscriber.
+const STATE_BACKLOG: usize = 100;
+
+async fn advertise_state<T: RosMessageType>(
+    node: &RosNode,
+    topic: &str,
+) -> Result<Publisher<T>, String> {
+    node.advertise::<T>(topic, STATE_BACKLOG, false).await
 }
 
 async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Result<(), String> {
@@ -275,33 +287,39 @@ struct StatePublishers {
 impl StatePublishers {
     async fn advertise(node: &RosNode) -> Result<Self, String> {
         Ok(Self {
-            joint_states: advertise(node, names::JOINT_STATES, false).await?,
+            joint_states: advertise_state(node, names::JOINT_STATES).await?,
             endpoints: [
-                advertise(node, &names::endpoint_state(Side::Left), false).await?,
-                advertise(node, &names::endpoint_state(Side::Right), false).await?,
+                advertise_state(node, &names::endpoint_state(Side::Left)).await?,
+                advertise_state(node, &names::endpoint_state(Side::Right)).await?,
             ],
             grippers: [
-                advertise(node, &names::gripper_state(Side::Left), false).await?,
-                advertise(node, &names::gripper_state(Side::Right), false).await?,
+                advertise_state(node, &names::gripper_state(Side::Left)).await?,
+                advertise_state(node, &names::gripper_state(Side::Right)).await?,
             ],
-            head: advertise(node, names::HEAD_STATE, false).await?,
+            head: advertise_state(node, names::HEAD_STATE).await?,
         })
     }
 
-    /// Publishes `state`; `seq` numbers the joint states (as roscpp and rospy number every
-    /// message of a publisher).
-    async fn publish(&self, baxter: &Baxter, state: &RobotState, seq: u32) -> Result<(), String> {
+    /// Publishes `state`, stamped `stamp`; `seq` numbers the joint states (as roscpp and rospy
+    /// number every message of a publisher).
+    async fn publish(
+        &self,
+        baxter: &Baxter,
+        state: &RobotState,
+        stamp: Time,
+        seq: u32,
+    ) -> Result<(), String> {
         let mut joint_states = convert::joint_state_msg(state);
         joint_states.header.seq = seq;
+        joint_states.header.stamp = stamp.clone();
         publish(&self.joint_states, &joint_states).await?;
         for side in Side::BOTH {
             let arm = state.arm(side);
-            publish(
-                &self.endpoints[side as usize],
-                &endpoint_msg(baxter, side, state),
-            )
-            .await?;
-            let gripper = convert::gripper_state_msg(SIM_GRIPPER_ID, &arm.gripper);
+            let mut endpoint = endpoint_msg(baxter, side, state);
+            endpoint.header.stamp = stamp.clone();
+            publish(&self.endpoints[side as usize], &endpoint).await?;
+            let mut gripper = convert::gripper_state_msg(SIM_GRIPPER_ID, &arm.gripper);
+            gripper.timestamp = stamp.clone();
             publish(&self.grippers[side as usize], &gripper).await?;
         }
         publish(&self.head, &convert::head_state_msg(&state.head)).await
@@ -335,7 +353,41 @@ fn endpoint_msg(
     }
 }
 
-/// 100 Hz: apply what arrived, publish the state.
+/// The simulator's time on the wall clock, for stamps: a state is stamped with the moment it
+/// simulates, as Baxter stamps its joint states with its control loop's time, not with when a
+/// publisher got round to them (which, on a loaded machine, jitters by tens of milliseconds).
+#[derive(Debug, Default)]
+struct SimWallClock {
+    /// Wall time minus simulator time, seconds.
+    offset: Option<f64>,
+}
+
+/// The simulator falls this far behind the wall clock only when its stepping skipped time
+/// after a long stall: the stamps then follow the wall clock again, with the pause in them.
+const RESYNC_SECS: f64 = 0.5;
+
+impl SimWallClock {
+    fn stamp(&mut self, sim_secs: f64) -> Time {
+        let now = convert::secs(&convert::ros_now());
+        let offset = match self.offset {
+            Some(offset) if now - (offset + sim_secs) <= RESYNC_SECS => offset,
+            previous => {
+                if previous.is_some() {
+                    tracing::warn!(
+                        "the simulator fell more than {RESYNC_SECS} s behind the wall clock; \
+                         its stamps follow the wall clock again"
+                    );
+                }
+                now - sim_secs
+            }
+        };
+        self.offset = Some(offset);
+        convert::ros_time(offset + sim_secs)
+    }
+}
+
+/// 100 Hz: apply what arrived, publish every state the simulator stepped through since the last
+/// tick (none twice, none skipped), each stamped with its simulated moment.
 async fn state_loop(
     link: SimLink,
     publishers: StatePublishers,
@@ -343,6 +395,8 @@ async fn state_loop(
     config: SimNodeConfig,
 ) -> String {
     let baxter = link.with_sim(|sim| sim.baxter().clone());
+    let states = link.stream_states(STATE_BACKLOG);
+    let mut clock = SimWallClock::default();
     let mut interval = tokio::time::interval(config.state_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut seq: u32 = 0;
@@ -363,13 +417,13 @@ async fn state_loop(
             }
             Err(e) => return format!("the simulator refused a command: {e}"),
         }
-        let Some(state) = link.latest_state() else {
-            continue;
-        };
-        if let Err(e) = publishers.publish(&baxter, &state, seq).await {
-            return e;
+        while let Some(state) = states.try_recv() {
+            let stamp = clock.stamp(state.stamp_secs);
+            if let Err(e) = publishers.publish(&baxter, &state, stamp, seq).await {
+                return e;
+            }
+            seq = seq.wrapping_add(1);
         }
-        seq = seq.wrapping_add(1);
     }
 }
 
@@ -494,5 +548,21 @@ mod tests {
         assert!(calibrate.is_empty());
         let (command, _) = inbox.take_command(Duration::ZERO);
         assert_eq!(command.left, ArmCommand::HOLD);
+    }
+
+    #[test]
+    fn states_are_stamped_with_their_simulated_moment() {
+        let mut clock = SimWallClock::default();
+        let first = convert::secs(&clock.stamp(5.0));
+        let now = convert::secs(&convert::ros_now());
+        assert!((now - first).abs() < 0.1, "on the wall clock");
+        // 10 ms of simulation apart, whenever they are published.
+        std::thread::sleep(Duration::from_millis(30));
+        let second = convert::secs(&clock.stamp(5.01));
+        assert!((second - first - 0.01).abs() < 1e-6, "{}", second - first);
+        // A simulator that skipped a second: back on the wall clock.
+        let resynced = convert::secs(&clock.stamp(4.0));
+        let now = convert::secs(&convert::ros_now());
+        assert!((now - resynced).abs() < 0.1);
     }
 }
