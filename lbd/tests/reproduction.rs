@@ -1,5 +1,7 @@
 //! Reproduction on synthetic demonstrations, for object and box positions no demonstration had.
 
+#![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
+
 use embody_lbd::{
     AlignmentMethod, Grip, KChoice, ReproductionPolicy, ReproductionSettings, SyntheticSettings,
     TrainingSettings, reproduce_ideal, train,

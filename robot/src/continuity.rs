@@ -133,7 +133,7 @@ impl ContinuityMonitor {
                 let allowed_rad = velocity * interval_secs * self.limits.velocity_factor
                     + self.limits.joint_slack_rad;
                 // A NaN jump is a jump too.
-                if !(jump.abs() <= allowed_rad) {
+                if jump.is_nan() || jump.abs() > allowed_rad {
                     return Err(Discontinuity::JointJump {
                         joint: side.joint_names()[i],
                         jump_rad: jump.abs(),
