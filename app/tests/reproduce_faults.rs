@@ -2,7 +2,7 @@
 //! robot restarts mid-reproduction, its joint state jumps, the gripper closes on nothing. Each
 //! ends the command with a non-zero exit and the reason, and a discontinuity leaves the arm
 //! holding until a new command resumes it. And when nothing goes wrong, the gripper's state says
-//! the cube was grasped and let go over the box.
+//! the cube was grasped and let go over the box. `clear-table` names the object that failed.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
@@ -296,4 +296,29 @@ fn a_fault_free_reproduction_grasps_the_cube_and_succeeds() {
         "{stdout}\n{stderr}"
     );
     assert!(out.status.success(), "{stderr}");
+}
+
+/// `clear-table` says which object failed and why (here in the simulator, each reproduction
+/// given one second).
+#[test]
+fn clear_table_fails_naming_the_object_and_the_reason() {
+    let out = Command::new(env!("CARGO_BIN_EXE_embody"))
+        .arg("clear-table")
+        .arg(model())
+        .args(["--sim", "--timeout", "1"])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let (stdout, stderr) = text(&out);
+    assert!(!out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("object 1: reproduction timed out"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains(
+            "the table is not clear after 1 sub-tasks: object 1: the reproduction timed out"
+        ),
+        "{stderr}"
+    );
 }
