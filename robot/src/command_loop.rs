@@ -177,17 +177,17 @@ struct ContinuityWatch {
 }
 
 impl ContinuityWatch {
-    /// Checks the states that arrived since the last call, and the silence since the last one.
-    fn check(&mut self) -> Option<Discontinuity> {
+    /// Checks the states that arrived since the last call, and the silence since the last one,
+    /// at `now_secs` on the loop's clock.
+    fn check(&mut self, now_secs: f64) -> Option<Discontinuity> {
         if self.broken.is_none() {
-            self.broken = self.first_break();
+            self.broken = self.first_break(now_secs);
         }
         self.broken.clone()
     }
 
-    fn first_break(&mut self) -> Option<Discontinuity> {
+    fn first_break(&mut self, now_secs: f64) -> Option<Discontinuity> {
         while let Some(state) = self.states.try_recv() {
-            let now = Instant::now();
             let dropped = self.states.dropped();
             if dropped != self.dropped {
                 // A gap of this process's making (the queue overflowed while the loop stalled)
@@ -197,13 +197,13 @@ impl ContinuityWatch {
                     "the command loop fell behind the robot's states; continuity is checked from now"
                 );
                 self.dropped = dropped;
-                self.monitor.rebase(now);
+                self.monitor.rebase(now_secs);
             }
-            if let Err(broken) = self.monitor.observe(&state, now) {
+            if let Err(broken) = self.monitor.observe(&state, now_secs) {
                 return Some(broken);
             }
         }
-        self.monitor.check_silence(Instant::now()).err()
+        self.monitor.check_silence(now_secs).err()
     }
 }
 
@@ -242,8 +242,9 @@ impl CommandLoop {
         }
     }
 
-    /// Checks every state from `states` with `monitor` from now on: at the first discontinuity
-    /// the loop holds the arms and follows no goal until [`Self::resume`].
+    /// Checks every state from `states` with `monitor` (made on the loop's clock) from now on:
+    /// at the first discontinuity the loop holds the arms and follows no goal until
+    /// [`Self::resume`].
     pub fn watch_continuity(&mut self, states: StateReceiver, monitor: ContinuityMonitor) {
         self.continuity = Some(ContinuityWatch {
             dropped: states.dropped(),
@@ -258,13 +259,13 @@ impl CommandLoop {
         self.continuity.as_ref()?.broken.as_ref()
     }
 
-    /// Follows goals again after a discontinuity, with the robot's next state as the new
-    /// reference (what arrived meanwhile is discarded).
-    pub fn resume(&mut self) {
+    /// Follows goals again after a discontinuity, from `now_secs` on the loop's clock, with the
+    /// robot's next state as the new reference (what arrived meanwhile is discarded).
+    pub fn resume(&mut self, now_secs: f64) {
         if let Some(watch) = &mut self.continuity {
             while watch.states.try_recv().is_some() {}
             watch.dropped = watch.states.dropped();
-            watch.monitor.rebase(Instant::now());
+            watch.monitor.rebase(now_secs);
             watch.broken = None;
         }
         self.forget();
@@ -295,7 +296,7 @@ impl CommandLoop {
         };
         if let Some(watch) = &mut self.continuity {
             let was_broken = watch.broken.is_some();
-            report.discontinuity = watch.check();
+            report.discontinuity = watch.check(now_secs);
             if report.discontinuity.is_some() {
                 if !was_broken {
                     // Once: the arms hold where they are, and nothing is streamed after.
@@ -498,7 +499,7 @@ mod tests {
         link.calibrate_gripper(Side::Right).unwrap();
         command_loop.watch_continuity(
             link.stream_states(100),
-            ContinuityMonitor::new(&baxter, ContinuityLimits::default(), Instant::now()),
+            ContinuityMonitor::new(&baxter, ContinuityLimits::default(), 0.0),
         );
         let far = JointPositions::from_vector(
             link.latest_state()
@@ -510,18 +511,18 @@ mod tests {
         );
         let mut goal = Goal::hold(0.0);
         *goal.arm_mut(Side::Right) = ArmGoal::Joints(far);
-        let mut now = 0.0;
-        let mut cycle = |command_loop: &mut CommandLoop, goal: &Goal| {
+        let now = std::cell::Cell::new(0.0);
+        let cycle = |command_loop: &mut CommandLoop, goal: &Goal| {
             for _ in 0..10 {
                 link.step(0.01);
             }
-            now += 0.1;
+            now.set(now.get() + 0.1);
             command_loop.cycle(
                 Some(&Goal {
-                    stamp_secs: now,
+                    stamp_secs: now.get(),
                     ..*goal
                 }),
-                now,
+                now.get(),
             )
         };
         for _ in 0..10 {
@@ -547,7 +548,7 @@ mod tests {
         }
         let still = link.latest_state().unwrap().right.joints;
         assert!((still.as_vector() - fresh.as_vector()).norm() < 1e-9);
-        command_loop.resume();
+        command_loop.resume(now.get());
         let report = cycle(&mut command_loop, &goal);
         assert_eq!(report.discontinuity, None);
         assert!(matches!(

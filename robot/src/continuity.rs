@@ -4,7 +4,7 @@
 //! encoder fault), or a gripper that lost its calibration is a discontinuity: what was planned
 //! from the old state no longer holds.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use crate::{ARM_DOF, Baxter, RobotState, Side};
 
@@ -71,18 +71,20 @@ pub enum Discontinuity {
 }
 
 /// Checks each state against the one before. Feed it every state the robot sends
-/// ([`crate::StateStream`]), and ask [`Self::check_silence`] when none came.
+/// ([`crate::StateStream`]), and ask [`Self::check_silence`] when none came. Arrivals and
+/// silence are on the caller's clock, in seconds (the command loop's).
 #[derive(Clone, Debug)]
 pub struct ContinuityMonitor {
     limits: ContinuityLimits,
     velocity_limits: [[f64; ARM_DOF]; 2],
     last: Option<RobotState>,
-    last_arrival: Instant,
+    /// When the last state arrived, seconds on the caller's clock.
+    last_arrival_secs: f64,
 }
 
 impl ContinuityMonitor {
-    /// A monitor for `baxter` with `limits`, counting silence from `now`.
-    pub fn new(baxter: &Baxter, limits: ContinuityLimits, now: Instant) -> Self {
+    /// A monitor for `baxter` with `limits`, counting silence from `now_secs`.
+    pub fn new(baxter: &Baxter, limits: ContinuityLimits, now_secs: f64) -> Self {
         Self {
             limits,
             velocity_limits: Side::BOTH.map(|side| {
@@ -90,7 +92,7 @@ impl ContinuityMonitor {
                 std::array::from_fn(|i| v[i])
             }),
             last: None,
-            last_arrival: now,
+            last_arrival_secs: now_secs,
         }
     }
 
@@ -101,15 +103,15 @@ impl ContinuityMonitor {
 
     /// Forgets the states seen so far: the next state is the new reference (after a gap of the
     /// caller's own making, or when the operator resumes).
-    pub fn rebase(&mut self, now: Instant) {
+    pub fn rebase(&mut self, now_secs: f64) {
         self.last = None;
-        self.last_arrival = now;
+        self.last_arrival_secs = now_secs;
     }
 
-    /// Checks `state`, which arrived at `arrived`, against the state before it.
-    pub fn observe(&mut self, state: &RobotState, arrived: Instant) -> Result<(), Discontinuity> {
+    /// Checks `state`, which arrived by `arrived_secs`, against the state before it.
+    pub fn observe(&mut self, state: &RobotState, arrived_secs: f64) -> Result<(), Discontinuity> {
         let previous = self.last.replace(*state);
-        self.last_arrival = arrived;
+        self.last_arrival_secs = arrived_secs;
         let Some(previous) = previous else {
             return Ok(());
         };
@@ -151,13 +153,14 @@ impl ContinuityMonitor {
         Ok(())
     }
 
-    /// Whether the robot has been silent at `now` for longer than the limit.
-    pub fn check_silence(&self, now: Instant) -> Result<(), Discontinuity> {
-        let silent = now.saturating_duration_since(self.last_arrival);
-        if silent > self.limits.silence {
+    /// Whether the robot has been silent at `now_secs` for longer than the limit.
+    pub fn check_silence(&self, now_secs: f64) -> Result<(), Discontinuity> {
+        let silent_secs = now_secs - self.last_arrival_secs;
+        let limit_secs = self.limits.silence.as_secs_f64();
+        if silent_secs > limit_secs {
             return Err(Discontinuity::Silent {
-                silent_secs: silent.as_secs_f64(),
-                limit_secs: self.limits.silence.as_secs_f64(),
+                silent_secs,
+                limit_secs,
             });
         }
         Ok(())
@@ -185,8 +188,7 @@ mod tests {
         };
         let link = SimLink::new(SimBaxter::new(baxter.clone(), config));
         link.calibrate_gripper(Side::Right).unwrap();
-        let start = Instant::now();
-        let mut monitor = ContinuityMonitor::new(&baxter, ContinuityLimits::default(), start);
+        let mut monitor = ContinuityMonitor::new(&baxter, ContinuityLimits::default(), 0.0);
         let begin = *link.latest_state().unwrap().right.joints.as_vector();
         let far = begin.add_scalar(1.0);
         let mut command = RobotCommand::HOLD;
@@ -195,8 +197,11 @@ mod tests {
             link.send(&command).unwrap();
             link.step(0.01);
             let state = link.latest_state().unwrap();
-            let at = start + Duration::from_millis(10 * i);
-            assert_eq!(monitor.observe(&state, at), Ok(()), "step {i}");
+            assert_eq!(
+                monitor.observe(&state, f64::from(i) * 0.01),
+                Ok(()),
+                "step {i}"
+            );
         }
         let moved = link.latest_state().unwrap().right.joints.as_vector() - begin;
         assert!(moved.abs().max() > 0.9, "the arm moved {moved}");
@@ -209,37 +214,32 @@ mod tests {
     #[test]
     fn a_jump_a_lost_calibration_and_silence_are_discontinuities() {
         let baxter = Baxter::embedded().unwrap();
-        let start = Instant::now();
-        let mut monitor = ContinuityMonitor::new(&baxter, ContinuityLimits::default(), start);
+        let mut monitor = ContinuityMonitor::new(&baxter, ContinuityLimits::default(), 0.0);
         let mut calibrated = state_at(0.0);
         calibrated.right.gripper.calibrated = true;
-        monitor.observe(&calibrated, start).unwrap();
+        monitor.observe(&calibrated, 0.0).unwrap();
         let mut jumped = state_at(0.01);
         jumped.right.gripper.calibrated = true;
         jumped.right.joints =
             crate::JointPositions::from_vector(jumped.right.joints.as_vector().add_scalar(0.5));
-        let Err(Discontinuity::JointJump { joint, .. }) = monitor.observe(&jumped, start) else {
+        let Err(Discontinuity::JointJump { joint, .. }) = monitor.observe(&jumped, 0.01) else {
             panic!("not a jump");
         };
         assert_eq!(joint, "right_s0");
-        monitor.rebase(start);
-        monitor.observe(&calibrated, start).unwrap();
+        monitor.rebase(0.01);
+        monitor.observe(&calibrated, 0.0).unwrap();
         assert_eq!(
-            monitor.observe(&state_at(0.02), start),
+            monitor.observe(&state_at(0.02), 0.02),
             Err(Discontinuity::GripperLostCalibration { side: Side::Right })
         );
         // Silence: on the caller's clock, and between the robot's stamps.
-        assert!(
-            monitor
-                .check_silence(start + Duration::from_millis(400))
-                .is_ok()
-        );
+        assert!(monitor.check_silence(0.42).is_ok());
         assert!(matches!(
-            monitor.check_silence(start + Duration::from_millis(600)),
+            monitor.check_silence(0.62),
             Err(Discontinuity::Silent { .. })
         ));
         assert!(matches!(
-            monitor.observe(&state_at(0.7), start),
+            monitor.observe(&state_at(0.7), 0.7),
             Err(Discontinuity::Silent { .. })
         ));
     }

@@ -294,7 +294,7 @@ pub(super) fn reproduce(
     let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
     command_loop.watch_continuity(
         ctx.robot.state_stream()?.stream_states(STATE_QUEUE),
-        ContinuityMonitor::new(&ctx.baxter, request.continuity, Instant::now()),
+        ContinuityMonitor::new(&ctx.baxter, request.continuity, ctx.clock_secs()),
     );
     // The simulator's object this reproduction is for, so its outcome can be told.
     let tracked = ctx
