@@ -20,6 +20,9 @@ packages=(
     # Baxter's Python messages from Embody's own .msg files) and the standard Python messages.
     ros-core python3-rospy python3-rostopic python3-rosservice python3-genpy
     python3-std-msgs python3-sensor-msgs python3-geometry-msgs
+    # The workstation's window: winit loads X11 or Wayland and xkbcommon at run time.
+    libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon-x11-0 libwayland-client0
+    libwayland-cursor0 libwayland-egl1
     # The OpenXR loader the headset crate loads at run time (the build needs no OpenXR library).
     libopenxr-loader1
 )

@@ -2,6 +2,7 @@
 //! tests: the [`workstation`] session every front end drives, and the wiring from the robot
 //! model and simulator to the renderer.
 
+pub mod baxter_meshes;
 pub mod camera_feed;
 pub mod gui;
 pub mod pacer;

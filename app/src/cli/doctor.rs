@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use embody::baxter_meshes::shared_dir;
 
 /// `embody doctor`.
 #[derive(Args)]
@@ -18,11 +19,8 @@ pub struct DoctorArgs {
 /// Probes and prints.
 pub fn run(args: DoctorArgs) -> anyhow::Result<()> {
     let DoctorArgs { json, baxter_dir } = args;
-    let baxter_dir = baxter_dir.or_else(|| {
-        let shared = std::env::var_os("EMBODY_SHARED")
-            .map_or_else(|| PathBuf::from("../shared"), PathBuf::from);
-        Some(shared.join("baxter")).filter(|d| d.is_dir())
-    });
+    let baxter_dir =
+        baxter_dir.or_else(|| Some(shared_dir().join("baxter")).filter(|d| d.is_dir()));
     let report = embody_xr::doctor::probe(&embody_xr::doctor::DoctorOptions {
         baxter_dir,
         ..Default::default()

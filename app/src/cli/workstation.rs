@@ -21,6 +21,10 @@ pub struct WorkstationArgs {
     /// The simulator's world, from a TOML scene file (default: the thesis's task).
     #[arg(long, value_name = "FILE", conflicts_with = "ros")]
     scene: Option<PathBuf>,
+    /// Baxter's upstream description to draw: a folder with `baxter.urdf` beside its packages,
+    /// or a `baxter_description` package [default: `ROS_PACKAGE_PATH`'s, else ../shared/baxter].
+    #[arg(long, value_name = "DIR")]
+    baxter_meshes: Option<PathBuf>,
 }
 
 /// Opens the workstation until its window closes.
@@ -43,6 +47,7 @@ pub fn run(args: &WorkstationArgs) -> anyhow::Result<()> {
     gui::run(&WorkstationOptions {
         robot,
         camera: args.camera.clone(),
+        baxter_meshes: args.baxter_meshes.clone(),
     })?;
     Ok(())
 }

@@ -42,6 +42,9 @@ pub struct WorkstationOptions {
     /// The camera to show first (a ROS topic or a simulated camera's name), overriding the
     /// stored choice.
     pub camera: Option<String>,
+    /// Baxter's upstream description to draw (`--baxter-meshes`); else `ROS_PACKAGE_PATH`'s
+    /// `baxter_description` or `../shared/baxter`, else Embody's primitives.
+    pub baxter_meshes: Option<std::path::PathBuf>,
 }
 
 /// Why the window could not open.
@@ -76,11 +79,11 @@ pub fn run(options: &WorkstationOptions) -> Result<(), LaunchError> {
         renderer: eframe::Renderer::Wgpu,
         ..eframe::NativeOptions::default()
     };
-    let camera = options.camera.clone();
+    let options = options.clone();
     eframe::run_native(
         "Embody",
         native,
-        Box::new(move |cc| Ok(Box::new(Workstation::new(cc, session, camera)))),
+        Box::new(move |cc| Ok(Box::new(Workstation::new(cc, session, &options)))),
     )
     .map_err(|e| LaunchError::Window(e.to_string()))
 }
@@ -124,23 +127,35 @@ pub struct Workstation {
     /// The status this frame.
     status: SessionStatus,
     world: Option<SceneState>,
+    /// The Baxter the 3D view draws (upstream meshes or Embody's primitives), and from where.
+    drawn: embody_robot::Baxter,
+    drawn_from: String,
 }
 
 impl Workstation {
-    /// The workstation over `session`, with the operator's stored choices (and `camera`, when
-    /// given, as the camera shown).
-    pub fn new(cc: &eframe::CreationContext<'_>, session: Session, camera: Option<String>) -> Self {
+    /// The workstation over `session`, with the operator's stored choices (and the options'
+    /// camera, when given, as the camera shown).
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        session: Session,
+        options: &WorkstationOptions,
+    ) -> Self {
         let mut choices: Choices = cc
             .storage
             .and_then(|s| eframe::get_value(s, Choices::STORAGE_KEY))
             .unwrap_or_default();
-        if camera.is_some() {
-            choices.camera = camera;
+        if options.camera.is_some() {
+            choices.camera.clone_from(&options.camera);
         }
-        Self::with_choices(cc, session, choices)
+        let drawn = crate::baxter_meshes::drawing_baxter(
+            options.baxter_meshes.as_deref(),
+            session.baxter(),
+        );
+        Self::with_choices(cc, session, choices, drawn)
     }
 
-    /// The workstation with `choices` rather than the stored ones (tests give their own folders).
+    /// The workstation with default choices but for its folders (as tests need), drawing
+    /// Embody's own primitives.
     pub fn with_demos_dir(
         cc: &eframe::CreationContext<'_>,
         session: Session,
@@ -152,17 +167,23 @@ impl Workstation {
             model_file,
             ..Choices::default()
         };
-        Self::with_choices(cc, session, choices)
+        let drawn = (session.baxter().clone(), "Embody's primitives".to_owned());
+        Self::with_choices(cc, session, choices, drawn)
     }
 
-    fn with_choices(cc: &eframe::CreationContext<'_>, session: Session, choices: Choices) -> Self {
+    fn with_choices(
+        cc: &eframe::CreationContext<'_>,
+        session: Session,
+        choices: Choices,
+        (drawn, drawn_from): (embody_robot::Baxter, String),
+    ) -> Self {
         let mut notices = Notices::default();
         let library = DemoLibrary::open(&choices.demos_dir).unwrap_or_else(|e| {
             notices.demos = Some(Err(e));
             DemoLibrary::default()
         });
         let views = cc.wgpu_render_state.as_ref().map(|render| Views {
-            robot: RobotView::new(render, session.baxter()),
+            robot: RobotView::new(render, &drawn),
             camera: session.robot().cameras().ok().and_then(|_| {
                 CameraView::new(render, cc.egui_ctx.clone())
                     .inspect_err(|e| notices.teleop = Some(Err(format!("camera view: {e}"))))
@@ -189,6 +210,8 @@ impl Workstation {
             views,
             status,
             world: None,
+            drawn,
+            drawn_from,
             session,
         }
     }
@@ -242,10 +265,11 @@ impl Workstation {
             path: self.reproduction_plots.path(),
             workspace: self.choices.show_workspace.then_some(&self.workspace),
         };
+        ui.weak(&self.drawn_from);
         let moved = views.robot.show(
             ui,
             &views.render,
-            self.session.baxter(),
+            &self.drawn,
             self.status.state.as_ref(),
             self.world.as_ref(),
             &overlay,
