@@ -72,6 +72,20 @@ pub fn intrinsics_of(info: &CameraInfo) -> Result<CameraIntrinsics, RenderError>
     pinhole.with_distortion(PlumbBob::from_ros(d))
 }
 
+/// A camera with no calibration yet: no distortion, and drawn in a view whose field of view is
+/// the camera's own, its focal length cancels out and the image fills the view as sent.
+pub fn uncalibrated((width, height): (u32, u32)) -> Result<CameraIntrinsics, RenderError> {
+    let f = width.max(1) as f32;
+    CameraIntrinsics::new(
+        f,
+        f,
+        (width as f32 - 1.0) / 2.0,
+        (height as f32 - 1.0) / 2.0,
+        width,
+        height,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

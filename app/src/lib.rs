@@ -5,6 +5,7 @@
 pub mod baxter_meshes;
 pub mod camera_feed;
 pub mod gui;
+pub mod headset_bridge;
 pub mod pacer;
 pub mod robot_scene;
 pub mod sim_cameras;

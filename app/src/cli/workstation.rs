@@ -25,6 +25,10 @@ pub struct WorkstationArgs {
     /// or a `baxter_description` package [default: `ROS_PACKAGE_PATH`'s, else ../shared/baxter].
     #[arg(long, value_name = "DIR")]
     baxter_meshes: Option<PathBuf>,
+    /// Open the headset (OpenXR) as well: it shows the camera and drives the arms while the
+    /// panel stays up; without one the panel says why and goes on.
+    #[arg(long)]
+    xr: bool,
 }
 
 /// Opens the workstation until its window closes.
@@ -48,6 +52,7 @@ pub fn run(args: &WorkstationArgs) -> anyhow::Result<()> {
         robot,
         camera: args.camera.clone(),
         baxter_meshes: args.baxter_meshes.clone(),
+        xr: args.xr,
     })?;
     Ok(())
 }

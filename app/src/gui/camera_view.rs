@@ -79,7 +79,7 @@ impl CameraView {
                 .upload(&render.device, &render.queue, Eye::Left, &decoded);
             self.uploaded = true;
             if self.intrinsics.is_none() {
-                self.intrinsics = uncalibrated(decoded.image.dimensions()).ok();
+                self.intrinsics = camera_feed::uncalibrated(decoded.image.dimensions()).ok();
             }
         }
         ui.horizontal(|ui| {
@@ -142,18 +142,4 @@ impl CameraView {
         let response = ui.add(self.gpu.image(size));
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Camera view"));
     }
-}
-
-/// A camera with no calibration yet: no distortion, and since the view's field of view is the
-/// camera's own, the focal length cancels out and the image fills the view as sent.
-fn uncalibrated((width, height): (u32, u32)) -> Result<CameraIntrinsics, RenderError> {
-    let f = width.max(1) as f32;
-    CameraIntrinsics::new(
-        f,
-        f,
-        (width as f32 - 1.0) / 2.0,
-        (height as f32 - 1.0) / 2.0,
-        width,
-        height,
-    )
 }

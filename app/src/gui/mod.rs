@@ -29,6 +29,8 @@ use demos::DemoLibrary;
 use desktop_operator::DesktopOperator;
 use robot_view::{Overlay, RobotView};
 
+use crate::headset_bridge::HeadsetBridge;
+
 pub use crate::workstation::RobotChoice;
 
 /// How the window repaints when nothing happens: the robot moves, so about 30 times a second.
@@ -45,6 +47,8 @@ pub struct WorkstationOptions {
     /// Baxter's upstream description to draw (`--baxter-meshes`); else `ROS_PACKAGE_PATH`'s
     /// `baxter_description` or `../shared/baxter`, else Embody's primitives.
     pub baxter_meshes: Option<std::path::PathBuf>,
+    /// Open the headset too (`--xr`): it teleoperates while the panel stays up.
+    pub xr: bool,
 }
 
 /// Why the window could not open.
@@ -106,7 +110,9 @@ struct Notices {
 
 /// The workstation app.
 pub struct Workstation {
-    session: Session,
+    session: Arc<Session>,
+    /// The headset, when `--xr` opened one.
+    headset: Option<HeadsetBridge>,
     choices: Choices,
     library: DemoLibrary,
     /// The selected demonstration (for its plot and rename).
@@ -151,7 +157,38 @@ impl Workstation {
             options.baxter_meshes.as_deref(),
             session.baxter(),
         );
-        Self::with_choices(cc, session, choices, drawn)
+        let mut workstation = Self::with_choices(cc, session, choices, drawn);
+        if options.xr {
+            workstation.open_headset();
+        }
+        workstation
+    }
+
+    /// Opens the headset and teleoperates from it; without one the panel says why and goes on
+    /// with the desktop operator.
+    fn open_headset(&mut self) {
+        match HeadsetBridge::start(Arc::clone(&self.session)) {
+            Ok(bridge) => {
+                self.headset = Some(bridge);
+                self.notices.teleop = self
+                    .session
+                    .teleoperate()
+                    .err()
+                    .map(|e| Err(e.to_string()))
+                    .or(Some(Ok("teleoperating from the headset".to_owned())));
+            }
+            Err(e) => {
+                tracing::warn!("no headset, desktop mode: {e}");
+                self.notices.teleop = Some(Err(format!("no headset, desktop mode: {e}")));
+            }
+        }
+    }
+
+    /// Whether the headset drives teleoperation now (else the desktop operator does).
+    fn headset_drives(&self) -> bool {
+        self.headset
+            .as_ref()
+            .is_some_and(|h| !h.status().headset.exited)
     }
 
     /// The workstation with default choices but for its folders (as tests need), drawing
@@ -194,6 +231,7 @@ impl Workstation {
         let teleop = TeleopConfig::for_baxter(session.baxter());
         let status = session.status();
         Self {
+            headset: None,
             choices,
             library,
             selected_demo: None,
@@ -212,7 +250,7 @@ impl Workstation {
             world: None,
             drawn,
             drawn_from,
-            session,
+            session: Arc::new(session),
         }
     }
 
@@ -367,7 +405,11 @@ impl eframe::App for Workstation {
         self.status = self.session.status();
         self.world = self.session.robot().link().scene();
         self.take_events();
-        if self.teleoperating() {
+        if let Some(headset) = &self.headset {
+            headset.set_lag(self.teleop_plots.arm_lag());
+            headset.set_camera(self.choices.camera.clone());
+        }
+        if self.teleoperating() && !self.headset_drives() {
             if !ui.ctx().egui_wants_keyboard_input() {
                 ui.input(|i| self.operator.read_keys(i));
             }

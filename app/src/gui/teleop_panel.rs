@@ -1,7 +1,7 @@
 //! Teleoperation: start and stop, the desktop operator's arm and keys, each arm's state (streaming,
 //! fixed orientation, IK reach, gripper), and live plots of input against the robot with the lag.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use embody_robot::{OperatorFrame, Reach, Side, head_yaw};
 
@@ -37,6 +37,9 @@ impl Workstation {
             ui.selectable_value(&mut self.operator.side, Side::Right, "right");
         });
         show_notice(ui, &self.notices.teleop);
+        if let Some(headset) = &self.headset {
+            headset_status(ui, &headset.status());
+        }
         let key = |k: egui::Key| k.name();
         ui.label(format!(
             "Keys (held): {} grip (toggles streaming) · {} touchpad (gripper down) · {} trigger \
@@ -85,6 +88,38 @@ impl Workstation {
             teleop.command_rate_hz,
             teleop.input_age_secs * 1000.0
         ));
+    }
+}
+
+fn headset_status(ui: &mut egui::Ui, status: &crate::headset_bridge::BridgeStatus) {
+    let headset = &status.headset;
+    let runtime = headset
+        .runtime
+        .as_ref()
+        .map_or("no runtime".to_owned(), |r| {
+            format!("{} {} ({})", r.name, r.version, r.system_name)
+        });
+    ui.label(format!(
+        "Headset: {runtime}; {:?}; {} frames; controllers {}",
+        headset.state,
+        headset.frames,
+        if headset.controllers_located {
+            "located"
+        } else {
+            "not located"
+        }
+    ));
+    if headset.exited {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            "The headset session ended: the desktop operator drives.",
+        );
+    }
+    for error in [&headset.last_error, &status.camera_error]
+        .into_iter()
+        .flatten()
+    {
+        ui.colored_label(ui.visuals().error_fg_color, error);
     }
 }
 
@@ -161,6 +196,14 @@ impl TeleopPlots {
                 lag_secs(&self.head_input, &self.head_pan, MAX_LAG_SECS),
             );
         }
+    }
+
+    /// The measured lag of the right arm (the thesis's), else the left's.
+    pub(super) fn arm_lag(&self) -> Option<Duration> {
+        let [left, right] = self.lags.0;
+        right
+            .or(left)
+            .and_then(|secs| Duration::try_from_secs_f64(secs).ok())
     }
 
     pub(super) fn show(&self, ui: &mut egui::Ui) {

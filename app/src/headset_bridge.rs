@@ -1,0 +1,172 @@
+//! The headset beside the desktop panel (`embody --xr`): the headset's operator frames go to the
+//! session's teleoperation, and the session's camera, teleop state and recording go back to the
+//! headset (camera plane, head-up status, haptic pulses), on a thread of its own at 100 Hz.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use embody_render::{CameraPlaneSettings, DecodedFrame};
+use embody_xr::{CameraFeed, HeadsetConfig, HeadsetStatus, HudStatus, XrError, XrHeadset};
+use parking_lot::Mutex;
+
+use crate::camera_feed;
+use crate::pacer::Pacer;
+use crate::workstation::{Activity, Session};
+
+/// How often the head-up status, haptics and camera are brought up to date.
+const PERIOD: Duration = Duration::from_millis(10);
+
+/// What the panel shows of the headset.
+#[derive(Clone, Debug, Default)]
+pub struct BridgeStatus {
+    /// The headset's own status.
+    pub headset: HeadsetStatus,
+    /// The camera shown, if any.
+    pub camera: Option<String>,
+    /// Why the camera cannot be shown, if it cannot.
+    pub camera_error: Option<String>,
+}
+
+#[derive(Default)]
+struct Shared {
+    stop: AtomicBool,
+    /// The command-to-state lag the panel measured.
+    lag: Mutex<Option<Duration>>,
+    /// The camera the operator chose in the panel.
+    camera: Mutex<Option<String>>,
+    status: Mutex<BridgeStatus>,
+}
+
+/// The headset and its thread; stops both on drop.
+pub struct HeadsetBridge {
+    shared: Arc<Shared>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl HeadsetBridge {
+    /// Opens the headset and starts teleoperating from it; fails (the panel goes on in desktop
+    /// mode) when no OpenXR session can be made here, naming why.
+    pub fn start(session: Arc<Session>) -> Result<Self, XrError> {
+        let frames_to = Arc::clone(&session);
+        let headset = XrHeadset::start(HeadsetConfig {
+            on_operator_frame: Some(Box::new(move |frame| frames_to.operator_frame(*frame))),
+            ..HeadsetConfig::default()
+        })?;
+        let shared = Arc::new(Shared::default());
+        let thread_shared = Arc::clone(&shared);
+        let thread = std::thread::Builder::new()
+            .name("embody-headset-bridge".to_owned())
+            .spawn(move || bridge(&session, &headset, &thread_shared))
+            .map_err(|e| XrError::Thread {
+                name: "embody-headset-bridge",
+                reason: e.to_string(),
+            })?;
+        Ok(Self {
+            shared,
+            thread: Some(thread),
+        })
+    }
+
+    /// The lag the panel measured, for the head-up status's bar.
+    pub fn set_lag(&self, lag: Option<Duration>) {
+        *self.shared.lag.lock() = lag;
+    }
+
+    /// The camera to show (the panel's choice); `None` takes the robot's first.
+    pub fn set_camera(&self, camera: Option<String>) {
+        *self.shared.camera.lock() = camera;
+    }
+
+    /// Where the headset is.
+    pub fn status(&self) -> BridgeStatus {
+        self.shared.status.lock().clone()
+    }
+}
+
+impl Drop for HeadsetBridge {
+    fn drop(&mut self) {
+        self.shared.stop.store(true, Ordering::Release);
+        if let Some(thread) = self.thread.take()
+            && thread.join().is_err()
+        {
+            tracing::error!("the headset bridge panicked");
+        }
+    }
+}
+
+fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
+    let mut pacer = Pacer::new(PERIOD);
+    let mut shown_stamp = None;
+    let mut intrinsics = None;
+    let mut camera_error = None;
+    while !shared.stop.load(Ordering::Acquire) && !headset.status().exited {
+        pacer.wait();
+        let status = session.status();
+        let recording = status.recording.is_some();
+        let lag = *shared.lag.lock();
+        let hud = match &status.activity {
+            Activity::Teleoperating(teleop) => {
+                headset.pulse_limited_targets(&teleop.arms, &teleop.reach);
+                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, lag)
+            }
+            _ => HudStatus {
+                recording,
+                lag,
+                ..HudStatus::default()
+            },
+        };
+        headset.set_status(hud);
+        let camera = session.robot().cameras().ok().and_then(|cameras| {
+            let chosen = shared.camera.lock().clone();
+            let name = chosen.or_else(|| cameras.camera_names().first().cloned())?;
+            Some((cameras.latest_frame(&name), name))
+        });
+        if let Some((Some(frame), _)) = &camera
+            && shown_stamp != Some(frame.stamp_secs)
+        {
+            shown_stamp = Some(frame.stamp_secs);
+            let pan = status.state.as_ref().map_or(0.0, |s| s.head.pan);
+            match decoded(frame, pan, &mut intrinsics) {
+                Ok(feed) => {
+                    headset.set_camera(feed);
+                    camera_error = None;
+                }
+                Err(e) => camera_error = Some(e),
+            }
+        }
+        *shared.status.lock() = BridgeStatus {
+            headset: headset.status(),
+            camera: camera.map(|(_, name)| name),
+            camera_error: camera_error.clone(),
+        };
+    }
+    if !shared.stop.load(Ordering::Acquire) {
+        tracing::info!("the headset session ended; the desktop panel goes on");
+    }
+}
+
+/// `frame` decoded for the headset, with the camera's calibration (kept from the last frame
+/// that carried one).
+fn decoded(
+    frame: &embody_robot::CameraFrame,
+    head_pan: f64,
+    intrinsics: &mut Option<embody_render::CameraIntrinsics>,
+) -> Result<CameraFeed, String> {
+    if let Some(info) = &frame.info {
+        *intrinsics = Some(camera_feed::intrinsics_of(info).map_err(|e| e.to_string())?);
+    }
+    let image: DecodedFrame = camera_feed::encoded_frame(frame, head_pan)
+        .map_err(|e| e.to_string())?
+        .decode()
+        .map_err(|e| e.to_string())?;
+    let intrinsics = intrinsics
+        .or_else(|| camera_feed::uncalibrated(image.image.dimensions()).ok())
+        .ok_or("the camera's image has no size")?;
+    Ok(CameraFeed {
+        frames: [Some(Arc::new(image)), None],
+        intrinsics,
+        plane: CameraPlaneSettings::default(),
+    })
+}

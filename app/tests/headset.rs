@@ -1,0 +1,49 @@
+//! `embody --xr`'s bridge on a real OpenXR runtime (Monado, simulated headset and controllers,
+//! null compositor): the headset's controllers teleoperate the session's simulated Baxter and
+//! the session's camera reaches the headset; closing the headset leaves the session running.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use embody::headset_bridge::HeadsetBridge;
+use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
+use embody_robot::Connection;
+
+#[test]
+fn the_headset_teleoperates_the_session_and_shows_its_camera() {
+    let Some(_monado) = embody_xr::testing::monado("headset_bridge") else {
+        return;
+    };
+    let session = Arc::new(Session::start(&RobotChoice::Sim(SimChoice::default())).unwrap());
+    session.wait_for_state(Duration::from_secs(5)).unwrap();
+    let bridge = HeadsetBridge::start(Arc::clone(&session)).unwrap();
+    session.teleoperate().unwrap();
+
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let status = bridge.status();
+        let fed = matches!(
+            session.status().activity,
+            Activity::Teleoperating(t) if t.input_age_secs < 0.5 && t.command_rate_hz > 0.0
+        );
+        if fed && status.headset.frames > 20 && status.camera.is_some() {
+            assert_eq!(status.camera_error, None);
+            assert!(status.headset.controllers_located, "{status:?}");
+            break;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the headset drives the session: {status:?}, {:?}",
+            session.status().activity
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert_eq!(bridge.status().camera.as_deref(), Some("xtion"));
+
+    drop(bridge);
+    session.stop();
+    assert_eq!(session.status().link.connection, Connection::Connected);
+    assert!(session.wait_for_state(Duration::from_secs(1)).is_ok());
+}
