@@ -117,7 +117,7 @@ fn a_corrupt_demonstration_is_listed_with_its_error_and_the_others_still_train()
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos");
     std::fs::create_dir(&demos).unwrap();
-    write_demos(&demos);
+    write_demos(&demos, 6, 1.0);
     std::fs::write(demos.join("demo-bad.csv"), "time,right_x\n0,oops\n").unwrap();
     let Some(mut harness) = workstation("gui_corrupt", dir.path(), 0.0) else {
         return;
@@ -135,7 +135,7 @@ fn a_corrupt_demonstration_is_listed_with_its_error_and_the_others_still_train()
 fn the_trained_model_reproduces_into_the_box_and_stop_holds_the_arm() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("demos")).unwrap();
-    write_demos(&dir.path().join("demos"));
+    write_demos(&dir.path().join("demos"), 6, 1.0);
     let Some(mut harness) = workstation("gui_reproduce", dir.path(), 0.0) else {
         return;
     };
@@ -292,7 +292,7 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
 fn the_workstation_window_matches_its_snapshot() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("demos")).unwrap();
-    write_demos(&dir.path().join("demos"));
+    write_demos(&dir.path().join("demos"), 6, 1.0);
     let Some(mut harness) = workstation("gui_snapshot", dir.path(), 25.0) else {
         return;
     };

@@ -111,7 +111,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos");
     std::fs::create_dir(&demos).unwrap();
-    write_demos(&demos);
+    write_demos(&demos, 6, 1.0);
     let model = dir.path().join("model.json");
     let training = train(
         &session,
@@ -159,7 +159,7 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos");
     std::fs::create_dir(&demos).unwrap();
-    write_demos(&demos);
+    write_demos(&demos, 6, 1.0);
     let training = train(
         &session,
         read_demonstration_folder(&demos, &ReadSettings::default())

@@ -2,13 +2,14 @@
 
 use std::path::Path;
 
-/// Six straight-line grab-and-place demonstrations with the right arm, as a teleoperator would
+/// Straight-line grab-and-place demonstrations with the right arm, as a teleoperator would
 /// give them in the default scene: from in front of the robot down onto the object (`p_o`
 /// around the sim's cube, at its centre), close, up, over the box, open 15 cm above its floor
 /// (`p_f`, the box's bottom centre).
-pub fn write_demos(dir: &Path) {
+/// `count` of them, each `slowness` times as long (640 samples at 1).
+pub fn write_demos(dir: &Path, count: usize, slowness: f64) {
     let start = [0.60, -0.45, 0.10];
-    for d in 0..6 {
+    for d in 0..count {
         let wobble = |k: usize| ((d * 7 + k * 3) % 11) as f64 / 11.0 * 0.06 - 0.03;
         let p_o = [0.65 + wobble(0), -0.20 + wobble(1), -0.175];
         let p_f = [0.55 + wobble(2), -0.40 + wobble(3), -0.20];
@@ -19,7 +20,7 @@ pub fn write_demos(dir: &Path) {
                 .to_owned();
         let mut t = 0.0;
         let segments = [
-            (start, above_o, 150, 0.0),
+            (start, above_o, 150_u32, 0.0),
             (above_o, p_o, 100, 0.0),
             // The operator waits for the fingers to close before lifting.
             (p_o, p_o, 100, 1.0),
@@ -28,6 +29,7 @@ pub fn write_demos(dir: &Path) {
             (above_f, above_f, 60, 0.0),
         ];
         for (a, b, n, grip) in segments {
+            let n = (f64::from(n) * slowness).round() as usize;
             for i in 0..n {
                 let s = i as f64 / (n - 1) as f64;
                 let s = s * s * (3.0 - 2.0 * s);

@@ -1,0 +1,128 @@
+//! The workstation's CPU time per frame on the UI thread (`cargo bench -p embody --bench
+//! ui_frame`): the real app in an egui_kittest harness on eframe's wgpu renderer (Mesa), with 10
+//! demonstrations of about 1.5k samples loaded and plotted, a trained model, a reproduction
+//! running on the simulated Baxter and its cameras at 25 fps, over 1000 frames paced at 60 Hz.
+//! Targets (issue 9): median under 4 ms, p99 under 8 ms. Also the process's resident memory
+//! before and after.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // A bench: a failed set-up step ends it.
+
+#[path = "../tests/util/demos.rs"]
+mod demos;
+
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use embody::gui::Workstation;
+use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
+
+const FRAMES: usize = 1000;
+const FRAME_PERIOD: Duration = Duration::from_micros(16_667);
+const TARGET_MEDIAN_MS: f64 = 4.0;
+const TARGET_P99_MS: f64 = 8.0;
+
+fn resident_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let kib: f64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kib / 1024.0)
+}
+
+fn step_until(
+    harness: &mut Harness<'_, Workstation>,
+    what: &str,
+    done: impl Fn(&Harness<'_, Workstation>) -> bool,
+) {
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while !done(harness) {
+        assert!(Instant::now() < deadline, "{what}");
+        harness.step();
+        std::thread::sleep(FRAME_PERIOD);
+    }
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+fn main() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos_dir = dir.path().join("demos");
+    std::fs::create_dir(&demos_dir).unwrap();
+    demos::write_demos(&demos_dir, 10, 2.4);
+    let rss_start = resident_mib();
+    let session = Session::start(&RobotChoice::Sim(SimChoice::default())).unwrap();
+    session.wait_for_state(Duration::from_secs(5)).unwrap();
+    let model = dir.path().join("model.json");
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .wgpu()
+        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, demos_dir, model));
+    harness.step();
+    harness.get_by_label("fixed").click();
+    harness.get_by_label("leave-one-out column").click();
+    harness.step();
+    harness.get_by_label("Train on 10 demonstrations").click();
+    step_until(&mut harness, "training", |h| {
+        h.query_all_by_label_contains("trained on").next().is_some()
+    });
+    harness.get_by_label("Reproduction plots").click();
+    harness.step();
+    harness.get_by_label("Reproduce").click();
+    step_until(&mut harness, "the reproduction starts", |h| {
+        matches!(
+            h.state().session().status().activity,
+            Activity::Reproducing(_)
+        )
+    });
+
+    let rss_loaded = resident_mib();
+    let mut cpu_ms = Vec::with_capacity(FRAMES);
+    let mut wall_ms = Vec::with_capacity(FRAMES);
+    let mut reproducing = 0;
+    for _ in 0..FRAMES {
+        let (cpu, wall) = (cpu_time::ThreadTime::now(), Instant::now());
+        harness.step();
+        cpu_ms.push(cpu.elapsed().as_secs_f64() * 1e3);
+        wall_ms.push(wall.elapsed().as_secs_f64() * 1e3);
+        if matches!(
+            harness.state().session().status().activity,
+            Activity::Reproducing(_)
+        ) {
+            reproducing += 1;
+        }
+        std::thread::sleep(FRAME_PERIOD.saturating_sub(wall.elapsed()));
+    }
+    cpu_ms.sort_by(f64::total_cmp);
+    wall_ms.sort_by(f64::total_cmp);
+    let (median, p99) = (percentile(&cpu_ms, 0.5), percentile(&cpu_ms, 0.99));
+    let adapter = embody_render::testing::adapter_summary();
+    println!(
+        "ui_frame: {FRAMES} frames at 60 Hz on {adapter}; a reproduction ran in {reproducing} of them"
+    );
+    println!(
+        "  UI thread CPU per frame: median {median:.2} ms ({:.2}x the {TARGET_MEDIAN_MS} ms target), p99 {p99:.2} ms ({:.2}x the {TARGET_P99_MS} ms target), max {:.2} ms",
+        median / TARGET_MEDIAN_MS,
+        p99 / TARGET_P99_MS,
+        cpu_ms[FRAMES - 1]
+    );
+    println!(
+        "  wall per frame: median {:.2} ms, p99 {:.2} ms",
+        percentile(&wall_ms, 0.5),
+        percentile(&wall_ms, 0.99)
+    );
+    let mib = |m: Option<f64>| m.map_or("?".to_owned(), |m| format!("{m:.0} MiB"));
+    println!(
+        "  resident memory: {} before the session, {} with everything loaded, {} after the frames",
+        mib(rss_start),
+        mib(rss_loaded),
+        mib(resident_mib())
+    );
+}
