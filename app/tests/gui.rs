@@ -1,7 +1,8 @@
 //! The desktop workstation, driven through its widgets' AccessKit labels by `egui_kittest` and
-//! drawn by eframe's wgpu renderer on Mesa, on the in-process simulated Baxter: record and stop,
-//! train and the K table, reproduce into the box, Stop holds the arm, a corrupt demonstration
-//! listed with its error, the desktop operator's drag, and a snapshot of the whole window.
+//! drawn by eframe's wgpu renderer on Mesa, on the in-process simulated Baxter: record, stop and
+//! replay, train and the K table, reproduce into the box, Stop holds the arm, a corrupt
+//! demonstration listed with its error, the desktop operator's drag, and a snapshot of the whole
+//! window.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
@@ -74,7 +75,7 @@ fn train(harness: &mut Harness<'_, Workstation>) {
 }
 
 #[test]
-fn record_then_stop_writes_a_demonstration_that_loads_back() {
+fn record_then_stop_writes_a_demonstration_that_loads_back_and_replays() {
     let dir = tempfile::tempdir().unwrap();
     let Some(mut harness) = workstation("gui_record", dir.path(), 0.0) else {
         return;
@@ -109,7 +110,25 @@ fn record_then_stop_writes_a_demonstration_that_loads_back() {
         .unwrap()
         .demonstration;
     assert!(demo.len() > 50, "{} samples", demo.len());
-    assert!(dir.path().join("demos/demo-001.mcap").exists());
+    let mcap = dir.path().join("demos/demo-001.mcap");
+    assert!(mcap.exists());
+
+    // Replay it: the views and plots show the recording, the timeline steps through it.
+    let field = harness.get_by_role_and_label(egui::accesskit::Role::TextInput, "Recording");
+    field.focus();
+    field.type_text(&mcap.display().to_string());
+    harness.step();
+    harness.get_by_label("Open recording").click();
+    harness.step();
+    assert!(shows(&harness, "states, cameras"), "the recording opened");
+    harness.get_by_label("Teleop plots").click();
+    harness.get_by_label("Step forward").click();
+    harness.step();
+    harness.step();
+    assert!(
+        shows(&harness, "Recorded endpoint x"),
+        "the plots show the recording"
+    );
 }
 
 #[test]

@@ -30,6 +30,8 @@ mod recorder;
 #[cfg(feature = "ros")]
 mod recover;
 #[cfg(feature = "ros")]
+mod replay;
+#[cfg(feature = "ros")]
 pub mod ros;
 mod safety;
 mod side;
@@ -63,6 +65,8 @@ pub use pose::Pose;
 pub use recorder::{Gap, RecordError, Recorder, RecorderConfig, Recording, SessionEntry};
 #[cfg(feature = "ros")]
 pub use recover::{Recovered, recover};
+#[cfg(feature = "ros")]
+pub use replay::{Replay, ReplayError};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use side::Side;
 pub use sim::{

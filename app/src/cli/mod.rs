@@ -37,6 +37,8 @@ enum Command {
     Doctor(doctor::DoctorArgs),
     /// Make a recording that was cut off whole again (its MCAP summary, index and footer).
     Recover(recover::RecoverArgs),
+    /// Open the workstation with a recording (MCAP) to play back in every panel.
+    Replay(workstation::ReplayArgs),
 }
 
 impl Cli {
@@ -53,6 +55,7 @@ impl Cli {
             Command::ClearTable(args) => robot::clear_table(args),
             Command::Doctor(args) => doctor::run(args),
             Command::Recover(args) => recover::run(args),
+            Command::Replay(args) => workstation::replay(&args),
         }
     }
 }

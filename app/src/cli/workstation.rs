@@ -31,8 +31,26 @@ pub struct WorkstationArgs {
     xr: bool,
 }
 
+/// `embody replay FILE.mcap`: the workstation with a recording open for replay.
+#[derive(Args, Clone, Debug)]
+pub struct ReplayArgs {
+    /// The recording (MCAP) to play back.
+    file: PathBuf,
+    #[command(flatten)]
+    workstation: WorkstationArgs,
+}
+
+/// Opens the workstation with `args`' recording open.
+pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
+    open(&args.workstation, Some(args.file.clone()))
+}
+
 /// Opens the workstation until its window closes.
 pub fn run(args: &WorkstationArgs) -> anyhow::Result<()> {
+    open(args, None)
+}
+
+fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
     let robot = match &args.ros {
         Some(uri) => RobotChoice::Ros(RosChoice {
             master_uri: Some(uri.clone()).filter(|uri| !uri.is_empty()),
@@ -53,6 +71,7 @@ pub fn run(args: &WorkstationArgs) -> anyhow::Result<()> {
         camera: args.camera.clone(),
         baxter_meshes: args.baxter_meshes.clone(),
         xr: args.xr,
+        replay,
     })?;
     Ok(())
 }

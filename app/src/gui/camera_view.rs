@@ -43,7 +43,8 @@ impl CameraView {
         })
     }
 
-    /// Shows `camera` of `cameras`; `head_pan` places frames that do not carry their own.
+    /// Shows `camera` of `cameras`; `head_pan` places frames that do not carry their own. A
+    /// `live` feed shows its frames' age (a replayed one has none worth showing).
     pub(super) fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -51,6 +52,7 @@ impl CameraView {
         cameras: &dyn CameraSource,
         camera: &str,
         head_pan: f64,
+        live: bool,
     ) {
         let frame = cameras.latest_frame(camera);
         let mut age_secs = None;
@@ -84,7 +86,7 @@ impl CameraView {
         }
         ui.horizontal(|ui| {
             ui.label(format!("{camera}: {:.1} fps", self.rate.per_sec()));
-            if let Some(age) = age_secs {
+            if let Some(age) = age_secs.filter(|_| live) {
                 ui.label(format!("age {:.0} ms", age * 1000.0));
             }
             let failed = self.decoder.stats().failed;

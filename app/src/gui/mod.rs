@@ -11,6 +11,7 @@ mod desktop_operator;
 mod gpu_view;
 mod history;
 mod learning_panel;
+mod replay_panel;
 mod reproduce_panel;
 mod robot_view;
 mod status_bar;
@@ -49,6 +50,8 @@ pub struct WorkstationOptions {
     pub baxter_meshes: Option<std::path::PathBuf>,
     /// Open the headset too (`--xr`): it teleoperates while the panel stays up.
     pub xr: bool,
+    /// A recording to open for replay (`embody replay FILE.mcap`).
+    pub replay: Option<std::path::PathBuf>,
 }
 
 /// Why the window could not open.
@@ -106,6 +109,7 @@ struct Notices {
     learning: Option<Result<String, String>>,
     reproduce: Option<Result<String, String>>,
     teleop: Option<Result<String, String>>,
+    replay: Option<Result<String, String>>,
 }
 
 /// The workstation app.
@@ -133,6 +137,9 @@ pub struct Workstation {
     /// The status this frame.
     status: SessionStatus,
     world: Option<SceneState>,
+    /// A recording being played back: the views and plots show it instead of the robot.
+    replay: Option<replay_panel::ReplayPlayer>,
+    replay_file: String,
     /// The Baxter the 3D view draws (upstream meshes or Embody's primitives), and from where.
     drawn: embody_robot::Baxter,
     drawn_from: String,
@@ -160,6 +167,9 @@ impl Workstation {
         let mut workstation = Self::with_choices(cc, session, choices, drawn);
         if options.xr {
             workstation.open_headset();
+        }
+        if let Some(file) = &options.replay {
+            workstation.open_replay(file);
         }
         workstation
     }
@@ -248,6 +258,8 @@ impl Workstation {
             views,
             status,
             world: None,
+            replay: None,
+            replay_file: String::new(),
             drawn,
             drawn_from,
             session: Arc::new(session),
@@ -295,7 +307,7 @@ impl Workstation {
             return;
         };
         let targets = match &self.status.activity {
-            Activity::Teleoperating(teleop) => teleop.targets,
+            Activity::Teleoperating(teleop) if self.replay.is_none() => teleop.targets,
             _ => [None, None],
         };
         let overlay = Overlay {
@@ -303,23 +315,35 @@ impl Workstation {
             path: self.reproduction_plots.path(),
             workspace: self.choices.show_workspace.then_some(&self.workspace),
         };
+        let (state, world) = match &self.replay {
+            Some(player) => (Some(player.state()), None),
+            None => (self.status.state.as_ref(), self.world.as_ref()),
+        };
         ui.weak(&self.drawn_from);
-        let moved = views.robot.show(
-            ui,
-            &views.render,
-            &self.drawn,
-            self.status.state.as_ref(),
-            self.world.as_ref(),
-            &overlay,
-        );
+        let moved = views
+            .robot
+            .show(ui, &views.render, &self.drawn, state, world, &overlay);
         if let Some(moved) = moved {
             self.operator.drag_target(moved);
         }
     }
 
     fn camera_view(&mut self, ui: &mut egui::Ui) {
-        let (Some(views), Ok(cameras)) = (&mut self.views, self.session.robot().cameras()) else {
-            ui.label("No camera: the robot offers none (or there is no GPU to draw it).");
+        let replay_cameras = self
+            .replay
+            .as_ref()
+            .map(replay_panel::ReplayPlayer::cameras);
+        let cameras: &dyn embody_robot::CameraSource =
+            match (&replay_cameras, self.session.robot().cameras()) {
+                (Some(recorded), _) => recorded,
+                (None, Ok(live)) => live.as_ref(),
+                (None, Err(_)) => {
+                    ui.label("No camera: the robot offers none.");
+                    return;
+                }
+            };
+        let Some(views) = &mut self.views else {
+            ui.label("The camera view needs eframe's wgpu renderer.");
             return;
         };
         let Some(view) = &mut views.camera else {
@@ -345,8 +369,11 @@ impl Workstation {
                 }
             });
         self.choices.camera = Some(camera.clone());
-        let pan = self.status.state.as_ref().map_or(0.0, |s| s.head.pan);
-        view.show(ui, &views.render, cameras.as_ref(), &camera, pan);
+        let (pan, live) = match &self.replay {
+            Some(player) => (player.state().head.pan, false),
+            None => (self.status.state.as_ref().map_or(0.0, |s| s.head.pan), true),
+        };
+        view.show(ui, &views.render, cameras, &camera, pan, live);
     }
 
     fn plots(&mut self, ui: &mut egui::Ui) {
@@ -362,7 +389,10 @@ impl Workstation {
         });
         ui.separator();
         match self.choices.plot_tab {
-            PlotTab::Teleop => self.teleop_plots.show(ui),
+            PlotTab::Teleop => match &self.replay {
+                Some(player) => player.show_plots(ui),
+                None => self.teleop_plots.show(ui),
+            },
             PlotTab::Demonstrations => self.demo_plots(ui),
             PlotTab::Learning => self.learning_plots(ui),
             PlotTab::Reproduction => self.reproduction_plots.show(ui),
@@ -383,6 +413,9 @@ impl Workstation {
             egui::CollapsingHeader::new("Reproduction")
                 .default_open(true)
                 .show(ui, |ui| self.reproduce_section(ui));
+            egui::CollapsingHeader::new("Replay")
+                .default_open(true)
+                .show(ui, |ui| self.replay_section(ui));
         });
     }
 }
@@ -405,6 +438,9 @@ impl eframe::App for Workstation {
         self.status = self.session.status();
         self.world = self.session.robot().link().scene();
         self.take_events();
+        if let Some(player) = &mut self.replay {
+            player.advance(f64::from(ui.input(|i| i.stable_dt)));
+        }
         if let Some(headset) = &self.headset {
             headset.set_lag(self.teleop_plots.arm_lag());
             headset.set_camera(self.choices.camera.clone());
