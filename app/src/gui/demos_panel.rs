@@ -25,23 +25,7 @@ impl Workstation {
                 self.refresh_demos();
             }
         });
-        point_row(
-            ui,
-            "p_o (object)",
-            &mut self.choices.object,
-            self.world
-                .as_ref()
-                .and_then(|w| w.objects.first())
-                .map(|o| o.pose_in_base.translation.vector.into()),
-        );
-        point_row(
-            ui,
-            "p_f (box)",
-            &mut self.choices.goal,
-            self.world
-                .as_ref()
-                .map(|w| w.container.bottom_center_in_base),
-        );
+        self.task_frames(ui);
         ui.horizontal(|ui| {
             if self.status.recording.is_none() {
                 if ui.button("Record").clicked() {
@@ -123,6 +107,27 @@ impl Workstation {
         }
     }
 
+    /// The object and box positions recording and reproduction take (one choice for both).
+    pub(super) fn task_frames(&mut self, ui: &mut egui::Ui) {
+        point_row(
+            ui,
+            "p_o (object)",
+            &mut self.choices.object,
+            self.world
+                .as_ref()
+                .and_then(|w| w.objects.first())
+                .map(|o| o.pose_in_base.translation.vector.into()),
+        );
+        point_row(
+            ui,
+            "p_f (box)",
+            &mut self.choices.goal,
+            self.world
+                .as_ref()
+                .map(|w| w.container.bottom_center_in_base),
+        );
+    }
+
     fn refresh_demos(&mut self) {
         self.library.dir.clone_from(&self.choices.demos_dir);
         self.notices.demos = self.library.refresh().err().map(Err);
@@ -199,7 +204,7 @@ enum DemoAction {
 }
 
 /// A task frame's row: from the robot (with what it knows now) or typed.
-pub(super) fn point_row(
+fn point_row(
     ui: &mut egui::Ui,
     label: &str,
     point: &mut PointChoice,

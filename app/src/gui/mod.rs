@@ -400,22 +400,19 @@ impl Workstation {
     }
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
+        let sections: [(&str, fn(&mut Self, &mut egui::Ui)); 5] = [
+            ("Teleoperation", Self::teleop_section),
+            ("Demonstrations", Self::demos_section),
+            ("Learning", Self::learning_section),
+            ("Reproduction", Self::reproduce_section),
+            ("Replay", Self::replay_section),
+        ];
         egui::ScrollArea::vertical().show(ui, |ui| {
-            egui::CollapsingHeader::new("Teleoperation")
-                .default_open(true)
-                .show(ui, |ui| self.teleop_section(ui));
-            egui::CollapsingHeader::new("Demonstrations")
-                .default_open(true)
-                .show(ui, |ui| self.demos_section(ui));
-            egui::CollapsingHeader::new("Learning")
-                .default_open(true)
-                .show(ui, |ui| self.learning_section(ui));
-            egui::CollapsingHeader::new("Reproduction")
-                .default_open(true)
-                .show(ui, |ui| self.reproduce_section(ui));
-            egui::CollapsingHeader::new("Replay")
-                .default_open(true)
-                .show(ui, |ui| self.replay_section(ui));
+            for (name, section) in sections {
+                egui::CollapsingHeader::new(name)
+                    .default_open(true)
+                    .show(ui, |ui| section(self, ui));
+            }
         });
     }
 }

@@ -5,7 +5,6 @@ use std::time::Instant;
 
 use nalgebra::Point3;
 
-use super::demos_panel::point_row;
 use super::history::Series;
 use super::{Workstation, show_notice};
 use crate::workstation::{
@@ -22,23 +21,7 @@ const MAX_OBJECTS: usize = 10;
 
 impl Workstation {
     pub(super) fn reproduce_section(&mut self, ui: &mut egui::Ui) {
-        point_row(
-            ui,
-            "p_o (object)",
-            &mut self.choices.object,
-            self.world
-                .as_ref()
-                .and_then(|w| w.objects.first())
-                .map(|o| o.pose_in_base.translation.vector.into()),
-        );
-        point_row(
-            ui,
-            "p_f (box)",
-            &mut self.choices.goal,
-            self.world
-                .as_ref()
-                .map(|w| w.container.bottom_center_in_base),
-        );
+        self.task_frames(ui);
         ui.horizontal(|ui| {
             ui.add(
                 egui::DragValue::new(&mut self.choices.rate_hz)
