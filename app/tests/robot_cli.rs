@@ -305,3 +305,52 @@ fn a_bad_scene_file_is_refused_naming_its_line() {
         );
     }
 }
+
+#[test]
+fn doctor_ros_reports_a_master_with_a_robot_on_it_and_one_that_does_not_answer() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let doctor = |uri: &str| -> serde_json::Value {
+        let output = embody()
+            .args(["doctor", "--json", "--ros", uri])
+            .env("ROS_IP", "127.0.0.1")
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&output.stdout).unwrap()["ros_master"].clone()
+    };
+    let before = doctor(&core.uri());
+    assert_eq!(before["ok"], true, "{before}");
+    assert_eq!(before["detail"]["robot_publishing"], false, "{before}");
+
+    let sim = embody()
+        .args(["sim", "--camera-fps", "0"])
+        .env("ROS_MASTER_URI", core.uri())
+        .env("ROS_IP", "127.0.0.1")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let with_sim = util::wait_for(Duration::from_secs(30), || {
+        let report = doctor(&core.uri());
+        (report["detail"]["robot_publishing"] == true).then_some(report)
+    });
+    interrupt(sim);
+    assert!(
+        with_sim.is_some(),
+        "the sim's joint states show on the master"
+    );
+
+    // A port nothing listens on.
+    let dead = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let uri = format!("http://127.0.0.1:{}", dead.local_addr().unwrap().port());
+    drop(dead);
+    let down = doctor(&uri);
+    assert_eq!(down["ok"], false, "{down}");
+    assert!(down["detail"].as_str().unwrap().contains(&uri), "{down}");
+}

@@ -5,6 +5,7 @@
 mod adapter;
 pub(crate) mod camera;
 pub(crate) mod convert;
+mod master_probe;
 pub mod msg;
 pub mod names;
 pub(crate) mod objects;
@@ -15,6 +16,7 @@ mod sim_node;
 
 pub use adapter::{RosLink, RosLinkConfig};
 pub use convert::{GripperRequest, MessageError};
+pub use master_probe::{MasterProbe, probe_master};
 pub use objects::CameraMount;
 pub use session::{DEFAULT_MASTER_URI, RosConfig};
 pub use sim_node::{SIM_GRIPPER_ID, SimNode, SimNodeConfig};
