@@ -400,7 +400,7 @@ impl Workstation {
     }
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
-        let sections: [(&str, fn(&mut Self, &mut egui::Ui)); 5] = [
+        let sections: [(&str, Section); 5] = [
             ("Teleoperation", Self::teleop_section),
             ("Demonstrations", Self::demos_section),
             ("Learning", Self::learning_section),
@@ -416,6 +416,9 @@ impl Workstation {
         });
     }
 }
+
+/// One collapsible part of the side panel.
+type Section = fn(&mut Workstation, &mut egui::Ui);
 
 /// A notice under the part of the panel it concerns: green for done, red for an error.
 fn show_notice(ui: &mut egui::Ui, notice: &Option<Result<String, String>>) {
