@@ -21,10 +21,36 @@ pub struct WorkstationArgs {
     /// The simulator's world, from a TOML scene file (default: the thesis's task).
     #[arg(long, value_name = "FILE", conflicts_with = "ros")]
     scene: Option<PathBuf>,
+    /// Baxter's upstream description to draw: a folder with `baxter.urdf` beside its packages,
+    /// or a `baxter_description` package [default: `ROS_PACKAGE_PATH`'s, else ../shared/baxter].
+    #[arg(long, value_name = "DIR")]
+    baxter_meshes: Option<PathBuf>,
+    /// Open the headset (OpenXR) as well: it shows the camera and drives the arms while the
+    /// panel stays up; without one the panel says why and goes on.
+    #[arg(long)]
+    xr: bool,
+}
+
+/// `embody replay FILE.mcap`: the workstation with a recording open for replay.
+#[derive(Args, Clone, Debug)]
+pub struct ReplayArgs {
+    /// The recording (MCAP) to play back.
+    file: PathBuf,
+    #[command(flatten)]
+    workstation: WorkstationArgs,
+}
+
+/// Opens the workstation with `args`' recording open.
+pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
+    open(&args.workstation, Some(args.file.clone()))
 }
 
 /// Opens the workstation until its window closes.
 pub fn run(args: &WorkstationArgs) -> anyhow::Result<()> {
+    open(args, None)
+}
+
+fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
     let robot = match &args.ros {
         Some(uri) => RobotChoice::Ros(RosChoice {
             master_uri: Some(uri.clone()).filter(|uri| !uri.is_empty()),
@@ -43,6 +69,9 @@ pub fn run(args: &WorkstationArgs) -> anyhow::Result<()> {
     gui::run(&WorkstationOptions {
         robot,
         camera: args.camera.clone(),
+        baxter_meshes: args.baxter_meshes.clone(),
+        xr: args.xr,
+        replay,
     })?;
     Ok(())
 }

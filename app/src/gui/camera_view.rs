@@ -43,7 +43,8 @@ impl CameraView {
         })
     }
 
-    /// Shows `camera` of `cameras`; `head_pan` places frames that do not carry their own.
+    /// Shows `camera` of `cameras`; `head_pan` places frames that do not carry their own. A
+    /// `live` feed shows its frames' age (a replayed one has none worth showing).
     pub(super) fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -51,6 +52,7 @@ impl CameraView {
         cameras: &dyn CameraSource,
         camera: &str,
         head_pan: f64,
+        live: bool,
     ) {
         let frame = cameras.latest_frame(camera);
         let mut age_secs = None;
@@ -79,12 +81,12 @@ impl CameraView {
                 .upload(&render.device, &render.queue, Eye::Left, &decoded);
             self.uploaded = true;
             if self.intrinsics.is_none() {
-                self.intrinsics = uncalibrated(decoded.image.dimensions()).ok();
+                self.intrinsics = camera_feed::uncalibrated(decoded.image.dimensions()).ok();
             }
         }
         ui.horizontal(|ui| {
             ui.label(format!("{camera}: {:.1} fps", self.rate.per_sec()));
-            if let Some(age) = age_secs {
+            if let Some(age) = age_secs.filter(|_| live) {
                 ui.label(format!("age {:.0} ms", age * 1000.0));
             }
             let failed = self.decoder.stats().failed;
@@ -142,18 +144,4 @@ impl CameraView {
         let response = ui.add(self.gpu.image(size));
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Camera view"));
     }
-}
-
-/// A camera with no calibration yet: no distortion, and since the view's field of view is the
-/// camera's own, the focal length cancels out and the image fills the view as sent.
-fn uncalibrated((width, height): (u32, u32)) -> Result<CameraIntrinsics, RenderError> {
-    let f = width.max(1) as f32;
-    CameraIntrinsics::new(
-        f,
-        f,
-        (width as f32 - 1.0) / 2.0,
-        (height as f32 - 1.0) / 2.0,
-        width,
-        height,
-    )
 }

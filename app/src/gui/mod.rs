@@ -11,6 +11,7 @@ mod desktop_operator;
 mod gpu_view;
 mod history;
 mod learning_panel;
+mod replay_panel;
 mod reproduce_panel;
 mod robot_view;
 mod status_bar;
@@ -29,6 +30,8 @@ use demos::DemoLibrary;
 use desktop_operator::DesktopOperator;
 use robot_view::{Overlay, RobotView};
 
+use crate::headset_bridge::HeadsetBridge;
+
 pub use crate::workstation::RobotChoice;
 
 /// How the window repaints when nothing happens: the robot moves, so about 30 times a second.
@@ -42,6 +45,13 @@ pub struct WorkstationOptions {
     /// The camera to show first (a ROS topic or a simulated camera's name), overriding the
     /// stored choice.
     pub camera: Option<String>,
+    /// Baxter's upstream description to draw (`--baxter-meshes`); else `ROS_PACKAGE_PATH`'s
+    /// `baxter_description` or `../shared/baxter`, else Embody's primitives.
+    pub baxter_meshes: Option<std::path::PathBuf>,
+    /// Open the headset too (`--xr`): it teleoperates while the panel stays up.
+    pub xr: bool,
+    /// A recording to open for replay (`embody replay FILE.mcap`).
+    pub replay: Option<std::path::PathBuf>,
 }
 
 /// Why the window could not open.
@@ -76,11 +86,11 @@ pub fn run(options: &WorkstationOptions) -> Result<(), LaunchError> {
         renderer: eframe::Renderer::Wgpu,
         ..eframe::NativeOptions::default()
     };
-    let camera = options.camera.clone();
+    let options = options.clone();
     eframe::run_native(
         "Embody",
         native,
-        Box::new(move |cc| Ok(Box::new(Workstation::new(cc, session, camera)))),
+        Box::new(move |cc| Ok(Box::new(Workstation::new(cc, session, &options)))),
     )
     .map_err(|e| LaunchError::Window(e.to_string()))
 }
@@ -99,11 +109,14 @@ struct Notices {
     learning: Option<Result<String, String>>,
     reproduce: Option<Result<String, String>>,
     teleop: Option<Result<String, String>>,
+    replay: Option<Result<String, String>>,
 }
 
 /// The workstation app.
 pub struct Workstation {
-    session: Session,
+    session: Arc<Session>,
+    /// The headset, when `--xr` opened one.
+    headset: Option<HeadsetBridge>,
     choices: Choices,
     library: DemoLibrary,
     /// The selected demonstration (for its plot and rename).
@@ -124,23 +137,72 @@ pub struct Workstation {
     /// The status this frame.
     status: SessionStatus,
     world: Option<SceneState>,
+    /// A recording being played back: the views and plots show it instead of the robot.
+    replay: Option<replay_panel::ReplayPlayer>,
+    replay_file: String,
+    /// The Baxter the 3D view draws (upstream meshes or Embody's primitives), and from where.
+    drawn: embody_robot::Baxter,
+    drawn_from: String,
 }
 
 impl Workstation {
-    /// The workstation over `session`, with the operator's stored choices (and `camera`, when
-    /// given, as the camera shown).
-    pub fn new(cc: &eframe::CreationContext<'_>, session: Session, camera: Option<String>) -> Self {
+    /// The workstation over `session`, with the operator's stored choices (and the options'
+    /// camera, when given, as the camera shown).
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        session: Session,
+        options: &WorkstationOptions,
+    ) -> Self {
         let mut choices: Choices = cc
             .storage
             .and_then(|s| eframe::get_value(s, Choices::STORAGE_KEY))
             .unwrap_or_default();
-        if camera.is_some() {
-            choices.camera = camera;
+        if options.camera.is_some() {
+            choices.camera.clone_from(&options.camera);
         }
-        Self::with_choices(cc, session, choices)
+        let drawn = crate::baxter_meshes::drawing_baxter(
+            options.baxter_meshes.as_deref(),
+            session.baxter(),
+        );
+        let mut workstation = Self::with_choices(cc, session, choices, drawn);
+        if options.xr {
+            workstation.open_headset();
+        }
+        if let Some(file) = &options.replay {
+            workstation.open_replay(file);
+        }
+        workstation
     }
 
-    /// The workstation with `choices` rather than the stored ones (tests give their own folders).
+    /// Opens the headset and teleoperates from it; without one the panel says why and goes on
+    /// with the desktop operator.
+    fn open_headset(&mut self) {
+        match HeadsetBridge::start(Arc::clone(&self.session)) {
+            Ok(bridge) => {
+                self.headset = Some(bridge);
+                self.notices.teleop = self
+                    .session
+                    .teleoperate()
+                    .err()
+                    .map(|e| Err(e.to_string()))
+                    .or(Some(Ok("teleoperating from the headset".to_owned())));
+            }
+            Err(e) => {
+                tracing::warn!("no headset, desktop mode: {e}");
+                self.notices.teleop = Some(Err(format!("no headset, desktop mode: {e}")));
+            }
+        }
+    }
+
+    /// Whether the headset drives teleoperation now (else the desktop operator does).
+    fn headset_drives(&self) -> bool {
+        self.headset
+            .as_ref()
+            .is_some_and(|h| !h.status().headset.exited)
+    }
+
+    /// The workstation with default choices but for its folders (as tests need), drawing
+    /// Embody's own primitives.
     pub fn with_demos_dir(
         cc: &eframe::CreationContext<'_>,
         session: Session,
@@ -152,17 +214,23 @@ impl Workstation {
             model_file,
             ..Choices::default()
         };
-        Self::with_choices(cc, session, choices)
+        let drawn = (session.baxter().clone(), "Embody's primitives".to_owned());
+        Self::with_choices(cc, session, choices, drawn)
     }
 
-    fn with_choices(cc: &eframe::CreationContext<'_>, session: Session, choices: Choices) -> Self {
+    fn with_choices(
+        cc: &eframe::CreationContext<'_>,
+        session: Session,
+        choices: Choices,
+        (drawn, drawn_from): (embody_robot::Baxter, String),
+    ) -> Self {
         let mut notices = Notices::default();
         let library = DemoLibrary::open(&choices.demos_dir).unwrap_or_else(|e| {
             notices.demos = Some(Err(e));
             DemoLibrary::default()
         });
         let views = cc.wgpu_render_state.as_ref().map(|render| Views {
-            robot: RobotView::new(render, session.baxter()),
+            robot: RobotView::new(render, &drawn),
             camera: session.robot().cameras().ok().and_then(|_| {
                 CameraView::new(render, cc.egui_ctx.clone())
                     .inspect_err(|e| notices.teleop = Some(Err(format!("camera view: {e}"))))
@@ -173,6 +241,7 @@ impl Workstation {
         let teleop = TeleopConfig::for_baxter(session.baxter());
         let status = session.status();
         Self {
+            headset: None,
             choices,
             library,
             selected_demo: None,
@@ -189,7 +258,11 @@ impl Workstation {
             views,
             status,
             world: None,
-            session,
+            replay: None,
+            replay_file: String::new(),
+            drawn,
+            drawn_from,
+            session: Arc::new(session),
         }
     }
 
@@ -234,7 +307,7 @@ impl Workstation {
             return;
         };
         let targets = match &self.status.activity {
-            Activity::Teleoperating(teleop) => teleop.targets,
+            Activity::Teleoperating(teleop) if self.replay.is_none() => teleop.targets,
             _ => [None, None],
         };
         let overlay = Overlay {
@@ -242,22 +315,35 @@ impl Workstation {
             path: self.reproduction_plots.path(),
             workspace: self.choices.show_workspace.then_some(&self.workspace),
         };
-        let moved = views.robot.show(
-            ui,
-            &views.render,
-            self.session.baxter(),
-            self.status.state.as_ref(),
-            self.world.as_ref(),
-            &overlay,
-        );
+        let (state, world) = match &self.replay {
+            Some(player) => (Some(player.state()), None),
+            None => (self.status.state.as_ref(), self.world.as_ref()),
+        };
+        ui.weak(&self.drawn_from);
+        let moved = views
+            .robot
+            .show(ui, &views.render, &self.drawn, state, world, &overlay);
         if let Some(moved) = moved {
             self.operator.drag_target(moved);
         }
     }
 
     fn camera_view(&mut self, ui: &mut egui::Ui) {
-        let (Some(views), Ok(cameras)) = (&mut self.views, self.session.robot().cameras()) else {
-            ui.label("No camera: the robot offers none (or there is no GPU to draw it).");
+        let replay_cameras = self
+            .replay
+            .as_ref()
+            .map(replay_panel::ReplayPlayer::cameras);
+        let cameras: &dyn embody_robot::CameraSource =
+            match (&replay_cameras, self.session.robot().cameras()) {
+                (Some(recorded), _) => recorded,
+                (None, Ok(live)) => live.as_ref(),
+                (None, Err(_)) => {
+                    ui.label("No camera: the robot offers none.");
+                    return;
+                }
+            };
+        let Some(views) = &mut self.views else {
+            ui.label("The camera view needs eframe's wgpu renderer.");
             return;
         };
         let Some(view) = &mut views.camera else {
@@ -283,8 +369,11 @@ impl Workstation {
                 }
             });
         self.choices.camera = Some(camera.clone());
-        let pan = self.status.state.as_ref().map_or(0.0, |s| s.head.pan);
-        view.show(ui, &views.render, cameras.as_ref(), &camera, pan);
+        let (pan, live) = match &self.replay {
+            Some(player) => (player.state().head.pan, false),
+            None => (self.status.state.as_ref().map_or(0.0, |s| s.head.pan), true),
+        };
+        view.show(ui, &views.render, cameras, &camera, pan, live);
     }
 
     fn plots(&mut self, ui: &mut egui::Ui) {
@@ -300,7 +389,10 @@ impl Workstation {
         });
         ui.separator();
         match self.choices.plot_tab {
-            PlotTab::Teleop => self.teleop_plots.show(ui),
+            PlotTab::Teleop => match &self.replay {
+                Some(player) => player.show_plots(ui),
+                None => self.teleop_plots.show(ui),
+            },
             PlotTab::Demonstrations => self.demo_plots(ui),
             PlotTab::Learning => self.learning_plots(ui),
             PlotTab::Reproduction => self.reproduction_plots.show(ui),
@@ -308,22 +400,25 @@ impl Workstation {
     }
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
+        let sections: [(&str, Section); 5] = [
+            ("Teleoperation", Self::teleop_section),
+            ("Demonstrations", Self::demos_section),
+            ("Learning", Self::learning_section),
+            ("Reproduction", Self::reproduce_section),
+            ("Replay", Self::replay_section),
+        ];
         egui::ScrollArea::vertical().show(ui, |ui| {
-            egui::CollapsingHeader::new("Teleoperation")
-                .default_open(true)
-                .show(ui, |ui| self.teleop_section(ui));
-            egui::CollapsingHeader::new("Demonstrations")
-                .default_open(true)
-                .show(ui, |ui| self.demos_section(ui));
-            egui::CollapsingHeader::new("Learning")
-                .default_open(true)
-                .show(ui, |ui| self.learning_section(ui));
-            egui::CollapsingHeader::new("Reproduction")
-                .default_open(true)
-                .show(ui, |ui| self.reproduce_section(ui));
+            for (name, section) in sections {
+                egui::CollapsingHeader::new(name)
+                    .default_open(true)
+                    .show(ui, |ui| section(self, ui));
+            }
         });
     }
 }
+
+/// One collapsible part of the side panel.
+type Section = fn(&mut Workstation, &mut egui::Ui);
 
 /// A notice under the part of the panel it concerns: green for done, red for an error.
 fn show_notice(ui: &mut egui::Ui, notice: &Option<Result<String, String>>) {
@@ -343,7 +438,14 @@ impl eframe::App for Workstation {
         self.status = self.session.status();
         self.world = self.session.robot().link().scene();
         self.take_events();
-        if self.teleoperating() {
+        if let Some(player) = &mut self.replay {
+            player.advance(f64::from(ui.input(|i| i.stable_dt)));
+        }
+        if let Some(headset) = &self.headset {
+            headset.set_lag(self.teleop_plots.arm_lag());
+            headset.set_camera(self.choices.camera.clone());
+        }
+        if self.teleoperating() && !self.headset_drives() {
             if !ui.ctx().egui_wants_keyboard_input() {
                 ui.input(|i| self.operator.read_keys(i));
             }
