@@ -30,7 +30,7 @@ fn model() -> &'static Path {
         let dir = tempfile::tempdir().unwrap();
         let demos = dir.path().join("demos");
         std::fs::create_dir(&demos).unwrap();
-        util::demos::write_demos(&demos);
+        util::demos::write_demos(&demos, 6, 1.0);
         let read = embody_lbd::read_demonstration_folder(&demos, &ReadSettings::default()).unwrap();
         let settings = TrainingSettings {
             k: KChoice::Fixed(8),
