@@ -6,6 +6,7 @@ use clap::Args;
 use embody::gui::{self, WorkstationOptions};
 use embody::workstation::{RobotChoice, RosChoice, SimChoice};
 use embody_robot::SceneConfig;
+use embody_robot::ros::names;
 
 /// The workstation's robot and camera.
 #[derive(Args, Clone, Debug)]
@@ -14,8 +15,8 @@ pub struct WorkstationArgs {
     /// built-in simulated one.
     #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
     ros: Option<String>,
-    /// The camera to show first: a ROS image topic (`/cameras/head_camera/image`) or, on the
-    /// simulator, `xtion` or `head_camera`.
+    /// The camera to show first: a ROS image topic [default over ROS: Baxter's
+    /// `/cameras/head_camera/image`] or, on the simulator, `xtion` or `head_camera`.
     #[arg(long, value_name = "TOPIC")]
     camera: Option<String>,
     /// The simulator's world, from a TOML scene file (default: the thesis's task).
@@ -55,7 +56,12 @@ fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
         Some(uri) => RobotChoice::Ros(RosChoice {
             master_uri: Some(uri.clone()).filter(|uri| !uri.is_empty()),
             node_name: "/embody_workstation".to_owned(),
-            camera_topic: args.camera.clone(),
+            // Baxter's own head camera unless another is named.
+            camera_topic: Some(
+                args.camera
+                    .clone()
+                    .unwrap_or_else(|| names::HEAD_CAMERA_IMAGE.to_owned()),
+            ),
             commands: true,
         }),
         None => RobotChoice::Sim(SimChoice {

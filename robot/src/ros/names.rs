@@ -53,3 +53,6 @@ pub fn ik_service(side: Side) -> String {
 pub fn object_frame(id: u32) -> String {
     format!("object_{id}")
 }
+
+/// Baxter's head camera image (`sensor_msgs/Image`; JPEG on `<topic>/compressed`).
+pub const HEAD_CAMERA_IMAGE: &str = "/cameras/head_camera/image";

@@ -9,7 +9,7 @@ use std::time::Duration;
 use anyhow::Context as _;
 use clap::Args;
 use embody::sim_cameras::{self, HEAD_CAMERA};
-use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig};
+use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig, names};
 use embody_robot::{
     Baxter, CameraSource, Connection, SceneConfig, SimBaxter, SimConfig, SimLink, XTION_CAMERA,
     XTION_FRAME,
@@ -28,7 +28,7 @@ pub struct SimArgs {
     #[arg(long, default_value_t = 25.0)]
     camera_fps: f64,
     /// The head camera's image topic (JPEG on `<topic>/compressed`, and `camera_info`).
-    #[arg(long, default_value = "/cameras/head_camera/image")]
+    #[arg(long, default_value = names::HEAD_CAMERA_IMAGE)]
     camera_topic: String,
     /// The Xtion's image topic, the thesis's (JPEG on `<topic>/compressed`, and the sibling
     /// `camera_info`).
