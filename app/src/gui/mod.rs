@@ -128,6 +128,8 @@ pub struct Workstation {
     selected_k: Option<usize>,
     /// The model reproductions use.
     model: Option<Arc<Model>>,
+    /// A reproduction a discontinuity interrupted, which Resume continues.
+    interrupted: Option<crate::workstation::ReproductionResult>,
     operator: DesktopOperator,
     workspace: Workspace,
     teleop_plots: teleop_panel::TeleopPlots,
@@ -250,6 +252,7 @@ impl Workstation {
             training: None,
             selected_k: None,
             model: None,
+            interrupted: None,
             operator: DesktopOperator::new(teleop.scale),
             workspace: CommandLoopConfig::at_rate(100.0).workspace,
             teleop_plots: teleop_panel::TeleopPlots::default(),

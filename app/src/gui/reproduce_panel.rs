@@ -62,6 +62,21 @@ impl Workstation {
                 };
                 self.reproduction_plots.clear();
             }
+            let resumable = self.interrupted.as_ref().filter(|_| can);
+            if let Some(interrupted) = resumable
+                && ui
+                    .button("Resume")
+                    .on_hover_text("Continue the interrupted reproduction where it stopped")
+                    .clicked()
+                && let Some(request) = self.reproduce_request()
+            {
+                let request = request.resuming(interrupted);
+                self.notices.reproduce = Some(match self.session.reproduce(request) {
+                    Ok(()) => Ok("resuming".to_owned()),
+                    Err(e) => Err(e.to_string()),
+                });
+                self.interrupted = None;
+            }
             if self.model.is_none() {
                 ui.label("train or load a model first");
             }
@@ -110,10 +125,13 @@ impl Workstation {
     }
 
     pub(super) fn reproduced(&mut self, result: Result<ReproductionResult, SessionError>) {
-        self.notices.reproduce = Some(match result {
-            Ok(result) => outcome_text(&result),
+        self.notices.reproduce = Some(match &result {
+            Ok(result) => outcome_text(result),
             Err(e) => Err(e.to_string()),
         });
+        self.interrupted = result
+            .ok()
+            .filter(|r| matches!(r.ending, Ending::Interrupted(_)));
     }
 
     pub(super) fn table_cleared(&mut self, result: Result<ClearTableResult, SessionError>) {
