@@ -8,6 +8,7 @@
 //!   arm chains ([`ArmChain`]: forward kinematics and Jacobians).
 //! - [`ArmIk`]: inverse kinematics for one arm.
 //! - [`TeleopMapping`] and [`Teleoperator`]: [`OperatorFrame`] in, a [`Goal`] out.
+//! - [`Clock`]: the one clock of a session, real time or lockstep with the simulator.
 //! - [`CommandLoop`]: the one loop from goals (teleoperation, reproduction) through IK and the
 //!   [`SafetyFilter`] to the robot, with one policy for targets out of reach.
 //! - The ports ([`Robot`]): [`RobotLink`] commands a robot; [`CameraSource`], [`ObjectDetector`],
@@ -18,6 +19,7 @@
 //! ([`base_from_stage`] converts). Metres, radians, `f64` seconds.
 
 mod baxter;
+mod clock;
 mod command;
 mod command_loop;
 mod ik;
@@ -42,6 +44,7 @@ pub use baxter::{
     ArmChain, BAXTER_URDF, Baxter, DEFAULT_SPEED_RATIO, FINGER_TRAVEL_M, HEAD_CAMERA_LINK,
     HEAD_LINK, HEAD_PAN_JOINT, finger_joint,
 };
+pub use clock::{Clock, Sleeper, SleeperRole};
 pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCommand};
 pub use command_loop::{
     ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, CycleTiming, Goal, Reach,
@@ -55,8 +58,8 @@ pub use model::{
 pub use ports::{
     CameraFrame, CameraInfo, CameraSource, Capability, Connection, DetectedObject, ImageEncoding,
     LinkError, LinkStatus, MessageRate, ObjectDetector, RateMeter, Robot, RobotIkError,
-    RobotIkService, RobotLink, StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent,
-    SubtaskProtocol, Unavailable,
+    RobotIkService, RobotLink, SceneSetup, SceneSetupError, StateFanout, StateReceiver,
+    StateStream, StatusSource, SubtaskEvent, SubtaskProtocol, Unavailable,
 };
 pub use pose::Pose;
 #[cfg(feature = "ros")]
@@ -67,12 +70,12 @@ pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace}
 pub use side::Side;
 pub use sim::{
     CLOSED_GAP_M, Container, HeadMountedCamera, ObjectColor, ObjectConfig, ObjectSupport,
-    RealTimeSim, SceneConfig, SceneFileError, SceneObject, SceneState, ServoConfig, SimBaxter,
-    SimConfig, SimGripper, SimLink, Table, XTION_CAMERA, XTION_FRAME, thesis_xtion_rotation,
+    SceneConfig, SceneFileError, SceneObject, SceneState, ServoConfig, SimBaxter, SimConfig,
+    SimGripper, SimLink, SimStepping, Table, XTION_CAMERA, XTION_FRAME, thesis_xtion_rotation,
 };
 pub use state::{ArmState, GripperState, HeadState, RobotState};
 pub use teleop::{
-    ArmTarget, ArmTeleopStatus, ButtonEdges, Buttons, Hand, MappingMode, OperatorFrame,
-    TeleopConfig, TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, base_from_stage,
-    gripper_in_hand, head_yaw,
+    ArmTarget, ArmTeleopStatus, ButtonEdges, Buttons, GrabAndPlace, Hand, MappingMode,
+    OperatorAction, OperatorFrame, ScriptedOperator, TeleopConfig, TeleopMapping, TeleopOutput,
+    TeleopTargets, Teleoperator, TremorComponent, base_from_stage, gripper_in_hand, head_yaw,
 };

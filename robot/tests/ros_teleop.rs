@@ -12,7 +12,7 @@ use std::time::Duration;
 
 use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfig};
 use embody_robot::{Baxter, Connection, RobotLink, SimBaxter, SimConfig, SimLink};
-use util::teleop_script::{Clock, ScriptedOperator};
+use util::teleop_script::{Clock, ScriptedTeleop};
 
 #[test]
 fn teleop_through_ros_puts_the_cube_in_the_box() {
@@ -42,7 +42,7 @@ fn teleop_through_ros_puts_the_cube_in_the_box() {
     });
     assert!(ready.is_some(), "adapter not ready");
 
-    let mut operator = ScriptedOperator::new(
+    let mut operator = ScriptedTeleop::new(
         &baxter,
         Arc::new(link),
         Clock::real_time(),

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use embody_robot::{Baxter, RobotLink, Side, SimBaxter, SimConfig, SimLink};
-use util::teleop_script::{Clock, ScriptedOperator};
+use util::teleop_script::{Clock, ScriptedTeleop};
 
 #[test]
 fn scripted_teleop_puts_the_cube_in_the_box() {
@@ -21,7 +21,7 @@ fn scripted_teleop_puts_the_cube_in_the_box() {
         sim: sim.clone(),
         t: 0.0,
     };
-    let mut operator = ScriptedOperator::new(
+    let mut operator = ScriptedTeleop::new(
         &baxter,
         Arc::new(sim.clone()),
         clock,

@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig};
 use embody_robot::{
-    Baxter, RealTimeSim, Robot, RobotLink, SceneConfig, SimBaxter, SimConfig, SimLink,
+    Baxter, Robot, RobotLink, SceneConfig, SimBaxter, SimConfig, SimLink, SimStepping,
 };
 
 use super::SessionError;
@@ -66,7 +66,7 @@ impl RosChoice {
 /// What keeps a connected robot running: the simulator's stepping thread and its cameras.
 pub(super) struct Connected {
     pub(super) robot: Robot,
-    pub(super) _stepping: Option<RealTimeSim>,
+    pub(super) _stepping: Option<SimStepping>,
     pub(super) _cameras: Option<Arc<SimCameras>>,
 }
 

@@ -1,7 +1,8 @@
 //! What a robot offers, one small trait per capability (in the manner of openrr's `arci`):
 //! commanding it ([`RobotLink`]), its cameras ([`CameraSource`]), the objects it detects
 //! ([`ObjectDetector`]), the thesis's sub-task protocol ([`SubtaskProtocol`]), its own IK service
-//! ([`RobotIkService`]), every state for a recorder ([`StateStream`]) and the health of the connection ([`StatusSource`]). The adapters (the
+//! ([`RobotIkService`]), every state for a recorder ([`StateStream`]), putting a simulated world's objects down
+//! ([`SceneSetup`]) and the health of the connection ([`StatusSource`]). The adapters (the
 //! in-process simulator, ROS 1) implement what they have; [`Robot`] gathers them, and a capability
 //! an adapter lacks is [`Unavailable`].
 
@@ -10,6 +11,7 @@ mod detection;
 mod ik_service;
 mod robot;
 mod robot_link;
+mod scene_setup;
 mod state_stream;
 mod status;
 mod subtasks;
@@ -19,6 +21,7 @@ pub use detection::{DetectedObject, ObjectDetector};
 pub use ik_service::{RobotIkError, RobotIkService};
 pub use robot::{Capability, Robot, Unavailable};
 pub use robot_link::{LinkError, RobotLink};
+pub use scene_setup::{SceneSetup, SceneSetupError};
 pub use state_stream::{StateFanout, StateReceiver, StateStream};
 pub use status::{Connection, LinkStatus, MessageRate, RateMeter, StatusSource};
 pub use subtasks::{SubtaskEvent, SubtaskProtocol};

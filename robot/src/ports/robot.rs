@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use crate::{
-    CameraSource, ObjectDetector, RobotIkService, RobotLink, StateStream, StatusSource,
+    CameraSource, ObjectDetector, RobotIkService, RobotLink, SceneSetup, StateStream, StatusSource,
     SubtaskProtocol,
 };
 
@@ -20,6 +20,8 @@ pub enum Capability {
     IkService,
     /// Every state as it arrives.
     StateStream,
+    /// Objects put down by hand (a simulator).
+    SceneSetup,
 }
 
 impl Capability {
@@ -30,6 +32,7 @@ impl Capability {
             Self::Subtasks => "the sub-task protocol",
             Self::IkService => "an IK service",
             Self::StateStream => "a stream of every state",
+            Self::SceneSetup => "a world whose objects can be put down by hand",
         }
     }
 }
@@ -54,6 +57,7 @@ pub struct Robot {
     subtasks: Option<Arc<dyn SubtaskProtocol>>,
     ik_service: Option<Arc<dyn RobotIkService>>,
     states: Option<Arc<dyn StateStream>>,
+    scene_setup: Option<Arc<dyn SceneSetup>>,
 }
 
 impl std::fmt::Debug for Robot {
@@ -76,6 +80,7 @@ impl Robot {
             subtasks: None,
             ik_service: None,
             states: None,
+            scene_setup: None,
         }
     }
 
@@ -107,6 +112,19 @@ impl Robot {
     pub fn with_state_stream(mut self, states: Arc<dyn StateStream>) -> Self {
         self.states = Some(states);
         self
+    }
+
+    /// With objects that can be put down by hand.
+    pub fn with_scene_setup(mut self, scene_setup: Arc<dyn SceneSetup>) -> Self {
+        self.scene_setup = Some(scene_setup);
+        self
+    }
+
+    /// Putting the world's objects down by hand.
+    pub fn scene_setup(&self) -> Result<&Arc<dyn SceneSetup>, Unavailable> {
+        self.scene_setup
+            .as_ref()
+            .ok_or_else(|| self.lacks(Capability::SceneSetup))
     }
 
     /// Every state as it arrives.

@@ -20,7 +20,7 @@ use super::sim_ik_service;
 use crate::warn_limit::WarnLimiter;
 use crate::{
     Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
-    ObjectDetector, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink,
+    ObjectDetector, RobotCommand, RobotLink, RobotState, Side, SimLink, SimStepping,
 };
 
 /// The hardware id the simulated grippers report (commands must carry it, as on Baxter).
@@ -96,7 +96,7 @@ impl Inbox {
 pub struct SimNode {
     connection: ConnectionSlot,
     runtime: Option<tokio::runtime::Runtime>,
-    _stepping: RealTimeSim,
+    _stepping: SimStepping,
 }
 
 impl SimNode {

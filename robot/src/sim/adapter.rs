@@ -1,22 +1,25 @@
 //! The simulated Baxter in-process behind the robot ports: [`RobotLink`], detections of the objects
 //! on its table that its Xtion sees, the sub-task protocol (kept as a log), its IK service and its
-//! status. Stepped by the caller (tests, deterministic) or by a real-time thread (the app). Its
+//! status; its objects can be put down by hand. Stepped by the caller (tests, deterministic) or by
+//! a thread on a clock (the app: real time, or lockstep). Its
 //! cameras are drawn by the renderer, outside this crate, from the same mount.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use parking_lot::Mutex;
 
 use super::cameras::HeadMountedCamera;
 use super::ik_service::SimIkService;
+use crate::{Clock, SleeperRole};
 use crate::{
     Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus, MessageRate,
     ObjectDetector, ObjectSupport, Pose, RateMeter, Robot, RobotCommand, RobotIkError,
-    RobotIkService, RobotLink, RobotState, SceneState, Side, SimBaxter, StateFanout, StateReceiver,
-    StateStream, StatusSource, SubtaskEvent, SubtaskProtocol,
+    RobotIkService, RobotLink, RobotState, SceneSetup, SceneSetupError, SceneState, Side,
+    SimBaxter, StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent,
+    SubtaskProtocol,
 };
 
 /// What the status bar calls the in-process simulator.
@@ -54,6 +57,7 @@ impl SimLink {
             .with_detector(link.clone())
             .with_subtasks(link.clone())
             .with_ik_service(link.clone())
+            .with_scene_setup(link.clone())
             .with_state_stream(link)
     }
 
@@ -80,26 +84,34 @@ impl SimLink {
 
     /// Steps the simulation in real time every `period` (10 ms gives Baxter's 100 Hz state) on a
     /// thread named `embody-sim`, until the returned handle is dropped.
-    pub fn spawn_real_time(&self, period: Duration) -> std::io::Result<RealTimeSim> {
+    pub fn spawn_real_time(&self, period: Duration) -> std::io::Result<SimStepping> {
+        self.spawn_stepping(&Clock::real_time(), period)
+    }
+
+    /// Steps the simulation by `period` each time `clock` passes another `period`, on a thread
+    /// named `embody-sim`, until the returned handle is dropped. On a lockstep clock the
+    /// simulation's time is the clock's (it follows: [`SleeperRole::Follows`]); in real time it
+    /// resumes from now after a long stall instead of racing to catch up.
+    pub fn spawn_stepping(&self, clock: &Clock, period: Duration) -> std::io::Result<SimStepping> {
         let stop = Arc::new(AtomicBool::new(false));
         let link = self.clone();
         let thread_stop = Arc::clone(&stop);
+        let mut sleeper = clock.sleeper(SleeperRole::Follows);
         let thread = std::thread::Builder::new()
             .name("embody-sim".to_owned())
             .spawn(move || {
                 let dt = period.as_secs_f64();
-                let mut next = Instant::now() + period;
-                while !thread_stop.load(Ordering::Relaxed) {
-                    std::thread::sleep(next.saturating_duration_since(Instant::now()));
+                let mut next = sleeper.clock().now_secs() + dt;
+                while sleeper.sleep_until_unless(next, &thread_stop) {
                     link.step(dt);
-                    next += period;
-                    // After a long stall, resume from now instead of racing to catch up.
-                    if next + period * 10 < Instant::now() {
-                        next = Instant::now() + period;
+                    next += dt;
+                    let now = sleeper.clock().now_secs();
+                    if next + dt * 10.0 < now {
+                        next = now + dt;
                     }
                 }
             })?;
-        Ok(RealTimeSim {
+        Ok(SimStepping {
             stop,
             thread: Some(thread),
         })
@@ -176,6 +188,18 @@ impl RobotIkService for SimLink {
     }
 }
 
+impl SceneSetup for SimLink {
+    fn place_object(&self, name: &str, position_xy: [f64; 2]) -> Result<(), SceneSetupError> {
+        if self.sim.lock().place_object(name, position_xy) {
+            Ok(())
+        } else {
+            Err(SceneSetupError::NoSuchObject {
+                name: name.to_owned(),
+            })
+        }
+    }
+}
+
 impl StatusSource for SimLink {
     fn link_status(&self) -> LinkStatus {
         LinkStatus {
@@ -189,14 +213,15 @@ impl StatusSource for SimLink {
     }
 }
 
-/// The real-time stepping thread of a [`SimLink`]; dropping it stops the thread.
+/// The stepping thread of a [`SimLink`] (real time or on a lockstep clock); dropping it stops
+/// the thread.
 #[derive(Debug)]
-pub struct RealTimeSim {
+pub struct SimStepping {
     stop: Arc<AtomicBool>,
     thread: Option<JoinHandle<()>>,
 }
 
-impl Drop for RealTimeSim {
+impl Drop for SimStepping {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
         if let Some(thread) = self.thread.take()

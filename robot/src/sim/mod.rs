@@ -11,7 +11,7 @@ mod scene_file;
 mod servo;
 mod sim_baxter;
 
-pub use adapter::{RealTimeSim, SimLink};
+pub use adapter::{SimLink, SimStepping};
 pub use cameras::{HeadMountedCamera, XTION_CAMERA, XTION_FRAME, thesis_xtion_rotation};
 pub use gripper::{CLOSED_GAP_M, SimGripper};
 pub use scene::{

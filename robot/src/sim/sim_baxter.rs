@@ -352,6 +352,22 @@ impl SimBaxter {
         }
     }
 
+    /// Puts the object called `name` down at (x, y), standing on the surface under it (a
+    /// gripper holding it lets go of it first); `false` if there is no such object.
+    pub fn place_object(&mut self, name: &str, position_xy: [f64; 2]) -> bool {
+        let Some(i) = self.scene.objects.iter().position(|o| o.name == name) else {
+            return false;
+        };
+        let [x, y] = position_xy;
+        let (surface, support) = self.scene.surface_below(x, y);
+        let object = &mut self.scene.objects[i];
+        object.pose_in_base = Pose::translation(x, y, surface + object.size.z / 2.0);
+        object.support = support;
+        self.fall_speed[i] = 0.0;
+        self.held_in_endpoint[i] = None;
+        true
+    }
+
     /// The scene now.
     pub fn scene(&self) -> &SceneState {
         &self.scene

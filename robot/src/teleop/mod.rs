@@ -1,15 +1,17 @@
 //! Teleoperation: operator frames (head and hands in the OpenXR stage frame) in, robot commands
 //! out. Pure: no clock, no I/O; whoever produced the frames (OpenXR, the desktop mouse, a
-//! recorded trace) feeds them in.
+//! recorded trace, a [`ScriptedOperator`]) feeds them in.
 
 mod buttons;
 mod coordinate_frames;
 mod mapping;
 mod operator;
+mod script;
 mod teleoperator;
 
 pub use buttons::{ButtonEdges, Buttons};
 pub use coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw};
 pub use mapping::{ArmTarget, MappingMode, TeleopConfig, TeleopMapping, TeleopTargets};
 pub use operator::{Hand, OperatorFrame};
+pub use script::{GrabAndPlace, OperatorAction, ScriptedOperator, TremorComponent};
 pub use teleoperator::{ArmTeleopStatus, TeleopOutput, Teleoperator};
