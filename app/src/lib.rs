@@ -1,7 +1,8 @@
 //! Embody's workstation as a library, shared by the `embody` binary, its front ends and their
-//! tests: the [`workstation`] session every front end drives, and the wiring from the robot
+//! tests: the [`workstation`] session every front end drives, the headless [`mission`], and the wiring from the robot
 //! model and simulator to the renderer.
 
+pub mod mission;
 pub mod pacer;
 pub mod robot_scene;
 pub mod sim_cameras;

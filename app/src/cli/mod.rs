@@ -3,6 +3,7 @@
 
 mod doctor;
 mod learning;
+mod mission;
 mod recover;
 mod robot;
 
@@ -18,6 +19,10 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The whole mission on the simulated Baxter: a scripted operator demonstrates through
+    /// teleoperation, the session records and trains, reproductions with new object positions
+    /// are judged.
+    Demo(mission::DemoArgs),
     /// Learning by demonstration: align, train, reproduce, and a synthetic end-to-end demo.
     Lbd(learning::LbdArgs),
     /// The simulated Baxter as a ROS node, with Baxter's topics, types and rates.
@@ -39,6 +44,7 @@ impl Cli {
     /// Runs the command.
     pub fn run(self) -> anyhow::Result<()> {
         match self.command {
+            Command::Demo(args) => mission::demo(args),
             Command::Lbd(args) => learning::run(args),
             Command::Sim(args) => robot::sim(args),
             Command::Record(args) => robot::record(args),

@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig};
 use embody_robot::{
-    Baxter, Robot, RobotLink, SceneConfig, SimBaxter, SimConfig, SimLink, SimStepping,
+    Baxter, Clock, Robot, RobotLink, SceneConfig, SimBaxter, SimConfig, SimLink, SimStepping,
 };
 
 use super::SessionError;
@@ -29,6 +29,8 @@ pub struct SimChoice {
     pub scene: SceneConfig,
     /// Camera frames per second, rendered offscreen (0: no cameras).
     pub camera_fps: f64,
+    /// How the simulator's time passes. Default real time.
+    pub time: SimTime,
 }
 
 impl Default for SimChoice {
@@ -36,8 +38,22 @@ impl Default for SimChoice {
         Self {
             scene: SceneConfig::default(),
             camera_fps: 25.0,
+            time: SimTime::RealTime,
         }
     }
+}
+
+/// How the in-process simulator's time passes; the session's clock is the same.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SimTime {
+    /// As the wall clock: what an operator at the panel or in the headset needs.
+    #[default]
+    RealTime,
+    /// Lockstep ([`Clock::lockstep`]): the simulator, the command loop and whoever gives
+    /// operator frames on the session's clock take turns, and time passes only when they all
+    /// wait for it, so a run takes the wall time its computation takes, whatever the robot's
+    /// time. For scripted, headless runs (`embody demo`); time stands still while nothing runs.
+    Lockstep,
 }
 
 /// Where the ROS master is and what to take from it.
@@ -66,6 +82,8 @@ impl RosChoice {
 /// What keeps a connected robot running: the simulator's stepping thread and its cameras.
 pub(super) struct Connected {
     pub(super) robot: Robot,
+    /// The session's clock.
+    pub(super) clock: Clock,
     pub(super) _stepping: Option<SimStepping>,
     pub(super) _cameras: Option<Arc<SimCameras>>,
 }
@@ -74,14 +92,22 @@ pub(super) struct Connected {
 /// background.
 pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected, SessionError> {
     match choice {
-        RobotChoice::Sim(SimChoice { scene, camera_fps }) => {
+        RobotChoice::Sim(SimChoice {
+            scene,
+            camera_fps,
+            time,
+        }) => {
             let config = SimConfig {
                 scene: scene.clone(),
                 ..SimConfig::default()
             };
             let link = SimLink::new(SimBaxter::new(baxter.clone(), config));
+            let clock = match time {
+                SimTime::RealTime => Clock::real_time(),
+                SimTime::Lockstep => Clock::lockstep(),
+            };
             let stepping = link
-                .spawn_real_time(Duration::from_millis(10))
+                .spawn_stepping(&clock, Duration::from_millis(10))
                 .map_err(|e| SessionError::Connect(format!("starting the simulator: {e}")))?;
             for side in embody_robot::Side::BOTH {
                 link.calibrate_gripper(side)?;
@@ -93,6 +119,7 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
             }
             Ok(Connected {
                 robot,
+                clock,
                 _stepping: Some(stepping),
                 _cameras: cameras,
             })
@@ -109,6 +136,7 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
                 .map_err(|e| SessionError::Connect(format!("starting the ROS node: {e}")))?;
             Ok(Connected {
                 robot: RosLink::into_robot(Arc::new(link)),
+                clock: Clock::real_time(),
                 _stepping: None,
                 _cameras: None,
             })

@@ -4,11 +4,11 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use embody_robot::{
-    Baxter, CommandLoop, CommandLoopConfig, MappingMode, OperatorFrame, RateMeter, Recorder, Robot,
-    SessionEntry, TeleopConfig, Teleoperator,
+    Baxter, Clock, CommandLoop, CommandLoopConfig, MappingMode, OperatorFrame, RateMeter, Recorder,
+    Robot, SessionEntry, TeleopConfig, Teleoperator,
 };
 use parking_lot::Mutex;
 
@@ -29,11 +29,12 @@ pub(super) struct Ctx {
     pub(super) operator: Mutex<Option<(OperatorFrame, f64)>>,
     /// The recording in progress: every thread hands it what it saw or sent.
     pub(super) recorder: Mutex<Option<Recorder>>,
-    origin: Instant,
+    /// The session's one clock: goals, operator frames, the loops' pace.
+    pub(super) clock: Clock,
 }
 
 impl Ctx {
-    pub(super) fn new(robot: Robot, baxter: Baxter) -> Self {
+    pub(super) fn new(robot: Robot, baxter: Baxter, clock: Clock) -> Self {
         Self {
             robot,
             baxter,
@@ -41,7 +42,7 @@ impl Ctx {
             stop: AtomicBool::new(false),
             operator: Mutex::new(None),
             recorder: Mutex::new(None),
-            origin: Instant::now(),
+            clock,
         }
     }
 
@@ -49,9 +50,9 @@ impl Ctx {
         self.stop.load(Ordering::Relaxed)
     }
 
-    /// Seconds since the session started: the clock goals are stamped on.
+    /// Seconds on the session's clock: what goals are stamped with.
     pub(super) fn clock_secs(&self) -> f64 {
-        self.origin.elapsed().as_secs_f64()
+        self.clock.now_secs()
     }
 
     pub(super) fn set_activity(&self, activity: Activity) {
@@ -144,7 +145,9 @@ fn teleoperate(ctx: &Ctx) {
     let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
     let rate = RateMeter::new();
     let mut warnings = WarnOnce::default();
-    let mut pacer = Pacer::new(TELEOP_PERIOD);
+    let mut pacer = Pacer::on_clock(&ctx.clock, TELEOP_PERIOD);
+    // A frame from before this teleoperation (a grip held then) must not engage it.
+    *ctx.operator.lock() = None;
     ctx.set_activity(Activity::Teleoperating(TeleopStatus::default()));
     let mut last_arrival = None;
     while !ctx.stop_requested() {

@@ -15,6 +15,7 @@
 mod connect;
 mod control;
 mod error;
+mod outcome;
 mod recording;
 mod reproduction;
 mod status;
@@ -28,16 +29,16 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use embody_lbd::Training;
-use embody_robot::{Baxter, OperatorFrame, Recording, Robot, RobotState};
+use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState};
 use nalgebra::Point3;
 use parking_lot::Mutex;
 
-pub use connect::{RobotChoice, RosChoice, SimChoice};
+pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
 pub use error::SessionError;
+pub use outcome::TaskOutcome;
 pub use recording::RecordRequest;
 pub use reproduction::{
     ClearTableRequest, ClearTableResult, Ending, IkChoice, ReproduceRequest, ReproductionResult,
-    TaskOutcome,
 };
 pub use status::{
     Activity, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming, TeleopStatus,
@@ -90,7 +91,11 @@ impl Session {
         let baxter = Baxter::embedded()
             .map_err(|e| SessionError::Connect(format!("Embody's Baxter description: {e}")))?;
         let connected = connect::connect(choice, &baxter)?;
-        let ctx = Arc::new(Ctx::new(connected.robot.clone(), baxter));
+        let ctx = Arc::new(Ctx::new(
+            connected.robot.clone(),
+            baxter,
+            connected.clock.clone(),
+        ));
         let (requests, received) = mpsc::channel();
         let (events_tx, events) = mpsc::channel();
         let busy = Arc::new(AtomicBool::new(false));
@@ -116,6 +121,12 @@ impl Session {
     /// The robot and what it offers.
     pub fn robot(&self) -> &Robot {
         &self.ctx.robot
+    }
+
+    /// The session's clock: what its loops pace on and its goals and operator frames are
+    /// stamped with (see [`SimTime`]). A scripted operator sleeps on it.
+    pub fn clock(&self) -> &Clock {
+        &self.ctx.clock
     }
 
     /// The robot's model.
@@ -187,6 +198,12 @@ impl Session {
     /// Starts clearing the table; the result arrives as [`SessionEvent::TableCleared`].
     pub fn clear_table(&self, request: ClearTableRequest) -> Result<(), SessionError> {
         self.run(ControlRequest::ClearTable(request))
+    }
+
+    /// Whether an activity (teleoperation, a reproduction, clearing the table) was accepted and
+    /// has not ended; a new one is refused meanwhile.
+    pub fn is_busy(&self) -> bool {
+        self.busy.load(Ordering::Acquire)
     }
 
     /// Stops the running activity; the arms hold.

@@ -11,7 +11,9 @@ use std::sync::mpsc::Sender;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use embody_robot::{RecordError, Recorder, RecorderConfig, SessionEntry, StateReceiver};
+use embody_robot::{
+    RecordError, Recorder, RecorderConfig, RobotState, SessionEntry, StateReceiver,
+};
 use nalgebra::Point3;
 
 use super::control::Ctx;
@@ -89,7 +91,11 @@ impl RecordingThread {
             .robot
             .state_stream()
             .map_err(|e| SessionError::Recording(e.to_string()))?
-            .stream_states(STATE_QUEUE);
+            .stream_states(if ctx.clock.is_lockstep() {
+                LOCKSTEP_STATE_QUEUE
+            } else {
+                STATE_QUEUE
+            });
         let config = RecorderConfig {
             rate_hz: request.rate_hz,
             ..RecorderConfig::new(object, goal)
@@ -140,6 +146,11 @@ const DETECTIONS_PERIOD: Duration = Duration::from_millis(100);
 /// States the recorder's queue holds before it counts one dropped: 2 s at 100 Hz.
 const STATE_QUEUE: usize = 200;
 
+/// The same on a lockstep clock, where states come as fast as the machine computes them and
+/// the recording thread (which does not take part in the lockstep) may fall behind for a while:
+/// 60 s at 100 Hz.
+const LOCKSTEP_STATE_QUEUE: usize = 6000;
+
 /// How long to wait for a state before looking at the cameras and detections again.
 const POLL: Duration = Duration::from_millis(10);
 
@@ -158,12 +169,23 @@ fn record(
         .map(|c| c.camera_names())
         .unwrap_or_default();
     let mut camera_stamps = vec![None; names.len()];
-    let mut detections_at = std::time::Instant::now();
+    let mut detections_at = ctx.clock_secs();
     let with_recorder =
         |f: &dyn Fn(&Recorder) -> Result<(), RecordError>| match ctx.recorder.lock().as_ref() {
             Some(recorder) => f(recorder).map_err(|e| SessionError::Recording(e.to_string())),
             None => Err(SessionError::Recording("the recorder is gone".to_owned())),
         };
+    let mut take = |state: &RobotState| -> Result<(), SessionError> {
+        with_recorder(&|r| r.record(state))?;
+        samples += 1;
+        let start = *first.get_or_insert(state.stamp_secs);
+        *ctx.board.recording.lock() = Some(RecordingStatus {
+            file: file.clone(),
+            samples,
+            secs: state.stamp_secs - start,
+        });
+        Ok(())
+    };
     while !stop.load(Ordering::Relaxed) {
         if let Some(cameras) = &cameras {
             for (name, seen) in names.iter().zip(&mut camera_stamps) {
@@ -178,27 +200,23 @@ fn record(
                 }
             }
         }
-        if detections_at.elapsed() >= DETECTIONS_PERIOD
+        if ctx.clock_secs() - detections_at >= DETECTIONS_PERIOD.as_secs_f64()
             && let Ok(detector) = ctx.robot.detector()
         {
-            detections_at = std::time::Instant::now();
+            detections_at = ctx.clock_secs();
             ctx.record(SessionEntry::Detections(detector.detected_objects()));
         }
         if states.dropped() != dropped {
             dropped = states.dropped();
             with_recorder(&|r| r.dropped(dropped))?;
         }
-        let Ok(state) = states.recv_timeout(POLL) else {
-            continue;
-        };
-        with_recorder(&|r| r.record(&state))?;
-        samples += 1;
-        let start = *first.get_or_insert(state.stamp_secs);
-        *ctx.board.recording.lock() = Some(RecordingStatus {
-            file: file.clone(),
-            samples,
-            secs: state.stamp_secs - start,
-        });
+        if let Ok(state) = states.recv_timeout(POLL) {
+            take(&state)?;
+        }
+    }
+    // What the queue still holds came before the stop: it belongs to the recording.
+    while let Ok(state) = states.recv_timeout(Duration::ZERO) {
+        take(&state)?;
     }
     with_recorder(&|r| r.dropped(states.dropped()))
 }

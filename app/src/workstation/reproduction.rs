@@ -14,6 +14,7 @@ use nalgebra::Point3;
 
 use super::SessionError;
 use super::control::Ctx;
+use super::outcome::{OutcomeWatch, TaskOutcome};
 use super::status::{Activity, ReproductionProgress, StepTiming};
 use super::warn_once::WarnOnce;
 use crate::pacer::Pacer;
@@ -74,15 +75,6 @@ pub enum Ending {
     TimedOut,
 }
 
-/// What happened to the task, where the robot can tell (the simulator knows its objects).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TaskOutcome {
-    /// The object was held by the gripper at some point.
-    pub grasped: bool,
-    /// The object ended in the box.
-    pub in_box: bool,
-}
-
 /// A finished reproduction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReproductionResult {
@@ -104,9 +96,10 @@ pub struct ReproductionResult {
 
 impl ReproductionResult {
     /// Whether the task succeeded: the sequence finished and, where the robot can tell, the
-    /// object was grasped and ended in the box.
+    /// object ended in the box, grasped once and released once, never dropped
+    /// ([`TaskOutcome::succeeded`]).
     pub fn succeeded(&self) -> bool {
-        self.ending == Ending::Finished && self.task.is_none_or(|t| t.grasped && t.in_box)
+        self.ending == Ending::Finished && self.task.is_none_or(|t| t.succeeded())
     }
 }
 
@@ -212,17 +205,17 @@ pub(super) fn reproduce(
         .scene()
         .and_then(|scene| nearest_object(&scene, object).map(|o| o.name.clone()));
     let length = request.model.aligned_length.max(1) as f64;
-    let start = Instant::now();
-    let mut pacer = Pacer::new(period);
+    let start = ctx.clock_secs();
+    let mut pacer = Pacer::on_clock(&ctx.clock, period);
     let mut warnings = WarnOnce::default();
-    let mut grasped = false;
+    let mut watch = OutcomeWatch::default();
     let mut trace = Vec::new();
     let mut steps = 0;
     let ending = loop {
         if ctx.stop_requested() {
             break Ending::Stopped;
         }
-        if start.elapsed() > request.timeout {
+        if ctx.clock_secs() - start > request.timeout.as_secs_f64() {
             break Ending::TimedOut;
         }
         pacer.wait();
@@ -278,9 +271,9 @@ pub(super) fn reproduce(
         if let Some(e) = &cycle.link_error {
             warnings.warn(format!("{e}; the arm holds"));
         }
-        grasped |= tracked
-            .as_deref()
-            .is_some_and(|name| support_of(ctx, name) == Some(ObjectSupport::Held(Side::Right)));
+        if let Some(name) = tracked.as_deref() {
+            watch.observe(support_of(ctx, name));
+        }
         steps += 1;
         trace.push((step.target.position, hand));
         report(ReproductionProgress {
@@ -315,10 +308,7 @@ pub(super) fn reproduce(
             .link()
             .latest_state()
             .map(|s| s.right.endpoint_in_base.translation.vector.into()),
-        task: tracked.map(|name| TaskOutcome {
-            grasped,
-            in_box: support_of(ctx, &name) == Some(ObjectSupport::Container),
-        }),
+        task: tracked.map(|name| watch.finish(support_of(ctx, &name))),
         trace,
     })
 }

@@ -12,7 +12,8 @@ use super::Output;
 use super::align::AlignmentOptions;
 use super::args::ModelOptions;
 use super::reproduce::{ReproductionOptions, distance_text, reproduce};
-use super::train::{k_table_text, train_with};
+use super::train::train_with;
+use embody::mission::report::k_table_text;
 
 /// `embody lbd demo [--seed 1] [--demos 8] [--trials 3] [--out DIR]`.
 #[derive(Args)]

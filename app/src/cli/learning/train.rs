@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use embody_lbd::{SweepRow, Training, TrainingSettings, train};
+use embody::mission::report::k_table_text;
+use embody_lbd::{Training, TrainingSettings, train};
 use serde_json::json;
 
 use super::Output;
@@ -47,24 +48,6 @@ pub fn train_with(
         tracing::warn!("{warning}");
     }
     Ok(training)
-}
-
-/// The K table as text.
-pub fn k_table_text(rows: &[SweepRow], chosen: usize) -> String {
-    let mut text = format!(
-        "{:>3} {:>14} {:>14} {:>14} {:>10} {:>9}\n",
-        "K", "loglik", "AIC", "BIC", "LOO [m]", "fit [ms]"
-    );
-    for r in rows {
-        let loo = r.loo.map_or("-".to_owned(), |l| format!("{l:.4}"));
-        let mark = if r.k == chosen { " <" } else { "" };
-        let _ = writeln!(
-            text,
-            "{:>3} {:>14.1} {:>14.1} {:>14.1} {:>10} {:>9.1}{mark}",
-            r.k, r.log_likelihood, r.aic, r.bic, loo, r.fit_ms
-        );
-    }
-    text
 }
 
 pub fn run(args: TrainArgs) -> anyhow::Result<Output> {

@@ -63,6 +63,7 @@ impl RobotTarget {
             RobotChoice::Sim(SimChoice {
                 scene,
                 camera_fps: 0.0,
+                ..SimChoice::default()
             })
         } else {
             RobotChoice::Ros(RosChoice {

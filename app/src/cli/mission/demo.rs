@@ -1,0 +1,75 @@
+//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1]`: the scripted operator
+//! teaches the simulated Baxter through teleoperation, the session trains, and reproductions
+//! with new object positions are judged; prints the table (or one JSON object) and, with
+//! `--out`, writes the recordings, the model and the report folder there.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use embody::mission::{demo, report};
+
+/// `embody demo`.
+#[derive(Args)]
+pub struct DemoArgs {
+    /// Folder for the recordings (`demos/`), the model (`model.json`) and the report
+    /// (`report/`: `report.md`, `report.json`, the plots); without it they go to a temporary
+    /// folder that is removed at the end.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Demonstrations to record.
+    #[arg(long, default_value_t = 8)]
+    demos: usize,
+    /// Reproductions with new object positions.
+    #[arg(long, default_value_t = 20)]
+    trials: usize,
+    /// Seed of the object positions and the operator's variation.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+/// Runs `embody demo`.
+pub fn run(args: DemoArgs) -> anyhow::Result<()> {
+    let DemoArgs {
+        out,
+        json,
+        demos,
+        trials,
+        seed,
+    } = args;
+    let (dir, temporary) = match out {
+        Some(dir) => (dir, false),
+        None => (
+            std::env::temp_dir().join(format!("embody-demo-{}", std::process::id())),
+            true,
+        ),
+    };
+    let settings = demo::DemoSettings {
+        demos,
+        trials,
+        seed,
+        ..demo::DemoSettings::new(dir.clone())
+    };
+    let result = demo::run(settings, &|line| tracing::info!("{line}"));
+    let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
+        if !temporary {
+            report::write(&run, &dir.join("report"))?;
+        }
+        Ok(run)
+    });
+    if temporary && let Err(e) = std::fs::remove_dir_all(&dir) {
+        tracing::warn!("removing {}: {e}", dir.display());
+    }
+    let run = outcome?;
+    if json {
+        println!("{}", serde_json::to_string(&report::json(&run))?);
+    } else {
+        print!("{}", report::text(&run));
+        if !temporary {
+            println!("written to {}", dir.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,539 @@
+//! `embody demo`: the whole mission on the simulated Baxter, through the real paths. A scripted
+//! operator gives N grab-and-place demonstrations through the teleop mapping with the object at
+//! random places, the session's recorder writes each (MCAP and CSV), the session trains on the
+//! CSVs read back (K by the criterion), and M reproductions with new object positions run
+//! through the command loop; each is judged by what the simulator saw happen to the object.
+//!
+//! The session runs on a lockstep clock ([`SimTime::Lockstep`]): the simulator, the command
+//! loop and the operator take turns on one simulated clock, so the run takes the wall time its
+//! computation takes, not the robot's time, and its stamps, rates and timeouts are all on that
+//! clock.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use embody_lbd::{Demonstration, ReadSettings, Training, TrainingSettings, read_demonstration};
+use embody_robot::{Recording, SceneConfig};
+use nalgebra::Point3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::operator::{self, HumanStyle};
+use crate::workstation::{
+    Ending, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice, Session,
+    SessionError, SessionEvent, SimChoice, SimTime, TaskOutcome, TrainRequest,
+};
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct DemoSettings {
+    /// Demonstrations to record. Default 8.
+    pub demos: usize,
+    /// Reproductions with new object positions. Default 20.
+    pub trials: usize,
+    /// Seed of the object positions and of the operator's variation. Default 1.
+    pub seed: u64,
+    /// Folder the recordings and the model go to (`demos/`, `model.json`).
+    pub out: PathBuf,
+    /// How to train. Default [`TrainingSettings::default`] (K by AIC over 1..10).
+    pub training: TrainingSettings,
+    /// Where the objects are put down, base frame (x, y ranges, metres).
+    pub area: ObjectArea,
+}
+
+impl DemoSettings {
+    /// The defaults, writing to `out`.
+    pub fn new(out: PathBuf) -> Self {
+        Self {
+            demos: 8,
+            trials: 20,
+            seed: 1,
+            out,
+            training: TrainingSettings::default(),
+            area: ObjectArea::default(),
+        }
+    }
+}
+
+/// A rectangle of the table where the object is put down, base frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ObjectArea {
+    /// Forward, metres: from, to.
+    pub x_m: [f64; 2],
+    /// Left, metres: from, to.
+    pub y_m: [f64; 2],
+}
+
+impl Default for ObjectArea {
+    /// 16 × 16 cm in front of the right arm, right of centre and clear of the box (the default
+    /// scene's box spans y -0.5 to -0.3).
+    fn default() -> Self {
+        Self {
+            x_m: [0.58, 0.74],
+            y_m: [-0.24, -0.08],
+        }
+    }
+}
+
+impl ObjectArea {
+    fn draw(&self, rng: &mut impl Rng) -> [f64; 2] {
+        [
+            rng.random_range(self.x_m[0]..self.x_m[1]),
+            rng.random_range(self.y_m[0]..self.y_m[1]),
+        ]
+    }
+}
+
+/// Why the mission could not run.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DemoError {
+    /// The session refused or failed.
+    #[error(transparent)]
+    Session(#[from] SessionError),
+    /// The scene lacks what the task needs.
+    #[error("the scene: {0}")]
+    Scene(String),
+    /// A recorded demonstration could not be read back.
+    #[error("reading the demonstration {path}: {reason}")]
+    Demonstration {
+        /// The CSV.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+    /// The operator failed too many demonstrations in a row.
+    #[error("the scripted operator failed {attempts} attempts at demonstration {demo}")]
+    Operator {
+        /// Which demonstration (from 1).
+        demo: usize,
+        /// Attempts made.
+        attempts: usize,
+    },
+    /// Writing the output folder failed.
+    #[error("writing {path}: {reason}")]
+    Io {
+        /// What.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// One recorded demonstration.
+#[derive(Clone, Debug, Serialize)]
+pub struct DemoRecord {
+    /// From 1.
+    pub demo: usize,
+    /// The object's position, base frame.
+    pub object: [f64; 3],
+    /// The MCAP file.
+    pub mcap: PathBuf,
+    /// The CSV file.
+    pub csv: PathBuf,
+    /// Robot states recorded.
+    pub samples: usize,
+    /// Seconds recorded (the session's clock).
+    pub duration_secs: f64,
+    /// Attempts the operator needed (a failed one is not kept).
+    pub attempts: usize,
+}
+
+/// Why a reproduction failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureCause {
+    /// It ran past its timeout.
+    TimedOut,
+    /// It was stopped.
+    Stopped,
+    /// The gripper never took hold of the object.
+    NeverGrasped,
+    /// The gripper never let go of it.
+    NeverReleased,
+    /// It was let go of outside the box.
+    Dropped,
+    /// Grasped more than once (dropped and picked up again).
+    GraspedAgain,
+    /// Released more than once.
+    ReleasedAgain,
+    /// It did not end in the box for another reason.
+    NotInBox,
+    /// The simulator could not tell what happened.
+    Unknown,
+}
+
+impl FailureCause {
+    /// Why `result` failed, or `None` if it succeeded.
+    pub fn of(result: &ReproductionResult) -> Option<Self> {
+        match result.ending {
+            Ending::TimedOut => return Some(Self::TimedOut),
+            Ending::Stopped => return Some(Self::Stopped),
+            Ending::Finished => {}
+        }
+        let Some(task) = result.task else {
+            return Some(Self::Unknown);
+        };
+        if task.succeeded() {
+            None
+        } else if task.grasps == 0 {
+            Some(Self::NeverGrasped)
+        } else if task.dropped {
+            Some(Self::Dropped)
+        } else if task.releases == 0 {
+            Some(Self::NeverReleased)
+        } else if task.grasps > 1 {
+            Some(Self::GraspedAgain)
+        } else if task.releases > 1 {
+            Some(Self::ReleasedAgain)
+        } else {
+            Some(Self::NotInBox)
+        }
+    }
+
+    /// A few words for the table.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::TimedOut => "timed out",
+            Self::Stopped => "stopped",
+            Self::NeverGrasped => "never grasped",
+            Self::NeverReleased => "never released",
+            Self::Dropped => "dropped outside the box",
+            Self::GraspedAgain => "grasped more than once",
+            Self::ReleasedAgain => "released more than once",
+            Self::NotInBox => "not in the box",
+            Self::Unknown => "outcome unknown",
+        }
+    }
+}
+
+/// One reproduction.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrialRecord {
+    /// From 1.
+    pub trial: usize,
+    /// The object's position, base frame.
+    pub object: [f64; 3],
+    /// The box's bottom centre, base frame.
+    pub r#box: [f64; 3],
+    /// `success` or `failure`.
+    pub result: &'static str,
+    /// Why it failed.
+    pub cause: Option<FailureCause>,
+    /// Policy steps run.
+    pub steps: usize,
+    /// Times the object was grasped and released.
+    pub grasps: usize,
+    /// Times it was released.
+    pub releases: usize,
+    /// Seconds the reproduction took on the session's clock.
+    pub secs: f64,
+    /// Per step: the hand target and the hand, base frame (for the plots).
+    #[serde(skip)]
+    pub trace: Vec<(Point3<f64>, Point3<f64>)>,
+}
+
+/// Wall time of each phase, seconds.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct PhaseTimes {
+    /// Recording the demonstrations (with the operator's returns).
+    pub demonstrations_secs: f64,
+    /// Training.
+    pub training_secs: f64,
+    /// The reproductions (with the returns between them).
+    pub reproductions_secs: f64,
+    /// The session's clock at the end: the robot's time the whole run took.
+    pub robot_secs: f64,
+}
+
+/// What the mission did.
+#[derive(Debug)]
+pub struct DemoRun {
+    /// The settings it ran with.
+    pub settings: DemoSettings,
+    /// The box's bottom centre, base frame.
+    pub box_bottom: Point3<f64>,
+    /// The box's outer length (x), width (y) and height (z), metres.
+    pub box_outer_size_m: [f64; 3],
+    /// The reproductions' policy rate, steps per second.
+    pub reproduction_rate_hz: f64,
+    /// The demonstrations recorded.
+    pub demos: Vec<DemoRecord>,
+    /// The demonstrations as read back from their CSVs (what training saw).
+    pub demonstrations: Vec<Demonstration>,
+    /// The training (model, K table).
+    pub training: Training,
+    /// The reproductions.
+    pub trials: Vec<TrialRecord>,
+    /// Wall time per phase.
+    pub times: PhaseTimes,
+}
+
+impl DemoRun {
+    /// Reproductions that succeeded.
+    pub fn successes(&self) -> usize {
+        self.trials.iter().filter(|t| t.cause.is_none()).count()
+    }
+
+    /// Their share of all trials (0 with none).
+    pub fn success_rate(&self) -> f64 {
+        if self.trials.is_empty() {
+            0.0
+        } else {
+            self.successes() as f64 / self.trials.len() as f64
+        }
+    }
+}
+
+/// Attempts the operator gets per demonstration.
+const DEMO_ATTEMPTS: usize = 3;
+
+/// Longest wait for an event that follows at once (a recording finishing, a reproduction in
+/// lockstep), wall time.
+const EVENT_WAIT: Duration = Duration::from_secs(300);
+
+/// Runs the mission; `progress` hears a line per step.
+pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, DemoError> {
+    let session = Session::start(&RobotChoice::Sim(SimChoice {
+        scene: SceneConfig::default(),
+        camera_fps: 0.0,
+        time: SimTime::Lockstep,
+    }))?;
+    session.wait_for_state(Duration::from_secs(10))?;
+    let scene = session
+        .robot()
+        .link()
+        .scene()
+        .ok_or_else(|| DemoError::Scene("the robot reports no scene".to_owned()))?;
+    let object_name = scene
+        .objects
+        .first()
+        .map(|o| o.name.clone())
+        .ok_or_else(|| DemoError::Scene("no object on the table".to_owned()))?;
+    let box_bottom = scene.container.bottom_center_in_base;
+    let box_outer_size_m = scene.container.outer_size.into();
+    let demos_dir = settings.out.join("demos");
+    std::fs::create_dir_all(&demos_dir).map_err(|e| DemoError::Io {
+        path: demos_dir.clone(),
+        reason: e.to_string(),
+    })?;
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut times = PhaseTimes::default();
+
+    let started = Instant::now();
+    return_to_ready(&session, &mut rng)?;
+    let mut demos = Vec::new();
+    let mut demonstrations = Vec::new();
+    for demo in 1..=settings.demos {
+        let mut attempts = 0;
+        let (record, demonstration) = loop {
+            attempts += 1;
+            let object = put_object_down(&session, &object_name, settings.area.draw(&mut rng))?;
+            let file = demos_dir.join(format!("demo{demo}.mcap"));
+            let recording = demonstrate(&session, &mut rng, &file, object, box_bottom)?;
+            let in_box = session
+                .robot()
+                .link()
+                .scene()
+                .is_some_and(|s| s.is_in_container(&object_name));
+            return_to_ready(&session, &mut rng)?;
+            if in_box {
+                let demonstration = read_back(&recording.csv)?;
+                break (
+                    DemoRecord {
+                        demo,
+                        object: object.into(),
+                        mcap: recording.mcap,
+                        csv: recording.csv,
+                        samples: recording.samples,
+                        duration_secs: recording.duration_secs,
+                        attempts,
+                    },
+                    demonstration,
+                );
+            }
+            progress(&format!(
+                "demonstration {demo}, attempt {attempts}: the object did not end in the box"
+            ));
+            if attempts >= DEMO_ATTEMPTS {
+                return Err(DemoError::Operator { demo, attempts });
+            }
+        };
+        progress(&format!(
+            "demonstration {demo}: object at {}, {} states over {:.1} s",
+            point_text(record.object.into()),
+            record.samples,
+            record.duration_secs
+        ));
+        demos.push(record);
+        demonstrations.push(demonstration);
+    }
+    times.demonstrations_secs = started.elapsed().as_secs_f64();
+
+    let started = Instant::now();
+    progress("training");
+    let training = session.train_here(&TrainRequest {
+        demos: demonstrations.clone(),
+        settings: settings.training.clone(),
+        out: Some(settings.out.join("model.json")),
+    })?;
+    times.training_secs = started.elapsed().as_secs_f64();
+    let model = Arc::new(training.model.clone());
+    progress(&format!("K = {}", model.selection.k));
+    let reproduction = ReproduceRequest {
+        goal: Some(box_bottom),
+        ..ReproduceRequest::new(Arc::clone(&model))
+    };
+
+    let started = Instant::now();
+    let mut trials = Vec::new();
+    for trial in 1..=settings.trials {
+        let object = put_object_down(&session, &object_name, settings.area.draw(&mut rng))?;
+        let began = session.clock().now_secs();
+        session.reproduce(ReproduceRequest {
+            object: Some(object),
+            ..reproduction.clone()
+        })?;
+        let result = wait_for(&session, |event| match event {
+            SessionEvent::Reproduced(result) => Some(result),
+            _ => None,
+        })??;
+        let secs = session.clock().now_secs() - began;
+        let cause = FailureCause::of(&result);
+        let task = result.task.unwrap_or(TaskOutcome {
+            grasped: false,
+            in_box: false,
+            grasps: 0,
+            releases: 0,
+            dropped: false,
+        });
+        let record = TrialRecord {
+            trial,
+            object: object.into(),
+            r#box: box_bottom.into(),
+            result: if cause.is_none() {
+                "success"
+            } else {
+                "failure"
+            },
+            cause,
+            steps: result.steps,
+            grasps: task.grasps,
+            releases: task.releases,
+            secs,
+            trace: result.trace,
+        };
+        progress(&format!(
+            "trial {trial}: object at {}, {}",
+            point_text(object),
+            cause.map_or("success", FailureCause::describe)
+        ));
+        trials.push(record);
+        return_to_ready(&session, &mut rng)?;
+    }
+    times.reproductions_secs = started.elapsed().as_secs_f64();
+    times.robot_secs = session.clock().now_secs();
+    Ok(DemoRun {
+        settings,
+        box_bottom,
+        box_outer_size_m,
+        reproduction_rate_hz: reproduction.rate_hz,
+        demos,
+        demonstrations,
+        training,
+        trials,
+        times,
+    })
+}
+
+/// Puts the object down at `xy` and returns where its centre is.
+fn put_object_down(session: &Session, name: &str, xy: [f64; 2]) -> Result<Point3<f64>, DemoError> {
+    session
+        .robot()
+        .scene_setup()
+        .map_err(SessionError::from)?
+        .place_object(name, xy)
+        .map_err(|e| DemoError::Scene(e.to_string()))?;
+    session
+        .robot()
+        .link()
+        .scene()
+        .and_then(|s| {
+            s.object(name)
+                .map(|o| o.pose_in_base.translation.vector.into())
+        })
+        .ok_or_else(|| DemoError::Scene(format!("`{name}` is gone from the scene")))
+}
+
+/// Records one demonstration: recording starts, the operator does the task, recording stops.
+fn demonstrate(
+    session: &Session,
+    rng: &mut impl Rng,
+    file: &Path,
+    object: Point3<f64>,
+    box_bottom: Point3<f64>,
+) -> Result<Recording, DemoError> {
+    session.start_recording(&RecordRequest {
+        object: Some(object),
+        goal: Some(box_bottom),
+        ..RecordRequest::new(file.to_owned())
+    })?;
+    let style = HumanStyle::draw(rng);
+    let task = style.grab_and_place(rng, object, box_bottom);
+    let performed = operator::perform(session, &style, task.actions());
+    session.stop_recording()?;
+    let recording = wait_for(session, |event| match event {
+        SessionEvent::Recorded(result) => Some(result),
+        _ => None,
+    })??;
+    performed?;
+    Ok(recording)
+}
+
+/// The operator brings the arm back to the ready spot.
+fn return_to_ready(session: &Session, rng: &mut impl Rng) -> Result<(), DemoError> {
+    let state = session.wait_for_state(Duration::from_secs(10))?;
+    let style = HumanStyle::draw(rng);
+    let endpoint = state.right.endpoint_in_base.translation.vector.into();
+    let closed = state.right.gripper.gripping || state.right.gripper.position < 50.0;
+    let actions = style.return_to_ready(rng, endpoint, closed);
+    operator::perform(session, &style, actions)?;
+    Ok(())
+}
+
+fn read_back(csv: &Path) -> Result<Demonstration, DemoError> {
+    read_demonstration(csv, &ReadSettings::default())
+        .map(|read| read.demonstration)
+        .map_err(|e| DemoError::Demonstration {
+            path: csv.to_owned(),
+            reason: e.to_string(),
+        })
+}
+
+/// The next event `pick` selects.
+fn wait_for<T>(
+    session: &Session,
+    mut pick: impl FnMut(SessionEvent) -> Option<T>,
+) -> Result<T, DemoError> {
+    let start = Instant::now();
+    while start.elapsed() < EVENT_WAIT {
+        if let Some(found) = session
+            .next_event(Duration::from_millis(100))
+            .and_then(&mut pick)
+        {
+            return Ok(found);
+        }
+    }
+    Err(SessionError::Request(format!(
+        "no result from the session within {} s",
+        EVENT_WAIT.as_secs()
+    ))
+    .into())
+}
+
+/// `x,y,z` in metres, to the millimetre.
+pub fn point_text(p: Point3<f64>) -> String {
+    format!("{:.3},{:.3},{:.3}", p.x, p.y, p.z)
+}

@@ -1,0 +1,368 @@
+//! The mission's plots as PNG files (plotters draws into a buffer, `image` encodes it), each with
+//! its axes, units and a legend. Text needs a TrueType font: DejaVu Sans from the system
+//! (Debian's `fonts-dejavu-core`, which `scripts/setup-debian.sh` installs).
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use embody_lbd::write_atomically;
+use nalgebra::Point3;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use super::demo::{DemoError, DemoRun};
+use super::report::io_error;
+
+/// Where the font is looked for, first found wins.
+const FONT_PATHS: [&str; 2] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+];
+
+const SIZE: (u32, u32) = (1000, 700);
+
+/// The demonstrations' colour, and the reproductions' by outcome.
+const DEMO_COLOR: RGBColor = RGBColor(60, 110, 200);
+const SUCCESS_COLOR: RGBColor = RGBColor(30, 150, 60);
+const FAILURE_COLOR: RGBColor = RGBColor(210, 40, 40);
+
+/// Writes every plot of `run` into `dir`; returns the files.
+pub fn write_all(run: &DemoRun, dir: &Path) -> Result<Vec<PathBuf>, DemoError> {
+    register_font()?;
+    let plots: [(&str, fn(&DemoRun, &mut [u8]) -> Result<(), String>); 3] = [
+        ("k_table.png", k_table),
+        ("paths_top.png", paths_top),
+        ("height.png", height),
+    ];
+    let mut written = Vec::new();
+    for (name, draw) in plots {
+        let path = dir.join(name);
+        let mut pixels = vec![0_u8; (SIZE.0 * SIZE.1 * 3) as usize];
+        draw(run, &mut pixels).map_err(|e| io_error(&path, &e))?;
+        let image = image::RgbImage::from_raw(SIZE.0, SIZE.1, pixels)
+            .ok_or_else(|| io_error(&path, &"the plot's buffer has the wrong size"))?;
+        let mut png = Vec::new();
+        image
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .map_err(|e| io_error(&path, &e))?;
+        write_atomically(&path, &png).map_err(|e| io_error(&path, &e))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+fn register_font() -> Result<(), DemoError> {
+    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        let bytes = FONT_PATHS
+            .iter()
+            .find_map(|p| std::fs::read(p).ok())
+            .ok_or_else(|| {
+                format!(
+                    "no font for the plots at {} (Debian: fonts-dejavu-core)",
+                    FONT_PATHS.join(" or ")
+                )
+            })?;
+        // plotters keeps the font for the process's life.
+        let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+            .map_err(|_| "the plots' font is not a TrueType font".to_owned())
+    })
+    .clone()
+    .map_err(|reason| DemoError::Io {
+        path: PathBuf::from(FONT_PATHS[0]),
+        reason,
+    })
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// AIC and BIC per K, the chosen K marked.
+fn k_table(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+    let selection = &run.training.model.selection;
+    let rows = &selection.table;
+    let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let values: Vec<f64> = rows.iter().flat_map(|r| [r.aic, r.bic]).collect();
+    let (lo, hi) = bounds(&values);
+    let k_max = rows.iter().map(|r| r.k).max().unwrap_or(1) as f64;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("Model selection: K = {} chosen", selection.k),
+            ("sans-serif", 28),
+        )
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(110)
+        .build_cartesian_2d(0.5..k_max + 0.5, lo..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("K, components of the mixture")
+        .y_desc("criterion (lower is better)")
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(err)?;
+    for (name, color, value) in [
+        (
+            "AIC",
+            DEMO_COLOR,
+            (|r: &embody_lbd::SweepRow| r.aic) as fn(&_) -> f64,
+        ),
+        ("BIC", FAILURE_COLOR, |r: &embody_lbd::SweepRow| r.bic),
+    ] {
+        let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.k as f64, value(r))).collect();
+        chart
+            .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))
+            .map_err(err)?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
+        chart
+            .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+            .map_err(err)?;
+    }
+    let k = selection.k as f64;
+    chart
+        .draw_series(LineSeries::new(
+            [(k, lo), (k, hi)],
+            BLACK.mix(0.5).stroke_width(1),
+        ))
+        .map_err(err)?
+        .label("chosen K")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.5)));
+    legend(&mut chart)?;
+    root.present().map_err(err)
+}
+
+/// The hand's path seen from above: demonstrations, reproductions by outcome, the objects and
+/// the box.
+fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+    let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    for demo in &run.demonstrations {
+        for i in 0..demo.len() {
+            let p = demo.hand_in_base(i);
+            xs.push(p.x);
+            ys.push(p.y);
+        }
+    }
+    for trial in &run.trials {
+        for (_, hand) in &trial.trace {
+            xs.push(hand.x);
+            ys.push(hand.y);
+        }
+    }
+    let b = run.box_bottom;
+    xs.extend([b.x - 0.12, b.x + 0.12]);
+    ys.extend([b.y - 0.12, b.y + 0.12]);
+    let (x_lo, x_hi) = bounds(&xs);
+    let (y_lo, y_hi) = bounds(&ys);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Hand paths seen from above (base frame)",
+            ("sans-serif", 28),
+        )
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(y_lo..y_hi, x_lo..x_hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("y, to the robot's left [m]")
+        .y_desc("x, forward [m]")
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(err)?;
+    for (i, demo) in run.demonstrations.iter().enumerate() {
+        let path: Vec<(f64, f64)> = (0..demo.len())
+            .map(|s| {
+                let p = demo.hand_in_base(s);
+                (p.y, p.x)
+            })
+            .collect();
+        let series = chart
+            .draw_series(LineSeries::new(path, DEMO_COLOR.mix(0.6).stroke_width(1)))
+            .map_err(err)?;
+        if i == 0 {
+            series.label("demonstrations (hand)").legend(|(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], DEMO_COLOR.stroke_width(2))
+            });
+        }
+    }
+    let mut labelled = [false; 2];
+    for trial in &run.trials {
+        let ok = trial.cause.is_none();
+        let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };
+        let path: Vec<(f64, f64)> = trial.trace.iter().map(|(_, h)| (h.y, h.x)).collect();
+        let series = chart
+            .draw_series(LineSeries::new(path, color.stroke_width(2)))
+            .map_err(err)?;
+        let slot = usize::from(!ok);
+        if !labelled[slot] {
+            labelled[slot] = true;
+            series
+                .label(if ok {
+                    "reproductions that succeeded"
+                } else {
+                    "reproductions that failed"
+                })
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+    }
+    let demo_objects: Vec<(f64, f64)> = run
+        .demos
+        .iter()
+        .map(|d| (d.object[1], d.object[0]))
+        .collect();
+    chart
+        .draw_series(
+            demo_objects
+                .iter()
+                .map(|&p| Cross::new(p, 7, DEMO_COLOR.stroke_width(2))),
+        )
+        .map_err(err)?
+        .label("object in a demonstration")
+        .legend(|(x, y)| Cross::new((x + 10, y), 6, DEMO_COLOR.stroke_width(2)));
+    chart
+        .draw_series(run.trials.iter().map(|t| {
+            let color = if t.cause.is_none() {
+                SUCCESS_COLOR
+            } else {
+                FAILURE_COLOR
+            };
+            Circle::new((t.object[1], t.object[0]), 6, color.stroke_width(2))
+        }))
+        .map_err(err)?
+        .label("object in a reproduction")
+        .legend(|(x, y)| Circle::new((x + 10, y), 5, SUCCESS_COLOR.stroke_width(2)));
+    let [half_x, half_y, _] = run.box_outer_size_m.map(|s| s / 2.0);
+    chart
+        .draw_series([Rectangle::new(
+            [(b.y - half_y, b.x - half_x), (b.y + half_y, b.x + half_x)],
+            BLACK.stroke_width(2),
+        )])
+        .map_err(err)?
+        .label("the box")
+        .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], BLACK.stroke_width(2)));
+    legend(&mut chart)?;
+    root.present().map_err(err)
+}
+
+/// The hand's height over time: demonstrations and reproductions.
+fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+    let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let step_secs = 1.0 / run.reproduction_rate_hz;
+    let demo_paths: Vec<Vec<(f64, f64)>> = run
+        .demonstrations
+        .iter()
+        .map(|d| {
+            let t0 = d.time().first().copied().unwrap_or(0.0);
+            (0..d.len())
+                .map(|i| (d.time()[i] - t0, d.hand_in_base(i).z))
+                .collect()
+        })
+        .collect();
+    let trial_paths: Vec<(bool, Vec<(f64, f64)>)> = run
+        .trials
+        .iter()
+        .map(|t| {
+            let path = t
+                .trace
+                .iter()
+                .enumerate()
+                .map(|(i, (_, h)): (usize, &(Point3<f64>, Point3<f64>))| {
+                    (i as f64 * step_secs, h.z)
+                })
+                .collect();
+            (t.cause.is_none(), path)
+        })
+        .collect();
+    let all = demo_paths
+        .iter()
+        .chain(trial_paths.iter().map(|(_, p)| p))
+        .flatten();
+    let (ts, zs): (Vec<f64>, Vec<f64>) = all.copied().unzip();
+    let t_hi = ts.iter().copied().fold(1.0, f64::max);
+    let (z_lo, z_hi) = bounds(&zs);
+    let mut chart = ChartBuilder::on(&root)
+        .caption("Hand height over time", ("sans-serif", 28))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..t_hi, z_lo..z_hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("time from the start [s]")
+        .y_desc("hand height z, base frame [m]")
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(err)?;
+    for (i, path) in demo_paths.into_iter().enumerate() {
+        let series = chart
+            .draw_series(LineSeries::new(path, DEMO_COLOR.mix(0.6).stroke_width(1)))
+            .map_err(err)?;
+        if i == 0 {
+            series.label("demonstrations").legend(|(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], DEMO_COLOR.stroke_width(2))
+            });
+        }
+    }
+    let mut labelled = [false; 2];
+    for (ok, path) in trial_paths {
+        let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };
+        let series = chart
+            .draw_series(LineSeries::new(path, color.stroke_width(2)))
+            .map_err(err)?;
+        let slot = usize::from(!ok);
+        if !labelled[slot] {
+            labelled[slot] = true;
+            series
+                .label(if ok {
+                    "reproductions that succeeded"
+                } else {
+                    "reproductions that failed"
+                })
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+    }
+    legend(&mut chart)?;
+    root.present().map_err(err)
+}
+
+fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 18))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)
+}
+
+/// The range of `values` with 5 % room on each side (a unit range when empty or flat).
+fn bounds(values: &[f64]) -> (f64, f64) {
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    let room = ((hi - lo) * 0.05).max(1e-3);
+    (lo - room, hi + room)
+}
