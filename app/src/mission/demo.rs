@@ -14,7 +14,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{Demonstration, ReadSettings, Training, TrainingSettings, read_demonstration};
-use embody_robot::{Recording, SceneConfig};
+use embody_robot::{GrabAndPlace, Recording, SceneConfig};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -230,6 +230,9 @@ pub struct TrialRecord {
     pub releases: usize,
     /// Seconds the reproduction took on the session's clock.
     pub secs: f64,
+    /// The hand's closest approach to the spot the demonstrations closed at (15 mm below the
+    /// object's centre, between the finger pads), metres, over the policy's steps.
+    pub closest_to_grasp_m: f64,
     /// Per step: the hand target and the hand, base frame (for the plots).
     #[serde(skip)]
     pub trace: Vec<(Point3<f64>, Point3<f64>)>,
@@ -409,6 +412,13 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             releases: 0,
             dropped: false,
         });
+        let grasp_spot =
+            object - nalgebra::Vector3::new(0.0, 0.0, GrabAndPlace::GRASP_BELOW_CENTRE_M);
+        let closest_to_grasp_m = result
+            .trace
+            .iter()
+            .map(|(_, hand)| (hand - grasp_spot).norm())
+            .fold(f64::INFINITY, f64::min);
         let record = TrialRecord {
             trial,
             object: object.into(),
@@ -423,6 +433,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             grasps: task.grasps,
             releases: task.releases,
             secs,
+            closest_to_grasp_m,
             trace: result.trace,
         };
         progress(&format!(

@@ -133,7 +133,7 @@ fn k_table(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
         .map_err(err)?
         .label("chosen K")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.5)));
-    legend(&mut chart)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present().map_err(err)
 }
 
@@ -148,23 +148,36 @@ fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
         for i in 0..demo.len() {
             let p = demo.hand_in_base(i);
             xs.push(p.x);
-            ys.push(p.y);
+            ys.push(-p.y);
         }
     }
     for trial in &run.trials {
         for (_, hand) in &trial.trace {
             xs.push(hand.x);
-            ys.push(hand.y);
+            ys.push(-hand.y);
         }
     }
+    for object in run
+        .demos
+        .iter()
+        .map(|d| d.object)
+        .chain(run.trials.iter().map(|t| t.object))
+    {
+        xs.push(object[0]);
+        ys.push(-object[1]);
+    }
     let b = run.box_bottom;
-    xs.extend([b.x - 0.12, b.x + 0.12]);
-    ys.extend([b.y - 0.12, b.y + 0.12]);
+    let [half_x, half_y, _] = run.box_outer_size_m.map(|s| s / 2.0);
+    xs.extend([b.x - half_x, b.x + half_x]);
+    ys.extend([-b.y - half_y, -b.y + half_y]);
+    // Room above the paths for the legend.
+    let (x_lo, x_hi) = bounds(&xs);
+    xs.push(x_hi + (x_hi - x_lo) * 0.45);
     let (x_lo, x_hi) = bounds(&xs);
     let (y_lo, y_hi) = bounds(&ys);
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            "Hand paths seen from above (base frame)",
+            "Hand paths seen from above (base frame; the robot is below the plot)",
             ("sans-serif", 28),
         )
         .margin(20)
@@ -174,7 +187,7 @@ fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("y, to the robot's left [m]")
+        .x_desc("-y, to the robot's right [m]")
         .y_desc("x, forward [m]")
         .label_style(("sans-serif", 18))
         .axis_desc_style(("sans-serif", 20))
@@ -184,7 +197,7 @@ fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
         let path: Vec<(f64, f64)> = (0..demo.len())
             .map(|s| {
                 let p = demo.hand_in_base(s);
-                (p.y, p.x)
+                (-p.y, p.x)
             })
             .collect();
         let series = chart
@@ -200,7 +213,7 @@ fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     for trial in &run.trials {
         let ok = trial.cause.is_none();
         let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };
-        let path: Vec<(f64, f64)> = trial.trace.iter().map(|(_, h)| (h.y, h.x)).collect();
+        let path: Vec<(f64, f64)> = trial.trace.iter().map(|(_, h)| (-h.y, h.x)).collect();
         let series = chart
             .draw_series(LineSeries::new(path, color.stroke_width(2)))
             .map_err(err)?;
@@ -239,21 +252,20 @@ fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
             } else {
                 FAILURE_COLOR
             };
-            Circle::new((t.object[1], t.object[0]), 6, color.stroke_width(2))
+            Circle::new((-t.object[1], t.object[0]), 6, color.stroke_width(2))
         }))
         .map_err(err)?
-        .label("object in a reproduction")
-        .legend(|(x, y)| Circle::new((x + 10, y), 5, SUCCESS_COLOR.stroke_width(2)));
-    let [half_x, half_y, _] = run.box_outer_size_m.map(|s| s / 2.0);
+        .label("object in a reproduction (colour: its outcome)")
+        .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.stroke_width(2)));
     chart
         .draw_series([Rectangle::new(
-            [(b.y - half_y, b.x - half_x), (b.y + half_y, b.x + half_x)],
+            [(-b.y - half_y, b.x - half_x), (-b.y + half_y, b.x + half_x)],
             BLACK.stroke_width(2),
         )])
         .map_err(err)?
         .label("the box")
         .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], BLACK.stroke_width(2)));
-    legend(&mut chart)?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present().map_err(err)
 }
 
@@ -339,19 +351,20 @@ fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
                 });
         }
     }
-    legend(&mut chart)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present().map_err(err)
 }
 
 fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
 ) -> Result<(), String> {
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 18))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .draw()
         .map_err(err)
 }

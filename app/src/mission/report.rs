@@ -51,17 +51,18 @@ pub fn text(run: &DemoRun) -> String {
     );
     let _ = writeln!(
         text,
-        "{:>5}  {:>19}  {:>19}  {:>6}  {:>7}  {:>8}  result",
-        "trial", "object p_o [m]", "box p_f [m]", "steps", "grasps", "releases"
+        "{:>5}  {:>19}  {:>19}  {:>6}  {:>9}  {:>6}  {:>8}  result",
+        "trial", "object p_o [m]", "box p_f [m]", "steps", "near [mm]", "grasps", "releases"
     );
     for t in &run.trials {
         let _ = writeln!(
             text,
-            "{:>5}  {:>19}  {:>19}  {:>6}  {:>7}  {:>8}  {}",
+            "{:>5}  {:>19}  {:>19}  {:>6}  {:>9.1}  {:>6}  {:>8}  {}",
             t.trial,
             point_text(t.object.into()),
             point_text(t.r#box.into()),
             t.steps,
+            t.closest_to_grasp_m * 1e3,
             t.grasps,
             t.releases,
             t.cause.map_or("success".to_owned(), |c| format!(
@@ -152,14 +153,15 @@ fn markdown(run: &DemoRun, files: &[PathBuf]) -> String {
             r.fit_ms
         );
     }
-    md.push_str("\n## Trials\n\n| trial | object p_o [m] | steps | grasps | releases | result |\n|---|---|---|---|---|---|\n");
+    md.push_str("\n## Trials\n\n`near`: the hand's closest approach to the grasp spot.\n\n| trial | object p_o [m] | steps | near [mm] | grasps | releases | result |\n|---|---|---|---|---|---|---|\n");
     for t in &run.trials {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {:.1} | {} | {} | {} |",
             t.trial,
             point_text(t.object.into()),
             t.steps,
+            t.closest_to_grasp_m * 1e3,
             t.grasps,
             t.releases,
             t.cause.map_or("success", FailureCause::describe)

@@ -128,11 +128,11 @@ pub struct GrabAndPlace {
     pub end_pause_secs: f64,
 }
 
-/// Where the endpoint closes relative to the object's centre: the point between the finger
-/// pads lies 15 mm behind the fingertip frame, so the endpoint goes that far below the centre.
-const GRASP_BELOW_CENTRE_M: f64 = 0.015;
-
 impl GrabAndPlace {
+    /// Where the endpoint closes relative to the object's centre, metres below it: the point
+    /// between the finger pads lies 15 mm behind the fingertip frame.
+    pub const GRASP_BELOW_CENTRE_M: f64 = 0.015;
+
     /// The steady version for `object` and the box at `box_bottom`.
     pub fn plain(object: Point3<f64>, box_bottom: Point3<f64>) -> Self {
         Self {
@@ -161,7 +161,7 @@ impl GrabAndPlace {
     /// The actions up to and including the wait for the fingers to close.
     pub fn pick(&self) -> Vec<OperatorAction> {
         let up = |h: f64| Vector3::new(0.0, 0.0, h);
-        let grasp = self.object + self.aim_error_m - up(GRASP_BELOW_CENTRE_M);
+        let grasp = self.object + self.aim_error_m - up(Self::GRASP_BELOW_CENTRE_M);
         let mut actions = vec![
             OperatorAction::Hold {
                 secs: self.start_pause_secs,
