@@ -224,10 +224,14 @@ pub struct TrialRecord {
     pub cause: Option<FailureCause>,
     /// Policy steps run.
     pub steps: usize,
-    /// Times the object was grasped and released.
+    /// Times the object was grasped.
     pub grasps: usize,
     /// Times it was released.
     pub releases: usize,
+    /// It ended in the box.
+    pub in_box: bool,
+    /// It came to rest outside the box after being let go of.
+    pub dropped: bool,
     /// Seconds the reproduction took on the session's clock.
     pub secs: f64,
     /// The hand's closest approach to the spot the demonstrations closed at (15 mm below the
@@ -432,6 +436,8 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             steps: result.steps,
             grasps: task.grasps,
             releases: task.releases,
+            in_box: task.in_box,
+            dropped: task.dropped,
             secs,
             closest_to_grasp_m,
             trace: result.trace,
