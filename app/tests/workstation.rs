@@ -184,7 +184,10 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
         result.task,
         Some(TaskOutcome {
             grasped: true,
-            in_box: true
+            in_box: true,
+            grasps: 1,
+            releases: 1,
+            dropped: false,
         }),
         "hand ended at {:?}",
         result.hand

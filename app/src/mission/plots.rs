@@ -26,10 +26,13 @@ const DEMO_COLOR: RGBColor = RGBColor(60, 110, 200);
 const SUCCESS_COLOR: RGBColor = RGBColor(30, 150, 60);
 const FAILURE_COLOR: RGBColor = RGBColor(210, 40, 40);
 
+/// Draws one plot of a run into an RGB buffer of [`SIZE`].
+type Plot = fn(&DemoRun, &mut [u8]) -> Result<(), String>;
+
 /// Writes every plot of `run` into `dir`; returns the files.
 pub fn write_all(run: &DemoRun, dir: &Path) -> Result<Vec<PathBuf>, DemoError> {
     register_font()?;
-    let plots: [(&str, fn(&DemoRun, &mut [u8]) -> Result<(), String>); 3] = [
+    let plots: [(&str, Plot); 3] = [
         ("k_table.png", k_table),
         ("paths_top.png", paths_top),
         ("height.png", height),
