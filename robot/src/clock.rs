@@ -5,7 +5,9 @@
 //! simulated time that advances only when every thread sleeping on it ([`Sleeper`]) is asleep, to
 //! the earliest time one of them waits for: the simulator's stepping, the command loop and a
 //! scripted operator take turns, each sees exactly the time it asked for, and a run takes as much
-//! wall time as its computation does instead of the robot's time. Computation takes no simulated
+//! wall time as its computation does instead of the robot's time. Sleepers due at the same
+//! instant run one after another in the order they were made (the simulator's stepping first,
+//! so a loop due at that instant sees its state), so a run is the same every time. Computation takes no simulated
 //! time in lockstep; in real time it does, so timings of the robot's motion depend on the clock,
 //! while the wall time an iteration's computation takes (reproduction step timing) is measured
 //! the same way on either.
@@ -70,16 +72,20 @@ impl Clock {
     /// A place for the calling thread on this clock, to sleep on it; on a lockstep clock time
     /// waits for it from now until it is dropped.
     pub fn sleeper(&self, role: SleeperRole) -> Sleeper {
+        let mut id = 0;
         if let Kind::Lockstep(lockstep) = &self.kind {
             let mut state = lockstep.state.lock();
             state.sleepers += 1;
             if role == SleeperRole::Drives {
                 state.drivers += 1;
             }
+            state.next_id += 1;
+            id = state.next_id;
         }
         Sleeper {
             clock: self.clone(),
             role,
+            id,
         }
     }
 }
@@ -89,6 +95,8 @@ impl Clock {
 pub struct Sleeper {
     clock: Clock,
     role: SleeperRole,
+    /// Its place in the order sleepers due at one instant run in.
+    id: u64,
 }
 
 /// How often a stoppable lockstep sleep looks at its stop flag, wall time.
@@ -120,7 +128,7 @@ impl Sleeper {
                 }
                 stop.is_none_or(|s| !s.load(Ordering::Relaxed))
             }
-            Kind::Lockstep(lockstep) => lockstep.sleep_until(secs_to_nanos(t_secs), stop),
+            Kind::Lockstep(lockstep) => lockstep.sleep_until(self.id, secs_to_nanos(t_secs), stop),
         }
     }
 }
@@ -149,46 +157,49 @@ struct LockstepState {
     now_nanos: u64,
     sleepers: usize,
     drivers: usize,
-    /// The time each sleeping sleeper waits for (a sleeper woken by an advance is taken out at
-    /// once, so it cannot count as asleep again before it has run).
-    waiting: Vec<u64>,
+    next_id: u64,
+    /// Each sleeping sleeper: the time it waits for, and its id.
+    waiting: Vec<(u64, u64)>,
+    /// The sleeper woken last, until it has seen it. One runs at a time.
+    woken: Option<u64>,
 }
 
 impl Lockstep {
-    fn sleep_until(&self, deadline: u64, stop: Option<&AtomicBool>) -> bool {
+    fn sleep_until(&self, id: u64, deadline: u64, stop: Option<&AtomicBool>) -> bool {
         let mut state = self.state.lock();
         if deadline <= state.now_nanos {
             return true;
         }
-        state.waiting.push(deadline);
+        state.waiting.push((deadline, id));
         self.advance_if_all_asleep(&mut state);
-        while state.now_nanos < deadline {
+        while state.woken != Some(id) {
             match stop {
                 None => self.advanced.wait(&mut state),
                 Some(stop) => {
                     self.advanced.wait_for(&mut state, STOP_POLL);
-                    if stop.load(Ordering::Relaxed) && state.now_nanos < deadline {
-                        if let Some(i) = state.waiting.iter().position(|&d| d == deadline) {
-                            state.waiting.swap_remove(i);
-                        }
+                    if stop.load(Ordering::Relaxed) && state.woken != Some(id) {
+                        state.waiting.retain(|&(_, waiting)| waiting != id);
                         return false;
                     }
                 }
             }
         }
+        state.woken = None;
         true
     }
 
-    /// Advances to the earliest wake-up when every sleeper sleeps and one drives.
+    /// Wakes the sleeper due first (the first made among those due at one instant), advancing
+    /// time to its wake-up, when every sleeper sleeps and one drives.
     fn advance_if_all_asleep(&self, state: &mut LockstepState) {
         if state.drivers == 0 || state.waiting.len() < state.sleepers {
             return;
         }
-        let Some(&next) = state.waiting.iter().min() else {
+        let Some(i) = (0..state.waiting.len()).min_by_key(|&i| state.waiting[i]) else {
             return;
         };
-        state.now_nanos = next;
-        state.waiting.retain(|&d| d != next);
+        let (deadline, id) = state.waiting.swap_remove(i);
+        state.now_nanos = deadline;
+        state.woken = Some(id);
         self.advanced.notify_all();
     }
 }
@@ -239,8 +250,7 @@ mod tests {
         for k in 1..=3 {
             driver.sleep_until(0.1 * k as f64);
             assert!((clock.now_secs() - 0.1 * k as f64).abs() < 1e-9);
-            // Let the follower take its step at this instant and go back to sleep.
-            std::thread::sleep(Duration::from_millis(20));
+            // The follower was made first: its step at this instant came before the driver woke.
             let seen = steps.lock().len();
             assert_eq!(seen, 10 * k);
             std::thread::sleep(Duration::from_millis(30));

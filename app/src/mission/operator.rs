@@ -92,6 +92,7 @@ impl HumanStyle {
             approach_height_m: rng.random_range(0.12..0.17),
             over_object_pause_secs: rng.random_range(0.3..0.9),
             descend_secs,
+            settle_secs: rng.random_range(0.5..0.9),
             correct_secs: rng.random_range(0.4..0.7),
             close_wait_secs: rng.random_range(0.7..1.0),
             lift_secs,
@@ -164,11 +165,14 @@ pub fn perform(
         actions,
     )
     .with_tremor(style.tremor.clone());
+    // On the clock before teleoperation starts, so that on a lockstep clock no time passes
+    // before the first frame, however long the control thread takes to start: the run is the
+    // same every time.
+    let mut sleeper = session.clock().sleeper(SleeperRole::Drives);
     session.teleoperate()?;
     wait_until(session, "teleoperation to start", |s| {
         matches!(s.status().activity, Activity::Teleoperating(_))
     })?;
-    let mut sleeper = session.clock().sleeper(SleeperRole::Drives);
     let mut t = session.clock().now_secs();
     loop {
         let state = session.wait_for_state(ACTIVITY_WAIT)?;
@@ -179,8 +183,9 @@ pub fn perform(
         t += FRAME_PERIOD_SECS;
         sleeper.sleep_until(t);
     }
-    drop(sleeper);
+    // Stop first: the control thread then ends at its next cycle, whatever the wall clock.
     session.stop();
+    drop(sleeper);
     wait_until(session, "teleoperation to end", |s| !s.is_busy())
 }
 

@@ -108,6 +108,8 @@ pub struct GrabAndPlace {
     pub over_object_pause_secs: f64,
     /// Down onto the object, seconds.
     pub descend_secs: f64,
+    /// Wait for the arm to settle before looking again, seconds.
+    pub settle_secs: f64,
     /// Look and correct before closing, seconds (0: no correction).
     pub correct_secs: f64,
     /// Wait after pulling the trigger before lifting (the fingers close), seconds.
@@ -146,6 +148,7 @@ impl GrabAndPlace {
             approach_height_m: 0.15,
             over_object_pause_secs: 1.5,
             descend_secs: 1.5,
+            settle_secs: 1.0,
             correct_secs: 0.0,
             close_wait_secs: 0.8,
             lift_secs: 1.5,
@@ -186,6 +189,10 @@ impl GrabAndPlace {
                 bow_m: Vector3::zeros(),
             },
         ]);
+        actions.push(OperatorAction::Hold {
+            secs: self.settle_secs,
+        });
+        // Correcting only after the arm has settled: during its lag the error it sees is the lag.
         if self.correct_secs > 0.0 {
             actions.push(OperatorAction::Correct {
                 endpoint_in_base: grasp,
