@@ -25,6 +25,8 @@ packages=(
     libwayland-cursor0 libwayland-egl1
     # The OpenXR loader the headset crate loads at run time (the build needs no OpenXR library).
     libopenxr-loader1
+    # The font of the plots `embody demo` writes (DejaVu Sans).
+    fonts-dejavu-core
 )
 
 missing=()

@@ -145,6 +145,9 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
         TaskOutcome {
             grasped: true,
             in_box: true,
+            grasps: 1,
+            releases: 1,
+            dropped: false,
             evidence: Evidence::Scene,
         },
         "hand ended at {:?}",

@@ -3,6 +3,7 @@
 
 mod doctor;
 mod learning;
+mod mission;
 mod recover;
 mod robot;
 mod workstation;
@@ -22,6 +23,13 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The whole mission on the simulated Baxter: a scripted operator demonstrates through
+    /// teleoperation, the session records and trains, reproductions with new object positions
+    /// are judged.
+    Demo(mission::DemoArgs),
+    /// Experiments on the simulated Baxter through the mission's paths, as a Markdown report
+    /// with plots: the success rate over randomised trials, the K sweep, reproduction timing.
+    Experiments(mission::ExperimentsArgs),
     /// Learning by demonstration: align, train, reproduce, and a synthetic end-to-end demo.
     Lbd(learning::LbdArgs),
     /// The simulated Baxter as a ROS node, with Baxter's topics, types and rates.
@@ -48,6 +56,8 @@ impl Cli {
             return workstation::run(&self.workstation);
         };
         match command {
+            Command::Demo(args) => mission::demo(args),
+            Command::Experiments(args) => mission::experiments(args),
             Command::Lbd(args) => learning::run(args),
             Command::Sim(args) => robot::sim(args),
             Command::Record(args) => robot::record(args),

@@ -14,6 +14,7 @@ use nalgebra::Point3;
 
 use super::SessionError;
 use super::control::Ctx;
+use super::outcome::{GripperWatch, OutcomeWatch, TaskOutcome};
 use super::status::{Activity, ReproductionProgress, StepTiming};
 use super::warn_once::WarnOnce;
 use crate::pacer::Pacer;
@@ -115,29 +116,6 @@ impl std::fmt::Display for Ending {
     }
 }
 
-/// What the task's outcome was told from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Evidence {
-    /// The simulator's objects: where the object is, whether a gripper holds it.
-    Scene,
-    /// The gripper's state (Baxter's `EndEffectorState.gripping`) and where the hand was when
-    /// it let go: all a robot without a scene tells.
-    Gripper,
-}
-
-/// What happened to the task.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TaskOutcome {
-    /// The object was held: the simulator had it in the hand, or the gripper reported
-    /// gripping.
-    pub grasped: bool,
-    /// The object ended in the box: the simulator's object lies in it, or the gripper let go
-    /// of what it gripped with the hand over the box.
-    pub in_box: bool,
-    /// What told it.
-    pub evidence: Evidence,
-}
-
 /// A finished reproduction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReproductionResult {
@@ -158,13 +136,15 @@ pub struct ReproductionResult {
     pub time_input: f64,
     /// Per step: the hand target and the hand, base frame (for plots).
     pub trace: Vec<(Point3<f64>, Point3<f64>)>,
+    /// Per step: where its computation's wall time went.
+    pub timings: Vec<StepTiming>,
 }
 
 impl ReproductionResult {
-    /// Whether the task succeeded: the sequence finished, the object was grasped and it ended
-    /// in the box.
+    /// Whether the task succeeded: the sequence finished and the object ended in the box,
+    /// grasped once and released once, never dropped ([`TaskOutcome::succeeded`]).
     pub fn succeeded(&self) -> bool {
-        self.ending == Ending::Finished && self.task.grasped && self.task.in_box
+        self.ending == Ending::Finished && self.task.succeeded()
     }
 
     /// Why it did not succeed, for the operator; `None` when it did.
@@ -172,18 +152,7 @@ impl ReproductionResult {
         if self.ending != Ending::Finished {
             return Some(format!("the reproduction {}", self.ending));
         }
-        if !self.task.grasped {
-            return Some(match self.task.evidence {
-                Evidence::Scene => "the object was never grasped".to_owned(),
-                Evidence::Gripper => {
-                    "the gripper never reported gripping: the object was not grasped".to_owned()
-                }
-            });
-        }
-        (!self.task.in_box).then(|| match self.task.evidence {
-            Evidence::Scene => "the object did not end in the box".to_owned(),
-            Evidence::Gripper => "the gripper did not let go of the object over the box".to_owned(),
-        })
+        self.task.failure()
     }
 }
 
@@ -210,10 +179,6 @@ const DETECTION_WAIT: Duration = Duration::from_secs(2);
 
 /// States the reproduction's continuity check can fall behind by: 5 s of Baxter's 100 Hz.
 const STATE_QUEUE: usize = 500;
-
-/// A release counts as over the box within this horizontal distance of the box's position:
-/// half the width of the simulator's box (20 cm).
-const RELEASE_RADIUS_M: f64 = 0.1;
 
 /// The objects the robot detects, waiting up to 2 s for the first.
 pub(super) fn detected_objects(ctx: &Ctx) -> Result<Vec<Point3<f64>>, SessionError> {
@@ -303,19 +268,20 @@ pub(super) fn reproduce(
         .scene()
         .and_then(|scene| nearest_object(&scene, object).map(|o| o.name.clone()));
     let length = request.model.aligned_length.max(1) as f64;
-    let start = Instant::now();
-    let mut pacer = Pacer::new(period);
+    let start = ctx.clock_secs();
+    let mut pacer = Pacer::on_clock(&ctx.clock, period);
     let mut warnings = WarnOnce::default();
-    let mut gripper = GripperEvidence::default();
-    let mut scene_grasped = false;
+    let mut gripper = GripperWatch::default();
+    let mut watch = OutcomeWatch::default();
     let mut time_input = policy.time_input();
     let mut trace = Vec::new();
+    let mut timings = Vec::new();
     let mut steps = 0;
     let ending = loop {
         if ctx.stop_requested() {
             break Ending::Stopped;
         }
-        if start.elapsed() > request.timeout {
+        if ctx.clock_secs() - start > request.timeout.as_secs_f64() {
             break Ending::TimedOut;
         }
         pacer.wait();
@@ -331,10 +297,12 @@ pub(super) fn reproduce(
             .map_err(|e| SessionError::Reproduction(e.to_string()))?;
         let t2 = Instant::now();
         // The model gives positions; the gripper points down, the grasping pose of teleoperation.
-        let pose = Pose::from_parts(
-            step.target.position.coords.into(),
-            gripper_pointing_down(0.0),
-        );
+        // The target is kept inside the workspace box as teleoperation keeps it: a regression that
+        // dips below the demonstrated grasp into the table then slides along the box's floor,
+        // where the demonstrations grasped, instead of leaving the safety filter to hold the arm
+        // wherever it was when the target left the box.
+        let target = loop_config.workspace.clamp(&step.target.position);
+        let pose = Pose::from_parts(target.coords.into(), gripper_pointing_down(0.0));
         let arm = match &ik_service {
             None => ArmGoal::Endpoint(IkTarget::Pose(pose)),
             Some(service) => {
@@ -377,11 +345,18 @@ pub(super) fn reproduce(
         if let Some(e) = &cycle.link_error {
             warnings.warn(format!("{e}; the arm holds"));
         }
-        scene_grasped |= tracked
-            .as_deref()
-            .is_some_and(|name| support_of(ctx, name) == Some(ObjectSupport::Held(Side::Right)));
+        if let Some(name) = tracked.as_deref() {
+            watch.observe(support_of(ctx, name));
+        }
         steps += 1;
         trace.push((step.target.position, hand));
+        let timing = StepTiming {
+            state_read_secs: t1.duration_since(t0).as_secs_f64(),
+            policy_secs: t2.duration_since(t1).as_secs_f64(),
+            ik_secs: t3.duration_since(t2).as_secs_f64() + cycle.timing.ik_secs,
+            command_secs: cycle.timing.command_secs,
+        };
+        timings.push(timing);
         report(ReproductionProgress {
             step: steps,
             fraction: step.time_input / length,
@@ -389,12 +364,7 @@ pub(super) fn reproduce(
             hand,
             target: step.target.position,
             reach,
-            timing: StepTiming {
-                state_read_secs: t1.duration_since(t0).as_secs_f64(),
-                policy_secs: t2.duration_since(t1).as_secs_f64(),
-                ik_secs: t3.duration_since(t2).as_secs_f64() + cycle.timing.ik_secs,
-                command_secs: cycle.timing.command_secs,
-            },
+            timing,
         });
         if step.finished {
             break Ending::Finished;
@@ -405,12 +375,8 @@ pub(super) fn reproduce(
         tracing::warn!("hold: {e}");
     }
     let task = match tracked {
-        Some(name) => TaskOutcome {
-            grasped: scene_grasped,
-            in_box: support_of(ctx, &name) == Some(ObjectSupport::Container),
-            evidence: Evidence::Scene,
-        },
-        None => gripper.outcome(),
+        Some(name) => watch.finish(support_of(ctx, &name)),
+        None => gripper.finish(),
     };
     Ok(ReproductionResult {
         ending,
@@ -425,37 +391,8 @@ pub(super) fn reproduce(
         task,
         time_input,
         trace,
+        timings,
     })
-}
-
-/// The task's outcome as the right gripper tells it: it gripped something, and let go of it
-/// with the hand over the box.
-#[derive(Debug, Default)]
-struct GripperEvidence {
-    gripping: bool,
-    grasped: bool,
-    released_over_box: bool,
-}
-
-impl GripperEvidence {
-    fn observe(&mut self, state: &RobotState, goal: Point3<f64>) {
-        let now = state.right.gripper.gripping;
-        if self.gripping && !now {
-            let hand = state.right.endpoint_in_base.translation.vector;
-            let off = (hand.xy() - goal.coords.xy()).norm();
-            self.released_over_box = off <= RELEASE_RADIUS_M;
-        }
-        self.grasped |= now;
-        self.gripping = now;
-    }
-
-    fn outcome(&self) -> TaskOutcome {
-        TaskOutcome {
-            grasped: self.grasped,
-            in_box: self.released_over_box && !self.gripping,
-            evidence: Evidence::Gripper,
-        }
-    }
 }
 
 /// Every detected object into the box, one reproduction after another, announced through the

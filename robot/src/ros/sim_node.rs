@@ -21,7 +21,7 @@ use super::sim_ik_service;
 use crate::warn_limit::WarnLimiter;
 use crate::{
     Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
-    ObjectDetector, RealTimeSim, RobotCommand, RobotLink, RobotState, Side, SimLink, StateStream,
+    ObjectDetector, RobotCommand, RobotLink, RobotState, Side, SimLink, SimStepping, StateStream,
 };
 
 /// The hardware id the simulated grippers report (commands must carry it, as on Baxter).
@@ -97,7 +97,7 @@ impl Inbox {
 pub struct SimNode {
     connection: ConnectionSlot,
     runtime: Option<tokio::runtime::Runtime>,
-    _stepping: RealTimeSim,
+    _stepping: SimStepping,
 }
 
 impl SimNode {

@@ -1,0 +1,159 @@
+//! `embody demo` and `embody experiments` in short (3 demonstrations, a few reproductions, a
+//! small K sweep): the scripted operator's demonstrations are recorded through the session,
+//! every reproduction is judged by the success criteria, and the JSON and the report folders
+//! hold what the issue asks for.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
+use embody::mission::{demo, experiments, report};
+use embody_lbd::{Criterion, KChoice, TrainingSettings};
+
+#[test]
+fn a_short_demo_records_trains_reproduces_and_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let settings = demo::DemoSettings {
+        demos: 3,
+        trials: 2,
+        seed: 3,
+        // Debug builds fit slowly: a short sweep without the leave-one-out column.
+        training: TrainingSettings {
+            k: KChoice::Auto {
+                criterion: Criterion::Aic,
+                k_max: 6,
+            },
+            leave_one_out: false,
+            ..TrainingSettings::default()
+        },
+        ..demo::DemoSettings::new(dir.path().to_owned())
+    };
+    let run = demo::run(settings, &|line| eprintln!("{line}")).unwrap();
+
+    assert_eq!(run.demos.len(), 3);
+    for d in &run.demos {
+        assert!(d.mcap.is_file() && d.csv.is_file(), "{d:?}");
+        assert!(d.samples > 500 && d.duration_secs > 5.0, "{d:?}");
+    }
+    assert_eq!(run.demonstrations.len(), 3);
+    assert!(dir.path().join("model.json").is_file());
+    let k = run.training.model.selection.k;
+    assert!((1..=6).contains(&k));
+
+    assert_eq!(run.trials.len(), 2);
+    for t in &run.trials {
+        // Success is exactly: in the box, grasped once, released once, never dropped.
+        let criteria = t.in_box && t.grasps == 1 && t.releases == 1 && !t.dropped;
+        assert_eq!(t.cause.is_none(), criteria, "{t:?}");
+        assert_eq!(t.result, if criteria { "success" } else { "failure" });
+        assert!(!t.trace.is_empty() && t.steps == t.trace.len(), "{t:?}");
+    }
+    assert!(
+        run.successes() >= 1,
+        "the operator's demonstrations teach the task: {:?}",
+        run.trials
+    );
+
+    let json = report::json(&run);
+    assert_eq!(json["trials"].as_array().unwrap().len(), 2);
+    assert_eq!(json["successes"], run.successes());
+    assert_eq!(json["success_rate"], run.success_rate());
+    assert_eq!(json["k"], k);
+    for t in json["trials"].as_array().unwrap() {
+        assert_eq!(t["object"].as_array().unwrap().len(), 3, "{t}");
+        assert_eq!(t["box"].as_array().unwrap().len(), 3, "{t}");
+        assert!(t["result"].is_string(), "{t}");
+        assert!(
+            t["cause"].is_null() == (t["result"] == "success"),
+            "a cause exactly for a failure: {t}"
+        );
+    }
+
+    let folder = dir.path().join("report");
+    let written = report::write(&run, &folder).unwrap();
+    for name in [
+        "report.md",
+        "report.json",
+        "k_table.png",
+        "paths_top.png",
+        "height.png",
+    ] {
+        let path = folder.join(name);
+        assert!(written.contains(&path), "{name} in {written:?}");
+        assert!(std::fs::metadata(&path).unwrap().len() > 0, "{name}");
+    }
+    let png = image::open(folder.join("k_table.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (1000, 700));
+}
+
+#[test]
+fn short_experiments_report_each_section_with_its_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut settings = experiments::ExperimentSettings::new(dir.path().to_owned());
+    settings.trials = 3;
+    settings.slow_trials = 1;
+    settings.mission.demos = 3;
+    settings.mission.seed = 4;
+    settings.mission.training = TrainingSettings {
+        k: KChoice::Auto {
+            criterion: Criterion::Aic,
+            k_max: 4,
+        },
+        ..TrainingSettings::default()
+    };
+    let found = experiments::run(settings, &|line| eprintln!("{line}")).unwrap();
+    let run = &found.run;
+    assert_eq!(run.trials.len(), 3);
+    // The reproductions' objects come from the demonstrated area grown by 5 cm.
+    let area = run.settings.area.grown(experiments::AREA_MARGIN_M);
+    for t in &run.trials {
+        assert!((area.x_m[0]..=area.x_m[1]).contains(&t.object[0]), "{t:?}");
+        assert!((area.y_m[0]..=area.y_m[1]).contains(&t.object[1]), "{t:?}");
+    }
+    let steps: usize = run.trials.iter().map(|t| t.steps).sum();
+    assert_eq!(found.steps_timed, steps);
+    assert_eq!(found.timing.len(), 5);
+    let whole = found.timing.last().unwrap();
+    for part in &found.timing {
+        assert!(
+            part.median_ms <= part.p99_ms && part.p99_ms <= part.max_ms,
+            "{part:?}"
+        );
+        assert!(
+            part.mean_ms <= whole.mean_ms + 1e-9,
+            "{part:?} within {whole:?}"
+        );
+    }
+
+    let json = experiments::json(&found);
+    assert_eq!(json["trials"].as_array().unwrap().len(), 3);
+    assert_eq!(json["successes"], run.successes());
+    assert_eq!(json["success_rate"], run.success_rate());
+    assert_eq!(json["timing"].as_array().unwrap().len(), 5);
+    assert_eq!(found.slow_arm.len(), 1);
+    let (adaptive, fixed) = experiments::slow_arm_successes(&found);
+    assert_eq!(json["slow_arm"]["adaptive_successes"], adaptive);
+    assert_eq!(json["slow_arm"]["fixed_successes"], fixed);
+    let slow = &found.slow_arm[0];
+    assert_eq!(
+        slow.adaptive.object, slow.fixed.object,
+        "one position, both timings"
+    );
+
+    let folder = dir.path().join("report");
+    experiments::write(&found, &folder).unwrap();
+    let md = std::fs::read_to_string(folder.join("experiments.md")).unwrap();
+    for section in [
+        "## Success over 3 randomised trials",
+        "## The K sweep",
+        "## Reproduction timing",
+        "## A slow arm",
+    ] {
+        assert!(md.contains(section), "{section} in\n{md}");
+    }
+    for name in ["trials_top.png", "k_table.png", "k_loo.png", "timing.png"] {
+        assert!(md.contains(name), "{name} linked");
+        assert!(
+            std::fs::metadata(folder.join(name)).unwrap().len() > 0,
+            "{name}"
+        );
+    }
+}
