@@ -157,11 +157,10 @@ fn outcome_text(result: &ReproductionResult) -> Result<String, String> {
         Ending::TimedOut => "timed out: the arm holds".to_owned(),
         Ending::Interrupted(cause) => format!("interrupted: {cause}; the arm holds"),
     };
-    let task = match result.task {
-        task if task.grasped && task.in_box => "the object is in the box",
-        task if task.grasped => "the object was grasped but is not in the box",
-        _ => "the object was never grasped",
-    };
+    let task = result
+        .task
+        .failure()
+        .unwrap_or_else(|| "the object is in the box".to_owned());
     let text = format!("{ending} after {} steps; {task}", result.steps);
     if result.succeeded() {
         Ok(text)
