@@ -99,9 +99,9 @@ impl HumanStyle {
             lift_height_m: rng.random_range(0.17..0.23),
             carry_secs,
             carry_bow_m,
-            release_height_m: rng.random_range(0.17..0.23),
+            release_height_m: rng.random_range(0.185..0.215),
             over_box_pause_secs: rng.random_range(0.3..0.8),
-            end_pause_secs: rng.random_range(0.9..1.3),
+            end_pause_secs: rng.random_range(1.5..2.0),
             ..GrabAndPlace::plain(object, box_bottom)
         }
     }

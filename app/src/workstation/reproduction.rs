@@ -231,10 +231,12 @@ pub(super) fn reproduce(
             .map_err(|e| SessionError::Reproduction(e.to_string()))?;
         let t2 = Instant::now();
         // The model gives positions; the gripper points down, the grasping pose of teleoperation.
-        let pose = Pose::from_parts(
-            step.target.position.coords.into(),
-            gripper_pointing_down(0.0),
-        );
+        // The target is kept inside the workspace box as teleoperation keeps it: a regression that
+        // dips below the demonstrated grasp into the table then slides along the box's floor,
+        // where the demonstrations grasped, instead of leaving the safety filter to hold the arm
+        // wherever it was when the target left the box.
+        let target = loop_config.workspace.clamp(&step.target.position);
+        let pose = Pose::from_parts(target.coords.into(), gripper_pointing_down(0.0));
         let arm = match &ik_service {
             None => ArmGoal::Endpoint(IkTarget::Pose(pose)),
             Some(service) => {

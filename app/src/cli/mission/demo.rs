@@ -7,6 +7,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 use embody::mission::{demo, report};
+use embody_lbd::KChoice;
+
+use crate::cli::learning::args::CriterionArg;
+
+/// The largest K tried, as the thesis's sweep.
+const K_MAX: usize = 10;
 
 /// `embody demo`.
 #[derive(Args)]
@@ -28,6 +34,9 @@ pub struct DemoArgs {
     /// Seed of the object positions and the operator's variation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// What chooses K (over 1..=10).
+    #[arg(long, value_enum, default_value_t = CriterionArg::Aic)]
+    criterion: CriterionArg,
 }
 
 /// Runs `embody demo`.
@@ -38,6 +47,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         demos,
         trials,
         seed,
+        criterion,
     } = args;
     let (dir, temporary) = match out {
         Some(dir) => (dir, false),
@@ -46,11 +56,15 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             true,
         ),
     };
-    let settings = demo::DemoSettings {
+    let mut settings = demo::DemoSettings {
         demos,
         trials,
         seed,
         ..demo::DemoSettings::new(dir.clone())
+    };
+    settings.training.k = KChoice::Auto {
+        criterion: criterion.into(),
+        k_max: K_MAX,
     };
     let result = demo::run(settings, &|line| tracing::info!("{line}"));
     let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
