@@ -103,6 +103,9 @@ fn k_table(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
         .map_err(err)?;
     chart
         .configure_mesh()
+        .x_labels(rows.len())
+        .x_label_formatter(&|k| format!("{k:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .x_desc("K, components of the mixture")
         .y_desc("criterion (lower is better)")
         .label_style(("sans-serif", 18))
@@ -237,7 +240,7 @@ fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     let demo_objects: Vec<(f64, f64)> = run
         .demos
         .iter()
-        .map(|d| (d.object[1], d.object[0]))
+        .map(|d| (-d.object[1], d.object[0]))
         .collect();
     chart
         .draw_series(
