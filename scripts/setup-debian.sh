@@ -22,6 +22,8 @@ packages=(
     python3-std-msgs python3-sensor-msgs python3-geometry-msgs
     # The OpenXR loader the headset crate loads at run time (the build needs no OpenXR library).
     libopenxr-loader1
+    # The font of the plots `embody demo` writes (DejaVu Sans).
+    fonts-dejavu-core
 )
 
 missing=()
