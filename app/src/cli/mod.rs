@@ -23,6 +23,9 @@ enum Command {
     /// teleoperation, the session records and trains, reproductions with new object positions
     /// are judged.
     Demo(mission::DemoArgs),
+    /// Experiments on the simulated Baxter through the mission's paths, as a Markdown report
+    /// with plots: the success rate over randomised trials, the K sweep, reproduction timing.
+    Experiments(mission::ExperimentsArgs),
     /// Learning by demonstration: align, train, reproduce, and a synthetic end-to-end demo.
     Lbd(learning::LbdArgs),
     /// The simulated Baxter as a ROS node, with Baxter's topics, types and rates.
@@ -45,6 +48,7 @@ impl Cli {
     pub fn run(self) -> anyhow::Result<()> {
         match self.command {
             Command::Demo(args) => mission::demo(args),
+            Command::Experiments(args) => mission::experiments(args),
             Command::Lbd(args) => learning::run(args),
             Command::Sim(args) => robot::sim(args),
             Command::Record(args) => robot::record(args),

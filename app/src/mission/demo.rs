@@ -23,7 +23,7 @@ use serde::Serialize;
 use super::operator::{self, HumanStyle};
 use crate::workstation::{
     Ending, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice, Session,
-    SessionError, SessionEvent, SimChoice, SimTime, TaskOutcome, TrainRequest,
+    SessionError, SessionEvent, SimChoice, SimTime, StepTiming, TaskOutcome, TrainRequest,
 };
 
 /// What to run.
@@ -39,8 +39,13 @@ pub struct DemoSettings {
     pub out: PathBuf,
     /// How to train. Default [`TrainingSettings::default`] (K by AIC over 1..10).
     pub training: TrainingSettings,
-    /// Where the objects are put down, base frame (x, y ranges, metres).
+    /// Where the objects of the demonstrations are put down, base frame.
     pub area: ObjectArea,
+    /// Where the objects of the reproductions are put down. Default the same area.
+    pub trial_area: ObjectArea,
+    /// How far from the ready spot the operator brings the arm between tasks (each axis, metres):
+    /// the start posture of the next demonstration or reproduction. Default 0.02.
+    pub ready_spread_m: f64,
 }
 
 impl DemoSettings {
@@ -53,6 +58,8 @@ impl DemoSettings {
             out,
             training: TrainingSettings::default(),
             area: ObjectArea::default(),
+            trial_area: ObjectArea::default(),
+            ready_spread_m: 0.02,
         }
     }
 }
@@ -78,6 +85,14 @@ impl Default for ObjectArea {
 }
 
 impl ObjectArea {
+    /// The area grown by `margin_m` on every side.
+    pub fn grown(&self, margin_m: f64) -> Self {
+        Self {
+            x_m: [self.x_m[0] - margin_m, self.x_m[1] + margin_m],
+            y_m: [self.y_m[0] - margin_m, self.y_m[1] + margin_m],
+        }
+    }
+
     fn draw(&self, rng: &mut impl Rng) -> [f64; 2] {
         [
             rng.random_range(self.x_m[0]..self.x_m[1]),
@@ -240,6 +255,9 @@ pub struct TrialRecord {
     /// Per step: the hand target and the hand, base frame (for the plots).
     #[serde(skip)]
     pub trace: Vec<(Point3<f64>, Point3<f64>)>,
+    /// Per step: where its computation's wall time went.
+    #[serde(skip)]
+    pub timings: Vec<StepTiming>,
 }
 
 /// Wall time of each phase, seconds.
@@ -330,7 +348,8 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
     let mut times = PhaseTimes::default();
 
     let started = Instant::now();
-    return_to_ready(&session, &mut rng)?;
+    let spread = settings.ready_spread_m;
+    return_to_ready(&session, &mut rng, spread)?;
     let mut demos = Vec::new();
     let mut demonstrations = Vec::new();
     for demo in 1..=settings.demos {
@@ -345,7 +364,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
                 .link()
                 .scene()
                 .is_some_and(|s| s.is_in_container(&object_name));
-            return_to_ready(&session, &mut rng)?;
+            return_to_ready(&session, &mut rng, spread)?;
             if in_box {
                 let demonstration = read_back(&recording.csv)?;
                 break (
@@ -397,7 +416,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
     let started = Instant::now();
     let mut trials = Vec::new();
     for trial in 1..=settings.trials {
-        let object = put_object_down(&session, &object_name, settings.area.draw(&mut rng))?;
+        let object = put_object_down(&session, &object_name, settings.trial_area.draw(&mut rng))?;
         let began = session.clock().now_secs();
         session.reproduce(ReproduceRequest {
             object: Some(object),
@@ -441,6 +460,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             secs,
             closest_to_grasp_m,
             trace: result.trace,
+            timings: result.timings,
         };
         progress(&format!(
             "trial {trial}: object at {}, {}",
@@ -448,7 +468,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             cause.map_or("success", FailureCause::describe)
         ));
         trials.push(record);
-        return_to_ready(&session, &mut rng)?;
+        return_to_ready(&session, &mut rng, spread)?;
     }
     times.reproductions_secs = started.elapsed().as_secs_f64();
     times.robot_secs = session.clock().now_secs();
@@ -509,13 +529,13 @@ fn demonstrate(
     Ok(recording)
 }
 
-/// The operator brings the arm back to the ready spot.
-fn return_to_ready(session: &Session, rng: &mut impl Rng) -> Result<(), DemoError> {
+/// The operator brings the arm back to within `spread_m` of the ready spot.
+fn return_to_ready(session: &Session, rng: &mut impl Rng, spread_m: f64) -> Result<(), DemoError> {
     let state = session.wait_for_state(Duration::from_secs(10))?;
     let style = HumanStyle::draw(rng);
     let endpoint = state.right.endpoint_in_base.translation.vector.into();
     let closed = state.right.gripper.gripping || state.right.gripper.position < 50.0;
-    let actions = style.return_to_ready(rng, endpoint, closed);
+    let actions = style.return_to_ready(rng, endpoint, closed, spread_m);
     operator::perform(session, &style, actions)?;
     Ok(())
 }

@@ -22,9 +22,8 @@ const HEAD_IN_STAGE: [f64; 3] = [0.0, 1.6, 0.0];
 const HAND_AT_REST_IN_STAGE: [f64; 3] = [0.25, 1.2, -0.35];
 
 /// Where the operator brings the right endpoint between tasks (above the table, between the
-/// objects and the box, gripper pointing down), base frame; each time within ±2 cm of it.
+/// objects and the box, gripper pointing down), base frame.
 pub const READY_IN_BASE: [f64; 3] = [0.62, -0.30, 0.05];
-const READY_SPREAD_M: f64 = 0.02;
 
 /// Longest wait for the session to take up or end an activity, wall time.
 const ACTIVITY_WAIT: Duration = Duration::from_secs(10);
@@ -106,16 +105,25 @@ impl HumanStyle {
         }
     }
 
-    /// Back to the ready spot (not part of a demonstration): engage, open the gripper if it is
-    /// closed, up first if low, over to the spot, gripper pointing down.
+    /// Back to within `spread_m` (each axis) of the ready spot, not part of a demonstration:
+    /// engage, open the gripper if it is closed, up first if low, over to the spot, gripper
+    /// pointing down.
     pub fn return_to_ready(
         &self,
         rng: &mut impl Rng,
         endpoint: Point3<f64>,
         gripper_closed: bool,
+        spread_m: f64,
     ) -> Vec<OperatorAction> {
+        let spread = spread_m.abs();
         let ready = Point3::from(READY_IN_BASE)
-            + Vector3::from_fn(|_, _| rng.random_range(-READY_SPREAD_M..READY_SPREAD_M));
+            + Vector3::from_fn(|_, _| {
+                if spread > 0.0 {
+                    rng.random_range(-spread..spread)
+                } else {
+                    0.0
+                }
+            });
         let mut actions = vec![OperatorAction::Engage];
         if gripper_closed {
             actions.extend([

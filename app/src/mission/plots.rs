@@ -19,39 +19,50 @@ const FONT_PATHS: [&str; 2] = [
     "/usr/share/fonts/dejavu/DejaVuSans.ttf",
 ];
 
-const SIZE: (u32, u32) = (1000, 700);
+pub(super) const SIZE: (u32, u32) = (1000, 700);
 
 /// The demonstrations' colour, and the reproductions' by outcome.
-const DEMO_COLOR: RGBColor = RGBColor(60, 110, 200);
-const SUCCESS_COLOR: RGBColor = RGBColor(30, 150, 60);
-const FAILURE_COLOR: RGBColor = RGBColor(210, 40, 40);
+pub(super) const DEMO_COLOR: RGBColor = RGBColor(60, 110, 200);
+pub(super) const SUCCESS_COLOR: RGBColor = RGBColor(30, 150, 60);
+pub(super) const FAILURE_COLOR: RGBColor = RGBColor(210, 40, 40);
 
 /// Draws one plot of a run into an RGB buffer of [`SIZE`].
-type Plot = fn(&DemoRun, &mut [u8]) -> Result<(), String>;
+pub(super) type Plot = fn(&DemoRun, &mut [u8]) -> Result<(), String>;
 
 /// Writes every plot of `run` into `dir`; returns the files.
 pub fn write_all(run: &DemoRun, dir: &Path) -> Result<Vec<PathBuf>, DemoError> {
-    register_font()?;
     let plots: [(&str, Plot); 3] = [
         ("k_table.png", k_table),
         ("paths_top.png", paths_top),
         ("height.png", height),
     ];
-    let mut written = Vec::new();
-    for (name, draw) in plots {
-        let path = dir.join(name);
-        let mut pixels = vec![0_u8; (SIZE.0 * SIZE.1 * 3) as usize];
-        draw(run, &mut pixels).map_err(|e| io_error(&path, &e))?;
-        let image = image::RgbImage::from_raw(SIZE.0, SIZE.1, pixels)
-            .ok_or_else(|| io_error(&path, &"the plot's buffer has the wrong size"))?;
-        let mut png = Vec::new();
-        image
-            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-            .map_err(|e| io_error(&path, &e))?;
-        write_atomically(&path, &png).map_err(|e| io_error(&path, &e))?;
-        written.push(path);
-    }
-    Ok(written)
+    plots
+        .into_iter()
+        .map(|(name, draw)| write_plot(run, &dir.join(name), draw))
+        .collect()
+}
+
+/// Draws `draw` of `run` into the PNG file `path`.
+pub(super) fn write_plot(run: &DemoRun, path: &Path, draw: Plot) -> Result<PathBuf, DemoError> {
+    write_plot_with(path, &|pixels| draw(run, pixels))
+}
+
+/// Draws `draw` into an RGB buffer of [`SIZE`] and writes it to the PNG file `path`.
+pub(super) fn write_plot_with(
+    path: &Path,
+    draw: &dyn Fn(&mut [u8]) -> Result<(), String>,
+) -> Result<PathBuf, DemoError> {
+    register_font()?;
+    let mut pixels = vec![0_u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    draw(&mut pixels).map_err(|e| io_error(path, &e))?;
+    let image = image::RgbImage::from_raw(SIZE.0, SIZE.1, pixels)
+        .ok_or_else(|| io_error(path, &"the plot's buffer has the wrong size"))?;
+    let mut png = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| io_error(path, &e))?;
+    write_atomically(path, &png).map_err(|e| io_error(path, &e))?;
+    Ok(path.to_owned())
 }
 
 fn register_font() -> Result<(), DemoError> {
@@ -78,12 +89,12 @@ fn register_font() -> Result<(), DemoError> {
     })
 }
 
-fn err(e: impl std::fmt::Display) -> String {
+pub(super) fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
 /// AIC and BIC per K, the chosen K marked.
-fn k_table(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+pub(super) fn k_table(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     let selection = &run.training.model.selection;
     let rows = &selection.table;
     let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
@@ -145,7 +156,7 @@ fn k_table(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
 
 /// The hand's path seen from above: demonstrations, reproductions by outcome, the objects and
 /// the box.
-fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+pub(super) fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let mut xs = Vec::new();
@@ -276,7 +287,7 @@ fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
 }
 
 /// The hand's height over time: demonstrations and reproductions.
-fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+pub(super) fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let step_secs = 1.0 / run.reproduction_rate_hz;
@@ -361,7 +372,7 @@ fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     root.present().map_err(err)
 }
 
-fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+pub(super) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
 ) -> Result<(), String> {
@@ -376,7 +387,7 @@ fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
 }
 
 /// The range of `values` with 5 % room on each side (a unit range when empty or flat).
-fn bounds(values: &[f64]) -> (f64, f64) {
+pub(super) fn bounds(values: &[f64]) -> (f64, f64) {
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if !(lo.is_finite() && hi.is_finite()) {

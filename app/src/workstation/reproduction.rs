@@ -92,6 +92,8 @@ pub struct ReproductionResult {
     pub task: Option<TaskOutcome>,
     /// Per step: the hand target and the hand, base frame (for plots).
     pub trace: Vec<(Point3<f64>, Point3<f64>)>,
+    /// Per step: where its computation's wall time went.
+    pub timings: Vec<StepTiming>,
 }
 
 impl ReproductionResult {
@@ -210,6 +212,7 @@ pub(super) fn reproduce(
     let mut warnings = WarnOnce::default();
     let mut watch = OutcomeWatch::default();
     let mut trace = Vec::new();
+    let mut timings = Vec::new();
     let mut steps = 0;
     let ending = loop {
         if ctx.stop_requested() {
@@ -278,6 +281,13 @@ pub(super) fn reproduce(
         }
         steps += 1;
         trace.push((step.target.position, hand));
+        let timing = StepTiming {
+            state_read_secs: t1.duration_since(t0).as_secs_f64(),
+            policy_secs: t2.duration_since(t1).as_secs_f64(),
+            ik_secs: t3.duration_since(t2).as_secs_f64() + cycle.timing.ik_secs,
+            command_secs: cycle.timing.command_secs,
+        };
+        timings.push(timing);
         report(ReproductionProgress {
             step: steps,
             fraction: step.time_input / length,
@@ -285,12 +295,7 @@ pub(super) fn reproduce(
             hand,
             target: step.target.position,
             reach,
-            timing: StepTiming {
-                state_read_secs: t1.duration_since(t0).as_secs_f64(),
-                policy_secs: t2.duration_since(t1).as_secs_f64(),
-                ik_secs: t3.duration_since(t2).as_secs_f64() + cycle.timing.ik_secs,
-                command_secs: cycle.timing.command_secs,
-            },
+            timing,
         });
         if step.finished {
             break Ending::Finished;
@@ -312,6 +317,7 @@ pub(super) fn reproduce(
             .map(|s| s.right.endpoint_in_base.translation.vector.into()),
         task: tracked.map(|name| watch.finish(support_of(ctx, &name))),
         trace,
+        timings,
     })
 }
 

@@ -1,0 +1,79 @@
+//! `embody experiments --out DIR [--trials 50] [--json] [--demos 8] [--seed 1]`: experiments run
+//! through the mission's paths, each a section of `DIR/report/experiments.md` with its plots.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use embody::mission::demo::FailureCause;
+use embody::mission::experiments;
+
+/// `embody experiments`.
+#[derive(Args)]
+pub struct ExperimentsArgs {
+    /// Folder for the recordings (`demos/`), the model and the report (`report/`).
+    #[arg(long)]
+    out: PathBuf,
+    /// Randomised reproductions.
+    #[arg(long, default_value_t = 50)]
+    trials: usize,
+    /// Demonstrations to record.
+    #[arg(long, default_value_t = 8)]
+    demos: usize,
+    /// Seed of the object positions, the start postures and the operator's variation.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `embody experiments`.
+pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
+    let ExperimentsArgs {
+        out,
+        trials,
+        demos,
+        seed,
+        json,
+    } = args;
+    let mut settings = experiments::ExperimentSettings::new(out.clone());
+    settings.trials = trials;
+    settings.mission.demos = demos;
+    settings.mission.seed = seed;
+    let found = experiments::run(settings, &|line| tracing::info!("{line}"))?;
+    let report = out.join("report");
+    experiments::write(&found, &report)?;
+    if json {
+        println!("{}", serde_json::to_string(&experiments::json(&found))?);
+        return Ok(());
+    }
+    let run = &found.run;
+    let mut text = format!(
+        "{}/{} randomised reproductions succeeded ({:.1} %), K = {}\n",
+        run.successes(),
+        run.trials.len(),
+        run.success_rate() * 100.0,
+        run.training.model.selection.k
+    );
+    for t in run.trials.iter().filter(|t| t.cause.is_some()) {
+        let _ = writeln!(
+            text,
+            "trial {}: object at {:.3},{:.3}: {}",
+            t.trial,
+            t.object[0],
+            t.object[1],
+            t.cause.map_or("", FailureCause::describe)
+        );
+    }
+    for p in &found.timing {
+        let _ = writeln!(
+            text,
+            "{:>34}: median {:.3} ms, p99 {:.3} ms",
+            p.part, p.median_ms, p.p99_ms
+        );
+    }
+    let _ = writeln!(text, "report: {}", report.join("experiments.md").display());
+    print!("{text}");
+    Ok(())
+}

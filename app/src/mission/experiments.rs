@@ -1,0 +1,345 @@
+//! `embody experiments`: experiments of the thesis and past it, rerun on the simulated Baxter
+//! through the mission's paths ([`super::demo`]), each a section of a Markdown report with its
+//! plots. The sections so far: the success rate over N randomised trials (objects inside the
+//! demonstrated area grown by 5 cm, start postures varied), the K sweep, and the reproduction's
+//! timing per step.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use embody_lbd::write_atomically;
+use plotters::prelude::*;
+use serde::Serialize;
+use serde_json::json;
+
+use super::demo::{self, DemoError, DemoRun, DemoSettings, FailureCause, point_text};
+use super::plots::{self, DEMO_COLOR, FAILURE_COLOR, SIZE, bounds, err, legend};
+use super::report::{self, io_error};
+
+/// How far the reproductions' area reaches past the demonstrated one, on every side, metres.
+pub const AREA_MARGIN_M: f64 = 0.05;
+
+/// How far from the ready spot the start postures are varied, each axis, metres.
+pub const START_SPREAD_M: f64 = 0.05;
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct ExperimentSettings {
+    /// Randomised reproductions. Default 50.
+    pub trials: usize,
+    /// The mission underneath (demonstrations, seed, training, output folder).
+    pub mission: DemoSettings,
+}
+
+impl ExperimentSettings {
+    /// The defaults, writing to `out`.
+    pub fn new(out: PathBuf) -> Self {
+        Self {
+            trials: 50,
+            mission: DemoSettings::new(out),
+        }
+    }
+}
+
+/// One part of a step's computation over every step of every trial, milliseconds.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct PartTiming {
+    /// Which part.
+    pub part: &'static str,
+    /// Mean.
+    pub mean_ms: f64,
+    /// Median.
+    pub median_ms: f64,
+    /// 99th percentile.
+    pub p99_ms: f64,
+    /// Largest.
+    pub max_ms: f64,
+}
+
+/// What the experiments found.
+#[derive(Debug)]
+pub struct Experiments {
+    /// The mission with its randomised trials.
+    pub run: DemoRun,
+    /// The step timing per part (state read, policy, IK, command, the whole step).
+    pub timing: Vec<PartTiming>,
+    /// Steps timed.
+    pub steps_timed: usize,
+}
+
+/// Runs the experiments; `progress` hears a line per step.
+pub fn run(
+    settings: ExperimentSettings,
+    progress: &dyn Fn(&str),
+) -> Result<Experiments, DemoError> {
+    let ExperimentSettings { trials, mission } = settings;
+    let mission = DemoSettings {
+        trials,
+        trial_area: mission.area.grown(AREA_MARGIN_M),
+        ready_spread_m: START_SPREAD_M,
+        ..mission
+    };
+    let run = demo::run(mission, progress)?;
+    let steps: Vec<_> = run.trials.iter().flat_map(|t| t.timings.iter()).collect();
+    let part = |part: &'static str, of: &dyn Fn(&crate::workstation::StepTiming) -> f64| {
+        let mut ms: Vec<f64> = steps.iter().map(|t| of(t) * 1e3).collect();
+        ms.sort_by(f64::total_cmp);
+        let at = |q: f64| {
+            ms.get(((ms.len() as f64 - 1.0) * q).round() as usize)
+                .copied()
+                .unwrap_or(0.0)
+        };
+        PartTiming {
+            part,
+            mean_ms: if ms.is_empty() {
+                0.0
+            } else {
+                ms.iter().sum::<f64>() / ms.len() as f64
+            },
+            median_ms: at(0.5),
+            p99_ms: at(0.99),
+            max_ms: ms.last().copied().unwrap_or(0.0),
+        }
+    };
+    let timing = vec![
+        part("state read", &|t| t.state_read_secs),
+        part("policy (GMR, controller, gripper)", &|t| t.policy_secs),
+        part("IK", &|t| t.ik_secs),
+        part("safety and send", &|t| t.command_secs),
+        part("whole step", &|t| t.total_secs()),
+    ];
+    Ok(Experiments {
+        steps_timed: steps.len(),
+        run,
+        timing,
+    })
+}
+
+/// The numbers as one JSON object.
+pub fn json(experiments: &Experiments) -> serde_json::Value {
+    let run = &experiments.run;
+    let mut value = report::json(run);
+    value["trial_area"] = json!(run.settings.trial_area);
+    value["start_spread_m"] = json!(run.settings.ready_spread_m);
+    value["timing"] = json!(experiments.timing);
+    value["steps_timed"] = json!(experiments.steps_timed);
+    value
+}
+
+/// Writes the report folder `dir`: `experiments.md`, `experiments.json` and the plots. Returns
+/// the files written.
+pub fn write(experiments: &Experiments, dir: &Path) -> Result<Vec<PathBuf>, DemoError> {
+    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, &e))?;
+    let run = &experiments.run;
+    let mut written = vec![
+        plots::write_plot(run, &dir.join("trials_top.png"), plots::paths_top)?,
+        plots::write_plot(run, &dir.join("k_table.png"), plots::k_table)?,
+        plots::write_plot(run, &dir.join("k_loo.png"), k_loo)?,
+    ];
+    let timing_path = dir.join("timing.png");
+    plots::write_plot_with(&timing_path, &|pixels| {
+        timing_plot(&experiments.timing, pixels)
+    })?;
+    written.push(timing_path);
+    let json_path = dir.join("experiments.json");
+    let text =
+        serde_json::to_string_pretty(&json(experiments)).map_err(|e| io_error(&json_path, &e))?;
+    write_atomically(&json_path, text.as_bytes()).map_err(|e| io_error(&json_path, &e))?;
+    written.push(json_path);
+    let md_path = dir.join("experiments.md");
+    write_atomically(&md_path, markdown(experiments).as_bytes())
+        .map_err(|e| io_error(&md_path, &e))?;
+    written.push(md_path);
+    Ok(written)
+}
+
+fn markdown(experiments: &Experiments) -> String {
+    let run = &experiments.run;
+    let area = run.settings.trial_area;
+    let selection = &run.training.model.selection;
+    let mut md = format!(
+        "# embody experiments\n\n{} demonstrations by the scripted operator, seed {}; the \
+         session on a lockstep clock (see the README).\n\n",
+        run.demos.len(),
+        run.settings.seed
+    );
+    let _ = write!(
+        md,
+        "## Success over {} randomised trials\n\nObjects drawn in x {:.2} to {:.2} m, y {:.2} to \
+         {:.2} m (the demonstrated area grown by {:.0} cm on every side); each start posture \
+         within ±{:.0} cm of the ready spot on each axis. **{}/{} succeeded ({:.1} %)**; the \
+         target is at least 95 %.\n\n![trials](trials_top.png)\n\n",
+        run.trials.len(),
+        area.x_m[0],
+        area.x_m[1],
+        area.y_m[0],
+        area.y_m[1],
+        AREA_MARGIN_M * 100.0,
+        run.settings.ready_spread_m * 100.0,
+        run.successes(),
+        run.trials.len(),
+        run.success_rate() * 100.0,
+    );
+    let failures: Vec<_> = run.trials.iter().filter(|t| t.cause.is_some()).collect();
+    if failures.is_empty() {
+        md.push_str("No failures.\n\n");
+    } else {
+        md.push_str("| trial | object p_o [m] | near [mm] | cause |\n|---|---|---|---|\n");
+        for t in failures {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {:.1} | {} |",
+                t.trial,
+                point_text(t.object.into()),
+                t.closest_to_grasp_m * 1e3,
+                t.cause.map_or("", FailureCause::describe)
+            );
+        }
+        md.push('\n');
+    }
+    let _ = write!(
+        md,
+        "## The K sweep\n\nK = 1..{} fitted to the {} demonstrations; K = {} chosen by {}.\n\n\
+         ![K table](k_table.png)\n\n![leave-one-out](k_loo.png)\n\n```\n{}```\n\n",
+        selection.table.len(),
+        run.demos.len(),
+        selection.k,
+        selection
+            .criterion
+            .map_or("hand".to_owned(), |c| format!("{c:?}")),
+        report::k_table_text(&selection.table, selection.k)
+    );
+    let _ = write!(
+        md,
+        "## Reproduction timing\n\nWall time of each policy step's computation, over the {} \
+         steps of all trials (the thesis: 70-80 Hz at best, down to 10 Hz). In lockstep the \
+         robot waits for it; on a robot it is what bounds the step rate.\n\n\
+         ![timing](timing.png)\n\n| part | mean [ms] | median [ms] | p99 [ms] | max [ms] |\n\
+         |---|---|---|---|---|\n",
+        experiments.steps_timed
+    );
+    for p in &experiments.timing {
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} | {:.3} | {:.3} | {:.3} |",
+            p.part, p.mean_ms, p.median_ms, p.p99_ms, p.max_ms
+        );
+    }
+    if let Some(whole) = experiments.timing.last()
+        && whole.mean_ms > 0.0
+    {
+        let _ = writeln!(
+            md,
+            "\nThe mean step allows {:.0} steps per second; the p99 step {:.0}.",
+            1e3 / whole.mean_ms,
+            1e3 / whole.p99_ms.max(f64::MIN_POSITIVE)
+        );
+    }
+    md
+}
+
+/// The leave-one-out error per K.
+fn k_loo(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+    let selection = &run.training.model.selection;
+    let points: Vec<(f64, f64)> = selection
+        .table
+        .iter()
+        .filter_map(|r| r.loo.map(|l| (r.k as f64, l * 1e3)))
+        .collect();
+    let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let ys: Vec<f64> = points.iter().map(|p| p.1).chain([0.0]).collect();
+    let (_, hi) = bounds(&ys);
+    let k_max = selection.table.len().max(1) as f64;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Leave-one-demonstration-out reproduction error",
+            ("sans-serif", 28),
+        )
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.5..k_max + 0.5, 0.0..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_labels(selection.table.len())
+        .x_label_formatter(&|k| format!("{k:.0}"))
+        .x_desc("K, components of the mixture")
+        .y_desc("mean hand error on the held-out demonstration [mm]")
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series(LineSeries::new(points.clone(), DEMO_COLOR.stroke_width(2)))
+        .map_err(err)?
+        .label("leave-one-out error")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], DEMO_COLOR.stroke_width(2)));
+    chart
+        .draw_series(
+            points
+                .iter()
+                .map(|&p| Circle::new(p, 4, DEMO_COLOR.filled())),
+        )
+        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    root.present().map_err(err)
+}
+
+/// Median and p99 per part of a step, as bars.
+fn timing_plot(timing: &[PartTiming], pixels: &mut [u8]) -> Result<(), String> {
+    let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let hi = timing.iter().map(|p| p.p99_ms).fold(1e-3, f64::max) * 1.25;
+    let names: Vec<&str> = timing.iter().map(|p| p.part).collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption("Where a reproduction step's time goes", ("sans-serif", 28))
+        .margin(20)
+        .x_label_area_size(60)
+        .y_label_area_size(80)
+        .build_cartesian_2d(-0.5..timing.len() as f64 - 0.5, 0.0..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(timing.len())
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                names
+                    .get(i as usize)
+                    .map_or(String::new(), |n| (*n).to_owned())
+            } else {
+                String::new()
+            }
+        })
+        .x_desc("part of the step")
+        .y_desc("wall time [ms]")
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(err)?;
+    for (offset, color, label, value) in [
+        (
+            -0.2,
+            DEMO_COLOR,
+            "median",
+            (|p: &PartTiming| p.median_ms) as fn(&PartTiming) -> f64,
+        ),
+        (0.2, FAILURE_COLOR, "99th percentile", |p: &PartTiming| {
+            p.p99_ms
+        }),
+    ] {
+        chart
+            .draw_series(timing.iter().enumerate().map(|(i, p)| {
+                let x = i as f64 + offset;
+                Rectangle::new([(x - 0.18, 0.0), (x + 0.18, value(p))], color.filled())
+            }))
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.filled()));
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    root.present().map_err(err)
+}
