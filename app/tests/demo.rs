@@ -1,10 +1,11 @@
-//! `embody demo` in short (3 demonstrations, 2 reproductions, a small K sweep): the scripted
-//! operator's demonstrations are recorded through the session, every reproduction is judged by
-//! the success criteria, and the JSON and the report folder hold what the issue asks for.
+//! `embody demo` and `embody experiments` in short (3 demonstrations, a few reproductions, a
+//! small K sweep): the scripted operator's demonstrations are recorded through the session,
+//! every reproduction is judged by the success criteria, and the JSON and the report folders
+//! hold what the issue asks for.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
-use embody::mission::{demo, report};
+use embody::mission::{demo, experiments, report};
 use embody_lbd::{Criterion, KChoice, TrainingSettings};
 
 #[test]
@@ -81,4 +82,67 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
     }
     let png = image::open(folder.join("k_table.png")).unwrap();
     assert_eq!((png.width(), png.height()), (1000, 700));
+}
+
+#[test]
+fn short_experiments_report_each_section_with_its_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut settings = experiments::ExperimentSettings::new(dir.path().to_owned());
+    settings.trials = 3;
+    settings.mission.demos = 3;
+    settings.mission.seed = 4;
+    settings.mission.training = TrainingSettings {
+        k: KChoice::Auto {
+            criterion: Criterion::Aic,
+            k_max: 4,
+        },
+        ..TrainingSettings::default()
+    };
+    let found = experiments::run(settings, &|line| eprintln!("{line}")).unwrap();
+    let run = &found.run;
+    assert_eq!(run.trials.len(), 3);
+    // The reproductions' objects come from the demonstrated area grown by 5 cm.
+    let area = run.settings.area.grown(experiments::AREA_MARGIN_M);
+    for t in &run.trials {
+        assert!((area.x_m[0]..=area.x_m[1]).contains(&t.object[0]), "{t:?}");
+        assert!((area.y_m[0]..=area.y_m[1]).contains(&t.object[1]), "{t:?}");
+    }
+    let steps: usize = run.trials.iter().map(|t| t.steps).sum();
+    assert_eq!(found.steps_timed, steps);
+    assert_eq!(found.timing.len(), 5);
+    let whole = found.timing.last().unwrap();
+    for part in &found.timing {
+        assert!(
+            part.median_ms <= part.p99_ms && part.p99_ms <= part.max_ms,
+            "{part:?}"
+        );
+        assert!(
+            part.mean_ms <= whole.mean_ms + 1e-9,
+            "{part:?} within {whole:?}"
+        );
+    }
+
+    let json = experiments::json(&found);
+    assert_eq!(json["trials"].as_array().unwrap().len(), 3);
+    assert_eq!(json["successes"], run.successes());
+    assert_eq!(json["success_rate"], run.success_rate());
+    assert_eq!(json["timing"].as_array().unwrap().len(), 5);
+
+    let folder = dir.path().join("report");
+    experiments::write(&found, &folder).unwrap();
+    let md = std::fs::read_to_string(folder.join("experiments.md")).unwrap();
+    for section in [
+        "## Success over 3 randomised trials",
+        "## The K sweep",
+        "## Reproduction timing",
+    ] {
+        assert!(md.contains(section), "{section} in\n{md}");
+    }
+    for name in ["trials_top.png", "k_table.png", "k_loo.png", "timing.png"] {
+        assert!(md.contains(name), "{name} linked");
+        assert!(
+            std::fs::metadata(folder.join(name)).unwrap().len() > 0,
+            "{name}"
+        );
+    }
 }
