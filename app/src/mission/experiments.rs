@@ -230,7 +230,8 @@ fn markdown(experiments: &Experiments) -> String {
     {
         let _ = writeln!(
             md,
-            "\nThe mean step allows {:.0} steps per second; the p99 step {:.0}.",
+            "\nThe mean step's computation alone (in-process, the simulator's state and commands, no \
+             network) would allow {:.0} steps per second; the p99 step's {:.0}.",
             1e3 / whole.mean_ms,
             1e3 / whole.p99_ms.max(f64::MIN_POSITIVE)
         );
