@@ -89,6 +89,7 @@ fn short_experiments_report_each_section_with_its_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let mut settings = experiments::ExperimentSettings::new(dir.path().to_owned());
     settings.trials = 3;
+    settings.slow_trials = 1;
     settings.mission.demos = 3;
     settings.mission.seed = 4;
     settings.mission.training = TrainingSettings {
@@ -127,6 +128,15 @@ fn short_experiments_report_each_section_with_its_numbers() {
     assert_eq!(json["successes"], run.successes());
     assert_eq!(json["success_rate"], run.success_rate());
     assert_eq!(json["timing"].as_array().unwrap().len(), 5);
+    assert_eq!(found.slow_arm.len(), 1);
+    let (adaptive, fixed) = experiments::slow_arm_successes(&found);
+    assert_eq!(json["slow_arm"]["adaptive_successes"], adaptive);
+    assert_eq!(json["slow_arm"]["fixed_successes"], fixed);
+    let slow = &found.slow_arm[0];
+    assert_eq!(
+        slow.adaptive.object, slow.fixed.object,
+        "one position, both timings"
+    );
 
     let folder = dir.path().join("report");
     experiments::write(&found, &folder).unwrap();
@@ -135,6 +145,7 @@ fn short_experiments_report_each_section_with_its_numbers() {
         "## Success over 3 randomised trials",
         "## The K sweep",
         "## Reproduction timing",
+        "## A slow arm",
     ] {
         assert!(md.contains(section), "{section} in\n{md}");
     }

@@ -14,7 +14,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{Demonstration, ReadSettings, Training, TrainingSettings, read_demonstration};
-use embody_robot::{GrabAndPlace, Recording, SceneConfig};
+use embody_robot::{GrabAndPlace, Recording};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -93,7 +93,7 @@ impl ObjectArea {
         }
     }
 
-    fn draw(&self, rng: &mut impl Rng) -> [f64; 2] {
+    pub(super) fn draw(&self, rng: &mut impl Rng) -> [f64; 2] {
         [
             rng.random_range(self.x_m[0]..self.x_m[1]),
             rng.random_range(self.y_m[0]..self.y_m[1]),
@@ -321,12 +321,7 @@ const EVENT_WAIT: Duration = Duration::from_secs(300);
 
 /// Runs the mission; `progress` hears a line per step.
 pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, DemoError> {
-    let session = Session::start(&RobotChoice::Sim(SimChoice {
-        scene: SceneConfig::default(),
-        camera_fps: 0.0,
-        time: SimTime::Lockstep,
-    }))?;
-    session.wait_for_state(Duration::from_secs(10))?;
+    let session = lockstep_session(SimChoice::default())?;
     let scene = session
         .robot()
         .link()
@@ -416,56 +411,12 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
     let started = Instant::now();
     let mut trials = Vec::new();
     for trial in 1..=settings.trials {
-        let object = put_object_down(&session, &object_name, settings.trial_area.draw(&mut rng))?;
-        let began = session.clock().now_secs();
-        session.reproduce(ReproduceRequest {
-            object: Some(object),
-            ..reproduction.clone()
-        })?;
-        let result = wait_for(&session, |event| match event {
-            SessionEvent::Reproduced(result) => Some(result),
-            _ => None,
-        })??;
-        let secs = session.clock().now_secs() - began;
-        let cause = FailureCause::of(&result);
-        let task = result.task.unwrap_or(TaskOutcome {
-            grasped: false,
-            in_box: false,
-            grasps: 0,
-            releases: 0,
-            dropped: false,
-        });
-        let grasp_spot =
-            object - nalgebra::Vector3::new(0.0, 0.0, GrabAndPlace::GRASP_BELOW_CENTRE_M);
-        let closest_to_grasp_m = result
-            .trace
-            .iter()
-            .map(|(_, hand)| (hand - grasp_spot).norm())
-            .fold(f64::INFINITY, f64::min);
-        let record = TrialRecord {
-            trial,
-            object: object.into(),
-            r#box: box_bottom.into(),
-            result: if cause.is_none() {
-                "success"
-            } else {
-                "failure"
-            },
-            cause,
-            steps: result.steps,
-            grasps: task.grasps,
-            releases: task.releases,
-            in_box: task.in_box,
-            dropped: task.dropped,
-            secs,
-            closest_to_grasp_m,
-            trace: result.trace,
-            timings: result.timings,
-        };
+        let xy = settings.trial_area.draw(&mut rng);
+        let record = reproduce_trial(&session, &reproduction, &object_name, xy, trial)?;
         progress(&format!(
             "trial {trial}: object at {}, {}",
-            point_text(object),
-            cause.map_or("success", FailureCause::describe)
+            point_text(record.object.into()),
+            record.cause.map_or("success", FailureCause::describe)
         ));
         trials.push(record);
         return_to_ready(&session, &mut rng, spread)?;
@@ -482,6 +433,75 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
         training,
         trials,
         times,
+    })
+}
+
+/// A session on the simulator in lockstep, with `sim`'s scene and arms, once its first state
+/// has arrived.
+pub(super) fn lockstep_session(sim: SimChoice) -> Result<Session, DemoError> {
+    let session = Session::start(&RobotChoice::Sim(SimChoice {
+        camera_fps: 0.0,
+        time: SimTime::Lockstep,
+        ..sim
+    }))?;
+    session.wait_for_state(Duration::from_secs(10))?;
+    Ok(session)
+}
+
+/// One reproduction of `request` (its box given) with the object `name` put down at `xy`,
+/// judged by what the simulator saw.
+pub(super) fn reproduce_trial(
+    session: &Session,
+    request: &ReproduceRequest,
+    name: &str,
+    xy: [f64; 2],
+    trial: usize,
+) -> Result<TrialRecord, DemoError> {
+    let object = put_object_down(session, name, xy)?;
+    let box_bottom = request.goal.unwrap_or(object);
+    let began = session.clock().now_secs();
+    session.reproduce(ReproduceRequest {
+        object: Some(object),
+        ..request.clone()
+    })?;
+    let result = wait_for(session, |event| match event {
+        SessionEvent::Reproduced(result) => Some(result),
+        _ => None,
+    })??;
+    let secs = session.clock().now_secs() - began;
+    let cause = FailureCause::of(&result);
+    let task = result.task.unwrap_or(TaskOutcome {
+        grasped: false,
+        in_box: false,
+        grasps: 0,
+        releases: 0,
+        dropped: false,
+    });
+    let grasp_spot = object - nalgebra::Vector3::new(0.0, 0.0, GrabAndPlace::GRASP_BELOW_CENTRE_M);
+    let closest_to_grasp_m = result
+        .trace
+        .iter()
+        .map(|(_, hand)| (hand - grasp_spot).norm())
+        .fold(f64::INFINITY, f64::min);
+    Ok(TrialRecord {
+        trial,
+        object: object.into(),
+        r#box: box_bottom.into(),
+        result: if cause.is_none() {
+            "success"
+        } else {
+            "failure"
+        },
+        cause,
+        steps: result.steps,
+        grasps: task.grasps,
+        releases: task.releases,
+        in_box: task.in_box,
+        dropped: task.dropped,
+        secs,
+        closest_to_grasp_m,
+        trace: result.trace,
+        timings: result.timings,
     })
 }
 
@@ -530,7 +550,11 @@ fn demonstrate(
 }
 
 /// The operator brings the arm back to within `spread_m` of the ready spot.
-fn return_to_ready(session: &Session, rng: &mut impl Rng, spread_m: f64) -> Result<(), DemoError> {
+pub(super) fn return_to_ready(
+    session: &Session,
+    rng: &mut impl Rng,
+    spread_m: f64,
+) -> Result<(), DemoError> {
     let state = session.wait_for_state(Duration::from_secs(10))?;
     let style = HumanStyle::draw(rng);
     let endpoint = state.right.endpoint_in_base.translation.vector.into();

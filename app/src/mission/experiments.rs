@@ -1,8 +1,8 @@
 //! `embody experiments`: experiments of the thesis and past it, rerun on the simulated Baxter
 //! through the mission's paths ([`super::demo`]), each a section of a Markdown report with its
 //! plots. The sections so far: the success rate over N randomised trials (objects inside the
-//! demonstrated area grown by 5 cm, start postures varied), the K sweep, and the reproduction's
-//! timing per step.
+//! demonstrated area grown by 5 cm, start postures varied), the K sweep, the reproduction's
+//! timing per step, and a slow arm with adaptive and with fixed timing.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -12,9 +12,15 @@ use plotters::prelude::*;
 use serde::Serialize;
 use serde_json::json;
 
-use super::demo::{self, DemoError, DemoRun, DemoSettings, FailureCause, point_text};
+use std::sync::Arc;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::demo::{self, DemoError, DemoRun, DemoSettings, FailureCause, TrialRecord, point_text};
 use super::plots::{self, DEMO_COLOR, FAILURE_COLOR, SIZE, bounds, err, legend};
 use super::report::{self, io_error};
+use crate::workstation::{ReproduceRequest, SimChoice};
 
 /// How far the reproductions' area reaches past the demonstrated one, on every side, metres.
 pub const AREA_MARGIN_M: f64 = 0.05;
@@ -22,11 +28,17 @@ pub const AREA_MARGIN_M: f64 = 0.05;
 /// How far from the ready spot the start postures are varied, each axis, metres.
 pub const START_SPREAD_M: f64 = 0.05;
 
+/// The slow arm's speed ratio (Baxter's default is 0.3).
+pub const SLOW_SPEED_RATIO: f64 = 0.15;
+
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct ExperimentSettings {
     /// Randomised reproductions. Default 50.
     pub trials: usize,
+    /// Object positions reproduced on the slow arm, each with adaptive and with fixed timing.
+    /// Default 10.
+    pub slow_trials: usize,
     /// The mission underneath (demonstrations, seed, training, output folder).
     pub mission: DemoSettings,
 }
@@ -36,6 +48,7 @@ impl ExperimentSettings {
     pub fn new(out: PathBuf) -> Self {
         Self {
             trials: 50,
+            slow_trials: 10,
             mission: DemoSettings::new(out),
         }
     }
@@ -56,11 +69,22 @@ pub struct PartTiming {
     pub max_ms: f64,
 }
 
+/// One object position on the slow arm, reproduced with both timings.
+#[derive(Clone, Debug, Serialize)]
+pub struct SlowArmTrial {
+    /// With adaptive time scaling (the default).
+    pub adaptive: TrialRecord,
+    /// With the demonstrations' fixed timing.
+    pub fixed: TrialRecord,
+}
+
 /// What the experiments found.
 #[derive(Debug)]
 pub struct Experiments {
     /// The mission with its randomised trials.
     pub run: DemoRun,
+    /// The slow arm's trials.
+    pub slow_arm: Vec<SlowArmTrial>,
     /// The step timing per part (state read, policy, IK, command, the whole step).
     pub timing: Vec<PartTiming>,
     /// Steps timed.
@@ -72,7 +96,11 @@ pub fn run(
     settings: ExperimentSettings,
     progress: &dyn Fn(&str),
 ) -> Result<Experiments, DemoError> {
-    let ExperimentSettings { trials, mission } = settings;
+    let ExperimentSettings {
+        trials,
+        slow_trials,
+        mission,
+    } = settings;
     let mission = DemoSettings {
         trials,
         trial_area: mission.area.grown(AREA_MARGIN_M),
@@ -108,11 +136,77 @@ pub fn run(
         part("safety and send", &|t| t.command_secs),
         part("whole step", &|t| t.total_secs()),
     ];
+    let slow_arm = slow_arm(&run, slow_trials, progress)?;
     Ok(Experiments {
         steps_timed: steps.len(),
         run,
+        slow_arm,
         timing,
     })
+}
+
+/// The model of `run` on a simulator whose arms move at [`SLOW_SPEED_RATIO`]: each of
+/// `trials` object positions (from the reproductions' area) reproduced with adaptive time
+/// scaling and with the demonstrations' fixed timing.
+fn slow_arm(
+    run: &DemoRun,
+    trials: usize,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<SlowArmTrial>, DemoError> {
+    if trials == 0 {
+        return Ok(Vec::new());
+    }
+    let session = demo::lockstep_session(SimChoice {
+        arm_speed_ratio: SLOW_SPEED_RATIO,
+        ..SimChoice::default()
+    })?;
+    let name = session
+        .robot()
+        .link()
+        .scene()
+        .and_then(|s| s.objects.first().map(|o| o.name.clone()))
+        .ok_or_else(|| DemoError::Scene("no object on the table".to_owned()))?;
+    // Positions of their own, not the randomised trials' again.
+    let mut rng = ChaCha8Rng::seed_from_u64(run.settings.seed.wrapping_add(1));
+    let spread = run.settings.ready_spread_m;
+    let adaptive = ReproduceRequest {
+        goal: Some(run.box_bottom),
+        ..ReproduceRequest::new(Arc::new(run.training.model.clone()))
+    };
+    let fixed = ReproduceRequest {
+        adaptive: false,
+        ..adaptive.clone()
+    };
+    demo::return_to_ready(&session, &mut rng, spread)?;
+    let mut found = Vec::new();
+    for trial in 1..=trials {
+        let xy = run.settings.trial_area.draw(&mut rng);
+        let with_adaptive = demo::reproduce_trial(&session, &adaptive, &name, xy, trial)?;
+        demo::return_to_ready(&session, &mut rng, spread)?;
+        let with_fixed = demo::reproduce_trial(&session, &fixed, &name, xy, trial)?;
+        demo::return_to_ready(&session, &mut rng, spread)?;
+        progress(&format!(
+            "slow arm {trial}: adaptive {}, fixed {}",
+            with_adaptive.result, with_fixed.result
+        ));
+        found.push(SlowArmTrial {
+            adaptive: with_adaptive,
+            fixed: with_fixed,
+        });
+    }
+    Ok(found)
+}
+
+/// Successes on the slow arm with adaptive and with fixed timing.
+pub fn slow_arm_successes(experiments: &Experiments) -> (usize, usize) {
+    let count = |pick: fn(&SlowArmTrial) -> &TrialRecord| {
+        experiments
+            .slow_arm
+            .iter()
+            .filter(|t| pick(t).cause.is_none())
+            .count()
+    };
+    (count(|t| &t.adaptive), count(|t| &t.fixed))
 }
 
 /// The numbers as one JSON object.
@@ -123,6 +217,13 @@ pub fn json(experiments: &Experiments) -> serde_json::Value {
     value["start_spread_m"] = json!(run.settings.ready_spread_m);
     value["timing"] = json!(experiments.timing);
     value["steps_timed"] = json!(experiments.steps_timed);
+    let (adaptive, fixed) = slow_arm_successes(experiments);
+    value["slow_arm"] = json!({
+        "speed_ratio": SLOW_SPEED_RATIO,
+        "trials": experiments.slow_arm,
+        "adaptive_successes": adaptive,
+        "fixed_successes": fixed,
+    });
     value
 }
 
@@ -236,7 +337,39 @@ fn markdown(experiments: &Experiments) -> String {
             1e3 / whole.p99_ms.max(f64::MIN_POSITIVE)
         );
     }
+    slow_arm_markdown(experiments, &mut md);
     md
+}
+
+fn slow_arm_markdown(experiments: &Experiments, md: &mut String) {
+    if experiments.slow_arm.is_empty() {
+        return;
+    }
+    let (adaptive, fixed) = slow_arm_successes(experiments);
+    let n = experiments.slow_arm.len();
+    let _ = write!(
+        md,
+        "\n## A slow arm\n\nThe same model on a simulator whose arms move at speed ratio {SLOW_SPEED_RATIO} \
+         (Baxter's default 0.3, the demonstrations' too): each of {n} object positions reproduced \
+         with adaptive time scaling (the time input advances only as fast as the hand converges) \
+         and with the demonstrations' fixed timing (the thesis's, whose stated limitation this \
+         is). **Adaptive: {adaptive}/{n} succeeded; fixed: {fixed}/{n}.**\n\n\
+         | position | object p_o [m] | adaptive | steps | fixed | steps |\n|---|---|---|---|---|---|\n"
+    );
+    let result = |t: &TrialRecord| t.cause.map_or("success", FailureCause::describe);
+    for t in &experiments.slow_arm {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            t.adaptive.trial,
+            point_text(t.adaptive.object.into()),
+            result(&t.adaptive),
+            t.adaptive.steps,
+            result(&t.fixed),
+            t.fixed.steps
+        );
+    }
+    md.push('\n');
 }
 
 /// The leave-one-out error per K.

@@ -6,7 +6,8 @@ use std::time::Duration;
 
 use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig};
 use embody_robot::{
-    Baxter, Clock, Robot, RobotLink, SceneConfig, SimBaxter, SimConfig, SimLink, SimStepping,
+    Baxter, Clock, DEFAULT_SPEED_RATIO, Robot, RobotLink, SceneConfig, ServoConfig, SimBaxter,
+    SimConfig, SimLink, SimStepping,
 };
 
 use super::SessionError;
@@ -31,6 +32,9 @@ pub struct SimChoice {
     pub camera_fps: f64,
     /// How the simulator's time passes. Default real time.
     pub time: SimTime,
+    /// The arms' speed ratio (the fraction of the velocity limits they move at). Default
+    /// Baxter's 0.3.
+    pub arm_speed_ratio: f64,
 }
 
 impl Default for SimChoice {
@@ -39,6 +43,7 @@ impl Default for SimChoice {
             scene: SceneConfig::default(),
             camera_fps: 25.0,
             time: SimTime::RealTime,
+            arm_speed_ratio: DEFAULT_SPEED_RATIO,
         }
     }
 }
@@ -96,10 +101,16 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
             scene,
             camera_fps,
             time,
+            arm_speed_ratio,
         }) => {
+            let defaults = SimConfig::default();
             let config = SimConfig {
                 scene: scene.clone(),
-                ..SimConfig::default()
+                arm: ServoConfig {
+                    speed_ratio: *arm_speed_ratio,
+                    ..defaults.arm
+                },
+                ..defaults
             };
             let link = SimLink::new(SimBaxter::new(baxter.clone(), config));
             let clock = match time {

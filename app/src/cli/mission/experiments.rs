@@ -17,6 +17,9 @@ pub struct ExperimentsArgs {
     /// Randomised reproductions.
     #[arg(long, default_value_t = 50)]
     trials: usize,
+    /// Object positions reproduced on the slow arm (each with adaptive and fixed timing).
+    #[arg(long, default_value_t = 10)]
+    slow_trials: usize,
     /// Demonstrations to record.
     #[arg(long, default_value_t = 8)]
     demos: usize,
@@ -33,12 +36,14 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
     let ExperimentsArgs {
         out,
         trials,
+        slow_trials,
         demos,
         seed,
         json,
     } = args;
     let mut settings = experiments::ExperimentSettings::new(out.clone());
     settings.trials = trials;
+    settings.slow_trials = slow_trials;
     settings.mission.demos = demos;
     settings.mission.seed = seed;
     let found = experiments::run(settings, &|line| tracing::info!("{line}"))?;
@@ -64,6 +69,15 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
             t.object[0],
             t.object[1],
             t.cause.map_or("", FailureCause::describe)
+        );
+    }
+    if !found.slow_arm.is_empty() {
+        let (adaptive, fixed) = experiments::slow_arm_successes(&found);
+        let _ = writeln!(
+            text,
+            "slow arm (speed ratio {}): adaptive timing {adaptive}/{n}, fixed timing {fixed}/{n}",
+            experiments::SLOW_SPEED_RATIO,
+            n = found.slow_arm.len()
         );
     }
     for p in &found.timing {
