@@ -90,6 +90,7 @@ fn short_experiments_report_each_section_with_its_numbers() {
     let mut settings = experiments::ExperimentSettings::new(dir.path().to_owned());
     settings.trials = 3;
     settings.slow_trials = 1;
+    settings.box_trials = 1;
     settings.mission.demos = 3;
     settings.mission.seed = 4;
     settings.mission.training = TrainingSettings {
@@ -132,6 +133,23 @@ fn short_experiments_report_each_section_with_its_numbers() {
     let (adaptive, fixed) = experiments::slow_arm_successes(&found);
     assert_eq!(json["slow_arm"]["adaptive_successes"], adaptive);
     assert_eq!(json["slow_arm"]["fixed_successes"], fixed);
+    let moved = found.box_moved.as_ref().unwrap();
+    assert_eq!((moved.demos.len(), moved.trials.len()), (3, 1));
+    let in_area = |b: [f64; 3]| {
+        let area = experiments::BOX_AREA;
+        (area.x_m[0]..=area.x_m[1]).contains(&b[0]) && (area.y_m[0]..=area.y_m[1]).contains(&b[1])
+    };
+    assert!(
+        moved.demos.iter().all(|d| in_area(d.r#box)),
+        "{:?}",
+        moved.demos
+    );
+    assert!(
+        moved.trials.iter().all(|t| in_area(t.r#box)),
+        "{:?}",
+        moved.trials
+    );
+    assert_eq!(json["box_moved"]["successes"], moved.successes());
     let slow = &found.slow_arm[0];
     assert_eq!(
         slow.adaptive.object, slow.fixed.object,
@@ -145,11 +163,18 @@ fn short_experiments_report_each_section_with_its_numbers() {
         "## Success over 3 randomised trials",
         "## The K sweep",
         "## Reproduction timing",
+        "## The box moved too",
         "## A slow arm",
     ] {
         assert!(md.contains(section), "{section} in\n{md}");
     }
-    for name in ["trials_top.png", "k_table.png", "k_loo.png", "timing.png"] {
+    for name in [
+        "trials_top.png",
+        "k_table.png",
+        "k_loo.png",
+        "timing.png",
+        "box_moved_top.png",
+    ] {
         assert!(md.contains(name), "{name} linked");
         assert!(
             std::fs::metadata(folder.join(name)).unwrap().len() > 0,

@@ -43,6 +43,9 @@ pub struct DemoSettings {
     pub area: ObjectArea,
     /// Where the objects of the reproductions are put down. Default the same area.
     pub trial_area: ObjectArea,
+    /// Where the box is moved to (its bottom's centre) before each demonstration and each
+    /// reproduction; `None` (the default) leaves it where the scene has it.
+    pub box_area: Option<ObjectArea>,
     /// How far from the ready spot the operator brings the arm between tasks (each axis, metres):
     /// the start posture of the next demonstration or reproduction. Default 0.02.
     pub ready_spread_m: f64,
@@ -59,6 +62,7 @@ impl DemoSettings {
             training: TrainingSettings::default(),
             area: ObjectArea::default(),
             trial_area: ObjectArea::default(),
+            box_area: None,
             ready_spread_m: 0.02,
         }
     }
@@ -144,6 +148,8 @@ pub struct DemoRecord {
     pub demo: usize,
     /// The object's position, base frame.
     pub object: [f64; 3],
+    /// The box's bottom centre, base frame.
+    pub r#box: [f64; 3],
     /// The MCAP file.
     pub mcap: PathBuf,
     /// The CSV file.
@@ -278,7 +284,8 @@ pub struct PhaseTimes {
 pub struct DemoRun {
     /// The settings it ran with.
     pub settings: DemoSettings,
-    /// The box's bottom centre, base frame.
+    /// Where the scene's box stood at the start, its bottom's centre, base frame (each
+    /// demonstration and trial says where it stood then).
     pub box_bottom: Point3<f64>,
     /// The box's outer length (x), width (y) and height (z), metres.
     pub box_outer_size_m: [f64; 3],
@@ -351,6 +358,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
         let mut attempts = 0;
         let (record, demonstration) = loop {
             attempts += 1;
+            let box_bottom = put_box_down(&session, settings.box_area, &mut rng)?;
             let object = put_object_down(&session, &object_name, settings.area.draw(&mut rng))?;
             let file = demos_dir.join(format!("demo{demo}.mcap"));
             let recording = demonstrate(&session, &mut rng, &file, object, box_bottom)?;
@@ -366,6 +374,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
                     DemoRecord {
                         demo,
                         object: object.into(),
+                        r#box: box_bottom.into(),
                         mcap: recording.mcap,
                         csv: recording.csv,
                         samples: recording.samples,
@@ -403,16 +412,14 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
     times.training_secs = started.elapsed().as_secs_f64();
     let model = Arc::new(training.model.clone());
     progress(&format!("K = {}", model.selection.k));
-    let reproduction = ReproduceRequest {
-        goal: Some(box_bottom),
-        ..ReproduceRequest::new(Arc::clone(&model))
-    };
+    let reproduction = ReproduceRequest::new(Arc::clone(&model));
 
     let started = Instant::now();
     let mut trials = Vec::new();
     for trial in 1..=settings.trials {
+        let box_bottom = put_box_down(&session, settings.box_area, &mut rng)?;
         let xy = settings.trial_area.draw(&mut rng);
-        let record = reproduce_trial(&session, &reproduction, &object_name, xy, trial)?;
+        let record = reproduce_trial(&session, &reproduction, &object_name, xy, box_bottom, trial)?;
         progress(&format!(
             "trial {trial}: object at {}, {}",
             point_text(record.object.into()),
@@ -448,20 +455,21 @@ pub(super) fn lockstep_session(sim: SimChoice) -> Result<Session, DemoError> {
     Ok(session)
 }
 
-/// One reproduction of `request` (its box given) with the object `name` put down at `xy`,
-/// judged by what the simulator saw.
+/// One reproduction of `request` with the object `name` put down at `xy` and the box at
+/// `box_bottom`, judged by what the simulator saw.
 pub(super) fn reproduce_trial(
     session: &Session,
     request: &ReproduceRequest,
     name: &str,
     xy: [f64; 2],
+    box_bottom: Point3<f64>,
     trial: usize,
 ) -> Result<TrialRecord, DemoError> {
     let object = put_object_down(session, name, xy)?;
-    let box_bottom = request.goal.unwrap_or(object);
     let began = session.clock().now_secs();
     session.reproduce(ReproduceRequest {
         object: Some(object),
+        goal: Some(box_bottom),
         ..request.clone()
     })?;
     let result = wait_for(session, |event| match event {
@@ -503,6 +511,24 @@ pub(super) fn reproduce_trial(
         trace: result.trace,
         timings: result.timings,
     })
+}
+
+/// Moves the box to a place drawn in `area`, if any; returns where its bottom's centre is.
+pub(super) fn put_box_down(
+    session: &Session,
+    area: Option<ObjectArea>,
+    rng: &mut impl Rng,
+) -> Result<Point3<f64>, DemoError> {
+    if let Some(area) = area {
+        session
+            .robot()
+            .scene_setup()
+            .map_err(SessionError::from)?
+            .place_box(area.draw(rng));
+    }
+    session
+        .known_box()
+        .ok_or_else(|| DemoError::Scene("the robot does not know the box".to_owned()))
 }
 
 /// Puts the object down at `xy` and returns where its centre is.

@@ -2,7 +2,7 @@
 //! through the mission's paths ([`super::demo`]), each a section of a Markdown report with its
 //! plots. The sections so far: the success rate over N randomised trials (objects inside the
 //! demonstrated area grown by 5 cm, start postures varied), the K sweep, the reproduction's
-//! timing per step, and a slow arm with adaptive and with fixed timing.
+//! timing per step, the box moved too, and a slow arm with adaptive and with fixed timing.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -31,9 +31,19 @@ pub const START_SPREAD_M: f64 = 0.05;
 /// The slow arm's speed ratio (Baxter's default is 0.3).
 pub const SLOW_SPEED_RATIO: f64 = 0.15;
 
+/// Where the box's bottom centre is drawn when the box moves too: the default box's place
+/// (0.55, -0.40) give or take 5 cm, clear of the objects' area.
+pub const BOX_AREA: demo::ObjectArea = demo::ObjectArea {
+    x_m: [0.50, 0.60],
+    y_m: [-0.45, -0.38],
+};
+
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct ExperimentSettings {
+    /// Reproductions with the box moved too (demonstrations with the box moved, then new object
+    /// and box positions), in the demonstrated areas. Default 20; 0 skips the section.
+    pub box_trials: usize,
     /// Randomised reproductions. Default 50.
     pub trials: usize,
     /// Object positions reproduced on the slow arm, each with adaptive and with fixed timing.
@@ -47,6 +57,7 @@ impl ExperimentSettings {
     /// The defaults, writing to `out`.
     pub fn new(out: PathBuf) -> Self {
         Self {
+            box_trials: 20,
             trials: 50,
             slow_trials: 10,
             mission: DemoSettings::new(out),
@@ -85,6 +96,8 @@ pub struct Experiments {
     pub run: DemoRun,
     /// The slow arm's trials.
     pub slow_arm: Vec<SlowArmTrial>,
+    /// The mission with the box moved between tasks too, if run.
+    pub box_moved: Option<DemoRun>,
     /// The step timing per part (state read, policy, IK, command, the whole step).
     pub timing: Vec<PartTiming>,
     /// Steps timed.
@@ -97,10 +110,26 @@ pub fn run(
     progress: &dyn Fn(&str),
 ) -> Result<Experiments, DemoError> {
     let ExperimentSettings {
+        box_trials,
         trials,
         slow_trials,
         mission,
     } = settings;
+    let box_moved = (box_trials > 0)
+        .then(|| {
+            progress("the box moved too");
+            demo::run(
+                DemoSettings {
+                    trials: box_trials,
+                    box_area: Some(BOX_AREA),
+                    seed: mission.seed.wrapping_add(2),
+                    out: mission.out.join("box_moved"),
+                    ..mission.clone()
+                },
+                progress,
+            )
+        })
+        .transpose()?;
     let mission = DemoSettings {
         trials,
         trial_area: mission.area.grown(AREA_MARGIN_M),
@@ -141,6 +170,7 @@ pub fn run(
         steps_timed: steps.len(),
         run,
         slow_arm,
+        box_moved,
         timing,
     })
 }
@@ -169,10 +199,7 @@ fn slow_arm(
     // Positions of their own, not the randomised trials' again.
     let mut rng = ChaCha8Rng::seed_from_u64(run.settings.seed.wrapping_add(1));
     let spread = run.settings.ready_spread_m;
-    let adaptive = ReproduceRequest {
-        goal: Some(run.box_bottom),
-        ..ReproduceRequest::new(Arc::new(run.training.model.clone()))
-    };
+    let adaptive = ReproduceRequest::new(Arc::new(run.training.model.clone()));
     let fixed = ReproduceRequest {
         adaptive: false,
         ..adaptive.clone()
@@ -181,9 +208,11 @@ fn slow_arm(
     let mut found = Vec::new();
     for trial in 1..=trials {
         let xy = run.settings.trial_area.draw(&mut rng);
-        let with_adaptive = demo::reproduce_trial(&session, &adaptive, &name, xy, trial)?;
+        let box_bottom = run.box_bottom;
+        let with_adaptive =
+            demo::reproduce_trial(&session, &adaptive, &name, xy, box_bottom, trial)?;
         demo::return_to_ready(&session, &mut rng, spread)?;
-        let with_fixed = demo::reproduce_trial(&session, &fixed, &name, xy, trial)?;
+        let with_fixed = demo::reproduce_trial(&session, &fixed, &name, xy, box_bottom, trial)?;
         demo::return_to_ready(&session, &mut rng, spread)?;
         progress(&format!(
             "slow arm {trial}: adaptive {}, fixed {}",
@@ -218,6 +247,10 @@ pub fn json(experiments: &Experiments) -> serde_json::Value {
     value["timing"] = json!(experiments.timing);
     value["steps_timed"] = json!(experiments.steps_timed);
     let (adaptive, fixed) = slow_arm_successes(experiments);
+    value["box_moved"] = experiments
+        .box_moved
+        .as_ref()
+        .map_or(json!(null), report::json);
     value["slow_arm"] = json!({
         "speed_ratio": SLOW_SPEED_RATIO,
         "trials": experiments.slow_arm,
@@ -237,6 +270,13 @@ pub fn write(experiments: &Experiments, dir: &Path) -> Result<Vec<PathBuf>, Demo
         plots::write_plot(run, &dir.join("k_table.png"), plots::k_table)?,
         plots::write_plot(run, &dir.join("k_loo.png"), k_loo)?,
     ];
+    if let Some(moved) = &experiments.box_moved {
+        written.push(plots::write_plot(
+            moved,
+            &dir.join("box_moved_top.png"),
+            plots::paths_top,
+        )?);
+    }
     let timing_path = dir.join("timing.png");
     plots::write_plot_with(&timing_path, &|pixels| {
         timing_plot(&experiments.timing, pixels)
@@ -337,8 +377,48 @@ fn markdown(experiments: &Experiments) -> String {
             1e3 / whole.p99_ms.max(f64::MIN_POSITIVE)
         );
     }
+    box_moved_markdown(experiments, &mut md);
     slow_arm_markdown(experiments, &mut md);
     md
+}
+
+fn box_moved_markdown(experiments: &Experiments, md: &mut String) {
+    let Some(moved) = &experiments.box_moved else {
+        return;
+    };
+    let _ = write!(
+        md,
+        "\n## The box moved too\n\n{} demonstrations (seed {}) with the box's bottom centre \
+         drawn in x {:.2} to {:.2} m, y {:.2} to {:.2} m for each, as the object's place; then {} \
+         reproductions with new object and box places in the same areas. **{}/{} succeeded \
+         ({:.1} %)**, K = {}.\n\n![box moved](box_moved_top.png)\n\n",
+        moved.demos.len(),
+        moved.settings.seed,
+        BOX_AREA.x_m[0],
+        BOX_AREA.x_m[1],
+        BOX_AREA.y_m[0],
+        BOX_AREA.y_m[1],
+        moved.trials.len(),
+        moved.successes(),
+        moved.trials.len(),
+        moved.success_rate() * 100.0,
+        moved.training.model.selection.k
+    );
+    let failures: Vec<_> = moved.trials.iter().filter(|t| t.cause.is_some()).collect();
+    if !failures.is_empty() {
+        md.push_str("| trial | object p_o [m] | box p_f [m] | cause |\n|---|---|---|---|\n");
+        for t in failures {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} |",
+                t.trial,
+                point_text(t.object.into()),
+                point_text(t.r#box.into()),
+                t.cause.map_or("", FailureCause::describe)
+            );
+        }
+        md.push('\n');
+    }
 }
 
 fn slow_arm_markdown(experiments: &Experiments, md: &mut String) {

@@ -183,10 +183,26 @@ pub(super) fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> 
         xs.push(object[0]);
         ys.push(-object[1]);
     }
-    let b = run.box_bottom;
+    // Every place the box stood (one, unless it was moved between tasks).
+    let mut boxes: Vec<[f64; 3]> = Vec::new();
+    for b in run
+        .demos
+        .iter()
+        .map(|d| d.r#box)
+        .chain(run.trials.iter().map(|t| t.r#box))
+    {
+        if !boxes
+            .iter()
+            .any(|seen| (0..3).all(|i| (seen[i] - b[i]).abs() < 1e-4))
+        {
+            boxes.push(b);
+        }
+    }
     let [half_x, half_y, _] = run.box_outer_size_m.map(|s| s / 2.0);
-    xs.extend([b.x - half_x, b.x + half_x]);
-    ys.extend([-b.y - half_y, -b.y + half_y]);
+    for b in &boxes {
+        xs.extend([b[0] - half_x, b[0] + half_x]);
+        ys.extend([-b[1] - half_y, -b[1] + half_y]);
+    }
     // Room above the paths for the legend.
     let (x_lo, x_hi) = bounds(&xs);
     xs.push(x_hi + (x_hi - x_lo) * 0.45);
@@ -274,13 +290,27 @@ pub(super) fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> 
         .map_err(err)?
         .label("object in a reproduction (colour: its outcome)")
         .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.stroke_width(2)));
+    let box_style = if boxes.len() > 1 {
+        BLACK.mix(0.35).stroke_width(1)
+    } else {
+        BLACK.stroke_width(2)
+    };
     chart
-        .draw_series([Rectangle::new(
-            [(-b.y - half_y, b.x - half_x), (-b.y + half_y, b.x + half_x)],
-            BLACK.stroke_width(2),
-        )])
+        .draw_series(boxes.iter().map(|b| {
+            Rectangle::new(
+                [
+                    (-b[1] - half_y, b[0] - half_x),
+                    (-b[1] + half_y, b[0] + half_x),
+                ],
+                box_style,
+            )
+        }))
         .map_err(err)?
-        .label("the box")
+        .label(if boxes.len() > 1 {
+            "the box, where it stood"
+        } else {
+            "the box"
+        })
         .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], BLACK.stroke_width(2)));
     legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present().map_err(err)

@@ -1,5 +1,5 @@
 //! Setting a simulated world up: what a person does by hand at a real robot's table (put an
-//! object down somewhere else), which only a simulator can be asked to do.
+//! object or the box down somewhere else), which only a simulator can be asked to do.
 
 /// Why a scene could not be set up as asked.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -18,4 +18,8 @@ pub trait SceneSetup: Send + Sync {
     /// Puts the object called `name` down at (x, y) in the base frame, standing on whatever is
     /// under it; a gripper holding it lets go of it first.
     fn place_object(&self, name: &str, position_xy: [f64; 2]) -> Result<(), SceneSetupError>;
+
+    /// Moves the box (the container) to stand with its bottom's centre at (x, y) in the base
+    /// frame; whatever lay in it falls onto what is under it now.
+    fn place_box(&self, position_xy: [f64; 2]);
 }

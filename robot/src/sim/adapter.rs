@@ -198,6 +198,10 @@ impl SceneSetup for SimLink {
             })
         }
     }
+
+    fn place_box(&self, position_xy: [f64; 2]) {
+        self.sim.lock().place_container(position_xy);
+    }
 }
 
 impl StatusSource for SimLink {

@@ -368,6 +368,21 @@ impl SimBaxter {
         true
     }
 
+    /// Moves the container to stand with its bottom's centre at (x, y) on the table; whatever lay
+    /// in it falls onto what is under it now.
+    pub fn place_container(&mut self, position_xy: [f64; 2]) {
+        let [x, y] = position_xy;
+        let bottom = &mut self.scene.container.bottom_center_in_base;
+        bottom.x = x;
+        bottom.y = y;
+        for (i, object) in self.scene.objects.iter_mut().enumerate() {
+            if object.support == ObjectSupport::Container {
+                object.support = ObjectSupport::Falling;
+                self.fall_speed[i] = 0.0;
+            }
+        }
+    }
+
     /// The scene now.
     pub fn scene(&self) -> &SceneState {
         &self.scene

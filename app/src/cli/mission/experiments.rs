@@ -1,4 +1,4 @@
-//! `embody experiments --out DIR [--trials 50] [--json] [--demos 8] [--seed 1]`: experiments run
+//! `embody experiments --out DIR [--trials 50] [--box-trials 20] [--slow-trials 10] [--json]`: experiments run
 //! through the mission's paths, each a section of `DIR/report/experiments.md` with its plots.
 
 use std::fmt::Write as _;
@@ -17,6 +17,9 @@ pub struct ExperimentsArgs {
     /// Randomised reproductions.
     #[arg(long, default_value_t = 50)]
     trials: usize,
+    /// Reproductions with the box moved too (after demonstrations with the box moved).
+    #[arg(long, default_value_t = 20)]
+    box_trials: usize,
     /// Object positions reproduced on the slow arm (each with adaptive and fixed timing).
     #[arg(long, default_value_t = 10)]
     slow_trials: usize,
@@ -36,6 +39,7 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
     let ExperimentsArgs {
         out,
         trials,
+        box_trials,
         slow_trials,
         demos,
         seed,
@@ -44,6 +48,7 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
     let mut settings = experiments::ExperimentSettings::new(out.clone());
     settings.trials = trials;
     settings.slow_trials = slow_trials;
+    settings.box_trials = box_trials;
     settings.mission.demos = demos;
     settings.mission.seed = seed;
     let found = experiments::run(settings, &|line| tracing::info!("{line}"))?;
@@ -69,6 +74,14 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
             t.object[0],
             t.object[1],
             t.cause.map_or("", FailureCause::describe)
+        );
+    }
+    if let Some(moved) = &found.box_moved {
+        let _ = writeln!(
+            text,
+            "the box moved too: {}/{} succeeded",
+            moved.successes(),
+            moved.trials.len()
         );
     }
     if !found.slow_arm.is_empty() {
