@@ -594,4 +594,28 @@ mod tests {
             sim.scene().object("cube")
         );
     }
+
+    #[test]
+    fn objects_and_the_box_are_put_down_by_hand() {
+        let mut sim = sim();
+        assert!(!sim.place_object("no such", [0.6, -0.1]));
+        // Onto the table, then into the box (it stands on the box's floor).
+        assert!(sim.place_object("cube", [0.7, -0.1]));
+        let cube = sim.scene().object("cube").unwrap().clone();
+        assert_eq!(cube.support, ObjectSupport::Table);
+        assert!((cube.pose_in_base.translation.z - (-0.2 + 0.025)).abs() < 1e-12);
+        let bin = sim.scene().container.bottom_center_in_base;
+        assert!(sim.place_object("cube", [bin.x, bin.y]));
+        assert!(sim.scene().is_in_container("cube"));
+        // The box moves away from under it: the cube falls onto the table.
+        sim.place_container([0.5, -0.6]);
+        let moved = sim.scene().container.bottom_center_in_base;
+        assert_eq!((moved.x, moved.y, moved.z), (0.5, -0.6, bin.z));
+        for _ in 0..100 {
+            sim.step(0.01);
+        }
+        let cube = sim.scene().object("cube").unwrap();
+        assert_eq!(cube.support, ObjectSupport::Table);
+        assert!((cube.pose_in_base.translation.z - (-0.2 + 0.025)).abs() < 1e-9);
+    }
 }
