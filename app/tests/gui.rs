@@ -309,10 +309,12 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
 
 #[test]
 fn the_workstation_window_matches_its_snapshot() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::create_dir(dir.path().join("demos")).unwrap();
-    write_demos(&dir.path().join("demos"), 6, 1.0);
-    let Some(mut harness) = workstation("gui_snapshot", dir.path(), 25.0) else {
+    // A fixed folder: its path is in the picture, so a random temporary name would differ.
+    let dir = std::env::temp_dir().join("embody-gui-snapshot");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("demos")).unwrap();
+    write_demos(&dir.join("demos"), 6, 1.0);
+    let Some(mut harness) = workstation("gui_snapshot", &dir, 25.0) else {
         return;
     };
     step_until(
