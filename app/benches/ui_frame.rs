@@ -53,6 +53,11 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 fn main() {
+    // The adapter the harness draws on (and a message where there is none).
+    let Some(gpu) = embody_render::testing::device("ui_frame") else {
+        return;
+    };
+    drop(gpu);
     let dir = tempfile::tempdir().unwrap();
     let demos_dir = dir.path().join("demos");
     std::fs::create_dir(&demos_dir).unwrap();
@@ -105,7 +110,7 @@ fn main() {
     let (median, p99) = (percentile(&cpu_ms, 0.5), percentile(&cpu_ms, 0.99));
     let adapter = embody_render::testing::adapter_summary();
     println!(
-        "ui_frame: {FRAMES} frames at 60 Hz on {adapter}; a reproduction ran in {reproducing} of them"
+        "ui_frame: {FRAMES} frames paced at 60 Hz on {adapter}; a reproduction ran in {reproducing} of them"
     );
     println!(
         "  UI thread CPU per frame: median {median:.2} ms ({:.2}x the {TARGET_MEDIAN_MS} ms target), p99 {p99:.2} ms ({:.2}x the {TARGET_P99_MS} ms target), max {:.2} ms",
