@@ -97,11 +97,12 @@ fn main() {
         harness.step();
         cpu_ms.push(cpu.elapsed().as_secs_f64() * 1e3);
         wall_ms.push(wall.elapsed().as_secs_f64() * 1e3);
-        if matches!(
-            harness.state().session().status().activity,
-            Activity::Reproducing(_)
-        ) {
-            reproducing += 1;
+        match harness.state().session().status().activity {
+            Activity::Reproducing(_) => reproducing += 1,
+            // The next reproduction, so that one runs through the frames (the click is the
+            // operator's, outside the timed step).
+            Activity::Idle => harness.get_by_label("Reproduce").click(),
+            _ => {}
         }
         std::thread::sleep(FRAME_PERIOD.saturating_sub(wall.elapsed()));
     }
