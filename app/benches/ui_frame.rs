@@ -92,16 +92,23 @@ fn main() {
     let mut cpu_ms = Vec::with_capacity(FRAMES);
     let mut wall_ms = Vec::with_capacity(FRAMES);
     let mut reproducing = 0;
+    let mut pressed = false;
     for _ in 0..FRAMES {
         let (cpu, wall) = (cpu_time::ThreadTime::now(), Instant::now());
         harness.step();
         cpu_ms.push(cpu.elapsed().as_secs_f64() * 1e3);
         wall_ms.push(wall.elapsed().as_secs_f64() * 1e3);
         match harness.state().session().status().activity {
-            Activity::Reproducing(_) => reproducing += 1,
-            // The next reproduction, so that one runs through the frames (the click is the
-            // operator's, outside the timed step).
-            Activity::Idle => harness.get_by_label("Reproduce").click(),
+            Activity::Reproducing(_) => {
+                reproducing += 1;
+                pressed = false;
+            }
+            // The next reproduction once the last has ended, pressed once as an operator
+            // would (outside the timed step), so that one runs through the frames.
+            Activity::Idle if !pressed => {
+                harness.get_by_label("Reproduce").click();
+                pressed = true;
+            }
             _ => {}
         }
         std::thread::sleep(FRAME_PERIOD.saturating_sub(wall.elapsed()));
