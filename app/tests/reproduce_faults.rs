@@ -248,20 +248,27 @@ fn a_joint_state_jump_stops_the_reproduction() {
     );
 }
 
-#[test]
-fn a_gripper_that_closes_on_nothing_fails_the_reproduction() {
+/// A whole reproduction for the cube `dy` metres beside where it lies, against `embody sim` on a
+/// fresh roscore (three minutes at most): its output and its text, or `None` without ROS.
+fn reproduce_to_the_end(dy: f64) -> Option<(Output, String, String)> {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     model();
-    let Some(core) = ros_peers::Roscore::start() else {
-        return;
-    };
+    let core = ros_peers::Roscore::start()?;
     let sim = spawn_sim(&core);
-    // 15 cm beside the cube: the hand goes there, closes on air and carries nothing to the box.
-    let reproducer = reproduce(&core, &cube(0.15), &["--timeout", "150"]);
+    let reproducer = reproduce(&core, &cube(dy), &["--timeout", "150"]);
     let (out, exited) = exit_within(reproducer, Duration::from_secs(180));
     drop(sim);
     let (stdout, stderr) = text(&out);
     assert!(exited, "{stdout}\n{stderr}");
+    Some((out, stdout, stderr))
+}
+
+#[test]
+fn a_gripper_that_closes_on_nothing_fails_the_reproduction() {
+    // 15 cm beside the cube: the hand goes there, closes on air and carries nothing to the box.
+    let Some((out, stdout, stderr)) = reproduce_to_the_end(0.15) else {
+        return;
+    };
     assert!(
         !out.status.success(),
         "a run that grasped nothing succeeded: {stdout}"
@@ -279,17 +286,9 @@ fn a_gripper_that_closes_on_nothing_fails_the_reproduction() {
 
 #[test]
 fn a_fault_free_reproduction_grasps_the_cube_and_succeeds() {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    model();
-    let Some(core) = ros_peers::Roscore::start() else {
+    let Some((out, stdout, stderr)) = reproduce_to_the_end(0.0) else {
         return;
     };
-    let sim = spawn_sim(&core);
-    let reproducer = reproduce(&core, &cube(0.0), &["--timeout", "150"]);
-    let (out, exited) = exit_within(reproducer, Duration::from_secs(180));
-    drop(sim);
-    let (stdout, stderr) = text(&out);
-    assert!(exited, "{stdout}\n{stderr}");
     assert!(
         stdout.contains("reproduction finished")
             && stdout.contains("object grasped, in the box (the gripper's state)"),

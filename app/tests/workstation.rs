@@ -192,22 +192,19 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     });
     assert_eq!(result.ending, Ending::Stopped);
     // Held: the arm comes to rest where it is and stays there.
+    let right_hand = || {
+        session
+            .robot()
+            .link()
+            .latest_state()
+            .unwrap()
+            .right
+            .endpoint_in_base
+    };
     std::thread::sleep(Duration::from_millis(1000));
-    let before = session
-        .robot()
-        .link()
-        .latest_state()
-        .unwrap()
-        .right
-        .endpoint_in_base;
+    let before = right_hand();
     std::thread::sleep(Duration::from_millis(500));
-    let after = session
-        .robot()
-        .link()
-        .latest_state()
-        .unwrap()
-        .right
-        .endpoint_in_base;
+    let after = right_hand();
     let drift = (after.translation.vector - before.translation.vector).norm();
     assert!(drift < 1e-3, "the arm moved {drift} m after the stop");
 }

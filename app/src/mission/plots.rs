@@ -7,6 +7,7 @@ use std::sync::OnceLock;
 
 use embody_lbd::write_atomically;
 use nalgebra::Point3;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -242,28 +243,13 @@ pub(super) fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> 
             });
         }
     }
-    let mut labelled = [false; 2];
-    for trial in &run.trials {
-        let ok = trial.cause.is_none();
-        let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };
-        let path: Vec<(f64, f64)> = trial.trace.iter().map(|(_, h)| (-h.y, h.x)).collect();
-        let series = chart
-            .draw_series(LineSeries::new(path, color.stroke_width(2)))
-            .map_err(err)?;
-        let slot = usize::from(!ok);
-        if !labelled[slot] {
-            labelled[slot] = true;
-            series
-                .label(if ok {
-                    "reproductions that succeeded"
-                } else {
-                    "reproductions that failed"
-                })
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-    }
+    draw_trials(
+        &mut chart,
+        run.trials.iter().map(|trial| {
+            let path = trial.trace.iter().map(|(_, h)| (-h.y, h.x)).collect();
+            (trial.cause.is_none(), path)
+        }),
+    )?;
     let demo_objects: Vec<(f64, f64)> = run
         .demos
         .iter()
@@ -378,8 +364,19 @@ pub(super) fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
             });
         }
     }
+    draw_trials(&mut chart, trial_paths)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    root.present().map_err(err)
+}
+
+/// Each trial's path, green when it succeeded and red when it failed, the first of each kind
+/// labelled for the legend.
+fn draw_trials<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    trials: impl IntoIterator<Item = (bool, Vec<(f64, f64)>)>,
+) -> Result<(), String> {
     let mut labelled = [false; 2];
-    for (ok, path) in trial_paths {
+    for (ok, path) in trials {
         let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };
         let series = chart
             .draw_series(LineSeries::new(path, color.stroke_width(2)))
@@ -398,8 +395,7 @@ pub(super) fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
                 });
         }
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-    root.present().map_err(err)
+    Ok(())
 }
 
 pub(super) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
