@@ -8,6 +8,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::demonstration::Demonstration;
 use crate::demonstration_csv::csv_table;
+use crate::task::Task;
+
+/// What the layout calls the hand path (the relation of the hand to the base).
+const HAND_PATH_NAME: &str = "hand";
 
 /// A task frame: a place the hand's motion is expressed relative to.
 ///
@@ -35,14 +39,29 @@ pub struct DatasetLayout {
 impl DatasetLayout {
     /// The thesis's layout, M = 11: `[t, x_s(3), x_o(3), x_f(3), x_g]`.
     pub fn grab_and_place() -> Self {
-        let frame = |name: &str, column| TaskFrame {
-            name: name.into(),
-            column,
-        };
+        Self::for_task(&Task::grab_and_place())
+    }
+
+    /// The layout of `task`'s dataset: time, then the hand as seen in each relation the
+    /// controller weighs (the hand path first, named `hand`; then each frame by its label), then
+    /// the gripper.
+    pub fn for_task(task: &Task) -> Self {
+        let labels = std::iter::once(HAND_PATH_NAME.to_owned()).chain(
+            task.relation_frames()
+                .into_iter()
+                .map(|f| task.frames()[f].label.clone()),
+        );
+        let frames: Vec<TaskFrame> = labels
+            .enumerate()
+            .map(|(i, name)| TaskFrame {
+                name,
+                column: 1 + 3 * i,
+            })
+            .collect();
         Self {
             time: 0,
-            frames: vec![frame("hand", 1), frame("object", 4), frame("box", 7)],
-            grip: 10,
+            grip: 1 + 3 * frames.len(),
+            frames,
         }
     }
 
@@ -169,16 +188,25 @@ pub struct Dataset {
 }
 
 impl Dataset {
-    /// Completes aligned demonstrations: time becomes the step index, and the hand position is
-    /// added as seen from the object (`x_o = x_s - p_o`) and from the box (`x_f = x_s - p_f`).
+    /// Completes aligned demonstrations of the default task ([`Self::complete_for`]): the hand
+    /// as seen from the object (`x_o = x_s - p_o`) and from the box (`x_f = x_s - p_f`).
     pub fn complete(aligned: &[Demonstration]) -> Self {
-        let layout = DatasetLayout::grab_and_place();
+        Self::complete_for(&Task::grab_and_place(), aligned)
+    }
+
+    /// Completes aligned demonstrations of `task`: time becomes the step index, and the hand
+    /// position is added as seen from each frame of the task's relations (`x_i = x_s - p_i`).
+    pub fn complete_for(task: &Task, aligned: &[Demonstration]) -> Self {
+        let layout = DatasetLayout::for_task(task);
+        let relation_frames = task.relation_frames();
         let n: usize = aligned.iter().map(Demonstration::len).sum();
         let mut samples = DMatrix::zeros(n, layout.dimension());
         let mut demonstrations = Vec::with_capacity(aligned.len());
         let mut row = 0;
         for demo in aligned {
-            let origins = [Point3::origin(), demo.object_in_base(), demo.box_in_base()];
+            let origins: Vec<Point3<f64>> = std::iter::once(Point3::origin())
+                .chain(relation_frames.iter().map(|&f| demo.frame_in_base(f)))
+                .collect();
             demonstrations.push(row..row + demo.len());
             for i in 0..demo.len() {
                 let hand = demo.hand_in_base(i);

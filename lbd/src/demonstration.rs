@@ -1,11 +1,14 @@
-//! One demonstration of the grab-and-place task, as a table of named columns sampled in time.
+//! One demonstration of a task, as a table of named columns sampled in time.
 
 use nalgebra::{DMatrix, Point3};
+
+use crate::task::Task;
 
 /// Name of the time column (seconds), always the first column of a demonstration file.
 pub const TIME_COLUMN: &str = "time";
 
-/// Columns every demonstration has, after `time`, in file order.
+/// Columns every demonstration of the default task ([`Task::grab_and_place`]) has, after `time`,
+/// in file order.
 ///
 /// The hand position (metres, Baxter's base frame), the gripper (0 open, 1 closed), the object's
 /// initial position `p_o` and the box position `p_f`; the last two are constant within a demo.
@@ -21,9 +24,6 @@ pub const REQUIRED_COLUMNS: [&str; 10] = [
     "p_f_y",
     "p_f_z",
 ];
-
-/// The task frames' columns among [`REQUIRED_COLUMNS`]: `p_o` and `p_f`.
-pub(crate) const FRAME_COLUMNS: [&str; 6] = ["p_o_x", "p_o_y", "p_o_z", "p_f_x", "p_f_y", "p_f_z"];
 
 /// Largest change (metres) a frame position may show within one demonstration.
 const FRAME_CONSTANT_TOLERANCE: f64 = 1e-6;
@@ -49,13 +49,13 @@ pub struct Demonstration {
     layout: Layout,
 }
 
-/// Where the required columns sit in `values`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Where the task's columns sit in `values`.
+#[derive(Clone, Debug, PartialEq)]
 struct Layout {
     hand: [usize; 3],
     grip: usize,
-    object: [usize; 3],
-    goal: [usize; 3],
+    /// Each task frame's three columns, in the task's order.
+    frames: Vec<[usize; 3]>,
 }
 
 /// What is wrong with a demonstration's content, with the sample and column it was found at.
@@ -150,6 +150,24 @@ impl DemonstrationError {
     }
 }
 
+impl Layout {
+    /// Where `task`'s columns sit among `columns`.
+    fn of(task: &Task, columns: &[String]) -> Result<Self, DemonstrationError> {
+        let idx = |n: &String| find(columns, n);
+        let three = |[x, y, z]: &[String; 3]| Ok([idx(x)?, idx(y)?, idx(z)?]);
+        let (hand, grip) = task.arm_columns();
+        Ok(Self {
+            hand: three(&hand)?,
+            grip: idx(&grip)?,
+            frames: task
+                .frame_columns()
+                .iter()
+                .map(three)
+                .collect::<Result<_, DemonstrationError>>()?,
+        })
+    }
+}
+
 /// Index of `name` in `columns`, or the error naming it.
 fn find(columns: &[String], name: &str) -> Result<usize, DemonstrationError> {
     columns
@@ -159,13 +177,25 @@ fn find(columns: &[String], name: &str) -> Result<usize, DemonstrationError> {
 }
 
 impl Demonstration {
-    /// Builds a demonstration, checking every rule a recorded file must meet: the required columns,
-    /// at least [`MIN_SAMPLES`] samples, finite values, hand, gripper and frame values within
-    /// [`VALUE_LIMIT`], strictly increasing time, constant frame positions.
+    /// A demonstration of the default task ([`Self::of_task`] with [`Task::grab_and_place`]).
+    pub fn new(
+        name: impl Into<String>,
+        columns: Vec<String>,
+        time: Vec<f64>,
+        values: DMatrix<f64>,
+    ) -> Result<Self, DemonstrationError> {
+        Self::of_task(&Task::grab_and_place(), name, columns, time, values)
+    }
+
+    /// Builds a demonstration of `task`, checking every rule a recorded file must meet: the
+    /// task's columns ([`Task::columns`]), at least [`MIN_SAMPLES`] samples, finite values, hand,
+    /// gripper and frame values within [`VALUE_LIMIT`], strictly increasing time, constant frame
+    /// positions.
     ///
     /// `values` has one row per entry of `time` and one column per entry of `columns` (which does
     /// not include `time`).
-    pub fn new(
+    pub fn of_task(
+        task: &Task,
         name: impl Into<String>,
         columns: Vec<String>,
         time: Vec<f64>,
@@ -184,13 +214,7 @@ impl Demonstration {
                 return Err(DemonstrationError::DuplicateColumn(c.clone()));
             }
         }
-        let idx = |n: &str| find(&columns, n);
-        let layout = Layout {
-            hand: [idx("right_x")?, idx("right_y")?, idx("right_z")?],
-            grip: idx("right_grip")?,
-            object: [idx("p_o_x")?, idx("p_o_y")?, idx("p_o_z")?],
-            goal: [idx("p_f_x")?, idx("p_f_y")?, idx("p_f_z")?],
-        };
+        let layout = Layout::of(task, &columns)?;
         if time.len() < MIN_SAMPLES {
             return Err(DemonstrationError::TooShort {
                 samples: time.len(),
@@ -234,13 +258,9 @@ impl Demonstration {
                 });
             }
         }
-        let Layout {
-            hand,
-            grip,
-            object,
-            goal,
-        } = self.layout;
-        for c in hand.into_iter().chain([grip]).chain(object).chain(goal) {
+        let Layout { hand, grip, frames } = &self.layout;
+        let frame_columns = || frames.iter().flatten().copied();
+        for c in hand.iter().copied().chain([*grip]).chain(frame_columns()) {
             let values = self.values.column(c);
             if let Some(sample) = values.iter().position(|v| v.abs() > VALUE_LIMIT) {
                 return Err(DemonstrationError::OutOfRange {
@@ -250,7 +270,7 @@ impl Demonstration {
                 });
             }
         }
-        for c in object.into_iter().chain(goal) {
+        for c in frame_columns() {
             let values = self.values.column(c);
             let first = values[0];
             if let Some(sample) = values
@@ -328,23 +348,69 @@ impl Demonstration {
         self.values[(sample, self.layout.grip)]
     }
 
-    /// The object's initial position `p_o` in the base frame.
+    /// Whether this is a demonstration of `task`: its columns are where `task` has them.
+    pub fn is_of_task(&self, task: &Task) -> bool {
+        Layout::of(task, &self.columns).is_ok_and(|layout| layout == self.layout)
+    }
+
+    /// Number of task frames.
+    pub fn frame_count(&self) -> usize {
+        self.layout.frames.len()
+    }
+
+    /// The position of task frame `frame` (in the task's order) in the base frame.
+    ///
+    /// # Panics
+    /// If `frame >= self.frame_count()`.
+    pub fn frame_in_base(&self, frame: usize) -> Point3<f64> {
+        self.point(0, self.layout.frames[frame])
+    }
+
+    /// The default task's object `p_o` (its first frame) in the base frame.
+    ///
+    /// # Panics
+    /// If the task has no frame.
     pub fn object_in_base(&self) -> Point3<f64> {
-        self.point(0, self.layout.object)
+        self.frame_in_base(0)
     }
 
-    /// The box position `p_f` in the base frame.
+    /// The default task's box `p_f` (its second frame) in the base frame.
+    ///
+    /// # Panics
+    /// If the task has fewer than two frames.
     pub fn box_in_base(&self) -> Point3<f64> {
-        self.point(0, self.layout.goal)
+        self.frame_in_base(1)
     }
 
-    /// The same demonstration with new samples: every column resampled, the name and columns kept.
+    /// The same demonstration with new samples: every column resampled, the name, columns and
+    /// task kept.
     pub fn with_samples(
         &self,
         time: Vec<f64>,
         values: DMatrix<f64>,
     ) -> Result<Self, DemonstrationError> {
-        Self::new(self.name.clone(), self.columns.clone(), time, values)
+        if values.nrows() != time.len() || values.ncols() != self.columns.len() {
+            return Err(DemonstrationError::Shape {
+                rows: values.nrows(),
+                cols: values.ncols(),
+                samples: time.len(),
+                columns: self.columns.len(),
+            });
+        }
+        if time.len() < MIN_SAMPLES {
+            return Err(DemonstrationError::TooShort {
+                samples: time.len(),
+            });
+        }
+        let demo = Self {
+            name: self.name.clone(),
+            columns: self.columns.clone(),
+            time,
+            values,
+            layout: self.layout.clone(),
+        };
+        demo.validate()?;
+        Ok(demo)
     }
 }
 
@@ -373,6 +439,26 @@ pub(crate) mod tests {
         assert_eq!(d.grip(9), 1.0);
         assert_eq!(d.object_in_base(), Point3::new(0.6, 0.0, 0.0));
         assert_eq!(d.box_in_base(), Point3::new(0.5, 0.0, 0.0));
+    }
+
+    #[test]
+    fn a_demonstration_knows_its_task() {
+        let d = line_demo("a", 4);
+        assert!(d.is_of_task(&Task::grab_and_place()));
+        let mut spec = Task::grab_and_place().spec().clone();
+        spec.frames.swap(0, 1);
+        let swapped = Task::new(spec).unwrap();
+        assert!(!swapped.columns().is_empty() && !d.is_of_task(&swapped));
+        let mine = Demonstration::of_task(
+            &swapped,
+            "b",
+            d.columns().to_vec(),
+            d.time().to_vec(),
+            d.values().clone(),
+        )
+        .unwrap();
+        assert_eq!(mine.frame_in_base(0), d.box_in_base());
+        assert_eq!(mine.frame_count(), 2);
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! Demonstrations as CSV files (`time,right_x,…,p_f_z[,extra…]`), and folders of them.
+//! Demonstrations as CSV files (`time,right_x,…,p_f_z[,extra…]`, the columns a [`Task`] names),
+//! and folders of them.
 
 use std::cmp::Ordering;
 use std::fmt;
@@ -7,9 +8,8 @@ use std::path::{Path, PathBuf};
 use nalgebra::DMatrix;
 
 use crate::atomic_file::write_atomically;
-use crate::demonstration::{
-    Demonstration, DemonstrationError, FRAME_COLUMNS, TIME_COLUMN, VALUE_LIMIT,
-};
+use crate::demonstration::{Demonstration, DemonstrationError, TIME_COLUMN, VALUE_LIMIT};
+use crate::task::Task;
 
 /// A demonstration file that could not be read or written, with `file:line:column` where it applies.
 #[derive(Debug, thiserror::Error)]
@@ -54,7 +54,7 @@ pub enum DemonstrationFileError {
 /// How demonstration files are read.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReadSettings {
-    /// How far (metres) a frame column (`p_o_*`, `p_f_*`) may stray from its first sample and still
+    /// How far (metres) a frame column (`p_o_*`, `p_f_*`: the task's frames) may stray from its first sample and still
     /// be read as that first value, with a [`ReadWarning::FrameJitter`]; further is an error.
     /// A recorder that stores the detected object at every sample jitters by a fraction of a
     /// millimetre. Default 0.005.
@@ -135,8 +135,17 @@ pub struct DemonstrationFolder {
 /// Line of the first sample: the header is line 1.
 const FIRST_SAMPLE_LINE: u64 = 2;
 
-/// Reads one demonstration; its name is the file stem.
+/// Reads one demonstration of the default task; its name is the file stem.
 pub fn read_demonstration(
+    path: &Path,
+    settings: &ReadSettings,
+) -> Result<ReadDemonstration, DemonstrationFileError> {
+    read_demonstration_for(&Task::grab_and_place(), path, settings)
+}
+
+/// Reads one demonstration of `task`; its name is the file stem.
+pub fn read_demonstration_for(
+    task: &Task,
     path: &Path,
     settings: &ReadSettings,
 ) -> Result<ReadDemonstration, DemonstrationFileError> {
@@ -153,7 +162,7 @@ pub fn read_demonstration(
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     let (demonstration, jitter) =
-        parse_demonstration(&name, &text, tolerance_m).map_err(|e| e.at(path))?;
+        parse_demonstration(task, &name, &text, tolerance_m).map_err(|e| e.at(path))?;
     Ok(ReadDemonstration {
         demonstration,
         warning: jitter.map(|(column, spread_m)| ReadWarning::FrameJitter {
@@ -210,9 +219,10 @@ fn malformed(line: u64, column: usize, message: String) -> Failure {
 /// first value.
 type Jitter = Option<(String, f64)>;
 
-/// Parses CSV text into a demonstration called `name`, reading frame columns that stray at most
-/// `tolerance_m` from their first sample as that first value.
+/// Parses CSV text into a demonstration of `task` called `name`, reading frame columns that stray
+/// at most `tolerance_m` from their first sample as that first value.
 fn parse_demonstration(
+    task: &Task,
     name: &str,
     text: &str,
     tolerance_m: f64,
@@ -287,34 +297,37 @@ fn parse_demonstration(
             .unwrap_or(FIRST_SAMPLE_LINE + sample as u64)
     };
     let mut values = DMatrix::from_row_slice(time.len(), columns.len(), &flat);
-    let jitter = settle_frames(&columns, &mut values, tolerance_m).map_err(|stray| {
-        malformed(
-            line_of(stray.sample),
-            stray.column + 2,
-            format!(
-                "`{}`: {} strays {:.3} mm from the first sample's {}, more than the frame \
+    let frame_columns: Vec<String> = task.frame_columns().into_iter().flatten().collect();
+    let jitter =
+        settle_frames(&columns, &frame_columns, &mut values, tolerance_m).map_err(|stray| {
+            malformed(
+                line_of(stray.sample),
+                stray.column + 2,
+                format!(
+                    "`{}`: {} strays {:.3} mm from the first sample's {}, more than the frame \
                  tolerance of {:.3} mm (a frame is constant within a demo)",
-                columns[stray.column],
-                stray.value,
-                (stray.value - stray.first).abs() * 1e3,
-                stray.first,
-                tolerance_m * 1e3
-            ),
-        )
-    })?;
-    let demonstration = Demonstration::new(name, columns.clone(), time, values).map_err(|e| {
-        // Rules with a place get one, so every error of a sample points into the file.
-        match e.place() {
-            Some((sample, column)) => {
-                let field = columns
-                    .iter()
-                    .position(|c| c == column)
-                    .map_or(1, |c| c + 2);
-                malformed(line_of(sample), field, e.to_string())
+                    columns[stray.column],
+                    stray.value,
+                    (stray.value - stray.first).abs() * 1e3,
+                    stray.first,
+                    tolerance_m * 1e3
+                ),
+            )
+        })?;
+    let demonstration =
+        Demonstration::of_task(task, name, columns.clone(), time, values).map_err(|e| {
+            // Rules with a place get one, so every error of a sample points into the file.
+            match e.place() {
+                Some((sample, column)) => {
+                    let field = columns
+                        .iter()
+                        .position(|c| c == column)
+                        .map_or(1, |c| c + 2);
+                    malformed(line_of(sample), field, e.to_string())
+                }
+                None => Failure::Invalid(e),
             }
-            None => Failure::Invalid(e),
-        }
-    })?;
+        })?;
     Ok((demonstration, jitter))
 }
 
@@ -327,16 +340,18 @@ struct Stray {
     value: f64,
 }
 
-/// Sets every frame column that strays at most `tolerance_m` from its first sample to that first
-/// value; the column that strayed most, if any did, or the first value that strays further.
+/// Sets every frame column (among `columns`, those named in `frame_columns`) that strays at most
+/// `tolerance_m` from its first sample to that first value; the column that strayed most, if any
+/// did, or the first value that strays further.
 fn settle_frames(
     columns: &[String],
+    frame_columns: &[String],
     values: &mut DMatrix<f64>,
     tolerance_m: f64,
 ) -> Result<Jitter, Stray> {
     let mut jitter: Jitter = None;
     for (c, name) in columns.iter().enumerate() {
-        if !FRAME_COLUMNS.contains(&name.as_str()) {
+        if !frame_columns.contains(name) {
             continue;
         }
         let mut column = values.column_mut(c);
@@ -409,10 +424,20 @@ pub fn write_demonstration(
     })
 }
 
-/// Reads every `.csv` file of a folder in name order, numbers compared as numbers
-/// (`1.csv, 2.csv, …, 10.csv`). A `.csv` entry that is not a readable file (a symlink loop, a
-/// dangling link, a folder) is skipped with a [`ReadWarning::Skipped`].
+/// Reads every `.csv` file of a folder as demonstrations of the default task
+/// ([`read_demonstration_folder_for`]).
 pub fn read_demonstration_folder(
+    dir: &Path,
+    settings: &ReadSettings,
+) -> Result<DemonstrationFolder, DemonstrationFileError> {
+    read_demonstration_folder_for(&Task::grab_and_place(), dir, settings)
+}
+
+/// Reads every `.csv` file of a folder as demonstrations of `task`, in name order, numbers
+/// compared as numbers (`1.csv, 2.csv, …, 10.csv`). A `.csv` entry that is not a readable file
+/// (a symlink loop, a dangling link, a folder) is skipped with a [`ReadWarning::Skipped`].
+pub fn read_demonstration_folder_for(
+    task: &Task,
     dir: &Path,
     settings: &ReadSettings,
 ) -> Result<DemonstrationFolder, DemonstrationFileError> {
@@ -446,7 +471,7 @@ pub fn read_demonstration_folder(
         .collect();
     let mut demonstrations = Vec::with_capacity(paths.len());
     for path in &paths {
-        let read = read_demonstration(path, settings)?;
+        let read = read_demonstration_for(task, path, settings)?;
         demonstrations.push(read.demonstration);
         warnings.extend(read.warning);
     }

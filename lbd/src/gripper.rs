@@ -1,7 +1,7 @@
 //! The gripper policy, driven by where the hand is rather than by time.
 //!
-//! The target in [0, 1] comes from the hand's relations to the object and the box together with
-//! the gripper's current state; a hysteresis turns it into open/closed, so the gripper never
+//! The target in [0, 1] comes from the hand's relation to the task frame of the next gripper event
+//! (the object for a grasp, the box for a release) together with the gripper's current state; a hysteresis turns it into open/closed, so the gripper never
 //! chatters where the target hovers around one half.
 //!
 //! The thesis regressed the gripper dimension of the mixture on the relations. Tried here, that
@@ -12,7 +12,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3};
 
 /// The gripper's state or command.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -119,40 +119,88 @@ impl GripperEvent {
     }
 }
 
-/// The gripper's target from the hand's relations to the task frames and the current state.
+/// One of a task's gripper events as the demonstrations showed it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskGripperEvent {
+    /// The gripper's state after it (closed after a grasp).
+    pub result: Grip,
+    /// The task frame (an index into the task's frames) the place is relative to.
+    pub frame: usize,
+    /// Where the hand was, relative to that frame.
+    pub place: GripperEvent,
+}
+
+/// The gripper's target from the hand's relation to the task frame of the event it waits for.
 ///
-/// An open gripper is waiting to grasp: its target is how much the hand-to-object relation looks
-/// like the demonstrated grasps. A closed gripper is waiting to release: its target is one minus how
-/// much the hand-to-box relation looks like the demonstrated releases. Without the state, hovering
-/// over the object before and after the grasp would look the same.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The events come in the task's order, close and open in turn. The gripper waits for the first
+/// event it has not yet passed: an open gripper waiting to grasp has as target how much the
+/// hand's relation to the event's frame looks like the demonstrated grasps; a closed gripper
+/// waiting to release, one minus how much it looks like the releases. An event counts as passed
+/// once the gripper's state is the one the event leads to, so the state, not a timer, says which
+/// relation matters: hovering over the object before and after the grasp looks the same. After
+/// the last event the gripper keeps its state. With the thesis's two events (grasp at the object,
+/// release at the box) this is the rule of the thesis's reproduction.
+#[derive(Clone, Debug, PartialEq)]
 pub struct GripperPolicy {
-    /// Where the gripper closed, relative to the object.
-    pub grasp: GripperEvent,
-    /// Where the gripper opened, relative to the box.
-    pub release: GripperEvent,
+    events: Vec<TaskGripperEvent>,
+    /// The event waited for.
+    next: usize,
 }
 
 impl GripperPolicy {
-    /// The target in [0, 1] (1 closed) for the gripper `current`ly in that state, with the hand at
-    /// `to_object` from the object and `to_box` from the box.
-    pub fn target(&self, current: Grip, to_object: &Vector3<f64>, to_box: &Vector3<f64>) -> f64 {
-        match current {
-            Grip::Open => self.grasp.likeness(to_object),
-            Grip::Closed => 1.0 - self.release.likeness(to_box),
+    /// The policy for `events` in order, waiting for the first.
+    pub fn new(events: Vec<TaskGripperEvent>) -> Self {
+        Self { events, next: 0 }
+    }
+
+    /// Waits for the first event again (the state then says which is next).
+    pub fn restart(&mut self) {
+        self.next = 0;
+    }
+
+    /// The events, in order.
+    pub fn events(&self) -> &[TaskGripperEvent] {
+        &self.events
+    }
+
+    /// The target in [0, 1] (1 closed) for the gripper `current`ly in that state, with the hand
+    /// at `hand_in_base` and the task frames at `frames_in_base`; it passes the events the state
+    /// shows done.
+    pub fn target(
+        &mut self,
+        current: Grip,
+        hand_in_base: &Point3<f64>,
+        frames_in_base: &[Point3<f64>],
+    ) -> f64 {
+        while self
+            .events
+            .get(self.next)
+            .is_some_and(|e| e.result == current)
+        {
+            self.next += 1;
+        }
+        let Some(event) = self.events.get(self.next) else {
+            return current.as_value();
+        };
+        let Some(origin) = frames_in_base.get(event.frame) else {
+            return current.as_value();
+        };
+        let likeness = event.place.likeness(&(hand_in_base - origin));
+        match event.result {
+            Grip::Closed => likeness,
+            Grip::Open => 1.0 - likeness,
         }
     }
 
     /// The target and the command that follows from it through `hysteresis`.
     pub fn command(
-        &self,
+        &mut self,
         hysteresis: &GripperHysteresis,
         current: Grip,
-        to_object: &Vector3<f64>,
-        to_box: &Vector3<f64>,
+        hand_in_base: &Point3<f64>,
+        frames_in_base: &[Point3<f64>],
     ) -> (f64, Grip) {
-        let target = self.target(current, to_object, to_box);
+        let target = self.target(current, hand_in_base, frames_in_base);
         (target, hysteresis.next(current, target))
     }
 }
@@ -181,29 +229,40 @@ mod tests {
             Vector3::new(0.002, 0.0, 0.0),
             Vector3::new(-0.002, 0.0, 0.0),
         ];
-        GripperPolicy {
-            grasp: GripperEvent::from_relations(&grasp, 0.01).unwrap(),
-            release: GripperEvent::from_relations(&release, 0.01).unwrap(),
-        }
+        let event = |result, frame, relations: &[Vector3<f64>]| TaskGripperEvent {
+            result,
+            frame,
+            place: GripperEvent::from_relations(relations, 0.01).unwrap(),
+        };
+        GripperPolicy::new(vec![
+            event(Grip::Closed, 0, &grasp),
+            event(Grip::Open, 1, &release),
+        ])
     }
 
     #[test]
     fn the_state_says_which_relation_matters() {
-        let p = policy();
+        let mut p = policy();
         let h = GripperHysteresis::default();
-        let on = Vector3::zeros();
-        let above = Vector3::new(0.0, 0.0, 0.1);
-        let far = Vector3::new(0.3, 0.2, 0.1);
+        let (object, goal) = (Point3::new(0.6, -0.2, 0.0), Point3::new(0.5, -0.6, 0.1));
+        let frames = [object, goal];
+        let above = object + Vector3::new(0.0, 0.0, 0.1);
+        let mut command = |grip, hand: Point3<f64>| p.command(&h, grip, &hand, &frames).1;
         // Open over the object: close only on it.
-        assert_eq!(p.command(&h, Grip::Open, &above, &far).1, Grip::Open);
-        assert_eq!(p.command(&h, Grip::Open, &on, &far).1, Grip::Closed);
+        assert_eq!(command(Grip::Open, above), Grip::Open);
+        assert_eq!(command(Grip::Open, object), Grip::Closed);
         // Closed and lifting over the object, the same place as the approach: stay closed.
-        assert_eq!(p.command(&h, Grip::Closed, &above, &far).1, Grip::Closed);
-        assert_eq!(p.command(&h, Grip::Closed, &on, &far).1, Grip::Closed);
-        // Closed at the box: open; open at the box, far from the object: stay open.
-        assert_eq!(p.command(&h, Grip::Closed, &far, &on).1, Grip::Open);
-        assert_eq!(p.command(&h, Grip::Open, &far, &on).1, Grip::Open);
-        assert!((p.target(Grip::Open, &on, &far) - 1.0).abs() < 1e-12);
+        assert_eq!(command(Grip::Closed, object), Grip::Closed);
+        assert_eq!(command(Grip::Closed, above), Grip::Closed);
+        // Closed at the box: open; open at the box, every event passed: stay open.
+        assert_eq!(command(Grip::Closed, goal), Grip::Open);
+        assert_eq!(command(Grip::Open, goal), Grip::Open);
+        assert_eq!(command(Grip::Open, object), Grip::Open);
+        let mut fresh = policy();
+        assert!((fresh.target(Grip::Open, &object, &frames) - 1.0).abs() < 1e-12);
+        // A gripper that starts closed waits for the release.
+        let mut closed = policy();
+        assert!(closed.target(Grip::Closed, &goal, &frames) < 1e-12);
     }
 
     #[test]

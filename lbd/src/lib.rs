@@ -42,6 +42,7 @@ mod outcome;
 mod parallel;
 mod policy;
 mod synthetic;
+mod task;
 mod training;
 
 pub use align::{
@@ -58,7 +59,8 @@ pub use demonstration::{
 pub use demonstration_csv::{
     DemonstrationFileError, DemonstrationFolder, ReadDemonstration, ReadSettings, ReadWarning,
     csv_table, demonstration_to_csv, read_demonstration, read_demonstration_folder,
-    write_demonstration, write_demonstration_folder,
+    read_demonstration_folder_for, read_demonstration_for, write_demonstration,
+    write_demonstration_folder,
 };
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
 // What the GMM benchmark reports per stage; not a stable API.
@@ -68,7 +70,7 @@ pub use em_pass::StageTimes;
 pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
-pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy};
+pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy, TaskGripperEvent};
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
 pub use outcome::ReproductionOutcome;
@@ -77,6 +79,10 @@ pub use policy::{
     TimeScaling, reproduce_ideal,
 };
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
+pub use task::{
+    ArmName, ArmSpec, ArmVariable, BASE_RELATION, EventSpec, FrameSource, FrameSpec, GripAction,
+    Place, Task, TaskError, TaskFileError, TaskRule, TaskSpec,
+};
 pub use training::{
     FoldStart, KChoice, Training, TrainingError, TrainingSettings, TrainingStep,
     reproduction_error, train, train_reporting,

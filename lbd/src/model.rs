@@ -10,7 +10,8 @@ use crate::atomic_file::write_atomically;
 use crate::criteria::{Criterion, SweepRow};
 use crate::dataset::DatasetLayout;
 use crate::gmm::{Gmm, GmmError};
-use crate::gripper::GripperPolicy;
+use crate::gripper::{GripperEvent, GripperPolicy, TaskGripperEvent};
+use crate::task::Task;
 
 /// The `format` field of every model file.
 pub const MODEL_FORMAT: &str = "embody-lbd-model";
@@ -49,16 +50,22 @@ pub struct KSelection {
     pub table: Vec<SweepRow>,
 }
 
-/// A trained grab-and-place model: the mixture over the completed dataset's dimensions and all
-/// that reproduction needs to use it.
+/// A trained task model: the mixture over the completed dataset's dimensions and all that
+/// reproduction needs to use it.
+///
+/// Its file holds the task only when it is not the default ([`Task::grab_and_place`]), and the
+/// default task's two gripper events as `gripper.grasp` and `gripper.release`, so a model of the
+/// default task has the file a model had before tasks existed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
-    /// Which dimension is what.
+    /// The task demonstrated.
+    pub task: Task,
+    /// Which dimension is what: [`DatasetLayout::for_task`] of the task.
     pub layout: DatasetLayout,
     /// The mixture over `layout.dimension()` dimensions.
     pub gmm: Gmm,
-    /// Where the demonstrations grasped and released, for the gripper policy.
-    pub gripper: GripperPolicy,
+    /// Where the demonstrations did each of the task's gripper events, in the task's order.
+    pub gripper: Vec<GripperEvent>,
     /// The choice of K.
     pub selection: KSelection,
     /// Samples per aligned demonstration: the time input runs from 0 to this minus one.
@@ -79,18 +86,34 @@ struct StoredGmm {
     covariances: Vec<Vec<Vec<f64>>>,
 }
 
+/// The default task's two events, as files stored them before tasks existed.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GraspAndRelease {
+    grasp: GripperEvent,
+    release: GripperEvent,
+}
+
 /// The file's JSON object.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StoredModel {
     format: String,
     version: u32,
+    /// Absent for the default task.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    task: Option<Task>,
     dimensions: Vec<String>,
     layout: DatasetLayout,
     aligned_length: usize,
     sample_period_s: f64,
     selection: KSelection,
-    gripper: GripperPolicy,
+    /// The default task's events.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    gripper: Option<GraspAndRelease>,
+    /// Any other task's events.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    gripper_events: Vec<GripperEvent>,
     gmm: StoredGmm,
     provenance: Provenance,
 }
@@ -138,18 +161,44 @@ pub enum ModelFileError {
 }
 
 impl Model {
+    /// The gripper policy of the task's events, waiting for the first.
+    pub fn gripper_policy(&self) -> GripperPolicy {
+        let arm = self.task.arm();
+        let events = arm
+            .events
+            .iter()
+            .zip(self.task.event_frames())
+            .zip(&self.gripper)
+            .map(|((event, frame), place)| TaskGripperEvent {
+                result: event.grip.result(),
+                frame,
+                place: *place,
+            })
+            .collect();
+        GripperPolicy::new(events)
+    }
+
     /// The model as its file's JSON text.
     pub fn to_json(&self) -> String {
         let gmm = &self.gmm;
+        let default_task = self.task == Task::grab_and_place();
+        let (task, gripper, gripper_events) = match self.gripper[..] {
+            [grasp, release] if default_task => {
+                (None, Some(GraspAndRelease { grasp, release }), Vec::new())
+            }
+            _ => (Some(self.task.clone()), None, self.gripper.clone()),
+        };
         let stored = StoredModel {
             format: MODEL_FORMAT.into(),
             version: MODEL_VERSION,
+            task,
             dimensions: self.layout.dimension_names(),
             layout: self.layout.clone(),
             aligned_length: self.aligned_length,
             sample_period_s: self.sample_period_s,
             selection: self.selection.clone(),
-            gripper: self.gripper,
+            gripper,
+            gripper_events,
             gmm: StoredGmm {
                 weights: gmm.weights().iter().copied().collect(),
                 means: gmm
@@ -219,6 +268,28 @@ impl Model {
                 stored.dimensions
             ));
         }
+        let task = stored.task.unwrap_or_default();
+        if stored.layout != DatasetLayout::for_task(&task) {
+            return inconsistent(format!(
+                "the layout does not match the task `{}` (its relations, in order)",
+                task.name()
+            ));
+        }
+        let gripper = match (stored.gripper, stored.gripper_events) {
+            (Some(pair), events) if events.is_empty() => vec![pair.grasp, pair.release],
+            (None, events) => events,
+            (Some(_), _) => {
+                return inconsistent("both `gripper` and `gripper_events` are given".into());
+            }
+        };
+        if gripper.len() != task.arm().events.len() {
+            return inconsistent(format!(
+                "{} gripper events stored, the task `{}` has {}",
+                gripper.len(),
+                task.name(),
+                task.arm().events.len()
+            ));
+        }
         if stored.aligned_length < 2
             || !(stored.sample_period_s.is_finite() && stored.sample_period_s > 0.0)
         {
@@ -260,9 +331,10 @@ impl Model {
             ));
         }
         Ok(Self {
+            task,
             layout: stored.layout,
             gmm,
-            gripper: stored.gripper,
+            gripper,
             selection: stored.selection,
             aligned_length: stored.aligned_length,
             sample_period_s: stored.sample_period_s,
@@ -313,7 +385,6 @@ impl Unplaced {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gripper::GripperEvent;
     use nalgebra::Vector3;
     use rand::{Rng as _, SeedableRng as _};
 
@@ -331,12 +402,10 @@ mod tests {
         .unwrap();
         let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
         Model {
+            task: Task::grab_and_place(),
             layout,
             gmm,
-            gripper: GripperPolicy {
-                grasp: event,
-                release: event,
-            },
+            gripper: vec![event, event],
             selection: KSelection {
                 k: 2,
                 criterion: Some(Criterion::Aic),
@@ -363,6 +432,60 @@ mod tests {
         let model = small_model();
         model.write(&path).unwrap();
         assert_eq!(Model::read(&path).unwrap(), model);
+    }
+
+    #[test]
+    fn another_task_is_stored_with_its_events() {
+        use crate::task::{EventSpec, FrameSource, FrameSpec, GripAction, TaskSpec};
+        let mut spec: TaskSpec = Task::grab_and_place().spec().clone();
+        spec.name = "stack".into();
+        spec.frames.push(FrameSpec {
+            name: "c".into(),
+            label: "c".into(),
+            source: FrameSource::Detected,
+        });
+        spec.arms[0].relations.truncate(2);
+        let event = |grip, at: &str| EventSpec {
+            grip,
+            at: at.into(),
+        };
+        spec.arms[0].events.extend([
+            event(GripAction::Close, "c"),
+            event(GripAction::Open, "p_o"),
+        ]);
+        let task = Task::new(spec).unwrap();
+        let layout = DatasetLayout::for_task(&task);
+        let m = layout.dimension();
+        assert_eq!(m, 8);
+        let gmm = Gmm::from_parts(
+            DVector::from_vec(vec![1.0]),
+            vec![DVector::from_element(m, 0.1)],
+            vec![DMatrix::identity(m, m)],
+        )
+        .unwrap();
+        let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
+        let model = Model {
+            task,
+            layout,
+            gmm,
+            gripper: vec![event; 4],
+            selection: KSelection {
+                k: 1,
+                ..small_model().selection
+            },
+            ..small_model()
+        };
+        let json = model.to_json();
+        assert!(json.contains("\"gripper_events\"") && json.contains("\"name\": \"stack\""));
+        assert_eq!(Model::from_json(&json).map_err(|_| ()).unwrap(), model);
+        // The default task's file has neither.
+        let default = small_model().to_json();
+        assert!(!default.contains("gripper_events") && !default.contains("\"task\""));
+        let short = model.to_json().replace(
+            "\"gripper_events\": [",
+            "\"gripper_events\": [{\"mean\": [0, 0, 0], \"covariance\": [1, 0, 0, 0, 1, 0, 0, 0, 1]},",
+        );
+        assert!(error_of(&short).contains("5 gripper events stored, the task `stack` has 4"));
     }
 
     fn error_of(text: &str) -> String {

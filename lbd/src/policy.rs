@@ -17,11 +17,6 @@ use crate::gmr::{Gmr, GmrCovariance, GmrError, Prediction};
 use crate::gripper::{Grip, GripperHysteresis, GripperPolicy};
 use crate::model::Model;
 
-/// The frame whose relation to the hand decides the grasp (the object), after the hand path.
-const GRASP_FRAME: usize = 1;
-/// The frame whose relation to the hand decides the release (the box).
-const RELEASE_FRAME: usize = 2;
-
 /// How the time input advances.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "mode")]
@@ -70,10 +65,9 @@ pub enum ReproductionError {
     /// The controller could not fuse the frames.
     #[error("controller: {0}")]
     Controller(#[from] ControllerError),
-    /// The number of frame origins does not match the model's task frames.
-    #[error(
-        "{found} frame origins given, the model has {expected} task frames besides the hand path"
-    )]
+    /// The number of frame origins does not match the task's frames (or, for a
+    /// [`TaskRegression`], the layout's frames after the hand path).
+    #[error("{found} frame origins given, the task has {expected} frames")]
     Origins {
         /// Origins given.
         found: usize,
@@ -196,6 +190,8 @@ pub struct ReproductionStep {
 #[derive(Clone, Debug)]
 pub struct ReproductionPolicy {
     task: TaskRegression,
+    /// Every task frame's position, in the task's order.
+    frames_in_base: Vec<Point3<f64>>,
     gripper: GripperPolicy,
     settings: ReproductionSettings,
     time_input: f64,
@@ -206,7 +202,8 @@ pub struct ReproductionPolicy {
 }
 
 impl ReproductionPolicy {
-    /// A policy for the task frames (after the hand path) at `origins`, e.g. `[p_o, p_f]`.
+    /// A policy for the model's task frames at `origins`, in the task's order (`[p_o, p_f]` for
+    /// grab-and-place).
     pub fn new(
         model: &Model,
         origins: &[Point3<f64>],
@@ -222,17 +219,32 @@ impl ReproductionPolicy {
                 what: "the time-scaling tolerance",
             });
         }
-        let task = TaskRegression::new(&model.gmm, &model.layout, origins, settings.covariance)?;
-        // The gripper looks for the grasp in the object's frame and the release in the box's.
-        if model.layout.frames.len() <= RELEASE_FRAME {
+        let expected = model.task.frames().len();
+        if origins.len() != expected {
             return Err(ReproductionError::Origins {
                 found: origins.len(),
-                expected: RELEASE_FRAME,
+                expected,
             });
         }
+        for o in origins {
+            check_point(o, "a frame origin")?;
+        }
+        let relation_origins: Vec<Point3<f64>> = model
+            .task
+            .relation_frames()
+            .into_iter()
+            .map(|f| origins[f])
+            .collect();
+        let task = TaskRegression::new(
+            &model.gmm,
+            &model.layout,
+            &relation_origins,
+            settings.covariance,
+        )?;
         Ok(Self {
             task,
-            gripper: model.gripper,
+            frames_in_base: origins.to_vec(),
+            gripper: model.gripper_policy(),
             settings,
             time_input: 0.0,
             last_time_input: (model.aligned_length - 1) as f64,
@@ -243,7 +255,8 @@ impl ReproductionPolicy {
 
     /// Continues from `time_input` (a step index of the aligned demonstrations, clamped to
     /// them) instead of the start: to resume a reproduction that was interrupted there. The
-    /// first step then targets the demonstrations at `time_input` from wherever the hand is.
+    /// first step then targets the demonstrations at `time_input` from wherever the hand is, and
+    /// the gripper waits for the first event its state does not show done.
     pub fn start_at(&mut self, time_input: f64) -> Result<(), ReproductionError> {
         if !time_input.is_finite() {
             return Err(ReproductionError::NotFinite {
@@ -252,6 +265,7 @@ impl ReproductionPolicy {
         }
         self.time_input = time_input.clamp(0.0, self.last_time_input);
         self.last_target = None;
+        self.gripper.restart();
         Ok(())
     }
 
@@ -279,12 +293,12 @@ impl ReproductionPolicy {
         }
         let target = self.task.target_at(self.time_input)?;
 
-        let origins = self.task.origins();
-        let to_grasp = hand_in_base - origins[GRASP_FRAME];
-        let to_release = hand_in_base - origins[RELEASE_FRAME];
-        let (grip_target, command) =
-            self.gripper
-                .command(&self.settings.hysteresis, grip, &to_grasp, &to_release);
+        let (grip_target, command) = self.gripper.command(
+            &self.settings.hysteresis,
+            grip,
+            &hand_in_base,
+            &self.frames_in_base,
+        );
 
         let caught_up = match self.settings.time_scaling {
             TimeScaling::Demonstrated => true,

@@ -4,17 +4,18 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Point3;
 
-use crate::align::{Alignment, AlignmentError, AlignmentMethod, GripperEvents, align};
+use crate::align::{Alignment, AlignmentError, AlignmentMethod, align};
 use crate::criteria::{Criterion, Sweep, sweep_k_reporting};
 use crate::dataset::{Dataset, DatasetLayout};
 use crate::demonstration::Demonstration;
 use crate::em::{EmSettings, fit_gmm, fit_gmm_from};
 use crate::gmm::{Gmm, GmmError};
 use crate::gmr::GmrCovariance;
-use crate::gripper::{GripperEvent, GripperPolicy};
+use crate::gripper::{Grip, GripperEvent};
 use crate::model::{KSelection, Model, Provenance};
 use crate::parallel::{cores, map_jobs};
 use crate::policy::{ReproductionError, TaskRegression};
+use crate::task::Task;
 
 /// How K is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,6 +49,9 @@ pub enum FoldStart {
 /// Settings of [`train`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrainingSettings {
+    /// The task demonstrated; the demonstrations must be of it (read for it). Default
+    /// [`Task::grab_and_place`].
+    pub task: Task,
     /// How demonstrations are aligned. Default DTW with no band.
     pub alignment: AlignmentMethod,
     /// Index of the reference demonstration; `None` for the one of median length.
@@ -69,6 +73,7 @@ pub struct TrainingSettings {
 impl Default for TrainingSettings {
     fn default() -> Self {
         Self {
+            task: Task::grab_and_place(),
             alignment: AlignmentMethod::Dtw { band: None },
             reference: None,
             k: KChoice::Auto {
@@ -102,9 +107,29 @@ pub enum TrainingError {
     /// K is out of range.
     #[error("K must be at least 1 (got {0})")]
     BadK(usize),
-    /// A demonstration never closes and then opens the gripper.
-    #[error("demonstration `{0}` has no grasp and release (the gripper never closes, then opens)")]
-    NoGripperEvents(String),
+    /// A demonstration lacks some of the task's gripper events.
+    #[error(
+        "demonstration `{demonstration}` shows {found} of the task's {expected} gripper events \
+         (starting open, the gripper closes, opens, … in turn)"
+    )]
+    MissingGripperEvents {
+        /// The demonstration.
+        demonstration: String,
+        /// Events it shows.
+        found: usize,
+        /// Events the task has.
+        expected: usize,
+    },
+    /// A demonstration was not read for the task trained.
+    #[error(
+        "demonstration `{demonstration}` is not one of the task `{task}` (read it for that task)"
+    )]
+    NotOfTask {
+        /// The demonstration.
+        demonstration: String,
+        /// The task.
+        task: String,
+    },
     /// The gripper tolerance is not a positive length.
     #[error("gripper tolerance {0} m is not a positive length")]
     BadGripperTolerance(f64),
@@ -181,9 +206,16 @@ pub fn train_reporting(
     progress: &(dyn Fn(TrainingStep) + Sync),
 ) -> Result<Training, TrainingError> {
     progress(TrainingStep::Aligning);
-    let gripper = learn_gripper(demos, settings.gripper_tolerance_m)?;
+    let task = &settings.task;
+    if let Some(demo) = demos.iter().find(|d| !d.is_of_task(task)) {
+        return Err(TrainingError::NotOfTask {
+            demonstration: demo.name().to_owned(),
+            task: task.name().to_owned(),
+        });
+    }
+    let gripper = learn_gripper(task, demos, settings.gripper_tolerance_m)?;
     let alignment = align(demos, settings.alignment, settings.reference)?;
-    let dataset = Dataset::complete(&alignment.demonstrations);
+    let dataset = Dataset::complete_for(task, &alignment.demonstrations);
     let (ks, criterion) = match settings.k {
         KChoice::Fixed(k) => (k..=k, None),
         KChoice::Auto { criterion, k_max } => (1..=k_max, Some(criterion)),
@@ -202,6 +234,7 @@ pub fn train_reporting(
         fill_leave_one_out(
             &mut sweep,
             &dataset,
+            task,
             &alignment.demonstrations,
             &settings.em,
             settings.fold_start,
@@ -216,6 +249,7 @@ pub fn train_reporting(
     let sample_period_s = (time[time.len() - 1] - time[0]) / (time.len().max(2) - 1) as f64;
     let mixtures: Vec<Gmm> = sweep.fits.into_iter().map(|fit| fit.model).collect();
     let model = Model {
+        task: task.clone(),
         layout: dataset.layout.clone(),
         gmm: mixtures[best].clone(),
         gripper,
@@ -244,29 +278,57 @@ pub fn train_reporting(
     })
 }
 
-/// Where each demonstration grasped (relative to its object) and released (relative to its box).
+/// Where, relative to its frame, each demonstration did each of the task's gripper events.
 fn learn_gripper(
+    task: &Task,
     demos: &[Demonstration],
     tolerance_m: f64,
-) -> Result<GripperPolicy, TrainingError> {
+) -> Result<Vec<GripperEvent>, TrainingError> {
     if !(tolerance_m > 0.0 && tolerance_m.is_finite()) {
         return Err(TrainingError::BadGripperTolerance(tolerance_m));
     }
-    let mut grasps = Vec::with_capacity(demos.len());
-    let mut releases = Vec::with_capacity(demos.len());
+    let frames = task.event_frames();
+    let mut relations = vec![Vec::with_capacity(demos.len()); frames.len()];
     for demo in demos {
-        let events = GripperEvents::find(demo)
-            .ok_or_else(|| TrainingError::NoGripperEvents(demo.name().to_owned()))?;
-        grasps.push(demo.hand_in_base(events.close) - demo.object_in_base());
-        releases.push(demo.hand_in_base(events.open) - demo.box_in_base());
+        let samples = event_samples(demo, frames.len());
+        if samples.len() < frames.len() {
+            return Err(TrainingError::MissingGripperEvents {
+                demonstration: demo.name().to_owned(),
+                found: samples.len(),
+                expected: frames.len(),
+            });
+        }
+        for ((relations, &frame), sample) in relations.iter_mut().zip(&frames).zip(samples) {
+            relations.push(demo.hand_in_base(sample) - demo.frame_in_base(frame));
+        }
     }
-    let event = |relations: &[_]| {
-        GripperEvent::from_relations(relations, tolerance_m).ok_or(TrainingError::NoDemonstrations)
-    };
-    Ok(GripperPolicy {
-        grasp: event(&grasps)?,
-        release: event(&releases)?,
-    })
+    relations
+        .iter()
+        .map(|r| {
+            GripperEvent::from_relations(r, tolerance_m).ok_or(TrainingError::NoDemonstrations)
+        })
+        .collect()
+}
+
+/// The samples where the gripper of `demo` changes state, up to `count` of them; none when it
+/// starts closed (the first event is a grasp).
+fn event_samples(demo: &Demonstration, count: usize) -> Vec<usize> {
+    let state = |i| Grip::from_value(demo.grip(i));
+    let mut samples = Vec::with_capacity(count);
+    if demo.is_empty() || state(0) == Grip::Closed {
+        return samples;
+    }
+    let mut current = Grip::Open;
+    for i in 1..demo.len() {
+        if samples.len() == count {
+            break;
+        }
+        if state(i) != current {
+            current = state(i);
+            samples.push(i);
+        }
+    }
+    samples
 }
 
 /// For every K of the sweep: the mean distance (metres) between a held-out demonstration's hand
@@ -276,6 +338,7 @@ fn learn_gripper(
 fn fill_leave_one_out(
     sweep: &mut Sweep,
     dataset: &Dataset,
+    task: &Task,
     aligned: &[Demonstration],
     em: &EmSettings,
     start: FoldStart,
@@ -302,7 +365,7 @@ fn fill_leave_one_out(
             FoldStart::KMeans => fit_gmm(data, k, em)?,
             FoldStart::FullFit => fit_gmm_from(data, &sweep.fits[row].model, em)?,
         };
-        let error = reproduction_error(&fit.model, &dataset.layout, &aligned[held_out])?;
+        let error = reproduction_error(task, &fit.model, &aligned[held_out])?;
         if folds_left[row].fetch_sub(1, Ordering::AcqRel) == 1 {
             let done = ks_done.fetch_add(1, Ordering::AcqRel) + 1;
             progress(TrainingStep::LeftOut { k, done, total: ks });
@@ -320,14 +383,28 @@ fn fill_leave_one_out(
     Ok(())
 }
 
-/// Mean distance between `demo`'s hand and the target reproduced from time for its frames.
+/// Mean distance between `demo`'s hand and the target reproduced from time for its frames, for
+/// a mixture over `task`'s dataset.
 pub fn reproduction_error(
+    task: &Task,
     gmm: &Gmm,
-    layout: &DatasetLayout,
     demo: &Demonstration,
 ) -> Result<f64, ReproductionError> {
-    let origins: [Point3<f64>; 2] = [demo.object_in_base(), demo.box_in_base()];
-    let mut task = TaskRegression::new(gmm, layout, &origins, GmrCovariance::TotalCovariance)?;
+    let origins: Vec<Point3<f64>> = task
+        .relation_frames()
+        .into_iter()
+        .map(|f| demo.frame_in_base(f))
+        .collect();
+    mean_distance(gmm, &DatasetLayout::for_task(task), &origins, demo)
+}
+
+fn mean_distance(
+    gmm: &Gmm,
+    layout: &DatasetLayout,
+    origins: &[Point3<f64>],
+    demo: &Demonstration,
+) -> Result<f64, ReproductionError> {
+    let mut task = TaskRegression::new(gmm, layout, origins, GmrCovariance::TotalCovariance)?;
     let mut total = 0.0;
     for i in 0..demo.len() {
         let target = task.target_at(i as f64)?;
