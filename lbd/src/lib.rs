@@ -42,6 +42,7 @@ mod outcome;
 mod parallel;
 mod policy;
 mod synthetic;
+mod synthetic_task;
 mod task;
 mod training;
 
@@ -73,12 +74,13 @@ pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy, TaskGripperEvent};
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
-pub use outcome::ReproductionOutcome;
+pub use outcome::{EventsOutcome, ReproductionOutcome};
 pub use policy::{
     ReproductionError, ReproductionPolicy, ReproductionSettings, ReproductionStep, TaskRegression,
     TimeScaling, reproduce_ideal,
 };
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
+pub use synthetic_task::{SyntheticTask, SyntheticTaskError};
 pub use task::{
     ArmName, ArmSpec, ArmVariable, BASE_RELATION, EventSpec, FrameSource, FrameSpec, GripAction,
     Place, Task, TaskError, TaskFileError, TaskRule, TaskSpec,

@@ -1,9 +1,10 @@
-//! What a reproduction did, in the terms a grab-and-place task is judged by.
+//! What a reproduction did, in the terms a grab-and-place task is judged by, and any task by its
+//! gripper events.
 
 use nalgebra::Point3;
 use serde::Serialize;
 
-use crate::gripper::Grip;
+use crate::gripper::{Grip, TaskGripperEvent};
 use crate::policy::ReproductionStep;
 
 /// A reproduction's grasp and release, measured against the object and the box.
@@ -29,6 +30,75 @@ pub struct ReproductionOutcome {
 /// Distance within which a grasp or release counts as on target, metres.
 const SUCCESS_RADIUS_M: f64 = 0.01;
 
+/// A reproduction's gripper events, measured against where the demonstrations did them.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EventsOutcome {
+    /// Steps run.
+    pub steps: usize,
+    /// Times the gripper command changed.
+    pub gripper_changes: usize,
+    /// Per task event, in order: the distance (m) of the hand, when the change was commanded,
+    /// from where the demonstrations did the event (its frame plus the mean relation); `None`
+    /// when the reproduction never got to it.
+    pub event_errors_m: Vec<Option<f64>>,
+    /// Whether the reproduction reached the end of the demonstrations.
+    pub finished: bool,
+    /// The gripper changed exactly as the task's events, in order, each within 1 cm of where the
+    /// demonstrations did it, and the reproduction finished.
+    pub success: bool,
+}
+
+/// The hand before step `i` (the one the command at `i` was computed from).
+fn hand_before(steps: &[ReproductionStep], start: Point3<f64>, i: usize) -> Point3<f64> {
+    i.checked_sub(1)
+        .and_then(|p| steps.get(p))
+        .map_or(start, |s| s.target.position)
+}
+
+impl EventsOutcome {
+    /// Measures `steps` (from `start`) against the task's `events` with its frames at
+    /// `frames_in_base`.
+    pub fn of(
+        steps: &[ReproductionStep],
+        start: Point3<f64>,
+        events: &[TaskGripperEvent],
+        frames_in_base: &[Point3<f64>],
+    ) -> Self {
+        let mut grip = Grip::Open;
+        let mut changes = Vec::new();
+        for (i, step) in steps.iter().enumerate() {
+            if step.grip != grip {
+                changes.push((i, step.grip));
+                grip = step.grip;
+            }
+        }
+        let event_errors_m: Vec<Option<f64>> = events
+            .iter()
+            .zip(&changes)
+            .map(|(event, &(i, g))| {
+                let origin = frames_in_base.get(event.frame)?;
+                let place = origin + event.place.mean;
+                (g == event.result).then(|| (hand_before(steps, start, i) - place).norm())
+            })
+            .chain(std::iter::repeat(None))
+            .take(events.len())
+            .collect();
+        let finished = steps.last().is_some_and(|s| s.finished);
+        let success = changes.len() == events.len()
+            && event_errors_m
+                .iter()
+                .all(|e| e.is_some_and(|e| e < SUCCESS_RADIUS_M))
+            && finished;
+        Self {
+            steps: steps.len(),
+            gripper_changes: changes.len(),
+            event_errors_m,
+            finished,
+            success,
+        }
+    }
+}
+
 impl ReproductionOutcome {
     /// Measures `steps` (from the start position `start`) against the object and the box.
     pub fn of(
@@ -38,11 +108,7 @@ impl ReproductionOutcome {
         goal: Point3<f64>,
     ) -> Self {
         // The command at step i was computed from the hand at the previous step's target.
-        let hand_before = |i: usize| {
-            i.checked_sub(1)
-                .and_then(|p| steps.get(p))
-                .map_or(start, |s| s.target.position)
-        };
+        let hand_before = |i: usize| hand_before(steps, start, i);
         let mut grip = Grip::Open;
         let mut changes = Vec::new();
         for (i, step) in steps.iter().enumerate() {

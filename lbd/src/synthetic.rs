@@ -22,7 +22,7 @@ pub struct Region {
 }
 
 impl Region {
-    fn sample(&self, rng: &mut impl Rng) -> Point3<f64> {
+    pub(crate) fn sample(&self, rng: &mut impl Rng) -> Point3<f64> {
         Point3::from(Vector3::from_fn(|i, _| {
             let (lo, hi) = (self.min[i], self.max[i]);
             if hi > lo {
@@ -124,7 +124,7 @@ struct Segment {
 }
 
 /// Minimum-jerk progress at normalised time `s` in [0, 1].
-fn minimum_jerk(s: f64) -> f64 {
+pub(crate) fn minimum_jerk(s: f64) -> f64 {
     s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
 }
 

@@ -68,7 +68,9 @@ pub use ports::{
 };
 pub use pose::Pose;
 #[cfg(feature = "ros")]
-pub use recorder::{Gap, RecordError, Recorder, RecorderConfig, Recording, SessionEntry};
+pub use recorder::{
+    Gap, RecordError, RecordedFrame, Recorder, RecorderConfig, Recording, SessionEntry,
+};
 #[cfg(feature = "ros")]
 pub use recover::{Recovered, recover};
 #[cfg(feature = "ros")]

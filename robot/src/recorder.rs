@@ -39,13 +39,21 @@ use crate::{
     SubtaskEvent,
 };
 
+/// A task frame the CSV holds on every row: `<name>_x`, `<name>_y`, `<name>_z`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordedFrame {
+    /// The frame's name, the prefix of its columns (`p_o`).
+    pub name: String,
+    /// Its position, base frame, metres.
+    pub position_in_base: Point3<f64>,
+}
+
 /// Settings of a [`Recorder`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RecorderConfig {
-    /// The object's initial position `p_o` (base frame, metres), written on every CSV row.
-    pub object_in_base: Point3<f64>,
-    /// The box position `p_f` (base frame, metres).
-    pub box_in_base: Point3<f64>,
+    /// The task frames, in the task's column order, written on every CSV row after the right
+    /// arm: for grab-and-place the object's initial position `p_o` and the box position `p_f`.
+    pub frames: Vec<RecordedFrame>,
     /// How often the files are flushed: at most this much is lost if the recorder is killed.
     /// Default 1 s.
     pub chunk: Duration,
@@ -57,11 +65,23 @@ pub struct RecorderConfig {
 }
 
 impl RecorderConfig {
-    /// A recording of the task with the object at `object_in_base` and the box at `box_in_base`.
+    /// A recording of the grab-and-place task with the object at `object_in_base` and the box
+    /// at `box_in_base`.
     pub fn new(object_in_base: Point3<f64>, box_in_base: Point3<f64>) -> Self {
+        let frame = |name: &str, position_in_base| RecordedFrame {
+            name: name.to_owned(),
+            position_in_base,
+        };
+        Self::with_frames(vec![
+            frame("p_o", object_in_base),
+            frame("p_f", box_in_base),
+        ])
+    }
+
+    /// A recording of a task with these frames.
+    pub fn with_frames(frames: Vec<RecordedFrame>) -> Self {
         Self {
-            object_in_base,
-            box_in_base,
+            frames,
             chunk: Duration::from_secs(1),
             rate_hz: 100.0,
             max_gap: Duration::from_millis(50),
@@ -247,13 +267,13 @@ impl Drop for Recorder {
 }
 
 /// The CSV columns after `time`: the thesis's ten, then what else Baxter reports.
-fn csv_header() -> String {
+fn csv_header(config: &RecorderConfig) -> String {
     let mut columns = vec!["time".to_owned()];
     for c in ["right_x", "right_y", "right_z", "right_grip"] {
         columns.push(c.to_owned());
     }
-    for c in ["p_o_x", "p_o_y", "p_o_z", "p_f_x", "p_f_y", "p_f_z"] {
-        columns.push(c.to_owned());
+    for frame in &config.frames {
+        columns.extend(["x", "y", "z"].map(|axis| format!("{}_{axis}", frame.name)));
     }
     for c in ["left_x", "left_y", "left_z", "left_grip", "head_pan"] {
         columns.push(c.to_owned());
@@ -270,16 +290,20 @@ fn grip(state: &RobotState, side: Side) -> f64 {
     f64::from(u8::from(gripper.gripping || gripper.position < 50.0))
 }
 
-/// Columns of [`csv_values`] that are open or closed: never interpolated.
-const DISCRETE_COLUMNS: [usize; 2] = [3, 13];
+/// Columns of [`csv_values`] that are open or closed, never interpolated: the right gripper and,
+/// after the frames, the left.
+fn discrete_columns(config: &RecorderConfig) -> [usize; 2] {
+    [3, 4 + 3 * config.frames.len() + 3]
+}
 
 /// A CSV row's values after `time`.
 fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64> {
     let mut values = Vec::with_capacity(29);
     let right = state.right.endpoint_in_base.translation.vector;
     values.extend([right.x, right.y, right.z, grip(state, Side::Right)]);
-    values.extend(config.object_in_base.coords.iter());
-    values.extend(config.box_in_base.coords.iter());
+    for frame in &config.frames {
+        values.extend(frame.position_in_base.coords.iter());
+    }
     let left = state.left.endpoint_in_base.translation.vector;
     values.extend([
         left.x,
@@ -307,6 +331,8 @@ struct Resampler {
     previous: Option<(f64, Vec<f64>)>,
     /// The next row's index.
     next_row: u64,
+    /// Columns that are open or closed.
+    discrete: [usize; 2],
 }
 
 impl Resampler {
@@ -343,7 +369,7 @@ impl Resampler {
                         .zip(&values)
                         .enumerate()
                         .map(|(i, (a, b))| {
-                            if DISCRETE_COLUMNS.contains(&i) {
+                            if self.discrete.contains(&i) {
                                 if f >= 1.0 { *b } else { *a }
                             } else {
                                 a + (b - a) * f
@@ -491,7 +517,7 @@ impl Writer {
             .map_err(mcap_error)?,
         };
         let mut csv = csv;
-        csv.write_all(format!("{}\n", csv_header()).as_bytes())
+        csv.write_all(format!("{}\n", csv_header(&config)).as_bytes())
             .map_err(io(&csv_path))?;
         Ok(Self {
             mcap_path: mcap_path.to_owned(),
@@ -534,6 +560,7 @@ impl Writer {
             max_gap: self.config.max_gap.as_secs_f64(),
             previous: None,
             next_row: 0,
+            discrete: discrete_columns(&self.config),
         };
         let mut last_flush = Instant::now();
         loop {
@@ -890,6 +917,51 @@ mod tests {
         );
         assert_eq!((rows[10][4], rows[40][4]), (0.0, 1.0), "open, then closed");
         assert_eq!(rows[0][5..11], [0.7, -0.2, 0.0, 0.6, 0.3, 0.0]);
+    }
+
+    #[test]
+    fn a_tasks_frames_are_its_columns() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("stack.mcap");
+        let frame = |name: &str, x| RecordedFrame {
+            name: name.to_owned(),
+            position_in_base: Point3::new(x, 0.0, 0.0),
+        };
+        let config =
+            RecorderConfig::with_frames(vec![frame("a", 1.0), frame("b", 2.0), frame("c", 3.0)]);
+        assert_eq!(discrete_columns(&config), [3, 16]);
+        let recorder = Recorder::create(&path, config).unwrap();
+        for state in states(20) {
+            recorder.record(&state).unwrap();
+        }
+        let csv = std::fs::read_to_string(recorder.finish().unwrap().csv).unwrap();
+        let header: Vec<_> = csv.lines().next().unwrap().split(',').collect();
+        assert_eq!(
+            header[5..18],
+            [
+                "a_x",
+                "a_y",
+                "a_z",
+                "b_x",
+                "b_y",
+                "b_z",
+                "c_x",
+                "c_y",
+                "c_z",
+                "left_x",
+                "left_y",
+                "left_z",
+                "left_grip"
+            ]
+        );
+        let row: Vec<f64> = csv
+            .lines()
+            .nth(5)
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!(row[5..14], [1.0, 0.0, 0.0, 2.0, 0.0, 0.0, 3.0, 0.0, 0.0]);
     }
 
     #[test]
