@@ -249,3 +249,70 @@ fn recorder_jitter_is_a_warning_and_a_failed_reproduction_an_exit_code() {
         "the trajectory is written for a look at why"
     );
 }
+
+#[test]
+fn a_task_file_names_the_frames_to_train_and_reproduce() {
+    let dir = tempfile::tempdir().unwrap();
+    let tasks = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks");
+    let stack = tasks.join("stack.toml");
+    let task = embody_lbd::Task::read(&stack).unwrap();
+    // A small set, so the test stays short: what it checks is the wiring, not the fit.
+    let synthetic = embody_lbd::SyntheticTask {
+        demonstrations: 4,
+        sample_rate_hz: 10.0,
+        ..embody_lbd::SyntheticTask::stack(task)
+    };
+    let demos = dir.path().join("demos");
+    embody_lbd::write_demonstration_folder(&demos, &synthetic.generate().unwrap()).unwrap();
+    let model = dir.path().join("stack.json");
+    let train = |task: &Path| {
+        embody(&[
+            "lbd",
+            "train",
+            path(&demos),
+            "--task",
+            path(task),
+            "--k",
+            "4",
+            "--no-loo",
+            "--out",
+            path(&model),
+            "--json",
+        ])
+    };
+    // The stack's files are not grab-and-place's: the default task refuses them by name.
+    let output = train(&tasks.join("grab-and-place.toml"));
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("missing column `p_o_x`"));
+    assert_eq!(json_of(&train(&stack))["k"], 4);
+
+    let trajectory = dir.path().join("t.csv");
+    let reproduce = |extra: &[&str]| {
+        let mut args = vec!["lbd", "reproduce", path(&model), "--json"];
+        args.extend(extra);
+        args.extend(["--out", path(&trajectory)]);
+        embody(&args)
+    };
+    let frames = [
+        "--frame",
+        "a=0.6,-0.3,-0.05",
+        "--frame",
+        "b=0.55,-0.65,-0.05",
+        "--frame",
+        "c=0.75,-0.25,-0.05",
+    ];
+    let output = reproduce(&frames);
+    // The run's outcome may fail with so few samples; its JSON is printed either way.
+    let reproduced: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let errors = reproduced["outcome"]["event_errors_m"].as_array().unwrap();
+    assert_eq!(errors.len(), 4, "{reproduced}");
+
+    let output = reproduce(&frames[..4]);
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("give the position of the frame `c`"));
+    let grab_and_place = tasks.join("grab-and-place.toml");
+    let mut wrong = frames.to_vec();
+    wrong.extend(["--task", path(&grab_and_place)]);
+    let output = reproduce(&wrong);
+    assert!(String::from_utf8_lossy(&output.stderr).contains("was trained for the task `stack`"));
+}

@@ -112,7 +112,8 @@ impl DatasetLayout {
         Ok(())
     }
 
-    /// A name for each dimension, in column order (`t`, `x_s_x`, …, `x_g`).
+    /// A name for each dimension, in column order (`t`, `x_s_x`, …, `x_g`): the hand path is
+    /// `x_s`, the thesis's object and box `x_o` and `x_f`, any other frame `x_<label>`.
     ///
     /// # Panics
     /// If the layout does not [`validate`](Self::validate).
@@ -121,11 +122,12 @@ impl DatasetLayout {
         names[self.time] = "t".into();
         names[self.grip] = "x_g".into();
         for (f, frame) in self.frames.iter().enumerate() {
-            let tag = match f {
-                0 => "s".to_owned(),
-                1 => "o".to_owned(),
-                2 => "f".to_owned(),
-                _ => frame.name.clone(),
+            // The thesis's names for its three frames; any other frame goes by its own.
+            let tag = match (f, frame.name.as_str()) {
+                (0, _) => "s".to_owned(),
+                (1, "object") => "o".to_owned(),
+                (2, "box") => "f".to_owned(),
+                (_, name) => name.to_owned(),
             };
             for (k, axis) in ["x", "y", "z"].iter().enumerate() {
                 names[frame.column + k] = format!("x_{tag}_{axis}");

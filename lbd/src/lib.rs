@@ -1,7 +1,9 @@
 //! Learning by demonstration, numbers in and numbers out.
 //!
-//! A grab-and-place task is demonstrated a few times; each demonstration is a time series of the
-//! hand position, the gripper state and the positions of the task's frames (the object, the box).
+//! A task is demonstrated a few times; each demonstration is a time series of the hand position,
+//! the gripper state and the positions of the task's frames (the object, the box). What the task
+//! is (its arm, its frames, the relations the controller weighs, its gripper events in order) is a
+//! [`Task`], read from a file (`assets/tasks/*.toml`); the thesis's grab-and-place is the default.
 //! This crate aligns the demonstrations in time ([`align`]), completes them with the hand position
 //! relative to each frame ([`Dataset`]), encodes the joint distribution as a Gaussian Mixture Model
 //! (k-means, then EM: [`fit_gmm`]), picks the number of components by AIC, BIC or

@@ -85,6 +85,7 @@ pub use sim::{
 pub use state::{ArmState, GripperState, HeadState, RobotState};
 pub use teleop::{
     ArmTarget, ArmTeleopStatus, ButtonEdges, Buttons, GrabAndPlace, Hand, MappingMode,
-    OperatorAction, OperatorFrame, ScriptedOperator, TeleopConfig, TeleopMapping, TeleopOutput,
-    TeleopTargets, Teleoperator, TremorComponent, base_from_stage, gripper_in_hand, head_yaw,
+    OperatorAction, OperatorFrame, ScriptedOperator, Stack, StackObject, TeleopConfig,
+    TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, TremorComponent, base_from_stage,
+    gripper_in_hand, head_yaw,
 };

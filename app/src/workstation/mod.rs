@@ -19,6 +19,7 @@ mod outcome;
 mod recording;
 mod reproduction;
 mod status;
+mod task_frames;
 mod training;
 mod warn_once;
 

@@ -11,6 +11,7 @@ use std::sync::mpsc::Sender;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
+use embody_lbd::Task;
 use embody_robot::{
     RecordError, Recorder, RecorderConfig, RobotState, SessionEntry, StateReceiver,
 };
@@ -18,7 +19,7 @@ use nalgebra::Point3;
 
 use super::control::Ctx;
 use super::status::RecordingStatus;
-use super::{SessionError, SessionEvent, reproduction};
+use super::{SessionError, SessionEvent, task_frames};
 
 /// A recording to make.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,16 +32,23 @@ pub struct RecordRequest {
     pub goal: Option<Point3<f64>>,
     /// Samples per second. Default 100.
     pub rate_hz: f64,
+    /// The task demonstrated: its frames are the CSV's frame columns. Default grab-and-place.
+    pub task: Task,
+    /// Positions of the task's frames by name; a frame not given here (nor as `object` or
+    /// `goal`) is detected or taken from what the robot knows, as its source says.
+    pub frames: Vec<(String, Point3<f64>)>,
 }
 
 impl RecordRequest {
-    /// Record to `file` at 100 Hz, object and box from the robot.
+    /// Record grab-and-place to `file` at 100 Hz, object and box from the robot.
     pub fn new(file: PathBuf) -> Self {
         Self {
             file,
             object: None,
             goal: None,
             rate_hz: 100.0,
+            task: Task::grab_and_place(),
+            frames: Vec::new(),
         }
     }
 }
@@ -58,25 +66,13 @@ impl RecordingThread {
         request: &RecordRequest,
         events: Sender<SessionEvent>,
     ) -> Result<Self, SessionError> {
-        let object = match request.object {
-            Some(p) => p,
-            None => *reproduction::detected_objects(ctx)?
-                .first()
-                .ok_or_else(|| {
-                    SessionError::Request(
-                        "no object detected: give its position (--p-o)".to_owned(),
-                    )
-                })?,
-        };
-        let goal = request
-            .goal
-            .or_else(|| reproduction::known_box(ctx))
-            .ok_or_else(|| {
-                SessionError::Request(
-                    "the robot does not know where the box is: give its position (--p-f)"
-                        .to_owned(),
-                )
-            })?;
+        let frames = task_frames::resolve(
+            ctx,
+            &request.task,
+            &request.frames,
+            request.object,
+            request.goal,
+        )?;
         if !(request.rate_hz.is_finite() && request.rate_hz > 0.0) {
             return Err(SessionError::Request(
                 "the rate must be a positive number".to_owned(),
@@ -98,7 +94,7 @@ impl RecordingThread {
             });
         let config = RecorderConfig {
             rate_hz: request.rate_hz,
-            ..RecorderConfig::new(object, goal)
+            ..RecorderConfig::with_frames(frames)
         };
         let recorder = Recorder::create(&request.file, config)
             .map_err(|e| SessionError::Recording(e.to_string()))?;

@@ -96,6 +96,8 @@ pub enum ObjectSupport {
     Container,
     /// Fell off the table onto the floor.
     Floor,
+    /// Lying on top of another object (stacked).
+    OnObject,
     /// Held by a gripper.
     Held(Side),
     /// In the air, falling.
@@ -134,6 +136,20 @@ pub struct SceneObject {
     pub color: ObjectColor,
 }
 
+impl SceneObject {
+    /// Height of its top face (it stands upright: turned about z only).
+    pub fn top_z(&self) -> f64 {
+        self.pose_in_base.translation.z + self.size.z / 2.0
+    }
+
+    /// Whether (`x`, `y`) lies within its footprint.
+    pub fn footprint_holds(&self, x: f64, y: f64) -> bool {
+        let p = self.pose_in_base.translation.vector;
+        let local = self.pose_in_base.rotation.inverse() * Vector3::new(x - p.x, y - p.y, 0.0);
+        local.x.abs() <= self.size.x / 2.0 && local.y.abs() <= self.size.y / 2.0
+    }
+}
+
 /// The world as the simulator reports it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneState {
@@ -157,6 +173,36 @@ impl SceneState {
     pub fn is_in_container(&self, name: &str) -> bool {
         self.object(name)
             .is_some_and(|o| o.support == ObjectSupport::Container)
+    }
+
+    /// Where object `falling`, its bottom at `bottom_z` above (`x`, `y`), comes to rest: on the
+    /// highest top, below its bottom, of the objects at rest whose footprint holds (`x`, `y`), or
+    /// else on the surface below ([`Self::surface_below`]).
+    pub(crate) fn support_below(
+        &self,
+        x: f64,
+        y: f64,
+        bottom_z: f64,
+        falling: usize,
+    ) -> (f64, ObjectSupport) {
+        let surface = self.surface_below(x, y);
+        self.objects
+            .iter()
+            .enumerate()
+            .filter(|(i, o)| {
+                *i != falling
+                    && !matches!(o.support, ObjectSupport::Held(_) | ObjectSupport::Falling)
+                    && o.footprint_holds(x, y)
+            })
+            .map(|(_, o)| o.top_z())
+            .filter(|&top| top <= bottom_z && top > surface.0)
+            .fold(surface, |best, top| {
+                if top > best.0 {
+                    (top, ObjectSupport::OnObject)
+                } else {
+                    best
+                }
+            })
     }
 
     /// Where an object released above (`x`, `y`) comes to rest: the height of the surface and

@@ -312,7 +312,8 @@ impl SimBaxter {
                 }
                 ObjectSupport::Falling => {
                     let p = self.scene.objects[i].pose_in_base.translation.vector;
-                    let (surface, lands_on) = self.scene.surface_below(p.x, p.y);
+                    let bottom = p.z - self.scene.objects[i].size.z / 2.0;
+                    let (surface, lands_on) = self.scene.support_below(p.x, p.y, bottom, i);
                     self.fall_speed[i] += self.config.gravity * dt;
                     let object = &mut self.scene.objects[i];
                     let rest_z = surface + object.size.z / 2.0;
@@ -593,6 +594,62 @@ mod tests {
             "{:?}",
             sim.scene().object("cube")
         );
+    }
+
+    #[test]
+    fn an_object_released_over_another_lands_on_it() {
+        use crate::sim::scene::{ObjectColor, ObjectConfig, SceneConfig};
+        let cube = |name: &str, position_xy| ObjectConfig {
+            name: name.to_owned(),
+            size: Vector3::new(0.04, 0.04, 0.05),
+            position_xy,
+            color: ObjectColor::Green,
+        };
+        let config = SimConfig {
+            scene: SceneConfig {
+                objects: vec![cube("a", [0.65, -0.2]), cube("b", [0.6, -0.32])],
+                ..SceneConfig::default()
+            },
+            ..SimConfig::default()
+        };
+        let mut sim = SimBaxter::new(Baxter::embedded().unwrap(), config);
+        sim.calibrate_gripper(Side::Right);
+        let a = sim
+            .scene()
+            .object("a")
+            .unwrap()
+            .pose_in_base
+            .translation
+            .vector;
+        let b = sim.scene().object("b").unwrap().clone();
+        let above = right_to(&sim, a.x, a.y, a.z + 0.15, None);
+        let down = right_to(&sim, a.x, a.y, a.z - 0.015, None);
+        run(&mut sim, &above, 3.0);
+        run(&mut sim, &down, 2.0);
+        let grab = RobotCommand {
+            right: ArmCommand {
+                gripper: Some(GripperCommand::CLOSE),
+                ..down.right
+            },
+            ..down
+        };
+        run(&mut sim, &grab, 0.5);
+        // Over b, a's bottom 2 cm above b's top; let go.
+        let bp = b.pose_in_base.translation.vector;
+        let over = right_to(&sim, bp.x, bp.y, b.top_z() + 0.025 + 0.02 - 0.015, None);
+        run(&mut sim, &over, 3.0);
+        let release = RobotCommand {
+            right: ArmCommand {
+                gripper: Some(GripperCommand::OPEN),
+                ..over.right
+            },
+            ..over
+        };
+        run(&mut sim, &release, 1.0);
+        let a = sim.scene().object("a").unwrap();
+        assert_eq!(a.support, ObjectSupport::OnObject, "{a:?}");
+        assert!((a.pose_in_base.translation.z - (b.top_z() + 0.025)).abs() < 1e-9);
+        assert!(b.footprint_holds(a.pose_in_base.translation.x, a.pose_in_base.translation.y));
     }
 
     #[test]

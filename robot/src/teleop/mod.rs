@@ -7,6 +7,7 @@ mod coordinate_frames;
 mod mapping;
 mod operator;
 mod script;
+mod stack;
 mod teleoperator;
 
 pub use buttons::{ButtonEdges, Buttons};
@@ -14,4 +15,5 @@ pub use coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw};
 pub use mapping::{ArmTarget, MappingMode, TeleopConfig, TeleopMapping, TeleopTargets};
 pub use operator::{Hand, OperatorFrame};
 pub use script::{GrabAndPlace, OperatorAction, ScriptedOperator, TremorComponent};
+pub use stack::{Stack, StackObject};
 pub use teleoperator::{ArmTeleopStatus, TeleopOutput, Teleoperator};

@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 
 use embody_robot::{
     Baxter, CommandLoop, CommandLoopConfig, GrabAndPlace, IkConfig, MappingMode, ObjectSupport,
-    OperatorAction, Pose, Reach, RobotLink, ScriptedOperator, Side, SimLink, TeleopConfig,
-    Teleoperator,
+    OperatorAction, Pose, Reach, RobotLink, SceneObject, ScriptedOperator, Side, SimLink, Stack,
+    StackObject, TeleopConfig, Teleoperator,
 };
 
 /// The command loop's period.
@@ -156,5 +156,37 @@ impl ScriptedTeleop {
         self.run(task.place());
         let scene = sim.scene().unwrap();
         assert!(scene.is_in_container("cube"), "{:?}", scene.object("cube"));
+    }
+
+    /// The stack task (`assets/tasks/stack.toml`) on the objects `a`, `b` and `c`: A onto B,
+    /// then C onto A. `sim` is the simulator behind the link, for the checks.
+    pub fn stack(&mut self, sim: &SimLink) {
+        let scene = sim.scene().unwrap();
+        let object = |name: &str| {
+            let o = scene.object(name).unwrap();
+            StackObject {
+                centre: o.pose_in_base.translation.vector.into(),
+                height_m: o.size.z,
+            }
+        };
+        let task = Stack::plain(object("a"), object("b"), object("c"));
+        let support = |name: &str| sim.scene().unwrap().object(name).unwrap().support;
+        self.run(task.first.pick());
+        assert_eq!(support("a"), ObjectSupport::Held(Side::Right));
+        self.run(task.first.place());
+        assert_eq!(support("a"), ObjectSupport::OnObject);
+        self.run(task.second.pick());
+        assert_eq!(support("c"), ObjectSupport::Held(Side::Right));
+        self.run(task.second.place());
+        let scene = sim.scene().unwrap();
+        let [a, b, c] = ["a", "b", "c"].map(|n| scene.object(n).unwrap().clone());
+        assert_eq!(c.support, ObjectSupport::OnObject, "{c:?}");
+        let on = |upper: &SceneObject, lower: &SceneObject| {
+            let p = upper.pose_in_base.translation.vector;
+            lower.footprint_holds(p.x, p.y)
+                && (p.z - upper.size.z / 2.0 - lower.top_z()).abs() < 1e-9
+        };
+        assert!(on(&a, &b), "A on B: {a:?} {b:?}");
+        assert!(on(&c, &a), "C on A: {c:?} {a:?}");
     }
 }

@@ -86,7 +86,7 @@ pub fn run(args: AlignArgs) -> anyhow::Result<Output> {
         alignment,
         out,
     } = args;
-    let demos = read.read_folder(&dir)?;
+    let demos = read.read_folder(&read.task.task()?, &dir)?;
     let names: Vec<&str> = demos.iter().map(|d| d.name()).collect();
     let reference = alignment.reference_index(&names)?;
     let aligned = embody_lbd::align(&demos, alignment.method()?, reference)?;

@@ -1,11 +1,12 @@
 //! Argument types shared by the `lbd` commands.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use clap::Args;
 use embody_lbd::{
-    Criterion, Demonstration, EmSettings, KChoice, ReadSettings, read_demonstration_folder,
+    Criterion, Demonstration, EmSettings, KChoice, ReadSettings, Task,
+    read_demonstration_folder_for,
 };
 use nalgebra::Point3;
 
@@ -16,15 +17,35 @@ pub struct ReadOptions {
     /// read as that first value, with a warning; further is an error.
     #[arg(long, default_value_t = ReadSettings::default().frame_tolerance_m)]
     pub frame_tolerance: f64,
+    #[command(flatten)]
+    pub task: TaskOption,
+}
+
+/// `--task FILE`: the task the demonstrations are of.
+#[derive(Args, Clone, Debug)]
+pub struct TaskOption {
+    /// The task file (assets/tasks/*.toml); default the thesis's grab-and-place.
+    #[arg(long = "task", value_name = "FILE")]
+    pub path: Option<PathBuf>,
+}
+
+impl TaskOption {
+    /// The task of the file, or the default.
+    pub fn task(&self) -> anyhow::Result<Task> {
+        Ok(match &self.path {
+            Some(path) => Task::read(path)?,
+            None => Task::grab_and_place(),
+        })
+    }
 }
 
 impl ReadOptions {
-    /// Reads the demonstrations of `dir`, logging what the reader changed or skipped.
-    pub fn read_folder(&self, dir: &Path) -> anyhow::Result<Vec<Demonstration>> {
+    /// Reads the demonstrations of `task` in `dir`, logging what the reader changed or skipped.
+    pub fn read_folder(&self, task: &Task, dir: &Path) -> anyhow::Result<Vec<Demonstration>> {
         let settings = ReadSettings {
             frame_tolerance_m: self.frame_tolerance,
         };
-        let folder = read_demonstration_folder(dir, &settings)?;
+        let folder = read_demonstration_folder_for(task, dir, &settings)?;
         for warning in &folder.warnings {
             tracing::warn!("{warning}");
         }
@@ -49,6 +70,64 @@ impl FromStr for PositionArg {
             _ => Err(format!("`{s}` is not three finite numbers X,Y,Z")),
         }
     }
+}
+
+/// `--frame NAME=X,Y,Z`: a task frame's position, metres, Baxter's base frame.
+#[derive(Clone, Debug)]
+pub struct FrameArg {
+    /// The frame's name in the task file.
+    pub name: String,
+    /// Its position.
+    pub position: Point3<f64>,
+}
+
+impl FromStr for FrameArg {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let Some((name, position)) = s.split_once('=') else {
+            return Err(format!("`{s}` is not NAME=X,Y,Z"));
+        };
+        Ok(Self {
+            name: name.trim().to_owned(),
+            position: position.parse::<PositionArg>()?.0,
+        })
+    }
+}
+
+/// The position of each of `task`'s frames, in its order: the `--frame` of its name, else
+/// `--p-o` for `p_o` and `--p-f` for `p_f`, else what `otherwise` says (with the frame's index).
+pub fn frame_positions(
+    task: &Task,
+    given: &[FrameArg],
+    object: Option<Point3<f64>>,
+    goal: Option<Point3<f64>>,
+    mut otherwise: impl FnMut(usize) -> anyhow::Result<Point3<f64>>,
+) -> anyhow::Result<Vec<Point3<f64>>> {
+    if let Some(unknown) = given.iter().find(|f| task.frame_index(&f.name).is_none()) {
+        let known: Vec<&str> = task.frames().iter().map(|f| f.name.as_str()).collect();
+        anyhow::bail!(
+            "--frame {}: the task `{}` has no such frame (its frames: {})",
+            unknown.name,
+            task.name(),
+            known.join(", ")
+        );
+    }
+    let mut positions = Vec::with_capacity(task.frames().len());
+    for (i, frame) in task.frames().iter().enumerate() {
+        let named = given.iter().rev().find(|f| f.name == frame.name);
+        let alias = match frame.name.as_str() {
+            "p_o" => object,
+            "p_f" => goal,
+            _ => None,
+        };
+        let position = match named.map(|f| f.position).or(alias) {
+            Some(p) => p,
+            None => otherwise(i)?,
+        };
+        positions.push(position);
+    }
+    Ok(positions)
 }
 
 /// `--k N` or `--k auto`.

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use embody_lbd::{SyntheticSettings, write_atomically, write_demonstration_folder};
+use embody_lbd::{SyntheticSettings, Task, write_atomically, write_demonstration_folder};
 use rand::SeedableRng;
 use serde_json::json;
 
@@ -55,7 +55,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<Output> {
     };
     let demos = synthetic.demonstrations()?;
     let samples: usize = demos.iter().map(|d| d.len()).sum();
-    let training = train_with(&demos, &alignment, &model_options)?;
+    let training = train_with(Task::grab_and_place(), &demos, &alignment, &model_options)?;
     let model = &training.model;
     let selection = &model.selection;
 
@@ -89,15 +89,14 @@ pub fn run(args: DemoArgs) -> anyhow::Result<Output> {
         let setup = synthetic.random_setup(&mut rng);
         let run = reproduce(
             model,
-            setup.object,
-            setup.goal,
+            &[setup.object, setup.goal],
             Some(setup.start),
             &reproduction,
         )?;
         if let Some(dir) = &out {
             run.write_csv(model, &dir.join("trials").join(format!("{trial}.csv")))?;
         }
-        let o = &run.outcome;
+        let o = &run.outcome(setup.object, setup.goal);
         let point = |p: nalgebra::Point3<f64>| format!("{:.3},{:.3},{:.3}", p.x, p.y, p.z);
         let _ = writeln!(
             text,

@@ -5,14 +5,14 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use embody_lbd::{
-    Model, ReproductionOutcome, ReproductionPolicy, ReproductionSettings, ReproductionStep,
-    TaskRegression, TimeScaling, csv_table, reproduce_ideal, write_atomically,
+    EventsOutcome, Model, ReproductionOutcome, ReproductionPolicy, ReproductionSettings,
+    ReproductionStep, Task, TimeScaling, csv_table, reproduce_ideal, write_atomically,
 };
 use nalgebra::Point3;
 use serde_json::json;
 
 use super::Output;
-use super::args::PositionArg;
+use super::args::{FrameArg, PositionArg, TaskOption, frame_positions};
 
 /// `--time-scaling`.
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -48,17 +48,24 @@ impl ReproductionOptions {
     }
 }
 
-/// `embody lbd reproduce model.json --p-o X,Y,Z --p-f X,Y,Z [--start X,Y,Z] [--rate 10] --out traj.csv`.
+/// `embody lbd reproduce model.json --p-o X,Y,Z --p-f X,Y,Z [--start X,Y,Z] [--rate 10] --out
+/// traj.csv`, or for another task `--task FILE --frame NAME=X,Y,Z …`.
 #[derive(Args)]
 pub struct ReproduceArgs {
     /// The model file.
     model: PathBuf,
-    /// The object's position.
+    // The model holds its task: a task file given here is only checked against it.
+    #[command(flatten)]
+    task: TaskOption,
+    /// The object's position: the frame `p_o`.
     #[arg(long = "p-o", allow_hyphen_values = true)]
-    object: PositionArg,
-    /// The box's position.
+    object: Option<PositionArg>,
+    /// The box's position: the frame `p_f`.
     #[arg(long = "p-f", allow_hyphen_values = true)]
-    goal: PositionArg,
+    goal: Option<PositionArg>,
+    /// A task frame's position, `NAME=X,Y,Z` (repeat for each frame).
+    #[arg(long = "frame", value_name = "NAME=X,Y,Z", allow_hyphen_values = true)]
+    frames: Vec<FrameArg>,
     /// The hand's start; default where the model starts.
     #[arg(long, allow_hyphen_values = true)]
     start: Option<PositionArg>,
@@ -73,34 +80,28 @@ pub struct ReproduceArgs {
 /// demonstrations this allows ten times the demonstrated duration for adaptive time scaling.
 const MAX_STEPS_PER_SAMPLE: usize = 1;
 
-/// A reproduction against an ideal follower and what came of it.
+/// A reproduction against an ideal follower.
 pub struct Reproduction {
     pub steps: Vec<ReproductionStep>,
     pub frames: Vec<Vec<Point3<f64>>>,
-    pub outcome: ReproductionOutcome,
+    pub start: Point3<f64>,
     pub rate_hz: f64,
 }
 
-/// Runs the model's policy for the object at `object` and the box at `goal`, from `start` or the
-/// model's own start.
+/// Runs the model's policy for its task frames at `origins` (in the task's order: the object and
+/// the box for grab-and-place), from `start` or the model's own start.
 pub fn reproduce(
     model: &Model,
-    object: Point3<f64>,
-    goal: Point3<f64>,
+    origins: &[Point3<f64>],
     start: Option<Point3<f64>>,
     options: &ReproductionOptions,
 ) -> anyhow::Result<Reproduction> {
     let settings = options.settings();
-    let origins = [object, goal];
+    let mut policy = ReproductionPolicy::new(model, origins, settings)?;
     let start = match start {
         Some(s) => s,
-        None => {
-            TaskRegression::new(&model.gmm, &model.layout, &origins, settings.covariance)?
-                .target_at(0.0)?
-                .position
-        }
+        None => policy.task().clone().target_at(0.0)?.position,
     };
-    let mut policy = ReproductionPolicy::new(model, &origins, settings)?;
     let max_steps = model.aligned_length * MAX_STEPS_PER_SAMPLE;
     let steps = reproduce_ideal(&mut policy, start, max_steps)?;
     // Each frame's own prediction along the way, for plots and the trajectory file.
@@ -112,16 +113,20 @@ pub fn reproduce(
             Ok(task.frame_predictions().collect())
         })
         .collect::<anyhow::Result<_>>()?;
-    let outcome = ReproductionOutcome::of(&steps, start, object, goal);
     Ok(Reproduction {
         steps,
         frames,
-        outcome,
+        start,
         rate_hz: settings.rate_hz,
     })
 }
 
 impl Reproduction {
+    /// The grab-and-place measures: the grasp against `object`, the release against `goal`.
+    pub fn outcome(&self, object: Point3<f64>, goal: Point3<f64>) -> ReproductionOutcome {
+        ReproductionOutcome::of(&self.steps, self.start, object, goal)
+    }
+
     /// The trajectory as CSV: `t,x,y,z,grip` (the commands), then the time input, the gripper
     /// target, and each frame's prediction of the hand.
     pub fn write_csv(&self, model: &Model, path: &Path) -> anyhow::Result<()> {
@@ -163,17 +168,39 @@ impl Reproduction {
 
 pub fn run(args: ReproduceArgs) -> anyhow::Result<Output> {
     let ReproduceArgs {
-        model,
+        model: model_path,
+        task,
         object,
         goal,
+        frames,
         start,
         options,
         out,
     } = args;
-    let model = Model::read(&model)?;
-    let reproduction = reproduce(&model, object.0, goal.0, start.map(|s| s.0), &options)?;
+    let model = Model::read(&model_path)?;
+    if task.path.is_some() && task.task()? != model.task {
+        anyhow::bail!(
+            "{} was trained for the task `{}`, not the one of the task file",
+            model_path.display(),
+            model.task.name()
+        );
+    }
+    let origins = frame_positions(
+        &model.task,
+        &frames,
+        object.map(|p| p.0),
+        goal.map(|p| p.0),
+        |i| {
+            let name = &model.task.frames()[i].name;
+            anyhow::bail!("give the position of the frame `{name}` (--frame {name}=X,Y,Z)")
+        },
+    )?;
+    let reproduction = reproduce(&model, &origins, start.map(|s| s.0), &options)?;
     reproduction.write_csv(&model, &out)?;
-    let o = &reproduction.outcome;
+    if model.task != Task::grab_and_place() {
+        return Ok(events_output(&model, &origins, &reproduction, &out));
+    }
+    let o = &reproduction.outcome(origins[0], origins[1]);
     let text = format!(
         "{} steps at {} Hz written to {}\ngrasp {} from the object, release {} from the box, end {:.4} m from the box: {}\n",
         o.steps,
@@ -191,6 +218,44 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<Output> {
             "the reproduction FAILED (the trajectory is written for a look at why)".to_owned()
         }),
     })
+}
+
+/// What a reproduction of a task other than the default did, event by event.
+fn events_output(
+    model: &Model,
+    origins: &[Point3<f64>],
+    reproduction: &Reproduction,
+    out: &Path,
+) -> Output {
+    let policy = model.gripper_policy();
+    let o = EventsOutcome::of(
+        &reproduction.steps,
+        reproduction.start,
+        policy.events(),
+        origins,
+    );
+    let mut text = format!(
+        "{} steps at {} Hz written to {}\n",
+        o.steps,
+        reproduction.rate_hz,
+        out.display()
+    );
+    for (event, error) in model.task.arm().events.iter().zip(&o.event_errors_m) {
+        text += &format!(
+            "{:?} at {}: {} from where the demonstrations did it\n",
+            event.grip,
+            event.at,
+            distance_text(*error)
+        );
+    }
+    text += if o.success { "success\n" } else { "FAILED\n" };
+    Output {
+        text,
+        json: json!({"outcome": o, "out": out}),
+        failure: (!o.success).then(|| {
+            "the reproduction FAILED (the trajectory is written for a look at why)".to_owned()
+        }),
+    }
 }
 
 /// A distance in metres, or why there is none.

@@ -5,14 +5,15 @@ use std::path::PathBuf;
 
 use clap::Args;
 use embody::mission::report::k_table_text;
-use embody_lbd::{Training, TrainingSettings, train};
+use embody_lbd::{Task, Training, TrainingSettings, train};
 use serde_json::json;
 
 use super::Output;
 use super::align::AlignmentOptions;
 use super::args::{ModelOptions, ReadOptions};
 
-/// `embody lbd train DIR [--k N | --k auto --criterion aic|bic|loo] [--k-max 10] --out model.json`.
+/// `embody lbd train DIR [--task FILE] [--k N | --k auto --criterion aic|bic|loo] [--k-max 10]
+/// --out model.json`.
 #[derive(Args)]
 pub struct TrainArgs {
     /// Folder of demonstration CSV files (raw: they are aligned first).
@@ -28,14 +29,16 @@ pub struct TrainArgs {
     out: PathBuf,
 }
 
-/// Trains on `demos` with the command-line options.
+/// Trains on `demos` of `task` with the command-line options.
 pub fn train_with(
+    task: Task,
     demos: &[embody_lbd::Demonstration],
     alignment: &AlignmentOptions,
     model: &ModelOptions,
 ) -> anyhow::Result<Training> {
     let names: Vec<&str> = demos.iter().map(|d| d.name()).collect();
     let settings = TrainingSettings {
+        task,
         alignment: alignment.method()?,
         reference: alignment.reference_index(&names)?,
         k: model.k_choice(),
@@ -58,8 +61,9 @@ pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
         model,
         out,
     } = args;
-    let demos = read.read_folder(&dir)?;
-    let training = train_with(&demos, &alignment, &model)?;
+    let task = read.task.task()?;
+    let demos = read.read_folder(&task, &dir)?;
+    let training = train_with(task, &demos, &alignment, &model)?;
     training.model.write(&out)?;
     let selection = &training.model.selection;
     let criterion = selection.criterion;

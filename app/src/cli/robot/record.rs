@@ -1,6 +1,7 @@
-//! `embody record FILE [--p-o X,Y,Z] [--p-f X,Y,Z] [--rate 100]`: robot states to MCAP and the
-//! demonstration CSV until Ctrl-C (the arms are not commanded, so Baxter's zero-gravity
-//! kinesthetic demonstrations count). The object and the box default to what the robot knows.
+//! `embody record FILE [--task FILE] [--p-o X,Y,Z] [--p-f X,Y,Z] [--frame NAME=X,Y,Z …]
+//! [--rate 100]`: robot states to MCAP and the demonstration CSV until Ctrl-C (the arms are not
+//! commanded, so Baxter's zero-gravity kinesthetic demonstrations count). The task's frames (the
+//! object and the box by default) default to what the robot detects or knows.
 
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
@@ -10,7 +11,7 @@ use clap::Args;
 use embody::workstation::{RecordRequest, SessionEvent};
 
 use super::RobotTarget;
-use crate::cli::learning::args::PositionArg;
+use crate::cli::learning::args::{FrameArg, PositionArg, TaskOption};
 
 /// `embody record`.
 #[derive(Args)]
@@ -23,6 +24,11 @@ pub struct RecordArgs {
     /// The box's position (default: where the robot knows it, in the simulator).
     #[arg(long = "p-f", allow_hyphen_values = true)]
     goal: Option<PositionArg>,
+    /// A task frame's position, `NAME=X,Y,Z` (repeat for each frame to give).
+    #[arg(long = "frame", value_name = "NAME=X,Y,Z", allow_hyphen_values = true)]
+    frames: Vec<FrameArg>,
+    #[command(flatten)]
+    task: TaskOption,
     /// Samples per second.
     #[arg(long, default_value_t = 100.0)]
     rate: f64,
@@ -36,9 +42,12 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         file,
         object,
         goal,
+        frames,
+        task,
         rate,
         target,
     } = args;
+    let task = task.task()?;
     let stop = super::stop_on_ctrl_c()?;
     let session = target.session("/embody_record", false)?;
     session.start_recording(&RecordRequest {
@@ -46,6 +55,8 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         object: object.map(|p| p.0),
         goal: goal.map(|p| p.0),
         rate_hz: rate,
+        task,
+        frames: frames.into_iter().map(|f| (f.name, f.position)).collect(),
     })?;
     tracing::info!("recording; Ctrl-C stops");
     while !stop.load(Ordering::Relaxed) {
