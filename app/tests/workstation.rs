@@ -175,10 +175,19 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
         .reproduce(ReproduceRequest::new(Arc::new(training.model.clone())))
         .unwrap();
     let deadline = Instant::now() + Duration::from_secs(30);
-    while !matches!(session.status().activity, Activity::Reproducing(p) if p.step >= 10) {
-        assert!(Instant::now() < deadline, "{:?}", session.status());
+    let progress = loop {
+        match session.status().activity {
+            Activity::Reproducing(p) if p.step >= 10 => break p,
+            other => assert!(Instant::now() < deadline, "{other:?}"),
+        }
         std::thread::sleep(Duration::from_millis(20));
-    }
+    };
+    let commanded = progress
+        .commanded
+        .expect("a posture commanded while streaming");
+    // The sim's arm lags its command; the commanded posture is where the target is.
+    let off = (commanded - progress.target).norm();
+    assert!(off < 0.01, "the commanded hand is {off} m from the target");
     assert!(
         session
             .reproduce(ReproduceRequest::new(Arc::new(training.model.clone())))

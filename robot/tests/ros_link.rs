@@ -380,3 +380,69 @@ fn camera_frames_and_intrinsics_arrive_from_a_rostopic_peer() {
     let info = frame.info.unwrap();
     assert_eq!((info.width, info.height, info.k[0]), (1280, 800, 406.0));
 }
+
+#[test]
+fn a_camera_chosen_while_running_is_subscribed_and_the_last_one_dropped() {
+    let Some(core) = util::Roscore::start() else {
+        return;
+    };
+    let head = "/cameras/head_camera/image";
+    let xtion = "/camera/rgb/image_color";
+    let link = RosLink::connect(RosLinkConfig {
+        ros: RosConfig::with_master(&core.uri(), "/embody"),
+        camera_topic: Some(head.to_owned()),
+        ..RosLinkConfig::default()
+    })
+    .unwrap();
+    let _head = core.spawn_peer(
+        "rostopic",
+        &[
+            "pub",
+            "-r",
+            "10",
+            "/cameras/head_camera/image/compressed",
+            "sensor_msgs/CompressedImage",
+            "{header: {frame_id: head_camera}, format: jpeg, data: [255, 216]}",
+        ],
+    );
+    let _xtion = core.spawn_peer(
+        "rostopic",
+        &[
+            "pub",
+            "-r",
+            "10",
+            xtion,
+            "sensor_msgs/Image",
+            "{header: {frame_id: camera_rgb_optical_frame}, height: 1, width: 2, \
+             encoding: rgb8, step: 6, data: [1, 2, 3, 4, 5, 6]}",
+        ],
+    );
+    util::wait_for(Duration::from_secs(15), || link.latest_frame(head))
+        .expect("no frame from the head camera");
+    let names = util::wait_for(Duration::from_secs(15), || {
+        Some(link.camera_names()).filter(|names| names.len() == 2)
+    })
+    .expect("the master's second image topic is not offered");
+    assert_eq!(names, [head, xtion], "the chosen camera comes first");
+
+    link.choose_camera(xtion);
+    let frame = util::wait_for(Duration::from_secs(15), || link.latest_frame(xtion))
+        .expect("no frame from the camera chosen");
+    assert_eq!(frame.frame_id, "camera_rgb_optical_frame");
+    assert_eq!(*frame.data, vec![1, 2, 3, 4, 5, 6]);
+    assert_eq!(link.latest_frame(head), None);
+    assert_eq!(link.camera_names()[0], xtion);
+    let unsubscribed = util::wait_for(Duration::from_secs(10), || {
+        let info = core.run(
+            "rostopic",
+            &["info", "/cameras/head_camera/image/compressed"],
+            Duration::from_secs(10),
+        );
+        let info = String::from_utf8_lossy(&info.stdout).into_owned();
+        (!info.split("Subscribers:").nth(1)?.contains("/embody ")).then_some(())
+    });
+    assert!(
+        unsubscribed.is_some(),
+        "the head camera's subscription stays on the master"
+    );
+}

@@ -353,6 +353,8 @@ impl Workstation {
             ui.label("The camera view could not start.");
             return;
         };
+        // A choice the robot does not offer (yet: a ROS master's image topics are listed a
+        // moment after connecting) is kept while the first camera on offer is shown.
         let names = cameras.camera_names();
         let current = self
             .choices
@@ -368,10 +370,15 @@ impl Workstation {
             .selected_text(&camera)
             .show_ui(ui, |ui| {
                 for name in &names {
-                    ui.selectable_value(&mut camera, name.clone(), name);
+                    if ui
+                        .selectable_value(&mut camera, name.clone(), name)
+                        .clicked()
+                    {
+                        self.choices.camera = Some(name.clone());
+                    }
                 }
             });
-        self.choices.camera = Some(camera.clone());
+        cameras.choose_camera(&camera);
         let (pan, live) = match &self.replay {
             Some(player) => (player.state().head.pan, false),
             None => (self.status.state.as_ref().map_or(0.0, |s| s.head.pan), true),

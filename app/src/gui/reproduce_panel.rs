@@ -1,5 +1,5 @@
 //! Reproduction: the object and box, the rate and adaptive time scaling, Reproduce and Clear the
-//! table, progress and the per-step timing, and live plots of target against hand.
+//! table, progress and the per-step timing, and live plots of target, commanded and hand.
 
 use std::time::Instant;
 
@@ -169,10 +169,11 @@ fn outcome_text(result: &ReproductionResult) -> Result<String, String> {
     }
 }
 
-/// Target against hand during a reproduction.
+/// Target, commanded posture and hand during a reproduction.
 pub(super) struct ReproductionPlots {
     start: Instant,
     target: [Series; 3],
+    commanded: [Series; 3],
     hand: [Series; 3],
     step_ms: Series,
     path: Vec<Point3<f64>>,
@@ -184,6 +185,7 @@ impl Default for ReproductionPlots {
         Self {
             start: Instant::now(),
             target: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
+            commanded: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
             hand: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
             step_ms: Series::new(WINDOW_SECS),
             path: Vec::new(),
@@ -216,6 +218,9 @@ impl ReproductionPlots {
         let t = self.start.elapsed().as_secs_f64();
         for axis in 0..3 {
             self.target[axis].push(t, p.target[axis]);
+            if let Some(commanded) = p.commanded {
+                self.commanded[axis].push(t, commanded[axis]);
+            }
             self.hand[axis].push(t, p.hand[axis]);
         }
         self.step_ms.push(t, p.timing.total_secs() * 1e3);
@@ -234,6 +239,10 @@ impl ReproductionPlots {
                     .x_axis_label("s")
                     .show(ui, |plot| {
                         plot.line(egui_plot::Line::new("target", self.target[axis].drawn()));
+                        plot.line(egui_plot::Line::new(
+                            "commanded",
+                            self.commanded[axis].drawn(),
+                        ));
                         plot.line(egui_plot::Line::new("hand", self.hand[axis].drawn()));
                     });
             }

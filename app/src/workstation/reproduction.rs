@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings, TimeScaling};
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
-    Goal, GripperCommand, IkConfig, IkTarget, ObjectSupport, Pose, Reach, RobotState, SessionEntry,
-    Side, SubtaskEvent, gripper_pointing_down,
+    Goal, GripperCommand, IkConfig, IkTarget, JointCommand, ObjectSupport, Pose, Reach, RobotState,
+    SessionEntry, Side, SubtaskEvent, gripper_pointing_down,
 };
 use nalgebra::Point3;
 
@@ -357,12 +357,26 @@ pub(super) fn reproduce(
             command_secs: cycle.timing.command_secs,
         };
         timings.push(timing);
+        let commanded = cycle
+            .sent
+            .as_ref()
+            .and_then(|sent| match sent.right.joints {
+                JointCommand::Position(q) => Some(
+                    ctx.baxter
+                        .endpoint_in_base(Side::Right, &q)
+                        .translation
+                        .vector
+                        .into(),
+                ),
+                JointCommand::Hold => None,
+            });
         report(ReproductionProgress {
             step: steps,
             fraction: step.time_input / length,
             grip: step.grip,
             hand,
             target: step.target.position,
+            commanded,
             reach,
             timing,
         });

@@ -105,6 +105,9 @@ pub struct ReproductionProgress {
     pub hand: Point3<f64>,
     /// The step's hand target, base frame.
     pub target: Point3<f64>,
+    /// Where the posture commanded this step puts the hand (forward kinematics), base frame;
+    /// `None` while the arm holds.
+    pub commanded: Option<Point3<f64>>,
     /// Whether the target was in reach.
     pub reach: Reach,
     /// The last step's timing.

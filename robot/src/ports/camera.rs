@@ -64,6 +64,11 @@ pub trait CameraSource: Send + Sync {
     /// is the default.
     fn camera_names(&self) -> Vec<String>;
 
+    /// Makes `camera` the one delivered, where a source delivers one camera at a time (over ROS
+    /// each camera is a subscription). A source that has every camera's frames at hand, as the
+    /// simulator does, needs nothing.
+    fn choose_camera(&self, _camera: &str) {}
+
     /// The newest frame of `camera`, `None` before the first.
     fn latest_frame(&self, camera: &str) -> Option<CameraFrame>;
 }

@@ -18,6 +18,23 @@ pub fn camera_topics(topic: &str) -> (String, String, String) {
     (topic.to_owned(), format!("{topic}/compressed"), info)
 }
 
+/// The image topics among `published` (topic, type): each `sensor_msgs/Image`, and the parent
+/// of each `<topic>/compressed` `sensor_msgs/CompressedImage` (a camera that publishes only
+/// compressed frames), sorted, once each.
+pub fn image_topics(published: &[(String, String)]) -> Vec<String> {
+    let mut topics: Vec<String> = published
+        .iter()
+        .filter_map(|(topic, kind)| match kind.as_str() {
+            "sensor_msgs/Image" => Some(topic.clone()),
+            "sensor_msgs/CompressedImage" => topic.strip_suffix("/compressed").map(str::to_owned),
+            _ => None,
+        })
+        .collect();
+    topics.sort();
+    topics.dedup();
+    topics
+}
+
 fn stamp(header: &super::msg::std_msgs::Header) -> f64 {
     f64::from(header.stamp.secs) + f64::from(header.stamp.nsecs) * 1e-9
 }
@@ -163,6 +180,29 @@ mod tests {
                 "/cameras/head_camera/image/compressed".to_owned(),
                 "/cameras/head_camera/camera_info".to_owned()
             )
+        );
+    }
+
+    #[test]
+    fn image_topics_are_the_raw_ones_and_the_parents_of_compressed_ones() {
+        let published = [
+            (
+                "/cameras/head_camera/image/compressed",
+                "sensor_msgs/CompressedImage",
+            ),
+            ("/cameras/head_camera/camera_info", "sensor_msgs/CameraInfo"),
+            ("/camera/rgb/image_color", "sensor_msgs/Image"),
+            (
+                "/camera/rgb/image_color/compressed",
+                "sensor_msgs/CompressedImage",
+            ),
+            ("/odd_jpeg", "sensor_msgs/CompressedImage"),
+            ("/robot/joint_states", "sensor_msgs/JointState"),
+        ]
+        .map(|(topic, kind)| (topic.to_owned(), kind.to_owned()));
+        assert_eq!(
+            image_topics(&published),
+            ["/camera/rgb/image_color", "/cameras/head_camera/image"]
         );
     }
 

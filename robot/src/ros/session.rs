@@ -152,6 +152,23 @@ impl RosNode {
         Ok(subscriber)
     }
 
+    /// Takes `topics` out of what is registered again after a master restart: their
+    /// subscriptions were dropped (roslibrust unregisters a dropped subscriber itself).
+    pub(crate) fn forget_subscriptions(&self, topics: &[&str]) {
+        self.registered
+            .lock()
+            .subscribers
+            .retain(|(topic, _)| !topics.contains(&topic.as_str()));
+    }
+
+    /// Every (topic, type) published on the master.
+    pub(crate) async fn published_topics(&self) -> Result<Vec<(String, String)>, String> {
+        self.master
+            .get_published_topics("")
+            .await
+            .map_err(|e| format!("asking the master for its topics: {e}"))
+    }
+
     /// Serves `service` with `server`.
     pub(crate) async fn advertise_service<T, F>(
         &self,

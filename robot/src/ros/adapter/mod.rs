@@ -10,6 +10,7 @@
 //! [`RosLinkConfig::stale_after`], or while the master is gone (the node and its connections
 //! stay, and are registered again when a master answers).
 
+mod cameras;
 mod ik_client;
 mod receiving;
 mod streaming;
@@ -23,6 +24,7 @@ use roslibrust::ros1::{NodeHandle, ServiceClient};
 
 use crate::ros::session::ConnectionSlot;
 
+use self::cameras::Cameras;
 use self::receiving::{Rates, Received};
 use self::streaming::{Outgoing, push_gripper, run_session};
 use crate::ros::msg::baxter_core_msgs;
@@ -51,8 +53,8 @@ pub struct RosLinkConfig {
     pub camera: CameraMount,
     /// Longest wait for Baxter's IK service. Default 1 s.
     pub ik_timeout: Duration,
-    /// The camera's image topic (e.g. `/cameras/head_camera/image`); `None` subscribes to no
-    /// camera. Default `None`.
+    /// The camera's image topic at the start (e.g. `/cameras/head_camera/image`); `None`
+    /// subscribes to none until one is chosen ([`CameraSource::choose_camera`]). Default `None`.
     pub camera_topic: Option<String>,
     /// Calibrate grippers that report uncalibrated (Baxter refuses `go` until then). Default
     /// true; the recorder turns it off, as it sends nothing.
@@ -80,6 +82,7 @@ struct Shared {
     connection: ConnectionSlot,
     rates: Rates,
     received: Mutex<Received>,
+    cameras: Cameras,
     /// Every arm state, for recorders.
     states: StateFanout,
     /// `/robot/joint_states` messages the subscriber's queue lost.
@@ -123,6 +126,7 @@ impl RosLink {
             connection: Arc::clone(&connection),
             rates: Rates::default(),
             received: Mutex::new(Received::new(RobotState::at_rest(&baxter, 0.0))),
+            cameras: Cameras::new(config.camera_topic.clone()),
             states: StateFanout::with_upstream(Arc::clone(&joint_states_dropped)),
             joint_states_dropped,
             outgoing: Mutex::new(Outgoing::default()),
@@ -262,18 +266,21 @@ impl StateStream for RosLink {
 }
 
 impl CameraSource for RosLink {
+    /// The chosen image topic first, then the master's other image topics.
     fn camera_names(&self) -> Vec<String> {
-        self.shared.config.camera_topic.iter().cloned().collect()
+        self.shared.cameras.names()
+    }
+
+    /// Subscribes to `camera`'s topics instead of the last choice's.
+    fn choose_camera(&self, camera: &str) {
+        self.shared.cameras.choose(camera);
     }
 
     fn latest_frame(&self, camera: &str) -> Option<CameraFrame> {
-        if self.shared.config.camera_topic.as_deref() != Some(camera) {
+        if self.shared.cameras.chosen().as_deref() != Some(camera) {
             return None;
         }
-        let received = self.shared.received.lock();
-        let mut frame = received.camera_frame.clone()?;
-        frame.info.clone_from(&received.camera_info);
-        Some(frame)
+        self.shared.received.lock().camera.frame(camera)
     }
 }
 
@@ -329,9 +336,9 @@ impl StatusSource for RosLink {
                 per_sec: rates.objects.per_sec(),
             },
         ];
-        if let Some(topic) = &self.shared.config.camera_topic {
+        if let Some(topic) = self.shared.cameras.chosen() {
             rates.push(MessageRate {
-                name: topic.clone(),
+                name: topic,
                 per_sec: self.shared.rates.camera.per_sec(),
             });
         }

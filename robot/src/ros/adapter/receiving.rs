@@ -7,12 +7,13 @@ use std::time::{Duration, Instant};
 use tokio::task::JoinSet;
 
 use super::Shared;
+use super::cameras::CameraSlot;
 use super::streaming::push_gripper;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, sensor_msgs, tf2_msgs};
 use crate::ros::receive::{self, Skipped};
 use crate::ros::session::RosNode;
-use crate::ros::{GripperRequest, camera, convert, names, objects};
-use crate::{CameraFrame, CameraInfo, Pose, RateMeter, RobotState, Side};
+use crate::ros::{GripperRequest, convert, names, objects};
+use crate::{Pose, RateMeter, RobotState, Side};
 
 /// `/robot/joint_states` queue: 2 s at Baxter's 100 Hz, for a receiving task that stalls.
 const JOINT_STATE_QUEUE: usize = 200;
@@ -33,8 +34,8 @@ pub(super) struct Received {
     pub(super) object_ids: Vec<u32>,
     /// Each object's latest pose in the base frame, from `/tf`.
     pub(super) object_poses: BTreeMap<u32, Pose>,
-    pub(super) camera_frame: Option<CameraFrame>,
-    pub(super) camera_info: Option<CameraInfo>,
+    /// The chosen camera's latest frame and calibration.
+    pub(super) camera: CameraSlot,
 }
 
 impl Received {
@@ -46,8 +47,7 @@ impl Received {
             calibrate_requested_at: [None, None],
             object_ids: Vec::new(),
             object_poses: BTreeMap::new(),
-            camera_frame: None,
-            camera_info: None,
+            camera: CameraSlot::default(),
         }
     }
 }
@@ -121,9 +121,6 @@ pub(super) async fn subscribe_state(
         }
     })
     .await?;
-    if let Some(topic) = &shared.config.camera_topic {
-        subscribe_camera(node, shared, tasks, topic).await?;
-    }
     // Last: while roslibrust sets up connections, messages of those already set up stall
     // (seen as gaps of up to 1 s on two cores), so the state flows once the rest is set up.
     let sub = node
@@ -155,39 +152,5 @@ pub(super) async fn subscribe_state(
             }
         },
     ));
-    Ok(())
-}
-
-async fn subscribe_camera(
-    node: &RosNode,
-    shared: &Arc<Shared>,
-    tasks: &mut JoinSet<String>,
-    topic: &str,
-) -> Result<(), String> {
-    let (raw, compressed, info) = camera::camera_topics(topic);
-    let s = Arc::clone(shared);
-    receive::listen::<sensor_msgs::CompressedImage>(node, tasks, &compressed, move |msg| {
-        s.rates.camera.tick();
-        s.received.lock().camera_frame = Some(camera::frame_from_compressed(msg));
-    })
-    .await?;
-    let s = Arc::clone(shared);
-    receive::listen::<sensor_msgs::Image>(node, tasks, &raw.clone(), move |msg| {
-        match camera::frame_from_raw(msg) {
-            Some(frame) => {
-                s.rates.camera.tick();
-                s.received.lock().camera_frame = Some(frame);
-            }
-            None => tracing::warn!(topic = %raw, "ignored an image shorter than step x height"),
-        }
-    })
-    .await?;
-    let s = Arc::clone(shared);
-    receive::listen::<sensor_msgs::CameraInfo>(node, tasks, &info, move |msg| {
-        if let Some(info) = camera::camera_info(&msg) {
-            s.received.lock().camera_info = Some(info);
-        }
-    })
-    .await?;
     Ok(())
 }

@@ -9,6 +9,7 @@ use roslibrust::ros1::Publisher;
 use tokio::task::JoinSet;
 
 use super::Shared;
+use super::cameras::follow_choice;
 use super::receiving::subscribe_state;
 use crate::ros::msg::{baxter_core_msgs, geometry_msgs, std_msgs};
 use crate::ros::session::RosNode;
@@ -44,6 +45,7 @@ pub(super) async fn run_session(node: Arc<RosNode>, shared: Arc<Shared>) -> Resu
     let mut tasks = JoinSet::new();
     let publishers = CommandPublishers::advertise(&node).await?;
     subscribe_state(&node, &shared, &mut tasks).await?;
+    tasks.spawn(follow_choice(Arc::clone(&node), Arc::clone(&shared)));
     {
         let mut received = shared.received.lock();
         received.calibrate_requested_at = [None, None];
