@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable as _;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
 use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
 use embody_lbd::{ReadSettings, read_demonstration};
@@ -53,7 +53,11 @@ fn step_until(
         if done(harness) {
             return;
         }
-        assert!(Instant::now() < deadline, "{what} within {limit:?}");
+        assert!(
+            Instant::now() < deadline,
+            "{what} within {limit:?}; the session: {:?}",
+            harness.state().session().status()
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
 }
@@ -80,6 +84,11 @@ fn record_then_stop_writes_a_demonstration_that_loads_back_and_replays() {
     let Some(mut harness) = workstation("gui_record", dir.path(), 0.0) else {
         return;
     };
+    harness.step();
+    // Teleoperating, so that the recording holds the operator's input and the commands too.
+    harness.get_by_label("Teleoperate").click();
+    // The teleop section grows under the click: let the layout settle before the next one.
+    harness.step();
     harness.step();
     harness.get_by_label("Record").click();
     step_until(
@@ -113,6 +122,10 @@ fn record_then_stop_writes_a_demonstration_that_loads_back_and_replays() {
     let mcap = dir.path().join("demos/demo-001.mcap");
     assert!(mcap.exists());
 
+    harness.get_by_label("Stop teleoperation").click();
+    harness.step();
+    harness.step();
+
     // Replay it: the views and plots show the recording, the timeline steps through it.
     let field = harness.get_by_role_and_label(egui::accesskit::Role::TextInput, "Recording");
     field.focus();
@@ -120,7 +133,24 @@ fn record_then_stop_writes_a_demonstration_that_loads_back_and_replays() {
     harness.step();
     harness.get_by_label("Open recording").click();
     harness.step();
-    assert!(shows(&harness, "states, cameras"), "the recording opened");
+    let opened = harness
+        .query_all_by_label_contains("operator frames")
+        .next()
+        .and_then(|node| node.accesskit_node().value())
+        .expect("the recording opened");
+    // "…, 320 states, 150 operator frames, 30 commands, …": the number before `what`.
+    let count = |what: &str| -> usize {
+        let before = opened.split(what).next().unwrap_or_default();
+        before
+            .rsplit(' ')
+            .next()
+            .and_then(|n| n.parse().ok())
+            .unwrap_or(0)
+    };
+    assert!(
+        count(" operator frames") > 0 && count(" commands") > 0,
+        "the recording opened with the operator's input and the commands: {opened}"
+    );
     harness.get_by_label("Teleop plots").click();
     harness.get_by_label("Step forward").click();
     harness.step();

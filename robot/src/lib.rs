@@ -32,6 +32,8 @@ mod pose;
 #[cfg(feature = "ros")]
 mod recorder;
 #[cfg(feature = "ros")]
+mod recording_json;
+#[cfg(feature = "ros")]
 mod recover;
 #[cfg(feature = "ros")]
 mod replay;

@@ -32,11 +32,11 @@ use nalgebra::Point3;
 use roslibrust::RosMessageType;
 use serde_json::json;
 
+use crate::recording_json::{COMMANDS_TOPIC, OPERATOR_TOPIC, command_to_json, operator_to_json};
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
 use crate::ros::{camera, convert, names};
 use crate::{
-    CameraFrame, DetectedObject, JointCommand, OperatorFrame, Pose, RobotCommand, RobotState, Side,
-    SubtaskEvent,
+    CameraFrame, DetectedObject, OperatorFrame, RobotCommand, RobotState, Side, SubtaskEvent,
 };
 
 /// Settings of a [`Recorder`].
@@ -457,7 +457,7 @@ impl Writer {
             cameras: BTreeMap::new(),
             operator: json_channel(
                 &mut mcap,
-                "/embody/operator",
+                OPERATOR_TOPIC,
                 "embody/OperatorFrame",
                 &json_schema(&format!(
                     r#""t":{{"type":"number"}},"head":{POSE_SCHEMA},"left":{{"type":["object","null"]}},"right":{{"type":["object","null"]}}"#
@@ -466,7 +466,7 @@ impl Writer {
             .map_err(mcap_error)?,
             commands: json_channel(
                 &mut mcap,
-                "/embody/commands",
+                COMMANDS_TOPIC,
                 "embody/RobotCommand",
                 &json_schema(
                     r#""left":{"type":"object"},"right":{"type":"object"},"head":{"type":["object","null"]}"#,
@@ -671,8 +671,8 @@ impl Writer {
                 };
                 return self.write(channel, &message, log_time);
             }
-            SessionEntry::Operator(frame) => (self.channels.operator, operator_json(frame)),
-            SessionEntry::Command(command) => (self.channels.commands, command_json(command)),
+            SessionEntry::Operator(frame) => (self.channels.operator, operator_to_json(frame)),
+            SessionEntry::Command(command) => (self.channels.commands, command_to_json(command)),
             SessionEntry::Detections(objects) => (
                 self.channels.detections,
                 json!({"objects": objects.iter().map(|o| json!({
@@ -733,52 +733,6 @@ fn json_channel(
 ) -> Result<u16, mcap::McapError> {
     let schema = mcap.add_schema(schema_name, "jsonschema", schema.as_bytes())?;
     mcap.add_channel(schema, topic, "json", &BTreeMap::new())
-}
-
-fn pose_json(pose: &Pose) -> serde_json::Value {
-    let q = pose.rotation.coords;
-    json!({
-        "position": pose.translation.vector.as_slice(),
-        "orientation_xyzw": [q.x, q.y, q.z, q.w],
-    })
-}
-
-fn operator_json(frame: &OperatorFrame) -> serde_json::Value {
-    let hand = |side| {
-        frame.hand(side).map(|h| {
-            json!({
-                "pose": pose_json(&h.pose),
-                "grip": h.grip,
-                "trigger": h.trigger,
-                "touchpad": h.touchpad,
-                "menu": h.menu,
-            })
-        })
-    };
-    json!({
-        "t": frame.t,
-        "head": pose_json(&frame.head),
-        "left": hand(Side::Left),
-        "right": hand(Side::Right),
-    })
-}
-
-fn command_json(command: &RobotCommand) -> serde_json::Value {
-    let arm = |side| {
-        let part = command.arm(side);
-        json!({
-            "joints": match part.joints {
-                JointCommand::Hold => serde_json::Value::from("hold"),
-                JointCommand::Position(q) => json!(q.to_array()),
-            },
-            "gripper": part.gripper.map(|g| g.position),
-        })
-    };
-    json!({
-        "left": arm(Side::Left),
-        "right": arm(Side::Right),
-        "head": command.head.map(|h| json!({"pan": h.pan, "speed_ratio": h.speed_ratio})),
-    })
 }
 
 /// Nanoseconds since the epoch as a ROS time.
@@ -914,7 +868,7 @@ mod tests {
         };
         let operator = OperatorFrame {
             t: 0.25,
-            head: Pose::identity(),
+            head: crate::Pose::identity(),
             left: None,
             right: None,
         };

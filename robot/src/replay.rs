@@ -1,6 +1,6 @@
 //! A session recording read back for replay: the robot states as the recorder wrote them
-//! (joints, endpoints, grippers on their ROS topics) and every camera's images, each on the
-//! recording's clock (seconds from its first message). A recording cut off (no footer) reads up
+//! (joints, endpoints, grippers on their ROS topics), every camera's images, the operator's input
+//! and the commands sent, each on the recording's clock (seconds from its first message). A recording cut off (no footer) reads up
 //! to its last whole chunk.
 
 use std::collections::BTreeMap;
@@ -8,9 +8,10 @@ use std::path::{Path, PathBuf};
 
 use roslibrust::RosMessageType;
 
+use crate::recording_json;
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
 use crate::ros::{camera, convert, names};
-use crate::{Baxter, CameraFrame, RobotState, Side};
+use crate::{Baxter, CameraFrame, OperatorFrame, RobotCommand, RobotState, Side};
 
 /// Why a recording cannot be replayed.
 #[derive(Debug, thiserror::Error)]
@@ -49,6 +50,10 @@ pub struct Replay {
     states: Vec<(f64, RobotState)>,
     /// Per camera, its frames and when each was recorded.
     cameras: BTreeMap<String, Vec<(f64, CameraFrame)>>,
+    /// The operator's input, when each was recorded.
+    operator: Vec<(f64, OperatorFrame)>,
+    /// The commands sent, when each was recorded.
+    commands: Vec<(f64, RobotCommand)>,
     /// Messages that did not decode, left out (a peer's bad message recorded as received).
     pub undecoded: usize,
 }
@@ -68,6 +73,8 @@ impl Replay {
             path: path.to_owned(),
             states: Vec::new(),
             cameras: BTreeMap::new(),
+            operator: Vec::new(),
+            commands: Vec::new(),
             undecoded: 0,
         };
         let mut first_ns = None;
@@ -129,6 +136,12 @@ impl Replay {
                 .entry(name.to_owned())
                 .or_default()
                 .push((t, camera::frame_from_compressed(msg)));
+        } else if topic == recording_json::OPERATOR_TOPIC {
+            self.operator
+                .push((t, recording_json::operator_from_json(data)?));
+        } else if topic == recording_json::COMMANDS_TOPIC {
+            self.commands
+                .push((t, recording_json::command_from_json(data)?));
         }
         Some(())
     }
@@ -147,6 +160,16 @@ impl Replay {
     pub fn state_at(&self, t: f64) -> &RobotState {
         let i = self.states.partition_point(|(s, _)| *s <= t);
         &self.states[i.saturating_sub(1)].1
+    }
+
+    /// The operator's input (headset or desktop operator) and when each was recorded.
+    pub fn operator(&self) -> &[(f64, OperatorFrame)] {
+        &self.operator
+    }
+
+    /// The commands sent to the robot and when each was recorded.
+    pub fn commands(&self) -> &[(f64, RobotCommand)] {
+        &self.commands
     }
 
     /// The cameras recorded.
@@ -228,6 +251,20 @@ mod tests {
                     })
                     .unwrap();
             }
+            if i == 20 {
+                let operator = OperatorFrame {
+                    t: 3.5,
+                    head: crate::Pose::identity(),
+                    left: None,
+                    right: None,
+                };
+                recorder
+                    .record_entry(SessionEntry::Operator(operator))
+                    .unwrap();
+                recorder
+                    .record_entry(SessionEntry::Command(RobotCommand::HOLD))
+                    .unwrap();
+            }
             std::thread::sleep(std::time::Duration::from_millis(2));
         }
         recorder.finish().unwrap();
@@ -253,6 +290,11 @@ mod tests {
             replay.frame_at("head_camera", end).unwrap().data.as_slice(),
             [0xff, 0xd8, 0xff]
         );
+        let (at, operator) = replay.operator()[0];
+        assert_eq!((replay.operator().len(), operator.t), (1, 3.5));
+        assert!(at > replay.states()[19].0 - 1e-9, "recorded after state 20");
+        assert_eq!(replay.commands().len(), 1);
+        assert_eq!(replay.commands()[0].1, RobotCommand::HOLD);
     }
 
     #[test]

@@ -401,7 +401,7 @@ impl Workstation {
         match self.choices.plot_tab {
             PlotTab::Teleop => match &self.replay {
                 Some(player) => player.show_plots(ui),
-                None => self.teleop_plots.show(ui),
+                None => self.teleop_plots.show(ui, None),
             },
             PlotTab::Demonstrations => self.demo_plots(ui),
             PlotTab::Learning => self.learning_plots(ui),

@@ -1,12 +1,11 @@
-//! Replay: a recording (MCAP) played back in the 3D view, the camera view and the plots, with a
-//! timeline to scrub, play, pause and step.
+//! Replay: a recording (MCAP) played back in the 3D view, the camera view and the teleop plots
+//! (the commands and the operator's input against the robot), with a timeline to scrub, play,
+//! pause and step.
 
-use embody_robot::{CameraFrame, CameraSource, Replay, RobotState, Side};
+use embody_robot::{Baxter, CameraFrame, CameraSource, Replay, RobotState};
 
+use super::teleop_panel::TeleopPlots;
 use super::{Workstation, show_notice};
-
-/// Points per curve in the replay plots.
-const CURVE_POINTS: usize = 600;
 
 /// An open recording and where in it the panels are.
 pub(super) struct ReplayPlayer {
@@ -14,34 +13,17 @@ pub(super) struct ReplayPlayer {
     /// Seconds from the recording's start.
     t: f64,
     playing: bool,
-    /// Per arm (left, right) and axis the endpoint over the whole recording, then the head pan.
-    endpoint: [[Vec<[f64; 2]>; 3]; 2],
-    head: Vec<[f64; 2]>,
+    /// The teleop plots of the whole recording.
+    plots: TeleopPlots,
 }
 
 impl ReplayPlayer {
-    fn new(replay: Replay) -> Self {
-        let states = replay.states();
-        let stride = states.len().div_ceil(CURVE_POINTS).max(1);
-        let curve = |f: &dyn Fn(&RobotState) -> f64| -> Vec<[f64; 2]> {
-            states
-                .iter()
-                .step_by(stride)
-                .map(|(t, s)| [*t, f(s)])
-                .collect()
-        };
-        let endpoint = Side::BOTH.map(|side| {
-            std::array::from_fn(|axis| {
-                curve(&|s| s.arm(side).endpoint_in_base.translation.vector[axis])
-            })
-        });
-        let head = curve(&|s| s.head.pan);
+    fn new(replay: Replay, baxter: &Baxter) -> Self {
         Self {
+            plots: TeleopPlots::of_recording(&replay, baxter),
             replay,
             t: 0.0,
             playing: false,
-            endpoint,
-            head,
         }
     }
 
@@ -81,32 +63,7 @@ impl ReplayPlayer {
     }
 
     pub(super) fn show_plots(&self, ui: &mut egui::Ui) {
-        ui.columns(4, |columns| {
-            for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-                let ui = &mut columns[axis];
-                ui.label(format!("Recorded endpoint {name}, m"));
-                egui_plot::Plot::new(format!("replay {name}"))
-                    .legend(egui_plot::Legend::default())
-                    .x_axis_label("s")
-                    .show(ui, |plot| {
-                        for side in Side::BOTH {
-                            plot.line(egui_plot::Line::new(
-                                format!("{side:?} arm").to_lowercase(),
-                                self.endpoint[side as usize][axis].clone(),
-                            ));
-                        }
-                        plot.vline(egui_plot::VLine::new("now", self.t));
-                    });
-            }
-            let ui = &mut columns[3];
-            ui.label("Recorded head pan, rad");
-            egui_plot::Plot::new("replay head")
-                .x_axis_label("s")
-                .show(ui, |plot| {
-                    plot.line(egui_plot::Line::new("head pan", self.head.clone()));
-                    plot.vline(egui_plot::VLine::new("now", self.t));
-                });
-        });
+        self.plots.show(ui, Some(self.t));
     }
 }
 
@@ -184,13 +141,16 @@ impl Workstation {
                     String::new()
                 };
                 self.notices.replay = Some(Ok(format!(
-                    "{}: {:.1} s, {} states, cameras: {}{skipped}",
+                    "{}: {:.1} s, {} states, {} operator frames, {} commands, cameras: \
+                     {}{skipped}",
                     path.display(),
                     replay.duration_secs(),
                     replay.states().len(),
+                    replay.operator().len(),
+                    replay.commands().len(),
                     replay.camera_names().join(", ")
                 )));
-                self.replay = Some(ReplayPlayer::new(replay));
+                self.replay = Some(ReplayPlayer::new(replay, self.session.baxter()));
             }
             Err(e) => self.notices.replay = Some(Err(e.to_string())),
         }

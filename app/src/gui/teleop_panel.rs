@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use embody_robot::{OperatorFrame, Reach, Side, head_yaw};
+use embody_robot::{Baxter, JointCommand, OperatorFrame, Reach, Replay, Side, head_yaw};
 
 use super::desktop_operator::{
     GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
@@ -140,11 +140,15 @@ fn reach_text(reach: &Reach, clamped: bool) -> String {
     }
 }
 
-/// Input against the robot, per axis of each arm and for the head.
+/// Input against the robot, per axis of each arm and for the head: live while teleoperating, or
+/// a whole recording in replay.
 pub(super) struct TeleopPlots {
     start: Instant,
-    /// Per arm and axis: the endpoint target, and the endpoint.
-    target: [[Series; 3]; 2],
+    /// What drives each arm: the IK target live; in a replay, where the recorded commands put
+    /// the hand (the recording keeps the postures sent, not the targets).
+    input_name: &'static str,
+    /// Per arm and axis: the input, and the endpoint.
+    input: [[Series; 3]; 2],
     endpoint: [[Series; 3]; 2],
     head_input: Series,
     head_pan: Series,
@@ -155,20 +159,55 @@ pub(super) struct TeleopPlots {
 
 impl Default for TeleopPlots {
     fn default() -> Self {
-        let series = || std::array::from_fn(|_| std::array::from_fn(|_| Series::new(WINDOW_SECS)));
-        Self {
-            start: Instant::now(),
-            target: series(),
-            endpoint: series(),
-            head_input: Series::new(WINDOW_SECS),
-            head_pan: Series::new(WINDOW_SECS),
-            lags: ([None, None], None),
-            estimated_at: 0.0,
-        }
+        Self::new("target", WINDOW_SECS)
     }
 }
 
 impl TeleopPlots {
+    fn new(input_name: &'static str, window_secs: f64) -> Self {
+        let series = || std::array::from_fn(|_| std::array::from_fn(|_| Series::new(window_secs)));
+        Self {
+            start: Instant::now(),
+            input_name,
+            input: series(),
+            endpoint: series(),
+            head_input: Series::new(window_secs),
+            head_pan: Series::new(window_secs),
+            lags: ([None, None], None),
+            estimated_at: 0.0,
+        }
+    }
+
+    /// The whole of `replay`: the commanded postures' hands against the endpoints, the
+    /// operator's head yaw against the head pan, with the lags over the recording.
+    pub(super) fn of_recording(replay: &Replay, baxter: &Baxter) -> Self {
+        let mut plots = Self::new("commanded", f64::INFINITY);
+        for (t, state) in replay.states() {
+            for side in Side::BOTH {
+                let endpoint = state.arm(side).endpoint_in_base.translation.vector;
+                for axis in 0..3 {
+                    plots.endpoint[side as usize][axis].push(*t, endpoint[axis]);
+                }
+            }
+            plots.head_pan.push(*t, state.head.pan);
+        }
+        for (t, command) in replay.commands() {
+            for side in Side::BOTH {
+                if let JointCommand::Position(q) = command.arm(side).joints {
+                    let hand = baxter.endpoint_in_base(side, &q).translation.vector;
+                    for axis in 0..3 {
+                        plots.input[side as usize][axis].push(*t, hand[axis]);
+                    }
+                }
+            }
+        }
+        for (t, operator) in replay.operator() {
+            plots.head_input.push(*t, head_yaw(&operator.head));
+        }
+        plots.estimate_lags();
+        plots
+    }
+
     pub(super) fn sample(&mut self, status: &SessionStatus, operator: &OperatorFrame) {
         let Activity::Teleoperating(teleop) = &status.activity else {
             return;
@@ -180,7 +219,7 @@ impl TeleopPlots {
             let endpoint = state.arm(side).endpoint_in_base.translation.vector;
             for axis in 0..3 {
                 if let Some(target) = teleop.targets[s] {
-                    self.target[s][axis].push(t, target[axis]);
+                    self.input[s][axis].push(t, target[axis]);
                 }
                 self.endpoint[s][axis].push(t, endpoint[axis]);
             }
@@ -189,13 +228,17 @@ impl TeleopPlots {
         self.head_pan.push(t, state.head.pan);
         if t - self.estimated_at > 1.0 {
             self.estimated_at = t;
-            self.lags = (
-                std::array::from_fn(|s| {
-                    lag_secs(&self.target[s][0], &self.endpoint[s][0], MAX_LAG_SECS)
-                }),
-                lag_secs(&self.head_input, &self.head_pan, MAX_LAG_SECS),
-            );
+            self.estimate_lags();
         }
+    }
+
+    fn estimate_lags(&mut self) {
+        self.lags = (
+            std::array::from_fn(|s| {
+                lag_secs(&self.input[s][0], &self.endpoint[s][0], MAX_LAG_SECS)
+            }),
+            lag_secs(&self.head_input, &self.head_pan, MAX_LAG_SECS),
+        );
     }
 
     /// The measured lag of the right arm (the thesis's), else the left's.
@@ -206,17 +249,28 @@ impl TeleopPlots {
             .and_then(|secs| Duration::try_from_secs_f64(secs).ok())
     }
 
-    pub(super) fn show(&self, ui: &mut egui::Ui) {
+    /// The plots; `now`, in a replay, marks the instant shown.
+    pub(super) fn show(&self, ui: &mut egui::Ui, now: Option<f64>) {
         let lag = |l: Option<f64>| {
             l.map_or("lag: needs motion".to_owned(), |l| {
                 format!("lag {:.0} ms", l * 1000.0)
             })
         };
+        let mark_now = |plot: &mut egui_plot::PlotUi<'_>| {
+            if let Some(t) = now {
+                plot.vline(egui_plot::VLine::new("now", t));
+            }
+        };
+        let recorded = if now.is_some() {
+            "Recorded endpoint"
+        } else {
+            "Endpoint"
+        };
         ui.columns(4, |columns| {
             for (axis, name) in ["x", "y", "z"].iter().enumerate() {
                 let ui = &mut columns[axis];
                 ui.label(format!(
-                    "Endpoint {name}, m ({})",
+                    "{recorded} {name}, m ({})",
                     lag(self.lags.0[Side::Right as usize])
                 ));
                 egui_plot::Plot::new(format!("teleop {name}"))
@@ -227,14 +281,15 @@ impl TeleopPlots {
                             let s = side as usize;
                             let arm = format!("{side:?}").to_lowercase();
                             plot.line(egui_plot::Line::new(
-                                format!("{arm} target"),
-                                self.target[s][axis].drawn(),
+                                format!("{arm} {}", self.input_name),
+                                self.input[s][axis].drawn(),
                             ));
                             plot.line(egui_plot::Line::new(
                                 format!("{arm} arm"),
                                 self.endpoint[s][axis].drawn(),
                             ));
                         }
+                        mark_now(plot);
                     });
             }
             let ui = &mut columns[3];
@@ -248,6 +303,7 @@ impl TeleopPlots {
                         self.head_input.drawn(),
                     ));
                     plot.line(egui_plot::Line::new("head pan", self.head_pan.drawn()));
+                    mark_now(plot);
                 });
         });
     }
