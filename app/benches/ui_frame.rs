@@ -4,6 +4,9 @@
 //! running on the simulated Baxter and its cameras at 25 fps, over 1000 frames paced at 60 Hz.
 //! Targets (issue 9): median under 4 ms, p99 under 8 ms. Also the process's resident memory
 //! before and after.
+//!
+//! With `-- --recording-hour`, instead: the memory the app holds after recording an hour, on
+//! the simulator's lockstep clock (an hour of robot time in minutes), against its start.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // A bench: a failed set-up step ends it.
 
@@ -13,9 +16,9 @@ mod demos;
 use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable as _;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
-use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
+use embody::workstation::{Activity, RobotChoice, Session, SimChoice, SimTime};
 
 const FRAMES: usize = 1000;
 const FRAME_PERIOD: Duration = Duration::from_micros(16_667);
@@ -40,7 +43,7 @@ fn step_until(
     what: &str,
     done: impl Fn(&Harness<'_, Workstation>) -> bool,
 ) {
-    let deadline = Instant::now() + Duration::from_secs(300);
+    let deadline = Instant::now() + Duration::from_secs(1800);
     while !done(harness) {
         assert!(Instant::now() < deadline, "{what}");
         harness.step();
@@ -58,6 +61,10 @@ fn main() {
         return;
     };
     drop(gpu);
+    if std::env::args().any(|a| a == "--recording-hour") {
+        recording_hour();
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let demos_dir = dir.path().join("demos");
     std::fs::create_dir(&demos_dir).unwrap();
@@ -136,6 +143,68 @@ fn main() {
         "  resident memory: {} before the session, {} with everything loaded, {} after the frames",
         mib(rss_start),
         mib(rss_loaded),
+        mib(resident_mib())
+    );
+}
+
+/// Records an hour of robot time from the panel and reports the memory held before, during and
+/// after, and once the hour-long demonstration is listed.
+fn recording_hour() {
+    const HOUR_SECS: f64 = 3600.0;
+    let dir = tempfile::tempdir().unwrap();
+    let demos_dir = dir.path().join("demos");
+    std::fs::create_dir(&demos_dir).unwrap();
+    let rss_start = resident_mib();
+    // No cameras: rendering 90,000 frames on a CPU rasteriser would take hours; the images go
+    // to the file, not into the app's memory.
+    let sim = SimChoice {
+        time: SimTime::Lockstep,
+        camera_fps: 0.0,
+        ..SimChoice::default()
+    };
+    let session = Session::start(&RobotChoice::Sim(sim)).unwrap();
+    let model = dir.path().join("model.json");
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .wgpu()
+        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, demos_dir, model));
+    for _ in 0..10 {
+        harness.step();
+    }
+    let rss_open = resident_mib();
+    let wall = Instant::now();
+    harness.get_by_label("Record").click();
+    step_until(&mut harness, "an hour recorded", |h| {
+        h.state()
+            .session()
+            .status()
+            .recording
+            .is_some_and(|r| r.secs >= HOUR_SECS)
+    });
+    let rss_recording = resident_mib();
+    harness.get_by_label("Stop recording").click();
+    step_until(&mut harness, "the files are finished", |h| {
+        h.query_all_by_label_contains("recorded ").next().is_some()
+    });
+    let recorded = harness
+        .query_all_by_label_contains("recorded ")
+        .next()
+        .and_then(|node| node.accesskit_node().value())
+        .unwrap_or_default();
+    for _ in 0..10 {
+        harness.step();
+    }
+    let mib = |m: Option<f64>| m.map_or("?".to_owned(), |m| format!("{m:.0} MiB"));
+    println!(
+        "ui_frame --recording-hour: {recorded} in {:.0} s wall, lockstep clock, no cameras",
+        wall.elapsed().as_secs_f64()
+    );
+    println!(
+        "  resident memory: {} before the session, {} with the panel open, {} at the hour's end, \
+         {} with the recording finished and listed",
+        mib(rss_start),
+        mib(rss_open),
+        mib(rss_recording),
         mib(resident_mib())
     );
 }

@@ -30,7 +30,9 @@ impl Workstation {
             );
             ui.checkbox(&mut self.choices.adaptive, "adaptive time scaling");
         });
-        let idle = matches!(self.status.activity, Activity::Idle);
+        // The session's own flag, not the status sampled this frame: it is set the moment a
+        // request is accepted, so a second press cannot be made while one starts.
+        let idle = !self.session.is_busy();
         ui.horizontal(|ui| {
             let can = idle && self.model.is_some();
             if ui

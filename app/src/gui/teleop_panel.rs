@@ -25,7 +25,11 @@ impl Workstation {
         };
         ui.horizontal(|ui| {
             if teleop.is_none() {
-                if ui.button("Teleoperate").clicked() {
+                let idle = !self.session.is_busy();
+                if ui
+                    .add_enabled(idle, egui::Button::new("Teleoperate"))
+                    .clicked()
+                {
                     self.notices.teleop =
                         self.session.teleoperate().err().map(|e| Err(e.to_string()));
                 }
