@@ -13,12 +13,15 @@
 #[path = "../tests/util/demos.rs"]
 mod demos;
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
 use embody::workstation::{Activity, RobotChoice, Session, SimChoice, SimTime};
+use embody_robot::SleeperRole;
 
 const FRAMES: usize = 1000;
 const FRAME_PERIOD: Duration = Duration::from_micros(16_667);
@@ -163,6 +166,24 @@ fn recording_hour() {
         ..SimChoice::default()
     };
     let session = Session::start(&RobotChoice::Sim(sim)).unwrap();
+    // Nothing in an idle session drives a lockstep clock: this thread does, in 10 ms steps, as
+    // a command loop would, so that the robot (at rest) is simulated and recorded at 100 Hz. The
+    // recorder's thread is not on the clock: unthrottled (some 250x real time here) its queue
+    // overflowed, so each step also waits 0.2 ms of wall time (at most 50x real time).
+    let clock = session.clock().clone();
+    let ticking = Arc::new(AtomicBool::new(true));
+    let ticker = {
+        let ticking = Arc::clone(&ticking);
+        std::thread::spawn(move || {
+            let mut sleeper = clock.sleeper(SleeperRole::Drives);
+            let mut t = clock.now_secs();
+            while ticking.load(Ordering::Relaxed) {
+                t += 0.01;
+                sleeper.sleep_until(t);
+                std::thread::sleep(Duration::from_micros(200));
+            }
+        })
+    };
     let model = dir.path().join("model.json");
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
@@ -194,9 +215,12 @@ fn recording_hour() {
     for _ in 0..10 {
         harness.step();
     }
+    ticking.store(false, Ordering::Relaxed);
+    ticker.join().unwrap();
     let mib = |m: Option<f64>| m.map_or("?".to_owned(), |m| format!("{m:.0} MiB"));
     println!(
-        "ui_frame --recording-hour: {recorded} in {:.0} s wall, lockstep clock, no cameras",
+        "ui_frame --recording-hour: {recorded} in {:.0} s wall (lockstep clock, the robot at \
+         rest, no cameras)",
         wall.elapsed().as_secs_f64()
     );
     println!(
