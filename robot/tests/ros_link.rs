@@ -168,28 +168,15 @@ fn rostopic_sees_commands_at_100_hz_while_streaming_and_none_when_not() {
 fn wrong_md5sums_are_refused_and_nothing_crashes() {
     let Some(rig) = rig() else { return };
     // A peer publishes the wrong types on a command topic and on the state topic.
-    let _bad_command = rig.core.spawn_peer(
-        "rostopic",
-        &[
-            "pub",
-            "-r",
-            "50",
-            "/robot/limb/left/joint_command",
-            "std_msgs/Float64",
-            "data: 1.0",
-        ],
+    let _bad_command = rig.core.publish(
+        50,
+        "/robot/limb/left/joint_command",
+        "std_msgs/Float64",
+        "data: 1.0",
     );
-    let _bad_state = rig.core.spawn_peer(
-        "rostopic",
-        &[
-            "pub",
-            "-r",
-            "50",
-            "/robot/joint_states",
-            "std_msgs/String",
-            "data: hello",
-        ],
-    );
+    let _bad_state = rig
+        .core
+        .publish(50, "/robot/joint_states", "std_msgs/String", "data: hello");
     // rostopic takes a moment to start and connect; let the refusals happen.
     std::thread::sleep(Duration::from_secs(3));
     assert_eq!(rig.link.connection(), Connection::Connected);
@@ -197,10 +184,14 @@ fn wrong_md5sums_are_refused_and_nothing_crashes() {
         rig.node.as_ref().unwrap().connection(),
         Connection::Connected
     );
-    let age = rig.link.joint_state_age().unwrap();
+    // Still flowing: a fresh one arrives (one sample's age alone is at the mercy of the load).
+    let fresh = util::wait_for(Duration::from_secs(2), || {
+        (rig.link.joint_state_age()? < Duration::from_millis(250)).then_some(())
+    });
     assert!(
-        age < Duration::from_millis(250),
-        "joint states still flow: {age:?}"
+        fresh.is_some(),
+        "joint states stopped: {:?} old",
+        rig.link.joint_state_age()
     );
     let sender = Sender::start(&rig.link, left_to(target()));
     let moved = util::wait_for(Duration::from_secs(10), || {
@@ -332,38 +323,33 @@ fn objects_from_find_object_2d_topics_land_in_the_base_frame() {
     assert!(error < 1e-6, "{error} m off");
 }
 
+/// A link on `core` showing the camera `topic`, with no robot.
+fn camera_link(core: &util::Roscore, topic: &str) -> RosLink {
+    RosLink::connect(RosLinkConfig {
+        ros: RosConfig::with_master(&core.uri(), "/embody"),
+        camera_topic: Some(topic.to_owned()),
+        ..RosLinkConfig::default()
+    })
+    .unwrap()
+}
+
 #[test]
 fn camera_frames_and_intrinsics_arrive_from_a_rostopic_peer() {
     let Some(core) = util::Roscore::start() else {
         return;
     };
-    let link = RosLink::connect(RosLinkConfig {
-        ros: RosConfig::with_master(&core.uri(), "/embody"),
-        camera_topic: Some("/cameras/head_camera/image".to_owned()),
-        ..RosLinkConfig::default()
-    })
-    .unwrap();
-    let _image = core.spawn_peer(
-        "rostopic",
-        &[
-            "pub",
-            "-r",
-            "10",
-            "/cameras/head_camera/image/compressed",
-            "sensor_msgs/CompressedImage",
-            "{header: {frame_id: head_camera}, format: jpeg, data: [255, 216, 255, 224]}",
-        ],
+    let link = camera_link(&core, "/cameras/head_camera/image");
+    let _image = core.publish(
+        10,
+        "/cameras/head_camera/image/compressed",
+        "sensor_msgs/CompressedImage",
+        "{header: {frame_id: head_camera}, format: jpeg, data: [255, 216, 255, 224]}",
     );
-    let _info = core.spawn_peer(
-        "rostopic",
-        &[
-            "pub",
-            "-r",
-            "10",
-            "/cameras/head_camera/camera_info",
-            "sensor_msgs/CameraInfo",
-            "{width: 1280, height: 800, K: [406.0, 0.0, 640.0, 0.0, 406.0, 400.0, 0.0, 0.0, 1.0]}",
-        ],
+    let _info = core.publish(
+        10,
+        "/cameras/head_camera/camera_info",
+        "sensor_msgs/CameraInfo",
+        "{width: 1280, height: 800, K: [406.0, 0.0, 640.0, 0.0, 406.0, 400.0, 0.0, 0.0, 1.0]}",
     );
     let topic = "/cameras/head_camera/image";
     assert_eq!(link.camera_names(), vec![topic.to_owned()]);
@@ -388,34 +374,19 @@ fn a_camera_chosen_while_running_is_subscribed_and_the_last_one_dropped() {
     };
     let head = "/cameras/head_camera/image";
     let xtion = "/camera/rgb/image_color";
-    let link = RosLink::connect(RosLinkConfig {
-        ros: RosConfig::with_master(&core.uri(), "/embody"),
-        camera_topic: Some(head.to_owned()),
-        ..RosLinkConfig::default()
-    })
-    .unwrap();
-    let _head = core.spawn_peer(
-        "rostopic",
-        &[
-            "pub",
-            "-r",
-            "10",
-            "/cameras/head_camera/image/compressed",
-            "sensor_msgs/CompressedImage",
-            "{header: {frame_id: head_camera}, format: jpeg, data: [255, 216]}",
-        ],
+    let link = camera_link(&core, head);
+    let _head = core.publish(
+        10,
+        "/cameras/head_camera/image/compressed",
+        "sensor_msgs/CompressedImage",
+        "{header: {frame_id: head_camera}, format: jpeg, data: [255, 216]}",
     );
-    let _xtion = core.spawn_peer(
-        "rostopic",
-        &[
-            "pub",
-            "-r",
-            "10",
-            xtion,
-            "sensor_msgs/Image",
-            "{header: {frame_id: camera_rgb_optical_frame}, height: 1, width: 2, \
+    let _xtion = core.publish(
+        10,
+        xtion,
+        "sensor_msgs/Image",
+        "{header: {frame_id: camera_rgb_optical_frame}, height: 1, width: 2, \
              encoding: rgb8, step: 6, data: [1, 2, 3, 4, 5, 6]}",
-        ],
     );
     util::wait_for(Duration::from_secs(15), || link.latest_frame(head))
         .expect("no frame from the head camera");

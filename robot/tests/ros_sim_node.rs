@@ -55,16 +55,11 @@ fn rostopic_joint_command_moves_the_sim_and_joint_states_show_it() {
     let (link, _node) = sim_node(&core);
     let target = 0.3;
     let command = format!("{{mode: 1, command: [{target}], names: [left_s0]}}");
-    let _publisher = core.spawn_peer(
-        "rostopic",
-        &[
-            "pub",
-            "-r",
-            "50",
-            "/robot/limb/left/joint_command",
-            "baxter_core_msgs/JointCommand",
-            &command,
-        ],
+    let _publisher = core.publish(
+        50,
+        "/robot/limb/left/joint_command",
+        "baxter_core_msgs/JointCommand",
+        &command,
     );
     let moved = util::wait_for(Duration::from_secs(20), || {
         let s0 = link.latest_state()?.arm(Side::Left).joints.get(0)?;

@@ -62,9 +62,7 @@ fn refused_and_clamped_commands_are_warned_about_once_per_cause() {
         (node.connection() == Connection::Connected).then_some(())
     });
     assert!(up.is_some());
-    let publish = |topic: &str, kind: &str, message: &str| {
-        core.spawn_peer("rostopic", &["pub", "-r", "50", topic, kind, message])
-    };
+    let publish = |topic: &str, kind: &str, message: &str| core.publish(50, topic, kind, message);
     let _peers = [
         publish(
             "/robot/limb/left/joint_command",

@@ -154,6 +154,13 @@ impl Roscore {
         wait_with_limit(child, limit)
     }
 
+    /// `rostopic pub -r RATE topic kind message` in the background: a peer publishing `message`
+    /// (YAML) of type `kind` at `rate_hz`.
+    pub fn publish(&self, rate_hz: u32, topic: &str, kind: &str, message: &str) -> Peer {
+        let rate = rate_hz.to_string();
+        self.spawn_peer("rostopic", &["pub", "-r", &rate, topic, kind, message])
+    }
+
     /// Starts `program args` in the background (killed by [`Peer`]'s drop).
     pub fn spawn_peer(&self, program: &str, args: &[&str]) -> Peer {
         let child = self
