@@ -51,6 +51,18 @@ pub enum GmrError {
         /// Size expected.
         expected: usize,
     },
+    /// An input of a regression through a reduction is one of the reduced columns.
+    #[error("column {index} is reduced: it cannot be an input of the reduced regression")]
+    ReducedInput {
+        /// The full-space column.
+        index: usize,
+    },
+    /// An output of a regression through a reduction is not one of the reduced columns.
+    #[error("column {index} is not reduced: the reduced regression cannot predict it")]
+    UnreducedOutput {
+        /// The full-space column.
+        index: usize,
+    },
     /// A query value is NaN or infinite.
     #[error("input {index} is not finite: {value}")]
     NonFiniteInput {

@@ -19,6 +19,8 @@
 //!   [`Criterion`].
 //! - [`Gmr`] conditions a fitted mixture on some coordinates (time, say) and predicts the rest
 //!   with a covariance, without allocating per query.
+//! - [`SpatialPca`] optionally reduces the spatial columns before the mixture
+//!   ([`TrainingSettings::reduction`]); [`ReducedGmr`] regresses in that space and maps back.
 //!
 //! Data matrices are N x M: one row per sample, one column per dimension.
 
@@ -40,7 +42,9 @@ mod kmeans;
 mod model;
 mod outcome;
 mod parallel;
+mod pca;
 mod policy;
+mod reduced_gmr;
 mod synthetic;
 mod training;
 
@@ -72,12 +76,14 @@ pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy};
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
 pub use outcome::ReproductionOutcome;
+pub use pca::{DEFAULT_EXPLAINED_VARIANCE, PcaError, PcaSettings, Reduction, SpatialPca};
 pub use policy::{
     ReproductionError, ReproductionPolicy, ReproductionSettings, ReproductionStep, TaskRegression,
     TimeScaling, reproduce_ideal,
 };
+pub use reduced_gmr::{ReducedGmr, ReducedPrediction};
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
 pub use training::{
     FoldStart, KChoice, Training, TrainingError, TrainingSettings, TrainingStep,
-    reproduction_error, train, train_reporting,
+    reduced_reproduction_error, reproduction_error, train, train_reporting,
 };

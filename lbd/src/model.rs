@@ -11,6 +11,7 @@ use crate::criteria::{Criterion, SweepRow};
 use crate::dataset::DatasetLayout;
 use crate::gmm::{Gmm, GmmError};
 use crate::gripper::GripperPolicy;
+use crate::pca::{Reduction, SpatialPca};
 
 /// The `format` field of every model file.
 pub const MODEL_FORMAT: &str = "embody-lbd-model";
@@ -55,8 +56,12 @@ pub struct KSelection {
 pub struct Model {
     /// Which dimension is what.
     pub layout: DatasetLayout,
-    /// The mixture over `layout.dimension()` dimensions.
+    /// The mixture over `layout.dimension()` dimensions. With a [`Self::reduction`] it is the
+    /// reduced mixture mapped back ([`SpatialPca::lift`]), for whatever looks at it by column.
     pub gmm: Gmm,
+    /// The reduced space the mixture was fitted in, when training reduced the spatial columns;
+    /// reproduction then regresses there. `None` in files that do not name one.
+    pub reduction: Option<Reduction>,
     /// Where the demonstrations grasped and released, for the gripper policy.
     pub gripper: GripperPolicy,
     /// The choice of K.
@@ -91,7 +96,10 @@ struct StoredModel {
     sample_period_s: f64,
     selection: KSelection,
     gripper: GripperPolicy,
+    /// The mixture as fitted: over the reduced space when `reduction` is present.
     gmm: StoredGmm,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    reduction: Option<SpatialPca>,
     provenance: Provenance,
 }
 
@@ -140,7 +148,7 @@ pub enum ModelFileError {
 impl Model {
     /// The model as its file's JSON text.
     pub fn to_json(&self) -> String {
-        let gmm = &self.gmm;
+        let gmm = self.reduction.as_ref().map_or(&self.gmm, |r| &r.gmm);
         let stored = StoredModel {
             format: MODEL_FORMAT.into(),
             version: MODEL_VERSION,
@@ -163,6 +171,7 @@ impl Model {
                     .map(|c| c.row_iter().map(|r| r.iter().copied().collect()).collect())
                     .collect(),
             },
+            reduction: self.reduction.as_ref().map(|r| r.pca.clone()),
             provenance: self.provenance.clone(),
         };
         // Plain numbers and strings always serialise.
@@ -229,6 +238,20 @@ impl Model {
             means,
             covariances,
         } = stored.gmm;
+        // The stored mixture's dimension: the reduced space's, when there is one.
+        let fitted = match &stored.reduction {
+            None => m,
+            Some(pca) => {
+                if pca.dimension() != m || pca.columns() != SpatialPca::columns_of(&stored.layout) {
+                    return inconsistent(format!(
+                        "reduction of columns {:?} of {} dimensions does not match the layout's frames",
+                        pca.columns(),
+                        pca.dimension()
+                    ));
+                }
+                pca.reduced_dimension()
+            }
+        };
         let k = weights.len();
         if means.len() != k || covariances.len() != k {
             return inconsistent(format!(
@@ -240,12 +263,13 @@ impl Model {
         let mut mean_vectors = Vec::with_capacity(k);
         let mut covariance_matrices = Vec::with_capacity(k);
         for (c, (mean, cov)) in means.into_iter().zip(covariances).enumerate() {
-            if mean.len() != m || cov.len() != m || cov.iter().any(|r| r.len() != m) {
-                return inconsistent(format!("component {c} is not of dimension {m}"));
+            if mean.len() != fitted || cov.len() != fitted || cov.iter().any(|r| r.len() != fitted)
+            {
+                return inconsistent(format!("component {c} is not of dimension {fitted}"));
             }
             mean_vectors.push(DVector::from_vec(mean));
             let flat: Vec<f64> = cov.into_iter().flatten().collect();
-            covariance_matrices.push(DMatrix::from_row_slice(m, m, &flat));
+            covariance_matrices.push(DMatrix::from_row_slice(fitted, fitted, &flat));
         }
         let gmm = Gmm::from_parts(
             DVector::from_vec(weights),
@@ -253,6 +277,13 @@ impl Model {
             covariance_matrices,
         )
         .map_err(Unplaced::Mixture)?;
+        let (gmm, reduction) = match stored.reduction {
+            None => (gmm, None),
+            Some(pca) => (
+                pca.lift(&gmm).map_err(Unplaced::Mixture)?,
+                Some(Reduction { pca, gmm }),
+            ),
+        };
         if stored.selection.k != k {
             return inconsistent(format!(
                 "selection says K = {} but the mixture has {k} components",
@@ -262,6 +293,7 @@ impl Model {
         Ok(Self {
             layout: stored.layout,
             gmm,
+            reduction,
             gripper: stored.gripper,
             selection: stored.selection,
             aligned_length: stored.aligned_length,
@@ -333,6 +365,7 @@ mod tests {
         Model {
             layout,
             gmm,
+            reduction: None,
             gripper: GripperPolicy {
                 grasp: event,
                 release: event,

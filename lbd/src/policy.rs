@@ -16,6 +16,8 @@ use crate::gmm::Gmm;
 use crate::gmr::{Gmr, GmrCovariance, GmrError, Prediction};
 use crate::gripper::{Grip, GripperHysteresis, GripperPolicy};
 use crate::model::Model;
+use crate::pca::Reduction;
+use crate::reduced_gmr::{ReducedGmr, ReducedPrediction};
 
 /// The frame whose relation to the hand decides the grasp (the object), after the hand path.
 const GRASP_FRAME: usize = 1;
@@ -91,11 +93,37 @@ pub enum ReproductionError {
 /// The hand path of a model for given frame origins: the fused target at any time input.
 #[derive(Clone, Debug)]
 pub struct TaskRegression {
-    path: Gmr,
-    prediction: Prediction,
+    path: PathRegression,
     /// Origin of every frame, the hand path's (zero) first.
     origins: Vec<Point3<f64>>,
     frames: Vec<FramePrediction>,
+}
+
+/// Every frame's relative hand position from time: in the mixture's own space, or in a reduced
+/// one and mapped back.
+#[derive(Clone, Debug)]
+enum PathRegression {
+    Full(Gmr, Prediction),
+    Reduced(ReducedGmr, ReducedPrediction),
+}
+
+impl PathRegression {
+    /// Mean and covariance of the frame columns at `time`.
+    fn predict(
+        &mut self,
+        time: f64,
+    ) -> Result<(&nalgebra::DVector<f64>, &nalgebra::DMatrix<f64>), GmrError> {
+        match self {
+            Self::Full(gmr, out) => {
+                gmr.predict(&[time], out)?;
+                Ok((out.mean(), out.covariance()))
+            }
+            Self::Reduced(gmr, out) => {
+                gmr.predict(&[time], out)?;
+                Ok((out.mean(), out.covariance()))
+            }
+        }
+    }
 }
 
 fn check_point(p: &Point3<f64>, what: &'static str) -> Result<(), ReproductionError> {
@@ -115,6 +143,43 @@ impl TaskRegression {
         origins: &[Point3<f64>],
         covariance: GmrCovariance,
     ) -> Result<Self, ReproductionError> {
+        let outputs = layout.frame_columns(0..layout.frames.len());
+        let path = Gmr::new(gmm, &[layout.time], &outputs, covariance)?;
+        let prediction = path.prediction();
+        Self::along(PathRegression::Full(path, prediction), layout, origins)
+    }
+
+    /// [`Self::new`] for a mixture fitted in a reduced space: the regression runs there and
+    /// maps back, with the same frames and shapes.
+    pub fn reduced(
+        reduction: &Reduction,
+        layout: &DatasetLayout,
+        origins: &[Point3<f64>],
+        covariance: GmrCovariance,
+    ) -> Result<Self, ReproductionError> {
+        let outputs = layout.frame_columns(0..layout.frames.len());
+        let path = ReducedGmr::new(reduction, &[layout.time], &outputs, covariance)?;
+        let prediction = path.prediction();
+        Self::along(PathRegression::Reduced(path, prediction), layout, origins)
+    }
+
+    /// The model's regression: [`Self::reduced`] when it has a reduction, [`Self::new`] when not.
+    pub fn of_model(
+        model: &Model,
+        origins: &[Point3<f64>],
+        covariance: GmrCovariance,
+    ) -> Result<Self, ReproductionError> {
+        match &model.reduction {
+            Some(reduction) => Self::reduced(reduction, &model.layout, origins, covariance),
+            None => Self::new(&model.gmm, &model.layout, origins, covariance),
+        }
+    }
+
+    fn along(
+        path: PathRegression,
+        layout: &DatasetLayout,
+        origins: &[Point3<f64>],
+    ) -> Result<Self, ReproductionError> {
         let expected = layout.frames.len().saturating_sub(1);
         if origins.len() != expected {
             return Err(ReproductionError::Origins {
@@ -125,9 +190,6 @@ impl TaskRegression {
         for o in origins {
             check_point(o, "a frame origin")?;
         }
-        let outputs = layout.frame_columns(0..layout.frames.len());
-        let path = Gmr::new(gmm, &[layout.time], &outputs, covariance)?;
-        let prediction = path.prediction();
         let origins: Vec<Point3<f64>> = std::iter::once(Point3::origin())
             .chain(origins.iter().copied())
             .collect();
@@ -141,7 +203,6 @@ impl TaskRegression {
             .collect();
         Ok(Self {
             path,
-            prediction,
             origins,
             frames,
         })
@@ -149,14 +210,8 @@ impl TaskRegression {
 
     /// The fused hand target at time input `time` (a step index of the aligned demonstrations).
     pub fn target_at(&mut self, time: f64) -> Result<HandTarget, ReproductionError> {
-        let Self {
-            path,
-            prediction,
-            frames,
-            ..
-        } = self;
-        path.predict(&[time], prediction)?;
-        let (mean, covariance) = (prediction.mean(), prediction.covariance());
+        let Self { path, frames, .. } = self;
+        let (mean, covariance) = path.predict(time)?;
         for (f, frame) in frames.iter_mut().enumerate() {
             let r = 3 * f;
             frame.relative_mean = Vector3::new(mean[r], mean[r + 1], mean[r + 2]);
@@ -222,7 +277,7 @@ impl ReproductionPolicy {
                 what: "the time-scaling tolerance",
             });
         }
-        let task = TaskRegression::new(&model.gmm, &model.layout, origins, settings.covariance)?;
+        let task = TaskRegression::of_model(model, origins, settings.covariance)?;
         // The gripper looks for the grasp in the object's frame and the release in the box's.
         if model.layout.frames.len() <= RELEASE_FRAME {
             return Err(ReproductionError::Origins {

@@ -2,7 +2,7 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use nalgebra::Point3;
+use nalgebra::DMatrix;
 
 use crate::align::{Alignment, AlignmentError, AlignmentMethod, GripperEvents, align};
 use crate::criteria::{Criterion, Sweep, sweep_k_reporting};
@@ -14,6 +14,7 @@ use crate::gmr::GmrCovariance;
 use crate::gripper::{GripperEvent, GripperPolicy};
 use crate::model::{KSelection, Model, Provenance};
 use crate::parallel::{cores, map_jobs};
+use crate::pca::{PcaError, PcaSettings, Reduction, SpatialPca};
 use crate::policy::{ReproductionError, TaskRegression};
 
 /// How K is chosen.
@@ -64,6 +65,9 @@ pub struct TrainingSettings {
     /// gripper still acts, beyond the demonstrations' own spread. Default 0.007: the hand then
     /// closes and releases within about 1 cm of the spot.
     pub gripper_tolerance_m: f64,
+    /// Whether to fit the mixture in a reduced space: PCA of the hand seen from every frame,
+    /// keeping the axes that explain this share of their variance. Default `None`: no reduction.
+    pub reduction: Option<PcaSettings>,
 }
 
 impl Default for TrainingSettings {
@@ -79,6 +83,7 @@ impl Default for TrainingSettings {
             leave_one_out: true,
             fold_start: FoldStart::KMeans,
             gripper_tolerance_m: 0.007,
+            reduction: None,
         }
     }
 }
@@ -108,6 +113,9 @@ pub enum TrainingError {
     /// The gripper tolerance is not a positive length.
     #[error("gripper tolerance {0} m is not a positive length")]
     BadGripperTolerance(f64),
+    /// The spatial columns could not be reduced.
+    #[error("reducing the spatial columns: {0}")]
+    Reduction(#[from] PcaError),
     /// Leave-one-out needs at least two demonstrations.
     #[error("leave-one-out needs at least two demonstrations, got {0}")]
     TooFewForLeaveOneOut(usize),
@@ -123,8 +131,12 @@ pub struct Training {
     /// The completed dataset the mixture was fitted to.
     pub dataset: Dataset,
     /// Every K's mixture, one per row of the model's K table, so an operator can look at each
-    /// and pick another K than the criterion did ([`Self::model_with_k`]).
+    /// and pick another K than the criterion did ([`Self::model_with_k`]). Over the dataset's
+    /// dimensions: with a reduction, mapped back.
     pub mixtures: Vec<Gmm>,
+    /// With a reduction, every K's mixture as fitted in the reduced space, one per row; empty
+    /// without.
+    pub reduced_mixtures: Vec<Gmm>,
 }
 
 impl Training {
@@ -135,6 +147,9 @@ impl Training {
         let i = table.iter().position(|row| row.k == k)?;
         let mut model = self.model.clone();
         model.gmm = self.mixtures.get(i)?.clone();
+        if let Some(reduction) = &mut model.reduction {
+            reduction.gmm = self.reduced_mixtures.get(i)?.clone();
+        }
         model.selection.k = k;
         model.selection.criterion = None;
         Some(model)
@@ -197,14 +212,27 @@ pub fn train_reporting(
         let done = done.fetch_add(1, Ordering::Relaxed) + 1;
         progress(TrainingStep::Fitted { k, done, total });
     };
-    let mut sweep = sweep_k_reporting(&dataset.samples, ks, &settings.em, &fitted)?;
+    let pca = match &settings.reduction {
+        Some(pca) => Some(fit_reduction(
+            &dataset.samples,
+            &dataset.layout,
+            pca,
+            &settings.em,
+        )?),
+        None => None,
+    };
+    let fitted_samples = match &pca {
+        Some(pca) => pca.reduce(&dataset.samples)?,
+        None => dataset.samples.clone(),
+    };
+    let mut sweep = sweep_k_reporting(&fitted_samples, ks, &settings.em, &fitted)?;
     if settings.leave_one_out || criterion == Some(Criterion::LeaveOneOut) {
         fill_leave_one_out(
             &mut sweep,
             &dataset,
             &alignment.demonstrations,
-            &settings.em,
-            settings.fold_start,
+            settings,
+            pca.as_ref(),
             progress,
         )?;
     }
@@ -214,10 +242,25 @@ pub fn train_reporting(
     let reference = &alignment.demonstrations[alignment.reference];
     let time = reference.time();
     let sample_period_s = (time[time.len() - 1] - time[0]) / (time.len().max(2) - 1) as f64;
-    let mixtures: Vec<Gmm> = sweep.fits.into_iter().map(|fit| fit.model).collect();
+    let fits: Vec<Gmm> = sweep.fits.into_iter().map(|fit| fit.model).collect();
+    let (mixtures, reduced_mixtures, reduction) = match pca {
+        Some(pca) => {
+            let lifted = fits
+                .iter()
+                .map(|gmm| pca.lift(gmm))
+                .collect::<Result<Vec<_>, _>>()?;
+            let reduction = Reduction {
+                pca,
+                gmm: fits[best].clone(),
+            };
+            (lifted, fits, Some(reduction))
+        }
+        None => (fits, Vec::new(), None),
+    };
     let model = Model {
         layout: dataset.layout.clone(),
         gmm: mixtures[best].clone(),
+        reduction,
         gripper,
         selection: KSelection {
             k: sweep.rows[best].k,
@@ -241,7 +284,19 @@ pub fn train_reporting(
         alignment,
         dataset,
         mixtures,
+        reduced_mixtures,
     })
+}
+
+/// The PCA of the dataset's frame columns, its discarded axes floored at EM's `reg_covar`.
+fn fit_reduction(
+    samples: &DMatrix<f64>,
+    layout: &DatasetLayout,
+    settings: &PcaSettings,
+    em: &EmSettings,
+) -> Result<SpatialPca, PcaError> {
+    let columns = SpatialPca::columns_of(layout);
+    SpatialPca::fit(samples, &columns, settings, em.reg_covar)
 }
 
 /// Where each demonstration grasped (relative to its object) and released (relative to its box).
@@ -272,19 +327,36 @@ fn learn_gripper(
 /// For every K of the sweep: the mean distance (metres) between a held-out demonstration's hand
 /// and the target reproduced for it from time by a model trained on the others, averaged over
 /// the demonstrations. Unlike AIC and BIC it does not treat correlated samples as independent.
-/// The folds are independent fits and run on every core, largest K first.
+/// The folds are independent fits and run on every core, largest K first. With a reduction,
+/// each fold fits its own PCA, unless it starts from the full fit (whose space it must share).
 fn fill_leave_one_out(
     sweep: &mut Sweep,
     dataset: &Dataset,
     aligned: &[Demonstration],
-    em: &EmSettings,
-    start: FoldStart,
+    settings: &TrainingSettings,
+    pca: Option<&SpatialPca>,
     progress: &(dyn Fn(TrainingStep) + Sync),
 ) -> Result<(), TrainingError> {
     if aligned.len() < 2 {
         return Err(TrainingError::TooFewForLeaveOneOut(aligned.len()));
     }
-    let folds: Vec<_> = (0..aligned.len()).map(|d| dataset.without(d)).collect();
+    let (em, start) = (&settings.em, settings.fold_start);
+    let folds = (0..aligned.len())
+        .map(|d| {
+            let data = dataset.without(d);
+            let fold_pca = match (&settings.reduction, start) {
+                (None, _) => None,
+                (Some(_), FoldStart::FullFit) => pca.cloned(),
+                (Some(reduction), FoldStart::KMeans) => {
+                    Some(fit_reduction(&data, &dataset.layout, reduction, em)?)
+                }
+            };
+            Ok(match fold_pca {
+                Some(pca) => (pca.reduce(&data)?, Some(pca)),
+                None => (data, None),
+            })
+        })
+        .collect::<Result<Vec<(DMatrix<f64>, Option<SpatialPca>)>, PcaError>>()?;
     let jobs: Vec<(usize, usize)> = (0..sweep.rows.len())
         .rev()
         .flat_map(|row| (0..aligned.len()).map(move |held_out| (row, held_out)))
@@ -296,13 +368,23 @@ fn fill_leave_one_out(
     let ks_done = AtomicUsize::new(0);
     let ks = sweep.rows.len();
     let errors = map_jobs(&jobs, cores(), |&(row, held_out)| {
-        let data = &folds[held_out];
+        let (data, fold_pca) = &folds[held_out];
         let k = sweep.rows[row].k;
         let fit = match start {
             FoldStart::KMeans => fit_gmm(data, k, em)?,
             FoldStart::FullFit => fit_gmm_from(data, &sweep.fits[row].model, em)?,
         };
-        let error = reproduction_error(&fit.model, &dataset.layout, &aligned[held_out])?;
+        let (layout, demo) = (&dataset.layout, &aligned[held_out]);
+        let error = match fold_pca {
+            Some(pca) => {
+                let reduction = Reduction {
+                    pca: pca.clone(),
+                    gmm: fit.model,
+                };
+                reduced_reproduction_error(&reduction, layout, demo)?
+            }
+            None => reproduction_error(&fit.model, layout, demo)?,
+        };
         if folds_left[row].fetch_sub(1, Ordering::AcqRel) == 1 {
             let done = ks_done.fetch_add(1, Ordering::AcqRel) + 1;
             progress(TrainingStep::LeftOut { k, done, total: ks });
@@ -326,8 +408,25 @@ pub fn reproduction_error(
     layout: &DatasetLayout,
     demo: &Demonstration,
 ) -> Result<f64, ReproductionError> {
-    let origins: [Point3<f64>; 2] = [demo.object_in_base(), demo.box_in_base()];
-    let mut task = TaskRegression::new(gmm, layout, &origins, GmrCovariance::TotalCovariance)?;
+    let origins = [demo.object_in_base(), demo.box_in_base()];
+    let task = TaskRegression::new(gmm, layout, &origins, GmrCovariance::TotalCovariance)?;
+    mean_distance(task, demo)
+}
+
+/// [`reproduction_error`] of a mixture fitted in a reduced space, regressed there.
+pub fn reduced_reproduction_error(
+    reduction: &Reduction,
+    layout: &DatasetLayout,
+    demo: &Demonstration,
+) -> Result<f64, ReproductionError> {
+    let origins = [demo.object_in_base(), demo.box_in_base()];
+    let task =
+        TaskRegression::reduced(reduction, layout, &origins, GmrCovariance::TotalCovariance)?;
+    mean_distance(task, demo)
+}
+
+/// Mean distance between `demo`'s hand and `task`'s target at each of its steps.
+fn mean_distance(mut task: TaskRegression, demo: &Demonstration) -> Result<f64, ReproductionError> {
     let mut total = 0.0;
     for i in 0..demo.len() {
         let target = task.target_at(i as f64)?;

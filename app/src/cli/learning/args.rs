@@ -5,7 +5,8 @@ use std::str::FromStr;
 
 use clap::Args;
 use embody_lbd::{
-    Criterion, Demonstration, EmSettings, KChoice, ReadSettings, read_demonstration_folder,
+    Criterion, Demonstration, EmSettings, KChoice, PcaSettings, ReadSettings,
+    read_demonstration_folder,
 };
 use nalgebra::Point3;
 
@@ -116,6 +117,10 @@ pub struct ModelOptions {
     /// Seed of k-means.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Fit the mixture in a reduced space: PCA of the hand seen from every frame, keeping the
+    /// axes that explain this share of their variance (0.999 when given alone).
+    #[arg(long, value_name = "VARIANCE", num_args = 0..=1)]
+    pub pca: Option<Option<f64>>,
 }
 
 impl ModelOptions {
@@ -128,6 +133,15 @@ impl ModelOptions {
                 k_max: self.k_max,
             },
         }
+    }
+
+    /// The reduction asked for, if any.
+    pub fn reduction(&self) -> Option<PcaSettings> {
+        self.pca.map(|share| {
+            share.map_or_else(PcaSettings::default, |explained_variance| PcaSettings {
+                explained_variance,
+            })
+        })
     }
 
     /// EM's settings.

@@ -95,7 +95,7 @@ pub fn reproduce(
     let start = match start {
         Some(s) => s,
         None => {
-            TaskRegression::new(&model.gmm, &model.layout, &origins, settings.covariance)?
+            TaskRegression::of_model(model, &origins, settings.covariance)?
                 .target_at(0.0)?
                 .position
         }

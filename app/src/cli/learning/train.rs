@@ -41,6 +41,7 @@ pub fn train_with(
         k: model.k_choice(),
         em: model.em(),
         leave_one_out: !model.no_loo,
+        reduction: model.reduction(),
         ..TrainingSettings::default()
     };
     let training = train(demos, &settings)?;
