@@ -102,6 +102,7 @@ pub struct TaskRegression {
 /// Every frame's relative hand position from time: in the mixture's own space, or in a reduced
 /// one and mapped back.
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // One per task regression, never in a collection.
 enum PathRegression {
     Full(Gmr, Prediction),
     Reduced(ReducedGmr, ReducedPrediction),
