@@ -1,5 +1,6 @@
 //! The reduced space against none, on the GMM bench's data (see `common`): the fit's time, one
-//! regression step's time, and the reproduction error (in-sample and leave-one-out).
+//! regression step's time, and the reproduction error (in-sample and leave-one-out), at the
+//! default 0.999 of the variance and at 0.99.
 //!
 //! `cargo bench -p embody-lbd --bench reduction` (`EMBODY_BENCH_DEMO=DIR` for recorded files).
 //! Lines starting `embody-bench:` carry the errors and the ratios, reduced over full.
@@ -49,9 +50,17 @@ fn in_sample_error(training: &Training) -> f64 {
 }
 
 /// PCA of the frame columns, then EM in its space.
-fn reduced_fit(data: &DMatrix<f64>, columns: &[usize], em: &EmSettings) {
-    let pca = SpatialPca::fit(data, columns, &PcaSettings::default(), em.reg_covar).unwrap();
+fn reduced_fit(data: &DMatrix<f64>, columns: &[usize], settings: &PcaSettings, em: &EmSettings) {
+    let pca = SpatialPca::fit(data, columns, settings, em.reg_covar).unwrap();
     black_box(fit_gmm(&pca.reduce(data).unwrap(), K, em).unwrap());
+}
+
+/// Fits, errors and step times of one way of training.
+struct Arm {
+    name: String,
+    training: Training,
+    fit_s: f64,
+    step_us: f64,
 }
 
 fn benches(c: &mut Criterion) {
@@ -63,86 +72,115 @@ fn benches(c: &mut Criterion) {
     } = common::bench_data();
     let columns = SpatialPca::columns_of(&model.layout);
     let em = EmSettings::default();
-    let pca = SpatialPca::fit(&data, &columns, &PcaSettings::default(), em.reg_covar).unwrap();
-    let variances: Vec<String> = pca.variances().iter().map(|v| format!("{v:.3e}")).collect();
     println!(
-        "embody-bench: data {source}, {} x {}; PCA at {} keeps {} of {} axes ({:.5} of the variance); variances [m²] {}",
+        "embody-bench: data {source}, {} x {}",
         data.nrows(),
-        data.ncols(),
-        pca.explained_variance(),
-        pca.kept(),
-        columns.len(),
-        pca.explained(),
-        variances.join(" ")
+        data.ncols()
     );
+    let demo = &demos[0];
+    let origins = [demo.object_in_base(), demo.box_in_base()];
+    let last = (model.aligned_length - 1) as f64;
+    // One regression of every frame from time and the controller, as each reproduction step;
+    // walking along the demonstration so every query differs.
+    let step = |task: &mut TaskRegression, t: &mut f64| {
+        *t = if *t >= last { 0.0 } else { *t + 1.0 };
+        black_box(task.target_at(*t).unwrap());
+    };
+    let queries = 10_000;
 
-    // Training at K = 6 with the leave-one-out column, with and without the reduction.
-    let trained = |reduction| {
+    // Training at K = 6 with the leave-one-out column: no reduction, the default one, and a
+    // stronger one to show what dropping variance costs.
+    let arm = |reduction: Option<PcaSettings>| {
         let settings = TrainingSettings {
             k: KChoice::Fixed(K),
             reduction,
             ..TrainingSettings::default()
         };
-        train(&demos, &settings).unwrap()
+        let training = train(&demos, &settings).unwrap();
+        let fit_s = match &reduction {
+            None => fastest(10, || {
+                black_box(fit_gmm(&data, K, &em).unwrap());
+            }),
+            Some(pca) => fastest(10, || reduced_fit(&data, &columns, pca, &em)),
+        };
+        let mut task =
+            TaskRegression::of_model(&training.model, &origins, GmrCovariance::TotalCovariance)
+                .unwrap();
+        let mut t = 0.0;
+        let step_s = fastest(5, || (0..queries).for_each(|_| step(&mut task, &mut t)));
+        let name = reduction.map_or("full".to_owned(), |p| {
+            format!("PCA {}", p.explained_variance)
+        });
+        Arm {
+            name,
+            training,
+            fit_s,
+            step_us: step_s / queries as f64 * 1e6,
+        }
     };
-    let (full, reduced) = (trained(None), trained(Some(PcaSettings::default())));
+    let arms = [
+        arm(None),
+        arm(Some(PcaSettings::default())),
+        arm(Some(PcaSettings {
+            explained_variance: 0.99,
+        })),
+    ];
+    let full = &arms[0];
     let loo = |t: &Training| t.model.selection.table[0].loo.unwrap();
-    let (in_full, in_reduced) = (in_sample_error(&full), in_sample_error(&reduced));
-    let (loo_full, loo_reduced) = (loo(&full), loo(&reduced));
-    println!(
-        "embody-bench: reproduction error K = {K} [m]: in-sample full {in_full:.5}, reduced {in_reduced:.5} (ratio {:.3}); leave-one-out full {loo_full:.5}, reduced {loo_reduced:.5} (ratio {:.3})",
-        in_reduced / in_full,
-        loo_reduced / loo_full,
-    );
+    for arm in &arms {
+        let kept = arm
+            .training
+            .model
+            .reduction
+            .as_ref()
+            .map_or(String::new(), |r| {
+                let variances: Vec<String> = r
+                    .pca
+                    .variances()
+                    .iter()
+                    .map(|v| format!("{v:.2e}"))
+                    .collect();
+                format!(
+                    " keeps {} of {} axes ({:.5} of the variance; variances [m²] {});",
+                    r.pca.kept(),
+                    columns.len(),
+                    r.pca.explained(),
+                    variances.join(" ")
+                )
+            });
+        let (inside, left_out) = (in_sample_error(&arm.training), loo(&arm.training));
+        println!(
+            "embody-bench: {}:{kept} K = {K}: reproduction error in-sample {inside:.5} m (x{:.3}), leave-one-out {left_out:.5} m (x{:.3}); fit (fastest of 10) {:.2} ms (x{:.3}); regression step (fastest of 5 x {queries}) {:.2} µs (x{:.3})",
+            arm.name,
+            inside / in_sample_error(&full.training),
+            left_out / loo(&full.training),
+            arm.fit_s * 1e3,
+            arm.fit_s / full.fit_s,
+            arm.step_us,
+            arm.step_us / full.step_us,
+        );
+    }
 
-    let fit_full = fastest(10, || {
-        black_box(fit_gmm(&data, K, &em).unwrap());
-    });
-    let fit_reduced = fastest(10, || reduced_fit(&data, &columns, &em));
-    println!(
-        "embody-bench: fit K = {K}, fastest of 10: full {:.2} ms, reduced (PCA included) {:.2} ms, ratio {:.3}",
-        fit_full * 1e3,
-        fit_reduced * 1e3,
-        fit_reduced / fit_full
-    );
     let mut group = c.benchmark_group("fit_k6");
     group.bench_function("full", |b| {
         b.iter(|| fit_gmm(black_box(&data), K, &em).unwrap())
     });
     group.bench_function("reduced", |b| {
-        b.iter(|| reduced_fit(black_box(&data), &columns, &em))
+        b.iter(|| reduced_fit(black_box(&data), &columns, &PcaSettings::default(), &em))
     });
     group.finish();
 
-    // One regression of every frame from time and the controller, as each reproduction step.
-    let demo = &demos[0];
-    let origins = [demo.object_in_base(), demo.box_in_base()];
-    let task = |t: &Training| {
-        TaskRegression::of_model(&t.model, &origins, GmrCovariance::TotalCovariance).unwrap()
-    };
-    let last = (full.model.aligned_length - 1) as f64;
-    let (mut task_full, mut task_reduced) = (task(&full), task(&reduced));
-    let step = |task: &mut TaskRegression, t: &mut f64| {
-        // Walk along the demonstration so every query differs.
-        *t = if *t >= last { 0.0 } else { *t + 1.0 };
-        black_box(task.target_at(*t).unwrap());
-    };
-    let mut t = 0.0;
-    let queries = 10_000;
-    let per_query = |seconds: f64| seconds / queries as f64 * 1e6;
-    let step_full = per_query(fastest(5, || {
-        (0..queries).for_each(|_| step(&mut task_full, &mut t))
-    }));
-    let step_reduced = per_query(fastest(5, || {
-        (0..queries).for_each(|_| step(&mut task_reduced, &mut t))
-    }));
-    println!(
-        "embody-bench: regression step, fastest of 5 x {queries}: full {step_full:.2} µs, reduced {step_reduced:.2} µs, ratio {:.3}",
-        step_reduced / step_full
-    );
     let mut group = c.benchmark_group("regression_step");
-    group.bench_function("full", |b| b.iter(|| step(&mut task_full, &mut t)));
-    group.bench_function("reduced", |b| b.iter(|| step(&mut task_reduced, &mut t)));
+    for (name, arm) in [("full", &arms[0]), ("reduced", &arms[1])] {
+        let mut task = TaskRegression::of_model(
+            &arm.training.model,
+            &origins,
+            GmrCovariance::TotalCovariance,
+        )
+        .unwrap();
+        let mut t = 0.0;
+        group.bench_function(name, |b| b.iter(|| step(&mut task, &mut t)));
+    }
     group.finish();
 }
 

@@ -19,6 +19,8 @@ pub struct ReducedGmr {
     gmr: Gmr,
     /// The kept axes' rows for the outputs, `d_o x r`.
     axes: DMatrix<f64>,
+    /// Its transpose, kept so a query allocates none.
+    axes_transposed: DMatrix<f64>,
     /// The data's mean at the outputs.
     centre: DVector<f64>,
     /// The discarded axes' variance at the outputs, `d_o x d_o`.
@@ -92,6 +94,7 @@ impl ReducedGmr {
             .select_columns(spatial.iter());
         Ok(Self {
             gmr,
+            axes_transposed: axes.transpose(),
             axes,
             centre,
             residual,
@@ -130,7 +133,7 @@ impl ReducedGmr {
         mean.gemv(1.0, &self.axes, reduced.mean(), 1.0);
         spread.gemm(1.0, &self.axes, reduced.covariance(), 0.0);
         covariance.copy_from(&self.residual);
-        covariance.gemm(1.0, spread, &self.axes.transpose(), 1.0);
+        covariance.gemm(1.0, spread, &self.axes_transposed, 1.0);
         Ok(())
     }
 }
