@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use embody_lbd::{
-    EmSettings, GmrCovariance, KChoice, PcaSettings, SpatialPca, TaskRegression, Training,
+    EmFit, EmSettings, GmrCovariance, KChoice, PcaSettings, SpatialPca, TaskRegression, Training,
     TrainingSettings, fit_gmm, reduced_reproduction_error, reproduction_error, train,
 };
 use nalgebra::DMatrix;
@@ -50,9 +50,14 @@ fn in_sample_error(training: &Training) -> f64 {
 }
 
 /// PCA of the frame columns, then EM in its space.
-fn reduced_fit(data: &DMatrix<f64>, columns: &[usize], settings: &PcaSettings, em: &EmSettings) {
+fn reduced_fit(
+    data: &DMatrix<f64>,
+    columns: &[usize],
+    settings: &PcaSettings,
+    em: &EmSettings,
+) -> EmFit {
     let pca = SpatialPca::fit(data, columns, settings, em.reg_covar).unwrap();
-    black_box(fit_gmm(&pca.reduce(data).unwrap(), K, em).unwrap());
+    fit_gmm(&pca.reduce(data).unwrap(), K, em).unwrap()
 }
 
 /// Fits, errors and step times of one way of training.
@@ -60,6 +65,8 @@ struct Arm {
     name: String,
     training: Training,
     fit_s: f64,
+    /// EM iterations of that fit.
+    iterations: usize,
     step_us: f64,
 }
 
@@ -97,12 +104,14 @@ fn benches(c: &mut Criterion) {
             ..TrainingSettings::default()
         };
         let training = train(&demos, &settings).unwrap();
-        let fit_s = match &reduction {
-            None => fastest(10, || {
-                black_box(fit_gmm(&data, K, &em).unwrap());
-            }),
-            Some(pca) => fastest(10, || reduced_fit(&data, &columns, pca, &em)),
+        let fit = || match &reduction {
+            None => fit_gmm(&data, K, &em).unwrap(),
+            Some(pca) => reduced_fit(&data, &columns, pca, &em),
         };
+        let iterations = fit().iterations;
+        let fit_s = fastest(10, || {
+            black_box(fit());
+        });
         let mut task =
             TaskRegression::of_model(&training.model, &origins, GmrCovariance::TotalCovariance)
                 .unwrap();
@@ -115,6 +124,7 @@ fn benches(c: &mut Criterion) {
             name,
             training,
             fit_s,
+            iterations,
             step_us: step_s / queries as f64 * 1e6,
         }
     };
@@ -150,12 +160,13 @@ fn benches(c: &mut Criterion) {
             });
         let (inside, left_out) = (in_sample_error(&arm.training), loo(&arm.training));
         println!(
-            "embody-bench: {}:{kept} K = {K}: reproduction error in-sample {inside:.5} m (x{:.3}), leave-one-out {left_out:.5} m (x{:.3}); fit (fastest of 10) {:.2} ms (x{:.3}); regression step (fastest of 5 x {queries}) {:.2} µs (x{:.3})",
+            "embody-bench: {}:{kept} K = {K}: reproduction error in-sample {inside:.5} m (x{:.3}), leave-one-out {left_out:.5} m (x{:.3}); fit (fastest of 10) {:.2} ms (x{:.3}, {} EM iterations); regression step (fastest of 5 x {queries}) {:.2} µs (x{:.3})",
             arm.name,
             inside / in_sample_error(&full.training),
             left_out / loo(&full.training),
             arm.fit_s * 1e3,
             arm.fit_s / full.fit_s,
+            arm.iterations,
             arm.step_us,
             arm.step_us / full.step_us,
         );

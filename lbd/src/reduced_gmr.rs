@@ -131,9 +131,21 @@ impl ReducedGmr {
         self.gmr.predict(input, reduced)?;
         mean.copy_from(&self.centre);
         mean.gemv(1.0, &self.axes, reduced.mean(), 1.0);
-        spread.gemm(1.0, &self.axes, reduced.covariance(), 0.0);
+        // Column by column: `gemm` on matrices this small costs more in its packing than in
+        // the products (measured by the reduction bench).
+        for (mut to, from) in spread
+            .column_iter_mut()
+            .zip(reduced.covariance().column_iter())
+        {
+            to.gemv(1.0, &self.axes, &from, 0.0);
+        }
         covariance.copy_from(&self.residual);
-        covariance.gemm(1.0, spread, &self.axes_transposed, 1.0);
+        for (mut to, axis) in covariance
+            .column_iter_mut()
+            .zip(self.axes_transposed.column_iter())
+        {
+            to.gemv(1.0, spread, &axis, 1.0);
+        }
         Ok(())
     }
 }

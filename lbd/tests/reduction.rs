@@ -109,6 +109,21 @@ fn a_reduced_model_reads_back_and_regresses_the_same() {
     let origins = [setup.object, setup.goal];
     assert_eq!(path(&back, &origins), path(model, &origins));
 
+    // A reduction that does not fit the stored mixture is an error.
+    let kept = pca.kept();
+    let text = model.to_json().replace(
+        &format!("\"kept\": {kept}"),
+        &format!("\"kept\": {}", kept - 1),
+    );
+    let broken = dir.path().join("broken.json");
+    std::fs::write(&broken, text).unwrap();
+    let error = Model::read(&broken).unwrap_err().to_string();
+    assert!(
+        // Time, the gripper and one axis fewer.
+        error.ends_with(&format!("component 0 is not of dimension {}", kept + 1)),
+        "{error}"
+    );
+
     // A model without a reduction writes no such field, as files before it had none.
     let (_, plain) = training(None, false);
     let text = plain.model.to_json();
