@@ -65,6 +65,16 @@ pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
     let selection = &training.model.selection;
     let criterion = selection.criterion;
     let mut text = k_table_text(&selection.table, selection.k);
+    let reduction = training.model.reduction.as_ref().map(|r| &r.pca);
+    if let Some(pca) = reduction {
+        let _ = writeln!(
+            text,
+            "fitted in a reduced space: {} of {} spatial axes, {:.5} of their variance",
+            pca.kept(),
+            pca.columns().len(),
+            pca.explained()
+        );
+    }
     let _ = writeln!(
         text,
         "K = {} ({}), {} demonstrations of {} aligned samples; model written to {}",
@@ -81,6 +91,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
             "k": selection.k,
             "criterion": criterion,
             "table": selection.table,
+            "reduced_axes": reduction.map(|pca| pca.kept()),
             "out": out,
         }),
     })
