@@ -77,15 +77,16 @@ fn process_cpu_seconds() -> Option<f64> {
     Some(ticks / 100.0)
 }
 
-/// The EM iteration's cost by stage, best of a few runs, as `embody-bench:` lines.
+/// The EM iteration's cost by stage, as `embody-bench:` lines: each stage's fastest iteration
+/// over a few runs (on a shared machine, one no other process interrupted).
 fn report_stages(data: &DMatrix<f64>, start: &Gmm) {
     let (peak, lanes) = fma_peak();
     let runs: Vec<_> = (0..5)
         .map(|_| profile_em(data, start, FIXED_ITERATIONS, 1e-6).unwrap())
         .collect();
-    let iterations = FIXED_ITERATIONS as f64;
+    let iterations = (FIXED_ITERATIONS * runs.len()) as f64;
     println!(
-        "embody-bench: em stages (N = {}, M = {}, K = {}), {} f64 lanes, FMA peak measured here {:.1} GFLOP/s",
+        "embody-bench: em stages (N = {}, M = {}, K = {}), {} f64 lanes, FMA peak measured here {:.1} GFLOP/s; fastest of {iterations} iterations",
         data.nrows(),
         data.ncols(),
         start.n_components(),
@@ -96,10 +97,17 @@ fn report_stages(data: &DMatrix<f64>, start: &Gmm) {
         lanes, runs[0].simd_lanes,
         "EM and the peak ran in one target"
     );
-    let stage = |name: &str, time: fn(&embody_lbd::EmProfile) -> (Duration, f64), bound: &str| {
-        let (best, flops) = runs.iter().map(time).min_by(|a, b| a.0.cmp(&b.0)).unwrap();
-        let seconds = best.as_secs_f64() / iterations;
-        let flops = flops / iterations;
+    let stage = |name: &str,
+                 time: fn(&embody_lbd::EmProfile, usize) -> Duration,
+                 flops: fn(&embody_lbd::StageFlops) -> f64,
+                 bound: &str| {
+        let best = runs
+            .iter()
+            .flat_map(|run| (0..run.iterations).map(move |i| time(run, i)))
+            .min()
+            .unwrap();
+        let seconds = best.as_secs_f64();
+        let flops = runs.iter().map(|run| flops(&run.flops)).sum::<f64>() / iterations;
         println!(
             "embody-bench:   {name:<16} {:>7.3} ms/iteration {:>6.2} MFLOP {:>6.2} GFLOP/s {:>5.1}% of peak; {bound}",
             seconds * 1e3,
@@ -111,32 +119,48 @@ fn report_stages(data: &DMatrix<f64>, start: &Gmm) {
     };
     let parts = [
         stage(
-            "features z",
-            |p| (p.stages.features, p.flops.features),
-            "stores: one z value written per product",
+            "block copy",
+            |p, i| p.stages[i].block,
+            |_| 0.0,
+            "loads and stores: the block's samples into whole vectors",
         ),
         stage(
             "E-step Z Θ",
-            |p| (p.stages.forms, p.flops.forms),
-            "FMA ports: one z load per `group` FMAs, theta broadcast",
+            |p, i| p.stages[i].forms,
+            |f| f.forms,
+            "FMA ports: one product x̃_i x̃_j per `group` FMAs, theta broadcast",
         ),
         stage(
             "log-sum-exp",
-            |p| (p.stages.responsibilities, p.flops.responsibilities),
+            |p, i| p.stages[i].responsibilities,
+            |f| f.responsibilities,
             "polynomial exp, vectorised over samples",
         ),
         stage(
             "M-step Zᵀ R",
-            |p| (p.stages.accumulate, p.flops.accumulate),
-            "FMA ports: two z loads and a group of r loads per 2 x group FMAs",
+            |p, i| p.stages[i].accumulate,
+            |f| f.accumulate,
+            "FMA ports: a group of r loads per 4 products and 4 x group FMAs",
         ),
         stage(
             "M-step update",
-            |p| (p.m_step, 0.0),
+            |p, i| p.m_step[i],
+            |_| 0.0,
             "K Cholesky factors of M x M",
         ),
     ];
-    let seconds: f64 = parts.iter().map(|p| p.0).sum();
+    // The fastest whole iteration, not the sum of each stage's fastest.
+    let seconds = runs
+        .iter()
+        .flat_map(|run| {
+            run.stages
+                .iter()
+                .zip(&run.m_step)
+                .map(|(t, m)| t.block + t.forms + t.responsibilities + t.accumulate + *m)
+        })
+        .min()
+        .unwrap()
+        .as_secs_f64();
     let flops: f64 = parts.iter().map(|p| p.1).sum();
     println!(
         "embody-bench:   {:<16} {:>7.3} ms/iteration {:>6.2} MFLOP {:>6.2} GFLOP/s {:>5.1}% of peak",

@@ -1,17 +1,18 @@
 //! The SIMD kernels of one EM pass over a block of samples, generic over pulp's [`Simd`] so the
-//! same code runs as AVX2+FMA, NEON or scalar, picked at run time.
+//! same code runs as AVX-512, AVX2+FMA, NEON or scalar, picked at run time.
 //!
-//! A block's features `z = [1, x, vech(x xᵀ)]` are stored in tiles of [`TILE_VECTORS`] SIMD
-//! vectors of samples, feature by feature: `z[(tile · P + p) · TILE_VECTORS + v]`. Per-component
-//! columns (log-densities, then responsibilities) are stored component by component, each a
-//! contiguous run of the block's samples.
+//! A block holds the augmented samples `x̃ = [1, x]` dimension by dimension, each a contiguous
+//! run of the block's samples in whole SIMD vectors (`M + 1` columns, L1-resident). The features
+//! `z = vech(x̃ x̃ᵀ) = [1, x, vech(x xᵀ)]` are never stored: each product `x̃_i x̃_j` is formed in
+//! registers where it is used, one multiply for `group` fused multiply-adds. Per-component columns
+//! (log-densities, then responsibilities) are stored component by component the same way.
 //!
 //! - [`quadratic_forms`]: `Q = Z Θ`, register-blocked over a tile of samples and up to
-//!   [`MAX_GROUP`] components, one fused multiply-add per sample, feature and component.
+//!   [`MAX_GROUP`] components.
 //! - [`responsibilities`]: log-sum-exp over components, loops the compiler vectorises in the
 //!   dispatched target (with a polynomial `exp`, no calls).
-//! - [`accumulate`]: `Σ r z` into per-lane partial sums, register-blocked over two features
-//!   and up to [`MAX_GROUP`] components; the lanes are summed once per pass.
+//! - [`accumulate`]: `Σ r z` into per-lane partial sums, register-blocked over a run of features
+//!   `x̃_i x̃_j..x̃_i x̃_(j+J)` and up to [`MAX_GROUP`] components; the lanes are summed once per pass.
 
 use pulp::Simd;
 
@@ -46,31 +47,49 @@ pub(crate) fn pack_theta(theta: &[f64], p: usize, k: usize, packed: &mut Vec<f64
     }
 }
 
+/// A block of augmented samples: `dims` columns (`x̃_0 = 1`, then `x`), each `column` vectors
+/// apart, of which the first `len` (a whole number of tiles) hold samples or zero padding.
+/// Per-component columns (`Q`, `R`) have the same stride.
+#[derive(Clone, Copy)]
+pub(crate) struct Block<'a, V> {
+    pub(crate) x: &'a [V],
+    pub(crate) dims: usize,
+    pub(crate) column: usize,
+    pub(crate) len: usize,
+}
+
+impl<V: Copy> Block<'_, V> {
+    /// Dimension `i`'s vectors.
+    #[inline(always)]
+    fn dim(&self, i: usize) -> &[V] {
+        &self.x[i * self.column..i * self.column + self.len]
+    }
+}
+
 /// `out[c][sample] = Σ_p z[sample][p] · Θ[p][c]` for every component `c`: `out` holds `k`
-/// columns of `column` vectors; `z` holds whole tiles of `p` features.
+/// columns of `block.column` vectors.
 #[inline(always)]
 pub(crate) fn quadratic_forms<S: Simd>(
     simd: S,
-    z: &[S::f64s],
-    p: usize,
+    block: Block<S::f64s>,
     packed_theta: &[f64],
     k: usize,
     out: &mut [S::f64s],
-    column: usize,
 ) {
-    let (z, _) = z.as_chunks::<TILE_VECTORS>();
+    let p = block.dims * (block.dims + 1) / 2;
+    let column = block.column;
     let mut offset = 0;
     for (c0, g) in groups(k) {
         let theta = &packed_theta[offset..offset + p * g];
         offset += p * g;
         let out = &mut out[c0 * column..(c0 + g) * column];
         match g {
-            1 => forms_run::<S, 1>(simd, z, p, theta, out, column),
-            2 => forms_run::<S, 2>(simd, z, p, theta, out, column),
-            3 => forms_run::<S, 3>(simd, z, p, theta, out, column),
-            4 => forms_run::<S, 4>(simd, z, p, theta, out, column),
-            5 => forms_run::<S, 5>(simd, z, p, theta, out, column),
-            _ => forms_run::<S, MAX_GROUP>(simd, z, p, theta, out, column),
+            1 => forms_run::<S, 1>(simd, block, theta, out),
+            2 => forms_run::<S, 2>(simd, block, theta, out),
+            3 => forms_run::<S, 3>(simd, block, theta, out),
+            4 => forms_run::<S, 4>(simd, block, theta, out),
+            5 => forms_run::<S, 5>(simd, block, theta, out),
+            _ => forms_run::<S, MAX_GROUP>(simd, block, theta, out),
         }
     }
 }
@@ -78,135 +97,153 @@ pub(crate) fn quadratic_forms<S: Simd>(
 #[inline(always)]
 fn forms_run<S: Simd, const G: usize>(
     simd: S,
-    z: &[[S::f64s; TILE_VECTORS]],
-    p: usize,
+    block: Block<S::f64s>,
     theta: &[f64],
     out: &mut [S::f64s],
-    column: usize,
 ) {
     let (theta, _) = theta.as_chunks::<G>();
-    for (tile, features) in z.chunks_exact(p).enumerate() {
+    let column = block.column;
+    for tile in (0..block.len).step_by(TILE_VECTORS) {
         let mut acc = [[simd.splat_f64s(0.0); TILE_VECTORS]; G];
-        for (zv, th) in features.iter().zip(theta) {
-            for (acc, &t) in acc.iter_mut().zip(th) {
-                let t = simd.splat_f64s(t);
-                for (a, &zs) in acc.iter_mut().zip(zv) {
-                    *a = simd.mul_add_e_f64s(zs, t, *a);
+        let mut f = 0;
+        for i in 0..block.dims {
+            let (xi, _) = block.dim(i)[tile..tile + TILE_VECTORS].as_chunks::<TILE_VECTORS>();
+            let xi = xi[0];
+            for j in i..block.dims {
+                let (xj, _) = block.dim(j)[tile..tile + TILE_VECTORS].as_chunks::<TILE_VECTORS>();
+                let xj = xj[0];
+                let mut z = xi;
+                for v in 0..TILE_VECTORS {
+                    z[v] = simd.mul_f64s(xi[v], xj[v]);
                 }
+                for (acc, &t) in acc.iter_mut().zip(&theta[f]) {
+                    let t = simd.splat_f64s(t);
+                    for (a, &zs) in acc.iter_mut().zip(&z) {
+                        *a = simd.mul_add_e_f64s(zs, t, *a);
+                    }
+                }
+                f += 1;
             }
         }
         for (c, acc) in acc.iter().enumerate() {
-            let at = c * column + tile * TILE_VECTORS;
+            let at = c * column + tile;
             out[at..at + TILE_VECTORS].copy_from_slice(acc);
         }
     }
 }
 
+/// Most features `x̃_i x̃_j` per register block of [`accumulate`]: `4 x 6` accumulators fit
+/// AVX-512's 32 vector registers beside the operands; 16-register targets take half.
+const MAX_FEATURES: usize = 4;
+
 /// `lanes[p · k + c] += Σ_samples z[sample][p] · r[c][sample]` for the components in `active`
 /// (per-lane partial sums: the caller adds a vector's lanes once per pass). `r` is `k` columns of
-/// the given length in vectors; `scratch` holds a run of [`MAX_GROUP`] of them, tile by tile.
-#[allow(clippy::too_many_arguments)] // One kernel's operands; a struct would only rename them.
+/// `block.column` vectors.
 #[inline(always)]
 pub(crate) fn accumulate<S: Simd>(
     simd: S,
-    z: &[S::f64s],
-    p: usize,
-    r: (&[S::f64s], usize),
+    block: Block<S::f64s>,
+    r: &[S::f64s],
     active: &[usize],
     k: usize,
     lanes: &mut [S::f64s],
-    scratch: &mut [S::f64s],
 ) {
-    let (z, _) = z.as_chunks::<TILE_VECTORS>();
-    for (start, g) in groups(active.len()) {
-        let run = &active[start..start + g];
-        let packed = pack_run(z.len() / p, r, run, scratch);
-        match g {
-            0 => {}
-            1 => accumulate_run::<S, 1>(simd, z, p, packed, run, k, lanes),
-            2 => accumulate_run::<S, 2>(simd, z, p, packed, run, k, lanes),
-            3 => accumulate_run::<S, 3>(simd, z, p, packed, run, k, lanes),
-            4 => accumulate_run::<S, 4>(simd, z, p, packed, run, k, lanes),
-            5 => accumulate_run::<S, 5>(simd, z, p, packed, run, k, lanes),
-            _ => accumulate_run::<S, MAX_GROUP>(simd, z, p, packed, run, k, lanes),
+    let most = if S::F64_LANES >= 8 { MAX_FEATURES } else { 2 };
+    let mut f = 0;
+    for i in 0..block.dims {
+        let mut j = i;
+        while j < block.dims {
+            let run = most.min(block.dims - j);
+            for (start, g) in groups(active.len()) {
+                let features = Features { i, j, first: f };
+                let components = &active[start..start + g];
+                match run {
+                    1 => {
+                        accumulate_features::<S, 1>(simd, block, features, r, components, k, lanes)
+                    }
+                    2 => {
+                        accumulate_features::<S, 2>(simd, block, features, r, components, k, lanes)
+                    }
+                    3 => {
+                        accumulate_features::<S, 3>(simd, block, features, r, components, k, lanes)
+                    }
+                    _ => accumulate_features::<S, MAX_FEATURES>(
+                        simd, block, features, r, components, k, lanes,
+                    ),
+                }
+            }
+            j += run;
+            f += run;
         }
     }
 }
 
-/// The responsibilities of `run`'s components over `tiles` tiles, tile by tile: for each tile,
-/// each component's [`TILE_VECTORS`] vectors.
-#[inline(always)]
-fn pack_run<'a, V: Copy>(
-    tiles: usize,
-    (r, column): (&[V], usize),
-    run: &[usize],
-    scratch: &'a mut [V],
-) -> &'a [[V; TILE_VECTORS]] {
-    let (packed, _) = scratch[..tiles * run.len() * TILE_VECTORS].as_chunks_mut::<TILE_VECTORS>();
-    for (g, &c) in run.iter().enumerate() {
-        let (source, _) =
-            r[c * column..c * column + tiles * TILE_VECTORS].as_chunks::<TILE_VECTORS>();
-        for (tile, vectors) in source.iter().enumerate() {
-            packed[tile * run.len() + g] = *vectors;
-        }
-    }
-    packed
+/// A run of features `x̃_i x̃_j, x̃_i x̃_(j+1), ...`, the first of which is feature `first` of `z`.
+#[derive(Clone, Copy)]
+struct Features {
+    i: usize,
+    j: usize,
+    first: usize,
 }
 
 #[inline(always)]
-fn accumulate_run<S: Simd, const G: usize>(
+fn accumulate_features<S: Simd, const J: usize>(
     simd: S,
-    z: &[[S::f64s; TILE_VECTORS]],
-    p: usize,
-    r: &[[S::f64s; TILE_VECTORS]],
+    block: Block<S::f64s>,
+    features: Features,
+    r: &[S::f64s],
     components: &[usize],
     k: usize,
     lanes: &mut [S::f64s],
 ) {
-    let zero = simd.splat_f64s(0.0);
-    let mut feature = 0;
-    // Two features at a time: each loaded responsibility feeds two accumulators.
-    while feature + 2 <= p {
-        let mut acc = [[zero; G]; 2];
-        for (features, rt) in z.chunks_exact(p).zip(r.chunks_exact(G)) {
-            let (z0, z1) = (features[feature], features[feature + 1]);
-            for v in 0..TILE_VECTORS {
-                for g in 0..G {
-                    let rv = rt[g][v];
-                    acc[0][g] = simd.mul_add_e_f64s(z0[v], rv, acc[0][g]);
-                    acc[1][g] = simd.mul_add_e_f64s(z1[v], rv, acc[1][g]);
-                }
-            }
-        }
-        add_to_lanes(simd, &mut lanes[feature * k..], components, &acc[0]);
-        add_to_lanes(simd, &mut lanes[(feature + 1) * k..], components, &acc[1]);
-        feature += 2;
-    }
-    if feature < p {
-        let mut acc = [zero; G];
-        for (features, rt) in z.chunks_exact(p).zip(r.chunks_exact(G)) {
-            let z0 = features[feature];
-            for v in 0..TILE_VECTORS {
-                for g in 0..G {
-                    acc[g] = simd.mul_add_e_f64s(z0[v], rt[g][v], acc[g]);
-                }
-            }
-        }
-        add_to_lanes(simd, &mut lanes[feature * k..], components, &acc);
+    match components.len() {
+        0 => {}
+        1 => accumulate_run::<S, J, 1>(simd, block, features, r, components, k, lanes),
+        2 => accumulate_run::<S, J, 2>(simd, block, features, r, components, k, lanes),
+        3 => accumulate_run::<S, J, 3>(simd, block, features, r, components, k, lanes),
+        4 => accumulate_run::<S, J, 4>(simd, block, features, r, components, k, lanes),
+        5 => accumulate_run::<S, J, 5>(simd, block, features, r, components, k, lanes),
+        _ => accumulate_run::<S, J, MAX_GROUP>(simd, block, features, r, components, k, lanes),
     }
 }
 
-/// `row[c] += acc` for the run's components (a function, not a closure, so it is compiled in
-/// the dispatched target).
 #[inline(always)]
-fn add_to_lanes<S: Simd, const G: usize>(
+fn accumulate_run<S: Simd, const J: usize, const G: usize>(
     simd: S,
-    row: &mut [S::f64s],
+    block: Block<S::f64s>,
+    Features { i, j, first }: Features,
+    r: &[S::f64s],
     components: &[usize],
-    acc: &[S::f64s; G],
+    k: usize,
+    lanes: &mut [S::f64s],
 ) {
-    for (&c, &a) in components.iter().zip(acc) {
-        row[c] = simd.add_f64s(row[c], a);
+    let column = block.column;
+    let zero = simd.splat_f64s(0.0);
+    let mut acc = [[zero; G]; J];
+    let xi = block.dim(i);
+    let xj: [&[S::f64s]; J] = core::array::from_fn(|d| block.dim(j + d));
+    let rs: [&[S::f64s]; G] = core::array::from_fn(|g| {
+        let c = components[g];
+        &r[c * column..c * column + block.len]
+    });
+    for v in 0..block.len {
+        let a = xi[v];
+        let mut z = [zero; J];
+        for d in 0..J {
+            z[d] = simd.mul_f64s(a, xj[d][v]);
+        }
+        for g in 0..G {
+            let rv = rs[g][v];
+            for d in 0..J {
+                acc[d][g] = simd.mul_add_e_f64s(z[d], rv, acc[d][g]);
+            }
+        }
+    }
+    for (d, acc) in acc.iter().enumerate() {
+        let row = &mut lanes[(first + d) * k..];
+        for (&c, &a) in components.iter().zip(acc) {
+            row[c] = simd.add_f64s(row[c], a);
+        }
     }
 }
 

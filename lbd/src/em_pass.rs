@@ -1,9 +1,9 @@
 //! One EM pass over the data: the E-step's responsibilities and log-likelihood and the M-step's
 //! sufficient statistics, block by block, and the M-step from those statistics.
 //!
-//! Each block of samples is lifted to the features `z = [1, x, vech(x xᵀ)]`, so the E-step's
-//! quadratic forms for all components are one product `Z Θ` and the M-step's statistics
-//! `Σ r z` one product `Zᵀ R` (kernels in `em_kernels.rs`). The caller centres the data first
+//! On the features `z = [1, x, vech(x xᵀ)]` of each block of samples the E-step's quadratic forms
+//! for all components are one product `Z Θ` and the M-step's statistics `Σ r z` one product
+//! `Zᵀ R` (kernels in `em_kernels.rs`, which form `z` in registers from the block's samples). The caller centres the data first
 //! (EM is shift-equivariant and `reg_covar` shift-invariant), which keeps these uncentred moments
 //! well conditioned.
 
@@ -12,12 +12,12 @@ use std::time::{Duration, Instant};
 use nalgebra::{DMatrix, DVector};
 use pulp::{Simd, WithSimd};
 
-use crate::em_kernels::{self, MAX_LANES, TILE_VECTORS};
+use crate::em_kernels::{self, Block, MAX_LANES, TILE_VECTORS};
 use crate::gmm::{Gmm, GmmError, precision_cholesky_of};
 
-/// Samples per block: the block's features (`BLOCK x P`, 160 kB at M = 11) stay in L2 between
-/// the E-step's product and the M-step's.
-const BLOCK: usize = 256;
+/// Samples per block: the block's samples (`BLOCK x (M + 1)`, 12 kB at M = 11) and its
+/// responsibilities (6 kB at K = 6) stay in L1 between the E-step's product and the M-step's.
+const BLOCK: usize = 128;
 
 /// How M-step weights are normalised: scikit-learn divides by `N` at the k-means start and by
 /// `Σ n_k` afterwards.
@@ -35,8 +35,8 @@ pub(crate) struct Workspace {
     p: usize,
     /// Samples per block buffer: [`BLOCK`] or fewer, a whole number of the widest tiles.
     rows: usize,
-    /// Block features in whole tiles (`em_kernels`' layout), `rows x p`.
-    z: Vec<f64>,
+    /// The block's augmented samples `[1, x]`, `M + 1` columns of `rows` (`em_kernels::Block`).
+    x: Vec<f64>,
     /// Block log-densities, then responsibilities: `k` columns of `rows`.
     q: Vec<f64>,
     /// The coefficients of `ln(w_k N(x | μ_k, Σ_k))` on `z`, `p x k` row-major, packed by
@@ -49,13 +49,13 @@ pub(crate) struct Workspace {
     stats: DMatrix<f64>,
     /// The block's components with any nonzero responsibility.
     active: Vec<usize>,
-    /// A run of their responsibilities, tile by tile (`em_kernels::accumulate`'s scratch).
-    packed_r: Vec<f64>,
     row_max: Vec<f64>,
     row_sum: Vec<f64>,
     /// Samples times components that went through the M-step's product, padding included,
     /// since the workspace was made (for FLOP counts).
     pub(crate) accumulated: usize,
+    /// Samples times runs of those components (each run forms the features anew).
+    pub(crate) accumulated_runs: usize,
     /// f64 lanes of the SIMD target the last pass ran in.
     pub(crate) simd_lanes: usize,
 }
@@ -79,17 +79,17 @@ impl Workspace {
             k,
             p,
             rows,
-            z: vec![0.0; rows * p],
+            x: vec![0.0; rows * (m + 1)],
             q: vec![0.0; rows * k],
             theta: vec![0.0; p * k],
             packed_theta: Vec::with_capacity(p * k),
             lanes: vec![0.0; p * k * MAX_LANES],
             stats: DMatrix::zeros(p, k),
             active: Vec::with_capacity(k),
-            packed_r: vec![0.0; rows * em_kernels::MAX_GROUP],
             row_max: vec![0.0; rows],
             row_sum: vec![0.0; rows],
             accumulated: 0,
+            accumulated_runs: 0,
             simd_lanes: 1,
         }
     }
@@ -137,81 +137,22 @@ impl Workspace {
         self.m_step(reg_covar, 0, Normalise::BySamples(x.nrows()))
     }
 
-    /// Writes samples `start..start + b` of `x` as features into whole tiles, zero past `b`;
-    /// returns the samples written, padding included.
-    #[inline(always)]
-    fn load_block<S: Simd>(&mut self, simd: S, x: &DMatrix<f64>, start: usize, b: usize) -> usize {
-        let (n, m, p) = (x.nrows(), self.m, self.p);
-        let tile = TILE_VECTORS * S::F64_LANES;
-        let (full, padded) = (b / tile, b.div_ceil(tile) * tile);
-        let xs = x.as_slice();
-        let (z, _) = S::as_mut_simd_f64s(&mut self.z[..padded * p]);
-        let (z, _) = z.as_chunks_mut::<TILE_VECTORS>();
-        for (t, features) in z.chunks_exact_mut(p).take(full).enumerate() {
-            let first = start + t * tile;
-            features[0] = [simd.splat_f64s(1.0); TILE_VECTORS];
-            for i in 0..m {
-                let (column, _) = S::as_simd_f64s(&xs[i * n + first..i * n + first + tile]);
-                features[1 + i].copy_from_slice(column);
-            }
-            let mut f = 1 + m;
-            for i in 0..m {
-                let xi = features[1 + i];
-                for j in i..m {
-                    let xj = features[1 + j];
-                    // A loop, not `array::from_fn`: a closure would be compiled outside the
-                    // dispatched target and call each SIMD operation.
-                    let row = &mut features[f];
-                    for v in 0..TILE_VECTORS {
-                        row[v] = simd.mul_f64s(xi[v], xj[v]);
-                    }
-                    f += 1;
-                }
-            }
-        }
-        if full * tile < b {
-            self.load_partial_tile(x, start + full * tile, b - full * tile, full, tile);
+    /// Writes samples `start..start + b` of `x`, with the leading 1, into the block's columns,
+    /// zero past `b` to a whole tile; returns the samples written, padding included.
+    fn load_block(&mut self, x: &DMatrix<f64>, start: usize, b: usize, lanes: usize) -> usize {
+        let (n, rows) = (x.nrows(), self.rows);
+        let padded = b.div_ceil(TILE_VECTORS * lanes) * TILE_VECTORS * lanes;
+        let (ones, dims) = self.x.split_at_mut(rows);
+        ones[..b].fill(1.0);
+        ones[b..padded].fill(0.0);
+        for (column, source) in dims
+            .chunks_exact_mut(rows)
+            .zip(x.as_slice().chunks_exact(n))
+        {
+            column[..b].copy_from_slice(&source[start..start + b]);
+            column[b..padded].fill(0.0);
         }
         padded
-    }
-
-    /// The last `len < tile` samples from `first` into tile `t`, padded with zeros.
-    fn load_partial_tile(
-        &mut self,
-        x: &DMatrix<f64>,
-        first: usize,
-        len: usize,
-        t: usize,
-        tile: usize,
-    ) {
-        let (n, m, p) = (x.nrows(), self.m, self.p);
-        let xs = x.as_slice();
-        let features = &mut self.z[t * tile * p..(t + 1) * tile * p];
-        features.fill(0.0);
-        for s in 0..len {
-            let value = |i: usize| xs[i * n + first + s];
-            features[s] = 1.0;
-            for i in 0..m {
-                features[(1 + i) * tile + s] = value(i);
-            }
-            let mut f = 1 + m;
-            for i in 0..m {
-                for j in i..m {
-                    features[f * tile + s] = value(i) * value(j);
-                    f += 1;
-                }
-            }
-        }
-    }
-
-    /// The components with a nonzero responsibility among the first `rows` of `q`'s columns.
-    fn find_active(&mut self, rows: usize) {
-        let column = self.rows;
-        let q = &self.q;
-        self.active.clear();
-        self.active.extend(
-            (0..self.k).filter(|c| q[c * column..c * column + rows].iter().any(|r| *r != 0.0)),
-        );
     }
 
     /// `stats` from the per-lane sums of a pass.
@@ -308,8 +249,8 @@ impl Workspace {
 /// Wall time of each stage of the passes it was given to, summed.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StageTimes {
-    /// Lifting the samples to the features `z`.
-    pub features: Duration,
+    /// Copying each block of samples, with the leading 1, into whole SIMD vectors.
+    pub block: Duration,
     /// The E-step's product `Z Θ`.
     pub forms: Duration,
     /// Log-sum-exp and normalisation into responsibilities.
@@ -363,13 +304,19 @@ impl WithSimd for Pass<'_> {
         let mut start = 0;
         while start < x.nrows() {
             let b = column.min(x.nrows() - start);
-            let padded = ws.load_block(simd, x, start, b);
-            lap(&mut timing, |t| &mut t.features);
-            let (z, _) = S::as_simd_f64s(&ws.z[..padded * p]);
+            let padded = ws.load_block(x, start, b, lanes);
+            lap(&mut timing, |t| &mut t.block);
+            let (samples, _) = S::as_simd_f64s(&ws.x);
+            let block = Block {
+                x: samples,
+                dims: ws.m + 1,
+                column: column / lanes,
+                len: padded / lanes,
+            };
             match source {
                 Responsibilities::Posterior { .. } => {
                     let (q, _) = S::as_mut_simd_f64s(&mut ws.q);
-                    em_kernels::quadratic_forms(simd, z, p, &ws.packed_theta, k, q, column / lanes);
+                    em_kernels::quadratic_forms(simd, block, &ws.packed_theta, k, q);
                     lap(&mut timing, |t| &mut t.forms);
                     // pulp's SIMD targets (AVX2 with FMA, NEON) fuse multiply-adds; its scalar
                     // fallback may lack FMA, where `mul_add` is a library call.
@@ -392,22 +339,14 @@ impl WithSimd for Pass<'_> {
             }
             lap(&mut timing, |t| &mut t.responsibilities);
             if accumulate {
-                ws.find_active(b);
-                let (z, _) = S::as_simd_f64s(&ws.z[..padded * p]);
+                find_active(&ws.q, column, k, b, &mut ws.active);
                 let (r, _) = S::as_simd_f64s(&ws.q);
                 let (sums, _) = S::as_mut_simd_f64s(&mut ws.lanes[..p * k * lanes]);
-                let (scratch, _) = S::as_mut_simd_f64s(&mut ws.packed_r);
-                em_kernels::accumulate(
-                    simd,
-                    z,
-                    p,
-                    (r, column / lanes),
-                    &ws.active,
-                    k,
-                    sums,
-                    scratch,
-                );
+                em_kernels::accumulate(simd, block, r, &ws.active, k, sums);
                 ws.accumulated += ws.active.len() * padded;
+                if !ws.active.is_empty() {
+                    ws.accumulated_runs += em_kernels::groups(ws.active.len()).count() * padded;
+                }
                 lap(&mut timing, |t| &mut t.accumulate);
             }
             start += b;
@@ -417,6 +356,13 @@ impl WithSimd for Pass<'_> {
         }
         total
     }
+}
+
+/// The components with a nonzero responsibility among the first `b` of `q`'s `k` columns (each
+/// `column` long).
+fn find_active(q: &[f64], column: usize, k: usize, b: usize, active: &mut Vec<usize>) {
+    active.clear();
+    active.extend((0..k).filter(|c| q[c * column..c * column + b].iter().any(|r| *r != 0.0)));
 }
 
 /// Relative resolution of a variance computed as `E[x²] - E[x]²` from sums over many samples.

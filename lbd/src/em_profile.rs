@@ -6,19 +6,19 @@ use std::time::{Duration, Instant};
 use nalgebra::DMatrix;
 
 use crate::em::{Problem, check_data};
+use crate::em_kernels::groups;
 use crate::em_pass::{Normalise, StageTimes, Workspace};
 use crate::gmm::{Gmm, GmmError};
 
 /// Floating-point operations an EM run did, by stage (a fused multiply-add counts as two).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StageFlops {
-    /// `N · M(M+1)/2` products per pass.
-    pub features: f64,
-    /// `2 N P K` per pass.
+    /// `2 N P K` per pass, and the `N P` products `x̃_i x̃_j` once per run of components.
     pub forms: f64,
     /// [`RESPONSIBILITY_FLOPS`] per sample and component, per pass.
     pub responsibilities: f64,
-    /// `2 P` per sample and component that had any responsibility in its block.
+    /// `2 P` per sample and component that had any responsibility in its block, and the `P`
+    /// products `x̃_i x̃_j` per sample and run of those components.
     pub accumulate: f64,
 }
 
@@ -32,10 +32,11 @@ pub const RESPONSIBILITY_FLOPS: f64 = 35.0;
 pub struct EmProfile {
     /// EM iterations run.
     pub iterations: usize,
-    /// Time in each stage of the passes, over all iterations.
-    pub stages: StageTimes,
-    /// Time in the M-step's parameter updates (the Cholesky factors), over all iterations.
-    pub m_step: Duration,
+    /// Time in each stage of each iteration's pass, iteration by iteration (on a shared machine
+    /// the fastest iterations are the ones no other process interrupted).
+    pub stages: Vec<StageTimes>,
+    /// Time in each iteration's M-step parameter update (the Cholesky factors).
+    pub m_step: Vec<Duration>,
     /// Work done in each stage of the passes, over all iterations.
     pub flops: StageFlops,
     /// f64 lanes of the SIMD target the passes ran in (1: scalar).
@@ -55,26 +56,28 @@ pub fn profile_em(
     let (n, m, k) = (data.nrows(), data.ncols(), initial.n_components());
     let mut ws = Workspace::new(n, m, k);
     let mut model = problem.shifted(initial, -1.0);
-    let mut stages = StageTimes::default();
-    let mut m_step = Duration::ZERO;
+    let mut stages = Vec::with_capacity(iterations);
+    let mut m_step = Vec::with_capacity(iterations);
     for iteration in 1..=iterations {
-        ws.timed_pass(&problem.x, &model, &mut stages);
+        let mut times = StageTimes::default();
+        ws.timed_pass(&problem.x, &model, &mut times);
+        stages.push(times);
         let start = Instant::now();
         model = ws.m_step(reg_covar, iteration, Normalise::BySum)?;
-        m_step += start.elapsed();
+        m_step.push(start.elapsed());
     }
     let p = (1 + m + m * (m + 1) / 2) as f64;
+    let runs = groups(k).count() as f64;
     let passes = iterations as f64;
-    let (n, m, k) = (n as f64, m as f64, k as f64);
+    let (n, k) = (n as f64, k as f64);
     Ok(EmProfile {
         iterations,
         stages,
         m_step,
         flops: StageFlops {
-            features: passes * n * m * (m + 1.0) / 2.0,
-            forms: passes * 2.0 * n * p * k,
+            forms: passes * (2.0 * k + runs) * n * p,
             responsibilities: passes * n * k * RESPONSIBILITY_FLOPS,
-            accumulate: 2.0 * p * ws.accumulated as f64,
+            accumulate: p * (2.0 * ws.accumulated as f64 + ws.accumulated_runs as f64),
         },
         simd_lanes: ws.simd_lanes,
     })
