@@ -195,19 +195,18 @@ fn align_within(
             Plan::Events(events_of(reference_demo)?.segment_lengths(reference_demo.len()))
         }
     };
-    let mut aligned = Vec::with_capacity(demos.len());
-    let mut costs = Vec::with_capacity(demos.len());
-    let mut warnings = Vec::new();
-    for (index, demo) in demos.iter().enumerate() {
+    // Each demonstration aligns onto the reference alone: on every core, results in order.
+    let indices: Vec<usize> = (0..demos.len()).collect();
+    let results = crate::parallel::map_jobs(&indices, crate::parallel::cores(), |&index| {
+        let demo = &demos[index];
         if index == reference {
-            aligned.push(demo.clone());
-            costs.push(0.0);
-            continue;
+            return Ok((demo.clone(), 0.0, None));
         }
+        let mut warning = None;
         let (values, path_cost) = match plan {
             Plan::Dtw(band) => {
-                let (band, warning) = dtw_band(demo, reference_demo.len(), band, max_cells)?;
-                warnings.extend(warning);
+                let (band, band_warning) = dtw_band(demo, reference_demo.len(), band, max_cells)?;
+                warning = band_warning;
                 let (cost, path) = dtw_path(
                     Series::new(&features.of(demo), Features::DIM),
                     Series::new(&reference_features, Features::DIM),
@@ -228,10 +227,18 @@ fn align_within(
                 source,
             })?;
         // Event alignment pairs samples one to one, so its path is the diagonal.
-        costs.push(
-            path_cost.unwrap_or_else(|| diagonal_cost(&features.of(&demo), &reference_features)),
-        );
+        let cost =
+            path_cost.unwrap_or_else(|| diagonal_cost(&features.of(&demo), &reference_features));
+        Ok((demo, cost, warning))
+    });
+    let mut aligned = Vec::with_capacity(demos.len());
+    let mut costs = Vec::with_capacity(demos.len());
+    let mut warnings = Vec::new();
+    for result in results {
+        let (demo, cost, warning) = result?;
         aligned.push(demo);
+        costs.push(cost);
+        warnings.extend(warning);
     }
     Ok(Alignment {
         demonstrations: aligned,
