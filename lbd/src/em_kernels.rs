@@ -349,10 +349,25 @@ fn exp_or_zero_by(x: f64, mul_add: impl Fn(f64, f64, f64) -> f64) -> f64 {
     let shifted = mul_add(clamped, std::f64::consts::LOG2_E, ROUND);
     let n = shifted - ROUND;
     let r = mul_add(-n, LN2_LO, mul_add(-n, LN2_HI, clamped));
-    let mut poly = INVERSE_FACTORIALS[13];
-    for &c in INVERSE_FACTORIALS[..13].iter().rev() {
-        poly = mul_add(poly, r, c);
-    }
+    // Estrin's scheme: pairs of coefficients on r, r², r⁴, r⁸, a chain of 5 dependent
+    // operations instead of Horner's 13, so the independent samples overlap less in waiting.
+    let c = &INVERSE_FACTORIALS;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let p01 = mul_add(c[1], r, c[0]);
+    let p23 = mul_add(c[3], r, c[2]);
+    let p45 = mul_add(c[5], r, c[4]);
+    let p67 = mul_add(c[7], r, c[6]);
+    let p89 = mul_add(c[9], r, c[8]);
+    let p1011 = mul_add(c[11], r, c[10]);
+    let p1213 = mul_add(c[13], r, c[12]);
+    let p03 = mul_add(p23, r2, p01);
+    let p47 = mul_add(p67, r2, p45);
+    let p811 = mul_add(p1011, r2, p89);
+    let p07 = mul_add(p47, r4, p03);
+    let p813 = mul_add(p1213, r4, p811);
+    let poly = mul_add(p813, r8, p07);
     let exponent = shifted
         .to_bits()
         .wrapping_sub(ROUND.to_bits())

@@ -15,9 +15,11 @@ use pulp::{Simd, WithSimd};
 use crate::em_kernels::{self, Block, MAX_LANES, TILE_VECTORS};
 use crate::gmm::{Gmm, GmmError, precision_cholesky_of};
 
-/// Samples per block: the block's samples (`BLOCK x (M + 1)`, 12 kB at M = 11) and its
-/// responsibilities (6 kB at K = 6) stay in L1 between the E-step's product and the M-step's.
-const BLOCK: usize = 128;
+/// Samples per block: the block's samples (`BLOCK x (M + 1)`, 24 kB at M = 11) and its
+/// responsibilities (12 kB at K = 6) stay in L1 and L2 between the E-step's product and the
+/// M-step's. Measured on Skylake-SP with AVX-512: 128 left the M-step's runs too short to cover
+/// their setup (0.36 against 0.29 ms per iteration), 512 spilled further (0.46 ms).
+const BLOCK: usize = 256;
 
 /// How M-step weights are normalised: scikit-learn divides by `N` at the k-means start and by
 /// `Σ n_k` afterwards.

@@ -23,9 +23,9 @@ pub struct StageFlops {
 }
 
 /// Operations per sample and component in the log-sum-exp: the maximum, the shift, the `exp`
-/// (4 for the reduction, 26 for the degree-13 polynomial, 1 for the scale), the sum, the
-/// normalisation.
-pub const RESPONSIBILITY_FLOPS: f64 = 35.0;
+/// (4 for the reduction, 29 for the degree-13 polynomial by Estrin's scheme, 1 for the scale),
+/// the sum, the normalisation.
+pub const RESPONSIBILITY_FLOPS: f64 = 38.0;
 
 /// An EM run's stages timed (see [`profile_em`]).
 #[derive(Debug, Clone, PartialEq)]
