@@ -360,17 +360,56 @@ impl WithSimd for Assign<'_> {
             labels,
             distances,
         } = self;
+        let n = x.nrows();
+        let xs = x.as_slice();
+        let tile = TILE_VECTORS * S::F64_LANES;
         let mut d = [0.0; CHUNK];
         let mut best = [0_u32; CHUNK];
+        let mut tile_labels = [0.0; TILE_VECTORS * 8];
         let mut changed = false;
         for (start, best_d) in (0..).step_by(CHUNK).zip(distances.chunks_mut(CHUNK)) {
             let len = best_d.len();
-            best_d.fill(f64::INFINITY);
+            let full = len / tile * tile;
+            // Whole tiles: every centre's distance in registers, the nearest kept by selects
+            // (which centre wins is data, not a pattern), the same sums as `squared_distances`.
+            let (best_tiles, _) = S::as_mut_simd_f64s(&mut best_d[..full]);
+            for (t, nearest) in best_tiles.chunks_exact_mut(TILE_VECTORS).enumerate() {
+                let first = start + t * tile;
+                let mut near = [simd.splat_f64s(f64::INFINITY); TILE_VECTORS];
+                let mut label = [simd.splat_f64s(0.0); TILE_VECTORS];
+                for (c, center) in centers.column_iter().enumerate() {
+                    let mut acc = [simd.splat_f64s(0.0); TILE_VECTORS];
+                    for (i, &p) in center.iter().enumerate() {
+                        let (column, _) = S::as_simd_f64s(&xs[i * n + first..i * n + first + tile]);
+                        let p = simd.splat_f64s(p);
+                        for (a, &v) in acc.iter_mut().zip(column) {
+                            let d = simd.sub_f64s(v, p);
+                            *a = simd.mul_add_e_f64s(d, d, *a);
+                        }
+                    }
+                    let c = simd.splat_f64s(c as f64);
+                    for v in 0..TILE_VECTORS {
+                        let closer = simd.less_than_f64s(acc[v], near[v]);
+                        near[v] = simd.select_f64s(closer, acc[v], near[v]);
+                        label[v] = simd.select_f64s(closer, c, label[v]);
+                    }
+                }
+                nearest.copy_from_slice(&near);
+                let (labels_out, _) = S::as_mut_simd_f64s(&mut tile_labels[..tile]);
+                labels_out.copy_from_slice(&label);
+                for (b, &l) in best[t * tile..(t + 1) * tile].iter_mut().zip(&tile_labels) {
+                    // A centre index, exact in an f64.
+                    *b = l as u32;
+                }
+            }
+            // The rest of the chunk: centre by centre, as `squared_distances` does it.
+            let rest = &mut best_d[full..];
+            rest.fill(f64::INFINITY);
             for (c, center) in centers.column_iter().enumerate() {
-                squared_distances(simd, x, start, center.as_slice(), &mut d[..len]);
+                let d = &mut d[..rest.len()];
+                squared_distances(simd, x, start + full, center.as_slice(), d);
                 let c = c as u32;
-                for ((b, l), &dc) in best_d.iter_mut().zip(&mut best[..len]).zip(&d[..len]) {
-                    // Selects, not branches: which centre wins is data, not a pattern.
+                for ((b, l), &dc) in rest.iter_mut().zip(&mut best[full..len]).zip(d.iter()) {
                     let closer = dc < *b;
                     *l = if closer { c } else { *l };
                     *b = if closer { dc } else { *b };
