@@ -43,6 +43,24 @@ impl Grip {
     }
 }
 
+/// What the gripper's target is regressed from: the thesis's experiment of time against space,
+/// and of space without and with the gripper's current state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GripperControl {
+    /// The mixture's gripper dimension regressed on time: the demonstrated schedule, wherever
+    /// the hand is.
+    Time,
+    /// The mixture's gripper dimension regressed on the hand's relations to the object and the
+    /// box (the thesis's), without the gripper's state: the approach and the lift pass the same
+    /// places, half open and half closed.
+    Relations,
+    /// [`GripperPolicy`]: the relations and the gripper's current state, which says whether
+    /// the grasp or the release is awaited. The default.
+    #[default]
+    RelationsAndState,
+}
+
 /// Thresholds of the hysteresis. The thesis's: close above 0.6, open below 0.4.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -68,7 +68,7 @@ pub use em_pass::StageTimes;
 pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
-pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy};
+pub use gripper::{Grip, GripperControl, GripperEvent, GripperHysteresis, GripperPolicy};
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
 pub use outcome::ReproductionOutcome;

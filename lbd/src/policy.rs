@@ -14,7 +14,7 @@ use crate::controller::{ControllerError, FramePrediction, HandTarget, fuse_frame
 use crate::dataset::DatasetLayout;
 use crate::gmm::Gmm;
 use crate::gmr::{Gmr, GmrCovariance, GmrError, Prediction};
-use crate::gripper::{Grip, GripperHysteresis, GripperPolicy};
+use crate::gripper::{Grip, GripperControl, GripperHysteresis, GripperPolicy};
 use crate::model::Model;
 
 /// The frame whose relation to the hand decides the grasp (the object), after the hand path.
@@ -47,6 +47,8 @@ pub struct ReproductionSettings {
     pub hysteresis: GripperHysteresis,
     /// The regression's covariance formula. Default the law of total covariance.
     pub covariance: GmrCovariance,
+    /// What the gripper's target comes from. Default the relations and the gripper's state.
+    pub gripper: GripperControl,
 }
 
 impl Default for ReproductionSettings {
@@ -56,6 +58,7 @@ impl Default for ReproductionSettings {
             time_scaling: TimeScaling::Adaptive { tolerance_m: 0.02 },
             hysteresis: GripperHysteresis::default(),
             covariance: GmrCovariance::TotalCovariance,
+            gripper: GripperControl::default(),
         }
     }
 }
@@ -197,6 +200,9 @@ pub struct ReproductionStep {
 pub struct ReproductionPolicy {
     task: TaskRegression,
     gripper: GripperPolicy,
+    /// The regression of the gripper dimension for [`GripperControl::Time`] and
+    /// [`GripperControl::Relations`], with its buffers.
+    grip_regression: Option<(Gmr, Prediction)>,
     settings: ReproductionSettings,
     time_input: f64,
     last_time_input: f64,
@@ -230,9 +236,24 @@ impl ReproductionPolicy {
                 expected: RELEASE_FRAME,
             });
         }
+        let layout = &model.layout;
+        let grip_inputs = match settings.gripper {
+            GripperControl::Time => Some(vec![layout.time]),
+            GripperControl::Relations => Some(layout.frame_columns([GRASP_FRAME, RELEASE_FRAME])),
+            GripperControl::RelationsAndState => None,
+        };
+        let grip_regression = grip_inputs
+            .map(|inputs| {
+                Gmr::new(&model.gmm, &inputs, &[layout.grip], settings.covariance).map(|gmr| {
+                    let prediction = gmr.prediction();
+                    (gmr, prediction)
+                })
+            })
+            .transpose()?;
         Ok(Self {
             task,
             gripper: model.gripper,
+            grip_regression,
             settings,
             time_input: 0.0,
             last_time_input: (model.aligned_length - 1) as f64,
@@ -282,9 +303,26 @@ impl ReproductionPolicy {
         let origins = self.task.origins();
         let to_grasp = hand_in_base - origins[GRASP_FRAME];
         let to_release = hand_in_base - origins[RELEASE_FRAME];
-        let (grip_target, command) =
-            self.gripper
-                .command(&self.settings.hysteresis, grip, &to_grasp, &to_release);
+        let grip_target = match (&mut self.grip_regression, self.settings.gripper) {
+            (Some((gmr, prediction)), GripperControl::Time) => {
+                gmr.predict_mean(&[self.time_input], prediction)?;
+                prediction.mean()[0]
+            }
+            (Some((gmr, prediction)), _) => {
+                let relations = [
+                    to_grasp.x,
+                    to_grasp.y,
+                    to_grasp.z,
+                    to_release.x,
+                    to_release.y,
+                    to_release.z,
+                ];
+                gmr.predict_mean(&relations, prediction)?;
+                prediction.mean()[0]
+            }
+            (None, _) => self.gripper.target(grip, &to_grasp, &to_release),
+        };
+        let command = self.settings.hysteresis.next(grip, grip_target);
 
         let caught_up = match self.settings.time_scaling {
             TimeScaling::Demonstrated => true,

@@ -3,8 +3,8 @@
 #![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
 
 use embody_lbd::{
-    AlignmentMethod, Grip, KChoice, ReproductionPolicy, ReproductionSettings, SyntheticSettings,
-    TrainingSettings, reproduce_ideal, train,
+    AlignmentMethod, Grip, GripperControl, KChoice, ReproductionPolicy, ReproductionSettings,
+    SyntheticSettings, TrainingSettings, reproduce_ideal, train,
 };
 use rand::SeedableRng;
 
@@ -88,4 +88,37 @@ fn a_reproduction_resumes_where_it_was_interrupted() {
         steps.len()
     );
     assert!(resumed.start_at(f64::NAN).is_err());
+}
+
+/// Each gripper control on the ideal follower: regressed on time, the gripper follows the
+/// demonstrated schedule and closes once and opens once; every control's target is a finite
+/// value the hysteresis turned into the command.
+#[test]
+fn the_gripper_from_time_follows_the_demonstrated_schedule() {
+    let (synthetic, model) = model();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let setup = synthetic.random_setup(&mut rng);
+    let origins = [setup.object, setup.goal];
+    for control in [
+        GripperControl::Time,
+        GripperControl::Relations,
+        GripperControl::RelationsAndState,
+    ] {
+        let settings = ReproductionSettings {
+            gripper: control,
+            ..ReproductionSettings::default()
+        };
+        let mut policy = ReproductionPolicy::new(&model, &origins, settings).unwrap();
+        let steps = reproduce_ideal(&mut policy, setup.start, 1000).unwrap();
+        let mut grip = Grip::Open;
+        for s in &steps {
+            assert!(s.grip_target.is_finite(), "{control:?}: {s:?}");
+            assert_eq!(s.grip, settings.hysteresis.next(grip, s.grip_target));
+            grip = s.grip;
+        }
+        if control == GripperControl::Time {
+            let changes = steps.windows(2).filter(|w| w[0].grip != w[1].grip).count();
+            assert_eq!(changes, 2, "closes once and opens once on time");
+        }
+    }
 }

@@ -4,7 +4,9 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use embody_lbd::{Grip, Model, ReproductionPolicy, ReproductionSettings, TimeScaling};
+use embody_lbd::{
+    Grip, GripperControl, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
+};
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
     Goal, GripperCommand, IkConfig, IkTarget, ObjectSupport, Pose, Reach, RobotState, SessionEntry,
@@ -53,6 +55,9 @@ pub struct ReproduceRequest {
     /// The time input (a step index of the aligned demonstrations) to start from. Default 0,
     /// the start; [`Self::resuming`] continues an interrupted reproduction.
     pub start_at: f64,
+    /// What the gripper's target comes from. Default the hand's relations and the gripper's
+    /// state ([`GripperControl::RelationsAndState`]).
+    pub gripper: GripperControl,
 }
 
 impl ReproduceRequest {
@@ -68,6 +73,7 @@ impl ReproduceRequest {
             timeout: Duration::from_secs(120),
             continuity: ContinuityLimits::default(),
             start_at: 0.0,
+            gripper: GripperControl::default(),
         }
     }
 
@@ -237,6 +243,7 @@ pub(super) fn reproduce(
         } else {
             TimeScaling::Demonstrated
         },
+        gripper: request.gripper,
         ..ReproductionSettings::default()
     };
     let mut policy = ReproductionPolicy::new(&request.model, &[object, goal], settings)
