@@ -6,6 +6,7 @@ pub mod baxter_meshes;
 pub mod camera_feed;
 pub mod gui;
 pub mod headset_bridge;
+pub mod lag;
 pub mod mission;
 pub mod pacer;
 pub mod robot_scene;

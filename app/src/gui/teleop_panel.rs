@@ -8,8 +8,9 @@ use embody_robot::{OperatorFrame, Reach, Side, head_yaw};
 use super::desktop_operator::{
     GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
 };
-use super::history::{Series, lag_secs};
+use super::history::Series;
 use super::{Workstation, show_notice};
+use crate::lag::lag_secs;
 use crate::workstation::{Activity, SessionStatus};
 
 /// Seconds of history in the teleop plots.
@@ -191,9 +192,17 @@ impl TeleopPlots {
             self.estimated_at = t;
             self.lags = (
                 std::array::from_fn(|s| {
-                    lag_secs(&self.target[s][0], &self.endpoint[s][0], MAX_LAG_SECS)
+                    lag_secs(
+                        &self.target[s][0].drawn(),
+                        &self.endpoint[s][0].drawn(),
+                        MAX_LAG_SECS,
+                    )
                 }),
-                lag_secs(&self.head_input, &self.head_pan, MAX_LAG_SECS),
+                lag_secs(
+                    &self.head_input.drawn(),
+                    &self.head_pan.drawn(),
+                    MAX_LAG_SECS,
+                ),
             );
         }
     }
