@@ -91,6 +91,10 @@ fn short_experiments_report_each_section_with_its_numbers() {
     settings.trials = 3;
     settings.slow_trials = 1;
     settings.box_trials = 1;
+    settings.constant_demos = 3;
+    settings.constant_k = 2;
+    settings.constant_trials = 1;
+    settings.gripper_trials = 1;
     settings.mission.demos = 3;
     settings.mission.seed = 4;
     settings.mission.training = TrainingSettings {
@@ -156,10 +160,89 @@ fn short_experiments_report_each_section_with_its_numbers() {
         "one position, both timings"
     );
 
+    // 1. The constant object and box: every demonstration's object at the one spot, the K asked.
+    let (constant, over_time) = found.constant.as_ref().unwrap();
+    assert_eq!((constant.demos.len(), constant.trials.len()), (3, 1));
+    let [x, y] = experiments::CONSTANT_OBJECT_XY;
+    for d in constant
+        .demos
+        .iter()
+        .map(|d| d.object)
+        .chain(constant.trials.iter().map(|t| t.object))
+    {
+        assert!((d[0] - x).abs() < 1e-9 && (d[1] - y).abs() < 1e-9, "{d:?}");
+    }
+    assert_eq!(constant.training.model.selection.k, 2);
+    assert_eq!(over_time.secs.len(), constant.training.model.aligned_length);
+    assert_eq!(over_time.frames.len(), 3);
+
+    // 2. The band of the hand seen from the object is narrow at the grasp, from the box at the
+    // release (the object moved, the box did not).
+    let events = found.events.unwrap();
+    assert!(events.grasp_step < events.release_step, "{events:?}");
+    let band = |name: &str| found.bands.iter().find(|b| b.frame == name).unwrap();
+    let (object, boxed) = (band("object"), band("box"));
+    assert!(object.at_grasp_mm < boxed.at_grasp_mm, "{:?}", found.bands);
+    assert!(
+        boxed.at_release_mm < object.at_release_mm,
+        "{:?}",
+        found.bands
+    );
+
+    // 4. One regression per K of the sweep.
+    assert_eq!(found.per_k.len(), run.training.model.selection.table.len());
+
+    // 3. Each gripper control at the same position; the counts add up.
+    assert_eq!(
+        found.gripper.len(),
+        embody::mission::gripper_trials::CONTROLS.len()
+    );
+    for s in embody::mission::gripper_trials::summaries(&found.gripper) {
+        assert_eq!(s.trials, 1, "{s:?}");
+        assert!(s.drops <= s.trials && s.successes <= s.trials, "{s:?}");
+    }
+    let objects: Vec<[f64; 3]> = found.gripper.iter().map(|t| t.trial.object).collect();
+    assert!(objects.windows(2).all(|w| w[0] == w[1]), "{objects:?}");
+
+    // 6. The teleoperation's lag on every arm axis, within what was looked for.
+    let teleop = found.teleop.as_ref().unwrap();
+    assert!(teleop.frames > 500, "{}", teleop.frames);
+    for lag in teleop.arm_lag_secs {
+        let lag = lag.expect("the arm moves on every axis");
+        assert!(
+            (0.0..=embody::mission::teleop_lag::MAX_LAG_SECS).contains(&lag),
+            "{lag}"
+        );
+    }
+
+    // 7. Clear the table: one reproduction per object found until one fails; clear only when
+    // all three went in.
+    let cleared = found.clear_table.as_ref().unwrap();
+    assert_eq!(cleared.objects.len(), 3);
+    let n = cleared.reproductions.len();
+    assert!((1..=3).contains(&n), "{n}");
+    assert!(
+        cleared.reproductions[..n - 1]
+            .iter()
+            .all(|t| t.cause.is_none()),
+        "it stops at the first failure"
+    );
+    assert_eq!(
+        cleared.clear,
+        cleared.successes() == 3,
+        "{:?}",
+        cleared.reproductions
+    );
+
     let folder = dir.path().join("report");
     experiments::write(&found, &folder).unwrap();
     let md = std::fs::read_to_string(folder.join("experiments.md")).unwrap();
     for section in [
+        "## 1. A constant object and box",
+        "## 2. The object moved",
+        "## The gripper from time and from space",
+        "## Teleoperation's responsiveness",
+        "## Clear the table",
         "## Success over 3 randomised trials",
         "## The K sweep",
         "## Reproduction timing",
@@ -174,6 +257,14 @@ fn short_experiments_report_each_section_with_its_numbers() {
         "k_loo.png",
         "timing.png",
         "box_moved_top.png",
+        "constant_gmm.png",
+        "constant_gmr.png",
+        "constant_gripper.png",
+        "frames_gmr.png",
+        "reproductions_3d.png",
+        "k_gmr.png",
+        "teleop.png",
+        "clear_table_top.png",
     ] {
         assert!(md.contains(name), "{name} linked");
         assert!(

@@ -97,11 +97,24 @@ impl ObjectArea {
         }
     }
 
+    /// One spot: this point, every time.
+    pub fn point(x_m: f64, y_m: f64) -> Self {
+        Self {
+            x_m: [x_m, x_m],
+            y_m: [y_m, y_m],
+        }
+    }
+
     pub(super) fn draw(&self, rng: &mut impl Rng) -> [f64; 2] {
-        [
-            rng.random_range(self.x_m[0]..self.x_m[1]),
-            rng.random_range(self.y_m[0]..self.y_m[1]),
-        ]
+        // An empty range is one spot (a constant object).
+        let mut within = |[lo, hi]: [f64; 2]| {
+            if lo < hi {
+                rng.random_range(lo..hi)
+            } else {
+                lo
+            }
+        };
+        [within(self.x_m), within(self.y_m)]
     }
 }
 
@@ -131,6 +144,9 @@ pub enum DemoError {
         /// Attempts made.
         attempts: usize,
     },
+    /// The model's regression could not be formed (for the report's plots).
+    #[error("the regression: {0}")]
+    Regression(#[from] embody_lbd::GmrError),
     /// Writing the output folder failed.
     #[error("writing {path}: {reason}")]
     Io {
@@ -475,7 +491,17 @@ pub(super) fn reproduce_trial(
         SessionEvent::Reproduced(result) => Some(result),
         _ => None,
     })??;
-    let secs = session.clock().now_secs() - began;
+    Ok(trial_record(
+        result,
+        trial,
+        session.clock().now_secs() - began,
+    ))
+}
+
+/// The record of one reproduction, `trial`, which took `secs` on the session's clock.
+pub(super) fn trial_record(result: ReproductionResult, trial: usize, secs: f64) -> TrialRecord {
+    let object = result.object;
+    let box_bottom = result.goal;
     let cause = FailureCause::of(&result);
     let task = result.task;
     let grasp_spot = object - nalgebra::Vector3::new(0.0, 0.0, GrabAndPlace::GRASP_BELOW_CENTRE_M);
@@ -484,7 +510,7 @@ pub(super) fn reproduce_trial(
         .iter()
         .map(|(_, hand)| (hand - grasp_spot).norm())
         .fold(f64::INFINITY, f64::min);
-    Ok(TrialRecord {
+    TrialRecord {
         trial,
         object: object.into(),
         r#box: box_bottom.into(),
@@ -503,7 +529,7 @@ pub(super) fn reproduce_trial(
         closest_to_grasp_m,
         trace: result.trace,
         timings: result.timings,
-    })
+    }
 }
 
 /// Moves the box to a place drawn in `area`, if any; returns where its bottom's centre is.
@@ -525,7 +551,11 @@ pub(super) fn put_box_down(
 }
 
 /// Puts the object down at `xy` and returns where its centre is.
-fn put_object_down(session: &Session, name: &str, xy: [f64; 2]) -> Result<Point3<f64>, DemoError> {
+pub(super) fn put_object_down(
+    session: &Session,
+    name: &str,
+    xy: [f64; 2],
+) -> Result<Point3<f64>, DemoError> {
     session
         .robot()
         .scene_setup()
@@ -593,7 +623,7 @@ fn read_back(csv: &Path) -> Result<Demonstration, DemoError> {
 }
 
 /// The next event `pick` selects.
-fn wait_for<T>(
+pub(super) fn wait_for<T>(
     session: &Session,
     mut pick: impl FnMut(SessionEvent) -> Option<T>,
 ) -> Result<T, DemoError> {

@@ -1,8 +1,11 @@
 //! `embody experiments`: experiments of the thesis and past it, rerun on the simulated Baxter
 //! through the mission's paths ([`super::demo`]), each a section of a Markdown report with its
-//! plots. The sections so far: the success rate over N randomised trials (objects inside the
-//! demonstrated area grown by 5 cm, start postures varied), the K sweep, the reproduction's
-//! timing per step, the box moved too, and a slow arm with adaptive and with fixed timing.
+//! plots: the thesis's (a constant object and box with K = 6, the regression per task frame with
+//! the reproductions in 3D, the gripper from time and from space, the K sweep with each K's
+//! regression, the reproduction's timing per step, teleoperation's lag, clearing the table) and
+//! past it (the success rate over N randomised trials with objects inside the demonstrated area
+//! grown by 5 cm and start postures varied, the box moved too, a slow arm with adaptive and with
+//! fixed timing).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -17,10 +20,22 @@ use std::sync::Arc;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::demo::{self, DemoError, DemoRun, DemoSettings, FailureCause, TrialRecord, point_text};
+use embody_lbd::{KChoice, TrainingSettings};
+
+use super::clear_table::{self, ClearTableRun};
+use super::demo::{
+    self, DemoError, DemoRun, DemoSettings, FailureCause, ObjectArea, TrialRecord, point_text,
+};
+use super::gripper_trials::{self, GripperTrial};
 use super::plots::{self, DEMO_COLOR, FAILURE_COLOR, SIZE, bounds, err, legend};
+use super::regression::{self, BandWidth, GripEvents, OverTime};
+use super::regression_plots::{self, TALL};
 use super::report::{self, io_error};
+use super::teleop_lag::{self, TeleopLag};
 use crate::workstation::{ReproduceRequest, SimChoice};
+
+/// Where the object stands in the constant-object section: the default scene's cube.
+pub const CONSTANT_OBJECT_XY: [f64; 2] = [0.65, -0.20];
 
 /// How far the reproductions' area reaches past the demonstrated one, on every side, metres.
 pub const AREA_MARGIN_M: f64 = 0.05;
@@ -49,6 +64,19 @@ pub struct ExperimentSettings {
     /// Object positions reproduced on the slow arm, each with adaptive and with fixed timing.
     /// Default 10.
     pub slow_trials: usize,
+    /// Demonstrations with the object and the box where they stand (the thesis's 7); 0 skips
+    /// the section.
+    pub constant_demos: usize,
+    /// The mixture's K there (the thesis's 6).
+    pub constant_k: usize,
+    /// Reproductions of that model at the same place. Default 5.
+    pub constant_trials: usize,
+    /// Object positions reproduced with each gripper control. Default 10; 0 skips the section.
+    pub gripper_trials: usize,
+    /// Whether to measure teleoperation's lag. Default on.
+    pub teleop: bool,
+    /// Whether to clear a table of three objects. Default on.
+    pub clear_table: bool,
     /// The mission underneath (demonstrations, seed, training, output folder).
     pub mission: DemoSettings,
 }
@@ -60,6 +88,12 @@ impl ExperimentSettings {
             box_trials: 20,
             trials: 50,
             slow_trials: 10,
+            constant_demos: 7,
+            constant_k: 6,
+            constant_trials: 5,
+            gripper_trials: 10,
+            teleop: true,
+            clear_table: true,
             mission: DemoSettings::new(out),
         }
     }
@@ -102,6 +136,22 @@ pub struct Experiments {
     pub timing: Vec<PartTiming>,
     /// Steps timed.
     pub steps_timed: usize,
+    /// The constant object and box, if run, with its regression on time.
+    pub constant: Option<(DemoRun, OverTime)>,
+    /// The main run's regression on time, and the demonstrations' mean grasp and release.
+    pub regression: OverTime,
+    /// When the main run's demonstrations grasped and released.
+    pub events: Option<GripEvents>,
+    /// Each task frame's band width there.
+    pub bands: Vec<BandWidth>,
+    /// The main run's hand regression for each K of its sweep.
+    pub per_k: Vec<(usize, OverTime)>,
+    /// The gripper controls' trials.
+    pub gripper: Vec<GripperTrial>,
+    /// Teleoperation's lag, if measured.
+    pub teleop: Option<TeleopLag>,
+    /// Clearing the table, if run.
+    pub clear_table: Option<ClearTableRun>,
 }
 
 /// Runs the experiments; `progress` hears a line per step.
@@ -113,8 +163,40 @@ pub fn run(
         box_trials,
         trials,
         slow_trials,
+        constant_demos,
+        constant_k,
+        constant_trials,
+        gripper_trials,
+        teleop,
+        clear_table,
         mission,
     } = settings;
+    let constant = (constant_demos > 0)
+        .then(|| {
+            progress("a constant object and box");
+            let spot = ObjectArea::point(CONSTANT_OBJECT_XY[0], CONSTANT_OBJECT_XY[1]);
+            let run = demo::run(
+                DemoSettings {
+                    demos: constant_demos,
+                    trials: constant_trials,
+                    area: spot,
+                    trial_area: spot,
+                    box_area: None,
+                    seed: mission.seed.wrapping_add(6),
+                    out: mission.out.join("constant"),
+                    training: TrainingSettings {
+                        k: KChoice::Fixed(constant_k),
+                        leave_one_out: false,
+                        ..mission.training.clone()
+                    },
+                    ..mission.clone()
+                },
+                progress,
+            )?;
+            let over_time = regression::over_time(&run.training.model, &run.training.model.gmm)?;
+            Ok::<_, DemoError>((run, over_time))
+        })
+        .transpose()?;
     let box_moved = (box_trials > 0)
         .then(|| {
             progress("the box moved too");
@@ -166,12 +248,44 @@ pub fn run(
         part("whole step", &|t| t.total_secs()),
     ];
     let slow_arm = slow_arm(&run, slow_trials, progress)?;
+    let model = &run.training.model;
+    let over_time = regression::over_time(model, &model.gmm)?;
+    let events = regression::grip_events(&run.training.dataset);
+    let bands = events.map_or_else(Vec::new, |e| regression::band_widths(model, &over_time, e));
+    let per_k = model
+        .selection
+        .table
+        .iter()
+        .zip(&run.training.mixtures)
+        .map(|(row, gmm)| Ok((row.k, regression::over_time(model, gmm)?)))
+        .collect::<Result<Vec<_>, DemoError>>()?;
+    let gripper = gripper_trials::run(&run, gripper_trials, progress)?;
+    let teleop = teleop
+        .then(|| {
+            progress("teleoperation's lag");
+            teleop_lag::run(run.settings.seed, run.settings.area)
+        })
+        .transpose()?;
+    let clear_table = clear_table
+        .then(|| {
+            progress("clear the table");
+            clear_table::run(&run)
+        })
+        .transpose()?;
     Ok(Experiments {
         steps_timed: steps.len(),
         run,
         slow_arm,
         box_moved,
         timing,
+        constant,
+        regression: over_time,
+        events,
+        bands,
+        per_k,
+        gripper,
+        teleop,
+        clear_table,
     })
 }
 
@@ -251,6 +365,18 @@ pub fn json(experiments: &Experiments) -> serde_json::Value {
         .box_moved
         .as_ref()
         .map_or(json!(null), report::json);
+    value["constant"] = experiments
+        .constant
+        .as_ref()
+        .map_or(json!(null), |(run, _)| report::json(run));
+    value["grip_events"] = json!(experiments.events);
+    value["band_widths"] = json!(experiments.bands);
+    value["gripper"] = json!({
+        "controls": gripper_trials::summaries(&experiments.gripper),
+        "trials": experiments.gripper,
+    });
+    value["teleop"] = json!(experiments.teleop);
+    value["clear_table"] = json!(experiments.clear_table);
     value["slow_arm"] = json!({
         "speed_ratio": SLOW_SPEED_RATIO,
         "trials": experiments.slow_arm,
@@ -275,6 +401,57 @@ pub fn write(experiments: &Experiments, dir: &Path) -> Result<Vec<PathBuf>, Demo
             moved,
             &dir.join("box_moved_top.png"),
             plots::paths_top,
+        )?);
+    }
+    if let Some((constant, over_time)) = &experiments.constant {
+        written.push(plots::write_plot_sized(
+            &dir.join("constant_gmm.png"),
+            TALL,
+            &|pixels| regression_plots::components_over_time(constant, pixels),
+        )?);
+        written.push(plots::write_plot_sized(
+            &dir.join("constant_gmr.png"),
+            TALL,
+            &|pixels| regression_plots::hand_regression(constant, over_time, pixels),
+        )?);
+        written.push(plots::write_plot_with(
+            &dir.join("constant_gripper.png"),
+            &|pixels| regression_plots::gripper_regression(constant, over_time, pixels),
+        )?);
+    }
+    written.push(plots::write_plot_sized(
+        &dir.join("frames_gmr.png"),
+        TALL,
+        &|pixels| {
+            regression_plots::frames_regression(
+                &run.training.model,
+                &experiments.regression,
+                experiments.events,
+                pixels,
+            )
+        },
+    )?);
+    written.push(plots::write_plot(
+        run,
+        &dir.join("reproductions_3d.png"),
+        regression_plots::paths_3d,
+    )?);
+    written.push(plots::write_plot_sized(
+        &dir.join("k_gmr.png"),
+        TALL,
+        &|pixels| regression_plots::hand_regression_per_k(run, &experiments.per_k, pixels),
+    )?);
+    if let Some(teleop) = &experiments.teleop {
+        written.push(plots::write_plot_sized(
+            &dir.join("teleop.png"),
+            TALL,
+            &|pixels| teleop_lag::plot(teleop, pixels),
+        )?);
+    }
+    if let Some(cleared) = &experiments.clear_table {
+        written.push(plots::write_plot_with(
+            &dir.join("clear_table_top.png"),
+            &|pixels| clear_table::plot(cleared, pixels),
         )?);
     }
     let timing_path = dir.join("timing.png");
@@ -304,6 +481,9 @@ fn markdown(experiments: &Experiments) -> String {
         run.demos.len(),
         run.settings.seed
     );
+    constant_markdown(experiments, &mut md);
+    frames_markdown(experiments, &mut md);
+    gripper_trials::markdown(&experiments.gripper, &mut md);
     let _ = write!(
         md,
         "## Success over {} randomised trials\n\nObjects drawn in x {:.2} to {:.2} m, y {:.2} to \
@@ -341,7 +521,8 @@ fn markdown(experiments: &Experiments) -> String {
     let _ = write!(
         md,
         "## The K sweep\n\nK = 1..{} fitted to the {} demonstrations; K = {} chosen by {}.\n\n\
-         ![K table](k_table.png)\n\n![leave-one-out](k_loo.png)\n\n```\n{}```\n\n",
+         ![K table](k_table.png)\n\n![leave-one-out](k_loo.png)\n\nThe hand path's regression on \
+         time for each K (the chosen one drawn thicker):\n\n![GMR per K](k_gmr.png)\n\n```\n{}```\n\n",
         selection.table.len(),
         run.demos.len(),
         selection.k,
@@ -377,9 +558,91 @@ fn markdown(experiments: &Experiments) -> String {
             1e3 / whole.p99_ms.max(f64::MIN_POSITIVE)
         );
     }
+    if let Some(teleop) = &experiments.teleop {
+        teleop_lag::markdown(teleop, &mut md);
+    }
+    if let Some(cleared) = &experiments.clear_table {
+        clear_table::markdown(cleared, &mut md);
+    }
     box_moved_markdown(experiments, &mut md);
     slow_arm_markdown(experiments, &mut md);
     md
+}
+
+fn constant_markdown(experiments: &Experiments, md: &mut String) {
+    let Some((run, over_time)) = &experiments.constant else {
+        return;
+    };
+    let model = &run.training.model;
+    let (x, y) = (CONSTANT_OBJECT_XY[0], CONSTANT_OBJECT_XY[1]);
+    let widest = over_time
+        .frames
+        .first()
+        .map(|f| {
+            f.iter()
+                .map(|(_, c)| regression::spread_m(c))
+                .fold(0.0, f64::max)
+        })
+        .unwrap_or(0.0);
+    let log_likelihood = model
+        .selection
+        .table
+        .iter()
+        .find(|r| r.k == model.selection.k)
+        .map_or(f64::NAN, |r| r.log_likelihood);
+    let _ = write!(
+        md,
+        "## 1. A constant object and box\n\n{} demonstrations (seed {}) with the object at \
+         ({x:.2}, {y:.2}) m and the box where it stands every time, aligned onto {} samples; \
+         the mixture fitted with K = {} (log-likelihood {log_likelihood:.1}). The hand's band \
+         (√trace Σ of the regression on time) is {:.1} mm at its widest. {} reproductions at the \
+         same place: **{}/{} succeeded**.\n\n![components](constant_gmm.png)\n\n\
+         ![GMR](constant_gmr.png)\n\n![gripper](constant_gripper.png)\n\n",
+        run.demos.len(),
+        run.settings.seed,
+        model.aligned_length,
+        model.selection.k,
+        widest * 1e3,
+        run.trials.len(),
+        run.successes(),
+        run.trials.len(),
+    );
+}
+
+fn frames_markdown(experiments: &Experiments, md: &mut String) {
+    let run = &experiments.run;
+    let dt = run.training.model.sample_period_s;
+    let _ = write!(
+        md,
+        "## 2. The object moved: the regression per task frame\n\nThe {} demonstrations of the \
+         main run (the object put down anew for each, the box where it stands); the regression \
+         on time of the hand seen from the hand path's origin (x_s), from the object (x_o) and \
+         from the box (x_f).",
+        run.demos.len()
+    );
+    if let Some(events) = experiments.events {
+        let _ = write!(
+            md,
+            " The demonstrations closed at {:.2} s and opened at {:.2} s on average (aligned \
+             time). Each band's width, √trace Σ (the RMS distance from the mean):\n\n\
+             | frame | at the grasp [mm] | at the release [mm] | narrowest [mm] | at [s] |\n\
+             |---|---|---|---|---|\n",
+            events.grasp_step * dt,
+            events.release_step * dt
+        );
+        for b in &experiments.bands {
+            let _ = writeln!(
+                md,
+                "| {} | {:.1} | {:.1} | {:.1} | {:.2} |",
+                b.frame, b.at_grasp_mm, b.at_release_mm, b.narrowest_mm, b.narrowest_at_secs
+            );
+        }
+    }
+    let _ = write!(
+        md,
+        "\n![frames](frames_gmr.png)\n\nThe reproductions for new object positions (the \
+         randomised trials below) in 3D:\n\n![3D](reproductions_3d.png)\n\n"
+    );
 }
 
 fn box_moved_markdown(experiments: &Experiments, md: &mut String) {

@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 
 use crate::workstation::{Activity, Session, SessionError};
 use embody_robot::{
-    GrabAndPlace, OperatorAction, Pose, ScriptedOperator, Side, SleeperRole, TeleopConfig,
-    TremorComponent,
+    GrabAndPlace, OperatorAction, OperatorFrame, Pose, ScriptedOperator, Side, SleeperRole,
+    TeleopConfig, TremorComponent,
 };
 use nalgebra::{Point3, Vector3};
 use rand::Rng;
@@ -160,6 +160,16 @@ pub fn perform(
     style: &HumanStyle,
     actions: Vec<OperatorAction>,
 ) -> Result<(), SessionError> {
+    perform_watched(session, style, actions, &mut |_| {})
+}
+
+/// [`perform`], with `watch` shown each frame (on the session's clock) as it is handed over.
+pub fn perform_watched(
+    session: &Session,
+    style: &HumanStyle,
+    actions: Vec<OperatorAction>,
+    watch: &mut dyn FnMut(&OperatorFrame),
+) -> Result<(), SessionError> {
     let scale = TeleopConfig::for_baxter(session.baxter()).scale;
     let mut operator = ScriptedOperator::new(
         Side::Right,
@@ -187,6 +197,7 @@ pub fn perform(
         let Some(frame) = operator.frame(t, &state) else {
             break;
         };
+        watch(&frame);
         session.operator_frame(frame);
         t += FRAME_PERIOD_SECS;
         sleeper.sleep_until(t);

@@ -53,10 +53,19 @@ pub(super) fn write_plot_with(
     path: &Path,
     draw: &dyn Fn(&mut [u8]) -> Result<(), String>,
 ) -> Result<PathBuf, DemoError> {
+    write_plot_sized(path, SIZE, draw)
+}
+
+/// Draws `draw` into an RGB buffer of `size` and writes it to the PNG file `path`.
+pub(super) fn write_plot_sized(
+    path: &Path,
+    size: (u32, u32),
+    draw: &dyn Fn(&mut [u8]) -> Result<(), String>,
+) -> Result<PathBuf, DemoError> {
     register_font()?;
-    let mut pixels = vec![0_u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    let mut pixels = vec![0_u8; (size.0 * size.1 * 3) as usize];
     draw(&mut pixels).map_err(|e| io_error(path, &e))?;
-    let image = image::RgbImage::from_raw(SIZE.0, SIZE.1, pixels)
+    let image = image::RgbImage::from_raw(size.0, size.1, pixels)
         .ok_or_else(|| io_error(path, &"the plot's buffer has the wrong size"))?;
     let mut png = Vec::new();
     image

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use embody::mission::demo::FailureCause;
-use embody::mission::experiments;
+use embody::mission::{experiments, gripper_trials};
 
 /// `embody experiments`.
 #[derive(Args)]
@@ -91,6 +91,50 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
             "slow arm (speed ratio {}): adaptive timing {adaptive}/{n}, fixed timing {fixed}/{n}",
             experiments::SLOW_SPEED_RATIO,
             n = found.slow_arm.len()
+        );
+    }
+    if let Some((constant, _)) = &found.constant {
+        let _ = writeln!(
+            text,
+            "constant object and box, K = {}: {}/{} succeeded",
+            constant.training.model.selection.k,
+            constant.successes(),
+            constant.trials.len()
+        );
+    }
+    for b in &found.bands {
+        let _ = writeln!(
+            text,
+            "band of the hand from the {}: {:.1} mm at the grasp, {:.1} mm at the release",
+            b.frame, b.at_grasp_mm, b.at_release_mm
+        );
+    }
+    for s in gripper_trials::summaries(&found.gripper) {
+        let _ = writeln!(
+            text,
+            "gripper {}: {}/{} succeeded, {} drops",
+            gripper_trials::describe(s.control),
+            s.successes,
+            s.trials,
+            s.drops
+        );
+    }
+    if let Some(teleop) = &found.teleop {
+        let ms = |l: Option<f64>| l.map_or("-".to_owned(), |l| format!("{:.0} ms", l * 1e3));
+        let [x, y, z] = teleop.arm_lag_secs.map(ms);
+        let _ = writeln!(
+            text,
+            "teleop lag: arm x {x}, y {y}, z {z}; head {}",
+            ms(teleop.head_lag_secs)
+        );
+    }
+    if let Some(cleared) = &found.clear_table {
+        let _ = writeln!(
+            text,
+            "clear the table: {}/{} objects into the box, clear: {}",
+            cleared.successes(),
+            cleared.objects.len(),
+            cleared.clear
         );
     }
     for p in &found.timing {

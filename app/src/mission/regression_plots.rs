@@ -1,0 +1,626 @@
+//! The plots of the thesis's regression sections: the aligned demonstrations with the mixture's
+//! components as ellipses over time, the regression's mean and band for each task frame, the
+//! gripper's regression, the hand path for each K of the sweep, and the reproductions in 3D.
+
+use embody_lbd::{Dataset, Gmm, Model};
+use nalgebra::{Matrix2, Vector2};
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+
+use super::demo::DemoRun;
+use super::plots::{DEMO_COLOR, FAILURE_COLOR, SUCCESS_COLOR, bounds, err, legend};
+use super::regression::{GripEvents, OverTime};
+
+/// Three panels stacked: taller than the other plots.
+pub(super) const TALL: (u32, u32) = (1000, 1150);
+
+/// The band drawn around a regression's mean: this many standard deviations.
+const BAND_SIGMAS: f64 = 2.0;
+
+/// Colours of the x, y and z axes.
+const AXIS_COLORS: [RGBColor; 3] = [
+    RGBColor(200, 40, 40),
+    RGBColor(30, 140, 60),
+    RGBColor(40, 80, 200),
+];
+const AXES: [&str; 3] = ["x", "y", "z"];
+const MEAN_COLOR: RGBColor = RGBColor(20, 20, 20);
+const COMPONENT_COLOR: RGBColor = RGBColor(230, 120, 0);
+
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A panel over time with its axes, spanning `ys`.
+fn time_panel<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    caption: &str,
+    y_desc: &str,
+    t_hi: f64,
+    ys: &[f64],
+) -> Result<Chart<'a, 'b>, String> {
+    let (lo, hi) = bounds(ys);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..t_hi.max(1e-3), lo..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("time from the start [s]")
+        .y_desc(y_desc)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+/// Each aligned demonstration's `column` over time, seconds.
+fn demo_columns(dataset: &Dataset, column: usize, dt: f64) -> Vec<Vec<(f64, f64)>> {
+    let time = dataset.layout.time;
+    dataset
+        .demonstrations
+        .iter()
+        .map(|rows| {
+            rows.clone()
+                .map(|r| {
+                    (
+                        dataset.samples[(r, time)] * dt,
+                        dataset.samples[(r, column)],
+                    )
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn draw_demos(
+    chart: &mut Chart<'_, '_>,
+    demos: Vec<Vec<(f64, f64)>>,
+    label: bool,
+) -> Result<(), String> {
+    for (i, path) in demos.into_iter().enumerate() {
+        let series = chart
+            .draw_series(LineSeries::new(path, DEMO_COLOR.mix(0.5).stroke_width(1)))
+            .map_err(err)?;
+        if label && i == 0 {
+            series.label("aligned demonstrations").legend(|(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], DEMO_COLOR.stroke_width(2))
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A mean over time with its band of ±[`BAND_SIGMAS`] standard deviations.
+fn draw_band(
+    chart: &mut Chart<'_, '_>,
+    points: &[(f64, f64, f64)],
+    color: RGBColor,
+    label: Option<String>,
+) -> Result<(), String> {
+    let upper = points.iter().map(|&(t, m, s)| (t, m + BAND_SIGMAS * s));
+    let lower = points
+        .iter()
+        .rev()
+        .map(|&(t, m, s)| (t, m - BAND_SIGMAS * s));
+    chart
+        .draw_series(std::iter::once(Polygon::new(
+            upper.chain(lower).collect::<Vec<_>>(),
+            color.mix(0.2).filled(),
+        )))
+        .map_err(err)?;
+    let series = chart
+        .draw_series(LineSeries::new(
+            points.iter().map(|&(t, m, _)| (t, m)),
+            color.stroke_width(2),
+        ))
+        .map_err(err)?;
+    if let Some(label) = label {
+        series
+            .label(label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
+    }
+    Ok(())
+}
+
+/// Each component's 2σ ellipse in the plane of time (seconds) and `column`.
+fn draw_components(
+    chart: &mut Chart<'_, '_>,
+    gmm: &Gmm,
+    time: usize,
+    column: usize,
+    dt: f64,
+    label: bool,
+) -> Result<(), String> {
+    for (c, (mean, cov)) in gmm.means().iter().zip(gmm.covariances()).enumerate() {
+        let centre = Vector2::new(mean[time] * dt, mean[column]);
+        let sigma = Matrix2::new(
+            cov[(time, time)] * dt * dt,
+            cov[(time, column)] * dt,
+            cov[(column, time)] * dt,
+            cov[(column, column)],
+        );
+        let eigen = sigma.symmetric_eigen();
+        let outline: Vec<(f64, f64)> = (0..=64)
+            .map(|i| {
+                let a = std::f64::consts::TAU * f64::from(i) / 64.0;
+                let p = centre
+                    + 2.0
+                        * (eigen.eigenvectors.column(0)
+                            * eigen.eigenvalues[0].max(0.0).sqrt()
+                            * a.cos()
+                            + eigen.eigenvectors.column(1)
+                                * eigen.eigenvalues[1].max(0.0).sqrt()
+                                * a.sin());
+                (p.x, p.y)
+            })
+            .collect();
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                outline.clone(),
+                COMPONENT_COLOR.mix(0.15).filled(),
+            )))
+            .map_err(err)?;
+        let series = chart
+            .draw_series(std::iter::once(PathElement::new(
+                outline,
+                COMPONENT_COLOR.stroke_width(2),
+            )))
+            .map_err(err)?;
+        if label && c == 0 {
+            series.label("components (2σ ellipses)").legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 6), (x + 20, y + 6)],
+                    COMPONENT_COLOR.stroke_width(2),
+                )
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The hand path's x, y and z over time: the aligned demonstrations with the mixture's
+/// components as ellipses.
+pub(super) fn components_over_time(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+    let model = &run.training.model;
+    let dataset = &run.training.dataset;
+    let dt = model.sample_period_s;
+    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            &format!(
+                "The demonstrations and the mixture's K = {} components",
+                model.selection.k
+            ),
+            ("sans-serif", 28),
+        )
+        .map_err(err)?;
+    let t_hi = model.aligned_length as f64 * dt;
+    let panels = root.split_evenly((3, 1));
+    for (axis, area) in panels.iter().enumerate() {
+        let column = model.layout.frames[0].column + axis;
+        let demos = demo_columns(dataset, column, dt);
+        let ys: Vec<f64> = demos.iter().flatten().map(|p| p.1).collect();
+        let mut chart = time_panel(
+            area,
+            &format!("hand {}", AXES[axis]),
+            &format!("x_s {} [m]", AXES[axis]),
+            t_hi,
+            &ys,
+        )?;
+        draw_demos(&mut chart, demos, axis == 0)?;
+        draw_components(
+            &mut chart,
+            &model.gmm,
+            model.layout.time,
+            column,
+            dt,
+            axis == 0,
+        )?;
+        if axis == 0 {
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// The hand path's x, y and z over time: the aligned demonstrations and the regression's mean
+/// and band.
+pub(super) fn hand_regression(
+    run: &DemoRun,
+    regression: &OverTime,
+    pixels: &mut [u8],
+) -> Result<(), String> {
+    let model = &run.training.model;
+    let dt = model.sample_period_s;
+    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            &format!(
+                "The hand position by GMR on time (K = {}), mean ± {BAND_SIGMAS:.0}σ",
+                model.selection.k
+            ),
+            ("sans-serif", 28),
+        )
+        .map_err(err)?;
+    let t_hi = model.aligned_length as f64 * dt;
+    for (axis, area) in root.split_evenly((3, 1)).iter().enumerate() {
+        let column = model.layout.frames[0].column + axis;
+        let demos = demo_columns(&run.training.dataset, column, dt);
+        let band: Vec<(f64, f64, f64)> = regression
+            .secs
+            .iter()
+            .zip(&regression.frames[0])
+            .map(|(&t, (m, c))| (t, m[axis], c[(axis, axis)].max(0.0).sqrt()))
+            .collect();
+        let ys: Vec<f64> = demos
+            .iter()
+            .flatten()
+            .map(|p| p.1)
+            .chain(
+                band.iter()
+                    .flat_map(|&(_, m, s)| [m - BAND_SIGMAS * s, m + BAND_SIGMAS * s]),
+            )
+            .collect();
+        let mut chart = time_panel(
+            area,
+            &format!("hand {}", AXES[axis]),
+            &format!("x_s {} [m]", AXES[axis]),
+            t_hi,
+            &ys,
+        )?;
+        draw_demos(&mut chart, demos, axis == 0)?;
+        draw_band(
+            &mut chart,
+            &band,
+            MEAN_COLOR,
+            (axis == 0).then(|| format!("GMR mean ± {BAND_SIGMAS:.0}σ")),
+        )?;
+        if axis == 0 {
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// The gripper over time: the demonstrations' state, the regression's mean and band, and the
+/// hysteresis's thresholds.
+pub(super) fn gripper_regression(
+    run: &DemoRun,
+    regression: &OverTime,
+    pixels: &mut [u8],
+) -> Result<(), String> {
+    let model = &run.training.model;
+    let dt = model.sample_period_s;
+    let root = BitMapBackend::with_buffer(pixels, super::plots::SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled("The gripper target by GMR on time", ("sans-serif", 28))
+        .map_err(err)?;
+    let t_hi = model.aligned_length as f64 * dt;
+    let demos = demo_columns(&run.training.dataset, model.layout.grip, dt);
+    let band: Vec<(f64, f64, f64)> = regression
+        .secs
+        .iter()
+        .zip(&regression.grip)
+        .map(|(&t, &(m, v))| (t, m, v.max(0.0).sqrt()))
+        .collect();
+    let mut chart = time_panel(
+        &root,
+        "",
+        "gripper (0 open, 1 closed)",
+        t_hi,
+        &[-0.25, 1.25],
+    )?;
+    draw_demos(&mut chart, demos, true)?;
+    draw_band(
+        &mut chart,
+        &band,
+        MEAN_COLOR,
+        Some(format!("GMR mean ± {BAND_SIGMAS:.0}σ")),
+    )?;
+    let hysteresis = embody_lbd::GripperHysteresis::default();
+    for (value, label) in [
+        (hysteresis.close_above, "closes above"),
+        (hysteresis.open_below, "opens below"),
+    ] {
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, value), (t_hi, value)],
+                FAILURE_COLOR.mix(0.6).stroke_width(1),
+            ))
+            .map_err(err)?
+            .label(format!("{label} {value}"))
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], FAILURE_COLOR.mix(0.6)));
+    }
+    legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
+    root.present().map_err(err)
+}
+
+/// Each task frame's regression (the hand seen from the hand path's origin, the object and the
+/// box): its x, y and z means with their bands, and the demonstrations' mean grasp and release.
+pub(super) fn frames_regression(
+    model: &Model,
+    regression: &OverTime,
+    events: Option<GripEvents>,
+    pixels: &mut [u8],
+) -> Result<(), String> {
+    let dt = model.sample_period_s;
+    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            &format!("The hand seen from each task frame by GMR on time, mean ± {BAND_SIGMAS:.0}σ"),
+            ("sans-serif", 28),
+        )
+        .map_err(err)?;
+    let t_hi = model.aligned_length as f64 * dt;
+    let tags = [
+        "x_s (hand path)",
+        "x_o (from the object)",
+        "x_f (from the box)",
+    ];
+    for (f, area) in root.split_evenly((3, 1)).iter().enumerate() {
+        let Some(frame) = regression.frames.get(f) else {
+            continue;
+        };
+        let ys: Vec<f64> = frame
+            .iter()
+            .flat_map(|(m, c)| {
+                (0..3).flat_map(move |a| {
+                    let s = c[(a, a)].max(0.0).sqrt();
+                    [m[a] - BAND_SIGMAS * s, m[a] + BAND_SIGMAS * s]
+                })
+            })
+            .collect();
+        let tag = tags.get(f).copied().unwrap_or("frame");
+        let mut chart = time_panel(area, tag, &format!("{} [m]", &tag[..3]), t_hi, &ys)?;
+        for (a, color) in AXIS_COLORS.iter().enumerate() {
+            let band: Vec<(f64, f64, f64)> = regression
+                .secs
+                .iter()
+                .zip(frame)
+                .map(|(&t, (m, c))| (t, m[a], c[(a, a)].max(0.0).sqrt()))
+                .collect();
+            draw_band(
+                &mut chart,
+                &band,
+                *color,
+                (f == 0).then(|| AXES[a].to_owned()),
+            )?;
+        }
+        if let Some(events) = events {
+            let (lo, hi) = bounds(&ys);
+            for (step, label) in [
+                (events.grasp_step, "mean grasp"),
+                (events.release_step, "mean release"),
+            ] {
+                let t = step * dt;
+                let series = chart
+                    .draw_series(LineSeries::new(
+                        [(t, lo), (t, hi)],
+                        BLACK.mix(0.6).stroke_width(1),
+                    ))
+                    .map_err(err)?;
+                if f == 0 {
+                    series
+                        .label(label)
+                        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.6)));
+                }
+            }
+        }
+        if f == 0 {
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// The hand path's regression for every K of the sweep, over the aligned demonstrations.
+pub(super) fn hand_regression_per_k(
+    run: &DemoRun,
+    per_k: &[(usize, OverTime)],
+    pixels: &mut [u8],
+) -> Result<(), String> {
+    let model = &run.training.model;
+    let dt = model.sample_period_s;
+    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            &format!(
+                "The hand position by GMR on time for each K (K = {} chosen)",
+                model.selection.k
+            ),
+            ("sans-serif", 28),
+        )
+        .map_err(err)?;
+    let t_hi = model.aligned_length as f64 * dt;
+    let n = per_k.len().max(1) as f64;
+    for (axis, area) in root.split_evenly((3, 1)).iter().enumerate() {
+        let column = model.layout.frames[0].column + axis;
+        let demos = demo_columns(&run.training.dataset, column, dt);
+        let ys: Vec<f64> = demos
+            .iter()
+            .flatten()
+            .map(|p| p.1)
+            .chain(
+                per_k
+                    .iter()
+                    .flat_map(|(_, r)| r.frames[0].iter().map(move |(m, _)| m[axis])),
+            )
+            .collect();
+        let mut chart = time_panel(
+            area,
+            &format!("hand {}", AXES[axis]),
+            &format!("x_s {} [m]", AXES[axis]),
+            t_hi,
+            &ys,
+        )?;
+        draw_demos(&mut chart, demos, axis == 0)?;
+        for (i, (k, regression)) in per_k.iter().enumerate() {
+            let color = HSLColor(0.8 * i as f64 / n, 0.8, 0.42);
+            let width = if *k == model.selection.k { 3 } else { 1 };
+            let series = chart
+                .draw_series(LineSeries::new(
+                    regression
+                        .secs
+                        .iter()
+                        .zip(&regression.frames[0])
+                        .map(|(&t, (m, _))| (t, m[axis])),
+                    color.stroke_width(width),
+                ))
+                .map_err(err)?;
+            if axis == 0 {
+                series.label(format!("K = {k}")).legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(width))
+                });
+            }
+        }
+        if axis == 0 {
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// The demonstrations' and the reproductions' hand paths in 3D, with the objects and the box's
+/// rim.
+pub(super) fn paths_3d(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
+    let root = BitMapBackend::with_buffer(pixels, super::plots::SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let demos: Vec<Vec<(f64, f64, f64)>> = run
+        .demonstrations
+        .iter()
+        .map(|d| {
+            (0..d.len())
+                .map(|i| {
+                    let p = d.hand_in_base(i);
+                    (p.x, p.z, p.y)
+                })
+                .collect()
+        })
+        .collect();
+    let trials: Vec<(bool, Vec<(f64, f64, f64)>)> = run
+        .trials
+        .iter()
+        .map(|t| {
+            let path = t.trace.iter().map(|(_, h)| (h.x, h.z, h.y)).collect();
+            (t.cause.is_none(), path)
+        })
+        .collect();
+    let [half_x, half_y, height] = [
+        run.box_outer_size_m[0] / 2.0,
+        run.box_outer_size_m[1] / 2.0,
+        run.box_outer_size_m[2],
+    ];
+    let b = run.box_bottom;
+    let rim_z = b.z + height;
+    let rim: Vec<(f64, f64, f64)> = [
+        (-1.0, -1.0),
+        (1.0, -1.0),
+        (1.0, 1.0),
+        (-1.0, 1.0),
+        (-1.0, -1.0),
+    ]
+    .iter()
+    .map(|&(sx, sy)| (b.x + sx * half_x, rim_z, b.y + sy * half_y))
+    .collect();
+    let all: Vec<(f64, f64, f64)> = demos
+        .iter()
+        .flatten()
+        .chain(trials.iter().flat_map(|(_, p)| p))
+        .chain(&rim)
+        .copied()
+        .collect();
+    let (x_lo, x_hi) = bounds(&all.iter().map(|p| p.0).collect::<Vec<_>>());
+    let (z_lo, z_hi) = bounds(&all.iter().map(|p| p.1).collect::<Vec<_>>());
+    let (y_lo, y_hi) = bounds(&all.iter().map(|p| p.2).collect::<Vec<_>>());
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Hand paths in 3D, base frame [m] (x forward, y left, z up)",
+            ("sans-serif", 26),
+        )
+        .margin(20)
+        .build_cartesian_3d(x_lo..x_hi, z_lo..z_hi, y_lo..y_hi)
+        .map_err(err)?;
+    chart.with_projection(|mut p| {
+        p.yaw = 0.9;
+        p.pitch = 0.35;
+        p.scale = 0.85;
+        p.into_matrix()
+    });
+    chart
+        .configure_axes()
+        .label_style(("sans-serif", 15))
+        .x_formatter(&|v| format!("x {v:.2}"))
+        .y_formatter(&|v| format!("z {v:.2}"))
+        .z_formatter(&|v| format!("y {v:.2}"))
+        .draw()
+        .map_err(err)?;
+    for (i, path) in demos.into_iter().enumerate() {
+        let series = chart
+            .draw_series(LineSeries::new(path, DEMO_COLOR.mix(0.5).stroke_width(1)))
+            .map_err(err)?;
+        if i == 0 {
+            series.label("demonstrations (hand)").legend(|(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], DEMO_COLOR.stroke_width(2))
+            });
+        }
+    }
+    let mut labelled = [false; 2];
+    for (ok, path) in trials {
+        let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };
+        let series = chart
+            .draw_series(LineSeries::new(path, color.stroke_width(2)))
+            .map_err(err)?;
+        let slot = usize::from(!ok);
+        if !labelled[slot] {
+            labelled[slot] = true;
+            series
+                .label(if ok {
+                    "reproductions that succeeded"
+                } else {
+                    "reproductions that failed"
+                })
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+    }
+    chart
+        .draw_series(run.trials.iter().map(|t| {
+            let color = if t.cause.is_none() {
+                SUCCESS_COLOR
+            } else {
+                FAILURE_COLOR
+            };
+            Circle::new((t.object[0], t.object[2], t.object[1]), 5, color.filled())
+        }))
+        .map_err(err)?
+        .label("object in a reproduction")
+        .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            rim,
+            BLACK.stroke_width(2),
+        )))
+        .map_err(err)?
+        .label("the box's rim")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 18))
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
