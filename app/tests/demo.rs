@@ -45,6 +45,13 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
         assert_eq!(t.cause.is_none(), criteria, "{t:?}");
         assert_eq!(t.result, if criteria { "success" } else { "failure" });
         assert!(!t.trace.is_empty() && t.steps == t.trace.len(), "{t:?}");
+        let (target, hand) = t.trace.last().unwrap();
+        assert!(
+            (target.z - hand.z - (t.end_target_above_release_m - t.end_hand_above_release_m)).abs()
+                < 1e-12,
+            "both heights from one release spot: {t:?}"
+        );
+        assert!(t.closest_to_release_m.is_finite(), "{t:?}");
     }
     assert!(
         run.successes() >= 1,

@@ -84,7 +84,8 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
         .collect();
     let mut rng = ChaCha8Rng::seed_from_u64(run.settings.seed.wrapping_add(5));
     demo::return_to_ready(&session, &mut rng, 0.0)?;
-    let reproduction = ReproduceRequest::new(Arc::new(run.training.model.clone()));
+    let model = &run.training.model;
+    let reproduction = ReproduceRequest::new(Arc::new(model.clone()));
     let rate_hz = reproduction.rate_hz;
     session.clear_table(ClearTableRequest {
         reproduction,
@@ -100,7 +101,7 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
         .zip(1..)
         .map(|(r, i)| {
             let secs = r.steps as f64 / rate_hz;
-            demo::trial_record(r, i, secs)
+            demo::trial_record(r, model, i, secs)
         })
         .collect();
     Ok(ClearTableRun {

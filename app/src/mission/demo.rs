@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use embody_lbd::{Demonstration, ReadSettings, Training, TrainingSettings, read_demonstration};
+use embody_lbd::{
+    Demonstration, Model, ReadSettings, Training, TrainingSettings, read_demonstration,
+};
 use embody_robot::{GrabAndPlace, Recording};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
@@ -273,6 +275,13 @@ pub struct TrialRecord {
     /// The hand's closest approach to the spot the demonstrations closed at (15 mm below the
     /// object's centre, between the finger pads), metres, over the policy's steps.
     pub closest_to_grasp_m: f64,
+    /// The hand's closest approach to the spot the demonstrations opened at on average (the
+    /// model's mean release relation to the box), metres.
+    pub closest_to_release_m: f64,
+    /// How far the last step's target is above that spot, metres (negative: below).
+    pub end_target_above_release_m: f64,
+    /// How far the hand is above it at the last step, metres.
+    pub end_hand_above_release_m: f64,
     /// Per step: the hand target and the hand, base frame (for the plots).
     #[serde(skip)]
     pub trace: Vec<(Point3<f64>, Point3<f64>)>,
@@ -493,13 +502,20 @@ pub(super) fn reproduce_trial(
     })??;
     Ok(trial_record(
         result,
+        &request.model,
         trial,
         session.clock().now_secs() - began,
     ))
 }
 
-/// The record of one reproduction, `trial`, which took `secs` on the session's clock.
-pub(super) fn trial_record(result: ReproductionResult, trial: usize, secs: f64) -> TrialRecord {
+/// The record of one reproduction of `model`, `trial`, which took `secs` on the session's
+/// clock.
+pub(super) fn trial_record(
+    result: ReproductionResult,
+    model: &Model,
+    trial: usize,
+    secs: f64,
+) -> TrialRecord {
     let object = result.object;
     let box_bottom = result.goal;
     let cause = FailureCause::of(&result);
@@ -510,6 +526,19 @@ pub(super) fn trial_record(result: ReproductionResult, trial: usize, secs: f64) 
         .iter()
         .map(|(_, hand)| (hand - grasp_spot).norm())
         .fold(f64::INFINITY, f64::min);
+    let release_spot = box_bottom + model.gripper.release.mean;
+    let closest_to_release_m = result
+        .trace
+        .iter()
+        .map(|(_, hand)| (hand - release_spot).norm())
+        .fold(f64::INFINITY, f64::min);
+    let above_release = |p: &Point3<f64>| p.z - release_spot.z;
+    let (end_target_above_release_m, end_hand_above_release_m) = result
+        .trace
+        .last()
+        .map_or((f64::NAN, f64::NAN), |(target, hand)| {
+            (above_release(target), above_release(hand))
+        });
     TrialRecord {
         trial,
         object: object.into(),
@@ -527,6 +556,9 @@ pub(super) fn trial_record(result: ReproductionResult, trial: usize, secs: f64) 
         dropped: task.dropped,
         secs,
         closest_to_grasp_m,
+        closest_to_release_m,
+        end_target_above_release_m,
+        end_hand_above_release_m,
         trace: result.trace,
         timings: result.timings,
     }

@@ -505,14 +505,22 @@ fn markdown(experiments: &Experiments) -> String {
     if failures.is_empty() {
         md.push_str("No failures.\n\n");
     } else {
-        md.push_str("| trial | object p_o [m] | near [mm] | cause |\n|---|---|---|---|\n");
+        md.push_str(
+            "`near`: the hand's closest approach to the grasp spot and to the mean release spot; \
+             `end above`: how far the last target and the hand were above the release spot.\n\n\
+             | trial | object p_o [m] | near grasp [mm] | near release [mm] | end above: target, \
+             hand [mm] | cause |\n|---|---|---|---|---|---|\n",
+        );
         for t in failures {
             let _ = writeln!(
                 md,
-                "| {} | {} | {:.1} | {} |",
+                "| {} | {} | {:.1} | {:.1} | {:.1}, {:.1} | {} |",
                 t.trial,
                 point_text(t.object.into()),
                 t.closest_to_grasp_m * 1e3,
+                t.closest_to_release_m * 1e3,
+                t.end_target_above_release_m * 1e3,
+                t.end_hand_above_release_m * 1e3,
                 t.cause.map_or("", FailureCause::describe)
             );
         }

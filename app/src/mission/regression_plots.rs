@@ -28,6 +28,9 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 const MEAN_COLOR: RGBColor = RGBColor(20, 20, 20);
 const COMPONENT_COLOR: RGBColor = RGBColor(230, 120, 0);
 
+/// A path in the 3D plot's coordinates: x, z (up), y.
+type Path3 = Vec<(f64, f64, f64)>;
+
 type Chart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
@@ -495,7 +498,7 @@ pub(super) fn hand_regression_per_k(
 pub(super) fn paths_3d(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     let root = BitMapBackend::with_buffer(pixels, super::plots::SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let demos: Vec<Vec<(f64, f64, f64)>> = run
+    let demos: Vec<Path3> = run
         .demonstrations
         .iter()
         .map(|d| {
@@ -507,7 +510,7 @@ pub(super) fn paths_3d(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
                 .collect()
         })
         .collect();
-    let trials: Vec<(bool, Vec<(f64, f64, f64)>)> = run
+    let trials: Vec<(bool, Path3)> = run
         .trials
         .iter()
         .map(|t| {
