@@ -21,6 +21,8 @@
 //!   [`Criterion`].
 //! - [`Gmr`] conditions a fitted mixture on some coordinates (time, say) and predicts the rest
 //!   with a covariance, without allocating per query.
+//! - [`SpatialPca`] optionally reduces the spatial columns before the mixture
+//!   ([`TrainingSettings::reduction`]); [`ReducedGmr`] regresses in that space and maps back.
 //!
 //! Data matrices are N x M: one row per sample, one column per dimension.
 
@@ -42,7 +44,9 @@ mod kmeans;
 mod model;
 mod outcome;
 mod parallel;
+mod pca;
 mod policy;
+mod reduced_gmr;
 mod synthetic;
 mod synthetic_task;
 mod task;
@@ -73,14 +77,18 @@ pub use em_pass::StageTimes;
 pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
-pub use gripper::{Grip, GripperEvent, GripperHysteresis, GripperPolicy, TaskGripperEvent};
+pub use gripper::{
+    Grip, GripperControl, GripperEvent, GripperHysteresis, GripperPolicy, TaskGripperEvent,
+};
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
 pub use outcome::{EventsOutcome, ReproductionOutcome};
+pub use pca::{DEFAULT_EXPLAINED_VARIANCE, PcaError, PcaSettings, Reduction, SpatialPca};
 pub use policy::{
     ReproductionError, ReproductionPolicy, ReproductionSettings, ReproductionStep, TaskRegression,
     TimeScaling, reproduce_ideal,
 };
+pub use reduced_gmr::{ReducedGmr, ReducedPrediction};
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
 pub use synthetic_task::{SyntheticTask, SyntheticTaskError};
 pub use task::{
@@ -89,5 +97,5 @@ pub use task::{
 };
 pub use training::{
     FoldStart, KChoice, Training, TrainingError, TrainingSettings, TrainingStep,
-    reproduction_error, train, train_reporting,
+    reduced_reproduction_error, reproduction_error, train, train_reporting,
 };

@@ -14,8 +14,10 @@ use crate::controller::{ControllerError, FramePrediction, HandTarget, fuse_frame
 use crate::dataset::DatasetLayout;
 use crate::gmm::Gmm;
 use crate::gmr::{Gmr, GmrCovariance, GmrError, Prediction};
-use crate::gripper::{Grip, GripperHysteresis, GripperPolicy};
+use crate::gripper::{Grip, GripperControl, GripperHysteresis, GripperPolicy};
 use crate::model::Model;
+use crate::pca::Reduction;
+use crate::reduced_gmr::{ReducedGmr, ReducedPrediction};
 
 /// How the time input advances.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -42,6 +44,8 @@ pub struct ReproductionSettings {
     pub hysteresis: GripperHysteresis,
     /// The regression's covariance formula. Default the law of total covariance.
     pub covariance: GmrCovariance,
+    /// What the gripper's target comes from. Default the relations and the gripper's state.
+    pub gripper: GripperControl,
 }
 
 impl Default for ReproductionSettings {
@@ -51,6 +55,7 @@ impl Default for ReproductionSettings {
             time_scaling: TimeScaling::Adaptive { tolerance_m: 0.02 },
             hysteresis: GripperHysteresis::default(),
             covariance: GmrCovariance::TotalCovariance,
+            gripper: GripperControl::default(),
         }
     }
 }
@@ -85,11 +90,38 @@ pub enum ReproductionError {
 /// The hand path of a model for given frame origins: the fused target at any time input.
 #[derive(Clone, Debug)]
 pub struct TaskRegression {
-    path: Gmr,
-    prediction: Prediction,
+    path: PathRegression,
     /// Origin of every frame, the hand path's (zero) first.
     origins: Vec<Point3<f64>>,
     frames: Vec<FramePrediction>,
+}
+
+/// Every frame's relative hand position from time: in the mixture's own space, or in a reduced
+/// one and mapped back.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // One per task regression, never in a collection.
+enum PathRegression {
+    Full(Gmr, Prediction),
+    Reduced(ReducedGmr, ReducedPrediction),
+}
+
+impl PathRegression {
+    /// Mean and covariance of the frame columns at `time`.
+    fn predict(
+        &mut self,
+        time: f64,
+    ) -> Result<(&nalgebra::DVector<f64>, &nalgebra::DMatrix<f64>), GmrError> {
+        match self {
+            Self::Full(gmr, out) => {
+                gmr.predict(&[time], out)?;
+                Ok((out.mean(), out.covariance()))
+            }
+            Self::Reduced(gmr, out) => {
+                gmr.predict(&[time], out)?;
+                Ok((out.mean(), out.covariance()))
+            }
+        }
+    }
 }
 
 fn check_point(p: &Point3<f64>, what: &'static str) -> Result<(), ReproductionError> {
@@ -109,6 +141,43 @@ impl TaskRegression {
         origins: &[Point3<f64>],
         covariance: GmrCovariance,
     ) -> Result<Self, ReproductionError> {
+        let outputs = layout.frame_columns(0..layout.frames.len());
+        let path = Gmr::new(gmm, &[layout.time], &outputs, covariance)?;
+        let prediction = path.prediction();
+        Self::along(PathRegression::Full(path, prediction), layout, origins)
+    }
+
+    /// [`Self::new`] for a mixture fitted in a reduced space: the regression runs there and
+    /// maps back, with the same frames and shapes.
+    pub fn reduced(
+        reduction: &Reduction,
+        layout: &DatasetLayout,
+        origins: &[Point3<f64>],
+        covariance: GmrCovariance,
+    ) -> Result<Self, ReproductionError> {
+        let outputs = layout.frame_columns(0..layout.frames.len());
+        let path = ReducedGmr::new(reduction, &[layout.time], &outputs, covariance)?;
+        let prediction = path.prediction();
+        Self::along(PathRegression::Reduced(path, prediction), layout, origins)
+    }
+
+    /// The model's regression: [`Self::reduced`] when it has a reduction, [`Self::new`] when not.
+    pub fn of_model(
+        model: &Model,
+        origins: &[Point3<f64>],
+        covariance: GmrCovariance,
+    ) -> Result<Self, ReproductionError> {
+        match &model.reduction {
+            Some(reduction) => Self::reduced(reduction, &model.layout, origins, covariance),
+            None => Self::new(&model.gmm, &model.layout, origins, covariance),
+        }
+    }
+
+    fn along(
+        path: PathRegression,
+        layout: &DatasetLayout,
+        origins: &[Point3<f64>],
+    ) -> Result<Self, ReproductionError> {
         let expected = layout.frames.len().saturating_sub(1);
         if origins.len() != expected {
             return Err(ReproductionError::Origins {
@@ -119,9 +188,6 @@ impl TaskRegression {
         for o in origins {
             check_point(o, "a frame origin")?;
         }
-        let outputs = layout.frame_columns(0..layout.frames.len());
-        let path = Gmr::new(gmm, &[layout.time], &outputs, covariance)?;
-        let prediction = path.prediction();
         let origins: Vec<Point3<f64>> = std::iter::once(Point3::origin())
             .chain(origins.iter().copied())
             .collect();
@@ -135,7 +201,6 @@ impl TaskRegression {
             .collect();
         Ok(Self {
             path,
-            prediction,
             origins,
             frames,
         })
@@ -143,14 +208,8 @@ impl TaskRegression {
 
     /// The fused hand target at time input `time` (a step index of the aligned demonstrations).
     pub fn target_at(&mut self, time: f64) -> Result<HandTarget, ReproductionError> {
-        let Self {
-            path,
-            prediction,
-            frames,
-            ..
-        } = self;
-        path.predict(&[time], prediction)?;
-        let (mean, covariance) = (prediction.mean(), prediction.covariance());
+        let Self { path, frames, .. } = self;
+        let (mean, covariance) = path.predict(time)?;
         for (f, frame) in frames.iter_mut().enumerate() {
             let r = 3 * f;
             frame.relative_mean = Vector3::new(mean[r], mean[r + 1], mean[r + 2]);
@@ -193,6 +252,9 @@ pub struct ReproductionPolicy {
     /// Every task frame's position, in the task's order.
     frames_in_base: Vec<Point3<f64>>,
     gripper: GripperPolicy,
+    /// The regression of the gripper dimension for [`GripperControl::Time`] and
+    /// [`GripperControl::Relations`], with its buffers.
+    grip_regression: Option<(Gmr, Prediction)>,
     settings: ReproductionSettings,
     time_input: f64,
     last_time_input: f64,
@@ -235,16 +297,28 @@ impl ReproductionPolicy {
             .into_iter()
             .map(|f| origins[f])
             .collect();
-        let task = TaskRegression::new(
-            &model.gmm,
-            &model.layout,
-            &relation_origins,
-            settings.covariance,
-        )?;
+        let task = TaskRegression::of_model(model, &relation_origins, settings.covariance)?;
+        // The gripper regressed on time, or on the hand seen from every relation frame (the
+        // layout's frames after the hand path).
+        let layout = &model.layout;
+        let grip_inputs = match settings.gripper {
+            GripperControl::Time => Some(vec![layout.time]),
+            GripperControl::Relations => Some(layout.frame_columns(1..layout.frames.len())),
+            GripperControl::RelationsAndState => None,
+        };
+        let grip_regression = grip_inputs
+            .map(|inputs| {
+                Gmr::new(&model.gmm, &inputs, &[layout.grip], settings.covariance).map(|gmr| {
+                    let prediction = gmr.prediction();
+                    (gmr, prediction)
+                })
+            })
+            .transpose()?;
         Ok(Self {
             task,
             frames_in_base: origins.to_vec(),
             gripper: model.gripper_policy(),
+            grip_regression,
             settings,
             time_input: 0.0,
             last_time_input: (model.aligned_length - 1) as f64,
@@ -293,12 +367,30 @@ impl ReproductionPolicy {
         }
         let target = self.task.target_at(self.time_input)?;
 
-        let (grip_target, command) = self.gripper.command(
-            &self.settings.hysteresis,
-            grip,
-            &hand_in_base,
-            &self.frames_in_base,
-        );
+        let hysteresis = &self.settings.hysteresis;
+        let (grip_target, command) = match (&mut self.grip_regression, self.settings.gripper) {
+            (Some((gmr, prediction)), GripperControl::Time) => {
+                gmr.predict_mean(&[self.time_input], prediction)?;
+                let target = prediction.mean()[0];
+                (target, hysteresis.next(grip, target))
+            }
+            (Some((gmr, prediction)), _) => {
+                let relations: Vec<f64> = self.task.origins()[1..]
+                    .iter()
+                    .flat_map(|origin| {
+                        let d = hand_in_base - origin;
+                        [d.x, d.y, d.z]
+                    })
+                    .collect();
+                gmr.predict_mean(&relations, prediction)?;
+                let target = prediction.mean()[0];
+                (target, hysteresis.next(grip, target))
+            }
+            (None, _) => {
+                self.gripper
+                    .command(hysteresis, grip, &hand_in_base, &self.frames_in_base)
+            }
+        };
 
         let caught_up = match self.settings.time_scaling {
             TimeScaling::Demonstrated => true,

@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use embody_lbd::{Demonstration, ReadSettings, Training, TrainingSettings, read_demonstration};
+use embody_lbd::{
+    Demonstration, Model, ReadSettings, Training, TrainingSettings, read_demonstration,
+};
 use embody_robot::{GrabAndPlace, Recording};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
@@ -97,11 +99,24 @@ impl ObjectArea {
         }
     }
 
+    /// One spot: this point, every time.
+    pub fn point(x_m: f64, y_m: f64) -> Self {
+        Self {
+            x_m: [x_m, x_m],
+            y_m: [y_m, y_m],
+        }
+    }
+
     pub(super) fn draw(&self, rng: &mut impl Rng) -> [f64; 2] {
-        [
-            rng.random_range(self.x_m[0]..self.x_m[1]),
-            rng.random_range(self.y_m[0]..self.y_m[1]),
-        ]
+        // An empty range is one spot (a constant object).
+        let mut within = |[lo, hi]: [f64; 2]| {
+            if lo < hi {
+                rng.random_range(lo..hi)
+            } else {
+                lo
+            }
+        };
+        [within(self.x_m), within(self.y_m)]
     }
 }
 
@@ -131,6 +146,9 @@ pub enum DemoError {
         /// Attempts made.
         attempts: usize,
     },
+    /// The model's regression could not be formed (for the report's plots).
+    #[error("the regression: {0}")]
+    Regression(#[from] embody_lbd::GmrError),
     /// Writing the output folder failed.
     #[error("writing {path}: {reason}")]
     Io {
@@ -257,6 +275,13 @@ pub struct TrialRecord {
     /// The hand's closest approach to the spot the demonstrations closed at (15 mm below the
     /// object's centre, between the finger pads), metres, over the policy's steps.
     pub closest_to_grasp_m: f64,
+    /// The hand's closest approach to the spot the demonstrations opened at on average (the
+    /// model's mean release relation to the box), metres.
+    pub closest_to_release_m: f64,
+    /// How far the last step's target is above that spot, metres (negative: below).
+    pub end_target_above_release_m: f64,
+    /// How far the hand is above it at the last step, metres.
+    pub end_hand_above_release_m: f64,
     /// Per step: the hand target and the hand, base frame (for the plots).
     #[serde(skip)]
     pub trace: Vec<(Point3<f64>, Point3<f64>)>,
@@ -475,7 +500,24 @@ pub(super) fn reproduce_trial(
         SessionEvent::Reproduced(result) => Some(result),
         _ => None,
     })??;
-    let secs = session.clock().now_secs() - began;
+    Ok(trial_record(
+        result,
+        &request.model,
+        trial,
+        session.clock().now_secs() - began,
+    ))
+}
+
+/// The record of one reproduction of `model`, `trial`, which took `secs` on the session's
+/// clock.
+pub(super) fn trial_record(
+    result: ReproductionResult,
+    model: &Model,
+    trial: usize,
+    secs: f64,
+) -> TrialRecord {
+    let object = result.object;
+    let box_bottom = result.goal;
     let cause = FailureCause::of(&result);
     let task = result.task;
     let grasp_spot = object - nalgebra::Vector3::new(0.0, 0.0, GrabAndPlace::GRASP_BELOW_CENTRE_M);
@@ -484,7 +526,25 @@ pub(super) fn reproduce_trial(
         .iter()
         .map(|(_, hand)| (hand - grasp_spot).norm())
         .fold(f64::INFINITY, f64::min);
-    Ok(TrialRecord {
+    // Grab-and-place's last gripper event is the release, in the box's frame.
+    let release_spot = box_bottom
+        + model
+            .gripper
+            .last()
+            .map_or_else(nalgebra::Vector3::zeros, |release| release.mean);
+    let closest_to_release_m = result
+        .trace
+        .iter()
+        .map(|(_, hand)| (hand - release_spot).norm())
+        .fold(f64::INFINITY, f64::min);
+    let above_release = |p: &Point3<f64>| p.z - release_spot.z;
+    let (end_target_above_release_m, end_hand_above_release_m) = result
+        .trace
+        .last()
+        .map_or((f64::NAN, f64::NAN), |(target, hand)| {
+            (above_release(target), above_release(hand))
+        });
+    TrialRecord {
         trial,
         object: object.into(),
         r#box: box_bottom.into(),
@@ -501,9 +561,12 @@ pub(super) fn reproduce_trial(
         dropped: task.dropped,
         secs,
         closest_to_grasp_m,
+        closest_to_release_m,
+        end_target_above_release_m,
+        end_hand_above_release_m,
         trace: result.trace,
         timings: result.timings,
-    })
+    }
 }
 
 /// Moves the box to a place drawn in `area`, if any; returns where its bottom's centre is.
@@ -525,7 +588,11 @@ pub(super) fn put_box_down(
 }
 
 /// Puts the object down at `xy` and returns where its centre is.
-fn put_object_down(session: &Session, name: &str, xy: [f64; 2]) -> Result<Point3<f64>, DemoError> {
+pub(super) fn put_object_down(
+    session: &Session,
+    name: &str,
+    xy: [f64; 2],
+) -> Result<Point3<f64>, DemoError> {
     session
         .robot()
         .scene_setup()
@@ -593,7 +660,7 @@ fn read_back(csv: &Path) -> Result<Demonstration, DemoError> {
 }
 
 /// The next event `pick` selects.
-fn wait_for<T>(
+pub(super) fn wait_for<T>(
     session: &Session,
     mut pick: impl FnMut(SessionEvent) -> Option<T>,
 ) -> Result<T, DemoError> {
