@@ -1,6 +1,7 @@
 //! The default task file gives what the code gave before tasks existed: the same model file,
 //! byte for byte (but for its fit times), from the same demonstrations, and the same reproduction.
-//! The fixtures were written by the code of commit afaedd0.
+//! The fixtures were written by the code of commit 25665fa, the last before task files (its EM
+//! rounds differently from afaedd0 in the last digits).
 
 #![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
 
