@@ -442,6 +442,36 @@ mod tests {
         }
     }
 
+    /// `command` with the right gripper moved to `gripper`.
+    fn with_right_gripper(command: &RobotCommand, gripper: GripperCommand) -> RobotCommand {
+        RobotCommand {
+            right: ArmCommand {
+                gripper: Some(gripper),
+                ..command.right
+            },
+            ..*command
+        }
+    }
+
+    /// Brings the right hand from 15 cm above object `name` down onto it and closes the
+    /// gripper; the object's position before, and the command the hand is left on.
+    fn grasp_from_above(sim: &mut SimBaxter, name: &str) -> (Vector3<f64>, RobotCommand) {
+        let p = sim
+            .scene()
+            .object(name)
+            .unwrap()
+            .pose_in_base
+            .translation
+            .vector;
+        let above = right_to(sim, p.x, p.y, p.z + 0.15, None);
+        run(sim, &above, 3.0);
+        let down = right_to(sim, p.x, p.y, p.z - 0.015, None);
+        run(sim, &down, 2.0);
+        let grab = with_right_gripper(&down, GripperCommand::CLOSE);
+        run(sim, &grab, 0.5);
+        (p, grab)
+    }
+
     #[test]
     fn gripper_go_is_refused_until_calibrated() {
         let mut sim = sim();
@@ -514,25 +544,7 @@ mod tests {
     fn grasps_carries_and_drops_into_the_container_or_onto_the_table() {
         let mut sim = sim();
         sim.calibrate_gripper(Side::Right);
-        let cube = sim
-            .scene()
-            .object("cube")
-            .unwrap()
-            .pose_in_base
-            .translation
-            .vector;
-        let above = right_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
-        run(&mut sim, &above, 3.0);
-        let down = right_to(&sim, cube.x, cube.y, cube.z - 0.015, None);
-        run(&mut sim, &down, 2.0);
-        let grab = RobotCommand {
-            right: ArmCommand {
-                gripper: Some(GripperCommand::CLOSE),
-                ..down.right
-            },
-            ..down
-        };
-        run(&mut sim, &grab, 0.5);
+        let (cube, _) = grasp_from_above(&mut sim, "cube");
         assert_eq!(
             sim.scene().object("cube").unwrap().support,
             ObjectSupport::Held(Side::Right)
@@ -554,13 +566,7 @@ mod tests {
             .translation
             .z;
         assert!(held_z > cube.z + 0.1);
-        let release = RobotCommand {
-            right: ArmCommand {
-                gripper: Some(GripperCommand::OPEN),
-                ..lift.right
-            },
-            ..lift
-        };
+        let release = with_right_gripper(&lift, GripperCommand::OPEN);
         run(&mut sim, &release, 1.0);
         let cube_now = sim.scene().object("cube").unwrap();
         assert_eq!(cube_now.support, ObjectSupport::Table);
@@ -570,24 +576,12 @@ mod tests {
         let p = cube_now.pose_in_base.translation.vector;
         let down = right_to(&sim, p.x, p.y, p.z - 0.015, Some(GripperCommand::OPEN));
         run(&mut sim, &down, 2.0);
-        let grab = RobotCommand {
-            right: ArmCommand {
-                gripper: Some(GripperCommand::CLOSE),
-                ..down.right
-            },
-            ..down
-        };
+        let grab = with_right_gripper(&down, GripperCommand::CLOSE);
         run(&mut sim, &grab, 0.5);
         let bin = sim.scene().container.bottom_center_in_base;
         let over = right_to(&sim, bin.x, bin.y, bin.z + 0.25, None);
         run(&mut sim, &over, 3.0);
-        let drop = RobotCommand {
-            right: ArmCommand {
-                gripper: Some(GripperCommand::OPEN),
-                ..over.right
-            },
-            ..over
-        };
+        let drop = with_right_gripper(&over, GripperCommand::OPEN);
         run(&mut sim, &drop, 1.0);
         assert!(
             sim.scene().is_in_container("cube"),
@@ -614,37 +608,13 @@ mod tests {
         };
         let mut sim = SimBaxter::new(Baxter::embedded().unwrap(), config);
         sim.calibrate_gripper(Side::Right);
-        let a = sim
-            .scene()
-            .object("a")
-            .unwrap()
-            .pose_in_base
-            .translation
-            .vector;
         let b = sim.scene().object("b").unwrap().clone();
-        let above = right_to(&sim, a.x, a.y, a.z + 0.15, None);
-        let down = right_to(&sim, a.x, a.y, a.z - 0.015, None);
-        run(&mut sim, &above, 3.0);
-        run(&mut sim, &down, 2.0);
-        let grab = RobotCommand {
-            right: ArmCommand {
-                gripper: Some(GripperCommand::CLOSE),
-                ..down.right
-            },
-            ..down
-        };
-        run(&mut sim, &grab, 0.5);
+        grasp_from_above(&mut sim, "a");
         // Over b, a's bottom 2 cm above b's top; let go.
         let bp = b.pose_in_base.translation.vector;
         let over = right_to(&sim, bp.x, bp.y, b.top_z() + 0.025 + 0.02 - 0.015, None);
         run(&mut sim, &over, 3.0);
-        let release = RobotCommand {
-            right: ArmCommand {
-                gripper: Some(GripperCommand::OPEN),
-                ..over.right
-            },
-            ..over
-        };
+        let release = with_right_gripper(&over, GripperCommand::OPEN);
         run(&mut sim, &release, 1.0);
         let a = sim.scene().object("a").unwrap();
         assert_eq!(a.support, ObjectSupport::OnObject, "{a:?}");
