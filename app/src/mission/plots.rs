@@ -103,6 +103,18 @@ pub(super) fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
+/// A white canvas of `size` over `pixels` with `title` across its top: what a figure of panels
+/// draws in.
+pub(super) fn titled_canvas<'a>(
+    pixels: &'a mut [u8],
+    size: (u32, u32),
+    title: &str,
+) -> Result<DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, String> {
+    let root = BitMapBackend::with_buffer(pixels, size).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    root.titled(title, ("sans-serif", 28)).map_err(err)
+}
+
 /// AIC and BIC per K, the chosen K marked.
 pub(super) fn k_table(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     let selection = &run.training.model.selection;

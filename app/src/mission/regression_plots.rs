@@ -9,7 +9,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::demo::DemoRun;
-use super::plots::{DEMO_COLOR, FAILURE_COLOR, SUCCESS_COLOR, bounds, err, legend};
+use super::plots::{DEMO_COLOR, FAILURE_COLOR, SUCCESS_COLOR, bounds, err, legend, titled_canvas};
 use super::regression::{GripEvents, OverTime};
 
 /// Three panels stacked: taller than the other plots.
@@ -192,17 +192,14 @@ pub(super) fn components_over_time(run: &DemoRun, pixels: &mut [u8]) -> Result<(
     let model = &run.training.model;
     let dataset = &run.training.dataset;
     let dt = model.sample_period_s;
-    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root
-        .titled(
-            &format!(
-                "The demonstrations and the mixture's K = {} components",
-                model.selection.k
-            ),
-            ("sans-serif", 28),
-        )
-        .map_err(err)?;
+    let root = titled_canvas(
+        pixels,
+        TALL,
+        &format!(
+            "The demonstrations and the mixture's K = {} components",
+            model.selection.k
+        ),
+    )?;
     let t_hi = model.aligned_length as f64 * dt;
     let panels = root.split_evenly((3, 1));
     for (axis, area) in panels.iter().enumerate() {
@@ -241,17 +238,14 @@ pub(super) fn hand_regression(
 ) -> Result<(), String> {
     let model = &run.training.model;
     let dt = model.sample_period_s;
-    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root
-        .titled(
-            &format!(
-                "The hand position by GMR on time (K = {}), mean ± {BAND_SIGMAS:.0}σ",
-                model.selection.k
-            ),
-            ("sans-serif", 28),
-        )
-        .map_err(err)?;
+    let root = titled_canvas(
+        pixels,
+        TALL,
+        &format!(
+            "The hand position by GMR on time (K = {}), mean ± {BAND_SIGMAS:.0}σ",
+            model.selection.k
+        ),
+    )?;
     let t_hi = model.aligned_length as f64 * dt;
     for (axis, area) in root.split_evenly((3, 1)).iter().enumerate() {
         let column = model.layout.frames[0].column + axis;
@@ -301,11 +295,11 @@ pub(super) fn gripper_regression(
 ) -> Result<(), String> {
     let model = &run.training.model;
     let dt = model.sample_period_s;
-    let root = BitMapBackend::with_buffer(pixels, super::plots::SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root
-        .titled("The gripper target by GMR on time", ("sans-serif", 28))
-        .map_err(err)?;
+    let root = titled_canvas(
+        pixels,
+        super::plots::SIZE,
+        "The gripper target by GMR on time",
+    )?;
     let t_hi = model.aligned_length as f64 * dt;
     let demos = demo_columns(&run.training.dataset, model.layout.grip, dt);
     let band: Vec<(f64, f64, f64)> = regression
@@ -355,14 +349,11 @@ pub(super) fn frames_regression(
     pixels: &mut [u8],
 ) -> Result<(), String> {
     let dt = model.sample_period_s;
-    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root
-        .titled(
-            &format!("The hand seen from each task frame by GMR on time, mean ± {BAND_SIGMAS:.0}σ"),
-            ("sans-serif", 28),
-        )
-        .map_err(err)?;
+    let root = titled_canvas(
+        pixels,
+        TALL,
+        &format!("The hand seen from each task frame by GMR on time, mean ± {BAND_SIGMAS:.0}σ"),
+    )?;
     let t_hi = model.aligned_length as f64 * dt;
     let tags = [
         "x_s (hand path)",
@@ -433,17 +424,14 @@ pub(super) fn hand_regression_per_k(
 ) -> Result<(), String> {
     let model = &run.training.model;
     let dt = model.sample_period_s;
-    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root
-        .titled(
-            &format!(
-                "The hand position by GMR on time for each K (K = {} chosen)",
-                model.selection.k
-            ),
-            ("sans-serif", 28),
-        )
-        .map_err(err)?;
+    let root = titled_canvas(
+        pixels,
+        TALL,
+        &format!(
+            "The hand position by GMR on time for each K (K = {} chosen)",
+            model.selection.k
+        ),
+    )?;
     let t_hi = model.aligned_length as f64 * dt;
     let n = per_k.len().max(1) as f64;
     for (axis, area) in root.split_evenly((3, 1)).iter().enumerate() {

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use super::demo::{self, DemoError, ObjectArea};
 use super::operator::{self, HumanStyle};
-use super::plots::{DEMO_COLOR, FAILURE_COLOR, bounds, err, legend};
+use super::plots::{DEMO_COLOR, FAILURE_COLOR, bounds, err, legend, titled_canvas};
 use super::regression_plots::TALL;
 use crate::lag::lag_secs;
 use crate::workstation::{Activity, SimChoice};
@@ -152,14 +152,11 @@ pub fn markdown(found: &TeleopLag, md: &mut String) {
 
 /// Input against the robot per arm axis and for the head, with the lags.
 pub fn plot(found: &TeleopLag, pixels: &mut [u8]) -> Result<(), String> {
-    let root = BitMapBackend::with_buffer(pixels, TALL).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root
-        .titled(
-            "Teleoperation: the operator's input against the robot",
-            ("sans-serif", 28),
-        )
-        .map_err(err)?;
+    let root = titled_canvas(
+        pixels,
+        TALL,
+        "Teleoperation: the operator's input against the robot",
+    )?;
     let (inputs, outputs) = arm_series(&found.samples);
     let (head_input, head_pan) = head_series(&found.samples);
     let t0 = found.samples.first().map_or(0.0, |s| s.t);
