@@ -62,8 +62,10 @@ mod mesh;
 mod offscreen;
 mod projection;
 mod scene;
+mod strip_pipeline;
 #[cfg(feature = "testing")]
 pub mod testing;
+mod uniform;
 mod view;
 
 pub use camera_frame::{DecodedFrame, EncodedFrame, FramePayload, RawEncoding, RawImage};
@@ -83,4 +85,6 @@ pub use scene::{
     Lighting, LineSegment, MeshHandle, MeshInstance, Scene, SceneCamera, SceneRenderer, SceneView,
     axes, box_wireframe,
 };
+pub use strip_pipeline::StripPipeline;
+pub use uniform::{Uniform, UniformLayout};
 pub use view::{OrbitCamera, ViewCamera, look_at};

@@ -6,7 +6,7 @@
 
 use std::time::Duration;
 
-use embody_render::Fov;
+use embody_render::{Fov, StripPipeline, Uniform, UniformLayout};
 use embody_robot::{ArmTeleopStatus, Reach};
 
 /// What the head-up status shows; the app fills it from the workstation's status.
@@ -107,75 +107,27 @@ pub(crate) fn hud_rects(status: &HudStatus, fov: &Fov) -> Vec<HudRect> {
 /// Draws the status lights into an eye's pass; one per target format.
 pub(crate) struct HudRenderer {
     pipeline: wgpu::RenderPipeline,
-    eyes: [(wgpu::Buffer, wgpu::BindGroup, u32); 2],
+    /// Each eye's lights and how many there are.
+    eyes: [(Uniform<HudUniform>, u32); 2],
 }
 
 impl HudRenderer {
     pub(crate) fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         let shader = device.create_shader_module(wgpu::include_wgsl!("hud.wgsl"));
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("hud uniform layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<HudUniform>() as u64),
-                },
-                count: None,
-            }],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("hud pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("hud pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleStrip,
-                ..Default::default()
-            },
+        let layout = UniformLayout::<HudUniform>::new(device, "hud", wgpu::ShaderStages::VERTEX);
+        let pipeline = StripPipeline {
+            label: "hud",
+            shader: &shader,
+            bind_group_layouts: &[layout.layout()],
             depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let eye = |name: &str| {
-            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(&format!("hud {name} eye uniform")),
-                size: size_of::<HudUniform>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(&format!("hud {name} eye bind group")),
-                layout: &layout,
-                entries: &[wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: buffer.as_entire_binding(),
-                }],
-            });
-            (buffer, group, 0)
-        };
+            target: wgpu::ColorTargetState {
+                format,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            },
+        }
+        .build(device);
+        let eye = |name: &str| (layout.create(device, &format!("{name} eye")), 0);
         Self {
             pipeline,
             eyes: [eye("left"), eye("right")],
@@ -184,7 +136,7 @@ impl HudRenderer {
 
     /// Writes eye `index`'s lights for this frame.
     pub(crate) fn prepare(&mut self, queue: &wgpu::Queue, index: usize, rects: &[HudRect]) {
-        let Some((buffer, _, count)) = self.eyes.get_mut(index) else {
+        let Some((lights, count)) = self.eyes.get_mut(index) else {
             return;
         };
         let mut uniform = HudUniform {
@@ -196,16 +148,16 @@ impl HudRenderer {
             uniform.colors[i] = *color;
         }
         *count = rects.len().min(MAX_RECTS) as u32;
-        queue.write_buffer(buffer, 0, bytemuck::bytes_of(&uniform));
+        lights.write(queue, &uniform);
     }
 
     /// Draws eye `index`'s lights as prepared.
     pub(crate) fn paint(&self, pass: &mut wgpu::RenderPass<'_>, index: usize) {
-        let Some((_, group, count)) = self.eyes.get(index) else {
+        let Some((lights, count)) = self.eyes.get(index) else {
             return;
         };
         pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, group, &[]);
+        pass.set_bind_group(0, lights.bind_group(), &[]);
         pass.draw(0..4, 0..*count);
     }
 }

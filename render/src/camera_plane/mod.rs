@@ -5,7 +5,9 @@ mod placement;
 
 pub use placement::{PlaneCorner, PlaneMode, plane_corners};
 
-use crate::{CameraIntrinsics, DecodedFrame, Fov, RenderError};
+use crate::{
+    CameraIntrinsics, DecodedFrame, Fov, RenderError, StripPipeline, Uniform, UniformLayout,
+};
 
 /// One of the two eyes; also names the image stream an eye reads in [`StereoLayout::TwoStreams`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -99,8 +101,7 @@ struct StreamTexture {
 }
 
 struct EyeSlot {
-    uniform: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+    uniform: Uniform<PlaneUniform>,
     /// The stream this eye showed at its last `prepare`, if it had a frame.
     stream: Option<usize>,
 }
@@ -129,19 +130,11 @@ impl CameraPlaneRenderer {
         depth_format: Option<wgpu::TextureFormat>,
     ) -> Self {
         let shader = device.create_shader_module(wgpu::include_wgsl!("camera_plane.wgsl"));
-        let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("camera plane uniform layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<PlaneUniform>() as u64),
-                },
-                count: None,
-            }],
-        });
+        let uniform_layout = UniformLayout::<PlaneUniform>::new(
+            device,
+            "camera plane",
+            wgpu::ShaderStages::VERTEX_FRAGMENT,
+        );
         let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("camera plane texture layout"),
             entries: &[
@@ -163,24 +156,10 @@ impl CameraPlaneRenderer {
                 },
             ],
         });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("camera plane pipeline layout"),
-            bind_group_layouts: &[Some(&uniform_layout), Some(&texture_layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("camera plane pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleStrip,
-                ..Default::default()
-            },
+        let pipeline = StripPipeline {
+            label: "camera plane",
+            shader: &shader,
+            bind_group_layouts: &[uniform_layout.layout(), &texture_layout],
             depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
                 format,
                 depth_write_enabled: Some(false),
@@ -188,42 +167,18 @@ impl CameraPlaneRenderer {
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(target_format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+            target: target_format.into(),
+        }
+        .build(device);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("camera plane sampler"),
             mag_filter: wgpu::FilterMode::Linear,
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let eye_slot = |name: &str| {
-            let uniform = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(&format!("camera plane {name} eye uniform")),
-                size: size_of::<PlaneUniform>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(&format!("camera plane {name} eye bind group")),
-                layout: &uniform_layout,
-                entries: &[wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                }],
-            });
-            EyeSlot {
-                uniform,
-                bind_group,
-                stream: None,
-            }
+        let eye_slot = |name: &str| EyeSlot {
+            uniform: uniform_layout.create(device, &format!("{name} eye")),
+            stream: None,
         };
         // Camera images are sRGB-encoded: into an sRGB target they go through an sRGB texture
         // (decoded, then re-encoded), into a linear target as plain bytes; either way the
@@ -390,7 +345,7 @@ impl CameraPlaneRenderer {
                 0.0,
             ],
         };
-        queue.write_buffer(&slot.uniform, 0, bytemuck::bytes_of(&uniform));
+        slot.uniform.write(queue, &uniform);
         Ok(true)
     }
 
@@ -401,7 +356,7 @@ impl CameraPlaneRenderer {
             return;
         };
         pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &slot.bind_group, &[]);
+        pass.set_bind_group(0, slot.uniform.bind_group(), &[]);
         pass.set_bind_group(1, &frame.bind_group, &[]);
         pass.draw(0..4, 0..1);
     }

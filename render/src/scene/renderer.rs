@@ -6,7 +6,7 @@ use std::ops::Range;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use wgpu::util::DeviceExt as _;
 
-use crate::{OffscreenTarget, RenderError, TriangleMesh, ViewCamera};
+use crate::{OffscreenTarget, RenderError, TriangleMesh, Uniform, UniformLayout, ViewCamera};
 
 use super::LineSegment;
 
@@ -132,8 +132,7 @@ impl GrowingBuffer {
 
 /// One view's GPU buffers; make one per place that shows the scene and keep it.
 pub struct SceneView {
-    uniform: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+    uniform: Uniform<ViewUniform>,
     instances: GrowingBuffer,
     lines: GrowingBuffer,
     /// Runs of instances sharing a mesh, in the instance buffer's order.
@@ -146,29 +145,21 @@ pub struct SceneView {
 pub struct SceneRenderer {
     mesh_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
-    view_layout: wgpu::BindGroupLayout,
+    view_layout: UniformLayout<ViewUniform>,
     meshes: Vec<GpuMesh>,
 }
 
 impl SceneRenderer {
     /// Builds the pipelines for `target_format`.
     pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat) -> Self {
-        let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("scene view layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<ViewUniform>() as u64),
-                },
-                count: None,
-            }],
-        });
+        let view_layout = UniformLayout::<ViewUniform>::new(
+            device,
+            "scene view",
+            wgpu::ShaderStages::VERTEX_FRAGMENT,
+        );
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene pipeline layout"),
-            bind_group_layouts: &[Some(&view_layout)],
+            bind_group_layouts: &[Some(view_layout.layout())],
             immediate_size: 0,
         });
         let mesh_shader = device.create_shader_module(wgpu::include_wgsl!("mesh.wgsl"));
@@ -279,23 +270,8 @@ impl SceneRenderer {
 
     /// A view's buffers, labelled `label`.
     pub fn create_view(&self, device: &wgpu::Device, label: &str) -> SceneView {
-        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(&format!("{label} view uniform")),
-            size: size_of::<ViewUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(&format!("{label} view bind group")),
-            layout: &self.view_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniform.as_entire_binding(),
-            }],
-        });
         SceneView {
-            uniform,
-            bind_group,
+            uniform: self.view_layout.create(device, label),
             instances: GrowingBuffer::new(
                 device,
                 format!("{label} mesh instances"),
@@ -344,7 +320,7 @@ impl SceneRenderer {
                 scene.lighting.ambient.clamp(0.0, 1.0),
             ],
         };
-        queue.write_buffer(&view.uniform, 0, bytemuck::bytes_of(&uniform));
+        view.uniform.write(queue, &uniform);
 
         let mut order: Vec<&MeshInstance> = scene.instances.iter().collect();
         order.sort_by_key(|i| i.mesh);
@@ -382,7 +358,7 @@ impl SceneRenderer {
 
     /// Draws `view` as prepared.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, view: &SceneView) {
-        pass.set_bind_group(0, &view.bind_group, &[]);
+        pass.set_bind_group(0, view.uniform.bind_group(), &[]);
         if !view.batches.is_empty() {
             pass.set_pipeline(&self.mesh_pipeline);
             pass.set_vertex_buffer(1, view.instances.buffer.slice(..));
