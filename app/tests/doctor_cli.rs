@@ -1,7 +1,12 @@
 //! `embody doctor --json` against Monado (see `embody_xr::testing`): one JSON object with the
 //! OpenXR keys, a session that reached FOCUSED, its frames, both controllers.
 
+#[path = "util/cli.rs"]
+mod cli;
+
 use std::process::Command;
+
+use cli::json_of;
 
 #[test]
 fn doctor_json_reports_a_focused_monado_session() {
@@ -13,12 +18,7 @@ fn doctor_json_reports_a_focused_monado_session() {
         .args(["doctor", "--json"])
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let report = json_of(&output);
     let openxr = &report["openxr"];
     assert!(
         openxr["runtime"]

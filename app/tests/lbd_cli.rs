@@ -2,8 +2,13 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Test helpers fail the test by panicking.
 
+#[path = "util/cli.rs"]
+mod cli;
+
 use std::path::Path;
 use std::process::{Command, Output};
+
+use cli::json_of;
 
 fn embody(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_embody"))
@@ -12,13 +17,23 @@ fn embody(args: &[&str]) -> Output {
         .expect("the embody binary runs")
 }
 
-fn json_of(output: &Output) -> serde_json::Value {
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).expect("one JSON object on stdout")
+/// `embody lbd reproduce MODEL --json` for an object and a box inside the demos' area: the run
+/// and the object it printed, whether the reproduction succeeded or not.
+fn reproduce_json(model: &Path, trajectory: &Path) -> (Output, serde_json::Value) {
+    let output = embody(&[
+        "lbd",
+        "reproduce",
+        path(model),
+        "--p-o",
+        "0.65,-0.2,-0.05",
+        "--p-f",
+        "0.55,-0.6,0",
+        "--out",
+        path(trajectory),
+        "--json",
+    ]);
+    let printed = serde_json::from_slice(&output.stdout).expect("one JSON object on stdout");
+    (output, printed)
 }
 
 fn path(p: &Path) -> &str {
@@ -96,19 +111,7 @@ fn demo_then_align_train_reproduce_on_its_files() {
     }
 
     let trajectory = dir.path().join("traj.csv");
-    let output = embody(&[
-        "lbd",
-        "reproduce",
-        path(&model),
-        "--p-o",
-        "0.65,-0.2,-0.05",
-        "--p-f",
-        "0.55,-0.6,0",
-        "--out",
-        path(&trajectory),
-        "--json",
-    ]);
-    let reproduce: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let (output, reproduce) = reproduce_json(&model, &trajectory);
     // A model of four demonstrations with K <= 3 may miss the grasp: the exit code says which.
     assert_eq!(
         output.status.success(),
@@ -227,20 +230,8 @@ fn recorder_jitter_is_a_warning_and_a_failed_reproduction_an_exit_code() {
     json["gripper"]["grasp"]["mean"] = serde_json::json!([10.0, 10.0, 10.0]);
     std::fs::write(&model, json.to_string()).unwrap();
     let trajectory = dir.path().join("traj.csv");
-    let output = embody(&[
-        "lbd",
-        "reproduce",
-        path(&model),
-        "--p-o",
-        "0.65,-0.2,-0.05",
-        "--p-f",
-        "0.55,-0.6,0",
-        "--out",
-        path(&trajectory),
-        "--json",
-    ]);
+    let (output, printed) = reproduce_json(&model, &trajectory);
     assert_eq!(output.status.code(), Some(1));
-    let printed: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(printed["outcome"]["success"], false);
     assert_eq!(printed["outcome"]["grasp_error_m"], serde_json::Value::Null);
     assert!(String::from_utf8_lossy(&output.stderr).contains("the reproduction FAILED"));

@@ -3,6 +3,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
+#[path = "util/cli.rs"]
+mod cli;
 #[path = "../../robot/tests/util/mod.rs"]
 mod util;
 
@@ -317,12 +319,7 @@ fn doctor_ros_reports_a_master_with_a_robot_on_it_and_one_that_does_not_answer()
             .env("ROS_IP", "127.0.0.1")
             .output()
             .unwrap();
-        assert!(
-            output.status.success(),
-            "{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
-        serde_json::from_slice::<serde_json::Value>(&output.stdout).unwrap()["ros_master"].clone()
+        cli::json_of(&output)["ros_master"].clone()
     };
     let before = doctor(&core.uri());
     assert_eq!(before["ok"], true, "{before}");
