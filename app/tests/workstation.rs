@@ -14,7 +14,7 @@ use util::demos::write_demos;
 
 use embody::workstation::{
     Activity, Ending, Evidence, RecordRequest, ReproduceRequest, RobotChoice, Session,
-    SessionEvent, SimChoice, TaskOutcome, TrainRequest,
+    SessionEvent, SimChoice, TrainRequest,
 };
 use embody_lbd::{
     Demonstration, KChoice, ReadSettings, Training, TrainingSettings, read_demonstration,
@@ -140,17 +140,19 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
         _ => None,
     });
     assert_eq!(result.ending, Ending::Finished, "{:?}", result.hand);
+    let task = &result.task;
     assert_eq!(
-        result.task,
-        TaskOutcome {
-            grasped: true,
-            in_box: true,
-            grasps: 1,
-            releases: 1,
-            dropped: false,
-            evidence: Evidence::Scene,
-        },
-        "hand ended at {:?}",
+        (
+            task.grasped,
+            task.placed,
+            task.grasps,
+            task.releases,
+            task.dropped,
+            task.moved,
+            task.evidence
+        ),
+        (true, true, 1, 1, false, 1, Evidence::Scene),
+        "hand ended at {:?}: {task:?}",
         result.hand
     );
     assert!(result.succeeded());

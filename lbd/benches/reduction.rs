@@ -1,6 +1,8 @@
 //! The reduced space against none, on the GMM bench's data (see `common`): the fit's time, one
 //! regression step's time, and the reproduction error (in-sample and leave-one-out), at the
-//! default 0.999 of the variance and at 0.99.
+//! default 0.999 of the variance and at 0.99; and the same fit times and errors on the stack task
+//! (`assets/tasks/stack.toml`, seeded synthetic demonstrations as `lbd/tests/stack.rs`), with
+//! how many of 10 reproductions for new frame positions succeed against an ideal follower.
 //!
 //! `cargo bench -p embody-lbd --bench reduction` (`EMBODY_BENCH_DEMO=DIR` for recorded files).
 //! Lines starting `embody-bench:` carry the errors and the ratios, reduced over full.
@@ -11,17 +13,24 @@
 mod common;
 
 use std::hint::black_box;
+use std::path::Path;
 use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use embody_lbd::{
-    EmFit, EmSettings, GmrCovariance, KChoice, PcaSettings, SpatialPca, TaskRegression, Training,
-    TrainingSettings, fit_gmm, reduced_reproduction_error, reproduction_error, train,
+    AlignmentMethod, EmFit, EmSettings, EventsOutcome, GmrCovariance, KChoice, PcaSettings,
+    ReproductionPolicy, ReproductionSettings, SpatialPca, SyntheticTask, Task, TaskRegression,
+    Training, TrainingSettings, fit_gmm, reduced_reproduction_error, reproduce_ideal,
+    reproduction_error, train,
 };
 use nalgebra::DMatrix;
+use rand::SeedableRng;
 
-/// Components of every fit here, as the GMM bench's.
+/// Components of every fit on the bench data, as the GMM bench's.
 const K: usize = 6;
+
+/// Components of the stack's fits, as its test.
+const STACK_K: usize = 16;
 
 /// Fastest of `runs` calls, in seconds: on a shared machine the fastest is the least disturbed.
 fn fastest(runs: usize, mut f: impl FnMut()) -> f64 {
@@ -49,15 +58,95 @@ fn in_sample_error(training: &Training) -> f64 {
     total / demos.len() as f64
 }
 
-/// PCA of the frame columns, then EM in its space.
+/// PCA of the frame columns, then EM with `k` components in its space.
 fn reduced_fit(
     data: &DMatrix<f64>,
     columns: &[usize],
     settings: &PcaSettings,
     em: &EmSettings,
+    k: usize,
 ) -> EmFit {
     let pca = SpatialPca::fit(data, columns, settings, em.reg_covar).unwrap();
-    fit_gmm(&pca.reduce(data).unwrap(), K, em).unwrap()
+    fit_gmm(&pca.reduce(data).unwrap(), k, em).unwrap()
+}
+
+/// The kept axes of `training`'s reduction, for the log; empty without one.
+fn kept_axes(training: &Training) -> String {
+    training.model.reduction.as_ref().map_or(String::new(), |r| {
+        let variances: Vec<String> = r
+            .pca
+            .variances()
+            .iter()
+            .map(|v| format!("{v:.2e}"))
+            .collect();
+        format!(
+            " keeps {} of {} axes ({:.5} of the variance; variances [m²] {});",
+            r.pca.kept(),
+            SpatialPca::columns_of(&training.model.layout).len(),
+            r.pca.explained(),
+            variances.join(" ")
+        )
+    })
+}
+
+/// The stack task with and without the reduction: EM's fit time on its dataset, the
+/// reproduction errors, and ideal-follower reproductions for 10 new frame layouts.
+fn stack_numbers() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/stack.toml");
+    let synthetic = SyntheticTask {
+        sample_rate_hz: 25.0,
+        ..SyntheticTask::stack(Task::read(&path).unwrap())
+    };
+    let demos = synthetic.generate().unwrap();
+    let em = EmSettings::default();
+    let mut full: Option<(f64, f64, f64)> = None;
+    for reduction in [None, Some(PcaSettings::default())] {
+        let settings = TrainingSettings {
+            task: synthetic.task.clone(),
+            alignment: AlignmentMethod::Dtw { band: Some(0.1) },
+            k: KChoice::Fixed(STACK_K),
+            reduction,
+            ..TrainingSettings::default()
+        };
+        let training = train(&demos, &settings).unwrap();
+        let data = &training.dataset.samples;
+        let columns = SpatialPca::columns_of(&training.dataset.layout);
+        let fit = || match &reduction {
+            None => fit_gmm(data, STACK_K, &em).unwrap(),
+            Some(pca) => reduced_fit(data, &columns, pca, &em, STACK_K),
+        };
+        let iterations = fit().iterations;
+        let fit_s = fastest(5, || {
+            black_box(fit());
+        });
+        let inside = in_sample_error(&training);
+        let left_out = training.model.selection.table[0].loo.unwrap();
+        let model = &training.model;
+        let events = model.gripper_policy().events().to_vec();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
+        let successes = (0..10)
+            .filter(|_| {
+                let (start, frames) = synthetic.random_setup(&mut rng);
+                let mut policy =
+                    ReproductionPolicy::new(model, &frames, ReproductionSettings::default())
+                        .unwrap();
+                let steps = reproduce_ideal(&mut policy, start, 2000).unwrap();
+                EventsOutcome::of(&steps, start, &events, &frames).success
+            })
+            .count();
+        let (f_in, f_loo, f_fit) = *full.get_or_insert((inside, left_out, fit_s));
+        println!(
+            "embody-bench: stack {}:{} {} x {}, K = {STACK_K}: reproduction error in-sample {inside:.5} m (x{:.3}), leave-one-out {left_out:.5} m (x{:.3}); fit (fastest of 5) {:.1} ms (x{:.3}, {iterations} EM iterations); {successes}/10 ideal-follower reproductions succeed",
+            reduction.map_or("full".to_owned(), |p| format!("PCA {}", p.explained_variance)),
+            kept_axes(&training),
+            data.nrows(),
+            data.ncols(),
+            inside / f_in,
+            left_out / f_loo,
+            fit_s * 1e3,
+            fit_s / f_fit,
+        );
+    }
 }
 
 /// Fits, errors and step times of one way of training.
@@ -71,6 +160,7 @@ struct Arm {
 }
 
 fn benches(c: &mut Criterion) {
+    stack_numbers();
     let common::BenchData {
         dataset: data,
         demos,
@@ -106,7 +196,7 @@ fn benches(c: &mut Criterion) {
         let training = train(&demos, &settings).unwrap();
         let fit = || match &reduction {
             None => fit_gmm(&data, K, &em).unwrap(),
-            Some(pca) => reduced_fit(&data, &columns, pca, &em),
+            Some(pca) => reduced_fit(&data, &columns, pca, &em, K),
         };
         let iterations = fit().iterations;
         let fit_s = fastest(10, || {
@@ -138,26 +228,7 @@ fn benches(c: &mut Criterion) {
     let full = &arms[0];
     let loo = |t: &Training| t.model.selection.table[0].loo.unwrap();
     for arm in &arms {
-        let kept = arm
-            .training
-            .model
-            .reduction
-            .as_ref()
-            .map_or(String::new(), |r| {
-                let variances: Vec<String> = r
-                    .pca
-                    .variances()
-                    .iter()
-                    .map(|v| format!("{v:.2e}"))
-                    .collect();
-                format!(
-                    " keeps {} of {} axes ({:.5} of the variance; variances [m²] {});",
-                    r.pca.kept(),
-                    columns.len(),
-                    r.pca.explained(),
-                    variances.join(" ")
-                )
-            });
+        let kept = kept_axes(&arm.training);
         let (inside, left_out) = (in_sample_error(&arm.training), loo(&arm.training));
         println!(
             "embody-bench: {}:{kept} K = {K}: reproduction error in-sample {inside:.5} m (x{:.3}), leave-one-out {left_out:.5} m (x{:.3}); fit (fastest of 10) {:.2} ms (x{:.3}, {} EM iterations); regression step (fastest of 5 x {queries}) {:.2} µs (x{:.3})",
@@ -177,7 +248,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| fit_gmm(black_box(&data), K, &em).unwrap())
     });
     group.bench_function("reduced", |b| {
-        b.iter(|| reduced_fit(black_box(&data), &columns, &PcaSettings::default(), &em))
+        b.iter(|| reduced_fit(black_box(&data), &columns, &PcaSettings::default(), &em, K))
     });
     group.finish();
 

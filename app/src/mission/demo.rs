@@ -213,7 +213,7 @@ impl FailureCause {
             Ending::Interrupted(_) => return Some(Self::Interrupted),
             Ending::Finished => {}
         }
-        let task = result.task;
+        let task = &result.task;
         if task.succeeded() {
             None
         } else if task.grasps == 0 {
@@ -557,7 +557,7 @@ pub(super) fn trial_record(
         steps: result.steps,
         grasps: task.grasps,
         releases: task.releases,
-        in_box: task.in_box,
+        in_box: task.placed,
         dropped: task.dropped,
         secs,
         closest_to_grasp_m,

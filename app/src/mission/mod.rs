@@ -1,7 +1,7 @@
 //! The whole mission with no robot, no headset and no GPU: a scripted operator teaches the
 //! simulated Baxter through the same session, teleop mapping, recorder, training and
 //! reproduction a person at the workstation uses ([`demo`]), the report of what happened
-//! ([`report`], with [`plots`]), and experiments run that way ([`experiments`]: the thesis's
+//! ([`report`], with [`plots`]), the same for another task ([`task_demo`]: stack), and experiments run that way ([`experiments`]: the thesis's
 //! regressions over time ([`regression`]), its gripper experiment ([`gripper_trials`]),
 //! teleoperation's lag ([`teleop_lag`]) and clearing the table ([`clear_table`])).
 
@@ -14,4 +14,5 @@ pub mod plots;
 pub mod regression;
 mod regression_plots;
 pub mod report;
+pub mod task_demo;
 pub mod teleop_lag;

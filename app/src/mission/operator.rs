@@ -105,6 +105,27 @@ impl HumanStyle {
         }
     }
 
+    /// One placement of a stack as this person does it now: the grab-and-place of the object
+    /// centred at `object`, `height_m` tall, onto the top face centred at `top`, let go of 6 to
+    /// 14 mm above it (it drops that far; the stack operator's [`Stack::RELEASE_GAP_M`] is 10).
+    ///
+    /// [`Stack::RELEASE_GAP_M`]: embody_robot::Stack::RELEASE_GAP_M
+    pub fn place_onto(
+        &self,
+        rng: &mut impl Rng,
+        object: Point3<f64>,
+        height_m: f64,
+        top: Point3<f64>,
+    ) -> GrabAndPlace {
+        // The endpoint holds the object `GRASP_BELOW_CENTRE_M` below its centre.
+        let release_height_m = rng.random_range(0.006..0.014) + height_m / 2.0
+            - GrabAndPlace::GRASP_BELOW_CENTRE_M;
+        GrabAndPlace {
+            release_height_m,
+            ..self.grab_and_place(rng, object, top)
+        }
+    }
+
     /// Back to within `spread_m` (each axis) of the ready spot, not part of a demonstration:
     /// engage, open the gripper if it is closed, up first if low, over to the spot, gripper
     /// pointing down.

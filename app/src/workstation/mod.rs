@@ -16,6 +16,7 @@ mod connect;
 mod control;
 mod error;
 mod outcome;
+mod placements;
 mod recording;
 mod reproduction;
 mod status;
@@ -36,7 +37,8 @@ use parking_lot::Mutex;
 
 pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
 pub use error::SessionError;
-pub use outcome::{Evidence, TaskOutcome};
+pub use outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
+pub use placements::{Destination, Placement, placements};
 pub use recording::RecordRequest;
 pub use reproduction::{
     ClearTableRequest, ClearTableResult, Ending, IkChoice, ReproduceRequest, ReproductionResult,

@@ -1,8 +1,12 @@
-//! What happened to the task's object during a reproduction, watched step by step and told at
+//! What happened to the task's objects during a reproduction, watched step by step and told at
 //! the end: from the simulator's scene where the robot has one, else from the gripper's state.
+//! Each object goes where the task's gripper events put it ([`super::placements`]).
 
-use embody_robot::{ObjectSupport, RobotState};
+use embody_lbd::{FrameSource, Task};
+use embody_robot::{ObjectSupport, RobotState, SceneObject, SceneState, Side};
 use nalgebra::Point3;
+
+use super::placements::{Destination, Placement};
 
 /// What the task's outcome was told from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -15,36 +19,105 @@ pub enum Evidence {
 }
 
 /// What happened to the task.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct TaskOutcome {
-    /// The object was held at some point: the simulator had it in the hand, or the gripper
-    /// reported gripping.
+    /// Every object the task moves was held at some point: the simulator had it in the hand, or
+    /// the gripper reported gripping.
     pub grasped: bool,
-    /// The object ended in the box: the simulator's object lies in it, or the gripper let go of
-    /// what it gripped with the hand over the box.
-    pub in_box: bool,
-    /// Times a gripper took hold of the object.
+    /// Every object the task moves ended where it goes: the simulator's object lies in the box
+    /// or on the object it goes onto, or the gripper let go of what it gripped with the hand
+    /// over each release's spot.
+    pub placed: bool,
+    /// Times a gripper took hold of an object watched (the task's objects).
     pub grasps: usize,
-    /// Times it let go of it.
+    /// Times it let go of one.
     pub releases: usize,
-    /// After being let go it came to rest outside the box (the scene), or it was let go with the
-    /// hand away from the box (the gripper).
+    /// After being let go an object came to rest on the table or the floor (the scene), or it
+    /// was let go of with the hand away from where it goes (the gripper).
     pub dropped: bool,
+    /// Objects the task moves.
+    pub moved: usize,
+    /// Per object of the task's frames, what happened to it (the scene only: empty from the
+    /// gripper).
+    pub objects: Vec<ObjectOutcome>,
     /// What told it.
     pub evidence: Evidence,
 }
 
+/// Where an object the task moves goes, by the scene's names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Goes {
+    /// Into the box.
+    InBox,
+    /// Onto the object of this name.
+    On(String),
+}
+
+impl std::fmt::Display for Goes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::InBox => f.write_str("in the box"),
+            Self::On(name) => write!(f, "on `{name}`"),
+        }
+    }
+}
+
+/// What happened to one object of the scene that a task frame stands for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ObjectOutcome {
+    /// The scene's name of it.
+    pub name: String,
+    /// Where the task puts it; `None`: the task does not move it.
+    pub goes: Option<Goes>,
+    /// Times a gripper took hold of it.
+    pub grasps: usize,
+    /// Times it was let go of.
+    pub releases: usize,
+    /// It came to rest on the table or the floor after being let go of.
+    pub dropped: bool,
+    /// It ended where it goes (or, one the task does not move, it was never taken).
+    pub placed: bool,
+}
+
+impl ObjectOutcome {
+    fn succeeded(&self) -> bool {
+        let takes = usize::from(self.goes.is_some());
+        self.placed && self.grasps == takes && self.releases == takes && !self.dropped
+    }
+}
+
 impl TaskOutcome {
-    /// The grab-and-place succeeded: the object ended in the box, grasped once, released once,
-    /// never dropped on the way.
+    /// The task succeeded: every object it moves ended where it goes (grab-and-place: the
+    /// object in the box; stack: A on B, C on A), each grasped once and released once, none
+    /// dropped, and no other object taken.
     pub fn succeeded(&self) -> bool {
-        self.in_box && self.grasps == 1 && self.releases == 1 && !self.dropped
+        self.moved > 0
+            && self.placed
+            && self.grasps == self.moved
+            && self.releases == self.moved
+            && !self.dropped
     }
 
     /// Why the task failed, for the operator; `None` when it succeeded.
     pub fn failure(&self) -> Option<String> {
         if self.succeeded() {
             return None;
+        }
+        if self.moved > 1
+            && let Some(object) = self.objects.iter().find(|o| !o.succeeded())
+        {
+            return Some(match &object.goes {
+                None => format!("`{}`, which stays, was taken", object.name),
+                Some(_) if object.grasps == 0 => format!("`{}` was never grasped", object.name),
+                Some(_) if object.dropped => format!("`{}` was dropped on the way", object.name),
+                Some(goes) if !object.placed => {
+                    format!("`{}` did not end {goes}", object.name)
+                }
+                Some(_) => format!(
+                    "`{}` was grasped {} times and released {} times",
+                    object.name, object.grasps, object.releases
+                ),
+            });
         }
         Some(if !self.grasped {
             match self.evidence {
@@ -55,7 +128,7 @@ impl TaskOutcome {
             }
         } else if self.dropped {
             "the object was dropped on the way".to_owned()
-        } else if !self.in_box {
+        } else if !self.placed {
             match self.evidence {
                 Evidence::Scene => "the object did not end in the box".to_owned(),
                 Evidence::Gripper => {
@@ -73,7 +146,7 @@ impl TaskOutcome {
 
 /// Watches one object's support in the simulator's scene, once per step.
 #[derive(Debug, Default)]
-pub(super) struct OutcomeWatch {
+struct SupportWatch {
     held: bool,
     grasps: usize,
     releases: usize,
@@ -82,9 +155,9 @@ pub(super) struct OutcomeWatch {
     dropped: bool,
 }
 
-impl OutcomeWatch {
+impl SupportWatch {
     /// Takes the object's support now (`None`: the object is gone from the scene).
-    pub(super) fn observe(&mut self, support: Option<ObjectSupport>) {
+    fn observe(&mut self, support: Option<ObjectSupport>) {
         let held = matches!(support, Some(ObjectSupport::Held(_)));
         if held && !self.held {
             self.grasps += 1;
@@ -100,53 +173,171 @@ impl OutcomeWatch {
                     self.dropped = true;
                     self.in_flight = false;
                 }
-                Some(ObjectSupport::Container) => self.in_flight = false,
+                Some(ObjectSupport::Container | ObjectSupport::OnObject) => self.in_flight = false,
                 _ => {}
             }
         }
     }
+}
 
-    /// The outcome, given the object's support at the end.
-    pub(super) fn finish(mut self, support: Option<ObjectSupport>) -> TaskOutcome {
-        self.observe(support);
+/// One watched object: its scene name and where the task puts it.
+#[derive(Debug)]
+struct Watched {
+    name: String,
+    goes: Option<Goes>,
+    support: SupportWatch,
+}
+
+/// Watches the objects of a task's frames in the simulator's scene, once per step.
+#[derive(Debug)]
+pub(super) struct SceneWatch {
+    watched: Vec<Watched>,
+}
+
+impl SceneWatch {
+    /// Watches the scene's object nearest each of the task's detected frames (at
+    /// `frames_in_base`), to end as `placements` say.
+    pub(super) fn new(
+        scene: &SceneState,
+        task: &Task,
+        frames_in_base: &[Point3<f64>],
+        placements: &[Placement],
+    ) -> Self {
+        let name_of = |frame: usize| {
+            frames_in_base
+                .get(frame)
+                .and_then(|&p| nearest_object(scene, p))
+                .map(|o| o.name.clone())
+        };
+        let mut watched: Vec<Watched> = Vec::new();
+        for (frame, spec) in task.frames().iter().enumerate() {
+            if spec.source != FrameSource::Detected {
+                continue;
+            }
+            let Some(name) = name_of(frame) else {
+                continue;
+            };
+            if watched.iter().any(|w| w.name == name) {
+                continue;
+            }
+            let goes = placements
+                .iter()
+                .find(|p| p.object == frame)
+                .and_then(|p| match p.destination {
+                    Destination::Box => Some(Goes::InBox),
+                    Destination::OnObject(under) => name_of(under).map(Goes::On),
+                });
+            watched.push(Watched {
+                name,
+                goes,
+                support: SupportWatch::default(),
+            });
+        }
+        Self { watched }
+    }
+
+    pub(super) fn observe(&mut self, scene: &SceneState) {
+        for w in &mut self.watched {
+            w.support
+                .observe(scene.object(&w.name).map(|o| o.support));
+        }
+    }
+
+    /// The outcome, given the scene at the end.
+    pub(super) fn finish(mut self, scene: Option<&SceneState>) -> TaskOutcome {
+        if let Some(scene) = scene {
+            self.observe(scene);
+        }
+        let objects: Vec<ObjectOutcome> = self
+            .watched
+            .into_iter()
+            .map(|w| {
+                let placed = match &w.goes {
+                    None => w.support.grasps == 0,
+                    Some(Goes::InBox) => scene.is_some_and(|s| s.is_in_container(&w.name)),
+                    Some(Goes::On(under)) => scene.is_some_and(|s| s.is_on(&w.name, under)),
+                };
+                ObjectOutcome {
+                    name: w.name,
+                    goes: w.goes,
+                    grasps: w.support.grasps,
+                    releases: w.support.releases,
+                    dropped: w.support.dropped,
+                    placed,
+                }
+            })
+            .collect();
+        let moving = || objects.iter().filter(|o| o.goes.is_some());
         TaskOutcome {
-            grasped: self.grasps > 0,
-            in_box: support == Some(ObjectSupport::Container),
-            grasps: self.grasps,
-            releases: self.releases,
-            dropped: self.dropped,
+            grasped: moving().all(|o| o.grasps > 0),
+            placed: objects.iter().all(|o| o.placed),
+            grasps: objects.iter().map(|o| o.grasps).sum(),
+            releases: objects.iter().map(|o| o.releases).sum(),
+            dropped: objects.iter().any(|o| o.dropped),
+            moved: moving().count(),
+            objects,
             evidence: Evidence::Scene,
         }
     }
 }
 
-/// A release counts as over the box within this horizontal distance of the box's position:
-/// half the width of the simulator's box (20 cm).
+/// The scene's object that started nearest `position` (the one a frame stands for).
+fn nearest_object(scene: &SceneState, position: Point3<f64>) -> Option<&SceneObject> {
+    scene.objects.iter().min_by(|a, b| {
+        let d = |o: &SceneObject| (Point3::from(o.pose_in_base.translation.vector) - position).norm();
+        d(a).total_cmp(&d(b))
+    })
+}
+
+/// A release counts as over its spot within this horizontal distance of it: half the width of
+/// the simulator's box (20 cm).
 const RELEASE_RADIUS_M: f64 = 0.1;
 
-/// The task's outcome as the right gripper tells it: it gripped something, and let go of it with
-/// the hand over the box.
-#[derive(Debug, Default)]
+/// The task's outcome as the arm's gripper tells it: it gripped something, and let go of it with
+/// the hand over each release's spot, in order.
+#[derive(Debug)]
 pub(super) struct GripperWatch {
+    side: Side,
+    /// Where each placement is let go of, in order.
+    spots: Vec<Point3<f64>>,
     gripping: bool,
     grasps: usize,
     releases: usize,
-    released_over_box: bool,
+    /// Per spot: the last release matched to it was over it.
+    over: Vec<bool>,
     released_elsewhere: bool,
 }
 
 impl GripperWatch {
-    pub(super) fn observe(&mut self, state: &RobotState, goal: Point3<f64>) {
-        let now = state.right.gripper.gripping;
+    /// Watches `side`'s gripper let go at `spots` in order.
+    pub(super) fn new(side: Side, spots: Vec<Point3<f64>>) -> Self {
+        Self {
+            side,
+            over: vec![false; spots.len()],
+            spots,
+            gripping: false,
+            grasps: 0,
+            releases: 0,
+            released_elsewhere: false,
+        }
+    }
+
+    pub(super) fn observe(&mut self, state: &RobotState) {
+        let arm = state.arm(self.side);
+        let now = arm.gripper.gripping;
         if now && !self.gripping {
             self.grasps += 1;
         }
         if self.gripping && !now {
+            // A release past the last spot is matched to the last spot.
+            let i = self.releases.min(self.spots.len().saturating_sub(1));
             self.releases += 1;
-            let hand = state.right.endpoint_in_base.translation.vector;
-            let over_box = (hand.xy() - goal.coords.xy()).norm() <= RELEASE_RADIUS_M;
-            self.released_over_box = over_box;
-            self.released_elsewhere |= !over_box;
+            if let Some(spot) = self.spots.get(i) {
+                let hand = arm.endpoint_in_base.translation.vector;
+                let over_spot = (hand.xy() - spot.coords.xy()).norm() <= RELEASE_RADIUS_M;
+                self.over[i] = over_spot;
+                self.released_elsewhere |= !over_spot;
+            }
         }
         self.gripping = now;
     }
@@ -154,10 +345,12 @@ impl GripperWatch {
     pub(super) fn finish(&self) -> TaskOutcome {
         TaskOutcome {
             grasped: self.grasps > 0,
-            in_box: self.released_over_box && !self.gripping,
+            placed: !self.over.is_empty() && self.over.iter().all(|&o| o) && !self.gripping,
             grasps: self.grasps,
             releases: self.releases,
             dropped: self.released_elsewhere,
+            moved: self.spots.len(),
+            objects: Vec::new(),
             evidence: Evidence::Gripper,
         }
     }
@@ -166,29 +359,129 @@ impl GripperWatch {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use embody_robot::Side;
+    use crate::workstation::placements::placements;
+    use embody_robot::{Container, ObjectColor, Pose, Table};
+    use nalgebra::Vector3;
+    use std::path::Path;
 
-    fn outcome(supports: &[ObjectSupport]) -> TaskOutcome {
-        let mut watch = OutcomeWatch::default();
-        let (last, steps) = supports.split_last().unwrap();
-        for s in steps {
-            watch.observe(Some(*s));
+    fn cube(name: &str, x: f64, y: f64, z: f64, support: ObjectSupport) -> SceneObject {
+        SceneObject {
+            name: name.to_owned(),
+            size: Vector3::new(0.04, 0.04, 0.05),
+            pose_in_base: Pose::translation(x, y, z),
+            support,
+            color: ObjectColor::Green,
         }
-        watch.finish(Some(*last))
+    }
+
+    fn scene(objects: Vec<SceneObject>) -> SceneState {
+        SceneState {
+            table: Table {
+                top_center_in_base: Point3::new(0.75, 0.0, -0.2),
+                size: Vector3::new(0.7, 1.4, 0.04),
+            },
+            container: Container {
+                bottom_center_in_base: Point3::new(0.55, 0.4, -0.2),
+                outer_size: Vector3::new(0.2, 0.2, 0.1),
+                wall_m: 0.01,
+            },
+            objects,
+            floor_z: -0.9,
+        }
+    }
+
+    /// The outcome of the scenes in turn, watched as `task` with its frames where the first
+    /// scene's objects stand.
+    fn outcome(task: &Task, scenes: &[SceneState]) -> TaskOutcome {
+        let (last, steps) = scenes.split_last().unwrap();
+        let frames: Vec<Point3<f64>> = steps[0]
+            .objects
+            .iter()
+            .map(|o| o.pose_in_base.translation.vector.into())
+            .chain([last.container.bottom_center_in_base])
+            .collect();
+        let mut watch = SceneWatch::new(&steps[0], task, &frames, &placements(task));
+        for s in steps {
+            watch.observe(s);
+        }
+        watch.finish(Some(last))
     }
 
     #[test]
     fn a_drop_and_a_second_grasp_are_told_apart_from_a_clean_place() {
         use ObjectSupport::{Container, Falling, Held, Table};
         let held = Held(Side::Right);
-        let clean = outcome(&[Table, held, held, Falling, Container]);
+        let task = Task::grab_and_place();
+        let at = |support| scene(vec![cube("cube", 0.65, -0.15, -0.175, support)]);
+        let clean = outcome(&task, &[Table, held, held, Falling, Container].map(at));
         assert!(clean.succeeded(), "{clean:?}");
         // Dropped on the table on the way, picked up again, then put in the box.
-        let regrasp = outcome(&[Table, held, Falling, Table, held, Falling, Container]);
+        let regrasp = outcome(
+            &task,
+            &[Table, held, Falling, Table, held, Falling, Container].map(at),
+        );
         assert_eq!((regrasp.grasps, regrasp.releases), (2, 2));
-        assert!(regrasp.dropped && regrasp.in_box && !regrasp.succeeded());
+        assert!(regrasp.dropped && !regrasp.succeeded());
         // Never grasped.
-        let missed = outcome(&[Table, Table]);
+        let missed = outcome(&task, &[Table, Table].map(at));
         assert!(!missed.grasped && !missed.succeeded());
+    }
+
+    #[test]
+    fn a_stack_succeeds_only_with_a_on_b_and_c_on_a() {
+        use ObjectSupport::{Falling, Held, OnObject, Table};
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/stack.toml");
+        let task = Task::read(&path).unwrap();
+        let held = Held(Side::Right);
+        let (table_z, b_xy) = (-0.175, (0.56, -0.55));
+        let b = || cube("b", b_xy.0, b_xy.1, table_z, Table);
+        let a_at = |z, s| cube("a", b_xy.0, b_xy.1, z, s);
+        let start = scene(vec![
+            cube("a", 0.62, -0.28, table_z, Table),
+            b(),
+            cube("c", 0.74, -0.24, table_z, Table),
+        ]);
+        let a_held = scene(vec![a_at(0.0, held), b(), cube("c", 0.74, -0.24, table_z, Table)]);
+        let a_on_b = scene(vec![
+            a_at(table_z + 0.05, OnObject),
+            b(),
+            cube("c", 0.74, -0.24, table_z, Table),
+        ]);
+        let c_held = scene(vec![
+            a_at(table_z + 0.05, OnObject),
+            b(),
+            cube("c", b_xy.0, b_xy.1, 0.1, held),
+        ]);
+        let c_falls = scene(vec![
+            a_at(table_z + 0.05, OnObject),
+            b(),
+            cube("c", b_xy.0, b_xy.1, 0.0, Falling),
+        ]);
+        let stacked = scene(vec![
+            a_at(table_z + 0.05, OnObject),
+            b(),
+            cube("c", b_xy.0, b_xy.1, table_z + 0.1, OnObject),
+        ]);
+        let done = outcome(
+            &task,
+            &[
+                start.clone(),
+                a_held.clone(),
+                a_on_b.clone(),
+                c_held,
+                c_falls,
+                stacked,
+            ],
+        );
+        assert!(done.succeeded(), "{done:?}");
+        assert_eq!((done.moved, done.grasps, done.releases), (2, 2, 2));
+        assert_eq!(
+            done.objects.iter().map(|o| o.goes.clone()).collect::<Vec<_>>(),
+            [Some(Goes::On("b".into())), None, Some(Goes::On("a".into()))]
+        );
+        // C never picked: A on B alone is not the stack.
+        let half = outcome(&task, &[start, a_held, a_on_b.clone(), a_on_b]);
+        assert!(!half.succeeded(), "{half:?}");
+        assert_eq!(half.failure().unwrap(), "`c` was never grasped");
     }
 }

@@ -1,22 +1,23 @@
-//! Reproducing a learned task on the robot through the command loop, and clearing the table
-//! object after object with the sub-task protocol.
+//! Reproducing a learned task on the robot through the command loop, with the model's task
+//! frames and arm, and clearing the table object after object with the sub-task protocol.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{
-    Grip, GripperControl, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
+    ArmName, Grip, GripperControl, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
 };
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
-    Goal, GripperCommand, IkConfig, IkTarget, JointCommand, ObjectSupport, Pose, Reach, RobotState,
+    Goal, GripperCommand, IkConfig, IkTarget, JointCommand, Pose, Reach, RecordedFrame, RobotState,
     SessionEntry, Side, SubtaskEvent, gripper_pointing_down,
 };
 use nalgebra::Point3;
 
-use super::SessionError;
 use super::control::Ctx;
-use super::outcome::{GripperWatch, OutcomeWatch, TaskOutcome};
+use super::outcome::{GripperWatch, SceneWatch, TaskOutcome};
+use super::placements::placements;
+use super::{SessionError, task_frames};
 use super::status::{Activity, ReproductionProgress, StepTiming};
 use super::warn_once::WarnOnce;
 use crate::pacer::Pacer;
@@ -31,15 +32,20 @@ pub enum IkChoice {
     Robot,
 }
 
-/// A reproduction to run.
+/// A reproduction to run: the model's task with its arm, its frames given here or found by the
+/// robot.
 #[derive(Clone, Debug)]
 pub struct ReproduceRequest {
     /// The model.
     pub model: Arc<Model>,
-    /// The object's position; `None` takes the first object the robot detects.
+    /// Grab-and-place's object (`p_o`); `None` takes the first object the robot detects.
     pub object: Option<Point3<f64>>,
-    /// The box's position; `None` takes the box the robot knows (the simulator's).
+    /// Grab-and-place's box (`p_f`); `None` takes the box the robot knows (the simulator's).
     pub goal: Option<Point3<f64>>,
+    /// Positions of the task's frames by name; a frame not given here (nor as `object` or
+    /// `goal`) is detected (in the detector's order) or taken from what the robot knows, as its
+    /// source says.
+    pub frames: Vec<(String, Point3<f64>)>,
     /// Policy steps per second. Default 10 (the thesis).
     pub rate_hz: f64,
     /// Adaptive time scaling (the time input advances only as fast as the hand converges).
@@ -67,6 +73,7 @@ impl ReproduceRequest {
             model,
             object: None,
             goal: None,
+            frames: Vec::new(),
             rate_hz: 10.0,
             adaptive: true,
             ik: IkChoice::Embody,
@@ -77,14 +84,17 @@ impl ReproduceRequest {
         }
     }
 
-    /// This request, continuing `interrupted` where it stopped: its object and box, from the
-    /// time input it had reached. The hand goes from wherever it is now to the demonstrations
+    /// This request, continuing `interrupted` where it stopped: its frames, from the time input
+    /// it had reached. The hand goes from wherever it is now to the demonstrations
     /// at that point, so ask for it only once the robot is as the reproduction left it (or as
     /// the operator wants it).
     pub fn resuming(self, interrupted: &ReproductionResult) -> Self {
         Self {
-            object: Some(interrupted.object),
-            goal: Some(interrupted.goal),
+            frames: interrupted
+                .frames
+                .iter()
+                .map(|f| (f.name.clone(), f.position_in_base))
+                .collect(),
             start_at: interrupted.time_input,
             ..self
         }
@@ -127,9 +137,11 @@ impl std::fmt::Display for Ending {
 pub struct ReproductionResult {
     /// How the sequence ended.
     pub ending: Ending,
-    /// The object and box positions used.
+    /// The task's frames used, in the task's order.
+    pub frames: Vec<RecordedFrame>,
+    /// The frame of the task's first gripper event (grab-and-place's object).
     pub object: Point3<f64>,
-    /// The box.
+    /// The frame of its last (grab-and-place's box).
     pub goal: Point3<f64>,
     /// Steps run.
     pub steps: usize,
@@ -147,8 +159,8 @@ pub struct ReproductionResult {
 }
 
 impl ReproductionResult {
-    /// Whether the task succeeded: the sequence finished and the object ended in the box,
-    /// grasped once and released once, never dropped ([`TaskOutcome::succeeded`]).
+    /// Whether the task succeeded: the sequence finished and every object the task moves ended
+    /// where it goes, grasped once and released once, never dropped ([`TaskOutcome::succeeded`]).
     pub fn succeeded(&self) -> bool {
         self.ending == Ending::Finished && self.task.succeeded()
     }
@@ -225,13 +237,24 @@ pub(super) fn reproduce(
     request: &ReproduceRequest,
     report: &dyn Fn(ReproductionProgress),
 ) -> Result<ReproductionResult, SessionError> {
-    let object = match request.object {
-        Some(p) => p,
-        None => *detected_objects(ctx)?
-            .first()
-            .ok_or_else(|| SessionError::Request("no object detected".to_owned()))?,
+    let task = &request.model.task;
+    let side = match task.arm().name {
+        ArmName::Right => Side::Right,
+        ArmName::Left => Side::Left,
     };
-    let goal = resolve_goal(ctx, request)?;
+    let frames = task_frames::resolve(ctx, task, &request.frames, request.object, request.goal)?;
+    let origins: Vec<Point3<f64>> = frames.iter().map(|f| f.position_in_base).collect();
+    let events = task.event_frames();
+    let event_frame = |i: Option<&usize>| i.and_then(|&i| origins.get(i)).copied();
+    let (Some(object), Some(goal)) = (
+        event_frame(events.first()).or(origins.first().copied()),
+        event_frame(events.last()).or(origins.last().copied()),
+    ) else {
+        return Err(SessionError::Request(format!(
+            "the task `{}` has no frames",
+            task.name()
+        )));
+    };
     let ik_service = match request.ik {
         IkChoice::Embody => None,
         IkChoice::Robot => Some(ctx.robot.ik_service()?.clone()),
@@ -246,7 +269,7 @@ pub(super) fn reproduce(
         gripper: request.gripper,
         ..ReproductionSettings::default()
     };
-    let mut policy = ReproductionPolicy::new(&request.model, &[object, goal], settings)
+    let mut policy = ReproductionPolicy::new(&request.model, &origins, settings)
         .map_err(|e| SessionError::Reproduction(e.to_string()))?;
     policy
         .start_at(request.start_at)
@@ -268,18 +291,23 @@ pub(super) fn reproduce(
         ctx.robot.state_stream()?.stream_states(STATE_QUEUE),
         ContinuityMonitor::new(&ctx.baxter, request.continuity, ctx.clock_secs()),
     );
-    // The simulator's object this reproduction is for, so its outcome can be told.
-    let tracked = ctx
+    // The simulator's objects this reproduction is for, so its outcome can be told; else what
+    // the gripper tells, each release against where its placement lets go.
+    let placements = placements(task);
+    let mut watch = ctx
         .robot
         .link()
         .scene()
-        .and_then(|scene| nearest_object(&scene, object).map(|o| o.name.clone()));
+        .map(|scene| SceneWatch::new(&scene, task, &origins, &placements));
+    let spots = placements
+        .iter()
+        .filter_map(|p| origins.get(p.released_at).copied())
+        .collect();
+    let mut gripper = GripperWatch::new(side, spots);
     let length = request.model.aligned_length.max(1) as f64;
     let start = ctx.clock_secs();
     let mut pacer = Pacer::on_clock(&ctx.clock, period);
     let mut warnings = WarnOnce::default();
-    let mut gripper = GripperWatch::default();
-    let mut watch = OutcomeWatch::default();
     let mut time_input = policy.time_input();
     let mut trace = Vec::new();
     let mut timings = Vec::new();
@@ -298,9 +326,9 @@ pub(super) fn reproduce(
             continue;
         };
         let t1 = Instant::now();
-        let hand: Point3<f64> = state.right.endpoint_in_base.translation.vector.into();
+        let hand: Point3<f64> = state.arm(side).endpoint_in_base.translation.vector.into();
         let step = policy
-            .step(hand, grip_of(&state))
+            .step(hand, grip_of(&state, side))
             .map_err(|e| SessionError::Reproduction(e.to_string()))?;
         let t2 = Instant::now();
         // The model gives positions; the gripper points down, the grasping pose of teleoperation.
@@ -313,7 +341,7 @@ pub(super) fn reproduce(
         let arm = match &ik_service {
             None => ArmGoal::Endpoint(IkTarget::Pose(pose)),
             Some(service) => {
-                match service.solve_ik_on_robot(Side::Right, &pose, &state.right.joints) {
+                match service.solve_ik_on_robot(side, &pose, &state.arm(side).joints) {
                     Ok(solution) => ArmGoal::Joints(solution.joints),
                     Err(e) => {
                         warnings.warn(format!("the robot's IK: {e}; the arm holds"));
@@ -324,8 +352,8 @@ pub(super) fn reproduce(
         };
         let t3 = Instant::now();
         let mut goal_now = Goal::hold(ctx.clock_secs());
-        *goal_now.arm_mut(Side::Right) = arm;
-        goal_now.grippers[Side::Right as usize] = Some(match step.grip {
+        *goal_now.arm_mut(side) = arm;
+        goal_now.grippers[side as usize] = Some(match step.grip {
             Grip::Closed => GripperCommand::CLOSE,
             Grip::Open => GripperCommand::OPEN,
         });
@@ -338,8 +366,8 @@ pub(super) fn reproduce(
             break Ending::Interrupted(cause);
         }
         time_input = step.time_input;
-        gripper.observe(&state, goal);
-        let reach = cycle.reach[Side::Right as usize];
+        gripper.observe(&state);
+        let reach = cycle.reach[side as usize];
         if let Reach::Unreachable {
             position_error_m, ..
         } = reach
@@ -352,8 +380,8 @@ pub(super) fn reproduce(
         if let Some(e) = &cycle.link_error {
             warnings.warn(format!("{e}; the arm holds"));
         }
-        if let Some(name) = tracked.as_deref() {
-            watch.observe(support_of(ctx, name));
+        if let (Some(watch), Some(scene)) = (watch.as_mut(), ctx.robot.link().scene()) {
+            watch.observe(&scene);
         }
         steps += 1;
         trace.push((step.target.position, hand));
@@ -367,10 +395,10 @@ pub(super) fn reproduce(
         let commanded = cycle
             .sent
             .as_ref()
-            .and_then(|sent| match sent.right.joints {
+            .and_then(|sent| match sent.arm(side).joints {
                 JointCommand::Position(q) => Some(
                     ctx.baxter
-                        .endpoint_in_base(Side::Right, &q)
+                        .endpoint_in_base(side, &q)
                         .translation
                         .vector
                         .into(),
@@ -395,12 +423,13 @@ pub(super) fn reproduce(
     if let Err(e) = command_loop.hold() {
         tracing::warn!("hold: {e}");
     }
-    let task = match tracked {
-        Some(name) => watch.finish(support_of(ctx, &name)),
+    let task = match watch {
+        Some(watch) => watch.finish(ctx.robot.link().scene().as_ref()),
         None => gripper.finish(),
     };
     Ok(ReproductionResult {
         ending,
+        frames,
         object,
         goal,
         steps,
@@ -408,7 +437,7 @@ pub(super) fn reproduce(
             .robot
             .link()
             .latest_state()
-            .map(|s| s.right.endpoint_in_base.translation.vector.into()),
+            .map(|s| s.arm(side).endpoint_in_base.translation.vector.into()),
         task,
         time_input,
         trace,
@@ -461,28 +490,11 @@ pub(super) fn clear_table(
     })
 }
 
-fn grip_of(state: &RobotState) -> Grip {
-    let gripper = state.right.gripper;
+fn grip_of(state: &RobotState, side: Side) -> Grip {
+    let gripper = state.arm(side).gripper;
     if gripper.gripping || gripper.position < 50.0 {
         Grip::Closed
     } else {
         Grip::Open
     }
-}
-
-fn support_of(ctx: &Ctx, name: &str) -> Option<ObjectSupport> {
-    Some(ctx.robot.link().scene()?.object(name)?.support)
-}
-
-/// The scene's object that started nearest `position` (the one the reproduction was for).
-fn nearest_object(
-    scene: &embody_robot::SceneState,
-    position: Point3<f64>,
-) -> Option<&embody_robot::SceneObject> {
-    scene.objects.iter().min_by(|a, b| {
-        let d = |o: &embody_robot::SceneObject| {
-            (Point3::from(o.pose_in_base.translation.vector) - position).norm()
-        };
-        d(a).total_cmp(&d(b))
-    })
 }

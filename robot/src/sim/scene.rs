@@ -175,6 +175,18 @@ impl SceneState {
             .is_some_and(|o| o.support == ObjectSupport::Container)
     }
 
+    /// Whether the object `upper` rests on the object `lower` (the stack task's goal): stacked,
+    /// its centre over `lower`'s footprint, its bottom on `lower`'s top.
+    pub fn is_on(&self, upper: &str, lower: &str) -> bool {
+        let (Some(u), Some(l)) = (self.object(upper), self.object(lower)) else {
+            return false;
+        };
+        let c = u.pose_in_base.translation.vector;
+        u.support == ObjectSupport::OnObject
+            && l.footprint_holds(c.x, c.y)
+            && (c.z - u.size.z / 2.0 - l.top_z()).abs() < 1e-6
+    }
+
     /// Where object `falling`, its bottom at `bottom_z` above (`x`, `y`), comes to rest: on the
     /// highest top, below its bottom, of the objects at rest whose footprint holds (`x`, `y`), or
     /// else on the surface below ([`Self::surface_below`]).

@@ -1,15 +1,18 @@
-//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1]`: the scripted operator
-//! teaches the simulated Baxter through teleoperation, the session trains, and reproductions
-//! with new object positions are judged; prints the table (or one JSON object) and, with
-//! `--out`, writes the recordings, the model and the report folder there.
+//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1] [--task FILE]
+//! [--scene FILE]`: the scripted operator teaches the simulated Baxter through teleoperation,
+//! the session trains, and reproductions with new object positions are judged; prints the table
+//! (or one JSON object) and, with `--out`, writes the recordings, the model and the report
+//! folder there. A task other than grab-and-place (`--task assets/tasks/stack.toml`) runs
+//! [`task_demo`].
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
-use embody::mission::{demo, report};
-use embody_lbd::KChoice;
+use embody::mission::{demo, report, task_demo};
+use embody_lbd::{KChoice, Task};
+use embody_robot::SceneConfig;
 
-use crate::cli::learning::args::CriterionArg;
+use crate::cli::learning::args::{CriterionArg, TaskOption};
 
 /// The largest K tried, as the thesis's sweep.
 const K_MAX: usize = 10;
@@ -37,6 +40,13 @@ pub struct DemoArgs {
     /// What chooses K (over 1..=10).
     #[arg(long, value_enum, default_value_t = CriterionArg::Aic)]
     criterion: CriterionArg,
+    #[command(flatten)]
+    task: TaskOption,
+    /// The simulator's scene for the task (one object per detected frame, in order); default
+    /// `../scenes/<task name>.toml` beside the task file where there is one, else the default
+    /// scene.
+    #[arg(long, value_name = "FILE")]
+    scene: Option<PathBuf>,
 }
 
 /// Runs `embody demo`.
@@ -48,7 +58,11 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         trials,
         seed,
         criterion,
+        task,
+        scene,
     } = args;
+    let task_file = task.path.clone();
+    let task = task.task()?;
     let (dir, temporary) = match out {
         Some(dir) => (dir, false),
         None => (
@@ -56,16 +70,42 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             true,
         ),
     };
+    let k = KChoice::Auto {
+        criterion: criterion.into(),
+        k_max: K_MAX,
+    };
+    if task != Task::grab_and_place() {
+        let scene = scene_for(&task, task_file.as_deref(), scene.as_deref())?;
+        let mut settings = task_demo::TaskDemoSettings {
+            demos,
+            trials,
+            seed,
+            ..task_demo::TaskDemoSettings::new(task, scene, dir.clone())
+        };
+        settings.training.k = k;
+        let result = task_demo::run(settings, &|line| tracing::info!("{line}"));
+        let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
+            if !temporary {
+                task_demo::write(&run, &dir.join("report"))?;
+            }
+            Ok(run)
+        });
+        remove_temporary(&dir, temporary);
+        let run = outcome?;
+        if json {
+            println!("{}", serde_json::to_string(&task_demo::json(&run))?);
+        } else {
+            print!("{}", task_demo::text(&run));
+        }
+        return Ok(());
+    }
     let mut settings = demo::DemoSettings {
         demos,
         trials,
         seed,
         ..demo::DemoSettings::new(dir.clone())
     };
-    settings.training.k = KChoice::Auto {
-        criterion: criterion.into(),
-        k_max: K_MAX,
-    };
+    settings.training.k = k;
     let result = demo::run(settings, &|line| tracing::info!("{line}"));
     let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
         if !temporary {
@@ -73,9 +113,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         }
         Ok(run)
     });
-    if temporary && let Err(e) = std::fs::remove_dir_all(&dir) {
-        tracing::warn!("removing {}: {e}", dir.display());
-    }
+    remove_temporary(&dir, temporary);
     let run = outcome?;
     if json {
         println!("{}", serde_json::to_string(&report::json(&run))?);
@@ -86,4 +124,23 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// Removes the run's folder if it was a temporary one.
+fn remove_temporary(dir: &Path, temporary: bool) {
+    if temporary && let Err(e) = std::fs::remove_dir_all(dir) {
+        tracing::warn!("removing {}: {e}", dir.display());
+    }
+}
+
+/// The scene `--scene` names, else the one named for the task beside its file, else the default.
+fn scene_for(task: &Task, task_file: Option<&Path>, scene: Option<&Path>) -> anyhow::Result<SceneConfig> {
+    let beside = task_file
+        .and_then(Path::parent)
+        .map(|dir| dir.join("../scenes").join(format!("{}.toml", task.name())))
+        .filter(|p| p.is_file());
+    Ok(match scene.map(Path::to_owned).or(beside) {
+        Some(path) => SceneConfig::from_toml_file(&path)?,
+        None => SceneConfig::default(),
+    })
 }

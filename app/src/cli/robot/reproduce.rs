@@ -184,7 +184,7 @@ fn summary(result: &ReproductionResult) -> String {
     if let Some(p) = result.hand {
         text += &format!(", hand at {:.3},{:.3},{:.3}", p.x, p.y, p.z);
     }
-    let task = result.task;
+    let task = &result.task;
     text += &format!(
         "; object {}, {} ({})",
         if task.grasped {
@@ -192,7 +192,7 @@ fn summary(result: &ReproductionResult) -> String {
         } else {
             "not grasped"
         },
-        if task.in_box {
+        if task.placed {
             "in the box"
         } else {
             "not in the box"

@@ -1,0 +1,540 @@
+//! `embody demo --task FILE`: the mission for a one-arm task of picks and places other than
+//! grab-and-place (stack, `assets/tasks/stack.toml`), on the simulated Baxter in lockstep as
+//! [`super::demo`]. Each detected frame is one of the scene's objects (the detector's order),
+//! a typed frame the box. Before each demonstration and each reproduction every object is put
+//! down near where the scene has it (the scene-setup port); the scripted operator does the
+//! task's placements ([`placements`]) in order; the session records, trains on the CSVs read
+//! back, and reproduces with new positions, each reproduction judged by what the simulator saw
+//! ([`crate::workstation::TaskOutcome`]).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use embody_lbd::{
+    ArmName, Demonstration, FrameSource, ReadSettings, Task, Training, TrainingSettings,
+    read_demonstration_for,
+};
+use embody_robot::{OperatorAction, SceneConfig, SceneState};
+use nalgebra::{Point3, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::demo::{
+    DemoError, PhaseTimes, lockstep_session, point_text, put_object_down, return_to_ready,
+    wait_for,
+};
+use super::operator::{self, HumanStyle};
+use crate::workstation::{
+    Destination, Placement, RecordRequest, ReproduceRequest, Session, SessionEvent, SimChoice,
+    TrainRequest, placements,
+};
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct TaskDemoSettings {
+    /// The task; its arm must be the right one (the scripted operator's).
+    pub task: Task,
+    /// The simulator's scene: one object per detected frame, in the frames' order.
+    pub scene: SceneConfig,
+    /// Demonstrations to record. Default 8.
+    pub demos: usize,
+    /// Reproductions with new object positions. Default 10.
+    pub trials: usize,
+    /// Seed of the object positions and of the operator's variation. Default 1.
+    pub seed: u64,
+    /// Folder the recordings and the model go to (`demos/`, `model.json`).
+    pub out: PathBuf,
+    /// How to train; its task is [`Self::task`]. Default [`TrainingSettings::default`].
+    pub training: TrainingSettings,
+    /// How far from where the scene has it (each axis, metres) each object is put down.
+    /// Default 0.03.
+    pub spread_m: f64,
+    /// How far from the ready spot the operator brings the arm between tasks (each axis,
+    /// metres). Default 0.02.
+    pub ready_spread_m: f64,
+}
+
+impl TaskDemoSettings {
+    /// The defaults for `task` in `scene`, writing to `out`.
+    pub fn new(task: Task, scene: SceneConfig, out: PathBuf) -> Self {
+        Self {
+            training: TrainingSettings {
+                task: task.clone(),
+                ..TrainingSettings::default()
+            },
+            task,
+            scene,
+            demos: 8,
+            trials: 10,
+            seed: 1,
+            out,
+            spread_m: 0.03,
+            ready_spread_m: 0.02,
+        }
+    }
+}
+
+/// A frame's position, base frame, by name.
+#[derive(Clone, Debug, Serialize)]
+pub struct FramePosition {
+    /// The frame's name.
+    pub name: String,
+    /// Where it is, metres.
+    pub position: [f64; 3],
+}
+
+/// One recorded demonstration.
+#[derive(Clone, Debug, Serialize)]
+pub struct TaskDemoRecord {
+    /// From 1.
+    pub demo: usize,
+    /// The task's frames.
+    pub frames: Vec<FramePosition>,
+    /// The CSV file.
+    pub csv: PathBuf,
+    /// Robot states recorded.
+    pub samples: usize,
+    /// Seconds recorded (the session's clock).
+    pub duration_secs: f64,
+    /// Attempts the operator needed (a failed one is not kept).
+    pub attempts: usize,
+}
+
+/// One reproduction.
+#[derive(Clone, Debug, Serialize)]
+pub struct TaskTrialRecord {
+    /// From 1.
+    pub trial: usize,
+    /// The task's frames.
+    pub frames: Vec<FramePosition>,
+    /// Why it failed; `None`: it succeeded.
+    pub failure: Option<String>,
+    /// Policy steps run.
+    pub steps: usize,
+    /// Times an object of the task was grasped.
+    pub grasps: usize,
+    /// Times one was released.
+    pub releases: usize,
+    /// Seconds the reproduction took on the session's clock.
+    pub secs: f64,
+}
+
+/// What the mission did.
+#[derive(Debug)]
+pub struct TaskDemoRun {
+    /// The settings it ran with.
+    pub settings: TaskDemoSettings,
+    /// The demonstrations recorded.
+    pub demos: Vec<TaskDemoRecord>,
+    /// The training (model, K table).
+    pub training: Training,
+    /// The reproductions.
+    pub trials: Vec<TaskTrialRecord>,
+    /// Wall time per phase.
+    pub times: PhaseTimes,
+}
+
+impl TaskDemoRun {
+    /// Reproductions that succeeded.
+    pub fn successes(&self) -> usize {
+        self.trials.iter().filter(|t| t.failure.is_none()).count()
+    }
+}
+
+/// Attempts the operator gets per demonstration.
+const DEMO_ATTEMPTS: usize = 3;
+
+/// Objects are put down at least this far apart (centre to centre, metres): a 4 cm cube's
+/// diagonal and a finger's room.
+const OBJECT_CLEARANCE_M: f64 = 0.07;
+
+/// Draws of a layout before giving up on keeping the objects apart.
+const LAYOUT_DRAWS: usize = 100;
+
+/// The scene's object each of the task's frames stands for.
+#[derive(Clone, Debug)]
+enum FrameObject {
+    /// The scene's object of this name, this tall.
+    Object { name: String, height_m: f64 },
+    /// The box.
+    Box,
+}
+
+/// Runs the mission; `progress` hears a line per step.
+pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDemoRun, DemoError> {
+    let task = settings.task.clone();
+    if task.arm().name != ArmName::Right {
+        return Err(DemoError::Scene(format!(
+            "the task `{}` uses the {} arm: the scripted operator teleoperates the right one",
+            task.name(),
+            task.arm().name.as_str()
+        )));
+    }
+    let session = lockstep_session(SimChoice {
+        scene: settings.scene.clone(),
+        ..SimChoice::default()
+    })?;
+    let scene = session
+        .robot()
+        .link()
+        .scene()
+        .ok_or_else(|| DemoError::Scene("the robot reports no scene".to_owned()))?;
+    let objects = frame_objects(&task, &scene)?;
+    let home: Vec<[f64; 2]> = objects
+        .iter()
+        .filter_map(|o| match o {
+            FrameObject::Object { name, .. } => scene.object(name).map(|o| {
+                let p = o.pose_in_base.translation.vector;
+                [p.x, p.y]
+            }),
+            FrameObject::Box => None,
+        })
+        .collect();
+    let plan = placements(&task);
+    let demos_dir = settings.out.join("demos");
+    std::fs::create_dir_all(&demos_dir).map_err(|e| DemoError::Io {
+        path: demos_dir.clone(),
+        reason: e.to_string(),
+    })?;
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut times = PhaseTimes::default();
+    let spread = settings.ready_spread_m;
+
+    let started = Instant::now();
+    return_to_ready(&session, &mut rng, spread)?;
+    let mut demos = Vec::new();
+    let mut demonstrations: Vec<Demonstration> = Vec::new();
+    for demo in 1..=settings.demos {
+        let mut attempts = 0;
+        let record = loop {
+            attempts += 1;
+            let frames = put_objects_down(&session, &objects, &home, settings.spread_m, &mut rng)?;
+            let file = demos_dir.join(format!("demo{demo}.mcap"));
+            session.start_recording(&RecordRequest {
+                task: task.clone(),
+                frames: named(&task, &frames),
+                ..RecordRequest::new(file)
+            })?;
+            let style = HumanStyle::draw(&mut rng);
+            let actions = operator_actions(&style, &mut rng, &plan, &objects, &frames);
+            let performed = operator::perform(&session, &style, actions);
+            session.stop_recording()?;
+            let recording = wait_for(&session, |event| match event {
+                SessionEvent::Recorded(result) => Some(result),
+                _ => None,
+            })??;
+            performed?;
+            let done = session
+                .robot()
+                .link()
+                .scene()
+                .is_some_and(|s| all_placed(&s, &plan, &objects));
+            return_to_ready(&session, &mut rng, spread)?;
+            if done {
+                demonstrations.push(
+                    read_demonstration_for(&task, &recording.csv, &ReadSettings::default())
+                        .map(|read| read.demonstration)
+                        .map_err(|e| DemoError::Demonstration {
+                            path: recording.csv.clone(),
+                            reason: e.to_string(),
+                        })?,
+                );
+                break TaskDemoRecord {
+                    demo,
+                    frames: frame_positions(&task, &frames),
+                    csv: recording.csv,
+                    samples: recording.samples,
+                    duration_secs: recording.duration_secs,
+                    attempts,
+                };
+            }
+            progress(&format!(
+                "demonstration {demo}, attempt {attempts}: the objects did not end as the task puts them"
+            ));
+            if attempts >= DEMO_ATTEMPTS {
+                return Err(DemoError::Operator { demo, attempts });
+            }
+        };
+        progress(&format!(
+            "demonstration {demo}: {} states over {:.1} s",
+            record.samples, record.duration_secs
+        ));
+        demos.push(record);
+    }
+    times.demonstrations_secs = started.elapsed().as_secs_f64();
+
+    let started = Instant::now();
+    progress("training");
+    let training = session.train_here(&TrainRequest {
+        demos: demonstrations,
+        settings: TrainingSettings {
+            task: task.clone(),
+            ..settings.training.clone()
+        },
+        out: Some(settings.out.join("model.json")),
+    })?;
+    times.training_secs = started.elapsed().as_secs_f64();
+    let model = Arc::new(training.model.clone());
+    progress(&format!("K = {}", model.selection.k));
+
+    let started = Instant::now();
+    let mut trials = Vec::new();
+    for trial in 1..=settings.trials {
+        let frames = put_objects_down(&session, &objects, &home, settings.spread_m, &mut rng)?;
+        let began = session.clock().now_secs();
+        session.reproduce(ReproduceRequest {
+            frames: named(&task, &frames),
+            ..ReproduceRequest::new(Arc::clone(&model))
+        })?;
+        let result = wait_for(&session, |event| match event {
+            SessionEvent::Reproduced(result) => Some(result),
+            _ => None,
+        })??;
+        let record = TaskTrialRecord {
+            trial,
+            frames: frame_positions(&task, &frames),
+            failure: result.failure(),
+            steps: result.steps,
+            grasps: result.task.grasps,
+            releases: result.task.releases,
+            secs: session.clock().now_secs() - began,
+        };
+        progress(&format!(
+            "trial {trial}: {}",
+            record.failure.as_deref().unwrap_or("success")
+        ));
+        trials.push(record);
+        return_to_ready(&session, &mut rng, spread)?;
+    }
+    times.reproductions_secs = started.elapsed().as_secs_f64();
+    times.robot_secs = session.clock().now_secs();
+    Ok(TaskDemoRun {
+        settings,
+        demos,
+        training,
+        trials,
+        times,
+    })
+}
+
+/// Per task frame, the scene's object it stands for: the detected frames the scene's objects in
+/// order, the typed ones the box.
+fn frame_objects(task: &Task, scene: &SceneState) -> Result<Vec<FrameObject>, DemoError> {
+    let mut objects = scene.objects.iter();
+    task.frames()
+        .iter()
+        .map(|frame| match frame.source {
+            FrameSource::Detected => objects
+                .next()
+                .map(|o| FrameObject::Object {
+                    name: o.name.clone(),
+                    height_m: o.size.z,
+                })
+                .ok_or_else(|| {
+                    DemoError::Scene(format!(
+                        "the scene has {} objects, too few for the task `{}`",
+                        scene.objects.len(),
+                        task.name()
+                    ))
+                }),
+            FrameSource::Typed => Ok(FrameObject::Box),
+            FrameSource::Column => Err(DemoError::Scene(format!(
+                "the frame `{}` comes from files only: the simulator cannot set it",
+                frame.name
+            ))),
+        })
+        .collect()
+}
+
+/// Puts every object down within `spread_m` of its `home` (each axis), apart from each other;
+/// returns each frame's position (an object's centre, the box's bottom centre).
+fn put_objects_down(
+    session: &Session,
+    objects: &[FrameObject],
+    home: &[[f64; 2]],
+    spread_m: f64,
+    rng: &mut impl Rng,
+) -> Result<Vec<Point3<f64>>, DemoError> {
+    let spread = spread_m.abs();
+    let mut draw = || -> Vec<[f64; 2]> {
+        home.iter()
+            .map(|h| h.map(|c| c + rng.random_range(-spread..=spread)))
+            .collect()
+    };
+    let apart = |spots: &[[f64; 2]]| {
+        spots.iter().enumerate().all(|(i, a)| {
+            spots[i + 1..]
+                .iter()
+                .all(|b| (a[0] - b[0]).hypot(a[1] - b[1]) >= OBJECT_CLEARANCE_M)
+        })
+    };
+    let spots = std::iter::repeat_with(&mut draw)
+        .take(LAYOUT_DRAWS)
+        .find(|s| apart(s))
+        .ok_or_else(|| {
+            DemoError::Scene(format!(
+                "no layout with the objects {OBJECT_CLEARANCE_M} m apart in {LAYOUT_DRAWS} draws"
+            ))
+        })?;
+    let box_bottom = session.known_box();
+    let mut spots = spots.into_iter();
+    objects
+        .iter()
+        .map(|o| match o {
+            FrameObject::Object { name, .. } => {
+                let xy = spots
+                    .next()
+                    .ok_or_else(|| DemoError::Scene(format!("no spot for `{name}`")))?;
+                put_object_down(session, name, xy)
+            }
+            FrameObject::Box => box_bottom
+                .ok_or_else(|| DemoError::Scene("the robot does not know the box".to_owned())),
+        })
+        .collect()
+}
+
+/// The operator's actions for the placements in order, with the objects at `frames`: each
+/// object onto the top of what it goes on by then, or into the box.
+fn operator_actions(
+    style: &HumanStyle,
+    rng: &mut impl Rng,
+    plan: &[Placement],
+    objects: &[FrameObject],
+    frames: &[Point3<f64>],
+) -> Vec<OperatorAction> {
+    // Where each frame's object stands now, as the placements move them.
+    let mut centres = frames.to_vec();
+    let height = |i: usize| match objects.get(i) {
+        Some(FrameObject::Object { height_m, .. }) => *height_m,
+        _ => 0.0,
+    };
+    let mut actions = Vec::new();
+    for p in plan {
+        let (Some(&object), Some(&onto)) = (
+            centres.get(p.object),
+            centres.get(match p.destination {
+                Destination::OnObject(under) => under,
+                Destination::Box => p.released_at,
+            }),
+        ) else {
+            continue;
+        };
+        let one = match p.destination {
+            Destination::Box => style.grab_and_place(rng, object, onto),
+            Destination::OnObject(under) => {
+                let top = onto + Vector3::z() * (height(under) / 2.0);
+                let carried = height(p.object);
+                if let Some(c) = centres.get_mut(p.object) {
+                    *c = top + Vector3::z() * (carried / 2.0);
+                }
+                style.place_onto(rng, object, carried, top)
+            }
+        };
+        actions.extend(one.actions());
+    }
+    actions
+}
+
+/// Whether every placement's object ends where it goes in `scene`.
+fn all_placed(scene: &SceneState, plan: &[Placement], objects: &[FrameObject]) -> bool {
+    let name = |i: usize| match objects.get(i) {
+        Some(FrameObject::Object { name, .. }) => Some(name.as_str()),
+        _ => None,
+    };
+    plan.iter().all(|p| match (name(p.object), p.destination) {
+        (Some(object), Destination::Box) => scene.is_in_container(object),
+        (Some(object), Destination::OnObject(under)) => {
+            name(under).is_some_and(|under| scene.is_on(object, under))
+        }
+        (None, _) => false,
+    })
+}
+
+fn named(task: &Task, frames: &[Point3<f64>]) -> Vec<(String, Point3<f64>)> {
+    task.frames()
+        .iter()
+        .zip(frames)
+        .map(|(f, p)| (f.name.clone(), *p))
+        .collect()
+}
+
+fn frame_positions(task: &Task, frames: &[Point3<f64>]) -> Vec<FramePosition> {
+    task.frames()
+        .iter()
+        .zip(frames)
+        .map(|(f, p)| FramePosition {
+            name: f.name.clone(),
+            position: (*p).into(),
+        })
+        .collect()
+}
+
+/// The run as one JSON object: the task, K, the demonstrations, the trials, the successes and
+/// the phases' times.
+pub fn json(run: &TaskDemoRun) -> serde_json::Value {
+    serde_json::json!({
+        "task": run.settings.task.name(),
+        "seed": run.settings.seed,
+        "k": run.training.model.selection.k,
+        "demos": run.demos,
+        "trials": run.trials,
+        "successes": run.successes(),
+        "times": run.times,
+    })
+}
+
+/// The run as a table for the terminal.
+pub fn text(run: &TaskDemoRun) -> String {
+    let mut out = format!(
+        "task {}: {} demonstrations, K = {}, {}/{} reproductions succeeded\n",
+        run.settings.task.name(),
+        run.demos.len(),
+        run.training.model.selection.k,
+        run.successes(),
+        run.trials.len()
+    );
+    for t in &run.trials {
+        let frames: Vec<String> = t
+            .frames
+            .iter()
+            .map(|f| format!("{} {}", f.name, point_text(f.position.into())))
+            .collect();
+        out += &format!(
+            "trial {:>2}  {}  {}\n",
+            t.trial,
+            frames.join("  "),
+            t.failure.as_deref().unwrap_or("success")
+        );
+    }
+    out += &format!(
+        "wall time: demonstrations {:.1} s, training {:.1} s, reproductions {:.1} s; robot time {:.1} s\n",
+        run.times.demonstrations_secs,
+        run.times.training_secs,
+        run.times.reproductions_secs,
+        run.times.robot_secs
+    );
+    out
+}
+
+/// Writes `report.json` and `report.md` (the table) into `dir`; returns their paths.
+pub fn write(run: &TaskDemoRun, dir: &Path) -> Result<Vec<PathBuf>, DemoError> {
+    let io = |path: &Path| {
+        let path = path.to_owned();
+        move |e: std::io::Error| DemoError::Io {
+            path,
+            reason: e.to_string(),
+        }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let json_path = dir.join("report.json");
+    let md_path = dir.join("report.md");
+    let json_text = serde_json::to_string_pretty(&json(run)).map_err(|e| DemoError::Io {
+        path: json_path.clone(),
+        reason: e.to_string(),
+    })?;
+    std::fs::write(&json_path, json_text).map_err(io(&json_path))?;
+    std::fs::write(&md_path, format!("```\n{}```\n", text(run))).map_err(io(&md_path))?;
+    Ok(vec![json_path, md_path])
+}
