@@ -19,12 +19,14 @@ fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
     let dir = tempfile::tempdir().unwrap();
     let defaults = TaskDemoSettings::new(task.clone(), scene, dir.path().to_owned());
     let settings = TaskDemoSettings {
-        demos: 6,
+        demos: 8,
         trials: 10,
         seed: 2,
-        // Debug builds fit slowly: one K, no leave-one-out column.
+        // Debug builds fit slowly: CSVs at 25 Hz, one K (the stack's of `lbd/tests/stack.rs`),
+        // no leave-one-out column.
+        record_rate_hz: 25.0,
         training: TrainingSettings {
-            k: KChoice::Fixed(12),
+            k: KChoice::Fixed(16),
             leave_one_out: false,
             ..defaults.training.clone()
         },
@@ -33,7 +35,7 @@ fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
     let run = task_demo::run(settings, &|line| eprintln!("{line}")).unwrap();
     eprint!("{}", task_demo::text(&run));
 
-    assert_eq!(run.demos.len(), 6);
+    assert_eq!(run.demos.len(), 8);
     assert_eq!(run.training.model.task, task);
     // The objects were put down at new places each time.
     let a_at = |frames: &[task_demo::FramePosition]| frames[0].position;

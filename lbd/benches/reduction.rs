@@ -72,21 +72,25 @@ fn reduced_fit(
 
 /// The kept axes of `training`'s reduction, for the log; empty without one.
 fn kept_axes(training: &Training) -> String {
-    training.model.reduction.as_ref().map_or(String::new(), |r| {
-        let variances: Vec<String> = r
-            .pca
-            .variances()
-            .iter()
-            .map(|v| format!("{v:.2e}"))
-            .collect();
-        format!(
-            " keeps {} of {} axes ({:.5} of the variance; variances [m²] {});",
-            r.pca.kept(),
-            SpatialPca::columns_of(&training.model.layout).len(),
-            r.pca.explained(),
-            variances.join(" ")
-        )
-    })
+    training
+        .model
+        .reduction
+        .as_ref()
+        .map_or(String::new(), |r| {
+            let variances: Vec<String> = r
+                .pca
+                .variances()
+                .iter()
+                .map(|v| format!("{v:.2e}"))
+                .collect();
+            format!(
+                " keeps {} of {} axes ({:.5} of the variance; variances [m²] {});",
+                r.pca.kept(),
+                SpatialPca::columns_of(&training.model.layout).len(),
+                r.pca.explained(),
+                variances.join(" ")
+            )
+        })
 }
 
 /// The stack task with and without the reduction: EM's fit time on its dataset, the
@@ -137,7 +141,10 @@ fn stack_numbers() {
         let (f_in, f_loo, f_fit) = *full.get_or_insert((inside, left_out, fit_s));
         println!(
             "embody-bench: stack {}:{} {} x {}, K = {STACK_K}: reproduction error in-sample {inside:.5} m (x{:.3}), leave-one-out {left_out:.5} m (x{:.3}); fit (fastest of 5) {:.1} ms (x{:.3}, {iterations} EM iterations); {successes}/10 ideal-follower reproductions succeed",
-            reduction.map_or("full".to_owned(), |p| format!("PCA {}", p.explained_variance)),
+            reduction.map_or("full".to_owned(), |p| format!(
+                "PCA {}",
+                p.explained_variance
+            )),
             kept_axes(&training),
             data.nrows(),
             data.ncols(),

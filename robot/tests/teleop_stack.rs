@@ -7,32 +7,18 @@
 mod util;
 
 use std::path::Path;
-use std::sync::Arc;
-use std::time::Duration;
 
-use embody_robot::{Baxter, RobotLink, SceneConfig, Side, SimBaxter, SimConfig, SimLink};
-use util::teleop_script::{Clock, ScriptedTeleop};
+use embody_robot::{SceneConfig, SimConfig};
+use util::teleop_script::ScriptedTeleop;
 
 #[test]
 fn scripted_teleop_stacks_the_cubes() {
-    let baxter = Baxter::embedded().unwrap();
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/scenes/stack.toml");
     let config = SimConfig {
         scene: SceneConfig::from_toml_file(&scene).unwrap(),
         ..SimConfig::default()
     };
-    let sim = SimLink::new(SimBaxter::new(baxter.clone(), config));
-    sim.calibrate_gripper(Side::Right).unwrap();
-    let clock = Clock::FixedStep {
-        sim: sim.clone(),
-        t: 0.0,
-    };
-    let mut operator = ScriptedTeleop::new(
-        &baxter,
-        Arc::new(sim.clone()),
-        clock,
-        Duration::from_secs(1),
-    );
+    let (mut operator, sim) = ScriptedTeleop::in_process(config);
     operator.stack(&sim);
     assert_eq!(
         operator.unreachable_cycles, 0,

@@ -14,9 +14,9 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{
-    Demonstration, Model, ReadSettings, Training, TrainingSettings, read_demonstration,
+    Demonstration, Model, ReadSettings, Task, Training, TrainingSettings, read_demonstration_for,
 };
-use embody_robot::{GrabAndPlace, Recording};
+use embody_robot::{GrabAndPlace, OperatorAction, Recording};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -393,7 +393,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
                 .is_some_and(|s| s.is_in_container(&object_name));
             return_to_ready(&session, &mut rng, spread)?;
             if in_box {
-                let demonstration = read_back(&recording.csv)?;
+                let demonstration = read_back(&Task::grab_and_place(), &recording.csv)?;
                 break (
                     DemoRecord {
                         demo,
@@ -618,14 +618,26 @@ fn demonstrate(
     object: Point3<f64>,
     box_bottom: Point3<f64>,
 ) -> Result<Recording, DemoError> {
-    session.start_recording(&RecordRequest {
+    let request = RecordRequest {
         object: Some(object),
         goal: Some(box_bottom),
         ..RecordRequest::new(file.to_owned())
-    })?;
+    };
     let style = HumanStyle::draw(rng);
     let task = style.grab_and_place(rng, object, box_bottom);
-    let performed = operator::perform(session, &style, task.actions());
+    record_performed(session, &request, &style, task.actions())
+}
+
+/// Records `request` while the operator of `style` does `actions`: recording starts, the
+/// operator does them, recording stops.
+pub(super) fn record_performed(
+    session: &Session,
+    request: &RecordRequest,
+    style: &HumanStyle,
+    actions: Vec<OperatorAction>,
+) -> Result<Recording, DemoError> {
+    session.start_recording(request)?;
+    let performed = operator::perform(session, style, actions);
     session.stop_recording()?;
     let recording = wait_for(session, |event| match event {
         SessionEvent::Recorded(result) => Some(result),
@@ -650,8 +662,9 @@ pub(super) fn return_to_ready(
     Ok(())
 }
 
-fn read_back(csv: &Path) -> Result<Demonstration, DemoError> {
-    read_demonstration(csv, &ReadSettings::default())
+/// The demonstration of `task` recorded to `csv`.
+pub(super) fn read_back(task: &Task, csv: &Path) -> Result<Demonstration, DemoError> {
+    read_demonstration_for(task, csv, &ReadSettings::default())
         .map(|read| read.demonstration)
         .map_err(|e| DemoError::Demonstration {
             path: csv.to_owned(),

@@ -118,8 +118,8 @@ impl HumanStyle {
         top: Point3<f64>,
     ) -> GrabAndPlace {
         // The endpoint holds the object `GRASP_BELOW_CENTRE_M` below its centre.
-        let release_height_m = rng.random_range(0.006..0.014) + height_m / 2.0
-            - GrabAndPlace::GRASP_BELOW_CENTRE_M;
+        let release_height_m =
+            rng.random_range(0.006..0.014) + height_m / 2.0 - GrabAndPlace::GRASP_BELOW_CENTRE_M;
         GrabAndPlace {
             release_height_m,
             ..self.grab_and_place(rng, object, top)

@@ -11,21 +11,18 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use embody_lbd::{
-    ArmName, Demonstration, FrameSource, ReadSettings, Task, Training, TrainingSettings,
-    read_demonstration_for,
-};
-use embody_robot::{OperatorAction, SceneConfig, SceneState};
+use embody_lbd::{ArmName, Demonstration, FrameSource, Task, Training, TrainingSettings};
+use embody_robot::{GrabAndPlace, OperatorAction, SceneConfig, SceneState};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::demo::{
-    DemoError, PhaseTimes, lockstep_session, point_text, put_object_down, return_to_ready,
-    wait_for,
+    DemoError, PhaseTimes, lockstep_session, point_text, put_object_down, read_back,
+    record_performed, return_to_ready, wait_for,
 };
-use super::operator::{self, HumanStyle};
+use super::operator::HumanStyle;
 use crate::workstation::{
     Destination, Placement, RecordRequest, ReproduceRequest, Session, SessionEvent, SimChoice,
     TrainRequest, placements,
@@ -54,6 +51,8 @@ pub struct TaskDemoSettings {
     /// How far from the ready spot the operator brings the arm between tasks (each axis,
     /// metres). Default 0.02.
     pub ready_spread_m: f64,
+    /// Samples per second of the recorded CSVs. Default 100, the recorder's.
+    pub record_rate_hz: f64,
 }
 
 impl TaskDemoSettings {
@@ -72,6 +71,7 @@ impl TaskDemoSettings {
             out,
             spread_m: 0.03,
             ready_spread_m: 0.02,
+            record_rate_hz: RecordRequest::new(PathBuf::new()).rate_hz,
         }
     }
 }
@@ -117,6 +117,9 @@ pub struct TaskTrialRecord {
     pub grasps: usize,
     /// Times one was released.
     pub releases: usize,
+    /// Per placement, the hand's closest approach to the spot the operator grasped its object
+    /// at (15 mm below its centre, between the finger pads), metres, over the policy's steps.
+    pub closest_to_grasp_m: Vec<f64>,
     /// Seconds the reproduction took on the session's clock.
     pub secs: f64,
 }
@@ -211,36 +214,22 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
         let record = loop {
             attempts += 1;
             let frames = put_objects_down(&session, &objects, &home, settings.spread_m, &mut rng)?;
-            let file = demos_dir.join(format!("demo{demo}.mcap"));
-            session.start_recording(&RecordRequest {
+            let request = RecordRequest {
                 task: task.clone(),
                 frames: named(&task, &frames),
-                ..RecordRequest::new(file)
-            })?;
+                rate_hz: settings.record_rate_hz,
+                ..RecordRequest::new(demos_dir.join(format!("demo{demo}.mcap")))
+            };
             let style = HumanStyle::draw(&mut rng);
             let actions = operator_actions(&style, &mut rng, &plan, &objects, &frames);
-            let performed = operator::perform(&session, &style, actions);
-            session.stop_recording()?;
-            let recording = wait_for(&session, |event| match event {
-                SessionEvent::Recorded(result) => Some(result),
-                _ => None,
-            })??;
-            performed?;
-            let done = session
-                .robot()
-                .link()
-                .scene()
-                .is_some_and(|s| all_placed(&s, &plan, &objects));
+            let recording = record_performed(&session, &request, &style, actions)?;
+            let scene = session.robot().link().scene();
+            let done = scene
+                .as_ref()
+                .is_some_and(|s| all_placed(s, &plan, &objects));
             return_to_ready(&session, &mut rng, spread)?;
             if done {
-                demonstrations.push(
-                    read_demonstration_for(&task, &recording.csv, &ReadSettings::default())
-                        .map(|read| read.demonstration)
-                        .map_err(|e| DemoError::Demonstration {
-                            path: recording.csv.clone(),
-                            reason: e.to_string(),
-                        })?,
-                );
+                demonstrations.push(read_back(&task, &recording.csv)?);
                 break TaskDemoRecord {
                     demo,
                     frames: frame_positions(&task, &frames),
@@ -250,8 +239,14 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
                     attempts,
                 };
             }
+            let supports: Vec<String> = scene
+                .iter()
+                .flat_map(|s| &s.objects)
+                .map(|o| format!("`{}` {:?}", o.name, o.support))
+                .collect();
             progress(&format!(
-                "demonstration {demo}, attempt {attempts}: the objects did not end as the task puts them"
+                "demonstration {demo}, attempt {attempts}: the objects did not end as the task puts them ({})",
+                supports.join(", ")
             ));
             if attempts >= DEMO_ATTEMPTS {
                 return Err(DemoError::Operator { demo, attempts });
@@ -292,6 +287,18 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
             SessionEvent::Reproduced(result) => Some(result),
             _ => None,
         })??;
+        let closest_to_grasp_m = plan
+            .iter()
+            .filter_map(|p| frames.get(p.object))
+            .map(|&object| {
+                let spot = object - Vector3::z() * GrabAndPlace::GRASP_BELOW_CENTRE_M;
+                result
+                    .trace
+                    .iter()
+                    .map(|(_, hand)| (hand - spot).norm())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
         let record = TaskTrialRecord {
             trial,
             frames: frame_positions(&task, &frames),
@@ -299,6 +306,7 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
             steps: result.steps,
             grasps: result.task.grasps,
             releases: result.task.releases,
+            closest_to_grasp_m,
             secs: session.clock().now_secs() - began,
         };
         progress(&format!(
@@ -501,10 +509,16 @@ pub fn text(run: &TaskDemoRun) -> String {
             .iter()
             .map(|f| format!("{} {}", f.name, point_text(f.position.into())))
             .collect();
+        let closest: Vec<String> = t
+            .closest_to_grasp_m
+            .iter()
+            .map(|m| format!("{:.1}", m * 1e3))
+            .collect();
         out += &format!(
-            "trial {:>2}  {}  {}\n",
+            "trial {:>2}  {}  closest to each grasp {} mm  {}\n",
             t.trial,
             frames.join("  "),
+            closest.join("/"),
             t.failure.as_deref().unwrap_or("success")
         );
     }

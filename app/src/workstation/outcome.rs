@@ -220,13 +220,14 @@ impl SceneWatch {
             if watched.iter().any(|w| w.name == name) {
                 continue;
             }
-            let goes = placements
-                .iter()
-                .find(|p| p.object == frame)
-                .and_then(|p| match p.destination {
-                    Destination::Box => Some(Goes::InBox),
-                    Destination::OnObject(under) => name_of(under).map(Goes::On),
-                });
+            let goes =
+                placements
+                    .iter()
+                    .find(|p| p.object == frame)
+                    .and_then(|p| match p.destination {
+                        Destination::Box => Some(Goes::InBox),
+                        Destination::OnObject(under) => name_of(under).map(Goes::On),
+                    });
             watched.push(Watched {
                 name,
                 goes,
@@ -238,8 +239,7 @@ impl SceneWatch {
 
     pub(super) fn observe(&mut self, scene: &SceneState) {
         for w in &mut self.watched {
-            w.support
-                .observe(scene.object(&w.name).map(|o| o.support));
+            w.support.observe(scene.object(&w.name).map(|o| o.support));
         }
     }
 
@@ -284,7 +284,8 @@ impl SceneWatch {
 /// The scene's object that started nearest `position` (the one a frame stands for).
 fn nearest_object(scene: &SceneState, position: Point3<f64>) -> Option<&SceneObject> {
     scene.objects.iter().min_by(|a, b| {
-        let d = |o: &SceneObject| (Point3::from(o.pose_in_base.translation.vector) - position).norm();
+        let d =
+            |o: &SceneObject| (Point3::from(o.pose_in_base.translation.vector) - position).norm();
         d(a).total_cmp(&d(b))
     })
 }
@@ -441,7 +442,11 @@ mod tests {
             b(),
             cube("c", 0.74, -0.24, table_z, Table),
         ]);
-        let a_held = scene(vec![a_at(0.0, held), b(), cube("c", 0.74, -0.24, table_z, Table)]);
+        let a_held = scene(vec![
+            a_at(0.0, held),
+            b(),
+            cube("c", 0.74, -0.24, table_z, Table),
+        ]);
         let a_on_b = scene(vec![
             a_at(table_z + 0.05, OnObject),
             b(),
@@ -476,7 +481,10 @@ mod tests {
         assert!(done.succeeded(), "{done:?}");
         assert_eq!((done.moved, done.grasps, done.releases), (2, 2, 2));
         assert_eq!(
-            done.objects.iter().map(|o| o.goes.clone()).collect::<Vec<_>>(),
+            done.objects
+                .iter()
+                .map(|o| o.goes.clone())
+                .collect::<Vec<_>>(),
             [Some(Goes::On("b".into())), None, Some(Goes::On("a".into()))]
         );
         // C never picked: A on B alone is not the stack.

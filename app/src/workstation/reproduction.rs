@@ -17,9 +17,9 @@ use nalgebra::Point3;
 use super::control::Ctx;
 use super::outcome::{GripperWatch, SceneWatch, TaskOutcome};
 use super::placements::placements;
-use super::{SessionError, task_frames};
 use super::status::{Activity, ReproductionProgress, StepTiming};
 use super::warn_once::WarnOnce;
+use super::{SessionError, task_frames};
 use crate::pacer::Pacer;
 
 /// Which inverse kinematics turns the hand targets into joints.

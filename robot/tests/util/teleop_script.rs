@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 
 use embody_robot::{
     Baxter, CommandLoop, CommandLoopConfig, GrabAndPlace, IkConfig, MappingMode, ObjectSupport,
-    OperatorAction, Pose, Reach, RobotLink, SceneObject, ScriptedOperator, Side, SimLink, Stack,
-    StackObject, TeleopConfig, Teleoperator,
+    OperatorAction, Pose, Reach, RobotLink, ScriptedOperator, Side, SimBaxter, SimConfig, SimLink,
+    Stack, StackObject, TeleopConfig, Teleoperator,
 };
 
 /// The command loop's period.
@@ -98,6 +98,25 @@ impl ScriptedTeleop {
         }
     }
 
+    /// The operator on a simulator of `config` in this process, its right gripper calibrated,
+    /// stepped one period per cycle, with IK given 1 s; and the simulator, for the checks.
+    pub fn in_process(config: SimConfig) -> (Self, SimLink) {
+        let baxter = Baxter::embedded().unwrap();
+        let sim = SimLink::new(SimBaxter::new(baxter.clone(), config));
+        sim.calibrate_gripper(Side::Right).unwrap();
+        let clock = Clock::FixedStep {
+            sim: sim.clone(),
+            t: 0.0,
+        };
+        let operator = Self::new(
+            &baxter,
+            Arc::new(sim.clone()),
+            clock,
+            Duration::from_secs(1),
+        );
+        (operator, sim)
+    }
+
     /// One cycle; `false` once the operator has done every action.
     fn cycle(&mut self) -> bool {
         self.clock.wait();
@@ -180,13 +199,7 @@ impl ScriptedTeleop {
         self.run(task.second.place());
         let scene = sim.scene().unwrap();
         let [a, b, c] = ["a", "b", "c"].map(|n| scene.object(n).unwrap().clone());
-        assert_eq!(c.support, ObjectSupport::OnObject, "{c:?}");
-        let on = |upper: &SceneObject, lower: &SceneObject| {
-            let p = upper.pose_in_base.translation.vector;
-            lower.footprint_holds(p.x, p.y)
-                && (p.z - upper.size.z / 2.0 - lower.top_z()).abs() < 1e-9
-        };
-        assert!(on(&a, &b), "A on B: {a:?} {b:?}");
-        assert!(on(&c, &a), "C on A: {c:?} {a:?}");
+        assert!(scene.is_on("a", "b"), "A on B: {a:?} {b:?}");
+        assert!(scene.is_on("c", "a"), "C on A: {c:?} {a:?}");
     }
 }

@@ -74,7 +74,17 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         criterion: criterion.into(),
         k_max: K_MAX,
     };
-    if task != Task::grab_and_place() {
+    let progress = |line: &str| tracing::info!("{line}");
+    let result = if task == Task::grab_and_place() {
+        let mut settings = demo::DemoSettings {
+            demos,
+            trials,
+            seed,
+            ..demo::DemoSettings::new(dir.clone())
+        };
+        settings.training.k = k;
+        demo::run(settings, &progress).map(Run::GrabAndPlace)
+    } else {
         let scene = scene_for(&task, task_file.as_deref(), scene.as_deref())?;
         let mut settings = task_demo::TaskDemoSettings {
             demos,
@@ -83,42 +93,22 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             ..task_demo::TaskDemoSettings::new(task, scene, dir.clone())
         };
         settings.training.k = k;
-        let result = task_demo::run(settings, &|line| tracing::info!("{line}"));
-        let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
-            if !temporary {
-                task_demo::write(&run, &dir.join("report"))?;
-            }
-            Ok(run)
-        });
-        remove_temporary(&dir, temporary);
-        let run = outcome?;
-        if json {
-            println!("{}", serde_json::to_string(&task_demo::json(&run))?);
-        } else {
-            print!("{}", task_demo::text(&run));
-        }
-        return Ok(());
-    }
-    let mut settings = demo::DemoSettings {
-        demos,
-        trials,
-        seed,
-        ..demo::DemoSettings::new(dir.clone())
+        task_demo::run(settings, &progress).map(Run::Task)
     };
-    settings.training.k = k;
-    let result = demo::run(settings, &|line| tracing::info!("{line}"));
     let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
         if !temporary {
-            report::write(&run, &dir.join("report"))?;
+            run.write(&dir.join("report"))?;
         }
         Ok(run)
     });
-    remove_temporary(&dir, temporary);
+    if temporary && let Err(e) = std::fs::remove_dir_all(&dir) {
+        tracing::warn!("removing {}: {e}", dir.display());
+    }
     let run = outcome?;
     if json {
-        println!("{}", serde_json::to_string(&report::json(&run))?);
+        println!("{}", serde_json::to_string(&run.json())?);
     } else {
-        print!("{}", report::text(&run));
+        print!("{}", run.text());
         if !temporary {
             println!("written to {}", dir.display());
         }
@@ -126,15 +116,42 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Removes the run's folder if it was a temporary one.
-fn remove_temporary(dir: &Path, temporary: bool) {
-    if temporary && let Err(e) = std::fs::remove_dir_all(dir) {
-        tracing::warn!("removing {}: {e}", dir.display());
+/// A mission run: grab-and-place's, with its plots, or another task's.
+enum Run {
+    GrabAndPlace(demo::DemoRun),
+    Task(task_demo::TaskDemoRun),
+}
+
+impl Run {
+    /// Writes the report folder.
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, demo::DemoError> {
+        match self {
+            Self::GrabAndPlace(run) => report::write(run, dir),
+            Self::Task(run) => task_demo::write(run, dir),
+        }
+    }
+
+    fn json(&self) -> serde_json::Value {
+        match self {
+            Self::GrabAndPlace(run) => report::json(run),
+            Self::Task(run) => task_demo::json(run),
+        }
+    }
+
+    fn text(&self) -> String {
+        match self {
+            Self::GrabAndPlace(run) => report::text(run),
+            Self::Task(run) => task_demo::text(run),
+        }
     }
 }
 
 /// The scene `--scene` names, else the one named for the task beside its file, else the default.
-fn scene_for(task: &Task, task_file: Option<&Path>, scene: Option<&Path>) -> anyhow::Result<SceneConfig> {
+fn scene_for(
+    task: &Task,
+    task_file: Option<&Path>,
+    scene: Option<&Path>,
+) -> anyhow::Result<SceneConfig> {
     let beside = task_file
         .and_then(Path::parent)
         .map(|dir| dir.join("../scenes").join(format!("{}.toml", task.name())))
