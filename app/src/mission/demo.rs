@@ -491,21 +491,33 @@ pub(super) fn reproduce_trial(
 ) -> Result<TrialRecord, DemoError> {
     let object = put_object_down(session, name, xy)?;
     let began = session.clock().now_secs();
-    session.reproduce(ReproduceRequest {
-        object: Some(object),
-        goal: Some(box_bottom),
-        ..request.clone()
-    })?;
-    let result = wait_for(session, |event| match event {
-        SessionEvent::Reproduced(result) => Some(result),
-        _ => None,
-    })??;
+    let result = reproduced(
+        session,
+        ReproduceRequest {
+            object: Some(object),
+            goal: Some(box_bottom),
+            ..request.clone()
+        },
+    )?;
     Ok(trial_record(
         result,
         &request.model,
         trial,
         session.clock().now_secs() - began,
     ))
+}
+
+/// The result of `request`, run to its end.
+pub(super) fn reproduced(
+    session: &Session,
+    request: ReproduceRequest,
+) -> Result<ReproductionResult, DemoError> {
+    session.reproduce(request)?;
+    wait_for(session, |event| match event {
+        SessionEvent::Reproduced(result) => Some(result),
+        _ => None,
+    })?
+    .map_err(DemoError::from)
 }
 
 /// The record of one reproduction of `model`, `trial`, which took `secs` on the session's
@@ -519,24 +531,16 @@ pub(super) fn trial_record(
     let object = result.object;
     let box_bottom = result.goal;
     let cause = FailureCause::of(&result);
-    let task = result.task;
+    let task = &result.task;
     let grasp_spot = object - nalgebra::Vector3::new(0.0, 0.0, GrabAndPlace::GRASP_BELOW_CENTRE_M);
-    let closest_to_grasp_m = result
-        .trace
-        .iter()
-        .map(|(_, hand)| (hand - grasp_spot).norm())
-        .fold(f64::INFINITY, f64::min);
+    let closest_to_grasp_m = result.closest_approach_m(grasp_spot);
     // Grab-and-place's last gripper event is the release, in the box's frame.
     let release_spot = box_bottom
         + model
             .gripper
             .last()
             .map_or_else(nalgebra::Vector3::zeros, |release| release.mean);
-    let closest_to_release_m = result
-        .trace
-        .iter()
-        .map(|(_, hand)| (hand - release_spot).norm())
-        .fold(f64::INFINITY, f64::min);
+    let closest_to_release_m = result.closest_approach_m(release_spot);
     let above_release = |p: &Point3<f64>| p.z - release_spot.z;
     let (end_target_above_release_m, end_hand_above_release_m) = result
         .trace

@@ -20,12 +20,12 @@ use serde::Serialize;
 
 use super::demo::{
     DemoError, PhaseTimes, lockstep_session, point_text, put_object_down, read_back,
-    record_performed, return_to_ready, wait_for,
+    record_performed, reproduced, return_to_ready,
 };
 use super::operator::HumanStyle;
 use crate::workstation::{
-    Destination, Placement, RecordRequest, ReproduceRequest, Session, SessionEvent, SimChoice,
-    TrainRequest, placements,
+    Destination, Placement, RecordRequest, ReproduceRequest, Session, SimChoice, TrainRequest,
+    placements,
 };
 
 /// What to run.
@@ -279,24 +279,19 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
     for trial in 1..=settings.trials {
         let frames = put_objects_down(&session, &objects, &home, settings.spread_m, &mut rng)?;
         let began = session.clock().now_secs();
-        session.reproduce(ReproduceRequest {
-            frames: named(&task, &frames),
-            ..ReproduceRequest::new(Arc::clone(&model))
-        })?;
-        let result = wait_for(&session, |event| match event {
-            SessionEvent::Reproduced(result) => Some(result),
-            _ => None,
-        })??;
+        let result = reproduced(
+            &session,
+            ReproduceRequest {
+                frames: named(&task, &frames),
+                ..ReproduceRequest::new(Arc::clone(&model))
+            },
+        )?;
         let closest_to_grasp_m = plan
             .iter()
             .filter_map(|p| frames.get(p.object))
             .map(|&object| {
-                let spot = object - Vector3::z() * GrabAndPlace::GRASP_BELOW_CENTRE_M;
                 result
-                    .trace
-                    .iter()
-                    .map(|(_, hand)| (hand - spot).norm())
-                    .fold(f64::INFINITY, f64::min)
+                    .closest_approach_m(object - Vector3::z() * GrabAndPlace::GRASP_BELOW_CENTRE_M)
             })
             .collect();
         let record = TaskTrialRecord {

@@ -165,6 +165,14 @@ impl ReproductionResult {
         self.ending == Ending::Finished && self.task.succeeded()
     }
 
+    /// The hand's closest approach to `spot` over the steps, metres (infinite with no step).
+    pub fn closest_approach_m(&self, spot: Point3<f64>) -> f64 {
+        self.trace
+            .iter()
+            .map(|(_, hand)| (hand - spot).norm())
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// Why it did not succeed, for the operator; `None` when it did.
     pub fn failure(&self) -> Option<String> {
         if self.ending != Ending::Finished {
@@ -380,7 +388,9 @@ pub(super) fn reproduce(
         if let Some(e) = &cycle.link_error {
             warnings.warn(format!("{e}; the arm holds"));
         }
-        if let (Some(watch), Some(scene)) = (watch.as_mut(), ctx.robot.link().scene()) {
+        if let Some(watch) = watch.as_mut()
+            && let Some(scene) = ctx.robot.link().scene()
+        {
             watch.observe(&scene);
         }
         steps += 1;
