@@ -1,9 +1,10 @@
 //! The whole mission with no robot, no headset and no GPU: a scripted operator teaches the
 //! simulated Baxter through the same session, teleop mapping, recorder, training and
 //! reproduction a person at the workstation uses ([`demo`]), the report of what happened
-//! ([`report`], with [`plots`]), the same for another task ([`task_demo`]: stack), and experiments run that way ([`experiments`]: the thesis's
-//! regressions over time ([`regression`]), its gripper experiment ([`gripper_trials`]),
-//! teleoperation's lag ([`teleop_lag`]) and clearing the table ([`clear_table`])).
+//! ([`report`], with [`plots`]), the same for another task of picks and places ([`task_demo`]:
+//! stack), and experiments run that way ([`experiments`]: the thesis's regressions over time
+//! ([`regression`]), its gripper experiment ([`gripper_trials`]), teleoperation's lag
+//! ([`teleop_lag`]) and clearing the table ([`clear_table`])).
 
 pub mod clear_table;
 pub mod demo;
