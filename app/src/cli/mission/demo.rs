@@ -1,9 +1,9 @@
-//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1] [--task FILE]
-//! [--scene FILE]`: the scripted operator teaches the simulated Baxter through teleoperation,
-//! the session trains, and reproductions with new object positions are judged; prints the table
-//! (or one JSON object) and, with `--out`, writes the recordings, the model and the report
-//! folder there. A task other than grab-and-place (`--task assets/tasks/stack.toml`) runs
-//! [`task_demo`].
+//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1] [--k-max 10]
+//! [--task FILE] [--scene FILE]`: the scripted operator teaches the simulated Baxter through
+//! teleoperation, the session trains, and reproductions with new object positions are judged;
+//! prints the table (or one JSON object) and, with `--out`, writes the recordings, the model and
+//! the report folder there. A task other than grab-and-place (`--task assets/tasks/stack.toml`)
+//! runs [`task_demo`].
 
 use std::path::{Path, PathBuf};
 
@@ -13,9 +13,6 @@ use embody_lbd::{KChoice, Task};
 use embody_robot::SceneConfig;
 
 use crate::cli::learning::args::{CriterionArg, TaskOption};
-
-/// The largest K tried, as the thesis's sweep.
-const K_MAX: usize = 10;
 
 /// `embody demo`.
 #[derive(Args)]
@@ -37,9 +34,12 @@ pub struct DemoArgs {
     /// Seed of the object positions and the operator's variation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// What chooses K (over 1..=10).
+    /// What chooses K (over 1..=K-MAX).
     #[arg(long, value_enum, default_value_t = CriterionArg::Aic)]
     criterion: CriterionArg,
+    /// The largest K tried: 10, as the thesis's sweep (the stack task's synthetic set wants 16).
+    #[arg(long, default_value_t = 10)]
+    k_max: usize,
     #[command(flatten)]
     task: TaskOption,
     /// The simulator's scene for the task (one object per detected frame, in order); default
@@ -58,6 +58,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         trials,
         seed,
         criterion,
+        k_max,
         task,
         scene,
     } = args;
@@ -72,7 +73,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     };
     let k = KChoice::Auto {
         criterion: criterion.into(),
-        k_max: K_MAX,
+        k_max,
     };
     let progress = |line: &str| tracing::info!("{line}");
     let result = if task == Task::grab_and_place() {
