@@ -14,9 +14,9 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{
-    Demonstration, Model, ReadSettings, Training, TrainingSettings, read_demonstration,
+    Demonstration, Model, ReadSettings, Task, Training, TrainingSettings, read_demonstration_for,
 };
-use embody_robot::{GrabAndPlace, Recording};
+use embody_robot::{GrabAndPlace, OperatorAction, Recording};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -213,7 +213,7 @@ impl FailureCause {
             Ending::Interrupted(_) => return Some(Self::Interrupted),
             Ending::Finished => {}
         }
-        let task = result.task;
+        let task = &result.task;
         if task.succeeded() {
             None
         } else if task.grasps == 0 {
@@ -393,7 +393,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
                 .is_some_and(|s| s.is_in_container(&object_name));
             return_to_ready(&session, &mut rng, spread)?;
             if in_box {
-                let demonstration = read_back(&recording.csv)?;
+                let demonstration = read_back(&Task::grab_and_place(), &recording.csv)?;
                 break (
                     DemoRecord {
                         demo,
@@ -491,21 +491,33 @@ pub(super) fn reproduce_trial(
 ) -> Result<TrialRecord, DemoError> {
     let object = put_object_down(session, name, xy)?;
     let began = session.clock().now_secs();
-    session.reproduce(ReproduceRequest {
-        object: Some(object),
-        goal: Some(box_bottom),
-        ..request.clone()
-    })?;
-    let result = wait_for(session, |event| match event {
-        SessionEvent::Reproduced(result) => Some(result),
-        _ => None,
-    })??;
+    let result = reproduced(
+        session,
+        ReproduceRequest {
+            object: Some(object),
+            goal: Some(box_bottom),
+            ..request.clone()
+        },
+    )?;
     Ok(trial_record(
         result,
         &request.model,
         trial,
         session.clock().now_secs() - began,
     ))
+}
+
+/// The result of `request`, run to its end.
+pub(super) fn reproduced(
+    session: &Session,
+    request: ReproduceRequest,
+) -> Result<ReproductionResult, DemoError> {
+    session.reproduce(request)?;
+    wait_for(session, |event| match event {
+        SessionEvent::Reproduced(result) => Some(result),
+        _ => None,
+    })?
+    .map_err(DemoError::from)
 }
 
 /// The record of one reproduction of `model`, `trial`, which took `secs` on the session's
@@ -519,24 +531,16 @@ pub(super) fn trial_record(
     let object = result.object;
     let box_bottom = result.goal;
     let cause = FailureCause::of(&result);
-    let task = result.task;
+    let task = &result.task;
     let grasp_spot = object - nalgebra::Vector3::new(0.0, 0.0, GrabAndPlace::GRASP_BELOW_CENTRE_M);
-    let closest_to_grasp_m = result
-        .trace
-        .iter()
-        .map(|(_, hand)| (hand - grasp_spot).norm())
-        .fold(f64::INFINITY, f64::min);
+    let closest_to_grasp_m = result.closest_approach_m(grasp_spot);
     // Grab-and-place's last gripper event is the release, in the box's frame.
     let release_spot = box_bottom
         + model
             .gripper
             .last()
             .map_or_else(nalgebra::Vector3::zeros, |release| release.mean);
-    let closest_to_release_m = result
-        .trace
-        .iter()
-        .map(|(_, hand)| (hand - release_spot).norm())
-        .fold(f64::INFINITY, f64::min);
+    let closest_to_release_m = result.closest_approach_m(release_spot);
     let above_release = |p: &Point3<f64>| p.z - release_spot.z;
     let (end_target_above_release_m, end_hand_above_release_m) = result
         .trace
@@ -557,7 +561,7 @@ pub(super) fn trial_record(
         steps: result.steps,
         grasps: task.grasps,
         releases: task.releases,
-        in_box: task.in_box,
+        in_box: task.placed,
         dropped: task.dropped,
         secs,
         closest_to_grasp_m,
@@ -618,14 +622,26 @@ fn demonstrate(
     object: Point3<f64>,
     box_bottom: Point3<f64>,
 ) -> Result<Recording, DemoError> {
-    session.start_recording(&RecordRequest {
+    let request = RecordRequest {
         object: Some(object),
         goal: Some(box_bottom),
         ..RecordRequest::new(file.to_owned())
-    })?;
+    };
     let style = HumanStyle::draw(rng);
     let task = style.grab_and_place(rng, object, box_bottom);
-    let performed = operator::perform(session, &style, task.actions());
+    record_performed(session, &request, &style, task.actions())
+}
+
+/// Records `request` while the operator of `style` does `actions`: recording starts, the
+/// operator does them, recording stops.
+pub(super) fn record_performed(
+    session: &Session,
+    request: &RecordRequest,
+    style: &HumanStyle,
+    actions: Vec<OperatorAction>,
+) -> Result<Recording, DemoError> {
+    session.start_recording(request)?;
+    let performed = operator::perform(session, style, actions);
     session.stop_recording()?;
     let recording = wait_for(session, |event| match event {
         SessionEvent::Recorded(result) => Some(result),
@@ -650,8 +666,9 @@ pub(super) fn return_to_ready(
     Ok(())
 }
 
-fn read_back(csv: &Path) -> Result<Demonstration, DemoError> {
-    read_demonstration(csv, &ReadSettings::default())
+/// The demonstration of `task` recorded to `csv`.
+pub(super) fn read_back(task: &Task, csv: &Path) -> Result<Demonstration, DemoError> {
+    read_demonstration_for(task, csv, &ReadSettings::default())
         .map(|read| read.demonstration)
         .map_err(|e| DemoError::Demonstration {
             path: csv.to_owned(),

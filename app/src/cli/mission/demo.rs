@@ -1,18 +1,18 @@
-//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1]`: the scripted operator
-//! teaches the simulated Baxter through teleoperation, the session trains, and reproductions
-//! with new object positions are judged; prints the table (or one JSON object) and, with
-//! `--out`, writes the recordings, the model and the report folder there.
+//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1] [--k-max 10]
+//! [--task FILE] [--scene FILE]`: the scripted operator teaches the simulated Baxter through
+//! teleoperation, the session trains, and reproductions with new object positions are judged;
+//! prints the table (or one JSON object) and, with `--out`, writes the recordings, the model and
+//! the report folder there. A task other than grab-and-place (`--task assets/tasks/stack.toml`)
+//! runs [`task_demo`].
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
-use embody::mission::{demo, report};
-use embody_lbd::KChoice;
+use embody::mission::{demo, report, task_demo};
+use embody_lbd::{KChoice, Task};
+use embody_robot::SceneConfig;
 
-use crate::cli::learning::args::CriterionArg;
-
-/// The largest K tried, as the thesis's sweep.
-const K_MAX: usize = 10;
+use crate::cli::learning::args::{CriterionArg, TaskOption};
 
 /// `embody demo`.
 #[derive(Args)]
@@ -34,9 +34,19 @@ pub struct DemoArgs {
     /// Seed of the object positions and the operator's variation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// What chooses K (over 1..=10).
+    /// What chooses K (over 1..=K-MAX).
     #[arg(long, value_enum, default_value_t = CriterionArg::Aic)]
     criterion: CriterionArg,
+    /// The largest K tried: 10, as the thesis's sweep (the stack task's synthetic set wants 16).
+    #[arg(long, default_value_t = 10)]
+    k_max: usize,
+    #[command(flatten)]
+    task: TaskOption,
+    /// The simulator's scene for the task (one object per detected frame, in order); default
+    /// `../scenes/<task name>.toml` beside the task file where there is one, else the default
+    /// scene.
+    #[arg(long, value_name = "FILE")]
+    scene: Option<PathBuf>,
 }
 
 /// Runs `embody demo`.
@@ -48,7 +58,12 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         trials,
         seed,
         criterion,
+        k_max,
+        task,
+        scene,
     } = args;
+    let task_file = task.path.clone();
+    let task = task.task()?;
     let (dir, temporary) = match out {
         Some(dir) => (dir, false),
         None => (
@@ -56,20 +71,34 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             true,
         ),
     };
-    let mut settings = demo::DemoSettings {
-        demos,
-        trials,
-        seed,
-        ..demo::DemoSettings::new(dir.clone())
-    };
-    settings.training.k = KChoice::Auto {
+    let k = KChoice::Auto {
         criterion: criterion.into(),
-        k_max: K_MAX,
+        k_max,
     };
-    let result = demo::run(settings, &|line| tracing::info!("{line}"));
+    let progress = |line: &str| tracing::info!("{line}");
+    let result = if task == Task::grab_and_place() {
+        let mut settings = demo::DemoSettings {
+            demos,
+            trials,
+            seed,
+            ..demo::DemoSettings::new(dir.clone())
+        };
+        settings.training.k = k;
+        demo::run(settings, &progress).map(Run::GrabAndPlace)
+    } else {
+        let scene = scene_for(&task, task_file.as_deref(), scene.as_deref())?;
+        let mut settings = task_demo::TaskDemoSettings {
+            demos,
+            trials,
+            seed,
+            ..task_demo::TaskDemoSettings::new(task, scene, dir.clone())
+        };
+        settings.training.k = k;
+        task_demo::run(settings, &progress).map(Run::Task)
+    };
     let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
         if !temporary {
-            report::write(&run, &dir.join("report"))?;
+            run.write(&dir.join("report"))?;
         }
         Ok(run)
     });
@@ -78,12 +107,58 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     }
     let run = outcome?;
     if json {
-        println!("{}", serde_json::to_string(&report::json(&run))?);
+        println!("{}", serde_json::to_string(&run.json())?);
     } else {
-        print!("{}", report::text(&run));
+        print!("{}", run.text());
         if !temporary {
             println!("written to {}", dir.display());
         }
     }
     Ok(())
+}
+
+/// A mission run: grab-and-place's, with its plots, or another task's.
+enum Run {
+    GrabAndPlace(demo::DemoRun),
+    Task(task_demo::TaskDemoRun),
+}
+
+impl Run {
+    /// Writes the report folder.
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, demo::DemoError> {
+        match self {
+            Self::GrabAndPlace(run) => report::write(run, dir),
+            Self::Task(run) => task_demo::write(run, dir),
+        }
+    }
+
+    fn json(&self) -> serde_json::Value {
+        match self {
+            Self::GrabAndPlace(run) => report::json(run),
+            Self::Task(run) => task_demo::json(run),
+        }
+    }
+
+    fn text(&self) -> String {
+        match self {
+            Self::GrabAndPlace(run) => report::text(run),
+            Self::Task(run) => task_demo::text(run),
+        }
+    }
+}
+
+/// The scene `--scene` names, else the one named for the task beside its file, else the default.
+fn scene_for(
+    task: &Task,
+    task_file: Option<&Path>,
+    scene: Option<&Path>,
+) -> anyhow::Result<SceneConfig> {
+    let beside = task_file
+        .and_then(Path::parent)
+        .map(|dir| dir.join("../scenes").join(format!("{}.toml", task.name())))
+        .filter(|p| p.is_file());
+    Ok(match scene.map(Path::to_owned).or(beside) {
+        Some(path) => SceneConfig::from_toml_file(&path)?,
+        None => SceneConfig::default(),
+    })
 }
