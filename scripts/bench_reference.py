@@ -45,7 +45,7 @@ import numpy as np  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CRITERION = ROOT / "target" / "criterion"
-BENCH_TARGETS = ["gmm", "reproduction"]
+BENCH_TARGETS = ["gmm", "reproduction", "train"]
 
 # The settings both sides use (scikit-learn's defaults; the Rust bench uses EmSettings::default()).
 K = 6

@@ -1,4 +1,4 @@
-//! GMM fit, K sweep, training and GMR query timings, compared against scikit-learn and the `gmr`
+//! GMM fit, K sweep and GMR query timings, compared against scikit-learn and the `gmr`
 //! package by `scripts/bench_reference.py` on the same data.
 //!
 //! `EMBODY_BENCH_DEMO=DIR cargo bench -p embody-lbd --bench gmm` (see `common`)
@@ -16,8 +16,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use embody_lbd::{
-    Criterion as KCriterion, EmSettings, FoldStart, Gmm, Gmr, GmrCovariance, KMeans,
-    TrainingSettings, fit_gmm, fit_gmm_from, profile_em, sweep_k, sweep_k_on, train,
+    EmSettings, Gmm, Gmr, GmrCovariance, KMeans, fit_gmm, fit_gmm_from, profile_em, sweep_k,
+    sweep_k_on,
 };
 use nalgebra::DMatrix;
 use pulp::{Simd, WithSimd};
@@ -64,17 +64,6 @@ fn fma_peak() -> (f64, usize) {
             (0.0, 1),
             |best, run| if run.0 > best.0 { run } else { best },
         )
-}
-
-/// This process's CPU time (user + system, all threads) from `/proc/self/stat`, in seconds;
-/// `None` off Linux. Wall time on a loaded machine counts the waits; CPU time does not.
-fn process_cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    // Fields after the `(comm)`: utime and stime are the 12th and 13th, in clock ticks.
-    let fields: Vec<&str> = stat.rsplit(')').next()?.split_whitespace().collect();
-    let ticks = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
-    // USER_HZ is 100 on the Linux targets this runs on.
-    Some(ticks / 100.0)
 }
 
 /// The EM iteration's cost by stage, as `embody-bench:` lines: each stage's fastest iteration
@@ -175,7 +164,6 @@ fn report_stages(data: &DMatrix<f64>, start: &Gmm) {
 fn benches(c: &mut Criterion) {
     let common::BenchData {
         dataset: data,
-        demos,
         source,
         ..
     } = common::bench_data();
@@ -238,50 +226,6 @@ fn benches(c: &mut Criterion) {
     });
     group.bench_function("gmm_sweep_k1_10_1_thread", |b| {
         b.iter(|| sweep_k_on(black_box(&data), 1..=10, &settings, 1).unwrap())
-    });
-    group.finish();
-
-    // Train with the defaults (what the panel's Train runs): alignment, the K sweep and the
-    // leave-one-out folds, on every core.
-    let defaults = TrainingSettings::default();
-    for fold_start in [FoldStart::KMeans, FoldStart::FullFit] {
-        let settings = TrainingSettings {
-            fold_start,
-            ..defaults.clone()
-        };
-        let (wall, cpu) = (Instant::now(), process_cpu_seconds());
-        let selection = train(&demos, &settings).unwrap().model.selection;
-        let wall = wall.elapsed().as_secs_f64();
-        let cpu = cpu.zip(process_cpu_seconds()).map(|(a, b)| b - a);
-        let by = |criterion| {
-            let i = selection
-                .table
-                .iter()
-                .enumerate()
-                .filter_map(|(i, row)| KCriterion::value(criterion, row).map(|v| (i, v)))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .unwrap()
-                .0;
-            selection.table[i].k
-        };
-        let loo: Vec<String> = selection
-            .table
-            .iter()
-            .map(|r| format!("{:.4}", r.loo.unwrap_or(f64::NAN)))
-            .collect();
-        println!(
-            "embody-bench: train fold_start={fold_start:?}: {wall:.2} s wall, {} CPU; K by AIC {}, by BIC {}, by LOO {}; LOO [m] by K: {}",
-            cpu.map_or("?".to_owned(), |c| format!("{c:.2} s")),
-            by(KCriterion::Aic),
-            by(KCriterion::Bic),
-            by(KCriterion::LeaveOneOut),
-            loo.join(" ")
-        );
-    }
-    let mut group = c.benchmark_group("train");
-    group.sample_size(10);
-    group.bench_function("train_default", |b| {
-        b.iter(|| train(black_box(&demos), &defaults).unwrap())
     });
     group.finish();
 

@@ -72,13 +72,9 @@ pub fn fit_gmm(data: &DMatrix<f64>, k: usize, settings: &EmSettings) -> Result<E
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut best: Option<EmFit> = None;
     for _ in 0..settings.n_init {
-        let kmeans_settings = KMeansSettings {
-            seed: rng.random(),
-            ..settings.kmeans.clone()
-        };
-        let labels = KMeans::fit(&problem.x, k, &kmeans_settings)?;
+        let labels = KMeans::fit(&problem.x, k, &kmeans_settings(settings, &mut rng))?;
         let initial = ws.initial_from_labels(&problem.x, labels.labels(), settings.reg_covar)?;
-        let fit = problem.run(initial, &mut ws, settings)?;
+        let fit = problem.finish(problem.iterate(initial, &mut ws, settings)?, &mut ws);
         if best
             .as_ref()
             .is_none_or(|b| fit.log_likelihood > b.log_likelihood)
@@ -91,6 +87,35 @@ pub fn fit_gmm(data: &DMatrix<f64>, k: usize, settings: &EmSettings) -> Result<E
         value: 0.0,
         expected: "at least 1",
     })
+}
+
+/// [`fit_gmm`]'s mixture alone, for a caller that needs no likelihood (the leave-one-out folds):
+/// from one start, the pass that would give the final likelihood is not made.
+pub(crate) fn fit_gmm_mixture(
+    data: &DMatrix<f64>,
+    k: usize,
+    settings: &EmSettings,
+) -> Result<Gmm, GmmError> {
+    if settings.n_init != 1 {
+        return Ok(fit_gmm(data, k, settings)?.model);
+    }
+    check_settings(settings)?;
+    check_data(data, k)?;
+    let problem = Problem::new(data);
+    let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), k);
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let labels = KMeans::fit(&problem.x, k, &kmeans_settings(settings, &mut rng))?;
+    let initial = ws.initial_from_labels(&problem.x, labels.labels(), settings.reg_covar)?;
+    let run = problem.iterate(initial, &mut ws, settings)?;
+    Ok(problem.shifted(&run.model, 1.0))
+}
+
+/// The k-means settings of the next start, its seed drawn from `rng` (seeded by `settings.seed`).
+fn kmeans_settings(settings: &EmSettings, rng: &mut ChaCha8Rng) -> KMeansSettings {
+    KMeansSettings {
+        seed: rng.random(),
+        ..settings.kmeans.clone()
+    }
 }
 
 /// Runs EM on the rows of `data` from the given initial mixture (scikit-learn's `weights_init`,
@@ -111,7 +136,8 @@ pub fn fit_gmm_from(
     }
     let problem = Problem::new(data);
     let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), initial.n_components());
-    problem.run(problem.shifted(initial, -1.0), &mut ws, settings)
+    let run = problem.iterate(problem.shifted(initial, -1.0), &mut ws, settings)?;
+    Ok(problem.finish(run, &mut ws))
 }
 
 fn check_settings(s: &EmSettings) -> Result<(), GmmError> {
@@ -186,12 +212,12 @@ impl Problem {
 
     /// scikit-learn's loop: E-step (log-likelihood of the current parameters), M-step, then the
     /// convergence test on the change of the E-step's mean log-likelihood.
-    fn run(
+    fn iterate(
         &self,
         initial: Gmm,
         ws: &mut Workspace,
         settings: &EmSettings,
-    ) -> Result<EmFit, GmmError> {
+    ) -> Result<Run, GmmError> {
         let n = self.x.nrows() as f64;
         let mut model = initial;
         let mut history = Vec::with_capacity(settings.max_iter.min(1000) + 1);
@@ -211,16 +237,43 @@ impl Problem {
                 break;
             }
         }
+        Ok(Run {
+            model,
+            iterations,
+            converged,
+            history,
+        })
+    }
+
+    /// The fit from a run: the likelihood of its last parameters (one more pass), and the
+    /// offset put back.
+    fn finish(&self, run: Run, ws: &mut Workspace) -> EmFit {
+        let Run {
+            model,
+            iterations,
+            converged,
+            mut history,
+        } = run;
         let log_likelihood = ws.pass(&self.x, &model, false);
         history.push(log_likelihood);
-        Ok(EmFit {
+        EmFit {
             model: self.shifted(&model, 1.0),
             log_likelihood,
             iterations,
             converged,
             log_likelihood_history: history,
-        })
+        }
     }
+}
+
+/// EM's iterations on the centred data, before the last pass.
+struct Run {
+    /// The parameters after the last M-step, centred.
+    model: Gmm,
+    iterations: usize,
+    converged: bool,
+    /// The E-steps' log-likelihoods.
+    history: Vec<f64>,
 }
 
 #[cfg(test)]

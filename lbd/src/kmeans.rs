@@ -12,6 +12,8 @@ use pulp::{Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::kmeans_bounds::Bounds;
+
 /// Why k-means could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -96,20 +98,35 @@ impl KMeans {
         let n = x.nrows();
         let mut labels = vec![0_usize; n];
         let mut distances = vec![0.0_f64; n];
-        let assign = |centers: &DMatrix<f64>, labels: &mut [usize], distances: &mut [f64]| {
+        let mut bounds = Bounds::new(&x, k);
+        let assign = |centers: &DMatrix<f64>,
+                      labels: &mut [usize],
+                      distances: &mut [f64],
+                      bounds: &mut Bounds,
+                      prune: bool| {
             pulp::Arch::new().dispatch(Assign {
                 x: &x,
                 centers,
                 labels,
                 distances,
+                bounds,
+                prune,
             })
         };
-        assign(&centers, &mut labels, &mut distances);
+        assign(&centers, &mut labels, &mut distances, &mut bounds, false);
         let mut next = centers.clone();
         let mut iterations = 0;
         let mut converged = false;
+        // Whether some samples' distances are to earlier centres (their bounds let them be).
+        let mut stale = false;
         while iterations < settings.max_iter {
             iterations += 1;
+            if stale && has_empty_cluster(&labels, k) {
+                // The empty cluster takes the sample farthest from its centre: every distance
+                // must be to the present centres. The labels come out as they are.
+                assign(&centers, &mut labels, &mut distances, &mut bounds, false);
+                stale = false;
+            }
             pulp::Arch::new().dispatch(UpdateCenters {
                 x: &x,
                 labels: &labels,
@@ -117,12 +134,18 @@ impl KMeans {
                 centers: &mut next,
             });
             let shift: f64 = (&next - &centers).norm_squared();
+            bounds.centres_moved(&centers, &next);
             std::mem::swap(&mut centers, &mut next);
-            let changed = assign(&centers, &mut labels, &mut distances);
-            if !changed || shift <= tol {
+            let assigned = assign(&centers, &mut labels, &mut distances, &mut bounds, true);
+            stale |= assigned.skipped;
+            if !assigned.changed || shift <= tol {
                 converged = true;
                 break;
             }
+        }
+        if stale {
+            // The inertia sums every sample's distance to its final centre.
+            assign(&centers, &mut labels, &mut distances, &mut bounds, false);
         }
         let inertia = distances.iter().sum();
         for mut c in centers.column_iter_mut() {
@@ -250,7 +273,8 @@ fn squared_distances<S: Simd>(
 
 /// Greedy k-means++ (Arthur & Vassilvitskii, with scikit-learn's `2 + ln k` local trials): each
 /// new centre is the best of a few candidates drawn with probability proportional to the squared
-/// distance to the nearest centre so far. `x` is N x M; the result is M x K.
+/// distance to the nearest centre so far. `x` is N x M; the result is M x K. The candidates do
+/// not depend on each other, so they are drawn first and scored in one pass over the data.
 fn seed_plus_plus(x: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMatrix<f64> {
     let (n, m) = x.shape();
     let trials = 2 + (k as f64).ln().floor() as usize;
@@ -260,65 +284,87 @@ fn seed_plus_plus(x: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMatrix<f
     let mut closest = vec![0.0; n];
     pulp::Arch::new().dispatch(NearestSoFar {
         x,
-        candidate: first,
+        candidates: &[first],
         closest: None,
         out: &mut closest,
     });
-    let mut candidate_dist = vec![0.0; n];
-    let mut best_dist = vec![0.0; n];
+    let mut candidates = Vec::with_capacity(trials);
+    let mut candidate_dist = vec![0.0; trials * n];
     for c in 1..k {
         let potential: f64 = closest.iter().sum();
-        let mut best: Option<(usize, f64)> = None;
-        for _ in 0..trials {
-            let candidate = draw_proportional(&closest, potential, rng);
-            pulp::Arch::new().dispatch(NearestSoFar {
-                x,
-                candidate,
-                closest: Some(&closest),
-                out: &mut candidate_dist,
-            });
-            let pot: f64 = candidate_dist.iter().sum();
-            if best.is_none_or(|(_, p)| pot < p) {
-                best = Some((candidate, pot));
-                best_dist.copy_from_slice(&candidate_dist);
+        candidates.clear();
+        candidates.extend((0..trials).map(|_| draw_proportional(&closest, potential, rng)));
+        let potentials = pulp::Arch::new().dispatch(NearestSoFar {
+            x,
+            candidates: &candidates,
+            closest: Some(&closest),
+            out: &mut candidate_dist,
+        });
+        // The first of the lowest.
+        let best = (1..trials).fold(0, |best, t| {
+            if potentials[t] < potentials[best] {
+                t
+            } else {
+                best
             }
-        }
-        if let Some((index, _)) = best {
-            centers.set_column(c, &x.row(index).transpose());
-            closest.copy_from_slice(&best_dist);
-        }
+        });
+        centers.set_column(c, &x.row(candidates[best]).transpose());
+        closest.copy_from_slice(&candidate_dist[best * n..(best + 1) * n]);
     }
     centers
 }
 
-/// `out[n] = min(closest[n], |x_n - x_candidate|²)` (no minimum without `closest`).
+/// Samples per slice of [`NearestSoFar`]: a slice's samples stay in L1 while every candidate is
+/// scored on them. A multiple of every tile width, so the samples split into tiles and a
+/// remainder as in whole chunks.
+const SCORE_SLICE: usize = 64;
+
+/// For each candidate `t`, `out[t N + n] = min(closest[n], |x_n - x_candidate|²)` (no minimum
+/// without `closest`); returns each candidate's `Σ_n out[t N + n]`, summed in sample order.
 struct NearestSoFar<'a> {
     x: &'a DMatrix<f64>,
-    candidate: usize,
+    candidates: &'a [usize],
     closest: Option<&'a [f64]>,
     out: &'a mut [f64],
 }
 
 impl WithSimd for NearestSoFar<'_> {
-    type Output = ();
+    type Output = Vec<f64>;
 
     #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) {
+    fn with_simd<S: Simd>(self, simd: S) -> Vec<f64> {
         let Self {
             x,
-            candidate,
+            candidates,
             closest,
             out,
         } = self;
-        let point: Vec<f64> = x.row(candidate).iter().copied().collect();
-        for (start, chunk) in (0..).step_by(CHUNK).zip(out.chunks_mut(CHUNK)) {
-            squared_distances(simd, x, start, &point, chunk);
-            if let Some(closest) = closest {
-                for (d, &c) in chunk.iter_mut().zip(&closest[start..]) {
-                    *d = d.min(c);
+        let n = x.nrows();
+        let points: Vec<Vec<f64>> = candidates
+            .iter()
+            .map(|&c| x.row(c).iter().copied().collect())
+            .collect();
+        let mut potentials = vec![0.0; candidates.len()];
+        for start in (0..n).step_by(SCORE_SLICE) {
+            let end = (start + SCORE_SLICE).min(n);
+            for ((point, column), potential) in points
+                .iter()
+                .zip(out.chunks_exact_mut(n))
+                .zip(&mut potentials)
+            {
+                let slice = &mut column[start..end];
+                squared_distances(simd, x, start, point, slice);
+                if let Some(closest) = closest {
+                    for (d, &c) in slice.iter_mut().zip(&closest[start..end]) {
+                        *d = d.min(c);
+                    }
+                }
+                for &d in slice.iter() {
+                    *potential += d;
                 }
             }
         }
+        potentials
     }
 }
 
@@ -339,43 +385,74 @@ fn draw_proportional(weights: &[f64], total: f64, rng: &mut ChaCha8Rng) -> usize
     weights.iter().rposition(|w| *w > 0.0).unwrap_or(0)
 }
 
-/// Labels each sample with its nearest centre (the first on ties) and records that squared
-/// distance; returns whether any label changed.
+/// Labels each sample with its nearest centre (the first on ties), records that squared
+/// distance and sets the sample's bounds; with `prune`, first moves the bounds by the centres'
+/// last drifts and leaves alone each tile of samples whose bounds all say they stay.
 struct Assign<'a> {
     x: &'a DMatrix<f64>,
     /// M x K.
     centers: &'a DMatrix<f64>,
     labels: &'a mut [usize],
     distances: &'a mut [f64],
+    bounds: &'a mut Bounds,
+    prune: bool,
+}
+
+/// What an [`Assign`] did.
+#[derive(Clone, Copy, Default)]
+struct Assigned {
+    /// Some label changed.
+    changed: bool,
+    /// Some samples were left alone: their distances are to earlier centres.
+    skipped: bool,
+}
+
+/// Whether some cluster of `0..k` has no sample.
+fn has_empty_cluster(labels: &[usize], k: usize) -> bool {
+    let mut seen = vec![false; k];
+    for &l in labels {
+        seen[l] = true;
+    }
+    seen.contains(&false)
 }
 
 impl WithSimd for Assign<'_> {
-    type Output = bool;
+    type Output = Assigned;
 
     #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) -> bool {
+    fn with_simd<S: Simd>(self, simd: S) -> Assigned {
         let Self {
             x,
             centers,
             labels,
             distances,
+            bounds,
+            prune,
         } = self;
         let n = x.nrows();
         let xs = x.as_slice();
         let tile = TILE_VECTORS * S::F64_LANES;
         let mut d = [0.0; CHUNK];
         let mut best = [0_u32; CHUNK];
+        let mut second = [0.0; CHUNK];
+        let mut tile_near = [0.0; TILE_VECTORS * 8];
+        let mut tile_second = [0.0; TILE_VECTORS * 8];
         let mut tile_labels = [0.0; TILE_VECTORS * 8];
-        let mut changed = false;
+        let mut done = Assigned::default();
         for (start, best_d) in (0..).step_by(CHUNK).zip(distances.chunks_mut(CHUNK)) {
             let len = best_d.len();
             let full = len / tile * tile;
-            // Whole tiles: every centre's distance in registers, the nearest kept by selects
-            // (which centre wins is data, not a pattern), the same sums as `squared_distances`.
-            let (best_tiles, _) = S::as_mut_simd_f64s(&mut best_d[..full]);
-            for (t, nearest) in best_tiles.chunks_exact_mut(TILE_VECTORS).enumerate() {
+            // Whole tiles: every centre's distance in registers, the nearest and the next kept by
+            // selects (which centre wins is data, not a pattern), the same sums as
+            // `squared_distances`.
+            for t in 0..full / tile {
                 let first = start + t * tile;
+                if prune && bounds.all_stay(first..first + tile, labels) {
+                    done.skipped = true;
+                    continue;
+                }
                 let mut near = [simd.splat_f64s(f64::INFINITY); TILE_VECTORS];
+                let mut next = [simd.splat_f64s(f64::INFINITY); TILE_VECTORS];
                 let mut label = [simd.splat_f64s(0.0); TILE_VECTORS];
                 for (c, center) in centers.column_iter().enumerate() {
                     let mut acc = [simd.splat_f64s(0.0); TILE_VECTORS];
@@ -390,37 +467,65 @@ impl WithSimd for Assign<'_> {
                     let c = simd.splat_f64s(c as f64);
                     for v in 0..TILE_VECTORS {
                         let closer = simd.less_than_f64s(acc[v], near[v]);
+                        let below_next = simd.less_than_f64s(acc[v], next[v]);
+                        let runner_up = simd.select_f64s(below_next, acc[v], next[v]);
+                        next[v] = simd.select_f64s(closer, near[v], runner_up);
                         near[v] = simd.select_f64s(closer, acc[v], near[v]);
                         label[v] = simd.select_f64s(closer, c, label[v]);
                     }
                 }
-                nearest.copy_from_slice(&near);
-                let (labels_out, _) = S::as_mut_simd_f64s(&mut tile_labels[..tile]);
-                labels_out.copy_from_slice(&label);
-                for (b, &l) in best[t * tile..(t + 1) * tile].iter_mut().zip(&tile_labels) {
+                let (out, _) = S::as_mut_simd_f64s(&mut tile_near[..tile]);
+                out.copy_from_slice(&near);
+                let (out, _) = S::as_mut_simd_f64s(&mut tile_second[..tile]);
+                out.copy_from_slice(&next);
+                let (out, _) = S::as_mut_simd_f64s(&mut tile_labels[..tile]);
+                out.copy_from_slice(&label);
+                best_d[t * tile..(t + 1) * tile].copy_from_slice(&tile_near[..tile]);
+                for j in 0..tile {
                     // A centre index, exact in an f64.
-                    *b = l as u32;
+                    let l = tile_labels[j] as usize;
+                    done.changed |= labels[first + j] != l;
+                    labels[first + j] = l;
+                    bounds.set(first + j, tile_near[j], tile_second[j]);
                 }
             }
             // The rest of the chunk: centre by centre, as `squared_distances` does it.
+            let rest_len = len - full;
+            let rest_start = start + full;
+            if rest_len == 0 {
+                continue;
+            }
+            if prune && bounds.all_stay(rest_start..start + len, labels) {
+                done.skipped = true;
+                continue;
+            }
             let rest = &mut best_d[full..];
             rest.fill(f64::INFINITY);
+            second[..rest_len].fill(f64::INFINITY);
             for (c, center) in centers.column_iter().enumerate() {
-                let d = &mut d[..rest.len()];
-                squared_distances(simd, x, start + full, center.as_slice(), d);
+                let d = &mut d[..rest_len];
+                squared_distances(simd, x, rest_start, center.as_slice(), d);
                 let c = c as u32;
-                for ((b, l), &dc) in rest.iter_mut().zip(&mut best[full..len]).zip(d.iter()) {
+                for (((b, l), s), &dc) in rest
+                    .iter_mut()
+                    .zip(&mut best[..rest_len])
+                    .zip(&mut second[..rest_len])
+                    .zip(d.iter())
+                {
                     let closer = dc < *b;
+                    *s = if closer { *b } else { s.min(dc) };
                     *l = if closer { c } else { *l };
                     *b = if closer { dc } else { *b };
                 }
             }
-            for (label, &b) in labels[start..start + len].iter_mut().zip(&best[..len]) {
-                changed |= *label != b as usize;
-                *label = b as usize;
+            for j in 0..rest_len {
+                let l = best[j] as usize;
+                done.changed |= labels[rest_start + j] != l;
+                labels[rest_start + j] = l;
+                bounds.set(rest_start + j, rest[j], second[j]);
             }
         }
-        changed
+        done
     }
 }
 
@@ -561,7 +666,7 @@ mod tests {
         // 3 x 50 samples: whole tiles at every width and a remainder at most.
         let (data, _) = blobs(&[[0.0, 0.0], [3.0, 1.0], [1.0, 4.0]], 50, 1.0, 3);
         let centers = DMatrix::from_column_slice(2, 3, &[0.1, 0.2, 2.9, 1.1, 0.8, 3.7]);
-        let run = |simd: &dyn Fn(Assign) -> bool| {
+        let run = |simd: &dyn Fn(Assign) -> Assigned| {
             let mut labels = vec![usize::MAX; data.nrows()];
             let mut distances = vec![0.0; data.nrows()];
             let changed = simd(Assign {
@@ -569,7 +674,10 @@ mod tests {
                 centers: &centers,
                 labels: &mut labels,
                 distances: &mut distances,
-            });
+                bounds: &mut Bounds::new(&data, 3),
+                prune: false,
+            })
+            .changed;
             (changed, labels, distances)
         };
         let expected = run(&|a| a.with_simd(pulp::Scalar::new()));
@@ -579,7 +687,7 @@ mod tests {
             assert!((0..3).all(|k| exact(label) <= exact(k)));
             assert!((d - exact(label)).abs() < 1e-12);
         }
-        let widths: [&dyn Fn(Assign) -> bool; 3] = [
+        let widths: [&dyn Fn(Assign) -> Assigned; 3] = [
             &|a| a.with_simd(pulp::Scalar256b),
             &|a| a.with_simd(pulp::Scalar512b),
             &|a| pulp::Arch::new().dispatch(a),
@@ -590,6 +698,101 @@ mod tests {
             for (a, b) in got.2.iter().zip(&expected.2) {
                 assert!((a - b).abs() < 1e-12);
             }
+        }
+    }
+
+    /// Lloyd's iterations with every distance computed, as before the bounds.
+    fn without_bounds(data: &DMatrix<f64>, k: usize, settings: &KMeansSettings) -> KMeans {
+        let offset = data.row_mean().transpose();
+        let mut x = data.clone();
+        for (mut col, o) in x.column_iter_mut().zip(offset.iter()) {
+            col.add_scalar_mut(-o);
+        }
+        let mut centers = seed_plus_plus(&x, k, &mut ChaCha8Rng::seed_from_u64(settings.seed));
+        let tol = settings.tol * mean_variance(data);
+        let (mut labels, mut distances) = (vec![0; x.nrows()], vec![0.0; x.nrows()]);
+        let mut bounds = Bounds::new(&x, k);
+        let mut assign = |centers: &DMatrix<f64>, labels: &mut [usize], distances: &mut [f64]| {
+            pulp::Arch::new()
+                .dispatch(Assign {
+                    x: &x,
+                    centers,
+                    labels,
+                    distances,
+                    bounds: &mut bounds,
+                    prune: false,
+                })
+                .changed
+        };
+        assign(&centers, &mut labels, &mut distances);
+        let (mut iterations, mut converged) = (0, false);
+        while iterations < settings.max_iter {
+            iterations += 1;
+            let mut next = centers.clone();
+            pulp::Arch::new().dispatch(UpdateCenters {
+                x: &x,
+                labels: &labels,
+                distances: &distances,
+                centers: &mut next,
+            });
+            let shift = (&next - &centers).norm_squared();
+            centers = next;
+            if !assign(&centers, &mut labels, &mut distances) || shift <= tol {
+                converged = true;
+                break;
+            }
+        }
+        for mut c in centers.column_iter_mut() {
+            c += &offset;
+        }
+        KMeans {
+            centers: centers.transpose(),
+            labels,
+            inertia: distances.iter().sum(),
+            iterations,
+            converged,
+        }
+    }
+
+    /// Slow sweeps along curves, as a demonstration's samples lie: many Lloyd iterations.
+    fn curves(n: usize, seed: u64) -> DMatrix<f64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let noise = Normal::new(0.0, 0.02).unwrap();
+        DMatrix::from_fn(n, 4, |r, c| {
+            let t = (r % 250) as f64 / 250.0;
+            let wave = match c {
+                0 => t,
+                1 => (3.0 * t).sin(),
+                2 => (5.0 * t + (r / 250) as f64).cos(),
+                _ => (t * 4.0).floor() / 4.0,
+            };
+            wave + noise.sample(&mut rng)
+        })
+    }
+
+    #[test]
+    fn bounds_leave_the_result_bit_for_bit() {
+        let (blobs, _) = blobs(
+            &[[0.0, 0.0], [1.5, 0.5], [0.5, 2.0], [2.0, 2.0]],
+            70,
+            0.8,
+            4,
+        );
+        for (data, name) in [(curves(1000, 1), "curves"), (blobs, "blobs")] {
+            let mut pruned_iterations = 0;
+            for k in 1..=8 {
+                for seed in 0..3 {
+                    let settings = KMeansSettings {
+                        seed,
+                        ..Default::default()
+                    };
+                    let fit = KMeans::fit(&data, k, &settings).unwrap();
+                    assert_eq!(fit, without_bounds(&data, k, &settings), "{name}, k = {k}");
+                    pruned_iterations += fit.iterations();
+                }
+            }
+            // The comparison saw many iterations, where the bounds had samples to skip.
+            assert!(pruned_iterations > 100, "{name}: {pruned_iterations}");
         }
     }
 

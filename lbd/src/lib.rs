@@ -41,6 +41,7 @@ mod gmm;
 mod gmr;
 mod gripper;
 mod kmeans;
+mod kmeans_bounds;
 mod model;
 mod outcome;
 mod parallel;

@@ -8,7 +8,7 @@ use crate::align::{Alignment, AlignmentError, AlignmentMethod, align};
 use crate::criteria::{Criterion, Sweep, sweep_k_reporting};
 use crate::dataset::{Dataset, DatasetLayout};
 use crate::demonstration::Demonstration;
-use crate::em::{EmSettings, fit_gmm, fit_gmm_from};
+use crate::em::{EmSettings, fit_gmm_from, fit_gmm_mixture};
 use crate::gmm::{Gmm, GmmError};
 use crate::gmr::GmrCovariance;
 use crate::gripper::{Grip, GripperEvent};
@@ -433,20 +433,20 @@ fn fill_leave_one_out(
     let errors = map_jobs(&jobs, cores(), |&(row, held_out)| {
         let (data, fold_pca) = &folds[held_out];
         let k = sweep.rows[row].k;
-        let fit = match start {
-            FoldStart::KMeans => fit_gmm(data, k, em)?,
-            FoldStart::FullFit => fit_gmm_from(data, &sweep.fits[row].model, em)?,
+        let model = match start {
+            FoldStart::KMeans => fit_gmm_mixture(data, k, em)?,
+            FoldStart::FullFit => fit_gmm_from(data, &sweep.fits[row].model, em)?.model,
         };
         let demo = &aligned[held_out];
         let error = match fold_pca {
             Some(pca) => {
                 let reduction = Reduction {
                     pca: pca.clone(),
-                    gmm: fit.model,
+                    gmm: model,
                 };
                 reduced_reproduction_error(task, &reduction, demo)?
             }
-            None => reproduction_error(task, &fit.model, demo)?,
+            None => reproduction_error(task, &model, demo)?,
         };
         if folds_left[row].fetch_sub(1, Ordering::AcqRel) == 1 {
             let done = ks_done.fetch_add(1, Ordering::AcqRel) + 1;
