@@ -9,6 +9,7 @@ use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::columns::{centred, column_means};
 use crate::em_pass::{Normalise, Workspace};
 use crate::gmm::{Gmm, GmmError};
 use crate::kmeans::{KMeans, KMeansSettings, check_finite};
@@ -187,12 +188,11 @@ pub(crate) struct Problem {
 
 impl Problem {
     pub(crate) fn new(data: &DMatrix<f64>) -> Self {
-        let offset = data.row_mean().transpose();
-        let mut x = data.clone();
-        for (mut col, o) in x.column_iter_mut().zip(offset.iter()) {
-            col.add_scalar_mut(-o);
+        let offset = column_means(data);
+        Self {
+            x: centred(data, &offset),
+            offset,
         }
-        Self { x, offset }
     }
 
     /// `gmm` with its means moved by `sign * offset`.

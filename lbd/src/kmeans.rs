@@ -12,6 +12,7 @@ use pulp::{Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::columns::{centred, column_means, column_sums};
 use crate::kmeans_bounds::Bounds;
 
 /// Why k-means could not run.
@@ -86,14 +87,11 @@ impl KMeans {
     ) -> Result<Self, KMeansError> {
         check_data(data, k)?;
         // Centred: distances are shift-invariant, and the sums of the centre update lose less.
-        let offset = data.row_mean().transpose();
-        let mut x = data.clone();
-        for (mut col, o) in x.column_iter_mut().zip(offset.iter()) {
-            col.add_scalar_mut(-o);
-        }
+        let offset = column_means(data);
+        let x = centred(data, &offset);
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
         let mut centers = seed_plus_plus(&x, k, &mut rng);
-        let tol = settings.tol * mean_variance(data);
+        let tol = settings.tol * mean_variance(&x);
 
         let n = x.nrows();
         let mut labels = vec![0_usize; n];
@@ -204,26 +202,30 @@ fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), KMeansError> {
 
 /// The first non-finite entry of `data`, as an error.
 pub(crate) fn check_finite(data: &DMatrix<f64>) -> Result<(), KMeansError> {
-    match data.iter().position(|v| !v.is_finite()) {
+    let values = data.as_slice();
+    // Whole chunks without a branch per value first: the data is finite but for a broken file.
+    if values
+        .chunks(256)
+        .all(|chunk| chunk.iter().fold(true, |ok, v| ok & v.is_finite()))
+    {
+        return Ok(());
+    }
+    match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(KMeansError::NonFinite {
             row: i % data.nrows(),
             col: i / data.nrows(),
-            value: data[i],
+            value: values[i],
         }),
     }
 }
 
-fn mean_variance(data: &DMatrix<f64>) -> f64 {
-    let n = data.nrows() as f64;
-    let total: f64 = data
-        .column_iter()
-        .map(|c| {
-            let mean = c.mean();
-            c.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n
-        })
-        .sum();
-    total / data.ncols() as f64
+/// The mean per-dimension variance of the data whose centred form is `x` (the mean of each
+/// column's `Σ (v - mean)² / N`, each centred value the `v - mean` that sum squares).
+fn mean_variance(x: &DMatrix<f64>) -> f64 {
+    let n = x.nrows() as f64;
+    let total: f64 = column_sums(x, |v| v * v).iter().map(|s| s / n).sum();
+    total / x.ncols() as f64
 }
 
 /// Samples per chunk of the sample loops: a chunk's distances stay in L1.
@@ -282,18 +284,16 @@ fn seed_plus_plus(x: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMatrix<f
     let first = rng.random_range(0..n);
     centers.set_column(0, &x.row(first).transpose());
     let mut closest = vec![0.0; n];
-    pulp::Arch::new().dispatch(NearestSoFar {
+    let mut potential = pulp::Arch::new().dispatch(NearestSoFar {
         x,
         candidates: &[first],
         closest: None,
         out: &mut closest,
-    });
+    })[0];
     let mut candidates = Vec::with_capacity(trials);
     let mut candidate_dist = vec![0.0; trials * n];
     for c in 1..k {
-        let potential: f64 = closest.iter().sum();
-        candidates.clear();
-        candidates.extend((0..trials).map(|_| draw_proportional(&closest, potential, rng)));
+        draw_proportional(&closest, potential, trials, rng, &mut candidates);
         let potentials = pulp::Arch::new().dispatch(NearestSoFar {
             x,
             candidates: &candidates,
@@ -310,6 +310,8 @@ fn seed_plus_plus(x: &DMatrix<f64>, k: usize, rng: &mut ChaCha8Rng) -> DMatrix<f
         });
         centers.set_column(c, &x.row(candidates[best]).transpose());
         closest.copy_from_slice(&candidate_dist[best * n..(best + 1) * n]);
+        // `Σ closest`, summed as it was for the winner.
+        potential = potentials[best];
     }
     centers
 }
@@ -347,11 +349,7 @@ impl WithSimd for NearestSoFar<'_> {
         let mut potentials = vec![0.0; candidates.len()];
         for start in (0..n).step_by(SCORE_SLICE) {
             let end = (start + SCORE_SLICE).min(n);
-            for ((point, column), potential) in points
-                .iter()
-                .zip(out.chunks_exact_mut(n))
-                .zip(&mut potentials)
-            {
+            for (point, column) in points.iter().zip(out.chunks_exact_mut(n)) {
                 let slice = &mut column[start..end];
                 squared_distances(simd, x, start, point, slice);
                 if let Some(closest) = closest {
@@ -359,8 +357,12 @@ impl WithSimd for NearestSoFar<'_> {
                         *d = d.min(c);
                     }
                 }
-                for &d in slice.iter() {
-                    *potential += d;
+            }
+            // Each candidate's sum in sample order, the candidates' chains of additions side by
+            // side.
+            for i in start..end {
+                for (potential, column) in potentials.iter_mut().zip(out.chunks_exact(n)) {
+                    *potential += column[i];
                 }
             }
         }
@@ -368,21 +370,40 @@ impl WithSimd for NearestSoFar<'_> {
     }
 }
 
-/// An index drawn with probability `weights[i] / total`; uniform when all weights are zero.
-fn draw_proportional(weights: &[f64], total: f64, rng: &mut ChaCha8Rng) -> usize {
+/// `count` indices into `out`, each drawn with probability `weights[i] / total` (uniform when
+/// all weights are zero), one after the other from `rng`. The draws share one running sum of the
+/// weights: each is the first index where it passes its target.
+fn draw_proportional(
+    weights: &[f64],
+    total: f64,
+    count: usize,
+    rng: &mut ChaCha8Rng,
+    out: &mut Vec<usize>,
+) {
+    out.clear();
     if total <= 0.0 {
-        return rng.random_range(0..weights.len());
+        out.extend((0..count).map(|_| rng.random_range(0..weights.len())));
+        return;
     }
-    let target = rng.random::<f64>() * total;
+    let targets: Vec<f64> = (0..count).map(|_| rng.random::<f64>() * total).collect();
+    // Rounding may leave the running sum just below a target: the last sample with weight.
+    let last = weights.iter().rposition(|w| *w > 0.0).unwrap_or(0);
+    out.resize(count, last);
+    let mut left = count;
+    let mut drawn = vec![false; count];
     let mut acc = 0.0;
     for (i, w) in weights.iter().enumerate() {
         acc += w;
-        if acc > target {
-            return i;
+        for ((target, index), done) in targets.iter().zip(out.iter_mut()).zip(&mut drawn) {
+            if !*done && acc > *target {
+                (*index, *done) = (i, true);
+                left -= 1;
+            }
+        }
+        if left == 0 {
+            break;
         }
     }
-    // Rounding left `acc` just below `target`: the last sample with weight.
-    weights.iter().rposition(|w| *w > 0.0).unwrap_or(0)
 }
 
 /// Labels each sample with its nearest centre (the first on ties), records that squared
@@ -405,6 +426,26 @@ struct Assigned {
     changed: bool,
     /// Some samples were left alone: their distances are to earlier centres.
     skipped: bool,
+}
+
+/// Whether the bounds say every sample of the tile `range` keeps its label: vector by vector
+/// when they all have one label (most tiles: the samples are consecutive in time).
+#[inline(always)]
+fn tile_stays<S: Simd>(
+    simd: S,
+    bounds: &mut Bounds,
+    range: std::ops::Range<usize>,
+    labels: &[usize],
+) -> bool {
+    let label = labels[range.start];
+    if labels[range.clone()]
+        .iter()
+        .fold(true, |same, &l| same & (l == label))
+    {
+        bounds.all_stay_with(simd, range, label)
+    } else {
+        bounds.all_stay(range, labels)
+    }
 }
 
 /// Whether some cluster of `0..k` has no sample.
@@ -447,7 +488,7 @@ impl WithSimd for Assign<'_> {
             // `squared_distances`.
             for t in 0..full / tile {
                 let first = start + t * tile;
-                if prune && bounds.all_stay(first..first + tile, labels) {
+                if prune && tile_stays(simd, bounds, first..first + tile, labels) {
                     done.skipped = true;
                     continue;
                 }
@@ -709,7 +750,7 @@ mod tests {
             col.add_scalar_mut(-o);
         }
         let mut centers = seed_plus_plus(&x, k, &mut ChaCha8Rng::seed_from_u64(settings.seed));
-        let tol = settings.tol * mean_variance(data);
+        let tol = settings.tol * mean_variance(&x);
         let (mut labels, mut distances) = (vec![0; x.nrows()], vec![0.0; x.nrows()]);
         let mut bounds = Bounds::new(&x, k);
         let mut assign = |centers: &DMatrix<f64>, labels: &mut [usize], distances: &mut [f64]| {

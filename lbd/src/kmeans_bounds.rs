@@ -13,6 +13,7 @@
 //! nearest centre is the same, and no tie is skipped.
 
 use nalgebra::DMatrix;
+use pulp::Simd;
 
 /// Relative margin of the skip test.
 const MARGIN: f64 = 1e-8;
@@ -45,8 +46,8 @@ impl Bounds {
     pub(crate) fn new(x: &DMatrix<f64>, k: usize) -> Self {
         let n = x.nrows();
         let mut norms = vec![0.0_f64; n];
-        for column in x.column_iter() {
-            for (s, v) in norms.iter_mut().zip(column.iter()) {
+        for column in x.as_slice().chunks_exact(n.max(1)) {
+            for (s, v) in norms.iter_mut().zip(column) {
                 *s += v * v;
             }
         }
@@ -94,6 +95,46 @@ impl Bounds {
         }
     }
 
+    /// The drift of the nearest centre other than `label`, at most.
+    #[inline(always)]
+    fn others_drift(&self, label: usize) -> f64 {
+        if label == self.fastest {
+            self.second_farthest
+        } else {
+            self.farthest
+        }
+    }
+
+    /// [`Self::all_stay`] for samples `range` that all have the label `label`, a whole number of
+    /// `simd`'s vectors: the same arithmetic, vector by vector.
+    #[inline(always)]
+    pub(crate) fn all_stay_with<S: Simd>(
+        &mut self,
+        simd: S,
+        range: std::ops::Range<usize>,
+        label: usize,
+    ) -> bool {
+        let drift = simd.splat_f64s(self.drift[label]);
+        let others = simd.splat_f64s(self.others_drift(label));
+        let gap = simd.splat_f64s(self.half_gap[label]);
+        let (widen, narrow) = (simd.splat_f64s(1.0 + MARGIN), simd.splat_f64s(1.0 - MARGIN));
+        let slack = simd.splat_f64s(self.slack);
+        let (upper, _) = S::as_mut_simd_f64s(&mut self.upper[range.clone()]);
+        let (lower, _) = S::as_mut_simd_f64s(&mut self.lower[range]);
+        let one = simd.splat_f64s(1.0);
+        let mut stays = one;
+        for (u, l) in upper.iter_mut().zip(lower.iter_mut()) {
+            *u = simd.add_f64s(*u, drift);
+            *l = simd.sub_f64s(*l, others);
+            let below_gap = simd.less_than_f64s(*l, gap);
+            let bound = simd.select_f64s(below_gap, gap, *l);
+            let reach = simd.add_f64s(simd.mul_f64s(*u, widen), slack);
+            let clear = simd.less_than_f64s(reach, simd.mul_f64s(bound, narrow));
+            stays = simd.select_f64s(clear, stays, simd.splat_f64s(0.0));
+        }
+        simd.reduce_min_f64s(stays) == 1.0
+    }
+
     /// Moves the bounds of the samples `range` (labelled by `labels`) by the last drifts, and
     /// says whether every one of them is sure to keep its label.
     #[inline(always)]
@@ -101,11 +142,7 @@ impl Bounds {
         let mut all = true;
         for i in range {
             let label = labels[i];
-            let others = if label == self.fastest {
-                self.second_farthest
-            } else {
-                self.farthest
-            };
+            let others = self.others_drift(label);
             let upper = self.upper[i] + self.drift[label];
             let lower = self.lower[i] - others;
             self.upper[i] = upper;

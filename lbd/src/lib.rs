@@ -28,6 +28,7 @@
 
 mod align;
 mod atomic_file;
+mod columns;
 mod controller;
 mod criteria;
 mod dataset;
