@@ -28,6 +28,7 @@
 
 mod align;
 mod atomic_file;
+mod columns;
 mod controller;
 mod criteria;
 mod dataset;
@@ -41,6 +42,7 @@ mod gmm;
 mod gmr;
 mod gripper;
 mod kmeans;
+mod kmeans_bounds;
 mod model;
 mod outcome;
 mod parallel;
