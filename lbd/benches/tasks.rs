@@ -8,8 +8,8 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use embody_lbd::{
-    AlignmentMethod, Demonstration, Grip, KChoice, Model, ReproductionPolicy, ReproductionSettings,
-    SyntheticSettings, SyntheticTask, Task, TrainingSettings, train,
+    AlignmentMethod, Demonstration, Grip, HandState, KChoice, Model, ReproductionPolicy,
+    ReproductionSettings, SyntheticSettings, SyntheticTask, Task, TrainingSettings, train,
 };
 use nalgebra::Point3;
 use rand::SeedableRng;
@@ -19,7 +19,8 @@ struct Case {
     name: &'static str,
     demos: Vec<Demonstration>,
     settings: TrainingSettings,
-    start: Point3<f64>,
+    /// Each arm's start.
+    starts: Vec<Point3<f64>>,
     frames: Vec<Point3<f64>>,
 }
 
@@ -46,7 +47,13 @@ fn cases() -> Vec<Case> {
         sample_rate_hz: 25.0,
         ..SyntheticTask::stack(read("stack.toml"))
     };
-    let (start, frames) = stack.random_setup(&mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+    let (starts, frames) = stack.random_setup(&mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+    let handover = SyntheticTask {
+        sample_rate_hz: 25.0,
+        ..SyntheticTask::handover(read("handover.toml"))
+    };
+    let (handover_starts, handover_frames) =
+        handover.random_setup(&mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
     let panic = |e: &dyn std::fmt::Display| -> ! { panic!("{e}") };
     vec![
         Case {
@@ -54,15 +61,23 @@ fn cases() -> Vec<Case> {
             demos: grab.demonstrations().unwrap_or_else(|e| panic(&e)),
             // K = 6, as the other lbd benches; the stack's K = 16, as its test.
             settings: settings(read("grab-and-place.toml"), 6),
-            start: setup.start,
+            starts: vec![setup.start],
             frames: vec![setup.object, setup.goal],
         },
         Case {
             name: "stack",
             demos: stack.generate().unwrap_or_else(|e| panic(&e)),
             settings: settings(stack.task.clone(), 16),
-            start,
+            starts,
             frames,
+        },
+        Case {
+            name: "handover",
+            demos: handover.generate().unwrap_or_else(|e| panic(&e)),
+            // K = 16, as its test.
+            settings: settings(handover.task.clone(), 16),
+            starts: handover_starts,
+            frames: handover_frames,
         },
     ]
 }
@@ -91,18 +106,39 @@ fn benches(c: &mut Criterion) {
             .unwrap_or_else(|e| panic!("{e}"))
             .model;
         let mut step_policy = policy(&model, &case.frames);
-        let (mut hand, mut grip) = (case.start, Grip::Open);
+        let resting = |starts: &[Point3<f64>]| -> Vec<HandState> {
+            starts
+                .iter()
+                .map(|&hand_in_base| HandState {
+                    hand_in_base,
+                    grip: Grip::Open,
+                })
+                .collect()
+        };
+        let mut arms = resting(&case.starts);
         c.bench_function(&format!("task_{}/step", case.name), |b| {
             b.iter(|| {
-                let step = step_policy
-                    .step(hand, grip)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                (hand, grip) = (step.target.position, step.grip);
-                if step.finished {
+                // One arm through the one-arm step (no allocation), two through `step_arms`.
+                let finished = if let [arm] = arms.as_mut_slice() {
+                    let step = step_policy
+                        .step(arm.hand_in_base, arm.grip)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    (arm.hand_in_base, arm.grip) = (step.target.position, step.grip);
+                    step.finished
+                } else {
+                    let step = step_policy
+                        .step_arms(&arms)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    for (arm, command) in arms.iter_mut().zip(&step.arms) {
+                        (arm.hand_in_base, arm.grip) = (command.target.position, command.grip);
+                    }
+                    step.finished
+                };
+                if finished {
                     step_policy = policy(&model, &case.frames);
-                    (hand, grip) = (case.start, Grip::Open);
+                    arms = resting(&case.starts);
                 }
-                step
+                finished
             })
         });
     }

@@ -1,5 +1,15 @@
 //! Dataset completion: aligned demonstrations become one matrix of joint samples
 //! `[t, x_s, x_o, x_f, x_g]`, with the hand seen from each task frame.
+//!
+//! A task of two arms has one dataset over both: `[t, arm 1's relations, arm 2's relations,
+//! arm 1's gripper, arm 2's gripper]` (M = 21 for the handover). One mixture over both arms,
+//! rather than one per arm with a shared time input, because its components cut the time axis
+//! into phases that both arms share: the handover's "right holds still while the left closes" is
+//! one phase of one component for both hands, where two mixtures would each place their own phase
+//! boundaries and could drift apart around the handover. The regression from time alone gives
+//! each arm the same marginal either way; what one mixture adds is the common segmentation, at
+//! the price of larger covariances (21 x 21 against two of 11 x 11), which EM fits at the sample
+//! counts of a few demonstrations.
 
 use std::ops::Range;
 
@@ -26,13 +36,28 @@ pub struct TaskFrame {
 }
 
 /// Which column of the dataset holds what.
+///
+/// `frames` and `grip` are the first arm's (the only one of a one-arm task, whose files have
+/// nothing else); a second arm's are in `more_arms`.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct DatasetLayout {
     /// Column of the time input (the step index).
     pub time: usize,
-    /// The task frames, the hand path (origin at zero) first.
+    /// The first arm's task frames, its hand path (origin at zero) first.
     pub frames: Vec<TaskFrame>,
-    /// Column of the gripper state (0 open, 1 closed).
+    /// Column of the first arm's gripper state (0 open, 1 closed).
+    pub grip: usize,
+    /// Every further arm's frames and gripper, in the task's order of arms.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub more_arms: Vec<ArmLayout>,
+}
+
+/// The columns of one arm after the first: its frames (its hand path first) and its gripper.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ArmLayout {
+    /// The arm's task frames, its hand path (origin at zero) first.
+    pub frames: Vec<TaskFrame>,
+    /// Column of its gripper state.
     pub grip: usize,
 }
 
@@ -42,32 +67,99 @@ impl DatasetLayout {
         Self::for_task(&Task::grab_and_place())
     }
 
-    /// The layout of `task`'s dataset: time, then the hand as seen in each relation the
-    /// controller weighs (the hand path first, named `hand`; then each frame by its label), then
-    /// the gripper.
+    /// The layout of `task`'s dataset: time, then each arm's hand as seen in each relation the
+    /// controller weighs (its hand path first, named `hand`; then each frame by its label), then
+    /// each arm's gripper. In a task of two arms the frames' names start with the arm's
+    /// (`right hand`, `left handover`).
     pub fn for_task(task: &Task) -> Self {
-        let labels = std::iter::once(HAND_PATH_NAME.to_owned()).chain(
-            task.relation_frames()
-                .into_iter()
-                .map(|f| task.frames()[f].label.clone()),
-        );
-        let frames: Vec<TaskFrame> = labels
+        let arms = task.arms();
+        let mut column = 1;
+        let mut arm_frames: Vec<Vec<TaskFrame>> = Vec::with_capacity(arms.len());
+        for (a, arm) in arms.iter().enumerate() {
+            let labels = std::iter::once(HAND_PATH_NAME.to_owned()).chain(
+                task.relation_frames(a)
+                    .into_iter()
+                    .map(|f| task.frames()[f].label.clone()),
+            );
+            let frames = labels
+                .map(|label| {
+                    let name = if arms.len() > 1 {
+                        format!("{} {label}", arm.name.as_str())
+                    } else {
+                        label
+                    };
+                    column += 3;
+                    TaskFrame {
+                        name,
+                        column: column - 3,
+                    }
+                })
+                .collect();
+            arm_frames.push(frames);
+        }
+        let mut arm_layouts = arm_frames
+            .into_iter()
             .enumerate()
-            .map(|(i, name)| TaskFrame {
-                name,
-                column: 1 + 3 * i,
-            })
-            .collect();
+            .map(|(a, frames)| ArmLayout {
+                frames,
+                grip: column + a,
+            });
+        // `Task::new` refuses a task without an arm.
+        let first = arm_layouts.next().unwrap_or(ArmLayout {
+            frames: Vec::new(),
+            grip: column,
+        });
         Self {
             time: 0,
-            grip: 1 + 3 * frames.len(),
-            frames,
+            frames: first.frames,
+            grip: first.grip,
+            more_arms: arm_layouts.collect(),
         }
+    }
+
+    /// Number of arms.
+    pub fn arm_count(&self) -> usize {
+        1 + self.more_arms.len()
+    }
+
+    /// Arm `arm`'s frames, its hand path first.
+    ///
+    /// # Panics
+    /// If `arm >= self.arm_count()`.
+    pub fn arm_frames(&self, arm: usize) -> &[TaskFrame] {
+        match arm {
+            0 => &self.frames,
+            _ => &self.more_arms[arm - 1].frames,
+        }
+    }
+
+    /// Arm `arm`'s gripper column.
+    ///
+    /// # Panics
+    /// If `arm >= self.arm_count()`.
+    pub fn arm_grip(&self, arm: usize) -> usize {
+        match arm {
+            0 => self.grip,
+            _ => self.more_arms[arm - 1].grip,
+        }
+    }
+
+    /// Every arm's frames, arm after arm: the order the regression's outputs and a
+    /// [`crate::TaskRegression`]'s frames take.
+    pub fn all_frames(&self) -> impl Iterator<Item = &TaskFrame> {
+        (0..self.arm_count()).flat_map(|a| self.arm_frames(a))
+    }
+
+    /// The columns of every arm's frames, three each, arm after arm.
+    pub fn spatial_columns(&self) -> Vec<usize> {
+        self.all_frames()
+            .flat_map(|f| [f.column, f.column + 1, f.column + 2])
+            .collect()
     }
 
     /// Number of dimensions M.
     pub fn dimension(&self) -> usize {
-        1 + 3 * self.frames.len() + 1
+        1 + 3 * self.all_frames().count() + self.arm_count()
     }
 
     /// Checks that the time, the gripper and every frame's three columns each hold their own
@@ -85,7 +177,18 @@ impl DatasetLayout {
                 .iter()
                 .enumerate()
                 .map(|(f, frame)| (format!("frames[{f}].column"), frame.column, 3)),
-        );
+        )
+        .chain(self.more_arms.iter().enumerate().flat_map(|(a, arm)| {
+            std::iter::once((format!("more_arms[{a}].grip"), arm.grip, 1)).chain(
+                arm.frames.iter().enumerate().map(move |(f, frame)| {
+                    (
+                        format!("more_arms[{a}].frames[{f}].column"),
+                        frame.column,
+                        3,
+                    )
+                }),
+            )
+        }));
         for (field, index, width) in fields {
             let Some(slots) = index
                 .checked_add(width)
@@ -113,30 +216,45 @@ impl DatasetLayout {
     }
 
     /// A name for each dimension, in column order (`t`, `x_s_x`, …, `x_g`): the hand path is
-    /// `x_s`, the thesis's object and box `x_o` and `x_f`, any other frame `x_<label>`.
+    /// `x_s`, the thesis's object and box `x_o` and `x_f`, any other frame `x_<label>`. With two
+    /// arms every frame goes by its name (`x_right_hand_x`, `x_left_handover_y`) and each
+    /// gripper by its arm's hand path (`x_right_hand_g`).
     ///
     /// # Panics
     /// If the layout does not [`validate`](Self::validate).
     pub fn dimension_names(&self) -> Vec<String> {
         let mut names = vec![String::new(); self.dimension()];
         names[self.time] = "t".into();
-        names[self.grip] = "x_g".into();
-        for (f, frame) in self.frames.iter().enumerate() {
-            // The thesis's names for its three frames; any other frame goes by its own.
-            let tag = match (f, frame.name.as_str()) {
-                (0, _) => "s".to_owned(),
-                (1, "object") => "o".to_owned(),
-                (2, "box") => "f".to_owned(),
-                (_, name) => name.to_owned(),
-            };
-            for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-                names[frame.column + k] = format!("x_{tag}_{axis}");
+        let tag_of = |name: &str| name.replace(' ', "_");
+        if self.more_arms.is_empty() {
+            names[self.grip] = "x_g".into();
+        }
+        for a in 0..self.arm_count() {
+            let frames = self.arm_frames(a);
+            if !self.more_arms.is_empty()
+                && let Some(hand) = frames.first()
+            {
+                names[self.arm_grip(a)] = format!("x_{}_g", tag_of(&hand.name));
+            }
+            for (f, frame) in frames.iter().enumerate() {
+                // The thesis's names for its three frames; any other frame goes by its own.
+                let tag = match (self.more_arms.is_empty(), f, frame.name.as_str()) {
+                    (false, _, name) => tag_of(name),
+                    (true, 0, _) => "s".to_owned(),
+                    (true, 1, "object") => "o".to_owned(),
+                    (true, 2, "box") => "f".to_owned(),
+                    (true, _, name) => name.to_owned(),
+                };
+                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                    names[frame.column + k] = format!("x_{tag}_{axis}");
+                }
             }
         }
         names
     }
 
-    /// The dataset columns of the given frames (indices into [`Self::frames`]), three each.
+    /// The dataset columns of the given frames of the first arm (indices into [`Self::frames`]),
+    /// three each.
     pub fn frame_columns(&self, frames: impl IntoIterator<Item = usize>) -> Vec<usize> {
         frames
             .into_iter()
@@ -200,26 +318,34 @@ impl Dataset {
     /// position is added as seen from each frame of the task's relations (`x_i = x_s - p_i`).
     pub fn complete_for(task: &Task, aligned: &[Demonstration]) -> Self {
         let layout = DatasetLayout::for_task(task);
-        let relation_frames = task.relation_frames();
+        let arms = layout.arm_count();
+        let relation_frames: Vec<Vec<usize>> = (0..arms).map(|a| task.relation_frames(a)).collect();
         let n: usize = aligned.iter().map(Demonstration::len).sum();
         let mut samples = DMatrix::zeros(n, layout.dimension());
         let mut demonstrations = Vec::with_capacity(aligned.len());
         let mut row = 0;
         for demo in aligned {
-            let origins: Vec<Point3<f64>> = std::iter::once(Point3::origin())
-                .chain(relation_frames.iter().map(|&f| demo.frame_in_base(f)))
+            let origins: Vec<Vec<Point3<f64>>> = relation_frames
+                .iter()
+                .map(|frames| {
+                    std::iter::once(Point3::origin())
+                        .chain(frames.iter().map(|&f| demo.frame_in_base(f)))
+                        .collect()
+                })
                 .collect();
             demonstrations.push(row..row + demo.len());
             for i in 0..demo.len() {
-                let hand = demo.hand_in_base(i);
                 samples[(row, layout.time)] = i as f64;
-                for (frame, origin) in layout.frames.iter().zip(&origins) {
-                    let relative = hand - origin;
-                    for k in 0..3 {
-                        samples[(row, frame.column + k)] = relative[k];
+                for (a, origins) in origins.iter().enumerate() {
+                    let hand = demo.arm_hand_in_base(a, i);
+                    for (frame, origin) in layout.arm_frames(a).iter().zip(origins) {
+                        let relative = hand - origin;
+                        for k in 0..3 {
+                            samples[(row, frame.column + k)] = relative[k];
+                        }
                     }
+                    samples[(row, layout.arm_grip(a))] = demo.arm_grip(a, i);
                 }
-                samples[(row, layout.grip)] = demo.grip(i);
                 row += 1;
             }
         }

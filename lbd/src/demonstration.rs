@@ -52,8 +52,8 @@ pub struct Demonstration {
 /// Where the task's columns sit in `values`.
 #[derive(Clone, Debug, PartialEq)]
 struct Layout {
-    hand: [usize; 3],
-    grip: usize,
+    /// Each arm's hand position and gripper columns, in the task's order.
+    arms: Vec<([usize; 3], usize)>,
     /// Each task frame's three columns, in the task's order.
     frames: Vec<[usize; 3]>,
 }
@@ -155,10 +155,13 @@ impl Layout {
     fn of(task: &Task, columns: &[String]) -> Result<Self, DemonstrationError> {
         let idx = |n: &String| find(columns, n);
         let three = |[x, y, z]: &[String; 3]| Ok([idx(x)?, idx(y)?, idx(z)?]);
-        let (hand, grip) = task.arm_columns();
         Ok(Self {
-            hand: three(&hand)?,
-            grip: idx(&grip)?,
+            arms: (0..task.arms().len())
+                .map(|a| {
+                    let (hand, grip) = task.arm_columns(a);
+                    Ok((three(&hand)?, idx(&grip)?))
+                })
+                .collect::<Result<_, DemonstrationError>>()?,
             frames: task
                 .frame_columns()
                 .iter()
@@ -258,9 +261,12 @@ impl Demonstration {
                 });
             }
         }
-        let Layout { hand, grip, frames } = &self.layout;
+        let Layout { arms, frames } = &self.layout;
         let frame_columns = || frames.iter().flatten().copied();
-        for c in hand.iter().copied().chain([*grip]).chain(frame_columns()) {
+        let arm_columns = arms
+            .iter()
+            .flat_map(|(hand, grip)| hand.iter().copied().chain([*grip]));
+        for c in arm_columns.chain(frame_columns()) {
             let values = self.values.column(c);
             if let Some(sample) = values.iter().position(|v| v.abs() > VALUE_LIMIT) {
                 return Err(DemonstrationError::OutOfRange {
@@ -332,20 +338,41 @@ impl Demonstration {
         )
     }
 
-    /// The hand position at `sample` in the base frame.
+    /// The first arm's hand position at `sample` in the base frame.
     ///
     /// # Panics
     /// If `sample >= self.len()`.
     pub fn hand_in_base(&self, sample: usize) -> Point3<f64> {
-        self.point(sample, self.layout.hand)
+        self.arm_hand_in_base(0, sample)
     }
 
-    /// The gripper state at `sample`: 0 open, 1 closed.
+    /// The first arm's gripper state at `sample`: 0 open, 1 closed.
     ///
     /// # Panics
     /// If `sample >= self.len()`.
     pub fn grip(&self, sample: usize) -> f64 {
-        self.values[(sample, self.layout.grip)]
+        self.arm_grip(0, sample)
+    }
+
+    /// Number of arms.
+    pub fn arm_count(&self) -> usize {
+        self.layout.arms.len()
+    }
+
+    /// Arm `arm`'s hand position (in the task's order of arms) at `sample` in the base frame.
+    ///
+    /// # Panics
+    /// If `arm >= self.arm_count()` or `sample >= self.len()`.
+    pub fn arm_hand_in_base(&self, arm: usize, sample: usize) -> Point3<f64> {
+        self.point(sample, self.layout.arms[arm].0)
+    }
+
+    /// Arm `arm`'s gripper state at `sample`: 0 open, 1 closed.
+    ///
+    /// # Panics
+    /// If `arm >= self.arm_count()` or `sample >= self.len()`.
+    pub fn arm_grip(&self, arm: usize, sample: usize) -> f64 {
+        self.values[(sample, self.layout.arms[arm].1)]
     }
 
     /// Whether this is a demonstration of `task`: its columns are where `task` has them.

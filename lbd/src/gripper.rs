@@ -190,13 +190,7 @@ impl GripperPolicy {
         hand_in_base: &Point3<f64>,
         frames_in_base: &[Point3<f64>],
     ) -> f64 {
-        while self
-            .events
-            .get(self.next)
-            .is_some_and(|e| e.result == current)
-        {
-            self.next += 1;
-        }
+        self.passed(current);
         let Some(event) = self.events.get(self.next) else {
             return current.as_value();
         };
@@ -210,6 +204,19 @@ impl GripperPolicy {
         }
     }
 
+    /// How many of the events a gripper `current`ly in that state has passed: it passes those
+    /// its state shows done.
+    pub fn passed(&mut self, current: Grip) -> usize {
+        while self
+            .events
+            .get(self.next)
+            .is_some_and(|e| e.result == current)
+        {
+            self.next += 1;
+        }
+        self.next
+    }
+
     /// The target and the command that follows from it through `hysteresis`.
     pub fn command(
         &mut self,
@@ -220,6 +227,46 @@ impl GripperPolicy {
     ) -> (f64, Grip) {
         let target = self.target(current, hand_in_base, frames_in_base);
         (target, hysteresis.next(current, target))
+    }
+}
+
+/// The order of a task's events across its arms, as the demonstrations did them: an arm's event
+/// waits until the other arms have done every event that came before it. Where the hand is says
+/// what an event is, not when: at the handover point the right hand is where it releases from the
+/// moment it arrives, and only the left's grasp, done, says that it may let go.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EventOrder {
+    /// Per arm, per event of it: how many events of each arm come before it.
+    before: Vec<Vec<Vec<usize>>>,
+}
+
+impl EventOrder {
+    /// The order of `order` (for each event in turn, the index of its arm) over `arms` arms.
+    pub fn new(order: &[usize], arms: usize) -> Self {
+        let mut before = vec![Vec::new(); arms];
+        let mut done = vec![0; arms];
+        for &arm in order {
+            if let Some(events) = before.get_mut(arm) {
+                events.push(done.clone());
+                done[arm] += 1;
+            }
+        }
+        Self { before }
+    }
+
+    /// Whether event `event` of arm `arm` may happen with each arm having passed `passed[b]` of
+    /// its events; an event the order does not list waits for nothing.
+    pub fn allows(&self, arm: usize, event: usize, passed: &[usize]) -> bool {
+        self.before
+            .get(arm)
+            .and_then(|events| events.get(event))
+            .is_none_or(|needed| {
+                needed
+                    .iter()
+                    .zip(passed)
+                    .enumerate()
+                    .all(|(b, (&need, &done))| b == arm || done >= need)
+            })
     }
 }
 
@@ -281,6 +328,30 @@ mod tests {
         // A gripper that starts closed waits for the release.
         let mut closed = policy();
         assert!(closed.target(Grip::Closed, &goal, &frames) < 1e-12);
+    }
+
+    #[test]
+    fn an_event_waits_for_the_other_arms_events_before_it() {
+        // The handover: right closes, left closes, right opens, left opens.
+        let order = EventOrder::new(&[0, 1, 0, 1], 2);
+        assert!(order.allows(0, 0, &[0, 0]));
+        assert!(
+            !order.allows(1, 0, &[0, 0]),
+            "the left waits for the right's grasp"
+        );
+        assert!(order.allows(1, 0, &[1, 0]));
+        assert!(
+            !order.allows(0, 1, &[1, 0]),
+            "the right keeps it until the left holds it"
+        );
+        assert!(order.allows(0, 1, &[1, 1]));
+        assert!(!order.allows(1, 1, &[1, 1]) && order.allows(1, 1, &[2, 1]));
+        assert!(
+            order.allows(0, 2, &[2, 2]),
+            "past the last event nothing waits"
+        );
+        let one_arm = EventOrder::new(&[0, 0], 1);
+        assert!(one_arm.allows(0, 1, &[1]));
     }
 
     #[test]

@@ -59,7 +59,7 @@ pub use align::{
 pub use atomic_file::write_atomically;
 pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
 pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_on, sweep_k_reporting};
-pub use dataset::{Dataset, DatasetLayout, LayoutError, TaskFrame};
+pub use dataset::{ArmLayout, Dataset, DatasetLayout, LayoutError, TaskFrame};
 pub use demonstration::{
     Demonstration, DemonstrationError, MIN_SAMPLES, REQUIRED_COLUMNS, TIME_COLUMN, VALUE_LIMIT,
 };
@@ -78,15 +78,16 @@ pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use gripper::{
-    Grip, GripperControl, GripperEvent, GripperHysteresis, GripperPolicy, TaskGripperEvent,
+    EventOrder, Grip, GripperControl, GripperEvent, GripperHysteresis, GripperPolicy,
+    TaskGripperEvent,
 };
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
-pub use outcome::{EventsOutcome, ReproductionOutcome};
+pub use outcome::{ArmsOutcome, EventsOutcome, ReproductionOutcome};
 pub use pca::{DEFAULT_EXPLAINED_VARIANCE, PcaError, PcaSettings, Reduction, SpatialPca};
 pub use policy::{
-    ReproductionError, ReproductionPolicy, ReproductionSettings, ReproductionStep, TaskRegression,
-    TimeScaling, reproduce_ideal,
+    ArmStep, HandState, ReproductionError, ReproductionPolicy, ReproductionSettings,
+    ReproductionStep, TaskRegression, TaskStep, TimeScaling, reproduce_ideal, reproduce_ideal_arms,
 };
 pub use reduced_gmr::{ReducedGmr, ReducedPrediction};
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};

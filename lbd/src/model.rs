@@ -12,7 +12,7 @@ use crate::dataset::DatasetLayout;
 use crate::gmm::{Gmm, GmmError};
 use crate::gripper::{GripperEvent, GripperPolicy, TaskGripperEvent};
 use crate::pca::{Reduction, SpatialPca};
-use crate::task::Task;
+use crate::task::{ArmName, Task};
 
 /// The `format` field of every model file.
 pub const MODEL_FORMAT: &str = "embody-lbd-model";
@@ -69,8 +69,13 @@ pub struct Model {
     /// The reduced space the mixture was fitted in, when training reduced the spatial columns;
     /// reproduction then regresses there. `None` in files that do not name one.
     pub reduction: Option<Reduction>,
-    /// Where the demonstrations did each of the task's gripper events, in the task's order.
+    /// Where the demonstrations did each of the task's gripper events, in the task's order: the
+    /// first arm's, then the second's.
     pub gripper: Vec<GripperEvent>,
+    /// The order the demonstrations did the events in across arms: for each, in turn, the arm
+    /// (an index into the task's arms) whose next event it was. All zeros for one arm; a file
+    /// stores it only for two.
+    pub event_order: Vec<usize>,
     /// The choice of K.
     pub selection: KSelection,
     /// Samples per aligned demonstration: the time input runs from 0 to this minus one.
@@ -119,6 +124,9 @@ struct StoredModel {
     /// Any other task's events.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     gripper_events: Vec<GripperEvent>,
+    /// A task of two arms: which arm's event came when.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    event_order: Vec<ArmName>,
     /// The mixture as fitted: over the reduced space when `reduction` is present.
     gmm: StoredGmm,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -169,14 +177,23 @@ pub enum ModelFileError {
 }
 
 impl Model {
-    /// The gripper policy of the task's events, waiting for the first.
+    /// The gripper policy of the first arm's events, waiting for the first.
     pub fn gripper_policy(&self) -> GripperPolicy {
-        let arm = self.task.arm();
-        let events = arm
+        self.arm_gripper_policy(0)
+    }
+
+    /// The gripper policy of arm `arm`'s events (in the task's order of arms), waiting for the
+    /// first.
+    ///
+    /// # Panics
+    /// If the task has no arm `arm`.
+    pub fn arm_gripper_policy(&self, arm: usize) -> GripperPolicy {
+        let before: usize = self.task.arms()[..arm].iter().map(|a| a.events.len()).sum();
+        let events = self.task.arms()[arm]
             .events
             .iter()
-            .zip(self.task.event_frames())
-            .zip(&self.gripper)
+            .zip(self.task.event_frames(arm))
+            .zip(&self.gripper[before..])
             .map(|((event, frame), place)| TaskGripperEvent {
                 result: event.grip.result(),
                 frame,
@@ -196,6 +213,15 @@ impl Model {
             }
             _ => (Some(self.task.clone()), None, self.gripper.clone()),
         };
+        let arms = self.task.arms();
+        let event_order = if arms.len() > 1 {
+            self.event_order
+                .iter()
+                .filter_map(|&a| arms.get(a).map(|arm| arm.name))
+                .collect()
+        } else {
+            Vec::new()
+        };
         let stored = StoredModel {
             format: MODEL_FORMAT.into(),
             version: MODEL_VERSION,
@@ -207,6 +233,7 @@ impl Model {
             selection: self.selection.clone(),
             gripper,
             gripper_events,
+            event_order,
             gmm: StoredGmm {
                 weights: gmm.weights().iter().copied().collect(),
                 means: gmm
@@ -291,14 +318,18 @@ impl Model {
                 return inconsistent("both `gripper` and `gripper_events` are given".into());
             }
         };
-        if gripper.len() != task.arm().events.len() {
+        if gripper.len() != task.event_count() {
             return inconsistent(format!(
                 "{} gripper events stored, the task `{}` has {}",
                 gripper.len(),
                 task.name(),
-                task.arm().events.len()
+                task.event_count()
             ));
         }
+        let event_order = match event_order_of(&task, &stored.event_order) {
+            Ok(order) => order,
+            Err(message) => return inconsistent(message),
+        };
         if stored.aligned_length < 2
             || !(stored.sample_period_s.is_finite() && stored.sample_period_s > 0.0)
         {
@@ -367,12 +398,47 @@ impl Model {
             gmm,
             reduction,
             gripper,
+            event_order,
             selection: stored.selection,
             aligned_length: stored.aligned_length,
             sample_period_s: stored.sample_period_s,
             provenance: stored.provenance,
         })
     }
+}
+
+/// A stored order of events across arms as arm indices, checked against the task: every arm's
+/// events, each once. A one-arm task stores none.
+fn event_order_of(task: &Task, stored: &[ArmName]) -> Result<Vec<usize>, String> {
+    let arms = task.arms();
+    if arms.len() == 1 {
+        if !stored.is_empty() {
+            return Err("`event_order` is given for a task of one arm".into());
+        }
+        return Ok(vec![0; task.event_count()]);
+    }
+    let order = stored
+        .iter()
+        .map(|name| {
+            arms.iter().position(|a| a.name == *name).ok_or_else(|| {
+                format!(
+                    "`event_order` names the arm `{}`, not one of the task's",
+                    name.as_str()
+                )
+            })
+        })
+        .collect::<Result<Vec<usize>, String>>()?;
+    for (a, arm) in arms.iter().enumerate() {
+        let count = order.iter().filter(|&&o| o == a).count();
+        if count != arm.events.len() {
+            return Err(format!(
+                "`event_order` has {count} events of the arm `{}`, the task has {}",
+                arm.name.as_str(),
+                arm.events.len()
+            ));
+        }
+    }
+    Ok(order)
 }
 
 /// A model error before the file's path is attached.
@@ -439,6 +505,7 @@ mod tests {
             gmm,
             reduction: None,
             gripper: vec![event, event],
+            event_order: vec![0, 0],
             selection: KSelection {
                 k: 2,
                 criterion: Some(Criterion::Aic),
@@ -502,6 +569,7 @@ mod tests {
             layout,
             gmm,
             gripper: vec![event; 4],
+            event_order: vec![0; 4],
             selection: KSelection {
                 k: 1,
                 ..small_model().selection
@@ -519,6 +587,56 @@ mod tests {
             "\"gripper_events\": [{\"mean\": [0, 0, 0], \"covariance\": [1, 0, 0, 0, 1, 0, 0, 0, 1]},",
         );
         assert!(error_of(&short).contains("5 gripper events stored, the task `stack` has 4"));
+    }
+
+    #[test]
+    fn a_task_of_two_arms_is_stored_with_its_order_of_events() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/handover.toml");
+        let task = Task::read(&path).unwrap();
+        let layout = DatasetLayout::for_task(&task);
+        let m = layout.dimension();
+        assert_eq!(m, 21);
+        let gmm = Gmm::from_parts(
+            DVector::from_vec(vec![1.0]),
+            vec![DVector::from_element(m, 0.1)],
+            vec![DMatrix::identity(m, m)],
+        )
+        .unwrap();
+        let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
+        let model = Model {
+            task,
+            layout,
+            gmm,
+            gripper: vec![event; 4],
+            event_order: vec![0, 1, 0, 1],
+            selection: KSelection {
+                k: 1,
+                ..small_model().selection
+            },
+            ..small_model()
+        };
+        let json = model.to_json();
+        let order =
+            "\"event_order\": [\n    \"right\",\n    \"left\",\n    \"right\",\n    \"left\"\n  ]";
+        assert!(json.contains(order), "{json}");
+        assert!(json.contains("\"x_left_handover_y\"") && json.contains("\"x_right_hand_g\""));
+        assert_eq!(Model::from_json(&json).map_err(|_| ()).unwrap(), model);
+        let policy = model.arm_gripper_policy(1);
+        assert_eq!(policy.events().len(), 2);
+        assert_eq!(
+            policy.events()[0].frame,
+            1,
+            "the left closes at the handover point"
+        );
+        let short = json.replace(order, "\"event_order\": [\"right\", \"left\", \"right\"]");
+        assert!(
+            error_of(&short)
+                .contains("`event_order` has 1 events of the arm `left`, the task has 2"),
+            "{}",
+            error_of(&short)
+        );
+        let none = json.replace(&format!("{order},"), "");
+        assert!(error_of(&none).contains("`event_order` has 0 events of the arm `right`"));
     }
 
     fn error_of(text: &str) -> String {

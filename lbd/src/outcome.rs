@@ -5,7 +5,7 @@ use nalgebra::Point3;
 use serde::Serialize;
 
 use crate::gripper::{Grip, TaskGripperEvent};
-use crate::policy::ReproductionStep;
+use crate::policy::{ReproductionStep, TaskStep};
 
 /// A reproduction's grasp and release, measured against the object and the box.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -94,6 +94,72 @@ impl EventsOutcome {
             gripper_changes: changes.len(),
             event_errors_m,
             finished,
+            success,
+        }
+    }
+}
+
+/// A reproduction of a task of any number of arms: each arm's gripper events as an
+/// [`EventsOutcome`], and their order across arms against the demonstrations'.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ArmsOutcome {
+    /// Each arm's events, in the task's order of arms.
+    pub arms: Vec<EventsOutcome>,
+    /// Whether the gripper changes came one at a time in the demonstrations' order across arms
+    /// (the handover's left grasp before the right's release).
+    pub in_order: bool,
+    /// Every arm succeeded and the changes came in order.
+    pub success: bool,
+}
+
+impl ArmsOutcome {
+    /// Measures `steps` (every hand from its entry of `starts`) against each arm's `events`,
+    /// the demonstrations' `order` of events across arms (for each event, its arm), with the
+    /// task's frames at `frames_in_base`.
+    pub fn of(
+        steps: &[TaskStep],
+        starts: &[Point3<f64>],
+        events: &[Vec<TaskGripperEvent>],
+        order: &[usize],
+        frames_in_base: &[Point3<f64>],
+    ) -> Self {
+        let mut changes: Vec<(usize, usize)> = Vec::new();
+        let arms: Vec<EventsOutcome> = events
+            .iter()
+            .zip(starts)
+            .enumerate()
+            .map(|(a, (events, &start))| {
+                let own: Vec<ReproductionStep> = steps
+                    .iter()
+                    .filter_map(|s| {
+                        let arm = s.arms.get(a)?;
+                        Some(ReproductionStep {
+                            time_input: s.time_input,
+                            target: arm.target,
+                            grip_target: arm.grip_target,
+                            grip: arm.grip,
+                            finished: s.finished,
+                        })
+                    })
+                    .collect();
+                let mut grip = Grip::Open;
+                for (i, step) in own.iter().enumerate() {
+                    if step.grip != grip {
+                        changes.push((i, a));
+                        grip = step.grip;
+                    }
+                }
+                EventsOutcome::of(&own, start, events, frames_in_base)
+            })
+            .collect();
+        changes.sort_unstable();
+        let in_order = changes.len() == order.len()
+            && changes.iter().map(|&(_, a)| a).eq(order.iter().copied())
+            && changes.windows(2).all(|w| w[0].0 < w[1].0);
+        let success = in_order && arms.len() == starts.len() && arms.iter().all(|o| o.success);
+        Self {
+            arms,
+            in_order,
             success,
         }
     }

@@ -222,9 +222,9 @@ impl SpatialPca {
         }
     }
 
-    /// The columns a reduction of `layout` takes: every frame's, ascending.
+    /// The columns a reduction of `layout` takes: every arm's frames', ascending.
     pub fn columns_of(layout: &DatasetLayout) -> Vec<usize> {
-        let mut columns = layout.frame_columns(0..layout.frames.len());
+        let mut columns = layout.spatial_columns();
         columns.sort_unstable();
         columns
     }

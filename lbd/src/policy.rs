@@ -7,6 +7,8 @@
 //! instead of skipping part of it. With adaptive time scaling it also advances only as fast as the
 //! arm actually converges, so a slow arm never skips the grasp.
 
+use std::ops::Range;
+
 use nalgebra::{Matrix3, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -14,7 +16,7 @@ use crate::controller::{ControllerError, FramePrediction, HandTarget, fuse_frame
 use crate::dataset::DatasetLayout;
 use crate::gmm::Gmm;
 use crate::gmr::{Gmr, GmrCovariance, GmrError, Prediction};
-use crate::gripper::{Grip, GripperControl, GripperHysteresis, GripperPolicy};
+use crate::gripper::{EventOrder, Grip, GripperControl, GripperHysteresis, GripperPolicy};
 use crate::model::Model;
 use crate::pca::Reduction;
 use crate::reduced_gmr::{ReducedGmr, ReducedPrediction};
@@ -79,6 +81,14 @@ pub enum ReproductionError {
         /// Origins expected.
         expected: usize,
     },
+    /// The number of arms' states given does not match the task's arms.
+    #[error("{found} arms' states given, the task has {expected} arms")]
+    Arms {
+        /// States given.
+        found: usize,
+        /// Arms of the task.
+        expected: usize,
+    },
     /// A position or setting is NaN or infinite, or a rate is not positive.
     #[error("{what} is not a finite, valid value")]
     NotFinite {
@@ -87,13 +97,19 @@ pub enum ReproductionError {
     },
 }
 
-/// The hand path of a model for given frame origins: the fused target at any time input.
+/// The hand path of a model for given frame origins: the fused target of each arm at any time
+/// input. One regression from time gives every arm's frames at once; each arm's target fuses its
+/// own.
 #[derive(Clone, Debug)]
 pub struct TaskRegression {
     path: PathRegression,
-    /// Origin of every frame, the hand path's (zero) first.
+    /// Origin of every arm's frames, arm after arm, each arm's hand path (zero) first.
     origins: Vec<Point3<f64>>,
     frames: Vec<FramePrediction>,
+    /// Each arm's frames among `frames`.
+    arms: Vec<Range<usize>>,
+    /// Each arm's target from the last [`Self::targets_at`].
+    targets: Vec<HandTarget>,
 }
 
 /// Every frame's relative hand position from time: in the mixture's own space, or in a reduced
@@ -134,14 +150,15 @@ fn check_point(p: &Point3<f64>, what: &'static str) -> Result<(), ReproductionEr
 
 impl TaskRegression {
     /// The regression of every frame's relative hand position on time, for the task frames (after
-    /// the hand path) at `origins` in the base frame (`[p_o, p_f]` for grab-and-place).
+    /// each arm's hand path, arm after arm) at `origins` in the base frame (`[p_o, p_f]` for
+    /// grab-and-place).
     pub fn new(
         gmm: &Gmm,
         layout: &DatasetLayout,
         origins: &[Point3<f64>],
         covariance: GmrCovariance,
     ) -> Result<Self, ReproductionError> {
-        let outputs = layout.frame_columns(0..layout.frames.len());
+        let outputs = layout.spatial_columns();
         let path = Gmr::new(gmm, &[layout.time], &outputs, covariance)?;
         let prediction = path.prediction();
         Self::along(PathRegression::Full(path, prediction), layout, origins)
@@ -155,7 +172,7 @@ impl TaskRegression {
         origins: &[Point3<f64>],
         covariance: GmrCovariance,
     ) -> Result<Self, ReproductionError> {
-        let outputs = layout.frame_columns(0..layout.frames.len());
+        let outputs = layout.spatial_columns();
         let path = ReducedGmr::new(reduction, &[layout.time], &outputs, covariance)?;
         let prediction = path.prediction();
         Self::along(PathRegression::Reduced(path, prediction), layout, origins)
@@ -178,7 +195,10 @@ impl TaskRegression {
         layout: &DatasetLayout,
         origins: &[Point3<f64>],
     ) -> Result<Self, ReproductionError> {
-        let expected = layout.frames.len().saturating_sub(1);
+        let arm_frames: Vec<usize> = (0..layout.arm_count())
+            .map(|a| layout.arm_frames(a).len())
+            .collect();
+        let expected = arm_frames.iter().map(|n| n.saturating_sub(1)).sum();
         if origins.len() != expected {
             return Err(ReproductionError::Origins {
                 found: origins.len(),
@@ -188,10 +208,16 @@ impl TaskRegression {
         for o in origins {
             check_point(o, "a frame origin")?;
         }
-        let origins: Vec<Point3<f64>> = std::iter::once(Point3::origin())
-            .chain(origins.iter().copied())
-            .collect();
-        let frames = origins
+        let mut given = origins.iter().copied();
+        let mut all = Vec::with_capacity(expected + arm_frames.len());
+        let mut arms = Vec::with_capacity(arm_frames.len());
+        for &n in &arm_frames {
+            let first = all.len();
+            all.push(Point3::origin());
+            all.extend(given.by_ref().take(n.saturating_sub(1)));
+            arms.push(first..all.len());
+        }
+        let frames = all
             .iter()
             .map(|&origin| FramePrediction {
                 origin,
@@ -199,37 +225,72 @@ impl TaskRegression {
                 covariance: Matrix3::identity(),
             })
             .collect();
+        let resting = HandTarget {
+            position: Point3::origin(),
+            covariance: Matrix3::identity(),
+        };
         Ok(Self {
             path,
-            origins,
+            origins: all,
             frames,
+            targets: vec![resting; arms.len()],
+            arms,
         })
     }
 
-    /// The fused hand target at time input `time` (a step index of the aligned demonstrations).
+    /// The first arm's fused hand target at time input `time` (a step index of the aligned
+    /// demonstrations).
     pub fn target_at(&mut self, time: f64) -> Result<HandTarget, ReproductionError> {
-        let Self { path, frames, .. } = self;
+        Ok(self.targets_at(time)?[0])
+    }
+
+    /// Every arm's fused hand target at time input `time`, in the task's order of arms.
+    pub fn targets_at(&mut self, time: f64) -> Result<&[HandTarget], ReproductionError> {
+        let Self {
+            path,
+            frames,
+            arms,
+            targets,
+            ..
+        } = self;
         let (mean, covariance) = path.predict(time)?;
         for (f, frame) in frames.iter_mut().enumerate() {
             let r = 3 * f;
             frame.relative_mean = Vector3::new(mean[r], mean[r + 1], mean[r + 2]);
             frame.covariance = covariance.fixed_view::<3, 3>(r, r).into_owned();
         }
-        Ok(fuse_frames(frames)?)
+        for (target, range) in targets.iter_mut().zip(arms.iter()) {
+            *target = fuse_frames(&frames[range.clone()])?;
+        }
+        Ok(targets)
     }
 
-    /// Each frame's own prediction of the hand (`x̂_i + p_i`) from the last [`Self::target_at`].
+    /// Each frame's own prediction of the hand (`x̂_i + p_i`) from the last [`Self::target_at`],
+    /// every arm's, arm after arm.
     pub fn frame_predictions(&self) -> impl Iterator<Item = Point3<f64>> + '_ {
         self.frames.iter().map(|f| f.origin + f.relative_mean)
     }
 
-    /// The frame origins, the hand path's (zero) first.
+    /// The frame origins, every arm's, arm after arm, each arm's hand path (zero) first.
     pub fn origins(&self) -> &[Point3<f64>] {
         &self.origins
     }
+
+    /// Arm `arm`'s frame origins, its hand path (zero) first.
+    ///
+    /// # Panics
+    /// If the task has no arm `arm`.
+    pub fn arm_origins(&self, arm: usize) -> &[Point3<f64>] {
+        &self.origins[self.arms[arm].clone()]
+    }
+
+    /// Number of arms.
+    pub fn arm_count(&self) -> usize {
+        self.arms.len()
+    }
 }
 
-/// One step's command and what produced it.
+/// One step's command and what produced it, for a task of one arm.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReproductionStep {
     /// The time input the target was regressed at (a step index of the aligned demonstrations).
@@ -245,22 +306,72 @@ pub struct ReproductionStep {
     pub finished: bool,
 }
 
-/// The reproduction policy: call [`Self::step`] at `rate_hz` with the robot's current state.
+/// An arm's state as a step reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandState {
+    /// The hand's position in the base frame.
+    pub hand_in_base: Point3<f64>,
+    /// The gripper's state.
+    pub grip: Grip,
+}
+
+/// One arm's command of a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmStep {
+    /// The hand target.
+    pub target: HandTarget,
+    /// The gripper policy's target in [0, 1] at the arm's hand position and gripper state.
+    pub grip_target: f64,
+    /// The gripper command.
+    pub grip: Grip,
+}
+
+/// One step's commands for every arm of the task, and what produced them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskStep {
+    /// The time input the targets were regressed at, one for all arms.
+    pub time_input: f64,
+    /// Each arm's command, in the task's order of arms.
+    pub arms: Vec<ArmStep>,
+    /// True once the time input has reached the end of the demonstrations (and, with adaptive
+    /// scaling, every hand has caught up).
+    pub finished: bool,
+}
+
+/// What one arm's gripper follows.
+#[derive(Clone, Debug)]
+struct ArmGripper {
+    policy: GripperPolicy,
+    /// The regression of the arm's gripper dimension for [`GripperControl::Time`] and
+    /// [`GripperControl::Relations`], with its buffers.
+    regression: Option<(Gmr, Prediction)>,
+}
+
+/// The reproduction policy: call [`Self::step`] (one arm) or [`Self::step_arms`] (any) at
+/// `rate_hz` with the robot's current state.
+///
+/// Both arms of a two-arm task follow one time input, which advances, with adaptive scaling, as
+/// fast as the arm further from its last target allows: the arms stay in the phase the
+/// demonstrations had them in together. Each arm's gripper follows its own events, and with
+/// [`GripperControl::RelationsAndState`] waits for the other arm's events that came before
+/// ([`EventOrder`]).
 #[derive(Clone, Debug)]
 pub struct ReproductionPolicy {
     task: TaskRegression,
     /// Every task frame's position, in the task's order.
     frames_in_base: Vec<Point3<f64>>,
-    gripper: GripperPolicy,
-    /// The regression of the gripper dimension for [`GripperControl::Time`] and
-    /// [`GripperControl::Relations`], with its buffers.
-    grip_regression: Option<(Gmr, Prediction)>,
+    grippers: Vec<ArmGripper>,
+    order: EventOrder,
     settings: ReproductionSettings,
     time_input: f64,
     last_time_input: f64,
     /// Time-input steps per command at the demonstrated pace.
     pace: f64,
-    last_target: Option<Point3<f64>>,
+    /// Each arm's last target; empty before the first step.
+    last_targets: Vec<Point3<f64>>,
+    /// Each arm's events passed, and the step's commands: buffers kept between steps.
+    passed: Vec<usize>,
+    commands: Vec<ArmStep>,
 }
 
 impl ReproductionPolicy {
@@ -291,39 +402,55 @@ impl ReproductionPolicy {
         for o in origins {
             check_point(o, "a frame origin")?;
         }
-        let relation_origins: Vec<Point3<f64>> = model
-            .task
-            .relation_frames()
-            .into_iter()
+        let arms = model.task.arms().len();
+        let relation_origins: Vec<Point3<f64>> = (0..arms)
+            .flat_map(|a| model.task.relation_frames(a))
             .map(|f| origins[f])
             .collect();
         let task = TaskRegression::of_model(model, &relation_origins, settings.covariance)?;
-        // The gripper regressed on time, or on the hand seen from every relation frame (the
-        // layout's frames after the hand path).
+        // Each gripper regressed on time, or on its hand seen from each of its relation frames
+        // (the arm's frames after its hand path).
         let layout = &model.layout;
-        let grip_inputs = match settings.gripper {
-            GripperControl::Time => Some(vec![layout.time]),
-            GripperControl::Relations => Some(layout.frame_columns(1..layout.frames.len())),
-            GripperControl::RelationsAndState => None,
-        };
-        let grip_regression = grip_inputs
-            .map(|inputs| {
-                Gmr::new(&model.gmm, &inputs, &[layout.grip], settings.covariance).map(|gmr| {
-                    let prediction = gmr.prediction();
-                    (gmr, prediction)
+        let grippers = (0..arms)
+            .map(|a| {
+                let frames = layout.arm_frames(a);
+                let inputs = match settings.gripper {
+                    GripperControl::Time => Some(vec![layout.time]),
+                    GripperControl::Relations => Some(
+                        frames[1..]
+                            .iter()
+                            .flat_map(|f| [f.column, f.column + 1, f.column + 2])
+                            .collect(),
+                    ),
+                    GripperControl::RelationsAndState => None,
+                };
+                let regression = inputs
+                    .map(|inputs| {
+                        let outputs = [layout.arm_grip(a)];
+                        Gmr::new(&model.gmm, &inputs, &outputs, settings.covariance).map(|gmr| {
+                            let prediction = gmr.prediction();
+                            (gmr, prediction)
+                        })
+                    })
+                    .transpose()?;
+                Ok(ArmGripper {
+                    policy: model.arm_gripper_policy(a),
+                    regression,
                 })
             })
-            .transpose()?;
+            .collect::<Result<Vec<_>, ReproductionError>>()?;
         Ok(Self {
             task,
             frames_in_base: origins.to_vec(),
-            gripper: model.gripper_policy(),
-            grip_regression,
+            grippers,
+            order: EventOrder::new(&model.event_order, arms),
             settings,
             time_input: 0.0,
             last_time_input: (model.aligned_length - 1) as f64,
             pace: 1.0 / (settings.rate_hz * model.sample_period_s),
-            last_target: None,
+            last_targets: Vec::with_capacity(arms),
+            passed: vec![0; arms],
+            commands: Vec::with_capacity(arms),
         })
     }
 
@@ -338,8 +465,10 @@ impl ReproductionPolicy {
             });
         }
         self.time_input = time_input.clamp(0.0, self.last_time_input);
-        self.last_target = None;
-        self.gripper.restart();
+        self.last_targets.clear();
+        for gripper in &mut self.grippers {
+            gripper.policy.restart();
+        }
         Ok(())
     }
 
@@ -348,62 +477,124 @@ impl ReproductionPolicy {
         self.time_input
     }
 
-    /// The next command, given the hand's current position and the gripper's current state.
+    /// Number of arms the policy commands.
+    pub fn arm_count(&self) -> usize {
+        self.grippers.len()
+    }
+
+    /// The next command of a task of one arm, given the hand's current position and the
+    /// gripper's current state; for a task of two arms, [`Self::step_arms`].
     pub fn step(
         &mut self,
         hand_in_base: Point3<f64>,
         grip: Grip,
     ) -> Result<ReproductionStep, ReproductionError> {
-        check_point(&hand_in_base, "the hand position")?;
-        let error = self
-            .last_target
-            .map_or(0.0, |target| (hand_in_base - target).norm());
-        if self.last_target.is_some() {
+        let (time_input, finished) = self.advance(&[HandState { hand_in_base, grip }])?;
+        let arm = self.commands[0];
+        Ok(ReproductionStep {
+            time_input,
+            target: arm.target,
+            grip_target: arm.grip_target,
+            grip: arm.grip,
+            finished,
+        })
+    }
+
+    /// The next commands, given every arm's current state in the task's order of arms.
+    pub fn step_arms(&mut self, arms: &[HandState]) -> Result<TaskStep, ReproductionError> {
+        let (time_input, finished) = self.advance(arms)?;
+        Ok(TaskStep {
+            time_input,
+            arms: self.commands.clone(),
+            finished,
+        })
+    }
+
+    /// Advances the time input and fills `commands`; the time input and whether it is finished.
+    fn advance(&mut self, arms: &[HandState]) -> Result<(f64, bool), ReproductionError> {
+        if arms.len() != self.grippers.len() {
+            return Err(ReproductionError::Arms {
+                found: arms.len(),
+                expected: self.grippers.len(),
+            });
+        }
+        for arm in arms {
+            check_point(&arm.hand_in_base, "the hand position")?;
+        }
+        // The arm furthest behind its last target sets the pace.
+        let error = arms
+            .iter()
+            .zip(&self.last_targets)
+            .map(|(arm, target)| (arm.hand_in_base - target).norm())
+            .fold(0.0, f64::max);
+        if !self.last_targets.is_empty() {
             let scale = match self.settings.time_scaling {
                 TimeScaling::Demonstrated => 1.0,
                 TimeScaling::Adaptive { tolerance_m } => (tolerance_m / error).min(1.0),
             };
             self.time_input = (self.time_input + self.pace * scale).min(self.last_time_input);
         }
-        let target = self.task.target_at(self.time_input)?;
+        let targets = self.task.targets_at(self.time_input)?;
+        self.commands.clear();
+        self.commands
+            .extend(targets.iter().zip(arms).map(|(&target, arm)| ArmStep {
+                target,
+                grip_target: arm.grip.as_value(),
+                grip: arm.grip,
+            }));
 
         let hysteresis = &self.settings.hysteresis;
-        let (grip_target, command) = match (&mut self.grip_regression, self.settings.gripper) {
-            (Some((gmr, prediction)), GripperControl::Time) => {
-                gmr.predict_mean(&[self.time_input], prediction)?;
-                let target = prediction.mean()[0];
-                (target, hysteresis.next(grip, target))
-            }
-            (Some((gmr, prediction)), _) => {
-                let relations: Vec<f64> = self.task.origins()[1..]
-                    .iter()
-                    .flat_map(|origin| {
-                        let d = hand_in_base - origin;
-                        [d.x, d.y, d.z]
-                    })
-                    .collect();
-                gmr.predict_mean(&relations, prediction)?;
-                let target = prediction.mean()[0];
-                (target, hysteresis.next(grip, target))
-            }
-            (None, _) => {
-                self.gripper
-                    .command(hysteresis, grip, &hand_in_base, &self.frames_in_base)
-            }
-        };
+        for (passed, (gripper, arm)) in self
+            .passed
+            .iter_mut()
+            .zip(self.grippers.iter_mut().zip(arms))
+        {
+            *passed = gripper.policy.passed(arm.grip);
+        }
+        for (a, (gripper, arm)) in self.grippers.iter_mut().zip(arms).enumerate() {
+            let (hand_in_base, grip) = (arm.hand_in_base, arm.grip);
+            let (grip_target, command) = match (&mut gripper.regression, self.settings.gripper) {
+                (Some((gmr, prediction)), GripperControl::Time) => {
+                    gmr.predict_mean(&[self.time_input], prediction)?;
+                    let target = prediction.mean()[0];
+                    (target, hysteresis.next(grip, target))
+                }
+                (Some((gmr, prediction)), _) => {
+                    let relations: Vec<f64> = self.task.arm_origins(a)[1..]
+                        .iter()
+                        .flat_map(|origin| {
+                            let d = hand_in_base - origin;
+                            [d.x, d.y, d.z]
+                        })
+                        .collect();
+                    gmr.predict_mean(&relations, prediction)?;
+                    let target = prediction.mean()[0];
+                    (target, hysteresis.next(grip, target))
+                }
+                (None, _) if !self.order.allows(a, self.passed[a], &self.passed) => {
+                    (grip.as_value(), grip)
+                }
+                (None, _) => {
+                    gripper
+                        .policy
+                        .command(hysteresis, grip, &hand_in_base, &self.frames_in_base)
+                }
+            };
+            self.commands[a].grip_target = grip_target;
+            self.commands[a].grip = command;
+        }
 
         let caught_up = match self.settings.time_scaling {
             TimeScaling::Demonstrated => true,
             TimeScaling::Adaptive { tolerance_m } => error <= tolerance_m,
         };
-        self.last_target = Some(target.position);
-        Ok(ReproductionStep {
-            time_input: self.time_input,
-            target,
-            grip_target,
-            grip: command,
-            finished: self.time_input >= self.last_time_input && caught_up,
-        })
+        self.last_targets.clear();
+        self.last_targets
+            .extend(self.commands.iter().map(|c| c.target.position));
+        Ok((
+            self.time_input,
+            self.time_input >= self.last_time_input && caught_up,
+        ))
     }
 
     /// The settings in force.
@@ -433,6 +624,37 @@ pub fn reproduce_ideal(
         grip = step.grip;
         steps.push(step);
         if step.finished {
+            break;
+        }
+    }
+    Ok(steps)
+}
+
+/// [`reproduce_ideal`] for any number of arms: every hand starts at its entry of `starts` (in
+/// the task's order of arms), reaches each target by the next step, and its gripper does as
+/// commanded.
+pub fn reproduce_ideal_arms(
+    policy: &mut ReproductionPolicy,
+    starts: &[Point3<f64>],
+    max_steps: usize,
+) -> Result<Vec<TaskStep>, ReproductionError> {
+    let mut arms: Vec<HandState> = starts
+        .iter()
+        .map(|&hand_in_base| HandState {
+            hand_in_base,
+            grip: Grip::Open,
+        })
+        .collect();
+    let mut steps = Vec::new();
+    for _ in 0..max_steps {
+        let step = policy.step_arms(&arms)?;
+        for (arm, command) in arms.iter_mut().zip(&step.arms) {
+            arm.hand_in_base = command.target.position;
+            arm.grip = command.grip;
+        }
+        let finished = step.finished;
+        steps.push(step);
+        if finished {
             break;
         }
     }

@@ -3,14 +3,16 @@
 //! Each demonstration moves the hand in minimum-jerk segments: from a start point to above the
 //! object, down onto it, a pause while the gripper closes, up, across to above the box, down, and a
 //! pause while the gripper opens. Demonstrations differ in speed, in a smooth sideways offset of
-//! the long transfers, in the positions of the object and the box, and in sensor noise.
+//! the long transfers, in the positions of the object and the box, and in sensor noise. It is the
+//! task generator ([`SyntheticTask`]) for the default task with the thesis's timing.
 
-use nalgebra::{DMatrix, Point3, Vector3};
+use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 
-use crate::demonstration::{Demonstration, DemonstrationError, REQUIRED_COLUMNS};
+use crate::demonstration::{Demonstration, DemonstrationError};
+use crate::synthetic_task::{SyntheticTask, SyntheticTaskError};
+use crate::task::Task;
 
 /// An axis-aligned box of positions (metres, base frame) that samples are drawn from uniformly.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,15 +114,18 @@ pub enum SyntheticError {
     /// The generated samples broke a rule of demonstrations (a non-finite region corner).
     #[error(transparent)]
     Demonstration(#[from] DemonstrationError),
+    /// The task generator refused the settings.
+    #[error(transparent)]
+    Task(SyntheticTaskError),
 }
 
-/// One minimum-jerk segment of the nominal motion.
-struct Segment {
-    to: Point3<f64>,
-    duration_s: f64,
-    grip: f64,
-    /// Whether the segment bulges sideways (the long transfers do).
-    bulges: bool,
+impl From<SyntheticTaskError> for SyntheticError {
+    fn from(e: SyntheticTaskError) -> Self {
+        match e {
+            SyntheticTaskError::Demonstration(e) => Self::Demonstration(e),
+            other => Self::Task(other),
+        }
+    }
 }
 
 /// Minimum-jerk progress at normalised time `s` in [0, 1].
@@ -179,6 +184,28 @@ impl SyntheticSettings {
         Ok(())
     }
 
+    /// The task generator's settings for these: the default task, the object grasped at `p_o`
+    /// and released at `p_f` with no offset, the carry half a second longer than the approach,
+    /// no rise after the release.
+    pub fn task(&self) -> SyntheticTask {
+        SyntheticTask {
+            task: Task::grab_and_place(),
+            demonstrations: self.demonstrations,
+            seed: self.seed,
+            sample_rate_hz: self.sample_rate_hz,
+            start_regions: vec![self.start_region],
+            frame_regions: vec![self.object_region, self.goal_region],
+            event_offsets_m: vec![Vector3::zeros(); 2],
+            transfer_s: vec![3.0, 3.5],
+            order: Vec::new(),
+            rise_after_last: false,
+            approach_height_m: self.approach_height_m,
+            speed_range: self.speed_range,
+            path_offset_m: self.path_offset_m,
+            noise_m: self.noise_m,
+        }
+    }
+
     /// One demonstration of `setup`, with speed, bulge and noise drawn from `rng`.
     pub fn demonstration(
         &self,
@@ -187,108 +214,9 @@ impl SyntheticSettings {
         rng: &mut impl Rng,
     ) -> Result<Demonstration, SyntheticError> {
         self.check()?;
-        let up = Vector3::z() * self.approach_height_m;
-        let segments = [
-            Segment {
-                to: setup.object + up,
-                duration_s: 3.0,
-                grip: 0.0,
-                bulges: true,
-            },
-            Segment {
-                to: setup.object,
-                duration_s: 1.5,
-                grip: 0.0,
-                bulges: false,
-            },
-            Segment {
-                to: setup.object,
-                duration_s: 1.0,
-                grip: 1.0,
-                bulges: false,
-            },
-            Segment {
-                to: setup.object + up,
-                duration_s: 1.5,
-                grip: 1.0,
-                bulges: false,
-            },
-            Segment {
-                to: setup.goal + up,
-                duration_s: 3.5,
-                grip: 1.0,
-                bulges: true,
-            },
-            Segment {
-                to: setup.goal,
-                duration_s: 1.5,
-                grip: 1.0,
-                bulges: false,
-            },
-            Segment {
-                to: setup.goal,
-                duration_s: 1.0,
-                grip: 0.0,
-                bulges: false,
-            },
-        ];
-        let (lo, hi) = self.speed_range;
-        let speed = if hi > lo {
-            rng.random_range(lo..hi)
-        } else {
-            lo
-        };
-        // `check` keeps both spreads finite and non-negative, which is all `Normal` asks.
-        let offset =
-            Normal::new(0.0, self.path_offset_m).map_err(|_| SyntheticError::OutOfRange {
-                name: "path_offset_m",
-                value: self.path_offset_m,
-            })?;
-        let noise = Normal::new(0.0, self.noise_m).map_err(|_| SyntheticError::OutOfRange {
-            name: "noise_m",
-            value: self.noise_m,
-        })?;
-        let dt = 1.0 / self.sample_rate_hz;
-
-        let mut rows: Vec<[f64; 10]> = Vec::new();
-        let mut from = setup.start;
-        for segment in &segments {
-            let bulge = if segment.bulges {
-                Vector3::new(
-                    offset.sample(rng),
-                    offset.sample(rng),
-                    offset.sample(rng).abs(),
-                )
-            } else {
-                Vector3::zeros()
-            };
-            let samples = ((segment.duration_s / speed) / dt).round().max(1.0) as usize;
-            for k in 0..samples {
-                let s = k as f64 / samples as f64;
-                let p = from
-                    + (segment.to - from) * minimum_jerk(s)
-                    + bulge * (std::f64::consts::PI * s).sin();
-                let n = Vector3::from_fn(|_, _| noise.sample(rng));
-                let hand = p + n;
-                rows.push([
-                    hand.x,
-                    hand.y,
-                    hand.z,
-                    segment.grip,
-                    setup.object.x,
-                    setup.object.y,
-                    setup.object.z,
-                    setup.goal.x,
-                    setup.goal.y,
-                    setup.goal.z,
-                ]);
-            }
-            from = segment.to;
-        }
-        let time = (0..rows.len()).map(|i| i as f64 * dt).collect();
-        let values = DMatrix::from_fn(rows.len(), REQUIRED_COLUMNS.len(), |r, c| rows[r][c]);
-        let columns = REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect();
-        Ok(Demonstration::new(name, columns, time, values)?)
+        Ok(self
+            .task()
+            .demonstration(name, &[setup.start], &[setup.object, setup.goal], rng)?)
     }
 }
 

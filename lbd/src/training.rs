@@ -228,7 +228,7 @@ pub fn train_reporting(
             task: task.name().to_owned(),
         });
     }
-    let gripper = learn_gripper(task, demos, settings.gripper_tolerance_m)?;
+    let (gripper, event_order) = learn_gripper(task, demos, settings.gripper_tolerance_m)?;
     let alignment = align(demos, settings.alignment, settings.reference)?;
     let dataset = Dataset::complete_for(task, &alignment.demonstrations);
     let (ks, criterion) = match settings.k {
@@ -296,6 +296,7 @@ pub fn train_reporting(
         gmm: mixtures[best].clone(),
         reduction,
         gripper,
+        event_order,
         selection: KSelection {
             k: sweep.rows[best].k,
             criterion,
@@ -333,42 +334,60 @@ fn fit_reduction(
     SpatialPca::fit(samples, &columns, settings, em.reg_covar)
 }
 
-/// Where, relative to its frame, each demonstration did each of the task's gripper events.
+/// Where, relative to its frame, each demonstration did each of the task's gripper events (every
+/// arm's, arm after arm), and the order the events came in across arms: by their mean time, as a
+/// share of each demonstration's length.
 fn learn_gripper(
     task: &Task,
     demos: &[Demonstration],
     tolerance_m: f64,
-) -> Result<Vec<GripperEvent>, TrainingError> {
+) -> Result<(Vec<GripperEvent>, Vec<usize>), TrainingError> {
     if !(tolerance_m > 0.0 && tolerance_m.is_finite()) {
         return Err(TrainingError::BadGripperTolerance(tolerance_m));
     }
-    let frames = task.event_frames();
-    let mut relations = vec![Vec::with_capacity(demos.len()); frames.len()];
-    for demo in demos {
-        let samples = event_samples(demo, frames.len());
-        if samples.len() < frames.len() {
-            return Err(TrainingError::MissingGripperEvents {
-                demonstration: demo.name().to_owned(),
-                found: samples.len(),
-                expected: frames.len(),
-            });
+    let mut events = Vec::with_capacity(task.event_count());
+    // (mean time share, arm) of each event, arm after arm.
+    let mut times: Vec<(f64, usize)> = Vec::with_capacity(task.event_count());
+    for a in 0..task.arms().len() {
+        let frames = task.event_frames(a);
+        let mut relations = vec![Vec::with_capacity(demos.len()); frames.len()];
+        let mut shares = vec![0.0; frames.len()];
+        for demo in demos {
+            let samples = event_samples(demo, a, frames.len());
+            if samples.len() < frames.len() {
+                return Err(TrainingError::MissingGripperEvents {
+                    demonstration: demo.name().to_owned(),
+                    found: samples.len(),
+                    expected: frames.len(),
+                });
+            }
+            for (((relations, share), &frame), sample) in relations
+                .iter_mut()
+                .zip(&mut shares)
+                .zip(&frames)
+                .zip(samples)
+            {
+                relations.push(demo.arm_hand_in_base(a, sample) - demo.frame_in_base(frame));
+                *share += sample as f64 / demo.len() as f64;
+            }
         }
-        for ((relations, &frame), sample) in relations.iter_mut().zip(&frames).zip(samples) {
-            relations.push(demo.hand_in_base(sample) - demo.frame_in_base(frame));
+        times.extend(shares.into_iter().map(|share| (share, a)));
+        for r in &relations {
+            events.push(
+                GripperEvent::from_relations(r, tolerance_m)
+                    .ok_or(TrainingError::NoDemonstrations)?,
+            );
         }
     }
-    relations
-        .iter()
-        .map(|r| {
-            GripperEvent::from_relations(r, tolerance_m).ok_or(TrainingError::NoDemonstrations)
-        })
-        .collect()
+    // Each arm's own events keep their order: within every demonstration they come in turn.
+    times.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    Ok((events, times.into_iter().map(|(_, a)| a).collect()))
 }
 
-/// The samples where the gripper of `demo` changes state, up to `count` of them; none when it
-/// starts closed (the first event is a grasp).
-fn event_samples(demo: &Demonstration, count: usize) -> Vec<usize> {
-    let state = |i| Grip::from_value(demo.grip(i));
+/// The samples where arm `arm`'s gripper in `demo` changes state, up to `count` of them; none
+/// when it starts closed (the first event is a grasp).
+fn event_samples(demo: &Demonstration, arm: usize, count: usize) -> Vec<usize> {
+    let state = |i| Grip::from_value(demo.arm_grip(arm, i));
     let mut samples = Vec::with_capacity(count);
     if demo.is_empty() || state(0) == Grip::Closed {
         return samples;
@@ -496,20 +515,23 @@ pub fn reduced_reproduction_error(
     mean_distance(task_regression, demo)
 }
 
-/// Where `demo` had each of `task`'s relation frames.
+/// Where `demo` had each of `task`'s relation frames, every arm's, arm after arm.
 fn relation_origins(task: &Task, demo: &Demonstration) -> Vec<Point3<f64>> {
-    task.relation_frames()
-        .into_iter()
+    (0..task.arms().len())
+        .flat_map(|a| task.relation_frames(a))
         .map(|f| demo.frame_in_base(f))
         .collect()
 }
 
-/// Mean distance between `demo`'s hand and `task`'s target at each of its steps.
+/// Mean distance between `demo`'s hands and `task`'s targets at each of its steps, over every
+/// arm.
 fn mean_distance(mut task: TaskRegression, demo: &Demonstration) -> Result<f64, ReproductionError> {
     let mut total = 0.0;
     for i in 0..demo.len() {
-        let target = task.target_at(i as f64)?;
-        total += (target.position - demo.hand_in_base(i)).norm();
+        let targets = task.targets_at(i as f64)?;
+        for (a, target) in targets.iter().enumerate() {
+            total += (target.position - demo.arm_hand_in_base(a, i)).norm();
+        }
     }
-    Ok(total / demo.len() as f64)
+    Ok(total / (demo.len() * task.arm_count()) as f64)
 }

@@ -39,7 +39,8 @@ fn stack_reproduces_its_four_gripper_events_for_new_positions() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
     let mut successes = 0;
     for trial in 0..10 {
-        let (start, frames) = synthetic.random_setup(&mut rng);
+        let (starts, frames) = synthetic.random_setup(&mut rng);
+        let start = starts[0];
         let mut policy =
             ReproductionPolicy::new(&model, &frames, ReproductionSettings::default()).unwrap();
         let steps = reproduce_ideal(&mut policy, start, 2000).unwrap();

@@ -86,8 +86,8 @@ pub use sim::{
 };
 pub use state::{ArmState, GripperState, HeadState, RobotState};
 pub use teleop::{
-    ArmTarget, ArmTeleopStatus, ButtonEdges, Buttons, GrabAndPlace, Hand, MappingMode,
-    OperatorAction, OperatorFrame, ScriptedOperator, Stack, StackObject, TeleopConfig,
+    ArmTarget, ArmTeleopStatus, BothHands, ButtonEdges, Buttons, GrabAndPlace, Hand, Handover,
+    MappingMode, OperatorAction, OperatorFrame, ScriptedOperator, Stack, StackObject, TeleopConfig,
     TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, TremorComponent, base_from_stage,
     gripper_in_hand, head_yaw,
 };

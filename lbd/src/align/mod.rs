@@ -98,6 +98,16 @@ pub enum AlignmentError {
         /// How many demonstrations there are.
         count: usize,
     },
+    /// The demonstrations are not all of as many arms.
+    #[error("demonstration `{name}` has {arms} arm(s), the first has {first}")]
+    MixedArms {
+        /// The demonstration.
+        name: String,
+        /// Its arms.
+        arms: usize,
+        /// The first demonstration's.
+        first: usize,
+    },
     /// Event alignment needs a grasp and a release in every demonstration.
     #[error("demonstration `{0}` has no close-then-open gripper events")]
     NoGripperEvents(String),
@@ -187,6 +197,14 @@ fn align_within(
             count: demos.len(),
         });
     };
+    let first = demos[0].arm_count();
+    if let Some(demo) = demos.iter().find(|d| d.arm_count() != first) {
+        return Err(AlignmentError::MixedArms {
+            name: demo.name().to_owned(),
+            arms: demo.arm_count(),
+            first,
+        });
+    }
     let features = Features::standardised(demos);
     let reference_features = features.of(reference_demo);
     let plan = match method {
@@ -208,8 +226,8 @@ fn align_within(
                 let (band, band_warning) = dtw_band(demo, reference_demo.len(), band, max_cells)?;
                 warning = band_warning;
                 let (cost, path) = dtw_path(
-                    Series::new(&features.of(demo), Features::DIM),
-                    Series::new(&reference_features, Features::DIM),
+                    Series::new(&features.of(demo), features.dim()),
+                    Series::new(&reference_features, features.dim()),
                     band,
                 );
                 let values = mean_onto_reference(demo.values(), &path, reference_demo.len());
@@ -332,48 +350,67 @@ fn diagonal_cost(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
-/// The features alignment compares: hand position and gripper, each divided by its spread over
-/// all demonstrations, so metres and the 0-1 gripper weigh alike.
+/// The features alignment compares: each arm's hand position and gripper, each divided by its
+/// spread over all demonstrations, so metres and the 0-1 gripper weigh alike.
 struct Features {
-    scale: [f64; Self::DIM],
+    scale: Vec<f64>,
 }
 
 impl Features {
-    const DIM: usize = 4;
+    /// Features per arm.
+    const PER_ARM: usize = 4;
 
     fn standardised(demos: &[Demonstration]) -> Self {
-        let mut sum = [0.0; Self::DIM];
-        let mut sum_sq = [0.0; Self::DIM];
+        let dim = demos.first().map_or(Self::PER_ARM, Self::dim_of);
+        let mut sum = vec![0.0; dim];
+        let mut sum_sq = vec![0.0; dim];
         let mut n = 0.0;
+        let mut raw = vec![0.0; dim];
         for demo in demos {
             for i in 0..demo.len() {
-                for (k, v) in Self::raw(demo, i).into_iter().enumerate() {
+                Self::raw(demo, i, &mut raw);
+                for (k, &v) in raw.iter().enumerate() {
                     sum[k] += v;
                     sum_sq[k] += v * v;
                 }
                 n += 1.0;
             }
         }
-        let scale = std::array::from_fn(|k| {
-            let variance = (sum_sq[k] / n - (sum[k] / n).powi(2)).max(0.0);
-            let sd = variance.sqrt();
-            if sd > 1e-12 { 1.0 / sd } else { 1.0 }
-        });
+        let scale = (0..dim)
+            .map(|k| {
+                let variance = (sum_sq[k] / n - (sum[k] / n).powi(2)).max(0.0);
+                let sd = variance.sqrt();
+                if sd > 1e-12 { 1.0 / sd } else { 1.0 }
+            })
+            .collect();
         Self { scale }
     }
 
-    fn raw(demo: &Demonstration, i: usize) -> [f64; Self::DIM] {
-        let p = demo.hand_in_base(i);
-        [p.x, p.y, p.z, demo.grip(i)]
+    fn dim_of(demo: &Demonstration) -> usize {
+        Self::PER_ARM * demo.arm_count()
+    }
+
+    /// Dimension of each sample's features.
+    fn dim(&self) -> usize {
+        self.scale.len()
+    }
+
+    fn raw(demo: &Demonstration, i: usize, out: &mut [f64]) {
+        for (a, arm) in out.chunks_exact_mut(Self::PER_ARM).enumerate() {
+            let p = demo.arm_hand_in_base(a, i);
+            arm.copy_from_slice(&[p.x, p.y, p.z, demo.arm_grip(a, i)]);
+        }
     }
 
     fn of(&self, demo: &Demonstration) -> Vec<f64> {
-        (0..demo.len())
-            .flat_map(|i| {
-                let raw = Self::raw(demo, i);
-                std::array::from_fn::<f64, { Self::DIM }, _>(|k| raw[k] * self.scale[k])
-            })
-            .collect()
+        let mut features = vec![0.0; demo.len() * self.dim()];
+        for (i, sample) in features.chunks_exact_mut(self.dim()).enumerate() {
+            Self::raw(demo, i, sample);
+            for (v, scale) in sample.iter_mut().zip(&self.scale) {
+                *v *= scale;
+            }
+        }
+        features
     }
 }
 

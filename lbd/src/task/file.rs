@@ -318,6 +318,99 @@ events = [{ grip = "close", at = "a" }, { grip = "open", at = "b" }]
         assert!(matches!(e, TaskFileError::Io { .. }));
     }
 
+    const TWO_ARMS: &str = r#"
+name = "handover"
+
+[[frames]]
+name = "p_o"
+source = "detected"
+
+[[frames]]
+name = "p_h"
+source = "typed"
+
+[[arms]]
+name = "right"
+variables = ["position", "gripper"]
+relations = ["base", "p_o", "p_h"]
+events = [{ grip = "close", at = "p_o" }, { grip = "open", at = "p_h" }]
+
+[[arms]]
+name = "left"
+variables = ["position", "gripper"]
+relations = ["base", "p_h"]
+events = [{ grip = "close", at = "p_h" }, { grip = "open", at = "p_h" }]
+"#;
+
+    #[test]
+    fn a_task_of_two_arms_has_both_arms_columns_and_events() {
+        let task = Task::from_toml(TWO_ARMS).map_err(|_| ()).unwrap();
+        assert_eq!(task.arms().len(), 2);
+        assert_eq!(
+            &task.columns()[..8],
+            [
+                "right_x",
+                "right_y",
+                "right_z",
+                "right_grip",
+                "left_x",
+                "left_y",
+                "left_z",
+                "left_grip"
+            ]
+        );
+        assert_eq!(task.relation_frames(1), [1]);
+        assert_eq!(task.event_frames(1), [1, 1]);
+        assert_eq!(task.event_count(), 4);
+        let handover = Task::read(&assets().join("handover.toml")).unwrap();
+        assert_eq!(handover.arms().len(), 2);
+        assert_eq!(handover.relation_frames(0), [0, 1]);
+        assert_eq!(handover.relation_frames(1), [1, 2]);
+    }
+
+    #[test]
+    fn broken_rules_of_a_second_arm_name_their_line() {
+        let twice = TWO_ARMS.replace("name = \"left\"", "name = \"right\"");
+        assert_eq!(
+            error_of(&twice),
+            (18, "arms[1]: the arm `right` is named twice".to_owned())
+        );
+        // Each arm's events alternate on their own: the left starts open whatever the right did.
+        let order = TWO_ARMS.replace(
+            "[{ grip = \"close\", at = \"p_h\" }, { grip = \"open\", at = \"p_h\" }]",
+            "[{ grip = \"open\", at = \"p_h\" }]",
+        );
+        assert_eq!(
+            error_of(&order),
+            (
+                22,
+                "arms[1].events[0]: expected `close` here: an arm starts open and its events \
+                 alternate"
+                    .to_owned()
+            )
+        );
+        let missing = TWO_ARMS.replace("[\"base\", \"p_h\"]", "[\"base\", \"p_f\"]");
+        assert_eq!(
+            error_of(&missing),
+            (
+                21,
+                "arms[1].relations[1]: a relation to `p_f`, which is not a frame of the task \
+                 (frames: p_o, p_h)"
+                    .to_owned()
+            )
+        );
+        // The left's release, the last event of the file.
+        let last = TWO_ARMS.rfind("\"p_h\" }]").unwrap();
+        let unknown = format!("{}\"p_x\"{}", &TWO_ARMS[..last], &TWO_ARMS[last + 5..]);
+        assert_eq!(
+            error_of(&unknown),
+            (
+                22,
+                "arms[1].events[1]: unknown frame `p_x` (frames: p_o, p_h)".to_owned()
+            )
+        );
+    }
+
     #[test]
     fn rules_have_a_place() {
         let mut spec = Task::grab_and_place().spec().clone();

@@ -98,10 +98,15 @@ impl Task {
         &self.spec.frames
     }
 
-    /// The arm the learning uses (a task has one for now).
+    /// The first arm: the only one of a one-arm task.
     pub fn arm(&self) -> &ArmSpec {
         // `new` refuses a task without an arm.
         &self.spec.arms[0]
+    }
+
+    /// Every arm, in column order.
+    pub fn arms(&self) -> &[ArmSpec] {
+        &self.spec.arms
     }
 
     /// Index of the frame called `name`.
@@ -109,9 +114,12 @@ impl Task {
         self.spec.frame_index(name)
     }
 
-    /// For each relation after the hand path, the index of its frame.
-    pub fn relation_frames(&self) -> Vec<usize> {
-        self.arm()
+    /// For each relation of arm `arm` after its hand path, the index of its frame.
+    ///
+    /// # Panics
+    /// If the task has no arm `arm`.
+    pub fn relation_frames(&self, arm: usize) -> Vec<usize> {
+        self.spec.arms[arm]
             .relations
             .iter()
             .skip(1)
@@ -119,19 +127,30 @@ impl Task {
             .collect()
     }
 
-    /// For each gripper event, the index of its frame.
-    pub fn event_frames(&self) -> Vec<usize> {
-        self.arm()
+    /// For each gripper event of arm `arm`, the index of its frame.
+    ///
+    /// # Panics
+    /// If the task has no arm `arm`.
+    pub fn event_frames(&self, arm: usize) -> Vec<usize> {
+        self.spec.arms[arm]
             .events
             .iter()
             .filter_map(|e| self.frame_index(&e.at))
             .collect()
     }
 
-    /// The arm's position columns (`right_x`, `right_y`, `right_z`) and its gripper column.
-    pub fn arm_columns(&self) -> ([String; 3], String) {
-        let arm = self.arm().name.as_str();
-        (xyz(arm), format!("{arm}_grip"))
+    /// Every arm's gripper events, arm after arm: how a model lists them.
+    pub fn event_count(&self) -> usize {
+        self.spec.arms.iter().map(|a| a.events.len()).sum()
+    }
+
+    /// Arm `arm`'s position columns (`right_x`, `right_y`, `right_z`) and its gripper column.
+    ///
+    /// # Panics
+    /// If the task has no arm `arm`.
+    pub fn arm_columns(&self, arm: usize) -> ([String; 3], String) {
+        let name = self.spec.arms[arm].name.as_str();
+        (xyz(name), format!("{name}_grip"))
     }
 
     /// Each frame's columns (`p_o_x`, `p_o_y`, `p_o_z`).
@@ -139,12 +158,14 @@ impl Task {
         self.spec.frames.iter().map(|f| xyz(&f.name)).collect()
     }
 
-    /// Every column a demonstration of the task has after `time`, in file order: the arm's
+    /// Every column a demonstration of the task has after `time`, in file order: each arm's
     /// position and gripper, then each frame's position.
     pub fn columns(&self) -> Vec<String> {
-        let (hand, grip) = self.arm_columns();
-        hand.into_iter()
-            .chain([grip])
+        (0..self.spec.arms.len())
+            .flat_map(|a| {
+                let (hand, grip) = self.arm_columns(a);
+                hand.into_iter().chain([grip])
+            })
             .chain(self.frame_columns().into_iter().flatten())
             .collect()
     }
@@ -164,8 +185,9 @@ mod tests {
         let task = Task::grab_and_place();
         assert_eq!(Task::new(task.spec().clone()), Ok(task.clone()));
         assert_eq!(task.columns(), REQUIRED_COLUMNS);
-        assert_eq!(task.relation_frames(), [0, 1]);
-        assert_eq!(task.event_frames(), [0, 1]);
+        assert_eq!(task.relation_frames(0), [0, 1]);
+        assert_eq!(task.event_frames(0), [0, 1]);
+        assert_eq!(task.event_count(), 2);
     }
 
     #[test]

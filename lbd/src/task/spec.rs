@@ -110,7 +110,9 @@ pub struct ArmSpec {
     pub events: Vec<EventSpec>,
 }
 
-/// A task's parts before they are checked together ([`super::Task::new`]).
+/// A task's parts before they are checked together ([`super::Task::new`]). A task of two arms
+/// names each once; each arm has its own relations and its own gripper events, and a frame may
+/// serve both (the handover point).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaskSpec {
@@ -173,9 +175,6 @@ pub enum TaskRule {
     /// An arm appears twice.
     #[error("the arm `{0}` is named twice")]
     ArmTwice(&'static str),
-    /// The learning takes one arm.
-    #[error("a second arm (`{0}`): the learning takes one arm for now")]
-    SecondArm(&'static str),
     /// An arm lacks a variable the learning needs.
     #[error("`variables` must include `{0}`: the learning needs it")]
     MissingVariable(&'static str),
@@ -252,9 +251,6 @@ impl TaskSpec {
             let name = arm.name.as_str();
             if self.arms[..a].iter().any(|other| other.name == arm.name) {
                 return fail(Place::Arm(a), TaskRule::ArmTwice(name));
-            }
-            if a > 0 {
-                return fail(Place::Arm(a), TaskRule::SecondArm(name));
             }
             self.check_arm(a, arm)?;
         }

@@ -76,6 +76,9 @@ pub struct SimBaxter {
     /// Per object: downward speed while falling, and its pose in the holding endpoint.
     fall_speed: Vec<f64>,
     held_in_endpoint: Vec<Option<Pose>>,
+    /// Per object held by one gripper: the other gripper closed on it too, with the object's pose
+    /// in that endpoint. When the first opens, the object stays in the second: a handover.
+    also_held: Vec<Option<(Side, Pose)>>,
     /// Warnings about commands it refused or clamped, per cause.
     warnings: WarnLimiter,
 }
@@ -104,6 +107,7 @@ impl SimBaxter {
             scene,
             fall_speed: vec![0.0; n],
             held_in_endpoint: vec![None; n],
+            also_held: vec![None; n],
             warnings: WarnLimiter::default(),
             config,
             time_secs: 0.0,
@@ -258,39 +262,60 @@ impl SimBaxter {
             .forward(&self.arms[side as usize].joints)
     }
 
-    /// Closing grippers catch an object between their pads; opening ones let go.
+    /// Closing grippers catch an object between their pads, also one the other gripper holds;
+    /// opening ones let go, and an object the other gripper also holds stays in it.
     fn step_grasps(&mut self) {
         for side in Side::BOTH {
             let endpoint = self.endpoint(side);
             let gripper = &mut self.arms[side as usize].gripper;
             let holding = (0..self.scene.objects.len())
                 .find(|&i| self.scene.objects[i].support == ObjectSupport::Held(side));
-            match (gripper.is_closing(), holding) {
-                (false, Some(i)) => {
-                    let object = &mut self.scene.objects[i];
-                    let (_, _, yaw) = object.pose_in_base.rotation.euler_angles();
-                    object.pose_in_base.rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
-                    object.support = ObjectSupport::Falling;
-                    self.fall_speed[i] = 0.0;
-                    self.held_in_endpoint[i] = None;
-                }
+            let also_holding = (0..self.scene.objects.len())
+                .find(|&i| self.also_held[i].is_some_and(|(s, _)| s == side));
+            match (gripper.is_closing(), holding.or(also_holding)) {
+                (false, Some(i)) if also_holding == Some(i) => self.also_held[i] = None,
+                (false, Some(i)) => match self.also_held[i].take() {
+                    Some((other, local)) => {
+                        self.scene.objects[i].support = ObjectSupport::Held(other);
+                        self.held_in_endpoint[i] = Some(local);
+                    }
+                    None => {
+                        let object = &mut self.scene.objects[i];
+                        let (_, _, yaw) = object.pose_in_base.rotation.euler_angles();
+                        object.pose_in_base.rotation =
+                            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
+                        object.support = ObjectSupport::Falling;
+                        self.fall_speed[i] = 0.0;
+                        self.held_in_endpoint[i] = None;
+                    }
+                },
                 (true, None) => {
                     let gap = SimGripper::gap_at(gripper.position());
                     let tolerance = self.config.grasp_tolerance_m;
-                    let candidate = self.scene.objects.iter().position(|o| {
+                    let also_held = &self.also_held;
+                    let candidate = self.scene.objects.iter().enumerate().position(|(i, o)| {
                         let local = endpoint.inverse() * o.pose_in_base;
                         let offset = local.translation.vector - GRASP_POINT_IN_ENDPOINT;
+                        // Free, or held by the other gripper alone.
+                        let takeable = match o.support {
+                            ObjectSupport::Held(holder) => holder != side && also_held[i].is_none(),
+                            _ => true,
+                        };
                         offset.norm() <= tolerance
                             && width_across_fingers(&local, &o.size) <= gap + 1e-6
-                            && !matches!(o.support, ObjectSupport::Held(_))
+                            && takeable
                     });
                     if let Some(i) = candidate {
                         let local = endpoint.inverse() * self.scene.objects[i].pose_in_base;
                         let width = width_across_fingers(&local, &self.scene.objects[i].size);
                         gripper.block_at(SimGripper::position_for_gap(width));
                         if gripper.is_gripping() {
-                            self.scene.objects[i].support = ObjectSupport::Held(side);
-                            self.held_in_endpoint[i] = Some(local);
+                            if matches!(self.scene.objects[i].support, ObjectSupport::Held(_)) {
+                                self.also_held[i] = Some((side, local));
+                            } else {
+                                self.scene.objects[i].support = ObjectSupport::Held(side);
+                                self.held_in_endpoint[i] = Some(local);
+                            }
                         }
                     }
                 }
@@ -366,6 +391,7 @@ impl SimBaxter {
         object.support = support;
         self.fall_speed[i] = 0.0;
         self.held_in_endpoint[i] = None;
+        self.also_held[i] = None;
         true
     }
 
@@ -420,25 +446,37 @@ mod tests {
         z: f64,
         gripper: Option<GripperCommand>,
     ) -> RobotCommand {
+        let command = arm_to(sim, Side::Right, [x, y, z], gripper);
+        RobotCommand {
+            right: command,
+            ..RobotCommand::HOLD
+        }
+    }
+
+    /// `side`'s hand to `at`, gripper pointing down, and its gripper to `gripper`.
+    fn arm_to(
+        sim: &SimBaxter,
+        side: Side,
+        at: [f64; 3],
+        gripper: Option<GripperCommand>,
+    ) -> ArmCommand {
+        let [x, y, z] = at;
         let mut ik = ArmIk::new(
-            sim.baxter().arm(Side::Right).clone(),
+            sim.baxter().arm(side).clone(),
             IkConfig {
                 time_budget: std::time::Duration::from_secs(1),
                 ..IkConfig::default()
             },
         );
-        let seed = sim.state().right.joints;
+        let seed = sim.state().arm(side).joints;
         let pose = Pose::from_parts(Vector3::new(x, y, z).into(), gripper_pointing_down(0.0));
         let joints = ik
             .solve(&IkTarget::Pose(pose), &seed, &seed)
             .unwrap()
             .joints;
-        RobotCommand {
-            right: ArmCommand {
-                joints: JointCommand::Position(joints),
-                gripper,
-            },
-            ..RobotCommand::HOLD
+        ArmCommand {
+            joints: JointCommand::Position(joints),
+            gripper,
         }
     }
 
@@ -538,6 +576,65 @@ mod tests {
         let s0 = sim.state().left.joints.to_array()[0];
         // 0.2 s at 0.3 × 1.5 rad/s at most.
         assert!(s0 > 0.0 && s0 <= 0.2 * 0.45 + 1e-9, "{s0}");
+    }
+
+    #[test]
+    fn the_left_gripper_takes_an_object_the_right_holds() {
+        let mut sim = sim();
+        sim.calibrate_gripper(Side::Right);
+        sim.calibrate_gripper(Side::Left);
+        grasp_from_above(&mut sim, "cube");
+        // The right hand holds it up in front of the robot; the left comes beside it, 15 mm to
+        // its left: both grasp points within the tolerance of the cube's centre.
+        let meet = [0.7, 0.0, 0.0];
+        let right = arm_to(&sim, Side::Right, meet, Some(GripperCommand::CLOSE));
+        let beside = [meet[0], meet[1] + 0.015, meet[2]];
+        let both = |left: ArmCommand, right: ArmCommand| RobotCommand {
+            left,
+            right,
+            ..RobotCommand::HOLD
+        };
+        run(&mut sim, &both(ArmCommand::HOLD, right), 3.0);
+        let left = arm_to(&sim, Side::Left, beside, Some(GripperCommand::OPEN));
+        run(&mut sim, &both(left, right), 3.0);
+        let support = |sim: &SimBaxter| sim.scene().object("cube").unwrap().support;
+        assert_eq!(support(&sim), ObjectSupport::Held(Side::Right));
+        let closed = |arm: ArmCommand| ArmCommand {
+            gripper: Some(GripperCommand::CLOSE),
+            ..arm
+        };
+        run(&mut sim, &both(closed(left), right), 0.5);
+        assert!(sim.state().left.gripper.gripping, "the left holds it too");
+        assert_eq!(support(&sim), ObjectSupport::Held(Side::Right));
+        let opened = |arm: ArmCommand| ArmCommand {
+            gripper: Some(GripperCommand::OPEN),
+            ..arm
+        };
+        run(&mut sim, &both(closed(left), opened(right)), 0.5);
+        assert_eq!(
+            support(&sim),
+            ObjectSupport::Held(Side::Left),
+            "it stays in the left"
+        );
+        // It goes where the left hand goes, and falls when the left opens.
+        let away = arm_to(
+            &sim,
+            Side::Left,
+            [0.6, 0.25, 0.05],
+            Some(GripperCommand::CLOSE),
+        );
+        run(&mut sim, &both(away, opened(right)), 3.0);
+        let cube = sim
+            .scene()
+            .object("cube")
+            .unwrap()
+            .pose_in_base
+            .translation
+            .vector;
+        let hand = sim.state().left.endpoint_in_base.translation.vector;
+        assert!((cube - hand).norm() < 0.03, "cube {cube} hand {hand}");
+        run(&mut sim, &both(opened(away), opened(right)), 2.0);
+        assert_eq!(support(&sim), ObjectSupport::Table);
     }
 
     #[test]

@@ -4,6 +4,7 @@
 
 mod buttons;
 mod coordinate_frames;
+mod handover;
 mod mapping;
 mod operator;
 mod script;
@@ -12,6 +13,7 @@ mod teleoperator;
 
 pub use buttons::{ButtonEdges, Buttons};
 pub use coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw};
+pub use handover::{BothHands, Handover};
 pub use mapping::{ArmTarget, MappingMode, TeleopConfig, TeleopMapping, TeleopTargets};
 pub use operator::{Hand, OperatorFrame};
 pub use script::{GrabAndPlace, OperatorAction, ScriptedOperator, TremorComponent};

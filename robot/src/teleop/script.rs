@@ -60,7 +60,8 @@ pub enum OperatorAction {
 }
 
 impl OperatorAction {
-    fn secs(&self) -> f64 {
+    /// How long it takes, seconds.
+    pub fn secs(&self) -> f64 {
         match *self {
             Self::Hold { secs } | Self::Reach { secs, .. } | Self::Correct { secs, .. } => {
                 secs.max(0.0)

@@ -6,9 +6,9 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_robot::{
-    Baxter, CommandLoop, CommandLoopConfig, GrabAndPlace, IkConfig, MappingMode, ObjectSupport,
-    OperatorAction, Pose, Reach, RobotLink, SceneObject, ScriptedOperator, Side, SimLink, Stack,
-    StackObject, TeleopConfig, Teleoperator,
+    Baxter, BothHands, CommandLoop, CommandLoopConfig, GrabAndPlace, Handover, IkConfig,
+    MappingMode, ObjectSupport, OperatorAction, OperatorFrame, Pose, Reach, RobotLink, RobotState,
+    SceneObject, ScriptedOperator, Side, SimLink, Stack, StackObject, TeleopConfig, Teleoperator,
 };
 
 /// The command loop's period.
@@ -64,7 +64,7 @@ pub struct ScriptedTeleop {
     clock: Clock,
     operator: Option<ScriptedOperator>,
     scale: f64,
-    /// Cycles in which the right arm's target was out of reach.
+    /// Cycles in which an arm's target was out of reach.
     pub unreachable_cycles: usize,
 }
 
@@ -98,42 +98,97 @@ impl ScriptedTeleop {
         }
     }
 
-    /// One cycle; `false` once the operator has done every action.
-    fn cycle(&mut self) -> bool {
+    /// One cycle with the frame `frame_of` gives for the time and the robot's state; `false`
+    /// once it gives none.
+    fn cycle(
+        &mut self,
+        mut frame_of: impl FnMut(f64, &RobotState) -> Option<OperatorFrame>,
+    ) -> bool {
         self.clock.wait();
         let state = self.command_loop.link().latest_state().unwrap();
         let t = self.clock.now();
-        let Some(frame) = self.operator.as_mut().and_then(|o| o.frame(t, &state)) else {
+        let Some(frame) = frame_of(t, &state) else {
             return false;
         };
         let out = self.teleop.step(&frame, &state);
         let report = self.command_loop.cycle(Some(&out.goal), t);
         assert_eq!(report.link_error, None);
-        if matches!(
-            report.reach[Side::Right as usize],
-            Reach::Unreachable { .. }
-        ) {
+        if report
+            .reach
+            .iter()
+            .any(|reach| matches!(reach, Reach::Unreachable { .. }))
+        {
             self.unreachable_cycles += 1;
         }
         self.clock.advance();
         true
     }
 
+    /// An operator's hand at rest, by the body.
+    fn hand_operator(&self, side: Side, actions: Vec<OperatorAction>) -> ScriptedOperator {
+        let x = match side {
+            Side::Right => 0.25,
+            Side::Left => -0.25,
+        };
+        ScriptedOperator::new(
+            side,
+            self.scale,
+            Pose::translation(0.0, 1.6, 0.0),
+            Pose::translation(x, 1.2, -0.35),
+            actions,
+        )
+    }
+
     /// Runs `actions` to their end.
     fn run(&mut self, actions: Vec<OperatorAction>) {
         match &mut self.operator {
             Some(operator) => operator.then(actions),
-            None => {
-                self.operator = Some(ScriptedOperator::new(
-                    Side::Right,
-                    self.scale,
-                    Pose::translation(0.0, 1.6, 0.0),
-                    Pose::translation(0.25, 1.2, -0.35),
-                    actions,
-                ));
+            None => self.operator = Some(self.hand_operator(Side::Right, actions)),
+        }
+        let mut operator = self.operator.take();
+        while self.cycle(|t, state| operator.as_mut().and_then(|o| o.frame(t, state))) {}
+        self.operator = operator;
+    }
+
+    /// The handover (`assets/tasks/handover.toml`) of the object `cube`, both hands: the right
+    /// picks it and holds it up at `meet`, the left takes it there, the right lets go, the left
+    /// takes it to the box. `sim` is the simulator behind the link, for the checks.
+    pub fn handover(&mut self, sim: &SimLink, meet: nalgebra::Point3<f64>) {
+        let scene = sim.scene().unwrap();
+        let cube = scene
+            .object("cube")
+            .unwrap()
+            .pose_in_base
+            .translation
+            .vector;
+        let task = Handover::plain(cube.into(), meet, scene.container.bottom_center_in_base);
+        let (right, left) = task.actions();
+        let mut both = BothHands {
+            right: self.hand_operator(Side::Right, right),
+            left: self.hand_operator(Side::Left, left),
+        };
+        let support = || sim.scene().unwrap().object("cube").unwrap().support;
+        let mut supports = vec![support()];
+        while self.cycle(|t, state| both.frame(t, state)) {
+            if supports.last() != Some(&support()) {
+                supports.push(support());
             }
         }
-        while self.cycle() {}
+        assert!(both.is_done());
+        // Held by the right, then by the left (which closed while the right held it), then in
+        // the box.
+        let held = [
+            ObjectSupport::Held(Side::Right),
+            ObjectSupport::Held(Side::Left),
+        ];
+        let i = supports.iter().position(|s| *s == held[0]).unwrap();
+        assert_eq!(supports[i + 1], held[1], "{supports:?}");
+        let scene = sim.scene().unwrap();
+        assert!(
+            scene.is_in_container("cube"),
+            "{supports:?} {:?}",
+            scene.object("cube")
+        );
     }
 
     /// Grip to stream, over the cube, touchpad to point the gripper down (at the neutral pose,

@@ -1,0 +1,67 @@
+//! The handover task (both arms, one model over both, a frame the two share) learned from
+//! synthetic demonstrations and reproduced against an ideal follower of both arms for object,
+//! handover and box positions no demonstration had.
+
+#![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
+
+use std::path::Path;
+
+use embody_lbd::{
+    AlignmentMethod, ArmsOutcome, KChoice, ReproductionError, ReproductionPolicy,
+    ReproductionSettings, SyntheticTask, Task, TrainingSettings, reproduce_ideal_arms, train,
+};
+use nalgebra::Point3;
+use rand::SeedableRng;
+
+fn handover_task() -> Task {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/handover.toml");
+    Task::read(&path).unwrap()
+}
+
+#[test]
+fn both_arms_hand_the_object_over_for_new_positions() {
+    let synthetic = SyntheticTask {
+        sample_rate_hz: 25.0,
+        ..SyntheticTask::handover(handover_task())
+    };
+    let demos = synthetic.generate().unwrap();
+    let settings = TrainingSettings {
+        task: synthetic.task.clone(),
+        alignment: AlignmentMethod::Dtw { band: Some(0.1) },
+        k: KChoice::Fixed(16),
+        leave_one_out: false,
+        ..Default::default()
+    };
+    let model = train(&demos, &settings).unwrap().model;
+    assert_eq!(model.layout.dimension(), 21);
+    // Right grasps, left grasps, right releases, left releases.
+    assert_eq!(model.event_order, [0, 1, 0, 1]);
+    let events: Vec<_> = (0..2)
+        .map(|a| model.arm_gripper_policy(a).events().to_vec())
+        .collect();
+
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
+    let mut successes = 0;
+    for trial in 0..10 {
+        let (starts, frames) = synthetic.random_setup(&mut rng);
+        let mut policy =
+            ReproductionPolicy::new(&model, &frames, ReproductionSettings::default()).unwrap();
+        let steps = reproduce_ideal_arms(&mut policy, &starts, 3000).unwrap();
+        let outcome = ArmsOutcome::of(&steps, &starts, &events, &model.event_order, &frames);
+        eprintln!("trial {trial}: {outcome:?}");
+        successes += usize::from(outcome.success);
+    }
+    assert!(successes >= 9, "{successes} of 10 succeeded");
+
+    // A one-arm step is refused for a task of two.
+    let (_, frames) = synthetic.random_setup(&mut rng);
+    let mut policy =
+        ReproductionPolicy::new(&model, &frames, ReproductionSettings::default()).unwrap();
+    assert_eq!(
+        policy.step(Point3::new(0.6, -0.3, 0.2), embody_lbd::Grip::Open),
+        Err(ReproductionError::Arms {
+            found: 1,
+            expected: 2
+        })
+    );
+}

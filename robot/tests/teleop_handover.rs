@@ -1,0 +1,44 @@
+//! The handover scripted through the whole in-process chain, as `teleop_stack.rs`, with both
+//! hands: operator frames -> teleop mapping -> the command loop -> simulated Baxter with the cube
+//! and box of `assets/scenes/handover.toml`. The left takes the cube from the right and puts it in
+//! the box.
+
+#![allow(clippy::unwrap_used)] // A test: a failed set-up step should fail it.
+
+mod util;
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Duration;
+
+use embody_robot::{Baxter, RobotLink, SceneConfig, Side, SimBaxter, SimConfig, SimLink};
+use nalgebra::Point3;
+use util::teleop_script::{Clock, ScriptedTeleop};
+
+#[test]
+fn scripted_teleop_hands_the_cube_over_and_into_the_box() {
+    let baxter = Baxter::embedded().unwrap();
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/scenes/handover.toml");
+    let config = SimConfig {
+        scene: SceneConfig::from_toml_file(&scene).unwrap(),
+        ..SimConfig::default()
+    };
+    let sim = SimLink::new(SimBaxter::new(baxter.clone(), config));
+    sim.calibrate_gripper(Side::Right).unwrap();
+    sim.calibrate_gripper(Side::Left).unwrap();
+    let clock = Clock::FixedStep {
+        sim: sim.clone(),
+        t: 0.0,
+    };
+    let mut operator = ScriptedTeleop::new(
+        &baxter,
+        Arc::new(sim.clone()),
+        clock,
+        Duration::from_secs(1),
+    );
+    operator.handover(&sim, Point3::new(0.7, 0.0, 0.0));
+    assert_eq!(
+        operator.unreachable_cycles, 0,
+        "every target of the script is in reach"
+    );
+}
