@@ -199,6 +199,7 @@ impl SyntheticSettings {
             transfer_s: vec![3.0, 3.5],
             order: Vec::new(),
             rise_after_last: false,
+            settle_s: 0.0,
             approach_height_m: self.approach_height_m,
             speed_range: self.speed_range,
             path_offset_m: self.path_offset_m,

@@ -52,6 +52,8 @@ pub struct SyntheticTask {
     pub order: Vec<usize>,
     /// Whether a hand rises again after its last event.
     pub rise_after_last: bool,
+    /// Seconds a hand holds still on a place before its gripper acts (0: it acts on arrival).
+    pub settle_s: f64,
     /// Height above an event's place where the descent starts, metres.
     pub approach_height_m: f64,
     /// Speed factors are drawn from this range; durations divide by them.
@@ -128,6 +130,7 @@ impl SyntheticTask {
             transfer_s: vec![3.0; 4],
             order: Vec::new(),
             rise_after_last: true,
+            settle_s: 0.0,
             approach_height_m: 0.12,
             speed_range: (0.8, 1.0),
             path_offset_m: 0.03,
@@ -160,6 +163,8 @@ impl SyntheticTask {
             transfer_s: vec![3.0; 4],
             order: vec![0, 1, 0, 1],
             rise_after_last: true,
+            // Each hand stays on a place for a while, as at the handover point both do.
+            settle_s: 1.0,
             approach_height_m: 0.12,
             speed_range: (0.8, 1.0),
             path_offset_m: 0.03,
@@ -232,6 +237,10 @@ impl SyntheticTask {
             ("path_offset_m", self.path_offset_m >= 0.0),
             ("noise_m", self.noise_m >= 0.0),
             ("approach_height_m", self.approach_height_m.is_finite()),
+            (
+                "settle_s",
+                self.settle_s >= 0.0 && self.settle_s.is_finite(),
+            ),
             (
                 "transfer_s",
                 self.transfer_s.iter().all(|s| *s > 0.0 && s.is_finite()),
@@ -430,6 +439,9 @@ impl<'a> Planner<'a> {
         let grip = self.arms[a].grip;
         self.push(a, place + up, self.settings.transfer_s[e], grip, true);
         self.push(a, place, DESCENT_S, grip, false);
+        if self.settings.settle_s > 0.0 {
+            self.push(a, place, self.settings.settle_s, grip, false);
+        }
         self.arms[a].arrived = true;
     }
 
@@ -478,11 +490,16 @@ impl<'a> Planner<'a> {
             self.push(a, place, ACTION_S, result, false);
             self.arms[a].arrived = false;
             self.arms[a].next += 1;
-            for b in 0..self.arms.len() {
-                if self.arms[b].rise_after == Some(g) {
-                    self.arms[b].rise_after = None;
-                    self.rise(b);
-                }
+            // An arm waiting on this event holds still until it is done, then rises.
+            let waiting: Vec<usize> = (0..self.arms.len())
+                .filter(|&b| self.arms[b].rise_after == Some(g))
+                .collect();
+            if !waiting.is_empty() {
+                self.sync();
+            }
+            for b in waiting {
+                self.arms[b].rise_after = None;
+                self.rise(b);
             }
             let handed_on = order.get(g + 1).is_some_and(|&b| {
                 b != a

@@ -28,6 +28,7 @@ fn both_arms_hand_the_object_over_for_new_positions() {
     let settings = TrainingSettings {
         task: synthetic.task.clone(),
         alignment: AlignmentMethod::Dtw { band: Some(0.1) },
+        // As the stack's test: fixed, to keep the test short.
         k: KChoice::Fixed(16),
         leave_one_out: false,
         ..Default::default()
@@ -51,6 +52,7 @@ fn both_arms_hand_the_object_over_for_new_positions() {
         eprintln!("trial {trial}: {outcome:?}");
         successes += usize::from(outcome.success);
     }
+    eprintln!("{successes} of 10 succeeded");
     assert!(successes >= 9, "{successes} of 10 succeeded");
 
     // A one-arm step is refused for a task of two.
