@@ -12,6 +12,11 @@
 //! each other by their variance, with the gripper driven by where the hand is
 //! ([`ReproductionPolicy`]).
 //!
+//! A task of two arms (`assets/tasks/handover.toml`) has one mixture over both arms' relations
+//! and grippers ([`DatasetLayout`] says why); each step gives each arm its target and gripper
+//! command ([`ReproductionPolicy::step_arms`]), the grippers' events in the demonstrations' order
+//! across arms ([`EventOrder`]).
+//!
 //! It knows nothing of robots, ROS or GUIs.
 //!
 //! # Mixtures
