@@ -36,7 +36,7 @@ fn scripted_teleop_hands_the_cube_over_and_into_the_box() {
         clock,
         Duration::from_secs(1),
     );
-    operator.handover(&sim, Point3::new(0.7, 0.0, 0.0));
+    operator.handover(&sim, Point3::new(0.7, 0.06, 0.05));
     assert_eq!(
         operator.unreachable_cycles, 0,
         "every target of the script is in reach"

@@ -586,15 +586,19 @@ mod tests {
         grasp_from_above(&mut sim, "cube");
         // The right hand holds it up in front of the robot; the left comes beside it, 15 mm to
         // its left: both grasp points within the tolerance of the cube's centre.
-        let meet = [0.7, 0.0, 0.0];
+        let meet = [0.7, 0.06, 0.05];
         let right = arm_to(&sim, Side::Right, meet, Some(GripperCommand::CLOSE));
-        let beside = [meet[0], meet[1] + 0.015, meet[2]];
+        let beside = [meet[0], meet[1] + 0.01, meet[2]];
         let both = |left: ArmCommand, right: ArmCommand| RobotCommand {
             left,
             right,
             ..RobotCommand::HOLD
         };
         run(&mut sim, &both(ArmCommand::HOLD, right), 3.0);
+        // Over there by way of a point above its own side: from the neutral posture the solver
+        // does not find the point in front in one go.
+        let on_the_way = arm_to(&sim, Side::Left, [0.65, 0.25, 0.1], None);
+        run(&mut sim, &both(on_the_way, right), 3.0);
         let left = arm_to(&sim, Side::Left, beside, Some(GripperCommand::OPEN));
         run(&mut sim, &both(left, right), 3.0);
         let support = |sim: &SimBaxter| sim.scene().object("cube").unwrap().support;

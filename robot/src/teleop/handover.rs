@@ -32,8 +32,9 @@ pub struct Handover {
 
 impl Handover {
     /// Where the left closes beside the right at the handover, to its left, metres: both grasp
-    /// points within the simulator's 2 cm of the object's centre.
-    pub const LEFT_BESIDE_M: f64 = 0.015;
+    /// points within the simulator's 2 cm of the object's centre, with room for the right's
+    /// grasp having been a few millimetres off.
+    pub const LEFT_BESIDE_M: f64 = 0.01;
 
     /// The steady version: the object at `object`, held at `meet`, released over the box at
     /// `box_bottom`.
