@@ -66,6 +66,8 @@ pub struct ScriptedTeleop {
     scale: f64,
     /// Cycles in which an arm's target was out of reach.
     pub unreachable_cycles: usize,
+    /// The largest distance, metres, of an out-of-reach target from the posture held instead.
+    pub worst_unreachable_m: f64,
 }
 
 impl ScriptedTeleop {
@@ -95,6 +97,7 @@ impl ScriptedTeleop {
             operator: None,
             scale: config.scale,
             unreachable_cycles: 0,
+            worst_unreachable_m: 0.0,
         }
     }
 
@@ -113,12 +116,18 @@ impl ScriptedTeleop {
         let out = self.teleop.step(&frame, &state);
         let report = self.command_loop.cycle(Some(&out.goal), t);
         assert_eq!(report.link_error, None);
-        if report
-            .reach
-            .iter()
-            .any(|reach| matches!(reach, Reach::Unreachable { .. }))
-        {
+        let misses = report.reach.iter().filter_map(|reach| match reach {
+            Reach::Unreachable {
+                position_error_m, ..
+            } => Some(*position_error_m),
+            _ => None,
+        });
+        let worst = misses.fold(None, |worst: Option<f64>, e| {
+            Some(worst.map_or(e, |w| w.max(e)))
+        });
+        if let Some(worst) = worst {
             self.unreachable_cycles += 1;
+            self.worst_unreachable_m = self.worst_unreachable_m.max(worst);
         }
         self.clock.advance();
         true
