@@ -130,7 +130,8 @@ fn stack_numbers() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
         let successes = (0..10)
             .filter(|_| {
-                let (start, frames) = synthetic.random_setup(&mut rng);
+                let (starts, frames) = synthetic.random_setup(&mut rng);
+                let start = starts[0];
                 let mut policy =
                     ReproductionPolicy::new(model, &frames, ReproductionSettings::default())
                         .unwrap();

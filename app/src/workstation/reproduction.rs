@@ -246,13 +246,21 @@ pub(super) fn reproduce(
     report: &dyn Fn(ReproductionProgress),
 ) -> Result<ReproductionResult, SessionError> {
     let task = &request.model.task;
+    // The policy regresses both arms of a two-arm model (`ReproductionPolicy::step_arms`); this
+    // loop commands one.
+    if task.arms().len() > 1 {
+        return Err(SessionError::Request(format!(
+            "the task `{}` uses both arms: the session reproduces one-arm tasks for now",
+            task.name()
+        )));
+    }
     let side = match task.arm().name {
         ArmName::Right => Side::Right,
         ArmName::Left => Side::Left,
     };
     let frames = task_frames::resolve(ctx, task, &request.frames, request.object, request.goal)?;
     let origins: Vec<Point3<f64>> = frames.iter().map(|f| f.position_in_base).collect();
-    let events = task.event_frames();
+    let events = task.event_frames(0);
     let event_frame = |i: Option<&usize>| i.and_then(|&i| origins.get(i)).copied();
     let (Some(object), Some(goal)) = (
         event_frame(events.first()).or(origins.first().copied()),
