@@ -80,12 +80,7 @@ fn spawn_sim(core: &ros_peers::Roscore) -> Running {
 /// `x,y,z` of the default scene's cube, `dy` metres beside it along y.
 fn cube(dy: f64) -> String {
     let scene = SceneConfig::default().initial_state();
-    let p = scene
-        .object("cube")
-        .unwrap()
-        .pose_in_base
-        .translation
-        .vector;
+    let p = scene.object("cube").unwrap().centre();
     format!("{},{},{}", p.x, p.y + dy, p.z)
 }
 

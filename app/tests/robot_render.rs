@@ -251,7 +251,7 @@ fn boxes_of(world: &SceneState) -> Vec<WorldBox> {
         .map(|o| WorldBox {
             name: o.name.clone(),
             color: theme::object(o.color),
-            centre: o.pose_in_base.translation.vector.into(),
+            centre: o.centre(),
             size: o.size,
         })
         .chain([container])

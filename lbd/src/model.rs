@@ -534,6 +534,32 @@ mod tests {
         assert_eq!(Model::read(&path).unwrap(), model);
     }
 
+    /// A model of `task` with one unit component and the same gripper event for every event of
+    /// it, in `event_order`: what the file tests store.
+    fn one_component_model(task: Task, event_order: Vec<usize>) -> Model {
+        let layout = DatasetLayout::for_task(&task);
+        let m = layout.dimension();
+        let gmm = Gmm::from_parts(
+            DVector::from_vec(vec![1.0]),
+            vec![DVector::from_element(m, 0.1)],
+            vec![DMatrix::identity(m, m)],
+        )
+        .unwrap();
+        let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
+        Model {
+            gripper: vec![event; event_order.len()],
+            task,
+            layout,
+            gmm,
+            event_order,
+            selection: KSelection {
+                k: 1,
+                ..small_model().selection
+            },
+            ..small_model()
+        }
+    }
+
     #[test]
     fn another_task_is_stored_with_its_events() {
         use crate::task::{EventSpec, FrameSource, FrameSpec, GripAction, TaskSpec};
@@ -553,29 +579,8 @@ mod tests {
             event(GripAction::Close, "c"),
             event(GripAction::Open, "p_o"),
         ]);
-        let task = Task::new(spec).unwrap();
-        let layout = DatasetLayout::for_task(&task);
-        let m = layout.dimension();
-        assert_eq!(m, 8);
-        let gmm = Gmm::from_parts(
-            DVector::from_vec(vec![1.0]),
-            vec![DVector::from_element(m, 0.1)],
-            vec![DMatrix::identity(m, m)],
-        )
-        .unwrap();
-        let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
-        let model = Model {
-            task,
-            layout,
-            gmm,
-            gripper: vec![event; 4],
-            event_order: vec![0; 4],
-            selection: KSelection {
-                k: 1,
-                ..small_model().selection
-            },
-            ..small_model()
-        };
+        let model = one_component_model(Task::new(spec).unwrap(), vec![0; 4]);
+        assert_eq!(model.layout.dimension(), 8);
         let json = model.to_json();
         assert!(json.contains("\"gripper_events\"") && json.contains("\"name\": \"stack\""));
         assert_eq!(Model::from_json(&json).map_err(|_| ()).unwrap(), model);
@@ -592,29 +597,8 @@ mod tests {
     #[test]
     fn a_task_of_two_arms_is_stored_with_its_order_of_events() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/handover.toml");
-        let task = Task::read(&path).unwrap();
-        let layout = DatasetLayout::for_task(&task);
-        let m = layout.dimension();
-        assert_eq!(m, 21);
-        let gmm = Gmm::from_parts(
-            DVector::from_vec(vec![1.0]),
-            vec![DVector::from_element(m, 0.1)],
-            vec![DMatrix::identity(m, m)],
-        )
-        .unwrap();
-        let event = GripperEvent::from_relations(&[Vector3::zeros()], 0.01).unwrap();
-        let model = Model {
-            task,
-            layout,
-            gmm,
-            gripper: vec![event; 4],
-            event_order: vec![0, 1, 0, 1],
-            selection: KSelection {
-                k: 1,
-                ..small_model().selection
-            },
-            ..small_model()
-        };
+        let model = one_component_model(Task::read(&path).unwrap(), vec![0, 1, 0, 1]);
+        assert_eq!(model.layout.dimension(), 21);
         let json = model.to_json();
         let order =
             "\"event_order\": [\n    \"right\",\n    \"left\",\n    \"right\",\n    \"left\"\n  ]";

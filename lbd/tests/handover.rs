@@ -4,36 +4,18 @@
 
 #![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
 
-use std::path::Path;
+mod util;
 
 use embody_lbd::{
-    AlignmentMethod, ArmsOutcome, KChoice, ReproductionError, ReproductionPolicy,
-    ReproductionSettings, SyntheticTask, Task, TrainingSettings, reproduce_ideal_arms, train,
+    ArmsOutcome, ReproductionError, ReproductionPolicy, ReproductionSettings, SyntheticTask,
+    reproduce_ideal_arms,
 };
 use nalgebra::Point3;
 use rand::SeedableRng;
 
-fn handover_task() -> Task {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/handover.toml");
-    Task::read(&path).unwrap()
-}
-
 #[test]
 fn both_arms_hand_the_object_over_for_new_positions() {
-    let synthetic = SyntheticTask {
-        sample_rate_hz: 25.0,
-        ..SyntheticTask::handover(handover_task())
-    };
-    let demos = synthetic.generate().unwrap();
-    let settings = TrainingSettings {
-        task: synthetic.task.clone(),
-        alignment: AlignmentMethod::Dtw { band: Some(0.1) },
-        // As the stack's test: fixed, to keep the test short.
-        k: KChoice::Fixed(16),
-        leave_one_out: false,
-        ..Default::default()
-    };
-    let model = train(&demos, &settings).unwrap().model;
+    let (synthetic, model) = util::trained(SyntheticTask::handover(util::task_file("handover")));
     assert_eq!(model.layout.dimension(), 21);
     // Right grasps, left grasps, right releases, left releases.
     assert_eq!(model.event_order, [0, 1, 0, 1]);

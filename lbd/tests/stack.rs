@@ -3,36 +3,16 @@
 
 #![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
 
-use std::path::Path;
+mod util;
 
 use embody_lbd::{
-    AlignmentMethod, EventsOutcome, KChoice, ReproductionPolicy, ReproductionSettings,
-    SyntheticTask, Task, TrainingSettings, reproduce_ideal, train,
+    EventsOutcome, ReproductionPolicy, ReproductionSettings, SyntheticTask, reproduce_ideal,
 };
 use rand::SeedableRng;
 
-fn stack_task() -> Task {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/stack.toml");
-    Task::read(&path).unwrap()
-}
-
 #[test]
 fn stack_reproduces_its_four_gripper_events_for_new_positions() {
-    let synthetic = SyntheticTask {
-        sample_rate_hz: 25.0,
-        ..SyntheticTask::stack(stack_task())
-    };
-    let demos = synthetic.generate().unwrap();
-    let settings = TrainingSettings {
-        task: synthetic.task.clone(),
-        alignment: AlignmentMethod::Dtw { band: Some(0.1) },
-        // AIC over 1..=16 picked 16 at 50 Hz (420 s in a debug build); fixed here to keep the
-        // test short.
-        k: KChoice::Fixed(16),
-        leave_one_out: false,
-        ..Default::default()
-    };
-    let model = train(&demos, &settings).unwrap().model;
+    let (synthetic, model) = util::trained(SyntheticTask::stack(util::task_file("stack")));
     let events = model.gripper_policy().events().to_vec();
     assert_eq!(events.len(), 4);
 

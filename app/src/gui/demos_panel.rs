@@ -116,7 +116,7 @@ impl Workstation {
             self.world
                 .as_ref()
                 .and_then(|w| w.objects.first())
-                .map(|o| o.pose_in_base.translation.vector.into()),
+                .map(|o| o.centre()),
         );
         point_row(
             ui,

@@ -284,8 +284,7 @@ impl SceneWatch {
 /// The scene's object that started nearest `position` (the one a frame stands for).
 fn nearest_object(scene: &SceneState, position: Point3<f64>) -> Option<&SceneObject> {
     scene.objects.iter().min_by(|a, b| {
-        let d =
-            |o: &SceneObject| (Point3::from(o.pose_in_base.translation.vector) - position).norm();
+        let d = |o: &SceneObject| (o.centre() - position).norm();
         d(a).total_cmp(&d(b))
     })
 }
@@ -398,7 +397,7 @@ mod tests {
         let frames: Vec<Point3<f64>> = steps[0]
             .objects
             .iter()
-            .map(|o| o.pose_in_base.translation.vector.into())
+            .map(SceneObject::centre)
             .chain([last.container.bottom_center_in_base])
             .collect();
         let mut watch = SceneWatch::new(&steps[0], task, &frames, &placements(task));

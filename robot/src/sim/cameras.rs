@@ -181,7 +181,7 @@ mod tests {
         let boxes = scene
             .objects
             .iter()
-            .map(|o| (o.pose_in_base.translation.vector.into(), o.size))
+            .map(|o| (o.centre(), o.size))
             .chain([(container_centre, c.outer_size)]);
         for (centre, size) in boxes {
             for corner in corners(centre, size) {

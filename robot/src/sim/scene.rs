@@ -137,6 +137,11 @@ pub struct SceneObject {
 }
 
 impl SceneObject {
+    /// Its centre, base frame.
+    pub fn centre(&self) -> Point3<f64> {
+        self.pose_in_base.translation.vector.into()
+    }
+
     /// Height of its top face (it stands upright: turned about z only).
     pub fn top_z(&self) -> f64 {
         self.pose_in_base.translation.z + self.size.z / 2.0

@@ -185,13 +185,8 @@ impl ScriptedTeleop {
     /// takes it to the box. `sim` is the simulator behind the link, for the checks.
     pub fn handover(&mut self, sim: &SimLink, meet: nalgebra::Point3<f64>) {
         let scene = sim.scene().unwrap();
-        let cube = scene
-            .object("cube")
-            .unwrap()
-            .pose_in_base
-            .translation
-            .vector;
-        let task = Handover::plain(cube.into(), meet, scene.container.bottom_center_in_base);
+        let cube = scene.object("cube").unwrap().centre();
+        let task = Handover::plain(cube, meet, scene.container.bottom_center_in_base);
         let (right, left) = task.actions();
         let mut both = BothHands {
             right: self.hand_operator(Side::Right, right),
@@ -226,13 +221,8 @@ impl ScriptedTeleop {
     /// box, release. `sim` is the simulator behind the link, for the checks.
     pub fn grab_and_place(&mut self, sim: &SimLink) {
         let scene = sim.scene().unwrap();
-        let cube = scene
-            .object("cube")
-            .unwrap()
-            .pose_in_base
-            .translation
-            .vector;
-        let task = GrabAndPlace::plain(cube.into(), scene.container.bottom_center_in_base);
+        let cube = scene.object("cube").unwrap().centre();
+        let task = GrabAndPlace::plain(cube, scene.container.bottom_center_in_base);
         self.run(task.pick());
         assert_eq!(
             sim.scene().unwrap().object("cube").unwrap().support,
@@ -250,7 +240,7 @@ impl ScriptedTeleop {
         let object = |name: &str| {
             let o = scene.object(name).unwrap();
             StackObject {
-                centre: o.pose_in_base.translation.vector.into(),
+                centre: o.centre(),
                 height_m: o.size.z,
             }
         };
