@@ -30,6 +30,8 @@ mod model;
 mod ports;
 mod pose;
 #[cfg(feature = "ros")]
+mod recorded_csv;
+#[cfg(feature = "ros")]
 mod recorder;
 #[cfg(feature = "ros")]
 mod recording_json;
@@ -63,12 +65,14 @@ pub use model::{
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
 };
 pub use ports::{
-    CameraFrame, CameraInfo, CameraSource, Capability, Connection, DetectedObject, ImageEncoding,
-    LinkError, LinkStatus, MessageRate, ObjectDetector, RateMeter, Robot, RobotIkError,
-    RobotIkService, RobotLink, SceneSetup, SceneSetupError, StateFanout, StateReceiver,
-    StateStream, StatusSource, SubtaskEvent, SubtaskProtocol, Unavailable,
+    Arrangement, CameraFrame, CameraInfo, CameraSource, Capability, Connection, DetectedObject,
+    ImageEncoding, LinkError, LinkStatus, MessageRate, ObjectDetector, PlacedObject, RateMeter,
+    Robot, RobotIkError, RobotIkService, RobotLink, SceneSetup, SceneSetupError, StateFanout,
+    StateReceiver, StateStream, StatusSource, SubtaskEvent, SubtaskProtocol, Unavailable,
 };
 pub use pose::Pose;
+#[cfg(feature = "ros")]
+pub use recorded_csv::csv_from_mcap;
 #[cfg(feature = "ros")]
 pub use recorder::{
     Gap, RecordError, RecordedFrame, Recorder, RecorderConfig, Recording, SessionEntry,

@@ -6,8 +6,10 @@
 //! the detections and the sub-task events. Every message's log time is the recorder's one clock
 //! (when it was handed over), so the channels line up.
 //!
-//! The MCAP holds every state the robot sent, with its stamp and a counted `header.seq`; the
-//! CSV is resampled from those stamps to [`RecorderConfig::rate_hz`] (linear between the two
+//! The MCAP holds every state the robot sent, with its stamp and a counted `header.seq`, and a
+//! metadata record `csv` with the CSV's settings (its rate, longest gap and task frames), so that
+//! the CSV can be made again from it alone ([`crate::csv_from_mcap`]); the CSV is resampled from
+//! those stamps to [`RecorderConfig::rate_hz`] (linear between the two
 //! states around each row; the grippers, which are open or closed, from the earlier one). A
 //! pause longer than [`RecorderConfig::max_gap`] is a gap: no rows inside it, an MCAP
 //! metadata record `gap` for it, and [`Recording::gaps`] says so.
@@ -267,7 +269,7 @@ impl Drop for Recorder {
 }
 
 /// The CSV columns after `time`: the thesis's ten, then what else Baxter reports.
-fn csv_header(config: &RecorderConfig) -> String {
+pub(crate) fn csv_header(config: &RecorderConfig) -> String {
     let mut columns = vec!["time".to_owned()];
     for c in ["right_x", "right_y", "right_z", "right_grip"] {
         columns.push(c.to_owned());
@@ -297,7 +299,7 @@ fn discrete_columns(config: &RecorderConfig) -> [usize; 2] {
 }
 
 /// A CSV row's values after `time`.
-fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64> {
+pub(crate) fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64> {
     let mut values = Vec::with_capacity(29);
     let right = state.right.endpoint_in_base.translation.vector;
     values.extend([right.x, right.y, right.z, grip(state, Side::Right)]);
@@ -317,14 +319,14 @@ fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64> {
     values
 }
 
-fn csv_row(time: f64, values: &[f64]) -> String {
+pub(crate) fn csv_row(time: f64, values: &[f64]) -> String {
     let mut row = vec![format!("{time}")];
     row.extend(values.iter().map(|v| format!("{v}")));
     row.join(",")
 }
 
 /// Turns states at the robot's stamps into rows every `period` from the first stamp.
-struct Resampler {
+pub(crate) struct Resampler {
     period: f64,
     max_gap: f64,
     /// The previous state: its time from the start and its values.
@@ -336,8 +338,23 @@ struct Resampler {
 }
 
 impl Resampler {
+    /// Rows at `config`'s rate.
+    pub(crate) fn new(config: &RecorderConfig) -> Self {
+        Self {
+            period: 1.0 / config.rate_hz,
+            max_gap: config.max_gap.as_secs_f64(),
+            previous: None,
+            next_row: 0,
+            discrete: discrete_columns(config),
+        }
+    }
+
     /// The rows (time, values) that fall in `(previous, time]`, and the gap if there was one.
-    fn push(&mut self, time: f64, values: Vec<f64>) -> (Vec<(f64, Vec<f64>)>, Option<Gap>) {
+    pub(crate) fn push(
+        &mut self,
+        time: f64,
+        values: Vec<f64>,
+    ) -> (Vec<(f64, Vec<f64>)>, Option<Gap>) {
         let mut rows = Vec::new();
         let mut gap = None;
         let row_time = |k: u64| k as f64 * self.period;
@@ -516,6 +533,11 @@ impl Writer {
             )
             .map_err(mcap_error)?,
         };
+        mcap.write_metadata(&mcap::records::Metadata {
+            name: CSV_METADATA.to_owned(),
+            metadata: csv_metadata(&config),
+        })
+        .map_err(mcap_error)?;
         let mut csv = csv;
         csv.write_all(format!("{}\n", csv_header(&config)).as_bytes())
             .map_err(io(&csv_path))?;
@@ -555,13 +577,7 @@ impl Writer {
         let (mut samples, mut rows, mut dropped) = (0, 0, 0);
         let mut gaps = Vec::new();
         let (mut last_time, mut longest_pause) = (0.0_f64, 0.0_f64);
-        let mut resampler = Resampler {
-            period: 1.0 / self.config.rate_hz,
-            max_gap: self.config.max_gap.as_secs_f64(),
-            previous: None,
-            next_row: 0,
-            discrete: discrete_columns(&self.config),
-        };
+        let mut resampler = Resampler::new(&self.config);
         let mut last_flush = Instant::now();
         loop {
             let received = match items.recv_timeout(self.config.chunk) {
@@ -649,7 +665,8 @@ impl Writer {
     }
 
     fn write_state(&mut self, state: &RobotState, log_time: u64) -> Result<(), RecordError> {
-        let stamp = ros_time(log_time);
+        // The robot's stamp, the CSV's time: the CSV can be made again from the MCAP.
+        let stamp = convert::ros_time(state.stamp_secs);
         let mut joint_states = convert::joint_state_msg(state);
         joint_states.header.seq = self.joint_states_seq;
         joint_states.header.stamp = stamp.clone();
@@ -762,12 +779,34 @@ fn json_channel(
     mcap.add_channel(schema, topic, "json", &BTreeMap::new())
 }
 
-/// Nanoseconds since the epoch as a ROS time.
-fn ros_time(nanos: u64) -> roslibrust::codegen::integral_types::Time {
-    roslibrust::codegen::integral_types::Time {
-        secs: i32::try_from(nanos / 1_000_000_000).unwrap_or(i32::MAX),
-        nsecs: i32::try_from(nanos % 1_000_000_000).unwrap_or(0),
+/// The name of the MCAP metadata record with the CSV's settings.
+pub(crate) const CSV_METADATA: &str = "csv";
+
+/// The CSV's settings as MCAP metadata: `rate_hz`, `max_gap_secs`, `frames` (the frames' names
+/// in column order, comma-separated) and, per frame, its position `x,y,z` in metres; every
+/// number written so that it reads back to the same `f64`.
+fn csv_metadata(config: &RecorderConfig) -> BTreeMap<String, String> {
+    let mut metadata = BTreeMap::from([
+        ("rate_hz".to_owned(), format!("{}", config.rate_hz)),
+        (
+            "max_gap_secs".to_owned(),
+            format!("{}", config.max_gap.as_secs_f64()),
+        ),
+        (
+            "frames".to_owned(),
+            config
+                .frames
+                .iter()
+                .map(|f| f.name.as_str())
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
+    ]);
+    for frame in &config.frames {
+        let p = frame.position_in_base;
+        metadata.insert(frame.name.clone(), format!("{},{},{}", p.x, p.y, p.z));
     }
+    metadata
 }
 
 fn gap_metadata(gap: &Gap) -> std::collections::BTreeMap<String, String> {

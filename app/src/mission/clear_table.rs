@@ -13,7 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::demo::{self, DemoError, DemoRun, FailureCause, TrialRecord, point_text};
-use super::plots::{DEMO_COLOR, FAILURE_COLOR, SIZE, SUCCESS_COLOR, bounds, err, legend};
+use super::plots::{DEMO_COLOR, FAILURE_COLOR, SIZE, SUCCESS_COLOR, bounds, err, legend, top_view};
 use crate::workstation::{ClearTableRequest, ReproduceRequest, SessionEvent, SimChoice};
 
 /// Where the three objects stand (x, y, base frame, metres): inside the demonstrated area, at
@@ -163,24 +163,15 @@ pub fn plot(found: &ClearTableRun, pixels: &mut [u8]) -> Result<(), String> {
     }
     let (x_lo, x_hi) = bounds(&xs);
     let (y_lo, y_hi) = bounds(&ys);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
+    let mut chart = top_view(
+        &root,
+        (
             "Clearing the table, seen from above (base frame; the robot is below the plot)",
-            ("sans-serif", 24),
-        )
-        .margin(20)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
-        .build_cartesian_2d(y_lo..y_hi, x_lo..x_hi + (x_hi - x_lo) * 0.4)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("-y, to the robot's right [m]")
-        .y_desc("x, forward [m]")
-        .label_style(("sans-serif", 18))
-        .axis_desc_style(("sans-serif", 20))
-        .draw()
-        .map_err(err)?;
+            24,
+        ),
+        y_lo..y_hi,
+        x_lo..x_hi + (x_hi - x_lo) * 0.4,
+    )?;
     for (i, t) in found.reproductions.iter().enumerate() {
         let color = HSLColor(0.1 + 0.3 * i as f64, 0.8, 0.4);
         chart

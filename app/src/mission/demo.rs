@@ -7,7 +7,9 @@
 //! The session runs on a lockstep clock ([`SimTime::Lockstep`]): the simulator, the command
 //! loop and the operator take turns on one simulated clock, so the run takes the wall time its
 //! computation takes, not the robot's time, and its stamps, rates and timeouts are all on that
-//! clock.
+//! clock. Over ROS ([`DemoSettings::ros`]) the robot is `embody sim` on a master, in real time,
+//! its objects put down through the sim's scene-setup services, and each task judged by where
+//! those services say the object ended.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -16,7 +18,7 @@ use std::time::{Duration, Instant};
 use embody_lbd::{
     Demonstration, Model, ReadSettings, Training, TrainingSettings, read_demonstration,
 };
-use embody_robot::{GrabAndPlace, Recording};
+use embody_robot::{Arrangement, GrabAndPlace, Recording, SceneSetup};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -24,7 +26,7 @@ use serde::Serialize;
 
 use super::operator::{self, HumanStyle};
 use crate::workstation::{
-    Ending, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice, Session,
+    Ending, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice, RosChoice, Session,
     SessionError, SessionEvent, SimChoice, SimTime, StepTiming, TrainRequest,
 };
 
@@ -51,6 +53,9 @@ pub struct DemoSettings {
     /// How far from the ready spot the operator brings the arm between tasks (each axis, metres):
     /// the start posture of the next demonstration or reproduction. Default 0.02.
     pub ready_spread_m: f64,
+    /// `embody sim` on this ROS master instead of the simulator in this process (`None`, the
+    /// default).
+    pub ros: Option<RosChoice>,
 }
 
 impl DemoSettings {
@@ -66,6 +71,7 @@ impl DemoSettings {
             trial_area: ObjectArea::default(),
             box_area: None,
             ready_spread_m: 0.02,
+            ros: None,
         }
     }
 }
@@ -146,6 +152,9 @@ pub enum DemoError {
         /// Attempts made.
         attempts: usize,
     },
+    /// Training outside the session failed.
+    #[error("training: {0}")]
+    Training(#[from] embody_lbd::TrainingError),
     /// The model's regression could not be formed (for the report's plots).
     #[error("the regression: {0}")]
     Regression(#[from] embody_lbd::GmrError),
@@ -352,19 +361,14 @@ const EVENT_WAIT: Duration = Duration::from_secs(300);
 
 /// Runs the mission; `progress` hears a line per step.
 pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, DemoError> {
-    let session = lockstep_session(SimChoice::default())?;
-    let scene = session
-        .robot()
-        .link()
-        .scene()
-        .ok_or_else(|| DemoError::Scene("the robot reports no scene".to_owned()))?;
-    let object_name = scene
-        .objects
-        .first()
-        .map(|o| o.name.clone())
-        .ok_or_else(|| DemoError::Scene("no object on the table".to_owned()))?;
-    let box_bottom = scene.container.bottom_center_in_base;
-    let box_outer_size_m = scene.container.outer_size.into();
+    let session = match &settings.ros {
+        None => lockstep_session(SimChoice::default())?,
+        Some(ros) => ros_session(ros)?,
+    };
+    let scene = arrangement(&session)?;
+    let object_name = first_object(&session)?;
+    let box_bottom = scene.box_bottom_in_base;
+    let box_outer_size_m = scene.box_outer_size.into();
     let demos_dir = settings.out.join("demos");
     std::fs::create_dir_all(&demos_dir).map_err(|e| DemoError::Io {
         path: demos_dir.clone(),
@@ -386,11 +390,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             let object = put_object_down(&session, &object_name, settings.area.draw(&mut rng))?;
             let file = demos_dir.join(format!("demo{demo}.mcap"));
             let recording = demonstrate(&session, &mut rng, &file, object, box_bottom)?;
-            let in_box = session
-                .robot()
-                .link()
-                .scene()
-                .is_some_and(|s| s.is_in_container(&object_name));
+            let in_box = arrangement(&session)?.is_in_box(&object_name);
             return_to_ready(&session, &mut rng, spread)?;
             if in_box {
                 let demonstration = read_back(&recording.csv)?;
@@ -479,6 +479,17 @@ pub(super) fn lockstep_session(sim: SimChoice) -> Result<Session, DemoError> {
     Ok(session)
 }
 
+/// Longest wait for `embody sim`'s first state over ROS: the node registers, subscribes and
+/// connects in the background.
+const ROS_STATE_WAIT: Duration = Duration::from_secs(30);
+
+/// A session on `embody sim` over ROS as `ros` says, once its first state has arrived.
+fn ros_session(ros: &RosChoice) -> Result<Session, DemoError> {
+    let session = Session::start(&RobotChoice::Ros(ros.clone()))?;
+    session.wait_for_state(ROS_STATE_WAIT)?;
+    Ok(session)
+}
+
 /// One reproduction of `request` with the object `name` put down at `xy` and the box at
 /// `box_bottom`, judged by what the simulator saw.
 pub(super) fn reproduce_trial(
@@ -496,10 +507,13 @@ pub(super) fn reproduce_trial(
         goal: Some(box_bottom),
         ..request.clone()
     })?;
-    let result = wait_for(session, |event| match event {
+    let mut result = wait_for(session, |event| match event {
         SessionEvent::Reproduced(result) => Some(result),
         _ => None,
     })??;
+    // Over ROS the reproduction tells the task from the gripper alone, which lets go over the box
+    // whether or not the object falls in; where the object ended is the simulator's to say.
+    result.task.in_box &= arrangement(session)?.is_in_box(name);
     Ok(trial_record(
         result,
         &request.model,
@@ -569,22 +583,40 @@ pub(super) fn trial_record(
     }
 }
 
+/// The robot's scene setup (the simulator's, in this process or over ROS).
+fn scene_setup(session: &Session) -> Result<&Arc<dyn SceneSetup>, DemoError> {
+    Ok(session.robot().scene_setup().map_err(SessionError::from)?)
+}
+
+/// Where the box and the objects are now.
+pub(super) fn arrangement(session: &Session) -> Result<Arrangement, DemoError> {
+    scene_setup(session)?
+        .arrangement()
+        .map_err(|e| DemoError::Scene(e.to_string()))
+}
+
+/// The name of the scene's first object.
+pub(super) fn first_object(session: &Session) -> Result<String, DemoError> {
+    arrangement(session)?
+        .objects
+        .first()
+        .map(|o| o.name.clone())
+        .ok_or_else(|| DemoError::Scene("no object on the table".to_owned()))
+}
+
 /// Moves the box to a place drawn in `area`, if any; returns where its bottom's centre is.
 pub(super) fn put_box_down(
     session: &Session,
     area: Option<ObjectArea>,
     rng: &mut impl Rng,
 ) -> Result<Point3<f64>, DemoError> {
-    if let Some(area) = area {
-        session
-            .robot()
-            .scene_setup()
-            .map_err(SessionError::from)?
-            .place_box(area.draw(rng));
+    match area {
+        Some(area) => scene_setup(session)?.place_box(area.draw(rng)),
+        None => scene_setup(session)?
+            .arrangement()
+            .map(|a| a.box_bottom_in_base),
     }
-    session
-        .known_box()
-        .ok_or_else(|| DemoError::Scene("the robot does not know the box".to_owned()))
+    .map_err(|e| DemoError::Scene(e.to_string()))
 }
 
 /// Puts the object down at `xy` and returns where its centre is.
@@ -593,21 +625,9 @@ pub(super) fn put_object_down(
     name: &str,
     xy: [f64; 2],
 ) -> Result<Point3<f64>, DemoError> {
-    session
-        .robot()
-        .scene_setup()
-        .map_err(SessionError::from)?
+    scene_setup(session)?
         .place_object(name, xy)
-        .map_err(|e| DemoError::Scene(e.to_string()))?;
-    session
-        .robot()
-        .link()
-        .scene()
-        .and_then(|s| {
-            s.object(name)
-                .map(|o| o.pose_in_base.translation.vector.into())
-        })
-        .ok_or_else(|| DemoError::Scene(format!("`{name}` is gone from the scene")))
+        .map_err(|e| DemoError::Scene(e.to_string()))
 }
 
 /// Records one demonstration: recording starts, the operator does the task, recording stops.
@@ -650,7 +670,7 @@ pub(super) fn return_to_ready(
     Ok(())
 }
 
-fn read_back(csv: &Path) -> Result<Demonstration, DemoError> {
+pub(super) fn read_back(csv: &Path) -> Result<Demonstration, DemoError> {
     read_demonstration(csv, &ReadSettings::default())
         .map(|read| read.demonstration)
         .map_err(|e| DemoError::Demonstration {

@@ -5,7 +5,7 @@
 //! regression, the reproduction's timing per step, teleoperation's lag, clearing the table) and
 //! past it (the success rate over N randomised trials with objects inside the demonstrated area
 //! grown by 5 cm and start postures varied, the box moved too, a slow arm with adaptive and with
-//! fixed timing).
+//! fixed timing, the model from the MCAP recordings against the one from the CSVs).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -17,9 +17,6 @@ use serde_json::json;
 
 use std::sync::Arc;
 
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-
 use embody_lbd::{KChoice, TrainingSettings};
 
 use super::clear_table::{self, ClearTableRun};
@@ -27,11 +24,13 @@ use super::demo::{
     self, DemoError, DemoRun, DemoSettings, FailureCause, ObjectArea, TrialRecord, point_text,
 };
 use super::gripper_trials::{self, GripperTrial};
+use super::mcap_model::{self, McapAgreement};
 use super::plots::{self, DEMO_COLOR, FAILURE_COLOR, SIZE, bounds, err, legend};
 use super::regression::{self, BandWidth, GripEvents, OverTime};
 use super::regression_plots::{self, TALL};
 use super::report::{self, io_error};
 use super::teleop_lag::{self, TeleopLag};
+use super::trial_session::TrialSession;
 use crate::workstation::{ReproduceRequest, SimChoice};
 
 /// Where the object stands in the constant-object section: the default scene's cube.
@@ -152,6 +151,8 @@ pub struct Experiments {
     pub teleop: Option<TeleopLag>,
     /// Clearing the table, if run.
     pub clear_table: Option<ClearTableRun>,
+    /// The main run's model from its MCAP recordings against the one from its CSVs.
+    pub mcap: McapAgreement,
 }
 
 /// Runs the experiments; `progress` hears a line per step.
@@ -248,6 +249,8 @@ pub fn run(
         part("whole step", &|t| t.total_secs()),
     ];
     let slow_arm = slow_arm(&run, slow_trials, progress)?;
+    progress("the model from the MCAP recordings");
+    let mcap = mcap_model::compare(&run, &run.settings.out.join("from_mcap"))?;
     let model = &run.training.model;
     let over_time = regression::over_time(model, &model.gmm)?;
     let events = regression::grip_events(&run.training.dataset);
@@ -286,6 +289,7 @@ pub fn run(
         gripper,
         teleop,
         clear_table,
+        mcap,
     })
 }
 
@@ -300,34 +304,26 @@ fn slow_arm(
     if trials == 0 {
         return Ok(Vec::new());
     }
-    let session = demo::lockstep_session(SimChoice {
-        arm_speed_ratio: SLOW_SPEED_RATIO,
-        ..SimChoice::default()
-    })?;
-    let name = session
-        .robot()
-        .link()
-        .scene()
-        .and_then(|s| s.objects.first().map(|o| o.name.clone()))
-        .ok_or_else(|| DemoError::Scene("no object on the table".to_owned()))?;
     // Positions of their own, not the randomised trials' again.
-    let mut rng = ChaCha8Rng::seed_from_u64(run.settings.seed.wrapping_add(1));
-    let spread = run.settings.ready_spread_m;
+    let mut trials_on = TrialSession::start(
+        SimChoice {
+            arm_speed_ratio: SLOW_SPEED_RATIO,
+            ..SimChoice::default()
+        },
+        run.settings.seed.wrapping_add(1),
+        run.settings.ready_spread_m,
+    )?;
     let adaptive = ReproduceRequest::new(Arc::new(run.training.model.clone()));
     let fixed = ReproduceRequest {
         adaptive: false,
         ..adaptive.clone()
     };
-    demo::return_to_ready(&session, &mut rng, spread)?;
     let mut found = Vec::new();
     for trial in 1..=trials {
-        let xy = run.settings.trial_area.draw(&mut rng);
+        let xy = run.settings.trial_area.draw(&mut trials_on.rng);
         let box_bottom = run.box_bottom;
-        let with_adaptive =
-            demo::reproduce_trial(&session, &adaptive, &name, xy, box_bottom, trial)?;
-        demo::return_to_ready(&session, &mut rng, spread)?;
-        let with_fixed = demo::reproduce_trial(&session, &fixed, &name, xy, box_bottom, trial)?;
-        demo::return_to_ready(&session, &mut rng, spread)?;
+        let with_adaptive = trials_on.trial(&adaptive, xy, box_bottom, trial)?;
+        let with_fixed = trials_on.trial(&fixed, xy, box_bottom, trial)?;
         progress(&format!(
             "slow arm {trial}: adaptive {}, fixed {}",
             with_adaptive.result, with_fixed.result
@@ -376,6 +372,7 @@ pub fn json(experiments: &Experiments) -> serde_json::Value {
         "trials": experiments.gripper,
     });
     value["teleop"] = json!(experiments.teleop);
+    value["mcap_model"] = json!(experiments.mcap);
     value["clear_table"] = json!(experiments.clear_table);
     value["slow_arm"] = json!({
         "speed_ratio": SLOW_SPEED_RATIO,
@@ -574,6 +571,7 @@ fn markdown(experiments: &Experiments) -> String {
     }
     box_moved_markdown(experiments, &mut md);
     slow_arm_markdown(experiments, &mut md);
+    mcap_model::markdown(&experiments.mcap, &mut md);
     md
 }
 

@@ -6,11 +6,10 @@ use std::fmt::Write as _;
 use std::sync::Arc;
 
 use embody_lbd::GripperControl;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::demo::{self, DemoError, DemoRun, FailureCause, TrialRecord, point_text};
+use super::demo::{DemoError, DemoRun, FailureCause, TrialRecord, point_text};
+use super::trial_session::TrialSession;
 use crate::workstation::{ReproduceRequest, SimChoice};
 
 /// The controls compared, in the report's order.
@@ -56,28 +55,21 @@ pub fn run(
     if trials == 0 {
         return Ok(Vec::new());
     }
-    let session = demo::lockstep_session(SimChoice::default())?;
-    let name = session
-        .robot()
-        .link()
-        .scene()
-        .and_then(|s| s.objects.first().map(|o| o.name.clone()))
-        .ok_or_else(|| DemoError::Scene("no object on the table".to_owned()))?;
-    let mut rng = ChaCha8Rng::seed_from_u64(run.settings.seed.wrapping_add(3));
-    let spread = run.settings.ready_spread_m;
+    let mut trials_on = TrialSession::start(
+        SimChoice::default(),
+        run.settings.seed.wrapping_add(3),
+        run.settings.ready_spread_m,
+    )?;
     let base = ReproduceRequest::new(Arc::new(run.training.model.clone()));
-    demo::return_to_ready(&session, &mut rng, spread)?;
     let mut found = Vec::new();
     for trial in 1..=trials {
-        let xy = run.settings.area.draw(&mut rng);
+        let xy = run.settings.area.draw(&mut trials_on.rng);
         for control in CONTROLS {
             let request = ReproduceRequest {
                 gripper: control,
                 ..base.clone()
             };
-            let record =
-                demo::reproduce_trial(&session, &request, &name, xy, run.box_bottom, trial)?;
-            demo::return_to_ready(&session, &mut rng, spread)?;
+            let record = trials_on.trial(&request, xy, run.box_bottom, trial)?;
             progress(&format!(
                 "gripper {trial}, {control:?}: {}",
                 record.cause.map_or("success", FailureCause::describe)

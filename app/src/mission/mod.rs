@@ -3,15 +3,18 @@
 //! reproduction a person at the workstation uses ([`demo`]), the report of what happened
 //! ([`report`], with [`plots`]), and experiments run that way ([`experiments`]: the thesis's
 //! regressions over time ([`regression`]), its gripper experiment ([`gripper_trials`]),
-//! teleoperation's lag ([`teleop_lag`]) and clearing the table ([`clear_table`])).
+//! teleoperation's lag ([`teleop_lag`]), clearing the table ([`clear_table`]) and the model from
+//! the MCAP recordings against the one from the CSVs ([`mcap_model`])).
 
 pub mod clear_table;
 pub mod demo;
 pub mod experiments;
 pub mod gripper_trials;
+pub mod mcap_model;
 pub mod operator;
 pub mod plots;
 pub mod regression;
 mod regression_plots;
 pub mod report;
 pub mod teleop_lag;
+pub mod trial_session;

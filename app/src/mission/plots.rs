@@ -230,24 +230,15 @@ pub(super) fn paths_top(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> 
     xs.push(x_hi + (x_hi - x_lo) * 0.45);
     let (x_lo, x_hi) = bounds(&xs);
     let (y_lo, y_hi) = bounds(&ys);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
+    let mut chart = top_view(
+        &root,
+        (
             "Hand paths seen from above (base frame; the robot is below the plot)",
-            ("sans-serif", 28),
-        )
-        .margin(20)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
-        .build_cartesian_2d(y_lo..y_hi, x_lo..x_hi)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("-y, to the robot's right [m]")
-        .y_desc("x, forward [m]")
-        .label_style(("sans-serif", 18))
-        .axis_desc_style(("sans-serif", 20))
-        .draw()
-        .map_err(err)?;
+            28,
+        ),
+        y_lo..y_hi,
+        x_lo..x_hi,
+    )?;
     for (i, demo) in run.demonstrations.iter().enumerate() {
         let path: Vec<(f64, f64)> = (0..demo.len())
             .map(|s| {
@@ -360,21 +351,12 @@ pub(super) fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     let (ts, zs): (Vec<f64>, Vec<f64>) = all.copied().unzip();
     let t_hi = ts.iter().copied().fold(1.0, f64::max);
     let (z_lo, z_hi) = bounds(&zs);
-    let mut chart = ChartBuilder::on(&root)
-        .caption("Hand height over time", ("sans-serif", 28))
-        .margin(20)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
-        .build_cartesian_2d(0.0..t_hi, z_lo..z_hi)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("time from the start [s]")
-        .y_desc("hand height z, base frame [m]")
-        .label_style(("sans-serif", 18))
-        .axis_desc_style(("sans-serif", 20))
-        .draw()
-        .map_err(err)?;
+    let mut chart = chart_2d(
+        &root,
+        ("Hand height over time", 28),
+        (0.0..t_hi, "time from the start [s]"),
+        (z_lo..z_hi, "hand height z, base frame [m]"),
+    )?;
     for (i, path) in demo_paths.into_iter().enumerate() {
         let series = chart
             .draw_series(LineSeries::new(path, DEMO_COLOR.mix(0.6).stroke_width(1)))
@@ -390,12 +372,59 @@ pub(super) fn height(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
     root.present().map_err(err)
 }
 
-/// Each trial's path, green when it succeeded and red when it failed, the first of each kind
-/// labelled for the legend.
-fn draw_trials<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    trials: impl IntoIterator<Item = (bool, Vec<(f64, f64)>)>,
-) -> Result<(), String> {
+/// The 2-D chart of a whole canvas `root`, with the mission's margins and fonts: titled
+/// `caption` (the text and its size), `x` across and `y` up, each with its range and what it is.
+pub(super) fn chart_2d<'a, DB: DrawingBackend + 'a>(
+    root: &'a DrawingArea<DB, plotters::coord::Shift>,
+    caption: (&str, u32),
+    x: (std::ops::Range<f64>, &str),
+    y: (std::ops::Range<f64>, &str),
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, String> {
+    let mut chart = ChartBuilder::on(root)
+        .caption(caption.0, ("sans-serif", caption.1))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x.0, y.0)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x.1)
+        .y_desc(y.1)
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+/// [`chart_2d`] of the table seen from above, base frame: `-y` (to the robot's right) across and
+/// `x` (forward) up, the robot below the plot.
+pub(super) fn top_view<'a, DB: DrawingBackend + 'a>(
+    root: &'a DrawingArea<DB, plotters::coord::Shift>,
+    caption: (&str, u32),
+    minus_y: std::ops::Range<f64>,
+    x: std::ops::Range<f64>,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, String> {
+    chart_2d(
+        root,
+        caption,
+        (minus_y, "-y, to the robot's right [m]"),
+        (x, "x, forward [m]"),
+    )
+}
+
+/// Each trial's path (in the chart's coordinates, 2-D or 3-D), green when it succeeded and red
+/// when it failed, the first of each kind labelled for the legend.
+pub(super) fn draw_trials<'a, DB, CT, P>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    trials: impl IntoIterator<Item = (bool, Vec<P>)>,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate<From = P>,
+    P: Clone + 'static,
+{
     let mut labelled = [false; 2];
     for (ok, path) in trials {
         let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };

@@ -9,7 +9,9 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::demo::DemoRun;
-use super::plots::{DEMO_COLOR, FAILURE_COLOR, SUCCESS_COLOR, bounds, err, legend, titled_canvas};
+use super::plots::{
+    DEMO_COLOR, FAILURE_COLOR, SUCCESS_COLOR, bounds, draw_trials, err, legend, titled_canvas,
+};
 use super::regression::{GripEvents, OverTime};
 
 /// Three panels stacked: taller than the other plots.
@@ -565,26 +567,7 @@ pub(super) fn paths_3d(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
             });
         }
     }
-    let mut labelled = [false; 2];
-    for (ok, path) in trials {
-        let color = if ok { SUCCESS_COLOR } else { FAILURE_COLOR };
-        let series = chart
-            .draw_series(LineSeries::new(path, color.stroke_width(2)))
-            .map_err(err)?;
-        let slot = usize::from(!ok);
-        if !labelled[slot] {
-            labelled[slot] = true;
-            series
-                .label(if ok {
-                    "reproductions that succeeded"
-                } else {
-                    "reproductions that failed"
-                })
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-    }
+    draw_trials(&mut chart, trials)?;
     chart
         .draw_series(run.trials.iter().map(|t| {
             let color = if t.cause.is_none() {
@@ -605,13 +588,6 @@ pub(super) fn paths_3d(run: &DemoRun, pixels: &mut [u8]) -> Result<(), String> {
         .map_err(err)?
         .label("the box's rim")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 18))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present().map_err(err)
 }

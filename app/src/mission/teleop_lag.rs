@@ -8,14 +8,13 @@ use std::fmt::Write as _;
 
 use embody_robot::{Side, head_yaw};
 use plotters::prelude::*;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::demo::{self, DemoError, ObjectArea};
 use super::operator::{self, HumanStyle};
 use super::plots::{DEMO_COLOR, FAILURE_COLOR, bounds, err, legend, titled_canvas};
 use super::regression_plots::TALL;
+use super::trial_session::TrialSession;
 use crate::lag::lag_secs;
 use crate::workstation::{Activity, SimChoice};
 
@@ -55,15 +54,12 @@ pub struct TeleopLag {
 /// One grab-and-place by the scripted operator (seed `seed`, the object drawn in `area`), not
 /// recorded, on a session of its own.
 pub fn run(seed: u64, area: ObjectArea) -> Result<TeleopLag, DemoError> {
-    let session = demo::lockstep_session(SimChoice::default())?;
-    let name = session
-        .robot()
-        .link()
-        .scene()
-        .and_then(|s| s.objects.first().map(|o| o.name.clone()))
-        .ok_or_else(|| DemoError::Scene("no object on the table".to_owned()))?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_add(4));
-    demo::return_to_ready(&session, &mut rng, 0.02)?;
+    let TrialSession {
+        session,
+        object: name,
+        mut rng,
+        ..
+    } = TrialSession::start(SimChoice::default(), seed.wrapping_add(4), 0.02)?;
     let object = demo::put_object_down(&session, &name, area.draw(&mut rng))?;
     let box_bottom = demo::put_box_down(&session, None, &mut rng)?;
     let style = HumanStyle::draw(&mut rng);

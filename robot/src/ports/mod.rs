@@ -21,7 +21,7 @@ pub use detection::{DetectedObject, ObjectDetector};
 pub use ik_service::{RobotIkError, RobotIkService};
 pub use robot::{Capability, Robot, Unavailable};
 pub use robot_link::{LinkError, RobotLink};
-pub use scene_setup::{SceneSetup, SceneSetupError};
+pub use scene_setup::{Arrangement, PlacedObject, SceneSetup, SceneSetupError};
 pub use state_stream::{StateFanout, StateReceiver, StateStream};
 pub use status::{Connection, LinkStatus, MessageRate, RateMeter, StatusSource};
 pub use subtasks::{SubtaskEvent, SubtaskProtocol};

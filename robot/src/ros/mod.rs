@@ -10,6 +10,7 @@ pub mod msg;
 pub mod names;
 pub(crate) mod objects;
 pub(crate) mod receive;
+mod scene_setup;
 pub(crate) mod session;
 mod sim_ik_service;
 mod sim_node;

@@ -56,3 +56,10 @@ pub fn object_frame(id: u32) -> String {
 
 /// Baxter's head camera image (`sensor_msgs/Image`; JPEG on `<topic>/compressed`).
 pub const HEAD_CAMERA_IMAGE: &str = "/cameras/head_camera/image";
+
+/// `embody sim`'s service putting an object down (`embody_msgs/PlaceObject`).
+pub const PLACE_OBJECT_SERVICE: &str = "/embody_sim/place_object";
+/// `embody sim`'s service moving the box (`embody_msgs/PlaceBox`).
+pub const PLACE_BOX_SERVICE: &str = "/embody_sim/place_box";
+/// `embody sim`'s service telling where the box and objects are (`embody_msgs/GetArrangement`).
+pub const ARRANGEMENT_SERVICE: &str = "/embody_sim/arrangement";

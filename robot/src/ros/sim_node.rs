@@ -1,5 +1,6 @@
 //! `embody sim` on ROS: the simulated Baxter served on a ROS 1 master with Baxter's topics,
-//! types and rates, so the ROS adapter drives it exactly as it drives the robot.
+//! types and rates, so the ROS adapter drives it exactly as it drives the robot; beside them, its
+//! own scene-setup services, which put its objects and box down.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -16,6 +17,7 @@ use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
 use super::names;
 use super::objects::{self, CameraMount};
 use super::receive::{Skipped, for_each, listen, subscribe};
+use super::scene_setup;
 use super::session::{self, ConnectionSlot, RosConfig, RosNode};
 use super::sim_ik_service;
 use crate::warn_limit::WarnLimiter;
@@ -248,6 +250,7 @@ async fn serve(
     for side in Side::BOTH {
         services.push(sim_ik_service::advertise(&node, &link, side).await?);
     }
+    services.extend(scene_setup::advertise(&node, &link).await?);
     let states = StatePublishers::advertise(&node).await?;
     let slow = SlowPublishers::advertise(&node).await?;
     tasks.spawn(state_loop(link.clone(), states, inbox, config.clone()));

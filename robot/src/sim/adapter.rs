@@ -13,14 +13,14 @@ use parking_lot::Mutex;
 
 use super::cameras::HeadMountedCamera;
 use super::ik_service::SimIkService;
-use crate::{Clock, SleeperRole};
 use crate::{
-    Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus, MessageRate,
-    ObjectDetector, ObjectSupport, Pose, RateMeter, Robot, RobotCommand, RobotIkError,
+    Arrangement, Connection, DetectedObject, IkSolution, JointPositions, LinkError, LinkStatus,
+    MessageRate, ObjectDetector, ObjectSupport, Pose, RateMeter, Robot, RobotCommand, RobotIkError,
     RobotIkService, RobotLink, RobotState, SceneSetup, SceneSetupError, SceneState, Side,
     SimBaxter, StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent,
     SubtaskProtocol,
 };
+use crate::{Clock, SleeperRole};
 
 /// What the status bar calls the in-process simulator.
 pub const SIM_ENDPOINT: &str = "sim";
@@ -189,18 +189,32 @@ impl RobotIkService for SimLink {
 }
 
 impl SceneSetup for SimLink {
-    fn place_object(&self, name: &str, position_xy: [f64; 2]) -> Result<(), SceneSetupError> {
-        if self.sim.lock().place_object(name, position_xy) {
-            Ok(())
-        } else {
-            Err(SceneSetupError::NoSuchObject {
-                name: name.to_owned(),
-            })
+    fn place_object(
+        &self,
+        name: &str,
+        position_xy: [f64; 2],
+    ) -> Result<nalgebra::Point3<f64>, SceneSetupError> {
+        let mut sim = self.sim.lock();
+        let no_such_object = || SceneSetupError::NoSuchObject {
+            name: name.to_owned(),
+        };
+        if !sim.place_object(name, position_xy) {
+            return Err(no_such_object());
         }
+        sim.scene()
+            .object(name)
+            .map(|o| o.pose_in_base.translation.vector.into())
+            .ok_or_else(no_such_object)
     }
 
-    fn place_box(&self, position_xy: [f64; 2]) {
-        self.sim.lock().place_container(position_xy);
+    fn place_box(&self, position_xy: [f64; 2]) -> Result<nalgebra::Point3<f64>, SceneSetupError> {
+        let mut sim = self.sim.lock();
+        sim.place_container(position_xy);
+        Ok(sim.scene().container.bottom_center_in_base)
+    }
+
+    fn arrangement(&self) -> Result<Arrangement, SceneSetupError> {
+        Ok(Arrangement::of_scene(self.sim.lock().scene()))
     }
 }
 

@@ -1,12 +1,14 @@
-//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1]`: the scripted operator
-//! teaches the simulated Baxter through teleoperation, the session trains, and reproductions
-//! with new object positions are judged; prints the table (or one JSON object) and, with
-//! `--out`, writes the recordings, the model and the report folder there.
+//! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1] [--ros [URI]]`: the
+//! scripted operator teaches the simulated Baxter (in this process, or `embody sim` on a ROS
+//! master) through teleoperation, the session trains, and reproductions with new object
+//! positions are judged; prints the table (or one JSON object) and, with `--out`, writes the
+//! recordings, the model and the report folder there.
 
 use std::path::PathBuf;
 
 use clap::Args;
 use embody::mission::{demo, report};
+use embody::workstation::RosChoice;
 use embody_lbd::KChoice;
 
 use crate::cli::learning::args::CriterionArg;
@@ -37,6 +39,10 @@ pub struct DemoArgs {
     /// What chooses K (over 1..=10).
     #[arg(long, value_enum, default_value_t = CriterionArg::Aic)]
     criterion: CriterionArg,
+    /// `embody sim` on this ROS master (default `ROS_MASTER_URI`) instead of the simulator in
+    /// this process; it runs in real time.
+    #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
+    ros: Option<String>,
 }
 
 /// Runs `embody demo`.
@@ -48,6 +54,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         trials,
         seed,
         criterion,
+        ros,
     } = args;
     let (dir, temporary) = match out {
         Some(dir) => (dir, false),
@@ -60,6 +67,12 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         demos,
         trials,
         seed,
+        ros: ros.map(|uri| RosChoice {
+            master_uri: Some(uri).filter(|uri| !uri.is_empty()),
+            node_name: "/embody_demo".to_owned(),
+            camera_topic: None,
+            commands: true,
+        }),
         ..demo::DemoSettings::new(dir.clone())
     };
     settings.training.k = KChoice::Auto {

@@ -1,6 +1,6 @@
 //! [`RobotLink`] over ROS 1: Baxter's real interface (robot software 1.2.0), the same code for
 //! the robot and for `embody sim`; with it, Baxter's cameras, `find_object_2d`'s detections, the
-//! sub-task protocol and Baxter's IK service.
+//! sub-task protocol, Baxter's IK service, and `embody sim`'s scene-setup services.
 //!
 //! Threads: a small tokio runtime owns the node. Subscribers overwrite latest-value slots
 //! ([`receiving`]); [`RobotLink::send`] only writes the command slot and returns; a 100 Hz task
@@ -13,6 +13,7 @@
 mod cameras;
 mod ik_client;
 mod receiving;
+mod scene_client;
 mod streaming;
 
 use std::sync::Arc;
@@ -351,13 +352,15 @@ impl StatusSource for RosLink {
 }
 
 impl RosLink {
-    /// The robot behind `link`, with every capability the ROS adapter has.
+    /// The robot behind `link`, with every capability the ROS adapter has (the scene setup
+    /// answers only where the robot is `embody sim`).
     pub fn into_robot(link: Arc<Self>) -> Robot {
         Robot::new(link.clone(), link.clone())
             .with_cameras(link.clone())
             .with_detector(link.clone())
             .with_subtasks(link.clone())
             .with_ik_service(link.clone())
+            .with_scene_setup(link.clone())
             .with_state_stream(link)
     }
 }
