@@ -1116,6 +1116,10 @@ mod tests {
         assert!((times[40] - 0.7).abs() < 1e-9, "rows resume after the gap");
         let bytes = std::fs::read(&path).unwrap();
         let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-        assert_eq!(summary.metadata_indexes.len(), 2, "the gap and the summary");
+        assert_eq!(
+            summary.metadata_indexes.len(),
+            3,
+            "the CSV's settings, the gap and the summary"
+        );
     }
 }
