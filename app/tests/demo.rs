@@ -241,6 +241,16 @@ fn short_experiments_report_each_section_with_its_numbers() {
         cleared.reproductions
     );
 
+    // The MCAPs recorded in-process make the CSVs again: the same samples, the same model.
+    let mcap = found.mcap;
+    assert_eq!(
+        (mcap.demonstrations, mcap.csv_samples),
+        (3, mcap.mcap_samples)
+    );
+    assert!(mcap.max_sample_difference < 1e-9, "{mcap:?}");
+    assert!(mcap.max_mean_difference < 1e-6, "{mcap:?}");
+    assert_eq!(json["mcap_model"]["k"], run.training.model.selection.k);
+
     let folder = dir.path().join("report");
     experiments::write(&found, &folder).unwrap();
     let md = std::fs::read_to_string(folder.join("experiments.md")).unwrap();
@@ -255,6 +265,7 @@ fn short_experiments_report_each_section_with_its_numbers() {
         "## Reproduction timing",
         "## The box moved too",
         "## A slow arm",
+        "## The model from the MCAP recordings",
     ] {
         assert!(md.contains(section), "{section} in\n{md}");
     }

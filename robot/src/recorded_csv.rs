@@ -9,6 +9,7 @@ use std::time::Duration;
 use nalgebra::Point3;
 
 use crate::recorder::{CSV_METADATA, Resampler, csv_header, csv_row, csv_values};
+use crate::replay::decode;
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
 use crate::ros::{convert, names};
 use crate::{Baxter, RecordedFrame, RecorderConfig, ReplayError, RobotState, Side};
@@ -158,11 +159,6 @@ fn config_from_metadata(
         max_gap: Duration::try_from_secs_f64(number("max_gap_secs")?).ok()?,
         ..RecorderConfig::with_frames(frames)
     })
-}
-
-fn decode<T: roslibrust::RosMessageType>(data: &[u8]) -> Option<T> {
-    let len = u32::try_from(data.len()).ok()?;
-    roslibrust_serde_rosmsg::from_slice_known_length(data, len).ok()
 }
 
 #[cfg(test)]

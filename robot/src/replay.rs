@@ -207,7 +207,7 @@ impl Topics {
 }
 
 /// A ROS 1 message as the recorder stores it (the fields, without TCPROS's length prefix).
-fn decode<T: RosMessageType>(data: &[u8]) -> Option<T> {
+pub(crate) fn decode<T: RosMessageType>(data: &[u8]) -> Option<T> {
     let len = u32::try_from(data.len()).ok()?;
     roslibrust_serde_rosmsg::from_slice_known_length(data, len).ok()
 }

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfig};
 use embody_robot::{
-    Arrangement, ArmCommand, Baxter, CameraSource, Connection, ImageEncoding, JointCommand,
+    ArmCommand, Arrangement, Baxter, CameraSource, Connection, ImageEncoding, JointCommand,
     JointPositions, ObjectDetector, ObjectSupport, RobotCommand, RobotIkService, RobotLink,
     SceneSetup, SceneSetupError, Side, SimBaxter, SimConfig, SimLink,
 };
@@ -279,14 +279,25 @@ fn the_adapter_solves_with_baxters_ik_service() {
 fn the_adapter_puts_the_sims_objects_and_box_down_through_its_services() {
     let Some(rig) = rig() else { return };
     let placed = rig.link.place_object("cube", [0.7, -0.15]).unwrap();
-    let in_sim = rig.sim.scene().unwrap().object("cube").unwrap().pose_in_base;
-    assert!((placed - Point3::from(in_sim.translation.vector)).norm() < 1e-12);
+    let scene = rig.sim.scene().unwrap();
+    let in_sim = Point3::from(
+        scene
+            .object("cube")
+            .unwrap()
+            .pose_in_base
+            .translation
+            .vector,
+    );
+    assert!((placed - in_sim).norm() < 1e-12);
     assert!((placed.x - 0.7).abs() < 1e-12 && (placed.y + 0.15).abs() < 1e-12);
     let bottom = rig.link.place_box([0.52, -0.42]).unwrap();
     let container = rig.sim.scene().unwrap().container;
     assert_eq!(bottom, container.bottom_center_in_base);
     let arrangement = rig.link.arrangement().unwrap();
-    assert_eq!(arrangement, Arrangement::of_scene(&rig.sim.scene().unwrap()));
+    assert_eq!(
+        arrangement,
+        Arrangement::of_scene(&rig.sim.scene().unwrap())
+    );
     assert_eq!(
         arrangement.object("cube").unwrap().support,
         ObjectSupport::Table

@@ -126,14 +126,17 @@ pub(crate) async fn advertise(
         .await?;
     let box_link = link.clone();
     let place_box = node
-        .advertise_service::<embody_msgs::PlaceBox, _>(names::PLACE_BOX_SERVICE, move |request: embody_msgs::PlaceBoxRequest| {
-            let bottom = box_link
-                .place_box([request.x, request.y])
-                .map_err(|e| ServiceError::msg(e.to_string()))?;
-            Ok(embody_msgs::PlaceBoxResponse {
-                bottom_center: point_msg(&bottom),
-            })
-        })
+        .advertise_service::<embody_msgs::PlaceBox, _>(
+            names::PLACE_BOX_SERVICE,
+            move |request: embody_msgs::PlaceBoxRequest| {
+                let bottom = box_link
+                    .place_box([request.x, request.y])
+                    .map_err(|e| ServiceError::msg(e.to_string()))?;
+                Ok(embody_msgs::PlaceBoxResponse {
+                    bottom_center: point_msg(&bottom),
+                })
+            },
+        )
         .await?;
     let arrangement_link = link.clone();
     let arrangement = node
