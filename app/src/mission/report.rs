@@ -82,8 +82,17 @@ pub fn text(run: &DemoRun) -> String {
     let _ = writeln!(
         text,
         "wall time: demonstrations {:.1} s, training {:.1} s, reproductions {:.1} s; \
-         robot time (lockstep clock) {:.1} s",
-        times.demonstrations_secs, times.training_secs, times.reproductions_secs, times.robot_secs
+         robot time ({}) {:.1} s",
+        times.demonstrations_secs,
+        times.training_secs,
+        times.reproductions_secs,
+        // Over ROS the session's clock is the wall clock.
+        if run.settings.ros.is_some() {
+            "real time over ROS"
+        } else {
+            "lockstep clock"
+        },
+        times.robot_secs
     );
     text
 }
