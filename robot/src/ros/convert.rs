@@ -55,14 +55,19 @@ pub fn ros_now() -> Time {
     }
 }
 
-/// `secs` seconds since the epoch as a ROS time.
+/// `secs` seconds since the epoch as a ROS time, to the nearest nanosecond (so that [`secs`]
+/// gives `secs` back: a recording's stamps make its CSV rows again).
 pub fn ros_time(secs: f64) -> Time {
-    let whole = secs.floor();
+    let mut whole = secs.floor();
+    // The fraction is exact; its nanoseconds rounded, a whole second carried.
+    let mut nanos = ((secs - whole) * 1e9).round();
+    if nanos >= 1e9 {
+        whole += 1.0;
+        nanos = 0.0;
+    }
     Time {
         secs: i32::try_from(whole as i64).unwrap_or(i32::MAX),
-        nsecs: i32::try_from(((secs - whole) * 1e9) as i64)
-            .unwrap_or(0)
-            .min(999_999_999),
+        nsecs: nanos as i32,
     }
 }
 
