@@ -387,7 +387,9 @@ impl Resampler {
                         .enumerate()
                         .map(|(i, (a, b))| {
                             if self.discrete.contains(&i) {
-                                if f >= 1.0 { *b } else { *a }
+                                // A row on the new state's stamp (to rounding: a stamp read
+                                // back from a ROS time) is that state's.
+                                if f >= 1.0 - 1e-9 { *b } else { *a }
                             } else {
                                 a + (b - a) * f
                             }
