@@ -4,12 +4,14 @@
 //! ([`report`], with [`plots`]), the same for another task of picks and places ([`task_demo`]:
 //! stack), and experiments run that way ([`experiments`]: the thesis's regressions over time
 //! ([`regression`]), its gripper experiment ([`gripper_trials`]), teleoperation's lag
-//! ([`teleop_lag`]) and clearing the table ([`clear_table`])).
+//! ([`teleop_lag`]), clearing the table ([`clear_table`]) and the model from the MCAP recordings
+//! against the one from the CSVs ([`mcap_model`])).
 
 pub mod clear_table;
 pub mod demo;
 pub mod experiments;
 pub mod gripper_trials;
+pub mod mcap_model;
 pub mod operator;
 pub mod plots;
 pub mod regression;
@@ -17,3 +19,4 @@ mod regression_plots;
 pub mod report;
 pub mod task_demo;
 pub mod teleop_lag;
+pub mod trial_session;

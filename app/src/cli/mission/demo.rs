@@ -1,14 +1,15 @@
 //! `embody demo [--out DIR] [--json] [--demos 8] [--trials 20] [--seed 1] [--k-max 10]
-//! [--task FILE] [--scene FILE]`: the scripted operator teaches the simulated Baxter through
-//! teleoperation, the session trains, and reproductions with new object positions are judged;
-//! prints the table (or one JSON object) and, with `--out`, writes the recordings, the model and
-//! the report folder there. A task other than grab-and-place (`--task assets/tasks/stack.toml`)
-//! runs [`task_demo`].
+//! [--task FILE] [--scene FILE] [--ros [URI]]`: the scripted operator teaches the simulated
+//! Baxter (in this process, or `embody sim` on a ROS master) through teleoperation, the session
+//! trains, and reproductions with new object positions are judged; prints the table (or one JSON
+//! object) and, with `--out`, writes the recordings, the model and the report folder there. A
+//! task other than grab-and-place (`--task assets/tasks/stack.toml`) runs [`task_demo`].
 
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 use embody::mission::{demo, report, task_demo};
+use embody::workstation::RosChoice;
 use embody_lbd::{KChoice, Task};
 use embody_robot::SceneConfig;
 
@@ -47,6 +48,10 @@ pub struct DemoArgs {
     /// scene.
     #[arg(long, value_name = "FILE")]
     scene: Option<PathBuf>,
+    /// `embody sim` on this ROS master (default `ROS_MASTER_URI`) instead of the simulator in
+    /// this process; it runs in real time.
+    #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
+    ros: Option<String>,
 }
 
 /// Runs `embody demo`.
@@ -61,6 +66,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         k_max,
         task,
         scene,
+        ros,
     } = args;
     let task_file = task.path.clone();
     let task = task.task()?;
@@ -81,10 +87,22 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             demos,
             trials,
             seed,
+            ros: ros.map(|uri| RosChoice {
+                master_uri: Some(uri).filter(|uri| !uri.is_empty()),
+                node_name: "/embody_demo".to_owned(),
+                camera_topic: None,
+                commands: true,
+            }),
             ..demo::DemoSettings::new(dir.clone())
         };
         settings.training.k = k;
         demo::run(settings, &progress).map(Run::GrabAndPlace)
+    } else if ros.is_some() {
+        anyhow::bail!(
+            "--ros runs the grab-and-place mission only; the task `{}` runs on the simulator in \
+             this process",
+            task.name()
+        );
     } else {
         let scene = scene_for(&task, task_file.as_deref(), scene.as_deref())?;
         let mut settings = task_demo::TaskDemoSettings {
