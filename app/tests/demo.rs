@@ -5,27 +5,16 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
+#[path = "util/short_demo.rs"]
+mod short_demo;
+
 use embody::mission::{demo, experiments, report};
 use embody_lbd::{Criterion, KChoice, TrainingSettings};
 
 #[test]
 fn a_short_demo_records_trains_reproduces_and_reports() {
     let dir = tempfile::tempdir().unwrap();
-    let settings = demo::DemoSettings {
-        demos: 3,
-        trials: 2,
-        seed: 3,
-        // Debug builds fit slowly: a short sweep without the leave-one-out column.
-        training: TrainingSettings {
-            k: KChoice::Auto {
-                criterion: Criterion::Aic,
-                k_max: 6,
-            },
-            leave_one_out: false,
-            ..TrainingSettings::default()
-        },
-        ..demo::DemoSettings::new(dir.path().to_owned())
-    };
+    let settings = short_demo::settings(dir.path());
     let run = demo::run(settings, &|line| eprintln!("{line}")).unwrap();
 
     assert_eq!(run.demos.len(), 3);

@@ -7,10 +7,11 @@
 
 #[path = "../../robot/tests/util/mod.rs"]
 mod ros_peers;
+#[path = "util/short_demo.rs"]
+mod short_demo;
 
 use embody::mission::{demo, mcap_model, report};
 use embody::workstation::RosChoice;
-use embody_lbd::{Criterion, KChoice, TrainingSettings};
 
 #[test]
 fn a_short_demo_over_ros_is_judged_and_its_mcaps_give_the_csvs_model() {
@@ -20,25 +21,13 @@ fn a_short_demo_over_ros_is_judged_and_its_mcaps_give_the_csvs_model() {
     let _sim = core.spawn_peer(env!("CARGO_BIN_EXE_embody"), &["sim", "--camera-fps", "0"]);
     let dir = tempfile::tempdir().unwrap();
     let settings = demo::DemoSettings {
-        demos: 3,
-        trials: 2,
-        seed: 3,
-        // Debug builds fit slowly: a short sweep without the leave-one-out column.
-        training: TrainingSettings {
-            k: KChoice::Auto {
-                criterion: Criterion::Aic,
-                k_max: 6,
-            },
-            leave_one_out: false,
-            ..TrainingSettings::default()
-        },
         ros: Some(RosChoice {
             master_uri: Some(core.uri()),
             node_name: "/embody_demo".to_owned(),
             camera_topic: None,
             commands: true,
         }),
-        ..demo::DemoSettings::new(dir.path().to_owned())
+        ..short_demo::settings(dir.path())
     };
     let run = demo::run(settings, &|line| eprintln!("{line}")).unwrap();
 
