@@ -55,6 +55,19 @@ fn hand_before(steps: &[ReproductionStep], start: Point3<f64>, i: usize) -> Poin
         .map_or(start, |s| s.target.position)
 }
 
+/// The steps at which the gripper command changed, from open, with what it changed to.
+fn grip_changes(steps: &[ReproductionStep]) -> Vec<(usize, Grip)> {
+    let mut grip = Grip::Open;
+    let mut changes = Vec::new();
+    for (i, step) in steps.iter().enumerate() {
+        if step.grip != grip {
+            changes.push((i, step.grip));
+            grip = step.grip;
+        }
+    }
+    changes
+}
+
 impl EventsOutcome {
     /// Measures `steps` (from `start`) against the task's `events` with its frames at
     /// `frames_in_base`.
@@ -64,14 +77,7 @@ impl EventsOutcome {
         events: &[TaskGripperEvent],
         frames_in_base: &[Point3<f64>],
     ) -> Self {
-        let mut grip = Grip::Open;
-        let mut changes = Vec::new();
-        for (i, step) in steps.iter().enumerate() {
-            if step.grip != grip {
-                changes.push((i, step.grip));
-                grip = step.grip;
-            }
-        }
+        let changes = grip_changes(steps);
         let event_errors_m: Vec<Option<f64>> = events
             .iter()
             .zip(&changes)
@@ -175,14 +181,7 @@ impl ReproductionOutcome {
     ) -> Self {
         // The command at step i was computed from the hand at the previous step's target.
         let hand_before = |i: usize| hand_before(steps, start, i);
-        let mut grip = Grip::Open;
-        let mut changes = Vec::new();
-        for (i, step) in steps.iter().enumerate() {
-            if step.grip != grip {
-                changes.push((i, step.grip));
-                grip = step.grip;
-            }
-        }
+        let changes = grip_changes(steps);
         let grasp_error_m = changes
             .iter()
             .find(|(_, g)| *g == Grip::Closed)
