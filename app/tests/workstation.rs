@@ -20,6 +20,7 @@ use embody_lbd::{
     Demonstration, KChoice, ReadSettings, Training, TrainingSettings, read_demonstration,
     read_demonstration_folder,
 };
+use embody_robot::Side;
 
 fn sim_session() -> Session {
     let session = Session::start(&RobotChoice::Sim(SimChoice {
@@ -134,7 +135,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
         SessionEvent::Reproduced(result) => Some(result.unwrap()),
         _ => None,
     });
-    assert_eq!(result.ending, Ending::Finished, "{:?}", result.hand);
+    assert_eq!(result.ending, Ending::Finished, "{:?}", result.arms);
     let task = &result.task;
     assert_eq!(
         (
@@ -148,7 +149,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
         ),
         (true, true, 1, 1, false, 1, Evidence::Scene),
         "hand ended at {:?}: {task:?}",
-        result.hand
+        result.arms
     );
     assert!(result.succeeded());
     assert_eq!(session.status().activity, Activity::Idle);
@@ -179,11 +180,14 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
         }
         std::thread::sleep(Duration::from_millis(20));
     };
-    let commanded = progress
+    // Grab-and-place moves the right arm alone.
+    assert!(progress.arms[Side::Left as usize].is_none(), "{progress:?}");
+    let right = progress.arms[Side::Right as usize].expect("the right arm reproduces");
+    let commanded = right
         .commanded
         .expect("a posture commanded while streaming");
     // The sim's arm lags its command; the commanded posture is where the target is.
-    let off = (commanded - progress.target).norm();
+    let off = (commanded - right.target).norm();
     assert!(off < 0.01, "the commanded hand is {off} m from the target");
     assert!(
         session

@@ -315,7 +315,7 @@ impl Workstation {
         };
         let overlay = Overlay {
             targets,
-            path: self.reproduction_plots.path(),
+            paths: self.reproduction_plots.paths(),
             workspace: self.choices.show_workspace.then_some(&self.workspace),
         };
         let (state, world) = match &self.replay {

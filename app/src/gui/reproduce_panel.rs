@@ -3,13 +3,14 @@
 
 use std::time::Instant;
 
+use embody_robot::{Reach, Side};
 use nalgebra::Point3;
 
 use super::history::Series;
 use super::{Workstation, show_notice};
 use crate::workstation::{
-    Activity, ClearTableRequest, ClearTableResult, Ending, ReproduceRequest, ReproductionProgress,
-    ReproductionResult, SessionError, SessionStatus,
+    Activity, ArmProgress, ClearTableRequest, ClearTableResult, Ending, ReproduceRequest,
+    ReproductionProgress, ReproductionResult, SessionError, SessionStatus,
 };
 
 /// Seconds of history in the reproduction plots: a whole reproduction.
@@ -92,15 +93,26 @@ impl Workstation {
             _ => None,
         };
         if let Some(p) = progress {
+            let arms: Vec<String> = Side::BOTH
+                .into_iter()
+                .zip(&p.arms)
+                .filter_map(|(side, arm)| {
+                    let arm = arm.as_ref()?;
+                    let reach = match arm.reach {
+                        Reach::Unreachable { .. } => "unreachable",
+                        _ => "in reach",
+                    };
+                    Some(format!(
+                        "{}: gripper {:?}, target {reach}",
+                        side.name(),
+                        arm.grip
+                    ))
+                })
+                .collect();
             ui.add(egui::ProgressBar::new(p.fraction as f32).text(format!(
-                "step {} · gripper {:?} · target {}",
+                "step {} · {}",
                 p.step,
-                p.grip,
-                if matches!(p.reach, embody_robot::Reach::Unreachable { .. }) {
-                    "unreachable"
-                } else {
-                    "in reach"
-                }
+                arms.join(" · ")
             )));
             let t = &p.timing;
             ui.label(format!(
@@ -171,14 +183,48 @@ fn outcome_text(result: &ReproductionResult) -> Result<String, String> {
     }
 }
 
-/// Target, commanded posture and hand during a reproduction.
-pub(super) struct ReproductionPlots {
-    start: Instant,
+/// One arm's target, commanded posture and hand during a reproduction.
+struct ArmPlots {
     target: [Series; 3],
     commanded: [Series; 3],
     hand: [Series; 3],
-    step_ms: Series,
+    /// The hand targets so far, for the 3D view.
     path: Vec<Point3<f64>>,
+}
+
+impl Default for ArmPlots {
+    fn default() -> Self {
+        let series = || std::array::from_fn(|_| Series::new(WINDOW_SECS));
+        Self {
+            target: series(),
+            commanded: series(),
+            hand: series(),
+            path: Vec::new(),
+        }
+    }
+}
+
+impl ArmPlots {
+    fn push(&mut self, t: f64, arm: &ArmProgress) {
+        for axis in 0..3 {
+            self.target[axis].push(t, arm.target[axis]);
+            if let Some(commanded) = arm.commanded {
+                self.commanded[axis].push(t, commanded[axis]);
+            }
+            self.hand[axis].push(t, arm.hand[axis]);
+        }
+        if self.path.len() < MAX_PATH {
+            self.path.push(arm.target);
+        }
+    }
+}
+
+/// Target, commanded posture and hand of each arm the reproduction moves.
+pub(super) struct ReproductionPlots {
+    start: Instant,
+    /// Per arm, indexed by [`Side`].
+    arms: [ArmPlots; 2],
+    step_ms: Series,
     last_step: Option<usize>,
 }
 
@@ -186,11 +232,8 @@ impl Default for ReproductionPlots {
     fn default() -> Self {
         Self {
             start: Instant::now(),
-            target: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
-            commanded: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
-            hand: std::array::from_fn(|_| Series::new(WINDOW_SECS)),
+            arms: Default::default(),
             step_ms: Series::new(WINDOW_SECS),
-            path: Vec::new(),
             last_step: None,
         }
     }
@@ -201,9 +244,9 @@ impl ReproductionPlots {
         *self = Self::default();
     }
 
-    /// The hand targets so far, for the 3D view.
-    pub(super) fn path(&self) -> &[Point3<f64>] {
-        &self.path
+    /// Each arm's hand targets so far (indexed by [`Side`]), for the 3D view.
+    pub(super) fn paths(&self) -> [&[Point3<f64>]; 2] {
+        self.arms.each_ref().map(|arm| arm.path.as_slice())
     }
 
     pub(super) fn sample(&mut self, status: &SessionStatus) {
@@ -218,34 +261,43 @@ impl ReproductionPlots {
         }
         self.last_step = Some(p.step);
         let t = self.start.elapsed().as_secs_f64();
-        for axis in 0..3 {
-            self.target[axis].push(t, p.target[axis]);
-            if let Some(commanded) = p.commanded {
-                self.commanded[axis].push(t, commanded[axis]);
+        for (plots, arm) in self.arms.iter_mut().zip(&p.arms) {
+            if let Some(arm) = arm {
+                plots.push(t, arm);
             }
-            self.hand[axis].push(t, p.hand[axis]);
         }
         self.step_ms.push(t, p.timing.total_secs() * 1e3);
-        if self.path.len() < MAX_PATH {
-            self.path.push(p.target);
-        }
     }
 
     pub(super) fn show(&self, ui: &mut egui::Ui) {
+        let moving: Vec<(Side, &ArmPlots)> = Side::BOTH
+            .into_iter()
+            .zip(&self.arms)
+            .filter(|(_, arm)| !arm.path.is_empty())
+            .collect();
+        // Lines are named by arm only when two share a plot.
+        let name = |side: Side, line: &str| match moving.len() {
+            1 => line.to_owned(),
+            _ => format!("{} {line}", side.name()),
+        };
         ui.columns(4, |columns| {
-            for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+            for (axis, axis_name) in ["x", "y", "z"].iter().enumerate() {
                 let ui = &mut columns[axis];
-                ui.label(format!("Hand {name}, m"));
-                egui_plot::Plot::new(format!("reproduction {name}"))
+                ui.label(format!("Hand {axis_name}, m"));
+                egui_plot::Plot::new(format!("reproduction {axis_name}"))
                     .legend(egui_plot::Legend::default())
                     .x_axis_label("s")
                     .show(ui, |plot| {
-                        plot.line(egui_plot::Line::new("target", self.target[axis].drawn()));
-                        plot.line(egui_plot::Line::new(
-                            "commanded",
-                            self.commanded[axis].drawn(),
-                        ));
-                        plot.line(egui_plot::Line::new("hand", self.hand[axis].drawn()));
+                        for &(side, arm) in &moving {
+                            let lines = [
+                                ("target", &arm.target[axis]),
+                                ("commanded", &arm.commanded[axis]),
+                                ("hand", &arm.hand[axis]),
+                            ];
+                            for (line, series) in lines {
+                                plot.line(egui_plot::Line::new(name(side, line), series.drawn()));
+                            }
+                        }
                     });
             }
             let ui = &mut columns[3];

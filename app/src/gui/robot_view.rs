@@ -21,8 +21,8 @@ const ORBIT_RAD_PER_POINT: f32 = 0.008;
 pub(super) struct Overlay<'a> {
     /// Each arm's endpoint target (left, right).
     pub(super) targets: [Option<Point3<f64>>; 2],
-    /// The reproduction's hand targets so far.
-    pub(super) path: &'a [Point3<f64>],
+    /// The reproduction's hand targets so far, per arm (left, right).
+    pub(super) paths: [&'a [Point3<f64>]; 2],
     pub(super) workspace: Option<&'a Workspace>,
 }
 
@@ -147,10 +147,16 @@ fn overlay_lines(overlay: &Overlay<'_>) -> Vec<LineSegment> {
             crate::theme::WORKSPACE,
         ));
     }
-    lines.extend(overlay.path.windows(2).map(|pair| LineSegment {
-        start: pair[0].cast::<f32>(),
-        end: pair[1].cast::<f32>(),
-        color: crate::theme::TARGET_PATH,
-    }));
+    lines.extend(
+        overlay
+            .paths
+            .iter()
+            .flat_map(|path| path.windows(2))
+            .map(|pair| LineSegment {
+                start: pair[0].cast::<f32>(),
+                end: pair[1].cast::<f32>(),
+                color: crate::theme::TARGET_PATH,
+            }),
+    );
     lines
 }

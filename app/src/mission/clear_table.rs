@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::sync::Arc;
 
-use embody_robot::{ObjectColor, ObjectConfig, SceneConfig};
+use embody_robot::{ObjectColor, ObjectConfig, SceneConfig, Side};
 use nalgebra::{Point3, Vector3};
 use plotters::prelude::*;
 use rand::SeedableRng;
@@ -83,7 +83,7 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
         .map(|o| (o.name.clone(), o.pose_in_base.translation.vector.into()))
         .collect();
     let mut rng = ChaCha8Rng::seed_from_u64(run.settings.seed.wrapping_add(5));
-    demo::return_to_ready(&session, &mut rng, 0.0)?;
+    demo::return_to_ready(&session, &mut rng, 0.0, &[Side::Right])?;
     let model = &run.training.model;
     let reproduction = ReproduceRequest::new(Arc::new(model.clone()));
     let rate_hz = reproduction.rate_hz;

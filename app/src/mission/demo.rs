@@ -18,13 +18,13 @@ use std::time::{Duration, Instant};
 use embody_lbd::{
     Demonstration, Model, ReadSettings, Task, Training, TrainingSettings, read_demonstration_for,
 };
-use embody_robot::{Arrangement, GrabAndPlace, OperatorAction, Recording, SceneSetup};
+use embody_robot::{Arrangement, GrabAndPlace, Recording, SceneSetup, Side};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::operator::{self, HumanStyle};
+use super::operator::{self, HandActions, HumanStyle};
 use crate::workstation::{
     Ending, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice, RosChoice, Session,
     SessionError, SessionEvent, SimChoice, SimTime, StepTiming, TrainRequest,
@@ -379,7 +379,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
 
     let started = Instant::now();
     let spread = settings.ready_spread_m;
-    return_to_ready(&session, &mut rng, spread)?;
+    return_to_ready(&session, &mut rng, spread, &[Side::Right])?;
     let mut demos = Vec::new();
     let mut demonstrations = Vec::new();
     for demo in 1..=settings.demos {
@@ -391,7 +391,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             let file = demos_dir.join(format!("demo{demo}.mcap"));
             let recording = demonstrate(&session, &mut rng, &file, object, box_bottom)?;
             let in_box = arrangement(&session)?.is_in_box(&object_name);
-            return_to_ready(&session, &mut rng, spread)?;
+            return_to_ready(&session, &mut rng, spread, &[Side::Right])?;
             if in_box {
                 let demonstration = read_back(&Task::grab_and_place(), &recording.csv)?;
                 break (
@@ -450,7 +450,7 @@ pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, D
             record.cause.map_or("success", FailureCause::describe)
         ));
         trials.push(record);
-        return_to_ready(&session, &mut rng, spread)?;
+        return_to_ready(&session, &mut rng, spread, &[Side::Right])?;
     }
     times.reproductions_secs = started.elapsed().as_secs_f64();
     times.robot_secs = session.clock().now_secs();
@@ -556,10 +556,10 @@ pub(super) fn trial_record(
             .map_or_else(nalgebra::Vector3::zeros, |release| release.mean);
     let closest_to_release_m = result.closest_approach_m(release_spot);
     let above_release = |p: &Point3<f64>| p.z - release_spot.z;
-    let (end_target_above_release_m, end_hand_above_release_m) = result
-        .trace
-        .last()
-        .map_or((f64::NAN, f64::NAN), |(target, hand)| {
+    // Grab-and-place moves one arm.
+    let trace = result.arms.first().map_or(&[][..], |arm| &arm.trace);
+    let (end_target_above_release_m, end_hand_above_release_m) =
+        trace.last().map_or((f64::NAN, f64::NAN), |(target, hand)| {
             (above_release(target), above_release(hand))
         });
     TrialRecord {
@@ -582,7 +582,7 @@ pub(super) fn trial_record(
         closest_to_release_m,
         end_target_above_release_m,
         end_hand_above_release_m,
-        trace: result.trace,
+        trace: trace.to_vec(),
         timings: result.timings,
     }
 }
@@ -658,7 +658,7 @@ pub(super) fn record_performed(
     session: &Session,
     request: &RecordRequest,
     style: &HumanStyle,
-    actions: Vec<OperatorAction>,
+    actions: impl Into<HandActions>,
 ) -> Result<Recording, DemoError> {
     session.start_recording(request)?;
     let performed = operator::perform(session, style, actions);
@@ -671,17 +671,23 @@ pub(super) fn record_performed(
     Ok(recording)
 }
 
-/// The operator brings the arm back to within `spread_m` of the ready spot.
+/// The operator brings the arms on `sides` back to within `spread_m` of their ready spots, both
+/// hands at once.
 pub(super) fn return_to_ready(
     session: &Session,
     rng: &mut impl Rng,
     spread_m: f64,
+    sides: &[Side],
 ) -> Result<(), DemoError> {
     let state = session.wait_for_state(Duration::from_secs(10))?;
     let style = HumanStyle::draw(rng);
-    let endpoint = state.right.endpoint_in_base.translation.vector.into();
-    let closed = state.right.gripper.gripping || state.right.gripper.position < 50.0;
-    let actions = style.return_to_ready(rng, endpoint, closed, spread_m);
+    let mut actions = HandActions::default();
+    for &side in sides {
+        let arm = state.arm(side);
+        let endpoint = arm.endpoint_in_base.translation.vector.into();
+        let closed = arm.gripper.gripping || arm.gripper.position < 50.0;
+        *actions.of_mut(side) = style.return_to_ready(rng, side, endpoint, closed, spread_m);
+    }
     operator::perform(session, &style, actions)?;
     Ok(())
 }

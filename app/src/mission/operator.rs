@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 
 use crate::workstation::{Activity, Session, SessionError};
 use embody_robot::{
-    GrabAndPlace, OperatorAction, OperatorFrame, Pose, ScriptedOperator, Side, SleeperRole,
-    TeleopConfig, TremorComponent,
+    BothHands, GrabAndPlace, Handover, OperatorAction, OperatorFrame, Pose, ScriptedOperator, Side,
+    SleeperRole, TeleopConfig, TremorComponent,
 };
 use nalgebra::{Point3, Vector3};
 use rand::Rng;
@@ -17,13 +17,42 @@ use rand::Rng;
 const FRAME_PERIOD_SECS: f64 = 1.0 / 90.0;
 
 /// Where the operator's head is in the stage frame (standing, 1.6 m), and where its right hand
-/// rests before it squeezes the grip.
+/// rests before it squeezes the grip (the left rests mirrored, at -x).
 const HEAD_IN_STAGE: [f64; 3] = [0.0, 1.6, 0.0];
 const HAND_AT_REST_IN_STAGE: [f64; 3] = [0.25, 1.2, -0.35];
 
 /// Where the operator brings the right endpoint between tasks (above the table, between the
-/// objects and the box, gripper pointing down), base frame.
+/// objects and the box, gripper pointing down), base frame; the left's is mirrored, at +y.
 pub const READY_IN_BASE: [f64; 3] = [0.62, -0.30, 0.05];
+
+/// What the operator's hands do, each its own actions; a hand with none rests.
+#[derive(Clone, Debug, Default)]
+pub struct HandActions {
+    /// The right hand's.
+    pub right: Vec<OperatorAction>,
+    /// The left hand's.
+    pub left: Vec<OperatorAction>,
+}
+
+impl HandActions {
+    /// The actions of the hand on `side`, mutable.
+    pub fn of_mut(&mut self, side: Side) -> &mut Vec<OperatorAction> {
+        match side {
+            Side::Right => &mut self.right,
+            Side::Left => &mut self.left,
+        }
+    }
+}
+
+impl From<Vec<OperatorAction>> for HandActions {
+    /// The right hand does `right`, the left rests.
+    fn from(right: Vec<OperatorAction>) -> Self {
+        Self {
+            right,
+            left: Vec::new(),
+        }
+    }
+}
 
 /// Longest wait for the session to take up or end an activity, wall time.
 const ACTIVITY_WAIT: Duration = Duration::from_secs(10);
@@ -126,25 +155,47 @@ impl HumanStyle {
         }
     }
 
-    /// Back to within `spread_m` (each axis) of the ready spot, not part of a demonstration:
-    /// engage, open the gripper if it is closed, up first if low, over to the spot, gripper
-    /// pointing down.
+    /// The handover of `object` from the right hand to the left at `meet` (where the right
+    /// holds the object's centre), then into the box at `box_bottom`, as this person does it
+    /// now: each hand's pick and place varied as [`Self::grab_and_place`].
+    pub fn handover(
+        &self,
+        rng: &mut impl Rng,
+        object: Point3<f64>,
+        meet: Point3<f64>,
+        box_bottom: Point3<f64>,
+    ) -> Handover {
+        let plain = Handover::plain(object, meet, box_bottom);
+        Handover {
+            right: self.grab_and_place(rng, object, meet),
+            left: self.grab_and_place(rng, plain.left.object, box_bottom),
+            ..plain
+        }
+    }
+
+    /// The `side` hand back to within `spread_m` (each axis) of its ready spot, not part of a
+    /// demonstration: engage, open the gripper if it is closed, up first if low, over to the
+    /// spot, gripper pointing down.
     pub fn return_to_ready(
         &self,
         rng: &mut impl Rng,
+        side: Side,
         endpoint: Point3<f64>,
         gripper_closed: bool,
         spread_m: f64,
     ) -> Vec<OperatorAction> {
         let spread = spread_m.abs();
-        let ready = Point3::from(READY_IN_BASE)
-            + Vector3::from_fn(|_, _| {
-                if spread > 0.0 {
-                    rng.random_range(-spread..spread)
-                } else {
-                    0.0
-                }
-            });
+        let [x, y, z] = READY_IN_BASE;
+        let ready = match side {
+            Side::Right => Point3::new(x, y, z),
+            Side::Left => Point3::new(x, -y, z),
+        } + Vector3::from_fn(|_, _| {
+            if spread > 0.0 {
+                rng.random_range(-spread..spread)
+            } else {
+                0.0
+            }
+        });
         let mut actions = vec![OperatorAction::Engage];
         if gripper_closed {
             actions.extend([
@@ -179,7 +230,7 @@ impl HumanStyle {
 pub fn perform(
     session: &Session,
     style: &HumanStyle,
-    actions: Vec<OperatorAction>,
+    actions: impl Into<HandActions>,
 ) -> Result<(), SessionError> {
     perform_watched(session, style, actions, &mut |_| {})
 }
@@ -188,22 +239,30 @@ pub fn perform(
 pub fn perform_watched(
     session: &Session,
     style: &HumanStyle,
-    actions: Vec<OperatorAction>,
+    actions: impl Into<HandActions>,
     watch: &mut dyn FnMut(&OperatorFrame),
 ) -> Result<(), SessionError> {
     let scale = TeleopConfig::for_baxter(session.baxter()).scale;
-    let mut operator = ScriptedOperator::new(
-        Side::Right,
-        scale,
-        Pose::translation(HEAD_IN_STAGE[0], HEAD_IN_STAGE[1], HEAD_IN_STAGE[2]),
-        Pose::translation(
-            HAND_AT_REST_IN_STAGE[0],
-            HAND_AT_REST_IN_STAGE[1],
-            HAND_AT_REST_IN_STAGE[2],
-        ),
-        actions,
-    )
-    .with_tremor(style.tremor.clone());
+    let actions = actions.into();
+    let hand = |side: Side, actions: Vec<OperatorAction>| {
+        let [x, y, z] = HAND_AT_REST_IN_STAGE;
+        let x = match side {
+            Side::Right => x,
+            Side::Left => -x,
+        };
+        ScriptedOperator::new(
+            side,
+            scale,
+            Pose::translation(HEAD_IN_STAGE[0], HEAD_IN_STAGE[1], HEAD_IN_STAGE[2]),
+            Pose::translation(x, y, z),
+            actions,
+        )
+        .with_tremor(style.tremor.clone())
+    };
+    let mut operator = BothHands {
+        right: hand(Side::Right, actions.right),
+        left: hand(Side::Left, actions.left),
+    };
     // On the clock before teleoperation starts, so that on a lockstep clock no time passes
     // before the first frame, however long the control thread takes to start: the run is the
     // same every time.

@@ -1,18 +1,20 @@
-//! `embody demo --task FILE`: the mission for a one-arm task of picks and places other than
-//! grab-and-place (stack, `assets/tasks/stack.toml`), on the simulated Baxter in lockstep as
-//! [`super::demo`]. Each detected frame is one of the scene's objects (the detector's order),
-//! a typed frame the box. Before each demonstration and each reproduction every object is put
-//! down near where the scene has it (the scene-setup port); the scripted operator does the
-//! task's placements ([`placements`]) in order; the session records, trains on the CSVs read
-//! back, and reproduces with new positions, each reproduction judged by what the simulator saw
+//! `embody demo --task FILE`: the mission for a task of picks and places other than
+//! grab-and-place (stack, `assets/tasks/stack.toml`; handover, `assets/tasks/handover.toml`), on
+//! the simulated Baxter in lockstep as [`super::demo`]. Each detected frame is one of the
+//! scene's objects (the detector's order), a typed frame the box or, where one hand lets go and
+//! the other closes, the handover point. Before each demonstration and each reproduction every
+//! object is put down near where the scene has it (the scene-setup port) and the handover point
+//! is drawn near its home; the scripted operator does the task's placements ([`placements`]) in
+//! order, with both hands for a handover; the session records, trains on the CSVs read back, and
+//! reproduces with new positions, each reproduction judged by what the simulator saw
 //! ([`crate::workstation::TaskOutcome`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use embody_lbd::{ArmName, Demonstration, FrameSource, Task, Training, TrainingSettings};
-use embody_robot::{GrabAndPlace, OperatorAction, SceneConfig, SceneState};
+use embody_lbd::{Demonstration, FrameSource, Task, Training, TrainingSettings};
+use embody_robot::{GrabAndPlace, OperatorAction, SceneConfig, SceneState, Side};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -22,16 +24,17 @@ use super::demo::{
     DemoError, PhaseTimes, lockstep_session, point_text, put_object_down, read_back,
     record_performed, reproduced, return_to_ready,
 };
-use super::operator::HumanStyle;
+use super::operator::{HandActions, HumanStyle};
 use crate::workstation::{
     Destination, Placement, RecordRequest, ReproduceRequest, Session, SimChoice, TrainRequest,
-    placements,
+    arm_side, placements,
 };
 
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct TaskDemoSettings {
-    /// The task; its arm must be the right one (the scripted operator's).
+    /// The task: placements of the right hand, or a handover from the right hand to the left
+    /// and into the box (what the scripted operator does).
     pub task: Task,
     /// The simulator's scene: one object per detected frame, in the frames' order.
     pub scene: SceneConfig,
@@ -117,8 +120,9 @@ pub struct TaskTrialRecord {
     pub grasps: usize,
     /// Times one was released.
     pub releases: usize,
-    /// Per placement, the hand's closest approach to the spot the operator grasped its object
-    /// at (15 mm below its centre, between the finger pads), metres, over the policy's steps.
+    /// Per object moved, any hand's closest approach to the spot the operator grasped it at on
+    /// the table (15 mm below its centre, between the finger pads), metres, over the policy's
+    /// steps.
     pub closest_to_grasp_m: Vec<f64>,
     /// Seconds the reproduction took on the session's clock.
     pub secs: f64,
@@ -156,25 +160,27 @@ const OBJECT_CLEARANCE_M: f64 = 0.07;
 /// Draws of a layout before giving up on keeping the objects apart.
 const LAYOUT_DRAWS: usize = 100;
 
-/// The scene's object each of the task's frames stands for.
+/// Where the right hand holds the object's centre at the handover, at the middle of the spread:
+/// in front of the robot, a little to the right so the left closes beside it on the midline,
+/// 25 cm over the table.
+const HANDOVER_IN_BASE: [f64; 3] = [0.68, -0.01, 0.05];
+
+/// What each of the task's frames stands for in the scene.
 #[derive(Clone, Debug)]
 enum FrameObject {
     /// The scene's object of this name, this tall.
     Object { name: String, height_m: f64 },
     /// The box.
     Box,
+    /// A point in the air where the hands meet.
+    Handover,
 }
 
 /// Runs the mission; `progress` hears a line per step.
 pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDemoRun, DemoError> {
     let task = settings.task.clone();
-    if task.arm().name != ArmName::Right {
-        return Err(DemoError::Scene(format!(
-            "the task `{}` uses the {} arm: the scripted operator teleoperates the right one",
-            task.name(),
-            task.arm().name.as_str()
-        )));
-    }
+    let plan = placements(&task);
+    let sides = operator_sides(&task, &plan)?;
     let session = lockstep_session(SimChoice {
         scene: settings.scene.clone(),
         ..SimChoice::default()
@@ -184,7 +190,7 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
         .link()
         .scene()
         .ok_or_else(|| DemoError::Scene("the robot reports no scene".to_owned()))?;
-    let objects = frame_objects(&task, &scene)?;
+    let objects = frame_objects(&task, &plan, &scene)?;
     let home: Vec<[f64; 2]> = objects
         .iter()
         .filter_map(|o| match o {
@@ -192,10 +198,9 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
                 let p = o.pose_in_base.translation.vector;
                 [p.x, p.y]
             }),
-            FrameObject::Box => None,
+            FrameObject::Box | FrameObject::Handover => None,
         })
         .collect();
-    let plan = placements(&task);
     let demos_dir = settings.out.join("demos");
     std::fs::create_dir_all(&demos_dir).map_err(|e| DemoError::Io {
         path: demos_dir.clone(),
@@ -206,7 +211,7 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
     let spread = settings.ready_spread_m;
 
     let started = Instant::now();
-    return_to_ready(&session, &mut rng, spread)?;
+    return_to_ready(&session, &mut rng, spread, &sides)?;
     let mut demos = Vec::new();
     let mut demonstrations: Vec<Demonstration> = Vec::new();
     for demo in 1..=settings.demos {
@@ -227,7 +232,7 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
             let done = scene
                 .as_ref()
                 .is_some_and(|s| all_placed(s, &plan, &objects));
-            return_to_ready(&session, &mut rng, spread)?;
+            return_to_ready(&session, &mut rng, spread, &sides)?;
             if done {
                 demonstrations.push(read_back(&task, &recording.csv)?);
                 break TaskDemoRecord {
@@ -286,9 +291,8 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
                 ..ReproduceRequest::new(Arc::clone(&model))
             },
         )?;
-        let closest_to_grasp_m = plan
-            .iter()
-            .filter_map(|p| frames.get(p.object))
+        let closest_to_grasp_m = moved_objects(&plan)
+            .filter_map(|object| frames.get(object))
             .map(|&object| {
                 result
                     .closest_approach_m(object - Vector3::z() * GrabAndPlace::GRASP_BELOW_CENTRE_M)
@@ -309,7 +313,7 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
             record.failure.as_deref().unwrap_or("success")
         ));
         trials.push(record);
-        return_to_ready(&session, &mut rng, spread)?;
+        return_to_ready(&session, &mut rng, spread, &sides)?;
     }
     times.reproductions_secs = started.elapsed().as_secs_f64();
     times.robot_secs = session.clock().now_secs();
@@ -322,13 +326,18 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
     })
 }
 
-/// Per task frame, the scene's object it stands for: the detected frames the scene's objects in
-/// order, the typed ones the box.
-fn frame_objects(task: &Task, scene: &SceneState) -> Result<Vec<FrameObject>, DemoError> {
+/// Per task frame, what it stands for: the detected frames the scene's objects in order, a
+/// typed one the handover point where one hand lets go into the other, else the box.
+fn frame_objects(
+    task: &Task,
+    plan: &[Placement],
+    scene: &SceneState,
+) -> Result<Vec<FrameObject>, DemoError> {
     let mut objects = scene.objects.iter();
     task.frames()
         .iter()
-        .map(|frame| match frame.source {
+        .enumerate()
+        .map(|(i, frame)| match frame.source {
             FrameSource::Detected => objects
                 .next()
                 .map(|o| FrameObject::Object {
@@ -342,7 +351,16 @@ fn frame_objects(task: &Task, scene: &SceneState) -> Result<Vec<FrameObject>, De
                         task.name()
                     ))
                 }),
-            FrameSource::Typed => Ok(FrameObject::Box),
+            FrameSource::Typed => Ok(
+                if plan
+                    .iter()
+                    .any(|p| p.released_at == i && matches!(p.destination, Destination::Hand(_)))
+                {
+                    FrameObject::Handover
+                } else {
+                    FrameObject::Box
+                },
+            ),
             FrameSource::Column => Err(DemoError::Scene(format!(
                 "the frame `{}` comes from files only: the simulator cannot set it",
                 frame.name
@@ -351,8 +369,42 @@ fn frame_objects(task: &Task, scene: &SceneState) -> Result<Vec<FrameObject>, De
         .collect()
 }
 
-/// Puts every object down within `spread_m` of its `home` (each axis), apart from each other;
-/// returns each frame's position (an object's centre, the box's bottom centre).
+/// The arms the scripted operator moves for `plan`, checking that it can: placements of the
+/// right hand, each handover from the right hand to the left followed by the left's placement
+/// of the same object into the box.
+fn operator_sides(task: &Task, plan: &[Placement]) -> Result<Vec<Side>, DemoError> {
+    let side = |arm: usize| arm_side(task.arms()[arm].name);
+    let refuse = || {
+        Err(DemoError::Scene(format!(
+            "the task `{}`: the scripted operator places with the right hand, or hands over from \
+             the right to the left and the left puts it in the box",
+            task.name()
+        )))
+    };
+    let mut placements = plan.iter();
+    while let Some(p) = placements.next() {
+        let handover = match p.destination {
+            Destination::Hand(_) => placements.next(),
+            Destination::Box | Destination::OnObject(_) => None,
+        };
+        let fits = match handover {
+            None => side(p.arm) == Side::Right && !matches!(p.destination, Destination::Hand(_)),
+            Some(then) => {
+                side(p.arm) == Side::Right
+                    && side(then.arm) == Side::Left
+                    && then.object == p.object
+                    && then.destination == Destination::Box
+            }
+        };
+        if !fits {
+            return refuse();
+        }
+    }
+    Ok(task.arms().iter().map(|a| arm_side(a.name)).collect())
+}
+/// Puts every object down within `spread_m` of its `home` (each axis), apart from each other,
+/// and draws the handover point within `spread_m` of its home; returns each frame's position (an
+/// object's centre, the box's bottom centre, the handover point).
 fn put_objects_down(
     session: &Session,
     objects: &[FrameObject],
@@ -394,53 +446,88 @@ fn put_objects_down(
             }
             FrameObject::Box => box_bottom
                 .ok_or_else(|| DemoError::Scene("the robot does not know the box".to_owned())),
+            FrameObject::Handover => Ok(Point3::from(HANDOVER_IN_BASE)
+                + Vector3::from_fn(|_, _| rng.random_range(-spread..=spread))),
         })
         .collect()
 }
 
 /// The operator's actions for the placements in order, with the objects at `frames`: each
-/// object onto the top of what it goes on by then, or into the box.
+/// object onto the top of what it goes on by then, or into the box, or handed from the right
+/// hand to the left and into the box (`plan` as [`operator_sides`] accepts it).
 fn operator_actions(
     style: &HumanStyle,
     rng: &mut impl Rng,
     plan: &[Placement],
     objects: &[FrameObject],
     frames: &[Point3<f64>],
-) -> Vec<OperatorAction> {
+) -> HandActions {
     // Where each frame's object stands now, as the placements move them.
     let mut centres = frames.to_vec();
     let height = |i: usize| match objects.get(i) {
         Some(FrameObject::Object { height_m, .. }) => *height_m,
         _ => 0.0,
     };
-    let mut actions = Vec::new();
-    for p in plan {
+    let mut actions = HandActions::default();
+    let mut placements = plan.iter();
+    while let Some(p) = placements.next() {
         let (Some(&object), Some(&onto)) = (
             centres.get(p.object),
             centres.get(match p.destination {
                 Destination::OnObject(under) => under,
-                Destination::Box => p.released_at,
+                Destination::Box | Destination::Hand(_) => p.released_at,
             }),
         ) else {
             continue;
         };
-        let one = match p.destination {
-            Destination::Box => style.grab_and_place(rng, object, onto),
+        match p.destination {
+            Destination::Box => actions
+                .right
+                .extend(style.grab_and_place(rng, object, onto).actions()),
             Destination::OnObject(under) => {
                 let top = onto + Vector3::z() * (height(under) / 2.0);
                 let carried = height(p.object);
                 if let Some(c) = centres.get_mut(p.object) {
                     *c = top + Vector3::z() * (carried / 2.0);
                 }
-                style.place_onto(rng, object, carried, top)
+                actions
+                    .right
+                    .extend(style.place_onto(rng, object, carried, top).actions());
             }
-        };
-        actions.extend(one.actions());
+            Destination::Hand(_) => {
+                let Some(&box_bottom) =
+                    placements.next().and_then(|to| centres.get(to.released_at))
+                else {
+                    continue;
+                };
+                // Both hands start the handover together.
+                let secs = |a: &[OperatorAction]| a.iter().map(OperatorAction::secs).sum::<f64>();
+                let behind = secs(&actions.right) - secs(&actions.left);
+                actions.left.push(OperatorAction::Hold {
+                    secs: behind.max(0.0),
+                });
+                actions.right.push(OperatorAction::Hold {
+                    secs: (-behind).max(0.0),
+                });
+                let (right, left) = style.handover(rng, object, onto, box_bottom).actions();
+                actions.right.extend(right);
+                actions.left.extend(left);
+            }
+        }
     }
     actions
 }
 
-/// Whether every placement's object ends where it goes in `scene`.
+/// Each object `plan` moves, once, in order.
+fn moved_objects(plan: &[Placement]) -> impl Iterator<Item = usize> + '_ {
+    plan.iter()
+        .enumerate()
+        .filter(|(i, p)| plan[..*i].iter().all(|q| q.object != p.object))
+        .map(|(_, p)| p.object)
+}
+
+/// Whether every placement's object ends where it goes in `scene` (a handover: where the next
+/// placement puts it).
 fn all_placed(scene: &SceneState, plan: &[Placement], objects: &[FrameObject]) -> bool {
     let name = |i: usize| match objects.get(i) {
         Some(FrameObject::Object { name, .. }) => Some(name.as_str()),
@@ -451,6 +538,7 @@ fn all_placed(scene: &SceneState, plan: &[Placement], objects: &[FrameObject]) -
         (Some(object), Destination::OnObject(under)) => {
             name(under).is_some_and(|under| scene.is_on(object, under))
         }
+        (Some(_), Destination::Hand(_)) => true,
         (None, _) => false,
     })
 }

@@ -2,6 +2,7 @@
 //! object, a seeded stream of draws (positions, the operator's returns), and the arm brought to
 //! the ready spot; each trial reproduces and brings the arm back.
 
+use embody_robot::Side;
 use nalgebra::Point3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -29,7 +30,7 @@ impl TrialSession {
         let session = demo::lockstep_session(sim)?;
         let object = demo::first_object(&session)?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        demo::return_to_ready(&session, &mut rng, spread_m)?;
+        demo::return_to_ready(&session, &mut rng, spread_m, &[Side::Right])?;
         Ok(Self {
             session,
             object,
@@ -49,7 +50,7 @@ impl TrialSession {
     ) -> Result<TrialRecord, DemoError> {
         let record =
             demo::reproduce_trial(&self.session, request, &self.object, xy, box_bottom, trial)?;
-        demo::return_to_ready(&self.session, &mut self.rng, self.spread_m)?;
+        demo::return_to_ready(&self.session, &mut self.rng, self.spread_m, &[Side::Right])?;
         Ok(record)
     }
 }

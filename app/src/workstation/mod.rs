@@ -30,8 +30,8 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use embody_lbd::Training;
-use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState};
+use embody_lbd::{ArmName, Training};
+use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState, Side};
 use nalgebra::Point3;
 use parking_lot::Mutex;
 
@@ -41,10 +41,12 @@ pub use outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use placements::{Destination, Placement, placements};
 pub use recording::RecordRequest;
 pub use reproduction::{
-    ClearTableRequest, ClearTableResult, Ending, IkChoice, ReproduceRequest, ReproductionResult,
+    ArmPath, ClearTableRequest, ClearTableResult, Ending, IkChoice, ReproduceRequest,
+    ReproductionResult,
 };
 pub use status::{
-    Activity, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming, TeleopStatus,
+    Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,
+    TeleopStatus,
 };
 pub use training::TrainRequest;
 
@@ -287,5 +289,13 @@ impl Drop for Session {
         {
             tracing::error!("the control thread panicked");
         }
+    }
+}
+
+/// The robot's arm that a task's arm names.
+pub fn arm_side(arm: ArmName) -> Side {
+    match arm {
+        ArmName::Right => Side::Right,
+        ArmName::Left => Side::Left,
     }
 }

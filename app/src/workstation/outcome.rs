@@ -35,7 +35,8 @@ pub struct TaskOutcome {
     /// After being let go an object came to rest on the table or the floor (the scene), or it
     /// was let go of with the hand away from where it goes (the gripper).
     pub dropped: bool,
-    /// Objects the task moves.
+    /// Objects the task moves; told by the grippers, the releases it makes, each hand's apart (a
+    /// handover is two).
     pub moved: usize,
     /// Per object of the task's frames, what happened to it (the scene only: empty from the
     /// gripper).
@@ -220,14 +221,16 @@ impl SceneWatch {
             if watched.iter().any(|w| w.name == name) {
                 continue;
             }
-            let goes =
-                placements
-                    .iter()
-                    .find(|p| p.object == frame)
-                    .and_then(|p| match p.destination {
-                        Destination::Box => Some(Goes::InBox),
-                        Destination::OnObject(under) => name_of(under).map(Goes::On),
-                    });
+            // Where its last placement puts it: a handover passes it on.
+            let goes = placements
+                .iter()
+                .rev()
+                .find(|p| p.object == frame)
+                .and_then(|p| match p.destination {
+                    Destination::Box => Some(Goes::InBox),
+                    Destination::OnObject(under) => name_of(under).map(Goes::On),
+                    Destination::Hand(_) => None,
+                });
             watched.push(Watched {
                 name,
                 goes,
@@ -293,7 +296,7 @@ fn nearest_object(scene: &SceneState, position: Point3<f64>) -> Option<&SceneObj
 /// the simulator's box (20 cm).
 const RELEASE_RADIUS_M: f64 = 0.1;
 
-/// The task's outcome as the arm's gripper tells it: it gripped something, and let go of it with
+/// The task's outcome as an arm's gripper tells it: it gripped something, and let go of it with
 /// the hand over each release's spot, in order.
 #[derive(Debug)]
 pub(super) struct GripperWatch {
@@ -342,14 +345,19 @@ impl GripperWatch {
         self.gripping = now;
     }
 
-    pub(super) fn finish(&self) -> TaskOutcome {
+    /// The outcome the grippers of `arms` tell together: each gripped, and let go over each of
+    /// its spots. Each hand's releases count on their own, so a handover is two of them.
+    pub(super) fn finish(arms: &[Self]) -> TaskOutcome {
         TaskOutcome {
-            grasped: self.grasps > 0,
-            placed: !self.over.is_empty() && self.over.iter().all(|&o| o) && !self.gripping,
-            grasps: self.grasps,
-            releases: self.releases,
-            dropped: self.released_elsewhere,
-            moved: self.spots.len(),
+            grasped: arms.iter().all(|a| a.spots.is_empty() || a.grasps > 0),
+            placed: arms.iter().any(|a| !a.over.is_empty())
+                && arms
+                    .iter()
+                    .all(|a| a.over.iter().all(|&o| o) && !a.gripping),
+            grasps: arms.iter().map(|a| a.grasps).sum(),
+            releases: arms.iter().map(|a| a.releases).sum(),
+            dropped: arms.iter().any(|a| a.released_elsewhere),
+            moved: arms.iter().map(|a| a.spots.len()).sum(),
             objects: Vec::new(),
             evidence: Evidence::Gripper,
         }
@@ -490,5 +498,74 @@ mod tests {
         let half = outcome(&task, &[start, a_held, a_on_b.clone(), a_on_b]);
         assert!(!half.succeeded(), "{half:?}");
         assert_eq!(half.failure().unwrap(), "`c` was never grasped");
+    }
+
+    fn handover() -> Task {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/handover.toml");
+        Task::read(&path).unwrap()
+    }
+
+    #[test]
+    fn a_handover_is_one_grasp_and_one_release_of_the_cube_as_the_scene_sees_it() {
+        use ObjectSupport::{Container, Falling, Held, Table};
+        let task = handover();
+        let at = |support| scene(vec![cube("cube", 0.65, -0.25, -0.175, support)]);
+        let steps = [
+            Table,
+            Held(Side::Right),
+            Held(Side::Left),
+            Falling,
+            Container,
+        ]
+        .map(at);
+        // Frames p_o, p_h, p_f: the cube, the handover point, the box.
+        let frames = [
+            Point3::new(0.65, -0.25, -0.175),
+            Point3::new(0.68, -0.01, 0.05),
+            steps[0].container.bottom_center_in_base,
+        ];
+        let mut watch = SceneWatch::new(&steps[0], &task, &frames, &placements(&task));
+        for s in &steps {
+            watch.observe(s);
+        }
+        let done = watch.finish(steps.last());
+        assert!(done.succeeded(), "{done:?}");
+        assert_eq!((done.moved, done.grasps, done.releases), (1, 1, 1));
+        assert_eq!(done.objects[0].goes, Some(Goes::InBox));
+    }
+
+    #[test]
+    fn without_a_scene_each_hand_must_let_go_over_its_own_spot() {
+        let baxter = embody_robot::Baxter::embedded().unwrap();
+        let task = handover();
+        let (meet, box_bottom) = (Point3::new(0.68, -0.01, 0.05), Point3::new(0.55, 0.4, -0.2));
+        let spots = |side| match side {
+            Side::Right => vec![meet],
+            Side::Left => vec![box_bottom],
+        };
+        // Each hand closes, goes to `release` and opens there.
+        let run = |release: [Point3<f64>; 2]| {
+            let mut watches: Vec<GripperWatch> = [Side::Right, Side::Left]
+                .into_iter()
+                .map(|side| GripperWatch::new(side, spots(side)))
+                .collect();
+            let mut state = RobotState::at_rest(&baxter, 0.0);
+            for (side, release) in [Side::Right, Side::Left].into_iter().zip(release) {
+                state.arm_mut(side).gripper.gripping = true;
+                watches.iter_mut().for_each(|w| w.observe(&state));
+                let arm = state.arm_mut(side);
+                arm.endpoint_in_base = Pose::translation(release.x, release.y, release.z);
+                arm.gripper.gripping = false;
+                watches.iter_mut().for_each(|w| w.observe(&state));
+            }
+            GripperWatch::finish(&watches)
+        };
+        assert_eq!(placements(&task).len(), 2);
+        let done = run([meet, box_bottom]);
+        assert!(done.succeeded(), "{done:?}");
+        assert_eq!((done.moved, done.grasps, done.releases), (2, 2, 2));
+        // The left let go at the handover point, not over the box.
+        let early = run([meet, meet]);
+        assert!(early.dropped && !early.succeeded(), "{early:?}");
     }
 }

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{
-    ArmName, Grip, GripperControl, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
+    Grip, GripperControl, HandState, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
 };
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
@@ -17,9 +17,9 @@ use nalgebra::Point3;
 use super::control::Ctx;
 use super::outcome::{GripperWatch, SceneWatch, TaskOutcome};
 use super::placements::placements;
-use super::status::{Activity, ReproductionProgress, StepTiming};
+use super::status::{Activity, ArmProgress, ReproductionProgress, StepTiming};
 use super::warn_once::WarnOnce;
-use super::{SessionError, task_frames};
+use super::{SessionError, arm_side, task_frames};
 use crate::pacer::Pacer;
 
 /// Which inverse kinematics turns the hand targets into joints.
@@ -145,17 +145,26 @@ pub struct ReproductionResult {
     pub goal: Point3<f64>,
     /// Steps run.
     pub steps: usize,
-    /// Where the hand ended, base frame.
-    pub hand: Option<Point3<f64>>,
+    /// Each arm the task uses, in the task's order of arms.
+    pub arms: Vec<ArmPath>,
     /// What happened to the task.
     pub task: TaskOutcome,
     /// The time input reached (a step index of the aligned demonstrations): where
     /// [`ReproduceRequest::resuming`] continues.
     pub time_input: f64,
-    /// Per step: the hand target and the hand, base frame (for plots).
-    pub trace: Vec<(Point3<f64>, Point3<f64>)>,
     /// Per step: where its computation's wall time went.
     pub timings: Vec<StepTiming>,
+}
+
+/// One arm's path in a reproduction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmPath {
+    /// Which arm.
+    pub side: Side,
+    /// Per step: the hand target and the hand, base frame (for plots).
+    pub trace: Vec<(Point3<f64>, Point3<f64>)>,
+    /// Where the hand ended, base frame.
+    pub hand: Option<Point3<f64>>,
 }
 
 impl ReproductionResult {
@@ -165,10 +174,11 @@ impl ReproductionResult {
         self.ending == Ending::Finished && self.task.succeeded()
     }
 
-    /// The hand's closest approach to `spot` over the steps, metres (infinite with no step).
+    /// Any hand's closest approach to `spot` over the steps, metres (infinite with no step).
     pub fn closest_approach_m(&self, spot: Point3<f64>) -> f64 {
-        self.trace
+        self.arms
             .iter()
+            .flat_map(|arm| &arm.trace)
             .map(|(_, hand)| (hand - spot).norm())
             .fold(f64::INFINITY, f64::min)
     }
@@ -239,32 +249,20 @@ fn resolve_goal(ctx: &Ctx, request: &ReproduceRequest) -> Result<Point3<f64>, Se
     })
 }
 
-/// Runs `request` until it finishes, is stopped or times out. The arm holds at the end.
+/// Runs `request` until it finishes, is stopped or times out. The arms hold at the end.
 pub(super) fn reproduce(
     ctx: &Ctx,
     request: &ReproduceRequest,
     report: &dyn Fn(ReproductionProgress),
 ) -> Result<ReproductionResult, SessionError> {
     let task = &request.model.task;
-    // The policy regresses both arms of a two-arm model (`ReproductionPolicy::step_arms`); this
-    // loop commands one.
-    if task.arms().len() > 1 {
-        return Err(SessionError::Request(format!(
-            "the task `{}` uses both arms: the session reproduces one-arm tasks for now",
-            task.name()
-        )));
-    }
-    let side = match task.arm().name {
-        ArmName::Right => Side::Right,
-        ArmName::Left => Side::Left,
-    };
+    let sides: Vec<Side> = task.arms().iter().map(|arm| arm_side(arm.name)).collect();
     let frames = task_frames::resolve(ctx, task, &request.frames, request.object, request.goal)?;
     let origins: Vec<Point3<f64>> = frames.iter().map(|f| f.position_in_base).collect();
-    let events = task.event_frames(0);
     let event_frame = |i: Option<&usize>| i.and_then(|&i| origins.get(i)).copied();
     let (Some(object), Some(goal)) = (
-        event_frame(events.first()).or(origins.first().copied()),
-        event_frame(events.last()).or(origins.last().copied()),
+        event_frame(task.event_frames(0).first()).or(origins.first().copied()),
+        event_frame(task.event_frames(sides.len() - 1).last()).or(origins.last().copied()),
     ) else {
         return Err(SessionError::Request(format!(
             "the task `{}` has no frames",
@@ -294,7 +292,8 @@ pub(super) fn reproduce(
         .ok()
         .filter(|p| !p.is_zero())
         .ok_or_else(|| SessionError::Request("the rate must be a positive number".to_owned()))?;
-    // One solve per step of a slow loop: room for the restarts even when the machine is loaded.
+    // One solve per arm and step of a slow loop: room for the restarts even when the machine is
+    // loaded.
     let loop_config = CommandLoopConfig {
         ik: IkConfig {
             time_budget: Duration::from_millis(20),
@@ -308,24 +307,38 @@ pub(super) fn reproduce(
         ContinuityMonitor::new(&ctx.baxter, request.continuity, ctx.clock_secs()),
     );
     // The simulator's objects this reproduction is for, so its outcome can be told; else what
-    // the gripper tells, each release against where its placement lets go.
+    // the grippers tell, each release against where its placement lets go.
     let placements = placements(task);
     let mut watch = ctx
         .robot
         .link()
         .scene()
         .map(|scene| SceneWatch::new(&scene, task, &origins, &placements));
-    let spots = placements
+    let mut grippers: Vec<GripperWatch> = sides
         .iter()
-        .filter_map(|p| origins.get(p.released_at).copied())
+        .enumerate()
+        .map(|(a, &side)| {
+            let spots = placements
+                .iter()
+                .filter(|p| p.arm == a)
+                .filter_map(|p| origins.get(p.released_at).copied())
+                .collect();
+            GripperWatch::new(side, spots)
+        })
         .collect();
-    let mut gripper = GripperWatch::new(side, spots);
+    let mut arms: Vec<ArmPath> = sides
+        .iter()
+        .map(|&side| ArmPath {
+            side,
+            trace: Vec::new(),
+            hand: None,
+        })
+        .collect();
     let length = request.model.aligned_length.max(1) as f64;
     let start = ctx.clock_secs();
     let mut pacer = Pacer::on_clock(&ctx.clock, period);
     let mut warnings = WarnOnce::default();
     let mut time_input = policy.time_input();
-    let mut trace = Vec::new();
     let mut timings = Vec::new();
     let mut steps = 0;
     let ending = loop {
@@ -342,37 +355,47 @@ pub(super) fn reproduce(
             continue;
         };
         let t1 = Instant::now();
-        let hand: Point3<f64> = state.arm(side).endpoint_in_base.translation.vector.into();
+        let hands: Vec<HandState> = sides
+            .iter()
+            .map(|&side| HandState {
+                hand_in_base: hand_of(&state, side),
+                grip: grip_of(&state, side),
+            })
+            .collect();
         let step = policy
-            .step(hand, grip_of(&state, side))
+            .step_arms(&hands)
             .map_err(|e| SessionError::Reproduction(e.to_string()))?;
         let t2 = Instant::now();
-        // The model gives positions; the gripper points down, the grasping pose of teleoperation.
-        // The target is kept inside the workspace box as teleoperation keeps it: a regression that
-        // dips below the demonstrated grasp into the table then slides along the box's floor,
-        // where the demonstrations grasped, instead of leaving the safety filter to hold the arm
-        // wherever it was when the target left the box.
-        let target = loop_config.workspace.clamp(&step.target.position);
-        let pose = Pose::from_parts(target.coords.into(), gripper_pointing_down(0.0));
-        let arm = match &ik_service {
-            None => ArmGoal::Endpoint(IkTarget::Pose(pose)),
-            Some(service) => {
-                match service.solve_ik_on_robot(side, &pose, &state.arm(side).joints) {
-                    Ok(solution) => ArmGoal::Joints(solution.joints),
-                    Err(e) => {
-                        warnings.warn(format!("the robot's IK: {e}; the arm holds"));
-                        ArmGoal::Hold
+        let mut goal_now = Goal::hold(ctx.clock_secs());
+        for (&side, command) in sides.iter().zip(&step.arms) {
+            // The model gives positions; the gripper points down, the grasping pose of
+            // teleoperation. The target is kept inside the workspace box as teleoperation keeps
+            // it: a regression that dips below the demonstrated grasp into the table then slides
+            // along the box's floor, where the demonstrations grasped, instead of leaving the
+            // safety filter to hold the arm wherever it was when the target left the box.
+            let target = loop_config.workspace.clamp(&command.target.position);
+            let pose = Pose::from_parts(target.coords.into(), gripper_pointing_down(0.0));
+            *goal_now.arm_mut(side) = match &ik_service {
+                None => ArmGoal::Endpoint(IkTarget::Pose(pose)),
+                Some(service) => {
+                    match service.solve_ik_on_robot(side, &pose, &state.arm(side).joints) {
+                        Ok(solution) => ArmGoal::Joints(solution.joints),
+                        Err(e) => {
+                            warnings.warn(format!(
+                                "the robot's IK for the {} arm: {e}; the arm holds",
+                                side.name()
+                            ));
+                            ArmGoal::Hold
+                        }
                     }
                 }
-            }
-        };
+            };
+            goal_now.grippers[side as usize] = Some(match command.grip {
+                Grip::Closed => GripperCommand::CLOSE,
+                Grip::Open => GripperCommand::OPEN,
+            });
+        }
         let t3 = Instant::now();
-        let mut goal_now = Goal::hold(ctx.clock_secs());
-        *goal_now.arm_mut(side) = arm;
-        goal_now.grippers[side as usize] = Some(match step.grip {
-            Grip::Closed => GripperCommand::CLOSE,
-            Grip::Open => GripperCommand::OPEN,
-        });
         let cycle = command_loop.cycle(Some(&goal_now), goal_now.stamp_secs);
         if let Some(sent) = cycle.sent {
             ctx.record(SessionEntry::Command(sent));
@@ -382,19 +405,11 @@ pub(super) fn reproduce(
             break Ending::Interrupted(cause);
         }
         time_input = step.time_input;
-        gripper.observe(&state);
-        let reach = cycle.reach[side as usize];
-        if let Reach::Unreachable {
-            position_error_m, ..
-        } = reach
-        {
-            warnings.warn(format!(
-                "a target {:.0} mm out of reach: the arm holds at its last reachable posture",
-                position_error_m * 1e3
-            ));
+        for gripper in &mut grippers {
+            gripper.observe(&state);
         }
         if let Some(e) = &cycle.link_error {
-            warnings.warn(format!("{e}; the arm holds"));
+            warnings.warn(format!("{e}; the arms hold"));
         }
         if let Some(watch) = watch.as_mut()
             && let Some(scene) = ctx.robot.link().scene()
@@ -402,7 +417,44 @@ pub(super) fn reproduce(
             watch.observe(&scene);
         }
         steps += 1;
-        trace.push((step.target.position, hand));
+        let mut progress = [None; 2];
+        for ((path, command), hand) in arms.iter_mut().zip(&step.arms).zip(&hands) {
+            let side = path.side;
+            let reach = cycle.reach[side as usize];
+            if let Reach::Unreachable {
+                position_error_m, ..
+            } = reach
+            {
+                warnings.warn(format!(
+                    "a {} arm target {:.0} mm out of reach: the arm holds at its last reachable \
+                     posture",
+                    side.name(),
+                    position_error_m * 1e3
+                ));
+            }
+            path.trace
+                .push((command.target.position, hand.hand_in_base));
+            let commanded = cycle
+                .sent
+                .as_ref()
+                .and_then(|sent| match sent.arm(side).joints {
+                    JointCommand::Position(q) => Some(
+                        ctx.baxter
+                            .endpoint_in_base(side, &q)
+                            .translation
+                            .vector
+                            .into(),
+                    ),
+                    JointCommand::Hold => None,
+                });
+            progress[side as usize] = Some(ArmProgress {
+                grip: command.grip,
+                hand: hand.hand_in_base,
+                target: command.target.position,
+                commanded,
+                reach,
+            });
+        }
         let timing = StepTiming {
             state_read_secs: t1.duration_since(t0).as_secs_f64(),
             policy_secs: t2.duration_since(t1).as_secs_f64(),
@@ -410,27 +462,10 @@ pub(super) fn reproduce(
             command_secs: cycle.timing.command_secs,
         };
         timings.push(timing);
-        let commanded = cycle
-            .sent
-            .as_ref()
-            .and_then(|sent| match sent.arm(side).joints {
-                JointCommand::Position(q) => Some(
-                    ctx.baxter
-                        .endpoint_in_base(side, &q)
-                        .translation
-                        .vector
-                        .into(),
-                ),
-                JointCommand::Hold => None,
-            });
         report(ReproductionProgress {
             step: steps,
             fraction: step.time_input / length,
-            grip: step.grip,
-            hand,
-            target: step.target.position,
-            commanded,
-            reach,
+            arms: progress,
             timing,
         });
         if step.finished {
@@ -443,22 +478,22 @@ pub(super) fn reproduce(
     }
     let task = match watch {
         Some(watch) => watch.finish(ctx.robot.link().scene().as_ref()),
-        None => gripper.finish(),
+        None => GripperWatch::finish(&grippers),
     };
+    if let Some(state) = ctx.robot.link().latest_state() {
+        for path in &mut arms {
+            path.hand = Some(hand_of(&state, path.side));
+        }
+    }
     Ok(ReproductionResult {
         ending,
         frames,
         object,
         goal,
         steps,
-        hand: ctx
-            .robot
-            .link()
-            .latest_state()
-            .map(|s| s.arm(side).endpoint_in_base.translation.vector.into()),
+        arms,
         task,
         time_input,
-        trace,
         timings,
     })
 }
@@ -506,6 +541,10 @@ pub(super) fn clear_table(
         objects,
         clear: detected_objects(ctx)?.is_empty(),
     })
+}
+
+fn hand_of(state: &RobotState, side: Side) -> Point3<f64> {
+    state.arm(side).endpoint_in_base.translation.vector.into()
 }
 
 fn grip_of(state: &RobotState, side: Side) -> Grip {

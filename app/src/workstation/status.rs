@@ -92,13 +92,9 @@ impl StepTiming {
     }
 }
 
-/// How far a reproduction is.
+/// One arm's part of a reproduction step.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ReproductionProgress {
-    /// Steps run.
-    pub step: usize,
-    /// The time input, as a fraction of the demonstrations' length.
-    pub fraction: f64,
+pub struct ArmProgress {
     /// The gripper's phase: open while looking for the grasp, closed while carrying.
     pub grip: Grip,
     /// The hand, base frame.
@@ -110,6 +106,18 @@ pub struct ReproductionProgress {
     pub commanded: Option<Point3<f64>>,
     /// Whether the target was in reach.
     pub reach: Reach,
+}
+
+/// How far a reproduction is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReproductionProgress {
+    /// Steps run.
+    pub step: usize,
+    /// The time input, as a fraction of the demonstrations' length.
+    pub fraction: f64,
+    /// Per arm, indexed by [`Side`](embody_robot::Side); `None` for an arm the task does not
+    /// use.
+    pub arms: [Option<ArmProgress>; 2],
     /// The last step's timing.
     pub timing: StepTiming,
 }

@@ -178,11 +178,14 @@ fn read_model(path: &Path) -> anyhow::Result<Model> {
     Model::read(path).with_context(|| format!("reading the model {}", path.display()))
 }
 
-/// `reproduction finished, hand at x,y,z; object grasped, in the box (the simulator's scene)`.
+/// `reproduction finished, right hand at x,y,z; object grasped, in the box (the simulator's scene)`.
 fn summary(result: &ReproductionResult) -> String {
     let mut text = format!("reproduction {}", result.ending);
-    if let Some(p) = result.hand {
-        text += &format!(", hand at {:.3},{:.3},{:.3}", p.x, p.y, p.z);
+    for arm in &result.arms {
+        if let Some(p) = arm.hand {
+            let side = arm.side.name();
+            text += &format!(", {side} hand at {:.3},{:.3},{:.3}", p.x, p.y, p.z);
+        }
     }
     let task = &result.task;
     text += &format!(
