@@ -5,52 +5,16 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
-use std::path::Path;
+#[path = "util/short_task.rs"]
+mod short_task;
 
-use embody::mission::task_demo::{self, TaskDemoSettings};
-use embody_lbd::{KChoice, Task, TrainingSettings};
-use embody_robot::SceneConfig;
+use embody::mission::task_demo;
 
 #[test]
 fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
-    let task = Task::read(&assets.join("tasks/stack.toml")).unwrap();
-    let scene = SceneConfig::from_toml_file(&assets.join("scenes/stack.toml")).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let defaults = TaskDemoSettings::new(task.clone(), scene, dir.path().to_owned());
-    let settings = TaskDemoSettings {
-        demos: 8,
-        trials: 10,
-        seed: 2,
-        // Debug builds fit slowly: CSVs at 25 Hz, one K (the stack's of `lbd/tests/stack.rs`),
-        // no leave-one-out column.
-        record_rate_hz: 25.0,
-        training: TrainingSettings {
-            k: KChoice::Fixed(16),
-            leave_one_out: false,
-            ..defaults.training.clone()
-        },
-        ..defaults
-    };
-    let run = task_demo::run(settings, &|line| eprintln!("{line}")).unwrap();
-    eprint!("{}", task_demo::text(&run));
-
-    assert_eq!(run.demos.len(), 8);
-    assert_eq!(run.training.model.task, task);
+    let run = short_task::run("stack", 2);
     // The objects were put down at new places each time.
-    let a_at = |frames: &[task_demo::FramePosition]| frames[0].position;
-    let places: Vec<[f64; 3]> = run
-        .demos
-        .iter()
-        .map(|d| a_at(&d.frames))
-        .chain(run.trials.iter().map(|t| a_at(&t.frames)))
-        .collect();
-    for (i, p) in places.iter().enumerate() {
-        for q in &places[i + 1..] {
-            assert!((p[0] - q[0]).hypot(p[1] - q[1]) > 1e-4, "{places:?}");
-        }
-    }
-    assert_eq!(run.trials.len(), 10);
+    short_task::assert_moved_each_time(&run, "a");
     for t in run.trials.iter().filter(|t| t.failure.is_none()) {
         assert_eq!((t.grasps, t.releases), (2, 2), "{t:?}");
     }

@@ -191,20 +191,14 @@ impl ArmIk {
         let goal = Goal::new(target);
         let rest = self.chain.clamp(rest.as_vector());
         let seed = self.chain.clamp(seed.as_vector());
-        let mut best = self.attempt(&goal, seed, &rest, deadline, self.config.restarts > 0);
+        let mut best = self.attempt(&goal, seed, &rest, deadline);
         let mut iterations = best.iterations;
-        for restart in 1..=self.config.restarts {
+        for _ in 0..self.config.restarts {
             if self.converged(&best) || Instant::now() >= deadline {
                 break;
             }
             let start = self.random_posture();
-            let next = self.attempt(
-                &goal,
-                start,
-                &rest,
-                deadline,
-                restart < self.config.restarts,
-            );
+            let next = self.attempt(&goal, start, &rest, deadline);
             iterations += next.iterations;
             let weight = self.config.orientation_weight_m;
             if next.cost(weight) < best.cost(weight) {
@@ -238,16 +232,10 @@ impl ArmIk {
         Joints::from_fn(|i, _| self.rng.random_range(lower[i]..=upper[i]))
     }
 
-    /// One damped least-squares descent from `q`; `may_give_up` abandons it when it stalls (only
-    /// worth it when a restart follows).
-    fn attempt(
-        &self,
-        goal: &Goal,
-        mut q: Joints,
-        rest: &Joints,
-        deadline: Instant,
-        may_give_up: bool,
-    ) -> Attempt {
+    /// One damped least-squares descent from `q`, abandoned when it stalls: a restart gets the
+    /// time, or, with none (teleoperation), the next cycle goes on from where it stopped instead
+    /// of spending every iteration against a limit.
+    fn attempt(&self, goal: &Goal, mut q: Joints, rest: &Joints, deadline: Instant) -> Attempt {
         let config = &self.config;
         let weight = if goal.orientation.is_some() {
             config.orientation_weight_m
@@ -275,7 +263,7 @@ impl ArmIk {
                 iterations: iteration,
             };
             // An attempt that stopped improving (a local minimum, or a limit in the way) is
-            // abandoned early so that a restart gets the time.
+            // abandoned early.
             let cost = result.cost(weight);
             if cost < STALL_IMPROVEMENT * best_cost {
                 best_cost = cost;
@@ -283,7 +271,7 @@ impl ArmIk {
             }
             if self.converged(&result)
                 || iteration == config.iterations_per_attempt
-                || (may_give_up && iteration - last_improvement >= STALL_ITERATIONS)
+                || iteration - last_improvement >= STALL_ITERATIONS
                 || Instant::now() >= deadline
             {
                 break;

@@ -157,7 +157,9 @@ impl HumanStyle {
 
     /// The handover of `object` from the right hand to the left at `meet` (where the right
     /// holds the object's centre), then into the box at `box_bottom`, as this person does it
-    /// now: each hand's pick and place varied as [`Self::grab_and_place`].
+    /// now: each hand's pick and place varied as [`Self::grab_and_place`]; the left comes down
+    /// to the held object from only 4 to 6 cm above it, since higher up, past the midline, its
+    /// gripper cannot point down.
     pub fn handover(
         &self,
         rng: &mut impl Rng,
@@ -166,9 +168,14 @@ impl HumanStyle {
         box_bottom: Point3<f64>,
     ) -> Handover {
         let plain = Handover::plain(object, meet, box_bottom);
+        let right = self.grab_and_place(rng, object, meet);
+        let left = GrabAndPlace {
+            approach_height_m: rng.random_range(0.04..0.06),
+            ..self.grab_and_place(rng, plain.left.object, box_bottom)
+        };
         Handover {
-            right: self.grab_and_place(rng, object, meet),
-            left: self.grab_and_place(rng, plain.left.object, box_bottom),
+            right,
+            left,
             ..plain
         }
     }

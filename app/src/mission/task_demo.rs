@@ -160,10 +160,16 @@ const OBJECT_CLEARANCE_M: f64 = 0.07;
 /// Draws of a layout before giving up on keeping the objects apart.
 const LAYOUT_DRAWS: usize = 100;
 
-/// Where the right hand holds the object's centre at the handover, at the middle of the spread:
-/// in front of the robot, a little to the right so the left closes beside it on the midline,
-/// 25 cm over the table.
-const HANDOVER_IN_BASE: [f64; 3] = [0.68, -0.01, 0.05];
+/// Where the right hand holds the object's centre at the handover, at the middle of its spread:
+/// in front of the robot, a little to the right of the midline so that the left closes beside
+/// it on the midline, 25 cm over the table.
+const HANDOVER_IN_BASE: [f64; 3] = [0.70, -0.015, 0.05];
+
+/// How far from its home (each axis, metres) the handover point is drawn. Narrow across: with
+/// the gripper pointing down, teleoperation's IK (no restarts) brings a hand only a little past
+/// the midline. Measured: 2.75 mm short for the left at y = -0.01, 0.93 mm for the right at
+/// y = 0.01 (x 0.70, endpoint z 0.035, carried there from the arm's start).
+const HANDOVER_SPREAD_M: [f64; 3] = [0.03, 0.005, 0.02];
 
 /// What each of the task's frames stands for in the scene.
 #[derive(Clone, Debug)]
@@ -403,7 +409,7 @@ fn operator_sides(task: &Task, plan: &[Placement]) -> Result<Vec<Side>, DemoErro
     Ok(task.arms().iter().map(|a| arm_side(a.name)).collect())
 }
 /// Puts every object down within `spread_m` of its `home` (each axis), apart from each other,
-/// and draws the handover point within `spread_m` of its home; returns each frame's position (an
+/// and draws the handover point near its home; returns each frame's position (an
 /// object's centre, the box's bottom centre, the handover point).
 fn put_objects_down(
     session: &Session,
@@ -447,7 +453,10 @@ fn put_objects_down(
             FrameObject::Box => box_bottom
                 .ok_or_else(|| DemoError::Scene("the robot does not know the box".to_owned())),
             FrameObject::Handover => Ok(Point3::from(HANDOVER_IN_BASE)
-                + Vector3::from_fn(|_, _| rng.random_range(-spread..=spread))),
+                + Vector3::from_fn(|i, _| {
+                    let spread = HANDOVER_SPREAD_M[i];
+                    rng.random_range(-spread..=spread)
+                })),
         })
         .collect()
 }
