@@ -8,7 +8,7 @@
 #[path = "util/short_demo.rs"]
 mod short_demo;
 
-use embody::mission::{demo, experiments, report};
+use embody::mission::{demo, experiments, report, slow_arm};
 use embody_lbd::{Criterion, KChoice, TrainingSettings};
 
 #[test]
@@ -80,12 +80,17 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
     assert_eq!((png.width(), png.height()), (1000, 700));
 }
 
+/// The slow arm's positions in short, at the sweep's slowest ratio.
+const SLOW_TRIALS: usize = 2;
+const SLOWEST: f64 = slow_arm::SPEED_RATIOS[slow_arm::SPEED_RATIOS.len() - 1];
+
 #[test]
 fn short_experiments_report_each_section_with_its_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let mut settings = experiments::ExperimentSettings::new(dir.path().to_owned());
     settings.trials = 3;
-    settings.slow_trials = 1;
+    settings.slow_trials = SLOW_TRIALS;
+    settings.slow_ratios = vec![SLOWEST];
     settings.box_trials = 1;
     settings.constant_demos = 3;
     settings.constant_k = 2;
@@ -129,10 +134,20 @@ fn short_experiments_report_each_section_with_its_numbers() {
     assert_eq!(json["successes"], run.successes());
     assert_eq!(json["success_rate"], run.success_rate());
     assert_eq!(json["timing"].as_array().unwrap().len(), 5);
+    // The slow arm at its slowest ratio: fixed timing runs ahead of the arm and skips the grasp;
+    // adaptive timing waits for it and succeeds.
     assert_eq!(found.slow_arm.len(), 1);
-    let (adaptive, fixed) = experiments::slow_arm_successes(&found);
-    assert_eq!(json["slow_arm"]["adaptive_successes"], adaptive);
-    assert_eq!(json["slow_arm"]["fixed_successes"], fixed);
+    let slowest = &found.slow_arm[0];
+    assert_eq!(slowest.speed_ratio, SLOWEST);
+    assert_eq!(slowest.trials.len(), SLOW_TRIALS);
+    let (adaptive, fixed) = (slowest.adaptive(), slowest.fixed());
+    let slow_json = &json["slow_arm"]["ratios"][0];
+    assert_eq!(slow_json["adaptive"]["successes"], adaptive.successes);
+    assert_eq!(slow_json["fixed"]["successes"], fixed.successes);
+    assert!(
+        adaptive.successes + 1 >= SLOW_TRIALS && adaptive.successes > fixed.successes,
+        "{adaptive:?} against {fixed:?}"
+    );
     let moved = found.box_moved.as_ref().unwrap();
     assert_eq!((moved.demos.len(), moved.trials.len()), (3, 1));
     let in_area = |b: [f64; 3]| {
@@ -150,11 +165,12 @@ fn short_experiments_report_each_section_with_its_numbers() {
         moved.trials
     );
     assert_eq!(json["box_moved"]["successes"], moved.successes());
-    let slow = &found.slow_arm[0];
-    assert_eq!(
-        slow.adaptive.object, slow.fixed.object,
-        "one position, both timings"
-    );
+    for slow in &slowest.trials {
+        assert_eq!(
+            slow.adaptive.object, slow.fixed.object,
+            "one position, both timings"
+        );
+    }
 
     // 1. The constant object and box: every demonstration's object at the one spot, the K asked.
     let (constant, over_time) = found.constant.as_ref().unwrap();

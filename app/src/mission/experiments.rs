@@ -5,7 +5,8 @@
 //! regression, the reproduction's timing per step, teleoperation's lag, clearing the table) and
 //! past it (the success rate over N randomised trials with objects inside the demonstrated area
 //! grown by 5 cm and start postures varied, the box moved too, a slow arm with adaptive and with
-//! fixed timing, the model from the MCAP recordings against the one from the CSVs).
+//! fixed timing at several speed ratios ([`slow_arm`]), the model from the MCAP recordings
+//! against the one from the CSVs).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -15,13 +16,12 @@ use plotters::prelude::*;
 use serde::Serialize;
 use serde_json::json;
 
-use std::sync::Arc;
 
 use embody_lbd::{KChoice, TrainingSettings};
 
 use super::clear_table::{self, ClearTableRun};
 use super::demo::{
-    self, DemoError, DemoRun, DemoSettings, FailureCause, ObjectArea, TrialRecord, point_text,
+    self, DemoError, DemoRun, DemoSettings, FailureCause, ObjectArea, point_text,
 };
 use super::gripper_trials::{self, GripperTrial};
 use super::mcap_model::{self, McapAgreement};
@@ -29,9 +29,8 @@ use super::plots::{self, DEMO_COLOR, FAILURE_COLOR, SIZE, bounds, err, legend};
 use super::regression::{self, BandWidth, GripEvents, OverTime};
 use super::regression_plots::{self, TALL};
 use super::report::{self, io_error};
+use super::slow_arm::{self, SlowArmRatio};
 use super::teleop_lag::{self, TeleopLag};
-use super::trial_session::TrialSession;
-use crate::workstation::{ReproduceRequest, SimChoice};
 
 /// Where the object stands in the constant-object section: the default scene's cube.
 pub const CONSTANT_OBJECT_XY: [f64; 2] = [0.65, -0.20];
@@ -41,9 +40,6 @@ pub const AREA_MARGIN_M: f64 = 0.05;
 
 /// How far from the ready spot the start postures are varied, each axis, metres.
 pub const START_SPREAD_M: f64 = 0.05;
-
-/// The slow arm's speed ratio (Baxter's default is 0.3).
-pub const SLOW_SPEED_RATIO: f64 = 0.15;
 
 /// Where the box's bottom centre is drawn when the box moves too: the default box's place
 /// (0.55, -0.40) give or take 5 cm, clear of the objects' area.
@@ -60,9 +56,11 @@ pub struct ExperimentSettings {
     pub box_trials: usize,
     /// Randomised reproductions. Default 50.
     pub trials: usize,
-    /// Object positions reproduced on the slow arm, each with adaptive and with fixed timing.
-    /// Default 10.
+    /// Object positions reproduced on the slow arm at each speed ratio, each with adaptive and
+    /// with fixed timing. Default 10; 0 skips the section.
     pub slow_trials: usize,
+    /// The slow arm's speed ratios. Default [`slow_arm::SPEED_RATIOS`].
+    pub slow_ratios: Vec<f64>,
     /// Demonstrations with the object and the box where they stand (the thesis's 7); 0 skips
     /// the section.
     pub constant_demos: usize,
@@ -87,6 +85,7 @@ impl ExperimentSettings {
             box_trials: 20,
             trials: 50,
             slow_trials: 10,
+            slow_ratios: slow_arm::SPEED_RATIOS.to_vec(),
             constant_demos: 7,
             constant_k: 6,
             constant_trials: 5,
@@ -113,22 +112,13 @@ pub struct PartTiming {
     pub max_ms: f64,
 }
 
-/// One object position on the slow arm, reproduced with both timings.
-#[derive(Clone, Debug, Serialize)]
-pub struct SlowArmTrial {
-    /// With adaptive time scaling (the default).
-    pub adaptive: TrialRecord,
-    /// With the demonstrations' fixed timing.
-    pub fixed: TrialRecord,
-}
-
 /// What the experiments found.
 #[derive(Debug)]
 pub struct Experiments {
     /// The mission with its randomised trials.
     pub run: DemoRun,
-    /// The slow arm's trials.
-    pub slow_arm: Vec<SlowArmTrial>,
+    /// The slow arm's trials, per speed ratio.
+    pub slow_arm: Vec<SlowArmRatio>,
     /// The mission with the box moved between tasks too, if run.
     pub box_moved: Option<DemoRun>,
     /// The step timing per part (state read, policy, IK, command, the whole step).
@@ -164,6 +154,7 @@ pub fn run(
         box_trials,
         trials,
         slow_trials,
+        slow_ratios,
         constant_demos,
         constant_k,
         constant_trials,
@@ -248,7 +239,7 @@ pub fn run(
         part("safety and send", &|t| t.command_secs),
         part("whole step", &|t| t.total_secs()),
     ];
-    let slow_arm = slow_arm(&run, slow_trials, progress)?;
+    let slow_arm = slow_arm::run(&run, &slow_ratios, slow_trials, progress)?;
     progress("the model from the MCAP recordings");
     let mcap = mcap_model::compare(&run, &run.settings.out.join("from_mcap"))?;
     let model = &run.training.model;
@@ -293,61 +284,6 @@ pub fn run(
     })
 }
 
-/// The model of `run` on a simulator whose arms move at [`SLOW_SPEED_RATIO`]: each of
-/// `trials` object positions (from the reproductions' area) reproduced with adaptive time
-/// scaling and with the demonstrations' fixed timing.
-fn slow_arm(
-    run: &DemoRun,
-    trials: usize,
-    progress: &dyn Fn(&str),
-) -> Result<Vec<SlowArmTrial>, DemoError> {
-    if trials == 0 {
-        return Ok(Vec::new());
-    }
-    // Positions of their own, not the randomised trials' again.
-    let mut trials_on = TrialSession::start(
-        SimChoice {
-            arm_speed_ratio: SLOW_SPEED_RATIO,
-            ..SimChoice::default()
-        },
-        run.settings.seed.wrapping_add(1),
-        run.settings.ready_spread_m,
-    )?;
-    let adaptive = ReproduceRequest::new(Arc::new(run.training.model.clone()));
-    let fixed = ReproduceRequest {
-        adaptive: false,
-        ..adaptive.clone()
-    };
-    let mut found = Vec::new();
-    for trial in 1..=trials {
-        let xy = run.settings.trial_area.draw(&mut trials_on.rng);
-        let box_bottom = run.box_bottom;
-        let with_adaptive = trials_on.trial(&adaptive, xy, box_bottom, trial)?;
-        let with_fixed = trials_on.trial(&fixed, xy, box_bottom, trial)?;
-        progress(&format!(
-            "slow arm {trial}: adaptive {}, fixed {}",
-            with_adaptive.result, with_fixed.result
-        ));
-        found.push(SlowArmTrial {
-            adaptive: with_adaptive,
-            fixed: with_fixed,
-        });
-    }
-    Ok(found)
-}
-
-/// Successes on the slow arm with adaptive and with fixed timing.
-pub fn slow_arm_successes(experiments: &Experiments) -> (usize, usize) {
-    let count = |pick: fn(&SlowArmTrial) -> &TrialRecord| {
-        experiments
-            .slow_arm
-            .iter()
-            .filter(|t| pick(t).cause.is_none())
-            .count()
-    };
-    (count(|t| &t.adaptive), count(|t| &t.fixed))
-}
-
 /// The numbers as one JSON object.
 pub fn json(experiments: &Experiments) -> serde_json::Value {
     let run = &experiments.run;
@@ -356,7 +292,6 @@ pub fn json(experiments: &Experiments) -> serde_json::Value {
     value["start_spread_m"] = json!(run.settings.ready_spread_m);
     value["timing"] = json!(experiments.timing);
     value["steps_timed"] = json!(experiments.steps_timed);
-    let (adaptive, fixed) = slow_arm_successes(experiments);
     value["box_moved"] = experiments
         .box_moved
         .as_ref()
@@ -374,12 +309,7 @@ pub fn json(experiments: &Experiments) -> serde_json::Value {
     value["teleop"] = json!(experiments.teleop);
     value["mcap_model"] = json!(experiments.mcap);
     value["clear_table"] = json!(experiments.clear_table);
-    value["slow_arm"] = json!({
-        "speed_ratio": SLOW_SPEED_RATIO,
-        "trials": experiments.slow_arm,
-        "adaptive_successes": adaptive,
-        "fixed_successes": fixed,
-    });
+    value["slow_arm"] = slow_arm::json(&experiments.slow_arm);
     value
 }
 
@@ -470,7 +400,6 @@ pub fn write(experiments: &Experiments, dir: &Path) -> Result<Vec<PathBuf>, Demo
 
 fn markdown(experiments: &Experiments) -> String {
     let run = &experiments.run;
-    let area = run.settings.trial_area;
     let selection = &run.training.model.selection;
     let mut md = format!(
         "# embody experiments\n\n{} demonstrations by the scripted operator, seed {}; the \
@@ -481,6 +410,74 @@ fn markdown(experiments: &Experiments) -> String {
     constant_markdown(experiments, &mut md);
     frames_markdown(experiments, &mut md);
     gripper_trials::markdown(&experiments.gripper, &mut md);
+    trials_markdown(experiments, &mut md);
+    let _ = write!(
+        md,
+        "## The K sweep\n\nK = 1..{} fitted to the {} demonstrations; K = {} chosen by {}.\n\n\
+         ![K table](k_table.png)\n\n![leave-one-out](k_loo.png)\n\nThe hand path's regression on \
+         time for each K (the chosen one drawn thicker):\n\n![GMR per K](k_gmr.png)\n\n```\n{}```\n\n",
+        selection.table.len(),
+        run.demos.len(),
+        selection.k,
+        selection
+            .criterion
+            .map_or("hand".to_owned(), |c| format!("{c:?}")),
+        report::k_table_text(&selection.table, selection.k)
+    );
+    timing_markdown(experiments, &mut md);
+    if let Some(teleop) = &experiments.teleop {
+        teleop_lag::markdown(teleop, &mut md);
+    }
+    if let Some(cleared) = &experiments.clear_table {
+        clear_table::markdown(cleared, &mut md);
+    }
+    box_moved_markdown(experiments, &mut md);
+    slow_arm::markdown(&experiments.slow_arm, &mut md);
+    mcap_model::markdown(&experiments.mcap, &mut md);
+    md
+}
+
+/// The reproduction timing's section, if any step was timed.
+fn timing_markdown(experiments: &Experiments, md: &mut String) {
+    if experiments.steps_timed == 0 {
+        return;
+    }
+    let _ = write!(
+        md,
+        "## Reproduction timing\n\nWall time of each policy step's computation, over the {} \
+         steps of all trials (the thesis: 70-80 Hz at best, down to 10 Hz). In lockstep the \
+         robot waits for it; on a robot it is what bounds the step rate.\n\n\
+         ![timing](timing.png)\n\n| part | mean [ms] | median [ms] | p99 [ms] | max [ms] |\n\
+         |---|---|---|---|---|\n",
+        experiments.steps_timed
+    );
+    for p in &experiments.timing {
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} | {:.3} | {:.3} | {:.3} |",
+            p.part, p.mean_ms, p.median_ms, p.p99_ms, p.max_ms
+        );
+    }
+    if let Some(whole) = experiments.timing.last()
+        && whole.mean_ms > 0.0
+    {
+        let _ = writeln!(
+            md,
+            "\nThe mean step's computation alone (in-process, the simulator's state and commands, no \
+             network) would allow {:.0} steps per second; the p99 step's {:.0}.",
+            1e3 / whole.mean_ms,
+            1e3 / whole.p99_ms.max(f64::MIN_POSITIVE)
+        );
+    }
+}
+
+/// The randomised trials' section, if any ran.
+fn trials_markdown(experiments: &Experiments, md: &mut String) {
+    let run = &experiments.run;
+    if run.trials.is_empty() {
+        return;
+    }
+    let area = run.settings.trial_area;
     let _ = write!(
         md,
         "## Success over {} randomised trials\n\nObjects drawn in x {:.2} to {:.2} m, y {:.2} to \
@@ -523,56 +520,6 @@ fn markdown(experiments: &Experiments) -> String {
         }
         md.push('\n');
     }
-    let _ = write!(
-        md,
-        "## The K sweep\n\nK = 1..{} fitted to the {} demonstrations; K = {} chosen by {}.\n\n\
-         ![K table](k_table.png)\n\n![leave-one-out](k_loo.png)\n\nThe hand path's regression on \
-         time for each K (the chosen one drawn thicker):\n\n![GMR per K](k_gmr.png)\n\n```\n{}```\n\n",
-        selection.table.len(),
-        run.demos.len(),
-        selection.k,
-        selection
-            .criterion
-            .map_or("hand".to_owned(), |c| format!("{c:?}")),
-        report::k_table_text(&selection.table, selection.k)
-    );
-    let _ = write!(
-        md,
-        "## Reproduction timing\n\nWall time of each policy step's computation, over the {} \
-         steps of all trials (the thesis: 70-80 Hz at best, down to 10 Hz). In lockstep the \
-         robot waits for it; on a robot it is what bounds the step rate.\n\n\
-         ![timing](timing.png)\n\n| part | mean [ms] | median [ms] | p99 [ms] | max [ms] |\n\
-         |---|---|---|---|---|\n",
-        experiments.steps_timed
-    );
-    for p in &experiments.timing {
-        let _ = writeln!(
-            md,
-            "| {} | {:.3} | {:.3} | {:.3} | {:.3} |",
-            p.part, p.mean_ms, p.median_ms, p.p99_ms, p.max_ms
-        );
-    }
-    if let Some(whole) = experiments.timing.last()
-        && whole.mean_ms > 0.0
-    {
-        let _ = writeln!(
-            md,
-            "\nThe mean step's computation alone (in-process, the simulator's state and commands, no \
-             network) would allow {:.0} steps per second; the p99 step's {:.0}.",
-            1e3 / whole.mean_ms,
-            1e3 / whole.p99_ms.max(f64::MIN_POSITIVE)
-        );
-    }
-    if let Some(teleop) = &experiments.teleop {
-        teleop_lag::markdown(teleop, &mut md);
-    }
-    if let Some(cleared) = &experiments.clear_table {
-        clear_table::markdown(cleared, &mut md);
-    }
-    box_moved_markdown(experiments, &mut md);
-    slow_arm_markdown(experiments, &mut md);
-    mcap_model::markdown(&experiments.mcap, &mut md);
-    md
 }
 
 fn constant_markdown(experiments: &Experiments, md: &mut String) {
@@ -688,37 +635,6 @@ fn box_moved_markdown(experiments: &Experiments, md: &mut String) {
         }
         md.push('\n');
     }
-}
-
-fn slow_arm_markdown(experiments: &Experiments, md: &mut String) {
-    if experiments.slow_arm.is_empty() {
-        return;
-    }
-    let (adaptive, fixed) = slow_arm_successes(experiments);
-    let n = experiments.slow_arm.len();
-    let _ = write!(
-        md,
-        "\n## A slow arm\n\nThe same model on a simulator whose arms move at speed ratio {SLOW_SPEED_RATIO} \
-         (Baxter's default 0.3, the demonstrations' too): each of {n} object positions reproduced \
-         with adaptive time scaling (the time input advances only as fast as the hand converges) \
-         and with the demonstrations' fixed timing (the thesis's, whose stated limitation this \
-         is). **Adaptive: {adaptive}/{n} succeeded; fixed: {fixed}/{n}.**\n\n\
-         | position | object p_o [m] | adaptive | steps | fixed | steps |\n|---|---|---|---|---|---|\n"
-    );
-    let result = |t: &TrialRecord| t.cause.map_or("success", FailureCause::describe);
-    for t in &experiments.slow_arm {
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} |",
-            t.adaptive.trial,
-            point_text(t.adaptive.object.into()),
-            result(&t.adaptive),
-            t.adaptive.steps,
-            result(&t.fixed),
-            t.fixed.steps
-        );
-    }
-    md.push('\n');
 }
 
 /// The leave-one-out error per K.

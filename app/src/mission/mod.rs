@@ -4,8 +4,8 @@
 //! ([`report`], with [`plots`]), the same for another task of picks and places ([`task_demo`]:
 //! stack), and experiments run that way ([`experiments`]: the thesis's regressions over time
 //! ([`regression`]), its gripper experiment ([`gripper_trials`]), teleoperation's lag
-//! ([`teleop_lag`]), clearing the table ([`clear_table`]) and the model from the MCAP recordings
-//! against the one from the CSVs ([`mcap_model`])).
+//! ([`teleop_lag`]), clearing the table ([`clear_table`]), a slow arm ([`slow_arm`]) and the
+//! model from the MCAP recordings against the one from the CSVs ([`mcap_model`])).
 
 pub mod clear_table;
 pub mod demo;
@@ -17,6 +17,7 @@ pub mod plots;
 pub mod regression;
 mod regression_plots;
 pub mod report;
+pub mod slow_arm;
 pub mod task_demo;
 pub mod teleop_lag;
 pub mod trial_session;

@@ -1,12 +1,13 @@
-//! `embody experiments --out DIR [--trials 50] [--box-trials 20] [--slow-trials 10] [--json]`: experiments run
-//! through the mission's paths, each a section of `DIR/report/experiments.md` with its plots.
+//! `embody experiments --out DIR [--trials 50] [--box-trials 20] [--slow-trials 10]
+//! [--slow-ratios 0.15,0.08,0.04] [--slow-arm-only] [--json]`: experiments run through the
+//! mission's paths, each a section of `DIR/report/experiments.md` with its plots.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
 use embody::mission::demo::FailureCause;
-use embody::mission::{experiments, gripper_trials};
+use embody::mission::{experiments, gripper_trials, slow_arm};
 
 /// `embody experiments`.
 #[derive(Args)]
@@ -20,9 +21,17 @@ pub struct ExperimentsArgs {
     /// Reproductions with the box moved too (after demonstrations with the box moved).
     #[arg(long, default_value_t = 20)]
     box_trials: usize,
-    /// Object positions reproduced on the slow arm (each with adaptive and fixed timing).
+    /// Object positions reproduced on the slow arm at each speed ratio (each with adaptive and
+    /// fixed timing).
     #[arg(long, default_value_t = 10)]
     slow_trials: usize,
+    /// The slow arm's speed ratios (Baxter's default, the demonstrations', is 0.3).
+    #[arg(long, value_delimiter = ',', default_values_t = slow_arm::SPEED_RATIOS)]
+    slow_ratios: Vec<f64>,
+    /// Only the demonstrations, the training, the model from the MCAPs and the slow arm: the
+    /// other sections skipped.
+    #[arg(long)]
+    slow_arm_only: bool,
     /// Demonstrations to record.
     #[arg(long, default_value_t = 8)]
     demos: usize,
@@ -41,6 +50,8 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
         trials,
         box_trials,
         slow_trials,
+        slow_ratios,
+        slow_arm_only,
         demos,
         seed,
         json,
@@ -48,9 +59,18 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
     let mut settings = experiments::ExperimentSettings::new(out.clone());
     settings.trials = trials;
     settings.slow_trials = slow_trials;
+    settings.slow_ratios = slow_ratios;
     settings.box_trials = box_trials;
     settings.mission.demos = demos;
     settings.mission.seed = seed;
+    if slow_arm_only {
+        settings.trials = 0;
+        settings.box_trials = 0;
+        settings.constant_demos = 0;
+        settings.gripper_trials = 0;
+        settings.teleop = false;
+        settings.clear_table = false;
+    }
     let found = experiments::run(settings, &|line| tracing::info!("{line}"))?;
     let report = out.join("report");
     experiments::write(&found, &report)?;
@@ -59,13 +79,16 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let run = &found.run;
-    let mut text = format!(
-        "{}/{} randomised reproductions succeeded ({:.1} %), K = {}\n",
-        run.successes(),
-        run.trials.len(),
-        run.success_rate() * 100.0,
-        run.training.model.selection.k
-    );
+    let mut text = format!("K = {}\n", run.training.model.selection.k);
+    if !run.trials.is_empty() {
+        let _ = writeln!(
+            text,
+            "{}/{} randomised reproductions succeeded ({:.1} %)",
+            run.successes(),
+            run.trials.len(),
+            run.success_rate() * 100.0,
+        );
+    }
     for t in run.trials.iter().filter(|t| t.cause.is_some()) {
         let _ = writeln!(
             text,
@@ -84,15 +107,7 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
             moved.trials.len()
         );
     }
-    if !found.slow_arm.is_empty() {
-        let (adaptive, fixed) = experiments::slow_arm_successes(&found);
-        let _ = writeln!(
-            text,
-            "slow arm (speed ratio {}): adaptive timing {adaptive}/{n}, fixed timing {fixed}/{n}",
-            experiments::SLOW_SPEED_RATIO,
-            n = found.slow_arm.len()
-        );
-    }
+    slow_arm::summary_lines(&found.slow_arm, &mut text);
     if let Some((constant, _)) = &found.constant {
         let _ = writeln!(
             text,

@@ -1,0 +1,271 @@
+//! A slow arm: the main run's model on simulators whose arms move at lower speed ratios than the
+//! demonstrations' (Baxter's default, 0.3), each object position reproduced with adaptive time
+//! scaling and with the demonstrations' fixed timing (the thesis's, whose stated limitation is
+//! that a slow arm falls behind the time input and skips the grasp).
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+use embody_robot::DEFAULT_SPEED_RATIO;
+use serde::Serialize;
+
+use super::demo::{DemoError, DemoRun, FailureCause, TrialRecord, point_text};
+use super::trial_session::TrialSession;
+use crate::workstation::{ReproduceRequest, SimChoice};
+
+/// The speed ratios swept, fastest first.
+pub const SPEED_RATIOS: [f64; 3] = [0.15, 0.08, 0.04];
+
+/// One object position on one slow arm, reproduced with both timings.
+#[derive(Clone, Debug, Serialize)]
+pub struct SlowArmTrial {
+    /// With adaptive time scaling (the default).
+    pub adaptive: TrialRecord,
+    /// With the demonstrations' fixed timing.
+    pub fixed: TrialRecord,
+}
+
+/// Every position at one speed ratio.
+#[derive(Clone, Debug, Serialize)]
+pub struct SlowArmRatio {
+    /// The arms' speed ratio.
+    pub speed_ratio: f64,
+    /// Each position's pair of reproductions.
+    pub trials: Vec<SlowArmTrial>,
+}
+
+/// One timing at one speed ratio, over its positions.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TimingSummary {
+    /// Positions reproduced.
+    pub trials: usize,
+    /// Reproductions that succeeded.
+    pub successes: usize,
+    /// Failures per cause, in the order first met.
+    pub failures: Vec<(FailureCause, usize)>,
+    /// The hand's closest approach to the grasp spot, the median over the positions, mm.
+    pub median_closest_to_grasp_mm: f64,
+    /// The same, the largest, mm.
+    pub max_closest_to_grasp_mm: f64,
+    /// The mean reproduction's length on the session's clock, seconds.
+    pub mean_secs: f64,
+}
+
+/// `trials` object positions from the reproductions' area of `run`, on a simulator at each of
+/// `ratios` (one session per ratio, the same positions at each), each reproduced with adaptive
+/// and with fixed timing.
+pub fn run(
+    run: &DemoRun,
+    ratios: &[f64],
+    trials: usize,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<SlowArmRatio>, DemoError> {
+    if trials == 0 {
+        return Ok(Vec::new());
+    }
+    let adaptive = ReproduceRequest::new(Arc::new(run.training.model.clone()));
+    ratios
+        .iter()
+        .map(|&speed_ratio| {
+            // Positions of their own, not the randomised trials' again; one seed for every ratio.
+            let mut trials_on = TrialSession::start(
+                SimChoice {
+                    arm_speed_ratio: speed_ratio,
+                    ..SimChoice::default()
+                },
+                run.settings.seed.wrapping_add(1),
+                run.settings.ready_spread_m,
+            )?;
+            // The default timeout is for an arm at the demonstrations' speed: a slower one
+            // needs proportionally longer to follow the same path.
+            let timeout = adaptive
+                .timeout
+                .mul_f64((DEFAULT_SPEED_RATIO / speed_ratio).max(1.0));
+            let adaptive = ReproduceRequest {
+                timeout,
+                ..adaptive.clone()
+            };
+            let fixed = ReproduceRequest {
+                adaptive: false,
+                ..adaptive.clone()
+            };
+            let mut found = Vec::new();
+            for trial in 1..=trials {
+                let xy = run.settings.trial_area.draw(&mut trials_on.rng);
+                let with_adaptive = trials_on.trial(&adaptive, xy, run.box_bottom, trial)?;
+                let with_fixed = trials_on.trial(&fixed, xy, run.box_bottom, trial)?;
+                progress(&format!(
+                    "slow arm {speed_ratio}, {trial}: adaptive {}, fixed {}",
+                    describe(&with_adaptive),
+                    describe(&with_fixed)
+                ));
+                found.push(SlowArmTrial {
+                    adaptive: with_adaptive,
+                    fixed: with_fixed,
+                });
+            }
+            Ok(SlowArmRatio {
+                speed_ratio,
+                trials: found,
+            })
+        })
+        .collect()
+}
+
+impl SlowArmRatio {
+    /// Adaptive timing's summary.
+    pub fn adaptive(&self) -> TimingSummary {
+        summary(self.trials.iter().map(|t| &t.adaptive))
+    }
+
+    /// Fixed timing's summary.
+    pub fn fixed(&self) -> TimingSummary {
+        summary(self.trials.iter().map(|t| &t.fixed))
+    }
+}
+
+fn summary<'a>(records: impl Iterator<Item = &'a TrialRecord>) -> TimingSummary {
+    let records: Vec<&TrialRecord> = records.collect();
+    let mut failures: Vec<(FailureCause, usize)> = Vec::new();
+    for cause in records.iter().filter_map(|t| t.cause) {
+        match failures.iter_mut().find(|(c, _)| *c == cause) {
+            Some((_, n)) => *n += 1,
+            None => failures.push((cause, 1)),
+        }
+    }
+    let mut closest: Vec<f64> = records
+        .iter()
+        .map(|t| t.closest_to_grasp_m * 1e3)
+        .collect();
+    closest.sort_by(f64::total_cmp);
+    let median = match closest.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => closest[n / 2],
+        n => (closest[n / 2 - 1] + closest[n / 2]) / 2.0,
+    };
+    TimingSummary {
+        trials: records.len(),
+        successes: records.iter().filter(|t| t.cause.is_none()).count(),
+        failures,
+        median_closest_to_grasp_mm: median,
+        max_closest_to_grasp_mm: closest.last().copied().unwrap_or(f64::NAN),
+        mean_secs: if records.is_empty() {
+            f64::NAN
+        } else {
+            records.iter().map(|t| t.secs).sum::<f64>() / records.len() as f64
+        },
+    }
+}
+
+fn describe(t: &TrialRecord) -> &'static str {
+    t.cause.map_or("success", FailureCause::describe)
+}
+
+/// The failures as `cause ×n, …`, or `-`.
+fn failures_text(summary: &TimingSummary) -> String {
+    if summary.failures.is_empty() {
+        return "-".to_owned();
+    }
+    summary
+        .failures
+        .iter()
+        .map(|(cause, n)| format!("{} ×{n}", cause.describe()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The numbers as JSON: per ratio, each timing's summary and the trials.
+pub fn json(ratios: &[SlowArmRatio]) -> serde_json::Value {
+    serde_json::json!({
+        "demonstrated_speed_ratio": DEFAULT_SPEED_RATIO,
+        "ratios": ratios
+            .iter()
+            .map(|r| serde_json::json!({
+                "speed_ratio": r.speed_ratio,
+                "adaptive": r.adaptive(),
+                "fixed": r.fixed(),
+                "trials": r.trials,
+            }))
+            .collect::<Vec<_>>(),
+    })
+}
+
+/// One line per ratio, for the command's summary.
+pub fn summary_lines(ratios: &[SlowArmRatio], text: &mut String) {
+    for r in ratios {
+        let (adaptive, fixed) = (r.adaptive(), r.fixed());
+        let _ = writeln!(
+            text,
+            "slow arm (speed ratio {}): adaptive timing {}/{n}, fixed timing {}/{n} ({})",
+            r.speed_ratio,
+            adaptive.successes,
+            fixed.successes,
+            failures_text(&fixed),
+            n = r.trials.len()
+        );
+    }
+}
+
+/// The section of the report.
+pub fn markdown(ratios: &[SlowArmRatio], md: &mut String) {
+    let Some(first) = ratios.first() else {
+        return;
+    };
+    let n = first.trials.len();
+    let _ = write!(
+        md,
+        "\n## A slow arm\n\nThe same model on simulators whose arms move at lower speed ratios \
+         than the demonstrations' {DEFAULT_SPEED_RATIO} (Baxter's default; the scripted \
+         operator drives the arm at its velocity limits times that ratio): at each, the same {n} \
+         object positions reproduced with adaptive time scaling (the time input advances only as \
+         fast as the hand converges) and with the demonstrations' fixed timing (the thesis's, \
+         whose stated limitation this is). Each reproduction's timeout is the default 120 s \
+         scaled by {DEFAULT_SPEED_RATIO} / ratio. `near grasp`: the hand's closest approach to \
+         the grasp spot (15 mm below the object's centre), median and largest over the \
+         positions; `time`: the mean reproduction's length on the robot's clock.\n\n\
+         | speed ratio | adaptive | near grasp [mm] | time [s] | failures | fixed | near grasp \
+         [mm] | time [s] | failures |\n|---|---|---|---|---|---|---|---|---|\n"
+    );
+    for r in ratios {
+        let (a, f) = (r.adaptive(), r.fixed());
+        let _ = writeln!(
+            md,
+            "| {} | {}/{} | {:.0}, {:.0} | {:.1} | {} | {}/{} | {:.0}, {:.0} | {:.1} | {} |",
+            r.speed_ratio,
+            a.successes,
+            a.trials,
+            a.median_closest_to_grasp_mm,
+            a.max_closest_to_grasp_mm,
+            a.mean_secs,
+            failures_text(&a),
+            f.successes,
+            f.trials,
+            f.median_closest_to_grasp_mm,
+            f.max_closest_to_grasp_mm,
+            f.mean_secs,
+            failures_text(&f),
+        );
+    }
+    md.push_str(
+        "\n| speed ratio | position | object p_o [m] | adaptive | near grasp [mm] | steps | \
+         fixed | near grasp [mm] | steps |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in ratios {
+        for t in &r.trials {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {:.0} | {} | {} | {:.0} | {} |",
+                r.speed_ratio,
+                t.adaptive.trial,
+                point_text(t.adaptive.object.into()),
+                describe(&t.adaptive),
+                t.adaptive.closest_to_grasp_m * 1e3,
+                t.adaptive.steps,
+                describe(&t.fixed),
+                t.fixed.closest_to_grasp_m * 1e3,
+                t.fixed.steps
+            );
+        }
+    }
+    md.push('\n');
+}
