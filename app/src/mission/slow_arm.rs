@@ -6,15 +6,17 @@
 use std::fmt::Write as _;
 use std::sync::Arc;
 
-use embody_robot::DEFAULT_SPEED_RATIO;
+use embody_robot::{DEFAULT_SPEED_RATIO, GrabAndPlace};
+use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
 use super::demo::{DemoError, DemoRun, FailureCause, TrialRecord, point_text};
 use super::trial_session::TrialSession;
 use crate::workstation::{ReproduceRequest, SimChoice};
 
-/// The speed ratios swept, fastest first.
-pub const SPEED_RATIOS: [f64; 3] = [0.15, 0.08, 0.04];
+/// The speed ratios swept, fastest first: from where fixed timing still keeps up to where
+/// adaptive timing no longer does (`embody experiments`'s run in the README).
+pub const SPEED_RATIOS: [f64; 6] = [0.15, 0.1, 0.08, 0.06, 0.04, 0.02];
 
 /// One object position on one slow arm, reproduced with both timings.
 #[derive(Clone, Debug, Serialize)]
@@ -47,6 +49,9 @@ pub struct TimingSummary {
     pub median_closest_to_grasp_mm: f64,
     /// The same, the largest, mm.
     pub max_closest_to_grasp_mm: f64,
+    /// How far the hand's target was from the hand at that closest approach, the median over
+    /// the positions, mm: how far the time input had run ahead of the arm there.
+    pub median_lag_at_grasp_mm: f64,
     /// The mean reproduction's length on the session's clock, seconds.
     pub mean_secs: f64,
 }
@@ -76,15 +81,6 @@ pub fn run(
                 run.settings.seed.wrapping_add(1),
                 run.settings.ready_spread_m,
             )?;
-            // The default timeout is for an arm at the demonstrations' speed: a slower one
-            // needs proportionally longer to follow the same path.
-            let timeout = adaptive
-                .timeout
-                .mul_f64((DEFAULT_SPEED_RATIO / speed_ratio).max(1.0));
-            let adaptive = ReproduceRequest {
-                timeout,
-                ..adaptive.clone()
-            };
             let fixed = ReproduceRequest {
                 adaptive: false,
                 ..adaptive.clone()
@@ -138,23 +134,40 @@ fn summary<'a>(records: impl Iterator<Item = &'a TrialRecord>) -> TimingSummary 
         .map(|t| t.closest_to_grasp_m * 1e3)
         .collect();
     closest.sort_by(f64::total_cmp);
-    let median = match closest.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => closest[n / 2],
-        n => (closest[n / 2 - 1] + closest[n / 2]) / 2.0,
-    };
+    let mut lags: Vec<f64> = records.iter().map(|t| lag_at_grasp_m(t) * 1e3).collect();
+    lags.sort_by(f64::total_cmp);
     TimingSummary {
         trials: records.len(),
         successes: records.iter().filter(|t| t.cause.is_none()).count(),
         failures,
-        median_closest_to_grasp_mm: median,
+        median_closest_to_grasp_mm: median(&closest),
         max_closest_to_grasp_mm: closest.last().copied().unwrap_or(f64::NAN),
+        median_lag_at_grasp_mm: median(&lags),
         mean_secs: if records.is_empty() {
             f64::NAN
         } else {
             records.iter().map(|t| t.secs).sum::<f64>() / records.len() as f64
         },
     }
+}
+
+/// The median of `sorted` (NaN if empty).
+fn median(sorted: &[f64]) -> f64 {
+    match sorted.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => sorted[n / 2],
+        n => (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0,
+    }
+}
+
+/// The distance from the hand to its target at the step the hand came closest to the grasp
+/// spot (NaN without steps).
+fn lag_at_grasp_m(t: &TrialRecord) -> f64 {
+    let spot = Point3::from(t.object) - Vector3::z() * GrabAndPlace::GRASP_BELOW_CENTRE_M;
+    t.trace
+        .iter()
+        .min_by(|a, b| (a.1 - spot).norm().total_cmp(&(b.1 - spot).norm()))
+        .map_or(f64::NAN, |(target, hand)| (target - hand).norm())
 }
 
 fn describe(t: &TrialRecord) -> &'static str {
@@ -219,29 +232,34 @@ pub fn markdown(ratios: &[SlowArmRatio], md: &mut String) {
          operator drives the arm at its velocity limits times that ratio): at each, the same {n} \
          object positions reproduced with adaptive time scaling (the time input advances only as \
          fast as the hand converges) and with the demonstrations' fixed timing (the thesis's, \
-         whose stated limitation this is). Each reproduction's timeout is the default 120 s \
-         scaled by {DEFAULT_SPEED_RATIO} / ratio. `near grasp`: the hand's closest approach to \
-         the grasp spot (15 mm below the object's centre), median and largest over the \
-         positions; `time`: the mean reproduction's length on the robot's clock.\n\n\
-         | speed ratio | adaptive | near grasp [mm] | time [s] | failures | fixed | near grasp \
-         [mm] | time [s] | failures |\n|---|---|---|---|---|---|---|---|---|\n"
+         whose stated limitation this is). `near grasp`: the hand's closest approach to the grasp \
+         spot (15 mm below the object's centre), median and largest over the positions; `lag`: \
+         how far the hand's target was from the hand there (median), how far the time input \
+         had run ahead of the arm; `time`: the mean reproduction's length on the robot's \
+         clock.\n\n\
+         | speed ratio | adaptive | near grasp [mm] | lag [mm] | time [s] | failures | fixed | \
+         near grasp [mm] | lag [mm] | time [s] | failures |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n"
     );
     for r in ratios {
         let (a, f) = (r.adaptive(), r.fixed());
         let _ = writeln!(
             md,
-            "| {} | {}/{} | {:.0}, {:.0} | {:.1} | {} | {}/{} | {:.0}, {:.0} | {:.1} | {} |",
+            "| {} | {}/{} | {:.0}, {:.0} | {:.0} | {:.1} | {} | {}/{} | {:.0}, {:.0} | {:.0} | {:.1} \
+             | {} |",
             r.speed_ratio,
             a.successes,
             a.trials,
             a.median_closest_to_grasp_mm,
             a.max_closest_to_grasp_mm,
+            a.median_lag_at_grasp_mm,
             a.mean_secs,
             failures_text(&a),
             f.successes,
             f.trials,
             f.median_closest_to_grasp_mm,
             f.max_closest_to_grasp_mm,
+            f.median_lag_at_grasp_mm,
             f.mean_secs,
             failures_text(&f),
         );

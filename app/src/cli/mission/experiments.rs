@@ -124,7 +124,10 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
             b.frame, b.at_grasp_mm, b.at_release_mm
         );
     }
-    for s in gripper_trials::summaries(&found.gripper) {
+    for s in gripper_trials::summaries(&found.gripper)
+        .iter()
+        .filter(|s| s.trials > 0)
+    {
         let _ = writeln!(
             text,
             "gripper {}: {}/{} succeeded, {} drops",
@@ -152,7 +155,7 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
             cleared.clear
         );
     }
-    for p in &found.timing {
+    for p in found.timing.iter().filter(|_| found.steps_timed > 0) {
         let _ = writeln!(
             text,
             "{:>34}: median {:.3} ms, p99 {:.3} ms",
