@@ -82,9 +82,12 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
 
 /// The slow arm's positions in short.
 const SLOW_TRIALS: usize = 2;
-/// The slowest of the sweep's ratios at which adaptive timing still succeeded in the README's
-/// run, and fixed timing no longer did (at 0.02 both fail).
-const SLOWEST: f64 = 0.04;
+/// A ratio at which fixed timing skips every grasp (from 0.06 down in the README's run of 8
+/// demonstrations, where adaptive timing succeeded at 8 of 10 down to 0.04). With these 3
+/// demonstrations adaptive timing succeeded at 1 of 2 positions at 0.06 and at none at 0.04
+/// (one grasp, never released; the target 48 mm ahead of the hand at its closest approach to the
+/// grasp, median, against 2 mm with 8 demonstrations).
+const SLOWEST: f64 = 0.06;
 
 #[test]
 fn short_experiments_report_each_section_with_its_numbers() {
@@ -100,11 +103,14 @@ fn short_experiments_report_each_section_with_its_numbers() {
     settings.gripper_trials = 1;
     settings.mission.demos = 3;
     settings.mission.seed = 4;
+    // K up to 6 as in the short demo (with up to 4, and the leave-one-out column, no
+    // reproduction of this test grasped at all).
     settings.mission.training = TrainingSettings {
         k: KChoice::Auto {
             criterion: Criterion::Aic,
-            k_max: 4,
+            k_max: 6,
         },
+        leave_one_out: false,
         ..TrainingSettings::default()
     };
     let found = experiments::run(settings, &|line| eprintln!("{line}")).unwrap();
@@ -137,7 +143,7 @@ fn short_experiments_report_each_section_with_its_numbers() {
     assert_eq!(json["success_rate"], run.success_rate());
     assert_eq!(json["timing"].as_array().unwrap().len(), 5);
     // The slow arm: fixed timing runs ahead of the arm and skips the grasp; adaptive timing
-    // waits for it and succeeds.
+    // waits for it and succeeds (the thesis's stated limitation, and its remedy).
     assert!(slow_arm::SPEED_RATIOS.contains(&SLOWEST));
     assert_eq!(found.slow_arm.len(), 1);
     let slowest = &found.slow_arm[0];
@@ -150,6 +156,13 @@ fn short_experiments_report_each_section_with_its_numbers() {
     assert!(
         adaptive.successes + 1 >= SLOW_TRIALS && adaptive.successes > fixed.successes,
         "{adaptive:?} against {fixed:?}"
+    );
+    assert!(
+        fixed
+            .failures
+            .iter()
+            .all(|(cause, _)| *cause == demo::FailureCause::NeverGrasped),
+        "fixed timing fails by skipping the grasp: {fixed:?}"
     );
     let moved = found.box_moved.as_ref().unwrap();
     assert_eq!((moved.demos.len(), moved.trials.len()), (3, 1));

@@ -16,13 +16,10 @@ use plotters::prelude::*;
 use serde::Serialize;
 use serde_json::json;
 
-
 use embody_lbd::{KChoice, TrainingSettings};
 
 use super::clear_table::{self, ClearTableRun};
-use super::demo::{
-    self, DemoError, DemoRun, DemoSettings, FailureCause, ObjectArea, point_text,
-};
+use super::demo::{self, DemoError, DemoRun, DemoSettings, FailureCause, ObjectArea, point_text};
 use super::gripper_trials::{self, GripperTrial};
 use super::mcap_model::{self, McapAgreement};
 use super::plots::{self, DEMO_COLOR, FAILURE_COLOR, SIZE, bounds, err, legend};

@@ -129,10 +129,7 @@ fn summary<'a>(records: impl Iterator<Item = &'a TrialRecord>) -> TimingSummary 
             None => failures.push((cause, 1)),
         }
     }
-    let mut closest: Vec<f64> = records
-        .iter()
-        .map(|t| t.closest_to_grasp_m * 1e3)
-        .collect();
+    let mut closest: Vec<f64> = records.iter().map(|t| t.closest_to_grasp_m * 1e3).collect();
     closest.sort_by(f64::total_cmp);
     let mut lags: Vec<f64> = records.iter().map(|t| lag_at_grasp_m(t) * 1e3).collect();
     lags.sort_by(f64::total_cmp);
