@@ -26,7 +26,7 @@ pub struct ExperimentsArgs {
     #[arg(long, default_value_t = 10)]
     slow_trials: usize,
     /// The slow arm's speed ratios (Baxter's default, the demonstrations', is 0.3).
-    #[arg(long, value_delimiter = ',', default_values_t = slow_arm::SPEED_RATIOS)]
+    #[arg(long, value_delimiter = ',', default_values_t = slow_arm::SPEED_RATIOS, value_parser = speed_ratio)]
     slow_ratios: Vec<f64>,
     /// Only the demonstrations, the training, the model from the MCAPs and the slow arm: the
     /// other sections skipped.
@@ -41,6 +41,16 @@ pub struct ExperimentsArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     json: bool,
+}
+
+/// A speed ratio in (0, 1]: at 0 the arm would not move at all.
+fn speed_ratio(text: &str) -> Result<f64, String> {
+    let ratio: f64 = text.parse().map_err(|e| format!("{text}: {e}"))?;
+    if ratio > 0.0 && ratio <= 1.0 {
+        Ok(ratio)
+    } else {
+        Err(format!("{ratio} is not in (0, 1]"))
+    }
 }
 
 /// Runs `embody experiments`.
