@@ -6,13 +6,14 @@
 use std::fmt::Write as _;
 use std::sync::Arc;
 
+use embody_lbd::{Grip, ReproductionPolicy, ReproductionSettings};
 use embody_robot::{DEFAULT_SPEED_RATIO, GrabAndPlace};
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
 use super::demo::{DemoError, DemoRun, FailureCause, TrialRecord, point_text};
 use super::trial_session::TrialSession;
-use crate::workstation::{ReproduceRequest, SimChoice};
+use crate::workstation::{ReproduceRequest, SessionError, SimChoice};
 
 /// The speed ratios swept, fastest first: from where fixed timing still keeps up to where
 /// adaptive timing no longer does (`embody experiments`'s run in the README).
@@ -23,8 +24,12 @@ pub const SPEED_RATIOS: [f64; 6] = [0.15, 0.1, 0.08, 0.06, 0.04, 0.02];
 pub struct SlowArmTrial {
     /// With adaptive time scaling (the default).
     pub adaptive: TrialRecord,
+    /// Whether the gripper's policy called for closing on adaptive timing's path.
+    pub adaptive_close_called: bool,
     /// With the demonstrations' fixed timing.
     pub fixed: TrialRecord,
+    /// The same on fixed timing's path.
+    pub fixed_close_called: bool,
 }
 
 /// Every position at one speed ratio.
@@ -43,6 +48,9 @@ pub struct TimingSummary {
     pub trials: usize,
     /// Reproductions that succeeded.
     pub successes: usize,
+    /// Reproductions whose gripper policy called for closing at some step (the others never
+    /// tried to grasp).
+    pub closes_called: usize,
     /// Failures per cause, in the order first met.
     pub failures: Vec<(FailureCause, usize)>,
     /// The hand's closest approach to the grasp spot, the median over the positions, mm.
@@ -96,7 +104,9 @@ pub fn run(
                     describe(&with_fixed)
                 ));
                 found.push(SlowArmTrial {
+                    adaptive_close_called: close_called(run, &with_adaptive)?,
                     adaptive: with_adaptive,
+                    fixed_close_called: close_called(run, &with_fixed)?,
                     fixed: with_fixed,
                 });
             }
@@ -108,20 +118,46 @@ pub fn run(
         .collect()
 }
 
+/// Whether the gripper's policy (the default: the hand's relations and the gripper's state) on
+/// `record`'s hand path, the gripper open, calls for closing at some step: up to its first close
+/// this is what the reproduction computed, which records no gripper targets of its own.
+fn close_called(run: &DemoRun, record: &TrialRecord) -> Result<bool, DemoError> {
+    let origins = [Point3::from(record.object), Point3::from(record.r#box)];
+    let mut policy = ReproductionPolicy::new(
+        &run.training.model,
+        &origins,
+        ReproductionSettings::default(),
+    )
+    .map_err(|e| SessionError::Reproduction(e.to_string()))?;
+    for (_, hand) in &record.trace {
+        let step = policy
+            .step(*hand, Grip::Open)
+            .map_err(|e| SessionError::Reproduction(e.to_string()))?;
+        if step.grip == Grip::Closed {
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
+
 impl SlowArmRatio {
     /// Adaptive timing's summary.
     pub fn adaptive(&self) -> TimingSummary {
-        summary(self.trials.iter().map(|t| &t.adaptive))
+        summary(
+            self.trials
+                .iter()
+                .map(|t| (&t.adaptive, t.adaptive_close_called)),
+        )
     }
 
     /// Fixed timing's summary.
     pub fn fixed(&self) -> TimingSummary {
-        summary(self.trials.iter().map(|t| &t.fixed))
+        summary(self.trials.iter().map(|t| (&t.fixed, t.fixed_close_called)))
     }
 }
 
-fn summary<'a>(records: impl Iterator<Item = &'a TrialRecord>) -> TimingSummary {
-    let records: Vec<&TrialRecord> = records.collect();
+fn summary<'a>(trials: impl Iterator<Item = (&'a TrialRecord, bool)>) -> TimingSummary {
+    let (records, called): (Vec<&TrialRecord>, Vec<bool>) = trials.unzip();
     let mut failures: Vec<(FailureCause, usize)> = Vec::new();
     for cause in records.iter().filter_map(|t| t.cause) {
         match failures.iter_mut().find(|(c, _)| *c == cause) {
@@ -136,6 +172,7 @@ fn summary<'a>(records: impl Iterator<Item = &'a TrialRecord>) -> TimingSummary 
     TimingSummary {
         trials: records.len(),
         successes: records.iter().filter(|t| t.cause.is_none()).count(),
+        closes_called: called.iter().filter(|&&c| c).count(),
         failures,
         median_closest_to_grasp_mm: median(&closest),
         max_closest_to_grasp_mm: closest.last().copied().unwrap_or(f64::NAN),
@@ -232,24 +269,26 @@ pub fn markdown(ratios: &[SlowArmRatio], md: &mut String) {
          whose stated limitation this is). `near grasp`: the hand's closest approach to the grasp \
          spot (15 mm below the object's centre), median and largest over the positions; `lag`: \
          how far the hand's target was from the hand there (median), how far the time input \
-         had run ahead of the arm; `time`: the mean reproduction's length on the robot's \
-         clock.\n\n\
-         | speed ratio | adaptive | near grasp [mm] | lag [mm] | time [s] | failures | fixed | \
-         near grasp [mm] | lag [mm] | time [s] | failures |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|\n"
+         had run ahead of the arm; `closed`: the reproductions whose gripper policy called for \
+         closing at some step (re-evaluated on the hand's path); `time`: the mean \
+         reproduction's length on the robot's clock.\n\n\
+         | speed ratio | adaptive | near grasp [mm] | lag [mm] | closed | time [s] | failures | \
+         fixed | near grasp [mm] | lag [mm] | closed | time [s] | failures |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
     );
     for r in ratios {
         let (a, f) = (r.adaptive(), r.fixed());
         let _ = writeln!(
             md,
-            "| {} | {}/{} | {:.0}, {:.0} | {:.0} | {:.1} | {} | {}/{} | {:.0}, {:.0} | {:.0} | {:.1} \
-             | {} |",
+            "| {} | {}/{} | {:.0}, {:.0} | {:.0} | {} | {:.1} | {} | {}/{} | {:.0}, {:.0} | {:.0} \
+             | {} | {:.1} | {} |",
             r.speed_ratio,
             a.successes,
             a.trials,
             a.median_closest_to_grasp_mm,
             a.max_closest_to_grasp_mm,
             a.median_lag_at_grasp_mm,
+            a.closes_called,
             a.mean_secs,
             failures_text(&a),
             f.successes,
@@ -257,6 +296,7 @@ pub fn markdown(ratios: &[SlowArmRatio], md: &mut String) {
             f.median_closest_to_grasp_mm,
             f.max_closest_to_grasp_mm,
             f.median_lag_at_grasp_mm,
+            f.closes_called,
             f.mean_secs,
             failures_text(&f),
         );
