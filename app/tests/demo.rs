@@ -8,7 +8,7 @@
 #[path = "util/short_demo.rs"]
 mod short_demo;
 
-use embody::mission::{demo, experiments, report};
+use embody::mission::{demo, experiments, report, slow_arm};
 use embody_lbd::{Criterion, KChoice, TrainingSettings};
 
 #[test]
@@ -80,12 +80,22 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
     assert_eq!((png.width(), png.height()), (1000, 700));
 }
 
+/// The slow arm's positions in short.
+const SLOW_TRIALS: usize = 2;
+/// A ratio at which fixed timing skips every grasp (from 0.06 down in the README's run of 8
+/// demonstrations, where adaptive timing succeeded at 8 of 10 down to 0.04). With these 3
+/// demonstrations adaptive timing succeeded at 1 of 2 positions at 0.06 and at none at 0.04
+/// (one grasp, never released; the target 48 mm ahead of the hand at its closest approach to the
+/// grasp, median, against 2 mm with 8 demonstrations).
+const SLOWEST: f64 = 0.06;
+
 #[test]
 fn short_experiments_report_each_section_with_its_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let mut settings = experiments::ExperimentSettings::new(dir.path().to_owned());
     settings.trials = 3;
-    settings.slow_trials = 1;
+    settings.slow_trials = SLOW_TRIALS;
+    settings.slow_ratios = vec![SLOWEST];
     settings.box_trials = 1;
     settings.constant_demos = 3;
     settings.constant_k = 2;
@@ -93,11 +103,14 @@ fn short_experiments_report_each_section_with_its_numbers() {
     settings.gripper_trials = 1;
     settings.mission.demos = 3;
     settings.mission.seed = 4;
+    // K up to 6 as in the short demo (with up to 4, and the leave-one-out column, no
+    // reproduction of this test grasped at all).
     settings.mission.training = TrainingSettings {
         k: KChoice::Auto {
             criterion: Criterion::Aic,
-            k_max: 4,
+            k_max: 6,
         },
+        leave_one_out: false,
         ..TrainingSettings::default()
     };
     let found = experiments::run(settings, &|line| eprintln!("{line}")).unwrap();
@@ -129,10 +142,28 @@ fn short_experiments_report_each_section_with_its_numbers() {
     assert_eq!(json["successes"], run.successes());
     assert_eq!(json["success_rate"], run.success_rate());
     assert_eq!(json["timing"].as_array().unwrap().len(), 5);
+    // The slow arm: fixed timing runs ahead of the arm and skips the grasp; adaptive timing
+    // waits for it and succeeds (the thesis's stated limitation, and its remedy).
+    assert!(slow_arm::SPEED_RATIOS.contains(&SLOWEST));
     assert_eq!(found.slow_arm.len(), 1);
-    let (adaptive, fixed) = experiments::slow_arm_successes(&found);
-    assert_eq!(json["slow_arm"]["adaptive_successes"], adaptive);
-    assert_eq!(json["slow_arm"]["fixed_successes"], fixed);
+    let slowest = &found.slow_arm[0];
+    assert_eq!(slowest.speed_ratio, SLOWEST);
+    assert_eq!(slowest.trials.len(), SLOW_TRIALS);
+    let (adaptive, fixed) = (slowest.adaptive(), slowest.fixed());
+    let slow_json = &json["slow_arm"]["ratios"][0];
+    assert_eq!(slow_json["adaptive"]["successes"], adaptive.successes);
+    assert_eq!(slow_json["fixed"]["successes"], fixed.successes);
+    assert!(
+        adaptive.successes + 1 >= SLOW_TRIALS && adaptive.successes > fixed.successes,
+        "{adaptive:?} against {fixed:?}"
+    );
+    assert!(
+        fixed
+            .failures
+            .iter()
+            .all(|(cause, _)| *cause == demo::FailureCause::NeverGrasped),
+        "fixed timing fails by skipping the grasp: {fixed:?}"
+    );
     let moved = found.box_moved.as_ref().unwrap();
     assert_eq!((moved.demos.len(), moved.trials.len()), (3, 1));
     let in_area = |b: [f64; 3]| {
@@ -150,11 +181,12 @@ fn short_experiments_report_each_section_with_its_numbers() {
         moved.trials
     );
     assert_eq!(json["box_moved"]["successes"], moved.successes());
-    let slow = &found.slow_arm[0];
-    assert_eq!(
-        slow.adaptive.object, slow.fixed.object,
-        "one position, both timings"
-    );
+    for slow in &slowest.trials {
+        assert_eq!(
+            slow.adaptive.object, slow.fixed.object,
+            "one position, both timings"
+        );
+    }
 
     // 1. The constant object and box: every demonstration's object at the one spot, the K asked.
     let (constant, over_time) = found.constant.as_ref().unwrap();
