@@ -134,8 +134,19 @@ fn finish<T>(ctx: &Ctx, result: Result<T, SessionError>) -> Result<T, SessionErr
     result
 }
 
-/// Teleop IK's budget on the lockstep clock: far above what its 100 iterations take.
+/// IK's budget on the lockstep clock: far above what its iterations take.
 const LOCKSTEP_IK_BUDGET: Duration = Duration::from_secs(1);
+
+/// IK's time budget for a loop on `ctx`'s clock that gets `wall` in real time. The robot waits
+/// for the loop on the lockstep clock, so a wall-clock budget would only make what the arm does
+/// depend on the machine's load: there the iterations bound IK.
+pub(super) fn ik_budget(ctx: &Ctx, wall: Duration) -> Duration {
+    if ctx.clock.is_lockstep() {
+        LOCKSTEP_IK_BUDGET
+    } else {
+        wall
+    }
+}
 
 /// Operator frames through the teleop mapping and the command loop at 100 Hz, until stopped.
 fn teleoperate(ctx: &Ctx) {
@@ -144,11 +155,7 @@ fn teleoperate(ctx: &Ctx) {
         ..TeleopConfig::for_baxter(&ctx.baxter)
     };
     let mut loop_config = CommandLoopConfig::at_rate(1.0 / TELEOP_PERIOD.as_secs_f64());
-    if ctx.clock.is_lockstep() {
-        // The robot waits for the loop on the lockstep clock, so a wall-clock budget would only
-        // make what the arm does depend on the machine's load: there the iterations bound IK.
-        loop_config.ik.time_budget = LOCKSTEP_IK_BUDGET;
-    }
+    loop_config.ik.time_budget = ik_budget(ctx, loop_config.ik.time_budget);
     let mut teleop = Teleoperator::new(&ctx.baxter, config, loop_config.workspace);
     let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
     let rate = RateMeter::new();

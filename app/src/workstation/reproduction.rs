@@ -14,7 +14,7 @@ use embody_robot::{
 };
 use nalgebra::Point3;
 
-use super::control::Ctx;
+use super::control::{Ctx, ik_budget};
 use super::outcome::{GripperWatch, SceneWatch, TaskOutcome};
 use super::placements::placements;
 use super::status::{Activity, ArmProgress, ReproductionProgress, StepTiming};
@@ -296,7 +296,7 @@ pub(super) fn reproduce(
     // loaded.
     let loop_config = CommandLoopConfig {
         ik: IkConfig {
-            time_budget: Duration::from_millis(20),
+            time_budget: ik_budget(ctx, Duration::from_millis(20)),
             ..IkConfig::default()
         },
         ..CommandLoopConfig::at_rate(request.rate_hz)
