@@ -102,34 +102,44 @@ fn forms_run<S: Simd, const G: usize>(
     out: &mut [S::f64s],
 ) {
     let (theta, _) = theta.as_chunks::<G>();
-    let column = block.column;
+    let (column, dims) = (block.column, block.dims);
     for tile in (0..block.len).step_by(TILE_VECTORS) {
         let mut acc = [[simd.splat_f64s(0.0); TILE_VECTORS]; G];
         let mut f = 0;
-        for i in 0..block.dims {
-            let (xi, _) = block.dim(i)[tile..tile + TILE_VECTORS].as_chunks::<TILE_VECTORS>();
-            let xi = xi[0];
-            for j in i..block.dims {
-                let (xj, _) = block.dim(j)[tile..tile + TILE_VECTORS].as_chunks::<TILE_VECTORS>();
-                let xj = xj[0];
+        for i in 0..dims {
+            // Dimensions `i..dims` of this tile, one column apart: stepping from one to the next
+            // by a slice's start, not by `j * column` (with overflow checks on, a checked `mul`
+            // per feature) nor by `chunks` (a division per `i` to count them).
+            let mut from_j = &block.x[i * column + tile..];
+            let xi = tile_of(from_j);
+            for row in &theta[f..f + dims - i] {
+                let xj = tile_of(from_j);
+                from_j = from_j.get(column..).unwrap_or_default();
                 let mut z = xi;
                 for v in 0..TILE_VECTORS {
                     z[v] = simd.mul_f64s(xi[v], xj[v]);
                 }
-                for (acc, &t) in acc.iter_mut().zip(&theta[f]) {
+                for (acc, &t) in acc.iter_mut().zip(row) {
                     let t = simd.splat_f64s(t);
                     for (a, &zs) in acc.iter_mut().zip(&z) {
                         *a = simd.mul_add_e_f64s(zs, t, *a);
                     }
                 }
-                f += 1;
             }
+            f += dims - i;
         }
         for (c, acc) in acc.iter().enumerate() {
             let at = c * column + tile;
             out[at..at + TILE_VECTORS].copy_from_slice(acc);
         }
     }
+}
+
+/// The first [`TILE_VECTORS`] vectors of `vectors` (a tile of one dimension).
+#[inline(always)]
+fn tile_of<V: Copy>(vectors: &[V]) -> [V; TILE_VECTORS] {
+    let (tiles, _) = vectors.as_chunks::<TILE_VECTORS>();
+    tiles[0]
 }
 
 /// Most features `x̃_i x̃_j` per register block of [`accumulate`]: `4 x 6` accumulators fit
