@@ -305,7 +305,7 @@ fn log_sum_exp(
             *s += *v;
         }
     }
-    let log_likelihood = max.iter().sum::<f64>() + ln_of_product(sum);
+    let log_likelihood = sum_and_ln_of_product(max, sum);
     for s in sum.iter_mut() {
         *s = 1.0 / *s;
     }
@@ -319,19 +319,24 @@ fn log_sum_exp(
     log_likelihood
 }
 
-/// `Σ ln v` for values of at least 1 (each `v` is a sum with a term `e⁰`): the logarithm of
-/// running products, one `ln` per stretch that stays below `1e250` instead of one per value.
-fn ln_of_product(values: &[f64]) -> f64 {
+/// `Σ shifts + Σ ln v` for `values` of at least 1 (each `v` is a sum with a term `e⁰`): `ln v`
+/// summed as the logarithm of running products, one `ln` per stretch that stays below `1e250`
+/// instead of one per value. Both sums run in one loop: each is a chain of dependent operations,
+/// and side by side they wait at once.
+fn sum_and_ln_of_product(shifts: &[f64], values: &[f64]) -> f64 {
+    // `-0.0`, as `Iterator::sum` starts, so the sum is the same to the bit.
+    let mut shift_total = -0.0;
     let mut total = 0.0;
     let mut product = 1.0;
-    for &v in values {
+    for (&shift, &v) in shifts.iter().zip(values) {
+        shift_total += shift;
         product *= v;
         if product > 1e250 {
             total += product.ln();
             product = 1.0;
         }
     }
-    total + product.ln()
+    shift_total + (total + product.ln())
 }
 
 /// Below this argument [`exp_or_zero`] returns 0: `e⁻⁵⁰⁰ ≈ 7e-218` changes no sum of terms
@@ -442,9 +447,17 @@ mod tests {
     }
 
     #[test]
-    fn ln_of_product_is_the_sum_of_logs() {
+    fn shifts_and_ln_of_product_are_the_sums() {
         let values: Vec<f64> = (0..5000).map(|i| 1.0 + (i % 97) as f64 / 7.0).collect();
-        let direct: f64 = values.iter().map(|v| v.ln()).sum();
-        assert!((ln_of_product(&values) - direct).abs() < 1e-12 * direct);
+        let shifts: Vec<f64> = (0..5000).map(|i| (i % 13) as f64 - 6.5).collect();
+        let logs: f64 = values.iter().map(|v| v.ln()).sum();
+        let direct = shifts.iter().sum::<f64>() + logs;
+        let fused = sum_and_ln_of_product(&shifts, &values);
+        assert!((fused - direct).abs() < 1e-12 * logs);
+        // With every value 1 the logarithms add nothing: the shifts' sum, to the bit.
+        assert_eq!(
+            sum_and_ln_of_product(&shifts, &[1.0; 5000]),
+            shifts.iter().sum::<f64>()
+        );
     }
 }

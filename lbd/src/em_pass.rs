@@ -364,7 +364,12 @@ impl WithSimd for Pass<'_> {
 /// `column` long).
 fn find_active(q: &[f64], column: usize, k: usize, b: usize, active: &mut Vec<usize>) {
     active.clear();
-    active.extend((0..k).filter(|c| q[c * column..c * column + b].iter().any(|r| *r != 0.0)));
+    active.extend((0..k).filter(|c| {
+        let r = &q[c * column..c * column + b];
+        // A column is most often nonzero at its first sample or zero throughout: the test of the
+        // whole has no early exit, so it runs a vector at a time.
+        r.first().is_some_and(|r| *r != 0.0) || r.iter().fold(false, |any, r| any | (*r != 0.0))
+    }));
 }
 
 /// Relative resolution of a variance computed as `E[x²] - E[x]²` from sums over many samples.
