@@ -105,15 +105,16 @@ fn report_stages(demos: &[embody_lbd::Demonstration], settings: &TrainingSetting
         (FitStages::new(), Stage::default(), Stage::default());
     let mut by_k = Vec::new();
     for k in (1..=k_max).rev() {
-        let before = folds.fit.cpu + reproduction.cpu;
+        let (before, iterations) = (folds.fit.cpu + reproduction.cpu, folds.fit.iterations);
         for (held_out, demo) in aligned.iter().enumerate() {
             let data = fold_data.time(|| dataset.without(held_out));
             let model = folds.run(&data, k, em);
             reproduction.time(|| reproduction_error(&settings.task, &model, demo).unwrap());
         }
         by_k.push(format!(
-            "K={k} {:.0} ms",
-            (folds.fit.cpu + reproduction.cpu - before).as_secs_f64() * 1e3
+            "K={k} {:.0} ms ({} EM iterations)",
+            (folds.fit.cpu + reproduction.cpu - before).as_secs_f64() * 1e3,
+            folds.fit.iterations - iterations,
         ));
     }
     println!(

@@ -254,8 +254,10 @@ fn squared_distances<S: Simd>(
     for (t, vectors) in tiles.chunks_exact_mut(TILE_VECTORS).enumerate() {
         let first = start + t * tile;
         let mut acc = [simd.splat_f64s(0.0); TILE_VECTORS];
-        for (i, &p) in point.iter().enumerate() {
-            let (column, _) = S::as_simd_f64s(&xs[i * n + first..i * n + first + tile]);
+        let mut from_dim = &xs[first..];
+        for &p in point {
+            let (column, _) = S::as_simd_f64s(&from_dim[..tile]);
+            from_dim = next_column(from_dim, n);
             let p = simd.splat_f64s(p);
             for (a, &v) in acc.iter_mut().zip(column) {
                 let d = simd.sub_f64s(v, p);
@@ -271,6 +273,14 @@ fn squared_distances<S: Simd>(
             .map(|(i, &p)| (xs[i * n + start + offset] - p).powi(2))
             .sum();
     }
+}
+
+/// `from_dim` less one column of `n` samples: the same samples in the next dimension (empty past
+/// the last). Stepping so, not by `i * n`, keeps multiplications out of the loop over dimensions
+/// (with overflow checks on, each would be a checked `mul`).
+#[inline(always)]
+fn next_column(from_dim: &[f64], n: usize) -> &[f64] {
+    from_dim.get(n..).unwrap_or_default()
 }
 
 /// Greedy k-means++ (Arthur & Vassilvitskii, with scikit-learn's `2 + ln k` local trials): each
@@ -497,8 +507,10 @@ impl WithSimd for Assign<'_> {
                 let mut label = [simd.splat_f64s(0.0); TILE_VECTORS];
                 for (c, center) in centers.column_iter().enumerate() {
                     let mut acc = [simd.splat_f64s(0.0); TILE_VECTORS];
-                    for (i, &p) in center.iter().enumerate() {
-                        let (column, _) = S::as_simd_f64s(&xs[i * n + first..i * n + first + tile]);
+                    let mut from_dim = &xs[first..];
+                    for &p in center.iter() {
+                        let (column, _) = S::as_simd_f64s(&from_dim[..tile]);
+                        from_dim = next_column(from_dim, n);
                         let p = simd.splat_f64s(p);
                         for (a, &v) in acc.iter_mut().zip(column) {
                             let d = simd.sub_f64s(v, p);
