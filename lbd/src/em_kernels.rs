@@ -94,6 +94,10 @@ pub(crate) fn quadratic_forms<S: Simd>(
     }
 }
 
+/// One run of `G` components: on AVX-512's 32 registers, two tiles at a time where `G <= 5`
+/// (`4 x G` accumulators beside the operands), so each broadcast of `Θ` and each step of the
+/// loop serve twice the samples; the rest a tile at a time. Every sample's sum is the same either
+/// way.
 #[inline(always)]
 fn forms_run<S: Simd, const G: usize>(
     simd: S,
@@ -101,22 +105,42 @@ fn forms_run<S: Simd, const G: usize>(
     theta: &[f64],
     out: &mut [S::f64s],
 ) {
+    const WIDE: usize = 2 * TILE_VECTORS;
+    let wide = if S::F64_LANES >= 8 && G <= 5 {
+        block.len / WIDE * WIDE
+    } else {
+        0
+    };
+    forms_tiles::<S, G, WIDE>(simd, block, theta, out, 0..wide);
+    forms_tiles::<S, G, TILE_VECTORS>(simd, block, theta, out, wide..block.len);
+}
+
+/// [`forms_run`] on the vectors `tiles` of the block, `T` at a time (`tiles` a whole number of
+/// `T`).
+#[inline(always)]
+fn forms_tiles<S: Simd, const G: usize, const T: usize>(
+    simd: S,
+    block: Block<S::f64s>,
+    theta: &[f64],
+    out: &mut [S::f64s],
+    tiles: std::ops::Range<usize>,
+) {
     let (theta, _) = theta.as_chunks::<G>();
     let (column, dims) = (block.column, block.dims);
-    for tile in (0..block.len).step_by(TILE_VECTORS) {
-        let mut acc = [[simd.splat_f64s(0.0); TILE_VECTORS]; G];
+    for tile in tiles.step_by(T) {
+        let mut acc = [[simd.splat_f64s(0.0); T]; G];
         let mut f = 0;
         for i in 0..dims {
             // Dimensions `i..dims` of this tile, one column apart: stepping from one to the next
             // by a slice's start, not by `j * column` (with overflow checks on, a checked `mul`
             // per feature) nor by `chunks` (a division per `i` to count them).
             let mut from_j = &block.x[i * column + tile..];
-            let xi = tile_of(from_j);
+            let xi = tile_of::<_, T>(from_j);
             for row in &theta[f..f + dims - i] {
-                let xj = tile_of(from_j);
+                let xj = tile_of::<_, T>(from_j);
                 from_j = from_j.get(column..).unwrap_or_default();
                 let mut z = xi;
-                for v in 0..TILE_VECTORS {
+                for v in 0..T {
                     z[v] = simd.mul_f64s(xi[v], xj[v]);
                 }
                 for (acc, &t) in acc.iter_mut().zip(row) {
@@ -130,15 +154,15 @@ fn forms_run<S: Simd, const G: usize>(
         }
         for (c, acc) in acc.iter().enumerate() {
             let at = c * column + tile;
-            out[at..at + TILE_VECTORS].copy_from_slice(acc);
+            out[at..at + T].copy_from_slice(acc);
         }
     }
 }
 
-/// The first [`TILE_VECTORS`] vectors of `vectors` (a tile of one dimension).
+/// The first `T` vectors of `vectors` (a tile of one dimension).
 #[inline(always)]
-fn tile_of<V: Copy>(vectors: &[V]) -> [V; TILE_VECTORS] {
-    let (tiles, _) = vectors.as_chunks::<TILE_VECTORS>();
+fn tile_of<V: Copy, const T: usize>(vectors: &[V]) -> [V; T] {
+    let (tiles, _) = vectors.as_chunks::<T>();
     tiles[0]
 }
 
