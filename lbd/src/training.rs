@@ -39,11 +39,13 @@ pub enum FoldStart {
     /// A fresh k-means start on the fold's own data, as the full fit had: nothing the fold's
     /// model holds has seen the held-out demonstration.
     KMeans,
-    /// The full fit's parameters for that K: no k-means and fewer EM iterations (about 40%
+    /// The full fit's parameters for that K: no k-means and fewer EM iterations (about a third
     /// less CPU for the default Train), but the start has seen the held-out demonstration, and
     /// EM stopped by `tol` keeps some of that. On the synthetic sets (seeds 1 to 3) it moved the
-    /// error at K >= 7 by up to 0.007 m, and for seed 2 the K the error picks from 10 to 9, so
-    /// it is not the default.
+    /// error at K >= 7 by up to 0.007 m, and for seed 2 the K the error picks from 10 to 9; on
+    /// the default task's fixture (4 demonstrations, K = 1..3) K stays 3 but its error moves from
+    /// 0.0685 to 0.0699 m, so the model file changes. AIC and BIC, from the full fits, never
+    /// move. So it is not the default.
     FullFit,
 }
 
