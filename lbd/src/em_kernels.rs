@@ -94,6 +94,10 @@ pub(crate) fn quadratic_forms<S: Simd>(
     }
 }
 
+/// One run of `G` components: on AVX-512's 32 registers, two tiles at a time where `G <= 5`
+/// (`4 x G` accumulators beside the operands), so each broadcast of `Θ` and each step of the
+/// loop serve twice the samples; the rest a tile at a time. Every sample's sum is the same either
+/// way.
 #[inline(always)]
 fn forms_run<S: Simd, const G: usize>(
     simd: S,
@@ -101,35 +105,65 @@ fn forms_run<S: Simd, const G: usize>(
     theta: &[f64],
     out: &mut [S::f64s],
 ) {
+    const WIDE: usize = 2 * TILE_VECTORS;
+    let wide = if S::F64_LANES >= 8 && G <= 5 {
+        block.len / WIDE * WIDE
+    } else {
+        0
+    };
+    forms_tiles::<S, G, WIDE>(simd, block, theta, out, 0..wide);
+    forms_tiles::<S, G, TILE_VECTORS>(simd, block, theta, out, wide..block.len);
+}
+
+/// [`forms_run`] on the vectors `tiles` of the block, `T` at a time (`tiles` a whole number of
+/// `T`).
+#[inline(always)]
+fn forms_tiles<S: Simd, const G: usize, const T: usize>(
+    simd: S,
+    block: Block<S::f64s>,
+    theta: &[f64],
+    out: &mut [S::f64s],
+    tiles: std::ops::Range<usize>,
+) {
     let (theta, _) = theta.as_chunks::<G>();
-    let column = block.column;
-    for tile in (0..block.len).step_by(TILE_VECTORS) {
-        let mut acc = [[simd.splat_f64s(0.0); TILE_VECTORS]; G];
+    let (column, dims) = (block.column, block.dims);
+    for tile in tiles.step_by(T) {
+        let mut acc = [[simd.splat_f64s(0.0); T]; G];
         let mut f = 0;
-        for i in 0..block.dims {
-            let (xi, _) = block.dim(i)[tile..tile + TILE_VECTORS].as_chunks::<TILE_VECTORS>();
-            let xi = xi[0];
-            for j in i..block.dims {
-                let (xj, _) = block.dim(j)[tile..tile + TILE_VECTORS].as_chunks::<TILE_VECTORS>();
-                let xj = xj[0];
+        for i in 0..dims {
+            // Dimensions `i..dims` of this tile, one column apart: stepping from one to the next
+            // by a slice's start, not by `j * column` (with overflow checks on, a checked `mul`
+            // per feature) nor by `chunks` (a division per `i` to count them).
+            let mut from_j = &block.x[i * column + tile..];
+            let xi = tile_of::<_, T>(from_j);
+            for row in &theta[f..f + dims - i] {
+                let xj = tile_of::<_, T>(from_j);
+                from_j = from_j.get(column..).unwrap_or_default();
                 let mut z = xi;
-                for v in 0..TILE_VECTORS {
+                for v in 0..T {
                     z[v] = simd.mul_f64s(xi[v], xj[v]);
                 }
-                for (acc, &t) in acc.iter_mut().zip(&theta[f]) {
+                for (acc, &t) in acc.iter_mut().zip(row) {
                     let t = simd.splat_f64s(t);
                     for (a, &zs) in acc.iter_mut().zip(&z) {
                         *a = simd.mul_add_e_f64s(zs, t, *a);
                     }
                 }
-                f += 1;
             }
+            f += dims - i;
         }
         for (c, acc) in acc.iter().enumerate() {
             let at = c * column + tile;
-            out[at..at + TILE_VECTORS].copy_from_slice(acc);
+            out[at..at + T].copy_from_slice(acc);
         }
     }
+}
+
+/// The first `T` vectors of `vectors` (a tile of one dimension).
+#[inline(always)]
+fn tile_of<V: Copy, const T: usize>(vectors: &[V]) -> [V; T] {
+    let (tiles, _) = vectors.as_chunks::<T>();
+    tiles[0]
 }
 
 /// Most features `x̃_i x̃_j` per register block of [`accumulate`]: `4 x 6` accumulators fit
@@ -295,7 +329,7 @@ fn log_sum_exp(
             *s += *v;
         }
     }
-    let log_likelihood = max.iter().sum::<f64>() + ln_of_product(sum);
+    let log_likelihood = sum_and_ln_of_product(max, sum);
     for s in sum.iter_mut() {
         *s = 1.0 / *s;
     }
@@ -309,19 +343,24 @@ fn log_sum_exp(
     log_likelihood
 }
 
-/// `Σ ln v` for values of at least 1 (each `v` is a sum with a term `e⁰`): the logarithm of
-/// running products, one `ln` per stretch that stays below `1e250` instead of one per value.
-fn ln_of_product(values: &[f64]) -> f64 {
+/// `Σ shifts + Σ ln v` for `values` of at least 1 (each `v` is a sum with a term `e⁰`): `ln v`
+/// summed as the logarithm of running products, one `ln` per stretch that stays below `1e250`
+/// instead of one per value. Both sums run in one loop: each is a chain of dependent operations,
+/// and side by side they wait at once.
+fn sum_and_ln_of_product(shifts: &[f64], values: &[f64]) -> f64 {
+    // `-0.0`, as `Iterator::sum` starts, so the sum is the same to the bit.
+    let mut shift_total = -0.0;
     let mut total = 0.0;
     let mut product = 1.0;
-    for &v in values {
+    for (&shift, &v) in shifts.iter().zip(values) {
+        shift_total += shift;
         product *= v;
         if product > 1e250 {
             total += product.ln();
             product = 1.0;
         }
     }
-    total + product.ln()
+    shift_total + (total + product.ln())
 }
 
 /// Below this argument [`exp_or_zero`] returns 0: `e⁻⁵⁰⁰ ≈ 7e-218` changes no sum of terms
@@ -432,9 +471,17 @@ mod tests {
     }
 
     #[test]
-    fn ln_of_product_is_the_sum_of_logs() {
+    fn shifts_and_ln_of_product_are_the_sums() {
         let values: Vec<f64> = (0..5000).map(|i| 1.0 + (i % 97) as f64 / 7.0).collect();
-        let direct: f64 = values.iter().map(|v| v.ln()).sum();
-        assert!((ln_of_product(&values) - direct).abs() < 1e-12 * direct);
+        let shifts: Vec<f64> = (0..5000).map(|i| (i % 13) as f64 - 6.5).collect();
+        let logs: f64 = values.iter().map(|v| v.ln()).sum();
+        let direct = shifts.iter().sum::<f64>() + logs;
+        let fused = sum_and_ln_of_product(&shifts, &values);
+        assert!((fused - direct).abs() < 1e-12 * logs);
+        // With every value 1 the logarithms add nothing: the shifts' sum, to the bit.
+        assert_eq!(
+            sum_and_ln_of_product(&shifts, &[1.0; 5000]),
+            shifts.iter().sum::<f64>()
+        );
     }
 }
