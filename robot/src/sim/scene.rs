@@ -174,10 +174,19 @@ impl SceneState {
         self.objects.iter().find(|o| o.name == name)
     }
 
-    /// Whether the object called `name` lies in the container (the grab-and-place task's goal).
+    /// Whether the object called `name` lies in the container (the grab-and-place task's goal):
+    /// on its floor, or on an object that lies in it (a second object let go where the first
+    /// one already lies).
     pub fn is_in_container(&self, name: &str) -> bool {
-        self.object(name)
-            .is_some_and(|o| o.support == ObjectSupport::Container)
+        self.object(name).is_some_and(|o| match o.support {
+            ObjectSupport::Container => true,
+            ObjectSupport::OnObject => self.objects.iter().any(|lower| {
+                lower.name != name
+                    && self.is_on(name, &lower.name)
+                    && self.is_in_container(&lower.name)
+            }),
+            _ => false,
+        })
     }
 
     /// Whether the object `upper` rests on the object `lower` (the stack task's goal): stacked,

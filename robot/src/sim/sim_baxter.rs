@@ -724,6 +724,40 @@ mod tests {
     }
 
     #[test]
+    fn an_object_let_go_onto_one_in_the_box_is_in_the_box_too() {
+        use crate::sim::scene::{ObjectColor, ObjectConfig, SceneConfig};
+        let cube = |name: &str, position_xy| ObjectConfig {
+            name: name.to_owned(),
+            size: Vector3::new(0.04, 0.04, 0.05),
+            position_xy,
+            color: ObjectColor::Green,
+        };
+        let config = SimConfig {
+            scene: SceneConfig {
+                objects: vec![cube("a", [0.65, -0.2]), cube("b", [0.7, -0.1])],
+                ..SceneConfig::default()
+            },
+            ..SimConfig::default()
+        };
+        let mut sim = SimBaxter::new(Baxter::embedded().unwrap(), config);
+        let bin = sim.scene().container.bottom_center_in_base;
+        assert!(sim.place_object("a", [bin.x, bin.y]));
+        assert!(!sim.scene().is_in_container("b"));
+        // b let go of 10 cm above a.
+        assert!(sim.place_object("b", [bin.x + 0.005, bin.y]));
+        let b = sim.scene.objects.iter_mut().find(|o| o.name == "b").unwrap();
+        b.pose_in_base.translation.vector.z += 0.1;
+        b.support = ObjectSupport::Falling;
+        for _ in 0..100 {
+            sim.step(0.01);
+        }
+        let scene = sim.scene();
+        assert_eq!(scene.object("b").unwrap().support, ObjectSupport::OnObject);
+        assert!(scene.is_on("b", "a"));
+        assert!(scene.is_in_container("a") && scene.is_in_container("b"));
+    }
+
+    #[test]
     fn objects_and_the_box_are_put_down_by_hand() {
         let mut sim = sim();
         assert!(!sim.place_object("no such", [0.6, -0.1]));
