@@ -691,8 +691,8 @@ mod tests {
         );
     }
 
-    #[test]
-    fn an_object_released_over_another_lands_on_it() {
+    /// A simulator with 4 × 4 × 5 cm cubes `a` and `b` on the table at these places.
+    fn sim_with_cubes(a_xy: [f64; 2], b_xy: [f64; 2]) -> SimBaxter {
         use crate::sim::scene::{ObjectColor, ObjectConfig, SceneConfig};
         let cube = |name: &str, position_xy| ObjectConfig {
             name: name.to_owned(),
@@ -702,12 +702,17 @@ mod tests {
         };
         let config = SimConfig {
             scene: SceneConfig {
-                objects: vec![cube("a", [0.65, -0.2]), cube("b", [0.6, -0.32])],
+                objects: vec![cube("a", a_xy), cube("b", b_xy)],
                 ..SceneConfig::default()
             },
             ..SimConfig::default()
         };
-        let mut sim = SimBaxter::new(Baxter::embedded().unwrap(), config);
+        SimBaxter::new(Baxter::embedded().unwrap(), config)
+    }
+
+    #[test]
+    fn an_object_released_over_another_lands_on_it() {
+        let mut sim = sim_with_cubes([0.65, -0.2], [0.6, -0.32]);
         sim.calibrate_gripper(Side::Right);
         let b = sim.scene().object("b").unwrap().clone();
         grasp_from_above(&mut sim, "a");
@@ -725,27 +730,18 @@ mod tests {
 
     #[test]
     fn an_object_let_go_onto_one_in_the_box_is_in_the_box_too() {
-        use crate::sim::scene::{ObjectColor, ObjectConfig, SceneConfig};
-        let cube = |name: &str, position_xy| ObjectConfig {
-            name: name.to_owned(),
-            size: Vector3::new(0.04, 0.04, 0.05),
-            position_xy,
-            color: ObjectColor::Green,
-        };
-        let config = SimConfig {
-            scene: SceneConfig {
-                objects: vec![cube("a", [0.65, -0.2]), cube("b", [0.7, -0.1])],
-                ..SceneConfig::default()
-            },
-            ..SimConfig::default()
-        };
-        let mut sim = SimBaxter::new(Baxter::embedded().unwrap(), config);
+        let mut sim = sim_with_cubes([0.65, -0.2], [0.7, -0.1]);
         let bin = sim.scene().container.bottom_center_in_base;
         assert!(sim.place_object("a", [bin.x, bin.y]));
         assert!(!sim.scene().is_in_container("b"));
         // b let go of 10 cm above a.
         assert!(sim.place_object("b", [bin.x + 0.005, bin.y]));
-        let b = sim.scene.objects.iter_mut().find(|o| o.name == "b").unwrap();
+        let b = sim
+            .scene
+            .objects
+            .iter_mut()
+            .find(|o| o.name == "b")
+            .unwrap();
         b.pose_in_base.translation.vector.z += 0.1;
         b.support = ObjectSupport::Falling;
         for _ in 0..100 {
