@@ -380,34 +380,28 @@ fn frame_objects(
 /// of the same object into the box.
 fn operator_sides(task: &Task, plan: &[Placement]) -> Result<Vec<Side>, DemoError> {
     let side = |arm: usize| arm_side(task.arms()[arm].name);
-    let refuse = || {
-        Err(DemoError::Scene(format!(
-            "the task `{}`: the scripted operator places with the right hand, or hands over from \
-             the right to the left and the left puts it in the box",
-            task.name()
-        )))
-    };
     let mut placements = plan.iter();
     while let Some(p) = placements.next() {
-        let handover = match p.destination {
-            Destination::Hand(_) => placements.next(),
-            Destination::Box | Destination::OnObject(_) => None,
-        };
-        let fits = match handover {
-            None => side(p.arm) == Side::Right && !matches!(p.destination, Destination::Hand(_)),
-            Some(then) => {
-                side(p.arm) == Side::Right
-                    && side(then.arm) == Side::Left
-                    && then.object == p.object
-                    && then.destination == Destination::Box
-            }
-        };
+        let fits = side(p.arm) == Side::Right
+            && match p.destination {
+                Destination::Hand(_) => placements.next().is_some_and(|then| {
+                    side(then.arm) == Side::Left
+                        && then.object == p.object
+                        && then.destination == Destination::Box
+                }),
+                Destination::Box | Destination::OnObject(_) => true,
+            };
         if !fits {
-            return refuse();
+            return Err(DemoError::Scene(format!(
+                "the task `{}`: the scripted operator places with the right hand, or hands over \
+                 from the right to the left and the left puts it in the box",
+                task.name()
+            )));
         }
     }
     Ok(task.arms().iter().map(|a| arm_side(a.name)).collect())
 }
+
 /// Puts every object down within `spread_m` of its `home` (each axis), apart from each other,
 /// and draws the handover point near its home; returns each frame's position (an
 /// object's centre, the box's bottom centre, the handover point).

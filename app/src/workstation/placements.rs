@@ -38,84 +38,95 @@ pub struct Placement {
 /// A close at a frame that is no object, or an open with nothing held, moves nothing: the
 /// gripper rule still plays it, there is just nothing to judge.
 pub fn placements(task: &Task) -> Vec<Placement> {
-    let frames = task.frames();
+    let frames = task.frames().len();
     let arms = task.arms();
-    // Per frame, the object standing highest on the pile founded on its object.
-    let mut top: Vec<usize> = (0..frames.len()).collect();
-    // Per frame, the object let go there into another hand and not yet taken.
-    let mut handed: Vec<Option<usize>> = vec![None; frames.len()];
-    let mut held: Vec<Option<usize>> = vec![None; arms.len()];
+    let mut play = Play {
+        task,
+        top: (0..frames).collect(),
+        handed: vec![None; frames],
+        held: vec![None; arms.len()],
+        placements: Vec::new(),
+    };
     let mut next = vec![0; arms.len()];
-    let mut placements = Vec::new();
     // Arm after arm, each as far as it can go: a hand that takes an object over waits until the
     // other has let it go.
     loop {
         let mut progressed = false;
         for (a, arm) in arms.iter().enumerate() {
             while let Some(event) = arm.events.get(next[a]) {
-                if let Some(frame) = task.frame_index(&event.at) {
-                    match event.grip {
-                        GripAction::Close if frames[frame].source == FrameSource::Detected => {
-                            held[a] = Some(frame);
-                        }
-                        GripAction::Close
-                            if other_arm(task, a, GripAction::Open, frame).is_some() =>
-                        {
-                            match handed[frame].take() {
-                                Some(object) => held[a] = Some(object),
-                                None => break,
-                            }
-                        }
-                        GripAction::Close => held[a] = None,
-                        GripAction::Open => {
-                            if let Some(object) = held[a].take() {
-                                let destination =
-                                    destination(task, &mut top, &mut handed, a, object, frame);
-                                placements.push(Placement {
-                                    arm: a,
-                                    object,
-                                    released_at: frame,
-                                    destination,
-                                });
-                            }
-                        }
-                    }
+                let frame = task.frame_index(&event.at);
+                if frame.is_some_and(|frame| !play.event(a, event.grip, frame)) {
+                    break;
                 }
                 next[a] += 1;
                 progressed = true;
             }
         }
         if !progressed {
-            return placements;
+            return play.placements;
         }
     }
 }
 
-/// Where `object`, let go by arm `arm` at `frame`, goes; updates the piles and the handed-over
-/// objects.
-fn destination(
-    task: &Task,
-    top: &mut [usize],
-    handed: &mut [Option<usize>],
-    arm: usize,
-    object: usize,
-    frame: usize,
-) -> Destination {
-    let frames = task.frames();
-    if frames[frame].source == FrameSource::Detected {
-        let under = top[frame];
-        // Every pile whose top was `under` now has `object` on top.
-        for t in top.iter_mut().filter(|t| **t == under) {
-            *t = object;
+/// Where the task's objects are as its events are played.
+struct Play<'a> {
+    task: &'a Task,
+    /// Per frame, the object standing highest on the pile founded on its object.
+    top: Vec<usize>,
+    /// Per frame, the object let go there into another hand and not yet taken.
+    handed: Vec<Option<usize>>,
+    /// Per arm, the object it holds.
+    held: Vec<Option<usize>>,
+    placements: Vec<Placement>,
+}
+
+impl Play<'_> {
+    /// Plays arm `arm`'s `grip` at `frame`; `false` when it must wait: a hand that takes an
+    /// object over before the other has let it go.
+    fn event(&mut self, arm: usize, grip: GripAction, frame: usize) -> bool {
+        let detected = self.task.frames()[frame].source == FrameSource::Detected;
+        match grip {
+            GripAction::Close if detected => self.held[arm] = Some(frame),
+            GripAction::Close if other_arm(self.task, arm, GripAction::Open, frame).is_some() => {
+                let Some(object) = self.handed[frame].take() else {
+                    return false;
+                };
+                self.held[arm] = Some(object);
+            }
+            GripAction::Close => self.held[arm] = None,
+            GripAction::Open => {
+                if let Some(object) = self.held[arm].take() {
+                    let destination = self.destination(arm, object, frame);
+                    self.placements.push(Placement {
+                        arm,
+                        object,
+                        released_at: frame,
+                        destination,
+                    });
+                }
+            }
         }
-        return Destination::OnObject(under);
+        true
     }
-    match other_arm(task, arm, GripAction::Close, frame) {
-        Some(b) => {
-            handed[frame] = Some(object);
-            Destination::Hand(b)
+
+    /// Where `object`, let go by arm `arm` at `frame`, goes; updates the piles and the
+    /// handed-over objects.
+    fn destination(&mut self, arm: usize, object: usize, frame: usize) -> Destination {
+        if self.task.frames()[frame].source == FrameSource::Detected {
+            let under = self.top[frame];
+            // Every pile whose top was `under` now has `object` on top.
+            for t in self.top.iter_mut().filter(|t| **t == under) {
+                *t = object;
+            }
+            return Destination::OnObject(under);
         }
-        None => Destination::Box,
+        match other_arm(self.task, arm, GripAction::Close, frame) {
+            Some(b) => {
+                self.handed[frame] = Some(object);
+                Destination::Hand(b)
+            }
+            None => Destination::Box,
+        }
     }
 }
 
