@@ -288,8 +288,7 @@ pub(crate) fn csv_header(config: &RecorderConfig) -> String {
 
 /// The gripper as the learning reads it: 0 open, 1 closed (closing or holding something).
 fn grip(state: &RobotState, side: Side) -> f64 {
-    let gripper = state.arm(side).gripper;
-    f64::from(u8::from(gripper.gripping || gripper.position < 50.0))
+    f64::from(u8::from(state.arm(side).gripper.is_closed()))
 }
 
 /// Columns of [`csv_values`] that are open or closed, never interpolated: the right gripper and,

@@ -19,6 +19,11 @@ pub struct GripperState {
 }
 
 impl GripperState {
+    /// Whether it is closed as the learning reads it: holding something, or past half way.
+    pub fn is_closed(&self) -> bool {
+        self.gripping || self.position < 50.0
+    }
+
     /// An open gripper that still needs calibrating, as after Baxter starts.
     pub const UNCALIBRATED_OPEN: Self = Self {
         calibrated: false,

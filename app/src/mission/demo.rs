@@ -685,8 +685,8 @@ pub(super) fn return_to_ready(
     for &side in sides {
         let arm = state.arm(side);
         let endpoint = arm.endpoint_in_base.translation.vector.into();
-        let closed = arm.gripper.gripping || arm.gripper.position < 50.0;
-        *actions.of_mut(side) = style.return_to_ready(rng, side, endpoint, closed, spread_m);
+        *actions.of_mut(side) =
+            style.return_to_ready(rng, side, endpoint, arm.gripper.is_closed(), spread_m);
     }
     operator::perform(session, &style, actions)?;
     Ok(())

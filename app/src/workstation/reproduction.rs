@@ -548,8 +548,7 @@ fn hand_of(state: &RobotState, side: Side) -> Point3<f64> {
 }
 
 fn grip_of(state: &RobotState, side: Side) -> Grip {
-    let gripper = state.arm(side).gripper;
-    if gripper.gripping || gripper.position < 50.0 {
+    if state.arm(side).gripper.is_closed() {
         Grip::Closed
     } else {
         Grip::Open
