@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::demonstration::Demonstration;
 use crate::demonstration_csv::csv_table;
+use crate::orientation::OrientationForm;
 use crate::task::Task;
 
 /// What the layout calls the hand path (the relation of the hand to the base).
@@ -50,6 +51,21 @@ pub struct DatasetLayout {
     /// Every further arm's frames and gripper, in the task's order of arms.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub more_arms: Vec<ArmLayout>,
+    /// The hand orientations, of the arms that record one, in the task's order of arms.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub orientations: Vec<OrientationLayout>,
+}
+
+/// The columns of one arm's hand orientation, in the base frame on the branch nearest the
+/// gripper pointing down ([`OrientationForm::to_reference_branch`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct OrientationLayout {
+    /// The arm (its index in the task's order).
+    pub arm: usize,
+    /// How it is written.
+    pub form: OrientationForm,
+    /// The first of its [`OrientationForm::width`] columns.
+    pub column: usize,
 }
 
 /// The columns of one arm after the first: its frames (its hand path first) and its gripper.
@@ -69,8 +85,8 @@ impl DatasetLayout {
 
     /// The layout of `task`'s dataset: time, then each arm's hand as seen in each relation the
     /// controller weighs (its hand path first, named `hand`; then each frame by its label), then
-    /// each arm's gripper. In a task of two arms the frames' names start with the arm's
-    /// (`right hand`, `left handover`).
+    /// each arm's hand orientation if it records one, then each arm's gripper. In a task of two
+    /// arms the frames' names start with the arm's (`right hand`, `left handover`).
     pub fn for_task(task: &Task) -> Self {
         let arms = task.arms();
         let mut column = 1;
@@ -97,6 +113,13 @@ impl DatasetLayout {
                 .collect();
             arm_frames.push(frames);
         }
+        let mut orientations = Vec::new();
+        for (arm, spec) in arms.iter().enumerate() {
+            if let Some(form) = spec.orientation() {
+                orientations.push(OrientationLayout { arm, form, column });
+                column += form.width();
+            }
+        }
         let mut arm_layouts = arm_frames
             .into_iter()
             .enumerate()
@@ -114,6 +137,7 @@ impl DatasetLayout {
             frames: first.frames,
             grip: first.grip,
             more_arms: arm_layouts.collect(),
+            orientations,
         }
     }
 
@@ -144,6 +168,11 @@ impl DatasetLayout {
         }
     }
 
+    /// Arm `arm`'s hand orientation columns, when it records them.
+    pub fn arm_orientation(&self, arm: usize) -> Option<&OrientationLayout> {
+        self.orientations.iter().find(|o| o.arm == arm)
+    }
+
     /// Every arm's frames, arm after arm: the order the regression's outputs and a
     /// [`crate::TaskRegression`]'s frames take.
     pub fn all_frames(&self) -> impl Iterator<Item = &TaskFrame> {
@@ -159,7 +188,8 @@ impl DatasetLayout {
 
     /// Number of dimensions M.
     pub fn dimension(&self) -> usize {
-        1 + 3 * self.all_frames().count() + self.arm_count()
+        let orientations: usize = self.orientations.iter().map(|o| o.form.width()).sum();
+        1 + 3 * self.all_frames().count() + orientations + self.arm_count()
     }
 
     /// Checks that the time, the gripper and every frame's three columns each hold their own
@@ -188,7 +218,22 @@ impl DatasetLayout {
                     )
                 }),
             )
+        }))
+        .chain(self.orientations.iter().enumerate().map(|(o, orientation)| {
+            let field = format!("orientations[{o}].column");
+            (field, orientation.column, orientation.form.width())
         }));
+        if let Some((o, orientation)) = self
+            .orientations
+            .iter()
+            .enumerate()
+            .find(|(_, orientation)| orientation.arm >= self.arm_count())
+        {
+            return Err(LayoutError::NoArm {
+                field: format!("orientations[{o}].arm"),
+                arm: orientation.arm,
+            });
+        }
         for (field, index, width) in fields {
             let Some(slots) = index
                 .checked_add(width)
@@ -248,6 +293,13 @@ impl DatasetLayout {
                 for (k, axis) in ["x", "y", "z"].iter().enumerate() {
                     names[frame.column + k] = format!("x_{tag}_{axis}");
                 }
+                if f == 0
+                    && let Some(orientation) = self.arm_orientation(a)
+                {
+                    for (k, suffix) in orientation.form.suffixes().iter().enumerate() {
+                        names[orientation.column + k] = format!("x_{tag}_{suffix}");
+                    }
+                }
             }
         }
         names
@@ -284,6 +336,14 @@ pub enum LayoutError {
         /// Dimensions of the layout.
         dimension: usize,
     },
+    /// An orientation names an arm the layout does not have.
+    #[error("layout.{field} = {arm}: there is no such arm")]
+    NoArm {
+        /// The field.
+        field: String,
+        /// Its value.
+        arm: usize,
+    },
     /// Two fields claim the same dimension.
     #[error("layout.{field} claims dimension {index}, which layout.{other} holds")]
     Overlap {
@@ -316,6 +376,7 @@ impl Dataset {
 
     /// Completes aligned demonstrations of `task`: time becomes the step index, and the hand
     /// position is added as seen from each frame of the task's relations (`x_i = x_s - p_i`).
+    /// An orientation is taken as the demonstration holds it.
     pub fn complete_for(task: &Task, aligned: &[Demonstration]) -> Self {
         let layout = DatasetLayout::for_task(task);
         let arms = layout.arm_count();
@@ -345,6 +406,13 @@ impl Dataset {
                         }
                     }
                     samples[(row, layout.arm_grip(a))] = demo.arm_grip(a, i);
+                    if let (Some(orientation), Some(values)) =
+                        (layout.arm_orientation(a), demo.arm_orientation_values(a, i))
+                    {
+                        for (k, v) in values.into_iter().enumerate() {
+                            samples[(row, orientation.column + k)] = v;
+                        }
+                    }
                 }
                 row += 1;
             }
@@ -404,6 +472,39 @@ mod tests {
             ]
         );
         assert!(data.to_csv().starts_with("t,x_s_x,"));
+    }
+
+    #[test]
+    fn an_orientation_takes_its_columns_before_the_grippers() {
+        use crate::demonstration::tests::oriented_task;
+        use crate::task::ArmVariable;
+        let layout = DatasetLayout::for_task(&oriented_task(ArmVariable::RotationVector));
+        assert_eq!(layout.dimension(), 14);
+        assert_eq!(layout.grip, 13);
+        assert_eq!(
+            layout.arm_orientation(0),
+            Some(&OrientationLayout {
+                arm: 0,
+                form: OrientationForm::RotationVector,
+                column: 10
+            })
+        );
+        assert_eq!(layout.validate(), Ok(()));
+        assert_eq!(layout.dimension_names()[10..], ["x_s_rx", "x_s_ry", "x_s_rz", "x_g"]);
+        let mut overlap = layout.clone();
+        overlap.orientations[0].column = 9;
+        assert_eq!(
+            overlap.validate().unwrap_err().to_string(),
+            "layout.orientations[0].column claims dimension 9, which layout.frames[2].column holds"
+        );
+        overlap.orientations[0].arm = 1;
+        assert_eq!(
+            overlap.validate().unwrap_err().to_string(),
+            "layout.orientations[0].arm = 1: there is no such arm"
+        );
+        // The layout of a task without orientations reads and writes as before.
+        let json = serde_json::to_string(&DatasetLayout::grab_and_place()).unwrap();
+        assert!(!json.contains("orientations"), "{json}");
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! One demonstration of a task, as a table of named columns sampled in time.
 
-use nalgebra::{DMatrix, Point3};
+use nalgebra::{DMatrix, Point3, UnitQuaternion};
 
+use crate::orientation::{OrientationForm, UNIT_TOLERANCE};
 use crate::task::Task;
 
 /// Name of the time column (seconds), always the first column of a demonstration file.
@@ -52,10 +53,19 @@ pub struct Demonstration {
 /// Where the task's columns sit in `values`.
 #[derive(Clone, Debug, PartialEq)]
 struct Layout {
-    /// Each arm's hand position and gripper columns, in the task's order.
-    arms: Vec<([usize; 3], usize)>,
+    /// Each arm's columns, in the task's order.
+    arms: Vec<ArmColumns>,
     /// Each task frame's three columns, in the task's order.
     frames: Vec<[usize; 3]>,
+}
+
+/// Where one arm's columns sit in `values`.
+#[derive(Clone, Debug, PartialEq)]
+struct ArmColumns {
+    hand: [usize; 3],
+    grip: usize,
+    /// The orientation's form and columns, when the task records it.
+    orientation: Option<(OrientationForm, Vec<usize>)>,
 }
 
 /// What is wrong with a demonstration's content, with the sample and column it was found at.
@@ -79,7 +89,7 @@ pub enum DemonstrationError {
     /// A hand, gripper or frame value is beyond [`VALUE_LIMIT`].
     #[error(
         "sample {sample}, column `{column}`: {value:e} is beyond the limit of {VALUE_LIMIT:e} for a \
-         position (m) or gripper value"
+         position (m), orientation or gripper value"
     )]
     OutOfRange {
         /// Sample index (0-based).
@@ -98,6 +108,19 @@ pub enum DemonstrationError {
         column: String,
         /// The offending value.
         value: f64,
+    },
+    /// An orientation quaternion is not of unit length.
+    #[error(
+        "sample {sample}, column `{column}`: the quaternion's norm is {norm}, not 1 (within \
+         {UNIT_TOLERANCE})"
+    )]
+    NotUnit {
+        /// Sample index (0-based).
+        sample: usize,
+        /// The quaternion's first column.
+        column: String,
+        /// Its norm.
+        norm: f64,
     },
     /// Time does not strictly increase.
     #[error("sample {sample}: time {time} s does not come after {previous} s")]
@@ -142,6 +165,7 @@ impl DemonstrationError {
     pub(crate) fn place(&self) -> Option<(usize, &str)> {
         match self {
             Self::NotFinite { sample, column, .. }
+            | Self::NotUnit { sample, column, .. }
             | Self::FrameNotConstant { sample, column, .. }
             | Self::OutOfRange { sample, column, .. } => Some((*sample, column)),
             Self::NonMonotonicTime { sample, .. } => Some((*sample, TIME_COLUMN)),
@@ -159,7 +183,18 @@ impl Layout {
             arms: (0..task.arms().len())
                 .map(|a| {
                     let (hand, grip) = task.arm_columns(a);
-                    Ok((three(&hand)?, idx(&grip)?))
+                    let orientation = task.arms()[a]
+                        .orientation()
+                        .map(|form| {
+                            let columns = task.orientation_columns(a);
+                            columns.iter().map(idx).collect::<Result<_, _>>().map(|c| (form, c))
+                        })
+                        .transpose()?;
+                    Ok(ArmColumns {
+                        hand: three(&hand)?,
+                        grip: idx(&grip)?,
+                        orientation,
+                    })
                 })
                 .collect::<Result<_, DemonstrationError>>()?,
             frames: task
@@ -218,13 +253,39 @@ impl Demonstration {
             }
         }
         let layout = Layout::of(task, &columns)?;
+        Self::checked(name.into(), columns, time, values, layout)
+    }
+
+    /// The demonstration of these parts once it meets every rule, its orientations moved to
+    /// the branch the learning works on ([`OrientationForm::to_reference_branch`]).
+    fn checked(
+        name: String,
+        columns: Vec<String>,
+        time: Vec<f64>,
+        mut values: DMatrix<f64>,
+        layout: Layout,
+    ) -> Result<Self, DemonstrationError> {
         if time.len() < MIN_SAMPLES {
             return Err(DemonstrationError::TooShort {
                 samples: time.len(),
             });
         }
+        for (form, cols) in layout.arms.iter().filter_map(|a| a.orientation.as_ref()) {
+            let mut sample = vec![0.0; cols.len()];
+            for i in 0..values.nrows() {
+                for (v, &c) in sample.iter_mut().zip(cols) {
+                    *v = values[(i, c)];
+                }
+                if sample.iter().all(|v| v.abs() <= VALUE_LIMIT) {
+                    form.to_reference_branch(&mut sample);
+                }
+                for (&v, &c) in sample.iter().zip(cols) {
+                    values[(i, c)] = v;
+                }
+            }
+        }
         let demo = Self {
-            name: name.into(),
+            name,
             columns,
             time,
             values,
@@ -265,7 +326,10 @@ impl Demonstration {
         let frame_columns = || frames.iter().flatten().copied();
         let arm_columns = arms
             .iter()
-            .flat_map(|(hand, grip)| hand.iter().copied().chain([*grip]));
+            .flat_map(|arm| {
+                let orientation = arm.orientation.iter().flat_map(|(_, cols)| cols);
+                arm.hand.iter().chain([&arm.grip]).chain(orientation).copied()
+            });
         for c in arm_columns.chain(frame_columns()) {
             let values = self.values.column(c);
             if let Some(sample) = values.iter().position(|v| v.abs() > VALUE_LIMIT) {
@@ -274,6 +338,25 @@ impl Demonstration {
                     column: self.columns[c].clone(),
                     value: values[sample],
                 });
+            }
+        }
+        for (form, cols) in arms.iter().filter_map(|a| a.orientation.as_ref()) {
+            if *form != OrientationForm::Quaternion {
+                continue;
+            }
+            for sample in 0..self.len() {
+                let norm = cols
+                    .iter()
+                    .map(|&c| self.values[(sample, c)].powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                if (norm - 1.0).abs() > UNIT_TOLERANCE {
+                    return Err(DemonstrationError::NotUnit {
+                        sample,
+                        column: self.columns[cols[0]].clone(),
+                        norm,
+                    });
+                }
             }
         }
         for c in frame_columns() {
@@ -364,7 +447,24 @@ impl Demonstration {
     /// # Panics
     /// If `arm >= self.arm_count()` or `sample >= self.len()`.
     pub fn arm_hand_in_base(&self, arm: usize, sample: usize) -> Point3<f64> {
-        self.point(sample, self.layout.arms[arm].0)
+        self.point(sample, self.layout.arms[arm].hand)
+    }
+
+    /// Arm `arm`'s hand orientation at `sample` in the base frame, when the task records it.
+    ///
+    /// # Panics
+    /// If `arm >= self.arm_count()` or `sample >= self.len()`.
+    pub fn arm_orientation(&self, arm: usize, sample: usize) -> Option<UnitQuaternion<f64>> {
+        let values = self.arm_orientation_values(arm, sample)?;
+        let (form, _) = self.layout.arms[arm].orientation.as_ref()?;
+        form.rotation(&values)
+    }
+
+    /// Arm `arm`'s orientation values at `sample`, on the branch nearest the gripper pointing
+    /// down, when the task records them.
+    pub(crate) fn arm_orientation_values(&self, arm: usize, sample: usize) -> Option<Vec<f64>> {
+        let (_, cols) = self.layout.arms[arm].orientation.as_ref()?;
+        Some(cols.iter().map(|&c| self.values[(sample, c)]).collect())
     }
 
     /// Arm `arm`'s gripper state at `sample`: 0 open, 1 closed.
@@ -372,7 +472,7 @@ impl Demonstration {
     /// # Panics
     /// If `arm >= self.arm_count()` or `sample >= self.len()`.
     pub fn arm_grip(&self, arm: usize, sample: usize) -> f64 {
-        self.values[(sample, self.layout.arms[arm].1)]
+        self.values[(sample, self.layout.arms[arm].grip)]
     }
 
     /// Whether this is a demonstration of `task`: its columns are where `task` has them.
@@ -424,20 +524,13 @@ impl Demonstration {
                 columns: self.columns.len(),
             });
         }
-        if time.len() < MIN_SAMPLES {
-            return Err(DemonstrationError::TooShort {
-                samples: time.len(),
-            });
-        }
-        let demo = Self {
-            name: self.name.clone(),
-            columns: self.columns.clone(),
+        Self::checked(
+            self.name.clone(),
+            self.columns.clone(),
             time,
             values,
-            layout: self.layout.clone(),
-        };
-        demo.validate()?;
-        Ok(demo)
+            self.layout.clone(),
+        )
     }
 }
 
@@ -486,6 +579,41 @@ pub(crate) mod tests {
         .unwrap();
         assert_eq!(mine.frame_in_base(0), d.box_in_base());
         assert_eq!(mine.frame_count(), 2);
+    }
+
+    /// The default task with the right hand's orientation recorded in `form`.
+    pub(crate) fn oriented_task(form: crate::task::ArmVariable) -> Task {
+        let mut spec = Task::grab_and_place().spec().clone();
+        spec.arms[0].variables.insert(1, form);
+        Task::new(spec).unwrap()
+    }
+
+    #[test]
+    fn orientations_keep_one_branch_and_unit_quaternions() {
+        use crate::orientation::grasp_reference;
+        use crate::task::ArmVariable;
+        let task = oriented_task(ArmVariable::Quaternion);
+        let d = line_demo("a", 4);
+        let q = grasp_reference().as_ref().coords;
+        // The second sample is the same rotation with the opposite sign.
+        let mut values = d.values().clone().insert_columns(3, 4, 0.0);
+        for i in 0..4 {
+            let sign = if i == 1 { -1.0 } else { 1.0 };
+            for (k, v) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
+                values[(i, 3 + k)] = sign * v;
+            }
+        }
+        let columns = task.columns();
+        let make = |values| Demonstration::of_task(&task, "a", columns.clone(), d.time().to_vec(), values);
+        let demo = make(values.clone()).unwrap();
+        assert_eq!(demo.values().column(3).as_slice(), [1.0; 4]);
+        assert!(demo.arm_orientation(0, 1).unwrap().angle_to(&grasp_reference()) < 1e-12);
+        assert_eq!(d.arm_orientation(0, 1), None);
+        values[(2, 3)] = 0.9;
+        assert_eq!(
+            make(values).unwrap_err().to_string(),
+            "sample 2, column `right_qx`: the quaternion's norm is 0.9, not 1 (within 0.01)"
+        );
     }
 
     #[test]

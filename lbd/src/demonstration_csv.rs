@@ -657,8 +657,8 @@ mod tests {
         );
         assert_eq!(
             error_of(&text),
-            ":4:3: sample 2, column `right_y`: 1e300 is beyond the limit of 1e6 for a position (m) \
-             or gripper value"
+            ":4:3: sample 2, column `right_y`: 1e300 is beyond the limit of 1e6 for a position (m), \
+             orientation or gripper value"
         );
         let text = text
             .replace("1e300", "2")

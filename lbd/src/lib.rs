@@ -49,6 +49,7 @@ mod gripper;
 mod kmeans;
 mod kmeans_bounds;
 mod model;
+mod orientation;
 mod outcome;
 mod parallel;
 mod pca;
@@ -90,6 +91,7 @@ pub use gripper::{
 };
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
+pub use orientation::{OrientationForm, UNIT_TOLERANCE, grasp_reference};
 pub use outcome::{ArmsOutcome, EventsOutcome, ReproductionOutcome};
 pub use pca::{DEFAULT_EXPLAINED_VARIANCE, PcaError, PcaSettings, Reduction, SpatialPca};
 pub use policy::{

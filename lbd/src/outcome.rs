@@ -137,16 +137,7 @@ impl ArmsOutcome {
             .map(|(a, (events, &start))| {
                 let own: Vec<ReproductionStep> = steps
                     .iter()
-                    .filter_map(|s| {
-                        let arm = s.arms.get(a)?;
-                        Some(ReproductionStep {
-                            time_input: s.time_input,
-                            target: arm.target,
-                            grip_target: arm.grip_target,
-                            grip: arm.grip,
-                            finished: s.finished,
-                        })
-                    })
+                    .filter_map(|s| Some(s.arms.get(a)?.in_step(s.time_input, s.finished)))
                     .collect();
                 let mut grip = Grip::Open;
                 for (i, step) in own.iter().enumerate() {

@@ -9,7 +9,7 @@
 
 use std::ops::Range;
 
-use nalgebra::{Matrix3, Point3, Vector3};
+use nalgebra::{Matrix3, Point3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
@@ -18,6 +18,7 @@ use crate::gmm::Gmm;
 use crate::gmr::{Gmr, GmrCovariance, GmrError, Prediction};
 use crate::gripper::{EventOrder, Grip, GripperControl, GripperHysteresis, GripperPolicy};
 use crate::model::Model;
+use crate::orientation::OrientationForm;
 use crate::pca::Reduction;
 use crate::reduced_gmr::{ReducedGmr, ReducedPrediction};
 
@@ -297,6 +298,8 @@ pub struct ReproductionStep {
     pub time_input: f64,
     /// The hand target.
     pub target: HandTarget,
+    /// The hand orientation regressed at the time input, when the task records one.
+    pub orientation: Option<UnitQuaternion<f64>>,
     /// The gripper policy's target in [0, 1] at the current hand position and gripper state.
     pub grip_target: f64,
     /// The gripper command.
@@ -320,10 +323,26 @@ pub struct HandState {
 pub struct ArmStep {
     /// The hand target.
     pub target: HandTarget,
+    /// The hand orientation regressed at the time input, when the task records one.
+    pub orientation: Option<UnitQuaternion<f64>>,
     /// The gripper policy's target in [0, 1] at the arm's hand position and gripper state.
     pub grip_target: f64,
     /// The gripper command.
     pub grip: Grip,
+}
+
+impl ArmStep {
+    /// This arm's command as the step of a task of one arm.
+    pub fn in_step(&self, time_input: f64, finished: bool) -> ReproductionStep {
+        ReproductionStep {
+            time_input,
+            target: self.target,
+            orientation: self.orientation,
+            grip_target: self.grip_target,
+            grip: self.grip,
+            finished,
+        }
+    }
 }
 
 /// One step's commands for every arm of the task, and what produced them.
@@ -347,6 +366,29 @@ struct ArmGripper {
     regression: Option<(Gmr, Prediction)>,
 }
 
+/// The regression of one arm's hand orientation on time, with its buffers.
+#[derive(Clone, Debug)]
+struct ArmOrientation {
+    form: OrientationForm,
+    gmr: Gmr,
+    prediction: Prediction,
+}
+
+impl ArmOrientation {
+    /// The orientation at time input `time`: the regression's mean, normalised as a quaternion
+    /// or taken as a rotation vector. The mean of rotations near each other is near each of
+    /// them; components that disagree by a half turn would average to nothing, and a mean too
+    /// short to normalise is an error rather than an arbitrary rotation.
+    fn at(&mut self, time: f64) -> Result<UnitQuaternion<f64>, ReproductionError> {
+        self.gmr.predict_mean(&[time], &mut self.prediction)?;
+        self.form
+            .rotation(self.prediction.mean().as_slice())
+            .ok_or(ReproductionError::NotFinite {
+                what: "the regressed orientation",
+            })
+    }
+}
+
 /// The reproduction policy: call [`Self::step`] (one arm) or [`Self::step_arms`] (any) at
 /// `rate_hz` with the robot's current state.
 ///
@@ -361,6 +403,8 @@ pub struct ReproductionPolicy {
     /// Every task frame's position, in the task's order.
     frames_in_base: Vec<Point3<f64>>,
     grippers: Vec<ArmGripper>,
+    /// Each arm's orientation regression, for the arms that record one.
+    orientations: Vec<Option<ArmOrientation>>,
     order: EventOrder,
     settings: ReproductionSettings,
     time_input: f64,
@@ -439,10 +483,27 @@ impl ReproductionPolicy {
                 })
             })
             .collect::<Result<Vec<_>, ReproductionError>>()?;
+        let orientations = (0..arms)
+            .map(|a| {
+                layout
+                    .arm_orientation(a)
+                    .map(|o| {
+                        let outputs: Vec<usize> = (o.column..o.column + o.form.width()).collect();
+                        let gmr = Gmr::new(&model.gmm, &[layout.time], &outputs, settings.covariance)?;
+                        Ok(ArmOrientation {
+                            form: o.form,
+                            prediction: gmr.prediction(),
+                            gmr,
+                        })
+                    })
+                    .transpose()
+            })
+            .collect::<Result<Vec<_>, ReproductionError>>()?;
         Ok(Self {
             task,
             frames_in_base: origins.to_vec(),
             grippers,
+            orientations,
             order: EventOrder::new(&model.event_order, arms),
             settings,
             time_input: 0.0,
@@ -490,14 +551,7 @@ impl ReproductionPolicy {
         grip: Grip,
     ) -> Result<ReproductionStep, ReproductionError> {
         let (time_input, finished) = self.advance(&[HandState { hand_in_base, grip }])?;
-        let arm = self.commands[0];
-        Ok(ReproductionStep {
-            time_input,
-            target: arm.target,
-            grip_target: arm.grip_target,
-            grip: arm.grip,
-            finished,
-        })
+        Ok(self.commands[0].in_step(time_input, finished))
     }
 
     /// The next commands, given every arm's current state in the task's order of arms.
@@ -539,9 +593,15 @@ impl ReproductionPolicy {
         self.commands
             .extend(targets.iter().zip(arms).map(|(&target, arm)| ArmStep {
                 target,
+                orientation: None,
                 grip_target: arm.grip.as_value(),
                 grip: arm.grip,
             }));
+        for (command, orientation) in self.commands.iter_mut().zip(&mut self.orientations) {
+            if let Some(orientation) = orientation {
+                command.orientation = Some(orientation.at(self.time_input)?);
+            }
+        }
 
         let hysteresis = &self.settings.hysteresis;
         for (passed, (gripper, arm)) in self

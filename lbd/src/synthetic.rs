@@ -197,6 +197,7 @@ impl SyntheticSettings {
             frame_regions: vec![self.object_region, self.goal_region],
             event_offsets_m: vec![Vector3::zeros(); 2],
             transfer_s: vec![3.0, 3.5],
+            event_yaws_rad: Vec::new(),
             order: Vec::new(),
             rise_after_last: false,
             settle_s: 0.0,

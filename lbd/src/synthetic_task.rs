@@ -11,12 +11,13 @@
 //! an arm that has just acted at a frame where another arm acts next stays there until it has
 //! (the left hand keeps still, holding, while the right one opens).
 
-use nalgebra::{DMatrix, Point3, Vector3};
+use nalgebra::{DMatrix, Point3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use crate::demonstration::{Demonstration, DemonstrationError};
+use crate::orientation::grasp_reference;
 use crate::synthetic::{Region, minimum_jerk};
 use crate::task::Task;
 
@@ -47,6 +48,11 @@ pub struct SyntheticTask {
     pub event_offsets_m: Vec<Vector3<f64>>,
     /// Per gripper event (every arm's, arm after arm), seconds of the transfer to over its place.
     pub transfer_s: Vec<f64>,
+    /// Per gripper event (every arm's, arm after arm), the hand's turn about the base's z axis
+    /// from pointing down at its place, radians; the hand turns on the transfer there. Empty:
+    /// every hand points straight down throughout. Written only for arms that record their
+    /// orientation.
+    pub event_yaws_rad: Vec<f64>,
     /// The order of the events across arms: for each in turn, the index of its arm. Empty for a
     /// task of one arm: its events in turn.
     pub order: Vec<usize>,
@@ -128,6 +134,7 @@ impl SyntheticTask {
             ],
             event_offsets_m: vec![up(0.0), up(1.0), up(0.0), up(2.0)],
             transfer_s: vec![3.0; 4],
+            event_yaws_rad: Vec::new(),
             order: Vec::new(),
             rise_after_last: true,
             settle_s: 0.0,
@@ -161,6 +168,7 @@ impl SyntheticTask {
             ],
             event_offsets_m: vec![Vector3::zeros(), Vector3::zeros(), beside, Vector3::zeros()],
             transfer_s: vec![3.0; 4],
+            event_yaws_rad: Vec::new(),
             order: vec![0, 1, 0, 1],
             rise_after_last: true,
             // Each hand stays on a place for a while, as at the handover point both do.
@@ -227,6 +235,10 @@ impl SyntheticTask {
             .or_else(|| mismatch("start positions", starts, self.task.arms().len()))
             .or_else(|| mismatch("event offsets", self.event_offsets_m.len(), events))
             .or_else(|| mismatch("transfer durations", self.transfer_s.len(), events))
+            .or_else(|| {
+                let yaws = self.event_yaws_rad.len();
+                (yaws != 0).then(|| mismatch("event yaws", yaws, events)).flatten()
+            })
         {
             return Err(e);
         }
@@ -244,6 +256,10 @@ impl SyntheticTask {
             (
                 "transfer_s",
                 self.transfer_s.iter().all(|s| *s > 0.0 && s.is_finite()),
+            ),
+            (
+                "event_yaws_rad",
+                self.event_yaws_rad.iter().all(|y| y.is_finite()),
             ),
         ];
         match checks.iter().find(|(_, ok)| !ok) {
@@ -274,11 +290,14 @@ impl SyntheticTask {
             |name, sd| Normal::new(0.0, sd).map_err(|_| SyntheticTaskError::OutOfRange(name));
         let offset = spread("path_offset_m", self.path_offset_m)?;
         let noise = spread("noise_m", self.noise_m)?;
-        // Each arm's samples, arm after arm: one arm's draws are those of the one-arm generator.
-        let mut arm_rows: Vec<Vec<[f64; 4]>> = Vec::with_capacity(plans.len());
-        for (plan, &start) in plans.iter().zip(starts) {
+        // Each arm's samples in its columns' order (position, orientation, gripper), arm after
+        // arm: one arm's draws are those of the one-arm generator.
+        let mut arm_rows: Vec<Vec<Vec<f64>>> = Vec::with_capacity(plans.len());
+        for (a, (plan, &start)) in plans.iter().zip(starts).enumerate() {
+            let form = self.task.arms()[a].orientation();
             let mut rows = Vec::new();
             let mut from = start;
+            let mut from_yaw = 0.0;
             for segment in plan {
                 let bulge = if segment.bulges {
                     Vector3::new(
@@ -295,9 +314,17 @@ impl SyntheticTask {
                         + (segment.to - from) * minimum_jerk(s)
                         + bulge * (std::f64::consts::PI * s).sin()
                         + Vector3::from_fn(|_, _| noise.sample(rng));
-                    rows.push([hand.x, hand.y, hand.z, segment.grip]);
+                    let mut row = vec![hand.x, hand.y, hand.z];
+                    if let Some(form) = form {
+                        let yaw = from_yaw + (segment.yaw - from_yaw) * minimum_jerk(s);
+                        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+                        row.extend(form.values(&(turn * grasp_reference())));
+                    }
+                    row.push(segment.grip);
+                    rows.push(row);
                 }
                 from = segment.to;
+                from_yaw = segment.yaw;
             }
             arm_rows.push(rows);
         }
@@ -305,14 +332,16 @@ impl SyntheticTask {
         let samples = arm_rows.iter().map(Vec::len).min().unwrap_or(0);
         let columns = self.task.columns();
         let frame_values: Vec<f64> = frames.iter().flat_map(|f| [f.x, f.y, f.z]).collect();
-        let arm_columns = 4 * arm_rows.len();
-        let values = DMatrix::from_fn(samples, columns.len(), |r, c| {
-            if c < arm_columns {
-                arm_rows[c / 4][r][c % 4]
-            } else {
-                frame_values[c - arm_columns]
-            }
-        });
+        let rows: Vec<Vec<f64>> = (0..samples)
+            .map(|r| {
+                arm_rows
+                    .iter()
+                    .flat_map(|rows| rows[r].iter().copied())
+                    .chain(frame_values.iter().copied())
+                    .collect()
+            })
+            .collect();
+        let values = DMatrix::from_fn(samples, columns.len(), |r, c| rows[r][c]);
         let time = (0..samples).map(|i| i as f64 * dt).collect();
         Ok(Demonstration::of_task(
             &self.task, name, columns, time, values,
@@ -324,6 +353,8 @@ impl SyntheticTask {
 #[derive(Clone, Copy, Debug)]
 struct Segment {
     to: Point3<f64>,
+    /// The hand's turn from pointing down at its end, radians.
+    yaw: f64,
     samples: usize,
     grip: f64,
     /// Whether it bulges sideways (the transfers do).
@@ -334,6 +365,8 @@ struct Segment {
 struct ArmPlan {
     segments: Vec<Segment>,
     at: Point3<f64>,
+    /// The hand's turn from pointing down where it is, radians.
+    yaw: f64,
     grip: f64,
     /// Samples planned so far.
     clock: usize,
@@ -382,6 +415,7 @@ impl<'a> Planner<'a> {
             .map(|&at| ArmPlan {
                 segments: Vec::new(),
                 at,
+                yaw: 0.0,
                 grip: 0.0,
                 clock: 0,
                 next: 0,
@@ -411,6 +445,7 @@ impl<'a> Planner<'a> {
         let arm = &mut self.arms[a];
         arm.segments.push(Segment {
             to,
+            yaw: arm.yaw,
             samples,
             grip,
             bulges,
@@ -437,6 +472,7 @@ impl<'a> Planner<'a> {
         let place = self.events[e].1;
         let up = Vector3::z() * self.settings.approach_height_m;
         let grip = self.arms[a].grip;
+        self.arms[a].yaw = self.settings.event_yaws_rad.get(e).copied().unwrap_or(0.0);
         self.push(a, place + up, self.settings.transfer_s[e], grip, true);
         self.push(a, place, DESCENT_S, grip, false);
         if self.settings.settle_s > 0.0 {
@@ -452,6 +488,7 @@ impl<'a> Planner<'a> {
             if arm.clock < now {
                 arm.segments.push(Segment {
                     to: arm.at,
+                    yaw: arm.yaw,
                     samples: now - arm.clock,
                     grip: arm.grip,
                     bulges: false,

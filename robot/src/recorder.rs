@@ -1,6 +1,7 @@
 //! The recorder: robot states (joints, endpoints, grippers; not inputs, so kinesthetic
 //! demonstrations count) to MCAP with ROS 1 encoding (Foxglove and the ROS tools open it) and,
-//! beside it, the demonstration CSV the learning reads (`time,right_x,…,p_f_z`, then extras).
+//! beside it, the demonstration CSV the learning reads (`time,right_x,…,p_f_z`, then extras: the
+//! left arm, the head, the joints, and each endpoint's orientation in both forms a task reads).
 //! A session records the rest of what happened beside them, each on its own channel
 //! ([`SessionEntry`]): the camera images as received, the operator's input, the commands sent,
 //! the detections and the sub-task events. Every message's log time is the recorder's one clock
@@ -30,7 +31,7 @@ use std::time::{Duration, SystemTime};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use nalgebra::Point3;
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 use roslibrust::RosMessageType;
 use serde_json::json;
 
@@ -39,6 +40,7 @@ use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
 use crate::ros::{camera, convert, names};
 use crate::{
     CameraFrame, DetectedObject, OperatorFrame, RobotCommand, RobotState, Side, SubtaskEvent,
+    gripper_pointing_down,
 };
 
 /// A task frame the CSV holds on every row: `<name>_x`, `<name>_y`, `<name>_z`.
@@ -283,7 +285,33 @@ pub(crate) fn csv_header(config: &RecorderConfig) -> String {
     for side in [Side::Right, Side::Left] {
         columns.extend(side.joint_names().iter().map(|n| (*n).to_owned()));
     }
+    for side in [Side::Right, Side::Left] {
+        let arm = side.name();
+        columns.extend(ORIENTATION_SUFFIXES.map(|s| format!("{arm}_{s}")));
+    }
     columns.join(",")
+}
+
+/// The endpoint orientation's columns after the joints, per arm: the quaternion, then the same
+/// rotation as a rotation vector (axis times angle, rad), both in the base frame.
+const ORIENTATION_SUFFIXES: [&str; 7] = ["qx", "qy", "qz", "qw", "rx", "ry", "rz"];
+
+/// `rotation` as [`ORIENTATION_SUFFIXES`] has it, on one branch for all rows: the quaternion's
+/// sign, and the rotation vector's angle (0 to 2π), that keep it within a half turn of the
+/// gripper pointing down. The usual branch (angles up to π) jumps to the opposite vector at
+/// pointing down itself; this one is continuous there, so rows interpolate and average soundly.
+fn orientation_values(rotation: &UnitQuaternion<f64>) -> [f64; 7] {
+    let down = gripper_pointing_down(0.0).into_inner();
+    let q = rotation.into_inner();
+    let q = if q.dot(&down) < 0.0 { -q } else { q };
+    let axis = q.imag();
+    let sine = axis.norm();
+    let vector = if sine > 0.0 {
+        axis * (2.0 * sine.atan2(q.w) / sine)
+    } else {
+        Vector3::zeros()
+    };
+    [q.i, q.j, q.k, q.w, vector.x, vector.y, vector.z]
 }
 
 /// The gripper as the learning reads it: 0 open, 1 closed (closing or holding something).
@@ -299,7 +327,7 @@ fn discrete_columns(config: &RecorderConfig) -> [usize; 2] {
 
 /// A CSV row's values after `time`.
 pub(crate) fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64> {
-    let mut values = Vec::with_capacity(29);
+    let mut values = Vec::with_capacity(43);
     let right = state.right.endpoint_in_base.translation.vector;
     values.extend([right.x, right.y, right.z, grip(state, Side::Right)]);
     for frame in &config.frames {
@@ -315,6 +343,9 @@ pub(crate) fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64
     ]);
     values.extend(state.right.joints.to_array());
     values.extend(state.left.joints.to_array());
+    for side in [Side::Right, Side::Left] {
+        values.extend(orientation_values(&state.arm(side).endpoint_in_base.rotation));
+    }
     values
 }
 

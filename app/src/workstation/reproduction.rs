@@ -368,13 +368,17 @@ pub(super) fn reproduce(
         let t2 = Instant::now();
         let mut goal_now = Goal::hold(ctx.clock_secs());
         for (&side, command) in sides.iter().zip(&step.arms) {
-            // The model gives positions; the gripper points down, the grasping pose of
-            // teleoperation. The target is kept inside the workspace box as teleoperation keeps
-            // it: a regression that dips below the demonstrated grasp into the table then slides
-            // along the box's floor, where the demonstrations grasped, instead of leaving the
-            // safety filter to hold the arm wherever it was when the target left the box.
+            // The hand turns as the demonstrations did when the task records its orientation,
+            // and points down, the grasping pose of teleoperation, when it does not. The target
+            // is kept inside the workspace box as teleoperation keeps it: a regression that dips
+            // below the demonstrated grasp into the table then slides along the box's floor,
+            // where the demonstrations grasped, instead of leaving the safety filter to hold the
+            // arm wherever it was when the target left the box.
             let target = loop_config.workspace.clamp(&command.target.position);
-            let pose = Pose::from_parts(target.coords.into(), gripper_pointing_down(0.0));
+            let rotation = command
+                .orientation
+                .unwrap_or_else(|| gripper_pointing_down(0.0));
+            let pose = Pose::from_parts(target.coords.into(), rotation);
             *goal_now.arm_mut(side) = match &ik_service {
                 None => ArmGoal::Endpoint(IkTarget::Pose(pose)),
                 Some(service) => {

@@ -412,6 +412,41 @@ events = [{ grip = "close", at = "p_h" }, { grip = "open", at = "p_h" }]
     }
 
     #[test]
+    fn an_orientation_adds_its_columns_in_one_form() {
+        let quaternion = GOOD.replace("\"position\", \"gripper\"", "\"position\", \"quaternion\", \"gripper\"");
+        let task = Task::from_toml(&quaternion).map_err(|_| ()).unwrap();
+        assert_eq!(
+            task.columns()[..8],
+            [
+                "right_x",
+                "right_y",
+                "right_z",
+                "right_qx",
+                "right_qy",
+                "right_qz",
+                "right_qw",
+                "right_grip"
+            ]
+        );
+        let vector = GOOD.replace("\"position\", \"gripper\"", "\"rotation_vector\", \"position\", \"gripper\"");
+        let task = Task::from_toml(&vector).map_err(|_| ()).unwrap();
+        assert_eq!(task.orientation_columns(0), ["right_rx", "right_ry", "right_rz"]);
+        let both = GOOD.replace(
+            "\"position\", \"gripper\"",
+            "\"position\", \"quaternion\", \"gripper\", \"rotation_vector\"",
+        );
+        assert_eq!(
+            error_of(&both),
+            (
+                14,
+                "arms[0].variables[3]: the orientation is already recorded as a quaternion: an \
+                 arm records it in one form"
+                    .to_owned()
+            )
+        );
+    }
+
+    #[test]
     fn rules_have_a_place() {
         let mut spec = Task::grab_and_place().spec().clone();
         spec.frames[1].name = "base".into();

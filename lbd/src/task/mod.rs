@@ -153,18 +153,35 @@ impl Task {
         (xyz(name), format!("{name}_grip"))
     }
 
+    /// Arm `arm`'s orientation columns (`right_qx`, … or `right_rx`, …); none when it records
+    /// no orientation.
+    ///
+    /// # Panics
+    /// If the task has no arm `arm`.
+    pub fn orientation_columns(&self, arm: usize) -> Vec<String> {
+        let spec = &self.spec.arms[arm];
+        spec.orientation().map_or_else(Vec::new, |form| {
+            form.suffixes()
+                .iter()
+                .map(|s| format!("{}_{s}", spec.name.as_str()))
+                .collect()
+        })
+    }
+
     /// Each frame's columns (`p_o_x`, `p_o_y`, `p_o_z`).
     pub fn frame_columns(&self) -> Vec<[String; 3]> {
         self.spec.frames.iter().map(|f| xyz(&f.name)).collect()
     }
 
     /// Every column a demonstration of the task has after `time`, in file order: each arm's
-    /// position and gripper, then each frame's position.
+    /// position, orientation (if recorded) and gripper, then each frame's position.
     pub fn columns(&self) -> Vec<String> {
         (0..self.spec.arms.len())
             .flat_map(|a| {
                 let (hand, grip) = self.arm_columns(a);
-                hand.into_iter().chain([grip])
+                hand.into_iter()
+                    .chain(self.orientation_columns(a))
+                    .chain([grip])
             })
             .chain(self.frame_columns().into_iter().flatten())
             .collect()

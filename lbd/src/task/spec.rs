@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::gripper::Grip;
+use crate::orientation::OrientationForm;
 
 /// The relation of the hand to the robot's base: the hand path itself.
 pub const BASE_RELATION: &str = "base";
@@ -33,8 +34,26 @@ impl ArmName {
 pub enum ArmVariable {
     /// The hand position, base frame, metres: columns `<arm>_x`, `<arm>_y`, `<arm>_z`.
     Position,
+    /// The hand orientation as a unit quaternion, base frame: columns `<arm>_qx`, `<arm>_qy`,
+    /// `<arm>_qz`, `<arm>_qw`. Reproduced as the regression's orientation instead of the
+    /// gripper pointing down.
+    Quaternion,
+    /// The hand orientation as a rotation vector (axis times angle, rad), base frame: columns
+    /// `<arm>_rx`, `<arm>_ry`, `<arm>_rz`. Reproduced as [`Self::Quaternion`] is.
+    RotationVector,
     /// The gripper, 0 open and 1 closed: column `<arm>_grip`.
     Gripper,
+}
+
+impl ArmVariable {
+    /// The orientation form this variable records, if it is an orientation.
+    pub fn orientation(self) -> Option<OrientationForm> {
+        match self {
+            Self::Quaternion => Some(OrientationForm::Quaternion),
+            Self::RotationVector => Some(OrientationForm::RotationVector),
+            Self::Position | Self::Gripper => None,
+        }
+    }
 }
 
 /// Where a task frame's position comes from when a demonstration is recorded or reproduced.
@@ -110,6 +129,13 @@ pub struct ArmSpec {
     pub events: Vec<EventSpec>,
 }
 
+impl ArmSpec {
+    /// The form of the hand orientation it records, if it records one.
+    pub fn orientation(&self) -> Option<OrientationForm> {
+        self.variables.iter().find_map(|v| v.orientation())
+    }
+}
+
 /// A task's parts before they are checked together ([`super::Task::new`]). A task of two arms
 /// names each once; each arm has its own relations and its own gripper events, and a frame may
 /// serve both (the handover point).
@@ -181,6 +207,9 @@ pub enum TaskRule {
     /// A variable is listed twice.
     #[error("the variable is listed twice")]
     VariableTwice,
+    /// An arm records its orientation in two forms.
+    #[error("the orientation is already recorded as a {0}: an arm records it in one form")]
+    OrientationTwice(&'static str),
     /// A frame's name is unusable as a column prefix or taken.
     #[error(
         "the frame name `{0}` must be letters, digits and `_`, start with a letter, and not be \
@@ -262,6 +291,15 @@ impl TaskSpec {
         for (v, variable) in arm.variables.iter().enumerate() {
             if arm.variables[..v].contains(variable) {
                 return fail(Place::Variable(a, v), TaskRule::VariableTwice);
+            }
+            if variable.orientation().is_some()
+                && let Some(earlier) = arm.variables[..v].iter().find_map(|w| w.orientation())
+            {
+                let name = match earlier {
+                    OrientationForm::Quaternion => "quaternion",
+                    OrientationForm::RotationVector => "rotation vector",
+                };
+                return fail(Place::Variable(a, v), TaskRule::OrientationTwice(name));
             }
         }
         for (variable, name) in [

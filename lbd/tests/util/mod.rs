@@ -24,13 +24,17 @@ pub fn trained(synthetic: SyntheticTask) -> (SyntheticTask, Model) {
         ..synthetic
     };
     let demos = synthetic.generate().unwrap();
-    let settings = TrainingSettings {
-        task: synthetic.task.clone(),
+    let model = train(&demos, &settings(&synthetic.task)).unwrap().model;
+    (synthetic, model)
+}
+
+/// The training settings of [`trained`] for `task`.
+pub fn settings(task: &Task) -> TrainingSettings {
+    TrainingSettings {
+        task: task.clone(),
         alignment: AlignmentMethod::Dtw { band: Some(0.1) },
         k: KChoice::Fixed(16),
         leave_one_out: false,
         ..Default::default()
-    };
-    let model = train(&demos, &settings).unwrap().model;
-    (synthetic, model)
+    }
 }
