@@ -10,17 +10,17 @@ use std::time::{Duration, Instant};
 
 mod util;
 
-use util::demos::write_demos;
+use util::demos::{write_demos, write_demos_turning};
 
 use embody::workstation::{
     Activity, Ending, Evidence, RecordRequest, ReproduceRequest, RobotChoice, Session,
     SessionEvent, SimChoice, TrainRequest,
 };
 use embody_lbd::{
-    Demonstration, KChoice, ReadSettings, Training, TrainingSettings, read_demonstration,
-    read_demonstration_folder,
+    Demonstration, KChoice, ReadSettings, Task, Training, TrainingSettings, read_demonstration,
+    read_demonstration_folder, read_demonstration_folder_for, read_demonstration_for,
 };
-use embody_robot::Side;
+use embody_robot::{Side, gripper_pointing_down};
 
 fn sim_session() -> Session {
     let session = Session::start(&RobotChoice::Sim(SimChoice {
@@ -50,8 +50,9 @@ fn wait_for<T>(
     panic!("no such event within {limit:?}: {:?}", session.status());
 }
 
-fn train(session: &Session, demos: Vec<Demonstration>, out: &Path) -> Arc<Training> {
+fn train(session: &Session, task: &Task, demos: Vec<Demonstration>, out: &Path) -> Arc<Training> {
     let settings = TrainingSettings {
+        task: task.clone(),
         k: KChoice::Fixed(8),
         leave_one_out: false,
         ..TrainingSettings::default()
@@ -99,6 +100,31 @@ fn a_recording_loads_back_as_a_demonstration_of_the_scene() {
     let bin = scene.container.bottom_center_in_base;
     assert!((demo.box_in_base() - bin).norm() < 1e-9);
     assert!(session.status().recording.is_none());
+    // The same file is a demonstration of the task that records the hand's orientation: the
+    // arm at rest, as the sim has it.
+    let oriented =
+        read_demonstration_for(&oriented_task(), &recording.csv, &ReadSettings::default())
+            .unwrap()
+            .demonstration;
+    let at_rest = session
+        .robot()
+        .link()
+        .latest_state()
+        .unwrap()
+        .right
+        .endpoint_in_base;
+    let recorded = oriented.arm_orientation(0, oriented.len() - 1).unwrap();
+    assert!(
+        recorded.angle_to(&at_rest.rotation) < 1e-6,
+        "{recorded:?} {at_rest:?}"
+    );
+}
+
+/// `assets/tasks/grab-and-place-oriented.toml`.
+fn oriented_task() -> Task {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/grab-and-place-oriented.toml");
+    Task::read(&path).unwrap()
 }
 
 #[test]
@@ -111,6 +137,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
     let model = dir.path().join("model.json");
     let training = train(
         &session,
+        &Task::grab_and_place(),
         read_demonstration_folder(&demos, &ReadSettings::default())
             .unwrap()
             .demonstrations,
@@ -156,6 +183,52 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
 }
 
 #[test]
+fn a_task_with_the_orientation_turns_the_wrist_as_demonstrated() {
+    let session = sim_session();
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    std::fs::create_dir(&demos).unwrap();
+    let turn = 0.5;
+    write_demos_turning(&demos, 6, 1.0, Some(turn));
+    let task = oriented_task();
+    let demonstrations = read_demonstration_folder_for(&task, &demos, &ReadSettings::default())
+        .unwrap()
+        .demonstrations;
+    let training = train(
+        &session,
+        &task,
+        demonstrations,
+        &dir.path().join("model.json"),
+    );
+    assert!(training.model.layout.arm_orientation(0).is_some());
+    let request = ReproduceRequest {
+        timeout: Duration::from_secs(90),
+        ..ReproduceRequest::new(Arc::new(training.model.clone()))
+    };
+    session.reproduce(request).unwrap();
+    let result = wait_for(&session, Duration::from_secs(120), |event| match event {
+        SessionEvent::Reproduced(result) => Some(result.unwrap()),
+        _ => None,
+    });
+    assert!(result.succeeded(), "{:?}", result.task);
+    // The hand ends over the box turned as the demonstrations had it, where the default task
+    // points it straight down.
+    let hand = session
+        .robot()
+        .link()
+        .latest_state()
+        .unwrap()
+        .right
+        .endpoint_in_base;
+    let yaw = (hand.rotation * gripper_pointing_down(0.0).inverse()).scaled_axis();
+    eprintln!("the hand ended turned by {yaw:?} rad from pointing down");
+    assert!(
+        (yaw.z - turn).abs() < 2f64.to_radians() && yaw.xy().norm() < 2f64.to_radians(),
+        "the hand is turned by {yaw:?} rad from pointing down"
+    );
+}
+
+#[test]
 fn stop_ends_a_reproduction_and_the_arm_holds() {
     let session = sim_session();
     let dir = tempfile::tempdir().unwrap();
@@ -164,6 +237,7 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     write_demos(&demos, 6, 1.0);
     let training = train(
         &session,
+        &Task::grab_and_place(),
         read_demonstration_folder(&demos, &ReadSettings::default())
             .unwrap()
             .demonstrations,

@@ -219,10 +219,15 @@ impl DatasetLayout {
                 }),
             )
         }))
-        .chain(self.orientations.iter().enumerate().map(|(o, orientation)| {
-            let field = format!("orientations[{o}].column");
-            (field, orientation.column, orientation.form.width())
-        }));
+        .chain(
+            self.orientations
+                .iter()
+                .enumerate()
+                .map(|(o, orientation)| {
+                    let field = format!("orientations[{o}].column");
+                    (field, orientation.column, orientation.form.width())
+                }),
+        );
         if let Some((o, orientation)) = self
             .orientations
             .iter()
@@ -490,7 +495,10 @@ mod tests {
             })
         );
         assert_eq!(layout.validate(), Ok(()));
-        assert_eq!(layout.dimension_names()[10..], ["x_s_rx", "x_s_ry", "x_s_rz", "x_g"]);
+        assert_eq!(
+            layout.dimension_names()[10..],
+            ["x_s_rx", "x_s_ry", "x_s_rz", "x_g"]
+        );
         let mut overlap = layout.clone();
         overlap.orientations[0].column = 9;
         assert_eq!(

@@ -187,7 +187,11 @@ impl Layout {
                         .orientation()
                         .map(|form| {
                             let columns = task.orientation_columns(a);
-                            columns.iter().map(idx).collect::<Result<_, _>>().map(|c| (form, c))
+                            columns
+                                .iter()
+                                .map(idx)
+                                .collect::<Result<_, _>>()
+                                .map(|c| (form, c))
                         })
                         .transpose()?;
                     Ok(ArmColumns {
@@ -324,12 +328,14 @@ impl Demonstration {
         }
         let Layout { arms, frames } = &self.layout;
         let frame_columns = || frames.iter().flatten().copied();
-        let arm_columns = arms
-            .iter()
-            .flat_map(|arm| {
-                let orientation = arm.orientation.iter().flat_map(|(_, cols)| cols);
-                arm.hand.iter().chain([&arm.grip]).chain(orientation).copied()
-            });
+        let arm_columns = arms.iter().flat_map(|arm| {
+            let orientation = arm.orientation.iter().flat_map(|(_, cols)| cols);
+            arm.hand
+                .iter()
+                .chain([&arm.grip])
+                .chain(orientation)
+                .copied()
+        });
         for c in arm_columns.chain(frame_columns()) {
             let values = self.values.column(c);
             if let Some(sample) = values.iter().position(|v| v.abs() > VALUE_LIMIT) {
@@ -604,10 +610,16 @@ pub(crate) mod tests {
             }
         }
         let columns = task.columns();
-        let make = |values| Demonstration::of_task(&task, "a", columns.clone(), d.time().to_vec(), values);
+        let make =
+            |values| Demonstration::of_task(&task, "a", columns.clone(), d.time().to_vec(), values);
         let demo = make(values.clone()).unwrap();
         assert_eq!(demo.values().column(3).as_slice(), [1.0; 4]);
-        assert!(demo.arm_orientation(0, 1).unwrap().angle_to(&grasp_reference()) < 1e-12);
+        assert!(
+            demo.arm_orientation(0, 1)
+                .unwrap()
+                .angle_to(&grasp_reference())
+                < 1e-12
+        );
         assert_eq!(d.arm_orientation(0, 1), None);
         values[(2, 3)] = 0.9;
         assert_eq!(

@@ -489,7 +489,8 @@ impl ReproductionPolicy {
                     .arm_orientation(a)
                     .map(|o| {
                         let outputs: Vec<usize> = (o.column..o.column + o.form.width()).collect();
-                        let gmr = Gmr::new(&model.gmm, &[layout.time], &outputs, settings.covariance)?;
+                        let gmr =
+                            Gmr::new(&model.gmm, &[layout.time], &outputs, settings.covariance)?;
                         Ok(ArmOrientation {
                             form: o.form,
                             prediction: gmr.prediction(),

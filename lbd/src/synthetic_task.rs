@@ -237,7 +237,9 @@ impl SyntheticTask {
             .or_else(|| mismatch("transfer durations", self.transfer_s.len(), events))
             .or_else(|| {
                 let yaws = self.event_yaws_rad.len();
-                (yaws != 0).then(|| mismatch("event yaws", yaws, events)).flatten()
+                (yaws != 0)
+                    .then(|| mismatch("event yaws", yaws, events))
+                    .flatten()
             })
         {
             return Err(e);

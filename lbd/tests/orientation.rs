@@ -88,7 +88,9 @@ fn the_reduced_space_passes_the_orientation_through() {
         reduction: Some(PcaSettings::default()),
         ..util::settings(&synthetic.task)
     };
-    let model = train(&synthetic.generate().unwrap(), &settings).unwrap().model;
+    let model = train(&synthetic.generate().unwrap(), &settings)
+        .unwrap()
+        .model;
     assert!(model.reduction.is_some());
     reproduces_the_turns(&synthetic, &model);
 }

@@ -344,7 +344,9 @@ pub(crate) fn csv_values(state: &RobotState, config: &RecorderConfig) -> Vec<f64
     values.extend(state.right.joints.to_array());
     values.extend(state.left.joints.to_array());
     for side in [Side::Right, Side::Left] {
-        values.extend(orientation_values(&state.arm(side).endpoint_in_base.rotation));
+        values.extend(orientation_values(
+            &state.arm(side).endpoint_in_base.rotation,
+        ));
     }
     values
 }
@@ -942,6 +944,41 @@ mod tests {
         );
         assert_eq!((rows[10][4], rows[40][4]), (0.0, 1.0), "open, then closed");
         assert_eq!(rows[0][5..11], [0.7, -0.2, 0.0, 0.6, 0.3, 0.0]);
+    }
+
+    #[test]
+    fn orientations_stay_on_one_branch_through_pointing_down() {
+        use nalgebra::Vector3;
+        let config = RecorderConfig::new(Point3::origin(), Point3::origin());
+        let header = csv_header(&config);
+        let columns: Vec<&str> = header.split(',').collect();
+        assert_eq!(
+            columns[columns.len() - 14..columns.len() - 7],
+            [
+                "right_qx", "right_qy", "right_qz", "right_qw", "right_rx", "right_ry", "right_rz"
+            ]
+        );
+        let baxter = Baxter::embedded().unwrap();
+        let state = RobotState::at_rest(&baxter, 0.0);
+        assert_eq!(csv_values(&state, &config).len(), columns.len() - 1);
+        // Tilted a hundredth of a radian either way about y: the usual rotation vector would be
+        // near +π x on one side and -π x on the other.
+        let tilted = |a: f64| {
+            UnitQuaternion::from_axis_angle(&Vector3::y_axis(), a) * gripper_pointing_down(0.0)
+        };
+        let (a, b) = (
+            orientation_values(&tilted(0.01)),
+            orientation_values(&tilted(-0.01)),
+        );
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 0.04, "{a:?} {b:?}");
+        }
+        for values in [a, b] {
+            let q = nalgebra::Quaternion::new(values[3], values[0], values[1], values[2]);
+            let vector = Vector3::new(values[4], values[5], values[6]);
+            let from_vector = UnitQuaternion::from_scaled_axis(vector);
+            assert!(UnitQuaternion::from_quaternion(q).angle_to(&from_vector) < 1e-12);
+        }
     }
 
     #[test]

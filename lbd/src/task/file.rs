@@ -413,7 +413,10 @@ events = [{ grip = "close", at = "p_h" }, { grip = "open", at = "p_h" }]
 
     #[test]
     fn an_orientation_adds_its_columns_in_one_form() {
-        let quaternion = GOOD.replace("\"position\", \"gripper\"", "\"position\", \"quaternion\", \"gripper\"");
+        let quaternion = GOOD.replace(
+            "\"position\", \"gripper\"",
+            "\"position\", \"quaternion\", \"gripper\"",
+        );
         let task = Task::from_toml(&quaternion).map_err(|_| ()).unwrap();
         assert_eq!(
             task.columns()[..8],
@@ -428,9 +431,15 @@ events = [{ grip = "close", at = "p_h" }, { grip = "open", at = "p_h" }]
                 "right_grip"
             ]
         );
-        let vector = GOOD.replace("\"position\", \"gripper\"", "\"rotation_vector\", \"position\", \"gripper\"");
+        let vector = GOOD.replace(
+            "\"position\", \"gripper\"",
+            "\"rotation_vector\", \"position\", \"gripper\"",
+        );
         let task = Task::from_toml(&vector).map_err(|_| ()).unwrap();
-        assert_eq!(task.orientation_columns(0), ["right_rx", "right_ry", "right_rz"]);
+        assert_eq!(
+            task.orientation_columns(0),
+            ["right_rx", "right_ry", "right_rz"]
+        );
         let both = GOOD.replace(
             "\"position\", \"gripper\"",
             "\"position\", \"quaternion\", \"gripper\", \"rotation_vector\"",
