@@ -21,6 +21,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
 use embody::workstation::{Activity, RobotChoice, Session, SimChoice, SimTime};
+use embody_lbd::Task;
 use embody_robot::SleeperRole;
 
 const FRAMES: usize = 1000;
@@ -79,7 +80,9 @@ fn main() {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         .wgpu()
-        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, demos_dir, model));
+        .build_eframe(move |cc| {
+            Workstation::with_demos_dir(cc, session, Task::default(), demos_dir, model)
+        });
     harness.step();
     harness.get_by_label("fixed").click();
     harness.get_by_label("leave-one-out column").click();
@@ -188,7 +191,9 @@ fn recording_hour() {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         .wgpu()
-        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, demos_dir, model));
+        .build_eframe(move |cc| {
+            Workstation::with_demos_dir(cc, session, Task::default(), demos_dir, model)
+        });
     for _ in 0..10 {
         harness.step();
     }

@@ -16,7 +16,8 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
 use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
-use embody_lbd::{ReadSettings, read_demonstration};
+use embody_lbd::{ReadSettings, Task, read_demonstration, read_demonstration_for};
+use embody_robot::SceneConfig;
 use util::demos::write_demos;
 
 const WINDOW: Vec2 = Vec2::new(1440.0, 900.0);
@@ -24,10 +25,30 @@ const WINDOW: Vec2 = Vec2::new(1440.0, 900.0);
 /// A workstation on the simulator over `dir`'s `demos/` and `model.json`; `None` (skipped, or a
 /// failure under CI) where there is no wgpu adapter.
 fn workstation(test: &str, dir: &Path, camera_fps: f64) -> Option<Harness<'static, Workstation>> {
+    workstation_of_task(test, dir, camera_fps, "grab-and-place")
+}
+
+/// [`workstation`] for the task `assets/tasks/<task>.toml`, on the simulator's scene
+/// `assets/scenes/<task>.toml` where there is one (else the default scene).
+fn workstation_of_task(
+    test: &str,
+    dir: &Path,
+    camera_fps: f64,
+    task: &str,
+) -> Option<Harness<'static, Workstation>> {
     // Says why it skips, and fails under CI=true, as the render tests do.
     drop(embody_render::testing::device(test)?);
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
+    let task = Task::read(&assets.join(format!("tasks/{task}.toml"))).unwrap();
+    let scene_file = assets.join(format!("scenes/{}.toml", task.name()));
+    let scene = if scene_file.exists() {
+        SceneConfig::from_toml_file(&scene_file).unwrap()
+    } else {
+        SceneConfig::default()
+    };
     let session = Session::start(&RobotChoice::Sim(SimChoice {
         camera_fps,
+        scene,
         ..SimChoice::default()
     }))
     .unwrap();
@@ -36,7 +57,7 @@ fn workstation(test: &str, dir: &Path, camera_fps: f64) -> Option<Harness<'stati
     let harness = Harness::builder()
         .with_size(WINDOW)
         .wgpu()
-        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, demos, model));
+        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, task, demos, model));
     Some(harness)
 }
 
@@ -159,6 +180,61 @@ fn record_then_stop_writes_a_demonstration_that_loads_back_and_replays() {
         shows(&harness, "Recorded endpoint x"),
         "the plots show the recording"
     );
+}
+
+#[test]
+fn a_task_files_frames_are_the_panels_rows_and_the_recordings_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(mut harness) = workstation_of_task("gui_task", dir.path(), 0.0, "stack") else {
+        return;
+    };
+    harness.step();
+    harness.step();
+    assert!(shows(&harness, "Task: stack"));
+    for row in ["a (A)", "b (B)", "c (C)"] {
+        assert!(shows(&harness, row), "a point row for {row}");
+    }
+    assert!(!shows(&harness, "p_o (object)"));
+    // B typed (at the panel's default for a new frame), A and C from the simulator's
+    // detections.
+    harness.get_all_by_label("typed").nth(1).unwrap().click();
+    harness.step();
+    harness.step();
+    let typed = [0.65, -0.2, -0.175];
+    harness.get_by_label("Record").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(10),
+        "the recording runs",
+        |h| {
+            h.state()
+                .session()
+                .status()
+                .recording
+                .is_some_and(|r| r.secs > 0.5)
+        },
+    );
+    harness.get_by_label("Stop recording").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(20),
+        "the files are finished",
+        |h| shows(h, "recorded "),
+    );
+    let csv = dir.path().join("demos/demo-001.csv");
+    let task =
+        Task::read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/stack.toml"))
+            .unwrap();
+    let demo = read_demonstration_for(&task, &csv, &ReadSettings::default())
+        .unwrap()
+        .demonstration;
+    assert_eq!(demo.frame_in_base(1), nalgebra::Point3::from(typed));
+    let scene = harness.state().session().robot().link().scene().unwrap();
+    let first = scene.objects[0].centre();
+    assert!((demo.frame_in_base(0) - first).norm() < 1e-9, "{first:?}");
+    // Listed as a demonstration of the stack: loaded, not an error about p_o's columns.
+    assert!(shows(&harness, "demo-001"));
+    assert!(!shows(&harness, "missing column"));
 }
 
 #[test]

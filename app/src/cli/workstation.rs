@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use embody::gui::{self, WorkstationOptions};
 use embody::workstation::{RobotChoice, RosChoice, SimChoice};
+use embody_lbd::Task;
 use embody_robot::SceneConfig;
 use embody_robot::ros::names;
 
@@ -22,6 +23,10 @@ pub struct WorkstationArgs {
     /// The simulator's world, from a TOML scene file (default: the thesis's task).
     #[arg(long, value_name = "FILE", conflicts_with = "ros")]
     scene: Option<PathBuf>,
+    /// The task recorded and trained (assets/tasks/*.toml): its frames are the panel's point
+    /// rows and the recordings' columns [default: the thesis's grab-and-place].
+    #[arg(long, value_name = "FILE")]
+    task: Option<PathBuf>,
     /// Baxter's upstream description to draw: a folder with `baxter.urdf` beside its packages,
     /// or a `baxter_description` package [default: `ROS_PACKAGE_PATH`'s, else ../shared/baxter].
     #[arg(long, value_name = "DIR")]
@@ -72,8 +77,13 @@ fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
             ..SimChoice::default()
         }),
     };
+    let task = match &args.task {
+        Some(path) => Task::read(path)?,
+        None => Task::grab_and_place(),
+    };
     gui::run(&WorkstationOptions {
         robot,
+        task,
         camera: args.camera.clone(),
         baxter_meshes: args.baxter_meshes.clone(),
         xr: args.xr,

@@ -1,8 +1,10 @@
 //! What the operator chose, kept between runs in eframe's storage.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use embody_lbd::{Criterion, KChoice, TrainingSettings};
+use embody_lbd::{Criterion, KChoice, Task, TrainingSettings};
+use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 /// Where a task frame's position comes from.
@@ -32,7 +34,7 @@ impl PointChoice {
     }
 
     /// The typed point, or `None` to let the session take the robot's.
-    pub(super) fn resolve(&self) -> Option<nalgebra::Point3<f64>> {
+    pub(super) fn resolve(&self) -> Option<Point3<f64>> {
         (self.source == PointSource::Typed).then(|| self.typed.into())
     }
 }
@@ -71,8 +73,8 @@ pub(super) struct Choices {
     pub(super) k_max: usize,
     pub(super) fixed_k: usize,
     pub(super) leave_one_out: bool,
-    pub(super) object: PointChoice,
-    pub(super) goal: PointChoice,
+    /// Each task frame's choice by the frame's name; a frame not here takes the robot's.
+    pub(super) frames: BTreeMap<String, PointChoice>,
     pub(super) rate_hz: f64,
     pub(super) adaptive: bool,
     pub(super) camera: Option<String>,
@@ -90,8 +92,7 @@ impl Default for Choices {
             k_max: 10,
             fixed_k: 8,
             leave_one_out: true,
-            object: PointChoice::new([0.65, -0.2, -0.175]),
-            goal: PointChoice::new([0.55, -0.4, -0.2]),
+            frames: BTreeMap::new(),
             rate_hz: 10.0,
             adaptive: true,
             camera: None,
@@ -105,8 +106,30 @@ impl Choices {
     /// The key under which eframe stores them.
     pub(super) const STORAGE_KEY: &str = "embody.choices";
 
-    /// Training settings from these choices.
-    pub(super) fn training_settings(&self) -> TrainingSettings {
+    /// The choice for the frame `name`, made (the robot's, a place on the default scene's
+    /// table typed) when there is none.
+    pub(super) fn frame_mut(&mut self, name: &str) -> &mut PointChoice {
+        self.frames.entry(name.to_owned()).or_insert_with(|| {
+            PointChoice::new(match name {
+                "p_f" => [0.55, -0.4, -0.2],
+                _ => [0.65, -0.2, -0.175],
+            })
+        })
+    }
+
+    /// The typed positions of `task`'s frames, by name: what a request gives the session.
+    pub(super) fn typed_frames(&self, task: &Task) -> Vec<(String, Point3<f64>)> {
+        task.frames()
+            .iter()
+            .filter_map(|f| {
+                let point = self.frames.get(&f.name)?.resolve()?;
+                Some((f.name.clone(), point))
+            })
+            .collect()
+    }
+
+    /// Training settings for `task` from these choices.
+    pub(super) fn training_settings(&self, task: &Task) -> TrainingSettings {
         let k = match self.k_mode {
             KMode::Auto => KChoice::Auto {
                 criterion: self.criterion,
@@ -115,6 +138,7 @@ impl Choices {
             KMode::Fixed => KChoice::Fixed(self.fixed_k.max(1)),
         };
         TrainingSettings {
+            task: task.clone(),
             k,
             leave_one_out: self.leave_one_out,
             ..TrainingSettings::default()

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use embody_lbd::{Demonstration, ReadSettings, read_demonstration};
+use embody_lbd::{Demonstration, ReadSettings, Task, read_demonstration_for};
 
 /// One demonstration file.
 #[derive(Clone, Debug)]
@@ -36,19 +36,21 @@ pub(super) fn hand_curves(demo: &Demonstration, time_of: impl Fn(usize) -> f64) 
     })
 }
 
-/// The demonstrations of one folder, in name order.
+/// The demonstrations of one folder, in name order, each read as a demonstration of the task.
 #[derive(Clone, Debug, Default)]
 pub(super) struct DemoLibrary {
     pub(super) dir: PathBuf,
+    pub(super) task: Task,
     pub(super) entries: Vec<DemoEntry>,
 }
 
 impl DemoLibrary {
     /// Reads every CSV in `dir` (a missing folder is an empty library; it is made on the first
     /// recording).
-    pub(super) fn open(dir: &Path) -> Result<Self, String> {
+    pub(super) fn open(dir: &Path, task: Task) -> Result<Self, String> {
         let mut library = Self {
             dir: dir.to_owned(),
+            task,
             entries: Vec::new(),
         };
         library.refresh()?;
@@ -73,7 +75,7 @@ impl DemoLibrary {
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default();
             let mcap = Some(csv.with_extension("mcap")).filter(|m| m.exists());
-            let loaded = read_demonstration(&csv, &ReadSettings::default())
+            let loaded = read_demonstration_for(&self.task, &csv, &ReadSettings::default())
                 .map(|read| read.demonstration)
                 .map_err(|e| e.to_string());
             let curves = loaded.as_ref().map_or_else(
@@ -141,7 +143,7 @@ impl DemoLibrary {
     /// Copies every CSV (and the recording beside it) of `from` into this folder; a name taken
     /// already is an error and nothing of that file is copied.
     pub(super) fn import(&mut self, from: &Path) -> Result<usize, String> {
-        let source = Self::open(from)?;
+        let source = Self::open(from, self.task.clone())?;
         std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let mut copied = 0;
         let mut taken = Vec::new();
@@ -187,7 +189,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("demo-001.csv"), GOOD).unwrap();
         std::fs::write(dir.path().join("demo-002.csv"), GOOD.replace("0.55", "x")).unwrap();
-        let library = DemoLibrary::open(dir.path()).unwrap();
+        let library = DemoLibrary::open(dir.path(), Task::default()).unwrap();
         assert_eq!(library.entries.len(), 2);
         assert!(library.entries[0].loaded.is_ok());
         let error = library.entries[1].loaded.as_ref().unwrap_err();
@@ -202,7 +204,7 @@ mod tests {
         let other = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("a.csv"), GOOD).unwrap();
         std::fs::write(dir.path().join("a.mcap"), b"not read here").unwrap();
-        let mut library = DemoLibrary::open(dir.path()).unwrap();
+        let mut library = DemoLibrary::open(dir.path(), Task::default()).unwrap();
         library.rename(0, "b").unwrap();
         assert!(dir.path().join("b.mcap").exists() && !dir.path().join("a.csv").exists());
         assert!(library.rename(0, "../escape").is_err());

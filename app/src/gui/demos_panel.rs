@@ -1,6 +1,7 @@
 //! Recording demonstrations and the folder they go to: Record / Stop with the object and box
 //! positions, the list with each file's length or error, rename, delete, import, and the plots.
 
+use embody_lbd::FrameSource;
 use embody_robot::Recording;
 
 use super::choices::{PointChoice, PointSource};
@@ -9,6 +10,7 @@ use crate::workstation::{RecordRequest, SessionError};
 
 impl Workstation {
     pub(super) fn demos_section(&mut self, ui: &mut egui::Ui) {
+        ui.label(format!("Task: {}", self.task.name()));
         ui.horizontal(|ui| {
             let label = ui.label("Folder");
             let mut dir = self.choices.demos_dir.display().to_string();
@@ -107,25 +109,29 @@ impl Workstation {
         }
     }
 
-    /// The object and box positions recording and reproduction take (one choice for both).
+    /// The task frames' positions recording and reproduction take (one choice for both): the
+    /// workstation's task's, the robot's detection (in the detector's order) or box, or typed.
     pub(super) fn task_frames(&mut self, ui: &mut egui::Ui) {
-        point_row(
-            ui,
-            "p_o (object)",
-            &mut self.choices.object,
-            self.world
-                .as_ref()
-                .and_then(|w| w.objects.first())
-                .map(|o| o.centre()),
-        );
-        point_row(
-            ui,
-            "p_f (box)",
-            &mut self.choices.goal,
-            self.world
-                .as_ref()
-                .map(|w| w.container.bottom_center_in_base),
-        );
+        let mut detected = 0;
+        for frame in self.task.frames() {
+            let robot_knows = match frame.source {
+                FrameSource::Detected => {
+                    detected += 1;
+                    let object = self
+                        .world
+                        .as_ref()
+                        .and_then(|w| w.objects.get(detected - 1));
+                    object.map(|o| o.centre())
+                }
+                FrameSource::Typed => self
+                    .world
+                    .as_ref()
+                    .map(|w| w.container.bottom_center_in_base),
+                FrameSource::Column => None,
+            };
+            let label = format!("{} ({})", frame.name, frame.label);
+            point_row(ui, &label, self.choices.frame_mut(&frame.name), robot_knows);
+        }
     }
 
     fn refresh_demos(&mut self) {
@@ -139,8 +145,8 @@ impl Workstation {
             .and_then(|()| {
                 self.library.dir.clone_from(&self.choices.demos_dir);
                 let request = RecordRequest {
-                    object: self.choices.object.resolve(),
-                    goal: self.choices.goal.resolve(),
+                    task: self.task.clone(),
+                    frames: self.choices.typed_frames(&self.task),
                     ..RecordRequest::new(self.library.next_recording())
                 };
                 self.session.start_recording(&request)

@@ -195,7 +195,7 @@ impl Workstation {
             if train.clicked() {
                 let request = TrainRequest {
                     demos,
-                    settings: self.choices.training_settings(),
+                    settings: self.choices.training_settings(&self.task),
                     out: None,
                 };
                 self.notices.learning = self

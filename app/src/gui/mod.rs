@@ -20,7 +20,7 @@ mod teleop_panel;
 use std::sync::Arc;
 use std::time::Duration;
 
-use embody_lbd::Model;
+use embody_lbd::{Model, Task};
 use embody_robot::{CommandLoopConfig, SceneState, TeleopConfig, Workspace};
 
 use crate::workstation::{Activity, Session, SessionError, SessionEvent, SessionStatus};
@@ -52,6 +52,9 @@ pub struct WorkstationOptions {
     pub xr: bool,
     /// A recording to open for replay (`embody replay FILE.mcap`).
     pub replay: Option<std::path::PathBuf>,
+    /// The task the panel records and trains (`--task FILE`); default the thesis's
+    /// grab-and-place. A model carries its own task for reproduction.
+    pub task: Task,
 }
 
 /// Why the window could not open.
@@ -118,6 +121,8 @@ pub struct Workstation {
     /// The headset, when `--xr` opened one.
     headset: Option<HeadsetBridge>,
     choices: Choices,
+    /// The task recorded and trained: its frames are the panel's point rows.
+    task: Task,
     library: DemoLibrary,
     /// The selected demonstration (for its plot and rename).
     selected_demo: Option<usize>,
@@ -166,7 +171,7 @@ impl Workstation {
             options.baxter_meshes.as_deref(),
             session.baxter(),
         );
-        let mut workstation = Self::with_choices(cc, session, choices, drawn);
+        let mut workstation = Self::with_choices(cc, session, choices, options.task.clone(), drawn);
         if options.xr {
             workstation.open_headset();
         }
@@ -203,11 +208,12 @@ impl Workstation {
             .is_some_and(|h| !h.status().headset.exited)
     }
 
-    /// The workstation with default choices but for its folders (as tests need), drawing
-    /// Embody's own primitives.
+    /// The workstation for `task` with default choices but for its folders (as tests need),
+    /// drawing Embody's own primitives.
     pub fn with_demos_dir(
         cc: &eframe::CreationContext<'_>,
         session: Session,
+        task: Task,
         demos_dir: std::path::PathBuf,
         model_file: std::path::PathBuf,
     ) -> Self {
@@ -217,17 +223,18 @@ impl Workstation {
             ..Choices::default()
         };
         let drawn = (session.baxter().clone(), "Embody's primitives".to_owned());
-        Self::with_choices(cc, session, choices, drawn)
+        Self::with_choices(cc, session, choices, task, drawn)
     }
 
     fn with_choices(
         cc: &eframe::CreationContext<'_>,
         session: Session,
         choices: Choices,
+        task: Task,
         (drawn, drawn_from): (embody_robot::Baxter, String),
     ) -> Self {
         let mut notices = Notices::default();
-        let library = DemoLibrary::open(&choices.demos_dir).unwrap_or_else(|e| {
+        let library = DemoLibrary::open(&choices.demos_dir, task.clone()).unwrap_or_else(|e| {
             notices.demos = Some(Err(e));
             DemoLibrary::default()
         });
@@ -245,6 +252,7 @@ impl Workstation {
         Self {
             headset: None,
             choices,
+            task,
             library,
             selected_demo: None,
             rename_to: String::new(),

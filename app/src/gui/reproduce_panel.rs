@@ -130,8 +130,7 @@ impl Workstation {
     fn reproduce_request(&self) -> Option<ReproduceRequest> {
         let model = self.model.clone()?;
         Some(ReproduceRequest {
-            object: self.choices.object.resolve(),
-            goal: self.choices.goal.resolve(),
+            frames: self.choices.typed_frames(&model.task),
             rate_hz: self.choices.rate_hz,
             adaptive: self.choices.adaptive,
             ..ReproduceRequest::new(model)
