@@ -62,7 +62,8 @@ mod training;
 
 pub use align::{
     Alignment, AlignmentError, AlignmentMethod, AlignmentWarning, Band, DTW_MAX_PATH_CELLS,
-    GripperEvents, Series, align, dtw_cost, dtw_path, dtw_path_cells, median_length_reference,
+    GripperChange, GripperEvents, Series, align, dtw_cost, dtw_path, dtw_path_cells,
+    median_length_reference,
 };
 pub use atomic_file::write_atomically;
 pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};

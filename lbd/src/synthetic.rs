@@ -234,10 +234,13 @@ mod tests {
         let samples: usize = demos.iter().map(Demonstration::len).sum();
         assert!((10_500..12_500).contains(&samples), "{samples} samples");
         for d in &demos {
-            let events = GripperEvents::find(d).unwrap();
+            let events: Vec<usize> = GripperEvents::find(d).samples_of(0).collect();
+            let [close, open] = events[..] else {
+                panic!("{events:?}: one grasp and one release")
+            };
             // The hand is on the object when the gripper closes and over the box when it opens.
-            assert!((d.hand_in_base(events.close) - d.object_in_base()).norm() < 0.01);
-            assert!((d.hand_in_base(events.open) - d.box_in_base()).norm() < 0.01);
+            assert!((d.hand_in_base(close) - d.object_in_base()).norm() < 0.01);
+            assert!((d.hand_in_base(open) - d.box_in_base()).norm() < 0.01);
             assert!((d.hand_in_base(d.len() - 1) - d.box_in_base()).norm() < 0.01);
         }
     }

@@ -4,14 +4,14 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DMatrix, Point3};
 
-use crate::align::{Alignment, AlignmentError, AlignmentMethod, align};
+use crate::align::{Alignment, AlignmentError, AlignmentMethod, GripperEvents, align};
 use crate::criteria::{Criterion, Sweep, sweep_k_reporting};
 use crate::dataset::{Dataset, DatasetLayout};
 use crate::demonstration::Demonstration;
 use crate::em::{EmSettings, fit_gmm_from, fit_gmm_mixture};
 use crate::gmm::{Gmm, GmmError};
 use crate::gmr::GmrCovariance;
-use crate::gripper::{Grip, GripperEvent};
+use crate::gripper::GripperEvent;
 use crate::model::{KSelection, Model, Provenance};
 use crate::parallel::{cores, map_jobs};
 use crate::pca::{PcaError, PcaSettings, Reduction, SpatialPca};
@@ -355,7 +355,10 @@ fn learn_gripper(
         let mut relations = vec![Vec::with_capacity(demos.len()); frames.len()];
         let mut shares = vec![0.0; frames.len()];
         for demo in demos {
-            let samples = event_samples(demo, a, frames.len());
+            let samples: Vec<usize> = GripperEvents::find(demo)
+                .samples_of(a)
+                .take(frames.len())
+                .collect();
             if samples.len() < frames.len() {
                 return Err(TrainingError::MissingGripperEvents {
                     demonstration: demo.name().to_owned(),
@@ -384,27 +387,6 @@ fn learn_gripper(
     // Each arm's own events keep their order: within every demonstration they come in turn.
     times.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
     Ok((events, times.into_iter().map(|(_, a)| a).collect()))
-}
-
-/// The samples where arm `arm`'s gripper in `demo` changes state, up to `count` of them; none
-/// when it starts closed (the first event is a grasp).
-fn event_samples(demo: &Demonstration, arm: usize, count: usize) -> Vec<usize> {
-    let state = |i| Grip::from_value(demo.arm_grip(arm, i));
-    let mut samples = Vec::with_capacity(count);
-    if demo.is_empty() || state(0) == Grip::Closed {
-        return samples;
-    }
-    let mut current = Grip::Open;
-    for i in 1..demo.len() {
-        if samples.len() == count {
-            break;
-        }
-        if state(i) != current {
-            current = state(i);
-            samples.push(i);
-        }
-    }
-    samples
 }
 
 /// For every K of the sweep: the mean distance (metres) between a held-out demonstration's hand

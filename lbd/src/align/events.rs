@@ -1,38 +1,79 @@
-//! Alignment by gripper events: a demonstration splits where the gripper closes and where it opens
-//! again, and each of the three segments is resampled to a common length.
+//! Alignment by gripper events: a demonstration splits at every gripper event of every arm, in
+//! the order they happen, and each segment between two events is resampled to the reference's.
 
 use nalgebra::DMatrix;
 
 use crate::demonstration::Demonstration;
+use crate::gripper::Grip;
 
-/// A gripper value at or above this is closed.
-const CLOSED: f64 = 0.5;
-
-/// Sample indices where the gripper first closes and then opens again.
+/// A gripper changing state in a demonstration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GripperChange {
+    /// The arm (its index in the task's order).
+    pub arm: usize,
+    /// The first sample in the new state.
+    pub sample: usize,
+    /// The new state.
+    pub grip: Grip,
+}
+
+/// Every gripper event of a demonstration, of every arm that starts open, in the order they
+/// happen (by sample, then by arm). An arm that starts closed has none: its first change would be
+/// a release with no grasp before it.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GripperEvents {
-    /// First sample with the gripper closed.
-    pub close: usize,
-    /// First sample after `close` with the gripper open again.
-    pub open: usize,
+    /// The changes, in order.
+    pub changes: Vec<GripperChange>,
 }
 
 impl GripperEvents {
-    /// Finds the grasp and the release, or `None` when the demonstration lacks either (or starts
-    /// closed, so the grasp has no approach segment).
-    pub fn find(demo: &Demonstration) -> Option<Self> {
-        let closed = |i: usize| demo.grip(i) >= CLOSED;
-        let close = (1..demo.len()).find(|&i| closed(i) && !closed(i - 1))?;
-        if (0..close).any(closed) {
-            return None;
+    /// Every change of every arm that starts open.
+    pub fn find(demo: &Demonstration) -> Self {
+        let mut changes = Vec::new();
+        for arm in 0..demo.arm_count() {
+            let state = |i| Grip::from_value(demo.arm_grip(arm, i));
+            if demo.is_empty() || state(0) == Grip::Closed {
+                continue;
+            }
+            let mut current = Grip::Open;
+            for sample in 1..demo.len() {
+                let grip = state(sample);
+                if grip != current {
+                    current = grip;
+                    changes.push(GripperChange { arm, sample, grip });
+                }
+            }
         }
-        let open = (close + 1..demo.len()).find(|&i| !closed(i))?;
-        Some(Self { close, open })
+        changes.sort_by_key(|c| (c.sample, c.arm));
+        Self { changes }
     }
 
-    /// The lengths of the approach, carry and retreat segments of a demonstration of `len` samples.
-    pub fn segment_lengths(&self, len: usize) -> [usize; 3] {
-        [self.close, self.open - self.close, len - self.open]
+    /// The samples where arm `arm`'s gripper changes, in order.
+    pub fn samples_of(&self, arm: usize) -> impl Iterator<Item = usize> + '_ {
+        self.changes
+            .iter()
+            .filter(move |c| c.arm == arm)
+            .map(|c| c.sample)
+    }
+
+    /// Each change's arm and new state, in order: what two demonstrations aligned by their events
+    /// must share.
+    pub fn sequence(&self) -> Vec<(usize, Grip)> {
+        self.changes.iter().map(|c| (c.arm, c.grip)).collect()
+    }
+
+    /// The lengths of the segments before, between and after the events of a demonstration of
+    /// `len` samples: one more than the events (two at one sample bound an empty segment).
+    pub fn segment_lengths(&self, len: usize) -> Vec<usize> {
+        let bounds = self.bounds(len);
+        bounds.windows(2).map(|w| w[1] - w[0]).collect()
+    }
+
+    fn bounds(&self, len: usize) -> Vec<usize> {
+        std::iter::once(0)
+            .chain(self.changes.iter().map(|c| c.sample))
+            .chain([len])
+            .collect()
     }
 }
 
@@ -61,16 +102,17 @@ fn segment_positions(start: usize, end: usize, len: usize, out: &mut Vec<f64>) {
     }
 }
 
-/// The values of `demo` with its three segments resampled to `lengths`.
+/// The values of `demo` with its segments between `events` resampled to `lengths` (one per
+/// segment, as [`GripperEvents::segment_lengths`] gives them).
 pub(crate) fn resample_segments(
     demo: &Demonstration,
-    events: GripperEvents,
-    lengths: [usize; 3],
+    events: &GripperEvents,
+    lengths: &[usize],
 ) -> DMatrix<f64> {
-    let bounds = [0, events.close, events.open, demo.len()];
+    let bounds = events.bounds(demo.len());
     let mut positions = Vec::with_capacity(lengths.iter().sum());
-    for (s, &len) in lengths.iter().enumerate() {
-        segment_positions(bounds[s], bounds[s + 1], len, &mut positions);
+    for (bound, &len) in bounds.windows(2).zip(lengths) {
+        segment_positions(bound[0], bound[1], len, &mut positions);
     }
     resample_rows(demo.values(), &positions)
 }
@@ -80,31 +122,47 @@ mod tests {
     use super::*;
     use crate::demonstration::tests::line_demo;
 
-    #[test]
-    fn finds_grasp_and_release() {
+    /// `line_demo` of 10 samples (closed from sample 5 on) opened again from `open`.
+    fn opened_at(open: usize) -> Demonstration {
         let demo = line_demo("a", 10);
         let mut values = demo.values().clone();
-        values[(8, 3)] = 0.0;
-        let demo = demo.with_samples(demo.time().to_vec(), values).unwrap();
-        let events = GripperEvents::find(&demo).unwrap();
-        assert_eq!(events, GripperEvents { close: 5, open: 8 });
-        assert_eq!(events.segment_lengths(demo.len()), [5, 3, 2]);
+        for i in open..10 {
+            values[(i, 3)] = 0.0;
+        }
+        demo.with_samples(demo.time().to_vec(), values).unwrap()
     }
 
     #[test]
-    fn a_demo_that_never_opens_has_no_events() {
-        assert_eq!(GripperEvents::find(&line_demo("a", 10)), None);
+    fn finds_grasp_and_release() {
+        let events = GripperEvents::find(&opened_at(8));
+        let change = |sample, grip| GripperChange {
+            arm: 0,
+            sample,
+            grip,
+        };
+        assert_eq!(
+            events.changes,
+            [change(5, Grip::Closed), change(8, Grip::Open)]
+        );
+        assert_eq!(events.segment_lengths(10), [5, 3, 2]);
+        assert_eq!(events.samples_of(0).collect::<Vec<_>>(), [5, 8]);
+    }
+
+    #[test]
+    fn an_arm_that_starts_closed_has_no_events() {
+        let demo = line_demo("a", 10);
+        let mut values = demo.values().clone();
+        values[(0, 3)] = 1.0;
+        let demo = demo.with_samples(demo.time().to_vec(), values).unwrap();
+        assert_eq!(GripperEvents::find(&demo).changes, []);
+        assert_eq!(GripperEvents::find(&line_demo("a", 10)).changes.len(), 1);
     }
 
     #[test]
     fn segments_keep_their_end_samples() {
-        let demo = line_demo("a", 10);
-        let mut values = demo.values().clone();
-        values[(8, 3)] = 0.0;
-        values[(9, 3)] = 0.0;
-        let demo = demo.with_samples(demo.time().to_vec(), values).unwrap();
-        let events = GripperEvents::find(&demo).unwrap();
-        let out = resample_segments(&demo, events, [9, 5, 3]);
+        let demo = opened_at(8);
+        let events = GripperEvents::find(&demo);
+        let out = resample_segments(&demo, &events, &[9, 5, 3]);
         assert_eq!(out.nrows(), 17);
         // Each segment starts and ends on the original samples, so the gripper steps exactly once
         // each way and x keeps its range.

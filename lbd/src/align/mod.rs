@@ -5,7 +5,7 @@ mod dtw;
 mod events;
 
 pub use dtw::{Band, Series, dtw_cost, dtw_path, dtw_path_cells};
-pub use events::GripperEvents;
+pub use events::{GripperChange, GripperEvents};
 
 use std::fmt;
 
@@ -13,6 +13,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::demonstration::{Demonstration, DemonstrationError};
+use crate::gripper::Grip;
 
 /// How demonstrations are brought onto a common time axis.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,8 +25,9 @@ pub enum AlignmentMethod {
         /// Sakoe-Chiba band as a fraction of the longer series; `None` for no band.
         band: Band,
     },
-    /// Split at the gripper's close and open events; each segment is resampled to the reference's
-    /// segment length.
+    /// Split at every gripper event of every arm (each close and open, in the order they
+    /// happen); each segment is resampled to the reference's segment length. Every demonstration
+    /// has the reference's events in the reference's order.
     GripperEvents,
 }
 
@@ -108,9 +110,22 @@ pub enum AlignmentError {
         /// The first demonstration's.
         first: usize,
     },
-    /// Event alignment needs a grasp and a release in every demonstration.
-    #[error("demonstration `{0}` has no close-then-open gripper events")]
+    /// Event alignment needs a gripper event in every demonstration.
+    #[error("demonstration `{0}` has no gripper events (each arm starts open, then closes)")]
     NoGripperEvents(String),
+    /// A demonstration's gripper events are not the reference's, in its order.
+    #[error(
+        "demonstration `{name}` has the gripper events {found}, the reference {expected}: \
+         alignment by events pairs them in order"
+    )]
+    EventsDiffer {
+        /// The demonstration.
+        name: String,
+        /// Its events.
+        found: String,
+        /// The reference's.
+        expected: String,
+    },
     /// DTW in the band asked for would keep more than [`DTW_MAX_PATH_CELLS`] steps.
     #[error(
         "demonstration `{name}` ({samples} samples) against the reference ({reference_samples} \
@@ -210,7 +225,9 @@ fn align_within(
     let plan = match method {
         AlignmentMethod::Dtw { band } => Plan::Dtw(band),
         AlignmentMethod::GripperEvents => {
-            Plan::Events(events_of(reference_demo)?.segment_lengths(reference_demo.len()))
+            let events = events_of(reference_demo)?;
+            let lengths = events.segment_lengths(reference_demo.len());
+            Plan::Events(events, lengths)
         }
     };
     // Each demonstration aligns onto the reference alone: on every core, results in order.
@@ -221,9 +238,9 @@ fn align_within(
             return Ok((demo.clone(), 0.0, None));
         }
         let mut warning = None;
-        let (values, path_cost) = match plan {
+        let (values, path_cost) = match &plan {
             Plan::Dtw(band) => {
-                let (band, band_warning) = dtw_band(demo, reference_demo.len(), band, max_cells)?;
+                let (band, band_warning) = dtw_band(demo, reference_demo.len(), *band, max_cells)?;
                 warning = band_warning;
                 let (cost, path) = dtw_path(
                     Series::new(&features.of(demo), features.dim()),
@@ -233,10 +250,17 @@ fn align_within(
                 let values = mean_onto_reference(demo.values(), &path, reference_demo.len());
                 (values, Some(cost))
             }
-            Plan::Events(lengths) => (
-                events::resample_segments(demo, events_of(demo)?, lengths),
-                None,
-            ),
+            Plan::Events(expected, lengths) => {
+                let events = events_of(demo)?;
+                if events.sequence() != expected.sequence() {
+                    return Err(AlignmentError::EventsDiffer {
+                        name: demo.name().to_owned(),
+                        found: describe(&events),
+                        expected: describe(expected),
+                    });
+                }
+                (events::resample_segments(demo, &events, lengths), None)
+            }
         };
         let demo = demo
             .with_samples(reference_demo.time().to_vec(), values)
@@ -309,15 +333,34 @@ fn dtw_band(
 }
 
 /// What [`align`] does to each demonstration.
-#[derive(Clone, Copy)]
 enum Plan {
     Dtw(Band),
-    /// Resample to the reference's segment lengths.
-    Events([usize; 3]),
+    /// Resample to the reference's segment lengths, between the reference's events.
+    Events(GripperEvents, Vec<usize>),
 }
 
 fn events_of(demo: &Demonstration) -> Result<GripperEvents, AlignmentError> {
-    GripperEvents::find(demo).ok_or_else(|| AlignmentError::NoGripperEvents(demo.name().to_owned()))
+    let events = GripperEvents::find(demo);
+    if events.changes.is_empty() {
+        return Err(AlignmentError::NoGripperEvents(demo.name().to_owned()));
+    }
+    Ok(events)
+}
+
+/// `events` for a message: `(arm 0 close, arm 0 open)`.
+fn describe(events: &GripperEvents) -> String {
+    let names: Vec<String> = events
+        .changes
+        .iter()
+        .map(|c| {
+            let action = match c.grip {
+                Grip::Closed => "close",
+                Grip::Open => "open",
+            };
+            format!("arm {} {action}", c.arm)
+        })
+        .collect();
+    format!("({})", names.join(", "))
 }
 
 /// For each reference sample, the mean of the demonstration samples the path pairs with it.
@@ -449,11 +492,67 @@ mod tests {
                 assert_eq!(d.len(), 120);
                 assert_eq!(d.time(), demos[1].time());
                 // The grasp lands where the reference's is, within a sample or two.
-                let events = GripperEvents::find(d).unwrap();
-                assert!(events.close.abs_diff(40) <= 2, "{method:?}: {events:?}");
-                assert!(events.open.abs_diff(80) <= 2, "{method:?}: {events:?}");
+                let events: Vec<usize> = GripperEvents::find(d).samples_of(0).collect();
+                assert!(events[0].abs_diff(40) <= 2, "{method:?}: {events:?}");
+                assert!(events[1].abs_diff(80) <= 2, "{method:?}: {events:?}");
             }
         }
+    }
+
+    #[test]
+    fn events_of_both_arms_land_on_the_references() {
+        use crate::synthetic_task::SyntheticTask;
+        use crate::task::Task;
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/handover.toml");
+        let synthetic = SyntheticTask {
+            demonstrations: 3,
+            sample_rate_hz: 20.0,
+            ..SyntheticTask::handover(Task::read(&path).unwrap())
+        };
+        let demos = synthetic.generate().unwrap();
+        let alignment = align(&demos, AlignmentMethod::GripperEvents, None).unwrap();
+        let reference = GripperEvents::find(&demos[alignment.reference]);
+        // Right closes, left closes, right opens, left opens: four segments' ends, both arms.
+        assert_eq!(
+            reference.sequence(),
+            [
+                (0, Grip::Closed),
+                (1, Grip::Closed),
+                (0, Grip::Open),
+                (1, Grip::Open)
+            ]
+        );
+        for d in &alignment.demonstrations {
+            let events = GripperEvents::find(d);
+            assert_eq!(events.sequence(), reference.sequence());
+            for (e, r) in events.changes.iter().zip(&reference.changes) {
+                assert!(e.sample.abs_diff(r.sample) <= 1, "{events:?} {reference:?}");
+            }
+        }
+        // A demonstration whose left hand never acts does not pair with the others.
+        let mut values = demos[0].values().clone();
+        let left_grip = demos[0]
+            .columns()
+            .iter()
+            .position(|c| c == "left_grip")
+            .unwrap();
+        values.column_mut(left_grip).fill(0.0);
+        let idle = demos[0]
+            .with_samples(demos[0].time().to_vec(), values)
+            .unwrap();
+        let e = align(
+            &[idle, demos[1].clone()],
+            AlignmentMethod::GripperEvents,
+            Some(1),
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "demonstration `1` has the gripper events (arm 0 close, arm 0 open), the reference \
+             (arm 0 close, arm 1 close, arm 0 open, arm 1 open): alignment by events pairs them \
+             in order"
+        );
     }
 
     #[test]
@@ -467,8 +566,8 @@ mod tests {
         };
         assert_eq!(name, "c");
         assert!(dtw_path_cells(150, 120, Some(*band)) <= 12_000);
-        let events = GripperEvents::find(&alignment.demonstrations[2]).unwrap();
-        assert!(events.close.abs_diff(40) <= 2, "{events:?}");
+        let events = GripperEvents::find(&alignment.demonstrations[2]);
+        assert!(events.changes[0].sample.abs_diff(40) <= 2, "{events:?}");
 
         let wide = AlignmentMethod::Dtw { band: Some(0.5) };
         assert!(matches!(

@@ -16,7 +16,7 @@ use super::args::ReadOptions;
 pub enum MethodArg {
     /// Dynamic time warping on hand position and gripper.
     Dtw,
-    /// Segmentation at the gripper's close and open events.
+    /// Segmentation at every gripper event (each close and open, every arm, in order).
     Events,
 }
 
