@@ -232,7 +232,7 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
                 ..RecordRequest::new(demos_dir.join(format!("demo{demo}.mcap")))
             };
             let style = HumanStyle::draw(&mut rng);
-            let actions = operator_actions(&style, &mut rng, &plan, &objects, &frames);
+            let actions = operator_actions(&style, &mut rng, &task, &plan, &objects, &frames);
             let recording = record_performed(&session, &request, &style, actions)?;
             let scene = session.robot().link().scene();
             let done = scene
@@ -375,25 +375,27 @@ fn frame_objects(
         .collect()
 }
 
-/// The arms the scripted operator moves for `plan`, checking that it can: placements of the
-/// right hand, each handover from the right hand to the left followed by the left's placement
-/// of the same object into the box.
+/// The arms the scripted operator moves for `plan`, checking that it can: placements by either
+/// hand, each handover from the right hand to the left followed by the left's placement of the
+/// same object into the box.
 fn operator_sides(task: &Task, plan: &[Placement]) -> Result<Vec<Side>, DemoError> {
     let side = |arm: usize| arm_side(task.arms()[arm].name);
     let mut placements = plan.iter();
     while let Some(p) = placements.next() {
-        let fits = side(p.arm) == Side::Right
-            && match p.destination {
-                Destination::Hand(_) => placements.next().is_some_and(|then| {
-                    side(then.arm) == Side::Left
-                        && then.object == p.object
-                        && then.destination == Destination::Box
-                }),
-                Destination::Box | Destination::OnObject(_) => true,
-            };
+        let fits = match p.destination {
+            Destination::Hand(_) => {
+                side(p.arm) == Side::Right
+                    && placements.next().is_some_and(|then| {
+                        side(then.arm) == Side::Left
+                            && then.object == p.object
+                            && then.destination == Destination::Box
+                    })
+            }
+            Destination::Box | Destination::OnObject(_) => true,
+        };
         if !fits {
             return Err(DemoError::Scene(format!(
-                "the task `{}`: the scripted operator places with the right hand, or hands over \
+                "the task `{}`: the scripted operator places with either hand, or hands over \
                  from the right to the left and the left puts it in the box",
                 task.name()
             )));
@@ -461,10 +463,12 @@ fn put_objects_down(
 fn operator_actions(
     style: &HumanStyle,
     rng: &mut impl Rng,
+    task: &Task,
     plan: &[Placement],
     objects: &[FrameObject],
     frames: &[Point3<f64>],
 ) -> HandActions {
+    let arms = task.arms();
     // Where each frame's object stands now, as the placements move them.
     let mut centres = frames.to_vec();
     let height = |i: usize| match objects.get(i) {
@@ -483,19 +487,16 @@ fn operator_actions(
         ) else {
             continue;
         };
+        let hand = actions.of_mut(arm_side(arms[p.arm].name));
         match p.destination {
-            Destination::Box => actions
-                .right
-                .extend(style.grab_and_place(rng, object, onto).actions()),
+            Destination::Box => hand.extend(style.grab_and_place(rng, object, onto).actions()),
             Destination::OnObject(under) => {
                 let top = onto + Vector3::z() * (height(under) / 2.0);
                 let carried = height(p.object);
                 if let Some(c) = centres.get_mut(p.object) {
                     *c = top + Vector3::z() * (carried / 2.0);
                 }
-                actions
-                    .right
-                    .extend(style.place_onto(rng, object, carried, top).actions());
+                hand.extend(style.place_onto(rng, object, carried, top).actions());
             }
             Destination::Hand(_) => {
                 let Some(&box_bottom) =
