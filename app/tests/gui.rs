@@ -87,6 +87,31 @@ fn shows(harness: &Harness<'_, Workstation>, text: &str) -> bool {
     harness.query_all_by_label_contains(text).next().is_some()
 }
 
+/// Records through the panel's Record and Stop recording for `secs` of the session's clock,
+/// until the files are finished.
+fn record_for(harness: &mut Harness<'_, Workstation>, secs: f64) {
+    harness.get_by_label("Record").click();
+    step_until(
+        harness,
+        Duration::from_secs(10),
+        "the recording runs",
+        |h| {
+            h.state()
+                .session()
+                .status()
+                .recording
+                .is_some_and(|r| r.secs > secs)
+        },
+    );
+    harness.get_by_label("Stop recording").click();
+    step_until(
+        harness,
+        Duration::from_secs(20),
+        "the files are finished",
+        |h| shows(h, "recorded "),
+    );
+}
+
 /// Trains on the six test demonstrations with a fixed K and no leave-one-out (quick in a debug
 /// build), through the panel's own controls.
 fn train(harness: &mut Harness<'_, Workstation>) {
@@ -111,26 +136,7 @@ fn record_then_stop_writes_a_demonstration_that_loads_back_and_replays() {
     // The teleop section grows under the click: let the layout settle before the next one.
     harness.step();
     harness.step();
-    harness.get_by_label("Record").click();
-    step_until(
-        &mut harness,
-        Duration::from_secs(10),
-        "the recording runs",
-        |h| {
-            h.state()
-                .session()
-                .status()
-                .recording
-                .is_some_and(|r| r.secs > 1.0)
-        },
-    );
-    harness.get_by_label("Stop recording").click();
-    step_until(
-        &mut harness,
-        Duration::from_secs(20),
-        "the files are finished",
-        |h| shows(h, "recorded "),
-    );
+    record_for(&mut harness, 1.0);
     assert!(
         shows(&harness, "demo-001"),
         "the new demonstration is listed"
@@ -201,26 +207,7 @@ fn a_task_files_frames_are_the_panels_rows_and_the_recordings_columns() {
     harness.step();
     harness.step();
     let typed = [0.65, -0.2, -0.175];
-    harness.get_by_label("Record").click();
-    step_until(
-        &mut harness,
-        Duration::from_secs(10),
-        "the recording runs",
-        |h| {
-            h.state()
-                .session()
-                .status()
-                .recording
-                .is_some_and(|r| r.secs > 0.5)
-        },
-    );
-    harness.get_by_label("Stop recording").click();
-    step_until(
-        &mut harness,
-        Duration::from_secs(20),
-        "the files are finished",
-        |h| shows(h, "recorded "),
-    );
+    record_for(&mut harness, 0.5);
     let csv = dir.path().join("demos/demo-001.csv");
     let task =
         Task::read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/stack.toml"))

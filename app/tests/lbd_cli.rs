@@ -307,3 +307,67 @@ fn a_task_file_names_the_frames_to_train_and_reproduce() {
     let output = reproduce(&wrong);
     assert!(String::from_utf8_lossy(&output.stderr).contains("was trained for the task `stack`"));
 }
+
+#[test]
+fn an_oriented_task_writes_the_orientation_in_the_trajectory() {
+    let dir = tempfile::tempdir().unwrap();
+    let file =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/grab-and-place-oriented.toml");
+    let synthetic = embody_lbd::SyntheticTask {
+        task: embody_lbd::Task::read(&file).unwrap(),
+        demonstrations: 4,
+        sample_rate_hz: 10.0,
+        event_yaws_rad: vec![0.6, -0.4],
+        ..embody_lbd::SyntheticSettings::default().task()
+    };
+    let demos = dir.path().join("demos");
+    embody_lbd::write_demonstration_folder(&demos, &synthetic.generate().unwrap()).unwrap();
+    let model = dir.path().join("oriented.json");
+    let trained = embody(&[
+        "lbd",
+        "train",
+        path(&demos),
+        "--task",
+        path(&file),
+        "--k",
+        "6",
+        "--no-loo",
+        "--out",
+        path(&model),
+    ]);
+    assert!(
+        trained.status.success(),
+        "{}",
+        String::from_utf8_lossy(&trained.stderr)
+    );
+    let trajectory = dir.path().join("t.csv");
+    embody(&[
+        "lbd",
+        "reproduce",
+        path(&model),
+        "--p-o",
+        "0.65,-0.2,-0.175",
+        "--p-f",
+        "0.55,-0.4,-0.2",
+        "--out",
+        path(&trajectory),
+    ]);
+    let text = std::fs::read_to_string(&trajectory).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(header[header.len() - 4..], ["qx", "qy", "qz", "qw"]);
+    // The last command: the hand turned -0.4 rad about the vertical from pointing down, as at
+    // every demonstrated release.
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let q = &last[last.len() - 4..];
+    let rotation = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        q[3], q[0], q[1], q[2],
+    ));
+    let turn = (rotation * embody_lbd::grasp_reference().inverse()).scaled_axis();
+    assert!((turn.z + 0.4).abs() < 0.01, "{turn:?}");
+}

@@ -13,8 +13,8 @@ mod util;
 use util::demos::{write_demos, write_demos_turning};
 
 use embody::workstation::{
-    Activity, Ending, Evidence, RecordRequest, ReproduceRequest, RobotChoice, Session,
-    SessionEvent, SimChoice, TrainRequest,
+    Activity, Ending, Evidence, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice,
+    Session, SessionEvent, SimChoice, TrainRequest,
 };
 use embody_lbd::{
     Demonstration, KChoice, ReadSettings, Task, Training, TrainingSettings, read_demonstration,
@@ -70,6 +70,30 @@ fn train(session: &Session, task: &Task, demos: Vec<Demonstration>, out: &Path) 
     })
 }
 
+/// Where the sim's right endpoint is now.
+fn right_hand(session: &Session) -> embody_robot::Pose {
+    session
+        .robot()
+        .link()
+        .latest_state()
+        .unwrap()
+        .right
+        .endpoint_in_base
+}
+
+/// `training`'s model reproduced to its end (90 s at most), the frames from the robot.
+fn reproduce(session: &Session, training: &Training) -> ReproductionResult {
+    let request = ReproduceRequest {
+        timeout: Duration::from_secs(90),
+        ..ReproduceRequest::new(Arc::new(training.model.clone()))
+    };
+    session.reproduce(request).unwrap();
+    wait_for(session, Duration::from_secs(120), |event| match event {
+        SessionEvent::Reproduced(result) => Some(result.unwrap()),
+        _ => None,
+    })
+}
+
 #[test]
 fn a_recording_loads_back_as_a_demonstration_of_the_scene() {
     let session = sim_session();
@@ -106,13 +130,7 @@ fn a_recording_loads_back_as_a_demonstration_of_the_scene() {
         read_demonstration_for(&oriented_task(), &recording.csv, &ReadSettings::default())
             .unwrap()
             .demonstration;
-    let at_rest = session
-        .robot()
-        .link()
-        .latest_state()
-        .unwrap()
-        .right
-        .endpoint_in_base;
+    let at_rest = right_hand(&session);
     let recorded = oriented.arm_orientation(0, oriented.len() - 1).unwrap();
     assert!(
         recorded.angle_to(&at_rest.rotation) < 1e-6,
@@ -153,15 +171,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
     );
 
     // The object and the box from the robot: the sim's detections and its container.
-    let request = ReproduceRequest {
-        timeout: Duration::from_secs(90),
-        ..ReproduceRequest::new(Arc::new(training.model.clone()))
-    };
-    session.reproduce(request).unwrap();
-    let result = wait_for(&session, Duration::from_secs(120), |event| match event {
-        SessionEvent::Reproduced(result) => Some(result.unwrap()),
-        _ => None,
-    });
+    let result = reproduce(&session, &training);
     assert_eq!(result.ending, Ending::Finished, "{:?}", result.arms);
     let task = &result.task;
     assert_eq!(
@@ -201,25 +211,11 @@ fn a_task_with_the_orientation_turns_the_wrist_as_demonstrated() {
         &dir.path().join("model.json"),
     );
     assert!(training.model.layout.arm_orientation(0).is_some());
-    let request = ReproduceRequest {
-        timeout: Duration::from_secs(90),
-        ..ReproduceRequest::new(Arc::new(training.model.clone()))
-    };
-    session.reproduce(request).unwrap();
-    let result = wait_for(&session, Duration::from_secs(120), |event| match event {
-        SessionEvent::Reproduced(result) => Some(result.unwrap()),
-        _ => None,
-    });
+    let result = reproduce(&session, &training);
     assert!(result.succeeded(), "{:?}", result.task);
     // The hand ends over the box turned as the demonstrations had it, where the default task
     // points it straight down.
-    let hand = session
-        .robot()
-        .link()
-        .latest_state()
-        .unwrap()
-        .right
-        .endpoint_in_base;
+    let hand = right_hand(&session);
     let yaw = (hand.rotation * gripper_pointing_down(0.0).inverse()).scaled_axis();
     eprintln!("the hand ended turned by {yaw:?} rad from pointing down");
     assert!(
@@ -276,19 +272,10 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     });
     assert_eq!(result.ending, Ending::Stopped);
     // Held: the arm comes to rest where it is and stays there.
-    let right_hand = || {
-        session
-            .robot()
-            .link()
-            .latest_state()
-            .unwrap()
-            .right
-            .endpoint_in_base
-    };
     std::thread::sleep(Duration::from_millis(1000));
-    let before = right_hand();
+    let before = right_hand(&session);
     std::thread::sleep(Duration::from_millis(500));
-    let after = right_hand();
+    let after = right_hand(&session);
     let drift = (after.translation.vector - before.translation.vector).norm();
     assert!(drift < 1e-3, "the arm moved {drift} m after the stop");
 }

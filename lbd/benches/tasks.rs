@@ -54,6 +54,12 @@ fn cases() -> Vec<Case> {
     };
     let (handover_starts, handover_frames) =
         handover.random_setup(&mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+    // The same set with the wrist turned at the grasp and the release, its orientation recorded.
+    let oriented = SyntheticTask {
+        task: read("grab-and-place-oriented.toml"),
+        event_yaws_rad: vec![0.6, -0.4],
+        ..grab.task()
+    };
     let panic = |e: &dyn std::fmt::Display| -> ! { panic!("{e}") };
     vec![
         Case {
@@ -61,6 +67,13 @@ fn cases() -> Vec<Case> {
             demos: grab.demonstrations().unwrap_or_else(|e| panic(&e)),
             // K = 6, as the other lbd benches; the stack's K = 16, as its test.
             settings: settings(read("grab-and-place.toml"), 6),
+            starts: vec![setup.start],
+            frames: vec![setup.object, setup.goal],
+        },
+        Case {
+            name: "grab-and-place-oriented",
+            demos: oriented.generate().unwrap_or_else(|e| panic(&e)),
+            settings: settings(oriented.task.clone(), 6),
             starts: vec![setup.start],
             frames: vec![setup.object, setup.goal],
         },

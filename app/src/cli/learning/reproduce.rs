@@ -128,7 +128,8 @@ impl Reproduction {
     }
 
     /// The trajectory as CSV: `t,x,y,z,grip` (the commands), then the time input, the gripper
-    /// target, and each frame's prediction of the hand.
+    /// target, each frame's prediction of the hand, and the hand's orientation (`qx,qy,qz,qw`,
+    /// base frame) when the task records it.
     pub fn write_csv(&self, model: &Model, path: &Path) -> anyhow::Result<()> {
         let mut header = vec![
             "t".to_owned(),
@@ -144,6 +145,10 @@ impl Reproduction {
                 header.push(format!("{}_prediction_{axis}", frame.name));
             }
         }
+        let oriented = model.layout.arm_orientation(0).is_some();
+        if oriented {
+            header.extend(["qx", "qy", "qz", "qw"].map(str::to_owned));
+        }
         // Frame names come from the model file: the csv crate quotes what needs it.
         let mut rows = Vec::with_capacity(self.steps.len());
         for (i, (step, frames)) in self.steps.iter().zip(&self.frames).enumerate() {
@@ -158,6 +163,9 @@ impl Reproduction {
                 step.grip_target,
             ];
             row.extend(frames.iter().flat_map(|f| [f.x, f.y, f.z]));
+            if let Some(q) = step.orientation.filter(|_| oriented) {
+                row.extend([q.i, q.j, q.k, q.w]);
+            }
             rows.push(row);
         }
         let text = csv_table(header.iter().map(String::as_str), rows);
