@@ -165,10 +165,9 @@ impl Workstation {
 /// What a reproduction did, for the operator: success only when the task is done.
 fn outcome_text(result: &ReproductionResult) -> Result<String, String> {
     let ending = match &result.ending {
-        Ending::Finished => "finished".to_owned(),
         Ending::Stopped => "stopped: the arm holds".to_owned(),
         Ending::TimedOut => "timed out: the arm holds".to_owned(),
-        Ending::Interrupted(cause) => format!("interrupted: {cause}; the arm holds"),
+        other => other.to_string(),
     };
     let task = result
         .task

@@ -211,6 +211,8 @@ pub enum FailureCause {
     NotInBox,
     /// The robot's states broke off (gone, a joint jump, a lost calibration): the arm held.
     Interrupted,
+    /// An arm's way to its target left the workspace box and the safety filter held it.
+    HeldOutside,
 }
 
 impl FailureCause {
@@ -220,6 +222,7 @@ impl FailureCause {
             Ending::TimedOut => return Some(Self::TimedOut),
             Ending::Stopped => return Some(Self::Stopped),
             Ending::Interrupted(_) => return Some(Self::Interrupted),
+            Ending::HeldOutside(_) => return Some(Self::HeldOutside),
             Ending::Finished => {}
         }
         let task = &result.task;
@@ -252,6 +255,7 @@ impl FailureCause {
             Self::ReleasedAgain => "released more than once",
             Self::NotInBox => "not in the box",
             Self::Interrupted => "interrupted",
+            Self::HeldOutside => "held at the workspace's edge",
         }
     }
 }

@@ -41,8 +41,8 @@ pub use outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use placements::{Destination, Placement, placements};
 pub use recording::RecordRequest;
 pub use reproduction::{
-    ArmPath, ClearTableRequest, ClearTableResult, Ending, IkChoice, ReproduceRequest,
-    ReproductionResult,
+    ArmPath, ClearTableRequest, ClearTableResult, Ending, HELD_LIMIT_SECS, IkChoice,
+    ReproduceRequest, ReproductionResult,
 };
 pub use status::{
     Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,

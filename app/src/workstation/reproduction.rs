@@ -10,7 +10,7 @@ use embody_lbd::{
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
     Goal, GripperCommand, IkConfig, IkTarget, JointCommand, Pose, Reach, RecordedFrame, RobotState,
-    SessionEntry, Side, SubtaskEvent, gripper_pointing_down,
+    SafetyReport, SessionEntry, Side, SubtaskEvent, gripper_pointing_down,
 };
 use nalgebra::Point3;
 
@@ -119,7 +119,16 @@ pub enum Ending {
     /// The robot's states broke off (it was gone, its joints jumped, its gripper lost its
     /// calibration): the arm holds.
     Interrupted(Discontinuity),
+    /// The safety filter held this arm for [`HELD_LIMIT_SECS`]: every posture on its way to the
+    /// IK's put the hand outside the workspace box (the IK found another branch of the arm). It
+    /// would not get there by waiting; the arms hold.
+    HeldOutside(Side),
 }
+
+/// How long the safety filter may hold an arm short of the workspace's edge before the
+/// reproduction ends: a passing clamp lasts a step or two, an arm whose way out leaves the box
+/// stays held.
+pub const HELD_LIMIT_SECS: f64 = 2.0;
 
 impl std::fmt::Display for Ending {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -128,6 +137,12 @@ impl std::fmt::Display for Ending {
             Self::Stopped => f.write_str("stopped by the operator"),
             Self::TimedOut => f.write_str("timed out"),
             Self::Interrupted(cause) => write!(f, "interrupted: {cause}; the arm holds"),
+            Self::HeldOutside(side) => write!(
+                f,
+                "ended: the {} arm's way to its target leaves the workspace box (held \
+                 {HELD_LIMIT_SECS} s by the safety filter); the arms hold",
+                side.name()
+            ),
         }
     }
 }
@@ -189,6 +204,40 @@ impl ReproductionResult {
             return Some(format!("the reproduction {}", self.ending));
         }
         self.task.failure()
+    }
+}
+
+/// Counts, per arm, the steps in a row the safety filter held it short of the workspace's edge.
+#[derive(Clone, Copy, Debug)]
+struct HeldWatch {
+    steps: [usize; 2],
+    limit: usize,
+}
+
+impl HeldWatch {
+    /// A watch for a loop at `rate_hz`: an arm held for [`HELD_LIMIT_SECS`] is reported.
+    fn new(rate_hz: f64) -> Self {
+        Self {
+            steps: [0; 2],
+            limit: (HELD_LIMIT_SECS * rate_hz).ceil().max(1.0) as usize,
+        }
+    }
+
+    /// Counts one cycle's `safety` report for `sides`; the first of them held for the limit.
+    fn observe(&mut self, safety: &SafetyReport, sides: &[Side]) -> Option<Side> {
+        let mut reached = None;
+        for &side in sides {
+            let count = &mut self.steps[side as usize];
+            *count = if safety.arm(side).outside_workspace {
+                *count + 1
+            } else {
+                0
+            };
+            if *count >= self.limit && reached.is_none() {
+                reached = Some(side);
+            }
+        }
+        reached
     }
 }
 
@@ -341,6 +390,7 @@ pub(super) fn reproduce(
     let mut time_input = policy.time_input();
     let mut timings = Vec::new();
     let mut steps = 0;
+    let mut held = HeldWatch::new(request.rate_hz);
     let ending = loop {
         if ctx.stop_requested() {
             break Ending::Stopped;
@@ -409,6 +459,12 @@ pub(super) fn reproduce(
             break Ending::Interrupted(cause);
         }
         time_input = step.time_input;
+        if let Some(side) = held.observe(&cycle.safety, &sides) {
+            let ending = Ending::HeldOutside(side);
+            ctx.board
+                .report(SessionError::Reproduction(ending.to_string()));
+            break ending;
+        }
         for gripper in &mut grippers {
             gripper.observe(&state);
         }
@@ -556,5 +612,38 @@ fn grip_of(state: &RobotState, side: Side) -> Grip {
         Grip::Closed
     } else {
         Grip::Open
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn held(right: bool, left: bool) -> SafetyReport {
+        let mut report = SafetyReport::default();
+        report.right.outside_workspace = right;
+        report.left.outside_workspace = left;
+        report
+    }
+
+    #[test]
+    fn an_arm_held_for_the_limit_in_a_row_is_reported() {
+        // 10 Hz: 20 steps make the 2 s.
+        let mut watch = HeldWatch::new(10.0);
+        let both = [Side::Right, Side::Left];
+        for _ in 0..19 {
+            assert_eq!(watch.observe(&held(true, false), &both), None);
+        }
+        // A free step starts the count again.
+        assert_eq!(watch.observe(&held(false, true), &both), None);
+        for _ in 0..18 {
+            assert_eq!(watch.observe(&held(true, true), &both), None);
+        }
+        assert_eq!(watch.observe(&held(true, true), &both), Some(Side::Left));
+        // An arm the task does not use is not counted.
+        let mut right_only = HeldWatch::new(10.0);
+        for _ in 0..30 {
+            assert_eq!(right_only.observe(&held(false, true), &[Side::Right]), None);
+        }
     }
 }
