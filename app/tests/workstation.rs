@@ -13,8 +13,8 @@ mod util;
 use util::demos::{write_demos, write_demos_turning};
 
 use embody::workstation::{
-    Activity, Ending, Evidence, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice,
-    Session, SessionEvent, SimChoice, TrainRequest,
+    Activity, Ending, Evidence, RecordRequest, ReproduceRequest, ReproductionProgress,
+    ReproductionResult, RobotChoice, Session, SessionEvent, SimChoice, TrainRequest,
 };
 use embody_lbd::{
     Demonstration, KChoice, ReadSettings, Task, Training, TrainingSettings, read_demonstration,
@@ -81,17 +81,30 @@ fn right_hand(session: &Session) -> embody_robot::Pose {
         .endpoint_in_base
 }
 
-/// `training`'s model reproduced to its end (90 s at most), the frames from the robot.
-fn reproduce(session: &Session, training: &Training) -> ReproductionResult {
+/// `training`'s model reproduced to its end (90 s at most), the frames from the robot; `check`
+/// sees the progress the session's status shows meanwhile, every 20 ms.
+fn reproduce(
+    session: &Session,
+    training: &Training,
+    mut check: impl FnMut(&ReproductionProgress),
+) -> ReproductionResult {
     let request = ReproduceRequest {
         timeout: Duration::from_secs(90),
         ..ReproduceRequest::new(Arc::new(training.model.clone()))
     };
     session.reproduce(request).unwrap();
-    wait_for(session, Duration::from_secs(120), |event| match event {
-        SessionEvent::Reproduced(result) => Some(result.unwrap()),
-        _ => None,
-    })
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        if let Activity::Reproducing(progress) = session.status().activity {
+            check(&progress);
+        }
+        if let Some(SessionEvent::Reproduced(result)) =
+            session.next_event(Duration::from_millis(20))
+        {
+            return result.unwrap();
+        }
+        assert!(Instant::now() < deadline, "{:?}", session.status());
+    }
 }
 
 #[test]
@@ -171,7 +184,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
     );
 
     // The object and the box from the robot: the sim's detections and its container.
-    let result = reproduce(&session, &training);
+    let result = reproduce(&session, &training, |_| {});
     assert_eq!(result.ending, Ending::Finished, "{:?}", result.arms);
     let task = &result.task;
     assert_eq!(
@@ -211,7 +224,14 @@ fn a_task_with_the_orientation_turns_the_wrist_as_demonstrated() {
         &dir.path().join("model.json"),
     );
     assert!(training.model.layout.arm_orientation(0).is_some());
-    let result = reproduce(&session, &training);
+    let mut seen = 0;
+    let result = reproduce(&session, &training, |progress| {
+        if let Some(right) = progress.arms[Side::Right as usize] {
+            assert!(right.orientation.is_some(), "{right:?}");
+            seen += 1;
+        }
+    });
+    assert!(seen > 0, "the progress showed the commanded orientation");
     assert!(result.succeeded(), "{:?}", result.task);
     // The hand ends over the box turned as the demonstrations had it, where the default task
     // points it straight down.
@@ -253,6 +273,10 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     // Grab-and-place moves the right arm alone.
     assert!(progress.arms[Side::Left as usize].is_none(), "{progress:?}");
     let right = progress.arms[Side::Right as usize].expect("the right arm reproduces");
+    assert_eq!(
+        right.orientation, None,
+        "the default task points the gripper down"
+    );
     let commanded = right
         .commanded
         .expect("a posture commanded while streaming");

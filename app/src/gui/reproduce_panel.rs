@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use embody_robot::{Reach, Side};
+use embody_robot::{Reach, Side, gripper_pointing_down};
 use nalgebra::Point3;
 
 use super::history::Series;
@@ -102,8 +102,12 @@ impl Workstation {
                         Reach::Unreachable { .. } => "unreachable",
                         _ => "in reach",
                     };
+                    let turn = arm.orientation.map_or_else(String::new, |q| {
+                        let angle = q.angle_to(&gripper_pointing_down(0.0));
+                        format!(", hand {:.0}° from pointing down", angle.to_degrees())
+                    });
                     Some(format!(
-                        "{}: gripper {:?}, target {reach}",
+                        "{}: gripper {:?}, target {reach}{turn}",
                         side.name(),
                         arm.grip
                     ))

@@ -513,6 +513,7 @@ pub(super) fn reproduce(
                 target: command.target.position,
                 commanded,
                 reach,
+                orientation: command.orientation,
             });
         }
         let timing = StepTiming {

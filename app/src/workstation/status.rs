@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use embody_lbd::{Grip, TrainingStep};
 use embody_robot::{ArmTeleopStatus, LinkStatus, Reach, RobotState};
-use nalgebra::Point3;
+use nalgebra::{Point3, UnitQuaternion};
 use parking_lot::Mutex;
 
 use super::SessionError;
@@ -106,6 +106,9 @@ pub struct ArmProgress {
     pub commanded: Option<Point3<f64>>,
     /// Whether the target was in reach.
     pub reach: Reach,
+    /// The hand orientation commanded, base frame, when the task records one (else the gripper
+    /// points down).
+    pub orientation: Option<UnitQuaternion<f64>>,
 }
 
 /// How far a reproduction is.
