@@ -111,11 +111,12 @@ fn main() {
         },
     )
     .unwrap();
-    let link = RosLink::connect(RosLinkConfig {
+    let link_config = RosLinkConfig {
         ros: RosConfig::with_master(&core.uri(), "/embody"),
         ..RosLinkConfig::default()
-    })
-    .unwrap();
+    };
+    let period = link_config.stream_period;
+    let link = RosLink::connect(link_config).unwrap();
     let (_listener, rx) = listen(&core.uri());
     util::wait_for(Duration::from_secs(15), || {
         (link.connection() == Connection::Connected
@@ -178,8 +179,11 @@ fn main() {
                 Some(_) => {}
                 None => lost += 1,
             }
-            // Frames come at the headset's pace, not back to back.
-            std::thread::sleep(Duration::from_millis(1));
+            // Frames come at the command loop's pace: the link publishes at most one command per
+            // stream period, so a faster caller's commands would wait for its next tick.
+            if let Some(rest) = (t0 + period).checked_duration_since(Instant::now()) {
+                std::thread::sleep(rest);
+            }
         }
         latencies.sort();
         let name = if reference {
