@@ -334,16 +334,16 @@ impl SyntheticTask {
         let samples = arm_rows.iter().map(Vec::len).min().unwrap_or(0);
         let columns = self.task.columns();
         let frame_values: Vec<f64> = frames.iter().flat_map(|f| [f.x, f.y, f.z]).collect();
-        let rows: Vec<Vec<f64>> = (0..samples)
-            .map(|r| {
+        let values = DMatrix::from_row_iterator(
+            samples,
+            columns.len(),
+            (0..samples).flat_map(|r| {
                 arm_rows
                     .iter()
-                    .flat_map(|rows| rows[r].iter().copied())
+                    .flat_map(move |rows| rows[r].iter().copied())
                     .chain(frame_values.iter().copied())
-                    .collect()
-            })
-            .collect();
-        let values = DMatrix::from_fn(samples, columns.len(), |r, c| rows[r][c]);
+            }),
+        );
         let time = (0..samples).map(|i| i as f64 * dt).collect();
         Ok(Demonstration::of_task(
             &self.task, name, columns, time, values,

@@ -350,15 +350,14 @@ fn learn_gripper(
     let mut events = Vec::with_capacity(task.event_count());
     // (mean time share, arm) of each event, arm after arm.
     let mut times: Vec<(f64, usize)> = Vec::with_capacity(task.event_count());
+    // Every arm's events of each demonstration, found once.
+    let found: Vec<GripperEvents> = demos.iter().map(GripperEvents::find).collect();
     for a in 0..task.arms().len() {
         let frames = task.event_frames(a);
         let mut relations = vec![Vec::with_capacity(demos.len()); frames.len()];
         let mut shares = vec![0.0; frames.len()];
-        for demo in demos {
-            let samples: Vec<usize> = GripperEvents::find(demo)
-                .samples_of(a)
-                .take(frames.len())
-                .collect();
+        for (demo, found) in demos.iter().zip(&found) {
+            let samples: Vec<usize> = found.samples_of(a).take(frames.len()).collect();
             if samples.len() < frames.len() {
                 return Err(TrainingError::MissingGripperEvents {
                     demonstration: demo.name().to_owned(),
