@@ -36,8 +36,9 @@ pub(super) fn hand_curves(demo: &Demonstration, time_of: impl Fn(usize) -> f64) 
     })
 }
 
-/// The demonstrations of one folder, in name order, each read as a demonstration of the task.
-#[derive(Clone, Debug, Default)]
+/// The demonstrations of one folder, in name order, each read as a demonstration of the task:
+/// the task the workstation records and trains.
+#[derive(Clone, Debug)]
 pub(super) struct DemoLibrary {
     pub(super) dir: PathBuf,
     pub(super) task: Task,
@@ -45,14 +46,19 @@ pub(super) struct DemoLibrary {
 }
 
 impl DemoLibrary {
-    /// Reads every CSV in `dir` (a missing folder is an empty library; it is made on the first
-    /// recording).
-    pub(super) fn open(dir: &Path, task: Task) -> Result<Self, String> {
-        let mut library = Self {
+    /// The library of `dir` for `task`, nothing read yet.
+    pub(super) fn new(dir: &Path, task: Task) -> Self {
+        Self {
             dir: dir.to_owned(),
             task,
             entries: Vec::new(),
-        };
+        }
+    }
+
+    /// Reads every CSV in `dir` (a missing folder is an empty library; it is made on the first
+    /// recording).
+    pub(super) fn open(dir: &Path, task: Task) -> Result<Self, String> {
+        let mut library = Self::new(dir, task);
         library.refresh()?;
         Ok(library)
     }

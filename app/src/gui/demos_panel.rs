@@ -10,7 +10,7 @@ use crate::workstation::{RecordRequest, SessionError};
 
 impl Workstation {
     pub(super) fn demos_section(&mut self, ui: &mut egui::Ui) {
-        ui.label(format!("Task: {}", self.task.name()));
+        ui.label(format!("Task: {}", self.library.task.name()));
         ui.horizontal(|ui| {
             let label = ui.label("Folder");
             let mut dir = self.choices.demos_dir.display().to_string();
@@ -113,7 +113,7 @@ impl Workstation {
     /// workstation's task's, the robot's detection (in the detector's order) or box, or typed.
     pub(super) fn task_frames(&mut self, ui: &mut egui::Ui) {
         let mut detected = 0;
-        for frame in self.task.frames() {
+        for frame in self.library.task.frames() {
             let robot_knows = match frame.source {
                 FrameSource::Detected => {
                     detected += 1;
@@ -145,8 +145,8 @@ impl Workstation {
             .and_then(|()| {
                 self.library.dir.clone_from(&self.choices.demos_dir);
                 let request = RecordRequest {
-                    task: self.task.clone(),
-                    frames: self.choices.typed_frames(&self.task),
+                    task: self.library.task.clone(),
+                    frames: self.choices.typed_frames(&self.library.task),
                     ..RecordRequest::new(self.library.next_recording())
                 };
                 self.session.start_recording(&request)

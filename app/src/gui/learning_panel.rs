@@ -195,7 +195,7 @@ impl Workstation {
             if train.clicked() {
                 let request = TrainRequest {
                     demos,
-                    settings: self.choices.training_settings(&self.task),
+                    settings: self.choices.training_settings(&self.library.task),
                     out: None,
                 };
                 self.notices.learning = self

@@ -121,8 +121,8 @@ pub struct Workstation {
     /// The headset, when `--xr` opened one.
     headset: Option<HeadsetBridge>,
     choices: Choices,
-    /// The task recorded and trained: its frames are the panel's point rows.
-    task: Task,
+    /// The demonstrations folder, and the task recorded and trained (its frames are the panel's
+    /// point rows).
     library: DemoLibrary,
     /// The selected demonstration (for its plot and rename).
     selected_demo: Option<usize>,
@@ -236,7 +236,7 @@ impl Workstation {
         let mut notices = Notices::default();
         let library = DemoLibrary::open(&choices.demos_dir, task.clone()).unwrap_or_else(|e| {
             notices.demos = Some(Err(e));
-            DemoLibrary::default()
+            DemoLibrary::new(&choices.demos_dir, task)
         });
         let views = cc.wgpu_render_state.as_ref().map(|render| Views {
             robot: RobotView::new(render, &drawn),
@@ -252,7 +252,6 @@ impl Workstation {
         Self {
             headset: None,
             choices,
-            task,
             library,
             selected_demo: None,
             rename_to: String::new(),
