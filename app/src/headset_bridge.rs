@@ -32,8 +32,6 @@ pub struct BridgeStatus {
 #[derive(Default)]
 struct Shared {
     stop: AtomicBool,
-    /// The command-to-state lag the panel measured.
-    lag: Mutex<Option<Duration>>,
     /// The camera the operator chose in the panel.
     camera: Mutex<Option<String>>,
     status: Mutex<BridgeStatus>,
@@ -69,11 +67,6 @@ impl HeadsetBridge {
         })
     }
 
-    /// The lag the panel measured, for the head-up status's bar.
-    pub fn set_lag(&self, lag: Option<Duration>) {
-        *self.shared.lag.lock() = lag;
-    }
-
     /// The camera to show (the panel's choice); `None` takes the robot's first.
     pub fn set_camera(&self, camera: Option<String>) {
         *self.shared.camera.lock() = camera;
@@ -105,15 +98,13 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
         pacer.wait();
         let status = session.status();
         let recording = status.recording.is_some();
-        let lag = *shared.lag.lock();
         let hud = match &status.activity {
             Activity::Teleoperating(teleop) => {
                 headset.pulse_limited_targets(&teleop.arms, &teleop.reach);
-                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, lag)
+                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, teleop.lag.arm())
             }
             _ => HudStatus {
                 recording,
-                lag,
                 ..HudStatus::default()
             },
         };

@@ -10,6 +10,7 @@ pub mod lag;
 pub mod mission;
 pub mod pacer;
 pub mod robot_scene;
+mod series;
 pub mod sim_cameras;
 mod sim_room;
 pub mod theme;

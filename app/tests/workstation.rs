@@ -14,7 +14,7 @@ use util::demos::{write_demos, write_demos_turning};
 
 use embody::workstation::{
     Activity, Ending, Evidence, RecordRequest, ReproduceRequest, ReproductionProgress,
-    ReproductionResult, RobotChoice, Session, SessionEvent, SimChoice, TrainRequest,
+    ReproductionResult, RobotChoice, Session, SessionError, SimChoice, TrainRequest,
 };
 use embody_lbd::{
     Demonstration, KChoice, ReadSettings, Task, Training, TrainingSettings, read_demonstration,
@@ -32,24 +32,6 @@ fn sim_session() -> Session {
     session
 }
 
-/// The next event `pick` selects, within `limit`.
-fn wait_for<T>(
-    session: &Session,
-    limit: Duration,
-    mut pick: impl FnMut(SessionEvent) -> Option<T>,
-) -> T {
-    let deadline = Instant::now() + limit;
-    while Instant::now() < deadline {
-        if let Some(found) = session
-            .next_event(Duration::from_millis(100))
-            .and_then(&mut pick)
-        {
-            return found;
-        }
-    }
-    panic!("no such event within {limit:?}: {:?}", session.status());
-}
-
 fn train(session: &Session, task: &Task, demos: Vec<Demonstration>, out: &Path) -> Arc<Training> {
     let settings = TrainingSettings {
         task: task.clone(),
@@ -63,11 +45,9 @@ fn train(session: &Session, task: &Task, demos: Vec<Demonstration>, out: &Path) 
             settings,
             out: Some(out.to_owned()),
         })
-        .unwrap();
-    wait_for(session, Duration::from_secs(120), |event| match event {
-        SessionEvent::Trained(result) => Some(result.unwrap()),
-        _ => None,
-    })
+        .unwrap()
+        .wait(Duration::from_secs(120))
+        .unwrap()
 }
 
 /// Where the sim's right endpoint is now.
@@ -92,16 +72,16 @@ fn reproduce(
         timeout: Duration::from_secs(90),
         ..ReproduceRequest::new(Arc::new(training.model.clone()))
     };
-    session.reproduce(request).unwrap();
+    let reproduced = session.reproduce(request).unwrap();
     let deadline = Instant::now() + Duration::from_secs(120);
     loop {
         if let Activity::Reproducing(progress) = session.status().activity {
             check(&progress);
         }
-        if let Some(SessionEvent::Reproduced(result)) =
-            session.next_event(Duration::from_millis(20))
-        {
-            return result.unwrap();
+        match reproduced.wait(Duration::from_millis(20)) {
+            Ok(result) => return result,
+            Err(SessionError::TimedOut { .. }) => {}
+            Err(e) => panic!("{e}"),
         }
         assert!(Instant::now() < deadline, "{:?}", session.status());
     }
@@ -112,7 +92,7 @@ fn a_recording_loads_back_as_a_demonstration_of_the_scene() {
     let session = sim_session();
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("demo.mcap");
-    session
+    let recording = session
         .start_recording(&RecordRequest::new(file.clone()))
         .unwrap();
     let recorded = |session: &Session| session.status().recording.map_or(0, |r| r.samples);
@@ -121,10 +101,7 @@ fn a_recording_loads_back_as_a_demonstration_of_the_scene() {
         std::thread::sleep(Duration::from_millis(20));
     }
     session.stop_recording().unwrap();
-    let recording = wait_for(&session, Duration::from_secs(10), |event| match event {
-        SessionEvent::Recorded(result) => Some(result.unwrap()),
-        _ => None,
-    });
+    let recording = recording.wait(Duration::from_secs(10)).unwrap();
     assert!(recording.samples >= 50, "{recording:?}");
     assert_eq!(recording.mcap, file);
     let demo = read_demonstration(&recording.csv, &ReadSettings::default())
@@ -259,7 +236,7 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
             .demonstrations,
         &dir.path().join("model.json"),
     );
-    session
+    let reproduced = session
         .reproduce(ReproduceRequest::new(Arc::new(training.model.clone())))
         .unwrap();
     let deadline = Instant::now() + Duration::from_secs(30);
@@ -290,10 +267,7 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
         "one activity at a time"
     );
     session.stop();
-    let result = wait_for(&session, Duration::from_secs(5), |event| match event {
-        SessionEvent::Reproduced(result) => Some(result.unwrap()),
-        _ => None,
-    });
+    let result = reproduced.wait(Duration::from_secs(5)).unwrap();
     assert_eq!(result.ending, Ending::Stopped);
     // Held: the arm comes to rest where it is and stays there.
     std::thread::sleep(Duration::from_millis(1000));

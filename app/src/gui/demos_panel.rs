@@ -5,50 +5,85 @@ use embody_lbd::FrameSource;
 use embody_robot::Recording;
 
 use super::choices::{PointChoice, PointSource};
-use super::{Workstation, show_notice};
-use crate::workstation::{RecordRequest, SessionError};
+use super::{Notice, PanelCx, show_notice};
+use crate::workstation::{DemoLibrary, HandCurves, Pending, SessionError};
 
-impl Workstation {
-    pub(super) fn demos_section(&mut self, ui: &mut egui::Ui) {
-        ui.label(format!("Task: {}", self.library.task.name()));
+/// The demonstrations: recording them, and the folder's files.
+#[derive(Default)]
+pub(super) struct DemosPanel {
+    /// The selected demonstration (for its rename).
+    selected: Option<usize>,
+    rename_to: String,
+    import_from: String,
+    pub(super) notice: Notice,
+    recording: Option<Pending<Recording>>,
+}
+
+impl DemosPanel {
+    /// Takes the recording's result once it is finished.
+    pub(super) fn logic(&mut self) {
+        if let Some(result) = self.recording.as_ref().and_then(Pending::try_take) {
+            self.recording = None;
+            self.recorded(result);
+        }
+    }
+
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+        let library = cx.library;
+        ui.label(format!("Task: {}", library.task.name()));
         ui.horizontal(|ui| {
             let label = ui.label("Folder");
-            let mut dir = self.choices.demos_dir.display().to_string();
+            let mut dir = cx.choices.demos_dir.display().to_string();
             if ui
                 .text_edit_singleline(&mut dir)
                 .labelled_by(label.id)
                 .lost_focus()
-                && dir != self.choices.demos_dir.display().to_string()
+                && dir != cx.choices.demos_dir.display().to_string()
             {
-                self.choices.demos_dir = dir.into();
-                self.refresh_demos();
+                cx.choices.demos_dir = dir.into();
+                self.notice = cx
+                    .session
+                    .open_library(&cx.choices.demos_dir, library.task.clone())
+                    .err()
+                    .map(|e| Err(e.to_string()));
             }
             if ui.button("Refresh").clicked() {
-                self.refresh_demos();
+                self.notice = cx
+                    .session
+                    .refresh_library()
+                    .err()
+                    .map(|e| Err(e.to_string()));
             }
         });
-        self.task_frames(ui);
+        task_frames_ui(ui, cx);
         ui.horizontal(|ui| {
-            if self.status.recording.is_none() {
+            if cx.status.recording.is_none() {
                 if ui.button("Record").clicked() {
-                    self.start_recording();
+                    let frames = cx.choices.typed_frames(&library.task);
+                    match cx.session.record_demonstration(frames) {
+                        Ok(pending) => {
+                            self.recording = Some(pending);
+                            self.notice = None;
+                        }
+                        Err(e) => self.notice = Some(Err(e.to_string())),
+                    }
                 }
             } else if ui.button("Stop recording").clicked() {
-                self.notices.demos = self
+                self.notice = cx
                     .session
                     .stop_recording()
                     .err()
                     .map(|e| Err(e.to_string()));
             }
         });
-        show_notice(ui, &self.notices.demos);
+        show_notice(ui, &self.notice);
         ui.separator();
         let mut action = None;
         egui::Grid::new("demos").striped(true).show(ui, |ui| {
-            for (i, entry) in self.library.entries.iter().enumerate() {
-                let selected = self.selected_demo == Some(i);
+            for (i, entry) in library.entries.iter().enumerate() {
+                let selected = self.selected == Some(i);
                 if ui.selectable_label(selected, &entry.name).clicked() {
-                    self.selected_demo = Some(i);
+                    self.selected = Some(i);
                     self.rename_to = entry.name.clone();
                 }
                 match &entry.loaded {
@@ -67,13 +102,10 @@ impl Workstation {
                 ui.end_row();
             }
         });
-        if self.library.entries.is_empty() {
+        if library.entries.is_empty() {
             ui.label("No demonstrations in this folder yet: teleoperate and Record.");
         }
-        if let Some(i) = self
-            .selected_demo
-            .filter(|&i| i < self.library.entries.len())
-        {
+        if let Some(i) = self.selected.filter(|&i| i < library.entries.len()) {
             ui.horizontal(|ui| {
                 let label = ui.label("New name");
                 ui.text_edit_singleline(&mut self.rename_to)
@@ -94,68 +126,24 @@ impl Workstation {
         });
         if let Some(action) = action {
             let result = match action {
-                DemoAction::Delete(i) => self.library.delete(i).map(|()| "deleted".to_owned()),
-                DemoAction::Rename(i) => self
-                    .library
-                    .rename(i, &self.rename_to)
+                DemoAction::Delete(i) => cx.session.delete_demo(i).map(|()| "deleted".to_owned()),
+                DemoAction::Rename(i) => cx
+                    .session
+                    .rename_demo(i, &self.rename_to)
                     .map(|()| "renamed".to_owned()),
-                DemoAction::Import => self
-                    .library
-                    .import(std::path::Path::new(self.import_from.trim()))
+                DemoAction::Import => cx
+                    .session
+                    .import_demos(std::path::Path::new(self.import_from.trim()))
                     .map(|n| format!("imported {n}")),
             };
-            self.selected_demo = None;
-            self.notices.demos = Some(result);
+            self.selected = None;
+            self.notice = Some(result.map_err(|e| e.to_string()));
         }
     }
 
-    /// The task frames' positions recording and reproduction take (one choice for both): the
-    /// workstation's task's, the robot's detection (in the detector's order) or box, or typed.
-    pub(super) fn task_frames(&mut self, ui: &mut egui::Ui) {
-        let mut detected = 0;
-        for frame in self.library.task.frames() {
-            let robot_knows = match frame.source {
-                FrameSource::Detected => {
-                    detected += 1;
-                    let object = self
-                        .world
-                        .as_ref()
-                        .and_then(|w| w.objects.get(detected - 1));
-                    object.map(|o| o.centre())
-                }
-                FrameSource::Typed => self
-                    .world
-                    .as_ref()
-                    .map(|w| w.container.bottom_center_in_base),
-                FrameSource::Column => None,
-            };
-            let label = format!("{} ({})", frame.name, frame.label);
-            point_row(ui, &label, self.choices.frame_mut(&frame.name), robot_knows);
-        }
-    }
-
-    fn refresh_demos(&mut self) {
-        self.library.dir.clone_from(&self.choices.demos_dir);
-        self.notices.demos = self.library.refresh().err().map(Err);
-    }
-
-    fn start_recording(&mut self) {
-        let result = std::fs::create_dir_all(&self.choices.demos_dir)
-            .map_err(|e| SessionError::File(format!("{}: {e}", self.choices.demos_dir.display())))
-            .and_then(|()| {
-                self.library.dir.clone_from(&self.choices.demos_dir);
-                let request = RecordRequest {
-                    task: self.library.task.clone(),
-                    frames: self.choices.typed_frames(&self.library.task),
-                    ..RecordRequest::new(self.library.next_recording())
-                };
-                self.session.start_recording(&request)
-            });
-        self.notices.demos = result.err().map(|e| Err(e.to_string()));
-    }
-
-    pub(super) fn recorded(&mut self, result: Result<Recording, SessionError>) {
-        self.notices.demos = Some(match result {
+    /// The session read the folder again when the recording went into it.
+    fn recorded(&mut self, result: Result<Recording, SessionError>) {
+        self.notice = Some(match result {
             Ok(recording) => {
                 let gaps = if recording.gaps.is_empty() {
                     String::new()
@@ -171,13 +159,15 @@ impl Workstation {
             }
             Err(e) => Err(e.to_string()),
         });
-        if let Err(e) = self.library.refresh() {
-            self.notices.demos = Some(Err(e));
-        }
     }
 
-    pub(super) fn demo_plots(&mut self, ui: &mut egui::Ui) {
-        let aligned = self.training.as_ref().map(|t| &t.aligned_curves);
+    /// Each demonstration's hand path, and the aligned ones of the last training.
+    pub(super) fn plots_ui(
+        &self,
+        ui: &mut egui::Ui,
+        library: &DemoLibrary,
+        aligned: Option<&[HandCurves]>,
+    ) {
         ui.columns(3, |columns| {
             for (axis, name) in ["x", "y", "z"].iter().enumerate() {
                 let ui = &mut columns[axis];
@@ -185,7 +175,7 @@ impl Workstation {
                 egui_plot::Plot::new(format!("demos {name}"))
                     .x_axis_label("s")
                     .show(ui, |plot| {
-                        for entry in &self.library.entries {
+                        for entry in &library.entries {
                             plot.line(egui_plot::Line::new(
                                 entry.name.clone(),
                                 entry.curves[axis].clone(),
@@ -200,6 +190,25 @@ impl Workstation {
                     });
             }
         });
+    }
+}
+
+/// The task frames' positions recording and reproduction take (one choice for both): the
+/// library's task's, the robot's detection (in the detector's order) or box, or typed.
+pub(super) fn task_frames_ui(ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+    let mut detected = 0;
+    for frame in cx.library.task.frames() {
+        let robot_knows = match frame.source {
+            FrameSource::Detected => {
+                detected += 1;
+                let object = cx.world.and_then(|w| w.objects.get(detected - 1));
+                object.map(|o| o.centre())
+            }
+            FrameSource::Typed => cx.world.map(|w| w.container.bottom_center_in_base),
+            FrameSource::Column => None,
+        };
+        let label = format!("{} ({})", frame.name, frame.label);
+        point_row(ui, &label, cx.choices.frame_mut(&frame.name), robot_knows);
     }
 }
 

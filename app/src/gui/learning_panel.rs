@@ -7,18 +7,28 @@ use std::sync::Arc;
 use embody_lbd::{Criterion, Gmm, Gmr, GmrCovariance, Model, Training, TrainingStep};
 
 use super::choices::KMode;
-use super::demos::{HandCurves, hand_curves};
-use super::{Workstation, show_notice};
-use crate::workstation::{SessionError, TrainRequest};
+use super::{Notice, PanelCx, show_notice};
+use crate::workstation::{HandCurves, Pending, Session, SessionError, TrainRequest, hand_curves};
 
 /// Points along time in a GMR curve.
 const GMR_POINTS: usize = 200;
 /// Vertices of a component's ellipse.
 const ELLIPSE_POINTS: usize = 48;
 
+/// Learning: Train, the K table, the model file, and the plots of the session's training.
+#[derive(Default)]
+pub(super) struct LearningPanel {
+    /// The plots of the session's last training and K.
+    plots: Option<TrainingPlots>,
+    /// The K the plots show.
+    k: Option<usize>,
+    notice: Notice,
+    training: Option<Pending<Arc<Training>>>,
+}
+
 /// A finished training and what its plots need, computed once.
-pub(super) struct Learned {
-    pub(super) training: Arc<Training>,
+struct TrainingPlots {
+    training: Arc<Training>,
     /// The aligned demonstrations' hand paths.
     pub(super) aligned_curves: Vec<HandCurves>,
     /// The GMM and GMR plots of the K last shown.
@@ -41,7 +51,7 @@ struct GmrCurve {
     high: Vec<f64>,
 }
 
-impl Learned {
+impl TrainingPlots {
     fn new(training: Arc<Training>) -> Self {
         let period = training.model.sample_period_s;
         let aligned_curves = training
@@ -153,9 +163,30 @@ fn criterion_name(criterion: Criterion) -> &'static str {
     }
 }
 
-impl Workstation {
-    pub(super) fn learning_section(&mut self, ui: &mut egui::Ui) {
-        let choices = &mut self.choices;
+impl LearningPanel {
+    /// Takes the training's result, and follows the session's training and K.
+    pub(super) fn logic(&mut self, session: &Session) {
+        if let Some(result) = self.training.as_ref().and_then(Pending::try_take) {
+            self.training = None;
+            self.trained(result);
+        }
+        let learned = session.learned();
+        let current = self.plots.as_ref().map(|p| Arc::as_ptr(&p.training));
+        if let Some(training) = learned.training
+            && current != Some(Arc::as_ptr(&training))
+        {
+            self.plots = Some(TrainingPlots::new(training));
+        }
+        self.k = learned.k;
+    }
+
+    /// The aligned demonstrations' hand paths of the last training.
+    pub(super) fn aligned_curves(&self) -> Option<&[HandCurves]> {
+        self.plots.as_ref().map(|p| p.aligned_curves.as_slice())
+    }
+
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+        let choices = &mut *cx.choices;
         ui.horizontal(|ui| {
             ui.label("K");
             ui.selectable_value(&mut choices.k_mode, KMode::Auto, "by criterion");
@@ -185,9 +216,9 @@ impl Workstation {
             }
         });
         ui.checkbox(&mut choices.leave_one_out, "leave-one-out column");
-        let training_running = self.status.training.is_some();
+        let training_running = cx.status.training.is_some() || self.training.is_some();
         ui.horizontal(|ui| {
-            let demos = self.library.loaded();
+            let demos = cx.library.loaded();
             let train = ui.add_enabled(
                 !training_running && !demos.is_empty(),
                 egui::Button::new(format!("Train on {} demonstrations", demos.len())),
@@ -195,17 +226,19 @@ impl Workstation {
             if train.clicked() {
                 let request = TrainRequest {
                     demos,
-                    settings: self.choices.training_settings(&self.library.task),
+                    settings: cx.choices.training_settings(&cx.library.task),
                     out: None,
                 };
-                self.notices.learning = self
-                    .session
-                    .train(request)
-                    .err()
-                    .map(|e| Err(e.to_string()));
+                match cx.session.train(request) {
+                    Ok(pending) => {
+                        self.training = Some(pending);
+                        self.notice = None;
+                    }
+                    Err(e) => self.notice = Some(Err(e.to_string())),
+                }
             }
         });
-        if let Some(step) = self.status.training {
+        if let Some(step) = cx.status.training {
             let (fraction, text) = match step {
                 TrainingStep::Aligning => (0.0, "aligning".to_owned()),
                 TrainingStep::Fitted { k, done, total } => (
@@ -219,53 +252,50 @@ impl Workstation {
             };
             ui.add(egui::ProgressBar::new(fraction).text(text).animate(true));
         }
-        show_notice(ui, &self.notices.learning);
-        self.k_table(ui);
+        show_notice(ui, &self.notice);
+        self.k_table(ui, cx.session);
         ui.horizontal(|ui| {
             let label = ui.label("Model file");
-            let mut file = self.choices.model_file.display().to_string();
+            let mut file = cx.choices.model_file.display().to_string();
             if ui
                 .text_edit_singleline(&mut file)
                 .labelled_by(label.id)
                 .changed()
             {
-                self.choices.model_file = file.into();
+                cx.choices.model_file = file.into();
             }
         });
         ui.horizontal(|ui| {
+            let file = &cx.choices.model_file;
             if ui
-                .add_enabled(self.model.is_some(), egui::Button::new("Save model"))
+                .add_enabled(cx.learned.model.is_some(), egui::Button::new("Save model"))
                 .clicked()
             {
-                self.notices.learning = self.model.as_ref().map(|model| {
-                    model
-                        .write(&self.choices.model_file)
-                        .map(|()| format!("saved {}", self.choices.model_file.display()))
-                        .map_err(|e| e.to_string())
-                });
+                self.notice = Some(
+                    cx.session
+                        .save_model(file)
+                        .map(|()| format!("saved {}", file.display()))
+                        .map_err(|e| e.to_string()),
+                );
             }
             if ui.button("Load model").clicked() {
-                self.notices.learning = Some(match Model::read(&self.choices.model_file) {
-                    Ok(model) => {
-                        let text = format!(
-                            "loaded {} (K = {})",
-                            self.choices.model_file.display(),
-                            model.selection.k
-                        );
-                        self.model = Some(Arc::new(model));
-                        Ok(text)
-                    }
-                    Err(e) => Err(e.to_string()),
-                });
+                self.notice = Some(
+                    cx.session
+                        .load_model(file)
+                        .map(|model| {
+                            format!("loaded {} (K = {})", file.display(), model.selection.k)
+                        })
+                        .map_err(|e| e.to_string()),
+                );
             }
         });
     }
 
-    fn k_table(&mut self, ui: &mut egui::Ui) {
-        let Some(learned) = &self.training else {
+    fn k_table(&mut self, ui: &mut egui::Ui, session: &Session) {
+        let Some(plots) = &self.plots else {
             return;
         };
-        let selection = &learned.training.model.selection;
+        let selection = &plots.training.model.selection;
         let chosen = selection.k;
         let mut clicked = None;
         egui::Grid::new("k table").striped(true).show(ui, |ui| {
@@ -276,7 +306,7 @@ impl Workstation {
             for row in &selection.table {
                 let mark = if row.k == chosen { " *" } else { "" };
                 if ui
-                    .selectable_label(self.selected_k == Some(row.k), format!("{}{mark}", row.k))
+                    .selectable_label(self.k == Some(row.k), format!("{}{mark}", row.k))
                     .clicked()
                 {
                     clicked = Some(row.k);
@@ -301,44 +331,26 @@ impl Workstation {
             None => ui.label("* the K asked for"),
         };
         if let Some(k) = clicked {
-            self.select_k(k);
-        }
-    }
-
-    /// Shows `k` in the plots and makes its model the one reproductions use.
-    fn select_k(&mut self, k: usize) {
-        let Some(learned) = &self.training else {
-            return;
-        };
-        let training = &learned.training;
-        let model = if k == training.model.selection.k {
-            Some(training.model.clone())
-        } else {
-            training.model_with_k(k)
-        };
-        if let Some(model) = model {
-            self.selected_k = Some(k);
-            self.model = Some(Arc::new(model));
-        }
-    }
-
-    pub(super) fn trained(&mut self, result: Result<Arc<Training>, SessionError>) {
-        match result {
-            Ok(training) => {
-                let k = training.model.selection.k;
-                self.notices.learning = Some(Ok(format!(
-                    "trained on {} demonstrations: K = {k}",
-                    training.alignment.demonstrations.len()
-                )));
-                self.training = Some(Learned::new(training));
-                self.select_k(k);
+            match session.select_k(k) {
+                Ok(()) => self.k = Some(k),
+                Err(e) => self.notice = Some(Err(e.to_string())),
             }
-            Err(e) => self.notices.learning = Some(Err(e.to_string())),
         }
     }
 
-    pub(super) fn learning_plots(&mut self, ui: &mut egui::Ui) {
-        let (Some(learned), Some(k)) = (&mut self.training, self.selected_k) else {
+    fn trained(&mut self, result: Result<Arc<Training>, SessionError>) {
+        self.notice = Some(match result {
+            Ok(training) => Ok(format!(
+                "trained on {} demonstrations: K = {}",
+                training.alignment.demonstrations.len(),
+                training.model.selection.k
+            )),
+            Err(e) => Err(e.to_string()),
+        });
+    }
+
+    pub(super) fn plots_ui(&mut self, ui: &mut egui::Ui) {
+        let (Some(learned), Some(k)) = (&mut self.plots, self.k) else {
             ui.label("Train to see the K sweep, the GMM and the GMR.");
             return;
         };

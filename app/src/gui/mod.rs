@@ -5,11 +5,9 @@
 
 mod camera_view;
 mod choices;
-mod demos;
 mod demos_panel;
 mod desktop_operator;
 mod gpu_view;
-mod history;
 mod learning_panel;
 mod replay_panel;
 mod reproduce_panel;
@@ -20,22 +18,26 @@ mod teleop_panel;
 use std::sync::Arc;
 use std::time::Duration;
 
-use embody_lbd::{Model, Task};
+use embody_lbd::Task;
 use embody_robot::{CommandLoopConfig, SceneState, TeleopConfig, Workspace};
 
-use crate::workstation::{Activity, Session, SessionError, SessionEvent, SessionStatus};
+use crate::workstation::{Activity, DemoLibrary, Learned, Session, SessionError, SessionStatus};
 use camera_view::CameraView;
 use choices::{Choices, PlotTab};
-use demos::DemoLibrary;
-use desktop_operator::DesktopOperator;
+use demos_panel::DemosPanel;
+use learning_panel::LearningPanel;
+use replay_panel::ReplayPanel;
+use reproduce_panel::ReproducePanel;
 use robot_view::{Overlay, RobotView};
+use teleop_panel::TeleopPanel;
 
 use crate::headset_bridge::HeadsetBridge;
 
 pub use crate::workstation::RobotChoice;
 
-/// How the window repaints when nothing happens: the robot moves, so about 30 times a second.
-const REPAINT_EVERY: Duration = Duration::from_millis(33);
+/// The shortest time between two frames the session's changes ask for: the robot's state
+/// changes at 100 Hz, more often than a person sees.
+const MIN_FRAME: Duration = Duration::from_millis(16);
 
 /// How `embody` opens the workstation.
 #[derive(Clone, Debug)]
@@ -105,48 +107,36 @@ struct Views {
     camera: Option<CameraView>,
 }
 
-/// A message for the operator, shown in the panel where it happened.
-#[derive(Clone, Debug, Default)]
-struct Notices {
-    demos: Option<Result<String, String>>,
-    learning: Option<Result<String, String>>,
-    reproduce: Option<Result<String, String>>,
-    teleop: Option<Result<String, String>>,
-    replay: Option<Result<String, String>>,
+/// A message for the operator, shown in the panel where it happened: done, or an error.
+type Notice = Option<Result<String, String>>;
+
+/// What a panel reads and may change this frame: the session it sends commands to and what the
+/// session shows now.
+struct PanelCx<'a> {
+    session: &'a Session,
+    status: &'a SessionStatus,
+    world: Option<&'a SceneState>,
+    library: &'a DemoLibrary,
+    learned: &'a Learned,
+    choices: &'a mut Choices,
 }
 
-/// The workstation app.
+/// The workstation app: the panels over one session.
 pub struct Workstation {
     session: Arc<Session>,
     /// The headset, when `--xr` opened one.
     headset: Option<HeadsetBridge>,
     choices: Choices,
-    /// The demonstrations folder, and the task recorded and trained (its frames are the panel's
-    /// point rows).
-    library: DemoLibrary,
-    /// The selected demonstration (for its plot and rename).
-    selected_demo: Option<usize>,
-    rename_to: String,
-    import_from: String,
-    training: Option<learning_panel::Learned>,
-    /// The K shown in the learning plots and used when saving or reproducing.
-    selected_k: Option<usize>,
-    /// The model reproductions use.
-    model: Option<Arc<Model>>,
-    /// A reproduction a discontinuity interrupted, which Resume continues.
-    interrupted: Option<crate::workstation::ReproductionResult>,
-    operator: DesktopOperator,
+    teleop: TeleopPanel,
+    demos: DemosPanel,
+    learning: LearningPanel,
+    reproduce: ReproducePanel,
+    replay: ReplayPanel,
     workspace: Workspace,
-    teleop_plots: teleop_panel::TeleopPlots,
-    reproduction_plots: reproduce_panel::ReproductionPlots,
-    notices: Notices,
     views: Option<Views>,
     /// The status this frame.
     status: SessionStatus,
     world: Option<SceneState>,
-    /// A recording being played back: the views and plots show it instead of the robot.
-    replay: Option<replay_panel::ReplayPlayer>,
-    replay_file: String,
     /// The Baxter the 3D view draws (upstream meshes or Embody's primitives), and from where.
     drawn: embody_robot::Baxter,
     drawn_from: String,
@@ -176,7 +166,7 @@ impl Workstation {
             workstation.open_headset();
         }
         if let Some(file) = &options.replay {
-            workstation.open_replay(file);
+            workstation.replay.open(file, workstation.session.baxter());
         }
         workstation
     }
@@ -187,7 +177,7 @@ impl Workstation {
         match HeadsetBridge::start(Arc::clone(&self.session)) {
             Ok(bridge) => {
                 self.headset = Some(bridge);
-                self.notices.teleop = self
+                self.teleop.notice = self
                     .session
                     .teleoperate()
                     .err()
@@ -196,16 +186,9 @@ impl Workstation {
             }
             Err(e) => {
                 tracing::warn!("no headset, desktop mode: {e}");
-                self.notices.teleop = Some(Err(format!("no headset, desktop mode: {e}")));
+                self.teleop.notice = Some(Err(format!("no headset, desktop mode: {e}")));
             }
         }
-    }
-
-    /// Whether the headset drives teleoperation now (else the desktop operator does).
-    fn headset_drives(&self) -> bool {
-        self.headset
-            .as_ref()
-            .is_some_and(|h| !h.status().headset.exited)
     }
 
     /// The workstation for `task` with default choices but for its folders (as tests need),
@@ -233,43 +216,36 @@ impl Workstation {
         task: Task,
         (drawn, drawn_from): (embody_robot::Baxter, String),
     ) -> Self {
-        let mut notices = Notices::default();
-        let library = DemoLibrary::open(&choices.demos_dir, task.clone()).unwrap_or_else(|e| {
-            notices.demos = Some(Err(e));
-            DemoLibrary::new(&choices.demos_dir, task)
-        });
+        let mut demos = DemosPanel::default();
+        demos.notice = session
+            .open_library(&choices.demos_dir, task)
+            .err()
+            .map(|e| Err(e.to_string()));
+        let repaint = cc.egui_ctx.clone();
+        session.set_waker(Arc::new(move || repaint.request_repaint_after(MIN_FRAME)));
+        let mut teleop = TeleopPanel::new(TeleopConfig::for_baxter(session.baxter()).scale);
         let views = cc.wgpu_render_state.as_ref().map(|render| Views {
             robot: RobotView::new(render, &drawn),
             camera: session.robot().cameras().ok().and_then(|_| {
                 CameraView::new(render, cc.egui_ctx.clone())
-                    .inspect_err(|e| notices.teleop = Some(Err(format!("camera view: {e}"))))
+                    .inspect_err(|e| teleop.notice = Some(Err(format!("camera view: {e}"))))
                     .ok()
             }),
             render: render.clone(),
         });
-        let teleop = TeleopConfig::for_baxter(session.baxter());
         let status = session.status();
         Self {
             headset: None,
             choices,
-            library,
-            selected_demo: None,
-            rename_to: String::new(),
-            import_from: String::new(),
-            training: None,
-            selected_k: None,
-            model: None,
-            interrupted: None,
-            operator: DesktopOperator::new(teleop.scale),
+            teleop,
+            demos,
+            learning: LearningPanel::default(),
+            reproduce: ReproducePanel::default(),
+            replay: ReplayPanel::default(),
             workspace: CommandLoopConfig::at_rate(100.0).workspace,
-            teleop_plots: teleop_panel::TeleopPlots::default(),
-            reproduction_plots: reproduce_panel::ReproductionPlots::default(),
-            notices,
             views,
             status,
             world: None,
-            replay: None,
-            replay_file: String::new(),
             drawn,
             drawn_from,
             session: Arc::new(session),
@@ -279,22 +255,6 @@ impl Workstation {
     /// The session the panel drives.
     pub fn session(&self) -> &Session {
         &self.session
-    }
-
-    /// Takes what the session finished since the last frame.
-    fn take_events(&mut self) {
-        while let Some(event) = self.session.next_event(Duration::ZERO) {
-            match event {
-                SessionEvent::Recorded(result) => self.recorded(result),
-                SessionEvent::Trained(result) => self.trained(result),
-                SessionEvent::Reproduced(result) => self.reproduced(result),
-                SessionEvent::TableCleared(result) => self.table_cleared(result),
-            }
-        }
-    }
-
-    fn teleoperating(&self) -> bool {
-        matches!(self.status.activity, Activity::Teleoperating(_))
     }
 
     fn central(&mut self, ui: &mut egui::Ui) {
@@ -317,15 +277,15 @@ impl Workstation {
             return;
         };
         let targets = match &self.status.activity {
-            Activity::Teleoperating(teleop) if self.replay.is_none() => teleop.targets,
+            Activity::Teleoperating(teleop) if self.replay.player.is_none() => teleop.targets,
             _ => [None, None],
         };
         let overlay = Overlay {
             targets,
-            paths: self.reproduction_plots.paths(),
+            paths: self.reproduce.plots.paths(),
             workspace: self.choices.show_workspace.then_some(&self.workspace),
         };
-        let (state, world) = match &self.replay {
+        let (state, world) = match &self.replay.player {
             Some(player) => (Some(player.state()), None),
             None => (self.status.state.as_ref(), self.world.as_ref()),
         };
@@ -334,13 +294,14 @@ impl Workstation {
             .robot
             .show(ui, &views.render, &self.drawn, state, world, &overlay);
         if let Some(moved) = moved {
-            self.operator.drag_target(moved);
+            self.teleop.operator.drag_target(moved);
         }
     }
 
     fn camera_view(&mut self, ui: &mut egui::Ui) {
         let replay_cameras = self
             .replay
+            .player
             .as_ref()
             .map(replay_panel::ReplayPlayer::cameras);
         let cameras: &dyn embody_robot::CameraSource =
@@ -386,7 +347,7 @@ impl Workstation {
                 }
             });
         cameras.choose_camera(&camera);
-        let (pan, live) = match &self.replay {
+        let (pan, live) = match &self.replay.player {
             Some(player) => (player.state().head.pan, false),
             None => (self.status.state.as_ref().map_or(0.0, |s| s.head.pan), true),
         };
@@ -406,39 +367,71 @@ impl Workstation {
         });
         ui.separator();
         match self.choices.plot_tab {
-            PlotTab::Teleop => match &self.replay {
+            PlotTab::Teleop => match &self.replay.player {
                 Some(player) => player.show_plots(ui),
-                None => self.teleop_plots.show(ui, None),
+                None => self.teleop.plots_ui(ui, &self.status),
             },
-            PlotTab::Demonstrations => self.demo_plots(ui),
-            PlotTab::Learning => self.learning_plots(ui),
-            PlotTab::Reproduction => self.reproduction_plots.show(ui),
+            PlotTab::Demonstrations => {
+                let library = self.session.library();
+                self.demos
+                    .plots_ui(ui, &library, self.learning.aligned_curves());
+            }
+            PlotTab::Learning => self.learning.plots_ui(ui),
+            PlotTab::Reproduction => self.reproduce.plots.show(ui),
         }
     }
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
-        let sections: [(&str, Section); 5] = [
-            ("Teleoperation", Self::teleop_section),
-            ("Demonstrations", Self::demos_section),
-            ("Learning", Self::learning_section),
-            ("Reproduction", Self::reproduce_section),
-            ("Replay", Self::replay_section),
-        ];
+        let (library, learned) = (self.session.library(), self.session.learned());
+        let mut cx = PanelCx {
+            session: &self.session,
+            status: &self.status,
+            world: self.world.as_ref(),
+            library: &library,
+            learned: &learned,
+            choices: &mut self.choices,
+        };
         egui::ScrollArea::vertical().show(ui, |ui| {
-            for (name, section) in sections {
-                egui::CollapsingHeader::new(name)
-                    .default_open(true)
-                    .show(ui, |ui| section(self, ui));
-            }
+            section(ui, "Teleoperation", |ui| {
+                self.teleop.ui(ui, &mut cx, self.headset.as_ref());
+            });
+            section(ui, "Demonstrations", |ui| self.demos.ui(ui, &mut cx));
+            section(ui, "Learning", |ui| self.learning.ui(ui, &mut cx));
+            section(ui, "Reproduction", |ui| self.reproduce.ui(ui, &mut cx));
+            section(ui, "Replay", |ui| self.replay.ui(ui, cx.session.baxter()));
         });
+    }
+
+    /// Takes what finished since the last frame and feeds the desktop operator to the session.
+    fn logic(&mut self, ui: &egui::Ui) {
+        self.status = self.session.status();
+        self.world = self.session.robot().link().scene();
+        self.demos.logic();
+        self.learning.logic(&self.session);
+        self.reproduce.logic(&self.status);
+        self.replay.logic(ui);
+        if let Some(headset) = &self.headset {
+            headset.set_camera(self.choices.camera.clone());
+        }
+        // The headset drives while its session lives; else the desktop operator does.
+        let desktop_drives = self
+            .headset
+            .as_ref()
+            .is_none_or(|h| h.status().headset.exited);
+        self.teleop
+            .logic(ui, &self.session, &self.status, desktop_drives);
     }
 }
 
 /// One collapsible part of the side panel.
-type Section = fn(&mut Workstation, &mut egui::Ui);
+fn section(ui: &mut egui::Ui, name: &str, add: impl FnOnce(&mut egui::Ui)) {
+    egui::CollapsingHeader::new(name)
+        .default_open(true)
+        .show(ui, add);
+}
 
 /// A notice under the part of the panel it concerns: green for done, red for an error.
-fn show_notice(ui: &mut egui::Ui, notice: &Option<Result<String, String>>) {
+fn show_notice(ui: &mut egui::Ui, notice: &Notice) {
     match notice {
         Some(Ok(text)) => {
             ui.colored_label(egui::Color32::from_rgb(110, 200, 110), text);
@@ -452,33 +445,16 @@ fn show_notice(ui: &mut egui::Ui, notice: &Option<Result<String, String>>) {
 
 impl eframe::App for Workstation {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        self.status = self.session.status();
-        self.world = self.session.robot().link().scene();
-        self.take_events();
-        if let Some(player) = &mut self.replay {
-            player.advance(f64::from(ui.input(|i| i.stable_dt)));
-        }
-        if let Some(headset) = &self.headset {
-            headset.set_lag(self.teleop_plots.arm_lag());
-            headset.set_camera(self.choices.camera.clone());
-        }
-        if self.teleoperating() && !self.headset_drives() {
-            if !ui.ctx().egui_wants_keyboard_input() {
-                ui.input(|i| self.operator.read_keys(i));
-            }
-            self.session.operator_frame(self.operator.frame());
-        }
-        self.teleop_plots
-            .sample(&self.status, &self.operator.frame());
-        self.reproduction_plots.sample(&self.status);
-        egui::Panel::top("top").show(ui, |ui| self.top_bar(ui));
-        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
+        self.logic(ui);
+        egui::Panel::top("top").show(ui, |ui| {
+            status_bar::top_bar_ui(ui, &self.session, &self.status);
+        });
+        egui::Panel::bottom("status").show(ui, |ui| status_bar::status_bar_ui(ui, &self.status));
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(380.0)
             .show(ui, |ui| self.side_panel(ui));
         self.central(ui);
-        ui.ctx().request_repaint_after(REPAINT_EVERY);
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -5,7 +5,15 @@
 use embody_robot::{Baxter, CameraFrame, CameraSource, Replay, RobotState};
 
 use super::teleop_panel::TeleopPlots;
-use super::{Workstation, show_notice};
+use super::{Notice, show_notice};
+
+/// Replay: the recording open, its file name as typed, and what opening it said.
+#[derive(Default)]
+pub(super) struct ReplayPanel {
+    pub(super) player: Option<ReplayPlayer>,
+    file: String,
+    notice: Notice,
+}
 
 /// An open recording and where in it the panels are.
 pub(super) struct ReplayPlayer {
@@ -63,7 +71,7 @@ impl ReplayPlayer {
     }
 
     pub(super) fn show_plots(&self, ui: &mut egui::Ui) {
-        self.plots.show(ui, Some(self.t));
+        self.plots.show(ui, Some(self.t), None);
     }
 }
 
@@ -83,19 +91,29 @@ impl CameraSource for ReplayCameras<'_> {
     }
 }
 
-impl Workstation {
-    pub(super) fn replay_section(&mut self, ui: &mut egui::Ui) {
+impl ReplayPanel {
+    /// Plays on by the frame's time, and keeps frames coming while it plays.
+    pub(super) fn logic(&mut self, ui: &egui::Ui) {
+        if let Some(player) = &mut self.player {
+            player.advance(f64::from(ui.input(|i| i.stable_dt)));
+            if player.playing {
+                ui.ctx().request_repaint();
+            }
+        }
+    }
+
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, baxter: &Baxter) {
         ui.horizontal(|ui| {
             let label = ui.label("Recording");
-            ui.text_edit_singleline(&mut self.replay_file)
+            ui.text_edit_singleline(&mut self.file)
                 .labelled_by(label.id);
             if ui.button("Open recording").clicked() {
-                let path = std::path::PathBuf::from(self.replay_file.trim());
-                self.open_replay(&path);
+                let path = std::path::PathBuf::from(self.file.trim());
+                self.open(&path, baxter);
             }
         });
-        show_notice(ui, &self.notices.replay);
-        let Some(player) = &mut self.replay else {
+        show_notice(ui, &self.notice);
+        let Some(player) = &mut self.player else {
             ui.label("Open a recording (MCAP) to play it back in the views and plots.");
             return;
         };
@@ -123,14 +141,14 @@ impl Workstation {
             close = ui.button("Close recording").clicked();
         });
         if close {
-            self.replay = None;
+            self.player = None;
         }
     }
 
     /// Opens `path` for replay; an error is shown in the replay section.
-    pub(super) fn open_replay(&mut self, path: &std::path::Path) {
-        self.replay_file = path.display().to_string();
-        match Replay::open(path, self.session.baxter()) {
+    pub(super) fn open(&mut self, path: &std::path::Path, baxter: &Baxter) {
+        self.file = path.display().to_string();
+        match Replay::open(path, baxter) {
             Ok(replay) => {
                 let skipped = if replay.undecoded > 0 {
                     format!(
@@ -140,7 +158,7 @@ impl Workstation {
                 } else {
                     String::new()
                 };
-                self.notices.replay = Some(Ok(format!(
+                self.notice = Some(Ok(format!(
                     "{}: {:.1} s, {} states, {} operator frames, {} commands, cameras: \
                      {}{skipped}",
                     path.display(),
@@ -150,9 +168,9 @@ impl Workstation {
                     replay.commands().len(),
                     replay.camera_names().join(", ")
                 )));
-                self.replay = Some(ReplayPlayer::new(replay, self.session.baxter()));
+                self.player = Some(ReplayPlayer::new(replay, baxter));
             }
-            Err(e) => self.notices.replay = Some(Err(e.to_string())),
+            Err(e) => self.notice = Some(Err(e.to_string())),
         }
     }
 }

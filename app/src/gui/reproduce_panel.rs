@@ -6,11 +6,12 @@ use std::time::Instant;
 use embody_robot::{Reach, Side, gripper_pointing_down};
 use nalgebra::Point3;
 
-use super::history::Series;
-use super::{Workstation, show_notice};
+use super::demos_panel::task_frames_ui;
+use super::{Notice, PanelCx, show_notice};
+use crate::series::Series;
 use crate::workstation::{
-    Activity, ArmProgress, ClearTableRequest, ClearTableResult, Ending, ReproduceRequest,
-    ReproductionProgress, ReproductionResult, SessionError, SessionStatus,
+    Activity, ArmProgress, ClearTableRequest, ClearTableResult, Ending, Learned, Pending,
+    ReproduceRequest, ReproductionProgress, ReproductionResult, SessionError, SessionStatus,
 };
 
 /// Seconds of history in the reproduction plots: a whole reproduction.
@@ -20,71 +21,80 @@ const MAX_PATH: usize = 2000;
 /// Most objects Clear the table moves.
 const MAX_OBJECTS: usize = 10;
 
-impl Workstation {
-    pub(super) fn reproduce_section(&mut self, ui: &mut egui::Ui) {
-        self.task_frames(ui);
+/// Reproduction: Reproduce, Clear the table and Resume, the progress, and the plots.
+#[derive(Default)]
+pub(super) struct ReproducePanel {
+    pub(super) plots: ReproductionPlots,
+    notice: Notice,
+    reproduction: Option<Pending<ReproductionResult>>,
+    clearing: Option<Pending<ClearTableResult>>,
+}
+
+impl ReproducePanel {
+    /// Takes what finished, and samples the plots.
+    pub(super) fn logic(&mut self, status: &SessionStatus) {
+        if let Some(result) = self.reproduction.as_ref().and_then(Pending::try_take) {
+            self.reproduction = None;
+            self.reproduced(result);
+        }
+        if let Some(result) = self.clearing.as_ref().and_then(Pending::try_take) {
+            self.clearing = None;
+            self.table_cleared(result);
+        }
+        self.plots.sample(status);
+    }
+
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+        task_frames_ui(ui, cx);
         ui.horizontal(|ui| {
             ui.add(
-                egui::DragValue::new(&mut self.choices.rate_hz)
+                egui::DragValue::new(&mut cx.choices.rate_hz)
                     .range(1.0..=100.0)
                     .suffix(" Hz"),
             );
-            ui.checkbox(&mut self.choices.adaptive, "adaptive time scaling");
+            ui.checkbox(&mut cx.choices.adaptive, "adaptive time scaling");
         });
         // The session's own flag, not the status sampled this frame: it is set the moment a
         // request is accepted, so a second press cannot be made while one starts.
-        let idle = !self.session.is_busy();
+        let idle = !cx.session.is_busy();
+        let request = reproduce_request(cx, cx.learned);
         ui.horizontal(|ui| {
-            let can = idle && self.model.is_some();
+            let can = idle && request.is_some();
             if ui
                 .add_enabled(can, egui::Button::new("Reproduce"))
                 .clicked()
+                && let Some(request) = request.clone()
             {
-                let result = self
-                    .reproduce_request()
-                    .map(|request| self.session.reproduce(request));
-                self.notices.reproduce = match result {
-                    Some(Err(e)) => Some(Err(e.to_string())),
-                    _ => Some(Ok("reproducing".to_owned())),
-                };
-                self.reproduction_plots.clear();
+                self.reproduction = self.started(cx.session.reproduce(request), "reproducing");
             }
             if ui
                 .add_enabled(can, egui::Button::new("Clear the table"))
                 .clicked()
+                && let Some(reproduction) = request.clone()
             {
-                let result = self.reproduce_request().map(|reproduction| {
-                    self.session.clear_table(ClearTableRequest {
+                self.clearing = self.started(
+                    cx.session.clear_table(ClearTableRequest {
                         reproduction,
                         max_objects: MAX_OBJECTS,
-                    })
-                });
-                self.notices.reproduce = match result {
-                    Some(Err(e)) => Some(Err(e.to_string())),
-                    _ => Some(Ok("clearing the table".to_owned())),
-                };
-                self.reproduction_plots.clear();
+                    }),
+                    "clearing the table",
+                );
             }
-            let resumable = self.interrupted.as_ref().filter(|_| can);
-            if let Some(interrupted) = resumable
+            if can
+                && cx.session.can_resume()
                 && ui
                     .button("Resume")
                     .on_hover_text("Continue the interrupted reproduction where it stopped")
                     .clicked()
-                && let Some(request) = self.reproduce_request()
+                && let Some(request) = request.clone()
             {
-                let request = request.resuming(interrupted);
-                self.notices.reproduce = Some(match self.session.reproduce(request) {
-                    Ok(()) => Ok("resuming".to_owned()),
-                    Err(e) => Err(e.to_string()),
-                });
-                self.interrupted = None;
+                self.reproduction = self.started(cx.session.resume(request), "resuming");
             }
-            if self.model.is_none() {
+            if request.is_none() {
                 ui.label("train or load a model first");
             }
         });
-        let progress = match &self.status.activity {
+        let progress = match &cx.status.activity {
             Activity::Reproducing(progress) => Some(*progress),
             Activity::ClearingTable { done, current } => {
                 ui.label(format!("{done} objects in the box so far"));
@@ -128,31 +138,37 @@ impl Workstation {
                 t.command_secs * 1e3
             ));
         }
-        show_notice(ui, &self.notices.reproduce);
+        show_notice(ui, &self.notice);
     }
 
-    fn reproduce_request(&self) -> Option<ReproduceRequest> {
-        let model = self.model.clone()?;
-        Some(ReproduceRequest {
-            frames: self.choices.typed_frames(&model.task),
-            rate_hz: self.choices.rate_hz,
-            adaptive: self.choices.adaptive,
-            ..ReproduceRequest::new(model)
-        })
+    /// A command that started (its plots begin anew) or the error that refused it.
+    fn started<T>(
+        &mut self,
+        started: Result<Pending<T>, SessionError>,
+        doing: &str,
+    ) -> Option<Pending<T>> {
+        self.plots.clear();
+        match started {
+            Ok(pending) => {
+                self.notice = Some(Ok(doing.to_owned()));
+                Some(pending)
+            }
+            Err(e) => {
+                self.notice = Some(Err(e.to_string()));
+                None
+            }
+        }
     }
 
-    pub(super) fn reproduced(&mut self, result: Result<ReproductionResult, SessionError>) {
-        self.notices.reproduce = Some(match &result {
+    fn reproduced(&mut self, result: Result<ReproductionResult, SessionError>) {
+        self.notice = Some(match &result {
             Ok(result) => outcome_text(result),
             Err(e) => Err(e.to_string()),
         });
-        self.interrupted = result
-            .ok()
-            .filter(|r| matches!(r.ending, Ending::Interrupted(_)));
     }
 
-    pub(super) fn table_cleared(&mut self, result: Result<ClearTableResult, SessionError>) {
-        self.notices.reproduce = Some(match result {
+    fn table_cleared(&mut self, result: Result<ClearTableResult, SessionError>) {
+        self.notice = Some(match result {
             Ok(result) if result.clear => Ok(format!(
                 "the table is clear: {} objects moved",
                 result.objects.len()
@@ -164,6 +180,17 @@ impl Workstation {
             Err(e) => Err(e.to_string()),
         });
     }
+}
+
+/// A reproduction of the model the session uses, with the panel's settings.
+fn reproduce_request(cx: &PanelCx<'_>, learned: &Learned) -> Option<ReproduceRequest> {
+    let model = learned.model.clone()?;
+    Some(ReproduceRequest {
+        frames: cx.choices.typed_frames(&model.task),
+        rate_hz: cx.choices.rate_hz,
+        adaptive: cx.choices.adaptive,
+        ..ReproduceRequest::new(model)
+    })
 }
 
 /// What a reproduction did, for the operator: success only when the task is done.

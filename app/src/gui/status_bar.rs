@@ -3,75 +3,73 @@
 
 use embody_robot::Connection;
 
-use super::Workstation;
+use crate::workstation::{Session, SessionStatus};
 
-impl Workstation {
-    pub(super) fn top_bar(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            ui.heading("Embody");
-            ui.separator();
-            ui.label(format!("Doing: {}", self.status.activity.name()));
-            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                let stop = egui::Button::new(
-                    egui::RichText::new("Stop")
-                        .strong()
-                        .color(egui::Color32::WHITE),
-                )
-                .fill(egui::Color32::from_rgb(170, 30, 30));
-                if ui
-                    .add(stop)
-                    .on_hover_text("Ends what the arms are doing; they hold where they are")
-                    .clicked()
-                {
-                    self.session.stop();
-                }
-            });
-        });
-    }
-
-    pub(super) fn status_bar(&mut self, ui: &mut egui::Ui) {
-        let link = &self.status.link;
-        ui.horizontal_wrapped(|ui| {
-            ui.label(format!("Robot: {}", link.endpoint));
-            let (text, good) = match &link.connection {
-                Connection::Connecting => ("connecting".to_owned(), false),
-                Connection::Connected => ("connected".to_owned(), true),
-                Connection::Stale { age_secs } => {
-                    (format!("state stale for {age_secs:.1} s"), false)
-                }
-                Connection::Down { reason } => (format!("down: {reason}"), false),
-                other => (format!("{other:?}"), false),
-            };
-            let color = if good {
-                egui::Color32::from_rgb(110, 200, 110)
-            } else {
-                ui.visuals().warn_fg_color
-            };
-            ui.colored_label(color, text);
-            for rate in &link.rates {
-                ui.label(format!("{} {:.0}/s", rate.name, rate.per_sec));
-            }
-            ui.separator();
-            match &self.status.recording {
-                Some(recording) => {
-                    ui.colored_label(
-                        ui.visuals().error_fg_color,
-                        format!(
-                            "REC {} ({} samples, {:.1} s)",
-                            recording.file.display(),
-                            recording.samples,
-                            recording.secs
-                        ),
-                    );
-                }
-                None => {
-                    ui.label("not recording");
-                }
-            }
-            if let Some(error) = &self.status.last_error {
-                ui.separator();
-                ui.colored_label(ui.visuals().error_fg_color, format!("Last error: {error}"));
+/// What runs, and Stop.
+pub(super) fn top_bar_ui(ui: &mut egui::Ui, session: &Session, status: &SessionStatus) {
+    ui.horizontal(|ui| {
+        ui.heading("Embody");
+        ui.separator();
+        ui.label(format!("Doing: {}", status.activity.name()));
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            let stop = egui::Button::new(
+                egui::RichText::new("Stop")
+                    .strong()
+                    .color(egui::Color32::WHITE),
+            )
+            .fill(egui::Color32::from_rgb(170, 30, 30));
+            if ui
+                .add(stop)
+                .on_hover_text("Ends what the arms are doing; they hold where they are")
+                .clicked()
+            {
+                session.stop();
             }
         });
-    }
+    });
+}
+
+/// The connection, rates, recording and the last error.
+pub(super) fn status_bar_ui(ui: &mut egui::Ui, status: &SessionStatus) {
+    let link = &status.link;
+    ui.horizontal_wrapped(|ui| {
+        ui.label(format!("Robot: {}", link.endpoint));
+        let (text, good) = match &link.connection {
+            Connection::Connecting => ("connecting".to_owned(), false),
+            Connection::Connected => ("connected".to_owned(), true),
+            Connection::Stale { age_secs } => (format!("state stale for {age_secs:.1} s"), false),
+            Connection::Down { reason } => (format!("down: {reason}"), false),
+            other => (format!("{other:?}"), false),
+        };
+        let color = if good {
+            egui::Color32::from_rgb(110, 200, 110)
+        } else {
+            ui.visuals().warn_fg_color
+        };
+        ui.colored_label(color, text);
+        for rate in &link.rates {
+            ui.label(format!("{} {:.0}/s", rate.name, rate.per_sec));
+        }
+        ui.separator();
+        match &status.recording {
+            Some(recording) => {
+                ui.colored_label(
+                    ui.visuals().error_fg_color,
+                    format!(
+                        "REC {} ({} samples, {:.1} s)",
+                        recording.file.display(),
+                        recording.samples,
+                        recording.secs
+                    ),
+                );
+            }
+            None => {
+                ui.label("not recording");
+            }
+        }
+        if let Some(error) = &status.last_error {
+            ui.separator();
+            ui.colored_label(ui.visuals().error_fg_color, format!("Last error: {error}"));
+        }
+    });
 }

@@ -1,48 +1,94 @@
 //! Teleoperation: start and stop, the desktop operator's arm and keys, each arm's state (streaming,
 //! fixed orientation, IK reach, gripper), and live plots of input against the robot with the lag.
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-use embody_robot::{Baxter, JointCommand, OperatorFrame, Reach, Replay, Side, head_yaw};
+use embody_robot::{Baxter, JointCommand, Reach, Replay, Side, head_yaw};
 
 use super::desktop_operator::{
-    GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
+    DesktopOperator, GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
 };
-use super::history::Series;
-use super::{Workstation, show_notice};
+use super::{Notice, PanelCx, show_notice};
+use crate::headset_bridge::HeadsetBridge;
 use crate::lag::lag_secs;
-use crate::workstation::{Activity, SessionStatus};
+use crate::series::Series;
+use crate::workstation::{Activity, Session, SessionStatus, TeleopLag};
 
 /// Seconds of history in the teleop plots.
 const WINDOW_SECS: f64 = 20.0;
-/// The longest lag looked for.
+/// The longest lag looked for in a recording.
 const MAX_LAG_SECS: f64 = 1.0;
 
-impl Workstation {
-    pub(super) fn teleop_section(&mut self, ui: &mut egui::Ui) {
-        let teleop = match &self.status.activity {
+/// Teleoperation: the desktop operator, the arms' state and the plots of input against robot.
+pub(super) struct TeleopPanel {
+    pub(super) operator: DesktopOperator,
+    plots: TeleopPlots,
+    pub(super) notice: Notice,
+}
+
+impl TeleopPanel {
+    pub(super) fn new(scale: f64) -> Self {
+        Self {
+            operator: DesktopOperator::new(scale),
+            plots: TeleopPlots::default(),
+            notice: None,
+        }
+    }
+
+    /// Hands the desktop operator's frame to the session while it teleoperates from the desk,
+    /// and samples the plots.
+    pub(super) fn logic(
+        &mut self,
+        ui: &egui::Ui,
+        session: &Session,
+        status: &SessionStatus,
+        desktop_drives: bool,
+    ) {
+        if matches!(status.activity, Activity::Teleoperating(_)) && desktop_drives {
+            if !ui.ctx().egui_wants_keyboard_input() {
+                ui.input(|i| self.operator.read_keys(i));
+            }
+            session.operator_frame(self.operator.frame());
+        }
+        self.plots.sample(status);
+    }
+
+    pub(super) fn plots_ui(&self, ui: &mut egui::Ui, status: &SessionStatus) {
+        let lag = match &status.activity {
+            Activity::Teleoperating(teleop) => Some(teleop.lag),
+            _ => None,
+        };
+        self.plots.show(ui, None, lag);
+    }
+
+    pub(super) fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        cx: &mut PanelCx<'_>,
+        headset: Option<&HeadsetBridge>,
+    ) {
+        let teleop = match &cx.status.activity {
             Activity::Teleoperating(teleop) => Some(*teleop),
             _ => None,
         };
         ui.horizontal(|ui| {
             if teleop.is_none() {
-                let idle = !self.session.is_busy();
+                let idle = !cx.session.is_busy();
                 if ui
                     .add_enabled(idle, egui::Button::new("Teleoperate"))
                     .clicked()
                 {
-                    self.notices.teleop =
-                        self.session.teleoperate().err().map(|e| Err(e.to_string()));
+                    self.notice = cx.session.teleoperate().err().map(|e| Err(e.to_string()));
                 }
             } else if ui.button("Stop teleoperation").clicked() {
-                self.session.stop();
+                cx.session.stop();
             }
             ui.label("Desktop hand:");
             ui.selectable_value(&mut self.operator.side, Side::Left, "left");
             ui.selectable_value(&mut self.operator.side, Side::Right, "right");
         });
-        show_notice(ui, &self.notices.teleop);
-        if let Some(headset) = &self.headset {
+        show_notice(ui, &self.notice);
+        if let Some(headset) = headset {
             headset_status(ui, &headset.status());
         }
         let key = |k: egui::Key| k.name();
@@ -77,7 +123,7 @@ impl Workstation {
                     &teleop.reach[side as usize],
                     arm.clamped_to_workspace,
                 ));
-                let gripper = self.status.state.as_ref().map(|s| s.arm(side).gripper);
+                let gripper = cx.status.state.as_ref().map(|s| s.arm(side).gripper);
                 ui.label(gripper.map_or("-".to_owned(), |g| {
                     format!(
                         "{:.0}%{}",
@@ -157,9 +203,8 @@ pub(super) struct TeleopPlots {
     endpoint: [[Series; 3]; 2],
     head_input: Series,
     head_pan: Series,
-    /// The lags last estimated (x of each arm, head), and when.
-    lags: ([Option<f64>; 2], Option<f64>),
-    estimated_at: f64,
+    /// A recording's lags over the whole of it; live, the session measures them.
+    recorded_lag: TeleopLag,
 }
 
 impl Default for TeleopPlots {
@@ -178,8 +223,7 @@ impl TeleopPlots {
             endpoint: series(),
             head_input: Series::new(window_secs),
             head_pan: Series::new(window_secs),
-            lags: ([None, None], None),
-            estimated_at: 0.0,
+            recorded_lag: TeleopLag::default(),
         }
     }
 
@@ -209,11 +253,24 @@ impl TeleopPlots {
         for (t, operator) in replay.operator() {
             plots.head_input.push(*t, head_yaw(&operator.head));
         }
-        plots.estimate_lags();
+        plots.recorded_lag = TeleopLag {
+            arms: std::array::from_fn(|s| {
+                lag_secs(
+                    &plots.input[s][0].drawn(),
+                    &plots.endpoint[s][0].drawn(),
+                    MAX_LAG_SECS,
+                )
+            }),
+            head: lag_secs(
+                &plots.head_input.drawn(),
+                &plots.head_pan.drawn(),
+                MAX_LAG_SECS,
+            ),
+        };
         plots
     }
 
-    pub(super) fn sample(&mut self, status: &SessionStatus, operator: &OperatorFrame) {
+    fn sample(&mut self, status: &SessionStatus) {
         let Activity::Teleoperating(teleop) = &status.activity else {
             return;
         };
@@ -229,41 +286,14 @@ impl TeleopPlots {
                 self.endpoint[s][axis].push(t, endpoint[axis]);
             }
         }
-        self.head_input.push(t, head_yaw(&operator.head));
+        self.head_input.push(t, teleop.operator_yaw);
         self.head_pan.push(t, state.head.pan);
-        if t - self.estimated_at > 1.0 {
-            self.estimated_at = t;
-            self.estimate_lags();
-        }
     }
 
-    fn estimate_lags(&mut self) {
-        self.lags = (
-            std::array::from_fn(|s| {
-                lag_secs(
-                    &self.input[s][0].drawn(),
-                    &self.endpoint[s][0].drawn(),
-                    MAX_LAG_SECS,
-                )
-            }),
-            lag_secs(
-                &self.head_input.drawn(),
-                &self.head_pan.drawn(),
-                MAX_LAG_SECS,
-            ),
-        );
-    }
-
-    /// The measured lag of the right arm (the thesis's), else the left's.
-    pub(super) fn arm_lag(&self) -> Option<Duration> {
-        let [left, right] = self.lags.0;
-        right
-            .or(left)
-            .and_then(|secs| Duration::try_from_secs_f64(secs).ok())
-    }
-
-    /// The plots; `now`, in a replay, marks the instant shown.
-    pub(super) fn show(&self, ui: &mut egui::Ui, now: Option<f64>) {
+    /// The plots; `now`, in a replay, marks the instant shown; `live_lag` is the session's
+    /// measure while teleoperating (else a recording's own is shown).
+    pub(super) fn show(&self, ui: &mut egui::Ui, now: Option<f64>, live_lag: Option<TeleopLag>) {
+        let lags = live_lag.unwrap_or(self.recorded_lag);
         let lag = |l: Option<f64>| {
             l.map_or("lag: needs motion".to_owned(), |l| {
                 format!("lag {:.0} ms", l * 1000.0)
@@ -284,7 +314,7 @@ impl TeleopPlots {
                 let ui = &mut columns[axis];
                 ui.label(format!(
                     "{recorded} {name}, m ({})",
-                    lag(self.lags.0[Side::Right as usize])
+                    lag(lags.arms[Side::Right as usize])
                 ));
                 egui_plot::Plot::new(format!("teleop {name}"))
                     .legend(egui_plot::Legend::default())
@@ -306,7 +336,7 @@ impl TeleopPlots {
                     });
             }
             let ui = &mut columns[3];
-            ui.label(format!("Head, rad ({})", lag(self.lags.1)));
+            ui.label(format!("Head, rad ({})", lag(lags.head)));
             egui_plot::Plot::new("teleop head")
                 .legend(egui_plot::Legend::default())
                 .x_axis_label("s")

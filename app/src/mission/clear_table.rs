@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use super::demo::{self, DemoError, DemoRun, FailureCause, TrialRecord, point_text};
 use super::plots::{DEMO_COLOR, FAILURE_COLOR, SIZE, SUCCESS_COLOR, bounds, err, legend, top_view};
-use crate::workstation::{ClearTableRequest, ReproduceRequest, SessionEvent, SimChoice};
+use crate::workstation::{ClearTableRequest, ReproduceRequest, SimChoice};
 
 /// Where the three objects stand (x, y, base frame, metres): inside the demonstrated area, at
 /// least 8 cm apart.
@@ -87,14 +87,12 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
     let model = &run.training.model;
     let reproduction = ReproduceRequest::new(Arc::new(model.clone()));
     let rate_hz = reproduction.rate_hz;
-    session.clear_table(ClearTableRequest {
-        reproduction,
-        max_objects: OBJECTS_XY.len(),
-    })?;
-    let result = demo::wait_for(&session, |event| match event {
-        SessionEvent::TableCleared(result) => Some(result),
-        _ => None,
-    })??;
+    let result = session
+        .clear_table(ClearTableRequest {
+            reproduction,
+            max_objects: OBJECTS_XY.len(),
+        })?
+        .wait(demo::EVENT_WAIT)?;
     let reproductions = result
         .objects
         .into_iter()

@@ -27,7 +27,7 @@ use serde::Serialize;
 use super::operator::{self, HandActions, HumanStyle};
 use crate::workstation::{
     Ending, RecordRequest, ReproduceRequest, ReproductionResult, RobotChoice, RosChoice, Session,
-    SessionError, SessionEvent, SimChoice, SimTime, StepTiming, TrainRequest,
+    SessionError, SimChoice, SimTime, StepTiming, TrainRequest,
 };
 
 /// What to run.
@@ -361,7 +361,7 @@ const DEMO_ATTEMPTS: usize = 3;
 
 /// Longest wait for an event that follows at once (a recording finishing, a reproduction in
 /// lockstep), wall time.
-const EVENT_WAIT: Duration = Duration::from_secs(300);
+pub(super) const EVENT_WAIT: Duration = Duration::from_secs(300);
 
 /// Runs the mission; `progress` hears a line per step.
 pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, DemoError> {
@@ -530,12 +530,7 @@ pub(super) fn reproduced(
     session: &Session,
     request: ReproduceRequest,
 ) -> Result<ReproductionResult, DemoError> {
-    session.reproduce(request)?;
-    wait_for(session, |event| match event {
-        SessionEvent::Reproduced(result) => Some(result),
-        _ => None,
-    })?
-    .map_err(DemoError::from)
+    Ok(session.reproduce(request)?.wait(EVENT_WAIT)?)
 }
 
 /// The record of one reproduction of `model`, `trial`, which took `secs` on the session's
@@ -664,13 +659,10 @@ pub(super) fn record_performed(
     style: &HumanStyle,
     actions: impl Into<HandActions>,
 ) -> Result<Recording, DemoError> {
-    session.start_recording(request)?;
+    let recorded = session.start_recording(request)?;
     let performed = operator::perform(session, style, actions);
     session.stop_recording()?;
-    let recording = wait_for(session, |event| match event {
-        SessionEvent::Recorded(result) => Some(result),
-        _ => None,
-    })??;
+    let recording = recorded.wait(EVENT_WAIT)?;
     performed?;
     Ok(recording)
 }
@@ -704,27 +696,6 @@ pub(super) fn read_back(task: &Task, csv: &Path) -> Result<Demonstration, DemoEr
             path: csv.to_owned(),
             reason: e.to_string(),
         })
-}
-
-/// The next event `pick` selects.
-pub(super) fn wait_for<T>(
-    session: &Session,
-    mut pick: impl FnMut(SessionEvent) -> Option<T>,
-) -> Result<T, DemoError> {
-    let start = Instant::now();
-    while start.elapsed() < EVENT_WAIT {
-        if let Some(found) = session
-            .next_event(Duration::from_millis(100))
-            .and_then(&mut pick)
-        {
-            return Ok(found);
-        }
-    }
-    Err(SessionError::Request(format!(
-        "no result from the session within {} s",
-        EVENT_WAIT.as_secs()
-    ))
-    .into())
 }
 
 /// `x,y,z` in metres, to the millimetre.

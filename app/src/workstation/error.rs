@@ -51,6 +51,14 @@ pub enum SessionError {
     /// lost its calibration); the arm holds until the operator resumes.
     #[error("the robot's state broke off: {0}; the arm holds until you resume")]
     Discontinuity(Discontinuity),
+    /// A command's result did not come in time.
+    #[error("{what} did not finish within {waited_secs:.0} s")]
+    TimedOut {
+        /// What was waited for.
+        what: &'static str,
+        /// How long.
+        waited_secs: f64,
+    },
     /// The recorder failed.
     #[error("recording: {0}")]
     Recording(String),

@@ -3,19 +3,26 @@
 //! everything done with it: teleoperation, recording, training, reproduction, clearing the
 //! table, stop.
 //!
-//! Commands return at once. What is going on is a [`SessionStatus`] snapshot of latest-value
-//! slots ([`Session::status`]); what finished arrives as a typed [`SessionEvent`]
-//! ([`Session::next_event`]); errors are [`SessionError`] values a panel can show. Nothing here
-//! prints.
+//! Commands return at once; one that runs on hands back a [`Pending`] that waits for its own
+//! result. What is going on is a [`SessionStatus`] snapshot of latest-value slots
+//! ([`Session::status`]), and a front end is woken when it changes ([`Session::set_waker`]).
+//! The session owns the work: the demonstrations folder ([`Session::library`]), what was
+//! learned ([`Session::learned`]) and the reproduction Resume continues. Errors are
+//! [`SessionError`] values a panel can show. Nothing here prints.
 //!
 //! Threads: the control thread runs one activity at a time through the robot's command loop;
 //! recording and training each run on their own thread beside it, so a demonstration can be
 //! recorded while it is teleoperated.
 
 mod connect;
+mod context;
 mod control;
 mod error;
+mod lag_meter;
+mod learned;
+mod library;
 mod outcome;
+mod pending;
 mod placements;
 mod recording;
 mod reproduction;
@@ -23,21 +30,27 @@ mod status;
 mod task_frames;
 mod training;
 mod warn_once;
+mod watch;
 
+use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::mpsc::{self, Sender};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use embody_lbd::{ArmName, Training};
+use embody_lbd::{ArmName, Model, Task, Training};
 use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState, Side};
 use nalgebra::Point3;
 use parking_lot::Mutex;
 
 pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
 pub use error::SessionError;
+pub use lag_meter::TeleopLag;
+pub use learned::Learned;
+pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
 pub use outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
+pub use pending::Pending;
 pub use placements::{Destination, Placement, placements};
 pub use recording::RecordRequest;
 pub use reproduction::{
@@ -46,38 +59,24 @@ pub use reproduction::{
 };
 pub use status::{
     Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,
-    TeleopStatus,
+    TeleopStatus, Waker,
 };
 pub use training::TrainRequest;
 
-use control::{ControlRequest, Ctx};
+use context::Ctx;
+use control::ControlRequest;
 use recording::RecordingThread;
-
-/// Something a session finished.
-#[derive(Clone, Debug)]
-#[non_exhaustive]
-pub enum SessionEvent {
-    /// A recording's files are finished.
-    Recorded(Result<Recording, SessionError>),
-    /// A training ended.
-    Trained(Result<Arc<Training>, SessionError>),
-    /// A reproduction ended (the arm holds).
-    Reproduced(Result<ReproductionResult, SessionError>),
-    /// Clearing the table ended (the arm holds).
-    TableCleared(Result<ClearTableResult, SessionError>),
-}
 
 /// One session with one robot. Dropping it stops what runs (the arms hold) and finishes a
 /// recording, so nothing recorded is lost.
 pub struct Session {
     ctx: Arc<Ctx>,
     requests: Option<Sender<ControlRequest>>,
-    events_tx: Sender<SessionEvent>,
-    events: Mutex<Receiver<SessionEvent>>,
     /// An activity was accepted and has not ended.
     busy: Arc<AtomicBool>,
     recording: Mutex<Option<RecordingThread>>,
     control: Option<JoinHandle<()>>,
+    watch: Mutex<Option<watch::Watch>>,
     _connected: connect::Connected,
 }
 
@@ -102,23 +101,21 @@ impl Session {
             connected.clock.clone(),
         ));
         let (requests, received) = mpsc::channel();
-        let (events_tx, events) = mpsc::channel();
         let busy = Arc::new(AtomicBool::new(false));
         let control = {
-            let (ctx, events, busy) = (Arc::clone(&ctx), events_tx.clone(), Arc::clone(&busy));
+            let (ctx, busy) = (Arc::clone(&ctx), Arc::clone(&busy));
             std::thread::Builder::new()
                 .name("embody-control".to_owned())
-                .spawn(move || control::run(ctx, received, events, busy))
+                .spawn(move || control::run(ctx, received, busy))
                 .map_err(|e| SessionError::Connect(format!("starting the control thread: {e}")))?
         };
         Ok(Self {
             ctx,
             requests: Some(requests),
-            events_tx,
-            events: Mutex::new(events),
             busy,
             recording: Mutex::new(None),
             control: Some(control),
+            watch: Mutex::new(None),
             _connected: connected,
         })
     }
@@ -161,26 +158,33 @@ impl Session {
         SessionStatus {
             link: self.ctx.robot.status().link_status(),
             state: self.ctx.robot.link().latest_state(),
-            activity: board.activity.lock().clone(),
-            training: *board.training.lock(),
-            recording: board.recording.lock().clone(),
-            last_error: board.last_error.lock().clone(),
+            activity: board.activity(),
+            training: board.training(),
+            recording: board.recording(),
+            last_error: board.last_error(),
         }
     }
 
-    /// The next finished thing, waiting up to `timeout`.
-    pub fn next_event(&self, timeout: Duration) -> Option<SessionEvent> {
-        self.events.lock().recv_timeout(timeout).ok()
+    /// Calls `waker` whenever what [`Self::status`] shows may have changed (the robot moved, an
+    /// activity stepped, a result came in), so a front end draws only then.
+    pub fn set_waker(&self, waker: Waker) {
+        self.ctx.board.set_waker(waker);
+        let mut watch = self.watch.lock();
+        if watch.is_none() {
+            *watch = watch::Watch::start(&self.ctx)
+                .inspect_err(|e| tracing::warn!("{e}"))
+                .ok();
+        }
     }
 
     /// Where the robot sees objects (base frame).
     pub fn known_objects(&self) -> Result<Vec<Point3<f64>>, SessionError> {
-        reproduction::detected_objects(&self.ctx)
+        context::detected_objects(&self.ctx)
     }
 
     /// Where the robot knows the box to be (the simulator's container), if it does.
     pub fn known_box(&self) -> Option<Point3<f64>> {
-        reproduction::known_box(&self.ctx)
+        context::known_box(&self.ctx)
     }
 
     /// Starts teleoperation from the frames given to [`Self::operator_frame`], until
@@ -195,14 +199,47 @@ impl Session {
         *self.ctx.operator.lock() = Some((frame, self.ctx.clock_secs()));
     }
 
-    /// Starts a reproduction; its result arrives as [`SessionEvent::Reproduced`].
-    pub fn reproduce(&self, request: ReproduceRequest) -> Result<(), SessionError> {
-        self.run(ControlRequest::Reproduce(request))
+    /// Starts a reproduction.
+    pub fn reproduce(
+        &self,
+        request: ReproduceRequest,
+    ) -> Result<Pending<ReproductionResult>, SessionError> {
+        let (resolver, pending) = Pending::new("the reproduction", &self.ctx.board);
+        self.run(ControlRequest::Reproduce(request, resolver))?;
+        Ok(pending)
     }
 
-    /// Starts clearing the table; the result arrives as [`SessionEvent::TableCleared`].
-    pub fn clear_table(&self, request: ClearTableRequest) -> Result<(), SessionError> {
-        self.run(ControlRequest::ClearTable(request))
+    /// Continues the reproduction a discontinuity interrupted, with `request`'s settings.
+    pub fn resume(
+        &self,
+        request: ReproduceRequest,
+    ) -> Result<Pending<ReproductionResult>, SessionError> {
+        let interrupted = self
+            .ctx
+            .interrupted
+            .lock()
+            .clone()
+            .ok_or(SessionError::NotRunning {
+                what: "interrupted reproduction",
+            })?;
+        let pending = self.reproduce(request.resuming(&interrupted))?;
+        *self.ctx.interrupted.lock() = None;
+        Ok(pending)
+    }
+
+    /// Whether a reproduction was interrupted and [`Self::resume`] can continue it.
+    pub fn can_resume(&self) -> bool {
+        self.ctx.interrupted.lock().is_some()
+    }
+
+    /// Starts clearing the table.
+    pub fn clear_table(
+        &self,
+        request: ClearTableRequest,
+    ) -> Result<Pending<ClearTableResult>, SessionError> {
+        let (resolver, pending) = Pending::new("clearing the table", &self.ctx.board);
+        self.run(ControlRequest::ClearTable(request, resolver))?;
+        Ok(pending)
     }
 
     /// Whether an activity (teleoperation, a reproduction, clearing the table) was accepted and
@@ -218,24 +255,27 @@ impl Session {
         }
     }
 
-    /// Starts recording; [`Self::stop_recording`] finishes the files.
-    pub fn start_recording(&self, request: &RecordRequest) -> Result<(), SessionError> {
+    /// Starts recording; [`Self::stop_recording`] finishes the files, and the [`Pending`]
+    /// gets the recording then (or the error that ended it early).
+    pub fn start_recording(
+        &self,
+        request: &RecordRequest,
+    ) -> Result<Pending<Recording>, SessionError> {
         let mut recording = self.recording.lock();
-        if recording.is_some() {
+        if recording.as_ref().is_some_and(|r| !r.is_finished()) {
             return Err(SessionError::Busy {
                 running: "a recording",
             });
         }
-        *recording = Some(RecordingThread::start(
-            &self.ctx,
-            request,
-            self.events_tx.clone(),
-        )?);
-        Ok(())
+        if let Some(ended) = recording.take() {
+            ended.finish();
+        }
+        let (thread, pending) = RecordingThread::start(&self.ctx, request)?;
+        *recording = Some(thread);
+        Ok(pending)
     }
 
-    /// Stops recording and waits until the files are finished; the result arrives as
-    /// [`SessionEvent::Recorded`].
+    /// Stops recording and waits until the files are finished.
     pub fn stop_recording(&self) -> Result<(), SessionError> {
         let thread = self
             .recording
@@ -246,21 +286,115 @@ impl Session {
         Ok(())
     }
 
-    /// Starts training in the background; the result arrives as [`SessionEvent::Trained`].
-    pub fn train(&self, request: TrainRequest) -> Result<(), SessionError> {
-        training::spawn(&self.ctx, request, self.events_tx.clone())
+    /// Records a demonstration of the library's task into its folder, under the next free
+    /// name, with the task's frames `frames` gives (the others from the robot).
+    pub fn record_demonstration(
+        &self,
+        frames: Vec<(String, Point3<f64>)>,
+    ) -> Result<Pending<Recording>, SessionError> {
+        let library = self.library();
+        std::fs::create_dir_all(&library.dir)
+            .map_err(|e| SessionError::File(format!("{}: {e}", library.dir.display())))?;
+        self.start_recording(&RecordRequest {
+            task: library.task.clone(),
+            frames,
+            ..RecordRequest::new(library.next_recording())
+        })
     }
 
-    /// Trains on the calling thread (the command line has nothing else to do meanwhile); the
-    /// progress still shows in [`Self::status`].
+    /// Starts training in the background; the session keeps what it learned.
+    pub fn train(&self, request: TrainRequest) -> Result<Pending<Arc<Training>>, SessionError> {
+        training::spawn(&self.ctx, request)
+    }
+
+    /// Trains on the calling thread (the command line has nothing else to do meanwhile) and
+    /// hands the result over, keeping nothing; the progress still shows in [`Self::status`].
     pub fn train_here(&self, request: &TrainRequest) -> Result<Training, SessionError> {
         training::run(&self.ctx, request)
+    }
+
+    /// What the session has learned: the last training, the K used, the model.
+    pub fn learned(&self) -> Learned {
+        self.ctx.learned.lock().clone()
+    }
+
+    /// Makes the last training's model with `k` components the one reproductions use.
+    pub fn select_k(&self, k: usize) -> Result<(), SessionError> {
+        self.ctx.learned.lock().select_k(k)?;
+        self.ctx.board.changed();
+        Ok(())
+    }
+
+    /// Reads a model file and makes it the one reproductions use.
+    pub fn load_model(&self, file: &Path) -> Result<Arc<Model>, SessionError> {
+        let model = Arc::new(
+            Model::read(file)
+                .map_err(|e| SessionError::File(format!("{}: {e}", file.display())))?,
+        );
+        self.ctx.learned.lock().model = Some(Arc::clone(&model));
+        self.ctx.board.changed();
+        Ok(model)
+    }
+
+    /// Writes the model reproductions use to `file`.
+    pub fn save_model(&self, file: &Path) -> Result<(), SessionError> {
+        let model = self.ctx.learned.lock().model.clone();
+        model
+            .ok_or_else(|| SessionError::Request("train or load a model first".to_owned()))?
+            .write(file)
+            .map_err(|e| SessionError::File(format!("writing the model {}: {e}", file.display())))
+    }
+
+    /// The demonstrations folder as it is now (a snapshot: later changes make a new one).
+    pub fn library(&self) -> Arc<DemoLibrary> {
+        Arc::clone(&self.ctx.library.lock())
+    }
+
+    /// Opens `dir` as the demonstrations folder of `task` (a missing folder is empty until the
+    /// first recording makes it). On an error the folder is still the session's, empty.
+    pub fn open_library(&self, dir: &Path, task: Task) -> Result<(), SessionError> {
+        let (library, result) = match DemoLibrary::open(dir, task.clone()) {
+            Ok(library) => (library, Ok(())),
+            Err(e) => (DemoLibrary::new(dir, task), Err(SessionError::File(e))),
+        };
+        *self.ctx.library.lock() = Arc::new(library);
+        self.ctx.board.changed();
+        result
+    }
+
+    /// Reads the demonstrations folder again.
+    pub fn refresh_library(&self) -> Result<(), SessionError> {
+        self.edit_library(DemoLibrary::refresh)
+    }
+
+    /// Renames demonstration `index` (its CSV and its recording).
+    pub fn rename_demo(&self, index: usize, new_name: &str) -> Result<(), SessionError> {
+        self.edit_library(|library| library.rename(index, new_name))
+    }
+
+    /// Deletes demonstration `index` and its recording.
+    pub fn delete_demo(&self, index: usize) -> Result<(), SessionError> {
+        self.edit_library(|library| library.delete(index))
+    }
+
+    /// Copies the demonstrations of `from` into the folder; returns how many.
+    pub fn import_demos(&self, from: &Path) -> Result<usize, SessionError> {
+        self.edit_library(|library| library.import(from))
+    }
+
+    fn edit_library<T>(
+        &self,
+        edit: impl FnOnce(&mut DemoLibrary) -> Result<T, String>,
+    ) -> Result<T, SessionError> {
+        let result = edit(Arc::make_mut(&mut self.ctx.library.lock()));
+        self.ctx.board.changed();
+        result.map_err(SessionError::File)
     }
 
     fn run(&self, request: ControlRequest) -> Result<(), SessionError> {
         if self.busy.swap(true, Ordering::AcqRel) {
             return Err(SessionError::Busy {
-                running: self.ctx.board.activity.lock().name(),
+                running: self.ctx.board.activity().name(),
             });
         }
         let sent = self
@@ -279,6 +413,7 @@ impl Session {
 
 impl Drop for Session {
     fn drop(&mut self) {
+        drop(self.watch.lock().take());
         self.stop();
         if let Some(recording) = self.recording.lock().take() {
             recording.finish();

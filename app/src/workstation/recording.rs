@@ -7,19 +7,19 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::Sender;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
 use embody_lbd::Task;
 use embody_robot::{
-    RecordError, Recorder, RecorderConfig, RobotState, SessionEntry, StateReceiver,
+    RecordError, Recorder, RecorderConfig, Recording, RobotState, SessionEntry, StateReceiver,
 };
 use nalgebra::Point3;
 
-use super::control::Ctx;
+use super::context::Ctx;
+use super::pending::Pending;
 use super::status::RecordingStatus;
-use super::{SessionError, SessionEvent, task_frames};
+use super::{SessionError, task_frames};
 
 /// A recording to make.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,8 +64,7 @@ impl RecordingThread {
     pub(super) fn start(
         ctx: &Arc<Ctx>,
         request: &RecordRequest,
-        events: Sender<SessionEvent>,
-    ) -> Result<Self, SessionError> {
+    ) -> Result<(Self, Pending<Recording>), SessionError> {
         let frames = task_frames::resolve(
             ctx,
             &request.task,
@@ -101,6 +100,7 @@ impl RecordingThread {
         *ctx.recorder.lock() = Some(recorder);
         tracing::info!(file = %request.file.display(), "recording");
         let stop = Arc::new(AtomicBool::new(false));
+        let (resolver, pending) = Pending::new("the recording", &ctx.board);
         let thread = {
             let (ctx, stop, file) = (Arc::clone(ctx), Arc::clone(&stop), request.file.clone());
             std::thread::Builder::new()
@@ -116,23 +116,39 @@ impl RecordingThread {
                             .finish()
                             .map_err(|e| SessionError::Recording(e.to_string()))
                     });
-                    *ctx.board.recording.lock() = None;
-                    if let Err(e) = &result {
-                        ctx.board.report(e.clone());
+                    ctx.board.set_recording(None);
+                    if let Ok(recording) = &result {
+                        refresh_library_of(&ctx, recording);
                     }
-                    let _ = events.send(SessionEvent::Recorded(result));
+                    resolver.resolve(result);
                 })
                 .map_err(|e| SessionError::Recording(format!("starting the thread: {e}")))?
         };
-        Ok(Self { stop, thread })
+        Ok((Self { stop, thread }, pending))
     }
 
-    /// Stops and waits until the files are finished (the result arrives as an event).
+    /// Whether the recording ended by itself (an error).
+    pub(super) fn is_finished(&self) -> bool {
+        self.thread.is_finished()
+    }
+
+    /// Stops and waits until the files are finished (the result goes to the recording's
+    /// [`Pending`]).
     pub(super) fn finish(self) {
         self.stop.store(true, Ordering::Relaxed);
         if self.thread.join().is_err() {
             tracing::error!("the recording thread panicked");
         }
+    }
+}
+
+/// Reads the session's demonstrations folder again when `recording` went into it.
+fn refresh_library_of(ctx: &Ctx, recording: &Recording) {
+    let mut library = ctx.library.lock();
+    if recording.csv.parent() == Some(library.dir.as_path())
+        && let Err(e) = Arc::make_mut(&mut library).refresh()
+    {
+        ctx.board.report(SessionError::File(e));
     }
 }
 
@@ -175,11 +191,11 @@ fn record(
         with_recorder(&|r| r.record(state))?;
         samples += 1;
         let start = *first.get_or_insert(state.stamp_secs);
-        *ctx.board.recording.lock() = Some(RecordingStatus {
+        ctx.board.set_recording(Some(RecordingStatus {
             file: file.clone(),
             samples,
             secs: state.stamp_secs - start,
-        });
+        }));
         Ok(())
     };
     while !stop.load(Ordering::Relaxed) {

@@ -14,7 +14,7 @@ use embody_robot::{
 };
 use nalgebra::Point3;
 
-use super::control::{Ctx, ik_budget};
+use super::context::{Ctx, detected_objects, ik_budget, known_box};
 use super::outcome::{GripperWatch, SceneWatch, TaskOutcome};
 use super::placements::placements;
 use super::status::{Activity, ArmProgress, ReproductionProgress, StepTiming};
@@ -259,36 +259,8 @@ pub struct ClearTableResult {
     pub clear: bool,
 }
 
-/// How long to wait for the first detections.
-const DETECTION_WAIT: Duration = Duration::from_secs(2);
-
 /// States the reproduction's continuity check can fall behind by: 5 s of Baxter's 100 Hz.
 const STATE_QUEUE: usize = 500;
-
-/// The objects the robot detects, waiting up to 2 s for the first.
-pub(super) fn detected_objects(ctx: &Ctx) -> Result<Vec<Point3<f64>>, SessionError> {
-    let detector = ctx.robot.detector()?;
-    let deadline = Instant::now() + DETECTION_WAIT;
-    loop {
-        let objects: Vec<_> = detector
-            .detected_objects()
-            .iter()
-            .map(|o| o.position_in_base)
-            .collect();
-        if !objects.is_empty() || Instant::now() > deadline || ctx.stop_requested() {
-            return Ok(objects);
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    }
-}
-
-/// The box's position as the robot knows it (the simulator's container).
-pub(super) fn known_box(ctx: &Ctx) -> Option<Point3<f64>> {
-    ctx.robot
-        .link()
-        .scene()
-        .map(|scene| scene.container.bottom_center_in_base)
-}
 
 fn resolve_goal(ctx: &Ctx, request: &ReproduceRequest) -> Result<Point3<f64>, SessionError> {
     request.goal.or_else(|| known_box(ctx)).ok_or_else(|| {

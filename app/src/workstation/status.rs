@@ -1,6 +1,7 @@
 //! What a session shows: one snapshot of everything, taken from latest-value slots.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use embody_lbd::{Grip, TrainingStep};
 use embody_robot::{ArmTeleopStatus, LinkStatus, Reach, RobotState};
@@ -8,6 +9,7 @@ use nalgebra::{Point3, UnitQuaternion};
 use parking_lot::Mutex;
 
 use super::SessionError;
+use super::lag_meter::TeleopLag;
 
 /// Everything a front end draws, at one instant.
 #[derive(Clone, Debug, PartialEq)]
@@ -70,6 +72,10 @@ pub struct TeleopStatus {
     pub command_rate_hz: f64,
     /// Age of the operator frame the last command came from, seconds.
     pub input_age_secs: f64,
+    /// The operator's head yaw, whichever input drives (headset, desktop, trace), radians.
+    pub operator_yaw: f64,
+    /// How far the robot follows behind, measured over the last seconds.
+    pub lag: TeleopLag,
 }
 
 /// Where one reproduction step's time went, seconds (the thesis's timing figure).
@@ -136,19 +142,80 @@ pub struct RecordingStatus {
     pub secs: f64,
 }
 
-/// The slots the session's threads write and front ends read.
-#[derive(Debug, Default)]
+/// Called when something a front end draws has changed.
+pub type Waker = Arc<dyn Fn() + Send + Sync>;
+
+/// The slots the session's threads write and front ends read; each write wakes the front end.
+#[derive(Default)]
 pub(super) struct StatusBoard {
-    pub(super) activity: Mutex<Activity>,
-    pub(super) training: Mutex<Option<TrainingStep>>,
-    pub(super) recording: Mutex<Option<RecordingStatus>>,
-    pub(super) last_error: Mutex<Option<SessionError>>,
+    activity: Mutex<Activity>,
+    training: Mutex<Option<TrainingStep>>,
+    recording: Mutex<Option<RecordingStatus>>,
+    last_error: Mutex<Option<SessionError>>,
+    waker: Mutex<Option<Waker>>,
+}
+
+impl std::fmt::Debug for StatusBoard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StatusBoard")
+            .field("activity", &*self.activity.lock())
+            .finish_non_exhaustive()
+    }
 }
 
 impl StatusBoard {
+    pub(super) fn activity(&self) -> Activity {
+        self.activity.lock().clone()
+    }
+
+    pub(super) fn training(&self) -> Option<TrainingStep> {
+        *self.training.lock()
+    }
+
+    pub(super) fn recording(&self) -> Option<RecordingStatus> {
+        self.recording.lock().clone()
+    }
+
+    pub(super) fn last_error(&self) -> Option<SessionError> {
+        self.last_error.lock().clone()
+    }
+
+    pub(super) fn set_activity(&self, activity: Activity) {
+        *self.activity.lock() = activity;
+        self.changed();
+    }
+
+    pub(super) fn set_training(&self, step: Option<TrainingStep>) {
+        *self.training.lock() = step;
+        self.changed();
+    }
+
+    pub(super) fn set_recording(&self, recording: Option<RecordingStatus>) {
+        *self.recording.lock() = recording;
+        self.changed();
+    }
+
     /// Records `error` as the last one and logs it.
     pub(super) fn report(&self, error: SessionError) {
         tracing::warn!("{error}");
+        self.set_error(error);
+    }
+
+    /// Records `error` as the last one; the caller has logged it.
+    pub(super) fn set_error(&self, error: SessionError) {
         *self.last_error.lock() = Some(error);
+        self.changed();
+    }
+
+    pub(super) fn set_waker(&self, waker: Waker) {
+        *self.waker.lock() = Some(waker);
+    }
+
+    /// Wakes the front end, if one listens.
+    pub(super) fn changed(&self) {
+        let waker = self.waker.lock().clone();
+        if let Some(waker) = waker {
+            waker();
+        }
     }
 }

@@ -5,8 +5,7 @@ use embody_robot::RecordedFrame;
 use nalgebra::Point3;
 
 use super::SessionError;
-use super::control::Ctx;
-use super::reproduction::{detected_objects, known_box};
+use super::context::{Ctx, detected_objects, known_box};
 
 /// Each of `task`'s frames with its position: the one `given` by its name, else `object` for
 /// `p_o` and `goal` for `p_f` (the grab-and-place fields of a request), else by its source: a

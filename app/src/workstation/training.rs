@@ -2,12 +2,12 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::mpsc::Sender;
 
 use embody_lbd::{Demonstration, Training, TrainingSettings, train_reporting};
 
-use super::control::Ctx;
-use super::{SessionError, SessionEvent};
+use super::SessionError;
+use super::context::Ctx;
+use super::pending::Pending;
 
 /// A training to run.
 #[derive(Clone, Debug)]
@@ -20,31 +20,31 @@ pub struct TrainRequest {
     pub out: Option<PathBuf>,
 }
 
-/// Trains on a thread of its own; the result arrives as [`SessionEvent::Trained`].
+/// Trains on a thread of its own; the session keeps what it learned.
 pub(super) fn spawn(
     ctx: &Arc<Ctx>,
     request: TrainRequest,
-    events: Sender<SessionEvent>,
-) -> Result<(), SessionError> {
+) -> Result<Pending<Arc<Training>>, SessionError> {
+    let (resolver, pending) = Pending::new("training", &ctx.board);
     let ctx = Arc::clone(ctx);
     std::thread::Builder::new()
         .name("embody-training".to_owned())
         .spawn(move || {
-            let result = run(&ctx, &request);
-            *ctx.board.training.lock() = None;
-            if let Err(e) = &result {
-                ctx.board.report(e.clone());
+            let result = run(&ctx, &request).map(Arc::new);
+            if let Ok(training) = &result {
+                ctx.learned.lock().trained(Arc::clone(training));
             }
-            let _ = events.send(SessionEvent::Trained(result.map(Arc::new)));
+            ctx.board.set_training(None);
+            resolver.resolve(result);
         })
         .map_err(|e| SessionError::Training(format!("starting the thread: {e}")))?;
-    Ok(())
+    Ok(pending)
 }
 
 /// Trains `request` on this thread, reporting progress to the session's status.
 pub(super) fn run(ctx: &Ctx, request: &TrainRequest) -> Result<Training, SessionError> {
     let training = train_reporting(&request.demos, &request.settings, &|step| {
-        *ctx.board.training.lock() = Some(step);
+        ctx.board.set_training(Some(step));
     })
     .map_err(|e| SessionError::Training(e.to_string()))?;
     if let Some(out) = &request.out {

@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use clap::Args;
-use embody::workstation::{RobotChoice, RosChoice, Session, SessionEvent, SimChoice};
+use embody::workstation::{Pending, RobotChoice, RosChoice, Session, SessionError, SimChoice};
 use embody_robot::SceneConfig;
 
 pub use record::{RecordArgs, run as record};
@@ -83,26 +83,20 @@ impl RobotTarget {
     }
 }
 
-/// Waits for the event `pick` selects, stopping the session's activity on Ctrl-C (the arm
-/// holds; the activity then ends and its event arrives).
+/// Waits for `pending`, stopping the session's activity on Ctrl-C (the arm holds; the
+/// activity then ends and its result arrives).
 fn wait_for<T>(
     session: &Session,
     stop: &AtomicBool,
-    mut pick: impl FnMut(SessionEvent) -> Option<T>,
-) -> T {
+    pending: &Pending<T>,
+) -> Result<T, SessionError> {
     let mut stopping = false;
-    loop {
+    pending.wait_calling(|| {
         if stop.load(Ordering::Relaxed) && !stopping {
             stopping = true;
             session.stop();
         }
-        if let Some(found) = session
-            .next_event(Duration::from_millis(100))
-            .and_then(&mut pick)
-        {
-            return found;
-        }
-    }
+    })
 }
 
 /// A flag set by Ctrl-C (SIGINT or SIGTERM).

@@ -8,7 +8,7 @@ use std::sync::atomic::Ordering;
 use std::time::Duration;
 
 use clap::Args;
-use embody::workstation::{RecordRequest, SessionEvent};
+use embody::workstation::RecordRequest;
 
 use super::RobotTarget;
 use crate::cli::learning::args::{FrameArg, PositionArg, TaskOption};
@@ -50,7 +50,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
     let task = task.task()?;
     let stop = super::stop_on_ctrl_c()?;
     let session = target.session("/embody_record", false)?;
-    session.start_recording(&RecordRequest {
+    let recorded = session.start_recording(&RecordRequest {
         file,
         object: object.map(|p| p.0),
         goal: goal.map(|p| p.0),
@@ -63,10 +63,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         std::thread::sleep(Duration::from_millis(50));
     }
     session.stop_recording()?;
-    let recording = super::wait_for(&session, &stop, |event| match event {
-        SessionEvent::Recorded(result) => Some(result),
-        _ => None,
-    })?;
+    let recording = super::wait_for(&session, &stop, &recorded)?;
     println!(
         "{} samples (every state the robot sent), {} CSV rows at {rate} Hz: {} and {}",
         recording.samples,

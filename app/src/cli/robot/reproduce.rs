@@ -9,7 +9,6 @@ use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use embody::workstation::{
     ClearTableRequest, Ending, Evidence, IkChoice, ReproduceRequest, ReproductionResult,
-    SessionEvent,
 };
 use embody_lbd::Model;
 
@@ -106,11 +105,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         ..options.request(read_model(&model_path)?)?
     };
     let session = options.target.session("/embody_reproduce", true)?;
-    session.reproduce(request)?;
-    let result = super::wait_for(&session, &stop, |event| match event {
-        SessionEvent::Reproduced(result) => Some(result),
-        _ => None,
-    })?;
+    let reproduced = session.reproduce(request)?;
+    let result = super::wait_for(&session, &stop, &reproduced)?;
     println!("{}", summary(&result));
     if let Some(failure) = result.failure() {
         if matches!(result.ending, Ending::Interrupted(_)) {
@@ -146,11 +142,8 @@ pub fn clear_table(args: ClearTableArgs) -> anyhow::Result<()> {
         max_objects,
     };
     let session = options.target.session("/embody_clear_table", true)?;
-    session.clear_table(request)?;
-    let result = super::wait_for(&session, &stop, |event| match event {
-        SessionEvent::TableCleared(result) => Some(result),
-        _ => None,
-    })?;
+    let cleared = session.clear_table(request)?;
+    let result = super::wait_for(&session, &stop, &cleared)?;
     for (i, object) in result.objects.iter().enumerate() {
         println!("object {}: {}", i + 1, summary(object));
     }

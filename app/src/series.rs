@@ -8,13 +8,13 @@ const MAX_DRAWN: usize = 600;
 
 /// The last `window_secs` of one value over time.
 #[derive(Clone, Debug)]
-pub(super) struct Series {
+pub(crate) struct Series {
     window_secs: f64,
     points: VecDeque<[f64; 2]>,
 }
 
 impl Series {
-    pub(super) fn new(window_secs: f64) -> Self {
+    pub(crate) fn new(window_secs: f64) -> Self {
         Self {
             window_secs,
             points: VecDeque::new(),
@@ -22,7 +22,7 @@ impl Series {
     }
 
     /// Adds `value` at `t` seconds (non-finite values and times going back are left out).
-    pub(super) fn push(&mut self, t: f64, value: f64) {
+    pub(crate) fn push(&mut self, t: f64, value: f64) {
         if !(t.is_finite() && value.is_finite()) || self.points.back().is_some_and(|p| p[0] > t) {
             return;
         }
@@ -37,7 +37,7 @@ impl Series {
     }
 
     /// At most [`MAX_DRAWN`] of the points, evenly strided, the newest always included.
-    pub(super) fn drawn(&self) -> Vec<[f64; 2]> {
+    pub(crate) fn drawn(&self) -> Vec<[f64; 2]> {
         let stride = self.points.len().div_ceil(MAX_DRAWN).max(1);
         let mut drawn: Vec<[f64; 2]> = self.points.iter().step_by(stride).copied().collect();
         if let Some(last) = self.points.back()

@@ -7,26 +7,27 @@ use embody_lbd::{Demonstration, ReadSettings, Task, read_demonstration_for};
 
 /// One demonstration file.
 #[derive(Clone, Debug)]
-pub(super) struct DemoEntry {
+pub struct DemoEntry {
     /// The file stem.
-    pub(super) name: String,
-    pub(super) csv: PathBuf,
+    pub name: String,
+    /// The file.
+    pub csv: PathBuf,
     /// The recording it came from, when it is beside it.
-    pub(super) mcap: Option<PathBuf>,
+    pub mcap: Option<PathBuf>,
     /// The demonstration, or why it does not load (file:line:column).
-    pub(super) loaded: Result<Demonstration, String>,
+    pub loaded: Result<Demonstration, String>,
     /// Its hand path for the plots, decimated once here rather than every frame.
-    pub(super) curves: HandCurves,
+    pub curves: HandCurves,
 }
 
 /// Points per curve in the demonstration plots at most.
 const CURVE_POINTS: usize = 400;
 
 /// A demonstration's hand x, y and z against time, seconds, decimated for plotting.
-pub(super) type HandCurves = [Vec<[f64; 2]>; 3];
+pub type HandCurves = [Vec<[f64; 2]>; 3];
 
 /// `demo`'s hand path against `time_of(sample)`.
-pub(super) fn hand_curves(demo: &Demonstration, time_of: impl Fn(usize) -> f64) -> HandCurves {
+pub fn hand_curves(demo: &Demonstration, time_of: impl Fn(usize) -> f64) -> HandCurves {
     let stride = demo.len().div_ceil(CURVE_POINTS).max(1);
     std::array::from_fn(|axis| {
         (0..demo.len())
@@ -38,16 +39,19 @@ pub(super) fn hand_curves(demo: &Demonstration, time_of: impl Fn(usize) -> f64) 
 
 /// The demonstrations of one folder, in name order, each read as a demonstration of the task:
 /// the task the workstation records and trains.
-#[derive(Clone, Debug)]
-pub(super) struct DemoLibrary {
-    pub(super) dir: PathBuf,
-    pub(super) task: Task,
-    pub(super) entries: Vec<DemoEntry>,
+#[derive(Clone, Debug, Default)]
+pub struct DemoLibrary {
+    /// The folder.
+    pub dir: PathBuf,
+    /// The task its demonstrations are read as.
+    pub task: Task,
+    /// Each CSV in it.
+    pub entries: Vec<DemoEntry>,
 }
 
 impl DemoLibrary {
     /// The library of `dir` for `task`, nothing read yet.
-    pub(super) fn new(dir: &Path, task: Task) -> Self {
+    pub fn new(dir: &Path, task: Task) -> Self {
         Self {
             dir: dir.to_owned(),
             task,
@@ -57,13 +61,14 @@ impl DemoLibrary {
 
     /// Reads every CSV in `dir` (a missing folder is an empty library; it is made on the first
     /// recording).
-    pub(super) fn open(dir: &Path, task: Task) -> Result<Self, String> {
+    pub fn open(dir: &Path, task: Task) -> Result<Self, String> {
         let mut library = Self::new(dir, task);
         library.refresh()?;
         Ok(library)
     }
 
-    pub(super) fn refresh(&mut self) -> Result<(), String> {
+    /// Reads the folder again.
+    pub fn refresh(&mut self) -> Result<(), String> {
         self.entries.clear();
         let listing = match std::fs::read_dir(&self.dir) {
             Ok(listing) => listing,
@@ -100,7 +105,7 @@ impl DemoLibrary {
     }
 
     /// The demonstrations that loaded.
-    pub(super) fn loaded(&self) -> Vec<Demonstration> {
+    pub fn loaded(&self) -> Vec<Demonstration> {
         self.entries
             .iter()
             .filter_map(|e| e.loaded.as_ref().ok().cloned())
@@ -108,7 +113,7 @@ impl DemoLibrary {
     }
 
     /// A fresh file name for a new recording: `demo-NNN.mcap`, after the highest number used.
-    pub(super) fn next_recording(&self) -> PathBuf {
+    pub fn next_recording(&self) -> PathBuf {
         let used = self
             .entries
             .iter()
@@ -119,7 +124,7 @@ impl DemoLibrary {
     }
 
     /// Renames entry `index` (its CSV and its recording) to `new_name`.
-    pub(super) fn rename(&mut self, index: usize, new_name: &str) -> Result<(), String> {
+    pub fn rename(&mut self, index: usize, new_name: &str) -> Result<(), String> {
         let entry = self.entries.get(index).ok_or("no such demonstration")?;
         let new_name = new_name.trim();
         if new_name.is_empty() || new_name.contains(['/', '\\']) || new_name.starts_with('.') {
@@ -138,7 +143,7 @@ impl DemoLibrary {
     }
 
     /// Deletes entry `index` and its recording.
-    pub(super) fn delete(&mut self, index: usize) -> Result<(), String> {
+    pub fn delete(&mut self, index: usize) -> Result<(), String> {
         let entry = self.entries.get(index).ok_or("no such demonstration")?;
         for file in std::iter::once(&entry.csv).chain(&entry.mcap) {
             std::fs::remove_file(file).map_err(|e| format!("{}: {e}", file.display()))?;
@@ -148,7 +153,7 @@ impl DemoLibrary {
 
     /// Copies every CSV (and the recording beside it) of `from` into this folder; a name taken
     /// already is an error and nothing of that file is copied.
-    pub(super) fn import(&mut self, from: &Path) -> Result<usize, String> {
+    pub fn import(&mut self, from: &Path) -> Result<usize, String> {
         let source = Self::open(from, self.task.clone())?;
         std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let mut copied = 0;

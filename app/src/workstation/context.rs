@@ -1,0 +1,124 @@
+//! What a session's threads share: the robot, its model and clock, the status slots, the
+//! operator's newest frame and the recording in progress; and what they all read of the world.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use embody_robot::{Baxter, Clock, OperatorFrame, Recorder, Robot, SessionEntry};
+use nalgebra::Point3;
+use parking_lot::Mutex;
+
+use super::SessionError;
+use super::learned::Learned;
+use super::library::DemoLibrary;
+use super::reproduction::ReproductionResult;
+use super::status::{Activity, StatusBoard};
+
+/// What a session's threads share.
+pub(super) struct Ctx {
+    pub(super) robot: Robot,
+    pub(super) baxter: Baxter,
+    pub(super) board: Arc<StatusBoard>,
+    /// Set by [`super::Session::stop`]; the running activity ends and the arms hold.
+    pub(super) stop: AtomicBool,
+    /// The newest operator frame and when it arrived on the session clock.
+    pub(super) operator: Mutex<Option<(OperatorFrame, f64)>>,
+    /// The recording in progress: every thread hands it what it saw or sent.
+    pub(super) recorder: Mutex<Option<Recorder>>,
+    /// The session's one clock: goals, operator frames, the loops' pace.
+    pub(super) clock: Clock,
+    /// The demonstrations folder the session records into and trains on; copied on write, so
+    /// a front end's snapshot stays as it was.
+    pub(super) library: Mutex<Arc<DemoLibrary>>,
+    /// The last training and the model reproductions use.
+    pub(super) learned: Mutex<Learned>,
+    /// The reproduction a discontinuity interrupted, which Resume continues.
+    pub(super) interrupted: Mutex<Option<ReproductionResult>>,
+}
+
+impl Ctx {
+    pub(super) fn new(robot: Robot, baxter: Baxter, clock: Clock) -> Self {
+        Self {
+            robot,
+            baxter,
+            board: Arc::default(),
+            stop: AtomicBool::new(false),
+            operator: Mutex::new(None),
+            recorder: Mutex::new(None),
+            clock,
+            library: Mutex::new(Arc::new(DemoLibrary::default())),
+            learned: Mutex::default(),
+            interrupted: Mutex::new(None),
+        }
+    }
+
+    pub(super) fn stop_requested(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+
+    /// Seconds on the session's clock: what goals are stamped with.
+    pub(super) fn clock_secs(&self) -> f64 {
+        self.clock.now_secs()
+    }
+
+    pub(super) fn set_activity(&self, activity: Activity) {
+        self.board.set_activity(activity);
+    }
+
+    /// Whether a recording is in progress.
+    pub(super) fn is_recording(&self) -> bool {
+        self.recorder.lock().is_some()
+    }
+
+    /// Hands `entry` to the recording in progress, if any.
+    pub(super) fn record(&self, entry: SessionEntry) {
+        if let Some(recorder) = self.recorder.lock().as_ref()
+            && let Err(e) = recorder.record_entry(entry)
+        {
+            self.board.report(SessionError::Recording(e.to_string()));
+        }
+    }
+}
+
+/// IK's budget on the lockstep clock: far above what its iterations take.
+const LOCKSTEP_IK_BUDGET: Duration = Duration::from_secs(1);
+
+/// IK's time budget for a loop on `ctx`'s clock that gets `wall` in real time. The robot waits
+/// for the loop on the lockstep clock, so a wall-clock budget would only make what the arm does
+/// depend on the machine's load: there the iterations bound IK.
+pub(super) fn ik_budget(ctx: &Ctx, wall: Duration) -> Duration {
+    if ctx.clock.is_lockstep() {
+        LOCKSTEP_IK_BUDGET
+    } else {
+        wall
+    }
+}
+
+/// How long to wait for the first detections.
+const DETECTION_WAIT: Duration = Duration::from_secs(2);
+
+/// The objects the robot detects, waiting up to 2 s for the first.
+pub(super) fn detected_objects(ctx: &Ctx) -> Result<Vec<Point3<f64>>, SessionError> {
+    let detector = ctx.robot.detector()?;
+    let deadline = Instant::now() + DETECTION_WAIT;
+    loop {
+        let objects: Vec<_> = detector
+            .detected_objects()
+            .iter()
+            .map(|o| o.position_in_base)
+            .collect();
+        if !objects.is_empty() || Instant::now() > deadline || ctx.stop_requested() {
+            return Ok(objects);
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// The box's position as the robot knows it (the simulator's container).
+pub(super) fn known_box(ctx: &Ctx) -> Option<Point3<f64>> {
+    ctx.robot
+        .link()
+        .scene()
+        .map(|scene| scene.container.bottom_center_in_base)
+}
