@@ -1,6 +1,6 @@
 //! A Gaussian Mixture Model with full covariances: the model, its density and likelihood.
 //!
-//! Fitting lives in `em.rs`; regression in `gmr.rs`.
+//! Fitting lives in `em/`; regression in `gmr.rs`.
 
 use nalgebra::{DMatrix, DVector};
 

@@ -8,7 +8,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::em_kernels::exp_or_zero;
+use crate::em::exp_or_zero;
 use crate::gmm::{Gmm, precision_cholesky_of};
 
 /// Why a regression could not be built or queried.

@@ -40,14 +40,10 @@ mod dataset;
 mod demonstration;
 mod demonstration_csv;
 mod em;
-mod em_kernels;
-mod em_pass;
-mod em_profile;
 mod gmm;
 mod gmr;
 mod gripper;
 mod kmeans;
-mod kmeans_bounds;
 mod model;
 mod orientation;
 mod outcome;
@@ -81,9 +77,7 @@ pub use demonstration_csv::{
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
 // What the GMM benchmark reports per stage; not a stable API.
 #[doc(hidden)]
-pub use em_pass::StageTimes;
-#[doc(hidden)]
-pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
+pub use em::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, StageTimes, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use gripper::{

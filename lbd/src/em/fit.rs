@@ -1,16 +1,11 @@
-//! Expectation-Maximisation for full-covariance Gaussian mixtures, following scikit-learn's
-//! `GaussianMixture` step for step (k-means initialisation, `reg_covar` on the diagonal, the
-//! change of the mean log-likelihood per sample against `tol`), so the two can be compared.
-//!
-//! Speed: one pass over the data per iteration does both steps (`em_pass.rs`), through two
-//! matrix products per block of samples.
+//! The fit: settings, the k-means start and the iterations to convergence.
 
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::pass::{Normalise, Workspace};
 use crate::columns::{centred, column_means};
-use crate::em_pass::{Normalise, Workspace};
 use crate::gmm::{Gmm, GmmError};
 use crate::kmeans::{KMeans, KMeansSettings, check_finite};
 

@@ -5,9 +5,9 @@ use std::time::{Duration, Instant};
 
 use nalgebra::DMatrix;
 
-use crate::em::{Problem, check_data};
-use crate::em_kernels::groups;
-use crate::em_pass::{Normalise, StageTimes, Workspace};
+use super::fit::{Problem, check_data};
+use super::kernels::groups;
+use super::pass::{Normalise, StageTimes, Workspace};
 use crate::gmm::{Gmm, GmmError};
 
 /// Floating-point operations an EM run did, by stage (a fused multiply-add counts as two).

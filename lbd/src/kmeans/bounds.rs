@@ -24,7 +24,7 @@ const MARGIN: f64 = 1e-8;
 const SLACK: f64 = 1e-9;
 
 /// The bounds of every sample, and what the last move of the centres did.
-pub(crate) struct Bounds {
+pub(super) struct Bounds {
     /// Per sample, at least its distance to its centre.
     upper: Vec<f64>,
     /// Per sample, at most its distance to any other centre.
@@ -43,7 +43,7 @@ pub(crate) struct Bounds {
 
 impl Bounds {
     /// Bounds for the `n` samples of `x` (N x M, centred) and `k` centres, all to be set.
-    pub(crate) fn new(x: &DMatrix<f64>, k: usize) -> Self {
+    pub(super) fn new(x: &DMatrix<f64>, k: usize) -> Self {
         let n = x.nrows();
         let mut norms = vec![0.0_f64; n];
         for column in x.as_slice().chunks_exact(n.max(1)) {
@@ -66,14 +66,14 @@ impl Bounds {
 
     /// Sample `i`'s bounds from its squared distances to the nearest centre and the next.
     #[inline(always)]
-    pub(crate) fn set(&mut self, i: usize, nearest_squared: f64, second_squared: f64) {
+    pub(super) fn set(&mut self, i: usize, nearest_squared: f64, second_squared: f64) {
         self.upper[i] = nearest_squared.sqrt();
         self.lower[i] = second_squared.sqrt();
     }
 
     /// The centres moved from `old` to `new` (both M x K): each centre's drift, and the half
     /// gaps between the new centres.
-    pub(crate) fn centres_moved(&mut self, old: &DMatrix<f64>, new: &DMatrix<f64>) {
+    pub(super) fn centres_moved(&mut self, old: &DMatrix<f64>, new: &DMatrix<f64>) {
         let k = new.ncols();
         (self.fastest, self.farthest, self.second_farthest) = (0, 0.0, 0.0);
         for c in 0..k {
@@ -108,7 +108,7 @@ impl Bounds {
     /// [`Self::all_stay`] for samples `range` that all have the label `label`, a whole number of
     /// `simd`'s vectors: the same arithmetic, vector by vector.
     #[inline(always)]
-    pub(crate) fn all_stay_with<S: Simd>(
+    pub(super) fn all_stay_with<S: Simd>(
         &mut self,
         simd: S,
         range: std::ops::Range<usize>,
@@ -138,7 +138,7 @@ impl Bounds {
     /// Moves the bounds of the samples `range` (labelled by `labels`) by the last drifts, and
     /// says whether every one of them is sure to keep its label.
     #[inline(always)]
-    pub(crate) fn all_stay(&mut self, range: std::ops::Range<usize>, labels: &[usize]) -> bool {
+    pub(super) fn all_stay(&mut self, range: std::ops::Range<usize>, labels: &[usize]) -> bool {
         let mut all = true;
         for i in range {
             let label = labels[i];

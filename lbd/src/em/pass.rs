@@ -3,7 +3,7 @@
 //!
 //! On the features `z = [1, x, vech(x xᵀ)]` of each block of samples the E-step's quadratic forms
 //! for all components are one product `Z Θ` and the M-step's statistics `Σ r z` one product
-//! `Zᵀ R` (kernels in `em_kernels.rs`, which form `z` in registers from the block's samples). The caller centres the data first
+//! `Zᵀ R` (kernels in `kernels.rs`, which form `z` in registers from the block's samples). The caller centres the data first
 //! (EM is shift-equivariant and `reg_covar` shift-invariant), which keeps these uncentred moments
 //! well conditioned.
 
@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use nalgebra::{DMatrix, DVector};
 use pulp::{Simd, WithSimd};
 
-use crate::em_kernels::{self, Block, MAX_LANES, TILE_VECTORS};
+use super::kernels::{self, Block, MAX_LANES, TILE_VECTORS};
 use crate::gmm::{Gmm, GmmError, precision_cholesky_of};
 
 /// Samples per block: the block's samples (`BLOCK x (M + 1)`, 24 kB at M = 11) and its
@@ -37,12 +37,12 @@ pub(crate) struct Workspace {
     p: usize,
     /// Samples per block buffer: [`BLOCK`] or fewer, a whole number of the widest tiles.
     rows: usize,
-    /// The block's augmented samples `[1, x]`, `M + 1` columns of `rows` (`em_kernels::Block`).
+    /// The block's augmented samples `[1, x]`, `M + 1` columns of `rows` (`kernels::Block`).
     x: Vec<f64>,
     /// Block log-densities, then responsibilities: `k` columns of `rows`.
     q: Vec<f64>,
     /// The coefficients of `ln(w_k N(x | μ_k, Σ_k))` on `z`, `p x k` row-major, packed by
-    /// component run (`em_kernels::pack_theta`).
+    /// component run (`kernels::pack_theta`).
     theta: Vec<f64>,
     packed_theta: Vec<f64>,
     /// Per-lane partial sums of `Σ r z`, `p x k` vectors of [`MAX_LANES`] slots.
@@ -191,7 +191,7 @@ impl Workspace {
                 }
             }
         }
-        em_kernels::pack_theta(&self.theta, self.p, k, &mut self.packed_theta);
+        kernels::pack_theta(&self.theta, self.p, k, &mut self.packed_theta);
     }
 
     /// The mixture from the accumulated statistics, as scikit-learn's
@@ -318,12 +318,12 @@ impl WithSimd for Pass<'_> {
             match source {
                 Responsibilities::Posterior { .. } => {
                     let (q, _) = S::as_mut_simd_f64s(&mut ws.q);
-                    em_kernels::quadratic_forms(simd, block, &ws.packed_theta, k, q);
+                    kernels::quadratic_forms(simd, block, &ws.packed_theta, k, q);
                     lap(&mut timing, |t| &mut t.forms);
                     // pulp's SIMD targets (AVX2 with FMA, NEON) fuse multiply-adds; its scalar
                     // fallback may lack FMA, where `mul_add` is a library call.
                     let fused = lanes > 1;
-                    total += em_kernels::responsibilities(
+                    total += kernels::responsibilities(
                         &mut ws.q,
                         column,
                         k,
@@ -344,10 +344,10 @@ impl WithSimd for Pass<'_> {
                 find_active(&ws.q, column, k, b, &mut ws.active);
                 let (r, _) = S::as_simd_f64s(&ws.q);
                 let (sums, _) = S::as_mut_simd_f64s(&mut ws.lanes[..p * k * lanes]);
-                em_kernels::accumulate(simd, block, r, &ws.active, k, sums);
+                kernels::accumulate(simd, block, r, &ws.active, k, sums);
                 ws.accumulated += ws.active.len() * padded;
                 if !ws.active.is_empty() {
-                    ws.accumulated_runs += em_kernels::groups(ws.active.len()).count() * padded;
+                    ws.accumulated_runs += kernels::groups(ws.active.len()).count() * padded;
                 }
                 lap(&mut timing, |t| &mut t.accumulate);
             }
