@@ -52,7 +52,6 @@ mod pca;
 mod policy;
 mod reduced_gmr;
 mod synthetic;
-mod synthetic_task;
 mod task;
 mod training;
 
@@ -94,8 +93,9 @@ pub use policy::{
     ReproductionStep, TaskRegression, TaskStep, TimeScaling, reproduce_ideal, reproduce_ideal_arms,
 };
 pub use reduced_gmr::{ReducedGmr, ReducedPrediction};
-pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
-pub use synthetic_task::{SyntheticTask, SyntheticTaskError};
+pub use synthetic::{
+    Region, SyntheticError, SyntheticSettings, SyntheticTask, SyntheticTaskError, TaskSetup,
+};
 pub use task::{
     ArmName, ArmSpec, ArmVariable, BASE_RELATION, EventSpec, FrameSource, FrameSpec, GripAction,
     Place, Task, TaskError, TaskFileError, TaskRule, TaskSpec,

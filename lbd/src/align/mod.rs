@@ -501,7 +501,7 @@ mod tests {
 
     #[test]
     fn events_of_both_arms_land_on_the_references() {
-        use crate::synthetic_task::SyntheticTask;
+        use crate::synthetic::SyntheticTask;
         use crate::task::Task;
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/tasks/handover.toml");

@@ -10,31 +10,10 @@ use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::generator::{SyntheticTask, SyntheticTaskError};
+use super::region::Region;
 use crate::demonstration::{Demonstration, DemonstrationError};
-use crate::synthetic_task::{SyntheticTask, SyntheticTaskError};
 use crate::task::Task;
-
-/// An axis-aligned box of positions (metres, base frame) that samples are drawn from uniformly.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Region {
-    /// Lowest corner.
-    pub min: Point3<f64>,
-    /// Highest corner.
-    pub max: Point3<f64>,
-}
-
-impl Region {
-    pub(crate) fn sample(&self, rng: &mut impl Rng) -> Point3<f64> {
-        Point3::from(Vector3::from_fn(|i, _| {
-            let (lo, hi) = (self.min[i], self.max[i]);
-            if hi > lo {
-                rng.random_range(lo..hi)
-            } else {
-                lo
-            }
-        }))
-    }
-}
 
 /// Where one demonstration starts and where its object and box are.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -126,11 +105,6 @@ impl From<SyntheticTaskError> for SyntheticError {
             other => Self::Task(other),
         }
     }
-}
-
-/// Minimum-jerk progress at normalised time `s` in [0, 1].
-pub(crate) fn minimum_jerk(s: f64) -> f64 {
-    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
 }
 
 impl SyntheticSettings {
