@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, Point3};
 use serde::{Deserialize, Serialize};
 
 use crate::demonstration::Demonstration;
-use crate::demonstration_csv::csv_table;
+use crate::demonstration::csv_table;
 use crate::orientation::OrientationForm;
 use crate::task::Task;
 
@@ -455,7 +455,7 @@ impl Dataset {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::demonstration::tests::line_demo;
+    use crate::demonstration::fixtures::line_demo;
 
     #[test]
     fn completion_adds_the_hand_seen_from_each_frame() {
@@ -481,7 +481,7 @@ mod tests {
 
     #[test]
     fn an_orientation_takes_its_columns_before_the_grippers() {
-        use crate::demonstration::tests::oriented_task;
+        use crate::demonstration::fixtures::oriented_task;
         use crate::task::ArmVariable;
         let layout = DatasetLayout::for_task(&oriented_task(ArmVariable::RotationVector));
         assert_eq!(layout.dimension(), 14);

@@ -38,7 +38,6 @@ mod controller;
 mod criteria;
 mod dataset;
 mod demonstration;
-mod demonstration_csv;
 mod em;
 mod gmm;
 mod gmr;
@@ -65,10 +64,8 @@ pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
 pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_on, sweep_k_reporting};
 pub use dataset::{ArmLayout, Dataset, DatasetLayout, LayoutError, TaskFrame};
 pub use demonstration::{
-    Demonstration, DemonstrationError, MIN_SAMPLES, REQUIRED_COLUMNS, TIME_COLUMN, VALUE_LIMIT,
-};
-pub use demonstration_csv::{
-    DemonstrationFileError, DemonstrationFolder, ReadDemonstration, ReadSettings, ReadWarning,
+    Demonstration, DemonstrationError, DemonstrationFileError, DemonstrationFolder, MIN_SAMPLES,
+    REQUIRED_COLUMNS, ReadDemonstration, ReadSettings, ReadWarning, TIME_COLUMN, VALUE_LIMIT,
     csv_table, demonstration_to_csv, read_demonstration, read_demonstration_folder,
     read_demonstration_folder_for, read_demonstration_for, write_demonstration,
     write_demonstration_folder,

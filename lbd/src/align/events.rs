@@ -120,7 +120,7 @@ pub(crate) fn resample_segments(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::demonstration::tests::line_demo;
+    use crate::demonstration::fixtures::line_demo;
 
     /// `line_demo` of 10 samples (closed from sample 5 on) opened again from `open`.
     fn opened_at(open: usize) -> Demonstration {

@@ -2,41 +2,10 @@
 
 use nalgebra::{DMatrix, Point3, UnitQuaternion};
 
-use crate::orientation::{OrientationForm, UNIT_TOLERANCE};
+use super::layout::Layout;
+use super::rules::{DemonstrationError, MIN_SAMPLES, TIME_COLUMN, VALUE_LIMIT};
+use super::validation::validate;
 use crate::task::Task;
-
-/// Name of the time column (seconds), always the first column of a demonstration file.
-pub const TIME_COLUMN: &str = "time";
-
-/// Columns every demonstration of the default task ([`Task::grab_and_place`]) has, after `time`,
-/// in file order.
-///
-/// The hand position (metres, Baxter's base frame), the gripper (0 open, 1 closed), the object's
-/// initial position `p_o` and the box position `p_f`; the last two are constant within a demo.
-pub const REQUIRED_COLUMNS: [&str; 10] = [
-    "right_x",
-    "right_y",
-    "right_z",
-    "right_grip",
-    "p_o_x",
-    "p_o_y",
-    "p_o_z",
-    "p_f_x",
-    "p_f_y",
-    "p_f_z",
-];
-
-/// Largest change (metres) a frame position may show within one demonstration.
-const FRAME_CONSTANT_TOLERANCE: f64 = 1e-6;
-
-/// The fewest samples a demonstration has: one open, one closed, one open again, the least that
-/// shows a grasp and a release (and a reference shorter than that leaves nothing to learn).
-pub const MIN_SAMPLES: usize = 3;
-
-/// Largest magnitude of a hand, gripper or frame value. A thousand kilometres is no arm's reach,
-/// and within it the alignment's standardised features (at most 1e6 / 1e-12) and their squared
-/// distances summed along any path stay finite, where a value of 1e200 would overflow them.
-pub const VALUE_LIMIT: f64 = 1e6;
 
 /// A demonstration: samples in time of the hand, the gripper, the task frames, and any extra
 /// columns (a left arm, joint angles) kept by name.
@@ -48,174 +17,6 @@ pub struct Demonstration {
     /// One row per sample, one column per entry of `columns`.
     values: DMatrix<f64>,
     layout: Layout,
-}
-
-/// Where the task's columns sit in `values`.
-#[derive(Clone, Debug, PartialEq)]
-struct Layout {
-    /// Each arm's columns, in the task's order.
-    arms: Vec<ArmColumns>,
-    /// Each task frame's three columns, in the task's order.
-    frames: Vec<[usize; 3]>,
-}
-
-/// Where one arm's columns sit in `values`.
-#[derive(Clone, Debug, PartialEq)]
-struct ArmColumns {
-    hand: [usize; 3],
-    grip: usize,
-    /// The orientation's form and columns, when the task records it.
-    orientation: Option<(OrientationForm, Vec<usize>)>,
-}
-
-/// What is wrong with a demonstration's content, with the sample and column it was found at.
-#[derive(Debug, thiserror::Error, PartialEq)]
-#[non_exhaustive]
-pub enum DemonstrationError {
-    /// A required column is absent.
-    #[error("missing column `{0}`")]
-    MissingColumn(String),
-    /// A column name appears twice.
-    #[error("column `{0}` appears twice")]
-    DuplicateColumn(String),
-    /// The demonstration has fewer than [`MIN_SAMPLES`] samples.
-    #[error(
-        "{samples} samples: a demonstration has at least {MIN_SAMPLES} (open, closed, open again)"
-    )]
-    TooShort {
-        /// Samples it has.
-        samples: usize,
-    },
-    /// A hand, gripper or frame value is beyond [`VALUE_LIMIT`].
-    #[error(
-        "sample {sample}, column `{column}`: {value:e} is beyond the limit of {VALUE_LIMIT:e} for a \
-         position (m), orientation or gripper value"
-    )]
-    OutOfRange {
-        /// Sample index (0-based).
-        sample: usize,
-        /// Column name.
-        column: String,
-        /// The offending value.
-        value: f64,
-    },
-    /// A value is NaN or infinite.
-    #[error("sample {sample}, column `{column}`: value {value} is not finite")]
-    NotFinite {
-        /// Sample index (0-based).
-        sample: usize,
-        /// Column name.
-        column: String,
-        /// The offending value.
-        value: f64,
-    },
-    /// An orientation quaternion is not of unit length.
-    #[error(
-        "sample {sample}, column `{column}`: the quaternion's norm is {norm}, not 1 (within \
-         {UNIT_TOLERANCE})"
-    )]
-    NotUnit {
-        /// Sample index (0-based).
-        sample: usize,
-        /// The quaternion's first column.
-        column: String,
-        /// Its norm.
-        norm: f64,
-    },
-    /// Time does not strictly increase.
-    #[error("sample {sample}: time {time} s does not come after {previous} s")]
-    NonMonotonicTime {
-        /// Sample index (0-based).
-        sample: usize,
-        /// The previous time.
-        previous: f64,
-        /// This sample's time.
-        time: f64,
-    },
-    /// A task frame position changes within the demonstration.
-    #[error(
-        "sample {sample}, column `{column}`: {value} differs from the first sample's {first} (a frame is constant within a demo)"
-    )]
-    FrameNotConstant {
-        /// Sample index (0-based).
-        sample: usize,
-        /// Column name.
-        column: String,
-        /// The first sample's value.
-        first: f64,
-        /// This sample's value.
-        value: f64,
-    },
-    /// The values' shape does not match the columns and times.
-    #[error("{rows} x {cols} values for {samples} samples of {columns} columns")]
-    Shape {
-        /// Rows of the value matrix.
-        rows: usize,
-        /// Columns of the value matrix.
-        cols: usize,
-        /// Number of time stamps.
-        samples: usize,
-        /// Number of column names.
-        columns: usize,
-    },
-}
-
-impl DemonstrationError {
-    /// The sample and column an error was found at, when it has one.
-    pub(crate) fn place(&self) -> Option<(usize, &str)> {
-        match self {
-            Self::NotFinite { sample, column, .. }
-            | Self::NotUnit { sample, column, .. }
-            | Self::FrameNotConstant { sample, column, .. }
-            | Self::OutOfRange { sample, column, .. } => Some((*sample, column)),
-            Self::NonMonotonicTime { sample, .. } => Some((*sample, TIME_COLUMN)),
-            _ => None,
-        }
-    }
-}
-
-impl Layout {
-    /// Where `task`'s columns sit among `columns`.
-    fn of(task: &Task, columns: &[String]) -> Result<Self, DemonstrationError> {
-        let idx = |n: &String| find(columns, n);
-        let three = |[x, y, z]: &[String; 3]| Ok([idx(x)?, idx(y)?, idx(z)?]);
-        Ok(Self {
-            arms: (0..task.arms().len())
-                .map(|a| {
-                    let (hand, grip) = task.arm_columns(a);
-                    let orientation = task.arms()[a]
-                        .orientation()
-                        .map(|form| {
-                            let columns = task.orientation_columns(a);
-                            columns
-                                .iter()
-                                .map(idx)
-                                .collect::<Result<_, _>>()
-                                .map(|c| (form, c))
-                        })
-                        .transpose()?;
-                    Ok(ArmColumns {
-                        hand: three(&hand)?,
-                        grip: idx(&grip)?,
-                        orientation,
-                    })
-                })
-                .collect::<Result<_, DemonstrationError>>()?,
-            frames: task
-                .frame_columns()
-                .iter()
-                .map(three)
-                .collect::<Result<_, DemonstrationError>>()?,
-        })
-    }
-}
-
-/// Index of `name` in `columns`, or the error naming it.
-fn find(columns: &[String], name: &str) -> Result<usize, DemonstrationError> {
-    columns
-        .iter()
-        .position(|c| c == name)
-        .ok_or_else(|| DemonstrationError::MissingColumn(name.to_owned()))
 }
 
 impl Demonstration {
@@ -261,7 +62,7 @@ impl Demonstration {
     }
 
     /// The demonstration of these parts once it meets every rule, its orientations moved to
-    /// the branch the learning works on ([`OrientationForm::to_reference_branch`]).
+    /// the branch the learning works on ([`crate::OrientationForm::to_reference_branch`]).
     fn checked(
         name: String,
         columns: Vec<String>,
@@ -288,99 +89,14 @@ impl Demonstration {
                 }
             }
         }
-        let demo = Self {
+        validate(&time, &columns, &values, &layout)?;
+        Ok(Self {
             name,
             columns,
             time,
             values,
             layout,
-        };
-        demo.validate()?;
-        Ok(demo)
-    }
-
-    fn validate(&self) -> Result<(), DemonstrationError> {
-        if let Some(sample) = self.time.iter().position(|t| !t.is_finite()) {
-            return Err(DemonstrationError::NotFinite {
-                sample,
-                column: TIME_COLUMN.to_owned(),
-                value: self.time[sample],
-            });
-        }
-        for (sample, pair) in self.time.windows(2).enumerate() {
-            if pair[1] <= pair[0] {
-                return Err(DemonstrationError::NonMonotonicTime {
-                    sample: sample + 1,
-                    previous: pair[0],
-                    time: pair[1],
-                });
-            }
-        }
-        for (c, column) in self.columns.iter().enumerate() {
-            let values = self.values.column(c);
-            if let Some(sample) = values.iter().position(|v| !v.is_finite()) {
-                return Err(DemonstrationError::NotFinite {
-                    sample,
-                    column: column.clone(),
-                    value: values[sample],
-                });
-            }
-        }
-        let Layout { arms, frames } = &self.layout;
-        let frame_columns = || frames.iter().flatten().copied();
-        let arm_columns = arms.iter().flat_map(|arm| {
-            let orientation = arm.orientation.iter().flat_map(|(_, cols)| cols);
-            arm.hand
-                .iter()
-                .chain([&arm.grip])
-                .chain(orientation)
-                .copied()
-        });
-        for c in arm_columns.chain(frame_columns()) {
-            let values = self.values.column(c);
-            if let Some(sample) = values.iter().position(|v| v.abs() > VALUE_LIMIT) {
-                return Err(DemonstrationError::OutOfRange {
-                    sample,
-                    column: self.columns[c].clone(),
-                    value: values[sample],
-                });
-            }
-        }
-        for (form, cols) in arms.iter().filter_map(|a| a.orientation.as_ref()) {
-            if *form != OrientationForm::Quaternion {
-                continue;
-            }
-            for sample in 0..self.len() {
-                let norm = cols
-                    .iter()
-                    .map(|&c| self.values[(sample, c)].powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                if (norm - 1.0).abs() > UNIT_TOLERANCE {
-                    return Err(DemonstrationError::NotUnit {
-                        sample,
-                        column: self.columns[cols[0]].clone(),
-                        norm,
-                    });
-                }
-            }
-        }
-        for c in frame_columns() {
-            let values = self.values.column(c);
-            let first = values[0];
-            if let Some(sample) = values
-                .iter()
-                .position(|v| (v - first).abs() > FRAME_CONSTANT_TOLERANCE)
-            {
-                return Err(DemonstrationError::FrameNotConstant {
-                    sample,
-                    column: self.columns[c].clone(),
-                    first,
-                    value: values[sample],
-                });
-            }
-        }
-        Ok(())
+        })
     }
 
     /// The demonstration's name (its file stem when read from a folder).
@@ -541,22 +257,10 @@ impl Demonstration {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
 
-    /// A demonstration with the required columns whose hand moves along x.
-    pub(crate) fn line_demo(name: &str, n: usize) -> Demonstration {
-        let columns: Vec<String> = REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect();
-        let time = (0..n).map(|i| i as f64 * 0.01).collect();
-        let values = DMatrix::from_fn(n, columns.len(), |r, c| match c {
-            0 => r as f64 * 0.001,
-            3 => f64::from(r >= n / 2),
-            4 => 0.6,
-            7 => 0.5,
-            _ => 0.0,
-        });
-        Demonstration::new(name, columns, time, values).unwrap()
-    }
+    use crate::demonstration::fixtures::{line_demo, oriented_task};
 
     #[test]
     fn accessors_read_the_layout() {
@@ -585,13 +289,6 @@ pub(crate) mod tests {
         .unwrap();
         assert_eq!(mine.frame_in_base(0), d.box_in_base());
         assert_eq!(mine.frame_count(), 2);
-    }
-
-    /// The default task with the right hand's orientation recorded in `form`.
-    pub(crate) fn oriented_task(form: crate::task::ArmVariable) -> Task {
-        let mut spec = Task::grab_and_place().spec().clone();
-        spec.arms[0].variables.insert(1, form);
-        Task::new(spec).unwrap()
     }
 
     #[test]

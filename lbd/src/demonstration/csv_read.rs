@@ -1,55 +1,15 @@
-//! Demonstrations as CSV files (`time,right_x,…,p_f_z[,extra…]`, the columns a [`Task`] names),
-//! and folders of them.
+//! Demonstrations read from CSV files (`time,right_x,…,p_f_z[,extra…]`, the columns a [`Task`]
+//! names), pointing at the line and field of what is wrong.
 
-use std::cmp::Ordering;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
 
-use crate::atomic_file::write_atomically;
-use crate::demonstration::{Demonstration, DemonstrationError, TIME_COLUMN, VALUE_LIMIT};
+use super::file_error::DemonstrationFileError;
+use super::rules::{DemonstrationError, TIME_COLUMN, VALUE_LIMIT};
+use super::samples::Demonstration;
 use crate::task::Task;
-
-/// A demonstration file that could not be read or written, with `file:line:column` where it applies.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum DemonstrationFileError {
-    /// The file or folder could not be read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file or folder.
-        path: PathBuf,
-        /// What the operating system said.
-        source: std::io::Error,
-    },
-    /// The content is malformed at a known place (lines and columns count from 1).
-    #[error("{}:{line}:{column}: {message}", path.display())]
-    Malformed {
-        /// The file.
-        path: PathBuf,
-        /// Line in the file.
-        line: u64,
-        /// Field in the line.
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// The content breaks a rule of demonstrations that has no single place (a missing column).
-    #[error("{}: {source}", path.display())]
-    Invalid {
-        /// The file.
-        path: PathBuf,
-        /// The rule broken.
-        source: DemonstrationError,
-    },
-    /// A folder holds no `.csv` file.
-    #[error("{}: no .csv demonstrations in this folder", .0.display())]
-    EmptyFolder(PathBuf),
-    /// The frame tolerance is not a length.
-    #[error("frame tolerance {0} m is not a non-negative length")]
-    BadFrameTolerance(f64),
-}
 
 /// How demonstration files are read.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,15 +81,6 @@ pub struct ReadDemonstration {
     pub demonstration: Demonstration,
     /// What the reader changed, if anything.
     pub warning: Option<ReadWarning>,
-}
-
-/// The demonstrations of a folder.
-#[derive(Clone, Debug)]
-pub struct DemonstrationFolder {
-    /// The demonstrations, in name order.
-    pub demonstrations: Vec<Demonstration>,
-    /// What the reader changed or skipped, file by file.
-    pub warnings: Vec<ReadWarning>,
 }
 
 /// Line of the first sample: the header is line 1.
@@ -385,153 +336,16 @@ fn settle_frames(
     Ok(jitter)
 }
 
-/// CSV text of a header and rows of numbers, each in its shortest exact form, quoted as the csv
-/// crate quotes (a column named `left,x` reads back as itself).
-pub fn csv_table<'a, R>(header: impl IntoIterator<Item = &'a str>, rows: R) -> String
-where
-    R: IntoIterator,
-    R::Item: IntoIterator<Item = f64>,
-{
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    // Writing to memory cannot fail, and valid UTF-8 in is valid UTF-8 out.
-    let _ = writer.write_record(header);
-    for row in rows {
-        let _ = writer.write_record(row.into_iter().map(|v| v.to_string()));
-    }
-    let _ = writer.flush();
-    String::from_utf8_lossy(writer.get_ref()).into_owned()
-}
-
-/// The demonstration as CSV text, `time` first.
-pub fn demonstration_to_csv(demo: &Demonstration) -> String {
-    let header = std::iter::once(TIME_COLUMN).chain(demo.columns().iter().map(String::as_str));
-    let rows = demo.time().iter().enumerate().map(|(i, &t)| {
-        std::iter::once(t).chain(demo.values().row(i).iter().copied().collect::<Vec<_>>())
-    });
-    csv_table(header, rows)
-}
-
-/// Writes one demonstration atomically.
-pub fn write_demonstration(
-    path: &Path,
-    demo: &Demonstration,
-) -> Result<(), DemonstrationFileError> {
-    write_atomically(path, demonstration_to_csv(demo).as_bytes()).map_err(|source| {
-        DemonstrationFileError::Io {
-            path: path.to_owned(),
-            source,
-        }
-    })
-}
-
-/// Reads every `.csv` file of a folder as demonstrations of the default task
-/// ([`read_demonstration_folder_for`]).
-pub fn read_demonstration_folder(
-    dir: &Path,
-    settings: &ReadSettings,
-) -> Result<DemonstrationFolder, DemonstrationFileError> {
-    read_demonstration_folder_for(&Task::grab_and_place(), dir, settings)
-}
-
-/// Reads every `.csv` file of a folder as demonstrations of `task`, in name order, numbers
-/// compared as numbers (`1.csv, 2.csv, …, 10.csv`). A `.csv` entry that is not a readable file
-/// (a symlink loop, a dangling link, a folder) is skipped with a [`ReadWarning::Skipped`].
-pub fn read_demonstration_folder_for(
-    task: &Task,
-    dir: &Path,
-    settings: &ReadSettings,
-) -> Result<DemonstrationFolder, DemonstrationFileError> {
-    let io = |source| DemonstrationFileError::Io {
-        path: dir.to_owned(),
-        source,
-    };
-    let mut paths = Vec::new();
-    let mut skipped = Vec::new();
-    for entry in std::fs::read_dir(dir).map_err(io)? {
-        let path = entry.map_err(io)?.path();
-        if path.extension().is_none_or(|e| e != "csv") {
-            continue;
-        }
-        // `metadata` follows links, so a loop or a dangling link is an error here, not a non-file.
-        match std::fs::metadata(&path) {
-            Ok(meta) if meta.is_file() => paths.push(path),
-            Ok(_) => skipped.push((path, "not a file".to_owned())),
-            Err(e) => skipped.push((path, e.to_string())),
-        }
-    }
-    if paths.is_empty() {
-        return Err(DemonstrationFileError::EmptyFolder(dir.to_owned()));
-    }
-    let by_name = |a: &Path, b: &Path| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy());
-    paths.sort_by(|a, b| by_name(a, b));
-    skipped.sort_by(|(a, _), (b, _)| by_name(a, b));
-    let mut warnings: Vec<ReadWarning> = skipped
-        .into_iter()
-        .map(|(path, reason)| ReadWarning::Skipped { path, reason })
-        .collect();
-    let mut demonstrations = Vec::with_capacity(paths.len());
-    for path in &paths {
-        let read = read_demonstration_for(task, path, settings)?;
-        demonstrations.push(read.demonstration);
-        warnings.extend(read.warning);
-    }
-    Ok(DemonstrationFolder {
-        demonstrations,
-        warnings,
-    })
-}
-
-/// Writes each demonstration to `dir/<name>.csv`, creating the folder.
-pub fn write_demonstration_folder(
-    dir: &Path,
-    demos: &[Demonstration],
-) -> Result<(), DemonstrationFileError> {
-    std::fs::create_dir_all(dir).map_err(|source| DemonstrationFileError::Io {
-        path: dir.to_owned(),
-        source,
-    })?;
-    for demo in demos {
-        write_demonstration(&dir.join(format!("{}.csv", demo.name())), demo)?;
-    }
-    Ok(())
-}
-
-/// Compares strings with runs of digits taken as numbers, so `2` comes before `10`.
-fn natural_cmp(a: &str, b: &str) -> Ordering {
-    let (mut a, mut b) = (a, b);
-    loop {
-        let (Some(ca), Some(cb)) = (a.chars().next(), b.chars().next()) else {
-            return a.len().cmp(&b.len());
-        };
-        let ordering = if ca.is_ascii_digit() && cb.is_ascii_digit() {
-            let ea = a.find(|c: char| !c.is_ascii_digit()).unwrap_or(a.len());
-            let eb = b.find(|c: char| !c.is_ascii_digit()).unwrap_or(b.len());
-            let (na, nb) = (
-                a[..ea].trim_start_matches('0'),
-                b[..eb].trim_start_matches('0'),
-            );
-            let o = na.len().cmp(&nb.len()).then_with(|| na.cmp(nb));
-            (a, b) = (&a[ea..], &b[eb..]);
-            o
-        } else {
-            (a, b) = (&a[ca.len_utf8()..], &b[cb.len_utf8()..]);
-            ca.cmp(&cb)
-        };
-        if ordering != Ordering::Equal {
-            return ordering;
-        }
-    }
-}
-
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
-    use crate::demonstration::tests::line_demo;
 
-    const HEADER: &str =
+    pub(in crate::demonstration) const HEADER: &str =
         "time,right_x,right_y,right_z,right_grip,p_o_x,p_o_y,p_o_z,p_f_x,p_f_y,p_f_z";
 
-    fn read(path: &Path) -> Result<ReadDemonstration, DemonstrationFileError> {
+    pub(in crate::demonstration) fn read(
+        path: &Path,
+    ) -> Result<ReadDemonstration, DemonstrationFileError> {
         read_demonstration(path, &ReadSettings::default())
     }
 
@@ -543,70 +357,6 @@ mod tests {
         e.strip_prefix(&path.display().to_string())
             .unwrap()
             .to_owned()
-    }
-
-    #[test]
-    fn round_trips_with_extra_columns() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("7.csv");
-        let text = format!(
-            "{HEADER},left_x\n0,1,2,3,0,4,5,6,7,8,9,0.5\n0.01,1.5,2,3,1,4,5,6,7,8,9,-0.25\n\
-             0.02,1.5,2,3,0,4,5,6,7,8,9,1e-7\n"
-        );
-        std::fs::write(&path, &text).unwrap();
-        let read = read(&path).unwrap();
-        assert_eq!(read.warning, None);
-        let demo = read.demonstration;
-        assert_eq!(demo.name(), "7");
-        assert_eq!(demo.column("left_x").unwrap(), vec![0.5, -0.25, 1e-7]);
-        assert_eq!(
-            demonstration_to_csv(&demo),
-            text.replace("1e-7", "0.0000001")
-        );
-    }
-
-    #[test]
-    fn column_names_that_need_quotes_read_back() {
-        // The fuzzer's case (issue 15): `"left,x"` was read, then written back unquoted.
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("q.csv");
-        let text = format!(
-            "{HEADER},\"left,x\",\"say \"\"hi\"\"\",\"two\nlines\"\n\
-             0,1,2,3,0,4,5,6,7,8,9,1,2,3\n0.01,1,2,3,1,4,5,6,7,8,9,1,2,3\n\
-             0.02,1,2,3,0,4,5,6,7,8,9,1,2,3\n"
-        );
-        std::fs::write(&path, &text).unwrap();
-        let demo = read(&path).unwrap().demonstration;
-        assert_eq!(
-            &demo.columns()[10..],
-            ["left,x", "say \"hi\"", "two\nlines"]
-        );
-        write_demonstration(&path, &demo).unwrap();
-        assert_eq!(read(&path).unwrap().demonstration, demo);
-    }
-
-    #[test]
-    fn every_value_reads_back_bit_for_bit() {
-        let demo = line_demo("a", 5);
-        let mut values = demo.values().clone();
-        let awkward = [
-            0.1 + 0.2,
-            1.0 / 3.0,
-            -5e-324,
-            2.2250738585072014e-308,
-            999_999.999_999_9,
-        ];
-        for (r, v) in awkward.into_iter().enumerate() {
-            values[(r, 0)] = v;
-            values[(r, 2)] = -v;
-        }
-        let demo = demo.with_samples(demo.time().to_vec(), values).unwrap();
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("a.csv");
-        write_demonstration(&path, &demo).unwrap();
-        let back = read(&path).unwrap().demonstration;
-        let bits = |d: &Demonstration| d.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&back), bits(&demo));
     }
 
     #[test]
@@ -716,57 +466,5 @@ mod tests {
             read_demonstration(&path, &nan),
             Err(DemonstrationFileError::BadFrameTolerance(_))
         ));
-    }
-
-    #[test]
-    fn folders_load_in_numeric_order() {
-        let dir = tempfile::tempdir().unwrap();
-        let demos: Vec<_> = ["10", "2", "1"].iter().map(|n| line_demo(n, 4)).collect();
-        write_demonstration_folder(dir.path(), &demos).unwrap();
-        std::fs::write(dir.path().join("notes.txt"), "not a demo").unwrap();
-        let folder = read_demonstration_folder(dir.path(), &ReadSettings::default()).unwrap();
-        let names: Vec<_> = folder
-            .demonstrations
-            .iter()
-            .map(|d| d.name().to_owned())
-            .collect();
-        assert_eq!(names, ["1", "2", "10"]);
-        assert_eq!(folder.warnings, []);
-    }
-
-    #[cfg(unix)]
-    #[test]
-    fn unreadable_entries_are_skipped_with_a_reason() {
-        // The fuzzer's case (issue 15): `a.csv -> b.csv -> a.csv` was skipped without a word.
-        let dir = tempfile::tempdir().unwrap();
-        write_demonstration_folder(dir.path(), &[line_demo("1", 4)]).unwrap();
-        std::os::unix::fs::symlink("b.csv", dir.path().join("a.csv")).unwrap();
-        std::os::unix::fs::symlink("a.csv", dir.path().join("b.csv")).unwrap();
-        std::os::unix::fs::symlink("gone.csv", dir.path().join("c.csv")).unwrap();
-        std::fs::create_dir(dir.path().join("d.csv")).unwrap();
-        let folder = read_demonstration_folder(dir.path(), &ReadSettings::default()).unwrap();
-        assert_eq!(folder.demonstrations.len(), 1);
-        let skipped: Vec<String> = folder
-            .warnings
-            .iter()
-            .map(|w| {
-                w.to_string()
-                    .strip_prefix(&dir.path().display().to_string())
-                    .unwrap()
-                    .to_owned()
-            })
-            .collect();
-        assert_eq!(skipped.len(), 4, "{skipped:?}");
-        assert!(skipped[0].starts_with("/a.csv: skipped: Too many levels of symbolic links"));
-        assert!(skipped[1].starts_with("/b.csv: skipped: Too many levels of symbolic links"));
-        assert!(skipped[2].starts_with("/c.csv: skipped: No such file"));
-        assert_eq!(skipped[3], "/d.csv: skipped: not a file");
-    }
-
-    #[test]
-    fn natural_order() {
-        let mut v = vec!["demo10", "demo2", "demo1b", "demo1a", "a"];
-        v.sort_by(|a, b| natural_cmp(a, b));
-        assert_eq!(v, ["a", "demo1a", "demo1b", "demo2", "demo10"]);
     }
 }
