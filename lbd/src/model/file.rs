@@ -1,208 +1,16 @@
-//! A trained task model and its file: versioned JSON, written atomically, checked when read.
+//! The model's file: versioned JSON, written atomically, checked when read.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use nalgebra::{DMatrix, DVector};
-use serde::{Deserialize, Serialize};
-
-use crate::align::AlignmentMethod;
+use super::error::{ModelFileError, Unplaced};
+use super::stored::{GraspAndRelease, MODEL_FORMAT, MODEL_VERSION, StoredGmm, StoredModel};
+use super::trained::Model;
 use crate::atomic_file::write_atomically;
-use crate::criteria::{Criterion, SweepRow};
 use crate::dataset::DatasetLayout;
-use crate::gmm::{Gmm, GmmError};
-use crate::gripper::{GripperEvent, GripperPolicy, TaskGripperEvent};
 use crate::pca::{Reduction, SpatialPca};
 use crate::task::{ArmName, Task};
 
-/// The `format` field of every model file.
-pub const MODEL_FORMAT: &str = "embody-lbd-model";
-/// The version this build writes and reads.
-pub const MODEL_VERSION: u32 = 1;
-
-/// Where a model came from.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Provenance {
-    /// Names of the demonstrations trained on, in order.
-    pub demonstrations: Vec<String>,
-    /// How they were aligned.
-    pub alignment: AlignmentMethod,
-    /// The reference demonstration's name.
-    pub reference: String,
-    /// Each demonstration's alignment cost.
-    pub alignment_costs: Vec<f64>,
-    /// EM's covariance floor.
-    pub reg_covar: f64,
-    /// EM's seed.
-    pub seed: u64,
-    /// The program that trained it (`embody-lbd 0.1.0`).
-    pub software: String,
-}
-
-/// How K was chosen, and the table it was chosen from.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct KSelection {
-    /// The chosen number of components.
-    pub k: usize,
-    /// The criterion that chose it; `None` when K was given.
-    pub criterion: Option<Criterion>,
-    /// One row per K tried.
-    pub table: Vec<SweepRow>,
-}
-
-/// A trained task model: the mixture over the completed dataset's dimensions and all that
-/// reproduction needs to use it.
-///
-/// Its file holds the task only when it is not the default ([`Task::grab_and_place`]), and the
-/// default task's two gripper events as `gripper.grasp` and `gripper.release`, so a model of the
-/// default task has the file a model had before tasks existed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Model {
-    /// The task demonstrated.
-    pub task: Task,
-    /// Which dimension is what: [`DatasetLayout::for_task`] of the task.
-    pub layout: DatasetLayout,
-    /// The mixture over `layout.dimension()` dimensions. With a [`Self::reduction`] it is the
-    /// reduced mixture mapped back ([`SpatialPca::lift`]), for whatever looks at it by column.
-    pub gmm: Gmm,
-    /// The reduced space the mixture was fitted in, when training reduced the spatial columns;
-    /// reproduction then regresses there. `None` in files that do not name one.
-    pub reduction: Option<Reduction>,
-    /// Where the demonstrations did each of the task's gripper events, in the task's order: the
-    /// first arm's, then the second's.
-    pub gripper: Vec<GripperEvent>,
-    /// The order the demonstrations did the events in across arms: for each, in turn, the arm
-    /// (an index into the task's arms) whose next event it was. All zeros for one arm; a file
-    /// stores it only for two.
-    pub event_order: Vec<usize>,
-    /// The choice of K.
-    pub selection: KSelection,
-    /// Samples per aligned demonstration: the time input runs from 0 to this minus one.
-    pub aligned_length: usize,
-    /// Seconds between samples of the demonstrations (0.01 at 100 Hz).
-    pub sample_period_s: f64,
-    /// Where it came from.
-    pub provenance: Provenance,
-}
-
-/// The mixture as it is stored: plain arrays.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct StoredGmm {
-    weights: Vec<f64>,
-    means: Vec<Vec<f64>>,
-    /// Row-major M x M matrices.
-    covariances: Vec<Vec<Vec<f64>>>,
-}
-
-/// The default task's two events, as files stored them before tasks existed.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct GraspAndRelease {
-    grasp: GripperEvent,
-    release: GripperEvent,
-}
-
-/// The file's JSON object.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct StoredModel {
-    format: String,
-    version: u32,
-    /// Absent for the default task.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    task: Option<Task>,
-    dimensions: Vec<String>,
-    layout: DatasetLayout,
-    aligned_length: usize,
-    sample_period_s: f64,
-    selection: KSelection,
-    /// The default task's events.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    gripper: Option<GraspAndRelease>,
-    /// Any other task's events.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    gripper_events: Vec<GripperEvent>,
-    /// A task of two arms: which arm's event came when.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    event_order: Vec<ArmName>,
-    /// The mixture as fitted: over the reduced space when `reduction` is present.
-    gmm: StoredGmm,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    reduction: Option<SpatialPca>,
-    provenance: Provenance,
-}
-
-/// A model file that could not be written or read.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ModelFileError {
-    /// The file could not be read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// What the operating system said.
-        source: std::io::Error,
-    },
-    /// The file is not valid JSON for a model.
-    #[error("{}:{line}:{column}: {message}", path.display())]
-    Malformed {
-        /// The file.
-        path: PathBuf,
-        /// Line of the error.
-        line: usize,
-        /// Column of the error.
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// The file is JSON but not an Embody model, or of another version.
-    #[error("{}: {message}", path.display())]
-    NotAModel {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
-    /// The stored mixture is not a valid one.
-    #[error("{}: stored mixture: {source}", path.display())]
-    Mixture {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong with it.
-        source: GmmError,
-    },
-}
-
 impl Model {
-    /// The gripper policy of the first arm's events, waiting for the first.
-    pub fn gripper_policy(&self) -> GripperPolicy {
-        self.arm_gripper_policy(0)
-    }
-
-    /// The gripper policy of arm `arm`'s events (in the task's order of arms), waiting for the
-    /// first.
-    ///
-    /// # Panics
-    /// If the task has no arm `arm`.
-    pub fn arm_gripper_policy(&self, arm: usize) -> GripperPolicy {
-        let before: usize = self.task.arms()[..arm].iter().map(|a| a.events.len()).sum();
-        let events = self.task.arms()[arm]
-            .events
-            .iter()
-            .zip(self.task.event_frames(arm))
-            .zip(&self.gripper[before..])
-            .map(|((event, frame), place)| TaskGripperEvent {
-                result: event.grip.result(),
-                frame,
-                place: *place,
-            })
-            .collect();
-        GripperPolicy::new(events)
-    }
-
     /// The model as its file's JSON text.
     pub fn to_json(&self) -> String {
         let gmm = self.reduction.as_ref().map_or(&self.gmm, |r| &r.gmm);
@@ -234,19 +42,7 @@ impl Model {
             gripper,
             gripper_events,
             event_order,
-            gmm: StoredGmm {
-                weights: gmm.weights().iter().copied().collect(),
-                means: gmm
-                    .means()
-                    .iter()
-                    .map(|m| m.iter().copied().collect())
-                    .collect(),
-                covariances: gmm
-                    .covariances()
-                    .iter()
-                    .map(|c| c.row_iter().map(|r| r.iter().copied().collect()).collect())
-                    .collect(),
-            },
+            gmm: StoredGmm::of(gmm),
             reduction: self.reduction.as_ref().map(|r| r.pca.clone()),
             provenance: self.provenance.clone(),
         };
@@ -335,11 +131,6 @@ impl Model {
         {
             return inconsistent("aligned_length and sample_period_s must be positive".into());
         }
-        let StoredGmm {
-            weights,
-            means,
-            covariances,
-        } = stored.gmm;
         // The stored mixture's dimension: the reduced space's, when there is one.
         let fitted = match &stored.reduction {
             None => m,
@@ -354,31 +145,8 @@ impl Model {
                 pca.reduced_dimension()
             }
         };
-        let k = weights.len();
-        if means.len() != k || covariances.len() != k {
-            return inconsistent(format!(
-                "{k} weights, {} means, {} covariances",
-                means.len(),
-                covariances.len()
-            ));
-        }
-        let mut mean_vectors = Vec::with_capacity(k);
-        let mut covariance_matrices = Vec::with_capacity(k);
-        for (c, (mean, cov)) in means.into_iter().zip(covariances).enumerate() {
-            if mean.len() != fitted || cov.len() != fitted || cov.iter().any(|r| r.len() != fitted)
-            {
-                return inconsistent(format!("component {c} is not of dimension {fitted}"));
-            }
-            mean_vectors.push(DVector::from_vec(mean));
-            let flat: Vec<f64> = cov.into_iter().flatten().collect();
-            covariance_matrices.push(DMatrix::from_row_slice(fitted, fitted, &flat));
-        }
-        let gmm = Gmm::from_parts(
-            DVector::from_vec(weights),
-            mean_vectors,
-            covariance_matrices,
-        )
-        .map_err(Unplaced::Mixture)?;
+        let gmm = stored.gmm.into_gmm(fitted)?;
+        let k = gmm.n_components();
         let (gmm, reduction) = match stored.reduction {
             None => (gmm, None),
             Some(pca) => (
@@ -441,49 +209,16 @@ fn event_order_of(task: &Task, stored: &[ArmName]) -> Result<Vec<usize>, String>
     Ok(order)
 }
 
-/// A model error before the file's path is attached.
-enum Unplaced {
-    Json {
-        line: usize,
-        column: usize,
-        message: String,
-    },
-    NotAModel(String),
-    Mixture(GmmError),
-}
-
-impl Unplaced {
-    fn json(e: serde_json::Error) -> Self {
-        Self::Json {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        }
-    }
-
-    fn at(self, path: &Path) -> ModelFileError {
-        let path = path.to_owned();
-        match self {
-            Self::Json {
-                line,
-                column,
-                message,
-            } => ModelFileError::Malformed {
-                path,
-                line,
-                column,
-                message,
-            },
-            Self::NotAModel(message) => ModelFileError::NotAModel { path, message },
-            Self::Mixture(source) => ModelFileError::Mixture { path, source },
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::align::AlignmentMethod;
+    use crate::criteria::Criterion;
+    use crate::gmm::Gmm;
+    use crate::gripper::GripperEvent;
+    use crate::model::{KSelection, Provenance};
     use nalgebra::Vector3;
+    use nalgebra::{DMatrix, DVector};
     use rand::{Rng as _, SeedableRng as _};
 
     fn small_model() -> Model {
