@@ -217,8 +217,7 @@ mod tests {
     use crate::gmm::Gmm;
     use crate::gripper::GripperEvent;
     use crate::model::{KSelection, Provenance};
-    use nalgebra::Vector3;
-    use nalgebra::{DMatrix, DVector};
+    use nalgebra::{DMatrix, DVector, Vector3};
     use rand::{Rng as _, SeedableRng as _};
 
     fn small_model() -> Model {
