@@ -8,70 +8,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::error::GmrError;
+use super::prediction::{BatchPrediction, Prediction};
 use crate::em::exp_or_zero;
 use crate::gmm::{Gmm, precision_cholesky_of};
-
-/// Why a regression could not be built or queried.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum GmrError {
-    /// The input or output index set is empty.
-    #[error("the {which} index set is empty")]
-    NoIndices {
-        /// `"input"` or `"output"`.
-        which: &'static str,
-    },
-    /// An index is not below the model's dimension.
-    #[error("index {index} is out of range for a {dim}-dimensional model")]
-    IndexOutOfRange {
-        /// The index.
-        index: usize,
-        /// The model's dimension.
-        dim: usize,
-    },
-    /// An index appears twice, or in both sets.
-    #[error("index {index} appears more than once in the input and output sets")]
-    RepeatedIndex {
-        /// The index.
-        index: usize,
-    },
-    /// A component's input block is numerically not positive definite.
-    #[error("component {component}: input covariance block is not positive definite")]
-    NotPositiveDefinite {
-        /// Component index.
-        component: usize,
-    },
-    /// A query or buffer has the wrong size.
-    #[error("{what} has {found} entries, expected {expected}")]
-    Dimension {
-        /// Which argument.
-        what: &'static str,
-        /// Size given.
-        found: usize,
-        /// Size expected.
-        expected: usize,
-    },
-    /// An input of a regression through a reduction is one of the reduced columns.
-    #[error("column {index} is reduced: it cannot be an input of the reduced regression")]
-    ReducedInput {
-        /// The full-space column.
-        index: usize,
-    },
-    /// An output of a regression through a reduction is not one of the reduced columns.
-    #[error("column {index} is not reduced: the reduced regression cannot predict it")]
-    UnreducedOutput {
-        /// The full-space column.
-        index: usize,
-    },
-    /// A query value is NaN or infinite.
-    #[error("input {index} is not finite: {value}")]
-    NonFiniteInput {
-        /// Position in the input vector.
-        index: usize,
-        /// The value.
-        value: f64,
-    },
-}
 
 /// How the output covariance is formed from the components' conditional covariances.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -105,50 +45,6 @@ pub struct Gmr {
     /// Column k is `Σ_k|i` flattened (column-major), `d_o² x K`, so `Σ c_k Σ_k|i` is one
     /// matrix-vector product.
     conditional_covariances: DMatrix<f64>,
-}
-
-/// Reusable buffers for one query's result and intermediates; make one with
-/// [`Gmr::prediction`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct Prediction {
-    mean: DVector<f64>,
-    covariance: DMatrix<f64>,
-    responsibilities: DVector<f64>,
-    /// Per component `μ_k(x)` (`d_o x K`).
-    component_means: DMatrix<f64>,
-    /// `x - μ_i,k`, then its product with `U_k`.
-    centred: DVector<f64>,
-    projected: DVector<f64>,
-    /// Weights for the covariance sum (`h` or `h²`).
-    covariance_weights: DVector<f64>,
-}
-
-impl Prediction {
-    /// `E[y | x]` of the last query (length `d_o`, in the order of the output indices).
-    pub fn mean(&self) -> &DVector<f64> {
-        &self.mean
-    }
-
-    /// Covariance of the last query (`d_o x d_o`); not updated by [`Gmr::predict_mean`].
-    pub fn covariance(&self) -> &DMatrix<f64> {
-        &self.covariance
-    }
-
-    /// Responsibilities `h_k(x)` of the last query (length K, summing to 1).
-    pub fn responsibilities(&self) -> &DVector<f64> {
-        &self.responsibilities
-    }
-}
-
-/// Results of [`Gmr::predict_batch`]; make one with [`Gmr::batch_prediction`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct BatchPrediction {
-    /// One row per query, `N x d_o`.
-    pub means: DMatrix<f64>,
-    /// One covariance per query.
-    pub covariances: Vec<DMatrix<f64>>,
-    scratch: Prediction,
-    input: Vec<f64>,
 }
 
 impl Gmr {
