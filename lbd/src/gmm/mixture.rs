@@ -1,91 +1,8 @@
-//! A Gaussian Mixture Model with full covariances: the model, its density and likelihood.
-//!
-//! Fitting lives in `em/`; regression in `gmr.rs`.
+//! The mixture: built only through validated constructors, its parts read back.
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::kmeans::KMeansError;
-
-/// Why a mixture could not be built or fitted.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum GmmError {
-    /// No components.
-    #[error("a mixture needs at least one component")]
-    NoComponents,
-    /// Weights, means and covariances disagree in count or dimension.
-    #[error("component {component}: {what} has {found} entries, expected {expected}")]
-    Shape {
-        /// Component index.
-        component: usize,
-        /// Which part (`"mean"`, `"covariance rows"`, ...).
-        what: &'static str,
-        /// Size found.
-        found: usize,
-        /// Size expected.
-        expected: usize,
-    },
-    /// A weight is negative, zero or not finite, or the weights do not sum to one.
-    #[error(
-        "weights must be positive and sum to 1 (component {component} has {weight}, sum {sum})"
-    )]
-    Weights {
-        /// First offending component (the last one when only the sum is off).
-        component: usize,
-        /// Its weight.
-        weight: f64,
-        /// Sum of all weights.
-        sum: f64,
-    },
-    /// A parameter is NaN or infinite.
-    #[error("component {component}: non-finite {what}")]
-    NonFiniteParameter {
-        /// Component index.
-        component: usize,
-        /// Which part.
-        what: &'static str,
-    },
-    /// A covariance (or precision) is not symmetric positive definite.
-    #[error(
-        "component {component}: covariance not positive definite{}",
-        match iteration { Some(i) => format!(" at EM iteration {i} (increase reg_covar or lower K)"), None => String::new() }
-    )]
-    NotPositiveDefinite {
-        /// Component index.
-        component: usize,
-        /// The EM iteration whose M-step produced it, when fitting.
-        iteration: Option<usize>,
-    },
-    /// Fewer samples than components.
-    #[error("fitting {components} components needs at least {components} samples, got {samples}")]
-    TooFewSamples {
-        /// Samples given.
-        samples: usize,
-        /// Components asked for.
-        components: usize,
-    },
-    /// Data dimension differs from the model's.
-    #[error("data has {found} dimensions, the model {expected}")]
-    Dimension {
-        /// Dimension of the data.
-        found: usize,
-        /// Dimension of the model.
-        expected: usize,
-    },
-    /// A data value is NaN or infinite, or the data is otherwise unusable for k-means.
-    #[error(transparent)]
-    Data(#[from] KMeansError),
-    /// A setting is out of its range.
-    #[error("setting {name} = {value} is out of range ({expected})")]
-    Setting {
-        /// Field name.
-        name: &'static str,
-        /// Value given.
-        value: f64,
-        /// The allowed range, in words.
-        expected: &'static str,
-    },
-}
+use super::error::GmmError;
 
 /// A Gaussian Mixture Model over `M` dimensions with `K` full-covariance components.
 ///
@@ -217,76 +134,6 @@ impl Gmm {
         n_parameters(self.n_components(), self.dim())
     }
 
-    /// `ln p(x)` of one sample of length M.
-    pub fn log_density(&self, sample: &[f64]) -> Result<f64, GmmError> {
-        if sample.len() != self.dim() {
-            return Err(GmmError::Dimension {
-                found: sample.len(),
-                expected: self.dim(),
-            });
-        }
-        let mut acc = LogSumExp::default();
-        for k in 0..self.n_components() {
-            acc.add(self.log_norms[k] - 0.5 * self.mahalanobis_squared(k, sample));
-        }
-        Ok(acc.value())
-    }
-
-    /// `ln p(x)` of each row of `data` (N x M).
-    pub fn log_densities(&self, data: &DMatrix<f64>) -> Result<DVector<f64>, GmmError> {
-        if data.ncols() != self.dim() {
-            return Err(GmmError::Dimension {
-                found: data.ncols(),
-                expected: self.dim(),
-            });
-        }
-        crate::kmeans::check_finite(data)?;
-        let n = data.nrows();
-        // Column-wise over the whole data: each component's distances come from one product.
-        let mut weighted = DMatrix::zeros(n, self.n_components());
-        let mut centred = DMatrix::zeros(n, self.dim());
-        let mut projected = DMatrix::zeros(n, self.dim());
-        for k in 0..self.n_components() {
-            centred.copy_from(data);
-            for (mut col, mu) in centred.column_iter_mut().zip(self.means[k].iter()) {
-                col.add_scalar_mut(-mu);
-            }
-            projected.gemm(1.0, &centred, &self.precision_cholesky[k], 0.0);
-            let mut out = weighted.column_mut(k);
-            out.fill(self.log_norms[k]);
-            for col in projected.column_iter() {
-                out.zip_apply(&col, |o, y| *o -= 0.5 * y * y);
-            }
-        }
-        Ok(DVector::from_iterator(
-            n,
-            weighted.row_iter().map(|row| {
-                let mut acc = LogSumExp::default();
-                row.iter().for_each(|v| acc.add(*v));
-                acc.value()
-            }),
-        ))
-    }
-
-    /// Total log-likelihood `Σ_n ln p(x_n)` of the rows of `data`.
-    pub fn log_likelihood(&self, data: &DMatrix<f64>) -> Result<f64, GmmError> {
-        Ok(self.log_densities(data)?.sum())
-    }
-
-    /// `(x - μ_k)ᵀ Σ_k⁻¹ (x - μ_k)` without allocating.
-    fn mahalanobis_squared(&self, k: usize, sample: &[f64]) -> f64 {
-        let u = &self.precision_cholesky[k];
-        let mu = &self.means[k];
-        let mut total = 0.0;
-        for j in 0..u.ncols() {
-            let y: f64 = (0..u.nrows())
-                .map(|i| (sample[i] - mu[i]) * u[(i, j)])
-                .sum();
-            total += y * y;
-        }
-        total
-    }
-
     pub(crate) fn precision_cholesky(&self) -> &[DMatrix<f64>] {
         &self.precision_cholesky
     }
@@ -300,37 +147,6 @@ impl Gmm {
 /// Free parameters of a `K`-component full-covariance mixture in `M` dimensions.
 pub fn n_parameters(k: usize, m: usize) -> usize {
     k.saturating_sub(1) + k * m + k * m * (m + 1) / 2
-}
-
-/// Running `ln Σ exp(v)`, stable for any magnitudes.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct LogSumExp {
-    max: f64,
-    sum: f64,
-}
-
-impl Default for LogSumExp {
-    fn default() -> Self {
-        Self {
-            max: f64::NEG_INFINITY,
-            sum: 0.0,
-        }
-    }
-}
-
-impl LogSumExp {
-    pub(crate) fn add(&mut self, v: f64) {
-        if v > self.max {
-            self.sum = self.sum * (self.max - v).exp() + 1.0;
-            self.max = v;
-        } else {
-            self.sum += (v - self.max).exp();
-        }
-    }
-
-    pub(crate) fn value(self) -> f64 {
-        self.max + self.sum.ln()
-    }
 }
 
 /// Upper-triangular `U = L⁻ᵀ` with `Σ = L Lᵀ`, so `Σ⁻¹ = U Uᵀ`; `None` unless `Σ` is symmetric
@@ -425,48 +241,9 @@ fn check_shapes(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gmm::fixtures::two_component;
+    use crate::kmeans::KMeansError;
     use nalgebra::{dmatrix, dvector};
-
-    fn two_component() -> Gmm {
-        Gmm::from_parts(
-            dvector![0.3, 0.7],
-            vec![dvector![0.0, 0.0], dvector![3.0, -1.0]],
-            vec![dmatrix![1.0, 0.3; 0.3, 0.5], dmatrix![0.2, 0.0; 0.0, 2.0]],
-        )
-        .unwrap()
-    }
-
-    /// The textbook density, evaluated directly.
-    fn direct_density(g: &Gmm, x: &DVector<f64>) -> f64 {
-        (0..g.n_components())
-            .map(|k| {
-                let d = x - &g.means()[k];
-                let cov = &g.covariances()[k];
-                let q = (d.transpose() * cov.clone().try_inverse().unwrap() * &d)[0];
-                g.weights()[k] * (-0.5 * q).exp()
-                    / ((2.0 * std::f64::consts::PI).powi(2) * cov.determinant()).sqrt()
-            })
-            .sum()
-    }
-
-    #[test]
-    fn density_matches_the_formula() {
-        let g = two_component();
-        let data = dmatrix![0.5, 0.1; 2.0, -2.0; -1.0, 4.0];
-        let batch = g.log_densities(&data).unwrap();
-        for i in 0..3 {
-            let x = data.row(i).transpose();
-            let expected = direct_density(&g, &x).ln();
-            let one = g.log_density(x.as_slice()).unwrap();
-            assert!((one - expected).abs() < 1e-12, "{one} vs {expected}");
-            assert!(
-                (batch[i] - expected).abs() < 1e-12,
-                "{} vs {expected}",
-                batch[i]
-            );
-        }
-        assert!((g.log_likelihood(&data).unwrap() - batch.sum()).abs() < 1e-12);
-    }
 
     #[test]
     fn precisions_and_covariances_agree() {
