@@ -4,11 +4,11 @@ use std::fmt;
 
 use crate::demonstration::DemonstrationError;
 
-/// Something [`align`] did that was not asked for.
+/// Something [`align`](super::align) did that was not asked for.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum AlignmentWarning {
-    /// A pair too large for a full DTW search ([`DTW_MAX_PATH_CELLS`]) was aligned within a band.
+    /// A pair too large for a full DTW search ([`DTW_MAX_PATH_CELLS`](super::DTW_MAX_PATH_CELLS)) was aligned within a band.
     AutomaticBand {
         /// The demonstration.
         name: String,
@@ -80,7 +80,7 @@ pub enum AlignmentError {
         /// The reference's.
         expected: String,
     },
-    /// DTW in the band asked for would keep more than [`DTW_MAX_PATH_CELLS`] steps.
+    /// DTW in the band asked for would keep more than [`DTW_MAX_PATH_CELLS`](super::DTW_MAX_PATH_CELLS) steps.
     #[error(
         "demonstration `{name}` ({samples} samples) against the reference ({reference_samples} \
          samples) in a band of {band} needs {cells} cells of DTW path, more than the {limit} \
@@ -100,7 +100,7 @@ pub enum AlignmentError {
         /// Cells allowed.
         limit: usize,
     },
-    /// DTW would keep more than [`DTW_MAX_PATH_CELLS`] steps even in the narrowest band.
+    /// DTW would keep more than [`DTW_MAX_PATH_CELLS`](super::DTW_MAX_PATH_CELLS) steps even in the narrowest band.
     #[error(
         "demonstration `{name}` ({samples} samples) is too long to align by DTW against a \
          reference of {reference_samples} samples: even the narrowest band needs more than {limit} \

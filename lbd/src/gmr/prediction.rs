@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 
 /// Reusable buffers for one query's result and intermediates; make one with
-/// [`Gmr::prediction`].
+/// [`Gmr::prediction`](super::Gmr::prediction).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prediction {
     pub(super) mean: DVector<f64>,
@@ -24,7 +24,7 @@ impl Prediction {
         &self.mean
     }
 
-    /// Covariance of the last query (`d_o x d_o`); not updated by [`Gmr::predict_mean`].
+    /// Covariance of the last query (`d_o x d_o`); not updated by [`Gmr::predict_mean`](super::Gmr::predict_mean).
     pub fn covariance(&self) -> &DMatrix<f64> {
         &self.covariance
     }
@@ -35,7 +35,7 @@ impl Prediction {
     }
 }
 
-/// Results of [`Gmr::predict_batch`]; make one with [`Gmr::batch_prediction`].
+/// Results of [`Gmr::predict_batch`](super::Gmr::predict_batch); make one with [`Gmr::batch_prediction`](super::Gmr::batch_prediction).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BatchPrediction {
     /// One row per query, `N x d_o`.

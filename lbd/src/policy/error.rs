@@ -16,7 +16,7 @@ pub enum ReproductionError {
     #[error("controller: {0}")]
     Controller(#[from] ControllerError),
     /// The number of frame origins does not match the task's frames (or, for a
-    /// [`TaskRegression`], the layout's frames after the hand path).
+    /// [`TaskRegression`](super::TaskRegression), the layout's frames after the hand path).
     #[error("{found} frame origins given, the task has {expected} frames")]
     Origins {
         /// Origins given.

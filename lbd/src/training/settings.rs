@@ -37,7 +37,7 @@ pub enum FoldStart {
     FullFit,
 }
 
-/// Settings of [`train`].
+/// Settings of [`train`](fn@super::train).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrainingSettings {
     /// The task demonstrated; the demonstrations must be of it (read for it). Default
