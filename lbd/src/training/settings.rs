@@ -37,7 +37,7 @@ pub enum FoldStart {
     FullFit,
 }
 
-/// Settings of [`train`](fn@super::train).
+/// Settings of [`train`](crate::train).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrainingSettings {
     /// The task demonstrated; the demonstrations must be of it (read for it). Default
