@@ -38,16 +38,11 @@ mod controller;
 mod criteria;
 mod dataset;
 mod demonstration;
-mod demonstration_csv;
 mod em;
-mod em_kernels;
-mod em_pass;
-mod em_profile;
 mod gmm;
 mod gmr;
 mod gripper;
 mod kmeans;
-mod kmeans_bounds;
 mod model;
 mod orientation;
 mod outcome;
@@ -56,7 +51,6 @@ mod pca;
 mod policy;
 mod reduced_gmr;
 mod synthetic;
-mod synthetic_task;
 mod task;
 mod training;
 
@@ -70,10 +64,8 @@ pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
 pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_on, sweep_k_reporting};
 pub use dataset::{ArmLayout, Dataset, DatasetLayout, LayoutError, TaskFrame};
 pub use demonstration::{
-    Demonstration, DemonstrationError, MIN_SAMPLES, REQUIRED_COLUMNS, TIME_COLUMN, VALUE_LIMIT,
-};
-pub use demonstration_csv::{
-    DemonstrationFileError, DemonstrationFolder, ReadDemonstration, ReadSettings, ReadWarning,
+    Demonstration, DemonstrationError, DemonstrationFileError, DemonstrationFolder, MIN_SAMPLES,
+    REQUIRED_COLUMNS, ReadDemonstration, ReadSettings, ReadWarning, TIME_COLUMN, VALUE_LIMIT,
     csv_table, demonstration_to_csv, read_demonstration, read_demonstration_folder,
     read_demonstration_folder_for, read_demonstration_for, write_demonstration,
     write_demonstration_folder,
@@ -81,9 +73,7 @@ pub use demonstration_csv::{
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
 // What the GMM benchmark reports per stage; not a stable API.
 #[doc(hidden)]
-pub use em_pass::StageTimes;
-#[doc(hidden)]
-pub use em_profile::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, profile_em};
+pub use em::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, StageTimes, profile_em};
 pub use gmm::{Gmm, GmmError, n_parameters};
 pub use gmr::{BatchPrediction, Gmr, GmrCovariance, GmrError, Prediction};
 pub use gripper::{
@@ -100,8 +90,9 @@ pub use policy::{
     ReproductionStep, TaskRegression, TaskStep, TimeScaling, reproduce_ideal, reproduce_ideal_arms,
 };
 pub use reduced_gmr::{ReducedGmr, ReducedPrediction};
-pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
-pub use synthetic_task::{SyntheticTask, SyntheticTaskError};
+pub use synthetic::{
+    Region, SyntheticError, SyntheticSettings, SyntheticTask, SyntheticTaskError, TaskSetup,
+};
 pub use task::{
     ArmName, ArmSpec, ArmVariable, BASE_RELATION, EventSpec, FrameSource, FrameSpec, GripAction,
     Place, Task, TaskError, TaskFileError, TaskRule, TaskSpec,
