@@ -20,8 +20,11 @@ pub(super) struct CameraView {
     decoder: FrameDecoder,
     /// The stamp of the last frame handed to the decoder.
     submitted: Option<f64>,
-    /// Whether a frame has reached the GPU.
-    uploaded: bool,
+    /// Frames that reached the GPU.
+    uploads: u64,
+    /// What the image shows now (frames uploaded, pixels, head pan): a frame that would draw
+    /// the same leaves it as it is.
+    drawn: Option<(u64, [u32; 2], f64)>,
     intrinsics: Option<CameraIntrinsics>,
     rate: RateMeter,
     error: Option<String>,
@@ -36,7 +39,8 @@ impl CameraView {
                 repaint.request_repaint();
             })?,
             submitted: None,
-            uploaded: false,
+            uploads: 0,
+            drawn: None,
             intrinsics: None,
             rate: RateMeter::new(),
             error: None,
@@ -79,7 +83,7 @@ impl CameraView {
         if let Some(decoded) = self.decoder.take_latest() {
             self.plane
                 .upload(&render.device, &render.queue, Eye::Left, &decoded);
-            self.uploaded = true;
+            self.uploads += 1;
             if self.intrinsics.is_none() {
                 self.intrinsics = camera_feed::uncalibrated(decoded.image.dimensions()).ok();
             }
@@ -100,7 +104,7 @@ impl CameraView {
         if let Some(error) = &self.error {
             ui.colored_label(ui.visuals().error_fg_color, error);
         }
-        let (Some(intrinsics), true) = (self.intrinsics, self.uploaded) else {
+        let (Some(intrinsics), true) = (self.intrinsics, self.uploads > 0) else {
             ui.label(if frame.is_some() {
                 "decoding…"
             } else {
@@ -116,7 +120,15 @@ impl CameraView {
             egui::vec2(available.x, available.x / aspect)
         };
         let pixels = (size * ui.ctx().pixels_per_point()).round();
-        let target = self.gpu.target(render, [pixels.x as u32, pixels.y as u32]);
+        let pixels = [pixels.x as u32, pixels.y as u32];
+        let response = ui.add(self.gpu.image(size));
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Camera view"));
+        let drawn = Some((self.uploads, pixels, head_pan));
+        if self.drawn == drawn {
+            return;
+        }
+        self.drawn = drawn;
+        let target = self.gpu.target(render, pixels);
         let view = EyeView {
             eye: Eye::Left,
             fov: intrinsics.pinhole.fov(),
@@ -141,7 +153,5 @@ impl CameraView {
             ),
             Err(e) => self.error = Some(format!("drawing {camera}: {e}")),
         }
-        let response = ui.add(self.gpu.image(size));
-        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Camera view"));
     }
 }

@@ -33,6 +33,18 @@ pub(super) struct RobotView {
     robot: RobotScene,
     view: SceneView,
     pub(super) camera: OrbitCamera,
+    /// What the image shows now: a frame that would draw the same leaves it as it is.
+    drawn: Option<Drawn>,
+}
+
+/// Everything one image of the view depends on.
+#[derive(PartialEq)]
+struct Drawn {
+    size: [u32; 2],
+    camera: OrbitCamera,
+    state: RobotState,
+    world: Option<SceneState>,
+    lines: Vec<LineSegment>,
 }
 
 impl RobotView {
@@ -46,6 +58,7 @@ impl RobotView {
             robot,
             view,
             camera: OrbitCamera::default(),
+            drawn: None,
         }
     }
 
@@ -71,8 +84,19 @@ impl RobotView {
         let moved = self.handle_input(ui, &response, size.y);
         let camera = self.camera.view_camera(width, height, FOV_RAD);
         if let Some(state) = state {
+            let drawn = Drawn {
+                size: [width, height],
+                camera: self.camera,
+                state: *state,
+                world: world.cloned(),
+                lines: overlay_lines(overlay),
+            };
+            if self.drawn.as_ref() == Some(&drawn) {
+                return moved;
+            }
             let mut scene = self.robot.scene(baxter, state, world, Viewpoint::Outside);
-            scene.lines = overlay_lines(overlay);
+            scene.lines.clone_from(&drawn.lines);
+            self.drawn = Some(drawn);
             let target = self.gpu.target(render, [width, height]);
             match self.renderer.prepare(
                 &render.device,
