@@ -97,3 +97,34 @@ impl LagMeter {
         self.lag
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use embody_robot::Baxter;
+
+    #[test]
+    fn the_arm_and_head_lag_of_a_delayed_copy_is_measured_every_second() {
+        let rest = RobotState::at_rest(&Baxter::embedded().unwrap(), 0.0);
+        let wave = |t: f64| (t * 1.3).sin() * 0.3;
+        let mut meter = LagMeter::default();
+        let mut lag = TeleopLag::default();
+        for i in 0..500 {
+            let t = f64::from(i) * 0.01;
+            let mut state = rest;
+            state.right.endpoint_in_base.translation.x = wave(t - 0.2);
+            state.head.pan = wave(t - 0.1);
+            let target = Point3::new(wave(t), 0.0, 0.0);
+            lag = meter.sample(t, [None, Some(target)], &state, wave(t));
+        }
+        let right = lag.arms[Side::Right as usize].unwrap();
+        assert!((right - 0.2).abs() < 0.015, "{lag:?}");
+        assert!((lag.head.unwrap() - 0.1).abs() < 0.015, "{lag:?}");
+        assert_eq!(
+            lag.arms[Side::Left as usize],
+            None,
+            "the left arm had no target"
+        );
+        assert_eq!(lag.arm(), Duration::try_from_secs_f64(right).ok());
+    }
+}
