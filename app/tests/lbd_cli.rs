@@ -233,7 +233,11 @@ fn recorder_jitter_is_a_warning_and_a_failed_reproduction_an_exit_code() {
     let (output, printed) = reproduce_json(&model, &trajectory);
     assert_eq!(output.status.code(), Some(1));
     assert_eq!(printed["outcome"]["success"], false);
-    assert_eq!(printed["outcome"]["grasp_error_m"], serde_json::Value::Null);
+    // Neither event happens: the grasp and the release are never measured.
+    assert_eq!(
+        printed["outcome"]["event_errors_m"],
+        serde_json::json!([null, null])
+    );
     assert!(String::from_utf8_lossy(&output.stderr).contains("the reproduction FAILED"));
     assert!(
         trajectory.is_file(),

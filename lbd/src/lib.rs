@@ -10,7 +10,8 @@
 //! leave-one-demonstration-out error ([`train`]), and reproduces the task by Gaussian Mixture
 //! Regression ([`Gmr`]) and an optimal controller ([`fuse_frames`]) that trades the frames against
 //! each other by their variance, with the gripper driven by where the hand is
-//! ([`ReproductionPolicy`]).
+//! ([`ReproductionPolicy`]). Against an ideal follower ([`IdealReproduction`]) a reproduction is
+//! judged by its gripper events, each from where the demonstrations did it ([`EventsOutcome`]).
 //!
 //! A task of two arms (`assets/tasks/handover.toml`) has one mixture over both arms' relations
 //! and grippers ([`DatasetLayout`] says why); each step gives each arm its target and gripper
@@ -39,18 +40,21 @@ mod criteria;
 mod dataset;
 mod demonstration;
 mod demonstration_csv;
+mod demonstration_folder;
 mod em;
 mod em_kernels;
 mod em_pass;
 mod em_profile;
+mod events_outcome;
 mod gmm;
 mod gmr;
 mod gripper;
+mod ideal;
 mod kmeans;
 mod kmeans_bounds;
 mod model;
 mod orientation;
-mod outcome;
+mod over_time;
 mod parallel;
 mod pca;
 mod policy;
@@ -73,12 +77,15 @@ pub use demonstration::{
     Demonstration, DemonstrationError, MIN_SAMPLES, REQUIRED_COLUMNS, TIME_COLUMN, VALUE_LIMIT,
 };
 pub use demonstration_csv::{
-    DemonstrationFileError, DemonstrationFolder, ReadDemonstration, ReadSettings, ReadWarning,
-    csv_table, demonstration_to_csv, read_demonstration, read_demonstration_folder,
-    read_demonstration_folder_for, read_demonstration_for, write_demonstration,
-    write_demonstration_folder,
+    DemonstrationFileError, ReadDemonstration, ReadSettings, ReadWarning, csv_table,
+    demonstration_to_csv, read_demonstration, read_demonstration_for, write_demonstration,
+};
+pub use demonstration_folder::{
+    DemonstrationFolder, FolderEntry, list_demonstration_folder, read_demonstration_folder,
+    read_demonstration_folder_for, write_demonstration_folder,
 };
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+pub use events_outcome::{ArmsOutcome, EventsOutcome};
 // What the GMM benchmark reports per stage; not a stable API.
 #[doc(hidden)]
 pub use em_pass::StageTimes;
@@ -90,10 +97,11 @@ pub use gripper::{
     EventOrder, Grip, GripperControl, GripperEvent, GripperHysteresis, GripperPolicy,
     TaskGripperEvent,
 };
+pub use ideal::IdealReproduction;
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
 pub use orientation::{OrientationForm, UNIT_TOLERANCE, grasp_reference};
-pub use outcome::{ArmsOutcome, EventsOutcome, ReproductionOutcome};
+pub use over_time::{RegressionOverTime, component_ellipses, regression_over_time, spread_m};
 pub use pca::{DEFAULT_EXPLAINED_VARIANCE, PcaError, PcaSettings, Reduction, SpatialPca};
 pub use policy::{
     ArmStep, HandState, ReproductionError, ReproductionPolicy, ReproductionSettings,
@@ -103,8 +111,9 @@ pub use reduced_gmr::{ReducedGmr, ReducedPrediction};
 pub use synthetic::{Region, SyntheticError, SyntheticSettings, TaskSetup};
 pub use synthetic_task::{SyntheticTask, SyntheticTaskError};
 pub use task::{
-    ArmName, ArmSpec, ArmVariable, BASE_RELATION, EventSpec, FrameSource, FrameSpec, GripAction,
-    Place, Task, TaskError, TaskFileError, TaskRule, TaskSpec,
+    ArmName, ArmSpec, ArmVariable, BASE_RELATION, BOX_FRAME, Destination, EventSpec, FrameError,
+    FrameSource, FrameSpec, GivenFrames, GripAction, OBJECT_FRAME, Place, Placement, Task,
+    TaskError, TaskFileError, TaskRule, TaskSpec, placements,
 };
 pub use training::{
     FoldStart, KChoice, Training, TrainingError, TrainingSettings, TrainingStep,

@@ -3,7 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use embody_lbd::{Demonstration, ReadSettings, Task, read_demonstration_for};
+use embody_lbd::{
+    Demonstration, DemonstrationFileError, FolderEntry, ReadSettings, Task,
+    list_demonstration_folder, read_demonstration_for,
+};
 
 /// One demonstration file.
 #[derive(Clone, Debug)]
@@ -36,7 +39,7 @@ pub(super) fn hand_curves(demo: &Demonstration, time_of: impl Fn(usize) -> f64) 
     })
 }
 
-/// The demonstrations of one folder, in name order, each read as a demonstration of the task:
+/// The demonstrations of one folder, in name order (numbers compared as numbers), each read as a demonstration of the task:
 /// the task the workstation records and trains.
 #[derive(Clone, Debug)]
 pub(super) struct DemoLibrary {
@@ -65,25 +68,32 @@ impl DemoLibrary {
 
     pub(super) fn refresh(&mut self) -> Result<(), String> {
         self.entries.clear();
-        let listing = match std::fs::read_dir(&self.dir) {
+        // lbd's listing, so the panel and `embody lbd train` order a folder alike.
+        let listing = match list_demonstration_folder(&self.dir) {
             Ok(listing) => listing,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-            Err(e) => return Err(format!("{}: {e}", self.dir.display())),
+            Err(DemonstrationFileError::Io { source, .. })
+                if source.kind() == std::io::ErrorKind::NotFound =>
+            {
+                return Ok(());
+            }
+            Err(e) => return Err(e.to_string()),
         };
-        let mut csvs: Vec<PathBuf> = listing
-            .filter_map(|entry| entry.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-            .collect();
-        csvs.sort();
-        for csv in csvs {
+        for FolderEntry {
+            path: csv,
+            unreadable,
+        } in listing
+        {
             let name = csv
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default();
             let mcap = Some(csv.with_extension("mcap")).filter(|m| m.exists());
-            let loaded = read_demonstration_for(&self.task, &csv, &ReadSettings::default())
-                .map(|read| read.demonstration)
-                .map_err(|e| e.to_string());
+            let loaded = match unreadable {
+                Some(reason) => Err(format!("{}: {reason}", csv.display())),
+                None => read_demonstration_for(&self.task, &csv, &ReadSettings::default())
+                    .map(|read| read.demonstration)
+                    .map_err(|e| e.to_string()),
+            };
             let curves = loaded.as_ref().map_or_else(
                 |_| HandCurves::default(),
                 |demo| hand_curves(demo, |i| demo.time()[i] - demo.time()[0]),
@@ -202,6 +212,24 @@ mod tests {
         assert!(error.contains("demo-002.csv:2:"), "{error}");
         assert_eq!(library.loaded().len(), 1);
         assert_eq!(library.next_recording(), dir.path().join("demo-003.mcap"));
+    }
+
+    #[test]
+    fn the_folder_is_listed_in_the_order_training_reads_it() {
+        let dir = tempfile::tempdir().unwrap();
+        for name in ["10", "9", "demo-2", "demo-10"] {
+            std::fs::write(dir.path().join(format!("{name}.csv")), GOOD).unwrap();
+        }
+        std::fs::create_dir(dir.path().join("11.csv")).unwrap();
+        let library = DemoLibrary::open(dir.path(), Task::default()).unwrap();
+        let names: Vec<&str> = library.entries.iter().map(|e| e.name.as_str()).collect();
+        assert_eq!(names, ["9", "10", "11", "demo-2", "demo-10"]);
+        let error = library.entries[2].loaded.as_ref().unwrap_err();
+        assert!(error.ends_with("11.csv: not a file"), "{error}");
+        let read =
+            embody_lbd::read_demonstration_folder(dir.path(), &ReadSettings::default()).unwrap();
+        let read: Vec<&str> = read.demonstrations.iter().map(|d| d.name()).collect();
+        assert_eq!(read, ["9", "10", "demo-2", "demo-10"]);
     }
 
     #[test]

@@ -4,17 +4,14 @@
 
 use std::sync::Arc;
 
-use embody_lbd::{Criterion, Gmm, Gmr, GmrCovariance, Model, Training, TrainingStep};
+use embody_lbd::{
+    Criterion, Gmm, Model, Training, TrainingStep, component_ellipses, regression_over_time,
+};
 
 use super::choices::KMode;
 use super::demos::{HandCurves, hand_curves};
 use super::{Workstation, show_notice};
 use crate::workstation::{SessionError, TrainRequest};
-
-/// Points along time in a GMR curve.
-const GMR_POINTS: usize = 200;
-/// Vertices of a component's ellipse.
-const ELLIPSE_POINTS: usize = 48;
 
 /// A finished training and what its plots need, computed once.
 pub(super) struct Learned {
@@ -76,72 +73,22 @@ impl Learned {
 
 impl MixturePlots {
     fn new(gmm: &Gmm, model: &Model) -> Option<Self> {
-        let layout = &model.layout;
-        let hand = layout.frames.first()?.column;
-        let period = model.sample_period_s;
-        let ellipses = std::array::from_fn(|axis| {
-            let dim = hand + axis;
-            gmm.means()
-                .iter()
-                .zip(gmm.covariances())
-                .map(|(mean, cov)| {
-                    let centre = [mean[layout.time] * period, mean[dim]];
-                    let c = [
-                        cov[(layout.time, layout.time)] * period * period,
-                        cov[(layout.time, dim)] * period,
-                        cov[(dim, dim)],
-                    ];
-                    ellipse(centre, c)
-                })
-                .collect()
-        });
-        let outputs = [hand, hand + 1, hand + 2];
-        let gmr = Gmr::new(
-            gmm,
-            &[layout.time],
-            &outputs,
-            GmrCovariance::TotalCovariance,
-        )
-        .ok()?;
-        let mut prediction = gmr.prediction();
-        let mut curves: [GmrCurve; 3] = Default::default();
-        let last = model.aligned_length.saturating_sub(1) as f64;
-        for i in 0..GMR_POINTS {
-            let step = last * i as f64 / (GMR_POINTS - 1) as f64;
-            if gmr.predict(&[step], &mut prediction).is_err() {
-                continue;
-            }
-            for (axis, curve) in curves.iter_mut().enumerate() {
-                let mean = prediction.mean()[axis];
-                let sd = prediction.covariance()[(axis, axis)].max(0.0).sqrt();
-                curve.t.push(step * period);
-                curve.mean.push([step * period, mean]);
+        let hand = model.layout.frames.first()?.column;
+        let ellipses = std::array::from_fn(|axis| component_ellipses(model, gmm, hand + axis));
+        let regression = regression_over_time(model, gmm).ok()?;
+        let gmr = std::array::from_fn(|axis| {
+            let mut curve = GmrCurve::default();
+            // The hand path is the layout's first frame.
+            for (t, mean, sd) in regression.axis(0, axis) {
+                curve.t.push(t);
+                curve.mean.push([t, mean]);
                 curve.low.push(mean - 2.0 * sd);
                 curve.high.push(mean + 2.0 * sd);
             }
-        }
-        Some(Self {
-            ellipses,
-            gmr: curves,
-        })
+            curve
+        });
+        Some(Self { ellipses, gmr })
     }
-}
-
-/// The 2σ ellipse of a 2D Gaussian at `centre` with covariance `[xx, xy, yy]`.
-fn ellipse(centre: [f64; 2], [xx, xy, yy]: [f64; 3]) -> Vec<[f64; 2]> {
-    // Eigen-decomposition of the symmetric 2x2 covariance.
-    let mean = (xx + yy) / 2.0;
-    let spread = (((xx - yy) / 2.0).powi(2) + xy * xy).sqrt();
-    let (l1, l2) = ((mean + spread).max(0.0), (mean - spread).max(0.0));
-    let angle = 0.5 * (2.0 * xy).atan2(xx - yy);
-    let (sin, cos) = angle.sin_cos();
-    (0..=ELLIPSE_POINTS)
-        .map(|i| {
-            let a = std::f64::consts::TAU * i as f64 / ELLIPSE_POINTS as f64;
-            let (u, v) = (2.0 * l1.sqrt() * a.cos(), 2.0 * l2.sqrt() * a.sin());
-            [centre[0] + u * cos - v * sin, centre[1] + u * sin + v * cos]
-        })
-        .collect()
 }
 
 fn criterion_name(criterion: Criterion) -> &'static str {

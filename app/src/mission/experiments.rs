@@ -16,14 +16,14 @@ use plotters::prelude::*;
 use serde::Serialize;
 use serde_json::json;
 
-use embody_lbd::{KChoice, TrainingSettings};
+use embody_lbd::{KChoice, RegressionOverTime, TrainingSettings, regression_over_time, spread_m};
 
 use super::clear_table::{self, ClearTableRun};
 use super::demo::{self, DemoError, DemoRun, DemoSettings, FailureCause, ObjectArea, point_text};
 use super::gripper_trials::{self, GripperTrial};
 use super::mcap_model::{self, McapAgreement};
 use super::plots::{self, DEMO_COLOR, FAILURE_COLOR, SIZE, bounds, err, legend};
-use super::regression::{self, BandWidth, GripEvents, OverTime};
+use super::regression::{self, BandWidth, GripEvents};
 use super::regression_plots::{self, TALL};
 use super::report::{self, io_error};
 use super::slow_arm::{self, SlowArmRatio};
@@ -123,15 +123,15 @@ pub struct Experiments {
     /// Steps timed.
     pub steps_timed: usize,
     /// The constant object and box, if run, with its regression on time.
-    pub constant: Option<(DemoRun, OverTime)>,
+    pub constant: Option<(DemoRun, RegressionOverTime)>,
     /// The main run's regression on time, and the demonstrations' mean grasp and release.
-    pub regression: OverTime,
+    pub regression: RegressionOverTime,
     /// When the main run's demonstrations grasped and released.
     pub events: Option<GripEvents>,
     /// Each task frame's band width there.
     pub bands: Vec<BandWidth>,
     /// The main run's hand regression for each K of its sweep.
-    pub per_k: Vec<(usize, OverTime)>,
+    pub per_k: Vec<(usize, RegressionOverTime)>,
     /// The gripper controls' trials.
     pub gripper: Vec<GripperTrial>,
     /// Teleoperation's lag, if measured.
@@ -182,7 +182,7 @@ pub fn run(
                 },
                 progress,
             )?;
-            let over_time = regression::over_time(&run.training.model, &run.training.model.gmm)?;
+            let over_time = regression_over_time(&run.training.model, &run.training.model.gmm)?;
             Ok::<_, DemoError>((run, over_time))
         })
         .transpose()?;
@@ -240,7 +240,7 @@ pub fn run(
     progress("the model from the MCAP recordings");
     let mcap = mcap_model::compare(&run, &run.settings.out.join("from_mcap"))?;
     let model = &run.training.model;
-    let over_time = regression::over_time(model, &model.gmm)?;
+    let over_time = regression_over_time(model, &model.gmm)?;
     let events = regression::grip_events(&run.training.dataset);
     let bands = events.map_or_else(Vec::new, |e| regression::band_widths(model, &over_time, e));
     let per_k = model
@@ -248,7 +248,7 @@ pub fn run(
         .table
         .iter()
         .zip(&run.training.mixtures)
-        .map(|(row, gmm)| Ok((row.k, regression::over_time(model, gmm)?)))
+        .map(|(row, gmm)| Ok((row.k, regression_over_time(model, gmm)?)))
         .collect::<Result<Vec<_>, DemoError>>()?;
     let gripper = gripper_trials::run(&run, gripper_trials, progress)?;
     let teleop = teleop
@@ -528,11 +528,7 @@ fn constant_markdown(experiments: &Experiments, md: &mut String) {
     let widest = over_time
         .frames
         .first()
-        .map(|f| {
-            f.iter()
-                .map(|(_, c)| regression::spread_m(c))
-                .fold(0.0, f64::max)
-        })
+        .map(|f| f.iter().map(|(_, c)| spread_m(c)).fold(0.0, f64::max))
         .unwrap_or(0.0);
     let log_likelihood = model
         .selection

@@ -1,63 +1,10 @@
-//! The mixture's regression on time as the experiments report it: each task frame's hand
-//! position (mean and spread) and the gripper over the demonstrations' time, where the
-//! demonstrations closed and opened, and how narrow each frame's band is there.
+//! What the experiments report of the mixture's regression on time
+//! ([`embody_lbd::regression_over_time`]): where the demonstrations closed and opened, and how
+//! narrow each frame's band is there.
 
-use embody_lbd::{Dataset, Gmm, Gmr, GmrCovariance, GmrError, Model};
+use embody_lbd::{Dataset, Model, RegressionOverTime, spread_m};
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
-
-/// The regression at every step of the aligned demonstrations.
-#[derive(Clone, Debug)]
-pub struct OverTime {
-    /// Each query's time from the start, seconds (the step index times the sample period).
-    pub secs: Vec<f64>,
-    /// Per task frame (the hand path, the object, the box), per query: the hand's mean position
-    /// relative to the frame and its covariance.
-    pub frames: Vec<Vec<(Vector3<f64>, Matrix3<f64>)>>,
-    /// Per query: the gripper dimension's mean and variance (0 open, 1 closed).
-    pub grip: Vec<(f64, f64)>,
-}
-
-/// `gmm` (of `model`'s layout) conditioned on time at each aligned step.
-pub fn over_time(model: &Model, gmm: &Gmm) -> Result<OverTime, GmrError> {
-    let layout = &model.layout;
-    let frames = layout.frames.len();
-    let mut outputs = layout.frame_columns(0..frames);
-    outputs.push(layout.grip);
-    let gmr = Gmr::new(
-        gmm,
-        &[layout.time],
-        &outputs,
-        GmrCovariance::TotalCovariance,
-    )?;
-    let mut prediction = gmr.prediction();
-    let mut found = OverTime {
-        secs: Vec::with_capacity(model.aligned_length),
-        frames: vec![Vec::with_capacity(model.aligned_length); frames],
-        grip: Vec::with_capacity(model.aligned_length),
-    };
-    for step in 0..model.aligned_length {
-        gmr.predict(&[step as f64], &mut prediction)?;
-        let (mean, covariance) = (prediction.mean(), prediction.covariance());
-        for (f, frame) in found.frames.iter_mut().enumerate() {
-            let r = 3 * f;
-            frame.push((
-                Vector3::new(mean[r], mean[r + 1], mean[r + 2]),
-                covariance.fixed_view::<3, 3>(r, r).into_owned(),
-            ));
-        }
-        let g = 3 * frames;
-        found.grip.push((mean[g], covariance[(g, g)]));
-        found.secs.push(step as f64 * model.sample_period_s);
-    }
-    Ok(found)
-}
-
-/// A position's spread, metres: the root of the covariance's trace (the RMS distance from the
-/// mean).
-pub fn spread_m(covariance: &Matrix3<f64>) -> f64 {
-    covariance.trace().max(0.0).sqrt()
-}
 
 /// When the aligned demonstrations closed and opened the gripper, on average: aligned steps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -109,7 +56,11 @@ pub struct BandWidth {
 }
 
 /// Each frame's band width at the grasp and the release of `events`.
-pub fn band_widths(model: &Model, regression: &OverTime, events: GripEvents) -> Vec<BandWidth> {
+pub fn band_widths(
+    model: &Model,
+    regression: &RegressionOverTime,
+    events: GripEvents,
+) -> Vec<BandWidth> {
     let at = |frame: &[(Vector3<f64>, Matrix3<f64>)], step: f64| {
         let i = (step.round().max(0.0) as usize).min(frame.len().saturating_sub(1));
         frame.get(i).map_or(f64::NAN, |(_, c)| spread_m(c) * 1e3)

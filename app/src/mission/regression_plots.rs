@@ -2,8 +2,7 @@
 //! components as ellipses over time, the regression's mean and band for each task frame, the
 //! gripper's regression, the hand path for each K of the sweep, and the reproductions in 3D.
 
-use embody_lbd::{Dataset, Gmm, Model};
-use nalgebra::{Matrix2, Vector2};
+use embody_lbd::{Dataset, Model, RegressionOverTime, component_ellipses};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -12,7 +11,7 @@ use super::demo::DemoRun;
 use super::plots::{
     DEMO_COLOR, FAILURE_COLOR, SUCCESS_COLOR, bounds, draw_trials, err, legend, titled_canvas,
 };
-use super::regression::{GripEvents, OverTime};
+use super::regression::GripEvents;
 
 /// Three panels stacked: taller than the other plots.
 pub(super) const TALL: (u32, u32) = (1000, 1150);
@@ -132,38 +131,18 @@ fn draw_band(
     Ok(())
 }
 
-/// Each component's 2σ ellipse in the plane of time (seconds) and `column`.
+/// `model`'s components as their 2σ ellipses in the plane of time (seconds) and `column`.
 fn draw_components(
     chart: &mut Chart<'_, '_>,
-    gmm: &Gmm,
-    time: usize,
+    model: &Model,
     column: usize,
-    dt: f64,
     label: bool,
 ) -> Result<(), String> {
-    for (c, (mean, cov)) in gmm.means().iter().zip(gmm.covariances()).enumerate() {
-        let centre = Vector2::new(mean[time] * dt, mean[column]);
-        let sigma = Matrix2::new(
-            cov[(time, time)] * dt * dt,
-            cov[(time, column)] * dt,
-            cov[(column, time)] * dt,
-            cov[(column, column)],
-        );
-        let eigen = sigma.symmetric_eigen();
-        let outline: Vec<(f64, f64)> = (0..=64)
-            .map(|i| {
-                let a = std::f64::consts::TAU * f64::from(i) / 64.0;
-                let p = centre
-                    + 2.0
-                        * (eigen.eigenvectors.column(0)
-                            * eigen.eigenvalues[0].max(0.0).sqrt()
-                            * a.cos()
-                            + eigen.eigenvectors.column(1)
-                                * eigen.eigenvalues[1].max(0.0).sqrt()
-                                * a.sin());
-                (p.x, p.y)
-            })
-            .collect();
+    for (c, ellipse) in component_ellipses(model, &model.gmm, column)
+        .into_iter()
+        .enumerate()
+    {
+        let outline: Vec<(f64, f64)> = ellipse.into_iter().map(|[t, v]| (t, v)).collect();
         chart
             .draw_series(std::iter::once(Polygon::new(
                 outline.clone(),
@@ -216,14 +195,7 @@ pub(super) fn components_over_time(run: &DemoRun, pixels: &mut [u8]) -> Result<(
             &ys,
         )?;
         draw_demos(&mut chart, demos, axis == 0)?;
-        draw_components(
-            &mut chart,
-            &model.gmm,
-            model.layout.time,
-            column,
-            dt,
-            axis == 0,
-        )?;
+        draw_components(&mut chart, model, column, axis == 0)?;
         if axis == 0 {
             legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
@@ -235,7 +207,7 @@ pub(super) fn components_over_time(run: &DemoRun, pixels: &mut [u8]) -> Result<(
 /// and band.
 pub(super) fn hand_regression(
     run: &DemoRun,
-    regression: &OverTime,
+    regression: &RegressionOverTime,
     pixels: &mut [u8],
 ) -> Result<(), String> {
     let model = &run.training.model;
@@ -252,12 +224,7 @@ pub(super) fn hand_regression(
     for (axis, area) in root.split_evenly((3, 1)).iter().enumerate() {
         let column = model.layout.frames[0].column + axis;
         let demos = demo_columns(&run.training.dataset, column, dt);
-        let band: Vec<(f64, f64, f64)> = regression
-            .secs
-            .iter()
-            .zip(&regression.frames[0])
-            .map(|(&t, (m, c))| (t, m[axis], c[(axis, axis)].max(0.0).sqrt()))
-            .collect();
+        let band: Vec<(f64, f64, f64)> = regression.axis(0, axis).collect();
         let ys: Vec<f64> = demos
             .iter()
             .flatten()
@@ -292,7 +259,7 @@ pub(super) fn hand_regression(
 /// hysteresis's thresholds.
 pub(super) fn gripper_regression(
     run: &DemoRun,
-    regression: &OverTime,
+    regression: &RegressionOverTime,
     pixels: &mut [u8],
 ) -> Result<(), String> {
     let model = &run.training.model;
@@ -346,7 +313,7 @@ pub(super) fn gripper_regression(
 /// box): its x, y and z means with their bands, and the demonstrations' mean grasp and release.
 pub(super) fn frames_regression(
     model: &Model,
-    regression: &OverTime,
+    regression: &RegressionOverTime,
     events: Option<GripEvents>,
     pixels: &mut [u8],
 ) -> Result<(), String> {
@@ -378,12 +345,7 @@ pub(super) fn frames_regression(
         let tag = tags.get(f).copied().unwrap_or("frame");
         let mut chart = time_panel(area, tag, &format!("{} [m]", &tag[..3]), t_hi, &ys)?;
         for (a, color) in AXIS_COLORS.iter().enumerate() {
-            let band: Vec<(f64, f64, f64)> = regression
-                .secs
-                .iter()
-                .zip(frame)
-                .map(|(&t, (m, c))| (t, m[a], c[(a, a)].max(0.0).sqrt()))
-                .collect();
+            let band: Vec<(f64, f64, f64)> = regression.axis(f, a).collect();
             draw_band(
                 &mut chart,
                 &band,
@@ -421,7 +383,7 @@ pub(super) fn frames_regression(
 /// The hand path's regression for every K of the sweep, over the aligned demonstrations.
 pub(super) fn hand_regression_per_k(
     run: &DemoRun,
-    per_k: &[(usize, OverTime)],
+    per_k: &[(usize, RegressionOverTime)],
     pixels: &mut [u8],
 ) -> Result<(), String> {
     let model = &run.training.model;

@@ -13,7 +13,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use embody_lbd::{Demonstration, FrameSource, Task, Training, TrainingSettings};
+use embody_lbd::{
+    Demonstration, Destination, FrameSource, Placement, Task, Training, TrainingSettings,
+    placements,
+};
 use embody_robot::{GrabAndPlace, OperatorAction, SceneConfig, SceneState, Side};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
@@ -26,8 +29,7 @@ use super::demo::{
 };
 use super::operator::{HandActions, HumanStyle};
 use crate::workstation::{
-    Destination, Placement, RecordRequest, ReproduceRequest, Session, SimChoice, TrainRequest,
-    arm_side, placements,
+    RecordRequest, ReproduceRequest, Session, SimChoice, TrainRequest, arm_side,
 };
 
 /// What to run.

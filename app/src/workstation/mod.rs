@@ -15,8 +15,7 @@
 mod connect;
 mod control;
 mod error;
-mod outcome;
-mod placements;
+mod objects_outcome;
 mod recording;
 mod reproduction;
 mod status;
@@ -37,8 +36,7 @@ use parking_lot::Mutex;
 
 pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
 pub use error::SessionError;
-pub use outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
-pub use placements::{Destination, Placement, placements};
+pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use recording::RecordRequest;
 pub use reproduction::{
     ArmPath, ClearTableRequest, ClearTableResult, Ending, HELD_LIMIT_SECS, IkChoice,

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use embody_lbd::{
     Grip, GripperControl, HandState, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
+    placements,
 };
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
@@ -15,8 +16,7 @@ use embody_robot::{
 use nalgebra::Point3;
 
 use super::control::{Ctx, ik_budget};
-use super::outcome::{GripperWatch, SceneWatch, TaskOutcome};
-use super::placements::placements;
+use super::objects_outcome::{GripperWatch, SceneWatch, TaskOutcome};
 use super::status::{Activity, ArmProgress, ReproductionProgress, StepTiming};
 use super::warn_once::WarnOnce;
 use super::{SessionError, arm_side, task_frames};
@@ -293,7 +293,7 @@ pub(super) fn known_box(ctx: &Ctx) -> Option<Point3<f64>> {
 fn resolve_goal(ctx: &Ctx, request: &ReproduceRequest) -> Result<Point3<f64>, SessionError> {
     request.goal.or_else(|| known_box(ctx)).ok_or_else(|| {
         SessionError::Request(
-            "the robot does not know where the box is: give its position (--p-f)".to_owned(),
+            "the robot does not know where the box `p_f` is: give its position".to_owned(),
         )
     })
 }

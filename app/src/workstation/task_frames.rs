@@ -1,6 +1,8 @@
-//! Where a task's frames are for a recording: given by the operator, or found by the robot.
+//! Where a task's frames are for a recording or a reproduction: given by the operator, or found
+//! by the robot. Which given position is which frame is lbd's ([`Task::frame_positions`]); what
+//! the robot finds is the session's.
 
-use embody_lbd::{FrameSource, Task};
+use embody_lbd::{FrameError, FrameSource, GivenFrames, Task};
 use embody_robot::RecordedFrame;
 use nalgebra::Point3;
 
@@ -19,26 +21,16 @@ pub(super) fn resolve(
     object: Option<Point3<f64>>,
     goal: Option<Point3<f64>>,
 ) -> Result<Vec<RecordedFrame>, SessionError> {
-    if let Some((unknown, _)) = given.iter().find(|(n, _)| task.frame_index(n).is_none()) {
-        return Err(SessionError::Request(format!(
-            "the task `{}` has no frame `{unknown}`",
-            task.name()
-        )));
-    }
+    let given = GivenFrames {
+        named: given,
+        object,
+        goal,
+    };
     let mut detections: Option<Vec<Point3<f64>>> = None;
     let mut next_detection = 0;
-    let mut frames = Vec::with_capacity(task.frames().len());
-    for frame in task.frames() {
-        let name = frame.name.as_str();
-        let alias = match name {
-            "p_o" => object,
-            "p_f" => goal,
-            _ => None,
-        };
-        let named = given.iter().rev().find(|(n, _)| n == name).map(|(_, p)| *p);
-        let position = match (named.or(alias), frame.source) {
-            (Some(p), _) => p,
-            (None, FrameSource::Detected) => {
+    let positions = task.frame_positions(&given, |frame| {
+        Ok::<_, SessionError>(match frame.source {
+            FrameSource::Detected => {
                 if detections.is_none() {
                     detections = Some(detected_objects(ctx)?);
                 }
@@ -47,39 +39,25 @@ pub(super) fn resolve(
                     .and_then(|d| d.get(next_detection))
                     .copied();
                 next_detection += 1;
-                found.ok_or_else(|| {
-                    SessionError::Request(format!(
-                        "no object detected for the frame `{name}`: give its position{}",
-                        flag(name)
-                    ))
-                })?
+                found
             }
-            (None, FrameSource::Typed) => known_box(ctx).ok_or_else(|| {
-                SessionError::Request(format!(
-                    "the robot does not know where `{name}` is: give its position{}",
-                    flag(name)
-                ))
-            })?,
-            (None, FrameSource::Column) => {
-                return Err(SessionError::Request(format!(
-                    "the frame `{name}` comes from the files only: give its position{}",
-                    flag(name)
-                )));
-            }
-        };
-        frames.push(RecordedFrame {
-            name: name.to_owned(),
-            position_in_base: position,
-        });
-    }
-    Ok(frames)
+            FrameSource::Typed => known_box(ctx),
+            FrameSource::Column => None,
+        })
+    })?;
+    Ok(task
+        .frames()
+        .iter()
+        .zip(positions)
+        .map(|(frame, position_in_base)| RecordedFrame {
+            name: frame.name.clone(),
+            position_in_base,
+        })
+        .collect())
 }
 
-/// How the command line gives a frame's position.
-fn flag(name: &str) -> String {
-    match name {
-        "p_o" => " (--p-o)".to_owned(),
-        "p_f" => " (--p-f)".to_owned(),
-        _ => format!(" (--frame {name}=X,Y,Z)"),
+impl From<FrameError> for SessionError {
+    fn from(e: FrameError) -> Self {
+        Self::Request(e.to_string())
     }
 }

@@ -2,12 +2,18 @@
 //! (any number of named points), the relations of the hand the controller weighs, and the gripper
 //! events in order. The demonstration columns follow from it (`<arm>_x`, …, `<frame>_x`, …), so
 //! the thesis's grab-and-place ([`Task::grab_and_place`], `assets/tasks/grab-and-place.toml`) is
-//! the default and the files written before tasks existed are files of it.
+//! the default and the files written before tasks existed are files of it. Where its frames are
+//! for a run ([`Task::frame_positions`]) and where its events take the objects ([`placements`])
+//! are read from it here, once for every front end.
 
 mod file;
+mod frames;
+mod placements;
 mod spec;
 
 pub use file::TaskFileError;
+pub use frames::{BOX_FRAME, FrameError, GivenFrames, OBJECT_FRAME};
+pub use placements::{Destination, Placement, placements};
 pub use spec::{
     ArmName, ArmSpec, ArmVariable, BASE_RELATION, EventSpec, FrameSource, FrameSpec, GripAction,
     Place, TaskError, TaskRule, TaskSpec,

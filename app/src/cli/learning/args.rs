@@ -5,8 +5,8 @@ use std::str::FromStr;
 
 use clap::Args;
 use embody_lbd::{
-    Criterion, Demonstration, EmSettings, KChoice, PcaSettings, ReadSettings, Task,
-    read_demonstration_folder_for,
+    Criterion, Demonstration, EmSettings, FrameError, GivenFrames, KChoice, PcaSettings,
+    ReadSettings, Task, read_demonstration_folder_for,
 };
 use nalgebra::Point3;
 
@@ -95,39 +95,30 @@ impl FromStr for FrameArg {
     }
 }
 
-/// The position of each of `task`'s frames, in its order: the `--frame` of its name, else
-/// `--p-o` for `p_o` and `--p-f` for `p_f`, else what `otherwise` says (with the frame's index).
+/// The position of each of `task`'s frames, in its order ([`Task::frame_positions`]): the
+/// `--frame` of its name, else `--p-o` for `p_o` and `--p-f` for `p_f`; an error names the
+/// flag that gives the frame.
 pub fn frame_positions(
     task: &Task,
     given: &[FrameArg],
     object: Option<Point3<f64>>,
     goal: Option<Point3<f64>>,
-    mut otherwise: impl FnMut(usize) -> anyhow::Result<Point3<f64>>,
 ) -> anyhow::Result<Vec<Point3<f64>>> {
-    if let Some(unknown) = given.iter().find(|f| task.frame_index(&f.name).is_none()) {
-        let known: Vec<&str> = task.frames().iter().map(|f| f.name.as_str()).collect();
-        anyhow::bail!(
-            "--frame {}: the task `{}` has no such frame (its frames: {})",
-            unknown.name,
-            task.name(),
-            known.join(", ")
-        );
-    }
-    let mut positions = Vec::with_capacity(task.frames().len());
-    for (i, frame) in task.frames().iter().enumerate() {
-        let named = given.iter().rev().find(|f| f.name == frame.name);
-        let alias = match frame.name.as_str() {
-            "p_o" => object,
-            "p_f" => goal,
-            _ => None,
-        };
-        let position = match named.map(|f| f.position).or(alias) {
-            Some(p) => p,
-            None => otherwise(i)?,
-        };
-        positions.push(position);
-    }
-    Ok(positions)
+    let named: Vec<(String, Point3<f64>)> =
+        given.iter().map(|f| (f.name.clone(), f.position)).collect();
+    let given = GivenFrames {
+        named: &named,
+        object,
+        goal,
+    };
+    task.frame_positions(&given, |_| Ok::<_, FrameError>(None))
+        .map_err(|e| match e {
+            FrameError::Unknown { ref name, .. } => anyhow::anyhow!("--frame {name}: {e}"),
+            FrameError::Missing { name, .. } => {
+                anyhow::anyhow!("give the position of the frame `{name}` (--frame {name}=X,Y,Z)")
+            }
+            e => e.into(),
+        })
 }
 
 /// `--k N` or `--k auto`.

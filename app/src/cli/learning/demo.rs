@@ -3,15 +3,18 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use anyhow::Context as _;
 use clap::Args;
-use embody_lbd::{SyntheticSettings, Task, write_atomically, write_demonstration_folder};
+use embody_lbd::{
+    IdealReproduction, SyntheticSettings, Task, write_atomically, write_demonstration_folder,
+};
 use rand::SeedableRng;
 use serde_json::json;
 
 use super::Output;
 use super::align::AlignmentOptions;
 use super::args::ModelOptions;
-use super::reproduce::{ReproductionOptions, distance_text, reproduce};
+use super::reproduce::{ReproductionOptions, distance_text};
 use super::train::train_with;
 use embody::mission::report::k_table_text;
 
@@ -67,8 +70,8 @@ pub fn run(args: DemoArgs) -> anyhow::Result<Output> {
     let _ = writeln!(text, "K = {}\n", selection.k);
     let _ = writeln!(
         text,
-        "{:>5}  {:>22}  {:>22}  {:>10}  {:>10}  {:>10}  result",
-        "trial", "object p_o", "box p_f", "grasp", "release", "end"
+        "{:>5}  {:>22}  {:>22}  {:>10}  {:>10}  result",
+        "trial", "object p_o", "box p_f", "grasp", "release"
     );
 
     if let Some(dir) = &out {
@@ -87,25 +90,28 @@ pub fn run(args: DemoArgs) -> anyhow::Result<Output> {
     let mut results = Vec::new();
     for trial in 1..=trials {
         let setup = synthetic.random_setup(&mut rng);
-        let run = reproduce(
+        let run = IdealReproduction::run(
             model,
             &[setup.object, setup.goal],
             Some(setup.start),
-            &reproduction,
+            reproduction.settings(),
         )?;
         if let Some(dir) = &out {
-            run.write_csv(model, &dir.join("trials").join(format!("{trial}.csv")))?;
+            let file = dir.join("trials").join(format!("{trial}.csv"));
+            run.write_csv(model, &file)
+                .with_context(|| format!("writing {}", file.display()))?;
         }
-        let o = &run.outcome(setup.object, setup.goal);
+        // Grab-and-place's two events: the grasp, then the release.
+        let o = &run.outcome(model);
+        let error = |event: usize| distance_text(o.event_errors_m.get(event).copied().flatten());
         let point = |p: nalgebra::Point3<f64>| format!("{:.3},{:.3},{:.3}", p.x, p.y, p.z);
         let _ = writeln!(
             text,
-            "{trial:>5}  {:>22}  {:>22}  {:>10}  {:>10}  {:>8.4} m  {}",
+            "{trial:>5}  {:>22}  {:>22}  {:>10}  {:>10}  {}",
             point(setup.object),
             point(setup.goal),
-            distance_text(o.grasp_error_m),
-            distance_text(o.release_error_m),
-            o.final_error_m,
+            error(0),
+            error(1),
             if o.success { "success" } else { "FAILED" }
         );
         results.push(json!({

@@ -1,5 +1,7 @@
-//! What a reproduction did, in the terms a grab-and-place task is judged by, and any task by its
-//! gripper events.
+//! The judgement of a reproduction, for every task (grab-and-place included): each gripper event
+//! measured from where the demonstrations did it (the event's frame plus the mean relation of
+//! the hand to it), not from the frame's point, so demonstrations that grasp above an object's
+//! centre or release above a box judge the reproduction by the same places.
 
 use nalgebra::Point3;
 use serde::Serialize;
@@ -7,27 +9,8 @@ use serde::Serialize;
 use crate::gripper::{Grip, TaskGripperEvent};
 use crate::policy::{ReproductionStep, TaskStep};
 
-/// A reproduction's grasp and release, measured against the object and the box.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct ReproductionOutcome {
-    /// Steps run.
-    pub steps: usize,
-    /// Times the gripper command changed.
-    pub gripper_changes: usize,
-    /// Distance (m) from the object of the hand when the close was commanded.
-    pub grasp_error_m: Option<f64>,
-    /// Distance (m) from the box of the hand when the open was commanded.
-    pub release_error_m: Option<f64>,
-    /// Distance (m) from the box of the last target.
-    pub final_error_m: f64,
-    /// Whether the reproduction reached the end of the demonstrations.
-    pub finished: bool,
-    /// Closed exactly once within 1 cm of the object, opened exactly once within 1 cm of the box,
-    /// ended open within 1 cm of the box.
-    pub success: bool,
-}
-
-/// Distance within which a grasp or release counts as on target, metres.
+/// Distance from where the demonstrations did an event within which the reproduction's counts as
+/// on target, metres.
 const SUCCESS_RADIUS_M: f64 = 0.01;
 
 /// A reproduction's gripper events, measured against where the demonstrations did them.
@@ -162,43 +145,93 @@ impl ArmsOutcome {
     }
 }
 
-impl ReproductionOutcome {
-    /// Measures `steps` (from the start position `start`) against the object and the box.
-    pub fn of(
-        steps: &[ReproductionStep],
-        start: Point3<f64>,
-        object: Point3<f64>,
-        goal: Point3<f64>,
-    ) -> Self {
-        // The command at step i was computed from the hand at the previous step's target.
-        let hand_before = |i: usize| hand_before(steps, start, i);
-        let changes = grip_changes(steps);
-        let grasp_error_m = changes
-            .iter()
-            .find(|(_, g)| *g == Grip::Closed)
-            .map(|&(i, _)| (hand_before(i) - object).norm());
-        let release_error_m = changes
-            .iter()
-            .find(|(_, g)| *g == Grip::Open)
-            .map(|&(i, _)| (hand_before(i) - goal).norm());
-        let last = steps.last();
-        let final_error_m = last.map_or(f64::INFINITY, |s| (s.target.position - goal).norm());
-        let finished = last.is_some_and(|s| s.finished);
-        let within = |e: Option<f64>| e.is_some_and(|e| e < SUCCESS_RADIUS_M);
-        let success = changes.len() == 2
-            && changes[0].1 == Grip::Closed
-            && within(grasp_error_m)
-            && within(release_error_m)
-            && final_error_m < SUCCESS_RADIUS_M
-            && finished;
-        Self {
-            steps: steps.len(),
-            gripper_changes: changes.len(),
-            grasp_error_m,
-            release_error_m,
-            final_error_m,
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix3, Vector3};
+
+    use super::*;
+    use crate::controller::HandTarget;
+    use crate::gripper::GripperEvent;
+
+    fn step(at: Point3<f64>, grip: Grip, finished: bool) -> ReproductionStep {
+        ReproductionStep {
+            time_input: 0.0,
+            target: HandTarget {
+                position: at,
+                covariance: Matrix3::identity(),
+            },
+            orientation: None,
+            grip_target: grip.as_value(),
+            grip,
             finished,
-            success,
         }
+    }
+
+    fn event(result: Grip, frame: usize, mean: Vector3<f64>) -> TaskGripperEvent {
+        TaskGripperEvent {
+            result,
+            frame,
+            place: GripperEvent {
+                mean,
+                covariance: Matrix3::identity() * 1e-4,
+            },
+        }
+    }
+
+    /// The case: demonstrations that grasp 1 cm above the object's centre and release
+    /// 4 cm above the box. A reproduction that grasps 0.7 cm and releases 0.8 cm from where they
+    /// did succeeds, though it is more than 1 cm from both frames' points (which a judgement
+    /// from the frames' points, grab-and-place's before, counted as FAILED).
+    #[test]
+    fn events_are_measured_from_where_the_demonstrations_did_them() {
+        let (object, bin) = (Point3::new(0.65, -0.2, -0.05), Point3::new(0.55, -0.6, 0.0));
+        let (above_object, above_box) =
+            (Vector3::new(0.0, 0.0, 0.01), Vector3::new(0.0, 0.0, 0.04));
+        let events = [
+            event(Grip::Closed, 0, above_object),
+            event(Grip::Open, 1, above_box),
+        ];
+        let grasp = object + above_object + Vector3::new(0.007, 0.0, 0.0);
+        let release = bin + above_box + Vector3::new(0.0, 0.008, 0.0);
+        let steps = [
+            step(grasp, Grip::Open, false),
+            step(grasp, Grip::Closed, false),
+            step(release, Grip::Closed, false),
+            step(release, Grip::Open, true),
+        ];
+        let start = Point3::new(0.6, -0.3, 0.2);
+        let outcome = EventsOutcome::of(&steps, start, &events, &[object, bin]);
+        assert!(outcome.success, "{outcome:?}");
+        assert_eq!(outcome.gripper_changes, 2);
+        let errors: Vec<f64> = outcome.event_errors_m.iter().flatten().copied().collect();
+        assert_eq!(errors.len(), 2);
+        assert!((errors[0] - 0.007).abs() < 1e-12 && (errors[1] - 0.008).abs() < 1e-12);
+        assert!((grasp - object).norm() > SUCCESS_RADIUS_M);
+        assert!((release - bin).norm() > SUCCESS_RADIUS_M);
+
+        // The same reproduction against demonstrations that grasped and released at the frames'
+        // points fails: the places, not the frames, are what it is judged by.
+        let at_points = [
+            event(Grip::Closed, 0, Vector3::zeros()),
+            event(Grip::Open, 1, Vector3::zeros()),
+        ];
+        let outcome = EventsOutcome::of(&steps, start, &at_points, &[object, bin]);
+        assert!(!outcome.success, "{outcome:?}");
+    }
+
+    #[test]
+    fn a_missed_or_unfinished_event_fails() {
+        let object = Point3::new(0.65, -0.2, -0.05);
+        let events = [
+            event(Grip::Closed, 0, Vector3::zeros()),
+            event(Grip::Open, 0, Vector3::zeros()),
+        ];
+        let steps = [
+            step(object, Grip::Open, false),
+            step(object, Grip::Closed, true),
+        ];
+        let outcome = EventsOutcome::of(&steps, object, &events, &[object]);
+        assert_eq!(outcome.event_errors_m, [Some(0.0), None]);
+        assert!(!outcome.success);
     }
 }

@@ -1,12 +1,10 @@
 //! What happened to the task's objects during a reproduction, watched step by step and told at
 //! the end: from the simulator's scene where the robot has one, else from the gripper's state.
-//! Each object goes where the task's gripper events put it ([`super::placements`]).
+//! Each object goes where the task's gripper events put it ([`embody_lbd::placements`]).
 
-use embody_lbd::{FrameSource, Task};
+use embody_lbd::{Destination, FrameSource, Placement, Task};
 use embody_robot::{ObjectSupport, RobotState, SceneObject, SceneState, Side};
 use nalgebra::Point3;
-
-use super::placements::{Destination, Placement};
 
 /// What the task's outcome was told from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -367,7 +365,7 @@ impl GripperWatch {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::workstation::placements::placements;
+    use embody_lbd::placements;
     use embody_robot::{Container, ObjectColor, Pose, Table};
     use nalgebra::Vector3;
     use std::path::Path;

@@ -7,7 +7,8 @@
 //! "at b"; handover (`assets/tasks/handover.toml`) is the object from the right hand into the
 //! left at `p_h`, then into the box.
 
-use embody_lbd::{FrameSource, GripAction, Task};
+use super::Task;
+use super::spec::{FrameSource, GripAction};
 
 /// Where a placed object goes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
