@@ -34,7 +34,6 @@ fn a_grasp_above_the_object_and_a_release_above_the_box_are_judged_where_they_we
     let model = train(&demos, &training).unwrap().model;
 
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(22);
-    let mut successes = 0;
     for trial in 0..5 {
         let setup = settings.random_setup(&mut rng);
         let origins = [setup.object, setup.goal];
@@ -46,8 +45,7 @@ fn a_grasp_above_the_object_and_a_release_above_the_box_are_judged_where_they_we
         )
         .unwrap();
         let outcome = run.outcome(&model);
-        eprintln!("trial {trial}: {outcome:?}");
-        successes += usize::from(outcome.success);
+        assert!(outcome.success, "trial {trial}: {outcome:?}");
         // Where the hand was at each gripper change, seen from the event's frame: near the
         // demonstrated place, more than 1 cm from the frame's point the old judgement measured.
         let changes = run
@@ -56,13 +54,10 @@ fn a_grasp_above_the_object_and_a_release_above_the_box_are_judged_where_they_we
             .filter(|pair| pair[0].grip != pair[1].grip)
             .map(|pair| pair[0].target.position);
         for ((hand, origin), offset) in changes.zip(origins).zip(offsets) {
-            if outcome.success {
-                assert!((hand - origin).norm() > 0.01, "trial {trial}");
-                assert!((hand - origin - offset).norm() < 0.01, "trial {trial}");
-            }
+            assert!((hand - origin).norm() > 0.01, "trial {trial}");
+            assert!((hand - origin - offset).norm() < 0.01, "trial {trial}");
         }
     }
-    assert!(successes >= 4, "{successes} of 5 succeeded");
 
     // The plots' reading of the same model: every aligned step, every component.
     let over_time = regression_over_time(&model, &model.gmm).unwrap();
