@@ -10,7 +10,8 @@
 //! leave-one-demonstration-out error ([`train`]), and reproduces the task by Gaussian Mixture
 //! Regression ([`Gmr`]) and an optimal controller ([`fuse_frames`]) that trades the frames against
 //! each other by their variance, with the gripper driven by where the hand is
-//! ([`ReproductionPolicy`]).
+//! ([`ReproductionPolicy`]). Against an ideal follower ([`IdealReproduction`]) a reproduction is
+//! judged by its gripper events, each from where the demonstrations did it ([`EventsOutcome`]).
 //!
 //! A task of two arms (`assets/tasks/handover.toml`) has one mixture over both arms' relations
 //! and grippers ([`DatasetLayout`] says why); each step gives each arm its target and gripper
@@ -39,13 +40,15 @@ mod criteria;
 mod dataset;
 mod demonstration;
 mod em;
+mod events_outcome;
 mod gmm;
 mod gmr;
 mod gripper;
+mod ideal;
 mod kmeans;
 mod model;
 mod orientation;
-mod outcome;
+mod over_time;
 mod parallel;
 mod pca;
 mod policy;
@@ -64,13 +67,14 @@ pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};
 pub use criteria::{Criterion, Sweep, SweepRow, aic, bic, sweep_k, sweep_k_on, sweep_k_reporting};
 pub use dataset::{ArmLayout, Dataset, DatasetLayout, LayoutError, TaskFrame};
 pub use demonstration::{
-    Demonstration, DemonstrationError, DemonstrationFileError, DemonstrationFolder, MIN_SAMPLES,
-    REQUIRED_COLUMNS, ReadDemonstration, ReadSettings, ReadWarning, TIME_COLUMN, VALUE_LIMIT,
-    csv_table, demonstration_to_csv, read_demonstration, read_demonstration_folder,
-    read_demonstration_folder_for, read_demonstration_for, write_demonstration,
-    write_demonstration_folder,
+    Demonstration, DemonstrationError, DemonstrationFileError, DemonstrationFolder, FolderEntry,
+    MIN_SAMPLES, REQUIRED_COLUMNS, ReadDemonstration, ReadSettings, ReadWarning, TIME_COLUMN,
+    VALUE_LIMIT, csv_table, demonstration_to_csv, list_demonstration_folder, read_demonstration,
+    read_demonstration_folder, read_demonstration_folder_for, read_demonstration_for,
+    write_demonstration, write_demonstration_folder,
 };
 pub use em::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+pub use events_outcome::{ArmsOutcome, EventsOutcome};
 // What the GMM benchmark reports per stage; not a stable API.
 #[doc(hidden)]
 pub use em::{EmProfile, RESPONSIBILITY_FLOPS, StageFlops, StageTimes, profile_em};
@@ -80,10 +84,11 @@ pub use gripper::{
     EventOrder, Grip, GripperControl, GripperEvent, GripperHysteresis, GripperPolicy,
     TaskGripperEvent,
 };
+pub use ideal::IdealReproduction;
 pub use kmeans::{KMeans, KMeansError, KMeansSettings};
 pub use model::{KSelection, MODEL_FORMAT, MODEL_VERSION, Model, ModelFileError, Provenance};
 pub use orientation::{OrientationForm, UNIT_TOLERANCE, grasp_reference};
-pub use outcome::{ArmsOutcome, EventsOutcome, ReproductionOutcome};
+pub use over_time::{RegressionOverTime, component_ellipses, regression_over_time, spread_m};
 pub use pca::{DEFAULT_EXPLAINED_VARIANCE, PcaError, PcaSettings, Reduction, SpatialPca};
 pub use policy::{
     ArmStep, HandState, ReproductionError, ReproductionPolicy, ReproductionSettings,
@@ -94,8 +99,9 @@ pub use synthetic::{
     Region, SyntheticError, SyntheticSettings, SyntheticTask, SyntheticTaskError, TaskSetup,
 };
 pub use task::{
-    ArmName, ArmSpec, ArmVariable, BASE_RELATION, EventSpec, FrameSource, FrameSpec, GripAction,
-    Place, Task, TaskError, TaskFileError, TaskRule, TaskSpec,
+    ArmName, ArmSpec, ArmVariable, BASE_RELATION, BOX_FRAME, Destination, EventSpec, FrameError,
+    FrameSource, FrameSpec, GivenFrames, GripAction, OBJECT_FRAME, Place, Placement, Task,
+    TaskError, TaskFileError, TaskRule, TaskSpec, placements,
 };
 pub use training::{
     FoldStart, KChoice, Training, TrainingError, TrainingSettings, TrainingStep,

@@ -21,9 +21,8 @@ mod error;
 mod lag_meter;
 mod learned;
 mod library;
-mod outcome;
+mod objects_outcome;
 mod pending;
-mod placements;
 mod recording;
 mod reproduction;
 mod status;
@@ -49,9 +48,8 @@ pub use error::SessionError;
 pub use lag_meter::TeleopLag;
 pub use learned::Learned;
 pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
-pub use outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
+pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use pending::Pending;
-pub use placements::{Destination, Placement, placements};
 pub use recording::RecordRequest;
 pub use reproduction::{
     ArmPath, ClearTableRequest, ClearTableResult, Ending, HELD_LIMIT_SECS, IkChoice,

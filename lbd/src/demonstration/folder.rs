@@ -1,7 +1,8 @@
-//! Folders of demonstration files, read in natural name order.
+//! Folders of demonstration files: listed in one order (names, numbers compared as numbers)
+//! for every reader of a folder, the panel's library included, read and written.
 
 use std::cmp::Ordering;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::csv_read::{ReadSettings, ReadWarning, read_demonstration_for};
 use super::csv_write::write_demonstration;
@@ -27,45 +28,67 @@ pub fn read_demonstration_folder(
     read_demonstration_folder_for(&Task::grab_and_place(), dir, settings)
 }
 
-/// Reads every `.csv` file of a folder as demonstrations of `task`, in name order, numbers
-/// compared as numbers (`1.csv, 2.csv, …, 10.csv`). A `.csv` entry that is not a readable file
-/// (a symlink loop, a dangling link, a folder) is skipped with a [`ReadWarning::Skipped`].
-pub fn read_demonstration_folder_for(
-    task: &Task,
-    dir: &Path,
-    settings: &ReadSettings,
-) -> Result<DemonstrationFolder, DemonstrationFileError> {
+/// One `.csv` entry of a demonstrations folder.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FolderEntry {
+    /// Its path.
+    pub path: PathBuf,
+    /// Why it is no readable file (a symlink loop, a dangling link, a folder); `None` for a file.
+    pub unreadable: Option<String>,
+}
+
+/// Every `.csv` entry of `dir`, in name order, numbers compared as numbers (`1.csv, 2.csv, …,
+/// 10.csv`): the one order the panel lists a folder in and the reader reads it in.
+pub fn list_demonstration_folder(dir: &Path) -> Result<Vec<FolderEntry>, DemonstrationFileError> {
     let io = |source| DemonstrationFileError::Io {
         path: dir.to_owned(),
         source,
     };
-    let mut paths = Vec::new();
-    let mut skipped = Vec::new();
+    let mut entries = Vec::new();
     for entry in std::fs::read_dir(dir).map_err(io)? {
         let path = entry.map_err(io)?.path();
         if path.extension().is_none_or(|e| e != "csv") {
             continue;
         }
         // `metadata` follows links, so a loop or a dangling link is an error here, not a non-file.
-        match std::fs::metadata(&path) {
-            Ok(meta) if meta.is_file() => paths.push(path),
-            Ok(_) => skipped.push((path, "not a file".to_owned())),
-            Err(e) => skipped.push((path, e.to_string())),
-        }
+        let unreadable = match std::fs::metadata(&path) {
+            Ok(meta) if meta.is_file() => None,
+            Ok(_) => Some("not a file".to_owned()),
+            Err(e) => Some(e.to_string()),
+        };
+        entries.push(FolderEntry { path, unreadable });
     }
-    if paths.is_empty() {
+    entries.sort_by(|a, b| natural_cmp(&a.path.to_string_lossy(), &b.path.to_string_lossy()));
+    Ok(entries)
+}
+
+/// Reads every `.csv` file of a folder as demonstrations of `task`, in the order of
+/// [`list_demonstration_folder`]. A `.csv` entry that is not a readable file is skipped with a
+/// [`ReadWarning::Skipped`].
+pub fn read_demonstration_folder_for(
+    task: &Task,
+    dir: &Path,
+    settings: &ReadSettings,
+) -> Result<DemonstrationFolder, DemonstrationFileError> {
+    let (files, skipped): (Vec<FolderEntry>, Vec<FolderEntry>) = list_demonstration_folder(dir)?
+        .into_iter()
+        .partition(|e| e.unreadable.is_none());
+    if files.is_empty() {
         return Err(DemonstrationFileError::EmptyFolder(dir.to_owned()));
     }
-    let by_name = |a: &Path, b: &Path| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy());
-    paths.sort_by(|a, b| by_name(a, b));
-    skipped.sort_by(|(a, _), (b, _)| by_name(a, b));
     let mut warnings: Vec<ReadWarning> = skipped
         .into_iter()
-        .map(|(path, reason)| ReadWarning::Skipped { path, reason })
+        .filter_map(|e| {
+            let reason = e.unreadable?;
+            Some(ReadWarning::Skipped {
+                path: e.path,
+                reason,
+            })
+        })
         .collect();
-    let mut demonstrations = Vec::with_capacity(paths.len());
-    for path in &paths {
-        let read = read_demonstration_for(task, path, settings)?;
+    let mut demonstrations = Vec::with_capacity(files.len());
+    for file in &files {
+        let read = read_demonstration_for(task, &file.path, settings)?;
         demonstrations.push(read.demonstration);
         warnings.extend(read.warning);
     }
@@ -136,6 +159,30 @@ mod tests {
             .collect();
         assert_eq!(names, ["1", "2", "10"]);
         assert_eq!(folder.warnings, []);
+    }
+
+    #[test]
+    fn the_listing_is_in_numeric_order_with_what_is_no_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let demos: Vec<_> = ["10", "2"].iter().map(|n| line_demo(n, 4)).collect();
+        write_demonstration_folder(dir.path(), &demos).unwrap();
+        std::fs::create_dir(dir.path().join("3.csv")).unwrap();
+        std::fs::write(dir.path().join("1.txt"), "not a demo").unwrap();
+        let listed = list_demonstration_folder(dir.path()).unwrap();
+        let entry = |name: &str, unreadable: Option<&str>| FolderEntry {
+            path: dir.path().join(name),
+            unreadable: unreadable.map(str::to_owned),
+        };
+        assert_eq!(
+            listed,
+            [
+                entry("2.csv", None),
+                entry("3.csv", Some("not a file")),
+                entry("10.csv", None)
+            ]
+        );
+        let missing = list_demonstration_folder(&dir.path().join("gone")).unwrap_err();
+        assert!(matches!(missing, DemonstrationFileError::Io { .. }));
     }
 
     #[cfg(unix)]

@@ -18,8 +18,8 @@ pub use csv_read::{
 pub use csv_write::{csv_table, demonstration_to_csv, write_demonstration};
 pub use file_error::DemonstrationFileError;
 pub use folder::{
-    DemonstrationFolder, read_demonstration_folder, read_demonstration_folder_for,
-    write_demonstration_folder,
+    DemonstrationFolder, FolderEntry, list_demonstration_folder, read_demonstration_folder,
+    read_demonstration_folder_for, write_demonstration_folder,
 };
 pub use rules::{DemonstrationError, MIN_SAMPLES, REQUIRED_COLUMNS, TIME_COLUMN, VALUE_LIMIT};
 pub use samples::Demonstration;
