@@ -30,9 +30,9 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
     assert_eq!(run.trials.len(), 2);
     for t in &run.trials {
         // Success is exactly: in the box, grasped once, released once, never dropped.
-        let criteria = t.in_box && t.grasps == 1 && t.releases == 1 && !t.dropped;
+        let criteria = t.placed && t.grasps == 1 && t.releases == 1 && !t.dropped;
         assert_eq!(t.cause.is_none(), criteria, "{t:?}");
-        assert_eq!(t.result, if criteria { "success" } else { "failure" });
+        assert_eq!(t.result(), if criteria { "success" } else { "failure" });
         assert!(!t.trace.is_empty() && t.steps == t.trace.len(), "{t:?}");
         let (target, hand) = t.trace.last().unwrap();
         assert!(
@@ -117,7 +117,13 @@ fn short_experiments_report_each_section_with_its_numbers() {
     let run = &found.run;
     assert_eq!(run.trials.len(), 3);
     // The reproductions' objects come from the demonstrated area grown by 5 cm.
-    let area = run.settings.area.grown(experiments::AREA_MARGIN_M);
+    let demo::Placing::InArea(area) = run.settings.placing.grown(experiments::AREA_MARGIN_M) else {
+        panic!(
+            "the experiments draw the objects in an area: {:?}",
+            run.settings.placing
+        );
+    };
+    assert_eq!(run.settings.trial_placing, demo::Placing::InArea(area));
     for t in &run.trials {
         assert!((area.x_m[0]..=area.x_m[1]).contains(&t.object[0]), "{t:?}");
         assert!((area.y_m[0]..=area.y_m[1]).contains(&t.object[1]), "{t:?}");

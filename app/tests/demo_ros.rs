@@ -38,14 +38,19 @@ fn a_short_demo_over_ros_is_judged_and_its_mcaps_give_the_csvs_model() {
         assert!(d.samples > 500 && d.duration_secs > 5.0, "{d:?}");
     }
     // Each demonstration's object where the scene setup put it, in its area.
-    let area = run.settings.area;
+    let demo::Placing::InArea(area) = run.settings.placing else {
+        panic!(
+            "grab-and-place draws its object in an area: {:?}",
+            run.settings.placing
+        );
+    };
     for d in &run.demos {
         assert!((area.x_m[0]..=area.x_m[1]).contains(&d.object[0]), "{d:?}");
         assert!((area.y_m[0]..=area.y_m[1]).contains(&d.object[1]), "{d:?}");
     }
     assert_eq!(run.trials.len(), 2);
     for t in &run.trials {
-        let criteria = t.in_box && t.grasps == 1 && t.releases == 1 && !t.dropped;
+        let criteria = t.placed && t.grasps == 1 && t.releases == 1 && !t.dropped;
         assert_eq!(t.cause.is_none(), criteria, "{t:?}");
         assert!(!t.trace.is_empty() && t.steps == t.trace.len(), "{t:?}");
     }

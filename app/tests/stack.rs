@@ -8,7 +8,7 @@
 #[path = "util/short_task.rs"]
 mod short_task;
 
-use embody::mission::task_demo;
+use embody::mission::report;
 
 #[test]
 fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
@@ -19,6 +19,6 @@ fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
         assert_eq!((t.grasps, t.releases), (2, 2), "{t:?}");
     }
     assert!(run.successes() >= 9, "{:?}", run.trials);
-    let json = task_demo::json(&run);
+    let json = report::json(&run);
     assert_eq!(json["successes"], run.successes());
 }

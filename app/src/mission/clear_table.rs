@@ -101,7 +101,7 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
         .zip(1..)
         .map(|(r, i)| {
             let secs = r.steps as f64 / rate_hz;
-            demo::trial_record(r, model, i, secs)
+            TrialRecord::of(r, model, i, secs)
         })
         .collect();
     Ok(ClearTableRun {

@@ -45,7 +45,7 @@ pub struct ControlSummary {
     pub releases: usize,
 }
 
-/// `trials` object positions from the demonstrated area of `run`, each reproduced by its model
+/// `trials` object positions placed as the demonstrations of `run` were, each reproduced by its model
 /// with every control in [`CONTROLS`], on a session of its own.
 pub fn run(
     run: &DemoRun,
@@ -56,20 +56,24 @@ pub fn run(
         return Ok(Vec::new());
     }
     let mut trials_on = TrialSession::start(
-        SimChoice::default(),
+        SimChoice {
+            scene: run.settings.scene.clone(),
+            ..SimChoice::default()
+        },
+        &run.settings.task,
         run.settings.seed.wrapping_add(3),
         run.settings.ready_spread_m,
     )?;
     let base = ReproduceRequest::new(Arc::new(run.training.model.clone()));
     let mut found = Vec::new();
     for trial in 1..=trials {
-        let xy = run.settings.area.draw(&mut trials_on.rng);
+        let spots = trials_on.draw(&run.settings.placing)?;
         for control in CONTROLS {
             let request = ReproduceRequest {
                 gripper: control,
                 ..base.clone()
             };
-            let record = trials_on.trial(&request, xy, run.box_bottom, trial)?;
+            let record = trials_on.trial(&request, &spots, run.box_bottom, trial)?;
             progress(&format!(
                 "gripper {trial}, {control:?}: {}",
                 record.cause.map_or("success", FailureCause::describe)

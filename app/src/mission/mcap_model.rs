@@ -10,7 +10,6 @@ use embody_robot::Baxter;
 use serde::Serialize;
 
 use super::demo::{DemoError, DemoRun, read_back};
-use super::report::io_error;
 
 /// How the models from the MCAPs and from the CSVs compare.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -37,7 +36,7 @@ pub struct McapAgreement {
 /// The CSVs `run` trained on against the ones its MCAPs make again (written to `dir`, one per
 /// demonstration, named as the CSV), both trained with the run's K and no leave-one-out column.
 pub fn compare(run: &DemoRun, dir: &Path) -> Result<McapAgreement, DemoError> {
-    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, &e))?;
+    std::fs::create_dir_all(dir).map_err(|e| DemoError::io(dir, &e))?;
     let baxter = Baxter::embedded().map_err(|e| DemoError::Scene(e.to_string()))?;
     let from_mcap = run
         .demos
@@ -51,7 +50,7 @@ pub fn compare(run: &DemoRun, dir: &Path) -> Result<McapAgreement, DemoError> {
             })?;
             let name = d.csv.file_name().unwrap_or(d.mcap.as_os_str());
             let path = dir.join(name);
-            std::fs::write(&path, csv).map_err(|e| io_error(&path, &e))?;
+            std::fs::write(&path, csv).map_err(|e| DemoError::io(&path, &e))?;
             read_back(&run.training.model.task, &path)
         })
         .collect::<Result<Vec<_>, _>>()?;

@@ -12,7 +12,6 @@ use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 use super::demo::{DemoError, DemoRun};
-use super::report::io_error;
 
 /// Where the font is looked for, first found wins.
 const FONT_PATHS: [&str; 2] = [
@@ -64,14 +63,14 @@ pub(super) fn write_plot_sized(
 ) -> Result<PathBuf, DemoError> {
     register_font()?;
     let mut pixels = vec![0_u8; (size.0 * size.1 * 3) as usize];
-    draw(&mut pixels).map_err(|e| io_error(path, &e))?;
+    draw(&mut pixels).map_err(|e| DemoError::io(path, &e))?;
     let image = image::RgbImage::from_raw(size.0, size.1, pixels)
-        .ok_or_else(|| io_error(path, &"the plot's buffer has the wrong size"))?;
+        .ok_or_else(|| DemoError::io(path, &"the plot's buffer has the wrong size"))?;
     let mut png = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| io_error(path, &e))?;
-    write_atomically(path, &png).map_err(|e| io_error(path, &e))?;
+        .map_err(|e| DemoError::io(path, &e))?;
+    write_atomically(path, &png).map_err(|e| DemoError::io(path, &e))?;
     Ok(path.to_owned())
 }
 

@@ -64,7 +64,7 @@ pub struct TimingSummary {
     pub mean_secs: f64,
 }
 
-/// `trials` object positions from the reproductions' area of `run`, on a simulator at each of
+/// `trials` object positions placed as the reproductions of `run` were, on a simulator at each of
 /// `ratios` (one session per ratio, the same positions at each), each reproduced with adaptive
 /// and with fixed timing.
 pub fn run(
@@ -84,8 +84,10 @@ pub fn run(
             let mut trials_on = TrialSession::start(
                 SimChoice {
                     arm_speed_ratio: speed_ratio,
+                    scene: run.settings.scene.clone(),
                     ..SimChoice::default()
                 },
+                &run.settings.task,
                 run.settings.seed.wrapping_add(1),
                 run.settings.ready_spread_m,
             )?;
@@ -95,9 +97,9 @@ pub fn run(
             };
             let mut found = Vec::new();
             for trial in 1..=trials {
-                let xy = run.settings.trial_area.draw(&mut trials_on.rng);
-                let with_adaptive = trials_on.trial(&adaptive, xy, run.box_bottom, trial)?;
-                let with_fixed = trials_on.trial(&fixed, xy, run.box_bottom, trial)?;
+                let spots = trials_on.draw(&run.settings.trial_placing)?;
+                let with_adaptive = trials_on.trial(&adaptive, &spots, run.box_bottom, trial)?;
+                let with_fixed = trials_on.trial(&fixed, &spots, run.box_bottom, trial)?;
                 progress(&format!(
                     "slow arm {speed_ratio}, {trial}: adaptive {}, fixed {}",
                     describe(&with_adaptive),
@@ -122,7 +124,11 @@ pub fn run(
 /// `record`'s hand path, the gripper open, calls for closing at some step: up to its first close
 /// this is what the reproduction computed, which records no gripper targets of its own.
 fn close_called(run: &DemoRun, record: &TrialRecord) -> Result<bool, DemoError> {
-    let origins = [Point3::from(record.object), Point3::from(record.r#box)];
+    let origins: Vec<Point3<f64>> = record
+        .frames
+        .iter()
+        .map(|f| Point3::from(f.position))
+        .collect();
     let mut policy = ReproductionPolicy::new(
         &run.training.model,
         &origins,
@@ -165,7 +171,10 @@ fn summary<'a>(trials: impl Iterator<Item = (&'a TrialRecord, bool)>) -> TimingS
             None => failures.push((cause, 1)),
         }
     }
-    let mut closest: Vec<f64> = records.iter().map(|t| t.closest_to_grasp_m * 1e3).collect();
+    let mut closest: Vec<f64> = records
+        .iter()
+        .map(|t| t.closest_to_first_grasp_m() * 1e3)
+        .collect();
     closest.sort_by(f64::total_cmp);
     let mut lags: Vec<f64> = records.iter().map(|t| lag_at_grasp_m(t) * 1e3).collect();
     lags.sort_by(f64::total_cmp);
@@ -314,10 +323,10 @@ pub fn markdown(ratios: &[SlowArmRatio], md: &mut String) {
                 t.adaptive.trial,
                 point_text(t.adaptive.object.into()),
                 describe(&t.adaptive),
-                t.adaptive.closest_to_grasp_m * 1e3,
+                t.adaptive.closest_to_first_grasp_m() * 1e3,
                 t.adaptive.steps,
                 describe(&t.fixed),
-                t.fixed.closest_to_grasp_m * 1e3,
+                t.fixed.closest_to_first_grasp_m() * 1e3,
                 t.fixed.steps
             );
         }

@@ -10,7 +10,7 @@ use embody_robot::{Side, head_yaw};
 use plotters::prelude::*;
 use serde::Serialize;
 
-use super::demo::{self, DemoError, ObjectArea};
+use super::demo::{self, DemoError, DemoSettings};
 use super::operator::{self, HumanStyle};
 use super::plots::{DEMO_COLOR, FAILURE_COLOR, bounds, err, legend, titled_canvas};
 use super::regression_plots::TALL;
@@ -51,21 +51,31 @@ pub struct TeleopLag {
     pub head_lag_secs: Option<f64>,
 }
 
-/// One grab-and-place by the scripted operator (seed `seed`, the object drawn in `area`), not
-/// recorded, on a session of its own.
-pub fn run(seed: u64, area: ObjectArea) -> Result<TeleopLag, DemoError> {
+/// The task of `settings` done once by the scripted operator (seed `settings.seed`, the
+/// objects placed as its demonstrations' were), not recorded, on a session of its own.
+pub fn run(settings: &DemoSettings) -> Result<TeleopLag, DemoError> {
+    let mut trials_on = TrialSession::start(
+        SimChoice {
+            scene: settings.scene.clone(),
+            ..SimChoice::default()
+        },
+        &settings.task,
+        settings.seed.wrapping_add(4),
+        0.02,
+    )?;
+    let spots = trials_on.draw(&settings.placing)?;
     let TrialSession {
         session,
-        object: name,
+        stage,
         mut rng,
         ..
-    } = TrialSession::start(SimChoice::default(), seed.wrapping_add(4), 0.02)?;
-    let object = demo::put_object_down(&session, &name, area.draw(&mut rng))?;
+    } = trials_on;
     let box_bottom = demo::put_box_down(&session, None, &mut rng)?;
+    let frames = stage.put_down(&session, &spots, box_bottom, &mut rng)?;
     let style = HumanStyle::draw(&mut rng);
-    let task = style.grab_and_place(&mut rng, object, box_bottom);
+    let actions = stage.operator_actions(&style, &mut rng, &frames);
     let mut samples = Vec::new();
-    operator::perform_watched(&session, &style, task.actions(), &mut |frame| {
+    operator::perform_watched(&session, &style, actions, &mut |frame| {
         let status = session.status();
         let Some(state) = &status.state else { return };
         let target = match &status.activity {

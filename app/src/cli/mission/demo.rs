@@ -2,13 +2,13 @@
 //! [--task FILE] [--scene FILE] [--ros [URI]]`: the scripted operator teaches the simulated
 //! Baxter (in this process, or `embody sim` on a ROS master) through teleoperation, the session
 //! trains, and reproductions with new object positions are judged; prints the table (or one JSON
-//! object) and, with `--out`, writes the recordings, the model and the report folder there. A
-//! task other than grab-and-place (`--task assets/tasks/stack.toml`) runs [`task_demo`].
+//! object) and, with `--out`, writes the recordings, the model and the report folder there. Any
+//! task of picks and places runs (`--task assets/tasks/stack.toml`); over ROS, grab-and-place.
 
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use embody::mission::{demo, report, task_demo};
+use embody::mission::{demo, report};
 use embody::workstation::RosChoice;
 use embody_lbd::{KChoice, Task};
 use embody_robot::SceneConfig;
@@ -82,87 +82,48 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         k_max,
     };
     let progress = |line: &str| tracing::info!("{line}");
-    let result = if task == Task::grab_and_place() {
-        let mut settings = demo::DemoSettings {
-            demos,
-            trials,
-            seed,
-            ros: ros.map(|uri| RosChoice {
-                master_uri: Some(uri).filter(|uri| !uri.is_empty()),
-                node_name: "/embody_demo".to_owned(),
-                camera_topic: None,
-                commands: true,
-            }),
-            ..demo::DemoSettings::new(dir.clone())
-        };
-        settings.training.k = k;
-        demo::run(settings, &progress).map(Run::GrabAndPlace)
-    } else if ros.is_some() {
+    if ros.is_some() && task != Task::grab_and_place() {
         anyhow::bail!(
             "--ros runs the grab-and-place mission only; the task `{}` runs on the simulator in \
              this process",
             task.name()
         );
-    } else {
-        let scene = scene_for(&task, task_file.as_deref(), scene.as_deref())?;
-        let mut settings = task_demo::TaskDemoSettings {
-            demos,
-            trials,
-            seed,
-            ..task_demo::TaskDemoSettings::new(task, scene, dir.clone())
-        };
-        settings.training.k = k;
-        task_demo::run(settings, &progress).map(Run::Task)
+    }
+    let scene = scene_for(&task, task_file.as_deref(), scene.as_deref())?;
+    let mut settings = demo::DemoSettings {
+        demos,
+        trials,
+        seed,
+        ros: ros.map(|uri| RosChoice {
+            master_uri: Some(uri).filter(|uri| !uri.is_empty()),
+            node_name: "/embody_demo".to_owned(),
+            camera_topic: None,
+            commands: true,
+        }),
+        ..demo::DemoSettings::for_task(task, scene, dir.clone())
     };
-    let outcome = result.map_err(anyhow::Error::from).and_then(|run| {
-        if !temporary {
-            run.write(&dir.join("report"))?;
-        }
-        Ok(run)
-    });
+    settings.training.k = k;
+    let outcome = demo::run(settings, &progress)
+        .map_err(anyhow::Error::from)
+        .and_then(|run| {
+            if !temporary {
+                report::write(&run, &dir.join("report"))?;
+            }
+            Ok(run)
+        });
     if temporary && let Err(e) = std::fs::remove_dir_all(&dir) {
         tracing::warn!("removing {}: {e}", dir.display());
     }
     let run = outcome?;
     if json {
-        println!("{}", serde_json::to_string(&run.json())?);
+        println!("{}", serde_json::to_string(&report::json(&run))?);
     } else {
-        print!("{}", run.text());
+        print!("{}", report::text(&run));
         if !temporary {
             println!("written to {}", dir.display());
         }
     }
     Ok(())
-}
-
-/// A mission run: grab-and-place's, with its plots, or another task's.
-enum Run {
-    GrabAndPlace(demo::DemoRun),
-    Task(task_demo::TaskDemoRun),
-}
-
-impl Run {
-    /// Writes the report folder.
-    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, demo::DemoError> {
-        match self {
-            Self::GrabAndPlace(run) => report::write(run, dir),
-            Self::Task(run) => task_demo::write(run, dir),
-        }
-    }
-
-    fn json(&self) -> serde_json::Value {
-        match self {
-            Self::GrabAndPlace(run) => report::json(run),
-            Self::Task(run) => task_demo::json(run),
-        }
-    }
-
-    fn text(&self) -> String {
-        match self {
-            Self::GrabAndPlace(run) => report::text(run),
-            Self::Task(run) => task_demo::text(run),
-        }
-    }
 }
 
 /// The scene `--scene` names, else the one named for the task beside its file, else the default.
