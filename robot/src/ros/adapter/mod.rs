@@ -4,14 +4,17 @@
 //!
 //! Threads: a small tokio runtime owns the node. Subscribers overwrite latest-value slots
 //! ([`receiving`]); [`RobotLink::send`] only writes the command slot and returns; a 100 Hz task
-//! publishes the `JointCommand`s while an arm streams ([`streaming`]). Streaming stops (Baxter
+//! publishes the `JointCommand`s from the outgoing queue ([`outgoing`]) while an arm streams
+//! ([`streaming`]); [`driver`] runs one session on the master at a time. Streaming stops (Baxter
 //! then holds the arm within 0.2 s) on `Hold`, when `send` has not been called for
 //! [`RosLinkConfig::send_timeout`], when the joint state is older than
 //! [`RosLinkConfig::stale_after`], or while the master is gone (the node and its connections
 //! stay, and are registered again when a master answers).
 
 mod cameras;
+mod driver;
 mod ik_client;
+mod outgoing;
 mod receiving;
 mod scene_client;
 mod streaming;
@@ -26,16 +29,15 @@ use roslibrust::ros1::{NodeHandle, ServiceClient};
 use crate::ros::session::ConnectionSlot;
 
 use self::cameras::Cameras;
+use self::outgoing::{Outgoing, push_gripper};
 use self::receiving::{Rates, Received};
-use self::streaming::{Outgoing, push_gripper, run_session};
 use crate::ros::msg::baxter_core_msgs;
 use crate::ros::objects::CameraMount;
-use crate::ros::{GripperRequest, RosConfig, names, session};
+use crate::ros::{GripperRequest, RosConfig, names};
 use crate::{
-    Baxter, CameraFrame, CameraSource, Connection, DetectedObject, JointCommand, LinkError,
-    LinkStatus, MessageRate, ObjectDetector, Robot, RobotCommand, RobotLink, RobotState,
-    SceneState, Side, StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent,
-    SubtaskProtocol,
+    CameraFrame, CameraSource, Connection, DetectedObject, JointCommand, LinkError, LinkStatus,
+    MessageRate, ObjectDetector, Robot, RobotCommand, RobotLink, RobotState, SceneState, Side,
+    StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent, SubtaskProtocol,
 };
 
 /// Settings of [`RosLink`].
@@ -114,41 +116,6 @@ impl std::fmt::Debug for RosLink {
 }
 
 impl RosLink {
-    /// Starts connecting as `config` says and returns at once; the link retries with backoff
-    /// until the master answers ([`Self::connection`] tells).
-    pub fn connect(config: RosLinkConfig) -> std::io::Result<Self> {
-        let baxter = Baxter::embedded()
-            .map_err(|e| std::io::Error::other(format!("Embody's Baxter description: {e}")))?;
-        let runtime = session::runtime("embody-ros")?;
-        let connection = Arc::new(Mutex::new(Connection::Connecting));
-        let joint_states_dropped = Arc::new(AtomicU64::new(0));
-        let shared = Arc::new(Shared {
-            config: config.clone(),
-            connection: Arc::clone(&connection),
-            rates: Rates::default(),
-            received: Mutex::new(Received::new(RobotState::at_rest(&baxter, 0.0))),
-            cameras: Cameras::new(config.camera_topic.clone()),
-            states: StateFanout::with_upstream(Arc::clone(&joint_states_dropped)),
-            joint_states_dropped,
-            outgoing: Mutex::new(Outgoing::default()),
-            streaming: [AtomicBool::new(false), AtomicBool::new(false)],
-            node: Mutex::new(None),
-            ik_clients: Mutex::new([None, None]),
-            wake: tokio::sync::Notify::new(),
-        });
-        let session_shared = Arc::clone(&shared);
-        runtime.spawn(session::supervise(
-            config.ros.clone(),
-            Arc::clone(&connection),
-            move |node| run_session(node, Arc::clone(&session_shared)),
-        ));
-        Ok(Self {
-            shared,
-            connection,
-            runtime: Some(runtime),
-        })
-    }
-
     /// Whether the link is on the master.
     pub fn connection(&self) -> Connection {
         self.connection.lock().clone()

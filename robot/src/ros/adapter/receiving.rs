@@ -8,7 +8,7 @@ use tokio::task::JoinSet;
 
 use super::Shared;
 use super::cameras::CameraSlot;
-use super::streaming::push_gripper;
+use super::outgoing::push_gripper;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, sensor_msgs, tf2_msgs};
 use crate::ros::receive::{self, Skipped};
 use crate::ros::session::RosNode;

@@ -1,82 +1,20 @@
-//! The sending side: one session on the master, and the stream of `JointCommand`s at 100 Hz
-//! while an arm streams, with the head, gripper and sub-task messages between.
+//! The sending side: the stream of `JointCommand`s at 100 Hz while an arm streams, with the
+//! head, gripper and sub-task messages between, from the outgoing queue.
 
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use roslibrust::ros1::Publisher;
-use tokio::task::JoinSet;
 
 use super::Shared;
-use super::cameras::follow_choice;
-use super::receiving::subscribe_state;
 use crate::ros::msg::{baxter_core_msgs, geometry_msgs, std_msgs};
 use crate::ros::session::RosNode;
 use crate::ros::{GripperRequest, convert, names};
-use crate::{Connection, GripperCommand, HeadCommand, JointPositions, Side, SubtaskEvent};
+use crate::{Connection, GripperCommand, Side, SubtaskEvent};
 
-/// What the caller last asked for.
-#[derive(Debug, Default)]
-pub(super) struct Outgoing {
-    pub(super) arms: [Option<JointPositions>; 2],
-    pub(super) sent_at: Option<Instant>,
-    pub(super) head: Option<HeadCommand>,
-    pub(super) grippers: Vec<(Side, GripperRequest)>,
-    pub(super) subtasks: Vec<SubtaskEvent>,
-}
-
-/// Grippers commands kept between two stream ticks at most (more is a caller bug; dropped).
-const MAX_PENDING_GRIPPER_COMMANDS: usize = 8;
-
-pub(super) fn push_gripper(outgoing: &mut Outgoing, side: Side, request: GripperRequest) {
-    if outgoing.grippers.len() < MAX_PENDING_GRIPPER_COMMANDS {
-        outgoing.grippers.push((side, request));
-    } else {
-        tracing::warn!(
-            ?side,
-            "gripper commands arrive faster than 100 Hz; dropped one"
-        );
-    }
-}
-
-/// One session on the master: subscribe to Baxter's state, advertise its commands, stream.
-pub(super) async fn run_session(node: Arc<RosNode>, shared: Arc<Shared>) -> Result<(), String> {
-    let mut tasks = JoinSet::new();
-    let publishers = CommandPublishers::advertise(&node).await?;
-    subscribe_state(&node, &shared, &mut tasks).await?;
-    tasks.spawn(follow_choice(Arc::clone(&node), Arc::clone(&shared)));
-    {
-        let mut received = shared.received.lock();
-        received.calibrate_requested_at = [None, None];
-    }
-    *shared.node.lock() = Some(node.handle().clone());
-    let _ended = SessionEnd(Arc::clone(&shared));
-    tasks.spawn(stream_loop(Arc::clone(&shared), publishers));
-    let reason = tasks
-        .join_next()
-        .await
-        .map(|done| done.unwrap_or_else(|e| format!("a ROS link task failed: {e}")))
-        .unwrap_or_default();
-    Err(reason)
-}
-
-/// However a session ends (it fails, or the master goes and it is dropped): nothing streams.
-struct SessionEnd(Arc<Shared>);
-
-impl Drop for SessionEnd {
-    fn drop(&mut self) {
-        let Self(shared) = self;
-        *shared.node.lock() = None;
-        *shared.ik_clients.lock() = [None, None];
-        shared.outgoing.lock().arms = [None, None];
-        for streaming in &shared.streaming {
-            streaming.store(false, Ordering::Relaxed);
-        }
-    }
-}
-
-struct CommandPublishers {
+/// The publishers of one session on the master.
+pub(super) struct CommandPublishers {
     joints: [Publisher<baxter_core_msgs::JointCommand>; 2],
     grippers: [Publisher<baxter_core_msgs::EndEffectorCommand>; 2],
     head: Publisher<baxter_core_msgs::HeadPanCommand>,
@@ -85,7 +23,7 @@ struct CommandPublishers {
 }
 
 impl CommandPublishers {
-    async fn advertise(node: &RosNode) -> Result<Self, String> {
+    pub(super) async fn advertise(node: &RosNode) -> Result<Self, String> {
         async fn advertise<T: roslibrust::RosMessageType>(
             node: &RosNode,
             topic: &str,
@@ -112,7 +50,7 @@ impl CommandPublishers {
 /// arm streams. A command that arrives publishes at once when the last publication is a period
 /// old, and otherwise waits for the next tick: the robot never sees more than one command per
 /// period (a caller at 50 Hz whose sends drift against the ticks would otherwise double some).
-async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> String {
+pub(super) async fn stream_loop(shared: Arc<Shared>, publishers: CommandPublishers) -> String {
     let config = &shared.config;
     let mut interval = tokio::time::interval(config.stream_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
