@@ -95,3 +95,4 @@ pub use teleop::{
     TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, TremorComponent, base_from_stage,
     gripper_in_hand, head_yaw,
 };
+pub use warn_limit::{WARN_INTERVAL, WarnLimiter};

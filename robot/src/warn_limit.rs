@@ -1,17 +1,18 @@
 //! Warnings rate-limited per cause: the first at once, then one every
 //! [`WARN_INTERVAL`] with how many were held back, so a fault that repeats at 100 Hz reads as
-//! a few lines rather than a flood.
+//! a few lines rather than a flood; at a loop's end, what is still held back is summed up.
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
 /// The shortest time between two warnings of one cause.
 pub const WARN_INTERVAL: Duration = Duration::from_secs(5);
 
-/// Rate limits per cause (any key: a field name, a topic).
+/// Rate limits per cause (any key: a field name, a topic, the message itself).
 #[derive(Clone, Debug, Default)]
 pub struct WarnLimiter {
-    causes: HashMap<String, Cause>,
+    /// Sorted, so that a summary lists its causes in one order.
+    causes: BTreeMap<String, Cause>,
 }
 
 #[derive(Clone, Debug)]
@@ -59,6 +60,21 @@ impl WarnLimiter {
                     message()
                 );
             }
+        }
+    }
+
+    /// Logs `message` as a warning, rate-limited, with the message as its own cause (for a
+    /// message that carries its cause's numbers, e.g. a link error).
+    pub fn warn_message(&mut self, message: String) {
+        let cause = message.clone();
+        self.warn(&cause, || message);
+    }
+
+    /// Logs, under `context`, each cause with occurrences held back since its last line, and
+    /// how many: a loop's end, so no repeat goes unsaid.
+    pub fn summarize(&self, context: &str) {
+        for (cause, c) in self.causes.iter().filter(|(_, c)| c.held_back > 0) {
+            tracing::warn!("{context}: {cause} ({} more times)", c.held_back);
         }
     }
 }

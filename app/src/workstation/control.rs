@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender};
 use std::time::Duration;
 
+use embody_robot::WarnLimiter;
 use embody_robot::{
     ArmGoal, Baxter, Clock, CommandLoop, CommandLoopConfig, IkTarget, MappingMode, OperatorFrame,
     RateMeter, Recorder, Robot, SessionEntry, TeleopConfig, Teleoperator,
@@ -14,7 +15,6 @@ use parking_lot::Mutex;
 
 use super::reproduction::{self, ClearTableRequest, ReproduceRequest};
 use super::status::{Activity, StatusBoard, TeleopStatus};
-use super::warn_once::WarnOnce;
 use super::{SessionError, SessionEvent};
 use crate::pacer::Pacer;
 
@@ -159,7 +159,7 @@ fn teleoperate(ctx: &Ctx) {
     let mut teleop = Teleoperator::new(&ctx.baxter, config, loop_config.workspace);
     let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
     let rate = RateMeter::new();
-    let mut warnings = WarnOnce::default();
+    let mut warnings = WarnLimiter::default();
     let mut pacer = Pacer::on_clock(&ctx.clock, TELEOP_PERIOD);
     // A frame from before this teleoperation (a grip held then) must not engage it.
     *ctx.operator.lock() = None;
@@ -186,7 +186,7 @@ fn teleoperate(ctx: &Ctx) {
             ctx.record(SessionEntry::Command(sent));
         }
         if let Some(e) = report.link_error {
-            warnings.warn(format!("{e}; the arms hold"));
+            warnings.warn_message(format!("{e}; the arms hold"));
             *ctx.board.last_error.lock() = Some(e.into());
         }
         ctx.set_activity(Activity::Teleoperating(TeleopStatus {

@@ -22,7 +22,6 @@ mod reproduction;
 mod status;
 mod task_frames;
 mod training;
-mod warn_once;
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};

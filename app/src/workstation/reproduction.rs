@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use embody_lbd::{
     Grip, GripperControl, HandState, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
 };
+use embody_robot::WarnLimiter;
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
     Goal, GripperCommand, IkConfig, IkTarget, JointCommand, Pose, Reach, RecordedFrame, RobotState,
@@ -18,7 +19,6 @@ use super::control::{Ctx, ik_budget};
 use super::outcome::{GripperWatch, SceneWatch, TaskOutcome};
 use super::placements::placements;
 use super::status::{Activity, ArmProgress, ReproductionProgress, StepTiming};
-use super::warn_once::WarnOnce;
 use super::{SessionError, arm_side, task_frames};
 use crate::pacer::Pacer;
 
@@ -386,7 +386,7 @@ pub(super) fn reproduce(
     let length = request.model.aligned_length.max(1) as f64;
     let start = ctx.clock_secs();
     let mut pacer = Pacer::on_clock(&ctx.clock, period);
-    let mut warnings = WarnOnce::default();
+    let mut warnings = WarnLimiter::default();
     let mut time_input = policy.time_input();
     let mut timings = Vec::new();
     let mut steps = 0;
@@ -401,7 +401,7 @@ pub(super) fn reproduce(
         pacer.wait();
         let t0 = Instant::now();
         let Some(state) = ctx.robot.link().latest_state() else {
-            warnings.warn("no robot state; waiting".to_owned());
+            warnings.warn_message("no robot state; waiting".to_owned());
             continue;
         };
         let t1 = Instant::now();
@@ -435,7 +435,7 @@ pub(super) fn reproduce(
                     match service.solve_ik_on_robot(side, &pose, &state.arm(side).joints) {
                         Ok(solution) => ArmGoal::Joints(solution.joints),
                         Err(e) => {
-                            warnings.warn(format!(
+                            warnings.warn_message(format!(
                                 "the robot's IK for the {} arm: {e}; the arm holds",
                                 side.name()
                             ));
@@ -469,7 +469,7 @@ pub(super) fn reproduce(
             gripper.observe(&state);
         }
         if let Some(e) = &cycle.link_error {
-            warnings.warn(format!("{e}; the arms hold"));
+            warnings.warn_message(format!("{e}; the arms hold"));
         }
         if let Some(watch) = watch.as_mut()
             && let Some(scene) = ctx.robot.link().scene()
@@ -485,7 +485,7 @@ pub(super) fn reproduce(
                 position_error_m, ..
             } = reach
             {
-                warnings.warn(format!(
+                warnings.warn_message(format!(
                     "a {} arm target {:.0} mm out of reach: the arm holds at its last reachable \
                      posture",
                     side.name(),
