@@ -9,6 +9,7 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use anyhow::Context as _;
 use embody_render::{CameraIntrinsics, HeadlessGpu, OffscreenTarget, SceneCamera, SceneRenderer};
+use embody_robot::SceneSetup;
 use embody_robot::{
     Baxter, CameraFrame, CameraInfo, CameraSource, HeadMountedCamera, ImageEncoding, RobotLink,
     RobotState, SimLink, XTION_CAMERA, XTION_FRAME,

@@ -216,7 +216,7 @@ fn a_task_files_frames_are_the_panels_rows_and_the_recordings_columns() {
         .unwrap()
         .demonstration;
     assert_eq!(demo.frame_in_base(1), nalgebra::Point3::from(typed));
-    let scene = harness.state().session().robot().link().scene().unwrap();
+    let scene = harness.state().session().robot().scene().unwrap();
     let first = scene.objects[0].centre();
     assert!((demo.frame_in_base(0) - first).norm() < 1e-9, "{first:?}");
     // Listed as a demonstration of the stack: loaded, not an error about p_o's columns.

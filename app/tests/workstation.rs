@@ -131,7 +131,7 @@ fn a_recording_loads_back_as_a_demonstration_of_the_scene() {
         .unwrap()
         .demonstration;
     // p_o and p_f default to what the sim knows: its cube and its box.
-    let scene = session.robot().link().scene().unwrap();
+    let scene = session.robot().scene().unwrap();
     let cube = scene.object("cube").unwrap().centre();
     assert!((demo.object_in_base() - cube).norm() < 1e-9);
     let bin = scene.container.bottom_center_in_base;

@@ -453,7 +453,7 @@ fn show_notice(ui: &mut egui::Ui, notice: &Option<Result<String, String>>) {
 impl eframe::App for Workstation {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.status = self.session.status();
-        self.world = self.session.robot().link().scene();
+        self.world = self.session.robot().scene();
         self.take_events();
         if let Some(player) = &mut self.replay {
             player.advance(f64::from(ui.input(|i| i.stable_dt)));

@@ -74,7 +74,6 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
     })?;
     let start = session
         .robot()
-        .link()
         .scene()
         .ok_or_else(|| DemoError::Scene("the robot reports no scene".to_owned()))?;
     let objects = start

@@ -193,7 +193,6 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
     })?;
     let scene = session
         .robot()
-        .link()
         .scene()
         .ok_or_else(|| DemoError::Scene("the robot reports no scene".to_owned()))?;
     let objects = frame_objects(&task, &plan, &scene)?;
@@ -234,7 +233,7 @@ pub fn run(settings: TaskDemoSettings, progress: &dyn Fn(&str)) -> Result<TaskDe
             let style = HumanStyle::draw(&mut rng);
             let actions = operator_actions(&style, &mut rng, &task, &plan, &objects, &frames);
             let recording = record_performed(&session, &request, &style, actions)?;
-            let scene = session.robot().link().scene();
+            let scene = session.robot().scene();
             let done = scene
                 .as_ref()
                 .is_some_and(|s| all_placed(s, &plan, &objects));

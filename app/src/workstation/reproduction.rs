@@ -285,7 +285,6 @@ pub(super) fn detected_objects(ctx: &Ctx) -> Result<Vec<Point3<f64>>, SessionErr
 /// The box's position as the robot knows it (the simulator's container).
 pub(super) fn known_box(ctx: &Ctx) -> Option<Point3<f64>> {
     ctx.robot
-        .link()
         .scene()
         .map(|scene| scene.container.bottom_center_in_base)
 }
@@ -360,7 +359,6 @@ pub(super) fn reproduce(
     let placements = placements(task);
     let mut watch = ctx
         .robot
-        .link()
         .scene()
         .map(|scene| SceneWatch::new(&scene, task, &origins, &placements));
     let mut grippers: Vec<GripperWatch> = sides
@@ -472,7 +470,7 @@ pub(super) fn reproduce(
             warnings.warn_message(format!("{e}; the arms hold"));
         }
         if let Some(watch) = watch.as_mut()
-            && let Some(scene) = ctx.robot.link().scene()
+            && let Some(scene) = ctx.robot.scene()
         {
             watch.observe(&scene);
         }
@@ -538,7 +536,7 @@ pub(super) fn reproduce(
         tracing::warn!("hold: {e}");
     }
     let task = match watch {
-        Some(watch) => watch.finish(ctx.robot.link().scene().as_ref()),
+        Some(watch) => watch.finish(ctx.robot.scene().as_ref()),
         None => GripperWatch::finish(&grippers),
     };
     if let Some(state) = ctx.robot.link().latest_state() {

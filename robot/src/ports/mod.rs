@@ -1,8 +1,9 @@
 //! What a robot offers, one small trait per capability (in the manner of openrr's `arci`):
 //! commanding it ([`RobotLink`]), its cameras ([`CameraSource`]), the objects it detects
 //! ([`ObjectDetector`]), the thesis's sub-task protocol ([`SubtaskProtocol`]), its own IK service
-//! ([`RobotIkService`]), every state for a recorder ([`StateStream`]), putting a simulated world's objects down
-//! ([`SceneSetup`]) and the health of the connection ([`StatusSource`]). The adapters (the
+//! ([`RobotIkService`]), every state for a recorder ([`StateStream`]), the scene port of a
+//! simulated world, which puts its objects down and reads them back ([`SceneSetup`]), and the
+//! health of the connection ([`StatusSource`]). The adapters (the
 //! in-process simulator, ROS 1) implement what they have; [`Robot`] gathers them, and a capability
 //! an adapter lacks is [`Unavailable`].
 

@@ -3,8 +3,8 @@
 use std::sync::Arc;
 
 use crate::{
-    CameraSource, ObjectDetector, RobotIkService, RobotLink, SceneSetup, StateStream, StatusSource,
-    SubtaskProtocol,
+    CameraSource, ObjectDetector, RobotIkService, RobotLink, SceneSetup, SceneState, StateStream,
+    StatusSource, SubtaskProtocol,
 };
 
 /// A capability a robot may lack.
@@ -120,11 +120,17 @@ impl Robot {
         self
     }
 
-    /// Putting the world's objects down by hand.
+    /// Putting the world's objects down by hand, and reading them back.
     pub fn scene_setup(&self) -> Result<&Arc<dyn SceneSetup>, Unavailable> {
         self.scene_setup
             .as_ref()
             .ok_or_else(|| self.lacks(Capability::SceneSetup))
+    }
+
+    /// The whole scene now, where the robot's scene port holds it ([`SceneSetup::scene`]: the
+    /// simulator in this process); `None` for a robot without one.
+    pub fn scene(&self) -> Option<SceneState> {
+        self.scene_setup.as_ref()?.scene()
     }
 
     /// Every state as it arrives.

@@ -19,7 +19,7 @@
 //!   `/robot/head/head_state` and `/robot/end_effector/<side>_gripper/state` (`calibrated`,
 //!   `position` 0..100, `moving`, `gripping`).
 
-use crate::{RobotCommand, RobotState, SceneState, Side};
+use crate::{RobotCommand, RobotState, Side};
 
 /// Why a link refused or could not deliver.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -52,10 +52,4 @@ pub trait RobotLink: Send + Sync {
     /// Starts calibrating one gripper (`EndEffectorCommand` `calibrate`); returns at once. The
     /// state's `calibrated` flag says when it is done.
     fn calibrate_gripper(&self, side: Side) -> Result<(), LinkError>;
-
-    /// The table, container and objects, where the link knows them (the simulator does; a real
-    /// robot does not).
-    fn scene(&self) -> Option<SceneState> {
-        None
-    }
 }

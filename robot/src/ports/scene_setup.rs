@@ -1,6 +1,8 @@
-//! Setting a simulated world up: what a person does by hand at a real robot's table (put an
-//! object or the box down somewhere else), which only a simulator can be asked to do, and what
-//! only a simulator can tell (where everything lies, and on what), which judges a task.
+//! The scene port: setting a simulated world up, what a person does by hand at a real robot's
+//! table (put an object or the box down somewhere else), which only a simulator can be asked to
+//! do, and reading it back, what only a simulator can tell: where everything lies, and on what
+//! (the [`Arrangement`], which judges a task), and the whole scene (which draws it). Every front
+//! end reads the world here, so the workstation and the mission see the same one.
 
 use nalgebra::{Point3, Vector3};
 
@@ -78,7 +80,7 @@ impl Arrangement {
     }
 }
 
-/// A world whose objects can be put down by hand.
+/// A world whose objects can be put down by hand and read back.
 pub trait SceneSetup: Send + Sync {
     /// Puts the object called `name` down at (x, y) in the base frame, standing on whatever is
     /// under it; a gripper holding it lets go of it first. Returns where its centre came to rest.
@@ -94,4 +96,9 @@ pub trait SceneSetup: Send + Sync {
 
     /// Where the box and the objects are now.
     fn arrangement(&self) -> Result<Arrangement, SceneSetupError>;
+
+    /// The whole scene now (the table, the box, each object's pose, size, colour and support),
+    /// where the port holds it: the simulator in this process does; over ROS only the
+    /// [`arrangement`](Self::arrangement) travels, and this is `None`.
+    fn scene(&self) -> Option<SceneState>;
 }

@@ -23,7 +23,8 @@ use super::sim_ik_service;
 use crate::warn_limit::WarnLimiter;
 use crate::{
     Baxter, CameraSource, Connection, HeadCommand, JointCommand, JointPositions, LinkError,
-    ObjectDetector, RobotCommand, RobotLink, RobotState, Side, SimLink, SimStepping, StateStream,
+    ObjectDetector, RobotCommand, RobotLink, RobotState, SceneSetup, Side, SimLink, SimStepping,
+    StateStream,
 };
 
 /// The hardware id the simulated grippers report (commands must carry it, as on Baxter).

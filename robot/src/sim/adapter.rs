@@ -131,10 +131,6 @@ impl RobotLink for SimLink {
         self.sim.lock().calibrate_gripper(side);
         Ok(())
     }
-
-    fn scene(&self) -> Option<SceneState> {
-        Some(self.sim.lock().scene().clone())
-    }
 }
 
 impl StateStream for SimLink {
@@ -215,6 +211,10 @@ impl SceneSetup for SimLink {
 
     fn arrangement(&self) -> Result<Arrangement, SceneSetupError> {
         Ok(Arrangement::of_scene(self.sim.lock().scene()))
+    }
+
+    fn scene(&self) -> Option<SceneState> {
+        Some(self.sim.lock().scene().clone())
     }
 }
 

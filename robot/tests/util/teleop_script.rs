@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 use embody_robot::{
     Baxter, BothHands, CommandLoop, CommandLoopConfig, GrabAndPlace, Handover, IkConfig,
     MappingMode, ObjectSupport, OperatorAction, OperatorFrame, Pose, Reach, RobotLink, RobotState,
-    ScriptedOperator, Side, SimBaxter, SimConfig, SimLink, Stack, StackObject, TeleopConfig,
-    Teleoperator,
+    SceneSetup, ScriptedOperator, Side, SimBaxter, SimConfig, SimLink, Stack, StackObject,
+    TeleopConfig, Teleoperator,
 };
 
 /// The command loop's period.

@@ -36,8 +36,8 @@ use crate::ros::objects::CameraMount;
 use crate::ros::{GripperRequest, RosConfig, names};
 use crate::{
     CameraFrame, CameraSource, Connection, DetectedObject, JointCommand, LinkError, LinkStatus,
-    MessageRate, ObjectDetector, Robot, RobotCommand, RobotLink, RobotState, SceneState, Side,
-    StateFanout, StateReceiver, StateStream, StatusSource, SubtaskEvent, SubtaskProtocol,
+    MessageRate, ObjectDetector, Robot, RobotCommand, RobotLink, RobotState, Side, StateFanout,
+    StateReceiver, StateStream, StatusSource, SubtaskEvent, SubtaskProtocol,
 };
 
 /// Settings of [`RosLink`].
@@ -218,10 +218,6 @@ impl RobotLink for RosLink {
             GripperRequest::Calibrate,
         );
         Ok(())
-    }
-
-    fn scene(&self) -> Option<SceneState> {
-        None
     }
 }
 

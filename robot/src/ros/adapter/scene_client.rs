@@ -10,7 +10,7 @@ use super::RosLink;
 use crate::ros::msg::embody_msgs;
 use crate::ros::names;
 use crate::ros::scene_setup::{arrangement_from_msg, point_from_msg};
-use crate::{Arrangement, SceneSetup, SceneSetupError};
+use crate::{Arrangement, SceneSetup, SceneSetupError, SceneState};
 
 /// Longest wait for a scene-setup service (it answers from memory; the rest is the master's
 /// lookup and a TCP connection).
@@ -93,5 +93,11 @@ impl SceneSetup for RosLink {
             reason: "a malformed answer (lists of different lengths, or an unknown support)"
                 .to_owned(),
         })
+    }
+
+    /// `None`: `embody sim`'s services tell the arrangement, not the table or the objects'
+    /// shapes and colours.
+    fn scene(&self) -> Option<SceneState> {
+        None
     }
 }
