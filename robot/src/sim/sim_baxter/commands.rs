@@ -1,0 +1,129 @@
+//! Commands as Baxter's controllers take them: joint targets clamped to the limits (a target
+//! that is not a number holds the arm), gripper `go` refused until calibrated, the head's pan and
+//! speed clamped; each refusal or clamp warned about, rate-limited per cause.
+
+use super::SimBaxter;
+use crate::{GripperCommand, JointCommand, LinkError, RobotCommand, Side};
+
+impl SimBaxter {
+    /// Takes one command, as Baxter's controllers would; returns at once.
+    ///
+    /// A gripper `go` before calibration is refused with [`LinkError::GripperNotCalibrated`]
+    /// after the rest of the command has been applied.
+    pub fn apply(&mut self, command: &RobotCommand) -> Result<(), LinkError> {
+        let mut refused = None;
+        for side in Side::BOTH {
+            let part = command.arm(side);
+            let arm = &mut self.arms[side as usize];
+            arm.last_command_secs = self.time_secs;
+            let names = side.joint_names();
+            arm.target = match part.joints {
+                JointCommand::Hold => arm.joints,
+                JointCommand::Position(q) if q.is_finite() => {
+                    let clamped = self.baxter.arm(side).clamp(q.as_vector());
+                    for (i, (wanted, got)) in q.as_vector().iter().zip(clamped.iter()).enumerate() {
+                        if wanted != got {
+                            self.warnings.warn(names[i], || {
+                                format!("joint command {}: {wanted} rad is past the joint's limit; clamped to {got:.4} rad", names[i])
+                            });
+                        }
+                    }
+                    clamped
+                }
+                JointCommand::Position(q) => {
+                    let bad = q
+                        .as_vector()
+                        .iter()
+                        .position(|v| !v.is_finite())
+                        .unwrap_or(0);
+                    self.warnings.warn(&format!("{}:finite", names[bad]), || {
+                        format!("joint command {}: {} is not a number; the command was refused, the arm holds", names[bad], q.as_vector()[bad])
+                    });
+                    arm.joints
+                }
+            };
+            if let Some(GripperCommand { position }) = part.gripper {
+                if !(0.0..=100.0).contains(&position) {
+                    let field = format!("{side:?} gripper go position");
+                    self.warnings.warn(&field, || {
+                        if position.is_nan() {
+                            format!("{field}: NaN; refused")
+                        } else {
+                            format!(
+                                "{field}: {position} is outside 0..100; clamped to {}",
+                                position.clamp(0.0, 100.0)
+                            )
+                        }
+                    });
+                }
+                if position.is_nan() {
+                    continue;
+                }
+                if !arm.gripper.go(position) {
+                    refused = Some(side);
+                }
+            }
+        }
+        if let Some(head) = command.head {
+            let (lo, hi) = self.baxter.head_pan_limits();
+            if !head.pan.is_finite() || !head.speed_ratio.is_finite() {
+                self.warnings.warn("head:finite", || {
+                    format!(
+                        "head pan command: target {} with speed ratio {} is not a number; refused",
+                        head.pan, head.speed_ratio
+                    )
+                });
+            } else {
+                if !(lo..=hi).contains(&head.pan) {
+                    self.warnings.warn("head:target", || {
+                        format!(
+                            "head pan command: target {} rad is outside {lo:.3}..{hi:.3}; clamped",
+                            head.pan
+                        )
+                    });
+                }
+                if !(0.0..=1.0).contains(&head.speed_ratio) {
+                    self.warnings.warn("head:speed_ratio", || {
+                        format!(
+                            "head pan command: speed ratio {} is outside 0..1; clamped",
+                            head.speed_ratio
+                        )
+                    });
+                }
+                self.head_target = head.pan.clamp(lo, hi);
+                self.head_speed_ratio = head.speed_ratio.clamp(0.0, 1.0);
+            }
+        }
+        match refused {
+            Some(side) => Err(LinkError::GripperNotCalibrated { side }),
+            None => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_rig::sim;
+    use super::*;
+    use crate::ArmCommand;
+
+    #[test]
+    fn gripper_go_is_refused_until_calibrated() {
+        let mut sim = sim();
+        let close = RobotCommand {
+            left: ArmCommand {
+                gripper: Some(GripperCommand::CLOSE),
+                ..ArmCommand::HOLD
+            },
+            ..RobotCommand::HOLD
+        };
+        assert_eq!(
+            sim.apply(&close),
+            Err(LinkError::GripperNotCalibrated { side: Side::Left })
+        );
+        sim.calibrate_gripper(Side::Left);
+        assert_eq!(sim.apply(&close), Ok(()));
+        sim.step(1.0);
+        assert_eq!(sim.state().left.gripper.position, 0.0);
+    }
+}

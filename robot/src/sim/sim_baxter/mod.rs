@@ -1,0 +1,250 @@
+//! The simulated Baxter: deterministic fixed-step stepping of arms, head, grippers and scene.
+//! Split by concern: the commands it takes (`commands`) and the objects under its grippers
+//! (`objects`); this file holds the arms and the head.
+
+mod commands;
+mod objects;
+#[cfg(test)]
+mod test_rig;
+
+use nalgebra::{SVector, Vector1};
+
+use super::gripper::SimGripper;
+use super::scene::{SceneConfig, SceneState};
+use super::servo::{ServoConfig, servo_step};
+use crate::warn_limit::WarnLimiter;
+use crate::{
+    ARM_DOF, ArmState, Baxter, HeadState, JointPositions, JointVelocities, Pose, RobotState, Side,
+};
+
+type Joints = SVector<f64, ARM_DOF>;
+
+/// Settings of [`SimBaxter`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Arm response. Default [`ServoConfig::ARM`].
+    pub arm: ServoConfig,
+    /// Head response; its speed ratio is replaced by each head command's. Default
+    /// [`ServoConfig::HEAD`].
+    pub head: ServoConfig,
+    /// Head pan speed at speed ratio 1, rad/s. The URDF gives none that is physical; default 2.0
+    /// (a simulator choice).
+    pub head_max_velocity: f64,
+    /// Without arm commands for this long the arm holds, seconds. Default 0.2 (as Baxter).
+    pub command_timeout_secs: f64,
+    /// An object's centre must lie this close to the point between the finger pads to be
+    /// grasped, metres. Default 0.02.
+    pub grasp_tolerance_m: f64,
+    /// Gravity for falling objects, m/s². Default 9.81.
+    pub gravity: f64,
+    /// The world. Default [`SceneConfig::default`].
+    pub scene: SceneConfig,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            arm: ServoConfig::ARM,
+            head: ServoConfig::HEAD,
+            head_max_velocity: 2.0,
+            command_timeout_secs: 0.2,
+            grasp_tolerance_m: 0.02,
+            gravity: 9.81,
+            scene: SceneConfig::default(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct SimArm {
+    joints: Joints,
+    target: Joints,
+    velocities: Joints,
+    last_command_secs: f64,
+    gripper: SimGripper,
+}
+
+/// A Baxter in a table scene, advanced by [`SimBaxter::step`].
+#[derive(Clone, Debug)]
+pub struct SimBaxter {
+    baxter: Baxter,
+    config: SimConfig,
+    time_secs: f64,
+    arms: [SimArm; 2],
+    head_pan: f64,
+    head_target: f64,
+    head_speed_ratio: f64,
+    scene: SceneState,
+    /// Per object: downward speed while falling, and its pose in the holding endpoint.
+    fall_speed: Vec<f64>,
+    held_in_endpoint: Vec<Option<Pose>>,
+    /// Per object held by one gripper: the other gripper closed on it too, with the object's pose
+    /// in that endpoint. When the first opens, the object stays in the second: a handover.
+    also_held: Vec<Option<(Side, Pose)>>,
+    /// Warnings about commands it refused or clamped, per cause.
+    warnings: WarnLimiter,
+}
+
+impl SimBaxter {
+    /// Baxter in its neutral posture, grippers open and uncalibrated, at time 0.
+    pub fn new(baxter: Baxter, config: SimConfig) -> Self {
+        let arm = |side| {
+            let q = *Baxter::neutral(side).as_vector();
+            SimArm {
+                joints: q,
+                target: q,
+                velocities: Joints::zeros(),
+                last_command_secs: 0.0,
+                gripper: SimGripper::default(),
+            }
+        };
+        let scene = config.scene.initial_state();
+        let n = scene.objects.len();
+        Self {
+            baxter,
+            arms: [arm(Side::Left), arm(Side::Right)],
+            head_pan: 0.0,
+            head_target: 0.0,
+            head_speed_ratio: 1.0,
+            scene,
+            fall_speed: vec![0.0; n],
+            held_in_endpoint: vec![None; n],
+            also_held: vec![None; n],
+            warnings: WarnLimiter::default(),
+            config,
+            time_secs: 0.0,
+        }
+    }
+
+    /// The robot description it simulates.
+    pub fn baxter(&self) -> &Baxter {
+        &self.baxter
+    }
+
+    /// Simulated time, seconds since start.
+    pub fn time_secs(&self) -> f64 {
+        self.time_secs
+    }
+
+    /// Calibrates one gripper (at once in the simulator); it opens.
+    pub fn calibrate_gripper(&mut self, side: Side) {
+        self.arms[side as usize].gripper.calibrate();
+    }
+
+    /// Advances the simulation by `dt` seconds.
+    pub fn step(&mut self, dt: f64) {
+        if !(dt.is_finite() && dt > 0.0) {
+            return;
+        }
+        self.time_secs += dt;
+        for side in Side::BOTH {
+            let limits = *self.baxter.arm(side).velocity_limits();
+            let arm = &mut self.arms[side as usize];
+            // Baxter holds an arm that has had no command for 0.2 s.
+            if self.time_secs - arm.last_command_secs > self.config.command_timeout_secs {
+                arm.target = arm.joints;
+            }
+            let next = servo_step(&arm.joints, &arm.target, &limits, &self.config.arm, dt);
+            arm.velocities = (next - arm.joints) / dt;
+            arm.joints = next;
+            arm.gripper.step(dt);
+        }
+        let head = ServoConfig {
+            speed_ratio: self.head_speed_ratio,
+            ..self.config.head
+        };
+        self.head_pan = servo_step(
+            &Vector1::new(self.head_pan),
+            &Vector1::new(self.head_target),
+            &Vector1::new(self.config.head_max_velocity),
+            &head,
+            dt,
+        )[0];
+        self.step_grasps();
+        self.step_objects(dt);
+    }
+
+    /// Where `side`'s endpoint is now, base frame.
+    fn endpoint(&self, side: Side) -> Pose {
+        self.baxter
+            .arm(side)
+            .forward(&self.arms[side as usize].joints)
+    }
+
+    /// The robot's state now.
+    pub fn state(&self) -> RobotState {
+        let arm = |side: Side| {
+            let a = &self.arms[side as usize];
+            ArmState {
+                joints: JointPositions::from_vector(a.joints),
+                velocities: JointVelocities::from_vector(a.velocities),
+                endpoint_in_base: self.endpoint(side),
+                gripper: a.gripper.state(),
+            }
+        };
+        RobotState {
+            stamp_secs: self.time_secs,
+            left: arm(Side::Left),
+            right: arm(Side::Right),
+            head: HeadState {
+                pan: self.head_pan,
+                is_turning: (self.head_target - self.head_pan).abs() > 1e-3,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_rig::{run, sim};
+    use super::*;
+    use crate::{ArmCommand, JointCommand, RobotCommand};
+
+    #[test]
+    fn arm_lags_like_baxter_and_holds_without_commands() {
+        let mut sim = sim();
+        let mut target = Baxter::neutral(Side::Left).to_array();
+        target[5] += 0.05;
+        let cmd = RobotCommand {
+            left: ArmCommand {
+                joints: JointCommand::Position(JointPositions::from_array(target)),
+                gripper: None,
+            },
+            ..RobotCommand::HOLD
+        };
+        run(&mut sim, &cmd, 0.3);
+        let part = (sim.state().left.joints.to_array()[5] - 1.26) / 0.05;
+        assert!(part > 0.6 && part < 0.9, "{part} of the step after 0.3 s");
+        run(&mut sim, &cmd, 0.5);
+        let part = (sim.state().left.joints.to_array()[5] - 1.26) / 0.05;
+        assert!(part > 0.95, "{part} after 0.8 s");
+        // The head reaches a small pan step in about 0.25 s.
+        let look = RobotCommand {
+            head: Some(crate::HeadCommand {
+                pan: 0.1,
+                speed_ratio: 1.0,
+            }),
+            ..cmd
+        };
+        run(&mut sim, &look, 0.2);
+        assert!(sim.state().head.pan < 0.095 && sim.state().head.is_turning);
+        run(&mut sim, &look, 0.06);
+        assert!(sim.state().head.pan >= 0.095, "{}", sim.state().head.pan);
+        // One command toward a far target, then silence: the arm stops after 0.2 s.
+        target[0] = 1.0;
+        let far = RobotCommand {
+            left: ArmCommand {
+                joints: JointCommand::Position(JointPositions::from_array(target)),
+                gripper: None,
+            },
+            ..RobotCommand::HOLD
+        };
+        sim.apply(&far).unwrap();
+        for _ in 0..50 {
+            sim.step(0.01);
+        }
+        let s0 = sim.state().left.joints.to_array()[0];
+        // 0.2 s at 0.3 × 1.5 rad/s at most.
+        assert!(s0 > 0.0 && s0 <= 0.2 * 0.45 + 1e-9, "{s0}");
+    }
+}
