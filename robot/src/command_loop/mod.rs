@@ -9,162 +9,22 @@
 //! at the first [`Discontinuity`] and drives nothing until [`CommandLoop::resume`]: a goal planned
 //! from the robot's old state is not applied to a robot that restarted or jumped.
 
+mod config;
+mod goal;
+mod report;
+
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
+
+pub use config::CommandLoopConfig;
+pub use goal::{ArmGoal, Goal};
+pub use report::{CycleReport, CycleTiming, Reach};
 
 use crate::{
-    ArmCommand, ArmIk, Baxter, ContinuityMonitor, Discontinuity, GripperCommand, HeadCommand,
-    IkConfig, IkError, IkTarget, JointCommand, JointPositions, LinkError, RobotCommand, RobotLink,
-    RobotState, SafetyConfig, SafetyFilter, SafetyReport, Side, StateReceiver, Workspace,
+    ArmCommand, ArmIk, Baxter, ContinuityMonitor, Discontinuity, IkError, JointCommand,
+    JointPositions, LinkError, RobotCommand, RobotLink, RobotState, SafetyFilter, SafetyReport,
+    Side, StateReceiver,
 };
-
-/// What one arm should do.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ArmGoal {
-    /// Stay where it is (no streaming).
-    Hold,
-    /// Put the endpoint on this target (solved by IK, warm from the last solution).
-    Endpoint(IkTarget),
-    /// Go to these joint positions (already solved, e.g. by the robot's IK service).
-    Joints(JointPositions),
-}
-
-/// What a command source wants this cycle.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Goal {
-    /// When the source produced it, seconds on the loop's clock. A goal older than
-    /// [`CommandLoopConfig::goal_timeout`] is not followed: the watchdog holds the arms.
-    pub stamp_secs: f64,
-    /// Per arm, left then right.
-    pub arms: [ArmGoal; 2],
-    /// Gripper moves, per arm (`None` leaves the gripper as it is).
-    pub grippers: [Option<GripperCommand>; 2],
-    /// A head move.
-    pub head: Option<HeadCommand>,
-}
-
-impl Goal {
-    /// Hold both arms, leave grippers and head.
-    pub fn hold(stamp_secs: f64) -> Self {
-        Self {
-            stamp_secs,
-            arms: [ArmGoal::Hold; 2],
-            grippers: [None; 2],
-            head: None,
-        }
-    }
-
-    /// One arm's goal, mutable.
-    pub fn arm_mut(&mut self, side: Side) -> &mut ArmGoal {
-        &mut self.arms[side as usize]
-    }
-}
-
-/// Settings of [`CommandLoop`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CommandLoopConfig {
-    /// Cycles per second: the safety filter's per-cycle motion follows from it. Default 100
-    /// (teleoperation; Baxter's command rate). Reproduction runs at its own rate, 10 Hz by
-    /// default, and moves as far per cycle as that rate allows.
-    pub rate_hz: f64,
-    /// IK for [`ArmGoal::Endpoint`]. Default [`IkConfig::teleop`].
-    pub ik: IkConfig,
-    /// The box the endpoints stay in. Default [`Workspace::default`].
-    pub workspace: Workspace,
-    /// A goal older than this holds the arms. Default: three cycles, at least 100 ms.
-    pub goal_timeout: Duration,
-    /// The closest posture IK found counts as reaching its target within this distance
-    /// (metres) and angle (radians). Default 1 cm and 0.1 rad: a hand that far off its target
-    /// still follows it, farther the arm holds.
-    pub reach_tolerance: (f64, f64),
-}
-
-impl CommandLoopConfig {
-    /// The defaults for a loop at `rate_hz`.
-    pub fn at_rate(rate_hz: f64) -> Self {
-        let period = 1.0 / rate_hz;
-        Self {
-            rate_hz,
-            ik: IkConfig::teleop(),
-            workspace: Workspace::default(),
-            goal_timeout: Duration::try_from_secs_f64(3.0 * period)
-                .unwrap_or(Duration::ZERO)
-                .max(Duration::from_millis(100)),
-            reach_tolerance: (0.01, 0.1),
-        }
-    }
-
-    fn safety(&self) -> SafetyConfig {
-        let period = 1.0 / self.rate_hz;
-        SafetyConfig {
-            workspace: self.workspace,
-            // A late cycle may catch up half a cycle, never more.
-            max_cycle_secs: 1.5 * period,
-            watchdog_timeout_secs: self.goal_timeout.as_secs_f64(),
-            ..SafetyConfig::default()
-        }
-    }
-}
-
-impl Default for CommandLoopConfig {
-    fn default() -> Self {
-        Self::at_rate(100.0)
-    }
-}
-
-/// How one arm's goal went this cycle.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub enum Reach {
-    /// No endpoint target (holding, or joints given).
-    #[default]
-    NoTarget,
-    /// Solved; the endpoint target is this far (metres, radians) from the commanded posture.
-    Reached {
-        /// Distance, metres.
-        position_error_m: f64,
-        /// Angle, radians.
-        orientation_error_rad: f64,
-    },
-    /// Out of reach: the arm holds at its last reachable posture. How far the closest posture
-    /// IK found is from the target.
-    Unreachable {
-        /// Distance, metres.
-        position_error_m: f64,
-        /// Angle, radians.
-        orientation_error_rad: f64,
-    },
-    /// The target was not a finite number: the arm holds.
-    NonFinite,
-}
-
-/// Where one cycle's time went, seconds.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct CycleTiming {
-    /// Inverse kinematics, both arms.
-    pub ik_secs: f64,
-    /// The safety filter and sending to the link.
-    pub command_secs: f64,
-}
-
-/// What one cycle did.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CycleReport {
-    /// The command sent, after the safety filter; `None` when there was no robot state yet.
-    pub sent: Option<RobotCommand>,
-    /// Per arm, left then right.
-    pub reach: [Reach; 2],
-    /// What the safety filter changed.
-    pub safety: SafetyReport,
-    /// The goal was stale (its source stalled) and the arms hold.
-    pub stale_goal: bool,
-    /// The link refused or could not deliver.
-    pub link_error: Option<LinkError>,
-    /// The robot's continuity broke (this cycle or before, until [`CommandLoop::resume`]): the
-    /// arms hold and the goal was not followed.
-    pub discontinuity: Option<Discontinuity>,
-    /// Where the time went.
-    pub timing: CycleTiming,
-}
 
 /// Every state the robot sends, checked for a discontinuity.
 struct ContinuityWatch {
@@ -408,9 +268,12 @@ impl CommandLoop {
 
 #[cfg(test)]
 mod tests {
+    use std::time::Duration;
+
     use super::*;
     use crate::{
-        ContinuityLimits, Pose, SimBaxter, SimConfig, SimLink, StateStream, gripper_pointing_down,
+        ContinuityLimits, IkConfig, IkTarget, Pose, SimBaxter, SimConfig, SimLink, StateStream,
+        gripper_pointing_down,
     };
     use nalgebra::Point3;
 
