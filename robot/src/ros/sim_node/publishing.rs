@@ -1,0 +1,326 @@
+//! The node's publishing side: every state the simulator steps through at 100 Hz, stamped with
+//! its simulated moment; the cameras' images; and at 10 Hz the enable state and the detections
+//! as `find_object_2d` reports them.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use parking_lot::Mutex;
+use roslibrust::RosMessageType;
+use roslibrust::codegen::integral_types::Time;
+use roslibrust::ros1::Publisher;
+
+use super::inbox::Inbox;
+use super::{SIM_GRIPPER_ID, SimNodeConfig};
+use crate::ros::camera;
+use crate::ros::convert;
+use crate::ros::msg::{baxter_core_msgs, find_object_2d, geometry_msgs, sensor_msgs, tf2_msgs};
+use crate::ros::names;
+use crate::ros::objects;
+use crate::ros::session::RosNode;
+use crate::warn_limit::WarnLimiter;
+use crate::{
+    Baxter, CameraSource, LinkError, ObjectDetector, RobotLink, RobotState, SceneSetup, Side,
+    SimLink, StateStream,
+};
+
+pub(super) async fn advertise<T: RosMessageType>(
+    node: &RosNode,
+    topic: &str,
+    latching: bool,
+) -> Result<Publisher<T>, String> {
+    node.advertise::<T>(topic, 10, latching).await
+}
+
+/// States the state loop can fall behind the simulator by: 1 s at 100 Hz. A publisher's queue
+/// holds as many, so that catching up loses nothing on the way to each subscriber.
+const STATE_BACKLOG: usize = 100;
+
+async fn advertise_state<T: RosMessageType>(
+    node: &RosNode,
+    topic: &str,
+) -> Result<Publisher<T>, String> {
+    node.advertise::<T>(topic, STATE_BACKLOG, false).await
+}
+
+async fn publish<T: RosMessageType>(publisher: &Publisher<T>, message: &T) -> Result<(), String> {
+    publisher
+        .publish(message)
+        .await
+        .map_err(|e| format!("publishing: {e}"))
+}
+
+pub(super) struct StatePublishers {
+    joint_states: Publisher<sensor_msgs::JointState>,
+    endpoints: [Publisher<baxter_core_msgs::EndpointState>; 2],
+    grippers: [Publisher<baxter_core_msgs::EndEffectorState>; 2],
+    head: Publisher<baxter_core_msgs::HeadState>,
+}
+
+impl StatePublishers {
+    pub(super) async fn advertise(node: &RosNode) -> Result<Self, String> {
+        Ok(Self {
+            joint_states: advertise_state(node, names::JOINT_STATES).await?,
+            endpoints: [
+                advertise_state(node, &names::endpoint_state(Side::Left)).await?,
+                advertise_state(node, &names::endpoint_state(Side::Right)).await?,
+            ],
+            grippers: [
+                advertise_state(node, &names::gripper_state(Side::Left)).await?,
+                advertise_state(node, &names::gripper_state(Side::Right)).await?,
+            ],
+            head: advertise_state(node, names::HEAD_STATE).await?,
+        })
+    }
+
+    /// Publishes `state`, stamped `stamp`; `seq` numbers the joint states (as roscpp and rospy
+    /// number every message of a publisher).
+    async fn publish(
+        &self,
+        baxter: &Baxter,
+        state: &RobotState,
+        stamp: Time,
+        seq: u32,
+    ) -> Result<(), String> {
+        let mut joint_states = convert::joint_state_msg(state);
+        joint_states.header.seq = seq;
+        joint_states.header.stamp = stamp.clone();
+        publish(&self.joint_states, &joint_states).await?;
+        for side in Side::BOTH {
+            let arm = state.arm(side);
+            let mut endpoint = endpoint_msg(baxter, side, state);
+            endpoint.header.stamp = stamp.clone();
+            publish(&self.endpoints[side as usize], &endpoint).await?;
+            let mut gripper = convert::gripper_state_msg(SIM_GRIPPER_ID, &arm.gripper);
+            gripper.timestamp = stamp.clone();
+            publish(&self.grippers[side as usize], &gripper).await?;
+        }
+        publish(&self.head, &convert::head_state_msg(&state.head)).await
+    }
+}
+
+/// The endpoint pose and its twist (Jacobian times joint velocities), base frame.
+fn endpoint_msg(
+    baxter: &Baxter,
+    side: Side,
+    state: &RobotState,
+) -> baxter_core_msgs::EndpointState {
+    let arm = state.arm(side);
+    let (_, jacobian) = baxter
+        .arm(side)
+        .forward_with_jacobian(arm.joints.as_vector());
+    let twist = jacobian * arm.velocities.as_vector();
+    let vector = |i: usize| geometry_msgs::Vector3 {
+        x: twist[i],
+        y: twist[i + 1],
+        z: twist[i + 2],
+    };
+    baxter_core_msgs::EndpointState {
+        header: convert::header("base"),
+        pose: convert::pose_to_msg(&arm.endpoint_in_base),
+        twist: geometry_msgs::Twist {
+            linear: vector(0),
+            angular: vector(3),
+        },
+        wrench: geometry_msgs::Wrench::default(),
+    }
+}
+
+/// The simulator's time on the wall clock, for stamps: a state is stamped with the moment it
+/// simulates, as Baxter stamps its joint states with its control loop's time, not with when a
+/// publisher got round to them (which, on a loaded machine, jitters by tens of milliseconds).
+#[derive(Debug, Default)]
+struct SimWallClock {
+    /// Wall time minus simulator time, seconds.
+    offset: Option<f64>,
+}
+
+/// The simulator falls this far behind the wall clock only when its stepping skipped time
+/// after a long stall: the stamps then follow the wall clock again, with the pause in them.
+const RESYNC_SECS: f64 = 0.5;
+
+impl SimWallClock {
+    fn stamp(&mut self, sim_secs: f64) -> Time {
+        let now = convert::secs(&convert::ros_now());
+        let offset = match self.offset {
+            Some(offset) if now - (offset + sim_secs) <= RESYNC_SECS => offset,
+            previous => {
+                if previous.is_some() {
+                    tracing::warn!(
+                        "the simulator fell more than {RESYNC_SECS} s behind the wall clock; \
+                         its stamps follow the wall clock again"
+                    );
+                }
+                now - sim_secs
+            }
+        };
+        self.offset = Some(offset);
+        convert::ros_time(offset + sim_secs)
+    }
+}
+
+/// 100 Hz: apply what arrived, publish every state the simulator stepped through since the last
+/// tick (none twice, none skipped), each stamped with its simulated moment.
+pub(super) async fn state_loop(
+    link: SimLink,
+    publishers: StatePublishers,
+    inbox: Arc<Mutex<Inbox>>,
+    config: SimNodeConfig,
+) -> String {
+    let baxter = link.with_sim(|sim| sim.baxter().clone());
+    let states = link.stream_states(STATE_BACKLOG);
+    let mut clock = SimWallClock::default();
+    let mut interval = tokio::time::interval(config.state_period);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut seq: u32 = 0;
+    let mut warnings = WarnLimiter::default();
+    loop {
+        interval.tick().await;
+        let (command, calibrate) = inbox.lock().take_command(config.command_timeout);
+        for side in calibrate {
+            if let Err(e) = link.calibrate_gripper(side) {
+                warnings.warn("calibrate", || format!("calibrate: {e}"));
+            }
+        }
+        match link.send(&command) {
+            Ok(()) => {}
+            Err(e @ LinkError::GripperNotCalibrated { .. }) => {
+                // Baxter refuses a `go` before calibration as well.
+                warnings.warn("not calibrated", || format!("gripper go refused: {e}"));
+            }
+            Err(e) => return format!("the simulator refused a command: {e}"),
+        }
+        while let Some(state) = states.try_recv() {
+            let stamp = clock.stamp(state.stamp_secs);
+            if let Err(e) = publishers.publish(&baxter, &state, stamp, seq).await {
+                return e;
+            }
+            seq = seq.wrapping_add(1);
+        }
+    }
+}
+
+pub(super) struct SlowPublishers {
+    robot_state: Publisher<baxter_core_msgs::AssemblyState>,
+    objects: Publisher<find_object_2d::ObjectsStamped>,
+    tf: Publisher<tf2_msgs::TFMessage>,
+}
+
+impl SlowPublishers {
+    pub(super) async fn advertise(node: &RosNode) -> Result<Self, String> {
+        Ok(Self {
+            robot_state: advertise(node, names::ROBOT_STATE, true).await?,
+            objects: advertise(node, names::OBJECTS_STAMPED, false).await?,
+            tf: advertise(node, names::TF, false).await?,
+        })
+    }
+}
+
+/// Publishes each new image of camera `name` once, checking for one every `period`.
+pub(super) async fn camera_loop(
+    cameras: Arc<dyn CameraSource>,
+    name: String,
+    (images, infos): (
+        Publisher<sensor_msgs::CompressedImage>,
+        Publisher<sensor_msgs::CameraInfo>,
+    ),
+    period: Duration,
+) -> String {
+    let mut interval = tokio::time::interval(period);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut seen = None;
+    loop {
+        interval.tick().await;
+        let Some(frame) = cameras
+            .latest_frame(&name)
+            .filter(|f| Some(f.stamp_secs) != seen)
+        else {
+            continue;
+        };
+        seen = Some(frame.stamp_secs);
+        let Some((compressed, info)) = camera::frame_messages(&frame) else {
+            continue;
+        };
+        if let Err(e) = publish(&images, &compressed).await {
+            return e;
+        }
+        if let Err(e) = publish(&infos, &info).await {
+            return e;
+        }
+    }
+}
+
+/// 10 Hz: the robot's enable state, and the objects the simulator detects as `find_object_2d`
+/// would report them.
+pub(super) async fn slow_loop(
+    link: SimLink,
+    publishers: SlowPublishers,
+    config: SimNodeConfig,
+) -> String {
+    let mut interval = tokio::time::interval(config.slow_period);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    loop {
+        interval.tick().await;
+        let robot_state = baxter_core_msgs::AssemblyState {
+            ready: true,
+            enabled: true,
+            ..Default::default()
+        };
+        let Some(scene) = link.scene() else {
+            continue;
+        };
+        let visible: Vec<_> = link
+            .detected_objects()
+            .into_iter()
+            .filter_map(|d| {
+                let index = usize::try_from(d.id).ok()?.checked_sub(1)?;
+                Some((d.id, scene.objects.get(index)?))
+            })
+            .collect();
+        let sizes: Vec<_> = visible
+            .iter()
+            .map(|(id, o)| (*id, (o.size.x * 1e3) as f32, (o.size.y * 1e3) as f32))
+            .collect();
+        let poses: Vec<_> = visible
+            .iter()
+            .map(|(id, o)| (*id, o.pose_in_base))
+            .collect();
+        let result = async {
+            publish(&publishers.robot_state, &robot_state).await?;
+            publish(
+                &publishers.tf,
+                &objects::objects_tf_msg(&poses, &config.camera),
+            )
+            .await?;
+            publish(
+                &publishers.objects,
+                &objects::objects_msg(&config.camera.frame_id, &sizes),
+            )
+            .await
+        };
+        if let Err(e) = result.await {
+            return e;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn states_are_stamped_with_their_simulated_moment() {
+        let mut clock = SimWallClock::default();
+        let first = convert::secs(&clock.stamp(5.0));
+        let now = convert::secs(&convert::ros_now());
+        assert!((now - first).abs() < 0.1, "on the wall clock");
+        // 10 ms of simulation apart, whenever they are published.
+        std::thread::sleep(Duration::from_millis(30));
+        let second = convert::secs(&clock.stamp(5.01));
+        assert!((second - first - 0.01).abs() < 1e-6, "{}", second - first);
+        // A simulator that skipped a second: back on the wall clock.
+        let resynced = convert::secs(&clock.stamp(4.0));
+        let now = convert::secs(&convert::ros_now());
+        assert!((now - resynced).abs() < 0.1);
+    }
+}
