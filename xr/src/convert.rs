@@ -1,4 +1,6 @@
-//! Between OpenXR's types and Embody's: poses, fields of view, times.
+//! Between OpenXR's types and Embody's: poses, fields of view, times, the head's yaw.
+
+use std::time::{Duration, Instant};
 
 use embody_robot::Pose;
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
@@ -38,6 +40,55 @@ pub(crate) fn fov_from_xr(fov: &openxr::Fovf) -> embody_render::Fov {
 /// Seconds from `earlier` to `later`, OpenXR times in nanoseconds.
 pub(crate) fn seconds_between(earlier: openxr::Time, later: openxr::Time) -> f64 {
     (later.as_nanos() - earlier.as_nanos()) as f64 * 1e-9
+}
+
+/// Converts OpenXR times to the process's monotonic seconds.
+pub(crate) struct XrClock {
+    origin: Instant,
+    convert: bool,
+}
+
+impl XrClock {
+    /// Seconds from `origin`; `convert` when the runtime has `XR_KHR_convert_timespec_time`.
+    pub(crate) fn new(origin: Instant, convert: bool) -> Self {
+        Self { origin, convert }
+    }
+
+    /// Seconds from now to `time`, when the runtime can say what time it is.
+    pub(crate) fn secs_until(
+        &self,
+        instance: &openxr::Instance,
+        time: openxr::Time,
+    ) -> Option<f64> {
+        if !self.convert {
+            return None;
+        }
+        instance.now().ok().map(|now| seconds_between(now, time))
+    }
+
+    /// Seconds from the origin to `time`; without `XR_KHR_convert_timespec_time`, now plus one
+    /// display period (when a predicted frame is shown).
+    pub(crate) fn secs(
+        &self,
+        instance: &openxr::Instance,
+        time: openxr::Time,
+        period: Duration,
+    ) -> f64 {
+        let now = self.origin.elapsed().as_secs_f64();
+        now + self
+            .secs_until(instance, time)
+            .unwrap_or(period.as_secs_f64())
+    }
+}
+
+/// `angle` wrapped into (-π, π].
+pub(crate) fn wrap_angle(angle: f64) -> f64 {
+    let wrapped = angle.rem_euclid(std::f64::consts::TAU);
+    if wrapped > std::f64::consts::PI {
+        wrapped - std::f64::consts::TAU
+    } else {
+        wrapped
+    }
 }
 
 #[cfg(test)]

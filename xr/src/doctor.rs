@@ -4,8 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use crate::frame::{FrameInputs, Step};
 use crate::lifecycle::SessionState;
-use crate::session::{FrameInputs, SessionConfig, Step, XrSession};
+use crate::session::{SessionConfig, XrSession};
 
 /// What to probe.
 #[derive(Clone, Debug)]

@@ -10,11 +10,12 @@ use parking_lot::Mutex;
 
 use crate::camera::CameraFeed;
 use crate::error::XrError;
+use crate::frame::{FrameInputs, SessionEnd, Step};
 use crate::hud::HudStatus;
 use crate::input::HapticPulse;
 use crate::lifecycle::SessionState;
 use crate::runtime::RuntimeInfo;
-use crate::session::{FrameInputs, SessionConfig, SessionEnd, Step, XrSession};
+use crate::session::{SessionConfig, XrSession};
 
 const THREAD_NAME: &str = "embody-xr";
 

@@ -63,6 +63,7 @@ mod camera;
 mod convert;
 pub mod doctor;
 mod error;
+mod frame;
 mod headset;
 mod hud;
 mod input;
@@ -75,11 +76,10 @@ mod vulkan;
 
 pub use camera::CameraFeed;
 pub use error::XrError;
+pub use frame::{FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
 pub use headset::{HeadsetConfig, HeadsetStatus, XrHeadset};
 pub use hud::HudStatus;
 pub use input::HapticPulse;
 pub use lifecycle::SessionState;
 pub use runtime::RuntimeInfo;
-pub use session::{
-    FrameInputs, FrameReport, FrameTimings, SessionConfig, SessionEnd, Step, XrSession,
-};
+pub use session::{SessionConfig, XrSession};

@@ -7,11 +7,11 @@ use embody_render::{CameraPlaneRenderer, Eye, EyeView};
 use embody_robot::{OperatorFrame, Side, head_yaw};
 use image::RgbaImage;
 
-use crate::camera::CameraFeed;
-use crate::convert::{fov_from_xr, pose_from_xr, seconds_between};
+use crate::convert::{XrClock, fov_from_xr, pose_from_xr, wrap_angle};
 use crate::error::{XrError, runtime};
-use crate::hud::{HudRenderer, HudStatus, hud_rects};
-use crate::input::{Controls, HapticPulse};
+use crate::frame::{FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
+use crate::hud::{HudRenderer, hud_rects};
+use crate::input::Controls;
 use crate::lifecycle::{Lifecycle, LifecycleStep, SessionState};
 use crate::runtime::{RuntimeInfo, XrRuntime, load_entry};
 use crate::swapchain::{EyeSwapchain, choose_format};
@@ -38,111 +38,6 @@ impl Default for SessionConfig {
             clock_origin: Instant::now(),
             hud_visible: true,
         }
-    }
-}
-
-/// What one frame shows and does, filled from the app's latest values.
-#[derive(Clone, Debug, Default)]
-pub struct FrameInputs {
-    /// The camera feed; `None` draws black.
-    pub camera: Option<CameraFeed>,
-    /// The head-up status.
-    pub hud: HudStatus,
-    /// The head yaw that maps to head pan 0 (the teleop mapping's calibration), radians.
-    pub head_yaw_zero_rad: f64,
-    /// Vibrations to start this frame, left and right (only while FOCUSED).
-    pub haptics: [Option<HapticPulse>; 2],
-    /// Read both eyes' swapchain images back after drawing (tests; slow).
-    pub capture: bool,
-}
-
-/// What a frame did.
-#[derive(Clone, Debug)]
-pub struct FrameReport {
-    /// Head and hands at the predicted display time (only while FOCUSED and the head is tracked).
-    pub operator: Option<OperatorFrame>,
-    /// The head's yaw this frame from the pan zero, radians, positive to the left: what the
-    /// camera plane was placed against (`None` when the head was not tracked).
-    pub head_yaw_rad: Option<f64>,
-    /// Both controllers' poses were located this frame.
-    pub controllers_located: bool,
-    /// The runtime asked for the frame to be drawn, and a projection layer was submitted.
-    pub rendered: bool,
-    /// Where the frame's time outside `xrWaitFrame` went.
-    pub timings: FrameTimings,
-    /// The predicted display period.
-    pub display_period: Duration,
-    /// How far ahead of the moment the views were located the runtime predicted them (the
-    /// predicted display time minus then); `None` without `XR_KHR_convert_timespec_time`.
-    pub prediction_horizon: Option<Duration>,
-    /// Both eyes' images as drawn, when asked for.
-    pub captured: Option<[RgbaImage; 2]>,
-}
-
-/// Time spent in one frame outside `xrWaitFrame`, by part.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct FrameTimings {
-    /// `xrBeginFrame`, locating the views and the head, syncing and reading the controllers.
-    pub locate_and_input: Duration,
-    /// Acquiring and waiting for the swapchain images: waiting for the compositor.
-    pub image_wait: Duration,
-    /// Uploading a new camera frame, recording and submitting both eyes' draws, releasing.
-    pub draw: Duration,
-    /// `xrEndFrame` with the projection layer.
-    pub end_frame: Duration,
-}
-
-impl FrameTimings {
-    /// All of it: the frame's time outside `xrWaitFrame`.
-    pub fn total(&self) -> Duration {
-        self.locate_and_input + self.image_wait + self.draw + self.end_frame
-    }
-}
-
-/// Why a session ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SessionEnd {
-    /// The runtime (or the app, through [`XrSession::request_exit`]) asked the app to leave XR.
-    Exiting,
-    /// The session is being lost (LOSS_PENDING): tear down and retry later.
-    LossPending,
-    /// The instance is being lost: tear down and retry later.
-    InstanceLossPending,
-}
-
-/// The result of one [`XrSession::step`].
-#[derive(Clone, Debug)]
-pub enum Step {
-    /// The session is not running (IDLE, or between end and exit): no frame was waited.
-    NotRunning,
-    /// A frame ran (boxed: a report is large next to the other variants).
-    Frame(Box<FrameReport>),
-    /// The session ended; drop it.
-    Ended(SessionEnd),
-}
-
-/// Converts OpenXR times to the process's monotonic seconds.
-struct XrClock {
-    origin: Instant,
-    convert: bool,
-}
-
-impl XrClock {
-    /// Seconds from now to `time`, when the runtime can say what time it is.
-    fn secs_until(&self, instance: &openxr::Instance, time: openxr::Time) -> Option<f64> {
-        if !self.convert {
-            return None;
-        }
-        instance.now().ok().map(|now| seconds_between(now, time))
-    }
-
-    /// Seconds from the origin to `time`; without `XR_KHR_convert_timespec_time`, now plus one
-    /// display period (when a predicted frame is shown).
-    fn secs(&self, instance: &openxr::Instance, time: openxr::Time, period: Duration) -> f64 {
-        let now = self.origin.elapsed().as_secs_f64();
-        now + self
-            .secs_until(instance, time)
-            .unwrap_or(period.as_secs_f64())
     }
 }
 
@@ -267,10 +162,7 @@ impl XrSession {
             lifecycle: Lifecycle::default(),
             events: openxr::EventDataBuffer::new(),
             uploaded_stamps: [None, None],
-            clock: XrClock {
-                origin: config.clock_origin,
-                convert,
-            },
+            clock: XrClock::new(config.clock_origin, convert),
             hud_visible: config.hud_visible,
             hud_toggle_held: false,
             frames: 0,
@@ -596,15 +488,5 @@ impl Drop for XrSession {
         }) {
             tracing::warn!("waiting for the GPU before closing the session: {e}");
         }
-    }
-}
-
-/// `angle` wrapped into (-π, π].
-fn wrap_angle(angle: f64) -> f64 {
-    let wrapped = angle.rem_euclid(std::f64::consts::TAU);
-    if wrapped > std::f64::consts::PI {
-        wrapped - std::f64::consts::TAU
-    } else {
-        wrapped
     }
 }
