@@ -93,6 +93,6 @@ pub use teleop::{
     ArmTarget, ArmTeleopStatus, BothHands, ButtonEdges, Buttons, GrabAndPlace, Hand, Handover,
     MappingMode, OperatorAction, OperatorFrame, ScriptedOperator, Stack, StackObject, TeleopConfig,
     TeleopMapping, TeleopOutput, TeleopTargets, Teleoperator, TremorComponent, base_from_stage,
-    gripper_in_hand, head_yaw,
+    gripper_in_hand, head_yaw, wrap_angle,
 };
 pub use warn_limit::{WARN_INTERVAL, WarnLimiter};

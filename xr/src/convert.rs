@@ -1,4 +1,4 @@
-//! Between OpenXR's types and Embody's: poses, fields of view, times, the head's yaw.
+//! Between OpenXR's types and Embody's: poses, fields of view, times.
 
 use std::time::{Duration, Instant};
 
@@ -78,16 +78,6 @@ impl XrClock {
         now + self
             .secs_until(instance, time)
             .unwrap_or(period.as_secs_f64())
-    }
-}
-
-/// `angle` wrapped into (-π, π].
-pub(crate) fn wrap_angle(angle: f64) -> f64 {
-    let wrapped = angle.rem_euclid(std::f64::consts::TAU);
-    if wrapped > std::f64::consts::PI {
-        wrapped - std::f64::consts::TAU
-    } else {
-        wrapped
     }
 }
 

@@ -4,10 +4,10 @@
 use std::time::{Duration, Instant};
 
 use embody_render::{CameraPlaneRenderer, Eye, EyeView};
-use embody_robot::{OperatorFrame, Side, head_yaw};
+use embody_robot::{OperatorFrame, Side, head_yaw, wrap_angle};
 use image::RgbaImage;
 
-use crate::convert::{XrClock, fov_from_xr, pose_from_xr, wrap_angle};
+use crate::convert::{XrClock, fov_from_xr, pose_from_xr};
 use crate::error::{XrError, runtime};
 use crate::frame::{FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
 use crate::hud::{HudRenderer, hud_rects};

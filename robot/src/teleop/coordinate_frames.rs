@@ -41,7 +41,7 @@ pub fn head_yaw(head_in_stage: &Pose) -> f64 {
 }
 
 /// `angle` wrapped into (-π, π].
-pub(crate) fn wrap_angle(angle: f64) -> f64 {
+pub fn wrap_angle(angle: f64) -> f64 {
     let wrapped = angle.rem_euclid(std::f64::consts::TAU);
     if wrapped > std::f64::consts::PI {
         wrapped - std::f64::consts::TAU

@@ -12,7 +12,7 @@ mod stack;
 mod teleoperator;
 
 pub use buttons::{ButtonEdges, Buttons};
-pub use coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw};
+pub use coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw, wrap_angle};
 pub use handover::{BothHands, Handover};
 pub use mapping::{ArmTarget, MappingMode, TeleopConfig, TeleopMapping, TeleopTargets};
 pub use operator::{Hand, OperatorFrame};
