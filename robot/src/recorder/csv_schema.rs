@@ -4,7 +4,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use super::RecorderConfig;
+use super::config::RecorderConfig;
 use crate::{RobotState, Side, gripper_pointing_down};
 
 /// The CSV columns after `time`: the thesis's ten, then what else Baxter reports.
@@ -98,8 +98,9 @@ pub(crate) fn csv_row(time: f64, values: &[f64]) -> String {
 mod tests {
     use nalgebra::Point3;
 
+    use super::super::config::RecordedFrame;
     use super::super::fixtures::states;
-    use super::super::{RecordedFrame, Recorder};
+    use super::super::handle::Recorder;
     use super::*;
     use crate::Baxter;
 

@@ -6,9 +6,10 @@ use std::sync::mpsc::{SyncSender, TrySendError};
 use std::thread::JoinHandle;
 use std::time::Instant;
 
+use super::config::RecorderConfig;
 use super::entry::{Item, SessionEntry};
+use super::recording::{RecordError, Recording};
 use super::writer::Writer;
-use super::{RecordError, RecorderConfig, Recording};
 use crate::RobotState;
 
 /// Queue length between the caller and the writing thread (10 s at 100 Hz).

@@ -3,7 +3,8 @@
 
 use std::collections::BTreeMap;
 
-use super::{Gap, RecorderConfig};
+use super::config::RecorderConfig;
+use super::recording::Gap;
 
 /// The name of the MCAP metadata record with the CSV's settings.
 pub(crate) const CSV_METADATA: &str = "csv";

@@ -2,8 +2,9 @@
 //! between the two states around each row (the grippers, which are open or closed, from the
 //! earlier one); a pause longer than the longest gap is a [`Gap`] with no rows inside it.
 
+use super::config::RecorderConfig;
 use super::csv_schema::discrete_columns;
-use super::{Gap, RecorderConfig};
+use super::recording::Gap;
 
 /// Turns states at the robot's stamps into rows every `period` from the first stamp.
 pub(crate) struct Resampler {
@@ -89,7 +90,7 @@ impl Resampler {
 mod tests {
     use nalgebra::Point3;
 
-    use super::super::Recorder;
+    use super::super::handle::Recorder;
     use super::*;
     use crate::{Baxter, JointPositions, RobotState, Side};
 

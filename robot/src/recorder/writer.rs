@@ -13,11 +13,12 @@ use roslibrust::RosMessageType;
 use serde_json::json;
 
 use super::channels::{Channels, McapWriter};
+use super::config::RecorderConfig;
 use super::csv_schema::{csv_header, csv_row, csv_values};
 use super::entry::{Item, SessionEntry};
 use super::metadata::{CSV_METADATA, csv_metadata, gap_metadata, summary_metadata};
+use super::recording::{RecordError, Recording};
 use super::resampler::Resampler;
-use super::{RecordError, RecorderConfig, Recording};
 use crate::recording_json::{command_to_json, operator_to_json};
 use crate::ros::msg::baxter_core_msgs;
 use crate::ros::{camera, convert};
@@ -284,7 +285,7 @@ mod tests {
     use nalgebra::Point3;
 
     use super::super::fixtures::{read_joint_states, states};
-    use super::super::{Recorder, SessionEntry};
+    use super::super::handle::Recorder;
     use super::*;
     use crate::RobotCommand;
     use crate::ros::msg::sensor_msgs;

@@ -10,8 +10,8 @@ use roslibrust::RosMessageType;
 use roslibrust::codegen::integral_types::Time;
 use roslibrust::ros1::Publisher;
 
+use super::config::{SIM_GRIPPER_ID, SimNodeConfig};
 use super::inbox::Inbox;
-use super::{SIM_GRIPPER_ID, SimNodeConfig};
 use crate::ros::camera;
 use crate::ros::convert;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, geometry_msgs, sensor_msgs, tf2_msgs};
