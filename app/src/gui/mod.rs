@@ -405,7 +405,7 @@ impl Workstation {
     /// Takes what finished since the last frame and feeds the desktop operator to the session.
     fn logic(&mut self, ui: &egui::Ui) {
         self.status = self.session.status();
-        self.world = self.session.robot().link().scene();
+        self.world = self.session.robot().scene();
         self.demos.logic();
         self.learning.logic(&self.session);
         self.reproduce.logic(&self.status);

@@ -118,7 +118,6 @@ pub(super) fn detected_objects(ctx: &Ctx) -> Result<Vec<Point3<f64>>, SessionErr
 /// The box's position as the robot knows it (the simulator's container).
 pub(super) fn known_box(ctx: &Ctx) -> Option<Point3<f64>> {
     ctx.robot
-        .link()
         .scene()
         .map(|scene| scene.container.bottom_center_in_base)
 }

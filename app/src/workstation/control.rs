@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Receiver;
 use std::time::Duration;
 
+use embody_robot::WarnLimiter;
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, IkTarget, MappingMode, RateMeter, SessionEntry,
     TeleopConfig, Teleoperator, head_yaw,
@@ -19,7 +20,6 @@ use super::reproduction::{
     self, ClearTableRequest, ClearTableResult, Ending, ReproduceRequest, ReproductionResult,
 };
 use super::status::{Activity, TeleopStatus};
-use super::warn_once::WarnOnce;
 use crate::pacer::Pacer;
 
 /// What the control thread is asked to do, with where its result goes.
@@ -93,7 +93,7 @@ fn teleoperate(ctx: &Ctx) {
     let mut teleop = Teleoperator::new(&ctx.baxter, config, loop_config.workspace);
     let mut command_loop = CommandLoop::new(ctx.robot.link().clone(), &ctx.baxter, loop_config);
     let rate = RateMeter::new();
-    let mut warnings = WarnOnce::default();
+    let mut warnings = WarnLimiter::default();
     let mut pacer = Pacer::on_clock(&ctx.clock, TELEOP_PERIOD);
     // A frame from before this teleoperation (a grip held then) must not engage it.
     *ctx.operator.lock() = None;
@@ -121,7 +121,7 @@ fn teleoperate(ctx: &Ctx) {
             ctx.record(SessionEntry::Command(sent));
         }
         if let Some(e) = report.link_error {
-            warnings.warn(format!("{e}; the arms hold"));
+            warnings.warn_message(format!("{e}; the arms hold"));
             ctx.board.set_error(e.into());
         }
         let targets = out.goal.arms.map(|arm| match arm {

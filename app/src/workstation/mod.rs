@@ -28,7 +28,6 @@ mod reproduction;
 mod status;
 mod task_frames;
 mod training;
-mod warn_once;
 mod watch;
 
 use std::path::Path;

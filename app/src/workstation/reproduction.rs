@@ -8,6 +8,7 @@ use embody_lbd::{
     Grip, GripperControl, HandState, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
     placements,
 };
+use embody_robot::WarnLimiter;
 use embody_robot::{
     ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
     Goal, GripperCommand, IkConfig, IkTarget, JointCommand, Pose, Reach, RecordedFrame, RobotState,
@@ -18,7 +19,6 @@ use nalgebra::Point3;
 use super::context::{Ctx, detected_objects, ik_budget, known_box};
 use super::objects_outcome::{GripperWatch, SceneWatch, TaskOutcome};
 use super::status::{Activity, ArmProgress, ReproductionProgress, StepTiming};
-use super::warn_once::WarnOnce;
 use super::{SessionError, arm_side, task_frames};
 use crate::pacer::Pacer;
 
@@ -332,7 +332,6 @@ pub(super) fn reproduce(
     let placements = placements(task);
     let mut watch = ctx
         .robot
-        .link()
         .scene()
         .map(|scene| SceneWatch::new(&scene, task, &origins, &placements));
     let mut grippers: Vec<GripperWatch> = sides
@@ -358,7 +357,7 @@ pub(super) fn reproduce(
     let length = request.model.aligned_length.max(1) as f64;
     let start = ctx.clock_secs();
     let mut pacer = Pacer::on_clock(&ctx.clock, period);
-    let mut warnings = WarnOnce::default();
+    let mut warnings = WarnLimiter::default();
     let mut time_input = policy.time_input();
     let mut timings = Vec::new();
     let mut steps = 0;
@@ -373,7 +372,7 @@ pub(super) fn reproduce(
         pacer.wait();
         let t0 = Instant::now();
         let Some(state) = ctx.robot.link().latest_state() else {
-            warnings.warn("no robot state; waiting".to_owned());
+            warnings.warn_message("no robot state; waiting".to_owned());
             continue;
         };
         let t1 = Instant::now();
@@ -407,7 +406,7 @@ pub(super) fn reproduce(
                     match service.solve_ik_on_robot(side, &pose, &state.arm(side).joints) {
                         Ok(solution) => ArmGoal::Joints(solution.joints),
                         Err(e) => {
-                            warnings.warn(format!(
+                            warnings.warn_message(format!(
                                 "the robot's IK for the {} arm: {e}; the arm holds",
                                 side.name()
                             ));
@@ -441,10 +440,10 @@ pub(super) fn reproduce(
             gripper.observe(&state);
         }
         if let Some(e) = &cycle.link_error {
-            warnings.warn(format!("{e}; the arms hold"));
+            warnings.warn_message(format!("{e}; the arms hold"));
         }
         if let Some(watch) = watch.as_mut()
-            && let Some(scene) = ctx.robot.link().scene()
+            && let Some(scene) = ctx.robot.scene()
         {
             watch.observe(&scene);
         }
@@ -457,7 +456,7 @@ pub(super) fn reproduce(
                 position_error_m, ..
             } = reach
             {
-                warnings.warn(format!(
+                warnings.warn_message(format!(
                     "a {} arm target {:.0} mm out of reach: the arm holds at its last reachable \
                      posture",
                     side.name(),
@@ -510,7 +509,7 @@ pub(super) fn reproduce(
         tracing::warn!("hold: {e}");
     }
     let task = match watch {
-        Some(watch) => watch.finish(ctx.robot.link().scene().as_ref()),
+        Some(watch) => watch.finish(ctx.robot.scene().as_ref()),
         None => GripperWatch::finish(&grippers),
     };
     if let Some(state) = ctx.robot.link().latest_state() {

@@ -224,7 +224,7 @@ impl Stage {
             Some(FrameObject::Object { name, .. }) => Some(name.as_str()),
             _ => None,
         };
-        if let Some(scene) = session.robot().link().scene() {
+        if let Some(scene) = session.robot().scene() {
             return Ok(self.plan.iter().all(|p| placed_in(&scene, p, name)));
         }
         let arranged = arrangement(session)?;
