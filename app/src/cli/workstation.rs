@@ -23,6 +23,10 @@ pub struct WorkstationArgs {
     /// The simulator's world, from a TOML scene file (default: the thesis's task).
     #[arg(long, value_name = "FILE", conflicts_with = "ros")]
     scene: Option<PathBuf>,
+    /// Images per second of each simulated camera, rendered offscreen (0: no cameras; on a
+    /// machine without a GPU they take most of the CPU).
+    #[arg(long, default_value_t = SimChoice::default().camera_fps, conflicts_with = "ros")]
+    camera_fps: f64,
     /// The task recorded and trained (assets/tasks/*.toml): its frames are the panel's point
     /// rows and the recordings' columns [default: the thesis's grab-and-place].
     #[arg(long, value_name = "FILE")]
@@ -74,6 +78,7 @@ fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
                 Some(path) => SceneConfig::from_toml_file(path)?,
                 None => SceneConfig::default(),
             },
+            camera_fps: args.camera_fps,
             ..SimChoice::default()
         }),
     };
