@@ -1,211 +1,30 @@
 //! Reproducing a learned task on the robot through the command loop, with the model's task
 //! frames and arm, and clearing the table object after object with the sub-task protocol.
 
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{
-    Grip, GripperControl, HandState, Model, ReproductionPolicy, ReproductionSettings, TimeScaling,
-    placements,
+    Grip, HandState, ReproductionPolicy, ReproductionSettings, TimeScaling, placements,
 };
 use embody_robot::WarnLimiter;
 use embody_robot::{
-    ArmGoal, CommandLoop, CommandLoopConfig, ContinuityLimits, ContinuityMonitor, Discontinuity,
-    Goal, GripperCommand, IkConfig, IkTarget, JointCommand, Pose, Reach, RecordedFrame, RobotState,
-    SafetyReport, SessionEntry, Side, SubtaskEvent, gripper_pointing_down,
+    ArmGoal, CommandLoop, CommandLoopConfig, ContinuityMonitor, Goal, GripperCommand, IkConfig,
+    IkTarget, JointCommand, Pose, Reach, RobotState, SafetyReport, SessionEntry, Side,
+    SubtaskEvent, gripper_pointing_down,
 };
 use nalgebra::Point3;
 
 use super::context::{Ctx, detected_objects, ik_budget, known_box};
-use super::objects_outcome::{GripperWatch, SceneWatch, TaskOutcome};
+use super::objects_outcome::{GripperWatch, SceneWatch};
 use super::status::{Activity, ArmProgress, ReproductionProgress, StepTiming};
 use super::{SessionError, arm_side, task_frames};
 use crate::pacer::Pacer;
 
-/// Which inverse kinematics turns the hand targets into joints.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum IkChoice {
-    /// Embody's own solver, in this process.
-    #[default]
-    Embody,
-    /// The robot's IK service (Baxter's `IKService`, as the thesis did).
-    Robot,
-}
+mod request;
+mod result;
 
-/// A reproduction to run: the model's task with its arm, its frames given here or found by the
-/// robot.
-#[derive(Clone, Debug)]
-pub struct ReproduceRequest {
-    /// The model.
-    pub model: Arc<Model>,
-    /// Grab-and-place's object (`p_o`); `None` takes the first object the robot detects.
-    pub object: Option<Point3<f64>>,
-    /// Grab-and-place's box (`p_f`); `None` takes the box the robot knows (the simulator's).
-    pub goal: Option<Point3<f64>>,
-    /// Positions of the task's frames by name; a frame not given here (nor as `object` or
-    /// `goal`) is detected (in the detector's order) or taken from what the robot knows, as its
-    /// source says.
-    pub frames: Vec<(String, Point3<f64>)>,
-    /// Policy steps per second. Default 10 (the thesis).
-    pub rate_hz: f64,
-    /// Adaptive time scaling (the time input advances only as fast as the hand converges).
-    /// Default on.
-    pub adaptive: bool,
-    /// Which IK. Default Embody's.
-    pub ik: IkChoice,
-    /// Longest run. Default 120 s.
-    pub timeout: Duration,
-    /// What counts as a discontinuity in the robot's states (it stops the reproduction).
-    /// Default [`ContinuityLimits::default`].
-    pub continuity: ContinuityLimits,
-    /// The time input (a step index of the aligned demonstrations) to start from. Default 0,
-    /// the start; [`Self::resuming`] continues an interrupted reproduction.
-    pub start_at: f64,
-    /// What the gripper's target comes from. Default the hand's relations and the gripper's
-    /// state ([`GripperControl::RelationsAndState`]).
-    pub gripper: GripperControl,
-}
-
-impl ReproduceRequest {
-    /// Defaults for `model`, object and box from the robot.
-    pub fn new(model: Arc<Model>) -> Self {
-        Self {
-            model,
-            object: None,
-            goal: None,
-            frames: Vec::new(),
-            rate_hz: 10.0,
-            adaptive: true,
-            ik: IkChoice::Embody,
-            timeout: Duration::from_secs(120),
-            continuity: ContinuityLimits::default(),
-            start_at: 0.0,
-            gripper: GripperControl::default(),
-        }
-    }
-
-    /// This request, continuing `interrupted` where it stopped: its frames, from the time input
-    /// it had reached. The hand goes from wherever it is now to the demonstrations
-    /// at that point, so ask for it only once the robot is as the reproduction left it (or as
-    /// the operator wants it).
-    pub fn resuming(self, interrupted: &ReproductionResult) -> Self {
-        Self {
-            frames: interrupted
-                .frames
-                .iter()
-                .map(|f| (f.name.clone(), f.position_in_base))
-                .collect(),
-            start_at: interrupted.time_input,
-            ..self
-        }
-    }
-}
-
-/// How a reproduction's sequence ended.
-///
-/// A discontinuity in the robot's states ends it as [`Ending::Interrupted`] with the arm
-/// holding; it continues only when asked, by a new request made with
-/// [`ReproduceRequest::resuming`]. An ending rather than a paused activity: while the operator
-/// looks at the robot (calibrates the gripper, puts the object back, teleoperates) the control
-/// thread is free, and a resume is an ordinary request that can be refused like any other.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Ending {
-    /// The policy reached the end of the demonstrations.
-    Finished,
-    /// Stopped by the operator.
-    Stopped,
-    /// Ran past the timeout.
-    TimedOut,
-    /// The robot's states broke off (it was gone, its joints jumped, its gripper lost its
-    /// calibration): the arm holds.
-    Interrupted(Discontinuity),
-    /// The safety filter held this arm for [`HELD_LIMIT_SECS`]: every posture on its way to the
-    /// IK's put the hand outside the workspace box (the IK found another branch of the arm). It
-    /// would not get there by waiting; the arms hold.
-    HeldOutside(Side),
-}
-
-/// How long the safety filter may hold an arm short of the workspace's edge before the
-/// reproduction ends: a passing clamp lasts a step or two, an arm whose way out leaves the box
-/// stays held.
-pub const HELD_LIMIT_SECS: f64 = 2.0;
-
-impl std::fmt::Display for Ending {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Finished => f.write_str("finished"),
-            Self::Stopped => f.write_str("stopped by the operator"),
-            Self::TimedOut => f.write_str("timed out"),
-            Self::Interrupted(cause) => write!(f, "interrupted: {cause}; the arm holds"),
-            Self::HeldOutside(side) => write!(
-                f,
-                "ended: the {} arm's way to its target leaves the workspace box (held \
-                 {HELD_LIMIT_SECS} s by the safety filter); the arms hold",
-                side.name()
-            ),
-        }
-    }
-}
-
-/// A finished reproduction.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReproductionResult {
-    /// How the sequence ended.
-    pub ending: Ending,
-    /// The task's frames used, in the task's order.
-    pub frames: Vec<RecordedFrame>,
-    /// The frame of the task's first gripper event (grab-and-place's object).
-    pub object: Point3<f64>,
-    /// The frame of its last (grab-and-place's box).
-    pub goal: Point3<f64>,
-    /// Steps run.
-    pub steps: usize,
-    /// Each arm the task uses, in the task's order of arms.
-    pub arms: Vec<ArmPath>,
-    /// What happened to the task.
-    pub task: TaskOutcome,
-    /// The time input reached (a step index of the aligned demonstrations): where
-    /// [`ReproduceRequest::resuming`] continues.
-    pub time_input: f64,
-    /// Per step: where its computation's wall time went.
-    pub timings: Vec<StepTiming>,
-}
-
-/// One arm's path in a reproduction.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ArmPath {
-    /// Which arm.
-    pub side: Side,
-    /// Per step: the hand target and the hand, base frame (for plots).
-    pub trace: Vec<(Point3<f64>, Point3<f64>)>,
-    /// Where the hand ended, base frame.
-    pub hand: Option<Point3<f64>>,
-}
-
-impl ReproductionResult {
-    /// Whether the task succeeded: the sequence finished and every object the task moves ended
-    /// where it goes, grasped once and released once, never dropped ([`TaskOutcome::succeeded`]).
-    pub fn succeeded(&self) -> bool {
-        self.ending == Ending::Finished && self.task.succeeded()
-    }
-
-    /// Any hand's closest approach to `spot` over the steps, metres (infinite with no step).
-    pub fn closest_approach_m(&self, spot: Point3<f64>) -> f64 {
-        self.arms
-            .iter()
-            .flat_map(|arm| &arm.trace)
-            .map(|(_, hand)| (hand - spot).norm())
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    /// Why it did not succeed, for the operator; `None` when it did.
-    pub fn failure(&self) -> Option<String> {
-        if self.ending != Ending::Finished {
-            return Some(format!("the reproduction {}", self.ending));
-        }
-        self.task.failure()
-    }
-}
+pub use request::{ClearTableRequest, IkChoice, ReproduceRequest};
+pub use result::{ArmPath, ClearTableResult, Ending, HELD_LIMIT_SECS, ReproductionResult};
 
 /// Counts, per arm, the steps in a row the safety filter held it short of the workspace's edge.
 #[derive(Clone, Copy, Debug)]
@@ -239,24 +58,6 @@ impl HeldWatch {
         }
         reached
     }
-}
-
-/// Clearing the table.
-#[derive(Clone, Debug)]
-pub struct ClearTableRequest {
-    /// How each object is reproduced (its `object` is ignored: each comes from detection).
-    pub reproduction: ReproduceRequest,
-    /// Most objects to move.
-    pub max_objects: usize,
-}
-
-/// A finished clearing of the table.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ClearTableResult {
-    /// Each object's reproduction, in order.
-    pub objects: Vec<ReproductionResult>,
-    /// The table was clear at the end (no object left to detect).
-    pub clear: bool,
 }
 
 /// States the reproduction's continuity check can fall behind by: 5 s of Baxter's 100 Hz.
