@@ -82,7 +82,7 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
 
 /// The slow arm's positions in short.
 const SLOW_TRIALS: usize = 2;
-/// A ratio at which fixed timing skips every grasp (from 0.06 down in the README's run of 8
+/// A ratio at which fixed timing skips every grasp (from 0.06 down in docs/mission.md's run of 8
 /// demonstrations, where adaptive timing succeeded at 8 of 10 down to 0.04). With these 3
 /// demonstrations adaptive timing succeeded at 1 of 2 positions at 0.06 and at none at 0.04
 /// (one grasp, never released; the target 48 mm ahead of the hand at its closest approach to the

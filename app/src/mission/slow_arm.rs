@@ -16,7 +16,7 @@ use super::trial_session::TrialSession;
 use crate::workstation::{ReproduceRequest, SessionError, SimChoice};
 
 /// The speed ratios swept, fastest first: from where fixed timing still keeps up to where
-/// adaptive timing no longer does (`embody experiments`'s run in the README).
+/// adaptive timing no longer does (`embody experiments`'s run in docs/mission.md).
 pub const SPEED_RATIOS: [f64; 6] = [0.15, 0.1, 0.08, 0.06, 0.04, 0.02];
 
 /// One object position on one slow arm, reproduced with both timings.

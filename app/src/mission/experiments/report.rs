@@ -134,7 +134,7 @@ fn markdown(experiments: &Experiments) -> String {
     let selection = &run.training.model.selection;
     let mut md = format!(
         "# embody experiments\n\n{} demonstrations by the scripted operator, seed {}; the \
-         session on a lockstep clock (see the README).\n\n",
+         session on a lockstep clock (see docs/mission.md).\n\n",
         run.demos.len(),
         run.settings.seed
     );
