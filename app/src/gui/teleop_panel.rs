@@ -10,14 +10,11 @@ use super::desktop_operator::{
 };
 use super::{Notice, PanelCx, show_notice};
 use crate::headset_bridge::HeadsetBridge;
-use crate::lag::lag_secs;
 use crate::series::Series;
 use crate::workstation::{Activity, Session, SessionStatus, TeleopLag};
 
 /// Seconds of history in the teleop plots.
 const WINDOW_SECS: f64 = 20.0;
-/// The longest lag looked for in a recording.
-const MAX_LAG_SECS: f64 = 1.0;
 
 /// Teleoperation: the desktop operator, the arms' state and the plots of input against robot.
 pub(super) struct TeleopPanel {
@@ -253,20 +250,13 @@ impl TeleopPlots {
         for (t, operator) in replay.operator() {
             plots.head_input.push(*t, head_yaw(&operator.head));
         }
-        plots.recorded_lag = TeleopLag {
-            arms: std::array::from_fn(|s| {
-                lag_secs(
-                    &plots.input[s][0].drawn(),
-                    &plots.endpoint[s][0].drawn(),
-                    MAX_LAG_SECS,
-                )
-            }),
-            head: lag_secs(
-                &plots.head_input.drawn(),
-                &plots.head_pan.drawn(),
-                MAX_LAG_SECS,
-            ),
-        };
+        // The x axis, as the session measures it live.
+        plots.recorded_lag = TeleopLag::between(
+            [&plots.input[0][0], &plots.input[1][0]],
+            [&plots.endpoint[0][0], &plots.endpoint[1][0]],
+            &plots.head_input,
+            &plots.head_pan,
+        );
         plots
     }
 

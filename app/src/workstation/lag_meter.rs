@@ -28,6 +28,22 @@ pub struct TeleopLag {
 }
 
 impl TeleopLag {
+    /// The lag of each arm's `endpoint` behind its `input` (indexed by [`Side`]) and of the
+    /// head's `pan` behind the operator's `yaw`, over what the series hold.
+    pub(crate) fn between(
+        input: [&Series; 2],
+        endpoint: [&Series; 2],
+        yaw: &Series,
+        pan: &Series,
+    ) -> Self {
+        Self {
+            arms: std::array::from_fn(|s| {
+                lag_secs(&input[s].drawn(), &endpoint[s].drawn(), MAX_LAG_SECS)
+            }),
+            head: lag_secs(&yaw.drawn(), &pan.drawn(), MAX_LAG_SECS),
+        }
+    }
+
     /// The right arm's lag (the thesis's), else the left's.
     pub fn arm(&self) -> Option<Duration> {
         let [left, right] = self.arms;
@@ -83,16 +99,12 @@ impl LagMeter {
         self.head_pan.push(t, state.head.pan);
         if t - self.measured_at >= EVERY_SECS {
             self.measured_at = t;
-            self.lag = TeleopLag {
-                arms: std::array::from_fn(|s| {
-                    lag_secs(
-                        &self.target[s].drawn(),
-                        &self.endpoint[s].drawn(),
-                        MAX_LAG_SECS,
-                    )
-                }),
-                head: lag_secs(&self.head_yaw.drawn(), &self.head_pan.drawn(), MAX_LAG_SECS),
-            };
+            self.lag = TeleopLag::between(
+                [&self.target[0], &self.target[1]],
+                [&self.endpoint[0], &self.endpoint[1]],
+                &self.head_yaw,
+                &self.head_pan,
+            );
         }
         self.lag
     }
