@@ -6,7 +6,7 @@
 mod camera_view;
 mod choices;
 mod demos_panel;
-mod desktop_operator;
+mod desk_keys;
 mod gpu_view;
 mod learning_panel;
 mod replay_panel;
@@ -19,7 +19,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use embody_lbd::Task;
-use embody_robot::{CommandLoopConfig, SceneState, TeleopConfig, Workspace};
+use embody_robot::{CommandLoopConfig, SceneState, Workspace};
 
 use crate::workstation::{Activity, DemoLibrary, Learned, Session, SessionError, SessionStatus};
 use camera_view::CameraView;
@@ -223,7 +223,7 @@ impl Workstation {
             .map(|e| Err(e.to_string()));
         let repaint = cc.egui_ctx.clone();
         session.set_waker(Arc::new(move || repaint.request_repaint_after(MIN_FRAME)));
-        let mut teleop = TeleopPanel::new(TeleopConfig::for_baxter(session.baxter()).scale);
+        let mut teleop = TeleopPanel::new();
         let views = cc.wgpu_render_state.as_ref().map(|render| Views {
             robot: RobotView::new(render, &drawn),
             camera: session.robot().cameras().ok().and_then(|_| {
@@ -294,7 +294,7 @@ impl Workstation {
             .robot
             .show(ui, &views.render, &self.drawn, state, world, &overlay);
         if let Some(moved) = moved {
-            self.teleop.operator.drag_target(moved);
+            self.session.drag_desk_hand(moved);
         }
     }
 

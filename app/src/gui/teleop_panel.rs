@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use embody_robot::{Baxter, JointCommand, Reach, Replay, Side, head_yaw};
 
-use super::desktop_operator::{
-    DesktopOperator, GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
+use super::desk_keys::{
+    self, GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
 };
 use super::{Notice, PanelCx, show_notice};
 use crate::headset_bridge::HeadsetBridge;
@@ -18,22 +18,23 @@ const WINDOW_SECS: f64 = 20.0;
 
 /// Teleoperation: the desktop operator, the arms' state and the plots of input against robot.
 pub(super) struct TeleopPanel {
-    pub(super) operator: DesktopOperator,
+    /// The arm the desk's drag and keys act on.
+    pub(super) side: Side,
     plots: TeleopPlots,
     pub(super) notice: Notice,
 }
 
 impl TeleopPanel {
-    pub(super) fn new(scale: f64) -> Self {
+    pub(super) fn new() -> Self {
         Self {
-            operator: DesktopOperator::new(scale),
+            side: Side::Right,
             plots: TeleopPlots::default(),
             notice: None,
         }
     }
 
-    /// Hands the desktop operator's frame to the session while it teleoperates from the desk,
-    /// and samples the plots.
+    /// Lets the session's desk operator drive while the desk does, with the keys held now (the
+    /// session makes its frames at the command loop's rate), and samples the plots.
     pub(super) fn logic(
         &mut self,
         ui: &egui::Ui,
@@ -41,12 +42,16 @@ impl TeleopPanel {
         status: &SessionStatus,
         desktop_drives: bool,
     ) {
-        if matches!(status.activity, Activity::Teleoperating(_)) && desktop_drives {
-            if !ui.ctx().egui_wants_keyboard_input() {
-                ui.input(|i| self.operator.read_keys(i));
+        session.drive_from_desk(desktop_drives);
+        let input = if ui.ctx().egui_wants_keyboard_input() {
+            crate::workstation::DeskInput {
+                side: self.side,
+                ..Default::default()
             }
-            session.operator_frame(self.operator.frame());
-        }
+        } else {
+            ui.input(|i| desk_keys::read(i, self.side))
+        };
+        session.desk_input(input);
         self.plots.sample(status);
     }
 
@@ -81,8 +86,8 @@ impl TeleopPanel {
                 cx.session.stop();
             }
             ui.label("Desktop hand:");
-            ui.selectable_value(&mut self.operator.side, Side::Left, "left");
-            ui.selectable_value(&mut self.operator.side, Side::Right, "right");
+            ui.selectable_value(&mut self.side, Side::Left, "left");
+            ui.selectable_value(&mut self.side, Side::Right, "right");
         });
         show_notice(ui, &self.notice);
         if let Some(headset) = headset {

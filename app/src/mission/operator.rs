@@ -233,7 +233,8 @@ impl HumanStyle {
 
 /// Teleoperates `session` with a fresh operator doing `actions` (their hand at rest, nothing
 /// pressed, as a person picking up the controller), frame after frame at 90 Hz on the session's
-/// clock, until the last action is done; then teleoperation stops and the arms hold.
+/// clock, until the last action is done; then teleoperation stops and the arms hold. A
+/// teleoperation stopped meanwhile ([`Session::stop`]) ends it with [`SessionError::Stopped`].
 pub fn perform(
     session: &Session,
     style: &HumanStyle,
@@ -280,6 +281,12 @@ pub fn perform_watched(
     })?;
     let mut t = session.clock().now_secs();
     loop {
+        // Teleoperation was stopped under the operator (the panel's Stop): it is done.
+        if !session.is_busy() {
+            return Err(SessionError::Stopped {
+                what: "the scripted operator",
+            });
+        }
         let state = session.wait_for_state(ACTIVITY_WAIT)?;
         let Some(frame) = operator.frame(t, &state) else {
             break;

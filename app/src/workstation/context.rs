@@ -10,6 +10,7 @@ use nalgebra::Point3;
 use parking_lot::Mutex;
 
 use super::SessionError;
+use super::desk::DeskOperator;
 use super::learned::Learned;
 use super::library::DemoLibrary;
 use super::reproduction::ReproductionResult;
@@ -24,6 +25,15 @@ pub(super) struct Ctx {
     pub(super) stop: AtomicBool,
     /// The newest operator frame and when it arrived on the session clock.
     pub(super) operator: Mutex<Option<(OperatorFrame, f64)>>,
+    /// The desk's virtual operator, and whether it drives teleoperation (else the frames
+    /// handed to [`super::Session::operator_frame`] do).
+    pub(super) desk: Mutex<DeskOperator>,
+    pub(super) desk_drives: AtomicBool,
+    /// The scripted operator demonstrates: its frames drive, whatever the desk says.
+    pub(super) scripted: AtomicBool,
+    /// Set by [`super::Session::stop`]: the scripted operator's run ends, between its
+    /// activities too.
+    pub(super) script_stop: AtomicBool,
     /// The recording in progress: every thread hands it what it saw or sent.
     pub(super) recorder: Mutex<Option<Recorder>>,
     /// The session's one clock: goals, operator frames, the loops' pace.
@@ -39,12 +49,17 @@ pub(super) struct Ctx {
 
 impl Ctx {
     pub(super) fn new(robot: Robot, baxter: Baxter, clock: Clock) -> Self {
+        let desk = DeskOperator::new(embody_robot::TeleopConfig::for_baxter(&baxter).scale);
         Self {
             robot,
             baxter,
             board: Arc::default(),
             stop: AtomicBool::new(false),
             operator: Mutex::new(None),
+            desk: Mutex::new(desk),
+            desk_drives: AtomicBool::new(false),
+            scripted: AtomicBool::new(false),
+            script_stop: AtomicBool::new(false),
             recorder: Mutex::new(None),
             clock,
             library: Mutex::new(Arc::new(DemoLibrary::default())),
@@ -53,8 +68,21 @@ impl Ctx {
         }
     }
 
+    /// The operator frame teleoperation takes at `now_secs`, with when it arrived: the desk's,
+    /// made now from its newest input, while it drives; else the newest one handed over.
+    pub(super) fn operator_at(&self, now_secs: f64) -> Option<(OperatorFrame, f64)> {
+        if self.desk_drives.load(Ordering::Relaxed) && !self.scripted.load(Ordering::Relaxed) {
+            Some((self.desk.lock().frame(now_secs), now_secs))
+        } else {
+            *self.operator.lock()
+        }
+    }
+
+    /// Whether the running activity is to end: stopped, or the scripted operator's run that
+    /// started it was.
     pub(super) fn stop_requested(&self) -> bool {
         self.stop.load(Ordering::Relaxed)
+            || (self.scripted.load(Ordering::Relaxed) && self.script_stop.load(Ordering::Relaxed))
     }
 
     /// Seconds on the session's clock: what goals are stamped with.

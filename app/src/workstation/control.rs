@@ -103,7 +103,7 @@ fn teleoperate(ctx: &Ctx) {
     while !ctx.stop_requested() {
         pacer.wait();
         let now = ctx.clock_secs();
-        let frame = *ctx.operator.lock();
+        let frame = ctx.operator_at(now);
         let (Some((frame, arrived)), Some(state)) = (frame, ctx.robot.link().latest_state()) else {
             // No operator yet, or no robot: the watchdog holds whatever was streaming.
             command_loop.cycle(None, now);

@@ -59,6 +59,12 @@ pub enum SessionError {
         /// How long.
         waited_secs: f64,
     },
+    /// The operator stopped it.
+    #[error("{what} was stopped")]
+    Stopped {
+        /// What.
+        what: &'static str,
+    },
     /// The recorder failed.
     #[error("recording: {0}")]
     Recording(String),

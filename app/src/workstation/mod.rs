@@ -17,6 +17,8 @@
 mod connect;
 mod context;
 mod control;
+mod demonstrator;
+mod desk;
 mod error;
 mod lag_meter;
 mod learned;
@@ -39,10 +41,12 @@ use std::time::{Duration, Instant};
 
 use embody_lbd::{ArmName, Model, Task, Training};
 use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState, Side};
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 use parking_lot::Mutex;
 
 pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
+pub use demonstrator::{DemonstrateRequest, Demonstrated, DemonstratingStatus};
+pub use desk::DeskInput;
 pub use error::SessionError;
 pub use lag_meter::TeleopLag;
 pub use learned::Learned;
@@ -159,6 +163,7 @@ impl Session {
             training: board.training(),
             recording: board.recording(),
             last_error: board.last_error(),
+            demonstrating: board.demonstrating(),
         }
     }
 
@@ -194,6 +199,33 @@ impl Session {
     /// latest one counts.
     pub fn operator_frame(&self, frame: OperatorFrame) {
         *self.ctx.operator.lock() = Some((frame, self.ctx.clock_secs()));
+    }
+
+    /// Lets the desk's virtual operator drive teleoperation (`true`): its frames are made at
+    /// the command loop's rate from its newest input. Else (the default) the frames handed to
+    /// [`Self::operator_frame`] drive. The scripted operator's demonstrations drive meanwhile
+    /// whatever this says.
+    pub fn drive_from_desk(&self, drives: bool) {
+        self.ctx.desk_drives.store(drives, Ordering::Relaxed);
+    }
+
+    /// The desk's keys now.
+    pub fn desk_input(&self, input: DeskInput) {
+        self.ctx.desk.lock().set_input(input);
+    }
+
+    /// Moves the desk's active hand so that its arm's target moves by `in_base` metres.
+    pub fn drag_desk_hand(&self, in_base: Vector3<f64>) {
+        self.ctx.desk.lock().drag_target(in_base);
+    }
+
+    /// Starts the scripted operator's demonstrations of the library's task on the built-in
+    /// simulator, recorded into the library; [`Self::stop`] ends them.
+    pub fn demonstrate_for_me(
+        self: &Arc<Self>,
+        request: DemonstrateRequest,
+    ) -> Result<Pending<Demonstrated>, SessionError> {
+        demonstrator::spawn(self, request)
     }
 
     /// Starts a reproduction.
@@ -245,8 +277,9 @@ impl Session {
         self.busy.load(Ordering::Acquire)
     }
 
-    /// Stops the running activity; the arms hold.
+    /// Stops the running activity and the scripted operator's demonstrations; the arms hold.
     pub fn stop(&self) {
+        self.ctx.script_stop.store(true, Ordering::Relaxed);
         if self.busy.load(Ordering::Acquire) {
             self.ctx.stop.store(true, Ordering::Relaxed);
         }

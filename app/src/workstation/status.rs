@@ -9,6 +9,7 @@ use nalgebra::{Point3, UnitQuaternion};
 use parking_lot::Mutex;
 
 use super::SessionError;
+use super::demonstrator::DemonstratingStatus;
 use super::lag_meter::TeleopLag;
 
 /// Everything a front end draws, at one instant.
@@ -26,6 +27,8 @@ pub struct SessionStatus {
     pub recording: Option<RecordingStatus>,
     /// The last error, until the next one.
     pub last_error: Option<SessionError>,
+    /// The scripted operator's demonstrations in progress.
+    pub demonstrating: Option<DemonstratingStatus>,
 }
 
 /// What the command loop is doing.
@@ -152,6 +155,7 @@ pub(super) struct StatusBoard {
     training: Mutex<Option<TrainingStep>>,
     recording: Mutex<Option<RecordingStatus>>,
     last_error: Mutex<Option<SessionError>>,
+    demonstrating: Mutex<Option<DemonstratingStatus>>,
     waker: Mutex<Option<Waker>>,
 }
 
@@ -178,6 +182,15 @@ impl StatusBoard {
 
     pub(super) fn last_error(&self) -> Option<SessionError> {
         self.last_error.lock().clone()
+    }
+
+    pub(super) fn demonstrating(&self) -> Option<DemonstratingStatus> {
+        *self.demonstrating.lock()
+    }
+
+    pub(super) fn set_demonstrating(&self, status: Option<DemonstratingStatus>) {
+        *self.demonstrating.lock() = status;
+        self.changed();
     }
 
     pub(super) fn set_activity(&self, activity: Activity) {

@@ -65,10 +65,34 @@ impl Stage {
         task: &Task,
         scene: &SceneConfig,
     ) -> Result<Self, DemoError> {
+        Self::with_heights(session, task, &|name| {
+            scene
+                .objects
+                .iter()
+                .find(|c| c.name == name)
+                .map_or(0.0, |c| c.size.z)
+        })
+    }
+
+    /// `task` on the table of `session`'s simulator in this process, the objects' heights as
+    /// its scene has them now.
+    pub(crate) fn on_live_table(session: &Session, task: &Task) -> Result<Self, DemoError> {
+        let scene = session
+            .robot()
+            .scene()
+            .ok_or_else(|| DemoError::Scene("the robot shows no scene: it is not the simulator".to_owned()))?;
+        Self::with_heights(session, task, &|name| scene.object(name).map_or(0.0, |o| o.size.z))
+    }
+
+    fn with_heights(
+        session: &Session,
+        task: &Task,
+        height_of: &dyn Fn(&str) -> f64,
+    ) -> Result<Self, DemoError> {
         let plan = placements(task);
         let sides = operator_sides(task, &plan)?;
         let arranged = arrangement(session)?;
-        let objects = frame_objects(task, &plan, &arranged, scene)?;
+        let objects = frame_objects(task, &plan, &arranged, height_of)?;
         let home = objects
             .iter()
             .filter_map(|o| match o {
@@ -290,7 +314,7 @@ fn frame_objects(
     task: &Task,
     plan: &[Placement],
     arranged: &Arrangement,
-    scene: &SceneConfig,
+    height_of: &dyn Fn(&str) -> f64,
 ) -> Result<Vec<FrameObject>, DemoError> {
     let mut objects = arranged.objects.iter();
     task.frames()
@@ -301,11 +325,7 @@ fn frame_objects(
                 .next()
                 .map(|o| FrameObject::Object {
                     name: o.name.clone(),
-                    height_m: scene
-                        .objects
-                        .iter()
-                        .find(|c| c.name == o.name)
-                        .map_or(0.0, |c| c.size.z),
+                    height_m: height_of(&o.name),
                 })
                 .ok_or_else(|| {
                     DemoError::Scene(format!(
