@@ -7,85 +7,20 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
 mod util;
+#[path = "util/harness.rs"]
+mod harness;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use egui::{Event, Modifiers, PointerButton, Pos2, Vec2};
+use egui::{Event, Modifiers, PointerButton, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
-use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
+use embody::workstation::Activity;
 use embody_lbd::{ReadSettings, Task, read_demonstration, read_demonstration_for};
-use embody_robot::SceneConfig;
+use harness::{shows, step_until, train, workstation, workstation_of_task};
 use util::demos::write_demos;
-
-const WINDOW: Vec2 = Vec2::new(1440.0, 900.0);
-
-/// A workstation on the simulator over `dir`'s `demos/` and `model.json`; `None` (skipped, or a
-/// failure under CI) where there is no wgpu adapter.
-fn workstation(test: &str, dir: &Path, camera_fps: f64) -> Option<Harness<'static, Workstation>> {
-    workstation_of_task(test, dir, camera_fps, "grab-and-place")
-}
-
-/// [`workstation`] for the task `assets/tasks/<task>.toml`, on the simulator's scene
-/// `assets/scenes/<task>.toml` where there is one (else the default scene).
-fn workstation_of_task(
-    test: &str,
-    dir: &Path,
-    camera_fps: f64,
-    task: &str,
-) -> Option<Harness<'static, Workstation>> {
-    // Says why it skips, and fails under CI=true, as the render tests do.
-    drop(embody_render::testing::device(test)?);
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
-    let task = Task::read(&assets.join(format!("tasks/{task}.toml"))).unwrap();
-    let scene_file = assets.join(format!("scenes/{}.toml", task.name()));
-    let scene = if scene_file.exists() {
-        SceneConfig::from_toml_file(&scene_file).unwrap()
-    } else {
-        SceneConfig::default()
-    };
-    let session = Session::start(&RobotChoice::Sim(SimChoice {
-        camera_fps,
-        scene,
-        ..SimChoice::default()
-    }))
-    .unwrap();
-    session.wait_for_state(Duration::from_secs(5)).unwrap();
-    let (demos, model) = (dir.join("demos"), dir.join("model.json"));
-    let harness = Harness::builder()
-        .with_size(WINDOW)
-        .wgpu()
-        .build_eframe(move |cc| Workstation::with_demos_dir(cc, session, task, demos, model));
-    Some(harness)
-}
-
-/// Steps the real app in real time until `done`, or fails naming `what`.
-fn step_until(
-    harness: &mut Harness<'_, Workstation>,
-    limit: Duration,
-    what: &str,
-    mut done: impl FnMut(&Harness<'_, Workstation>) -> bool,
-) {
-    let deadline = Instant::now() + limit;
-    loop {
-        harness.step();
-        if done(harness) {
-            return;
-        }
-        assert!(
-            Instant::now() < deadline,
-            "{what} within {limit:?}; the session: {:?}",
-            harness.state().session().status()
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-fn shows(harness: &Harness<'_, Workstation>, text: &str) -> bool {
-    harness.query_all_by_label_contains(text).next().is_some()
-}
 
 /// Records through the panel's Record and Stop recording for `secs` of the session's clock,
 /// until the files are finished.
@@ -110,18 +45,6 @@ fn record_for(harness: &mut Harness<'_, Workstation>, secs: f64) {
         "the files are finished",
         |h| shows(h, "recorded "),
     );
-}
-
-/// Trains on the six test demonstrations with a fixed K and no leave-one-out (quick in a debug
-/// build), through the panel's own controls.
-fn train(harness: &mut Harness<'_, Workstation>) {
-    harness.get_by_label("fixed").click();
-    harness.get_by_label("leave-one-out column").click();
-    harness.step();
-    harness.get_by_label("Train on 6 demonstrations").click();
-    step_until(harness, Duration::from_secs(180), "training ends", |h| {
-        shows(h, "trained on 6 demonstrations")
-    });
 }
 
 #[test]
@@ -339,10 +262,10 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
     );
     let before = target(&harness).unwrap();
 
-    // Ctrl-drag downwards across the 3D view (towards the table: Baxter's neutral hand is near
-    // the top of its reach).
+    // Ctrl-Shift-drag downwards across the 3D view: the hand goes down (towards the table:
+    // Baxter's neutral hand is near the top of its reach).
     let centre = harness.get_by_label("Robot view").rect().center();
-    let ctrl = Modifiers::COMMAND;
+    let ctrl = Modifiers::COMMAND | Modifiers::SHIFT;
     harness.event(Event::PointerMoved(centre));
     harness.step();
     harness.event_modifiers(
@@ -374,8 +297,8 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
     let after = target(&harness).unwrap();
     let moved = after - before;
     assert!(
-        moved.z < -0.03 && moved.xy().norm() < -moved.z,
-        "the target moved down: {moved}"
+        moved.z < -0.03 && moved.xy().norm() < 0.01,
+        "the target moved straight down: {moved}"
     );
     let deadline = Instant::now() + Duration::from_secs(5);
     loop {

@@ -6,10 +6,15 @@ use embody_robot::Recording;
 
 use super::choices::{PointChoice, PointSource};
 use super::{Notice, PanelCx, show_notice};
-use crate::workstation::{DemoLibrary, HandCurves, Pending, SessionError};
+use crate::workstation::{
+    DemoLibrary, DemonstrateRequest, Demonstrated, HandCurves, Pending, SessionError,
+};
+
+/// Demonstrations "Demonstrate for me" gives unless the operator asks for another number: as
+/// many as training needs for its default K range.
+const DEFAULT_DEMONSTRATIONS: usize = 6;
 
 /// The demonstrations: recording them, and the folder's files.
-#[derive(Default)]
 pub(super) struct DemosPanel {
     /// The selected demonstration (for its rename).
     selected: Option<usize>,
@@ -17,14 +22,35 @@ pub(super) struct DemosPanel {
     import_from: String,
     pub(super) notice: Notice,
     recording: Option<Pending<Recording>>,
+    /// How many "Demonstrate for me" gives, and its run.
+    demonstrations: usize,
+    demonstrating: Option<Pending<Demonstrated>>,
+}
+
+impl Default for DemosPanel {
+    fn default() -> Self {
+        Self {
+            selected: None,
+            rename_to: String::new(),
+            import_from: String::new(),
+            notice: None,
+            recording: None,
+            demonstrations: DEFAULT_DEMONSTRATIONS,
+            demonstrating: None,
+        }
+    }
 }
 
 impl DemosPanel {
-    /// Takes the recording's result once it is finished.
+    /// Takes the recording's and the scripted demonstrations' results once they are finished.
     pub(super) fn logic(&mut self) {
         if let Some(result) = self.recording.as_ref().and_then(Pending::try_take) {
             self.recording = None;
             self.recorded(result);
+        }
+        if let Some(result) = self.demonstrating.as_ref().and_then(Pending::try_take) {
+            self.demonstrating = None;
+            self.notice = Some(demonstrated_text(result));
         }
     }
 
@@ -76,6 +102,7 @@ impl DemosPanel {
                     .map(|e| Err(e.to_string()));
             }
         });
+        self.demonstrate_ui(ui, cx);
         show_notice(ui, &self.notice);
         ui.separator();
         let mut action = None;
@@ -103,7 +130,12 @@ impl DemosPanel {
             }
         });
         if library.entries.is_empty() {
-            ui.label("No demonstrations in this folder yet: teleoperate and Record.");
+            ui.label(
+                "No demonstrations in this folder yet. To see the whole loop: \
+                 1. Demonstrate for me (or Teleoperate and Record yourself) six times; \
+                 2. Train, under Learning; 3. Reproduce, under Reproduction: the arm puts the \
+                 cube in the box.",
+            );
         }
         if let Some(i) = self.selected.filter(|&i| i < library.entries.len()) {
             ui.horizontal(|ui| {
@@ -139,6 +171,53 @@ impl DemosPanel {
             self.selected = None;
             self.notice = Some(result.map_err(|e| e.to_string()));
         }
+    }
+
+    /// "Demonstrate for me" and its count, or its progress and Stop while it runs.
+    fn demonstrate_ui(&mut self, ui: &mut egui::Ui, cx: &PanelCx<'_>) {
+        ui.horizontal(|ui| {
+            if let Some(run) = cx.status.demonstrating {
+                ui.label(format!(
+                    "The scripted operator demonstrates: {} of {} recorded{}",
+                    run.done,
+                    run.of,
+                    if run.attempt > 1 {
+                        format!(", attempt {} at the next", run.attempt)
+                    } else {
+                        String::new()
+                    }
+                ));
+                if ui.button("Stop demonstrating").clicked() {
+                    cx.session.stop();
+                }
+                return;
+            }
+            let idle = !cx.session.is_busy() && cx.status.recording.is_none();
+            if ui
+                .add_enabled(idle, egui::Button::new("Demonstrate for me"))
+                .on_hover_text(
+                    "The scripted operator of `embody demo` teleoperates the simulated Baxter \
+                     and records each demonstration here, the object put down anew each time",
+                )
+                .clicked()
+            {
+                let request = DemonstrateRequest {
+                    count: self.demonstrations,
+                    // Another run into the same folder puts the objects elsewhere.
+                    seed: cx.library.entries.len() as u64,
+                };
+                match cx.session.demonstrate_for_me(request) {
+                    Ok(pending) => {
+                        self.demonstrating = Some(pending);
+                        self.notice = None;
+                    }
+                    Err(e) => self.notice = Some(Err(e.to_string())),
+                }
+            }
+            let label = ui.label("times");
+            ui.add(egui::DragValue::new(&mut self.demonstrations).range(1..=50))
+                .labelled_by(label.id);
+        });
     }
 
     /// The session read the folder again when the recording went into it.
@@ -210,6 +289,17 @@ pub(super) fn task_frames_ui(ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
         let label = format!("{} ({})", frame.name, frame.label);
         point_row(ui, &label, cx.choices.frame_mut(&frame.name), robot_knows);
     }
+}
+
+/// What a run of the scripted operator's demonstrations did, for the notice.
+fn demonstrated_text(result: Result<Demonstrated, SessionError>) -> Result<String, String> {
+    let done = result.map_err(|e| e.to_string())?;
+    let n = done.recordings.len();
+    Ok(if done.stopped {
+        format!("stopped after {n} recorded; the one under way was deleted")
+    } else {
+        format!("the scripted operator recorded {n} demonstrations: Train them under Learning")
+    })
 }
 
 enum DemoAction {

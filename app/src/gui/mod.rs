@@ -7,6 +7,7 @@ mod camera_view;
 mod choices;
 mod demos_panel;
 mod desk_keys;
+mod drag_plane;
 mod gpu_view;
 mod learning_panel;
 mod replay_panel;
@@ -20,6 +21,7 @@ use std::time::Duration;
 
 use embody_lbd::Task;
 use embody_robot::{CommandLoopConfig, SceneState, Workspace};
+use nalgebra::Point3;
 
 use crate::workstation::{Activity, DemoLibrary, Learned, Session, SessionError, SessionStatus};
 use camera_view::CameraView;
@@ -28,7 +30,7 @@ use demos_panel::DemosPanel;
 use learning_panel::LearningPanel;
 use replay_panel::ReplayPanel;
 use reproduce_panel::ReproducePanel;
-use robot_view::{Overlay, RobotView};
+use robot_view::{DragHand, Overlay, RobotView};
 use teleop_panel::TeleopPanel;
 
 use crate::headset_bridge::HeadsetBridge;
@@ -113,7 +115,7 @@ type Notice = Option<Result<String, String>>;
 /// What a panel reads and may change this frame: the session it sends commands to and what the
 /// session shows now.
 struct PanelCx<'a> {
-    session: &'a Session,
+    session: &'a Arc<Session>,
     status: &'a SessionStatus,
     world: Option<&'a SceneState>,
     library: &'a DemoLibrary,
@@ -290,9 +292,26 @@ impl Workstation {
             None => (self.status.state.as_ref(), self.world.as_ref()),
         };
         ui.weak(&self.drawn_from);
-        let moved = views
-            .robot
-            .show(ui, &views.render, &self.drawn, state, world, &overlay);
+        let side = self.teleop.side as usize;
+        let endpoint = self.status.state.as_ref().map(|s| {
+            Point3::from(s.arm(self.teleop.side).endpoint_in_base.translation.vector)
+        });
+        let hand = targets[side]
+            .or(endpoint)
+            .filter(|_| self.replay.player.is_none())
+            .map(|at| DragHand {
+                at,
+                workspace: &self.workspace,
+            });
+        let moved = views.robot.show(
+            ui,
+            &views.render,
+            &self.drawn,
+            state,
+            world,
+            &overlay,
+            hand.as_ref(),
+        );
         if let Some(moved) = moved {
             self.session.drag_desk_hand(moved);
         }

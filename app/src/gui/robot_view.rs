@@ -1,6 +1,7 @@
 //! The 3D view: the URDF Baxter at the live joint state, the simulator's world, and the overlays
 //! (each arm's IK target, the workspace box, a reproduction's target path). A drag orbits, a
-//! right-drag pans, the wheel zooms; a drag with Ctrl held moves the desktop operator's hand.
+//! right-drag pans, the wheel zooms; a drag with Ctrl held moves the desk operator's hand
+//! ([`super::drag_plane`]).
 
 use egui_wgpu::RenderState;
 use embody_render::{
@@ -9,6 +10,7 @@ use embody_render::{
 use embody_robot::{Baxter, RobotState, SceneState, Workspace};
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use super::drag_plane::DragView;
 use super::gpu_view::GpuView;
 use crate::robot_scene::{RobotScene, Viewpoint};
 
@@ -24,6 +26,13 @@ pub(super) struct Overlay<'a> {
     /// The reproduction's hand targets so far, per arm (left, right).
     pub(super) paths: [&'a [Point3<f64>]; 2],
     pub(super) workspace: Option<&'a Workspace>,
+}
+
+/// What a Ctrl-drag moves: the desk's active arm's target (its endpoint while it streams
+/// none), kept inside `workspace`.
+pub(super) struct DragHand<'a> {
+    pub(super) at: Point3<f64>,
+    pub(super) workspace: &'a Workspace,
 }
 
 /// The 3D view's renderer and camera.
@@ -62,7 +71,9 @@ impl RobotView {
         }
     }
 
-    /// Draws the view into `ui`'s space; returns how far a Ctrl-drag moved, base frame metres.
+    /// Draws the view into `ui`'s space; returns how far a Ctrl-drag moved `hand`'s target,
+    /// base frame metres.
+    #[allow(clippy::too_many_arguments)] // One view, drawn from what the frame has.
     pub(super) fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -71,6 +82,7 @@ impl RobotView {
         state: Option<&RobotState>,
         world: Option<&SceneState>,
         overlay: &Overlay<'_>,
+        hand: Option<&DragHand<'_>>,
     ) -> Option<Vector3<f64>> {
         let size = ui.available_size().max(egui::vec2(64.0, 64.0));
         let pixels = (size * ui.ctx().pixels_per_point()).round();
@@ -78,10 +90,11 @@ impl RobotView {
         let response = ui
             .add(self.gpu.image(size).sense(egui::Sense::click_and_drag()))
             .on_hover_text(
-                "Drag: orbit · right-drag: pan · wheel: zoom · Ctrl-drag: move the hand",
+                "Drag: orbit · right-drag: pan · wheel: zoom · Ctrl-drag: move the hand across · \
+                 Ctrl-Shift-drag: up and down",
             );
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Robot view"));
-        let moved = self.handle_input(ui, &response, size.y);
+        let moved = self.handle_input(ui, &response, size.y, hand);
         let camera = self.camera.view_camera(width, height, FOV_RAD);
         if let Some(state) = state {
             let drawn = Drawn {
@@ -124,6 +137,7 @@ impl RobotView {
         ui: &egui::Ui,
         response: &egui::Response,
         height_points: f32,
+        hand: Option<&DragHand<'_>>,
     ) -> Option<Vector3<f64>> {
         let delta = response.drag_delta();
         // Metres per point at the orbit target's distance.
@@ -135,8 +149,25 @@ impl RobotView {
         };
         let mut moved = None;
         if response.dragged_by(egui::PointerButton::Primary) {
-            if ui.input(|i| i.modifiers.command) {
-                moved = Some(on_screen(delta).cast::<f64>());
+            let (command, shift) = ui.input(|i| (i.modifiers.command, i.modifiers.shift));
+            if command {
+                let pointer = response.interact_pointer_pos();
+                if let (Some(hand), Some(pointer)) = (hand, pointer) {
+                    let to = pointer - response.rect.center();
+                    let from = to - delta;
+                    let view = DragView {
+                        camera: self.camera,
+                        fov_rad: FOV_RAD,
+                        height_points,
+                    };
+                    moved = Some(view.target_move(
+                        [from.x, from.y],
+                        [to.x, to.y],
+                        hand.at,
+                        shift,
+                        hand.workspace,
+                    ));
+                }
             } else {
                 self.camera.orbit(
                     -delta.x * ORBIT_RAD_PER_POINT,

@@ -297,7 +297,7 @@ pub fn perform_watched(
         sleeper.sleep_until(t);
     }
     // Stop first: the control thread then ends at its next cycle, whatever the wall clock.
-    session.stop();
+    session.stop_activity();
     drop(sleeper);
     wait_until(session, "teleoperation to end", |s| !s.is_busy())
 }

@@ -280,6 +280,12 @@ impl Session {
     /// Stops the running activity and the scripted operator's demonstrations; the arms hold.
     pub fn stop(&self) {
         self.ctx.script_stop.store(true, Ordering::Relaxed);
+        self.stop_activity();
+    }
+
+    /// Stops the running activity only (a scripted operator ends its own teleoperation so);
+    /// the arms hold.
+    pub fn stop_activity(&self) {
         if self.busy.load(Ordering::Acquire) {
             self.ctx.stop.store(true, Ordering::Relaxed);
         }

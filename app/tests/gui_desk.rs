@@ -1,0 +1,198 @@
+//! The workstation from the desk, through `egui_kittest` on the in-process simulated Baxter:
+//! the desk operator commands at the command loop's rate whatever the window's frame rate, the
+//! scripted operator demonstrates for a newcomer and Stop ends it, and every label the panel
+//! shows is in plain words.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
+mod util;
+#[path = "util/harness.rs"]
+mod harness;
+
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
+use embody::gui::Workstation;
+use embody::workstation::Activity;
+use harness::{shows, step_until, train, workstation};
+use util::demos::write_demos;
+
+/// The text of the first label containing `part`.
+fn label_with(harness: &Harness<'_, Workstation>, part: &str) -> String {
+    let node = harness.get_by_label_contains(part);
+    let node = node.accesskit_node();
+    node.value().or_else(|| node.label()).unwrap_or_default()
+}
+
+/// Teleoperates, and grips so that the right arm streams.
+fn teleoperate_streaming(harness: &mut Harness<'_, Workstation>) {
+    harness.get_by_label("Teleoperate").click();
+    step_until(
+        harness,
+        Duration::from_secs(5),
+        "teleoperation starts",
+        |h| {
+            matches!(
+                h.state().session().status().activity,
+                Activity::Teleoperating(_)
+            )
+        },
+    );
+    harness.key_down(egui::Key::G);
+    harness.step();
+    std::thread::sleep(Duration::from_millis(200));
+    harness.step();
+    harness.key_up(egui::Key::G);
+    step_until(
+        harness,
+        Duration::from_secs(5),
+        "the right arm streams",
+        |h| match h.state().session().status().activity {
+            Activity::Teleoperating(t) => t.arms[1].streaming,
+            _ => false,
+        },
+    );
+}
+
+#[test]
+fn the_desk_operator_commands_at_100_per_second_with_the_window_at_5_frames_per_second() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(mut harness) = workstation("gui_desk_rate", dir.path(), 0.0) else {
+        return;
+    };
+    harness.step();
+    teleoperate_streaming(&mut harness);
+    // Five frames a second, holding the head key: the frames still come at 100 Hz.
+    harness.key_down(egui::Key::Q);
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(4) {
+        harness.step();
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    harness.step();
+    let shown = label_with(&harness, "commands/s");
+    let rate: f64 = shown
+        .split(" commands/s")
+        .next()
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or_else(|| panic!("a rate in {shown:?}"));
+    assert!((rate - 100.0).abs() <= 2.0, "{shown}");
+    let Activity::Teleoperating(teleop) = harness.state().session().status().activity else {
+        panic!("still teleoperating");
+    };
+    assert!(
+        teleop.input_age_secs < 0.02,
+        "the input is {} s old",
+        teleop.input_age_secs
+    );
+    assert!(teleop.operator_yaw > 0.5, "the head turned at its rate");
+}
+
+#[test]
+fn the_scripted_operator_demonstrates_into_the_folder_and_stop_ends_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(mut harness) = workstation("gui_demonstrate", dir.path(), 0.0) else {
+        return;
+    };
+    harness.step();
+    assert!(
+        shows(&harness, "1. Demonstrate for me"),
+        "the empty folder's first-run hint"
+    );
+    harness.get_by_label("Demonstrate for me").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(90),
+        "the first demonstration is recorded",
+        |h| h.state().session().library().entries.len() == 1 && shows(h, "1 of 6 recorded"),
+    );
+    harness.get_by_label("Stop demonstrating").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(20),
+        "the run stops",
+        |h| shows(h, "stopped after 1 recorded"),
+    );
+    let session = harness.state().session();
+    assert!(!session.is_busy() && session.status().demonstrating.is_none());
+    let library = session.library();
+    assert_eq!(library.entries.len(), 1, "the interrupted one deleted");
+    let demo = library.entries[0].loaded.as_ref().unwrap();
+    assert!(demo.len() > 500, "{} samples", demo.len());
+}
+
+/// Every label and value the window shows now.
+fn labels(harness: &Harness<'_, Workstation>) -> Vec<String> {
+    harness
+        .query_all_by(|_| true)
+        .flat_map(|node| {
+            let node = node.accesskit_node();
+            [node.label(), node.value()]
+        })
+        .flatten()
+        .collect()
+}
+
+/// Debug output's marks: `Some(`, `None`, `Ok(`, `Err(`, a brace.
+fn debug_marks(text: &str) -> bool {
+    ["Some(", "None", "Ok(", "Err(", "{", "}"]
+        .iter()
+        .any(|mark| text.contains(mark))
+}
+
+#[test]
+fn every_label_the_panel_shows_is_in_plain_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    std::fs::create_dir(&demos).unwrap();
+    write_demos(&demos, 6, 1.0);
+    std::fs::write(demos.join("demo-bad.csv"), "time,right_x\n0,oops\n").unwrap();
+    let Some(mut harness) = workstation("gui_plain_words", dir.path(), 0.0) else {
+        return;
+    };
+    let mut seen = Vec::new();
+    let mut walk = |harness: &mut Harness<'_, Workstation>, when: &str| {
+        for tab in [
+            "Teleop plots",
+            "Demonstration plots",
+            "Learning plots",
+            "Reproduction plots",
+        ] {
+            harness.get_by_label(tab).click();
+            harness.step();
+            harness.step();
+            for label in labels(harness) {
+                assert!(!debug_marks(&label), "{when}, {tab}: {label:?}");
+                seen.push(label);
+            }
+        }
+    };
+    harness.step();
+    walk(&mut harness, "idle");
+    teleoperate_streaming(&mut harness);
+    walk(&mut harness, "teleoperating");
+    harness.get_by_label("Stop teleoperation").click();
+    step_until(&mut harness, Duration::from_secs(5), "idle", |h| {
+        !h.state().session().is_busy()
+    });
+    train(&mut harness);
+    walk(&mut harness, "trained");
+    harness.get_by_label("Reproduce").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(30),
+        "the reproduction runs",
+        |h| matches!(h.state().session().status().activity, Activity::Reproducing(p) if p.step >= 5),
+    );
+    walk(&mut harness, "reproducing");
+    harness.get_by_label("Stop").click();
+    step_until(&mut harness, Duration::from_secs(5), "stopped", |h| {
+        shows(h, "stopped: the arm holds")
+    });
+    walk(&mut harness, "stopped");
+    assert!(
+        seen.iter().any(|l| l.contains("commands/s")) && seen.iter().any(|l| l.contains("K = ")),
+        "the walk saw the teleop and learning sections"
+    );
+}
