@@ -6,9 +6,9 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
-mod util;
 #[path = "util/harness.rs"]
 mod harness;
+mod util;
 
 use std::path::Path;
 use std::time::{Duration, Instant};

@@ -5,9 +5,9 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
-mod util;
 #[path = "util/harness.rs"]
 mod harness;
+mod util;
 
 use std::time::{Duration, Instant};
 

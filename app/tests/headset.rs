@@ -42,6 +42,27 @@ fn the_headset_teleoperates_the_session_and_shows_its_camera() {
     }
     assert_eq!(bridge.status().camera.as_deref(), Some("xtion"));
 
+    // The simulated head turns and Baxter's head pans after it: the operator's yaw the panel
+    // plots is the headset's, not the desk's.
+    let (mut yaw, mut pan) = (
+        [f64::INFINITY, f64::NEG_INFINITY],
+        [f64::INFINITY, f64::NEG_INFINITY],
+    );
+    let widen = |range: &mut [f64; 2], v: f64| *range = [range[0].min(v), range[1].max(v)];
+    let watched = Instant::now();
+    while watched.elapsed() < Duration::from_secs(4) {
+        let status = session.status();
+        if let (Activity::Teleoperating(t), Some(state)) = (&status.activity, &status.state) {
+            widen(&mut yaw, t.operator_yaw);
+            widen(&mut pan, state.head.pan);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(
+        pan[1] - pan[0] > 0.02 && yaw[1] - yaw[0] > 0.5 * (pan[1] - pan[0]),
+        "the head panned over {pan:?} while the operator's yaw spanned {yaw:?}"
+    );
+
     drop(bridge);
     session.stop();
     assert_eq!(session.status().link.connection, Connection::Connected);

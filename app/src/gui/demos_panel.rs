@@ -251,8 +251,7 @@ impl DemosPanel {
             for (axis, name) in ["x", "y", "z"].iter().enumerate() {
                 let ui = &mut columns[axis];
                 ui.label(format!("Hand {name}, m: raw (solid) and aligned (dashed)"));
-                egui_plot::Plot::new(format!("demos {name}"))
-                    .x_axis_label("s")
+                super::plot_axes::with_units(egui_plot::Plot::new(format!("demos {name}")), "m")
                     .show(ui, |plot| {
                         for entry in &library.entries {
                             plot.line(egui_plot::Line::new(

@@ -10,6 +10,7 @@ mod desk_keys;
 mod drag_plane;
 mod gpu_view;
 mod learning_panel;
+mod plot_axes;
 mod replay_panel;
 mod reproduce_panel;
 mod robot_view;
@@ -293,9 +294,11 @@ impl Workstation {
         };
         ui.weak(&self.drawn_from);
         let side = self.teleop.side as usize;
-        let endpoint = self.status.state.as_ref().map(|s| {
-            Point3::from(s.arm(self.teleop.side).endpoint_in_base.translation.vector)
-        });
+        let endpoint = self
+            .status
+            .state
+            .as_ref()
+            .map(|s| Point3::from(s.arm(self.teleop.side).endpoint_in_base.translation.vector));
         let hand = targets[side]
             .or(endpoint)
             .filter(|_| self.replay.player.is_none())

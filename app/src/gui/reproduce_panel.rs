@@ -116,10 +116,13 @@ impl ReproducePanel {
                         let angle = q.angle_to(&gripper_pointing_down(0.0));
                         format!(", hand {:.0}° from pointing down", angle.to_degrees())
                     });
+                    let grip = match arm.grip {
+                        embody_lbd::Grip::Open => "open",
+                        embody_lbd::Grip::Closed => "closed",
+                    };
                     Some(format!(
-                        "{}: gripper {:?}, target {reach}{turn}",
-                        side.name(),
-                        arm.grip
+                        "{}: gripper {grip}, target {reach}{turn}",
+                        side.name()
                     ))
                 })
                 .collect();

@@ -10,7 +10,11 @@ pub(super) fn top_bar_ui(ui: &mut egui::Ui, session: &Session, status: &SessionS
     ui.horizontal(|ui| {
         ui.heading("Embody");
         ui.separator();
-        ui.label(format!("Doing: {}", status.activity.name()));
+        let doing = match status.demonstrating {
+            Some(_) => "the scripted operator's demonstrations",
+            None => status.activity.name(),
+        };
+        ui.label(format!("Doing: {doing}"));
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
             let stop = egui::Button::new(
                 egui::RichText::new("Stop")
@@ -39,7 +43,7 @@ pub(super) fn status_bar_ui(ui: &mut egui::Ui, status: &SessionStatus) {
             Connection::Connected => ("connected".to_owned(), true),
             Connection::Stale { age_secs } => (format!("state stale for {age_secs:.1} s"), false),
             Connection::Down { reason } => (format!("down: {reason}"), false),
-            other => (format!("{other:?}"), false),
+            _ => ("in a state this panel does not know".to_owned(), false),
         };
         let color = if good {
             egui::Color32::from_rgb(110, 200, 110)

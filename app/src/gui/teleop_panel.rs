@@ -4,17 +4,22 @@
 use std::time::Instant;
 
 use embody_robot::{Baxter, JointCommand, Reach, Replay, Side, head_yaw};
+use embody_xr::SessionState;
 
 use super::desk_keys::{
     self, GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
 };
-use super::{Notice, PanelCx, show_notice};
+use super::{Notice, PanelCx, plot_axes, show_notice};
 use crate::headset_bridge::HeadsetBridge;
 use crate::series::Series;
 use crate::workstation::{Activity, Session, SessionStatus, TeleopLag};
 
 /// Seconds of history in the teleop plots.
 const WINDOW_SECS: f64 = 20.0;
+/// The least y span of the teleop plots: a hand at rest shows within 10 cm, a still head within
+/// 0.2 rad.
+const MIN_SPAN_M: f64 = 0.1;
+const MIN_SPAN_RAD: f64 = 0.2;
 
 /// Teleoperation: the desktop operator, the arms' state and the plots of input against robot.
 pub(super) struct TeleopPanel {
@@ -114,7 +119,7 @@ impl TeleopPanel {
             ui.end_row();
             for side in Side::BOTH {
                 let arm = teleop.arms[side as usize];
-                ui.label(format!("{side:?}").to_lowercase());
+                ui.label(side.name());
                 ui.label(if arm.streaming { "on" } else { "off" });
                 ui.label(if arm.fixed_orientation {
                     "down"
@@ -123,6 +128,7 @@ impl TeleopPanel {
                 });
                 ui.label(reach_text(
                     &teleop.reach[side as usize],
+                    arm.streaming,
                     arm.clamped_to_workspace,
                 ));
                 let gripper = cx.status.state.as_ref().map(|s| s.arm(side).gripper);
@@ -153,8 +159,8 @@ fn headset_status(ui: &mut egui::Ui, status: &crate::headset_bridge::BridgeStatu
             format!("{} {} ({})", r.name, r.version, r.system_name)
         });
     ui.label(format!(
-        "Headset: {runtime}; {:?}; {} frames; controllers {}",
-        headset.state,
+        "Headset: {runtime}; {}; {} frames; controllers {}",
+        headset_state_words(headset.state),
         headset.frames,
         if headset.controllers_located {
             "located"
@@ -176,9 +182,28 @@ fn headset_status(ui: &mut egui::Ui, status: &crate::headset_bridge::BridgeStatu
     }
 }
 
-fn reach_text(reach: &Reach, clamped: bool) -> String {
+/// The headset session's state in words.
+fn headset_state_words(state: Option<SessionState>) -> &'static str {
+    match state {
+        None => "no session",
+        Some(SessionState::Unknown) => "starting",
+        Some(SessionState::Idle) => "idle",
+        Some(SessionState::Ready) => "ready",
+        Some(SessionState::Synchronized) => "synchronised, not shown yet",
+        Some(SessionState::Visible) => "shown, input elsewhere",
+        Some(SessionState::Focused) => "shown and focused",
+        Some(SessionState::Stopping) => "stopping",
+        Some(SessionState::LossPending) => "lost: retrying",
+        Some(SessionState::Exiting) => "exiting",
+    }
+}
+
+/// The IK column: how the streaming arm's target was met (clamped: pulled back into the
+/// workspace first).
+fn reach_text(reach: &Reach, streaming: bool, clamped: bool) -> String {
     let clamped = if clamped { " (clamped)" } else { "" };
     match reach {
+        Reach::NoTarget if streaming => format!("holding: no fresh target{clamped}"),
         Reach::NoTarget => "-".to_owned(),
         Reach::Reached {
             position_error_m, ..
@@ -205,6 +230,8 @@ pub(super) struct TeleopPlots {
     endpoint: [[Series; 3]; 2],
     head_input: Series,
     head_pan: Series,
+    /// Seconds the plots show: the live window, or all of a recording.
+    window_secs: f64,
     /// A recording's lags over the whole of it; live, the session measures them.
     recorded_lag: TeleopLag,
 }
@@ -225,6 +252,7 @@ impl TeleopPlots {
             endpoint: series(),
             head_input: Series::new(window_secs),
             head_pan: Series::new(window_secs),
+            window_secs,
             recorded_lag: TeleopLag::default(),
         }
     }
@@ -304,27 +332,53 @@ impl TeleopPlots {
         } else {
             "Endpoint"
         };
+        let drawn = |series: &[[Series; 3]; 2]| {
+            series
+                .each_ref()
+                .map(|arm| arm.each_ref().map(Series::drawn))
+        };
+        let (input, endpoint) = (drawn(&self.input), drawn(&self.endpoint));
+        let (head_input, head_pan) = (self.head_input.drawn(), self.head_pan.drawn());
+        let all = input
+            .iter()
+            .chain(&endpoint)
+            .flatten()
+            .chain([&head_input, &head_pan]);
+        let window = plot_axes::time_window(all.map(Vec::as_slice), self.window_secs);
+        let values = |series: &[&Vec<[f64; 2]>]| {
+            series
+                .iter()
+                .flat_map(|s| s.iter().map(|p| p[1]))
+                .collect::<Vec<_>>()
+        };
         ui.columns(4, |columns| {
             for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+                let shown = [
+                    &input[0][axis],
+                    &input[1][axis],
+                    &endpoint[0][axis],
+                    &endpoint[1][axis],
+                ];
+                let y = plot_axes::padded(values(&shown), MIN_SPAN_M);
                 let ui = &mut columns[axis];
                 ui.label(format!(
                     "{recorded} {name}, m ({})",
                     lag(lags.arms[Side::Right as usize])
                 ));
-                egui_plot::Plot::new(format!("teleop {name}"))
+                plot_axes::with_units(egui_plot::Plot::new(format!("teleop {name}")), "m")
                     .legend(egui_plot::Legend::default())
-                    .x_axis_label("s")
                     .show(ui, |plot| {
+                        plot_axes::set_bounds(plot, window, y);
                         for side in Side::BOTH {
                             let s = side as usize;
-                            let arm = format!("{side:?}").to_lowercase();
+                            let arm = side.name();
                             plot.line(egui_plot::Line::new(
                                 format!("{arm} {}", self.input_name),
-                                self.input[s][axis].drawn(),
+                                input[s][axis].clone(),
                             ));
                             plot.line(egui_plot::Line::new(
                                 format!("{arm} arm"),
-                                self.endpoint[s][axis].drawn(),
+                                endpoint[s][axis].clone(),
                             ));
                         }
                         mark_now(plot);
@@ -332,15 +386,13 @@ impl TeleopPlots {
             }
             let ui = &mut columns[3];
             ui.label(format!("Head, rad ({})", lag(lags.head)));
-            egui_plot::Plot::new("teleop head")
+            let y = plot_axes::padded(values(&[&head_input, &head_pan]), MIN_SPAN_RAD);
+            plot_axes::with_units(egui_plot::Plot::new("teleop head"), "rad")
                 .legend(egui_plot::Legend::default())
-                .x_axis_label("s")
                 .show(ui, |plot| {
-                    plot.line(egui_plot::Line::new(
-                        "operator yaw",
-                        self.head_input.drawn(),
-                    ));
-                    plot.line(egui_plot::Line::new("head pan", self.head_pan.drawn()));
+                    plot_axes::set_bounds(plot, window, y);
+                    plot.line(egui_plot::Line::new("operator yaw", head_input.clone()));
+                    plot.line(egui_plot::Line::new("head pan", head_pan.clone()));
                     mark_now(plot);
                 });
         });

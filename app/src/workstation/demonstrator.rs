@@ -17,7 +17,9 @@ use rand::rngs::StdRng;
 
 use super::pending::Pending;
 use super::{Session, SessionError};
-use crate::mission::demo::{DemoError, DemoSettings, Placing, Stage, put_box_down, return_to_ready};
+use crate::mission::demo::{
+    DemoError, DemoSettings, Placing, Stage, put_box_down, return_to_ready,
+};
 use crate::mission::operator::{self, HumanStyle};
 
 /// Attempts at one demonstration before the run gives up.

@@ -16,7 +16,11 @@ pub const WINDOW: Vec2 = Vec2::new(1440.0, 900.0);
 
 /// A workstation on the simulator over `dir`'s `demos/` and `model.json`; `None` (skipped, or a
 /// failure under CI) where there is no wgpu adapter.
-pub fn workstation(test: &str, dir: &Path, camera_fps: f64) -> Option<Harness<'static, Workstation>> {
+pub fn workstation(
+    test: &str,
+    dir: &Path,
+    camera_fps: f64,
+) -> Option<Harness<'static, Workstation>> {
     workstation_of_task(test, dir, camera_fps, "grab-and-place")
 }
 
@@ -79,7 +83,6 @@ pub fn shows(harness: &Harness<'_, Workstation>, text: &str) -> bool {
     harness.query_all_by_label_contains(text).next().is_some()
 }
 
-
 /// Trains on the six test demonstrations with a fixed K and no leave-one-out (quick in a debug
 /// build), through the panel's own controls.
 pub fn train(harness: &mut Harness<'_, Workstation>) {
@@ -91,4 +94,3 @@ pub fn train(harness: &mut Harness<'_, Workstation>) {
         shows(h, "trained on 6 demonstrations")
     });
 }
-

@@ -77,11 +77,12 @@ impl Stage {
     /// `task` on the table of `session`'s simulator in this process, the objects' heights as
     /// its scene has them now.
     pub(crate) fn on_live_table(session: &Session, task: &Task) -> Result<Self, DemoError> {
-        let scene = session
-            .robot()
-            .scene()
-            .ok_or_else(|| DemoError::Scene("the robot shows no scene: it is not the simulator".to_owned()))?;
-        Self::with_heights(session, task, &|name| scene.object(name).map_or(0.0, |o| o.size.z))
+        let scene = session.robot().scene().ok_or_else(|| {
+            DemoError::Scene("the robot shows no scene: it is not the simulator".to_owned())
+        })?;
+        Self::with_heights(session, task, &|name| {
+            scene.object(name).map_or(0.0, |o| o.size.z)
+        })
     }
 
     fn with_heights(
