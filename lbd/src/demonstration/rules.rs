@@ -33,6 +33,20 @@ pub const MIN_SAMPLES: usize = 3;
 /// distances summed along any path stay finite, where a value of 1e200 would overflow them.
 pub const VALUE_LIMIT: f64 = 1e6;
 
+/// Largest magnitude of a time stamp, seconds: a Unix time stamp (1.7e9 s) is a time, and a
+/// stamp of 1e300 is not one (its steps would overflow a model's sample period).
+pub const TIME_LIMIT: f64 = 1e10;
+
+/// The longest step between two samples, in typical steps (the recording's period, the
+/// median step): a recorder leaves no rows inside a pause of the robot (a gap), so longer steps
+/// are allowed, up to 10 s at 100 Hz; a time stamp far beyond the others is not a pause.
+pub const MAX_GAP_STEPS: f64 = 1000.0;
+
+/// The shortest step between two samples, as a fraction of the typical step: a recorder's rows
+/// are on its rate's grid (a gap resumes on it), so a step much shorter than the period is a
+/// stamp out of place.
+pub const MIN_STEP_FRACTION: f64 = 0.5;
+
 /// What is wrong with a demonstration's content, with the sample and column it was found at.
 #[derive(Debug, thiserror::Error, PartialEq)]
 #[non_exhaustive]
@@ -97,6 +111,28 @@ pub enum DemonstrationError {
         /// This sample's time.
         time: f64,
     },
+    /// A time stamp is beyond [`TIME_LIMIT`].
+    #[error("sample {sample}: time {time:e} s is beyond the limit of {TIME_LIMIT:e} s")]
+    TimeOutOfRange {
+        /// Sample index (0-based).
+        sample: usize,
+        /// The offending time.
+        time: f64,
+    },
+    /// The step from the previous sample is far from the recording's period.
+    #[error(
+        "sample {sample}: time {time} s is {step} s after the sample before, where samples are          {typical} s apart: a step is at least {MIN_STEP_FRACTION} of that, and a gap at most          {MAX_GAP_STEPS} of them"
+    )]
+    TimeStep {
+        /// Sample index (0-based).
+        sample: usize,
+        /// This sample's time.
+        time: f64,
+        /// The step from the previous sample, seconds.
+        step: f64,
+        /// The median step, seconds.
+        typical: f64,
+    },
     /// A task frame position changes within the demonstration.
     #[error(
         "sample {sample}, column `{column}`: {value} differs from the first sample's {first} (a frame is constant within a demo)"
@@ -133,7 +169,9 @@ impl DemonstrationError {
             | Self::NotUnit { sample, column, .. }
             | Self::FrameNotConstant { sample, column, .. }
             | Self::OutOfRange { sample, column, .. } => Some((*sample, column)),
-            Self::NonMonotonicTime { sample, .. } => Some((*sample, TIME_COLUMN)),
+            Self::NonMonotonicTime { sample, .. }
+            | Self::TimeOutOfRange { sample, .. }
+            | Self::TimeStep { sample, .. } => Some((*sample, TIME_COLUMN)),
             _ => None,
         }
     }

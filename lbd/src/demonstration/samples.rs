@@ -261,6 +261,7 @@ mod tests {
     use super::*;
 
     use crate::demonstration::fixtures::{line_demo, oriented_task};
+    use crate::demonstration::rules::MAX_GAP_STEPS;
 
     #[test]
     fn accessors_read_the_layout() {
@@ -360,6 +361,29 @@ mod tests {
         let mut time = d.time().to_vec();
         time.iter_mut().for_each(|t| *t += 1.7e9);
         assert!(d.with_samples(time, d.values().clone()).is_ok());
+        // A stamp beyond the limit, a step far past a gap's, a stamp out of place.
+        let step = d.time()[1] - d.time()[0];
+        let mut time = d.time().to_vec();
+        time[4] = 1e300;
+        assert!(matches!(
+            d.with_samples(time, d.values().clone()),
+            Err(DemonstrationError::TimeOutOfRange { sample: 4, .. })
+        ));
+        let mut time = d.time().to_vec();
+        time[4] = time[3] + step * (MAX_GAP_STEPS + 1.0);
+        assert!(matches!(
+            d.with_samples(time, d.values().clone()),
+            Err(DemonstrationError::TimeStep { sample: 4, .. })
+        ));
+        let mut time = d.time().to_vec();
+        time[4] = time[3] + step * (MAX_GAP_STEPS - 1.0);
+        assert!(d.with_samples(time, d.values().clone()).is_ok(), "a gap");
+        let mut time = d.time().to_vec();
+        time[2] = time[1] + step * 0.1;
+        assert!(matches!(
+            d.with_samples(time, d.values().clone()),
+            Err(DemonstrationError::TimeStep { sample: 2, .. })
+        ));
         let short = d.values().rows(0, 2).into_owned();
         assert_eq!(
             d.with_samples(d.time()[..2].to_vec(), short),

@@ -3,13 +3,16 @@
 use nalgebra::DMatrix;
 
 use super::layout::Layout;
-use super::rules::{DemonstrationError, TIME_COLUMN, VALUE_LIMIT};
+use super::rules::{
+    DemonstrationError, MAX_GAP_STEPS, MIN_STEP_FRACTION, TIME_COLUMN, TIME_LIMIT, VALUE_LIMIT,
+};
 use crate::orientation::{OrientationForm, UNIT_TOLERANCE};
 
 /// Largest change (metres) a frame position may show within one demonstration.
 const FRAME_CONSTANT_TOLERANCE: f64 = 1e-6;
 
-/// Checks the samples against every rule but their count: finite, strictly increasing time;
+/// Checks the samples against every rule but their count: finite, strictly increasing time
+/// within [`TIME_LIMIT`] and spaced near its median step (gaps allowed);
 /// finite values; hand, gripper and frame values within [`VALUE_LIMIT`]; unit quaternions;
 /// constant frame positions.
 pub(super) fn validate(
@@ -25,6 +28,12 @@ pub(super) fn validate(
             value: time[sample],
         });
     }
+    if let Some(sample) = time.iter().position(|t| t.abs() > TIME_LIMIT) {
+        return Err(DemonstrationError::TimeOutOfRange {
+            sample,
+            time: time[sample],
+        });
+    }
     for (sample, pair) in time.windows(2).enumerate() {
         if pair[1] <= pair[0] {
             return Err(DemonstrationError::NonMonotonicTime {
@@ -34,6 +43,7 @@ pub(super) fn validate(
             });
         }
     }
+    check_spacing(time)?;
     for (c, column) in columns.iter().enumerate() {
         let values = values.column(c);
         if let Some(sample) = values.iter().position(|v| !v.is_finite()) {
@@ -95,6 +105,29 @@ pub(super) fn validate(
                 column: columns[c].clone(),
                 first,
                 value: values[sample],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Each step between samples is at least [`MIN_STEP_FRACTION`] of the median step and at most
+/// [`MAX_GAP_STEPS`] of them (`time` strictly increases).
+fn check_spacing(time: &[f64]) -> Result<(), DemonstrationError> {
+    let mut steps: Vec<f64> = time.windows(2).map(|p| p[1] - p[0]).collect();
+    if steps.is_empty() {
+        return Ok(());
+    }
+    steps.sort_by(f64::total_cmp);
+    let typical = steps[steps.len() / 2];
+    for (sample, pair) in time.windows(2).enumerate() {
+        let step = pair[1] - pair[0];
+        if step < typical * MIN_STEP_FRACTION || step > typical * MAX_GAP_STEPS {
+            return Err(DemonstrationError::TimeStep {
+                sample: sample + 1,
+                time: pair[1],
+                step,
+                typical,
             });
         }
     }
