@@ -1,10 +1,13 @@
 //! `embody`: the operator workstation and its command-line tools.
 
 mod cli;
+mod runtime_dir;
 
 use clap::Parser as _;
 
 fn main() -> anyhow::Result<()> {
+    // Before anything reads the environment: it may run `embody` again.
+    let runtime_dir = runtime_dir::ensure();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -12,5 +15,8 @@ fn main() -> anyhow::Result<()> {
         )
         .with_writer(std::io::stderr)
         .init();
+    if let Some(why) = runtime_dir {
+        tracing::warn!("{why}");
+    }
     cli::Cli::parse().run()
 }

@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
 use embody_lbd::{ReadSettings, read_demonstration};
-use embody_robot::{Baxter, RecorderConfig, Recorder, RobotState};
+use embody_robot::{Baxter, Recorder, RecorderConfig, RobotState};
 use nalgebra::Point3;
 
 /// Records 2 s of states at 100 Hz with a 0.5 s pause after the first second (the gripper

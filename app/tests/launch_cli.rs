@@ -25,3 +25,20 @@ fn with_no_display_it_exits_with_one_line_naming_the_headless_run() {
     );
     assert!(output.stdout.is_empty());
 }
+
+#[test]
+fn without_a_runtime_directory_the_gpu_probe_prints_no_xdg_noise() {
+    // `embody doctor` opens a wgpu instance (its GL backend probes Wayland), as the window does.
+    let output = Command::new(env!("CARGO_BIN_EXE_embody"))
+        .arg("doctor")
+        .env_remove("XDG_RUNTIME_DIR")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains("wgpu adapter"),
+        "the probe ran: {stdout}{stderr}"
+    );
+    assert!(!stderr.contains("XDG_RUNTIME_DIR"), "{stderr}");
+}
