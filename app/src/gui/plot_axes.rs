@@ -4,7 +4,7 @@
 
 use std::ops::RangeInclusive;
 
-use egui_plot::{GridMark, Plot, PlotUi};
+use egui_plot::{AxisHints, GridMark, Plot, PlotUi};
 
 /// The range `values` span, widened to at least `min_span` about its middle and by a tenth on
 /// each side; `None` for no finite value.
@@ -62,11 +62,21 @@ fn tick_text(mark: GridMark, unit: &str) -> String {
     }
 }
 
-/// `plot` with ticks in seconds along x and in `unit` along y.
+/// `plot` with ticks in seconds along x and in `unit` along y, labelled closer together than
+/// egui_plot's default (60 points apart along x: a 6 s demonstration in a third of the window
+/// showed only its 0).
 pub(super) fn with_units<'a>(plot: Plot<'a>, unit: &'a str) -> Plot<'a> {
-    plot.x_axis_formatter(|mark, _: &RangeInclusive<f64>| tick_text(mark, "s"))
-        .y_axis_formatter(move |mark, _: &RangeInclusive<f64>| tick_text(mark, unit))
-        .y_axis_min_width(48.0)
+    plot.custom_x_axes(vec![
+        AxisHints::new_x()
+            .formatter(|mark, _: &RangeInclusive<f64>| tick_text(mark, "s"))
+            .label_spacing(28.0..=40.0),
+    ])
+    .custom_y_axes(vec![
+        AxisHints::new_y()
+            .formatter(move |mark, _: &RangeInclusive<f64>| tick_text(mark, unit))
+            .label_spacing(14.0..=20.0),
+    ])
+    .y_axis_min_width(48.0)
 }
 
 /// Shows the window `x` and the range `y` (each when known) in `plot`, this frame.
