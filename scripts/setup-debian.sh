@@ -27,6 +27,10 @@ packages=(
     libopenxr-loader1
     # The font of the plots `embody demo` writes (DejaVu Sans).
     fonts-dejavu-core
+    # The real-window test (scripts/window-first-hour.py): an X server, a session bus, the
+    # accessibility bus and its Python client that press the panel's buttons, and ImageMagick's
+    # `import` for the last screenshot.
+    xvfb dbus-bin dbus-daemon at-spi2-core python3-pyatspi imagemagick
 )
 
 missing=()

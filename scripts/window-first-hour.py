@@ -2,7 +2,8 @@
 """A newcomer's first five minutes in a real workstation window: EMBODY in a 1600x1000 window
 under Xvfb on its built-in simulated Baxter, driven through the panel's buttons by the
 accessibility tree a screen reader sees (AT-SPI, pyatspi): Demonstrate for me records six,
-Train chooses a K, Reproduce puts the cube in the box. Prints one JSON object (each phase's wall
+Train chooses a K by the criterion (the leave-one-out column unticked: it takes minutes in a
+debug build), Reproduce puts the cube in the box. Prints one JSON object (each phase's wall
 seconds, the K, what the panel said, Embody's first line on stderr) and exits 0 when every step
 happened within the time limit, else 1 saying which did not.
 
@@ -86,11 +87,11 @@ def wait_for(app, what, found, deadline, every=1.0):
     raise TimeoutError(f"{what}; the window shows: {labels(app)}")
 
 
-def click(app, name, deadline):
-    """Presses the button called `name` (by its accessible action, as a screen reader does)."""
+def click(app, name, deadline, role="push button"):
+    """Presses the control called `name` (by its accessible action, as a screen reader does)."""
     def button(_):
-        return next((n for label, role, n in nodes(app)
-                     if label == name and role == "push button"), None)
+        return next((n for label, found_role, n in nodes(app)
+                     if label == name and found_role == role), None)
     node = wait_for(app, f"a button {name!r}", button, deadline, every=0.5)
     node.queryAction().doAction(0)
 
@@ -129,6 +130,9 @@ def main():
         report["demonstrations_s"] = round(time.time() - phase, 1)
 
         phase = time.time()
+        # K by the criterion over its range; the leave-one-out column (minutes in a debug
+        # build) left out.
+        click(app, "leave-one-out column", deadline, role="check box")
         click(app, "Train on 6 demonstrations", deadline)
         report["trained"] = wait_for(
             app, "training", containing("trained on 6 demonstrations"), deadline)

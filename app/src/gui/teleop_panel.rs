@@ -101,7 +101,8 @@ impl TeleopPanel {
         let key = |k: egui::Key| k.name();
         ui.label(format!(
             "Keys (held): {} grip (toggles streaming) · {} touchpad (gripper down) · {} trigger \
-             (close) · {} menu · {}/{} head; Ctrl-drag in the 3D view moves the hand.",
+             (close) · {} menu · {}/{} head; in the 3D view Ctrl-drag moves the hand across, \
+             Ctrl-Shift-drag up and down.",
             key(GRIP_KEY),
             key(TOUCHPAD_KEY),
             key(TRIGGER_KEY),
