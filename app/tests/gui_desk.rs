@@ -9,6 +9,7 @@
 mod harness;
 mod util;
 
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
@@ -17,6 +18,10 @@ use embody::gui::Workstation;
 use embody::workstation::Activity;
 use harness::{shows, step_until, train, workstation};
 use util::demos::write_demos;
+
+/// The tests here run one at a time: each runs the simulator's 100 Hz loops in real time beside
+/// a window drawn on the CPU, and two at once on two cores starve the command loop.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 /// The text of the first label containing `part`.
 fn label_with(harness: &Harness<'_, Workstation>, part: &str) -> String {
@@ -57,6 +62,9 @@ fn teleoperate_streaming(harness: &mut Harness<'_, Workstation>) {
 
 #[test]
 fn the_desk_operator_commands_at_100_per_second_with_the_window_at_5_frames_per_second() {
+    let _one = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let dir = tempfile::tempdir().unwrap();
     let Some(mut harness) = workstation("gui_desk_rate", dir.path(), 0.0) else {
         return;
@@ -91,6 +99,9 @@ fn the_desk_operator_commands_at_100_per_second_with_the_window_at_5_frames_per_
 
 #[test]
 fn the_scripted_operator_demonstrates_into_the_folder_and_stop_ends_it() {
+    let _one = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let dir = tempfile::tempdir().unwrap();
     let Some(mut harness) = workstation("gui_demonstrate", dir.path(), 0.0) else {
         return;
@@ -120,6 +131,18 @@ fn the_scripted_operator_demonstrates_into_the_folder_and_stop_ends_it() {
     assert_eq!(library.entries.len(), 1, "the interrupted one deleted");
     let demo = library.entries[0].loaded.as_ref().unwrap();
     assert!(demo.len() > 500, "{} samples", demo.len());
+    // The cube is back on the table, where a reproduction finds it.
+    let scene = session.robot().scene().unwrap();
+    assert!(
+        !scene.objects.is_empty()
+            && scene
+                .objects
+                .iter()
+                .all(|o| !scene.is_in_container(&o.name)),
+        "{:?}",
+        scene.objects
+    );
+    assert!(!session.known_objects().unwrap().is_empty());
 }
 
 /// Every label and value the window shows now.
@@ -143,6 +166,9 @@ fn debug_marks(text: &str) -> bool {
 
 #[test]
 fn every_label_the_panel_shows_is_in_plain_words() {
+    let _one = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos");
     std::fs::create_dir(&demos).unwrap();
@@ -176,6 +202,8 @@ fn every_label_the_panel_shows_is_in_plain_words() {
     step_until(&mut harness, Duration::from_secs(5), "idle", |h| {
         !h.state().session().is_busy()
     });
+    // A frame drawn idle: the teleop grid (with its own "fixed") is gone.
+    harness.step();
     train(&mut harness);
     walk(&mut harness, "trained");
     harness.get_by_label("Reproduce").click();

@@ -4,7 +4,8 @@
 //! [`Session::operator_frame`]); the objects are put down anew each time where `embody demo`
 //! draws them, and each is recorded into the demonstrations folder as the panel's Record does.
 //! A demonstration whose objects did not end as the task puts them is deleted and done again;
-//! [`Session::stop`] ends the run, deleting the one it interrupted.
+//! [`Session::stop`] ends the run, deleting the one it interrupted. At the end the objects are
+//! put down on the table again, ready for a reproduction.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -12,6 +13,7 @@ use std::sync::atomic::Ordering;
 use std::time::Duration;
 
 use embody_robot::{Recording, SceneConfig};
+use nalgebra::Point3;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
@@ -129,11 +131,7 @@ fn run(session: &Session, request: DemonstrateRequest) -> Result<Demonstrated, S
                 break 'demos;
             }
             status(recordings.len(), attempt);
-            let box_bottom = put_box_down(session, None, &mut rng).map_err(plain)?;
-            let spots = stage.draw_spots(&placing, &mut rng).map_err(plain)?;
-            let frames = stage
-                .put_down(session, &spots, box_bottom, &mut rng)
-                .map_err(plain)?;
+            let frames = lay_out(session, &stage, &placing, &mut rng)?;
             let style = HumanStyle::draw(&mut rng);
             let actions = stage.operator_actions(&style, &mut rng, &frames);
             let recorded = session.record_demonstration(stage.named(&frames))?;
@@ -166,10 +164,26 @@ fn run(session: &Session, request: DemonstrateRequest) -> Result<Demonstrated, S
             recordings.len() + 1
         )));
     }
+    // The last demonstration left the object in the box, where Reproduce finds none.
+    lay_out(session, &stage, &placing, &mut rng)?;
     Ok(Demonstrated {
         stopped: recordings.len() < request.count,
         recordings,
     })
+}
+
+/// Puts the objects down anew where demonstrations start; returns the task's frames' positions.
+fn lay_out(
+    session: &Session,
+    stage: &Stage,
+    placing: &Placing,
+    rng: &mut StdRng,
+) -> Result<Vec<Point3<f64>>, SessionError> {
+    let box_bottom = put_box_down(session, None, rng).map_err(plain)?;
+    let spots = stage.draw_spots(placing, rng).map_err(plain)?;
+    stage
+        .put_down(session, &spots, box_bottom, rng)
+        .map_err(plain)
 }
 
 /// The operator brings the hands back to their ready spots.
