@@ -70,6 +70,8 @@ fn a_newcomer_goes_from_the_window_to_the_cube_in_the_box_through_the_buttons() 
                 String::from_utf8_lossy(&output.stderr)
             )
         });
+    // Each phase's wall seconds, for the log.
+    eprintln!("window: {report}");
     assert!(output.status.success(), "{report:#}");
     assert_eq!(report["in_box"], true, "{report:#}");
     assert!(
