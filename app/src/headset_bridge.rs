@@ -8,12 +8,22 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use embody_render::{CameraPlaneSettings, DecodedFrame};
+use embody_robot::{LatencySample, LatencyStage};
 use embody_xr::{CameraFeed, HeadsetConfig, HeadsetStatus, HudStatus, XrError, XrHeadset};
 use parking_lot::Mutex;
 
 use crate::camera_feed;
 use crate::pacer::Pacer;
 use crate::workstation::{Activity, Session};
+
+/// The stages of the head-up status's bars, in its order (`embody_xr::HUD_STAGES`).
+const HUD_BARS: [LatencyStage; embody_xr::HUD_STAGES.len()] = [
+    LatencyStage::InputAge,
+    LatencyStage::InputToIk,
+    LatencyStage::IkToWire,
+    LatencyStage::CommandToState,
+    LatencyStage::CameraToHeadsetShown,
+];
 
 /// How often the head-up status, haptics and camera are brought up to date.
 const PERIOD: Duration = Duration::from_millis(10);
@@ -48,8 +58,26 @@ impl HeadsetBridge {
     /// mode) when no OpenXR session can be made here, naming why.
     pub fn start(session: Arc<Session>) -> Result<Self, XrError> {
         let frames_to = Arc::clone(&session);
+        let latency_to = Arc::clone(&session);
         let headset = XrHeadset::start(HeadsetConfig {
             on_operator_frame: Some(Box::new(move |frame| frames_to.operator_frame(*frame))),
+            on_camera_shown: Some(Box::new(move |shown| {
+                for (stage, latency_secs) in [
+                    (
+                        LatencyStage::CameraToHeadsetUpload,
+                        shown.capture_to_upload_secs,
+                    ),
+                    (
+                        LatencyStage::CameraToHeadsetShown,
+                        shown.capture_to_shown_secs,
+                    ),
+                ] {
+                    latency_to.latency_measured(LatencySample {
+                        stage,
+                        latency_secs,
+                    });
+                }
+            })),
             ..HeadsetConfig::default()
         })?;
         let shared = Arc::new(Shared::default());
@@ -101,7 +129,11 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
         let hud = match &status.activity {
             Activity::Teleoperating(teleop) => {
                 headset.pulse_limited_targets(&teleop.arms, &teleop.reach);
-                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, teleop.lag.arm())
+                let latency = HUD_BARS.map(|stage| {
+                    let figures = status.latency.stage(stage)?;
+                    Duration::try_from_secs_f64(figures.median_secs).ok()
+                });
+                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, latency)
             }
             _ => HudStatus {
                 recording,

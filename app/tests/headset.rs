@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use embody::headset_bridge::HeadsetBridge;
 use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
-use embody_robot::Connection;
+use embody_robot::{Connection, LatencyStage};
 
 #[test]
 fn the_headset_teleoperates_the_session_and_shows_its_camera() {
@@ -41,6 +41,19 @@ fn the_headset_teleoperates_the_session_and_shows_its_camera() {
         std::thread::sleep(Duration::from_millis(50));
     }
     assert_eq!(bridge.status().camera.as_deref(), Some("xtion"));
+    // Each camera frame's way to the eye is measured: uploaded, then shown at a later display
+    // time.
+    let latency = session.status().latency;
+    let (Some(upload), Some(shown)) = (
+        latency.stage(LatencyStage::CameraToHeadsetUpload),
+        latency.stage(LatencyStage::CameraToHeadsetShown),
+    ) else {
+        panic!("no camera latency from the headset: {latency:?}");
+    };
+    assert!(
+        upload.median_secs > 0.0 && shown.median_secs > upload.median_secs,
+        "{latency:?}"
+    );
 
     drop(bridge);
     session.stop();

@@ -1,6 +1,6 @@
 //! A session recording read back for replay: the robot states as the recorder wrote them
 //! (joints, endpoints, grippers on their ROS topics), every camera's images, the operator's input
-//! and the commands sent, each on the recording's clock (seconds from its first message). A recording cut off (no footer) reads up
+//! the commands sent and the latency samples, each on the recording's clock (seconds from its first message). A recording cut off (no footer) reads up
 //! to its last whole chunk.
 
 use std::collections::BTreeMap;
@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 
 use roslibrust::RosMessageType;
 
+use crate::recorder::{LATENCY_TOPIC, latency_from_json};
 use crate::recording_json;
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
 use crate::ros::{camera, convert, names};
-use crate::{Baxter, CameraFrame, OperatorFrame, RobotCommand, RobotState, Side};
+use crate::{Baxter, CameraFrame, LatencySample, OperatorFrame, RobotCommand, RobotState, Side};
 
 /// Why a recording cannot be replayed.
 #[derive(Debug, thiserror::Error)]
@@ -54,6 +55,8 @@ pub struct Replay {
     operator: Vec<(f64, OperatorFrame)>,
     /// The commands sent, when each was recorded.
     commands: Vec<(f64, RobotCommand)>,
+    /// The latency samples of the operator's path, when each was recorded.
+    latency: Vec<(f64, LatencySample)>,
     /// Messages that did not decode, left out (a peer's bad message recorded as received).
     pub undecoded: usize,
 }
@@ -75,6 +78,7 @@ impl Replay {
             cameras: BTreeMap::new(),
             operator: Vec::new(),
             commands: Vec::new(),
+            latency: Vec::new(),
             undecoded: 0,
         };
         let mut first_ns = None;
@@ -142,8 +146,15 @@ impl Replay {
         } else if topic == recording_json::COMMANDS_TOPIC {
             self.commands
                 .push((t, recording_json::command_from_json(data)?));
+        } else if topic == LATENCY_TOPIC {
+            self.latency.push((t, latency_from_json(data)?));
         }
         Some(())
+    }
+
+    /// The latency samples of the operator's path and when each was recorded.
+    pub fn latency(&self) -> &[(f64, LatencySample)] {
+        &self.latency
     }
 
     /// Seconds from the first message to the last state.

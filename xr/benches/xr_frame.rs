@@ -62,7 +62,7 @@ fn main() {
         camera: Some(feed(0.0)),
         hud: HudStatus {
             streaming: [true, true],
-            lag: Some(Duration::from_millis(40)),
+            latency: [Some(Duration::from_millis(40)); 5],
             ..HudStatus::default()
         },
         ..FrameInputs::default()

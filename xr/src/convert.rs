@@ -37,6 +37,13 @@ pub(crate) fn fov_from_xr(fov: &openxr::Fovf) -> embody_render::Fov {
     }
 }
 
+/// Seconds since the Unix epoch now: what the robot stamps camera frames with.
+pub(crate) fn unix_now_secs() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
 /// Seconds from `earlier` to `later`, OpenXR times in nanoseconds.
 pub(crate) fn seconds_between(earlier: openxr::Time, later: openxr::Time) -> f64 {
     (later.as_nanos() - earlier.as_nanos()) as f64 * 1e-9

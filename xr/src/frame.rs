@@ -46,6 +46,20 @@ pub struct FrameReport {
     pub prediction_horizon: Option<Duration>,
     /// Both eyes' images as drawn, when asked for.
     pub captured: Option<[RgbaImage; 2]>,
+    /// The camera frame this frame showed for the first time, if one.
+    pub camera_shown: Option<CameraShown>,
+}
+
+/// A camera frame's way into the headset, from its capture stamp (seconds since the Unix
+/// epoch, as the robot stamps it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraShown {
+    /// The frame's capture stamp.
+    pub stamp_secs: f64,
+    /// From capture to its upload into the renderer, seconds.
+    pub capture_to_upload_secs: f64,
+    /// From capture to the predicted display time of the first frame that showed it, seconds.
+    pub capture_to_shown_secs: f64,
 }
 
 /// Time spent in one frame outside `xrWaitFrame`, by part.

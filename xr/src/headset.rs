@@ -10,7 +10,7 @@ use parking_lot::Mutex;
 
 use crate::camera::CameraFeed;
 use crate::error::XrError;
-use crate::frame::{FrameInputs, SessionEnd, Step};
+use crate::frame::{CameraShown, FrameInputs, SessionEnd, Step};
 use crate::hud::HudStatus;
 use crate::input::HapticPulse;
 use crate::lifecycle::SessionState;
@@ -21,6 +21,8 @@ const THREAD_NAME: &str = "embody-xr";
 
 /// A callback for each operator frame, on the XR thread: keep it short (store, send).
 pub type OperatorCallback = Box<dyn FnMut(&OperatorFrame) + Send>;
+/// A callback for each camera frame the headset shows for the first time, on the XR thread.
+pub type CameraShownCallback = Box<dyn FnMut(&CameraShown) + Send>;
 
 /// Settings of the headset.
 pub struct HeadsetConfig {
@@ -32,6 +34,8 @@ pub struct HeadsetConfig {
     pub stop_timeout: Duration,
     /// Called with each operator frame (besides the slot [`XrHeadset::latest_operator_frame`]).
     pub on_operator_frame: Option<OperatorCallback>,
+    /// Called with each camera frame's way into the headset, when first shown.
+    pub on_camera_shown: Option<CameraShownCallback>,
 }
 
 impl Default for HeadsetConfig {
@@ -41,6 +45,7 @@ impl Default for HeadsetConfig {
             retry_interval: Duration::from_secs(3),
             stop_timeout: Duration::from_secs(2),
             on_operator_frame: None,
+            on_camera_shown: None,
         }
     }
 }
@@ -312,6 +317,11 @@ fn drive(
                     status.controllers_located = report.controllers_located;
                 }
                 drop(status);
+                if let (Some(shown), Some(callback)) =
+                    (&report.camera_shown, config.on_camera_shown.as_mut())
+                {
+                    callback(shown);
+                }
                 if let Some(frame) = report.operator {
                     *shared.operator.lock() = Some(frame);
                     if let Some(callback) = config.on_operator_frame.as_mut() {

@@ -1,7 +1,8 @@
 //! The head-up status: a row of lights, head-locked below the centre of each eye's view, at the
 //! same angles in both eyes (so at infinity, like the camera plane). From the left: left arm
 //! streaming (green), left target unreachable (red), right arm streaming, right unreachable,
-//! recording (red), and a bar as long as the command-to-state lag (up to 0.5 s; green under
+//! recording (red); beside them a bar per stage of the operator's path ([`HUD_STAGES`]), one
+//! above the other, each as long as the stage's median latency (full at 0.5 s; green under
 //! 0.1 s, amber under 0.25 s, red beyond).
 
 use std::time::Duration;
@@ -18,28 +19,38 @@ pub struct HudStatus {
     pub unreachable: [bool; 2],
     /// A demonstration is being recorded.
     pub recording: bool,
-    /// The time from a command to the robot state that shows it; `None` when unknown.
-    pub lag: Option<Duration>,
+    /// Each stage's median latency, in the order of [`HUD_STAGES`]; `None` when unknown.
+    pub latency: [Option<Duration>; HUD_STAGES.len()],
 }
 
+/// The stages the head-up status has a bar for, top to bottom.
+pub const HUD_STAGES: [&str; 5] = [
+    "input age",
+    "input → IK",
+    "IK → wire",
+    "command → arm",
+    "camera → headset shown",
+];
+
 impl HudStatus {
-    /// From the teleoperator's per-arm status and the command loop's reach.
+    /// From the teleoperator's per-arm status and the command loop's reach, with each stage's
+    /// `latency` ([`HUD_STAGES`]).
     pub fn from_teleop(
         arms: &[ArmTeleopStatus; 2],
         reach: &[Reach; 2],
         recording: bool,
-        lag: Option<Duration>,
+        latency: [Option<Duration>; HUD_STAGES.len()],
     ) -> Self {
         Self {
             streaming: arms.map(|a| a.streaming),
             unreachable: reach.map(|r| matches!(r, Reach::Unreachable { .. })),
             recording,
-            lag,
+            latency,
         }
     }
 }
 
-const MAX_RECTS: usize = 8;
+const MAX_RECTS: usize = 16;
 /// Lag at which the bar is full.
 const FULL_LAG_SECS: f32 = 0.5;
 
@@ -69,12 +80,12 @@ pub(crate) fn hud_rects(status: &HudStatus, fov: &Fov) -> Vec<HudRect> {
             (2.0 * ty - (u + d)) / (u - d),
         ]
     };
-    let rect = |x0: f32, width: f32, color| {
-        let (y0, y1) = (-0.34, -0.30);
+    let rect_at = |x0: f32, width: f32, (y0, y1): (f32, f32), color| {
         let [a, b] = ndc(x0, y0);
         let [c, e] = ndc(x0 + width, y1);
         ([a, b, c, e], color)
     };
+    let rect = |x0: f32, width: f32, color| rect_at(x0, width, (-0.34, -0.30), color);
     let light = |on: bool, color| if on { color } else { OFF };
     let size = 0.04;
     let step = 0.055;
@@ -88,18 +99,24 @@ pub(crate) fn hud_rects(status: &HudStatus, fov: &Fov) -> Vec<HudRect> {
     ];
     let bar_x = x + 5.0 * step;
     let bar_width = 0.2;
-    rects.push(rect(bar_x, bar_width, OFF));
-    if let Some(lag) = status.lag {
-        let secs = lag.as_secs_f32();
-        let color = if secs < 0.1 {
-            GREEN
-        } else if secs < 0.25 {
-            AMBER
-        } else {
-            RED
-        };
-        let fill = (secs / FULL_LAG_SECS).clamp(0.02, 1.0) * bar_width;
-        rects.push(rect(bar_x, fill, color));
+    // The bars fill the row's height between them, the first at the top.
+    let bar_height = 0.04 / HUD_STAGES.len() as f32;
+    for (i, latency) in status.latency.iter().enumerate() {
+        let y1 = -0.30 - i as f32 * bar_height;
+        let rows = (y1 - bar_height * 0.8, y1);
+        rects.push(rect_at(bar_x, bar_width, rows, OFF));
+        if let Some(latency) = latency {
+            let secs = latency.as_secs_f32();
+            let color = if secs < 0.1 {
+                GREEN
+            } else if secs < 0.25 {
+                AMBER
+            } else {
+                RED
+            };
+            let fill = (secs / FULL_LAG_SECS).clamp(0.02, 1.0) * bar_width;
+            rects.push(rect_at(bar_x, fill, rows, color));
+        }
     }
     rects
 }
@@ -172,7 +189,7 @@ mod tests {
             streaming: [true, false],
             unreachable: [false, true],
             recording: true,
-            lag: Some(Duration::from_millis(300)),
+            latency: [None, None, None, Some(Duration::from_millis(300)), None],
         };
         let left_eye = Fov {
             angle_left: -0.9,
@@ -182,10 +199,15 @@ mod tests {
         };
         let rects = hud_rects(&status, &left_eye);
         let colors: Vec<_> = rects.iter().map(|r| r.1).collect();
-        assert_eq!(colors, [GREEN, OFF, OFF, RED, RED, OFF, RED]);
-        // The lag bar: 0.3 of 0.5 s fills 60 % of it.
+        assert_eq!(
+            colors,
+            [GREEN, OFF, OFF, RED, RED, OFF, OFF, OFF, OFF, RED, OFF]
+        );
+        // The command → arm bar: 0.3 of 0.5 s fills 60 % of it, in its own row.
         let width = |r: &HudRect| r.0[2] - r.0[0];
-        assert!((width(&rects[6]) / width(&rects[5]) - 0.6).abs() < 1e-5);
+        assert!((width(&rects[9]) / width(&rects[8]) - 0.6).abs() < 1e-5);
+        assert_eq!(rects[9].0[1], rects[8].0[1]);
+        assert!(rects[8].0[1] < rects[7].0[1], "below the bar above it");
         // A point at tangent x maps back to the same tangent from the NDC in either eye.
         let right_eye = Fov {
             angle_left: -0.7,
@@ -202,8 +224,8 @@ mod tests {
         }
         assert_eq!(
             hud_rects(&HudStatus::default(), &left_eye).len(),
-            6,
-            "no lag, no fill"
+            10,
+            "no latency, no fill"
         );
     }
 }

@@ -49,7 +49,7 @@
 //!     let out = teleop.step(&frame, &state);
 //!     let report = command_loop.cycle(Some(&out.goal), frame.t);
 //!     headset.pulse_limited_targets(&out.status, &report.reach);
-//!     headset.set_status(HudStatus::from_teleop(&out.status, &report.reach, false, None));
+//!     headset.set_status(HudStatus::from_teleop(&out.status, &report.reach, false, [None; 5]));
 //!     headset.set_head_yaw_zero(teleop.mapping().config().head_yaw_zero);
 //! }
 //! // Camera frames go in with `headset.set_camera(feed)` as they are decoded.
@@ -76,9 +76,9 @@ mod vulkan;
 
 pub use camera::CameraFeed;
 pub use error::XrError;
-pub use frame::{FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
+pub use frame::{CameraShown, FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
 pub use headset::{HeadsetConfig, HeadsetStatus, XrHeadset};
-pub use hud::HudStatus;
+pub use hud::{HUD_STAGES, HudStatus};
 pub use input::HapticPulse;
 pub use lifecycle::SessionState;
 pub use runtime::RuntimeInfo;

@@ -7,9 +7,9 @@ use embody_render::{CameraPlaneRenderer, Eye, EyeView};
 use embody_robot::{OperatorFrame, Side, head_yaw, wrap_angle};
 use image::RgbaImage;
 
-use crate::convert::{XrClock, fov_from_xr, pose_from_xr};
+use crate::convert::{XrClock, fov_from_xr, pose_from_xr, unix_now_secs};
 use crate::error::{XrError, runtime};
-use crate::frame::{FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
+use crate::frame::{CameraShown, FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
 use crate::hud::{HudRenderer, hud_rects};
 use crate::input::Controls;
 use crate::lifecycle::{Lifecycle, LifecycleStep, SessionState};
@@ -286,6 +286,7 @@ impl XrSession {
     fn frame(&mut self, inputs: &FrameInputs) -> Result<FrameReport, XrError> {
         let state = self.frame_waiter.wait().map_err(runtime("xrWaitFrame"))?;
         let started = Instant::now();
+        let started_unix_secs = unix_now_secs();
         self.frame_stream.begin().map_err(runtime("xrBeginFrame"))?;
         let time = state.predicted_display_time;
         let period = Duration::from_nanos(state.predicted_display_period.as_nanos().max(0) as u64);
@@ -342,12 +343,21 @@ impl XrSession {
             ..FrameTimings::default()
         };
         let mut captured = None;
+        let mut camera_shown = None;
         let rendered = state.should_render && views_valid;
         if rendered {
             let yaw = head_yaw_rad.unwrap_or(0.0) as f32;
             let drawing = Instant::now();
-            let image_wait;
-            (captured, image_wait) = self.draw_eyes(inputs, &views, yaw)?;
+            let (image_wait, uploaded);
+            (captured, image_wait, uploaded) = self.draw_eyes(inputs, &views, yaw)?;
+            // Shown at this frame's predicted display time (a period ahead without the time
+            // conversion extension).
+            let ahead = horizon.unwrap_or(period).as_secs_f64();
+            camera_shown = uploaded.map(|(stamp_secs, upload_unix_secs)| CameraShown {
+                stamp_secs,
+                capture_to_upload_secs: upload_unix_secs - stamp_secs,
+                capture_to_shown_secs: started_unix_secs + ahead - stamp_secs,
+            });
             timings.image_wait = image_wait;
             timings.draw = drawing.elapsed().saturating_sub(image_wait);
             let projection_views = [0, 1].map(|i| {
@@ -388,18 +398,21 @@ impl XrSession {
             display_period: period,
             prediction_horizon: horizon,
             captured,
+            camera_shown,
         })
     }
 
     /// Draws both eyes into their swapchain images: the camera plane, then the status. Returns
-    /// the images when asked for, and the time spent waiting for them.
+    /// the images when asked for, the time spent waiting for them, and the capture stamp and
+    /// upload time (Unix seconds) of a first stream's frame uploaded now.
     fn draw_eyes(
         &mut self,
         inputs: &FrameInputs,
         views: &[openxr::View],
         head_yaw_rad: f32,
-    ) -> Result<(Option<[RgbaImage; 2]>, Duration), XrError> {
+    ) -> Result<DrawnEyes, XrError> {
         let mut image_wait = Duration::ZERO;
+        let mut uploaded = None;
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
         if let Some(feed) = &inputs.camera {
@@ -410,6 +423,9 @@ impl XrSession {
                 if self.uploaded_stamps[i] != Some(frame.stamp_secs) {
                     self.plane.upload(device, queue, stream, frame);
                     self.uploaded_stamps[i] = Some(frame.stamp_secs);
+                    if i == 0 {
+                        uploaded = Some((frame.stamp_secs, unix_now_secs()));
+                    }
                 }
             }
         }
@@ -474,9 +490,17 @@ impl XrSession {
             }
             eye.release()?;
         }
-        Ok((<[RgbaImage; 2]>::try_from(images).ok(), image_wait))
+        Ok((
+            <[RgbaImage; 2]>::try_from(images).ok(),
+            image_wait,
+            uploaded,
+        ))
     }
 }
+
+/// What [`XrSession::draw_eyes`] gives back: the images when asked for, the wait for them, and
+/// a new camera frame's capture stamp and upload time.
+type DrawnEyes = (Option<[RgbaImage; 2]>, Duration, Option<(f64, f64)>);
 
 impl Drop for XrSession {
     fn drop(&mut self) {

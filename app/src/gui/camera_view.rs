@@ -8,10 +8,11 @@ use embody_render::{
     CameraIntrinsics, CameraPlaneRenderer, CameraPlaneSettings, Eye, EyeView, FrameDecoder,
     OffscreenTarget, RenderError,
 };
-use embody_robot::{CameraSource, RateMeter};
+use embody_robot::{CameraSource, LatencySample, LatencyStage, RateMeter};
 
 use super::gpu_view::GpuView;
 use crate::camera_feed;
+use crate::workstation::unix_now_secs;
 
 /// One camera's view.
 pub(super) struct CameraView {
@@ -22,6 +23,8 @@ pub(super) struct CameraView {
     submitted: Option<f64>,
     /// Frames that reached the GPU.
     uploads: u64,
+    /// The capture stamp of the frame last uploaded, until it is first drawn.
+    undrawn_stamp: Option<f64>,
     /// What the image shows now (frames uploaded, pixels, head pan): a frame that would draw
     /// the same leaves it as it is.
     drawn: Option<(u64, [u32; 2], f64)>,
@@ -40,6 +43,7 @@ impl CameraView {
             })?,
             submitted: None,
             uploads: 0,
+            undrawn_stamp: None,
             drawn: None,
             intrinsics: None,
             rate: RateMeter::new(),
@@ -48,7 +52,8 @@ impl CameraView {
     }
 
     /// Shows `camera` of `cameras`; `head_pan` places frames that do not carry their own. A
-    /// `live` feed shows its frames' age (a replayed one has none worth showing).
+    /// `live` feed shows its frames' age (a replayed one has none worth showing) and returns
+    /// the latencies of a frame uploaded or first drawn now, from its capture stamp.
     pub(super) fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -57,7 +62,30 @@ impl CameraView {
         camera: &str,
         head_pan: f64,
         live: bool,
+    ) -> Vec<LatencySample> {
+        let mut latency = Vec::new();
+        self.frame_ui(ui, render, cameras, camera, head_pan, live, &mut latency);
+        if !live {
+            latency.clear();
+        }
+        latency
+    }
+
+    #[allow(clippy::too_many_arguments)] // `show`'s, with where the latencies go.
+    fn frame_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        render: &RenderState,
+        cameras: &dyn CameraSource,
+        camera: &str,
+        head_pan: f64,
+        live: bool,
+        latency: &mut Vec<LatencySample>,
     ) {
+        let since_capture = |stage, stamp_secs: f64| LatencySample {
+            stage,
+            latency_secs: unix_now_secs() - stamp_secs,
+        };
         let frame = cameras.latest_frame(camera);
         let mut age_secs = None;
         if let Some(frame) = &frame {
@@ -84,6 +112,11 @@ impl CameraView {
             self.plane
                 .upload(&render.device, &render.queue, Eye::Left, &decoded);
             self.uploads += 1;
+            latency.push(since_capture(
+                LatencyStage::CameraToPanelUpload,
+                decoded.stamp_secs,
+            ));
+            self.undrawn_stamp = Some(decoded.stamp_secs);
             if self.intrinsics.is_none() {
                 self.intrinsics = camera_feed::uncalibrated(decoded.image.dimensions()).ok();
             }
@@ -143,14 +176,19 @@ impl CameraView {
             .plane
             .prepare(&render.queue, &view, &intrinsics, &settings)
         {
-            Ok(_) => target.draw(
-                &render.device,
-                &render.queue,
-                "camera view",
-                wgpu::Color::BLACK,
-                false,
-                |pass| self.plane.paint(pass, Eye::Left),
-            ),
+            Ok(_) => {
+                target.draw(
+                    &render.device,
+                    &render.queue,
+                    "camera view",
+                    wgpu::Color::BLACK,
+                    false,
+                    |pass| self.plane.paint(pass, Eye::Left),
+                );
+                if let Some(stamp) = self.undrawn_stamp.take() {
+                    latency.push(since_capture(LatencyStage::CameraToPanelShown, stamp));
+                }
+            }
             Err(e) => self.error = Some(format!("drawing {camera}: {e}")),
         }
     }

@@ -351,7 +351,9 @@ impl Workstation {
             Some(player) => (player.state().head.pan, false),
             None => (self.status.state.as_ref().map_or(0.0, |s| s.head.pan), true),
         };
-        view.show(ui, &views.render, cameras, &camera, pan, live);
+        for sample in view.show(ui, &views.render, cameras, &camera, pan, live) {
+            self.session.latency_measured(sample);
+        }
     }
 
     fn plots(&mut self, ui: &mut egui::Ui) {

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use embody_robot::{Baxter, JointCommand, Reach, Replay, Side, head_yaw};
+use embody_robot::{Baxter, JointCommand, LatencyStage, Reach, Replay, Side, head_yaw};
 
 use super::desktop_operator::{
     DesktopOperator, GRIP_KEY, HEAD_LEFT_KEY, HEAD_RIGHT_KEY, MENU_KEY, TOUCHPAD_KEY, TRIGGER_KEY,
@@ -11,7 +11,7 @@ use super::desktop_operator::{
 use super::{Notice, PanelCx, show_notice};
 use crate::headset_bridge::HeadsetBridge;
 use crate::series::Series;
-use crate::workstation::{Activity, Session, SessionStatus, TeleopLag};
+use crate::workstation::{Activity, LatencyFigures, Session, SessionStatus, TeleopLag};
 
 /// Seconds of history in the teleop plots.
 const WINDOW_SECS: f64 = 20.0;
@@ -51,10 +51,13 @@ impl TeleopPanel {
     }
 
     pub(super) fn plots_ui(&self, ui: &mut egui::Ui, status: &SessionStatus) {
-        let lag = match &status.activity {
-            Activity::Teleoperating(teleop) => Some(teleop.lag),
-            _ => None,
-        };
+        let lag = matches!(status.activity, Activity::Teleoperating(_)).then(|| {
+            let median = |stage| status.latency.stage(stage).map(|f| f.median_secs);
+            TeleopLag {
+                arms: [median(LatencyStage::CommandToState); 2],
+                head: median(LatencyStage::HeadCommandToState),
+            }
+        });
         self.plots.show(ui, None, lag);
     }
 
@@ -131,11 +134,46 @@ impl TeleopPanel {
                 ui.end_row();
             }
         });
-        ui.label(format!(
-            "{:.0} commands/s · input {:.0} ms old",
-            teleop.command_rate_hz,
-            teleop.input_age_secs * 1000.0
-        ));
+        ui.label(format!("{:.0} commands/s", teleop.command_rate_hz));
+        latency_ui(ui, &cx.status.latency);
+    }
+}
+
+/// Each stage of the operator's path over the last 10 s, as the session measured it.
+fn latency_ui(ui: &mut egui::Ui, latency: &LatencyFigures) {
+    ui.strong("Latency, last 10 s");
+    egui::Grid::new("latency stages")
+        .striped(true)
+        .show(ui, |ui| {
+            for heading in ["stage", "median", "p99", "samples"] {
+                ui.strong(heading);
+            }
+            ui.end_row();
+            for stage in LatencyStage::ALL {
+                ui.label(stage.label());
+                match latency.stage(stage) {
+                    Some(f) => {
+                        ui.label(format!("{:.1} ms", f.median_secs * 1000.0));
+                        ui.label(format!("{:.1} ms", f.p99_secs * 1000.0));
+                        ui.label(f.samples.to_string());
+                    }
+                    None => {
+                        ui.label(no_figure(stage));
+                        ui.label("");
+                        ui.label("0");
+                    }
+                }
+                ui.end_row();
+            }
+        });
+}
+
+/// Why a stage has no figure.
+fn no_figure(stage: LatencyStage) -> &'static str {
+    match stage {
+        LatencyStage::CommandToState | LatencyStage::HeadCommandToState => "no motion yet",
+        LatencyStage::CameraToHeadsetUpload | LatencyStage::CameraToHeadsetShown => "no headset",
+        _ => "none yet",
     }
 }
 
@@ -250,13 +288,15 @@ impl TeleopPlots {
         for (t, operator) in replay.operator() {
             plots.head_input.push(*t, head_yaw(&operator.head));
         }
-        // The x axis, as the session measures it live.
-        plots.recorded_lag = TeleopLag::between(
-            [&plots.input[0][0], &plots.input[1][0]],
-            [&plots.endpoint[0][0], &plots.endpoint[1][0]],
-            &plots.head_input,
-            &plots.head_pan,
-        );
+        // As measured when recorded; an older recording's estimated on the x axis.
+        plots.recorded_lag = TeleopLag::recorded(replay.latency()).unwrap_or_else(|| {
+            TeleopLag::between(
+                [&plots.input[0][0], &plots.input[1][0]],
+                [&plots.endpoint[0][0], &plots.endpoint[1][0]],
+                &plots.head_input,
+                &plots.head_pan,
+            )
+        });
         plots
     }
 
@@ -285,7 +325,7 @@ impl TeleopPlots {
     pub(super) fn show(&self, ui: &mut egui::Ui, now: Option<f64>, live_lag: Option<TeleopLag>) {
         let lags = live_lag.unwrap_or(self.recorded_lag);
         let lag = |l: Option<f64>| {
-            l.map_or("lag: needs motion".to_owned(), |l| {
+            l.map_or("lag: no motion yet".to_owned(), |l| {
                 format!("lag {:.0} ms", l * 1000.0)
             })
         };

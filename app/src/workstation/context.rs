@@ -5,11 +5,14 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use embody_robot::{Baxter, Clock, OperatorFrame, Recorder, Robot, SessionEntry};
+use embody_robot::{
+    Baxter, Clock, LatencySample, LatencyStage, OperatorFrame, Recorder, Robot, SessionEntry,
+};
 use nalgebra::Point3;
 use parking_lot::Mutex;
 
 use super::SessionError;
+use super::latency::LatencyBoard;
 use super::learned::Learned;
 use super::library::DemoLibrary;
 use super::reproduction::ReproductionResult;
@@ -35,6 +38,8 @@ pub(super) struct Ctx {
     pub(super) learned: Mutex<Learned>,
     /// The reproduction a discontinuity interrupted, which Resume continues.
     pub(super) interrupted: Mutex<Option<ReproductionResult>>,
+    /// The last 10 s of each stage of the operator's path.
+    pub(super) latency: LatencyBoard,
 }
 
 impl Ctx {
@@ -50,6 +55,7 @@ impl Ctx {
             library: Mutex::new(Arc::new(DemoLibrary::default())),
             learned: Mutex::default(),
             interrupted: Mutex::new(None),
+            latency: LatencyBoard::default(),
         }
     }
 
@@ -69,6 +75,16 @@ impl Ctx {
     /// Whether a recording is in progress.
     pub(super) fn is_recording(&self) -> bool {
         self.recorder.lock().is_some()
+    }
+
+    /// A latency of `stage` measured now: into the figures and the recording in progress.
+    pub(super) fn measured(&self, stage: LatencyStage, latency_secs: f64) {
+        let sample = LatencySample {
+            stage,
+            latency_secs,
+        };
+        self.latency.add(sample);
+        self.record(SessionEntry::Latency(sample));
     }
 
     /// Hands `entry` to the recording in progress, if any.

@@ -4,17 +4,18 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Receiver;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use embody_robot::WarnLimiter;
 use embody_robot::{
-    ArmGoal, CommandLoop, CommandLoopConfig, IkTarget, MappingMode, RateMeter, SessionEntry,
-    TeleopConfig, Teleoperator, head_yaw,
+    ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, IkTarget, JointCommand, LatencyStage,
+    MappingMode, RateMeter, RobotState, SessionEntry, Side, TeleopConfig, Teleoperator, head_yaw,
 };
+use nalgebra::Vector1;
 
 use super::SessionError;
 use super::context::{Ctx, ik_budget};
-use super::lag_meter::LagMeter;
+use super::latency::ResponseMeter;
 use super::pending::Resolver;
 use super::reproduction::{
     self, ClearTableRequest, ClearTableResult, Ending, ReproduceRequest, ReproductionResult,
@@ -98,20 +99,25 @@ fn teleoperate(ctx: &Ctx) {
     // A frame from before this teleoperation (a grip held then) must not engage it.
     *ctx.operator.lock() = None;
     ctx.set_activity(Activity::Teleoperating(TeleopStatus::default()));
-    let mut lag = LagMeter::default();
+    let mut response = Responses::default();
     let mut last_arrival = None;
     while !ctx.stop_requested() {
         pacer.wait();
         let now = ctx.clock_secs();
         let frame = *ctx.operator.lock();
+        let read = Instant::now();
         let (Some((frame, arrived)), Some(state)) = (frame, ctx.robot.link().latest_state()) else {
             // No operator yet, or no robot: the watchdog holds whatever was streaming.
             command_loop.cycle(None, now);
             continue;
         };
+        response.observed(ctx, now, &state);
         let mut out = teleop.step(&frame, &state);
         out.goal.stamp_secs = arrived;
+        let mapped = read.elapsed();
         let report = command_loop.cycle(Some(&out.goal), now);
+        time_command(ctx, &report, now - arrived, mapped);
+        response.sent(now, &state, &report);
         if last_arrival != Some(arrived) {
             last_arrival = Some(arrived);
             ctx.record(SessionEntry::Operator(frame));
@@ -136,11 +142,68 @@ fn teleoperate(ctx: &Ctx) {
             command_rate_hz: rate.per_sec(),
             input_age_secs: now - arrived,
             operator_yaw: head_yaw(&frame.head),
-            lag: lag.sample(now, targets, &state, head_yaw(&frame.head)),
         }));
     }
     warnings.summarize("teleoperation");
     if let Err(e) = command_loop.hold() {
         tracing::warn!("hold: {e}");
+    }
+}
+
+/// Times the command path of a cycle that followed the operator's goal: the input's age when
+/// read, reading to IK solved (the mapping's `mapped` and the IK), IK to the wire.
+fn time_command(ctx: &Ctx, report: &CycleReport, input_age_secs: f64, mapped: Duration) {
+    let followed = report.sent.is_some()
+        && !report.stale_goal
+        && !report.safety.watchdog
+        && report.discontinuity.is_none();
+    if !followed {
+        return;
+    }
+    ctx.measured(LatencyStage::InputAge, input_age_secs);
+    ctx.measured(
+        LatencyStage::InputToIk,
+        mapped.as_secs_f64() + report.timing.ik_secs,
+    );
+    ctx.measured(LatencyStage::IkToWire, report.timing.command_secs);
+}
+
+/// Each arm's and the head's commands waiting for the robot's state to show them.
+#[derive(Default)]
+struct Responses {
+    arms: [ResponseMeter<7>; 2],
+    head: ResponseMeter<1>,
+}
+
+impl Responses {
+    /// The commands on the wire at `now`, from the joints of `state`.
+    fn sent(&mut self, now: f64, state: &RobotState, report: &CycleReport) {
+        let Some(sent) = &report.sent else { return };
+        for side in Side::BOTH {
+            if let JointCommand::Position(q) = sent.arm(side).joints {
+                self.arms[side as usize].sent(
+                    now,
+                    state.arm(side).joints.as_vector(),
+                    q.as_vector(),
+                );
+            }
+        }
+        if let Some(head) = sent.head {
+            self.head
+                .sent(now, &Vector1::new(state.head.pan), &Vector1::new(head.pan));
+        }
+    }
+
+    /// The state at `now`: the response of each command it shows.
+    fn observed(&mut self, ctx: &Ctx, now: f64, state: &RobotState) {
+        for side in Side::BOTH {
+            let joints = state.arm(side).joints;
+            for secs in self.arms[side as usize].observed(now, joints.as_vector()) {
+                ctx.measured(LatencyStage::CommandToState, secs);
+            }
+        }
+        for secs in self.head.observed(now, &Vector1::new(state.head.pan)) {
+            ctx.measured(LatencyStage::HeadCommandToState, secs);
+        }
     }
 }

@@ -18,11 +18,12 @@ mod connect;
 mod context;
 mod control;
 mod error;
-mod lag_meter;
+mod latency;
 mod learned;
 mod library;
 mod objects_outcome;
 mod pending;
+mod recorded_lag;
 mod recording;
 mod reproduction;
 mod status;
@@ -38,17 +39,20 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{ArmName, Model, Task, Training};
-use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState, Side};
+use embody_robot::{
+    Baxter, Clock, LatencySample, OperatorFrame, Recording, Robot, RobotState, Side,
+};
 use nalgebra::Point3;
 use parking_lot::Mutex;
 
 pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
 pub use error::SessionError;
-pub use lag_meter::TeleopLag;
+pub use latency::{LatencyFigures, StageFigures, unix_now_secs};
 pub use learned::Learned;
 pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
 pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use pending::Pending;
+pub use recorded_lag::TeleopLag;
 pub use recording::RecordRequest;
 pub use reproduction::{
     ArmPath, ClearTableRequest, ClearTableResult, Ending, HELD_LIMIT_SECS, IkChoice,
@@ -159,6 +163,7 @@ impl Session {
             training: board.training(),
             recording: board.recording(),
             last_error: board.last_error(),
+            latency: self.ctx.latency.figures(),
         }
     }
 
@@ -194,6 +199,12 @@ impl Session {
     /// latest one counts.
     pub fn operator_frame(&self, frame: OperatorFrame) {
         *self.ctx.operator.lock() = Some((frame, self.ctx.clock_secs()));
+    }
+
+    /// A latency a front end measured (a camera frame uploaded or shown): into the figures
+    /// ([`SessionStatus::latency`]) and the recording in progress.
+    pub fn latency_measured(&self, sample: LatencySample) {
+        self.ctx.measured(sample.stage, sample.latency_secs);
     }
 
     /// Starts a reproduction.

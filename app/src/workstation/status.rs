@@ -9,7 +9,7 @@ use nalgebra::{Point3, UnitQuaternion};
 use parking_lot::Mutex;
 
 use super::SessionError;
-use super::lag_meter::TeleopLag;
+use super::latency::LatencyFigures;
 
 /// Everything a front end draws, at one instant.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,6 +26,8 @@ pub struct SessionStatus {
     pub recording: Option<RecordingStatus>,
     /// The last error, until the next one.
     pub last_error: Option<SessionError>,
+    /// Each stage of the operator's path over the last 10 s.
+    pub latency: LatencyFigures,
 }
 
 /// What the command loop is doing.
@@ -74,8 +76,6 @@ pub struct TeleopStatus {
     pub input_age_secs: f64,
     /// The operator's head yaw, whichever input drives (headset, desktop, trace), radians.
     pub operator_yaw: f64,
-    /// How far the robot follows behind, measured over the last seconds.
-    pub lag: TeleopLag,
 }
 
 /// Where one reproduction step's time went, seconds (the thesis's timing figure).

@@ -8,6 +8,7 @@ use std::io::BufWriter;
 
 use roslibrust::RosMessageType;
 
+use super::latency::{LATENCY_SCHEMA, LATENCY_TOPIC};
 use crate::Side;
 use crate::recording_json::{COMMANDS_TOPIC, OPERATOR_TOPIC};
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
@@ -28,6 +29,7 @@ pub(super) struct Channels {
     pub(super) commands: u16,
     pub(super) detections: u16,
     pub(super) subtasks: u16,
+    pub(super) latency: u16,
 }
 
 /// The JSON channels' schemas (JSON Schema, as Foxglove reads them).
@@ -106,6 +108,7 @@ impl Channels {
                     r#""event":{"type":"string"},"position":{"type":["array","null"],"items":{"type":"number"}}"#,
                 ),
             )?,
+            latency: json_channel(mcap, LATENCY_TOPIC, "embody/LatencySample", LATENCY_SCHEMA)?,
         })
     }
 

@@ -1,5 +1,6 @@
 //! What the caller hands the recorder: robot states, and what else a session records beside them.
 
+use super::latency::LatencySample;
 use crate::{CameraFrame, DetectedObject, OperatorFrame, RobotCommand, RobotState, SubtaskEvent};
 
 /// What a session records beside the robot states, each on its own channel.
@@ -21,6 +22,8 @@ pub enum SessionEntry {
     Detections(Vec<DetectedObject>),
     /// A sub-task event, on `/embody/subtasks` (JSON).
     Subtask(SubtaskEvent),
+    /// A latency sample of the operator's path, on `/embody/latency` (JSON).
+    Latency(LatencySample),
 }
 
 /// What the caller hands the writing thread, queued with when it was handed over (nearly

@@ -4,7 +4,8 @@
 //! left arm, the head, the joints, and each endpoint's orientation in both forms a task reads).
 //! A session records the rest of what happened beside them, each on its own channel
 //! ([`SessionEntry`]): the camera images as received, the operator's input, the commands sent,
-//! the detections and the sub-task events. Every message's log time is the recorder's one clock
+//! the detections, the sub-task events and the latency of each stage of the operator's path
+//! (`latency`). Every message's log time is the recorder's one clock
 //! (when it was handed over), so the channels line up.
 //!
 //! The MCAP holds every state the robot sent, with its stamp and a counted `header.seq`, and a
@@ -33,6 +34,7 @@ mod entry;
 #[cfg(test)]
 mod fixtures;
 mod handle;
+mod latency;
 mod metadata;
 mod recording;
 mod resampler;
@@ -42,6 +44,8 @@ pub use config::{RecordedFrame, RecorderConfig};
 pub(crate) use csv_schema::{csv_header, csv_row, csv_values};
 pub use entry::SessionEntry;
 pub use handle::Recorder;
+pub(crate) use latency::{LATENCY_TOPIC, latency_from_json};
+pub use latency::{LatencySample, LatencyStage};
 pub(crate) use metadata::CSV_METADATA;
 pub use recording::{Gap, RecordError, Recording};
 pub(crate) use resampler::Resampler;

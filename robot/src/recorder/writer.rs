@@ -16,6 +16,7 @@ use super::channels::{Channels, McapWriter};
 use super::config::RecorderConfig;
 use super::csv_schema::{csv_header, csv_row, csv_values};
 use super::entry::{Item, SessionEntry};
+use super::latency::latency_to_json;
 use super::metadata::{CSV_METADATA, csv_metadata, gap_metadata, summary_metadata};
 use super::recording::{RecordError, Recording};
 use super::resampler::Resampler;
@@ -242,6 +243,7 @@ impl Writer {
                     SubtaskEvent::Done => json!({"event": "done", "position": null}),
                 },
             ),
+            SessionEntry::Latency(sample) => (self.channels.latency, latency_to_json(sample)),
         };
         let data = serde_json::to_vec(&value).map_err(|e| self.mcap_error(e))?;
         self.write_bytes(channel, &data, log_time)
