@@ -50,6 +50,8 @@ pub struct OpenXrReport {
     pub frames: u64,
     /// Both controllers' poses were located in a focused frame.
     pub controllers_located: bool,
+    /// The runtime offers bare-hand tracking on this system; `None` when no runtime answered.
+    pub hand_tracking: Option<bool>,
     /// Why the session could not be made or failed, if it did.
     pub error: Option<String>,
 }
@@ -112,6 +114,7 @@ fn openxr(duration: Duration) -> OpenXrReport {
         session_state: SessionState::Unknown,
         frames: 0,
         controllers_located: false,
+        hand_tracking: None,
         error: None,
     };
     let mut session = match XrSession::new(&SessionConfig::default()) {
@@ -130,6 +133,7 @@ fn openxr(duration: Duration) -> OpenXrReport {
         (false, false) => "no tracking",
     };
     report.system = Some(format!("{} ({tracking})", info.system_name));
+    report.hand_tracking = Some(info.hand_tracking);
     report.adapter = Some(session.adapter_summary());
     let inputs = FrameInputs::default();
     let started = Instant::now();
@@ -249,6 +253,17 @@ impl DoctorReport {
                 "not both located"
             }
         ));
+        if let Some(offered) = x.hand_tracking {
+            lines.push(format!(
+                "{} hand tracking: {}",
+                mark(offered),
+                if offered {
+                    "offered (XR_EXT_hand_tracking)"
+                } else {
+                    "not offered by the runtime"
+                }
+            ));
+        }
         if let Some(error) = &x.error {
             lines.push(format!("        OpenXR: {error}"));
         }

@@ -7,6 +7,7 @@ use embody_robot::OperatorFrame;
 use image::RgbaImage;
 
 use crate::camera::CameraFeed;
+use crate::hands::{ArmInput, TrackedHand};
 use crate::hud::HudStatus;
 use crate::input::HapticPulse;
 
@@ -48,6 +49,10 @@ pub struct FrameReport {
     pub captured: Option<[RgbaImage; 2]>,
     /// The camera frame this frame showed for the first time, if one.
     pub camera_shown: Option<CameraShown>,
+    /// Each bare hand tracked this frame (left, right), whether it drives or not.
+    pub hands: [Option<TrackedHand>; 2],
+    /// What drove each arm this frame (left, right).
+    pub driving: [Option<ArmInput>; 2],
 }
 
 /// A camera frame's way into the headset, from its capture stamp (seconds since the Unix

@@ -11,6 +11,7 @@ use parking_lot::Mutex;
 use crate::camera::CameraFeed;
 use crate::error::XrError;
 use crate::frame::{CameraShown, FrameInputs, SessionEnd, Step};
+use crate::hands::{ArmInput, InputChoice, TrackedHand};
 use crate::hud::HudStatus;
 use crate::input::HapticPulse;
 use crate::lifecycle::SessionState;
@@ -67,6 +68,10 @@ pub struct HeadsetStatus {
     pub sessions: u32,
     /// Both controllers were located in the last focused frame.
     pub controllers_located: bool,
+    /// The runtime tracks bare hands.
+    pub hand_tracking: bool,
+    /// What drove each arm (left, right) in the last focused frame.
+    pub driving: [Option<ArmInput>; 2],
     /// Why the last session ended or could not start, if it did.
     pub last_error: Option<String>,
     /// The loop has stopped: the runtime (or the app) asked to leave XR, or a new session
@@ -81,6 +86,8 @@ struct Shared {
     exit_requested: AtomicBool,
     simulate_instance_loss: AtomicBool,
     hud_visible: Mutex<Option<bool>>,
+    input: Mutex<Option<InputChoice>>,
+    hands: Mutex<[Option<TrackedHand>; 2]>,
     camera: Mutex<Option<CameraFeed>>,
     hud: Mutex<HudStatus>,
     head_yaw_zero_rad: Mutex<f64>,
@@ -141,6 +148,16 @@ impl XrHeadset {
     /// Shows or hides the head-up status (the operator can toggle it too).
     pub fn set_hud_visible(&self, visible: bool) {
         *self.shared.hud_visible.lock() = Some(visible);
+    }
+
+    /// Picks what drives the arms (the panel's choice) from the next frame on.
+    pub fn set_input(&self, input: InputChoice) {
+        *self.shared.input.lock() = Some(input);
+    }
+
+    /// The bare hands tracked in the last focused frame (left, right), for drawing.
+    pub fn latest_hands(&self) -> [Option<TrackedHand>; 2] {
+        *self.shared.hands.lock()
     }
 
     /// Vibrates one controller at the next focused frame.
@@ -243,6 +260,7 @@ fn run(
             status.adapter = Some(session.adapter_summary());
             status.sessions += 1;
             status.state = Some(session.state());
+            status.hand_tracking = session.hand_tracking();
         }
         if let Some(ready) = ready.take() {
             let _ = ready.send(Ok(()));
@@ -292,6 +310,9 @@ fn drive(
         if let Some(visible) = shared.hud_visible.lock().take() {
             session.set_hud_visible(visible);
         }
+        if let Some(input) = shared.input.lock().take() {
+            session.set_input(input);
+        }
         let inputs = FrameInputs {
             camera: shared.camera.lock().clone(),
             hud: *shared.hud.lock(),
@@ -315,6 +336,8 @@ fn drive(
                 status.frames += 1;
                 if session.state() == SessionState::Focused {
                     status.controllers_located = report.controllers_located;
+                    status.driving = report.driving;
+                    *shared.hands.lock() = report.hands;
                 }
                 drop(status);
                 if let (Some(shown), Some(callback)) =

@@ -1,7 +1,8 @@
 //! The head-up status: a row of lights, head-locked below the centre of each eye's view, at the
 //! same angles in both eyes (so at infinity, like the camera plane). From the left: left arm
 //! streaming (green), left target unreachable (red), right arm streaming, right unreachable,
-//! recording (red); beside them a bar per stage of the operator's path ([`HUD_STAGES`]), one
+//! recording (red), then what drives each arm, left and right (blue: a controller, white: a
+//! bare hand); beside them a bar per stage of the operator's path ([`HUD_STAGES`]), one
 //! above the other, each as long as the stage's median latency (full at 0.5 s; green under
 //! 0.1 s, amber under 0.25 s, red beyond).
 
@@ -9,6 +10,8 @@ use std::time::Duration;
 
 use embody_render::{Fov, StripPipeline, Uniform, UniformLayout};
 use embody_robot::{ArmTeleopStatus, Reach};
+
+use crate::hands::ArmInput;
 
 /// What the head-up status shows; the app fills it from the workstation's status.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -50,7 +53,7 @@ impl HudStatus {
     }
 }
 
-const MAX_RECTS: usize = 16;
+const MAX_RECTS: usize = 20;
 /// Lag at which the bar is full.
 const FULL_LAG_SECS: f32 = 0.5;
 
@@ -68,10 +71,17 @@ const OFF: [f32; 4] = [0.08, 0.08, 0.08, 0.85];
 const GREEN: [f32; 4] = [0.05, 0.75, 0.1, 1.0];
 const AMBER: [f32; 4] = [0.9, 0.5, 0.0, 1.0];
 const RED: [f32; 4] = [0.85, 0.05, 0.05, 1.0];
+const BLUE: [f32; 4] = [0.1, 0.3, 0.9, 1.0];
+const WHITE: [f32; 4] = [0.9, 0.9, 0.9, 1.0];
 
-/// The rectangles for `status` in an eye of field of view `fov`. Placed by angle: a light is
+/// The rectangles for `status` in an eye of field of view `fov`, with what is `driving` each
+/// arm. Placed by angle: a light is
 /// 0.04 (tangent) wide, the row sits 0.3 below the view's axis, starting 0.3 left of it.
-pub(crate) fn hud_rects(status: &HudStatus, fov: &Fov) -> Vec<HudRect> {
+pub(crate) fn hud_rects(
+    status: &HudStatus,
+    driving: [Option<ArmInput>; 2],
+    fov: &Fov,
+) -> Vec<HudRect> {
     let (l, r) = (fov.angle_left.tan(), fov.angle_right.tan());
     let (d, u) = (fov.angle_down.tan(), fov.angle_up.tan());
     let ndc = |tx: f32, ty: f32| {
@@ -97,7 +107,15 @@ pub(crate) fn hud_rects(status: &HudStatus, fov: &Fov) -> Vec<HudRect> {
         rect(x + 3.0 * step, size, light(status.unreachable[1], RED)),
         rect(x + 4.0 * step, size, light(status.recording, RED)),
     ];
-    let bar_x = x + 5.0 * step;
+    for (i, input) in driving.iter().enumerate() {
+        let color = match input {
+            Some(ArmInput::Controller) => BLUE,
+            Some(ArmInput::Hand) => WHITE,
+            None => OFF,
+        };
+        rects.push(rect(x + (5 + i) as f32 * step, size, color));
+    }
+    let bar_x = x + 7.0 * step;
     let bar_width = 0.2;
     // The bars fill the row's height between them, the first at the top.
     let bar_height = 0.04 / HUD_STAGES.len() as f32;
@@ -197,17 +215,20 @@ mod tests {
             angle_up: 0.8,
             angle_down: -0.8,
         };
-        let rects = hud_rects(&status, &left_eye);
+        let driving = [Some(ArmInput::Controller), Some(ArmInput::Hand)];
+        let rects = hud_rects(&status, driving, &left_eye);
         let colors: Vec<_> = rects.iter().map(|r| r.1).collect();
         assert_eq!(
             colors,
-            [GREEN, OFF, OFF, RED, RED, OFF, OFF, OFF, OFF, RED, OFF]
+            [
+                GREEN, OFF, OFF, RED, RED, BLUE, WHITE, OFF, OFF, OFF, OFF, RED, OFF
+            ]
         );
         // The command → arm bar: 0.3 of 0.5 s fills 60 % of it, in its own row.
         let width = |r: &HudRect| r.0[2] - r.0[0];
-        assert!((width(&rects[9]) / width(&rects[8]) - 0.6).abs() < 1e-5);
-        assert_eq!(rects[9].0[1], rects[8].0[1]);
-        assert!(rects[8].0[1] < rects[7].0[1], "below the bar above it");
+        assert!((width(&rects[11]) / width(&rects[10]) - 0.6).abs() < 1e-5);
+        assert_eq!(rects[11].0[1], rects[10].0[1]);
+        assert!(rects[10].0[1] < rects[9].0[1], "below the bar above it");
         // A point at tangent x maps back to the same tangent from the NDC in either eye.
         let right_eye = Fov {
             angle_left: -0.7,
@@ -218,13 +239,13 @@ mod tests {
             let (l, r) = (fov.angle_left.tan(), fov.angle_right.tan());
             (ndc_x * (r - l) + (r + l)) / 2.0
         };
-        let other = hud_rects(&status, &right_eye);
+        let other = hud_rects(&status, driving, &right_eye);
         for (a, b) in rects.iter().zip(&other) {
             assert!((tangent_x(&left_eye, a.0[0]) - tangent_x(&right_eye, b.0[0])).abs() < 1e-5);
         }
         assert_eq!(
-            hud_rects(&HudStatus::default(), &left_eye).len(),
-            10,
+            hud_rects(&HudStatus::default(), [None; 2], &left_eye).len(),
+            12,
             "no latency, no fill"
         );
     }

@@ -2,9 +2,9 @@
 
 struct Hud {
     // x0, y0, x1, y1 in NDC (y up).
-    rects: array<vec4<f32>, 16>,
+    rects: array<vec4<f32>, 20>,
     // Linear RGBA.
-    colors: array<vec4<f32>, 16>,
+    colors: array<vec4<f32>, 20>,
 }
 
 @group(0) @binding(0) var<uniform> hud: Hud;

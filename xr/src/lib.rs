@@ -18,6 +18,11 @@
 //! infinity, a stereo feed one stream per eye. Over it, a row of status lights ([`HudStatus`]),
 //! toggled by the operator (A or X on Index and Touch controllers) or the app.
 //!
+//! Bare hands, where the runtime offers `XR_EXT_hand_tracking`: the palm's pose (through a One
+//! Euro filter) drives the arm, a pinch closes the gripper, a fist held half a second toggles
+//! streaming ([`HandConfig`]); [`InputChoice`] picks controllers, hands, or controllers while
+//! they are located and hands otherwise.
+//!
 //! The controllers: grip pose, grip, trigger, pad or thumbstick click, menu and a haptic output
 //! per hand, with suggested bindings for the Vive (the thesis's), Index, Touch and the KHR simple
 //! controller; poses at the predicted display time in STAGE (LOCAL without one).
@@ -64,10 +69,13 @@ mod convert;
 pub mod doctor;
 mod error;
 mod frame;
+mod hand_gestures;
+mod hands;
 mod headset;
 mod hud;
 mod input;
 mod lifecycle;
+mod one_euro;
 mod runtime;
 mod session;
 mod swapchain;
@@ -77,9 +85,12 @@ mod vulkan;
 pub use camera::CameraFeed;
 pub use error::XrError;
 pub use frame::{CameraShown, FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
+pub use hand_gestures::GestureConfig;
+pub use hands::{ArmInput, HAND_JOINTS, HandConfig, InputChoice, TrackedHand};
 pub use headset::{HeadsetConfig, HeadsetStatus, XrHeadset};
 pub use hud::{HUD_STAGES, HudStatus};
 pub use input::HapticPulse;
 pub use lifecycle::SessionState;
+pub use one_euro::OneEuroConfig;
 pub use runtime::RuntimeInfo;
 pub use session::{SessionConfig, XrSession};

@@ -15,6 +15,9 @@ pub struct RuntimeInfo {
     pub orientation_tracking: bool,
     /// The headset tracks position.
     pub position_tracking: bool,
+    /// The runtime offers bare-hand tracking (`XR_EXT_hand_tracking`) and this system supports
+    /// it.
+    pub hand_tracking: bool,
 }
 
 /// An OpenXR instance with its head-mounted system.
@@ -45,6 +48,7 @@ impl XrRuntime {
         let mut wanted = openxr::ExtensionSet::default();
         wanted.khr_vulkan_enable2 = true;
         wanted.khr_convert_timespec_time = available.khr_convert_timespec_time;
+        wanted.ext_hand_tracking = available.ext_hand_tracking;
         let app = openxr::ApplicationInfo {
             application_name: app_name,
             application_version: 1,
@@ -83,6 +87,10 @@ impl XrRuntime {
         let system_properties = instance
             .system_properties(system)
             .map_err(runtime("xrGetSystemProperties"))?;
+        let hand_tracking = available.ext_hand_tracking
+            && instance
+                .supports_hand_tracking(system)
+                .map_err(runtime("xrGetSystemProperties"))?;
         Ok(Self {
             instance,
             system,
@@ -92,6 +100,7 @@ impl XrRuntime {
                 system_name: system_properties.system_name,
                 orientation_tracking: system_properties.tracking_properties.orientation_tracking,
                 position_tracking: system_properties.tracking_properties.position_tracking,
+                hand_tracking,
             },
         })
     }

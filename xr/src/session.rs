@@ -10,6 +10,7 @@ use image::RgbaImage;
 use crate::convert::{XrClock, fov_from_xr, pose_from_xr, unix_now_secs};
 use crate::error::{XrError, runtime};
 use crate::frame::{CameraShown, FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
+use crate::hands::{self, HandConfig, HandTracking, InputChoice};
 use crate::hud::{HudRenderer, hud_rects};
 use crate::input::Controls;
 use crate::lifecycle::{Lifecycle, LifecycleStep, SessionState};
@@ -29,6 +30,10 @@ pub struct SessionConfig {
     pub clock_origin: Instant,
     /// Show the head-up status at start (default true); the operator toggles it.
     pub hud_visible: bool,
+    /// Bare hands' gestures and filter.
+    pub hands: HandConfig,
+    /// What drives the arms at start (default: controllers, else hands).
+    pub input: InputChoice,
 }
 
 impl Default for SessionConfig {
@@ -37,6 +42,8 @@ impl Default for SessionConfig {
             app_name: "embody".to_owned(),
             clock_origin: Instant::now(),
             hud_visible: true,
+            hands: HandConfig::default(),
+            input: InputChoice::default(),
         }
     }
 }
@@ -56,6 +63,8 @@ pub struct XrSession {
     frame_waiter: openxr::FrameWaiter,
     session: openxr::Session<openxr::Vulkan>,
     controls: Controls,
+    hands: Option<HandTracking>,
+    input: InputChoice,
     gpu: SharedVulkan,
     runtime: XrRuntime,
     base_is_stage: bool,
@@ -86,6 +95,11 @@ impl XrSession {
         }
         .map_err(runtime("xrCreateSession"))?;
         let hand_spaces = controls.attach(&session)?;
+        let hands = if xr.info.hand_tracking {
+            Some(HandTracking::new(&session, config.hands)?)
+        } else {
+            None
+        };
         let spaces = session
             .enumerate_reference_spaces()
             .map_err(runtime("xrEnumerateReferenceSpaces"))?;
@@ -155,6 +169,8 @@ impl XrSession {
             frame_waiter,
             session,
             controls,
+            hands,
+            input: config.input,
             gpu,
             runtime: xr,
             base_is_stage,
@@ -212,6 +228,16 @@ impl XrSession {
     /// Shows or hides the head-up status.
     pub fn set_hud_visible(&mut self, visible: bool) {
         self.hud_visible = visible;
+    }
+
+    /// Whether bare hands are tracked (the runtime offers it).
+    pub fn hand_tracking(&self) -> bool {
+        self.hands.is_some()
+    }
+
+    /// Picks what drives the arms from the next frame on.
+    pub fn set_input(&mut self, input: InputChoice) {
+        self.input = input;
     }
 
     /// Asks the runtime to end the session (it goes STOPPING, then EXITING). A session that is
@@ -311,6 +337,8 @@ impl XrSession {
             .flatten();
         let mut operator = None;
         let mut controllers_located = false;
+        let mut tracked = [None; 2];
+        let mut driving = [None; 2];
         if self.lifecycle.focused() {
             let hands =
                 self.controls
@@ -326,11 +354,23 @@ impl XrSession {
                     self.controls.pulse(&self.session, side, pulse)?;
                 }
             }
+            let t = self.clock.secs(&self.runtime.instance, time, period);
+            if let Some(hand_tracking) = &mut self.hands {
+                tracked = hand_tracking.read(&self.base_space, time, t)?;
+            }
+            let chosen = [0, 1].map(|i| {
+                hands::choose(
+                    self.input,
+                    hands[i].hand,
+                    tracked[i].map(|t: hands::TrackedHand| t.hand),
+                )
+            });
+            driving = chosen.map(|c| c.map(|(_, input)| input));
             operator = head_in_base.map(|head| OperatorFrame {
-                t: self.clock.secs(&self.runtime.instance, time, period),
+                t,
                 head,
-                left: hands[0].hand,
-                right: hands[1].hand,
+                left: chosen[0].map(|(hand, _)| hand),
+                right: chosen[1].map(|(hand, _)| hand),
             });
         }
         let views_valid = view_flags.contains(
@@ -349,7 +389,7 @@ impl XrSession {
             let yaw = head_yaw_rad.unwrap_or(0.0) as f32;
             let drawing = Instant::now();
             let (image_wait, uploaded);
-            (captured, image_wait, uploaded) = self.draw_eyes(inputs, &views, yaw)?;
+            (captured, image_wait, uploaded) = self.draw_eyes(inputs, &views, yaw, driving)?;
             // Shown at this frame's predicted display time (a period ahead without the time
             // conversion extension).
             let ahead = horizon.unwrap_or(period).as_secs_f64();
@@ -399,6 +439,8 @@ impl XrSession {
             prediction_horizon: horizon,
             captured,
             camera_shown,
+            hands: tracked,
+            driving,
         })
     }
 
@@ -410,6 +452,7 @@ impl XrSession {
         inputs: &FrameInputs,
         views: &[openxr::View],
         head_yaw_rad: f32,
+        driving: [Option<hands::ArmInput>; 2],
     ) -> Result<DrawnEyes, XrError> {
         let mut image_wait = Duration::ZERO;
         let mut uploaded = None;
@@ -450,7 +493,8 @@ impl XrSession {
                 };
             }
             if self.hud_visible {
-                self.hud.prepare(queue, i, &hud_rects(&inputs.hud, &fov));
+                self.hud
+                    .prepare(queue, i, &hud_rects(&inputs.hud, driving, &fov));
             }
         }
         // Both images first, then one submission for both eyes.
