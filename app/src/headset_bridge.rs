@@ -9,7 +9,9 @@ use std::time::Duration;
 
 use embody_render::{CameraPlaneSettings, DecodedFrame};
 use embody_robot::{LatencySample, LatencyStage};
-use embody_xr::{CameraFeed, HeadsetConfig, HeadsetStatus, HudStatus, XrError, XrHeadset};
+use embody_xr::{
+    CameraFeed, HeadsetConfig, HeadsetStatus, HudStatus, InputChoice, XrError, XrHeadset,
+};
 use parking_lot::Mutex;
 
 use crate::camera_feed;
@@ -44,6 +46,8 @@ struct Shared {
     stop: AtomicBool,
     /// The camera the operator chose in the panel.
     camera: Mutex<Option<String>>,
+    /// What the operator chose to drive the arms, until the headset takes it.
+    input: Mutex<Option<InputChoice>>,
     status: Mutex<BridgeStatus>,
 }
 
@@ -100,6 +104,11 @@ impl HeadsetBridge {
         *self.shared.camera.lock() = camera;
     }
 
+    /// What drives the arms: controllers, bare hands, or controllers while they are located.
+    pub fn set_input(&self, input: InputChoice) {
+        *self.shared.input.lock() = Some(input);
+    }
+
     /// Where the headset is.
     pub fn status(&self) -> BridgeStatus {
         self.shared.status.lock().clone()
@@ -124,6 +133,9 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
     let mut camera_error = None;
     while !shared.stop.load(Ordering::Acquire) && !headset.status().exited {
         pacer.wait();
+        if let Some(input) = shared.input.lock().take() {
+            headset.set_input(input);
+        }
         let status = session.status();
         let recording = status.recording.is_some();
         let hud = match &status.activity {

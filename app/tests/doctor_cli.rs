@@ -29,6 +29,8 @@ fn doctor_json_reports_a_focused_monado_session() {
     assert_eq!(openxr["session_state"], "FOCUSED", "{report}");
     assert!(openxr["frames"].as_u64().is_some_and(|f| f > 0), "{report}");
     assert_eq!(openxr["controllers_located"], true, "{report}");
+    // The simulated controllers are no hands (the remote driver's are: tests/hands.rs).
+    assert_eq!(openxr["hand_tracking"], false, "{report}");
     for key in ["display", "wgpu_adapter", "baxter_meshes"] {
         assert!(report[key]["ok"].is_boolean(), "{key} in {report}");
     }

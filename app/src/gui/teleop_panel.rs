@@ -12,6 +12,7 @@ use super::{Notice, PanelCx, show_notice};
 use crate::headset_bridge::HeadsetBridge;
 use crate::series::Series;
 use crate::workstation::{Activity, LatencyFigures, Session, SessionStatus, TeleopLag};
+use embody_xr::{ArmInput, InputChoice};
 
 /// Seconds of history in the teleop plots.
 const WINDOW_SECS: f64 = 20.0;
@@ -19,6 +20,8 @@ const WINDOW_SECS: f64 = 20.0;
 /// Teleoperation: the desktop operator, the arms' state and the plots of input against robot.
 pub(super) struct TeleopPanel {
     pub(super) operator: DesktopOperator,
+    /// What drives the arms from the headset.
+    input: InputChoice,
     plots: TeleopPlots,
     pub(super) notice: Notice,
 }
@@ -27,6 +30,7 @@ impl TeleopPanel {
     pub(super) fn new(scale: f64) -> Self {
         Self {
             operator: DesktopOperator::new(scale),
+            input: InputChoice::default(),
             plots: TeleopPlots::default(),
             notice: None,
         }
@@ -89,7 +93,9 @@ impl TeleopPanel {
         });
         show_notice(ui, &self.notice);
         if let Some(headset) = headset {
-            headset_status(ui, &headset.status());
+            let status = headset.status();
+            headset_status(ui, &status);
+            operator_input_ui(ui, &mut self.input, headset, &status);
         }
         let key = |k: egui::Key| k.name();
         ui.label(format!(
@@ -207,6 +213,41 @@ fn headset_status(ui: &mut egui::Ui, status: &crate::headset_bridge::BridgeStatu
     {
         ui.colored_label(ui.visuals().error_fg_color, error);
     }
+}
+
+/// The operator's choice of what drives the arms from the headset, and what does now.
+fn operator_input_ui(
+    ui: &mut egui::Ui,
+    input: &mut InputChoice,
+    headset: &HeadsetBridge,
+    status: &crate::headset_bridge::BridgeStatus,
+) {
+    ui.horizontal(|ui| {
+        ui.label("Headset input:");
+        let before = *input;
+        ui.selectable_value(input, InputChoice::Auto, "controllers, else hands");
+        ui.selectable_value(input, InputChoice::Controllers, "controllers");
+        ui.selectable_value(input, InputChoice::Hands, "hands");
+        if *input != before {
+            headset.set_input(*input);
+        }
+    });
+    let name = |d: Option<ArmInput>| match d {
+        Some(ArmInput::Controller) => "controller",
+        Some(ArmInput::Hand) => "hand",
+        None => "nothing",
+    };
+    let [left, right] = status.headset.driving;
+    ui.label(format!(
+        "Driving: left arm {}, right arm {}; hand tracking {}",
+        name(left),
+        name(right),
+        if status.headset.hand_tracking {
+            "offered"
+        } else {
+            "not offered by the runtime"
+        }
+    ));
 }
 
 fn reach_text(reach: &Reach, clamped: bool) -> String {
