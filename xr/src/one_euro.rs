@@ -64,7 +64,8 @@ impl PoseFilter {
             return *pose;
         };
         let dt = t_secs - t0;
-        if !(dt > 0.0) {
+        // Not later (or not a number): nothing new to filter.
+        if dt.is_nan() || dt <= 0.0 {
             return previous;
         }
         let c = self.config;

@@ -86,7 +86,7 @@ impl Default for LatencyBoard {
 impl LatencyBoard {
     /// Adds `sample`, measured now (a non-finite or negative latency is left out).
     pub(super) fn add(&self, sample: LatencySample) {
-        if !(sample.latency_secs.is_finite() && sample.latency_secs >= 0.0) {
+        if !sample.latency_secs.is_finite() || sample.latency_secs < 0.0 {
             return;
         }
         let now = Instant::now();

@@ -39,7 +39,7 @@ impl<const N: usize> ResponseMeter<N> {
         to: &SVector<f64, N>,
     ) {
         let step = to - from;
-        if !(step.norm() >= MIN_STEP_RAD && sent_secs.is_finite()) {
+        if step.norm() < MIN_STEP_RAD || step.norm().is_nan() || !sent_secs.is_finite() {
             return;
         }
         if self.waiting.len() == MAX_PENDING {
