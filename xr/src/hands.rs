@@ -113,12 +113,13 @@ impl HandTracking {
             let located = base
                 .locate_hand_joints(&self.trackers[i], time)
                 .map_err(runtime("xrLocateHandJointsEXT"))?;
-            let Some(palm) = located.as_ref().and_then(|joints| joint_pose(&joints[0])) else {
+            let Some((located, palm)) =
+                located.and_then(|joints| joint_pose(&joints[0]).map(|palm| (joints, palm)))
+            else {
                 self.filters[i].reset();
                 self.gestures[i].update(&self.config.gestures, t_secs, None);
                 continue;
             };
-            let Some(located) = located else { continue };
             let palm_at = Point3::from(palm.translation.vector);
             let joints = std::array::from_fn(|j| {
                 joint_pose(&located[j]).map_or(palm_at, |p| Point3::from(p.translation.vector))

@@ -8,8 +8,9 @@ use std::time::{Duration, Instant};
 
 use embody_robot::WarnLimiter;
 use embody_robot::{
-    ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, IkTarget, JointCommand, LatencyStage,
-    MappingMode, RateMeter, RobotState, SessionEntry, Side, TeleopConfig, Teleoperator, head_yaw,
+    ARM_DOF, ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, IkTarget, JointCommand,
+    LatencyStage, MappingMode, RateMeter, RobotState, SessionEntry, Side, TeleopConfig,
+    Teleoperator, head_yaw,
 };
 use nalgebra::Vector1;
 
@@ -171,7 +172,7 @@ fn time_command(ctx: &Ctx, report: &CycleReport, input_age_secs: f64, mapped: Du
 /// Each arm's and the head's commands waiting for the robot's state to show them.
 #[derive(Default)]
 struct Responses {
-    arms: [ResponseMeter<7>; 2],
+    arms: [ResponseMeter<ARM_DOF>; 2],
     head: ResponseMeter<1>,
 }
 

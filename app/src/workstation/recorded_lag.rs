@@ -49,11 +49,15 @@ impl TeleopLag {
         yaw: &Series,
         pan: &Series,
     ) -> Self {
+        // The best shift at the end of the search says the output did not follow within it
+        // (a held arm), not that it lagged a second.
+        let lag = |input: &Series, output: &Series| {
+            lag_secs(&input.drawn(), &output.drawn(), MAX_LAG_SECS)
+                .filter(|secs| *secs < MAX_LAG_SECS)
+        };
         Self {
-            arms: std::array::from_fn(|s| {
-                lag_secs(&input[s].drawn(), &endpoint[s].drawn(), MAX_LAG_SECS)
-            }),
-            head: lag_secs(&yaw.drawn(), &pan.drawn(), MAX_LAG_SECS),
+            arms: std::array::from_fn(|s| lag(input[s], endpoint[s])),
+            head: lag(yaw, pan),
         }
     }
 }
@@ -74,6 +78,19 @@ mod tests {
             s
         };
         let (input, endpoint, still) = (series(0.0), series(0.2), Series::new(10.0));
+        // A hand moving away from an arm held where it was: the best shift is the longest
+        // looked for, which says the arm did not follow.
+        let (mut ramp, mut held) = (Series::new(f64::INFINITY), Series::new(f64::INFINITY));
+        for i in 0..500 {
+            let t = f64::from(i) * 0.01;
+            ramp.push(t, 0.1 * t);
+            held.push(t, 0.0);
+        }
+        assert_eq!(
+            TeleopLag::between([&ramp, &ramp], [&held, &held], &ramp, &held),
+            TeleopLag::default(),
+            "no lag of 1000 ms for an arm that did not follow"
+        );
         let lag = TeleopLag::between([&still, &input], [&still, &endpoint], &input, &series(0.1));
         assert_eq!(lag.arms[0], None, "the left arm had no input");
         assert!((lag.arms[1].unwrap() - 0.2).abs() < 0.015, "{lag:?}");
