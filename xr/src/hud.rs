@@ -29,10 +29,10 @@ pub struct HudStatus {
 /// The stages the head-up status has a bar for, top to bottom.
 pub const HUD_STAGES: [&str; 5] = [
     "input age",
-    "input → IK",
-    "IK → wire",
-    "command → arm",
-    "camera → headset shown",
+    "input to IK",
+    "IK to wire",
+    "command to arm",
+    "camera to headset shown",
 ];
 
 impl HudStatus {

@@ -61,14 +61,14 @@ impl LatencyStage {
     pub fn label(self) -> &'static str {
         match self {
             Self::InputAge => "input age",
-            Self::InputToIk => "input → IK",
-            Self::IkToWire => "IK → wire",
-            Self::CommandToState => "command → arm",
-            Self::HeadCommandToState => "command → head",
-            Self::CameraToPanelUpload => "camera → panel upload",
-            Self::CameraToPanelShown => "camera → panel shown",
-            Self::CameraToHeadsetUpload => "camera → headset upload",
-            Self::CameraToHeadsetShown => "camera → headset shown",
+            Self::InputToIk => "input to IK",
+            Self::IkToWire => "IK to wire",
+            Self::CommandToState => "command to arm",
+            Self::HeadCommandToState => "command to head",
+            Self::CameraToPanelUpload => "camera to panel upload",
+            Self::CameraToPanelShown => "camera to panel shown",
+            Self::CameraToHeadsetUpload => "camera to headset upload",
+            Self::CameraToHeadsetShown => "camera to headset shown",
         }
     }
 }
