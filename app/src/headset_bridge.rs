@@ -10,7 +10,8 @@ use std::time::Duration;
 use embody_render::{CameraPlaneSettings, DecodedFrame};
 use embody_robot::{LatencySample, LatencyStage};
 use embody_xr::{
-    CameraFeed, HeadsetConfig, HeadsetStatus, HudStatus, InputChoice, XrError, XrHeadset,
+    CameraFeed, HandConfig, HeadsetConfig, HeadsetStatus, HudStatus, InputChoice, XrError,
+    XrHeadset,
 };
 use parking_lot::Mutex;
 
@@ -48,6 +49,8 @@ struct Shared {
     camera: Mutex<Option<String>>,
     /// What the operator chose to drive the arms, until the headset takes it.
     input: Mutex<Option<InputChoice>>,
+    /// The bare hands' settings the operator chose, until the headset takes them.
+    hand_config: Mutex<Option<HandConfig>>,
     status: Mutex<BridgeStatus>,
 }
 
@@ -109,6 +112,11 @@ impl HeadsetBridge {
         *self.shared.input.lock() = Some(input);
     }
 
+    /// The bare hands' settings: gestures and the palm's filter.
+    pub fn set_hand_config(&self, config: HandConfig) {
+        *self.shared.hand_config.lock() = Some(config);
+    }
+
     /// Where the headset is.
     pub fn status(&self) -> BridgeStatus {
         self.shared.status.lock().clone()
@@ -135,6 +143,9 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
         pacer.wait();
         if let Some(input) = shared.input.lock().take() {
             headset.set_input(input);
+        }
+        if let Some(config) = shared.hand_config.lock().take() {
+            headset.set_hand_config(config);
         }
         let status = session.status();
         let recording = status.recording.is_some();

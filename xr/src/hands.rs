@@ -100,6 +100,14 @@ impl HandTracking {
         })
     }
 
+    /// Takes new settings; the filters go on from where they are (the arm does not jump).
+    pub(crate) fn set_config(&mut self, config: HandConfig) {
+        self.config = config;
+        for filter in &mut self.filters {
+            filter.set_config(config.filter);
+        }
+    }
+
     /// Both hands at `time` in `base` (`t_secs` on the process clock, for the filter and the
     /// fist's hold); a hand not tracked, or whose palm is not located, is `None`.
     pub(crate) fn read(

@@ -11,7 +11,7 @@ use parking_lot::Mutex;
 use crate::camera::CameraFeed;
 use crate::error::XrError;
 use crate::frame::{CameraShown, FrameInputs, SessionEnd, Step};
-use crate::hands::{ArmInput, InputChoice, TrackedHand};
+use crate::hands::{ArmInput, HandConfig, InputChoice, TrackedHand};
 use crate::hud::HudStatus;
 use crate::input::HapticPulse;
 use crate::lifecycle::SessionState;
@@ -87,6 +87,7 @@ struct Shared {
     simulate_instance_loss: AtomicBool,
     hud_visible: Mutex<Option<bool>>,
     input: Mutex<Option<InputChoice>>,
+    hand_config: Mutex<Option<HandConfig>>,
     hands: Mutex<[Option<TrackedHand>; 2]>,
     camera: Mutex<Option<CameraFeed>>,
     hud: Mutex<HudStatus>,
@@ -153,6 +154,11 @@ impl XrHeadset {
     /// Picks what drives the arms (the panel's choice) from the next frame on.
     pub fn set_input(&self, input: InputChoice) {
         *self.shared.input.lock() = Some(input);
+    }
+
+    /// Replaces the bare hands' settings (gestures, filter) from the next frame on.
+    pub fn set_hand_config(&self, config: HandConfig) {
+        *self.shared.hand_config.lock() = Some(config);
     }
 
     /// The bare hands tracked in the last focused frame (left, right), for drawing.
@@ -312,6 +318,9 @@ fn drive(
         }
         if let Some(input) = shared.input.lock().take() {
             session.set_input(input);
+        }
+        if let Some(config) = shared.hand_config.lock().take() {
+            session.set_hand_config(config);
         }
         let inputs = FrameInputs {
             camera: shared.camera.lock().clone(),

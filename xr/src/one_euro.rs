@@ -51,6 +51,11 @@ impl PoseFilter {
         }
     }
 
+    /// Filters from now on with `config`, from the pose it holds.
+    pub(crate) fn set_config(&mut self, config: OneEuroConfig) {
+        self.config = config;
+    }
+
     /// Forgets the past (the hand was lost): the next pose passes as it is.
     pub(crate) fn reset(&mut self) {
         self.last = None;

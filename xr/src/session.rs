@@ -240,6 +240,13 @@ impl XrSession {
         self.input = input;
     }
 
+    /// Takes new bare-hand settings (gestures, filter) from the next frame on.
+    pub fn set_hand_config(&mut self, config: HandConfig) {
+        if let Some(hands) = &mut self.hands {
+            hands.set_config(config);
+        }
+    }
+
     /// Asks the runtime to end the session (it goes STOPPING, then EXITING). A session that is
     /// not running has nothing to stop: `Ok(false)`.
     pub fn request_exit(&self) -> Result<bool, XrError> {

@@ -6,7 +6,8 @@ use std::time::{Duration, Instant};
 use embody_robot::{OperatorFrame, Side};
 use embody_xr::testing::{RemoteDriver, monado_remote};
 use embody_xr::{
-    ArmInput, FrameInputs, FrameReport, InputChoice, SessionConfig, SessionState, Step, XrSession,
+    ArmInput, FrameInputs, FrameReport, HandConfig, InputChoice, OneEuroConfig, SessionConfig,
+    SessionState, Step, XrSession,
 };
 
 /// Long enough for session creation and a few 50 ms frames on a loaded 2-core machine.
@@ -94,9 +95,26 @@ fn tracked_hands_pinch_make_a_fist_and_drive_the_arms_in_place_of_controllers() 
     );
     assert_eq!(right(&gripped).unwrap().trigger, 0.0, "a fist is no pinch");
 
-    // Moving the hand 10 cm moves the palm as much, through the filter.
+    // Moving the hand 10 cm moves the palm as much, through the filter; a filter set to
+    // smooth far more (0.05 Hz at rest, no speed term) holds it back meanwhile.
+    session.set_hand_config(HandConfig {
+        filter: OneEuroConfig {
+            min_cutoff_hz: 0.05,
+            beta: 0.0,
+            ..OneEuroConfig::default()
+        },
+        ..HandConfig::default()
+    });
     remote.set_hand(Side::Right, [at[0], at[1] + 0.1, at[2]], OPEN);
     remote.send().unwrap();
+    let mut frames = 0;
+    let slow = step_until(&mut session, |_| {
+        frames += 1;
+        frames == 5
+    });
+    let slow_shift = (right(&slow).unwrap().pose.translation.vector - palm).y;
+    assert!(slow_shift < 0.02, "{slow_shift} m after 5 frames");
+    session.set_hand_config(HandConfig::default());
     let moved = step_until(&mut session, |r| {
         right(r).is_some_and(|h| (h.pose.translation.vector - palm).y > 0.099)
     });

@@ -12,7 +12,7 @@ use super::{Notice, PanelCx, show_notice};
 use crate::headset_bridge::HeadsetBridge;
 use crate::series::Series;
 use crate::workstation::{Activity, LatencyFigures, Session, SessionStatus, TeleopLag};
-use embody_xr::{ArmInput, InputChoice};
+use embody_xr::{ArmInput, HandConfig, InputChoice};
 
 /// Seconds of history in the teleop plots.
 const WINDOW_SECS: f64 = 20.0;
@@ -22,6 +22,8 @@ pub(super) struct TeleopPanel {
     pub(super) operator: DesktopOperator,
     /// What drives the arms from the headset.
     input: InputChoice,
+    /// The bare hands' settings.
+    hands: HandConfig,
     plots: TeleopPlots,
     pub(super) notice: Notice,
 }
@@ -31,6 +33,7 @@ impl TeleopPanel {
         Self {
             operator: DesktopOperator::new(scale),
             input: InputChoice::default(),
+            hands: HandConfig::default(),
             plots: TeleopPlots::default(),
             notice: None,
         }
@@ -96,6 +99,7 @@ impl TeleopPanel {
             let status = headset.status();
             headset_status(ui, &status);
             operator_input_ui(ui, &mut self.input, headset, &status);
+            hand_filter_ui(ui, &mut self.hands, headset);
         }
         let key = |k: egui::Key| k.name();
         ui.label(format!(
@@ -248,6 +252,30 @@ fn operator_input_ui(
             "not offered by the runtime"
         }
     ));
+}
+
+/// The bare hand's filter: smoothing at rest against lag in motion.
+fn hand_filter_ui(ui: &mut egui::Ui, hands: &mut HandConfig, headset: &HeadsetBridge) {
+    ui.horizontal(|ui| {
+        ui.label("Hand filter:");
+        let filter = &mut hands.filter;
+        let cutoff = ui.add(
+            egui::DragValue::new(&mut filter.min_cutoff_hz)
+                .range(0.05..=30.0)
+                .speed(0.05)
+                .prefix("cutoff at rest ")
+                .suffix(" Hz"),
+        );
+        let beta = ui.add(
+            egui::DragValue::new(&mut filter.beta)
+                .range(0.0..=20.0)
+                .speed(0.05)
+                .prefix("speed coefficient "),
+        );
+        if cutoff.changed() || beta.changed() {
+            headset.set_hand_config(*hands);
+        }
+    });
 }
 
 fn reach_text(reach: &Reach, clamped: bool) -> String {
