@@ -10,8 +10,8 @@ use std::time::Duration;
 use embody_render::{CameraPlaneSettings, DecodedFrame};
 use embody_robot::{LatencySample, LatencyStage};
 use embody_xr::{
-    CameraFeed, HandConfig, HeadsetConfig, HeadsetStatus, HudStatus, InputChoice, XrError,
-    XrHeadset,
+    CameraFeed, HandConfig, HeadsetConfig, HeadsetStatus, HudStatus, InputChoice, TrackedHand,
+    XrError, XrHeadset,
 };
 use parking_lot::Mutex;
 
@@ -40,6 +40,8 @@ pub struct BridgeStatus {
     pub camera: Option<String>,
     /// Why the camera cannot be shown, if it cannot.
     pub camera_error: Option<String>,
+    /// The bare hands the headset tracks (left, right), stage frame.
+    pub hands: [Option<TrackedHand>; 2],
 }
 
 #[derive(Default)]
@@ -186,6 +188,7 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
             headset: headset.status(),
             camera: camera.map(|(_, name)| name),
             camera_error: camera_error.clone(),
+            hands: headset.latest_hands(),
         };
     }
     if !shared.stop.load(Ordering::Acquire) {

@@ -41,3 +41,5 @@ pub const BACKGROUND: wgpu::Color = wgpu::Color {
 pub const WORKSPACE: [f32; 4] = [0.9, 0.9, 0.3, 1.0];
 /// A reproduction's hand targets.
 pub const TARGET_PATH: [f32; 4] = [1.0, 0.2, 0.8, 1.0];
+/// The operator's tracked hand's bones in the 3D view.
+pub const HAND_BONES: [f32; 4] = [0.95, 0.85, 0.6, 1.0];

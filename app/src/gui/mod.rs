@@ -284,6 +284,7 @@ impl Workstation {
             targets,
             paths: self.reproduce.plots.paths(),
             workspace: self.choices.show_workspace.then_some(&self.workspace),
+            hands: hands_at_targets(self.headset.as_ref(), targets),
         };
         let (state, world) = match &self.replay.player {
             Some(player) => (Some(player.state()), None),
@@ -462,4 +463,22 @@ impl eframe::App for Workstation {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, Choices::STORAGE_KEY, &self.choices);
     }
+}
+
+/// Each tracked bare hand drawn at its arm's target, turned into the base frame and at its own
+/// size around the palm, so the operator sees the hand the arm follows.
+fn hands_at_targets(
+    headset: Option<&HeadsetBridge>,
+    targets: [Option<nalgebra::Point3<f64>>; 2],
+) -> [Option<[nalgebra::Point3<f64>; embody_xr::HAND_JOINTS]>; 2] {
+    let Some(headset) = headset else {
+        return [None; 2];
+    };
+    let hands = headset.status().hands;
+    let base_from_stage = embody_robot::base_from_stage();
+    std::array::from_fn(|i| {
+        let (hand, target) = (hands[i]?, targets[i]?);
+        let palm = hand.joints[0];
+        Some(hand.joints.map(|j| target + base_from_stage * (j - palm)))
+    })
 }

@@ -7,6 +7,7 @@ use embody_render::{
     LineSegment, OffscreenTarget, OrbitCamera, SceneRenderer, SceneView, axes, box_wireframe,
 };
 use embody_robot::{Baxter, RobotState, SceneState, Workspace};
+use embody_xr::HAND_JOINTS;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::gpu_view::GpuView;
@@ -24,7 +25,14 @@ pub(super) struct Overlay<'a> {
     /// The reproduction's hand targets so far, per arm (left, right).
     pub(super) paths: [&'a [Point3<f64>]; 2],
     pub(super) workspace: Option<&'a Workspace>,
+    /// Each tracked bare hand's joints, base frame, drawn as its bones (left, right).
+    pub(super) hands: [Option<[Point3<f64>; HAND_JOINTS]>; 2],
 }
+
+/// Each finger's joints in OpenXR's order from the wrist (1): thumb (2 to 5), then index,
+/// middle, ring and little (four joints each after its metacarpal: 6 to 10, …, 21 to 25).
+const FINGERS: [std::ops::RangeInclusive<usize>; 5] = [2..=5, 6..=10, 11..=15, 16..=20, 21..=25];
+const WRIST: usize = 1;
 
 /// The 3D view's renderer and camera.
 pub(super) struct RobotView {
@@ -162,6 +170,17 @@ fn overlay_lines(overlay: &Overlay<'_>) -> Vec<LineSegment> {
         let at = Isometry3::translation(target.x as f32, target.y as f32, target.z as f32);
         lines.extend(axes(&at, 0.08));
     }
+    for joints in overlay.hands.iter().flatten() {
+        for finger in FINGERS {
+            let chain = std::iter::once(WRIST).chain(finger);
+            let points: Vec<_> = chain.map(|j| joints[j].cast::<f32>()).collect();
+            lines.extend(points.windows(2).map(|pair| LineSegment {
+                start: pair[0],
+                end: pair[1],
+                color: crate::theme::HAND_BONES,
+            }));
+        }
+    }
     if let Some(workspace) = overlay.workspace {
         let centre = nalgebra::center(&workspace.min, &workspace.max).cast::<f32>();
         let size = (workspace.max - workspace.min).cast::<f32>();
@@ -183,4 +202,26 @@ fn overlay_lines(overlay: &Overlay<'_>) -> Vec<LineSegment> {
             }),
     );
     lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tracked_hand_is_drawn_as_its_bones_from_the_wrist() {
+        let joints = std::array::from_fn(|j| Point3::new(j as f64 * 0.01, 0.0, 0.0));
+        let overlay = Overlay {
+            targets: [None; 2],
+            paths: [&[], &[]],
+            workspace: None,
+            hands: [None, Some(joints)],
+        };
+        let lines = overlay_lines(&overlay);
+        // The thumb's four bones, and five for each other finger.
+        assert_eq!(lines.len(), 4 + 4 * 5);
+        assert!(lines.iter().all(|l| l.color == crate::theme::HAND_BONES));
+        let from_wrist = lines.iter().filter(|l| l.start.x == 0.01).count();
+        assert_eq!(from_wrist, 5, "each finger starts at the wrist");
+    }
 }
