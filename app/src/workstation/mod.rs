@@ -20,11 +20,12 @@ mod control;
 mod demonstrator;
 mod desk;
 mod error;
-mod lag_meter;
+mod latency;
 mod learned;
 mod library;
 mod objects_outcome;
 mod pending;
+mod recorded_lag;
 mod recording;
 mod reproduction;
 mod status;
@@ -40,7 +41,9 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{ArmName, Model, Task, Training};
-use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState, Side};
+use embody_robot::{
+    Baxter, Clock, LatencySample, OperatorFrame, Recording, Robot, RobotState, Side,
+};
 use nalgebra::{Point3, Vector3};
 use parking_lot::Mutex;
 
@@ -48,11 +51,12 @@ pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
 pub use demonstrator::{DemonstrateRequest, Demonstrated, DemonstratingStatus};
 pub use desk::DeskInput;
 pub use error::SessionError;
-pub use lag_meter::TeleopLag;
+pub use latency::{LatencyFigures, StageFigures, unix_now_secs};
 pub use learned::Learned;
 pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
 pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use pending::Pending;
+pub use recorded_lag::TeleopLag;
 pub use recording::RecordRequest;
 pub use reproduction::{
     ArmPath, ClearTableRequest, ClearTableResult, Ending, HELD_LIMIT_SECS, IkChoice,
@@ -164,6 +168,7 @@ impl Session {
             recording: board.recording(),
             last_error: board.last_error(),
             demonstrating: board.demonstrating(),
+            latency: self.ctx.latency.figures(),
         }
     }
 
@@ -226,6 +231,12 @@ impl Session {
         request: DemonstrateRequest,
     ) -> Result<Pending<Demonstrated>, SessionError> {
         demonstrator::spawn(self, request)
+    }
+
+    /// A latency a front end measured (a camera frame uploaded or shown): into the figures
+    /// ([`SessionStatus::latency`]) and the recording in progress.
+    pub fn latency_measured(&self, sample: LatencySample) {
+        self.ctx.measured(sample.stage, sample.latency_secs);
     }
 
     /// Starts a reproduction.

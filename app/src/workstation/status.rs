@@ -10,7 +10,7 @@ use parking_lot::Mutex;
 
 use super::SessionError;
 use super::demonstrator::DemonstratingStatus;
-use super::lag_meter::TeleopLag;
+use super::latency::LatencyFigures;
 
 /// Everything a front end draws, at one instant.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,6 +29,8 @@ pub struct SessionStatus {
     pub last_error: Option<SessionError>,
     /// The scripted operator's demonstrations in progress.
     pub demonstrating: Option<DemonstratingStatus>,
+    /// Each stage of the operator's path over the last 10 s.
+    pub latency: LatencyFigures,
 }
 
 /// What the command loop is doing.
@@ -77,8 +79,6 @@ pub struct TeleopStatus {
     pub input_age_secs: f64,
     /// The operator's head yaw, whichever input drives (headset, desktop, trace), radians.
     pub operator_yaw: f64,
-    /// How far the robot follows behind, measured over the last seconds.
-    pub lag: TeleopLag,
 }
 
 /// Where one reproduction step's time went, seconds (the thesis's timing figure).
