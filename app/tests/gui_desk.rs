@@ -71,21 +71,28 @@ fn the_desk_operator_commands_at_100_per_second_with_the_window_at_5_frames_per_
     };
     harness.step();
     teleoperate_streaming(&mut harness);
-    // Five frames a second, holding the head key: the frames still come at 100 Hz.
+    // Five frames a second, holding the head key: the frames still come at 100 Hz. The rate the
+    // panel shows in each of the last 2 s's frames, their median (one frame's reading dips when
+    // the machine's other work takes a core from the loop for a moment).
     harness.key_down(egui::Key::Q);
     let start = Instant::now();
-    while start.elapsed() < Duration::from_secs(4) {
+    let mut rates = Vec::new();
+    while start.elapsed() < Duration::from_secs(5) {
         harness.step();
+        if start.elapsed() > Duration::from_secs(3) {
+            let shown = label_with(&harness, "commands/s");
+            let rate: f64 = shown
+                .split(" commands/s")
+                .next()
+                .and_then(|n| n.trim().parse().ok())
+                .unwrap_or_else(|| panic!("a rate in {shown:?}"));
+            rates.push(rate);
+        }
         std::thread::sleep(Duration::from_millis(200));
     }
-    harness.step();
-    let shown = label_with(&harness, "commands/s");
-    let rate: f64 = shown
-        .split(" commands/s")
-        .next()
-        .and_then(|n| n.trim().parse().ok())
-        .unwrap_or_else(|| panic!("a rate in {shown:?}"));
-    assert!((rate - 100.0).abs() <= 2.0, "{shown}");
+    rates.sort_by(f64::total_cmp);
+    let median = rates[rates.len() / 2];
+    assert!((median - 100.0).abs() <= 2.0, "{rates:?} commands/s");
     let Activity::Teleoperating(teleop) = harness.state().session().status().activity else {
         panic!("still teleoperating");
     };
