@@ -26,6 +26,8 @@ mod command_loop;
 mod continuity;
 mod ik;
 mod joints;
+#[cfg(feature = "ros")]
+mod lerobot;
 mod model;
 mod ports;
 mod pose;
@@ -59,6 +61,8 @@ pub use command_loop::{
 };
 pub use continuity::{ContinuityLimits, ContinuityMonitor, Discontinuity};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
+#[cfg(feature = "ros")]
+pub use lerobot::{ExportError, ExportOptions, Exported, export_lerobot};
 pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,

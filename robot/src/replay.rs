@@ -177,6 +177,11 @@ impl Replay {
         self.cameras.keys().cloned().collect()
     }
 
+    /// `camera`'s frames, with when each was recorded (none for a camera not recorded).
+    pub fn camera_frames(&self, camera: &str) -> &[(f64, CameraFrame)] {
+        self.cameras.get(camera).map_or(&[], Vec::as_slice)
+    }
+
     /// `camera`'s frame at `t` (the last one recorded at or before it).
     pub fn frame_at(&self, camera: &str, t: f64) -> Option<&CameraFrame> {
         let frames = self.cameras.get(camera)?;
