@@ -27,6 +27,8 @@ packages=(
     libopenxr-loader1
     # The font of the plots `embody demo` writes (DejaVu Sans).
     fonts-dejavu-core
+    # The venv of the LeRobot export's independent readers (below).
+    python3-venv
 )
 
 missing=()
@@ -38,6 +40,12 @@ if [ ${#missing[@]} -gt 0 ]; then
     "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
         apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+# The LeRobot export's tests read the dataset back with pyarrow (and pandas, as LeRobot reads its tasks) and PyAV (FFmpeg's decoders),
+# from a venv in the workspace (`.venv`, git-ignored; `$EMBODY_PYTHON` names another Python).
+venv="$(dirname "$0")/../.venv"
+[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+"$venv/bin/pip" install --quiet pyarrow pandas av
 
 # Monado, the OpenXR runtime the XR tests open sessions on: built once from ../shared/monado
 # (cached; its script installs its own build packages). Without it the XR tests skip, or fail

@@ -61,9 +61,9 @@ pub use command_loop::{
 };
 pub use continuity::{ContinuityLimits, ContinuityMonitor, Discontinuity};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
+pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
 #[cfg(feature = "ros")]
 pub use lerobot::{ExportError, ExportOptions, Exported, export_lerobot};
-pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,

@@ -67,9 +67,7 @@ impl<'a> Episode<'a> {
             )));
         }
         let count = grid_len(last - start, fps);
-        let instants: Vec<f64> = (0..count)
-            .map(|k| start + grid_secs(k, fps))
-            .collect();
+        let instants: Vec<f64> = (0..count).map(|k| start + grid_secs(k, fps)).collect();
         let mut cameras = Vec::new();
         for camera in replay.camera_names() {
             let frames = replay.camera_frames(&camera);
@@ -137,11 +135,21 @@ fn check_camera(
         }
         previous = previous.max(t);
     }
-    let within = frames
+    let within: Vec<f64> = frames
         .iter()
-        .filter(|(t, _)| (start..=end).contains(t))
-        .count();
-    check_rate(&format!("camera {camera}'s images"), within, end - start, fps)
+        .map(|(t, _)| *t)
+        .filter(|t| (start..=end).contains(t))
+        .collect();
+    let span = within
+        .last()
+        .zip(within.first())
+        .map_or(0.0, |(l, f)| l - f);
+    check_rate(
+        &format!("camera {camera}'s images"),
+        within.len(),
+        span,
+        fps,
+    )
 }
 
 /// Each instant's state, command and poses: the last state and command at or before it.

@@ -42,10 +42,7 @@ impl Existing {
         }
         let info_path = dir.join(INFO_PATH);
         if !info_path.exists() {
-            let empty = std::fs::read_dir(dir)
-                .map_err(io(dir))?
-                .next()
-                .is_none();
+            let empty = std::fs::read_dir(dir).map_err(io(dir))?.next().is_none();
             return if empty {
                 Ok(None)
             } else {
@@ -63,7 +60,9 @@ impl Existing {
         if robot != ROBOT_TYPE {
             return Err(dataset_error(
                 &info_path,
-                format!("a dataset of robot type {robot}, not {ROBOT_TYPE:?}: Baxter's episodes do not join it"),
+                format!(
+                    "a dataset of robot type {robot}, not {ROBOT_TYPE:?}: Baxter's episodes do not join it"
+                ),
             ));
         }
         if field("codebase_version") != CODEBASE_VERSION {
@@ -93,8 +92,9 @@ impl Existing {
             .map_err(|e| dataset_error(&stats_path, format!("not JSON: {e}")))?;
         let mut stats = BTreeMap::new();
         for (key, value) in stats_json.as_object().into_iter().flatten() {
-            let parsed = Stats::from_json(value)
-                .ok_or_else(|| dataset_error(&stats_path, format!("{key}: not min/max/mean/std/count")))?;
+            let parsed = Stats::from_json(value).ok_or_else(|| {
+                dataset_error(&stats_path, format!("{key}: not min/max/mean/std/count"))
+            })?;
             stats.insert(key.clone(), parsed);
         }
         Ok(Some(Self {

@@ -16,8 +16,8 @@ mod episode;
 mod error;
 mod existing;
 mod features;
-mod stats;
 mod staging;
+mod stats;
 mod tables;
 mod video;
 
@@ -66,7 +66,10 @@ pub struct ExportOptions {
 
 impl Default for ExportOptions {
     fn default() -> Self {
-        Self { fps: 30, task: None }
+        Self {
+            fps: 30,
+            task: None,
+        }
     }
 }
 
@@ -138,7 +141,10 @@ pub fn export_lerobot(
     let mut rows = EpisodeRows::default();
     let mut index = first_index;
     for (episode, e) in episodes.iter().zip(first_episode..) {
-        let text = options.task.clone().unwrap_or_else(|| DEFAULT_TASK.to_owned());
+        let text = options
+            .task
+            .clone()
+            .unwrap_or_else(|| DEFAULT_TASK.to_owned());
         let task_index = match tasks.iter().position(|t| *t == text) {
             Some(i) => i,
             None => {
@@ -150,7 +156,8 @@ pub fn export_lerobot(
         index += episode.frames.len() as i64;
     }
     let data_path = format!("data/chunk-000/file-{file:03}.parquet");
-    rows.data_columns().write(&staging.dir.join(&data_path), Vec::new())?;
+    rows.data_columns()
+        .write(&staging.dir.join(&data_path), Default::default())?;
 
     let video_stats = std::thread::scope(|scope| {
         let handles: Vec<_> = videos
@@ -200,7 +207,7 @@ pub fn export_lerobot(
         &staging
             .dir
             .join(format!("{EPISODES_DIR}/chunk-000/file-{file:03}.parquet")),
-        Vec::new(),
+        Default::default(),
     )?;
     for (key, stats) in &rows.stats_total() {
         let total = totals.get(key).map_or(stats.clone(), |t| t.merge(stats));
@@ -208,9 +215,17 @@ pub fn export_lerobot(
     }
     let stats_json: serde_json::Map<_, _> = totals
         .iter()
-        .map(|(key, s)| (key.clone(), s.to_json(key.starts_with("observation.images."))))
+        .map(|(key, s)| {
+            (
+                key.clone(),
+                s.to_json(key.starts_with("observation.images.")),
+            )
+        })
         .collect();
-    staging.write_text(STATS_PATH, &serde_json::to_string_pretty(&stats_json).unwrap_or_default())?;
+    staging.write_text(
+        STATS_PATH,
+        &serde_json::to_string_pretty(&stats_json).unwrap_or_default(),
+    )?;
     write_tasks(&staging.dir.join(TASKS_PATH), &tasks)?;
     let total_episodes = first_episode + episodes.len() as i64;
     let info = json!({
@@ -228,7 +243,10 @@ pub fn export_lerobot(
         "video_path": if videos.is_empty() { None } else { Some(VIDEO_PATH) },
         "features": features,
     });
-    staging.write_text(INFO_PATH, &serde_json::to_string_pretty(&info).unwrap_or_default())?;
+    staging.write_text(
+        INFO_PATH,
+        &serde_json::to_string_pretty(&info).unwrap_or_default(),
+    )?;
     staging.commit()?;
     Ok(Exported {
         dir: dir.to_owned(),
@@ -268,7 +286,8 @@ fn video_features(
         .cameras
         .iter()
         .map(|track| {
-            let (width, height) = video::image_size(&track.frames[track.shown[0]].1, &recordings[0])?;
+            let (width, height) =
+                video::image_size(&track.frames[track.shown[0]].1, &recordings[0])?;
             Ok(VideoFeature {
                 key: track.key.clone(),
                 width,
@@ -298,11 +317,23 @@ struct EpisodeRows {
 }
 
 impl EpisodeRows {
-    fn add(&mut self, episode: &Episode<'_>, e: i64, first: i64, task: i64, fps: u32, text: String) {
+    fn add(
+        &mut self,
+        episode: &Episode<'_>,
+        e: i64,
+        first: i64,
+        task: i64,
+        fps: u32,
+        text: String,
+    ) {
         let mut stats: BTreeMap<String, Stats> = vector_features()
             .iter()
             .map(|(key, names)| ((*key).to_owned(), Stats::new(names.len())))
-            .chain(INDEX_FEATURES.iter().map(|(key, _)| ((*key).to_owned(), Stats::new(1))))
+            .chain(
+                INDEX_FEATURES
+                    .iter()
+                    .map(|(key, _)| ((*key).to_owned(), Stats::new(1))),
+            )
             .collect();
         for (k, frame) in episode.frames.iter().enumerate() {
             let t = grid_secs(k, fps) as f32;
@@ -342,8 +373,15 @@ impl EpisodeRows {
         let mut columns = Columns::default();
         columns.vectors("action", JOINTS, std::mem::take(&mut self.action));
         columns.vectors("observation.state", JOINTS, std::mem::take(&mut self.state));
-        columns.vectors("observation.endpoint_pose", ENDPOINTS, std::mem::take(&mut self.endpoints));
-        columns.push("timestamp", arrow_array::Float32Array::from(std::mem::take(&mut self.timestamp)));
+        columns.vectors(
+            "observation.endpoint_pose",
+            ENDPOINTS,
+            std::mem::take(&mut self.endpoints),
+        );
+        columns.push(
+            "timestamp",
+            arrow_array::Float32Array::from(std::mem::take(&mut self.timestamp)),
+        );
         columns.int64("frame_index", std::mem::take(&mut self.frame_index));
         columns.int64("episode_index", std::mem::take(&mut self.episode_index));
         columns.int64("index", std::mem::take(&mut self.index));
@@ -375,16 +413,36 @@ impl EpisodeRows {
         columns.int64("data/chunk_index", vec![0; n]);
         columns.int64("data/file_index", vec![file as i64; n]);
         columns.int64("dataset_from_index", self.from.clone());
-        let to = self.from.iter().zip(&self.lengths).map(|(f, l)| f + *l as i64).collect();
+        let to = self
+            .from
+            .iter()
+            .zip(&self.lengths)
+            .map(|(f, l)| f + *l as i64)
+            .collect();
         columns.int64("dataset_to_index", to);
-        for key in self.stats.first().map(|s| s.keys().cloned().collect::<Vec<_>>()).unwrap_or_default() {
+        for key in self
+            .stats
+            .first()
+            .map(|s| s.keys().cloned().collect::<Vec<_>>())
+            .unwrap_or_default()
+        {
             let of = |f: &dyn Fn(&Stats) -> Vec<f64>| {
-                self.stats.iter().map(|s| s.get(&key).map(f).unwrap_or_default()).collect::<Vec<_>>()
+                self.stats
+                    .iter()
+                    .map(|s| s.get(&key).map(f).unwrap_or_default())
+                    .collect::<Vec<_>>()
             };
             for (i, name) in ["min", "max", "mean", "std"].into_iter().enumerate() {
-                columns.float64_lists(format!("stats/{key}/{name}"), of(&|s| s.columns()[i].1.clone()));
+                columns.float64_lists(
+                    format!("stats/{key}/{name}"),
+                    of(&|s| s.columns()[i].1.clone()),
+                );
             }
-            let counts = self.stats.iter().map(|s| vec![s.get(&key).map_or(0, |s| s.count() as i64)]).collect();
+            let counts = self
+                .stats
+                .iter()
+                .map(|s| vec![s.get(&key).map_or(0, |s| s.count() as i64)])
+                .collect();
             columns.int64_lists(format!("stats/{key}/count"), counts);
         }
         columns.int64("meta/episodes/chunk_index", vec![0; n]);

@@ -2,6 +2,7 @@
 //! frames (`data/`), the episodes (`meta/episodes/`) and the tasks (`meta/tasks.parquet`, with
 //! pandas' metadata so that `pd.read_parquet` indexes it by task, as LeRobot reads it).
 
+use std::collections::HashMap;
 use std::fs::File;
 use std::path::Path;
 use std::sync::Arc;
@@ -16,7 +17,6 @@ use arrow_schema::{DataType, Field};
 use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::basic::Compression;
-use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 
 use super::error::{ExportError, io};
@@ -58,13 +58,19 @@ impl Columns {
     /// A `list<float64>` column.
     pub(super) fn float64_lists(&mut self, name: impl Into<String>, rows: Vec<Vec<f64>>) {
         let rows = rows.into_iter().map(|r| Some(r.into_iter().map(Some)));
-        self.push(name, ListArray::from_iter_primitive::<Float64Type, _, _>(rows));
+        self.push(
+            name,
+            ListArray::from_iter_primitive::<Float64Type, _, _>(rows),
+        );
     }
 
     /// A `list<int64>` column.
     pub(super) fn int64_lists(&mut self, name: impl Into<String>, rows: Vec<Vec<i64>>) {
         let rows = rows.into_iter().map(|r| Some(r.into_iter().map(Some)));
-        self.push(name, ListArray::from_iter_primitive::<Int64Type, _, _>(rows));
+        self.push(
+            name,
+            ListArray::from_iter_primitive::<Int64Type, _, _>(rows),
+        );
     }
 
     /// A `list<string>` column.
@@ -84,21 +90,26 @@ impl Columns {
         self.push(name, StringArray::from_iter_values(values));
     }
 
-    /// Writes the table to `path` as one row group; `metadata` goes into the file's key-value
-    /// metadata.
-    pub(super) fn write(self, path: &Path, metadata: Vec<KeyValue>) -> Result<(), ExportError> {
+    /// Writes the table to `path` as one row group; `metadata` goes into its schema's metadata
+    /// (which pyarrow reads back from the Arrow schema stored in the file).
+    pub(super) fn write(
+        self,
+        path: &Path,
+        metadata: HashMap<String, String>,
+    ) -> Result<(), ExportError> {
         let parquet_error = |e: &dyn std::fmt::Display| ExportError::Parquet {
             path: path.to_owned(),
             message: e.to_string(),
         };
         let batch = RecordBatch::try_from_iter(self.0).map_err(|e| parquet_error(&e))?;
+        let schema = Arc::new(batch.schema().as_ref().clone().with_metadata(metadata));
+        let batch = batch.with_schema(schema).map_err(|e| parquet_error(&e))?;
         if let Some(folder) = path.parent() {
             std::fs::create_dir_all(folder).map_err(io(folder))?;
         }
         let file = File::create(path).map_err(io(path))?;
         let properties = WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
-            .set_key_value_metadata((!metadata.is_empty()).then_some(metadata))
             .build();
         let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(properties))
             .map_err(|e| parquet_error(&e))?;
@@ -128,7 +139,10 @@ pub(super) fn write_tasks(path: &Path, tasks: &[String]) -> Result<(), ExportErr
         "creator": {"library": "embody", "version": env!("CARGO_PKG_VERSION")},
         "pandas_version": "2.2.3",
     });
-    columns.write(path, vec![KeyValue::new("pandas".to_owned(), pandas.to_string())])
+    columns.write(
+        path,
+        HashMap::from([("pandas".to_owned(), pandas.to_string())]),
+    )
 }
 
 /// Reads `meta/tasks.parquet` back: the tasks in `task_index` order.
@@ -159,7 +173,11 @@ pub(super) fn read_tasks(path: &Path) -> Result<Vec<String>, ExportError> {
         tasks.extend((0..batch.num_rows()).map(|i| (index.value(i), text.value(i).to_owned())));
     }
     tasks.sort_by_key(|(i, _)| *i);
-    if tasks.iter().enumerate().any(|(i, (index, _))| *index != i as i64) {
+    if tasks
+        .iter()
+        .enumerate()
+        .any(|(i, (index, _))| *index != i as i64)
+    {
         return Err(parquet_error("task_index is not 0, 1, 2, …".to_owned()));
     }
     Ok(tasks.into_iter().map(|(_, task)| task).collect())

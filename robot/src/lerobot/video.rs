@@ -9,7 +9,9 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use openh264::OpenH264API;
-use openh264::encoder::{Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod};
+use openh264::encoder::{
+    Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod, RateControlMode,
+};
 use openh264::formats::{RgbSliceU8, YUVBuffer};
 
 use super::episode::CameraTrack;
@@ -48,7 +50,12 @@ fn decode(frame: &CameraFrame, recording: &Path) -> Result<Rgb, ExportError> {
     match &frame.encoding {
         ImageEncoding::Compressed { .. } => {
             let image = image::load_from_memory(&frame.data)
-                .map_err(|e| error(format!("an image of {} does not decode: {e}", frame.frame_id)))?
+                .map_err(|e| {
+                    error(format!(
+                        "an image of {} does not decode: {e}",
+                        frame.frame_id
+                    ))
+                })?
                 .into_rgb8();
             Ok(Rgb {
                 width: image.width(),
@@ -77,7 +84,11 @@ fn decode(frame: &CameraFrame, recording: &Path) -> Result<Rgb, ExportError> {
             let mut pixels = Vec::with_capacity(w * h * 3);
             for row in frame.data.chunks(step).take(h) {
                 for p in row[..w * 3].chunks_exact(3) {
-                    pixels.extend_from_slice(&if swap { [p[2], p[1], p[0]] } else { [p[0], p[1], p[2]] });
+                    pixels.extend_from_slice(&if swap {
+                        [p[2], p[1], p[0]]
+                    } else {
+                        [p[0], p[1], p[2]]
+                    });
                 }
             }
             Ok(Rgb {
@@ -156,6 +167,8 @@ pub(super) fn write_video(
     };
     let config = EncoderConfig::new()
         .max_frame_rate(FrameRate::from_hz(fps as f32))
+        // Every frame encoded at the encoder's fixed quality: no rate control, no frame skipped.
+        .rate_control_mode(RateControlMode::Off)
         .skip_frames(false)
         .intra_frame_period(IntraFramePeriod::from_num_frames(fps))
         .num_threads(1);
@@ -202,18 +215,29 @@ pub(super) fn write_video(
             };
             sample.clear();
             // AVC in MP4: each NAL unit behind its length; the SPS and PPS live in `avcC`.
-            for nal in nal_units(&stream).filter(|n| !matches!(n.first().map(|b| b & 0x1f), Some(7 | 8))) {
+            for nal in
+                nal_units(&stream).filter(|n| !matches!(n.first().map(|b| b & 0x1f), Some(7 | 8)))
+            {
                 sample.extend_from_slice(&(nal.len() as u32).to_be_bytes());
                 sample.extend_from_slice(nal);
             }
-            muxer.write(&sample, is_sync).map_err(|e| video_error(e.to_string()))?;
+            muxer
+                .write(&sample, is_sync)
+                .map_err(|e| video_error(e.to_string()))?;
         }
         all_stats.push(stats);
     }
     let (width, height) = size.unwrap_or_default();
     if let Some(mut muxer) = muxer {
-        muxer.writer.write_end().map_err(|e| video_error(e.to_string()))?;
-        let file = muxer.writer.into_writer().into_inner().map_err(|e| video_error(e.to_string()))?;
+        muxer
+            .writer
+            .write_end()
+            .map_err(|e| video_error(e.to_string()))?;
+        let file = muxer
+            .writer
+            .into_writer()
+            .into_inner()
+            .map_err(|e| video_error(e.to_string()))?;
         file.sync_all().map_err(io(out))?;
     }
     Ok(VideoSummary {
@@ -235,20 +259,28 @@ impl Muxer {
             nal_units(stream)
                 .find(|n| n.first().map(|b| b & 0x1f) == Some(kind))
                 .map(<[u8]>::to_vec)
-                .ok_or_else(|| video_error(format!("the first frame has no NAL unit of type {kind}")))
+                .ok_or_else(|| {
+                    video_error(format!("the first frame has no NAL unit of type {kind}"))
+                })
         };
         let (sps, pps) = (find(7)?, find(8)?);
         let brand = |s: &[u8; 4]| mp4::FourCC::from(*s);
         let config = mp4::Mp4Config {
             major_brand: brand(b"isom"),
             minor_version: 512,
-            compatible_brands: vec![brand(b"isom"), brand(b"iso2"), brand(b"avc1"), brand(b"mp41")],
+            compatible_brands: vec![
+                brand(b"isom"),
+                brand(b"iso2"),
+                brand(b"avc1"),
+                brand(b"mp41"),
+            ],
             timescale: 1000,
         };
         let file = File::create(out).map_err(io(out))?;
         let mut writer = mp4::Mp4Writer::write_start(BufWriter::new(file), &config)
             .map_err(|e| video_error(e.to_string()))?;
-        let size = |v: u32| u16::try_from(v).map_err(|_| video_error(format!("{v} pixels is too large")));
+        let size =
+            |v: u32| u16::try_from(v).map_err(|_| video_error(format!("{v} pixels is too large")));
         writer
             .add_track(&mp4::TrackConfig {
                 track_type: mp4::TrackType::Video,
@@ -288,7 +320,9 @@ mod tests {
 
     #[test]
     fn an_annex_b_stream_splits_into_its_nal_units() {
-        let stream = [0, 0, 0, 1, 0x67, 1, 2, 0, 0, 1, 0x68, 3, 0, 0, 0, 1, 0x65, 4, 5];
+        let stream = [
+            0, 0, 0, 1, 0x67, 1, 2, 0, 0, 1, 0x68, 3, 0, 0, 0, 1, 0x65, 4, 5,
+        ];
         let units: Vec<&[u8]> = nal_units(&stream).collect();
         assert_eq!(units, [&[0x67, 1, 2][..], &[0x68, 3], &[0x65, 4, 5]]);
     }

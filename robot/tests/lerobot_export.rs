@@ -1,0 +1,388 @@
+//! The LeRobot export read back by independent readers (pyarrow, PyAV: scripts/setup-debian.sh
+//! installs them in `.venv`): recordings made here by the recorder (100 Hz states, two cameras
+//! of real JPEG images at 30 fps, the commands sent), exported, appended to, and refused when
+//! they cannot make a dataset, leaving the dataset as it was.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use embody_robot::{
+    ArmCommand, Baxter, CameraFrame, ExportOptions, GripperCommand, ImageEncoding, JointCommand,
+    JointPositions, Recorder, RecorderConfig, RobotCommand, RobotState, SessionEntry,
+    export_lerobot,
+};
+use nalgebra::Point3;
+use serde_json::Value;
+
+/// The Python with pyarrow and PyAV: `$EMBODY_PYTHON`, else the workspace's `.venv`; `None`
+/// (saying why) when neither has them, a failure under `CI=true`.
+fn python() -> Option<PathBuf> {
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python");
+    let python = std::env::var_os("EMBODY_PYTHON").map_or(venv, PathBuf::from);
+    let ok = Command::new(&python)
+        .args(["-c", "import pyarrow, av"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !ok {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "{} has no pyarrow and av under CI (scripts/setup-debian.sh installs them)",
+            python.display()
+        );
+        eprintln!("SKIPPED: {} has no pyarrow and av", python.display());
+        return None;
+    }
+    Some(python)
+}
+
+/// The dataset as the independent readers see it.
+fn read_back(python: &Path, dataset: &Path) -> Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scripts/read_lerobot_dataset.py");
+    let out = Command::new(python)
+        .arg(script)
+        .arg(dataset)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// A 64x48 JPEG whose brightness says `t`.
+fn jpeg(t: f64) -> Vec<u8> {
+    let level = (t * 100.0) as u8;
+    let image =
+        image::RgbImage::from_fn(64, 48, |x, y| image::Rgb([level, x as u8 * 4, y as u8 * 5]));
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Jpeg)
+        .unwrap();
+    bytes.into_inner()
+}
+
+/// What to record.
+struct Script {
+    secs: f64,
+    /// The cameras, each with the second its images stop at.
+    cameras: Vec<(&'static str, f64)>,
+    states: bool,
+}
+
+/// Records `script` in real time (the recorder's clock is the wall's): states at 100 Hz whose
+/// right shoulder turns with time, images at 30 fps, a command every state.
+fn record(dir: &Path, name: &str, script: &Script) -> PathBuf {
+    let baxter = Baxter::embedded().unwrap();
+    let path = dir.join(name);
+    let config = RecorderConfig::new(Point3::new(0.7, -0.2, 0.0), Point3::new(0.6, 0.3, 0.0));
+    let recorder = Recorder::create(&path, config).unwrap();
+    let start = Instant::now();
+    let mut next_image = 0.0;
+    let mut k = 0;
+    loop {
+        let t = k as f64 * 0.01;
+        if t > script.secs {
+            break;
+        }
+        while start.elapsed().as_secs_f64() < t {
+            std::thread::sleep(Duration::from_micros(500));
+        }
+        if script.states {
+            let mut state = RobotState::at_rest(&baxter, t);
+            let mut joints = state.right.joints.to_array();
+            joints[0] = t;
+            state.right.joints = JointPositions::from_array(joints);
+            state.right.gripper.position = if t < 0.5 { 100.0 } else { 0.0 };
+            recorder.record(&state).unwrap();
+            let mut command = RobotCommand::HOLD;
+            joints[0] = t + 0.05;
+            command.right = ArmCommand {
+                joints: JointCommand::Position(JointPositions::from_array(joints)),
+                gripper: (k == 40).then_some(GripperCommand::CLOSE),
+            };
+            recorder
+                .record_entry(SessionEntry::Command(command))
+                .unwrap();
+        }
+        if t >= next_image {
+            next_image += 1.0 / 30.0;
+            for (camera, stop) in &script.cameras {
+                if t <= *stop {
+                    let frame = CameraFrame {
+                        stamp_secs: t,
+                        frame_id: (*camera).to_owned(),
+                        encoding: ImageEncoding::Compressed {
+                            format: "jpeg".to_owned(),
+                        },
+                        data: Arc::new(jpeg(t)),
+                        info: None,
+                        head_pan_at_capture: None,
+                    };
+                    let camera = (*camera).to_owned();
+                    recorder
+                        .record_entry(SessionEntry::Camera { camera, frame })
+                        .unwrap();
+                }
+            }
+        }
+        k += 1;
+    }
+    recorder.finish().unwrap();
+    path
+}
+
+fn two_cameras(secs: f64) -> Script {
+    Script {
+        secs,
+        cameras: vec![
+            ("head_camera", f64::INFINITY),
+            ("right_hand_camera", f64::INFINITY),
+        ],
+        states: true,
+    }
+}
+
+/// Every file under `dir` with its bytes.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut files = BTreeMap::new();
+    let mut folders: Vec<PathBuf> = dir.exists().then(|| dir.to_owned()).into_iter().collect();
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                folders.push(path);
+            } else {
+                files.insert(path.clone(), std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    files
+}
+
+fn rows(dataset: &Value, file: &str) -> Vec<Value> {
+    dataset["data"][file]["rows"].as_array().unwrap().clone()
+}
+
+#[test]
+fn an_export_reads_back_and_an_appended_episode_keeps_the_first() {
+    let Some(python) = python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let first = record(dir.path(), "first.mcap", &two_cameras(1.5));
+    let out = dir.path().join("dataset");
+    let options = ExportOptions {
+        fps: 30,
+        task: Some("put the cube in the box".to_owned()),
+    };
+    let exported = export_lerobot(&[first.clone()], &out, &options).unwrap();
+    let frames = exported.episodes[0].2;
+    assert!((40..=46).contains(&frames), "{exported:?}");
+    let dataset = read_back(&python, &out);
+
+    let info = &dataset["info"];
+    assert_eq!(info["codebase_version"], "v3.0");
+    assert_eq!(info["robot_type"], "baxter");
+    assert_eq!(info["fps"], 30);
+    assert_eq!(info["total_frames"], frames);
+    let features = &info["features"];
+    for key in ["observation.state", "action"] {
+        assert_eq!(features[key]["shape"], serde_json::json!([16]));
+        assert_eq!(features[key]["names"][0], "left_s0");
+        assert_eq!(features[key]["names"][15], "right_gripper");
+    }
+    assert_eq!(
+        features["observation.endpoint_pose"]["shape"],
+        serde_json::json!([14])
+    );
+    for camera in ["head", "right_hand"] {
+        let video = &features[format!("observation.images.{camera}")];
+        assert_eq!(video["dtype"], "video");
+        assert_eq!(video["shape"], serde_json::json!([48, 64, 3]));
+    }
+
+    let data_file = "data/chunk-000/file-000.parquet";
+    let columns = dataset["data"][data_file]["columns"].as_array().unwrap();
+    for column in [
+        "timestamp",
+        "frame_index",
+        "episode_index",
+        "index",
+        "task_index",
+    ] {
+        assert!(columns.contains(&column.into()), "{columns:?}");
+    }
+    assert_eq!(
+        dataset["data"][data_file]["types"]["observation.state"],
+        "fixed_size_list<item: float>[16]"
+    );
+    let first_rows = rows(&dataset, data_file);
+    assert_eq!(first_rows.len(), frames);
+    for (k, row) in first_rows.iter().enumerate() {
+        let t = row["timestamp"].as_f64().unwrap();
+        assert!((t - k as f64 / 30.0).abs() < 1e-4, "frame {k} at {t}");
+        assert_eq!(row["frame_index"], k);
+        assert_eq!(row["index"], k);
+        // The right shoulder turns as recorded (its state is the last at or before the frame,
+        // 10 ms at most behind), and the action leads it by the commanded 0.05 rad.
+        let s0 = row["observation.state"][8].as_f64().unwrap();
+        let action = row["action"][8].as_f64().unwrap();
+        assert!(
+            (action - s0 - 0.05).abs() < 0.011,
+            "frame {k}: {s0} {action}"
+        );
+    }
+    let gripper_command = |row: &Value| row["action"][15].as_f64().unwrap();
+    assert_eq!(
+        gripper_command(&first_rows[0]),
+        100.0,
+        "open until commanded"
+    );
+    assert_eq!(
+        gripper_command(first_rows.last().unwrap()),
+        0.0,
+        "closed once commanded"
+    );
+    assert_eq!(dataset["tasks"]["put the cube in the box"], 0);
+
+    let episode = &dataset["episodes"][0];
+    assert_eq!(episode["dataset_from_index"], 0);
+    assert_eq!(episode["dataset_to_index"], frames);
+    assert_eq!(episode["length"], frames);
+    assert_eq!(episode["tasks"][0], "put the cube in the box");
+    for camera in ["head", "right_hand"] {
+        let key = format!("observation.images.{camera}");
+        let video = &dataset["videos"][&key][format!("videos/{key}/chunk-000/file-000.mp4")];
+        assert_eq!(video["frames"], frames, "{video}");
+        assert_eq!(
+            (video["width"].as_u64(), video["height"].as_u64()),
+            (Some(64), Some(48))
+        );
+        assert_eq!(video["codec"], "h264");
+        let to = episode[format!("videos/{key}/to_timestamp")]
+            .as_f64()
+            .unwrap();
+        assert!((to - frames as f64 / 30.0).abs() < 1e-9);
+        assert!(dataset["stats"][&key]["mean"][0][0][0].as_f64().unwrap() > 0.0);
+    }
+    let state_stats = &dataset["stats"]["observation.state"];
+    assert_eq!(state_stats["count"][0], frames);
+
+    let before = std::fs::read(out.join(data_file)).unwrap();
+    let second = record(dir.path(), "second.mcap", &two_cameras(1.0));
+    let appended = export_lerobot(
+        &[second],
+        &out,
+        &ExportOptions {
+            fps: 30,
+            task: Some("hand over".to_owned()),
+        },
+    )
+    .unwrap();
+    assert_eq!(appended.episodes[0].1, 1);
+    assert_eq!(
+        appended.total_frames,
+        (frames + appended.episodes[0].2) as i64
+    );
+    assert_eq!(
+        std::fs::read(out.join(data_file)).unwrap(),
+        before,
+        "the first file as it was"
+    );
+    let dataset = read_back(&python, &out);
+    assert_eq!(
+        rows(&dataset, data_file),
+        first_rows,
+        "the first episode's rows"
+    );
+    let new_rows = rows(&dataset, "data/chunk-000/file-001.parquet");
+    assert_eq!(new_rows[0]["index"], frames);
+    assert_eq!(new_rows[0]["episode_index"], 1);
+    assert_eq!(new_rows[0]["frame_index"], 0);
+    assert_eq!(new_rows[0]["task_index"], 1);
+    assert_eq!(dataset["tasks"]["hand over"], 1);
+    let ranges: Vec<(u64, u64)> = dataset["episodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["dataset_from_index"].as_u64().unwrap(),
+                e["dataset_to_index"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        ranges[0].1, ranges[1].0,
+        "the episodes cover the data exactly"
+    );
+    assert_eq!(ranges[1].1, appended.total_frames as u64);
+    assert_eq!(dataset["info"]["total_episodes"], 2);
+    assert_eq!(
+        dataset["stats"]["observation.state"]["count"][0],
+        appended.total_frames
+    );
+}
+
+/// `export` fails naming `named`, and `out` is as it was, with nothing beside it.
+fn assert_refused(recording: &Path, out: &Path, fps: u32, named: &Path) {
+    let before = snapshot(out);
+    let beside = std::fs::read_dir(out.parent().unwrap()).unwrap().count();
+    let error = export_lerobot(
+        &[recording.to_owned()],
+        out,
+        &ExportOptions { fps, task: None },
+    )
+    .unwrap_err();
+    let name = named.file_name().unwrap().to_string_lossy();
+    assert!(error.to_string().contains(&*name), "{error}");
+    assert_eq!(snapshot(out), before, "{error}");
+    assert_eq!(
+        std::fs::read_dir(out.parent().unwrap()).unwrap().count(),
+        beside,
+        "{error}"
+    );
+}
+
+#[test]
+fn recordings_that_cannot_make_the_dataset_leave_it_as_it_was() {
+    if python().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let good = record(dir.path(), "good.mcap", &two_cameras(0.6));
+    let out = dir.path().join("dataset");
+    export_lerobot(&[good.clone()], &out, &ExportOptions::default()).unwrap();
+
+    let no_states = record(
+        dir.path(),
+        "no_states.mcap",
+        &Script {
+            states: false,
+            ..two_cameras(0.3)
+        },
+    );
+    assert_refused(&no_states, &out, 30, &no_states);
+    let stops = record(
+        dir.path(),
+        "camera_stops.mcap",
+        &Script {
+            cameras: vec![("head_camera", f64::INFINITY), ("right_hand_camera", 0.3)],
+            ..two_cameras(1.2)
+        },
+    );
+    assert_refused(&stops, &out, 30, &stops);
+    // At more frames a second than the states come (100 Hz), into a new dataset: none is made.
+    assert_refused(&good, &dir.path().join("new"), 200, &good);
+    assert!(!dir.path().join("new").exists());
+
+    let info = out.join("meta/info.json");
+    let text = std::fs::read_to_string(&info).unwrap();
+    std::fs::write(&info, text.replace("\"baxter\"", "\"so100_follower\"")).unwrap();
+    assert_refused(&good, &out, 30, &info);
+}
