@@ -79,7 +79,8 @@ pub use pose::Pose;
 pub use recorded_csv::csv_from_mcap;
 #[cfg(feature = "ros")]
 pub use recorder::{
-    Gap, RecordError, RecordedFrame, Recorder, RecorderConfig, Recording, SessionEntry,
+    EpisodeLabel, Gap, RecordError, RecordedFrame, Recorder, RecorderConfig, Recording,
+    SessionEntry,
 };
 #[cfg(feature = "ros")]
 pub use recover::{Recovered, recover};

@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 
 use roslibrust::RosMessageType;
 
+use crate::recorder::LABEL_METADATA;
 use crate::recording_json;
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
 use crate::ros::{camera, convert, names};
-use crate::{Baxter, CameraFrame, OperatorFrame, RobotCommand, RobotState, Side};
+use crate::{Baxter, CameraFrame, EpisodeLabel, OperatorFrame, RobotCommand, RobotState, Side};
 
 /// Why a recording cannot be replayed.
 #[derive(Debug, thiserror::Error)]
@@ -56,6 +57,8 @@ pub struct Replay {
     commands: Vec<(f64, RobotCommand)>,
     /// Messages that did not decode, left out (a peer's bad message recorded as received).
     pub undecoded: usize,
+    /// What the recording is an episode of (its last `label` record), if it says.
+    pub label: Option<EpisodeLabel>,
 }
 
 impl Replay {
@@ -76,6 +79,7 @@ impl Replay {
             operator: Vec::new(),
             commands: Vec::new(),
             undecoded: 0,
+            label: last_label(&bytes),
         };
         let mut first_ns = None;
         let topics = Topics::new();
@@ -188,6 +192,20 @@ impl Replay {
         let i = frames.partition_point(|(s, _)| *s <= t);
         frames.get(i.checked_sub(1)?).map(|(_, f)| f)
     }
+}
+
+/// The last `label` metadata record of an MCAP file (one cut short: up to where it is whole).
+fn last_label(bytes: &[u8]) -> Option<EpisodeLabel> {
+    let records = mcap::read::LinearReader::new(bytes).ok()?;
+    records
+        .map_while(Result::ok)
+        .filter_map(|record| match record {
+            mcap::records::Record::Metadata(m) if m.name == LABEL_METADATA => {
+                Some(EpisodeLabel::from_metadata(&m.metadata))
+            }
+            _ => None,
+        })
+        .last()
 }
 
 /// The per-arm topics the recorder writes.

@@ -7,147 +7,13 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::Arc;
-use std::time::{Duration, Instant};
 
-use embody_robot::{
-    ArmCommand, Baxter, CameraFrame, ExportOptions, GripperCommand, ImageEncoding, JointCommand,
-    JointPositions, Recorder, RecorderConfig, RobotCommand, RobotState, SessionEntry,
-    export_lerobot,
-};
-use nalgebra::Point3;
+use embody_robot::{EpisodeLabel, ExportOptions, export_lerobot};
 use serde_json::Value;
 
-/// The Python with pyarrow and PyAV: `$EMBODY_PYTHON`, else the workspace's `.venv`; `None`
-/// (saying why) when neither has them, a failure under `CI=true`.
-fn python() -> Option<PathBuf> {
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python");
-    let python = std::env::var_os("EMBODY_PYTHON").map_or(venv, PathBuf::from);
-    let ok = Command::new(&python)
-        .args(["-c", "import pyarrow, av"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !ok {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{} has no pyarrow and av under CI (scripts/setup-debian.sh installs them)",
-            python.display()
-        );
-        eprintln!("SKIPPED: {} has no pyarrow and av", python.display());
-        return None;
-    }
-    Some(python)
-}
+mod util;
 
-/// The dataset as the independent readers see it.
-fn read_back(python: &Path, dataset: &Path) -> Value {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scripts/read_lerobot_dataset.py");
-    let out = Command::new(python)
-        .arg(script)
-        .arg(dataset)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-/// A 64x48 JPEG whose brightness says `t`.
-fn jpeg(t: f64) -> Vec<u8> {
-    let level = (t * 100.0) as u8;
-    let image =
-        image::RgbImage::from_fn(64, 48, |x, y| image::Rgb([level, x as u8 * 4, y as u8 * 5]));
-    let mut bytes = std::io::Cursor::new(Vec::new());
-    image
-        .write_to(&mut bytes, image::ImageFormat::Jpeg)
-        .unwrap();
-    bytes.into_inner()
-}
-
-/// What to record.
-struct Script {
-    secs: f64,
-    /// The cameras, each with the second its images stop at.
-    cameras: Vec<(&'static str, f64)>,
-    states: bool,
-}
-
-/// Records `script` in real time (the recorder's clock is the wall's): states at 100 Hz whose
-/// right shoulder turns with time, images at 30 fps, a command every state.
-fn record(dir: &Path, name: &str, script: &Script) -> PathBuf {
-    let baxter = Baxter::embedded().unwrap();
-    let path = dir.join(name);
-    let config = RecorderConfig::new(Point3::new(0.7, -0.2, 0.0), Point3::new(0.6, 0.3, 0.0));
-    let recorder = Recorder::create(&path, config).unwrap();
-    let start = Instant::now();
-    let mut next_image = 0.0;
-    let mut k = 0;
-    loop {
-        let t = k as f64 * 0.01;
-        if t > script.secs {
-            break;
-        }
-        while start.elapsed().as_secs_f64() < t {
-            std::thread::sleep(Duration::from_micros(500));
-        }
-        if script.states {
-            let mut state = RobotState::at_rest(&baxter, t);
-            let mut joints = state.right.joints.to_array();
-            joints[0] = t;
-            state.right.joints = JointPositions::from_array(joints);
-            state.right.gripper.position = if t < 0.5 { 100.0 } else { 0.0 };
-            recorder.record(&state).unwrap();
-            let mut command = RobotCommand::HOLD;
-            joints[0] = t + 0.05;
-            command.right = ArmCommand {
-                joints: JointCommand::Position(JointPositions::from_array(joints)),
-                gripper: (k == 40).then_some(GripperCommand::CLOSE),
-            };
-            recorder
-                .record_entry(SessionEntry::Command(command))
-                .unwrap();
-        }
-        if t >= next_image {
-            next_image += 1.0 / 30.0;
-            for (camera, stop) in &script.cameras {
-                if t <= *stop {
-                    let frame = CameraFrame {
-                        stamp_secs: t,
-                        frame_id: (*camera).to_owned(),
-                        encoding: ImageEncoding::Compressed {
-                            format: "jpeg".to_owned(),
-                        },
-                        data: Arc::new(jpeg(t)),
-                        info: None,
-                        head_pan_at_capture: None,
-                    };
-                    let camera = (*camera).to_owned();
-                    recorder
-                        .record_entry(SessionEntry::Camera { camera, frame })
-                        .unwrap();
-                }
-            }
-        }
-        k += 1;
-    }
-    recorder.finish().unwrap();
-    path
-}
-
-fn two_cameras(secs: f64) -> Script {
-    Script {
-        secs,
-        cameras: vec![
-            ("head_camera", f64::INFINITY),
-            ("right_hand_camera", f64::INFINITY),
-        ],
-        states: true,
-    }
-}
+use util::lerobot::{Script, python, read_back, record, two_cameras};
 
 /// Every file under `dir` with its bytes.
 fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
@@ -174,11 +40,21 @@ fn rows(dataset: &Value, file: &str) -> Vec<Value> {
 fn an_export_reads_back_and_an_appended_episode_keeps_the_first() {
     let Some(python) = python() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let first = record(dir.path(), "first.mcap", &two_cameras(1.5));
+    let label = EpisodeLabel {
+        task: "put the cube in the box".to_owned(),
+        note: "first try".to_owned(),
+        success: Some(true),
+    };
+    let script = Script {
+        label: Some(label),
+        ..two_cameras(1.5)
+    };
+    let first = record(dir.path(), "first.mcap", &script);
     let out = dir.path().join("dataset");
+    // The task from the recording's label.
     let options = ExportOptions {
         fps: 30,
-        task: Some("put the cube in the box".to_owned()),
+        task: None,
     };
     let exported = export_lerobot(&[first.clone()], &out, &options).unwrap();
     let frames = exported.episodes[0].2;
@@ -255,6 +131,8 @@ fn an_export_reads_back_and_an_appended_episode_keeps_the_first() {
     assert_eq!(episode["dataset_to_index"], frames);
     assert_eq!(episode["length"], frames);
     assert_eq!(episode["tasks"][0], "put the cube in the box");
+    assert_eq!(episode["note"], "first try");
+    assert_eq!(episode["success"], true);
     for camera in ["head", "right_hand"] {
         let key = format!("observation.images.{camera}");
         let video = &dataset["videos"][&key][format!("videos/{key}/chunk-000/file-000.mp4")];
@@ -306,6 +184,7 @@ fn an_export_reads_back_and_an_appended_episode_keeps_the_first() {
     assert_eq!(new_rows[0]["frame_index"], 0);
     assert_eq!(new_rows[0]["task_index"], 1);
     assert_eq!(dataset["tasks"]["hand over"], 1);
+    assert_eq!(dataset["episodes"][1]["success"], Value::Null, "not judged");
     let ranges: Vec<(u64, u64)> = dataset["episodes"]
         .as_array()
         .unwrap()
@@ -373,7 +252,7 @@ fn recordings_that_cannot_make_the_dataset_leave_it_as_it_was() {
         "camera_stops.mcap",
         &Script {
             cameras: vec![("head_camera", f64::INFINITY), ("right_hand_camera", 0.3)],
-            ..two_cameras(1.2)
+            ..two_cameras(1.6)
         },
     );
     assert_refused(&stops, &out, 30, &stops);

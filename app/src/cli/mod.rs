@@ -2,6 +2,7 @@
 //! and the learning tools on files.
 
 mod doctor;
+mod export;
 mod learning;
 mod mission;
 mod recover;
@@ -45,6 +46,8 @@ enum Command {
     Doctor(doctor::DoctorArgs),
     /// Make a recording that was cut off whole again (its MCAP summary, index and footer).
     Recover(recover::RecoverArgs),
+    /// Export recordings for other tools: `lerobot`, a LeRobot dataset.
+    Export(export::ExportArgs),
     /// Open the workstation with a recording (MCAP) to play back in every panel.
     Replay(workstation::ReplayArgs),
 }
@@ -65,6 +68,7 @@ impl Cli {
             Command::ClearTable(args) => robot::clear_table(args),
             Command::Doctor(args) => doctor::run(args),
             Command::Recover(args) => recover::run(args),
+            Command::Export(args) => export::run(args),
             Command::Replay(args) => workstation::replay(&args),
         }
     }

@@ -9,8 +9,9 @@ use super::features::{ENDPOINTS, JOINTS, image_key};
 use crate::{ARM_DOF, CameraFrame, JointCommand, Replay, RobotCommand, RobotState, Side};
 
 /// The longest a camera may go without a frame inside an episode, seconds: a camera silent
-/// longer has stopped, and its video would show a frozen image.
-pub(super) const CAMERA_SILENCE_SECS: f64 = 0.5;
+/// longer has stopped, and its video would show a frozen image. (The simulator's cameras,
+/// rendered on a loaded CPU, were seen silent for half a second.)
+pub(super) const CAMERA_SILENCE_SECS: f64 = 1.0;
 
 /// Headroom on a measured rate (a camera's frames come with jitter): a 30 fps camera that
 /// delivered 29.5 frames a second still gives 30 fps.

@@ -36,7 +36,7 @@ use stats::Stats;
 use tables::{Columns, write_tasks};
 use video::write_video;
 
-use crate::{Baxter, Replay};
+use crate::{Baxter, EpisodeLabel, Replay};
 
 /// The dataset format written.
 const CODEBASE_VERSION: &str = "v3.0";
@@ -60,7 +60,8 @@ pub struct ExportOptions {
     /// Frames per second of the dataset; the recordings must give at least as many states and
     /// images. Default 30.
     pub fps: u32,
-    /// The task of every episode exported; `None` takes each recording's own.
+    /// The task of every episode exported; `None` takes each recording's own (its label's),
+    /// or "Baxter demonstration" where it has none.
     pub task: Option<String>,
 }
 
@@ -140,11 +141,13 @@ pub fn export_lerobot(
     }
     let mut rows = EpisodeRows::default();
     let mut index = first_index;
-    for (episode, e) in episodes.iter().zip(first_episode..) {
-        let text = options
-            .task
-            .clone()
-            .unwrap_or_else(|| DEFAULT_TASK.to_owned());
+    for ((episode, replay), e) in episodes.iter().zip(&replays).zip(first_episode..) {
+        let label = replay.label.clone().unwrap_or_default();
+        let text = match (&options.task, label.task.is_empty()) {
+            (Some(task), _) => task.clone(),
+            (None, false) => label.task.clone(),
+            (None, true) => DEFAULT_TASK.to_owned(),
+        };
         let task_index = match tasks.iter().position(|t| *t == text) {
             Some(i) => i,
             None => {
@@ -153,6 +156,7 @@ pub fn export_lerobot(
             }
         } as i64;
         rows.add(episode, e, index, task_index, fps, text);
+        rows.labels.push(label);
         index += episode.frames.len() as i64;
     }
     let data_path = format!("data/chunk-000/file-{file:03}.parquet");
@@ -313,6 +317,7 @@ struct EpisodeRows {
     lengths: Vec<usize>,
     from: Vec<i64>,
     tasks: Vec<String>,
+    labels: Vec<EpisodeLabel>,
     stats: Vec<BTreeMap<String, Stats>>,
 }
 
@@ -445,6 +450,11 @@ impl EpisodeRows {
                 .collect();
             columns.int64_lists(format!("stats/{key}/count"), counts);
         }
+        // Embody's labels, beside LeRobot's columns: the operator's note and, for a
+        // reproduction, whether it succeeded (null where not judged).
+        let notes: Vec<String> = self.labels.iter().map(|l| l.note.clone()).collect();
+        columns.strings("note", &notes);
+        columns.bools("success", self.labels.iter().map(|l| l.success).collect());
         columns.int64("meta/episodes/chunk_index", vec![0; n]);
         columns.int64("meta/episodes/file_index", vec![file as i64; n]);
         columns

@@ -1,5 +1,6 @@
 //! What the caller hands the recorder: robot states, and what else a session records beside them.
 
+use super::label::EpisodeLabel;
 use crate::{CameraFrame, DetectedObject, OperatorFrame, RobotCommand, RobotState, SubtaskEvent};
 
 /// What a session records beside the robot states, each on its own channel.
@@ -21,6 +22,9 @@ pub enum SessionEntry {
     Detections(Vec<DetectedObject>),
     /// A sub-task event, on `/embody/subtasks` (JSON).
     Subtask(SubtaskEvent),
+    /// What the recording is an episode of, as the metadata record `label` (the last one
+    /// counts: a reproduction's outcome comes at its end).
+    Label(EpisodeLabel),
 }
 
 /// What the caller hands the writing thread, queued with when it was handed over (nearly

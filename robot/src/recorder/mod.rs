@@ -21,8 +21,8 @@
 //! The CSV is written in whole lines only, once per chunk, so that a cut-off recording needs
 //! nothing but [`crate::recover`] (which finishes the MCAP) to be whole again.
 //!
-//! Files: [`Recorder`] and its queue (`handle`), what it is handed (`entry`) and its settings
-//! (`config`); on its thread the writer (`writer`) with the MCAP channels (`channels`) and
+//! Files: [`Recorder`] and its queue (`handle`), what it is handed (`entry`, the episode's
+//! `label` among it) and its settings (`config`); on its thread the writer (`writer`) with the MCAP channels (`channels`) and
 //! metadata records (`metadata`), the CSV's columns (`csv_schema`) and its resampling
 //! (`resampler`); what it gives back (`recording`).
 
@@ -33,6 +33,7 @@ mod entry;
 #[cfg(test)]
 mod fixtures;
 mod handle;
+mod label;
 mod metadata;
 mod recording;
 mod resampler;
@@ -42,6 +43,8 @@ pub use config::{RecordedFrame, RecorderConfig};
 pub(crate) use csv_schema::{csv_header, csv_row, csv_values};
 pub use entry::SessionEntry;
 pub use handle::Recorder;
+pub use label::EpisodeLabel;
+pub(crate) use label::LABEL_METADATA;
 pub(crate) use metadata::CSV_METADATA;
 pub use recording::{Gap, RecordError, Recording};
 pub(crate) use resampler::Resampler;

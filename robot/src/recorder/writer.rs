@@ -16,6 +16,7 @@ use super::channels::{Channels, McapWriter};
 use super::config::RecorderConfig;
 use super::csv_schema::{csv_header, csv_row, csv_values};
 use super::entry::{Item, SessionEntry};
+use super::label::LABEL_METADATA;
 use super::metadata::{CSV_METADATA, csv_metadata, gap_metadata, summary_metadata};
 use super::recording::{RecordError, Recording};
 use super::resampler::Resampler;
@@ -223,6 +224,9 @@ impl Writer {
                     .camera(&mut self.mcap, camera)
                     .map_err(|e| self.mcap_error(e))?;
                 return self.write(channel, &message, log_time);
+            }
+            SessionEntry::Label(label) => {
+                return self.write_metadata(LABEL_METADATA, label.to_metadata());
             }
             SessionEntry::Operator(frame) => (self.channels.operator, operator_to_json(frame)),
             SessionEntry::Command(command) => (self.channels.commands, command_to_json(command)),

@@ -4,6 +4,7 @@
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)] // Test helpers: failing loudly is right.
 
+pub mod lerobot;
 pub mod teleop_script;
 
 use std::net::{TcpListener, TcpStream};
