@@ -2,7 +2,7 @@
 //! positions, the list with each file's length or error, rename, delete, import, and the plots.
 
 use embody_lbd::FrameSource;
-use embody_robot::Recording;
+use embody_robot::{ExportOptions, Exported, Recording};
 
 use super::choices::{PointChoice, PointSource};
 use super::{Notice, PanelCx, show_notice};
@@ -17,6 +17,11 @@ pub(super) struct DemosPanel {
     import_from: String,
     pub(super) notice: Notice,
     recording: Option<Pending<Recording>>,
+    /// The operator's note for the next recording (kept in its label).
+    note: String,
+    /// The LeRobot dataset the Export button writes to.
+    export_to: String,
+    export: Option<Pending<Exported>>,
 }
 
 impl DemosPanel {
@@ -25,6 +30,21 @@ impl DemosPanel {
         if let Some(result) = self.recording.as_ref().and_then(Pending::try_take) {
             self.recording = None;
             self.recorded(result);
+        }
+        if let Some(result) = self.export.as_ref().and_then(Pending::try_take) {
+            self.export = None;
+            self.notice = Some(
+                result
+                    .map(|e| {
+                        format!(
+                            "exported to {}: {} episodes, {} frames",
+                            e.dir.display(),
+                            e.total_episodes,
+                            e.total_frames
+                        )
+                    })
+                    .map_err(|e| e.to_string()),
+            );
         }
     }
 
@@ -57,10 +77,16 @@ impl DemosPanel {
         });
         task_frames_ui(ui, cx);
         ui.horizontal(|ui| {
+            let label = ui.label("Note");
+            ui.text_edit_singleline(&mut self.note)
+                .labelled_by(label.id)
+                .on_hover_text("Kept with the next recording, and exported with it");
+        });
+        ui.horizontal(|ui| {
             if cx.status.recording.is_none() {
                 if ui.button("Record").clicked() {
                     let frames = cx.choices.typed_frames(&library.task);
-                    match cx.session.record_demonstration(frames) {
+                    match cx.session.record_demonstration(frames, &self.note) {
                         Ok(pending) => {
                             self.recording = Some(pending);
                             self.notice = None;
@@ -124,6 +150,7 @@ impl DemosPanel {
                 action = Some(DemoAction::Import);
             }
         });
+        self.export_ui(ui, cx);
         if let Some(action) = action {
             let result = match action {
                 DemoAction::Delete(i) => cx.session.delete_demo(i).map(|()| "deleted".to_owned()),
@@ -139,6 +166,30 @@ impl DemosPanel {
             self.selected = None;
             self.notice = Some(result.map_err(|e| e.to_string()));
         }
+    }
+
+    /// Export of the listed demonstrations as a LeRobot dataset (made, or appended to).
+    fn export_ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+        ui.horizontal(|ui| {
+            let label = ui.label("LeRobot dataset");
+            ui.text_edit_singleline(&mut self.export_to)
+                .labelled_by(label.id)
+                .on_hover_text("A folder: made, or the episodes appended to it");
+            let idle = self.export.is_none();
+            if ui.add_enabled(idle, egui::Button::new("Export")).clicked() {
+                let out = std::path::Path::new(self.export_to.trim());
+                match cx
+                    .session
+                    .export_demos_lerobot(out, ExportOptions::default())
+                {
+                    Ok(pending) => {
+                        self.export = Some(pending);
+                        self.notice = Some(Ok("exporting…".to_owned()));
+                    }
+                    Err(e) => self.notice = Some(Err(e.to_string())),
+                }
+            }
+        });
     }
 
     /// The session read the folder again when the recording went into it.

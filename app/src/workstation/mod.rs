@@ -30,7 +30,7 @@ mod task_frames;
 mod training;
 mod watch;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Sender};
@@ -38,7 +38,10 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use embody_lbd::{ArmName, Model, Task, Training};
-use embody_robot::{Baxter, Clock, OperatorFrame, Recording, Robot, RobotState, Side};
+use embody_robot::{
+    Baxter, Clock, ExportOptions, Exported, OperatorFrame, Recording, Robot, RobotState, Side,
+    export_lerobot,
+};
 use nalgebra::Point3;
 use parking_lot::Mutex;
 
@@ -284,10 +287,12 @@ impl Session {
     }
 
     /// Records a demonstration of the library's task into its folder, under the next free
-    /// name, with the task's frames `frames` gives (the others from the robot).
+    /// name, with the task's frames `frames` gives (the others from the robot) and the
+    /// operator's `note` in its label.
     pub fn record_demonstration(
         &self,
         frames: Vec<(String, Point3<f64>)>,
+        note: &str,
     ) -> Result<Pending<Recording>, SessionError> {
         let library = self.library();
         std::fs::create_dir_all(&library.dir)
@@ -295,8 +300,40 @@ impl Session {
         self.start_recording(&RecordRequest {
             task: library.task.clone(),
             frames,
+            note: note.to_owned(),
             ..RecordRequest::new(library.next_recording())
         })
+    }
+
+    /// Exports the listed demonstrations' recordings (those with their MCAP beside them) as
+    /// episodes of the LeRobot dataset at `out`, on a thread of its own.
+    pub fn export_demos_lerobot(
+        &self,
+        out: &Path,
+        options: ExportOptions,
+    ) -> Result<Pending<Exported>, SessionError> {
+        let recordings: Vec<PathBuf> = self
+            .library()
+            .entries
+            .iter()
+            .filter_map(|e| e.mcap.clone())
+            .collect();
+        if recordings.is_empty() {
+            return Err(SessionError::Request(
+                "no demonstration listed has its recording (MCAP) beside it".to_owned(),
+            ));
+        }
+        let (resolver, pending) = Pending::new("the export", &self.ctx.board);
+        let out = out.to_owned();
+        std::thread::Builder::new()
+            .name("embody-export".to_owned())
+            .spawn(move || {
+                let result = export_lerobot(&recordings, &out, &options)
+                    .map_err(|e| SessionError::File(e.to_string()));
+                resolver.resolve(result);
+            })
+            .map_err(|e| SessionError::File(format!("starting the export: {e}")))?;
+        Ok(pending)
     }
 
     /// Starts training in the background; the session keeps what it learned.

@@ -12,7 +12,8 @@ use std::time::Duration;
 
 use embody_lbd::Task;
 use embody_robot::{
-    RecordError, Recorder, RecorderConfig, Recording, RobotState, SessionEntry, StateReceiver,
+    EpisodeLabel, RecordError, Recorder, RecorderConfig, Recording, RobotState, SessionEntry,
+    StateReceiver,
 };
 use nalgebra::Point3;
 
@@ -37,6 +38,8 @@ pub struct RecordRequest {
     /// Positions of the task's frames by name; a frame not given here (nor as `object` or
     /// `goal`) is detected or taken from what the robot knows, as its source says.
     pub frames: Vec<(String, Point3<f64>)>,
+    /// The operator's note, kept in the recording's label beside the task's name.
+    pub note: String,
 }
 
 impl RecordRequest {
@@ -49,6 +52,7 @@ impl RecordRequest {
             rate_hz: 100.0,
             task: Task::grab_and_place(),
             frames: Vec::new(),
+            note: String::new(),
         }
     }
 }
@@ -96,6 +100,14 @@ impl RecordingThread {
             ..RecorderConfig::with_frames(frames)
         };
         let recorder = Recorder::create(&request.file, config)
+            .map_err(|e| SessionError::Recording(e.to_string()))?;
+        let label = EpisodeLabel {
+            task: request.task.name().to_owned(),
+            note: request.note.clone(),
+            success: None,
+        };
+        recorder
+            .record_entry(SessionEntry::Label(label))
             .map_err(|e| SessionError::Recording(e.to_string()))?;
         *ctx.recorder.lock() = Some(recorder);
         tracing::info!(file = %request.file.display(), "recording");

@@ -1,5 +1,5 @@
 //! `embody record FILE [--task FILE] [--p-o X,Y,Z] [--p-f X,Y,Z] [--frame NAME=X,Y,Z …]
-//! [--rate 100]`: robot states to MCAP and the demonstration CSV until Ctrl-C (the arms are not
+//! [--rate 100] [--note TEXT]`: robot states to MCAP and the demonstration CSV until Ctrl-C (the arms are not
 //! commanded, so Baxter's zero-gravity kinesthetic demonstrations count). The task's frames (the
 //! object and the box by default) default to what the robot detects or knows.
 
@@ -32,6 +32,9 @@ pub struct RecordArgs {
     /// Samples per second.
     #[arg(long, default_value_t = 100.0)]
     rate: f64,
+    /// The operator's note, kept in the recording's label (and exported with it).
+    #[arg(long, default_value = "")]
+    note: String,
     #[command(flatten)]
     target: RobotTarget,
 }
@@ -45,6 +48,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         frames,
         task,
         rate,
+        note,
         target,
     } = args;
     let task = task.task()?;
@@ -57,6 +61,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         rate_hz: rate,
         task,
         frames: frames.into_iter().map(|f| (f.name, f.position)).collect(),
+        note,
     })?;
     tracing::info!("recording; Ctrl-C stops");
     while !stop.load(Ordering::Relaxed) {
