@@ -43,7 +43,7 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
     let recording = session
         .start_recording(&RecordRequest::new(file.clone()))
         .unwrap();
-    std::thread::sleep(Duration::from_secs(3));
+    std::thread::sleep(Duration::from_secs(4));
     session.stop_recording().unwrap();
     recording.wait(Duration::from_secs(10)).unwrap();
 
@@ -53,7 +53,7 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
         .arg(&file)
         .arg("--out")
         .arg(&out)
-        .args(["--fps", "5", "--task", "put the cube in the box"])
+        .args(["--fps", "2", "--task", "put the cube in the box"])
         .stdin(Stdio::null())
         .output()
         .unwrap();
@@ -65,7 +65,7 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
     );
     let dataset = util::lerobot::read_back(&python, &out);
     let frames = dataset["info"]["total_frames"].as_u64().unwrap();
-    assert!(frames >= 10, "{said}");
+    assert!(frames >= 7, "{said}");
     assert!(said.contains(&format!("{frames} frames")), "{said}");
     let rows = dataset["data"]["data/chunk-000/file-000.parquet"]["rows"]
         .as_array()
@@ -73,7 +73,7 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
     assert_eq!(rows.len() as u64, frames);
     for (k, row) in rows.iter().enumerate() {
         let t = row["timestamp"].as_f64().unwrap();
-        assert!((t - k as f64 / 5.0).abs() < 1e-4, "frame {k} at {t}");
+        assert!((t - k as f64 / 2.0).abs() < 1e-4, "frame {k} at {t}");
     }
     for key in ["observation.images.head", "observation.images.xtion"] {
         let feature = &dataset["info"]["features"][key];

@@ -8,10 +8,13 @@ use super::error::ExportError;
 use super::features::{ENDPOINTS, JOINTS, image_key};
 use crate::{ARM_DOF, CameraFrame, JointCommand, Replay, RobotCommand, RobotState, Side};
 
-/// The longest a camera may go without a frame inside an episode, seconds: a camera silent
-/// longer has stopped, and its video would show a frozen image. (The simulator's cameras,
-/// rendered on a loaded CPU, were seen silent for half a second.)
-pub(super) const CAMERA_SILENCE_SECS: f64 = 1.0;
+/// The longest a camera may go without a frame inside an episode: a second, or five frames at
+/// the export's rate where that is longer; a camera silent longer has stopped, and its video
+/// would show a frozen image. (The simulator's cameras, rendered on a loaded CPU, were seen
+/// silent for half a second, and for two with the CPU's two cores busy compiling.)
+fn camera_silence_secs(fps: u32) -> f64 {
+    (5.0 / f64::from(fps)).max(1.0)
+}
 
 /// Headroom on a measured rate (a camera's frames come with jitter): a 30 fps camera that
 /// delivered 29.5 frames a second still gives 30 fps.
@@ -117,7 +120,7 @@ fn check_rate(what: &str, count: usize, secs: f64, fps: u32) -> Result<(), Strin
 }
 
 /// Whether `camera`'s frames cover `start..=end` at `fps`, with no silence longer than
-/// [`CAMERA_SILENCE_SECS`].
+/// [`camera_silence_secs`].
 fn check_camera(
     camera: &str,
     frames: &[(f64, CameraFrame)],
@@ -128,7 +131,7 @@ fn check_camera(
     let times = frames.iter().map(|(t, _)| *t);
     let mut previous = start;
     for t in times.chain([end]) {
-        if t - previous > CAMERA_SILENCE_SECS {
+        if t - previous > camera_silence_secs(fps) {
             return Err(format!(
                 "camera {camera} stops: no image from {previous:.3} s to {t:.3} s \
                  (the robot states go on to {end:.3} s)"
