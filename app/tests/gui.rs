@@ -189,6 +189,46 @@ fn record_then_stop_writes_a_demonstration_that_loads_back_and_replays() {
 }
 
 #[test]
+fn the_note_goes_into_the_recording_and_export_writes_a_lerobot_dataset() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(mut harness) = workstation("gui_export", dir.path(), 0.0) else {
+        return;
+    };
+    harness.step();
+    let note = harness.get_by_role_and_label(egui::accesskit::Role::TextInput, "Note");
+    note.focus();
+    note.type_text("slow approach");
+    harness.step();
+    record_for(&mut harness, 1.0);
+    let out = dir.path().join("dataset");
+    let field = harness.get_by_role_and_label(egui::accesskit::Role::TextInput, "LeRobot dataset");
+    field.focus();
+    field.type_text(&out.display().to_string());
+    harness.step();
+    harness.get_by_label("Export").click();
+    step_until(
+        &mut harness,
+        Duration::from_secs(30),
+        "the export finishes",
+        |h| shows(h, "exported to"),
+    );
+    assert!(shows(&harness, "1 episodes"));
+    let info = std::fs::read_to_string(out.join("meta/info.json")).unwrap();
+    assert!(info.contains("\"robot_type\": \"baxter\""), "{info}");
+    let label = embody_robot::Replay::open(
+        &dir.path().join("demos/demo-001.mcap"),
+        &embody_robot::Baxter::embedded().unwrap(),
+    )
+    .unwrap()
+    .label
+    .unwrap();
+    assert_eq!(
+        (label.task.as_str(), label.note.as_str()),
+        ("grab-and-place", "slow approach")
+    );
+}
+
+#[test]
 fn a_task_files_frames_are_the_panels_rows_and_the_recordings_columns() {
     let dir = tempfile::tempdir().unwrap();
     let Some(mut harness) = workstation_of_task("gui_task", dir.path(), 0.0, "stack") else {

@@ -42,8 +42,12 @@ fn main() {
     for run in 0..RUNS {
         let out = dir.path().join(format!("dataset-{run}"));
         let start = Instant::now();
-        let exported =
-            export_lerobot(&[recording.clone()], &out, &ExportOptions::default()).unwrap();
+        let exported = export_lerobot(
+            std::slice::from_ref(&recording),
+            &out,
+            &ExportOptions::default(),
+        )
+        .unwrap();
         let wall = start.elapsed();
         println!(
             "run {run}: {:.2} s wall, {} frames, {} cameras",

@@ -56,7 +56,7 @@ fn an_export_reads_back_and_an_appended_episode_keeps_the_first() {
         fps: 30,
         task: None,
     };
-    let exported = export_lerobot(&[first.clone()], &out, &options).unwrap();
+    let exported = export_lerobot(std::slice::from_ref(&first), &out, &options).unwrap();
     let frames = exported.episodes[0].2;
     assert!((40..=46).contains(&frames), "{exported:?}");
     let dataset = read_back(&python, &out);
@@ -236,7 +236,7 @@ fn recordings_that_cannot_make_the_dataset_leave_it_as_it_was() {
     let dir = tempfile::tempdir().unwrap();
     let good = record(dir.path(), "good.mcap", &two_cameras(0.6));
     let out = dir.path().join("dataset");
-    export_lerobot(&[good.clone()], &out, &ExportOptions::default()).unwrap();
+    export_lerobot(std::slice::from_ref(&good), &out, &ExportOptions::default()).unwrap();
 
     let no_states = record(
         dir.path(),

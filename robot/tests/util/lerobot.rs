@@ -99,8 +99,14 @@ pub fn record(dir: &Path, name: &str, script: &Script) -> PathBuf {
             .record_entry(SessionEntry::Label(label.clone()))
             .unwrap();
     }
+    // A second of images made beforehand and shown in turn: encoding them as the recording
+    // goes would hold its 100 Hz loop back.
+    let images: Vec<Arc<Vec<u8>>> = (0..30)
+        .map(|i| Arc::new(jpeg(f64::from(i) / 30.0, script.image_size)))
+        .collect();
     let start = Instant::now();
     let mut next_image = 0.0;
+    let mut image_count = 0;
     let mut k = 0;
     loop {
         let t = k as f64 * 0.01;
@@ -129,6 +135,7 @@ pub fn record(dir: &Path, name: &str, script: &Script) -> PathBuf {
         }
         if t >= next_image {
             next_image += 1.0 / 30.0;
+            image_count += 1;
             for (camera, stop) in &script.cameras {
                 if t <= *stop {
                     let frame = CameraFrame {
@@ -137,7 +144,7 @@ pub fn record(dir: &Path, name: &str, script: &Script) -> PathBuf {
                         encoding: ImageEncoding::Compressed {
                             format: "jpeg".to_owned(),
                         },
-                        data: Arc::new(jpeg(t, script.image_size)),
+                        data: Arc::clone(&images[image_count % images.len()]),
                         info: None,
                         head_pan_at_capture: None,
                     };
