@@ -8,12 +8,25 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use embody_render::{CameraPlaneSettings, DecodedFrame};
-use embody_xr::{CameraFeed, HeadsetConfig, HeadsetStatus, HudStatus, XrError, XrHeadset};
+use embody_robot::{LatencySample, LatencyStage};
+use embody_xr::{
+    CameraFeed, HandConfig, HeadsetConfig, HeadsetStatus, HudStatus, InputChoice, TrackedHand,
+    XrError, XrHeadset,
+};
 use parking_lot::Mutex;
 
 use crate::camera_feed;
 use crate::pacer::Pacer;
 use crate::workstation::{Activity, Session};
+
+/// The stages of the head-up status's bars, in its order (`embody_xr::HUD_STAGES`).
+const HUD_BARS: [LatencyStage; embody_xr::HUD_STAGES.len()] = [
+    LatencyStage::InputAge,
+    LatencyStage::InputToIk,
+    LatencyStage::IkToWire,
+    LatencyStage::CommandToState,
+    LatencyStage::CameraToHeadsetShown,
+];
 
 /// How often the head-up status, haptics and camera are brought up to date.
 const PERIOD: Duration = Duration::from_millis(10);
@@ -27,6 +40,8 @@ pub struct BridgeStatus {
     pub camera: Option<String>,
     /// Why the camera cannot be shown, if it cannot.
     pub camera_error: Option<String>,
+    /// The bare hands the headset tracks (left, right), stage frame.
+    pub hands: [Option<TrackedHand>; 2],
 }
 
 #[derive(Default)]
@@ -34,6 +49,10 @@ struct Shared {
     stop: AtomicBool,
     /// The camera the operator chose in the panel.
     camera: Mutex<Option<String>>,
+    /// What the operator chose to drive the arms, until the headset takes it.
+    input: Mutex<Option<InputChoice>>,
+    /// The bare hands' settings the operator chose, until the headset takes them.
+    hand_config: Mutex<Option<HandConfig>>,
     status: Mutex<BridgeStatus>,
 }
 
@@ -48,8 +67,26 @@ impl HeadsetBridge {
     /// mode) when no OpenXR session can be made here, naming why.
     pub fn start(session: Arc<Session>) -> Result<Self, XrError> {
         let frames_to = Arc::clone(&session);
+        let latency_to = Arc::clone(&session);
         let headset = XrHeadset::start(HeadsetConfig {
             on_operator_frame: Some(Box::new(move |frame| frames_to.operator_frame(*frame))),
+            on_camera_shown: Some(Box::new(move |shown| {
+                for (stage, latency_secs) in [
+                    (
+                        LatencyStage::CameraToHeadsetUpload,
+                        shown.capture_to_upload_secs,
+                    ),
+                    (
+                        LatencyStage::CameraToHeadsetShown,
+                        shown.capture_to_shown_secs,
+                    ),
+                ] {
+                    latency_to.latency_measured(LatencySample {
+                        stage,
+                        latency_secs,
+                    });
+                }
+            })),
             ..HeadsetConfig::default()
         })?;
         let shared = Arc::new(Shared::default());
@@ -70,6 +107,16 @@ impl HeadsetBridge {
     /// The camera to show (the panel's choice); `None` takes the robot's first.
     pub fn set_camera(&self, camera: Option<String>) {
         *self.shared.camera.lock() = camera;
+    }
+
+    /// What drives the arms: controllers, bare hands, or controllers while they are located.
+    pub fn set_input(&self, input: InputChoice) {
+        *self.shared.input.lock() = Some(input);
+    }
+
+    /// The bare hands' settings: gestures and the palm's filter.
+    pub fn set_hand_config(&self, config: HandConfig) {
+        *self.shared.hand_config.lock() = Some(config);
     }
 
     /// Where the headset is.
@@ -96,12 +143,22 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
     let mut camera_error = None;
     while !shared.stop.load(Ordering::Acquire) && !headset.status().exited {
         pacer.wait();
+        if let Some(input) = shared.input.lock().take() {
+            headset.set_input(input);
+        }
+        if let Some(config) = shared.hand_config.lock().take() {
+            headset.set_hand_config(config);
+        }
         let status = session.status();
         let recording = status.recording.is_some();
         let hud = match &status.activity {
             Activity::Teleoperating(teleop) => {
                 headset.pulse_limited_targets(&teleop.arms, &teleop.reach);
-                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, teleop.lag.arm())
+                let latency = HUD_BARS.map(|stage| {
+                    let figures = status.latency.stage(stage)?;
+                    Duration::try_from_secs_f64(figures.median_secs).ok()
+                });
+                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, latency)
             }
             _ => HudStatus {
                 recording,
@@ -131,6 +188,7 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
             headset: headset.status(),
             camera: camera.map(|(_, name)| name),
             camera_error: camera_error.clone(),
+            hands: headset.latest_hands(),
         };
     }
     if !shared.stop.load(Ordering::Acquire) {

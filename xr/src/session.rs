@@ -7,9 +7,10 @@ use embody_render::{CameraPlaneRenderer, Eye, EyeView};
 use embody_robot::{OperatorFrame, Side, head_yaw, wrap_angle};
 use image::RgbaImage;
 
-use crate::convert::{XrClock, fov_from_xr, pose_from_xr};
+use crate::convert::{XrClock, fov_from_xr, pose_from_xr, unix_now_secs};
 use crate::error::{XrError, runtime};
-use crate::frame::{FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
+use crate::frame::{CameraShown, FrameInputs, FrameReport, FrameTimings, SessionEnd, Step};
+use crate::hands::{self, HandConfig, HandTracking, InputChoice};
 use crate::hud::{HudRenderer, hud_rects};
 use crate::input::Controls;
 use crate::lifecycle::{Lifecycle, LifecycleStep, SessionState};
@@ -29,6 +30,10 @@ pub struct SessionConfig {
     pub clock_origin: Instant,
     /// Show the head-up status at start (default true); the operator toggles it.
     pub hud_visible: bool,
+    /// Bare hands' gestures and filter.
+    pub hands: HandConfig,
+    /// What drives the arms at start (default: controllers, else hands).
+    pub input: InputChoice,
 }
 
 impl Default for SessionConfig {
@@ -37,6 +42,8 @@ impl Default for SessionConfig {
             app_name: "embody".to_owned(),
             clock_origin: Instant::now(),
             hud_visible: true,
+            hands: HandConfig::default(),
+            input: InputChoice::default(),
         }
     }
 }
@@ -56,6 +63,8 @@ pub struct XrSession {
     frame_waiter: openxr::FrameWaiter,
     session: openxr::Session<openxr::Vulkan>,
     controls: Controls,
+    hands: Option<HandTracking>,
+    input: InputChoice,
     gpu: SharedVulkan,
     runtime: XrRuntime,
     base_is_stage: bool,
@@ -86,6 +95,11 @@ impl XrSession {
         }
         .map_err(runtime("xrCreateSession"))?;
         let hand_spaces = controls.attach(&session)?;
+        let hands = if xr.info.hand_tracking {
+            Some(HandTracking::new(&session, config.hands)?)
+        } else {
+            None
+        };
         let spaces = session
             .enumerate_reference_spaces()
             .map_err(runtime("xrEnumerateReferenceSpaces"))?;
@@ -155,6 +169,8 @@ impl XrSession {
             frame_waiter,
             session,
             controls,
+            hands,
+            input: config.input,
             gpu,
             runtime: xr,
             base_is_stage,
@@ -212,6 +228,23 @@ impl XrSession {
     /// Shows or hides the head-up status.
     pub fn set_hud_visible(&mut self, visible: bool) {
         self.hud_visible = visible;
+    }
+
+    /// Whether bare hands are tracked (the runtime offers it).
+    pub fn hand_tracking(&self) -> bool {
+        self.hands.is_some()
+    }
+
+    /// Picks what drives the arms from the next frame on.
+    pub fn set_input(&mut self, input: InputChoice) {
+        self.input = input;
+    }
+
+    /// Takes new bare-hand settings (gestures, filter) from the next frame on.
+    pub fn set_hand_config(&mut self, config: HandConfig) {
+        if let Some(hands) = &mut self.hands {
+            hands.set_config(config);
+        }
     }
 
     /// Asks the runtime to end the session (it goes STOPPING, then EXITING). A session that is
@@ -286,6 +319,7 @@ impl XrSession {
     fn frame(&mut self, inputs: &FrameInputs) -> Result<FrameReport, XrError> {
         let state = self.frame_waiter.wait().map_err(runtime("xrWaitFrame"))?;
         let started = Instant::now();
+        let started_unix_secs = unix_now_secs();
         self.frame_stream.begin().map_err(runtime("xrBeginFrame"))?;
         let time = state.predicted_display_time;
         let period = Duration::from_nanos(state.predicted_display_period.as_nanos().max(0) as u64);
@@ -310,6 +344,8 @@ impl XrSession {
             .flatten();
         let mut operator = None;
         let mut controllers_located = false;
+        let mut tracked = [None; 2];
+        let mut driving = [None; 2];
         if self.lifecycle.focused() {
             let hands =
                 self.controls
@@ -325,11 +361,23 @@ impl XrSession {
                     self.controls.pulse(&self.session, side, pulse)?;
                 }
             }
+            let t = self.clock.secs(&self.runtime.instance, time, period);
+            if let Some(hand_tracking) = &mut self.hands {
+                tracked = hand_tracking.read(&self.base_space, time, t)?;
+            }
+            let chosen = [0, 1].map(|i| {
+                hands::choose(
+                    self.input,
+                    hands[i].hand,
+                    tracked[i].map(|t: hands::TrackedHand| t.hand),
+                )
+            });
+            driving = chosen.map(|c| c.map(|(_, input)| input));
             operator = head_in_base.map(|head| OperatorFrame {
-                t: self.clock.secs(&self.runtime.instance, time, period),
+                t,
                 head,
-                left: hands[0].hand,
-                right: hands[1].hand,
+                left: chosen[0].map(|(hand, _)| hand),
+                right: chosen[1].map(|(hand, _)| hand),
             });
         }
         let views_valid = view_flags.contains(
@@ -342,12 +390,21 @@ impl XrSession {
             ..FrameTimings::default()
         };
         let mut captured = None;
+        let mut camera_shown = None;
         let rendered = state.should_render && views_valid;
         if rendered {
             let yaw = head_yaw_rad.unwrap_or(0.0) as f32;
             let drawing = Instant::now();
-            let image_wait;
-            (captured, image_wait) = self.draw_eyes(inputs, &views, yaw)?;
+            let (image_wait, uploaded);
+            (captured, image_wait, uploaded) = self.draw_eyes(inputs, &views, yaw, driving)?;
+            // Shown at this frame's predicted display time (a period ahead without the time
+            // conversion extension).
+            let ahead = horizon.unwrap_or(period).as_secs_f64();
+            camera_shown = uploaded.map(|(stamp_secs, upload_unix_secs)| CameraShown {
+                stamp_secs,
+                capture_to_upload_secs: upload_unix_secs - stamp_secs,
+                capture_to_shown_secs: started_unix_secs + ahead - stamp_secs,
+            });
             timings.image_wait = image_wait;
             timings.draw = drawing.elapsed().saturating_sub(image_wait);
             let projection_views = [0, 1].map(|i| {
@@ -388,18 +445,24 @@ impl XrSession {
             display_period: period,
             prediction_horizon: horizon,
             captured,
+            camera_shown,
+            hands: tracked,
+            driving,
         })
     }
 
     /// Draws both eyes into their swapchain images: the camera plane, then the status. Returns
-    /// the images when asked for, and the time spent waiting for them.
+    /// the images when asked for, the time spent waiting for them, and the capture stamp and
+    /// upload time (Unix seconds) of a first stream's frame uploaded now.
     fn draw_eyes(
         &mut self,
         inputs: &FrameInputs,
         views: &[openxr::View],
         head_yaw_rad: f32,
-    ) -> Result<(Option<[RgbaImage; 2]>, Duration), XrError> {
+        driving: [Option<hands::ArmInput>; 2],
+    ) -> Result<DrawnEyes, XrError> {
         let mut image_wait = Duration::ZERO;
+        let mut uploaded = None;
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
         if let Some(feed) = &inputs.camera {
@@ -410,6 +473,9 @@ impl XrSession {
                 if self.uploaded_stamps[i] != Some(frame.stamp_secs) {
                     self.plane.upload(device, queue, stream, frame);
                     self.uploaded_stamps[i] = Some(frame.stamp_secs);
+                    if i == 0 {
+                        uploaded = Some((frame.stamp_secs, unix_now_secs()));
+                    }
                 }
             }
         }
@@ -434,7 +500,8 @@ impl XrSession {
                 };
             }
             if self.hud_visible {
-                self.hud.prepare(queue, i, &hud_rects(&inputs.hud, &fov));
+                self.hud
+                    .prepare(queue, i, &hud_rects(&inputs.hud, driving, &fov));
             }
         }
         // Both images first, then one submission for both eyes.
@@ -474,9 +541,17 @@ impl XrSession {
             }
             eye.release()?;
         }
-        Ok((<[RgbaImage; 2]>::try_from(images).ok(), image_wait))
+        Ok((
+            <[RgbaImage; 2]>::try_from(images).ok(),
+            image_wait,
+            uploaded,
+        ))
     }
 }
+
+/// What [`XrSession::draw_eyes`] gives back: the images when asked for, the wait for them, and
+/// a new camera frame's capture stamp and upload time.
+type DrawnEyes = (Option<[RgbaImage; 2]>, Duration, Option<(f64, f64)>);
 
 impl Drop for XrSession {
     fn drop(&mut self) {

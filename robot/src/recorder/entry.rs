@@ -1,6 +1,7 @@
 //! What the caller hands the recorder: robot states, and what else a session records beside them.
 
 use super::label::EpisodeLabel;
+use super::latency::LatencySample;
 use crate::{CameraFrame, DetectedObject, OperatorFrame, RobotCommand, RobotState, SubtaskEvent};
 
 /// What a session records beside the robot states, each on its own channel.
@@ -25,6 +26,8 @@ pub enum SessionEntry {
     /// What the recording is an episode of, as the metadata record `label` (the last one
     /// counts: a reproduction's outcome comes at its end).
     Label(EpisodeLabel),
+    /// A latency sample of the operator's path, on `/embody/latency` (JSON).
+    Latency(LatencySample),
 }
 
 /// What the caller hands the writing thread, queued with when it was handed over (nearly
