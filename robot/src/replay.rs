@@ -8,11 +8,13 @@ use std::path::{Path, PathBuf};
 
 use roslibrust::RosMessageType;
 
-use crate::recorder::{LATENCY_TOPIC, latency_from_json};
+use crate::recorder::{LABEL_METADATA, LATENCY_TOPIC, latency_from_json};
 use crate::recording_json;
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
 use crate::ros::{camera, convert, names};
-use crate::{Baxter, CameraFrame, LatencySample, OperatorFrame, RobotCommand, RobotState, Side};
+use crate::{
+    Baxter, CameraFrame, EpisodeLabel, LatencySample, OperatorFrame, RobotCommand, RobotState, Side,
+};
 
 /// Why a recording cannot be replayed.
 #[derive(Debug, thiserror::Error)]
@@ -59,6 +61,8 @@ pub struct Replay {
     latency: Vec<(f64, LatencySample)>,
     /// Messages that did not decode, left out (a peer's bad message recorded as received).
     pub undecoded: usize,
+    /// What the recording is an episode of (its last `label` record), if it says.
+    pub label: Option<EpisodeLabel>,
 }
 
 impl Replay {
@@ -80,6 +84,7 @@ impl Replay {
             commands: Vec::new(),
             latency: Vec::new(),
             undecoded: 0,
+            label: last_label(&bytes),
         };
         let mut first_ns = None;
         let topics = Topics::new();
@@ -188,12 +193,31 @@ impl Replay {
         self.cameras.keys().cloned().collect()
     }
 
+    /// `camera`'s frames, with when each was recorded (none for a camera not recorded).
+    pub fn camera_frames(&self, camera: &str) -> &[(f64, CameraFrame)] {
+        self.cameras.get(camera).map_or(&[], Vec::as_slice)
+    }
+
     /// `camera`'s frame at `t` (the last one recorded at or before it).
     pub fn frame_at(&self, camera: &str, t: f64) -> Option<&CameraFrame> {
         let frames = self.cameras.get(camera)?;
         let i = frames.partition_point(|(s, _)| *s <= t);
         frames.get(i.checked_sub(1)?).map(|(_, f)| f)
     }
+}
+
+/// The last `label` metadata record of an MCAP file (one cut short: up to where it is whole).
+fn last_label(bytes: &[u8]) -> Option<EpisodeLabel> {
+    let records = mcap::read::LinearReader::new(bytes).ok()?;
+    records
+        .map_while(Result::ok)
+        .filter_map(|record| match record {
+            mcap::records::Record::Metadata(m) if m.name == LABEL_METADATA => {
+                Some(EpisodeLabel::from_metadata(&m.metadata))
+            }
+            _ => None,
+        })
+        .last()
 }
 
 /// The per-arm topics the recorder writes.

@@ -2,7 +2,7 @@
 //! positions, the list with each file's length or error, rename, delete, import, and the plots.
 
 use embody_lbd::FrameSource;
-use embody_robot::Recording;
+use embody_robot::{ExportOptions, Exported, Recording};
 
 use super::choices::{PointChoice, PointSource};
 use super::{Notice, PanelCx, show_notice};
@@ -22,6 +22,7 @@ pub(super) struct DemosPanel {
     import_from: String,
     pub(super) notice: Notice,
     recording: Option<Pending<Recording>>,
+<<<<<<< HEAD
     /// How many "Demonstrate for me" gives, and its run.
     demonstrations: usize,
     demonstrating: Option<Pending<Demonstrated>>,
@@ -39,6 +40,13 @@ impl Default for DemosPanel {
             demonstrating: None,
         }
     }
+=======
+    /// The operator's note for the next recording (kept in its label).
+    note: String,
+    /// The LeRobot dataset the Export button writes to.
+    export_to: String,
+    export: Option<Pending<Exported>>,
+>>>>>>> main
 }
 
 impl DemosPanel {
@@ -48,9 +56,26 @@ impl DemosPanel {
             self.recording = None;
             self.recorded(result);
         }
+<<<<<<< HEAD
         if let Some(result) = self.demonstrating.as_ref().and_then(Pending::try_take) {
             self.demonstrating = None;
             self.notice = Some(demonstrated_text(result));
+=======
+        if let Some(result) = self.export.as_ref().and_then(Pending::try_take) {
+            self.export = None;
+            self.notice = Some(
+                result
+                    .map(|e| {
+                        format!(
+                            "exported to {}: {} episodes, {} frames",
+                            e.dir.display(),
+                            e.total_episodes,
+                            e.total_frames
+                        )
+                    })
+                    .map_err(|e| e.to_string()),
+            );
+>>>>>>> main
         }
     }
 
@@ -83,10 +108,16 @@ impl DemosPanel {
         });
         task_frames_ui(ui, cx);
         ui.horizontal(|ui| {
+            let label = ui.label("Note");
+            ui.text_edit_singleline(&mut self.note)
+                .labelled_by(label.id)
+                .on_hover_text("Kept with the next recording, and exported with it");
+        });
+        ui.horizontal(|ui| {
             if cx.status.recording.is_none() {
                 if ui.button("Record").clicked() {
                     let frames = cx.choices.typed_frames(&library.task);
-                    match cx.session.record_demonstration(frames) {
+                    match cx.session.record_demonstration(frames, &self.note) {
                         Ok(pending) => {
                             self.recording = Some(pending);
                             self.notice = None;
@@ -156,6 +187,7 @@ impl DemosPanel {
                 action = Some(DemoAction::Import);
             }
         });
+        self.export_ui(ui, cx);
         if let Some(action) = action {
             let result = match action {
                 DemoAction::Delete(i) => cx.session.delete_demo(i).map(|()| "deleted".to_owned()),
@@ -173,6 +205,7 @@ impl DemosPanel {
         }
     }
 
+<<<<<<< HEAD
     /// "Demonstrate for me" and its count, or its progress and Stop while it runs.
     fn demonstrate_ui(&mut self, ui: &mut egui::Ui, cx: &PanelCx<'_>) {
         ui.horizontal(|ui| {
@@ -210,13 +243,35 @@ impl DemosPanel {
                     Ok(pending) => {
                         self.demonstrating = Some(pending);
                         self.notice = None;
+=======
+    /// Export of the listed demonstrations as a LeRobot dataset (made, or appended to).
+    fn export_ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+        ui.horizontal(|ui| {
+            let label = ui.label("LeRobot dataset");
+            ui.text_edit_singleline(&mut self.export_to)
+                .labelled_by(label.id)
+                .on_hover_text("A folder: made, or the episodes appended to it");
+            let idle = self.export.is_none();
+            if ui.add_enabled(idle, egui::Button::new("Export")).clicked() {
+                let out = std::path::Path::new(self.export_to.trim());
+                match cx
+                    .session
+                    .export_demos_lerobot(out, ExportOptions::default())
+                {
+                    Ok(pending) => {
+                        self.export = Some(pending);
+                        self.notice = Some(Ok("exporting…".to_owned()));
+>>>>>>> main
                     }
                     Err(e) => self.notice = Some(Err(e.to_string())),
                 }
             }
+<<<<<<< HEAD
             let label = ui.label("times");
             ui.add(egui::DragValue::new(&mut self.demonstrations).range(1..=50))
                 .labelled_by(label.id);
+=======
+>>>>>>> main
         });
     }
 
