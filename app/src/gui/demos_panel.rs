@@ -22,7 +22,11 @@ pub(super) struct DemosPanel {
     import_from: String,
     pub(super) notice: Notice,
     recording: Option<Pending<Recording>>,
-<<<<<<< HEAD
+    /// The operator's note for the next recording (kept in its label).
+    note: String,
+    /// The LeRobot dataset the Export button writes to.
+    export_to: String,
+    export: Option<Pending<Exported>>,
     /// How many "Demonstrate for me" gives, and its run.
     demonstrations: usize,
     demonstrating: Option<Pending<Demonstrated>>,
@@ -36,31 +40,27 @@ impl Default for DemosPanel {
             import_from: String::new(),
             notice: None,
             recording: None,
+            note: String::new(),
+            export_to: String::new(),
+            export: None,
             demonstrations: DEFAULT_DEMONSTRATIONS,
             demonstrating: None,
         }
     }
-=======
-    /// The operator's note for the next recording (kept in its label).
-    note: String,
-    /// The LeRobot dataset the Export button writes to.
-    export_to: String,
-    export: Option<Pending<Exported>>,
->>>>>>> main
 }
 
 impl DemosPanel {
-    /// Takes the recording's and the scripted demonstrations' results once they are finished.
+    /// Takes the recording's, the export's and the scripted demonstrations' results once they
+    /// are finished.
     pub(super) fn logic(&mut self) {
         if let Some(result) = self.recording.as_ref().and_then(Pending::try_take) {
             self.recording = None;
             self.recorded(result);
         }
-<<<<<<< HEAD
         if let Some(result) = self.demonstrating.as_ref().and_then(Pending::try_take) {
             self.demonstrating = None;
             self.notice = Some(demonstrated_text(result));
-=======
+        }
         if let Some(result) = self.export.as_ref().and_then(Pending::try_take) {
             self.export = None;
             self.notice = Some(
@@ -75,7 +75,6 @@ impl DemosPanel {
                     })
                     .map_err(|e| e.to_string()),
             );
->>>>>>> main
         }
     }
 
@@ -205,7 +204,30 @@ impl DemosPanel {
         }
     }
 
-<<<<<<< HEAD
+    /// Export of the listed demonstrations as a LeRobot dataset (made, or appended to).
+    fn export_ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+        ui.horizontal(|ui| {
+            let label = ui.label("LeRobot dataset");
+            ui.text_edit_singleline(&mut self.export_to)
+                .labelled_by(label.id)
+                .on_hover_text("A folder: made, or the episodes appended to it");
+            let idle = self.export.is_none();
+            if ui.add_enabled(idle, egui::Button::new("Export")).clicked() {
+                let out = std::path::Path::new(self.export_to.trim());
+                match cx
+                    .session
+                    .export_demos_lerobot(out, ExportOptions::default())
+                {
+                    Ok(pending) => {
+                        self.export = Some(pending);
+                        self.notice = Some(Ok("exporting…".to_owned()));
+                    }
+                    Err(e) => self.notice = Some(Err(e.to_string())),
+                }
+            }
+        });
+    }
+
     /// "Demonstrate for me" and its count, or its progress and Stop while it runs.
     fn demonstrate_ui(&mut self, ui: &mut egui::Ui, cx: &PanelCx<'_>) {
         ui.horizontal(|ui| {
@@ -243,35 +265,13 @@ impl DemosPanel {
                     Ok(pending) => {
                         self.demonstrating = Some(pending);
                         self.notice = None;
-=======
-    /// Export of the listed demonstrations as a LeRobot dataset (made, or appended to).
-    fn export_ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
-        ui.horizontal(|ui| {
-            let label = ui.label("LeRobot dataset");
-            ui.text_edit_singleline(&mut self.export_to)
-                .labelled_by(label.id)
-                .on_hover_text("A folder: made, or the episodes appended to it");
-            let idle = self.export.is_none();
-            if ui.add_enabled(idle, egui::Button::new("Export")).clicked() {
-                let out = std::path::Path::new(self.export_to.trim());
-                match cx
-                    .session
-                    .export_demos_lerobot(out, ExportOptions::default())
-                {
-                    Ok(pending) => {
-                        self.export = Some(pending);
-                        self.notice = Some(Ok("exporting…".to_owned()));
->>>>>>> main
                     }
                     Err(e) => self.notice = Some(Err(e.to_string())),
                 }
             }
-<<<<<<< HEAD
             let label = ui.label("times");
             ui.add(egui::DragValue::new(&mut self.demonstrations).range(1..=50))
                 .labelled_by(label.id);
-=======
->>>>>>> main
         });
     }
 

@@ -31,6 +31,9 @@ const ATTEMPTS: usize = 3;
 /// demonstrations, as `embody demo` does.
 const READY_SPREAD_M: f64 = 0.02;
 
+/// The label's note on each demonstration the scripted operator gives.
+const SCRIPTED_NOTE: &str = "given by the scripted operator (Demonstrate for me)";
+
 /// Longest wait for a recording's files to be finished, wall time.
 const FINISH_WAIT: Duration = Duration::from_secs(30);
 
@@ -134,7 +137,7 @@ fn run(session: &Session, request: DemonstrateRequest) -> Result<Demonstrated, S
             let frames = lay_out(session, &stage, &placing, &mut rng)?;
             let style = HumanStyle::draw(&mut rng);
             let actions = stage.operator_actions(&style, &mut rng, &frames);
-            let recorded = session.record_demonstration(stage.named(&frames))?;
+            let recorded = session.record_demonstration(stage.named(&frames), SCRIPTED_NOTE)?;
             let performed = operator::perform(session, &style, actions);
             session.stop_recording()?;
             let recording = recorded.wait(FINISH_WAIT)?;
