@@ -110,6 +110,7 @@ fn short_experiments_report_each_section_with_its_numbers() {
             criterion: Criterion::Aic,
             k_max: 6,
         },
+        k_cap: 6,
         leave_one_out: false,
         ..TrainingSettings::default()
     };

@@ -33,6 +33,15 @@ pub enum Criterion {
 }
 
 impl Criterion {
+    /// Its name in a sentence: `AIC`, `BIC`, `the held-out error`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Aic => "AIC",
+            Self::Bic => "BIC",
+            Self::LeaveOneOut => "the held-out error",
+        }
+    }
+
     /// This criterion's value on `row`, if the row has it.
     pub fn value(self, row: &SweepRow) -> Option<f64> {
         match self {

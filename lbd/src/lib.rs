@@ -104,6 +104,6 @@ pub use task::{
     TaskError, TaskFileError, TaskRule, TaskSpec, placements,
 };
 pub use training::{
-    FoldStart, KChoice, Training, TrainingError, TrainingSettings, TrainingStep,
+    FoldAssignment, FoldStart, KChoice, KEdge, Training, Validation, TrainingError, TrainingSettings, TrainingStep,
     reduced_reproduction_error, reproduction_error, train, train_reporting,
 };

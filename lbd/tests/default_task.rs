@@ -41,6 +41,7 @@ fn model_of_the_task_file() -> (SyntheticSettings, Model) {
             criterion: Criterion::Aic,
             k_max: 3,
         },
+        k_cap: 3,
         ..Default::default()
     };
     (synthetic, train(&demos, &settings).unwrap().model)

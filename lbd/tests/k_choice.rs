@@ -10,6 +10,7 @@ fn every_k_of_the_sweep_can_be_taken_instead_of_the_criterions() {
             criterion: Criterion::Bic,
             k_max: 4,
         },
+        k_cap: 4,
         leave_one_out: false,
         ..Default::default()
     };

@@ -71,6 +71,8 @@ pub(super) struct Choices {
     pub(super) k_mode: KMode,
     pub(super) criterion: Criterion,
     pub(super) k_max: usize,
+    /// How far the sweep may go past `k_max` while the criterion still falls there.
+    pub(super) k_cap: usize,
     pub(super) fixed_k: usize,
     pub(super) leave_one_out: bool,
     /// Each task frame's choice by the frame's name; a frame not here takes the robot's.
@@ -90,6 +92,7 @@ impl Default for Choices {
             k_mode: KMode::Auto,
             criterion: Criterion::Aic,
             k_max: 10,
+            k_cap: 20,
             fixed_k: 8,
             leave_one_out: true,
             frames: BTreeMap::new(),
@@ -141,6 +144,7 @@ impl Choices {
             task: task.clone(),
             k,
             leave_one_out: self.leave_one_out,
+            k_cap: self.k_cap,
             ..TrainingSettings::default()
         }
     }

@@ -152,6 +152,11 @@ impl LearningPanel {
                             .range(1..=20)
                             .prefix("1..="),
                     );
+                    ui.add(
+                        egui::DragValue::new(&mut choices.k_cap)
+                            .range(1..=40)
+                            .prefix("cap "),
+                    );
                 }
                 KMode::Fixed => {
                     ui.add(
@@ -277,6 +282,7 @@ impl LearningPanel {
             )),
             None => ui.label("* the K asked for"),
         };
+        validation_and_edge_ui(ui, &plots.training.model);
         if let Some(k) = clicked {
             match session.select_k(k) {
                 Ok(()) => self.k = Some(k),
@@ -332,6 +338,17 @@ impl LearningPanel {
                     });
             }
         });
+    }
+}
+
+/// Which cross-validation filled the held-out column, and what the sweep did when the best K
+/// was the range's largest.
+fn validation_and_edge_ui(ui: &mut egui::Ui, model: &Model) {
+    if let Some(validation) = model.provenance.validation {
+        ui.label(format!("LOO mm: {validation}"));
+    }
+    if let (Some(edge), Some(criterion)) = (model.selection.edge, model.selection.criterion) {
+        ui.label(edge.describe(criterion));
     }
 }
 

@@ -17,6 +17,7 @@ pub fn settings(dir: &Path) -> DemoSettings {
                 criterion: Criterion::Aic,
                 k_max: 6,
             },
+            k_cap: 6,
             leave_one_out: false,
             ..TrainingSettings::default()
         },

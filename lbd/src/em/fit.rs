@@ -5,7 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::pass::{Normalise, Workspace};
-use crate::columns::{centred, column_means};
+use crate::columns::{Rows, centred_of, column_means_of};
 use crate::gmm::{Gmm, GmmError};
 use crate::kmeans::{KMeans, KMeansSettings, check_finite};
 
@@ -61,9 +61,14 @@ pub struct EmFit {
 
 /// Fits a `k`-component mixture to the rows of `data` (N x M), initialised by k-means.
 pub fn fit_gmm(data: &DMatrix<f64>, k: usize, settings: &EmSettings) -> Result<EmFit, GmmError> {
+    fit_gmm_on(Rows::all(data), k, settings)
+}
+
+/// [`fit_gmm`] on some rows of a matrix (a cross-validation fold), read in place.
+fn fit_gmm_on(rows: Rows<'_>, k: usize, settings: &EmSettings) -> Result<EmFit, GmmError> {
     check_settings(settings)?;
-    check_data(data, k)?;
-    let problem = Problem::new(data);
+    check_rows(rows, k)?;
+    let problem = Problem::new(rows);
     let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), k);
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut best: Option<EmFit> = None;
@@ -85,19 +90,20 @@ pub fn fit_gmm(data: &DMatrix<f64>, k: usize, settings: &EmSettings) -> Result<E
     })
 }
 
-/// [`fit_gmm`]'s mixture alone, for a caller that needs no likelihood (the leave-one-out folds):
-/// from one start, the pass that would give the final likelihood is not made.
+/// [`fit_gmm`]'s mixture alone on some rows, for a caller that needs no likelihood (the
+/// cross-validation folds): from one start, the pass that would give the final likelihood is not
+/// made.
 pub(crate) fn fit_gmm_mixture(
-    data: &DMatrix<f64>,
+    rows: Rows<'_>,
     k: usize,
     settings: &EmSettings,
 ) -> Result<Gmm, GmmError> {
     if settings.n_init != 1 {
-        return Ok(fit_gmm(data, k, settings)?.model);
+        return Ok(fit_gmm_on(rows, k, settings)?.model);
     }
     check_settings(settings)?;
-    check_data(data, k)?;
-    let problem = Problem::new(data);
+    check_rows(rows, k)?;
+    let problem = Problem::new(rows);
     let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), k);
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let labels = KMeans::fit(&problem.x, k, &kmeans_settings(settings, &mut rng))?;
@@ -122,15 +128,24 @@ pub fn fit_gmm_from(
     initial: &Gmm,
     settings: &EmSettings,
 ) -> Result<EmFit, GmmError> {
+    fit_gmm_from_on(Rows::all(data), initial, settings)
+}
+
+/// [`fit_gmm_from`] on some rows of a matrix (a cross-validation fold), read in place.
+pub(crate) fn fit_gmm_from_on(
+    rows: Rows<'_>,
+    initial: &Gmm,
+    settings: &EmSettings,
+) -> Result<EmFit, GmmError> {
     check_settings(settings)?;
-    check_data(data, initial.n_components())?;
-    if data.ncols() != initial.dim() {
+    check_rows(rows, initial.n_components())?;
+    if rows.samples().ncols() != initial.dim() {
         return Err(GmmError::Dimension {
-            found: data.ncols(),
+            found: rows.samples().ncols(),
             expected: initial.dim(),
         });
     }
-    let problem = Problem::new(data);
+    let problem = Problem::new(rows);
     let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), initial.n_components());
     let run = problem.iterate(problem.shifted(initial, -1.0), &mut ws, settings)?;
     Ok(problem.finish(run, &mut ws))
@@ -157,6 +172,12 @@ fn check_settings(s: &EmSettings) -> Result<(), GmmError> {
 }
 
 pub(crate) fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), GmmError> {
+    check_rows(Rows::all(data), k)
+}
+
+/// [`check_data`] for some rows of a matrix: every value of the matrix must be finite.
+fn check_rows(rows: Rows<'_>, k: usize) -> Result<(), GmmError> {
+    let data = rows.samples();
     if k == 0 {
         return Err(GmmError::NoComponents);
     }
@@ -166,9 +187,9 @@ pub(crate) fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), GmmError> 
             expected: 1,
         });
     }
-    if data.nrows() < k {
+    if rows.count() < k {
         return Err(GmmError::TooFewSamples {
-            samples: data.nrows(),
+            samples: rows.count(),
             components: k,
         });
     }
@@ -182,10 +203,10 @@ pub(crate) struct Problem {
 }
 
 impl Problem {
-    pub(crate) fn new(data: &DMatrix<f64>) -> Self {
-        let offset = column_means(data);
+    pub(crate) fn new(rows: Rows<'_>) -> Self {
+        let offset = column_means_of(rows);
         Self {
-            x: centred(data, &offset),
+            x: centred_of(rows, &offset),
             offset,
         }
     }

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 use nalgebra::DMatrix;
 
 use super::fit::{Problem, check_data};
+use crate::columns::Rows;
 use super::kernels::groups;
 use super::pass::{Normalise, StageTimes, Workspace};
 use crate::gmm::{Gmm, GmmError};
@@ -52,7 +53,7 @@ pub fn profile_em(
     reg_covar: f64,
 ) -> Result<EmProfile, GmmError> {
     check_data(data, initial.n_components())?;
-    let problem = Problem::new(data);
+    let problem = Problem::new(Rows::all(data));
     let (n, m, k) = (data.nrows(), data.ncols(), initial.n_components());
     let mut ws = Workspace::new(n, m, k);
     let mut model = problem.shifted(initial, -1.0);

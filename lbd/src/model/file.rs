@@ -244,6 +244,7 @@ mod tests {
                 k: 2,
                 criterion: Some(Criterion::Aic),
                 table: Vec::new(),
+                edge: Some(crate::training::KEdge::Turned { k_max: 3 }),
             },
             aligned_length: 100,
             sample_period_s: 0.01,
@@ -254,6 +255,7 @@ mod tests {
                 alignment_costs: vec![0.0, 1.5],
                 reg_covar: 1e-6,
                 seed: 3,
+                validation: Some(crate::training::Validation::KFold { folds: 10 }),
                 software: "test".into(),
             },
         }

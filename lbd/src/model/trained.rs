@@ -9,6 +9,7 @@ use crate::gmm::Gmm;
 use crate::gripper::{GripperEvent, GripperPolicy, TaskGripperEvent};
 use crate::pca::Reduction;
 use crate::task::Task;
+use crate::training::{KEdge, Validation};
 
 /// Where a model came from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,8 +25,11 @@ pub struct Provenance {
     pub alignment_costs: Vec<f64>,
     /// EM's covariance floor.
     pub reg_covar: f64,
-    /// EM's seed.
+    /// EM's seed (and the k-fold draw's).
     pub seed: u64,
+    /// The cross-validation that filled the K table's held-out column; `None` when none ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<Validation>,
     /// The program that trained it (`embody-lbd 0.1.0`).
     pub software: String,
 }
@@ -40,6 +44,10 @@ pub struct KSelection {
     pub criterion: Option<Criterion>,
     /// One row per K tried.
     pub table: Vec<SweepRow>,
+    /// What the sweep did because the criterion's best K was the range's largest; `None` when
+    /// it was inside the range (or K was given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<KEdge>,
 }
 
 /// A trained task model: the mixture over the completed dataset's dimensions and all that

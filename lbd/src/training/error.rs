@@ -15,8 +15,8 @@ pub enum TrainingError {
     /// EM failed.
     #[error("fitting the mixture: {0}")]
     Mixture(#[from] GmmError),
-    /// Leave-one-out evaluation could not reproduce a held-out demonstration.
-    #[error("leave-one-out reproduction: {0}")]
+    /// Cross-validation could not reproduce a held-out demonstration.
+    #[error("held-out reproduction: {0}")]
     Reproduction(#[from] ReproductionError),
     /// No demonstrations were given.
     #[error("no demonstrations to train on")]
@@ -53,7 +53,10 @@ pub enum TrainingError {
     /// The spatial columns could not be reduced.
     #[error("reducing the spatial columns: {0}")]
     Reduction(#[from] PcaError),
-    /// Leave-one-out needs at least two demonstrations.
-    #[error("leave-one-out needs at least two demonstrations, got {0}")]
-    TooFewForLeaveOneOut(usize),
+    /// Cross-validation needs at least two demonstrations.
+    #[error("cross-validation needs at least two demonstrations, got {0}")]
+    TooFewForValidation(usize),
+    /// Cross-validation needs at least two folds.
+    #[error("cross-validation needs at least two folds, got {0}")]
+    BadFolds(usize),
 }

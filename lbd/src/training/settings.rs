@@ -5,6 +5,7 @@ use crate::criteria::Criterion;
 use crate::em::EmSettings;
 use crate::pca::PcaSettings;
 use crate::task::Task;
+use crate::training::Validation;
 
 /// How K is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,7 +21,7 @@ pub enum KChoice {
     },
 }
 
-/// Where EM starts on each leave-one-out fold (the demonstrations without the held-out one).
+/// Where EM starts on each cross-validation fold (the demonstrations without the held-out ones).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum FoldStart {
@@ -35,6 +36,23 @@ pub enum FoldStart {
     /// 0.0685 to 0.0699 m, so the model file changes. AIC and BIC, from the full fits, never
     /// move. So it is not the default.
     FullFit,
+    /// [`Self::FullFit`] on k-fold folds when the held-out error does not choose K (it is then a
+    /// column to read, and the k-fold's folds fit 0.9 of the data, close to the full fit), and
+    /// [`Self::KMeans`] otherwise: leave-one-out folds (so up to [`TrainingSettings::folds`]
+    /// demonstrations nothing changes) and any fold of a training whose K the held-out error
+    /// chooses (which must not have seen the held-out demonstrations).
+    Auto,
+}
+
+impl FoldStart {
+    /// The start the folds of `validation` take when `chooses` (the held-out error chooses K).
+    pub(crate) fn resolved(self, validation: Validation, chooses: bool) -> Self {
+        match (self, validation) {
+            (Self::Auto, Validation::KFold { .. }) if !chooses => Self::FullFit,
+            (Self::Auto, _) => Self::KMeans,
+            (start, _) => start,
+        }
+    }
 }
 
 /// Settings of [`train`](crate::train).
@@ -51,10 +69,19 @@ pub struct TrainingSettings {
     pub k: KChoice,
     /// EM's settings.
     pub em: EmSettings,
-    /// Whether to fill the leave-one-demonstration-out column (always done for that criterion).
+    /// Whether to fill the held-out column by cross-validation (always done for that
+    /// criterion).
     pub leave_one_out: bool,
-    /// Where EM starts on each leave-one-out fold. Default [`FoldStart::KMeans`].
+    /// Leave-one-demonstration-out up to this many demonstrations; beyond, this many folds by
+    /// demonstration drawn with `em.seed`, so the cross-validation's cost grows linearly with
+    /// the demonstrations. At least 2. Default 10.
+    pub folds: usize,
+    /// Where EM starts on each cross-validation fold. Default [`FoldStart::Auto`].
     pub fold_start: FoldStart,
+    /// With [`KChoice::Auto`], when the best K is the range's largest the sweep goes on, one K at
+    /// a time, until the criterion turns or K reaches this cap (`k_max` or less: never).
+    /// Default 20.
+    pub k_cap: usize,
     /// How far (metres, one standard deviation) from the demonstrated grasp and release spots the
     /// gripper still acts, beyond the demonstrations' own spread. Default 0.007: the hand then
     /// closes and releases within about 1 cm of the spot.
@@ -76,7 +103,9 @@ impl Default for TrainingSettings {
             },
             em: EmSettings::default(),
             leave_one_out: true,
-            fold_start: FoldStart::KMeans,
+            folds: 10,
+            fold_start: FoldStart::Auto,
+            k_cap: 20,
             gripper_tolerance_m: 0.007,
             reduction: None,
         }

@@ -1,14 +1,17 @@
 //! The training pipeline: align, complete, fit a mixture per K, choose K.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use super::cross_validation::fill_held_out;
+use super::edge::extend_past_edge;
 use super::error::TrainingError;
-use super::leave_one_out::fill_leave_one_out;
+use super::folds::FoldAssignment;
 use super::progress::TrainingStep;
 use super::reduction::fit_reduction;
 use super::settings::{KChoice, TrainingSettings};
 use crate::align::{Alignment, GripperEvents, align};
-use crate::criteria::{Criterion, sweep_k_reporting};
+use crate::criteria::{Criterion, Sweep, sweep_k_reporting};
 use crate::dataset::Dataset;
 use crate::demonstration::Demonstration;
 use crate::gmm::Gmm;
@@ -16,6 +19,10 @@ use crate::gripper::GripperEvent;
 use crate::model::{KSelection, Model, Provenance};
 use crate::pca::Reduction;
 use crate::task::Task;
+
+/// Values of K the sweep fits at a time past the range's edge: side by side on two cores, and
+/// the same on any machine, so the K chosen does not depend on its cores.
+const EDGE_STEP: usize = 2;
 
 /// A trained model and what training saw on the way.
 #[derive(Clone, Debug)]
@@ -104,17 +111,56 @@ pub fn train_reporting(
         None => dataset.samples.clone(),
     };
     let mut sweep = sweep_k_reporting(&fitted_samples, ks, &settings.em, &fitted)?;
-    if settings.leave_one_out || criterion == Some(Criterion::LeaveOneOut) {
-        fill_leave_one_out(
-            &mut sweep,
+    let folds = match settings.leave_one_out || criterion == Some(Criterion::LeaveOneOut) {
+        true => Some(FoldAssignment::new(
+            demos.len(),
+            settings.folds,
+            settings.em.seed,
+        )?),
+        false => None,
+    };
+    let validate = |sweep: &mut Sweep, rows: Range<usize>| match &folds {
+        Some(folds) => fill_held_out(
+            sweep,
+            rows,
             &dataset,
             task,
             &alignment.demonstrations,
+            folds,
             settings,
             pca.as_ref(),
             progress,
-        )?;
-    }
+        ),
+        None => Ok(()),
+    };
+    let swept = 0..sweep.rows.len();
+    validate(&mut sweep, swept)?;
+    // Past the range asked for, the held-out column is filled only where it is the criterion.
+    let edge = match criterion {
+        Some(criterion) => extend_past_edge(
+            &mut sweep,
+            criterion,
+            settings.k_cap,
+            EDGE_STEP,
+            |sweep, ks| {
+                let first = sweep.rows.len();
+                let more = sweep_k_reporting(&fitted_samples, ks, &settings.em, &|k| {
+                    progress(TrainingStep::Fitted {
+                        k,
+                        done: k,
+                        total: k,
+                    })
+                })?;
+                sweep.rows.extend(more.rows);
+                sweep.fits.extend(more.fits);
+                match criterion {
+                    Criterion::LeaveOneOut => validate(sweep, first..sweep.rows.len()),
+                    _ => Ok(()),
+                }
+            },
+        )?,
+        None => None,
+    };
     let best = criterion
         .and_then(|c| sweep.best(c))
         .unwrap_or(sweep.rows.len() - 1);
@@ -147,6 +193,7 @@ pub fn train_reporting(
             k: sweep.rows[best].k,
             criterion,
             table: sweep.rows,
+            edge,
         },
         aligned_length: reference.len(),
         sample_period_s,
@@ -157,6 +204,7 @@ pub fn train_reporting(
             alignment_costs: alignment.costs.clone(),
             reg_covar: settings.em.reg_covar,
             seed: settings.em.seed,
+            validation: folds.as_ref().map(FoldAssignment::validation),
             software: concat!("embody-lbd ", env!("CARGO_PKG_VERSION")).to_owned(),
         },
     };

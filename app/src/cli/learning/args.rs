@@ -5,6 +5,7 @@ use std::str::FromStr;
 
 use clap::Args;
 use embody_lbd::{
+    FoldStart,
     Criterion, Demonstration, EmSettings, FrameError, GivenFrames, KChoice, PcaSettings,
     ReadSettings, Task, read_demonstration_folder_for,
 };
@@ -165,6 +166,28 @@ impl From<CriterionArg> for Criterion {
     }
 }
 
+/// Where EM starts on each cross-validation fold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FoldStartArg {
+    /// The full fit's parameters on k-fold folds when the held-out error does not choose K, a
+    /// fresh k-means start otherwise.
+    Auto,
+    /// A fresh k-means start on every fold.
+    Kmeans,
+    /// The full fit's parameters on every fold.
+    FullFit,
+}
+
+impl From<FoldStartArg> for FoldStart {
+    fn from(start: FoldStartArg) -> Self {
+        match start {
+            FoldStartArg::Auto => FoldStart::Auto,
+            FoldStartArg::Kmeans => FoldStart::KMeans,
+            FoldStartArg::FullFit => FoldStart::FullFit,
+        }
+    }
+}
+
 /// How K is chosen and EM is run.
 #[derive(Args, Clone, Debug)]
 pub struct ModelOptions {
@@ -177,9 +200,21 @@ pub struct ModelOptions {
     /// Largest K tried with `--k auto`.
     #[arg(long, default_value_t = 10)]
     pub k_max: usize,
-    /// Skip the leave-one-demonstration-out column (it fits K x demos extra mixtures).
+    /// With `--k auto`, when the chosen K is the largest tried, go on one K at a time until the
+    /// criterion turns or K reaches this cap (`--k-max` or less: never).
+    #[arg(long, default_value_t = 20)]
+    pub k_cap: usize,
+    /// Skip the held-out column (cross-validation by demonstration: it fits K x folds extra
+    /// mixtures).
     #[arg(long)]
     pub no_loo: bool,
+    /// Leave-one-demonstration-out up to this many demonstrations, k-fold with this many folds
+    /// (drawn with `--seed`) beyond.
+    #[arg(long, default_value_t = 10)]
+    pub folds: usize,
+    /// Where EM starts on each fold.
+    #[arg(long, value_enum, default_value_t = FoldStartArg::Auto)]
+    pub fold_start: FoldStartArg,
     /// EM restarts from different k-means seeds; the best is kept.
     #[arg(long, default_value_t = 1)]
     pub n_init: usize,

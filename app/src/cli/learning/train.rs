@@ -44,6 +44,9 @@ pub fn train_with(
         k: model.k_choice(),
         em: model.em(),
         leave_one_out: !model.no_loo,
+        folds: model.folds,
+        fold_start: model.fold_start.into(),
+        k_cap: model.k_cap,
         reduction: model.reduction(),
         ..TrainingSettings::default()
     };
@@ -79,6 +82,19 @@ pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
             pca.explained()
         );
     }
+    let validation = training.model.provenance.validation;
+    if let Some(validation) = validation {
+        let _ = writeln!(text, "LOO column: {validation}");
+    }
+    if let (Some(edge), Some(criterion)) = (selection.edge, criterion) {
+        let _ = writeln!(
+            text,
+            "{} was lowest at the largest K of 1..={}: {}",
+            criterion.name(),
+            model.k_max,
+            edge.describe(criterion)
+        );
+    }
     let _ = writeln!(
         text,
         "K = {} ({}), {} demonstrations of {} aligned samples; model written to {}",
@@ -96,6 +112,8 @@ pub fn run(args: TrainArgs) -> anyhow::Result<Output> {
             "criterion": criterion,
             "table": selection.table,
             "reduced_axes": reduction.map(|pca| pca.kept()),
+            "validation": validation,
+            "edge": selection.edge,
             "out": out,
         }),
     })
