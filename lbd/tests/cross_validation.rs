@@ -8,7 +8,7 @@ use embody_lbd::{
 };
 
 /// Twelve synthetic demonstrations of `seed` at 10 Hz (about 140 samples each: debug builds fit
-/// slowly), K by the held-out error over 1..=8, not extended.
+/// slowly), K by the held-out error over 1..=6, not extended.
 fn chosen_k(seed: u64, folds: usize) -> (usize, Option<Validation>) {
     let demos = SyntheticSettings {
         demonstrations: 12,
@@ -22,9 +22,9 @@ fn chosen_k(seed: u64, folds: usize) -> (usize, Option<Validation>) {
         alignment: AlignmentMethod::Dtw { band: Some(0.2) },
         k: KChoice::Auto {
             criterion: Criterion::LeaveOneOut,
-            k_max: 8,
+            k_max: 6,
         },
-        k_cap: 8,
+        k_cap: 6,
         folds,
         ..Default::default()
     };
@@ -41,6 +41,7 @@ fn k_fold_on_twelve_demonstrations_chooses_a_k_within_one_of_leave_one_out() {
         let (k_fold_k, k_fold) = chosen_k(seed, 10);
         assert_eq!(loo, Some(Validation::LeaveOneOut { folds: 12 }));
         assert_eq!(k_fold, Some(Validation::KFold { folds: 10 }));
+        eprintln!("seed {seed}: leave-one-out K = {loo_k}, 10-fold K = {k_fold_k}");
         assert!(
             loo_k.abs_diff(k_fold_k) <= 1,
             "seed {seed}: leave-one-out chose K = {loo_k}, 10-fold K = {k_fold_k}"

@@ -1,7 +1,8 @@
 //! The default task file gives what the code gave before tasks existed: the same model file,
 //! byte for byte (but for its fit times), from the same demonstrations, and the same reproduction.
 //! The fixtures were written by the code of commit 25665fa, the last before task files (its EM
-//! rounds differently from afaedd0 in the last digits).
+//! rounds differently from afaedd0 in the last digits); issue 28 added two fields and nothing
+//! else: `selection.edge` and `provenance.validation`.
 
 #![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
 
@@ -41,6 +42,7 @@ fn model_of_the_task_file() -> (SyntheticSettings, Model) {
             criterion: Criterion::Aic,
             k_max: 3,
         },
+        // The range the fixture was trained over, not extended past its edge.
         k_cap: 3,
         ..Default::default()
     };

@@ -5,6 +5,8 @@
 //! One test in its own binary: the counting allocator counts every thread of the process.
 
 #![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
+// `GlobalAlloc` is an unsafe trait; the counting allocator passes every call to the system's.
+#![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -87,8 +89,9 @@ fn a_fold_never_allocates_the_dataset_again() {
     }
 
     // Training with a fold per demonstration: the dataset, the aligned demonstrations, and per
-    // running fit EM's and k-means' centred copies (two per core); twelve folds' copies would add
-    // eleven datasets on top.
+    // running fit EM's and k-means' centred copies and k-means' bounds (under three datasets per
+    // core); twelve folds' copies would add eleven datasets on top (8.7 datasets were measured
+    // on 2 cores, 2026-12-24).
     let settings = TrainingSettings {
         alignment,
         k: KChoice::Auto {
@@ -105,7 +108,7 @@ fn a_fold_never_allocates_the_dataset_again() {
     let peak = PEAK.load(Ordering::Relaxed) - base;
     drop(training);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let bound = (2 * cores + 5) * dataset_bytes;
+    let bound = (3 * cores + 5) * dataset_bytes;
     eprintln!(
         "training's peak above its start: {peak} bytes, {:.1} datasets of {dataset_bytes} bytes \
          ({cores} cores, bound {bound})",
