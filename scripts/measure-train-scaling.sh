@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # How Train's wall time and peak memory grow with the demonstrations: `embody lbd train DIR --k
-# auto` (the panel's Train with its defaults, plus ARGS) on seeded synthetic grab-and-place sets
+# auto` (the panel's Train with its defaults; AFTER with ARGS too) on seeded synthetic grab-and-place sets
 # of N demonstrations (written once by `embody lbd demo --out`), peak memory by /usr/bin/time -v.
 # BEFORE and AFTER (two embody binaries) run in turn, REPEATS times each, so both see the same
 # load; every run is one CSV line: binary,demos,wall_s,peak_mb,cpu_s,k,load.
@@ -16,10 +16,10 @@ for n in $sizes; do
         "$after" lbd demo --demos "$n" --k 6 --no-loo --trials 1 --out "$sets/$n" > /dev/null
 done
 [ -s "$out" ] || echo "binary,demos,wall_s,peak_mb,cpu_s,k,load" > "$out"
-run() { # label binary n
+run() { # label binary n [args]
     local log model
     log=$(mktemp) model=$(mktemp --suffix .json)
-    /usr/bin/time -v "$2" lbd train "$sets/$3/demos" --k auto --out "$model" "${args[@]}" \
+    /usr/bin/time -v "$2" lbd train "$sets/$3/demos" --k auto --out "$model" "${@:4}" \
         > "$log.out" 2> "$log"
     awk -v b="$1" -v n="$3" -v k="$(awk '/^K = /{print $3}' "$log.out")" \
         -v load="$(cut -d' ' -f1 /proc/loadavg)" -F': ' '
@@ -34,6 +34,6 @@ args=("$@")
 for _ in $(seq "$repeats"); do
     for n in $sizes; do
         [ "$before" = - ] || run before "$before" "$n"
-        run after "$after" "$n"
+        run after "$after" "$n" "${args[@]}"
     done
 done

@@ -42,7 +42,12 @@ fn draw(best: &Best, out: &str) -> anyhow::Result<()> {
     let root = BitMapBackend::new(out, (1200, 520)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let halves = root.split_evenly((1, 2));
-    let n_max = best.values().flat_map(|r| r.keys()).max().copied().unwrap_or(1) as f64;
+    let n_max = best
+        .values()
+        .flat_map(|r| r.keys())
+        .max()
+        .copied()
+        .unwrap_or(1) as f64;
     let colors = [RGBColor(210, 40, 40), RGBColor(60, 110, 200)];
     let panels: [(&str, &str, fn(&(f64, f64)) -> f64); 2] = [
         ("Train: wall time", "wall time [s]", |v| v.0),
@@ -74,7 +79,9 @@ fn draw(best: &Best, out: &str) -> anyhow::Result<()> {
                 .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))
                 .map_err(err)?
                 .label(binary.as_str())
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
+                });
             chart
                 .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
                 .map_err(err)?;

@@ -157,14 +157,25 @@ mod tests {
 
     #[test]
     fn row_ranges_give_what_the_selected_rows_would() {
-        let data = DMatrix::from_fn(300, 4, |r, c| ((r * 13 + c * 5) % 41) as f64 * 0.37 - c as f64);
+        let data = DMatrix::from_fn(300, 4, |r, c| {
+            ((r * 13 + c * 5) % 41) as f64 * 0.37 - c as f64
+        });
         let ranges = [0..40, 95..180, 299..300];
-        let selected = data.select_rows(ranges.iter().flat_map(Clone::clone).collect::<Vec<_>>().iter());
+        let selected = data.select_rows(
+            ranges
+                .iter()
+                .flat_map(Clone::clone)
+                .collect::<Vec<_>>()
+                .iter(),
+        );
         let rows = Rows::in_ranges(&data, &ranges);
         assert_eq!(rows.count(), 126);
         let means = column_means_of(rows);
         assert_eq!(means, column_means(&selected));
         assert_eq!(centred_of(rows, &means), centred(&selected, &means));
-        assert_eq!(centred_of(Rows::in_ranges(&data, &[]), &means).shape(), (0, 4));
+        assert_eq!(
+            centred_of(Rows::in_ranges(&data, &[]), &means).shape(),
+            (0, 4)
+        );
     }
 }

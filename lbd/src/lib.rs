@@ -104,6 +104,7 @@ pub use task::{
     TaskError, TaskFileError, TaskRule, TaskSpec, placements,
 };
 pub use training::{
-    FoldAssignment, FoldStart, KChoice, KEdge, Training, Validation, TrainingError, TrainingSettings, TrainingStep,
-    reduced_reproduction_error, reproduction_error, train, train_reporting,
+    FoldAssignment, FoldStart, KChoice, KEdge, Training, TrainingError, TrainingSettings,
+    TrainingStep, Validation, reduced_reproduction_error, reproduction_error, train,
+    train_reporting,
 };

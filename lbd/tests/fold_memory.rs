@@ -4,7 +4,8 @@
 //!
 //! One test in its own binary: the counting allocator counts every thread of the process.
 
-#![allow(clippy::unwrap_used)] // Tests: a failed set-up step should fail them.
+#![allow(clippy::unwrap_used)]
+// Tests: a failed set-up step should fail them.
 // `GlobalAlloc` is an unsafe trait; the counting allocator passes every call to the system's.
 #![allow(unsafe_code)]
 
@@ -81,7 +82,10 @@ fn a_fold_never_allocates_the_dataset_again() {
         }
         let allocated = ALLOCATED.load(Ordering::Relaxed) - before;
         // Every row is trained on by all folds but the one holding its demonstration out.
-        assert_eq!(rows, dataset.samples.nrows() * (assignment.held_out().len() - 1));
+        assert_eq!(
+            rows,
+            dataset.samples.nrows() * (assignment.held_out().len() - 1)
+        );
         assert!(
             allocated * 100 < dataset_bytes,
             "{max_folds} folds allocated {allocated} bytes for a dataset of {dataset_bytes}"

@@ -10,8 +10,8 @@ mod kernels;
 mod pass;
 mod profile;
 
-pub(crate) use fit::{fit_gmm_from_on, fit_gmm_mixture};
 pub use fit::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+pub(crate) use fit::{fit_gmm_from_on, fit_gmm_mixture};
 pub(crate) use kernels::exp_or_zero;
 // What the GMM benchmark reports per stage; not a stable API.
 #[doc(hidden)]

@@ -6,9 +6,9 @@ use std::time::{Duration, Instant};
 use nalgebra::DMatrix;
 
 use super::fit::{Problem, check_data};
-use crate::columns::Rows;
 use super::kernels::groups;
 use super::pass::{Normalise, StageTimes, Workspace};
+use crate::columns::Rows;
 use crate::gmm::{Gmm, GmmError};
 
 /// Floating-point operations an EM run did, by stage (a fused multiply-add counts as two).

@@ -63,9 +63,13 @@ pub(super) fn fill_held_out(
             let Some(reduction) = &settings.reduction else {
                 return Ok(FoldData::Rows(training));
             };
-            let data = dataset
-                .samples
-                .select_rows(training.iter().flat_map(Clone::clone).collect::<Vec<_>>().iter());
+            let data = dataset.samples.select_rows(
+                training
+                    .iter()
+                    .flat_map(Clone::clone)
+                    .collect::<Vec<_>>()
+                    .iter(),
+            );
             let fold_pca = match (start, pca) {
                 (FoldStart::FullFit, Some(pca)) => pca.clone(),
                 _ => fit_reduction(&data, &dataset.layout, reduction, em)?,

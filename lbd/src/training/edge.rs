@@ -121,11 +121,17 @@ mod tests {
         // Two at a time: K = 4, 5, then 6, 7; never past the cap.
         let mut sweep = sweep_of(&[25.0, 16.0, 9.0]);
         let edge = extend_past_edge(&mut sweep, Criterion::Aic, 20, 2, grow_by(valley)).unwrap();
-        assert_eq!((edge, sweep.best(Criterion::Aic)), (Some(KEdge::Turned { k_max: 7 }), Some(5)));
+        assert_eq!(
+            (edge, sweep.best(Criterion::Aic)),
+            (Some(KEdge::Turned { k_max: 7 }), Some(5))
+        );
         let falling = |k: usize| -(k as f64);
         let mut sweep = sweep_of(&[-1.0, -2.0]);
         let edge = extend_past_edge(&mut sweep, Criterion::Aic, 5, 2, grow_by(falling)).unwrap();
-        assert_eq!((edge, sweep.rows.len()), (Some(KEdge::Capped { cap: 5 }), 5));
+        assert_eq!(
+            (edge, sweep.rows.len()),
+            (Some(KEdge::Capped { cap: 5 }), 5)
+        );
 
         let mut sweep = sweep_of(&[-1.0, -2.0]);
         let edge = extend_past_edge(&mut sweep, Criterion::Aic, 5, 1, grow_by(falling)).unwrap();
@@ -139,7 +145,10 @@ mod tests {
         // A cap at or below the range: the edge is said, nothing is fitted.
         let mut sweep = sweep_of(&[3.0, 2.0, 1.0]);
         let edge = extend_past_edge(&mut sweep, Criterion::Aic, 3, 1, grow_by(falling)).unwrap();
-        assert_eq!((edge, sweep.rows.len()), (Some(KEdge::Capped { cap: 3 }), 3));
+        assert_eq!(
+            (edge, sweep.rows.len()),
+            (Some(KEdge::Capped { cap: 3 }), 3)
+        );
         assert!(edge.unwrap().describe(Criterion::Aic).contains("cap"));
     }
 }

@@ -9,9 +9,9 @@ mod reduction;
 mod settings;
 mod train;
 
-pub use error::TrainingError;
 pub use cross_validation::{reduced_reproduction_error, reproduction_error};
 pub use edge::KEdge;
+pub use error::TrainingError;
 pub use folds::{FoldAssignment, Validation};
 pub use progress::TrainingStep;
 pub use settings::{FoldStart, KChoice, TrainingSettings};

@@ -34,7 +34,7 @@ pub enum FoldStart {
     /// error at K >= 7 by up to 0.007 m, and for seed 2 the K the error picks from 10 to 9; on
     /// the default task's fixture (4 demonstrations, K = 1..3) K stays 3 but its error moves from
     /// 0.0685 to 0.0699 m, so the model file changes. AIC and BIC, from the full fits, never
-    /// move. So it is not the default.
+    /// move. So leave-one-out folds do not take it by default.
     FullFit,
     /// [`Self::FullFit`] on k-fold folds when the held-out error does not choose K (it is then a
     /// column to read, and the k-fold's folds fit 0.9 of the data, close to the full fit), and

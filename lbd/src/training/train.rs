@@ -111,14 +111,9 @@ pub fn train_reporting(
         None => dataset.samples.clone(),
     };
     let mut sweep = sweep_k_reporting(&fitted_samples, ks, &settings.em, &fitted)?;
-    let folds = match settings.leave_one_out || criterion == Some(Criterion::LeaveOneOut) {
-        true => Some(FoldAssignment::new(
-            demos.len(),
-            settings.folds,
-            settings.em.seed,
-        )?),
-        false => None,
-    };
+    let folds = (settings.leave_one_out || criterion == Some(Criterion::LeaveOneOut))
+        .then(|| FoldAssignment::new(demos.len(), settings.folds, settings.em.seed))
+        .transpose()?;
     let validate = |sweep: &mut Sweep, rows: Range<usize>| match &folds {
         Some(folds) => fill_held_out(
             sweep,

@@ -5,8 +5,7 @@ use std::str::FromStr;
 
 use clap::Args;
 use embody_lbd::{
-    FoldStart,
-    Criterion, Demonstration, EmSettings, FrameError, GivenFrames, KChoice, PcaSettings,
+    Criterion, Demonstration, EmSettings, FoldStart, FrameError, GivenFrames, KChoice, PcaSettings,
     ReadSettings, Task, read_demonstration_folder_for,
 };
 use nalgebra::Point3;
