@@ -5,11 +5,17 @@
 
 use std::collections::BTreeMap;
 
+use std::path::Path;
+
 use anyhow::Context as _;
+use embody::mission::plots::write_plot_sized;
 use plotters::prelude::*;
 
 /// The fastest run's wall time (s) and the lowest peak (MB) per binary and size.
 type Best = BTreeMap<String, BTreeMap<u32, (f64, f64)>>;
+
+/// A panel: its caption, its axis and which of the pair it shows.
+type Panel = (&'static str, &'static str, fn(&(f64, f64)) -> f64);
 
 fn read(path: &str) -> anyhow::Result<Best> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {path}"))?;
@@ -37,9 +43,12 @@ fn read(path: &str) -> anyhow::Result<Best> {
     Ok(best)
 }
 
-fn draw(best: &Best, out: &str) -> anyhow::Result<()> {
-    let err = |e: DrawingAreaErrorKind<_>| anyhow::anyhow!("drawing {out}: {e}");
-    let root = BitMapBackend::new(out, (1200, 520)).into_drawing_area();
+/// The plot's size in pixels.
+const SIZE: (u32, u32) = (1200, 520);
+
+fn draw(best: &Best, pixels: &mut [u8]) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let root = BitMapBackend::with_buffer(pixels, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let halves = root.split_evenly((1, 2));
     let n_max = best
@@ -48,8 +57,12 @@ fn draw(best: &Best, out: &str) -> anyhow::Result<()> {
         .max()
         .copied()
         .unwrap_or(1) as f64;
-    let colors = [RGBColor(210, 40, 40), RGBColor(60, 110, 200)];
-    let panels: [(&str, &str, fn(&(f64, f64)) -> f64); 2] = [
+    let colors = [
+        RGBColor(30, 150, 60),
+        RGBColor(60, 110, 200),
+        RGBColor(210, 40, 40),
+    ];
+    let panels: [Panel; 2] = [
         ("Train: wall time", "wall time [s]", |v| v.0),
         ("Train: peak memory", "peak resident memory [MB]", |v| v.1),
     ];
@@ -103,5 +116,7 @@ fn main() -> anyhow::Result<()> {
     let [_, runs, out] = &args[..] else {
         anyhow::bail!("usage: train_scaling_plot RUNS.csv OUT.png");
     };
-    draw(&read(runs)?, out)
+    let best = read(runs)?;
+    write_plot_sized(Path::new(out), SIZE, &|pixels| draw(&best, pixels))?;
+    Ok(())
 }

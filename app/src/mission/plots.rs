@@ -56,7 +56,7 @@ pub(super) fn write_plot_with(
 }
 
 /// Draws `draw` into an RGB buffer of `size` and writes it to the PNG file `path`.
-pub(super) fn write_plot_sized(
+pub fn write_plot_sized(
     path: &Path,
     size: (u32, u32),
     draw: &dyn Fn(&mut [u8]) -> Result<(), String>,
