@@ -88,6 +88,8 @@ fn demo_then_align_train_reproduce_on_its_files() {
         "bic",
         "--k-max",
         "3",
+        "--k-cap",
+        "3",
         "--no-loo",
         "--out",
         path(&model),
@@ -96,6 +98,13 @@ fn demo_then_align_train_reproduce_on_its_files() {
     assert_eq!(train["criterion"], "bic");
     let table = train["table"].as_array().unwrap();
     assert_eq!(table.len(), 3);
+    // At the cap the edge is said; inside the range nothing is. No held-out column, no folds.
+    let edge = match train["k"].as_u64() {
+        Some(3) => serde_json::json!({ "capped": { "cap": 3 } }),
+        _ => serde_json::Value::Null,
+    };
+    assert_eq!(train["edge"], edge);
+    assert_eq!(train["validation"], serde_json::Value::Null);
     let best = table
         .iter()
         .min_by(|a, b| {
