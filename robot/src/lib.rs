@@ -26,6 +26,8 @@ mod command_loop;
 mod continuity;
 mod ik;
 mod joints;
+#[cfg(feature = "ros")]
+mod lerobot;
 mod model;
 mod ports;
 mod pose;
@@ -60,6 +62,8 @@ pub use command_loop::{
 pub use continuity::{ContinuityLimits, ContinuityMonitor, Discontinuity};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
 pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
+#[cfg(feature = "ros")]
+pub use lerobot::{ExportError, ExportOptions, Exported, export_lerobot};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,
@@ -75,8 +79,8 @@ pub use pose::Pose;
 pub use recorded_csv::csv_from_mcap;
 #[cfg(feature = "ros")]
 pub use recorder::{
-    Gap, LatencySample, LatencyStage, RecordError, RecordedFrame, Recorder, RecorderConfig,
-    Recording, SessionEntry,
+    EpisodeLabel, Gap, LatencySample, LatencyStage, RecordError, RecordedFrame, Recorder,
+    RecorderConfig, Recording, SessionEntry,
 };
 #[cfg(feature = "ros")]
 pub use recover::{Recovered, recover};

@@ -1,5 +1,6 @@
 //! What the caller hands the recorder: robot states, and what else a session records beside them.
 
+use super::label::EpisodeLabel;
 use super::latency::LatencySample;
 use crate::{CameraFrame, DetectedObject, OperatorFrame, RobotCommand, RobotState, SubtaskEvent};
 
@@ -22,6 +23,9 @@ pub enum SessionEntry {
     Detections(Vec<DetectedObject>),
     /// A sub-task event, on `/embody/subtasks` (JSON).
     Subtask(SubtaskEvent),
+    /// What the recording is an episode of, as the metadata record `label` (the last one
+    /// counts: a reproduction's outcome comes at its end).
+    Label(EpisodeLabel),
     /// A latency sample of the operator's path, on `/embody/latency` (JSON).
     Latency(LatencySample),
 }
