@@ -14,8 +14,10 @@ use crate::{
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum MessageError {
-    /// A `JointCommand` in a mode other than `POSITION_MODE` (1).
-    #[error("joint command mode {mode} is not supported (only POSITION_MODE 1)")]
+    /// A `JointCommand` in a mode other than `POSITION_MODE` (1) or `RAW_POSITION_MODE` (4).
+    #[error(
+        "joint command mode {mode} is not supported (POSITION_MODE 1 and RAW_POSITION_MODE 4 are)"
+    )]
     UnsupportedMode {
         /// The mode received.
         mode: i32,
@@ -28,19 +30,26 @@ pub enum MessageError {
         /// Number of values.
         values: usize,
     },
+    /// A `JointCommand` that names no joint.
+    #[error("an empty joint command (no joint names)")]
+    EmptyCommand,
+    /// A `JointCommand` naming one joint twice: which value is meant is not known.
+    #[error("the joint {name} is named twice")]
+    DuplicateJoint {
+        /// The joint.
+        name: String,
+    },
+    /// A `HeadPanCommand` whose `enable_pan_request` is not 0, 1 or 2.
+    #[error("enable_pan_request {value} is not one of 0 (disable), 1 (enable), 2 (no change)")]
+    PanRequest {
+        /// The value received.
+        value: u8,
+    },
     /// A value is NaN or infinite.
     #[error("non-finite value for {what}")]
     NonFinite {
         /// Which field.
         what: String,
-    },
-    /// An `EndEffectorCommand` this side does not handle.
-    #[error("end effector command {command:?} with args {args:?} not understood")]
-    UnknownGripperCommand {
-        /// The command string.
-        command: String,
-        /// Its JSON arguments.
-        args: String,
     },
 }
 
@@ -188,20 +197,34 @@ pub fn joint_command_msg(side: Side, joints: &JointPositions) -> baxter_core_msg
 }
 
 /// The target of a position-mode `JointCommand` for `side`, joints matched by name; joints it
-/// leaves out keep their value in `current` (Baxter accepts partial commands too).
+/// leaves out keep their value in `current` (Baxter accepts partial commands too). Raw position
+/// mode bypasses Baxter's collision avoidance, which the simulator does not have: it is taken as
+/// position mode.
 pub fn joint_command_target(
     side: Side,
     msg: &baxter_core_msgs::JointCommand,
     current: &JointPositions,
 ) -> Result<JointPositions, MessageError> {
-    if msg.mode != baxter_core_msgs::JointCommand::POSITION_MODE {
+    use baxter_core_msgs::JointCommand as Msg;
+    if msg.mode != Msg::POSITION_MODE && msg.mode != Msg::RAW_POSITION_MODE {
         return Err(MessageError::UnsupportedMode { mode: msg.mode });
+    }
+    if msg.names.is_empty() {
+        return Err(MessageError::EmptyCommand);
     }
     if msg.command.len() != msg.names.len() {
         return Err(MessageError::LengthMismatch {
             names: msg.names.len(),
             values: msg.command.len(),
         });
+    }
+    if let Some(name) = msg
+        .names
+        .iter()
+        .enumerate()
+        .find_map(|(i, name)| msg.names[..i].contains(name).then_some(name))
+    {
+        return Err(MessageError::DuplicateJoint { name: name.clone() });
     }
     let mut target = current.to_array();
     for (name, value) in msg.names.iter().zip(&msg.command) {
@@ -286,30 +309,6 @@ pub fn gripper_calibrate_msg(id: u32) -> baxter_core_msgs::EndEffectorCommand {
     }
 }
 
-/// Reads an `EndEffectorCommand` (`calibrate`, or `go` with a JSON position).
-pub fn gripper_request(
-    msg: &baxter_core_msgs::EndEffectorCommand,
-) -> Result<GripperRequest, MessageError> {
-    let unknown = || MessageError::UnknownGripperCommand {
-        command: msg.command.clone(),
-        args: msg.args.clone(),
-    };
-    match msg.command.as_str() {
-        baxter_core_msgs::EndEffectorCommand::CMD_CALIBRATE => Ok(GripperRequest::Calibrate),
-        baxter_core_msgs::EndEffectorCommand::CMD_GO => {
-            let args: serde_json::Value = serde_json::from_str(&msg.args).map_err(|_| unknown())?;
-            let position = args
-                .get("position")
-                .and_then(serde_json::Value::as_f64)
-                .filter(|p| p.is_finite())
-                .ok_or_else(unknown)?;
-            // Out of range is the simulator's to clamp (and warn about).
-            Ok(GripperRequest::Go(GripperCommand { position }))
-        }
-        _ => Err(unknown()),
-    }
-}
-
 /// A `HeadPanCommand` with pan enabled.
 pub fn head_command_msg(command: &HeadCommand) -> baxter_core_msgs::HeadPanCommand {
     baxter_core_msgs::HeadPanCommand {
@@ -319,12 +318,23 @@ pub fn head_command_msg(command: &HeadCommand) -> baxter_core_msgs::HeadPanComma
     }
 }
 
-/// The head move in a `HeadPanCommand`, as sent (the receiver refuses or clamps what it must).
-pub fn head_command_from_msg(msg: &baxter_core_msgs::HeadPanCommand) -> HeadCommand {
-    HeadCommand {
+/// The head move in a `HeadPanCommand`, as sent (the receiver refuses or clamps what it must),
+/// and whether it enables (`Some(true)`) or disables the pan (`Some(false)`) or leaves it.
+pub fn head_command_from_msg(
+    msg: &baxter_core_msgs::HeadPanCommand,
+) -> Result<(HeadCommand, Option<bool>), MessageError> {
+    use baxter_core_msgs::HeadPanCommand as Msg;
+    let enable = match msg.enable_pan_request {
+        Msg::REQUEST_PAN_DISABLE => Some(false),
+        Msg::REQUEST_PAN_ENABLE => Some(true),
+        Msg::REQUEST_PAN_VOID => None,
+        value => return Err(MessageError::PanRequest { value }),
+    };
+    let command = HeadCommand {
         pan: f64::from(msg.target),
         speed_ratio: f64::from(msg.speed_ratio),
-    }
+    };
+    Ok((command, enable))
 }
 
 /// A `HeadState`.
@@ -373,6 +383,20 @@ mod tests {
         msg.command.truncate(1);
         let partial = joint_command_target(Side::Left, &msg, &current).unwrap();
         assert_eq!(partial.to_array(), [0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        msg.names = vec!["left_s0".into(), "left_s0".into()];
+        msg.command = vec![0.1, 0.2];
+        assert_eq!(
+            joint_command_target(Side::Left, &msg, &current),
+            Err(MessageError::DuplicateJoint {
+                name: "left_s0".into()
+            })
+        );
+        msg.names.clear();
+        msg.command.clear();
+        assert_eq!(
+            joint_command_target(Side::Left, &msg, &current),
+            Err(MessageError::EmptyCommand)
+        );
         msg.mode = baxter_core_msgs::JointCommand::VELOCITY_MODE;
         assert_eq!(
             joint_command_target(Side::Left, &msg, &current),
@@ -381,18 +405,16 @@ mod tests {
     }
 
     #[test]
-    fn gripper_go_round_trips_and_bad_args_are_refused() {
-        let msg = gripper_go_msg(65538, GripperCommand { position: 40.0 });
+    fn head_pan_requests_other_than_0_1_2_are_refused() {
+        let mut msg = head_command_msg(&HeadCommand {
+            pan: 0.5,
+            speed_ratio: 0.2,
+        });
+        assert_eq!(head_command_from_msg(&msg).unwrap().1, Some(true));
+        msg.enable_pan_request = 7;
         assert_eq!(
-            gripper_request(&msg),
-            Ok(GripperRequest::Go(GripperCommand { position: 40.0 }))
-        );
-        let mut bad = msg.clone();
-        bad.args = "{\"position\": \"wide\"}".into();
-        assert!(gripper_request(&bad).is_err());
-        assert_eq!(
-            gripper_request(&gripper_calibrate_msg(1)),
-            Ok(GripperRequest::Calibrate)
+            head_command_from_msg(&msg),
+            Err(MessageError::PanRequest { value: 7 })
         );
     }
 

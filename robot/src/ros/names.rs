@@ -12,6 +12,16 @@ pub const HEAD_PAN_COMMAND: &str = "/robot/head/command_head_pan";
 pub const ROBOT_STATE: &str = "/robot/state";
 /// Enables (true) or disables the motors (`std_msgs/Bool`).
 pub const SET_SUPER_ENABLE: &str = "/robot/set_super_enable";
+/// Resets the robot after a stop, leaving it disabled (`std_msgs/Empty`).
+pub const SET_SUPER_RESET: &str = "/robot/set_super_reset";
+/// Stops the robot, as its e-stop does (`std_msgs/Empty`).
+pub const SET_SUPER_STOP: &str = "/robot/set_super_stop";
+/// Head nods (`std_msgs/Bool`).
+pub const HEAD_NOD_COMMAND: &str = "/robot/head/command_head_nod";
+/// The robot software's version parameter, which the SDK checks (a string).
+pub const SOFTWARE_VERSION_PARAM: &str = "/rethink/software_version";
+/// The robot's URDF parameter (a string).
+pub const ROBOT_DESCRIPTION_PARAM: &str = "/robot_description";
 /// `find_object_2d`'s detections (`find_object_2d/ObjectsStamped`).
 pub const OBJECTS_STAMPED: &str = "/objectsStamped";
 /// Transforms (`tf2_msgs/TFMessage`); `find_object_2d` publishes `object_<id>` frames here.
@@ -34,6 +44,33 @@ pub fn endpoint_state(side: Side) -> String {
 /// `/robot/end_effector/<side>_gripper/state` (`baxter_core_msgs/EndEffectorState`).
 pub fn gripper_state(side: Side) -> String {
     format!("/robot/end_effector/{}_gripper/state", side.name())
+}
+
+/// `/robot/end_effector/<side>_gripper/properties` (`baxter_core_msgs/EndEffectorProperties`).
+pub fn gripper_properties(side: Side) -> String {
+    format!("/robot/end_effector/{}_gripper/properties", side.name())
+}
+
+/// `/robot/limb/<side>/joint_command_timeout` (`std_msgs/Float64`, seconds).
+pub fn joint_command_timeout(side: Side) -> String {
+    format!("/robot/limb/{}/joint_command_timeout", side.name())
+}
+
+/// `/robot/limb/<side>/set_speed_ratio` (`std_msgs/Float64`, 0..1).
+pub fn speed_ratio(side: Side) -> String {
+    format!("/robot/limb/{}/set_speed_ratio", side.name())
+}
+
+/// `/robot/limb/<side>/collision_avoidance_state` (`baxter_core_msgs/CollisionAvoidanceState`).
+pub fn collision_avoidance_state(side: Side) -> String {
+    format!("/robot/limb/{}/collision_avoidance_state", side.name())
+}
+
+/// The topics that suppress one arm's collision avoidance and contact safety for a moment
+/// (`std_msgs/Empty`).
+pub fn collision_suppressions(side: Side) -> [String; 2] {
+    ["suppress_collision_avoidance", "suppress_contact_safety"]
+        .map(|what| format!("/robot/limb/{}/{what}", side.name()))
 }
 
 /// `/robot/end_effector/<side>_gripper/command` (`baxter_core_msgs/EndEffectorCommand`).

@@ -68,11 +68,16 @@ struct Registrations {
     subscribers: Vec<(String, String)>,
     /// (service, `rosrpc://` address).
     services: Vec<(String, String)>,
+    /// (parameter, string value): a restarted master has lost them too.
+    params: Vec<(String, String)>,
 }
 
 impl Registrations {
     fn is_empty(&self) -> bool {
-        self.publishers.is_empty() && self.subscribers.is_empty() && self.services.is_empty()
+        self.publishers.is_empty()
+            && self.subscribers.is_empty()
+            && self.services.is_empty()
+            && self.params.is_empty()
     }
 }
 
@@ -197,16 +202,43 @@ impl RosNode {
         Ok(served)
     }
 
-    /// Registers every publisher, subscriber and service again; how many.
+    /// Sets the string parameter `key` on the master (roslibrust 0.26 has no parameter API:
+    /// the master's XML-RPC `setParam`, as rospy calls it).
+    pub(crate) async fn set_param(&self, key: &str, value: &str) -> Result<(), String> {
+        self.xmlrpc(
+            self.master.get_master_uri(),
+            "setParam",
+            vec![key.to_owned().into(), value.to_owned().into()],
+        )
+        .await
+        .map_err(|e| format!("setting the parameter {key}: {e}"))?;
+        let mut registered = self.registered.lock();
+        registered.params.retain(|(k, _)| k != key);
+        registered.params.push((key.to_owned(), value.to_owned()));
+        Ok(())
+    }
+
+    /// Registers every publisher, subscriber and service again, and sets the parameters
+    /// again; how many.
     async fn register_again(&self) -> Result<usize, String> {
-        let (publishers, subscribers, services) = {
+        let (publishers, subscribers, services, params) = {
             let registered = self.registered.lock();
             (
                 registered.publishers.clone(),
                 registered.subscribers.clone(),
                 registered.services.clone(),
+                registered.params.clone(),
             )
         };
+        for (key, value) in &params {
+            self.xmlrpc(
+                self.master.get_master_uri(),
+                "setParam",
+                vec![key.clone().into(), value.clone().into()],
+            )
+            .await
+            .map_err(|e| format!("setting the parameter {key} again: {e}"))?;
+        }
         for (topic, kind) in &publishers {
             self.master
                 .register_publisher(topic, kind)
@@ -230,32 +262,43 @@ impl RosNode {
                 .await
                 .map_err(|e| format!("registering the service {service}: {e}"))?;
         }
-        Ok(publishers.len() + subscribers.len() + services.len())
+        Ok(publishers.len() + subscribers.len() + services.len() + params.len())
     }
 
     /// `publisherUpdate(caller, topic, publishers)` to this node's own XML-RPC server.
     async fn publisher_update(&self, topic: &str, publishers: Vec<String>) -> Result<(), String> {
-        let fail = |e: &dyn std::fmt::Display| format!("updating the publishers of {topic}: {e}");
-        let request = serde_xmlrpc::request_to_string(
+        let publishers =
+            serde_xmlrpc::Value::Array(publishers.into_iter().map(Into::into).collect());
+        self.xmlrpc(
+            &self.client_uri,
             "publisherUpdate",
-            vec![
-                self.name.clone().into(),
-                topic.to_owned().into(),
-                serde_xmlrpc::Value::Array(publishers.into_iter().map(Into::into).collect()),
-            ],
+            vec![topic.to_owned().into(), publishers],
         )
-        .map_err(|e| fail(&e))?;
+        .await
+        .map_err(|e| format!("updating the publishers of {topic}: {e}"))
+    }
+
+    /// `method(caller, args..)` to the XML-RPC server at `uri`; an HTTP failure is an error.
+    async fn xmlrpc(
+        &self,
+        uri: &str,
+        method: &str,
+        args: Vec<serde_xmlrpc::Value>,
+    ) -> Result<(), String> {
+        let mut params = vec![self.name.clone().into()];
+        params.extend(args);
+        let request = serde_xmlrpc::request_to_string(method, params).map_err(|e| e.to_string())?;
         let response = self
             .http
-            .post(&self.client_uri)
+            .post(uri)
             .body(request)
             .send()
             .await
-            .map_err(|e| fail(&e))?;
+            .map_err(|e| e.to_string())?;
         if response.status().is_success() {
             Ok(())
         } else {
-            Err(fail(&response.status()))
+            Err(response.status().to_string())
         }
     }
 }

@@ -10,7 +10,8 @@ use roslibrust::RosMessageType;
 use roslibrust::codegen::integral_types::Time;
 use roslibrust::ros1::Publisher;
 
-use super::config::{SIM_GRIPPER_ID, SimNodeConfig};
+use super::config::SimNodeConfig;
+use super::end_effector::{self, EndEffector};
 use super::inbox::Inbox;
 use crate::ros::camera;
 use crate::ros::convert;
@@ -73,12 +74,12 @@ impl StatePublishers {
         })
     }
 
-    /// Publishes `state`, stamped `stamp`; `seq` numbers the joint states (as roscpp and rospy
-    /// number every message of a publisher).
+    /// Publishes `state`, stamped `stamp`, with the grippers and head as `seen` by the SDK;
+    /// `seq` numbers the joint states (as roscpp and rospy number every message of a publisher).
     async fn publish(
         &self,
         baxter: &Baxter,
-        state: &RobotState,
+        (state, seen): (&RobotState, &SdkView),
         stamp: Time,
         seq: u32,
     ) -> Result<(), String> {
@@ -91,12 +92,21 @@ impl StatePublishers {
             let mut endpoint = endpoint_msg(baxter, side, state);
             endpoint.header.stamp = stamp.clone();
             publish(&self.endpoints[side as usize], &endpoint).await?;
-            let mut gripper = convert::gripper_state_msg(SIM_GRIPPER_ID, &arm.gripper);
+            let mut gripper = seen.end_effectors[side as usize].state_msg(&arm.gripper);
             gripper.timestamp = stamp.clone();
             publish(&self.grippers[side as usize], &gripper).await?;
         }
-        publish(&self.head, &convert::head_state_msg(&state.head)).await
+        let mut head = convert::head_state_msg(&state.head);
+        head.isPanEnabled = seen.pan_enabled;
+        publish(&self.head, &head).await
     }
+}
+
+/// What the SDK sees of the grippers and head beyond the simulator's state, taken from the
+/// inbox once a tick.
+struct SdkView {
+    end_effectors: [EndEffector; 2],
+    pan_enabled: bool,
 }
 
 /// The endpoint pose and its twist (Jacobian times joint velocities), base frame.
@@ -176,7 +186,15 @@ pub(super) async fn state_loop(
     let mut warnings = WarnLimiter::default();
     loop {
         interval.tick().await;
-        let (command, calibrate) = inbox.lock().take_command(config.command_timeout);
+        let (command, calibrate, seen) = {
+            let mut inbox = inbox.lock();
+            let (command, calibrate) = inbox.take_command();
+            let seen = SdkView {
+                end_effectors: inbox.end_effectors.clone(),
+                pan_enabled: inbox.pan_enabled,
+            };
+            (command, calibrate, seen)
+        };
         for side in calibrate {
             if let Err(e) = link.calibrate_gripper(side) {
                 warnings.warn("calibrate", || format!("calibrate: {e}"));
@@ -192,7 +210,10 @@ pub(super) async fn state_loop(
         }
         while let Some(state) = states.try_recv() {
             let stamp = clock.stamp(state.stamp_secs);
-            if let Err(e) = publishers.publish(&baxter, &state, stamp, seq).await {
+            if let Err(e) = publishers
+                .publish(&baxter, (&state, &seen), stamp, seq)
+                .await
+            {
                 return e;
             }
             seq = seq.wrapping_add(1);
@@ -202,6 +223,8 @@ pub(super) async fn state_loop(
 
 pub(super) struct SlowPublishers {
     robot_state: Publisher<baxter_core_msgs::AssemblyState>,
+    gripper_properties: [Publisher<baxter_core_msgs::EndEffectorProperties>; 2],
+    collision_avoidance: [Publisher<baxter_core_msgs::CollisionAvoidanceState>; 2],
     objects: Publisher<find_object_2d::ObjectsStamped>,
     tf: Publisher<tf2_msgs::TFMessage>,
 }
@@ -210,6 +233,14 @@ impl SlowPublishers {
     pub(super) async fn advertise(node: &RosNode) -> Result<Self, String> {
         Ok(Self {
             robot_state: advertise(node, names::ROBOT_STATE, true).await?,
+            gripper_properties: [
+                advertise(node, &names::gripper_properties(Side::Left), true).await?,
+                advertise(node, &names::gripper_properties(Side::Right), true).await?,
+            ],
+            collision_avoidance: [
+                advertise(node, &names::collision_avoidance_state(Side::Left), false).await?,
+                advertise(node, &names::collision_avoidance_state(Side::Right), false).await?,
+            ],
             objects: advertise(node, names::OBJECTS_STAMPED, false).await?,
             tf: advertise(node, names::TF, false).await?,
         })
@@ -250,22 +281,21 @@ pub(super) async fn camera_loop(
     }
 }
 
-/// 10 Hz: the robot's enable state, and the objects the simulator detects as `find_object_2d`
-/// would report them.
+/// 10 Hz: the robot's enable state, the grippers' properties, the arms' collision avoidance
+/// (the simulator has none: no arm ever avoids anything), and the objects the simulator detects
+/// as `find_object_2d` would report them.
 pub(super) async fn slow_loop(
     link: SimLink,
     publishers: SlowPublishers,
+    inbox: Arc<Mutex<Inbox>>,
     config: SimNodeConfig,
 ) -> String {
     let mut interval = tokio::time::interval(config.slow_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let properties = end_effector::properties_msg();
     loop {
         interval.tick().await;
-        let robot_state = baxter_core_msgs::AssemblyState {
-            ready: true,
-            enabled: true,
-            ..Default::default()
-        };
+        let robot_state = inbox.lock().assembly.msg();
         let Some(scene) = link.scene() else {
             continue;
         };
@@ -287,6 +317,15 @@ pub(super) async fn slow_loop(
             .collect();
         let result = async {
             publish(&publishers.robot_state, &robot_state).await?;
+            for side in Side::BOTH {
+                publish(&publishers.gripper_properties[side as usize], &properties).await?;
+                let avoidance = baxter_core_msgs::CollisionAvoidanceState {
+                    header: convert::header("base"),
+                    other_arm: false,
+                    collision_object: Vec::new(),
+                };
+                publish(&publishers.collision_avoidance[side as usize], &avoidance).await?;
+            }
             publish(
                 &publishers.tf,
                 &objects::objects_tf_msg(&poses, &config.camera),

@@ -1,0 +1,233 @@
+//! The command topics of Baxter's interface that the node takes, each into the [`Inbox`]: joint
+//! commands and their timeout, gripper commands, the head's pan, enable, reset and stop; and
+//! those the SDK publishes that the simulator has nothing behind, each logged once by name.
+//! Whatever is refused is warned about, once per cause and then rate-limited, naming it.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use parking_lot::Mutex;
+use tokio::task::JoinSet;
+
+use super::inbox::Inbox;
+use crate::ros::convert;
+use crate::ros::msg::{baxter_core_msgs, std_msgs};
+use crate::ros::names;
+use crate::ros::receive::listen;
+use crate::ros::session::RosNode;
+use crate::warn_limit::WarnLimiter;
+use crate::{RobotLink, Side, SimLink};
+
+/// Subscribes to every command topic, each handled on a task of `tasks`.
+pub(super) async fn subscribe_all(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    inbox: &Arc<Mutex<Inbox>>,
+    link: &SimLink,
+) -> Result<(), String> {
+    for side in Side::BOTH {
+        joint_commands(node, tasks, inbox, link, side).await?;
+        gripper_commands(node, tasks, inbox, link, side).await?;
+        let topic = names::joint_command_timeout(side);
+        let (timeouts, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
+        let name = topic.clone();
+        listen::<std_msgs::Float64>(node, tasks, &topic, move |msg| {
+            if msg.data.is_finite() && msg.data > 0.0 {
+                timeouts.lock().command_timeouts[side as usize] = Duration::from_secs_f64(msg.data);
+            } else {
+                warnings.warn("timeout", || {
+                    format!(
+                        "{name}: refused {} s; a timeout is a positive number",
+                        msg.data
+                    )
+                });
+            }
+        })
+        .await?;
+        for topic in names::collision_suppressions(side) {
+            let mut said = false;
+            let name = topic.clone();
+            listen::<std_msgs::Empty>(node, tasks, &topic, move |_| {
+                if !std::mem::replace(&mut said, true) {
+                    tracing::info!("{name}: the simulator has no collision avoidance or contact safety to suppress");
+                }
+            })
+            .await?;
+        }
+        unsupported::<std_msgs::Float64>(
+            node,
+            tasks,
+            &names::speed_ratio(side),
+            "the simulated arms move at their servo's speed, whatever the ratio",
+        )
+        .await?;
+    }
+    unsupported::<std_msgs::Bool>(
+        node,
+        tasks,
+        names::HEAD_NOD_COMMAND,
+        "the simulated head does not nod",
+    )
+    .await?;
+    head_commands(node, tasks, inbox).await?;
+    assembly_commands(node, tasks, inbox).await
+}
+
+/// A topic the SDK publishes on that the simulator has nothing behind: its first message is
+/// logged as an error naming it, and why; later ones are ignored.
+async fn unsupported<T: roslibrust::RosMessageType>(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    topic: &str,
+    why: &'static str,
+) -> Result<(), String> {
+    let mut said = false;
+    let name = topic.to_owned();
+    listen::<T>(node, tasks, topic, move |_| {
+        if !std::mem::replace(&mut said, true) {
+            tracing::error!("{name}: not supported, ignored: {why}");
+        }
+    })
+    .await
+}
+
+async fn joint_commands(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    inbox: &Arc<Mutex<Inbox>>,
+    link: &SimLink,
+    side: Side,
+) -> Result<(), String> {
+    let topic = names::joint_command(side);
+    let (inbox, link) = (Arc::clone(inbox), link.clone());
+    let mut warnings = WarnLimiter::default();
+    let name = topic.clone();
+    listen::<baxter_core_msgs::JointCommand>(node, tasks, &topic, move |msg| {
+        let Some(state) = link.latest_state() else {
+            return;
+        };
+        for joint in &msg.names {
+            if !side.joint_names().contains(&joint.as_str()) {
+                warnings.warn(&format!("name {joint}"), || {
+                    format!("{name}: ignored the joint name {joint:?}, not one of this arm's")
+                });
+            }
+        }
+        let mut inbox = inbox.lock();
+        if !inbox.assembly.is_enabled() {
+            warnings.warn("disabled", || {
+                format!(
+                    "{name}: ignored, the robot is disabled (enable it on {})",
+                    names::SET_SUPER_ENABLE
+                )
+            });
+            return;
+        }
+        match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
+            Ok(target) => inbox.arms[side as usize] = Some((target, Instant::now())),
+            Err(e) => warnings.warn(&format!("refused {:?}", std::mem::discriminant(&e)), || {
+                format!("{name}: refused a joint command: {e}")
+            }),
+        }
+    })
+    .await
+}
+
+async fn gripper_commands(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    inbox: &Arc<Mutex<Inbox>>,
+    link: &SimLink,
+    side: Side,
+) -> Result<(), String> {
+    let topic = names::gripper_command(side);
+    let (inbox, link) = (Arc::clone(inbox), link.clone());
+    let mut warnings = WarnLimiter::default();
+    let name = topic.clone();
+    listen::<baxter_core_msgs::EndEffectorCommand>(node, tasks, &topic, move |msg| {
+        let Some(state) = link.latest_state() else {
+            return;
+        };
+        let mut inbox = inbox.lock();
+        let (request, refusals) =
+            inbox.end_effectors[side as usize].handle(&msg, &state.arm(side).gripper);
+        if let Some(request) = request {
+            inbox.grippers.push((side, request));
+        }
+        for refusal in refusals {
+            warnings.warn(&refusal.cause(), || format!("{name}: {refusal}"));
+        }
+    })
+    .await
+}
+
+async fn head_commands(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    inbox: &Arc<Mutex<Inbox>>,
+) -> Result<(), String> {
+    let inbox = Arc::clone(inbox);
+    let mut warnings = WarnLimiter::default();
+    listen::<baxter_core_msgs::HeadPanCommand>(node, tasks, names::HEAD_PAN_COMMAND, move |msg| {
+        let topic = names::HEAD_PAN_COMMAND;
+        let (command, enable) = match convert::head_command_from_msg(&msg) {
+            Ok(read) => read,
+            Err(e) => {
+                return warnings.warn("enable_pan_request", || format!("{topic}: refused: {e}"));
+            }
+        };
+        let mut inbox = inbox.lock();
+        if let Some(enable) = enable {
+            inbox.pan_enabled = enable;
+        }
+        if !inbox.assembly.is_enabled() {
+            warnings.warn("disabled", || {
+                format!(
+                    "{topic}: ignored, the robot is disabled (enable it on {})",
+                    names::SET_SUPER_ENABLE
+                )
+            });
+        } else if !inbox.pan_enabled {
+            warnings.warn("pan disabled", || {
+                format!(
+                    "{topic}: ignored, the head's pan is disabled (enable_pan_request 1 enables it)"
+                )
+            });
+        } else {
+            inbox.head = Some(command);
+        }
+    })
+    .await
+}
+
+/// `set_super_enable`, `set_super_reset` and `set_super_stop`.
+async fn assembly_commands(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    inbox: &Arc<Mutex<Inbox>>,
+) -> Result<(), String> {
+    let enable = Arc::clone(inbox);
+    let mut warnings = WarnLimiter::default();
+    listen::<std_msgs::Bool>(node, tasks, names::SET_SUPER_ENABLE, move |msg| {
+        let mut inbox = enable.lock();
+        let was = inbox.assembly.is_enabled();
+        match inbox.assembly.set_enabled(msg.data) {
+            Ok(()) if was != msg.data => tracing::info!(enabled = msg.data, "set_super_enable"),
+            Ok(()) => {}
+            Err(e) => warnings.warn("stopped", || e.to_string()),
+        }
+    })
+    .await?;
+    let reset = Arc::clone(inbox);
+    listen::<std_msgs::Empty>(node, tasks, names::SET_SUPER_RESET, move |_| {
+        tracing::info!("set_super_reset: the robot is reset and disabled");
+        reset.lock().assembly.reset();
+    })
+    .await?;
+    let stop = Arc::clone(inbox);
+    listen::<std_msgs::Empty>(node, tasks, names::SET_SUPER_STOP, move |_| {
+        tracing::warn!("set_super_stop: the robot is stopped; reset it to enable it again");
+        stop.lock().assembly.stop();
+    })
+    .await
+}
