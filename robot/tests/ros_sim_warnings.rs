@@ -77,7 +77,38 @@ fn refused_and_clamped_commands_are_warned_about_once_per_cause() {
         publish(
             "/robot/end_effector/right_gripper/command",
             "baxter_core_msgs/EndEffectorCommand",
+            "{id: 65538, command: calibrate}",
+        ),
+        publish(
+            "/robot/end_effector/right_gripper/command",
+            "baxter_core_msgs/EndEffectorCommand",
             "{id: 65538, command: go, args: '{\"position\": -1000}'}",
+        ),
+        // The three that were taken silently, and what the simulator does not have.
+        publish(
+            "/robot/limb/right/joint_command",
+            "baxter_core_msgs/JointCommand",
+            "{mode: 1, command: [0.1, 0.2], names: [right_s0, right_s0]}",
+        ),
+        publish(
+            "/robot/limb/right/joint_command",
+            "baxter_core_msgs/JointCommand",
+            "{mode: 1, command: [], names: []}",
+        ),
+        publish(
+            "/robot/head/command_head_pan",
+            "baxter_core_msgs/HeadPanCommand",
+            "{target: 0.2, speed_ratio: 0.5, enable_pan_request: 7}",
+        ),
+        publish(
+            "/robot/end_effector/left_gripper/command",
+            "baxter_core_msgs/EndEffectorCommand",
+            "{id: 65538, command: prepare_to_grip}",
+        ),
+        publish(
+            "/robot/head/command_head_nod",
+            "std_msgs/Bool",
+            "{data: true}",
         ),
     ];
     let expected = [
@@ -85,6 +116,11 @@ fn refused_and_clamped_commands_are_warned_about_once_per_cause() {
         "ignored the joint name \"elbow\"",
         "head pan command: target 100 rad is outside",
         "Right gripper go position: -1000 is outside 0..100",
+        "refused a joint command: the joint right_s0 is named twice",
+        "refused a joint command: an empty joint command",
+        "refused: enable_pan_request 7 is not one of 0 (disable), 1 (enable), 2 (no change)",
+        "prepare_to_grip: not supported by the simulated electric gripper",
+        "/robot/head/command_head_nod: not supported",
     ];
     let all = util::wait_for(Duration::from_secs(20), || {
         expected

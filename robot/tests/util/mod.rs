@@ -40,7 +40,10 @@ impl Roscore {
             home,
         };
         core.spawn();
-        generate_baxter_python_messages(&core.python_path());
+        generate_baxter_python_messages(
+            &message_root().join("baxter_core_msgs"),
+            &core.python_path(),
+        );
         Some(core)
     }
 
@@ -143,9 +146,21 @@ impl Roscore {
 
     /// Runs `program args` with a time limit; the output so far if it runs over.
     pub fn run(&self, program: &str, args: &[&str], limit: Duration) -> Output {
+        self.run_with_env(program, args, &[], limit)
+    }
+
+    /// [`Self::run`] with `env` set as well (replacing what [`Self::command`] sets).
+    pub fn run_with_env(
+        &self,
+        program: &str,
+        args: &[&str],
+        env: &[(&str, &std::ffi::OsStr)],
+        limit: Duration,
+    ) -> Output {
         let child = self
             .command(program)
             .args(args)
+            .envs(env.iter().copied())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .process_group(0)
@@ -163,11 +178,16 @@ impl Roscore {
 
     /// Starts `program args` in the background (killed by [`Peer`]'s drop).
     pub fn spawn_peer(&self, program: &str, args: &[&str]) -> Peer {
+        self.spawn_peer_logged(program, args, Stdio::null())
+    }
+
+    /// [`Self::spawn_peer`] with its standard error (where tracing logs) going to `log`.
+    pub fn spawn_peer_logged(&self, program: &str, args: &[&str], log: impl Into<Stdio>) -> Peer {
         let child = self
             .command(program)
             .args(args)
             .stdout(Stdio::null())
-            .stderr(Stdio::null())
+            .stderr(log)
             .process_group(0)
             .spawn()
             .expect("start peer");
@@ -225,23 +245,24 @@ pub fn message_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/ros")
 }
 
-/// Generates the `baxter_core_msgs` Python package from Embody's `.msg`/`.srv` files.
-fn generate_baxter_python_messages(python: &Path) {
+/// Generates the `baxter_core_msgs` Python package into `python` from the `msg`/`srv` folders
+/// in `definitions` (Embody's own subset, or upstream's), with Embody's standard messages for
+/// the types they use.
+pub fn generate_baxter_python_messages(definitions: &Path, python: &Path) {
     let root = message_root();
     let package = python.join("baxter_core_msgs");
-    let include: Vec<String> = [
-        "baxter_core_msgs",
-        "std_msgs",
-        "geometry_msgs",
-        "sensor_msgs",
-    ]
-    .iter()
-    .map(|p| format!("-I{p}:{}", root.join(p).join("msg").display()))
-    .collect();
+    let mut include: Vec<String> = ["std_msgs", "geometry_msgs", "sensor_msgs"]
+        .iter()
+        .map(|p| format!("-I{p}:{}", root.join(p).join("msg").display()))
+        .collect();
+    include.push(format!(
+        "-Ibaxter_core_msgs:{}",
+        definitions.join("msg").display()
+    ));
     for (kind, script) in [("msg", "genmsg_py.py"), ("srv", "gensrv_py.py")] {
         let script = format!("/usr/lib/genpy/{script}");
         let out = package.join(kind);
-        let files: Vec<PathBuf> = std::fs::read_dir(root.join("baxter_core_msgs").join(kind))
+        let files: Vec<PathBuf> = std::fs::read_dir(definitions.join(kind))
             .expect("message folder")
             .map(|e| e.expect("entry").path())
             .collect();

@@ -96,11 +96,6 @@ pub(super) struct EndEffector {
 }
 
 impl EndEffector {
-    /// The configured settings.
-    pub(super) fn settings(&self) -> GripperSettings {
-        self.settings
-    }
-
     /// Takes `msg` for a gripper now in `fingers`: what the simulator should do, if anything,
     /// and what to warn about (a clamp is taken and warned about; a refusal only warned).
     pub(super) fn handle(
@@ -320,15 +315,20 @@ mod tests {
             &command("configure", r#"{"holding_force": 120, "dead_zone": 2}"#, 1),
             &fingers,
         );
-        assert_eq!(gripper.settings().holding_force, 100.0);
-        assert_eq!(gripper.settings().dead_zone, 2.0);
+        assert_eq!(gripper.settings.holding_force, 100.0);
+        assert_eq!(gripper.settings.dead_zone, 2.0);
         assert_eq!(warned.len(), 1);
+        let gripping = GripperState {
+            gripping: true,
+            ..fingers
+        };
+        assert_eq!(gripper.state_msg(&gripping).force, 100.0);
         let (_, refused) = gripper.handle(
             &command("configure", r#"{"vacuum_sensor_threshold": 18}"#, 2),
             &fingers,
         );
         assert_eq!(refused[0].cause(), "configure");
-        assert_eq!(gripper.settings().dead_zone, 2.0);
+        assert_eq!(gripper.settings.dead_zone, 2.0);
         let (_, refused) = gripper.handle(&command("prepare_to_grip", "", 3), &fingers);
         assert_eq!(
             refused,

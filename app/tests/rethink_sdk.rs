@@ -1,0 +1,369 @@
+//! Rethink's own Baxter SDK 1.2.0 (`../shared/rethink_sdk`) against `embody sim` on a real
+//! roscore, run with Debian's Python 3 rospy. The test copies the SDK into a temporary folder
+//! changing only what Python 3 cannot parse or lacks (`except X, e:` → `except X as e:`,
+//! `print x` → `print(x)`, Python 2's `dict.viewitems()` → `items()`), and generates its
+//! `baxter_core_msgs` from the upstream definitions in `../shared/baxter` with Debian's genpy.
+//! Without `../shared` (or `EMBODY_SHARED`) it fails under `CI=true`, else skips saying why.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
+#[path = "../../robot/tests/util/mod.rs"]
+mod ros_peers;
+
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::process::Output;
+use std::time::Duration;
+
+use embody_robot::{
+    ArmIk, Baxter, IkConfig, IkTarget, JointPositions, Pose, SceneConfig, Side,
+    gripper_pointing_down,
+};
+
+/// The SDK's copy, converted, with its generated messages.
+struct Sdk {
+    dir: tempfile::TempDir,
+}
+
+impl Sdk {
+    /// Copies and converts the SDK; `None` (saying why) when `../shared` lacks it.
+    fn prepare() -> Option<Self> {
+        let shared = std::env::var_os("EMBODY_SHARED")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"));
+        let (sdk, messages) = (
+            shared.join("rethink_sdk"),
+            shared.join("baxter/baxter_core_msgs"),
+        );
+        if !sdk.join("baxter_interface").is_dir() || !messages.join("msg").is_dir() {
+            let why = format!(
+                "{} or {} not found (set EMBODY_SHARED)",
+                sdk.display(),
+                messages.display()
+            );
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "{why} under CI"
+            );
+            eprintln!("SKIPPED: {why}");
+            return None;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        for part in [
+            "baxter_interface/src",
+            "baxter_tools/src",
+            "baxter_tools/scripts",
+        ] {
+            copy_as_python3(&sdk.join(part), &dir.path().join(part));
+        }
+        ros_peers::generate_baxter_python_messages(&messages, &dir.path().join("messages"));
+        Some(Self { dir })
+    }
+
+    fn python_path(&self) -> OsString {
+        let parts = ["messages", "baxter_interface/src", "baxter_tools/src"]
+            .map(|p| self.dir.path().join(p));
+        std::env::join_paths(parts).unwrap()
+    }
+
+    /// Runs `python3 args` with the SDK on the path, at most `limit`.
+    fn python(&self, core: &ros_peers::Roscore, args: &[&str], limit: Duration) -> Output {
+        let path = self.python_path();
+        core.run_with_env(
+            "/usr/bin/python3",
+            args,
+            &[("PYTHONPATH", path.as_os_str())],
+            limit,
+        )
+    }
+
+    /// One of `baxter_tools`' scripts.
+    fn tool(&self, script: &str) -> String {
+        let path = self.dir.path().join("baxter_tools/scripts").join(script);
+        path.to_str().unwrap().to_owned()
+    }
+}
+
+/// Copies `from` into `to`, each Python file with its Python 2 syntax made Python 3's.
+fn copy_as_python3(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_as_python3(&path, &target);
+        } else if path.extension().is_some_and(|e| e == "py") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            std::fs::write(&target, python3_syntax(&text)).unwrap();
+        }
+    }
+}
+
+/// `except X, e:` → `except X as e:`, `print x` → `print(x)`, `.viewitems()` → `.items()`.
+fn python3_syntax(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.lines() {
+        let body = line.trim_start();
+        let indent = &line[..line.len() - body.len()];
+        let converted = if let Some(rest) = body.strip_prefix("except ")
+            && let Some((caught, tail)) = rest.split_once(':')
+            && let Some((kinds, name)) = caught.rsplit_once(", ")
+            && name.chars().all(|c| c.is_alphanumeric() || c == '_')
+        {
+            format!("{indent}except {kinds} as {name}:{tail}")
+        } else if let Some(rest) = body.strip_prefix("print ")
+            && !rest.starts_with('(')
+        {
+            format!("{indent}print({rest})")
+        } else {
+            line.replace(".viewitems()", ".items()")
+        };
+        out.push_str(&converted);
+        out.push('\n');
+    }
+    out
+}
+
+/// A roscore, `embody sim` on it (its log in `log`), and the SDK.
+fn start() -> Option<(
+    ros_peers::Roscore,
+    ros_peers::Peer,
+    Sdk,
+    tempfile::NamedTempFile,
+)> {
+    let sdk = Sdk::prepare()?;
+    let core = ros_peers::Roscore::start()?;
+    let log = tempfile::NamedTempFile::new().unwrap();
+    let sim = core.spawn_peer_logged(
+        env!("CARGO_BIN_EXE_embody"),
+        &["sim", "--camera-fps", "0"],
+        log.reopen().unwrap(),
+    );
+    Some((core, sim, sdk, log))
+}
+
+fn output_text(output: &Output) -> String {
+    format!(
+        "{}\n--- stderr ---\n{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    )
+}
+
+/// The value after `key ` on the line starting with it.
+fn field<'a>(text: &'a str, key: &str) -> &'a str {
+    text.lines()
+        .find_map(|l| l.strip_prefix(key)?.strip_prefix(' '))
+        .unwrap_or_else(|| panic!("no {key:?} in\n{text}"))
+}
+
+/// `{"joint": angle, ..}` for `side`, as the SDK's `Limb` takes them.
+fn joints_json(side: Side, q: &JointPositions) -> String {
+    let pairs: Vec<String> = side
+        .joint_names()
+        .iter()
+        .zip(q.to_array())
+        .map(|(name, value)| format!("\"{name}\": {value}"))
+        .collect();
+    format!("{{{}}}", pairs.join(", "))
+}
+
+const ENABLE_AND_MOVE: &str = r#"
+import sys, json, rospy, baxter_interface
+from baxter_interface import CHECK_VERSION
+rospy.init_node('sdk_enable_and_move')
+rs = baxter_interface.RobotEnable(CHECK_VERSION)
+print('version_check', rs.version_check())
+rs.disable()
+print('disabled', rs.state().enabled)
+left = baxter_interface.Limb('left')
+before = left.joint_angle('left_s0')
+for _ in range(100):
+    left.set_joint_positions({'left_s0': before + 0.3})
+    rospy.sleep(0.01)
+print('moved_while_disabled', abs(left.joint_angle('left_s0') - before))
+rs.stop()
+print('stopped', rs.state().stopped, rs.state().enabled)
+rs.enable()
+print('enabled', rs.state().enabled, rs.state().stopped)
+for side, target in json.loads(sys.argv[1]).items():
+    limb = baxter_interface.Limb(side)
+    limb.move_to_joint_positions(target, timeout=30.0)
+    print('off_' + side, max(abs(limb.joint_angle(j) - a) for j, a in target.items()))
+"#;
+
+#[test]
+fn the_sdk_enables_disables_stops_resets_and_moves_each_limb() {
+    let Some((core, _sim, sdk, log)) = start() else {
+        return;
+    };
+    let targets = format!(
+        "{{\"left\": {}, \"right\": {}}}",
+        joints_json(
+            Side::Left,
+            &JointPositions::from_array([0.3, -0.4, -0.2, 1.0, 0.2, 0.9, -0.3])
+        ),
+        joints_json(
+            Side::Right,
+            &JointPositions::from_array([-0.3, -0.4, 0.2, 1.0, -0.2, 0.9, 0.3])
+        ),
+    );
+    let out = sdk.python(
+        &core,
+        &["-c", ENABLE_AND_MOVE, &targets],
+        Duration::from_secs(120),
+    );
+    let text = output_text(&out);
+    assert_eq!(field(&text, "version_check"), "True", "{text}");
+    assert_eq!(field(&text, "disabled"), "False", "{text}");
+    let moved: f64 = field(&text, "moved_while_disabled").parse().unwrap();
+    assert!(moved < 1e-3, "a disabled robot moved {moved} rad");
+    assert_eq!(field(&text, "stopped"), "True False", "{text}");
+    assert_eq!(field(&text, "enabled"), "True False", "{text}");
+    for side in ["left", "right"] {
+        let off: f64 = field(&text, &format!("off_{side}")).parse().unwrap();
+        // The SDK's own tolerance, settings.JOINT_ANGLE_TOLERANCE.
+        assert!(off < 0.008726646, "{side} is {off} rad off\n{text}");
+    }
+    let logged = std::fs::read_to_string(log.path()).unwrap();
+    assert!(
+        logged.contains("ignored, the robot is disabled"),
+        "the sim did not say it ignored commands while disabled:\n{logged}"
+    );
+}
+
+const GRIP_THE_CUBE: &str = r#"
+import sys, json, rospy, baxter_interface
+from baxter_interface import CHECK_VERSION
+rospy.init_node('sdk_gripper')
+baxter_interface.RobotEnable(CHECK_VERSION).enable()
+left = baxter_interface.Gripper('left', CHECK_VERSION)
+gripper = baxter_interface.Gripper('right', CHECK_VERSION)
+print('types', left.type(), gripper.type())
+print('calibrated', gripper.calibrate(), gripper.calibrated())
+limb = baxter_interface.Limb('right')
+above, at = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+limb.move_to_joint_positions(above, timeout=30.0)
+limb.move_to_joint_positions(at, timeout=30.0)
+gripper.close(block=True)
+print('closed', gripper.gripping(), gripper.missed(), gripper.force(), gripper.position())
+gripper.open(block=True)
+rospy.sleep(0.5)
+print('opened', gripper.gripping(), gripper.position())
+"#;
+
+#[test]
+fn the_sdks_gripper_calibrates_closes_on_the_cube_reports_gripping_and_opens() {
+    let Some((core, _sim, sdk, _log)) = start() else {
+        return;
+    };
+    let baxter = Baxter::embedded().unwrap();
+    let cube = SceneConfig::default().initial_state();
+    let centre = cube.object("cube").unwrap().centre();
+    // A time budget a loaded two-core machine can meet (the default is the teleop loop's).
+    let config = IkConfig {
+        time_budget: Duration::from_secs(2),
+        ..IkConfig::default()
+    };
+    let mut ik = ArmIk::new(baxter.arm(Side::Right).clone(), config);
+    let neutral = Baxter::neutral(Side::Right);
+    let mut solve = |dz: f64, seed: &JointPositions| {
+        let target = Pose::from_parts(
+            (centre.coords + nalgebra::Vector3::new(0.0, 0.0, dz)).into(),
+            gripper_pointing_down(0.0),
+        );
+        ik.solve(&IkTarget::Pose(target), seed, &neutral)
+            .unwrap()
+            .joints
+    };
+    let above = solve(0.1, &neutral);
+    let at = solve(0.0, &above);
+    let out = sdk.python(
+        &core,
+        &[
+            "-c",
+            GRIP_THE_CUBE,
+            &joints_json(Side::Right, &above),
+            &joints_json(Side::Right, &at),
+        ],
+        Duration::from_secs(150),
+    );
+    let text = output_text(&out);
+    assert_eq!(field(&text, "types"), "electric electric", "{text}");
+    assert_eq!(field(&text, "calibrated"), "True True", "{text}");
+    let closed: Vec<&str> = field(&text, "closed").split(' ').collect();
+    assert_eq!(
+        closed[..2],
+        ["True", "False"],
+        "gripping, not missed\n{text}"
+    );
+    // Holding on the cube: the default holding force, the fingers stopped on its 4 cm.
+    assert_eq!(closed[2], "30.0", "{text}");
+    let position: f64 = closed[3].parse().unwrap();
+    assert!(position > 5.0 && position < 95.0, "{text}");
+    let opened: Vec<&str> = field(&text, "opened").split(' ').collect();
+    assert_eq!(opened[0], "False", "{text}");
+    assert!(opened[1].parse::<f64>().unwrap() > 95.0, "{text}");
+}
+
+/// Prints the joint angles of both arms, as `side name=angle ..` lines.
+const JOINT_ANGLES: &str = r#"
+import rospy, baxter_interface
+rospy.init_node('sdk_angles')
+for side in ('left', 'right'):
+    angles = baxter_interface.Limb(side).joint_angles()
+    print(side, ' '.join('%s=%f' % (j, angles[j]) for j in sorted(angles)))
+"#;
+
+fn angle(text: &str, side: &str, joint: &str) -> f64 {
+    field(text, side)
+        .split(' ')
+        .find_map(|kv| kv.strip_prefix(&format!("{side}_{joint}="))?.parse().ok())
+        .unwrap_or_else(|| panic!("no {side}_{joint} in {text}"))
+}
+
+#[test]
+fn baxter_tools_enable_the_robot_and_tuck_and_untuck_its_arms() {
+    let Some((core, _sim, sdk, _log)) = start() else {
+        return;
+    };
+    let limit = Duration::from_secs(120);
+    for flag in ["-d", "-e"] {
+        let out = sdk.python(&core, &[&sdk.tool("enable_robot.py"), flag], limit);
+        let text = output_text(&out);
+        assert!(out.status.success(), "enable_robot.py {flag}: {text}");
+        assert!(!text.contains("Failed"), "enable_robot.py {flag}: {text}");
+    }
+    // The SDK's tuck and untuck postures (tuck_arms.py), within its own 0.2 rad.
+    for (flag, s1, e1) in [("-t", -2.07, 2.55), ("-u", -1.0, 1.94)] {
+        let out = sdk.python(&core, &[&sdk.tool("tuck_arms.py"), flag], limit);
+        let text = output_text(&out);
+        assert!(out.status.success(), "tuck_arms.py {flag}: {text}");
+        assert!(
+            text.contains("Finished tuck"),
+            "tuck_arms.py {flag}: {text}"
+        );
+        let angles = output_text(&sdk.python(&core, &["-c", JOINT_ANGLES], limit));
+        for side in ["left", "right"] {
+            assert!(
+                (angle(&angles, side, "s1") - s1).abs() < 0.2,
+                "{flag}: {angles}"
+            );
+            assert!(
+                (angle(&angles, side, "e1") - e1).abs() < 0.2,
+                "{flag}: {angles}"
+            );
+        }
+    }
+}
+
+#[test]
+fn python2_syntax_is_all_that_changes() {
+    let source = "try:\n    x\nexcept (OSError, IOError), e:\n    print e.strerror\n\
+                  for a, b in d.viewitems():\n    print('kept')\n";
+    assert_eq!(
+        python3_syntax(source),
+        "try:\n    x\nexcept (OSError, IOError) as e:\n    print(e.strerror)\n\
+         for a, b in d.items():\n    print('kept')\n"
+    );
+}
