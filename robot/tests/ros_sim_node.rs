@@ -200,6 +200,26 @@ fn a_master_restart_keeps_established_connections_and_registers_everything_again
         echoed_position(&text, "left_s0").is_some(),
         "a new subscriber got no state: {text}"
     );
+    // The parameters a Baxter sets, set again on the new master.
+    let version = core.run(
+        "rosparam",
+        &["get", "/rethink/software_version"],
+        Duration::from_secs(15),
+    );
+    assert_eq!(String::from_utf8_lossy(&version.stdout).trim(), "1.2.0");
+    let urdf = core.run(
+        "/usr/bin/python3",
+        &[
+            "-c",
+            "import sys, rosgraph; sys.stdout.write(rosgraph.Master('/t').getParam('/robot_description'))",
+        ],
+        Duration::from_secs(15),
+    );
+    assert!(
+        String::from_utf8_lossy(&urdf.stdout) == embody_robot::BAXTER_URDF,
+        "{}",
+        String::from_utf8_lossy(&urdf.stderr)
+    );
     let services = core.run("rosservice", &["list"], Duration::from_secs(15));
     let services = String::from_utf8_lossy(&services.stdout);
     assert!(
