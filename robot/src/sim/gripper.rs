@@ -18,6 +18,8 @@ pub struct SimGripper {
     target: f64,
     /// Where an object between the fingers stops them, percent.
     blocked_at: Option<f64>,
+    /// The force kept on a held object, percent of the maximum (Baxter's `holding_force`).
+    holding_force: f64,
 }
 
 impl Default for SimGripper {
@@ -27,9 +29,13 @@ impl Default for SimGripper {
             position: 100.0,
             target: 100.0,
             blocked_at: None,
+            holding_force: DEFAULT_HOLDING_FORCE,
         }
     }
 }
+
+/// Baxter's holding force when nobody configures one, percent.
+pub const DEFAULT_HOLDING_FORCE: f64 = 30.0;
 
 impl SimGripper {
     /// The gap between the pads at `position` percent, metres.
@@ -46,6 +52,18 @@ impl SimGripper {
     pub fn calibrate(&mut self) {
         self.calibrated = true;
         self.target = 100.0;
+    }
+
+    /// Sets the holding force, percent (clamped to 0..100; NaN is ignored).
+    pub fn set_holding_force(&mut self, percent: f64) {
+        if percent.is_finite() {
+            self.holding_force = percent.clamp(0.0, 100.0);
+        }
+    }
+
+    /// The force kept on a held object, percent: with none, nothing stays held.
+    pub fn holding_force(&self) -> f64 {
+        self.holding_force
     }
 
     /// Whether it has been calibrated.

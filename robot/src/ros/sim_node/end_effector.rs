@@ -96,6 +96,11 @@ pub(super) struct EndEffector {
 }
 
 impl EndEffector {
+    /// The configured holding force, percent: the simulator's grasp uses it.
+    pub(super) fn holding_force(&self) -> f64 {
+        self.settings.holding_force
+    }
+
     /// Takes `msg` for a gripper now in `fingers`: what the simulator should do, if anything,
     /// and what to warn about (a clamp is taken and warned about; a refusal only warned).
     pub(super) fn handle(
@@ -315,7 +320,7 @@ mod tests {
             &command("configure", r#"{"holding_force": 120, "dead_zone": 2}"#, 1),
             &fingers,
         );
-        assert_eq!(gripper.settings.holding_force, 100.0);
+        assert_eq!(gripper.holding_force(), 100.0);
         assert_eq!(gripper.settings.dead_zone, 2.0);
         assert_eq!(warned.len(), 1);
         let gripping = GripperState {

@@ -54,12 +54,24 @@ pub(super) async fn subscribe_all(
             })
             .await?;
         }
-        unsupported::<std_msgs::Float64>(
-            node,
-            tasks,
-            &names::speed_ratio(side),
-            "the simulated arms move at their servo's speed, whatever the ratio",
-        )
+        let topic = names::speed_ratio(side);
+        let (speed_link, mut warnings) = (link.clone(), WarnLimiter::default());
+        let name = topic.clone();
+        listen::<std_msgs::Float64>(node, tasks, &topic, move |msg| {
+            let ratio = msg.data;
+            if ratio.is_nan() {
+                return warnings.warn("nan", || format!("{name}: refused NaN"));
+            }
+            if !(0.0..=1.0).contains(&ratio) {
+                warnings.warn("range", || {
+                    format!(
+                        "{name}: {ratio} is outside 0..1; clamped to {}",
+                        ratio.clamp(0.0, 1.0)
+                    )
+                });
+            }
+            speed_link.with_sim(|sim| sim.set_arm_speed_ratio(side, ratio));
+        })
         .await?;
     }
     unsupported::<std_msgs::Bool>(
@@ -148,12 +160,17 @@ async fn gripper_commands(
         let Some(state) = link.latest_state() else {
             return;
         };
-        let mut inbox = inbox.lock();
-        let (request, refusals) =
-            inbox.end_effectors[side as usize].handle(&msg, &state.arm(side).gripper);
-        if let Some(request) = request {
-            inbox.grippers.push((side, request));
-        }
+        let (refusals, holding_force) = {
+            let mut inbox = inbox.lock();
+            let end_effector = &mut inbox.end_effectors[side as usize];
+            let (request, refusals) = end_effector.handle(&msg, &state.arm(side).gripper);
+            let holding_force = end_effector.holding_force();
+            if let Some(request) = request {
+                inbox.grippers.push((side, request));
+            }
+            (refusals, holding_force)
+        };
+        link.with_sim(|sim| sim.set_gripper_holding_force(side, holding_force));
         for refusal in refusals {
             warnings.warn(&refusal.cause(), || format!("{name}: {refusal}"));
         }

@@ -126,4 +126,44 @@ mod tests {
         sim.step(1.0);
         assert_eq!(sim.state().left.gripper.position, 0.0);
     }
+
+    #[test]
+    fn an_arms_speed_ratio_caps_its_joint_velocities() {
+        let mut sim = sim();
+        sim.set_arm_speed_ratio(Side::Right, 0.1);
+        let far = crate::JointPositions::from_array([-1.0, 0.5, 1.0, 2.0, -1.0, 1.5, 1.0]);
+        let command = RobotCommand {
+            left: ArmCommand {
+                joints: JointCommand::Position(far),
+                gripper: None,
+            },
+            right: ArmCommand {
+                joints: JointCommand::Position(far),
+                gripper: None,
+            },
+            ..RobotCommand::HOLD
+        };
+        let limits = *sim.baxter().arm(Side::Right).velocity_limits();
+        let (mut fastest_right, mut fastest_left) = (0.0_f64, 0.0_f64);
+        for _ in 0..50 {
+            sim.apply(&command).unwrap();
+            sim.step(0.01);
+            let state = sim.state();
+            for i in 0..7 {
+                let (right, left) = (
+                    state.right.velocities.as_vector()[i].abs(),
+                    state.left.velocities.as_vector()[i].abs(),
+                );
+                assert!(right <= 0.1 * limits[i] + 1e-9);
+                fastest_right = fastest_right.max(right / limits[i]);
+                fastest_left = fastest_left.max(left / limits[i]);
+            }
+        }
+        assert!((fastest_right - 0.1).abs() < 1e-6, "{fastest_right}");
+        // The other arm keeps the default ratio.
+        assert!(
+            (fastest_left - crate::DEFAULT_SPEED_RATIO).abs() < 1e-6,
+            "{fastest_left}"
+        );
+    }
 }

@@ -61,6 +61,8 @@ struct SimArm {
     target: Joints,
     velocities: Joints,
     last_command_secs: f64,
+    /// Fraction of the velocity limits its position moves use (Baxter's `set_speed_ratio`).
+    speed_ratio: f64,
     gripper: SimGripper,
 }
 
@@ -95,6 +97,7 @@ impl SimBaxter {
                 target: q,
                 velocities: Joints::zeros(),
                 last_command_secs: 0.0,
+                speed_ratio: config.arm.speed_ratio,
                 gripper: SimGripper::default(),
             }
         };
@@ -131,6 +134,18 @@ impl SimBaxter {
         self.arms[side as usize].gripper.calibrate();
     }
 
+    /// Sets the fraction of its velocity limits `side`'s position moves use (clamped to 0..1).
+    pub fn set_arm_speed_ratio(&mut self, side: Side, ratio: f64) {
+        if ratio.is_finite() {
+            self.arms[side as usize].speed_ratio = ratio.clamp(0.0, 1.0);
+        }
+    }
+
+    /// Sets the force `side`'s gripper keeps on what it holds, percent of its maximum.
+    pub fn set_gripper_holding_force(&mut self, side: Side, percent: f64) {
+        self.arms[side as usize].gripper.set_holding_force(percent);
+    }
+
     /// Advances the simulation by `dt` seconds.
     pub fn step(&mut self, dt: f64) {
         if !(dt.is_finite() && dt > 0.0) {
@@ -144,7 +159,11 @@ impl SimBaxter {
             if self.time_secs - arm.last_command_secs > self.config.command_timeout_secs {
                 arm.target = arm.joints;
             }
-            let next = servo_step(&arm.joints, &arm.target, &limits, &self.config.arm, dt);
+            let servo = ServoConfig {
+                speed_ratio: arm.speed_ratio,
+                ..self.config.arm
+            };
+            let next = servo_step(&arm.joints, &arm.target, &limits, &servo, dt);
             arm.velocities = (next - arm.joints) / dt;
             arm.joints = next;
             arm.gripper.step(dt);

@@ -60,7 +60,8 @@ impl SimBaxter {
                         let local = endpoint.inverse() * self.scene.objects[i].pose_in_base;
                         let width = width_across_fingers(&local, &self.scene.objects[i].size);
                         gripper.block_at(SimGripper::position_for_gap(width));
-                        if gripper.is_gripping() {
+                        // Fingers that stop on an object with no holding force lift nothing.
+                        if gripper.is_gripping() && gripper.holding_force() > 0.0 {
                             if matches!(self.scene.objects[i].support, ObjectSupport::Held(_)) {
                                 self.also_held[i] = Some((side, local));
                             } else {
@@ -221,6 +222,20 @@ mod tests {
         assert!((cube - hand).norm() < 0.03, "cube {cube} hand {hand}");
         run(&mut sim, &both(opened(away), opened(right)), 2.0);
         assert_eq!(support(&sim), ObjectSupport::Table);
+    }
+
+    #[test]
+    fn with_no_holding_force_the_fingers_stop_on_the_cube_but_do_not_lift_it() {
+        let mut sim = sim();
+        sim.calibrate_gripper(Side::Right);
+        sim.set_gripper_holding_force(Side::Right, 0.0);
+        let (cube, _) = grasp_from_above(&mut sim, "cube");
+        assert!(sim.state().right.gripper.gripping);
+        let lift = right_to(&sim, cube.x, cube.y, cube.z + 0.15, None);
+        run(&mut sim, &lift, 2.0);
+        let object = sim.scene().object("cube").unwrap();
+        assert_ne!(object.support, ObjectSupport::Held(Side::Right));
+        assert!((object.pose_in_base.translation.z - cube.z).abs() < 1e-3);
     }
 
     #[test]
