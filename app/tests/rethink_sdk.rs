@@ -124,22 +124,42 @@ fn python3_syntax(text: &str) -> String {
     out
 }
 
-/// A roscore, `embody sim` on it (its log in `log`), and the SDK.
-fn start() -> Option<(
-    ros_peers::Roscore,
-    ros_peers::Peer,
-    Sdk,
-    tempfile::NamedTempFile,
-)> {
+/// A roscore, `embody sim` on it, and the SDK.
+struct Running {
+    core: ros_peers::Roscore,
+    _sim: ros_peers::Peer,
+    sdk: Sdk,
+    /// The sim's log (its standard error).
+    log: tempfile::NamedTempFile,
+}
+
+impl Running {
+    fn logged(&self) -> String {
+        std::fs::read_to_string(self.log.path()).unwrap()
+    }
+}
+
+/// [`Running`] with the sim's cameras off.
+fn start() -> Option<Running> {
+    start_with_cameras("0")
+}
+
+/// [`Running`] with the sim's cameras rendering `fps` images a second.
+fn start_with_cameras(fps: &str) -> Option<Running> {
     let sdk = Sdk::prepare()?;
     let core = ros_peers::Roscore::start()?;
     let log = tempfile::NamedTempFile::new().unwrap();
     let sim = core.spawn_peer_logged(
         env!("CARGO_BIN_EXE_embody"),
-        &["sim", "--camera-fps", "0"],
+        &["sim", "--camera-fps", fps],
         log.reopen().unwrap(),
     );
-    Some((core, sim, sdk, log))
+    Some(Running {
+        core,
+        _sim: sim,
+        sdk,
+        log,
+    })
 }
 
 fn output_text(output: &Output) -> String {
@@ -194,7 +214,7 @@ for side, target in json.loads(sys.argv[1]).items():
 
 #[test]
 fn the_sdk_enables_disables_stops_resets_and_moves_each_limb() {
-    let Some((core, _sim, sdk, log)) = start() else {
+    let Some(running) = start() else {
         return;
     };
     let targets = format!(
@@ -208,8 +228,8 @@ fn the_sdk_enables_disables_stops_resets_and_moves_each_limb() {
             &JointPositions::from_array([-0.3, -0.4, 0.2, 1.0, -0.2, 0.9, 0.3])
         ),
     );
-    let out = sdk.python(
-        &core,
+    let out = running.sdk.python(
+        &running.core,
         &["-c", ENABLE_AND_MOVE, &targets],
         Duration::from_secs(120),
     );
@@ -225,7 +245,7 @@ fn the_sdk_enables_disables_stops_resets_and_moves_each_limb() {
         // The SDK's own tolerance, settings.JOINT_ANGLE_TOLERANCE.
         assert!(off < 0.008726646, "{side} is {off} rad off\n{text}");
     }
-    let logged = std::fs::read_to_string(log.path()).unwrap();
+    let logged = running.logged();
     assert!(
         logged.contains("ignored, the robot is disabled"),
         "the sim did not say it ignored commands while disabled:\n{logged}"
@@ -254,7 +274,7 @@ print('opened', gripper.gripping(), gripper.position())
 
 #[test]
 fn the_sdks_gripper_calibrates_closes_on_the_cube_reports_gripping_and_opens() {
-    let Some((core, _sim, sdk, _log)) = start() else {
+    let Some(running) = start() else {
         return;
     };
     let baxter = Baxter::embedded().unwrap();
@@ -278,8 +298,8 @@ fn the_sdks_gripper_calibrates_closes_on_the_cube_reports_gripping_and_opens() {
     };
     let above = solve(0.1, &neutral);
     let at = solve(0.0, &above);
-    let out = sdk.python(
-        &core,
+    let out = running.sdk.python(
+        &running.core,
         &[
             "-c",
             GRIP_THE_CUBE,
@@ -324,26 +344,38 @@ fn angle(text: &str, side: &str, joint: &str) -> f64 {
 
 #[test]
 fn baxter_tools_enable_the_robot_and_tuck_and_untuck_its_arms() {
-    let Some((core, _sim, sdk, _log)) = start() else {
+    let Some(running) = start() else {
         return;
     };
     let limit = Duration::from_secs(120);
     for flag in ["-d", "-e"] {
-        let out = sdk.python(&core, &[&sdk.tool("enable_robot.py"), flag], limit);
+        let out = running.sdk.python(
+            &running.core,
+            &[&running.sdk.tool("enable_robot.py"), flag],
+            limit,
+        );
         let text = output_text(&out);
         assert!(out.status.success(), "enable_robot.py {flag}: {text}");
         assert!(!text.contains("Failed"), "enable_robot.py {flag}: {text}");
     }
     // The SDK's tuck and untuck postures (tuck_arms.py), within its own 0.2 rad.
     for (flag, s1, e1) in [("-t", -2.07, 2.55), ("-u", -1.0, 1.94)] {
-        let out = sdk.python(&core, &[&sdk.tool("tuck_arms.py"), flag], limit);
+        let out = running.sdk.python(
+            &running.core,
+            &[&running.sdk.tool("tuck_arms.py"), flag],
+            limit,
+        );
         let text = output_text(&out);
         assert!(out.status.success(), "tuck_arms.py {flag}: {text}");
         assert!(
             text.contains("Finished tuck"),
             "tuck_arms.py {flag}: {text}"
         );
-        let angles = output_text(&sdk.python(&core, &["-c", JOINT_ANGLES], limit));
+        let angles = output_text(
+            &running
+                .sdk
+                .python(&running.core, &["-c", JOINT_ANGLES], limit),
+        );
         for side in ["left", "right"] {
             assert!(
                 (angle(&angles, side, "s1") - s1).abs() < 0.2,
@@ -355,6 +387,61 @@ fn baxter_tools_enable_the_robot_and_tuck_and_untuck_its_arms() {
             );
         }
     }
+}
+
+const NAVIGATORS_CUFFS_AND_CAMERAS: &str = r#"
+import rospy, baxter_interface
+from baxter_core_msgs.srv import ListCameras
+rospy.init_node('sdk_io')
+for at in ('left', 'right', 'torso_left', 'torso_right'):
+    navigator = baxter_interface.Navigator(at)
+    print('navigator', at, navigator.wheel, navigator.button0, navigator.button1,
+          navigator.button2)
+light = baxter_interface.DigitalIO('torso_left_inner_light')
+light.set_output(True)
+print('light', light.is_output, light.state)
+cuff = baxter_interface.DigitalIO('left_lower_cuff')
+print('cuff', cuff.is_output, cuff.state)
+rospy.wait_for_service('/cameras/list', 10)
+print('cameras', ' '.join(sorted(rospy.ServiceProxy('/cameras/list', ListCameras)().cameras)))
+camera = baxter_interface.CameraController('head_camera')
+camera.resolution = (640, 400)
+camera.close()
+print('camera', 'opened and closed')
+"#;
+
+#[test]
+fn the_sdks_navigators_cuffs_lights_and_camera_controller_find_the_sim() {
+    let Some(running) = start_with_cameras("2") else {
+        return;
+    };
+    let out = running.sdk.python(
+        &running.core,
+        &["-c", NAVIGATORS_CUFFS_AND_CAMERAS],
+        Duration::from_secs(120),
+    );
+    let text = output_text(&out);
+    for at in ["left", "right", "torso_left", "torso_right"] {
+        assert!(
+            text.contains(&format!("navigator {at} 0 False False False")),
+            "{text}"
+        );
+    }
+    assert_eq!(field(&text, "light"), "True True", "{text}");
+    assert_eq!(field(&text, "cuff"), "False False", "{text}");
+    let logged = running.logged();
+    // The sim's camera set (rendered offscreen, on Mesa without a GPU).
+    assert!(
+        field(&text, "cameras")
+            .split(' ')
+            .any(|c| c == "head_camera"),
+        "{text}"
+    );
+    assert_eq!(field(&text, "camera"), "opened and closed", "{text}");
+    assert!(
+        logged.contains("/cameras/open head_camera: the settings (640x400"),
+        "the sim did not say it ignores camera settings:\n{logged}"
+    );
 }
 
 #[test]

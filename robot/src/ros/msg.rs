@@ -59,6 +59,43 @@ mod tests {
                 "baxter_core_msgs/SolvePositionIKResponse",
                 "d9b0c2b3932e08421f5094cf62743b9f",
             ),
+            (
+                "baxter_core_msgs/EndEffectorProperties",
+                "21b83773ab9a35216d11e427573c76cc",
+            ),
+            (
+                "baxter_core_msgs/CollisionAvoidanceState",
+                "30f5cb8ae019f1ffe8b599e6d2e589c7",
+            ),
+            (
+                "baxter_core_msgs/NavigatorState",
+                "680d121a1f16a32647298b292492fffd",
+            ),
+            (
+                "baxter_core_msgs/DigitalIOState",
+                "29d0be3859dae81a66b28f167ecec98c",
+            ),
+            (
+                "baxter_core_msgs/DigitalOutputCommand",
+                "23f05028c1a699fb83e22401228c3a9e",
+            ),
+            (
+                "baxter_core_msgs/CameraSettings",
+                "d133bef4a3bd9a6e490a5dc91d20f429",
+            ),
+            (
+                "baxter_core_msgs/OpenCameraRequest",
+                "c4194eee32741c5a98ef8da9666fa6c9",
+            ),
+            (
+                "baxter_core_msgs/ListCamerasResponse",
+                "855b31192ab61744e7deb992d94db7ff",
+            ),
+            (
+                "baxter_core_msgs/CloseCameraRequest",
+                "c1f3d28f1b044c871e6eff2e9fc3c667",
+            ),
+            ("std_msgs/Float64", "fdb28210bfa9d7c91146260178d9a584"),
             ("std_msgs/Bool", "8b94c1b53db61fb6aed406028ad6332a"),
             ("std_msgs/Empty", "d41d8cd98f00b204e9800998ecf8427e"),
             ("std_msgs/Header", "2176decaecbce78abc3b96ef049fabed"),
@@ -106,6 +143,16 @@ mod tests {
             md5::<baxter_core_msgs::JointCommand>(),
             md5::<baxter_core_msgs::SolvePositionIKRequest>(),
             md5::<baxter_core_msgs::SolvePositionIKResponse>(),
+            md5::<baxter_core_msgs::EndEffectorProperties>(),
+            md5::<baxter_core_msgs::CollisionAvoidanceState>(),
+            md5::<baxter_core_msgs::NavigatorState>(),
+            md5::<baxter_core_msgs::DigitalIOState>(),
+            md5::<baxter_core_msgs::DigitalOutputCommand>(),
+            md5::<baxter_core_msgs::CameraSettings>(),
+            md5::<baxter_core_msgs::OpenCameraRequest>(),
+            md5::<baxter_core_msgs::ListCamerasResponse>(),
+            md5::<baxter_core_msgs::CloseCameraRequest>(),
+            md5::<std_msgs::Float64>(),
             md5::<std_msgs::Bool>(),
             md5::<std_msgs::Empty>(),
             md5::<std_msgs::Header>(),
@@ -132,6 +179,18 @@ mod tests {
         assert_eq!(
             baxter_core_msgs::SolvePositionIK::MD5SUM,
             "18cc92fd96853eb10b34de0b5c7d3cba"
+        );
+        assert_eq!(
+            baxter_core_msgs::OpenCamera::MD5SUM,
+            "73eacff63d5f9cca2d986614515a5c8c"
+        );
+        assert_eq!(
+            baxter_core_msgs::CloseCamera::MD5SUM,
+            "1067b4a7f008fe1ff4bd9668312773fd"
+        );
+        assert_eq!(
+            baxter_core_msgs::ListCameras::MD5SUM,
+            "855b31192ab61744e7deb992d94db7ff"
         );
     }
 }

@@ -22,6 +22,8 @@ pub const HEAD_NOD_COMMAND: &str = "/robot/head/command_head_nod";
 pub const SOFTWARE_VERSION_PARAM: &str = "/rethink/software_version";
 /// The robot's URDF parameter (a string).
 pub const ROBOT_DESCRIPTION_PARAM: &str = "/robot_description";
+/// Sets a digital output, e.g. a navigator's light (`baxter_core_msgs/DigitalOutputCommand`).
+pub const DIGITAL_IO_COMMAND: &str = "/robot/digital_io/command";
 /// `find_object_2d`'s detections (`find_object_2d/ObjectsStamped`).
 pub const OBJECTS_STAMPED: &str = "/objectsStamped";
 /// Transforms (`tf2_msgs/TFMessage`); `find_object_2d` publishes `object_<id>` frames here.
@@ -71,6 +73,16 @@ pub fn collision_avoidance_state(side: Side) -> String {
 pub fn collision_suppressions(side: Side) -> [String; 2] {
     ["suppress_collision_avoidance", "suppress_contact_safety"]
         .map(|what| format!("/robot/limb/{}/{what}", side.name()))
+}
+
+/// `/robot/digital_io/<name>/state` (`baxter_core_msgs/DigitalIOState`).
+pub fn digital_io_state(name: &str) -> String {
+    format!("/robot/digital_io/{name}/state")
+}
+
+/// `/robot/navigators/<at>_navigator/state` (`baxter_core_msgs/NavigatorState`).
+pub fn navigator_state(at: &str) -> String {
+    format!("/robot/navigators/{at}_navigator/state")
 }
 
 /// `/robot/end_effector/<side>_gripper/command` (`baxter_core_msgs/EndEffectorCommand`).

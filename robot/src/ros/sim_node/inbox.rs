@@ -5,6 +5,7 @@
 use std::time::{Duration, Instant};
 
 use super::assembly::Assembly;
+use super::digital_io::DigitalIo;
 use super::end_effector::EndEffector;
 use crate::ros::convert::GripperRequest;
 use crate::{HeadCommand, JointCommand, JointPositions, RobotCommand, Side};
@@ -21,6 +22,7 @@ pub(super) struct Inbox {
     pub(super) pan_enabled: bool,
     /// Per arm: without a joint command for this long it holds (`joint_command_timeout`).
     pub(super) command_timeouts: [Duration; 2],
+    pub(super) digital_io: DigitalIo,
 }
 
 impl Inbox {
@@ -34,6 +36,7 @@ impl Inbox {
             assembly: Assembly::default(),
             pan_enabled: true,
             command_timeouts: [timeout; 2],
+            digital_io: DigitalIo::default(),
         }
     }
 

@@ -6,7 +6,9 @@
 //! into the [`inbox`], [`publishing`] sends the states.
 
 mod assembly;
+mod camera_services;
 mod config;
+mod digital_io;
 mod end_effector;
 mod inbox;
 mod publishing;
@@ -98,8 +100,11 @@ async fn serve(
         services.push(sim_ik_service::advertise(&node, &link, side).await?);
     }
     services.extend(scene_setup::advertise(&node, &link).await?);
+    let closed_cameras = camera_services::ClosedCameras::default();
+    services.extend(camera_services::advertise(&node, cameras.clone(), &closed_cameras).await?);
     let states = StatePublishers::advertise(&node).await?;
-    let slow = SlowPublishers::advertise(&node).await?;
+    let io = inbox.lock().digital_io.clone();
+    let slow = SlowPublishers::advertise(&node, &io).await?;
     tasks.spawn(state_loop(
         link.clone(),
         states,
@@ -117,7 +122,7 @@ async fn serve(
         );
         tasks.spawn(camera_loop(
             cameras,
-            name.clone(),
+            (name.clone(), Arc::clone(&closed_cameras)),
             publishers,
             config.state_period,
         ));

@@ -10,7 +10,9 @@ use roslibrust::RosMessageType;
 use roslibrust::codegen::integral_types::Time;
 use roslibrust::ros1::Publisher;
 
+use super::camera_services::ClosedCameras;
 use super::config::SimNodeConfig;
+use super::digital_io::{DigitalIo, NAVIGATORS};
 use super::end_effector::{self, EndEffector};
 use super::inbox::Inbox;
 use crate::ros::camera;
@@ -225,13 +227,31 @@ pub(super) struct SlowPublishers {
     robot_state: Publisher<baxter_core_msgs::AssemblyState>,
     gripper_properties: [Publisher<baxter_core_msgs::EndEffectorProperties>; 2],
     collision_avoidance: [Publisher<baxter_core_msgs::CollisionAvoidanceState>; 2],
+    /// (component, its state's publisher).
+    digital_io: Vec<(String, Publisher<baxter_core_msgs::DigitalIOState>)>,
+    /// (location, its navigator's publisher).
+    navigators: Vec<(&'static str, Publisher<baxter_core_msgs::NavigatorState>)>,
     objects: Publisher<find_object_2d::ObjectsStamped>,
     tf: Publisher<tf2_msgs::TFMessage>,
 }
 
 impl SlowPublishers {
-    pub(super) async fn advertise(node: &RosNode) -> Result<Self, String> {
+    pub(super) async fn advertise(node: &RosNode, io: &DigitalIo) -> Result<Self, String> {
+        let mut digital_io = Vec::new();
+        for name in io.names() {
+            let publisher = advertise(node, &names::digital_io_state(&name), false).await?;
+            digital_io.push((name, publisher));
+        }
+        let mut navigators = Vec::new();
+        for at in NAVIGATORS {
+            navigators.push((
+                at,
+                advertise(node, &names::navigator_state(at), false).await?,
+            ));
+        }
         Ok(Self {
+            digital_io,
+            navigators,
             robot_state: advertise(node, names::ROBOT_STATE, true).await?,
             gripper_properties: [
                 advertise(node, &names::gripper_properties(Side::Left), true).await?,
@@ -247,10 +267,11 @@ impl SlowPublishers {
     }
 }
 
-/// Publishes each new image of camera `name` once, checking for one every `period`.
+/// Publishes each new image of camera `name` once, checking for one every `period`, while the
+/// camera is not `closed`.
 pub(super) async fn camera_loop(
     cameras: Arc<dyn CameraSource>,
-    name: String,
+    (name, closed): (String, ClosedCameras),
     (images, infos): (
         Publisher<sensor_msgs::CompressedImage>,
         Publisher<sensor_msgs::CameraInfo>,
@@ -262,6 +283,9 @@ pub(super) async fn camera_loop(
     let mut seen = None;
     loop {
         interval.tick().await;
+        if closed.lock().contains(&name) {
+            continue;
+        }
         let Some(frame) = cameras
             .latest_frame(&name)
             .filter(|f| Some(f.stamp_secs) != seen)
@@ -281,7 +305,7 @@ pub(super) async fn camera_loop(
     }
 }
 
-/// 10 Hz: the robot's enable state, the grippers' properties, the arms' collision avoidance
+/// 10 Hz: the robot's enable state, its digital I/O and navigators, the grippers' properties, the arms' collision avoidance
 /// (the simulator has none: no arm ever avoids anything), and the objects the simulator detects
 /// as `find_object_2d` would report them.
 pub(super) async fn slow_loop(
@@ -295,7 +319,10 @@ pub(super) async fn slow_loop(
     let properties = end_effector::properties_msg();
     loop {
         interval.tick().await;
-        let robot_state = inbox.lock().assembly.msg();
+        let (robot_state, io) = {
+            let inbox = inbox.lock();
+            (inbox.assembly.msg(), inbox.digital_io.clone())
+        };
         let Some(scene) = link.scene() else {
             continue;
         };
@@ -317,6 +344,14 @@ pub(super) async fn slow_loop(
             .collect();
         let result = async {
             publish(&publishers.robot_state, &robot_state).await?;
+            for (name, publisher) in &publishers.digital_io {
+                if let Some(state) = io.state_msg(name) {
+                    publish(publisher, &state).await?;
+                }
+            }
+            for (at, publisher) in &publishers.navigators {
+                publish(publisher, &io.navigator_msg(at)).await?;
+            }
             for side in Side::BOTH {
                 publish(&publishers.gripper_properties[side as usize], &properties).await?;
                 let avoidance = baxter_core_msgs::CollisionAvoidanceState {

@@ -81,6 +81,20 @@ pub(super) async fn subscribe_all(
         "the simulated head does not nod",
     )
     .await?;
+    let (io, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
+    listen::<baxter_core_msgs::DigitalOutputCommand>(
+        node,
+        tasks,
+        names::DIGITAL_IO_COMMAND,
+        move |msg| {
+            if let Err(e) = io.lock().digital_io.command(&msg) {
+                warnings.warn(&msg.name, || {
+                    format!("{}: refused: {e}", names::DIGITAL_IO_COMMAND)
+                });
+            }
+        },
+    )
+    .await?;
     head_commands(node, tasks, inbox).await?;
     assembly_commands(node, tasks, inbox).await
 }
