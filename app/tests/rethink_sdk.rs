@@ -210,6 +210,16 @@ for side, target in json.loads(sys.argv[1]).items():
     limb = baxter_interface.Limb(side)
     limb.move_to_joint_positions(target, timeout=30.0)
     print('off_' + side, max(abs(limb.joint_angle(j) - a) for j, a in target.items()))
+# Velocity mode for a second at 100 Hz, as the SDK's examples drive it, then back to position.
+left.set_command_timeout(0.2)
+start, w1 = left.joint_angle('left_s0'), left.joint_angle('left_w1')
+until = rospy.get_time() + 1.0
+while rospy.get_time() < until:
+    left.set_joint_velocities({'left_s0': 0.2})
+    rospy.sleep(0.01)
+left.exit_control_mode()
+rospy.sleep(0.5)
+print('velocity_moved', left.joint_angle('left_s0') - start, abs(left.joint_angle('left_w1') - w1))
 "#;
 
 #[test]
@@ -245,6 +255,14 @@ fn the_sdk_enables_disables_stops_resets_and_moves_each_limb() {
         // The SDK's own tolerance, settings.JOINT_ANGLE_TOLERANCE.
         assert!(off < 0.008726646, "{side} is {off} rad off\n{text}");
     }
+    // 0.2 rad/s for a second: the servo's lag behind the moving target (its 0.22 s time
+    // constant) and a loaded machine's late ticks take some of it; no other joint moves.
+    let moved: Vec<f64> = field(&text, "velocity_moved")
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(moved[0] > 0.1 && moved[0] < 0.3, "{text}");
+    assert!(moved[1] < 0.01, "{text}");
     let logged = running.logged();
     assert!(
         logged.contains("ignored, the robot is disabled"),

@@ -7,16 +7,17 @@ use roslibrust::codegen::integral_types::Time;
 use super::msg::{baxter_core_msgs, geometry_msgs, sensor_msgs, std_msgs};
 use crate::{
     ARM_DOF, GripperCommand, GripperState, HEAD_PAN_JOINT, HeadCommand, HeadState, JointPositions,
-    Pose, RobotState, Side,
+    JointVelocities, Pose, RobotState, Side,
 };
 
 /// Why a message could not be used.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum MessageError {
-    /// A `JointCommand` in a mode other than `POSITION_MODE` (1) or `RAW_POSITION_MODE` (4).
+    /// A `JointCommand` in `TORQUE_MODE` (3) or a mode Baxter does not have.
     #[error(
-        "joint command mode {mode} is not supported (POSITION_MODE 1 and RAW_POSITION_MODE 4 are)"
+        "joint command mode {mode} is not supported (POSITION_MODE 1, VELOCITY_MODE 2 and \
+         RAW_POSITION_MODE 4 are)"
     )]
     UnsupportedMode {
         /// The mode received.
@@ -196,19 +197,30 @@ pub fn joint_command_msg(side: Side, joints: &JointPositions) -> baxter_core_msg
     }
 }
 
-/// The target of a position-mode `JointCommand` for `side`, joints matched by name; joints it
-/// leaves out keep their value in `current` (Baxter accepts partial commands too). Raw position
-/// mode bypasses Baxter's collision avoidance, which the simulator does not have: it is taken as
-/// position mode.
-pub fn joint_command_target(
+/// What a `JointCommand` asks of one arm.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ArmJointCommand {
+    /// Move to these positions.
+    Position(JointPositions),
+    /// Move at these velocities, rad/s.
+    Velocity(JointVelocities),
+}
+
+/// What a `JointCommand` asks of `side`, joints matched by name. In position mode the joints it
+/// leaves out keep their value in `current` (Baxter accepts partial commands too); in velocity
+/// mode they stand still. Raw position mode bypasses Baxter's collision avoidance, which the
+/// simulator does not have: it is taken as position mode. Torque mode is not supported.
+pub fn arm_joint_command(
     side: Side,
     msg: &baxter_core_msgs::JointCommand,
     current: &JointPositions,
-) -> Result<JointPositions, MessageError> {
+) -> Result<ArmJointCommand, MessageError> {
     use baxter_core_msgs::JointCommand as Msg;
-    if msg.mode != Msg::POSITION_MODE && msg.mode != Msg::RAW_POSITION_MODE {
-        return Err(MessageError::UnsupportedMode { mode: msg.mode });
-    }
+    let position = match msg.mode {
+        Msg::POSITION_MODE | Msg::RAW_POSITION_MODE => true,
+        Msg::VELOCITY_MODE => false,
+        mode => return Err(MessageError::UnsupportedMode { mode }),
+    };
     if msg.names.is_empty() {
         return Err(MessageError::EmptyCommand);
     }
@@ -226,7 +238,11 @@ pub fn joint_command_target(
     {
         return Err(MessageError::DuplicateJoint { name: name.clone() });
     }
-    let mut target = current.to_array();
+    let mut values = if position {
+        current.to_array()
+    } else {
+        [0.0; ARM_DOF]
+    };
     for (name, value) in msg.names.iter().zip(&msg.command) {
         if !value.is_finite() {
             return Err(MessageError::NonFinite { what: name.clone() });
@@ -235,10 +251,14 @@ pub fn joint_command_target(
             && s == side
             && index < ARM_DOF
         {
-            target[index] = *value;
+            values[index] = *value;
         }
     }
-    Ok(JointPositions::from_array(target))
+    Ok(if position {
+        ArmJointCommand::Position(JointPositions::from_array(values))
+    } else {
+        ArmJointCommand::Velocity(JointVelocities::from_array(values))
+    })
 }
 
 /// Baxter's tristate flags: 0 false, 1 true, 2 unknown (read as false).
@@ -378,15 +398,23 @@ mod tests {
         let q = JointPositions::from_array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
         let mut msg = joint_command_msg(Side::Left, &q);
         let current = JointPositions::default();
-        assert_eq!(joint_command_target(Side::Left, &msg, &current), Ok(q));
+        assert_eq!(
+            arm_joint_command(Side::Left, &msg, &current),
+            Ok(ArmJointCommand::Position(q))
+        );
         msg.names.truncate(1);
         msg.command.truncate(1);
-        let partial = joint_command_target(Side::Left, &msg, &current).unwrap();
-        assert_eq!(partial.to_array(), [0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let partial = arm_joint_command(Side::Left, &msg, &current);
+        let expected = JointPositions::from_array([0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(partial, Ok(ArmJointCommand::Position(expected)));
+        msg.mode = baxter_core_msgs::JointCommand::VELOCITY_MODE;
+        let velocity = arm_joint_command(Side::Left, &msg, &q);
+        let expected = JointVelocities::from_array([0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(velocity, Ok(ArmJointCommand::Velocity(expected)));
         msg.names = vec!["left_s0".into(), "left_s0".into()];
         msg.command = vec![0.1, 0.2];
         assert_eq!(
-            joint_command_target(Side::Left, &msg, &current),
+            arm_joint_command(Side::Left, &msg, &current),
             Err(MessageError::DuplicateJoint {
                 name: "left_s0".into()
             })
@@ -394,13 +422,13 @@ mod tests {
         msg.names.clear();
         msg.command.clear();
         assert_eq!(
-            joint_command_target(Side::Left, &msg, &current),
+            arm_joint_command(Side::Left, &msg, &current),
             Err(MessageError::EmptyCommand)
         );
-        msg.mode = baxter_core_msgs::JointCommand::VELOCITY_MODE;
+        msg.mode = baxter_core_msgs::JointCommand::TORQUE_MODE;
         assert_eq!(
-            joint_command_target(Side::Left, &msg, &current),
-            Err(MessageError::UnsupportedMode { mode: 2 })
+            arm_joint_command(Side::Left, &msg, &current),
+            Err(MessageError::UnsupportedMode { mode: 3 })
         );
     }
 

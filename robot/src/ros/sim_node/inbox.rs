@@ -7,13 +7,15 @@ use std::time::{Duration, Instant};
 use super::assembly::Assembly;
 use super::digital_io::DigitalIo;
 use super::end_effector::EndEffector;
-use crate::ros::convert::GripperRequest;
-use crate::{HeadCommand, JointCommand, JointPositions, RobotCommand, Side};
+use crate::ros::convert::{ArmJointCommand, GripperRequest};
+use crate::{Baxter, HeadCommand, JointCommand, JointPositions, RobotCommand, RobotState, Side};
 
 /// Commands received since the last tick, and the state they set.
 #[derive(Debug)]
 pub(super) struct Inbox {
-    pub(super) arms: [Option<(JointPositions, Instant)>; 2],
+    pub(super) arms: [Option<(ArmJointCommand, Instant)>; 2],
+    /// Per arm in velocity mode: the position target its velocities have moved to, and when.
+    velocity_targets: [Option<(JointPositions, Instant)>; 2],
     pub(super) head: Option<HeadCommand>,
     pub(super) grippers: Vec<(Side, GripperRequest)>,
     pub(super) end_effectors: [EndEffector; 2],
@@ -30,6 +32,7 @@ impl Inbox {
     pub(super) fn new(timeout: Duration) -> Self {
         Self {
             arms: [None, None],
+            velocity_targets: [None, None],
             head: None,
             grippers: Vec::new(),
             end_effectors: Default::default(),
@@ -40,19 +43,43 @@ impl Inbox {
         }
     }
 
-    /// This tick's command: arms commanded within their timeout move, others hold; a disabled
-    /// robot holds its arms and head.
-    pub(super) fn take_command(&mut self) -> (RobotCommand, Vec<Side>) {
+    /// This tick's command for a robot now in `current`: arms commanded within their timeout
+    /// move, others hold; a disabled robot holds its arms and head. The simulator's arms are
+    /// position servos: velocity mode moves their target at the commanded velocities, from
+    /// where the arm was, within `baxter`'s joint limits.
+    pub(super) fn take_command(
+        &mut self,
+        baxter: &Baxter,
+        current: Option<&RobotState>,
+    ) -> (RobotCommand, Vec<Side>) {
         let mut command = RobotCommand::HOLD;
         let mut calibrate = Vec::new();
         let enabled = self.assembly.is_enabled();
+        let now = Instant::now();
         for side in Side::BOTH {
-            if let Some((target, at)) = self.arms[side as usize]
-                && at.elapsed() <= self.command_timeouts[side as usize]
-                && enabled
-            {
-                command.arm_mut(side).joints = JointCommand::Position(target);
-            }
+            let i = side as usize;
+            let live = self.arms[i]
+                .filter(|(_, at)| enabled && now.duration_since(*at) <= self.command_timeouts[i]);
+            let joints = match (live, current) {
+                (Some((ArmJointCommand::Position(target), _)), _) => {
+                    self.velocity_targets[i] = None;
+                    JointCommand::Position(target)
+                }
+                (Some((ArmJointCommand::Velocity(velocities), _)), Some(state)) => {
+                    let (from, since) =
+                        self.velocity_targets[i].unwrap_or((state.arm(side).joints, now));
+                    let dt = now.duration_since(since).as_secs_f64();
+                    let moved = from.as_vector() + velocities.as_vector() * dt;
+                    let target = JointPositions::from_vector(baxter.arm(side).clamp(&moved));
+                    self.velocity_targets[i] = Some((target, now));
+                    JointCommand::Position(target)
+                }
+                _ => {
+                    self.velocity_targets[i] = None;
+                    JointCommand::Hold
+                }
+            };
+            command.arm_mut(side).joints = joints;
         }
         for (side, request) in self.grippers.drain(..) {
             match request {
@@ -72,21 +99,43 @@ mod tests {
 
     #[test]
     fn stale_arm_commands_hold_and_a_disabled_robot_holds() {
+        let baxter = Baxter::embedded().unwrap();
         let q = JointPositions::from_array([0.1; 7]);
         let mut inbox = Inbox::new(Duration::from_millis(200));
-        inbox.arms = [Some((q, Instant::now())), None];
+        inbox.arms = [Some((ArmJointCommand::Position(q), Instant::now())), None];
         inbox.grippers = vec![(Side::Right, GripperRequest::Go(GripperCommand::CLOSE))];
-        let (command, calibrate) = inbox.take_command();
+        let (command, calibrate) = inbox.take_command(&baxter, None);
         assert_eq!(command.left.joints, JointCommand::Position(q));
         assert_eq!(command.right.joints, JointCommand::Hold);
         assert_eq!(command.right.gripper, Some(GripperCommand::CLOSE));
         assert!(calibrate.is_empty());
         inbox.command_timeouts[0] = Duration::ZERO;
-        let (command, _) = inbox.take_command();
+        let (command, _) = inbox.take_command(&baxter, None);
         assert_eq!(command.left, ArmCommand::HOLD);
         inbox.command_timeouts[0] = Duration::from_secs(1);
         assert_eq!(inbox.assembly.set_enabled(false), Ok(()));
-        let (command, _) = inbox.take_command();
+        let (command, _) = inbox.take_command(&baxter, None);
         assert_eq!(command.left, ArmCommand::HOLD);
+    }
+
+    #[test]
+    fn velocity_mode_moves_the_target_from_where_the_arm_is() {
+        let baxter = Baxter::embedded().unwrap();
+        let state = RobotState::at_rest(&baxter, 0.0);
+        let start = state.left.joints;
+        let mut inbox = Inbox::new(Duration::from_secs(10));
+        let velocities = crate::JointVelocities::from_array([0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        inbox.arms[0] = Some((ArmJointCommand::Velocity(velocities), Instant::now()));
+        let (first, _) = inbox.take_command(&baxter, Some(&state));
+        assert_eq!(first.left.joints, JointCommand::Position(start));
+        std::thread::sleep(Duration::from_millis(50));
+        let (later, _) = inbox.take_command(&baxter, Some(&state));
+        let JointCommand::Position(target) = later.left.joints else {
+            panic!("{later:?}");
+        };
+        let moved = target.as_vector() - start.as_vector();
+        // At 0.5 rad/s for the 50 ms slept, or longer on a loaded machine; no other joint.
+        assert!(moved[0] >= 0.025 && moved[0] < 0.5, "{moved}");
+        assert!(moved.rows(1, 6).iter().all(|d| *d == 0.0));
     }
 }

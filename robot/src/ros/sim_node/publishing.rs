@@ -188,9 +188,10 @@ pub(super) async fn state_loop(
     let mut warnings = WarnLimiter::default();
     loop {
         interval.tick().await;
+        let current = link.latest_state();
         let (command, calibrate, seen) = {
             let mut inbox = inbox.lock();
-            let (command, calibrate) = inbox.take_command();
+            let (command, calibrate) = inbox.take_command(&baxter, current.as_ref());
             let seen = SdkView {
                 end_effectors: inbox.end_effectors.clone(),
                 pan_enabled: inbox.pan_enabled,

@@ -149,8 +149,8 @@ async fn joint_commands(
             });
             return;
         }
-        match convert::joint_command_target(side, &msg, &state.arm(side).joints) {
-            Ok(target) => inbox.arms[side as usize] = Some((target, Instant::now())),
+        match convert::arm_joint_command(side, &msg, &state.arm(side).joints) {
+            Ok(command) => inbox.arms[side as usize] = Some((command, Instant::now())),
             Err(e) => warnings.warn(&format!("refused {:?}", std::mem::discriminant(&e)), || {
                 format!("{name}: refused a joint command: {e}")
             }),
