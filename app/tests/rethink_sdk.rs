@@ -53,6 +53,7 @@ impl Sdk {
             "baxter_interface/src",
             "baxter_tools/src",
             "baxter_tools/scripts",
+            "baxter_examples/scripts",
         ] {
             copy_as_python3(&sdk.join(part), &dir.path().join(part));
         }
@@ -77,9 +78,9 @@ impl Sdk {
         )
     }
 
-    /// One of `baxter_tools`' scripts.
-    fn tool(&self, script: &str) -> String {
-        let path = self.dir.path().join("baxter_tools/scripts").join(script);
+    /// One of the scripts of `package` (`baxter_tools`, `baxter_examples`).
+    fn script(&self, package: &str, script: &str) -> String {
+        let path = self.dir.path().join(package).join("scripts").join(script);
         path.to_str().unwrap().to_owned()
     }
 }
@@ -194,6 +195,9 @@ from baxter_interface import CHECK_VERSION
 rospy.init_node('sdk_enable_and_move')
 rs = baxter_interface.RobotEnable(CHECK_VERSION)
 print('version_check', rs.version_check())
+head = baxter_interface.Head()
+head.set_pan(0.5, speed=0.5, timeout=10.0)
+print('head_off', abs(head.pan() - 0.5))
 rs.disable()
 print('disabled', rs.state().enabled)
 left = baxter_interface.Limb('left')
@@ -245,6 +249,9 @@ fn the_sdk_enables_disables_stops_resets_and_moves_each_limb() {
     );
     let text = output_text(&out);
     assert_eq!(field(&text, "version_check"), "True", "{text}");
+    let head_off: f64 = field(&text, "head_off").parse().unwrap();
+    // The SDK's settings.HEAD_PAN_ANGLE_TOLERANCE.
+    assert!(head_off <= 0.1396263401, "{text}");
     assert_eq!(field(&text, "disabled"), "False", "{text}");
     let moved: f64 = field(&text, "moved_while_disabled").parse().unwrap();
     assert!(moved < 1e-3, "a disabled robot moved {moved} rad");
@@ -283,6 +290,7 @@ limb = baxter_interface.Limb('right')
 above, at = json.loads(sys.argv[1]), json.loads(sys.argv[2])
 limb.move_to_joint_positions(above, timeout=30.0)
 limb.move_to_joint_positions(at, timeout=30.0)
+gripper.set_holding_force(60.0)
 gripper.close(block=True)
 print('closed', gripper.gripping(), gripper.missed(), gripper.force(), gripper.position())
 gripper.open(block=True)
@@ -335,8 +343,8 @@ fn the_sdks_gripper_calibrates_closes_on_the_cube_reports_gripping_and_opens() {
         ["True", "False"],
         "gripping, not missed\n{text}"
     );
-    // Holding on the cube: the default holding force, the fingers stopped on its 4 cm.
-    assert_eq!(closed[2], "30.0", "{text}");
+    // Holding on the cube with the holding force configured, the fingers stopped on its 4 cm.
+    assert_eq!(closed[2], "60.0", "{text}");
     let position: f64 = closed[3].parse().unwrap();
     assert!(position > 5.0 && position < 95.0, "{text}");
     let opened: Vec<&str> = field(&text, "opened").split(' ').collect();
@@ -366,10 +374,11 @@ fn baxter_tools_enable_the_robot_and_tuck_and_untuck_its_arms() {
         return;
     };
     let limit = Duration::from_secs(120);
-    for flag in ["-d", "-e"] {
+    // Disable, enable, stop, reset (disabled), and enable again.
+    for flag in ["-d", "-e", "-S", "-r", "-e"] {
         let out = running.sdk.python(
             &running.core,
-            &[&running.sdk.tool("enable_robot.py"), flag],
+            &[&running.sdk.script("baxter_tools", "enable_robot.py"), flag],
             limit,
         );
         let text = output_text(&out);
@@ -380,7 +389,7 @@ fn baxter_tools_enable_the_robot_and_tuck_and_untuck_its_arms() {
     for (flag, s1, e1) in [("-t", -2.07, 2.55), ("-u", -1.0, 1.94)] {
         let out = running.sdk.python(
             &running.core,
-            &[&running.sdk.tool("tuck_arms.py"), flag],
+            &[&running.sdk.script("baxter_tools", "tuck_arms.py"), flag],
             limit,
         );
         let text = output_text(&out);
@@ -460,6 +469,29 @@ fn the_sdks_navigators_cuffs_lights_and_camera_controller_find_the_sim() {
         logged.contains("/cameras/open head_camera: the settings (640x400"),
         "the sim did not say it ignores camera settings:\n{logged}"
     );
+}
+
+#[test]
+fn baxter_examples_ik_service_client_finds_a_solution_for_each_limb() {
+    let Some(running) = start() else {
+        return;
+    };
+    let client = running
+        .sdk
+        .script("baxter_examples", "ik_service_client.py");
+    for limb in ["left", "right"] {
+        let out = running.sdk.python(
+            &running.core,
+            &[&client, "-l", limb],
+            Duration::from_secs(60),
+        );
+        let text = output_text(&out);
+        assert!(out.status.success(), "{limb}: {text}");
+        assert!(
+            text.contains("SUCCESS - Valid Joint Solution Found"),
+            "{limb}: {text}"
+        );
+    }
 }
 
 #[test]
