@@ -32,8 +32,9 @@ pub(super) async fn subscribe_all(
         let (timeouts, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
         let name = topic.clone();
         listen::<std_msgs::Float64>(node, tasks, &topic, move |msg| {
-            if msg.data.is_finite() && msg.data > 0.0 {
-                timeouts.lock().command_timeouts[side as usize] = Duration::from_secs_f64(msg.data);
+            let timeout = Duration::try_from_secs_f64(msg.data).ok();
+            if let Some(timeout) = timeout.filter(|t| !t.is_zero()) {
+                timeouts.lock().command_timeouts[side as usize] = timeout;
             } else {
                 warnings.warn("timeout", || {
                     format!(
