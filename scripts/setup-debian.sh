@@ -17,7 +17,8 @@ packages=(
     # Offscreen rendering on Mesa: Vulkan lavapipe, and llvmpipe through EGL surfaceless.
     mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri
     # ROS 1 peers for the robot tests: a real roscore, rostopic/rospy, genpy (the tests generate
-    # Baxter's Python messages from Embody's own .msg files) and the standard Python messages.
+    # Baxter's Python messages from Embody's own .msg files, and for Rethink's SDK in
+    # ../shared/rethink_sdk from the upstream ones) and the standard Python messages.
     ros-core python3-rospy python3-rostopic python3-rosservice python3-genpy
     python3-std-msgs python3-sensor-msgs python3-geometry-msgs
     # The workstation's window: winit loads X11 or Wayland and xkbcommon at run time.
