@@ -22,6 +22,14 @@ pub const HEAD_NOD_COMMAND: &str = "/robot/head/command_head_nod";
 pub const SOFTWARE_VERSION_PARAM: &str = "/rethink/software_version";
 /// The robot's URDF parameter (a string).
 pub const ROBOT_DESCRIPTION_PARAM: &str = "/robot_description";
+/// The image on Baxter's face screen (`sensor_msgs/Image`).
+pub const XDISPLAY: &str = "/robot/xdisplay";
+/// The rate of `/robot/joint_states`, Hz (`std_msgs/UInt16`).
+pub const JOINT_STATE_PUBLISH_RATE: &str = "/robot/joint_state_publish_rate";
+/// Sets an analog output (`baxter_core_msgs/AnalogOutputCommand`).
+pub const ANALOG_IO_COMMAND: &str = "/robot/analog_io/command";
+/// URDF fragments for the robot's description (`baxter_core_msgs/URDFConfiguration`).
+pub const URDF_FRAGMENT: &str = "/robot/urdf";
 /// Sets a digital output, e.g. a navigator's light (`baxter_core_msgs/DigitalOutputCommand`).
 pub const DIGITAL_IO_COMMAND: &str = "/robot/digital_io/command";
 /// `find_object_2d`'s detections (`find_object_2d/ObjectsStamped`).
@@ -68,11 +76,17 @@ pub fn collision_avoidance_state(side: Side) -> String {
     format!("/robot/limb/{}/collision_avoidance_state", side.name())
 }
 
-/// The topics that suppress one arm's collision avoidance and contact safety for a moment
-/// (`std_msgs/Empty`).
-pub fn collision_suppressions(side: Side) -> [String; 2] {
-    ["suppress_collision_avoidance", "suppress_contact_safety"]
-        .map(|what| format!("/robot/limb/{}/{what}", side.name()))
+/// The topics that suppress, for a moment, one arm's collision avoidance, contact safety, body
+/// avoidance, cuff interaction and gravity compensation (`std_msgs/Empty`).
+pub fn suppressions(side: Side) -> [String; 5] {
+    [
+        "suppress_collision_avoidance",
+        "suppress_contact_safety",
+        "suppress_body_avoidance",
+        "suppress_cuff_interaction",
+        "suppress_gravity_compensation",
+    ]
+    .map(|what| format!("/robot/limb/{}/{what}", side.name()))
 }
 
 /// `/robot/digital_io/<name>/state` (`baxter_core_msgs/DigitalIOState`).

@@ -11,7 +11,7 @@ use tokio::task::JoinSet;
 
 use super::inbox::Inbox;
 use crate::ros::convert;
-use crate::ros::msg::{baxter_core_msgs, std_msgs};
+use crate::ros::msg::{baxter_core_msgs, sensor_msgs, std_msgs};
 use crate::ros::names;
 use crate::ros::receive::listen;
 use crate::ros::session::RosNode;
@@ -45,12 +45,15 @@ pub(super) async fn subscribe_all(
             }
         })
         .await?;
-        for topic in names::collision_suppressions(side) {
+        for topic in names::suppressions(side) {
             let mut said = false;
             let name = topic.clone();
             listen::<std_msgs::Empty>(node, tasks, &topic, move |_| {
                 if !std::mem::replace(&mut said, true) {
-                    tracing::info!("{name}: the simulator has no collision avoidance or contact safety to suppress");
+                    tracing::info!(
+                        "{name}: taken; the simulator has none of Baxter's collision avoidance, \
+                         contact safety, cuff interaction or gravity compensation to suppress"
+                    );
                 }
             })
             .await?;
@@ -80,6 +83,34 @@ pub(super) async fn subscribe_all(
         tasks,
         names::HEAD_NOD_COMMAND,
         "the simulated head does not nod",
+    )
+    .await?;
+    unsupported::<sensor_msgs::Image>(
+        node,
+        tasks,
+        names::XDISPLAY,
+        "the simulated Baxter has no face screen",
+    )
+    .await?;
+    unsupported::<std_msgs::UInt16>(
+        node,
+        tasks,
+        names::JOINT_STATE_PUBLISH_RATE,
+        "the simulator publishes its joint states at 100 Hz, its stepping rate",
+    )
+    .await?;
+    unsupported::<baxter_core_msgs::AnalogOutputCommand>(
+        node,
+        tasks,
+        names::ANALOG_IO_COMMAND,
+        "the simulator has no analog outputs",
+    )
+    .await?;
+    unsupported::<baxter_core_msgs::URDFConfiguration>(
+        node,
+        tasks,
+        names::URDF_FRAGMENT,
+        "the simulator's description is Embody's URDF; fragments are not attached",
     )
     .await?;
     let (io, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
@@ -178,14 +209,18 @@ async fn gripper_commands(
         let (refusals, holding_force) = {
             let mut inbox = inbox.lock();
             let end_effector = &mut inbox.end_effectors[side as usize];
+            let before = end_effector.holding_force();
             let (request, refusals) = end_effector.handle(&msg, &state.arm(side).gripper);
-            let holding_force = end_effector.holding_force();
+            let after = end_effector.holding_force();
             if let Some(request) = request {
                 inbox.grippers.push((side, request));
             }
-            (refusals, holding_force)
+            (refusals, (after != before).then_some(after))
         };
-        link.with_sim(|sim| sim.set_gripper_holding_force(side, holding_force));
+        // Only when it changed: the simulator's lock is the stepping thread's too.
+        if let Some(force) = holding_force {
+            link.with_sim(|sim| sim.set_gripper_holding_force(side, force));
+        }
         for refusal in refusals {
             warnings.warn(&refusal.cause(), || format!("{name}: {refusal}"));
         }
