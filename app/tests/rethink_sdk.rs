@@ -67,6 +67,20 @@ impl Sdk {
         std::env::join_paths(parts).unwrap()
     }
 
+    /// Runs the test's Python `script` (after [`PRELUDE`]) with `args`, at most `limit`.
+    fn script_run(
+        &self,
+        core: &ros_peers::Roscore,
+        script: &str,
+        args: &[&str],
+        limit: Duration,
+    ) -> Output {
+        let code = format!("{PRELUDE}{script}");
+        let mut all = vec!["-c", code.as_str()];
+        all.extend_from_slice(args);
+        self.python(core, &all, limit)
+    }
+
     /// Runs `python3 args` with the SDK on the path, at most `limit`.
     fn python(&self, core: &ros_peers::Roscore, args: &[&str], limit: Duration) -> Output {
         let path = self.python_path();
@@ -125,6 +139,10 @@ fn python3_syntax(text: &str) -> String {
     out
 }
 
+/// One sim and its SDK peers at a time: two cores run one well, two of them side by side
+/// late.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// A roscore, `embody sim` on it, and the SDK.
 struct Running {
     core: ros_peers::Roscore,
@@ -132,6 +150,8 @@ struct Running {
     sdk: Sdk,
     /// The sim's log (its standard error).
     log: tempfile::NamedTempFile,
+    /// Dropped last.
+    _one: std::sync::MutexGuard<'static, ()>,
 }
 
 impl Running {
@@ -147,6 +167,7 @@ fn start() -> Option<Running> {
 
 /// [`Running`] with the sim's cameras rendering `fps` images a second.
 fn start_with_cameras(fps: &str) -> Option<Running> {
+    let one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let sdk = Sdk::prepare()?;
     let core = ros_peers::Roscore::start()?;
     let log = tempfile::NamedTempFile::new().unwrap();
@@ -160,6 +181,7 @@ fn start_with_cameras(fps: &str) -> Option<Running> {
         _sim: sim,
         sdk,
         log,
+        _one: one,
     })
 }
 
@@ -189,6 +211,20 @@ fn joints_json(side: Side, q: &JointPositions) -> String {
     format!("{{{}}}", pairs.join(", "))
 }
 
+/// What the test's scripts share: `made(Kind, args..)` makes an SDK object, trying again (and
+/// saying so) when its wait for the robot's first state times out. `Limb` waits 1 s, and on a
+/// loaded two-core machine a new rospy subscriber can take longer to connect.
+const PRELUDE: &str = r#"
+import rospy, baxter_interface
+def made(make, *args):
+    for _ in range(3):
+        try:
+            return make(*args)
+        except OSError as e:
+            print('retried', make.__name__, e)
+    return make(*args)
+"#;
+
 const ENABLE_AND_MOVE: &str = r#"
 import sys, json, rospy, baxter_interface
 from baxter_interface import CHECK_VERSION
@@ -200,7 +236,7 @@ head.set_pan(0.5, speed=0.5, timeout=10.0)
 print('head_off', abs(head.pan() - 0.5))
 rs.disable()
 print('disabled', rs.state().enabled)
-left = baxter_interface.Limb('left')
+left = made(baxter_interface.Limb, 'left')
 before = left.joint_angle('left_s0')
 for _ in range(100):
     left.set_joint_positions({'left_s0': before + 0.3})
@@ -211,7 +247,7 @@ print('stopped', rs.state().stopped, rs.state().enabled)
 rs.enable()
 print('enabled', rs.state().enabled, rs.state().stopped)
 for side, target in json.loads(sys.argv[1]).items():
-    limb = baxter_interface.Limb(side)
+    limb = made(baxter_interface.Limb, side)
     limb.move_to_joint_positions(target, timeout=30.0)
     print('off_' + side, max(abs(limb.joint_angle(j) - a) for j, a in target.items()))
 # Velocity mode for a second at 100 Hz, as the SDK's examples drive it, then back to position.
@@ -242,9 +278,10 @@ fn the_sdk_enables_disables_stops_resets_and_moves_each_limb() {
             &JointPositions::from_array([-0.3, -0.4, 0.2, 1.0, -0.2, 0.9, 0.3])
         ),
     );
-    let out = running.sdk.python(
+    let out = running.sdk.script_run(
         &running.core,
-        &["-c", ENABLE_AND_MOVE, &targets],
+        ENABLE_AND_MOVE,
+        &[&targets],
         Duration::from_secs(120),
     );
     let text = output_text(&out);
@@ -286,7 +323,7 @@ left = baxter_interface.Gripper('left', CHECK_VERSION)
 gripper = baxter_interface.Gripper('right', CHECK_VERSION)
 print('types', left.type(), gripper.type())
 print('calibrated', gripper.calibrate(), gripper.calibrated())
-limb = baxter_interface.Limb('right')
+limb = made(baxter_interface.Limb, 'right')
 above, at = json.loads(sys.argv[1]), json.loads(sys.argv[2])
 limb.move_to_joint_positions(above, timeout=30.0)
 limb.move_to_joint_positions(at, timeout=30.0)
@@ -324,11 +361,10 @@ fn the_sdks_gripper_calibrates_closes_on_the_cube_reports_gripping_and_opens() {
     };
     let above = solve(0.1, &neutral);
     let at = solve(0.0, &above);
-    let out = running.sdk.python(
+    let out = running.sdk.script_run(
         &running.core,
+        GRIP_THE_CUBE,
         &[
-            "-c",
-            GRIP_THE_CUBE,
             &joints_json(Side::Right, &above),
             &joints_json(Side::Right, &at),
         ],
@@ -357,7 +393,7 @@ const JOINT_ANGLES: &str = r#"
 import rospy, baxter_interface
 rospy.init_node('sdk_angles')
 for side in ('left', 'right'):
-    angles = baxter_interface.Limb(side).joint_angles()
+    angles = made(baxter_interface.Limb, side).joint_angles()
     print(side, ' '.join('%s=%f' % (j, angles[j]) for j in sorted(angles)))
 "#;
 
@@ -401,7 +437,7 @@ fn baxter_tools_enable_the_robot_and_tuck_and_untuck_its_arms() {
         let angles = output_text(
             &running
                 .sdk
-                .python(&running.core, &["-c", JOINT_ANGLES], limit),
+                .script_run(&running.core, JOINT_ANGLES, &[], limit),
         );
         for side in ["left", "right"] {
             assert!(
@@ -421,7 +457,7 @@ import rospy, baxter_interface
 from baxter_core_msgs.srv import ListCameras
 rospy.init_node('sdk_io')
 for at in ('left', 'right', 'torso_left', 'torso_right'):
-    navigator = baxter_interface.Navigator(at)
+    navigator = made(baxter_interface.Navigator, at)
     print('navigator', at, navigator.wheel, navigator.button0, navigator.button1,
           navigator.button2)
 light = baxter_interface.DigitalIO('torso_left_inner_light')
@@ -442,9 +478,10 @@ fn the_sdks_navigators_cuffs_lights_and_camera_controller_find_the_sim() {
     let Some(running) = start_with_cameras("2") else {
         return;
     };
-    let out = running.sdk.python(
+    let out = running.sdk.script_run(
         &running.core,
-        &["-c", NAVIGATORS_CUFFS_AND_CAMERAS],
+        NAVIGATORS_CUFFS_AND_CAMERAS,
+        &[],
         Duration::from_secs(120),
     );
     let text = output_text(&out);
