@@ -176,6 +176,16 @@ fn start_with_cameras(fps: &str) -> Option<Running> {
         &["sim", "--camera-fps", fps],
         log.reopen().unwrap(),
     );
+    // Up once it has set its parameters (after it connected), as a robot is once booted.
+    let up = ros_peers::wait_for(Duration::from_secs(60), || {
+        let version = core.run(
+            "rosparam",
+            &["get", "/rethink/software_version"],
+            Duration::from_secs(10),
+        );
+        version.status.success().then_some(())
+    });
+    assert!(up.is_some(), "embody sim did not come up");
     Some(Running {
         core,
         _sim: sim,

@@ -38,6 +38,28 @@ pub(crate) async fn listen<T: RosMessageType>(
     Ok(())
 }
 
+/// Depth of a command subscription whose every message counts (a gripper's `configure` then
+/// `go`, enable then reset): a second of them at 100 Hz.
+const COMMAND_QUEUE: usize = 100;
+
+/// Subscribes to `topic` for each message in turn (a queue of [`COMMAND_QUEUE`]; any lost warned
+/// about) and hands each to `handle` on a task of `tasks`.
+pub(crate) async fn listen_each<T: RosMessageType>(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    topic: &str,
+    handle: impl FnMut(T) + Send + 'static,
+) -> Result<(), String> {
+    let subscriber = node.subscribe::<T>(topic, COMMAND_QUEUE).await?;
+    tasks.spawn(for_each(
+        subscriber,
+        topic.to_owned(),
+        Skipped::Counted(Arc::default()),
+        handle,
+    ));
+    Ok(())
+}
+
 /// What a subscription's skipped messages mean.
 #[derive(Clone, Debug)]
 pub(crate) enum Skipped {

@@ -18,7 +18,7 @@ const ARM_INPUTS: [&str; 4] = [
 ];
 
 /// The digital components: inputs, and the lights with their state.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub(super) struct DigitalIo {
     inputs: Vec<String>,
     lights: BTreeMap<String, bool>,

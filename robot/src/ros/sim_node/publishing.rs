@@ -240,14 +240,14 @@ impl SlowPublishers {
     pub(super) async fn advertise(node: &RosNode, io: &DigitalIo) -> Result<Self, String> {
         let mut digital_io = Vec::new();
         for name in io.names() {
-            let publisher = advertise(node, &names::digital_io_state(&name), false).await?;
+            let publisher = advertise(node, &names::digital_io_state(&name), true).await?;
             digital_io.push((name, publisher));
         }
         let mut navigators = Vec::new();
         for at in NAVIGATORS {
             navigators.push((
                 at,
-                advertise(node, &names::navigator_state(at), false).await?,
+                advertise(node, &names::navigator_state(at), true).await?,
             ));
         }
         Ok(Self {
@@ -259,8 +259,8 @@ impl SlowPublishers {
                 advertise(node, &names::gripper_properties(Side::Right), true).await?,
             ],
             collision_avoidance: [
-                advertise(node, &names::collision_avoidance_state(Side::Left), false).await?,
-                advertise(node, &names::collision_avoidance_state(Side::Right), false).await?,
+                advertise(node, &names::collision_avoidance_state(Side::Left), true).await?,
+                advertise(node, &names::collision_avoidance_state(Side::Right), true).await?,
             ],
             objects: advertise(node, names::OBJECTS_STAMPED, false).await?,
             tf: advertise(node, names::TF, false).await?,
@@ -306,9 +306,10 @@ pub(super) async fn camera_loop(
     }
 }
 
-/// 10 Hz: the robot's enable state, its digital I/O and navigators, the grippers' properties, the arms' collision avoidance
-/// (the simulator has none: no arm ever avoids anything), and the objects the simulator detects
-/// as `find_object_2d` would report them.
+/// 10 Hz: the robot's enable state, and the objects the simulator detects as `find_object_2d`
+/// would report them. Latched: its digital I/O and navigators (again when they change), the
+/// grippers' properties and the arms' collision avoidance (the simulator has none: no arm ever
+/// avoids anything).
 pub(super) async fn slow_loop(
     link: SimLink,
     publishers: SlowPublishers,
@@ -317,13 +318,33 @@ pub(super) async fn slow_loop(
 ) -> String {
     let mut interval = tokio::time::interval(config.slow_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
-    let properties = end_effector::properties_msg();
+    // What never changes, once, latched: the grippers' properties, the collision avoidance.
+    let once = async {
+        let properties = end_effector::properties_msg();
+        for side in Side::BOTH {
+            publish(&publishers.gripper_properties[side as usize], &properties).await?;
+            let avoidance = baxter_core_msgs::CollisionAvoidanceState {
+                header: convert::header("base"),
+                other_arm: false,
+                collision_object: Vec::new(),
+            };
+            publish(&publishers.collision_avoidance[side as usize], &avoidance).await?;
+        }
+        Ok::<(), String>(())
+    };
+    if let Err(e) = once.await {
+        return e;
+    }
+    // The digital I/O and navigators, latched, when they change: they change only on command,
+    // and the state loop's 100 Hz needs the node's time more.
+    let mut published_io: Option<DigitalIo> = None;
     loop {
         interval.tick().await;
         let (robot_state, io) = {
             let inbox = inbox.lock();
             (inbox.assembly.msg(), inbox.digital_io.clone())
         };
+        let io_changed = published_io.as_ref() != Some(&io);
         let Some(scene) = link.scene() else {
             continue;
         };
@@ -345,22 +366,13 @@ pub(super) async fn slow_loop(
             .collect();
         let result = async {
             publish(&publishers.robot_state, &robot_state).await?;
-            for (name, publisher) in &publishers.digital_io {
+            for (name, publisher) in publishers.digital_io.iter().filter(|_| io_changed) {
                 if let Some(state) = io.state_msg(name) {
                     publish(publisher, &state).await?;
                 }
             }
-            for (at, publisher) in &publishers.navigators {
+            for (at, publisher) in publishers.navigators.iter().filter(|_| io_changed) {
                 publish(publisher, &io.navigator_msg(at)).await?;
-            }
-            for side in Side::BOTH {
-                publish(&publishers.gripper_properties[side as usize], &properties).await?;
-                let avoidance = baxter_core_msgs::CollisionAvoidanceState {
-                    header: convert::header("base"),
-                    other_arm: false,
-                    collision_object: Vec::new(),
-                };
-                publish(&publishers.collision_avoidance[side as usize], &avoidance).await?;
             }
             publish(
                 &publishers.tf,
@@ -376,6 +388,7 @@ pub(super) async fn slow_loop(
         if let Err(e) = result.await {
             return e;
         }
+        published_io = Some(io);
     }
 }
 

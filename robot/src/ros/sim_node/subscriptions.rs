@@ -13,7 +13,7 @@ use super::inbox::Inbox;
 use crate::ros::convert;
 use crate::ros::msg::{baxter_core_msgs, sensor_msgs, std_msgs};
 use crate::ros::names;
-use crate::ros::receive::listen;
+use crate::ros::receive::{listen, listen_each};
 use crate::ros::session::RosNode;
 use crate::warn_limit::WarnLimiter;
 use crate::{RobotLink, Side, SimLink};
@@ -114,7 +114,7 @@ pub(super) async fn subscribe_all(
     )
     .await?;
     let (io, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
-    listen::<baxter_core_msgs::DigitalOutputCommand>(
+    listen_each::<baxter_core_msgs::DigitalOutputCommand>(
         node,
         tasks,
         names::DIGITAL_IO_COMMAND,
@@ -202,7 +202,7 @@ async fn gripper_commands(
     let (inbox, link) = (Arc::clone(inbox), link.clone());
     let mut warnings = WarnLimiter::default();
     let name = topic.clone();
-    listen::<baxter_core_msgs::EndEffectorCommand>(node, tasks, &topic, move |msg| {
+    listen_each::<baxter_core_msgs::EndEffectorCommand>(node, tasks, &topic, move |msg| {
         let Some(state) = link.latest_state() else {
             return;
         };
@@ -275,7 +275,7 @@ async fn assembly_commands(
 ) -> Result<(), String> {
     let enable = Arc::clone(inbox);
     let mut warnings = WarnLimiter::default();
-    listen::<std_msgs::Bool>(node, tasks, names::SET_SUPER_ENABLE, move |msg| {
+    listen_each::<std_msgs::Bool>(node, tasks, names::SET_SUPER_ENABLE, move |msg| {
         let mut inbox = enable.lock();
         let was = inbox.assembly.is_enabled();
         match inbox.assembly.set_enabled(msg.data) {
@@ -286,15 +286,23 @@ async fn assembly_commands(
     })
     .await?;
     let reset = Arc::clone(inbox);
-    listen::<std_msgs::Empty>(node, tasks, names::SET_SUPER_RESET, move |_| {
-        tracing::info!("set_super_reset: the robot is reset and disabled");
-        reset.lock().assembly.reset();
+    listen_each::<std_msgs::Empty>(node, tasks, names::SET_SUPER_RESET, move |_| {
+        let mut inbox = reset.lock();
+        let before = inbox.assembly;
+        inbox.assembly.reset();
+        if inbox.assembly != before {
+            tracing::info!("set_super_reset: the robot is reset and disabled");
+        }
     })
     .await?;
     let stop = Arc::clone(inbox);
-    listen::<std_msgs::Empty>(node, tasks, names::SET_SUPER_STOP, move |_| {
-        tracing::warn!("set_super_stop: the robot is stopped; reset it to enable it again");
-        stop.lock().assembly.stop();
+    listen_each::<std_msgs::Empty>(node, tasks, names::SET_SUPER_STOP, move |_| {
+        let mut inbox = stop.lock();
+        let before = inbox.assembly;
+        inbox.assembly.stop();
+        if inbox.assembly != before {
+            tracing::warn!("set_super_stop: the robot is stopped; reset it to enable it again");
+        }
     })
     .await
 }
