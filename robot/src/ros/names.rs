@@ -12,6 +12,26 @@ pub const HEAD_PAN_COMMAND: &str = "/robot/head/command_head_pan";
 pub const ROBOT_STATE: &str = "/robot/state";
 /// Enables (true) or disables the motors (`std_msgs/Bool`).
 pub const SET_SUPER_ENABLE: &str = "/robot/set_super_enable";
+/// Resets the robot after a stop, leaving it disabled (`std_msgs/Empty`).
+pub const SET_SUPER_RESET: &str = "/robot/set_super_reset";
+/// Stops the robot, as its e-stop does (`std_msgs/Empty`).
+pub const SET_SUPER_STOP: &str = "/robot/set_super_stop";
+/// Head nods (`std_msgs/Bool`).
+pub const HEAD_NOD_COMMAND: &str = "/robot/head/command_head_nod";
+/// The robot software's version parameter, which the SDK checks (a string).
+pub const SOFTWARE_VERSION_PARAM: &str = "/rethink/software_version";
+/// The robot's URDF parameter (a string).
+pub const ROBOT_DESCRIPTION_PARAM: &str = "/robot_description";
+/// The image on Baxter's face screen (`sensor_msgs/Image`).
+pub const XDISPLAY: &str = "/robot/xdisplay";
+/// The rate of `/robot/joint_states`, Hz (`std_msgs/UInt16`).
+pub const JOINT_STATE_PUBLISH_RATE: &str = "/robot/joint_state_publish_rate";
+/// Sets an analog output (`baxter_core_msgs/AnalogOutputCommand`).
+pub const ANALOG_IO_COMMAND: &str = "/robot/analog_io/command";
+/// URDF fragments for the robot's description (`baxter_core_msgs/URDFConfiguration`).
+pub const URDF_FRAGMENT: &str = "/robot/urdf";
+/// Sets a digital output, e.g. a navigator's light (`baxter_core_msgs/DigitalOutputCommand`).
+pub const DIGITAL_IO_COMMAND: &str = "/robot/digital_io/command";
 /// `find_object_2d`'s detections (`find_object_2d/ObjectsStamped`).
 pub const OBJECTS_STAMPED: &str = "/objectsStamped";
 /// Transforms (`tf2_msgs/TFMessage`); `find_object_2d` publishes `object_<id>` frames here.
@@ -34,6 +54,49 @@ pub fn endpoint_state(side: Side) -> String {
 /// `/robot/end_effector/<side>_gripper/state` (`baxter_core_msgs/EndEffectorState`).
 pub fn gripper_state(side: Side) -> String {
     format!("/robot/end_effector/{}_gripper/state", side.name())
+}
+
+/// `/robot/end_effector/<side>_gripper/properties` (`baxter_core_msgs/EndEffectorProperties`).
+pub fn gripper_properties(side: Side) -> String {
+    format!("/robot/end_effector/{}_gripper/properties", side.name())
+}
+
+/// `/robot/limb/<side>/joint_command_timeout` (`std_msgs/Float64`, seconds).
+pub fn joint_command_timeout(side: Side) -> String {
+    format!("/robot/limb/{}/joint_command_timeout", side.name())
+}
+
+/// `/robot/limb/<side>/set_speed_ratio` (`std_msgs/Float64`, 0..1).
+pub fn speed_ratio(side: Side) -> String {
+    format!("/robot/limb/{}/set_speed_ratio", side.name())
+}
+
+/// `/robot/limb/<side>/collision_avoidance_state` (`baxter_core_msgs/CollisionAvoidanceState`).
+pub fn collision_avoidance_state(side: Side) -> String {
+    format!("/robot/limb/{}/collision_avoidance_state", side.name())
+}
+
+/// The topics that suppress, for a moment, one arm's collision avoidance, contact safety, body
+/// avoidance, cuff interaction and gravity compensation (`std_msgs/Empty`).
+pub fn suppressions(side: Side) -> [String; 5] {
+    [
+        "suppress_collision_avoidance",
+        "suppress_contact_safety",
+        "suppress_body_avoidance",
+        "suppress_cuff_interaction",
+        "suppress_gravity_compensation",
+    ]
+    .map(|what| format!("/robot/limb/{}/{what}", side.name()))
+}
+
+/// `/robot/digital_io/<name>/state` (`baxter_core_msgs/DigitalIOState`).
+pub fn digital_io_state(name: &str) -> String {
+    format!("/robot/digital_io/{name}/state")
+}
+
+/// `/robot/navigators/<at>_navigator/state` (`baxter_core_msgs/NavigatorState`).
+pub fn navigator_state(at: &str) -> String {
+    format!("/robot/navigators/{at}_navigator/state")
 }
 
 /// `/robot/end_effector/<side>_gripper/command` (`baxter_core_msgs/EndEffectorCommand`).

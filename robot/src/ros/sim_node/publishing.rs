@@ -10,7 +10,10 @@ use roslibrust::RosMessageType;
 use roslibrust::codegen::integral_types::Time;
 use roslibrust::ros1::Publisher;
 
-use super::config::{SIM_GRIPPER_ID, SimNodeConfig};
+use super::camera_services::ClosedCameras;
+use super::config::SimNodeConfig;
+use super::digital_io::{DigitalIo, NAVIGATORS};
+use super::end_effector::{self, EndEffector};
 use super::inbox::Inbox;
 use crate::ros::camera;
 use crate::ros::convert;
@@ -73,12 +76,12 @@ impl StatePublishers {
         })
     }
 
-    /// Publishes `state`, stamped `stamp`; `seq` numbers the joint states (as roscpp and rospy
-    /// number every message of a publisher).
+    /// Publishes `state`, stamped `stamp`, with the grippers and head as `seen` by the SDK;
+    /// `seq` numbers the joint states (as roscpp and rospy number every message of a publisher).
     async fn publish(
         &self,
         baxter: &Baxter,
-        state: &RobotState,
+        (state, seen): (&RobotState, &SdkView),
         stamp: Time,
         seq: u32,
     ) -> Result<(), String> {
@@ -91,12 +94,21 @@ impl StatePublishers {
             let mut endpoint = endpoint_msg(baxter, side, state);
             endpoint.header.stamp = stamp.clone();
             publish(&self.endpoints[side as usize], &endpoint).await?;
-            let mut gripper = convert::gripper_state_msg(SIM_GRIPPER_ID, &arm.gripper);
+            let mut gripper = seen.end_effectors[side as usize].state_msg(&arm.gripper);
             gripper.timestamp = stamp.clone();
             publish(&self.grippers[side as usize], &gripper).await?;
         }
-        publish(&self.head, &convert::head_state_msg(&state.head)).await
+        let mut head = convert::head_state_msg(&state.head);
+        head.isPanEnabled = seen.pan_enabled;
+        publish(&self.head, &head).await
     }
+}
+
+/// What the SDK sees of the grippers and head beyond the simulator's state, taken from the
+/// inbox once a tick.
+struct SdkView {
+    end_effectors: [EndEffector; 2],
+    pan_enabled: bool,
 }
 
 /// The endpoint pose and its twist (Jacobian times joint velocities), base frame.
@@ -176,7 +188,16 @@ pub(super) async fn state_loop(
     let mut warnings = WarnLimiter::default();
     loop {
         interval.tick().await;
-        let (command, calibrate) = inbox.lock().take_command(config.command_timeout);
+        let current = link.latest_state();
+        let (command, calibrate, seen) = {
+            let mut inbox = inbox.lock();
+            let (command, calibrate) = inbox.take_command(&baxter, current.as_ref());
+            let seen = SdkView {
+                end_effectors: inbox.end_effectors.clone(),
+                pan_enabled: inbox.pan_enabled,
+            };
+            (command, calibrate, seen)
+        };
         for side in calibrate {
             if let Err(e) = link.calibrate_gripper(side) {
                 warnings.warn("calibrate", || format!("calibrate: {e}"));
@@ -192,7 +213,10 @@ pub(super) async fn state_loop(
         }
         while let Some(state) = states.try_recv() {
             let stamp = clock.stamp(state.stamp_secs);
-            if let Err(e) = publishers.publish(&baxter, &state, stamp, seq).await {
+            if let Err(e) = publishers
+                .publish(&baxter, (&state, &seen), stamp, seq)
+                .await
+            {
                 return e;
             }
             seq = seq.wrapping_add(1);
@@ -202,24 +226,53 @@ pub(super) async fn state_loop(
 
 pub(super) struct SlowPublishers {
     robot_state: Publisher<baxter_core_msgs::AssemblyState>,
+    gripper_properties: [Publisher<baxter_core_msgs::EndEffectorProperties>; 2],
+    collision_avoidance: [Publisher<baxter_core_msgs::CollisionAvoidanceState>; 2],
+    /// (component, its state's publisher).
+    digital_io: Vec<(String, Publisher<baxter_core_msgs::DigitalIOState>)>,
+    /// (location, its navigator's publisher).
+    navigators: Vec<(&'static str, Publisher<baxter_core_msgs::NavigatorState>)>,
     objects: Publisher<find_object_2d::ObjectsStamped>,
     tf: Publisher<tf2_msgs::TFMessage>,
 }
 
 impl SlowPublishers {
-    pub(super) async fn advertise(node: &RosNode) -> Result<Self, String> {
+    pub(super) async fn advertise(node: &RosNode, io: &DigitalIo) -> Result<Self, String> {
+        let mut digital_io = Vec::new();
+        for name in io.names() {
+            let publisher = advertise(node, &names::digital_io_state(&name), true).await?;
+            digital_io.push((name, publisher));
+        }
+        let mut navigators = Vec::new();
+        for at in NAVIGATORS {
+            navigators.push((
+                at,
+                advertise(node, &names::navigator_state(at), true).await?,
+            ));
+        }
         Ok(Self {
+            digital_io,
+            navigators,
             robot_state: advertise(node, names::ROBOT_STATE, true).await?,
+            gripper_properties: [
+                advertise(node, &names::gripper_properties(Side::Left), true).await?,
+                advertise(node, &names::gripper_properties(Side::Right), true).await?,
+            ],
+            collision_avoidance: [
+                advertise(node, &names::collision_avoidance_state(Side::Left), true).await?,
+                advertise(node, &names::collision_avoidance_state(Side::Right), true).await?,
+            ],
             objects: advertise(node, names::OBJECTS_STAMPED, false).await?,
             tf: advertise(node, names::TF, false).await?,
         })
     }
 }
 
-/// Publishes each new image of camera `name` once, checking for one every `period`.
+/// Publishes each new image of camera `name` once, checking for one every `period`, while the
+/// camera is not `closed`.
 pub(super) async fn camera_loop(
     cameras: Arc<dyn CameraSource>,
-    name: String,
+    (name, closed): (String, ClosedCameras),
     (images, infos): (
         Publisher<sensor_msgs::CompressedImage>,
         Publisher<sensor_msgs::CameraInfo>,
@@ -231,6 +284,9 @@ pub(super) async fn camera_loop(
     let mut seen = None;
     loop {
         interval.tick().await;
+        if closed.lock().contains(&name) {
+            continue;
+        }
         let Some(frame) = cameras
             .latest_frame(&name)
             .filter(|f| Some(f.stamp_secs) != seen)
@@ -251,21 +307,44 @@ pub(super) async fn camera_loop(
 }
 
 /// 10 Hz: the robot's enable state, and the objects the simulator detects as `find_object_2d`
-/// would report them.
+/// would report them. Latched: its digital I/O and navigators (again when they change), the
+/// grippers' properties and the arms' collision avoidance (the simulator has none: no arm ever
+/// avoids anything).
 pub(super) async fn slow_loop(
     link: SimLink,
     publishers: SlowPublishers,
+    inbox: Arc<Mutex<Inbox>>,
     config: SimNodeConfig,
 ) -> String {
     let mut interval = tokio::time::interval(config.slow_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    // What never changes, once, latched: the grippers' properties, the collision avoidance.
+    let once = async {
+        let properties = end_effector::properties_msg();
+        for side in Side::BOTH {
+            publish(&publishers.gripper_properties[side as usize], &properties).await?;
+            let avoidance = baxter_core_msgs::CollisionAvoidanceState {
+                header: convert::header("base"),
+                other_arm: false,
+                collision_object: Vec::new(),
+            };
+            publish(&publishers.collision_avoidance[side as usize], &avoidance).await?;
+        }
+        Ok::<(), String>(())
+    };
+    if let Err(e) = once.await {
+        return e;
+    }
+    // The digital I/O and navigators, latched, when they change: they change only on command,
+    // and the state loop's 100 Hz needs the node's time more.
+    let mut published_io: Option<DigitalIo> = None;
     loop {
         interval.tick().await;
-        let robot_state = baxter_core_msgs::AssemblyState {
-            ready: true,
-            enabled: true,
-            ..Default::default()
+        let (robot_state, io) = {
+            let inbox = inbox.lock();
+            (inbox.assembly.msg(), inbox.digital_io.clone())
         };
+        let io_changed = published_io.as_ref() != Some(&io);
         let Some(scene) = link.scene() else {
             continue;
         };
@@ -287,6 +366,14 @@ pub(super) async fn slow_loop(
             .collect();
         let result = async {
             publish(&publishers.robot_state, &robot_state).await?;
+            for (name, publisher) in publishers.digital_io.iter().filter(|_| io_changed) {
+                if let Some(state) = io.state_msg(name) {
+                    publish(publisher, &state).await?;
+                }
+            }
+            for (at, publisher) in publishers.navigators.iter().filter(|_| io_changed) {
+                publish(publisher, &io.navigator_msg(at)).await?;
+            }
             publish(
                 &publishers.tf,
                 &objects::objects_tf_msg(&poses, &config.camera),
@@ -301,6 +388,7 @@ pub(super) async fn slow_loop(
         if let Err(e) = result.await {
             return e;
         }
+        published_io = Some(io);
     }
 }
 
