@@ -304,6 +304,7 @@ fn an_object_out_of_the_xtions_view_is_neither_shown_nor_detected() {
         size: Vector3::new(0.05, 0.05, 0.05),
         position_xy: [0.6, 0.65],
         color: ObjectColor::Purple,
+        material: embody_robot::Material::WOOD,
     });
     let config = SimConfig {
         scene,

@@ -84,9 +84,10 @@ pub use replay::{Replay, ReplayError};
 pub use safety::{ArmSafety, SafetyConfig, SafetyFilter, SafetyReport, Workspace};
 pub use side::Side;
 pub use sim::{
-    CLOSED_GAP_M, Container, HeadMountedCamera, ObjectColor, ObjectConfig, ObjectSupport,
-    SceneConfig, SceneFileError, SceneObject, SceneState, ServoConfig, SimBaxter, SimConfig,
-    SimGripper, SimLink, SimStepping, Table, XTION_CAMERA, XTION_FRAME, thesis_xtion_rotation,
+    CLOSED_GAP_M, Container, DEFAULT_HOLDING_FORCE_PERCENT, HeadMountedCamera, MAX_FORCE_N,
+    Material, ObjectColor, ObjectConfig, ObjectSupport, SceneConfig, SceneFileError, SceneObject,
+    SceneState, ServoConfig, SimBaxter, SimConfig, SimGripper, SimLink, SimStepping, SimWorld,
+    Table, XTION_CAMERA, XTION_FRAME, thesis_xtion_rotation,
 };
 pub use state::{ArmState, GripperState, HeadState, RobotState};
 pub use teleop::{

@@ -64,6 +64,7 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
                 size,
                 position_xy,
                 color,
+                material: embody_robot::Material::WOOD,
             })
             .collect(),
         ..template

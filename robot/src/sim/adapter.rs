@@ -281,6 +281,7 @@ mod tests {
             size: Vector3::new(0.04, 0.04, 0.04),
             position_xy: [0.6, 0.65],
             color: ObjectColor::Yellow,
+            material: crate::Material::WOOD,
         });
         let config = SimConfig {
             scene,

@@ -1,5 +1,6 @@
 //! Baxter's electric gripper: a position from 0 (closed) to 100 (open) that refuses to move
-//! until calibrated, and stops on an object in between.
+//! until calibrated, and stops on an object in between, which it then squeezes with its holding
+//! force (in the physical world; the kinematic one welds the object to the hand).
 
 use crate::{FINGER_TRAVEL_M, GripperState};
 
@@ -10,6 +11,14 @@ pub const CLOSED_GAP_M: f64 = 0.016;
 /// Percent of travel per second: full travel in half a second (a simulator choice).
 const SPEED_PERCENT_PER_SEC: f64 = 200.0;
 
+/// The force the gripper closes with at 100 percent, newtons. Rethink's SDK sets the electric
+/// gripper's forces in percent of its maximum (`baxter_interface.Gripper.set_holding_force`) and
+/// does not give the maximum in newtons: 40 N is a simulator choice.
+pub const MAX_FORCE_N: f64 = 40.0;
+
+/// The SDK's default holding force, percent of the maximum (`baxter_interface/gripper.py`).
+pub const DEFAULT_HOLDING_FORCE_PERCENT: f64 = 30.0;
+
 /// One simulated gripper.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimGripper {
@@ -18,6 +27,8 @@ pub struct SimGripper {
     target: f64,
     /// Where an object between the fingers stops them, percent.
     blocked_at: Option<f64>,
+    /// The force the pads squeeze a grasped object with, newtons.
+    holding_force_n: f64,
 }
 
 impl Default for SimGripper {
@@ -27,6 +38,7 @@ impl Default for SimGripper {
             position: 100.0,
             target: 100.0,
             blocked_at: None,
+            holding_force_n: MAX_FORCE_N * DEFAULT_HOLDING_FORCE_PERCENT / 100.0,
         }
     }
 }
@@ -78,6 +90,25 @@ impl SimGripper {
     /// Stops the fingers at `position` because an object is there.
     pub(crate) fn block_at(&mut self, position: f64) {
         self.blocked_at = Some(position);
+    }
+
+    /// The object that stopped the fingers is gone from between them: they close on.
+    pub(crate) fn unblock(&mut self) {
+        self.blocked_at = None;
+    }
+
+    /// The force it squeezes a grasped object with, newtons (default 30 % of [`MAX_FORCE_N`],
+    /// the SDK's default holding force).
+    pub fn holding_force_n(&self) -> f64 {
+        self.holding_force_n
+    }
+
+    /// Sets the holding force, newtons, clamped to 0..[`MAX_FORCE_N`] (what the SDK's
+    /// `holding_force` percent sets on a Baxter).
+    pub fn set_holding_force_n(&mut self, force_n: f64) {
+        if force_n.is_finite() {
+            self.holding_force_n = force_n.clamp(0.0, MAX_FORCE_N);
+        }
     }
 
     /// Whether the fingers are stopped on an object.

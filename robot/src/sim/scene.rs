@@ -244,6 +244,43 @@ impl SceneState {
     }
 }
 
+/// What an object is made of, for the physical world ([`crate::SimWorld::Physics`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// Its mass, kilograms; `None`: a wooden block's, [`Self::WOOD_DENSITY_KG_M3`] times its
+    /// volume.
+    pub mass_kg: Option<f64>,
+    /// Coulomb friction coefficient. Default 0.4 (wood on wood, dry: 0.25 to 0.5 in the
+    /// engineering tables).
+    pub friction: f64,
+    /// Restitution, 0 (no bounce) to 1. Default 0.3 (a wooden block on a wooden table).
+    pub restitution: f64,
+}
+
+impl Material {
+    /// The density of a light hardwood (beech is about 700, pine 500), kg/m³.
+    pub const WOOD_DENSITY_KG_M3: f64 = 600.0;
+
+    /// A wooden block's material; the table and the box are of it too.
+    pub const WOOD: Self = Self {
+        mass_kg: None,
+        friction: 0.4,
+        restitution: 0.3,
+    };
+
+    /// The mass of a box of `size` (metres) of this material, kilograms.
+    pub fn mass_of(&self, size: &Vector3<f64>) -> f64 {
+        self.mass_kg
+            .unwrap_or(Self::WOOD_DENSITY_KG_M3 * size.x * size.y * size.z)
+    }
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self::WOOD
+    }
+}
+
 /// An object as the simulator starts with it: standing on whatever is under it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectConfig {
@@ -255,6 +292,8 @@ pub struct ObjectConfig {
     pub position_xy: [f64; 2],
     /// Its colour.
     pub color: ObjectColor,
+    /// What it is made of. Default [`Material::WOOD`].
+    pub material: Material,
 }
 
 /// What the simulator starts with.
@@ -291,6 +330,7 @@ impl Default for SceneConfig {
                 size: Vector3::new(0.04, 0.04, 0.05),
                 position_xy: [0.65, -0.2],
                 color: ObjectColor::Green,
+                material: Material::WOOD,
             }],
             floor_z: -0.9,
         }

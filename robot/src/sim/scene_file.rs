@@ -15,9 +15,13 @@
 //! size = [0.04, 0.04, 0.05]
 //! position = [0.65, -0.2]          # (x, y) where it stands
 //! color = "green"                  # green, yellow, purple, cyan or orange
+//! mass = 0.05                      # kg (default: wood, 600 kg/m³ times the volume)
+//! friction = 0.4                   # Coulomb coefficient (default 0.4, wood on wood)
+//! restitution = 0.3                # 0 to 1 (default 0.3)
 //! ```
 //!
-//! `floor_z` (metres, default -0.9) may be given at the top. Unknown keys are errors.
+//! `floor_z` (metres, default -0.9) may be given at the top. Unknown keys are errors, and so are
+//! values out of range, each naming its line.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -25,7 +29,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Point3, Vector3};
 use serde::Deserialize;
 
-use super::scene::{Container, ObjectColor, ObjectConfig, SceneConfig, Table};
+use super::scene::{Container, Material, ObjectColor, ObjectConfig, SceneConfig, Table};
 
 /// Why a scene file was refused.
 #[derive(Debug, thiserror::Error)]
@@ -93,6 +97,57 @@ fn finite<const N: usize>(v: [f64; N]) -> Result<[f64; N], String> {
     }
 }
 
+/// A mass, kilograms: finite and positive.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(try_from = "f64")]
+struct Mass(f64);
+
+impl TryFrom<f64> for Mass {
+    type Error = String;
+
+    fn try_from(v: f64) -> Result<Self, String> {
+        if v.is_finite() && v > 0.0 {
+            Ok(Self(v))
+        } else {
+            Err(format!("a mass must be positive kilograms, got {v}"))
+        }
+    }
+}
+
+/// A friction coefficient: finite, not negative.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(try_from = "f64")]
+struct Friction(f64);
+
+impl TryFrom<f64> for Friction {
+    type Error = String;
+
+    fn try_from(v: f64) -> Result<Self, String> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(Self(v))
+        } else {
+            Err(format!("a friction coefficient must be 0 or more, got {v}"))
+        }
+    }
+}
+
+/// A restitution coefficient, 0 to 1.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(try_from = "f64")]
+struct Restitution(f64);
+
+impl TryFrom<f64> for Restitution {
+    type Error = String;
+
+    fn try_from(v: f64) -> Result<Self, String> {
+        if (0.0..=1.0).contains(&v) {
+            Ok(Self(v))
+        } else {
+            Err(format!("a restitution must lie in 0..1, got {v}"))
+        }
+    }
+}
+
 impl TryFrom<[f64; 3]> for Point {
     type Error = String;
 
@@ -140,6 +195,9 @@ struct ObjectFile {
     size: Size,
     position: Place,
     color: ObjectColor,
+    mass: Option<Mass>,
+    friction: Option<Friction>,
+    restitution: Option<Restitution>,
 }
 
 impl SceneConfig {
@@ -187,6 +245,11 @@ impl SceneConfig {
                     size: o.size.0,
                     position_xy: o.position.0,
                     color: o.color,
+                    material: Material {
+                        mass_kg: o.mass.map(|m| m.0),
+                        friction: o.friction.map_or(Material::WOOD.friction, |f| f.0),
+                        restitution: o.restitution.map_or(Material::WOOD.restitution, |r| r.0),
+                    },
                 })
                 .collect(),
             floor_z,
@@ -262,6 +325,12 @@ mod tests {
         let scene = scene.unwrap();
         assert_eq!(scene.objects.len(), 3);
         assert_eq!(scene.table, SceneConfig::default().table);
+        assert_eq!(scene.objects[0].material, Material::WOOD);
+        let sponge = scene.objects[1].material;
+        assert_eq!(
+            (sponge.mass_kg, sponge.friction, sponge.restitution),
+            (Some(0.02), 0.8, 0.05)
+        );
         let state = scene.initial_state();
         assert!(
             state
@@ -299,6 +368,20 @@ mod tests {
             "{}",
             error_of(&off)
         );
+        let light = CLEAR_TABLE.replacen("color = \"green\"", "color = \"green\"\nmass = 0", 1);
+        let e = error_of(&light);
+        assert!(e.contains("mass") && e.contains("line"), "{e}");
+        let bouncy = CLEAR_TABLE.replacen(
+            "color = \"green\"",
+            "color = \"green\"\nrestitution = 1.5",
+            1,
+        );
+        let e = error_of(&bouncy);
+        assert!(e.contains("restitution") && e.contains("line"), "{e}");
+        let slippery =
+            CLEAR_TABLE.replacen("color = \"green\"", "color = \"green\"\nfriction = -1", 1);
+        let e = error_of(&slippery);
+        assert!(e.contains("friction") && e.contains("line"), "{e}");
         let twice = CLEAR_TABLE.replace("\"sponge\"", "\"cube\"");
         assert!(
             error_of(&twice).contains("two objects"),

@@ -1,21 +1,25 @@
 //! The simulated Baxter: deterministic fixed-step stepping of arms, head, grippers and scene.
-//! Split by concern: the commands it takes (`commands`) and the objects under its grippers
-//! (`objects`); this file holds the arms and the head.
+//! Split by concern: the commands it takes (`commands`), the objects under its grippers in the
+//! kinematic world (`objects`) and in the physical one (`physical`); this file holds the arms and
+//! the head.
 
 mod commands;
 mod objects;
+mod physical;
 #[cfg(test)]
 mod test_rig;
 
 use nalgebra::{SVector, Vector1};
 
-use super::gripper::SimGripper;
+use super::gripper::{DEFAULT_HOLDING_FORCE_PERCENT, MAX_FORCE_N, SimGripper};
 use super::scene::{SceneConfig, SceneState};
 use super::servo::{ServoConfig, servo_step};
+use super::world_kind::SimWorld;
 use crate::warn_limit::WarnLimiter;
 use crate::{
     ARM_DOF, ArmState, Baxter, HeadState, JointPositions, JointVelocities, Pose, RobotState, Side,
 };
+use physical::Physical;
 
 type Joints = SVector<f64, ARM_DOF>;
 
@@ -32,9 +36,14 @@ pub struct SimConfig {
     pub head_max_velocity: f64,
     /// Without arm commands for this long the arm holds, seconds. Default 0.2 (as Baxter).
     pub command_timeout_secs: f64,
-    /// An object's centre must lie this close to the point between the finger pads to be
-    /// grasped, metres. Default 0.02.
+    /// The objects' world. Default [`SimWorld::Physics`].
+    pub world: SimWorld,
+    /// In the kinematic world, an object's centre must lie this close to the point between the
+    /// finger pads to be grasped, metres. Default 0.02.
     pub grasp_tolerance_m: f64,
+    /// The grippers' holding force, newtons. Default 30 % of [`MAX_FORCE_N`] (the SDK's
+    /// default `holding_force`).
+    pub holding_force_n: f64,
     /// Gravity for falling objects, m/s². Default 9.81.
     pub gravity: f64,
     /// The world. Default [`SceneConfig::default`].
@@ -48,7 +57,9 @@ impl Default for SimConfig {
             head: ServoConfig::HEAD,
             head_max_velocity: 2.0,
             command_timeout_secs: 0.2,
+            world: SimWorld::Physics,
             grasp_tolerance_m: 0.02,
+            holding_force_n: MAX_FORCE_N * DEFAULT_HOLDING_FORCE_PERCENT / 100.0,
             gravity: 9.81,
             scene: SceneConfig::default(),
         }
@@ -65,7 +76,7 @@ struct SimArm {
 }
 
 /// A Baxter in a table scene, advanced by [`SimBaxter::step`].
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct SimBaxter {
     baxter: Baxter,
     config: SimConfig,
@@ -81,6 +92,8 @@ pub struct SimBaxter {
     /// Per object held by one gripper: the other gripper closed on it too, with the object's pose
     /// in that endpoint. When the first opens, the object stays in the second: a handover.
     also_held: Vec<Option<(Side, Pose)>>,
+    /// The physical world, on [`SimWorld::Physics`].
+    physical: Option<Physical>,
     /// Warnings about commands it refused or clamped, per cause.
     warnings: WarnLimiter,
 }
@@ -90,17 +103,19 @@ impl SimBaxter {
     pub fn new(baxter: Baxter, config: SimConfig) -> Self {
         let arm = |side| {
             let q = *Baxter::neutral(side).as_vector();
+            let mut gripper = SimGripper::default();
+            gripper.set_holding_force_n(config.holding_force_n);
             SimArm {
                 joints: q,
                 target: q,
                 velocities: Joints::zeros(),
                 last_command_secs: 0.0,
-                gripper: SimGripper::default(),
+                gripper,
             }
         };
         let scene = config.scene.initial_state();
         let n = scene.objects.len();
-        Self {
+        let mut sim = Self {
             baxter,
             arms: [arm(Side::Left), arm(Side::Right)],
             head_pan: 0.0,
@@ -110,10 +125,33 @@ impl SimBaxter {
             fall_speed: vec![0.0; n],
             held_in_endpoint: vec![None; n],
             also_held: vec![None; n],
+            physical: None,
             warnings: WarnLimiter::default(),
             config,
             time_secs: 0.0,
+        };
+        if sim.config.world == SimWorld::Physics {
+            let materials: Vec<_> = sim
+                .config
+                .scene
+                .objects
+                .iter()
+                .map(|o| o.material)
+                .collect();
+            sim.physical = Some(Physical::new(
+                &sim.baxter,
+                &sim.scene,
+                &materials,
+                &sim.state(),
+                sim.config.gravity,
+            ));
         }
+        sim
+    }
+
+    /// The world its objects live in.
+    pub fn world(&self) -> SimWorld {
+        self.config.world
     }
 
     /// The robot description it simulates.
@@ -160,8 +198,13 @@ impl SimBaxter {
             &head,
             dt,
         )[0];
-        self.step_grasps();
-        self.step_objects(dt);
+        match self.config.world {
+            SimWorld::Physics => self.step_physics(dt),
+            SimWorld::Kinematic => {
+                self.step_grasps();
+                self.step_objects(dt);
+            }
+        }
     }
 
     /// Where `side`'s endpoint is now, base frame.

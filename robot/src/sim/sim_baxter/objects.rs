@@ -1,5 +1,6 @@
-//! The objects under the grippers: caught between closing pads (also from the other gripper, a
-//! handover), carried, let go to fall onto what is below, or put down by hand.
+//! The objects under the grippers in the kinematic world: caught between closing pads (also from
+//! the other gripper, a handover), carried, let go to fall onto what is below; and put down by
+//! hand (in either world).
 
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -118,19 +119,24 @@ impl SimBaxter {
         let object = &mut self.scene.objects[i];
         object.pose_in_base = Pose::translation(x, y, surface + object.size.z / 2.0);
         object.support = support;
+        let pose = object.pose_in_base;
         self.fall_speed[i] = 0.0;
         self.held_in_endpoint[i] = None;
         self.also_held[i] = None;
+        self.place_physical_object(i, &pose);
         true
     }
 
     /// Moves the container to stand with its bottom's centre at (x, y) on the table; whatever lay
-    /// in it falls onto what is under it now.
+    /// in it falls onto what is under it now (in the physical world, the box moves at once, as
+    /// if lifted away).
     pub fn place_container(&mut self, position_xy: [f64; 2]) {
         let [x, y] = position_xy;
+        let from = self.scene.container;
         let bottom = &mut self.scene.container.bottom_center_in_base;
         bottom.x = x;
         bottom.y = y;
+        self.move_physical_container(&from);
         for (i, object) in self.scene.objects.iter_mut().enumerate() {
             if object.support == ObjectSupport::Container {
                 object.support = ObjectSupport::Falling;

@@ -5,11 +5,24 @@ use nalgebra::Vector3;
 
 use crate::{
     ArmCommand, ArmIk, Baxter, GripperCommand, IkConfig, IkTarget, JointCommand, Pose,
-    RobotCommand, Side, SimBaxter, SimConfig, gripper_pointing_down,
+    RobotCommand, Side, SimBaxter, SimConfig, SimWorld, gripper_pointing_down,
 };
 
+/// A simulated Baxter in the kinematic world (what the arms', commands' and kinematic grasps'
+/// tests are about).
 pub(super) fn sim() -> SimBaxter {
-    SimBaxter::new(Baxter::embedded().unwrap(), SimConfig::default())
+    sim_in(SimWorld::Kinematic)
+}
+
+/// A simulated Baxter in `world`, the default scene.
+pub(super) fn sim_in(world: SimWorld) -> SimBaxter {
+    SimBaxter::new(
+        Baxter::embedded().unwrap(),
+        SimConfig {
+            world,
+            ..SimConfig::default()
+        },
+    )
 }
 
 pub(super) fn run(sim: &mut SimBaxter, command: &RobotCommand, secs: f64) {
@@ -74,6 +87,15 @@ pub(super) fn with_right_gripper(command: &RobotCommand, gripper: GripperCommand
 /// Brings the right hand from 15 cm above object `name` down onto it and closes the
 /// gripper; the object's position before, and the command the hand is left on.
 pub(super) fn grasp_from_above(sim: &mut SimBaxter, name: &str) -> (Vector3<f64>, RobotCommand) {
+    grasp_from_above_off(sim, name, 0.0)
+}
+
+/// [`grasp_from_above`] with the hand `off_x_m` off the object's centre along the base's x.
+pub(super) fn grasp_from_above_off(
+    sim: &mut SimBaxter,
+    name: &str,
+    off_x_m: f64,
+) -> (Vector3<f64>, RobotCommand) {
     let p = sim
         .scene()
         .object(name)
@@ -81,16 +103,18 @@ pub(super) fn grasp_from_above(sim: &mut SimBaxter, name: &str) -> (Vector3<f64>
         .pose_in_base
         .translation
         .vector;
-    let above = right_to(sim, p.x, p.y, p.z + 0.15, None);
+    let x = p.x + off_x_m;
+    let above = right_to(sim, x, p.y, p.z + 0.15, None);
     run(sim, &above, 3.0);
-    let down = right_to(sim, p.x, p.y, p.z - 0.015, None);
+    let down = right_to(sim, x, p.y, p.z - 0.015, None);
     run(sim, &down, 2.0);
     let grab = with_right_gripper(&down, GripperCommand::CLOSE);
     run(sim, &grab, 0.5);
     (p, grab)
 }
 
-/// A simulator with 4 × 4 × 5 cm cubes `a` and `b` on the table at these places.
+/// A simulator (kinematic world) with 4 × 4 × 5 cm cubes `a` and `b` on the table at these
+/// places.
 pub(super) fn sim_with_cubes(a_xy: [f64; 2], b_xy: [f64; 2]) -> SimBaxter {
     use crate::sim::scene::{ObjectColor, ObjectConfig, SceneConfig};
     let cube = |name: &str, position_xy| ObjectConfig {
@@ -98,12 +122,14 @@ pub(super) fn sim_with_cubes(a_xy: [f64; 2], b_xy: [f64; 2]) -> SimBaxter {
         size: Vector3::new(0.04, 0.04, 0.05),
         position_xy,
         color: ObjectColor::Green,
+        material: crate::Material::WOOD,
     };
     let config = SimConfig {
         scene: SceneConfig {
             objects: vec![cube("a", a_xy), cube("b", b_xy)],
             ..SceneConfig::default()
         },
+        world: SimWorld::Kinematic,
         ..SimConfig::default()
     };
     SimBaxter::new(Baxter::embedded().unwrap(), config)
