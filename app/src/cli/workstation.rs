@@ -6,7 +6,7 @@ use clap::Args;
 use embody::gui::{self, WorkstationOptions};
 use embody::workstation::{RobotChoice, RosChoice, SimChoice};
 use embody_lbd::Task;
-use embody_robot::SceneConfig;
+use embody_robot::{SceneConfig, SimWorld};
 use embody_robot::ros::names;
 
 /// The workstation's robot and camera.
@@ -27,6 +27,11 @@ pub struct WorkstationArgs {
     /// machine without a GPU they take most of the CPU).
     #[arg(long, default_value_t = SimChoice::default().camera_fps, conflicts_with = "ros")]
     camera_fps: f64,
+    /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
+    /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
+    /// welded to the hand and dropped upright), for comparison.
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics, conflicts_with = "ros")]
+    world: SimWorld,
     /// The task recorded and trained (assets/tasks/*.toml): its frames are the panel's point
     /// rows and the recordings' columns [default: the thesis's grab-and-place].
     #[arg(long, value_name = "FILE")]
@@ -79,6 +84,7 @@ fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
                 None => SceneConfig::default(),
             },
             camera_fps: args.camera_fps,
+            world: args.world,
             ..SimChoice::default()
         }),
     };

@@ -71,7 +71,7 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
     };
     let session = demo::lockstep_session(SimChoice {
         scene,
-        ..SimChoice::default()
+        ..run.settings.sim_choice()
     })?;
     let start = session
         .robot()

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::demo::{DemoError, DemoRun, FailureCause, TrialRecord, point_text};
 use super::trial_session::TrialSession;
-use crate::workstation::{ReproduceRequest, SimChoice};
+use crate::workstation::ReproduceRequest;
 
 /// The controls compared, in the report's order.
 pub const CONTROLS: [GripperControl; 3] = [
@@ -56,10 +56,7 @@ pub fn run(
         return Ok(Vec::new());
     }
     let mut trials_on = TrialSession::start(
-        SimChoice {
-            scene: run.settings.scene.clone(),
-            ..SimChoice::default()
-        },
+        run.settings.sim_choice(),
         &run.settings.task,
         run.settings.seed.wrapping_add(3),
         run.settings.ready_spread_m,

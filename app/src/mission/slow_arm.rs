@@ -84,8 +84,7 @@ pub fn run(
             let mut trials_on = TrialSession::start(
                 SimChoice {
                     arm_speed_ratio: speed_ratio,
-                    scene: run.settings.scene.clone(),
-                    ..SimChoice::default()
+                    ..run.settings.sim_choice()
                 },
                 &run.settings.task,
                 run.settings.seed.wrapping_add(1),

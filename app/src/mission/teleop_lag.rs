@@ -16,7 +16,7 @@ use super::plots::{DEMO_COLOR, FAILURE_COLOR, bounds, err, legend, titled_canvas
 use super::regression_plots::TALL;
 use super::trial_session::TrialSession;
 use crate::lag::lag_secs;
-use crate::workstation::{Activity, SimChoice};
+use crate::workstation::Activity;
 
 /// The longest lag looked for, seconds (the panel's too).
 pub const MAX_LAG_SECS: f64 = 1.0;
@@ -55,10 +55,7 @@ pub struct TeleopLag {
 /// objects placed as its demonstrations' were), not recorded, on a session of its own.
 pub fn run(settings: &DemoSettings) -> Result<TeleopLag, DemoError> {
     let mut trials_on = TrialSession::start(
-        SimChoice {
-            scene: settings.scene.clone(),
-            ..SimChoice::default()
-        },
+        settings.sim_choice(),
         &settings.task,
         settings.seed.wrapping_add(4),
         0.02,

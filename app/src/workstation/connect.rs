@@ -7,7 +7,7 @@ use std::time::Duration;
 use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig};
 use embody_robot::{
     Baxter, Clock, DEFAULT_SPEED_RATIO, Robot, RobotLink, SceneConfig, ServoConfig, SimBaxter,
-    SimConfig, SimLink, SimStepping,
+    SimConfig, SimLink, SimStepping, SimWorld,
 };
 
 use super::SessionError;
@@ -35,6 +35,8 @@ pub struct SimChoice {
     /// The arms' speed ratio (the fraction of the velocity limits they move at). Default
     /// Baxter's 0.3.
     pub arm_speed_ratio: f64,
+    /// The objects' world: under the rigid-body engine (the default) or kinematic.
+    pub world: SimWorld,
 }
 
 impl Default for SimChoice {
@@ -44,6 +46,7 @@ impl Default for SimChoice {
             camera_fps: 25.0,
             time: SimTime::RealTime,
             arm_speed_ratio: DEFAULT_SPEED_RATIO,
+            world: SimWorld::Physics,
         }
     }
 }
@@ -102,10 +105,12 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
             camera_fps,
             time,
             arm_speed_ratio,
+            world,
         }) => {
             let defaults = SimConfig::default();
             let config = SimConfig {
                 scene: scene.clone(),
+                world: *world,
                 arm: ServoConfig {
                     speed_ratio: *arm_speed_ratio,
                     ..defaults.arm

@@ -11,7 +11,7 @@ use clap::Args;
 use embody::mission::{demo, report};
 use embody::workstation::RosChoice;
 use embody_lbd::{KChoice, Task};
-use embody_robot::SceneConfig;
+use embody_robot::{SceneConfig, SimWorld};
 
 use crate::cli::learning::args::{CriterionArg, TaskOption};
 
@@ -52,6 +52,11 @@ pub struct DemoArgs {
     /// this process; it runs in real time.
     #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
     ros: Option<String>,
+    /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
+    /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
+    /// welded to the hand and dropped upright), for comparison.
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics, conflicts_with = "ros")]
+    world: SimWorld,
 }
 
 /// Runs `embody demo`.
@@ -67,6 +72,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         task,
         scene,
         ros,
+        world,
     } = args;
     let task_file = task.path.clone();
     let task = task.task()?;
@@ -100,6 +106,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             camera_topic: None,
             commands: true,
         }),
+        world,
         ..demo::DemoSettings::for_task(task, scene, dir.clone())
     };
     settings.training.k = k;

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use clap::Args;
 use embody::mission::demo::FailureCause;
 use embody::mission::{experiments, gripper_trials, slow_arm};
+use embody_robot::SimWorld;
 
 /// `embody experiments`.
 #[derive(Args)]
@@ -41,6 +42,10 @@ pub struct ExperimentsArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     json: bool,
+    /// The simulator's objects: under a rigid-body engine (`physics`) or `kinematic` (grasps by
+    /// radius, objects welded to the hand and dropped upright), for comparison.
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics)]
+    world: SimWorld,
 }
 
 /// A speed ratio in (0, 1]: at 0 the arm would not move at all.
@@ -65,6 +70,7 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
         demos,
         seed,
         json,
+        world,
     } = args;
     let mut settings = experiments::ExperimentSettings::new(out.clone());
     settings.trials = trials;
@@ -73,6 +79,7 @@ pub fn run(args: ExperimentsArgs) -> anyhow::Result<()> {
     settings.box_trials = box_trials;
     settings.mission.demos = demos;
     settings.mission.seed = seed;
+    settings.mission.world = world;
     if slow_arm_only {
         settings.trials = 0;
         settings.box_trials = 0;

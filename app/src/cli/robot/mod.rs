@@ -13,7 +13,7 @@ use std::time::Duration;
 
 use clap::Args;
 use embody::workstation::{Pending, RobotChoice, RosChoice, Session, SessionError, SimChoice};
-use embody_robot::SceneConfig;
+use embody_robot::{SceneConfig, SimWorld};
 
 pub use record::{RecordArgs, run as record};
 pub use reproduce::{ClearTableArgs, ReproduceArgs, clear_table, run as reproduce};
@@ -37,6 +37,10 @@ pub struct RobotTarget {
     /// for the right arm).
     #[arg(long, value_name = "FILE")]
     scene: Option<PathBuf>,
+    /// With `--sim`: the simulator's objects under a rigid-body engine (`physics`) or
+    /// `kinematic` (grasps by radius), for comparison.
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics)]
+    world: SimWorld,
 }
 
 /// Longest wait for the first robot state.
@@ -63,6 +67,7 @@ impl RobotTarget {
             RobotChoice::Sim(SimChoice {
                 scene,
                 camera_fps: 0.0,
+                world: self.world,
                 ..SimChoice::default()
             })
         } else {

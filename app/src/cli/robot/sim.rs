@@ -11,8 +11,8 @@ use clap::Args;
 use embody::sim_cameras::{self, HEAD_CAMERA};
 use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig, names};
 use embody_robot::{
-    Baxter, CameraSource, Connection, SceneConfig, SimBaxter, SimConfig, SimLink, XTION_CAMERA,
-    XTION_FRAME,
+    Baxter, CameraSource, Connection, SceneConfig, SimBaxter, SimConfig, SimLink, SimWorld,
+    XTION_CAMERA, XTION_FRAME,
 };
 
 /// `embody sim [--ros URI] [--scene FILE]`.
@@ -37,6 +37,11 @@ pub struct SimArgs {
     /// The world, from a TOML scene file (default: the thesis's task for the right arm).
     #[arg(long, value_name = "FILE")]
     scene: Option<PathBuf>,
+    /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
+    /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
+    /// welded to the hand and dropped upright), for comparison.
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics)]
+    world: SimWorld,
 }
 
 /// Serves the simulator until Ctrl-C.
@@ -48,6 +53,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         camera_topic,
         xtion_topic,
         scene,
+        world,
     } = args;
     let scene = match &scene {
         Some(path) => SceneConfig::from_toml_file(path)?,
@@ -57,6 +63,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let baxter = Baxter::embedded().context("Embody's Baxter description")?;
     let config = SimConfig {
         scene,
+        world,
         ..SimConfig::default()
     };
     let link = SimLink::new(SimBaxter::new(baxter.clone(), config));

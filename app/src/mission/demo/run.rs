@@ -20,7 +20,7 @@ use super::settings::DemoSettings;
 use super::stage::{Stage, arrangement, put_box_down};
 use crate::mission::operator::HumanStyle;
 use crate::workstation::{
-    Evidence, RecordRequest, ReproduceRequest, Session, SimChoice, TrainRequest,
+    Evidence, RecordRequest, ReproduceRequest, Session, TrainRequest,
 };
 
 /// Attempts the operator gets per demonstration.
@@ -29,10 +29,7 @@ const DEMO_ATTEMPTS: usize = 3;
 /// Runs the mission; `progress` hears a line per step.
 pub fn run(settings: DemoSettings, progress: &dyn Fn(&str)) -> Result<DemoRun, DemoError> {
     let session = match &settings.ros {
-        None => lockstep_session(SimChoice {
-            scene: settings.scene.clone(),
-            ..SimChoice::default()
-        })?,
+        None => lockstep_session(settings.sim_choice())?,
         Some(ros) => ros_session(ros)?,
     };
     let stage = Stage::new(&session, &settings.task, &settings.scene)?;

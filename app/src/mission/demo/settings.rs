@@ -4,11 +4,11 @@
 use std::path::PathBuf;
 
 use embody_lbd::{Task, TrainingSettings};
-use embody_robot::SceneConfig;
+use embody_robot::{SceneConfig, SimWorld};
 use rand::Rng;
 use serde::Serialize;
 
-use crate::workstation::{RecordRequest, RosChoice};
+use crate::workstation::{RecordRequest, RosChoice, SimChoice};
 
 /// What to run.
 #[derive(Clone, Debug)]
@@ -45,6 +45,8 @@ pub struct DemoSettings {
     /// `embody sim` on this ROS master instead of the simulator in this process (`None`, the
     /// default).
     pub ros: Option<RosChoice>,
+    /// The in-process simulator's world. Default [`SimWorld::Physics`].
+    pub world: SimWorld,
 }
 
 impl DemoSettings {
@@ -79,6 +81,16 @@ impl DemoSettings {
             ready_spread_m: 0.02,
             record_rate_hz: RecordRequest::new(PathBuf::new()).rate_hz,
             ros: None,
+            world: SimWorld::Physics,
+        }
+    }
+
+    /// The in-process simulator these settings run on: their scene in their world.
+    pub fn sim_choice(&self) -> SimChoice {
+        SimChoice {
+            scene: self.scene.clone(),
+            world: self.world,
+            ..SimChoice::default()
         }
     }
 }

@@ -14,9 +14,11 @@ use crate::{Baxter, Pose, RobotState, Side};
 
 /// The pads' squeeze past the contact at most, metres (half the gap a pad gives way by).
 const MAX_SQUEEZE_M: f64 = 0.004;
-/// How fast the squeeze follows the force it lacks, metres per newton per step (about a
-/// tenth of a stiff rubber pad's compliance: it settles in ten steps or so).
-const SQUEEZE_GAIN_M_PER_N: f64 = 2e-5;
+/// The squeeze the pads start pressing with where they touch, metres.
+const FIRST_SQUEEZE_M: f64 = 0.0002;
+/// The part of the force's shortfall the squeeze makes up each step (its stiffness read from
+/// the last step: the contact's stiffness grows with the object's mass).
+const SQUEEZE_GAIN: f64 = 0.3;
 /// Steps the pads may lose the object for before the gripper counts it gone (the contact
 /// flickers while the object settles between them).
 const LOST_AFTER_STEPS: u32 = 3;
@@ -193,9 +195,13 @@ fn update_grip(
         Some(i) => match both(i) {
             Some(force_n) => {
                 grip.steps_lost = 0;
-                let lacking = gripper.holding_force_n() - force_n;
-                grip.squeeze_m =
-                    (grip.squeeze_m + SQUEEZE_GAIN_M_PER_N * lacking).clamp(0.0, MAX_SQUEEZE_M);
+                let squeeze = if force_n > 0.1 && grip.squeeze_m > 0.0 {
+                    let ratio = (gripper.holding_force_n() / force_n).clamp(0.5, 2.0);
+                    grip.squeeze_m * (1.0 + SQUEEZE_GAIN * (ratio - 1.0))
+                } else {
+                    grip.squeeze_m + FIRST_SQUEEZE_M
+                };
+                grip.squeeze_m = squeeze.clamp(0.0, MAX_SQUEEZE_M);
             }
             None => {
                 grip.steps_lost += 1;
@@ -247,12 +253,44 @@ fn resting_support(scene: &SceneState, world: &RigidWorld, i: usize) -> ObjectSu
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_rig::{grasp_from_above, grasp_from_above_off, right_to, run, sim_in};
-    use super::*;
-    use crate::{GripperCommand, SimWorld};
+    use nalgebra::Vector3;
 
-    fn cube(sim: &SimBaxter) -> crate::SceneObject {
+    use super::super::test_rig::{
+        arm_to, grasp_from_above, grasp_from_above_off, right_to, run, sim_in, with_right_gripper,
+    };
+    use super::*;
+    use crate::{GripperCommand, RobotCommand, SceneConfig, SceneObject, SimConfig, SimWorld};
+
+    fn cube(sim: &SimBaxter) -> SceneObject {
         sim.scene().object("cube").unwrap().clone()
+    }
+
+    /// The cube grasped and carried to `to` (its centre), the gripper still closed.
+    fn carry_cube_to(sim: &mut SimBaxter, to: Vector3<f64>) -> RobotCommand {
+        sim.calibrate_gripper(Side::Right);
+        // The grasp point (the cube's centre) lies 15 mm above the endpoint.
+        // Straight up first: a hand moving low across the table carries the cube into the
+        // box's wall.
+        let (start, _) = grasp_from_above(sim, "cube");
+        let lift = right_to(
+            sim,
+            start.x,
+            start.y,
+            start.z + 0.15,
+            Some(GripperCommand::CLOSE),
+        );
+        run(sim, &lift, 2.0);
+        let over = right_to(sim, to.x, to.y, to.z + 0.1, Some(GripperCommand::CLOSE));
+        run(sim, &over, 3.0);
+        let there = right_to(sim, to.x, to.y, to.z - 0.015, Some(GripperCommand::CLOSE));
+        run(sim, &there, 2.0);
+        there
+    }
+
+    /// How far `object` is turned from standing upright, radians.
+    fn tilt(object: &SceneObject) -> f64 {
+        let up = object.pose_in_base.rotation * Vector3::z();
+        up.angle(&Vector3::z())
     }
 
     #[test]
@@ -261,16 +299,34 @@ mod tests {
         sim.calibrate_gripper(Side::Right);
         let (start, _) = grasp_from_above(&mut sim, "cube");
         let gripper = sim.state().right.gripper;
-        eprintln!("gripper {gripper:?} cube {:?} squeeze {:?}", cube(&sim), sim.physical.as_ref().unwrap().grips[1]);
         assert!(gripper.gripping, "{gripper:?}");
+        // It stopped on the 4 cm cube (57.6 % open at 40 mm), less the pads' squeeze.
+        assert!(
+            gripper.position > 50.0 && gripper.position <= 60.0,
+            "{gripper:?}"
+        );
         assert_eq!(cube(&sim).support, ObjectSupport::Held(Side::Right));
-        let lift = right_to(&sim, start.x, start.y + 0.1, start.z + 0.15, None);
+        // The pads press with the holding force (within a tenth, as the squeeze follows it).
+        let physical = sim.physical.as_ref().unwrap();
+        let [Some(a), Some(b)] = physical.world.pad_forces_n(Side::Right, 0) else {
+            panic!("both pads touch the cube");
+        };
+        let holding = sim.state().right.gripper;
+        let wanted = sim.arms[1].gripper.holding_force_n();
+        assert!(
+            ((a + b) / 2.0 - wanted).abs() < 0.1 * wanted,
+            "{a} N and {b} N for {wanted} N ({holding:?})"
+        );
+        let carried = start + Vector3::new(0.0, 0.1, 0.15);
+        let lift = right_to(&sim, carried.x, carried.y, carried.z - 0.015, None);
         run(&mut sim, &lift, 3.0);
         let held = cube(&sim);
-        let hand = sim.state().right.endpoint_in_base.translation.vector;
-        eprintln!("held {held:?} hand {hand}");
         assert_eq!(held.support, ObjectSupport::Held(Side::Right));
-        assert!(held.pose_in_base.translation.z > start.z + 0.1, "{held:?}");
+        let off = (held.pose_in_base.translation.vector - carried).norm();
+        assert!(
+            off < 0.01,
+            "{off} m from where the hand carried it: {held:?}"
+        );
     }
 
     #[test]
@@ -278,11 +334,148 @@ mod tests {
         let mut sim = sim_in(SimWorld::Physics);
         sim.calibrate_gripper(Side::Right);
         let (start, _) = grasp_from_above_off(&mut sim, "cube", 0.025);
-        let lift = right_to(&sim, start.x + 0.025, start.y, start.z + 0.15, Some(GripperCommand::CLOSE));
+        let lift = right_to(
+            &sim,
+            start.x + 0.025,
+            start.y,
+            start.z + 0.15,
+            Some(GripperCommand::CLOSE),
+        );
         run(&mut sim, &lift, 3.0);
         let after = cube(&sim);
-        eprintln!("after {after:?} gripper {:?}", sim.state().right.gripper);
-        assert!(after.pose_in_base.translation.z < start.z + 0.01, "{after:?}");
-        assert!(!matches!(after.support, ObjectSupport::Held(_)), "{after:?}");
+        assert!(
+            after.pose_in_base.translation.z < start.z + 0.01,
+            "{after:?}"
+        );
+        assert_eq!(after.support, ObjectSupport::Table, "{after:?}");
+        // Pushed by the closing pads, or slipped out of them: it moved, and the gripper closed
+        // on nothing.
+        let moved = (after.pose_in_base.translation.vector - start).norm();
+        assert!(moved > 0.005, "{moved} m");
+        let gripper = sim.state().right.gripper;
+        assert!(!gripper.gripping && gripper.position < 1.0, "{gripper:?}");
+    }
+
+    #[test]
+    fn opening_over_the_box_leaves_the_cube_resting_inside_the_walls() {
+        let mut sim = sim_in(SimWorld::Physics);
+        let bin = sim.scene().container.bottom_center_in_base;
+        let over = carry_cube_to(&mut sim, Vector3::new(bin.x, bin.y, bin.z + 0.2));
+        run(
+            &mut sim,
+            &with_right_gripper(&over, GripperCommand::OPEN),
+            2.0,
+        );
+        let after = cube(&sim);
+        assert_eq!(after.support, ObjectSupport::Container, "{after:?}");
+        assert!(sim.scene().is_in_container("cube"));
+        let c = after.pose_in_base.translation.vector;
+        assert!(sim.scene().container.is_inside_xy(c.x, c.y), "{after:?}");
+        // On the box's floor (1 cm thick), at rest: 2.5 cm up, whichever face it fell on, or
+        // 2 cm.
+        let floor = sim.scene().container.floor_top_z();
+        assert!(c.z - floor > 0.015 && c.z - floor < 0.03, "{after:?}");
+    }
+
+    #[test]
+    fn a_cube_let_go_above_the_rim_ends_where_physics_puts_it() {
+        let mut sim = sim_in(SimWorld::Physics);
+        let container = sim.scene().container;
+        let bin = container.bottom_center_in_base;
+        // Over the middle of the -y wall, the cube's bottom 20 cm above the rim.
+        let rim = Vector3::new(
+            bin.x,
+            bin.y - (container.outer_size.y - container.wall_m) / 2.0,
+            bin.z + container.outer_size.z,
+        );
+        let over = carry_cube_to(&mut sim, rim + Vector3::new(0.0, 0.0, 0.2 + 0.025));
+        run(
+            &mut sim,
+            &with_right_gripper(&over, GripperCommand::OPEN),
+            3.0,
+        );
+        let after = cube(&sim);
+        let c = after.pose_in_base.translation.vector;
+        // Not stood upright on the table under the release spot, through the wall (the
+        // kinematic world's answer): it tipped off the rim to one side, or lies tilted on it.
+        let beside_the_wall = (c.y - rim.y).abs() > 0.02 + container.wall_m / 2.0 - 1e-3;
+        assert!(
+            beside_the_wall || tilt(&after) > 0.2,
+            "{after:?} (tilted {} rad)",
+            tilt(&after)
+        );
+        assert!(!matches!(
+            after.support,
+            ObjectSupport::Falling | ObjectSupport::Held(_)
+        ));
+        assert_eq!(
+            sim.scene().is_in_container("cube"),
+            container.is_inside_xy(c.x, c.y),
+            "{after:?}"
+        );
+    }
+
+    #[test]
+    fn the_wrist_and_hand_swept_through_a_standing_post_move_it() {
+        // A 40 cm post: tall enough to stand in the way of the wrist above the hand.
+        let mut scene = SceneConfig::default();
+        scene.objects[0].size = Vector3::new(0.04, 0.04, 0.4);
+        let mut sim = SimBaxter::new(
+            crate::Baxter::embedded().unwrap(),
+            SimConfig {
+                scene,
+                world: SimWorld::Physics,
+                ..SimConfig::default()
+            },
+        );
+        // The fingertips 7 cm above the table, on the far side; the wrist's capsule there runs
+        // from the hand straight up to the lower forearm.
+        let hand_at = [0.65, -0.05, -0.13];
+        let to = RobotCommand {
+            right: arm_to(&sim, Side::Right, hand_at, None),
+            ..RobotCommand::HOLD
+        };
+        run(&mut sim, &to, 4.0);
+        let state = sim.state();
+        let physical = sim.physical.as_ref().unwrap();
+        let poses = sim.baxter.link_poses(&state);
+        let [hand, lower, _] = physical.links[1];
+        let wrist_mid = (poses[hand].translation.vector + poses[lower].translation.vector) / 2.0;
+        assert!(
+            wrist_mid.z > -0.2 && wrist_mid.z < 0.2,
+            "the wrist within the post's height: {wrist_mid}"
+        );
+        // Back 25 cm to the right, the post put down where the wrist was, then the sweep.
+        let away = RobotCommand {
+            right: arm_to(&sim, Side::Right, [0.65, -0.3, -0.13], None),
+            ..RobotCommand::HOLD
+        };
+        run(&mut sim, &away, 4.0);
+        assert!(sim.place_object("cube", [wrist_mid.x, wrist_mid.y]));
+        run(&mut sim, &RobotCommand::HOLD, 0.5);
+        let before = cube(&sim);
+        assert!(tilt(&before) < 0.01, "it stands: {before:?}");
+        run(&mut sim, &to, 4.0);
+        let after = cube(&sim);
+        let moved = (after.pose_in_base.translation.vector.xy()
+            - before.pose_in_base.translation.vector.xy())
+        .norm();
+        assert!(
+            moved > 0.03 || tilt(&after) > 0.3,
+            "moved {moved} m, tilted {} rad: {after:?}",
+            tilt(&after)
+        );
+    }
+
+    #[test]
+    fn the_same_commands_give_the_same_world() {
+        let end = || {
+            let mut sim = sim_in(SimWorld::Physics);
+            grasp_from_above_off(&mut sim, "cube", 0.012);
+            let lift = right_to(&sim, 0.6, -0.25, -0.05, Some(GripperCommand::CLOSE));
+            run(&mut sim, &lift, 1.0);
+            (cube(&sim).pose_in_base, sim.state())
+        };
+        assert_eq!(end(), end());
     }
 }
