@@ -80,6 +80,42 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
     assert_eq!((png.width(), png.height()), (1000, 700));
 }
 
+/// `text` without what the wall clock decides: the K table's fit times and the wall-time line.
+fn without_timings(text: &str) -> Vec<String> {
+    let mut in_k_table = false;
+    text.lines()
+        .filter(|line| !line.starts_with("wall time"))
+        .map(|line| {
+            if line.contains("fit [ms]") {
+                in_k_table = true;
+            } else if line.starts_with("K = ") {
+                in_k_table = false;
+            }
+            match line.rsplit_once(' ') {
+                Some((rest, _)) if in_k_table => rest.to_owned(),
+                _ => line.to_owned(),
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn two_lockstep_runs_with_one_seed_print_the_same_tables() {
+    let tables = || {
+        let dir = tempfile::tempdir().unwrap();
+        let run = demo::run(short_demo::settings(dir.path()), &|_| {}).unwrap();
+        (report::text(&run), run.trials)
+    };
+    let (first, first_trials) = tables();
+    let (second, second_trials) = tables();
+    assert!(first.contains("fit [ms]") && first.contains("result"), "{first}");
+    assert_eq!(without_timings(&first), without_timings(&second));
+    // Down to every step of the hands.
+    for (a, b) in first_trials.iter().zip(&second_trials) {
+        assert_eq!(a.trace, b.trace);
+    }
+}
+
 /// The slow arm's positions in short.
 const SLOW_TRIALS: usize = 2;
 /// A ratio at which fixed timing skips every grasp (from 0.06 down in docs/mission.md's run of 8

@@ -47,7 +47,7 @@ pub use error::SessionError;
 pub use lag_meter::TeleopLag;
 pub use learned::Learned;
 pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
-pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
+pub use objects_outcome::{Evidence, Goes, KNOCK_M, ObjectOutcome, TaskOutcome};
 pub use pending::Pending;
 pub use recording::RecordRequest;
 pub use reproduction::{

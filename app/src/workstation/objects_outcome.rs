@@ -33,6 +33,11 @@ pub struct TaskOutcome {
     /// After being let go an object came to rest on the table or the floor (the scene), or it
     /// was let go of with the hand away from where it goes (the gripper).
     pub dropped: bool,
+    /// An object the task moves was moved before its first grasp: the hand knocked it (the
+    /// scene only).
+    pub knocked: bool,
+    /// Times an object left a gripper that had not opened: it slipped out (the scene only).
+    pub slips: usize,
     /// Objects the task moves; told by the grippers, the releases it makes, each hand's apart (a
     /// handover is two).
     pub moved: usize,
@@ -74,6 +79,10 @@ pub struct ObjectOutcome {
     pub releases: usize,
     /// It came to rest on the table or the floor after being let go of.
     pub dropped: bool,
+    /// It was moved before its first grasp (more than [`KNOCK_M`]).
+    pub knocked: bool,
+    /// Times it left a gripper that had not opened.
+    pub slips: usize,
     /// It ended where it goes (or, one the task does not move, it was never taken).
     pub placed: bool,
 }
@@ -107,7 +116,13 @@ impl TaskOutcome {
         {
             return Some(match &object.goes {
                 None => format!("`{}`, which stays, was taken", object.name),
+                Some(_) if object.grasps == 0 && object.knocked => {
+                    format!("`{}` was knocked away before the grasp", object.name)
+                }
                 Some(_) if object.grasps == 0 => format!("`{}` was never grasped", object.name),
+                Some(_) if object.slips > 0 => {
+                    format!("`{}` slipped out of the gripper", object.name)
+                }
                 Some(_) if object.dropped => format!("`{}` was dropped on the way", object.name),
                 Some(goes) if !object.placed => {
                     format!("`{}` did not end {goes}", object.name)
@@ -120,11 +135,16 @@ impl TaskOutcome {
         }
         Some(if !self.grasped {
             match self.evidence {
+                Evidence::Scene if self.knocked => {
+                    "the object was knocked away before the grasp".to_owned()
+                }
                 Evidence::Scene => "the object was never grasped".to_owned(),
                 Evidence::Gripper => {
                     "the gripper never reported gripping: the object was not grasped".to_owned()
                 }
             }
+        } else if self.slips > 0 {
+            "the object slipped out of the gripper".to_owned()
         } else if self.dropped {
             "the object was dropped on the way".to_owned()
         } else if !self.placed {
@@ -143,20 +163,56 @@ impl TaskOutcome {
     }
 }
 
+/// An object moved more than this before its first grasp was knocked, metres (more than a
+/// settling object shifts: under a millimetre).
+pub const KNOCK_M: f64 = 0.01;
+
+/// A gripper moved this far from where it let go of an object, percent, tells how: opened
+/// (a release) or closed on (the object slipped out).
+const GRIPPER_TELLS_PERCENT: f64 = 1.0;
+
 /// Watches one object's support in the simulator's scene, once per step.
 #[derive(Debug, Default)]
 struct SupportWatch {
     held: bool,
+    /// The side holding it.
+    holder: Option<Side>,
     grasps: usize,
     releases: usize,
     /// Let go of and not yet at rest.
     in_flight: bool,
     dropped: bool,
+    /// Where it stood when first seen.
+    start: Option<Point3<f64>>,
+    knocked: bool,
+    /// Let go of by this side's gripper at this position, percent, not yet told whether it
+    /// opened or the object slipped.
+    let_go: Option<(Side, f64)>,
+    slips: usize,
 }
 
 impl SupportWatch {
-    /// Takes the object's support now (`None`: the object is gone from the scene).
-    fn observe(&mut self, support: Option<ObjectSupport>) {
+    /// Takes the object's support and centre now (`None`: the object is gone from the scene),
+    /// and the robot's state where there is one (to tell a slip from a release).
+    fn observe(
+        &mut self,
+        object: Option<(ObjectSupport, Point3<f64>)>,
+        robot: Option<&RobotState>,
+    ) {
+        let support = object.map(|(s, _)| s);
+        if let Some((_, centre)) = object {
+            let start = *self.start.get_or_insert(centre);
+            self.knocked |= self.grasps == 0 && (centre - start).norm() > KNOCK_M;
+        }
+        if let (Some((side, at)), Some(robot)) = (self.let_go, robot) {
+            let now = robot.arm(side).gripper.position;
+            if now < at - GRIPPER_TELLS_PERCENT {
+                self.slips += 1;
+                self.let_go = None;
+            } else if now > at + GRIPPER_TELLS_PERCENT {
+                self.let_go = None;
+            }
+        }
         let held = matches!(support, Some(ObjectSupport::Held(_)));
         if held && !self.held {
             self.grasps += 1;
@@ -164,8 +220,16 @@ impl SupportWatch {
         if !held && self.held {
             self.releases += 1;
             self.in_flight = true;
+            self.let_go = self
+                .holder
+                .zip(robot)
+                .map(|(side, r)| (side, r.arm(side).gripper.position));
         }
         self.held = held;
+        self.holder = match support {
+            Some(ObjectSupport::Held(side)) => Some(side),
+            _ => None,
+        };
         if self.in_flight {
             match support {
                 Some(ObjectSupport::Table | ObjectSupport::Floor) => {
@@ -238,16 +302,18 @@ impl SceneWatch {
         Self { watched }
     }
 
-    pub(super) fn observe(&mut self, scene: &SceneState) {
+    /// Takes the scene now, and the robot's state where there is one (it tells slips).
+    pub(super) fn observe(&mut self, scene: &SceneState, robot: Option<&RobotState>) {
         for w in &mut self.watched {
-            w.support.observe(scene.object(&w.name).map(|o| o.support));
+            let object = scene.object(&w.name).map(|o| (o.support, o.centre()));
+            w.support.observe(object, robot);
         }
     }
 
     /// The outcome, given the scene at the end.
     pub(super) fn finish(mut self, scene: Option<&SceneState>) -> TaskOutcome {
         if let Some(scene) = scene {
-            self.observe(scene);
+            self.observe(scene, None);
         }
         let objects: Vec<ObjectOutcome> = self
             .watched
@@ -258,12 +324,15 @@ impl SceneWatch {
                     Some(Goes::InBox) => scene.is_some_and(|s| s.is_in_container(&w.name)),
                     Some(Goes::On(under)) => scene.is_some_and(|s| s.is_on(&w.name, under)),
                 };
+                let knocked = w.goes.is_some() && w.support.knocked;
                 ObjectOutcome {
                     name: w.name,
                     goes: w.goes,
                     grasps: w.support.grasps,
                     releases: w.support.releases,
                     dropped: w.support.dropped,
+                    knocked,
+                    slips: w.support.slips,
                     placed,
                 }
             })
@@ -275,6 +344,8 @@ impl SceneWatch {
             grasps: objects.iter().map(|o| o.grasps).sum(),
             releases: objects.iter().map(|o| o.releases).sum(),
             dropped: objects.iter().any(|o| o.dropped),
+            knocked: objects.iter().any(|o| o.knocked),
+            slips: objects.iter().map(|o| o.slips).sum(),
             moved: moving().count(),
             objects,
             evidence: Evidence::Scene,
@@ -355,6 +426,8 @@ impl GripperWatch {
             grasps: arms.iter().map(|a| a.grasps).sum(),
             releases: arms.iter().map(|a| a.releases).sum(),
             dropped: arms.iter().any(|a| a.released_elsewhere),
+            knocked: false,
+            slips: 0,
             moved: arms.iter().map(|a| a.spots.len()).sum(),
             objects: Vec::new(),
             evidence: Evidence::Gripper,
@@ -408,7 +481,7 @@ mod tests {
             .collect();
         let mut watch = SceneWatch::new(&steps[0], task, &frames, &placements(task));
         for s in steps {
-            watch.observe(s);
+            watch.observe(s, None);
         }
         watch.finish(Some(last))
     }
@@ -524,7 +597,7 @@ mod tests {
         ];
         let mut watch = SceneWatch::new(&steps[0], &task, &frames, &placements(&task));
         for s in &steps {
-            watch.observe(s);
+            watch.observe(s, None);
         }
         let done = watch.finish(steps.last());
         assert!(done.succeeded(), "{done:?}");

@@ -105,6 +105,10 @@ pub enum FailureCause {
     Stopped,
     /// The gripper never took hold of an object.
     NeverGrasped,
+    /// The hand knocked the object away before it could take hold of it (the physical world).
+    Knocked,
+    /// The object slipped out of the closed gripper on the way (the physical world).
+    Slipped,
     /// The gripper never let go.
     NeverReleased,
     /// An object was let go of away from where it goes.
@@ -134,8 +138,12 @@ impl FailureCause {
         let task = &result.task;
         if task.succeeded() {
             None
+        } else if task.grasps == 0 && task.knocked {
+            Some(Self::Knocked)
         } else if task.grasps == 0 {
             Some(Self::NeverGrasped)
+        } else if task.slips > 0 {
+            Some(Self::Slipped)
         } else if task.dropped {
             Some(Self::Dropped)
         } else if task.releases == 0 {
@@ -155,6 +163,8 @@ impl FailureCause {
             Self::TimedOut => "timed out",
             Self::Stopped => "stopped",
             Self::NeverGrasped => "never grasped",
+            Self::Knocked => "knocked before the grasp",
+            Self::Slipped => "slipped out of the gripper",
             Self::NeverReleased => "never released",
             Self::Dropped => "dropped outside the box",
             Self::GraspedAgain => "grasped more than once",
@@ -191,6 +201,10 @@ pub struct TrialRecord {
     pub placed: bool,
     /// An object came to rest away from where it goes after being let go of.
     pub dropped: bool,
+    /// An object the task moves was moved before its first grasp.
+    pub knocked: bool,
+    /// Times an object slipped out of a closed gripper.
+    pub slips: usize,
     /// Seconds the reproduction took on the session's clock.
     pub secs: f64,
     /// Per object moved, in the order the task first takes them: any hand's closest approach
@@ -262,6 +276,8 @@ impl TrialRecord {
             releases: task.releases,
             placed: task.placed,
             dropped: task.dropped,
+            knocked: task.knocked,
+            slips: task.slips,
             secs,
             closest_to_grasp_m,
             closest_to_release_m,
@@ -304,6 +320,8 @@ struct TrialRow {
     releases: usize,
     in_box: bool,
     dropped: bool,
+    knocked: bool,
+    slips: usize,
     secs: f64,
     closest_to_grasp_m: f64,
     closest_to_release_m: f64,
@@ -324,6 +342,8 @@ impl Serialize for TrialRecord {
             releases: self.releases,
             in_box: self.placed,
             dropped: self.dropped,
+            knocked: self.knocked,
+            slips: self.slips,
             secs: self.secs,
             closest_to_grasp_m: self.closest_to_first_grasp_m(),
             closest_to_release_m: self.closest_to_release_m,

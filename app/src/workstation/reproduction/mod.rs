@@ -246,7 +246,7 @@ pub(super) fn reproduce(
         if let Some(watch) = watch.as_mut()
             && let Some(scene) = ctx.robot.scene()
         {
-            watch.observe(&scene);
+            watch.observe(&scene, Some(&state));
         }
         steps += 1;
         let mut progress = [None; 2];
