@@ -108,7 +108,10 @@ fn two_lockstep_runs_with_one_seed_print_the_same_tables() {
     };
     let (first, first_trials) = tables();
     let (second, second_trials) = tables();
-    assert!(first.contains("fit [ms]") && first.contains("result"), "{first}");
+    assert!(
+        first.contains("fit [ms]") && first.contains("result"),
+        "{first}"
+    );
     assert_eq!(without_timings(&first), without_timings(&second));
     // Down to every step of the hands.
     for (a, b) in first_trials.iter().zip(&second_trials) {

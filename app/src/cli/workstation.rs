@@ -6,8 +6,8 @@ use clap::Args;
 use embody::gui::{self, WorkstationOptions};
 use embody::workstation::{RobotChoice, RosChoice, SimChoice};
 use embody_lbd::Task;
-use embody_robot::{SceneConfig, SimWorld};
 use embody_robot::ros::names;
+use embody_robot::{SceneConfig, SimWorld};
 
 /// The workstation's robot and camera.
 #[derive(Args, Clone, Debug)]

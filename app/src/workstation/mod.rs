@@ -26,6 +26,7 @@ mod pending;
 mod recording;
 mod reproduction;
 mod status;
+mod support_watch;
 mod task_frames;
 mod training;
 mod watch;
@@ -47,7 +48,7 @@ pub use error::SessionError;
 pub use lag_meter::TeleopLag;
 pub use learned::Learned;
 pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
-pub use objects_outcome::{Evidence, Goes, KNOCK_M, ObjectOutcome, TaskOutcome};
+pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use pending::Pending;
 pub use recording::RecordRequest;
 pub use reproduction::{
@@ -58,6 +59,7 @@ pub use status::{
     Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,
     TeleopStatus, Waker,
 };
+pub use support_watch::KNOCK_M;
 pub use training::TrainRequest;
 
 use context::Ctx;

@@ -4,6 +4,8 @@
 
 use embody_lbd::{Destination, FrameSource, Placement, Task};
 use embody_robot::{ObjectSupport, RobotState, SceneObject, SceneState, Side};
+
+use super::support_watch::SupportWatch;
 use nalgebra::Point3;
 
 /// What the task's outcome was told from.
@@ -79,7 +81,7 @@ pub struct ObjectOutcome {
     pub releases: usize,
     /// It came to rest on the table or the floor after being let go of.
     pub dropped: bool,
-    /// It was moved before its first grasp (more than [`KNOCK_M`]).
+    /// It was moved before its first grasp (more than [`super::KNOCK_M`]).
     pub knocked: bool,
     /// Times it left a gripper that had not opened.
     pub slips: usize,
@@ -160,86 +162,6 @@ impl TaskOutcome {
                 self.grasps, self.releases
             )
         })
-    }
-}
-
-/// An object moved more than this before its first grasp was knocked, metres (more than a
-/// settling object shifts: under a millimetre).
-pub const KNOCK_M: f64 = 0.01;
-
-/// A gripper moved this far from where it let go of an object, percent, tells how: opened
-/// (a release) or closed on (the object slipped out).
-const GRIPPER_TELLS_PERCENT: f64 = 1.0;
-
-/// Watches one object's support in the simulator's scene, once per step.
-#[derive(Debug, Default)]
-struct SupportWatch {
-    held: bool,
-    /// The side holding it.
-    holder: Option<Side>,
-    grasps: usize,
-    releases: usize,
-    /// Let go of and not yet at rest.
-    in_flight: bool,
-    dropped: bool,
-    /// Where it stood when first seen.
-    start: Option<Point3<f64>>,
-    knocked: bool,
-    /// Let go of by this side's gripper at this position, percent, not yet told whether it
-    /// opened or the object slipped.
-    let_go: Option<(Side, f64)>,
-    slips: usize,
-}
-
-impl SupportWatch {
-    /// Takes the object's support and centre now (`None`: the object is gone from the scene),
-    /// and the robot's state where there is one (to tell a slip from a release).
-    fn observe(
-        &mut self,
-        object: Option<(ObjectSupport, Point3<f64>)>,
-        robot: Option<&RobotState>,
-    ) {
-        let support = object.map(|(s, _)| s);
-        if let Some((_, centre)) = object {
-            let start = *self.start.get_or_insert(centre);
-            self.knocked |= self.grasps == 0 && (centre - start).norm() > KNOCK_M;
-        }
-        if let (Some((side, at)), Some(robot)) = (self.let_go, robot) {
-            let now = robot.arm(side).gripper.position;
-            if now < at - GRIPPER_TELLS_PERCENT {
-                self.slips += 1;
-                self.let_go = None;
-            } else if now > at + GRIPPER_TELLS_PERCENT {
-                self.let_go = None;
-            }
-        }
-        let held = matches!(support, Some(ObjectSupport::Held(_)));
-        if held && !self.held {
-            self.grasps += 1;
-        }
-        if !held && self.held {
-            self.releases += 1;
-            self.in_flight = true;
-            self.let_go = self
-                .holder
-                .zip(robot)
-                .map(|(side, r)| (side, r.arm(side).gripper.position));
-        }
-        self.held = held;
-        self.holder = match support {
-            Some(ObjectSupport::Held(side)) => Some(side),
-            _ => None,
-        };
-        if self.in_flight {
-            match support {
-                Some(ObjectSupport::Table | ObjectSupport::Floor) => {
-                    self.dropped = true;
-                    self.in_flight = false;
-                }
-                Some(ObjectSupport::Container | ObjectSupport::OnObject) => self.in_flight = false,
-                _ => {}
-            }
-        }
     }
 }
 

@@ -19,9 +19,7 @@ use super::session::{
 use super::settings::DemoSettings;
 use super::stage::{Stage, arrangement, put_box_down};
 use crate::mission::operator::HumanStyle;
-use crate::workstation::{
-    Evidence, RecordRequest, ReproduceRequest, Session, TrainRequest,
-};
+use crate::workstation::{Evidence, RecordRequest, ReproduceRequest, Session, TrainRequest};
 
 /// Attempts the operator gets per demonstration.
 const DEMO_ATTEMPTS: usize = 3;
