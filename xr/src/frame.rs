@@ -7,6 +7,7 @@ use embody_robot::OperatorFrame;
 use image::RgbaImage;
 
 use crate::camera::CameraFeed;
+use crate::hands::{ArmInput, TrackedHand};
 use crate::hud::HudStatus;
 use crate::input::HapticPulse;
 
@@ -46,6 +47,24 @@ pub struct FrameReport {
     pub prediction_horizon: Option<Duration>,
     /// Both eyes' images as drawn, when asked for.
     pub captured: Option<[RgbaImage; 2]>,
+    /// The camera frame this frame showed for the first time, if one.
+    pub camera_shown: Option<CameraShown>,
+    /// Each bare hand tracked this frame (left, right), whether it drives or not.
+    pub hands: [Option<TrackedHand>; 2],
+    /// What drove each arm this frame (left, right).
+    pub driving: [Option<ArmInput>; 2],
+}
+
+/// A camera frame's way into the headset, from its capture stamp (seconds since the Unix
+/// epoch, as the robot stamps it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraShown {
+    /// The frame's capture stamp.
+    pub stamp_secs: f64,
+    /// From capture to its upload into the renderer, seconds.
+    pub capture_to_upload_secs: f64,
+    /// From capture to the predicted display time of the first frame that showed it, seconds.
+    pub capture_to_shown_secs: f64,
 }
 
 /// Time spent in one frame outside `xrWaitFrame`, by part.

@@ -10,7 +10,8 @@ use parking_lot::Mutex;
 
 use crate::camera::CameraFeed;
 use crate::error::XrError;
-use crate::frame::{FrameInputs, SessionEnd, Step};
+use crate::frame::{CameraShown, FrameInputs, SessionEnd, Step};
+use crate::hands::{ArmInput, HandConfig, InputChoice, TrackedHand};
 use crate::hud::HudStatus;
 use crate::input::HapticPulse;
 use crate::lifecycle::SessionState;
@@ -21,6 +22,8 @@ const THREAD_NAME: &str = "embody-xr";
 
 /// A callback for each operator frame, on the XR thread: keep it short (store, send).
 pub type OperatorCallback = Box<dyn FnMut(&OperatorFrame) + Send>;
+/// A callback for each camera frame the headset shows for the first time, on the XR thread.
+pub type CameraShownCallback = Box<dyn FnMut(&CameraShown) + Send>;
 
 /// Settings of the headset.
 pub struct HeadsetConfig {
@@ -32,6 +35,8 @@ pub struct HeadsetConfig {
     pub stop_timeout: Duration,
     /// Called with each operator frame (besides the slot [`XrHeadset::latest_operator_frame`]).
     pub on_operator_frame: Option<OperatorCallback>,
+    /// Called with each camera frame's way into the headset, when first shown.
+    pub on_camera_shown: Option<CameraShownCallback>,
 }
 
 impl Default for HeadsetConfig {
@@ -41,6 +46,7 @@ impl Default for HeadsetConfig {
             retry_interval: Duration::from_secs(3),
             stop_timeout: Duration::from_secs(2),
             on_operator_frame: None,
+            on_camera_shown: None,
         }
     }
 }
@@ -62,6 +68,10 @@ pub struct HeadsetStatus {
     pub sessions: u32,
     /// Both controllers were located in the last focused frame.
     pub controllers_located: bool,
+    /// The runtime tracks bare hands.
+    pub hand_tracking: bool,
+    /// What drove each arm (left, right) in the last focused frame.
+    pub driving: [Option<ArmInput>; 2],
     /// Why the last session ended or could not start, if it did.
     pub last_error: Option<String>,
     /// The loop has stopped: the runtime (or the app) asked to leave XR, or a new session
@@ -76,6 +86,9 @@ struct Shared {
     exit_requested: AtomicBool,
     simulate_instance_loss: AtomicBool,
     hud_visible: Mutex<Option<bool>>,
+    input: Mutex<Option<InputChoice>>,
+    hand_config: Mutex<Option<HandConfig>>,
+    hands: Mutex<[Option<TrackedHand>; 2]>,
     camera: Mutex<Option<CameraFeed>>,
     hud: Mutex<HudStatus>,
     head_yaw_zero_rad: Mutex<f64>,
@@ -136,6 +149,21 @@ impl XrHeadset {
     /// Shows or hides the head-up status (the operator can toggle it too).
     pub fn set_hud_visible(&self, visible: bool) {
         *self.shared.hud_visible.lock() = Some(visible);
+    }
+
+    /// Picks what drives the arms (the panel's choice) from the next frame on.
+    pub fn set_input(&self, input: InputChoice) {
+        *self.shared.input.lock() = Some(input);
+    }
+
+    /// Replaces the bare hands' settings (gestures, filter) from the next frame on.
+    pub fn set_hand_config(&self, config: HandConfig) {
+        *self.shared.hand_config.lock() = Some(config);
+    }
+
+    /// The bare hands tracked in the last focused frame (left, right), for drawing.
+    pub fn latest_hands(&self) -> [Option<TrackedHand>; 2] {
+        *self.shared.hands.lock()
     }
 
     /// Vibrates one controller at the next focused frame.
@@ -238,6 +266,7 @@ fn run(
             status.adapter = Some(session.adapter_summary());
             status.sessions += 1;
             status.state = Some(session.state());
+            status.hand_tracking = session.hand_tracking();
         }
         if let Some(ready) = ready.take() {
             let _ = ready.send(Ok(()));
@@ -287,6 +316,12 @@ fn drive(
         if let Some(visible) = shared.hud_visible.lock().take() {
             session.set_hud_visible(visible);
         }
+        if let Some(input) = shared.input.lock().take() {
+            session.set_input(input);
+        }
+        if let Some(config) = shared.hand_config.lock().take() {
+            session.set_hand_config(config);
+        }
         let inputs = FrameInputs {
             camera: shared.camera.lock().clone(),
             hud: *shared.hud.lock(),
@@ -310,8 +345,15 @@ fn drive(
                 status.frames += 1;
                 if session.state() == SessionState::Focused {
                     status.controllers_located = report.controllers_located;
+                    status.driving = report.driving;
+                    *shared.hands.lock() = report.hands;
                 }
                 drop(status);
+                if let (Some(shown), Some(callback)) =
+                    (&report.camera_shown, config.on_camera_shown.as_mut())
+                {
+                    callback(shown);
+                }
                 if let Some(frame) = report.operator {
                     *shared.operator.lock() = Some(frame);
                     if let Some(callback) = config.on_operator_frame.as_mut() {
