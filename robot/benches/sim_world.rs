@@ -23,17 +23,18 @@ const RATIO_STEPS: usize = 3000;
 
 /// Ten 4 × 4 × 5 cm cubes in two rows on the table, clear of the box and of each other.
 fn scene() -> SceneConfig {
-    let mut scene = SceneConfig::default();
-    scene.objects = (0..10)
-        .map(|i| ObjectConfig {
-            name: format!("cube{i}"),
-            size: Vector3::new(0.04, 0.04, 0.05),
-            position_xy: [0.7 + 0.1 * (i / 5) as f64, -0.25 + 0.12 * (i % 5) as f64],
-            color: ObjectColor::Green,
-            material: Material::WOOD,
-        })
-        .collect();
-    scene
+    SceneConfig {
+        objects: (0..10)
+            .map(|i| ObjectConfig {
+                name: format!("cube{i}"),
+                size: Vector3::new(0.04, 0.04, 0.05),
+                position_xy: [0.7 + 0.1 * (i / 5) as f64, -0.25 + 0.12 * (i % 5) as f64],
+                color: ObjectColor::Green,
+                material: Material::WOOD,
+            })
+            .collect(),
+        ..SceneConfig::default()
+    }
 }
 
 /// Both arms toward one of two postures about the neutral one (`swing` 0 or 1).
