@@ -3,7 +3,7 @@
 //! Each object goes where the task's gripper events put it ([`embody_lbd::placements`]).
 
 use embody_lbd::{Destination, FrameSource, Placement, Task};
-use embody_robot::{ObjectSupport, RobotState, SceneObject, SceneState, Side};
+use embody_robot::{RobotState, SceneObject, SceneState, Side};
 
 use super::support_watch::SupportWatch;
 use nalgebra::Point3;
@@ -361,7 +361,7 @@ impl GripperWatch {
 mod tests {
     use super::*;
     use embody_lbd::placements;
-    use embody_robot::{Container, ObjectColor, Pose, Table};
+    use embody_robot::{Container, ObjectColor, ObjectSupport, Pose, Table};
     use nalgebra::Vector3;
     use std::path::Path;
 
