@@ -2,14 +2,19 @@
 //! positions, the list with each file's length or error, rename, delete, import, and the plots.
 
 use embody_lbd::FrameSource;
-use embody_robot::Recording;
+use embody_robot::{ExportOptions, Exported, Recording};
 
 use super::choices::{PointChoice, PointSource};
 use super::{Notice, PanelCx, show_notice};
-use crate::workstation::{DemoLibrary, HandCurves, Pending, SessionError};
+use crate::workstation::{
+    DemoLibrary, DemonstrateRequest, Demonstrated, HandCurves, Pending, SessionError,
+};
+
+/// Demonstrations "Demonstrate for me" gives unless the operator asks for another number: as
+/// many as training needs for its default K range.
+const DEFAULT_DEMONSTRATIONS: usize = 6;
 
 /// The demonstrations: recording them, and the folder's files.
-#[derive(Default)]
 pub(super) struct DemosPanel {
     /// The selected demonstration (for its rename).
     selected: Option<usize>,
@@ -17,14 +22,59 @@ pub(super) struct DemosPanel {
     import_from: String,
     pub(super) notice: Notice,
     recording: Option<Pending<Recording>>,
+    /// The operator's note for the next recording (kept in its label).
+    note: String,
+    /// The LeRobot dataset the Export button writes to.
+    export_to: String,
+    export: Option<Pending<Exported>>,
+    /// How many "Demonstrate for me" gives, and its run.
+    demonstrations: usize,
+    demonstrating: Option<Pending<Demonstrated>>,
+}
+
+impl Default for DemosPanel {
+    fn default() -> Self {
+        Self {
+            selected: None,
+            rename_to: String::new(),
+            import_from: String::new(),
+            notice: None,
+            recording: None,
+            note: String::new(),
+            export_to: String::new(),
+            export: None,
+            demonstrations: DEFAULT_DEMONSTRATIONS,
+            demonstrating: None,
+        }
+    }
 }
 
 impl DemosPanel {
-    /// Takes the recording's result once it is finished.
+    /// Takes the recording's, the export's and the scripted demonstrations' results once they
+    /// are finished.
     pub(super) fn logic(&mut self) {
         if let Some(result) = self.recording.as_ref().and_then(Pending::try_take) {
             self.recording = None;
             self.recorded(result);
+        }
+        if let Some(result) = self.demonstrating.as_ref().and_then(Pending::try_take) {
+            self.demonstrating = None;
+            self.notice = Some(demonstrated_text(result));
+        }
+        if let Some(result) = self.export.as_ref().and_then(Pending::try_take) {
+            self.export = None;
+            self.notice = Some(
+                result
+                    .map(|e| {
+                        format!(
+                            "exported to {}: {} episodes, {} frames",
+                            e.dir.display(),
+                            e.total_episodes,
+                            e.total_frames
+                        )
+                    })
+                    .map_err(|e| e.to_string()),
+            );
         }
     }
 
@@ -57,10 +107,16 @@ impl DemosPanel {
         });
         task_frames_ui(ui, cx);
         ui.horizontal(|ui| {
+            let label = ui.label("Note");
+            ui.text_edit_singleline(&mut self.note)
+                .labelled_by(label.id)
+                .on_hover_text("Kept with the next recording, and exported with it");
+        });
+        ui.horizontal(|ui| {
             if cx.status.recording.is_none() {
                 if ui.button("Record").clicked() {
                     let frames = cx.choices.typed_frames(&library.task);
-                    match cx.session.record_demonstration(frames) {
+                    match cx.session.record_demonstration(frames, &self.note) {
                         Ok(pending) => {
                             self.recording = Some(pending);
                             self.notice = None;
@@ -76,6 +132,7 @@ impl DemosPanel {
                     .map(|e| Err(e.to_string()));
             }
         });
+        self.demonstrate_ui(ui, cx);
         show_notice(ui, &self.notice);
         ui.separator();
         let mut action = None;
@@ -103,7 +160,12 @@ impl DemosPanel {
             }
         });
         if library.entries.is_empty() {
-            ui.label("No demonstrations in this folder yet: teleoperate and Record.");
+            ui.label(
+                "No demonstrations in this folder yet. To see the whole loop: \
+                 1. Demonstrate for me (or Teleoperate and Record yourself) six times; \
+                 2. Train, under Learning; 3. Reproduce, under Reproduction: the arm puts the \
+                 cube in the box.",
+            );
         }
         if let Some(i) = self.selected.filter(|&i| i < library.entries.len()) {
             ui.horizontal(|ui| {
@@ -124,6 +186,7 @@ impl DemosPanel {
                 action = Some(DemoAction::Import);
             }
         });
+        self.export_ui(ui, cx);
         if let Some(action) = action {
             let result = match action {
                 DemoAction::Delete(i) => cx.session.delete_demo(i).map(|()| "deleted".to_owned()),
@@ -139,6 +202,77 @@ impl DemosPanel {
             self.selected = None;
             self.notice = Some(result.map_err(|e| e.to_string()));
         }
+    }
+
+    /// Export of the listed demonstrations as a LeRobot dataset (made, or appended to).
+    fn export_ui(&mut self, ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
+        ui.horizontal(|ui| {
+            let label = ui.label("LeRobot dataset");
+            ui.text_edit_singleline(&mut self.export_to)
+                .labelled_by(label.id)
+                .on_hover_text("A folder: made, or the episodes appended to it");
+            let idle = self.export.is_none();
+            if ui.add_enabled(idle, egui::Button::new("Export")).clicked() {
+                let out = std::path::Path::new(self.export_to.trim());
+                match cx
+                    .session
+                    .export_demos_lerobot(out, ExportOptions::default())
+                {
+                    Ok(pending) => {
+                        self.export = Some(pending);
+                        self.notice = Some(Ok("exporting…".to_owned()));
+                    }
+                    Err(e) => self.notice = Some(Err(e.to_string())),
+                }
+            }
+        });
+    }
+
+    /// "Demonstrate for me" and its count, or its progress and Stop while it runs.
+    fn demonstrate_ui(&mut self, ui: &mut egui::Ui, cx: &PanelCx<'_>) {
+        ui.horizontal(|ui| {
+            if let Some(run) = cx.status.demonstrating {
+                ui.label(format!(
+                    "The scripted operator demonstrates: {} of {} recorded{}",
+                    run.done,
+                    run.of,
+                    if run.attempt > 1 {
+                        format!(", attempt {} at the next", run.attempt)
+                    } else {
+                        String::new()
+                    }
+                ));
+                if ui.button("Stop demonstrating").clicked() {
+                    cx.session.stop();
+                }
+                return;
+            }
+            let idle = !cx.session.is_busy() && cx.status.recording.is_none();
+            if ui
+                .add_enabled(idle, egui::Button::new("Demonstrate for me"))
+                .on_hover_text(
+                    "The scripted operator of `embody demo` teleoperates the simulated Baxter \
+                     and records each demonstration here, the object put down anew each time",
+                )
+                .clicked()
+            {
+                let request = DemonstrateRequest {
+                    count: self.demonstrations,
+                    // Another run into the same folder puts the objects elsewhere.
+                    seed: cx.library.entries.len() as u64,
+                };
+                match cx.session.demonstrate_for_me(request) {
+                    Ok(pending) => {
+                        self.demonstrating = Some(pending);
+                        self.notice = None;
+                    }
+                    Err(e) => self.notice = Some(Err(e.to_string())),
+                }
+            }
+            let label = ui.label("times");
+            ui.add(egui::DragValue::new(&mut self.demonstrations).range(1..=50))
+                .labelled_by(label.id);
+        });
     }
 
     /// The session read the folder again when the recording went into it.
@@ -172,8 +306,7 @@ impl DemosPanel {
             for (axis, name) in ["x", "y", "z"].iter().enumerate() {
                 let ui = &mut columns[axis];
                 ui.label(format!("Hand {name}, m: raw (solid) and aligned (dashed)"));
-                egui_plot::Plot::new(format!("demos {name}"))
-                    .x_axis_label("s")
+                super::plot_axes::with_units(egui_plot::Plot::new(format!("demos {name}")), "m")
                     .show(ui, |plot| {
                         for entry in &library.entries {
                             plot.line(egui_plot::Line::new(
@@ -210,6 +343,17 @@ pub(super) fn task_frames_ui(ui: &mut egui::Ui, cx: &mut PanelCx<'_>) {
         let label = format!("{} ({})", frame.name, frame.label);
         point_row(ui, &label, cx.choices.frame_mut(&frame.name), robot_knows);
     }
+}
+
+/// What a run of the scripted operator's demonstrations did, for the notice.
+fn demonstrated_text(result: Result<Demonstrated, SessionError>) -> Result<String, String> {
+    let done = result.map_err(|e| e.to_string())?;
+    let n = done.recordings.len();
+    Ok(if done.stopped {
+        format!("stopped after {n} recorded; the one under way was deleted")
+    } else {
+        format!("the scripted operator recorded {n} demonstrations: Train them under Learning")
+    })
 }
 
 enum DemoAction {

@@ -1,6 +1,7 @@
 //! The 3D view: the URDF Baxter at the live joint state, the simulator's world, and the overlays
 //! (each arm's IK target, the workspace box, a reproduction's target path). A drag orbits, a
-//! right-drag pans, the wheel zooms; a drag with Ctrl held moves the desktop operator's hand.
+//! right-drag pans, the wheel zooms; a drag with Ctrl held moves the desk operator's hand
+//! ([`super::drag_plane`]).
 
 use egui_wgpu::RenderState;
 use embody_render::{
@@ -10,6 +11,7 @@ use embody_robot::{Baxter, RobotState, SceneState, Workspace};
 use embody_xr::HAND_JOINTS;
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use super::drag_plane::DragView;
 use super::gpu_view::GpuView;
 use crate::robot_scene::{RobotScene, Viewpoint};
 
@@ -29,6 +31,12 @@ pub(super) struct Overlay<'a> {
     pub(super) hands: [Option<[Point3<f64>; HAND_JOINTS]>; 2],
 }
 
+/// What a Ctrl-drag moves: the desk's active arm's target (its endpoint while it streams
+/// none), kept inside `workspace`.
+pub(super) struct DragHand<'a> {
+    pub(super) at: Point3<f64>,
+    pub(super) workspace: &'a Workspace,
+}
 /// Each finger's joints in OpenXR's order from the wrist (1): thumb (2 to 5), then index,
 /// middle, ring and little (four joints each after its metacarpal: 6 to 10, …, 21 to 25).
 const FINGERS: [std::ops::RangeInclusive<usize>; 5] = [2..=5, 6..=10, 11..=15, 16..=20, 21..=25];
@@ -70,7 +78,9 @@ impl RobotView {
         }
     }
 
-    /// Draws the view into `ui`'s space; returns how far a Ctrl-drag moved, base frame metres.
+    /// Draws the view into `ui`'s space; returns how far a Ctrl-drag moved `hand`'s target,
+    /// base frame metres.
+    #[allow(clippy::too_many_arguments)] // One view, drawn from what the frame has.
     pub(super) fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -79,6 +89,7 @@ impl RobotView {
         state: Option<&RobotState>,
         world: Option<&SceneState>,
         overlay: &Overlay<'_>,
+        hand: Option<&DragHand<'_>>,
     ) -> Option<Vector3<f64>> {
         let size = ui.available_size().max(egui::vec2(64.0, 64.0));
         let pixels = (size * ui.ctx().pixels_per_point()).round();
@@ -86,10 +97,11 @@ impl RobotView {
         let response = ui
             .add(self.gpu.image(size).sense(egui::Sense::click_and_drag()))
             .on_hover_text(
-                "Drag: orbit · right-drag: pan · wheel: zoom · Ctrl-drag: move the hand",
+                "Drag: orbit · right-drag: pan · wheel: zoom · Ctrl-drag: move the hand across · \
+                 Ctrl-Shift-drag: up and down",
             );
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Robot view"));
-        let moved = self.handle_input(ui, &response, size.y);
+        let moved = self.handle_input(ui, &response, size.y, hand);
         let camera = self.camera.view_camera(width, height, FOV_RAD);
         if let Some(state) = state {
             let drawn = Drawn {
@@ -132,6 +144,7 @@ impl RobotView {
         ui: &egui::Ui,
         response: &egui::Response,
         height_points: f32,
+        hand: Option<&DragHand<'_>>,
     ) -> Option<Vector3<f64>> {
         let delta = response.drag_delta();
         // Metres per point at the orbit target's distance.
@@ -143,8 +156,25 @@ impl RobotView {
         };
         let mut moved = None;
         if response.dragged_by(egui::PointerButton::Primary) {
-            if ui.input(|i| i.modifiers.command) {
-                moved = Some(on_screen(delta).cast::<f64>());
+            let (command, shift) = ui.input(|i| (i.modifiers.command, i.modifiers.shift));
+            if command {
+                let pointer = response.interact_pointer_pos();
+                if let (Some(hand), Some(pointer)) = (hand, pointer) {
+                    let to = pointer - response.rect.center();
+                    let from = to - delta;
+                    let view = DragView {
+                        camera: self.camera,
+                        fov_rad: FOV_RAD,
+                        height_points,
+                    };
+                    moved = Some(view.target_move(
+                        [from.x, from.y],
+                        [to.x, to.y],
+                        hand.at,
+                        shift,
+                        hand.workspace,
+                    ));
+                }
             } else {
                 self.camera.orbit(
                     -delta.x * ORBIT_RAD_PER_POINT,

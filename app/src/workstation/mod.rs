@@ -17,6 +17,8 @@
 mod connect;
 mod context;
 mod control;
+mod demonstrator;
+mod desk;
 mod error;
 mod latency;
 mod learned;
@@ -32,7 +34,7 @@ mod task_frames;
 mod training;
 mod watch;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Sender};
@@ -41,12 +43,15 @@ use std::time::{Duration, Instant};
 
 use embody_lbd::{ArmName, Model, Task, Training};
 use embody_robot::{
-    Baxter, Clock, LatencySample, OperatorFrame, Recording, Robot, RobotState, Side,
+    Baxter, Clock, ExportOptions, Exported, LatencySample, OperatorFrame, Recording, Robot,
+    RobotState, Side, export_lerobot,
 };
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 use parking_lot::Mutex;
 
 pub use connect::{RobotChoice, RosChoice, SimChoice, SimTime};
+pub use demonstrator::{DemonstrateRequest, Demonstrated, DemonstratingStatus};
+pub use desk::DeskInput;
 pub use error::SessionError;
 pub use latency::{LatencyFigures, StageFigures, unix_now_secs};
 pub use learned::Learned;
@@ -165,6 +170,7 @@ impl Session {
             training: board.training(),
             recording: board.recording(),
             last_error: board.last_error(),
+            demonstrating: board.demonstrating(),
             latency: self.ctx.latency.figures(),
         }
     }
@@ -201,6 +207,33 @@ impl Session {
     /// latest one counts.
     pub fn operator_frame(&self, frame: OperatorFrame) {
         *self.ctx.operator.lock() = Some((frame, self.ctx.clock_secs()));
+    }
+
+    /// Lets the desk's virtual operator drive teleoperation (`true`): its frames are made at
+    /// the command loop's rate from its newest input. Else (the default) the frames handed to
+    /// [`Self::operator_frame`] drive. The scripted operator's demonstrations drive meanwhile
+    /// whatever this says.
+    pub fn drive_from_desk(&self, drives: bool) {
+        self.ctx.desk_drives.store(drives, Ordering::Relaxed);
+    }
+
+    /// The desk's keys now.
+    pub fn desk_input(&self, input: DeskInput) {
+        self.ctx.desk.lock().set_input(input);
+    }
+
+    /// Moves the desk's active hand so that its arm's target moves by `in_base` metres.
+    pub fn drag_desk_hand(&self, in_base: Vector3<f64>) {
+        self.ctx.desk.lock().drag_target(in_base);
+    }
+
+    /// Starts the scripted operator's demonstrations of the library's task on the built-in
+    /// simulator, recorded into the library; [`Self::stop`] ends them.
+    pub fn demonstrate_for_me(
+        self: &Arc<Self>,
+        request: DemonstrateRequest,
+    ) -> Result<Pending<Demonstrated>, SessionError> {
+        demonstrator::spawn(self, request)
     }
 
     /// A latency a front end measured (a camera frame uploaded or shown): into the figures
@@ -258,8 +291,15 @@ impl Session {
         self.busy.load(Ordering::Acquire)
     }
 
-    /// Stops the running activity; the arms hold.
+    /// Stops the running activity and the scripted operator's demonstrations; the arms hold.
     pub fn stop(&self) {
+        self.ctx.script_stop.store(true, Ordering::Relaxed);
+        self.stop_activity();
+    }
+
+    /// Stops the running activity only (a scripted operator ends its own teleoperation so);
+    /// the arms hold.
+    pub fn stop_activity(&self) {
         if self.busy.load(Ordering::Acquire) {
             self.ctx.stop.store(true, Ordering::Relaxed);
         }
@@ -297,10 +337,12 @@ impl Session {
     }
 
     /// Records a demonstration of the library's task into its folder, under the next free
-    /// name, with the task's frames `frames` gives (the others from the robot).
+    /// name, with the task's frames `frames` gives (the others from the robot) and the
+    /// operator's `note` in its label.
     pub fn record_demonstration(
         &self,
         frames: Vec<(String, Point3<f64>)>,
+        note: &str,
     ) -> Result<Pending<Recording>, SessionError> {
         let library = self.library();
         std::fs::create_dir_all(&library.dir)
@@ -308,8 +350,40 @@ impl Session {
         self.start_recording(&RecordRequest {
             task: library.task.clone(),
             frames,
+            note: note.to_owned(),
             ..RecordRequest::new(library.next_recording())
         })
+    }
+
+    /// Exports the listed demonstrations' recordings (those with their MCAP beside them) as
+    /// episodes of the LeRobot dataset at `out`, on a thread of its own.
+    pub fn export_demos_lerobot(
+        &self,
+        out: &Path,
+        options: ExportOptions,
+    ) -> Result<Pending<Exported>, SessionError> {
+        let recordings: Vec<PathBuf> = self
+            .library()
+            .entries
+            .iter()
+            .filter_map(|e| e.mcap.clone())
+            .collect();
+        if recordings.is_empty() {
+            return Err(SessionError::Request(
+                "no demonstration listed has its recording (MCAP) beside it".to_owned(),
+            ));
+        }
+        let (resolver, pending) = Pending::new("the export", &self.ctx.board);
+        let out = out.to_owned();
+        std::thread::Builder::new()
+            .name("embody-export".to_owned())
+            .spawn(move || {
+                let result = export_lerobot(&recordings, &out, &options)
+                    .map_err(|e| SessionError::File(e.to_string()));
+                resolver.resolve(result);
+            })
+            .map_err(|e| SessionError::File(format!("starting the export: {e}")))?;
+        Ok(pending)
     }
 
     /// Starts training in the background; the session keeps what it learned.
