@@ -64,13 +64,14 @@ pub fn run(run: &DemoRun) -> Result<ClearTableRun, DemoError> {
                 size,
                 position_xy,
                 color,
+                material: embody_robot::Material::WOOD,
             })
             .collect(),
         ..template
     };
     let session = demo::lockstep_session(SimChoice {
         scene,
-        ..SimChoice::default()
+        ..run.settings.sim_choice()
     })?;
     let start = session
         .robot()

@@ -29,6 +29,7 @@ mod recorded_lag;
 mod recording;
 mod reproduction;
 mod status;
+mod support_watch;
 mod task_frames;
 mod training;
 mod watch;
@@ -67,6 +68,7 @@ pub use status::{
     Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,
     TeleopStatus, Waker,
 };
+pub use support_watch::KNOCK_M;
 pub use training::TrainRequest;
 
 use context::Ctx;

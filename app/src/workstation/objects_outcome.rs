@@ -3,7 +3,9 @@
 //! Each object goes where the task's gripper events put it ([`embody_lbd::placements`]).
 
 use embody_lbd::{Destination, FrameSource, Placement, Task};
-use embody_robot::{ObjectSupport, RobotState, SceneObject, SceneState, Side};
+use embody_robot::{RobotState, SceneObject, SceneState, Side};
+
+use super::support_watch::SupportWatch;
 use nalgebra::Point3;
 
 /// What the task's outcome was told from.
@@ -33,6 +35,11 @@ pub struct TaskOutcome {
     /// After being let go an object came to rest on the table or the floor (the scene), or it
     /// was let go of with the hand away from where it goes (the gripper).
     pub dropped: bool,
+    /// An object the task moves was moved before its first grasp: the hand knocked it (the
+    /// scene only).
+    pub knocked: bool,
+    /// Times an object left a gripper that had not opened: it slipped out (the scene only).
+    pub slips: usize,
     /// Objects the task moves; told by the grippers, the releases it makes, each hand's apart (a
     /// handover is two).
     pub moved: usize,
@@ -74,6 +81,10 @@ pub struct ObjectOutcome {
     pub releases: usize,
     /// It came to rest on the table or the floor after being let go of.
     pub dropped: bool,
+    /// It was moved before its first grasp (more than [`super::KNOCK_M`]).
+    pub knocked: bool,
+    /// Times it left a gripper that had not opened.
+    pub slips: usize,
     /// It ended where it goes (or, one the task does not move, it was never taken).
     pub placed: bool,
 }
@@ -107,7 +118,13 @@ impl TaskOutcome {
         {
             return Some(match &object.goes {
                 None => format!("`{}`, which stays, was taken", object.name),
+                Some(_) if object.grasps == 0 && object.knocked => {
+                    format!("`{}` was knocked away before the grasp", object.name)
+                }
                 Some(_) if object.grasps == 0 => format!("`{}` was never grasped", object.name),
+                Some(_) if object.slips > 0 => {
+                    format!("`{}` slipped out of the gripper", object.name)
+                }
                 Some(_) if object.dropped => format!("`{}` was dropped on the way", object.name),
                 Some(goes) if !object.placed => {
                     format!("`{}` did not end {goes}", object.name)
@@ -120,11 +137,16 @@ impl TaskOutcome {
         }
         Some(if !self.grasped {
             match self.evidence {
+                Evidence::Scene if self.knocked => {
+                    "the object was knocked away before the grasp".to_owned()
+                }
                 Evidence::Scene => "the object was never grasped".to_owned(),
                 Evidence::Gripper => {
                     "the gripper never reported gripping: the object was not grasped".to_owned()
                 }
             }
+        } else if self.slips > 0 {
+            "the object slipped out of the gripper".to_owned()
         } else if self.dropped {
             "the object was dropped on the way".to_owned()
         } else if !self.placed {
@@ -140,42 +162,6 @@ impl TaskOutcome {
                 self.grasps, self.releases
             )
         })
-    }
-}
-
-/// Watches one object's support in the simulator's scene, once per step.
-#[derive(Debug, Default)]
-struct SupportWatch {
-    held: bool,
-    grasps: usize,
-    releases: usize,
-    /// Let go of and not yet at rest.
-    in_flight: bool,
-    dropped: bool,
-}
-
-impl SupportWatch {
-    /// Takes the object's support now (`None`: the object is gone from the scene).
-    fn observe(&mut self, support: Option<ObjectSupport>) {
-        let held = matches!(support, Some(ObjectSupport::Held(_)));
-        if held && !self.held {
-            self.grasps += 1;
-        }
-        if !held && self.held {
-            self.releases += 1;
-            self.in_flight = true;
-        }
-        self.held = held;
-        if self.in_flight {
-            match support {
-                Some(ObjectSupport::Table | ObjectSupport::Floor) => {
-                    self.dropped = true;
-                    self.in_flight = false;
-                }
-                Some(ObjectSupport::Container | ObjectSupport::OnObject) => self.in_flight = false,
-                _ => {}
-            }
-        }
     }
 }
 
@@ -238,16 +224,18 @@ impl SceneWatch {
         Self { watched }
     }
 
-    pub(super) fn observe(&mut self, scene: &SceneState) {
+    /// Takes the scene now, and the robot's state where there is one (it tells slips).
+    pub(super) fn observe(&mut self, scene: &SceneState, robot: Option<&RobotState>) {
         for w in &mut self.watched {
-            w.support.observe(scene.object(&w.name).map(|o| o.support));
+            let object = scene.object(&w.name).map(|o| (o.support, o.centre()));
+            w.support.observe(object, robot);
         }
     }
 
     /// The outcome, given the scene at the end.
     pub(super) fn finish(mut self, scene: Option<&SceneState>) -> TaskOutcome {
         if let Some(scene) = scene {
-            self.observe(scene);
+            self.observe(scene, None);
         }
         let objects: Vec<ObjectOutcome> = self
             .watched
@@ -258,12 +246,15 @@ impl SceneWatch {
                     Some(Goes::InBox) => scene.is_some_and(|s| s.is_in_container(&w.name)),
                     Some(Goes::On(under)) => scene.is_some_and(|s| s.is_on(&w.name, under)),
                 };
+                let knocked = w.goes.is_some() && w.support.knocked;
                 ObjectOutcome {
                     name: w.name,
                     goes: w.goes,
                     grasps: w.support.grasps,
                     releases: w.support.releases,
                     dropped: w.support.dropped,
+                    knocked,
+                    slips: w.support.slips,
                     placed,
                 }
             })
@@ -275,6 +266,8 @@ impl SceneWatch {
             grasps: objects.iter().map(|o| o.grasps).sum(),
             releases: objects.iter().map(|o| o.releases).sum(),
             dropped: objects.iter().any(|o| o.dropped),
+            knocked: objects.iter().any(|o| o.knocked),
+            slips: objects.iter().map(|o| o.slips).sum(),
             moved: moving().count(),
             objects,
             evidence: Evidence::Scene,
@@ -355,6 +348,8 @@ impl GripperWatch {
             grasps: arms.iter().map(|a| a.grasps).sum(),
             releases: arms.iter().map(|a| a.releases).sum(),
             dropped: arms.iter().any(|a| a.released_elsewhere),
+            knocked: false,
+            slips: 0,
             moved: arms.iter().map(|a| a.spots.len()).sum(),
             objects: Vec::new(),
             evidence: Evidence::Gripper,
@@ -366,7 +361,7 @@ impl GripperWatch {
 mod tests {
     use super::*;
     use embody_lbd::placements;
-    use embody_robot::{Container, ObjectColor, Pose, Table};
+    use embody_robot::{Container, ObjectColor, ObjectSupport, Pose, Table};
     use nalgebra::Vector3;
     use std::path::Path;
 
@@ -408,7 +403,7 @@ mod tests {
             .collect();
         let mut watch = SceneWatch::new(&steps[0], task, &frames, &placements(task));
         for s in steps {
-            watch.observe(s);
+            watch.observe(s, None);
         }
         watch.finish(Some(last))
     }
@@ -524,7 +519,7 @@ mod tests {
         ];
         let mut watch = SceneWatch::new(&steps[0], &task, &frames, &placements(&task));
         for s in &steps {
-            watch.observe(s);
+            watch.observe(s, None);
         }
         let done = watch.finish(steps.last());
         assert!(done.succeeded(), "{done:?}");
