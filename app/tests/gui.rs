@@ -181,7 +181,8 @@ fn a_task_files_frames_are_the_panels_rows_and_the_recordings_columns() {
     assert_eq!(demo.frame_in_base(1), nalgebra::Point3::from(typed));
     let scene = harness.state().session().robot().scene().unwrap();
     let first = scene.objects[0].centre();
-    assert!((demo.frame_in_base(0) - first).norm() < 1e-9, "{first:?}");
+    // Under physics the block settles into its contacts by a fraction of a millimetre.
+    assert!((demo.frame_in_base(0) - first).norm() < 1e-3, "{first:?}");
     // Listed as a demonstration of the stack: loaded, not an error about p_o's columns.
     assert!(shows(&harness, "demo-001"));
     assert!(!shows(&harness, "missing column"));

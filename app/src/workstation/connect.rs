@@ -46,7 +46,7 @@ impl Default for SimChoice {
             camera_fps: 25.0,
             time: SimTime::RealTime,
             arm_speed_ratio: DEFAULT_SPEED_RATIO,
-            world: SimWorld::Physics,
+            world: SimWorld::default(),
         }
     }
 }

@@ -54,8 +54,8 @@ pub struct DemoArgs {
     ros: Option<String>,
     /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
     /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
-    /// welded to the hand and dropped upright), for comparison.
-    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics, conflicts_with = "ros")]
+    /// welded to the hand and dropped upright; the default until every task succeeds under physics).
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default(), conflicts_with = "ros")]
     world: SimWorld,
 }
 

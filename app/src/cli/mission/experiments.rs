@@ -44,7 +44,7 @@ pub struct ExperimentsArgs {
     json: bool,
     /// The simulator's objects: under a rigid-body engine (`physics`) or `kinematic` (grasps by
     /// radius, objects welded to the hand and dropped upright), for comparison.
-    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics)]
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default())]
     world: SimWorld,
 }
 

@@ -39,7 +39,7 @@ pub struct RobotTarget {
     scene: Option<PathBuf>,
     /// With `--sim`: the simulator's objects under a rigid-body engine (`physics`) or
     /// `kinematic` (grasps by radius), for comparison.
-    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::Physics)]
+    #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default())]
     world: SimWorld,
 }
 

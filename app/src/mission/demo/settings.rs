@@ -45,7 +45,7 @@ pub struct DemoSettings {
     /// `embody sim` on this ROS master instead of the simulator in this process (`None`, the
     /// default).
     pub ros: Option<RosChoice>,
-    /// The in-process simulator's world. Default [`SimWorld::Physics`].
+    /// The in-process simulator's world. Default [`SimWorld::default`].
     pub world: SimWorld,
 }
 
@@ -81,7 +81,7 @@ impl DemoSettings {
             ready_spread_m: 0.02,
             record_rate_hz: RecordRequest::new(PathBuf::new()).rate_hz,
             ros: None,
-            world: SimWorld::Physics,
+            world: SimWorld::default(),
         }
     }
 

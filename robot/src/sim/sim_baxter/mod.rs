@@ -36,7 +36,7 @@ pub struct SimConfig {
     pub head_max_velocity: f64,
     /// Without arm commands for this long the arm holds, seconds. Default 0.2 (as Baxter).
     pub command_timeout_secs: f64,
-    /// The objects' world. Default [`SimWorld::Physics`].
+    /// The objects' world. Default [`SimWorld::default`].
     pub world: SimWorld,
     /// In the kinematic world, an object's centre must lie this close to the point between the
     /// finger pads to be grasped, metres. Default 0.02.
@@ -57,7 +57,7 @@ impl Default for SimConfig {
             head: ServoConfig::HEAD,
             head_max_velocity: 2.0,
             command_timeout_secs: 0.2,
-            world: SimWorld::Physics,
+            world: SimWorld::default(),
             grasp_tolerance_m: 0.02,
             holding_force_n: MAX_FORCE_N * DEFAULT_HOLDING_FORCE_PERCENT / 100.0,
             gravity: 9.81,
