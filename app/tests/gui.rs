@@ -19,7 +19,7 @@ use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
 use embody::workstation::Activity;
 use embody_lbd::{ReadSettings, Task, read_demonstration, read_demonstration_for};
-use harness::{shows, step_until, train, workstation, workstation_of_task};
+use harness::{shows, start_teleoperating, step_until, train, workstation, workstation_of_task};
 use util::demos::write_demos;
 
 /// Records through the panel's Record and Stop recording for `secs` of the session's clock,
@@ -272,18 +272,7 @@ fn the_desktop_operators_drag_moves_the_ik_target_and_the_arm_follows() {
         return;
     };
     harness.step();
-    harness.get_by_label("Teleoperate").click();
-    step_until(
-        &mut harness,
-        Duration::from_secs(5),
-        "teleoperation starts",
-        |h| {
-            matches!(
-                h.state().session().status().activity,
-                Activity::Teleoperating(_)
-            )
-        },
-    );
+    start_teleoperating(&mut harness);
     // Grip: the right arm streams (the clutch engages where the hand is).
     harness.key_down(egui::Key::G);
     for _ in 0..5 {

@@ -16,7 +16,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
 use embody::workstation::Activity;
-use harness::{shows, step_until, train, workstation};
+use harness::{shows, start_teleoperating, step_until, train, workstation};
 use util::demos::write_demos;
 
 /// The tests here run one at a time: each runs the simulator's 100 Hz loops in real time beside
@@ -32,18 +32,7 @@ fn label_with(harness: &Harness<'_, Workstation>, part: &str) -> String {
 
 /// Teleoperates, and grips so that the right arm streams.
 fn teleoperate_streaming(harness: &mut Harness<'_, Workstation>) {
-    harness.get_by_label("Teleoperate").click();
-    step_until(
-        harness,
-        Duration::from_secs(5),
-        "teleoperation starts",
-        |h| {
-            matches!(
-                h.state().session().status().activity,
-                Activity::Teleoperating(_)
-            )
-        },
-    );
+    start_teleoperating(harness);
     harness.key_down(egui::Key::G);
     harness.step();
     std::thread::sleep(Duration::from_millis(200));

@@ -8,7 +8,7 @@ use egui::Vec2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use embody::gui::Workstation;
-use embody::workstation::{RobotChoice, Session, SimChoice};
+use embody::workstation::{Activity, RobotChoice, Session, SimChoice};
 use embody_lbd::Task;
 use embody_robot::SceneConfig;
 
@@ -77,6 +77,22 @@ pub fn step_until(
         );
         std::thread::sleep(Duration::from_millis(20));
     }
+}
+
+/// Clicks Teleoperate and steps until the session teleoperates.
+pub fn start_teleoperating(harness: &mut Harness<'_, Workstation>) {
+    harness.get_by_label("Teleoperate").click();
+    step_until(
+        harness,
+        Duration::from_secs(5),
+        "teleoperation starts",
+        |h| {
+            matches!(
+                h.state().session().status().activity,
+                Activity::Teleoperating(_)
+            )
+        },
+    );
 }
 
 pub fn shows(harness: &Harness<'_, Workstation>, text: &str) -> bool {
