@@ -218,6 +218,12 @@ impl RemoteDriver {
         self.data[at + ACTIVE_AT] = 1;
     }
 
+    /// Puts `side`'s controller down (`false`: its pose and buttons are no longer tracked) or
+    /// picks it up again, leaving the bare hand as it is.
+    pub fn set_controller_held(&mut self, side: Side, held: bool) {
+        self.data[REMOTE_CONTROLLER_AT[side as usize] + ACTIVE_AT] = u8::from(held);
+    }
+
     /// Sends the state to the driver.
     pub fn send(&mut self) -> std::io::Result<()> {
         self.stream.write_all(&self.data)

@@ -126,3 +126,34 @@ fn tracked_hands_pinch_make_a_fist_and_drive_the_arms_in_place_of_controllers() 
     let controllers = step_until(&mut session, |r| r.driving[1] == Some(ArmInput::Controller));
     assert!(controllers.hands[1].is_some());
 }
+
+#[test]
+fn auto_switches_to_the_hand_when_its_controller_is_put_down_and_back_when_picked_up() {
+    let Some(_monado) = monado_remote("auto_switch") else {
+        return;
+    };
+    let mut session = XrSession::new(&SessionConfig {
+        input: InputChoice::Auto,
+        ..SessionConfig::default()
+    })
+    .unwrap_or_else(|e| panic!("session: {e}"));
+    let mut remote = RemoteDriver::connect(PATIENCE).unwrap();
+    remote.set_hand(Side::Right, [0.2, 1.3, -0.4], OPEN);
+    remote.send().unwrap();
+    step_until(&mut session, |r| {
+        r.driving == [Some(ArmInput::Controller); 2] && r.controllers_located
+    });
+    remote.set_controller_held(Side::Right, false);
+    remote.send().unwrap();
+    let down = step_until(&mut session, |r| r.driving[1] == Some(ArmInput::Hand));
+    assert_eq!(
+        down.driving[0],
+        Some(ArmInput::Controller),
+        "the left is still held"
+    );
+    assert!(!down.controllers_located);
+    assert!(right(&down).is_some(), "the hand drives the right arm");
+    remote.set_controller_held(Side::Right, true);
+    remote.send().unwrap();
+    step_until(&mut session, |r| r.driving[1] == Some(ArmInput::Controller));
+}
