@@ -57,7 +57,8 @@ pub use baxter::{
 pub use clock::{Clock, Sleeper, SleeperRole};
 pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCommand};
 pub use command_loop::{
-    ArmGoal, CommandLoop, CommandLoopConfig, CycleReport, CycleTiming, Goal, Reach,
+    ArmGoal, ArmPreview, CommandLoop, CommandLoopConfig, CycleReport, CycleTiming, Goal,
+    PreviewTarget, Reach,
 };
 pub use continuity::{ContinuityLimits, ContinuityMonitor, Discontinuity};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};

@@ -156,6 +156,15 @@ impl SafetyFilter {
         &self.config
     }
 
+    /// How long the velocity limits (times the scale) take to move `side`'s arm from `from` to
+    /// `to`, seconds: the slowest joint's time.
+    pub fn travel_secs(&self, side: Side, from: &JointPositions, to: &JointPositions) -> f64 {
+        let speed = self.arms[side as usize].velocity_limits() * self.config.velocity_scale;
+        (to.as_vector() - from.as_vector())
+            .zip_map(&speed, |d, v| d.abs() / v)
+            .max()
+    }
+
     /// Makes `command` safe to send at time `now_secs`, given the latest robot `state`.
     pub fn filter(
         &mut self,

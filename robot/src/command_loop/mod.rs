@@ -11,6 +11,7 @@
 
 mod config;
 mod goal;
+mod preview;
 mod report;
 
 use std::sync::Arc;
@@ -18,10 +19,11 @@ use std::time::Instant;
 
 pub use config::CommandLoopConfig;
 pub use goal::{ArmGoal, Goal};
+pub use preview::{ArmPreview, PreviewTarget};
 pub use report::{CycleReport, CycleTiming, Reach};
 
 use crate::{
-    ArmCommand, ArmIk, Baxter, ContinuityMonitor, Discontinuity, IkError, JointCommand,
+    ArmCommand, ArmIk, Baxter, ContinuityMonitor, Discontinuity, IkError, IkTarget, JointCommand,
     JointPositions, LinkError, RobotCommand, RobotLink, RobotState, SafetyFilter, SafetyReport,
     Side, StateReceiver,
 };
@@ -77,6 +79,9 @@ pub struct CommandLoop {
     seed: [Option<JointPositions>; 2],
     /// The last posture that reached its target: where an arm holds when the next is out of reach.
     last_reachable: [Option<JointPositions>; 2],
+    /// The last preview's posture per arm: the next preview's seed, and the first streamed
+    /// cycle's, so streaming commands what was shown.
+    previewed: [Option<JointPositions>; 2],
     continuity: Option<ContinuityWatch>,
 }
 
@@ -98,6 +103,7 @@ impl CommandLoop {
             config,
             seed: [None; 2],
             last_reachable: [None; 2],
+            previewed: [None; 2],
             continuity: None,
         }
     }
@@ -206,6 +212,29 @@ impl CommandLoop {
         report
     }
 
+    /// The posture `side`'s arm would be commanded if it streamed to `target` now, with the
+    /// robot at `state`. Call it each cycle the arm does not stream; the first streamed cycle
+    /// starts from the last preview.
+    pub fn preview(
+        &mut self,
+        side: Side,
+        target: &PreviewTarget,
+        state: &RobotState,
+    ) -> ArmPreview {
+        let i = side as usize;
+        let now = state.arm(side).joints;
+        let seed = self.previewed[i].unwrap_or(now);
+        let (joints, reach) = self.solve(side, &IkTarget::Pose(target.endpoint_in_base), &seed);
+        let joints = joints.unwrap_or(seed);
+        self.previewed[i] = Some(joints);
+        ArmPreview {
+            target: *target,
+            joints,
+            reach,
+            travel_secs: self.safety.travel_secs(side, &now, &joints),
+        }
+    }
+
     /// Holds both arms now, whatever the goal was (stop, the end of a task).
     pub fn hold(&mut self) -> Result<(), LinkError> {
         self.forget();
@@ -215,6 +244,7 @@ impl CommandLoop {
     fn forget(&mut self) {
         self.seed = [None; 2];
         self.last_reachable = [None; 2];
+        self.previewed = [None; 2];
     }
 
     fn resolve(&mut self, side: Side, goal: &ArmGoal, state: &RobotState) -> (JointCommand, Reach) {
@@ -233,36 +263,57 @@ impl CommandLoop {
             ArmGoal::Endpoint(target) => target,
         };
         let hold_last = self.last_reachable[i].map_or(JointCommand::Hold, JointCommand::Position);
-        let seed = self.seed[i].unwrap_or(state.arm(side).joints);
+        let seed = self.seed[i]
+            .or(self.previewed[i].take())
+            .unwrap_or(state.arm(side).joints);
+        let (posture, reach) = self.solve(side, target, &seed);
+        let Some(posture) = posture else {
+            return (hold_last, reach);
+        };
+        // The next solve starts here even when it is out of reach, so that a target just past
+        // one cycle's iterations is reached over the next few.
+        self.seed[i] = Some(posture);
+        if matches!(reach, Reach::Reached { .. }) {
+            self.last_reachable[i] = Some(posture);
+            (JointCommand::Position(posture), reach)
+        } else {
+            (hold_last, reach)
+        }
+    }
+
+    /// IK for `target` from `seed` (pulled toward it), judged by the reach tolerance: the
+    /// posture found (the closest when out of reach; `None` when the input was not finite).
+    fn solve(
+        &mut self,
+        side: Side,
+        target: &IkTarget,
+        seed: &JointPositions,
+    ) -> (Option<JointPositions>, Reach) {
         let (posture, position_error_m, orientation_error_rad) =
-            match self.ik[i].solve(target, &seed, &seed) {
+            match self.ik[side as usize].solve(target, seed, seed) {
                 Ok(s) => (s.joints, s.position_error_m, s.orientation_error_rad),
                 Err(IkError::Unreachable {
                     closest,
                     position_error_m,
                     orientation_error_rad,
                 }) => (closest, position_error_m, orientation_error_rad),
-                Err(IkError::NonFinite) => return (hold_last, Reach::NonFinite),
+                Err(IkError::NonFinite) => return (None, Reach::NonFinite),
             };
-        // The next solve starts here even when it is out of reach, so that a target just past
-        // one cycle's iterations is reached over the next few.
-        self.seed[i] = Some(posture);
         let (position_tolerance, orientation_tolerance) = self.config.reach_tolerance;
-        if position_error_m <= position_tolerance && orientation_error_rad <= orientation_tolerance
+        let reach = if position_error_m <= position_tolerance
+            && orientation_error_rad <= orientation_tolerance
         {
-            self.last_reachable[i] = Some(posture);
-            let reach = Reach::Reached {
+            Reach::Reached {
                 position_error_m,
                 orientation_error_rad,
-            };
-            (JointCommand::Position(posture), reach)
+            }
         } else {
-            let reach = Reach::Unreachable {
+            Reach::Unreachable {
                 position_error_m,
                 orientation_error_rad,
-            };
-            (hold_last, reach)
-        }
+            }
+        };
+        (Some(posture), reach)
     }
 }
 

@@ -63,6 +63,9 @@ pub struct ArmTarget {
     pub endpoint_in_base: Option<Pose>,
     /// A gripper move from a trigger edge.
     pub gripper: Option<GripperCommand>,
+    /// The grip asked to start streaming and was refused: where the arm would start from is
+    /// out of reach ([`TeleopMapping::set_may_engage`]).
+    pub engage_refused: bool,
 }
 
 /// Everything the mapping asks for this cycle.
@@ -86,6 +89,8 @@ struct ArmMapping {
     orientation_offset: UnitQuaternion<f64>,
     /// At the grip press (relative mode): the hand as mapped, and the endpoint.
     clutch: Option<(Pose, Pose)>,
+    /// A grip press may start streaming (the start is within reach).
+    may_engage: bool,
 }
 
 /// The mapping from [`OperatorFrame`]s to [`TeleopTargets`]. Holds the button and clutch state.
@@ -106,6 +111,7 @@ impl TeleopMapping {
             fixed_orientation: false,
             orientation_offset: UnitQuaternion::identity(),
             clutch: None,
+            may_engage: true,
         };
         Self {
             config,
@@ -118,6 +124,55 @@ impl TeleopMapping {
     /// The settings (calibration updates the offsets and head zero).
     pub fn config(&self) -> &TeleopConfig {
         &self.config
+    }
+
+    /// Whether `side`'s arm is streaming.
+    pub fn is_streaming(&self, side: Side) -> bool {
+        self.arms[side as usize].streaming
+    }
+
+    /// Whether a grip press may start `side`'s streaming (default yes). The teleoperator's
+    /// preview says no while the posture streaming would start from is out of reach.
+    pub fn set_may_engage(&mut self, side: Side, may: bool) {
+        self.arms[side as usize].may_engage = may;
+    }
+
+    /// The target `side`'s arm would get if streaming started on `frame` with the robot at
+    /// `state` (where the clutch would put it); `None` when the hand is not tracked.
+    pub fn engage_target(
+        &self,
+        side: Side,
+        frame: &OperatorFrame,
+        state: &RobotState,
+    ) -> Option<Pose> {
+        let mapped = self.mapped(side, &frame.head, frame.hand(side)?);
+        let clutch = (mapped, state.arm(side).endpoint_in_base);
+        Some(self.streamed_target(side, &mapped, &clutch))
+    }
+
+    /// Where the endpoint goes for the hand at `mapped`, with `clutch` the hand and endpoint at
+    /// the grip press (relative mode).
+    fn streamed_target(&self, side: Side, mapped: &Pose, clutch: &(Pose, Pose)) -> Pose {
+        let i = side as usize;
+        let mut target = match self.config.mode {
+            MappingMode::Absolute => Pose::from_parts(
+                (mapped.translation.vector + self.config.head_in_base[i]).into(),
+                mapped.rotation,
+            ),
+            MappingMode::Relative => {
+                let (hand_at_engage, endpoint_at_engage) = clutch;
+                let moved = mapped.translation.vector - hand_at_engage.translation.vector;
+                let turned = mapped.rotation * hand_at_engage.rotation.inverse();
+                Pose::from_parts(
+                    (endpoint_at_engage.translation.vector + moved).into(),
+                    turned * endpoint_at_engage.rotation,
+                )
+            }
+        };
+        if self.arms[i].fixed_orientation {
+            target.rotation = gripper_pointing_down(0.0);
+        }
+        target
     }
 
     /// The hand pose as mapped into the base frame before the head offset:
@@ -183,8 +238,13 @@ impl TeleopMapping {
         let hand = frame.hand(side);
         let mapped = hand.map(|h| self.mapped(side, &frame.head, h));
         let arm = &mut self.arms[i];
+        let mut engage_refused = false;
         if edges.grip_pressed {
-            arm.streaming = !arm.streaming;
+            if arm.streaming || arm.may_engage {
+                arm.streaming = !arm.streaming;
+            } else {
+                engage_refused = true;
+            }
             arm.clutch = None;
         }
         if edges.touchpad_pressed {
@@ -197,41 +257,24 @@ impl TeleopMapping {
         } else {
             None
         };
-        let target = match (arm.streaming, mapped) {
-            (true, Some(mapped)) => Some(match self.config.mode {
-                MappingMode::Absolute => Pose::from_parts(
-                    (mapped.translation.vector + self.config.head_in_base[i]).into(),
-                    mapped.rotation,
-                ),
-                MappingMode::Relative => {
-                    let (hand_at_engage, endpoint_at_engage) = *arm
-                        .clutch
-                        .get_or_insert((mapped, state.arm(side).endpoint_in_base));
-                    let moved = mapped.translation.vector - hand_at_engage.translation.vector;
-                    let turned = mapped.rotation * hand_at_engage.rotation.inverse();
-                    Pose::from_parts(
-                        (endpoint_at_engage.translation.vector + moved).into(),
-                        turned * endpoint_at_engage.rotation,
-                    )
-                }
-            }),
+        let endpoint = state.arm(side).endpoint_in_base;
+        let clutch = match (arm.streaming, mapped) {
+            (true, Some(mapped)) => Some(*arm.clutch.get_or_insert((mapped, endpoint))),
             _ => None,
         };
         // Losing the hand releases the clutch, so tracking coming back does not jump.
         if mapped.is_none() {
             arm.clutch = None;
         }
-        let fixed = arm.fixed_orientation;
+        let arm = self.arms[i];
         ArmTarget {
             streaming: arm.streaming,
-            fixed_orientation: fixed,
-            endpoint_in_base: target.map(|mut t| {
-                if fixed {
-                    t.rotation = gripper_pointing_down(0.0);
-                }
-                t
-            }),
+            fixed_orientation: arm.fixed_orientation,
+            endpoint_in_base: clutch
+                .zip(mapped)
+                .map(|(clutch, mapped)| self.streamed_target(side, &mapped, &clutch)),
             gripper,
+            engage_refused,
         }
     }
 }
