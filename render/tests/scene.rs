@@ -169,6 +169,7 @@ fn primitives_match_their_golden_image() {
                 color: [0.2, 0.8, 0.3, 1.0],
             },
         ],
+        translucent: Vec::new(),
         lines,
         lighting: Lighting::default(),
     };
@@ -233,4 +234,89 @@ fn baxter_meshes_match_their_golden_images() {
         let image = render_orbit(device, queue, &renderer, &orbit, &scene, size);
         assert_snapshot(name, &image, golden_tolerance(size));
     }
+}
+
+/// A translucent box in front of an opaque one shows both, blended by its alpha in linear
+/// light; one behind an opaque box is hidden by it.
+#[test]
+fn translucent_meshes_blend_in_front_and_hide_behind() {
+    let Some(gpu) = common::device("translucent") else {
+        return;
+    };
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut renderer = SceneRenderer::new(device, OffscreenTarget::COLOR_FORMAT);
+    let cube = renderer.add_mesh(device, &TriangleMesh::cuboid([0.2; 3]));
+    let mut camera = SceneCamera::new(
+        device,
+        &renderer,
+        "translucent",
+        CameraIntrinsics::baxter_head_camera(),
+    );
+    let eye = camera_looking_along_x(Point3::origin());
+    let at = |x: f32, y: f32| Matrix4::new_translation(&Vector3::new(x, y, 0.0));
+    let opaque = MeshInstance {
+        mesh: cube,
+        world_from_mesh: at(2.0, 0.0),
+        color: BOX_COLOR,
+    };
+    const ALPHA: f32 = 0.4;
+    let ghost_color = [0.1, 0.4, 0.9, ALPHA];
+    // In front of the opaque box and to its left (world +y), overlapping half of it; and
+    // straight behind it.
+    let in_front = MeshInstance {
+        mesh: cube,
+        world_from_mesh: at(1.5, 0.08),
+        color: ghost_color,
+    };
+    let behind = MeshInstance {
+        mesh: cube,
+        world_from_mesh: at(3.0, 0.0),
+        color: ghost_color,
+    };
+    let mut render = |instances: Vec<MeshInstance>, translucent: Vec<MeshInstance>| {
+        let scene = Scene {
+            instances,
+            translucent,
+            ..Default::default()
+        };
+        camera
+            .render_rgba(device, queue, &renderer, &eye, &scene)
+            .unwrap()
+    };
+    let opaque_only = render(vec![opaque], vec![]);
+    let ghost_solid = render(
+        vec![MeshInstance {
+            color: [0.1, 0.4, 0.9, 1.0],
+            ..in_front
+        }],
+        vec![],
+    );
+    let both = render(vec![opaque], vec![in_front, behind]);
+    let p = CameraIntrinsics::baxter_head_camera().pinhole;
+    // Along the centre row, by the tangent of the angle right of the axis: the opaque box spans
+    // ±0.05, the ghost in front -0.12 to 0.013, the one behind ±0.033.
+    let at_tangent = |t: f32| ((p.cx + p.fx * t) as u32, p.cy as u32);
+    let (u, v) = at_tangent(-0.025);
+    let linear =
+        |image: &image::RgbaImage, u, v, c: usize| common::srgb_to_linear(image.get_pixel(u, v)[c]);
+    for c in 0..3 {
+        let expected =
+            ALPHA * linear(&ghost_solid, u, v, c) + (1.0 - ALPHA) * linear(&opaque_only, u, v, c);
+        let got = linear(&both, u, v, c);
+        // 8-bit sRGB steps near these values are under 0.01 in linear light.
+        assert!(
+            (got - expected).abs() < 0.01,
+            "channel {c}: {got}, blend says {expected}"
+        );
+    }
+    assert_ne!(both.get_pixel(u, v), opaque_only.get_pixel(u, v));
+    // Right of the ghost in front, only the ghost behind the opaque box could change a pixel:
+    // it does not.
+    let (u, v) = at_tangent(0.025);
+    assert_eq!(
+        ghost_solid.get_pixel(u, v),
+        ghost_solid.get_pixel(0, 0),
+        "no ghost in front here"
+    );
+    assert_eq!(both.get_pixel(u, v), opaque_only.get_pixel(u, v));
 }

@@ -113,6 +113,7 @@ fn teleoperate(ctx: &Ctx) {
             continue;
         };
         response.observed(ctx, now, &state);
+        let previews = teleop.preview(&frame, &state, &mut command_loop);
         let mut out = teleop.step(&frame, &state);
         out.goal.stamp_secs = arrived;
         let mapped = read.elapsed();
@@ -140,6 +141,7 @@ fn teleoperate(ctx: &Ctx) {
             arms: out.status,
             reach: report.reach,
             targets,
+            previews,
             command_rate_hz: rate.per_sec(),
             input_age_secs: now - arrived,
             operator_yaw: head_yaw(&frame.head),

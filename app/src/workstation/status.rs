@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use embody_lbd::{Grip, TrainingStep};
-use embody_robot::{ArmTeleopStatus, LinkStatus, Reach, RobotState};
+use embody_robot::{ArmPreview, ArmTeleopStatus, LinkStatus, Reach, RobotState};
 use nalgebra::{Point3, UnitQuaternion};
 use parking_lot::Mutex;
 
@@ -73,6 +73,8 @@ pub struct TeleopStatus {
     pub reach: [Reach; 2],
     /// Each streaming arm's endpoint target, base frame.
     pub targets: [Option<Point3<f64>>; 2],
+    /// Each arm not streaming whose hand is tracked: the posture a grip press would stream.
+    pub previews: [Option<ArmPreview>; 2],
     /// Commands sent per second.
     pub command_rate_hz: f64,
     /// Age of the operator frame the last command came from, seconds.

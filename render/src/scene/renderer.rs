@@ -49,6 +49,9 @@ impl Default for Lighting {
 pub struct Scene {
     /// Meshes.
     pub instances: Vec<MeshInstance>,
+    /// Meshes seen through (a preview of a posture): drawn after [`Self::instances`], blended
+    /// by their colour's alpha, hidden behind opaque meshes and not hiding each other.
+    pub translucent: Vec<MeshInstance>,
     /// Line overlays.
     pub lines: Vec<LineSegment>,
     /// The light.
@@ -130,13 +133,26 @@ impl GrowingBuffer {
     }
 }
 
+/// The mesh pipelines' passes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pass {
+    /// Lit, writing depth.
+    Opaque,
+    /// Translucent meshes' depth only.
+    TranslucentDepth,
+    /// Translucent meshes blended over what is drawn, where their depth is the nearest.
+    Translucent,
+}
+
 /// One view's GPU buffers; make one per place that shows the scene and keep it.
 pub struct SceneView {
     uniform: Uniform<ViewUniform>,
     instances: GrowingBuffer,
     lines: GrowingBuffer,
-    /// Runs of instances sharing a mesh, in the instance buffer's order.
+    /// Runs of instances sharing a mesh, in the instance buffer's order: the opaque, then
+    /// the translucent.
     batches: Vec<(MeshHandle, Range<u32>)>,
+    translucent_batches: Vec<(MeshHandle, Range<u32>)>,
     line_vertex_count: u32,
 }
 
@@ -144,6 +160,8 @@ pub struct SceneView {
 /// [`OffscreenTarget::DEPTH_FORMAT`] depth attachment. Holds the uploaded meshes.
 pub struct SceneRenderer {
     mesh_pipeline: wgpu::RenderPipeline,
+    translucent_depth_pipeline: wgpu::RenderPipeline,
+    translucent_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     view_layout: UniformLayout<ViewUniform>,
     meshes: Vec<GpuMesh>,
@@ -190,7 +208,8 @@ impl SceneRenderer {
         let pipeline = |label: &str,
                         shader: &wgpu::ShaderModule,
                         buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-                        topology| {
+                        topology,
+                        pass: Pass| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
@@ -208,7 +227,7 @@ impl SceneRenderer {
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: OffscreenTarget::DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
+                    depth_write_enabled: Some(pass != Pass::Translucent),
                     depth_compare: Some(wgpu::CompareFunction::LessEqual),
                     stencil: Default::default(),
                     bias: Default::default(),
@@ -218,7 +237,16 @@ impl SceneRenderer {
                     module: shader,
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
-                    targets: &[Some(target_format.into())],
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: target_format,
+                        blend: (pass == Pass::Translucent)
+                            .then_some(wgpu::BlendState::ALPHA_BLENDING),
+                        write_mask: if pass == Pass::TranslucentDepth {
+                            wgpu::ColorWrites::empty()
+                        } else {
+                            wgpu::ColorWrites::ALL
+                        },
+                    })],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -230,12 +258,28 @@ impl SceneRenderer {
                 &mesh_shader,
                 &mesh_buffers,
                 wgpu::PrimitiveTopology::TriangleList,
+                Pass::Opaque,
+            ),
+            translucent_depth_pipeline: pipeline(
+                "scene translucent depth pipeline",
+                &mesh_shader,
+                &mesh_buffers,
+                wgpu::PrimitiveTopology::TriangleList,
+                Pass::TranslucentDepth,
+            ),
+            translucent_pipeline: pipeline(
+                "scene translucent mesh pipeline",
+                &mesh_shader,
+                &mesh_buffers,
+                wgpu::PrimitiveTopology::TriangleList,
+                Pass::Translucent,
             ),
             line_pipeline: pipeline(
                 "scene line pipeline",
                 &line_shader,
                 &line_buffers,
                 wgpu::PrimitiveTopology::LineList,
+                Pass::Opaque,
             ),
             view_layout,
             meshes: Vec::new(),
@@ -283,6 +327,7 @@ impl SceneRenderer {
                 wgpu::BufferUsages::VERTEX,
             ),
             batches: Vec::new(),
+            translucent_batches: Vec::new(),
             line_vertex_count: 0,
         }
     }
@@ -298,10 +343,12 @@ impl SceneRenderer {
         scene: &Scene,
     ) -> Result<(), RenderError> {
         view.batches.clear();
+        view.translucent_batches.clear();
         view.line_vertex_count = 0;
         if let Some(bad) = scene
             .instances
             .iter()
+            .chain(&scene.translucent)
             .find(|i| i.mesh.0 >= self.meshes.len())
         {
             return Err(RenderError::UnknownMesh {
@@ -322,21 +369,9 @@ impl SceneRenderer {
         };
         view.uniform.write(queue, &uniform);
 
-        let mut order: Vec<&MeshInstance> = scene.instances.iter().collect();
-        order.sort_by_key(|i| i.mesh);
-        let mut data = Vec::with_capacity(order.len());
-        for instance in order {
-            let index = data.len() as u32;
-            data.push(InstanceData {
-                world_from_mesh: instance.world_from_mesh.into(),
-                normal_from_mesh: normal_matrix(&instance.world_from_mesh).into(),
-                color: instance.color,
-            });
-            match view.batches.last_mut() {
-                Some((mesh, range)) if *mesh == instance.mesh => range.end = index + 1,
-                _ => view.batches.push((instance.mesh, index..index + 1)),
-            }
-        }
+        let mut data = Vec::with_capacity(scene.instances.len() + scene.translucent.len());
+        view.batches = batched(&scene.instances, &mut data);
+        view.translucent_batches = batched(&scene.translucent, &mut data);
         view.instances
             .write(device, queue, bytemuck::cast_slice(&data));
 
@@ -359,10 +394,19 @@ impl SceneRenderer {
     /// Draws `view` as prepared.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, view: &SceneView) {
         pass.set_bind_group(0, view.uniform.bind_group(), &[]);
-        if !view.batches.is_empty() {
-            pass.set_pipeline(&self.mesh_pipeline);
+        // Translucent meshes: first their nearest surface into the depth buffer, then only that
+        // surface blended, so each pixel blends once (back faces and overlaps would darken it).
+        for (pipeline, batches) in [
+            (&self.mesh_pipeline, &view.batches),
+            (&self.translucent_depth_pipeline, &view.translucent_batches),
+            (&self.translucent_pipeline, &view.translucent_batches),
+        ] {
+            if batches.is_empty() {
+                continue;
+            }
+            pass.set_pipeline(pipeline);
             pass.set_vertex_buffer(1, view.instances.buffer.slice(..));
-            for (handle, instances) in &view.batches {
+            for (handle, instances) in batches {
                 let Some(mesh) = self.meshes.get(handle.0) else {
                     continue;
                 };
@@ -377,6 +421,29 @@ impl SceneRenderer {
             pass.draw(0..view.line_vertex_count, 0..1);
         }
     }
+}
+
+/// Appends `instances` to `data`, sorted by mesh, and returns the runs that share one.
+fn batched(
+    instances: &[MeshInstance],
+    data: &mut Vec<InstanceData>,
+) -> Vec<(MeshHandle, Range<u32>)> {
+    let mut order: Vec<&MeshInstance> = instances.iter().collect();
+    order.sort_by_key(|i| i.mesh);
+    let mut batches: Vec<(MeshHandle, Range<u32>)> = Vec::new();
+    for instance in order {
+        let index = data.len() as u32;
+        data.push(InstanceData {
+            world_from_mesh: instance.world_from_mesh.into(),
+            normal_from_mesh: normal_matrix(&instance.world_from_mesh).into(),
+            color: instance.color,
+        });
+        match batches.last_mut() {
+            Some((mesh, range)) if *mesh == instance.mesh => range.end = index + 1,
+            _ => batches.push((instance.mesh, index..index + 1)),
+        }
+    }
+    batches
 }
 
 /// Normals transform by the inverse transpose (right under non-uniform scale); a singular
