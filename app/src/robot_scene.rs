@@ -3,7 +3,9 @@
 //! table, the box and the objects.
 
 use embody_render::{MeshHandle, MeshInstance, Scene, SceneRenderer, TriangleMesh};
-use embody_robot::{Baxter, HeadMountedCamera, Pose, RobotState, SceneState, VisualGeometry};
+use embody_robot::{
+    Baxter, HeadMountedCamera, JointPositions, Pose, RobotState, SceneState, Side, VisualGeometry,
+};
 use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
 
 use crate::{sim_room, theme};
@@ -37,10 +39,23 @@ pub fn xtion_optical_in_base(
 /// The links around the head camera, hidden from its own view.
 const HEAD_LINKS: [&str; 3] = ["head", "screen", "display"];
 
+/// The arm a link of Baxter's URDF belongs to, by its name: `right_…` and the gripper's
+/// `r_gripper_…` are the right arm's.
+fn arm_of_link(link: &str) -> Option<Side> {
+    let arm = link.split('_').next()?;
+    match arm {
+        "left" | "l" => Some(Side::Left),
+        "right" | "r" => Some(Side::Right),
+        _ => None,
+    }
+}
+
 /// One drawable piece of a link: a mesh and where it sits on the link, scale included.
 struct LinkPart {
     link_index: usize,
     on_head: bool,
+    /// The arm whose joints move it (its links, hand and gripper), if any.
+    on_arm: Option<Side>,
     mesh: MeshHandle,
     link_from_mesh: Matrix4<f32>,
     color: [f32; 4],
@@ -70,6 +85,7 @@ impl RobotScene {
                 parts.push(LinkPart {
                     link_index: visual.link_index,
                     on_head: HEAD_LINKS.contains(&visual.link.as_str()),
+                    on_arm: arm_of_link(&visual.link),
                     mesh: renderer.add_mesh(device, mesh),
                     link_from_mesh: link_from_visual * visual_from_mesh,
                     color: visual.rgba,
@@ -183,6 +199,35 @@ impl RobotScene {
     }
 }
 
+impl RobotScene {
+    /// `side`'s arm, in `color` (translucent), at `joints` with the rest of the robot at
+    /// `state`: a posture shown before the arm moves there.
+    pub fn arm_at(
+        &self,
+        baxter: &Baxter,
+        state: &RobotState,
+        side: Side,
+        joints: &JointPositions,
+        color: [f32; 4],
+    ) -> Vec<MeshInstance> {
+        let mut posed = *state;
+        posed.arm_mut(side).joints = *joints;
+        let link_poses = baxter.link_poses(&posed);
+        self.parts
+            .iter()
+            .filter(|part| part.on_arm == Some(side))
+            .filter_map(|part| {
+                Some(MeshInstance {
+                    mesh: part.mesh,
+                    world_from_mesh: to_matrix(link_poses.get(part.link_index)?)
+                        * part.link_from_mesh,
+                    color,
+                })
+            })
+            .collect()
+    }
+}
+
 /// The head camera's optical frame (z forward, x right, y down) in Baxter's base frame at head
 /// pan `pan`. Baxter's `head_camera` link has x to the left and y up, looking along z, so the
 /// optical frame is it turned half a turn about z.
@@ -192,4 +237,26 @@ pub fn head_camera_optical_in_base(baxter: &Baxter, pan: f64) -> Isometry3<f32> 
         UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
     );
     (baxter.head_camera_in_base(pan) * camera_from_optical).cast::<f32>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_arm_s_links_and_gripper_belong_to_it_and_the_rest_to_neither() {
+        let baxter = Baxter::embedded().unwrap();
+        let mut arms = [0, 0];
+        for visual in baxter.model().visuals() {
+            match arm_of_link(&visual.link) {
+                Some(side) => arms[side as usize] += 1,
+                None => assert!(
+                    !visual.link.contains("gripper") && !visual.link.contains("elbow"),
+                    "{}",
+                    visual.link
+                ),
+            }
+        }
+        assert!(arms[0] > 5 && arms[0] == arms[1], "{arms:?}");
+    }
 }

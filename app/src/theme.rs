@@ -41,5 +41,22 @@ pub const BACKGROUND: wgpu::Color = wgpu::Color {
 pub const WORKSPACE: [f32; 4] = [0.9, 0.9, 0.3, 1.0];
 /// A reproduction's hand targets.
 pub const TARGET_PATH: [f32; 4] = [1.0, 0.2, 0.8, 1.0];
+/// The preview of an arm's posture before streaming: reachable.
+pub const PREVIEW: [f32; 4] = [0.3, 0.85, 1.0, 0.35];
+/// The preview whose hand maps outside the workspace box (the target slides on its boundary).
+pub const PREVIEW_OUTSIDE: [f32; 4] = [1.0, 0.6, 0.1, 0.4];
+/// The preview out of reach: a grip press does not start streaming.
+pub const PREVIEW_UNREACHABLE: [f32; 4] = [1.0, 0.12, 0.08, 0.45];
+
+/// The colour `preview` is drawn in.
+pub fn preview(preview: &embody_robot::ArmPreview) -> [f32; 4] {
+    if !preview.reachable() {
+        PREVIEW_UNREACHABLE
+    } else if preview.target.outside_workspace {
+        PREVIEW_OUTSIDE
+    } else {
+        PREVIEW
+    }
+}
 /// The operator's tracked hand's bones in the 3D view.
 pub const HAND_BONES: [f32; 4] = [0.95, 0.85, 0.6, 1.0];

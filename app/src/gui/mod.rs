@@ -9,6 +9,8 @@ mod demos_panel;
 mod desk_keys;
 mod drag_plane;
 mod gpu_view;
+mod headset_controls;
+mod latency_table;
 mod learning_panel;
 mod plot_axes;
 mod replay_panel;
@@ -16,6 +18,7 @@ mod reproduce_panel;
 mod robot_view;
 mod status_bar;
 mod teleop_panel;
+mod teleop_plots;
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -288,6 +291,12 @@ impl Workstation {
             paths: self.reproduce.plots.paths(),
             workspace: self.choices.show_workspace.then_some(&self.workspace),
             hands: hands_at_targets(self.headset.as_ref(), targets),
+            previews: match &self.status.activity {
+                Activity::Teleoperating(teleop) if self.replay.player.is_none() => teleop
+                    .previews
+                    .map(|p| p.map(|p| (p.joints, crate::theme::preview(&p)))),
+                _ => [None; 2],
+            },
         };
         let (state, world) = match &self.replay.player {
             Some(player) => (Some(player.state()), None),

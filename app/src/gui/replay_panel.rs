@@ -4,7 +4,7 @@
 
 use embody_robot::{Baxter, CameraFrame, CameraSource, Replay, RobotState};
 
-use super::teleop_panel::TeleopPlots;
+use super::teleop_plots::TeleopPlots;
 use super::{Notice, show_notice};
 
 /// Replay: the recording open, its file name as typed, and what opening it said.

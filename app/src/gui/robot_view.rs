@@ -7,7 +7,7 @@ use egui_wgpu::RenderState;
 use embody_render::{
     LineSegment, OffscreenTarget, OrbitCamera, SceneRenderer, SceneView, axes, box_wireframe,
 };
-use embody_robot::{Baxter, RobotState, SceneState, Workspace};
+use embody_robot::{Baxter, JointPositions, RobotState, SceneState, Side, Workspace};
 use embody_xr::HAND_JOINTS;
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -29,6 +29,9 @@ pub(super) struct Overlay<'a> {
     pub(super) workspace: Option<&'a Workspace>,
     /// Each tracked bare hand's joints, base frame, drawn as its bones (left, right).
     pub(super) hands: [Option<[Point3<f64>; HAND_JOINTS]>; 2],
+    /// Each arm not streaming: the posture a grip press would stream, drawn translucent in
+    /// its colour (left, right).
+    pub(super) previews: [Option<(JointPositions, [f32; 4])>; 2],
 }
 
 /// What a Ctrl-drag moves: the desk's active arm's target (its endpoint while it streams
@@ -61,6 +64,7 @@ struct Drawn {
     state: RobotState,
     world: Option<SceneState>,
     lines: Vec<LineSegment>,
+    previews: [Option<(JointPositions, [f32; 4])>; 2],
 }
 
 impl RobotView {
@@ -110,12 +114,19 @@ impl RobotView {
                 state: *state,
                 world: world.cloned(),
                 lines: overlay_lines(overlay),
+                previews: overlay.previews,
             };
             if self.drawn.as_ref() == Some(&drawn) {
                 return moved;
             }
             let mut scene = self.robot.scene(baxter, state, world, Viewpoint::Outside);
             scene.lines.clone_from(&drawn.lines);
+            for side in Side::BOTH {
+                if let Some((joints, color)) = &drawn.previews[side as usize] {
+                    let arm = self.robot.arm_at(baxter, state, side, joints, *color);
+                    scene.translucent.extend(arm);
+                }
+            }
             self.drawn = Some(drawn);
             let target = self.gpu.target(render, [width, height]);
             match self.renderer.prepare(
@@ -246,6 +257,7 @@ mod tests {
             paths: [&[], &[]],
             workspace: None,
             hands: [None, Some(joints)],
+            previews: [None; 2],
         };
         let lines = overlay_lines(&overlay);
         // The thumb's four bones, and five for each other finger.
