@@ -153,12 +153,18 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
         let recording = status.recording.is_some();
         let hud = match &status.activity {
             Activity::Teleoperating(teleop) => {
-                headset.pulse_limited_targets(&teleop.arms, &teleop.reach);
+                headset.pulse_limited_targets(&teleop.arms, &teleop.reach, &teleop.previews);
                 let latency = HUD_BARS.map(|stage| {
                     let figures = status.latency.stage(stage)?;
                     Duration::try_from_secs_f64(figures.median_secs).ok()
                 });
-                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, latency)
+                HudStatus::from_teleop(
+                    &teleop.arms,
+                    &teleop.reach,
+                    &teleop.previews,
+                    recording,
+                    latency,
+                )
             }
             _ => HudStatus {
                 recording,

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use embody_robot::{ArmTeleopStatus, OperatorFrame, Reach, Side};
+use embody_robot::{ArmPreview, ArmTeleopStatus, OperatorFrame, Reach, Side};
 use parking_lot::Mutex;
 
 use crate::camera::CameraFeed;
@@ -171,11 +171,20 @@ impl XrHeadset {
         self.shared.haptics.lock()[side as usize] = Some(pulse);
     }
 
-    /// Buzzes each hand whose target this cycle was out of reach or moved into the workspace.
-    pub fn pulse_limited_targets(&self, arms: &[ArmTeleopStatus; 2], reach: &[Reach; 2]) {
+    /// Buzzes each hand whose target this cycle was out of reach or moved into the workspace,
+    /// or whose preview (the arm not streaming) is.
+    pub fn pulse_limited_targets(
+        &self,
+        arms: &[ArmTeleopStatus; 2],
+        reach: &[Reach; 2],
+        previews: &[Option<ArmPreview>; 2],
+    ) {
         for side in Side::BOTH {
             let i = side as usize;
-            if matches!(reach[i], Reach::Unreachable { .. }) || arms[i].clamped_to_workspace {
+            if matches!(reach[i], Reach::Unreachable { .. })
+                || arms[i].clamped_to_workspace
+                || previews[i].is_some_and(|p| p.limited())
+            {
                 self.pulse(side, HapticPulse::TARGET_LIMITED);
             }
         }

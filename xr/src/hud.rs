@@ -9,7 +9,7 @@
 use std::time::Duration;
 
 use embody_render::{Fov, StripPipeline, Uniform, UniformLayout};
-use embody_robot::{ArmTeleopStatus, Reach};
+use embody_robot::{ArmPreview, ArmTeleopStatus, Reach};
 
 use crate::hands::ArmInput;
 
@@ -36,17 +36,22 @@ pub const HUD_STAGES: [&str; 5] = [
 ];
 
 impl HudStatus {
-    /// From the teleoperator's per-arm status and the command loop's reach, with each stage's
-    /// `latency` ([`HUD_STAGES`]).
+    /// From the teleoperator's per-arm status, the command loop's reach and the previews of
+    /// the arms not streaming (an arm's red light: its target or its preview is out of reach),
+    /// with each stage's `latency` ([`HUD_STAGES`]).
     pub fn from_teleop(
         arms: &[ArmTeleopStatus; 2],
         reach: &[Reach; 2],
+        previews: &[Option<ArmPreview>; 2],
         recording: bool,
         latency: [Option<Duration>; HUD_STAGES.len()],
     ) -> Self {
         Self {
             streaming: arms.map(|a| a.streaming),
-            unreachable: reach.map(|r| matches!(r, Reach::Unreachable { .. })),
+            unreachable: std::array::from_fn(|i| {
+                matches!(reach[i], Reach::Unreachable { .. })
+                    || previews[i].is_some_and(|p| !p.reachable())
+            }),
             recording,
             latency,
         }
@@ -247,6 +252,42 @@ mod tests {
             hud_rects(&HudStatus::default(), [None; 2], &left_eye).len(),
             12,
             "no latency, no fill"
+        );
+    }
+
+    #[test]
+    fn a_preview_out_of_reach_lights_its_arm_s_red_light() {
+        let unreachable = Reach::Unreachable {
+            position_error_m: 0.3,
+            orientation_error_rad: 0.0,
+        };
+        let preview = ArmPreview {
+            target: embody_robot::PreviewTarget {
+                endpoint_in_base: embody_robot::Pose::identity(),
+                outside_workspace: true,
+            },
+            joints: embody_robot::JointPositions::default(),
+            reach: unreachable,
+            travel_secs: 0.0,
+        };
+        let arms = [ArmTeleopStatus::default(); 2];
+        let reach = [Reach::NoTarget; 2];
+        let status =
+            HudStatus::from_teleop(&arms, &reach, &[None, Some(preview)], false, [None; 5]);
+        assert_eq!(status.unreachable, [false, true]);
+        let reachable = ArmPreview {
+            reach: Reach::Reached {
+                position_error_m: 0.0,
+                orientation_error_rad: 0.0,
+            },
+            ..preview
+        };
+        let status =
+            HudStatus::from_teleop(&arms, &reach, &[Some(reachable), None], false, [None; 5]);
+        assert_eq!(
+            status.unreachable,
+            [false, false],
+            "outside the box, yet reachable"
         );
     }
 }

@@ -51,10 +51,12 @@
 //! let mut command_loop = CommandLoop::new(Arc::new(link), &baxter, CommandLoopConfig::default());
 //! // In the app's 100 Hz loop: the newest operator frame in, status and haptics out.
 //! if let Some(frame) = headset.latest_operator_frame() {
+//!     let previews = teleop.preview(&frame, &state, &mut command_loop);
 //!     let out = teleop.step(&frame, &state);
 //!     let report = command_loop.cycle(Some(&out.goal), frame.t);
-//!     headset.pulse_limited_targets(&out.status, &report.reach);
-//!     headset.set_status(HudStatus::from_teleop(&out.status, &report.reach, false, [None; 5]));
+//!     headset.pulse_limited_targets(&out.status, &report.reach, &previews);
+//!     let hud = HudStatus::from_teleop(&out.status, &report.reach, &previews, false, [None; 5]);
+//!     headset.set_status(hud);
 //!     headset.set_head_yaw_zero(teleop.mapping().config().head_yaw_zero);
 //! }
 //! // Camera frames go in with `headset.set_camera(feed)` as they are decoded.
