@@ -11,14 +11,15 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // A bench: a failed set-up step ends it.
 
-use std::sync::Arc;
+#[path = "../tests/util/bare_hands.rs"]
+mod bare_hands;
+
 use std::time::{Duration, Instant};
 
-use embody::headset_bridge::HeadsetBridge;
-use embody::workstation::{Activity, RecordRequest, RobotChoice, Session, SimChoice};
+use bare_hands::{BareHands, FIST, OPEN};
+use embody::workstation::{Activity, RecordRequest, RobotChoice, SimChoice};
 use embody_robot::{LatencyStage, Replay, Side};
-use embody_xr::InputChoice;
-use embody_xr::testing::{RemoteDriver, monado_remote};
+use embody_xr::testing::monado_remote;
 
 const RUN: Duration = Duration::from_secs(10);
 const TARGET_INPUT_TO_WIRE_P99_MS: f64 = 2.0;
@@ -42,22 +43,19 @@ fn main() {
     let Some(_monado) = monado_remote("operator_latency bench") else {
         return;
     };
-    let session = Arc::new(Session::start(&RobotChoice::Sim(SimChoice::default())).unwrap());
-    session.wait_for_state(Duration::from_secs(5)).unwrap();
-    let bridge = HeadsetBridge::start(Arc::clone(&session)).unwrap();
-    bridge.set_input(InputChoice::Hands);
-    let mut remote = RemoteDriver::connect(Duration::from_secs(30)).unwrap();
     let centre = [0.2_f32, 1.3, -0.4];
-    remote.set_hand(Side::Right, centre, [0.0; 5]);
-    remote.send().unwrap();
-    session.teleoperate().unwrap();
+    let BareHands {
+        session,
+        bridge,
+        mut remote,
+    } = BareHands::start(&RobotChoice::Sim(SimChoice::default()), centre);
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("operator_latency.mcap");
     let recording = session
         .start_recording(&RecordRequest::new(file.clone()))
         .unwrap();
     // A fist held streams the right arm.
-    remote.set_hand(Side::Right, centre, [1.0; 5]);
+    remote.set_hand(Side::Right, centre, FIST);
     remote.send().unwrap();
     let deadline = Instant::now() + Duration::from_secs(30);
     while !matches!(&session.status().activity,
@@ -77,7 +75,7 @@ fn main() {
             centre[1] + 0.1 * angle.sin(),
             centre[2],
         ];
-        remote.set_hand(Side::Right, at, [0.0; 5]);
+        remote.set_hand(Side::Right, at, OPEN);
         remote.send().unwrap();
         std::thread::sleep(Duration::from_millis(5));
     }

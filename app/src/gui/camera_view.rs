@@ -64,27 +64,13 @@ impl CameraView {
         live: bool,
     ) -> Vec<LatencySample> {
         let mut latency = Vec::new();
-        self.frame_ui(ui, render, cameras, camera, head_pan, live, &mut latency);
-        if !live {
-            latency.clear();
-        }
-        latency
-    }
-
-    #[allow(clippy::too_many_arguments)] // `show`'s, with where the latencies go.
-    fn frame_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        render: &RenderState,
-        cameras: &dyn CameraSource,
-        camera: &str,
-        head_pan: f64,
-        live: bool,
-        latency: &mut Vec<LatencySample>,
-    ) {
-        let since_capture = |stage, stamp_secs: f64| LatencySample {
-            stage,
-            latency_secs: unix_now_secs() - stamp_secs,
+        let mut since_capture = |stage, stamp_secs: f64| {
+            if live {
+                latency.push(LatencySample {
+                    stage,
+                    latency_secs: unix_now_secs() - stamp_secs,
+                });
+            }
         };
         let frame = cameras.latest_frame(camera);
         let mut age_secs = None;
@@ -112,10 +98,7 @@ impl CameraView {
             self.plane
                 .upload(&render.device, &render.queue, Eye::Left, &decoded);
             self.uploads += 1;
-            latency.push(since_capture(
-                LatencyStage::CameraToPanelUpload,
-                decoded.stamp_secs,
-            ));
+            since_capture(LatencyStage::CameraToPanelUpload, decoded.stamp_secs);
             self.undrawn_stamp = Some(decoded.stamp_secs);
             if self.intrinsics.is_none() {
                 self.intrinsics = camera_feed::uncalibrated(decoded.image.dimensions()).ok();
@@ -143,7 +126,7 @@ impl CameraView {
             } else {
                 "no frame yet"
             });
-            return;
+            return latency;
         };
         let available = ui.available_size();
         let aspect = intrinsics.pinhole.width as f32 / intrinsics.pinhole.height.max(1) as f32;
@@ -158,7 +141,7 @@ impl CameraView {
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Camera view"));
         let drawn = Some((self.uploads, pixels, head_pan));
         if self.drawn == drawn {
-            return;
+            return latency;
         }
         self.drawn = drawn;
         let target = self.gpu.target(render, pixels);
@@ -186,10 +169,11 @@ impl CameraView {
                     |pass| self.plane.paint(pass, Eye::Left),
                 );
                 if let Some(stamp) = self.undrawn_stamp.take() {
-                    latency.push(since_capture(LatencyStage::CameraToPanelShown, stamp));
+                    since_capture(LatencyStage::CameraToPanelShown, stamp);
                 }
             }
             Err(e) => self.error = Some(format!("drawing {camera}: {e}")),
         }
+        latency
     }
 }
