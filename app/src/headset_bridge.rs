@@ -17,6 +17,7 @@ use parking_lot::Mutex;
 
 use crate::camera_feed;
 use crate::pacer::Pacer;
+use crate::preview_overlay::PreviewOverlay;
 use crate::workstation::{Activity, Session};
 
 /// The stages of the head-up status's bars, in its order (`embody_xr::HUD_STAGES`).
@@ -138,6 +139,7 @@ impl Drop for HeadsetBridge {
 
 fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
     let mut pacer = Pacer::new(PERIOD);
+    let mut overlay = preview_overlay(session);
     let mut shown_stamp = None;
     let mut intrinsics = None;
     let mut camera_error = None;
@@ -182,7 +184,29 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
         {
             shown_stamp = Some(frame.stamp_secs);
             let pan = status.state.as_ref().map_or(0.0, |s| s.head.pan);
-            match decoded(frame, pan, &mut intrinsics) {
+            let previews = match (&status.activity, &status.state) {
+                (Activity::Teleoperating(teleop), Some(state)) => Some((teleop.previews, state)),
+                _ => None,
+            };
+            let shown = decoded(frame, pan, &mut intrinsics).and_then(|(mut image, intrinsics)| {
+                if let (Some(overlay), Some((previews, state))) = (&mut overlay, previews) {
+                    overlay
+                        .draw(
+                            &mut image.image,
+                            &intrinsics,
+                            &frame.frame_id,
+                            state,
+                            &previews,
+                        )
+                        .map_err(|e| format!("the preview over the camera: {e:#}"))?;
+                }
+                Ok(CameraFeed {
+                    frames: [Some(Arc::new(image)), None],
+                    intrinsics,
+                    plane: CameraPlaneSettings::default(),
+                })
+            });
+            match shown {
                 Ok(feed) => {
                     headset.set_camera(feed);
                     camera_error = None;
@@ -208,7 +232,7 @@ fn decoded(
     frame: &embody_robot::CameraFrame,
     head_pan: f64,
     intrinsics: &mut Option<embody_render::CameraIntrinsics>,
-) -> Result<CameraFeed, String> {
+) -> Result<(DecodedFrame, embody_render::CameraIntrinsics), String> {
     if let Some(info) = &frame.info {
         *intrinsics = Some(camera_feed::intrinsics_of(info).map_err(|e| e.to_string())?);
     }
@@ -219,9 +243,16 @@ fn decoded(
     let intrinsics = intrinsics
         .or_else(|| camera_feed::uncalibrated(image.image.dimensions()).ok())
         .ok_or("the camera's image has no size")?;
-    Ok(CameraFeed {
-        frames: [Some(Arc::new(image)), None],
-        intrinsics,
-        plane: CameraPlaneSettings::default(),
-    })
+    Ok((image, intrinsics))
+}
+
+/// The headset's preview over the camera, on a device of its own; `None` (said once) without
+/// a GPU adapter: the headset then shows the camera alone.
+fn preview_overlay(session: &Session) -> Option<PreviewOverlay> {
+    let made = embody_render::HeadlessGpu::from_env().and_then(|gpu| {
+        let (device, queue) = gpu.request_device("headset preview")?;
+        Ok(PreviewOverlay::new(device, queue, session.baxter()))
+    });
+    made.inspect_err(|e| tracing::warn!("no preview in the headset: {e}"))
+        .ok()
 }

@@ -9,6 +9,7 @@ pub mod headset_bridge;
 pub mod lag;
 pub mod mission;
 pub mod pacer;
+pub mod preview_overlay;
 pub mod robot_scene;
 mod series;
 pub mod sim_cameras;
