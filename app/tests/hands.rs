@@ -96,6 +96,8 @@ fn bare_hand_teleop(robot: &RobotChoice) {
         (shown - here).norm() < 1e-3,
         "preview {shown} with the arm at {here}"
     );
+    // The headset draws it over its camera without an error.
+    assert_eq!(hands.bridge.status().camera_error, None);
 
     // A fist held half a second starts streaming the right arm, from the preview.
     hands.right_hand(at, FIST);

@@ -106,7 +106,6 @@ fn teleoperate(ctx: &Ctx) {
         pacer.wait();
         let now = ctx.clock_secs();
         let frame = ctx.operator_at(now);
-        let read = Instant::now();
         let (Some((frame, arrived)), Some(state)) = (frame, ctx.robot.link().latest_state()) else {
             // No operator yet, or no robot: the watchdog holds whatever was streaming.
             command_loop.cycle(None, now);
@@ -114,6 +113,8 @@ fn teleoperate(ctx: &Ctx) {
         };
         response.observed(ctx, now, &state);
         let previews = teleop.preview(&frame, &state, &mut command_loop);
+        // The command's own path from here: the previews (of the arms not streaming) are not.
+        let read = Instant::now();
         let mut out = teleop.step(&frame, &state);
         out.goal.stamp_secs = arrived;
         let mapped = read.elapsed();
