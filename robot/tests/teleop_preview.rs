@@ -3,6 +3,8 @@
 //! does not start streaming from a posture out of reach. On the in-process simulator, through
 //! the teleoperator and the command loop as the workstation runs them.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+
 use std::sync::Arc;
 use std::time::Duration;
 
