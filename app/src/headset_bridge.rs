@@ -16,8 +16,8 @@ use embody_xr::{
 use parking_lot::Mutex;
 
 use crate::camera_feed;
+use crate::headset_preview::{HeadsetPreview, PreviewJob};
 use crate::pacer::Pacer;
-use crate::preview_overlay::PreviewOverlay;
 use crate::workstation::{Activity, Session};
 
 /// The stages of the head-up status's bars, in its order (`embody_xr::HUD_STAGES`).
@@ -139,7 +139,10 @@ impl Drop for HeadsetBridge {
 
 fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
     let mut pacer = Pacer::new(PERIOD);
-    let mut overlay = preview_overlay(session);
+    let preview = HeadsetPreview::start(session.baxter());
+    // The newest frame sent to the headset: a frame drawn with its previews after a newer one
+    // went without is not sent.
+    let mut sent_stamp = None;
     let mut shown_stamp = None;
     let mut intrinsics = None;
     let mut camera_error = None;
@@ -185,34 +188,37 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
             shown_stamp = Some(frame.stamp_secs);
             let pan = status.state.as_ref().map_or(0.0, |s| s.head.pan);
             let previews = match (&status.activity, &status.state) {
-                (Activity::Teleoperating(teleop), Some(state)) => Some((teleop.previews, state)),
+                (Activity::Teleoperating(teleop), Some(state))
+                    if teleop.previews.iter().any(Option::is_some) =>
+                {
+                    Some((teleop.previews, *state))
+                }
                 _ => None,
             };
-            let shown = decoded(frame, pan, &mut intrinsics).and_then(|(mut image, intrinsics)| {
-                if let (Some(overlay), Some((previews, state))) = (&mut overlay, previews) {
-                    overlay
-                        .draw(
-                            &mut image.image,
-                            &intrinsics,
-                            &frame.frame_id,
-                            state,
-                            &previews,
-                        )
-                        .map_err(|e| format!("the preview over the camera: {e:#}"))?;
+            match (decoded(frame, pan, &mut intrinsics), &preview, previews) {
+                (Ok((image, intrinsics)), Some(preview), Some((previews, state))) => {
+                    preview.submit(PreviewJob {
+                        image,
+                        intrinsics,
+                        frame_id: frame.frame_id.clone(),
+                        state,
+                        previews,
+                    });
                 }
-                Ok(CameraFeed {
-                    frames: [Some(Arc::new(image)), None],
-                    intrinsics,
-                    plane: CameraPlaneSettings::default(),
-                })
-            });
-            match shown {
-                Ok(feed) => {
-                    headset.set_camera(feed);
+                (Ok((image, intrinsics)), ..) => {
+                    send(headset, image, intrinsics, &mut sent_stamp);
                     camera_error = None;
                 }
-                Err(e) => camera_error = Some(e),
+                (Err(e), ..) => camera_error = Some(e),
             }
+        }
+        match preview.as_ref().and_then(HeadsetPreview::take_drawn) {
+            Some(Ok((image, intrinsics))) => {
+                send(headset, image, intrinsics, &mut sent_stamp);
+                camera_error = None;
+            }
+            Some(Err(e)) => camera_error = Some(e),
+            None => {}
         }
         *shared.status.lock() = BridgeStatus {
             headset: headset.status(),
@@ -246,13 +252,20 @@ fn decoded(
     Ok((image, intrinsics))
 }
 
-/// The headset's preview over the camera, on a device of its own; `None` (said once) without
-/// a GPU adapter: the headset then shows the camera alone.
-fn preview_overlay(session: &Session) -> Option<PreviewOverlay> {
-    let made = embody_render::HeadlessGpu::from_env().and_then(|gpu| {
-        let (device, queue) = gpu.request_device("headset preview")?;
-        Ok(PreviewOverlay::new(device, queue, session.baxter()))
+/// Shows `image` in the headset unless a newer frame was shown already.
+fn send(
+    headset: &XrHeadset,
+    image: DecodedFrame,
+    intrinsics: embody_render::CameraIntrinsics,
+    sent_stamp: &mut Option<f64>,
+) {
+    if sent_stamp.is_some_and(|sent| sent > image.stamp_secs) {
+        return;
+    }
+    *sent_stamp = Some(image.stamp_secs);
+    headset.set_camera(CameraFeed {
+        frames: [Some(Arc::new(image)), None],
+        intrinsics,
+        plane: CameraPlaneSettings::default(),
     });
-    made.inspect_err(|e| tracing::warn!("no preview in the headset: {e}"))
-        .ok()
 }

@@ -6,6 +6,7 @@ pub mod baxter_meshes;
 pub mod camera_feed;
 pub mod gui;
 pub mod headset_bridge;
+pub mod headset_preview;
 pub mod lag;
 pub mod mission;
 pub mod pacer;

@@ -101,11 +101,10 @@ fn bare_hand_teleop(robot: &RobotChoice) {
 
     // A fist held half a second starts streaming the right arm, from the preview.
     hands.right_hand(at, FIST);
-    let engaged = wait_for(&session, "streaming", right_streaming);
-    assert!(
-        teleop(&engaged).unwrap().previews[1].is_none(),
-        "no preview while streaming"
-    );
+    // Streaming, the arm has no preview (the cycle of the press still showed one).
+    let engaged = wait_for(&session, "streaming, without a preview", |s| {
+        right_streaming(s) && teleop(s).is_some_and(|t| t.previews[1].is_none())
+    });
     let endpoint_at_engage = engaged
         .state
         .unwrap()

@@ -28,7 +28,14 @@ fn the_headset_teleoperates_the_session_and_shows_its_camera() {
             session.status().activity,
             Activity::Teleoperating(t) if t.input_age_secs < 0.5 && t.command_rate_hz > 0.0
         );
-        if fed && status.headset.frames > 20 && status.camera.is_some() {
+        // A camera frame shown: while the controllers' arms preview, each frame waits for the
+        // preview drawn over it.
+        let shown = session
+            .status()
+            .latency
+            .stage(LatencyStage::CameraToHeadsetShown)
+            .is_some();
+        if fed && status.headset.frames > 20 && status.camera.is_some() && shown {
             assert_eq!(status.camera_error, None);
             assert!(status.headset.controllers_located, "{status:?}");
             break;
