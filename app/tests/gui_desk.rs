@@ -1,7 +1,8 @@
 //! The workstation from the desk, through `egui_kittest` on the in-process simulated Baxter:
 //! the desk operator commands at the command loop's rate whatever the window's frame rate, the
-//! scripted operator demonstrates for a newcomer and Stop ends it, and every label the panel
-//! shows is in plain words.
+//! scripted operator demonstrates for a newcomer and Stop ends it, every label the panel shows
+//! is in plain words, and in the absolute mapping the panel says how long the arm takes to reach
+//! its preview.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
@@ -16,6 +17,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use embody::gui::Workstation;
 use embody::workstation::Activity;
+use embody_robot::MappingMode;
 use harness::{shows, start_teleoperating, step_until, train, workstation};
 use util::demos::write_demos;
 
@@ -219,4 +221,88 @@ fn every_label_the_panel_shows_is_in_plain_words() {
         seen.iter().any(|l| l.contains("commands/s")) && seen.iter().any(|l| l.contains("K = ")),
         "the walk saw the teleop and learning sections"
     );
+}
+
+/// eframe's storage in memory, to see what the workstation saves.
+#[derive(Default)]
+struct Saved(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for Saved {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+
+    fn flush(&mut self) {}
+}
+
+/// The seconds in a preview label's "moves there in X s".
+fn travel_said(label: &str) -> Option<f64> {
+    let (_, after) = label.split_once("moves there in ")?;
+    after.split_once(" s")?.0.parse().ok()
+}
+
+#[test]
+fn in_absolute_mapping_the_panel_says_how_long_the_arm_takes_to_reach_its_preview() {
+    let _one = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    let Some(mut harness) = workstation("gui_desk_absolute", dir.path(), 0.0) else {
+        return;
+    };
+    harness.get_by_label("absolute").click();
+    harness.step();
+    start_teleoperating(&mut harness);
+    // The desk's hand maps onto a place away from the arm at rest: the preview is a jump.
+    step_until(
+        &mut harness,
+        Duration::from_secs(5),
+        "the right arm previews in absolute mapping",
+        |h| match h.state().session().status().activity {
+            Activity::Teleoperating(t) => {
+                t.mode == MappingMode::Absolute && t.previews[1].is_some()
+            }
+            _ => false,
+        },
+    );
+    harness.step();
+    let Activity::Teleoperating(teleop) = harness.state().session().status().activity else {
+        panic!("teleoperation stopped");
+    };
+    let travel = teleop.previews[1].unwrap().travel_secs;
+    assert!(travel > 0.1, "a jump of {travel} s");
+    let said: Vec<f64> = harness
+        .query_all_by_label_contains("moves there in")
+        .filter_map(|n| {
+            let node = n.accesskit_node();
+            travel_said(&node.value().or_else(|| node.label()).unwrap_or_default())
+        })
+        .collect();
+    assert!(
+        said.iter().any(|s| (s - travel).abs() <= 0.051),
+        "the panel says {said:?} s, the right arm's preview {travel} s"
+    );
+    // The choice is saved with the others, and the selector is held while teleoperating.
+    let mut saved = Saved::default();
+    eframe::App::save(harness.state_mut(), &mut saved);
+    let choices = saved.0.get("embody.choices").unwrap();
+    assert!(choices.contains("Absolute"), "{choices}");
+    harness.get_by_label("relative (clutch)").click();
+    harness.step();
+    assert_eq!(
+        harness.state().session().status().activity.name(),
+        "teleoperation"
+    );
+    let mut saved = Saved::default();
+    eframe::App::save(harness.state_mut(), &mut saved);
+    assert!(saved.0.get("embody.choices").unwrap().contains("Absolute"));
+    harness.state().session().stop();
 }

@@ -19,7 +19,9 @@ fn the_headset_teleoperates_the_session_and_shows_its_camera() {
     let session = Arc::new(Session::start(&RobotChoice::Sim(SimChoice::default())).unwrap());
     session.wait_for_state(Duration::from_secs(5)).unwrap();
     let bridge = HeadsetBridge::start(Arc::clone(&session)).unwrap();
-    session.teleoperate().unwrap();
+    session
+        .teleoperate(embody_robot::MappingMode::Relative)
+        .unwrap();
 
     let deadline = Instant::now() + Duration::from_secs(60);
     loop {

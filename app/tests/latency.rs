@@ -42,7 +42,9 @@ fn a_recorded_teleoperation_holds_every_command_stage_and_the_session_shows_them
     let recording = session
         .start_recording(&RecordRequest::new(file.clone()))
         .unwrap();
-    session.teleoperate().unwrap();
+    session
+        .teleoperate(embody_robot::MappingMode::Relative)
+        .unwrap();
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(3) {
         session.operator_frame(operator(session.clock().now_secs()));

@@ -218,6 +218,12 @@ impl RemoteDriver {
         self.data[at + ACTIVE_AT] = 1;
     }
 
+    /// Takes `side`'s bare hand out of tracking (as when it leaves the cameras' view), leaving
+    /// its controller as it is; [`Self::set_hand`] tracks it again.
+    pub fn lose_hand(&mut self, side: Side) {
+        self.data[REMOTE_CONTROLLER_AT[side as usize] + HAND_TRACKING_ACTIVE_AT] = 0;
+    }
+
     /// Puts `side`'s controller down (`false`: its pose and buttons are no longer tracked) or
     /// picks it up again, leaving the bare hand as it is.
     pub fn set_controller_held(&mut self, side: Side, held: bool) {

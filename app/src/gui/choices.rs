@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use embody_lbd::{Criterion, KChoice, Task, TrainingSettings};
+use embody_robot::MappingMode;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
@@ -82,6 +83,8 @@ pub(super) struct Choices {
     pub(super) camera: Option<String>,
     pub(super) plot_tab: PlotTab,
     pub(super) show_workspace: bool,
+    /// How teleoperation maps hand motion onto the arms.
+    pub(super) mapping_mode: MappingMode,
 }
 
 impl Default for Choices {
@@ -101,6 +104,7 @@ impl Default for Choices {
             camera: None,
             plot_tab: PlotTab::default(),
             show_workspace: true,
+            mapping_mode: MappingMode::default(),
         }
     }
 }

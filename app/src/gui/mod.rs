@@ -185,7 +185,7 @@ impl Workstation {
                 self.headset = Some(bridge);
                 self.teleop.notice = self
                     .session
-                    .teleoperate()
+                    .teleoperate(self.choices.mapping_mode)
                     .err()
                     .map(|e| Err(e.to_string()))
                     .or(Some(Ok("teleoperating from the headset".to_owned())));

@@ -2,7 +2,7 @@
 //! each arm's state (streaming, fixed orientation, IK reach, the preview, gripper), the latency
 //! table, and the plots of input against the robot ([`TeleopPlots`]).
 
-use embody_robot::{ArmPreview, ArmTeleopStatus, LatencyStage, Reach, Side};
+use embody_robot::{ArmPreview, ArmTeleopStatus, LatencyStage, MappingMode, Reach, Side};
 use embody_xr::{HandConfig, InputChoice};
 
 use super::desk_keys::{
@@ -88,7 +88,8 @@ impl TeleopPanel {
                     .add_enabled(idle, egui::Button::new("Teleoperate"))
                     .clicked()
                 {
-                    self.notice = cx.session.teleoperate().err().map(|e| Err(e.to_string()));
+                    let started = cx.session.teleoperate(cx.choices.mapping_mode);
+                    self.notice = started.err().map(|e| Err(e.to_string()));
                 }
             } else if ui.button("Stop teleoperation").clicked() {
                 cx.session.stop();
@@ -97,6 +98,7 @@ impl TeleopPanel {
             ui.selectable_value(&mut self.side, Side::Left, "left");
             ui.selectable_value(&mut self.side, Side::Right, "right");
         });
+        mapping_ui(ui, &mut cx.choices.mapping_mode, teleop.map(|t| t.mode));
         show_notice(ui, &self.notice);
         if let Some(headset) = headset {
             let status = headset.status();
@@ -152,6 +154,37 @@ impl TeleopPanel {
         });
         ui.label(format!("{:.0} commands/s", teleop.command_rate_hz));
         latency_ui(ui, &cx.status.latency);
+    }
+}
+
+/// The mapping mode, chosen while not teleoperating (`running`: the mode in use).
+fn mapping_ui(ui: &mut egui::Ui, chosen: &mut MappingMode, running: Option<MappingMode>) {
+    ui.horizontal(|ui| {
+        ui.label("Mapping:");
+        ui.add_enabled_ui(running.is_none(), |ui| {
+            for mode in [MappingMode::Relative, MappingMode::Absolute] {
+                ui.selectable_value(chosen, mode, mapping_name(mode))
+                    .on_hover_text(match mode {
+                        MappingMode::Relative => {
+                            "the arm moves by the hand's motion since the grip press: no jump"
+                        }
+                        MappingMode::Absolute => {
+                            "the hand's place maps onto a place for the arm: a grip press                              moves the arm there at the safety filter's speed"
+                        }
+                    });
+            }
+        });
+        // Teleoperation started elsewhere (a scripted operator) may map otherwise.
+        if let Some(running) = running.filter(|running| running != chosen) {
+            ui.label(format!("(this teleoperation: {})", mapping_name(running)));
+        }
+    });
+}
+
+fn mapping_name(mode: MappingMode) -> &'static str {
+    match mode {
+        MappingMode::Relative => "relative (clutch)",
+        MappingMode::Absolute => "absolute",
     }
 }
 

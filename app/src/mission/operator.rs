@@ -275,7 +275,7 @@ pub fn perform_watched(
     // before the first frame, however long the control thread takes to start: the run is the
     // same every time.
     let mut sleeper = session.clock().sleeper(SleeperRole::Drives);
-    session.teleoperate()?;
+    session.teleoperate(embody_robot::MappingMode::Relative)?;
     wait_until(session, "teleoperation to start", |s| {
         matches!(s.status().activity, Activity::Teleoperating(_))
     })?;

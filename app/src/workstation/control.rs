@@ -26,7 +26,7 @@ use crate::pacer::Pacer;
 
 /// What the control thread is asked to do, with where its result goes.
 pub(super) enum ControlRequest {
-    Teleoperate,
+    Teleoperate(MappingMode),
     Reproduce(ReproduceRequest, Resolver<ReproductionResult>),
     ClearTable(ClearTableRequest, Resolver<ClearTableResult>),
 }
@@ -40,8 +40,8 @@ pub(super) fn run(ctx: Arc<Ctx>, requests: Receiver<ControlRequest>, busy: Arc<A
         // Each result is delivered once the session is idle again, so that whoever waited for
         // it can start the next activity at once.
         let deliver: Box<dyn FnOnce()> = match request {
-            ControlRequest::Teleoperate => {
-                teleoperate(&ctx);
+            ControlRequest::Teleoperate(mode) => {
+                teleoperate(&ctx, mode);
                 Box::new(|| ())
             }
             ControlRequest::Reproduce(request, resolver) => {
@@ -84,10 +84,11 @@ fn hold_on_error<T>(ctx: &Ctx, result: Result<T, SessionError>) -> Result<T, Ses
     result
 }
 
-/// Operator frames through the teleop mapping and the command loop at 100 Hz, until stopped.
-fn teleoperate(ctx: &Ctx) {
+/// Operator frames through the teleop mapping (in `mode`) and the command loop at 100 Hz,
+/// until stopped.
+fn teleoperate(ctx: &Ctx, mode: MappingMode) {
     let config = TeleopConfig {
-        mode: MappingMode::Relative,
+        mode,
         ..TeleopConfig::for_baxter(&ctx.baxter)
     };
     let mut loop_config = CommandLoopConfig::at_rate(1.0 / TELEOP_PERIOD.as_secs_f64());
@@ -99,7 +100,10 @@ fn teleoperate(ctx: &Ctx) {
     let mut pacer = Pacer::on_clock(&ctx.clock, TELEOP_PERIOD);
     // A frame from before this teleoperation (a grip held then) must not engage it.
     *ctx.operator.lock() = None;
-    ctx.set_activity(Activity::Teleoperating(TeleopStatus::default()));
+    ctx.set_activity(Activity::Teleoperating(TeleopStatus {
+        mode,
+        ..TeleopStatus::default()
+    }));
     let mut response = Responses::default();
     let mut last_arrival = None;
     while !ctx.stop_requested() {
@@ -139,6 +143,7 @@ fn teleoperate(ctx: &Ctx) {
             ArmGoal::Hold | ArmGoal::Joints(_) => None,
         });
         ctx.set_activity(Activity::Teleoperating(TeleopStatus {
+            mode,
             arms: out.status,
             reach: report.reach,
             targets,

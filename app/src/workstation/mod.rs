@@ -197,10 +197,10 @@ impl Session {
         context::known_box(&self.ctx)
     }
 
-    /// Starts teleoperation from the frames given to [`Self::operator_frame`], until
-    /// [`Self::stop`].
-    pub fn teleoperate(&self) -> Result<(), SessionError> {
-        self.run(ControlRequest::Teleoperate)
+    /// Starts teleoperation from the frames given to [`Self::operator_frame`], hand motion
+    /// mapped in `mode`, until [`Self::stop`].
+    pub fn teleoperate(&self, mode: embody_robot::MappingMode) -> Result<(), SessionError> {
+        self.run(ControlRequest::Teleoperate(mode))
     }
 
     /// The operator's newest frame (from the headset, the desktop operator or a trace); the

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use embody_lbd::{Grip, TrainingStep};
-use embody_robot::{ArmPreview, ArmTeleopStatus, LinkStatus, Reach, RobotState};
+use embody_robot::{ArmPreview, ArmTeleopStatus, LinkStatus, MappingMode, Reach, RobotState};
 use nalgebra::{Point3, UnitQuaternion};
 use parking_lot::Mutex;
 
@@ -67,6 +67,8 @@ impl Activity {
 /// Teleoperation, per arm (left then right).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TeleopStatus {
+    /// How hand motion becomes endpoint motion in this teleoperation.
+    pub mode: MappingMode,
     /// Streaming, fixed orientation, clamped to the workspace.
     pub arms: [ArmTeleopStatus; 2],
     /// Whether each arm's target was in reach.

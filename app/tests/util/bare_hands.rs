@@ -37,7 +37,9 @@ impl BareHands {
         let mut remote = RemoteDriver::connect(Duration::from_secs(30)).unwrap();
         remote.set_hand(Side::Right, at, OPEN);
         remote.send().unwrap();
-        session.teleoperate().unwrap();
+        session
+            .teleoperate(embody_robot::MappingMode::Relative)
+            .unwrap();
         Self {
             session,
             bridge,

@@ -1,6 +1,7 @@
 //! From operator frames to Cartesian targets for Baxter's endpoints, head pan and grippers.
 
 use nalgebra::{UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::buttons::Buttons;
 use super::coordinate_frames::{base_from_stage, gripper_in_hand, head_yaw, wrap_angle};
@@ -8,13 +9,14 @@ use super::operator::{Hand, OperatorFrame};
 use crate::{Baxter, GripperCommand, HeadCommand, Pose, RobotState, Side, gripper_pointing_down};
 
 /// How hand motion becomes endpoint motion.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum MappingMode {
     /// The hand's position relative to the head maps onto one endpoint position (the thesis's
     /// mapping); engaging jumps the target to where the hand maps.
     Absolute,
     /// Clutch: the endpoint moves by the hand's motion since the grip press, so engaging does not
     /// jump.
+    #[default]
     Relative,
 }
 
@@ -42,7 +44,7 @@ impl TeleopConfig {
     pub fn for_baxter(baxter: &Baxter) -> Self {
         let head = baxter.head_camera_in_base(0.0).translation.vector;
         Self {
-            mode: MappingMode::Relative,
+            mode: MappingMode::default(),
             scale: 1.3,
             head_in_base: [head, head],
             head_yaw_zero: 0.0,
