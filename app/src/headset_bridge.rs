@@ -140,9 +140,9 @@ impl Drop for HeadsetBridge {
 fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
     let mut pacer = Pacer::new(PERIOD);
     let preview = HeadsetPreview::start(session.baxter());
-    // The newest frame sent to the headset: a frame drawn with its previews after a newer one
-    // went without is not sent.
-    let mut sent_stamp = None;
+    // The newest previews rendered, composed onto each camera frame while an arm previews.
+    let mut overlay = None;
+    let mut preview_error = None;
     let mut shown_stamp = None;
     let mut intrinsics = None;
     let mut camera_error = None;
@@ -182,48 +182,64 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
             let name = chosen.or_else(|| cameras.camera_names().first().cloned())?;
             Some((cameras.latest_frame(&name), name))
         });
+        match preview.as_ref().and_then(HeadsetPreview::take_drawn) {
+            Some(Ok(drawn)) => {
+                overlay = drawn;
+                preview_error = None;
+            }
+            Some(Err(e)) => {
+                overlay = None;
+                preview_error = Some(e);
+            }
+            None => {}
+        }
         if let Some((Some(frame), _)) = &camera
             && shown_stamp != Some(frame.stamp_secs)
         {
             shown_stamp = Some(frame.stamp_secs);
             let pan = status.state.as_ref().map_or(0.0, |s| s.head.pan);
-            let previews = match (&status.activity, &status.state) {
-                (Activity::Teleoperating(teleop), Some(state))
-                    if teleop.previews.iter().any(Option::is_some) =>
-                {
-                    Some((teleop.previews, *state))
-                }
-                _ => None,
-            };
-            match (decoded(frame, pan, &mut intrinsics), &preview, previews) {
-                (Ok((image, intrinsics)), Some(preview), Some((previews, state))) => {
-                    preview.submit(PreviewJob {
-                        image,
+            match decoded(frame, pan, &mut intrinsics) {
+                Ok((mut image, intrinsics)) => {
+                    let previews = match (&status.activity, &status.state) {
+                        (Activity::Teleoperating(teleop), Some(state))
+                            if teleop.previews.iter().any(Option::is_some) =>
+                        {
+                            Some((teleop.previews, *state))
+                        }
+                        _ => None,
+                    };
+                    match (&preview, previews) {
+                        (Some(preview), Some((previews, state))) => preview.submit(PreviewJob {
+                            intrinsics,
+                            frame_id: frame.frame_id.clone(),
+                            state,
+                            previews,
+                        }),
+                        // No preview now: an overlay rendered before must not be drawn.
+                        _ => {
+                            overlay = None;
+                            preview_error = None;
+                        }
+                    }
+                    let composed = overlay.as_ref().map_or(Ok(false), |o| {
+                        o.compose_onto(&mut image.image, &intrinsics, &frame.frame_id)
+                    });
+                    camera_error = composed
+                        .err()
+                        .map(|e| format!("the preview over the camera: {e:#}"));
+                    headset.set_camera(CameraFeed {
+                        frames: [Some(Arc::new(image)), None],
                         intrinsics,
-                        frame_id: frame.frame_id.clone(),
-                        state,
-                        previews,
+                        plane: CameraPlaneSettings::default(),
                     });
                 }
-                (Ok((image, intrinsics)), ..) => {
-                    send(headset, image, intrinsics, &mut sent_stamp);
-                    camera_error = None;
-                }
-                (Err(e), ..) => camera_error = Some(e),
+                Err(e) => camera_error = Some(e),
             }
-        }
-        match preview.as_ref().and_then(HeadsetPreview::take_drawn) {
-            Some(Ok((image, intrinsics))) => {
-                send(headset, image, intrinsics, &mut sent_stamp);
-                camera_error = None;
-            }
-            Some(Err(e)) => camera_error = Some(e),
-            None => {}
         }
         *shared.status.lock() = BridgeStatus {
             headset: headset.status(),
             camera: camera.map(|(_, name)| name),
-            camera_error: camera_error.clone(),
+            camera_error: camera_error.clone().or_else(|| preview_error.clone()),
             hands: headset.latest_hands(),
         };
     }
@@ -250,22 +266,4 @@ fn decoded(
         .or_else(|| camera_feed::uncalibrated(image.image.dimensions()).ok())
         .ok_or("the camera's image has no size")?;
     Ok((image, intrinsics))
-}
-
-/// Shows `image` in the headset unless a newer frame was shown already.
-fn send(
-    headset: &XrHeadset,
-    image: DecodedFrame,
-    intrinsics: embody_render::CameraIntrinsics,
-    sent_stamp: &mut Option<f64>,
-) {
-    if sent_stamp.is_some_and(|sent| sent > image.stamp_secs) {
-        return;
-    }
-    *sent_stamp = Some(image.stamp_secs);
-    headset.set_camera(CameraFeed {
-        frames: [Some(Arc::new(image)), None],
-        intrinsics,
-        plane: CameraPlaneSettings::default(),
-    });
 }

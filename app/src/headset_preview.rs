@@ -1,34 +1,34 @@
-//! The headset's preview on a thread of its own (`embody-headset-preview`): drawing it over a
-//! camera frame takes a render and a read-back, which must not hold up the headset bridge's
-//! 100 Hz loop (head-up status, haptics, and the frames shown without a preview).
+//! The headset's preview on a thread of its own (`embody-headset-preview`): rendering it takes
+//! a render and a read-back, which must hold up neither the headset bridge's 100 Hz loop
+//! (head-up status, haptics) nor a camera frame. The bridge composes the newest overlay onto
+//! each new frame and asks for the next one; the thread renders the latest request when it is
+//! free, so the overlay runs at the rate the render allows, below the camera's if need be.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use embody_render::{CameraIntrinsics, DecodedFrame};
+use embody_render::CameraIntrinsics;
 use embody_robot::{ArmPreview, Baxter, RobotState};
 use parking_lot::{Condvar, Mutex};
 
-use crate::preview_overlay::PreviewOverlay;
+use crate::preview_overlay::{Overlay, PreviewOverlay};
 
-/// A camera frame to draw the previews over.
+/// The previews to render, as a camera sees them.
 pub struct PreviewJob {
-    /// The decoded frame.
-    pub image: DecodedFrame,
-    /// Its camera's calibration.
+    /// The camera's calibration.
     pub intrinsics: CameraIntrinsics,
-    /// Its camera's frame, which says where it sits on the robot.
+    /// The camera's frame, which says where it sits on the robot.
     pub frame_id: String,
-    /// The robot when it was taken.
+    /// The robot now.
     pub state: RobotState,
     /// Each arm's preview (left, right).
     pub previews: [Option<ArmPreview>; 2],
 }
 
-/// A frame with its previews drawn, or why they could not be.
-pub type Drawn = Result<(DecodedFrame, CameraIntrinsics), String>;
+/// The previews rendered (`None`: nothing to draw for that camera), or why they could not be.
+pub type Drawn = Result<Option<Overlay>, String>;
 
 #[derive(Default)]
 struct Slots {
@@ -72,13 +72,13 @@ impl HeadsetPreview {
         })
     }
 
-    /// Draws the previews over `job`'s frame, after the one being drawn now.
+    /// Renders `job`'s previews after the one being rendered now, replacing one not started.
     pub fn submit(&self, job: PreviewJob) {
         *self.slots.job.lock() = Some(job);
         self.slots.wake.notify_one();
     }
 
-    /// The newest frame drawn since the last call.
+    /// The newest overlay rendered since the last call.
     pub fn take_drawn(&self) -> Option<Drawn> {
         self.slots.drawn.lock().take()
     }
@@ -98,17 +98,10 @@ fn next_job(slots: &Slots) -> Option<PreviewJob> {
     }
 }
 
-fn draw(overlay: &mut PreviewOverlay, mut job: PreviewJob) -> Drawn {
+fn draw(overlay: &mut PreviewOverlay, job: PreviewJob) -> Drawn {
     overlay
-        .draw(
-            &mut job.image.image,
-            &job.intrinsics,
-            &job.frame_id,
-            &job.state,
-            &job.previews,
-        )
-        .map_err(|e| format!("the preview over the camera: {e:#}"))?;
-    Ok((job.image, job.intrinsics))
+        .render(&job.intrinsics, &job.frame_id, &job.state, &job.previews)
+        .map_err(|e| format!("the preview over the camera: {e:#}"))
 }
 
 impl Drop for HeadsetPreview {

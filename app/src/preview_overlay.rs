@@ -1,6 +1,10 @@
 //! The preview in the headset: each arm's preview posture drawn translucent over the camera
 //! image the headset shows, as that camera (the sim's Xtion or Baxter's head camera) sees it,
-//! so the operator sees where a grip press would put the arm before it moves.
+//! so the operator sees where a grip press would put the arm before it moves. The arms are
+//! rendered alone into an [`Overlay`], which is then composed onto each new frame of that camera
+//! until a newer one is rendered: a camera frame never waits for the render.
+
+use std::sync::LazyLock;
 
 use embody_render::{CameraIntrinsics, SceneCamera, SceneRenderer};
 use embody_robot::{ArmPreview, Baxter, HeadMountedCamera, RobotState, Side, XTION_FRAME};
@@ -20,9 +24,18 @@ pub struct PreviewOverlay {
     xtion: HeadMountedCamera,
     /// The camera of the last image's intrinsics, made again when they change.
     camera: Option<(CameraIntrinsics, SceneCamera)>,
-    /// sRGB byte to linear light.
-    to_linear: [f32; 256],
 }
+
+/// The previews' arms as one camera sees them, premultiplied on a transparent background.
+pub struct Overlay {
+    image: RgbaImage,
+    frame_id: String,
+    intrinsics: CameraIntrinsics,
+}
+
+/// sRGB byte to linear light.
+static TO_LINEAR: LazyLock<[f32; 256]> =
+    LazyLock::new(|| std::array::from_fn(|v| srgb_to_linear(v as f32 / 255.0)));
 
 impl PreviewOverlay {
     /// Uploads `baxter`'s visuals to `device`.
@@ -38,24 +51,21 @@ impl PreviewOverlay {
             baxter: baxter.clone(),
             xtion: HeadMountedCamera::xtion(),
             camera: None,
-            to_linear: std::array::from_fn(|v| srgb_to_linear(v as f32 / 255.0)),
         }
     }
 
-    /// Draws each preview's arm, in its colour, into `image` (sRGB, as decoded, of a camera
-    /// with `intrinsics` whose frame is `frame_id`), the rest of the robot at `state`. Returns
-    /// whether it drew: nothing is drawn without a preview, or for a camera whose place on the
-    /// robot is not known.
-    pub fn draw(
+    /// Renders each preview's arm, in its colour, as the camera with `intrinsics` whose frame
+    /// is `frame_id` sees it, the rest of the robot at `state`. `None` without a preview, or
+    /// for a camera whose place on the robot is not known.
+    pub fn render(
         &mut self,
-        image: &mut RgbaImage,
         intrinsics: &CameraIntrinsics,
         frame_id: &str,
         state: &RobotState,
         previews: &[Option<ArmPreview>; 2],
-    ) -> anyhow::Result<bool> {
+    ) -> anyhow::Result<Option<Overlay>> {
         let Some(optical) = self.optical_in_base(frame_id, state) else {
-            return Ok(false);
+            return Ok(None);
         };
         let mut scene = embody_render::Scene::default();
         for side in Side::BOTH {
@@ -70,7 +80,7 @@ impl PreviewOverlay {
             }
         }
         if scene.translucent.is_empty() {
-            return Ok(false);
+            return Ok(None);
         }
         let camera = match &mut self.camera {
             Some((made_for, camera)) if made_for == intrinsics => camera,
@@ -82,27 +92,13 @@ impl PreviewOverlay {
             }
         };
         // Premultiplied: the translucent pass blends onto a transparent background.
-        let overlay =
+        let image =
             camera.render_rgba(&self.device, &self.queue, &self.renderer, &optical, &scene)?;
-        if overlay.dimensions() != image.dimensions() {
-            anyhow::bail!(
-                "the camera's calibration is {:?} pixels, its image {:?}",
-                overlay.dimensions(),
-                image.dimensions()
-            );
-        }
-        for (pixel, over) in image.pixels_mut().zip(overlay.pixels()) {
-            let alpha = over[3] as f32 / 255.0;
-            if alpha == 0.0 {
-                continue;
-            }
-            for c in 0..3 {
-                let under = self.to_linear[pixel[c] as usize];
-                let linear = self.to_linear[over[c] as usize] + (1.0 - alpha) * under;
-                pixel[c] = (linear_to_srgb(linear) * 255.0).round().clamp(0.0, 255.0) as u8;
-            }
-        }
-        Ok(true)
+        Ok(Some(Overlay {
+            image,
+            frame_id: frame_id.to_owned(),
+            intrinsics: *intrinsics,
+        }))
     }
 
     /// Where the camera of `frame_id` is, at `state`'s head pan.
@@ -116,6 +112,42 @@ impl PreviewOverlay {
             HEAD_CAMERA => Some(head_camera_optical_in_base(&self.baxter, state.head.pan)),
             _ => None,
         }
+    }
+}
+
+impl Overlay {
+    /// Blends the overlay onto `image` (sRGB, as decoded) in linear light, if `image` is a
+    /// frame of the camera it was rendered for (`frame_id`, `intrinsics`); returns whether it
+    /// did. An error when the calibration does not fit the image.
+    pub fn compose_onto(
+        &self,
+        image: &mut RgbaImage,
+        intrinsics: &CameraIntrinsics,
+        frame_id: &str,
+    ) -> anyhow::Result<bool> {
+        if self.frame_id != frame_id || self.intrinsics != *intrinsics {
+            return Ok(false);
+        }
+        if self.image.dimensions() != image.dimensions() {
+            anyhow::bail!(
+                "the camera's calibration is {:?} pixels, its image {:?}",
+                self.image.dimensions(),
+                image.dimensions()
+            );
+        }
+        let to_linear = &*TO_LINEAR;
+        for (pixel, over) in image.pixels_mut().zip(self.image.pixels()) {
+            let alpha = over[3] as f32 / 255.0;
+            if alpha == 0.0 {
+                continue;
+            }
+            for c in 0..3 {
+                let under = to_linear[pixel[c] as usize];
+                let linear = to_linear[over[c] as usize] + (1.0 - alpha) * under;
+                pixel[c] = (linear_to_srgb(linear) * 255.0).round().clamp(0.0, 255.0) as u8;
+            }
+        }
+        Ok(true)
     }
 }
 
@@ -176,10 +208,14 @@ mod tests {
         let grey = RgbaImage::from_pixel(w, h, image::Rgba([128, 128, 128, 255]));
         let state = RobotState::at_rest(&baxter, 0.0);
         let previews = [None, Some(preview(&baxter))];
+        let drawn = overlay
+            .render(&intrinsics, HEAD_CAMERA, &state, &previews)
+            .unwrap()
+            .expect("the right arm's preview, seen from the head camera");
         let mut image = grey.clone();
         assert!(
-            overlay
-                .draw(&mut image, &intrinsics, HEAD_CAMERA, &state, &previews)
+            drawn
+                .compose_onto(&mut image, &intrinsics, HEAD_CAMERA)
                 .unwrap()
         );
         let tinted: Vec<_> = image
@@ -200,16 +236,25 @@ mod tests {
         );
         // The preview's blue over grey: blue above red wherever it is drawn.
         assert!(tinted.iter().all(|(_, p)| p[2] > p[0]), "{:?}", tinted[0]);
-        // A camera whose place is not known is left as it is.
-        let mut unknown = grey.clone();
-        let drawn = overlay.draw(&mut unknown, &intrinsics, "hand_camera", &state, &previews);
-        assert!(!drawn.unwrap());
-        assert_eq!(unknown, grey);
+        // A frame of another camera is left as it is.
+        let mut other = grey.clone();
         assert!(
-            !overlay
-                .draw(&mut unknown, &intrinsics, HEAD_CAMERA, &state, &[None; 2])
-                .unwrap(),
-            "no preview, nothing drawn"
+            !drawn
+                .compose_onto(&mut other, &intrinsics, XTION_FRAME)
+                .unwrap()
         );
+        assert_eq!(other, grey);
+        // An image the calibration does not fit is an error, not a panic.
+        let mut small = RgbaImage::new(w / 2, h / 2);
+        assert!(
+            drawn
+                .compose_onto(&mut small, &intrinsics, HEAD_CAMERA)
+                .is_err()
+        );
+        // Nothing is rendered for a camera whose place is not known, nor without a preview.
+        let unknown = overlay.render(&intrinsics, "hand_camera", &state, &previews);
+        assert!(unknown.unwrap().is_none());
+        let none = overlay.render(&intrinsics, HEAD_CAMERA, &state, &[None; 2]);
+        assert!(none.unwrap().is_none(), "no preview, nothing drawn");
     }
 }
