@@ -3,8 +3,10 @@
 //! table, the box and the objects.
 
 use embody_render::{MeshHandle, MeshInstance, Scene, SceneRenderer, TriangleMesh};
-use embody_robot::{Baxter, HeadMountedCamera, Pose, RobotState, SceneState, VisualGeometry};
-use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
+use embody_robot::{
+    Baxter, BaxterCamera, HeadMountedCamera, Pose, RobotState, SceneState, VisualGeometry,
+};
+use nalgebra::{Isometry3, Matrix4, Vector3};
 
 use crate::{sim_room, theme};
 
@@ -183,13 +185,16 @@ impl RobotScene {
     }
 }
 
-/// The head camera's optical frame (z forward, x right, y down) in Baxter's base frame at head
-/// pan `pan`. Baxter's `head_camera` link has x to the left and y up, looking along z, so the
-/// optical frame is it turned half a turn about z.
-pub fn head_camera_optical_in_base(baxter: &Baxter, pan: f64) -> Isometry3<f32> {
-    let camera_from_optical = Isometry3::from_parts(
-        Translation3::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
-    );
-    (baxter.head_camera_in_base(pan) * camera_from_optical).cast::<f32>()
+/// Baxter's `camera`'s optical frame (z forward, x right, y down) in Baxter's base frame at
+/// `state`: its URDF link's pose, and the optical frame on it.
+pub fn camera_optical_in_base(
+    baxter: &Baxter,
+    state: &RobotState,
+    camera: BaxterCamera,
+) -> Option<Isometry3<f32>> {
+    let link = baxter
+        .link_poses_by_name(state)
+        .get(camera.name())
+        .copied()?;
+    Some((link * camera.optical_in_link()).cast::<f32>())
 }

@@ -1,6 +1,7 @@
-//! The simulated Baxter's cameras, the thesis's Xtion and Baxter's head camera: both views
-//! rendered offscreen at a fixed rate on one thread, JPEG-encoded, and offered as a [`CameraSource`] (to the panel, the headset, the
-//! recorder, and `embody sim`'s ROS node).
+//! The simulated Baxter's cameras: the thesis's Xtion and those of Baxter's own that it streams
+//! (the head's, a hand's), each rendered offscreen from its optical frame on a link of the URDF
+//! at a fixed rate on one thread, JPEG-encoded, and offered as a [`CameraSource`] (to the panel,
+//! the headset, the recorder, and `embody sim`'s ROS node).
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,22 +12,16 @@ use anyhow::Context as _;
 use embody_render::{CameraIntrinsics, HeadlessGpu, OffscreenTarget, SceneCamera, SceneRenderer};
 use embody_robot::SceneSetup;
 use embody_robot::{
-    Baxter, CameraFrame, CameraInfo, CameraSource, HeadMountedCamera, ImageEncoding, RobotLink,
-    RobotState, SimLink, XTION_CAMERA, XTION_FRAME,
+    Baxter, BaxterCamera, CameraFrame, CameraInfo, CameraSource, HEAD_LINK, HeadMountedCamera,
+    ImageEncoding, Pose, RobotLink, SimLink, StreamedCameras, XTION_CAMERA, XTION_FRAME,
 };
-use nalgebra::Isometry3;
 use parking_lot::Mutex;
 
 use crate::pacer::Pacer;
-use crate::robot_scene::{
-    RobotScene, Viewpoint, head_camera_optical_in_base, xtion_optical_in_base,
-};
+use crate::robot_scene::{RobotScene, Viewpoint};
 
 /// JPEG quality of the images (Baxter's image_transport default is 80).
 const JPEG_QUALITY: u8 = 80;
-
-/// Baxter's head camera, by its frame name.
-pub const HEAD_CAMERA: &str = "head_camera";
 
 /// The calibration `camera_info` carries for `intrinsics`.
 pub fn camera_info_of(intrinsics: &CameraIntrinsics) -> CameraInfo {
@@ -42,29 +37,15 @@ pub fn camera_info_of(intrinsics: &CameraIntrinsics) -> CameraInfo {
     }
 }
 
-/// Where a simulated camera sits.
-enum Mount {
-    /// On top of the head.
-    Xtion(HeadMountedCamera),
-    /// Baxter's own, in the head.
-    HeadCamera,
-}
-
-impl Mount {
-    fn optical_in_base(&self, baxter: &Baxter, state: &RobotState) -> Isometry3<f32> {
-        match self {
-            Self::Xtion(xtion) => xtion_optical_in_base(xtion, baxter, state.head.pan),
-            Self::HeadCamera => head_camera_optical_in_base(baxter, state.head.pan),
-        }
-    }
-}
-
-/// One simulated camera: what it draws from where, and its offscreen target.
+/// One simulated camera: where its optical frame sits on which link, what it draws, and its
+/// offscreen target.
 struct SimCamera {
     name: &'static str,
     frame_id: &'static str,
     viewpoint: Viewpoint,
-    mount: Mount,
+    /// The link it rides on, as an index into [`Baxter::link_poses`].
+    link: usize,
+    optical_in_link: Pose,
     camera: SceneCamera,
     info: CameraInfo,
 }
@@ -73,7 +54,8 @@ struct SimCamera {
 type Slots = Arc<Mutex<Vec<(&'static str, Option<CameraFrame>)>>>;
 
 /// Renders the simulator's cameras every `period` until dropped: the thesis's Xtion on the head
-/// ([`XTION_CAMERA`], 640x480, the default) and Baxter's head camera ([`HEAD_CAMERA`], 640x400).
+/// ([`XTION_CAMERA`], 640x480, the default) and the Baxter cameras streamed (each 640x400,
+/// named as Baxter names them: `head_camera`, `left_hand_camera`, `right_hand_camera`).
 pub struct SimCameras {
     slots: Slots,
     stop: Arc<AtomicBool>,
@@ -83,34 +65,52 @@ pub struct SimCameras {
 impl SimCameras {
     /// Sets up the GPU (the adapter `WGPU_BACKEND` picks) and starts the thread; fails when there
     /// is no adapter, so the caller can run without cameras.
-    pub fn spawn(link: SimLink, baxter: Baxter, period: Duration) -> anyhow::Result<Self> {
+    pub fn spawn(
+        link: SimLink,
+        baxter: Baxter,
+        streamed: &StreamedCameras,
+        period: Duration,
+    ) -> anyhow::Result<Self> {
         let gpu = HeadlessGpu::from_env()?;
         let (device, queue) = gpu.request_device("sim cameras")?;
         let mut renderer = SceneRenderer::new(&device, OffscreenTarget::COLOR_FORMAT);
         let robot = RobotScene::new(&device, &mut renderer, &baxter);
+        let link_index = |name: &str| {
+            baxter
+                .model()
+                .link_index(name)
+                .with_context(|| format!("Baxter's model has no link {name}"))
+        };
         let xtion = HeadMountedCamera::xtion();
         let xtion_intrinsics =
             crate::camera_feed::intrinsics_of(&xtion.info).context("the Xtion's calibration")?;
-        let head_intrinsics = CameraIntrinsics::baxter_head_camera();
-        let mut cameras = [
-            SimCamera {
-                name: XTION_CAMERA,
-                frame_id: XTION_FRAME,
-                viewpoint: Viewpoint::Outside,
-                info: xtion.info.clone(),
-                camera: SceneCamera::new(&device, &renderer, "sim xtion", xtion_intrinsics),
-                mount: Mount::Xtion(xtion),
-            },
-            SimCamera {
-                name: HEAD_CAMERA,
-                frame_id: HEAD_CAMERA,
-                viewpoint: Viewpoint::HeadCamera,
-                info: camera_info_of(&head_intrinsics),
-                camera: SceneCamera::new(&device, &renderer, "sim head camera", head_intrinsics),
-                mount: Mount::HeadCamera,
-            },
-        ];
-        tracing::info!(adapter = %gpu.adapter_summary(), "sim cameras");
+        let mut cameras = vec![SimCamera {
+            name: XTION_CAMERA,
+            frame_id: XTION_FRAME,
+            viewpoint: Viewpoint::Outside,
+            link: link_index(HEAD_LINK)?,
+            optical_in_link: xtion.optical_in_head,
+            info: xtion.info.clone(),
+            camera: SceneCamera::new(&device, &renderer, "sim xtion", xtion_intrinsics),
+        }];
+        for &baxter_camera in streamed.cameras() {
+            // The Gazebo model gives the hand cameras the head camera's field of view.
+            let intrinsics = CameraIntrinsics::baxter_head_camera();
+            let name = baxter_camera.name();
+            cameras.push(SimCamera {
+                name,
+                frame_id: name,
+                viewpoint: match baxter_camera {
+                    BaxterCamera::Head => Viewpoint::HeadCamera,
+                    BaxterCamera::Hand(_) => Viewpoint::Outside,
+                },
+                link: link_index(name)?,
+                optical_in_link: baxter_camera.optical_in_link(),
+                info: camera_info_of(&intrinsics),
+                camera: SceneCamera::new(&device, &renderer, name, intrinsics),
+            });
+        }
+        tracing::info!(adapter = %gpu.adapter_summary(), %streamed, "sim cameras");
         let slots: Slots = Arc::new(Mutex::new(cameras.iter().map(|c| (c.name, None)).collect()));
         let stop = Arc::new(AtomicBool::new(false));
         let running = Arc::clone(&stop);
@@ -125,9 +125,13 @@ impl SimCameras {
                         continue;
                     };
                     let world = link.scene();
+                    let link_poses = baxter.link_poses(&state);
                     for (slot, sim) in cameras.iter_mut().enumerate() {
+                        let Some(link_in_base) = link_poses.get(sim.link) else {
+                            continue;
+                        };
+                        let optical = (link_in_base * sim.optical_in_link).cast::<f32>();
                         let scene = robot.scene(&baxter, &state, world.as_ref(), sim.viewpoint);
-                        let optical = sim.mount.optical_in_base(&baxter, &state);
                         match sim.camera.render_jpeg(
                             &device,
                             &queue,
@@ -198,13 +202,18 @@ impl Drop for SimCameras {
     }
 }
 
-/// The simulator's cameras at `fps` frames per second, or `None` (with a warning) when `fps` is
-/// 0 or there is no GPU adapter: the simulator then runs blind.
-pub fn spawn_if_possible(link: &SimLink, baxter: &Baxter, fps: f64) -> Option<Arc<SimCameras>> {
+/// The simulator's cameras (the Xtion and `streamed`) at `fps` frames per second, or `None`
+/// (with a warning) when `fps` is 0 or there is no GPU adapter: the simulator then runs blind.
+pub fn spawn_if_possible(
+    link: &SimLink,
+    baxter: &Baxter,
+    streamed: &StreamedCameras,
+    fps: f64,
+) -> Option<Arc<SimCameras>> {
     let period = Duration::try_from_secs_f64(1.0 / fps)
         .ok()
         .filter(|_| fps > 0.0)?;
-    match SimCameras::spawn(link.clone(), baxter.clone(), period) {
+    match SimCameras::spawn(link.clone(), baxter.clone(), streamed, period) {
         Ok(cameras) => Some(Arc::new(cameras)),
         Err(e) => {
             tracing::warn!("no simulated cameras: {e:#}");

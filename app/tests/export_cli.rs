@@ -1,8 +1,8 @@
-//! `embody export lerobot` on a session recording of the simulator with its two cameras (the
-//! head camera and the Xtion, rendered offscreen on Mesa), read back by independent readers
-//! (pyarrow, PyAV).
-
-#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
+//! `embody export lerobot` on a session recording of the simulator with two of Baxter's
+//! cameras (the head's and the right hand's, rendered offscreen on Mesa; the Xtion is rendered
+//! too and not recorded), read back by independent readers (pyarrow, PyAV). Nothing here waits
+//! for a time to pass: the recording ends once each camera has given enough images, and the
+//! export's rate is one the recording can give, however slowly a loaded machine renders.
 
 #[path = "../../robot/tests/util/mod.rs"]
 mod util;
@@ -11,14 +11,105 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use embody::workstation::{RecordRequest, RobotChoice, Session, SimChoice};
+use embody_robot::{Baxter, CameraSource, Replay, StreamedCameras};
+
+/// Images each recorded camera gives before the recording ends.
+const IMAGES: usize = 8;
+
+/// Distinct images of each of `cameras`' `names` seen until each has given `count` after the
+/// call, polling (a camera paused by the load only makes this wait longer).
+fn wait_for_images(cameras: &dyn CameraSource, names: &[&str], count: usize) {
+    let mut seen: Vec<Vec<f64>> = names
+        .iter()
+        .map(|n| {
+            cameras
+                .latest_frame(n)
+                .map(|f| f.stamp_secs)
+                .into_iter()
+                .collect()
+        })
+        .collect();
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while seen.iter().any(|stamps| stamps.len() <= count) {
+        assert!(Instant::now() < deadline, "too few images from {names:?}");
+        for (name, stamps) in names.iter().zip(&mut seen) {
+            if let Some(frame) = cameras.latest_frame(name)
+                && stamps.last() != Some(&frame.stamp_secs)
+            {
+                stamps.push(frame.stamp_secs);
+            }
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// Every topic `assets/foxglove/embody-recording.json` shows is a channel of `recording`:
+/// the URDF and the tf that pose it, the two cameras' images, the joint states plotted.
+fn assert_layout_opens(recording: &std::path::Path) {
+    let layout_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../assets/foxglove/embody-recording.json");
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(layout_path).unwrap()).unwrap();
+    let mut shown = vec!["/tf".to_owned(), "/tf_static".to_owned()];
+    for panel in layout["configById"].as_object().unwrap().values() {
+        if let Some(topic) = panel["imageMode"]["imageTopic"].as_str() {
+            shown.push(topic.to_owned());
+        }
+        for layer in panel["layers"]
+            .as_object()
+            .into_iter()
+            .flatten()
+            .map(|(_, l)| l)
+        {
+            if let Some(topic) = layer["topic"].as_str() {
+                shown.push(topic.to_owned());
+            }
+        }
+        for path in panel["paths"].as_array().into_iter().flatten() {
+            let value = path["value"].as_str().unwrap();
+            shown.push(
+                value
+                    .split_once('.')
+                    .map_or(value, |(topic, _)| topic)
+                    .to_owned(),
+            );
+        }
+    }
+    let bytes = std::fs::read(recording).unwrap();
+    let topics: std::collections::BTreeSet<String> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap().channel.topic.clone())
+        .collect();
+    for topic in &shown {
+        assert!(topics.contains(topic), "{topic} is not in {topics:?}");
+    }
+}
+
+/// The export's rate: 2 fps, or what the slowest recorded camera gave (with its jitter) when
+/// the load held the renderer below that.
+fn export_fps(recording: &std::path::Path) -> u32 {
+    let replay = Replay::open(recording, &Baxter::embedded().unwrap()).unwrap();
+    let slowest = replay
+        .camera_names()
+        .iter()
+        .map(|camera| {
+            let frames = replay.camera_frames(camera);
+            let span = frames[frames.len() - 1].0 - frames[0].0;
+            (frames.len() - 1) as f64 / span
+        })
+        .fold(f64::INFINITY, f64::min);
+    ((0.9 * slowest).floor() as u32).clamp(1, 2)
+}
 
 #[test]
-fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
+fn a_sim_recording_with_the_head_and_right_hand_cameras_exports_as_a_lerobot_dataset() {
     let Some(python) = util::lerobot::python() else {
         return;
     };
+    let streamed: StreamedCameras = "head,right_hand".parse().unwrap();
     let session = Session::start(&RobotChoice::Sim(SimChoice {
         camera_fps: 10.0,
+        cameras: streamed.clone(),
         ..SimChoice::default()
     }))
     .unwrap();
@@ -27,7 +118,7 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
     let file = dir.path().join("session.mcap");
     // The cameras render once the session runs: wait for both before recording.
     let cameras = session.robot().cameras().unwrap();
-    let deadline = Instant::now() + Duration::from_secs(30);
+    let deadline = Instant::now() + Duration::from_secs(120);
     while cameras
         .camera_names()
         .iter()
@@ -41,19 +132,33 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
         std::thread::sleep(Duration::from_millis(50));
     }
     let recording = session
-        .start_recording(&RecordRequest::new(file.clone()))
+        .start_recording(&RecordRequest {
+            cameras: Some(streamed),
+            ..RecordRequest::new(file.clone())
+        })
         .unwrap();
-    std::thread::sleep(Duration::from_secs(4));
+    let recorded = ["head_camera", "right_hand_camera"];
+    wait_for_images(cameras.as_ref(), &recorded, IMAGES);
+    // The last images just in: the cameras go on to the recording's end.
+    wait_for_images(cameras.as_ref(), &recorded, 1);
     session.stop_recording().unwrap();
     recording.wait(Duration::from_secs(10)).unwrap();
 
+    assert_layout_opens(&file);
+
     let out = dir.path().join("dataset");
+    let fps = export_fps(&file);
     let export = Command::new(env!("CARGO_BIN_EXE_embody"))
         .args(["export", "lerobot"])
         .arg(&file)
         .arg("--out")
         .arg(&out)
-        .args(["--fps", "2", "--task", "put the cube in the box"])
+        .args([
+            "--fps",
+            &fps.to_string(),
+            "--task",
+            "put the cube in the box",
+        ])
         .stdin(Stdio::null())
         .output()
         .unwrap();
@@ -65,7 +170,7 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
     );
     let dataset = util::lerobot::read_back(&python, &out);
     let frames = dataset["info"]["total_frames"].as_u64().unwrap();
-    assert!(frames >= 7, "{said}");
+    assert!(frames >= 2, "{said}");
     assert!(said.contains(&format!("{frames} frames")), "{said}");
     let rows = dataset["data"]["data/chunk-000/file-000.parquet"]["rows"]
         .as_array()
@@ -73,9 +178,21 @@ fn a_sim_recording_with_two_cameras_exports_as_a_lerobot_dataset() {
     assert_eq!(rows.len() as u64, frames);
     for (k, row) in rows.iter().enumerate() {
         let t = row["timestamp"].as_f64().unwrap();
-        assert!((t - k as f64 / 2.0).abs() < 1e-4, "frame {k} at {t}");
+        assert!(
+            (t - k as f64 / f64::from(fps)).abs() < 1e-4,
+            "frame {k} at {t}"
+        );
     }
-    for key in ["observation.images.head", "observation.images.xtion"] {
+    let features = dataset["info"]["features"].as_object().unwrap();
+    let images: Vec<&String> = features
+        .keys()
+        .filter(|k| k.starts_with("observation.images."))
+        .collect();
+    assert_eq!(
+        images,
+        ["observation.images.head", "observation.images.right_hand"]
+    );
+    for key in images {
         let feature = &dataset["info"]["features"][key];
         let shape = feature["shape"].as_array().unwrap();
         let video = &dataset["videos"][key][format!("videos/{key}/chunk-000/file-000.mp4")];

@@ -20,7 +20,7 @@ use embody_lbd::{
     Demonstration, KChoice, ReadSettings, Task, Training, TrainingSettings, read_demonstration,
     read_demonstration_folder, read_demonstration_folder_for, read_demonstration_for,
 };
-use embody_robot::{Side, gripper_pointing_down};
+use embody_robot::{Baxter, Replay, Side, gripper_pointing_down};
 
 fn sim_session() -> Session {
     let session = Session::start(&RobotChoice::Sim(SimChoice {
@@ -160,8 +160,15 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
         "progress cleared at the end"
     );
 
-    // The object and the box from the robot: the sim's detections and its container.
+    // The object and the box from the robot: the sim's detections and its container. Recorded,
+    // so the recording's label carries the outcome.
+    let file = dir.path().join("reproduction.mcap");
+    let recording = session
+        .start_recording(&RecordRequest::new(file.clone()))
+        .unwrap();
     let result = reproduce(&session, &training, |_| {});
+    session.stop_recording().unwrap();
+    recording.wait(Duration::from_secs(10)).unwrap();
     assert_eq!(result.ending, Ending::Finished, "{:?}", result.arms);
     let task = &result.task;
     assert_eq!(
@@ -180,6 +187,12 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
     );
     assert!(result.succeeded());
     assert_eq!(session.status().activity, Activity::Idle);
+    let replay = Replay::open(&file, &Baxter::embedded().unwrap()).unwrap();
+    let label = replay.label.expect("the recording is labelled");
+    assert_eq!(
+        (label.task.as_str(), label.success),
+        (Task::grab_and_place().name(), Some(true))
+    );
 }
 
 #[test]

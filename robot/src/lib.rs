@@ -20,6 +20,7 @@
 //! ([`base_from_stage`] converts). Metres, radians, `f64` seconds.
 
 mod baxter;
+mod baxter_cameras;
 mod clock;
 mod command;
 mod command_loop;
@@ -54,6 +55,7 @@ pub use baxter::{
     ArmChain, BAXTER_URDF, Baxter, DEFAULT_SPEED_RATIO, FINGER_TRAVEL_M, HEAD_CAMERA_LINK,
     HEAD_LINK, HEAD_PAN_JOINT, finger_joint,
 };
+pub use baxter_cameras::{BaxterCamera, StreamedCameras};
 pub use clock::{Clock, Sleeper, SleeperRole};
 pub use command::{ArmCommand, GripperCommand, HeadCommand, JointCommand, RobotCommand};
 pub use command_loop::{
@@ -63,7 +65,7 @@ pub use continuity::{ContinuityLimits, ContinuityMonitor, Discontinuity};
 pub use ik::{ArmIk, IkConfig, IkError, IkSolution, IkTarget, gripper_pointing_down};
 pub use joints::{ARM_DOF, ARM_JOINT_SUFFIXES, JointPositions, JointVelocities};
 #[cfg(feature = "ros")]
-pub use lerobot::{ExportError, ExportOptions, Exported, export_lerobot};
+pub use lerobot::{ExportError, ExportOptions, Exported, FileSizes, export_lerobot};
 pub use model::{
     JointKind, JointLimits, KinematicChain, LinkVisual, Mimic, ModelError, ModelJoint, ModelLink,
     PackagePaths, RobotModel, VisualGeometry, load_urdf_file, load_urdf_text,

@@ -170,11 +170,13 @@ mod tests {
 
         let recovered = recover(&path).unwrap();
         assert!(!recovered.was_finished);
-        assert_eq!(recovered.messages, 30 * 5, "every flushed message");
+        // Per state five messages and the moving links' tf; once the URDF and the fixed tf.
+        let messages = 30 * 6 + 2;
+        assert_eq!(recovered.messages, messages, "every flushed message");
         assert_eq!(recovered.csv_bytes_cut, Some(7));
         let bytes = std::fs::read(&path).unwrap();
         let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
-        assert_eq!(summary.stats.unwrap().message_count, 150);
+        assert_eq!(summary.stats.unwrap().message_count, messages as u64);
         assert!(
             !summary.chunk_indexes.is_empty(),
             "indexed for seeking readers"

@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use embody_robot::{EpisodeLabel, ExportOptions, export_lerobot};
+use embody_robot::{EpisodeLabel, ExportOptions, FileSizes, export_lerobot};
 use serde_json::Value;
 
 mod util;
@@ -54,7 +54,7 @@ fn an_export_reads_back_and_an_appended_episode_keeps_the_first() {
     // The task from the recording's label.
     let options = ExportOptions {
         fps: 30,
-        task: None,
+        ..ExportOptions::default()
     };
     let exported = export_lerobot(std::slice::from_ref(&first), &out, &options).unwrap();
     let frames = exported.episodes[0].2;
@@ -159,6 +159,7 @@ fn an_export_reads_back_and_an_appended_episode_keeps_the_first() {
         &ExportOptions {
             fps: 30,
             task: Some("hand over".to_owned()),
+            ..ExportOptions::default()
         },
     )
     .unwrap();
@@ -215,7 +216,10 @@ fn assert_refused(recording: &Path, out: &Path, fps: u32, named: &Path) {
     let error = export_lerobot(
         &[recording.to_owned()],
         out,
-        &ExportOptions { fps, task: None },
+        &ExportOptions {
+            fps,
+            ..ExportOptions::default()
+        },
     )
     .unwrap_err();
     let name = named.file_name().unwrap().to_string_lossy();
@@ -264,4 +268,83 @@ fn recordings_that_cannot_make_the_dataset_leave_it_as_it_was() {
     let text = std::fs::read_to_string(&info).unwrap();
     std::fs::write(&info, text.replace("\"baxter\"", "\"so100_follower\"")).unwrap();
     assert_refused(&good, &out, 30, &info);
+}
+
+/// Each episode's `<prefix>/chunk_index` and `<prefix>/file_index`.
+fn files_of(dataset: &Value, prefix: &str) -> Vec<(u64, u64)> {
+    dataset["episodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            let index = |what: &str| e[format!("{prefix}/{what}")].as_u64().unwrap();
+            (index("chunk_index"), index("file_index"))
+        })
+        .collect()
+}
+
+#[test]
+fn files_split_at_the_sizes_info_json_gives_and_chunks_roll_over() {
+    let Some(python) = python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let recordings: Vec<PathBuf> = (0..3)
+        .map(|i| record(dir.path(), &format!("{i}.mcap"), &two_cameras(1.0)))
+        .collect();
+    let out = dir.path().join("dataset");
+    // Two files to a chunk; a data file takes two of these episodes (some 7 kB each, as
+    // reckoned unpacked) and a video file one (a single frame of one is past the limit).
+    let files = FileSizes {
+        chunks_size: 2,
+        data_mb: 0.015,
+        video_mb: 1e-6,
+    };
+    let options = ExportOptions {
+        files,
+        ..ExportOptions::default()
+    };
+    let exported = export_lerobot(&recordings, &out, &options).unwrap();
+    let dataset = read_back(&python, &out);
+    let info = &dataset["info"];
+    assert_eq!(
+        (
+            &info["chunks_size"],
+            &info["data_files_size_in_mb"],
+            &info["video_files_size_in_mb"]
+        ),
+        (&2.into(), &0.015.into(), &1e-6.into())
+    );
+    assert_eq!(files_of(&dataset, "data"), [(0, 0), (0, 0), (0, 1)]);
+    let data: Vec<&String> = dataset["data"].as_object().unwrap().keys().collect();
+    assert_eq!(
+        data,
+        [
+            "data/chunk-000/file-000.parquet",
+            "data/chunk-000/file-001.parquet"
+        ]
+    );
+    let lengths: Vec<usize> = exported.episodes.iter().map(|e| e.2).collect();
+    assert_eq!(
+        rows(&dataset, "data/chunk-000/file-000.parquet").len(),
+        lengths[0] + lengths[1]
+    );
+    let key = "observation.images.head";
+    let video_files = files_of(&dataset, &format!("videos/{key}"));
+    assert_eq!(video_files, [(0, 0), (0, 1), (1, 0)]);
+    for (episode, ((chunk, file), length)) in video_files.iter().zip(&lengths).enumerate() {
+        let path = format!("videos/{key}/chunk-{chunk:03}/file-{file:03}.mp4");
+        assert_eq!(dataset["videos"][key][&path]["frames"], *length, "{path}");
+        // Each episode begins its own file.
+        let from = &dataset["episodes"][episode][format!("videos/{key}/from_timestamp")];
+        assert_eq!(from.as_f64(), Some(0.0));
+    }
+    assert_eq!(files_of(&dataset, "meta/episodes"), [(0, 0); 3]);
+
+    // Appended to, the dataset keeps its sizes and its files; the new files come past the last.
+    let more = record(dir.path(), "3.mcap", &two_cameras(1.0));
+    export_lerobot(&[more], &out, &ExportOptions::default()).unwrap();
+    let dataset = read_back(&python, &out);
+    assert_eq!(dataset["info"]["data_files_size_in_mb"], 0.015);
+    assert_eq!(files_of(&dataset, "data")[3], (1, 1));
+    assert_eq!(files_of(&dataset, &format!("videos/{key}"))[3], (1, 1));
+    assert_eq!(files_of(&dataset, "meta/episodes")[3], (1, 1));
 }

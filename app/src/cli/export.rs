@@ -43,6 +43,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
     let options = ExportOptions {
         fps: args.fps,
         task: args.task,
+        ..ExportOptions::default()
     };
     let exported = export_lerobot(&args.recordings, &args.out, &options)?;
     for (recording, episode, frames) in &exported.episodes {

@@ -7,7 +7,7 @@ use embody::gui::{self, WorkstationOptions};
 use embody::workstation::{RobotChoice, RosChoice, SimChoice};
 use embody_lbd::Task;
 use embody_robot::ros::names;
-use embody_robot::{SceneConfig, SimWorld};
+use embody_robot::{SceneConfig, SimWorld, StreamedCameras};
 
 /// The workstation's robot and camera.
 #[derive(Args, Clone, Debug)]
@@ -17,7 +17,8 @@ pub struct WorkstationArgs {
     #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
     ros: Option<String>,
     /// The camera to show first: a ROS image topic [default over ROS: Baxter's
-    /// `/cameras/head_camera/image`] or, on the simulator, `xtion` or `head_camera`.
+    /// `/cameras/head_camera/image`] or, on the simulator, `xtion` or one it streams
+    /// (`head_camera`, `right_hand_camera`, …).
     #[arg(long, value_name = "TOPIC")]
     camera: Option<String>,
     /// The simulator's world, from a TOML scene file (default: the thesis's task).
@@ -27,6 +28,10 @@ pub struct WorkstationArgs {
     /// machine without a GPU they take most of the CPU).
     #[arg(long, default_value_t = SimChoice::default().camera_fps, conflicts_with = "ros")]
     camera_fps: f64,
+    /// Which of Baxter's cameras the simulator streams beside the Xtion: one or two of `head`,
+    /// `left_hand` and `right_hand`.
+    #[arg(long, value_name = "LIST", default_value_t = StreamedCameras::default(), conflicts_with = "ros")]
+    cameras: StreamedCameras,
     /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
     /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
     /// welded to the hand and dropped upright; the default until every task succeeds under physics).
@@ -84,6 +89,7 @@ fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
                 None => SceneConfig::default(),
             },
             camera_fps: args.camera_fps,
+            cameras: args.cameras.clone(),
             world: args.world,
             ..SimChoice::default()
         }),

@@ -7,7 +7,7 @@ use std::time::Duration;
 use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig};
 use embody_robot::{
     Baxter, Clock, DEFAULT_SPEED_RATIO, Robot, RobotLink, SceneConfig, ServoConfig, SimBaxter,
-    SimConfig, SimLink, SimStepping, SimWorld,
+    SimConfig, SimLink, SimStepping, SimWorld, StreamedCameras,
 };
 
 use super::SessionError;
@@ -30,6 +30,8 @@ pub struct SimChoice {
     pub scene: SceneConfig,
     /// Camera frames per second, rendered offscreen (0: no cameras).
     pub camera_fps: f64,
+    /// Which of Baxter's cameras it streams, beside the Xtion. Default the head's.
+    pub cameras: StreamedCameras,
     /// How the simulator's time passes. Default real time.
     pub time: SimTime,
     /// The arms' speed ratio (the fraction of the velocity limits they move at). Default
@@ -44,6 +46,7 @@ impl Default for SimChoice {
         Self {
             scene: SceneConfig::default(),
             camera_fps: 25.0,
+            cameras: StreamedCameras::default(),
             time: SimTime::RealTime,
             arm_speed_ratio: DEFAULT_SPEED_RATIO,
             world: SimWorld::default(),
@@ -103,6 +106,7 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
         RobotChoice::Sim(SimChoice {
             scene,
             camera_fps,
+            cameras,
             time,
             arm_speed_ratio,
             world,
@@ -128,7 +132,7 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
             for side in embody_robot::Side::BOTH {
                 link.calibrate_gripper(side)?;
             }
-            let cameras = sim_cameras::spawn_if_possible(&link, baxter, *camera_fps);
+            let cameras = sim_cameras::spawn_if_possible(&link, baxter, cameras, *camera_fps);
             let mut robot = link.into_robot();
             if let Some(cameras) = &cameras {
                 robot = robot.with_cameras(cameras.clone());

@@ -6,7 +6,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use embody_robot::{
-    Baxter, Clock, LatencySample, LatencyStage, OperatorFrame, Recorder, Robot, SessionEntry,
+    Baxter, Clock, EpisodeLabel, LatencySample, LatencyStage, OperatorFrame, Recorder, Robot,
+    SessionEntry,
 };
 use nalgebra::Point3;
 use parking_lot::Mutex;
@@ -39,6 +40,8 @@ pub(super) struct Ctx {
     pub(super) script_stop: AtomicBool,
     /// The recording in progress: every thread hands it what it saw or sent.
     pub(super) recorder: Mutex<Option<Recorder>>,
+    /// The label of the recording in progress, as last recorded.
+    pub(super) label: Mutex<EpisodeLabel>,
     /// The session's one clock: goals, operator frames, the loops' pace.
     pub(super) clock: Clock,
     /// The demonstrations folder the session records into and trains on; copied on write, so
@@ -66,6 +69,7 @@ impl Ctx {
             scripted: AtomicBool::new(false),
             script_stop: AtomicBool::new(false),
             recorder: Mutex::new(None),
+            label: Mutex::default(),
             clock,
             library: Mutex::new(Arc::new(DemoLibrary::default())),
             learned: Mutex::default(),
@@ -113,6 +117,20 @@ impl Ctx {
         };
         self.latency.add(sample);
         self.record(SessionEntry::Latency(sample));
+    }
+
+    /// Labels the recording in progress, if any, with a reproduction's outcome: an episode that
+    /// succeeded or failed (the last label recorded counts).
+    pub(super) fn record_outcome(&self, succeeded: bool) {
+        if !self.is_recording() {
+            return;
+        }
+        let label = {
+            let mut label = self.label.lock();
+            label.success = Some(succeeded);
+            label.clone()
+        };
+        self.record(SessionEntry::Label(label));
     }
 
     /// Hands `entry` to the recording in progress, if any.

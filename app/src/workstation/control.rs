@@ -51,6 +51,9 @@ pub(super) fn run(ctx: Arc<Ctx>, requests: Receiver<ControlRequest>, busy: Arc<A
                         ctx.set_activity(Activity::Reproducing(progress))
                     }),
                 );
+                if let Ok(reproduced) = &result {
+                    ctx.record_outcome(reproduced.succeeded());
+                }
                 *ctx.interrupted.lock() = result
                     .as_ref()
                     .ok()

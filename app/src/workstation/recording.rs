@@ -12,8 +12,8 @@ use std::time::Duration;
 
 use embody_lbd::Task;
 use embody_robot::{
-    EpisodeLabel, RecordError, Recorder, RecorderConfig, Recording, RobotState, SessionEntry,
-    StateReceiver,
+    CameraSource, EpisodeLabel, RecordError, Recorder, RecorderConfig, Recording, RobotState,
+    SessionEntry, StateReceiver, StreamedCameras,
 };
 use nalgebra::Point3;
 
@@ -40,6 +40,8 @@ pub struct RecordRequest {
     pub frames: Vec<(String, Point3<f64>)>,
     /// The operator's note, kept in the recording's label beside the task's name.
     pub note: String,
+    /// Which of Baxter's cameras to record; `None` records every camera the robot streams.
+    pub cameras: Option<StreamedCameras>,
 }
 
 impl RecordRequest {
@@ -53,6 +55,7 @@ impl RecordRequest {
             task: Task::grab_and_place(),
             frames: Vec::new(),
             note: String::new(),
+            cameras: None,
         }
     }
 }
@@ -107,18 +110,20 @@ impl RecordingThread {
             success: None,
         };
         recorder
-            .record_entry(SessionEntry::Label(label))
+            .record_entry(SessionEntry::Label(label.clone()))
             .map_err(|e| SessionError::Recording(e.to_string()))?;
+        *ctx.label.lock() = label;
         *ctx.recorder.lock() = Some(recorder);
         tracing::info!(file = %request.file.display(), "recording");
         let stop = Arc::new(AtomicBool::new(false));
         let (resolver, pending) = Pending::new("the recording", &ctx.board);
         let thread = {
             let (ctx, stop, file) = (Arc::clone(ctx), Arc::clone(&stop), request.file.clone());
+            let picked = request.cameras.clone();
             std::thread::Builder::new()
                 .name("embody-recording".to_owned())
                 .spawn(move || {
-                    let recorded = record(&ctx, &states, &stop, file);
+                    let recorded = record(&ctx, &states, &stop, file, picked.as_ref());
                     let recorder = ctx.recorder.lock().take();
                     let result = recorded.and_then(|()| {
                         recorder
@@ -178,20 +183,67 @@ const LOCKSTEP_STATE_QUEUE: usize = 6000;
 /// How long to wait for a state before looking at the cameras and detections again.
 const POLL: Duration = Duration::from_millis(10);
 
+/// The cameras a recording takes from `cameras`: those `picked`, each by the name the source
+/// lists it under (the simulator's camera name, or its topic over ROS; an unlisted one by its
+/// topic, which a ROS robot may yet publish); else every camera the source has.
+fn recorded_cameras(cameras: &dyn CameraSource, picked: Option<&StreamedCameras>) -> Vec<String> {
+    let listed = cameras.camera_names();
+    let Some(picked) = picked else {
+        return listed;
+    };
+    picked
+        .cameras()
+        .iter()
+        .map(|camera| {
+            let topic = camera.image_topic();
+            listed
+                .iter()
+                .find(|name| **name == camera.name() || **name == topic)
+                .cloned()
+                .unwrap_or_else(|| {
+                    tracing::warn!(
+                        "the robot lists no {camera} camera ({}): recording {topic}",
+                        listed.join(", ")
+                    );
+                    topic
+                })
+        })
+        .collect()
+}
+
 fn record(
     ctx: &Ctx,
     states: &StateReceiver,
     stop: &AtomicBool,
     file: PathBuf,
+    picked: Option<&StreamedCameras>,
+) -> Result<(), SessionError> {
+    let cameras = ctx.robot.cameras().ok().cloned();
+    let names = cameras
+        .as_deref()
+        .map(|c| recorded_cameras(c, picked))
+        .unwrap_or_default();
+    if let Some(cameras) = &cameras {
+        cameras.deliver_also(&names);
+    }
+    let recorded = record_until_stopped(ctx, states, stop, file, cameras.as_deref(), &names);
+    if let Some(cameras) = &cameras {
+        cameras.deliver_also(&[]);
+    }
+    recorded
+}
+
+fn record_until_stopped(
+    ctx: &Ctx,
+    states: &StateReceiver,
+    stop: &AtomicBool,
+    file: PathBuf,
+    cameras: Option<&dyn CameraSource>,
+    names: &[String],
 ) -> Result<(), SessionError> {
     let mut first = None;
     let mut samples = 0;
     let mut dropped = 0;
-    let cameras = ctx.robot.cameras().ok().cloned();
-    let names = cameras
-        .as_ref()
-        .map(|c| c.camera_names())
-        .unwrap_or_default();
     let mut camera_stamps = vec![None; names.len()];
     let mut detections_at = ctx.clock_secs();
     let with_recorder =
@@ -211,7 +263,7 @@ fn record(
         Ok(())
     };
     while !stop.load(Ordering::Relaxed) {
-        if let Some(cameras) = &cameras {
+        if let Some(cameras) = cameras {
             for (name, seen) in names.iter().zip(&mut camera_stamps) {
                 if let Some(frame) = cameras.latest_frame(name)
                     && *seen != Some(frame.stamp_secs)

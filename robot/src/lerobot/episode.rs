@@ -8,10 +8,11 @@ use super::error::ExportError;
 use super::features::{ENDPOINTS, JOINTS, image_key};
 use crate::{ARM_DOF, CameraFrame, JointCommand, Replay, RobotCommand, RobotState, Side};
 
-/// The longest a camera may go without a frame inside an episode: a second, or five frames at
-/// the export's rate where that is longer; a camera silent longer has stopped, and its video
-/// would show a frozen image. (The simulator's cameras, rendered on a loaded CPU, were seen
-/// silent for half a second, and for two with the CPU's two cores busy compiling.)
+/// How long before the episode's end a camera's last image may come: a second, or five frames
+/// at the export's rate where that is longer. A camera whose images end earlier has stopped,
+/// and its video would end on a frozen image. (A camera that pauses and goes on is not stopped:
+/// its frames hold the last image, as a policy would have seen live; the simulator's cameras,
+/// rendered on a loaded CPU, were seen silent for over two seconds.)
 fn camera_silence_secs(fps: u32) -> f64 {
     (5.0 / f64::from(fps)).max(1.0)
 }
@@ -119,8 +120,9 @@ fn check_rate(what: &str, count: usize, secs: f64, fps: u32) -> Result<(), Strin
     Ok(())
 }
 
-/// Whether `camera`'s frames cover `start..=end` at `fps`, with no silence longer than
-/// [`camera_silence_secs`].
+/// Whether `camera`'s frames go on to `end` (its last image no more than
+/// [`camera_silence_secs`] before it) and come often enough for `fps` over `start..=end`; a
+/// pause within is logged.
 fn check_camera(
     camera: &str,
     frames: &[(f64, CameraFrame)],
@@ -128,16 +130,21 @@ fn check_camera(
     end: f64,
     fps: u32,
 ) -> Result<(), String> {
-    let times = frames.iter().map(|(t, _)| *t);
-    let mut previous = start;
-    for t in times.chain([end]) {
-        if t - previous > camera_silence_secs(fps) {
-            return Err(format!(
-                "camera {camera} stops: no image from {previous:.3} s to {t:.3} s \
-                 (the robot states go on to {end:.3} s)"
-            ));
-        }
-        previous = previous.max(t);
+    let last = frames.last().map_or(start, |(t, _)| *t);
+    if end - last > camera_silence_secs(fps) {
+        return Err(format!(
+            "camera {camera} stops: its last image is at {last:.3} s, and the robot states go \
+             on to {end:.3} s"
+        ));
+    }
+    let longest_pause = frames
+        .windows(2)
+        .map(|w| w[1].0 - w[0].0)
+        .fold(0.0, f64::max);
+    if longest_pause > camera_silence_secs(fps) {
+        tracing::warn!(
+            "camera {camera} paused for {longest_pause:.2} s: its frames hold the last image"
+        );
     }
     let within: Vec<f64> = frames
         .iter()

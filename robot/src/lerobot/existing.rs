@@ -1,6 +1,6 @@
 //! A dataset being appended to: what the new episodes must agree with (robot type, rate,
 //! features) and what they continue (episode and frame indices, tasks, statistics, file
-//! numbers).
+//! sizes).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -8,9 +8,10 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::error::{ExportError, io};
+use super::files::FileSizes;
 use super::stats::Stats;
 use super::tables::read_tasks;
-use super::{CODEBASE_VERSION, EPISODES_DIR, INFO_PATH, ROBOT_TYPE, STATS_PATH, TASKS_PATH};
+use super::{CODEBASE_VERSION, INFO_PATH, ROBOT_TYPE, STATS_PATH, TASKS_PATH};
 
 /// What the dataset holds so far.
 pub(super) struct Existing {
@@ -24,8 +25,8 @@ pub(super) struct Existing {
     pub(super) episodes: i64,
     /// Frames so far.
     pub(super) frames: i64,
-    /// The file number the next export writes (one past the highest of its episodes' files).
-    pub(super) next_file: usize,
+    /// How its files are split.
+    pub(super) file_sizes: FileSizes,
 }
 
 impl Existing {
@@ -99,7 +100,7 @@ impl Existing {
         }
         Ok(Some(Self {
             tasks: read_tasks(&dir.join(TASKS_PATH))?,
-            next_file: next_file(&dir.join(EPISODES_DIR).join("chunk-000"))?,
+            file_sizes: file_sizes(&info),
             info,
             stats,
             episodes,
@@ -129,22 +130,22 @@ impl Existing {
     }
 }
 
-/// One past the highest `file-NNN.parquet` in `folder`; 0 when there is none.
-fn next_file(folder: &Path) -> Result<usize, ExportError> {
-    if !folder.exists() {
-        return Ok(0);
+/// The file sizes `info` gives, LeRobot's defaults where it gives none.
+fn file_sizes(info: &Value) -> FileSizes {
+    let defaults = FileSizes::default();
+    FileSizes {
+        chunks_size: info
+            .get("chunks_size")
+            .and_then(Value::as_u64)
+            .filter(|&n| n > 0)
+            .map_or(defaults.chunks_size, |n| n as usize),
+        data_mb: info
+            .get("data_files_size_in_mb")
+            .and_then(Value::as_f64)
+            .unwrap_or(defaults.data_mb),
+        video_mb: info
+            .get("video_files_size_in_mb")
+            .and_then(Value::as_f64)
+            .unwrap_or(defaults.video_mb),
     }
-    let mut next = 0;
-    for entry in std::fs::read_dir(folder).map_err(io(folder))? {
-        let name = entry.map_err(io(folder))?.file_name();
-        let number = name
-            .to_str()
-            .and_then(|n| n.strip_prefix("file-"))
-            .and_then(|n| n.strip_suffix(".parquet"))
-            .and_then(|n| n.parse::<usize>().ok());
-        if let Some(n) = number {
-            next = next.max(n + 1);
-        }
-    }
-    Ok(next)
 }

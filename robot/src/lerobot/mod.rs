@@ -1,21 +1,23 @@
 //! Session recordings as a LeRobot dataset (v3.0, as `lerobot` 0.6 reads it), so that the
 //! tools that train ACT, diffusion or VLA policies read Embody's demonstrations: one episode per
-//! recording, sampled on an exact `1/fps` grid (`episode`); the frames in
-//! `data/chunk-000/file-NNN.parquet`, the episodes in `meta/episodes/…`, the tasks in
-//! `meta/tasks.parquet` (`tables`); each camera as an H.264 MP4 in
-//! `videos/<key>/chunk-000/file-NNN.mp4` (`video`); `meta/info.json` (`features`) and
-//! `meta/stats.json` (`stats`).
+//! recording, sampled on an exact `1/fps` grid (`episode`, `rows`); the frames in
+//! `data/chunk-CCC/file-FFF.parquet`, the episodes in `meta/episodes/…`, the tasks in
+//! `meta/tasks.parquet` (`tables`); each camera as H.264 MP4s in
+//! `videos/<key>/chunk-CCC/file-FFF.mp4` (`video`); the files split at the sizes `meta/info.json`
+//! gives (`files`); `meta/info.json` (`features`) and `meta/stats.json` (`stats`).
 //!
-//! Each export writes its episodes into new files `NNN` (one past the dataset's last), so that
-//! appending leaves the dataset's files as they were, byte for byte, and continues its episode,
-//! frame and task indices (`existing`); only the metadata files are written anew. All of it
-//! goes through a staging folder that takes the dataset's place at the end (`staging`): an
-//! export that fails leaves the dataset as it was.
+//! Each export writes its episodes into new files (past the dataset's last), so that appending
+//! leaves the dataset's files as they were, byte for byte, and continues its episode, frame and
+//! task indices (`existing`); only the metadata files are written anew. All of it goes through
+//! a staging folder that takes the dataset's place at the end (`staging`): an export that fails
+//! leaves the dataset as it was.
 
 mod episode;
 mod error;
 mod existing;
 mod features;
+mod files;
+mod rows;
 mod staging;
 mod stats;
 mod tables;
@@ -27,16 +29,19 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 pub use error::ExportError;
+pub use files::FileSizes;
 
-use episode::{Episode, grid_secs};
+use episode::Episode;
 use existing::Existing;
-use features::{ENDPOINTS, INDEX_FEATURES, JOINTS, VideoFeature, features_json, vector_features};
+use features::{VideoFeature, features_json};
+use files::{FileIndex, assign_files, first_free};
+use rows::EpisodeRows;
 use staging::Staging;
 use stats::Stats;
-use tables::{Columns, write_tasks};
-use video::write_video;
+use tables::write_tasks;
+use video::{EncodedEpisode, encode_episode, write_video};
 
-use crate::{Baxter, EpisodeLabel, Replay};
+use crate::{Baxter, Replay};
 
 /// The dataset format written.
 const CODEBASE_VERSION: &str = "v3.0";
@@ -46,11 +51,6 @@ const INFO_PATH: &str = "meta/info.json";
 const STATS_PATH: &str = "meta/stats.json";
 const TASKS_PATH: &str = "meta/tasks.parquet";
 const EPISODES_DIR: &str = "meta/episodes";
-/// LeRobot's defaults (`lerobot.datasets.utils`): files per chunk, and the size a data or
-/// video file grows to before the next is begun.
-const CHUNKS_SIZE: usize = 1000;
-const DATA_FILE_SIZE_MB: u32 = 100;
-const VIDEO_FILE_SIZE_MB: u32 = 200;
 const DATA_PATH: &str = "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet";
 const VIDEO_PATH: &str = "videos/{video_key}/chunk-{chunk_index:03d}/file-{file_index:03d}.mp4";
 
@@ -63,6 +63,9 @@ pub struct ExportOptions {
     /// The task of every episode exported; `None` takes each recording's own (its label's),
     /// or "Baxter demonstration" where it has none.
     pub task: Option<String>,
+    /// How a new dataset's files are split (one appended to keeps its own). Default
+    /// LeRobot's.
+    pub files: FileSizes,
 }
 
 impl Default for ExportOptions {
@@ -70,6 +73,7 @@ impl Default for ExportOptions {
         Self {
             fps: 30,
             task: None,
+            files: FileSizes::default(),
         }
     }
 }
@@ -124,21 +128,20 @@ pub fn export_lerobot(
     if let Some(existing) = &existing {
         existing.check_features(dir, &features)?;
     }
+    let sizes = existing.as_ref().map_or(options.files, |e| e.file_sizes);
+    let first_file = match &existing {
+        Some(_) => first_free(dir, sizes.chunks_size)?,
+        None => FileIndex::default(),
+    };
 
     let staging = Staging::new(dir)?;
     if existing.is_some() {
         staging.link_existing(&[INFO_PATH, STATS_PATH, TASKS_PATH])?;
     }
-    let (first_episode, first_index, file, mut tasks, mut totals) = match existing {
-        Some(e) => (e.episodes, e.frames, e.next_file, e.tasks, e.stats),
-        None => (0, 0, 0, Vec::new(), BTreeMap::new()),
+    let (first_episode, first_index, mut tasks, mut totals) = match existing {
+        Some(e) => (e.episodes, e.frames, e.tasks, e.stats),
+        None => (0, 0, Vec::new(), BTreeMap::new()),
     };
-    if file >= CHUNKS_SIZE {
-        return Err(ExportError::Dataset {
-            path: dir.join(EPISODES_DIR),
-            reason: format!("{CHUNKS_SIZE} exports fill chunk-000; export into a new dataset"),
-        });
-    }
     let mut rows = EpisodeRows::default();
     let mut index = first_index;
     for ((episode, replay), e) in episodes.iter().zip(&replays).zip(first_episode..) {
@@ -159,58 +162,40 @@ pub fn export_lerobot(
         rows.labels.push(label);
         index += episode.frames.len() as i64;
     }
-    let data_path = format!("data/chunk-000/file-{file:03}.parquet");
-    rows.data_columns()
-        .write(&staging.dir.join(&data_path), Default::default())?;
+    let data_files = assign_files(
+        first_file,
+        &rows.episode_bytes(),
+        sizes.data_mb,
+        sizes.chunks_size,
+    );
+    for (file, episodes) in runs(&data_files) {
+        rows.data_columns(episodes).write(
+            &staging.dir.join(file.path("data", "parquet")),
+            Default::default(),
+        )?;
+    }
 
-    let video_stats = std::thread::scope(|scope| {
-        let handles: Vec<_> = videos
-            .iter()
-            .map(|video| {
-                let out = staging
-                    .dir
-                    .join(format!("videos/{}/chunk-000/file-{file:03}.mp4", video.key));
-                let tracks: Vec<_> = episodes
-                    .iter()
-                    .zip(recordings)
-                    .filter_map(|(e, path)| {
-                        let track = e.cameras.iter().find(|c| c.key == video.key)?;
-                        Some((path.as_path(), track))
-                    })
-                    .collect();
-                scope.spawn(move || write_video(&out, &tracks, fps))
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    Err(ExportError::Unusable {
-                        path: PathBuf::new(),
-                        reason: "the video encoder panicked".to_owned(),
-                    })
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()
-    })?;
-
-    let mut episode_columns = rows.episode_columns(file);
-    for (video, summary) in videos.iter().zip(&video_stats) {
+    let encoded = encode_videos(recordings, &episodes, &videos, fps)?;
+    let mut episode_columns = rows.episode_columns(&data_files, first_file);
+    for (video, encoded) in videos.iter().zip(&encoded) {
         let key = &video.key;
-        let n = rows.lengths.len();
-        episode_columns.int64(format!("videos/{key}/chunk_index"), vec![0; n]);
-        episode_columns.int64(format!("videos/{key}/file_index"), vec![file as i64; n]);
-        let (from, to) = rows.video_spans(fps);
+        let sizes_bytes: Vec<u64> = encoded.iter().map(EncodedEpisode::size_bytes).collect();
+        let files = assign_files(first_file, &sizes_bytes, sizes.video_mb, sizes.chunks_size);
+        for (file, episodes) in runs(&files) {
+            let out = staging.dir.join(file.path(&format!("videos/{key}"), "mp4"));
+            let of_file: Vec<&EncodedEpisode> = encoded[episodes].iter().collect();
+            write_video(&out, &of_file, fps)?;
+        }
+        episode_columns.file_indices(&format!("videos/{key}"), &files);
+        let (from, to) = rows.video_spans(&files, fps);
         episode_columns.float64(format!("videos/{key}/from_timestamp"), from);
         episode_columns.float64(format!("videos/{key}/to_timestamp"), to);
-        let merged = summary.stats.iter().fold(Stats::new(3), |a, s| a.merge(s));
+        let merged = encoded.iter().fold(Stats::new(3), |a, e| a.merge(&e.stats));
         let total = totals.get(key).map_or(merged.clone(), |t| t.merge(&merged));
         totals.insert(key.clone(), total);
     }
     episode_columns.write(
-        &staging
-            .dir
-            .join(format!("{EPISODES_DIR}/chunk-000/file-{file:03}.parquet")),
+        &staging.dir.join(first_file.path(EPISODES_DIR, "parquet")),
         Default::default(),
     )?;
     for (key, stats) in &rows.stats_total() {
@@ -238,9 +223,9 @@ pub fn export_lerobot(
         "total_episodes": total_episodes,
         "total_frames": index,
         "total_tasks": tasks.len(),
-        "chunks_size": CHUNKS_SIZE,
-        "data_files_size_in_mb": DATA_FILE_SIZE_MB,
-        "video_files_size_in_mb": VIDEO_FILE_SIZE_MB,
+        "chunks_size": sizes.chunks_size,
+        "data_files_size_in_mb": sizes.data_mb,
+        "video_files_size_in_mb": sizes.video_mb,
         "fps": fps,
         "splits": {"train": format!("0:{total_episodes}")},
         "data_path": DATA_PATH,
@@ -262,6 +247,69 @@ pub fn export_lerobot(
             .collect(),
         total_episodes,
         total_frames: index,
+    })
+}
+
+/// The runs of equal files in `files` (each episode's), with the episodes of each.
+fn runs(files: &[FileIndex]) -> Vec<(FileIndex, std::ops::Range<usize>)> {
+    let mut runs: Vec<(FileIndex, std::ops::Range<usize>)> = Vec::new();
+    for (i, &file) in files.iter().enumerate() {
+        match runs.last_mut() {
+            Some((last, episodes)) if *last == file => episodes.end = i + 1,
+            _ => runs.push((file, i..i + 1)),
+        }
+    }
+    runs
+}
+
+/// Each camera's episodes encoded, a thread per camera; every episode of a camera must have
+/// the size of its feature.
+fn encode_videos(
+    recordings: &[PathBuf],
+    episodes: &[Episode<'_>],
+    videos: &[VideoFeature],
+    fps: u32,
+) -> Result<Vec<Vec<EncodedEpisode>>, ExportError> {
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = videos
+            .iter()
+            .map(|video| {
+                scope.spawn(move || {
+                    episodes
+                        .iter()
+                        .zip(recordings)
+                        .filter_map(|(e, path)| {
+                            let track = e.cameras.iter().find(|c| c.key == video.key)?;
+                            Some((path, track))
+                        })
+                        .map(|(path, track)| {
+                            let encoded = encode_episode(path, track, fps)?;
+                            if (encoded.width, encoded.height) != (video.width, video.height) {
+                                return Err(ExportError::Unusable {
+                                    path: path.clone(),
+                                    reason: format!(
+                                        "{}: its images are {}x{} where the first recording's are {}x{}",
+                                        video.key, encoded.width, encoded.height, video.width, video.height
+                                    ),
+                                });
+                            }
+                            Ok(encoded)
+                        })
+                        .collect::<Result<Vec<_>, _>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(ExportError::Unusable {
+                        path: PathBuf::new(),
+                        reason: "the video encoder panicked".to_owned(),
+                    })
+                })
+            })
+            .collect()
     })
 }
 
@@ -299,176 +347,4 @@ fn video_features(
             })
         })
         .collect()
-}
-
-/// The new episodes' frames and rows, as they are added.
-#[derive(Default)]
-struct EpisodeRows {
-    state: Vec<f32>,
-    action: Vec<f32>,
-    endpoints: Vec<f32>,
-    timestamp: Vec<f32>,
-    frame_index: Vec<i64>,
-    episode_index: Vec<i64>,
-    index: Vec<i64>,
-    task_index: Vec<i64>,
-    /// Per episode: its index, length, first frame's `index`, task, statistics.
-    episodes: Vec<i64>,
-    lengths: Vec<usize>,
-    from: Vec<i64>,
-    tasks: Vec<String>,
-    labels: Vec<EpisodeLabel>,
-    stats: Vec<BTreeMap<String, Stats>>,
-}
-
-impl EpisodeRows {
-    fn add(
-        &mut self,
-        episode: &Episode<'_>,
-        e: i64,
-        first: i64,
-        task: i64,
-        fps: u32,
-        text: String,
-    ) {
-        let mut stats: BTreeMap<String, Stats> = vector_features()
-            .iter()
-            .map(|(key, names)| ((*key).to_owned(), Stats::new(names.len())))
-            .chain(
-                INDEX_FEATURES
-                    .iter()
-                    .map(|(key, _)| ((*key).to_owned(), Stats::new(1))),
-            )
-            .collect();
-        for (k, frame) in episode.frames.iter().enumerate() {
-            let t = grid_secs(k, fps) as f32;
-            let i = first + k as i64;
-            self.state.extend(frame.state);
-            self.action.extend(frame.action);
-            self.endpoints.extend(frame.endpoints);
-            self.timestamp.push(t);
-            self.frame_index.push(k as i64);
-            self.episode_index.push(e);
-            self.index.push(i);
-            self.task_index.push(task);
-            let widen = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<_>>();
-            let mut push = |key: &str, values: Vec<f64>| {
-                if let Some(s) = stats.get_mut(key) {
-                    s.push(values);
-                }
-            };
-            push("observation.state", widen(&frame.state));
-            push("action", widen(&frame.action));
-            push("observation.endpoint_pose", widen(&frame.endpoints));
-            push("timestamp", vec![f64::from(t)]);
-            push("frame_index", vec![k as f64]);
-            push("episode_index", vec![e as f64]);
-            push("index", vec![i as f64]);
-            push("task_index", vec![task as f64]);
-        }
-        self.episodes.push(e);
-        self.lengths.push(episode.frames.len());
-        self.from.push(first);
-        self.tasks.push(text);
-        self.stats.push(stats);
-    }
-
-    /// The data file's columns, in LeRobot's order.
-    fn data_columns(&mut self) -> Columns {
-        let mut columns = Columns::default();
-        columns.vectors("action", JOINTS, std::mem::take(&mut self.action));
-        columns.vectors("observation.state", JOINTS, std::mem::take(&mut self.state));
-        columns.vectors(
-            "observation.endpoint_pose",
-            ENDPOINTS,
-            std::mem::take(&mut self.endpoints),
-        );
-        columns.push(
-            "timestamp",
-            arrow_array::Float32Array::from(std::mem::take(&mut self.timestamp)),
-        );
-        columns.int64("frame_index", std::mem::take(&mut self.frame_index));
-        columns.int64("episode_index", std::mem::take(&mut self.episode_index));
-        columns.int64("index", std::mem::take(&mut self.index));
-        columns.int64("task_index", std::mem::take(&mut self.task_index));
-        columns
-    }
-
-    /// Each episode's span in this export's videos, seconds: they follow one another.
-    fn video_spans(&self, fps: u32) -> (Vec<f64>, Vec<f64>) {
-        let mut start = 0;
-        self.lengths
-            .iter()
-            .map(|&n| {
-                let span = (grid_secs(start, fps), grid_secs(start + n, fps));
-                start += n;
-                span
-            })
-            .unzip()
-    }
-
-    /// The `meta/episodes` file's columns but the videos'.
-    fn episode_columns(&self, file: usize) -> Columns {
-        let n = self.episodes.len();
-        let mut columns = Columns::default();
-        columns.int64("episode_index", self.episodes.clone());
-        let tasks: Vec<Vec<String>> = self.tasks.iter().map(|t| vec![t.clone()]).collect();
-        columns.string_lists("tasks", &tasks);
-        columns.int64("length", self.lengths.iter().map(|&l| l as i64).collect());
-        columns.int64("data/chunk_index", vec![0; n]);
-        columns.int64("data/file_index", vec![file as i64; n]);
-        columns.int64("dataset_from_index", self.from.clone());
-        let to = self
-            .from
-            .iter()
-            .zip(&self.lengths)
-            .map(|(f, l)| f + *l as i64)
-            .collect();
-        columns.int64("dataset_to_index", to);
-        for key in self
-            .stats
-            .first()
-            .map(|s| s.keys().cloned().collect::<Vec<_>>())
-            .unwrap_or_default()
-        {
-            let of = |f: &dyn Fn(&Stats) -> Vec<f64>| {
-                self.stats
-                    .iter()
-                    .map(|s| s.get(&key).map(f).unwrap_or_default())
-                    .collect::<Vec<_>>()
-            };
-            for (i, name) in ["min", "max", "mean", "std"].into_iter().enumerate() {
-                columns.float64_lists(
-                    format!("stats/{key}/{name}"),
-                    of(&|s| s.columns()[i].1.clone()),
-                );
-            }
-            let counts = self
-                .stats
-                .iter()
-                .map(|s| vec![s.get(&key).map_or(0, |s| s.count() as i64)])
-                .collect();
-            columns.int64_lists(format!("stats/{key}/count"), counts);
-        }
-        // Embody's labels, beside LeRobot's columns: the operator's note and, for a
-        // reproduction, whether it succeeded (null where not judged).
-        let notes: Vec<String> = self.labels.iter().map(|l| l.note.clone()).collect();
-        columns.strings("note", &notes);
-        columns.bools("success", self.labels.iter().map(|l| l.success).collect());
-        columns.int64("meta/episodes/chunk_index", vec![0; n]);
-        columns.int64("meta/episodes/file_index", vec![file as i64; n]);
-        columns
-    }
-
-    /// The new episodes' statistics, merged, per feature.
-    fn stats_total(&self) -> BTreeMap<String, Stats> {
-        let mut total: BTreeMap<String, Stats> = BTreeMap::new();
-        for episode in &self.stats {
-            for (key, s) in episode {
-                let merged = total.get(key).map_or(s.clone(), |t| t.merge(s));
-                total.insert(key.clone(), merged);
-            }
-        }
-        total
-    }
 }

@@ -20,6 +20,7 @@ use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
 
 use super::error::{ExportError, io};
+use super::files::FileIndex;
 
 /// A table being put together column by column, in order.
 #[derive(Default)]
@@ -34,6 +35,13 @@ impl Columns {
     /// An `int64` column.
     pub(super) fn int64(&mut self, name: impl Into<String>, values: Vec<i64>) {
         self.push(name, Int64Array::from(values));
+    }
+
+    /// The `<prefix>/chunk_index` and `<prefix>/file_index` columns of `files`.
+    pub(super) fn file_indices(&mut self, prefix: &str, files: &[FileIndex]) {
+        let of = |f: fn(&FileIndex) -> usize| files.iter().map(|i| f(i) as i64).collect();
+        self.int64(format!("{prefix}/chunk_index"), of(|i| i.chunk));
+        self.int64(format!("{prefix}/file_index"), of(|i| i.file));
     }
 
     /// A `float64` column.

@@ -1,4 +1,5 @@
-//! A camera's episodes as one MP4 video: each episode frame's image decoded (JPEG or PNG as
+//! A camera's episodes as MP4 videos, each episode encoded on its own and the episodes of a file
+//! muxed one after another: each episode frame's image decoded (JPEG or PNG as
 //! recorded, or raw `rgb8`/`bgr8`), encoded as H.264 by OpenH264 (constant frame rate, no frame
 //! skipped, an IDR frame every second so that readers seek fast) and muxed by the `mp4` crate,
 //! one sample per frame at `k / fps`. The image statistics LeRobot keeps (per channel, 0..1) come
@@ -22,17 +23,6 @@ use crate::{CameraFrame, ImageEncoding};
 /// Every how many pixels, across and down, the image statistics look: a 640x400 image gives
 /// them 4000 pixels.
 const STATS_STRIDE: usize = 8;
-
-/// What a video holds.
-#[derive(Clone, Debug, PartialEq)]
-pub(super) struct VideoSummary {
-    /// Pixels across.
-    pub(super) width: u32,
-    /// Rows.
-    pub(super) height: u32,
-    /// Per episode in the file, its image statistics.
-    pub(super) stats: Vec<Stats>,
-}
 
 /// An image as RGB bytes, row after row.
 struct Rgb {
@@ -148,21 +138,43 @@ fn nal_units(stream: &[u8]) -> impl Iterator<Item = &[u8]> {
         .map(move |(s, e)| &stream[s..e.max(s)])
 }
 
-/// The MP4 being written: made when the first frame has given the SPS and PPS.
-struct Muxer {
-    writer: mp4::Mp4Writer<BufWriter<File>>,
-    next: u64,
+/// One frame of a video: its NAL units as MP4 stores them (each behind its length), and whether
+/// it is a sync (I or IDR) frame.
+struct Sample {
+    bytes: Vec<u8>,
+    is_sync: bool,
 }
 
-/// Writes `episodes`' frames of one camera to `out` at `fps`; `recordings` name the episodes'
-/// files in errors.
-pub(super) fn write_video(
-    out: &Path,
-    episodes: &[(&Path, &CameraTrack<'_>)],
+/// One camera's part of an episode, encoded: its frames, the stream's parameter sets (the same
+/// for every episode of one size, each encoded from a fresh encoder, so beginning on an IDR
+/// frame), and the image statistics.
+pub(super) struct EncodedEpisode {
+    samples: Vec<Sample>,
+    sps: Vec<u8>,
+    pps: Vec<u8>,
+    /// Pixels across.
+    pub(super) width: u32,
+    /// Rows.
+    pub(super) height: u32,
+    /// The images' statistics (per channel, 0..1).
+    pub(super) stats: Stats,
+}
+
+impl EncodedEpisode {
+    /// What it adds to an MP4, bytes (its samples; the boxes that index them are small beside).
+    pub(super) fn size_bytes(&self) -> u64 {
+        self.samples.iter().map(|s| s.bytes.len() as u64).sum()
+    }
+}
+
+/// Encodes `track`'s frames at `fps`; `recording` names the episode's file in errors.
+pub(super) fn encode_episode(
+    recording: &Path,
+    track: &CameraTrack<'_>,
     fps: u32,
-) -> Result<VideoSummary, ExportError> {
+) -> Result<EncodedEpisode, ExportError> {
     let video_error = |message: String| ExportError::Video {
-        path: out.to_owned(),
+        path: recording.to_owned(),
         message,
     };
     let config = EncoderConfig::new()
@@ -174,96 +186,121 @@ pub(super) fn write_video(
         .num_threads(1);
     let mut encoder = Encoder::with_api_config(OpenH264API::from_source(), config)
         .map_err(|e| video_error(format!("OpenH264: {e}")))?;
-    if let Some(folder) = out.parent() {
-        std::fs::create_dir_all(folder).map_err(io(folder))?;
-    }
-    let mut muxer: Option<Muxer> = None;
     let mut size: Option<(u32, u32)> = None;
-    let mut all_stats = Vec::new();
-    let mut sample = Vec::new();
-    for (recording, track) in episodes {
-        let mut stats = Stats::new(3);
-        let mut shown: Option<(usize, YUVBuffer)> = None;
-        for &index in &track.shown {
-            if shown.as_ref().is_none_or(|(i, _)| *i != index) {
-                let image = decode(&track.frames[index].1, recording)?;
-                let (w, h) = *size.get_or_insert((image.width, image.height));
-                if (image.width, image.height) != (w, h) || w % 2 == 1 || h % 2 == 1 {
-                    return Err(ExportError::Unusable {
-                        path: recording.to_path_buf(),
-                        reason: format!(
-                            "{}: an image is {}x{} where the video is {w}x{h} (and both sides \
-                             must be even)",
-                            track.key, image.width, image.height
-                        ),
-                    });
-                }
-                add_pixels(&mut stats, &image);
-                let rgb = RgbSliceU8::new(&image.pixels, (w as usize, h as usize));
-                shown = Some((index, YUVBuffer::from_rgb8_source(rgb)));
+    let mut stats = Stats::new(3);
+    let mut samples = Vec::with_capacity(track.shown.len());
+    let mut parameter_sets = None;
+    let mut shown: Option<(usize, YUVBuffer)> = None;
+    for &index in &track.shown {
+        if shown.as_ref().is_none_or(|(i, _)| *i != index) {
+            let image = decode(&track.frames[index].1, recording)?;
+            let (w, h) = *size.get_or_insert((image.width, image.height));
+            if (image.width, image.height) != (w, h) || w % 2 == 1 || h % 2 == 1 {
+                return Err(ExportError::Unusable {
+                    path: recording.to_path_buf(),
+                    reason: format!(
+                        "{}: an image is {}x{} where the video is {w}x{h} (and both sides \
+                         must be even)",
+                        track.key, image.width, image.height
+                    ),
+                });
             }
-            let Some((_, yuv)) = &shown else { continue };
-            let encoded = encoder
-                .encode(yuv)
-                .map_err(|e| video_error(format!("OpenH264: {e}")))?;
-            let is_sync = matches!(encoded.frame_type(), FrameType::IDR | FrameType::I);
-            let stream = encoded.to_vec();
-            let (w, h) = size.unwrap_or_default();
-            let muxer = match &mut muxer {
-                Some(m) => m,
-                None => muxer.insert(Muxer::start(out, &stream, (w, h), fps)?),
-            };
-            sample.clear();
-            // AVC in MP4: each NAL unit behind its length; the SPS and PPS live in `avcC`.
-            for nal in
-                nal_units(&stream).filter(|n| !matches!(n.first().map(|b| b & 0x1f), Some(7 | 8)))
-            {
-                sample.extend_from_slice(&(nal.len() as u32).to_be_bytes());
-                sample.extend_from_slice(nal);
-            }
-            muxer
-                .write(&sample, is_sync)
-                .map_err(|e| video_error(e.to_string()))?;
+            add_pixels(&mut stats, &image);
+            let rgb = RgbSliceU8::new(&image.pixels, (w as usize, h as usize));
+            shown = Some((index, YUVBuffer::from_rgb8_source(rgb)));
         }
-        all_stats.push(stats);
+        let Some((_, yuv)) = &shown else { continue };
+        let encoded = encoder
+            .encode(yuv)
+            .map_err(|e| video_error(format!("OpenH264: {e}")))?;
+        let is_sync = matches!(encoded.frame_type(), FrameType::IDR | FrameType::I);
+        let stream = encoded.to_vec();
+        if parameter_sets.is_none() {
+            parameter_sets = Some(parameter_sets_of(&stream).map_err(video_error)?);
+        }
+        // AVC in MP4: each NAL unit behind its length; the SPS and PPS live in `avcC`.
+        let mut bytes = Vec::with_capacity(stream.len());
+        for nal in
+            nal_units(&stream).filter(|n| !matches!(n.first().map(|b| b & 0x1f), Some(7 | 8)))
+        {
+            bytes.extend_from_slice(&(nal.len() as u32).to_be_bytes());
+            bytes.extend_from_slice(nal);
+        }
+        samples.push(Sample { bytes, is_sync });
     }
-    let (width, height) = size.unwrap_or_default();
-    if let Some(mut muxer) = muxer {
-        muxer
-            .writer
-            .write_end()
-            .map_err(|e| video_error(e.to_string()))?;
-        let file = muxer
-            .writer
-            .into_writer()
-            .into_inner()
-            .map_err(|e| video_error(e.to_string()))?;
-        file.sync_all().map_err(io(out))?;
-    }
-    Ok(VideoSummary {
+    let ((width, height), Some((sps, pps))) = (size.unwrap_or_default(), parameter_sets) else {
+        return Err(video_error(format!("{}: no frame to encode", track.key)));
+    };
+    Ok(EncodedEpisode {
+        samples,
+        sps,
+        pps,
         width,
         height,
-        stats: all_stats,
+        stats,
     })
 }
 
+/// The SPS and PPS of a stream's first frame.
+fn parameter_sets_of(stream: &[u8]) -> Result<(Vec<u8>, Vec<u8>), String> {
+    let find = |kind: u8| {
+        nal_units(stream)
+            .find(|n| n.first().map(|b| b & 0x1f) == Some(kind))
+            .map(<[u8]>::to_vec)
+            .ok_or_else(|| format!("the first frame has no NAL unit of type {kind}"))
+    };
+    Ok((find(7)?, find(8)?))
+}
+
+/// Writes `episodes` (of one camera, one size), one after another, as the MP4 `out` at `fps`:
+/// one sample per frame at `k / fps`.
+pub(super) fn write_video(
+    out: &Path,
+    episodes: &[&EncodedEpisode],
+    fps: u32,
+) -> Result<(), ExportError> {
+    let video_error = |message: String| ExportError::Video {
+        path: out.to_owned(),
+        message,
+    };
+    let Some(first) = episodes.first() else {
+        return Ok(());
+    };
+    if let Some(folder) = out.parent() {
+        std::fs::create_dir_all(folder).map_err(io(folder))?;
+    }
+    let mut muxer = Muxer::start(out, first, fps)?;
+    for sample in episodes.iter().flat_map(|e| &e.samples) {
+        muxer
+            .write(&sample.bytes, sample.is_sync)
+            .map_err(|e| video_error(e.to_string()))?;
+    }
+    muxer
+        .writer
+        .write_end()
+        .map_err(|e| video_error(e.to_string()))?;
+    let file = muxer
+        .writer
+        .into_writer()
+        .into_inner()
+        .map_err(|e| video_error(e.to_string()))?;
+    file.sync_all().map_err(io(out))
+}
+
+/// The MP4 being written.
+struct Muxer {
+    writer: mp4::Mp4Writer<BufWriter<File>>,
+    next: u64,
+}
+
 impl Muxer {
-    /// Starts `out` with a video track whose parameter sets are those of the first frame's
-    /// `stream`.
-    fn start(out: &Path, stream: &[u8], (w, h): (u32, u32), fps: u32) -> Result<Self, ExportError> {
+    /// Starts `out` with a video track of `first`'s size and parameter sets.
+    fn start(out: &Path, first: &EncodedEpisode, fps: u32) -> Result<Self, ExportError> {
         let video_error = |message: String| ExportError::Video {
             path: out.to_owned(),
             message,
         };
-        let find = |kind: u8| {
-            nal_units(stream)
-                .find(|n| n.first().map(|b| b & 0x1f) == Some(kind))
-                .map(<[u8]>::to_vec)
-                .ok_or_else(|| {
-                    video_error(format!("the first frame has no NAL unit of type {kind}"))
-                })
-        };
-        let (sps, pps) = (find(7)?, find(8)?);
+        let (w, h) = (first.width, first.height);
         let brand = |s: &[u8; 4]| mp4::FourCC::from(*s);
         let config = mp4::Mp4Config {
             major_brand: brand(b"isom"),
@@ -289,8 +326,8 @@ impl Muxer {
                 media_conf: mp4::MediaConfig::AvcConfig(mp4::AvcConfig {
                     width: size(w)?,
                     height: size(h)?,
-                    seq_param_set: sps,
-                    pic_param_set: pps,
+                    seq_param_set: first.sps.clone(),
+                    pic_param_set: first.pps.clone(),
                 }),
             })
             .map_err(|e| video_error(e.to_string()))?;

@@ -69,6 +69,11 @@ pub trait CameraSource: Send + Sync {
     /// simulator does, needs nothing.
     fn choose_camera(&self, _camera: &str) {}
 
+    /// Delivers `cameras` as well as the chosen one, until called again (a recording takes
+    /// several cameras at once; `&[]` ends it). A source that has every camera's frames at
+    /// hand needs nothing.
+    fn deliver_also(&self, _cameras: &[String]) {}
+
     /// The newest frame of `camera`, `None` before the first.
     fn latest_frame(&self, camera: &str) -> Option<CameraFrame>;
 }

@@ -1,5 +1,5 @@
 //! The MCAP file's channels: the robot's states as Baxter publishes them (ROS 1 messages with
-//! their definitions and md5sums, as in a bag), each camera's images, and the session's JSON
+//! their definitions and md5sums, as in a bag), its URDF and links as tf, each camera's images, and the session's JSON
 //! channels with their JSON Schemas (as Foxglove reads them).
 
 use std::collections::BTreeMap;
@@ -9,9 +9,10 @@ use std::io::BufWriter;
 use roslibrust::RosMessageType;
 
 use super::latency::{LATENCY_SCHEMA, LATENCY_TOPIC};
+use super::link_tf::{ROBOT_DESCRIPTION_TOPIC, TF_STATIC_TOPIC, TF_TOPIC};
 use crate::Side;
 use crate::recording_json::{COMMANDS_TOPIC, OPERATOR_TOPIC};
-use crate::ros::msg::{baxter_core_msgs, sensor_msgs};
+use crate::ros::msg::{baxter_core_msgs, sensor_msgs, std_msgs, tf2_msgs};
 use crate::ros::names;
 
 /// The MCAP writer the recorder writes through.
@@ -22,6 +23,10 @@ pub(super) struct Channels {
     pub(super) joint_states: u16,
     pub(super) endpoints: [u16; 2],
     pub(super) grippers: [u16; 2],
+    /// The URDF, and its links' places (`link_tf`).
+    pub(super) robot_description: u16,
+    pub(super) tf: u16,
+    pub(super) tf_static: u16,
     compressed_image_schema: u16,
     /// Per camera name, made when its first image arrives.
     cameras: BTreeMap<String, u16>,
@@ -73,6 +78,9 @@ impl Channels {
                     &baxter_core_msgs::EndEffectorState::DESCRIPTION,
                 )?,
             ],
+            robot_description: channel(ROBOT_DESCRIPTION_TOPIC, &std_msgs::String::DESCRIPTION)?,
+            tf: channel(TF_TOPIC, &tf2_msgs::TFMessage::DESCRIPTION)?,
+            tf_static: channel(TF_STATIC_TOPIC, &tf2_msgs::TFMessage::DESCRIPTION)?,
             compressed_image_schema: {
                 let d = &sensor_msgs::CompressedImage::DESCRIPTION;
                 mcap.add_schema(d.ros_type_name, "ros1msg", d.definition.as_bytes())?

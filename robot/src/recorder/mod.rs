@@ -36,6 +36,7 @@ mod fixtures;
 mod handle;
 mod label;
 mod latency;
+mod link_tf;
 mod metadata;
 mod recording;
 mod resampler;

@@ -18,11 +18,12 @@ use super::csv_schema::{csv_header, csv_row, csv_values};
 use super::entry::{Item, SessionEntry};
 use super::label::LABEL_METADATA;
 use super::latency::latency_to_json;
+use super::link_tf::LinkTransforms;
 use super::metadata::{CSV_METADATA, csv_metadata, gap_metadata, summary_metadata};
 use super::recording::{RecordError, Recording};
 use super::resampler::Resampler;
 use crate::recording_json::{command_to_json, operator_to_json};
-use crate::ros::msg::baxter_core_msgs;
+use crate::ros::msg::{baxter_core_msgs, std_msgs};
 use crate::ros::{camera, convert};
 use crate::{RobotState, Side, SubtaskEvent};
 
@@ -39,6 +40,7 @@ pub(super) struct Writer {
     sequence: u32,
     /// `header.seq` of the next joint state written.
     joint_states_seq: u32,
+    links: LinkTransforms,
 }
 
 impl Writer {
@@ -69,7 +71,12 @@ impl Writer {
         let mut csv = csv;
         csv.write_all(format!("{}\n", csv_header(&config)).as_bytes())
             .map_err(io(&csv_path))?;
+        let links = LinkTransforms::new().map_err(|e| RecordError::Mcap {
+            path: mcap_path.to_owned(),
+            message: format!("Baxter's model, for the links' tf: {e}"),
+        })?;
         Ok(Self {
+            links,
             mcap_path: mcap_path.to_owned(),
             csv_path,
             mcap,
@@ -191,6 +198,16 @@ impl Writer {
     }
 
     fn write_state(&mut self, state: &RobotState, log_time: u64) -> Result<(), RecordError> {
+        if self.joint_states_seq == 0 {
+            let urdf = std_msgs::String {
+                data: crate::BAXTER_URDF.to_owned(),
+            };
+            self.write(self.channels.robot_description, &urdf, log_time)?;
+            let fixed = self.links.message(state, false);
+            self.write(self.channels.tf_static, &fixed, log_time)?;
+        }
+        let moving = self.links.message(state, true);
+        self.write(self.channels.tf, &moving, log_time)?;
         // The robot's stamp, the CSV's time: the CSV can be made again from the MCAP.
         let stamp = convert::ros_time(state.stamp_secs);
         let mut joint_states = convert::joint_state_msg(state);
@@ -323,7 +340,9 @@ mod tests {
         let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
         let schemas: Vec<_> = summary.schemas.values().map(|s| s.name.clone()).collect();
         assert!(schemas.contains(&"sensor_msgs/JointState".to_owned()));
-        assert_eq!(summary.stats.unwrap().message_count, 250);
+        // Per state: the joint states, two endpoints, two grippers and the moving links' tf;
+        // once: the URDF and the fixed links' tf.
+        assert_eq!(summary.stats.unwrap().message_count, 50 * 6 + 2);
 
         let csv = std::fs::read_to_string(&recording.csv).unwrap();
         let mut lines = csv.lines();

@@ -367,6 +367,19 @@ pub fn head_state_msg(state: &HeadState) -> baxter_core_msgs::HeadState {
     }
 }
 
+/// A pose as `geometry_msgs/Transform`.
+pub(crate) fn transform_to_msg(pose: &Pose) -> geometry_msgs::Transform {
+    let p = pose_to_msg(pose);
+    geometry_msgs::Transform {
+        translation: geometry_msgs::Vector3 {
+            x: p.position.x,
+            y: p.position.y,
+            z: p.position.z,
+        },
+        rotation: p.orientation,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -93,21 +93,9 @@ pub fn objects_tf_msg(objects: &[(u32, Pose)], mount: &CameraMount) -> tf2_msgs:
             .map(|(id, object_in_base)| geometry_msgs::TransformStamped {
                 header: super::convert::header(&mount.frame_id),
                 child_frame_id: names::object_frame(*id),
-                transform: transform_to_msg(&(camera_from_base * object_in_base)),
+                transform: super::convert::transform_to_msg(&(camera_from_base * object_in_base)),
             })
             .collect(),
-    }
-}
-
-fn transform_to_msg(pose: &Pose) -> geometry_msgs::Transform {
-    let p = super::convert::pose_to_msg(pose);
-    geometry_msgs::Transform {
-        translation: geometry_msgs::Vector3 {
-            x: p.position.x,
-            y: p.position.y,
-            z: p.position.z,
-        },
-        rotation: p.orientation,
     }
 }
 

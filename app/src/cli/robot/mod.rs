@@ -13,7 +13,7 @@ use std::time::Duration;
 
 use clap::Args;
 use embody::workstation::{Pending, RobotChoice, RosChoice, Session, SessionError, SimChoice};
-use embody_robot::{SceneConfig, SimWorld};
+use embody_robot::{SceneConfig, SimWorld, StreamedCameras};
 
 pub use record::{RecordArgs, run as record};
 pub use reproduce::{ClearTableArgs, ReproduceArgs, clear_table, run as reproduce};
@@ -48,8 +48,14 @@ const FIRST_STATE_TIMEOUT: Duration = Duration::from_secs(30);
 
 impl RobotTarget {
     /// The robot these flags name (ROS when neither is given); `commands` says whether the
-    /// session will command it (the grippers are then calibrated).
-    fn choice(&self, node_name: &str, commands: bool) -> anyhow::Result<RobotChoice> {
+    /// session will command it (the grippers are then calibrated); the simulator renders the
+    /// `cameras` given (and none without).
+    fn choice(
+        &self,
+        node_name: &str,
+        commands: bool,
+        cameras: Option<&StreamedCameras>,
+    ) -> anyhow::Result<RobotChoice> {
         anyhow::ensure!(
             !(self.sim && self.ros.is_some()),
             "--sim and --ros exclude each other"
@@ -63,12 +69,18 @@ impl RobotTarget {
                 Some(path) => SceneConfig::from_toml_file(path)?,
                 None => SceneConfig::default(),
             };
-            // The command line shows no camera: render none.
+            // The command line shows no camera: render none but those it records.
+            let defaults = SimChoice::default();
             RobotChoice::Sim(SimChoice {
                 scene,
-                camera_fps: 0.0,
+                camera_fps: if cameras.is_some() {
+                    defaults.camera_fps
+                } else {
+                    0.0
+                },
+                cameras: cameras.cloned().unwrap_or_default(),
                 world: self.world,
-                ..SimChoice::default()
+                ..defaults
             })
         } else {
             RobotChoice::Ros(RosChoice {
@@ -80,9 +92,15 @@ impl RobotTarget {
         })
     }
 
-    /// A session with the robot, once its first state has arrived.
-    fn session(&self, node_name: &str, commands: bool) -> anyhow::Result<Session> {
-        let session = Session::start(&self.choice(node_name, commands)?)?;
+    /// A session with the robot, once its first state has arrived; the simulator renders the
+    /// `cameras` given.
+    fn session(
+        &self,
+        node_name: &str,
+        commands: bool,
+        cameras: Option<&StreamedCameras>,
+    ) -> anyhow::Result<Session> {
+        let session = Session::start(&self.choice(node_name, commands, cameras)?)?;
         session.wait_for_state(FIRST_STATE_TIMEOUT)?;
         Ok(session)
     }

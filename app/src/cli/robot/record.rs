@@ -1,5 +1,5 @@
 //! `embody record FILE [--task FILE] [--p-o X,Y,Z] [--p-f X,Y,Z] [--frame NAME=X,Y,Z …]
-//! [--rate 100] [--note TEXT]`: robot states to MCAP and the demonstration CSV until Ctrl-C (the arms are not
+//! [--rate 100] [--note TEXT] [--cameras head,right_hand]`: robot states to MCAP and the demonstration CSV until Ctrl-C (the arms are not
 //! commanded, so Baxter's zero-gravity kinesthetic demonstrations count). The task's frames (the
 //! object and the box by default) default to what the robot detects or knows.
 
@@ -9,6 +9,7 @@ use std::time::Duration;
 
 use clap::Args;
 use embody::workstation::RecordRequest;
+use embody_robot::StreamedCameras;
 
 use super::RobotTarget;
 use crate::cli::learning::args::{FrameArg, PositionArg, TaskOption};
@@ -35,6 +36,10 @@ pub struct RecordArgs {
     /// The operator's note, kept in the recording's label (and exported with it).
     #[arg(long, default_value = "")]
     note: String,
+    /// Which of Baxter's cameras to record, one or two of `head`, `left_hand` and `right_hand`
+    /// (default: every camera the robot streams; with `--sim`, none but these are rendered).
+    #[arg(long, value_name = "LIST")]
+    cameras: Option<StreamedCameras>,
     #[command(flatten)]
     target: RobotTarget,
 }
@@ -49,11 +54,12 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         task,
         rate,
         note,
+        cameras,
         target,
     } = args;
     let task = task.task()?;
     let stop = super::stop_on_ctrl_c()?;
-    let session = target.session("/embody_record", false)?;
+    let session = target.session("/embody_record", false, cameras.as_ref())?;
     let recorded = session.start_recording(&RecordRequest {
         file,
         object: object.map(|p| p.0),
@@ -62,6 +68,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         task,
         frames: frames.into_iter().map(|f| (f.name, f.position)).collect(),
         note,
+        cameras,
     })?;
     tracing::info!("recording; Ctrl-C stops");
     while !stop.load(Ordering::Relaxed) {

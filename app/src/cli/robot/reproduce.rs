@@ -104,7 +104,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         start_at: resume_at,
         ..options.request(read_model(&model_path)?)?
     };
-    let session = options.target.session("/embody_reproduce", true)?;
+    let session = options.target.session("/embody_reproduce", true, None)?;
     let reproduced = session.reproduce(request)?;
     let result = super::wait_for(&session, &stop, &reproduced)?;
     println!("{}", summary(&result));
@@ -141,7 +141,7 @@ pub fn clear_table(args: ClearTableArgs) -> anyhow::Result<()> {
         reproduction: options.request(read_model(&model)?)?,
         max_objects,
     };
-    let session = options.target.session("/embody_clear_table", true)?;
+    let session = options.target.session("/embody_clear_table", true, None)?;
     let cleared = session.clear_table(request)?;
     let result = super::wait_for(&session, &stop, &cleared)?;
     for (i, object) in result.objects.iter().enumerate() {

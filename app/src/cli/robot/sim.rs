@@ -1,5 +1,6 @@
 //! `embody sim`: the simulated Baxter served on a ROS master with Baxter's topics, types and
-//! rates, with the thesis's Xtion and Baxter's head camera, until Ctrl-C.
+//! rates, with the thesis's Xtion and the Baxter cameras it streams (the head's by default),
+//! until Ctrl-C.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -8,11 +9,11 @@ use std::time::Duration;
 
 use anyhow::Context as _;
 use clap::Args;
-use embody::sim_cameras::{self, HEAD_CAMERA};
-use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig, names};
+use embody::sim_cameras;
+use embody_robot::ros::{RosConfig, SimNode, SimNodeConfig};
 use embody_robot::{
     Baxter, CameraSource, Connection, SceneConfig, SimBaxter, SimConfig, SimLink, SimWorld,
-    XTION_CAMERA, XTION_FRAME,
+    StreamedCameras, XTION_CAMERA, XTION_FRAME,
 };
 
 /// `embody sim [--ros URI] [--scene FILE]`.
@@ -27,9 +28,11 @@ pub struct SimArgs {
     /// Images per second of each camera, rendered offscreen (0: no cameras).
     #[arg(long, default_value_t = 25.0)]
     camera_fps: f64,
-    /// The head camera's image topic (JPEG on `<topic>/compressed`, and `camera_info`).
-    #[arg(long, default_value = names::HEAD_CAMERA_IMAGE)]
-    camera_topic: String,
+    /// Which of Baxter's cameras stream, one or two of `head`, `left_hand` and `right_hand`,
+    /// each on Baxter's topic (`/cameras/right_hand_camera/image`: JPEG on `<topic>/compressed`,
+    /// and `camera_info`).
+    #[arg(long, value_name = "LIST", default_value_t = StreamedCameras::default())]
+    cameras: StreamedCameras,
     /// The Xtion's image topic, the thesis's (JPEG on `<topic>/compressed`, and the sibling
     /// `camera_info`).
     #[arg(long, default_value = "/camera/rgb/image_color")]
@@ -50,7 +53,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         ros,
         camera_frame,
         camera_fps,
-        camera_topic,
+        cameras: streamed,
         xtion_topic,
         scene,
         world,
@@ -73,15 +76,19 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         } else {
             RosConfig::with_master(&ros, "/embody_sim")
         },
-        camera_topics: vec![
-            (XTION_CAMERA.to_owned(), xtion_topic),
-            (HEAD_CAMERA.to_owned(), camera_topic),
-        ],
+        camera_topics: std::iter::once((XTION_CAMERA.to_owned(), xtion_topic))
+            .chain(
+                streamed
+                    .cameras()
+                    .iter()
+                    .map(|c| (c.name().to_owned(), c.image_topic())),
+            )
+            .collect(),
         ..SimNodeConfig::default()
     };
     config.camera.frame_id = camera_frame;
     // The cameras render on the GPU when there is one; without it the sim runs blind.
-    let cameras = sim_cameras::spawn_if_possible(&link, &baxter, camera_fps);
+    let cameras = sim_cameras::spawn_if_possible(&link, &baxter, &streamed, camera_fps);
     tracing::info!(master = %config.ros.master_uri, "serving the simulated Baxter");
     let node = SimNode::spawn(
         link,

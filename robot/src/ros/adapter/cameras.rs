@@ -1,7 +1,9 @@
-//! The camera subscription: one image topic at a time, the operator's choice, changed while the
-//! link runs; and the image topics the master knows, to choose from. A camera not watched is not
-//! subscribed: a raw Baxter image stream is some 20 MB/s.
+//! The camera subscriptions: the image topic the operator chose (changed while the link runs)
+//! and those a recording takes beside it; and the image topics the master knows, to choose
+//! from. A camera neither watched nor recorded is not subscribed: a raw Baxter image stream is
+//! some 20 MB/s.
 
+use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -19,58 +21,84 @@ use crate::{CameraFrame, CameraInfo};
 /// How often the master is asked which image topics it has.
 const TOPIC_LIST_PERIOD: Duration = Duration::from_secs(2);
 
-/// One image topic's latest frame and calibration. Tagged with the topic, so that a frame of the
-/// last choice, still arriving while its subscription closes, is never shown as the new one's.
+/// One image topic's latest frame and calibration.
 #[derive(Debug, Default)]
-pub(super) struct CameraSlot {
-    topic: String,
+struct CameraSlot {
     frame: Option<CameraFrame>,
     info: Option<CameraInfo>,
 }
 
-impl CameraSlot {
-    /// `topic`'s slot, emptied first if it held another topic's.
-    fn of(&mut self, topic: &str) -> &mut Self {
-        if self.topic != topic {
-            *self = Self {
-                topic: topic.to_owned(),
-                ..Self::default()
-            };
-        }
-        self
-    }
+/// Each subscribed topic's slot. A topic no longer subscribed loses its slot, so that a frame
+/// of it, still arriving while its subscription closes, is never shown.
+#[derive(Debug, Default)]
+pub(super) struct CameraSlots(BTreeMap<String, CameraSlot>);
 
+impl CameraSlots {
     /// `topic`'s latest frame, with the calibration received so far.
     pub(super) fn frame(&self, topic: &str) -> Option<CameraFrame> {
-        let mut frame = self.frame.clone().filter(|_| self.topic == topic)?;
-        frame.info.clone_from(&self.info);
+        let slot = self.0.get(topic)?;
+        let mut frame = slot.frame.clone()?;
+        frame.info.clone_from(&slot.info);
         Some(frame)
     }
 }
 
-/// The chosen image topic and the master's image topics.
+/// The topics subscribed: the chosen one (shown) and those recorded beside it.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Wanted {
+    chosen: Option<String>,
+    also: Vec<String>,
+}
+
+impl Wanted {
+    /// Every topic, once each, sorted.
+    fn topics(&self) -> Vec<String> {
+        let mut topics: Vec<String> = self.chosen.iter().chain(&self.also).cloned().collect();
+        topics.sort();
+        topics.dedup();
+        topics
+    }
+}
+
+/// The chosen image topic, those also delivered, and the master's image topics.
 #[derive(Debug)]
 pub(super) struct Cameras {
-    chosen: watch::Sender<Option<String>>,
+    wanted: watch::Sender<Wanted>,
     on_master: Mutex<Vec<String>>,
 }
 
 impl Cameras {
     pub(super) fn new(chosen: Option<String>) -> Self {
         Self {
-            chosen: watch::Sender::new(chosen),
+            wanted: watch::Sender::new(Wanted {
+                chosen,
+                also: Vec::new(),
+            }),
             on_master: Mutex::new(Vec::new()),
         }
     }
 
     pub(super) fn chosen(&self) -> Option<String> {
-        self.chosen.borrow().clone()
+        self.wanted.borrow().chosen.clone()
+    }
+
+    /// Whether `topic`'s frames are delivered.
+    pub(super) fn delivers(&self, topic: &str) -> bool {
+        self.wanted.borrow().topics().iter().any(|t| t == topic)
     }
 
     pub(super) fn choose(&self, topic: &str) {
-        self.chosen.send_if_modified(|chosen| {
-            let changed = chosen.as_deref() != Some(topic);
-            *chosen = Some(topic.to_owned());
+        self.wanted.send_if_modified(|wanted| {
+            let changed = wanted.chosen.as_deref() != Some(topic);
+            wanted.chosen = Some(topic.to_owned());
+            changed
+        });
+    }
+
+    pub(super) fn deliver_also(&self, topics: &[String]) {
+        self.wanted.send_if_modified(|wanted| {
+            let changed = wanted.also != topics;
+            wanted.also = topics.to_vec();
             changed
         });
     }
@@ -92,19 +120,27 @@ impl Cameras {
     }
 }
 
-/// Follows the chosen topic for the session on `node`: subscribes to its images and calibration,
-/// and to another's when the choice changes (dropping the old subscriptions unregisters them);
+/// Follows the wanted topics for the session on `node`: subscribes to their images and
+/// calibrations, and anew when they change (dropping the old subscriptions unregisters them);
 /// lists the master's image topics meanwhile. Returns why the session must end.
 pub(super) async fn follow_choice(node: Arc<RosNode>, shared: Arc<Shared>) -> String {
-    let mut choice = shared.cameras.chosen.subscribe();
+    let mut choice = shared.cameras.wanted.subscribe();
     let mut topic_list = tokio::time::interval(TOPIC_LIST_PERIOD);
     loop {
-        let topic = choice.borrow_and_update().clone();
+        let wanted = choice.borrow_and_update().clone();
+        let topics = wanted.topics();
+        shared
+            .received
+            .lock()
+            .cameras
+            .0
+            .retain(|topic, _| topics.contains(topic));
         let mut subscriptions = JoinSet::new();
-        if let Some(topic) = &topic
-            && let Err(reason) = subscribe(&node, &shared, &mut subscriptions, topic).await
-        {
-            return reason;
+        for topic in &topics {
+            let shown = wanted.chosen.as_ref() == Some(topic);
+            if let Err(reason) = subscribe(&node, &shared, &mut subscriptions, topic, shown).await {
+                return reason;
+            }
         }
         loop {
             tokio::select! {
@@ -124,25 +160,31 @@ pub(super) async fn follow_choice(node: Arc<RosNode>, shared: Arc<Shared>) -> St
             }
         }
         subscriptions.shutdown().await;
-        if let Some(topic) = &topic {
+        for topic in &topics {
             let (raw, compressed, info) = camera::camera_topics(topic);
             node.forget_subscriptions(&[&raw, &compressed, &info]);
         }
     }
 }
 
+/// Subscribes to `topic`'s images and calibration into its slot; the camera rate the status
+/// shows counts the `shown` topic's images.
 async fn subscribe(
     node: &RosNode,
     shared: &Arc<Shared>,
     tasks: &mut JoinSet<String>,
     topic: &str,
+    shown: bool,
 ) -> Result<(), String> {
     let (raw, compressed, info) = camera::camera_topics(topic);
     let store = |shared: &Arc<Shared>| {
         let (s, topic) = (Arc::clone(shared), topic.to_owned());
         move |frame: CameraFrame| {
-            s.rates.camera.tick();
-            s.received.lock().camera.of(&topic).frame = Some(frame);
+            if shown {
+                s.rates.camera.tick();
+            }
+            let mut received = s.received.lock();
+            received.cameras.0.entry(topic.clone()).or_default().frame = Some(frame);
         }
     };
     let store_compressed = store(shared);
@@ -161,7 +203,8 @@ async fn subscribe(
     let (s, topic) = (Arc::clone(shared), topic.to_owned());
     receive::listen::<sensor_msgs::CameraInfo>(node, tasks, &info, move |msg| {
         if let Some(info) = camera::camera_info(&msg) {
-            s.received.lock().camera.of(&topic).info = Some(info);
+            let mut received = s.received.lock();
+            received.cameras.0.entry(topic.clone()).or_default().info = Some(info);
         }
     })
     .await?;

@@ -240,11 +240,16 @@ impl CameraSource for RosLink {
         self.shared.cameras.choose(camera);
     }
 
+    /// Subscribes to `cameras`' topics too, beside the chosen one.
+    fn deliver_also(&self, cameras: &[String]) {
+        self.shared.cameras.deliver_also(cameras);
+    }
+
     fn latest_frame(&self, camera: &str) -> Option<CameraFrame> {
-        if self.shared.cameras.chosen().as_deref() != Some(camera) {
+        if !self.shared.cameras.delivers(camera) {
             return None;
         }
-        self.shared.received.lock().camera.frame(camera)
+        self.shared.received.lock().cameras.frame(camera)
     }
 }
 

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use tokio::task::JoinSet;
 
 use super::Shared;
-use super::cameras::CameraSlot;
+use super::cameras::CameraSlots;
 use super::outgoing::push_gripper;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, sensor_msgs, tf2_msgs};
 use crate::ros::receive::{self, Skipped};
@@ -34,8 +34,8 @@ pub(super) struct Received {
     pub(super) object_ids: Vec<u32>,
     /// Each object's latest pose in the base frame, from `/tf`.
     pub(super) object_poses: BTreeMap<u32, Pose>,
-    /// The chosen camera's latest frame and calibration.
-    pub(super) camera: CameraSlot,
+    /// The subscribed cameras' latest frames and calibrations.
+    pub(super) cameras: CameraSlots,
 }
 
 impl Received {
@@ -47,7 +47,7 @@ impl Received {
             calibrate_requested_at: [None, None],
             object_ids: Vec::new(),
             object_poses: BTreeMap::new(),
-            camera: CameraSlot::default(),
+            cameras: CameraSlots::default(),
         }
     }
 }
