@@ -34,6 +34,9 @@ packages=(
     xvfb dbus-bin dbus-daemon at-spi2-core python3-pyatspi imagemagick
     # The venv of the LeRobot export's independent readers (below).
     python3-venv
+    # OpenH264's x86 assembly (the LeRobot export's encoder): without nasm its build script
+    # falls back to plain C++, several times slower.
+    nasm
 )
 
 missing=()

@@ -1,6 +1,6 @@
-//! `embody export lerobot` on a session recording of the simulator with two of Baxter's
-//! cameras (the head's and the right hand's, rendered offscreen on Mesa; the Xtion is rendered
-//! too and not recorded), read back by independent readers (pyarrow, PyAV). Nothing here waits
+//! `embody export lerobot` on a session recording of the simulator with two cameras (Baxter's
+//! right hand camera and the thesis's Xtion, rendered offscreen on Mesa), read back by
+//! independent readers (pyarrow, PyAV). Nothing here waits
 //! for a time to pass: the recording ends once each camera has given enough images, and the
 //! export's rate is one the recording can give, however slowly a loaded machine renders.
 
@@ -44,7 +44,7 @@ fn wait_for_images(cameras: &dyn CameraSource, names: &[&str], count: usize) {
 }
 
 /// Every topic `assets/foxglove/embody-recording.json` shows is a channel of `recording`:
-/// the URDF and the tf that pose it, the two cameras' images, the joint states plotted.
+/// the URDF and the tf that pose it, the cameras' images, the joint states plotted.
 fn assert_layout_opens(recording: &std::path::Path) {
     let layout_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../assets/foxglove/embody-recording.json");
@@ -102,14 +102,15 @@ fn export_fps(recording: &std::path::Path) -> u32 {
 }
 
 #[test]
-fn a_sim_recording_with_the_head_and_right_hand_cameras_exports_as_a_lerobot_dataset() {
+fn a_sim_recording_with_the_right_hand_camera_and_the_xtion_exports_as_a_lerobot_dataset() {
     let Some(python) = util::lerobot::python() else {
         return;
     };
-    let streamed: StreamedCameras = "head,right_hand".parse().unwrap();
+    // Two cameras rendered, as many as a loaded two-core machine renders about once a second.
+    let streamed: StreamedCameras = "right_hand".parse().unwrap();
     let session = Session::start(&RobotChoice::Sim(SimChoice {
         camera_fps: 10.0,
-        cameras: streamed.clone(),
+        cameras: streamed,
         ..SimChoice::default()
     }))
     .unwrap();
@@ -132,12 +133,9 @@ fn a_sim_recording_with_the_head_and_right_hand_cameras_exports_as_a_lerobot_dat
         std::thread::sleep(Duration::from_millis(50));
     }
     let recording = session
-        .start_recording(&RecordRequest {
-            cameras: Some(streamed),
-            ..RecordRequest::new(file.clone())
-        })
+        .start_recording(&RecordRequest::new(file.clone()))
         .unwrap();
-    let recorded = ["head_camera", "right_hand_camera"];
+    let recorded = ["xtion", "right_hand_camera"];
     wait_for_images(cameras.as_ref(), &recorded, IMAGES);
     // The last images just in: the cameras go on to the recording's end.
     wait_for_images(cameras.as_ref(), &recorded, 1);
@@ -190,7 +188,7 @@ fn a_sim_recording_with_the_head_and_right_hand_cameras_exports_as_a_lerobot_dat
         .collect();
     assert_eq!(
         images,
-        ["observation.images.head", "observation.images.right_hand"]
+        ["observation.images.right_hand", "observation.images.xtion"]
     );
     for key in images {
         let feature = &dataset["info"]["features"][key];

@@ -1,5 +1,6 @@
 //! `embody sim` and `embody record` as processes: the recorder against the sim node over a real
-//! roscore, and against the in-process simulator; both stop on Ctrl-C (SIGINT).
+//! roscore (its cameras, a hand's among them, on Baxter's topics, and `--cameras` picking what
+//! is recorded), and against the in-process simulator; both stop on Ctrl-C (SIGINT).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
@@ -191,12 +192,12 @@ fn a_killed_recording_is_recovered_into_a_finished_file() {
 }
 
 #[test]
-fn embody_sim_publishes_the_xtion_and_the_head_camera() {
+fn embody_sim_publishes_the_xtion_and_the_cameras_it_streams_and_record_takes_those_picked() {
     let Some(core) = util::Roscore::start() else {
         return;
     };
     let sim = embody()
-        .args(["sim", "--camera-fps", "5"])
+        .args(["sim", "--camera-fps", "5", "--cameras", "head,right_hand"])
         .env("ROS_MASTER_URI", core.uri())
         .env("ROS_IP", "127.0.0.1")
         .env(
@@ -224,6 +225,11 @@ fn embody_sim_publishes_the_xtion_and_the_head_camera() {
         ],
         limit,
     );
+    let hand_info = core.run(
+        "rostopic",
+        &["echo", "-n", "1", "/cameras/right_hand_camera/camera_info"],
+        limit,
+    );
     // The thesis's Xtion, on its topics.
     let xtion_info = core.run(
         "rostopic",
@@ -241,8 +247,49 @@ fn embody_sim_publishes_the_xtion_and_the_head_camera() {
         ],
         limit,
     );
+    // Over ROS the recorder takes the camera picked of those the robot streams.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("hand.mcap");
+    let envs = [
+        ("ROS_MASTER_URI", core.uri()),
+        ("ROS_IP", "127.0.0.1".to_owned()),
+    ];
+    let recorder = record(&file, &["--ros", "--cameras", "right_hand"], &envs);
+    let hand_topic = "/embody/cameras//cameras/right_hand_camera/image/compressed";
+    // The camera's channel is written with its first image, flushed within a second.
+    let recorded = util::wait_for(Duration::from_secs(60), || {
+        let bytes = std::fs::read(&file).ok()?;
+        let found = bytes
+            .windows(hand_topic.len())
+            .any(|w| w == hand_topic.as_bytes());
+        found.then_some(())
+    });
+    let record_out = interrupt(recorder);
     let sim_out = interrupt(sim);
     let log = String::from_utf8_lossy(&sim_out.stderr);
+    assert!(
+        recorded.is_some(),
+        "no right hand image recorded\n{}\n{log}",
+        String::from_utf8_lossy(&record_out.stderr)
+    );
+    let bytes = std::fs::read(&file).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a finished recording");
+    let cameras: Vec<&str> = summary
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .filter(|t| t.starts_with("/embody/cameras/"))
+        .collect();
+    assert_eq!(cameras, [hand_topic], "only the camera picked");
+    let hand_info = String::from_utf8_lossy(&hand_info.stdout);
+    assert!(
+        hand_info.contains("width: 640")
+            && hand_info.contains("height: 400")
+            && hand_info.contains("frame_id: \"right_hand_camera\""),
+        "{hand_info}\n{log}"
+    );
     let xtion_info = String::from_utf8_lossy(&xtion_info.stdout);
     assert!(
         xtion_info.contains("width: 640") && xtion_info.contains("height: 480"),

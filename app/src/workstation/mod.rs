@@ -36,18 +36,14 @@ mod task_frames;
 mod training;
 mod watch;
 
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Sender};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use embody_lbd::{ArmName, Model, Task, Training};
-use embody_robot::{
-    Baxter, Clock, ExportOptions, Exported, LatencySample, OperatorFrame, Recording, Robot,
-    RobotState, Side, export_lerobot,
-};
+use embody_lbd::ArmName;
+use embody_robot::{Baxter, Clock, LatencySample, OperatorFrame, Robot, RobotState, Side};
 use nalgebra::{Point3, Vector3};
 use parking_lot::Mutex;
 

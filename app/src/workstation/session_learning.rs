@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use embody_lbd::{Model, Training};
 
-use super::{Learned, Session, SessionError, TrainRequest, training};
+use super::{Learned, Pending, Session, SessionError, TrainRequest, training};
 
 impl Session {
     /// Starts training in the background; the session keeps what it learned.

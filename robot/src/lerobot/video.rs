@@ -11,7 +11,7 @@ use std::path::Path;
 
 use openh264::OpenH264API;
 use openh264::encoder::{
-    Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod, RateControlMode,
+    Complexity, Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod, RateControlMode,
 };
 use openh264::formats::{RgbSliceU8, YUVBuffer};
 
@@ -183,6 +183,11 @@ pub(super) fn encode_episode(
         .rate_control_mode(RateControlMode::Off)
         .skip_frames(false)
         .intra_frame_period(IntraFramePeriod::from_num_frames(fps))
+        // The encoder's fastest search, without the analyses a live stream's bit rate needs.
+        .complexity(Complexity::Low)
+        .scene_change_detect(false)
+        .background_detection(false)
+        .adaptive_quantization(false)
         .num_threads(1);
     let mut encoder = Encoder::with_api_config(OpenH264API::from_source(), config)
         .map_err(|e| video_error(format!("OpenH264: {e}")))?;
