@@ -1,8 +1,10 @@
 //! `embody export lerobot` on a session recording of the simulator with two cameras (Baxter's
 //! right hand camera and the thesis's Xtion, rendered offscreen on Mesa), read back by
-//! independent readers (pyarrow, PyAV). Nothing here waits
-//! for a time to pass: the recording ends once each camera has given enough images, and the
-//! export's rate is one the recording can give, however slowly a loaded machine renders.
+//! independent readers (pyarrow, PyAV). Nothing here waits for a time to pass: the recording
+//! ends once each camera has given enough images, and the export's rate is one the recording can
+//! give, however slowly a loaded machine renders.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
 #[path = "../../robot/tests/util/mod.rs"]
 mod util;

@@ -176,7 +176,7 @@ mod tests {
         assert_eq!(recovered.csv_bytes_cut, Some(7));
         let bytes = std::fs::read(&path).unwrap();
         let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
-        assert_eq!(summary.stats.unwrap().message_count, messages as u64);
+        assert_eq!(summary.stats.unwrap().message_count, messages);
         assert!(
             !summary.chunk_indexes.is_empty(),
             "indexed for seeking readers"
