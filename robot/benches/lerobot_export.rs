@@ -3,6 +3,9 @@
 //! on 2 cores, as a ratio, each run into a new dataset. The recording is made first, in real
 //! time (the recorder's clock is the wall's): a minute before the runs.
 //!
+//! Beside each run's wall time, the CPU it took (all threads): on a shared machine the wall time
+//! grows with the others' load, the CPU time much less.
+//!
 //! `cargo bench -p embody-robot --bench lerobot_export [-- SECS]`
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // A benchmark: set-up failures should stop it.
@@ -14,6 +17,22 @@ use std::time::{Duration, Instant};
 
 use embody_robot::{ExportOptions, export_lerobot};
 use util::lerobot::{Script, record};
+
+/// The CPU this process has used, user and system, every thread's (the exports' threads are
+/// joined by the time it is read): `/proc/self/stat`'s `utime` and `stime`, in the clock ticks
+/// of Linux's ABI (`USER_HZ`, 100 a second).
+fn cpu_secs() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap();
+    // The fields after the command's closing parenthesis: state is the first, utime the 12th.
+    let fields: Vec<&str> = stat
+        .rsplit_once(')')
+        .unwrap()
+        .1
+        .split_whitespace()
+        .collect();
+    let ticks: f64 = fields[11].parse::<f64>().unwrap() + fields[12].parse::<f64>().unwrap();
+    ticks / 100.0
+}
 
 /// The budget for 60 s of recording.
 const BUDGET: Duration = Duration::from_secs(10);
@@ -41,7 +60,7 @@ fn main() {
     let mut times = Vec::new();
     for run in 0..RUNS {
         let out = dir.path().join(format!("dataset-{run}"));
-        let start = Instant::now();
+        let (start, cpu_start) = (Instant::now(), cpu_secs());
         let exported = export_lerobot(
             std::slice::from_ref(&recording),
             &out,
@@ -50,8 +69,9 @@ fn main() {
         .unwrap();
         let wall = start.elapsed();
         println!(
-            "run {run}: {:.2} s wall, {} frames, {} cameras",
+            "run {run}: {:.2} s wall, {:.2} s of CPU, {} frames, {} cameras",
             wall.as_secs_f64(),
+            cpu_secs() - cpu_start,
             exported.total_frames,
             script.cameras.len()
         );
