@@ -16,6 +16,7 @@ use embody_xr::{
 use parking_lot::Mutex;
 
 use crate::camera_feed;
+use crate::headset_preview::{HeadsetPreview, PreviewJob};
 use crate::pacer::Pacer;
 use crate::workstation::{Activity, Session};
 
@@ -138,6 +139,10 @@ impl Drop for HeadsetBridge {
 
 fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
     let mut pacer = Pacer::new(PERIOD);
+    let preview = HeadsetPreview::start(session.baxter());
+    // The newest frame sent to the headset: a frame drawn with its previews after a newer one
+    // went without is not sent.
+    let mut sent_stamp = None;
     let mut shown_stamp = None;
     let mut intrinsics = None;
     let mut camera_error = None;
@@ -153,12 +158,18 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
         let recording = status.recording.is_some();
         let hud = match &status.activity {
             Activity::Teleoperating(teleop) => {
-                headset.pulse_limited_targets(&teleop.arms, &teleop.reach);
+                headset.pulse_limited_targets(&teleop.arms, &teleop.reach, &teleop.previews);
                 let latency = HUD_BARS.map(|stage| {
                     let figures = status.latency.stage(stage)?;
                     Duration::try_from_secs_f64(figures.median_secs).ok()
                 });
-                HudStatus::from_teleop(&teleop.arms, &teleop.reach, recording, latency)
+                HudStatus::from_teleop(
+                    &teleop.arms,
+                    &teleop.reach,
+                    &teleop.previews,
+                    recording,
+                    latency,
+                )
             }
             _ => HudStatus {
                 recording,
@@ -176,13 +187,38 @@ fn bridge(session: &Session, headset: &XrHeadset, shared: &Shared) {
         {
             shown_stamp = Some(frame.stamp_secs);
             let pan = status.state.as_ref().map_or(0.0, |s| s.head.pan);
-            match decoded(frame, pan, &mut intrinsics) {
-                Ok(feed) => {
-                    headset.set_camera(feed);
+            let previews = match (&status.activity, &status.state) {
+                (Activity::Teleoperating(teleop), Some(state))
+                    if teleop.previews.iter().any(Option::is_some) =>
+                {
+                    Some((teleop.previews, *state))
+                }
+                _ => None,
+            };
+            match (decoded(frame, pan, &mut intrinsics), &preview, previews) {
+                (Ok((image, intrinsics)), Some(preview), Some((previews, state))) => {
+                    preview.submit(PreviewJob {
+                        image,
+                        intrinsics,
+                        frame_id: frame.frame_id.clone(),
+                        state,
+                        previews,
+                    });
+                }
+                (Ok((image, intrinsics)), ..) => {
+                    send(headset, image, intrinsics, &mut sent_stamp);
                     camera_error = None;
                 }
-                Err(e) => camera_error = Some(e),
+                (Err(e), ..) => camera_error = Some(e),
             }
+        }
+        match preview.as_ref().and_then(HeadsetPreview::take_drawn) {
+            Some(Ok((image, intrinsics))) => {
+                send(headset, image, intrinsics, &mut sent_stamp);
+                camera_error = None;
+            }
+            Some(Err(e)) => camera_error = Some(e),
+            None => {}
         }
         *shared.status.lock() = BridgeStatus {
             headset: headset.status(),
@@ -202,7 +238,7 @@ fn decoded(
     frame: &embody_robot::CameraFrame,
     head_pan: f64,
     intrinsics: &mut Option<embody_render::CameraIntrinsics>,
-) -> Result<CameraFeed, String> {
+) -> Result<(DecodedFrame, embody_render::CameraIntrinsics), String> {
     if let Some(info) = &frame.info {
         *intrinsics = Some(camera_feed::intrinsics_of(info).map_err(|e| e.to_string())?);
     }
@@ -213,9 +249,23 @@ fn decoded(
     let intrinsics = intrinsics
         .or_else(|| camera_feed::uncalibrated(image.image.dimensions()).ok())
         .ok_or("the camera's image has no size")?;
-    Ok(CameraFeed {
+    Ok((image, intrinsics))
+}
+
+/// Shows `image` in the headset unless a newer frame was shown already.
+fn send(
+    headset: &XrHeadset,
+    image: DecodedFrame,
+    intrinsics: embody_render::CameraIntrinsics,
+    sent_stamp: &mut Option<f64>,
+) {
+    if sent_stamp.is_some_and(|sent| sent > image.stamp_secs) {
+        return;
+    }
+    *sent_stamp = Some(image.stamp_secs);
+    headset.set_camera(CameraFeed {
         frames: [Some(Arc::new(image)), None],
         intrinsics,
         plane: CameraPlaneSettings::default(),
-    })
+    });
 }

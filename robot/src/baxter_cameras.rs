@@ -23,7 +23,7 @@ impl BaxterCamera {
     pub const ALL: [Self; 3] = [Self::Head, Self::Hand(Side::Left), Self::Hand(Side::Right)];
 
     /// The camera's name: its URDF link and frame id (`head_camera`, `left_hand_camera`).
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Self::Head => "head_camera",
             Self::Hand(Side::Left) => "left_hand_camera",
