@@ -7,12 +7,13 @@
 use std::sync::LazyLock;
 
 use embody_render::{CameraIntrinsics, SceneCamera, SceneRenderer};
-use embody_robot::{ArmPreview, Baxter, HeadMountedCamera, RobotState, Side, XTION_FRAME};
+use embody_robot::{
+    ArmPreview, Baxter, BaxterCamera, HeadMountedCamera, RobotState, Side, XTION_FRAME,
+};
 use image::RgbaImage;
 use nalgebra::Isometry3;
 
-use crate::robot_scene::{RobotScene, head_camera_optical_in_base, xtion_optical_in_base};
-use crate::sim_cameras::HEAD_CAMERA;
+use crate::robot_scene::{RobotScene, camera_optical_in_base, xtion_optical_in_base};
 
 /// Draws previews over camera images on a device of its own.
 pub struct PreviewOverlay {
@@ -101,17 +102,20 @@ impl PreviewOverlay {
         }))
     }
 
-    /// Where the camera of `frame_id` is, at `state`'s head pan.
+    /// Where the camera of `frame_id` is, at `state`: the Xtion, or one of Baxter's own
+    /// (its frame id is its name).
     fn optical_in_base(&self, frame_id: &str, state: &RobotState) -> Option<Isometry3<f32>> {
-        match frame_id {
-            XTION_FRAME => Some(xtion_optical_in_base(
+        if frame_id == XTION_FRAME {
+            return Some(xtion_optical_in_base(
                 &self.xtion,
                 &self.baxter,
                 state.head.pan,
-            )),
-            HEAD_CAMERA => Some(head_camera_optical_in_base(&self.baxter, state.head.pan)),
-            _ => None,
+            ));
         }
+        let camera = BaxterCamera::ALL
+            .into_iter()
+            .find(|c| c.name() == frame_id)?;
+        camera_optical_in_base(&self.baxter, state, camera)
     }
 }
 
@@ -172,6 +176,8 @@ mod tests {
     use super::*;
     use embody_robot::{ArmIk, IkConfig, IkTarget, PreviewTarget, Reach};
     use nalgebra::Point3;
+
+    const HEAD_CAMERA: &str = BaxterCamera::Head.name();
 
     /// The right arm reaching over the table in front of Baxter, in sight of his cameras.
     fn preview(baxter: &Baxter) -> ArmPreview {
