@@ -182,7 +182,13 @@ mod tests {
     /// The right arm reaching over the table in front of Baxter, in sight of his cameras.
     fn preview(baxter: &Baxter) -> ArmPreview {
         let over_the_table = Point3::new(0.75, -0.25, 0.0);
-        let mut ik = ArmIk::new(baxter.arm(Side::Right).clone(), IkConfig::default());
+        // A budget no loaded test machine runs out of: the posture, not the solve's speed, is
+        // what is tested.
+        let config = IkConfig {
+            time_budget: std::time::Duration::from_secs(2),
+            ..IkConfig::default()
+        };
+        let mut ik = ArmIk::new(baxter.arm(Side::Right).clone(), config);
         let neutral = Baxter::neutral(Side::Right);
         let joints = ik
             .solve(&IkTarget::Position(over_the_table), &neutral, &neutral)
