@@ -58,9 +58,8 @@ mod task;
 mod training;
 
 pub use align::{
-    Alignment, AlignmentError, AlignmentMethod, AlignmentWarning, Band, DTW_MAX_PATH_CELLS,
-    GripperChange, GripperEvents, Series, align, dtw_cost, dtw_path, dtw_path_cells,
-    median_length_reference,
+    Alignment, AlignmentError, AlignmentMethod, Band, GripperChange, GripperEvents, Series, align,
+    dtw_cost, dtw_path, median_length_reference,
 };
 pub use atomic_file::write_atomically;
 pub use controller::{ControllerError, FramePrediction, HandTarget, fuse_frames};

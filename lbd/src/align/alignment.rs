@@ -3,8 +3,8 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::dtw::{self, Band, Series, dtw_path, dtw_path_cells};
-use super::error::{AlignmentError, AlignmentWarning};
+use super::dtw::{Band, Series, dtw_path};
+use super::error::AlignmentError;
 use super::events::{self, GripperEvents};
 use super::features::Features;
 use crate::demonstration::Demonstration;
@@ -36,14 +36,7 @@ pub struct Alignment {
     /// Per demonstration: the square root of the summed squared distance (of the standardised
     /// hand position and gripper) along the alignment path; 0 for the reference.
     pub costs: Vec<f64>,
-    /// What the alignment did that was not asked for, for the caller to report.
-    pub warnings: Vec<AlignmentWarning>,
 }
-
-/// Most steps DTW keeps for the path of one demonstration against the reference, one byte each
-/// (64 MiB): a full search up to about 8,000 x 8,000 samples (80 s each at 100 Hz). A longer pair
-/// is aligned within the widest band that fits, or refused when not even the narrowest band does.
-pub const DTW_MAX_PATH_CELLS: usize = 1 << 26;
 
 /// The demonstration of median length: the default reference.
 pub fn median_length_reference(demos: &[Demonstration]) -> usize {
@@ -57,23 +50,12 @@ pub fn median_length_reference(demos: &[Demonstration]) -> usize {
 
 /// Aligns every demonstration onto `demos[reference]` (the median-length one when `None`).
 ///
-/// DTW keeps at most [`DTW_MAX_PATH_CELLS`] path steps per demonstration: with no band asked for,
-/// a longer pair is aligned in the widest band that fits (and a warning says so); with a band, or
-/// when not even the narrowest band fits, it is an error.
+/// DTW keeps memory linear in each pair's lengths ([`dtw_path`]), so any length aligns; its time
+/// grows with the product of the two.
 pub fn align(
     demos: &[Demonstration],
     method: AlignmentMethod,
     reference: Option<usize>,
-) -> Result<Alignment, AlignmentError> {
-    align_within(demos, method, reference, DTW_MAX_PATH_CELLS)
-}
-
-/// [`align`] with DTW keeping at most `max_cells` path steps per demonstration.
-fn align_within(
-    demos: &[Demonstration],
-    method: AlignmentMethod,
-    reference: Option<usize>,
-    max_cells: usize,
 ) -> Result<Alignment, AlignmentError> {
     if demos.is_empty() {
         return Err(AlignmentError::Empty);
@@ -108,17 +90,14 @@ fn align_within(
     let results = crate::parallel::map_jobs(&indices, crate::parallel::cores(), |&index| {
         let demo = &demos[index];
         if index == reference {
-            return Ok((demo.clone(), 0.0, None));
+            return Ok((demo.clone(), 0.0));
         }
-        let mut warning = None;
         let (values, path_cost) = match &plan {
             Plan::Dtw(band) => {
-                let (band, band_warning) = dtw_band(demo, reference_demo.len(), *band, max_cells)?;
-                warning = band_warning;
                 let (cost, path) = dtw_path(
                     Series::new(&features.of(demo), features.dim()),
                     Series::new(&reference_features, features.dim()),
-                    band,
+                    *band,
                 );
                 let values = mean_onto_reference(demo.values(), &path, reference_demo.len());
                 (values, Some(cost))
@@ -144,65 +123,20 @@ fn align_within(
         // Event alignment pairs samples one to one, so its path is the diagonal.
         let cost =
             path_cost.unwrap_or_else(|| diagonal_cost(&features.of(&demo), &reference_features));
-        Ok((demo, cost, warning))
+        Ok((demo, cost))
     });
     let mut aligned = Vec::with_capacity(demos.len());
     let mut costs = Vec::with_capacity(demos.len());
-    let mut warnings = Vec::new();
     for result in results {
-        let (demo, cost, warning) = result?;
+        let (demo, cost) = result?;
         aligned.push(demo);
         costs.push(cost);
-        warnings.extend(warning);
     }
     Ok(Alignment {
         demonstrations: aligned,
         reference,
         costs,
-        warnings,
     })
-}
-
-/// The band to align `demo` against a reference of `reference_samples` in: the one asked for, or
-/// the widest within `max_cells` when none was asked for and the full search does not fit.
-fn dtw_band(
-    demo: &Demonstration,
-    reference_samples: usize,
-    band: Band,
-    max_cells: usize,
-) -> Result<(Band, Option<AlignmentWarning>), AlignmentError> {
-    let (name, samples) = (demo.name().to_owned(), demo.len());
-    let cells = dtw_path_cells(samples, reference_samples, band);
-    if cells <= max_cells {
-        return Ok((band, None));
-    }
-    if let Some(band) = band {
-        return Err(AlignmentError::BandTooWide {
-            name,
-            samples,
-            reference_samples,
-            band,
-            cells,
-            limit: max_cells,
-        });
-    }
-    match dtw::widest_band_within(samples, reference_samples, max_cells) {
-        Some(band) => Ok((
-            Some(band),
-            Some(AlignmentWarning::AutomaticBand {
-                name,
-                samples,
-                reference_samples,
-                band,
-            }),
-        )),
-        None => Err(AlignmentError::TooLongForDtw {
-            name,
-            samples,
-            reference_samples,
-            limit: max_cells,
-        }),
-    }
 }
 
 /// What [`align`] does to each demonstration.
@@ -361,36 +295,6 @@ mod tests {
             "demonstration `1` has the gripper events (arm 0 close, arm 0 open), the reference \
              (arm 0 close, arm 1 close, arm 0 open, arm 1 open): alignment by events pairs them \
              in order"
-        );
-    }
-
-    #[test]
-    fn a_pair_too_long_for_a_full_search_is_aligned_in_a_band_or_refused() {
-        let demos = vec![demo("a", 90), demo("b", 120), demo("c", 150)];
-        let full = AlignmentMethod::Dtw { band: None };
-        // 150 x 120 = 18,000 cells for the full search of `c`; 90 x 120 fits.
-        let alignment = align_within(&demos, full, None, 12_000).unwrap();
-        let [AlignmentWarning::AutomaticBand { name, band, .. }] = &alignment.warnings[..] else {
-            panic!("{:?}", alignment.warnings);
-        };
-        assert_eq!(name, "c");
-        assert!(dtw_path_cells(150, 120, Some(*band)) <= 12_000);
-        let events = GripperEvents::find(&alignment.demonstrations[2]);
-        assert!(events.changes[0].sample.abs_diff(40) <= 2, "{events:?}");
-
-        let wide = AlignmentMethod::Dtw { band: Some(0.5) };
-        assert!(matches!(
-            align_within(&demos, wide, None, 12_000),
-            Err(AlignmentError::BandTooWide { ref name, .. }) if name == "c"
-        ));
-        // The narrowest band of 90 samples against 120 (two columns either side of the diagonal)
-        // keeps about 450 cells.
-        let e = align_within(&demos, full, None, 300).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "demonstration `a` (90 samples) is too long to align by DTW against a reference of \
-             120 samples: even the narrowest band needs more than 300 cells; align by gripper \
-             events, or record shorter demonstrations"
         );
     }
 

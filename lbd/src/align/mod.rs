@@ -7,9 +7,7 @@ mod error;
 mod events;
 mod features;
 
-pub use alignment::{
-    Alignment, AlignmentMethod, DTW_MAX_PATH_CELLS, align, median_length_reference,
-};
-pub use dtw::{Band, Series, dtw_cost, dtw_path, dtw_path_cells};
-pub use error::{AlignmentError, AlignmentWarning};
+pub use alignment::{Alignment, AlignmentMethod, align, median_length_reference};
+pub use dtw::{Band, Series, dtw_cost, dtw_path};
+pub use error::AlignmentError;
 pub use events::{GripperChange, GripperEvents};

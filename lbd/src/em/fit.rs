@@ -1,63 +1,16 @@
-//! The fit: settings, the k-means start and the iterations to convergence.
+//! The fit: the k-means start and the iterations to convergence, on a whole matrix or on some
+//! of its rows.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::pass::{Normalise, Workspace};
-use crate::columns::{Rows, centred_of, column_means_of};
+use super::pass::Workspace;
+use super::problem::{Problem, check_rows};
+use super::settings::{EmFit, EmSettings, check_settings};
+use crate::columns::Rows;
 use crate::gmm::{Gmm, GmmError};
-use crate::kmeans::{KMeans, KMeansSettings, check_finite};
-
-/// Settings of [`fit_gmm`] and [`fit_gmm_from`]. Defaults are scikit-learn's.
-#[derive(Debug, Clone, PartialEq)]
-pub struct EmSettings {
-    /// Added to every covariance's diagonal after each M-step, so no component collapses.
-    /// In squared data units. Default 1e-6.
-    pub reg_covar: f64,
-    /// Stop when the mean log-likelihood per sample changes by less than this between two
-    /// iterations (nats per sample). Default 1e-3.
-    pub tol: f64,
-    /// Most EM iterations per initialisation. Default 100.
-    pub max_iter: usize,
-    /// Number of k-means initialisations; the fit with the highest final log-likelihood is
-    /// kept. Ignored by [`fit_gmm_from`]. Default 1.
-    pub n_init: usize,
-    /// Seed from which each initialisation's k-means seed is drawn (ChaCha8). Default 0.
-    pub seed: u64,
-    /// k-means settings for the initialisation; its `seed` is replaced by one drawn from `seed`.
-    pub kmeans: KMeansSettings,
-}
-
-impl Default for EmSettings {
-    fn default() -> Self {
-        Self {
-            reg_covar: 1e-6,
-            tol: 1e-3,
-            max_iter: 100,
-            n_init: 1,
-            seed: 0,
-            kmeans: KMeansSettings::default(),
-        }
-    }
-}
-
-/// The outcome of EM.
-#[derive(Debug, Clone, PartialEq)]
-pub struct EmFit {
-    /// The fitted mixture (parameters after the last M-step).
-    pub model: Gmm,
-    /// Total log-likelihood `Σ_n ln p(x_n)` of `model` on the data.
-    pub log_likelihood: f64,
-    /// EM iterations run (scikit-learn's `n_iter_`).
-    pub iterations: usize,
-    /// Whether the change fell below `tol` before `max_iter`.
-    pub converged: bool,
-    /// Total log-likelihood of the parameters after 0, 1, ..., `iterations` M-steps (length
-    /// `iterations + 1`, the last equal to `log_likelihood`). scikit-learn's `lower_bound_` is
-    /// `history[iterations - 1] / N`: it is computed before the last M-step.
-    pub log_likelihood_history: Vec<f64>,
-}
+use crate::kmeans::{KMeans, KMeansSettings};
 
 /// Fits a `k`-component mixture to the rows of `data` (N x M), initialised by k-means.
 pub fn fit_gmm(data: &DMatrix<f64>, k: usize, settings: &EmSettings) -> Result<EmFit, GmmError> {
@@ -149,147 +102,6 @@ pub(crate) fn fit_gmm_from_on(
     let mut ws = Workspace::new(problem.x.nrows(), problem.x.ncols(), initial.n_components());
     let run = problem.iterate(problem.shifted(initial, -1.0), &mut ws, settings)?;
     Ok(problem.finish(run, &mut ws))
-}
-
-fn check_settings(s: &EmSettings) -> Result<(), GmmError> {
-    let bad = |name, value: f64, expected| {
-        Err(GmmError::Setting {
-            name,
-            value,
-            expected,
-        })
-    };
-    if !(s.reg_covar >= 0.0 && s.reg_covar.is_finite()) {
-        return bad("reg_covar", s.reg_covar, "finite and >= 0");
-    }
-    if !(s.tol >= 0.0 && s.tol.is_finite()) {
-        return bad("tol", s.tol, "finite and >= 0");
-    }
-    if s.n_init == 0 {
-        return bad("n_init", 0.0, "at least 1");
-    }
-    Ok(())
-}
-
-pub(crate) fn check_data(data: &DMatrix<f64>, k: usize) -> Result<(), GmmError> {
-    check_rows(Rows::all(data), k)
-}
-
-/// [`check_data`] for some rows of a matrix: every value of the matrix must be finite.
-fn check_rows(rows: Rows<'_>, k: usize) -> Result<(), GmmError> {
-    let data = rows.samples();
-    if k == 0 {
-        return Err(GmmError::NoComponents);
-    }
-    if data.ncols() == 0 {
-        return Err(GmmError::Dimension {
-            found: 0,
-            expected: 1,
-        });
-    }
-    if rows.count() < k {
-        return Err(GmmError::TooFewSamples {
-            samples: rows.count(),
-            components: k,
-        });
-    }
-    Ok(check_finite(data)?)
-}
-
-/// The data, centred, and the offset that was taken off.
-pub(crate) struct Problem {
-    pub(crate) x: DMatrix<f64>,
-    offset: DVector<f64>,
-}
-
-impl Problem {
-    pub(crate) fn new(rows: Rows<'_>) -> Self {
-        let offset = column_means_of(rows);
-        Self {
-            x: centred_of(rows, &offset),
-            offset,
-        }
-    }
-
-    /// `gmm` with its means moved by `sign * offset`.
-    pub(crate) fn shifted(&self, gmm: &Gmm, sign: f64) -> Gmm {
-        let means = gmm
-            .means()
-            .iter()
-            .map(|mu| mu + &self.offset * sign)
-            .collect();
-        Gmm::assemble(
-            gmm.weights().clone(),
-            means,
-            gmm.covariances().to_vec(),
-            gmm.precision_cholesky().to_vec(),
-        )
-    }
-
-    /// scikit-learn's loop: E-step (log-likelihood of the current parameters), M-step, then the
-    /// convergence test on the change of the E-step's mean log-likelihood.
-    fn iterate(
-        &self,
-        initial: Gmm,
-        ws: &mut Workspace,
-        settings: &EmSettings,
-    ) -> Result<Run, GmmError> {
-        let n = self.x.nrows() as f64;
-        let mut model = initial;
-        let mut history = Vec::with_capacity(settings.max_iter.min(1000) + 1);
-        let mut previous_mean = f64::NEG_INFINITY;
-        let mut iterations = 0;
-        let mut converged = false;
-        while iterations < settings.max_iter {
-            iterations += 1;
-            let log_likelihood = ws.pass(&self.x, &model, true);
-            history.push(log_likelihood);
-            model = ws.m_step(settings.reg_covar, iterations, Normalise::BySum)?;
-            let mean = log_likelihood / n;
-            let change = mean - previous_mean;
-            previous_mean = mean;
-            if change.abs() < settings.tol {
-                converged = true;
-                break;
-            }
-        }
-        Ok(Run {
-            model,
-            iterations,
-            converged,
-            history,
-        })
-    }
-
-    /// The fit from a run: the likelihood of its last parameters (one more pass), and the
-    /// offset put back.
-    fn finish(&self, run: Run, ws: &mut Workspace) -> EmFit {
-        let Run {
-            model,
-            iterations,
-            converged,
-            mut history,
-        } = run;
-        let log_likelihood = ws.pass(&self.x, &model, false);
-        history.push(log_likelihood);
-        EmFit {
-            model: self.shifted(&model, 1.0),
-            log_likelihood,
-            iterations,
-            converged,
-            log_likelihood_history: history,
-        }
-    }
-}
-
-/// EM's iterations on the centred data, before the last pass.
-struct Run {
-    /// The parameters after the last M-step, centred.
-    model: Gmm,
-    iterations: usize,
-    converged: bool,
-    /// The E-steps' log-likelihoods.
-    history: Vec<f64>,
 }
 
 #[cfg(test)]

@@ -8,11 +8,14 @@
 mod fit;
 mod kernels;
 mod pass;
+mod problem;
 mod profile;
+mod settings;
 
-pub use fit::{EmFit, EmSettings, fit_gmm, fit_gmm_from};
+pub use fit::{fit_gmm, fit_gmm_from};
 pub(crate) use fit::{fit_gmm_from_on, fit_gmm_mixture};
 pub(crate) use kernels::exp_or_zero;
+pub use settings::{EmFit, EmSettings};
 // What the GMM benchmark reports per stage; not a stable API.
 #[doc(hidden)]
 pub use pass::StageTimes;

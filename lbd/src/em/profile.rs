@@ -5,9 +5,9 @@ use std::time::{Duration, Instant};
 
 use nalgebra::DMatrix;
 
-use super::fit::{Problem, check_data};
 use super::kernels::groups;
 use super::pass::{Normalise, StageTimes, Workspace};
+use super::problem::{Problem, check_data};
 use crate::columns::Rows;
 use crate::gmm::{Gmm, GmmError};
 

@@ -90,9 +90,6 @@ pub fn run(args: AlignArgs) -> anyhow::Result<Output> {
     let names: Vec<&str> = demos.iter().map(|d| d.name()).collect();
     let reference = alignment.reference_index(&names)?;
     let aligned = embody_lbd::align(&demos, alignment.method()?, reference)?;
-    for warning in &aligned.warnings {
-        tracing::warn!("{warning}");
-    }
     write_demonstration_folder(&out, &aligned.demonstrations)?;
 
     let reference_name = names[aligned.reference];

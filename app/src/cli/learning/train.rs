@@ -51,9 +51,6 @@ pub fn train_with(
         ..TrainingSettings::default()
     };
     let training = train(demos, &settings)?;
-    for warning in &training.alignment.warnings {
-        tracing::warn!("{warning}");
-    }
     Ok(training)
 }
 
