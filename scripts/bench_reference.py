@@ -2,7 +2,7 @@
 """Times embody-lbd against its reference implementations on the same files, in one run.
 
     pip install scikit-learn numpy gmr dtaidistance threadpoolctl
-    python3 scripts/bench_reference.py [--demo DIR] [--quick]
+    python3 scripts/bench_reference.py [--demo DIR] [--quick] [--only reproduction]
 
 The files are what `embody lbd demo --out DIR` writes: `demos/*.csv` (raw demonstrations),
 `dataset.csv` (the completed dataset, header + N x 11) and `model.json`. Without --demo the script
@@ -71,6 +71,7 @@ class Comparison:
     criterion_id: str
     reference: str
     measure: Callable[[np.ndarray, dict], Timing]
+    bench: str  # the `cargo bench -p embody-lbd --bench` target that writes criterion_id
 
 
 def best_time(fn, repeat, number=1):
@@ -298,22 +299,26 @@ def numpy_reproduction_step(x, ctx):
 
 
 COMPARISONS = [
-    Comparison("GMM fit, K=6", "gmm_fit_k6", "scikit-learn GaussianMixture", sklearn_fit),
+    Comparison("GMM fit, K=6", "gmm_fit_k6", "scikit-learn GaussianMixture", sklearn_fit, "gmm"),
     Comparison(
         f"EM, {FIXED_ITERATIONS} iterations, K=6",
         "em_fixed_k6",
         "scikit-learn GaussianMixture",
         sklearn_fixed_iterations,
+        "gmm",
     ),
     Comparison("K sweep 1..10, Embody on every core", "sweep/gmm_sweep_k1_10", "scikit-learn GaussianMixture",
-               sklearn_sweep),
+               sklearn_sweep, "gmm"),
     Comparison("K sweep 1..10, both 1 thread", "sweep/gmm_sweep_k1_10_1_thread", "scikit-learn GaussianMixture",
-               sklearn_sweep_again),
-    Comparison("GMR query + covariance, K=6", "gmr_query_k6", "numpy (precomputed)", numpy_gmr),
-    Comparison("GMR query + covariance, K=6", "gmr_query_k6", "gmr package", gmr_package),
-    Comparison("DTW cost, 4-D", "dtw_cost", "dtaidistance (C)", dtaidistance_cost),
-    Comparison("DTW cost + path, 4-D", "dtw_path", "dtaidistance (C)", dtaidistance_path),
-    Comparison("reproduction step, K=6", "reproduction_step", "numpy", numpy_reproduction_step),
+               sklearn_sweep_again, "gmm"),
+    Comparison("GMR query + covariance, K=6", "gmr_query_k6", "numpy (precomputed)", numpy_gmr, "gmm"),
+    Comparison("GMR query + covariance, K=6", "gmr_query_k6", "gmr package", gmr_package, "gmm"),
+    Comparison("DTW cost, 4-D", "dtw_cost", "dtaidistance (C)", dtaidistance_cost, "reproduction"),
+    Comparison("DTW cost + path, 4-D", "dtw_path", "dtaidistance (C)", dtaidistance_path, "reproduction"),
+    # Issue 28's bar: the linear-memory path against the reference's cost alone.
+    Comparison("DTW path (linear memory) vs cost only", "dtw_path", "dtaidistance (C) cost only",
+               dtaidistance_cost, "reproduction"),
+    Comparison("reproduction step, K=6", "reproduction_step", "numpy", numpy_reproduction_step, "reproduction"),
 ]
 
 
@@ -379,10 +384,10 @@ def load_csv(path):
 # ---------------------------------------------------------------- the Rust side
 
 
-def run_cargo_bench(demo_dir, bench_args):
+def run_cargo_bench(demo_dir, bench_args, targets):
     env = dict(RUST_ENV, EMBODY_BENCH_DEMO=str(demo_dir))
     facts = {}
-    for target in BENCH_TARGETS:
+    for target in targets:
         cmd = ["cargo", "bench", "-p", "embody-lbd", "--bench", target, "--", *bench_args]
         print("$ EMBODY_BENCH_DEMO=%s %s" % (demo_dir, " ".join(cmd)), file=sys.stderr, flush=True)
         out = subprocess.run(cmd, cwd=ROOT, env=env, check=True, stdout=subprocess.PIPE, text=True).stdout
@@ -414,7 +419,10 @@ def main():
     parser.add_argument("--quick", action="store_true", help="fewer repeats on both sides")
     parser.add_argument("--skip-rust", action="store_true", help="reuse target/criterion from an earlier run")
     parser.add_argument("--rounds", type=int, default=2, help="times the references are timed (default 2)")
+    parser.add_argument("--only", choices=BENCH_TARGETS, help="one bench target and its comparisons")
     args = parser.parse_args()
+    targets = [args.only] if args.only else BENCH_TARGETS
+    comparisons = [c for c in COMPARISONS if c.bench in targets]
 
     tmp = tempfile.TemporaryDirectory()
     if args.demo is None:
@@ -432,7 +440,7 @@ def main():
     ctx = {"repeat": 3 if args.quick else 5, "demo_dir": demo_dir}
 
     def time_references(references):
-        for i, c in enumerate(COMPARISONS):
+        for i, c in enumerate(comparisons):
             print(f"timing {c.reference}: {c.what}", file=sys.stderr, flush=True)
             t = c.measure(x, ctx)
             if i >= len(references):
@@ -445,12 +453,12 @@ def main():
     facts = {}
     if not args.skip_rust:
         bench_args = ["--warm-up-time", "1", "--measurement-time", "2" if args.quick else "3"]
-        facts = run_cargo_bench(demo_dir, bench_args)
+        facts = run_cargo_bench(demo_dir, bench_args, targets)
     for _ in range(args.rounds - 1):
         time_references(references)
 
     rows = []
-    for c, ref in zip(COMPARISONS, references):
+    for c, ref in zip(comparisons, references):
         ours = criterion_seconds(c.criterion_id)
         our_iters = facts.get(c.criterion_id)
         per_iter = ""

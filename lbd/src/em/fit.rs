@@ -107,7 +107,7 @@ pub(crate) fn fit_gmm_from_on(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{dmatrix, dvector};
+    use nalgebra::{DVector, dmatrix, dvector};
     use rand_distr::{Distribution, StandardNormal};
 
     /// `n` samples from `gmm`, drawn with a seeded RNG.
