@@ -37,12 +37,14 @@ struct Exits<'r> {
 impl Track for Exits<'_> {
     const STEPS: bool = true;
     fn record(&mut self, l: usize, step: Step) {
-        self.current[l] = match step {
-            Step::Diagonal => self.previous[l - 1],
-            Step::Up => self.previous[l],
-            Step::Left => self.current[l - 1],
-            Step::Start => START,
-        };
+        // An index, not a match: which way a cell came from is data, and branches on it mispredict.
+        let ways = [
+            self.previous[l - 1],
+            self.previous[l],
+            self.current[l - 1],
+            START,
+        ];
+        self.current[l] = ways[step as usize];
     }
 }
 

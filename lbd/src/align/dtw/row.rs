@@ -10,11 +10,11 @@ use super::Series;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub(super) enum Step {
-    Diagonal,
-    Up,
-    Left,
+    Diagonal = 0,
+    Up = 1,
+    Left = 2,
     /// The first cell: the path begins here.
-    Start,
+    Start = 3,
 }
 
 /// What a row records of each cell besides its cost.
