@@ -4,7 +4,7 @@
 //! square root of the accumulated cost along the best path, as `dtaidistance` defines it, so the
 //! two can be compared number for number.
 //!
-//! The path search ([`path`]) keeps memory linear in the two lengths and never steps out of the
+//! The path search (`path.rs`) keeps memory linear in the two lengths and never steps out of the
 //! matrix, whatever the costs are: where every way into a cell costs infinity (or NaN), it takes the way
 //! that is there (left, or up on the window's first column) rather than trusting a tie.
 
@@ -86,9 +86,11 @@ pub fn dtw_cost(a: Series<'_>, b: Series<'_>, band: Band) -> f64 {
 /// the last samples of both, each index non-decreasing. Where several ways into a cell cost the
 /// same, the path takes the diagonal first, then the cell above (the previous sample of `a`).
 ///
-/// Memory is linear in the two lengths (a few dozen values per sample of either series, see
-/// [`path`]), so a demonstration of an hour aligns without the `a.len() x b.len()` matrix; time
-/// is about 1.15 passes over the matrix (inside the band).
+/// Memory is linear in the two lengths (a few dozen values per sample of either series: blocks of
+/// strips, see `path.rs`), so a demonstration of an hour aligns without the `a.len() x b.len()`
+/// matrix. Time: one pass over the matrix (inside the band) carrying each cell's exit, then the
+/// strips' pieces, each a sixteenth of the rows by its path's span plus a sixteenth of the columns:
+/// by that count about an eighth of a pass more, recursively.
 ///
 /// # Panics
 /// If the series differ in dimension: a programmer error.
