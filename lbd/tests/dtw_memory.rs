@@ -47,7 +47,8 @@ fn an_hour_long_demonstration_aligns_in_memory_linear_in_its_length() {
     assert_eq!(aligned.demonstrations[1].len(), m);
     assert!(aligned.costs[1].is_finite(), "{}", aligned.costs[1]);
     // Per sample of the pair: the standardised features and the path (48 bytes), the search's 15
-    // kept columns of costs (120 bytes per sample of the demonstration) and its rows.
+    // kept columns of costs (120 bytes per sample of the demonstration), its rows, and the steps
+    // of one piece at a time (at most 64 bytes per sample).
     let per_sample = peak as f64 / (n + m) as f64;
     eprintln!(
         "{n} x {m} samples ({:.1} h at {:.0} Hz): peak {peak} bytes above the start, \

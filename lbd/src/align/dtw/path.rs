@@ -18,8 +18,11 @@ use super::window::Window;
 /// Strips per split, and kept columns per split plus one.
 const STRIPS: usize = 16;
 
-/// A block of at most this many cells per sample of both series keeps its steps (one byte a cell).
+/// A block of at most this many cells per sample of both series keeps its steps (one byte a cell)...
 const LEAF_CELLS_PER_SAMPLE: usize = 64;
+/// ... or of at most this many (4 MiB: the whole matrix of two 20 s demonstrations at 100 Hz), so
+/// that a pair of the usual lengths takes one pass and a traceback, as fast as the matrix of steps.
+const LEAF_CELLS_AT_LEAST: usize = 1 << 22;
 
 /// An exit to the left of the block: the cell in the column left of it, at this row of the block.
 const LEFT: u64 = 1 << 63;
@@ -79,7 +82,9 @@ pub(super) struct PathSearch<'s> {
 impl<'s> PathSearch<'s> {
     /// The search for `a` against `b` (neither empty) in `window`.
     pub(super) fn new(a: Series<'s>, b: Series<'s>, window: Window) -> Self {
-        let leaf_cells = LEAF_CELLS_PER_SAMPLE.saturating_mul(a.len() + b.len());
+        let leaf_cells = LEAF_CELLS_PER_SAMPLE
+            .saturating_mul(a.len() + b.len())
+            .max(LEAF_CELLS_AT_LEAST);
         Self::with_leaf_cells(a, b, window, leaf_cells)
     }
 
