@@ -316,7 +316,7 @@ COMPARISONS = [
     Comparison("DTW cost, 4-D", "dtw_cost", "dtaidistance (C)", dtaidistance_cost, "reproduction"),
     Comparison("DTW cost + path, 4-D", "dtw_path", "dtaidistance (C)", dtaidistance_path, "reproduction"),
     # Issue 28's bar: the linear-memory path against the reference's cost alone.
-    Comparison("DTW path (linear memory) vs cost only", "dtw_path", "dtaidistance (C) cost only",
+    Comparison("DTW path vs cost only", "dtw_path", "dtaidistance (C) cost only",
                dtaidistance_cost, "reproduction"),
     Comparison("reproduction step, K=6", "reproduction_step", "numpy", numpy_reproduction_step, "reproduction"),
 ]

@@ -86,9 +86,9 @@ pub fn dtw_cost(a: Series<'_>, b: Series<'_>, band: Band) -> f64 {
 /// the last samples of both, each index non-decreasing. Where several ways into a cell cost the
 /// same, the path takes the diagonal first, then the cell above (the previous sample of `a`).
 ///
-/// Memory is linear in the two lengths (a few dozen values per sample of either series: blocks of
-/// strips, see `path.rs`), so a demonstration of an hour aligns without the `a.len() x b.len()`
-/// matrix. Time: one pass over the matrix (inside the band) carrying each cell's exit, then the
+/// Memory is linear in the two lengths: a pair of up to 4 Mi cells keeps one step byte per cell,
+/// a longer one a few dozen values per sample of either series (blocks of strips, see `path.rs`),
+/// so a demonstration of an hour aligns without the `a.len() x b.len()` matrix. Time: one pass over the matrix (inside the band) carrying each cell's exit, then the
 /// strips' pieces, each a sixteenth of the rows by its path's span plus a sixteenth of the columns:
 /// by that count about an eighth of a pass more, recursively.
 ///
