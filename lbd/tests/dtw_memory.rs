@@ -1,6 +1,6 @@
 //! An hour-long demonstration aligns by DTW without the matrix of its samples by the reference's:
 //! the alignment's peak memory is linear in the two lengths (the path search once kept a byte per
-//! cell, and refused pairs past 64 MiB of them).
+//! cell, and banded or refused pairs past 64 Mi of them).
 //!
 //! One test in its own binary: the counting allocator counts every thread of the process.
 
