@@ -21,6 +21,13 @@ packages=(
     # ../shared/rethink_sdk from the upstream ones) and the standard Python messages.
     ros-core python3-rospy python3-rostopic python3-rosservice python3-genpy
     python3-std-msgs python3-sensor-msgs python3-geometry-msgs
+    # The SDK's action servers and their clients: actionlib, dynamic_reconfigure (its server;
+    # the test generates the SDK's .cfg modules with its generator), numpy, trajectory_msgs,
+    # and what the test generates control_msgs with (Debian has no control_msgs): actionlib's
+    # genaction.py and the definitions of the messages control_msgs uses.
+    python3-actionlib python3-actionlib-msgs python3-dynamic-reconfigure python3-numpy
+    python3-trajectory-msgs libactionlib-msgs-dev ros-std-msgs ros-actionlib-msgs
+    ros-trajectory-msgs ros-geometry-msgs
     # The workstation's window: winit loads X11 or Wayland and xkbcommon at run time.
     libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon-x11-0 libwayland-client0
     libwayland-cursor0 libwayland-egl1

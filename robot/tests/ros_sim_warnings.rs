@@ -106,9 +106,9 @@ fn refused_and_clamped_commands_are_warned_about_once_per_cause() {
             "{id: 65538, command: prepare_to_grip}",
         ),
         publish(
-            "/robot/head/command_head_nod",
-            "std_msgs/Bool",
-            "{data: true}",
+            "/robot/limb/left/inverse_dynamics_command",
+            "trajectory_msgs/JointTrajectoryPoint",
+            "{positions: [0.1], effort: [1.0]}",
         ),
     ];
     let expected = [
@@ -120,7 +120,7 @@ fn refused_and_clamped_commands_are_warned_about_once_per_cause() {
         "refused a joint command: an empty joint command",
         "refused: enable_pan_request 7 is not one of 0 (disable), 1 (enable), 2 (no change)",
         "prepare_to_grip: not supported by the simulated electric gripper",
-        "/robot/head/command_head_nod: not supported",
+        "/robot/limb/left/inverse_dynamics_command: not supported",
     ];
     let all = util::wait_for(Duration::from_secs(20), || {
         expected

@@ -2,6 +2,7 @@
 
 mod chain;
 mod error;
+mod gravity;
 mod package_path;
 mod robot_model;
 mod urdf_load;
@@ -10,6 +11,7 @@ mod visual;
 pub(crate) use chain::Frame;
 pub use chain::KinematicChain;
 pub use error::ModelError;
+pub use gravity::PointMass;
 pub use package_path::PackagePaths;
 pub use robot_model::{JointKind, JointLimits, Mimic, ModelJoint, ModelLink, RobotModel};
 pub use urdf_load::{load_urdf_file, load_urdf_text};

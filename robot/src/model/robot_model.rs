@@ -88,13 +88,17 @@ impl ModelJoint {
     }
 }
 
-/// One link: its name and what it looks like.
+/// One link: its name, where it hangs in the tree, and its mass.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelLink {
     /// The URDF name.
     pub name: String,
     /// Index of the joint that carries this link (`None` for the root).
     pub parent_joint: Option<usize>,
+    /// Its mass, kilograms (the URDF's `inertial`; 0 without one).
+    pub mass_kg: f64,
+    /// Its centre of mass, in its own frame, metres.
+    pub centre_of_mass: Vector3<f64>,
 }
 
 /// A robot description: links and joints as a tree, plus link visuals.

@@ -123,6 +123,8 @@ fn from_urdf(
         .map(|l| ModelLink {
             name: l.name.clone(),
             parent_joint: None,
+            mass_kg: l.inertial.mass.value,
+            centre_of_mass: Vector3::from(l.inertial.origin.xyz.0),
         })
         .collect();
     for (i, joint) in joints.iter().enumerate() {

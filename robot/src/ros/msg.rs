@@ -138,6 +138,10 @@ mod tests {
             ("geometry_msgs/Wrench", "4f539cf138b23283b520fd271b567936"),
             ("tf2_msgs/TFMessage", "94810edda583a504dfda3829e70d7eec"),
             (
+                "trajectory_msgs/JointTrajectoryPoint",
+                "f3cd1e1c4d320c79d6985c904ae5dcd3",
+            ),
+            (
                 "find_object_2d/ObjectsStamped",
                 "5ec2736b62b92d101276c97e8db387b1",
             ),
@@ -182,6 +186,7 @@ mod tests {
             md5::<geometry_msgs::Twist>(),
             md5::<geometry_msgs::Wrench>(),
             md5::<tf2_msgs::TFMessage>(),
+            md5::<trajectory_msgs::JointTrajectoryPoint>(),
             md5::<find_object_2d::ObjectsStamped>(),
         ];
         assert_eq!(ours.len(), expected.len());

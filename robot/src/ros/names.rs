@@ -71,6 +71,12 @@ pub fn speed_ratio(side: Side) -> String {
     format!("/robot/limb/{}/set_speed_ratio", side.name())
 }
 
+/// The joint trajectory action server's feed-forward torques for an arm
+/// (`trajectory_msgs/JointTrajectoryPoint`).
+pub fn inverse_dynamics_command(side: Side) -> String {
+    format!("/robot/limb/{}/inverse_dynamics_command", side.name())
+}
+
 /// `/robot/limb/<side>/collision_avoidance_state` (`baxter_core_msgs/CollisionAvoidanceState`).
 pub fn collision_avoidance_state(side: Side) -> String {
     format!("/robot/limb/{}/collision_avoidance_state", side.name())

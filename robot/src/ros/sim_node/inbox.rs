@@ -22,6 +22,9 @@ pub(super) struct Inbox {
     pub(super) assembly: Assembly,
     /// Baxter's `enable_pan_request`: 0 disables the head's pan, 1 enables it.
     pub(super) pan_enabled: bool,
+    /// Baxter's `isNodding`: from a nod command of `true` until one of `false`, as the SDK's
+    /// `Head.command_nod` sends them (the nod moves nothing: see the node's head commands).
+    pub(super) nodding: bool,
     /// Per arm: without a joint command for this long it holds (`joint_command_timeout`).
     pub(super) command_timeouts: [Duration; 2],
     pub(super) digital_io: DigitalIo,
@@ -38,6 +41,7 @@ impl Inbox {
             end_effectors: Default::default(),
             assembly: Assembly::default(),
             pan_enabled: true,
+            nodding: false,
             command_timeouts: [timeout; 2],
             digital_io: DigitalIo::default(),
         }

@@ -12,6 +12,7 @@ mod digital_io;
 mod end_effector;
 mod inbox;
 mod publishing;
+mod statics;
 mod subscriptions;
 
 use std::sync::Arc;

@@ -15,6 +15,7 @@ use super::config::SimNodeConfig;
 use super::digital_io::{DigitalIo, NAVIGATORS};
 use super::end_effector::{self, EndEffector};
 use super::inbox::Inbox;
+use super::statics::Loads;
 use crate::ros::camera;
 use crate::ros::convert;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, geometry_msgs, sensor_msgs, tf2_msgs};
@@ -86,12 +87,14 @@ impl StatePublishers {
         seq: u32,
     ) -> Result<(), String> {
         let mut joint_states = convert::joint_state_msg(state);
+        seen.loads.set_efforts(&mut joint_states, baxter, state);
         joint_states.header.seq = seq;
         joint_states.header.stamp = stamp.clone();
         publish(&self.joint_states, &joint_states).await?;
         for side in Side::BOTH {
             let arm = state.arm(side);
-            let mut endpoint = endpoint_msg(baxter, side, state);
+            let wrench = seen.loads.endpoint_wrench(side, &arm.endpoint_in_base);
+            let mut endpoint = endpoint_msg(baxter, side, state, wrench);
             endpoint.header.stamp = stamp.clone();
             publish(&self.endpoints[side as usize], &endpoint).await?;
             let mut gripper = seen.end_effectors[side as usize].state_msg(&arm.gripper);
@@ -100,22 +103,26 @@ impl StatePublishers {
         }
         let mut head = convert::head_state_msg(&state.head);
         head.isPanEnabled = seen.pan_enabled;
+        head.isNodding = seen.nodding;
         publish(&self.head, &head).await
     }
 }
 
-/// What the SDK sees of the grippers and head beyond the simulator's state, taken from the
-/// inbox once a tick.
+/// What the SDK sees beyond the simulator's state, taken once a tick: the grippers and head as
+/// the inbox has them, and what weighs on the arms.
 struct SdkView {
     end_effectors: [EndEffector; 2],
     pan_enabled: bool,
+    nodding: bool,
+    loads: Loads,
 }
 
-/// The endpoint pose and its twist (Jacobian times joint velocities), base frame.
+/// The endpoint pose, its twist (Jacobian times joint velocities) and `wrench`, base frame.
 fn endpoint_msg(
     baxter: &Baxter,
     side: Side,
     state: &RobotState,
+    wrench: geometry_msgs::Wrench,
 ) -> baxter_core_msgs::EndpointState {
     let arm = state.arm(side);
     let (_, jacobian) = baxter
@@ -134,7 +141,7 @@ fn endpoint_msg(
             linear: vector(0),
             angular: vector(3),
         },
-        wrench: geometry_msgs::Wrench::default(),
+        wrench,
     }
 }
 
@@ -189,12 +196,18 @@ pub(super) async fn state_loop(
     loop {
         interval.tick().await;
         let current = link.latest_state();
+        let loads = link.with_sim(|sim| Loads {
+            gravity_mps2: sim.gravity_mps2(),
+            held: sim.held_loads(),
+        });
         let (command, calibrate, seen) = {
             let mut inbox = inbox.lock();
             let (command, calibrate) = inbox.take_command(&baxter, current.as_ref());
             let seen = SdkView {
                 end_effectors: inbox.end_effectors.clone(),
                 pan_enabled: inbox.pan_enabled,
+                nodding: inbox.nodding,
+                loads,
             };
             (command, calibrate, seen)
         };

@@ -11,7 +11,7 @@ use tokio::task::JoinSet;
 
 use super::inbox::Inbox;
 use crate::ros::convert;
-use crate::ros::msg::{baxter_core_msgs, sensor_msgs, std_msgs};
+use crate::ros::msg::{baxter_core_msgs, sensor_msgs, std_msgs, trajectory_msgs};
 use crate::ros::names;
 use crate::ros::receive::{listen, listen_each};
 use crate::ros::session::RosNode;
@@ -28,91 +28,27 @@ pub(super) async fn subscribe_all(
     for side in Side::BOTH {
         joint_commands(node, tasks, inbox, link, side).await?;
         gripper_commands(node, tasks, inbox, link, side).await?;
-        let topic = names::joint_command_timeout(side);
-        let (timeouts, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
-        let name = topic.clone();
-        listen::<std_msgs::Float64>(node, tasks, &topic, move |msg| {
-            let timeout = Duration::try_from_secs_f64(msg.data).ok();
-            if let Some(timeout) = timeout.filter(|t| !t.is_zero()) {
-                timeouts.lock().command_timeouts[side as usize] = timeout;
-            } else {
-                warnings.warn("timeout", || {
-                    format!(
-                        "{name}: refused {} s; a timeout is a positive number",
-                        msg.data
-                    )
-                });
-            }
-        })
-        .await?;
-        for topic in names::suppressions(side) {
-            let mut said = false;
-            let name = topic.clone();
-            listen::<std_msgs::Empty>(node, tasks, &topic, move |_| {
-                if !std::mem::replace(&mut said, true) {
-                    tracing::info!(
-                        "{name}: taken; the simulator has none of Baxter's collision avoidance, \
-                         contact safety, cuff interaction or gravity compensation to suppress"
-                    );
-                }
-            })
-            .await?;
-        }
-        let topic = names::speed_ratio(side);
-        let (speed_link, mut warnings) = (link.clone(), WarnLimiter::default());
-        let name = topic.clone();
-        listen::<std_msgs::Float64>(node, tasks, &topic, move |msg| {
-            let ratio = msg.data;
-            if ratio.is_nan() {
-                return warnings.warn("nan", || format!("{name}: refused NaN"));
-            }
-            if !(0.0..=1.0).contains(&ratio) {
-                warnings.warn("range", || {
-                    format!(
-                        "{name}: {ratio} is outside 0..1; clamped to {}",
-                        ratio.clamp(0.0, 1.0)
-                    )
-                });
-            }
-            speed_link.with_sim(|sim| sim.set_arm_speed_ratio(side, ratio));
-        })
-        .await?;
+        arm_settings(node, tasks, inbox, link, side).await?;
     }
-    unsupported::<std_msgs::Bool>(
-        node,
-        tasks,
-        names::HEAD_NOD_COMMAND,
-        "the simulated head does not nod",
-    )
-    .await?;
-    unsupported::<sensor_msgs::Image>(
-        node,
-        tasks,
-        names::XDISPLAY,
-        "the simulated Baxter has no face screen",
-    )
-    .await?;
-    unsupported::<std_msgs::UInt16>(
-        node,
-        tasks,
-        names::JOINT_STATE_PUBLISH_RATE,
-        "the simulator publishes its joint states at 100 Hz, its stepping rate",
-    )
-    .await?;
-    unsupported::<baxter_core_msgs::AnalogOutputCommand>(
-        node,
-        tasks,
-        names::ANALOG_IO_COMMAND,
-        "the simulator has no analog outputs",
-    )
-    .await?;
-    unsupported::<baxter_core_msgs::URDFConfiguration>(
-        node,
-        tasks,
-        names::URDF_FRAGMENT,
-        "the simulator's description is Embody's URDF; fragments are not attached",
-    )
-    .await?;
+    // One table: the topic's type, the topic, and why the simulator has nothing behind it.
+    macro_rules! unsupported {
+        ($($kind:ty, $topic:expr, $why:expr;)*) => {
+            $(unsupported::<$kind>(node, tasks, &$topic, $why).await?;)*
+        };
+    }
+    unsupported! {
+        trajectory_msgs::JointTrajectoryPoint, names::inverse_dynamics_command(Side::Left),
+            INVERSE_DYNAMICS_WHY;
+        trajectory_msgs::JointTrajectoryPoint, names::inverse_dynamics_command(Side::Right),
+            INVERSE_DYNAMICS_WHY;
+        sensor_msgs::Image, names::XDISPLAY, "the simulated Baxter has no face screen";
+        std_msgs::UInt16, names::JOINT_STATE_PUBLISH_RATE,
+            "the simulator publishes its joint states at 100 Hz, its stepping rate";
+        baxter_core_msgs::AnalogOutputCommand, names::ANALOG_IO_COMMAND,
+            "the simulator has no analog outputs";
+        baxter_core_msgs::URDFConfiguration, names::URDF_FRAGMENT,
+            "the simulator's description is Embody's URDF; fragments are not attached";
+    }
     let (io, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
     listen_each::<baxter_core_msgs::DigitalOutputCommand>(
         node,
@@ -128,7 +64,70 @@ pub(super) async fn subscribe_all(
     )
     .await?;
     head_commands(node, tasks, inbox).await?;
+    nod_commands(node, tasks, inbox).await?;
     assembly_commands(node, tasks, inbox).await
+}
+/// The joint trajectory action server's feed-forward, which the SDK sends in its default mode.
+const INVERSE_DYNAMICS_WHY: &str =
+    "the simulated arms are position servos; feed-forward torques have nothing to act on";
+
+/// An arm's settings: its joint command timeout, its speed ratio, and the suppressions.
+async fn arm_settings(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    inbox: &Arc<Mutex<Inbox>>,
+    link: &SimLink,
+    side: Side,
+) -> Result<(), String> {
+    let topic = names::joint_command_timeout(side);
+    let (timeouts, mut warnings) = (Arc::clone(inbox), WarnLimiter::default());
+    let name = topic.clone();
+    listen::<std_msgs::Float64>(node, tasks, &topic, move |msg| {
+        let timeout = Duration::try_from_secs_f64(msg.data).ok();
+        if let Some(timeout) = timeout.filter(|t| !t.is_zero()) {
+            timeouts.lock().command_timeouts[side as usize] = timeout;
+        } else {
+            warnings.warn("timeout", || {
+                format!(
+                    "{name}: refused {} s; a timeout is a positive number",
+                    msg.data
+                )
+            });
+        }
+    })
+    .await?;
+    for topic in names::suppressions(side) {
+        let mut said = false;
+        let name = topic.clone();
+        listen::<std_msgs::Empty>(node, tasks, &topic, move |_| {
+            if !std::mem::replace(&mut said, true) {
+                tracing::info!(
+                    "{name}: taken; the simulator has none of Baxter's collision avoidance, \
+                     contact safety, cuff interaction or gravity compensation to suppress"
+                );
+            }
+        })
+        .await?;
+    }
+    let topic = names::speed_ratio(side);
+    let (speed_link, mut warnings) = (link.clone(), WarnLimiter::default());
+    let name = topic.clone();
+    listen::<std_msgs::Float64>(node, tasks, &topic, move |msg| {
+        let ratio = msg.data;
+        if ratio.is_nan() {
+            return warnings.warn("nan", || format!("{name}: refused NaN"));
+        }
+        if !(0.0..=1.0).contains(&ratio) {
+            warnings.warn("range", || {
+                format!(
+                    "{name}: {ratio} is outside 0..1; clamped to {}",
+                    ratio.clamp(0.0, 1.0)
+                )
+            });
+        }
+        speed_link.with_sim(|sim| sim.set_arm_speed_ratio(side, ratio));
+    })
+    .await
 }
 
 /// A topic the SDK publishes on that the simulator has nothing behind: its first message is
@@ -263,6 +262,38 @@ async fn head_commands(
         } else {
             inbox.head = Some(command);
         }
+    })
+    .await
+}
+
+/// The head's nod. Baxter's own description has the nod as a fixed joint (its screen tilts,
+/// no frame of the model moves), so the simulator's nod is its state: `isNodding` from a nod
+/// command of `true` until one of `false`, the handshake the SDK's `Head.command_nod` drives.
+async fn nod_commands(
+    node: &RosNode,
+    tasks: &mut JoinSet<String>,
+    inbox: &Arc<Mutex<Inbox>>,
+) -> Result<(), String> {
+    let inbox = Arc::clone(inbox);
+    let (mut warnings, mut said) = (WarnLimiter::default(), false);
+    listen::<std_msgs::Bool>(node, tasks, names::HEAD_NOD_COMMAND, move |msg| {
+        let topic = names::HEAD_NOD_COMMAND;
+        let mut inbox = inbox.lock();
+        if msg.data && !inbox.assembly.is_enabled() {
+            return warnings.warn("disabled", || {
+                format!(
+                    "{topic}: ignored, the robot is disabled (enable it on {})",
+                    names::SET_SUPER_ENABLE
+                )
+            });
+        }
+        if msg.data && !std::mem::replace(&mut said, true) {
+            tracing::info!(
+                "{topic}: nodding is the head's state only; the nod moves no frame of Baxter's \
+                 description"
+            );
+        }
+        inbox.nodding = msg.data;
     })
     .await
 }

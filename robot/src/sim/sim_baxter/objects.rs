@@ -7,7 +7,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use super::SimBaxter;
 use crate::sim::gripper::SimGripper;
 use crate::sim::scene::{ObjectSupport, SceneState};
-use crate::{Pose, Side};
+use crate::{PointMass, Pose, Side};
 
 /// The point between the finger pads, in the endpoint frame: the pads' centres lie 15 mm
 /// behind the fingertip frame (URDF collision geometry of the tips).
@@ -149,6 +149,27 @@ impl SimBaxter {
     /// The scene now.
     pub fn scene(&self) -> &SceneState {
         &self.scene
+    }
+
+    /// What each gripper carries, `[left, right]`: its object's mass and centre. The kinematic
+    /// world's grasp; the physical world holds by friction, which this does not read.
+    pub fn held_loads(&self) -> [Option<PointMass>; 2] {
+        let mut loads = [None, None];
+        let objects = self.scene.objects.iter().zip(&self.config.scene.objects);
+        for (object, made_of) in objects {
+            if let ObjectSupport::Held(side) = object.support {
+                loads[side as usize] = Some(PointMass {
+                    mass_kg: made_of.material.mass_of(&object.size),
+                    centre: object.centre(),
+                });
+            }
+        }
+        loads
+    }
+
+    /// Gravity, m/s², along the base frame's −z.
+    pub fn gravity_mps2(&self) -> f64 {
+        self.config.gravity
     }
 }
 
