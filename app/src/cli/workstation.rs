@@ -6,7 +6,7 @@ use clap::Args;
 use embody::gui::{self, WorkstationOptions};
 use embody::workstation::{RobotChoice, RosChoice, SimChoice};
 use embody_lbd::Task;
-use embody_robot::ros::names;
+use embody_robot::ros::{RosConfig, names};
 use embody_robot::{SceneConfig, SimWorld};
 
 /// The workstation's robot and camera.
@@ -32,6 +32,11 @@ pub struct WorkstationArgs {
     /// welded to the hand and dropped upright; the default until every task succeeds under physics).
     #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default(), conflicts_with = "ros")]
     world: SimWorld,
+    /// Also serve the built-in simulated Baxter on this ROS master (default `ROS_MASTER_URI`),
+    /// as `embody sim` does, so that Rethink's SDK and a lab's scripts drive the sim the panel
+    /// shows.
+    #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "", conflicts_with = "ros")]
+    sim_on_ros: Option<String>,
     /// The task recorded and trained (assets/tasks/*.toml): its frames are the panel's point
     /// rows and the recordings' columns [default: the thesis's grab-and-place].
     #[arg(long, value_name = "FILE")]
@@ -45,6 +50,9 @@ pub struct WorkstationArgs {
     #[arg(long)]
     xr: bool,
 }
+
+/// The node name of the workstation's simulator on ROS (`embody sim`'s is `/embody_sim`).
+const SIM_NODE: &str = "/embody_workstation_sim";
 
 /// `embody replay FILE.mcap`: the workstation with a recording open for replay.
 #[derive(Args, Clone, Debug)]
@@ -85,6 +93,10 @@ fn open(args: &WorkstationArgs, replay: Option<PathBuf>) -> anyhow::Result<()> {
             },
             camera_fps: args.camera_fps,
             world: args.world,
+            on_ros: args.sim_on_ros.as_ref().map(|uri| match uri.as_str() {
+                "" => RosConfig::from_env(SIM_NODE),
+                uri => RosConfig::with_master(uri, SIM_NODE),
+            }),
             ..SimChoice::default()
         }),
     };

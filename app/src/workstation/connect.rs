@@ -4,7 +4,8 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig};
+use embody_robot::CameraSource;
+use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfig, names};
 use embody_robot::{
     Baxter, Clock, DEFAULT_SPEED_RATIO, Robot, RobotLink, SceneConfig, ServoConfig, SimBaxter,
     SimConfig, SimLink, SimStepping, SimWorld,
@@ -37,6 +38,10 @@ pub struct SimChoice {
     pub arm_speed_ratio: f64,
     /// The objects' world: under the rigid-body engine (the default) or kinematic.
     pub world: SimWorld,
+    /// Also serve it on this ROS master as `embody sim` does (Baxter's topics, services and
+    /// parameters), so that Rethink's SDK and scripts drive the sim the panel shows. Default
+    /// none.
+    pub on_ros: Option<RosConfig>,
 }
 
 impl Default for SimChoice {
@@ -47,6 +52,7 @@ impl Default for SimChoice {
             time: SimTime::RealTime,
             arm_speed_ratio: DEFAULT_SPEED_RATIO,
             world: SimWorld::default(),
+            on_ros: None,
         }
     }
 }
@@ -94,6 +100,8 @@ pub(super) struct Connected {
     pub(super) clock: Clock,
     pub(super) _stepping: Option<SimStepping>,
     pub(super) _cameras: Option<Arc<SimCameras>>,
+    /// The in-process simulator on ROS, when asked for.
+    pub(super) _node: Option<SimNode>,
 }
 
 /// Sets up the robot `choice` names; over ROS it returns at once and connects in the
@@ -106,6 +114,7 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
             time,
             arm_speed_ratio,
             world,
+            on_ros,
         }) => {
             let defaults = SimConfig::default();
             let config = SimConfig {
@@ -129,6 +138,10 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
                 link.calibrate_gripper(side)?;
             }
             let cameras = sim_cameras::spawn_if_possible(&link, baxter, *camera_fps);
+            let node = match on_ros {
+                Some(ros) => Some(serve_on_ros(&link, cameras.as_ref(), ros)?),
+                None => None,
+            };
             let mut robot = link.into_robot();
             if let Some(cameras) = &cameras {
                 robot = robot.with_cameras(cameras.clone());
@@ -138,6 +151,7 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
                 clock,
                 _stepping: Some(stepping),
                 _cameras: cameras,
+                _node: node,
             })
         }
         RobotChoice::Ros(ros) => {
@@ -155,7 +169,29 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
                 clock: Clock::real_time(),
                 _stepping: None,
                 _cameras: None,
+                _node: None,
             })
         }
     }
+}
+
+/// Serves the session's simulator on `ros` beside the session, which steps and commands it:
+/// Baxter's interface, with its head camera when the sim renders.
+fn serve_on_ros(
+    link: &SimLink,
+    cameras: Option<&Arc<SimCameras>>,
+    ros: &RosConfig,
+) -> Result<SimNode, SessionError> {
+    tracing::info!(master = %ros.master_uri, "serving the simulated Baxter on ROS too");
+    let config = SimNodeConfig {
+        ros: ros.clone(),
+        camera_topics: vec![(
+            sim_cameras::HEAD_CAMERA.to_owned(),
+            names::HEAD_CAMERA_IMAGE.to_owned(),
+        )],
+        ..SimNodeConfig::default()
+    };
+    let cameras = cameras.map(|c| Arc::clone(c) as Arc<dyn CameraSource>);
+    SimNode::serve_beside(link.clone(), cameras, config)
+        .map_err(|e| SessionError::Connect(format!("serving the simulator on ROS: {e}")))
 }

@@ -150,6 +150,9 @@ fn the_sdks_gripper_action_server_moves_the_right_gripper_to_each_of_the_example
     let reached = numbers(&text, "positions");
     assert_eq!(reached.len(), goals.len(), "{context}");
     for (reached, goal) in reached.iter().zip(goals) {
-        assert!((reached - goal).abs() < 10.0, "{goal}: {reached}\n{context}");
+        assert!(
+            (reached - goal).abs() < 10.0,
+            "{goal}: {reached}\n{context}"
+        );
     }
 }

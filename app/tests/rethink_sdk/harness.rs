@@ -153,18 +153,28 @@ pub fn start() -> Option<Running> {
     start_with_cameras("0")
 }
 
-/// [`Running`] with the sim's cameras rendering `fps` images a second.
-pub fn start_with_cameras(fps: &str) -> Option<Running> {
+/// The SDK and a roscore with nothing on it yet, one at a time as [`Running`].
+pub struct Bare {
+    pub core: ros_peers::Roscore,
+    pub sdk: Sdk,
+    /// Dropped last.
+    _one: std::sync::MutexGuard<'static, ()>,
+}
+
+pub fn start_bare() -> Option<Bare> {
     let one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let sdk = Sdk::prepare()?;
     let core = ros_peers::Roscore::start()?;
-    let log = tempfile::NamedTempFile::new().unwrap();
-    let sim = core.spawn_peer_logged(
-        env!("CARGO_BIN_EXE_embody"),
-        &["sim", "--camera-fps", fps],
-        log.reopen().unwrap(),
-    );
-    // Up once it has set its parameters (after it connected), as a robot is once booted.
+    Some(Bare {
+        core,
+        sdk,
+        _one: one,
+    })
+}
+
+/// Waits until a sim on `core` has set its parameters (after it connected), as a robot is
+/// up once booted.
+pub fn wait_until_up(core: &ros_peers::Roscore) {
     let up = ros_peers::wait_for(Duration::from_secs(60), || {
         let version = core.run(
             "rosparam",
@@ -173,7 +183,23 @@ pub fn start_with_cameras(fps: &str) -> Option<Running> {
         );
         version.status.success().then_some(())
     });
-    assert!(up.is_some(), "embody sim did not come up");
+    assert!(up.is_some(), "the sim did not come up on the master");
+}
+
+/// [`Running`] with the sim's cameras rendering `fps` images a second.
+pub fn start_with_cameras(fps: &str) -> Option<Running> {
+    let Bare {
+        core,
+        sdk,
+        _one: one,
+    } = start_bare()?;
+    let log = tempfile::NamedTempFile::new().unwrap();
+    let sim = core.spawn_peer_logged(
+        env!("CARGO_BIN_EXE_embody"),
+        &["sim", "--camera-fps", fps],
+        log.reopen().unwrap(),
+    );
+    wait_until_up(&core);
     Some(Running {
         core,
         _sim: sim,

@@ -15,4 +15,5 @@ mod gripper;
 mod harness;
 mod io;
 mod limbs;
+mod panel;
 mod python3;

@@ -17,9 +17,10 @@ pub fn copy_as_python3(from: &Path, to: &Path) {
     }
 }
 
-/// `except X, e:` → `except X as e:`, `print x` → `print(x)`, `.viewitems()` → `.items()`, and
-/// tabs in indentation → spaces to the next multiple of 8 (Python 2 read them so; Python 3
-/// refuses them mixed with spaces).
+/// `except X, e:` → `except X as e:`, `print x` → `print(x)`; Python 2's builtins that Python 3
+/// lacks, `.viewitems()` → `.items()` and `xrange(` → `range(`; and tabs in indentation →
+/// spaces to the next multiple of 8 (Python 2 read them so; Python 3 refuses them mixed with
+/// spaces).
 fn python3_syntax(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for line in text.lines() {
@@ -38,6 +39,7 @@ fn python3_syntax(text: &str) -> String {
             format!("{indent}print({rest})")
         } else {
             line.replace(".viewitems()", ".items()")
+                .replace("xrange(", "range(")
         };
         out.push_str(&converted);
         out.push('\n');
@@ -60,10 +62,10 @@ fn python2_indent(indent: &str) -> String {
 #[test]
 fn python2_syntax_is_all_that_changes() {
     let source = "try:\n    x\nexcept (OSError, IOError), e:\n    print e.strerror\n\
-                  for a, b in d.viewitems():\n    print('kept')\n  \tkeep\tthis\n";
+                  for a, b in d.viewitems():\n    print('kept')\n  \tkeep\tthis\nfor i in xrange(3):\n";
     assert_eq!(
         python3_syntax(source),
         "try:\n    x\nexcept (OSError, IOError) as e:\n    print(e.strerror)\n\
-         for a, b in d.items():\n    print('kept')\n        keep\tthis\n"
+         for a, b in d.items():\n    print('kept')\n        keep\tthis\nfor i in range(3):\n"
     );
 }

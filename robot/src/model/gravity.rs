@@ -27,32 +27,38 @@ impl RobotModel {
         loads: &[(usize, PointMass)],
     ) -> Vec<f64> {
         let poses = self.link_poses(joint_values);
-        let masses = self.links.iter().enumerate().map(|(k, link)| {
-            let centre = poses[k] * Point3::from(link.centre_of_mass);
-            (
-                k,
-                PointMass {
-                    mass_kg: link.mass_kg,
-                    centre,
-                },
-            )
-        });
-        let mut torques = vec![0.0; self.joints.len()];
-        for (link, mass) in masses.chain(loads.iter().copied()) {
-            let weight = Vector3::new(0.0, 0.0, -mass.mass_kg * gravity_mps2);
-            let mut carrier = self.links.get(link).and_then(|l| l.parent_joint);
-            while let Some(j) = carrier {
-                let joint = &self.joints[j];
-                let frame = poses[joint.parent] * joint.joint_in_parent;
-                let axis = frame.rotation * joint.axis.into_inner();
-                let lever = mass.centre - Point3::from(frame.translation.vector);
-                torques[j] -= match joint.kind {
-                    JointKind::Fixed => 0.0,
-                    JointKind::Revolute | JointKind::Continuous => axis.dot(&lever.cross(&weight)),
-                    JointKind::Prismatic => axis.dot(&weight),
-                };
-                carrier = self.links[joint.parent].parent_joint;
+        // Per link, then per subtree: the mass and its first moment (Σ m·c), base frame.
+        let mut mass: Vec<f64> = self.links.iter().map(|l| l.mass_kg).collect();
+        let mut moment: Vec<Vector3<f64>> = self
+            .links
+            .iter()
+            .zip(&poses)
+            .map(|(l, pose)| (pose * Point3::from(l.centre_of_mass)).coords * l.mass_kg)
+            .collect();
+        for (link, load) in loads {
+            if let (Some(m), Some(s)) = (mass.get_mut(*link), moment.get_mut(*link)) {
+                *m += load.mass_kg;
+                *s += load.centre.coords * load.mass_kg;
             }
+        }
+        let down = Vector3::new(0.0, 0.0, -gravity_mps2);
+        let mut torques = vec![0.0; self.joints.len()];
+        // Joints come parents first: backwards, each child link's subtree is complete when its
+        // joint is reached, and then joins its parent's.
+        for (j, joint) in self.joints.iter().enumerate().rev() {
+            let (m, s) = (mass[joint.child], moment[joint.child]);
+            let frame = poses[joint.parent] * joint.joint_in_parent;
+            let axis = frame.rotation * joint.axis.into_inner();
+            // Gravity's torque about the axis is a·Σ (c − p) × m g = a·((s − m p) × g).
+            torques[j] = -match joint.kind {
+                JointKind::Fixed => 0.0,
+                JointKind::Revolute | JointKind::Continuous => {
+                    axis.dot(&(s - frame.translation.vector * m).cross(&down))
+                }
+                JointKind::Prismatic => axis.dot(&(down * m)),
+            };
+            mass[joint.parent] += m;
+            moment[joint.parent] += s;
         }
         torques
     }

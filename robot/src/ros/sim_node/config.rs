@@ -26,6 +26,10 @@ pub struct SimNodeConfig {
     /// [`super::SimNode::spawn`], image topic): JPEG on `<topic>/compressed` with the sibling
     /// `camera_info`. Default none.
     pub camera_topics: Vec<(String, String)>,
+    /// Whether the node commands the sim only on ticks when a command came over ROS (set by
+    /// [`super::SimNode::serve_beside`]); otherwise every tick, holding what is not commanded.
+    /// Default false.
+    pub commands_only_when_sent: bool,
 }
 
 impl Default for SimNodeConfig {
@@ -37,6 +41,7 @@ impl Default for SimNodeConfig {
             slow_period: Duration::from_millis(100),
             command_timeout: Duration::from_millis(200),
             camera_topics: Vec::new(),
+            commands_only_when_sent: false,
         }
     }
 }

@@ -38,11 +38,12 @@ use super::session::{self, ConnectionSlot, RosNode};
 use super::sim_ik_service;
 use crate::{CameraSource, Connection, Side, SimLink, SimStepping};
 
-/// The simulated Baxter on a ROS master. Dropping it leaves the master and stops the sim.
+/// The simulated Baxter on a ROS master. Dropping it leaves the master (and stops the sim's
+/// stepping, when the node does it).
 pub struct SimNode {
     connection: ConnectionSlot,
     runtime: Option<tokio::runtime::Runtime>,
-    _stepping: SimStepping,
+    _stepping: Option<SimStepping>,
 }
 
 impl SimNode {
@@ -54,6 +55,30 @@ impl SimNode {
         config: SimNodeConfig,
     ) -> std::io::Result<Self> {
         let stepping = link.spawn_real_time(config.state_period)?;
+        Self::start(link, cameras, config, Some(stepping))
+    }
+
+    /// Serves `link` as [`Self::spawn`] does beside the sim's own driver (the workstation's
+    /// session), which steps it and commands it too: the node commands the sim only on ticks
+    /// when something came over ROS, so between a script's commands the session's own hold.
+    pub fn serve_beside(
+        link: SimLink,
+        cameras: Option<Arc<dyn CameraSource>>,
+        config: SimNodeConfig,
+    ) -> std::io::Result<Self> {
+        let config = SimNodeConfig {
+            commands_only_when_sent: true,
+            ..config
+        };
+        Self::start(link, cameras, config, None)
+    }
+
+    fn start(
+        link: SimLink,
+        cameras: Option<Arc<dyn CameraSource>>,
+        config: SimNodeConfig,
+        stepping: Option<SimStepping>,
+    ) -> std::io::Result<Self> {
         let runtime = session::runtime("embody-sim-ros")?;
         let connection: ConnectionSlot = Arc::new(Mutex::new(Connection::Connecting));
         let ros = config.ros.clone();

@@ -15,7 +15,7 @@ use super::config::SimNodeConfig;
 use super::digital_io::{DigitalIo, NAVIGATORS};
 use super::end_effector::{self, EndEffector};
 use super::inbox::Inbox;
-use super::statics::Loads;
+use super::statics::{Efforts, Loads};
 use crate::ros::camera;
 use crate::ros::convert;
 use crate::ros::msg::{baxter_core_msgs, find_object_2d, geometry_msgs, sensor_msgs, tf2_msgs};
@@ -24,8 +24,8 @@ use crate::ros::objects;
 use crate::ros::session::RosNode;
 use crate::warn_limit::WarnLimiter;
 use crate::{
-    Baxter, CameraSource, LinkError, ObjectDetector, RobotLink, RobotState, SceneSetup, Side,
-    SimLink, StateStream,
+    Baxter, CameraSource, LinkError, ObjectDetector, RobotCommand, RobotLink, RobotState,
+    SceneSetup, Side, SimLink, StateStream,
 };
 
 pub(super) async fn advertise<T: RosMessageType>(
@@ -83,11 +83,12 @@ impl StatePublishers {
         &self,
         baxter: &Baxter,
         (state, seen): (&RobotState, &SdkView),
+        efforts: &mut Efforts,
         stamp: Time,
         seq: u32,
     ) -> Result<(), String> {
         let mut joint_states = convert::joint_state_msg(state);
-        seen.loads.set_efforts(&mut joint_states, baxter, state);
+        efforts.set(&mut joint_states, baxter, state, &seen.loads);
         joint_states.header.seq = seq;
         joint_states.header.stamp = stamp.clone();
         publish(&self.joint_states, &joint_states).await?;
@@ -192,6 +193,7 @@ pub(super) async fn state_loop(
     let mut interval = tokio::time::interval(config.state_period);
     interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut seq: u32 = 0;
+    let mut efforts = Efforts::default();
     let mut warnings = WarnLimiter::default();
     loop {
         interval.tick().await;
@@ -216,7 +218,10 @@ pub(super) async fn state_loop(
                 warnings.warn("calibrate", || format!("calibrate: {e}"));
             }
         }
-        match link.send(&command) {
+        // Beside another driver, a tick with nothing from ROS leaves the sim to it.
+        let quiet = config.commands_only_when_sent && command == RobotCommand::HOLD;
+        let sent = if quiet { Ok(()) } else { link.send(&command) };
+        match sent {
             Ok(()) => {}
             Err(e @ LinkError::GripperNotCalibrated { .. }) => {
                 // Baxter refuses a `go` before calibration as well.
@@ -227,7 +232,7 @@ pub(super) async fn state_loop(
         while let Some(state) = states.try_recv() {
             let stamp = clock.stamp(state.stamp_secs);
             if let Err(e) = publishers
-                .publish(&baxter, (&state, &seen), stamp, seq)
+                .publish(&baxter, (&state, &seen), &mut efforts, stamp, seq)
                 .await
             {
                 return e;

@@ -16,8 +16,8 @@ pub(super) struct Loads {
 }
 
 impl Loads {
-    /// Each joint's holding torque in `state`, by the model's joint index.
-    fn torques(&self, baxter: &Baxter, state: &RobotState) -> Vec<f64> {
+    /// Each joint's holding torque with the model's joints at `values`, by joint index.
+    fn torques(&self, baxter: &Baxter, values: &[f64]) -> Vec<f64> {
         let model = baxter.model();
         let carried: Vec<(usize, PointMass)> = Side::BOTH
             .into_iter()
@@ -26,22 +26,7 @@ impl Loads {
                 Some((model.link_index(side.endpoint_link())?, load))
             })
             .collect();
-        model.gravity_torques(&baxter.joint_values(state), self.gravity_mps2, &carried)
-    }
-
-    /// Writes each named joint's effort into `msg` (Baxter's `joint_states`).
-    pub(super) fn set_efforts(
-        &self,
-        msg: &mut sensor_msgs::JointState,
-        baxter: &Baxter,
-        state: &RobotState,
-    ) {
-        let torques = self.torques(baxter, state);
-        for (name, effort) in msg.name.iter().zip(msg.effort.iter_mut()) {
-            if let Some(j) = baxter.model().joint_index(name) {
-                *effort = torques[j];
-            }
-        }
+        model.gravity_torques(values, self.gravity_mps2, &carried)
     }
 
     /// The wrench that `side`'s carried object puts on its endpoint at `endpoint` (base frame):
@@ -61,6 +46,38 @@ impl Loads {
             force: vector(force),
             torque: vector(torque),
         }
+    }
+}
+
+/// The joints' efforts, summed again only when the posture or the loads change: a still
+/// robot's stay the same, and the model's sum costs about a millisecond in a debug build.
+#[derive(Debug, Default)]
+pub(super) struct Efforts {
+    /// The model's joint values, the loads, and the torques they give.
+    last: Option<(Vec<f64>, Loads, Vec<f64>)>,
+}
+
+impl Efforts {
+    /// Writes each named joint's effort in `state` under `loads` into `msg` (Baxter's
+    /// `joint_states`).
+    pub(super) fn set(
+        &mut self,
+        msg: &mut sensor_msgs::JointState,
+        baxter: &Baxter,
+        state: &RobotState,
+        loads: &Loads,
+    ) {
+        let values = baxter.joint_values(state);
+        let torques = match self.last.take() {
+            Some((v, l, torques)) if v == values && l == *loads => torques,
+            _ => loads.torques(baxter, &values),
+        };
+        for (name, effort) in msg.name.iter().zip(msg.effort.iter_mut()) {
+            if let Some(j) = baxter.model().joint_index(name) {
+                *effort = torques[j];
+            }
+        }
+        self.last = Some((values, *loads, torques));
     }
 }
 
@@ -107,9 +124,10 @@ mod tests {
         );
         let (_, jacobian) = baxter.arm(Side::Right).forward_with_jacobian(q.as_vector());
         let expected = -(jacobian.transpose() * w);
+        let values = baxter.joint_values(&state);
         let (with, without) = (
-            carrying.torques(&baxter, &state),
-            empty.torques(&baxter, &state),
+            carrying.torques(&baxter, &values),
+            empty.torques(&baxter, &values),
         );
         let model = baxter.model();
         for (i, name) in Side::Right.joint_names().iter().enumerate() {
@@ -128,5 +146,31 @@ mod tests {
             empty.endpoint_wrench(Side::Left, &endpoint),
             geometry_msgs::Wrench::default()
         );
+    }
+
+    /// The efforts follow the posture: the same state gives the same, a moved arm new ones.
+    #[test]
+    fn efforts_follow_the_posture() {
+        let baxter = Baxter::embedded().unwrap();
+        let loads = Loads {
+            gravity_mps2: 9.81,
+            held: [None, None],
+        };
+        let mut state = RobotState::at_rest(&baxter, 0.0);
+        let mut msg = crate::ros::convert::joint_state_msg(&state);
+        let mut efforts = Efforts::default();
+        let s1 = msg.name.iter().position(|n| n == "left_s1").unwrap();
+        efforts.set(&mut msg, &baxter, &state, &loads);
+        let at_rest = msg.effort[s1];
+        assert_eq!(
+            at_rest,
+            loads.torques(&baxter, &baxter.joint_values(&state))
+                [baxter.model().joint_index("left_s1").unwrap()]
+        );
+        efforts.set(&mut msg, &baxter, &state, &loads);
+        assert_eq!(msg.effort[s1], at_rest);
+        state.left.joints = JointPositions::from_array([0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        efforts.set(&mut msg, &baxter, &state, &loads);
+        assert_ne!(msg.effort[s1], at_rest);
     }
 }
