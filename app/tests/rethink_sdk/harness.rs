@@ -102,24 +102,6 @@ impl Sdk {
         )
     }
 
-    /// Starts `python3 args` with the SDK on the path in the background, everything it prints
-    /// going to `log`.
-    pub fn spawn(
-        &self,
-        core: &ros_peers::Roscore,
-        args: &[&str],
-        log: &tempfile::NamedTempFile,
-    ) -> ros_peers::Peer {
-        let path = self.python_path();
-        core.spawn_peer_with_env(
-            "/usr/bin/python3",
-            args,
-            &[("PYTHONPATH", path.as_os_str())],
-            log.reopen().unwrap(),
-            log.reopen().unwrap(),
-        )
-    }
-
     /// One of the scripts of `package` (`baxter_interface`, `baxter_tools`, `baxter_examples`).
     pub fn script(&self, package: &str, script: &str) -> String {
         let path = self.dir.path().join(package).join("scripts").join(script);

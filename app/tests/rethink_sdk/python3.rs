@@ -12,7 +12,7 @@ pub fn copy_as_python3(from: &Path, to: &Path) {
             copy_as_python3(&path, &target);
         } else if path.extension().is_some_and(|e| e == "py") {
             let text = std::fs::read_to_string(&path).unwrap();
-            std::fs::write(&target, python3_syntax(&text)).unwrap();
+            std::fs::write(&target, python2_lists(&python3_syntax(&text))).unwrap();
         }
     }
 }
@@ -47,6 +47,65 @@ fn python3_syntax(text: &str) -> String {
     out
 }
 
+/// Python 2's `map(..)`, `zip(..)` and `filter(..)` returned lists, which the SDK takes the
+/// length of and indexes: each call is wrapped in `list(..)`, as 2to3 does. The call's end is
+/// its matching parenthesis, outside string literals.
+fn python2_lists(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut closes: Vec<usize> = Vec::new();
+    let mut depth = 0usize;
+    let mut quote: Option<char> = None;
+    let chars: Vec<char> = text.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if let Some(q) = quote {
+            out.push(c);
+            if c == '\\' && i + 1 < chars.len() {
+                out.push(chars[i + 1]);
+                i += 1;
+            } else if c == q {
+                quote = None;
+            }
+        } else if c == '\'' || c == '"' {
+            quote = Some(c);
+            out.push(c);
+        } else if c == '#' {
+            while i < chars.len() && chars[i] != '\n' {
+                out.push(chars[i]);
+                i += 1;
+            }
+            continue;
+        } else if c == '(' {
+            depth += 1;
+            out.push(c);
+        } else if c == ')' {
+            out.push(c);
+            if closes.last() == Some(&depth) {
+                closes.pop();
+                out.push(')');
+            }
+            depth = depth.saturating_sub(1);
+        } else {
+            let starts_name = i == 0
+                || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_' || chars[i - 1] == '.');
+            let call = ["map(", "zip(", "filter("]
+                .into_iter()
+                .find(|f| starts_name && chars[i..].starts_with(&f.chars().collect::<Vec<_>>()));
+            if let Some(call) = call {
+                out.push_str("list(");
+                out.push_str(&call[..call.len() - 1]);
+                i += call.len() - 1;
+                closes.push(depth + 1);
+                continue;
+            }
+            out.push(c);
+        }
+        i += 1;
+    }
+    out
+}
+
 /// Leading whitespace as Python 2 measured it: a tab moves to the next multiple of 8.
 fn python2_indent(indent: &str) -> String {
     let mut out = String::new();
@@ -57,6 +116,16 @@ fn python2_indent(indent: &str) -> String {
         }
     }
     out
+}
+
+#[test]
+fn python2s_lists_stay_lists() {
+    assert_eq!(
+        python2_lists(
+            "e = map(operator.sub,\n        a, f(b))  # map(x)\nd = dict(zip(n, 'a)'))\nm.map(x)\n"
+        ),
+        "e = list(map(operator.sub,\n        a, f(b)))  # map(x)\nd = dict(list(zip(n, 'a)')))\nm.map(x)\n"
+    );
 }
 
 #[test]

@@ -184,24 +184,10 @@ impl Roscore {
 
     /// [`Self::spawn_peer`] with its standard error (where tracing logs) going to `log`.
     pub fn spawn_peer_logged(&self, program: &str, args: &[&str], log: impl Into<Stdio>) -> Peer {
-        self.spawn_peer_with_env(program, args, &[], Stdio::null(), log)
-    }
-
-    /// [`Self::spawn_peer`] with `env` set as well (replacing what [`Self::command`] sets), its
-    /// standard output to `out` and its standard error to `log`.
-    pub fn spawn_peer_with_env(
-        &self,
-        program: &str,
-        args: &[&str],
-        env: &[(&str, &std::ffi::OsStr)],
-        out: impl Into<Stdio>,
-        log: impl Into<Stdio>,
-    ) -> Peer {
         let child = self
             .command(program)
             .args(args)
-            .envs(env.iter().copied())
-            .stdout(out)
+            .stdout(Stdio::null())
             .stderr(log)
             .process_group(0)
             .spawn()
