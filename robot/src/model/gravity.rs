@@ -47,13 +47,15 @@ impl RobotModel {
         // joint is reached, and then joins its parent's.
         for (j, joint) in self.joints.iter().enumerate().rev() {
             let (m, s) = (mass[joint.child], moment[joint.child]);
-            let frame = poses[joint.parent] * joint.joint_in_parent;
-            let axis = frame.rotation * joint.axis.into_inner();
+            // The child's frame lies on the joint's axis, turned about it (or slid along it):
+            // its pose gives the axis and a point on it.
+            let child = &poses[joint.child];
+            let axis = child.rotation * joint.axis.into_inner();
             // Gravity's torque about the axis is a·Σ (c − p) × m g = a·((s − m p) × g).
             torques[j] = -match joint.kind {
                 JointKind::Fixed => 0.0,
                 JointKind::Revolute | JointKind::Continuous => {
-                    axis.dot(&(s - frame.translation.vector * m).cross(&down))
+                    axis.dot(&(s - child.translation.vector * m).cross(&down))
                 }
                 JointKind::Prismatic => axis.dot(&(down * m)),
             };
