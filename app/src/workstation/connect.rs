@@ -5,10 +5,10 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use embody_robot::CameraSource;
-use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfig, names};
+use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfig};
 use embody_robot::{
     Baxter, Clock, DEFAULT_SPEED_RATIO, Robot, RobotLink, SceneConfig, ServoConfig, SimBaxter,
-    SimConfig, SimLink, SimStepping, SimWorld,
+    SimConfig, SimLink, SimStepping, SimWorld, StreamedCameras,
 };
 
 use super::SessionError;
@@ -31,6 +31,8 @@ pub struct SimChoice {
     pub scene: SceneConfig,
     /// Camera frames per second, rendered offscreen (0: no cameras).
     pub camera_fps: f64,
+    /// Which of Baxter's cameras it streams, beside the Xtion. Default the head's.
+    pub cameras: StreamedCameras,
     /// How the simulator's time passes. Default real time.
     pub time: SimTime,
     /// The arms' speed ratio (the fraction of the velocity limits they move at). Default
@@ -49,6 +51,7 @@ impl Default for SimChoice {
         Self {
             scene: SceneConfig::default(),
             camera_fps: 25.0,
+            cameras: StreamedCameras::default(),
             time: SimTime::RealTime,
             arm_speed_ratio: DEFAULT_SPEED_RATIO,
             world: SimWorld::default(),
@@ -111,6 +114,7 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
         RobotChoice::Sim(SimChoice {
             scene,
             camera_fps,
+            cameras,
             time,
             arm_speed_ratio,
             world,
@@ -137,9 +141,10 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
             for side in embody_robot::Side::BOTH {
                 link.calibrate_gripper(side)?;
             }
-            let cameras = sim_cameras::spawn_if_possible(&link, baxter, *camera_fps);
+            let streamed = cameras;
+            let cameras = sim_cameras::spawn_if_possible(&link, baxter, streamed, *camera_fps);
             let node = match on_ros {
-                Some(ros) => Some(serve_on_ros(&link, cameras.as_ref(), ros)?),
+                Some(ros) => Some(serve_on_ros(&link, cameras.as_ref(), streamed, ros)?),
                 None => None,
             };
             let mut robot = link.into_robot();
@@ -176,19 +181,21 @@ pub(super) fn connect(choice: &RobotChoice, baxter: &Baxter) -> Result<Connected
 }
 
 /// Serves the session's simulator on `ros` beside the session, which steps and commands it:
-/// Baxter's interface, with its head camera when the sim renders.
+/// Baxter's interface, with the `streamed` Baxter cameras on their topics when the sim renders.
 fn serve_on_ros(
     link: &SimLink,
     cameras: Option<&Arc<SimCameras>>,
+    streamed: &StreamedCameras,
     ros: &RosConfig,
 ) -> Result<SimNode, SessionError> {
     tracing::info!(master = %ros.master_uri, "serving the simulated Baxter on ROS too");
     let config = SimNodeConfig {
         ros: ros.clone(),
-        camera_topics: vec![(
-            sim_cameras::HEAD_CAMERA.to_owned(),
-            names::HEAD_CAMERA_IMAGE.to_owned(),
-        )],
+        camera_topics: streamed
+            .cameras()
+            .iter()
+            .map(|c| (c.name().to_owned(), c.image_topic()))
+            .collect(),
         ..SimNodeConfig::default()
     };
     let cameras = cameras.map(|c| Arc::clone(c) as Arc<dyn CameraSource>);
