@@ -10,10 +10,11 @@
 mod short_task;
 
 use embody_lbd::ArmName;
+use embody_robot::SimWorld;
 
 #[test]
 fn the_left_arm_alone_is_demonstrated_learned_and_reproduced_on_the_sim() {
-    let run = short_task::run("grab-and-place-left", 1);
+    let run = short_task::run("grab-and-place-left", 1, SimWorld::Physics);
     let model = &run.training.model;
     assert_eq!(model.task.arms().len(), 1);
     assert_eq!(model.task.arm().name, ArmName::Left);

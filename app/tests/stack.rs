@@ -1,7 +1,8 @@
 //! `embody demo --task assets/tasks/stack.toml` in short: the scripted operator stacks the three
 //! cubes of `assets/scenes/stack.toml` (A on B, C on A) with the cubes put down at new places
 //! each time, the session records and trains on the task, and at least 9 of 10 reproductions
-//! with new places stack them, as the simulator saw it. The session runs on its lockstep clock.
+//! with new places stack them, as the simulator saw it, under physics. The session runs on its
+//! lockstep clock.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
@@ -9,10 +10,11 @@
 mod short_task;
 
 use embody::mission::report;
+use embody_robot::SimWorld;
 
 #[test]
 fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
-    let run = short_task::run("stack", 2);
+    let run = short_task::run("stack", 2, SimWorld::Physics);
     // The objects were put down at new places each time.
     short_task::assert_moved_each_time(&run, "a");
     for t in run.trials.iter().filter(|t| t.failure.is_none()) {

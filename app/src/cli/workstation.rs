@@ -27,9 +27,9 @@ pub struct WorkstationArgs {
     /// machine without a GPU they take most of the CPU).
     #[arg(long, default_value_t = SimChoice::default().camera_fps, conflicts_with = "ros")]
     camera_fps: f64,
-    /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
-    /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
-    /// welded to the hand and dropped upright; the default until every task succeeds under physics).
+    /// The simulator's objects: under a rigid-body engine (`physics`, the default: grasps by
+    /// contact and friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius,
+    /// objects welded to the hand and dropped upright).
     #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default(), conflicts_with = "ros")]
     world: SimWorld,
     /// The task recorded and trained (assets/tasks/*.toml): its frames are the panel's point

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use crate::workstation::{Activity, Session, SessionError};
 use embody_robot::{
     BothHands, GrabAndPlace, Handover, OperatorAction, OperatorFrame, Pose, ScriptedOperator, Side,
-    SleeperRole, TeleopConfig, TremorComponent,
+    SleeperRole, Stack, TeleopConfig, TremorComponent,
 };
 use nalgebra::{Point3, Vector3};
 use rand::Rng;
@@ -136,9 +136,11 @@ impl HumanStyle {
 
     /// One placement of a stack as this person does it now: the grab-and-place of the object
     /// centred at `object`, `height_m` tall, onto the top face centred at `top`, let go of 6 to
-    /// 14 mm above it (it drops that far; the stack operator's [`Stack::RELEASE_GAP_M`] is 10).
+    /// 14 mm above it (it drops that far; the stack operator's [`Stack::RELEASE_GAP_M`] is 10),
+    /// then drawn straight up clear of it ([`Stack::retreat_m`]).
     ///
     /// [`Stack::RELEASE_GAP_M`]: embody_robot::Stack::RELEASE_GAP_M
+    /// [`Stack::retreat_m`]: embody_robot::Stack::retreat_m
     pub fn place_onto(
         &self,
         rng: &mut impl Rng,
@@ -151,6 +153,7 @@ impl HumanStyle {
             rng.random_range(0.006..0.014) + height_m / 2.0 - GrabAndPlace::GRASP_BELOW_CENTRE_M;
         GrabAndPlace {
             release_height_m,
+            retreat_m: Stack::retreat_m(height_m),
             ..self.grab_and_place(rng, object, top)
         }
     }

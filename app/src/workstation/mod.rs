@@ -29,7 +29,6 @@ mod recorded_lag;
 mod recording;
 mod reproduction;
 mod status;
-mod support_watch;
 mod task_frames;
 mod training;
 mod watch;
@@ -68,7 +67,7 @@ pub use status::{
     Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,
     TeleopStatus, Waker,
 };
-pub use support_watch::KNOCK_M;
+pub use objects_outcome::KNOCK_M;
 pub use training::TrainRequest;
 
 use context::Ctx;

@@ -5,12 +5,13 @@ use std::path::Path;
 use embody::mission::demo::{self, DemoRun, DemoSettings, FramePosition};
 use embody::mission::report;
 use embody_lbd::{KChoice, Task, TrainingSettings};
-use embody_robot::SceneConfig;
+use embody_robot::{SceneConfig, SimWorld};
 
-/// The task `assets/tasks/<name>.toml` on the scene `assets/scenes/<name>.toml` at `seed`: 8
+/// The task `assets/tasks/<name>.toml` on the scene `assets/scenes/<name>.toml` at `seed`, in
+/// the simulator's `world`: 8
 /// demonstrations and 10 reproductions. Debug builds fit slowly: CSVs at 25 Hz, one K (16, the
 /// stack's and the handover's of `lbd/tests`), no leave-one-out column. Prints the run's table.
-pub fn run(name: &str, seed: u64) -> DemoRun {
+pub fn run(name: &str, seed: u64, world: SimWorld) -> DemoRun {
     let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
     let task = Task::read(&assets.join(format!("tasks/{name}.toml"))).unwrap();
     let scene = SceneConfig::from_toml_file(&assets.join(format!("scenes/{name}.toml"))).unwrap();
@@ -20,6 +21,7 @@ pub fn run(name: &str, seed: u64) -> DemoRun {
         demos: 8,
         trials: 10,
         seed,
+        world,
         record_rate_hz: 25.0,
         training: TrainingSettings {
             k: KChoice::Fixed(16),

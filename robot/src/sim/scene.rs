@@ -5,6 +5,11 @@ use nalgebra::{Point3, Vector3};
 
 use crate::{Pose, Side};
 
+/// How far an object's bottom may lie from the top it rests on, metres: the kinematic world
+/// sets it there exactly; under physics it settles into the contact (a fraction of a
+/// millimetre), and one tilted off its support or leaning on it lies centimetres away.
+const RESTING_CONTACT_M: f64 = 0.002;
+
 /// A table: a slab whose top surface is centred at `top_center_in_base`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Table {
@@ -190,7 +195,8 @@ impl SceneState {
     }
 
     /// Whether the object `upper` rests on the object `lower` (the stack task's goal): stacked,
-    /// its centre over `lower`'s footprint, its bottom on `lower`'s top.
+    /// its centre over `lower`'s footprint, its bottom on `lower`'s top (within
+    /// [`RESTING_CONTACT_M`]).
     pub fn is_on(&self, upper: &str, lower: &str) -> bool {
         let (Some(u), Some(l)) = (self.object(upper), self.object(lower)) else {
             return false;
@@ -198,7 +204,7 @@ impl SceneState {
         let c = u.pose_in_base.translation.vector;
         u.support == ObjectSupport::OnObject
             && l.footprint_holds(c.x, c.y)
-            && (c.z - u.size.z / 2.0 - l.top_z()).abs() < 1e-6
+            && (c.z - u.size.z / 2.0 - l.top_z()).abs() < RESTING_CONTACT_M
     }
 
     /// Where object `falling`, its bottom at `bottom_z` above (`x`, `y`), comes to rest: on the

@@ -4,24 +4,22 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// The simulator's world. Kinematic by default until every task's scripted demonstrations
-/// succeed under physics: the grab-and-place and the left arm do, the stack and the handover
-/// do not yet (issue 23).
+/// The simulator's world: physical by default.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum SimWorld {
     /// Rigid bodies under gravity and contact (rapier): a grasp is two pads squeezing and
     /// friction carrying; objects tip, slide, bounce and are pushed by the arms.
+    #[default]
     Physics,
     /// Grasps by radius: a closing gripper takes an object whose centre lies within the grasp
     /// tolerance and welds it to the hand; a released object drops straight down, upright;
     /// nothing else touches.
-    #[default]
     Kinematic,
 }
 
 impl SimWorld {
     /// Both, the default first.
-    pub const ALL: [Self; 2] = [Self::Kinematic, Self::Physics];
+    pub const ALL: [Self; 2] = [Self::Physics, Self::Kinematic];
 
     /// Its name on the command line and in reports.
     pub fn name(self) -> &'static str {

@@ -129,6 +129,9 @@ pub struct GrabAndPlace {
     pub over_box_pause_secs: f64,
     /// Hold after opening (the object falls), seconds.
     pub end_pause_secs: f64,
+    /// How far the hand then draws straight up, metres (0: it stays): where it let go low, with
+    /// the fingers still around the object, a move sideways would drag the object along.
+    pub retreat_m: f64,
 }
 
 impl GrabAndPlace {
@@ -159,6 +162,7 @@ impl GrabAndPlace {
             release_height_m: 0.2,
             over_box_pause_secs: 1.0,
             end_pause_secs: 1.0,
+            retreat_m: 0.0,
         }
     }
 
@@ -212,14 +216,15 @@ impl GrabAndPlace {
     /// The actions from the lift to the end.
     pub fn place(&self) -> Vec<OperatorAction> {
         let up = |h: f64| Vector3::new(0.0, 0.0, h);
-        vec![
+        let released_at = self.box_bottom + up(self.release_height_m);
+        let mut actions = vec![
             OperatorAction::Reach {
                 endpoint_in_base: self.object + self.aim_error_m + up(self.lift_height_m),
                 secs: self.lift_secs,
                 bow_m: Vector3::zeros(),
             },
             OperatorAction::Reach {
-                endpoint_in_base: self.box_bottom + up(self.release_height_m),
+                endpoint_in_base: released_at,
                 secs: self.carry_secs,
                 bow_m: self.carry_bow_m,
             },
@@ -230,7 +235,15 @@ impl GrabAndPlace {
             OperatorAction::Hold {
                 secs: self.end_pause_secs,
             },
-        ]
+        ];
+        if self.retreat_m > 0.0 {
+            actions.push(OperatorAction::Reach {
+                endpoint_in_base: released_at + up(self.retreat_m),
+                secs: self.lift_secs,
+                bow_m: Vector3::zeros(),
+            });
+        }
+        actions
     }
 
     /// The whole task.

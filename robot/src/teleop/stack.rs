@@ -1,5 +1,6 @@
 //! Stacking as an operator does it, two grab-and-places in a row: pick A and release it just above
-//! B; pick C and release it just above A, which then stands on B (`assets/tasks/stack.toml`).
+//! B; pick C and release it just above A, which then stands on B (`assets/tasks/stack.toml`);
+//! after each release the hand draws straight up, clear of the object it let go of.
 
 use nalgebra::{Point3, Vector3};
 
@@ -36,6 +37,17 @@ impl Stack {
     /// gripper opens: it drops that far.
     pub const RELEASE_GAP_M: f64 = 0.01;
 
+    /// How far above the top of the object it let go of the fingertips draw back before the
+    /// hand moves on, metres.
+    pub const CLEAR_ABOVE_M: f64 = 0.03;
+
+    /// How far the hand draws straight up after letting go of `carried` just above where it
+    /// goes (the fingertips hold it [`GrabAndPlace::GRASP_BELOW_CENTRE_M`] below its centre):
+    /// until the fingertips clear its top by [`Self::CLEAR_ABOVE_M`].
+    pub fn retreat_m(carried_height_m: f64) -> f64 {
+        carried_height_m / 2.0 + GrabAndPlace::GRASP_BELOW_CENTRE_M + Self::CLEAR_ABOVE_M
+    }
+
     /// The steady version for the objects `a`, `b` and `c`.
     pub fn plain(a: StackObject, b: StackObject, c: StackObject) -> Self {
         // The endpoint sits `GRASP_BELOW_CENTRE_M` below the held object's centre.
@@ -47,10 +59,12 @@ impl Stack {
         Self {
             first: GrabAndPlace {
                 release_height_m: release_height(a),
+                retreat_m: Self::retreat_m(a.height_m),
                 ..GrabAndPlace::plain(a.centre, on_b)
             },
             second: GrabAndPlace {
                 release_height_m: release_height(c),
+                retreat_m: Self::retreat_m(c.height_m),
                 ..GrabAndPlace::plain(c.centre, on_a)
             },
         }

@@ -52,9 +52,9 @@ pub struct DemoArgs {
     /// this process; it runs in real time.
     #[arg(long, value_name = "URI", num_args = 0..=1, default_missing_value = "")]
     ros: Option<String>,
-    /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
-    /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
-    /// welded to the hand and dropped upright; the default until every task succeeds under physics).
+    /// The simulator's objects: under a rigid-body engine (`physics`, the default: grasps by
+    /// contact and friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius,
+    /// objects welded to the hand and dropped upright).
     #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default(), conflicts_with = "ros")]
     world: SimWorld,
 }

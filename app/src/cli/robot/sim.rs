@@ -37,9 +37,9 @@ pub struct SimArgs {
     /// The world, from a TOML scene file (default: the thesis's task for the right arm).
     #[arg(long, value_name = "FILE")]
     scene: Option<PathBuf>,
-    /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
-    /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
-    /// welded to the hand and dropped upright; the default until every task succeeds under physics).
+    /// The simulator's objects: under a rigid-body engine (`physics`, the default: grasps by
+    /// contact and friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius,
+    /// objects welded to the hand and dropped upright).
     #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default())]
     world: SimWorld,
 }

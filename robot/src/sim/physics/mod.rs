@@ -242,3 +242,69 @@ impl RigidWorld {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    use super::*;
+    use crate::SceneConfig;
+
+    /// The default scene's cube (4 × 4 × 5 cm) standing on the table, with each arm's bodies
+    /// out of the way, 2 m up, except the right's upper forearm: its capsule laid along x at
+    /// `height_m` over the cube's centre, swept 30 cm along +y through where the cube stands over
+    /// 1 s. Returns how far the cube moved, metres, and how far it turned, radians.
+    fn sweep_the_upper_forearm(height_m: f64) -> (f64, f64) {
+        let scene = SceneConfig::default().initial_state();
+        let materials: Vec<Material> = SceneConfig::default()
+            .objects
+            .iter()
+            .map(|o| o.material)
+            .collect();
+        let cube = scene.objects[0].pose_in_base;
+        let c = cube.translation.vector;
+        let away = Pose::translation(0.0, 0.0, 2.0);
+        let arm = |upper_forearm: Pose| ArmPoses {
+            endpoint: away,
+            hand: away,
+            lower_forearm: away,
+            upper_forearm,
+            gap_m: 0.05,
+        };
+        // Its z (the capsule's axis, w0 to w1) along the base's x, the capsule's middle over the
+        // cube when `y` is the cube's.
+        let forearm_at = |y: f64| {
+            Pose::from_parts(
+                nalgebra::Translation3::new(c.x - 0.135, y, c.z + height_m),
+                UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2),
+            )
+        };
+        let start_y = c.y - 0.15;
+        let mut world = RigidWorld::new(
+            &scene,
+            &materials,
+            &[arm(away), arm(forearm_at(start_y))],
+            9.81,
+            0.01,
+        );
+        let dt = 0.01;
+        for step in 0..=150 {
+            let s = (f64::from(step) / 100.0).min(1.0);
+            world.step(&[arm(away), arm(forearm_at(start_y + 0.3 * s))], dt);
+        }
+        let after = world.object_pose(0).unwrap();
+        let moved = (after.translation.vector - c).norm();
+        let turned = after.rotation.angle_to(&cube.rotation);
+        (moved, turned)
+    }
+
+    #[test]
+    fn the_upper_forearm_swept_through_a_standing_cube_pushes_it() {
+        // Through the cube's middle: pushed along, or knocked over.
+        let (moved, turned) = sweep_the_upper_forearm(0.0);
+        assert!(moved > 0.05 || turned > 0.5, "moved {moved} m, turned {turned} rad");
+        // The same sweep 10 cm over its top (the capsule's radius is 6 cm) leaves it standing.
+        let (moved, turned) = sweep_the_upper_forearm(0.025 + 0.06 + 0.1);
+        assert!(moved < 1e-3 && turned < 1e-3, "moved {moved} m, turned {turned} rad");
+    }
+}
