@@ -55,6 +55,7 @@ pub use error::SessionError;
 pub use latency::{LatencyFigures, StageFigures, unix_now_secs};
 pub use learned::Learned;
 pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
+pub use objects_outcome::KNOCK_M;
 pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use pending::Pending;
 pub use recorded_lag::TeleopLag;
@@ -67,7 +68,6 @@ pub use status::{
     Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,
     TeleopStatus, Waker,
 };
-pub use objects_outcome::KNOCK_M;
 pub use training::TrainRequest;
 
 use context::Ctx;

@@ -31,17 +31,15 @@ pub struct Handover {
 }
 
 impl Handover {
-    /// Where the left closes beside the right at the handover, in front of it, metres: both
-    /// grasp points within the kinematic simulator's 2 cm of the object's centre. Along x, the
-    /// width of the pads: both grippers point down with their fingers closing along y, so an
-    /// offset along y would bring one of the left's pads down onto the held object's top rather
-    /// than beside its face.
+    /// Where the left closes beside the right at the handover, to its left, metres: both grasp
+    /// points within the simulator's 2 cm of the object's centre, with room for the right's
+    /// grasp having been a few millimetres off.
     pub const LEFT_BESIDE_M: f64 = 0.01;
 
     /// The steady version: the object at `object`, held at `meet`, released over the box at
     /// `box_bottom`.
     pub fn plain(object: Point3<f64>, meet: Point3<f64>, box_bottom: Point3<f64>) -> Self {
-        let beside = meet + Vector3::x() * Self::LEFT_BESIDE_M;
+        let beside = meet + Vector3::y() * Self::LEFT_BESIDE_M;
         Self {
             right: GrabAndPlace::plain(object, meet),
             left: GrabAndPlace::plain(beside, box_bottom),

@@ -23,10 +23,9 @@ const OBJECT_CLEARANCE_M: f64 = 0.07;
 const LAYOUT_DRAWS: usize = 100;
 
 /// Where the right hand holds the object's centre at the handover, at the middle of its spread:
-/// in front of the robot, just right of the midline, 25 cm over the table. The left closes on it
-/// there too (its fingers across the same faces): its pads open 8.8 mm clear of a 4 cm cube's
-/// faces, more than either hand falls short past the midline.
-const HANDOVER_IN_BASE: [f64; 3] = [0.70, -0.005, 0.05];
+/// in front of the robot, a little to the right of the midline so that the left closes beside
+/// it on the midline, 25 cm over the table.
+const HANDOVER_IN_BASE: [f64; 3] = [0.70, -0.015, 0.05];
 
 /// How far from its home (each axis, metres) the handover point is drawn. Narrow across: with
 /// the gripper pointing down, teleoperation's IK (no restarts) brings a hand only a little past

@@ -68,7 +68,11 @@ impl SceneWatch {
     }
 
     /// Takes the scene now, and the robot's state where there is one (it tells slips).
-    pub(in crate::workstation) fn observe(&mut self, scene: &SceneState, robot: Option<&RobotState>) {
+    pub(in crate::workstation) fn observe(
+        &mut self,
+        scene: &SceneState,
+        robot: Option<&RobotState>,
+    ) {
         for w in &mut self.watched {
             let object = scene.object(&w.name).map(|o| (o.support, o.centre()));
             w.support.observe(object, robot);
@@ -130,7 +134,7 @@ fn nearest_object(scene: &SceneState, position: Point3<f64>) -> Option<&SceneObj
 mod tests {
     use super::*;
     use embody_lbd::placements;
-    use embody_robot::{Container, ObjectColor, ObjectSupport, Pose, Table};
+    use embody_robot::{Container, ObjectColor, ObjectSupport, Pose, Side, Table};
     use nalgebra::Vector3;
     use std::path::Path;
 

@@ -302,9 +302,15 @@ mod tests {
     fn the_upper_forearm_swept_through_a_standing_cube_pushes_it() {
         // Through the cube's middle: pushed along, or knocked over.
         let (moved, turned) = sweep_the_upper_forearm(0.0);
-        assert!(moved > 0.05 || turned > 0.5, "moved {moved} m, turned {turned} rad");
+        assert!(
+            moved > 0.05 || turned > 0.5,
+            "moved {moved} m, turned {turned} rad"
+        );
         // The same sweep 10 cm over its top (the capsule's radius is 6 cm) leaves it standing.
         let (moved, turned) = sweep_the_upper_forearm(0.025 + 0.06 + 0.1);
-        assert!(moved < 1e-3 && turned < 1e-3, "moved {moved} m, turned {turned} rad");
+        assert!(
+            moved < 1e-3 && turned < 1e-3,
+            "moved {moved} m, turned {turned} rad"
+        );
     }
 }
