@@ -51,6 +51,9 @@ pub(super) fn run(ctx: Arc<Ctx>, requests: Receiver<ControlRequest>, busy: Arc<A
                         ctx.set_activity(Activity::Reproducing(progress))
                     }),
                 );
+                if let Ok(reproduced) = &result {
+                    ctx.record_outcome(reproduced.succeeded());
+                }
                 *ctx.interrupted.lock() = result
                     .as_ref()
                     .ok()
@@ -106,13 +109,15 @@ fn teleoperate(ctx: &Ctx) {
         pacer.wait();
         let now = ctx.clock_secs();
         let frame = ctx.operator_at(now);
-        let read = Instant::now();
         let (Some((frame, arrived)), Some(state)) = (frame, ctx.robot.link().latest_state()) else {
             // No operator yet, or no robot: the watchdog holds whatever was streaming.
             command_loop.cycle(None, now);
             continue;
         };
         response.observed(ctx, now, &state);
+        let previews = teleop.preview(&frame, &state, &mut command_loop);
+        // The command's own path from here: the previews (of the arms not streaming) are not.
+        let read = Instant::now();
         let mut out = teleop.step(&frame, &state);
         out.goal.stamp_secs = arrived;
         let mapped = read.elapsed();
@@ -140,6 +145,7 @@ fn teleoperate(ctx: &Ctx) {
             arms: out.status,
             reach: report.reach,
             targets,
+            previews,
             command_rate_hz: rate.per_sec(),
             input_age_secs: now - arrived,
             operator_yaw: head_yaw(&frame.head),
