@@ -32,9 +32,9 @@ pub struct WorkstationArgs {
     /// `left_hand` and `right_hand`.
     #[arg(long, value_name = "LIST", default_value_t = StreamedCameras::default(), conflicts_with = "ros")]
     cameras: StreamedCameras,
-    /// The simulator's objects: under a rigid-body engine (`physics`: grasps by contact and
-    /// friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius, objects
-    /// welded to the hand and dropped upright; the default until every task succeeds under physics).
+    /// The simulator's objects: under a rigid-body engine (`physics`, the default: grasps by
+    /// contact and friction, objects tip, slide and are pushed) or `kinematic` (grasps by radius,
+    /// objects welded to the hand and dropped upright).
     #[arg(long, value_name = "WORLD", default_value_t = SimWorld::default(), conflicts_with = "ros")]
     world: SimWorld,
     /// Also serve the built-in simulated Baxter on this ROS master (default `ROS_MASTER_URI`),
