@@ -31,7 +31,6 @@ mod reproduction;
 mod session_demos;
 mod session_learning;
 mod status;
-mod support_watch;
 mod task_frames;
 mod training;
 mod watch;
@@ -54,6 +53,7 @@ pub use error::SessionError;
 pub use latency::{LatencyFigures, StageFigures, unix_now_secs};
 pub use learned::Learned;
 pub use library::{DemoEntry, DemoLibrary, HandCurves, hand_curves};
+pub use objects_outcome::KNOCK_M;
 pub use objects_outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
 pub use pending::Pending;
 pub use recorded_lag::TeleopLag;
@@ -66,7 +66,6 @@ pub use status::{
     Activity, ArmProgress, RecordingStatus, ReproductionProgress, SessionStatus, StepTiming,
     TeleopStatus, Waker,
 };
-pub use support_watch::KNOCK_M;
 pub use training::TrainRequest;
 
 use context::Ctx;
