@@ -15,7 +15,7 @@ use embody_robot::ros::{RosConfig, RosLink, RosLinkConfig, SimNode, SimNodeConfi
 use embody_robot::{
     ArmCommand, Arrangement, Baxter, CameraSource, Connection, ImageEncoding, JointCommand,
     JointPositions, ObjectDetector, ObjectSupport, RobotCommand, RobotIkService, RobotLink,
-    SceneSetup, SceneSetupError, Side, SimBaxter, SimConfig, SimLink,
+    SceneSetup, SceneSetupError, Side, SimBaxter, SimConfig, SimLink, SimWorld,
 };
 use nalgebra::Point3;
 
@@ -30,7 +30,12 @@ fn rig() -> Option<Rig> {
     let core = util::Roscore::start()?;
     let sim = SimLink::new(SimBaxter::new(
         Baxter::embedded().unwrap(),
-        SimConfig::default(),
+        // The kinematic world: these tests check that the adapter reads back exactly what the
+        // sim holds, and under physics the objects settle between two readings.
+        SimConfig {
+            world: SimWorld::Kinematic,
+            ..SimConfig::default()
+        },
     ));
     let node = sim_node(&sim, &core);
     let link = Arc::new(
