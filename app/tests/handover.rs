@@ -14,10 +14,9 @@ use embody_robot::SimWorld;
 
 #[test]
 fn handover_is_demonstrated_learned_and_reproduced_with_both_arms_on_the_sim() {
-    // The kinematic world: under physics the scripted handover does not yet succeed. The left
-    // takes the cube from the right with both its pads at the holding force (11 to 12 N each,
-    // 2026-12-24), and then lets it slide out from between them as it lifts; why a grasp that
-    // carries in the right hand slips in the left's is not found (issue 23).
+    // The kinematic world, until the reproductions are measured under physics: the scripted
+    // handover itself now succeeds there (`robot/tests/teleop_handover.rs`; the right draws back
+    // to its side before the left lifts, 2026-12-24), the learned one was not yet run (issue 23).
     let run = short_task::run("handover", 1, SimWorld::Kinematic);
     // The cube and the handover point were at new places each time.
     short_task::assert_moved_each_time(&run, "p_o");
