@@ -38,17 +38,18 @@ pub struct Handover {
 }
 
 impl Handover {
-    /// Where the left closes beside the right at the handover, metres, along x: across the
-    /// fingers' closing axis (y), where the left's 42 mm paddles still cover the object's faces,
-    /// since along y one open pad would come down on the object's top. Both grasp points within
-    /// the kinematic world's 2 cm of the object's centre, with room for the right's grasp having
-    /// been a few millimetres off.
+    /// Where the left closes beside the right at the handover, metres, toward the robot (-x):
+    /// across the fingers' closing axis (y), where the left's 42 mm paddles still cover the
+    /// object's faces, since along y one open pad would come down on the object's top. Toward
+    /// the robot because the right hand, pointing down, falls short of the handover point in x
+    /// (up to 16 mm, `robot/tests/teleop_handover.rs`): beyond it, the left's grasp point was
+    /// more than the kinematic world's 2 cm from the object's centre.
     pub const LEFT_BESIDE_M: f64 = 0.01;
 
     /// The steady version: the object at `object`, held at `meet`, released over the box at
     /// `box_bottom`.
     pub fn plain(object: Point3<f64>, meet: Point3<f64>, box_bottom: Point3<f64>) -> Self {
-        let beside = meet + Vector3::x() * Self::LEFT_BESIDE_M;
+        let beside = meet - Vector3::x() * Self::LEFT_BESIDE_M;
         Self {
             right: GrabAndPlace::plain(object, meet),
             left: GrabAndPlace::plain(beside, box_bottom),

@@ -13,6 +13,12 @@ use crate::{PointMass, Pose, Side};
 /// behind the fingertip frame (URDF collision geometry of the tips).
 const GRASP_POINT_IN_ENDPOINT: Vector3<f64> = Vector3::new(0.0, 0.0, -0.015);
 
+/// How much wider than the gap an object may be and still be caught, metres: the fingers stop
+/// where they first meet it, and as the arm settles the object turns a little and its width
+/// across the pads grows by a tenth of a millimetre (the handover's left hand, closing on the cube
+/// the right holds, never caught it with no give, 2026-12-25).
+const PAD_GIVE_M: f64 = 0.001;
+
 impl SimBaxter {
     /// Closing grippers catch an object between their pads, also one the other gripper holds;
     /// opening ones let go, and an object the other gripper also holds stays in it.
@@ -54,7 +60,7 @@ impl SimBaxter {
                             _ => true,
                         };
                         offset.norm() <= tolerance
-                            && width_across_fingers(&local, &o.size) <= gap + 1e-6
+                            && width_across_fingers(&local, &o.size) <= gap + PAD_GIVE_M
                             && takeable
                     });
                     if let Some(i) = candidate {
