@@ -14,9 +14,6 @@ use embody_robot::SimWorld;
 
 #[test]
 fn handover_is_demonstrated_learned_and_reproduced_with_both_arms_on_the_sim() {
-    // The kinematic world, until the reproductions are measured under physics: the scripted
-    // handover itself now succeeds there (`robot/tests/teleop_handover.rs`; the right draws back
-    // to its side before the left lifts, 2026-12-24), the learned one was not yet run (issue 23).
     let run = short_task::run("handover", 1, SimWorld::Physics);
     // The cube and the handover point were at new places each time.
     short_task::assert_moved_each_time(&run, "p_o");

@@ -13,10 +13,7 @@ use embody_robot::SimWorld;
 
 #[test]
 fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
-    // The kinematic world: under physics the scripted operator's stacks succeed (8 of 8 at the
-    // first attempt, seed 2, `embody demo --task assets/tasks/stack.toml`, 2026-12-24), but the
-    // reproductions do not yet: 5 of 10, C slipping or dropped on the way, or not ending on A.
-    let run = short_task::run("stack", 2, SimWorld::Kinematic);
+    let run = short_task::run("stack", 2, SimWorld::Physics);
     // The objects were put down at new places each time.
     short_task::assert_moved_each_time(&run, "a");
     for t in run.trials.iter().filter(|t| t.failure.is_none()) {

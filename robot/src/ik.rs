@@ -66,6 +66,11 @@ pub struct IkConfig {
     pub damping_floor: f64,
     /// Seed of the restart postures, so results repeat. Default 1.
     pub seed: u64,
+    /// Restarts are tried only when the seeded descent ends farther than this from the target
+    /// (metres, radians): a posture that near is kept, since a restart's lies far from the seed
+    /// and the arm's way there can sweep anywhere. Default (0, 0): whenever it falls short of
+    /// the tolerances. [`crate::CommandLoop`] sets its reach tolerance here.
+    pub restart_beyond: (f64, f64),
 }
 
 impl Default for IkConfig {
@@ -81,6 +86,7 @@ impl Default for IkConfig {
             orientation_weight_m: 0.3,
             damping_floor: 1e-4,
             seed: 1,
+            restart_beyond: (0.0, 0.0),
         }
     }
 }
@@ -193,7 +199,13 @@ impl ArmIk {
         let seed = self.chain.clamp(seed.as_vector());
         let mut best = self.attempt(&goal, seed, &rest, deadline);
         let mut iterations = best.iterations;
-        for _ in 0..self.config.restarts {
+        let (near_m, near_rad) = self.config.restart_beyond;
+        let restarts = if best.position_error <= near_m && best.orientation_error <= near_rad {
+            0
+        } else {
+            self.config.restarts
+        };
+        for _ in 0..restarts {
             if self.converged(&best) || Instant::now() >= deadline {
                 break;
             }
@@ -426,6 +438,33 @@ mod tests {
             }
             assert!(solved >= 36, "{side:?}: {solved}/40");
         }
+    }
+
+    #[test]
+    fn no_restart_is_tried_for_a_seeded_descent_that_ends_near_enough() {
+        let baxter = Baxter::embedded().unwrap();
+        let chain = baxter.arm(Side::Right).clone();
+        let seed = Baxter::neutral(Side::Right);
+        // Out of reach, 3 m to the side: the seeded descent ends far short of it, and none of
+        // the attempts gets there.
+        let far = IkTarget::Position(Point3::new(0.5, -3.0, 0.0));
+        // No iterations: each attempt ends where it starts, so the closest posture tells which
+        // attempts ran (the seed's is the neutral posture itself).
+        let config = patient(IkConfig {
+            iterations_per_attempt: 0,
+            ..IkConfig::default()
+        });
+        let closest =
+            |config: IkConfig| match ArmIk::new(chain.clone(), config).solve(&far, &seed, &seed) {
+                Err(IkError::Unreachable { closest, .. }) => closest,
+                other => panic!("{other:?}"),
+            };
+        assert_ne!(closest(config), seed, "a restart's posture is closer");
+        let near_enough = IkConfig {
+            restart_beyond: (10.0, 10.0),
+            ..config
+        };
+        assert_eq!(closest(near_enough), seed);
     }
 
     #[test]

@@ -23,9 +23,9 @@ pub use preview::{ArmPreview, PreviewTarget};
 pub use report::{CycleReport, CycleTiming, Reach};
 
 use crate::{
-    ArmCommand, ArmIk, Baxter, ContinuityMonitor, Discontinuity, IkError, IkTarget, JointCommand,
-    JointPositions, LinkError, RobotCommand, RobotLink, RobotState, SafetyFilter, SafetyReport,
-    Side, StateReceiver,
+    ArmCommand, ArmIk, Baxter, ContinuityMonitor, Discontinuity, IkConfig, IkError, IkTarget,
+    JointCommand, JointPositions, LinkError, RobotCommand, RobotLink, RobotState, SafetyFilter,
+    SafetyReport, Side, StateReceiver,
 };
 
 /// Every state the robot sends, checked for a discontinuity.
@@ -99,7 +99,14 @@ impl CommandLoop {
         Self {
             link,
             safety: SafetyFilter::new(baxter, config.safety()),
-            ik: Side::BOTH.map(|side| ArmIk::new(baxter.arm(side).clone(), config.ik)),
+            // A posture within the reach tolerance is followed, so no restart is tried for one.
+            ik: Side::BOTH.map(|side| {
+                let ik = IkConfig {
+                    restart_beyond: config.reach_tolerance,
+                    ..config.ik
+                };
+                ArmIk::new(baxter.arm(side).clone(), ik)
+            }),
             config,
             seed: [None; 2],
             last_reachable: [None; 2],

@@ -41,9 +41,9 @@ impl Handover {
     /// Where the left closes beside the right at the handover, metres, toward the robot (-x):
     /// across the fingers' closing axis (y), where the left's 42 mm paddles still cover the
     /// object's faces, since along y one open pad would come down on the object's top. Toward
-    /// the robot because the right hand, pointing down, falls short of the handover point in x
-    /// (up to 16 mm, `robot/tests/teleop_handover.rs`): beyond it, the left's grasp point was
-    /// more than the kinematic world's 2 cm from the object's centre.
+    /// the robot rather than away: the learned handover of `embody demo --task
+    /// assets/tasks/handover.toml --seed 1 --trials 10 --k-max 16` did better so (physics 8 of
+    /// 10 against 6, kinematic 9 against 8, 2026-12-25).
     pub const LEFT_BESIDE_M: f64 = 0.01;
 
     /// The steady version: the object at `object`, held at `meet`, released over the box at

@@ -114,15 +114,12 @@ pub(super) fn reproduce(
         .ok()
         .filter(|p| !p.is_zero())
         .ok_or_else(|| SessionError::Request("the rate must be a positive number".to_owned()))?;
-    // Teleoperation's IK, which made the demonstrations: the arm goes on from its posture. A
-    // restart's posture that reaches a target at the edge of the reach (the handover's point,
-    // for the right hand pointing down) is far from the arm's, and the way there left the
-    // workspace box (8 of 10 handovers held there, 2026-12-25). One solve per arm and step of
-    // a slow loop: a budget that survives a loaded machine.
+    // One solve per arm and step of a slow loop: room for the restarts even when the machine is
+    // loaded.
     let loop_config = CommandLoopConfig {
         ik: IkConfig {
             time_budget: ik_budget(ctx, Duration::from_millis(20)),
-            ..IkConfig::teleop()
+            ..IkConfig::default()
         },
         ..CommandLoopConfig::at_rate(request.rate_hz)
     };
