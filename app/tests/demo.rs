@@ -8,8 +8,10 @@
 #[path = "util/short_demo.rs"]
 mod short_demo;
 
+use embody::mission::demo::DemoSettings;
 use embody::mission::{demo, experiments, report, slow_arm};
 use embody_lbd::{Criterion, KChoice, TrainingSettings};
+use embody_robot::SimWorld;
 
 #[test]
 fn a_short_demo_records_trains_reproduces_and_reports() {
@@ -78,6 +80,30 @@ fn a_short_demo_records_trains_reproduces_and_reports() {
     }
     let png = image::open(folder.join("k_table.png")).unwrap();
     assert_eq!((png.width(), png.height()), (1000, 700));
+}
+
+#[test]
+fn the_thesis_task_reproduces_at_least_9_of_10_times_under_physics() {
+    // The 90 %, in short: the full run (`embody demo`, 8 demonstrations, 20 trials, K by
+    // AIC) is the README's. Debug builds fit slowly: CSVs at 25 Hz and one K, 16, as the other
+    // tasks' short tests.
+    let dir = tempfile::tempdir().unwrap();
+    let defaults = DemoSettings::new(dir.path().to_owned());
+    let settings = DemoSettings {
+        trials: 10,
+        record_rate_hz: 25.0,
+        training: TrainingSettings {
+            k: KChoice::Fixed(16),
+            leave_one_out: false,
+            ..defaults.training.clone()
+        },
+        ..defaults
+    };
+    assert_eq!(settings.world, SimWorld::Physics);
+    let run = demo::run(settings, &|line| eprintln!("{line}")).unwrap();
+    eprint!("{}", report::text(&run));
+    assert_eq!((run.demos.len(), run.trials.len()), (8, 10));
+    assert!(run.successes() >= 9, "{:?}", run.trials);
 }
 
 /// `text` without what the wall clock decides: the K table's fit times (its sixth column) and

@@ -204,9 +204,7 @@ fn training_then_reproduction_puts_the_cube_in_the_box() {
 
 #[test]
 fn a_task_with_the_orientation_turns_the_wrist_as_demonstrated() {
-    // The kinematic world: under physics the reproduction of these synthetic demonstrations,
-    // the wrist turned 0.5 rad, ends with the cube dropped, not placed (issue 23 lists it).
-    let session = sim_session_in(SimWorld::Kinematic);
+    let session = sim_session_in(SimWorld::Physics);
     let dir = tempfile::tempdir().unwrap();
     let demos = dir.path().join("demos");
     std::fs::create_dir(&demos).unwrap();

@@ -92,6 +92,17 @@ impl SimGripper {
         self.blocked_at = Some(position);
     }
 
+    /// The fingers, stopped on an object, close on by up to `percent` (as far as their speed
+    /// takes them in `dt`), their stop with them: a force-controlled gripper closes until it
+    /// squeezes with its holding force, also on an object that turns square between its pads.
+    pub(crate) fn close_on(&mut self, percent: f64, dt: f64) {
+        if let Some(b) = self.blocked_at.as_mut() {
+            let by = percent.clamp(0.0, SPEED_PERCENT_PER_SEC * dt);
+            *b = (*b - by).max(self.target);
+            self.position = self.position.min(*b);
+        }
+    }
+
     /// The object that stopped the fingers is gone from between them: they close on.
     pub(crate) fn unblock(&mut self) {
         self.blocked_at = None;

@@ -10,7 +10,7 @@ use super::SimBaxter;
 use crate::sim::gripper::SimGripper;
 use crate::sim::physics::{ArmPoses, Part, RigidWorld};
 use crate::sim::scene::{Material, ObjectSupport, SceneState};
-use crate::{Baxter, Pose, RobotState, Side};
+use crate::{Baxter, FINGER_TRAVEL_M, Pose, RobotState, Side};
 
 /// The pads' squeeze past the contact at most, metres (half the gap a pad gives way by).
 const MAX_SQUEEZE_M: f64 = 0.004;
@@ -120,6 +120,7 @@ impl SimBaxter {
                 gripper,
                 grip,
                 self.scene.objects.len(),
+                dt,
             );
         }
         for i in 0..self.scene.objects.len() {
@@ -173,6 +174,7 @@ fn update_grip(
     gripper: &mut SimGripper,
     grip: &mut Grip,
     objects: usize,
+    dt: f64,
 ) {
     if !gripper.is_closing() {
         *grip = Grip::default();
@@ -202,6 +204,12 @@ fn update_grip(
                     grip.squeeze_m + FIRST_SQUEEZE_M
                 };
                 grip.squeeze_m = squeeze.clamp(0.0, MAX_SQUEEZE_M);
+                // Short of the force with the pads' give used up (a cube the pads first met by
+                // its edges, turning square between them): the fingers close on.
+                let beyond_m = squeeze - MAX_SQUEEZE_M;
+                if beyond_m > 0.0 {
+                    gripper.close_on(beyond_m / FINGER_TRAVEL_M * 100.0, dt);
+                }
             }
             None => {
                 grip.steps_lost += 1;
@@ -327,6 +335,32 @@ mod tests {
             off < 0.01,
             "{off} m from where the hand carried it: {held:?}"
         );
+    }
+
+    #[test]
+    fn a_cube_the_pads_meet_by_its_edges_turns_square_and_is_carried() {
+        let mut sim = sim_in(SimWorld::Physics);
+        sim.calibrate_gripper(Side::Right);
+        // Turned 0.5 rad about the vertical: 54 mm across the pads where square it is 40 mm,
+        // more than the pads' give. The fingers close on as the cube turns square.
+        let mut pose = cube(&sim).pose_in_base;
+        pose.rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.5);
+        sim.scene.objects[0].pose_in_base = pose;
+        sim.place_physical_object(0, &pose);
+        let (start, _) = grasp_from_above(&mut sim, "cube");
+        let lift = right_to(
+            &sim,
+            start.x,
+            start.y,
+            start.z + 0.15,
+            Some(GripperCommand::CLOSE),
+        );
+        run(&mut sim, &lift, 3.0);
+        let held = cube(&sim);
+        assert_eq!(held.support, ObjectSupport::Held(Side::Right), "{held:?}");
+        assert!(held.pose_in_base.translation.z > start.z + 0.1, "{held:?}");
+        let gripper = sim.state().right.gripper;
+        assert!(gripper.position <= 60.0, "squared at 40 mm: {gripper:?}");
     }
 
     #[test]
