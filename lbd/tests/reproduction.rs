@@ -4,8 +4,9 @@
 
 use embody_lbd::{
     AlignmentMethod, Grip, GripperControl, KChoice, ReproductionPolicy, ReproductionSettings,
-    SyntheticSettings, TrainingSettings, reproduce_ideal, train,
+    SyntheticSettings, TimeScaling, TrainingSettings, reproduce_ideal, train,
 };
+use nalgebra::Vector3;
 use rand::SeedableRng;
 
 fn model() -> (SyntheticSettings, embody_lbd::Model) {
@@ -88,6 +89,54 @@ fn a_reproduction_resumes_where_it_was_interrupted() {
         steps.len()
     );
     assert!(resumed.start_at(f64::NAN).is_err());
+}
+
+/// Adaptive time scaling: the time input runs at the demonstrated pace with the hand on its last
+/// target, at half pace 1.5 tolerances behind it, not at all 2 tolerances or more behind; where
+/// the robot sent the arm elsewhere (its workspace's edge), the lag is the hand's behind that.
+#[test]
+fn adaptive_time_stops_for_a_hand_twice_the_tolerance_behind_the_target_it_was_sent() {
+    let (synthetic, model) = model();
+    let setup = synthetic.random_setup(&mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+    let settings = ReproductionSettings::default();
+    let TimeScaling::Adaptive { tolerance_m } = settings.time_scaling else {
+        panic!("adaptive by default");
+    };
+    let mut policy =
+        ReproductionPolicy::new(&model, &[setup.object, setup.goal], settings).unwrap();
+    let mut target = policy
+        .step(setup.start, Grip::Open)
+        .unwrap()
+        .target
+        .position;
+    let mut advance = |policy: &mut ReproductionPolicy, lag_m: f64| {
+        let before = policy.time_input();
+        let step = policy
+            .step(target + Vector3::new(0.0, lag_m, 0.0), Grip::Open)
+            .unwrap();
+        target = step.target.position;
+        step.time_input - before
+    };
+    let pace = advance(&mut policy, 0.0);
+    assert!(pace > 0.0);
+    let half = advance(&mut policy, 1.5 * tolerance_m);
+    assert!((half - pace / 2.0).abs() < 1e-9, "{half} against {pace}");
+    assert!(advance(&mut policy, 2.0 * tolerance_m).abs() < 1e-9);
+    assert_eq!(advance(&mut policy, 0.1), 0.0);
+
+    // Sent 10 cm off the regression's target, the hand that reached it keeps the pace.
+    let mut policy =
+        ReproductionPolicy::new(&model, &[setup.object, setup.goal], settings).unwrap();
+    let target = policy
+        .step(setup.start, Grip::Open)
+        .unwrap()
+        .target
+        .position;
+    let sent = target - Vector3::new(0.0, 0.0, 0.1);
+    policy.sent_target(0, sent);
+    let before = policy.time_input();
+    let step = policy.step(sent, Grip::Open).unwrap();
+    assert!((step.time_input - before - pace).abs() < 1e-9);
 }
 
 /// Each gripper control on the ideal follower: regressed on time, the gripper follows the

@@ -209,6 +209,15 @@ impl ReproductionPolicy {
         Ok(self.commands[0].in_step(time_input, finished))
     }
 
+    /// Where arm `arm` was sent for the last step's target, where the robot moved it (kept it
+    /// inside its workspace): the pace follows the hand's lag behind what it was sent, or the
+    /// time input would stop for a target the arm is never sent.
+    pub fn sent_target(&mut self, arm: usize, position: Point3<f64>) {
+        if let Some(target) = self.last_targets.get_mut(arm) {
+            *target = position;
+        }
+    }
+
     /// The next commands, given every arm's current state in the task's order of arms.
     pub fn step_arms(&mut self, arms: &[HandState]) -> Result<TaskStep, ReproductionError> {
         let (time_input, finished) = self.advance(arms)?;
@@ -239,7 +248,12 @@ impl ReproductionPolicy {
         if !self.last_targets.is_empty() {
             let scale = match self.settings.time_scaling {
                 TimeScaling::Demonstrated => 1.0,
-                TimeScaling::Adaptive { tolerance_m } => (tolerance_m / error).min(1.0),
+                // Slowing in proportion (tolerance / lag) let the target run ever further ahead
+                // of a slow arm, whose hand cut the corner into the object's side; stopping
+                // at twice the tolerance keeps it within reach of where the hand is.
+                TimeScaling::Adaptive { tolerance_m } => {
+                    (2.0 - error / tolerance_m).clamp(0.0, 1.0)
+                }
             };
             self.time_input = (self.time_input + self.pace * scale).min(self.last_time_input);
         }

@@ -11,8 +11,9 @@ use crate::gripper::{GripperControl, GripperHysteresis};
 pub enum TimeScaling {
     /// At the demonstrated pace, whatever the arm does (the thesis).
     Demonstrated,
-    /// At the demonstrated pace while the hand is within `tolerance_m` of the last target, and
-    /// slower in proportion as it lags further behind.
+    /// At the demonstrated pace while the hand is within `tolerance_m` of the last target,
+    /// slowing linearly to a stop at twice that: an arm that cannot follow holds the time input
+    /// (the reproduction then ends at its timeout).
     Adaptive {
         /// Tracking error (metres) below which time runs at full pace.
         tolerance_m: f64,

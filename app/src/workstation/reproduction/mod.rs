@@ -189,7 +189,7 @@ pub(super) fn reproduce(
             .map_err(|e| SessionError::Reproduction(e.to_string()))?;
         let t2 = Instant::now();
         let mut goal_now = Goal::hold(ctx.clock_secs());
-        for (&side, command) in sides.iter().zip(&step.arms) {
+        for (a, (&side, command)) in sides.iter().zip(&step.arms).enumerate() {
             // The hand turns as the demonstrations did when the task records its orientation,
             // and points down, the grasping pose of teleoperation, when it does not. The target
             // is kept inside the workspace box as teleoperation keeps it: a regression that dips
@@ -197,6 +197,7 @@ pub(super) fn reproduce(
             // where the demonstrations grasped, instead of leaving the safety filter to hold the
             // arm wherever it was when the target left the box.
             let target = loop_config.workspace.clamp(&command.target.position);
+            policy.sent_target(a, target);
             let rotation = command
                 .orientation
                 .unwrap_or_else(|| gripper_pointing_down(0.0));
