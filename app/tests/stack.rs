@@ -13,13 +13,12 @@ use embody_robot::SimWorld;
 
 #[test]
 fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
-    // The kinematic world: under physics the reproductions of this set (seed 2) stack 5 of 10.
-    // The hand comes down on C off its centre, pulled by the frames of A, B and the base toward
-    // where C stood in the demonstrations, and a pad lands on C's top (the open fingers leave
-    // 9 mm each side of a 4 cm cube); in the kinematic world the pads pass through it. Over
-    // seeds 1 to 5 (`embody demo --task assets/tasks/stack.toml --seed S --trials 10 --k-max
-    // 16`, 2026-12-25) physics stacked 10, 5, 2, 7 and 10 of 10, kinematic 10, 10, 2, 10, 10.
-    let run = short_task::run("stack", 2, SimWorld::Kinematic);
+    // Under physics: 10 of 10 at 1de6d4e (2026-12-25); 5 of 10 when last measured before that
+    // day's changes (the IK's restarts, the gripper that closes on, the time scaling that stops
+    // at twice its tolerance), the hand coming down on C off its centre. `embody demo --task
+    // assets/tasks/stack.toml --seed S --trials 10 --k-max 16` (CSVs at 100 Hz, K by AIC) over
+    // seeds 1 to 5 stacks 10, 4, 1, 7 and 10 of 10 under physics, 10, 10, 1, 10, 10 kinematic.
+    let run = short_task::run("stack", 2, SimWorld::Physics);
     // The objects were put down at new places each time.
     short_task::assert_moved_each_time(&run, "a");
     for t in run.trials.iter().filter(|t| t.failure.is_none()) {
