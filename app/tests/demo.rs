@@ -155,9 +155,9 @@ fn two_lockstep_runs_with_one_seed_print_the_same_tables() {
 /// The slow arm's positions in short.
 const SLOW_TRIALS: usize = 2;
 /// A ratio at which fixed timing misses every grasp (from 0.06 down in docs/mission.md's run of 8
-/// demonstrations). Under physics (2026-12-24 23:35 UTC) adaptive timing succeeded at 1 of 2
-/// positions here (the other knocked before the grasp), fixed timing at none (never grasped,
-/// knocked before the grasp).
+/// demonstrations). Under physics (2026-12-24 23:35 UTC, and 2026-12-25 06:22 with the time
+/// scaling that stops) adaptive timing succeeded at 1 of 2 positions here (the other knocked
+/// before the grasp), fixed timing at none (never grasped, knocked before the grasp).
 const SLOWEST: f64 = 0.06;
 
 #[test]
