@@ -191,7 +191,8 @@ fn width_across_fingers(local: &Pose, size: &Vector3<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::super::test_rig::{
-        arm_to, grasp_from_above, right_to, run, sim, sim_in, sim_with_cubes, with_right_gripper,
+        arm_to, grasp_and_lift, grasp_from_above, right_to, run, sim, sim_in, sim_with_cubes,
+        with_right_gripper,
     };
     use super::*;
     use crate::{ArmCommand, GripperCommand, RobotCommand, SimWorld};
@@ -202,15 +203,7 @@ mod tests {
             let mut sim = sim_in(world);
             sim.calibrate_gripper(Side::Right);
             assert_eq!(sim.held_loads(), [None, None], "{world:?}");
-            let (start, _) = grasp_from_above(&mut sim, "cube");
-            let lift = right_to(
-                &sim,
-                start.x,
-                start.y,
-                start.z + 0.15,
-                Some(GripperCommand::CLOSE),
-            );
-            run(&mut sim, &lift, 3.0);
+            let start = grasp_and_lift(&mut sim, "cube", 0.0, 3.0);
             let cube = sim.scene().object("cube").unwrap().clone();
             assert!(cube.centre().z > start.z + 0.1, "{world:?}: {cube:?}");
             let made_of = sim.config.scene.objects.iter().find(|o| o.name == "cube");

@@ -264,7 +264,8 @@ mod tests {
     use nalgebra::Vector3;
 
     use super::super::test_rig::{
-        arm_to, grasp_from_above, grasp_from_above_off, right_to, run, sim_in, with_right_gripper,
+        arm_to, grasp_and_lift, grasp_from_above, grasp_from_above_off, right_to, run, sim_in,
+        with_right_gripper,
     };
     use super::*;
     use crate::{GripperCommand, RobotCommand, SceneConfig, SceneObject, SimConfig, SimWorld};
@@ -279,15 +280,7 @@ mod tests {
         // The grasp point (the cube's centre) lies 15 mm above the endpoint.
         // Straight up first: a hand moving low across the table carries the cube into the
         // box's wall.
-        let (start, _) = grasp_from_above(sim, "cube");
-        let lift = right_to(
-            sim,
-            start.x,
-            start.y,
-            start.z + 0.15,
-            Some(GripperCommand::CLOSE),
-        );
-        run(sim, &lift, 2.0);
+        grasp_and_lift(sim, "cube", 0.0, 2.0);
         let over = right_to(sim, to.x, to.y, to.z + 0.1, Some(GripperCommand::CLOSE));
         run(sim, &over, 3.0);
         let there = right_to(sim, to.x, to.y, to.z - 0.015, Some(GripperCommand::CLOSE));
@@ -347,15 +340,7 @@ mod tests {
         pose.rotation = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.5);
         sim.scene.objects[0].pose_in_base = pose;
         sim.place_physical_object(0, &pose);
-        let (start, _) = grasp_from_above(&mut sim, "cube");
-        let lift = right_to(
-            &sim,
-            start.x,
-            start.y,
-            start.z + 0.15,
-            Some(GripperCommand::CLOSE),
-        );
-        run(&mut sim, &lift, 3.0);
+        let start = grasp_and_lift(&mut sim, "cube", 0.0, 3.0);
         let held = cube(&sim);
         assert_eq!(held.support, ObjectSupport::Held(Side::Right), "{held:?}");
         assert!(held.pose_in_base.translation.z > start.z + 0.1, "{held:?}");
@@ -367,15 +352,7 @@ mod tests {
     fn a_grasp_2_5_cm_off_in_x_does_not_lift_the_cube() {
         let mut sim = sim_in(SimWorld::Physics);
         sim.calibrate_gripper(Side::Right);
-        let (start, _) = grasp_from_above_off(&mut sim, "cube", 0.025);
-        let lift = right_to(
-            &sim,
-            start.x + 0.025,
-            start.y,
-            start.z + 0.15,
-            Some(GripperCommand::CLOSE),
-        );
-        run(&mut sim, &lift, 3.0);
+        let start = grasp_and_lift(&mut sim, "cube", 0.025, 3.0);
         let after = cube(&sim);
         assert!(
             after.pose_in_base.translation.z < start.z + 0.01,

@@ -113,6 +113,26 @@ pub(super) fn grasp_from_above_off(
     (p, grab)
 }
 
+/// [`grasp_from_above_off`], then the closed hand straight up 15 cm for `secs`; the object's
+/// position before.
+pub(super) fn grasp_and_lift(
+    sim: &mut SimBaxter,
+    name: &str,
+    off_x_m: f64,
+    secs: f64,
+) -> Vector3<f64> {
+    let (start, _) = grasp_from_above_off(sim, name, off_x_m);
+    let lift = right_to(
+        sim,
+        start.x + off_x_m,
+        start.y,
+        start.z + 0.15,
+        Some(GripperCommand::CLOSE),
+    );
+    run(sim, &lift, secs);
+    start
+}
+
 /// A simulator (kinematic world) with 4 × 4 × 5 cm cubes `a` and `b` on the table at these
 /// places.
 pub(super) fn sim_with_cubes(a_xy: [f64; 2], b_xy: [f64; 2]) -> SimBaxter {
