@@ -14,14 +14,7 @@ use embody_robot::SimWorld;
 
 #[test]
 fn handover_is_demonstrated_learned_and_reproduced_with_both_arms_on_the_sim() {
-    // The kinematic world: under physics main's scripted handover fails. The left lifts the cube
-    // into the right's open fingers, waiting above it, which push it down out of the left's
-    // pads. Branch `issue-23-handover` has the right draw back aside first: its scripted
-    // handover succeeds under physics, and `embody demo --task assets/tasks/handover.toml
-    // --seed 1 --trials 10 --k-max 16` reproduces 9 of 10 there, but this run (K = 16, 25 Hz)
-    // only 7 of 10 under physics and 8 of 10 kinematic, the left never opening over the box
-    // after the two highest handover points (2026-12-25, issue 23).
-    let run = short_task::run("handover", 1, SimWorld::Kinematic);
+    let run = short_task::run("handover", 1, SimWorld::Physics);
     // The cube and the handover point were at new places each time.
     short_task::assert_moved_each_time(&run, "p_o");
     short_task::assert_moved_each_time(&run, "p_h");

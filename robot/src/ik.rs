@@ -183,6 +183,28 @@ impl ArmIk {
         seed: &JointPositions,
         rest: &JointPositions,
     ) -> Result<IkSolution, IkError> {
+        self.solve_with(target, seed, rest, self.config.restarts)
+    }
+
+    /// As [`Self::solve`], from `seed` alone, with no restarts: for an arm already following a
+    /// stream of targets, where a restart's posture lies in another of the arm's families of
+    /// solutions and its way there sweeps the hand through the workspace.
+    pub fn solve_seeded(
+        &mut self,
+        target: &IkTarget,
+        seed: &JointPositions,
+        rest: &JointPositions,
+    ) -> Result<IkSolution, IkError> {
+        self.solve_with(target, seed, rest, 0)
+    }
+
+    fn solve_with(
+        &mut self,
+        target: &IkTarget,
+        seed: &JointPositions,
+        rest: &JointPositions,
+        restarts: usize,
+    ) -> Result<IkSolution, IkError> {
         let finite_target = match target {
             IkTarget::Position(p) => p.coords.iter().all(|v| v.is_finite()),
             IkTarget::Pose(pose) => {
@@ -203,7 +225,7 @@ impl ArmIk {
         let restarts = if best.position_error <= near_m && best.orientation_error <= near_rad {
             0
         } else {
-            self.config.restarts
+            restarts
         };
         for _ in 0..restarts {
             if self.converged(&best) || Instant::now() >= deadline {
@@ -465,6 +487,12 @@ mod tests {
             ..config
         };
         assert_eq!(closest(near_enough), seed);
+        // An arm following a stream tries none.
+        let seeded = ArmIk::new(chain.clone(), config).solve_seeded(&far, &seed, &seed);
+        assert!(
+            matches!(seeded, Err(IkError::Unreachable { closest, .. }) if closest == seed),
+            "{seeded:?}"
+        );
     }
 
     #[test]

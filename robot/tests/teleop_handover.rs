@@ -18,9 +18,7 @@ fn scripted_teleop_hands_the_cube_over_and_into_the_box() {
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/scenes/handover.toml");
     let config = SimConfig {
         scene: SceneConfig::from_toml_file(&scene).unwrap(),
-        // The kinematic world, as `app/tests/handover.rs`: under physics the cube slides out from
-        // between the left's pads as it lifts (issue 23 says what was found).
-        world: SimWorld::Kinematic,
+        world: SimWorld::Physics,
         ..SimConfig::default()
     };
     let (mut operator, sim) = ScriptedTeleop::in_process(config);

@@ -296,16 +296,24 @@ impl CommandLoop {
         target: &IkTarget,
         seed: &JointPositions,
     ) -> (Option<JointPositions>, Reach) {
-        let (posture, position_error_m, orientation_error_rad) =
-            match self.ik[side as usize].solve(target, seed, seed) {
-                Ok(s) => (s.joints, s.position_error_m, s.orientation_error_rad),
-                Err(IkError::Unreachable {
-                    closest,
-                    position_error_m,
-                    orientation_error_rad,
-                }) => (closest, position_error_m, orientation_error_rad),
-                Err(IkError::NonFinite) => return (None, Reach::NonFinite),
-            };
+        let i = side as usize;
+        // An arm that has reached a target since it last held follows the stream from where it
+        // is: a restart would take it to another family of postures, sweeping the hand (and
+        // what it holds) across the workspace on the way.
+        let solved = if self.last_reachable[i].is_some() {
+            self.ik[i].solve_seeded(target, seed, seed)
+        } else {
+            self.ik[i].solve(target, seed, seed)
+        };
+        let (posture, position_error_m, orientation_error_rad) = match solved {
+            Ok(s) => (s.joints, s.position_error_m, s.orientation_error_rad),
+            Err(IkError::Unreachable {
+                closest,
+                position_error_m,
+                orientation_error_rad,
+            }) => (closest, position_error_m, orientation_error_rad),
+            Err(IkError::NonFinite) => return (None, Reach::NonFinite),
+        };
         let (position_tolerance, orientation_tolerance) = self.config.reach_tolerance;
         let reach = if position_error_m <= position_tolerance
             && orientation_error_rad <= orientation_tolerance
@@ -503,5 +511,57 @@ mod tests {
         };
         let (fast, slow) = (step_at(100.0), step_at(10.0));
         assert!(slow > 5.0 * fast, "10 Hz step {slow}, 100 Hz step {fast}");
+    }
+
+    #[test]
+    fn an_arm_following_its_targets_holds_rather_than_jump_to_another_posture() {
+        // The left arm reaching across to the right with its shoulder (s0) and wrist roll (w2)
+        // at their limits, as the learned handover left it (issue 23): 2 cm further, pointing
+        // down, is out of this posture's reach but not of the arm's.
+        let (link, mut command_loop, baxter) = setup(100.0);
+        let across =
+            JointPositions::from_array([-1.7017, 0.4188, 2.2250, 1.2621, -2.2491, 1.9983, -3.059]);
+        let here = baxter.endpoint_in_base(Side::Left, &across);
+        let aside = Pose::from_parts(
+            (here.translation.vector - nalgebra::Vector3::y() * 0.02).into(),
+            gripper_pointing_down(0.0),
+        );
+        let mut ik = ArmIk::new(baxter.arm(Side::Left).clone(), command_loop.config.ik);
+        let elsewhere = ik.solve(&IkTarget::Pose(aside), &across, &across).unwrap();
+        assert!((elsewhere.joints.as_vector() - across.as_vector()).norm() > 3.0);
+        // The arm follows its targets to `across` ...
+        let mut goal = Goal::hold(0.0);
+        *goal.arm_mut(Side::Left) = ArmGoal::Joints(across);
+        for i in 0..300 {
+            let now = f64::from(i) * 0.01;
+            command_loop.cycle(
+                Some(&Goal {
+                    stamp_secs: now,
+                    ..goal
+                }),
+                now,
+            );
+            link.step(0.01);
+        }
+        // ... and then holds there: the restart's posture lies 3 rad away.
+        *goal.arm_mut(Side::Left) = ArmGoal::Endpoint(IkTarget::Pose(aside));
+        let report = command_loop.cycle(
+            Some(&Goal {
+                stamp_secs: 3.0,
+                ..goal
+            }),
+            3.0,
+        );
+        assert!(
+            matches!(report.reach[0], Reach::Unreachable { .. }),
+            "{report:?}"
+        );
+        let JointCommand::Position(held) = report.sent.unwrap().left.joints else {
+            panic!("{report:?}");
+        };
+        assert!(
+            (held.as_vector() - across.as_vector()).norm() < 0.01,
+            "{held:?}"
+        );
     }
 }

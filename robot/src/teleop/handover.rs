@@ -1,7 +1,8 @@
 //! Handing an object over from the right hand to the left, as an operator with both hands on the
 //! controllers does it (`assets/tasks/handover.toml`): the right hand picks the object and brings
-//! it to the handover point; the left comes down beside it and closes; the right opens and draws
-//! back; the left carries it over the box and opens. Each hand is a [`ScriptedOperator`] of its
+//! it to the handover point; the left comes down beside it and closes; the right opens, rises
+//! clear of the object and draws back to its side, out of the left's way; the left lifts the
+//! object, carries it over the box and opens. Each hand is a [`ScriptedOperator`] of its
 //! own, timed so that the hands meet; [`BothHands`] puts their frames together.
 
 use nalgebra::{Point3, Vector3};
@@ -27,37 +28,47 @@ pub struct Handover {
     pub carry_secs: f64,
     /// How long each hand waits beyond the other's action before its own, seconds.
     pub margin_secs: f64,
-    /// How high over the handover point the right draws back after opening, metres.
+    /// How high over the handover point the right rises after opening, metres: its fingertips
+    /// clear of the object's top.
     pub retreat_height_m: f64,
+    /// How far the right then draws back to its side (-y), metres: the left lifts the object
+    /// straight up, and it would lift it into the open right hand (its pads, bars and gripper
+    /// base) waiting above.
+    pub retreat_aside_m: f64,
 }
 
 impl Handover {
-    /// Where the left closes beside the right at the handover, to its left, metres: both grasp
-    /// points within the simulator's 2 cm of the object's centre, with room for the right's
-    /// grasp having been a few millimetres off.
+    /// Where the left closes beside the right at the handover, metres, toward the robot (-x):
+    /// across the fingers' closing axis (y), where the left's 42 mm paddles still cover the
+    /// object's faces, since along y one open pad would come down on the object's top. Toward
+    /// the robot rather than away: the learned handover of `embody demo --task
+    /// assets/tasks/handover.toml --seed 1 --trials 10 --k-max 16` did better so (physics 8 of
+    /// 10 against 6, kinematic 9 against 8, 2026-12-25).
     pub const LEFT_BESIDE_M: f64 = 0.01;
 
     /// The steady version: the object at `object`, held at `meet`, released over the box at
     /// `box_bottom`.
     pub fn plain(object: Point3<f64>, meet: Point3<f64>, box_bottom: Point3<f64>) -> Self {
-        let beside = meet + Vector3::y() * Self::LEFT_BESIDE_M;
+        let beside = meet - Vector3::x() * Self::LEFT_BESIDE_M;
         Self {
             right: GrabAndPlace::plain(object, meet),
             left: GrabAndPlace::plain(beside, box_bottom),
             meet,
             carry_secs: 2.5,
             margin_secs: 0.5,
-            retreat_height_m: 0.15,
+            retreat_height_m: 0.1,
+            retreat_aside_m: 0.15,
         }
     }
 
     /// Each hand's actions, `(right, left)`, equally long: the left starts once the right holds
     /// the object at the handover point, the right opens once the left has closed, the left goes
-    /// on once the right has drawn back.
+    /// on once the right has drawn back to its side.
     pub fn actions(&self) -> (Vec<OperatorAction>, Vec<OperatorAction>) {
         let secs = |actions: &[OperatorAction]| actions.iter().map(OperatorAction::secs).sum();
         let up = |h: f64| Vector3::new(0.0, 0.0, h);
         let holding_at = self.meet - up(GrabAndPlace::GRASP_BELOW_CENTRE_M);
+        let risen = holding_at + up(self.retreat_height_m);
         let mut right = self.right.pick();
         right.extend([
             OperatorAction::Reach {
@@ -89,7 +100,12 @@ impl Handover {
                 secs: self.margin_secs,
             },
             OperatorAction::Reach {
-                endpoint_in_base: holding_at + up(self.retreat_height_m),
+                endpoint_in_base: risen,
+                secs: self.right.lift_secs,
+                bow_m: Vector3::zeros(),
+            },
+            OperatorAction::Reach {
+                endpoint_in_base: risen - Vector3::y() * self.retreat_aside_m,
                 secs: self.right.lift_secs,
                 bow_m: Vector3::zeros(),
             },
@@ -163,8 +179,9 @@ mod tests {
         let left_close = at(&left, OperatorAction::PullTrigger);
         let left_open = at(&left, OperatorAction::ReleaseTrigger);
         assert!(right_close < left_close && left_close < right_open && right_open < left_open);
-        // The left starts moving only once the right is at the handover point.
-        let right_there = secs(&right[..right.len() - 5]);
+        // The left starts moving only once the right is at the handover point (before its wait,
+        // release, pause, rise, draw back and the end's pad).
+        let right_there = secs(&right[..right.len() - 6]);
         assert!(
             left.iter()
                 .position(|a| *a == OperatorAction::Engage)

@@ -225,6 +225,17 @@ pub(super) fn reproduce(
         let t3 = Instant::now();
         let cycle = command_loop.cycle(Some(&goal_now), goal_now.stamp_secs);
         if let Some(sent) = cycle.sent {
+            // An arm out of reach of its target holds where it last reached one, and its lag
+            // counts from there: else the time input would stop for a target the arm is never
+            // sent toward, and with it every later target that it could reach.
+            for (a, &side) in sides.iter().enumerate() {
+                if let (Reach::Unreachable { .. }, JointCommand::Position(q)) =
+                    (cycle.reach[side as usize], sent.arm(side).joints)
+                {
+                    let held_at = ctx.baxter.endpoint_in_base(side, &q).translation.vector;
+                    policy.sent_target(a, held_at.into());
+                }
+            }
             ctx.record(SessionEntry::Command(sent));
         }
         if let Some(cause) = cycle.discontinuity {
