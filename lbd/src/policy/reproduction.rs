@@ -210,8 +210,9 @@ impl ReproductionPolicy {
     }
 
     /// Where arm `arm` was sent for the last step's target, where the robot moved it (kept it
-    /// inside its workspace): the pace follows the hand's lag behind what it was sent, or the
-    /// time input would stop for a target the arm is never sent.
+    /// inside its workspace, or held it where it last reached one when the target is out of
+    /// its reach): the pace follows the hand's lag behind what it was sent, or the time input
+    /// would stop for a target the arm is never sent.
     pub fn sent_target(&mut self, arm: usize, position: Point3<f64>) {
         if let Some(target) = self.last_targets.get_mut(arm) {
             *target = position;
