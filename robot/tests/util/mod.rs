@@ -69,8 +69,11 @@ impl Roscore {
             .spawn()
             .expect("start roscore");
         self.child = Some(child);
+        // Up when the master answers, not when the port does: the port was free when drawn, and
+        // until rosmaster binds it another process's socket may hold it for a moment (a CI run
+        // saw a connection reset, then refused, then the master).
         let deadline = Instant::now() + Duration::from_secs(20);
-        while TcpStream::connect(("127.0.0.1", self.port)).is_err() {
+        while self.master_pid().is_none() {
             assert!(Instant::now() < deadline, "roscore did not come up");
             std::thread::sleep(Duration::from_millis(50));
         }
