@@ -543,7 +543,7 @@ mod tests {
             );
             link.step(0.01);
         }
-        // ... and then holds there: the restart's posture lies 3 rad away.
+        // ... and then holds there: the restart's posture lies more than 3 rad away.
         *goal.arm_mut(Side::Left) = ArmGoal::Endpoint(IkTarget::Pose(aside));
         let report = command_loop.cycle(
             Some(&Goal {
