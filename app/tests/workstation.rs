@@ -1,6 +1,7 @@
 //! The workstation session on the in-process simulator, through its typed API: a recording that
 //! loads back as a demonstration, training with its progress and K table, a reproduction that
-//! puts the cube in the box, and Stop, which ends a reproduction with the arm holding.
+//! puts the cube in the box, Stop, which ends a reproduction with the arm holding, and Stop as
+//! "Demonstrate for me" starts.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failed set-up step should fail them.
 
@@ -13,8 +14,9 @@ mod util;
 use util::demos::{write_demos, write_demos_turning};
 
 use embody::workstation::{
-    Activity, Ending, Evidence, RecordRequest, ReproduceRequest, ReproductionProgress,
-    ReproductionResult, RobotChoice, Session, SessionError, SimChoice, TrainRequest,
+    Activity, DemonstrateRequest, Ending, Evidence, RecordRequest, ReproduceRequest,
+    ReproductionProgress, ReproductionResult, RobotChoice, Session, SessionError, SimChoice,
+    TrainRequest,
 };
 use embody_lbd::{
     Demonstration, KChoice, ReadSettings, Task, Training, TrainingSettings, read_demonstration,
@@ -296,4 +298,21 @@ fn stop_ends_a_reproduction_and_the_arm_holds() {
     let after = right_hand(&session);
     let drift = (after.translation.vector - before.translation.vector).norm();
     assert!(drift < 1e-3, "the arm moved {drift} m after the stop");
+}
+
+#[test]
+fn stop_as_demonstrate_for_me_starts_ends_the_run_with_none_recorded() {
+    let session = Arc::new(sim_session());
+    let dir = tempfile::tempdir().unwrap();
+    session
+        .open_library(&dir.path().join("demos"), Task::grab_and_place())
+        .unwrap();
+    let run = session
+        .demonstrate_for_me(DemonstrateRequest { count: 2, seed: 1 })
+        .unwrap();
+    // Before the operator's first teleoperation (to the ready spot) starts: it ends at once.
+    session.stop();
+    let demonstrated = run.wait(Duration::from_secs(30)).unwrap();
+    assert!(demonstrated.stopped && demonstrated.recordings.is_empty());
+    assert!(!session.is_busy());
 }

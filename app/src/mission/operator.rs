@@ -279,8 +279,10 @@ pub fn perform_watched(
     // same every time.
     let mut sleeper = session.clock().sleeper(SleeperRole::Drives);
     session.teleoperate(embody_robot::MappingMode::Relative)?;
+    // A stop already asked for (the panel's Stop between demonstrations) ends it at once, too
+    // soon for the wait to see it teleoperating: then it is no longer busy.
     wait_until(session, "teleoperation to start", |s| {
-        matches!(s.status().activity, Activity::Teleoperating(_))
+        matches!(s.status().activity, Activity::Teleoperating(_)) || !s.is_busy()
     })?;
     let mut t = session.clock().now_secs();
     loop {
