@@ -13,11 +13,11 @@ use embody_robot::SimWorld;
 
 #[test]
 fn stack_is_demonstrated_learned_and_reproduced_on_the_sim() {
-    // Under physics: 10 of 10 at 1de6d4e (2026-12-25); 5 of 10 when last measured before that
-    // day's changes (the IK's restarts, the gripper that closes on, the time scaling that stops
-    // at twice its tolerance), the hand coming down on C off its centre. `embody demo --task
-    // assets/tasks/stack.toml --seed S --trials 10 --k-max 16` (CSVs at 100 Hz, K by AIC) over
-    // seeds 1 to 5 stacks 10, 4, 1, 7 and 10 of 10 under physics, 10, 10, 1, 10, 10 kinematic.
+    // `embody demo --task assets/tasks/stack.toml --seed S --trials 10 --k-max 16` (CSVs at
+    // 100 Hz, K by AIC) over seeds 1 to 5 stacks 10 of 10 at each seed in both worlds, aligned
+    // by DTW on the hand seen from its next event as the task file says; seen from the base it
+    // stacked 10, 4, 1, 7 and 10 under physics, 10, 10, 1, 10, 10 kinematic (the hand came down
+    // on C off its centre).
     let run = short_task::run("stack", 2, SimWorld::Physics);
     // The objects were put down at new places each time.
     short_task::assert_moved_each_time(&run, "a");

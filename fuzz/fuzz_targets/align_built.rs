@@ -71,10 +71,10 @@ fn run(u: &mut Unstructured<'_>) -> Result<()> {
     for name in ["a", "b", "c"] {
         demos.extend(demonstration(u, name)?);
     }
-    let method = if u.arbitrary::<bool>()? {
-        AlignmentMethod::Dtw { band }
-    } else {
-        AlignmentMethod::GripperEvents
+    let method = match u.int_in_range(0..=2u8)? {
+        0 => AlignmentMethod::Dtw { band },
+        1 => AlignmentMethod::DtwToNextEvent { band },
+        _ => AlignmentMethod::GripperEvents,
     };
     if let Ok(alignment) = align(&demos, method, None) {
         assert!(

@@ -36,13 +36,14 @@ fuzz_target!(|data: &[u8]| {
             demos.push(read.demonstration);
         }
     }
-    let method = match choice % 4 {
+    let method = match choice % 5 {
         0 => AlignmentMethod::Dtw { band: None },
         1 => AlignmentMethod::Dtw { band: Some(0.0) },
         2 => AlignmentMethod::Dtw { band: Some(0.1) },
+        3 => AlignmentMethod::DtwToNextEvent { band: None },
         _ => AlignmentMethod::GripperEvents,
     };
-    let reference = (choice >= 128).then_some(usize::from(choice / 4 % 4));
+    let reference = (choice >= 128).then_some(usize::from(choice / 5 % 4));
     if let Ok(alignment) = align(&demos, method, reference) {
         let length = alignment.demonstrations[alignment.reference].len();
         assert!(alignment.demonstrations.iter().all(|d| d.len() == length));

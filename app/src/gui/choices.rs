@@ -145,11 +145,10 @@ impl Choices {
             KMode::Fixed => KChoice::Fixed(self.fixed_k.max(1)),
         };
         TrainingSettings {
-            task: task.clone(),
             k,
             leave_one_out: self.leave_one_out,
             k_cap: self.k_cap,
-            ..TrainingSettings::default()
+            ..TrainingSettings::for_task(task.clone())
         }
     }
 }

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::dtw::{Band, Series, dtw_path};
 use super::error::AlignmentError;
 use super::events::{self, GripperEvents};
-use super::features::Features;
+use super::features::{Features, HandSeenFrom};
 use crate::demonstration::Demonstration;
 use crate::gripper::Grip;
 
@@ -18,6 +18,15 @@ pub enum AlignmentMethod {
     /// standardised), then each reference sample takes the mean of the samples warped onto it.
     Dtw {
         /// Sakoe-Chiba band as a fraction of the longer series; `None` for no band.
+        band: Band,
+    },
+    /// [`Self::Dtw`] on each hand's position seen from where that hand next closes or opens
+    /// its gripper (after its last event, from where it ends) instead of from the base: two
+    /// approaches match by how far each still has to go, wherever they started. For tasks whose
+    /// approaches start from places that differ between demonstrations: in the stack, on base
+    /// positions a demonstration still on its way from B to C matched another's descent onto C.
+    DtwToNextEvent {
+        /// As [`Self::Dtw`]'s.
         band: Band,
     },
     /// Split at every gripper event of every arm (each close and open, in the order they
@@ -75,10 +84,14 @@ pub fn align(
             first,
         });
     }
-    let features = Features::standardised(demos);
+    let seen_from = match method {
+        AlignmentMethod::DtwToNextEvent { .. } => HandSeenFrom::NextEvent,
+        AlignmentMethod::Dtw { .. } | AlignmentMethod::GripperEvents => HandSeenFrom::Base,
+    };
+    let features = Features::standardised(demos, seen_from);
     let reference_features = features.of(reference_demo);
     let plan = match method {
-        AlignmentMethod::Dtw { band } => Plan::Dtw(band),
+        AlignmentMethod::Dtw { band } | AlignmentMethod::DtwToNextEvent { band } => Plan::Dtw(band),
         AlignmentMethod::GripperEvents => {
             let events = events_of(reference_demo)?;
             let lengths = events.segment_lengths(reference_demo.len());
@@ -222,10 +235,11 @@ mod tests {
     }
 
     #[test]
-    fn both_methods_bring_every_demo_to_the_reference_length() {
+    fn every_method_brings_every_demo_to_the_reference_length() {
         let demos = vec![demo("a", 90), demo("b", 120), demo("c", 150)];
         for method in [
             AlignmentMethod::Dtw { band: Some(0.2) },
+            AlignmentMethod::DtwToNextEvent { band: Some(0.2) },
             AlignmentMethod::GripperEvents,
         ] {
             let alignment = align(&demos, method, None).unwrap();
@@ -240,6 +254,43 @@ mod tests {
                 assert!(events[1].abs_diff(80) <= 2, "{method:?}: {events:?}");
             }
         }
+    }
+
+    /// The stack's approach to C: 1 s along x at 10 cm up to straight over the object at
+    /// `object_x`, 0.4 s down onto it, then the gripper closes.
+    fn approach(name: &str, object_x: f64) -> Demonstration {
+        let columns: Vec<String> = REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect();
+        let n = 150;
+        let time = (0..n).map(|i| i as f64 * 0.01).collect();
+        let values = DMatrix::from_fn(n, columns.len(), |r, c| {
+            let along = (r as f64 / 100.0).min(1.0);
+            let down = ((r as f64 - 100.0) / 40.0).clamp(0.0, 1.0);
+            match c {
+                0 => object_x * along,
+                2 => 0.1 * (1.0 - down),
+                3 => f64::from(r >= 140),
+                _ => 0.0,
+            }
+        });
+        Demonstration::new(name, columns, time, values).unwrap()
+    }
+
+    #[test]
+    fn seen_from_the_next_event_an_approach_matches_another_by_the_way_still_to_go() {
+        let demos = [approach("reference", 0.1), approach("further", 0.2)];
+        // Where the aligned `further` is at the reference's top of the descent (sample 100).
+        let at_top = |method| {
+            let aligned = align(&demos, method, Some(0)).unwrap();
+            aligned.demonstrations[1].arm_hand_in_base(0, 100)
+        };
+        let seen_from_event = at_top(AlignmentMethod::DtwToNextEvent { band: None });
+        assert!(
+            (seen_from_event.x - 0.2).abs() < 0.005 && (seen_from_event.z - 0.1).abs() < 0.005,
+            "straight over its own object: {seen_from_event}"
+        );
+        // Seen from the base, `further` on its way, over the reference's object, matches there.
+        let seen_from_base = at_top(AlignmentMethod::Dtw { band: None });
+        assert!(seen_from_base.x < 0.18, "{seen_from_base}");
     }
 
     #[test]
@@ -322,6 +373,7 @@ mod tests {
             .unwrap();
         for method in [
             AlignmentMethod::Dtw { band: None },
+            AlignmentMethod::DtwToNextEvent { band: None },
             AlignmentMethod::GripperEvents,
         ] {
             let alignment = align(&[wild.clone(), still.clone()], method, Some(1)).unwrap();

@@ -11,6 +11,7 @@ use super::Task;
 use super::spec::{
     ArmName, ArmSpec, ArmVariable, EventSpec, FrameSource, FrameSpec, Place, TaskError, TaskSpec,
 };
+use crate::align::AlignmentMethod;
 
 /// A task file that could not be read or breaks a rule, with the line where it applies.
 #[derive(Debug, thiserror::Error)]
@@ -53,6 +54,7 @@ struct TaskFile {
     #[serde(default)]
     frames: Vec<Spanned<FrameFile>>,
     arms: Vec<Spanned<ArmFile>>,
+    alignment: Option<AlignmentMethod>,
 }
 
 #[derive(Deserialize)]
@@ -186,6 +188,7 @@ impl Task {
                 })
                 .collect(),
             arms,
+            alignment: file.alignment,
         };
         Task::new(spec).map_err(|e| {
             let line = line_of(text, spans.of(e.place).start);
@@ -250,6 +253,30 @@ events = [{ grip = "close", at = "a" }, { grip = "open", at = "b" }]
                 panic!("{e}");
             }
         }
+    }
+
+    #[test]
+    fn a_task_may_say_how_its_demonstrations_align() {
+        let good = Task::from_toml(GOOD).map_err(|_| ()).unwrap();
+        assert_eq!(good.alignment(), AlignmentMethod::Dtw { band: None });
+        let said = GOOD.replace(
+            "name = \"two objects\"\n",
+            "name = \"two objects\"\nalignment = { method = \"dtw_to_next_event\", band = 0.1 }\n",
+        );
+        let task = Task::from_toml(&said).map_err(|_| ()).unwrap();
+        assert_eq!(
+            task.alignment(),
+            AlignmentMethod::DtwToNextEvent { band: Some(0.1) }
+        );
+        let stack = Task::read(&assets().join("stack.toml")).unwrap();
+        assert_eq!(
+            stack.alignment(),
+            AlignmentMethod::DtwToNextEvent { band: None }
+        );
+        let unknown = said.replace("dtw_to_next_event", "warp");
+        let (line, message) = error_of(&unknown);
+        assert_eq!(line, 3, "{message}");
+        assert!(message.contains("unknown variant `warp`"), "{message}");
     }
 
     #[test]

@@ -21,8 +21,10 @@ pub use spec::{
 
 use serde::{Deserialize, Serialize};
 
+use crate::align::AlignmentMethod;
+
 /// A task whose parts meet every rule ([`TaskSpec`] checked by [`Task::new`]).
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "TaskSpec", into = "TaskSpec")]
 pub struct Task {
     spec: TaskSpec,
@@ -85,8 +87,17 @@ impl Task {
                         event(GripAction::Open, "p_f"),
                     ],
                 }],
+                alignment: None,
             },
         }
+    }
+
+    /// How training aligns this task's demonstrations unless told otherwise: the task file's
+    /// `alignment`, else DTW on the hand seen from the base with no band.
+    pub fn alignment(&self) -> AlignmentMethod {
+        self.spec
+            .alignment
+            .unwrap_or(AlignmentMethod::Dtw { band: None })
     }
 
     /// The task's parts.

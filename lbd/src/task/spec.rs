@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::align::AlignmentMethod;
 use crate::gripper::Grip;
 use crate::orientation::OrientationForm;
 
@@ -139,7 +140,7 @@ impl ArmSpec {
 /// A task's parts before they are checked together ([`super::Task::new`]). A task of two arms
 /// names each once; each arm has its own relations and its own gripper events, and a frame may
 /// serve both (the handover point).
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaskSpec {
     /// A name for reports (`grab-and-place`).
@@ -148,6 +149,10 @@ pub struct TaskSpec {
     pub frames: Vec<FrameSpec>,
     /// The arms, in column order.
     pub arms: Vec<ArmSpec>,
+    /// How training aligns its demonstrations unless told otherwise; `None`: DTW on the hand
+    /// seen from the base.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alignment: Option<AlignmentMethod>,
 }
 
 /// Where in a task a rule is broken: what a file maps to a line.

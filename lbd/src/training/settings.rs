@@ -67,7 +67,8 @@ pub struct TrainingSettings {
     /// The task demonstrated; the demonstrations must be of it (read for it). Default
     /// [`Task::grab_and_place`].
     pub task: Task,
-    /// How demonstrations are aligned. Default DTW with no band.
+    /// How demonstrations are aligned. Default (and [`Self::for_task`]) the task's
+    /// ([`Task::alignment`]).
     pub alignment: AlignmentMethod,
     /// Index of the reference demonstration; `None` for the one of median length.
     pub reference: Option<usize>,
@@ -105,11 +106,23 @@ pub struct TrainingSettings {
     pub reduction: Option<PcaSettings>,
 }
 
+impl TrainingSettings {
+    /// The default settings for `task`, aligned as it says.
+    pub fn for_task(task: Task) -> Self {
+        Self {
+            alignment: task.alignment(),
+            task,
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for TrainingSettings {
     fn default() -> Self {
+        let task = Task::grab_and_place();
         Self {
-            task: Task::grab_and_place(),
-            alignment: AlignmentMethod::Dtw { band: None },
+            alignment: task.alignment(),
+            task,
             reference: None,
             k: KChoice::Auto {
                 criterion: Criterion::Aic,

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
-use embody_lbd::{AlignmentMethod, write_demonstration_folder};
+use embody_lbd::{AlignmentMethod, Task, write_demonstration_folder};
 use serde_json::json;
 
 use super::Output;
@@ -16,6 +16,8 @@ use super::args::ReadOptions;
 pub enum MethodArg {
     /// Dynamic time warping on hand position and gripper.
     Dtw,
+    /// Dynamic time warping on the hand seen from where it next closes or opens, and gripper.
+    DtwToNextEvent,
     /// Segmentation at every gripper event (each close and open, every arm, in order).
     Events,
 }
@@ -23,9 +25,9 @@ pub enum MethodArg {
 /// The alignment options shared by `align` and `train`.
 #[derive(Args, Clone, Debug)]
 pub struct AlignmentOptions {
-    /// Alignment method.
-    #[arg(long, value_enum, default_value_t = MethodArg::Dtw)]
-    pub method: MethodArg,
+    /// Alignment method; default the task's (its file's `alignment`, else `dtw`).
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
     /// Sakoe-Chiba band for DTW, as a fraction of the longer demonstration (e.g. 0.1).
     #[arg(long)]
     pub band: Option<f64>,
@@ -35,19 +37,28 @@ pub struct AlignmentOptions {
 }
 
 impl AlignmentOptions {
-    /// The method these options name.
-    pub fn method(&self) -> anyhow::Result<AlignmentMethod> {
-        match (self.method, self.band) {
-            (MethodArg::Dtw, band) => {
-                if let Some(b) = band
-                    && !(b.is_finite() && b >= 0.0)
-                {
-                    anyhow::bail!("--band must be a non-negative fraction, got {b}");
-                }
-                Ok(AlignmentMethod::Dtw { band })
+    /// The method these options name, `task`'s where they name none.
+    pub fn method(&self, task: &Task) -> anyhow::Result<AlignmentMethod> {
+        if let Some(b) = self.band
+            && !(b.is_finite() && b >= 0.0)
+        {
+            anyhow::bail!("--band must be a non-negative fraction, got {b}");
+        }
+        let named = match self.method {
+            Some(MethodArg::Dtw) => AlignmentMethod::Dtw { band: None },
+            Some(MethodArg::DtwToNextEvent) => AlignmentMethod::DtwToNextEvent { band: None },
+            Some(MethodArg::Events) => AlignmentMethod::GripperEvents,
+            None => task.alignment(),
+        };
+        match (named, self.band) {
+            (method, None) => Ok(method),
+            (AlignmentMethod::Dtw { .. }, band) => Ok(AlignmentMethod::Dtw { band }),
+            (AlignmentMethod::DtwToNextEvent { .. }, band) => {
+                Ok(AlignmentMethod::DtwToNextEvent { band })
             }
-            (MethodArg::Events, None) => Ok(AlignmentMethod::GripperEvents),
-            (MethodArg::Events, Some(_)) => anyhow::bail!("--band applies to --method dtw only"),
+            (AlignmentMethod::GripperEvents, Some(_)) => {
+                anyhow::bail!("--band applies to DTW only")
+            }
         }
     }
 
@@ -65,7 +76,7 @@ impl AlignmentOptions {
     }
 }
 
-/// `embody lbd align DIR --method dtw|events [--band F] --out DIR`.
+/// `embody lbd align DIR [--method dtw|dtw-to-next-event|events] [--band F] --out DIR`.
 #[derive(Args)]
 pub struct AlignArgs {
     /// Folder of demonstration CSV files.
@@ -86,10 +97,11 @@ pub fn run(args: AlignArgs) -> anyhow::Result<Output> {
         alignment,
         out,
     } = args;
-    let demos = read.read_folder(&read.task.task()?, &dir)?;
+    let task = read.task.task()?;
+    let demos = read.read_folder(&task, &dir)?;
     let names: Vec<&str> = demos.iter().map(|d| d.name()).collect();
     let reference = alignment.reference_index(&names)?;
-    let aligned = embody_lbd::align(&demos, alignment.method()?, reference)?;
+    let aligned = embody_lbd::align(&demos, alignment.method(&task)?, reference)?;
     write_demonstration_folder(&out, &aligned.demonstrations)?;
 
     let reference_name = names[aligned.reference];

@@ -38,8 +38,8 @@ pub fn train_with(
 ) -> anyhow::Result<Training> {
     let names: Vec<&str> = demos.iter().map(|d| d.name()).collect();
     let settings = TrainingSettings {
+        alignment: alignment.method(&task)?,
         task,
-        alignment: alignment.method()?,
         reference: alignment.reference_index(&names)?,
         k: model.k_choice(),
         em: model.em(),

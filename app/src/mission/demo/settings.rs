@@ -65,10 +65,7 @@ impl DemoSettings {
             Placing::NearHome { spread_m: 0.03 }
         };
         Self {
-            training: TrainingSettings {
-                task: task.clone(),
-                ..TrainingSettings::default()
-            },
+            training: TrainingSettings::for_task(task.clone()),
             task,
             scene,
             demos: 8,
