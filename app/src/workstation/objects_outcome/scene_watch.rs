@@ -2,7 +2,7 @@
 //! watched once per step, judged where they rest at the end.
 
 use embody_lbd::{Destination, FrameSource, Placement, Task};
-use embody_robot::{RobotState, SceneObject, SceneState};
+use embody_robot::{ObjectSupport, RobotState, SceneObject, SceneState};
 use nalgebra::Point3;
 
 use super::outcome::{Evidence, Goes, ObjectOutcome, TaskOutcome};
@@ -77,6 +77,16 @@ impl SceneWatch {
             let object = scene.object(&w.name).map(|o| (o.support, o.centre()));
             w.support.observe(object, robot);
         }
+    }
+
+    /// Whether a watched object is falling in `scene` (let go of, or bounced, and not yet
+    /// landed).
+    pub(in crate::workstation) fn any_falling(&self, scene: &SceneState) -> bool {
+        self.watched.iter().any(|w| {
+            scene
+                .object(&w.name)
+                .is_some_and(|o| o.support == ObjectSupport::Falling)
+        })
     }
 
     /// The outcome, given the scene at the end.

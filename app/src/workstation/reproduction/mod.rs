@@ -63,6 +63,10 @@ impl HeldWatch {
 /// States the reproduction's continuity check can fall behind by: 5 s of Baxter's 100 Hz.
 const STATE_QUEUE: usize = 500;
 
+/// Longest wait, on the session's clock, for an object let go of in the last steps to land
+/// before the outcome is told: a cube dropped from 20 cm lands in 0.2 s, bounces within 0.5 s.
+const LANDING_WAIT_SECS: f64 = 2.0;
+
 fn resolve_goal(ctx: &Ctx, request: &ReproduceRequest) -> Result<Point3<f64>, SessionError> {
     request.goal.or_else(|| known_box(ctx)).ok_or_else(|| {
         SessionError::Request(
@@ -320,6 +324,21 @@ pub(super) fn reproduce(
     warnings.summarize("reproduction");
     if let Err(e) = command_loop.hold() {
         tracing::warn!("hold: {e}");
+    }
+    // In the box means resting inside its walls: an object released in the last steps is
+    // judged where it lands, not in the air (a slow arm's reproduction ended as its cube left
+    // the gripper over the box, and was told "not in the box").
+    if let Some(watch) = watch.as_mut() {
+        let until = ctx.clock_secs() + LANDING_WAIT_SECS;
+        while ctx.clock_secs() < until
+            && let Some(scene) = ctx.robot.scene()
+            && watch.any_falling(&scene)
+        {
+            pacer.wait();
+            if let Some(scene) = ctx.robot.scene() {
+                watch.observe(&scene, ctx.robot.link().latest_state().as_ref());
+            }
+        }
     }
     let task = match watch {
         Some(watch) => watch.finish(ctx.robot.scene().as_ref()),
