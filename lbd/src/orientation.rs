@@ -28,9 +28,10 @@ pub enum OrientationForm {
 }
 
 /// The gripper pointing straight down, fingers opening along the base's y axis (a half turn
-/// about the base's x axis): the branch every orientation is kept nearest to.
+/// about the base's y axis, as the robot's teleoperation and reproduction hold it): the branch
+/// every orientation is kept nearest to.
 pub fn grasp_reference() -> UnitQuaternion<f64> {
-    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), PI)
+    UnitQuaternion::from_axis_angle(&Vector3::y_axis(), PI)
 }
 
 impl OrientationForm {

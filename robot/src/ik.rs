@@ -24,11 +24,15 @@ const PULL_STALL: f64 = 0.9;
 /// Below this task error (metres) the null-space pull fades out.
 const NULL_SPACE_FADE_M: f64 = 0.01;
 
-/// The gripper pointing straight down, fingers opening along the base's y axis: the comfortable
-/// grasping pose (endpoint z along base -z, endpoint x along base x).
+/// The gripper pointing straight down, fingers opening along the base's y axis, turned `yaw`
+/// about the vertical: the grasping pose (endpoint z along base -z, endpoint x along base -x at
+/// yaw 0). Of the two such poses (the fingers are symmetric) this is the one both wrists hold
+/// near the middle of their roll (w2 within 0.1 rad of 0 at the ready spots); the other, endpoint
+/// x along base +x, holds them 0.22 rad from the limit, which stopped the left hand short past
+/// the midline. Rethink's IK example asks for the same family (quaternion y ≈ 0.89).
 pub fn gripper_pointing_down(yaw: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
-        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), PI)
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), PI)
 }
 
 /// Where the endpoint should go.

@@ -311,7 +311,8 @@ mod tests {
         let make =
             |values| Demonstration::of_task(&task, "a", columns.clone(), d.time().to_vec(), values);
         let demo = make(values.clone()).unwrap();
-        assert_eq!(demo.values().column(3).as_slice(), [1.0; 4]);
+        // Pointing down is a half turn about y: qy = 1, on the same sign in every sample.
+        assert_eq!(demo.values().column(4).as_slice(), [1.0; 4]);
         assert!(
             demo.arm_orientation(0, 1)
                 .unwrap()
@@ -319,7 +320,7 @@ mod tests {
                 < 1e-12
         );
         assert_eq!(d.arm_orientation(0, 1), None);
-        values[(2, 3)] = 0.9;
+        values[(2, 4)] = 0.9;
         assert_eq!(
             make(values).unwrap_err().to_string(),
             "sample 2, column `right_qx`: the quaternion's norm is 0.9, not 1 (within 0.01)"

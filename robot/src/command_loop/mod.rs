@@ -516,15 +516,16 @@ mod tests {
     #[test]
     fn an_arm_following_its_targets_holds_rather_than_jump_to_another_posture() {
         // The left arm reaching across to the right with its shoulder (s0) and wrist roll (w2)
-        // at their limits, as the learned handover left it (issue 23): 2 cm further, pointing
-        // down, is out of this posture's reach but not of the arm's.
+        // at their limits, as the learned handover left it (issue 23) when pointing down was the
+        // other half turn (yaw π): 2 cm further, pointing down so, is out of this posture's reach
+        // but not of the arm's.
         let (link, mut command_loop, baxter) = setup(100.0);
         let across =
             JointPositions::from_array([-1.7017, 0.4188, 2.2250, 1.2621, -2.2491, 1.9983, -3.059]);
         let here = baxter.endpoint_in_base(Side::Left, &across);
         let aside = Pose::from_parts(
             (here.translation.vector - nalgebra::Vector3::y() * 0.02).into(),
-            gripper_pointing_down(0.0),
+            gripper_pointing_down(std::f64::consts::PI),
         );
         let mut ik = ArmIk::new(baxter.arm(Side::Left).clone(), command_loop.config.ik);
         let elsewhere = ik.solve(&IkTarget::Pose(aside), &across, &across).unwrap();
