@@ -167,6 +167,8 @@ pub(super) fn reproduce(
     let mut timings = Vec::new();
     let mut steps = 0;
     let mut held = HeldWatch::new(request.rate_hz);
+    // What each arm's gripper was last sent, in the task's order of arms.
+    let mut sent_grips: Vec<Option<Grip>> = vec![None; sides.len()];
     let ending = loop {
         if ctx.stop_requested() {
             break Ending::Stopped;
@@ -221,10 +223,18 @@ pub(super) fn reproduce(
                     }
                 }
             };
-            goal_now.grippers[side as usize] = Some(match command.grip {
+            // A close under way finishes: fingers still moving shut read as open (short of half
+            // way, holding nothing), and with the hand already past the close spot the policy
+            // took the close back at 80 %, the fingers opening again around the object. The
+            // policy still reads the fingers as they are, so the other arm's events wait for a
+            // grip that holds.
+            let closing = sent_grips[a] == Some(Grip::Closed) && state.arm(side).gripper.moving;
+            let grip = if closing { Grip::Closed } else { command.grip };
+            goal_now.grippers[side as usize] = Some(match grip {
                 Grip::Closed => GripperCommand::CLOSE,
                 Grip::Open => GripperCommand::OPEN,
             });
+            sent_grips[a] = Some(grip);
         }
         let t3 = Instant::now();
         let cycle = command_loop.cycle(Some(&goal_now), goal_now.stamp_secs);
@@ -266,7 +276,9 @@ pub(super) fn reproduce(
         }
         steps += 1;
         let mut progress = [None; 2];
-        for ((path, command), hand) in arms.iter_mut().zip(&step.arms).zip(&hands) {
+        for (((path, command), hand), sent_grip) in
+            arms.iter_mut().zip(&step.arms).zip(&hands).zip(&sent_grips)
+        {
             let side = path.side;
             let reach = cycle.reach[side as usize];
             if let Reach::Unreachable {
@@ -296,7 +308,7 @@ pub(super) fn reproduce(
                     JointCommand::Hold => None,
                 });
             progress[side as usize] = Some(ArmProgress {
-                grip: command.grip,
+                grip: sent_grip.unwrap_or(command.grip),
                 hand: hand.hand_in_base,
                 target: command.target.position,
                 commanded,
@@ -401,9 +413,12 @@ pub(super) fn clear_table(
         subtasks.announce_subtask(SubtaskEvent::Done)?;
         ctx.record(SessionEntry::Subtask(SubtaskEvent::Done));
     }
+    // An object the last reproduction never let go of is not on the table for the detector,
+    // nor in the box.
+    let last_succeeded = objects.last().is_none_or(ReproductionResult::succeeded);
     Ok(ClearTableResult {
+        clear: last_succeeded && detected_objects(ctx)?.is_empty(),
         objects,
-        clear: detected_objects(ctx)?.is_empty(),
     })
 }
 

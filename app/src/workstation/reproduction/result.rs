@@ -117,6 +117,6 @@ impl ReproductionResult {
 pub struct ClearTableResult {
     /// Each object's reproduction, in order.
     pub objects: Vec<ReproductionResult>,
-    /// The table was clear at the end (no object left to detect).
+    /// The table was clear at the end: no object left to detect, and none still held.
     pub clear: bool,
 }
