@@ -27,10 +27,11 @@ const LAYOUT_DRAWS: usize = 100;
 /// it on the midline, 25 cm over the table.
 const HANDOVER_IN_BASE: [f64; 3] = [0.70, -0.015, 0.05];
 
-/// How far from its home (each axis, metres) the handover point is drawn. Narrow across: with
-/// the gripper pointing down, teleoperation's IK (no restarts) brings a hand only a little past
-/// the midline. Measured: 2.75 mm short for the left at y = -0.01, 0.93 mm for the right at
-/// y = 0.01 (x 0.70, endpoint z 0.035, carried there from the arm's start).
+/// How far from its home (each axis, metres) the handover point is drawn. Narrow across, as it
+/// was drawn when pointing down held each wrist 0.22 rad from its roll limit and teleoperation's
+/// IK (no restarts) stopped a hand 2.75 mm short at 1 cm past the midline; pointing down as it
+/// is now, streamed from the ready spot to 5 cm past it (x 0.70, endpoint z 0.035), it stops
+/// 0.00 mm short.
 const HANDOVER_SPREAD_M: [f64; 3] = [0.03, 0.005, 0.02];
 
 /// What each of the task's frames stands for in the scene.
